@@ -1,0 +1,39 @@
+# DP control firmware with analytic NMPC: top-level build.
+# Layout: firmware/ (control core), hal/ (hardware seam), sim_host/ (plant, host tools),
+# tests/ (unit, hil, cross, fuzz, bench), toolchain/ (toolchain files, host set-up, CMake helpers).
+cmake_minimum_required(VERSION 3.25)
+project(dp_nmpc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/toolchain/cmake")
+
+# sim_host needs host-only libraries (plots, config parsers, optimisers): a cross build
+# (the DP control computer) builds only firmware/, hal/ and their unit tests.
+if(CMAKE_CROSSCOMPILING)
+  set(_dp_sim_default OFF)
+else()
+  set(_dp_sim_default ON)
+endif()
+option(DP_BUILD_SIM_HOST "Build sim_host (plant, SIL tools)" ${_dp_sim_default})
+option(DP_BUILD_TESTS "Build the test suites" ON)
+option(DP_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ${_dp_sim_default})
+
+include(DpBuildFlags)   # dp_warnings, dp_firmware_flags, dp_check_firmware_targets()
+include(DpDependencies) # Eigen3, GTest (Debian package or /usr/src/googletest when cross), benchmark
+
+add_subdirectory(firmware)
+add_subdirectory(hal)
+if(DP_BUILD_SIM_HOST)
+  add_subdirectory(sim_host)
+endif()
+if(DP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# Fails the configure step if a target under firmware/ or hal/ lost -fno-exceptions/-fno-rtti.
+dp_check_firmware_targets(firmware hal)

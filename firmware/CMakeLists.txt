@@ -1,0 +1,3 @@
+# Control core. Every compiled target here is defined with dp_firmware_library() so that it
+# builds with -fno-exceptions -fno-rtti (checked at configure time, see DpBuildFlags.cmake).
+add_subdirectory(common)

@@ -1,0 +1,13 @@
+# Test suites and their ctest labels:
+#   unit  - host unit tests (fast)            cross - the unit tests of a cross build, under qemu-user
+#   hil   - tests on real vcan (tests/hil/run_with_vcan.sh: host vcan or a qemu VM)
+#   static - clang-tidy, cppcheck, formatting on firmware/ and hal/
+#   fuzz  - short fuzz runs                   bench - benchmarks (never part of pass/fail)
+include(DpTesting)
+
+add_subdirectory(support)
+add_subdirectory(unit)
+if(NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(hil)
+  add_subdirectory(static)
+endif()

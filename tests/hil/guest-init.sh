@@ -1,0 +1,78 @@
+#!/bin/sh
+# dp-hil guest /init -- runs as PID 1 (busybox ash) inside the qemu VM started
+# by run_with_vcan.sh.  It is baked into the cached base initramfs; everything
+# specific to one run lives in /hil/ (appended as a second cpio archive):
+#   /hil/modules.load  "req|opt<TAB>relative/path.ko" in dependency order (base)
+#   /hil/shares        "tag<TAB>/abs/path" 9p shares to mount at the same path
+#   /hil/aliases       "/logical/path<TAB>/real/path" symlinks to recreate
+#   /hil/cwd           directory to run the command in
+#   /hil/cmd.sh        generated script: exports the environment, execs command
+# Runs under dash (/bin/sh); busybox provides the other tools via symlinks.
+# Console (ttyS0) carries boot noise + our markers; the command's own
+# stdout/stderr go to ttyS1, which the host streams to its stdout, so kernel
+# messages can never interleave with test output.
+export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
+
+# No /dev/console node in the initramfs (building it would need mknod/root),
+# so stdio is unset until devtmpfs is mounted.
+mount -t devtmpfs devtmpfs /dev
+exec </dev/null >/dev/console 2>&1
+
+fail() {
+    echo "@@DP_HIL_SETUP_FAILED=$*@@"
+    sync
+    poweroff -f
+    sleep 60
+}
+
+mount -t proc proc /proc || fail "mount /proc"
+mount -t sysfs sysfs /sys || fail "mount /sys"
+mkdir -p /dev/pts /dev/shm
+mount -t devpts devpts /dev/pts
+mount -t tmpfs tmpfs /dev/shm
+mount -t tmpfs tmpfs /tmp
+mount -t tmpfs tmpfs /run
+TAB=$(printf '\t')
+
+# Kernel modules (CAN + virtio/9p), resolved from modules.dep at build time.
+while IFS="$TAB" read -r kind mod; do
+    [ -n "$mod" ] || continue
+    insmod "/lib/modules/dp-hil/$mod" || [ "$kind" = opt ] || fail "insmod $mod"
+done </hil/modules.load
+
+ip link set lo up
+for i in 0 1; do
+    ip link add dev "vcan$i" type vcan || fail "ip link add dev vcan$i type vcan"
+    ip link set "vcan$i" up || fail "ip link set vcan$i up"
+done
+
+# 9p shares, mounted at the same absolute path as on the host.
+while IFS="$TAB" read -r tag path; do
+    [ -n "$tag" ] || continue
+    mkdir -p "$path" || fail "mkdir $path"
+    n=0
+    until mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144,cache=mmap "$tag" "$path"; do
+        n=$((n + 1))
+        [ $n -lt 20 ] || fail "mount 9p $tag at $path"
+        sleep 0.1
+    done
+done </hil/shares
+while IFS="$TAB" read -r alias real; do
+    [ -n "$alias" ] || continue
+    [ -e "$alias" ] || { mkdir -p "${alias%/*}" && ln -s "$real" "$alias"; } || fail "alias $alias"
+done </hil/aliases
+
+# Raw mode: no CR/LF translation of the command's output on the way out.
+stty -F /dev/ttyS1 raw -echo || fail "stty ttyS1"
+cd "$(cat /hil/cwd)" || fail "cd $(cat /hil/cwd)"
+
+echo "@@DP_HIL_START@@"
+env -i /bin/sh /hil/cmd.sh </dev/null >/dev/ttyS1 2>&1
+rc=$?
+# tcsetattr(TCSADRAIN) waits until the UART has sent everything, so the tail
+# of the output is not lost when we power off.
+stty -F /dev/ttyS1 raw
+echo "@@DP_HIL_EXIT=$rc@@"
+sync
+poweroff -f
+sleep 60

@@ -1,0 +1,12 @@
+# Static checks of firmware/ and hal/ as tests (label static): a new finding fails the run.
+find_program(DP_CLANG_TIDY clang-tidy REQUIRED)
+find_program(DP_CPPCHECK cppcheck REQUIRED)
+find_program(DP_CLANG_FORMAT clang-format REQUIRED)
+
+add_test(NAME static.clang_tidy
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/run_clang_tidy.sh" "${PROJECT_SOURCE_DIR}" "${PROJECT_BINARY_DIR}")
+add_test(NAME static.cppcheck
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/run_cppcheck.sh" "${PROJECT_SOURCE_DIR}" "${PROJECT_BINARY_DIR}")
+add_test(NAME static.clang_format
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(static.clang_tidy static.cppcheck static.clang_format PROPERTIES LABELS static)

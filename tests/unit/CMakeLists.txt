@@ -1,0 +1,11 @@
+# Host unit tests of firmware/ and hal/ (label unit; label cross in a cross build).
+dp_add_gtest(common_test
+  SOURCES common/status_test.cpp common/event_counter_test.cpp
+  LIBS dp_common
+  LABELS unit)
+
+dp_add_gtest(hal_test
+  SOURCES hal/tx_queue_test.cpp hal/clock_test.cpp hal/socketcan_config_test.cpp
+          hal/run_phase_allocation_test.cpp
+  LIBS dp_hal_can dp_common dp_alloc_counter
+  LABELS unit)

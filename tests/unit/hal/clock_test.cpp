@@ -1,0 +1,33 @@
+#include <gtest/gtest.h>
+
+#include "hal/time/manual_clock.hpp"
+#include "hal/time/monotonic_clock.hpp"
+
+namespace {
+
+using dp::Status;
+
+TEST(ManualClock, SleepJumpsToDeadlineAndNeverGoesBack) {
+  dp::hal::ManualClock clock{1000};
+  EXPECT_EQ(clock.now_ns(), 1000);
+  ASSERT_EQ(clock.sleep_until(5000), Status::kOk);
+  EXPECT_EQ(clock.now_ns(), 5000);
+  ASSERT_EQ(clock.sleep_until(10), Status::kOk);  // past deadline: returns at once
+  EXPECT_EQ(clock.now_ns(), 5000);
+  EXPECT_EQ(clock.advance(-1), Status::kInvalidArgument);
+  ASSERT_EQ(clock.advance(7), Status::kOk);
+  EXPECT_EQ(clock.now_ns(), 5007);
+}
+
+TEST(MonotonicClock, SleepsUntilAbsoluteDeadline) {
+  dp::hal::MonotonicClock clock;
+  const dp::TimeNs t0 = clock.now_ns();
+  EXPECT_GT(t0, 0);
+  const dp::TimeNs deadline = t0 + 2 * dp::kNsPerMs;
+  ASSERT_EQ(clock.sleep_until(deadline), Status::kOk);
+  // Behaviour, not speed: it must not return before the deadline.
+  EXPECT_GE(clock.now_ns(), deadline);
+  EXPECT_EQ(clock.sleep_until(-1), Status::kInvalidArgument);
+}
+
+}  // namespace

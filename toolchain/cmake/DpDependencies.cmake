@@ -1,0 +1,28 @@
+# Third-party dependencies, all from Debian packages; nothing is downloaded at build time.
+include_guard(GLOBAL)
+
+# Eigen 3 (libeigen3-dev): header-only, so the host's copy serves cross builds too.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+if(DP_BUILD_TESTS)
+  if(CMAKE_CROSSCOMPILING)
+    # Debian ships GoogleTest sources in /usr/src/googletest (package googletest); build them for
+    # the target so the cross unit tests run under qemu-user.
+    set(DP_GTEST_SOURCE_DIR "/usr/src/googletest" CACHE PATH "GoogleTest sources (Debian: googletest)")
+    if(NOT EXISTS "${DP_GTEST_SOURCE_DIR}/CMakeLists.txt")
+      message(FATAL_ERROR "GoogleTest sources not found in ${DP_GTEST_SOURCE_DIR}; "
+                          "run toolchain/setup-host.sh (Debian package googletest)")
+    endif()
+    set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+    set(BUILD_GMOCK ON CACHE BOOL "" FORCE)
+    add_subdirectory("${DP_GTEST_SOURCE_DIR}" "${CMAKE_BINARY_DIR}/_deps/googletest" EXCLUDE_FROM_ALL SYSTEM)
+    # googletest >= 1.11 defines the GTest::gtest, GTest::gtest_main and GTest::gmock aliases.
+  else()
+    find_package(GTest 1.10 REQUIRED)
+  endif()
+  include(GoogleTest)
+endif()
+
+if(DP_BUILD_BENCH)
+  find_package(benchmark 1.5 REQUIRED)
+endif()
