@@ -9,3 +9,13 @@ dp_add_gtest(hal_test
           hal/run_phase_allocation_test.cpp
   LIBS dp_hal_can dp_common dp_alloc_counter
   LABELS unit)
+
+# Per-area unit tests (firmware/control, sim_host/plant, ...), each in its own folder.
+foreach(dir control plant)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
+    if(dir STREQUAL "plant" AND NOT DP_BUILD_SIM_HOST)
+      continue()
+    endif()
+    add_subdirectory(${dir})
+  endif()
+endforeach()

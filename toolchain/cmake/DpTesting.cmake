@@ -18,3 +18,17 @@ function(dp_add_gtest name)
     DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS "${labels}")
 endfunction()
+
+# dp_add_benchmark(<name> SOURCES ... [LIBS ...])
+# A Google Benchmark executable, registered with ctest under the label "bench" (never part of the
+# test command's pass/fail; run with `ctest --preset host-bench` or the binary directly).
+function(dp_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  if(NOT DP_BUILD_BENCH)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark_main dp_warnings)
+  add_test(NAME bench.${name} COMMAND ${name} --benchmark_min_time=0.2)
+  set_tests_properties(bench.${name} PROPERTIES LABELS bench)
+endfunction()
