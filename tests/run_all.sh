@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# The test command: set-up, build and every test suite. This is what .ci/run runs.
+#
+#   phase        preset         what
+#   setup        -              toolchain/setup-host.sh (Debian packages; quick when present)
+#   host         host           build (-O2, assertions on), then ctest -L unit
+#   static       host           clang-tidy, cppcheck, clang-format on firmware/ and hal/
+#   hil          host           ctest -L hil: real vcan (host, or a qemu VM with Debian's kernel)
+#   asan         asan           build (ASan + UBSan, -O1), ctest -L unit
+#   aarch64      aarch64        cross build, ctest -L cross under qemu-aarch64
+#   armhf        armhf          cross build, ctest -L cross under qemu-arm
+#
+# Every phase runs even if an earlier one failed, so one run shows everything; the exit status
+# is non-zero if any phase failed. The last line is the total "N passed, N failed".
+set -uo pipefail
+cd "$(dirname "$0")/.."
+src=$(pwd)
+jobs=${DP_JOBS:-$(nproc)}
+logdir=${DP_LOG_DIR:-$src/build/logs}
+mkdir -p "$logdir"
+
+declare -a summary=()
+total_pass=0
+total_fail=0
+failed_phases=0
+
+now() { date +%s; }
+
+# run_phase NAME CMD...: runs a phase, records its wall time and result.
+run_phase() {
+  local name=$1; shift
+  local t0 rc
+  t0=$(now)
+  echo
+  echo "=================== phase: $name ==================="
+  "$@"
+  rc=$?
+  local dt=$(( $(now) - t0 ))
+  if [[ $rc -eq 0 ]]; then
+    summary+=("$(printf '%-8s %5ss  ok' "$name" "$dt")")
+  else
+    summary+=("$(printf '%-8s %5ss  FAILED (exit %s)' "$name" "$dt" "$rc")")
+    failed_phases=$((failed_phases + 1))
+  fi
+  return 0
+}
+
+build() { # build PRESET
+  cmake --preset "$1" >"$logdir/configure-$1.log" 2>&1 || { cat "$logdir/configure-$1.log"; return 1; }
+  cmake --build --preset "$1" -j "$jobs" >"$logdir/build-$1.log" 2>&1 \
+    || { tail -n 80 "$logdir/build-$1.log"; echo "full build log: $logdir/build-$1.log"; return 1; }
+  echo "built preset $1 ($(grep -c '^\[' "$logdir/build-$1.log") build steps; log $logdir/build-$1.log)"
+}
+
+tests() { # tests TEST_PRESET: runs ctest, prints its summary, adds its counts to the totals.
+  local log="$logdir/ctest-$1.log" rc
+  ctest --preset "$1" 2>&1 | tee "$log"
+  rc=${PIPESTATUS[0]}
+  # "100% tests passed, 0 tests failed out of 17"
+  local line n f
+  line=$(grep -E 'tests passed, [0-9]+ tests? failed out of [0-9]+' "$log" | tail -n 1)
+  if [[ -n $line ]]; then
+    n=$(sed -E 's/.*out of ([0-9]+).*/\1/' <<<"$line")
+    f=$(sed -E 's/.* ([0-9]+) tests? failed.*/\1/' <<<"$line")
+    total_pass=$((total_pass + n - f))
+    total_fail=$((total_fail + f))
+  else
+    echo "ctest preset $1 ran no test" >&2
+    total_fail=$((total_fail + 1))
+    rc=1
+  fi
+  return "$rc"
+}
+
+phase_setup()   { toolchain/setup-host.sh; }
+phase_host()    { build host && tests host-unit; }
+phase_static()  { [[ -f build/host/build.ninja ]] || build host || return 1; tests host-static; }
+phase_hil()     { [[ -f build/host/build.ninja ]] || build host || return 1; tests host-hil; }
+phase_asan()    { build asan && tests asan-unit; }
+phase_aarch64() { build aarch64 && tests aarch64-cross; }
+phase_armhf()   { build armhf && tests armhf-cross; }
+
+t_start=$(now)
+run_phase setup phase_setup
+if [[ $failed_phases -ne 0 ]]; then
+  echo "set-up failed; nothing else can run" >&2
+  exit 1
+fi
+run_phase host phase_host
+run_phase static phase_static
+run_phase hil phase_hil
+run_phase asan phase_asan
+run_phase aarch64 phase_aarch64
+run_phase armhf phase_armhf
+
+echo
+echo "=================== summary ==================="
+printf '%s\n' "${summary[@]}"
+echo "total wall time: $(( $(now) - t_start )) s"
+echo "$total_pass passed, $total_fail failed"
+[[ $failed_phases -eq 0 && $total_fail -eq 0 ]]
