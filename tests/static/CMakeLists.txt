@@ -10,3 +10,9 @@ add_test(NAME static.cppcheck
 add_test(NAME static.clang_format
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh" "${PROJECT_SOURCE_DIR}")
 set_tests_properties(static.clang_tidy static.cppcheck static.clang_format PROPERTIES LABELS static)
+
+# The firmware-flags guards themselves (compile-time #error and configure-time check).
+add_test(NAME static.firmware_flags_guard
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_firmware_flags.sh" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(static.firmware_flags_guard PROPERTIES LABELS static
+  ENVIRONMENT "CXX=${CMAKE_CXX_COMPILER}")

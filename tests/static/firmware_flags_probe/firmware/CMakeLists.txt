@@ -1,0 +1,1 @@
+add_library(probe_without_flags STATIC probe.cpp)

@@ -1,0 +1,1 @@
+int dp_probe() { return 0; }
