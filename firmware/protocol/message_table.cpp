@@ -1,0 +1,224 @@
+// The message table. Keep in step with dp_can.dbc (the test fails otherwise).
+#include <array>
+#include <cstring>
+
+#include "firmware/protocol/message_spec.hpp"
+
+namespace dp::protocol {
+
+namespace {
+
+constexpr auto kLe = ByteOrder::kLittleEndian;
+constexpr auto kNa = Reserved::kNmea2000;
+constexpr auto kNo = Reserved::kNone;
+
+// ---- sensor bus: NMEA 2000 (field layouts from canboat docs/canboat.json) ----
+constexpr std::array kPositionRapid{
+    SignalSpec{"Latitude", 0, 32, kLe, true, 1e-7, 0.0, -90.0, 90.0, "deg", kNa},
+    SignalSpec{"Longitude", 32, 32, kLe, true, 1e-7, 0.0, -180.0, 180.0, "deg", kNa},
+};
+constexpr std::array kVesselHeading{
+    SignalSpec{"Sid", 0, 8, kLe, false, 1.0, 0.0, 0.0, 253.0, "", kNa},
+    SignalSpec{"Heading", 8, 16, kLe, false, 1e-4, 0.0, 0.0, 6.5532, "rad", kNa},
+    SignalSpec{"Deviation", 24, 16, kLe, true, 1e-4, 0.0, -3.2767, 3.2765, "rad", kNa},
+    SignalSpec{"Variation", 40, 16, kLe, true, 1e-4, 0.0, -3.2767, 3.2765, "rad", kNa},
+    SignalSpec{"Reference", 56, 2, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNa},
+};
+constexpr std::array kRateOfTurn{
+    SignalSpec{"Sid", 0, 8, kLe, false, 1.0, 0.0, 0.0, 253.0, "", kNa},
+    SignalSpec{"Rate", 8, 32, kLe, true, 3.125e-8, 0.0, -67.1088, 67.1088, "rad/s", kNa},
+};
+constexpr std::array kAttitude{
+    SignalSpec{"Sid", 0, 8, kLe, false, 1.0, 0.0, 0.0, 253.0, "", kNa},
+    SignalSpec{"Yaw", 8, 16, kLe, true, 1e-4, 0.0, -3.2767, 3.2765, "rad", kNa},
+    SignalSpec{"Pitch", 24, 16, kLe, true, 1e-4, 0.0, -3.2767, 3.2765, "rad", kNa},
+    SignalSpec{"Roll", 40, 16, kLe, true, 1e-4, 0.0, -3.2767, 3.2765, "rad", kNa},
+};
+constexpr std::array kWindData{
+    SignalSpec{"Sid", 0, 8, kLe, false, 1.0, 0.0, 0.0, 253.0, "", kNa},
+    SignalSpec{"WindSpeed", 8, 16, kLe, false, 0.01, 0.0, 0.0, 655.32, "m/s", kNa},
+    SignalSpec{"WindAngle", 24, 16, kLe, false, 1e-4, 0.0, 0.0, 6.5532, "rad", kNa},
+    SignalSpec{"Reference", 40, 3, kLe, false, 1.0, 0.0, 0.0, 5.0, "", kNa},
+};
+
+// ---- control bus: project frames; Crc + Counter are the E2E protection ----
+constexpr SignalSpec kCrc{"Crc", 0, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo};
+constexpr SignalSpec kCounter{"Counter", 8, 4, kLe, false, 1.0, 0.0, 0.0, 15.0, "", kNo};
+
+// Prepends the two E2E signals to a message's own signals.
+template <std::size_t N>
+constexpr std::array<SignalSpec, N + 2U> with_e2e(const std::array<SignalSpec, N>& own) noexcept {
+  std::array<SignalSpec, N + 2U> out{kCrc, kCounter};
+  for (std::size_t i = 0U; i < N; ++i) {
+    out[i + 2U] = own[i];
+  }
+  return out;
+}
+
+constexpr auto kOperatorCommand = with_e2e(std::array{
+    SignalSpec{"ModeRequest", 12, 4, kLe, false, 1.0, 0.0, 0.0, 15.0, "", kNo},
+    SignalSpec{"SetpointNorth", 16, 16, kLe, true, 0.1, 0.0, -3276.8, 3276.7, "m", kNo},
+    SignalSpec{"SetpointEast", 32, 16, kLe, true, 0.1, 0.0, -3276.8, 3276.7, "m", kNo},
+    SignalSpec{"SetpointHeading", 48, 16, kLe, false, 1e-4, 0.0, 0.0, 6.2832, "rad", kNo},
+});
+constexpr auto kThrusterCommand = with_e2e(std::array{
+    SignalSpec{"Enable", 12, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+    SignalSpec{"DemandRatio", 16, 16, kLe, true, 1e-4, 0.0, -1.0, 1.0, "", kNo},
+    SignalSpec{"Azimuth", 32, 16, kLe, false, 1e-4, 0.0, 0.0, 6.2832, "rad", kNo},
+});
+constexpr auto kThrusterFeedback = with_e2e(std::array{
+    SignalSpec{"Ready", 12, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+    SignalSpec{"Fault", 13, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+    SignalSpec{"ThrustRatio", 16, 16, kLe, true, 1e-4, 0.0, -1.0, 1.0, "", kNo},
+    SignalSpec{"Azimuth", 32, 16, kLe, false, 1e-4, 0.0, 0.0, 6.2832, "rad", kNo},
+    SignalSpec{"Speed", 48, 16, kLe, true, 0.1, 0.0, -3276.8, 3276.7, "rpm", kNo},
+});
+constexpr auto kDpStatus = with_e2e(std::array{
+    SignalSpec{"Mode", 12, 4, kLe, false, 1.0, 0.0, 0.0, 15.0, "", kNo},
+    SignalSpec{"ActiveAlarms", 16, 32, kLe, false, 1.0, 0.0, 0.0, 4294967295.0, "", kNo},
+    SignalSpec{"SaturatedSurge", 48, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+    SignalSpec{"SaturatedSway", 49, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+    SignalSpec{"SaturatedYaw", 50, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+    SignalSpec{"ConsequenceState", 51, 2, kLe, false, 1.0, 0.0, 0.0, 3.0, "", kNo},
+});
+constexpr auto kDpEstimatePosition = with_e2e(std::array{
+    SignalSpec{"EstNorth", 16, 24, kLe, true, 1e-3, 0.0, -8388.608, 8388.607, "m", kNo},
+    SignalSpec{"EstEast", 40, 24, kLe, true, 1e-3, 0.0, -8388.608, 8388.607, "m", kNo},
+});
+constexpr auto kDpEstimateMotion = with_e2e(std::array{
+    SignalSpec{"EstHeading", 16, 16, kLe, false, 1e-4, 0.0, 0.0, 6.2832, "rad", kNo},
+    SignalSpec{"EstSurgeSpeed", 32, 16, kLe, true, 1e-3, 0.0, -32.768, 32.767, "m/s", kNo},
+    SignalSpec{"EstSwaySpeed", 48, 16, kLe, true, 1e-3, 0.0, -32.768, 32.767, "m/s", kNo},
+});
+constexpr auto kDpCycleStats = with_e2e(std::array{
+    SignalSpec{"CycleTimeP99", 16, 16, kLe, false, 1.0, 0.0, 0.0, 65535.0, "us", kNo},
+    SignalSpec{"LatenessP99", 32, 16, kLe, false, 1.0, 0.0, 0.0, 65535.0, "us", kNo},
+    SignalSpec{"Overruns", 48, 16, kLe, false, 1.0, 0.0, 0.0, 65535.0, "", kNo},
+});
+
+// CiA 301 heartbeat: one byte, the node state.
+constexpr std::array kHeartbeat{
+    SignalSpec{"NodeState", 0, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
+};
+
+constexpr std::uint32_t nmea_id(std::uint8_t priority, std::uint32_t pgn) noexcept {
+  return (static_cast<std::uint32_t>(priority) << 26U) | (pgn << 8U);
+}
+
+constexpr MessageSpec sensor(const char* name, std::uint8_t prio, std::uint32_t pgn,
+                             std::uint16_t cycle_ms, std::span<const SignalSpec> s) noexcept {
+  return MessageSpec{name, nmea_id(prio, pgn), true, 8, Bus::kSensor, false, cycle_ms, s};
+}
+constexpr MessageSpec control(const char* name, std::uint32_t id, std::span<const SignalSpec> s,
+                              std::uint16_t cycle_ms = 100) noexcept {
+  return MessageSpec{name, id, false, 8, Bus::kControl, true, cycle_ms, s};
+}
+constexpr MessageSpec heartbeat(const char* name, std::uint8_t node) noexcept {
+  return MessageSpec{name,      kIdHeartbeatBase + node, false, 1, Bus::kControl, false, 1000,
+                     kHeartbeat};
+}
+
+constexpr std::array kMessages{
+    sensor("PositionRapidUpdate", 2, kPgnPositionRapid, 100, kPositionRapid),
+    sensor("VesselHeading", 2, kPgnVesselHeading, 100, kVesselHeading),
+    sensor("RateOfTurn", 2, kPgnRateOfTurn, 100, kRateOfTurn),
+    sensor("Attitude", 3, kPgnAttitude, 1000, kAttitude),
+    sensor("WindData", 2, kPgnWindData, 100, kWindData),
+    control("OperatorCommand", kIdOperatorCommand, kOperatorCommand),
+    control("ThrusterCommand0", kIdThrusterCommandBase + 0U, kThrusterCommand),
+    control("ThrusterCommand1", kIdThrusterCommandBase + 1U, kThrusterCommand),
+    control("ThrusterCommand2", kIdThrusterCommandBase + 2U, kThrusterCommand),
+    control("ThrusterCommand3", kIdThrusterCommandBase + 3U, kThrusterCommand),
+    control("ThrusterCommand4", kIdThrusterCommandBase + 4U, kThrusterCommand),
+    control("ThrusterCommand5", kIdThrusterCommandBase + 5U, kThrusterCommand),
+    control("ThrusterCommand6", kIdThrusterCommandBase + 6U, kThrusterCommand),
+    control("ThrusterCommand7", kIdThrusterCommandBase + 7U, kThrusterCommand),
+    control("ThrusterFeedback0", kIdThrusterFeedbackBase + 0U, kThrusterFeedback),
+    control("ThrusterFeedback1", kIdThrusterFeedbackBase + 1U, kThrusterFeedback),
+    control("ThrusterFeedback2", kIdThrusterFeedbackBase + 2U, kThrusterFeedback),
+    control("ThrusterFeedback3", kIdThrusterFeedbackBase + 3U, kThrusterFeedback),
+    control("ThrusterFeedback4", kIdThrusterFeedbackBase + 4U, kThrusterFeedback),
+    control("ThrusterFeedback5", kIdThrusterFeedbackBase + 5U, kThrusterFeedback),
+    control("ThrusterFeedback6", kIdThrusterFeedbackBase + 6U, kThrusterFeedback),
+    control("ThrusterFeedback7", kIdThrusterFeedbackBase + 7U, kThrusterFeedback),
+    control("DpStatus", kIdDpStatus, kDpStatus),
+    control("DpEstimatePosition", kIdDpEstimatePosition, kDpEstimatePosition),
+    control("DpEstimateMotion", kIdDpEstimateMotion, kDpEstimateMotion),
+    control("DpCycleStats", kIdDpCycleStats, kDpCycleStats, 1000),
+    heartbeat("HeartbeatDpfw", kNodeDpfw),
+    heartbeat("HeartbeatOperator", kNodeOperator),
+    heartbeat("HeartbeatThruster0", kNodeThrusterBase + 0U),
+    heartbeat("HeartbeatThruster1", kNodeThrusterBase + 1U),
+    heartbeat("HeartbeatThruster2", kNodeThrusterBase + 2U),
+    heartbeat("HeartbeatThruster3", kNodeThrusterBase + 3U),
+    heartbeat("HeartbeatThruster4", kNodeThrusterBase + 4U),
+    heartbeat("HeartbeatThruster5", kNodeThrusterBase + 5U),
+    heartbeat("HeartbeatThruster6", kNodeThrusterBase + 6U),
+    heartbeat("HeartbeatThruster7", kNodeThrusterBase + 7U),
+};
+
+}  // namespace
+
+const SignalSpec* MessageSpec::signal(const char* signal_name) const noexcept {
+  for (const SignalSpec& s : signals) {
+    if (std::strcmp(s.name, signal_name) == 0) {
+      return &s;
+    }
+  }
+  return nullptr;
+}
+
+std::span<const MessageSpec> all_messages() noexcept {
+  return kMessages;
+}
+
+const MessageSpec* find_message(const char* name) noexcept {
+  for (const MessageSpec& m : kMessages) {
+    if (std::strcmp(m.name, name) == 0) {
+      return &m;
+    }
+  }
+  return nullptr;
+}
+
+Nmea2000Id parse_nmea2000_id(std::uint32_t id29) noexcept {
+  Nmea2000Id out{};
+  out.priority = static_cast<std::uint8_t>((id29 >> 26U) & 0x7U);
+  out.source = static_cast<std::uint8_t>(id29 & 0xFFU);
+  const std::uint32_t dp = (id29 >> 24U) & 0x1U;
+  const std::uint32_t pf = (id29 >> 16U) & 0xFFU;
+  const std::uint32_t ps = (id29 >> 8U) & 0xFFU;
+  if (pf >= 240U) {
+    out.pgn = (dp << 16U) | (pf << 8U) | ps;
+    out.destination = 0xFFU;
+  } else {
+    out.pgn = (dp << 16U) | (pf << 8U);
+    out.destination = static_cast<std::uint8_t>(ps);
+  }
+  return out;
+}
+
+std::uint32_t make_nmea2000_id(std::uint8_t priority, std::uint32_t pgn,
+                               std::uint8_t source) noexcept {
+  return (static_cast<std::uint32_t>(priority & 0x7U) << 26U) | ((pgn & 0x1FFFFU) << 8U) | source;
+}
+
+const MessageSpec* match_frame(std::uint32_t id, bool extended) noexcept {
+  if (extended) {
+    const Nmea2000Id n = parse_nmea2000_id(id);
+    for (const MessageSpec& m : kMessages) {
+      if (m.extended && parse_nmea2000_id(m.id).pgn == n.pgn) {
+        return &m;
+      }
+    }
+    return nullptr;
+  }
+  for (const MessageSpec& m : kMessages) {
+    if (!m.extended && m.id == id) {
+      return &m;
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace dp::protocol
