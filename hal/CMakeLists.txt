@@ -1,5 +1,9 @@
-# Hardware seam: CAN backends, clocks. Built with the firmware rules (dp_firmware_library).
+# Hardware seam: CAN backends, clocks, real-time set-up. Built with the firmware rules.
 dp_firmware_library(dp_hal_time STATIC SOURCES time/monotonic_clock.cpp)
+target_link_libraries(dp_hal_time PUBLIC dp_common)
 
 dp_firmware_library(dp_hal_can STATIC SOURCES can/socketcan_bus.cpp)
-target_link_libraries(dp_hal_can PUBLIC dp_hal_time)
+target_link_libraries(dp_hal_can PUBLIC dp_hal_time dp_common)
+
+dp_firmware_library(dp_hal_rt STATIC SOURCES rt/realtime_setup.cpp)
+target_link_libraries(dp_hal_rt PUBLIC dp_common)

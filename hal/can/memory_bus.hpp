@@ -1,0 +1,117 @@
+// MemoryBus: an in-memory CAN bus for unit tests and in-process SIL. Every node attached to a
+// MemoryBusSegment sees the frames the others send (not its own, like a raw socket without
+// CAN_RAW_RECV_OWN_MSGS). Fixed capacity, no heap; a full receive queue drops the frame and
+// counts it in that node's rx_kernel_drops, as the kernel would.
+#pragma once
+
+#include <array>
+#include <cstddef>
+
+#include "hal/can/can_bus.hpp"
+#include "hal/can/tx_queue.hpp"
+
+namespace dp::hal {
+
+template <std::size_t MaxNodes, std::size_t RxCapacity>
+class MemoryBusSegment;
+
+template <std::size_t RxCapacity>
+class MemoryBusNode final : public CanBus {
+ public:
+  /// O(1).
+  Status send(const CanFrame& frame, TimeNs deadline_ns) noexcept override {
+    if (!frame.valid()) {
+      stats_.tx_rejected_invalid.increment();
+      return Status::kInvalidArgument;
+    }
+    const Status st = tx_.push(TxItem{frame, deadline_ns});
+    if (st != Status::kOk) {
+      stats_.tx_queue_full.increment();
+    }
+    return st;
+  }
+  /// Frames leave the node when the segment delivers them (MemoryBusSegment::deliver).
+  Status flush(TimeNs now_ns) noexcept override {
+    stats_.tx_expired.add(static_cast<std::uint32_t>(tx_.drop_expired(now_ns)));
+    return Status::kOk;
+  }
+  /// O(1).
+  Status receive(CanRxFrame& out) noexcept override {
+    if (rx_count_ == 0U) {
+      return Status::kWouldBlock;
+    }
+    out = rx_[rx_head_];
+    rx_head_ = (rx_head_ + 1U) % RxCapacity;
+    --rx_count_;
+    stats_.rx_frames.increment();
+    return Status::kOk;
+  }
+  [[nodiscard]] CanBusState state() const noexcept override { return state_; }
+  [[nodiscard]] const CanBusStats& stats() const noexcept override { return stats_; }
+  /// Test hook: a node can be taken "down" (frames to and from it are lost and counted).
+  void set_state(CanBusState s) noexcept { state_ = s; }
+
+ private:
+  template <std::size_t, std::size_t>
+  friend class MemoryBusSegment;
+
+  void accept(const CanRxFrame& f) noexcept {
+    if (rx_count_ == RxCapacity) {
+      stats_.rx_kernel_drops.increment();
+      return;
+    }
+    rx_[(rx_head_ + rx_count_) % RxCapacity] = f;
+    ++rx_count_;
+  }
+
+  TxQueue<64> tx_{};
+  std::array<CanRxFrame, RxCapacity> rx_{};
+  std::size_t rx_head_{0U};
+  std::size_t rx_count_{0U};
+  CanBusState state_{CanBusState::kActive};
+  CanBusStats stats_{};
+};
+
+template <std::size_t MaxNodes, std::size_t RxCapacity = 256>
+class MemoryBusSegment {
+ public:
+  using Node = MemoryBusNode<RxCapacity>;
+
+  /// Connects a node. kCapacityExceeded beyond MaxNodes. O(1).
+  Status attach(Node& node) noexcept {
+    if (count_ == MaxNodes) {
+      return Status::kCapacityExceeded;
+    }
+    nodes_[count_++] = &node;
+    return Status::kOk;
+  }
+
+  /// Moves every queued, unexpired frame of every node to all other nodes, in arbitration
+  /// order per sender. O(nodes^2 * frames).
+  void deliver(TimeNs now_ns) noexcept {
+    for (std::size_t i = 0U; i < count_; ++i) {
+      Node& src = *nodes_[i];
+      src.stats_.tx_expired.add(static_cast<std::uint32_t>(src.tx_.drop_expired(now_ns)));
+      while (!src.tx_.empty()) {
+        const CanFrame f = src.tx_.front().frame;
+        src.tx_.pop();
+        if (src.state_ == CanBusState::kDown || src.state_ == CanBusState::kBusOff) {
+          src.stats_.tx_io_errors.increment();
+          continue;
+        }
+        src.stats_.tx_frames.increment();
+        for (std::size_t j = 0U; j < count_; ++j) {
+          if (j != i && nodes_[j]->state_ != CanBusState::kDown) {
+            nodes_[j]->accept(CanRxFrame{f, now_ns});
+          }
+        }
+      }
+    }
+  }
+
+ private:
+  std::array<Node*, MaxNodes> nodes_{};
+  std::size_t count_{0U};
+};
+
+}  // namespace dp::hal
