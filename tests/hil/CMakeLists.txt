@@ -20,5 +20,8 @@ add_executable(socketcan_hil_test socketcan_hil_test.cpp)
 target_link_libraries(socketcan_hil_test PRIVATE dp_hal_can dp_alloc_counter GTest::gtest_main dp_warnings)
 dp_add_hil_test(socketcan COMMAND $<TARGET_FILE:socketcan_hil_test>)
 
-# The harness itself: frames cross vcan through can-utils, exit status propagates.
-dp_add_hil_test(harness_selftest COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/selftest_guest.sh")
+# The harness itself (it calls the runner several times): frames cross vcan through can-utils,
+# files come back to the host, exit status and timeouts propagate.
+add_test(NAME hil.harness_selftest COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/selftest.sh"
+  WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+set_tests_properties(hil.harness_selftest PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 600)

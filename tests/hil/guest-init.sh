@@ -9,7 +9,7 @@
 #   /hil/cmd.sh        generated script: exports the environment, execs command
 # Runs under dash (/bin/sh); busybox provides the other tools via symlinks.
 # Console (ttyS0) carries boot noise + our markers; the command's own
-# stdout/stderr go to ttyS1, which the host streams to its stdout, so kernel
+# stdout/stderr (merged) go to ttyS1, which the host streams to its stdout, so kernel
 # messages can never interleave with test output.
 export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
 
@@ -30,8 +30,9 @@ mount -t sysfs sysfs /sys || fail "mount /sys"
 mkdir -p /dev/pts /dev/shm
 mount -t devpts devpts /dev/pts
 mount -t tmpfs tmpfs /dev/shm
-mount -t tmpfs tmpfs /tmp
-mount -t tmpfs tmpfs /run
+# /tmp and /run stay on the rootfs (already a tmpfs): per-run files may have
+# been placed under /tmp (e.g. a library outside the shares).
+chmod 1777 /tmp
 TAB=$(printf '\t')
 
 # Kernel modules (CAN + virtio/9p), resolved from modules.dep at build time.
@@ -67,8 +68,17 @@ stty -F /dev/ttyS1 raw -echo || fail "stty ttyS1"
 cd "$(cat /hil/cwd)" || fail "cd $(cat /hil/cwd)"
 
 echo "@@DP_HIL_START@@"
-env -i /bin/sh /hil/cmd.sh </dev/null >/dev/ttyS1 2>&1
+# The command writes into a pipe, not the tty (as under ctest on the host:
+# isatty() is false, no colour codes); cat forwards it to ttyS1.
+mkfifo /run/out.fifo
+cat /run/out.fifo >/dev/ttyS1 &
+catpid=$!
+env -i /bin/sh /hil/cmd.sh </dev/null >/run/out.fifo 2>&1
 rc=$?
+# cat ends at EOF; if a background child still holds the pipe open, give up
+# after 2 s rather than waiting for it.
+(sleep 2; kill $catpid 2>/dev/null) &
+wait $catpid
 # tcsetattr(TCSADRAIN) waits until the UART has sent everything, so the tail
 # of the output is not lost when we power off.
 stty -F /dev/ttyS1 raw

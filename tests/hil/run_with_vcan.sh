@@ -14,7 +14,8 @@
 #         busybox initramfs, create vcan0/1 there and run the command.  Host
 #         directories (cwd, the command's directory, --share DIRs) are shared
 #         via virtio-9p and mounted at the same absolute paths, so inputs and
-#         outputs (logs, CSVs) are the host's own files.  The shared libraries
+#         outputs (logs, CSVs) are the host's own files; so are the
+#         directories of absolute paths given as arguments.  The shared libraries
 #         of the command (and of any ELF file named on the command line or via
 #         --libs-for) are copied into the initramfs.  Bare command names are
 #         resolved in the guest: busybox applets, bash, can-utils, iproute2 ip;
@@ -29,20 +30,27 @@
 # Environment knobs: DP_HIL_CACHE (cache dir, default
 # ${XDG_CACHE_HOME:-$HOME/.cache}/dp-hil), DP_HIL_MEM (MiB, 1024), DP_HIL_SMP
 # (vCPUs, 2), DP_HIL_KERNEL_DEB (use this linux-image .deb instead of
-# apt-get download), DP_HIL_KEEP=1 (keep the per-run dir), DP_HIL_QEMU.
+# apt-get download), DP_HIL_KEEP=1 (keep the per-run dir), DP_HIL_QEMU,
+# DP_HIL_NO_NETNS=1 (host mode: use the global namespace), DP_HIL_KERNEL_ARGS.
 # Passed into the guest: DP_*, GTEST_*, CTEST_*, and --env names.
 set -euo pipefail
 
 HIL_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd -P)
+SELF=$HIL_DIR/$(basename "${BASH_SOURCE[0]}")
 PROG=dp-hil
 
 die() { echo "$PROG: ERROR: $*" >&2; exit 125; }
+# set -e safety net: say where an unexpected failure happened.
+trap 'echo "$PROG: ERROR: internal error (status $?) at line $LINENO: $BASH_COMMAND" >&2' ERR
 note() { echo "$PROG: $*" >&2; }
 
 usage() {
     sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "${BASH_SOURCE[0]}" >&2
     exit 2
 }
+
+# Note: with pipefail, never pipe into a reader that exits early (head, awk
+# exit): the writer's SIGPIPE would abort the script under set -e.
 
 # ---------------------------------------------------------------- arguments
 MODE=auto
@@ -80,7 +88,7 @@ host_probe() {
     modprobe -q vcan 2>/dev/null || true
     modprobe -q can_raw 2>/dev/null || true
     local err
-    if unshare --net true 2>/dev/null; then
+    if [[ ${DP_HIL_NO_NETNS:-0} != 1 ]] && unshare --net true 2>/dev/null; then
         # Probe inside a throw-away namespace: touches no global state.
         HOST_NETNS=1
         err=$(unshare --net ip link add dev vcan0 type vcan 2>&1) && return 0
@@ -109,13 +117,15 @@ run_host() {
                 ip link add dev vcan$i type vcan && ip link set vcan$i up ||
                     { echo "dp-hil: ERROR: cannot bring up vcan$i in netns" >&2; exit 125; }
             done
-            exec "$@"' dp-hil "$@" || rc=$?
-        exit "$rc"
+            exec timeout -k 10 "$@"' dp-hil "$TIMEOUT" "$@" || rc=$?
+        host_exit "$rc"
     fi
     # No unshare: global namespace.  Serialise runs with a lock (ctest should
     # mark these tests RUN_SERIAL anyway); remove only links we created.
     note "mode=host (global network namespace, serialised by lock)"
-    exec 8>"/run/lock/dp-hil-host.lock" 2>/dev/null || exec 8>"/tmp/dp-hil-host.lock"
+    local lock=/tmp/dp-hil-host.lock
+    [[ -d /run/lock && -w /run/lock ]] && lock=/run/lock/dp-hil-host.lock
+    exec 8>"$lock"
     flock 8
     local created=()
     cleanup_host() { local l; for l in "${created[@]}"; do ip link del dev "$l" 2>/dev/null || true; done; }
@@ -131,8 +141,12 @@ run_host() {
         ip link set "vcan$i" up || die "cannot bring up vcan$i"
     done
     local rc=0
-    "$@" || rc=$?
-    exit "$rc"
+    timeout -k 10 "$TIMEOUT" "$@" || rc=$?
+    host_exit "$rc"
+}
+host_exit() {
+    [[ $1 -eq 124 ]] && echo "$PROG: ERROR: command timed out after ${TIMEOUT}s (or exited with 124)" >&2
+    exit "$1"
 }
 
 if [[ $MODE != vm ]]; then
@@ -161,7 +175,8 @@ CACHE=${DP_HIL_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/dp-hil}
 mkdir -p "$CACHE"/{debs,kernel,initramfs,runs} || die "cannot create cache dir $CACHE"
 
 # Modules to load in the guest; dependencies are resolved from modules.dep.
-REQ_MODULES=(can_raw vcan 9pnet_virtio 9p virtio_pci)
+# sch_netem: the SocketCAN back-pressure test delays frames with a netem qdisc.
+REQ_MODULES=(can_raw vcan 9pnet_virtio 9p virtio_pci sch_netem)
 OPT_MODULES=(can_bcm can_gw can_isotp can_j1939)
 
 # Builds of the shared cache are serialised across concurrent runs.
@@ -178,11 +193,18 @@ resolve_kernel_pkg() {
         return 0
     fi
     command -v apt-cache >/dev/null || return 1
+    # apt-cache takes 1-2 s; memoise its answer against the state of the apt lists.
+    local sig s memo="$CACHE/kernel/resolve.memo"
+    sig=$(stat_sig /var/lib/apt/lists /var/lib/apt/lists/*Packages* /etc/apt/preferences* /etc/apt/preferences.d 2>&1 | sha256sum | cut -c1-16)
+    if [[ -f $memo ]] && { read -r s KPKG KVERSION <"$memo"; [[ $s == "$sig" && -n $KVERSION ]]; }; then
+        return 0
+    fi
     KPKG=$(apt-cache depends linux-image-amd64 2>/dev/null |
-        awk '$1 == "Depends:" && $2 ~ /^linux-image-[0-9]/ { print $2; exit }')
+        awk '$1 == "Depends:" && $2 ~ /^linux-image-[0-9]/ && !n++ { print $2 }')
     [[ -n $KPKG ]] || return 1
-    KVERSION=$(apt-cache show --no-all-versions "$KPKG" 2>/dev/null | awk '/^Version:/ { print $2; exit }')
-    [[ -n $KVERSION ]]
+    KVERSION=$(apt-cache show --no-all-versions "$KPKG" 2>/dev/null | awk '/^Version:/ && !n++ { print $2 }')
+    [[ -n $KVERSION ]] || return 1
+    echo "$sig $KPKG $KVERSION" >"$memo.$$" && mv "$memo.$$" "$memo"
 }
 
 build_kernel_dir() { # $1 = destination dir (created atomically)
@@ -209,7 +231,8 @@ build_kernel_dir() { # $1 = destination dir (created atomically)
     note "extracting $deb"
     dpkg-deb -x "$deb" "$tmp/x" || die "dpkg-deb -x $deb failed"
     local kver
-    kver=$(basename "$(ls -d "$tmp"/x/lib/modules/*/ | head -1)")
+    local mdirs=("$tmp"/x/lib/modules/*/)
+    kver=$(basename "${mdirs[0]}")
     [[ -f $tmp/x/boot/vmlinuz-$kver ]] || die "no vmlinuz-$kver in $deb"
     # The package ships no modules.dep (postinst runs depmod); generate it.
     depmod -b "$tmp/x" "$kver" || die "depmod failed for $kver"
@@ -293,7 +316,12 @@ stage_file() { # $1 = stage root, $2 = host absolute path (copied dereferenced)
 # --- the cached base initramfs: busybox, bash, can-utils, ip, libs, modules, init
 base_inputs() { # print "guest-path<TAB>host-path" for every file of the base image
     local f l
-    local progs=(/usr/bin/bash /usr/bin/dash /usr/sbin/ip)
+    local progs=(/usr/bin/bash /usr/bin/dash /usr/sbin/ip /usr/sbin/tc)
+    # Real versions of tools that exec other programs: busybox's own applets
+    # would run busybox 'sh'/'ip' instead of the PATH ones (prefer-applets).
+    for f in /usr/bin/{timeout,env,nohup,nice,xargs,setsid,unshare,flock,nsenter}; do
+        [[ -x $f ]] && progs+=("$f")
+    done
     for f in $(dpkg -L can-utils 2>/dev/null | grep -E '^/usr/s?bin/' || true); do
         [[ -f $f ]] && progs+=("$f")
     done
@@ -309,7 +337,7 @@ base_inputs() { # print "guest-path<TAB>host-path" for every file of the base im
     # (which we cannot scan) work too.
     local cxx=()
     for l in libstdc++.so.6 libgcc_s.so.1 libm.so.6; do
-        f=$(/sbin/ldconfig -p 2>/dev/null | awk -v l="$l" '$1 == l && /x86-64/ { print $NF; exit }')
+        f=$(/sbin/ldconfig -p 2>/dev/null | awk -v l="$l" '$1 == l && /x86-64/ && !n++ { print $NF }')
         [[ -n $f ]] && cxx+=("$f") && printf '%s\t%s\n' "$f" "$f"
     done
     for f in "${progs[@]}" "${cxx[@]}"; do
@@ -354,13 +382,31 @@ build_base() { # $1 = manifest, $2 = output .cpio.gz
     mv "$out.tmp" "$out"
 }
 
+stat_sig() { stat -c '%n|%s|%Y|%Z|%i' -- "$@" 2>&1; }
+
 ensure_base() {
-    local manifest key
+    local manifest key memo
+    # Fast path: computing the manifest needs ~40 ldd calls (~1-2 s), so the
+    # result is memoised against stat data (size, mtime, ctime, inode) of
+    # every input file; any change falls through to the full content hash.
+    memo="$CACHE/initramfs/memo-$( { echo "$KDIR"; stat_sig "$SELF" "$HIL_DIR/guest-init.sh"; } | sha256sum | cut -c1-16)"
+    local dpkglist=/var/lib/dpkg/info/can-utils.list   # new can-utils programs
+    if [[ -f $memo ]]; then
+        BASE=$(head -1 "$memo")
+        local files
+        mapfile -t files < <(tail -n +2 "$memo" | cut -d'|' -f1)
+        if [[ -f $BASE && -f $BASE.paths && ${#files[@]} -gt 0 ]] &&
+           [[ "$(tail -n +2 "$memo")" == "$(stat_sig "${files[@]}")" ]]; then
+            touch "$BASE"
+            return 0
+        fi
+    fi
     manifest=$(mktemp "$CACHE/initramfs/manifest.XXXXXX")
     base_inputs | awk -F'\t' '!seen[$1]++' >"$manifest"
-    # Key: guest paths + content hashes of every input, plus the busybox
-    # version and the kernel dir (modules) -- i.e. rebuild when anything changes.
-    key=$( { cut -f1 "$manifest"; cut -f2 "$manifest" | xargs -d '\n' sha256sum | cut -d' ' -f1;
+    # Key: guest paths + content hashes of every input (and of this script,
+    # which decides the layout), plus the busybox applet list and the kernel
+    # dir (modules) -- rebuild when anything changes.
+    key=$( { cut -f1 "$manifest"; { cut -f2 "$manifest"; echo "$SELF"; } | xargs -d '\n' sha256sum | cut -d' ' -f1;
              echo "$KDIR"; "$BUSYBOX" --list; } | sha256sum | cut -c1-16)
     BASE="$CACHE/initramfs/base-$key.cpio.gz"
     if [[ ! -f $BASE || ! -f $BASE.paths ]]; then
@@ -368,11 +414,15 @@ ensure_base() {
         if [[ ! -f $BASE || ! -f $BASE.paths ]]; then
             note "building base initramfs ($(wc -l <"$manifest") files)"
             build_base "$manifest" "$BASE"
-            # drop stale bases from earlier inputs
-            find "$CACHE/initramfs" -maxdepth 1 -name 'base-*' ! -name "base-$key.*" -mmin +60 -delete 2>/dev/null || true
+            # drop stale bases/memos from earlier inputs
+            find "$CACHE/initramfs" -maxdepth 1 \( -name 'base-*' ! -name "base-$key.*" -o -name 'memo-*' \) \
+                -mmin +60 -delete 2>/dev/null || true
         fi
         cache_unlock
     fi
+    local inputs
+    mapfile -t inputs < <(cut -f2 "$manifest"; echo "$SELF"; [[ -f $dpkglist ]] && echo "$dpkglist")
+    { echo "$BASE"; stat_sig "${inputs[@]}"; } >"$memo.$$" && mv "$memo.$$" "$memo"
     rm -f "$manifest"
     touch "$BASE"   # for the stale-base cleanup above
 }
@@ -455,6 +505,14 @@ elif ! in_base "/bin/${CMD[0]}" && ! in_base "/usr/bin/${CMD[0]}" &&
     fi
 fi
 for s in "${SHARES[@]}"; do add_share "$s"; done
+# Absolute host paths among the arguments (e.g. `sh /src/tests/hil/x.sh`,
+# `--config /src/cfg.json`): share their directory so the guest sees them.
+for a in "${CMD[@]:1}"; do
+    [[ $a == /* && -e $a ]] || continue
+    d=$a; [[ -d $d ]] || d=$(dirname "$a")
+    r=$(realpath -- "$d")
+    is_system_path "$r/" || [[ $r == / || $r == /tmp ]] || add_share "$d"
+done
 
 # Dedupe: drop shares nested inside another share.
 mapfile -t SHARE_REAL < <(printf '%s\n' "${SHARE_REAL[@]}" | LC_ALL=C sort -u)
@@ -529,6 +587,11 @@ MEM=${DP_HIL_MEM:-1024}
 CONSOLE_LOG=$RUN/console.log
 : >"$RUN/output.log"
 mkfifo "$RUN/out.fifo"
+# quiet/loglevel: keep the console log short; panic=-1 + -no-reboot: a panic
+# ends qemu at once; the rest trims boot time under TCG (~0.5-1 s).
+KERNEL_ARGS="console=ttyS0 quiet loglevel=3 panic=-1 oops=panic rdinit=/init mitigations=off
+ 8250.nr_uarts=2 i8042.noaux i8042.nokbd i8042.nopnp no_timer_check tsc=reliable"
+KERNEL_ARGS=${KERNEL_ARGS//$'\n'/}
 # Command output (guest ttyS1) -> fifo -> tee -> our stdout (+ output.log).
 tee -a "$RUN/output.log" <"$RUN/out.fifo" &
 TEEPID=$!
@@ -537,7 +600,7 @@ timeout -k 10 "$TIMEOUT" "$QEMU" \
     -accel tcg -cpu max -m "$MEM" -smp "$SMP" \
     -nographic -nodefaults -no-reboot -monitor none \
     -kernel "$KDIR/vmlinuz" -initrd "$RUN/initrd" \
-    -append "console=ttyS0 quiet loglevel=3 panic=-1 oops=panic rdinit=/init ${DP_HIL_KERNEL_ARGS:-}" \
+    -append "$KERNEL_ARGS ${DP_HIL_KERNEL_ARGS:-}" \
     -serial "file:$CONSOLE_LOG" -serial stdio \
     "${QEMU_SHARE_ARGS[@]}" \
     </dev/null >"$RUN/out.fifo" 2>"$RUN/qemu.stderr" &
@@ -568,7 +631,7 @@ elif [[ -n $setup ]]; then
 elif [[ $QRC -eq 124 || $QRC -eq 137 ]]; then
     why="timed out after ${TIMEOUT}s"
 elif grep -aq 'Kernel panic' "$CONSOLE_LOG"; then
-    why="guest kernel panic: $(grep -a 'Kernel panic' "$CONSOLE_LOG" | head -1 | tr -d '\r')"
+    why="guest kernel panic: $(grep -a -m1 -o 'Kernel panic.*' "$CONSOLE_LOG" | tr -d '\r')"
 elif [[ $QRC -ne 0 ]]; then
     why="qemu failed (status $QRC): $(tail -3 "$RUN/qemu.stderr" | tr '\n' ' ')"
 else
@@ -576,5 +639,5 @@ else
 fi
 echo "$PROG: ERROR: $why" >&2
 echo "$PROG: $ERRLOG" >&2
-tail -n 15 "$CONSOLE_LOG" | tr -d '\r' | sed 's/^/dp-hil: console: /' >&2 || true
+tail -n 15 "$CONSOLE_LOG" | tr -d '\r' | sed 's/\x1b\[[0-9;?]*[A-Za-z]//g; s/\x1bc//g' | sed 's/^/dp-hil: console: /' >&2 || true
 exit 125

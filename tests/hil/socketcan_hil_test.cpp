@@ -116,9 +116,9 @@ TEST(SocketCanHil, StandardAndExtendedFramesCrossBetweenTwoSockets) {
   ASSERT_EQ(tx.flush(g_clock.now_ns()), Status::kOk);
   EXPECT_EQ(tx.stats().tx_frames.value(), 3U);
 
-  // Arbitration order from the TX queue: 0x123 (std), 0x7FF (std), then the extended frame
-  // (base id 0x27C).
-  const CanFrame expected[] = {std_frame, short_frame, ext_frame};
+  // Arbitration order from the TX queue: 0x123 (std), the extended frame (its 11 base bits
+  // are 0x27C), then 0x7FF (std).
+  const CanFrame expected[] = {std_frame, ext_frame, short_frame};
   for (const CanFrame& want : expected) {
     CanRxFrame got;
     ASSERT_EQ(receive_within(rx, got, 500 * dp::kNsPerMs), Status::kOk);
