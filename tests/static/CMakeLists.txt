@@ -4,7 +4,7 @@ find_program(DP_CPPCHECK cppcheck REQUIRED)
 find_program(DP_CLANG_FORMAT clang-format REQUIRED)
 
 add_test(NAME static.clang_tidy
-  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/run_clang_tidy.sh" "${PROJECT_SOURCE_DIR}" "${PROJECT_BINARY_DIR}")
+  COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/run_clang_tidy.py" "${PROJECT_SOURCE_DIR}" "${PROJECT_BINARY_DIR}")
 add_test(NAME static.cppcheck
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/run_cppcheck.sh" "${PROJECT_SOURCE_DIR}" "${PROJECT_BINARY_DIR}")
 add_test(NAME static.clang_format

@@ -11,7 +11,7 @@ dp_add_gtest(hal_test
   LABELS unit)
 
 # Per-area unit tests (firmware/control, sim_host/plant, ...), each in its own folder.
-foreach(dir protocol control plant estimation allocation estimation_plant)
+foreach(dir protocol app control plant estimation allocation estimation_plant)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
     if((dir STREQUAL "plant" OR dir STREQUAL "estimation_plant") AND NOT DP_BUILD_SIM_HOST)
       continue()

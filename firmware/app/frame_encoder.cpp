@@ -1,0 +1,150 @@
+#include "firmware/app/frame_encoder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "firmware/protocol/signal_codec.hpp"
+
+namespace dp::app {
+
+namespace {
+
+using protocol::MessageSpec;
+using protocol::Payload;
+
+constexpr std::array<protocol::E2eSender, protocol::kMaxThrusters>
+make_thruster_senders() noexcept {
+  return {protocol::E2eSender{protocol::kIdThrusterCommandBase + 0U},
+          protocol::E2eSender{protocol::kIdThrusterCommandBase + 1U},
+          protocol::E2eSender{protocol::kIdThrusterCommandBase + 2U},
+          protocol::E2eSender{protocol::kIdThrusterCommandBase + 3U},
+          protocol::E2eSender{protocol::kIdThrusterCommandBase + 4U},
+          protocol::E2eSender{protocol::kIdThrusterCommandBase + 5U},
+          protocol::E2eSender{protocol::kIdThrusterCommandBase + 6U},
+          protocol::E2eSender{protocol::kIdThrusterCommandBase + 7U}};
+}
+
+double wrap_two_pi(double a) noexcept {
+  const double two_pi = 2.0 * std::numbers::pi;
+  double w = std::fmod(a, two_pi);
+  if (w < 0.0) {
+    w += two_pi;
+  }
+  return w;
+}
+
+}  // namespace
+
+FrameEncoder::FrameEncoder() noexcept
+    : thruster_tx_{make_thruster_senders()},
+      status_tx_{protocol::kIdDpStatus},
+      position_tx_{protocol::kIdDpEstimatePosition},
+      motion_tx_{protocol::kIdDpEstimateMotion},
+      cycle_tx_{protocol::kIdDpCycleStats} {}
+
+void FrameEncoder::put(const MessageSpec& m, const char* signal, double value,
+                       Payload& p) noexcept {
+  const protocol::SignalSpec* s = m.signal(signal);
+  if (s == nullptr) {
+    return;  // table/code mismatch: caught by the unit tests
+  }
+  if (!std::isfinite(value)) {
+    counters_.non_finite.increment();
+    value = 0.0;
+  }
+  const double clamped = std::clamp(value, s->minimum, s->maximum);
+  if (clamped != value) {
+    counters_.clamped.increment();
+  }
+  (void)protocol::encode(*s, clamped, p);  // in range and finite by construction
+}
+
+Status FrameEncoder::finish(const MessageSpec& m, protocol::E2eSender& sender, const Payload& p,
+                            hal::CanFrame& out) noexcept {
+  Payload q = p;
+  const Status st = sender.protect(q, m.dlc);
+  if (st != Status::kOk) {
+    return st;
+  }
+  out.id = m.id;
+  out.extended = m.extended;
+  out.dlc = m.dlc;
+  out.data = q;
+  counters_.frames.increment();
+  return Status::kOk;
+}
+
+Status FrameEncoder::thruster_command(std::size_t k, const ThrusterCommand& cmd,
+                                      hal::CanFrame& out) noexcept {
+  if (k >= protocol::kMaxThrusters) {
+    return Status::kInvalidArgument;
+  }
+  const MessageSpec* m = protocol::match_frame(
+      protocol::kIdThrusterCommandBase + static_cast<std::uint32_t>(k), false);
+  if (m == nullptr) {
+    return Status::kInvalidArgument;
+  }
+  ThrusterCommand c = cmd;
+  if (!std::isfinite(c.demand_ratio) || !std::isfinite(c.azimuth_rad)) {
+    counters_.non_finite.increment();
+    c = ThrusterCommand{};  // disabled, zero: the safe command
+  }
+  Payload p{};
+  put(*m, "Enable", c.enable ? 1.0 : 0.0, p);
+  put(*m, "DemandRatio", c.demand_ratio, p);
+  put(*m, "Azimuth", wrap_two_pi(c.azimuth_rad), p);
+  return finish(*m, thruster_tx_[k], p, out);
+}
+
+Status FrameEncoder::dp_status(const DpStatus& s, hal::CanFrame& out) noexcept {
+  const MessageSpec* m = protocol::match_frame(protocol::kIdDpStatus, false);
+  Payload p{};
+  put(*m, "Mode", static_cast<double>(s.mode), p);
+  put(*m, "ActiveAlarms", static_cast<double>(s.active_alarms), p);
+  put(*m, "SaturatedSurge", s.saturated_surge ? 1.0 : 0.0, p);
+  put(*m, "SaturatedSway", s.saturated_sway ? 1.0 : 0.0, p);
+  put(*m, "SaturatedYaw", s.saturated_yaw ? 1.0 : 0.0, p);
+  put(*m, "ConsequenceState", static_cast<double>(s.consequence), p);
+  return finish(*m, status_tx_, p, out);
+}
+
+Status FrameEncoder::estimate_position(const EstimateReport& e, hal::CanFrame& out) noexcept {
+  const MessageSpec* m = protocol::match_frame(protocol::kIdDpEstimatePosition, false);
+  Payload p{};
+  put(*m, "EstNorth", e.north_m, p);
+  put(*m, "EstEast", e.east_m, p);
+  return finish(*m, position_tx_, p, out);
+}
+
+Status FrameEncoder::estimate_motion(const EstimateReport& e, hal::CanFrame& out) noexcept {
+  const MessageSpec* m = protocol::match_frame(protocol::kIdDpEstimateMotion, false);
+  Payload p{};
+  put(*m, "EstHeading", wrap_two_pi(e.heading_rad), p);
+  put(*m, "EstSurgeSpeed", e.surge_m_s, p);
+  put(*m, "EstSwaySpeed", e.sway_m_s, p);
+  return finish(*m, motion_tx_, p, out);
+}
+
+Status FrameEncoder::cycle_stats(const CycleStatsReport& c, hal::CanFrame& out) noexcept {
+  const MessageSpec* m = protocol::match_frame(protocol::kIdDpCycleStats, false);
+  Payload p{};
+  put(*m, "CycleTimeP99", c.cycle_time_p99_us, p);
+  put(*m, "LatenessP99", c.lateness_p99_us, p);
+  put(*m, "Overruns", static_cast<double>(c.overruns), p);
+  return finish(*m, cycle_tx_, p, out);
+}
+
+Status FrameEncoder::heartbeat(std::uint8_t node, std::uint8_t state, hal::CanFrame& out) noexcept {
+  if (node > 127U) {
+    return Status::kInvalidArgument;
+  }
+  out.id = protocol::kIdHeartbeatBase + node;
+  out.extended = false;
+  out.dlc = 1U;
+  out.data = {};
+  out.data[0] = state;
+  return Status::kOk;
+}
+
+}  // namespace dp::app

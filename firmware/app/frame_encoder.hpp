@@ -1,0 +1,52 @@
+// FrameEncoder: the "encode" stage. Typed outputs to control-bus frames with E2E protection
+// (one alive counter per message). Values are clamped to the frame's range and counted, and a
+// non-finite thruster demand becomes a disabled zero command (counted): a drive must never
+// receive a frame it would have to guess about.
+#pragma once
+
+#include <array>
+
+#include "firmware/app/outputs.hpp"
+#include "firmware/common/event_counter.hpp"
+#include "firmware/common/status.hpp"
+#include "firmware/protocol/e2e.hpp"
+#include "hal/can/can_frame.hpp"
+
+namespace dp::app {
+
+struct EncoderCounters {
+  EventCounter frames;
+  EventCounter clamped;     ///< a value outside its signal's range was clamped
+  EventCounter non_finite;  ///< a NaN/inf replaced by a safe value
+};
+
+class FrameEncoder {
+ public:
+  FrameEncoder() noexcept;
+
+  /// ThrusterCommand<k>. kInvalidArgument for k >= 8. O(signals).
+  Status thruster_command(std::size_t k, const ThrusterCommand& cmd, hal::CanFrame& out) noexcept;
+  Status dp_status(const DpStatus& s, hal::CanFrame& out) noexcept;
+  Status estimate_position(const EstimateReport& e, hal::CanFrame& out) noexcept;
+  Status estimate_motion(const EstimateReport& e, hal::CanFrame& out) noexcept;
+  Status cycle_stats(const CycleStatsReport& c, hal::CanFrame& out) noexcept;
+  /// CiA 301 heartbeat of `node` with `state` (5 = operational, 127 = pre-operational).
+  static Status heartbeat(std::uint8_t node, std::uint8_t state, hal::CanFrame& out) noexcept;
+
+  [[nodiscard]] const EncoderCounters& counters() const noexcept { return counters_; }
+
+ private:
+  void put(const protocol::MessageSpec& m, const char* signal, double value,
+           protocol::Payload& p) noexcept;
+  Status finish(const protocol::MessageSpec& m, protocol::E2eSender& sender,
+                const protocol::Payload& p, hal::CanFrame& out) noexcept;
+
+  std::array<protocol::E2eSender, protocol::kMaxThrusters> thruster_tx_;
+  protocol::E2eSender status_tx_;
+  protocol::E2eSender position_tx_;
+  protocol::E2eSender motion_tx_;
+  protocol::E2eSender cycle_tx_;
+  EncoderCounters counters_{};
+};
+
+}  // namespace dp::app

@@ -1,0 +1,92 @@
+// Typed, timestamped inputs of one control cycle, as decoded from the buses (PX4 style: each
+// message carries the HAL time it was received). Units SI, angles radians; NED/body frames as
+// in the top-level README. Latitude/longitude stay in degrees as the wire carries them.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "firmware/common/event_counter.hpp"
+#include "firmware/common/time.hpp"
+#include "firmware/protocol/message_spec.hpp"
+
+namespace dp::app {
+
+inline constexpr std::size_t kMaxPositionRefs = 3U;
+inline constexpr std::size_t kMaxHeadingSensors = 3U;
+
+/// A sample slot: the latest value and when it arrived; `fresh` is set by the decoder and
+/// cleared by the consumer, so "no new data this cycle" is visible.
+template <typename T>
+struct Slot {
+  T value{};
+  TimeNs received_ns{-1};
+  bool fresh{false};
+  [[nodiscard]] bool ever() const noexcept { return received_ns >= 0; }
+};
+
+struct PositionFix {
+  double latitude_deg{0.0};
+  double longitude_deg{0.0};
+};
+
+struct HeadingSample {
+  double heading_rad{0.0};  ///< clockwise from north, [0, 2 pi)
+  bool magnetic{false};     ///< PGN 127250 reference 1; the firmware uses true headings only
+};
+
+struct RateOfTurnSample {
+  double rate_rad_s{0.0};  ///< positive turning to starboard
+};
+
+struct AttitudeSample {
+  double roll_rad{0.0};
+  double pitch_rad{0.0};
+  double yaw_rad{0.0};
+};
+
+enum class WindReference : std::uint8_t {
+  kTrueNorth = 0,
+  kMagnetic = 1,
+  kApparent = 2,
+  kTrueBoat = 3,
+  kTrueWater = 4
+};
+
+struct WindSample {
+  double speed_m_s{0.0};
+  double angle_rad{0.0};  ///< direction the wind comes from, relative to `reference`
+  WindReference reference{WindReference::kApparent};
+};
+
+struct ThrusterFeedback {
+  bool ready{false};
+  bool fault{false};
+  double thrust_ratio{0.0};  ///< actual thrust over rated thrust, -1..1
+  double azimuth_rad{0.0};
+  double speed_rpm{0.0};
+};
+
+enum class ModeRequest : std::uint8_t { kNoChange = 0, kStandby = 1, kDynamicPositioning = 2 };
+
+struct OperatorCommand {
+  ModeRequest mode{ModeRequest::kNoChange};
+  double north_m{0.0};
+  double east_m{0.0};
+  double heading_rad{0.0};
+};
+
+/// Everything the decoder fills in; owned by the application, reused every cycle.
+struct Inputs {
+  std::array<Slot<PositionFix>, kMaxPositionRefs> position{};
+  std::array<Slot<HeadingSample>, kMaxHeadingSensors> heading{};
+  std::array<Slot<RateOfTurnSample>, kMaxHeadingSensors> rate_of_turn{};
+  Slot<AttitudeSample> attitude{};
+  Slot<WindSample> wind{};
+  std::array<Slot<ThrusterFeedback>, protocol::kMaxThrusters> thruster{};
+  Slot<OperatorCommand> operator_command{};
+  /// Latest CiA 301 heartbeat per node id (0..127): state byte and time.
+  std::array<Slot<std::uint8_t>, 128> heartbeat{};
+};
+
+}  // namespace dp::app

@@ -1,0 +1,4 @@
+dp_add_gtest(app_io_test
+  SOURCES frame_decoder_test.cpp frame_encoder_test.cpp
+  LIBS dp_app_io dp_alloc_counter
+  LABELS unit)
