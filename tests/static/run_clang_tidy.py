@@ -36,11 +36,16 @@ def ninja_deps(build):
     return deps
 
 
-def cache_key(entry, build, tidy_version, config, all_deps):
+def cache_key(entry, src, build, tidy_version, config, all_deps):
+    # Paths are keyed relative to the source and build trees, so a clone elsewhere (CI) reuses
+    # the results of a clean run of the same content.
+    def rel(text):
+        return text.replace(build, "<BUILD>").replace(src, "<SRC>")
+
     h = hashlib.sha256()
     h.update(tidy_version.encode())
     h.update(config)
-    h.update(json.dumps(entry, sort_keys=True).encode())
+    h.update(rel(json.dumps(entry, sort_keys=True)).encode())
     output = entry.get("output")
     if not output:  # CMake 3.25 leaves it out: take it from "-o <file>" in the command
         m = re.search(r"\s-o\s+(\S+)", entry.get("command", ""))
@@ -54,7 +59,7 @@ def cache_key(entry, build, tidy_version, config, all_deps):
         path = d if os.path.isabs(d) else os.path.join(entry.get("directory", build), d)
         try:
             with open(path, "rb") as f:
-                h.update(path.encode())
+                h.update(rel(path).encode())
                 h.update(hashlib.sha256(f.read()).digest())
         except OSError:
             return None
@@ -80,7 +85,7 @@ def main():
     all_deps = ninja_deps(build)
 
     def run(entry):
-        key = cache_key(entry, build, tidy_version, config, all_deps)
+        key = cache_key(entry, src, build, tidy_version, config, all_deps)
         if key and os.path.exists(os.path.join(cache, key)):
             return entry["file"], True, "", True
         proc = subprocess.run(["clang-tidy", "--quiet", "-p", build, entry["file"]],
