@@ -64,7 +64,7 @@ std::uint64_t extract_raw(const SignalSpec& s, const Payload& data) noexcept {
   std::uint64_t v = 0U;
   std::uint8_t bit = s.start_bit;
   for (std::uint8_t i = 0U; i < s.length; ++i) {
-    const std::uint64_t b = (data[bit / 8U] >> (bit % 8U)) & 1U;
+    const std::uint64_t b = (static_cast<unsigned>(data[bit / 8U]) >> (bit % 8U)) & 1U;
     v = (v << 1U) | b;
     bit = next_motorola_bit(bit);
   }
