@@ -1,0 +1,127 @@
+// Thrust allocation: generalised demand tau = [X_N, Y_N, N_Nm] (body frame) -> per-thruster
+// thrust and direction, every control period. Method, equations and policies: README.md.
+//
+// - Minimum-power (quadratic proxy w_i T_i^2, w_i = P_i / Tmax_i^2) weighted solution with box
+//   limits, exact (relative residual < attainable_relative_residual) whenever the demand is
+//   attainable within this period's limits (box_qp.hpp).
+// - Azimuths: extended-thrust formulation in a local frame rotated to the present angle
+//   (radial/tangential components, Sordalen 1997; Fossen 2021 Sec. 11.2), boxed so that one
+//   period's slew, thrust rate and forbidden sectors hold; the command is then projected back
+//   onto (thrust, angle) and clamped, so limits hold exactly.
+// - Unattainable demand: heading first (residual weights 1/eps, yaw eps 1000x smaller than
+//   surge/sway on Table-3-normalised rows), then surge and sway equally.
+// - A thruster marked unavailable is commanded to 0 N in the same step() and removed from the
+//   problem (rate limit not applied to a stop of a failed unit).
+// - Consequence analysis: each step analyses ceil(n * period / consequence_period) single-
+//   failure cases round-robin, so every case is refreshed at least once per consequence_period.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "firmware/allocation/box_qp.hpp"
+#include "firmware/allocation/thruster_config.hpp"
+#include "firmware/common/event_counter.hpp"
+#include "firmware/common/status.hpp"
+
+namespace dp::allocation {
+
+struct ThrusterCommand {
+  double thrust_N{0.0};
+  double direction_rad{0.0};  ///< azimuths: commanded angle in [-pi, pi); fixed: config angle
+};
+
+struct AllocationOutput {
+  std::array<ThrusterCommand, kMaxThrusters> commands{};
+  Vector3 achieved{Vector3::Zero()};  ///< tau produced by the commands, body frame
+  double relative_residual{0.0};      ///< |S (tau - achieved)| / |S tau|, S = normalisation^-1
+  bool attainable{false};             ///< relative_residual < attainable_relative_residual
+  int iterations{0};                  ///< Newton iterations of this step's solve
+};
+
+struct AllocatorCounters {
+  EventCounter rejected_demands;      ///< non-finite tau: previous commands held
+  EventCounter unattainable_steps;    ///< priority policy applied
+  EventCounter iteration_limit;       ///< solve stopped at max_iterations (output still admissible)
+  EventCounter thruster_removals;     ///< available -> unavailable transitions
+  EventCounter consequence_alarms;    ///< consequence alarm raised (rising edges)
+  EventCounter consequence_failures;  ///< single-failure cases found unattainable
+};
+
+class ThrustAllocator {
+ public:
+  /// Validates the config (counts, finite values, limits ordered, azimuth min thrust 0, slew
+  /// > 0, sectors inside [-pi, pi] of width < 2 pi, initial azimuth angles outside their
+  /// sectors, consequence period reachable) and resets all state. On failure nothing changes
+  /// and kInvalidArgument is returned. O(n).
+  [[nodiscard]] Status init(const AllocatorConfig& config) noexcept;
+
+  /// Marks a thruster failed/deselected (false) or available (true). Takes effect in the next
+  /// step(): the unit is commanded to 0 N and leaves the problem. O(1).
+  [[nodiscard]] Status set_available(std::size_t index, bool available) noexcept;
+
+  /// One control period: allocates tau_N (body frame). Non-finite input: commands held, counted,
+  /// kNotFinite. O(max_iterations * n) for the allocation plus O(cases_per_step *
+  /// kConsequenceSolves * max_iterations * n) for the consequence analysis.
+  [[nodiscard]] Status step(const Vector3& tau, AllocationOutput& out) noexcept;
+
+  /// Steady-state capability for a demand (no rate/slew limits, azimuths at their best angles)
+  /// with thruster `excluded` removed (kMaxThrusters = none). Returns the relative residual.
+  /// O(kConsequenceSolves * max_iterations * n).
+  [[nodiscard]] double steady_state_residual(const Vector3& tau,
+                                             std::size_t excluded) const noexcept;
+
+  [[nodiscard]] bool consequence_alarm() const noexcept { return consequence_alarm_; }
+  /// True once every single-failure case has been analysed for the present demand's sweep.
+  [[nodiscard]] bool consequence_sweep_complete() const noexcept { return sweep_complete_; }
+  [[nodiscard]] bool case_attainable(std::size_t index) const noexcept {
+    return index < count_ && case_ok_[index];
+  }
+  [[nodiscard]] std::size_t cases_per_step() const noexcept { return cases_per_step_; }
+  [[nodiscard]] bool available(std::size_t index) const noexcept {
+    return index < count_ && available_[index];
+  }
+  [[nodiscard]] const AllocatorCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const AllocatorConfig& config() const noexcept { return config_; }
+  [[nodiscard]] bool initialised() const noexcept { return initialised_; }
+
+  /// Number of refinement solves per steady-state (consequence) case.
+  static constexpr int kConsequenceSolves = 6;
+
+ private:
+  struct Layout {
+    std::array<std::size_t, kMaxThrusters> first_var{};
+    std::array<std::size_t, kMaxThrusters> var_count{};
+  };
+  /// Builds the problem for the given angles; per_period = true applies rate/slew/sector limits
+  /// around the previous command, false gives steady-state limits with the given angle step.
+  void build(const Vector3& tau_scaled, const std::array<double, kMaxThrusters>& angle_rad,
+             const std::array<double, kMaxThrusters>& thrust_prev_N,
+             const std::array<bool, kMaxThrusters>& use, bool per_period, double steady_step_rad,
+             BoxQpProblem& p, std::array<double, kMaxThrusters>& dlo,
+             std::array<double, kMaxThrusters>& dhi) const noexcept;
+  /// Angle increment window [dlo, dhi] within +-max_step that avoids the forbidden sectors.
+  void angle_window(std::size_t i, double angle_rad, double max_step_rad, double& dlo,
+                    double& dhi) const noexcept;
+  [[nodiscard]] Vector3 force_of(std::size_t i, double thrust_N, double angle_rad) const noexcept;
+  void run_consequence(const Vector3& tau) noexcept;
+
+  AllocatorConfig config_{};
+  std::size_t count_{0};
+  Layout layout_{};
+  std::array<double, kMaxThrusters> thrust_N_{};
+  std::array<double, kMaxThrusters> angle_rad_{};
+  std::array<bool, kMaxThrusters> available_{};
+  std::array<bool, kMaxThrusters> case_ok_{};
+  std::array<double, kMaxThrusters> weight_{};  ///< normalised power weight per thruster
+  std::size_t next_case_{0};
+  std::size_t cases_done_{0};
+  std::size_t cases_per_step_{1};
+  bool sweep_complete_{false};
+  bool consequence_alarm_{false};
+  bool initialised_{false};
+  AllocatorCounters counters_{};
+};
+
+}  // namespace dp::allocation

@@ -1,0 +1,69 @@
+// Thruster layout and allocator settings: plain config structs, validated by
+// ThrustAllocator::init(). Values come from firmware/config/thrusters_*.json and
+// allocation_*.json (see paper_vessel_config.hpp).
+//
+// Frames and conventions (Fossen 2021, Sec. 2.1):
+//   body frame at the CO: x forward, y starboard; yaw moment N = x Fy - y Fx (positive clockwise
+//   seen from above, i.e. bow to starboard).
+//   thrust direction angle alpha: from +x towards +y (clockwise seen from above), radians.
+//   generalised force tau = [X_N, Y_N, N_Nm] in the body frame.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include <Eigen/Core>
+
+namespace dp::allocation {
+
+using Vector3 = Eigen::Matrix<double, 3, 1>;
+
+inline constexpr std::size_t kMaxThrusters = 8;
+inline constexpr std::size_t kMaxSectors = 2;
+/// Two optimisation variables per azimuth thruster (extended-thrust formulation).
+inline constexpr std::size_t kMaxVariables = 2 * kMaxThrusters;
+
+enum class ThrusterType : std::uint8_t {
+  kTunnel,         ///< fixed direction, bidirectional thrust
+  kMainPropeller,  ///< fixed direction (shaft line), ahead/astern thrust (CPP or reversing FPP)
+  kAzimuth,        ///< rotatable, unidirectional thrust (min_thrust_N must be 0)
+};
+
+/// Thrust directions from start_rad clockwise (increasing angle) to end_rad are forbidden.
+struct ForbiddenSector {
+  double start_rad{0.0};
+  double end_rad{0.0};
+};
+
+struct ThrusterConfig {
+  ThrusterType type{ThrusterType::kTunnel};
+  double x_m{0.0};  ///< position of the thrust point, body frame
+  double y_m{0.0};
+  /// Fixed thrusters: thrust direction. Azimuths: initial direction.
+  double direction_rad{0.0};
+  double min_thrust_N{0.0};  ///< negative for reversible thrusters
+  double max_thrust_N{0.0};
+  double rate_N_per_s{0.0};    ///< thrust rate limit, > 0
+  double slew_rad_per_s{0.0};  ///< azimuth slew rate limit, > 0 for azimuths
+  double rated_power_W{0.0};   ///< power weight w = P / Tmax^2 (quadratic power proxy)
+  std::array<ForbiddenSector, kMaxSectors> sectors{};
+  std::size_t sector_count{0};
+};
+
+struct AllocatorConfig {
+  std::array<ThrusterConfig, kMaxThrusters> thrusters{};
+  std::size_t thruster_count{0};
+  double period_s{0.1};  ///< control period (rate and slew limits apply per period)
+  /// Row scaling of the demand (paper Table 3 limits): residuals are compared dimensionless.
+  Vector3 normalisation{1.0e6, 3.0e5, 7.62e6};
+  /// Residual penalty 1/eps per DOF relative to the power term (priority: smaller eps = higher
+  /// priority). Default: yaw first (see README.md, "Priority policy").
+  Vector3 residual_eps{1.0e-9, 1.0e-9, 1.0e-11};
+  int max_iterations{30};
+  double attainable_relative_residual{1.0e-6};
+  double consequence_relative_residual{1.0e-3};
+  double consequence_period_s{1.0};
+};
+
+}  // namespace dp::allocation

@@ -1,0 +1,66 @@
+// Frames, units and small vocabulary types of the control core.
+//
+// Frames (paper Sec. 2, Fig. 1; Fossen 2011):
+//   NED (n-frame): x north (m), y east (m), psi heading (rad), measured clockwise from north seen
+//   from above (positive from north towards east). Generalised position eta = [x, y, psi].
+//   Body (b-frame): u surge (m/s, forward), v sway (m/s, starboard), r yaw rate (rad/s,
+//   clockwise positive). Generalised velocity nu = [u, v, r].
+//   Generalised force tau = [X (N), Y (N), N (N m)] in body axes (eq. 9, 18).
+// Kinematics: eta_dot = R(psi) nu with R of eq. (10).
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <numbers>
+
+namespace dp::control {
+
+using Vector3 = Eigen::Vector3d;
+using Matrix3 = Eigen::Matrix3d;
+
+inline constexpr double kPi = std::numbers::pi;
+
+/// Wraps an angle to (-pi, pi]. Non-finite in, non-finite out. O(1).
+[[nodiscard]] inline double wrap_to_pi(double angle_rad) noexcept {
+  double wrapped = std::remainder(angle_rad, 2.0 * kPi);  // in [-pi, pi]
+  if (wrapped <= -kPi) {
+    wrapped += 2.0 * kPi;  // -pi belongs to the other end of the half-open interval
+  }
+  return wrapped;
+}
+
+/// R(psi) of eq. (10): body to NED rotation about the down axis. O(1).
+[[nodiscard]] inline Matrix3 rotation_ned_from_body(double heading_rad) noexcept {
+  const double c = std::cos(heading_rad);
+  const double s = std::sin(heading_rad);
+  Matrix3 rot;
+  rot << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
+  return rot;
+}
+
+/// S v with S = [[0,-1,0],[1,0,0],[0,0,0]], the generator of R: dR/dt = R S r. O(1).
+[[nodiscard]] inline Vector3 skew_z(const Vector3& v) noexcept {
+  return Vector3{-v.y(), v.x(), 0.0};
+}
+
+/// S A for a 3x3 A (rows: -A.row(1), A.row(0), 0). O(1).
+[[nodiscard]] inline Matrix3 skew_z(const Matrix3& a) noexcept {
+  Matrix3 out;
+  out.row(0) = -a.row(1);
+  out.row(1) = a.row(0);
+  out.row(2).setZero();
+  return out;
+}
+
+/// True if every entry is finite. O(size).
+template <typename Derived>
+[[nodiscard]] bool all_finite(const Eigen::MatrixBase<Derived>& m) noexcept {
+  return m.allFinite();
+}
+
+/// Generalised force limits (paper Table 3): |tau_i| <= max_abs(i), all > 0.
+struct ThrustLimits {
+  Vector3 max_abs{Vector3::Zero()};  ///< [surge_N, sway_N, yaw_Nm]
+};
+
+}  // namespace dp::control

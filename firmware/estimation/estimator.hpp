@@ -1,0 +1,125 @@
+// Estimation front end of the DP controller, once per control period:
+//   heading references -> check/vote/fuse (HeadingReferences), dead reckoning on rate of turn
+//   position references: lat/lon -> local NED (LocalFrame), lever arm with roll/pitch/heading,
+//     check/vote/fuse (PositionReferences)
+//   PassiveObserver (wave filter, bias, velocity) on the fused measurement and the known thrust
+//   feed-forward: mu_hat (FluidMemory on nu_hat), wind force (WindModel on the apparent wind),
+//     tau_env_hat = tau_wind + R^T b_hat  -> eq. (49): tau = u + mu_hat - tau_env_hat
+// Dead reckoning: with every position reference lost the observer runs on its model, the thrust
+// and the frozen bias (alarm flag + counter); with every heading lost the heading is integrated
+// from the rate of turn (alarm flag + counter).
+#pragma once
+
+#include <array>
+#include <cstddef>
+
+#include "firmware/common/event_counter.hpp"
+#include "firmware/common/status.hpp"
+#include "firmware/common/time.hpp"
+#include "firmware/estimation/fluid_memory.hpp"
+#include "firmware/estimation/geodesy.hpp"
+#include "firmware/estimation/passive_observer.hpp"
+#include "firmware/estimation/reference_set.hpp"
+#include "firmware/estimation/wind_model.hpp"
+
+namespace dp::estimation {
+
+struct PositionFix {
+  bool fresh{false};
+  TimeNs stamp_ns{0};
+  double lat_rad{0.0};  ///< WGS-84 latitude of the antenna
+  double lon_rad{0.0};
+};
+
+struct HeadingMeasurement {
+  bool fresh{false};
+  TimeNs stamp_ns{0};
+  double heading_rad{0.0};  ///< true heading, clockwise from north
+};
+
+struct EstimatorInput {
+  TimeNs now_ns{0};
+  std::array<PositionFix, kMaxReferences> position{};
+  std::array<HeadingMeasurement, kMaxReferences> heading{};
+  bool attitude_valid{false};
+  double roll_rad{0.0};
+  double pitch_rad{0.0};
+  bool rate_of_turn_valid{false};
+  double rate_of_turn_rad_s{0.0};
+  bool wind_valid{false};
+  double wind_speed_m_s{0.0};       ///< apparent wind speed
+  double wind_angle_rad{0.0};       ///< apparent wind, from, relative to the bow, clockwise
+  Vector3 thrust{Vector3::Zero()};  ///< body [X Y N] produced by the thrusters (allocation)
+};
+
+struct EstimatorOutput {
+  Vector3 eta{Vector3::Zero()};          ///< low-frequency [x_N y_E psi] (NED)
+  Vector3 nu{Vector3::Zero()};           ///< low-frequency [u v r] (body)
+  Vector3 wave_motion{Vector3::Zero()};  ///< wave-frequency motion removed (NED)
+  Vector3 bias_ned{Vector3::Zero()};
+  Vector3 bias_body{Vector3::Zero()};  ///< R(psi)^T b
+  Vector3 mu_hat{Vector3::Zero()};     ///< fluid memory (body)
+  Vector3 tau_wind{Vector3::Zero()};   ///< wind feed-forward (body)
+  Vector3 tau_env{Vector3::Zero()};    ///< tau_wind + bias_body (eq. 49's tau_env)
+  bool valid{false};                   ///< initialised from a first position and heading
+  bool position_measured{false};       ///< a fused position entered the observer this period
+  bool dead_reckoning{false};          ///< every position reference lost (alarm)
+  bool heading_dead_reckoning{false};  ///< every heading lost (alarm)
+  std::array<bool, kMaxReferences> position_alarm{};
+  std::array<bool, kMaxReferences> heading_alarm{};
+};
+
+struct EstimatorConfig {
+  ObserverConfig observer{};
+  FluidMemoryConfig memory{};
+  WindModelConfig wind{};
+  bool use_memory_in_observer{false};
+  double origin_lat_rad{0.0};
+  double origin_lon_rad{0.0};
+  std::size_t position_count{0};
+  std::array<ReferenceConfig, kMaxReferences> position{};
+  std::array<Vector3, kMaxReferences> lever_arm_m{};
+  std::size_t heading_count{0};
+  std::array<ReferenceConfig, kMaxReferences> heading{};
+};
+
+struct EstimatorCounters {
+  EventCounter dead_reckoning_entries;
+  EventCounter heading_lost_entries;
+  EventCounter rejected_inputs;  ///< non-finite thrust, attitude, rate or wind (input ignored)
+};
+
+class Estimator {
+ public:
+  /// Validates every part (observer, memory, wind, origin, references, lever arms) and resets.
+  /// kInvalidArgument on failure. O(memory pairs * order^3) once.
+  [[nodiscard]] Status init(const EstimatorConfig& cfg) noexcept;
+  /// One control period. kNotInitialised before init(). O(1).
+  [[nodiscard]] Status step(const EstimatorInput& in, EstimatorOutput& out) noexcept;
+
+  [[nodiscard]] const PositionReferences& positions() const noexcept { return positions_; }
+  [[nodiscard]] const HeadingReferences& headings() const noexcept { return headings_; }
+  [[nodiscard]] const PassiveObserver& observer() const noexcept { return observer_; }
+  [[nodiscard]] const EstimatorCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const LocalFrame& frame() const noexcept { return frame_; }
+
+ private:
+  EstimatorConfig cfg_{};
+  LocalFrame frame_{};
+  PassiveObserver observer_{};
+  FluidMemory memory_{};
+  WindModel wind_{};
+  PositionReferences positions_{};
+  HeadingReferences headings_{};
+  Vector3 mu_hat_{Vector3::Zero()};
+  double dr_heading_rad_{0.0};
+  bool have_position_{false};
+  bool have_heading_{false};
+  bool started_{false};
+  bool dead_reckoning_{false};
+  bool heading_dr_{false};
+  bool initialised_{false};
+  EstimatorCounters counters_{};
+};
+
+}  // namespace dp::estimation

@@ -1,0 +1,52 @@
+#include "firmware/estimation/geodesy.hpp"
+
+#include <cmath>
+
+namespace dp::estimation {
+namespace {
+// WGS-84 (NIMA TR8350.2): semi-major axis and first eccentricity squared.
+constexpr double kWgs84A = 6378137.0;
+constexpr double kWgs84E2 = 6.69437999014e-3;
+}  // namespace
+
+Status LocalFrame::init(double lat0_rad, double lon0_rad) noexcept {
+  constexpr double kMaxLat = 89.0 * kPi / 180.0;
+  if (!std::isfinite(lat0_rad) || !std::isfinite(lon0_rad) || std::fabs(lat0_rad) > kMaxLat ||
+      std::fabs(lon0_rad) > kPi) {
+    return Status::kInvalidArgument;
+  }
+  const double s = std::sin(lat0_rad);
+  const double den = 1.0 - kWgs84E2 * s * s;
+  const double r_n = kWgs84A / std::sqrt(den);
+  lat0_rad_ = lat0_rad;
+  lon0_rad_ = lon0_rad;
+  r_meridian_m_ = r_n * (1.0 - kWgs84E2) / den;
+  r_east_m_ = r_n * std::cos(lat0_rad);
+  valid_ = true;
+  return Status::kOk;
+}
+
+Vector2 LocalFrame::to_ned(double lat_rad, double lon_rad) const noexcept {
+  return Vector2{(lat_rad - lat0_rad_) * r_meridian_m_, wrap_pi(lon_rad - lon0_rad_) * r_east_m_};
+}
+
+Vector2 lever_arm_correct(const Vector2& antenna_ne, const Vector3& lever_body_m, double roll_rad,
+                          double pitch_rad, double heading_rad) noexcept {
+  // First two rows of R_zyx = Rz(psi) Ry(theta) Rx(phi) (Fossen 2021 eq. 2.18).
+  const double cphi = std::cos(roll_rad);
+  const double sphi = std::sin(roll_rad);
+  const double cth = std::cos(pitch_rad);
+  const double sth = std::sin(pitch_rad);
+  const double cpsi = std::cos(heading_rad);
+  const double spsi = std::sin(heading_rad);
+  const double x = lever_body_m.x();
+  const double y = lever_body_m.y();
+  const double z = lever_body_m.z();
+  const double north = cpsi * cth * x + (-spsi * cphi + cpsi * sth * sphi) * y +
+                       (spsi * sphi + cpsi * cphi * sth) * z;
+  const double east = spsi * cth * x + (cpsi * cphi + sphi * sth * spsi) * y +
+                      (-cpsi * sphi + sth * spsi * cphi) * z;
+  return antenna_ne - Vector2{north, east};
+}
+
+}  // namespace dp::estimation

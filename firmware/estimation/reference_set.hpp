@@ -1,0 +1,120 @@
+// Up to three redundant references of one quantity (horizontal position, or heading), checked and
+// fused every control period. Per reference, in this order:
+//   1. timeout   : no fresh sample for timeout_s -> lost (alarm, counted once per loss)
+//   2. range     : |value| > range (position: distance from the local origin; heading: |angle|)
+//                  or non-finite -> rejected
+//   3. frozen    : frozen_samples identical consecutive raw samples -> frozen until it changes
+//   4. jump      : |value - predicted| > jump_gate (prediction test against the observer)
+//   5. voting    : with three candidates, one farther than vote_gate from the component-wise
+//                  median is rejected (the median of three tolerates one liar)
+//   6. weighting : accepted values fused with weights 1 / (sigma^2 + v_k), v_k an exponentially
+//                  weighted estimate of the reference's squared deviation from the median (three
+//                  candidates) or from the prediction (fewer), so a drifting or noisy reference
+//                  loses weight before it is voted out.
+// Every rejection increments a counter and sets the reference's alarm flag. Re-acquisition:
+// when no reference passes and the ones failing only the jump test agree with each other for
+// reacquire_samples periods (e.g. after dead reckoning), they are accepted again (counted).
+// Heading (Angular = true) uses component 0 only, with differences wrapped to [-pi, pi).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "firmware/common/event_counter.hpp"
+#include "firmware/common/status.hpp"
+#include "firmware/common/time.hpp"
+#include "firmware/estimation/types.hpp"
+
+namespace dp::estimation {
+
+inline constexpr std::size_t kMaxReferences = 3;
+
+struct ReferenceConfig {
+  double sigma{0.5};                    ///< nominal 1-sigma (m or rad), > 0
+  double timeout_s{2.0};                ///< > 0
+  double range{5000.0};                 ///< > 0
+  std::uint32_t frozen_samples{10};     ///< >= 2
+  double jump_gate{3.0};                ///< > 0
+  double vote_gate{1.5};                ///< > 0
+  double variance_gain{0.02};           ///< in (0, 1]
+  std::uint32_t reacquire_samples{20};  ///< >= 1
+};
+
+struct ReferenceSample {
+  bool fresh{false};  ///< a new sample arrived this period
+  TimeNs stamp_ns{0};
+  Vector2 value{
+      Vector2::Zero()};          ///< converted value (position: CO north/east m; heading: [psi, 0])
+  Vector2 raw{Vector2::Zero()};  ///< as received (lat/lon or heading), for the frozen test
+};
+
+enum class ReferenceState : std::uint8_t {
+  kAccepted,
+  kNoData,  ///< no fresh sample this period (not yet timed out)
+  kTimeout,
+  kRange,
+  kFrozen,
+  kJump,
+  kVotedOut,
+};
+
+struct ReferenceCounters {
+  EventCounter timeouts;
+  EventCounter range_rejects;
+  EventCounter frozen;
+  EventCounter jump_rejects;
+  EventCounter vote_rejects;
+  EventCounter reacquired;
+};
+
+template <bool Angular>
+class ReferenceSet {
+ public:
+  /// Validates and stores the configs of `count` references (1..3); resets state. O(1).
+  [[nodiscard]] Status init(std::size_t count,
+                            const std::array<ReferenceConfig, kMaxReferences>& cfg) noexcept;
+
+  /// Checks and fuses this period's samples against the predicted value. Returns true and
+  /// writes `fused` (and its variance) when at least one reference was accepted. O(1)
+  /// (at most three references).
+  [[nodiscard]] bool update(TimeNs now_ns, const std::array<ReferenceSample, kMaxReferences>& in,
+                            const Vector2& predicted, Vector2& fused,
+                            double& fused_variance) noexcept;
+
+  [[nodiscard]] ReferenceState state(std::size_t k) const noexcept { return state_[k]; }
+  /// Alarm: the reference is not usable (lost, rejected or voted out). Cleared when it is
+  /// accepted again (the counters keep the history).
+  [[nodiscard]] bool alarm(std::size_t k) const noexcept {
+    return state_[k] != ReferenceState::kAccepted && state_[k] != ReferenceState::kNoData;
+  }
+  [[nodiscard]] double weight(std::size_t k) const noexcept { return weight_[k]; }
+  [[nodiscard]] const ReferenceCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] std::size_t count() const noexcept { return count_; }
+
+ private:
+  [[nodiscard]] static Vector2 diff(const Vector2& a, const Vector2& b) noexcept;
+  [[nodiscard]] static double dist(const Vector2& a, const Vector2& b) noexcept {
+    return diff(a, b).norm();
+  }
+
+  std::array<ReferenceConfig, kMaxReferences> cfg_{};
+  std::array<ReferenceState, kMaxReferences> state_{};
+  std::array<TimeNs, kMaxReferences> last_fresh_ns_{};
+  std::array<bool, kMaxReferences> seen_{};
+  std::array<Vector2, kMaxReferences> last_raw_{};
+  std::array<std::uint32_t, kMaxReferences> same_count_{};
+  std::array<double, kMaxReferences> variance_{};
+  std::array<double, kMaxReferences> weight_{};
+  std::uint32_t jump_only_periods_{0};
+  ReferenceCounters counters_{};
+  std::size_t count_{0};
+};
+
+extern template class ReferenceSet<false>;
+extern template class ReferenceSet<true>;
+
+using PositionReferences = ReferenceSet<false>;
+using HeadingReferences = ReferenceSet<true>;
+
+}  // namespace dp::estimation

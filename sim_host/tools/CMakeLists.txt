@@ -1,0 +1,15 @@
+# Host tools for the control core: nmpc-eval (probe the law on CSV rows) and nmpc-tune (scan T
+# and the lambdas). Both link the firmware control library and read the vessel/controller JSON.
+add_library(dp_tools_config STATIC control_config.cpp)
+target_link_libraries(dp_tools_config PUBLIC dp_control nlohmann_json::nlohmann_json PRIVATE dp_warnings)
+target_include_directories(dp_tools_config PUBLIC "${PROJECT_SOURCE_DIR}")
+target_compile_definitions(dp_tools_config PUBLIC
+  DP_DEFAULT_VESSEL="${PROJECT_SOURCE_DIR}/firmware/config/vessels/northern_clipper_3dof.json"
+  DP_DEFAULT_NMPC_CONFIG="${PROJECT_SOURCE_DIR}/firmware/config/controllers/nmpc_paper.json"
+  DP_DEFAULT_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper_move.json")
+
+add_executable(nmpc-eval nmpc_eval.cpp)
+target_link_libraries(nmpc-eval PRIVATE dp_tools_config dp_control dp_warnings)
+
+add_executable(nmpc-tune nmpc_tune.cpp)
+target_link_libraries(nmpc-tune PRIVATE dp_tools_config dp_control_analysis dp_control dp_warnings)

@@ -1,0 +1,16 @@
+# Unit tests of firmware/control (label unit; cross in cross builds).
+dp_add_gtest(control_test
+  SOURCES output_jet_test.cpp nmpc_law_test.cpp box_qp_test.cpp closed_loop_test.cpp
+          pid_stability_test.cpp
+  LIBS dp_control dp_control_analysis
+  LABELS unit)
+
+# The nmpc-eval host command (sim_host/tools), run as a subprocess; host builds only.
+if(TARGET nmpc-eval)
+  dp_add_gtest(nmpc_eval_test
+    SOURCES nmpc_eval_test.cpp
+    LIBS dp_control
+    LABELS unit)
+  target_compile_definitions(nmpc_eval_test PRIVATE NMPC_EVAL_PATH="$<TARGET_FILE:nmpc-eval>")
+  add_dependencies(nmpc_eval_test nmpc-eval)
+endif()

@@ -1,0 +1,79 @@
+#include "firmware/estimation/reference_set.hpp"
+
+#include <gtest/gtest.h>
+
+namespace {
+
+using dp::Status;
+using dp::TimeNs;
+using dp::estimation::HeadingReferences;
+using dp::estimation::kMaxReferences;
+using dp::estimation::PositionReferences;
+using dp::estimation::ReferenceConfig;
+using dp::estimation::ReferenceSample;
+using dp::estimation::ReferenceState;
+using dp::estimation::Vector2;
+
+std::array<ReferenceSample, kMaxReferences> samples(TimeNs t, const Vector2& a, const Vector2& b,
+                                                    const Vector2& c) {
+  std::array<ReferenceSample, kMaxReferences> s{};
+  const std::array<Vector2, 3> v{a, b, c};
+  for (std::size_t k = 0; k < 3; ++k) {
+    s[k] = ReferenceSample{true, t, v[k], v[k] + Vector2::Constant(static_cast<double>(t))};
+  }
+  return s;
+}
+
+TEST(ReferenceSet, MedianVotingRejectsTheOneThatLies) {
+  PositionReferences refs;
+  std::array<ReferenceConfig, kMaxReferences> cfg{};
+  cfg[0].jump_gate = cfg[1].jump_gate = cfg[2].jump_gate = 100.0;  // only voting acts
+  ASSERT_EQ(refs.init(3, cfg), Status::kOk);
+  Vector2 fused;
+  double var = 0.0;
+  ASSERT_TRUE(refs.update(1, samples(1, {0.1, 0.0}, {-0.1, 0.05}, {4.0, 0.0}), {0, 0}, fused, var));
+  EXPECT_EQ(refs.state(2), ReferenceState::kVotedOut);
+  EXPECT_TRUE(refs.alarm(2));
+  EXPECT_EQ(refs.state(0), ReferenceState::kAccepted);
+  EXPECT_NEAR(fused.x(), 0.0, 1e-3);  // weighted mean of the two that agree
+  EXPECT_EQ(refs.counters().vote_rejects.value(), 1U);
+}
+
+TEST(ReferenceSet, HeadingVotingWrapsAroundNorth) {
+  HeadingReferences refs;
+  std::array<ReferenceConfig, kMaxReferences> cfg{};
+  for (auto& c : cfg) {
+    c.sigma = 0.002;
+    c.vote_gate = 0.02;
+    c.jump_gate = 0.1;
+    c.range = 7.0;
+  }
+  ASSERT_EQ(refs.init(3, cfg), Status::kOk);
+  Vector2 fused;
+  double var = 0.0;
+  const double pi = dp::estimation::kPi;
+  ASSERT_TRUE(refs.update(1, samples(1, {pi - 0.001, 0}, {-pi + 0.001, 0}, {pi - 0.2, 0}), {pi, 0},
+                          fused, var));
+  EXPECT_EQ(refs.state(2), ReferenceState::kJump);
+  EXPECT_NEAR(std::fabs(fused.x()), pi, 1e-6);  // averaged across +-pi, not to 0
+}
+
+TEST(ReferenceSet, RangeAndInitChecks) {
+  PositionReferences refs;
+  std::array<ReferenceConfig, kMaxReferences> cfg{};
+  EXPECT_EQ(refs.init(0, cfg), Status::kInvalidArgument);
+  cfg[0].frozen_samples = 1;
+  EXPECT_EQ(refs.init(1, cfg), Status::kInvalidArgument);
+  cfg[0].frozen_samples = 10;
+  ASSERT_EQ(refs.init(1, cfg), Status::kOk);
+  Vector2 fused;
+  double var = 0.0;
+  auto s = samples(1, {6000.0, 0.0}, {0, 0}, {0, 0});
+  EXPECT_FALSE(refs.update(1, s, {6000.0, 0.0}, fused, var));
+  EXPECT_EQ(refs.state(0), ReferenceState::kRange);
+  s[0].value = Vector2{std::nan(""), 0.0};
+  EXPECT_FALSE(refs.update(2, s, {0.0, 0.0}, fused, var));
+  EXPECT_EQ(refs.counters().range_rejects.value(), 2U);
+}
+
+}  // namespace
