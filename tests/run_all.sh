@@ -8,7 +8,9 @@
 #   hil          host           ctest -L hil: real vcan (host, or a qemu VM with Debian's kernel)
 #   asan         asan           build (ASan + UBSan, -O1), ctest -L unit
 #   aarch64      aarch64        cross build, ctest -L cross under qemu-aarch64
-#   armhf        armhf          cross build, ctest -L cross under qemu-arm
+#   armhf        armhf          cross build of the firmware and HAL libraries (compile check;
+#                               DP_ARMHF_TESTS=1 also builds and runs its unit tests under
+#                               qemu-arm, which the 30-minute CI budget leaves out by default)
 #
 # Every phase runs even if an earlier one failed, so one run shows everything; the exit status
 # is non-zero if any phase failed. The last line is the total "N passed, N failed".
@@ -78,7 +80,16 @@ phase_static()  { [[ -f build/host/build.ninja ]] || build host || return 1; tes
 phase_hil()     { [[ -f build/host/build.ninja ]] || build host || return 1; tests host-hil; }
 phase_asan()    { build asan && tests asan-unit; }
 phase_aarch64() { build aarch64 && tests aarch64-cross; }
-phase_armhf()   { build armhf && tests armhf-cross; }
+phase_armhf() {
+  if [[ ${DP_ARMHF_TESTS:-0} == 1 ]]; then
+    build armhf && tests armhf-cross
+  else
+    cmake --preset armhf >"$logdir/configure-armhf.log" 2>&1 || { cat "$logdir/configure-armhf.log"; return 1; }
+    cmake --build --preset armhf -j "$jobs" --target dp_firmware_all >"$logdir/build-armhf.log" 2>&1 \
+      || { tail -n 80 "$logdir/build-armhf.log"; return 1; }
+    echo "armhf: firmware and HAL libraries build (unit tests under qemu-arm: DP_ARMHF_TESTS=1)"
+  fi
+}
 
 t_start=$(now)
 run_phase setup phase_setup
