@@ -1,0 +1,292 @@
+#include "plant/scenario/scenario.hpp"
+
+#include <toml++/toml.h>
+#include <filesystem>
+
+#include "plant/sensors/sensor_config.hpp"
+#include "plant/thrusters/thruster_loader.hpp"
+#include "plant/vessel/vessel_loader.hpp"
+
+namespace dp::plant {
+namespace {
+
+std::string join(const std::string& table, const std::string& key) {
+  return table.empty() ? key : table + "." + key;
+}
+
+const toml::table& table(const toml::table& root, const std::string& key) {
+  const toml::node* n = root.get(key);
+  if (n == nullptr) throw FieldError(key, "missing table");
+  const toml::table* t = n->as_table();
+  if (t == nullptr) throw FieldError(key, "expected a table");
+  return *t;
+}
+
+const toml::table* table_at(const toml::array& a, std::size_t k) {
+  const toml::node* n = a.get(k);
+  return n == nullptr ? nullptr : n->as_table();
+}
+
+const toml::table* optional_table(const toml::table& root, const std::string& key) {
+  const toml::node* n = root.get(key);
+  if (n == nullptr) return nullptr;
+  const toml::table* t = n->as_table();
+  if (t == nullptr) throw FieldError(key, "expected a table");
+  return t;
+}
+
+double number(const toml::table& t, const std::string& tname, const std::string& key,
+              std::optional<double> fallback = std::nullopt) {
+  const toml::node* n = t.get(key);
+  if (n == nullptr) {
+    if (fallback) return *fallback;
+    throw FieldError(join(tname, key), "missing field");
+  }
+  if (const auto* i = n->as_integer()) return static_cast<double>(i->get());
+  if (const auto* f = n->as_floating_point()) return f->get();
+  throw FieldError(join(tname, key), "expected a number");
+}
+
+std::string text(const toml::table& t, const std::string& tname, const std::string& key,
+                 std::optional<std::string> fallback = std::nullopt) {
+  const toml::node* n = t.get(key);
+  if (n == nullptr) {
+    if (fallback) return *fallback;
+    throw FieldError(join(tname, key), "missing field");
+  }
+  if (const auto* s = n->as_string()) return s->get();
+  throw FieldError(join(tname, key), "expected a string");
+}
+
+double positive(double v, const std::string& field) {
+  if (!(v > 0.0)) throw FieldError(field, "must be positive");
+  return v;
+}
+
+double non_negative(double v, const std::string& field) {
+  if (!(v >= 0.0)) throw FieldError(field, "must not be negative");
+  return v;
+}
+
+template <class T>
+T take(LoadResult<T> r) {
+  if (!r.ok()) {
+    // A referenced data file is refused with its own file name in the message.
+    throw FieldError("files", r.error().message());
+  }
+  return std::move(r).value();
+}
+
+void read_environment(const toml::table& root, EnvironmentConditions& env) {
+  if (const toml::table* w = optional_table(root, "wind")) {
+    env.wind.mean_speed_m_s = non_negative(number(*w, "wind", "speed_m_s"), "wind.speed_m_s");
+    env.wind.from_direction_rad = number(*w, "wind", "from_deg") * kDegToRad;
+    const std::string gust = text(*w, "wind", "gust", "none");
+    if (gust == "none") {
+      env.wind.gust = GustSpectrum::kNone;
+    } else if (gust == "norsok") {
+      env.wind.gust = GustSpectrum::kNorsok;
+    } else if (gust == "harris") {
+      env.wind.gust = GustSpectrum::kHarris;
+    } else {
+      throw FieldError("wind.gust",
+                       "unknown gust spectrum \"" + gust + "\" (none, norsok, harris)");
+    }
+    env.wind.gust_components = static_cast<int>(
+        positive(number(*w, "wind", "gust_components", 60.0), "wind.gust_components"));
+  }
+  if (const toml::table* s = optional_table(root, "waves")) {
+    const std::string spec = text(*s, "waves", "spectrum");
+    auto& sea = env.sea;
+    if (spec == "none") {
+      sea.spectrum.type = WaveSpectrumType::kNone;
+    } else if (spec == "jonswap") {
+      sea.spectrum.type = WaveSpectrumType::kJonswap;
+    } else if (spec == "pm") {
+      sea.spectrum.type = WaveSpectrumType::kPiersonMoskowitz;
+    } else {
+      throw FieldError("waves.spectrum", "unknown spectrum \"" + spec + "\" (none, jonswap, pm)");
+    }
+    if (sea.spectrum.type != WaveSpectrumType::kNone) {
+      sea.spectrum.significant_height_m = non_negative(number(*s, "waves", "hs_m"), "waves.hs_m");
+      sea.spectrum.peak_period_s = positive(number(*s, "waves", "tp_s"), "waves.tp_s");
+      sea.spectrum.gamma = number(*s, "waves", "gamma", 3.3);
+      if (sea.spectrum.gamma < 1.0 || sea.spectrum.gamma > 7.0) {
+        throw FieldError("waves.gamma", "must be within 1..7 (DNV-RP-C205)");
+      }
+      sea.from_direction_rad = number(*s, "waves", "from_deg") * kDegToRad;
+      sea.spreading_exponent_s =
+          non_negative(number(*s, "waves", "spreading_s", 0.0), "waves.spreading_s");
+      sea.components =
+          static_cast<int>(positive(number(*s, "waves", "components", 100.0), "waves.components"));
+      const std::string drift = text(*s, "waves", "drift", "mean");
+      if (drift == "none") {
+        sea.drift = WaveDriftMode::kNone;
+      } else if (drift == "mean") {
+        sea.drift = WaveDriftMode::kMean;
+      } else if (drift == "newman") {
+        sea.drift = WaveDriftMode::kNewman;
+      } else {
+        throw FieldError("waves.drift",
+                         "unknown drift model \"" + drift + "\" (none, mean, newman)");
+      }
+    }
+  }
+  if (const toml::table* c = optional_table(root, "current")) {
+    auto& cur = env.current;
+    cur.speed_m_s = non_negative(number(*c, "current", "speed_m_s"), "current.speed_m_s");
+    cur.to_direction_rad = number(*c, "current", "to_deg") * kDegToRad;
+    const std::string var = text(*c, "current", "variation", "constant");
+    if (var == "constant") {
+      cur.variation = CurrentVariation::kConstant;
+    } else if (var == "gauss_markov") {
+      cur.variation = CurrentVariation::kGaussMarkov;
+      cur.time_constant_s =
+          positive(number(*c, "current", "time_constant_s"), "current.time_constant_s");
+      cur.speed_std_m_s =
+          non_negative(number(*c, "current", "speed_std_m_s"), "current.speed_std_m_s");
+      cur.direction_std_rad =
+          non_negative(number(*c, "current", "direction_std_deg"), "current.direction_std_deg") *
+          kDegToRad;
+    } else {
+      throw FieldError("current.variation",
+                       "unknown variation \"" + var + "\" (constant, gauss_markov)");
+    }
+  }
+}
+
+std::vector<ThrustScheduleEntry> read_schedule(const toml::table& root,
+                                               const std::vector<ThrusterSpec>& thrusters) {
+  std::vector<ThrustScheduleEntry> out;
+  const toml::table* thrust = optional_table(root, "thrust");
+  if (thrust == nullptr) {
+    out.push_back({0.0, std::vector<ThrusterDemand>(thrusters.size()), Vector6::Zero()});
+    return out;
+  }
+  const toml::node* sched = thrust->get("schedule");
+  if (sched == nullptr) throw FieldError("thrust.schedule", "missing field");
+  const toml::array* arr = sched->as_array();
+  if (arr == nullptr || arr->empty()) {
+    throw FieldError("thrust.schedule", "expected a non-empty array of tables");
+  }
+  for (std::size_t k = 0; k < arr->size(); ++k) {
+    const std::string p = "thrust.schedule[" + std::to_string(k) + "]";
+    const toml::table* e = table_at(*arr, k);
+    if (e == nullptr) throw FieldError(p, "expected a table");
+    ThrustScheduleEntry entry;
+    entry.time_s = non_negative(number(*e, p, "time_s"), p + ".time_s");
+    if (k == 0 && entry.time_s != 0.0) throw FieldError(p + ".time_s", "first entry must be at 0");
+    if (k > 0 && !(entry.time_s > out.back().time_s)) {
+      throw FieldError(p + ".time_s", "times must be ascending");
+    }
+    entry.demands.assign(thrusters.size(), ThrusterDemand{});
+    for (std::size_t t = 0; t < thrusters.size(); ++t) {
+      entry.demands[t].azimuth_rad = thrusters[t].initial_azimuth_rad;
+    }
+    if (const toml::node* g = e->get("generalised_force_N")) {
+      const toml::array* ga = g->as_array();
+      if (ga == nullptr || ga->size() != 6) {
+        throw FieldError(p + ".generalised_force_N", "expected 6 numbers [X Y Z K M N] (N, N m)");
+      }
+      for (std::size_t i = 0; i < 6; ++i) {
+        const toml::node* v = ga->get(i);
+        if (v == nullptr) throw FieldError(p + ".generalised_force_N", "expected numbers");
+        if (const auto* iv = v->as_integer()) {
+          entry.generalised_force_N[static_cast<Eigen::Index>(i)] = static_cast<double>(iv->get());
+        } else if (const auto* fv = v->as_floating_point()) {
+          entry.generalised_force_N[static_cast<Eigen::Index>(i)] = fv->get();
+        } else {
+          throw FieldError(p + ".generalised_force_N", "expected numbers");
+        }
+      }
+    }
+    if (const toml::node* d = e->get("thrusters")) {
+      const toml::array* da = d->as_array();
+      if (da == nullptr) throw FieldError(p + ".thrusters", "expected an array of tables");
+      for (std::size_t i = 0; i < da->size(); ++i) {
+        const std::string pd = p + ".thrusters[" + std::to_string(i) + "]";
+        const toml::table* dt = table_at(*da, i);
+        if (dt == nullptr) throw FieldError(pd, "expected a table");
+        const std::string id = text(*dt, pd, "id");
+        std::size_t idx = thrusters.size();
+        for (std::size_t t = 0; t < thrusters.size(); ++t) {
+          if (thrusters[t].id == id) idx = t;
+        }
+        if (idx == thrusters.size()) throw FieldError(pd + ".id", "no thruster \"" + id + "\"");
+        entry.demands[idx].thrust_N = number(*dt, pd, "thrust_N");
+        entry.demands[idx].azimuth_rad =
+            number(*dt, pd, "azimuth_deg", thrusters[idx].initial_azimuth_rad * kRadToDeg) *
+            kDegToRad;
+      }
+    }
+    out.push_back(std::move(entry));
+  }
+  return out;
+}
+
+Scenario parse(const toml::table& root, const std::string& path) {
+  Scenario sc;
+  sc.file = path;
+  const std::string format = text(root, "", "format");
+  if (format != "dp-plant scenario 1") {
+    throw FieldError("format", "expected \"dp-plant scenario 1\", got \"" + format + "\"");
+  }
+  const std::filesystem::path base = std::filesystem::path(path).parent_path();
+  const toml::table& files = table(root, "files");
+  auto resolve = [&](const std::string& key) {
+    return (base / text(files, "files", key)).string();
+  };
+  sc.plant.vessel = take(load_vessel(resolve("vessel")));
+  sc.plant.thrusters = take(load_thrusters(resolve("thrusters")));
+  sc.plant.sensors = take(load_sensor_config(resolve("sensors")));
+
+  const toml::table& sim = table(root, "simulation");
+  sc.duration_s = positive(number(sim, "simulation", "duration_s"), "simulation.duration_s");
+  sc.plant.step_s =
+      positive(number(sim, "simulation", "step_s", kDefaultStepS), "simulation.step_s");
+  if (sc.plant.step_s > 0.2)
+    throw FieldError("simulation.step_s", "at most 0.2 s for RK4 accuracy");
+  const double seed = non_negative(number(sim, "simulation", "seed"), "simulation.seed");
+  sc.plant.seed = static_cast<std::uint64_t>(seed);
+  sc.output_interval_s =
+      positive(number(sim, "simulation", "output_interval_s", 1.0), "simulation.output_interval_s");
+
+  if (const toml::table* init = optional_table(root, "initial")) {
+    auto& e = sc.plant.initial.eta;
+    e[kSurge] = number(*init, "initial", "north_m", 0.0);
+    e[kSway] = number(*init, "initial", "east_m", 0.0);
+    e[kYaw] = number(*init, "initial", "heading_deg", 0.0) * kDegToRad;
+    auto& n = sc.plant.initial.nu;
+    n[kSurge] = number(*init, "initial", "surge_m_s", 0.0);
+    n[kSway] = number(*init, "initial", "sway_m_s", 0.0);
+    n[kYaw] = number(*init, "initial", "yaw_rate_deg_s", 0.0) * kDegToRad;
+  }
+  read_environment(root, sc.plant.environment);
+  sc.schedule = read_schedule(root, sc.plant.thrusters);
+  return sc;
+}
+
+}  // namespace
+
+LoadResult<Scenario> load_scenario(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    std::string reason = std::string("TOML parse error: ") + std::string(e.description());
+    return LoadError{path, "", reason};
+  }
+  try {
+    return parse(root, path);
+  } catch (const FieldError& e) {
+    return LoadError{path, e.field(), e.reason()};
+  }
+}
+
+const ThrustScheduleEntry& schedule_entry_at(const Scenario& sc, double t) {
+  std::size_t k = 0;
+  while (k + 1 < sc.schedule.size() && sc.schedule[k + 1].time_s <= t + 1e-9) ++k;
+  return sc.schedule[k];
+}
+
+}  // namespace dp::plant

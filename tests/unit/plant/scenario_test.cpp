@@ -1,0 +1,99 @@
+// Scenario files: the shipped ones load and run; bad ones are refused with file/field/reason.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "plant/scenario/scenario.hpp"
+#include "plant_test_support.hpp"
+
+namespace dp::plant {
+namespace {
+
+TEST(Scenario, ShippedScenariosLoadWithTheirConventions) {
+  const auto r = load_scenario(test::data_path("scenarios/paper_condition1_fixed_thrust.toml"));
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  const auto& s = r.value();
+  EXPECT_NEAR(s.plant.environment.wind.from_direction_rad, 90.0 * kDegToRad, 1e-12);
+  EXPECT_NEAR(s.plant.environment.sea.from_direction_rad, 100.0 * kDegToRad, 1e-12);
+  EXPECT_NEAR(s.plant.environment.current.to_direction_rad, 120.0 * kDegToRad, 1e-12);
+  ASSERT_EQ(s.schedule.size(), 2u);
+  EXPECT_EQ(schedule_entry_at(s, 299.0).demands[3].thrust_N, 1e5);
+  EXPECT_EQ(schedule_entry_at(s, 300.0).demands[0].thrust_N, -8e4);
+  const auto r2 = load_scenario(test::data_path("scenarios/paper_condition2_calm.toml"));
+  ASSERT_TRUE(r2.ok()) << r2.error().message();
+}
+
+// Current 0.5 m/s flowing to 120 deg: the drifting vessel's track goes to the south-east.
+TEST(Scenario, CurrentDirectionIsWhereItFlowsTo) {
+  auto r = load_scenario(test::data_path("scenarios/paper_condition2_calm.toml"));
+  ASSERT_TRUE(r.ok());
+  PlantConfig c = r.value().plant;
+  c.environment.wind.mean_speed_m_s = 0.0;
+  c.environment.sea.spectrum.type = WaveSpectrumType::kNone;
+  c.environment.current.speed_m_s = 0.5;
+  Plant p(c);
+  for (int k = 0; k < 600; ++k) ASSERT_TRUE(p.step(1.0).ok);
+  EXPECT_LT(p.truth().eta[kSurge], -50.0);  // south
+  EXPECT_GT(p.truth().eta[kSway], 100.0);   // east
+}
+
+class BadScenario : public ::testing::Test {
+ protected:
+  std::string write(const std::string& body) {
+    const std::string dir = std::filesystem::temp_directory_path().string();
+    path_ = dir + "/dp_plant_bad_scenario_" + std::to_string(counter_++) + ".toml";
+    std::ofstream(path_) << body;
+    return path_;
+  }
+  void TearDown() override { std::filesystem::remove(path_); }
+  std::string header() const {
+    const std::string d = test::data_path("");
+    return "format = \"dp-plant scenario 1\"\n[files]\nvessel = \"" + d +
+           "vessels/paper_ship_76m_6dof.json\"\nthrusters = \"" + d +
+           "thrusters/paper_ship_thrusters.json\"\nsensors = \"" + d +
+           "sensors/paper_ship_sensors.json\"\n";
+  }
+  std::string path_;
+  int counter_ = 0;
+};
+
+TEST_F(BadScenario, MissingWrongTypeAndNonPhysicalAreRefused) {
+  struct Case {
+    std::string body, field, reason;
+  };
+  const std::vector<Case> cases = {
+      {"[simulation]\nseed = 1\n", "simulation.duration_s", "missing field"},
+      {"[simulation]\nduration_s = \"long\"\nseed = 1\n", "simulation.duration_s",
+       "expected a number"},
+      {"[simulation]\nduration_s = 10\nseed = 1\n[waves]\nspectrum = \"jonswap\"\nhs_m = -1\n"
+       "tp_s = 8\nfrom_deg = 0\n",
+       "waves.hs_m", "must not be negative"},
+      {"[simulation]\nduration_s = 10\nseed = 1\n[wind]\nspeed_m_s = 5\n", "wind.from_deg",
+       "missing field"},
+      {"[simulation]\nduration_s = 10\nseed = 1\n[thrust]\n[[thrust.schedule]]\ntime_s = 0\n"
+       "thrusters = [{ id = \"nope\", thrust_N = 1 }]\n",
+       "thrust.schedule[0].thrusters[0].id", "no thruster"},
+  };
+  for (const auto& c : cases) {
+    const std::string p = write(header() + c.body);
+    const auto r = load_scenario(p);
+    ASSERT_FALSE(r.ok()) << c.field;
+    EXPECT_EQ(r.error().file, p);
+    EXPECT_EQ(r.error().field, c.field) << r.error().message();
+    EXPECT_NE(r.error().reason.find(c.reason), std::string::npos) << r.error().message();
+  }
+}
+
+TEST_F(BadScenario, BadReferencedVesselFileIsNamed) {
+  const std::string p = write(
+      "format = \"dp-plant scenario 1\"\n[files]\nvessel = \"/nonexistent/v.json\"\n"
+      "thrusters = \"t.json\"\nsensors = \"s.json\"\n[simulation]\nduration_s = 1\nseed = 1\n");
+  const auto r = load_scenario(p);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message().find("/nonexistent/v.json"), std::string::npos)
+      << r.error().message();
+}
+
+}  // namespace
+}  // namespace dp::plant
