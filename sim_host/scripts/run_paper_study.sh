@@ -24,7 +24,9 @@ observer and allocation linked in-process with the 6-DOF plant):
 and write to $out/: per-run timeseries.csv and summary.json, PNG figures, summary.md, and the
 paper's claims checked against the measured numbers.
 
-Not available yet: dp-sim and the scenario files (issue 8), which need the plant (issue 3), the
-control core (issue 4) and the observer and allocation (issue 5).
+Not available yet: dp-sim (the SIL runner that links the control core, observer and allocation
+with the plant, all of which exist), the paper's scenario files and the figures: issue 8.
+Today you can run the pieces: build/host/sim_host/plant/dp-plant (plant-only scenarios in
+sim_host/data/scenarios/), build/host/sim_host/tools/nmpc-eval and nmpc-tune.
 EOT
 echo "paper study: NOT RUN (its runner is not built yet; see above)"
