@@ -69,9 +69,10 @@ void store(Slot<T>& slot, const T& value, TimeNs t) noexcept {
   slot.fresh = true;
 }
 
-bool has_duplicates(const std::array<std::uint8_t, 8>& ids, std::size_t n) noexcept {
-  for (std::size_t i = 0U; i < n; ++i) {
-    for (std::size_t j = i + 1U; j < n; ++j) {
+template <std::size_t N>
+bool has_duplicates(const std::array<std::uint8_t, N>& ids) noexcept {
+  for (std::size_t i = 0U; i < N; ++i) {
+    for (std::size_t j = i + 1U; j < N; ++j) {
       if (ids[i] != kNoSource && ids[i] == ids[j]) {
         return true;
       }
@@ -89,17 +90,7 @@ Status FrameDecoder::init(const DecoderConfig& config) noexcept {
   }
   // A source address may serve one role only (a GNSS that also sends heading is configured
   // once as GNSS and once as gyro: those are different PGNs, so that is allowed).
-  std::array<std::uint8_t, 8> gnss{};
-  gnss.fill(kNoSource);
-  std::array<std::uint8_t, 8> gyro{};
-  gyro.fill(kNoSource);
-  for (std::size_t i = 0U; i < kMaxPositionRefs; ++i) {
-    gnss[i] = config.gnss_sources[i];
-  }
-  for (std::size_t i = 0U; i < kMaxHeadingSensors; ++i) {
-    gyro[i] = config.gyro_sources[i];
-  }
-  if (has_duplicates(gnss, kMaxPositionRefs) || has_duplicates(gyro, kMaxHeadingSensors)) {
+  if (has_duplicates(config.gnss_sources) || has_duplicates(config.gyro_sources)) {
     return Status::kInvalidArgument;
   }
   protocol::E2eReceiverConfig rc{};
