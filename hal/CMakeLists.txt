@@ -1,5 +1,5 @@
 # Hardware seam: CAN backends, clocks, real-time set-up. Built with the firmware rules.
-dp_firmware_library(dp_hal_time STATIC SOURCES time/monotonic_clock.cpp)
+dp_firmware_library(dp_hal_time STATIC SOURCES time/monotonic_clock.cpp time/scaled_clock.cpp)
 target_link_libraries(dp_hal_time PUBLIC dp_common)
 
 dp_firmware_library(dp_hal_can STATIC SOURCES can/socketcan_bus.cpp)

@@ -11,9 +11,12 @@ dp_add_gtest(hal_test
   LABELS unit)
 
 # Per-area unit tests (firmware/control, sim_host/plant, ...), each in its own folder.
-foreach(dir protocol app control plant estimation allocation estimation_plant)
+# Folders that need sim_host (the plant, host tools) are skipped when it is not built.
+set(_dp_sim_host_test_dirs plant estimation_plant plant_node sil peer app_plant)
+foreach(dir protocol app operator control plant estimation allocation estimation_plant
+            plant_node sil peer app_plant)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
-    if((dir STREQUAL "plant" OR dir STREQUAL "estimation_plant") AND NOT DP_BUILD_SIM_HOST)
+    if(dir IN_LIST _dp_sim_host_test_dirs AND NOT DP_BUILD_SIM_HOST)
       continue()
     endif()
     add_subdirectory(${dir})
