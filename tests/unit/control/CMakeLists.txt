@@ -14,3 +14,13 @@ if(TARGET nmpc-eval)
   target_compile_definitions(nmpc_eval_test PRIVATE NMPC_EVAL_PATH="$<TARGET_FILE:nmpc-eval>")
   add_dependencies(nmpc_eval_test nmpc-eval)
 endif()
+
+# The nmpc-tune host command, run as a subprocess; host builds only.
+if(TARGET nmpc-tune)
+  dp_add_gtest(nmpc_tune_test
+    SOURCES nmpc_tune_test.cpp
+    LABELS unit)
+  target_compile_definitions(nmpc_tune_test PRIVATE NMPC_TUNE_PATH="$<TARGET_FILE:nmpc-tune>"
+    DP_MSS_VESSEL="${PROJECT_SOURCE_DIR}/firmware/config/vessels/mss_supply_3dof.json")
+  add_dependencies(nmpc_tune_test nmpc-tune)
+endif()
