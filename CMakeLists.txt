@@ -20,6 +20,7 @@ else()
 endif()
 option(DP_BUILD_SIM_HOST "Build sim_host (plant, SIL tools)" ${_dp_sim_default})
 option(DP_BUILD_TESTS "Build the test suites" ON)
+option(DP_FUZZ "Build the fuzz targets with libFuzzer (clang; preset fuzz)" OFF)
 option(DP_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ${_dp_sim_default})
 
 include(DpBuildFlags)   # dp_warnings, dp_firmware_flags, dp_check_firmware_targets()

@@ -7,6 +7,7 @@ include(DpTesting)
 
 add_subdirectory(support)
 add_subdirectory(unit)
+add_subdirectory(fuzz)
 if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(hil)
   add_subdirectory(static)

@@ -7,6 +7,7 @@
 #   static       host           clang-tidy, cppcheck, clang-format on firmware/ and hal/
 #   hil          host           ctest -L hil: real vcan (host, or a qemu VM with Debian's kernel)
 #   asan         asan           build (ASan + UBSan, -O1), ctest -L unit
+#   fuzz         fuzz           clang 14 libFuzzer targets (decoder, E2E, codec), ctest -L fuzz
 #   aarch64      aarch64        cross build, ctest -L cross under qemu-aarch64
 #   armhf        armhf          cross build of the firmware and HAL libraries (compile check;
 #                               DP_ARMHF_TESTS=1 also builds and runs its unit tests under
@@ -79,6 +80,7 @@ phase_host()    { build host && tests host-unit; }
 phase_static()  { [[ -f build/host/build.ninja ]] || build host || return 1; tests host-static; }
 phase_hil()     { [[ -f build/host/build.ninja ]] || build host || return 1; tests host-hil; }
 phase_asan()    { build asan && tests asan-unit; }
+phase_fuzz()    { build fuzz && tests fuzz; }
 phase_aarch64() { build aarch64 && tests aarch64-cross; }
 phase_armhf() {
   if [[ ${DP_ARMHF_TESTS:-0} == 1 ]]; then
@@ -101,6 +103,7 @@ run_phase host phase_host
 run_phase static phase_static
 run_phase hil phase_hil
 run_phase asan phase_asan
+run_phase fuzz phase_fuzz
 run_phase aarch64 phase_aarch64
 run_phase armhf phase_armhf
 

@@ -11,6 +11,8 @@ packages=(
   nlohmann-json3-dev libtomlplusplus-dev coinor-libipopt-dev
   # static checks
   clang-tidy clang-format cppcheck
+  # fuzz preset: clang 14 with libFuzzer and the sanitizer runtimes
+  clang-14 libclang-rt-14-dev
   # cross builds (aarch64, armhf) and their unit tests under qemu-user
   g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user
   # HIL harness: qemu VM with Debian's stock kernel, busybox initramfs, can-utils, tc (netem)
