@@ -1,5 +1,6 @@
 #include "firmware/estimation/estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace dp::estimation {
@@ -11,7 +12,8 @@ Status Estimator::init(const EstimatorConfig& cfg) noexcept {
       !ok(fresh.wind_.init(cfg.wind)) ||
       !ok(fresh.positions_.init(cfg.position_count, cfg.position)) ||
       !ok(fresh.headings_.init(cfg.heading_count, cfg.heading)) ||
-      cfg.memory.period_s != cfg.observer.period_s) {
+      cfg.memory.period_s != cfg.observer.period_s ||
+      !(cfg.position_hold_s >= 0.0 && cfg.position_hold_s <= 60.0)) {
     return Status::kInvalidArgument;
   }
   for (std::size_t k = 0; k < cfg.position_count; ++k) {
@@ -97,8 +99,10 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
   // Positions (CO, NED).
   std::array<ReferenceSample, kMaxReferences> ps{};
   std::size_t first_fresh_p = kMaxReferences;
+  bool any_fresh_p = false;
   for (std::size_t k = 0; k < cfg_.position_count; ++k) {
     const PositionFix& f = in.position[k];
+    any_fresh_p = any_fresh_p || f.fresh;
     ps[k].fresh = f.fresh;
     ps[k].stamp_ns = f.stamp_ns;
     ps[k].raw = Vector2{f.lat_rad, f.lon_rad};
@@ -162,8 +166,37 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
   if (cfg_.use_memory_in_observer) {
     tau_ff -= mu_hat_;
   }
-  const Vector3 y{p_fused.x(), p_fused.y(), psi_meas};
-  const std::array<bool, 3> measured{position_ok, position_ok, heading_measured};
+  // Position injection: the fix, or between fixes the last fix held (zero-order hold) until the
+  // next one is due.
+  Vector2 p_meas = p_fused;
+  bool p_injected = position_ok;
+  bool p_held = false;
+  if (position_ok) {
+    // Fix interval: from the previous fix, clamped to [h, hold limit].
+    const double interval_s =
+        have_fix_ ? static_cast<double>(in.now_ns - last_fix_ns_) / static_cast<double>(kNsPerS)
+                  : h;
+    fix_interval_s_ = std::clamp(interval_s, h, std::max(h, cfg_.position_hold_s));
+    last_fix_ = p_fused;
+    last_fix_ns_ = in.now_ns;
+    have_fix_ = true;
+    hold_valid_ = true;
+  } else if (any_fresh_p) {
+    hold_valid_ = false;  // fresh fixes were all rejected: the last accepted one is stale
+  } else if (hold_valid_) {
+    // Held for one fix interval only, so a missing fix is not replaced by an old one.
+    const double age_s =
+        static_cast<double>(in.now_ns - last_fix_ns_) / static_cast<double>(kNsPerS);
+    if (age_s < fix_interval_s_ - 0.5 * h) {
+      p_meas = last_fix_;
+      p_injected = true;
+      p_held = true;
+    } else {
+      hold_valid_ = false;
+    }
+  }
+  const Vector3 y{p_meas.x(), p_meas.y(), psi_meas};
+  const std::array<bool, 3> measured{p_injected, p_injected, heading_measured};
   observer_.step(y, measured, psi_meas, thrust, tau_ff);
   const ObserverState& s = observer_.state();
   mu_hat_ = memory_.step(s.nu);
@@ -178,6 +211,7 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
   out.tau_env = tau_wind + out.bias_body;
   out.valid = true;
   out.position_measured = position_ok;
+  out.position_held = p_held;
   out.dead_reckoning = dead_reckoning_;
   out.heading_dead_reckoning = heading_dr_;
   for (std::size_t k = 0; k < kMaxReferences; ++k) {

@@ -5,6 +5,10 @@
 //   PassiveObserver (wave filter, bias, velocity) on the fused measurement and the known thrust
 //   feed-forward: mu_hat (FluidMemory on nu_hat), wind force (WindModel on the apparent wind),
 //     tau_env_hat = tau_wind + R^T b_hat  -> eq. (49): tau = u + mu_hat - tau_env_hat
+// Slow position references (e.g. 1 Hz GNSS at a 10 Hz control rate): the last accepted fix is
+// held (zero-order hold) and injected in the periods until the next fix is due (one fix interval,
+// measured between fixes, at most position_hold_s; never in a period whose fresh fixes were all
+// rejected, nor in place of a missing fix).
 // Dead reckoning: with every position reference lost the observer runs on its model, the thrust
 // and the frozen bias (alarm flag + counter); with every heading lost the heading is integrated
 // from the rate of turn (alarm flag + counter).
@@ -63,6 +67,7 @@ struct EstimatorOutput {
   Vector3 tau_env{Vector3::Zero()};    ///< tau_wind + bias_body (eq. 49's tau_env)
   bool valid{false};                   ///< initialised from a first position and heading
   bool position_measured{false};       ///< a fused position entered the observer this period
+  bool position_held{false};           ///< no fix this period: the last fix was injected (hold)
   bool dead_reckoning{false};          ///< every position reference lost (alarm)
   bool heading_dead_reckoning{false};  ///< every heading lost (alarm)
   std::array<bool, kMaxReferences> position_alarm{};
@@ -81,6 +86,9 @@ struct EstimatorConfig {
   std::array<Vector3, kMaxReferences> lever_arm_m{};
   std::size_t heading_count{0};
   std::array<ReferenceConfig, kMaxReferences> heading{};
+  /// Longest zero-order hold of a position fix between fixes, s (>= 0; 0 = inject only at
+  /// fixes).
+  double position_hold_s{2.0};
 };
 
 struct EstimatorCounters {
@@ -112,6 +120,11 @@ class Estimator {
   PositionReferences positions_{};
   HeadingReferences headings_{};
   Vector3 mu_hat_{Vector3::Zero()};
+  Vector2 last_fix_{Vector2::Zero()};  ///< last accepted fused fix (CO, NED m)
+  TimeNs last_fix_ns_{0};
+  double fix_interval_s_{0.1};  ///< interval between the last two fixes (clamped), s
+  bool have_fix_{false};
+  bool hold_valid_{false};  ///< last_fix_ may still be injected
   double dr_heading_rad_{0.0};
   bool have_position_{false};
   bool have_heading_{false};

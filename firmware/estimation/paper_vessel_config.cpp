@@ -2,12 +2,16 @@
 
 #include <array>
 
+#include "firmware/config/estimation_feedforward_vessel.hpp"
+#include "firmware/config/estimation_observer_model.hpp"
 #include "firmware/config/estimation_paper_vessel.hpp"
 
 namespace dp::estimation {
 namespace {
 
 namespace es = dp::config::estimation_paper_vessel;
+namespace om = dp::config::estimation_observer_model;      // Table 2 model file
+namespace fv = dp::config::estimation_feedforward_vessel;  // the plant's vessel file
 
 Matrix3 matrix3(const std::array<double, 9>& v) noexcept {
   Matrix3 m;
@@ -39,7 +43,7 @@ MemoryPair pair(std::size_t out_dof, std::size_t in_dof, double order,
 
 ReferenceConfig reference(double sigma, double timeout_s, double range, double frozen,
                           double jump_gate, double vote_gate, double gain,
-                          double reacquire) noexcept {
+                          double reacquire_s) noexcept {
   ReferenceConfig r;
   r.sigma = sigma;
   r.timeout_s = timeout_s;
@@ -48,20 +52,22 @@ ReferenceConfig reference(double sigma, double timeout_s, double range, double f
   r.jump_gate = jump_gate;
   r.vote_gate = vote_gate;
   r.variance_gain = gain;
-  r.reacquire_samples = static_cast<std::uint32_t>(reacquire);
+  r.reacquire_s = reacquire_s;
   return r;
 }
 
 }  // namespace
 
 Status paper_vessel_config(EstimatorConfig& out) noexcept {
-  static_assert(es::mass_M_value_rows == 3 && es::mass_M_value_cols == 3, "M must be 3x3");
+  static_assert(om::M_rows == 3 && om::M_cols == 3, "M must be 3x3");
+  static_assert(om::D_rows == 3 && om::D_cols == 3, "D must be 3x3");
+  static_assert(fv::memory_pair_count == kMemoryPairs, "expected the 5 horizontal memory pairs");
   static_assert(es::position_lever_arm_m_value_rows <= kMaxReferences, "too many antennas");
   constexpr double kDeg = kPi / 180.0;
   EstimatorConfig c;
   ObserverConfig& o = c.observer;
-  o.mass = matrix3(es::mass_M_value);
-  o.damping = matrix3(es::damping_D_value);
+  o.mass = matrix3(om::M);
+  o.damping = matrix3(om::D);
   o.period_s = es::period_s_value;
   o.wave_frequency_rad_s = Vector3::Constant(es::wave_peak_frequency_rad_s_value);
   o.wave_damping = Vector3::Constant(es::wave_damping_lambda_value);
@@ -74,26 +80,26 @@ Status paper_vessel_config(EstimatorConfig& out) noexcept {
 
   c.memory.period_s = es::period_s_value;
   c.memory.pair_count = kMemoryPairs;
-  c.memory.pairs[0] = pair(0, 0, es::memory_11_order, es::memory_11_Ar, es::memory_11_Br,
-                           es::memory_11_Cr, es::memory_11_Dr);
-  c.memory.pairs[1] = pair(1, 1, es::memory_22_order, es::memory_22_Ar, es::memory_22_Br,
-                           es::memory_22_Cr, es::memory_22_Dr);
-  c.memory.pairs[2] = pair(1, 2, es::memory_26_order, es::memory_26_Ar, es::memory_26_Br,
-                           es::memory_26_Cr, es::memory_26_Dr);
-  c.memory.pairs[3] = pair(2, 1, es::memory_62_order, es::memory_62_Ar, es::memory_62_Br,
-                           es::memory_62_Cr, es::memory_62_Dr);
-  c.memory.pairs[4] = pair(2, 2, es::memory_66_order, es::memory_66_Ar, es::memory_66_Br,
-                           es::memory_66_Cr, es::memory_66_Dr);
+  c.memory.pairs[0] = pair(0, 0, fv::memory_11_order, fv::memory_11_Ar, fv::memory_11_Br,
+                           fv::memory_11_Cr, fv::memory_11_Dr);
+  c.memory.pairs[1] = pair(1, 1, fv::memory_22_order, fv::memory_22_Ar, fv::memory_22_Br,
+                           fv::memory_22_Cr, fv::memory_22_Dr);
+  c.memory.pairs[2] = pair(1, 2, fv::memory_26_order, fv::memory_26_Ar, fv::memory_26_Br,
+                           fv::memory_26_Cr, fv::memory_26_Dr);
+  c.memory.pairs[3] = pair(2, 1, fv::memory_62_order, fv::memory_62_Ar, fv::memory_62_Br,
+                           fv::memory_62_Cr, fv::memory_62_Dr);
+  c.memory.pairs[4] = pair(2, 2, fv::memory_66_order, fv::memory_66_Ar, fv::memory_66_Br,
+                           fv::memory_66_Cr, fv::memory_66_Dr);
 
-  c.wind.frontal_area_m2 = es::wind_frontal_area_m2_value;
-  c.wind.lateral_area_m2 = es::wind_lateral_area_m2_value;
-  c.wind.lateral_centroid_x_m = es::wind_lateral_centroid_x_m_value;
-  c.wind.length_overall_m = es::wind_length_overall_m_value;
-  c.wind.air_density_kg_m3 = es::wind_air_density_kg_m3_value;
-  c.wind.cd_t = es::wind_blendermann_CD_t_value;
-  c.wind.cd_l_af_bow = es::wind_blendermann_CD_l_AF_bow_value;
-  c.wind.cd_l_af_stern = es::wind_blendermann_CD_l_AF_stern_value;
-  c.wind.delta = es::wind_blendermann_delta_value;
+  c.wind.frontal_area_m2 = fv::wind_frontal_area_m2;
+  c.wind.lateral_area_m2 = fv::wind_lateral_area_m2;
+  c.wind.lateral_centroid_x_m = fv::wind_lateral_centroid_x_m;
+  c.wind.length_overall_m = fv::wind_length_overall_m;
+  c.wind.air_density_kg_m3 = fv::wind_air_density_kg_m3;
+  c.wind.cd_t = fv::wind_blendermann_CD_t;
+  c.wind.cd_l_af_bow = fv::wind_blendermann_CD_l_AF_bow;
+  c.wind.cd_l_af_stern = fv::wind_blendermann_CD_l_AF_stern;
+  c.wind.delta = fv::wind_blendermann_delta;
 
   c.origin_lat_rad = es::origin_lat_deg_value * kDeg;
   c.origin_lon_rad = es::origin_lon_deg_value * kDeg;
@@ -106,8 +112,8 @@ Status paper_vessel_config(EstimatorConfig& out) noexcept {
   for (std::size_t k = 0; k < kMaxReferences; ++k) {
     c.position[k] = reference(es::position_sigma_m_value[k], es::position_timeout_s_value,
                               es::position_range_m_value, es::position_frozen_samples_value,
-                              es::position_jump_gate_m_value, es::position_vote_gate_m_value,
-                              es::position_variance_gain_value, es::reacquire_samples_value);
+                              es::position_jump_gate_m_value, es::position_vote_gate_m_value[k],
+                              es::position_variance_gain_value, es::reacquire_s_value);
     c.lever_arm_m[k] =
         Vector3{es::position_lever_arm_m_value[3 * k], es::position_lever_arm_m_value[3 * k + 1],
                 es::position_lever_arm_m_value[3 * k + 2]};
@@ -115,8 +121,9 @@ Status paper_vessel_config(EstimatorConfig& out) noexcept {
     c.heading[k] = reference(es::heading_sigma_rad_value[k], es::heading_timeout_s_value, 2.0 * kPi,
                              es::heading_frozen_samples_value, es::heading_jump_gate_rad_value,
                              es::heading_vote_gate_rad_value, es::position_variance_gain_value,
-                             es::reacquire_samples_value);
+                             es::reacquire_s_value);
   }
+  c.position_hold_s = es::position_hold_s_value;
   out = c;
   return Status::kOk;
 }

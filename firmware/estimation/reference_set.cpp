@@ -9,10 +9,11 @@ namespace {
 bool valid_config(const ReferenceConfig& c) noexcept {
   const bool finite = std::isfinite(c.sigma) && std::isfinite(c.timeout_s) &&
                       std::isfinite(c.range) && std::isfinite(c.jump_gate) &&
-                      std::isfinite(c.vote_gate) && std::isfinite(c.variance_gain);
+                      std::isfinite(c.vote_gate) && std::isfinite(c.variance_gain) &&
+                      std::isfinite(c.reacquire_s);
   return finite && c.sigma > 0.0 && c.timeout_s > 0.0 && c.range > 0.0 && c.frozen_samples >= 2 &&
          c.jump_gate > 0.0 && c.vote_gate > 0.0 && c.variance_gain > 0.0 &&
-         c.variance_gain <= 1.0 && c.reacquire_samples >= 1;
+         c.variance_gain <= 1.0 && c.reacquire_s > 0.0;
 }
 
 double median3(double a, double b, double c) noexcept {
@@ -52,7 +53,8 @@ Status ReferenceSet<Angular>::init(
     variance_[k] = 0.0;
     weight_[k] = 0.0;
   }
-  jump_only_periods_ = 0;
+  jump_only_ = false;
+  jump_only_since_ns_ = 0;
   return Status::kOk;
 }
 
@@ -113,21 +115,33 @@ bool ReferenceSet<Angular>::update(TimeNs now_ns,
     ++n_candidates;
   }
 
-  // Re-acquisition after every reference failed the prediction test for long enough.
-  if (n_candidates == 0 && n_jump > 0) {
-    ++jump_only_periods_;
-    if (jump_only_periods_ >= cfg_[0].reacquire_samples) {
+  // Re-acquisition after every reference failed the prediction test for long enough. The timer
+  // runs while nothing is accepted and some reference stands rejected by the jump test (its state
+  // persists over periods without fresh samples); anything accepted resets it.
+  bool any_jump = false;
+  for (std::size_t k = 0; k < count_; ++k) {
+    any_jump = any_jump || state_[k] == ReferenceState::kJump;
+  }
+  if (n_candidates == 0 && any_jump) {
+    if (!jump_only_) {
+      jump_only_ = true;
+      jump_only_since_ns_ = now_ns;
+    }
+    const double waited_s =
+        static_cast<double>(now_ns - jump_only_since_ns_) / static_cast<double>(kNsPerS);
+    if (n_jump > 0 && waited_s >= cfg_[0].reacquire_s) {
       for (std::size_t k = 0; k < count_; ++k) {
-        if (state_[k] == ReferenceState::kJump) {
+        if (state_[k] == ReferenceState::kJump && in[k].fresh) {
           candidate[k] = true;
           state_[k] = ReferenceState::kAccepted;
           ++n_candidates;
         }
       }
       counters_.reacquired.increment();
+      jump_only_ = false;
     }
   } else {
-    jump_only_periods_ = 0;
+    jump_only_ = false;
   }
 
   // Median voting with three candidates.

@@ -12,8 +12,11 @@
 //                  candidates) or from the prediction (fewer), so a drifting or noisy reference
 //                  loses weight before it is voted out.
 // Every rejection increments a counter and sets the reference's alarm flag. Re-acquisition:
-// when no reference passes and the ones failing only the jump test agree with each other for
-// reacquire_samples periods (e.g. after dead reckoning), they are accepted again (counted).
+// when no reference has been accepted for reacquire_s while at least one keeps failing only the
+// jump test (e.g. after dead reckoning, when the prediction has drifted), the next fresh samples
+// that fail only the jump test are accepted again (voted among themselves when three; counted).
+// The time runs across periods without fresh samples, so a 1 Hz reference re-acquires as fast
+// as a 10 Hz one.
 // Heading (Angular = true) uses component 0 only, with differences wrapped to [-pi, pi).
 #pragma once
 
@@ -31,14 +34,14 @@ namespace dp::estimation {
 inline constexpr std::size_t kMaxReferences = 3;
 
 struct ReferenceConfig {
-  double sigma{0.5};                    ///< nominal 1-sigma (m or rad), > 0
-  double timeout_s{2.0};                ///< > 0
-  double range{5000.0};                 ///< > 0
-  std::uint32_t frozen_samples{10};     ///< >= 2
-  double jump_gate{3.0};                ///< > 0
-  double vote_gate{1.5};                ///< > 0
-  double variance_gain{0.02};           ///< in (0, 1]
-  std::uint32_t reacquire_samples{20};  ///< >= 1
+  double sigma{0.5};                 ///< nominal 1-sigma (m or rad), > 0
+  double timeout_s{2.0};             ///< > 0
+  double range{5000.0};              ///< > 0
+  std::uint32_t frozen_samples{10};  ///< >= 2
+  double jump_gate{3.0};             ///< > 0
+  double vote_gate{1.5};             ///< > 0
+  double variance_gain{0.02};        ///< in (0, 1]
+  double reacquire_s{2.0};           ///< > 0
 };
 
 struct ReferenceSample {
@@ -106,7 +109,8 @@ class ReferenceSet {
   std::array<std::uint32_t, kMaxReferences> same_count_{};
   std::array<double, kMaxReferences> variance_{};
   std::array<double, kMaxReferences> weight_{};
-  std::uint32_t jump_only_periods_{0};
+  TimeNs jump_only_since_ns_{0};  ///< start of the period with no acceptance, jump rejects only
+  bool jump_only_{false};
   ReferenceCounters counters_{};
   std::size_t count_{0};
 };

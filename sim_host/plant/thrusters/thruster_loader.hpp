@@ -1,5 +1,14 @@
-// Loads a thruster layout file ("format": "dp-plant thrusters 1"); refuses missing fields,
-// wrong types, non-positive limits or time constants, duplicate ids.
+// Loads the thruster layout file shared with the firmware allocator
+// (firmware/config/thrusters_paper_vessel.json, "format": "dp thruster layout 1"): the one source
+// of the layout, so plant thruster k == allocator thruster k == bus thruster k. Every numeric
+// field is {"value": ..., "source": "..."}; refuses missing fields, wrong types, missing sources,
+// non-positive limits, rates or time constants, a thrust range that does not contain 0, a
+// reversing azimuth, directions the plant cannot model (tunnel != +y, main propeller != +x) and
+// duplicate ids. Mapping to ThrusterSpec: position_m = (x_m, y_m, z_m),
+// max_forward_thrust_N = max_thrust_N, max_reverse_thrust_N = -min_thrust_N,
+// thrust_rate_limit_N_s = rate_N_per_s, azimuth_slew_rate_rad_s = slew_rad_per_s,
+// initial_azimuth_rad = direction_rad (azimuths). The forbidden sector and rated power are
+// allocation data and not used by the plant.
 #pragma once
 
 #include <string>

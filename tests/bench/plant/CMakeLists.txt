@@ -4,5 +4,6 @@ dp_add_benchmark(plant_benchmark
   LIBS dp_plant)
 if(TARGET plant_benchmark)
   target_compile_definitions(plant_benchmark PRIVATE
-    DP_PLANT_DATA_DIR="${PROJECT_SOURCE_DIR}/sim_host/data")
+    DP_PLANT_DATA_DIR="${PROJECT_SOURCE_DIR}/sim_host/data"
+    DP_THRUSTER_LAYOUT_FILE="${PROJECT_SOURCE_DIR}/firmware/config/thrusters_paper_vessel.json")
 endif()

@@ -1,6 +1,7 @@
 // Full-plant speed: 6 DOF, all 14 fluid-memory pairs, 100 wave components with first-order and
-// mean-drift loads, NORSOK gusts, current, the 6-thruster layout and the full sensor suite, at
-// the default RK4 step. Reports simulated seconds per wall-clock second (goal >= 1000).
+// mean-drift loads, NORSOK gusts, current, the 7-thruster layout
+// (firmware/config/thrusters_paper_vessel.json) and the full sensor suite, at the default RK4 step.
+// Reports simulated seconds per wall-clock second (goal >= 1000).
 #include <benchmark/benchmark.h>
 
 #include <stdexcept>
@@ -17,7 +18,7 @@ dp::plant::PlantConfig full_config() {
   using namespace dp::plant;
   const std::string d = DP_PLANT_DATA_DIR;
   auto v = load_vessel(d + "/vessels/paper_ship_76m_6dof.json");
-  auto t = load_thrusters(d + "/thrusters/paper_ship_thrusters.json");
+  auto t = load_thrusters(DP_THRUSTER_LAYOUT_FILE);  // firmware/config: the one layout
   auto s = load_sensor_config(d + "/sensors/paper_ship_sensors.json");
   if (!v.ok() || !t.ok() || !s.ok()) throw std::runtime_error("default data files do not load");
   PlantConfig c;

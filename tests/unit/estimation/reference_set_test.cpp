@@ -76,4 +76,32 @@ TEST(ReferenceSet, RangeAndInitChecks) {
   EXPECT_EQ(refs.counters().range_rejects.value(), 2U);
 }
 
+// Re-acquisition is time-based: a 1 Hz reference (fresh every 10th period) that fails only the
+// jump test (the prediction drifted, e.g. after dead reckoning) is accepted again once nothing has
+// been accepted for reacquire_s, and the periods without fresh samples do not restart the wait.
+TEST(ReferenceSet, ReacquiresSlowReferenceAfterReacquireTime) {
+  PositionReferences refs;
+  std::array<ReferenceConfig, kMaxReferences> cfg{};
+  cfg[0].reacquire_s = 2.0;
+  cfg[0].timeout_s = 5.0;
+  ASSERT_EQ(refs.init(1, cfg), Status::kOk);
+  Vector2 fused;
+  double var = 0.0;
+  const TimeNs period = 100'000'000;  // 0.1 s
+  int first_accepted = -1;
+  for (int k = 0; k <= 30; ++k) {
+    const TimeNs t = k * period;
+    std::array<ReferenceSample, kMaxReferences> s{};
+    s[0].fresh = (k % 10) == 0;
+    s[0].stamp_ns = t;
+    s[0].value = Vector2{10.0, 0.0};  // 10 m from the prediction: fails the 3 m jump gate
+    s[0].raw = Vector2{static_cast<double>(k), 0.0};
+    if (refs.update(t, s, Vector2::Zero(), fused, var) && first_accepted < 0) {
+      first_accepted = k;
+    }
+  }
+  EXPECT_EQ(first_accepted, 20);  // the fix at 2 s: jump-only since the fix at 0 s
+  EXPECT_EQ(refs.counters().reacquired.value(), 1U);
+}
+
 }  // namespace

@@ -194,4 +194,46 @@ TEST(SensorFaults, AllReferencesLostSixtySecondsDeadReckons) {
   RecordProperty("dead_reckoning_max_error_m", std::to_string(err_dr));
 }
 
+// 1 Hz position references at the 10 Hz control rate: the last fix is held in the nine periods
+// between fixes (position_held), none is held in place of a missing fix, and the estimate stays
+// as good as with 10 Hz references (LF position error below 1 m after 300 s).
+TEST(SlowReferences, OneHertzFixesAreHeldBetweenFixes) {
+  const auto cfg = paper_config();
+  Estimator est;
+  ASSERT_EQ(est.init(cfg), Status::kOk);
+  TruthSim sim(cfg, 3);
+  sim.b_env_ned = Vector3{6.0e4, -9.0e4, 1.5e6};
+  Vector3 tau = Vector3::Zero();
+  EstimatorOutput out;
+  int step = 0;
+  int held = 0;
+  int fixes = 0;
+  int held_after_gap = 0;
+  double max_err = 0.0;
+  while (sim.t_s < 700.0) {
+    EstimatorInput in = sim.measure(tau);
+    const bool gap = sim.t_s > 600.0 && sim.t_s < 603.05;  // fixes at 601, 602, 603 s missing
+    for (auto& p : in.position) {
+      p.fresh = p.fresh && (step % 10) == 0 && !gap;
+    }
+    ASSERT_EQ(est.step(in, out), Status::kOk);
+    held += out.position_held ? 1 : 0;
+    fixes += out.position_measured ? 1 : 0;
+    if (sim.t_s > 601.05 && sim.t_s < 603.0 && out.position_held) {
+      ++held_after_gap;
+    }
+    if (sim.t_s > 300.0) {
+      max_err = std::max(max_err, (out.eta.head<2>() - sim.eta.head<2>()).norm());
+    }
+    tau = pd_control(cfg.observer.mass, out.eta, out.nu, out.bias_ned);
+    sim.advance(tau);
+    ++step;
+  }
+  std::printf("1 Hz fixes: %d fixes, %d held periods, LF error after 300 s %.3f m\n", fixes, held,
+              max_err);
+  EXPECT_NEAR(held, 9 * fixes, 30);
+  EXPECT_EQ(held_after_gap, 0);
+  EXPECT_LT(max_err, 1.0);
+}
+
 }  // namespace

@@ -1,5 +1,6 @@
-// Shared helpers for the plant unit tests: the default data files (from sim_host/data, never
-// /work/shared) and a plant configuration with no environment, thrusters or sensors.
+// Shared helpers for the plant unit tests: the default data files (from sim_host/data, the
+// thruster layout from firmware/config; never /work/shared) and a plant configuration with no
+// environment, thrusters or sensors.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -18,6 +19,8 @@ inline std::string data_path(const std::string& relative) {
 inline const std::string kVesselFile = "vessels/paper_ship_76m_6dof.json";
 inline const std::string kShipxFile = "vessels/mss_supply_shipx.json";
 inline const std::string kTable2File = DP_PLANT_TABLE2_FILE;
+// The thruster layout lives with the firmware (single source for plant and allocator).
+inline const std::string kThrusterFile = DP_THRUSTER_LAYOUT_FILE;
 
 // Loaded once per test binary (the file is 0.5 MB; the ASan build parses slowly).
 inline const VesselModel& default_vessel() {

@@ -18,7 +18,7 @@ TEST(Scenario, ShippedScenariosLoadWithTheirConventions) {
   EXPECT_NEAR(s.plant.environment.sea.from_direction_rad, 100.0 * kDegToRad, 1e-12);
   EXPECT_NEAR(s.plant.environment.current.to_direction_rad, 120.0 * kDegToRad, 1e-12);
   ASSERT_EQ(s.schedule.size(), 2u);
-  EXPECT_EQ(schedule_entry_at(s, 299.0).demands[3].thrust_N, 1e5);
+  EXPECT_EQ(schedule_entry_at(s, 299.0).demands[5].thrust_N, 1e5);  // main_port
   EXPECT_EQ(schedule_entry_at(s, 300.0).demands[0].thrust_N, -8e4);
   const auto r2 = load_scenario(test::data_path("scenarios/paper_condition2_calm.toml"));
   ASSERT_TRUE(r2.ok()) << r2.error().message();
@@ -50,9 +50,8 @@ class BadScenario : public ::testing::Test {
   std::string header() const {
     const std::string d = test::data_path("");
     return "format = \"dp-plant scenario 1\"\n[files]\nvessel = \"" + d +
-           "vessels/paper_ship_76m_6dof.json\"\nthrusters = \"" + d +
-           "thrusters/paper_ship_thrusters.json\"\nsensors = \"" + d +
-           "sensors/paper_ship_sensors.json\"\n";
+           "vessels/paper_ship_76m_6dof.json\"\nthrusters = \"" + test::kThrusterFile +
+           "\"\nsensors = \"" + d + "sensors/paper_ship_sensors.json\"\n";
   }
   std::string path_;
   int counter_ = 0;

@@ -98,7 +98,7 @@ TEST(Thruster, FaultsTripStuckAndFeedbackLoss) {
 // min |B u - tau|^2 over the thrusters' box (tunnels, propellers) and disc (azimuth) limits,
 // a convex problem, so a zero residual proves feasibility.
 TEST(ThrusterLayout, DefaultLayoutCoversTable3Corners) {
-  const auto r = load_thrusters(test::data_path("thrusters/paper_ship_thrusters.json"));
+  const auto r = load_thrusters(test::kThrusterFile);
   ASSERT_TRUE(r.ok()) << r.error().message();
   struct Var {
     Eigen::Vector3d col;  // effect on [X Y N] per N

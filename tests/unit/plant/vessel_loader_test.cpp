@@ -2,6 +2,10 @@
 // low frequency; bad files are refused with file, field and reason.
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <string>
+#include <vector>
+
 #include "plant/io/json_fields.hpp"
 #include "plant/sensors/sensor_config.hpp"
 #include "plant/thrusters/thruster_loader.hpp"
@@ -124,32 +128,68 @@ TEST(VesselLoader, WrongFormatIsRefused) {
   expect_refused(d, "format", "expected \"dp-plant vessel 1\"");
 }
 
+// The one layout file (firmware/config/thrusters_paper_vessel.json, shared with the allocator):
+// 7 thrusters in allocator order, mapped field by field; bad entries are refused with the field.
 TEST(ThrusterLoader, DefaultLayoutLoadsAndBadEntriesAreRefused) {
-  const auto ok = load_thrusters(data_path("thrusters/paper_ship_thrusters.json"));
+  const auto ok = load_thrusters(test::kThrusterFile);
   ASSERT_TRUE(ok.ok()) << ok.error().message();
-  EXPECT_EQ(ok.value().size(), 6u);
-  io::Json d = io::parse_json_file(data_path("thrusters/paper_ship_thrusters.json"));
-  io::Json bad = d;
-  bad["thrusters"][2]["time_constant_s"] = 0.0;
-  auto r = parse_thrusters(bad, "t.json");
-  ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().field, "thrusters[2].time_constant_s");
-  bad = d;
-  bad["thrusters"][0]["type"] = "paddle";
-  r = parse_thrusters(bad, "t.json");
-  ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().field, "thrusters[0].type");
-  bad = d;
-  bad["thrusters"][1]["id"] = "bow_tunnel_1";
-  r = parse_thrusters(bad, "t.json");
-  ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().reason.find("duplicate"), std::string::npos);
-  bad = d;
-  bad["thrusters"][5].erase("azimuth_slew_rate_deg_s");
-  r = parse_thrusters(bad, "t.json");
-  ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().field, "thrusters[5].azimuth_slew_rate_deg_s");
-  EXPECT_EQ(r.error().reason, "missing field");
+  const auto& specs = ok.value();
+  ASSERT_EQ(specs.size(), 7u);
+  const char* ids[] = {"bow_tunnel_1", "bow_tunnel_2", "stern_tunnel_1", "stern_tunnel_2",
+                       "bow_azimuth",  "main_port",    "main_starboard"};
+  for (std::size_t k = 0; k < specs.size(); ++k) EXPECT_EQ(specs[k].id, ids[k]) << k;
+  EXPECT_EQ(specs[0].type, ThrusterType::kTunnel);
+  EXPECT_EQ(specs[0].position_m, Vector3(31.0, 0.0, 4.5));
+  EXPECT_EQ(specs[0].max_forward_thrust_N, 2.0e5);
+  EXPECT_EQ(specs[0].max_reverse_thrust_N, 2.0e5);
+  EXPECT_EQ(specs[0].time_constant_s, 2.0);
+  EXPECT_EQ(specs[0].thrust_rate_limit_N_s, 4.0e4);
+  EXPECT_EQ(specs[4].type, ThrusterType::kAzimuth);
+  EXPECT_EQ(specs[4].max_reverse_thrust_N, 0.0);
+  EXPECT_NEAR(specs[4].azimuth_slew_rate_rad_s, 12.0 * kDegToRad, 1e-15);
+  EXPECT_EQ(specs[4].initial_azimuth_rad, 0.0);
+  EXPECT_EQ(specs[5].type, ThrusterType::kMainPropeller);
+  EXPECT_EQ(specs[5].position_m, Vector3(-34.0, -5.0, 4.5));
+  EXPECT_EQ(specs[5].max_forward_thrust_N, 5.5e5);
+  EXPECT_EQ(specs[5].max_reverse_thrust_N, 4.5e5);
+
+  const io::Json d = io::parse_json_file(test::kThrusterFile);
+  struct Case {
+    std::function<void(io::Json&)> edit;
+    std::string field, reason;
+  };
+  const std::vector<Case> cases = {
+      {[](io::Json& b) { b["format"] = "dp-plant thrusters 1"; }, "format", "expected"},
+      {[](io::Json& b) { b["thrusters"][2]["time_constant_s"]["value"] = 0.0; },
+       "thrusters[2].time_constant_s", "must be positive"},
+      {[](io::Json& b) { b["thrusters"][0]["type"] = "paddle"; }, "thrusters[0].type",
+       "unknown type"},
+      {[](io::Json& b) { b["thrusters"][1]["id"] = "bow_tunnel_1"; }, "thrusters[1].id",
+       "duplicate"},
+      {[](io::Json& b) { b["thrusters"][4].erase("slew_rad_per_s"); },
+       "thrusters[4].slew_rad_per_s", "missing field"},
+      {[](io::Json& b) { b["thrusters"][3]["z_m"]["source"] = ""; }, "thrusters[3].z_m.source",
+       "empty source"},
+      {[](io::Json& b) { b["thrusters"][0]["direction_rad"]["value"] = 0.0; },
+       "thrusters[0].direction_rad", "along +y"},
+      {[](io::Json& b) { b["thrusters"][5]["direction_rad"]["value"] = 0.1; },
+       "thrusters[5].direction_rad", "along +x"},
+      {[](io::Json& b) { b["thrusters"][4]["min_thrust_N"]["value"] = -1.0; },
+       "thrusters[4].min_thrust_N", "azimuth"},
+      {[](io::Json& b) { b["thrusters"][6]["min_thrust_N"]["value"] = 1.0; },
+       "thrusters[6].min_thrust_N", "contain 0"},
+      {[](io::Json& b) { b["thrusters"][6]["rate_N_per_s"]["value"] = "fast"; },
+       "thrusters[6].rate_N_per_s.value", "expected a number"},
+  };
+  for (const auto& c : cases) {
+    io::Json bad = d;
+    c.edit(bad);
+    const auto r = parse_thrusters(bad, "t.json");
+    ASSERT_FALSE(r.ok()) << c.field;
+    EXPECT_EQ(r.error().file, "t.json");
+    EXPECT_EQ(r.error().field, c.field) << r.error().message();
+    EXPECT_NE(r.error().reason.find(c.reason), std::string::npos) << r.error().message();
+  }
 }
 
 TEST(SensorLoader, DefaultSuiteLoadsAndBadEntriesAreRefused) {
