@@ -33,7 +33,10 @@ bool read(const MessageSpec& m, const char* name, const Payload& p, DecoderCount
     c.field_error.increment();
     return false;
   }
-  if (!std::isfinite(d.value) || d.value < s->minimum || d.value > s->maximum) {
+  // Half a raw step of tolerance: the extreme raw values decode to the DBC limits only up to
+  // rounding (32767 * 0.1 = 3276.7000000000003 > 3276.7).
+  const double tol = 0.5 * std::fabs(s->factor);
+  if (!std::isfinite(d.value) || d.value < s->minimum - tol || d.value > s->maximum + tol) {
     c.out_of_range.increment();
     return false;
   }

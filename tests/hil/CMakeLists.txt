@@ -25,3 +25,4 @@ dp_add_hil_test(socketcan COMMAND $<TARGET_FILE:socketcan_hil_test>)
 add_test(NAME hil.harness_selftest COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/selftest.sh"
   WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
 set_tests_properties(hil.harness_selftest PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 600)
+add_subdirectory(dpfw)

@@ -40,6 +40,20 @@ function(dp_firmware_library name kind)
   endif()
 endfunction()
 
+# dp_firmware_executable(<name> SOURCES ...): a program under firmware/ (dpfw, dpctl) built with the
+# firmware flags, like dp_firmware_library(); dp_check_firmware_targets() checks it the same way.
+function(dp_firmware_executable name)
+  cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE dp_firmware_flags)
+  set_property(GLOBAL APPEND PROPERTY DP_FIRMWARE_TARGETS ${name})
+  if(NOT TARGET dp_firmware_all)
+    add_custom_target(dp_firmware_all)
+  endif()
+  add_dependencies(dp_firmware_all ${name})
+endfunction()
+
 function(_dp_collect_targets dir out_var)
   get_property(targets DIRECTORY "${dir}" PROPERTY BUILDSYSTEM_TARGETS)
   get_property(subdirs DIRECTORY "${dir}" PROPERTY SUBDIRECTORIES)

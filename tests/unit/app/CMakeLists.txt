@@ -2,3 +2,20 @@ dp_add_gtest(app_io_test
   SOURCES frame_decoder_test.cpp frame_encoder_test.cpp loop_timer_test.cpp
   LIBS dp_app_io dp_app_timing dp_hal_time dp_alloc_counter
   LABELS unit)
+
+# DpNode: modes, loss reactions, reference model, setpoint refusal, 10 000 cycles over MemoryBus
+# with a frame player (zero heap allocations, no NaN in any output frame).
+dp_add_gtest(app_node_test
+  SOURCES dp_node_test.cpp mode_setpoint_test.cpp
+  LIBS dp_app_node dp_operator dp_alloc_counter
+  LABELS unit)
+
+# dpfw's start-up configuration (firmware/programs/dpfw_config.*), only where the programs are
+# built (they are part of every build, including the cross builds).
+if(TARGET dp_dpfw_config)
+  dp_add_gtest(dpfw_config_test
+    SOURCES dpfw_config_test.cpp
+    LIBS dp_dpfw_config
+    LABELS unit)
+  target_compile_definitions(dpfw_config_test PRIVATE DP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,103 @@
+// The DP alarm bit field (DpStatus.ActiveAlarms, 32 bits). One bit per condition; a bit is set
+// while the condition holds (level, not edge) and every rising edge is counted by DpNode.
+// The table is documented in firmware/protocol/README.md ("Alarm bits") and the reaction to each
+// condition in firmware/app/README.md.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace dp::app {
+
+enum class Alarm : std::uint8_t {
+  kPositionRefRejected = 0,     ///< a position reference failed range/frozen/jump/vote checks
+  kPositionRefLost = 1,         ///< a configured position reference timed out
+  kDeadReckoning = 2,           ///< every position reference lost: the observer runs on its model
+  kHeadingRefRejected = 3,      ///< a heading sensor rejected or timed out
+  kHeadingLost = 4,             ///< every heading lost: heading integrated from rate of turn
+  kThrusterFault = 5,           ///< a thruster reports fault or not ready
+  kThrusterFeedbackLost = 6,    ///< a thruster's feedback is E2E-invalid or timed out
+  kOperatorHeartbeatLost = 7,   ///< no operator heartbeat within the timeout
+  kSensorBusDown = 8,           ///< sensor bus interface down or bus-off
+  kControlBusDown = 9,          ///< control bus interface down or bus-off
+  kSetpointRefused = 10,        ///< last setpoint refused (non-finite or too far): old one kept
+  kSaturation = 11,             ///< a thrust limit active or the allocation unattainable
+  kConsequence = 12,            ///< consequence analysis: a single failure loses position
+  kConfigFault = 13,            ///< configuration rejected at init (node stays in STANDBY)
+  kControllerFault = 14,        ///< controller step failed (zero demand this cycle)
+  kAllocationFault = 15,        ///< allocation step failed (previous commands held)
+  kEstimatorInvalid = 16,       ///< no valid estimate yet (or estimator step failed)
+  kEngageRefused = 17,          ///< a DP request was refused (no valid estimate / setpoint)
+  kAttitudeLost = 18,           ///< MRU roll/pitch missing: lever-arm correction without it
+  kWindLost = 19,               ///< no apparent wind: wind feed-forward off
+  kNoThrusterAvailable = 20,    ///< every thruster unavailable in DP (node falls to STANDBY)
+  kSensorBusErrorPassive = 21,  ///< sensor bus error warning/passive
+  kControlBusErrorPassive = 22  ///< control bus error warning/passive
+};
+
+inline constexpr std::size_t kAlarmCount = 23U;
+
+/// The bit of an alarm in the 32-bit field. O(1).
+[[nodiscard]] constexpr std::uint32_t alarm_bit(Alarm a) noexcept {
+  return std::uint32_t{1U} << static_cast<std::uint8_t>(a);
+}
+
+/// Stable short name (operator displays, logs). O(1).
+[[nodiscard]] constexpr const char* alarm_name(Alarm a) noexcept {
+  switch (a) {
+    case Alarm::kPositionRefRejected:
+      return "position_ref_rejected";
+    case Alarm::kPositionRefLost:
+      return "position_ref_lost";
+    case Alarm::kDeadReckoning:
+      return "dead_reckoning";
+    case Alarm::kHeadingRefRejected:
+      return "heading_ref_rejected";
+    case Alarm::kHeadingLost:
+      return "heading_lost";
+    case Alarm::kThrusterFault:
+      return "thruster_fault";
+    case Alarm::kThrusterFeedbackLost:
+      return "thruster_feedback_lost";
+    case Alarm::kOperatorHeartbeatLost:
+      return "operator_heartbeat_lost";
+    case Alarm::kSensorBusDown:
+      return "sensor_bus_down";
+    case Alarm::kControlBusDown:
+      return "control_bus_down";
+    case Alarm::kSetpointRefused:
+      return "setpoint_refused";
+    case Alarm::kSaturation:
+      return "saturation";
+    case Alarm::kConsequence:
+      return "consequence";
+    case Alarm::kConfigFault:
+      return "config_fault";
+    case Alarm::kControllerFault:
+      return "controller_fault";
+    case Alarm::kAllocationFault:
+      return "allocation_fault";
+    case Alarm::kEstimatorInvalid:
+      return "estimator_invalid";
+    case Alarm::kEngageRefused:
+      return "engage_refused";
+    case Alarm::kAttitudeLost:
+      return "attitude_lost";
+    case Alarm::kWindLost:
+      return "wind_lost";
+    case Alarm::kNoThrusterAvailable:
+      return "no_thruster_available";
+    case Alarm::kSensorBusErrorPassive:
+      return "sensor_bus_error_passive";
+    case Alarm::kControlBusErrorPassive:
+      return "control_bus_error_passive";
+  }
+  return "unknown";
+}
+
+/// Name of bit `bit` (0..31); "reserved" for unused bits. O(1).
+[[nodiscard]] constexpr const char* alarm_bit_name(std::size_t bit) noexcept {
+  return bit < kAlarmCount ? alarm_name(static_cast<Alarm>(bit)) : "reserved";
+}
+
+}  // namespace dp::app

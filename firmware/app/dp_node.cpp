@@ -1,0 +1,548 @@
+#include "firmware/app/dp_node.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace dp::app {
+
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+bool positive_finite(double v) noexcept {
+  return std::isfinite(v) && v > 0.0;
+}
+
+bool bus_up(const hal::CanBus& bus) noexcept {
+  const hal::CanBusState s = bus.state();
+  return s != hal::CanBusState::kDown && s != hal::CanBusState::kBusOff;
+}
+
+bool bus_error_passive(const hal::CanBus& bus) noexcept {
+  const hal::CanBusState s = bus.state();
+  return s == hal::CanBusState::kErrorWarning || s == hal::CanBusState::kErrorPassive;
+}
+
+template <typename T>
+bool recent(const Slot<T>& s, TimeNs now_ns, TimeNs timeout_ns) noexcept {
+  return s.ever() && now_ns - s.received_ns <= timeout_ns;
+}
+
+void set(std::uint32_t& alarms, Alarm a, bool on) noexcept {
+  if (on) {
+    alarms |= alarm_bit(a);
+  }
+}
+
+}  // namespace
+
+Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcept {
+  const char* dummy = nullptr;
+  const char** f = field != nullptr ? field : &dummy;
+  *f = nullptr;
+  auto fail = [f](const char* name) noexcept {
+    *f = name;
+    return Status::kInvalidArgument;
+  };
+  if (cfg.period_ns <= 0) {
+    return fail("period_ns");
+  }
+  const double period_s = static_cast<double>(cfg.period_ns) * 1e-9;
+  if (cfg.decoder.thruster_count == 0U || cfg.decoder.thruster_count > protocol::kMaxThrusters) {
+    return fail("decoder.thruster_count");
+  }
+  if (cfg.decoder.thruster_count != cfg.allocator.thruster_count) {
+    return fail("allocator.thruster_count");
+  }
+  if (std::fabs(cfg.allocator.period_s - period_s) > 1e-9) {
+    return fail("allocator.period_s");
+  }
+  if (std::fabs(cfg.estimator.observer.period_s - period_s) > 1e-9 ||
+      std::fabs(cfg.estimator.memory.period_s - period_s) > 1e-9) {
+    return fail("estimator.period_s");
+  }
+  for (std::size_t k = 0U; k < cfg.allocator.thruster_count; ++k) {
+    if (!positive_finite(cfg.allocator.thrusters[k].max_thrust_N)) {
+      return fail("allocator.thrusters.max_thrust_N");
+    }
+  }
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    if (!positive_finite(cfg.limits.max_abs(i))) {
+      return fail("limits");
+    }
+  }
+  const LossTimeouts& t = cfg.timeouts;
+  if (t.operator_heartbeat_ns <= 0 || t.thruster_feedback_ns <= 0 || t.rate_of_turn_ns <= 0 ||
+      t.attitude_ns <= 0 || t.wind_ns <= 0 || t.no_thruster_grace_ns < 0 ||
+      t.setpoint_alarm_hold_ns < 0) {
+    return fail("timeouts");
+  }
+  if (cfg.max_frames_per_bus_per_cycle == 0U) {
+    return fail("max_frames_per_bus_per_cycle");
+  }
+  if (cfg.estimator.position_count > kMaxPositionRefs ||
+      cfg.estimator.heading_count > kMaxHeadingSensors) {
+    return fail("estimator.position_count");
+  }
+  SetpointReference probe{};
+  if (probe.init(cfg.setpoint, period_s) != Status::kOk) {
+    return fail("setpoint");
+  }
+  return Status::kOk;
+}
+
+Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
+                    hal::CanBus& control_bus) noexcept {
+  initialised_ = false;
+  telemetry_ = DpNodeTelemetry{};
+  telemetry_.active_alarms = alarm_bit(Alarm::kConfigFault);
+  const char* field = nullptr;
+  if (validate_node_config(cfg, &field) != Status::kOk) {
+    return Status::kInvalidArgument;
+  }
+  const double dt = static_cast<double>(cfg.period_ns) * 1e-9;
+  if (decoder_.init(cfg.decoder) != Status::kOk || estimator_.init(cfg.estimator) != Status::kOk ||
+      model_.init(cfg.model_mass, cfg.model_damping) != Status::kOk ||
+      allocator_.init(cfg.allocator) != Status::kOk ||
+      reference_.init(cfg.setpoint, dt) != Status::kOk) {
+    return Status::kInvalidArgument;
+  }
+  if (cfg.controller_kind == ControllerKind::kPid) {
+    if (pid_.configure(model_, cfg.pid, cfg.limits) != Status::kOk) {
+      return Status::kInvalidArgument;
+    }
+  } else {
+    control::NmpcParams p = cfg.nmpc;
+    p.mode = cfg.controller_kind == ControllerKind::kNmpcConstrained
+                 ? control::NmpcMode::kConstrained
+                 : control::NmpcMode::kPaper;
+    if (nmpc_.configure(model_, p, cfg.limits) != Status::kOk) {
+      return Status::kInvalidArgument;
+    }
+  }
+  cfg_ = cfg;
+  sensor_bus_ = &sensor_bus;
+  control_bus_ = &control_bus;
+  inputs_ = Inputs{};
+  outputs_ = Outputs{};
+  est_in_ = estimation::EstimatorInput{};
+  est_out_ = estimation::EstimatorOutput{};
+  ctrl_out_ = control::ControllerOutput{};
+  alloc_out_ = allocation::AllocationOutput{};
+  modes_.init(cfg.timeouts.no_thruster_grace_ns);
+  health_ = Health{};
+  setpoint_raw_.setZero();
+  setpoint_refused_ns_ = -1;
+  engage_refused_ns_ = -1;
+  thrust_produced_.setZero();
+  for (std::size_t k = 0U; k < protocol::kMaxThrusters; ++k) {
+    available_[k] = false;
+    thruster_fault_[k] = false;
+    feedback_lost_[k] = true;
+    if (k < cfg.allocator.thruster_count) {
+      (void)allocator_.set_available(k, false);  // until its feedback says ready
+    }
+  }
+  controller_ok_ = true;
+  allocation_ok_ = true;
+  estimator_ok_ = false;
+  previous_alarms_ = 0U;
+  telemetry_.active_alarms = 0U;
+  telemetry_.thruster_count = cfg.allocator.thruster_count;
+  initialised_ = true;
+  return Status::kOk;
+}
+
+void DpNode::set_external_controller(control::Controller* controller) noexcept {
+  external_ = controller;
+}
+
+control::Controller& DpNode::active_controller() noexcept {
+  if (external_ != nullptr) {
+    return *external_;
+  }
+  if (cfg_.controller_kind == ControllerKind::kPid) {
+    return pid_;
+  }
+  return nmpc_;
+}
+
+void DpNode::drain(hal::CanBus& bus, protocol::Bus which, EventCounter& counter) noexcept {
+  hal::CanRxFrame rx{};
+  for (std::size_t n = 0U; n < cfg_.max_frames_per_bus_per_cycle; ++n) {
+    if (bus.receive(rx) != Status::kOk) {
+      return;
+    }
+    counter.increment();
+    (void)decoder_.decode(rx, which, inputs_);  // every rejection is counted by the decoder
+  }
+  counters_.rx_drain_limit.increment();
+}
+
+void DpNode::build_estimator_input(TimeNs now_ns) noexcept {
+  estimation::EstimatorInput& e = est_in_;
+  e.now_ns = now_ns;
+  for (std::size_t k = 0U; k < estimation::kMaxReferences; ++k) {
+    Slot<PositionFix>& p = inputs_.position[k];
+    e.position[k].fresh = p.fresh;
+    e.position[k].stamp_ns = p.received_ns;
+    e.position[k].lat_rad = p.value.latitude_deg * kDegToRad;
+    e.position[k].lon_rad = p.value.longitude_deg * kDegToRad;
+    p.fresh = false;
+    Slot<HeadingSample>& h = inputs_.heading[k];
+    if (h.fresh && h.value.magnetic) {
+      counters_.magnetic_headings.increment();  // the firmware uses true headings only
+    }
+    e.heading[k].fresh = h.fresh && !h.value.magnetic;
+    e.heading[k].stamp_ns = h.received_ns;
+    e.heading[k].heading_rad = h.value.heading_rad;
+    h.fresh = false;
+  }
+  // Rate of turn: the freshest gyro within the timeout.
+  e.rate_of_turn_valid = false;
+  TimeNs best = -1;
+  for (Slot<RateOfTurnSample>& r : inputs_.rate_of_turn) {
+    if (recent(r, now_ns, cfg_.timeouts.rate_of_turn_ns) && r.received_ns > best) {
+      best = r.received_ns;
+      e.rate_of_turn_valid = true;
+      e.rate_of_turn_rad_s = r.value.rate_rad_s;
+    }
+    r.fresh = false;
+  }
+  const Slot<AttitudeSample>& a = inputs_.attitude;
+  e.attitude_valid = recent(a, now_ns, cfg_.timeouts.attitude_ns);
+  e.roll_rad = a.value.roll_rad;
+  e.pitch_rad = a.value.pitch_rad;
+  inputs_.attitude.fresh = false;
+  Slot<WindSample>& w = inputs_.wind;
+  if (w.fresh && w.value.reference != WindReference::kApparent) {
+    counters_.wind_unsupported.increment();
+  }
+  e.wind_valid =
+      recent(w, now_ns, cfg_.timeouts.wind_ns) && w.value.reference == WindReference::kApparent;
+  e.wind_speed_m_s = w.value.speed_m_s;
+  e.wind_angle_rad = w.value.angle_rad;
+  w.fresh = false;
+  e.thrust = thrust_produced_;  // what allocation produced last cycle
+}
+
+void DpNode::update_thrusters(TimeNs now_ns, std::uint32_t& alarms) noexcept {
+  const bool control_up = bus_up(*control_bus_);
+  std::size_t available = 0U;
+  for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
+    Slot<ThrusterFeedback>& s = inputs_.thruster[k];
+    const bool fb_ok = control_up && decoder_.thruster_e2e(k).valid() &&
+                       recent(s, now_ns, cfg_.timeouts.thruster_feedback_ns);
+    const bool fault = fb_ok && (s.value.fault || !s.value.ready);
+    const bool avail = fb_ok && !fault;
+    s.fresh = false;
+    if (avail != available_[k]) {
+      (void)allocator_.set_available(k, avail);  // k < thruster_count: cannot fail
+      if (!avail) {
+        counters_.thruster_unavailable.increment();
+      }
+      available_[k] = avail;
+    }
+    feedback_lost_[k] = !fb_ok;
+    thruster_fault_[k] = fault;
+    set(alarms, Alarm::kThrusterFeedbackLost, !fb_ok);
+    set(alarms, Alarm::kThrusterFault, fault);
+    if (avail) {
+      ++available;
+    }
+  }
+  health_.thrusters_configured = cfg_.allocator.thruster_count;
+  health_.thrusters_available = available;
+}
+
+bool DpNode::setpoint_acceptable(const OperatorCommand& cmd) const noexcept {
+  if (!std::isfinite(cmd.north_m) || !std::isfinite(cmd.east_m) ||
+      !std::isfinite(cmd.heading_rad)) {
+    return false;
+  }
+  const double d = std::hypot(cmd.north_m - est_out_.eta.x(), cmd.east_m - est_out_.eta.y());
+  return std::isfinite(d) && d <= cfg_.setpoint.max_distance_m;
+}
+
+void DpNode::handle_operator(TimeNs now_ns, std::uint32_t& alarms) noexcept {
+  (void)alarms;
+  Slot<OperatorCommand>& slot = inputs_.operator_command;
+  if (!slot.fresh) {
+    return;
+  }
+  slot.fresh = false;
+  const OperatorCommand& cmd = slot.value;
+  if (cmd.mode == ModeRequest::kStandby) {
+    (void)modes_.request(ModeRequest::kStandby, health_, now_ns);
+    return;
+  }
+  const control::Vector3 target{cmd.north_m, cmd.east_m, control::wrap_to_pi(cmd.heading_rad)};
+  const bool acceptable = setpoint_acceptable(cmd);
+  auto refuse = [&]() noexcept {
+    if (target != last_refused_) {
+      counters_.setpoints_refused.increment();  // once per distinct refused setpoint
+      last_refused_ = target;
+    }
+    setpoint_refused_ns_ = now_ns;
+  };
+  if (!modes_.engaged()) {
+    if (cmd.mode != ModeRequest::kDynamicPositioning) {
+      return;  // setpoints are taken with the engage request
+    }
+    if (!acceptable) {
+      refuse();
+      engage_refused_ns_ = now_ns;
+      return;
+    }
+    if (modes_.request(ModeRequest::kDynamicPositioning, health_, now_ns)) {
+      setpoint_raw_ = target;
+      counters_.setpoints_accepted.increment();
+    } else {
+      engage_refused_ns_ = now_ns;
+    }
+    return;
+  }
+  control::Vector3 diff = target - setpoint_raw_;
+  diff.z() = control::wrap_to_pi(diff.z());
+  if (diff.cwiseAbs().maxCoeff() < 1e-6) {
+    return;  // the operator repeats the setpoint every 100 ms
+  }
+  if (!acceptable) {
+    refuse();
+    return;
+  }
+  setpoint_raw_ = target;
+  reference_.set_target(target);
+  counters_.setpoints_accepted.increment();
+}
+
+void DpNode::run_control(TimeNs now_ns, std::uint32_t& alarms) noexcept {
+  (void)now_ns;
+  telemetry_.controller_compute_ns = 0;
+  if (!modes_.engaged()) {
+    ctrl_out_ = control::ControllerOutput{};
+    alloc_out_ = allocation::AllocationOutput{};
+    thrust_produced_.setZero();
+    controller_ok_ = true;
+    allocation_ok_ = true;
+    return;
+  }
+  const control::Vector3& ref = reference_.step();
+  control::ControllerInput in{};
+  in.eta = est_out_.eta;
+  in.nu = est_out_.nu;
+  in.eta_d = ref;
+  in.mu_hat = est_out_.mu_hat;
+  in.tau_env_hat = est_out_.tau_env;
+  const double dt = static_cast<double>(cfg_.period_ns) * 1e-9;
+  const hal::Clock* clk = cfg_.compute_clock;
+  const TimeNs t0 = clk != nullptr ? clk->now_ns() : 0;
+  const Status st = active_controller().step(in, dt, ctrl_out_);
+  if (clk != nullptr) {
+    telemetry_.controller_compute_ns = clk->now_ns() - t0;
+  }
+  controller_ok_ = st == Status::kOk && ctrl_out_.tau.allFinite();
+  if (!controller_ok_) {
+    counters_.controller_failures.increment();
+    ctrl_out_.tau.setZero();
+    ctrl_out_.u_law.setZero();
+  }
+  const Status ast = allocator_.step(ctrl_out_.tau, alloc_out_);
+  allocation_ok_ = ast == Status::kOk;
+  if (!allocation_ok_) {
+    counters_.allocation_failures.increment();
+  }
+  thrust_produced_ =
+      alloc_out_.achieved.allFinite() ? alloc_out_.achieved : control::Vector3::Zero().eval();
+  set(alarms, Alarm::kControllerFault, !controller_ok_);
+  set(alarms, Alarm::kAllocationFault, !allocation_ok_);
+}
+
+void DpNode::make_outputs() noexcept {
+  const bool engaged = modes_.engaged();
+  for (std::size_t k = 0U; k < protocol::kMaxThrusters; ++k) {
+    ThrusterCommand& c = outputs_.thruster[k];
+    c = ThrusterCommand{};
+    if (!engaged || k >= cfg_.allocator.thruster_count || !available_[k]) {
+      continue;  // STANDBY / unavailable: zero and disabled
+    }
+    const allocation::ThrusterConfig& tc = cfg_.allocator.thrusters[k];
+    const allocation::ThrusterCommand& a = alloc_out_.commands[k];
+    c.enable = true;
+    c.demand_ratio = a.thrust_N / tc.max_thrust_N;  // ratio of the rated (max forward) thrust
+    c.azimuth_rad = a.direction_rad;                // the encoder wraps to [0, 2 pi)
+  }
+  outputs_.estimate.north_m = est_out_.eta.x();
+  outputs_.estimate.east_m = est_out_.eta.y();
+  outputs_.estimate.heading_rad = est_out_.eta.z();
+  outputs_.estimate.surge_m_s = est_out_.nu.x();
+  outputs_.estimate.sway_m_s = est_out_.nu.y();
+  outputs_.cycle = cycle_stats_;
+}
+
+void DpNode::send_outputs(TimeNs now_ns) noexcept {
+  const TimeNs deadline = now_ns + cfg_.period_ns;
+  std::uint32_t sent = 0U;
+  hal::CanFrame f{};
+  auto send = [&](Status encoded) noexcept {
+    if (encoded != Status::kOk) {
+      return;
+    }
+    if (control_bus_->send(f, deadline) != Status::kOk) {
+      counters_.tx_send_failures.increment();
+      return;
+    }
+    ++sent;
+  };
+  for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
+    send(encoder_.thruster_command(k, outputs_.thruster[k], f));
+  }
+  send(encoder_.dp_status(outputs_.status, f));
+  send(encoder_.estimate_position(outputs_.estimate, f));
+  send(encoder_.estimate_motion(outputs_.estimate, f));
+  send(encoder_.cycle_stats(outputs_.cycle, f));
+  send(FrameEncoder::heartbeat(protocol::kNodeDpfw, 5U, f));
+  (void)control_bus_->flush(now_ns);  // kWouldBlock: the rest goes next flush, by deadline
+  (void)sensor_bus_->flush(now_ns);
+  telemetry_.frames_sent = sent;
+}
+
+Status DpNode::run_cycle(TimeNs now_ns) noexcept {
+  if (!initialised_) {
+    return Status::kNotInitialised;
+  }
+  counters_.cycles.increment();
+  drain(*sensor_bus_, protocol::Bus::kSensor, counters_.rx_sensor_frames);
+  drain(*control_bus_, protocol::Bus::kControl, counters_.rx_control_frames);
+  decoder_.poll(now_ns);
+
+  // Estimate.
+  build_estimator_input(now_ns);
+  estimator_ok_ = estimator_.step(est_in_, est_out_) == Status::kOk;
+  if (!estimator_ok_) {
+    counters_.estimator_failures.increment();
+  }
+  const bool estimate_valid = estimator_ok_ && est_out_.valid && est_out_.eta.allFinite() &&
+                              est_out_.nu.allFinite() && est_out_.mu_hat.allFinite() &&
+                              est_out_.tau_env.allFinite();
+
+  std::uint32_t alarms = 0U;
+  for (std::size_t k = 0U; k < cfg_.estimator.position_count; ++k) {
+    const estimation::ReferenceState s = estimator_.positions().state(k);
+    set(alarms, Alarm::kPositionRefLost, s == estimation::ReferenceState::kTimeout);
+    set(alarms, Alarm::kPositionRefRejected,
+        estimator_.positions().alarm(k) && s != estimation::ReferenceState::kTimeout);
+  }
+  for (std::size_t k = 0U; k < cfg_.estimator.heading_count; ++k) {
+    set(alarms, Alarm::kHeadingRefRejected, estimator_.headings().alarm(k));
+  }
+  set(alarms, Alarm::kDeadReckoning, est_out_.dead_reckoning);
+  set(alarms, Alarm::kHeadingLost, est_out_.heading_dead_reckoning);
+  set(alarms, Alarm::kEstimatorInvalid, !estimate_valid);
+  set(alarms, Alarm::kAttitudeLost,
+      cfg_.decoder.mru_source != kNoSource && !est_in_.attitude_valid);
+  set(alarms, Alarm::kWindLost, cfg_.decoder.wind_source != kNoSource && !est_in_.wind_valid);
+
+  // Health: thrusters, operator, buses.
+  update_thrusters(now_ns, alarms);
+  const Slot<std::uint8_t>& hb = inputs_.heartbeat[protocol::kNodeOperator];
+  health_.operator_alive = recent(hb, now_ns, cfg_.timeouts.operator_heartbeat_ns);
+  health_.sensor_bus_up = bus_up(*sensor_bus_);
+  health_.control_bus_up = bus_up(*control_bus_);
+  health_.estimate_valid = estimate_valid;
+  health_.dead_reckoning = est_out_.dead_reckoning;
+  health_.heading_dead_reckoning = est_out_.heading_dead_reckoning;
+  health_.controller_ok = controller_ok_ && allocation_ok_;
+  set(alarms, Alarm::kOperatorHeartbeatLost, !health_.operator_alive);
+  set(alarms, Alarm::kSensorBusDown, !health_.sensor_bus_up);
+  set(alarms, Alarm::kControlBusDown, !health_.control_bus_up);
+  set(alarms, Alarm::kSensorBusErrorPassive, bus_error_passive(*sensor_bus_));
+  set(alarms, Alarm::kControlBusErrorPassive, bus_error_passive(*control_bus_));
+
+  // Operator, modes, setpoint.
+  handle_operator(now_ns, alarms);
+  modes_.update(health_, now_ns);
+  if (modes_.just_engaged()) {
+    // Start from rest at the present estimate, then move to the accepted setpoint.
+    reference_.reset(est_out_.eta);
+    reference_.set_target(setpoint_raw_);
+    pid_.reset();
+    (void)allocator_.init(cfg_.allocator);  // validated in init(): restart from zero thrust
+    for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
+      (void)allocator_.set_available(k, available_[k]);
+    }
+    modes_.clear_edge();
+  }
+  if (!modes_.engaged()) {
+    setpoint_raw_ = est_out_.eta;  // STANDBY: the display shows the estimate as the setpoint
+  }
+  set(alarms, Alarm::kNoThrusterAvailable, modes_.engaged() && health_.thrusters_available == 0U);
+  set(alarms, Alarm::kSetpointRefused,
+      setpoint_refused_ns_ >= 0 &&
+          now_ns - setpoint_refused_ns_ <= cfg_.timeouts.setpoint_alarm_hold_ns);
+  set(alarms, Alarm::kEngageRefused,
+      engage_refused_ns_ >= 0 &&
+          now_ns - engage_refused_ns_ <= cfg_.timeouts.setpoint_alarm_hold_ns);
+
+  // Control and allocation.
+  run_control(now_ns, alarms);
+  const bool engaged = modes_.engaged();
+  const control::Vector3& lim = cfg_.limits.max_abs;
+  DpStatus& st = outputs_.status;
+  st.mode = modes_.mode();
+  st.saturated_surge = engaged && std::fabs(ctrl_out_.tau.x()) >= lim.x() * (1.0 - 1e-9);
+  st.saturated_sway = engaged && std::fabs(ctrl_out_.tau.y()) >= lim.y() * (1.0 - 1e-9);
+  st.saturated_yaw = engaged && std::fabs(ctrl_out_.tau.z()) >= lim.z() * (1.0 - 1e-9);
+  set(alarms, Alarm::kSaturation,
+      engaged && (ctrl_out_.saturated || st.saturated_surge || st.saturated_sway ||
+                  st.saturated_yaw || !alloc_out_.attainable));
+  if (!engaged) {
+    st.consequence = ConsequenceState::kNotEvaluated;
+  } else if (allocator_.consequence_alarm()) {
+    st.consequence = ConsequenceState::kAlarm;
+  } else {
+    st.consequence = allocator_.consequence_sweep_complete() ? ConsequenceState::kOk
+                                                             : ConsequenceState::kNotEvaluated;
+  }
+  set(alarms, Alarm::kConsequence, st.consequence == ConsequenceState::kAlarm);
+  st.active_alarms = alarms;
+
+  const std::uint32_t rising = alarms & ~previous_alarms_;
+  for (std::size_t b = 0U; b < kAlarmCount; ++b) {
+    if ((rising & (std::uint32_t{1U} << b)) != 0U) {
+      alarm_raises_[b].increment();
+      counters_.alarm_raises.increment();
+    }
+  }
+  previous_alarms_ = alarms;
+
+  make_outputs();
+
+  DpNodeTelemetry& t = telemetry_;
+  t.time_ns = now_ns;
+  t.mode = st.mode;
+  t.active_alarms = alarms;
+  t.setpoint_raw = setpoint_raw_;
+  t.setpoint_ref = engaged ? reference_.position() : est_out_.eta;
+  t.eta = est_out_.eta;
+  t.nu = est_out_.nu;
+  t.tau_env_hat = est_out_.tau_env;
+  t.mu_hat = est_out_.mu_hat;
+  t.u_law = ctrl_out_.u_law;
+  t.tau_cmd = ctrl_out_.tau;
+  t.tau_allocated = alloc_out_.achieved;
+  t.saturated_surge = st.saturated_surge;
+  t.saturated_sway = st.saturated_sway;
+  t.saturated_yaw = st.saturated_yaw;
+  t.consequence = st.consequence;
+  t.thruster = outputs_.thruster;
+  t.thruster_available = available_;
+  t.estimate_valid = estimate_valid;
+  t.external_controller = external_ != nullptr;
+  t.cycle = counters_.cycles.value();
+
+  send_outputs(now_ns);
+  return Status::kOk;
+}
+
+}  // namespace dp::app

@@ -1,0 +1,231 @@
+// DpNode: the whole firmware cycle over two abstract buses, no I/O of its own, no heap.
+//
+// run_cycle(now): drain both buses (FrameDecoder), map Inputs to the estimator, estimate,
+// operator commands / modes / setpoint reference, control (built-in NMPC or PID, or an external
+// controller), thrust allocation, encode (FrameEncoder) and send with deadline now + period,
+// flush. Modes and the reaction to each loss: firmware/app/README.md. Alarm bits: alarms.hpp.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "firmware/allocation/allocator.hpp"
+#include "firmware/app/alarms.hpp"
+#include "firmware/app/frame_decoder.hpp"
+#include "firmware/app/frame_encoder.hpp"
+#include "firmware/app/inputs.hpp"
+#include "firmware/app/mode_logic.hpp"
+#include "firmware/app/outputs.hpp"
+#include "firmware/app/setpoint_reference.hpp"
+#include "firmware/common/event_counter.hpp"
+#include "firmware/common/status.hpp"
+#include "firmware/common/time.hpp"
+#include "firmware/control/controller.hpp"
+#include "firmware/control/nmpc_controller.hpp"
+#include "firmware/control/pid_controller.hpp"
+#include "firmware/estimation/estimator.hpp"
+#include "hal/can/can_bus.hpp"
+#include "hal/time/clock.hpp"
+
+namespace dp::app {
+
+enum class ControllerKind : std::uint8_t { kNmpcPaper, kNmpcConstrained, kPid };
+
+[[nodiscard]] constexpr const char* to_string(ControllerKind k) noexcept {
+  switch (k) {
+    case ControllerKind::kNmpcPaper:
+      return "nmpc_paper";
+    case ControllerKind::kNmpcConstrained:
+      return "nmpc_constrained";
+    case ControllerKind::kPid:
+      return "pid";
+  }
+  return "unknown";
+}
+
+/// Loss timeouts (HAL clock, ns). Sources of the defaults: firmware/config/dpfw_paper_vessel.json.
+struct LossTimeouts {
+  TimeNs operator_heartbeat_ns{3 * kNsPerS};    ///< operator panel heartbeat (1 s nominal)
+  TimeNs thruster_feedback_ns{1 * kNsPerS};     ///< thruster feedback slot age
+  TimeNs rate_of_turn_ns{1 * kNsPerS};          ///< rate-of-turn sample age
+  TimeNs attitude_ns{3 * kNsPerS};              ///< MRU roll/pitch age (1 s nominal)
+  TimeNs wind_ns{3 * kNsPerS};                  ///< apparent wind age
+  TimeNs no_thruster_grace_ns{2 * kNsPerS};     ///< DP without any thruster before STANDBY
+  TimeNs setpoint_alarm_hold_ns{10 * kNsPerS};  ///< how long kSetpointRefused stays raised
+};
+
+struct DpNodeConfig {
+  TimeNs period_ns{100 * kNsPerMs};
+  DecoderConfig decoder{};
+  ControllerKind controller_kind{ControllerKind::kNmpcPaper};
+  control::NmpcParams nmpc{};  ///< mode is set from controller_kind
+  control::PidParams pid{};
+  control::Matrix3 model_mass{control::Matrix3::Identity()};  ///< control model M (Table 2)
+  control::Matrix3 model_damping{control::Matrix3::Zero()};   ///< control model D (Table 2)
+  control::ThrustLimits limits{};                             ///< Table 3
+  estimation::EstimatorConfig estimator{};
+  allocation::AllocatorConfig allocator{};
+  SetpointConfig setpoint{};
+  LossTimeouts timeouts{};
+  /// Optional clock to time the controller step (telemetry().controller_compute_ns); nullptr:
+  /// not timed (0).
+  const hal::Clock* compute_clock{nullptr};
+  std::size_t max_frames_per_bus_per_cycle{256U};  ///< drain bound per cycle (rest next cycle)
+};
+
+/// Default config for the paper's vessel from the compiled-in data files:
+/// estimation/allocation paper_vessel_config, firmware/config/vessels/northern_clipper_3dof.json
+/// (Table 2 control model), firmware/config/controllers/*.json (NMPC T = 9 s, lambda1 = 1,
+/// lambda2 = 0.0005, lambda3 = 0; Table 3 limits) and firmware/config/dpfw_paper_vessel.json
+/// (sensor addresses, setpoint model, timeouts). O(1).
+[[nodiscard]] Status paper_vessel_node_config(DpNodeConfig& out) noexcept;
+
+/// Checks what init() checks, without touching a node; the name of the first offending field
+/// goes to *field (static string). O(thrusters).
+[[nodiscard]] Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcept;
+
+struct DpNodeCounters {
+  EventCounter cycles;
+  EventCounter rx_sensor_frames;
+  EventCounter rx_control_frames;
+  EventCounter rx_drain_limit;    ///< cycles that left frames in a queue (drain bound hit)
+  EventCounter tx_send_failures;  ///< send() refused a frame (queue full / down)
+  EventCounter setpoints_accepted;
+  EventCounter setpoints_refused;  ///< non-finite or too far (distinct refused setpoints)
+  EventCounter magnetic_headings;  ///< heading samples ignored: magnetic reference
+  EventCounter wind_unsupported;   ///< wind samples ignored: reference other than apparent
+  EventCounter estimator_failures;
+  EventCounter controller_failures;
+  EventCounter allocation_failures;
+  EventCounter alarm_raises;          ///< rising edges of any alarm bit
+  EventCounter thruster_unavailable;  ///< available -> unavailable transitions
+};
+
+struct DpNodeTelemetry {
+  TimeNs time_ns{0};
+  DpMode mode{DpMode::kStandby};
+  std::uint32_t active_alarms{0U};
+  control::Vector3 setpoint_raw{control::Vector3::Zero()};  ///< operator setpoint [m, m, rad]
+  control::Vector3 setpoint_ref{control::Vector3::Zero()};  ///< reference-model output
+  control::Vector3 eta{control::Vector3::Zero()};           ///< estimate NED [m, m, rad]
+  control::Vector3 nu{control::Vector3::Zero()};            ///< estimate body [m/s, m/s, rad/s]
+  control::Vector3 tau_env_hat{control::Vector3::Zero()};
+  control::Vector3 mu_hat{control::Vector3::Zero()};
+  control::Vector3 u_law{control::Vector3::Zero()};
+  control::Vector3 tau_cmd{control::Vector3::Zero()};        ///< controller output, body
+  control::Vector3 tau_allocated{control::Vector3::Zero()};  ///< achieved by allocation
+  bool saturated_surge{false};
+  bool saturated_sway{false};
+  bool saturated_yaw{false};
+  ConsequenceState consequence{ConsequenceState::kNotEvaluated};
+  std::array<ThrusterCommand, protocol::kMaxThrusters> thruster{};
+  std::array<bool, protocol::kMaxThrusters> thruster_available{};
+  std::size_t thruster_count{0U};
+  bool estimate_valid{false};
+  bool external_controller{false};
+  TimeNs controller_compute_ns{0};
+  std::uint64_t cycle{0U};
+  std::uint32_t frames_sent{0U};  ///< this cycle
+};
+
+class DpNode {
+ public:
+  DpNode() noexcept = default;
+  DpNode(const DpNode&) = delete;
+  DpNode& operator=(const DpNode&) = delete;
+  DpNode(DpNode&&) = delete;
+  DpNode& operator=(DpNode&&) = delete;
+  ~DpNode() = default;
+
+  /// Validates and applies the config (decoder, estimator, controllers, allocator, reference
+  /// model); the node starts in STANDBY. kInvalidArgument on any inconsistency (the node then
+  /// refuses to run and sets kConfigFault). O(thrusters + estimator init).
+  [[nodiscard]] Status init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
+                            hal::CanBus& control_bus) noexcept;
+
+  /// Host peers (IPOPT NMPC) replace the built-in controller; nullptr restores it. O(1).
+  void set_external_controller(control::Controller* controller) noexcept;
+
+  /// One cycle at now_ns: drain both buses, decode+validate, estimate, modes/setpoint,
+  /// control, allocate, encode, send (deadline = now + period), flush. kNotInitialised before
+  /// init(); otherwise kOk (failures are alarms and counters). O(frames + thrusters + the
+  /// controller and allocator steps).
+  [[nodiscard]] Status run_cycle(TimeNs now_ns) noexcept;
+
+  /// Loop statistics that the program (LoopTimer) reports in DpCycleStats. O(1).
+  void set_cycle_stats(const CycleStatsReport& stats) noexcept { cycle_stats_ = stats; }
+
+  [[nodiscard]] const DpNodeTelemetry& telemetry() const noexcept { return telemetry_; }
+  [[nodiscard]] const DpNodeCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const DecoderCounters& decoder_counters() const noexcept {
+    return decoder_.counters();
+  }
+  [[nodiscard]] const FrameDecoder& decoder() const noexcept { return decoder_; }
+  [[nodiscard]] const EncoderCounters& encoder_counters() const noexcept {
+    return encoder_.counters();
+  }
+  [[nodiscard]] const ModeCounters& mode_counters() const noexcept { return modes_.counters(); }
+  [[nodiscard]] const estimation::Estimator& estimator() const noexcept { return estimator_; }
+  [[nodiscard]] const allocation::ThrustAllocator& allocator() const noexcept { return allocator_; }
+  [[nodiscard]] const DpNodeConfig& config() const noexcept { return cfg_; }
+  [[nodiscard]] DpMode mode() const noexcept { return modes_.mode(); }
+  /// Alarm raise count per bit (rising edges). O(1).
+  [[nodiscard]] const EventCounter& alarm_raises(Alarm a) const noexcept {
+    return alarm_raises_[static_cast<std::size_t>(a)];
+  }
+
+ private:
+  void drain(hal::CanBus& bus, protocol::Bus which, EventCounter& counter) noexcept;
+  void build_estimator_input(TimeNs now_ns) noexcept;
+  void update_thrusters(TimeNs now_ns, std::uint32_t& alarms) noexcept;
+  void handle_operator(TimeNs now_ns, std::uint32_t& alarms) noexcept;
+  [[nodiscard]] bool setpoint_acceptable(const OperatorCommand& cmd) const noexcept;
+  void run_control(TimeNs now_ns, std::uint32_t& alarms) noexcept;
+  void make_outputs() noexcept;
+  void send_outputs(TimeNs now_ns) noexcept;
+  [[nodiscard]] control::Controller& active_controller() noexcept;
+
+  DpNodeConfig cfg_{};
+  hal::CanBus* sensor_bus_{nullptr};
+  hal::CanBus* control_bus_{nullptr};
+  control::Controller* external_{nullptr};
+  bool initialised_{false};
+
+  FrameDecoder decoder_{};
+  FrameEncoder encoder_{};
+  Inputs inputs_{};
+  Outputs outputs_{};
+  estimation::Estimator estimator_{};
+  estimation::EstimatorInput est_in_{};
+  estimation::EstimatorOutput est_out_{};
+  control::ControlModel model_{};
+  control::NmpcController<3> nmpc_{};
+  control::PidController pid_{};
+  control::ControllerOutput ctrl_out_{};
+  allocation::ThrustAllocator allocator_{};
+  allocation::AllocationOutput alloc_out_{};
+  ModeLogic modes_{};
+  SetpointReference reference_{};
+  Health health_{};
+  CycleStatsReport cycle_stats_{};
+
+  control::Vector3 setpoint_raw_{control::Vector3::Zero()};
+  control::Vector3 last_refused_{control::Vector3::Constant(1.0e300)};
+  TimeNs setpoint_refused_ns_{-1};
+  TimeNs engage_refused_ns_{-1};
+  control::Vector3 thrust_produced_{control::Vector3::Zero()};
+  std::array<bool, protocol::kMaxThrusters> available_{};
+  std::array<bool, protocol::kMaxThrusters> thruster_fault_{};
+  std::array<bool, protocol::kMaxThrusters> feedback_lost_{};
+  bool controller_ok_{true};
+  bool allocation_ok_{true};
+  bool estimator_ok_{false};
+  std::uint32_t previous_alarms_{0U};
+  std::array<EventCounter, kAlarmCount> alarm_raises_{};
+
+  DpNodeTelemetry telemetry_{};
+  DpNodeCounters counters_{};
+};
+
+}  // namespace dp::app

@@ -1,0 +1,109 @@
+// paper_vessel_node_config(): the DpNode default from the compiled-in data files (constexpr
+// headers generated at configure time by firmware/allocation/DpJsonHeader.cmake):
+//   control model      firmware/config/vessels/northern_clipper_3dof.json (paper Table 2)
+//   NMPC / PID         firmware/config/controllers/nmpc_paper.json, pid_baseline.json
+//   limits             nmpc_paper.json generalized_force_limits (paper Table 3)
+//   estimator          estimation::paper_vessel_config (estimation_paper_vessel.json)
+//   allocator          allocation::paper_vessel_config (thrusters/allocation_paper_vessel.json)
+//   addresses, rates, reference model, timeouts: firmware/config/dpfw_paper_vessel.json
+#include <array>
+#include <cmath>
+
+#include "firmware/allocation/paper_vessel_config.hpp"
+#include "firmware/app/dp_node.hpp"
+#include "firmware/config/dpfw_paper_vessel.hpp"
+#include "firmware/config/nmpc_paper.hpp"
+#include "firmware/config/northern_clipper_3dof.hpp"
+#include "firmware/config/pid_baseline.hpp"
+#include "firmware/estimation/paper_vessel_config.hpp"
+
+namespace dp::app {
+
+namespace {
+
+namespace vessel = dp::config::northern_clipper_3dof;
+namespace nmpc = dp::config::nmpc_paper;
+namespace pid = dp::config::pid_baseline;
+namespace fw = dp::config::dpfw_paper_vessel;
+
+control::Matrix3 matrix3(const std::array<double, 9>& v) noexcept {
+  control::Matrix3 m;
+  m << v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8];
+  return m;
+}
+
+control::Vector3 vector3(const std::array<double, 3>& v) noexcept {
+  return control::Vector3{v[0], v[1], v[2]};
+}
+
+std::uint8_t address(double v) noexcept {
+  return static_cast<std::uint8_t>(v);
+}
+
+TimeNs seconds(double s) noexcept {
+  return static_cast<TimeNs>(std::llround(s * 1e9));
+}
+
+}  // namespace
+
+Status paper_vessel_node_config(DpNodeConfig& out) noexcept {
+  static_assert(vessel::M_rows == 3 && vessel::M_cols == 3, "M must be 3x3");
+  static_assert(vessel::D_rows == 3 && vessel::D_cols == 3, "D must be 3x3");
+  static_assert(nmpc::taylor_order_N == 3.0, "DpNode runs the order-3 NMPC");
+  DpNodeConfig c;
+  c.period_ns = static_cast<TimeNs>(fw::period_ms_value) * kNsPerMs;
+  if (estimation::paper_vessel_config(c.estimator) != Status::kOk ||
+      allocation::paper_vessel_config(c.allocator) != Status::kOk) {
+    return Status::kInvalidArgument;
+  }
+  // Sensor source addresses and E2E settings.
+  for (std::size_t k = 0U; k < kMaxPositionRefs; ++k) {
+    c.decoder.gnss_sources[k] = address(fw::gnss_sources_value[k]);
+    c.decoder.gyro_sources[k] = address(fw::gyro_sources_value[k]);
+  }
+  c.decoder.mru_source = address(fw::mru_source_value);
+  c.decoder.wind_source = address(fw::wind_source_value);
+  c.decoder.thruster_count = c.allocator.thruster_count;
+  c.decoder.e2e_timeout_ns = static_cast<TimeNs>(fw::e2e_timeout_ms_value) * kNsPerMs;
+  c.decoder.e2e_max_delta = static_cast<std::uint8_t>(fw::e2e_max_delta_value);
+  c.decoder.e2e_sync_frames = static_cast<std::uint8_t>(fw::e2e_sync_frames_value);
+
+  // Control model (Table 2) and controllers.
+  c.model_mass = matrix3(vessel::M);
+  c.model_damping = matrix3(vessel::D);
+  c.controller_kind = ControllerKind::kNmpcPaper;
+  c.nmpc.horizon_s = nmpc::T_s;
+  c.nmpc.lambda1 = nmpc::lambda1;
+  c.nmpc.lambda2 = nmpc::lambda2;
+  c.nmpc.lambda3 = nmpc::lambda3;
+  c.nmpc.output_weight = vector3(nmpc::output_weight);
+  c.nmpc.mode = control::NmpcMode::kPaper;
+  c.limits.max_abs = control::Vector3{nmpc::generalized_force_limits_surge_N,
+                                      nmpc::generalized_force_limits_sway_N,
+                                      nmpc::generalized_force_limits_yaw_Nm};
+  c.pid.natural_frequency_radps = vector3(pid::natural_frequency_radps);
+  c.pid.damping_ratio = vector3(pid::damping_ratio);
+  c.pid.ki_ratio = pid::ki_ratio;
+  c.pid.ref_natural_frequency_radps = vector3(pid::ref_natural_frequency_radps);
+  c.pid.ref_damping_ratio = vector3(pid::ref_damping_ratio);
+  c.pid.ref_max_rate = vector3(pid::ref_max_rate);
+
+  // Setpoint reference model and loss timeouts.
+  c.setpoint.raw_step = fw::setpoint_raw_step_value;
+  c.setpoint.natural_frequency_rad_s = fw::setpoint_natural_frequency_rad_s_value;
+  c.setpoint.damping = fw::setpoint_damping_value;
+  c.setpoint.max_speed_m_s = fw::setpoint_max_speed_m_s_value;
+  c.setpoint.max_yaw_rate_rad_s = fw::setpoint_max_yaw_rate_rad_s_value;
+  c.setpoint.max_distance_m = fw::setpoint_max_distance_m_value;
+  c.timeouts.operator_heartbeat_ns = seconds(fw::timeout_operator_heartbeat_s_value);
+  c.timeouts.thruster_feedback_ns = seconds(fw::timeout_thruster_feedback_s_value);
+  c.timeouts.rate_of_turn_ns = seconds(fw::timeout_rate_of_turn_s_value);
+  c.timeouts.attitude_ns = seconds(fw::timeout_attitude_s_value);
+  c.timeouts.wind_ns = seconds(fw::timeout_wind_s_value);
+  c.timeouts.no_thruster_grace_ns = seconds(fw::no_thruster_grace_s_value);
+  c.timeouts.setpoint_alarm_hold_ns = seconds(fw::setpoint_alarm_hold_s_value);
+  out = c;
+  return Status::kOk;
+}
+
+}  // namespace dp::app

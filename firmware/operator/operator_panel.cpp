@@ -1,0 +1,240 @@
+#include "firmware/operator/operator_panel.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "firmware/app/frame_encoder.hpp"
+#include "firmware/protocol/message_spec.hpp"
+#include "firmware/protocol/signal_codec.hpp"
+
+namespace dp::op {
+
+namespace {
+
+using protocol::MessageSpec;
+using protocol::Payload;
+
+void put(const MessageSpec& m, const char* name, double v, Payload& p) noexcept {
+  const protocol::SignalSpec* s = m.signal(name);
+  if (s == nullptr) {
+    return;
+  }
+  const double c = std::isfinite(v) ? std::clamp(v, s->minimum, s->maximum) : 0.0;
+  (void)protocol::encode(*s, c, p);  // finite and in range by construction
+}
+
+double get(const MessageSpec& m, const char* name, const Payload& p) noexcept {
+  const protocol::SignalSpec* s = m.signal(name);
+  if (s == nullptr) {
+    return 0.0;
+  }
+  return protocol::decode(*s, p).value;
+}
+
+double wrap_two_pi(double a) noexcept {
+  const double two_pi = 2.0 * std::numbers::pi;
+  double w = std::fmod(a, two_pi);
+  if (w < 0.0) {
+    w += two_pi;
+  }
+  return w;
+}
+
+}  // namespace
+
+Status encode_operator_command(protocol::E2eSender& sender, ModeRequest mode, double north_m,
+                               double east_m, double heading_rad, hal::CanFrame& out) noexcept {
+  const MessageSpec* m = protocol::match_frame(protocol::kIdOperatorCommand, false);
+  if (m == nullptr || !std::isfinite(north_m) || !std::isfinite(east_m) ||
+      !std::isfinite(heading_rad)) {
+    return Status::kNotFinite;
+  }
+  Payload p{};
+  put(*m, "ModeRequest", static_cast<double>(mode), p);
+  put(*m, "SetpointNorth", north_m, p);
+  put(*m, "SetpointEast", east_m, p);
+  put(*m, "SetpointHeading", wrap_two_pi(heading_rad), p);
+  const Status st = sender.protect(p, m->dlc);
+  if (st != Status::kOk) {
+    return st;
+  }
+  out.id = m->id;
+  out.extended = false;
+  out.dlc = m->dlc;
+  out.data = p;
+  return Status::kOk;
+}
+
+Status OperatorPanel::init(hal::CanBus& control_bus) noexcept {
+  return init(control_bus, OperatorPanelConfig{});
+}
+
+Status OperatorPanel::init(hal::CanBus& control_bus, const OperatorPanelConfig& config) noexcept {
+  initialised_ = false;
+  if (config.heartbeat_period_ns <= 0 || config.command_deadline_ns <= 0 ||
+      config.mode_repeat == 0U || config.e2e_timeout_ns <= 0 ||
+      config.dpfw_heartbeat_timeout_ns <= 0 || config.max_frames_per_cycle == 0U) {
+    return Status::kInvalidArgument;
+  }
+  protocol::E2eReceiverConfig rc{};
+  rc.timeout_ns = config.e2e_timeout_ns;
+  rc.data_id = static_cast<std::uint16_t>(protocol::kIdDpStatus);
+  Status st = status_rx_.init(rc);
+  rc.data_id = static_cast<std::uint16_t>(protocol::kIdDpEstimatePosition);
+  st = st == Status::kOk ? position_rx_.init(rc) : st;
+  rc.data_id = static_cast<std::uint16_t>(protocol::kIdDpEstimateMotion);
+  st = st == Status::kOk ? motion_rx_.init(rc) : st;
+  rc.data_id = static_cast<std::uint16_t>(protocol::kIdDpCycleStats);
+  st = st == Status::kOk ? cycle_rx_.init(rc) : st;
+  if (st != Status::kOk) {
+    return Status::kInvalidArgument;
+  }
+  bus_ = &control_bus;
+  cfg_ = config;
+  have_request_ = false;
+  next_heartbeat_ns_ = 0;
+  view_ = DpStatusView{};
+  initialised_ = true;
+  return Status::kOk;
+}
+
+void OperatorPanel::request(ModeRequest mode, double north_m, double east_m,
+                            double heading_rad) noexcept {
+  have_request_ = true;
+  if (mode != ModeRequest::kNoChange) {
+    mode_ = mode;
+    mode_left_ = cfg_.mode_repeat;
+  }
+  north_m_ = north_m;
+  east_m_ = east_m;
+  heading_rad_ = heading_rad;
+}
+
+bool OperatorPanel::accept(protocol::E2eReceiver& rx, const hal::CanRxFrame& f) noexcept {
+  if (rx.on_frame(f.frame.data, f.frame.dlc, f.timestamp_ns) != protocol::E2eState::kOk ||
+      !rx.valid()) {
+    counters_.e2e_rejected.increment();
+    return false;
+  }
+  return true;
+}
+
+void OperatorPanel::receive(TimeNs now_ns) noexcept {
+  hal::CanRxFrame f{};
+  for (std::size_t n = 0U; n < cfg_.max_frames_per_cycle; ++n) {
+    if (bus_->receive(f) != Status::kOk) {
+      break;
+    }
+    counters_.frames.increment();
+    if (f.frame.extended) {
+      counters_.ignored.increment();
+      continue;
+    }
+    const std::uint32_t id = f.frame.id;
+    if (id == protocol::kIdHeartbeatBase + protocol::kNodeDpfw) {
+      if (f.frame.dlc != 1U) {
+        counters_.wrong_length.increment();
+        continue;
+      }
+      view_.dpfw_node_state = f.frame.data[0];
+      view_.dpfw_heartbeat_ns = f.timestamp_ns;
+      continue;
+    }
+    const MessageSpec* m = protocol::match_frame(id, false);
+    if (m == nullptr || (id != protocol::kIdDpStatus && id != protocol::kIdDpEstimatePosition &&
+                         id != protocol::kIdDpEstimateMotion && id != protocol::kIdDpCycleStats)) {
+      counters_.ignored.increment();
+      continue;
+    }
+    if (f.frame.dlc != m->dlc) {
+      counters_.wrong_length.increment();
+      continue;
+    }
+    const Payload& p = f.frame.data;
+    if (id == protocol::kIdDpStatus) {
+      if (!accept(status_rx_, f)) {
+        continue;
+      }
+      app::DpStatus& s = view_.status;
+      s.mode = static_cast<DpMode>(static_cast<std::uint8_t>(get(*m, "Mode", p)));
+      s.active_alarms = static_cast<std::uint32_t>(get(*m, "ActiveAlarms", p));
+      s.saturated_surge = get(*m, "SaturatedSurge", p) > 0.5;
+      s.saturated_sway = get(*m, "SaturatedSway", p) > 0.5;
+      s.saturated_yaw = get(*m, "SaturatedYaw", p) > 0.5;
+      s.consequence = static_cast<app::ConsequenceState>(
+          static_cast<std::uint8_t>(get(*m, "ConsequenceState", p)));
+      view_.status_received_ns = f.timestamp_ns;
+    } else if (id == protocol::kIdDpEstimatePosition) {
+      if (!accept(position_rx_, f)) {
+        continue;
+      }
+      view_.estimate.north_m = get(*m, "EstNorth", p);
+      view_.estimate.east_m = get(*m, "EstEast", p);
+      view_.estimate_received_ns = f.timestamp_ns;
+    } else if (id == protocol::kIdDpEstimateMotion) {
+      if (!accept(motion_rx_, f)) {
+        continue;
+      }
+      view_.estimate.heading_rad = get(*m, "EstHeading", p);
+      view_.estimate.surge_m_s = get(*m, "EstSurgeSpeed", p);
+      view_.estimate.sway_m_s = get(*m, "EstSwaySpeed", p);
+    } else {
+      if (!accept(cycle_rx_, f)) {
+        continue;
+      }
+      view_.cycle.cycle_time_p99_us = get(*m, "CycleTimeP99", p);
+      view_.cycle.lateness_p99_us = get(*m, "LatenessP99", p);
+      view_.cycle.overruns = static_cast<std::uint32_t>(get(*m, "Overruns", p));
+      view_.cycle_valid = true;
+    }
+  }
+  status_rx_.poll(now_ns);
+  position_rx_.poll(now_ns);
+  motion_rx_.poll(now_ns);
+  cycle_rx_.poll(now_ns);
+  view_.status_valid = status_rx_.valid();
+  view_.estimate_valid = position_rx_.valid() && motion_rx_.valid();
+  view_.cycle_valid = view_.cycle_valid && cycle_rx_.valid();
+  view_.dpfw_alive = view_.dpfw_heartbeat_ns >= 0 &&
+                     now_ns - view_.dpfw_heartbeat_ns <= cfg_.dpfw_heartbeat_timeout_ns;
+}
+
+void OperatorPanel::send(TimeNs now_ns) noexcept {
+  hal::CanFrame f{};
+  if (have_request_) {
+    const ModeRequest mode = mode_left_ > 0U ? mode_ : ModeRequest::kNoChange;
+    if (encode_operator_command(command_tx_, mode, north_m_, east_m_, heading_rad_, f) ==
+        Status::kOk) {
+      if (bus_->send(f, now_ns + cfg_.command_deadline_ns) == Status::kOk) {
+        counters_.commands_sent.increment();
+        if (mode_left_ > 0U) {
+          --mode_left_;
+        }
+      } else {
+        counters_.send_failures.increment();
+      }
+    }
+  }
+  if (now_ns >= next_heartbeat_ns_) {
+    if (app::FrameEncoder::heartbeat(protocol::kNodeOperator, 5U, f) == Status::kOk &&
+        bus_->send(f, now_ns + cfg_.heartbeat_period_ns) == Status::kOk) {
+      counters_.heartbeats_sent.increment();
+    } else {
+      counters_.send_failures.increment();
+    }
+    next_heartbeat_ns_ = now_ns + cfg_.heartbeat_period_ns;
+  }
+}
+
+Status OperatorPanel::run_cycle(TimeNs now_ns) noexcept {
+  if (!initialised_) {
+    return Status::kNotInitialised;
+  }
+  receive(now_ns);
+  send(now_ns);
+  (void)bus_->flush(now_ns);
+  return Status::kOk;
+}
+
+}  // namespace dp::op

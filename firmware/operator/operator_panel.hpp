@@ -1,0 +1,108 @@
+// OperatorPanel: the operator station's side of the control bus. Encodes OperatorCommand (mode
+// request, setpoint) with E2E protection and the operator heartbeat (CiA 301, node 0x20), and
+// decodes DpStatus, the estimate frames and the cycle statistics (each E2E-checked) for
+// display. Used by dpctl, the SIL runner and the HIL tests. No heap; O(frames) per cycle.
+//
+// Command policy: nothing is sent before the first request(). Then every run_cycle() sends one
+// OperatorCommand with the latest setpoint; a mode request is sent in mode_repeat consecutive
+// commands (tolerates a lost frame) and then kNoChange, so a DP request is never replayed after
+// the controller has dropped to STANDBY by itself.
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/app/inputs.hpp"
+#include "firmware/app/outputs.hpp"
+#include "firmware/common/event_counter.hpp"
+#include "firmware/common/status.hpp"
+#include "firmware/common/time.hpp"
+#include "firmware/protocol/e2e.hpp"
+#include "hal/can/can_bus.hpp"
+
+namespace dp::op {
+
+using app::DpMode;
+using app::ModeRequest;
+
+struct OperatorPanelConfig {
+  TimeNs heartbeat_period_ns{1 * kNsPerS};  ///< CiA 301 heartbeat of node 0x20
+  TimeNs command_deadline_ns{100 * kNsPerMs};
+  std::uint8_t mode_repeat{3U};        ///< commands carrying a new mode request, >= 1
+  TimeNs e2e_timeout_ns{1 * kNsPerS};  ///< DpStatus & co. considered lost after this
+  TimeNs dpfw_heartbeat_timeout_ns{3 * kNsPerS};
+  std::size_t max_frames_per_cycle{256U};
+};
+
+struct DpStatusView {
+  bool status_valid{false};  ///< a DpStatus accepted and its source still valid
+  TimeNs status_received_ns{-1};
+  app::DpStatus status{};
+  bool estimate_valid{false};
+  TimeNs estimate_received_ns{-1};
+  app::EstimateReport estimate{};
+  bool cycle_valid{false};
+  app::CycleStatsReport cycle{};
+  bool dpfw_alive{false};
+  std::uint8_t dpfw_node_state{0U};
+  TimeNs dpfw_heartbeat_ns{-1};
+};
+
+struct OperatorPanelCounters {
+  EventCounter frames;  ///< every frame received
+  EventCounter commands_sent;
+  EventCounter heartbeats_sent;
+  EventCounter send_failures;
+  EventCounter e2e_rejected;  ///< status/estimate/cycle frames refused by their E2E receiver
+  EventCounter wrong_length;
+  EventCounter ignored;  ///< frames the panel does not display
+};
+
+class OperatorPanel {
+ public:
+  /// Default config. O(1).
+  [[nodiscard]] Status init(hal::CanBus& control_bus) noexcept;
+  /// kInvalidArgument for a zero period/timeout or mode_repeat 0. O(1).
+  [[nodiscard]] Status init(hal::CanBus& control_bus, const OperatorPanelConfig& config) noexcept;
+
+  /// The next command: mode request and setpoint (NED of the DP datum, heading clockwise from
+  /// north in rad). O(1).
+  void request(ModeRequest mode, double north_m, double east_m, double heading_rad) noexcept;
+
+  /// Sends the command (if any request was made) and the heartbeat when due, reads every
+  /// pending frame, flushes. kNotInitialised before init(). O(frames).
+  [[nodiscard]] Status run_cycle(TimeNs now_ns) noexcept;
+
+  [[nodiscard]] const DpStatusView& status() const noexcept { return view_; }
+  [[nodiscard]] const OperatorPanelCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const protocol::E2eReceiver& status_e2e() const noexcept { return status_rx_; }
+
+ private:
+  void receive(TimeNs now_ns) noexcept;
+  void send(TimeNs now_ns) noexcept;
+  [[nodiscard]] bool accept(protocol::E2eReceiver& rx, const hal::CanRxFrame& f) noexcept;
+
+  hal::CanBus* bus_{nullptr};
+  OperatorPanelConfig cfg_{};
+  bool initialised_{false};
+  bool have_request_{false};
+  ModeRequest mode_{ModeRequest::kNoChange};
+  std::uint8_t mode_left_{0U};
+  double north_m_{0.0};
+  double east_m_{0.0};
+  double heading_rad_{0.0};
+  TimeNs next_heartbeat_ns_{0};
+  protocol::E2eSender command_tx_{static_cast<std::uint16_t>(protocol::kIdOperatorCommand)};
+  protocol::E2eReceiver status_rx_{};
+  protocol::E2eReceiver position_rx_{};
+  protocol::E2eReceiver motion_rx_{};
+  protocol::E2eReceiver cycle_rx_{};
+  DpStatusView view_{};
+  OperatorPanelCounters counters_{};
+};
+
+/// Encodes an OperatorCommand frame with E2E (shared by the panel and tests). O(signals).
+[[nodiscard]] Status encode_operator_command(protocol::E2eSender& sender, ModeRequest mode,
+                                             double north_m, double east_m, double heading_rad,
+                                             hal::CanFrame& out) noexcept;
+
+}  // namespace dp::op

@@ -1,0 +1,254 @@
+// dpctl: operator CLI on the control bus (OperatorPanel over SocketCAN).
+//
+//   dpctl [--if IF] [--timeout-s S] [--time-scale K] engage
+//   dpctl ... standby
+//   dpctl ... setpoint NORTH_M EAST_M HEADING_DEG
+//   dpctl ... status [--follow]
+//
+// engage: waits for the DP estimate, requests DP with the setpoint at the present estimate and
+// waits until DpStatus shows DP (or DP degraded); standby: requests STANDBY and waits for it;
+// setpoint: sends the setpoint (mode unchanged) and reports whether it was refused; status:
+// prints the decoded DpStatus with alarm names, the estimate and the cycle statistics (--follow:
+// once per second until SIGINT/SIGTERM). Exit 0 on success, 1 if the controller did not confirm
+// within the timeout, 2 on a usage error.
+#include <cerrno>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <numbers>
+
+#include "firmware/app/alarms.hpp"
+#include "firmware/operator/operator_panel.hpp"
+#include "firmware/programs/cli_number.hpp"
+#include "hal/can/socketcan_bus.hpp"
+#include "hal/time/monotonic_clock.hpp"
+#include "hal/time/scaled_clock.hpp"
+
+namespace {
+
+using dp::Status;
+using dp::TimeNs;
+using dp::app::DpMode;
+using dp::app::ModeRequest;
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_signal(int /*sig*/) {
+  g_stop = 1;
+}
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+const char* mode_name(DpMode m) {
+  switch (m) {
+    case DpMode::kStandby:
+      return "STANDBY";
+    case DpMode::kDynamicPositioning:
+      return "DP";
+    case DpMode::kDpDegraded:
+      return "DP_DEGRADED";
+  }
+  return "UNKNOWN";
+}
+
+const char* consequence_name(dp::app::ConsequenceState c) {
+  switch (c) {
+    case dp::app::ConsequenceState::kNotEvaluated:
+      return "not_evaluated";
+    case dp::app::ConsequenceState::kOk:
+      return "ok";
+    case dp::app::ConsequenceState::kAlarm:
+      return "alarm";
+  }
+  return "unknown";
+}
+
+void usage() {
+  std::fprintf(stderr,
+               "usage: dpctl [--if IF] [--timeout-s S] [--time-scale K] "
+               "engage | standby | setpoint N_M E_M HEADING_DEG | status [--follow]\n");
+}
+
+using dp::programs::parse_double;
+
+void print_status(const dp::op::DpStatusView& v, TimeNs now) {
+  if (!v.status_valid) {
+    std::printf("status: no valid DpStatus (dpfw %s)\n", v.dpfw_alive ? "alive" : "silent");
+    return;
+  }
+  const dp::app::DpStatus& s = v.status;
+  std::printf("time %.1f s\nmode %s\nalarms 0x%08x", static_cast<double>(now) * 1e-9,
+              mode_name(s.mode), s.active_alarms);
+  for (std::size_t b = 0; b < 32U; ++b) {
+    if ((s.active_alarms & (1U << b)) != 0U) {
+      std::printf(" %s", dp::app::alarm_bit_name(b));
+    }
+  }
+  std::printf("\nsaturated surge=%d sway=%d yaw=%d\nconsequence %s\n", s.saturated_surge ? 1 : 0,
+              s.saturated_sway ? 1 : 0, s.saturated_yaw ? 1 : 0, consequence_name(s.consequence));
+  if (v.estimate_valid) {
+    std::printf("estimate north %.2f m east %.2f m heading %.2f deg surge %.3f m/s sway %.3f m/s\n",
+                v.estimate.north_m, v.estimate.east_m, v.estimate.heading_rad / kDeg,
+                v.estimate.surge_m_s, v.estimate.sway_m_s);
+  }
+  if (v.cycle_valid) {
+    std::printf("cycle p99 %.0f us lateness p99 %.0f us overruns %u\n", v.cycle.cycle_time_p99_us,
+                v.cycle.lateness_p99_us, v.cycle.overruns);
+  }
+  std::printf("dpfw heartbeat %s (state %u)\n", v.dpfw_alive ? "alive" : "lost", v.dpfw_node_state);
+  std::fflush(stdout);
+}
+
+dp::hal::MonotonicClock g_mono;
+dp::hal::SocketCanBus g_bus;
+dp::op::OperatorPanel g_panel;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const char* iface = "vcan1";
+  double timeout_s = 5.0;
+  double scale = 1.0;
+  int i = 1;
+  for (; i < argc && std::strncmp(argv[i], "--", 2) == 0; i += 2) {
+    const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
+    bool ok = false;
+    if (std::strcmp(argv[i], "--if") == 0 && v != nullptr) {
+      iface = v;
+      ok = true;
+    } else if (std::strcmp(argv[i], "--timeout-s") == 0) {
+      ok = parse_double(v, timeout_s) && timeout_s > 0.0;
+    } else if (std::strcmp(argv[i], "--time-scale") == 0) {
+      ok = parse_double(v, scale);
+    }
+    if (!ok) {
+      usage();
+      return 2;
+    }
+  }
+  if (i >= argc) {
+    usage();
+    return 2;
+  }
+  const char* cmd = argv[i];
+  double north = 0.0;
+  double east = 0.0;
+  double heading_deg = 0.0;
+  bool follow = false;
+  if (std::strcmp(cmd, "setpoint") == 0) {
+    if (i + 3 >= argc + 0 || !parse_double(argv[i + 1], north) ||
+        !parse_double(argv[i + 2], east) || !parse_double(argv[i + 3], heading_deg)) {
+      usage();
+      return 2;
+    }
+    if (std::fabs(north) > 3276.0 || std::fabs(east) > 3276.0) {
+      std::fprintf(stderr,
+                   "dpctl: setpoint north/east must be within +-3276 m (the frame's range)\n");
+      return 2;
+    }
+  } else if (std::strcmp(cmd, "status") == 0) {
+    follow = i + 1 < argc && std::strcmp(argv[i + 1], "--follow") == 0;
+  } else if (std::strcmp(cmd, "engage") != 0 && std::strcmp(cmd, "standby") != 0) {
+    usage();
+    return 2;
+  }
+
+  static dp::hal::ScaledClock scaled{scale};
+  dp::hal::Clock* clock = &g_mono;
+  if (scale != 1.0) {
+    if (!scaled.valid()) {
+      std::fprintf(stderr, "dpctl: invalid --time-scale\n");
+      return 2;
+    }
+    clock = &scaled;
+  }
+  dp::hal::SocketCanConfig cfg{};
+  if (cfg.set_interface(iface) != Status::kOk ||
+      cfg.add_filter({dp::protocol::kIdDpStatus, 0x7FCU, false}) != Status::kOk ||
+      cfg.add_filter({dp::protocol::kIdHeartbeatBase + dp::protocol::kNodeDpfw, 0x7FFU, false}) !=
+          Status::kOk) {
+    std::fprintf(stderr, "dpctl: bad interface name '%s'\n", iface);
+    return 2;
+  }
+  if (g_bus.open(cfg, *clock) != Status::kOk) {
+    std::fprintf(stderr, "dpctl: cannot open %s: %s\n", iface, std::strerror(g_bus.last_errno()));
+    return 1;
+  }
+  if (g_panel.init(g_bus) != Status::kOk) {
+    return 2;
+  }
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  (void)sigemptyset(&sa.sa_mask);
+  (void)sigaction(SIGINT, &sa, nullptr);
+  (void)sigaction(SIGTERM, &sa, nullptr);
+
+  const TimeNs period = 100 * dp::kNsPerMs;
+  const TimeNs start = clock->now_ns();
+  const TimeNs deadline = start + static_cast<TimeNs>(timeout_s * 1e9);
+  TimeNs next = start;
+  bool requested = false;
+  int confirmations = 0;
+  TimeNs next_print = start;
+  while (g_stop == 0) {
+    (void)clock->sleep_until(next);
+    next += period;
+    const TimeNs now = clock->now_ns();
+    (void)g_panel.run_cycle(now);
+    const dp::op::DpStatusView& v = g_panel.status();
+    if (std::strcmp(cmd, "status") == 0) {
+      if (follow) {
+        if (now >= next_print) {
+          print_status(v, now);
+          std::printf("--\n");
+          next_print = now + dp::kNsPerS;
+        }
+        continue;
+      }
+      if (v.status_valid && v.estimate_valid) {
+        print_status(v, now);
+        return 0;
+      }
+    } else if (!requested) {
+      if (std::strcmp(cmd, "engage") == 0 && v.estimate_valid) {
+        g_panel.request(ModeRequest::kDynamicPositioning, v.estimate.north_m, v.estimate.east_m,
+                        v.estimate.heading_rad);
+        requested = true;
+      } else if (std::strcmp(cmd, "standby") == 0) {
+        g_panel.request(ModeRequest::kStandby, 0.0, 0.0, 0.0);
+        requested = true;
+      } else if (std::strcmp(cmd, "setpoint") == 0 && v.status_valid) {
+        g_panel.request(ModeRequest::kNoChange, north, east, heading_deg * kDeg);
+        requested = true;
+      }
+    } else if (v.status_valid) {
+      const DpMode m = v.status.mode;
+      bool done = false;
+      if (std::strcmp(cmd, "engage") == 0) {
+        done = m != DpMode::kStandby;
+      } else if (std::strcmp(cmd, "standby") == 0) {
+        done = m == DpMode::kStandby;
+      } else {
+        done = true;  // setpoint: give the controller a few status frames to refuse it
+      }
+      confirmations = done ? confirmations + 1 : 0;
+      if (confirmations >= 5) {
+        print_status(v, now);
+        if (std::strcmp(cmd, "setpoint") == 0 &&
+            (v.status.active_alarms & dp::app::alarm_bit(dp::app::Alarm::kSetpointRefused)) != 0U) {
+          std::printf("dpctl: setpoint REFUSED\n");
+          return 1;
+        }
+        std::printf("dpctl: %s confirmed\n", cmd);
+        return 0;
+      }
+    }
+    if (!follow && now >= deadline) {
+      print_status(v, now);
+      std::fprintf(stderr, "dpctl: %s not confirmed within %.1f s\n", cmd, timeout_s);
+      return 1;
+    }
+  }
+  return 0;
+}

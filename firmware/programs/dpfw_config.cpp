@@ -1,0 +1,356 @@
+#include "firmware/programs/dpfw_config.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace dp::programs {
+
+namespace {
+
+using nlohmann::json;
+
+struct Reader {
+  const json* root{nullptr};
+  ErrorText* error{nullptr};
+  bool ok{true};
+
+  void fail(const char* field, const char* what) noexcept {
+    if (ok) {
+      (void)std::snprintf(error->data(), error->size(), "config field '%s': %s", field, what);
+    }
+    ok = false;
+  }
+
+  /// The value of a field, unwrapping {"value": ...}; nullptr if absent.
+  const json* get(const char* field) noexcept {
+    const auto it = root->find(field);
+    if (it == root->end()) {
+      return nullptr;
+    }
+    if (it->is_object()) {
+      const auto v = it->find("value");
+      if (v == it->end()) {
+        fail(field, "object without \"value\"");
+        return nullptr;
+      }
+      return &*v;
+    }
+    return &*it;
+  }
+
+  void number(const char* field, double& out, double lo, double hi, const char* what) noexcept {
+    const json* v = get(field);
+    if (v == nullptr) {
+      return;
+    }
+    if (!v->is_number()) {
+      fail(field, "expected a number");
+      return;
+    }
+    const double d = v->get<double>();
+    if (!std::isfinite(d) || d < lo || d > hi) {
+      fail(field, what);
+      return;
+    }
+    out = d;
+  }
+
+  void positive(const char* field, double& out) noexcept {
+    const json* v = get(field);
+    if (v != nullptr && v->is_number() && !(v->get<double>() > 0.0)) {
+      fail(field, "expected a number > 0");
+      return;
+    }
+    number(field, out, 0.0, 1e300, "expected a finite number > 0");
+  }
+
+  void seconds(const char* field, TimeNs& out) noexcept {
+    double s = static_cast<double>(out) * 1e-9;
+    positive(field, s);
+    if (s > 1e6) {
+      fail(field, "expected at most 1e6 s");
+      return;
+    }
+    out = static_cast<TimeNs>(std::llround(s * 1e9));
+  }
+
+  void boolean(const char* field, bool& out) noexcept {
+    const json* v = get(field);
+    if (v == nullptr) {
+      return;
+    }
+    if (!v->is_boolean()) {
+      fail(field, "expected true or false");
+      return;
+    }
+    out = v->get<bool>();
+  }
+
+  void address(const json& v, const char* field, std::uint8_t& out) noexcept {
+    if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > 253) {
+      fail(field, "expected an NMEA 2000 source address 0..253");
+      return;
+    }
+    out = static_cast<std::uint8_t>(v.get<long long>());
+  }
+
+  void address(const char* field, std::uint8_t& out) noexcept {
+    const json* v = get(field);
+    if (v != nullptr) {
+      address(*v, field, out);
+    }
+  }
+
+  template <std::size_t N>
+  void addresses(const char* field, std::array<std::uint8_t, N>& out) noexcept {
+    const json* v = get(field);
+    if (v == nullptr) {
+      return;
+    }
+    if (!v->is_array() || v->size() > N) {
+      fail(field, "expected an array of at most 3 source addresses");
+      return;
+    }
+    for (std::size_t i = 0; i < N; ++i) {
+      out[i] = app::kNoSource;
+      if (i < v->size()) {
+        address((*v)[i], field, out[i]);
+      }
+    }
+  }
+
+  void vector3(const char* field, control::Vector3& out) noexcept {
+    const json* v = get(field);
+    if (v == nullptr) {
+      return;
+    }
+    if (!v->is_array() || v->size() != 3U) {
+      fail(field, "expected an array of 3 numbers");
+      return;
+    }
+    for (std::size_t i = 0; i < 3U; ++i) {
+      const json& e = (*v)[i];
+      if (!e.is_number() || !std::isfinite(e.get<double>()) || !(e.get<double>() > 0.0)) {
+        fail(field, "expected 3 finite numbers > 0");
+        return;
+      }
+      out(static_cast<Eigen::Index>(i)) = e.get<double>();
+    }
+  }
+
+  void interface(const char* field, std::array<char, 16>& out) noexcept {
+    const json* v = get(field);
+    if (v == nullptr) {
+      return;
+    }
+    if (!v->is_string() ||
+        set_interface(out, v->get_ref<const std::string&>().c_str()) != Status::kOk) {
+      fail(field, "expected an interface name of 1..15 characters");
+    }
+  }
+};
+
+constexpr std::array<const char*, 36> kKnownFields{"name",
+                                                   "conventions",
+                                                   "source",
+                                                   "comment",
+                                                   "sensor_interface",
+                                                   "control_interface",
+                                                   "period_ms",
+                                                   "controller_kind",
+                                                   "nmpc_T_s",
+                                                   "nmpc_lambda1",
+                                                   "nmpc_lambda2",
+                                                   "nmpc_lambda3",
+                                                   "nmpc_output_weight",
+                                                   "limit_surge_N",
+                                                   "limit_sway_N",
+                                                   "limit_yaw_Nm",
+                                                   "gnss_sources",
+                                                   "gyro_sources",
+                                                   "mru_source",
+                                                   "wind_source",
+                                                   "e2e_timeout_ms",
+                                                   "e2e_max_delta",
+                                                   "e2e_sync_frames",
+                                                   "setpoint_raw_step",
+                                                   "setpoint_natural_frequency_rad_s",
+                                                   "setpoint_damping",
+                                                   "setpoint_max_speed_m_s",
+                                                   "setpoint_max_yaw_rate_rad_s",
+                                                   "setpoint_max_distance_m",
+                                                   "timeout_operator_heartbeat_s",
+                                                   "timeout_thruster_feedback_s",
+                                                   "timeout_rate_of_turn_s",
+                                                   "timeout_attitude_s",
+                                                   "timeout_wind_s",
+                                                   "no_thruster_grace_s",
+                                                   "setpoint_alarm_hold_s"};
+
+bool known(const std::string& key) noexcept {
+  for (const char* k : kKnownFields) {
+    if (key == k) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+Status set_interface(std::array<char, 16>& dst, const char* name) noexcept {
+  if (name == nullptr) {
+    return Status::kInvalidArgument;
+  }
+  const std::size_t n = std::strlen(name);
+  if (n == 0U || n >= dst.size()) {
+    return Status::kInvalidArgument;
+  }
+  dst.fill('\0');
+  std::memcpy(dst.data(), name, n);
+  return Status::kOk;
+}
+
+Status default_dpfw_config(DpfwConfig& out) noexcept {
+  DpfwConfig c;
+  if (app::paper_vessel_node_config(c.node) != Status::kOk) {
+    return Status::kInvalidArgument;
+  }
+  out = c;
+  return Status::kOk;
+}
+
+Status set_period(DpfwConfig& cfg, TimeNs period_ns, ErrorText& error) noexcept {
+  if (period_ns <= 0 || period_ns > 10 * kNsPerS) {
+    (void)std::snprintf(error.data(), error.size(), "period: expected 0 < period <= 10 s");
+    return Status::kInvalidArgument;
+  }
+  const double s = static_cast<double>(period_ns) * 1e-9;
+  cfg.node.period_ns = period_ns;
+  cfg.node.allocator.period_s = s;
+  cfg.node.estimator.observer.period_s = s;
+  cfg.node.estimator.memory.period_s = s;
+  const char* field = nullptr;
+  if (app::validate_node_config(cfg.node, &field) != Status::kOk) {
+    (void)std::snprintf(error.data(), error.size(), "config field '%s' invalid with period %g s",
+                        field != nullptr ? field : "?", s);
+    return Status::kInvalidArgument;
+  }
+  return Status::kOk;
+}
+
+Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
+                         ErrorText& error) noexcept {
+  error.fill('\0');
+  const json root = json::parse(text, text + length, nullptr, false);
+  if (root.is_discarded()) {
+    (void)std::snprintf(error.data(), error.size(), "config: not valid JSON");
+    return Status::kInvalidArgument;
+  }
+  if (!root.is_object()) {
+    (void)std::snprintf(error.data(), error.size(), "config: top level must be an object");
+    return Status::kInvalidArgument;
+  }
+  Reader r{&root, &error};
+  for (const auto& item : root.items()) {
+    if (!known(item.key())) {
+      r.fail(item.key().c_str(), "unknown field");
+      return Status::kInvalidArgument;
+    }
+  }
+  DpfwConfig c = out;
+  app::DpNodeConfig& n = c.node;
+  r.interface("sensor_interface", c.sensor_interface);
+  r.interface("control_interface", c.control_interface);
+  double period_ms = static_cast<double>(n.period_ns) / 1e6;
+  r.number("period_ms", period_ms, 1.0, 10000.0, "expected 1..10000 ms");
+  if (const json* k = r.get("controller_kind"); k != nullptr) {
+    const std::string kind = k->is_string() ? k->get<std::string>() : std::string{};
+    if (kind == "nmpc_paper") {
+      n.controller_kind = app::ControllerKind::kNmpcPaper;
+    } else if (kind == "nmpc_constrained") {
+      n.controller_kind = app::ControllerKind::kNmpcConstrained;
+    } else if (kind == "pid") {
+      n.controller_kind = app::ControllerKind::kPid;
+    } else {
+      r.fail("controller_kind", "expected \"nmpc_paper\", \"nmpc_constrained\" or \"pid\"");
+    }
+  }
+  r.positive("nmpc_T_s", n.nmpc.horizon_s);
+  r.number("nmpc_lambda1", n.nmpc.lambda1, 0.0, 1e300, "expected a number >= 0");
+  r.positive("nmpc_lambda2", n.nmpc.lambda2);
+  r.number("nmpc_lambda3", n.nmpc.lambda3, 0.0, 1e300, "expected a number >= 0");
+  r.vector3("nmpc_output_weight", n.nmpc.output_weight);
+  r.positive("limit_surge_N", n.limits.max_abs.x());
+  r.positive("limit_sway_N", n.limits.max_abs.y());
+  r.positive("limit_yaw_Nm", n.limits.max_abs.z());
+  r.addresses("gnss_sources", n.decoder.gnss_sources);
+  r.addresses("gyro_sources", n.decoder.gyro_sources);
+  r.address("mru_source", n.decoder.mru_source);
+  r.address("wind_source", n.decoder.wind_source);
+  double e2e_ms = static_cast<double>(n.decoder.e2e_timeout_ns) / 1e6;
+  r.number("e2e_timeout_ms", e2e_ms, 1.0, 60000.0, "expected 1..60000 ms");
+  double max_delta = n.decoder.e2e_max_delta;
+  r.number("e2e_max_delta", max_delta, 1.0, 14.0, "expected 1..14");
+  double sync = n.decoder.e2e_sync_frames;
+  r.number("e2e_sync_frames", sync, 1.0, 15.0, "expected 1..15");
+  r.boolean("setpoint_raw_step", n.setpoint.raw_step);
+  r.positive("setpoint_natural_frequency_rad_s", n.setpoint.natural_frequency_rad_s);
+  r.positive("setpoint_damping", n.setpoint.damping);
+  r.positive("setpoint_max_speed_m_s", n.setpoint.max_speed_m_s);
+  r.positive("setpoint_max_yaw_rate_rad_s", n.setpoint.max_yaw_rate_rad_s);
+  r.positive("setpoint_max_distance_m", n.setpoint.max_distance_m);
+  r.seconds("timeout_operator_heartbeat_s", n.timeouts.operator_heartbeat_ns);
+  r.seconds("timeout_thruster_feedback_s", n.timeouts.thruster_feedback_ns);
+  r.seconds("timeout_rate_of_turn_s", n.timeouts.rate_of_turn_ns);
+  r.seconds("timeout_attitude_s", n.timeouts.attitude_ns);
+  r.seconds("timeout_wind_s", n.timeouts.wind_ns);
+  r.seconds("no_thruster_grace_s", n.timeouts.no_thruster_grace_ns);
+  r.seconds("setpoint_alarm_hold_s", n.timeouts.setpoint_alarm_hold_ns);
+  if (!r.ok) {
+    return Status::kInvalidArgument;
+  }
+  n.decoder.e2e_timeout_ns = static_cast<TimeNs>(std::llround(e2e_ms * 1e6));
+  n.decoder.e2e_max_delta = static_cast<std::uint8_t>(max_delta);
+  n.decoder.e2e_sync_frames = static_cast<std::uint8_t>(sync);
+  if (set_period(c, static_cast<TimeNs>(std::llround(period_ms * 1e6)), error) != Status::kOk) {
+    return Status::kInvalidArgument;
+  }
+  // Duplicate sensor addresses are a configuration error (the decoder would refuse them).
+  app::FrameDecoder probe;
+  if (probe.init(n.decoder) != Status::kOk) {
+    (void)std::snprintf(error.data(), error.size(),
+                        "config field 'gnss_sources'/'gyro_sources': duplicate source address");
+    return Status::kInvalidArgument;
+  }
+  out = c;
+  return Status::kOk;
+}
+
+Status load_dpfw_config_file(const char* path, DpfwConfig& out, ErrorText& error) noexcept {
+  error.fill('\0');
+  std::FILE* f = std::fopen(path, "rb");
+  if (f == nullptr) {
+    (void)std::snprintf(error.data(), error.size(), "config: cannot open '%s'", path);
+    return Status::kIoError;
+  }
+  std::string text;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), f)) > 0U) {
+    text.append(buf.data(), n);
+    if (text.size() > (1U << 20U)) {
+      (void)std::fclose(f);
+      (void)std::snprintf(error.data(), error.size(), "config: '%s' larger than 1 MiB", path);
+      return Status::kInvalidArgument;
+    }
+  }
+  (void)std::fclose(f);
+  return parse_dpfw_config(text.data(), text.size(), out, error);
+}
+
+}  // namespace dp::programs

@@ -1,0 +1,407 @@
+// dpfw: the DP control firmware as a Linux program on two SocketCAN buses.
+//
+//   dpfw [--config FILE] [--sensor-if IF] [--control-if IF] [--period-ms MS] [--time-scale K]
+//        [--duration-s S] [--log-csv FILE] [--no-realtime]
+//
+// Start-up: read and validate the configuration (an invalid one stops the program with a
+// message naming the field), apply the real-time set-up (mlockall, SCHED_FIFO; a clear warning
+// where not permitted), open both buses with kernel filters for the frames each bus needs, init
+// DpNode. Run: LoopTimer on absolute deadlines, one DpNode cycle per period, until --duration-s
+// (0 = until SIGINT/SIGTERM). Exit: cycle-time, lateness and interval percentiles, overruns,
+// slips and every counter, one "name value" per line (parsed by the HIL tests).
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "firmware/app/alarms.hpp"
+#include "firmware/app/dp_node.hpp"
+#include "firmware/app/loop_timer.hpp"
+#include "firmware/programs/cli_number.hpp"
+#include "firmware/programs/dpfw_config.hpp"
+#include "hal/can/socketcan_bus.hpp"
+#include "hal/rt/realtime_setup.hpp"
+#include "hal/time/monotonic_clock.hpp"
+#include "hal/time/scaled_clock.hpp"
+
+namespace {
+
+using dp::Status;
+using dp::TimeNs;
+
+volatile std::sig_atomic_t g_stop = 0;
+
+extern "C" void on_signal(int /*sig*/) {
+  g_stop = 1;
+}
+
+struct Options {
+  const char* config{nullptr};
+  const char* sensor_if{nullptr};
+  const char* control_if{nullptr};
+  double period_ms{0.0};
+  double time_scale{1.0};
+  double duration_s{0.0};
+  const char* log_csv{nullptr};
+  bool realtime{true};
+};
+
+void usage() {
+  std::fprintf(stderr,
+               "usage: dpfw [--config FILE] [--sensor-if IF] [--control-if IF] [--period-ms MS]\n"
+               "            [--time-scale K] [--duration-s S] [--log-csv FILE] [--no-realtime]\n");
+}
+
+using dp::programs::parse_double;
+
+bool parse_options(int argc, char** argv, Options& o) {
+  for (int i = 1; i < argc; ++i) {
+    const char* a = argv[i];
+    const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
+    auto need = [&](const char* name) {
+      if (v == nullptr) {
+        std::fprintf(stderr, "dpfw: %s needs a value\n", name);
+        return false;
+      }
+      ++i;
+      return true;
+    };
+    if (std::strcmp(a, "--config") == 0) {
+      if (!need(a)) {
+        return false;
+      }
+      o.config = v;
+    } else if (std::strcmp(a, "--sensor-if") == 0) {
+      if (!need(a)) {
+        return false;
+      }
+      o.sensor_if = v;
+    } else if (std::strcmp(a, "--control-if") == 0) {
+      if (!need(a)) {
+        return false;
+      }
+      o.control_if = v;
+    } else if (std::strcmp(a, "--period-ms") == 0) {
+      if (!need(a) || !parse_double(v, o.period_ms) || !(o.period_ms >= 1.0)) {
+        std::fprintf(stderr, "dpfw: --period-ms: expected a number >= 1\n");
+        return false;
+      }
+    } else if (std::strcmp(a, "--time-scale") == 0) {
+      if (!need(a) || !parse_double(v, o.time_scale) ||
+          !(o.time_scale >= dp::hal::ScaledClock::kMinFactor &&
+            o.time_scale <= dp::hal::ScaledClock::kMaxFactor)) {
+        std::fprintf(stderr, "dpfw: --time-scale: expected %g..%g\n",
+                     dp::hal::ScaledClock::kMinFactor, dp::hal::ScaledClock::kMaxFactor);
+        return false;
+      }
+    } else if (std::strcmp(a, "--duration-s") == 0) {
+      if (!need(a) || !parse_double(v, o.duration_s) || !(o.duration_s >= 0.0)) {
+        std::fprintf(stderr, "dpfw: --duration-s: expected a number >= 0\n");
+        return false;
+      }
+    } else if (std::strcmp(a, "--log-csv") == 0) {
+      if (!need(a)) {
+        return false;
+      }
+      o.log_csv = v;
+    } else if (std::strcmp(a, "--no-realtime") == 0) {
+      o.realtime = false;
+    } else if (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0) {
+      usage();
+      std::exit(0);
+    } else {
+      std::fprintf(stderr, "dpfw: unknown option '%s'\n", a);
+      usage();
+      return false;
+    }
+  }
+  return true;
+}
+
+Status add(dp::hal::SocketCanConfig& c, std::uint32_t id, std::uint32_t mask, bool ext) {
+  return c.add_filter(dp::hal::SocketCanFilter{id, mask, ext});
+}
+
+// Kernel filters: the sensor bus takes the five PGNs (identifier bits 8-25, any priority and
+// source); the control bus takes operator command, thruster feedback 0x120-0x127 and heartbeats.
+Status sensor_filters(dp::hal::SocketCanConfig& c) {
+  const std::array<std::uint32_t, 5> pgns{
+      dp::protocol::kPgnPositionRapid, dp::protocol::kPgnVesselHeading,
+      dp::protocol::kPgnRateOfTurn, dp::protocol::kPgnAttitude, dp::protocol::kPgnWindData};
+  for (const std::uint32_t pgn : pgns) {
+    if (add(c, pgn << 8U, 0x03FFFF00U, true) != Status::kOk) {
+      return Status::kCapacityExceeded;
+    }
+  }
+  return Status::kOk;
+}
+
+Status control_filters(dp::hal::SocketCanConfig& c) {
+  if (add(c, dp::protocol::kIdOperatorCommand, 0x7FFU, false) != Status::kOk ||
+      add(c, dp::protocol::kIdThrusterFeedbackBase, 0x7F8U, false) != Status::kOk ||
+      add(c, dp::protocol::kIdHeartbeatBase, 0x780U, false) != Status::kOk) {
+    return Status::kCapacityExceeded;
+  }
+  return Status::kOk;
+}
+
+void line(const char* prefix, const char* name, const dp::EventCounter& c) {
+  std::printf("%s.%s %u\n", prefix, name, c.value());
+}
+
+void print_hist(const char* name, const dp::app::LatencyHistogram& h) {
+  std::printf("%s.count %llu\n", name, static_cast<unsigned long long>(h.count()));
+  std::printf("%s.p50_us %.0f\n", name, h.percentile_us(0.50));
+  std::printf("%s.p90_us %.0f\n", name, h.percentile_us(0.90));
+  std::printf("%s.p99_us %.0f\n", name, h.percentile_us(0.99));
+  std::printf("%s.p999_us %.0f\n", name, h.percentile_us(0.999));
+  std::printf("%s.max_us %.0f\n", name, h.max_us());
+}
+
+void print_bus(const char* name, const dp::hal::SocketCanBus& b) {
+  const dp::hal::CanBusStats& s = b.stats();
+  std::printf("%s.state %s\n", name, dp::hal::to_string(b.state()));
+  line(name, "tx_frames", s.tx_frames);
+  line(name, "tx_deferred", s.tx_deferred);
+  line(name, "tx_expired", s.tx_expired);
+  line(name, "tx_queue_full", s.tx_queue_full);
+  line(name, "tx_rejected_invalid", s.tx_rejected_invalid);
+  line(name, "tx_io_errors", s.tx_io_errors);
+  line(name, "rx_frames", s.rx_frames);
+  line(name, "rx_kernel_drops", s.rx_kernel_drops);
+  line(name, "rx_malformed", s.rx_malformed);
+  line(name, "rx_io_errors", s.rx_io_errors);
+  line(name, "error_frames", s.error_frames);
+  line(name, "bus_off_events", s.bus_off_events);
+  line(name, "restarts", s.restarts);
+}
+
+void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
+                  const dp::hal::SocketCanBus& sensor, const dp::hal::SocketCanBus& control) {
+  std::printf("loop.cycles %llu\n", static_cast<unsigned long long>(t.cycles()));
+  std::printf("loop.overruns %u\n", t.overruns().value());
+  std::printf("loop.slips %u\n", t.slips().value());
+  print_hist("loop.cycle_time", t.cycle_time());
+  print_hist("loop.lateness", t.lateness());
+  print_hist("loop.interval", t.interval());
+  const dp::app::DpNodeCounters& c = n.counters();
+  line("node", "cycles", c.cycles);
+  line("node", "rx_sensor_frames", c.rx_sensor_frames);
+  line("node", "rx_control_frames", c.rx_control_frames);
+  line("node", "rx_drain_limit", c.rx_drain_limit);
+  line("node", "tx_send_failures", c.tx_send_failures);
+  line("node", "setpoints_accepted", c.setpoints_accepted);
+  line("node", "setpoints_refused", c.setpoints_refused);
+  line("node", "magnetic_headings", c.magnetic_headings);
+  line("node", "wind_unsupported", c.wind_unsupported);
+  line("node", "estimator_failures", c.estimator_failures);
+  line("node", "controller_failures", c.controller_failures);
+  line("node", "allocation_failures", c.allocation_failures);
+  line("node", "alarm_raises", c.alarm_raises);
+  line("node", "thruster_unavailable", c.thruster_unavailable);
+  const dp::app::DecoderCounters& d = n.decoder_counters();
+  line("decoder", "frames", d.frames);
+  line("decoder", "unknown_id", d.unknown_id);
+  line("decoder", "wrong_bus", d.wrong_bus);
+  line("decoder", "wrong_length", d.wrong_length);
+  line("decoder", "unknown_source", d.unknown_source);
+  line("decoder", "not_available", d.not_available);
+  line("decoder", "field_error", d.field_error);
+  line("decoder", "out_of_range", d.out_of_range);
+  line("decoder", "e2e_rejected", d.e2e_rejected);
+  line("decoder", "e2e_not_yet_valid", d.e2e_not_yet_valid);
+  line("decoder", "unexpected_thruster", d.unexpected_thruster);
+  line("decoder", "not_for_us", d.not_for_us);
+  const dp::app::EncoderCounters& e = n.encoder_counters();
+  std::printf("encoder.frames %u\nencoder.clamped %u\nencoder.non_finite %u\n", e.frames.value(),
+              e.clamped.value(), e.non_finite.value());
+  const dp::app::ModeCounters& m = n.mode_counters();
+  std::printf(
+      "mode.engage_accepted %u\nmode.engage_refused %u\nmode.standby_requests %u\n"
+      "mode.auto_standby %u\nmode.degraded_entries %u\nmode.recoveries %u\n",
+      m.engage_accepted.value(), m.engage_refused.value(), m.standby_requests.value(),
+      m.auto_standby.value(), m.degraded_entries.value(), m.recoveries.value());
+  for (std::size_t b = 0; b < dp::app::kAlarmCount; ++b) {
+    std::printf("alarm_raises.%s %u\n", dp::app::alarm_bit_name(b),
+                n.alarm_raises(static_cast<dp::app::Alarm>(b)).value());
+  }
+  print_bus("sensor_bus", sensor);
+  print_bus("control_bus", control);
+  std::printf("final.mode %u\nfinal.alarms 0x%08x\n", static_cast<unsigned>(n.mode()),
+              n.telemetry().active_alarms);
+}
+
+std::array<char, 1U << 16U> g_csv_buffer{};
+
+void log_header(std::FILE* f) {
+  std::fprintf(f,
+               "time_s,mode,alarms,sp_n,sp_e,sp_psi,ref_n,ref_e,ref_psi,n,e,psi,u,v,r,"
+               "tau_x,tau_y,tau_n,alloc_x,alloc_y,alloc_n,controller_ns\n");
+}
+
+void log_row(std::FILE* f, const dp::app::DpNodeTelemetry& t) {
+  std::fprintf(f,
+               "%.3f,%u,%u,%.3f,%.3f,%.5f,%.3f,%.3f,%.5f,%.3f,%.3f,%.5f,%.4f,%.4f,%.6f,"
+               "%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%lld\n",
+               static_cast<double>(t.time_ns) * 1e-9, static_cast<unsigned>(t.mode),
+               t.active_alarms, t.setpoint_raw.x(), t.setpoint_raw.y(), t.setpoint_raw.z(),
+               t.setpoint_ref.x(), t.setpoint_ref.y(), t.setpoint_ref.z(), t.eta.x(), t.eta.y(),
+               t.eta.z(), t.nu.x(), t.nu.y(), t.nu.z(), t.tau_cmd.x(), t.tau_cmd.y(), t.tau_cmd.z(),
+               t.tau_allocated.x(), t.tau_allocated.y(), t.tau_allocated.z(),
+               static_cast<long long>(t.controller_compute_ns));
+}
+
+// Objects of the run phase: static storage, constructed before main, nothing on the heap.
+dp::hal::MonotonicClock g_mono;
+dp::hal::SocketCanBus g_sensor_bus;
+dp::hal::SocketCanBus g_control_bus;
+dp::app::DpNode g_node;
+dp::app::LoopTimer g_timer;
+dp::programs::DpfwConfig g_cfg;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  if (!parse_options(argc, argv, opt)) {
+    return 2;
+  }
+  dp::programs::ErrorText err{};
+  if (dp::programs::default_dpfw_config(g_cfg) != Status::kOk) {
+    std::fprintf(stderr, "dpfw: compiled-in default configuration invalid\n");
+    return 2;
+  }
+  if (opt.config != nullptr &&
+      dp::programs::load_dpfw_config_file(opt.config, g_cfg, err) != Status::kOk) {
+    std::fprintf(stderr, "dpfw: %s: %s\n", opt.config, err.data());
+    return 2;
+  }
+  if ((opt.sensor_if != nullptr &&
+       dp::programs::set_interface(g_cfg.sensor_interface, opt.sensor_if) != Status::kOk) ||
+      (opt.control_if != nullptr &&
+       dp::programs::set_interface(g_cfg.control_interface, opt.control_if) != Status::kOk)) {
+    std::fprintf(stderr, "dpfw: interface name must have 1..15 characters\n");
+    return 2;
+  }
+  if (opt.period_ms > 0.0 &&
+      dp::programs::set_period(g_cfg, static_cast<TimeNs>(opt.period_ms * 1e6), err) !=
+          Status::kOk) {
+    std::fprintf(stderr, "dpfw: --period-ms: %s\n", err.data());
+    return 2;
+  }
+  const char* field = nullptr;
+  if (dp::app::validate_node_config(g_cfg.node, &field) != Status::kOk) {
+    std::fprintf(stderr, "dpfw: configuration field '%s' invalid\n", field ? field : "?");
+    return 2;
+  }
+
+  // Clock: 1 = CLOCK_MONOTONIC, else the accelerated clock of the HIL runs.
+  static dp::hal::ScaledClock scaled{opt.time_scale};
+  dp::hal::Clock* clock = &g_mono;
+  if (opt.time_scale != 1.0) {
+    if (!scaled.valid()) {
+      std::fprintf(stderr, "dpfw: invalid --time-scale\n");
+      return 2;
+    }
+    clock = &scaled;
+  }
+  g_cfg.node.compute_clock = clock;
+
+  std::FILE* csv = nullptr;
+  if (opt.log_csv != nullptr) {
+    csv = std::fopen(opt.log_csv, "w");
+    if (csv == nullptr) {
+      std::fprintf(stderr, "dpfw: cannot open %s: %s\n", opt.log_csv, std::strerror(errno));
+      return 2;
+    }
+    (void)std::setvbuf(csv, g_csv_buffer.data(), _IOFBF, g_csv_buffer.size());
+    log_header(csv);
+  }
+
+  dp::hal::SocketCanConfig sc{};
+  dp::hal::SocketCanConfig cc{};
+  if (sc.set_interface(g_cfg.sensor_interface.data()) != Status::kOk ||
+      cc.set_interface(g_cfg.control_interface.data()) != Status::kOk ||
+      sensor_filters(sc) != Status::kOk || control_filters(cc) != Status::kOk) {
+    std::fprintf(stderr, "dpfw: bad interface configuration\n");
+    return 2;
+  }
+  if (g_sensor_bus.open(sc, *clock) != Status::kOk) {
+    std::fprintf(stderr, "dpfw: cannot open sensor bus %s: %s\n", g_cfg.sensor_interface.data(),
+                 std::strerror(g_sensor_bus.last_errno()));
+    return 1;
+  }
+  if (g_control_bus.open(cc, *clock) != Status::kOk) {
+    std::fprintf(stderr, "dpfw: cannot open control bus %s: %s\n", g_cfg.control_interface.data(),
+                 std::strerror(g_control_bus.last_errno()));
+    return 1;
+  }
+  if (g_node.init(g_cfg.node, g_sensor_bus, g_control_bus) != Status::kOk) {
+    std::fprintf(stderr, "dpfw: DpNode refused the configuration\n");
+    return 2;
+  }
+
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  (void)sigemptyset(&sa.sa_mask);
+  (void)sigaction(SIGINT, &sa, nullptr);
+  (void)sigaction(SIGTERM, &sa, nullptr);
+
+  if (opt.realtime) {
+    dp::hal::RealtimeReport rep{};
+    const Status rt = dp::hal::apply_realtime(dp::hal::RealtimeRequest{}, rep);
+    if (rt != Status::kOk) {
+      std::fprintf(stderr,
+                   "dpfw: WARNING: real-time set-up degraded: memory %s (%s), SCHED_FIFO %s (%s); "
+                   "running with normal scheduling, cycle timing may suffer\n",
+                   rep.memory_locked ? "locked" : "NOT locked",
+                   rep.memory_errno != 0 ? std::strerror(rep.memory_errno) : "ok",
+                   rep.fifo_active ? "active" : "NOT active",
+                   rep.sched_errno != 0 ? std::strerror(rep.sched_errno) : "ok");
+    }
+  }
+
+  const TimeNs period = g_cfg.node.period_ns;
+  const TimeNs start = clock->now_ns();
+  const TimeNs duration = static_cast<TimeNs>(opt.duration_s * 1e9);
+  if (g_timer.init(period, start) != Status::kOk) {
+    return 2;
+  }
+  std::fprintf(stderr,
+               "dpfw: running: sensor %s, control %s, period %lld ms, time scale %g, "
+               "controller %s\n",
+               g_cfg.sensor_interface.data(), g_cfg.control_interface.data(),
+               static_cast<long long>(period / dp::kNsPerMs), opt.time_scale,
+               dp::app::to_string(g_cfg.node.controller_kind));
+  const std::uint64_t stats_every =
+      static_cast<std::uint64_t>(std::max<TimeNs>(1, dp::kNsPerS / period));
+  while (g_stop == 0) {
+    (void)clock->sleep_until(g_timer.next_wakeup_ns());
+    const TimeNs now = clock->now_ns();
+    g_timer.on_wake(now);
+    if (g_timer.cycles() % stats_every == 0U) {
+      dp::app::CycleStatsReport cs{};
+      cs.cycle_time_p99_us = g_timer.cycle_time().percentile_us(0.99);
+      cs.lateness_p99_us = g_timer.lateness().percentile_us(0.99);
+      cs.overruns = g_timer.overruns().value();
+      g_node.set_cycle_stats(cs);
+    }
+    (void)g_node.run_cycle(now);
+    if (csv != nullptr) {
+      log_row(csv, g_node.telemetry());
+    }
+    g_timer.on_cycle_end(clock->now_ns());
+    if (duration > 0 && now - start >= duration) {
+      break;
+    }
+  }
+  if (csv != nullptr) {
+    (void)std::fclose(csv);
+  }
+  print_report(g_timer, g_node, g_sensor_bus, g_control_bus);
+  std::fflush(stdout);
+  return 0;
+}

@@ -1,0 +1,127 @@
+// One full DpNode cycle without I/O: drain + decode of a realistic set of frames (3 GNSS,
+// 3 gyros with rate of turn, wind, attitude every 10th cycle, 7 thruster feedbacks, the operator
+// heartbeat every 10th cycle), estimate, modes/setpoint, NMPC, allocation, encode + send of 12
+// frames, on MemoryBus nodes, in DP. Only run_cycle() is timed (manual time); feeding the frames
+// and moving them between nodes is not. Goal (issue 6): <= 20 us median. The reported time is
+// the thread CPU time of run_cycle() (manual time), wall_us its wall-clock mean.
+#include <benchmark/benchmark.h>
+
+#include <time.h>
+
+#include <chrono>
+#include <memory>
+
+#include "firmware/app/dp_node.hpp"
+#include "firmware/operator/operator_panel.hpp"
+#include "hal/can/memory_bus.hpp"
+#include "tests/unit/app/frame_player.hpp"
+
+namespace {
+
+using Segment = dp::hal::MemoryBusSegment<3, 256>;
+
+struct Bench {
+  Segment sensor_seg;
+  Segment control_seg;
+  Segment::Node fw_sensor;
+  Segment::Node fw_control;
+  Segment::Node player_sensor;
+  Segment::Node player_control;
+  dp::test::FramePlayer player;
+  dp::app::DpNode node;
+  dp::app::DpNodeConfig cfg;
+  dp::TimeNs now{0};
+
+  bool setup(dp::app::ControllerKind kind) {
+    if (sensor_seg.attach(fw_sensor) != dp::Status::kOk ||
+        sensor_seg.attach(player_sensor) != dp::Status::kOk ||
+        control_seg.attach(fw_control) != dp::Status::kOk ||
+        control_seg.attach(player_control) != dp::Status::kOk ||
+        dp::app::paper_vessel_node_config(cfg) != dp::Status::kOk) {
+      return false;
+    }
+    cfg.controller_kind = kind;
+    if (node.init(cfg, fw_sensor, fw_control) != dp::Status::kOk) {
+      return false;
+    }
+    dp::protocol::E2eSender op{static_cast<std::uint16_t>(dp::protocol::kIdOperatorCommand)};
+    for (int i = 0; i < 40; ++i) {
+      if (i >= 30) {  // engage with a setpoint 20 m north
+        dp::hal::CanFrame f{};
+        (void)dp::op::encode_operator_command(op, dp::app::ModeRequest::kDynamicPositioning, 20.0,
+                                              0.0, 0.5, f);
+        (void)player_control.send(f, now + dp::kNsPerS);
+      }
+      feed();
+      (void)node.run_cycle(now);
+      drain();
+    }
+    return node.mode() != dp::app::DpMode::kStandby;
+  }
+  void feed() {
+    (void)player.play_sensors(player_sensor, now);
+    (void)player.play_control(player_control, now, cfg.allocator.thruster_count);
+    sensor_seg.deliver(now);
+    control_seg.deliver(now);
+  }
+  void drain() {
+    control_seg.deliver(now);
+    dp::hal::CanRxFrame rx{};
+    while (player_control.receive(rx) == dp::Status::kOk) {
+    }
+    now += cfg.period_ns;
+  }
+};
+
+// CPU time of this thread: the machine is shared (2 cores, several builds), so wall time of a
+// 20 us section mostly measures preemption; the wall-clock mean is reported as wall_us.
+double thread_cpu_s() {
+  timespec ts{};
+  (void)clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+void run(benchmark::State& state, dp::app::ControllerKind kind) {
+  auto owner = std::make_unique<Bench>();  // large: on the heap, outside the timed region
+  Bench& b = *owner;
+  if (!b.setup(kind)) {
+    state.SkipWithError("DpNode did not engage");
+    return;
+  }
+  double wall_s = 0.0;
+  std::int64_t n = 0;
+  for (auto _ : state) {
+    b.feed();
+    const double c0 = thread_cpu_s();
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(b.node.run_cycle(b.now));
+    const auto t1 = std::chrono::steady_clock::now();
+    const double c1 = thread_cpu_s();
+    state.SetIterationTime(c1 - c0);
+    wall_s += std::chrono::duration<double>(t1 - t0).count();
+    ++n;
+    b.drain();
+  }
+  state.counters["wall_us"] = n > 0 ? 1e6 * wall_s / static_cast<double>(n) : 0.0;
+  state.counters["frames_in"] = 17.2;
+  state.counters["frames_out"] = static_cast<double>(b.node.telemetry().frames_sent);
+}
+
+void BM_DpNodeCycleNmpcPaper(benchmark::State& state) {
+  run(state, dp::app::ControllerKind::kNmpcPaper);
+}
+void BM_DpNodeCycleNmpcConstrained(benchmark::State& state) {
+  run(state, dp::app::ControllerKind::kNmpcConstrained);
+}
+void BM_DpNodeCyclePid(benchmark::State& state) {
+  run(state, dp::app::ControllerKind::kPid);
+}
+
+BENCHMARK(BM_DpNodeCycleNmpcPaper)->UseManualTime()->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_DpNodeCycleNmpcConstrained)
+    ->UseManualTime()
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_DpNodeCyclePid)->UseManualTime()->Repetitions(5)->ReportAggregatesOnly(true);
+
+}  // namespace

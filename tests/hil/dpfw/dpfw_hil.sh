@@ -1,0 +1,125 @@
+#!/bin/bash
+# dpfw HIL cases, run inside run_with_vcan.sh (vcan0 = sensor bus, vcan1 = control bus).
+#   dpfw_hil.sh frames|ifdown|dpctl DPFW DPCTL LOGDIR
+# Frame logs come from dpfw_hil_player (built with the tests, see CMakeLists.txt) and are
+# replayed with canplayer; dpfw prints its counters on exit ("name value" per line).
+set -u
+CASE=$1
+DPFW=$2
+DPCTL=$3
+LOGS=$4
+OUT=$(mktemp -d /tmp/dpfw-hil.XXXXXX)
+FAILS=0
+check() {  # check NAME OP VALUE  (against dpfw's report)
+    local got
+    got=$(awk -v k="$1" '$1 == k {print $2}' "$OUT/report.txt")
+    if [ -z "$got" ]; then
+        echo "FAIL: $1 missing from the report"; FAILS=$((FAILS + 1)); return
+    fi
+    if [ "$2" = "==" ] && [ "$got" = "$3" ]; then echo "ok: $1 = $got"; return; fi
+    if [ "$2" = ">=" ] && [ "$got" -ge "$3" ] 2>/dev/null; then echo "ok: $1 = $got >= $3"; return; fi
+    if [ "$2" = "<=" ] && [ "$got" -le "$3" ] 2>/dev/null; then echo "ok: $1 = $got <= $3"; return; fi
+    echo "FAIL: $1 = $got, expected $2 $3"; FAILS=$((FAILS + 1))
+}
+wait_sockets() {  # until dpfw's filters are registered on both interfaces
+    local i=0
+    until { grep -q vcan0 /proc/net/can/rcvlist_all && grep -q vcan1 /proc/net/can/rcvlist_all; } 2>/dev/null ||
+          [ $i -ge 100 ]; do sleep 0.1; i=$((i + 1)); done
+    sleep 0.3
+}
+start_dpfw() {
+    "$DPFW" --sensor-if vcan0 --control-if vcan1 --no-realtime "$@" >"$OUT/report.txt" 2>"$OUT/dpfw.err" &
+    DPFW_PID=$!
+    wait_sockets
+}
+stop_dpfw() {
+    kill -INT "$DPFW_PID" 2>/dev/null
+    wait "$DPFW_PID"
+    local rc=$?
+    cat "$OUT/dpfw.err"
+    if [ $rc -ne 0 ]; then echo "FAIL: dpfw exit status $rc"; FAILS=$((FAILS + 1)); fi
+}
+
+case $CASE in
+frames)
+    # 8 s of a vessel at rest with thruster feedback and operator heartbeat, plus per second
+    # 3 frames the kernel filters must drop and 4 the decoder must reject.
+    start_dpfw
+    canplayer -I "$LOGS/frames.log"
+    sleep 0.3
+    stop_dpfw
+    check decoder.unknown_id == 0        # filtered: 0x555 never reaches dpfw
+    check decoder.not_for_us == 0        # filtered: 0x110 (thruster command) never reaches dpfw
+    check decoder.wrong_bus == 0
+    check decoder.wrong_length == 8      # feedback 1 with DLC 4, once per second
+    check decoder.unknown_source == 8    # position from source 99
+    check decoder.not_available == 8     # latitude "not available" from source 10
+    check decoder.e2e_rejected '>=' 8    # feedback 0 with a wrong CRC
+    check decoder.e2e_rejected '<=' 12
+    check decoder.frames '>=' 1380       # 8 s: 10.1 sensor + 7.1 control frames per 100 ms + bad ones
+    check node.rx_sensor_frames '>=' 820
+    check node.rx_control_frames '>=' 580
+    check encoder.non_finite == 0
+    check alarm_raises.estimator_invalid '<=' 1
+    check final.mode == 0
+    ;;
+ifdown)
+    # Sensor bus down for 3 s while dpfw runs: alarm, no crash, recovery on up.
+    canplayer -I "$LOGS/rest_control.log" vcan1=vcan1 &
+    CTRL=$!
+    start_dpfw
+    canplayer -I "$LOGS/rest_sensors_a.log"
+    ip link set vcan0 down
+    sleep 3
+    ip link set vcan0 up
+    canplayer -I "$LOGS/rest_sensors_b.log"
+    stop_dpfw
+    kill "$CTRL" 2>/dev/null
+    check alarm_raises.sensor_bus_down '>=' 1
+    check sensor_bus.rx_io_errors '<=' 1000000
+    check encoder.non_finite == 0
+    if grep -q '^sensor_bus.state active$' "$OUT/report.txt"; then echo "ok: sensor bus active again"
+    else echo "FAIL: sensor bus not active at the end"; FAILS=$((FAILS + 1)); fi
+    alarms=$(awk '$1 == "final.alarms" {print $2}' "$OUT/report.txt")
+    if [ -n "$alarms" ] && [ $(( alarms & (1 << 8) )) -eq 0 ] && [ $(( alarms & (1 << 2) )) -eq 0 ]; then
+        echo "ok: final alarms $alarms without sensor_bus_down and dead_reckoning"
+    else echo "FAIL: final alarms $alarms"; FAILS=$((FAILS + 1)); fi
+    ;;
+dpctl)
+    canplayer -I "$LOGS/dpctl_control.log" vcan1=vcan1 &
+    CTRL=$!
+    canplayer -I "$LOGS/dpctl_sensors.log" vcan0=vcan0 &
+    SENS=$!
+    start_dpfw
+    sleep 2
+    "$DPCTL" --if vcan1 --timeout-s 15 engage >"$OUT/engage.txt" 2>&1; rc=$?
+    cat "$OUT/engage.txt"
+    if [ $rc -eq 0 ] && grep -q -E '^mode DP' "$OUT/engage.txt"; then echo "ok: dpctl engage"
+    else echo "FAIL: dpctl engage rc=$rc"; FAILS=$((FAILS + 1)); fi
+    "$DPCTL" --if vcan1 --timeout-s 10 status >"$OUT/status.txt" 2>&1; rc=$?
+    cat "$OUT/status.txt"
+    if [ $rc -eq 0 ] && grep -q -E '^mode DP' "$OUT/status.txt"; then echo "ok: dpctl status shows DP"
+    else echo "FAIL: dpctl status rc=$rc"; FAILS=$((FAILS + 1)); fi
+    "$DPCTL" --if vcan1 --timeout-s 10 setpoint 2000 0 30 >"$OUT/far.txt" 2>&1; rc=$?
+    cat "$OUT/far.txt"
+    if [ $rc -eq 1 ] && grep -q 'setpoint_refused' "$OUT/far.txt"; then echo "ok: far setpoint refused"
+    else echo "FAIL: far setpoint rc=$rc"; FAILS=$((FAILS + 1)); fi
+    "$DPCTL" --if vcan1 --timeout-s 15 standby >"$OUT/standby.txt" 2>&1; rc=$?
+    cat "$OUT/standby.txt"
+    if [ $rc -eq 0 ] && grep -q '^mode STANDBY' "$OUT/standby.txt"; then echo "ok: dpctl standby"
+    else echo "FAIL: dpctl standby rc=$rc"; FAILS=$((FAILS + 1)); fi
+    stop_dpfw
+    kill "$CTRL" "$SENS" 2>/dev/null
+    check mode.engage_accepted == 1
+    check mode.standby_requests '>=' 1
+    check node.setpoints_refused '>=' 1
+    check final.mode == 0
+    ;;
+*)
+    echo "unknown case $CASE"; exit 2 ;;
+esac
+echo "--- dpfw report ---"
+grep -E '^(loop|decoder|node|mode|final)\.' "$OUT/report.txt"
+rm -rf "$OUT"
+[ $FAILS -eq 0 ] && echo "dpfw_hil $CASE: PASS" || echo "dpfw_hil $CASE: $FAILS FAILED"
+[ $FAILS -eq 0 ]

@@ -1,0 +1,418 @@
+// DpNode over MemoryBus with a frame player: modes, loss reactions, setpoint refusal, zero heap
+// allocations over 10 000 cycles and no NaN in any output frame.
+#include "firmware/app/dp_node.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "firmware/operator/operator_panel.hpp"
+#include "firmware/protocol/signal_codec.hpp"
+#include "hal/can/memory_bus.hpp"
+#include "hal/time/manual_clock.hpp"
+#include "tests/support/alloc_counter.hpp"
+#include "tests/unit/app/frame_player.hpp"
+
+namespace dp::app {
+namespace {
+
+using Segment = hal::MemoryBusSegment<4, 256>;
+using Node = Segment::Node;
+
+struct Rig {
+  Segment sensor_seg;
+  Segment control_seg;
+  Node fw_sensor;
+  Node fw_control;
+  Node player_sensor;
+  Node player_control;
+  Node panel_node;
+  test::FramePlayer player;
+  op::OperatorPanel panel;
+  DpNode node;
+  DpNodeConfig cfg;
+  TimeNs now{0};
+  std::size_t non_finite_signals{0};
+  std::size_t frames_checked{0};
+  bool check_frames{true};
+
+  Rig() {
+    EXPECT_EQ(sensor_seg.attach(fw_sensor), Status::kOk);
+    EXPECT_EQ(sensor_seg.attach(player_sensor), Status::kOk);
+    EXPECT_EQ(control_seg.attach(fw_control), Status::kOk);
+    EXPECT_EQ(control_seg.attach(player_control), Status::kOk);
+    EXPECT_EQ(control_seg.attach(panel_node), Status::kOk);
+    EXPECT_EQ(paper_vessel_node_config(cfg), Status::kOk);
+  }
+
+  Status init() {
+    EXPECT_EQ(panel.init(panel_node), Status::kOk);
+    return node.init(cfg, fw_sensor, fw_control);
+  }
+
+  void check(const hal::CanRxFrame& rx) {
+    const protocol::MessageSpec* m = protocol::match_frame(rx.frame.id, rx.frame.extended);
+    if (m == nullptr) {
+      return;
+    }
+    ++frames_checked;
+    for (const protocol::SignalSpec& s : m->signals) {
+      if (!std::isfinite(protocol::decode(s, rx.frame.data).value)) {
+        ++non_finite_signals;
+      }
+    }
+  }
+
+  void cycle() {
+    (void)player.play_sensors(player_sensor, now);
+    (void)player.play_control(player_control, now, cfg.allocator.thruster_count);
+    (void)panel.run_cycle(now);  // reads last cycle's status, sends its command
+    sensor_seg.deliver(now);
+    control_seg.deliver(now);
+    ASSERT_EQ(node.run_cycle(now), Status::kOk);
+    control_seg.deliver(now);
+    sensor_seg.deliver(now);
+    hal::CanRxFrame rx{};
+    while (player_control.receive(rx) == Status::kOk) {
+      if (check_frames) {
+        check(rx);
+      }
+    }
+    while (player_sensor.receive(rx) == Status::kOk) {
+    }
+    now += cfg.period_ns;
+  }
+
+  void run(int n) {
+    for (int i = 0; i < n; ++i) {
+      cycle();
+    }
+  }
+
+  bool alarm(Alarm a) const { return (node.telemetry().active_alarms & alarm_bit(a)) != 0U; }
+
+  void engage_here() {
+    const DpNodeTelemetry& t = node.telemetry();
+    panel.request(ModeRequest::kDynamicPositioning, t.eta.x(), t.eta.y(), t.eta.z());
+  }
+};
+
+TEST(DpNodeTest, PaperConfigHasThePaperNumbers) {
+  DpNodeConfig c;
+  ASSERT_EQ(paper_vessel_node_config(c), Status::kOk);
+  EXPECT_DOUBLE_EQ(c.nmpc.horizon_s, 9.0);
+  EXPECT_DOUBLE_EQ(c.nmpc.lambda1, 1.0);
+  EXPECT_DOUBLE_EQ(c.nmpc.lambda2, 0.0005);
+  EXPECT_DOUBLE_EQ(c.nmpc.lambda3, 0.0);
+  EXPECT_DOUBLE_EQ(c.limits.max_abs.x(), 1.0e6);
+  EXPECT_DOUBLE_EQ(c.limits.max_abs.y(), 3.0e5);
+  EXPECT_DOUBLE_EQ(c.limits.max_abs.z(), 7.62e6);
+  EXPECT_DOUBLE_EQ(c.model_mass(0, 0), 5.3122e6);
+  EXPECT_DOUBLE_EQ(c.model_damping(1, 2), -4.3933e6);
+  EXPECT_EQ(c.period_ns, 100 * kNsPerMs);
+  EXPECT_EQ(c.decoder.thruster_count, c.allocator.thruster_count);
+  EXPECT_EQ(c.controller_kind, ControllerKind::kNmpcPaper);
+  const char* field = nullptr;
+  EXPECT_EQ(validate_node_config(c, &field), Status::kOk);
+}
+
+TEST(DpNodeTest, InvalidConfigIsRefusedWithTheFieldName) {
+  DpNodeConfig c;
+  ASSERT_EQ(paper_vessel_node_config(c), Status::kOk);
+  c.allocator.thruster_count = 2;
+  const char* field = nullptr;
+  EXPECT_EQ(validate_node_config(c, &field), Status::kInvalidArgument);
+  ASSERT_NE(field, nullptr);
+  EXPECT_STREQ(field, "allocator.thruster_count");
+  Rig rig;
+  rig.cfg.period_ns = 50 * kNsPerMs;  // estimator/allocator still at 0.1 s
+  EXPECT_EQ(rig.init(), Status::kInvalidArgument);
+  EXPECT_EQ(rig.node.run_cycle(0), Status::kNotInitialised);
+}
+
+TEST(DpNodeTest, StandbyCommandsZeroAndDisabled) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(30);
+  const DpNodeTelemetry& t = rig.node.telemetry();
+  EXPECT_EQ(t.mode, DpMode::kStandby);
+  EXPECT_TRUE(t.estimate_valid);
+  EXPECT_NEAR(t.eta.x(), 0.0, 0.5);
+  EXPECT_NEAR(t.eta.y(), 0.0, 0.5);
+  EXPECT_NEAR(t.eta.z(), 0.5, 0.02);
+  for (std::size_t k = 0; k < t.thruster_count; ++k) {
+    EXPECT_FALSE(t.thruster[k].enable);
+    EXPECT_EQ(t.thruster[k].demand_ratio, 0.0);
+    EXPECT_TRUE(t.thruster_available[k]);
+  }
+  EXPECT_FALSE(rig.alarm(Alarm::kOperatorHeartbeatLost));
+  EXPECT_FALSE(rig.alarm(Alarm::kDeadReckoning));
+  EXPECT_FALSE(rig.alarm(Alarm::kEstimatorInvalid));
+  // 7 thruster commands + status + 2 estimates + cycle stats + heartbeat.
+  EXPECT_EQ(t.frames_sent, t.thruster_count + 5U);
+  EXPECT_EQ(rig.panel.status().status.mode, DpMode::kStandby);
+  EXPECT_TRUE(rig.panel.status().status_valid);
+  EXPECT_TRUE(rig.panel.status().dpfw_alive);
+}
+
+TEST(DpNodeTest, EngageHoldAndStandbyThroughThePanel) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(30);
+  rig.engage_here();
+  rig.run(20);
+  EXPECT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+  EXPECT_EQ(rig.panel.status().status.mode, DpMode::kDynamicPositioning);
+  EXPECT_EQ(rig.node.mode_counters().engage_accepted.value(), 1U);
+  const DpNodeTelemetry& t = rig.node.telemetry();
+  bool any_enabled = false;
+  for (std::size_t k = 0; k < t.thruster_count; ++k) {
+    any_enabled = any_enabled || t.thruster[k].enable;
+    EXPECT_LE(std::fabs(t.thruster[k].demand_ratio), 1.0);
+  }
+  EXPECT_TRUE(any_enabled);
+  // A setpoint move goes through the reference model: the reference starts where we are.
+  rig.panel.request(ModeRequest::kNoChange, 20.0, 0.0, 0.5);
+  rig.run(2);
+  EXPECT_EQ(rig.node.counters().setpoints_accepted.value(), 2U);
+  EXPECT_DOUBLE_EQ(t.setpoint_raw.x(), 20.0);
+  EXPECT_LT(t.setpoint_ref.x(), 1.0);
+  rig.run(300);
+  EXPECT_GT(t.setpoint_ref.x(), 1.0);
+  EXPECT_LT(t.setpoint_ref.x(), 20.0);
+  EXPECT_GT(t.tau_cmd.x(), 0.0);  // pushes north
+  rig.panel.request(ModeRequest::kStandby, 0.0, 0.0, 0.0);
+  rig.run(3);
+  EXPECT_EQ(rig.node.mode(), DpMode::kStandby);
+  for (std::size_t k = 0; k < t.thruster_count; ++k) {
+    EXPECT_FALSE(t.thruster[k].enable);
+  }
+  EXPECT_EQ(rig.panel.status().status.mode, DpMode::kStandby);
+}
+
+TEST(DpNodeTest, FarSetpointIsRefusedAndTheOldOneKept) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(30);
+  rig.engage_here();
+  rig.run(5);
+  ASSERT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+  const double north0 = rig.node.telemetry().setpoint_raw.x();
+  rig.panel.request(ModeRequest::kNoChange, 2000.0, 0.0, 0.5);  // > 500 m away
+  rig.run(10);
+  EXPECT_DOUBLE_EQ(rig.node.telemetry().setpoint_raw.x(), north0);
+  EXPECT_TRUE(rig.alarm(Alarm::kSetpointRefused));
+  EXPECT_EQ(rig.node.counters().setpoints_refused.value(), 1U);  // counted once, not per frame
+  EXPECT_NE(rig.panel.status().status.active_alarms & alarm_bit(Alarm::kSetpointRefused), 0U);
+  EXPECT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+  // An engage request with a far setpoint is refused too.
+  rig.panel.request(ModeRequest::kStandby, 0.0, 0.0, 0.0);
+  rig.run(5);
+  rig.panel.request(ModeRequest::kDynamicPositioning, 0.0, 900.0, 0.5);
+  rig.run(5);
+  EXPECT_EQ(rig.node.mode(), DpMode::kStandby);
+  EXPECT_TRUE(rig.alarm(Alarm::kEngageRefused));
+  EXPECT_EQ(rig.node.counters().setpoints_refused.value(), 2U);
+}
+
+TEST(DpNodeTest, SetpointAtTheFrameLimitIsDecodedAndRefused) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(30);
+  rig.engage_here();
+  rig.run(5);
+  ASSERT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+  // 3276.7 m is the largest SetpointNorth (raw 32767 * 0.1, which is 3276.7000000000003).
+  rig.panel.request(ModeRequest::kNoChange, 3276.7, 0.0, 0.5);
+  rig.run(5);
+  EXPECT_EQ(rig.node.decoder_counters().out_of_range.value(), 0U);
+  EXPECT_EQ(rig.node.counters().setpoints_refused.value(), 1U);
+  EXPECT_TRUE(rig.alarm(Alarm::kSetpointRefused));
+}
+
+TEST(DpNodeTest, EngageRefusedWithoutEstimate) {
+  Rig rig;
+  rig.player.gnss_on = false;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(10);
+  EXPECT_TRUE(rig.alarm(Alarm::kEstimatorInvalid));
+  rig.panel.request(ModeRequest::kDynamicPositioning, 0.0, 0.0, 0.5);
+  rig.run(5);
+  EXPECT_EQ(rig.node.mode(), DpMode::kStandby);
+  EXPECT_GE(rig.node.mode_counters().engage_refused.value(), 1U);
+  EXPECT_TRUE(rig.alarm(Alarm::kEngageRefused));
+}
+
+TEST(DpNodeTest, PositionLossGivesDeadReckoningAndDegradedThenRecovers) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(30);
+  rig.engage_here();
+  rig.run(10);
+  ASSERT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+  rig.player.gnss_on = false;
+  rig.run(30);  // 3 s > 2 s timeout
+  EXPECT_TRUE(rig.alarm(Alarm::kDeadReckoning));
+  EXPECT_TRUE(rig.alarm(Alarm::kPositionRefLost));
+  EXPECT_EQ(rig.node.mode(), DpMode::kDpDegraded);
+  rig.player.gnss_on = true;
+  rig.run(60);
+  EXPECT_FALSE(rig.alarm(Alarm::kDeadReckoning));
+  EXPECT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+  EXPECT_GE(rig.node.mode_counters().recoveries.value(), 1U);
+}
+
+TEST(DpNodeTest, HeadingLossIsDegraded) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(30);
+  rig.engage_here();
+  rig.run(10);
+  rig.player.gyro_on = false;
+  rig.run(30);
+  EXPECT_TRUE(rig.alarm(Alarm::kHeadingLost));
+  EXPECT_EQ(rig.node.mode(), DpMode::kDpDegraded);
+}
+
+TEST(DpNodeTest, OperatorHeartbeatLossKeepsDp) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(30);
+  rig.engage_here();
+  rig.run(10);
+  rig.player.heartbeat_on = false;
+  // The panel sends its own heartbeat as well: take the panel off the bus.
+  rig.panel_node.set_state(hal::CanBusState::kDown);
+  rig.run(50);
+  EXPECT_TRUE(rig.alarm(Alarm::kOperatorHeartbeatLost));
+  EXPECT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+}
+
+TEST(DpNodeTest, ThrusterFaultRemovesTheUnit) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(30);
+  rig.engage_here();
+  rig.run(10);
+  rig.player.fault_thruster_3 = true;
+  rig.run(3);
+  const DpNodeTelemetry& t = rig.node.telemetry();
+  EXPECT_TRUE(rig.alarm(Alarm::kThrusterFault));
+  EXPECT_FALSE(t.thruster_available[3]);
+  EXPECT_FALSE(t.thruster[3].enable);
+  EXPECT_EQ(t.thruster[3].demand_ratio, 0.0);
+  EXPECT_EQ(rig.node.mode(), DpMode::kDpDegraded);
+  rig.player.fault_thruster_3 = false;
+  rig.run(3);
+  EXPECT_TRUE(t.thruster_available[3]);
+  EXPECT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+}
+
+TEST(DpNodeTest, AllFeedbackLostFallsToStandbyAfterGrace) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(30);
+  rig.engage_here();
+  rig.run(10);
+  rig.player.feedback_on = false;
+  rig.run(12);  // E2E timeout 0.5 s, feedback timeout 1 s
+  EXPECT_TRUE(rig.alarm(Alarm::kThrusterFeedbackLost));
+  EXPECT_EQ(rig.node.mode(), DpMode::kDpDegraded);
+  rig.run(25);  // + 2 s grace
+  EXPECT_EQ(rig.node.mode(), DpMode::kStandby);
+  EXPECT_GE(rig.node.mode_counters().auto_standby.value(), 1U);
+}
+
+TEST(DpNodeTest, ControlBusDownIsDegradedAndRecovers) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(30);
+  rig.engage_here();
+  rig.run(10);
+  rig.fw_control.set_state(hal::CanBusState::kDown);
+  rig.run(50);  // 5 s: longer than every feedback timeout and the grace
+  EXPECT_TRUE(rig.alarm(Alarm::kControlBusDown));
+  EXPECT_EQ(rig.node.mode(), DpMode::kDpDegraded);
+  rig.fw_control.set_state(hal::CanBusState::kActive);
+  rig.run(10);
+  EXPECT_FALSE(rig.alarm(Alarm::kControlBusDown));
+  EXPECT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+}
+
+TEST(DpNodeTest, SensorBusDownRaisesItsAlarm) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(30);
+  rig.engage_here();
+  rig.run(10);
+  rig.fw_sensor.set_state(hal::CanBusState::kDown);
+  rig.run(30);
+  EXPECT_TRUE(rig.alarm(Alarm::kSensorBusDown));
+  EXPECT_TRUE(rig.alarm(Alarm::kDeadReckoning));
+  EXPECT_EQ(rig.node.mode(), DpMode::kDpDegraded);
+  rig.fw_sensor.set_state(hal::CanBusState::kActive);
+  rig.run(60);
+  EXPECT_FALSE(rig.alarm(Alarm::kSensorBusDown));
+  EXPECT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+}
+
+class CountingController final : public control::Controller {
+ public:
+  int steps{0};
+  Status step(const control::ControllerInput&, double,
+              control::ControllerOutput& out) noexcept override {
+    ++steps;
+    out = control::ControllerOutput{};
+    out.tau = control::Vector3{1.0e5, 0.0, 0.0};
+    return Status::kOk;
+  }
+};
+
+TEST(DpNodeTest, ExternalControllerAndComputeClock) {
+  Rig rig;
+  hal::ManualClock clock;
+  rig.cfg.compute_clock = &clock;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  CountingController ext;
+  rig.node.set_external_controller(&ext);
+  rig.run(30);
+  rig.engage_here();
+  rig.run(10);
+  EXPECT_GT(ext.steps, 5);
+  EXPECT_TRUE(rig.node.telemetry().external_controller);
+  EXPECT_NEAR(rig.node.telemetry().tau_cmd.x(), 1.0e5, 1e-6);
+  EXPECT_EQ(rig.node.telemetry().controller_compute_ns, 0);  // manual clock does not move
+  rig.node.set_external_controller(nullptr);
+  const int before = ext.steps;
+  rig.run(3);
+  EXPECT_EQ(ext.steps, before);
+  EXPECT_FALSE(rig.node.telemetry().external_controller);
+}
+
+TEST(DpNodeTest, TenThousandCyclesWithoutHeapOrNaN) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(30);
+  rig.engage_here();
+  rig.run(10);
+  rig.panel.request(ModeRequest::kNoChange, 10.0, -5.0, 0.8);
+  test::AllocationWindow window;
+  for (int i = 0; i < 10000; ++i) {
+    rig.cycle();
+    const DpNodeTelemetry& t = rig.node.telemetry();
+    ASSERT_TRUE(t.eta.allFinite() && t.nu.allFinite() && t.tau_cmd.allFinite() &&
+                t.tau_allocated.allFinite())
+        << "cycle " << i;
+  }
+  EXPECT_EQ(window.allocations(), 0U);
+  EXPECT_EQ(rig.non_finite_signals, 0U);
+  EXPECT_GT(rig.frames_checked, 10000U * 12U);
+  EXPECT_EQ(rig.node.encoder_counters().non_finite.value(), 0U);
+  EXPECT_NE(rig.node.mode(), DpMode::kStandby);
+  // The player is a vessel at rest (no plant): the setpoint was taken, the vessel did not move.
+  EXPECT_DOUBLE_EQ(rig.node.telemetry().setpoint_raw.x(), 10.0);
+  EXPECT_NEAR(rig.node.telemetry().eta.x(), 0.0, 0.5);
+}
+
+}  // namespace
+}  // namespace dp::app

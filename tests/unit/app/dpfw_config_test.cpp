@@ -1,0 +1,104 @@
+// dpfw start-up configuration: the committed file equals the compiled-in default; invalid files
+// are refused with a message naming the field.
+#include "firmware/programs/dpfw_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+
+namespace dp::programs {
+namespace {
+
+Status parse(const std::string& text, DpfwConfig& c, ErrorText& e) {
+  EXPECT_EQ(default_dpfw_config(c), Status::kOk);
+  return parse_dpfw_config(text.data(), text.size(), c, e);
+}
+
+TEST(DpfwConfigTest, CommittedFileEqualsCompiledDefault) {
+  DpfwConfig def;
+  ASSERT_EQ(default_dpfw_config(def), Status::kOk);
+  DpfwConfig c;
+  ASSERT_EQ(default_dpfw_config(c), Status::kOk);
+  ErrorText e{};
+  ASSERT_EQ(load_dpfw_config_file(DP_SOURCE_DIR "/firmware/config/dpfw_paper_vessel.json", c, e),
+            Status::kOk)
+      << e.data();
+  EXPECT_STREQ(c.sensor_interface.data(), "vcan0");
+  EXPECT_STREQ(c.control_interface.data(), "vcan1");
+  const app::DpNodeConfig& a = c.node;
+  const app::DpNodeConfig& b = def.node;
+  EXPECT_EQ(a.period_ns, b.period_ns);
+  EXPECT_EQ(a.controller_kind, b.controller_kind);
+  EXPECT_EQ(a.nmpc.horizon_s, b.nmpc.horizon_s);
+  EXPECT_EQ(a.nmpc.lambda1, b.nmpc.lambda1);
+  EXPECT_EQ(a.nmpc.lambda2, b.nmpc.lambda2);
+  EXPECT_EQ(a.nmpc.lambda3, b.nmpc.lambda3);
+  EXPECT_EQ(a.nmpc.output_weight, b.nmpc.output_weight);
+  EXPECT_EQ(a.limits.max_abs, b.limits.max_abs);
+  EXPECT_EQ(a.decoder.gnss_sources, b.decoder.gnss_sources);
+  EXPECT_EQ(a.decoder.gyro_sources, b.decoder.gyro_sources);
+  EXPECT_EQ(a.decoder.mru_source, b.decoder.mru_source);
+  EXPECT_EQ(a.decoder.wind_source, b.decoder.wind_source);
+  EXPECT_EQ(a.decoder.e2e_timeout_ns, b.decoder.e2e_timeout_ns);
+  EXPECT_EQ(a.setpoint.max_distance_m, b.setpoint.max_distance_m);
+  EXPECT_EQ(a.setpoint.raw_step, b.setpoint.raw_step);
+  EXPECT_EQ(a.timeouts.operator_heartbeat_ns, b.timeouts.operator_heartbeat_ns);
+  EXPECT_EQ(a.timeouts.thruster_feedback_ns, b.timeouts.thruster_feedback_ns);
+  EXPECT_EQ(a.allocator.period_s, b.allocator.period_s);
+}
+
+TEST(DpfwConfigTest, OverridesAndPeriod) {
+  DpfwConfig c;
+  ErrorText e{};
+  ASSERT_EQ(parse(R"({"controller_kind": {"value": "pid", "source": "x"},
+                     "setpoint_raw_step": true, "sensor_interface": "can7",
+                     "period_ms": {"value": 50}, "gnss_sources": {"value": [1, 2]}})",
+                  c, e),
+            Status::kOk)
+      << e.data();
+  EXPECT_EQ(c.node.controller_kind, app::ControllerKind::kPid);
+  EXPECT_TRUE(c.node.setpoint.raw_step);
+  EXPECT_STREQ(c.sensor_interface.data(), "can7");
+  EXPECT_EQ(c.node.period_ns, 50 * kNsPerMs);
+  EXPECT_DOUBLE_EQ(c.node.allocator.period_s, 0.05);
+  EXPECT_DOUBLE_EQ(c.node.estimator.observer.period_s, 0.05);
+  EXPECT_EQ(c.node.decoder.gnss_sources[1], 2U);
+  EXPECT_EQ(c.node.decoder.gnss_sources[2], app::kNoSource);
+}
+
+struct Bad {
+  const char* text;
+  const char* field;
+};
+
+TEST(DpfwConfigTest, InvalidFilesNameTheField) {
+  const Bad cases[] = {
+      {R"({"nmpc_T_s": {"value": -9}})", "nmpc_T_s"},
+      {R"({"nmpc_lambda2": "small"})", "nmpc_lambda2"},
+      {R"({"controller_kind": {"value": "lqr"}})", "controller_kind"},
+      {R"({"period_ms": {"value": 0}})", "period_ms"},
+      {R"({"gnss_sources": {"value": [10, 300]}})", "gnss_sources"},
+      {R"({"setpoint_raw_step": {"value": 1}})", "setpoint_raw_step"},
+      {R"({"timeout_wind_s": {"source": "no value"}})", "timeout_wind_s"},
+      {R"({"sensor_interface": {"value": "a_much_too_long_name"}})", "sensor_interface"},
+      {R"({"nmpc_output_weight": {"value": [1, 1]}})", "nmpc_output_weight"},
+      {R"({"typo_field": 1})", "typo_field"},
+      {R"({"gyro_sources": {"value": [20, 20, 22]}})", "gyro_sources"},
+  };
+  for (const Bad& b : cases) {
+    DpfwConfig c;
+    ErrorText e{};
+    EXPECT_EQ(parse(b.text, c, e), Status::kInvalidArgument) << b.text;
+    EXPECT_NE(std::strstr(e.data(), b.field), nullptr) << b.text << " -> " << e.data();
+  }
+  DpfwConfig c;
+  ErrorText e{};
+  EXPECT_EQ(parse("{ not json", c, e), Status::kInvalidArgument);
+  EXPECT_NE(std::strstr(e.data(), "JSON"), nullptr);
+  EXPECT_EQ(parse("[1, 2]", c, e), Status::kInvalidArgument);
+  EXPECT_EQ(load_dpfw_config_file("/nonexistent/dpfw.json", c, e), Status::kIoError);
+}
+
+}  // namespace
+}  // namespace dp::programs
