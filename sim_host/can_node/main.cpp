@@ -1,0 +1,364 @@
+// dp-plant-node: the simulated vessel as the HIL plant process on SocketCAN.
+//
+//   dp-plant-node SCENARIO.toml --sensor-if vcan0 --control-if vcan1 [--time-scale K]
+//                 [--duration-s S] [--log-dir DIR] [--record-bus] [--command-timeout-s T]
+//                 [--dropout SENSOR:INDEX:START_S:END_S[,...]] [--gnss-rate-hz HZ]
+//
+// A fixed-rate loop at the plant step (scenario step_s, 20 Hz by default) on absolute deadlines
+// of the HAL clock: MonotonicClock, or ScaledClock(K) for accelerated HIL (dpfw uses the same
+// clock with the same K, so both sides agree on time). After an overrun the loop re-phases
+// (firmware/app/loop_timer.hpp) and the plant catches up in one longer step. The scenario's
+// thrust schedule is not used (thrust comes from the bus); its generalised force entries are
+// applied as external loads. Exits on SIGINT/SIGTERM or after the duration, printing counters
+// and loop timing.
+#include <cmath>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "can_node/node_log.hpp"
+#include "can_node/plant_node.hpp"
+#include "firmware/app/loop_timer.hpp"
+#include "hal/can/socketcan_bus.hpp"
+#include "hal/time/monotonic_clock.hpp"
+#include "hal/time/scaled_clock.hpp"
+#include "plant/scenario/scenario.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+
+extern "C" void on_signal(int /*sig*/) {
+  g_stop = 1;
+}
+
+struct Dropout {
+  dp::sim::SensorKind kind;
+  std::size_t index;
+  double start_s;
+  double end_s;
+  bool active{false};
+};
+
+struct Options {
+  std::string scenario;
+  std::string sensor_if;
+  std::string control_if;
+  double time_scale{1.0};
+  std::optional<double> duration_s;
+  std::string log_dir;
+  bool record_bus{false};
+  std::optional<double> command_timeout_s;
+  std::optional<double> gnss_rate_hz;
+  std::vector<Dropout> dropouts;
+};
+
+const char* kUsage =
+    "usage: dp-plant-node SCENARIO.toml --sensor-if IF --control-if IF [--time-scale K]\n"
+    "                     [--duration-s S] [--log-dir DIR] [--record-bus]\n"
+    "                     [--command-timeout-s T] [--dropout SENSOR:INDEX:START_S:END_S[,...]]\n"
+    "                     [--gnss-rate-hz HZ]\n"
+    "  --gnss-rate-hz overrides the rate of every GNSS receiver of the sensor file.\n"
+    "  SENSOR is gnss, gyro, rate_of_turn, mru or wind; INDEX counts from 0.\n"
+    "  --duration-s 0 runs until SIGINT/SIGTERM; the default is the scenario's duration_s.\n";
+
+double parse_number(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || !std::isfinite(v)) {
+    throw std::invalid_argument(option + ": not a number: '" + text + "'");
+  }
+  return v;
+}
+
+dp::sim::SensorKind parse_kind(const std::string& s) {
+  using dp::sim::SensorKind;
+  for (const SensorKind k : {SensorKind::kGnss, SensorKind::kGyro, SensorKind::kRateOfTurn,
+                             SensorKind::kMru, SensorKind::kWind}) {
+    if (s == dp::sim::to_string(k)) return k;
+  }
+  throw std::invalid_argument("--dropout: unknown sensor '" + s +
+                              "' (gnss, gyro, rate_of_turn, mru, wind)");
+}
+
+std::vector<Dropout> parse_dropouts(const std::string& text) {
+  std::vector<Dropout> out;
+  std::stringstream items(text);
+  std::string item;
+  while (std::getline(items, item, ',')) {
+    std::vector<std::string> parts;
+    std::stringstream fields(item);
+    std::string f;
+    while (std::getline(fields, f, ':')) parts.push_back(f);
+    if (parts.size() != 4) {
+      throw std::invalid_argument("--dropout: expected SENSOR:INDEX:START_S:END_S, got '" + item +
+                                  "'");
+    }
+    Dropout d{parse_kind(parts[0]),
+              static_cast<std::size_t>(parse_number("--dropout index", parts[1])),
+              parse_number("--dropout start", parts[2]), parse_number("--dropout end", parts[3])};
+    if (!(d.end_s > d.start_s) || d.start_s < 0.0) {
+      throw std::invalid_argument("--dropout: need 0 <= START_S < END_S in '" + item + "'");
+    }
+    out.push_back(d);
+  }
+  return out;
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(a + ": missing value");
+      return argv[++i];
+    };
+    if (a == "-h" || a == "--help") {
+      std::cout << kUsage;
+      std::exit(0);
+    } else if (a == "--sensor-if") {
+      o.sensor_if = value();
+    } else if (a == "--control-if") {
+      o.control_if = value();
+    } else if (a == "--time-scale") {
+      o.time_scale = parse_number(a, value());
+      if (o.time_scale < dp::hal::ScaledClock::kMinFactor ||
+          o.time_scale > dp::hal::ScaledClock::kMaxFactor) {
+        throw std::invalid_argument("--time-scale: must be in [0.01, 1000]");
+      }
+    } else if (a == "--duration-s") {
+      o.duration_s = parse_number(a, value());
+      if (*o.duration_s < 0.0) throw std::invalid_argument("--duration-s: must be >= 0");
+    } else if (a == "--log-dir") {
+      o.log_dir = value();
+    } else if (a == "--record-bus") {
+      o.record_bus = true;
+    } else if (a == "--command-timeout-s") {
+      o.command_timeout_s = parse_number(a, value());
+    } else if (a == "--gnss-rate-hz") {
+      o.gnss_rate_hz = parse_number(a, value());
+      if (!(*o.gnss_rate_hz > 0.0) || *o.gnss_rate_hz > 100.0) {
+        throw std::invalid_argument("--gnss-rate-hz: must be in (0, 100]");
+      }
+    } else if (a == "--dropout") {
+      o.dropouts = parse_dropouts(value());
+    } else if (!a.empty() && a[0] == '-') {
+      throw std::invalid_argument("unknown option: " + a);
+    } else if (o.scenario.empty()) {
+      o.scenario = a;
+    } else {
+      throw std::invalid_argument("unexpected argument: " + a);
+    }
+  }
+  if (o.scenario.empty()) throw std::invalid_argument("missing SCENARIO.toml");
+  if (o.sensor_if.empty()) throw std::invalid_argument("--sensor-if: required");
+  if (o.control_if.empty()) throw std::invalid_argument("--control-if: required");
+  if (o.sensor_if == o.control_if) {
+    throw std::invalid_argument("--sensor-if and --control-if must differ");
+  }
+  if (o.record_bus && o.log_dir.empty()) {
+    throw std::invalid_argument("--record-bus: needs --log-dir");
+  }
+  return o;
+}
+
+void open_bus(dp::hal::SocketCanBus& bus, const std::string& name, const char* option,
+              const dp::hal::Clock& clock) {
+  dp::hal::SocketCanConfig cfg{};
+  if (cfg.set_interface(name.c_str()) != dp::Status::kOk) {
+    throw std::invalid_argument(std::string(option) + ": interface name too long: " + name);
+  }
+  if (bus.open(cfg, clock) != dp::Status::kOk) {
+    throw std::runtime_error(std::string(option) + ": cannot open " + name + ": " +
+                             std::strerror(bus.last_errno()));
+  }
+}
+
+void print_counters(const dp::sim::PlantNode& node) {
+  const dp::sim::PlantNodeCounters& c = node.counters();
+  std::cout << "dp-plant-node: counters\n"
+            << "  sensor_frames_sent " << c.sensor_frames_sent.value() << "\n"
+            << "  control_frames_sent " << c.control_frames_sent.value() << "\n"
+            << "  send_failures " << c.send_failures.value() << "\n"
+            << "  na_frames " << c.na_frames.value() << "\n"
+            << "  encode_failures " << c.encode_failures.value() << "\n"
+            << "  sensor_rx_ignored " << c.sensor_rx_ignored.value() << "\n"
+            << "  control_rx_frames " << c.control_rx_frames.value() << "\n"
+            << "  unknown_id " << c.unknown_id.value() << "\n"
+            << "  wrong_length " << c.wrong_length.value() << "\n"
+            << "  unexpected_thruster " << c.unexpected_thruster.value() << "\n"
+            << "  e2e_rejected " << c.e2e_rejected.value() << "\n"
+            << "  e2e_not_yet_valid " << c.e2e_not_yet_valid.value() << "\n"
+            << "  decode_errors " << c.decode_errors.value() << "\n"
+            << "  not_for_us " << c.not_for_us.value() << "\n"
+            << "  commands_accepted " << c.commands_accepted.value() << "\n"
+            << "  command_timeouts " << c.command_timeouts.value() << "\n"
+            << "  feedback_suppressed " << c.feedback_suppressed.value() << "\n"
+            << "  plant_errors " << c.plant_errors.value() << "\n";
+  for (std::size_t k = 0; k < node.thruster_count(); ++k) {
+    const auto& e = node.command_e2e(k).counters();
+    std::cout << "  thruster" << k << "_e2e ok " << e.ok.value() << " repeated "
+              << e.repeated.value() << " wrong_sequence " << e.wrong_sequence.value() << " crc "
+              << e.crc_errors.value() << " length " << e.length_errors.value() << " timeouts "
+              << e.timeouts.value() << " lost " << e.lost_frames.value() << "\n";
+  }
+}
+
+void print_bus(const char* name, const dp::hal::CanBusStats& s, dp::hal::CanBusState st) {
+  std::cout << "  " << name << " state " << dp::hal::to_string(st) << " tx " << s.tx_frames.value()
+            << " deferred " << s.tx_deferred.value() << " expired " << s.tx_expired.value()
+            << " queue_full " << s.tx_queue_full.value() << " io_errors " << s.tx_io_errors.value()
+            << " rx " << s.rx_frames.value() << " kernel_drops " << s.rx_kernel_drops.value()
+            << " error_frames " << s.error_frames.value() << "\n";
+}
+
+int run(const Options& o) {
+  auto loaded = dp::plant::load_scenario(o.scenario);
+  if (!loaded) {
+    throw std::invalid_argument(loaded.error().message());
+  }
+  dp::plant::Scenario scenario = std::move(loaded).value();
+  if (o.gnss_rate_hz) {
+    for (auto& g : scenario.plant.sensors.gnss) g.rate_hz = *o.gnss_rate_hz;
+  }
+  const double duration = o.duration_s.value_or(scenario.duration_s);
+
+  // The plant first (its set-up takes a while under emulation): the buses open only when the
+  // loop is about to run, so no frame waits in a socket buffer meanwhile.
+  dp::plant::Plant plant(scenario.plant);
+
+  std::unique_ptr<dp::hal::Clock> clock;
+  if (o.time_scale == 1.0) {
+    clock = std::make_unique<dp::hal::MonotonicClock>();
+  } else {
+    auto sc = std::make_unique<dp::hal::ScaledClock>(o.time_scale);
+    if (!sc->valid()) throw std::invalid_argument("--time-scale: refused by ScaledClock");
+    clock = std::move(sc);
+  }
+
+  dp::hal::SocketCanBus sensor_bus;
+  dp::hal::SocketCanBus control_bus;
+  open_bus(sensor_bus, o.sensor_if, "--sensor-if", *clock);
+  open_bus(control_bus, o.control_if, "--control-if", *clock);
+
+  dp::sim::PlantNodeConfig cfg{};  // sensor addresses: the firmware's paper config
+  cfg.command_timing = dp::sim::CommandTiming::kStepThenApply;
+  if (o.command_timeout_s) cfg.command_timeout_s = *o.command_timeout_s;
+  if (const std::string e = dp::sim::validate(cfg); !e.empty()) {
+    throw std::invalid_argument(e);
+  }
+  dp::sim::PlantNode node(plant, cfg, sensor_bus, control_bus);
+  std::vector<Dropout> dropouts = o.dropouts;
+  for (const Dropout& d : dropouts) {
+    node.set_sensor_dropout(d.kind, d.index, false);  // throws for a sensor the plant lacks
+  }
+
+  std::unique_ptr<dp::sim::PlantNodeLogger> logger;
+  if (!o.log_dir.empty()) {
+    dp::sim::LogOptions lo;
+    lo.dir = o.log_dir;
+    lo.record_bus = o.record_bus;
+    lo.sensor_interface = o.sensor_if;
+    lo.control_interface = o.control_if;
+    logger = std::make_unique<dp::sim::PlantNodeLogger>(node, lo);
+  }
+
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  const auto period = static_cast<dp::TimeNs>(std::llround(plant.config().step_s * 1e9));
+  dp::app::LoopTimer timer;
+  const dp::TimeNs start = clock->now_ns();
+  if (timer.init(period, start) != dp::Status::kOk) {
+    throw std::invalid_argument("simulation.step_s: must be > 0");
+  }
+  const auto end = start + static_cast<dp::TimeNs>(std::llround(duration * 1e9));
+  std::cout << "dp-plant-node: " << o.scenario << " on " << o.sensor_if << " (sensors) and "
+            << o.control_if << " (control), " << plant.thruster_count() << " thrusters, step "
+            << plant.config().step_s << " s, time scale " << o.time_scale << ", duration "
+            << (duration > 0.0 ? std::to_string(duration) + " s" : "until signal") << std::endl;
+  const dp::hal::MonotonicClock wall;
+  const dp::TimeNs wall_start = wall.now_ns();
+  int rc = 0;
+  while (g_stop == 0) {
+    const dp::TimeNs deadline = timer.next_wakeup_ns();
+    if (duration > 0.0 && deadline > end) break;
+    (void)clock->sleep_until(deadline);
+    if (g_stop != 0) break;
+    timer.on_wake(clock->now_ns());
+    const double t_s = static_cast<double>(deadline - start) * 1e-9;
+    for (Dropout& d : dropouts) {
+      const bool on = t_s >= d.start_s && t_s < d.end_s;
+      if (on != d.active) {
+        node.set_sensor_dropout(d.kind, d.index, on);
+        d.active = on;
+      }
+    }
+    plant.set_external_force(dp::plant::schedule_entry_at(scenario, t_s).generalised_force_N);
+    node.advance_to(deadline);
+    if (logger) logger->log_step(deadline);
+    timer.on_cycle_end(clock->now_ns());
+    if (!node.plant_error().empty()) {
+      std::cerr << "dp-plant-node: plant stopped: " << node.plant_error() << "\n";
+      rc = 3;
+      break;
+    }
+  }
+  const double wall_s = static_cast<double>(wall.now_ns() - wall_start) * 1e-9;
+  if (logger) logger->flush();
+  std::cout << "dp-plant-node: stopped (" << (g_stop != 0 ? "signal" : "end") << ") at plant time "
+            << plant.time_s() << " s after " << wall_s << " s wall\n";
+  print_counters(node);
+  std::cout << "dp-plant-node: buses\n";
+  print_bus("sensor", sensor_bus.stats(), sensor_bus.state());
+  print_bus("control", control_bus.stats(), control_bus.state());
+  const double k = o.time_scale;
+  std::cout << "dp-plant-node: loop cycles " << timer.cycles() << " overruns "
+            << timer.overruns().value() << " slips " << timer.slips().value()
+            << "\n  lateness (wall us) p50 " << timer.lateness().percentile_us(0.5) / k << " p99 "
+            << timer.lateness().percentile_us(0.99) / k << " max " << timer.lateness().max_us() / k
+            << "\n  cycle time (wall us) p50 " << timer.cycle_time().percentile_us(0.5) / k
+            << " p99 " << timer.cycle_time().percentile_us(0.99) / k << " max "
+            << timer.cycle_time().max_us() / k << "\n";
+  if (logger) {
+    std::cout << "dp-plant-node: logs in " << o.log_dir << " (" << logger->bus_frames_recorded()
+              << " bus frames recorded)\n";
+  }
+  return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  try {
+    o = parse(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "dp-plant-node: " << e.what() << "\n" << kUsage;
+    return 2;
+  }
+  try {
+    return run(o);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "dp-plant-node: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "dp-plant-node: " << e.what() << "\n";
+    return 1;
+  }
+}

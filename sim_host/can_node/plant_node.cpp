@@ -1,0 +1,532 @@
+#include "can_node/plant_node.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "firmware/app/dp_node.hpp"
+#include "firmware/protocol/signal_codec.hpp"
+#include "plant/core/types.hpp"
+
+namespace dp::sim {
+
+namespace {
+
+using protocol::Bus;
+using protocol::MessageSpec;
+using protocol::Payload;
+
+constexpr std::uint8_t kNodeOperational = 5U;
+constexpr std::uint8_t kNodeStopped = 4U;
+
+std::size_t kind_index(SensorKind k) {
+  return static_cast<std::size_t>(k);
+}
+
+const MessageSpec& require_message(std::uint32_t pgn) {
+  const MessageSpec* m = protocol::match_frame(protocol::make_nmea2000_id(2U, pgn, 0U), true);
+  if (m == nullptr) {
+    throw std::logic_error("message table has no PGN " + std::to_string(pgn));
+  }
+  return *m;
+}
+
+const protocol::SignalSpec& require_signal(const MessageSpec& m, const char* name) {
+  const protocol::SignalSpec* s = m.signal(name);
+  if (s == nullptr) {
+    throw std::logic_error(std::string("message ") + m.name + " has no signal " + name);
+  }
+  return *s;
+}
+
+template <std::size_t N>
+std::string duplicate_in(const std::array<std::uint8_t, N>& ids, const char* field) {
+  for (std::size_t i = 0; i < N; ++i) {
+    for (std::size_t j = i + 1; j < N; ++j) {
+      if (ids[i] != app::kNoSource && ids[i] == ids[j]) {
+        return std::string(field) + ": source address " + std::to_string(ids[i]) + " used twice";
+      }
+    }
+  }
+  return {};
+}
+
+double seconds(TimeNs ns) {
+  return static_cast<double>(ns) * 1e-9;
+}
+
+}  // namespace
+
+const char* to_string(SensorKind kind) {
+  switch (kind) {
+    case SensorKind::kGnss:
+      return "gnss";
+    case SensorKind::kGyro:
+      return "gyro";
+    case SensorKind::kRateOfTurn:
+      return "rate_of_turn";
+    case SensorKind::kMru:
+      return "mru";
+    case SensorKind::kWind:
+      return "wind";
+  }
+  return "unknown";
+}
+
+PlantNodeConfig plant_node_config_for(const app::DecoderConfig& decoder) {
+  PlantNodeConfig cfg{};
+  static_assert(app::kMaxPositionRefs == kMaxSensorsPerKind);
+  static_assert(app::kMaxHeadingSensors == kMaxSensorsPerKind);
+  cfg.gnss_sources = decoder.gnss_sources;
+  cfg.gyro_sources = decoder.gyro_sources;
+  cfg.mru_sources = {decoder.mru_source, app::kNoSource, app::kNoSource};
+  cfg.wind_source = decoder.wind_source;
+  cfg.rate_of_turn_source = app::kNoSource;
+  for (const std::uint8_t g : decoder.gyro_sources) {
+    if (g != app::kNoSource) {
+      cfg.rate_of_turn_source = g;
+      break;
+    }
+  }
+  return cfg;
+}
+
+const app::DecoderConfig& paper_decoder_config() {
+  static const app::DecoderConfig decoder = [] {
+    app::DpNodeConfig c{};
+    if (app::paper_vessel_node_config(c) != Status::kOk) {
+      throw std::runtime_error("app::paper_vessel_node_config failed");
+    }
+    return c.decoder;
+  }();
+  return decoder;
+}
+
+std::array<std::uint8_t, kMaxSensorsPerKind> default_gnss_sources() {
+  return paper_decoder_config().gnss_sources;
+}
+std::array<std::uint8_t, kMaxSensorsPerKind> default_gyro_sources() {
+  return paper_decoder_config().gyro_sources;
+}
+std::array<std::uint8_t, kMaxSensorsPerKind> default_mru_sources() {
+  return {paper_decoder_config().mru_source, app::kNoSource, app::kNoSource};
+}
+std::uint8_t default_rate_of_turn_source() {
+  for (const std::uint8_t g : paper_decoder_config().gyro_sources) {
+    if (g != app::kNoSource) return g;
+  }
+  return app::kNoSource;
+}
+std::uint8_t default_wind_source() {
+  return paper_decoder_config().wind_source;
+}
+
+std::string validate(const PlantNodeConfig& cfg) {
+  if (auto e = duplicate_in(cfg.gnss_sources, "gnss_sources"); !e.empty()) return e;
+  if (auto e = duplicate_in(cfg.gyro_sources, "gyro_sources"); !e.empty()) return e;
+  if (auto e = duplicate_in(cfg.mru_sources, "mru_sources"); !e.empty()) return e;
+  if (cfg.feedback_period_ns <= 0) return "feedback_period_ns: must be > 0";
+  if (cfg.heartbeat_period_ns <= 0) return "heartbeat_period_ns: must be > 0";
+  if (cfg.tx_deadline_ns <= 0) return "tx_deadline_ns: must be > 0";
+  if (!(cfg.command_timeout_s > 0.0) || !std::isfinite(cfg.command_timeout_s)) {
+    return "command_timeout_s: must be a finite number > 0";
+  }
+  if (!(cfg.ramp_down_ratio_per_s > 0.0) || !std::isfinite(cfg.ramp_down_ratio_per_s)) {
+    return "ramp_down_ratio_per_s: must be a finite number > 0";
+  }
+  if (cfg.e2e_max_delta < 1U || cfg.e2e_max_delta > 14U) return "e2e_max_delta: must be 1..14";
+  if (cfg.e2e_sync_frames < 1U) return "e2e_sync_frames: must be >= 1";
+  return {};
+}
+
+PlantNode::PlantNode(plant::Plant& plant, const PlantNodeConfig& cfg, hal::CanBus& sensor_bus,
+                     hal::CanBus& control_bus)
+    : plant_{plant}, cfg_{cfg}, sensor_bus_{sensor_bus}, control_bus_{control_bus} {
+  if (const std::string e = validate(cfg); !e.empty()) {
+    throw std::invalid_argument("PlantNodeConfig: " + e);
+  }
+  if (plant.thruster_count() > protocol::kMaxThrusters) {
+    throw std::invalid_argument("plant has " + std::to_string(plant.thruster_count()) +
+                                " thrusters; the control bus addresses at most 8");
+  }
+  position_ = &require_message(protocol::kPgnPositionRapid);
+  heading_ = &require_message(protocol::kPgnVesselHeading);
+  rate_ = &require_message(protocol::kPgnRateOfTurn);
+  attitude_ = &require_message(protocol::kPgnAttitude);
+  wind_ = &require_message(protocol::kPgnWindData);
+
+  drives_.resize(plant.thruster_count());
+  for (std::size_t k = 0; k < drives_.size(); ++k) {
+    Drive& d = drives_[k];
+    protocol::E2eReceiverConfig rc{};
+    rc.data_id = static_cast<std::uint16_t>(protocol::kIdThrusterCommandBase + k);
+    rc.expected_dlc = 8U;
+    rc.max_delta = cfg.e2e_max_delta;
+    rc.sync_frames = cfg.e2e_sync_frames;
+    rc.timeout_ns = static_cast<TimeNs>(std::llround(cfg.command_timeout_s * 1e9));
+    if (d.rx.init(rc) != Status::kOk) {
+      throw std::invalid_argument("PlantNodeConfig: E2E receiver refused the configuration");
+    }
+    d.feedback_tx =
+        protocol::E2eSender{static_cast<std::uint16_t>(protocol::kIdThrusterFeedbackBase + k)};
+    const plant::ThrusterSpec& spec = plant.thruster(k).spec();
+    if (!(spec.max_forward_thrust_N > 0.0)) {
+      throw std::invalid_argument("thruster " + spec.id + ": rated thrust must be > 0");
+    }
+    d.rated_N = spec.max_forward_thrust_N;
+    d.state.azimuth_rad = plant.thruster(k).azimuth_rad();
+    d.state.commanded_azimuth_rad = d.state.azimuth_rad;
+  }
+  received_.reserve(64);
+  published_.reserve(64);
+}
+
+void PlantNode::set_sensor_dropout(SensorKind kind, std::size_t index, bool is_dropped) {
+  const auto& sc = plant_.config().sensors;
+  std::size_t count = 0;
+  switch (kind) {
+    case SensorKind::kGnss:
+      count = sc.gnss.size();
+      break;
+    case SensorKind::kGyro:
+      count = sc.gyro.size();
+      break;
+    case SensorKind::kRateOfTurn:
+      count = sc.rate_of_turn.present ? 1U : 0U;
+      break;
+    case SensorKind::kMru:
+      count = sc.mru.size();
+      break;
+    case SensorKind::kWind:
+      count = sc.anemometer.present ? 1U : 0U;
+      break;
+  }
+  if (index >= count || index >= kMaxSensorsPerKind) {
+    throw std::out_of_range(std::string("set_sensor_dropout: the plant has no ") + to_string(kind) +
+                            " " + std::to_string(index));
+  }
+  dropout_[kind_index(kind)][index] = is_dropped;
+}
+
+bool PlantNode::dropped(SensorKind kind, std::size_t index) const {
+  return index < kMaxSensorsPerKind && dropout_[kind_index(kind)][index];
+}
+
+void PlantNode::advance_to(TimeNs now_ns) {
+  received_.clear();
+  published_.clear();
+  if (!started_) {
+    started_ = true;
+    origin_ns_ = now_ns;
+    last_ns_ = now_ns;
+    next_feedback_ns_ = now_ns;
+    next_heartbeat_ns_ = now_ns;
+  }
+  if (now_ns < last_ns_) {
+    now_ns = last_ns_;  // time never goes backwards for the plant
+  }
+  receive_all(now_ns);
+  if (cfg_.command_timing == CommandTiming::kApplyThenStep) {
+    update_drives(now_ns);
+    step_plant(now_ns);
+  } else {
+    step_plant(now_ns);
+    update_drives(now_ns);
+  }
+  publish_sensors(now_ns);
+  publish_drives(now_ns);
+  last_ns_ = now_ns;
+  (void)sensor_bus_.flush(now_ns);
+  (void)control_bus_.flush(now_ns);
+}
+
+void PlantNode::receive_all(TimeNs now_ns) {
+  (void)now_ns;
+  hal::CanRxFrame rx{};
+  while (sensor_bus_.receive(rx) == Status::kOk) {
+    counters_.sensor_rx_ignored.increment();
+    if (observer_) observer_(Bus::kSensor, rx.frame, rx.timestamp_ns, false);
+  }
+  while (control_bus_.receive(rx) == Status::kOk) {
+    counters_.control_rx_frames.increment();
+    if (observer_) observer_(Bus::kControl, rx.frame, rx.timestamp_ns, false);
+    handle_control_frame(rx);
+  }
+}
+
+void PlantNode::handle_control_frame(const hal::CanRxFrame& rx) {
+  const MessageSpec* m = protocol::match_frame(rx.frame.id, rx.frame.extended);
+  if (m == nullptr || m->bus != Bus::kControl) {
+    counters_.unknown_id.increment();
+    return;
+  }
+  const std::uint32_t id = rx.frame.id;
+  if (id < protocol::kIdThrusterCommandBase ||
+      id >= protocol::kIdThrusterCommandBase + protocol::kMaxThrusters) {
+    counters_.not_for_us.increment();
+    return;
+  }
+  const std::size_t k = id - protocol::kIdThrusterCommandBase;
+  if (k >= drives_.size()) {
+    counters_.unexpected_thruster.increment();
+    return;
+  }
+  if (rx.frame.dlc != m->dlc) {
+    counters_.wrong_length.increment();
+    return;
+  }
+  Drive& d = drives_[k];
+  ReceivedCommand rc{};
+  rc.time_ns = rx.timestamp_ns;
+  rc.thruster = k;
+  const Payload& p = rx.frame.data;
+  const protocol::DecodedSignal en = protocol::decode(require_signal(*m, "Enable"), p);
+  const protocol::DecodedSignal ratio = protocol::decode(require_signal(*m, "DemandRatio"), p);
+  const protocol::DecodedSignal az = protocol::decode(require_signal(*m, "Azimuth"), p);
+  rc.enable = en.value > 0.5;
+  rc.demand_ratio = ratio.value;
+  rc.azimuth_rad = az.value;
+  rc.e2e = d.rx.on_frame(p, rx.frame.dlc, rx.timestamp_ns);
+  if (rc.e2e != protocol::E2eState::kOk) {
+    counters_.e2e_rejected.increment();
+  } else if (!d.rx.valid()) {
+    counters_.e2e_not_yet_valid.increment();
+  } else if (ratio.value < -1.0 || ratio.value > 1.0 || az.value < 0.0 ||
+             az.value > require_signal(*m, "Azimuth").maximum || !std::isfinite(ratio.value) ||
+             !std::isfinite(az.value)) {
+    counters_.decode_errors.increment();
+  } else {
+    rc.accepted = true;
+    counters_.commands_accepted.increment();
+    d.state.command_ever = true;
+    d.state.enable = rc.enable;
+    d.state.commanded_ratio = rc.demand_ratio;
+    d.state.commanded_azimuth_rad = rc.azimuth_rad;
+    d.state.last_command_ns = rx.timestamp_ns;
+  }
+  received_.push_back(rc);
+}
+
+void PlantNode::update_drives(TimeNs now_ns) {
+  const double dt = seconds(now_ns - last_ns_);
+  const auto timeout_ns = static_cast<TimeNs>(std::llround(cfg_.command_timeout_s * 1e9));
+  for (std::size_t k = 0; k < drives_.size(); ++k) {
+    Drive& d = drives_[k];
+    d.rx.poll(now_ns);
+    DriveState& s = d.state;
+    const bool fresh = s.command_ever && d.rx.valid() && now_ns - s.last_command_ns <= timeout_ns;
+    if (s.command_fresh && !fresh) {
+      counters_.command_timeouts.increment();
+    }
+    s.command_fresh = fresh;
+    if (fresh && s.enable) {
+      s.demand_ratio = s.commanded_ratio;
+      s.azimuth_rad = s.commanded_azimuth_rad;
+    } else {
+      // Timed out, invalid source or disabled: ramp the demand to zero, hold the azimuth.
+      const double step = cfg_.ramp_down_ratio_per_s * dt;
+      s.demand_ratio = s.demand_ratio > 0.0 ? std::max(0.0, s.demand_ratio - step)
+                                            : std::min(0.0, s.demand_ratio + step);
+    }
+    s.demand_N = s.demand_ratio * d.rated_N;
+    plant_.set_thruster_demand(k, plant::ThrusterDemand{s.demand_N, s.azimuth_rad});
+  }
+}
+
+void PlantNode::step_plant(TimeNs now_ns) {
+  if (!plant_error_.empty()) {
+    return;
+  }
+  const double target_s = seconds(now_ns - origin_ns_);
+  const double dt = target_s - plant_.time_s();
+  if (dt <= 1e-9) {
+    return;
+  }
+  const plant::StepResult r = plant_.step(dt);
+  if (!r.ok) {
+    plant_error_ = r.error;
+    counters_.plant_errors.increment();
+  }
+}
+
+bool PlantNode::send(Bus bus, const hal::CanFrame& frame, TimeNs now_ns) {
+  hal::CanBus& b = bus == Bus::kSensor ? sensor_bus_ : control_bus_;
+  Status st = b.send(frame, now_ns + cfg_.tx_deadline_ns);
+  if (st == Status::kCapacityExceeded) {
+    // A burst (the plant caught up after an overrun): hand what is queued to the bus, retry.
+    (void)b.flush(now_ns);
+    st = b.send(frame, now_ns + cfg_.tx_deadline_ns);
+  }
+  if (st != Status::kOk) {
+    counters_.send_failures.increment();
+    return false;
+  }
+  (bus == Bus::kSensor ? counters_.sensor_frames_sent : counters_.control_frames_sent).increment();
+  if (observer_) observer_(bus, frame, now_ns, true);
+  return true;
+}
+
+bool PlantNode::send_nmea(const MessageSpec& m, std::uint8_t source, const Payload& p,
+                          TimeNs now_ns) {
+  hal::CanFrame f{};
+  const protocol::Nmea2000Id table_id = protocol::parse_nmea2000_id(m.id);
+  f.id = protocol::make_nmea2000_id(table_id.priority, table_id.pgn, source);
+  f.extended = true;
+  f.dlc = m.dlc;
+  f.data = p;
+  return send(Bus::kSensor, f, now_ns);
+}
+
+namespace {
+
+// Starts an NMEA 2000 payload: all bits 1 (reserved bits and unset fields read "not
+// available"), then the SID.
+Payload nmea_payload(const MessageSpec& m, std::uint8_t& sid) {
+  Payload p{};
+  p.fill(0xFFU);
+  if (const protocol::SignalSpec* s = m.signal("Sid"); s != nullptr) {
+    (void)protocol::encode(*s, static_cast<double>(sid), p);
+    sid = static_cast<std::uint8_t>((sid + 1U) % 253U);
+  }
+  return p;
+}
+
+// Encodes a data field; on refusal (non-finite, out of range) writes "not available".
+bool put_field(const MessageSpec& m, const char* name, double value, bool available, Payload& p) {
+  const protocol::SignalSpec& s = require_signal(m, name);
+  if (available && protocol::encode(s, value, p) == Status::kOk) {
+    return true;
+  }
+  (void)protocol::encode_not_available(s, p);
+  return !available;  // a refused value counts as an encode failure, a dropout does not
+}
+
+}  // namespace
+
+void PlantNode::publish_sensors(TimeNs now_ns) {
+  const plant::SensorSamples& ss = plant_.sensor_samples();
+  auto sample_ns = [this](double t) {
+    return origin_ns_ + static_cast<TimeNs>(std::llround(t * 1e9));
+  };
+  auto note = [this](bool ok_all, bool available) {
+    if (!ok_all) counters_.encode_failures.increment();
+    if (!available) counters_.na_frames.increment();
+  };
+  for (const plant::GnssSample& g : ss.gnss) {
+    const auto i = static_cast<std::size_t>(g.receiver);
+    if (i >= kMaxSensorsPerKind || cfg_.gnss_sources[i] == app::kNoSource) continue;
+    const bool avail = !dropped(SensorKind::kGnss, i);
+    Payload p = nmea_payload(*position_, sid_[kind_index(SensorKind::kGnss)][i]);
+    bool ok = put_field(*position_, "Latitude", g.latitude_deg, avail, p);
+    ok = put_field(*position_, "Longitude", g.longitude_deg, avail, p) && ok;
+    note(ok, avail);
+    if (!send_nmea(*position_, cfg_.gnss_sources[i], p, now_ns)) continue;
+    published_.push_back({sample_ns(g.time_s), SensorKind::kGnss, i, cfg_.gnss_sources[i],
+                          avail && ok, g.latitude_deg, g.longitude_deg});
+  }
+  for (const plant::GyroSample& g : ss.gyro) {
+    const auto i = static_cast<std::size_t>(g.gyro);
+    if (i >= kMaxSensorsPerKind || cfg_.gyro_sources[i] == app::kNoSource) continue;
+    const bool avail = !dropped(SensorKind::kGyro, i);
+    Payload p = nmea_payload(*heading_, sid_[kind_index(SensorKind::kGyro)][i]);
+    const bool ok = put_field(*heading_, "Heading", plant::wrap_to_two_pi(g.heading_rad), avail, p);
+    (void)protocol::encode_not_available(require_signal(*heading_, "Deviation"), p);
+    (void)protocol::encode_not_available(require_signal(*heading_, "Variation"), p);
+    (void)protocol::encode(require_signal(*heading_, "Reference"), 0.0, p);  // true heading
+    note(ok, avail);
+    if (!send_nmea(*heading_, cfg_.gyro_sources[i], p, now_ns)) continue;
+    published_.push_back({sample_ns(g.time_s), SensorKind::kGyro, i, cfg_.gyro_sources[i],
+                          avail && ok, g.heading_rad, 0.0});
+  }
+  if (cfg_.rate_of_turn_source != app::kNoSource) {
+    for (const plant::RateOfTurnSample& r : ss.rate_of_turn) {
+      const bool avail = !dropped(SensorKind::kRateOfTurn, 0U);
+      Payload p = nmea_payload(*rate_, sid_[kind_index(SensorKind::kRateOfTurn)][0]);
+      const bool ok = put_field(*rate_, "Rate", r.rate_rad_s, avail, p);
+      note(ok, avail);
+      if (!send_nmea(*rate_, cfg_.rate_of_turn_source, p, now_ns)) continue;
+      published_.push_back({sample_ns(r.time_s), SensorKind::kRateOfTurn, 0U,
+                            cfg_.rate_of_turn_source, avail && ok, r.rate_rad_s, 0.0});
+    }
+  }
+  for (const plant::MruSample& s : ss.mru) {
+    const auto i = static_cast<std::size_t>(s.mru);
+    if (i >= kMaxSensorsPerKind || cfg_.mru_sources[i] == app::kNoSource) continue;
+    const bool avail = !dropped(SensorKind::kMru, i);
+    Payload p = nmea_payload(*attitude_, sid_[kind_index(SensorKind::kMru)][i]);
+    bool ok = put_field(*attitude_, "Roll", s.roll_rad, avail, p);
+    ok = put_field(*attitude_, "Pitch", s.pitch_rad, avail, p) && ok;
+    (void)protocol::encode_not_available(require_signal(*attitude_, "Yaw"), p);  // MRU: no yaw
+    note(ok, avail);
+    if (!send_nmea(*attitude_, cfg_.mru_sources[i], p, now_ns)) continue;
+    published_.push_back({sample_ns(s.time_s), SensorKind::kMru, i, cfg_.mru_sources[i],
+                          avail && ok, s.roll_rad, s.pitch_rad});
+  }
+  if (cfg_.wind_source != app::kNoSource) {
+    for (const plant::AnemometerSample& a : ss.anemometer) {
+      const bool avail = !dropped(SensorKind::kWind, 0U);
+      Payload p = nmea_payload(*wind_, sid_[kind_index(SensorKind::kWind)][0]);
+      bool ok = put_field(*wind_, "WindSpeed", a.apparent_speed_m_s, avail, p);
+      ok = put_field(*wind_, "WindAngle", plant::wrap_to_two_pi(a.apparent_angle_rad), avail, p) &&
+           ok;
+      (void)protocol::encode(require_signal(*wind_, "Reference"), 2.0, p);  // apparent
+      note(ok, avail);
+      if (!send_nmea(*wind_, cfg_.wind_source, p, now_ns)) continue;
+      published_.push_back({sample_ns(a.time_s), SensorKind::kWind, 0U, cfg_.wind_source,
+                            avail && ok, a.apparent_speed_m_s, a.apparent_angle_rad});
+    }
+  }
+}
+
+void PlantNode::publish_drives(TimeNs now_ns) {
+  const bool feedback_due = now_ns >= next_feedback_ns_;
+  const bool heartbeat_due = now_ns >= next_heartbeat_ns_;
+  while (next_feedback_ns_ <= now_ns) next_feedback_ns_ += cfg_.feedback_period_ns;
+  while (next_heartbeat_ns_ <= now_ns) next_heartbeat_ns_ += cfg_.heartbeat_period_ns;
+  for (std::size_t k = 0; k < drives_.size(); ++k) {
+    Drive& d = drives_[k];
+    const plant::Thruster& t = plant_.thruster(k);
+    const plant::ThrusterFault fault = t.fault();
+    const bool faulted =
+        fault == plant::ThrusterFault::kTrip || fault == plant::ThrusterFault::kStuck;
+    if (feedback_due) {
+      if (fault == plant::ThrusterFault::kFeedbackLoss) {
+        counters_.feedback_suppressed.increment();
+      } else {
+        const MessageSpec* m = protocol::match_frame(
+            protocol::kIdThrusterFeedbackBase + static_cast<std::uint32_t>(k), false);
+        Payload p{};
+        const plant::ThrusterFeedback fb = t.feedback();
+        const double ratio = std::clamp(fb.thrust_N / d.rated_N, -1.0, 1.0);
+        const protocol::SignalSpec& az = require_signal(*m, "Azimuth");
+        const double azimuth = std::min(plant::wrap_to_two_pi(fb.azimuth_rad), az.maximum);
+        (void)protocol::encode(require_signal(*m, "Ready"), faulted ? 0.0 : 1.0, p);
+        (void)protocol::encode(require_signal(*m, "Fault"), faulted ? 1.0 : 0.0, p);
+        if (protocol::encode(require_signal(*m, "ThrustRatio"), ratio, p) != Status::kOk ||
+            protocol::encode(az, azimuth, p) != Status::kOk) {
+          counters_.encode_failures.increment();
+        }
+        // The plant models thrust, not shaft speed: Speed is sent as 0 rpm.
+        (void)protocol::encode(require_signal(*m, "Speed"), 0.0, p);
+        (void)d.feedback_tx.protect(p, m->dlc);
+        hal::CanFrame f{};
+        f.id = m->id;
+        f.extended = false;
+        f.dlc = m->dlc;
+        f.data = p;
+        send(Bus::kControl, f, now_ns);
+      }
+    }
+    if (heartbeat_due) {
+      hal::CanFrame hb{};
+      hb.id =
+          protocol::kIdHeartbeatBase + protocol::kNodeThrusterBase + static_cast<std::uint32_t>(k);
+      hb.extended = false;
+      hb.dlc = 1U;
+      hb.data[0] = faulted ? kNodeStopped : kNodeOperational;
+      send(Bus::kControl, hb, now_ns);
+    }
+  }
+}
+
+}  // namespace dp::sim

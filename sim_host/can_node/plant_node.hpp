@@ -1,0 +1,233 @@
+// PlantNode: the simulated vessel as CAN nodes on two buses (host code).
+//
+// Sensor bus: every sample the plant's sensor suite produces becomes one NMEA 2000 frame at the
+// sample's own rate: PGN 129025 per GNSS receiver, 127250 per gyro, 127251 (the plant's rate of
+// turn indicator), 127257 per MRU, 130306 (the masthead anemometer, apparent wind). Each sensor
+// sends from its own source address; a sensor whose address is dp::app::kNoSource is not
+// published. Fields are encoded with firmware/protocol's signal codec from the message table
+// (the DBC's mirror); a sensor in dropout (set_sensor_dropout) or a sample that cannot be coded
+// sends its data fields as NMEA 2000 "not available".
+//
+// Control bus: one drive per plant thruster k. ThrusterCommand<k> frames pass an E2E receiver
+// (firmware/protocol/e2e.hpp); the demand is ratio x the unit's rated (max forward) thrust from
+// the plant's ThrusterSpec, plus the azimuth. Like a real drive, one whose last usable command is
+// older than command_timeout_s (commands stopped, or the E2E source went invalid), or whose
+// command says enable = 0, ramps its demand to zero at ramp_down_ratio_per_s. Each drive
+// publishes ThrusterFeedback<k> (E2E) and a CiA 301 heartbeat (0x700 + 0x30 + k). Everything
+// received and not used is counted.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "firmware/app/frame_decoder.hpp"
+#include "firmware/common/event_counter.hpp"
+#include "firmware/common/time.hpp"
+#include "firmware/protocol/e2e.hpp"
+#include "firmware/protocol/message_spec.hpp"
+#include "hal/can/can_bus.hpp"
+#include "plant/plant.hpp"
+
+namespace dp::sim {
+
+inline constexpr std::size_t kMaxSensorsPerKind = 3U;
+
+enum class SensorKind : std::uint8_t { kGnss, kGyro, kRateOfTurn, kMru, kWind };
+
+[[nodiscard]] const char* to_string(SensorKind kind);
+
+/// When received commands take effect relative to the plant step of advance_to().
+enum class CommandTiming : std::uint8_t {
+  /// Read commands, apply, then step to now (the contract's order; in lock-step SIL the
+  /// commands were sent at the previous tick, so this is causal).
+  kApplyThenStep,
+  /// Step to now with the previous demands, then apply what arrived (causal on a real bus,
+  /// where commands arrive between the plant's ticks: HIL).
+  kStepThenApply,
+};
+
+/// The firmware's decoder configuration of the paper's vessel (app::paper_vessel_node_config,
+/// i.e. firmware/config/dpfw_paper_vessel.json): the one source of the sensor addresses.
+/// Throws std::runtime_error if the firmware refuses its own default.
+[[nodiscard]] const app::DecoderConfig& paper_decoder_config();
+
+/// Default source addresses: what paper_decoder_config() expects. Rate of turn goes out under
+/// the first gyro's address; MRUs beyond the decoder's one are not published.
+[[nodiscard]] std::array<std::uint8_t, kMaxSensorsPerKind> default_gnss_sources();
+[[nodiscard]] std::array<std::uint8_t, kMaxSensorsPerKind> default_gyro_sources();
+[[nodiscard]] std::array<std::uint8_t, kMaxSensorsPerKind> default_mru_sources();
+[[nodiscard]] std::uint8_t default_rate_of_turn_source();
+[[nodiscard]] std::uint8_t default_wind_source();
+
+struct PlantNodeConfig {
+  /// Source address per plant GNSS / gyro / MRU index (app::kNoSource: not published).
+  std::array<std::uint8_t, kMaxSensorsPerKind> gnss_sources{default_gnss_sources()};
+  std::array<std::uint8_t, kMaxSensorsPerKind> gyro_sources{default_gyro_sources()};
+  std::array<std::uint8_t, kMaxSensorsPerKind> mru_sources{default_mru_sources()};
+  std::uint8_t rate_of_turn_source{default_rate_of_turn_source()};  ///< PGN 127251
+  std::uint8_t wind_source{default_wind_source()};
+
+  TimeNs feedback_period_ns{100 * kNsPerMs};   ///< ThrusterFeedback<k> (DBC cycle time)
+  TimeNs heartbeat_period_ns{100 * kNsPerMs};  ///< heartbeat per drive
+  TimeNs tx_deadline_ns{100 * kNsPerMs};       ///< frames unsent after this are dropped
+  double command_timeout_s{0.5};               ///< drive ramps to zero after this
+  double ramp_down_ratio_per_s{0.5};           ///< demand ramp to zero, rated thrust per second
+  std::uint8_t e2e_max_delta{2U};
+  std::uint8_t e2e_sync_frames{2U};
+  CommandTiming command_timing{CommandTiming::kApplyThenStep};
+};
+
+/// The sensor source addresses the firmware decoder expects (one source of truth: the
+/// firmware's DecoderConfig). Rate of turn goes out under the first configured gyro's address;
+/// MRUs beyond the decoder's one are not published. Other fields keep their defaults.
+[[nodiscard]] PlantNodeConfig plant_node_config_for(const app::DecoderConfig& decoder);
+
+/// Checks a configuration: periods and timeout positive, no address used twice within a PGN,
+/// and E2E parameters the receiver accepts. Empty string if valid, else a message naming the
+/// field.
+[[nodiscard]] std::string validate(const PlantNodeConfig& cfg);
+
+struct PlantNodeCounters {
+  EventCounter sensor_frames_sent;
+  EventCounter control_frames_sent;
+  EventCounter send_failures;        ///< send() refused (queue full, invalid)
+  EventCounter na_frames;            ///< sensor frames sent with "not available" data (dropout)
+  EventCounter encode_failures;      ///< a sample value the codec refused: sent as not available
+  EventCounter sensor_rx_ignored;    ///< frames received on the sensor bus (nobody talks to us)
+  EventCounter control_rx_frames;    ///< every frame received on the control bus
+  EventCounter unknown_id;           ///< control bus: not in the DBC
+  EventCounter wrong_length;         ///< known frame with the wrong DLC
+  EventCounter unexpected_thruster;  ///< command for a thruster the plant does not have
+  EventCounter e2e_rejected;         ///< command refused by its E2E receiver (CRC, sequence, ...)
+  EventCounter e2e_not_yet_valid;    ///< E2E ok but the source still synchronising
+  EventCounter decode_errors;        ///< command field out of range
+  EventCounter not_for_us;           ///< valid frames meant for other nodes (status, feedback)
+  EventCounter commands_accepted;
+  EventCounter command_timeouts;     ///< drive transitions into "no usable command"
+  EventCounter feedback_suppressed;  ///< feedback not sent (plant feedback-loss fault)
+  EventCounter plant_errors;         ///< plant.step() failures (the plant then stays stopped)
+};
+
+/// One drive as seen from outside.
+struct DriveState {
+  bool command_ever{false};
+  bool command_fresh{false};    ///< usable command within command_timeout_s
+  bool enable{false};           ///< of the last accepted command
+  double commanded_ratio{0.0};  ///< last accepted demand ratio
+  double commanded_azimuth_rad{0.0};
+  TimeNs last_command_ns{-1};
+  double demand_ratio{0.0};  ///< what the drive applies (after timeout/enable ramps)
+  double demand_N{0.0};      ///< demand_ratio x rated thrust, as set on the plant
+  double azimuth_rad{0.0};   ///< azimuth demand set on the plant
+};
+
+/// A received thruster command, with the verdict (for logs).
+struct ReceivedCommand {
+  TimeNs time_ns{0};
+  std::size_t thruster{0};
+  bool accepted{false};
+  protocol::E2eState e2e{protocol::E2eState::kInitial};
+  bool enable{false};
+  double demand_ratio{0.0};
+  double azimuth_rad{0.0};
+};
+
+/// A sensor frame sent in the last advance_to(), with the value it carries (for logs).
+struct PublishedSample {
+  TimeNs time_ns{0};
+  SensorKind kind{SensorKind::kGnss};
+  std::size_t index{0};
+  std::uint8_t source{0};
+  bool available{true};
+  double a{0.0};  ///< latitude_deg / heading_rad / rate_rad_s / roll_rad / wind_speed_m_s
+  double b{0.0};  ///< longitude_deg / - / - / pitch_rad / wind_angle_rad
+};
+
+class PlantNode {
+ public:
+  /// Bus frame observer: (bus, frame, time, transmitted-by-this-node).
+  using FrameObserver =
+      std::function<void(protocol::Bus, const hal::CanFrame&, TimeNs, bool transmitted)>;
+
+  /// Throws std::invalid_argument if validate(cfg) fails or the plant has more thrusters than
+  /// the bus can address (8).
+  PlantNode(plant::Plant& plant, const PlantNodeConfig& cfg, hal::CanBus& sensor_bus,
+            hal::CanBus& control_bus);
+
+  /// Reads pending thruster command frames (E2E-checked), applies them as plant demands (drive
+  /// timeout -> ramp to zero), steps the plant to now_ns (plant time 0 = the first call's
+  /// now_ns), publishes the sensor PGNs and thruster feedback that are due, flushes both buses.
+  void advance_to(TimeNs now_ns);
+
+  /// Sends the data fields of one sensor as "not available" while `dropped` (kRateOfTurn and
+  /// kWind: index 0). Throws std::out_of_range for an index the plant does not have.
+  void set_sensor_dropout(SensorKind kind, std::size_t index, bool dropped);
+
+  void set_frame_observer(FrameObserver observer) { observer_ = std::move(observer); }
+
+  [[nodiscard]] const PlantNodeCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const PlantNodeConfig& config() const noexcept { return cfg_; }
+  [[nodiscard]] std::size_t thruster_count() const noexcept { return drives_.size(); }
+  [[nodiscard]] const DriveState& drive(std::size_t k) const { return drives_.at(k).state; }
+  [[nodiscard]] const protocol::E2eReceiver& command_e2e(std::size_t k) const {
+    return drives_.at(k).rx;
+  }
+  /// Commands received and sensor frames sent (queued on the bus) during the last advance_to().
+  [[nodiscard]] const std::vector<ReceivedCommand>& received_commands() const noexcept {
+    return received_;
+  }
+  [[nodiscard]] const std::vector<PublishedSample>& published_samples() const noexcept {
+    return published_;
+  }
+  [[nodiscard]] TimeNs origin_ns() const noexcept { return origin_ns_; }
+  [[nodiscard]] const std::string& plant_error() const noexcept { return plant_error_; }
+  [[nodiscard]] plant::Plant& plant() noexcept { return plant_; }
+  [[nodiscard]] const plant::Plant& plant() const noexcept { return plant_; }
+
+ private:
+  struct Drive {
+    protocol::E2eReceiver rx{};
+    protocol::E2eSender feedback_tx{0U};
+    double rated_N{0.0};
+    DriveState state{};
+  };
+
+  void receive_all(TimeNs now_ns);
+  void handle_control_frame(const hal::CanRxFrame& rx);
+  void update_drives(TimeNs now_ns);
+  void step_plant(TimeNs now_ns);
+  void publish_sensors(TimeNs now_ns);
+  void publish_drives(TimeNs now_ns);
+  bool send(protocol::Bus bus, const hal::CanFrame& frame, TimeNs now_ns);
+  bool send_nmea(const protocol::MessageSpec& m, std::uint8_t source, const protocol::Payload& p,
+                 TimeNs now_ns);
+  bool dropped(SensorKind kind, std::size_t index) const;
+
+  plant::Plant& plant_;
+  PlantNodeConfig cfg_;
+  hal::CanBus& sensor_bus_;
+  hal::CanBus& control_bus_;
+  const protocol::MessageSpec* position_{nullptr};
+  const protocol::MessageSpec* heading_{nullptr};
+  const protocol::MessageSpec* rate_{nullptr};
+  const protocol::MessageSpec* attitude_{nullptr};
+  const protocol::MessageSpec* wind_{nullptr};
+  std::vector<Drive> drives_;
+  std::array<std::array<bool, kMaxSensorsPerKind>, 5> dropout_{};
+  std::array<std::array<std::uint8_t, kMaxSensorsPerKind>, 5> sid_{};
+  bool started_{false};
+  TimeNs origin_ns_{0};
+  TimeNs last_ns_{0};
+  TimeNs next_feedback_ns_{0};
+  TimeNs next_heartbeat_ns_{0};
+  std::string plant_error_;
+  std::vector<ReceivedCommand> received_;
+  std::vector<PublishedSample> published_;
+  FrameObserver observer_;
+  PlantNodeCounters counters_{};
+};
+
+}  // namespace dp::sim
