@@ -5,6 +5,7 @@ find_path(DP_TOMLPLUSPLUS_INCLUDE toml++/toml.h REQUIRED)  # Debian: libtomlplus
 add_library(dp_plant STATIC
   core/types.cpp
   io/json_fields.cpp
+  io/toml_fields.cpp
   kinematics/euler_kinematics.cpp
   vessel/fluid_memory.cpp
   vessel/vessel_loader.cpp

@@ -1,32 +1,91 @@
 #!/usr/bin/env bash
-# The main job: the paper's Section 5 DP study, the firmware control core against the plant,
-# with figures and a summary table.
+# The main job: the paper's Section 5 DP study (Wang et al. 2016), the firmware against the
+# 6-DOF plant in lock-step SIL, with figures, a summary table, the paper's claims checked and a
+# controller comparison.
 #
-# Status: the SIL runner (dp-sim), the scenario set and the figures are issue 8 and not built
-# yet. Until they are, this command sets the machine up, builds everything (host preset) and
-# says exactly what it will run, and that it has not run it.
+#   bash sim_host/scripts/run_paper_study.sh [OUT_DIR]      (default build/paper-study)
+#
+# Steps: toolchain/setup-host.sh (Debian packages), configure the host preset, build dp-sim
+# only, run every scenario of sim_host/scenarios/paper/ with each controller on both SIL
+# backends (dpnode: the firmware DpNode over memory buses; core: controller + allocator called
+# directly on the plant's truth), then sim_host/scripts/paper_figures.py (Debian's
+# /usr/bin/python3) writes OUT_DIR/figures/*.png and OUT_DIR/summary.md and prints the claims.
+# Environment: JOBS (parallel dp-sim runs, default 2), BACKENDS (default "dpnode core"),
+# IPOPT_BACKENDS (backends the IPOPT peer runs on, default "dpnode core"),
+# CONTROLLERS (default all five), SKIP_SETUP=1 (skip setup-host.sh), BUILD_DIR (default
+# build/host).
+# Duration on the 2-core machine (shared, measured): the 28 runs about 10 minutes (the 20
+# analytic-law and PID runs ~1 s each, the 8 IPOPT runs 2-3 min each, 2 in parallel), figures
+# ~20 s; plus set-up and the dp-sim build (minutes from a fresh clone, seconds when built).
+# The script prints the measured total at the end.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-out=${1:-build/paper_study}
+root=$(pwd)
+out=${1:-build/paper-study}
+build=${BUILD_DIR:-build/host}
+jobs=${JOBS:-2}
+backends=${BACKENDS:-"dpnode core"}
+controllers=${CONTROLLERS:-"nmpc_paper nmpc_constrained pid ipopt_paper_cost ipopt_long_horizon"}
+# The IPOPT peer is the slow part (tens of ms per 0.1 s control step: ~2-3 min per 400 s run).
+ipopt_backends=${IPOPT_BACKENDS:-"dpnode core"}
+t0=$(date +%s)
 
-toolchain/setup-host.sh
-cmake --preset host >/dev/null
-cmake --build --preset host -j "$(nproc)"
+if [[ "${SKIP_SETUP:-0}" != 1 ]]; then
+  echo "== set-up (toolchain/setup-host.sh)"
+  toolchain/setup-host.sh
+fi
+echo "== configure and build dp-sim ($build)"
+if [[ "$build" == build/host ]]; then
+  cmake --preset host >/dev/null
+else
+  cmake --preset host -B "$build" >/dev/null
+fi
+cmake --build "$build" --target dp-sim -j "$(nproc)"
+dpsim="$root/$build/sim_host/sil/dp-sim"
 
-cat <<EOT
+mkdir -p "$out"
+rm -rf "$out/runs" "$out/figures"
+scen_dir=sim_host/scenarios/paper
+paper_set=(paper_T7.5_condition1 paper_T9_condition1 paper_T11_condition1 paper_T9_condition2)
+compare_set=(paper_T9_condition1 paper_T9_condition2)
 
-Built everything (build/host). The paper study will run, in SIL (firmware control core,
-observer and allocation linked in-process with the 6-DOF plant):
-  - T sweep 7.5, 9.0, 11.0 s under environment condition 1 (paper Figs. 2-4)
-  - conditions 1 and 2 at T = 9.0 s (paper Figs. 5-8)
-  start (0 m, 0 m, 0 deg), target (100 m, 100 m, 30 deg), lambda1 = 1.0, lambda2 = 0.0005,
-  lambda3 = 0, thrust limits 1000 kN / 300 kN / 7620 kN m (paper Table 3)
-and write to $out/: per-run timeseries.csv and summary.json, PNG figures, summary.md, and the
-paper's claims checked against the measured numbers.
+# The run list: backend controller scenario.
+list="$out/runs.txt"
+: >"$list"
+for b in $backends; do
+  for c in $controllers; do
+    if [[ "$c" == ipopt_* && " $ipopt_backends " != *" $b "* ]]; then continue; fi
+    if [[ "$c" == nmpc_paper ]]; then set_=("${paper_set[@]}"); else set_=("${compare_set[@]}"); fi
+    for s in "${set_[@]}"; do echo "$b $c $s" >>"$list"; done
+  done
+done
+total=$(wc -l <"$list")
+echo "== $total runs ($jobs in parallel) -> $out/runs/<backend>/<controller>/<scenario>/"
 
-Not available yet: dp-sim (the SIL runner that links the control core, observer and allocation
-with the plant, all of which exist), the paper's scenario files and the figures: issue 8.
-Today you can run the pieces: build/host/sim_host/plant/dp-plant (plant-only scenarios in
-sim_host/data/scenarios/), build/host/sim_host/tools/nmpc-eval and nmpc-tune.
-EOT
-echo "paper study: NOT RUN (its runner is not built yet; see above)"
+run_one() {  # backend controller scenario
+  local b=$1 c=$2 s=$3 d="$OUT/runs/$1/$2/$3"
+  mkdir -p "$d"
+  local t=$(date +%s)
+  if "$DPSIM" "$SCEN/$s.toml" --out "$d" --controller "$c" --backend "$b" --quiet \
+      >"$d/dp-sim.log" 2>&1; then
+    echo "  done  $b / $c / $s ($(( $(date +%s) - t )) s)"
+  else
+    echo "  FAILED $b / $c / $s (see $d/dp-sim.log): $(tail -1 "$d/dp-sim.log")"
+  fi
+}
+export -f run_one
+export OUT="$out" DPSIM="$dpsim" SCEN="$scen_dir"
+xargs -P "$jobs" -L 1 bash -c 'run_one "$@"' _ <"$list"
+
+echo "== figures and summary (/usr/bin/python3)"
+/usr/bin/python3 sim_host/scripts/paper_figures.py "$out"
+missing=0
+while read -r b c s; do
+  [[ -f "$out/runs/$b/$c/$s/summary.json" ]] || missing=$((missing + 1))
+done <"$list"
+elapsed=$(( $(date +%s) - t0 ))
+echo
+echo "paper study: $((total - missing)) of $total runs written in ${elapsed} s"
+echo "  summary: $out/summary.md"
+echo "  figures: $out/figures/"
+[[ $missing -eq 0 ]] || { echo "paper study: $missing runs FAILED (see their dp-sim.log)"; exit 1; }

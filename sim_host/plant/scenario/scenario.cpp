@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 #include <filesystem>
 
+#include "plant/io/toml_fields.hpp"
 #include "plant/sensors/sensor_config.hpp"
 #include "plant/thrusters/thruster_loader.hpp"
 #include "plant/vessel/vessel_loader.hpp"
@@ -10,62 +11,18 @@
 namespace dp::plant {
 namespace {
 
-std::string join(const std::string& table, const std::string& key) {
-  return table.empty() ? key : table + "." + key;
-}
+using io::non_negative;
+using io::optional_table;
+using io::positive;
+using io::required_table;
 
-const toml::table& table(const toml::table& root, const std::string& key) {
-  const toml::node* n = root.get(key);
-  if (n == nullptr) throw FieldError(key, "missing table");
-  const toml::table* t = n->as_table();
-  if (t == nullptr) throw FieldError(key, "expected a table");
-  return *t;
-}
+using io::join;
+using io::number;
+using io::text;
 
 const toml::table* table_at(const toml::array& a, std::size_t k) {
   const toml::node* n = a.get(k);
   return n == nullptr ? nullptr : n->as_table();
-}
-
-const toml::table* optional_table(const toml::table& root, const std::string& key) {
-  const toml::node* n = root.get(key);
-  if (n == nullptr) return nullptr;
-  const toml::table* t = n->as_table();
-  if (t == nullptr) throw FieldError(key, "expected a table");
-  return t;
-}
-
-double number(const toml::table& t, const std::string& tname, const std::string& key,
-              std::optional<double> fallback = std::nullopt) {
-  const toml::node* n = t.get(key);
-  if (n == nullptr) {
-    if (fallback) return *fallback;
-    throw FieldError(join(tname, key), "missing field");
-  }
-  if (const auto* i = n->as_integer()) return static_cast<double>(i->get());
-  if (const auto* f = n->as_floating_point()) return f->get();
-  throw FieldError(join(tname, key), "expected a number");
-}
-
-std::string text(const toml::table& t, const std::string& tname, const std::string& key,
-                 std::optional<std::string> fallback = std::nullopt) {
-  const toml::node* n = t.get(key);
-  if (n == nullptr) {
-    if (fallback) return *fallback;
-    throw FieldError(join(tname, key), "missing field");
-  }
-  if (const auto* s = n->as_string()) return s->get();
-  throw FieldError(join(tname, key), "expected a string");
-}
-
-double positive(double v, const std::string& field) {
-  if (!(v > 0.0)) throw FieldError(field, "must be positive");
-  return v;
-}
-
-double non_negative(double v, const std::string& field) {
-  if (!(v >= 0.0)) throw FieldError(field, "must not be negative");
-  return v;
 }
 
 template <class T>
@@ -232,7 +189,7 @@ Scenario parse(const toml::table& root, const std::string& path) {
     throw FieldError("format", "expected \"dp-plant scenario 1\", got \"" + format + "\"");
   }
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
-  const toml::table& files = table(root, "files");
+  const toml::table& files = required_table(root, "files");
   auto resolve = [&](const std::string& key) {
     return (base / text(files, "files", key)).string();
   };
@@ -240,7 +197,7 @@ Scenario parse(const toml::table& root, const std::string& path) {
   sc.plant.thrusters = take(load_thrusters(resolve("thrusters")));
   sc.plant.sensors = take(load_sensor_config(resolve("sensors")));
 
-  const toml::table& sim = table(root, "simulation");
+  const toml::table& sim = required_table(root, "simulation");
   sc.duration_s = positive(number(sim, "simulation", "duration_s"), "simulation.duration_s");
   sc.plant.step_s =
       positive(number(sim, "simulation", "step_s", kDefaultStepS), "simulation.step_s");

@@ -1,0 +1,85 @@
+#include "sil/controller_factory.hpp"
+
+#include <cstdlib>
+#include <stdexcept>
+
+#include "firmware/control/nmpc_controller.hpp"
+#include "firmware/control/pid_controller.hpp"
+#include "sim_host/tools/control_config.hpp"
+
+namespace dp::sil {
+
+std::string config_dir() {
+  if (const char* d = std::getenv("DP_SIL_CONFIG_DIR"); d != nullptr && *d != '\0') return d;
+  return DP_SIL_FIRMWARE_CONFIG_DIR;
+}
+
+control::ControlModel control_model() {
+  const auto v = tools::load_vessel(config_dir() + "/vessels/northern_clipper_3dof.json");
+  control::ControlModel m;
+  if (m.init(v.mass, v.damping) != Status::kOk) {
+    throw std::runtime_error("control model: M not positive definite or not finite");
+  }
+  return m;
+}
+
+namespace {
+
+template <int N>
+std::unique_ptr<control::Controller> make_nmpc(const control::ControlModel& model,
+                                               const control::NmpcParams& p,
+                                               const control::ThrustLimits& lim) {
+  auto c = std::make_unique<control::NmpcController<N>>();
+  if (c->configure(model, p, lim) != Status::kOk) {
+    throw std::runtime_error(
+        "controller: NMPC refused the parameters (T, lambdas, weights, "
+        "limits)");
+  }
+  return c;
+}
+
+}  // namespace
+
+std::unique_ptr<control::Controller> make_builtin_controller(const SilScenario& sc,
+                                                             ControllerKind kind) {
+  const control::ControlModel model = control_model();
+  control::ThrustLimits lim;
+  lim.max_abs = sc.limits;
+  if (kind == ControllerKind::kPid) {
+    const auto p = tools::load_pid_config(config_dir() + "/controllers/pid_baseline.json");
+    auto c = std::make_unique<control::PidController>();
+    if (c->configure(model, p, lim) != Status::kOk) {
+      throw std::runtime_error("controller: PID refused pid_baseline.json");
+    }
+    return c;
+  }
+  control::NmpcParams p;
+  p.horizon_s = sc.horizon_s;
+  p.lambda1 = sc.lambda1;
+  p.lambda2 = sc.lambda2;
+  p.lambda3 = sc.lambda3;
+  if (kind == ControllerKind::kNmpcPaper) {
+    p.mode = control::NmpcMode::kPaper;
+    p.output_weight = sc.output_weight;
+  } else if (kind == ControllerKind::kNmpcConstrained) {
+    p.mode = control::NmpcMode::kConstrained;
+    p.output_weight =
+        sc.has_output_weight
+            ? sc.output_weight
+            : tools::load_nmpc_config(config_dir() + "/controllers/nmpc_constrained.json")
+                  .params.output_weight;
+  } else {
+    throw std::runtime_error(std::string("controller: ") + to_string(kind) +
+                             " is not a built-in controller");
+  }
+  switch (sc.taylor_order) {
+    case 2:
+      return make_nmpc<2>(model, p, lim);
+    case 4:
+      return make_nmpc<4>(model, p, lim);
+    default:
+      return make_nmpc<3>(model, p, lim);
+  }
+}
+
+}  // namespace dp::sil

@@ -1,0 +1,28 @@
+// Builds the firmware controller of a SIL scenario (host side): the control model from the
+// Table 2 vessel file, the paper's NMPC (order 2..4, paper or constrained mode) or the PID
+// baseline, with the scenario's horizon, lambdas and Table 3 limits.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "firmware/control/control_model.hpp"
+#include "firmware/control/controller.hpp"
+#include "sil/sil_scenario.hpp"
+
+namespace dp::sil {
+
+/// Directory of firmware/config (vessels/, controllers/); compiled in, overridable with the
+/// DP_SIL_CONFIG_DIR environment variable.
+[[nodiscard]] std::string config_dir();
+
+/// The 3-DOF control model (firmware/config/vessels/northern_clipper_3dof.json, Table 2).
+[[nodiscard]] control::ControlModel control_model();
+
+/// The built-in controller for kind (nmpc_paper, nmpc_constrained, pid). Throws
+/// std::runtime_error naming the parameter if configure() refuses it. For nmpc_constrained
+/// without an output_weight in the scenario, the weight of nmpc_constrained.json is used.
+[[nodiscard]] std::unique_ptr<control::Controller> make_builtin_controller(const SilScenario& sc,
+                                                                           ControllerKind kind);
+
+}  // namespace dp::sil

@@ -1,0 +1,121 @@
+#include "sil/core_loop.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "firmware/allocation/allocator.hpp"
+#include "firmware/allocation/paper_vessel_config.hpp"
+#include "plant/plant.hpp"
+#include "sil/controller_factory.hpp"
+
+namespace dp::sil {
+namespace {
+
+Eigen::Vector3d horizontal(const plant::Vector6& v) {
+  return {v[0], v[1], v[5]};
+}
+
+}  // namespace
+
+RunRecord run_core(const SilScenario& sc, ControllerKind kind, control::Controller* external,
+                   RunInfo& info, const Progress& progress) {
+  info.backend = "core";
+  info.estimate =
+      "oracle: plant truth for eta, nu, mu (fluid memory) and tau_env (wind + wave "
+      "drift + current through the control model's damping); first-order wave "
+      "motion is in the truth fed back";
+  info.controller = kind;
+
+  std::unique_ptr<control::Controller> builtin;
+  control::Controller* ctl = external;
+  if (ctl == nullptr) {
+    builtin = make_builtin_controller(sc, kind);
+    ctl = builtin.get();
+  }
+  const control::ControlModel model = control_model();
+
+  allocation::AllocatorConfig acfg;
+  if (allocation::paper_vessel_config(acfg) != Status::kOk) {
+    throw std::runtime_error("allocation: paper_vessel_config failed");
+  }
+  acfg.period_s = sc.control_period_s;
+  allocation::ThrustAllocator alloc;
+  if (alloc.init(acfg) != Status::kOk) throw std::runtime_error("allocation: init refused");
+
+  plant::Plant pl(sc.plant.plant);
+  const std::size_t n_thr = pl.thruster_count();
+  if (n_thr != acfg.thruster_count) {
+    throw std::runtime_error("thruster layouts differ: plant " + std::to_string(n_thr) +
+                             ", allocator " + std::to_string(acfg.thruster_count));
+  }
+
+  RunRecord rec;
+  for (std::size_t k = 0; k < n_thr; ++k) rec.thruster_names.push_back(pl.thruster(k).spec().id);
+  const auto steps = static_cast<long>(std::floor(sc.duration_s / sc.control_period_s + 1e-9));
+  const auto reserve = static_cast<std::size_t>(steps + 1);
+  rec.time_s.reserve(reserve);
+
+  const Eigen::Matrix3d damping = model.damping();
+  std::vector<plant::ThrusterDemand> demands(n_thr);
+  allocation::AllocationOutput aout;
+  const auto wall0 = std::chrono::steady_clock::now();
+  for (long k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * sc.control_period_s;
+    const plant::VesselTruth& tr = pl.truth();
+    const bool engaged = t + 1e-9 >= sc.engage_time_s;
+
+    control::ControllerInput in;
+    in.eta = horizontal(tr.eta);
+    in.nu = horizontal(tr.nu);
+    in.eta_d = engaged ? sc.target : sc.start;
+    in.mu_hat = horizontal(tr.memory_N);
+    const Eigen::Vector3d nu_r = horizontal(tr.nu_r);
+    in.tau_env_hat =
+        horizontal(tr.tau_wind_N) + horizontal(tr.tau_wave_drift_N) + damping * (in.nu - nu_r);
+
+    control::ControllerOutput out;
+    double compute_ns = 0.0;
+    if (engaged) {
+      const auto c0 = std::chrono::steady_clock::now();
+      const Status st = ctl->step(in, sc.control_period_s, out);
+      const auto c1 = std::chrono::steady_clock::now();
+      compute_ns = static_cast<double>(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(c1 - c0).count());
+      if (st != Status::kOk) ++info.failed_controller_steps;
+    }
+    if (alloc.step(out.tau, aout) != Status::kOk) ++info.failed_controller_steps;
+    if (!aout.attainable) ++info.allocator_unattainable_steps;
+
+    rec.time_s.push_back(t);
+    rec.eta_true.push_back(in.eta);
+    rec.eta_est.push_back(in.eta);
+    rec.setpoint.push_back(in.eta_d);
+    rec.tau_cmd.push_back(out.tau);
+    rec.tau_alloc.push_back(aout.achieved);
+    rec.tau_plant.push_back(horizontal(tr.tau_thrusters_N));
+    std::vector<double> thrust(n_thr), dir(n_thr);
+    for (std::size_t i = 0; i < n_thr; ++i) {
+      thrust[i] = aout.commands[i].thrust_N;
+      dir[i] = aout.commands[i].direction_rad;
+      demands[i] = {thrust[i], dir[i]};
+    }
+    rec.thruster_thrust_N.push_back(std::move(thrust));
+    rec.thruster_direction_rad.push_back(std::move(dir));
+    rec.saturated.push_back(out.saturated ? 1 : 0);
+    rec.mode.push_back(engaged ? 1 : 0);
+    rec.alarms.push_back(0U);
+    rec.compute_ns.push_back(compute_ns);
+
+    if (k == steps) break;
+    if (!pl.set_thruster_demands(demands)) throw std::runtime_error("plant: demand size");
+    const plant::StepResult r = pl.step(sc.control_period_s);
+    if (!r.ok) throw std::runtime_error("plant: " + r.error);
+    if (progress && !progress(t + sc.control_period_s)) throw std::runtime_error("aborted");
+  }
+  info.engaged_at_s = sc.engage_time_s;
+  info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return rec;
+}
+
+}  // namespace dp::sil

@@ -1,0 +1,185 @@
+#include "sil/dpnode_loop.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include "can_node/plant_node.hpp"
+#include "firmware/app/dp_node.hpp"
+#include "firmware/operator/operator_panel.hpp"
+#include "hal/can/memory_bus.hpp"
+#include "hal/time/manual_clock.hpp"
+#include "hal/time/monotonic_clock.hpp"
+#include "plant/plant.hpp"
+
+namespace dp::sil {
+namespace {
+
+using Segment = hal::MemoryBusSegment<4, 1024>;
+using BusNode = Segment::Node;
+
+Eigen::Vector3d horizontal(const plant::Vector6& v) {
+  return {v[0], v[1], v[5]};
+}
+
+struct Rig {
+  Segment sensor_seg;
+  Segment control_seg;
+  BusNode fw_sensor, fw_control, plant_sensor, plant_control, panel_control;
+};
+
+}  // namespace
+
+RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Controller* external,
+                     RunInfo& info, const Progress& progress) {
+  info.backend = "dpnode";
+  info.estimate = "firmware estimator (DpNode) from the plant's sensor PGNs on the sensor bus";
+  info.controller = kind;
+
+  app::DpNodeConfig cfg;
+  if (app::paper_vessel_node_config(cfg) != Status::kOk) {
+    throw std::runtime_error("firmware: paper_vessel_node_config failed");
+  }
+  cfg.period_ns = static_cast<TimeNs>(std::llround(sc.control_period_s * 1e9));
+  cfg.allocator.period_s = sc.control_period_s;
+  switch (kind) {
+    case ControllerKind::kNmpcConstrained:
+      cfg.controller_kind = app::ControllerKind::kNmpcConstrained;
+      break;
+    case ControllerKind::kPid:
+      cfg.controller_kind = app::ControllerKind::kPid;
+      break;
+    default:
+      cfg.controller_kind = app::ControllerKind::kNmpcPaper;
+      break;
+  }
+  if (sc.taylor_order != 3 && external == nullptr && kind != ControllerKind::kPid) {
+    throw std::runtime_error(
+        "controller.taylor_order: the firmware DpNode runs N = 3 only "
+        "(use --backend core for N = 2 or 4)");
+  }
+  cfg.nmpc.horizon_s = sc.horizon_s;
+  cfg.nmpc.lambda1 = sc.lambda1;
+  cfg.nmpc.lambda2 = sc.lambda2;
+  cfg.nmpc.lambda3 = sc.lambda3;
+  // nmpc_paper: W = scenario's (default I); nmpc_constrained: the firmware's default weight
+  // (nmpc_constrained.json, in the node config) unless the scenario gives one.
+  if (kind != ControllerKind::kNmpcConstrained || sc.has_output_weight) {
+    cfg.nmpc.output_weight = sc.output_weight;
+  }
+  cfg.limits.max_abs = sc.limits;
+  cfg.setpoint.raw_step = sc.setpoint_mode == SetpointMode::kRawStep;
+  const hal::MonotonicClock wall;
+  cfg.compute_clock = &wall;
+  const char* field = nullptr;
+  if (app::validate_node_config(cfg, &field) != Status::kOk) {
+    throw std::runtime_error(std::string("firmware refused the node config: field ") +
+                             (field != nullptr ? field : "?"));
+  }
+
+  auto rig = std::make_unique<Rig>();
+  if (rig->sensor_seg.attach(rig->fw_sensor) != Status::kOk ||
+      rig->sensor_seg.attach(rig->plant_sensor) != Status::kOk ||
+      rig->control_seg.attach(rig->fw_control) != Status::kOk ||
+      rig->control_seg.attach(rig->plant_control) != Status::kOk ||
+      rig->control_seg.attach(rig->panel_control) != Status::kOk) {
+    throw std::runtime_error("memory bus: attach failed");
+  }
+
+  plant::Plant pl(sc.plant.plant);
+  sim::PlantNode plant_node(pl, sim::plant_node_config_for(cfg.decoder), rig->plant_sensor,
+                            rig->plant_control);
+  auto node = std::make_unique<app::DpNode>();
+  if (node->init(cfg, rig->fw_sensor, rig->fw_control) != Status::kOk) {
+    throw std::runtime_error("firmware: DpNode::init refused the config");
+  }
+  if (external != nullptr) node->set_external_controller(external);
+  op::OperatorPanel panel;
+  if (panel.init(rig->panel_control) != Status::kOk) {
+    throw std::runtime_error("operator panel: init failed");
+  }
+
+  const std::size_t n_thr = pl.thruster_count();
+  RunRecord rec;
+  std::vector<double> rated(n_thr);
+  for (std::size_t k = 0; k < n_thr; ++k) {
+    rec.thruster_names.push_back(pl.thruster(k).spec().id);
+    rated[k] = pl.thruster(k).spec().max_forward_thrust_N;
+  }
+
+  hal::ManualClock clock(0);
+  const auto steps = static_cast<long>(std::floor(sc.duration_s / sc.control_period_s + 1e-9));
+  rec.time_s.reserve(static_cast<std::size_t>(steps + 1));
+  const TimeNs engage_ns = static_cast<TimeNs>(std::llround(sc.engage_time_s * 1e9));
+  bool requested = false;
+  TimeNs last_request_ns = 0;
+  double engaged_at = -1.0;
+  const auto wall0 = std::chrono::steady_clock::now();
+  for (long k = 0; k <= steps; ++k) {
+    const TimeNs now = clock.now_ns();
+    const double t = static_cast<double>(now) * 1e-9;
+    plant_node.advance_to(now);
+    if (!plant_node.plant_error().empty()) {
+      throw std::runtime_error("plant: " + plant_node.plant_error());
+    }
+    // Operator: engage DP with the target at engage time; repeat once a second until engaged.
+    if (now >= engage_ns && node->mode() == app::DpMode::kStandby &&
+        (!requested || now - last_request_ns >= kNsPerS)) {
+      panel.request(app::ModeRequest::kDynamicPositioning, sc.target[0], sc.target[1],
+                    sc.target[2]);
+      requested = true;
+      last_request_ns = now;
+    }
+    if (panel.run_cycle(now) != Status::kOk) throw std::runtime_error("operator panel failed");
+    rig->sensor_seg.deliver(now);
+    rig->control_seg.deliver(now);
+    if (node->run_cycle(now) != Status::kOk) throw std::runtime_error("DpNode::run_cycle failed");
+    rig->control_seg.deliver(now);
+    rig->sensor_seg.deliver(now);
+
+    const app::DpNodeTelemetry& tm = node->telemetry();
+    const bool in_dp = tm.mode != app::DpMode::kStandby;
+    if (in_dp && engaged_at < 0.0) engaged_at = t;
+    const plant::VesselTruth& tr = pl.truth();
+    rec.time_s.push_back(t);
+    rec.eta_true.push_back(horizontal(tr.eta));
+    rec.eta_est.push_back(tm.eta);
+    rec.setpoint.push_back(in_dp ? tm.setpoint_ref : sc.start);
+    rec.tau_cmd.push_back(tm.tau_cmd);
+    rec.tau_alloc.push_back(tm.tau_allocated);
+    rec.tau_plant.push_back(horizontal(tr.tau_thrusters_N));
+    std::vector<double> thrust(n_thr, 0.0), dir(n_thr, 0.0);
+    for (std::size_t i = 0; i < n_thr && i < tm.thruster_count; ++i) {
+      thrust[i] = tm.thruster[i].enable ? tm.thruster[i].demand_ratio * rated[i] : 0.0;
+      dir[i] = tm.thruster[i].azimuth_rad;
+    }
+    rec.thruster_thrust_N.push_back(std::move(thrust));
+    rec.thruster_direction_rad.push_back(std::move(dir));
+    rec.saturated.push_back(tm.saturated_surge || tm.saturated_sway || tm.saturated_yaw ? 1 : 0);
+    rec.mode.push_back(static_cast<int>(tm.mode));
+    rec.alarms.push_back(tm.active_alarms);
+    rec.compute_ns.push_back(in_dp ? static_cast<double>(tm.controller_compute_ns) : 0.0);
+
+    if (k == steps) break;
+    if (clock.advance(cfg.period_ns) != Status::kOk) throw std::runtime_error("clock");
+    if (progress && !progress(static_cast<double>(clock.now_ns()) * 1e-9)) {
+      throw std::runtime_error("aborted");
+    }
+  }
+  info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const auto& c = node->counters();
+  info.failed_controller_steps = static_cast<long>(c.controller_failures.value());
+  info.allocator_unattainable_steps =
+      static_cast<long>(node->allocator().counters().unattainable_steps.value());
+  info.engaged_at_s = engaged_at;
+  if (engaged_at < 0.0) info.notes.push_back("DP was never engaged (DpNode stayed in STANDBY)");
+  info.notes.push_back("DpNode counters: estimator_failures " +
+                       std::to_string(c.estimator_failures.value()) + ", setpoints_refused " +
+                       std::to_string(c.setpoints_refused.value()) + ", alarm_raises " +
+                       std::to_string(c.alarm_raises.value()) + ", tx_send_failures " +
+                       std::to_string(c.tx_send_failures.value()));
+  return rec;
+}
+
+}  // namespace dp::sil

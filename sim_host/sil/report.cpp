@@ -1,0 +1,232 @@
+#include "sil/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <optional>
+#include <stdexcept>
+
+#include "sil/metrics.hpp"
+
+namespace dp::sil {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+const char* const kAxis[3] = {"north", "east", "heading"};
+const char* const kTau[3] = {"surge", "sway", "yaw"};
+
+nlohmann::json opt(const std::optional<double>& v, double scale = 1.0) {
+  if (!v) return nullptr;
+  return *v * scale;
+}
+
+std::vector<double> column(const Vec3s& v, Eigen::Index i, std::size_t from = 0) {
+  std::vector<double> c;
+  c.reserve(v.size());
+  for (std::size_t k = from; k < v.size(); ++k) c.push_back(v[k][i]);
+  return c;
+}
+
+}  // namespace
+
+nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunInfo& info) {
+  using nlohmann::json;
+  json s;
+  s["scenario"] = sc.name;
+  s["description"] = sc.description;
+  s["file"] = sc.file;
+  s["plant_file"] = sc.plant_file;
+  s["figure"] = sc.figure;
+  s["condition"] = sc.condition;
+  s["backend"] = info.backend;
+  s["estimate"] = info.estimate;
+  s["controller"] = to_string(info.controller);
+  s["horizon_s"] = sc.horizon_s;
+  s["taylor_order"] = sc.taylor_order;
+  s["lambda"] = {sc.lambda1, sc.lambda2, sc.lambda3};
+  s["setpoint_mode"] = sc.setpoint_mode == SetpointMode::kRawStep ? "raw_step" : "reference_model";
+  s["start"] = {
+      {"north_m", sc.start[0]}, {"east_m", sc.start[1]}, {"heading_deg", sc.start[2] * kRadToDeg}};
+  s["target"] = {{"north_m", sc.target[0]},
+                 {"east_m", sc.target[1]},
+                 {"heading_deg", sc.target[2] * kRadToDeg}};
+  s["limits"] = {{"surge_N", sc.limits[0]}, {"sway_N", sc.limits[1]}, {"yaw_Nm", sc.limits[2]}};
+  s["duration_s"] = sc.duration_s;
+  s["control_period_s"] = sc.control_period_s;
+  s["engage_time_s"] = sc.engage_time_s;
+  s["samples"] = rec.time_s.size();
+
+  // Engaged part of the record (from the first step in DP).
+  const double t_step = info.engaged_at_s >= 0.0 ? info.engaged_at_s : sc.engage_time_s;
+  s["engaged_at_s"] = info.engaged_at_s >= 0.0 ? json(info.engaged_at_s) : json(nullptr);
+  std::size_t k0 = 0;
+  while (k0 < rec.time_s.size() && rec.time_s[k0] + 1e-9 < t_step) ++k0;
+  const std::vector<double> t(rec.time_s.begin() + static_cast<std::ptrdiff_t>(k0),
+                              rec.time_s.end());
+
+  // Positions as seen against the target: heading unwrapped around the target.
+  std::vector<std::vector<double>> y(3);
+  for (std::size_t k = k0; k < rec.time_s.size(); ++k) {
+    y[0].push_back(rec.eta_true[k][0]);
+    y[1].push_back(rec.eta_true[k][1]);
+    y[2].push_back(sc.target[2] + wrap_pi(rec.eta_true[k][2] - sc.target[2]));
+  }
+  json axes;
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    const auto iu = static_cast<std::size_t>(i);
+    const double scale = i == 2 ? kRadToDeg : 1.0;
+    const StepMetrics m =
+        step_metrics(t, y[iu], sc.target[i], t_step, sc.settle_band_fraction, sc.min_band[i]);
+    json a;
+    a["unit"] = i == 2 ? "deg" : "m";
+    a["step"] = m.step * scale;
+    a["rise_time_s"] = opt(m.rise_time_s);
+    a["t10_s"] = opt(m.t10_s);
+    a["t90_s"] = opt(m.t90_s);
+    a["settling_time_s"] = opt(m.settling_time_s);
+    a["settle_band"] = m.band * scale;
+    a["overshoot"] = m.overshoot * scale;
+    a["overshoot_percent"] = m.overshoot_percent;
+    a["final_error"] = m.final_error * scale;
+    a["iae"] = iae(t, y[iu], sc.target[i]) * scale;
+    a["iae_unit"] = i == 2 ? "deg s" : "m s";
+    axes[kAxis[i]] = a;
+  }
+  s["axes"] = axes;
+
+  // Thrust per axis (controller command; allocation and plant for reference).
+  json thrust;
+  double energy = 0.0;
+  std::vector<double> cost_integrand(t.size(), 0.0);
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    const std::vector<double> c = column(rec.tau_cmd, i, k0);
+    const std::vector<double> a = column(rec.tau_alloc, i, k0);
+    const double lim = sc.limits[i];
+    json j;
+    j["unit"] = i == 2 ? "N m" : "N";
+    j["limit"] = lim;
+    j["peak_cmd"] = peak_abs(c);
+    j["peak_ratio"] = peak_abs(c) / lim;
+    j["peak_allocated"] = peak_abs(a);
+    j["peak_allocated_ratio"] = peak_abs(a) / lim;
+    j["saturated_fraction"] = fraction_at_or_above(c, 0.999 * lim);
+    j["total_variation"] = total_variation(c);
+    j["total_variation_ratio"] = total_variation(c) / lim;
+    j["max_step_change"] = max_step_change(c);
+    j["max_step_change_ratio"] = max_step_change(c) / lim;
+    thrust[kTau[i]] = j;
+    std::vector<double> sq(c.size());
+    for (std::size_t k = 0; k < c.size(); ++k) sq[k] = (c[k] / lim) * (c[k] / lim);
+    energy += integrate(t, sq);
+    for (std::size_t k = 0; k < c.size(); ++k)
+      cost_integrand[k] += sc.cost_thrust_weight_m2 * sq[k];
+  }
+  std::size_t sat = 0;
+  for (std::size_t k = k0; k < rec.saturated.size(); ++k) sat += rec.saturated[k] != 0 ? 1U : 0U;
+  thrust["saturated_fraction_any"] =
+      t.empty() ? 0.0 : static_cast<double>(sat) / static_cast<double>(t.size());
+  thrust["energy_normalised_s"] = energy;
+  thrust["energy_definition"] = "integral of sum_i (tau_cmd_i / limit_i)^2 dt (s)";
+  json thr = json::array();
+  for (std::size_t n = 0; n < rec.thruster_names.size(); ++n) {
+    std::vector<double> c;
+    for (std::size_t k = k0; k < rec.thruster_thrust_N.size(); ++k) {
+      c.push_back(rec.thruster_thrust_N[k][n]);
+    }
+    thr.push_back({{"name", rec.thruster_names[n]},
+                   {"peak_N", peak_abs(c)},
+                   {"total_variation_N", total_variation(c)},
+                   {"max_step_change_N", max_step_change(c)}});
+  }
+  thrust["thrusters"] = thr;
+  s["thrust"] = thrust;
+
+  // Common closed-loop cost.
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const double en = y[0][k] - sc.target[0];
+    const double ee = y[1][k] - sc.target[1];
+    const double ep = (y[2][k] - sc.target[2]) * sc.cost_m_per_rad;
+    cost_integrand[k] += en * en + ee * ee + ep * ep;
+  }
+  s["cost"] = {
+      {"value_m2s", integrate(t, cost_integrand)},
+      {"definition",
+       "J = integral over the engaged run of [e_N^2 + e_E^2 + (c e_psi)^2 + w sum_i (tau_cmd_i / "
+       "limit_i)^2] dt, errors to the target in m and rad, c = " +
+           std::to_string(sc.cost_m_per_rad) + " m/rad (1 deg weighs as 1 m), w = " +
+           std::to_string(sc.cost_thrust_weight_m2) + " m^2"}};
+
+  // Estimate quality (controller's estimate against the truth) and DpNode states.
+  {
+    double max_pos = 0.0, sum_sq = 0.0, max_psi = 0.0;
+    std::size_t in_dp = 0, rejected = 0, dead_reckoning = 0;
+    for (std::size_t k = k0; k < rec.time_s.size(); ++k) {
+      const Eigen::Vector3d d = rec.eta_est[k] - rec.eta_true[k];
+      const double pos = std::hypot(d[0], d[1]);
+      max_pos = std::max(max_pos, pos);
+      sum_sq += pos * pos;
+      max_psi = std::max(max_psi, std::abs(wrap_pi(d[2])));
+      in_dp += rec.mode[k] != 0 ? 1U : 0U;
+      rejected += (rec.alarms[k] & 1U) != 0U ? 1U : 0U;        // kPositionRefRejected
+      dead_reckoning += (rec.alarms[k] & 4U) != 0U ? 1U : 0U;  // kDeadReckoning
+    }
+    const double n = t.empty() ? 1.0 : static_cast<double>(t.size());
+    s["estimate_error"] = {{"max_position_m", max_pos},
+                           {"rms_position_m", std::sqrt(sum_sq / n)},
+                           {"max_heading_deg", max_psi * kRadToDeg}};
+    s["node_states"] = {{"in_dp_fraction", static_cast<double>(in_dp) / n},
+                        {"position_ref_rejected_fraction", static_cast<double>(rejected) / n},
+                        {"dead_reckoning_fraction", static_cast<double>(dead_reckoning) / n}};
+  }
+
+  std::vector<double> ct;
+  for (std::size_t k = k0; k < rec.compute_ns.size(); ++k) ct.push_back(rec.compute_ns[k] * 1e-3);
+  s["compute_time_us"] = {{"median", quantile(ct, 0.5)},
+                          {"p99", quantile(ct, 0.99)},
+                          {"max", quantile(ct, 1.0)},
+                          {"what",
+                           "wall-clock duration of the controller step per control "
+                           "period (shared machine)"}};
+  s["wall_time_s"] = info.wall_s;
+  s["failed_controller_steps"] = info.failed_controller_steps;
+  s["allocator_unattainable_steps"] = info.allocator_unattainable_steps;
+  s["notes"] = info.notes;
+  return s;
+}
+
+void write_timeseries(const std::string& path, const RunRecord& rec) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) throw std::runtime_error("cannot write " + path);
+  std::fputs(
+      "time_s,north_m,east_m,heading_deg,est_north_m,est_east_m,est_heading_deg,"
+      "sp_north_m,sp_east_m,sp_heading_deg,tau_cmd_surge_N,tau_cmd_sway_N,tau_cmd_yaw_Nm,"
+      "tau_alloc_surge_N,tau_alloc_sway_N,tau_alloc_yaw_Nm,tau_plant_surge_N,tau_plant_sway_N,"
+      "tau_plant_yaw_Nm",
+      f);
+  for (const auto& n : rec.thruster_names) {
+    std::fprintf(f, ",%s_thrust_N,%s_direction_deg", n.c_str(), n.c_str());
+  }
+  std::fputs(",saturated,mode,alarms_hex,compute_us\n", f);
+  for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
+    std::fprintf(f, "%.3f", rec.time_s[k]);
+    for (const Vec3s* v : {&rec.eta_true, &rec.eta_est, &rec.setpoint}) {
+      const Eigen::Vector3d& e = (*v)[k];
+      std::fprintf(f, ",%.4f,%.4f,%.4f", e[0], e[1], e[2] * kRadToDeg);
+    }
+    for (const Vec3s* v : {&rec.tau_cmd, &rec.tau_alloc, &rec.tau_plant}) {
+      const Eigen::Vector3d& e = (*v)[k];
+      std::fprintf(f, ",%.1f,%.1f,%.1f", e[0], e[1], e[2]);
+    }
+    for (std::size_t n = 0; n < rec.thruster_names.size(); ++n) {
+      std::fprintf(f, ",%.1f,%.3f", rec.thruster_thrust_N[k][n],
+                   rec.thruster_direction_rad[k][n] * kRadToDeg);
+    }
+    std::fprintf(f, ",%d,%d,%x,%.3f\n", rec.saturated[k], rec.mode[k], rec.alarms[k],
+                 rec.compute_ns[k] * 1e-3);
+  }
+  if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace dp::sil

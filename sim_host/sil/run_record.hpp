@@ -1,0 +1,43 @@
+// The per-control-step record of a SIL run (columns), and what a run produces.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sil/sil_scenario.hpp"
+
+namespace dp::sil {
+
+using Vec3s = std::vector<Eigen::Vector3d>;
+
+struct RunRecord {
+  std::vector<double> time_s;
+  Vec3s eta_true;   ///< NED [north_m, east_m, heading_rad]
+  Vec3s eta_est;    ///< the controller's position/heading estimate
+  Vec3s setpoint;   ///< the setpoint the controller used (raw or reference-model output)
+  Vec3s tau_cmd;    ///< controller output, body [X_N, Y_N, N_Nm]
+  Vec3s tau_alloc;  ///< achieved by the allocation commands, body
+  Vec3s tau_plant;  ///< actual thruster forces on the hull (plant truth), body
+  std::vector<std::vector<double>> thruster_thrust_N;       ///< [step][thruster] command
+  std::vector<std::vector<double>> thruster_direction_rad;  ///< [step][thruster] command
+  std::vector<int> saturated;                               ///< controller flagged a limit active
+  std::vector<int> mode;              ///< DpNode mode (0 standby, 1 DP, 2 DP degraded)
+  std::vector<std::uint32_t> alarms;  ///< DpNode active alarm bits (firmware/app/alarms.hpp)
+  std::vector<double> compute_ns;     ///< controller step duration (wall clock)
+  std::vector<std::string> thruster_names;
+};
+
+struct RunInfo {
+  std::string backend;   ///< "dpnode" (firmware DpNode over memory buses) or "core"
+  std::string estimate;  ///< where the controller's state came from
+  ControllerKind controller{ControllerKind::kNmpcPaper};
+  double wall_s{0.0};
+  double engaged_at_s{-1.0};  ///< first step in DP (metrics start here); -1: never
+  long failed_controller_steps{0};
+  long allocator_unattainable_steps{0};
+  std::vector<std::string> notes;
+};
+
+}  // namespace dp::sil

@@ -1,0 +1,249 @@
+#include "sil/sil_scenario.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <initializer_list>
+#include <numbers>
+#include <optional>
+#include <set>
+
+#include "plant/io/toml_fields.hpp"
+
+namespace dp::sil {
+namespace {
+
+using plant::FieldError;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+using plant::io::non_negative;
+using plant::io::optional_table;
+using plant::io::positive;
+using plant::io::required_table;
+
+using plant::io::join;
+using plant::io::number;
+using plant::io::text;
+
+// Refuses any key of t not in `allowed`.
+void only_keys(const toml::table& t, const std::string& tname,
+               std::initializer_list<const char*> allowed) {
+  std::set<std::string> ok(allowed.begin(), allowed.end());
+  for (const auto& [k, v] : t) {
+    const std::string key(k.str());
+    if (ok.count(key) == 0U) throw FieldError(join(tname, key), "unknown field");
+  }
+}
+
+Eigen::Vector3d vector3(const toml::table& t, const std::string& tname, const std::string& key) {
+  const std::string f = join(tname, key);
+  const toml::node* node = t.get(key);
+  const toml::array* a = node == nullptr ? nullptr : node->as_array();
+  if (a == nullptr || a->size() != 3) throw FieldError(f, "expected an array of 3 numbers");
+  Eigen::Vector3d v;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const toml::node* n = a->get(i);
+    if (n == nullptr) throw FieldError(f, "expected an array of 3 numbers");
+    if (const auto* iv = n->as_integer()) {
+      v[static_cast<Eigen::Index>(i)] = static_cast<double>(iv->get());
+    } else if (const auto* fv = n->as_floating_point()) {
+      v[static_cast<Eigen::Index>(i)] = fv->get();
+    } else {
+      throw FieldError(f, "expected an array of 3 numbers");
+    }
+    if (!std::isfinite(v[static_cast<Eigen::Index>(i)])) throw FieldError(f, "must be finite");
+  }
+  return v;
+}
+
+SilScenario parse(const toml::table& root, const std::string& path) {
+  only_keys(root, "",
+            {"format", "name", "description", "plant", "simulation", "initial", "setpoint",
+             "controller", "limits", "metrics", "study"});
+  SilScenario sc;
+  sc.file = path;
+  const std::string format = text(root, "", "format");
+  if (format != "dp-sim scenario 1") {
+    throw FieldError("format", "expected \"dp-sim scenario 1\", got \"" + format + "\"");
+  }
+  sc.name = text(root, "", "name");
+  if (sc.name.empty()) throw FieldError("name", "must not be empty");
+  sc.description = text(root, "", "description", "");
+
+  // [plant]: a dp-plant scenario file, loaded by the plant's loader.
+  const toml::table& pl = required_table(root, "plant");
+  only_keys(pl, "plant", {"scenario"});
+  const std::filesystem::path base = std::filesystem::path(path).parent_path();
+  sc.plant_file = (base / text(pl, "plant", "scenario")).lexically_normal().string();
+  auto loaded = plant::load_scenario(sc.plant_file);
+  if (!loaded.ok()) throw FieldError("plant.scenario", loaded.error().message());
+  sc.plant = std::move(loaded).value();
+  for (const auto& e : sc.plant.schedule) {
+    bool any = !e.generalised_force_N.isZero();
+    for (const auto& d : e.demands) any = any || d.thrust_N != 0.0;
+    if (any || sc.plant.schedule.size() > 1) {
+      throw FieldError("plant.scenario",
+                       "the plant file has a [thrust] schedule; in SIL the controller drives the "
+                       "thrusters (remove [thrust] from " +
+                           sc.plant_file + ")");
+    }
+  }
+
+  const toml::table& sim = required_table(root, "simulation");
+  only_keys(sim, "simulation", {"duration_s", "control_period_s"});
+  sc.duration_s = positive(number(sim, "simulation", "duration_s"), "simulation.duration_s");
+  sc.control_period_s =
+      positive(number(sim, "simulation", "control_period_s", 0.1), "simulation.control_period_s");
+  if (sc.control_period_s > 1.0) {
+    throw FieldError("simulation.control_period_s", "at most 1 s");
+  }
+  const double ratio = sc.control_period_s / sc.plant.plant.step_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0 - 1e-9) {
+    throw FieldError("simulation.control_period_s", "must be a whole multiple of the plant step (" +
+                                                        std::to_string(sc.plant.plant.step_s) +
+                                                        " s)");
+  }
+
+  const toml::table& init = required_table(root, "initial");
+  only_keys(init, "initial", {"north_m", "east_m", "heading_deg"});
+  sc.start = {number(init, "initial", "north_m"), number(init, "initial", "east_m"),
+              number(init, "initial", "heading_deg") * kDeg};
+  sc.plant.plant.initial.eta.setZero();
+  sc.plant.plant.initial.nu.setZero();
+  sc.plant.plant.initial.eta[0] = sc.start[0];
+  sc.plant.plant.initial.eta[1] = sc.start[1];
+  sc.plant.plant.initial.eta[5] = sc.start[2];
+
+  const toml::table& sp = required_table(root, "setpoint");
+  only_keys(sp, "setpoint", {"mode", "time_s", "north_m", "east_m", "heading_deg"});
+  const std::string mode = text(sp, "setpoint", "mode");
+  if (mode == "raw_step") {
+    sc.setpoint_mode = SetpointMode::kRawStep;
+  } else if (mode == "reference_model") {
+    sc.setpoint_mode = SetpointMode::kReferenceModel;
+  } else {
+    throw FieldError("setpoint.mode", "unknown mode \"" + mode + "\" (raw_step, reference_model)");
+  }
+  sc.engage_time_s = non_negative(number(sp, "setpoint", "time_s", 0.0), "setpoint.time_s");
+  if (sc.engage_time_s >= sc.duration_s) {
+    throw FieldError("setpoint.time_s", "must be before simulation.duration_s");
+  }
+  sc.target = {number(sp, "setpoint", "north_m"), number(sp, "setpoint", "east_m"),
+               number(sp, "setpoint", "heading_deg") * kDeg};
+
+  const toml::table& ctl = required_table(root, "controller");
+  only_keys(ctl, "controller",
+            {"kind", "taylor_order", "horizon_s", "lambda1", "lambda2", "lambda3", "output_weight",
+             "long_horizon_s", "shooting_intervals"});
+  const std::string kind = text(ctl, "controller", "kind");
+  if (!parse_controller_kind(kind, sc.controller)) {
+    throw FieldError("controller.kind",
+                     "unknown controller \"" + kind +
+                         "\" (nmpc_paper, nmpc_constrained, pid, ipopt_paper_cost, "
+                         "ipopt_long_horizon)");
+  }
+  const double order = number(ctl, "controller", "taylor_order", 3.0);
+  if (order != 2.0 && order != 3.0 && order != 4.0) {
+    throw FieldError("controller.taylor_order", "must be 2, 3 or 4");
+  }
+  sc.taylor_order = static_cast<int>(order);
+  sc.horizon_s = positive(number(ctl, "controller", "horizon_s"), "controller.horizon_s");
+  sc.lambda1 = non_negative(number(ctl, "controller", "lambda1"), "controller.lambda1");
+  sc.lambda2 = positive(number(ctl, "controller", "lambda2"), "controller.lambda2");
+  sc.lambda3 = non_negative(number(ctl, "controller", "lambda3"), "controller.lambda3");
+  if (ctl.get("output_weight") != nullptr) {
+    sc.has_output_weight = true;
+    sc.output_weight = vector3(ctl, "controller", "output_weight");
+    if ((sc.output_weight.array() <= 0.0).any()) {
+      throw FieldError("controller.output_weight", "every weight must be positive");
+    }
+  }
+  if (ctl.get("long_horizon_s") != nullptr) {
+    sc.has_long_horizon = true;
+    sc.long_horizon_s =
+        positive(number(ctl, "controller", "long_horizon_s"), "controller.long_horizon_s");
+  }
+  if (ctl.get("shooting_intervals") != nullptr) {
+    const double si = number(ctl, "controller", "shooting_intervals");
+    if (si < 1.0 || si > 200.0 || si != std::floor(si)) {
+      throw FieldError("controller.shooting_intervals", "must be a whole number within 1..200");
+    }
+    sc.has_shooting_intervals = true;
+    sc.shooting_intervals = static_cast<int>(si);
+  }
+
+  const toml::table& lim = required_table(root, "limits");
+  only_keys(lim, "limits", {"surge_N", "sway_N", "yaw_Nm"});
+  sc.limits = {positive(number(lim, "limits", "surge_N"), "limits.surge_N"),
+               positive(number(lim, "limits", "sway_N"), "limits.sway_N"),
+               positive(number(lim, "limits", "yaw_Nm"), "limits.yaw_Nm")};
+
+  if (const toml::table* m = optional_table(root, "metrics")) {
+    only_keys(*m, "metrics", {"settle_band_fraction", "cost_m_per_deg", "cost_thrust_weight_m2"});
+    sc.settle_band_fraction = positive(number(*m, "metrics", "settle_band_fraction", 0.02),
+                                       "metrics.settle_band_fraction");
+    if (sc.settle_band_fraction >= 1.0) {
+      throw FieldError("metrics.settle_band_fraction", "must be below 1");
+    }
+    sc.cost_m_per_rad =
+        positive(number(*m, "metrics", "cost_m_per_deg", 1.0), "metrics.cost_m_per_deg") / kDeg;
+    sc.cost_thrust_weight_m2 = non_negative(number(*m, "metrics", "cost_thrust_weight_m2", 100.0),
+                                            "metrics.cost_thrust_weight_m2");
+  }
+  if (const toml::table* s = optional_table(root, "study")) {
+    only_keys(*s, "study", {"figure", "condition"});
+    sc.figure = text(*s, "study", "figure", "");
+    const double c = number(*s, "study", "condition", 0.0);
+    if (c != 0.0 && c != 1.0 && c != 2.0) throw FieldError("study.condition", "must be 0, 1 or 2");
+    sc.condition = static_cast<int>(c);
+  }
+  return sc;
+}
+
+}  // namespace
+
+const char* to_string(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::kNmpcPaper:
+      return "nmpc_paper";
+    case ControllerKind::kNmpcConstrained:
+      return "nmpc_constrained";
+    case ControllerKind::kPid:
+      return "pid";
+    case ControllerKind::kIpoptPaperCost:
+      return "ipopt_paper_cost";
+    case ControllerKind::kIpoptLongHorizon:
+      return "ipopt_long_horizon";
+  }
+  return "?";
+}
+
+bool parse_controller_kind(const std::string& name, ControllerKind& out) {
+  for (ControllerKind k :
+       {ControllerKind::kNmpcPaper, ControllerKind::kNmpcConstrained, ControllerKind::kPid,
+        ControllerKind::kIpoptPaperCost, ControllerKind::kIpoptLongHorizon}) {
+    if (name == to_string(k)) {
+      out = k;
+      return true;
+    }
+  }
+  return false;
+}
+
+plant::LoadResult<SilScenario> load_sil_scenario(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    return plant::LoadError{path, "",
+                            std::string("TOML parse error: ") + std::string(e.description())};
+  }
+  try {
+    return parse(root, path);
+  } catch (const FieldError& e) {
+    return plant::LoadError{path, e.field(), e.reason()};
+  }
+}
+
+}  // namespace dp::sil

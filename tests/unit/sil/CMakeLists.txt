@@ -1,0 +1,21 @@
+# SIL runner: metrics on analytic responses, scenario loading/refusal, dp-sim end to end (60 s).
+dp_add_gtest(sil_metrics_test
+  SOURCES metrics_test.cpp
+  LIBS dp_sil_metrics
+  LABELS unit)
+
+dp_add_gtest(sil_scenario_test
+  SOURCES sil_scenario_test.cpp
+  LIBS dp_sil
+  LABELS unit)
+target_compile_definitions(sil_scenario_test PRIVATE
+  DP_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
+
+dp_add_gtest(dp_sim_e2e_test
+  SOURCES dp_sim_e2e_test.cpp
+  LIBS dp_sil
+  LABELS unit)
+target_compile_definitions(dp_sim_e2e_test PRIVATE
+  DP_SIM_EXE="$<TARGET_FILE:dp-sim>"
+  DP_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
+add_dependencies(dp_sim_e2e_test dp-sim)

@@ -1,0 +1,165 @@
+// SIL scenario files: the paper set loads with the paper's numbers; bad files are refused with
+// the field and the reason.
+#include "sil/sil_scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string>
+
+namespace dp::sil {
+namespace {
+
+// The whole file as text (C stdio: GCC's -Wnull-dereference flags istreambuf_iterator).
+std::string read_text(const std::string& path) {
+  std::string text;
+  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+    char buf[4096];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
+    std::fclose(f);
+  }
+  return text;
+}
+
+namespace fs = std::filesystem;
+constexpr double kDeg = std::numbers::pi / 180.0;
+const std::string kDir = DP_SIL_SCENARIO_DIR;
+
+TEST(SilScenarioTest, PaperSetHasThePaperNumbers) {
+  for (const auto& [file, T, cond] : {std::tuple{"paper_T7.5_condition1.toml", 7.5, 1},
+                                      std::tuple{"paper_T9_condition1.toml", 9.0, 1},
+                                      std::tuple{"paper_T11_condition1.toml", 11.0, 1},
+                                      std::tuple{"paper_T9_condition2.toml", 9.0, 2}}) {
+    SCOPED_TRACE(file);
+    auto r = load_sil_scenario(kDir + "/paper/" + file);
+    ASSERT_TRUE(r.ok()) << r.error().message();
+    const SilScenario& s = r.value();
+    EXPECT_DOUBLE_EQ(s.horizon_s, T);
+    EXPECT_EQ(s.condition, cond);
+    EXPECT_EQ(s.controller, ControllerKind::kNmpcPaper);
+    EXPECT_EQ(s.setpoint_mode, SetpointMode::kRawStep);
+    EXPECT_EQ(s.taylor_order, 3);
+    EXPECT_DOUBLE_EQ(s.lambda1, 1.0);
+    EXPECT_DOUBLE_EQ(s.lambda2, 0.0005);
+    EXPECT_DOUBLE_EQ(s.lambda3, 0.0);
+    EXPECT_TRUE(s.start.isZero());
+    EXPECT_DOUBLE_EQ(s.target[0], 100.0);
+    EXPECT_DOUBLE_EQ(s.target[1], 100.0);
+    EXPECT_NEAR(s.target[2], 30.0 * kDeg, 1e-15);
+    EXPECT_DOUBLE_EQ(s.limits[0], 1.0e6);
+    EXPECT_DOUBLE_EQ(s.limits[1], 3.0e5);
+    EXPECT_DOUBLE_EQ(s.limits[2], 7.62e6);
+    const auto& env = s.plant.plant.environment;
+    EXPECT_DOUBLE_EQ(env.wind.mean_speed_m_s, cond == 1 ? 10.0 : 5.0);
+    EXPECT_NEAR(env.wind.from_direction_rad, 90.0 * kDeg, 1e-12);
+    EXPECT_DOUBLE_EQ(env.sea.spectrum.significant_height_m, cond == 1 ? 3.0 : 1.0);
+    EXPECT_NEAR(env.sea.from_direction_rad, 100.0 * kDeg, 1e-12);
+    EXPECT_DOUBLE_EQ(env.current.speed_m_s, cond == 1 ? 0.5 : 0.1);
+    EXPECT_NEAR(env.current.to_direction_rad, 120.0 * kDeg, 1e-12);
+  }
+}
+
+class BadScenarioTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("dp_sil_scenario_test_" +
+            std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // The T = 9 s condition-1 file with `from` replaced by `to` (must occur).
+  std::string variant(const std::string& from, const std::string& to) {
+    std::string text = read_text((kDir + "/paper/paper_T9_condition1.toml"));
+    const std::string plant = "scenario = \"environment/condition1.toml\"";
+    text.replace(text.find(plant), plant.size(),
+                 "scenario = \"" + kDir + "/paper/environment/condition1.toml\"");
+    if (!from.empty()) {
+      const auto at = text.find(from);
+      EXPECT_NE(at, std::string::npos) << from;
+      if (at != std::string::npos) text.replace(at, from.size(), to);
+    }
+    const fs::path p = dir_ / "s.toml";
+    std::ofstream(p) << text;
+    return p.string();
+  }
+
+  void expect_refused(const std::string& path, const std::string& field,
+                      const std::string& reason_part) {
+    SCOPED_TRACE(field);
+    auto r = load_sil_scenario(path);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().field, field) << r.error().message();
+    EXPECT_NE(r.error().reason.find(reason_part), std::string::npos) << r.error().message();
+    EXPECT_NE(r.error().message().find(path), std::string::npos);
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(BadScenarioTest, TheUnchangedCopyLoads) {
+  auto r = load_sil_scenario(variant("", ""));
+  EXPECT_TRUE(r.ok()) << r.error().message();
+}
+
+TEST_F(BadScenarioTest, EachBadFieldIsNamedWithTheReason) {
+  expect_refused(variant("format = \"dp-sim scenario 1\"", "format = \"dp-sim scenario 2\""),
+                 "format", "expected \"dp-sim scenario 1\"");
+  expect_refused(variant("kind = \"nmpc_paper\"", "kind = \"lqr\""), "controller.kind",
+                 "unknown controller \"lqr\"");
+  expect_refused(variant("horizon_s = 9.0", "horizon_s = -9.0"), "controller.horizon_s",
+                 "must be positive");
+  expect_refused(variant("\nlambda2 = 0.0005", "\nlambda2 = 0.0"), "controller.lambda2",
+                 "must be positive");
+  expect_refused(variant("taylor_order = 3", "taylor_order = 5"), "controller.taylor_order",
+                 "must be 2, 3 or 4");
+  expect_refused(variant("horizon_s = 9.0", "horizon_s = \"nine\""), "controller.horizon_s",
+                 "expected a number");
+  expect_refused(variant("sway_N = 3.0e5", "sway_N = 0.0"), "limits.sway_N", "must be positive");
+  expect_refused(variant("yaw_Nm = 7.62e6", "yaw_nm = 7.62e6"), "limits.yaw_nm", "unknown field");
+  expect_refused(variant("mode = \"raw_step\"", "mode = \"ramp\""), "setpoint.mode",
+                 "unknown mode \"ramp\"");
+  expect_refused(variant("heading_deg = 30.0\n", "\n"), "setpoint.heading_deg", "missing field");
+  expect_refused(variant("duration_s = 400.0", "duration_s = 0"), "simulation.duration_s",
+                 "must be positive");
+  expect_refused(variant("control_period_s = 0.1", "control_period_s = 0.125"),
+                 "simulation.control_period_s", "whole multiple of the plant step");
+  expect_refused(variant("[limits]", "[limitz]"), "limitz", "unknown field");
+  expect_refused(variant("condition = 1", "condition = 3"), "study.condition", "must be 0, 1 or 2");
+}
+
+TEST_F(BadScenarioTest, PlantFileProblemsAreReportedUnderPlantScenario) {
+  expect_refused(variant("/paper/environment/condition1.toml", "/paper/environment/nope.toml"),
+                 "plant.scenario", "nope.toml");
+  // A plant file with a thrust schedule: the controller drives the thrusters in SIL.
+  std::string text = read_text((kDir + "/paper/environment/condition1.toml"));
+  const fs::path env = dir_ / "env_with_thrust.toml";
+  const std::string base = kDir + "/paper/environment/";
+  for (const char* key : {"vessel = \"", "thrusters = \"", "sensors = \""}) {
+    const auto at = text.find(key);
+    ASSERT_NE(at, std::string::npos);
+    text.insert(at + std::string(key).size(), base);
+  }
+  text +=
+      "\n[thrust]\n[[thrust.schedule]]\ntime_s = 0.0\nthrusters = [{ id = \"main_port\", "
+      "thrust_N = 1000.0 }]\n";
+  std::ofstream(env) << text;
+  expect_refused(variant("\"" + base + "condition1.toml\"", "\"" + env.string() + "\""),
+                 "plant.scenario", "[thrust] schedule");
+}
+
+TEST_F(BadScenarioTest, TomlSyntaxErrorIsReported) {
+  const fs::path p = dir_ / "broken.toml";
+  std::ofstream(p) << "format = \"dp-sim scenario 1\"\nname = \n";
+  auto r = load_sil_scenario(p.string());
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().reason.find("TOML parse error"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace dp::sil
