@@ -82,6 +82,9 @@ class ThrustAllocator {
   [[nodiscard]] bool available(std::size_t index) const noexcept {
     return index < count_ && available_[index];
   }
+  /// Generalised force (surge N, sway N, yaw N m about the body origin) of thruster i producing
+  /// thrust_N along angle_rad (body frame, from x towards starboard). i < thruster count. O(1).
+  [[nodiscard]] Vector3 force_of(std::size_t i, double thrust_N, double angle_rad) const noexcept;
   [[nodiscard]] const AllocatorCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const AllocatorConfig& config() const noexcept { return config_; }
   [[nodiscard]] bool initialised() const noexcept { return initialised_; }
@@ -104,7 +107,6 @@ class ThrustAllocator {
   /// Angle increment window [dlo, dhi] within +-max_step that avoids the forbidden sectors.
   void angle_window(std::size_t i, double angle_rad, double max_step_rad, double& dlo,
                     double& dhi) const noexcept;
-  [[nodiscard]] Vector3 force_of(std::size_t i, double thrust_N, double angle_rad) const noexcept;
   void run_consequence(const Vector3& tau) noexcept;
 
   AllocatorConfig config_{};

@@ -223,7 +223,34 @@ void DpNode::build_estimator_input(TimeNs now_ns) noexcept {
   e.wind_speed_m_s = w.value.speed_m_s;
   e.wind_angle_rad = w.value.angle_rad;
   w.fresh = false;
-  e.thrust = thrust_produced_;  // what allocation produced last cycle
+  e.thrust = measured_thrust(now_ns);
+}
+
+// The observer's thrust input is what the drives report they produce (feedback thrust ratio x
+// rated thrust, along the reported azimuth; fixed thrusters along their mounting direction),
+// not what allocation commanded: main propellers lag their command by seconds, and a bias
+// estimate fed the commanded thrust absorbs the difference and feeds it back through the
+// eq. (49) feed-forward (measured in HIL: 2.8 s surge lag, 2 m limit cycle in calm weather).
+// A unit without valid feedback counts as producing nothing: it has been removed from allocation
+// and commanded to stop. O(thrusters).
+control::Vector3 DpNode::measured_thrust(TimeNs now_ns) const noexcept {
+  control::Vector3 tau = control::Vector3::Zero();
+  if (!bus_up(*control_bus_)) {
+    return tau;
+  }
+  for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
+    const Slot<ThrusterFeedback>& s = inputs_.thruster[k];
+    if (!decoder_.thruster_e2e(k).valid() ||
+        !recent(s, now_ns, cfg_.timeouts.thruster_feedback_ns) ||
+        !std::isfinite(s.value.thrust_ratio) || !std::isfinite(s.value.azimuth_rad)) {
+      continue;
+    }
+    const allocation::ThrusterConfig& tc = cfg_.allocator.thrusters[k];
+    const double angle =
+        tc.type == allocation::ThrusterType::kAzimuth ? s.value.azimuth_rad : tc.direction_rad;
+    tau += allocator_.force_of(k, s.value.thrust_ratio * tc.max_thrust_N, angle);
+  }
+  return tau;
 }
 
 void DpNode::update_thrusters(TimeNs now_ns, std::uint32_t& alarms) noexcept {

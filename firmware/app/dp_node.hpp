@@ -178,6 +178,7 @@ class DpNode {
  private:
   void drain(hal::CanBus& bus, protocol::Bus which, EventCounter& counter) noexcept;
   void build_estimator_input(TimeNs now_ns) noexcept;
+  [[nodiscard]] control::Vector3 measured_thrust(TimeNs now_ns) const noexcept;
   void update_thrusters(TimeNs now_ns, std::uint32_t& alarms) noexcept;
   void handle_operator(TimeNs now_ns, std::uint32_t& alarms) noexcept;
   [[nodiscard]] bool setpoint_acceptable(const OperatorCommand& cmd) const noexcept;

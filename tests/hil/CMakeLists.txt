@@ -26,3 +26,4 @@ add_test(NAME hil.harness_selftest COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/selftest
   WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
 set_tests_properties(hil.harness_selftest PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 600)
 add_subdirectory(dpfw)
+add_subdirectory(closed_loop)

@@ -2,8 +2,8 @@
 # run_with_vcan.sh -- run a command with virtual CAN interfaces vcan0 and vcan1 up.
 #
 # Usage: tests/hil/run_with_vcan.sh [--share DIR]... [--timeout SECONDS]
-#            [--mode auto|host|vm] [--env NAME[=VALUE]]... [--libs-for FILE]...
-#            -- COMMAND [ARGS...]
+#            [--mode auto|host|vm] [--clock real|virtual] [--env NAME[=VALUE]]...
+#            [--libs-for FILE]... -- COMMAND [ARGS...]
 #
 # Modes:
 #   host  The host kernel supports vcan (root, vcan module loadable).  vcan0/1
@@ -21,6 +21,17 @@
 #         resolved in the guest: busybox applets, bash, can-utils, iproute2 ip;
 #         other host ELF programs found on PATH are copied in with their libs.
 #   auto  host if it works, else vm (default).
+#
+# Clock (vm mode only; host mode always runs in real time):
+#   real     the guest's clocks follow the host's (qemu TCG, 2 vCPUs by default): emulation
+#            speed and host load show up as wake-up lateness in the guest.
+#   virtual  deterministic lock-step time: one vCPU, single-threaded TCG and
+#            -icount shift=S,sleep=off. The guest's clocks advance 2^S ns per executed guest
+#            instruction (S = DP_HIL_ICOUNT_SHIFT, default 0: a 1e9 instructions/s machine),
+#            and jump to the next timer when every task sleeps. A program's cycle costs what
+#            its instructions cost on that virtual CPU, whatever the host's load, and idle
+#            time costs no wall time, so a mostly idle 10 Hz control loop runs many times
+#            faster than real time. Boot to command: about 2.5 s of guest time.
 #
 # Exit status: the command's status.  Harness failures (no qemu, no kernel,
 # guest setup failure, timeout, crash) exit non-zero (125 unless the command's
@@ -55,6 +66,7 @@ usage() {
 # ---------------------------------------------------------------- arguments
 MODE=auto
 TIMEOUT=600
+CLOCK=real
 SHARES=()
 EXTRA_ENV=()
 LIBS_FOR=()
@@ -66,6 +78,8 @@ while [[ $# -gt 0 ]]; do
         --timeout=*) TIMEOUT=${1#*=}; shift ;;
         --mode) [[ $# -ge 2 ]] || usage; MODE=$2; shift 2 ;;
         --mode=*) MODE=${1#*=}; shift ;;
+        --clock) [[ $# -ge 2 ]] || usage; CLOCK=$2; shift 2 ;;
+        --clock=*) CLOCK=${1#*=}; shift ;;
         --env) [[ $# -ge 2 ]] || usage; EXTRA_ENV+=("$2"); shift 2 ;;
         --env=*) EXTRA_ENV+=("${1#*=}"); shift ;;
         --libs-for) [[ $# -ge 2 ]] || usage; LIBS_FOR+=("$2"); shift 2 ;;
@@ -77,6 +91,7 @@ while [[ $# -gt 0 ]]; do
 done
 [[ $# -ge 1 ]] || { echo "$PROG: no command given" >&2; usage; }
 [[ $MODE =~ ^(auto|host|vm)$ ]] || die "--mode must be auto, host or vm (got '$MODE')"
+[[ $CLOCK =~ ^(real|virtual)$ ]] || die "--clock must be real or virtual (got '$CLOCK')"
 [[ $TIMEOUT =~ ^[0-9]+$ && $TIMEOUT -gt 0 ]] || die "--timeout must be a positive integer (got '$TIMEOUT')"
 
 # ---------------------------------------------------------------- host mode
@@ -107,7 +122,7 @@ host_probe() {
 
 run_host() {
     if [[ $HOST_NETNS -eq 1 ]]; then
-        note "mode=host (private network namespace)"
+        note "mode=host (private network namespace) clock=real"
         # Setup failures exit 125 before the command is exec'd.
         local rc=0
         unshare --net -- bash -c '
@@ -122,7 +137,7 @@ run_host() {
     fi
     # No unshare: global namespace.  Serialise runs with a lock (ctest should
     # mark these tests RUN_SERIAL anyway); remove only links we created.
-    note "mode=host (global network namespace, serialised by lock)"
+    note "mode=host (global network namespace, serialised by lock) clock=real"
     local lock=/tmp/dp-hil-host.lock
     [[ -d /run/lock && -w /run/lock ]] && lock=/run/lock/dp-hil-host.lock
     exec 8>"$lock"
@@ -449,7 +464,7 @@ is_system_path() { case $1 in /usr/*|/bin/*|/sbin/*|/lib/*|/lib64/*|/etc/*) retu
 
 ensure_kernel
 ensure_base
-note "mode=vm (host has no vcan: $HOST_REASON) kernel=$KVER"
+note "mode=vm (host has no vcan: $HOST_REASON) kernel=$KVER clock=$CLOCK"
 
 RUN=$(mktemp -d "$CACHE/runs/run.XXXXXX")
 find "$CACHE/runs" -mindepth 1 -maxdepth 1 -mtime +2 -exec rm -rf {} + 2>/dev/null || true
@@ -583,6 +598,15 @@ printf '%s\n' "$CWD_LOGICAL" >"$STAGE/hil/cwd"
 cat "$BASE" "$RUN/run.cpio" >"$RUN/initrd"
 
 SMP=${DP_HIL_SMP:-2}
+ACCEL=(-accel tcg)
+if [[ $CLOCK == virtual ]]; then
+    SHIFT=${DP_HIL_ICOUNT_SHIFT:-0}
+    [[ $SHIFT =~ ^[0-9]+$ && $SHIFT -le 10 ]] || die "DP_HIL_ICOUNT_SHIFT must be 0..10 (got '$SHIFT')"
+    # icount needs single-threaded TCG; a second vCPU stalls the boot (secondary CPU
+    # delay calibration takes ~20 s of guest time under icount).
+    SMP=1
+    ACCEL=(-accel tcg,thread=single -icount "shift=$SHIFT,sleep=off")
+fi
 MEM=${DP_HIL_MEM:-1024}
 CONSOLE_LOG=$RUN/console.log
 : >"$RUN/output.log"
@@ -597,7 +621,7 @@ tee -a "$RUN/output.log" <"$RUN/out.fifo" &
 TEEPID=$!
 # stdin is /dev/null and no TTY is needed: -serial file/stdio, -monitor none.
 timeout -k 10 "$TIMEOUT" "$QEMU" \
-    -accel tcg -cpu max -m "$MEM" -smp "$SMP" \
+    "${ACCEL[@]}" -cpu max -m "$MEM" -smp "$SMP" \
     -nographic -nodefaults -no-reboot -monitor none \
     -kernel "$KDIR/vmlinuz" -initrd "$RUN/initrd" \
     -append "$KERNEL_ARGS ${DP_HIL_KERNEL_ARGS:-}" \

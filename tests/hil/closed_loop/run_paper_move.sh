@@ -8,6 +8,10 @@
 # the logs, bus load per bus.
 #
 #   run_paper_move.sh BUILD_DIR [OUT_DIR] [--time-scale K] [--move-s S] [--mode auto|host|vm]
+#                     [--clock virtual|real]
+#
+# --clock (VM mode): virtual (default) = the guest's deterministic instruction-counted clock
+# (run_with_vcan.sh --clock virtual); real = the guest follows the host's clock.
 #
 # Environment: DP_HIL_GNSS_HZ (default 10: the firmware's estimator is tuned for 10 Hz fixes;
 # the plant's sensor file has 1 Hz receivers).
@@ -22,11 +26,13 @@ if [[ $# -gt 0 && $1 != --* ]]; then OUT=$1; shift; fi
 K=10
 MOVE_S=600
 MODE=auto
+CLOCK=virtual
 while [[ $# -gt 0 ]]; do
   case $1 in
     --time-scale) K=$2; shift 2 ;;
     --move-s) MOVE_S=$2; shift 2 ;;
     --mode) MODE=$2; shift 2 ;;
+    --clock) CLOCK=$2; shift 2 ;;
     *) echo "run_paper_move.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -42,9 +48,9 @@ for b in "$PLANT" "$DPFW" "$DPCTL"; do
 done
 SCENARIO=$REPO/sim_host/data/scenarios/paper_condition2_calm.toml
 
-echo "run_paper_move.sh: time scale $K, $MOVE_S s after the setpoint, logs in $OUT"
+echo "run_paper_move.sh: clock $CLOCK, time scale $K, $MOVE_S s after the setpoint, logs in $OUT"
 start=$(date +%s)
-"$REPO/tests/hil/run_with_vcan.sh" --mode "$MODE" --timeout 1800 --share "$REPO" --share "$OUT" \
+"$REPO/tests/hil/run_with_vcan.sh" --mode "$MODE" --clock "$CLOCK" --timeout 1800 --share "$REPO" --share "$OUT" \
   --share "$BUILD" --libs-for "$DPFW" --libs-for "$DPCTL" -- \
   bash "$HERE/paper_move_guest.sh" "$PLANT" "$DPFW" "$DPCTL" "$SCENARIO" "$OUT" "$K" "$MOVE_S" \
   "${DP_HIL_GNSS_HZ:-10}"

@@ -155,7 +155,7 @@ struct ClosedLoop {
 // The firmware's estimator is tuned for position fixes at 10 Hz (firmware/config/
 // estimation_paper_vessel.json: frozen-value and variance windows "at 10 Hz"), the NMEA 2000
 // rate of PGN 129025 that sim_host/data/sensors/paper_ship_sensors.json cites; that file's
-// receivers run at 1 Hz, with which the loop does not hold (see the disabled test below).
+// receivers run at 1 Hz (tested too, below).
 constexpr double kGnssRateHz = 10.0;
 
 // Warm-up in STANDBY until the estimate is valid, then the operator engages DP.
@@ -247,11 +247,10 @@ TEST(AppPlantTest, PaperMoveConditionTwoReachesAndHoldsTarget) {
   EXPECT_EQ(loop.dp_node.mode(), dp::app::DpMode::kDynamicPositioning);
 }
 
-// The sensor file's own GNSS rate (1 Hz): the position estimate lags, the surge/sway loop
-// oscillates with growing amplitude, the references are rejected and the estimator falls into
-// dead reckoning while the vessel drifts away (hundreds of metres in 1000 s). Enable when the
-// estimator or the sensor file is fixed.
-TEST(AppPlantTest, DISABLED_StationKeepingWithTheSensorFilesGnssRate) {
+// The sensor file's own GNSS rate (1 Hz). Before the observer took its thrust from the drives'
+// feedback (firmware/app/README.md, cycle step 2) the loop drifted off (7.4 m, earlier hundreds of
+// metres); stated bound 2 m.
+TEST(AppPlantTest, StationKeepingWithTheSensorFilesGnssRate) {
   ClosedLoop loop("paper_condition2_calm.toml", 0.0);
   ASSERT_NE(loop.plant, nullptr);
   engage(loop, 0.0, 0.0, 0.0);
@@ -260,6 +259,8 @@ TEST(AppPlantTest, DISABLED_StationKeepingWithTheSensorFilesGnssRate) {
     loop.cycle();
     if (i >= 600) max_pos = std::max(max_pos, loop.position_error(0.0, 0.0));
   }
+  std::cout << "station keeping, condition 2, GNSS 1 Hz: position error max " << max_pos
+            << " m after the first 60 s\n";
   EXPECT_LT(max_pos, 2.0);
   EXPECT_EQ(loop.dp_node.mode(), dp::app::DpMode::kDynamicPositioning);
 }
