@@ -40,14 +40,17 @@ double LatencyHistogram::percentile_us(double p) const noexcept {
     return 0.0;
   }
   const double target = std::ceil(p * static_cast<double>(count_));
+  // A bin's upper edge bounds its samples; the largest sample bounds them too (without the
+  // clamp a p50 could read above the max: 103071 us against a 100002 us maximum).
+  const double max_us = static_cast<double>(max_ns_) / static_cast<double>(kNsPerUs);
   std::uint64_t seen = 0U;
   for (std::size_t b = 0U; b < kBins; ++b) {
     seen += bins_[b];
     if (static_cast<double>(seen) >= target) {
-      return upper_edge_us(b);
+      return std::fmin(upper_edge_us(b), max_us);
     }
   }
-  return upper_edge_us(kBins - 1U);
+  return std::fmin(upper_edge_us(kBins - 1U), max_us);
 }
 
 void LatencyHistogram::clear() noexcept {

@@ -67,4 +67,13 @@ TEST(LatencyHistogram, PercentilesWithinTheStatedResolution) {
   EXPECT_EQ(h.count(), 1002U);
 }
 
+TEST(LatencyHistogram, PercentileNeverExceedsTheMaximum) {
+  LatencyHistogram h;
+  for (int i = 0; i < 100; ++i) {
+    h.add(100'002 * dp::kNsPerUs);  // one value just above a bin's lower edge
+  }
+  EXPECT_DOUBLE_EQ(h.percentile_us(0.5), 100002.0);
+  EXPECT_DOUBLE_EQ(h.percentile_us(0.99), h.max_us());
+}
+
 }  // namespace
