@@ -1,6 +1,6 @@
 # Thrust allocation (firmware rules: dp_firmware_library). The default layout is generated from
 # firmware/config/thrusters_paper_vessel.json and allocation_paper_vessel.json at configure time.
-include("${CMAKE_CURRENT_SOURCE_DIR}/DpJsonHeader.cmake")
+include("${PROJECT_SOURCE_DIR}/toolchain/cmake/DpJsonHeader.cmake")
 
 set(_dp_alloc_gen "${CMAKE_CURRENT_BINARY_DIR}/generated")
 dp_json_to_header("${PROJECT_SOURCE_DIR}/firmware/config/thrusters_paper_vessel.json"

@@ -8,8 +8,8 @@ target_link_libraries(dp_app_timing PUBLIC dp_common)
 
 # The whole firmware cycle (DpNode): modes, setpoint reference model, alarms, and the default
 # config of the paper's vessel from the data files (constexpr headers generated at configure
-# time, firmware/allocation/DpJsonHeader.cmake).
-include("${PROJECT_SOURCE_DIR}/firmware/allocation/DpJsonHeader.cmake")
+# time, toolchain/cmake/DpJsonHeader.cmake).
+include("${PROJECT_SOURCE_DIR}/toolchain/cmake/DpJsonHeader.cmake")
 set(_dp_app_gen "${CMAKE_CURRENT_BINARY_DIR}/generated")
 foreach(_dp_json IN ITEMS vessels/northern_clipper_3dof controllers/nmpc_paper
                           controllers/pid_baseline dpfw_paper_vessel)

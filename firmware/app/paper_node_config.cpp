@@ -1,5 +1,5 @@
 // paper_vessel_node_config(): the DpNode default from the compiled-in data files (constexpr
-// headers generated at configure time by firmware/allocation/DpJsonHeader.cmake):
+// headers generated at configure time by toolchain/cmake/DpJsonHeader.cmake):
 //   control model      firmware/config/vessels/northern_clipper_3dof.json (paper Table 2)
 //   NMPC / PID         firmware/config/controllers/nmpc_paper.json, pid_baseline.json
 //   limits             nmpc_paper.json generalized_force_limits (paper Table 3)

@@ -1,12 +1,12 @@
 # State estimation (firmware rules: dp_firmware_library). The default config comes from data
 # files turned into constexpr headers at configure time (the firmware never parses JSON):
 #   firmware/config/estimation_paper_vessel.json  observer gains, sensors (dp_json_to_header;
-#                                                 DpJsonHeader.cmake lives with the allocation)
+#                                                 toolchain/cmake/DpJsonHeader.cmake)
 #   its "observer_model_file"      -> M, D of the observer (Table 2 3-DOF model)
 #   its "feedforward_vessel_file"  -> wind and horizontal fluid-memory data of the vessel file
 #                                     the plant loads (DpVesselFeedForward.cmake): one source,
 #                                     no copy.
-include("${PROJECT_SOURCE_DIR}/firmware/allocation/DpJsonHeader.cmake")
+include("${PROJECT_SOURCE_DIR}/toolchain/cmake/DpJsonHeader.cmake")
 include("${CMAKE_CURRENT_SOURCE_DIR}/DpVesselFeedForward.cmake")
 
 set(_dp_est_gen "${CMAKE_CURRENT_BINARY_DIR}/generated")

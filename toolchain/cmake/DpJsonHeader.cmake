@@ -164,7 +164,7 @@ function(dp_json_to_header json_file header_out namespace)
   _dp_json_emit("${json}" "" body)
   file(RELATIVE_PATH rel "${PROJECT_SOURCE_DIR}" "${json_file}")
   set(text "// Generated at configure time from ${rel} by dp_json_to_header()\n")
-  string(APPEND text "// (firmware/allocation/DpJsonHeader.cmake). Do not edit: edit the data file.\n")
+  string(APPEND text "// (toolchain/cmake/DpJsonHeader.cmake). Do not edit: edit the data file.\n")
   string(APPEND text "#pragma once\n\n#include <array>\n#include <cstddef>\n#include <string_view>\n\n")
   string(APPEND text "namespace ${namespace} {\n\n${body}\n}  // namespace ${namespace}\n")
   # Only rewrite on change so that dependants do not rebuild on every configure.
