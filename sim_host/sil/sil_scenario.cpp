@@ -73,12 +73,19 @@ SilScenario parse(const toml::table& root, const std::string& path) {
 
   // [plant]: a dp-plant scenario file, loaded by the plant's loader.
   const toml::table& pl = required_table(root, "plant");
-  only_keys(pl, "plant", {"scenario"});
+  only_keys(pl, "plant", {"scenario", "gnss_rate_hz"});
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   sc.plant_file = (base / text(pl, "plant", "scenario")).lexically_normal().string();
   auto loaded = plant::load_scenario(sc.plant_file);
   if (!loaded.ok()) throw FieldError("plant.scenario", loaded.error().message());
   sc.plant = std::move(loaded).value();
+  // Optional: every GNSS receiver of the plant's sensor file at this rate (what dp-plant-node
+  // --gnss-rate-hz does in HIL), so a SIL run can mirror a HIL run without a copied sensor file.
+  if (pl.get("gnss_rate_hz") != nullptr) {
+    const double hz = positive(number(pl, "plant", "gnss_rate_hz"), "plant.gnss_rate_hz");
+    if (hz > 100.0) throw FieldError("plant.gnss_rate_hz", "must be at most 100 Hz");
+    for (auto& g : sc.plant.plant.sensors.gnss) g.rate_hz = hz;
+  }
   for (const auto& e : sc.plant.schedule) {
     bool any = !e.generalised_force_N.isZero();
     for (const auto& d : e.demands) any = any || d.thrust_N != 0.0;

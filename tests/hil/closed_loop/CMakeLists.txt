@@ -1,12 +1,41 @@
 # Closed-loop HIL tests of issue 7 (label hil): dpfw and dp-plant-node as separate processes on
-# vcan0/vcan1 (the script calls run_with_vcan.sh itself, in VM mode with the guest's
+# vcan0/vcan1 (the scripts call run_with_vcan.sh themselves, in VM mode with the guest's
 # instruction-counted virtual clock, README.md), then host-side checks under /usr/bin/python3
-# (python3-canmatrix). They need the plant (sim_host).
+# (python3-canmatrix, python3-numpy). They need the plant (sim_host) and dp-sim.
 if(NOT DP_BUILD_SIM_HOST)
   return()
 endif()
+set(_cl "${CMAKE_CURRENT_SOURCE_DIR}")
+set(_out "${CMAKE_CURRENT_BINARY_DIR}")
+
+# Test 1: the paper's move; its output is the fixture of the SIL-agreement and time-scale tests.
 add_test(NAME hil.closed_loop_paper_move
-  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/run_paper_move.sh" "${PROJECT_BINARY_DIR}"
-          "${CMAKE_CURRENT_BINARY_DIR}/paper_move" --time-scale 1 --move-s 500 --clock virtual
-  WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
-set_tests_properties(hil.closed_loop_paper_move PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900)
+  COMMAND "${_cl}/run_closed_loop.sh" "${PROJECT_BINARY_DIR}" "${_out}/paper_move"
+          --case paper_move --time-scale 1 --duration-s 500 --clock virtual
+  WORKING_DIRECTORY "${_out}")
+set_tests_properties(hil.closed_loop_paper_move PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900
+  FIXTURES_SETUP hil_closed_loop_paper_move)
+
+# Test 2: station keeping in condition 1, 1200 s after the engage.
+add_test(NAME hil.closed_loop_station_keeping
+  COMMAND "${_cl}/run_closed_loop.sh" "${PROJECT_BINARY_DIR}" "${_out}/station_keeping"
+          --case station_keeping --time-scale 1 --duration-s 1200 --clock virtual
+  WORKING_DIRECTORY "${_out}")
+set_tests_properties(hil.closed_loop_station_keeping PROPERTIES LABELS hil RUN_SERIAL TRUE
+  TIMEOUT 1200)
+
+# Test 3: SIL (dp-sim, DpNode in-process) and HIL (test 1's run) agree.
+add_test(NAME hil.closed_loop_sil_agreement
+  COMMAND "${_cl}/run_sil_agreement.sh" "${PROJECT_BINARY_DIR}" "${_out}/paper_move"
+          "${_out}/sil_paper_move"
+  WORKING_DIRECTORY "${_out}")
+set_tests_properties(hil.closed_loop_sil_agreement PROPERTIES LABELS hil RUN_SERIAL TRUE
+  TIMEOUT 300 FIXTURES_REQUIRED hil_closed_loop_paper_move)
+
+# Time-scale honesty: the paper move at the largest honest K (10) against test 1's K = 1 run.
+add_test(NAME hil.closed_loop_time_scale
+  COMMAND "${_cl}/run_time_scale.sh" "${PROJECT_BINARY_DIR}" "${_out}/time_scale" --k 10
+          --duration-s 500 --reference "${_out}/paper_move"
+  WORKING_DIRECTORY "${_out}")
+set_tests_properties(hil.closed_loop_time_scale PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900
+  FIXTURES_REQUIRED hil_closed_loop_paper_move)

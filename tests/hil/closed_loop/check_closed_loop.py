@@ -26,14 +26,10 @@ from collections import defaultdict
 
 import canmatrix.formats
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from closed_loop_lib import check, finish  # noqa: E402
+
 BITRATE = 250000.0
-FAILS = []
-
-
-def check(ok, what):
-    print(("PASS " if ok else "FAIL ") + what)
-    if not ok:
-        FAILS.append(what)
 
 
 def read_csv(path):
@@ -221,11 +217,7 @@ def main():
         print("bus_%s_load_percent %.2f (worst-case stuffing %.2f)" % (
             name, 100.0 * bits / span / BITRATE, 100.0 * bits_stuffed / span / BITRATE))
 
-    if FAILS:
-        print("FAILED: %d check(s)" % len(FAILS))
-        return 1
-    print("all checks passed")
-    return 0
+    return finish()
 
 
 if __name__ == "__main__":

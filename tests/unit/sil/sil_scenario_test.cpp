@@ -153,6 +153,18 @@ TEST_F(BadScenarioTest, PlantFileProblemsAreReportedUnderPlantScenario) {
                  "plant.scenario", "[thrust] schedule");
 }
 
+TEST_F(BadScenarioTest, GnssRateOverrideAppliesToEveryReceiverAndIsChecked) {
+  const std::string plant_line = "/paper/environment/condition1.toml\"";
+  auto r = load_sil_scenario(variant(plant_line, plant_line + "\ngnss_rate_hz = 10.0"));
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  ASSERT_FALSE(r.value().plant.plant.sensors.gnss.empty());
+  for (const auto& g : r.value().plant.plant.sensors.gnss) EXPECT_DOUBLE_EQ(g.rate_hz, 10.0);
+  expect_refused(variant(plant_line, plant_line + "\ngnss_rate_hz = 0.0"), "plant.gnss_rate_hz",
+                 "must be positive");
+  expect_refused(variant(plant_line, plant_line + "\ngnss_rate_hz = 1000.0"), "plant.gnss_rate_hz",
+                 "at most 100 Hz");
+}
+
 TEST_F(BadScenarioTest, TomlSyntaxErrorIsReported) {
   const fs::path p = dir_ / "broken.toml";
   std::ofstream(p) << "format = \"dp-sim scenario 1\"\nname = \n";

@@ -1,0 +1,85 @@
+#!/bin/bash
+# closed_loop_guest.sh -- runs inside tests/hil/run_with_vcan.sh (vcan0 = sensor bus, vcan1 =
+# control bus): dp-plant-node and dpfw as separate processes with the same --time-scale; dpctl
+# engages DP at the present estimate 5 s after both run, then (optionally, 10 s later) sends a
+# setpoint, then the loop runs HOLD_S more simulated seconds.
+#
+#   closed_loop_guest.sh PLANT_NODE DPFW DPCTL SCENARIO OUT_DIR TIME_SCALE HOLD_S GNSS_HZ
+#                        [NORTH EAST HEADING_DEG]
+#
+# HOLD_S: simulated seconds after the setpoint was accepted (after the engage without a
+# setpoint); TIME_SCALE and HOLD_S integers. GNSS_HZ: dp-plant-node --gnss-rate-hz ("file" =
+# keep the sensor file's rates).
+#
+# Determinism and honesty under the virtual clock: the programs are copied into the guest's RAM
+# and log into it (copied to OUT_DIR, a 9p share of the host, at the end), so no loop waits for
+# the host's file I/O; dpfw starts once the plant runs, and the operator's schedule starts once
+# dpfw runs (their start-up costs wall time that the time scale would otherwise turn into
+# simulated seconds: at K = 20 the plant was not up at the engage).
+set -u
+plant_src=$1 dpfw_src=$2 dpctl_src=$3 scenario=$4 out=$5 k=$6 hold_s=$7 gnss_hz=$8
+sp_n=${9:-} sp_e=${10:-} sp_deg=${11:-}
+mkdir -p "$out"
+rm -rf "$out/plant"
+# A fixed name per output directory (not mktemp: the guest's time counts instructions, and a
+# random path would make runs differ); in host mode it keeps runs with other outputs apart.
+work=/tmp/dp-closed-loop-$(basename "$out")
+rm -rf "$work"
+bin=$work/bin
+log=$work/log
+mkdir -p "$bin" "$log"
+cp "$plant_src" "$bin/dp-plant-node" && cp "$dpfw_src" "$bin/dpfw" && cp "$dpctl_src" "$bin/dpctl" || {
+  echo "guest: cannot copy the programs into RAM"; exit 1; }
+plant=$bin/dp-plant-node dpfw=$bin/dpfw dpctl=$bin/dpctl
+
+# Simulated seconds -> wall seconds (integers; the guest has no awk/bc for sure).
+wall() { local ms=$(( $1 * 1000 / k )); printf '%d.%03d' $((ms / 1000)) $((ms % 1000)); }
+# Wait (up to 30 s of guest time) until FILE has a line matching PATTERN.
+wait_for() {
+  local i=0
+  while ! grep -q "$2" "$1" 2>/dev/null; do
+    i=$((i + 1)); [ "$i" -gt 3000 ] && return 1
+    sleep 0.01
+  done
+}
+
+gnss_opt=()
+[ "$gnss_hz" != file ] && gnss_opt=(--gnss-rate-hz "$gnss_hz")
+"$plant" "$scenario" --sensor-if vcan0 --control-if vcan1 --time-scale "$k" --duration-s 0 \
+  --log-dir "$log/plant" --record-bus "${gnss_opt[@]}" >"$log/plant.out" 2>&1 &
+plant_pid=$!
+dpfw_pid=""
+
+finish() {
+  [ -n "$dpfw_pid" ] && kill -TERM "$dpfw_pid" 2>/dev/null
+  kill -TERM "$plant_pid" 2>/dev/null
+  dpfw_rc=1
+  [ -n "$dpfw_pid" ] && { wait "$dpfw_pid"; dpfw_rc=$?; }
+  wait "$plant_pid"; plant_rc=$?
+  echo "guest: dpfw exit $dpfw_rc, dp-plant-node exit $plant_rc"
+  cp -r "$log/." "$out/" || echo "guest: copying the logs to $out failed"
+  rm -rf "$work"
+  echo "guest: dp-plant-node output:"; cat "$out/plant.out"
+  echo "guest: dpfw output (tail):"; tail -n 40 "$out/dpfw.out" 2>/dev/null
+}
+fail() { echo "guest: $*"; finish; exit 1; }
+
+wait_for "$log/plant.out" "^dp-plant-node: .* on vcan0" || fail "dp-plant-node did not start"
+"$dpfw" --sensor-if vcan0 --control-if vcan1 --time-scale "$k" --duration-s 0 \
+  --log-csv "$log/dpfw.csv" --no-realtime >"$log/dpfw.out" 2>&1 &
+dpfw_pid=$!
+wait_for "$log/dpfw.out" "^dpfw: running" || fail "dpfw did not start"
+
+# Let the estimator initialise (GNSS, gyros), then engage at the estimate (dpctl waits for it).
+sleep "$(wall 5)"
+"$dpctl" --if vcan1 --time-scale "$k" --timeout-s 60 engage >"$log/engage.out" 2>&1 ||
+  fail "dpctl engage failed: $(cat "$log/engage.out")"
+if [ -n "$sp_n" ]; then
+  sleep "$(wall 10)"   # 10 s of station keeping at the start point
+  "$dpctl" --if vcan1 --time-scale "$k" --timeout-s 30 setpoint "$sp_n" "$sp_e" "$sp_deg" \
+    >"$log/setpoint.out" 2>&1 || fail "dpctl setpoint failed: $(cat "$log/setpoint.out")"
+fi
+sleep "$(wall "$hold_s")"
+"$dpctl" --if vcan1 --time-scale "$k" --timeout-s 10 status >"$log/status.out" 2>&1
+finish
+[ "$dpfw_rc" -eq 0 ] && [ "$plant_rc" -eq 0 ]
