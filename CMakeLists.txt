@@ -11,6 +11,17 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/toolchain/cmake")
 
+# Compiler cache (Debian ccache) when present: repeated builds (CI's fresh clones on one machine,
+# the five presets) recompile only what changed. tests/run_all.sh sets CCACHE_BASEDIR and
+# CCACHE_NOHASHDIR so that clones in different directories share it. DP_CCACHE=OFF disables it.
+option(DP_CCACHE "Use ccache as the compiler launcher when it is installed" ON)
+if(DP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(DP_CCACHE_PROGRAM ccache)
+  if(DP_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER "${DP_CCACHE_PROGRAM}")
+  endif()
+endif()
+
 # sim_host needs host-only libraries (plots, config parsers, optimisers): a cross build
 # (the DP control computer) builds only firmware/, hal/ and their unit tests.
 if(CMAKE_CROSSCOMPILING)

@@ -21,6 +21,9 @@ src=$(pwd)
 jobs=${DP_JOBS:-$(nproc)}
 logdir=${DP_LOG_DIR:-$src/build/logs}
 mkdir -p "$logdir"
+# ccache (toolchain/setup-host.sh installs it; CMakeLists.txt uses it as the launcher): paths
+# relative to this clone and no build-directory hash, so CI's fresh clones share the cache.
+export CCACHE_BASEDIR="$src" CCACHE_NOHASHDIR=1
 
 declare -a summary=()
 total_pass=0

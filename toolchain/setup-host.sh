@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   # build
-  cmake ninja-build g++ git pkg-config
+  cmake ninja-build g++ git pkg-config ccache
   libeigen3-dev libgtest-dev libgmock-dev googletest libbenchmark-dev
   nlohmann-json3-dev libtomlplusplus-dev coinor-libipopt-dev
   # static checks

@@ -11,7 +11,9 @@
 # directly on the plant's truth), then sim_host/scripts/paper_figures.py (Debian's
 # /usr/bin/python3) writes OUT_DIR/figures/*.png and OUT_DIR/summary.md and prints the claims.
 # Environment: JOBS (parallel dp-sim runs, default 2), BACKENDS (default "dpnode core"),
-# IPOPT_BACKENDS (backends the IPOPT peer runs on, default "dpnode core"),
+# IPOPT_BACKENDS (backends the IPOPT peer runs on, default "core": the comparison isolates the
+# control law on the plant's truth; "dpnode core" adds the four IPOPT runs behind the observer,
+# about 9 min each on a loaded 2-core machine),
 # CONTROLLERS (default all five), SKIP_SETUP=1 (skip setup-host.sh), BUILD_DIR (default
 # build/host).
 # Duration on the 2-core machine (shared, measured): the 28 runs about 10 minutes (the 20
@@ -26,8 +28,9 @@ build=${BUILD_DIR:-build/host}
 jobs=${JOBS:-2}
 backends=${BACKENDS:-"dpnode core"}
 controllers=${CONTROLLERS:-"nmpc_paper nmpc_constrained pid ipopt_paper_cost ipopt_long_horizon"}
-# The IPOPT peer is the slow part (tens of ms per 0.1 s control step: ~2-3 min per 400 s run).
-ipopt_backends=${IPOPT_BACKENDS:-"dpnode core"}
+# The IPOPT peer is the slow part (tens of ms per 0.1 s control step, more behind the observer:
+# measured median 119 ms, 540 s for one 400 s dpnode run on a loaded machine).
+ipopt_backends=${IPOPT_BACKENDS:-"core"}
 t0=$(date +%s)
 
 if [[ "${SKIP_SETUP:-0}" != 1 ]]; then
