@@ -134,7 +134,6 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   setpoint_raw_.setZero();
   setpoint_refused_ns_ = -1;
   engage_refused_ns_ = -1;
-  thrust_produced_.setZero();
   for (std::size_t k = 0U; k < protocol::kMaxThrusters; ++k) {
     available_[k] = false;
     thruster_fault_[k] = false;
@@ -233,6 +232,12 @@ void DpNode::build_estimator_input(TimeNs now_ns) noexcept {
 // eq. (49) feed-forward (measured in HIL: 2.8 s surge lag, 2 m limit cycle in calm weather).
 // A unit without valid feedback counts as producing nothing: it has been removed from allocation
 // and commanded to stop. O(thrusters).
+// Thruster k's feedback is E2E-valid and younger than its timeout. O(1).
+bool DpNode::feedback_fresh(std::size_t k, TimeNs now_ns) const noexcept {
+  return decoder_.thruster_e2e(k).valid() &&
+         recent(inputs_.thruster[k], now_ns, cfg_.timeouts.thruster_feedback_ns);
+}
+
 control::Vector3 DpNode::measured_thrust(TimeNs now_ns) const noexcept {
   control::Vector3 tau = control::Vector3::Zero();
   if (!bus_up(*control_bus_)) {
@@ -240,9 +245,8 @@ control::Vector3 DpNode::measured_thrust(TimeNs now_ns) const noexcept {
   }
   for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
     const Slot<ThrusterFeedback>& s = inputs_.thruster[k];
-    if (!decoder_.thruster_e2e(k).valid() ||
-        !recent(s, now_ns, cfg_.timeouts.thruster_feedback_ns) ||
-        !std::isfinite(s.value.thrust_ratio) || !std::isfinite(s.value.azimuth_rad)) {
+    if (!feedback_fresh(k, now_ns) || !std::isfinite(s.value.thrust_ratio) ||
+        !std::isfinite(s.value.azimuth_rad)) {
       continue;
     }
     const allocation::ThrusterConfig& tc = cfg_.allocator.thrusters[k];
@@ -258,8 +262,7 @@ void DpNode::update_thrusters(TimeNs now_ns, std::uint32_t& alarms) noexcept {
   std::size_t available = 0U;
   for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
     Slot<ThrusterFeedback>& s = inputs_.thruster[k];
-    const bool fb_ok = control_up && decoder_.thruster_e2e(k).valid() &&
-                       recent(s, now_ns, cfg_.timeouts.thruster_feedback_ns);
+    const bool fb_ok = control_up && feedback_fresh(k, now_ns);
     const bool fault = fb_ok && (s.value.fault || !s.value.ready);
     const bool avail = fb_ok && !fault;
     s.fresh = false;
@@ -349,7 +352,6 @@ void DpNode::run_control(TimeNs now_ns, std::uint32_t& alarms) noexcept {
   if (!modes_.engaged()) {
     ctrl_out_ = control::ControllerOutput{};
     alloc_out_ = allocation::AllocationOutput{};
-    thrust_produced_.setZero();
     controller_ok_ = true;
     allocation_ok_ = true;
     return;
@@ -379,8 +381,6 @@ void DpNode::run_control(TimeNs now_ns, std::uint32_t& alarms) noexcept {
   if (!allocation_ok_) {
     counters_.allocation_failures.increment();
   }
-  thrust_produced_ =
-      alloc_out_.achieved.allFinite() ? alloc_out_.achieved : control::Vector3::Zero().eval();
   set(alarms, Alarm::kControllerFault, !controller_ok_);
   set(alarms, Alarm::kAllocationFault, !allocation_ok_);
 }

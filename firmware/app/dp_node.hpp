@@ -178,6 +178,7 @@ class DpNode {
  private:
   void drain(hal::CanBus& bus, protocol::Bus which, EventCounter& counter) noexcept;
   void build_estimator_input(TimeNs now_ns) noexcept;
+  [[nodiscard]] bool feedback_fresh(std::size_t k, TimeNs now_ns) const noexcept;
   [[nodiscard]] control::Vector3 measured_thrust(TimeNs now_ns) const noexcept;
   void update_thrusters(TimeNs now_ns, std::uint32_t& alarms) noexcept;
   void handle_operator(TimeNs now_ns, std::uint32_t& alarms) noexcept;
@@ -215,7 +216,6 @@ class DpNode {
   control::Vector3 last_refused_{control::Vector3::Constant(1.0e300)};
   TimeNs setpoint_refused_ns_{-1};
   TimeNs engage_refused_ns_{-1};
-  control::Vector3 thrust_produced_{control::Vector3::Zero()};
   std::array<bool, protocol::kMaxThrusters> available_{};
   std::array<bool, protocol::kMaxThrusters> thruster_fault_{};
   std::array<bool, protocol::kMaxThrusters> feedback_lost_{};

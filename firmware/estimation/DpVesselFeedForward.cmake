@@ -17,6 +17,7 @@
 # configure step.
 include_guard(GLOBAL)
 
+# Needs dp_write_generated_header() from toolchain/cmake/DpJsonHeader.cmake (included first).
 function(dp_vessel_feedforward_header vessel_json header_out namespace)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${vessel_json}")
   file(READ "${vessel_json}" doc)
@@ -98,15 +99,6 @@ function(dp_vessel_feedforward_header vessel_json header_out namespace)
   endforeach()
   string(APPEND body "inline constexpr std::size_t memory_pair_count = ${count};\n")
 
-  set(text "// Generated at configure time from ${rel} by dp_vessel_feedforward_header()\n")
-  string(APPEND text "// (firmware/estimation/DpVesselFeedForward.cmake). Do not edit: edit the vessel file.\n")
-  string(APPEND text "#pragma once\n\n#include <array>\n#include <cstddef>\n#include <string_view>\n\n")
-  string(APPEND text "namespace ${namespace} {\n\n${body}\n}  // namespace ${namespace}\n")
-  if(EXISTS "${header_out}")
-    file(READ "${header_out}" old)
-    if(old STREQUAL text)
-      return()
-    endif()
-  endif()
-  file(WRITE "${header_out}" "${text}")
+  dp_write_generated_header("${header_out}" "${namespace}" "${body}"
+    "from ${rel} by dp_vessel_feedforward_header()\n// (firmware/estimation/DpVesselFeedForward.cmake). Do not edit: edit the vessel file.")
 endfunction()

@@ -163,11 +163,17 @@ function(dp_json_to_header json_file header_out namespace)
   set(body "")
   _dp_json_emit("${json}" "" body)
   file(RELATIVE_PATH rel "${PROJECT_SOURCE_DIR}" "${json_file}")
-  set(text "// Generated at configure time from ${rel} by dp_json_to_header()\n")
-  string(APPEND text "// (toolchain/cmake/DpJsonHeader.cmake). Do not edit: edit the data file.\n")
+  dp_write_generated_header("${header_out}" "${namespace}" "${body}"
+    "from ${rel} by dp_json_to_header()\n// (toolchain/cmake/DpJsonHeader.cmake). Do not edit: edit the data file.")
+endfunction()
+
+# dp_write_generated_header(<header_out> <namespace> <body> <origin>): writes a generated header
+# ("// Generated at configure time <origin>", includes, namespace around <body>), and only when
+# its text changed, so that dependants do not rebuild on every configure.
+function(dp_write_generated_header header_out namespace body origin)
+  set(text "// Generated at configure time ${origin}\n")
   string(APPEND text "#pragma once\n\n#include <array>\n#include <cstddef>\n#include <string_view>\n\n")
   string(APPEND text "namespace ${namespace} {\n\n${body}\n}  // namespace ${namespace}\n")
-  # Only rewrite on change so that dependants do not rebuild on every configure.
   if(EXISTS "${header_out}")
     file(READ "${header_out}" old)
     if(old STREQUAL text)

@@ -15,18 +15,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "tests/support/read_text.hpp"
+
 namespace {
 
-// The whole file as text (C stdio: GCC's -Wnull-dereference flags istreambuf_iterator).
-std::string read_text(const std::string& path) {
-  std::string text;
-  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
-    char buf[4096];
-    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
-    std::fclose(f);
-  }
-  return text;
-}
+using dp::test::read_text;
 
 namespace fs = std::filesystem;
 using nlohmann::json;

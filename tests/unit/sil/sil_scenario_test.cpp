@@ -10,19 +10,12 @@
 #include <numbers>
 #include <string>
 
+#include "tests/support/read_text.hpp"
+
 namespace dp::sil {
 namespace {
 
-// The whole file as text (C stdio: GCC's -Wnull-dereference flags istreambuf_iterator).
-std::string read_text(const std::string& path) {
-  std::string text;
-  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
-    char buf[4096];
-    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
-    std::fclose(f);
-  }
-  return text;
-}
+using dp::test::read_text;
 
 namespace fs = std::filesystem;
 constexpr double kDeg = std::numbers::pi / 180.0;
