@@ -11,7 +11,7 @@ target_link_libraries(dp_app_timing PUBLIC dp_common)
 # time, toolchain/cmake/DpJsonHeader.cmake).
 include("${PROJECT_SOURCE_DIR}/toolchain/cmake/DpJsonHeader.cmake")
 set(_dp_app_gen "${CMAKE_CURRENT_BINARY_DIR}/generated")
-foreach(_dp_json IN ITEMS vessels/northern_clipper_3dof controllers/nmpc_paper
+foreach(_dp_json IN ITEMS vessels/northern_clipper_3dof controllers/nmpc_ship
                           controllers/pid_baseline dpfw_paper_vessel)
   get_filename_component(_dp_stem "${_dp_json}" NAME)
   dp_json_to_header("${PROJECT_SOURCE_DIR}/firmware/config/${_dp_json}.json"

@@ -77,6 +77,17 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
       t.setpoint_alarm_hold_ns < 0) {
     return fail("timeouts");
   }
+  if (cfg.alarm_settings.saturation_ns < 0 || cfg.alarm_settings.reference_rejected_ns < 0) {
+    return fail("alarm_settings");
+  }
+  if (!(cfg.alarm_settings.saturation_shortfall_ratio > 0.0 &&
+        cfg.alarm_settings.saturation_shortfall_ratio <= 1.0)) {
+    return fail("alarm_settings.saturation_shortfall_ratio");
+  }
+  if (!cfg.demand_filter_time_constant_s.allFinite() ||
+      (cfg.demand_filter_time_constant_s.array() < 0.0).any()) {
+    return fail("demand_filter_time_constant_s");
+  }
   if (cfg.max_frames_per_bus_per_cycle == 0U) {
     return fail("max_frames_per_bus_per_cycle");
   }
@@ -146,6 +157,13 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   allocation_ok_ = true;
   estimator_ok_ = false;
   previous_alarms_ = 0U;
+  saturation_delay_.reset();
+  for (AlarmDelay& d : position_rejected_delay_) {
+    d.reset();
+  }
+  for (AlarmDelay& d : heading_rejected_delay_) {
+    d.reset();
+  }
   telemetry_.active_alarms = 0U;
   telemetry_.thruster_count = cfg.allocator.thruster_count;
   initialised_ = true;
@@ -352,6 +370,7 @@ void DpNode::run_control(TimeNs now_ns, std::uint32_t& alarms) noexcept {
   if (!modes_.engaged()) {
     ctrl_out_ = control::ControllerOutput{};
     alloc_out_ = allocation::AllocationOutput{};
+    demand_filtered_.setZero();
     controller_ok_ = true;
     allocation_ok_ = true;
     return;
@@ -376,6 +395,14 @@ void DpNode::run_control(TimeNs now_ns, std::uint32_t& alarms) noexcept {
     ctrl_out_.tau.setZero();
     ctrl_out_.u_law.setZero();
   }
+  // Demand filter (part of the built-in controller's tuning; an external controller's demand
+  // goes to the allocation as it is): the allocation gets the demand low-passed per axis.
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    const double tc = external_ != nullptr ? 0.0 : cfg_.demand_filter_time_constant_s(i);
+    demand_filtered_(i) +=
+        (tc > 0.0 ? dt / (tc + dt) : 1.0) * (ctrl_out_.tau(i) - demand_filtered_(i));
+  }
+  ctrl_out_.tau = demand_filtered_;
   const Status ast = allocator_.step(ctrl_out_.tau, alloc_out_);
   allocation_ok_ = ast == Status::kOk;
   if (!allocation_ok_) {
@@ -454,14 +481,18 @@ Status DpNode::run_cycle(TimeNs now_ns) noexcept {
                               est_out_.tau_env.allFinite();
 
   std::uint32_t alarms = 0U;
+  const TimeNs ref_delay = cfg_.alarm_settings.reference_rejected_ns;
   for (std::size_t k = 0U; k < cfg_.estimator.position_count; ++k) {
     const estimation::ReferenceState s = estimator_.positions().state(k);
     set(alarms, Alarm::kPositionRefLost, s == estimation::ReferenceState::kTimeout);
+    const bool rejected =
+        estimator_.positions().alarm(k) && s != estimation::ReferenceState::kTimeout;
     set(alarms, Alarm::kPositionRefRejected,
-        estimator_.positions().alarm(k) && s != estimation::ReferenceState::kTimeout);
+        position_rejected_delay_[k].update(rejected, now_ns, ref_delay));
   }
   for (std::size_t k = 0U; k < cfg_.estimator.heading_count; ++k) {
-    set(alarms, Alarm::kHeadingRefRejected, estimator_.headings().alarm(k));
+    set(alarms, Alarm::kHeadingRefRejected,
+        heading_rejected_delay_[k].update(estimator_.headings().alarm(k), now_ns, ref_delay));
   }
   set(alarms, Alarm::kDeadReckoning, est_out_.dead_reckoning);
   set(alarms, Alarm::kHeadingLost, est_out_.heading_dead_reckoning);
@@ -520,9 +551,18 @@ Status DpNode::run_cycle(TimeNs now_ns) noexcept {
   st.saturated_surge = engaged && std::fabs(ctrl_out_.tau.x()) >= lim.x() * (1.0 - 1e-9);
   st.saturated_sway = engaged && std::fabs(ctrl_out_.tau.y()) >= lim.y() * (1.0 - 1e-9);
   st.saturated_yaw = engaged && std::fabs(ctrl_out_.tau.z()) >= lim.z() * (1.0 - 1e-9);
+  // The status bits report each cycle's limits; the alarm only a limit held for seconds: the
+  // controller clipped, or the allocation short of the demand by more than the shortfall ratio.
+  const control::Vector3 shortfall =
+      (ctrl_out_.tau - alloc_out_.achieved).cwiseAbs().cwiseQuotient(lim);
+  const bool allocation_short =
+      !alloc_out_.attainable &&
+      shortfall.maxCoeff() > cfg_.alarm_settings.saturation_shortfall_ratio;
   set(alarms, Alarm::kSaturation,
-      engaged && (ctrl_out_.saturated || st.saturated_surge || st.saturated_sway ||
-                  st.saturated_yaw || !alloc_out_.attainable));
+      saturation_delay_.update(
+          engaged && (ctrl_out_.saturated || st.saturated_surge || st.saturated_sway ||
+                      st.saturated_yaw || allocation_short),
+          now_ns, cfg_.alarm_settings.saturation_ns));
   if (!engaged) {
     st.consequence = ConsequenceState::kNotEvaluated;
   } else if (allocator_.consequence_alarm()) {

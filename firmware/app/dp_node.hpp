@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "firmware/allocation/allocator.hpp"
+#include "firmware/app/alarm_delay.hpp"
 #include "firmware/app/alarms.hpp"
 #include "firmware/app/frame_decoder.hpp"
 #include "firmware/app/frame_encoder.hpp"
@@ -55,6 +56,22 @@ struct LossTimeouts {
   TimeNs setpoint_alarm_hold_ns{10 * kNsPerS};  ///< how long kSetpointRefused stays raised
 };
 
+/// Alert settings. Delays (IEC 62923-1 alert delay): how long a condition that can flicker at
+/// noise level must hold without a break before its alarm rises. Sources of the defaults:
+/// firmware/config/dpfw_paper_vessel.json.
+struct AlarmSettings {
+  /// kSaturation: a thrust limit active or the allocation short of the demand. A transient
+  /// shortfall (the drives' rate limits behind a changing demand) is normal operation.
+  TimeNs saturation_ns{5 * kNsPerS};
+  /// kPositionRefRejected / kHeadingRefRejected: one reference failing its checks (a single
+  /// noisy fix outside a gate is counted by the estimator, not alarmed).
+  TimeNs reference_rejected_ns{3 * kNsPerS};
+  /// The allocation counts as short of the demand (kSaturation) when it misses some axis by
+  /// more than this fraction of that axis' limit; smaller misses (an azimuth still slewing
+  /// towards a small demand) are not a limit. (0, 1].
+  double saturation_shortfall_ratio{0.05};
+};
+
 struct DpNodeConfig {
   TimeNs period_ns{100 * kNsPerMs};
   DecoderConfig decoder{};
@@ -68,6 +85,10 @@ struct DpNodeConfig {
   allocation::AllocatorConfig allocator{};
   SetpointConfig setpoint{};
   LossTimeouts timeouts{};
+  AlarmSettings alarm_settings{};
+  /// First-order low-pass per axis (surge, sway, yaw) between the controller and the
+  /// allocation, s; 0 = none. >= 0, finite.
+  control::Vector3 demand_filter_time_constant_s{control::Vector3::Zero()};
   /// Optional clock to time the controller step (telemetry().controller_compute_ns); nullptr:
   /// not timed (0).
   const hal::Clock* compute_clock{nullptr};
@@ -205,6 +226,7 @@ class DpNode {
   control::NmpcController<3> nmpc_{};
   control::PidController pid_{};
   control::ControllerOutput ctrl_out_{};
+  control::Vector3 demand_filtered_{control::Vector3::Zero()};
   allocation::ThrustAllocator allocator_{};
   allocation::AllocationOutput alloc_out_{};
   ModeLogic modes_{};
@@ -222,6 +244,9 @@ class DpNode {
   bool controller_ok_{true};
   bool allocation_ok_{true};
   bool estimator_ok_{false};
+  AlarmDelay saturation_delay_{};
+  std::array<AlarmDelay, kMaxPositionRefs> position_rejected_delay_{};
+  std::array<AlarmDelay, kMaxHeadingSensors> heading_rejected_delay_{};
   std::uint32_t previous_alarms_{0U};
   std::array<EventCounter, kAlarmCount> alarm_raises_{};
 

@@ -1,8 +1,10 @@
 // paper_vessel_node_config(): the DpNode default from the compiled-in data files (constexpr
 // headers generated at configure time by toolchain/cmake/DpJsonHeader.cmake):
 //   control model      firmware/config/vessels/northern_clipper_3dof.json (paper Table 2)
-//   NMPC / PID         firmware/config/controllers/nmpc_paper.json, pid_baseline.json
-//   limits             nmpc_paper.json generalized_force_limits (paper Table 3)
+//   NMPC / PID         firmware/config/controllers/nmpc_ship.json (the paper's law with the
+//                      station-keeping tuning; nmpc_paper.json keeps the paper's),
+//                      pid_baseline.json
+//   limits             nmpc_ship.json generalized_force_limits (paper Table 3)
 //   estimator          estimation::paper_vessel_config (estimation_paper_vessel.json)
 //   allocator          allocation::paper_vessel_config (thrusters/allocation_paper_vessel.json)
 //   addresses, rates, reference model, timeouts: firmware/config/dpfw_paper_vessel.json
@@ -12,7 +14,7 @@
 #include "firmware/allocation/paper_vessel_config.hpp"
 #include "firmware/app/dp_node.hpp"
 #include "firmware/config/dpfw_paper_vessel.hpp"
-#include "firmware/config/nmpc_paper.hpp"
+#include "firmware/config/nmpc_ship.hpp"
 #include "firmware/config/northern_clipper_3dof.hpp"
 #include "firmware/config/pid_baseline.hpp"
 #include "firmware/estimation/paper_vessel_config.hpp"
@@ -22,7 +24,7 @@ namespace dp::app {
 namespace {
 
 namespace vessel = dp::config::northern_clipper_3dof;
-namespace nmpc = dp::config::nmpc_paper;
+namespace nmpc = dp::config::nmpc_ship;  // the station-keeping default (issue 12)
 namespace pid = dp::config::pid_baseline;
 namespace fw = dp::config::dpfw_paper_vessel;
 
@@ -50,6 +52,7 @@ Status paper_vessel_node_config(DpNodeConfig& out) noexcept {
   static_assert(vessel::M_rows == 3 && vessel::M_cols == 3, "M must be 3x3");
   static_assert(vessel::D_rows == 3 && vessel::D_cols == 3, "D must be 3x3");
   static_assert(nmpc::taylor_order_N == 3.0, "DpNode runs the order-3 NMPC");
+  static_assert(nmpc::mode == "paper" || nmpc::mode == "constrained", "NMPC mode");
   DpNodeConfig c;
   c.period_ns = static_cast<TimeNs>(fw::period_ms_value) * kNsPerMs;
   if (estimation::paper_vessel_config(c.estimator) != Status::kOk ||
@@ -71,13 +74,16 @@ Status paper_vessel_node_config(DpNodeConfig& out) noexcept {
   // Control model (Table 2) and controllers.
   c.model_mass = matrix3(vessel::M);
   c.model_damping = matrix3(vessel::D);
-  c.controller_kind = ControllerKind::kNmpcPaper;
+  c.controller_kind =
+      nmpc::mode == "paper" ? ControllerKind::kNmpcPaper : ControllerKind::kNmpcConstrained;
   c.nmpc.horizon_s = nmpc::T_s;
+  c.nmpc.axis_horizon_s = vector3(nmpc::axis_horizon_s);
+  c.demand_filter_time_constant_s = vector3(nmpc::demand_filter_time_constant_s);
   c.nmpc.lambda1 = nmpc::lambda1;
   c.nmpc.lambda2 = nmpc::lambda2;
   c.nmpc.lambda3 = nmpc::lambda3;
   c.nmpc.output_weight = vector3(nmpc::output_weight);
-  c.nmpc.mode = control::NmpcMode::kPaper;
+  c.nmpc.mode = nmpc::mode == "paper" ? control::NmpcMode::kPaper : control::NmpcMode::kConstrained;
   c.limits.max_abs = control::Vector3{nmpc::generalized_force_limits_surge_N,
                                       nmpc::generalized_force_limits_sway_N,
                                       nmpc::generalized_force_limits_yaw_Nm};
@@ -102,6 +108,9 @@ Status paper_vessel_node_config(DpNodeConfig& out) noexcept {
   c.timeouts.wind_ns = seconds(fw::timeout_wind_s_value);
   c.timeouts.no_thruster_grace_ns = seconds(fw::no_thruster_grace_s_value);
   c.timeouts.setpoint_alarm_hold_ns = seconds(fw::setpoint_alarm_hold_s_value);
+  c.alarm_settings.saturation_ns = seconds(fw::alarm_delay_saturation_s_value);
+  c.alarm_settings.reference_rejected_ns = seconds(fw::alarm_delay_reference_rejected_s_value);
+  c.alarm_settings.saturation_shortfall_ratio = fw::saturation_shortfall_ratio_value;
   out = c;
   return Status::kOk;
 }

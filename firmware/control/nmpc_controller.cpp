@@ -14,6 +14,7 @@ bool params_valid(const NmpcParams& p) noexcept {
   return finite(p.horizon_s) && p.horizon_s > 0.0 && finite(p.lambda1) && p.lambda1 >= 0.0 &&
          finite(p.lambda2) && p.lambda2 > 0.0 && finite(p.lambda3) && p.lambda3 >= 0.0 &&
          all_finite(p.output_weight) && (p.output_weight.array() > 0.0).all() &&
+         all_finite(p.axis_horizon_s) && (p.axis_horizon_s.array() >= 0.0).all() &&
          (p.mode == NmpcMode::kPaper || p.mode == NmpcMode::kConstrained);
 }
 
@@ -42,7 +43,14 @@ Status NmpcController<N>::configure(const ControlModel& model, const NmpcParams&
     return Status::kInvalidArgument;
   }
   const TaylorWeights<N> w = taylor_weights<N>(params.horizon_s, params.lambda1, params.lambda2);
-  if (!all_finite(w)) {  // e.g. T so large that T^(2N+1) overflows
+  std::array<TaylorWeights<N>, 3> aw{};
+  bool finite_weights = all_finite(w);  // e.g. T so large that T^(2N+1) overflows
+  for (std::size_t k = 0; k < 3U; ++k) {
+    const double t_k = params.axis_horizon_s(static_cast<Eigen::Index>(k));
+    aw[k] = t_k > 0.0 ? taylor_weights<N>(t_k, params.lambda1, params.lambda2) : w;
+    finite_weights = finite_weights && all_finite(aw[k]);
+  }
+  if (!finite_weights) {
     counters_.rejected_params.increment();
     return Status::kInvalidArgument;
   }
@@ -50,6 +58,7 @@ Status NmpcController<N>::configure(const ControlModel& model, const NmpcParams&
   params_ = params;
   limits_ = limits;
   weights_ = w;
+  axis_weights_ = aw;
   enabled_ = true;
   return Status::kOk;
 }
@@ -69,22 +78,32 @@ void NmpcController<N>::build_cost(const ControllerInput& in, NmpcCostTerms& ter
   compute_output_jet<N>(model_, in.eta, in.nu, jet);
   Eigen::Matrix<double, 3, N + 1> err;
   error_matrix(in, jet, err);
-  const auto w = params_.output_weight.asDiagonal();
+  const Vector3& w = params_.output_weight;
 
   terms.hessian = (params_.lambda3 * params_.horizon_s) * Matrix3::Identity();
   terms.gradient.setZero();
+  terms.constant = 0.0;
   for (int i = 2; i <= N; ++i) {
-    // K_i = sum_j M_ij L_j (rows 0, 1 of q_{.,1} vanish, eq. 43)
+    // K_i = sum_j diag_k(w_k M^(k)_ij) L_j (rows 0, 1 of q_{.,1} vanish, eq. 43); row k of
+    // the error terms is weighted with its own output's M^(k).
     Matrix3 k_i = Matrix3::Zero();
-    for (int j = 2; j <= N; ++j) {
-      k_i += weights_(i, j) * jet.linear[static_cast<std::size_t>(j)];
+    Vector3 e_i = Vector3::Zero();
+    for (Eigen::Index k = 0; k < 3; ++k) {
+      const TaylorWeights<N>& m = axis_weights_[static_cast<std::size_t>(k)];
+      for (int j = 2; j <= N; ++j) {
+        k_i.row(k) += (w(k) * m(i, j)) * jet.linear[static_cast<std::size_t>(j)].row(k);
+      }
+      e_i(k) = w(k) * err.row(k).dot(m.col(i));
     }
     const Matrix3& l_i = jet.linear[static_cast<std::size_t>(i)];
-    terms.hessian.noalias() += l_i.transpose() * (w * k_i);
-    terms.gradient.noalias() += l_i.transpose() * (w * (err * weights_.col(i)));
+    terms.hessian.noalias() += l_i.transpose() * k_i;
+    terms.gradient.noalias() += l_i.transpose() * e_i;
   }
   terms.hessian = 0.5 * (terms.hessian + terms.hessian.transpose()).eval();  // rounding symmetry
-  terms.constant = 0.5 * (w * (err * weights_ * err.transpose())).trace();
+  for (Eigen::Index k = 0; k < 3; ++k) {
+    const TaylorWeights<N>& m = axis_weights_[static_cast<std::size_t>(k)];
+    terms.constant += 0.5 * w(k) * (err.row(k) * m * err.row(k).transpose())(0, 0);
+  }
 }
 
 template <int N>
@@ -134,7 +153,8 @@ double NmpcController<N>::approximated_cost(const ControllerInput& in,
   double cost = 0.5 * params_.lambda3 * params_.horizon_s * u.squaredNorm();
   for (int k = 0; k < 3; ++k) {
     const Eigen::Matrix<double, 1, N + 1> row = chi_err.row(k);
-    cost += 0.5 * params_.output_weight(k) * (row * weights_ * row.transpose())(0, 0);
+    const TaylorWeights<N>& m = axis_weights_[static_cast<std::size_t>(k)];
+    cost += 0.5 * params_.output_weight(k) * (row * m * row.transpose())(0, 0);
   }
   return cost;
 }

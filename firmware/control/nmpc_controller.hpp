@@ -3,7 +3,9 @@
 //
 // Cost (eq. 20, with the typo fixed: the integrand uses e(t+zeta)), per-output weights w:
 //   J = 1/2 lambda1 e(T)^T W e(T) + 1/2 int_0^T [lambda2 e^T W e + lambda3 u^T u] dzeta,
-// e = y_hat - y_d, y_d held constant, u held constant (eq. 24). The paper has W = I.
+// e = y_hat - y_d, y_d held constant, u held constant (eq. 24). The paper has W = I and one T;
+// with per-output horizons (NmpcParams::axis_horizon_s) output k's terms run to its own T_k,
+// i.e. M^(1) becomes M^(1)(T_k) per output (block k of eq. 33's diag(M^(1), M^(2), M^(3))).
 // With the order-N Taylor prediction (eq. 27) and the closed-form M^(1) (eq. 33) this becomes
 //   J(u) = 1/2 sum_k w_k (chi_k - chi_dk)^T M^(1) (chi_k - chi_dk) + 1/2 lambda3 T u^T u (eq. 32),
 // chi = q0 + q1 u (eq. 45; the u^2 term of y^(4) is dropped as in eq. 44 — for N <= 3 there is
@@ -18,6 +20,8 @@
 // Frames and units: frames.hpp. u and tau are body-frame generalised forces [N, N, N m].
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "firmware/common/event_counter.hpp"
@@ -42,6 +46,10 @@ struct NmpcParams {
   /// Per-output weights (x, y, psi) multiplying the error terms, > 0. The paper uses (1, 1, 1),
   /// i.e. 1 m of position error weighs like 1 rad of heading error.
   Vector3 output_weight{Vector3::Ones()};
+  /// Per-output horizons (x, y, psi), s: output k's error terms use M^(1) of its own T_k, so
+  /// each axis gets its own bandwidth (roughly omega_n = sqrt(2) / T_k for the N = 3 law on a
+  /// lightly damped axis). 0 = horizon_s (the paper: one T for all outputs). >= 0, finite.
+  Vector3 axis_horizon_s{Vector3::Zero()};
   NmpcMode mode{NmpcMode::kPaper};
 };
 
@@ -91,7 +99,12 @@ class NmpcController final : public Controller {
 
   [[nodiscard]] bool enabled() const noexcept { return enabled_; }
   [[nodiscard]] const NmpcParams& params() const noexcept { return params_; }
+  /// M^(1) of horizon_s (eq. 33). O(1).
   [[nodiscard]] const TaylorWeights<N>& weights() const noexcept { return weights_; }
+  /// M^(1) of output k's horizon (axis_horizon_s, or horizon_s). k < 3. O(1).
+  [[nodiscard]] const TaylorWeights<N>& axis_weights(std::size_t k) const noexcept {
+    return axis_weights_[k];
+  }
   [[nodiscard]] const ThrustLimits& limits() const noexcept { return limits_; }
   [[nodiscard]] const ControlModel& model() const noexcept { return model_; }
   [[nodiscard]] const NmpcCounters& counters() const noexcept { return counters_; }
@@ -106,6 +119,7 @@ class NmpcController final : public Controller {
   NmpcParams params_{};
   ThrustLimits limits_{};
   TaylorWeights<N> weights_{TaylorWeights<N>::Zero()};
+  std::array<TaylorWeights<N>, 3> axis_weights_{};
   NmpcCounters counters_{};
   bool enabled_{false};
 };

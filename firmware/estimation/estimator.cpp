@@ -5,6 +5,12 @@
 
 namespace dp::estimation {
 
+namespace {
+// Full observer gain for this long after dead reckoning or a re-acquisition (about three
+// position time constants of the 1.1 rad/s injection at the 0.2 slow-fix scale).
+constexpr TimeNs kFullGainAfterRecovery_ns = 30 * kNsPerS;
+}  // namespace
+
 Status Estimator::init(const EstimatorConfig& cfg) noexcept {
   Estimator fresh;
   if (!ok(fresh.frame_.init(cfg.origin_lat_rad, cfg.origin_lon_rad)) ||
@@ -13,7 +19,10 @@ Status Estimator::init(const EstimatorConfig& cfg) noexcept {
       !ok(fresh.positions_.init(cfg.position_count, cfg.position)) ||
       !ok(fresh.headings_.init(cfg.heading_count, cfg.heading)) ||
       cfg.memory.period_s != cfg.observer.period_s ||
-      !(cfg.position_hold_s >= 0.0 && cfg.position_hold_s <= 60.0)) {
+      !(cfg.position_hold_s >= 0.0 && cfg.position_hold_s <= 60.0) ||
+      !(cfg.wind_feedforward_time_constant_s >= 0.0 &&
+        cfg.wind_feedforward_time_constant_s <= 600.0) ||
+      !(cfg.slow_fix_gain_exponent >= 0.0 && cfg.slow_fix_gain_exponent <= 1.0)) {
     return Status::kInvalidArgument;
   }
   for (std::size_t k = 0; k < cfg.position_count; ++k) {
@@ -135,6 +144,11 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
   if (dr && !dead_reckoning_) {
     counters_.dead_reckoning_entries.increment();
   }
+  const std::uint64_t reacquired = positions_.counters().reacquired.value();
+  if ((dead_reckoning_ && !dr) || reacquired != reacquired_seen_) {
+    full_gain_until_ns_ = in.now_ns + kFullGainAfterRecovery_ns;
+    reacquired_seen_ = reacquired;
+  }
   dead_reckoning_ = dr;
 
   // Start on the first position and heading.
@@ -197,7 +211,12 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
   }
   const Vector3 y{p_meas.x(), p_meas.y(), psi_meas};
   const std::array<bool, 3> measured{p_injected, p_injected, heading_measured};
-  observer_.step(y, measured, psi_meas, thrust, tau_ff);
+  // A slow reference (fix interval > period) injects with less gain (slow_fix_gain_exponent).
+  const double slow =
+      cfg_.slow_fix_gain_exponent > 0.0 && fix_interval_s_ > h && in.now_ns >= full_gain_until_ns_
+          ? std::pow(h / fix_interval_s_, cfg_.slow_fix_gain_exponent)
+          : 1.0;
+  observer_.step(y, measured, psi_meas, thrust, tau_ff, Vector3{slow, slow, 1.0});
   const ObserverState& s = observer_.state();
   mu_hat_ = memory_.step(s.nu);
 
@@ -207,8 +226,12 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
   out.bias_ned = s.bias;
   out.bias_body = rotation_z(s.eta.z()).transpose() * s.bias;
   out.mu_hat = mu_hat_;
-  out.tau_wind = tau_wind;
-  out.tau_env = tau_wind + out.bias_body;
+  // The anemometer's noise and the turbulence above the vessel's bandwidth would go straight
+  // into the thrust through eq. (49); the controller gets the wind force low-passed.
+  const double tc = cfg_.wind_feedforward_time_constant_s;
+  wind_ff_ += (tc > 0.0 ? h / (tc + h) : 1.0) * (tau_wind - wind_ff_);
+  out.tau_wind = wind_ff_;
+  out.tau_env = wind_ff_ + out.bias_body;
   out.valid = true;
   out.position_measured = position_ok;
   out.position_held = p_held;

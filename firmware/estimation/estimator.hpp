@@ -16,6 +16,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 
 #include "firmware/common/event_counter.hpp"
 #include "firmware/common/status.hpp"
@@ -63,7 +64,7 @@ struct EstimatorOutput {
   Vector3 bias_ned{Vector3::Zero()};
   Vector3 bias_body{Vector3::Zero()};  ///< R(psi)^T b
   Vector3 mu_hat{Vector3::Zero()};     ///< fluid memory (body)
-  Vector3 tau_wind{Vector3::Zero()};   ///< wind feed-forward (body)
+  Vector3 tau_wind{Vector3::Zero()};   ///< wind feed-forward (body), low-passed (config)
   Vector3 tau_env{Vector3::Zero()};    ///< tau_wind + bias_body (eq. 49's tau_env)
   bool valid{false};                   ///< initialised from a first position and heading
   bool position_measured{false};       ///< a fused position entered the observer this period
@@ -89,6 +90,15 @@ struct EstimatorConfig {
   /// Longest zero-order hold of a position fix between fixes, s (>= 0; 0 = inject only at
   /// fixes).
   double position_hold_s{2.0};
+  /// First-order low-pass on the wind feed-forward handed to the controller (tau_wind and
+  /// tau_env of EstimatorOutput), s; 0 = unfiltered. The observer itself keeps the measured
+  /// wind force (its model should see what acts on the hull). >= 0, finite.
+  double wind_feedforward_time_constant_s{0.0};
+  /// Position references slower than the control period: the observer's position injection
+  /// is scaled by (period / fix interval)^exponent, so a 1 Hz fix, held for ten periods, does
+  /// not pull the estimate as hard as ten 10 Hz fixes of the same noise would. 0 = off (the
+  /// published observer); 0.5 = the scale of the noise's standard deviation. [0, 1].
+  double slow_fix_gain_exponent{0.0};
 };
 
 struct EstimatorCounters {
@@ -120,6 +130,7 @@ class Estimator {
   PositionReferences positions_{};
   HeadingReferences headings_{};
   Vector3 mu_hat_{Vector3::Zero()};
+  Vector3 wind_ff_{Vector3::Zero()};   ///< low-passed wind feed-forward (body)
   Vector2 last_fix_{Vector2::Zero()};  ///< last accepted fused fix (CO, NED m)
   TimeNs last_fix_ns_{0};
   double fix_interval_s_{0.1};  ///< interval between the last two fixes (clamped), s
@@ -130,6 +141,11 @@ class Estimator {
   bool have_heading_{false};
   bool started_{false};
   bool dead_reckoning_{false};
+  /// Until then the slow-fix gain scale is off: after dead reckoning or a re-acquisition the
+  /// estimate must catch up with the references at full gain, or their next fixes fail the
+  /// jump test again (measured: four dead-reckoning entries for one 60 s loss).
+  TimeNs full_gain_until_ns_{0};
+  std::uint64_t reacquired_seen_{0};
   bool heading_dr_{false};
   bool initialised_{false};
   EstimatorCounters counters_{};

@@ -124,6 +124,8 @@ Status paper_vessel_config(EstimatorConfig& out) noexcept {
                              es::reacquire_s_value);
   }
   c.position_hold_s = es::position_hold_s_value;
+  c.wind_feedforward_time_constant_s = es::wind_feedforward_time_constant_s_value;
+  c.slow_fix_gain_exponent = es::slow_fix_gain_exponent_value;
   out = c;
   return Status::kOk;
 }

@@ -44,9 +44,11 @@ void PassiveObserver::reset(const Vector3& eta, const Vector3& bias_ned) noexcep
 
 ObserverState PassiveObserver::derivative(const ObserverState& x, const Vector3& y,
                                           const std::array<bool, 3>& measured, const Matrix3& r,
-                                          const Vector3& tau_total) const noexcept {
+                                          const Vector3& tau_total,
+                                          const Vector3& scale) const noexcept {
   Vector3 y_tilde = y - x.eta - x.xi2;
   y_tilde.z() = wrap_pi(y_tilde.z());
+  y_tilde = y_tilde.cwiseProduct(scale);
   Vector3 bias_decay = x.bias.cwiseQuotient(cfg_.bias_time_constant_s);
   for (Eigen::Index i = 0; i < 3; ++i) {
     if (!measured[static_cast<std::size_t>(i)]) {
@@ -78,16 +80,18 @@ ObserverState axpy(const ObserverState& x, double h, const ObserverState& d) noe
 }  // namespace
 
 void PassiveObserver::step(const Vector3& y, const std::array<bool, 3>& measured, double psi_meas,
-                           const Vector3& tau, const Vector3& tau_ff) noexcept {
+                           const Vector3& tau, const Vector3& tau_ff,
+                           const Vector3& injection_scale) noexcept {
   // Wave model in companion form: xi1_dot = xi2, xi2_dot = -w0^2 xi1 - 2 lambda w0 xi2, output
   // xi2 = the wave-frequency motion (transfer function s / (s^2 + 2 lambda w0 s + w0^2)).
   const double h = cfg_.period_s;
   const Matrix3 r = rotation_z(psi_meas);
   const Vector3 tau_total = tau + tau_ff;
-  const ObserverState d1 = derivative(s_, y, measured, r, tau_total);
-  const ObserverState d2 = derivative(axpy(s_, 0.5 * h, d1), y, measured, r, tau_total);
-  const ObserverState d3 = derivative(axpy(s_, 0.5 * h, d2), y, measured, r, tau_total);
-  const ObserverState d4 = derivative(axpy(s_, h, d3), y, measured, r, tau_total);
+  const Vector3 scale = injection_scale.cwiseMax(0.0).cwiseMin(1.0);
+  const ObserverState d1 = derivative(s_, y, measured, r, tau_total, scale);
+  const ObserverState d2 = derivative(axpy(s_, 0.5 * h, d1), y, measured, r, tau_total, scale);
+  const ObserverState d3 = derivative(axpy(s_, 0.5 * h, d2), y, measured, r, tau_total, scale);
+  const ObserverState d4 = derivative(axpy(s_, h, d3), y, measured, r, tau_total, scale);
   ObserverState n;
   n.xi1 = s_.xi1 + (h / 6.0) * (d1.xi1 + 2.0 * d2.xi1 + 2.0 * d3.xi1 + d4.xi1);
   n.xi2 = s_.xi2 + (h / 6.0) * (d1.xi2 + 2.0 * d2.xi2 + 2.0 * d3.xi2 + d4.xi2);

@@ -58,8 +58,12 @@ class PassiveObserver {
   /// One period. y: measured [x_N y_E psi]; measured[i] false -> DOF i dead reckons;
   /// psi_meas: heading used in R(psi); tau: thrust (body); tau_ff: known feed-forward (body).
   /// O(1) (four derivative evaluations of fixed 3x3 algebra).
+  /// injection_scale (per DOF, in [0, 1]) multiplies the innovation y_tilde in every injection
+  /// (K1..K4): less weight for a measurement that carries more noise per unit time (a held
+  /// slow fix, Estimator). Ones: the Fossen and Strand observer as published.
   void step(const Vector3& y, const std::array<bool, 3>& measured, double psi_meas,
-            const Vector3& tau, const Vector3& tau_ff) noexcept;
+            const Vector3& tau, const Vector3& tau_ff,
+            const Vector3& injection_scale = Vector3::Ones()) noexcept;
 
   /// Predicted measurement eta_hat + xi2_hat (used by the prediction tests). O(1).
   [[nodiscard]] Vector3 predicted_measurement() const noexcept { return s_.eta + s_.xi2; }
@@ -69,7 +73,8 @@ class PassiveObserver {
  private:
   [[nodiscard]] ObserverState derivative(const ObserverState& x, const Vector3& y,
                                          const std::array<bool, 3>& measured, const Matrix3& r,
-                                         const Vector3& tau_total) const noexcept;
+                                         const Vector3& tau_total,
+                                         const Vector3& scale) const noexcept;
 
   ObserverConfig cfg_{};
   Matrix3 mass_inv_{Matrix3::Identity()};

@@ -123,7 +123,8 @@ struct Reader {
     }
   }
 
-  void vector3(const char* field, control::Vector3& out) noexcept {
+  /// Three finite numbers; each > 0, or >= 0 when zero_allowed (0 meaning "off" / "default").
+  void vector3(const char* field, control::Vector3& out, bool zero_allowed = false) noexcept {
     const json* v = get(field);
     if (v == nullptr) {
       return;
@@ -134,8 +135,11 @@ struct Reader {
     }
     for (std::size_t i = 0; i < 3U; ++i) {
       const json& e = (*v)[i];
-      if (!e.is_number() || !std::isfinite(e.get<double>()) || !(e.get<double>() > 0.0)) {
-        fail(field, "expected 3 finite numbers > 0");
+      const bool in_range = e.is_number() && std::isfinite(e.get<double>()) &&
+                            (e.get<double>() > 0.0 || (zero_allowed && e.get<double>() == 0.0));
+      if (!in_range) {
+        fail(field,
+             zero_allowed ? "expected 3 finite numbers >= 0" : "expected 3 finite numbers > 0");
         return;
       }
       out(static_cast<Eigen::Index>(i)) = e.get<double>();
@@ -154,7 +158,7 @@ struct Reader {
   }
 };
 
-constexpr std::array<const char*, 36> kKnownFields{"name",
+constexpr std::array<const char*, 41> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -167,6 +171,8 @@ constexpr std::array<const char*, 36> kKnownFields{"name",
                                                    "nmpc_lambda2",
                                                    "nmpc_lambda3",
                                                    "nmpc_output_weight",
+                                                   "nmpc_axis_horizon_s",
+                                                   "demand_filter_time_constant_s",
                                                    "limit_surge_N",
                                                    "limit_sway_N",
                                                    "limit_yaw_Nm",
@@ -189,7 +195,10 @@ constexpr std::array<const char*, 36> kKnownFields{"name",
                                                    "timeout_attitude_s",
                                                    "timeout_wind_s",
                                                    "no_thruster_grace_s",
-                                                   "setpoint_alarm_hold_s"};
+                                                   "setpoint_alarm_hold_s",
+                                                   "alarm_delay_saturation_s",
+                                                   "alarm_delay_reference_rejected_s",
+                                                   "saturation_shortfall_ratio"};
 
 bool known(const std::string& key) noexcept {
   for (const char* k : kKnownFields) {
@@ -277,7 +286,9 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
     } else if (kind == "pid") {
       n.controller_kind = app::ControllerKind::kPid;
     } else {
-      r.fail("controller_kind", "expected \"nmpc_paper\", \"nmpc_constrained\" or \"pid\"");
+      r.fail("controller_kind",
+             "expected \"nmpc_paper\", \"nmpc_constrained\" or \"pid\" (the law; its tuning: the "
+             "nmpc_* fields)");
     }
   }
   r.positive("nmpc_T_s", n.nmpc.horizon_s);
@@ -285,6 +296,8 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   r.positive("nmpc_lambda2", n.nmpc.lambda2);
   r.number("nmpc_lambda3", n.nmpc.lambda3, 0.0, 1e300, "expected a number >= 0");
   r.vector3("nmpc_output_weight", n.nmpc.output_weight);
+  r.vector3("nmpc_axis_horizon_s", n.nmpc.axis_horizon_s, true);
+  r.vector3("demand_filter_time_constant_s", n.demand_filter_time_constant_s, true);
   r.positive("limit_surge_N", n.limits.max_abs.x());
   r.positive("limit_sway_N", n.limits.max_abs.y());
   r.positive("limit_yaw_Nm", n.limits.max_abs.z());
@@ -311,6 +324,10 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   r.seconds("timeout_wind_s", n.timeouts.wind_ns);
   r.seconds("no_thruster_grace_s", n.timeouts.no_thruster_grace_ns);
   r.seconds("setpoint_alarm_hold_s", n.timeouts.setpoint_alarm_hold_ns);
+  r.seconds("alarm_delay_saturation_s", n.alarm_settings.saturation_ns);
+  r.seconds("alarm_delay_reference_rejected_s", n.alarm_settings.reference_rejected_ns);
+  r.number("saturation_shortfall_ratio", n.alarm_settings.saturation_shortfall_ratio, 1e-6, 1.0,
+           "expected a ratio in (0, 1]");
   if (!r.ok) {
     return Status::kInvalidArgument;
   }

@@ -10,7 +10,8 @@ target_include_directories(dp_sil_metrics PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..
 target_link_libraries(dp_sil_metrics PRIVATE dp_warnings)
 target_compile_features(dp_sil_metrics PUBLIC cxx_std_20)
 
-add_library(dp_sil STATIC sil_scenario.cpp controller_factory.cpp core_loop.cpp report.cpp)
+add_library(dp_sil STATIC sil_scenario.cpp controller_factory.cpp core_loop.cpp report.cpp
+                           station_keeping.cpp)
 target_include_directories(dp_sil PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_include_directories(dp_sil SYSTEM PRIVATE "${DP_TOMLPLUSPLUS_INCLUDE}")
 target_link_libraries(dp_sil PUBLIC dp_sil_metrics dp_plant dp_control dp_allocation
@@ -22,7 +23,7 @@ target_compile_definitions(dp_sil PRIVATE
 if(EXISTS "${PROJECT_SOURCE_DIR}/firmware/app/dp_node.hpp"
    AND EXISTS "${PROJECT_SOURCE_DIR}/firmware/operator/CMakeLists.txt"
    AND EXISTS "${PROJECT_SOURCE_DIR}/sim_host/can_node/CMakeLists.txt")
-  target_sources(dp_sil PRIVATE dpnode_loop.cpp)
+  target_sources(dp_sil PRIVATE dpnode_loop.cpp firmware_default.cpp)
   target_link_libraries(dp_sil PUBLIC dp_app_node dp_operator dp_plant_node dp_hal_time)
   target_compile_definitions(dp_sil PUBLIC DP_SIL_HAVE_DPNODE=1)
 endif()
@@ -34,3 +35,9 @@ endif()
 
 add_executable(dp-sim main.cpp)
 target_link_libraries(dp-sim PRIVATE dp_sil dp_warnings)
+
+# dp-tune: closed-loop tuning sweeps over a scenario set (needs the dpnode backend).
+if(TARGET dp-sim AND EXISTS "${PROJECT_SOURCE_DIR}/firmware/app/dp_node.hpp")
+  add_executable(dp-tune tune_main.cpp)
+  target_link_libraries(dp-tune PRIVATE dp_sil dp_warnings)
+endif()

@@ -40,9 +40,27 @@ std::unique_ptr<control::Controller> make_nmpc(const control::ControlModel& mode
 
 }  // namespace
 
+control::ControlModel control_model_for(const SilScenario& sc) {
+  if (!sc.model_error.any()) return control_model();
+  const auto v = tools::load_vessel(config_dir() + "/vessels/northern_clipper_3dof.json");
+  const plant::Matrix6& mrb6 = sc.plant.plant.vessel.rigid_body_mass;
+  const Eigen::Index dof[3] = {0, 1, 5};
+  Eigen::Matrix3d mrb;
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    for (Eigen::Index j = 0; j < 3; ++j) mrb(i, j) = mrb6(dof[i], dof[j]);
+  }
+  Eigen::Matrix3d mass = mrb + (v.mass - mrb) / sc.model_error.added_mass_factor;
+  mass = 0.5 * (mass + mass.transpose()).eval();
+  control::ControlModel m;
+  if (m.init(mass, v.damping / sc.model_error.damping_factor) != Status::kOk) {
+    throw std::runtime_error("control model with model_error: M not positive definite");
+  }
+  return m;
+}
+
 std::unique_ptr<control::Controller> make_builtin_controller(const SilScenario& sc,
                                                              ControllerKind kind) {
-  const control::ControlModel model = control_model();
+  const control::ControlModel model = control_model_for(sc);
   control::ThrustLimits lim;
   lim.max_abs = sc.limits;
   if (kind == ControllerKind::kPid) {
@@ -58,6 +76,7 @@ std::unique_ptr<control::Controller> make_builtin_controller(const SilScenario& 
   p.lambda1 = sc.lambda1;
   p.lambda2 = sc.lambda2;
   p.lambda3 = sc.lambda3;
+  p.axis_horizon_s = sc.axis_horizon_s;
   if (kind == ControllerKind::kNmpcPaper) {
     p.mode = control::NmpcMode::kPaper;
     p.output_weight = sc.output_weight;

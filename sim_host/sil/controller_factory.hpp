@@ -19,6 +19,10 @@ namespace dp::sil {
 /// The 3-DOF control model (firmware/config/vessels/northern_clipper_3dof.json, Table 2).
 [[nodiscard]] control::ControlModel control_model();
 
+/// The control model the scenario's controller believes: control_model(), or with
+/// [model_error] the Table 2 model with the added mass and damping divided by the factors.
+[[nodiscard]] control::ControlModel control_model_for(const SilScenario& sc);
+
 /// The built-in controller for kind (nmpc_paper, nmpc_constrained, pid). Throws
 /// std::runtime_error naming the parameter if configure() refuses it. For nmpc_constrained
 /// without an output_weight in the scenario, the weight of nmpc_constrained.json is used.

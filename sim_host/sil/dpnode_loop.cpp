@@ -1,5 +1,6 @@
 #include "sil/dpnode_loop.hpp"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -29,6 +30,44 @@ struct Rig {
   BusNode fw_sensor, fw_control, plant_sensor, plant_control, panel_control;
 };
 
+void apply_estimator_overrides(const EstimatorOverrides& o, estimation::EstimatorConfig& e) {
+  if (o.wind_feedforward_time_constant_s) {
+    e.wind_feedforward_time_constant_s = *o.wind_feedforward_time_constant_s;
+  }
+  if (o.cutoff_rad_s) e.observer.cutoff_rad_s = *o.cutoff_rad_s;
+  if (o.slow_fix_gain_exponent) e.slow_fix_gain_exponent = *o.slow_fix_gain_exponent;
+  if (o.k4_mass_normalised) e.observer.k4_mass_normalised = *o.k4_mass_normalised;
+  if (o.k3_over_k4) e.observer.k3_over_k4 = *o.k3_over_k4;
+  if (o.bias_time_constant_s) e.observer.bias_time_constant_s = *o.bias_time_constant_s;
+  for (std::size_t k = 0; k < estimation::kMaxReferences; ++k) {
+    if (o.position_vote_gate_m) {
+      e.position[k].vote_gate = (*o.position_vote_gate_m)[static_cast<Eigen::Index>(k)];
+    }
+    if (o.position_jump_gate_m) e.position[k].jump_gate = *o.position_jump_gate_m;
+  }
+}
+
+// [model_error]: the firmware's control and observer models with the hull's added mass divided
+// by added_mass_factor and its damping by damping_factor (the plant's horizontal plane is the
+// Table 2 model; its rigid-body mass is the part that is not added mass).
+void apply_model_error(const SilScenario& sc, app::DpNodeConfig& cfg) {
+  if (!sc.model_error.any()) return;
+  const plant::Matrix6& mrb6 = sc.plant.plant.vessel.rigid_body_mass;
+  const std::array<Eigen::Index, 3> dof{0, 1, 5};
+  Eigen::Matrix3d mrb;
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    for (Eigen::Index j = 0; j < 3; ++j) {
+      mrb(i, j) = mrb6(dof[static_cast<std::size_t>(i)], dof[static_cast<std::size_t>(j)]);
+    }
+  }
+  const Eigen::Matrix3d added = cfg.model_mass - mrb;
+  cfg.model_mass = mrb + added / sc.model_error.added_mass_factor;
+  cfg.model_damping = cfg.model_damping / sc.model_error.damping_factor;
+  cfg.model_mass = 0.5 * (cfg.model_mass + cfg.model_mass.transpose()).eval();
+  cfg.estimator.observer.mass = cfg.model_mass;
+  cfg.estimator.observer.damping = cfg.model_damping;
+}
+
 }  // namespace
 
 RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Controller* external,
@@ -43,6 +82,9 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   }
   cfg.period_ns = static_cast<TimeNs>(std::llround(sc.control_period_s * 1e9));
   cfg.allocator.period_s = sc.control_period_s;
+  if (kind == ControllerKind::kFirmwareDefault) {
+    throw std::runtime_error("controller kind \"default\" not resolved (resolve_firmware_default)");
+  }
   switch (kind) {
     case ControllerKind::kNmpcConstrained:
       cfg.controller_kind = app::ControllerKind::kNmpcConstrained;
@@ -60,6 +102,8 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
         "(use --backend core for N = 2 or 4)");
   }
   cfg.nmpc.horizon_s = sc.horizon_s;
+  cfg.nmpc.axis_horizon_s = sc.axis_horizon_s;
+  cfg.demand_filter_time_constant_s = sc.demand_filter_time_constant_s;
   cfg.nmpc.lambda1 = sc.lambda1;
   cfg.nmpc.lambda2 = sc.lambda2;
   cfg.nmpc.lambda3 = sc.lambda3;
@@ -69,6 +113,8 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
     cfg.nmpc.output_weight = sc.output_weight;
   }
   cfg.limits.max_abs = sc.limits;
+  apply_estimator_overrides(sc.estimator, cfg.estimator);
+  apply_model_error(sc, cfg);
   cfg.setpoint.raw_step = sc.setpoint_mode == SetpointMode::kRawStep;
   const hal::MonotonicClock wall;
   cfg.compute_clock = &wall;

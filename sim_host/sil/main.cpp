@@ -11,8 +11,10 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "sil/core_loop.hpp"
+#include "sil/firmware_default.hpp"
 #ifdef DP_SIL_HAVE_DPNODE
 #include "sil/dpnode_loop.hpp"
 #endif
@@ -27,9 +29,11 @@ namespace {
 int usage(const char* msg) {
   std::fprintf(stderr,
                "%s\nusage: dp-sim SCENARIO.toml --out DIR [--controller KIND] [--backend B] "
-               "[--duration S] [--quiet]\n  B: dpnode (default if built), core\n  KIND: "
-               "nmpc_paper, nmpc_constrained, pid, ipopt_paper_cost, "
-               "ipopt_long_horizon (default: the scenario's controller.kind)\n",
+               "[--duration S] [--set table.key=VALUE]... [--quiet]\n  B: dpnode (default if built), core\n"
+               "  KIND: default (the firmware's), nmpc_paper, nmpc_constrained, pid, "
+               "ipopt_paper_cost, ipopt_long_horizon (default: the scenario's controller.kind)\n"
+               "  --set: replaces a scenario field before validation, VALUE in TOML "
+               "(e.g. --set controller.axis_horizon_s=[20,20,12])\n",
                msg);
   return 2;
 }
@@ -38,6 +42,7 @@ int usage(const char* msg) {
 
 int main(int argc, char** argv) {
   std::string scenario_path, out_dir, kind_name, duration, backend;
+  std::vector<dp::sil::FieldOverride> overrides;
   bool quiet = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -54,6 +59,12 @@ int main(int argc, char** argv) {
       if (!value(backend)) return usage("--backend needs dpnode or core");
     } else if (a == "--duration") {
       if (!value(duration)) return usage("--duration needs seconds");
+    } else if (a == "--set") {
+      std::string kv;
+      if (!value(kv)) return usage("--set needs table.key=VALUE");
+      const std::size_t eq = kv.find('=');
+      if (eq == std::string::npos) return usage(("--set " + kv + ": expected table.key=VALUE").c_str());
+      overrides.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
     } else if (a == "--quiet") {
       quiet = true;
     } else if (a == "-h" || a == "--help") {
@@ -76,16 +87,24 @@ int main(int argc, char** argv) {
   if (backend != "dpnode" && backend != "core") return usage("--backend: dpnode or core");
   if (out_dir.empty()) return usage("--out DIR is required");
 
-  auto loaded = dp::sil::load_sil_scenario(scenario_path);
+  auto loaded = dp::sil::load_sil_scenario(scenario_path, overrides);
   if (!loaded.ok()) {
     std::fprintf(stderr, "dp-sim: scenario refused: %s\n", loaded.error().message().c_str());
     return 2;
   }
   dp::sil::SilScenario sc = std::move(loaded).value();
-  dp::sil::ControllerKind kind = sc.controller;
-  if (!kind_name.empty() && !dp::sil::parse_controller_kind(kind_name, kind)) {
+  // --controller replaces the kind and keeps the scenario's parameters (a scenario without them
+  // gets the paper's, SilScenario's defaults; "default" brings the firmware's own).
+  if (!kind_name.empty() && !dp::sil::parse_controller_kind(kind_name, sc.controller)) {
     return usage(("unknown controller " + kind_name).c_str());
   }
+  try {
+    dp::sil::resolve_firmware_default(sc);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dp-sim: %s\n", e.what());
+    return 1;
+  }
+  const dp::sil::ControllerKind kind = sc.controller;
   if (!duration.empty()) {
     try {
       const double d = std::stod(duration);

@@ -8,7 +8,10 @@
 #include <optional>
 #include <stdexcept>
 
+#include "firmware/allocation/paper_vessel_config.hpp"
+#include "firmware/app/alarms.hpp"
 #include "sil/metrics.hpp"
+#include "sil/station_keeping.hpp"
 
 namespace dp::sil {
 namespace {
@@ -30,6 +33,48 @@ std::vector<double> column(const Vec3s& v, Eigen::Index i, std::size_t from = 0)
 }
 
 }  // namespace
+
+nlohmann::json station_keeping_json(const SilScenario& sc, const RunRecord& rec,
+                                    const RunInfo& info) {
+  using nlohmann::json;
+  allocation::AllocatorConfig alloc;
+  if (allocation::paper_vessel_config(alloc) != Status::kOk) {
+    throw std::runtime_error("allocation: paper_vessel_config failed");
+  }
+  const StationKeepingMetrics m = station_keeping_metrics(sc, rec, info, alloc);
+  json j;
+  j["window_s"] = {m.window_start_s, m.window_end_s};
+  j["valid"] = m.valid;
+  j["definition"] =
+      "from metrics.station_keeping_from_s after the engage to the end; errors against the "
+      "setpoint the controller holds (reference-model output); lf = truth through a zero-phase "
+      "2nd-order Butterworth low-pass at 0.04 Hz; total_variation_limits_per_100s = sum "
+      "|d tau_cmd| / limit per 100 s; thruster energy = integral of P_rated (|T|/T_max)^1.5 dt";
+  j["total_variation_limits_per_100s"] = {{"surge", m.tv_limits_per_100s[0]},
+                                          {"sway", m.tv_limits_per_100s[1]},
+                                          {"yaw", m.tv_limits_per_100s[2]}};
+  j["lf_position_error_m"] = {{"rms", m.lf_position_rms_m}, {"max", m.lf_position_max_m}};
+  j["lf_heading_error_deg"] = {{"rms", m.lf_heading_rms_deg}, {"max", m.lf_heading_max_deg}};
+  j["position_error_m"] = {{"rms", m.position_rms_m}, {"max", m.position_max_m}};
+  j["heading_error_deg"] = {{"rms", m.heading_rms_deg}, {"max", m.heading_max_deg}};
+  json edges = json::object();
+  for (std::size_t b = 0; b < m.alarm_edges.size(); ++b) {
+    if (m.alarm_edges[b] > 0) edges[app::alarm_bit_name(b)] = m.alarm_edges[b];
+  }
+  j["alarm_rising_edges"] = edges;
+  j["alarm_rising_edges_total"] = m.alarm_edges_total;
+  json thr = json::array();
+  for (const ThrusterUse& u : m.thrusters) {
+    thr.push_back({{"name", u.name},
+                   {"thrust_travel_per_100s", u.thrust_travel_per_100s},
+                   {"azimuth_travel_deg_per_100s", u.azimuth_travel_deg_per_100s},
+                   {"mean_utilisation", u.mean_utilisation},
+                   {"energy_kWh", u.energy_kWh}});
+  }
+  j["thrusters"] = thr;
+  j["energy_kWh"] = m.energy_kWh;
+  return j;
+}
 
 nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunInfo& info) {
   using nlohmann::json;
@@ -180,6 +225,8 @@ nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunI
                         {"position_ref_rejected_fraction", static_cast<double>(rejected) / n},
                         {"dead_reckoning_fraction", static_cast<double>(dead_reckoning) / n}};
   }
+
+  s["station_keeping"] = station_keeping_json(sc, rec, info);
 
   std::vector<double> ct;
   for (std::size_t k = k0; k < rec.compute_ns.size(); ++k) ct.push_back(rec.compute_ns[k] * 1e-3);

@@ -15,6 +15,10 @@ namespace dp::sil {
 [[nodiscard]] nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec,
                                        const RunInfo& info);
 
+/// The "station_keeping" part of the summary (sil/station_keeping.hpp). O(n * thrusters).
+[[nodiscard]] nlohmann::json station_keeping_json(const SilScenario& sc, const RunRecord& rec,
+                                                  const RunInfo& info);
+
 /// Writes timeseries.csv. Throws std::runtime_error if the file cannot be written.
 void write_timeseries(const std::string& path, const RunRecord& rec);
 

@@ -60,7 +60,7 @@ Eigen::Vector3d vector3(const toml::table& t, const std::string& tname, const st
 SilScenario parse(const toml::table& root, const std::string& path) {
   only_keys(root, "",
             {"format", "name", "description", "plant", "simulation", "initial", "setpoint",
-             "controller", "limits", "metrics", "study"});
+             "controller", "limits", "estimator", "model_error", "metrics", "study"});
   SilScenario sc;
   sc.file = path;
   const std::string format = text(root, "", "format");
@@ -73,7 +73,7 @@ SilScenario parse(const toml::table& root, const std::string& path) {
 
   // [plant]: a dp-plant scenario file, loaded by the plant's loader.
   const toml::table& pl = required_table(root, "plant");
-  only_keys(pl, "plant", {"scenario", "gnss_rate_hz"});
+  only_keys(pl, "plant", {"scenario", "gnss_rate_hz", "environment_rotation_deg", "seed"});
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   sc.plant_file = (base / text(pl, "plant", "scenario")).lexically_normal().string();
   auto loaded = plant::load_scenario(sc.plant_file);
@@ -85,6 +85,24 @@ SilScenario parse(const toml::table& root, const std::string& path) {
     const double hz = positive(number(pl, "plant", "gnss_rate_hz"), "plant.gnss_rate_hz");
     if (hz > 100.0) throw FieldError("plant.gnss_rate_hz", "must be at most 100 Hz");
     for (auto& g : sc.plant.plant.sensors.gnss) g.rate_hz = hz;
+  }
+  // Optional: wind, waves and current turned together by this angle (clockwise), so one
+  // environment file serves every direction of a varied scenario set.
+  if (pl.get("environment_rotation_deg") != nullptr) {
+    const double r = number(pl, "plant", "environment_rotation_deg");
+    if (std::abs(r) > 360.0) throw FieldError("plant.environment_rotation_deg", "within +-360 deg");
+    auto& env = sc.plant.plant.environment;
+    env.wind.from_direction_rad += r * kDeg;
+    env.sea.from_direction_rad += r * kDeg;
+    env.current.to_direction_rad += r * kDeg;
+  }
+  // Optional: the plant's random seed (waves, gusts, sensor noise) instead of the file's.
+  if (pl.get("seed") != nullptr) {
+    const double seed = number(pl, "plant", "seed");
+    if (seed < 0.0 || seed > 4294967295.0 || seed != std::floor(seed)) {
+      throw FieldError("plant.seed", "a whole number within 0..4294967295");
+    }
+    sc.plant.plant.seed = static_cast<std::uint64_t>(seed);
   }
   for (const auto& e : sc.plant.schedule) {
     bool any = !e.generalised_force_N.isZero();
@@ -139,26 +157,63 @@ SilScenario parse(const toml::table& root, const std::string& path) {
   sc.target = {number(sp, "setpoint", "north_m"), number(sp, "setpoint", "east_m"),
                number(sp, "setpoint", "heading_deg") * kDeg};
 
-  const toml::table& ctl = required_table(root, "controller");
-  only_keys(ctl, "controller",
-            {"kind", "taylor_order", "horizon_s", "lambda1", "lambda2", "lambda3", "output_weight",
-             "long_horizon_s", "shooting_intervals"});
-  const std::string kind = text(ctl, "controller", "kind");
+  // [controller]: absent or kind = "default" -> the firmware's default controller and tuning
+  // (what dpfw runs), filled in by resolve_firmware_default(); its parameters are not given here.
+  static const toml::table kNoController{};
+  const toml::table* ctl_table = optional_table(root, "controller");
+  const toml::table& ctl = ctl_table != nullptr ? *ctl_table : kNoController;
+  const std::string kind =
+      ctl_table != nullptr ? text(ctl, "controller", "kind", "default") : "default";
   if (!parse_controller_kind(kind, sc.controller)) {
     throw FieldError("controller.kind",
                      "unknown controller \"" + kind +
-                         "\" (nmpc_paper, nmpc_constrained, pid, ipopt_paper_cost, "
+                         "\" (default, nmpc_paper, nmpc_constrained, pid, ipopt_paper_cost, "
                          "ipopt_long_horizon)");
   }
+  if (sc.controller == ControllerKind::kFirmwareDefault) {
+    // The default's law and tuning live in firmware/config; fields given here replace single
+    // values of that tuning (dp-tune sweeps them this way). Its law and order are fixed.
+    only_keys(ctl, "controller",
+              {"kind", "horizon_s", "lambda1", "lambda2", "lambda3", "output_weight",
+               "axis_horizon_s", "demand_filter_time_constant_s"});
+  }
+  only_keys(ctl, "controller",
+            {"kind", "taylor_order", "horizon_s", "lambda1", "lambda2", "lambda3", "output_weight",
+             "axis_horizon_s", "demand_filter_time_constant_s", "long_horizon_s",
+             "shooting_intervals"});
   const double order = number(ctl, "controller", "taylor_order", 3.0);
   if (order != 2.0 && order != 3.0 && order != 4.0) {
     throw FieldError("controller.taylor_order", "must be 2, 3 or 4");
   }
   sc.taylor_order = static_cast<int>(order);
-  sc.horizon_s = positive(number(ctl, "controller", "horizon_s"), "controller.horizon_s");
-  sc.lambda1 = non_negative(number(ctl, "controller", "lambda1"), "controller.lambda1");
-  sc.lambda2 = positive(number(ctl, "controller", "lambda2"), "controller.lambda2");
-  sc.lambda3 = non_negative(number(ctl, "controller", "lambda3"), "controller.lambda3");
+  // Other kinds need every parameter; the default takes those given as replacements.
+  auto param = [&](const char* key, bool& given, auto check) {
+    if (sc.controller == ControllerKind::kFirmwareDefault && ctl.get(key) == nullptr) {
+      return std::optional<double>{};
+    }
+    given = true;
+    return std::optional<double>{check(number(ctl, "controller", key), join("controller", key))};
+  };
+  const auto pos = [](double v, const std::string& f) { return positive(v, f); };
+  const auto nonneg = [](double v, const std::string& f) { return non_negative(v, f); };
+  if (auto v = param("horizon_s", sc.given.horizon_s, pos)) sc.horizon_s = *v;
+  if (auto v = param("lambda1", sc.given.lambda1, nonneg)) sc.lambda1 = *v;
+  if (auto v = param("lambda2", sc.given.lambda2, pos)) sc.lambda2 = *v;
+  if (auto v = param("lambda3", sc.given.lambda3, nonneg)) sc.lambda3 = *v;
+  if (ctl.get("demand_filter_time_constant_s") != nullptr) {
+    sc.demand_filter_time_constant_s = vector3(ctl, "controller", "demand_filter_time_constant_s");
+    sc.given.demand_filter = true;
+    if ((sc.demand_filter_time_constant_s.array() < 0.0).any()) {
+      throw FieldError("controller.demand_filter_time_constant_s", "must be >= 0 (0: none)");
+    }
+  }
+  if (ctl.get("axis_horizon_s") != nullptr) {
+    sc.axis_horizon_s = vector3(ctl, "controller", "axis_horizon_s");
+    sc.given.axis_horizon = true;
+    if ((sc.axis_horizon_s.array() < 0.0).any()) {
+      throw FieldError("controller.axis_horizon_s", "every horizon must be >= 0 (0: horizon_s)");
+    }
+  }
   if (ctl.get("output_weight") != nullptr) {
     sc.has_output_weight = true;
     sc.output_weight = vector3(ctl, "controller", "output_weight");
@@ -180,14 +235,79 @@ SilScenario parse(const toml::table& root, const std::string& path) {
     sc.shooting_intervals = static_cast<int>(si);
   }
 
-  const toml::table& lim = required_table(root, "limits");
-  only_keys(lim, "limits", {"surge_N", "sway_N", "yaw_Nm"});
-  sc.limits = {positive(number(lim, "limits", "surge_N"), "limits.surge_N"),
-               positive(number(lim, "limits", "sway_N"), "limits.sway_N"),
-               positive(number(lim, "limits", "yaw_Nm"), "limits.yaw_Nm")};
+  // [limits]: absent -> the firmware default's generalised thrust limits.
+  if (const toml::table* lim = optional_table(root, "limits")) {
+    only_keys(*lim, "limits", {"surge_N", "sway_N", "yaw_Nm"});
+    sc.has_limits = true;
+    sc.limits = {positive(number(*lim, "limits", "surge_N"), "limits.surge_N"),
+                 positive(number(*lim, "limits", "sway_N"), "limits.sway_N"),
+                 positive(number(*lim, "limits", "yaw_Nm"), "limits.yaw_Nm")};
+  } else if (sc.controller != ControllerKind::kFirmwareDefault) {
+    throw FieldError("limits", "required with controller.kind \"" + kind +
+                                   "\" (only the firmware default brings its own limits)");
+  }
+
+  if (const toml::table* e = optional_table(root, "estimator")) {
+    only_keys(*e, "estimator",
+              {"wind_feedforward_time_constant_s", "cutoff_rad_s", "k4_mass_normalised",
+               "k3_over_k4", "bias_time_constant_s", "position_vote_gate_m",
+               "position_jump_gate_m", "slow_fix_gain_exponent"});
+    EstimatorOverrides& o = sc.estimator;
+    auto positive3 = [&](const char* key) {
+      const Eigen::Vector3d v = vector3(*e, "estimator", key);
+      if ((v.array() <= 0.0).any()) throw FieldError(join("estimator", key), "must be positive");
+      return v;
+    };
+    if (e->get("wind_feedforward_time_constant_s") != nullptr) {
+      o.wind_feedforward_time_constant_s =
+          non_negative(number(*e, "estimator", "wind_feedforward_time_constant_s"),
+                       "estimator.wind_feedforward_time_constant_s");
+    }
+    if (e->get("cutoff_rad_s") != nullptr) o.cutoff_rad_s = positive3("cutoff_rad_s");
+    if (e->get("slow_fix_gain_exponent") != nullptr) {
+      const double x = number(*e, "estimator", "slow_fix_gain_exponent");
+      if (!(x >= 0.0 && x <= 1.0)) {
+        throw FieldError("estimator.slow_fix_gain_exponent", "must be within [0, 1]");
+      }
+      o.slow_fix_gain_exponent = x;
+    }
+    if (e->get("k4_mass_normalised") != nullptr) {
+      o.k4_mass_normalised = positive3("k4_mass_normalised");
+    }
+    if (e->get("k3_over_k4") != nullptr) {
+      o.k3_over_k4 = positive(number(*e, "estimator", "k3_over_k4"), "estimator.k3_over_k4");
+    }
+    if (e->get("bias_time_constant_s") != nullptr) {
+      o.bias_time_constant_s = positive3("bias_time_constant_s");
+    }
+    if (e->get("position_vote_gate_m") != nullptr) {
+      o.position_vote_gate_m = positive3("position_vote_gate_m");
+    }
+    if (e->get("position_jump_gate_m") != nullptr) {
+      o.position_jump_gate_m =
+          positive(number(*e, "estimator", "position_jump_gate_m"), "estimator.position_jump_gate_m");
+    }
+  }
+  if (const toml::table* m = optional_table(root, "model_error")) {
+    only_keys(*m, "model_error", {"added_mass_factor", "damping_factor"});
+    auto factor = [&](const char* key) {
+      const double f = number(*m, "model_error", key, 1.0);
+      if (!(f > 0.5 && f < 2.0)) {
+        throw FieldError(join("model_error", key), "must be within (0.5, 2) (hull / model)");
+      }
+      return f;
+    };
+    sc.model_error.added_mass_factor = factor("added_mass_factor");
+    sc.model_error.damping_factor = factor("damping_factor");
+  }
 
   if (const toml::table* m = optional_table(root, "metrics")) {
-    only_keys(*m, "metrics", {"settle_band_fraction", "cost_m_per_deg", "cost_thrust_weight_m2"});
+    only_keys(*m, "metrics",
+              {"settle_band_fraction", "cost_m_per_deg", "cost_thrust_weight_m2",
+               "station_keeping_from_s"});
+    sc.station_keeping_from_s =
+        non_negative(number(*m, "metrics", "station_keeping_from_s", 60.0),
+                     "metrics.station_keeping_from_s");
     sc.settle_band_fraction = positive(number(*m, "metrics", "settle_band_fraction", 0.02),
                                        "metrics.settle_band_fraction");
     if (sc.settle_band_fraction >= 1.0) {
@@ -212,6 +332,8 @@ SilScenario parse(const toml::table& root, const std::string& path) {
 
 const char* to_string(ControllerKind kind) {
   switch (kind) {
+    case ControllerKind::kFirmwareDefault:
+      return "default";
     case ControllerKind::kNmpcPaper:
       return "nmpc_paper";
     case ControllerKind::kNmpcConstrained:
@@ -228,7 +350,7 @@ const char* to_string(ControllerKind kind) {
 
 bool parse_controller_kind(const std::string& name, ControllerKind& out) {
   for (ControllerKind k :
-       {ControllerKind::kNmpcPaper, ControllerKind::kNmpcConstrained, ControllerKind::kPid,
+       {ControllerKind::kFirmwareDefault, ControllerKind::kNmpcPaper, ControllerKind::kNmpcConstrained, ControllerKind::kPid,
         ControllerKind::kIpoptPaperCost, ControllerKind::kIpoptLongHorizon}) {
     if (name == to_string(k)) {
       out = k;
@@ -238,13 +360,36 @@ bool parse_controller_kind(const std::string& name, ControllerKind& out) {
   return false;
 }
 
-plant::LoadResult<SilScenario> load_sil_scenario(const std::string& path) {
+plant::LoadResult<SilScenario> load_sil_scenario(const std::string& path,
+                                                 const std::vector<FieldOverride>& overrides) {
   toml::table root;
   try {
     root = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
+    const toml::source_position p = e.source().begin;
     return plant::LoadError{path, "",
-                            std::string("TOML parse error: ") + std::string(e.description())};
+                            "TOML parse error at line " + std::to_string(p.line) + ", column " +
+                                std::to_string(p.column) + ": " + std::string(e.description())};
+  }
+  for (const FieldOverride& o : overrides) {
+    const std::size_t dot = o.field.find('.');
+    if (dot == std::string::npos || dot == 0 || dot + 1 == o.field.size() ||
+        o.field.find('.', dot + 1) != std::string::npos) {
+      return plant::LoadError{path, o.field, "override: expected table.key"};
+    }
+    toml::table parsed;
+    try {
+      parsed = toml::parse("v = " + o.value);
+    } catch (const toml::parse_error& e) {
+      return plant::LoadError{path, o.field,
+                              "override value '" + o.value + "': " + std::string(e.description())};
+    }
+    const std::string table = o.field.substr(0, dot);
+    const std::string key = o.field.substr(dot + 1);
+    if (root.get(table) == nullptr) root.insert(table, toml::table{});
+    toml::table* t = root.get(table)->as_table();
+    if (t == nullptr) return plant::LoadError{path, o.field, "override: not a table"};
+    t->insert_or_assign(key, *parsed.get("v"));
   }
   try {
     return parse(root, path);

@@ -6,7 +6,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "plant/core/load_result.hpp"
 #include "plant/scenario/scenario.hpp"
@@ -14,6 +16,7 @@
 namespace dp::sil {
 
 enum class ControllerKind {
+  kFirmwareDefault,  ///< "default": what dpfw runs by default (resolve_firmware_default())
   kNmpcPaper,
   kNmpcConstrained,
   kPid,
@@ -21,12 +24,40 @@ enum class ControllerKind {
   kIpoptLongHorizon,
 };
 
-/// "nmpc_paper", "nmpc_constrained", "pid", "ipopt_paper_cost", "ipopt_long_horizon".
+/// "default", "nmpc_paper", "nmpc_constrained", "pid", "ipopt_paper_cost",
+/// "ipopt_long_horizon".
 [[nodiscard]] const char* to_string(ControllerKind kind);
 /// False if the name is unknown.
 [[nodiscard]] bool parse_controller_kind(const std::string& name, ControllerKind& out);
 
 enum class SetpointMode { kRawStep, kReferenceModel };
+
+/// [estimator]: overrides of the firmware estimator's tuning (dpnode backend), for tuning
+/// studies (dp-tune). Unset members keep the firmware default.
+struct EstimatorOverrides {
+  std::optional<double> wind_feedforward_time_constant_s;
+  std::optional<Eigen::Vector3d> cutoff_rad_s;
+  std::optional<Eigen::Vector3d> k4_mass_normalised;
+  std::optional<double> k3_over_k4;
+  std::optional<Eigen::Vector3d> bias_time_constant_s;
+  std::optional<Eigen::Vector3d> position_vote_gate_m;
+  std::optional<double> position_jump_gate_m;
+  std::optional<double> slow_fix_gain_exponent;
+  [[nodiscard]] bool any() const {
+    return wind_feedforward_time_constant_s || slow_fix_gain_exponent || cutoff_rad_s || k4_mass_normalised ||
+           k3_over_k4 || bias_time_constant_s || position_vote_gate_m || position_jump_gate_m;
+  }
+};
+
+/// [model_error]: the hull against the controller's model. The plant is the hull (its
+/// horizontal plane is the Table 2 model); the firmware's control and observer models are
+/// built with added mass / added_mass_factor and damping / damping_factor, so a factor of 1.25
+/// means the hull has 25 % more added mass (damping) than the controller believes.
+struct ModelError {
+  double added_mass_factor{1.0};  ///< hull / model, (0.5, 2)
+  double damping_factor{1.0};     ///< hull / model, (0.5, 2)
+  [[nodiscard]] bool any() const { return added_mass_factor != 1.0 || damping_factor != 1.0; }
+};
 
 struct SilScenario {
   std::string file;
@@ -41,6 +72,12 @@ struct SilScenario {
   Eigen::Vector3d start{Eigen::Vector3d::Zero()};   ///< [north_m, east_m, heading_rad]
   Eigen::Vector3d target{Eigen::Vector3d::Zero()};  ///< [north_m, east_m, heading_rad]
   ControllerKind controller{ControllerKind::kNmpcPaper};
+  bool firmware_default{false};  ///< the controller is the firmware default (resolved)
+  /// Controller fields the file gave; with kind "default" they replace the default's values.
+  struct Given {
+    bool horizon_s{false}, lambda1{false}, lambda2{false}, lambda3{false};
+    bool axis_horizon{false}, demand_filter{false};
+  } given;
   int taylor_order{3};
   double horizon_s{9.0};
   double lambda1{1.0};
@@ -48,11 +85,18 @@ struct SilScenario {
   double lambda3{0.0};
   bool has_output_weight{false};
   Eigen::Vector3d output_weight{Eigen::Vector3d::Ones()};
+  Eigen::Vector3d axis_horizon_s{Eigen::Vector3d::Zero()};  ///< per output; 0 = horizon_s
+  /// DpNode demand filter per axis, s (dpnode backend; 0 = none)
+  Eigen::Vector3d demand_filter_time_constant_s{Eigen::Vector3d::Zero()};
   bool has_long_horizon{false};
   double long_horizon_s{0.0};  ///< ipopt_long_horizon only; absent: the peer's default
   bool has_shooting_intervals{false};
   int shooting_intervals{0};                     ///< ipopt_* only; absent: the peer's default
+  bool has_limits{false};  ///< false: the firmware default's limits (resolve_firmware_default)
   Eigen::Vector3d limits{1.0e6, 3.0e5, 7.62e6};  ///< [surge_N, sway_N, yaw_Nm] (Table 3)
+  EstimatorOverrides estimator;                  ///< [estimator] (dpnode backend)
+  ModelError model_error;                        ///< [model_error]
+  double station_keeping_from_s{60.0};  ///< station-keeping window starts this long after engage
   double settle_band_fraction{0.02};
   Eigen::Vector3d min_band{0.1, 0.1, 0.1 * 3.14159265358979 / 180.0};  ///< [m, m, rad]
   double cost_m_per_rad{180.0 / 3.14159265358979};  ///< heading weight: 1 deg weighs as 1 m
@@ -61,8 +105,17 @@ struct SilScenario {
   int condition{0};  ///< environment condition of the paper (1, 2; 0: other)
 };
 
+/// One override of a scenario field, "table.key" = TOML value text (e.g. "[20, 20, 12]"),
+/// applied to the file's TOML before it is validated (dp-tune's grid, tests).
+struct FieldOverride {
+  std::string field;
+  std::string value;
+};
+
 /// Loads and validates a SIL scenario. Any problem gives a LoadError naming the file, the field
 /// (dotted path) and the reason; unknown fields are refused (typos do not pass silently).
-[[nodiscard]] plant::LoadResult<SilScenario> load_sil_scenario(const std::string& path);
+/// Overrides replace or add fields first (a bad override is refused under its field name).
+[[nodiscard]] plant::LoadResult<SilScenario> load_sil_scenario(
+    const std::string& path, const std::vector<FieldOverride>& overrides = {});
 
 }  // namespace dp::sil

@@ -97,10 +97,17 @@ struct Rig {
   }
 };
 
-TEST(DpNodeTest, PaperConfigHasThePaperNumbers) {
+// The default is the paper's law (lambdas, N = 3, Table 2 model, Table 3 limits) with the
+// station-keeping tuning of firmware/config/controllers/nmpc_ship.json (issue 12).
+TEST(DpNodeTest, DefaultConfigIsThePaperLawWithTheShipTuning) {
   DpNodeConfig c;
   ASSERT_EQ(paper_vessel_node_config(c), Status::kOk);
-  EXPECT_DOUBLE_EQ(c.nmpc.horizon_s, 9.0);
+  EXPECT_DOUBLE_EQ(c.nmpc.horizon_s, 15.0);
+  EXPECT_EQ(c.nmpc.axis_horizon_s, (control::Vector3{15.0, 15.0, 9.0}));
+  EXPECT_EQ(c.demand_filter_time_constant_s, (control::Vector3{1.5, 1.5, 1.0}));
+  EXPECT_DOUBLE_EQ(c.estimator.wind_feedforward_time_constant_s, 10.0);
+  EXPECT_EQ(c.alarm_settings.saturation_ns, 5 * kNsPerS);
+  EXPECT_EQ(c.alarm_settings.reference_rejected_ns, 3 * kNsPerS);
   EXPECT_DOUBLE_EQ(c.nmpc.lambda1, 1.0);
   EXPECT_DOUBLE_EQ(c.nmpc.lambda2, 0.0005);
   EXPECT_DOUBLE_EQ(c.nmpc.lambda3, 0.0);

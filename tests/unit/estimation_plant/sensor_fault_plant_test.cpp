@@ -16,6 +16,7 @@ namespace dp::estimation::plant_test {
 namespace {
 
 constexpr double kFault_s = 600.0;
+constexpr double kAlertDelay_s = 3.0;  // firmware/config/dpfw_paper_vessel.json alarm_delay_reference_rejected_s
 constexpr double kMetrePerRadLat = 6.3818e6;  // meridian radius of curvature at 60 deg N, m/rad
 // Bounds on the LF position error (measured in the comments of each test). Before any fault the
 // error is up to 1.0 m: wave-frequency motion left in eta_hat plus the receivers' 0.2-0.4 m biases.
@@ -51,6 +52,7 @@ FaultResult run(std::size_t faulty, const FaultHook& hook, double end_s,
   const auto nl = zero_phase_lowpass(n, kPeriodS, 0.2);
   const auto el = zero_phase_lowpass(e, kPeriodS, 0.2);
   FaultResult r;
+  double spell_start = -1.0;  // the faulty reference's present unbroken alarm spell
   for (std::size_t i = 0; i < s.size(); ++i) {
     const double t = s[i].t_s;
     const double err = std::hypot(s[i].eta_hat.x() - nl[i], s[i].eta_hat.y() - el[i]);
@@ -59,8 +61,16 @@ FaultResult run(std::size_t faulty, const FaultHook& hook, double end_s,
     }
     if (t >= kFault_s) {
       r.err_during = std::max(r.err_during, err);
-      if (faulty < kMaxReferences && r.detect_s < 0.0 && s[i].position_alarm[faulty]) {
-        r.detect_s = t - kFault_s;
+      // Detected: the faulty reference's alarm held for kAlertDelay_s without a break (DpNode's
+      // alert delay, alarm_delay_reference_rejected_s); detection time = the spell's start. A
+      // single fix outside a gate at noise level is counted by the estimator, not a detection.
+      if (faulty < kMaxReferences && s[i].position_alarm[faulty]) {
+        if (spell_start < 0.0) spell_start = t;
+        if (r.detect_s < 0.0 && t - spell_start >= kAlertDelay_s - 1e-9) {
+          r.detect_s = spell_start - kFault_s;
+        }
+      } else {
+        spell_start = -1.0;
       }
       for (std::size_t k = 0; k < kMaxReferences; ++k) {
         if (k != faulty && faulty < kMaxReferences && s[i].position_alarm[k]) {
@@ -114,8 +124,8 @@ TEST(PlantSensorFaults, FreezeDetectedAndRemoved) {
   EXPECT_GE(loop->estimator().positions().counters().frozen.value() +
                 loop->estimator().positions().counters().vote_rejects.value(),
             1U);
-  EXPECT_LT(r.err_before, kBoundSingleM);  // measured 1.01 m
-  EXPECT_LT(r.err_during, kBoundSingleM);  // measured 1.18 m, detected after 1.0 s
+  EXPECT_LT(r.err_before, kBoundSingleM);  // measured 0.91 m (1.01 m before issue 12)
+  EXPECT_LT(r.err_during, kBoundSingleM);  // measured 0.78 m, detected after 9.0 s
   delete loop;
 }
 
@@ -130,7 +140,7 @@ TEST(PlantSensorFaults, TenMetreJumpRejected) {
   EXPECT_GE(r.detect_s, 0.0);
   EXPECT_LE(r.detect_s, 1.05);
   EXPECT_GE(loop->estimator().positions().counters().jump_rejects.value(), 90U);
-  EXPECT_LT(r.err_during, kBoundSingleM);  // measured 1.13 m, rejected at the first fix
+  EXPECT_LT(r.err_during, kBoundSingleM);  // measured 0.74 m, rejected at the first fix
   delete loop;
 }
 
@@ -146,8 +156,8 @@ TEST(PlantSensorFaults, DriftVotedOut) {
   EXPECT_GT(r.detect_s, 20.0);
   EXPECT_LT(r.detect_s, 150.0);
   EXPECT_GE(loop->estimator().positions().counters().vote_rejects.value(), 1U);
-  EXPECT_LT(r.err_during, kBoundDriftM);  // measured 1.90 m, voted out after 27 s
-  EXPECT_LT(r.err_last, kBoundSingleM);   // measured 0.88 m
+  EXPECT_LT(r.err_during, kBoundDriftM);  // measured 1.15 m, held out from 60 s on
+  EXPECT_LT(r.err_last, kBoundSingleM);   // measured 0.85 m
   delete loop;
 }
 
@@ -162,7 +172,7 @@ TEST(PlantSensorFaults, DropoutTimesOut) {
   EXPECT_LE(r.detect_s, 2.2);
   EXPECT_EQ(loop->estimator().positions().state(1), ReferenceState::kTimeout);
   EXPECT_GE(loop->estimator().positions().counters().timeouts.value(), 1U);
-  EXPECT_LT(r.err_during, kBoundSingleM);  // measured 1.18 m
+  EXPECT_LT(r.err_during, kBoundSingleM);  // measured 0.75 m
   delete loop;
 }
 
@@ -205,8 +215,8 @@ TEST(PlantSensorFaults, AllReferencesLostSixtySeconds) {
   EXPECT_TRUE(r.dead_reckoning_seen);
   EXPECT_FALSE(dr_at_end);
   EXPECT_EQ(loop->estimator().counters().dead_reckoning_entries.value(), 1U);
-  EXPECT_LT(err_loss, kBoundDeadReckoningM);  // measured 4.5 m
-  EXPECT_LT(r.err_last, kBoundSingleM);       // re-acquired: measured 0.83 m
+  EXPECT_LT(err_loss, kBoundDeadReckoningM);  // measured 4.0 m
+  EXPECT_LT(r.err_last, kBoundSingleM);       // re-acquired: measured 0.56 m
   delete loop;
 }
 

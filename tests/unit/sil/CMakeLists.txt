@@ -19,3 +19,23 @@ target_compile_definitions(dp_sim_e2e_test PRIVATE
   DP_SIM_EXE="$<TARGET_FILE:dp-sim>"
   DP_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
 add_dependencies(dp_sim_e2e_test dp-sim)
+
+# The station-keeping set with the firmware default (issue 12's goals; one test per scenario).
+if(TARGET dp-tune)
+  dp_add_gtest(station_keeping_set_test
+    SOURCES station_keeping_set_test.cpp
+    LIBS dp_sil
+    LABELS unit)
+  target_compile_definitions(station_keeping_set_test PRIVATE
+    DP_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
+
+  # dp-tune end to end (subprocess).
+  dp_add_gtest(dp_tune_test
+    SOURCES dp_tune_test.cpp
+    LIBS dp_sil
+    LABELS unit)
+  target_compile_definitions(dp_tune_test PRIVATE
+    DP_TUNE_EXE="$<TARGET_FILE:dp-tune>"
+    DP_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
+  add_dependencies(dp_tune_test dp-tune)
+endif()

@@ -158,12 +158,78 @@ TEST_F(BadScenarioTest, GnssRateOverrideAppliesToEveryReceiverAndIsChecked) {
                  "at most 100 Hz");
 }
 
-TEST_F(BadScenarioTest, TomlSyntaxErrorIsReported) {
+TEST_F(BadScenarioTest, TomlSyntaxErrorIsReportedWithLineAndColumn) {
   const fs::path p = dir_ / "broken.toml";
   std::ofstream(p) << "format = \"dp-sim scenario 1\"\nname = \n";
   auto r = load_sil_scenario(p.string());
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().reason.find("TOML parse error"), std::string::npos);
+  EXPECT_NE(r.error().reason.find("TOML parse error at line 2"), std::string::npos)
+      << r.error().message();
+}
+
+// Issue 12: no [controller] (or kind = "default") is the firmware's default; its fields replace
+// single values of the default's tuning; [limits] may then be left out.
+TEST_F(BadScenarioTest, WithoutControllerTheFirmwareDefaultRuns) {
+  std::string text = read_text(variant("", ""));
+  const auto c0 = text.find("[controller]");
+  const auto c1 = text.find("[study]");
+  ASSERT_NE(c0, std::string::npos);
+  ASSERT_NE(c1, std::string::npos);
+  text.erase(c0, c1 - c0);  // drops [controller] and [limits]
+  const fs::path p = dir_ / "default.toml";
+  std::ofstream(p) << text;
+  auto r = load_sil_scenario(p.string());
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  EXPECT_EQ(r.value().controller, ControllerKind::kFirmwareDefault);
+  EXPECT_FALSE(r.value().has_limits);
+  // A default-kind field given as an override replaces that value only.
+  auto o = load_sil_scenario(p.string(), {{"controller.axis_horizon_s", "[20, 20, 10]"}});
+  ASSERT_TRUE(o.ok()) << o.error().message();
+  EXPECT_EQ(o.value().controller, ControllerKind::kFirmwareDefault);
+  EXPECT_TRUE(o.value().given.axis_horizon);
+  EXPECT_FALSE(o.value().given.horizon_s);
+  EXPECT_EQ(o.value().axis_horizon_s, (Eigen::Vector3d{20.0, 20.0, 10.0}));
+  // The default's law and order are not the scenario's to change.
+  auto bad = load_sil_scenario(p.string(), {{"controller.taylor_order", "2"}});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().field, "controller.taylor_order");
+  // Another kind still needs its parameters and limits.
+  auto pid = load_sil_scenario(p.string(), {{"controller.kind", "\"nmpc_paper\""}});
+  ASSERT_FALSE(pid.ok());
+  EXPECT_EQ(pid.error().field, "controller.horizon_s");
+}
+
+TEST_F(BadScenarioTest, OverridesReplaceFieldsAndBadOnesAreNamed) {
+  const std::string path = variant("", "");
+  auto r = load_sil_scenario(path, {{"controller.horizon_s", "12.5"},
+                                    {"estimator.wind_feedforward_time_constant_s", "7"},
+                                    {"model_error.added_mass_factor", "1.25"},
+                                    {"plant.environment_rotation_deg", "90"}});
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  EXPECT_DOUBLE_EQ(r.value().horizon_s, 12.5);
+  ASSERT_TRUE(r.value().estimator.wind_feedforward_time_constant_s.has_value());
+  EXPECT_DOUBLE_EQ(*r.value().estimator.wind_feedforward_time_constant_s, 7.0);
+  EXPECT_DOUBLE_EQ(r.value().model_error.added_mass_factor, 1.25);
+  auto plain = load_sil_scenario(path);
+  ASSERT_TRUE(plain.ok());
+  EXPECT_NEAR(r.value().plant.plant.environment.wind.from_direction_rad -
+                  plain.value().plant.plant.environment.wind.from_direction_rad,
+              kDeg * 90.0, 1e-12);
+  auto bad_value = load_sil_scenario(path, {{"controller.horizon_s", "12abc"}});
+  ASSERT_FALSE(bad_value.ok());
+  EXPECT_EQ(bad_value.error().field, "controller.horizon_s");
+  auto bad_key = load_sil_scenario(path, {{"horizon_s", "12"}});
+  ASSERT_FALSE(bad_key.ok());
+  EXPECT_NE(bad_key.error().reason.find("table.key"), std::string::npos);
+  auto unknown = load_sil_scenario(path, {{"estimator.k5", "1"}});
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_EQ(unknown.error().field, "estimator.k5");
+  auto factor = load_sil_scenario(path, {{"model_error.damping_factor", "3"}});
+  ASSERT_FALSE(factor.ok());
+  EXPECT_EQ(factor.error().field, "model_error.damping_factor");
+  auto exponent = load_sil_scenario(path, {{"estimator.slow_fix_gain_exponent", "1.5"}});
+  ASSERT_FALSE(exponent.ok());
+  EXPECT_EQ(exponent.error().field, "estimator.slow_fix_gain_exponent");
 }
 
 }  // namespace

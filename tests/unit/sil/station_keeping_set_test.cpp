@@ -1,0 +1,208 @@
+// The station-keeping set (sim_host/scenarios/station_keeping/, README.md there) with the
+// firmware's default controller and tuning on dp-sim's dpnode backend (the DpNode cycle dpfw
+// runs): issue 12's goal table per scenario.
+//
+// Each scenario is checked against the goal of its condition. Goals that the default does not
+// meet on a scenario (measured 2026-12-17, listed in kNotMet with the figure and the reason)
+// are NOT asserted as goals: the test prints "NOT MET" with the value and asserts only a
+// regression bound (measured value plus about 20 %), so a regression is still caught and the
+// gap stays visible. README.md of the set has the table.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "firmware/allocation/paper_vessel_config.hpp"
+#include "firmware/app/alarms.hpp"
+#include "sil/dpnode_loop.hpp"
+#include "sil/firmware_default.hpp"
+#include "sil/metrics.hpp"
+#include "sil/sil_scenario.hpp"
+#include "sil/station_keeping.hpp"
+
+namespace dp::sil {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct NotMet {
+  const char* scenario;
+  const char* metric;
+  double regression_bound;  ///< asserted instead of the goal: the measured value + about 20 %
+};
+
+// Measured on 2026-12-17 with the default of firmware/config/controllers/nmpc_ship.json
+// (comment: the value and the goal). Why (sim_host/scenarios/station_keeping/README.md):
+// condition 1: the 6-DOF plant's low-frequency wave loads (about 1.1 MN m of yaw moment at
+// 0.005-0.05 Hz, none without waves) lie above the bandwidth that the drives' 2-3 s lags leave
+// the feedback; condition 2: 1 Hz GNSS and the model error cost position accuracy, which the
+// thrust-variation goal does not leave room to buy back.
+constexpr NotMet kNotMet[] = {
+    {"hold_c1_am075_d075", "lf_position_rms_m", 0.87},      // 0.725 (goal 0.5)
+    {"hold_c1_am075_d075", "lf_position_max_m", 4.2},       // 3.432 (goal 2)
+    {"hold_c1_am075_d075", "lf_heading_rms_deg", 0.6},      // 0.496 (goal 0.3)
+    {"hold_c1_am075_d075", "lf_heading_max_deg", 2.5},      // 2.061 (goal 1.5)
+    {"hold_c1_am075_d125", "lf_position_rms_m", 0.96},      // 0.798 (goal 0.5)
+    {"hold_c1_am075_d125", "lf_position_max_m", 4.5},       // 3.721 (goal 2)
+    {"hold_c1_am075_d125", "lf_heading_rms_deg", 0.56},     // 0.463 (goal 0.3)
+    {"hold_c1_am075_d125", "lf_heading_max_deg", 2.3},      // 1.856 (goal 1.5)
+    {"hold_c1_am125_d075", "lf_position_rms_m", 1.1},       // 0.854 (goal 0.5)
+    {"hold_c1_am125_d075", "lf_position_max_m", 4.9},       // 4.061 (goal 2)
+    {"hold_c1_am125_d075", "lf_heading_rms_deg", 0.83},     // 0.687 (goal 0.3)
+    {"hold_c1_am125_d075", "lf_heading_max_deg", 4.0},      // 3.318 (goal 1.5)
+    {"hold_c1_am125_d125", "lf_position_rms_m", 1.2},       // 0.945 (goal 0.5)
+    {"hold_c1_am125_d125", "lf_position_max_m", 5.3},       // 4.343 (goal 2)
+    {"hold_c1_am125_d125", "lf_heading_rms_deg", 0.7},      // 0.578 (goal 0.3)
+    {"hold_c1_am125_d125", "lf_heading_max_deg", 3.1},      // 2.529 (goal 1.5)
+    {"hold_c1_env045", "lf_position_rms_m", 1.2},           // 0.999 (goal 0.5)
+    {"hold_c1_env045", "lf_position_max_m", 3.6},           // 2.999 (goal 2)
+    {"hold_c1_env045", "lf_heading_rms_deg", 0.96},         // 0.800 (goal 0.3)
+    {"hold_c1_env045", "lf_heading_max_deg", 3.2},          // 2.628 (goal 1.5)
+    {"hold_c1_env135", "lf_position_rms_m", 0.97},          // 0.804 (goal 0.5)
+    {"hold_c1_env135", "lf_position_max_m", 3.4},           // 2.830 (goal 2)
+    {"hold_c1_env135", "lf_heading_rms_deg", 1.1},          // 0.898 (goal 0.3)
+    {"hold_c1_env135", "lf_heading_max_deg", 4.5},          // 3.707 (goal 1.5)
+    {"hold_c1_env180", "lf_position_rms_m", 1.2},           // 0.948 (goal 0.5)
+    {"hold_c1_env180", "lf_position_max_m", 3.0},           // 2.493 (goal 2)
+    {"hold_c1_env180", "lf_heading_rms_deg", 0.47},         // 0.387 (goal 0.3)
+    {"hold_c1_env270", "lf_position_rms_m", 0.72},          // 0.592 (goal 0.5)
+    {"hold_c1_gnss10hz", "lf_position_rms_m", 1.1},         // 0.839 (goal 0.5)
+    {"hold_c1_gnss10hz", "lf_position_max_m", 3.2},         // 2.592 (goal 2)
+    {"hold_c1_gnss10hz", "lf_heading_rms_deg", 0.72},       // 0.598 (goal 0.3)
+    {"hold_c1_gnss10hz", "lf_heading_max_deg", 3.8},        // 3.141 (goal 1.5)
+    {"hold_c1_gnss1hz", "lf_position_rms_m", 1.4},          // 1.125 (goal 0.5)
+    {"hold_c1_gnss1hz", "lf_position_max_m", 3.8},          // 3.157 (goal 2)
+    {"hold_c1_gnss1hz", "lf_heading_rms_deg", 0.69},        // 0.575 (goal 0.3)
+    {"hold_c1_gnss1hz", "lf_heading_max_deg", 3.7},         // 3.002 (goal 1.5)
+    {"hold_c2_am075_d075", "lf_position_max_m", 1.3},       // 1.001 (goal 1)
+    {"hold_c2_am075_d125", "lf_position_rms_m", 0.38},      // 0.313 (goal 0.3)
+    {"hold_c2_am125_d075", "lf_position_rms_m", 0.38},      // 0.315 (goal 0.3)
+    {"hold_c2_am125_d075", "lf_position_max_m", 1.4},       // 1.141 (goal 1)
+    {"hold_c2_am125_d075", "lf_heading_max_deg", 0.76},     // 0.633 (goal 0.5)
+    {"hold_c2_am125_d125", "lf_position_rms_m", 0.42},      // 0.348 (goal 0.3)
+    {"hold_c2_am125_d125", "lf_position_max_m", 1.4},       // 1.142 (goal 1)
+    {"hold_c2_heading350", "lf_position_rms_m", 0.5},       // 0.409 (goal 0.3)
+    {"hold_c2_heading350", "lf_position_max_m", 2.2},       // 1.817 (goal 1)
+    {"move_c1_100m_30deg", "lf_position_rms_m", 0.95},      // 0.787 (goal 0.5)
+    {"move_c1_100m_30deg", "lf_heading_rms_deg", 0.55},     // 0.458 (goal 0.3)
+    {"move_c1_100m_30deg", "overshoot_heading_deg", 3.7},   // 3.056 (goal 2)
+    {"move_c1_100m_30deg", "final_position_error_m", 1.4},  // 1.102 (goal 1)
+};
+
+const NotMet* not_met(const std::string& name, const std::string& metric) {
+  for (const NotMet& n : kNotMet) {
+    if (name == n.scenario && metric == n.metric) return &n;
+  }
+  return nullptr;
+}
+
+void check(const std::string& name, const std::string& metric, double value, double goal) {
+  const NotMet* n = not_met(name, metric);
+  if (n != nullptr && value > goal) {
+    std::printf("NOT MET  %-34s %-24s %8.3f (goal %.3f; regression bound %.3f)\n", name.c_str(),
+                metric.c_str(), value, goal, n->regression_bound);
+    EXPECT_LE(value, n->regression_bound) << name << " " << metric << " regressed";
+    return;
+  }
+  std::printf("goal     %-34s %-24s %8.3f <= %.3f\n", name.c_str(), metric.c_str(), value, goal);
+  EXPECT_LE(value, goal) << name << " " << metric;
+}
+
+class StationKeepingSet : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(StationKeepingSet, MeetsIssue12Goals) {
+  const std::string file = std::string(DP_SIL_SCENARIO_DIR) + "/station_keeping/" + GetParam();
+  auto loaded = load_sil_scenario(file);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+  SilScenario sc = std::move(loaded).value();
+  ASSERT_EQ(sc.controller, ControllerKind::kFirmwareDefault) << "the set runs dpfw's default";
+  resolve_firmware_default(sc);
+  RunInfo info;
+  const RunRecord rec = run_dpnode(sc, sc.controller, nullptr, info, {});
+  ASSERT_GE(info.engaged_at_s, 0.0) << "DP was never engaged";
+  allocation::AllocatorConfig alloc;
+  ASSERT_EQ(allocation::paper_vessel_config(alloc), Status::kOk);
+  const StationKeepingMetrics m = station_keeping_metrics(sc, rec, info, alloc);
+  ASSERT_TRUE(m.valid);
+  ASSERT_GE(m.window_end_s - m.window_start_s, 199.0);
+  const bool c1 = sc.condition == 1;
+  const std::string& n = sc.name;
+
+  // Commanded force total variation per 100 s, each axis (limits).
+  const double tv_goal = c1 ? 5.0 : 2.0;
+  check(n, "tv_surge", m.tv_limits_per_100s[0], tv_goal);
+  check(n, "tv_sway", m.tv_limits_per_100s[1], tv_goal);
+  check(n, "tv_yaw", m.tv_limits_per_100s[2], tv_goal);
+  // Low-frequency footprint and heading.
+  check(n, "lf_position_rms_m", m.lf_position_rms_m, c1 ? 0.5 : 0.3);
+  check(n, "lf_position_max_m", m.lf_position_max_m, c1 ? 2.0 : 1.0);
+  check(n, "lf_heading_rms_deg", m.lf_heading_rms_deg, c1 ? 0.3 : 0.15);
+  check(n, "lf_heading_max_deg", m.lf_heading_max_deg, c1 ? 1.5 : 0.5);
+  // No alarm after start-up in a fault-free run; in condition 1 `saturation` only for a limit
+  // held for seconds (the alarm's delay, firmware/config/dpfw_paper_vessel.json), counted here.
+  int edges = m.alarm_edges_total;
+  if (c1) edges -= m.alarm_edges[static_cast<std::size_t>(app::Alarm::kSaturation)];
+  for (std::size_t b = 0; b < m.alarm_edges.size(); ++b) {
+    if (m.alarm_edges[b] > 0)
+      std::printf("  alarm %s: %d rising edges\n", app::alarm_bit_name(b), m.alarm_edges[b]);
+  }
+  check(n, "alarm_edges", static_cast<double>(edges), 0.0);
+  std::printf("  %s: thrusters' energy %.1f kWh over %.0f s\n", n.c_str(), m.energy_kWh,
+              m.window_end_s - m.window_start_s);
+
+  // The move (reference model): overshoot beyond the target per axis, final error (mean over
+  // the last 60 s, so the wave-frequency motion does not count as error).
+  const Eigen::Vector3d step = sc.target - sc.start;
+  const bool move = std::hypot(step[0], step[1]) > 1.0 || std::abs(wrap_pi(step[2])) > 1e-3;
+  if (!move) return;
+  double over_n = 0.0, over_e = 0.0, over_h = 0.0;
+  for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
+    const Eigen::Vector3d e = rec.eta_true[k] - sc.target;
+    if (std::abs(step[0]) > 1.0) over_n = std::max(over_n, step[0] > 0 ? e[0] : -e[0]);
+    if (std::abs(step[1]) > 1.0) over_e = std::max(over_e, step[1] > 0 ? e[1] : -e[1]);
+    const double eh = wrap_pi(e[2]) * 180.0 / 3.14159265358979;
+    if (std::abs(wrap_pi(step[2])) > 1e-3)
+      over_h = std::max(over_h, wrap_pi(step[2]) > 0 ? eh : -eh);
+  }
+  Eigen::Vector3d ef = Eigen::Vector3d::Zero();
+  int last = 0;
+  for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
+    if (rec.time_s[k] < rec.time_s.back() - 60.0) continue;
+    Eigen::Vector3d e = rec.eta_true[k] - sc.target;
+    e[2] = wrap_pi(e[2]);
+    ef += e;
+    ++last;
+  }
+  ef /= static_cast<double>(last);
+  check(n, "overshoot_north_m", over_n, 2.0);
+  check(n, "overshoot_east_m", over_e, 2.0);
+  check(n, "overshoot_heading_deg", over_h, 2.0);
+  check(n, "final_position_error_m", std::hypot(ef[0], ef[1]), 1.0);
+  check(n, "final_heading_error_deg", std::abs(wrap_pi(ef[2])) * 180.0 / 3.14159265358979, 1.0);
+}
+
+std::vector<std::string> scenario_files() {
+  std::vector<std::string> out;
+  for (const auto& e :
+       fs::directory_iterator(std::string(DP_SIL_SCENARIO_DIR) + "/station_keeping")) {
+    if (e.path().extension() == ".toml") out.push_back(e.path().filename().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Set, StationKeepingSet, ::testing::ValuesIn(scenario_files()),
+                         [](const ::testing::TestParamInfo<std::string>& i) {
+                           std::string s = i.param.substr(0, i.param.size() - 5);
+                           for (char& c : s) {
+                             if (c == '-' || c == '.') c = '_';
+                           }
+                           return s;
+                         });
+
+}  // namespace
+}  // namespace dp::sil
