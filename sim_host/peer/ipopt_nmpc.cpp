@@ -108,7 +108,8 @@ class ShootingNlp final : public Ipopt::TNLP {
         b_(static_cast<std::size_t>(p.input_blocks)),
         nv_(kNu * b_),
         n_(nv_ + kNx * k_),
-        m_(kNx * k_),
+        rate_rows_((p.thrust_rate_limit.array() > 0.0).any() && b_ > 1 ? kNu * (b_ - 1) : 0),
+        m_(kNx * k_ + rate_rows_),
         evals_(k_) {
     model_.drift = model.drift();
     model_.mass_inv = model.mass_inv();
@@ -119,6 +120,12 @@ class ShootingNlp final : public Ipopt::TNLP {
     model_.interval_s = p.horizon_s / static_cast<double>(p.intervals);
     model_.substeps = p.rk4_substeps;
     limits_ = limits.max_abs;
+    // Largest change of a scaled input between consecutive blocks (h apart); no limit: 1e19.
+    for (std::size_t i = 0; i < kNu; ++i) {
+      const auto ii = static_cast<Eigen::Index>(i);
+      const double r = p.thrust_rate_limit(ii);
+      block_step_[i] = r > 0.0 ? r * model_.interval_s / limits_(ii) : 1e19;
+    }
     x_.assign(n_, 0.0);
     lo_.assign(n_, -1e19);
     hi_.assign(n_, 1e19);
@@ -126,16 +133,29 @@ class ShootingNlp final : public Ipopt::TNLP {
   }
 
   // ---- problem data for one solve ----
-  void set_problem(const State6& x0, const Vector3& eta_target, const Vector3& feed_forward) {
+  /// tau_last: the thrust commanded one control period (dt_s) ago; with a thrust rate limit the
+  /// first block stays within rate * dt_s of it (the thrusters cannot follow a faster change).
+  void set_problem(const State6& x0, const Vector3& eta_target, const Vector3& feed_forward,
+                   const Vector3& tau_last, double dt_s) {
     for (std::size_t i = 0; i < kNx; ++i) {
       z0_[i] = x0(static_cast<Eigen::Index>(i)) / kStateScale[i];
     }
     model_.eta_target = eta_target;
+    model_.input_cost_offset = p_.cost_on_thrust ? feed_forward : Vector3::Zero().eval();
     for (std::size_t b = 0; b < b_; ++b) {
       for (std::size_t i = 0; i < kNu; ++i) {
         const auto ii = static_cast<Eigen::Index>(i);
-        lo_[kNu * b + i] = (-limits_(ii) - feed_forward(ii)) / limits_(ii);
-        hi_[kNu * b + i] = (limits_(ii) - feed_forward(ii)) / limits_(ii);
+        double lo = -limits_(ii);
+        double hi = limits_(ii);
+        const double r = p_.thrust_rate_limit(ii);
+        if (b == 0 && r > 0.0) {
+          // tau_last is inside the box (it was clipped to it), so the interval is not empty.
+          const double d = r * std::max(dt_s, 0.0);
+          lo = std::max(lo, std::min(tau_last(ii) - d, hi));
+          hi = std::min(hi, std::max(tau_last(ii) + d, lo));
+        }
+        lo_[kNu * b + i] = (lo - feed_forward(ii)) / limits_(ii);
+        hi_[kNu * b + i] = (hi - feed_forward(ii)) / limits_(ii);
       }
     }
   }
@@ -205,6 +225,10 @@ class ShootingNlp final : public Ipopt::TNLP {
     std::copy(hi_.begin(), hi_.end(), x_u);
     std::fill(g_l, g_l + m_, 0.0);
     std::fill(g_u, g_u + m_, 0.0);
+    for (std::size_t r = 0; r < rate_rows_; ++r) {
+      g_l[kNx * k_ + r] = -block_step_[r % kNu];
+      g_u[kNx * k_ + r] = block_step_[r % kNu];
+    }
     return true;
   }
 
@@ -268,6 +292,10 @@ class ShootingNlp final : public Ipopt::TNLP {
         g[kNx * k + i] = evals_[k].f[i] - x[state_index(k + 1, i)];
       }
     }
+    // Rate rows: v_{b+1} - v_b (linear).
+    for (std::size_t r = 0; r < rate_rows_; ++r) {
+      g[kNx * k_ + r] = x[r + kNu] - x[r];
+    }
     return true;
   }
 
@@ -288,6 +316,10 @@ class ShootingNlp final : public Ipopt::TNLP {
         }
         values[e++] = -1.0;
       }
+    }
+    for (std::size_t r = 0; r < rate_rows_; ++r) {
+      values[e++] = 1.0;
+      values[e++] = -1.0;
     }
     return true;
   }
@@ -393,6 +425,13 @@ class ShootingNlp final : public Ipopt::TNLP {
         jac_cols_.push_back(static_cast<Index>(state_index(k + 1, i)));
       }
     }
+    // Rate rows r = 3 b + i: d/dv_{b+1,i} = 1, d/dv_{b,i} = -1 (v_{b,i} is variable 3 b + i).
+    for (std::size_t r = 0; r < rate_rows_; ++r) {
+      jac_rows_.push_back(static_cast<Index>(kNx * k_ + r));
+      jac_cols_.push_back(static_cast<Index>(r + kNu));
+      jac_rows_.push_back(static_cast<Index>(kNx * k_ + r));
+      jac_cols_.push_back(static_cast<Index>(r));
+    }
     std::map<std::pair<int, int>, int> where;
     auto entry = [&](int r, int c) {
       const auto key = std::make_pair(std::max(r, c), std::min(r, c));
@@ -475,8 +514,10 @@ class ShootingNlp final : public Ipopt::TNLP {
   std::size_t b_;
   std::size_t nv_;
   std::size_t n_;
+  std::size_t rate_rows_;  // linear constraints on consecutive input blocks (thrust rate limit)
   std::size_t m_;
   ShootingModel model_;
+  std::array<double, kNu> block_step_{};
   Vector3 limits_{Vector3::Ones()};
   std::array<double, kNx> z0_{};
   std::vector<double> x_;
@@ -506,6 +547,14 @@ struct IpoptNmpc::Impl {
   Vector3 limits{Vector3::Ones()};
   std::vector<Vector3> prev_v;  // scaled input blocks of the last successful solve
   bool have_prev{false};
+  Vector3 tau_last{Vector3::Zero()};     // the last commanded thrust (zero after a failure)
+  Vector3 ff_filtered{Vector3::Zero()};  // low-passed mu_hat - tau_env_hat
+  bool have_ff{false};
+  control::ControlModel model;
+  Vector3 d_hat{Vector3::Zero()};    // estimated missing force [N, N, N m], body
+  Vector3 nu_prev{Vector3::Zero()};  // for the one-step velocity prediction
+  Vector3 u_prev{Vector3::Zero()};
+  bool have_obs{false};
 };
 
 IpoptNmpcKind parse_ipopt_kind(std::string_view name) {
@@ -544,18 +593,24 @@ IpoptNmpcParams paper_cost_params(const control::NmpcParams& paper, int interval
 
 IpoptNmpcParams long_horizon_params(const control::ThrustLimits& limits) {
   require(limits.max_abs.allFinite() && (limits.max_abs.array() > 0.0).all(), "limits must be > 0");
-  constexpr double kDeg2 = (180.0 / std::numbers::pi) * (180.0 / std::numbers::pi);
+  constexpr double kMPerRad = 180.0 / std::numbers::pi;  // 1 deg weighs like 1 m
   IpoptNmpcParams p;
   p.horizon_s = 60.0;
   p.intervals = 30;
   p.rk4_substeps = 1;
   p.input_blocks = 30;
-  p.q_output = Vector3{1.0, 1.0, kDeg2};
-  p.r_input = 10.0 * limits.max_abs.cwiseAbs2().cwiseInverse();
+  // The stage cost is the common closed-loop cost (sim_host/scenarios/README.md) up to the
+  // factor 1/2: e_N^2 + e_E^2 + (57.3 e_psi)^2 + 100 sum_i (tau_i / limit_i)^2, on the thrust.
+  p.q_output = Vector3{1.0, 1.0, kMPerRad * kMPerRad};
+  p.r_input = 100.0 * limits.max_abs.cwiseAbs2().cwiseInverse();
+  p.cost_on_thrust = true;
   p.p_terminal = 20.0 * p.q_output;
   // 1 m/s at the end of the horizon weighs like 10 m of terminal position error (1 deg/s like
   // 10 deg).
   p.p_velocity = 100.0 * p.p_terminal;
+  // Longer than the wave periods (8.5 s in condition 1), shorter than the move (README).
+  p.feed_forward_time_constant_s = 20.0;
+  p.disturbance_time_constant_s = 30.0;
   return p;
 }
 
@@ -572,6 +627,13 @@ IpoptNmpc::IpoptNmpc(const control::ControlModel& model, const IpoptNmpcParams& 
   require(finite_nonneg(params.r_input), "r_input must be finite and >= 0");
   require(finite_nonneg(params.p_terminal), "p_terminal must be finite and >= 0");
   require(finite_nonneg(params.p_velocity), "p_velocity must be finite and >= 0");
+  require(finite_nonneg(params.thrust_rate_limit), "thrust_rate_limit must be finite and >= 0");
+  require(std::isfinite(params.feed_forward_time_constant_s) &&
+              params.feed_forward_time_constant_s >= 0.0,
+          "feed_forward_time_constant_s must be finite and >= 0");
+  require(std::isfinite(params.disturbance_time_constant_s) &&
+              params.disturbance_time_constant_s >= 0.0,
+          "disturbance_time_constant_s must be finite and >= 0");
   require((params.q_output.array() > 0.0).any() || (params.p_terminal.array() > 0.0).any(),
           "q_output or p_terminal must have a positive entry");
   require(params.max_iterations >= 1, "max_iterations must be >= 1");
@@ -582,6 +644,7 @@ IpoptNmpc::IpoptNmpc(const control::ControlModel& model, const IpoptNmpcParams& 
           "limits must be finite and > 0");
 
   impl_->limits = limits.max_abs;
+  impl_->model = model;
   impl_->nlp = new ShootingNlp(params, model, limits);
   impl_->app = IpoptApplicationFactory();
   auto& o = *impl_->app->Options();
@@ -609,6 +672,10 @@ void IpoptNmpc::reset() noexcept {
   impl_->have_prev = false;
 }
 
+Vector3 IpoptNmpc::disturbance_estimate() const noexcept {
+  return impl_->d_hat;
+}
+
 Status IpoptNmpc::step(const control::ControllerInput& in, double dt_s,
                        control::ControllerOutput& out) noexcept {
   const auto t0 = std::chrono::steady_clock::now();
@@ -627,8 +694,32 @@ Status IpoptNmpc::step(const control::ControllerInput& in, double dt_s,
       x0 << in.eta, in.nu;
       Vector3 target = in.eta_d;
       target.z() = in.eta.z() + control::wrap_to_pi(in.eta_d.z() - in.eta.z());
-      const Vector3 ff = in.mu_hat - in.tau_env_hat;
-      nlp.set_problem(x0, target, ff);
+      const Vector3 ff_now = in.mu_hat - in.tau_env_hat;
+      // The feed-forward is held constant over the horizon. With first-order wave motion in the
+      // state, mu_hat and the current term oscillate at the wave period with several times the
+      // thrust limit (README: sway std 1.2 MN against a 300 kN limit in condition 1); over a
+      // long horizon only its slow part is a prediction, so it is low-pass filtered here.
+      const double tf = params_.feed_forward_time_constant_s;
+      if (tf > 0.0 && impl_->have_ff && dt_s > 0.0) {
+        impl_->ff_filtered += (dt_s / (tf + dt_s)) * (ff_now - impl_->ff_filtered);
+      } else if (tf <= 0.0 || !impl_->have_ff) {
+        impl_->ff_filtered = ff_now;
+      }
+      impl_->have_ff = true;
+      // Disturbance observer (offset-free MPC): the force the model misses, from the one-step
+      // prediction error of the velocity, M (nu - nu_pred) / dt, low-passed with time constant
+      // T_d. Predicted with the measured (unfiltered) feed-forward of the last step, so the part
+      // of the feed-forward filtered out above is not counted as a model error.
+      const double td = params_.disturbance_time_constant_s;
+      if (td > 0.0 && impl_->have_obs && dt_s > 0.0) {
+        const Vector3 nu_pred =
+            impl_->nu_prev +
+            dt_s * impl_->model.nu_dot(impl_->nu_prev, impl_->u_prev + impl_->d_hat);
+        const Vector3 residual = impl_->model.mass() * (in.nu - nu_pred) / dt_s;
+        impl_->d_hat += (dt_s / (td + dt_s)) * residual;
+      }
+      const Vector3 ff = impl_->ff_filtered - impl_->d_hat;
+      nlp.set_problem(x0, target, ff, impl_->tau_last, dt_s);
       // Initial inputs: the previous plan shifted by dt (piecewise-constant blocks), or zero
       // thrust (u = -ff) on a cold start.
       const std::size_t nb = nlp.blocks();
@@ -701,6 +792,12 @@ Status IpoptNmpc::step(const control::ControllerInput& in, double dt_s,
     out = control::ControllerOutput{};
     impl_->have_prev = false;
     ++failures_;
+  }
+  impl_->tau_last = out.tau;
+  if (in.nu.allFinite() && in.mu_hat.allFinite() && in.tau_env_hat.allFinite()) {
+    impl_->nu_prev = in.nu;
+    impl_->u_prev = out.tau - (in.mu_hat - in.tau_env_hat);  // the model input actually applied
+    impl_->have_obs = true;
   }
   st.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   try {

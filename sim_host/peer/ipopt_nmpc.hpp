@@ -21,11 +21,15 @@
 //                K = 15 intervals. The gap to the firmware's analytic law measures the Taylor
 //                approximation and the clipping.
 //   kLongHorizon "ipopt_long_horizon": piecewise-constant inputs on 30 intervals over 60 s,
-//                Q = diag(1, 1, (180/pi)^2) (1 deg weighs like 1 m), R = 10 / limit^2,
-//                terminal P = 20 s * Q and P_v on the velocities (long_horizon_params()).
+//                stage cost = the common closed-loop cost of sim_host/scenarios/README.md
+//                (Q = diag(1, 1, (180/pi)^2), R = 100 / limit^2 on the thrust tau), terminal
+//                P = 20 s * Q and P_v on the velocities; the feed-forward low-passed (20 s) and
+//                a disturbance observer (30 s) for the force the model misses (integral action;
+//                long_horizon_params(), why: README.md, issue 12).
 //
-// step(in, dt, out): out.u_law = the optimal first input u, out.tau = u + mu_hat - tau_env_hat
-// (clipped to the box against round-off), out.saturated = a bound is active. Solver failure
+// step(in, dt, out): out.u_law = the optimal first input u, out.tau = u + ff (clipped to the box
+// against round-off), ff = mu_hat - tau_env_hat (paper kind; eq. 49) or, long-horizon kind, its
+// low-pass minus the disturbance estimate, out.saturated = a bound is active. Solver failure
 // (IPOPT status other than solved / solved to acceptable level), non-finite input or a
 // non-finite result: zero demand, a non-ok Status (kTimeout: iteration or time limit,
 // kNotFinite: anything else) and the warm start is dropped. Statistics per step (IPOPT
@@ -75,6 +79,19 @@ struct IpoptNmpcParams {
   control::Vector3 r_input{control::Vector3::Zero()};   ///< R [1/(N^2 s), 1/(N^2 s), 1/(N^2 m^2 s)]
   control::Vector3 p_terminal{control::Vector3::Zero()};  ///< P on e(T) [1/m^2, 1/m^2, 1/rad^2]
   control::Vector3 p_velocity{control::Vector3::Zero()};  ///< P_v on nu(T) [s^2/m^2, .., s^2/rad^2]
+  /// true: R weighs the thrust tau = u + mu_hat - tau_env_hat (as the common closed-loop cost
+  /// does); false: the model input u (paper eq. 20).
+  bool cost_on_thrust{false};
+  /// |d tau_i / dt| <= rate_i [N/s, N/s, N m/s]; 0: no limit on that axis. The first block stays
+  /// within rate * dt of the last command, consecutive blocks within rate * h of each other.
+  control::Vector3 thrust_rate_limit{control::Vector3::Zero()};
+  /// Time constant (s) of a first-order low-pass on the feed-forward mu_hat - tau_env_hat before
+  /// it is held over the horizon and added to the thrust; 0: used as measured (paper eq. 49).
+  double feed_forward_time_constant_s{0.0};
+  /// Time constant (s) of the disturbance observer: a constant force the model misses (model
+  /// error, environment-estimate error) is estimated from the one-step velocity prediction error
+  /// and added to the feed-forward (integral action); 0: off (paper kind).
+  double disturbance_time_constant_s{0.0};
   // Solver.
   int max_iterations{200};      ///< IPOPT max_iter, >= 1
   double tolerance{1e-9};       ///< IPOPT tol (scaled NLP), > 0
@@ -133,6 +150,8 @@ class IpoptNmpc final : public control::Controller {
   void reset() noexcept;
 
   [[nodiscard]] const IpoptNmpcParams& params() const noexcept { return params_; }
+  /// The disturbance observer's estimate of the force the model misses [N, N, N m], body.
+  [[nodiscard]] control::Vector3 disturbance_estimate() const noexcept;
   [[nodiscard]] const IpoptSolveStats& last_stats() const noexcept { return last_; }
   [[nodiscard]] const std::vector<double>& solve_times_s() const noexcept { return times_; }
   [[nodiscard]] IpoptSummary summary() const;

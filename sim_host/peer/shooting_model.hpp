@@ -3,10 +3,11 @@
 //   eta_dot = R(psi) nu,   nu_dot = A nu + B u   (A = -M^-1 D, B = M^-1: exactly
 //   firmware/control/control_model.hpp, ControlModel::nu_dot; the control model has no C(nu)),
 // integrated by classical RK4 (`substeps` steps of h/substeps) with u held constant, together
-// with the running cost l = 1/2 sum_i q_i e_i^2 + 1/2 sum_i r_i u_i^2 (e = eta - eta_target) as
-// a seventh (quadrature) state, so the cost integral is RK4-accurate like the trajectory.
-// Decision variables are scaled: x = state_scale .* z (state), u = input_scale .* v (input).
-// Host code, header-only. O(substeps) per call.
+// with the running cost l = 1/2 sum_i q_i e_i^2 + 1/2 sum_i r_i (u_i + o_i)^2 (e = eta -
+// eta_target, o = input_cost_offset, zero or the feed-forward so that the thrust is weighed) as a
+// seventh (quadrature) state, so the cost integral is RK4-accurate like the trajectory. Decision
+// variables are scaled: x = state_scale .* z (state), u = input_scale .* v (input). Host code,
+// header-only. O(substeps) per call.
 #pragma once
 
 #include <array>
@@ -27,7 +28,10 @@ struct ShootingModel {
   control::Vector3 eta_target{control::Vector3::Zero()};   ///< [m, m, rad], heading unwrapped
   control::Vector3 q_output{control::Vector3::Zero()};     ///< running output weights
   control::Vector3 r_input{control::Vector3::Zero()};      ///< running input weights
-  double interval_s{1.0};                                  ///< h
+  /// Added to u in the input cost only: the feed-forward mu_hat - tau_env_hat when the cost
+  /// weighs the thrust tau = u + feed-forward (the common cost does) instead of u [N, N, N m].
+  control::Vector3 input_cost_offset{control::Vector3::Zero()};
+  double interval_s{1.0};  ///< h
   int substeps{1};
 
   /// Physical state derivative (6) and running cost for state x, input u.
@@ -57,7 +61,8 @@ struct ShootingModel {
     for (std::size_t i = 0; i < 3; ++i) {
       const T e = x[i] - eta_target(static_cast<Eigen::Index>(i));
       add_scaled(dl, 0.5 * q_output(static_cast<Eigen::Index>(i)), e * e);
-      add_scaled(dl, 0.5 * r_input(static_cast<Eigen::Index>(i)), u[i] * u[i]);
+      const T w = u[i] + input_cost_offset(static_cast<Eigen::Index>(i));
+      add_scaled(dl, 0.5 * r_input(static_cast<Eigen::Index>(i)), w * w);
     }
   }
 

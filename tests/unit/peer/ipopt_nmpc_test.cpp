@@ -293,6 +293,132 @@ TEST(IpoptPeerLongHorizon, DrivesTable2ModelToTarget) {
   }
 }
 
+// The SIL situation in small (issue 12): the oracle's feed-forward mu_hat - tau_env_hat carries
+// a wave-frequency part several times the thrust limit, and a constant force is missing from it
+// (the oracle's linear current force against the plant's quadratic drag). The long-horizon peer
+// (feed-forward low-pass, disturbance observer, common-cost weights) must settle and beat the
+// paper law on the common cost J = int [e_N^2 + e_E^2 + (57.3 e_psi)^2 + 100 sum (tau/lim)^2] dt.
+double rad2deg(double r) {
+  return r * 180.0 / std::numbers::pi;
+}
+
+struct DisturbedMove {
+  double cost_m2s{0.0};
+  Vector3 final_error{Vector3::Zero()};     // [m, m, rad]
+  Vector3 max_error_late{Vector3::Zero()};  // max |e| over the last 30 s
+  int failed_steps{0};
+};
+
+template <typename Ctl>
+DisturbedMove run_disturbed_move(Ctl& ctl) {
+  const dp::sim::Model3DofSim plant(test::table2_mass(), test::table2_damping());
+  const Vector3 lim = test::table3_limits().max_abs;
+  const Vector3 target{100.0, 100.0, test::deg(30.0)};
+  // Missing from the estimate: constant in NED (30 kN north, -20 kN east) and 300 kN m yaw.
+  const Vector3 missing_ned{3e4, -2e4, 3e5};
+  constexpr double kPeriodS = 0.5;
+  constexpr double kDurationS = 200.0;
+  constexpr double kWavePeriodS = 8.5;  // condition 1 peak period
+  constexpr double kMPerRad = 180.0 / std::numbers::pi;
+  dp::sim::State6 s = dp::sim::State6::Zero();
+  DisturbedMove m;
+  const int n = static_cast<int>(std::lround(kDurationS / kPeriodS));
+  for (int k = 0; k <= n; ++k) {
+    const double t = k * kPeriodS;
+    const double c = std::cos(s(2));
+    const double sn = std::sin(s(2));
+    // Known, zero-mean, 4x the sway limit (as the SIL oracle's sway feed-forward, README).
+    const double w = std::sin(2.0 * std::numbers::pi * t / kWavePeriodS);
+    const Vector3 wave_body{2e5 * w, 1.2e6 * w, 4e6 * w};
+    ControllerInput in;
+    in.eta = s.head<3>();
+    in.nu = s.tail<3>();
+    in.eta_d = target;
+    in.tau_env_hat = wave_body;
+    ControllerOutput out;
+    if (ctl.step(in, kPeriodS, out) != Status::kOk) {
+      ++m.failed_steps;
+    }
+    Vector3 e = s.head<3>() - target;
+    e.z() = std::remainder(e.z(), 2.0 * std::numbers::pi);
+    const double l = e.x() * e.x() + e.y() * e.y() + kMPerRad * kMPerRad * e.z() * e.z() +
+                     100.0 * out.tau.cwiseQuotient(lim).squaredNorm();
+    m.cost_m2s += (k == 0 || k == n ? 0.5 : 1.0) * l * kPeriodS;
+    if (t >= kDurationS - 30.0) {
+      m.max_error_late = m.max_error_late.cwiseMax(e.cwiseAbs());
+    }
+    m.final_error = e;
+    if (k == n) {
+      break;
+    }
+    const Vector3 missing_body{c * missing_ned.x() + sn * missing_ned.y(),
+                               -sn * missing_ned.x() + c * missing_ned.y(), missing_ned.z()};
+    const Vector3 force = out.tau + wave_body + missing_body;
+    for (int j = 0; j < 5; ++j) {
+      plant.rk4(s, force, kPeriodS / 5.0);
+    }
+  }
+  return m;
+}
+
+TEST(IpoptPeerLongHorizon, SettlesUnderWaveFeedForwardAndMissingForceBelowPaperLawCost) {
+  auto ip = peer::make_ipopt_controller(peer::IpoptNmpcKind::kLongHorizon, test::table2_model(),
+                                        test::paper_params(9.0), test::table3_limits());
+  const auto t0 = std::chrono::steady_clock::now();
+  const DisturbedMove lh = run_disturbed_move(*ip);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  dp::control::NmpcController<3> fw;
+  ASSERT_EQ(fw.configure(test::table2_model(), test::paper_params(9.0), test::table3_limits()),
+            Status::kOk);
+  const DisturbedMove paper = run_disturbed_move(fw);
+  const Vector3 d = ip->disturbance_estimate();
+  std::printf(
+      "disturbed move: long horizon J %.4g m^2 s, final %.3g m %.3g m %.3g deg, late max %.3g m "
+      "%.3g m %.3g deg, d_hat %.3g N %.3g N %.3g N m, wall %.1f s; paper law J %.4g m^2 s, "
+      "final %.3g m %.3g m %.3g deg\n",
+      lh.cost_m2s, lh.final_error(0), lh.final_error(1), rad2deg(lh.final_error(2)),
+      lh.max_error_late(0), lh.max_error_late(1), rad2deg(lh.max_error_late(2)), d(0), d(1), d(2),
+      wall, paper.cost_m2s, paper.final_error(0), paper.final_error(1),
+      rad2deg(paper.final_error(2)));
+  EXPECT_EQ(lh.failed_steps, 0);
+  // Settled: within the 2 % band (2 m, 0.6 deg) over the last 30 s, offset-free at the end.
+  EXPECT_LT(lh.max_error_late(0), 2.0);
+  EXPECT_LT(lh.max_error_late(1), 2.0);
+  EXPECT_LT(lh.max_error_late(2), test::deg(0.6));
+  EXPECT_LT(std::abs(lh.final_error(0)), 0.5);
+  EXPECT_LT(std::abs(lh.final_error(1)), 0.5);
+  EXPECT_LT(std::abs(lh.final_error(2)), test::deg(0.2));
+  EXPECT_LT(lh.cost_m2s, paper.cost_m2s);
+}
+
+// Thrust rate limit: the first block within rate * dt of the last command, consecutive blocks
+// within rate * h.
+TEST(IpoptPeerLongHorizon, ThrustRateLimitHolds) {
+  auto p = peer::long_horizon_params(test::table3_limits());
+  p.thrust_rate_limit = Vector3{2e5, 8e4, 2.4e6};
+  auto ip = peer::make_ipopt_controller(test::table2_model(), p, test::table3_limits());
+  ControllerInput in;
+  in.eta_d = Vector3{100.0, 100.0, test::deg(30.0)};
+  const double dt = 0.5;
+  const double h = p.horizon_s / p.intervals;
+  Vector3 last = Vector3::Zero();
+  for (int k = 0; k < 3; ++k) {
+    ControllerOutput out;
+    ASSERT_EQ(ip->step(in, dt, out), Status::kOk) << ip->last_stats().status_name;
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_LE(std::abs(out.tau(j) - last(j)), p.thrust_rate_limit(j) * dt * (1.0 + 1e-6));
+    }
+    const auto& plan = ip->input_plan();
+    for (std::size_t b = 1; b < plan.size(); ++b) {
+      for (int j = 0; j < 3; ++j) {
+        EXPECT_LE(std::abs(plan[b](j) - plan[b - 1](j)), p.thrust_rate_limit(j) * h * (1.0 + 1e-6));
+      }
+    }
+    last = out.tau;
+  }
+  EXPECT_GT(last(0), 0.0);  // moving off towards the target
+}
+
 TEST(IpoptPeerFailure, IterationLimitGivesNonOkAndZeroTau) {
   auto p = peer::paper_cost_params(test::paper_params(9.0));
   p.max_iterations = 1;
