@@ -15,9 +15,17 @@ thrusters.csv: per thruster mean |thrust| / limit (the rated forward or reverse 
 the thruster file) and the share of plant ticks with any thruster at >= 99 % of its limit.
 Loop timing of dpfw and dp-plant-node: no overrun, no slip.
 
-Asserted (exit 1 on a failure): the bounds given with --max-* (what the firmware meets, with a
-margin: tests/hil/closed_loop/CMakeLists.txt) and the timing. The issue's goal (1 m RMS, 3 m max,
-0.5 deg RMS) is printed as GOAL lines, PASS or NOT MET, and does not fail the check.
+Commanded force (dpfw.csv tau_x/tau_y/tau_n, the controller's output after the demand filter):
+total variation per 100 s over the hold, in limits (--limits, Table 3). Alarms (dpfw.csv
+alarms): rising edges per bit from --alarm-from-s after the engage on.
+
+Asserted (exit 1 on a failure): issue 12's goals that the default meets in condition 1 (force
+variation <= 5 limits per 100 s per axis; no alarm rising edge after start-up but `saturation`,
+which rises only for a limit held for its 5 s delay), the bounds given with --max-* (regression
+bounds: what the firmware measures, with a margin, tests/hil/closed_loop/run_closed_loop.sh) and
+the timing. Issue 12's footprint and heading goals for condition 1 (low-frequency 0.5 m RMS,
+2 m max, 0.3 deg RMS, 1.5 deg max), which the default does not meet (SIL evidence:
+sim_host/scenarios/station_keeping/README.md), are printed as GOAL lines, PASS or NOT MET.
 """
 import argparse
 import json
@@ -48,6 +56,10 @@ def main():
     ap.add_argument("--max-head-rms-deg", type=float, default=float("inf"))
     ap.add_argument("--max-head-max-deg", type=float, default=float("inf"))
     ap.add_argument("--lf-cutoff-hz", type=float, default=0.04)
+    ap.add_argument("--limits", type=float, nargs=3, default=[1.0e6, 3.0e5, 7.62e6],
+                    help="generalised force limits surge N, sway N, yaw N m (Table 3)")
+    ap.add_argument("--max-tv-limits-per-100s", type=float, default=5.0)
+    ap.add_argument("--alarm-from-s", type=float, default=60.0)
     a = ap.parse_args()
 
     truth = load_truth(a.out_dir)
@@ -131,12 +143,46 @@ def main():
     check(tim.get("plant_overruns") == 0 and tim.get("plant_slips") == 0,
           "dp-plant-node: no overrun, no slip")
 
-    # Goal of issue 7 (reported, not asserted) and the asserted bounds.
+    # Commanded force variation and alarm edges from dpfw's log (issue 12).
+    dt = np.array([float(r["time_s"]) for r in dpfw])
+    dwin = (dt >= t0) & (dt <= t1)
+    span = float(dt[dwin][-1] - dt[dwin][0]) if dwin.sum() > 1 else 0.0
+    check(span >= a.hold_s - 5.0, "dpfw log covers the hold (%.0f s)" % span)
+    tv = []
+    for k, (col, lim) in enumerate(zip(("tau_x", "tau_y", "tau_n"), a.limits)):
+        tau = np.array([float(r[col]) for r in dpfw])[dwin]
+        tv.append(float(np.abs(np.diff(tau)).sum()) / lim / max(span, 1e-9) * 100.0)
+    print("commanded force total variation per 100 s (limits): surge %.3f sway %.3f yaw %.3f" % tuple(tv))
+    alarms = np.array([int(r["alarms"]) for r in dpfw])
+    awin = dt >= t0 + a.alarm_from_s
+    al = alarms[awin]
+    names = ["position_ref_rejected", "position_ref_lost", "dead_reckoning", "heading_ref_rejected",
+             "heading_lost", "thruster_fault", "thruster_feedback_lost", "operator_heartbeat_lost",
+             "sensor_bus_down", "control_bus_down", "setpoint_refused", "saturation", "consequence",
+             "config_fault", "controller_fault", "allocation_fault", "estimator_invalid",
+             "engage_refused", "attitude_lost", "wind_lost", "no_thruster_available",
+             "sensor_bus_error_passive", "control_bus_error_passive"]  # firmware/app/alarms.hpp
+    edges = {}
+    for b in range(32):
+        bit = (al >> b) & 1
+        n = int(((bit[1:] == 1) & (bit[:-1] == 0)).sum()) + int(len(bit) > 0 and bit[0] == 1)
+        if n:
+            edges[names[b] if b < len(names) else "bit%d" % b] = n
+    print("alarm rising edges from %.0f s after the engage: %s" % (a.alarm_from_s, edges or "none"))
+
+    # Issue 12's goals (condition 1) and the asserted bounds.
     tot, lf = figures["total"], figures["lf"]
-    for name, f in (("total", tot), ("low-frequency", lf)):
-        goal(f["pos_rms"], 1.0, "%s position error RMS (m)" % name)
-        goal(f["pos_max"], 3.0, "%s position error max (m)" % name)
-        goal(f["head_rms"], 0.5, "%s heading error RMS (deg)" % name)
+    for axis, v in zip(("surge", "sway", "yaw"), tv):
+        goal(v, a.max_tv_limits_per_100s, "force variation %s (limits/100 s)" % axis)
+        check(v <= a.max_tv_limits_per_100s,
+              "force variation %s <= %.1f limits per 100 s" % (axis, a.max_tv_limits_per_100s))
+    other = sum(n for k, n in edges.items() if k != "saturation")
+    goal(float(other), 0.0, "alarm edges after start-up (not saturation)")
+    check(other == 0, "no alarm rising edge after start-up but saturation")
+    goal(lf["pos_rms"], 0.5, "low-frequency position error RMS (m)")
+    goal(lf["pos_max"], 2.0, "low-frequency position error max (m)")
+    goal(lf["head_rms"], 0.3, "low-frequency heading error RMS (deg)")
+    goal(lf["head_max"], 1.5, "low-frequency heading error max (deg)")
     check(tot["pos_rms"] <= a.max_pos_rms_m, "total position error RMS <= %.2f m" % a.max_pos_rms_m)
     check(tot["pos_max"] <= a.max_pos_max_m, "total position error max <= %.2f m" % a.max_pos_max_m)
     check(tot["head_rms"] <= a.max_head_rms_deg,

@@ -49,8 +49,10 @@ gnss_opt=()
   --log-dir "$log/plant" --record-bus "${gnss_opt[@]}" >"$log/plant.out" 2>&1 &
 plant_pid=$!
 dpfw_pid=""
+panel_pid=""
 
 finish() {
+  [ -n "$panel_pid" ] && kill -TERM "$panel_pid" 2>/dev/null
   [ -n "$dpfw_pid" ] && kill -TERM "$dpfw_pid" 2>/dev/null
   kill -TERM "$plant_pid" 2>/dev/null
   dpfw_rc=1
@@ -74,6 +76,10 @@ wait_for "$log/dpfw.out" "^dpfw: running" || fail "dpfw did not start"
 sleep "$(wall 5)"
 "$dpctl" --if vcan1 --time-scale "$k" --timeout-s 60 engage >"$log/engage.out" 2>&1 ||
   fail "dpctl engage failed: $(cat "$log/engage.out")"
+# The operator station stays on the bus for the whole run (its heartbeat; a panel that falls
+# silent is a fault that dpfw alarms, issue 12's fault-free runs have none).
+"$dpctl" --if vcan1 --time-scale "$k" status --follow >/dev/null 2>&1 &
+panel_pid=$!
 if [ -n "$sp_n" ]; then
   sleep "$(wall 10)"   # 10 s of station keeping at the start point
   "$dpctl" --if vcan1 --time-scale "$k" --timeout-s 30 setpoint "$sp_n" "$sp_e" "$sp_deg" \
