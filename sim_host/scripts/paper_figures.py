@@ -22,6 +22,7 @@ T_SWEEP = [("paper_T7.5_condition1", 7.5), ("paper_T9_condition1", 9.0),
            ("paper_T11_condition1", 11.0)]
 CONDITIONS = [("paper_T9_condition1", 1), ("paper_T9_condition2", 2)]
 CONTROLLERS = [("nmpc_paper", "paper law (analytic NMPC, clipped)"),
+               ("default", "firmware default (paper law, ship tuning: nmpc_ship.json)"),
                ("nmpc_constrained", "constrained law (box QP)"),
                ("pid", "PID baseline"),
                ("ipopt_paper_cost", "IPOPT, paper cost (eq. 20)"),
@@ -294,17 +295,24 @@ def main():
                    "Closed-loop cost: " + s0["cost"]["definition"] + ". Thrust energy: "
                    + s0["thrust"]["energy_definition"] + ". Settling: the slowest axis. Compute "
                    "time: wall-clock controller step per 0.1 s period.", "",
-                   "| controller | cost J (m^2 s) | IAE N (m s) | IAE E (m s) | IAE psi (deg s) "
-                   "| settling (s) | thrust energy (s) | compute median (us) | compute p99 (us) |",
-                   "|---|---|---|---|---|---|---|---|---|"]
+                   "| controller | cost J (m^2 s) | J / J(IPOPT long horizon) | IAE N (m s) | "
+                   "IAE E (m s) | IAE psi (deg s) | settling (s) | thrust energy (s) | compute "
+                   "median (us) | compute p99 (us) | IPOPT median / median |",
+                   "|---|---|---|---|---|---|---|---|---|---|---|"]
+            peer = dict((c, r) for c, _, r in rows).get("ipopt_long_horizon")
             for ctl, lab, (s, _) in rows:
                 a = s["axes"]
                 st = [a[x]["settling_time_s"] for x, *_ in AXES]
                 stv = None if any(v is None for v in st) else max(st)
-                md.append("| %s | %.4g | %.0f | %.0f | %.0f | %s | %.1f | %.1f | %.1f |" % (
-                    lab, s["cost"]["value_m2s"], a["north"]["iae"], a["east"]["iae"],
+                ratio = ("%.2f" % (s["cost"]["value_m2s"] / peer[0]["cost"]["value_m2s"])
+                         if peer else "-")
+                med = s["compute_time_us"]["median"]
+                speed = ("%.0f" % (peer[0]["compute_time_us"]["median"] / med)
+                         if peer and med > 0 else "-")
+                md.append("| %s | %.4g | %s | %.0f | %.0f | %.0f | %s | %.1f | %.2f | %.2f | %s |" % (
+                    lab, s["cost"]["value_m2s"], ratio, a["north"]["iae"], a["east"]["iae"],
                     a["heading"]["iae"], fmt(stv), s["thrust"]["energy_normalised_s"],
-                    s["compute_time_us"]["median"], s["compute_time_us"]["p99"]))
+                    med, s["compute_time_us"]["p99"], speed))
             md.append("")
             notes = [(ctl, n) for ctl, _, (s, _) in rows for n in s.get("notes", [])]
             for ctl, n in notes:

@@ -27,7 +27,7 @@ out=${1:-build/paper-study}
 build=${BUILD_DIR:-build/host}
 jobs=${JOBS:-2}
 backends=${BACKENDS:-"dpnode core"}
-controllers=${CONTROLLERS:-"nmpc_paper nmpc_constrained pid ipopt_paper_cost ipopt_long_horizon"}
+controllers=${CONTROLLERS:-"nmpc_paper default nmpc_constrained pid ipopt_paper_cost ipopt_long_horizon"}
 # The IPOPT peer is the slow part (tens of ms per 0.1 s control step, more behind the observer:
 # measured median 119 ms, 540 s for one 400 s dpnode run on a loaded machine).
 ipopt_backends=${IPOPT_BACKENDS:-"core"}

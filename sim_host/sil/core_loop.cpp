@@ -59,6 +59,7 @@ RunRecord run_core(const SilScenario& sc, ControllerKind kind, control::Controll
   const Eigen::Matrix3d damping = model.damping();
   std::vector<plant::ThrusterDemand> demands(n_thr);
   allocation::AllocationOutput aout;
+  Eigen::Vector3d demand = Eigen::Vector3d::Zero();  // demand filter state
   const auto wall0 = std::chrono::steady_clock::now();
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * sc.control_period_s;
@@ -83,6 +84,16 @@ RunRecord run_core(const SilScenario& sc, ControllerKind kind, control::Controll
       compute_ns = static_cast<double>(
           std::chrono::duration_cast<std::chrono::nanoseconds>(c1 - c0).count());
       if (st != Status::kOk) ++info.failed_controller_steps;
+    }
+    // The firmware's demand filter (DpNode) when the scenario's controller has one (the
+    // firmware default): the same first-order low-pass per axis, built-in controllers only.
+    if (external == nullptr) {
+      for (Eigen::Index i = 0; i < 3; ++i) {
+        const double tc = sc.demand_filter_time_constant_s[i];
+        const double a = engaged ? (tc > 0.0 ? sc.control_period_s / (tc + sc.control_period_s) : 1.0) : 1.0;
+        demand[i] += a * (out.tau[i] - demand[i]);
+      }
+      out.tau = demand;
     }
     if (alloc.step(out.tau, aout) != Status::kOk) ++info.failed_controller_steps;
     if (!aout.attainable) ++info.allocator_unattainable_steps;

@@ -98,6 +98,10 @@ int main(int argc, char** argv) {
   if (!kind_name.empty() && !dp::sil::parse_controller_kind(kind_name, sc.controller)) {
     return usage(("unknown controller " + kind_name).c_str());
   }
+  if (!kind_name.empty() && sc.controller == dp::sil::ControllerKind::kFirmwareDefault) {
+    sc.given = {};  // --controller default: the firmware's tuning, not the file's parameters
+    sc.has_output_weight = false;
+  }
   try {
     dp::sil::resolve_firmware_default(sc);
   } catch (const std::exception& e) {

@@ -88,7 +88,12 @@ nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunI
   s["backend"] = info.backend;
   s["estimate"] = info.estimate;
   s["controller"] = to_string(info.controller);
+  s["firmware_default"] = sc.firmware_default;  // the controller is what dpfw runs by default
   s["horizon_s"] = sc.horizon_s;
+  s["axis_horizon_s"] = {sc.axis_horizon_s[0], sc.axis_horizon_s[1], sc.axis_horizon_s[2]};
+  s["demand_filter_time_constant_s"] = {sc.demand_filter_time_constant_s[0],
+                                        sc.demand_filter_time_constant_s[1],
+                                        sc.demand_filter_time_constant_s[2]};
   s["taylor_order"] = sc.taylor_order;
   s["lambda"] = {sc.lambda1, sc.lambda2, sc.lambda3};
   s["setpoint_mode"] = sc.setpoint_mode == SetpointMode::kRawStep ? "raw_step" : "reference_model";

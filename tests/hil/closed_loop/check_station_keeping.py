@@ -147,7 +147,8 @@ def main():
     dt = np.array([float(r["time_s"]) for r in dpfw])
     dwin = (dt >= t0) & (dt <= t1)
     span = float(dt[dwin][-1] - dt[dwin][0]) if dwin.sum() > 1 else 0.0
-    check(span >= a.hold_s - 5.0, "dpfw log covers the hold (%.0f s)" % span)
+    # dpfw's log ends when the guest stops it, a few tens of plant seconds before the plant's.
+    check(span >= 0.95 * a.hold_s, "dpfw log covers 95 %% of the hold (%.0f s)" % span)
     tv = []
     for k, (col, lim) in enumerate(zip(("tau_x", "tau_y", "tau_n"), a.limits)):
         tau = np.array([float(r[col]) for r in dpfw])[dwin]

@@ -95,11 +95,16 @@ case $CASE in
     /usr/bin/python3 "$HERE/check_closed_loop.py" "$OUT" "$REPO/firmware/protocol/dp_can.dbc" \
       --north 100 --east 100 --heading-deg 30 --tol-m 1.0 --tol-deg 1.0 --hold-s 100 ;;
   station_keeping)
-    # Asserted bounds: the figures measured on 2026-12-15 (K = 1, virtual clock: total motion
-    # 0.716 m RMS, 3.245 m max, 0.809 deg RMS, 4.872 deg max) plus about 25 %. The issue's goal
-    # (1 m RMS, 3 m max, 0.5 deg RMS) is printed as GOAL lines and does not fail the test.
+    # Asserted: issue 12's condition-1 goals that the default meets (force variation <= 5 limits
+    # per 100 s per axis, no alarm edge after start-up but a held saturation) and regression
+    # bounds on the total motion: the figures measured on 2026-12-17 with the ship tuning
+    # (K = 1, virtual clock: 0.926 m RMS, 3.293 m max, low-frequency 0.764 m / 2.281 m, heading
+    # low-frequency 0.640 deg / 3.152 deg RMS / max) plus about 25 %; before issue 12 (paper
+    # tuning) 0.716 m RMS. Issue 12's footprint and heading goals for condition 1 are printed
+    # as GOAL lines (NOT MET, see sim_host/scenarios/station_keeping/README.md).
     /usr/bin/python3 "$HERE/check_station_keeping.py" "$OUT" --hold-s "$DURATION" \
-      --max-pos-rms-m 0.90 --max-pos-max-m 4.0 --max-head-rms-deg 1.0 --max-head-max-deg 6.0 ;;
+      --max-pos-rms-m 1.2 --max-pos-max-m 4.2 --max-head-rms-deg 1.0 --max-head-max-deg 6.0 \
+      --max-tv-limits-per-100s 5.0 ;;
 esac
 rc=$?
 echo "run_closed_loop.sh: checks exit $rc, total $(( $(date +%s) - start )) s wall"
