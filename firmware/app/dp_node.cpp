@@ -77,7 +77,8 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
       t.setpoint_alarm_hold_ns < 0) {
     return fail("timeouts");
   }
-  if (cfg.alarm_settings.saturation_ns < 0 || cfg.alarm_settings.reference_rejected_ns < 0) {
+  if (cfg.alarm_settings.saturation_ns < 0 || cfg.alarm_settings.reference_rejected_ns < 0 ||
+      cfg.alarm_settings.consequence_ns < 0) {
     return fail("alarm_settings");
   }
   if (!(cfg.alarm_settings.saturation_shortfall_ratio > 0.0 &&
@@ -158,6 +159,7 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   estimator_ok_ = false;
   previous_alarms_ = 0U;
   saturation_delay_.reset();
+  consequence_delay_.reset();
   for (AlarmDelay& d : position_rejected_delay_) {
     d.reset();
   }
@@ -571,7 +573,9 @@ Status DpNode::run_cycle(TimeNs now_ns) noexcept {
     st.consequence = allocator_.consequence_sweep_complete() ? ConsequenceState::kOk
                                                              : ConsequenceState::kNotEvaluated;
   }
-  set(alarms, Alarm::kConsequence, st.consequence == ConsequenceState::kAlarm);
+  set(alarms, Alarm::kConsequence,
+      consequence_delay_.update(st.consequence == ConsequenceState::kAlarm, now_ns,
+                                cfg_.alarm_settings.consequence_ns));
   st.active_alarms = alarms;
 
   const std::uint32_t rising = alarms & ~previous_alarms_;

@@ -66,6 +66,9 @@ struct AlarmSettings {
   /// kPositionRefRejected / kHeadingRefRejected: one reference failing its checks (a single
   /// noisy fix outside a gate is counted by the estimator, not alarmed).
   TimeNs reference_rejected_ns{3 * kNsPerS};
+  /// kConsequence: the single-failure analysis finds a case unattainable. Near the capability
+  /// limit the verdict of the round-robin sweep toggles with the gusts.
+  TimeNs consequence_ns{10 * kNsPerS};
   /// The allocation counts as short of the demand (kSaturation) when it misses some axis by
   /// more than this fraction of that axis' limit; smaller misses (an azimuth still slewing
   /// towards a small demand) are not a limit. (0, 1].
@@ -245,6 +248,7 @@ class DpNode {
   bool allocation_ok_{true};
   bool estimator_ok_{false};
   AlarmDelay saturation_delay_{};
+  AlarmDelay consequence_delay_{};
   std::array<AlarmDelay, kMaxPositionRefs> position_rejected_delay_{};
   std::array<AlarmDelay, kMaxHeadingSensors> heading_rejected_delay_{};
   std::uint32_t previous_alarms_{0U};

@@ -111,6 +111,7 @@ Status paper_vessel_node_config(DpNodeConfig& out) noexcept {
   c.alarm_settings.saturation_ns = seconds(fw::alarm_delay_saturation_s_value);
   c.alarm_settings.reference_rejected_ns = seconds(fw::alarm_delay_reference_rejected_s_value);
   c.alarm_settings.saturation_shortfall_ratio = fw::saturation_shortfall_ratio_value;
+  c.alarm_settings.consequence_ns = seconds(fw::alarm_delay_consequence_s_value);
   out = c;
   return Status::kOk;
 }

@@ -59,20 +59,14 @@ Status solve_box_qp3(const Matrix3& hessian, const Vector3& gradient, const Vect
   }
   // Relative feasibility tolerance: a free variable may exceed its bound by rounding only.
   const Vector3 tol = 1e-12 * (upper - lower).cwiseAbs().cwiseMax(1.0);
-  double best_cost = std::numeric_limits<double>::infinity();
-  BoxQpResult best{};
-  bool found = false;
-  for (int code = 0; code < 27; ++code) {
-    std::array<Face, 3> face{};
-    int rest = code;
-    for (auto& f : face) {
-      f = static_cast<Face>(rest % 3);
-      rest /= 3;
-    }
-    Vector3 u = Vector3::Zero();
+
+  // The minimiser on one face (each variable free, at its lower or at its upper bound): false if
+  // the free block is singular or the free variables leave the box.
+  auto on_face = [&](const std::array<Face, 3>& face, Vector3& u, std::uint8_t& mask) noexcept {
+    u.setZero();
     std::array<int, 3> free_idx{};
     int n_free = 0;
-    std::uint8_t mask = 0;
+    mask = 0;
     for (int i = 0; i < 3; ++i) {
       const Face f = face[static_cast<std::size_t>(i)];
       if (f == Face::kFree) {
@@ -83,30 +77,91 @@ Status solve_box_qp3(const Matrix3& hessian, const Vector3& gradient, const Vect
         mask = static_cast<std::uint8_t>(mask | (1U << static_cast<unsigned>(i)));
       }
     }
-    if (n_free > 0) {
-      // Stationarity on the face: H_FF u_F = -(g_F + H_FC u_C); u has zeros in F here.
-      const Vector3 rhs = -(gradient + hessian * u);
-      if (!solve_free_block(hessian, rhs, free_idx, n_free, u)) {
-        continue;
+    if (n_free == 0) {
+      return true;
+    }
+    // Stationarity on the face: H_FF u_F = -(g_F + H_FC u_C); u has zeros in F here.
+    const Vector3 rhs = -(gradient + hessian * u);
+    if (!solve_free_block(hessian, rhs, free_idx, n_free, u)) {
+      return false;
+    }
+    for (int k = 0; k < n_free; ++k) {
+      const int i = free_idx[static_cast<std::size_t>(k)];
+      if (u(i) < lower(i) - tol(i) || u(i) > upper(i) + tol(i)) {
+        return false;
       }
-      bool feasible = true;
-      for (int k = 0; k < n_free; ++k) {
-        const int i = free_idx[static_cast<std::size_t>(k)];
-        if (u(i) < lower(i) - tol(i) || u(i) > upper(i) + tol(i)) {
-          feasible = false;
+    }
+    u = u.cwiseMax(lower).cwiseMin(upper);
+    return true;
+  };
+  // KKT at a feasible face point: the cost's slope q = H u + g must not point into the box at a
+  // bound (q_i >= 0 at a lower bound, <= 0 at an upper one). For a strictly convex quadratic a
+  // KKT point is the unique minimiser, so the search may stop there (a rounding-level miss only
+  // sends it on to the full enumeration, which is exact by itself).
+  auto kkt = [&](const std::array<Face, 3>& face, const Vector3& u) noexcept {
+    const Vector3 q = hessian * u + gradient;
+    const double eps =
+        1e-9 * (gradient.cwiseAbs().maxCoeff() + (hessian * u).cwiseAbs().maxCoeff());
+    for (int i = 0; i < 3; ++i) {
+      const Face f = face[static_cast<std::size_t>(i)];
+      if ((f == Face::kLower && q(i) < -eps) || (f == Face::kUpper && q(i) > eps)) {
+        return false;
+      }
+    }
+    return true;
+  };
+  auto done = [&](const Vector3& u, std::uint8_t mask) noexcept {
+    result.u = u;
+    result.cost = quadratic_cost(hessian, gradient, u);
+    result.active_mask = mask;
+    return Status::kOk;
+  };
+
+  // 1. All free: the unconstrained minimiser, if it is inside the box, is the global one.
+  Vector3 u = Vector3::Zero();
+  std::uint8_t mask = 0;
+  const std::array<Face, 3> all_free{Face::kFree, Face::kFree, Face::kFree};
+  std::array<Face, 3> guess = all_free;
+  {
+    std::array<int, 3> idx{0, 1, 2};
+    Vector3 u0 = Vector3::Zero();
+    if (solve_free_block(hessian, -gradient, idx, 3, u0)) {
+      bool inside = true;
+      for (int i = 0; i < 3; ++i) {
+        if (u0(i) < lower(i) - tol(i)) {
+          guess[static_cast<std::size_t>(i)] = Face::kLower;
+          inside = false;
+        } else if (u0(i) > upper(i) + tol(i)) {
+          guess[static_cast<std::size_t>(i)] = Face::kUpper;
+          inside = false;
         }
       }
-      if (!feasible) {
-        continue;
+      if (inside) {
+        return done(u0.cwiseMax(lower).cwiseMin(upper), 0U);
       }
-      u = u.cwiseMax(lower).cwiseMin(upper);
     }
-    if (code == 0) {
-      // All free and feasible: the unconstrained minimiser is the global one.
-      result.u = u;
-      result.cost = quadratic_cost(hessian, gradient, u);
-      result.active_mask = 0;
-      return Status::kOk;
+  }
+  // 2. The face the unconstrained minimiser points at (its violated bounds): the usual case of
+  //    a demand beyond one or two limits, one small solve.
+  if (on_face(guess, u, mask) && kkt(guess, u)) {
+    return done(u, mask);
+  }
+  // 3. Every face, stopping at a KKT point; otherwise the feasible candidate of least cost.
+  double best_cost = std::numeric_limits<double>::infinity();
+  BoxQpResult best{};
+  bool found = false;
+  for (int code = 1; code < 27; ++code) {
+    std::array<Face, 3> face{};
+    int rest = code;
+    for (auto& f : face) {
+      f = static_cast<Face>(rest % 3);
+      rest /= 3;
+    }
+    if (!on_face(face, u, mask)) {
+      continue;
+    }
+    if (kkt(face, u)) {
+      return done(u, mask);
     }
     const double cost = quadratic_cost(hessian, gradient, u);
     if (cost < best_cost) {

@@ -3,7 +3,10 @@
 // Active-set enumeration: each variable is free, at its lower or at its upper bound (3^3 = 27
 // faces). The optimum lies in the relative interior of one face, where it is the unconstrained
 // minimiser over that face's affine hull; enumerating all faces, keeping the feasible candidates
-// and taking the lowest cost is therefore exact, bounded in time and allocation-free.
+// and taking the lowest cost is therefore exact, bounded in time and allocation-free. Faster in
+// the usual cases without losing exactness: the unconstrained minimiser first, then the face of
+// the bounds it violates, and every candidate that satisfies the KKT conditions (for a strictly
+// convex quadratic the unique minimiser) ends the search.
 #pragma once
 
 #include <cstdint>
@@ -20,7 +23,8 @@ struct BoxQpResult {
 };
 
 /// H must be symmetric positive definite and lo <= hi (componentwise); otherwise
-/// kInvalidArgument and result unchanged. O(27) small solves (constant time).
+/// kInvalidArgument and result unchanged. O(27) small solves at most (constant time); one or two
+/// when the unconstrained minimiser is inside the box or its violated bounds are the active set.
 [[nodiscard]] Status solve_box_qp3(const Matrix3& hessian, const Vector3& gradient,
                                    const Vector3& lower, const Vector3& upper,
                                    BoxQpResult& result) noexcept;

@@ -158,7 +158,7 @@ struct Reader {
   }
 };
 
-constexpr std::array<const char*, 41> kKnownFields{"name",
+constexpr std::array<const char*, 42> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -198,7 +198,8 @@ constexpr std::array<const char*, 41> kKnownFields{"name",
                                                    "setpoint_alarm_hold_s",
                                                    "alarm_delay_saturation_s",
                                                    "alarm_delay_reference_rejected_s",
-                                                   "saturation_shortfall_ratio"};
+                                                   "saturation_shortfall_ratio",
+                                                   "alarm_delay_consequence_s"};
 
 bool known(const std::string& key) noexcept {
   for (const char* k : kKnownFields) {
@@ -326,6 +327,7 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   r.seconds("setpoint_alarm_hold_s", n.timeouts.setpoint_alarm_hold_ns);
   r.seconds("alarm_delay_saturation_s", n.alarm_settings.saturation_ns);
   r.seconds("alarm_delay_reference_rejected_s", n.alarm_settings.reference_rejected_ns);
+  r.seconds("alarm_delay_consequence_s", n.alarm_settings.consequence_ns);
   r.number("saturation_shortfall_ratio", n.alarm_settings.saturation_shortfall_ratio, 1e-6, 1.0,
            "expected a ratio in (0, 1]");
   if (!r.ok) {

@@ -118,7 +118,9 @@ TEST(DpNodeTest, DefaultConfigIsThePaperLawWithTheShipTuning) {
   EXPECT_DOUBLE_EQ(c.model_damping(1, 2), -4.3933e6);
   EXPECT_EQ(c.period_ns, 100 * kNsPerMs);
   EXPECT_EQ(c.decoder.thruster_count, c.allocator.thruster_count);
-  EXPECT_EQ(c.controller_kind, ControllerKind::kNmpcPaper);
+  EXPECT_EQ(c.controller_kind, ControllerKind::kNmpcConstrained);
+  EXPECT_EQ(c.nmpc.output_weight, (control::Vector3{1.0, 1.0, 1.0e5}));
+  EXPECT_EQ(c.alarm_settings.consequence_ns, 10 * kNsPerS);
   const char* field = nullptr;
   EXPECT_EQ(validate_node_config(c, &field), Status::kOk);
 }
