@@ -373,6 +373,7 @@ void DpNode::run_control(TimeNs now_ns, std::uint32_t& alarms) noexcept {
     ctrl_out_ = control::ControllerOutput{};
     alloc_out_ = allocation::AllocationOutput{};
     demand_filtered_.setZero();
+    tau_law_.setZero();
     controller_ok_ = true;
     allocation_ok_ = true;
     return;
@@ -404,6 +405,7 @@ void DpNode::run_control(TimeNs now_ns, std::uint32_t& alarms) noexcept {
     demand_filtered_(i) +=
         (tc > 0.0 ? dt / (tc + dt) : 1.0) * (ctrl_out_.tau(i) - demand_filtered_(i));
   }
+  tau_law_ = ctrl_out_.tau;  // the law's demand: the saturation status bits read this
   ctrl_out_.tau = demand_filtered_;
   const Status ast = allocator_.step(ctrl_out_.tau, alloc_out_);
   allocation_ok_ = ast == Status::kOk;
@@ -550,9 +552,9 @@ Status DpNode::run_cycle(TimeNs now_ns) noexcept {
   const control::Vector3& lim = cfg_.limits.max_abs;
   DpStatus& st = outputs_.status;
   st.mode = modes_.mode();
-  st.saturated_surge = engaged && std::fabs(ctrl_out_.tau.x()) >= lim.x() * (1.0 - 1e-9);
-  st.saturated_sway = engaged && std::fabs(ctrl_out_.tau.y()) >= lim.y() * (1.0 - 1e-9);
-  st.saturated_yaw = engaged && std::fabs(ctrl_out_.tau.z()) >= lim.z() * (1.0 - 1e-9);
+  st.saturated_surge = engaged && std::fabs(tau_law_.x()) >= lim.x() * (1.0 - 1e-9);
+  st.saturated_sway = engaged && std::fabs(tau_law_.y()) >= lim.y() * (1.0 - 1e-9);
+  st.saturated_yaw = engaged && std::fabs(tau_law_.z()) >= lim.z() * (1.0 - 1e-9);
   // The status bits report each cycle's limits; the alarm only a limit held for seconds: the
   // controller clipped, or the allocation short of the demand by more than the shortfall ratio.
   const control::Vector3 shortfall =

@@ -230,6 +230,7 @@ class DpNode {
   control::PidController pid_{};
   control::ControllerOutput ctrl_out_{};
   control::Vector3 demand_filtered_{control::Vector3::Zero()};
+  control::Vector3 tau_law_{control::Vector3::Zero()};  ///< controller output before the filter
   allocation::ThrustAllocator allocator_{};
   allocation::AllocationOutput alloc_out_{};
   ModeLogic modes_{};

@@ -100,11 +100,12 @@ Status solve_box_qp3(const Matrix3& hessian, const Vector3& gradient, const Vect
   // sends it on to the full enumeration, which is exact by itself).
   auto kkt = [&](const std::array<Face, 3>& face, const Vector3& u) noexcept {
     const Vector3 q = hessian * u + gradient;
-    const double eps =
-        1e-9 * (gradient.cwiseAbs().maxCoeff() + (hessian * u).cwiseAbs().maxCoeff());
+    // Rounding scale per component (rows mix N and N m): the magnitudes that q sums.
+    const Vector3 eps = 1e-9 * (gradient.cwiseAbs() + hessian.cwiseAbs() * u.cwiseAbs()) +
+                        Vector3::Constant(1e-300);
     for (int i = 0; i < 3; ++i) {
       const Face f = face[static_cast<std::size_t>(i)];
-      if ((f == Face::kLower && q(i) < -eps) || (f == Face::kUpper && q(i) > eps)) {
+      if ((f == Face::kLower && q(i) < -eps(i)) || (f == Face::kUpper && q(i) > eps(i))) {
         return false;
       }
     }

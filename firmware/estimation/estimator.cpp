@@ -6,8 +6,10 @@
 namespace dp::estimation {
 
 namespace {
-// Full observer gain for this long after dead reckoning or a re-acquisition (about three
-// position time constants of the 1.1 rad/s injection at the 0.2 slow-fix scale).
+// Full observer gain for this long after dead reckoning or a re-acquisition: about six position
+// time constants of the 1.1 rad/s injection at the 0.2 slow-fix scale (1 / (1.1 * 0.2) = 4.5 s),
+// so the estimate has caught up with the references before the scale returns (design choice;
+// measured: one dead-reckoning entry for a 60 s loss, tests/unit/estimation_plant).
 constexpr TimeNs kFullGainAfterRecovery_ns = 30 * kNsPerS;
 }  // namespace
 
@@ -229,6 +231,10 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
   // The anemometer's noise and the turbulence above the vessel's bandwidth would go straight
   // into the thrust through eq. (49); the controller gets the wind force low-passed.
   const double tc = cfg_.wind_feedforward_time_constant_s;
+  if (!wind_ff_started_ && in.wind_valid) {
+    wind_ff_ = tau_wind;  // the first wind sample, not a ramp from zero
+    wind_ff_started_ = true;
+  }
   wind_ff_ += (tc > 0.0 ? h / (tc + h) : 1.0) * (tau_wind - wind_ff_);
   out.tau_wind = wind_ff_;
   out.tau_env = wind_ff_ + out.bias_body;

@@ -131,6 +131,7 @@ class Estimator {
   HeadingReferences headings_{};
   Vector3 mu_hat_{Vector3::Zero()};
   Vector3 wind_ff_{Vector3::Zero()};   ///< low-passed wind feed-forward (body)
+  bool wind_ff_started_{false};        ///< seeded with the first valid wind sample
   Vector2 last_fix_{Vector2::Zero()};  ///< last accepted fused fix (CO, NED m)
   TimeNs last_fix_ns_{0};
   double fix_interval_s_{0.1};  ///< interval between the last two fixes (clamped), s

@@ -105,8 +105,9 @@ StationKeepingMetrics station_keeping_metrics(const SilScenario& sc, const RunRe
   m.position_rms_m = std::sqrt(s_p / c);
   m.heading_rms_deg = std::sqrt(s_h / c);
 
-  for (std::size_t k = k0 + 1; k < n; ++k) {
-    const std::uint32_t rising = rec.alarms[k] & ~rec.alarms[k - 1];
+  // An alarm already standing when the window opens counts as one edge (as the HIL check).
+  for (std::size_t k = k0; k < n; ++k) {
+    const std::uint32_t rising = k == k0 ? rec.alarms[k] : rec.alarms[k] & ~rec.alarms[k - 1];
     for (std::size_t b = 0; b < 32; ++b) {
       if ((rising >> b) & 1U) {
         ++m.alarm_edges[b];

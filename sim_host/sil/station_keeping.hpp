@@ -7,7 +7,8 @@
 //   low-frequency motion (north, east and heading of the truth through a zero-phase 2nd-order
 //   Butterworth low-pass at lf_cutoff_hz = 0.04 Hz: the wave-frequency motion removed; the same
 //   filter as tests/hil/closed_loop/closed_loop_lib.py);
-// - alarm rising edges in the window, per alarm bit;
+// - alarm rising edges in the window, per alarm bit (an alarm standing at the window's start
+//   counts as one);
 // - per thruster: thrust travel (sum |change| / its largest thrust, per 100 s), azimuth travel
 //   (deg per 100 s), mean |thrust| / largest thrust, and the fuel-like energy
 //   E = integral of P_rated (|T| / T_max)^1.5 dt (propeller power ~ thrust^1.5; kWh).

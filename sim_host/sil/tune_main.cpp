@@ -104,7 +104,8 @@ Outcome run_one(const std::string& file, const std::vector<FieldOverride>& overr
         o.overshoot_m = std::max(o.overshoot_m, along);
       }
       const double ep = dp::sil::wrap_pi(e[2]) * 180.0 / 3.14159265358979;
-      if (std::abs(step[2]) > 1e-6) o.overshoot_deg = std::max(o.overshoot_deg, step[2] > 0 ? ep : -ep);
+      const double turn = dp::sil::wrap_pi(step[2]);  // the short way round, as the reference
+      if (std::abs(turn) > 1e-6) o.overshoot_deg = std::max(o.overshoot_deg, turn > 0 ? ep : -ep);
     }
     const Eigen::Vector3d ef = rec.eta_true.back() - sc.target;
     o.final_error_m = std::hypot(ef[0], ef[1]);

@@ -103,7 +103,7 @@ TEST(DpNodeTest, DefaultConfigIsThePaperLawWithTheShipTuning) {
   DpNodeConfig c;
   ASSERT_EQ(paper_vessel_node_config(c), Status::kOk);
   EXPECT_DOUBLE_EQ(c.nmpc.horizon_s, 12.0);
-  EXPECT_EQ(c.nmpc.axis_horizon_s, (control::Vector3{12.0, 12.0, 9.0}));
+  EXPECT_EQ(c.nmpc.axis_horizon_s, (control::Vector3{0.0, 0.0, 9.0}));  // 0: horizon_s
   EXPECT_EQ(c.demand_filter_time_constant_s, (control::Vector3{1.5, 1.5, 1.0}));
   EXPECT_DOUBLE_EQ(c.estimator.wind_feedforward_time_constant_s, 10.0);
   EXPECT_EQ(c.alarm_settings.saturation_ns, 5 * kNsPerS);

@@ -53,6 +53,15 @@ TEST(NmpcAxisHorizon, LawIsTheMinimiserOfItsCost) {
     Vector3 u;
     ASSERT_EQ(c.paper_law(in, u), Status::kOk);
     const double j = c.approximated_cost(in, u);
+    // The quadratic form (H, g, c) is the same cost, constant included.
+    NmpcCostTerms terms;
+    ASSERT_EQ(c.cost_terms(in, terms), Status::kOk);
+    for (int k = 0; k < 5; ++k) {
+      const Vector3 v{scale.x() * uni(rng), scale.y() * uni(rng), scale.z() * uni(rng)};
+      const double form =
+          0.5 * v.dot(terms.hessian * v) + terms.gradient.dot(v) + terms.constant;
+      EXPECT_NEAR(form, c.approximated_cost(in, v), 1e-9 * std::abs(form) + 1e-6);
+    }
     for (int k = 0; k < 200; ++k) {
       const double s = std::pow(10.0, -(k % 5));
       const Vector3 d{s * scale.x() * uni(rng), s * scale.y() * uni(rng), s * scale.z() * uni(rng)};
