@@ -40,19 +40,27 @@ std::unique_ptr<control::Controller> make_nmpc(const control::ControlModel& mode
 
 }  // namespace
 
-control::ControlModel control_model_for(const SilScenario& sc) {
-  if (!sc.model_error.any()) return control_model();
-  const auto v = tools::load_vessel(config_dir() + "/vessels/northern_clipper_3dof.json");
+void apply_model_error(const SilScenario& sc, Eigen::Matrix3d& mass, Eigen::Matrix3d& damping) {
+  if (!sc.model_error.any()) return;
   const plant::Matrix6& mrb6 = sc.plant.plant.vessel.rigid_body_mass;
   const Eigen::Index dof[3] = {0, 1, 5};
   Eigen::Matrix3d mrb;
   for (Eigen::Index i = 0; i < 3; ++i) {
     for (Eigen::Index j = 0; j < 3; ++j) mrb(i, j) = mrb6(dof[i], dof[j]);
   }
-  Eigen::Matrix3d mass = mrb + (v.mass - mrb) / sc.model_error.added_mass_factor;
-  mass = 0.5 * (mass + mass.transpose()).eval();
+  mass = mrb + (mass - mrb) / sc.model_error.added_mass_factor;
+  mass = 0.5 * (mass + mass.transpose()).eval();  // exactly symmetric (the observer checks)
+  damping = damping / sc.model_error.damping_factor;
+}
+
+control::ControlModel control_model_for(const SilScenario& sc) {
+  if (!sc.model_error.any()) return control_model();
+  const auto v = tools::load_vessel(config_dir() + "/vessels/northern_clipper_3dof.json");
+  Eigen::Matrix3d mass = v.mass;
+  Eigen::Matrix3d damping = v.damping;
+  apply_model_error(sc, mass, damping);
   control::ControlModel m;
-  if (m.init(mass, v.damping / sc.model_error.damping_factor) != Status::kOk) {
+  if (m.init(mass, damping) != Status::kOk) {
     throw std::runtime_error("control model with model_error: M not positive definite");
   }
   return m;

@@ -19,6 +19,10 @@ namespace dp::sil {
 /// The 3-DOF control model (firmware/config/vessels/northern_clipper_3dof.json, Table 2).
 [[nodiscard]] control::ControlModel control_model();
 
+/// [model_error]: mass = M_RB + (mass - M_RB) / added_mass_factor (M_RB: the plant's horizontal
+/// rigid-body mass), damping / damping_factor; unchanged without [model_error].
+void apply_model_error(const SilScenario& sc, Eigen::Matrix3d& mass, Eigen::Matrix3d& damping);
+
 /// The control model the scenario's controller believes: control_model(), or with
 /// [model_error] the Table 2 model with the added mass and damping divided by the factors.
 [[nodiscard]] control::ControlModel control_model_for(const SilScenario& sc);

@@ -13,6 +13,7 @@
 #include "hal/time/manual_clock.hpp"
 #include "hal/time/monotonic_clock.hpp"
 #include "plant/plant.hpp"
+#include "sil/controller_factory.hpp"
 
 namespace dp::sil {
 namespace {
@@ -45,27 +46,6 @@ void apply_estimator_overrides(const EstimatorOverrides& o, estimation::Estimato
     }
     if (o.position_jump_gate_m) e.position[k].jump_gate = *o.position_jump_gate_m;
   }
-}
-
-// [model_error]: the firmware's control and observer models with the hull's added mass divided
-// by added_mass_factor and its damping by damping_factor (the plant's horizontal plane is the
-// Table 2 model; its rigid-body mass is the part that is not added mass).
-void apply_model_error(const SilScenario& sc, app::DpNodeConfig& cfg) {
-  if (!sc.model_error.any()) return;
-  const plant::Matrix6& mrb6 = sc.plant.plant.vessel.rigid_body_mass;
-  const std::array<Eigen::Index, 3> dof{0, 1, 5};
-  Eigen::Matrix3d mrb;
-  for (Eigen::Index i = 0; i < 3; ++i) {
-    for (Eigen::Index j = 0; j < 3; ++j) {
-      mrb(i, j) = mrb6(dof[static_cast<std::size_t>(i)], dof[static_cast<std::size_t>(j)]);
-    }
-  }
-  const Eigen::Matrix3d added = cfg.model_mass - mrb;
-  cfg.model_mass = mrb + added / sc.model_error.added_mass_factor;
-  cfg.model_damping = cfg.model_damping / sc.model_error.damping_factor;
-  cfg.model_mass = 0.5 * (cfg.model_mass + cfg.model_mass.transpose()).eval();
-  cfg.estimator.observer.mass = cfg.model_mass;
-  cfg.estimator.observer.damping = cfg.model_damping;
 }
 
 }  // namespace
@@ -114,7 +94,12 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   }
   cfg.limits.max_abs = sc.limits;
   apply_estimator_overrides(sc.estimator, cfg.estimator);
-  apply_model_error(sc, cfg);
+  // [model_error]: the firmware's control and observer models believe the scenario's model.
+  if (sc.model_error.any()) {
+    apply_model_error(sc, cfg.model_mass, cfg.model_damping);
+    cfg.estimator.observer.mass = cfg.model_mass;
+    cfg.estimator.observer.damping = cfg.model_damping;
+  }
   cfg.setpoint.raw_step = sc.setpoint_mode == SetpointMode::kRawStep;
   const hal::MonotonicClock wall;
   cfg.compute_clock = &wall;
