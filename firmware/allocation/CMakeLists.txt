@@ -11,4 +11,4 @@ dp_json_to_header("${PROJECT_SOURCE_DIR}/firmware/config/allocation_paper_vessel
 dp_firmware_library(dp_allocation STATIC
   SOURCES box_qp.cpp allocator.cpp paper_vessel_config.cpp)
 target_include_directories(dp_allocation PUBLIC "${_dp_alloc_gen}")
-target_link_libraries(dp_allocation PUBLIC Eigen3::Eigen dp_common)
+target_link_libraries(dp_allocation PUBLIC Eigen3::Eigen dp_common dp_math)

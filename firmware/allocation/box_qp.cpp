@@ -9,8 +9,6 @@
 namespace dp::allocation {
 namespace {
 
-using Matrix3 = Eigen::Matrix<double, 3, 3>;
-
 enum class Bound : std::int8_t { kLower = -1, kFree = 0, kUpper = 1 };
 
 }  // namespace

@@ -15,11 +15,11 @@
 
 #include <Eigen/Core>
 
+#include "firmware/common/capacity.hpp"
+#include "firmware/math/planar_frames.hpp"
+
 namespace dp::allocation {
 
-using Vector3 = Eigen::Matrix<double, 3, 1>;
-
-inline constexpr std::size_t kMaxThrusters = 8;
 inline constexpr std::size_t kMaxSectors = 2;
 /// Two optimisation variables per azimuth thruster (extended-thrust formulation).
 inline constexpr std::size_t kMaxVariables = 2 * kMaxThrusters;

@@ -7,8 +7,6 @@ namespace dp::app {
 
 namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
-
 bool positive_finite(double v) noexcept {
   return std::isfinite(v) && v > 0.0;
 }
@@ -48,7 +46,7 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
     return fail("period_ns");
   }
   const double period_s = static_cast<double>(cfg.period_ns) * 1e-9;
-  if (cfg.decoder.thruster_count == 0U || cfg.decoder.thruster_count > protocol::kMaxThrusters) {
+  if (cfg.decoder.thruster_count == 0U || cfg.decoder.thruster_count > dp::kMaxThrusters) {
     return fail("decoder.thruster_count");
   }
   if (cfg.decoder.thruster_count != cfg.allocator.thruster_count) {
@@ -146,7 +144,7 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   setpoint_raw_.setZero();
   setpoint_refused_ns_ = -1;
   engage_refused_ns_ = -1;
-  for (std::size_t k = 0U; k < protocol::kMaxThrusters; ++k) {
+  for (std::size_t k = 0U; k < dp::kMaxThrusters; ++k) {
     available_[k] = false;
     thruster_fault_[k] = false;
     feedback_lost_[k] = true;
@@ -205,8 +203,8 @@ void DpNode::build_estimator_input(TimeNs now_ns) noexcept {
     Slot<PositionFix>& p = inputs_.position[k];
     e.position[k].fresh = p.fresh;
     e.position[k].stamp_ns = p.received_ns;
-    e.position[k].lat_rad = p.value.latitude_deg * kDegToRad;
-    e.position[k].lon_rad = p.value.longitude_deg * kDegToRad;
+    e.position[k].lat_rad = p.value.latitude_deg * kRadPerDeg;
+    e.position[k].lon_rad = p.value.longitude_deg * kRadPerDeg;
     p.fresh = false;
     Slot<HeadingSample>& h = inputs_.heading[k];
     if (h.fresh && h.value.magnetic) {
@@ -258,8 +256,8 @@ bool DpNode::feedback_fresh(std::size_t k, TimeNs now_ns) const noexcept {
          recent(inputs_.thruster[k], now_ns, cfg_.timeouts.thruster_feedback_ns);
 }
 
-control::Vector3 DpNode::measured_thrust(TimeNs now_ns) const noexcept {
-  control::Vector3 tau = control::Vector3::Zero();
+dp::Vector3 DpNode::measured_thrust(TimeNs now_ns) const noexcept {
+  dp::Vector3 tau = dp::Vector3::Zero();
   if (!bus_up(*control_bus_)) {
     return tau;
   }
@@ -326,7 +324,7 @@ void DpNode::handle_operator(TimeNs now_ns, std::uint32_t& alarms) noexcept {
     (void)modes_.request(ModeRequest::kStandby, health_, now_ns);
     return;
   }
-  const control::Vector3 target{cmd.north_m, cmd.east_m, control::wrap_to_pi(cmd.heading_rad)};
+  const dp::Vector3 target{cmd.north_m, cmd.east_m, dp::wrap_to_pi(cmd.heading_rad)};
   const bool acceptable = setpoint_acceptable(cmd);
   auto refuse = [&]() noexcept {
     if (target != last_refused_) {
@@ -352,8 +350,8 @@ void DpNode::handle_operator(TimeNs now_ns, std::uint32_t& alarms) noexcept {
     }
     return;
   }
-  control::Vector3 diff = target - setpoint_raw_;
-  diff.z() = control::wrap_to_pi(diff.z());
+  dp::Vector3 diff = target - setpoint_raw_;
+  diff.z() = dp::wrap_to_pi(diff.z());
   if (diff.cwiseAbs().maxCoeff() < 1e-6) {
     return;  // the operator repeats the setpoint every 100 ms
   }
@@ -378,7 +376,7 @@ void DpNode::run_control(TimeNs now_ns, std::uint32_t& alarms) noexcept {
     allocation_ok_ = true;
     return;
   }
-  const control::Vector3& ref = reference_.step();
+  const dp::Vector3& ref = reference_.step();
   control::ControllerInput in{};
   in.eta = est_out_.eta;
   in.nu = est_out_.nu;
@@ -418,7 +416,7 @@ void DpNode::run_control(TimeNs now_ns, std::uint32_t& alarms) noexcept {
 
 void DpNode::make_outputs() noexcept {
   const bool engaged = modes_.engaged();
-  for (std::size_t k = 0U; k < protocol::kMaxThrusters; ++k) {
+  for (std::size_t k = 0U; k < dp::kMaxThrusters; ++k) {
     ThrusterCommand& c = outputs_.thruster[k];
     c = ThrusterCommand{};
     if (!engaged || k >= cfg_.allocator.thruster_count || !available_[k]) {
@@ -549,7 +547,7 @@ Status DpNode::run_cycle(TimeNs now_ns) noexcept {
   // Control and allocation.
   run_control(now_ns, alarms);
   const bool engaged = modes_.engaged();
-  const control::Vector3& lim = cfg_.limits.max_abs;
+  const dp::Vector3& lim = cfg_.limits.max_abs;
   DpStatus& st = outputs_.status;
   st.mode = modes_.mode();
   st.saturated_surge = engaged && std::fabs(tau_law_.x()) >= lim.x() * (1.0 - 1e-9);
@@ -557,8 +555,7 @@ Status DpNode::run_cycle(TimeNs now_ns) noexcept {
   st.saturated_yaw = engaged && std::fabs(tau_law_.z()) >= lim.z() * (1.0 - 1e-9);
   // The status bits report each cycle's limits; the alarm only a limit held for seconds: the
   // controller clipped, or the allocation short of the demand by more than the shortfall ratio.
-  const control::Vector3 shortfall =
-      (ctrl_out_.tau - alloc_out_.achieved).cwiseAbs().cwiseQuotient(lim);
+  const dp::Vector3 shortfall = (ctrl_out_.tau - alloc_out_.achieved).cwiseAbs().cwiseQuotient(lim);
   const bool allocation_short =
       !alloc_out_.attainable &&
       shortfall.maxCoeff() > cfg_.alarm_settings.saturation_shortfall_ratio;

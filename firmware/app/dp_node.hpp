@@ -81,9 +81,9 @@ struct DpNodeConfig {
   ControllerKind controller_kind{ControllerKind::kNmpcPaper};
   control::NmpcParams nmpc{};  ///< mode is set from controller_kind
   control::PidParams pid{};
-  control::Matrix3 model_mass{control::Matrix3::Identity()};  ///< control model M (Table 2)
-  control::Matrix3 model_damping{control::Matrix3::Zero()};   ///< control model D (Table 2)
-  control::ThrustLimits limits{};                             ///< Table 3
+  dp::Matrix3 model_mass{dp::Matrix3::Identity()};  ///< control model M (Table 2)
+  dp::Matrix3 model_damping{dp::Matrix3::Zero()};   ///< control model D (Table 2)
+  control::ThrustLimits limits{};                   ///< Table 3
   estimation::EstimatorConfig estimator{};
   allocation::AllocatorConfig allocator{};
   SetpointConfig setpoint{};
@@ -91,7 +91,7 @@ struct DpNodeConfig {
   AlarmSettings alarm_settings{};
   /// First-order low-pass per axis (surge, sway, yaw) between the controller and the
   /// allocation, s; 0 = none. >= 0, finite.
-  control::Vector3 demand_filter_time_constant_s{control::Vector3::Zero()};
+  dp::Vector3 demand_filter_time_constant_s{dp::Vector3::Zero()};
   /// Optional clock to time the controller step (telemetry().controller_compute_ns); nullptr:
   /// not timed (0).
   const hal::Clock* compute_clock{nullptr};
@@ -130,21 +130,21 @@ struct DpNodeTelemetry {
   TimeNs time_ns{0};
   DpMode mode{DpMode::kStandby};
   std::uint32_t active_alarms{0U};
-  control::Vector3 setpoint_raw{control::Vector3::Zero()};  ///< operator setpoint [m, m, rad]
-  control::Vector3 setpoint_ref{control::Vector3::Zero()};  ///< reference-model output
-  control::Vector3 eta{control::Vector3::Zero()};           ///< estimate NED [m, m, rad]
-  control::Vector3 nu{control::Vector3::Zero()};            ///< estimate body [m/s, m/s, rad/s]
-  control::Vector3 tau_env_hat{control::Vector3::Zero()};
-  control::Vector3 mu_hat{control::Vector3::Zero()};
-  control::Vector3 u_law{control::Vector3::Zero()};
-  control::Vector3 tau_cmd{control::Vector3::Zero()};        ///< controller output, body
-  control::Vector3 tau_allocated{control::Vector3::Zero()};  ///< achieved by allocation
+  dp::Vector3 setpoint_raw{dp::Vector3::Zero()};  ///< operator setpoint [m, m, rad]
+  dp::Vector3 setpoint_ref{dp::Vector3::Zero()};  ///< reference-model output
+  dp::Vector3 eta{dp::Vector3::Zero()};           ///< estimate NED [m, m, rad]
+  dp::Vector3 nu{dp::Vector3::Zero()};            ///< estimate body [m/s, m/s, rad/s]
+  dp::Vector3 tau_env_hat{dp::Vector3::Zero()};
+  dp::Vector3 mu_hat{dp::Vector3::Zero()};
+  dp::Vector3 u_law{dp::Vector3::Zero()};
+  dp::Vector3 tau_cmd{dp::Vector3::Zero()};        ///< controller output, body
+  dp::Vector3 tau_allocated{dp::Vector3::Zero()};  ///< achieved by allocation
   bool saturated_surge{false};
   bool saturated_sway{false};
   bool saturated_yaw{false};
   ConsequenceState consequence{ConsequenceState::kNotEvaluated};
-  std::array<ThrusterCommand, protocol::kMaxThrusters> thruster{};
-  std::array<bool, protocol::kMaxThrusters> thruster_available{};
+  std::array<ThrusterCommand, dp::kMaxThrusters> thruster{};
+  std::array<bool, dp::kMaxThrusters> thruster_available{};
   std::size_t thruster_count{0U};
   bool estimate_valid{false};
   bool external_controller{false};
@@ -203,7 +203,7 @@ class DpNode {
   void drain(hal::CanBus& bus, protocol::Bus which, EventCounter& counter) noexcept;
   void build_estimator_input(TimeNs now_ns) noexcept;
   [[nodiscard]] bool feedback_fresh(std::size_t k, TimeNs now_ns) const noexcept;
-  [[nodiscard]] control::Vector3 measured_thrust(TimeNs now_ns) const noexcept;
+  [[nodiscard]] dp::Vector3 measured_thrust(TimeNs now_ns) const noexcept;
   void update_thrusters(TimeNs now_ns, std::uint32_t& alarms) noexcept;
   void handle_operator(TimeNs now_ns, std::uint32_t& alarms) noexcept;
   [[nodiscard]] bool setpoint_acceptable(const OperatorCommand& cmd) const noexcept;
@@ -229,8 +229,8 @@ class DpNode {
   control::NmpcController<3> nmpc_{};
   control::PidController pid_{};
   control::ControllerOutput ctrl_out_{};
-  control::Vector3 demand_filtered_{control::Vector3::Zero()};
-  control::Vector3 tau_law_{control::Vector3::Zero()};  ///< controller output before the filter
+  dp::Vector3 demand_filtered_{dp::Vector3::Zero()};
+  dp::Vector3 tau_law_{dp::Vector3::Zero()};  ///< controller output before the filter
   allocation::ThrustAllocator allocator_{};
   allocation::AllocationOutput alloc_out_{};
   ModeLogic modes_{};
@@ -238,13 +238,13 @@ class DpNode {
   Health health_{};
   CycleStatsReport cycle_stats_{};
 
-  control::Vector3 setpoint_raw_{control::Vector3::Zero()};
-  control::Vector3 last_refused_{control::Vector3::Constant(1.0e300)};
+  dp::Vector3 setpoint_raw_{dp::Vector3::Zero()};
+  dp::Vector3 last_refused_{dp::Vector3::Constant(1.0e300)};
   TimeNs setpoint_refused_ns_{-1};
   TimeNs engage_refused_ns_{-1};
-  std::array<bool, protocol::kMaxThrusters> available_{};
-  std::array<bool, protocol::kMaxThrusters> thruster_fault_{};
-  std::array<bool, protocol::kMaxThrusters> feedback_lost_{};
+  std::array<bool, dp::kMaxThrusters> available_{};
+  std::array<bool, dp::kMaxThrusters> thruster_fault_{};
+  std::array<bool, dp::kMaxThrusters> feedback_lost_{};
   bool controller_ok_{true};
   bool allocation_ok_{true};
   bool estimator_ok_{false};

@@ -88,7 +88,7 @@ bool has_duplicates(const std::array<std::uint8_t, N>& ids) noexcept {
 
 Status FrameDecoder::init(const DecoderConfig& config) noexcept {
   initialised_ = false;
-  if (config.thruster_count > protocol::kMaxThrusters) {
+  if (config.thruster_count > dp::kMaxThrusters) {
     return Status::kInvalidArgument;
   }
   // A source address may serve one role only (a GNSS that also sends heading is configured
@@ -101,7 +101,7 @@ Status FrameDecoder::init(const DecoderConfig& config) noexcept {
   rc.max_delta = config.e2e_max_delta;
   rc.sync_frames = config.e2e_sync_frames;
   rc.timeout_ns = config.e2e_timeout_ns;
-  for (std::size_t k = 0U; k < protocol::kMaxThrusters; ++k) {
+  for (std::size_t k = 0U; k < dp::kMaxThrusters; ++k) {
     rc.data_id = static_cast<std::uint16_t>(protocol::kIdThrusterFeedbackBase + k);
     if (thruster_rx_[k].init(rc) != Status::kOk) {
       return Status::kInvalidArgument;
@@ -248,7 +248,7 @@ Status FrameDecoder::decode_control(const MessageSpec& m, const hal::CanRxFrame&
   const Payload& p = rx.frame.data;
   const TimeNs t = rx.timestamp_ns;
   if (id >= protocol::kIdThrusterFeedbackBase &&
-      id < protocol::kIdThrusterFeedbackBase + protocol::kMaxThrusters) {
+      id < protocol::kIdThrusterFeedbackBase + dp::kMaxThrusters) {
     const std::size_t k = id - protocol::kIdThrusterFeedbackBase;
     if (k >= config_.thruster_count) {
       counters_.unexpected_thruster.increment();

@@ -75,7 +75,7 @@ class FrameDecoder {
 
   DecoderConfig config_{};
   bool initialised_{false};
-  std::array<protocol::E2eReceiver, protocol::kMaxThrusters> thruster_rx_{};
+  std::array<protocol::E2eReceiver, dp::kMaxThrusters> thruster_rx_{};
   protocol::E2eReceiver operator_rx_{};
   DecoderCounters counters_{};
 };

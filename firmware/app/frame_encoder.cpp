@@ -13,8 +13,7 @@ namespace {
 using protocol::MessageSpec;
 using protocol::Payload;
 
-constexpr std::array<protocol::E2eSender, protocol::kMaxThrusters>
-make_thruster_senders() noexcept {
+constexpr std::array<protocol::E2eSender, dp::kMaxThrusters> make_thruster_senders() noexcept {
   return {protocol::E2eSender{protocol::kIdThrusterCommandBase + 0U},
           protocol::E2eSender{protocol::kIdThrusterCommandBase + 1U},
           protocol::E2eSender{protocol::kIdThrusterCommandBase + 2U},
@@ -77,7 +76,7 @@ Status FrameEncoder::finish(const MessageSpec& m, protocol::E2eSender& sender, c
 
 Status FrameEncoder::thruster_command(std::size_t k, const ThrusterCommand& cmd,
                                       hal::CanFrame& out) noexcept {
-  if (k >= protocol::kMaxThrusters) {
+  if (k >= dp::kMaxThrusters) {
     return Status::kInvalidArgument;
   }
   const MessageSpec* m = protocol::match_frame(

@@ -41,7 +41,7 @@ class FrameEncoder {
   Status finish(const protocol::MessageSpec& m, protocol::E2eSender& sender,
                 const protocol::Payload& p, hal::CanFrame& out) noexcept;
 
-  std::array<protocol::E2eSender, protocol::kMaxThrusters> thruster_tx_;
+  std::array<protocol::E2eSender, dp::kMaxThrusters> thruster_tx_;
   protocol::E2eSender status_tx_;
   protocol::E2eSender position_tx_;
   protocol::E2eSender motion_tx_;

@@ -83,7 +83,7 @@ struct Inputs {
   std::array<Slot<RateOfTurnSample>, kMaxHeadingSensors> rate_of_turn{};
   Slot<AttitudeSample> attitude{};
   Slot<WindSample> wind{};
-  std::array<Slot<ThrusterFeedback>, protocol::kMaxThrusters> thruster{};
+  std::array<Slot<ThrusterFeedback>, dp::kMaxThrusters> thruster{};
   Slot<OperatorCommand> operator_command{};
   /// Latest CiA 301 heartbeat per node id (0..127): state byte and time.
   std::array<Slot<std::uint8_t>, 128> heartbeat{};

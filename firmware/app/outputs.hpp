@@ -42,7 +42,7 @@ struct CycleStatsReport {
 };
 
 struct Outputs {
-  std::array<ThrusterCommand, protocol::kMaxThrusters> thruster{};
+  std::array<ThrusterCommand, dp::kMaxThrusters> thruster{};
   DpStatus status{};
   EstimateReport estimate{};
   CycleStatsReport cycle{};

@@ -28,14 +28,14 @@ namespace nmpc = dp::config::nmpc_ship;  // the station-keeping default (issue 1
 namespace pid = dp::config::pid_baseline;
 namespace fw = dp::config::dpfw_paper_vessel;
 
-control::Matrix3 matrix3(const std::array<double, 9>& v) noexcept {
-  control::Matrix3 m;
+dp::Matrix3 matrix3(const std::array<double, 9>& v) noexcept {
+  dp::Matrix3 m;
   m << v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8];
   return m;
 }
 
-control::Vector3 vector3(const std::array<double, 3>& v) noexcept {
-  return control::Vector3{v[0], v[1], v[2]};
+dp::Vector3 vector3(const std::array<double, 3>& v) noexcept {
+  return dp::Vector3{v[0], v[1], v[2]};
 }
 
 std::uint8_t address(double v) noexcept {
@@ -84,9 +84,9 @@ Status paper_vessel_node_config(DpNodeConfig& out) noexcept {
   c.nmpc.lambda3 = nmpc::lambda3;
   c.nmpc.output_weight = vector3(nmpc::output_weight);
   c.nmpc.mode = nmpc::mode == "paper" ? control::NmpcMode::kPaper : control::NmpcMode::kConstrained;
-  c.limits.max_abs = control::Vector3{nmpc::generalized_force_limits_surge_N,
-                                      nmpc::generalized_force_limits_sway_N,
-                                      nmpc::generalized_force_limits_yaw_Nm};
+  c.limits.max_abs =
+      dp::Vector3{nmpc::generalized_force_limits_surge_N, nmpc::generalized_force_limits_sway_N,
+                  nmpc::generalized_force_limits_yaw_Nm};
   c.pid.natural_frequency_radps = vector3(pid::natural_frequency_radps);
   c.pid.damping_ratio = vector3(pid::damping_ratio);
   c.pid.ki_ratio = pid::ki_ratio;

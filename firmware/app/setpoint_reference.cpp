@@ -22,18 +22,18 @@ Status SetpointReference::init(const SetpointConfig& cfg, double dt_s) noexcept 
   }
   cfg_ = cfg;
   dt_s_ = dt_s;
-  reset(control::Vector3::Zero());
+  reset(dp::Vector3::Zero());
   return Status::kOk;
 }
 
-void SetpointReference::reset(const control::Vector3& eta) noexcept {
+void SetpointReference::reset(const dp::Vector3& eta) noexcept {
   pos_ = eta;
   target_ = eta;
   vel_.setZero();
   acc_.setZero();
 }
 
-const control::Vector3& SetpointReference::step() noexcept {
+const dp::Vector3& SetpointReference::step() noexcept {
   if (cfg_.raw_step) {
     pos_ = target_;
     vel_.setZero();
@@ -42,9 +42,9 @@ const control::Vector3& SetpointReference::step() noexcept {
   }
   const double w = cfg_.natural_frequency_rad_s;
   const double a = 2.0 * cfg_.damping + 1.0;
-  control::Vector3 err = target_ - pos_;
-  err.z() = control::wrap_to_pi(err.z());
-  const control::Vector3 jerk = w * w * w * err - a * w * acc_ - a * w * w * vel_;
+  dp::Vector3 err = target_ - pos_;
+  err.z() = dp::wrap_to_pi(err.z());
+  const dp::Vector3 jerk = w * w * w * err - a * w * acc_ - a * w * w * vel_;
   acc_ += dt_s_ * jerk;
   vel_ += dt_s_ * acc_;
   // Velocity saturation: horizontal speed and yaw rate.
@@ -61,7 +61,7 @@ const control::Vector3& SetpointReference::step() noexcept {
     acc_.z() = 0.0;
   }
   pos_ += dt_s_ * vel_;
-  pos_.z() = control::wrap_to_pi(pos_.z());
+  pos_.z() = dp::wrap_to_pi(pos_.z());
   return pos_;
 }
 

@@ -28,24 +28,24 @@ class SetpointReference {
   /// kInvalidArgument for non-finite or non-positive parameters or dt. O(1).
   [[nodiscard]] Status init(const SetpointConfig& cfg, double dt_s) noexcept;
   /// Starts the model at rest at eta (engage): reference = target = eta. O(1).
-  void reset(const control::Vector3& eta) noexcept;
+  void reset(const dp::Vector3& eta) noexcept;
   /// New target r (accepted setpoint). O(1).
-  void set_target(const control::Vector3& target) noexcept { target_ = target; }
+  void set_target(const dp::Vector3& target) noexcept { target_ = target; }
   /// One period; returns the reference position. O(1).
-  const control::Vector3& step() noexcept;
+  const dp::Vector3& step() noexcept;
 
-  [[nodiscard]] const control::Vector3& target() const noexcept { return target_; }
-  [[nodiscard]] const control::Vector3& position() const noexcept { return pos_; }
-  [[nodiscard]] const control::Vector3& velocity() const noexcept { return vel_; }
+  [[nodiscard]] const dp::Vector3& target() const noexcept { return target_; }
+  [[nodiscard]] const dp::Vector3& position() const noexcept { return pos_; }
+  [[nodiscard]] const dp::Vector3& velocity() const noexcept { return vel_; }
   [[nodiscard]] const SetpointConfig& config() const noexcept { return cfg_; }
 
  private:
   SetpointConfig cfg_{};
   double dt_s_{0.1};
-  control::Vector3 target_{control::Vector3::Zero()};
-  control::Vector3 pos_{control::Vector3::Zero()};
-  control::Vector3 vel_{control::Vector3::Zero()};
-  control::Vector3 acc_{control::Vector3::Zero()};
+  dp::Vector3 target_{dp::Vector3::Zero()};
+  dp::Vector3 pos_{dp::Vector3::Zero()};
+  dp::Vector3 vel_{dp::Vector3::Zero()};
+  dp::Vector3 acc_{dp::Vector3::Zero()};
 };
 
 }  // namespace dp::app

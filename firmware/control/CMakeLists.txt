@@ -3,7 +3,7 @@
 dp_firmware_library(dp_control STATIC
   SOURCES control_model.cpp taylor_weights.cpp output_jet.cpp box_qp.cpp nmpc_controller.cpp
           pid_controller.cpp)
-target_link_libraries(dp_control PUBLIC Eigen3::Eigen dp_common)
+target_link_libraries(dp_control PUBLIC Eigen3::Eigen dp_common dp_math)
 
 dp_firmware_library(dp_control_analysis STATIC SOURCES stability.cpp)
 target_link_libraries(dp_control_analysis PUBLIC dp_control Eigen3::Eigen dp_common)

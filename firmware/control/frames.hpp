@@ -10,33 +10,11 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <cmath>
-#include <numbers>
+
+#include "firmware/math/angles.hpp"
+#include "firmware/math/planar_frames.hpp"
 
 namespace dp::control {
-
-using Vector3 = Eigen::Vector3d;
-using Matrix3 = Eigen::Matrix3d;
-
-inline constexpr double kPi = std::numbers::pi;
-
-/// Wraps an angle to (-pi, pi]. Non-finite in, non-finite out. O(1).
-[[nodiscard]] inline double wrap_to_pi(double angle_rad) noexcept {
-  double wrapped = std::remainder(angle_rad, 2.0 * kPi);  // in [-pi, pi]
-  if (wrapped <= -kPi) {
-    wrapped += 2.0 * kPi;  // -pi belongs to the other end of the half-open interval
-  }
-  return wrapped;
-}
-
-/// R(psi) of eq. (10): body to NED rotation about the down axis. O(1).
-[[nodiscard]] inline Matrix3 rotation_ned_from_body(double heading_rad) noexcept {
-  const double c = std::cos(heading_rad);
-  const double s = std::sin(heading_rad);
-  Matrix3 rot;
-  rot << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
-  return rot;
-}
 
 /// S v with S = [[0,-1,0],[1,0,0],[0,0,0]], the generator of R: dR/dt = R S r. O(1).
 [[nodiscard]] inline Vector3 skew_z(const Vector3& v) noexcept {

@@ -29,4 +29,4 @@ dp_firmware_library(dp_estimation STATIC
   SOURCES geodesy.cpp reference_set.cpp passive_observer.cpp fluid_memory.cpp wind_model.cpp
           estimator.cpp paper_vessel_config.cpp)
 target_include_directories(dp_estimation PUBLIC "${_dp_est_gen}")
-target_link_libraries(dp_estimation PUBLIC Eigen3::Eigen dp_common)
+target_link_libraries(dp_estimation PUBLIC Eigen3::Eigen dp_common dp_math)

@@ -226,7 +226,7 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
   out.nu = s.nu;
   out.wave_motion = s.xi2;
   out.bias_ned = s.bias;
-  out.bias_body = rotation_z(s.eta.z()).transpose() * s.bias;
+  out.bias_body = rotation_ned_from_body(s.eta.z()).transpose() * s.bias;
   out.mu_hat = mu_hat_;
   // The anemometer's noise and the turbulence above the vessel's bandwidth would go straight
   // into the thrust through eq. (49); the controller gets the wind force low-passed.

@@ -63,7 +63,6 @@ Status paper_vessel_config(EstimatorConfig& out) noexcept {
   static_assert(om::D_rows == 3 && om::D_cols == 3, "D must be 3x3");
   static_assert(fv::memory_pair_count == kMemoryPairs, "expected the 5 horizontal memory pairs");
   static_assert(es::position_lever_arm_m_value_rows <= kMaxReferences, "too many antennas");
-  constexpr double kDeg = kPi / 180.0;
   EstimatorConfig c;
   ObserverConfig& o = c.observer;
   o.mass = matrix3(om::M);
@@ -101,8 +100,8 @@ Status paper_vessel_config(EstimatorConfig& out) noexcept {
   c.wind.cd_l_af_stern = fv::wind_blendermann_CD_l_AF_stern;
   c.wind.delta = fv::wind_blendermann_delta;
 
-  c.origin_lat_rad = es::origin_lat_deg_value * kDeg;
-  c.origin_lon_rad = es::origin_lon_deg_value * kDeg;
+  c.origin_lat_rad = es::origin_lat_deg_value * kRadPerDeg;
+  c.origin_lon_rad = es::origin_lon_deg_value * kRadPerDeg;
   c.position_count = static_cast<std::size_t>(es::position_reference_count_value);
   c.heading_count = static_cast<std::size_t>(es::heading_count_value);
   if (c.position_count > kMaxReferences || c.heading_count > kMaxReferences ||

@@ -85,7 +85,7 @@ void PassiveObserver::step(const Vector3& y, const std::array<bool, 3>& measured
   // Wave model in companion form: xi1_dot = xi2, xi2_dot = -w0^2 xi1 - 2 lambda w0 xi2, output
   // xi2 = the wave-frequency motion (transfer function s / (s^2 + 2 lambda w0 s + w0^2)).
   const double h = cfg_.period_s;
-  const Matrix3 r = rotation_z(psi_meas);
+  const Matrix3 r = rotation_ned_from_body(psi_meas);
   const Vector3 tau_total = tau + tau_ff;
   const Vector3 scale = injection_scale.cwiseMax(0.0).cwiseMin(1.0);
   const ObserverState d1 = derivative(s_, y, measured, r, tau_total, scale);

@@ -10,13 +10,10 @@
 
 #include <Eigen/Core>
 
+#include "firmware/math/angles.hpp"
+#include "firmware/math/planar_frames.hpp"
+
 namespace dp::estimation {
-
-using Vector2 = Eigen::Matrix<double, 2, 1>;
-using Vector3 = Eigen::Matrix<double, 3, 1>;
-using Matrix3 = Eigen::Matrix<double, 3, 3>;
-
-inline constexpr double kPi = std::numbers::pi;
 
 /// Wraps an angle to [-pi, pi). O(1).
 [[nodiscard]] inline double wrap_pi(double a) noexcept {
@@ -25,15 +22,6 @@ inline constexpr double kPi = std::numbers::pi;
     a += 2.0 * kPi;
   }
   return a - kPi;
-}
-
-/// R(psi) of paper eq. (10): body -> NED rotation about z. O(1).
-[[nodiscard]] inline Matrix3 rotation_z(double psi_rad) noexcept {
-  const double c = std::cos(psi_rad);
-  const double s = std::sin(psi_rad);
-  Matrix3 r;
-  r << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
-  return r;
 }
 
 }  // namespace dp::estimation

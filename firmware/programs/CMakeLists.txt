@@ -26,4 +26,4 @@ target_link_libraries(dpfw PRIVATE dp_dpfw_config dp_app_node dp_app_timing dp_h
                                    dp_hal_time)
 
 dp_firmware_executable(dpctl SOURCES dpctl_main.cpp)
-target_link_libraries(dpctl PRIVATE dp_operator dp_hal_can dp_hal_time)
+target_link_libraries(dpctl PRIVATE dp_operator dp_math dp_hal_can dp_hal_time)

@@ -20,6 +20,7 @@
 #include <numbers>
 
 #include "firmware/app/alarms.hpp"
+#include "firmware/math/angles.hpp"
 #include "firmware/operator/operator_panel.hpp"
 #include "firmware/programs/cli_number.hpp"
 #include "hal/can/socketcan_bus.hpp"
@@ -37,8 +38,6 @@ volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int /*sig*/) {
   g_stop = 1;
 }
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 const char* mode_name(DpMode m) {
   switch (m) {
@@ -89,7 +88,7 @@ void print_status(const dp::op::DpStatusView& v, TimeNs now) {
               s.saturated_sway ? 1 : 0, s.saturated_yaw ? 1 : 0, consequence_name(s.consequence));
   if (v.estimate_valid) {
     std::printf("estimate north %.2f m east %.2f m heading %.2f deg surge %.3f m/s sway %.3f m/s\n",
-                v.estimate.north_m, v.estimate.east_m, v.estimate.heading_rad / kDeg,
+                v.estimate.north_m, v.estimate.east_m, v.estimate.heading_rad / dp::kRadPerDeg,
                 v.estimate.surge_m_s, v.estimate.sway_m_s);
   }
   if (v.cycle_valid) {
@@ -219,7 +218,7 @@ int main(int argc, char** argv) {
         g_panel.request(ModeRequest::kStandby, 0.0, 0.0, 0.0);
         requested = true;
       } else if (std::strcmp(cmd, "setpoint") == 0 && v.status_valid) {
-        g_panel.request(ModeRequest::kNoChange, north, east, heading_deg * kDeg);
+        g_panel.request(ModeRequest::kNoChange, north, east, heading_deg * dp::kRadPerDeg);
         requested = true;
       }
     } else if (v.status_valid) {

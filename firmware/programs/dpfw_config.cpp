@@ -124,7 +124,7 @@ struct Reader {
   }
 
   /// Three finite numbers; each > 0, or >= 0 when zero_allowed (0 meaning "off" / "default").
-  void vector3(const char* field, control::Vector3& out, bool zero_allowed = false) noexcept {
+  void vector3(const char* field, dp::Vector3& out, bool zero_allowed = false) noexcept {
     const json* v = get(field);
     if (v == nullptr) {
       return;

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <span>
 
+#include "firmware/common/capacity.hpp"
 #include "firmware/protocol/signal_spec.hpp"
 
 namespace dp::protocol {
@@ -69,6 +70,7 @@ inline constexpr std::uint32_t kIdHeartbeatBase = 0x700U;  ///< + CiA 301 node i
 inline constexpr std::uint8_t kNodeDpfw = 0x10U;
 inline constexpr std::uint8_t kNodeOperator = 0x20U;
 inline constexpr std::uint8_t kNodeThrusterBase = 0x30U;  ///< + thruster index
-inline constexpr std::size_t kMaxThrusters = 8U;
+static_assert(kIdThrusterCommandBase + kMaxThrusters <= kIdThrusterFeedbackBase,
+              "the command identifiers of kMaxThrusters units overlap the feedback block");
 
 }  // namespace dp::protocol

@@ -145,7 +145,7 @@ PlantNode::PlantNode(plant::Plant& plant, const PlantNodeConfig& cfg, hal::CanBu
   if (const std::string e = validate(cfg); !e.empty()) {
     throw std::invalid_argument("PlantNodeConfig: " + e);
   }
-  if (plant.thruster_count() > protocol::kMaxThrusters) {
+  if (plant.thruster_count() > dp::kMaxThrusters) {
     throw std::invalid_argument("plant has " + std::to_string(plant.thruster_count()) +
                                 " thrusters; the control bus addresses at most 8");
   }
@@ -262,7 +262,7 @@ void PlantNode::handle_control_frame(const hal::CanRxFrame& rx) {
   }
   const std::uint32_t id = rx.frame.id;
   if (id < protocol::kIdThrusterCommandBase ||
-      id >= protocol::kIdThrusterCommandBase + protocol::kMaxThrusters) {
+      id >= protocol::kIdThrusterCommandBase + dp::kMaxThrusters) {
     counters_.not_for_us.increment();
     return;
   }

@@ -19,7 +19,7 @@
 namespace dp::peer {
 namespace {
 
-using control::Vector3;
+using dp::Vector3;
 using Ipopt::Index;
 using Ipopt::Number;
 using State6 = Eigen::Matrix<double, 6, 1>;
@@ -693,7 +693,7 @@ Status IpoptNmpc::step(const control::ControllerInput& in, double dt_s,
       State6 x0;
       x0 << in.eta, in.nu;
       Vector3 target = in.eta_d;
-      target.z() = in.eta.z() + control::wrap_to_pi(in.eta_d.z() - in.eta.z());
+      target.z() = in.eta.z() + dp::wrap_to_pi(in.eta_d.z() - in.eta.z());
       const Vector3 ff_now = in.mu_hat - in.tau_env_hat;
       // The feed-forward is held constant over the horizon. With first-order wave motion in the
       // state, mu_hat and the current term oscillate at the wave period with several times the

@@ -75,16 +75,16 @@ struct IpoptNmpcParams {
   int rk4_substeps{1};    ///< RK4 steps per interval, 1..50
   /// 1: one input over the whole horizon (paper eq. 24); K: one per interval. Must be 1 or K.
   int input_blocks{1};
-  control::Vector3 q_output{control::Vector3::Zero()};  ///< Q [1/(m^2 s), 1/(m^2 s), 1/(rad^2 s)]
-  control::Vector3 r_input{control::Vector3::Zero()};   ///< R [1/(N^2 s), 1/(N^2 s), 1/(N^2 m^2 s)]
-  control::Vector3 p_terminal{control::Vector3::Zero()};  ///< P on e(T) [1/m^2, 1/m^2, 1/rad^2]
-  control::Vector3 p_velocity{control::Vector3::Zero()};  ///< P_v on nu(T) [s^2/m^2, .., s^2/rad^2]
+  dp::Vector3 q_output{dp::Vector3::Zero()};  ///< Q [1/(m^2 s), 1/(m^2 s), 1/(rad^2 s)]
+  dp::Vector3 r_input{dp::Vector3::Zero()};   ///< R [1/(N^2 s), 1/(N^2 s), 1/(N^2 m^2 s)]
+  dp::Vector3 p_terminal{dp::Vector3::Zero()};  ///< P on e(T) [1/m^2, 1/m^2, 1/rad^2]
+  dp::Vector3 p_velocity{dp::Vector3::Zero()};  ///< P_v on nu(T) [s^2/m^2, .., s^2/rad^2]
   /// true: R weighs the thrust tau = u + mu_hat - tau_env_hat (as the common closed-loop cost
   /// does); false: the model input u (paper eq. 20).
   bool cost_on_thrust{false};
   /// |d tau_i / dt| <= rate_i [N/s, N/s, N m/s]; 0: no limit on that axis. The first block stays
   /// within rate * dt of the last command, consecutive blocks within rate * h of each other.
-  control::Vector3 thrust_rate_limit{control::Vector3::Zero()};
+  dp::Vector3 thrust_rate_limit{dp::Vector3::Zero()};
   /// Time constant (s) of a first-order low-pass on the feed-forward mu_hat - tau_env_hat before
   /// it is held over the horizon and added to the thrust; 0: used as measured (paper eq. 49).
   double feed_forward_time_constant_s{0.0};
@@ -151,12 +151,12 @@ class IpoptNmpc final : public control::Controller {
 
   [[nodiscard]] const IpoptNmpcParams& params() const noexcept { return params_; }
   /// The disturbance observer's estimate of the force the model misses [N, N, N m], body.
-  [[nodiscard]] control::Vector3 disturbance_estimate() const noexcept;
+  [[nodiscard]] dp::Vector3 disturbance_estimate() const noexcept;
   [[nodiscard]] const IpoptSolveStats& last_stats() const noexcept { return last_; }
   [[nodiscard]] const std::vector<double>& solve_times_s() const noexcept { return times_; }
   [[nodiscard]] IpoptSummary summary() const;
   /// The optimal input blocks of the last successful solve (physical u, [N, N, N m]).
-  [[nodiscard]] const std::vector<control::Vector3>& input_plan() const noexcept { return plan_; }
+  [[nodiscard]] const std::vector<dp::Vector3>& input_plan() const noexcept { return plan_; }
   /// The predicted states at the interval ends of the last successful solve [x, y, psi, u, v, r].
   [[nodiscard]] const std::vector<Eigen::Matrix<double, 6, 1>>& state_plan() const noexcept {
     return state_plan_;
@@ -171,7 +171,7 @@ class IpoptNmpc final : public control::Controller {
   std::vector<double> times_;
   std::vector<int> iterations_;
   std::size_t failures_{0};
-  std::vector<control::Vector3> plan_;
+  std::vector<dp::Vector3> plan_;
   std::vector<Eigen::Matrix<double, 6, 1>> state_plan_;
 };
 

@@ -20,17 +20,17 @@
 namespace dp::peer {
 
 struct ShootingModel {
-  control::Matrix3 drift{control::Matrix3::Zero()};     ///< A = -M^-1 D
-  control::Matrix3 mass_inv{control::Matrix3::Zero()};  ///< B = M^-1
+  dp::Matrix3 drift{dp::Matrix3::Zero()};     ///< A = -M^-1 D
+  dp::Matrix3 mass_inv{dp::Matrix3::Zero()};  ///< B = M^-1
   std::array<double, 6> state_scale{1.0, 1.0, 1.0,
                                     1.0, 1.0, 1.0};        ///< [m, m, rad, m/s, m/s, rad/s]
-  control::Vector3 input_scale{control::Vector3::Ones()};  ///< [N, N, N m]
-  control::Vector3 eta_target{control::Vector3::Zero()};   ///< [m, m, rad], heading unwrapped
-  control::Vector3 q_output{control::Vector3::Zero()};     ///< running output weights
-  control::Vector3 r_input{control::Vector3::Zero()};      ///< running input weights
+  dp::Vector3 input_scale{dp::Vector3::Ones()};  ///< [N, N, N m]
+  dp::Vector3 eta_target{dp::Vector3::Zero()};   ///< [m, m, rad], heading unwrapped
+  dp::Vector3 q_output{dp::Vector3::Zero()};     ///< running output weights
+  dp::Vector3 r_input{dp::Vector3::Zero()};      ///< running input weights
   /// Added to u in the input cost only: the feed-forward mu_hat - tau_env_hat when the cost
   /// weighs the thrust tau = u + feed-forward (the common cost does) instead of u [N, N, N m].
-  control::Vector3 input_cost_offset{control::Vector3::Zero()};
+  dp::Vector3 input_cost_offset{dp::Vector3::Zero()};
   double interval_s{1.0};  ///< h
   int substeps{1};
 

@@ -23,7 +23,7 @@ add_library(dp_plant STATIC
   plant.cpp)
 target_include_directories(dp_plant PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_include_directories(dp_plant SYSTEM PRIVATE "${DP_TOMLPLUSPLUS_INCLUDE}")
-target_link_libraries(dp_plant PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+target_link_libraries(dp_plant PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json dp_math
                       PRIVATE dp_warnings)
 target_compile_features(dp_plant PUBLIC cxx_std_20)
 # Where the default data files live, for tests and tools (never /work/shared).

@@ -16,7 +16,6 @@
 namespace dp::sil {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 const char* const kAxis[3] = {"north", "east", "heading"};
 const char* const kTau[3] = {"surge", "sway", "yaw"};
 
@@ -98,10 +97,10 @@ nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunI
   s["lambda"] = {sc.lambda1, sc.lambda2, sc.lambda3};
   s["setpoint_mode"] = sc.setpoint_mode == SetpointMode::kRawStep ? "raw_step" : "reference_model";
   s["start"] = {
-      {"north_m", sc.start[0]}, {"east_m", sc.start[1]}, {"heading_deg", sc.start[2] * kRadToDeg}};
+      {"north_m", sc.start[0]}, {"east_m", sc.start[1]}, {"heading_deg", sc.start[2] * kDegPerRad}};
   s["target"] = {{"north_m", sc.target[0]},
                  {"east_m", sc.target[1]},
-                 {"heading_deg", sc.target[2] * kRadToDeg}};
+                 {"heading_deg", sc.target[2] * kDegPerRad}};
   s["limits"] = {{"surge_N", sc.limits[0]}, {"sway_N", sc.limits[1]}, {"yaw_Nm", sc.limits[2]}};
   s["duration_s"] = sc.duration_s;
   s["control_period_s"] = sc.control_period_s;
@@ -126,7 +125,7 @@ nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunI
   json axes;
   for (Eigen::Index i = 0; i < 3; ++i) {
     const auto iu = static_cast<std::size_t>(i);
-    const double scale = i == 2 ? kRadToDeg : 1.0;
+    const double scale = i == 2 ? kDegPerRad : 1.0;
     const StepMetrics m =
         step_metrics(t, y[iu], sc.target[i], t_step, sc.settle_band_fraction, sc.min_band[i]);
     json a;
@@ -225,7 +224,7 @@ nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunI
     const double n = t.empty() ? 1.0 : static_cast<double>(t.size());
     s["estimate_error"] = {{"max_position_m", max_pos},
                            {"rms_position_m", std::sqrt(sum_sq / n)},
-                           {"max_heading_deg", max_psi * kRadToDeg}};
+                           {"max_heading_deg", max_psi * kDegPerRad}};
     s["node_states"] = {{"in_dp_fraction", static_cast<double>(in_dp) / n},
                         {"position_ref_rejected_fraction", static_cast<double>(rejected) / n},
                         {"dead_reckoning_fraction", static_cast<double>(dead_reckoning) / n}};
@@ -265,7 +264,7 @@ void write_timeseries(const std::string& path, const RunRecord& rec) {
     std::fprintf(f, "%.3f", rec.time_s[k]);
     for (const Vec3s* v : {&rec.eta_true, &rec.eta_est, &rec.setpoint}) {
       const Eigen::Vector3d& e = (*v)[k];
-      std::fprintf(f, ",%.4f,%.4f,%.4f", e[0], e[1], e[2] * kRadToDeg);
+      std::fprintf(f, ",%.4f,%.4f,%.4f", e[0], e[1], e[2] * kDegPerRad);
     }
     for (const Vec3s* v : {&rec.tau_cmd, &rec.tau_alloc, &rec.tau_plant}) {
       const Eigen::Vector3d& e = (*v)[k];
@@ -273,7 +272,7 @@ void write_timeseries(const std::string& path, const RunRecord& rec) {
     }
     for (std::size_t n = 0; n < rec.thruster_names.size(); ++n) {
       std::fprintf(f, ",%.1f,%.3f", rec.thruster_thrust_N[k][n],
-                   rec.thruster_direction_rad[k][n] * kRadToDeg);
+                   rec.thruster_direction_rad[k][n] * kDegPerRad);
     }
     std::fprintf(f, ",%d,%d,%x,%.3f\n", rec.saturated[k], rec.mode[k], rec.alarms[k],
                  rec.compute_ns[k] * 1e-3);

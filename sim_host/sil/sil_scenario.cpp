@@ -15,7 +15,6 @@ namespace dp::sil {
 namespace {
 
 using plant::FieldError;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 using plant::io::non_negative;
 using plant::io::optional_table;
@@ -92,9 +91,9 @@ SilScenario parse(const toml::table& root, const std::string& path) {
     const double r = number(pl, "plant", "environment_rotation_deg");
     if (std::abs(r) > 360.0) throw FieldError("plant.environment_rotation_deg", "within +-360 deg");
     auto& env = sc.plant.plant.environment;
-    env.wind.from_direction_rad += r * kDeg;
-    env.sea.from_direction_rad += r * kDeg;
-    env.current.to_direction_rad += r * kDeg;
+    env.wind.from_direction_rad += r * kRadPerDeg;
+    env.sea.from_direction_rad += r * kRadPerDeg;
+    env.current.to_direction_rad += r * kRadPerDeg;
   }
   // Optional: the plant's random seed (waves, gusts, sensor noise) instead of the file's.
   if (pl.get("seed") != nullptr) {
@@ -133,7 +132,7 @@ SilScenario parse(const toml::table& root, const std::string& path) {
   const toml::table& init = required_table(root, "initial");
   only_keys(init, "initial", {"north_m", "east_m", "heading_deg"});
   sc.start = {number(init, "initial", "north_m"), number(init, "initial", "east_m"),
-              number(init, "initial", "heading_deg") * kDeg};
+              number(init, "initial", "heading_deg") * kRadPerDeg};
   sc.plant.plant.initial.eta.setZero();
   sc.plant.plant.initial.nu.setZero();
   sc.plant.plant.initial.eta[0] = sc.start[0];
@@ -155,7 +154,7 @@ SilScenario parse(const toml::table& root, const std::string& path) {
     throw FieldError("setpoint.time_s", "must be before simulation.duration_s");
   }
   sc.target = {number(sp, "setpoint", "north_m"), number(sp, "setpoint", "east_m"),
-               number(sp, "setpoint", "heading_deg") * kDeg};
+               number(sp, "setpoint", "heading_deg") * kRadPerDeg};
 
   // [controller]: absent or kind = "default" -> the firmware's default controller and tuning
   // (what dpfw runs), filled in by resolve_firmware_default(); its parameters are not given here.
@@ -314,7 +313,7 @@ SilScenario parse(const toml::table& root, const std::string& path) {
       throw FieldError("metrics.settle_band_fraction", "must be below 1");
     }
     sc.cost_m_per_rad =
-        positive(number(*m, "metrics", "cost_m_per_deg", 1.0), "metrics.cost_m_per_deg") / kDeg;
+        positive(number(*m, "metrics", "cost_m_per_deg", 1.0), "metrics.cost_m_per_deg") / kRadPerDeg;
     sc.cost_thrust_weight_m2 = non_negative(number(*m, "metrics", "cost_thrust_weight_m2", 100.0),
                                             "metrics.cost_thrust_weight_m2");
   }

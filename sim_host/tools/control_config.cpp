@@ -22,11 +22,11 @@ json read_json(const std::string& path) {
   }
 }
 
-control::Matrix3 matrix3(const json& j, const std::string& path, const char* key) {
+dp::Matrix3 matrix3(const json& j, const std::string& path, const char* key) {
   if (!j.contains(key) || !j[key].is_array() || j[key].size() != 3) {
     throw std::runtime_error(path + ": field '" + key + "' must be a 3x3 array");
   }
-  control::Matrix3 m;
+  dp::Matrix3 m;
   for (int r = 0; r < 3; ++r) {
     const json& row = j[key][static_cast<std::size_t>(r)];
     if (!row.is_array() || row.size() != 3) {
@@ -39,11 +39,11 @@ control::Matrix3 matrix3(const json& j, const std::string& path, const char* key
   return m;
 }
 
-control::Vector3 vector3(const json& j, const std::string& path, const char* key) {
+dp::Vector3 vector3(const json& j, const std::string& path, const char* key) {
   if (!j.contains(key) || !j[key].is_array() || j[key].size() != 3) {
     throw std::runtime_error(path + ": field '" + key + "' must be an array of 3 numbers");
   }
-  return control::Vector3{j[key][0].get<double>(), j[key][1].get<double>(),
+  return dp::Vector3{j[key][0].get<double>(), j[key][1].get<double>(),
                           j[key][2].get<double>()};
 }
 
@@ -52,7 +52,7 @@ bool limits_from(const json& j, const char* key, control::ThrustLimits& out) {
     return false;
   }
   const json& l = j[key];
-  out.max_abs = control::Vector3{l.at("surge_N").get<double>(), l.at("sway_N").get<double>(),
+  out.max_abs = dp::Vector3{l.at("surge_N").get<double>(), l.at("sway_N").get<double>(),
                                  l.at("yaw_Nm").get<double>()};
   return true;
 }
@@ -118,12 +118,11 @@ control::PidParams load_pid_config(const std::string& path) {
 MoveScenarioData load_scenario(const std::string& path) {
   const json j = read_json(path);
   MoveScenarioData s;
-  constexpr double kDeg = std::numbers::pi / 180.0;
   try {
-    const control::Vector3 start = vector3(j, path, "start_m_m_deg");
-    const control::Vector3 target = vector3(j, path, "target_m_m_deg");
-    s.eta0 = control::Vector3{start.x(), start.y(), start.z() * kDeg};
-    s.eta_d = control::Vector3{target.x(), target.y(), target.z() * kDeg};
+    const dp::Vector3 start = vector3(j, path, "start_m_m_deg");
+    const dp::Vector3 target = vector3(j, path, "target_m_m_deg");
+    s.eta0 = dp::Vector3{start.x(), start.y(), start.z() * kRadPerDeg};
+    s.eta_d = dp::Vector3{target.x(), target.y(), target.z() * kRadPerDeg};
     s.control_period_s = j.value("control_period_s", 0.1);
     s.duration_s = j.value("duration_s", 600.0);
   } catch (const json::exception& e) {

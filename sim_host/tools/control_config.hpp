@@ -12,8 +12,8 @@ namespace dp::tools {
 
 struct VesselData {
   std::string name;
-  control::Matrix3 mass;
-  control::Matrix3 damping;
+  dp::Matrix3 mass;
+  dp::Matrix3 damping;
   control::ThrustLimits limits;  ///< from "seed_generalized_force_limits" if present
   bool has_limits{false};
 };
@@ -26,8 +26,8 @@ struct NmpcConfig {
 };
 
 struct MoveScenarioData {
-  control::Vector3 eta0;   ///< [m, m, rad]
-  control::Vector3 eta_d;  ///< [m, m, rad]
+  dp::Vector3 eta0;   ///< [m, m, rad]
+  dp::Vector3 eta_d;  ///< [m, m, rad]
   double control_period_s{0.1};
   double duration_s{600.0};
 };

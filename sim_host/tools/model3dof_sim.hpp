@@ -17,8 +17,6 @@
 
 namespace dp::sim {
 
-using Vector3 = Eigen::Vector3d;
-using Matrix3 = Eigen::Matrix3d;
 using State6 = Eigen::Matrix<double, 6, 1>;  // [x, y, psi, u, v, r]
 
 class Model3DofSim {

@@ -20,7 +20,7 @@
 
 namespace {
 
-using dp::control::Vector3;
+using dp::Vector3;
 
 const char* const kUsage =
     "usage: nmpc-eval [--vessel FILE] [--config FILE] [--T s] [--lambda1 v] [--lambda2 v]\n"

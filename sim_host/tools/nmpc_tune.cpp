@@ -18,7 +18,7 @@
 
 namespace {
 
-using dp::control::Vector3;
+using dp::Vector3;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 const char* const kUsage =
@@ -50,7 +50,6 @@ void scan_point(const dp::control::ControlModel& model, const dp::control::NmpcP
   sc.duration_s = sd.duration_s;
   const dp::sim::Model3DofSim plant(vessel.mass, vessel.damping);
   const auto m = dp::sim::run_move(ctl, plant, sc, limits.max_abs);
-  constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
   std::printf(
       "%g,%g,%g,%.5f,%.5f,%.5f,%d,%d,%.3g,%.3g,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.2f,%.2f,%.2f,%.4g,"
       "%.4g,%.4g,%.3g,%d\n",
@@ -59,7 +58,7 @@ void scan_point(const dp::control::ControlModel& model, const dp::control::NmpcP
       th_ok && th.condition55 ? 1 : 0, th_ok && th.has_a2 && th.condition67 ? 1 : 0,
       th.condition53_horizon_ratio, th.condition65_horizon_ratio, m.rise_time_s.x(),
       m.rise_time_s.y(), m.rise_time_s.z(), m.settling_time_s.x(), m.settling_time_s.y(),
-      m.settling_time_s.z(), m.overshoot.x(), m.overshoot.y(), m.overshoot.z() * kRadToDeg,
+      m.settling_time_s.z(), m.overshoot.x(), m.overshoot.y(), m.overshoot.z() * dp::kDegPerRad,
       m.peak_abs_tau.x(), m.peak_abs_tau.y(), m.peak_abs_tau.z(), m.max_tau_rate, m.failed_steps);
 }
 

@@ -27,10 +27,10 @@ void write_csv_row(std::ostream& out, const Plant& plant, const SensorSamples& l
   const VesselTruth& t = plant.truth();
   const auto old_precision = out.precision(std::numeric_limits<double>::max_digits10 - 8);
   out << t.time_s << "," << t.eta[kSurge] << "," << t.eta[kSway] << "," << t.eta[kHeave] << ","
-      << t.eta[kRoll] * kRadToDeg << "," << t.eta[kPitch] * kRadToDeg << ","
-      << wrap_to_two_pi(t.eta[kYaw]) * kRadToDeg << "," << t.nu[kSurge] << "," << t.nu[kSway] << ","
-      << t.nu[kHeave] << "," << t.nu[kRoll] * kRadToDeg << "," << t.nu[kPitch] * kRadToDeg << ","
-      << t.nu[kYaw] * kRadToDeg << "," << t.nu_r[kSurge] << "," << t.nu_r[kSway] << ","
+      << t.eta[kRoll] * kDegPerRad << "," << t.eta[kPitch] * kDegPerRad << ","
+      << wrap_to_two_pi(t.eta[kYaw]) * kDegPerRad << "," << t.nu[kSurge] << "," << t.nu[kSway] << ","
+      << t.nu[kHeave] << "," << t.nu[kRoll] * kDegPerRad << "," << t.nu[kPitch] * kDegPerRad << ","
+      << t.nu[kYaw] * kDegPerRad << "," << t.nu_r[kSurge] << "," << t.nu_r[kSway] << ","
       << t.tau_thrusters_N[kSurge] + t.tau_external_N[kSurge] << ","
       << t.tau_thrusters_N[kSway] + t.tau_external_N[kSway] << ","
       << t.tau_thrusters_N[kYaw] + t.tau_external_N[kYaw] << "," << t.tau_wind_N[kSurge] << ","
@@ -41,7 +41,7 @@ void write_csv_row(std::ostream& out, const Plant& plant, const SensorSamples& l
       << "," << t.current_ned_m_s[0] << "," << t.current_ned_m_s[1];
   for (std::size_t k = 0; k < plant.thruster_count(); ++k) {
     const auto& th = plant.thruster(k);
-    out << "," << th.thrust_N() << "," << th.azimuth_rad() * kRadToDeg;
+    out << "," << th.thrust_N() << "," << th.azimuth_rad() * kDegPerRad;
   }
   out.precision(12);
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -59,7 +59,7 @@ void write_csv_row(std::ostream& out, const Plant& plant, const SensorSamples& l
   for (std::size_t k = 0; k < plant.config().sensors.gyro.size(); ++k) {
     double h = nan;
     for (const auto& s : latest.gyro) {
-      if (static_cast<std::size_t>(s.gyro) == k) h = s.heading_rad * kRadToDeg;
+      if (static_cast<std::size_t>(s.gyro) == k) h = s.heading_rad * kDegPerRad;
     }
     out << "," << h;
   }

@@ -6,7 +6,7 @@
 namespace dp::plant {
 
 SingularAttitudeError::SingularAttitudeError(double pitch_rad)
-    : std::domain_error("pitch angle theta = " + std::to_string(pitch_rad * kRadToDeg) +
+    : std::domain_error("pitch angle theta = " + std::to_string(pitch_rad * kDegPerRad) +
                         " deg is at the +-90 deg singularity of the zyx Euler-angle "
                         "transform T(Theta) (Fossen 2021, eq. 2.41); use quaternions for such "
                         "attitudes"),

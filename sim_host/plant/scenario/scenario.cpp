@@ -37,7 +37,7 @@ T take(LoadResult<T> r) {
 void read_environment(const toml::table& root, EnvironmentConditions& env) {
   if (const toml::table* w = optional_table(root, "wind")) {
     env.wind.mean_speed_m_s = non_negative(number(*w, "wind", "speed_m_s"), "wind.speed_m_s");
-    env.wind.from_direction_rad = number(*w, "wind", "from_deg") * kDegToRad;
+    env.wind.from_direction_rad = number(*w, "wind", "from_deg") * kRadPerDeg;
     const std::string gust = text(*w, "wind", "gust", "none");
     if (gust == "none") {
       env.wind.gust = GustSpectrum::kNone;
@@ -71,7 +71,7 @@ void read_environment(const toml::table& root, EnvironmentConditions& env) {
       if (sea.spectrum.gamma < 1.0 || sea.spectrum.gamma > 7.0) {
         throw FieldError("waves.gamma", "must be within 1..7 (DNV-RP-C205)");
       }
-      sea.from_direction_rad = number(*s, "waves", "from_deg") * kDegToRad;
+      sea.from_direction_rad = number(*s, "waves", "from_deg") * kRadPerDeg;
       sea.spreading_exponent_s =
           non_negative(number(*s, "waves", "spreading_s", 0.0), "waves.spreading_s");
       sea.components =
@@ -92,7 +92,7 @@ void read_environment(const toml::table& root, EnvironmentConditions& env) {
   if (const toml::table* c = optional_table(root, "current")) {
     auto& cur = env.current;
     cur.speed_m_s = non_negative(number(*c, "current", "speed_m_s"), "current.speed_m_s");
-    cur.to_direction_rad = number(*c, "current", "to_deg") * kDegToRad;
+    cur.to_direction_rad = number(*c, "current", "to_deg") * kRadPerDeg;
     const std::string var = text(*c, "current", "variation", "constant");
     if (var == "constant") {
       cur.variation = CurrentVariation::kConstant;
@@ -104,7 +104,7 @@ void read_environment(const toml::table& root, EnvironmentConditions& env) {
           non_negative(number(*c, "current", "speed_std_m_s"), "current.speed_std_m_s");
       cur.direction_std_rad =
           non_negative(number(*c, "current", "direction_std_deg"), "current.direction_std_deg") *
-          kDegToRad;
+          kRadPerDeg;
     } else {
       throw FieldError("current.variation",
                        "unknown variation \"" + var + "\" (constant, gauss_markov)");
@@ -172,8 +172,8 @@ std::vector<ThrustScheduleEntry> read_schedule(const toml::table& root,
         if (idx == thrusters.size()) throw FieldError(pd + ".id", "no thruster \"" + id + "\"");
         entry.demands[idx].thrust_N = number(*dt, pd, "thrust_N");
         entry.demands[idx].azimuth_rad =
-            number(*dt, pd, "azimuth_deg", thrusters[idx].initial_azimuth_rad * kRadToDeg) *
-            kDegToRad;
+            number(*dt, pd, "azimuth_deg", thrusters[idx].initial_azimuth_rad * kDegPerRad) *
+            kRadPerDeg;
       }
     }
     out.push_back(std::move(entry));
@@ -212,11 +212,11 @@ Scenario parse(const toml::table& root, const std::string& path) {
     auto& e = sc.plant.initial.eta;
     e[kSurge] = number(*init, "initial", "north_m", 0.0);
     e[kSway] = number(*init, "initial", "east_m", 0.0);
-    e[kYaw] = number(*init, "initial", "heading_deg", 0.0) * kDegToRad;
+    e[kYaw] = number(*init, "initial", "heading_deg", 0.0) * kRadPerDeg;
     auto& n = sc.plant.initial.nu;
     n[kSurge] = number(*init, "initial", "surge_m_s", 0.0);
     n[kSway] = number(*init, "initial", "sway_m_s", 0.0);
-    n[kYaw] = number(*init, "initial", "yaw_rate_deg_s", 0.0) * kDegToRad;
+    n[kYaw] = number(*init, "initial", "yaw_rate_deg_s", 0.0) * kRadPerDeg;
   }
   read_environment(root, sc.plant.environment);
   sc.schedule = read_schedule(root, sc.plant.thrusters);

@@ -10,14 +10,14 @@ LatLon flat_earth_to_geodetic(const GeodeticDatum& datum, double north_m, double
   constexpr double a = 6378137.0;            // WGS-84 semi-major axis
   constexpr double f = 1.0 / 298.257223563;  // WGS-84 flattening
   constexpr double e2 = 2.0 * f - f * f;
-  const double mu0 = datum.latitude_deg * kDegToRad;
+  const double mu0 = datum.latitude_deg * kRadPerDeg;
   const double s = std::sin(mu0);
   const double den = 1.0 - e2 * s * s;
   const double r_n = a / std::sqrt(den);      // prime vertical radius
   const double r_m = r_n * (1.0 - e2) / den;  // meridian radius
   const double dmu = north_m / r_m;
   const double dl = east_m / (r_n * std::cos(mu0));
-  return {datum.latitude_deg + dmu * kRadToDeg, datum.longitude_deg + dl * kRadToDeg};
+  return {datum.latitude_deg + dmu * kDegPerRad, datum.longitude_deg + dl * kDegPerRad};
 }
 
 }  // namespace dp::plant

@@ -52,16 +52,16 @@ SensorSuiteConfig parse(const io::Json& doc) {
     GyroConfig g;
     g.id = io::string(gyro[k], "id", p);
     g.rate_hz = rate(gyro[k], p);
-    g.noise_std_rad = noise(gyro[k], "noise_std_deg", p) * kDegToRad;
-    g.bias_rad = io::number(gyro[k], "bias_deg", p) * kDegToRad;
+    g.noise_std_rad = noise(gyro[k], "noise_std_deg", p) * kRadPerDeg;
+    g.bias_rad = io::number(gyro[k], "bias_deg", p) * kRadPerDeg;
     c.gyro.push_back(g);
   }
   if (io::has(doc, "rate_of_turn")) {
     const io::Json& r = doc["rate_of_turn"];
     c.rate_of_turn.present = true;
     c.rate_of_turn.rate_hz = rate(r, "rate_of_turn");
-    c.rate_of_turn.noise_std_rad_s = noise(r, "noise_std_deg_s", "rate_of_turn") * kDegToRad;
-    c.rate_of_turn.bias_rad_s = io::number(r, "bias_deg_s", "rate_of_turn") * kDegToRad;
+    c.rate_of_turn.noise_std_rad_s = noise(r, "noise_std_deg_s", "rate_of_turn") * kRadPerDeg;
+    c.rate_of_turn.bias_rad_s = io::number(r, "bias_deg_s", "rate_of_turn") * kRadPerDeg;
   }
   const io::Json& mru = array(doc, "mru", 3);
   for (std::size_t k = 0; k < mru.size(); ++k) {
@@ -69,9 +69,9 @@ SensorSuiteConfig parse(const io::Json& doc) {
     MruConfig m;
     m.id = io::string(mru[k], "id", p);
     m.rate_hz = rate(mru[k], p);
-    m.noise_std_rad = noise(mru[k], "noise_std_deg", p) * kDegToRad;
-    m.roll_bias_rad = io::number(mru[k], "roll_bias_deg", p) * kDegToRad;
-    m.pitch_bias_rad = io::number(mru[k], "pitch_bias_deg", p) * kDegToRad;
+    m.noise_std_rad = noise(mru[k], "noise_std_deg", p) * kRadPerDeg;
+    m.roll_bias_rad = io::number(mru[k], "roll_bias_deg", p) * kRadPerDeg;
+    m.pitch_bias_rad = io::number(mru[k], "pitch_bias_deg", p) * kRadPerDeg;
     c.mru.push_back(m);
   }
   if (io::has(doc, "anemometer")) {
@@ -81,7 +81,7 @@ SensorSuiteConfig parse(const io::Json& doc) {
     c.anemometer.rate_hz = rate(a, p);
     c.anemometer.position_m = io::as_vector3(io::require(a, "position_m", p), p + ".position_m");
     c.anemometer.speed_noise_std_m_s = noise(a, "speed_noise_std_m_s", p);
-    c.anemometer.angle_noise_std_rad = noise(a, "angle_noise_std_deg", p) * kDegToRad;
+    c.anemometer.angle_noise_std_rad = noise(a, "angle_noise_std_deg", p) * kRadPerDeg;
   }
   return c;
 }

@@ -17,9 +17,9 @@ void BM_AllocationStep(benchmark::State& state) {
   (void)a.init(c);
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(-1.2, 1.2);
-  std::array<dp::allocation::Vector3, 256> demands{};
+  std::array<dp::Vector3, 256> demands{};
   for (auto& d : demands) {
-    d = dp::allocation::Vector3{u(rng) * 1.0e6, u(rng) * 3.0e5, u(rng) * 7.62e6};
+    d = dp::Vector3{u(rng) * 1.0e6, u(rng) * 3.0e5, u(rng) * 7.62e6};
   }
   dp::allocation::AllocationOutput out;
   std::size_t k = 0;
@@ -37,7 +37,7 @@ void BM_AllocationStepSteady(benchmark::State& state) {
   dp::allocation::ThrustAllocator a;
   (void)a.init(c);
   dp::allocation::AllocationOutput out;
-  const dp::allocation::Vector3 tau{3.0e5, -1.0e5, 2.0e6};
+  const dp::Vector3 tau{3.0e5, -1.0e5, 2.0e6};
   for (auto _ : state) {
     (void)a.step(tau, out);
     benchmark::DoNotOptimize(out);

@@ -10,9 +10,9 @@
 
 namespace {
 
+using dp::Vector3;
 using dp::control::ControllerInput;
 using dp::control::ControllerOutput;
-using dp::control::Vector3;
 namespace test = dp::control::test;
 
 std::array<ControllerInput, 16> inputs(bool near_target) {

@@ -10,7 +10,7 @@
 
 namespace {
 
-using dp::estimation::Vector3;
+using dp::Vector3;
 
 void BM_EstimatorStep(benchmark::State& state) {
   dp::estimation::EstimatorConfig c;

@@ -14,9 +14,9 @@
 
 namespace {
 
+using dp::Vector3;
 using dp::control::ControllerInput;
 using dp::control::ControllerOutput;
-using dp::control::Vector3;
 namespace test = dp::control::test;
 
 constexpr int kSteps = 600;  // 60 s of the move, then restart from rest

@@ -25,12 +25,12 @@ dp::plant::PlantConfig full_config() {
   c.vessel = std::move(v).value();
   c.thrusters = std::move(t).value();
   c.sensors = std::move(s).value();
-  c.environment.wind = {10.0, 90.0 * kDegToRad, GustSpectrum::kNorsok, 60, 0.11};
+  c.environment.wind = {10.0, 90.0 * dp::kRadPerDeg, GustSpectrum::kNorsok, 60, 0.11};
   c.environment.sea.spectrum = {WaveSpectrumType::kJonswap, 3.0, 8.5, 3.3};
-  c.environment.sea.from_direction_rad = 100.0 * kDegToRad;
+  c.environment.sea.from_direction_rad = 100.0 * dp::kRadPerDeg;
   c.environment.sea.components = 100;
   c.environment.current.speed_m_s = 0.5;
-  c.environment.current.to_direction_rad = 120.0 * kDegToRad;
+  c.environment.current.to_direction_rad = 120.0 * dp::kRadPerDeg;
   c.step_s = kDefaultStepS;
   return c;
 }

@@ -13,12 +13,12 @@
 namespace {
 
 using dp::Status;
+using dp::Vector3;
 using dp::allocation::AllocationOutput;
 using dp::allocation::AllocatorConfig;
 using dp::allocation::ThrustAllocator;
 using dp::allocation::ThrusterConfig;
 using dp::allocation::ThrusterType;
-using dp::allocation::Vector3;
 
 constexpr double kPi = std::numbers::pi;
 // Indices in firmware/config/thrusters_paper_vessel.json.
@@ -96,8 +96,7 @@ TEST(Allocator, TableThreeBoxIsAttainable) {
                       (corner & 4) ? 7.62e6 : -7.62e6};
     ThrustAllocator a;
     ASSERT_EQ(a.init(c), Status::kOk);
-    worst_steady =
-        std::max(worst_steady, a.steady_state_residual(tau, dp::allocation::kMaxThrusters));
+    worst_steady = std::max(worst_steady, a.steady_state_residual(tau, dp::kMaxThrusters));
     const AllocationOutput out = run(a, tau, 300);  // 30 s: 180 deg slew takes 15 s
     worst_step = std::max(worst_step, out.relative_residual);
     EXPECT_TRUE(out.attainable) << "corner " << corner << " residual " << out.relative_residual;

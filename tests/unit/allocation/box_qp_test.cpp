@@ -9,9 +9,9 @@
 
 namespace {
 
+using dp::Vector3;
 using dp::allocation::BoxQpProblem;
 using dp::allocation::solve_box_qp;
-using dp::allocation::Vector3;
 
 BoxQpProblem random_problem(std::mt19937& rng, std::size_t n) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);

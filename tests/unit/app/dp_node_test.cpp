@@ -103,8 +103,8 @@ TEST(DpNodeTest, DefaultConfigIsThePaperLawWithTheShipTuning) {
   DpNodeConfig c;
   ASSERT_EQ(paper_vessel_node_config(c), Status::kOk);
   EXPECT_DOUBLE_EQ(c.nmpc.horizon_s, 12.0);
-  EXPECT_EQ(c.nmpc.axis_horizon_s, (control::Vector3{0.0, 0.0, 9.0}));  // 0: horizon_s
-  EXPECT_EQ(c.demand_filter_time_constant_s, (control::Vector3{1.5, 1.5, 1.0}));
+  EXPECT_EQ(c.nmpc.axis_horizon_s, (dp::Vector3{0.0, 0.0, 9.0}));  // 0: horizon_s
+  EXPECT_EQ(c.demand_filter_time_constant_s, (dp::Vector3{1.5, 1.5, 1.0}));
   EXPECT_DOUBLE_EQ(c.estimator.wind_feedforward_time_constant_s, 10.0);
   EXPECT_EQ(c.alarm_settings.saturation_ns, 5 * kNsPerS);
   EXPECT_EQ(c.alarm_settings.reference_rejected_ns, 3 * kNsPerS);
@@ -119,7 +119,7 @@ TEST(DpNodeTest, DefaultConfigIsThePaperLawWithTheShipTuning) {
   EXPECT_EQ(c.period_ns, 100 * kNsPerMs);
   EXPECT_EQ(c.decoder.thruster_count, c.allocator.thruster_count);
   EXPECT_EQ(c.controller_kind, ControllerKind::kNmpcConstrained);
-  EXPECT_EQ(c.nmpc.output_weight, (control::Vector3{1.0, 1.0, 1.0e5}));
+  EXPECT_EQ(c.nmpc.output_weight, (dp::Vector3{1.0, 1.0, 1.0e5}));
   EXPECT_EQ(c.alarm_settings.consequence_ns, 10 * kNsPerS);
   const char* field = nullptr;
   EXPECT_EQ(validate_node_config(c, &field), Status::kOk);
@@ -372,7 +372,7 @@ class CountingController final : public control::Controller {
               control::ControllerOutput& out) noexcept override {
     ++steps;
     out = control::ControllerOutput{};
-    out.tau = control::Vector3{1.0e5, 0.0, 0.0};
+    out.tau = dp::Vector3{1.0e5, 0.0, 0.0};
     return Status::kOk;
   }
 };

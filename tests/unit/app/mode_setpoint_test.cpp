@@ -134,9 +134,9 @@ TEST(SetpointReferenceTest, RawStepIsTheTargetAtOnce) {
   SetpointConfig c = model_config();
   c.raw_step = true;
   ASSERT_EQ(r.init(c, 0.1), Status::kOk);
-  r.reset(control::Vector3{1.0, 2.0, 0.1});
-  r.set_target(control::Vector3{50.0, -20.0, 1.0});
-  const control::Vector3 p = r.step();
+  r.reset(dp::Vector3{1.0, 2.0, 0.1});
+  r.set_target(dp::Vector3{50.0, -20.0, 1.0});
+  const dp::Vector3 p = r.step();
   EXPECT_DOUBLE_EQ(p.x(), 50.0);
   EXPECT_DOUBLE_EQ(p.y(), -20.0);
   EXPECT_DOUBLE_EQ(p.z(), 1.0);
@@ -145,14 +145,14 @@ TEST(SetpointReferenceTest, RawStepIsTheTargetAtOnce) {
 TEST(SetpointReferenceTest, SmoothLimitedAndConverges) {
   SetpointReference r;
   ASSERT_EQ(r.init(model_config(), 0.1), Status::kOk);
-  r.reset(control::Vector3::Zero());
-  r.set_target(control::Vector3{100.0, 100.0, 1.5});
+  r.reset(dp::Vector3::Zero());
+  r.set_target(dp::Vector3{100.0, 100.0, 1.5});
   double max_speed = 0.0;
   double max_rate = 0.0;
   double prev_x = 0.0;
   bool monotone = true;
   for (int i = 0; i < 20000; ++i) {
-    const control::Vector3 p = r.step();
+    const dp::Vector3 p = r.step();
     max_speed = std::max(max_speed, std::hypot(r.velocity().x(), r.velocity().y()));
     max_rate = std::max(max_rate, std::fabs(r.velocity().z()));
     monotone = monotone && p.x() >= prev_x - 1e-9;
@@ -170,8 +170,8 @@ TEST(SetpointReferenceTest, SmoothLimitedAndConverges) {
 TEST(SetpointReferenceTest, HeadingGoesTheShortWayRound) {
   SetpointReference r;
   ASSERT_EQ(r.init(model_config(), 0.1), Status::kOk);
-  r.reset(control::Vector3{0.0, 0.0, 3.0});
-  r.set_target(control::Vector3{0.0, 0.0, -3.0});  // 0.28 rad through +-pi
+  r.reset(dp::Vector3{0.0, 0.0, 3.0});
+  r.set_target(dp::Vector3{0.0, 0.0, -3.0});  // 0.28 rad through +-pi
   (void)r.step();
   for (int i = 0; i < 50; ++i) {
     (void)r.step();
@@ -180,7 +180,7 @@ TEST(SetpointReferenceTest, HeadingGoesTheShortWayRound) {
   for (int i = 0; i < 10000; ++i) {
     (void)r.step();
   }
-  EXPECT_NEAR(control::wrap_to_pi(r.position().z() + 3.0), 0.0, 1e-4);
+  EXPECT_NEAR(dp::wrap_to_pi(r.position().z() + 3.0), 0.0, 1e-4);
 }
 
 TEST(SetpointReferenceTest, BadParametersAreRefused) {

@@ -37,8 +37,6 @@ using dp::TimeNs;
 using Segment = dp::hal::MemoryBusSegment<4, 512>;
 using Node = Segment::Node;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
 double wrap_pi(double a) {
   return std::remainder(a, 2.0 * std::numbers::pi);
 }
@@ -182,7 +180,7 @@ TEST(AppPlantTest, StationKeeping10000CyclesNoHeapNoNanHoldsPosition) {
       const auto& eta = loop.plant->truth().eta;
       std::cout << i / 10 << " s mode " << int(t.mode) << " alarms 0x" << std::hex
                 << t.active_alarms << std::dec << " truth " << eta[0] << " " << eta[1] << " "
-                << eta[5] / kDeg << " est " << t.eta.transpose() << " tau_cmd "
+                << eta[5] / dp::kRadPerDeg << " est " << t.eta.transpose() << " tau_cmd "
                 << t.tau_cmd.transpose() << " tau_alloc " << t.tau_allocated.transpose()
                 << " plant tau " << loop.plant->truth().tau_thrusters_N.transpose() << "\n";
     }
@@ -197,7 +195,7 @@ TEST(AppPlantTest, StationKeeping10000CyclesNoHeapNoNanHoldsPosition) {
   }
   const double rms = std::sqrt(sum_pos2 / static_cast<double>(n));
   std::cout << "station keeping, condition 2, 940 s in DP: position error RMS " << rms << " m, max "
-            << max_pos << " m; heading error max " << max_psi / kDeg << " deg; "
+            << max_pos << " m; heading error max " << max_psi / dp::kRadPerDeg << " deg; "
             << loop.frames_checked << " frames checked\n";
   EXPECT_TRUE(loop.plant_node->plant_error().empty()) << loop.plant_node->plant_error();
   EXPECT_EQ(loop.run_cycle_allocations, 0U);
@@ -208,7 +206,7 @@ TEST(AppPlantTest, StationKeeping10000CyclesNoHeapNoNanHoldsPosition) {
   EXPECT_EQ(loop.dp_node.mode(), dp::app::DpMode::kDynamicPositioning);
   // Stated bound: within 2 m and 1 deg of the setpoint over the whole hold (condition 2).
   EXPECT_LT(max_pos, 2.0);
-  EXPECT_LT(max_psi, 1.0 * kDeg);
+  EXPECT_LT(max_psi, 1.0 * dp::kRadPerDeg);
   // The plant used every command it got: nothing rejected on the control bus.
   const auto& c = loop.plant_node->counters();
   EXPECT_EQ(c.e2e_rejected.value(), 0U);
@@ -225,7 +223,7 @@ TEST(AppPlantTest, StationKeeping10000CyclesNoHeapNoNanHoldsPosition) {
 TEST(AppPlantTest, PaperMoveConditionTwoReachesAndHoldsTarget) {
   ClosedLoop loop("paper_condition2_calm.toml", kGnssRateHz);
   ASSERT_NE(loop.plant, nullptr);
-  const double north = 100.0, east = 100.0, psi = 30.0 * kDeg;
+  const double north = 100.0, east = 100.0, psi = 30.0 * dp::kRadPerDeg;
   engage(loop, north, east, psi);
   double max_pos = 0.0, max_psi = 0.0;
   // 800 s; the reference model moves at <= 0.5 m/s. DP_APP_PLANT_MOVE_CYCLES overrides.
@@ -239,10 +237,11 @@ TEST(AppPlantTest, PaperMoveConditionTwoReachesAndHoldsTarget) {
     }
   }
   std::cout << "paper move, condition 2: last 100 s position error max " << max_pos
-            << " m, heading error max " << max_psi / kDeg << " deg; position reference rejections "
+            << " m, heading error max " << max_psi / dp::kRadPerDeg
+            << " deg; position reference rejections "
             << loop.dp_node.alarm_raises(dp::app::Alarm::kPositionRefRejected).value() << "\n";
   EXPECT_LT(max_pos, 1.0);
-  EXPECT_LT(max_psi, 1.0 * kDeg);
+  EXPECT_LT(max_psi, 1.0 * dp::kRadPerDeg);
   EXPECT_EQ(loop.non_finite, 0U);
   EXPECT_EQ(loop.dp_node.mode(), dp::app::DpMode::kDynamicPositioning);
 }

@@ -4,11 +4,11 @@
 
 namespace {
 
+using dp::kPi;
 using dp::Status;
-using dp::estimation::kPi;
+using dp::Vector2;
+using dp::Vector3;
 using dp::estimation::LocalFrame;
-using dp::estimation::Vector2;
-using dp::estimation::Vector3;
 
 TEST(Geodesy, FlatEarthDistancesMatchWgs84Radii) {
   LocalFrame f;

@@ -8,10 +8,10 @@
 
 namespace {
 
+using dp::kPi;
 using dp::Status;
+using dp::Vector3;
 using dp::estimation::FluidMemory;
-using dp::estimation::kPi;
-using dp::estimation::Vector3;
 using dp::estimation::WindModel;
 
 dp::estimation::EstimatorConfig cfg() {

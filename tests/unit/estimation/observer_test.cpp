@@ -9,9 +9,9 @@
 namespace {
 
 using dp::Status;
+using dp::Vector3;
 using dp::estimation::Estimator;
 using dp::estimation::EstimatorOutput;
-using dp::estimation::Vector3;
 using dp::estimation::test::paper_config;
 using dp::estimation::test::pd_control;
 using dp::estimation::test::TruthSim;
@@ -64,7 +64,7 @@ RunStats run(bool use_filter, double duration_s) {
       // includes the wave-frequency motion (body), bias from the observer, so only the wave
       // filtering differs (generous to the raw case: no differentiation noise).
       const Vector3 raw = sim.raw_measurement();
-      raw_vel = sim.nu + dp::estimation::rotation_z(raw.z()).transpose() * sim.waves.rate(sim.t_s);
+      raw_vel = sim.nu + dp::rotation_ned_from_body(raw.z()).transpose() * sim.waves.rate(sim.t_s);
       (void)k;
       tau = pd_control(cfg.observer.mass, raw, raw_vel, out.bias_ned);
     }

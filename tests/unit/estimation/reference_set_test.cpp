@@ -6,13 +6,13 @@ namespace {
 
 using dp::Status;
 using dp::TimeNs;
+using dp::Vector2;
 using dp::estimation::HeadingReferences;
 using dp::estimation::kMaxReferences;
 using dp::estimation::PositionReferences;
 using dp::estimation::ReferenceConfig;
 using dp::estimation::ReferenceSample;
 using dp::estimation::ReferenceState;
-using dp::estimation::Vector2;
 
 std::array<ReferenceSample, kMaxReferences> samples(TimeNs t, const Vector2& a, const Vector2& b,
                                                     const Vector2& c) {
@@ -51,7 +51,7 @@ TEST(ReferenceSet, HeadingVotingWrapsAroundNorth) {
   ASSERT_EQ(refs.init(3, cfg), Status::kOk);
   Vector2 fused;
   double var = 0.0;
-  const double pi = dp::estimation::kPi;
+  const double pi = dp::kPi;
   ASSERT_TRUE(refs.update(1, samples(1, {pi - 0.001, 0}, {-pi + 0.001, 0}, {pi - 0.2, 0}), {pi, 0},
                           fused, var));
   EXPECT_EQ(refs.state(2), ReferenceState::kJump);

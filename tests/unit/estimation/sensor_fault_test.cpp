@@ -11,11 +11,11 @@
 namespace {
 
 using dp::Status;
+using dp::Vector3;
 using dp::estimation::Estimator;
 using dp::estimation::EstimatorInput;
 using dp::estimation::EstimatorOutput;
 using dp::estimation::ReferenceState;
-using dp::estimation::Vector3;
 using dp::estimation::test::paper_config;
 using dp::estimation::test::pd_control;
 using dp::estimation::test::TruthSim;

@@ -83,7 +83,7 @@ class TruthSim {
     const double h = kDt / n;
     for (int k = 0; k < n; ++k) {
       auto f = [&](const Vector3& e, const Vector3& v, Vector3& de, Vector3& dv) {
-        const Matrix3 r = rotation_z(e.z());
+        const Matrix3 r = rotation_ned_from_body(e.z());
         de = r * v;
         dv = m_.inverse() * (tau + r.transpose() * b_env_ned - d_ * v);
       };
@@ -155,7 +155,7 @@ inline Vector3 pd_control(const Matrix3& m, const Vector3& eta, const Vector3& n
   const Matrix3 md = Matrix3(m.diagonal().asDiagonal());
   const Matrix3 kp = md * wn * wn;
   const Matrix3 kd = md * 2.0 * zeta * wn;
-  const Matrix3 r = rotation_z(eta.z());
+  const Matrix3 r = rotation_ned_from_body(eta.z());
   Vector3 e = eta;
   e.z() = wrap_pi(e.z());
   return -r.transpose() * (kp * e) - kd * nu - r.transpose() * bias_ned;

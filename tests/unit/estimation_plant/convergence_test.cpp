@@ -40,11 +40,11 @@ Means means(const PlantLoop& loop, double t0) {
     if (x.t_s < t0) {
       continue;
     }
-    const Matrix3 r = rotation_z(x.eta_true.z());
+    const Matrix3 r = rotation_ned_from_body(x.eta_true.z());
     m.applied += r * x.env_body;
     m.reaction += r * (x.damping_body + x.memory_body);
     m.thrust += r * x.thrust_body;
-    m.estimate += x.bias_ned + rotation_z(x.eta_hat.z()) * x.tau_wind_hat;
+    m.estimate += x.bias_ned + rotation_ned_from_body(x.eta_hat.z()) * x.tau_wind_hat;
     ++n;
   }
   m.applied /= n;

@@ -104,9 +104,8 @@ TEST(DataAgreement, EstimatorSensorInstallationEqualsThePlantSensorFile) {
     EXPECT_EQ(c.position[k].sigma, s.value().gnss[k].noise_std_m) << k;
   }
   EXPECT_EQ(c.heading_count, s.value().gyro.size());
-  constexpr double kDeg = kPi / 180.0;
-  EXPECT_NEAR(c.origin_lat_rad, s.value().datum.latitude_deg * kDeg, 1e-15);
-  EXPECT_NEAR(c.origin_lon_rad, s.value().datum.longitude_deg * kDeg, 1e-15);
+  EXPECT_NEAR(c.origin_lat_rad, s.value().datum.latitude_deg * kRadPerDeg, 1e-15);
+  EXPECT_NEAR(c.origin_lon_rad, s.value().datum.longitude_deg * kRadPerDeg, 1e-15);
 }
 
 }  // namespace

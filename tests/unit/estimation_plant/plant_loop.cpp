@@ -12,7 +12,6 @@
 namespace dp::estimation::plant_test {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kWindHoldS = 3.0;  // anemometer at 1 Hz: a sample stays valid for 3 s
 
 plant::PlantConfig condition1_config(const LoopOptions& o) {
@@ -27,7 +26,7 @@ plant::PlantConfig condition1_config(const LoopOptions& o) {
   if (o.no_waves) {
     c.environment.sea.spectrum.type = plant::WaveSpectrumType::kNone;
   }
-  c.initial.eta[plant::kYaw] = o.heading_deg * kDeg;
+  c.initial.eta[plant::kYaw] = o.heading_deg * kRadPerDeg;
   c.seed = o.seed;
   return c;
 }
@@ -61,7 +60,7 @@ PlantLoop::PlantLoop(const LoopOptions& options)
       !ok(pid_.configure(model, tools::load_pid_config(DP_PID_CONFIG), vessel.limits))) {
     throw std::runtime_error("pid config");
   }
-  setpoint_ = Vector3{0.0, 0.0, opt_.heading_deg * kDeg};
+  setpoint_ = Vector3{0.0, 0.0, opt_.heading_deg * kRadPerDeg};
 }
 
 Vector3 PlantLoop::environment_load_body() const {
@@ -83,8 +82,8 @@ void PlantLoop::build_input(EstimatorInput& in) {
   for (const auto& g : s.gnss) {
     const auto k = static_cast<std::size_t>(g.receiver);
     if (k < kMaxReferences) {
-      in.position[k] =
-          PositionFix{true, to_ns(g.time_s), g.latitude_deg * kDeg, g.longitude_deg * kDeg};
+      in.position[k] = PositionFix{true, to_ns(g.time_s), g.latitude_deg * kRadPerDeg,
+                                   g.longitude_deg * kRadPerDeg};
     }
   }
   for (const auto& h : s.gyro) {

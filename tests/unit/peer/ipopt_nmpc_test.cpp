@@ -22,9 +22,9 @@
 namespace {
 
 using dp::Status;
+using dp::Vector3;
 using dp::control::ControllerInput;
 using dp::control::ControllerOutput;
-using dp::control::Vector3;
 namespace test = dp::control::test;
 namespace peer = dp::peer;
 

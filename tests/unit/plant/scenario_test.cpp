@@ -14,9 +14,9 @@ TEST(Scenario, ShippedScenariosLoadWithTheirConventions) {
   const auto r = load_scenario(test::data_path("scenarios/paper_condition1_fixed_thrust.toml"));
   ASSERT_TRUE(r.ok()) << r.error().message();
   const auto& s = r.value();
-  EXPECT_NEAR(s.plant.environment.wind.from_direction_rad, 90.0 * kDegToRad, 1e-12);
-  EXPECT_NEAR(s.plant.environment.sea.from_direction_rad, 100.0 * kDegToRad, 1e-12);
-  EXPECT_NEAR(s.plant.environment.current.to_direction_rad, 120.0 * kDegToRad, 1e-12);
+  EXPECT_NEAR(s.plant.environment.wind.from_direction_rad, 90.0 * kRadPerDeg, 1e-12);
+  EXPECT_NEAR(s.plant.environment.sea.from_direction_rad, 100.0 * kRadPerDeg, 1e-12);
+  EXPECT_NEAR(s.plant.environment.current.to_direction_rad, 120.0 * kRadPerDeg, 1e-12);
   ASSERT_EQ(s.schedule.size(), 2u);
   EXPECT_EQ(schedule_entry_at(s, 299.0).demands[5].thrust_N, 1e5);  // main_port
   EXPECT_EQ(schedule_entry_at(s, 300.0).demands[0].thrust_N, -8e4);

@@ -39,7 +39,7 @@ TEST(FlatEarth, OneKilometreNorthAndEast) {
 TEST(SensorSuite, GnssAntennaMovesWithRollAndPitch) {
   SensorSuite suite(noise_free(), 1);
   Vector6 eta = Vector6::Zero();
-  eta << 10.0, 20.0, 0.0, 5.0 * kDegToRad, -2.0 * kDegToRad, 30.0 * kDegToRad;
+  eta << 10.0, 20.0, 0.0, 5.0 * kRadPerDeg, -2.0 * kRadPerDeg, 30.0 * kRadPerDeg;
   SensorSamples out;
   suite.sample(0.0, eta, Vector6::Zero(), WindField(), out);
   ASSERT_EQ(out.gnss.size(), 1u);
@@ -49,13 +49,13 @@ TEST(SensorSuite, GnssAntennaMovesWithRollAndPitch) {
   EXPECT_NEAR(out.gnss[0].longitude_deg, expected.longitude_deg, 1e-12);
   // Roll alone moves the antenna (y = -3 m, 16 m up) sideways: y' = -3 cos(phi) + 16 sin(phi).
   Vector6 rolled = Vector6::Zero();
-  rolled[kRoll] = 5.0 * kDegToRad;
+  rolled[kRoll] = 5.0 * kRadPerDeg;
   SensorSuite upright_suite(noise_free(), 1), rolled_suite(noise_free(), 1);
   SensorSamples a, b;
   upright_suite.sample(0.0, Vector6::Zero(), Vector6::Zero(), WindField(), a);
   rolled_suite.sample(0.0, rolled, Vector6::Zero(), WindField(), b);
   const double de_m = (b.gnss[0].longitude_deg - a.gnss[0].longitude_deg) * 55800.0;
-  const double phi = 5.0 * kDegToRad;
+  const double phi = 5.0 * kRadPerDeg;
   EXPECT_NEAR(de_m, -3.0 * std::cos(phi) + 16.0 * std::sin(phi) + 3.0, 0.01);
 }
 

@@ -60,17 +60,17 @@ TEST(Thruster, TunnelForceAndMomentFromPosition) {
 TEST(Thruster, AzimuthSlewsAtItsRate) {
   ThrusterSpec s = tunnel();
   s.type = ThrusterType::kAzimuth;
-  s.azimuth_slew_rate_rad_s = 10.0 * kDegToRad;
+  s.azimuth_slew_rate_rad_s = 10.0 * kRadPerDeg;
   Thruster t(s);
-  t.set_demand({1e5, 90.0 * kDegToRad});
+  t.set_demand({1e5, 90.0 * kRadPerDeg});
   for (int k = 0; k < 20; ++k) t.advance(0.05, 0.0);  // 1 s
-  EXPECT_NEAR(t.azimuth_rad(), 10.0 * kDegToRad, 1e-9);
+  EXPECT_NEAR(t.azimuth_rad(), 10.0 * kRadPerDeg, 1e-9);
   for (int k = 0; k < 400; ++k) t.advance(0.05, 0.0);
-  EXPECT_NEAR(t.azimuth_rad(), 90.0 * kDegToRad, 1e-9);
+  EXPECT_NEAR(t.azimuth_rad(), 90.0 * kRadPerDeg, 1e-9);
   // Shortest way round: from 90 to -170 deg turns through 180, not back through 0.
-  t.set_demand({1e5, -170.0 * kDegToRad});
+  t.set_demand({1e5, -170.0 * kRadPerDeg});
   t.advance(1.0, 0.0);
-  EXPECT_NEAR(t.azimuth_rad(), 100.0 * kDegToRad, 1e-9);
+  EXPECT_NEAR(t.azimuth_rad(), 100.0 * kRadPerDeg, 1e-9);
 }
 
 TEST(Thruster, FaultsTripStuckAndFeedbackLoss) {

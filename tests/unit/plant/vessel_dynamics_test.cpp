@@ -63,7 +63,7 @@ TEST(VesselDynamics, EnergyDecaysAndFluidMemoryIsPassive) {
 TEST(VesselDynamics, CurrentOnlyVesselDriftsWithCurrent) {
   PlantConfig c = bare_config();
   c.environment.current.speed_m_s = 0.5;
-  c.environment.current.to_direction_rad = 120.0 * kDegToRad;
+  c.environment.current.to_direction_rad = 120.0 * kRadPerDeg;
   Plant plant(c);
   for (int k = 0; k < 40000; ++k) ASSERT_TRUE(plant.step(kDefaultStepS).ok);  // 2000 s
   const auto& t = plant.truth();
@@ -71,7 +71,7 @@ TEST(VesselDynamics, CurrentOnlyVesselDriftsWithCurrent) {
   EXPECT_LT(t.nu_r.head<3>().norm(), 1e-3);
   EXPECT_LT(std::abs(t.nu_r[kYaw]), 1e-6);
   EXPECT_LT((v_ned - t.current_ned_m_s).norm(), 1e-3);
-  EXPECT_NEAR(std::atan2(v_ned[1], v_ned[0]) * kRadToDeg, 120.0, 0.5);
+  EXPECT_NEAR(std::atan2(v_ned[1], v_ned[0]) * kDegPerRad, 120.0, 0.5);
 }
 
 // Steady heel under a constant beam wind equals K_wind / G44. Sway force and yaw moment of the
@@ -80,7 +80,7 @@ TEST(VesselDynamics, CurrentOnlyVesselDriftsWithCurrent) {
 TEST(VesselDynamics, SteadyHeelUnderBeamWindMatchesRollStiffness) {
   PlantConfig c = bare_config();
   c.environment.wind.mean_speed_m_s = 20.0;
-  c.environment.wind.from_direction_rad = 90.0 * kDegToRad;
+  c.environment.wind.from_direction_rad = 90.0 * kRadPerDeg;
   Plant plant(c);
   const Vector3 air_body(0.0, -20.0, 0.0);  // from starboard, vessel heading north
   const Vector6 wind = blendermann_wind_loads(c.vessel.wind, air_body);
@@ -94,8 +94,8 @@ TEST(VesselDynamics, SteadyHeelUnderBeamWindMatchesRollStiffness) {
   for (int k = 0; k < 12000; ++k) ASSERT_TRUE(plant.step(kDefaultStepS).ok);  // 600 s
   const double expected = wind[kRoll] / c.vessel.restoring(kRoll, kRoll);
   const double heel = plant.truth().eta[kRoll];
-  RecordProperty("heel_deg", std::to_string(heel * kRadToDeg));
-  RecordProperty("expected_heel_deg", std::to_string(expected * kRadToDeg));
+  RecordProperty("heel_deg", std::to_string(heel * kDegPerRad));
+  RecordProperty("expected_heel_deg", std::to_string(expected * kDegPerRad));
   EXPECT_NEAR(heel, expected, 0.01 * std::abs(expected));
   EXPECT_LT(plant.truth().nu.norm(), 1e-4);
 }

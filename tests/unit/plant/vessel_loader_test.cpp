@@ -146,7 +146,7 @@ TEST(ThrusterLoader, DefaultLayoutLoadsAndBadEntriesAreRefused) {
   EXPECT_EQ(specs[0].thrust_rate_limit_N_s, 4.0e4);
   EXPECT_EQ(specs[4].type, ThrusterType::kAzimuth);
   EXPECT_EQ(specs[4].max_reverse_thrust_N, 0.0);
-  EXPECT_NEAR(specs[4].azimuth_slew_rate_rad_s, 12.0 * kDegToRad, 1e-15);
+  EXPECT_NEAR(specs[4].azimuth_slew_rate_rad_s, 12.0 * kRadPerDeg, 1e-15);
   EXPECT_EQ(specs[4].initial_azimuth_rad, 0.0);
   EXPECT_EQ(specs[5].type, ThrusterType::kMainPropeller);
   EXPECT_EQ(specs[5].position_m, Vector3(-34.0, -5.0, 4.5));

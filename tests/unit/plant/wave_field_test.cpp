@@ -133,18 +133,18 @@ TEST(WaveField, DriftAndFirstOrderLoadsFollowHeading) {
   const auto& v = test::default_vessel();
   SeaState sea;
   sea.spectrum = {WaveSpectrumType::kJonswap, 3.0, 8.5, 3.3};
-  sea.from_direction_rad = 270.0 * kDegToRad;  // from the west
+  sea.from_direction_rad = 270.0 * kRadPerDeg;  // from the west
   const WaveField field(sea, &v, 9);
   WaveStepLoads beam, head;
-  field.step_loads(100.0, 0.05, 0.0, 0.0, 0.0, beam);                // heading north: beam sea
-  field.step_loads(100.0, 0.05, 0.0, 0.0, 270.0 * kDegToRad, head);  // heading west: head sea
+  field.step_loads(100.0, 0.05, 0.0, 0.0, 0.0, beam);                 // heading north: beam sea
+  field.step_loads(100.0, 0.05, 0.0, 0.0, 270.0 * kRadPerDeg, head);  // heading west: head sea
   EXPECT_GT(beam.drift_N[0][kSway], 1e3);
   EXPECT_LT(head.drift_N[0][kSurge], 0.0);
   EXPECT_GT(std::abs(head.drift_N[0][kSurge]), 10.0 * std::abs(head.drift_N[0][kSway]));
   double rms_beam = 0.0, rms_head = 0.0;
   for (double t = 0.0; t < 600.0; t += 0.5) {
     field.step_loads(t, 0.05, 0.0, 0.0, 0.0, beam);
-    field.step_loads(t, 0.05, 0.0, 0.0, 270.0 * kDegToRad, head);
+    field.step_loads(t, 0.05, 0.0, 0.0, 270.0 * kRadPerDeg, head);
     rms_beam += beam.first_order_N[0][kSway] * beam.first_order_N[0][kSway];
     rms_head += head.first_order_N[0][kSway] * head.first_order_N[0][kSway];
   }

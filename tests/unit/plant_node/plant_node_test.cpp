@@ -355,7 +355,7 @@ TEST_F(PlantNodeTest, E2eInvalidCommandsAreRejectedAndCounted) {
   dp::hal::CanFrame short_frame = f;
   short_frame.dlc = 4;
   ASSERT_EQ(fw->control.send(short_frame, clock.now_ns() + kNsPerS), Status::kOk);
-  if (plant->thruster_count() < dp::protocol::kMaxThrusters) {
+  if (plant->thruster_count() < dp::kMaxThrusters) {
     ASSERT_EQ(fw->encoder.thruster_command(7, {true, 0.1, 0.0}, f), Status::kOk);
     ASSERT_EQ(fw->control.send(f, clock.now_ns() + kNsPerS), Status::kOk);
   }
@@ -367,7 +367,7 @@ TEST_F(PlantNodeTest, E2eInvalidCommandsAreRejectedAndCounted) {
   tick();
   EXPECT_EQ(node->counters().wrong_length.value(), 1U);
   EXPECT_EQ(node->counters().unknown_id.value(), 1U);
-  if (plant->thruster_count() < dp::protocol::kMaxThrusters) {
+  if (plant->thruster_count() < dp::kMaxThrusters) {
     EXPECT_EQ(node->counters().unexpected_thruster.value(), 1U);
   }
   // Every rejected command is in the log of received commands, marked not accepted.
