@@ -10,7 +10,11 @@
 // setpoint: sends the setpoint (mode unchanged) and reports whether it was refused; status:
 // prints the decoded DpStatus with alarm names, the estimate and the cycle statistics (--follow:
 // once per second until SIGINT/SIGTERM). Exit 0 on success, 1 if the controller did not confirm
-// within the timeout, 2 on a usage error.
+// within the timeout, 2 on a usage error (the message names the bad option or operand and the
+// reason, e.g. 'dpctl: --timeout-s: "5x" is not a number'); --help prints the usage, exit 0.
+#include <getopt.h>
+
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
@@ -21,7 +25,7 @@
 
 #include "firmware/app/alarms.hpp"
 #include "firmware/operator/operator_panel.hpp"
-#include "firmware/programs/cli_number.hpp"
+#include "firmware/programs/cli_options.hpp"
 #include "hal/can/socketcan_bus.hpp"
 #include "hal/time/monotonic_clock.hpp"
 #include "hal/time/scaled_clock.hpp"
@@ -64,13 +68,138 @@ const char* consequence_name(dp::app::ConsequenceState c) {
   return "unknown";
 }
 
-void usage() {
-  std::fprintf(stderr,
+void usage(std::FILE* to) {
+  std::fprintf(to,
                "usage: dpctl [--if IF] [--timeout-s S] [--time-scale K] "
                "engage | standby | setpoint N_M E_M HEADING_DEG | status [--follow]\n");
 }
 
 using dp::programs::parse_double;
+
+enum OptionId : int {
+  kOptIf = dp::programs::kLongOnly,
+  kOptTimeoutS,
+  kOptTimeScale,
+  kOptFollow,
+};
+
+// Options before the command. A leading '+' stops at the first non-option (the command), so
+// that a setpoint such as "setpoint -5 10 90" keeps its negative numbers.
+constexpr std::array<option, 5> kLongOptions{{
+    {"if", required_argument, nullptr, kOptIf},
+    {"timeout-s", required_argument, nullptr, kOptTimeoutS},
+    {"time-scale", required_argument, nullptr, kOptTimeScale},
+    {"help", no_argument, nullptr, 'h'},
+    {nullptr, 0, nullptr, 0},
+}};
+
+// Options after "status".
+constexpr std::array<option, 2> kStatusOptions{{
+    {"follow", no_argument, nullptr, kOptFollow},
+    {nullptr, 0, nullptr, 0},
+}};
+
+struct Options {
+  const char* iface{"vcan1"};
+  double timeout_s{5.0};
+  double scale{1.0};
+  const char* cmd{nullptr};
+  double north{0.0};
+  double east{0.0};
+  double heading_deg{0.0};
+  bool follow{false};
+};
+
+enum class Parse { kRun, kHelp, kUsageError };
+
+// Every bad argument is reported with its option (or operand) and the reason (cli_options.hpp).
+Parse parse_options(int argc, char** argv, Options& o) {
+  using dp::programs::parse_number_option;
+  opterr = 0;
+  int c = 0;
+  while ((c = getopt_long(argc, argv, "+:h", kLongOptions.data(), nullptr)) != -1) {
+    switch (c) {
+      case kOptIf:
+        o.iface = optarg;
+        break;
+      case kOptTimeoutS:
+        if (!parse_number_option("dpctl", "timeout-s", optarg, o.timeout_s)) {
+          return Parse::kUsageError;
+        }
+        if (!(o.timeout_s > 0.0)) {
+          dp::programs::report_out_of_range("dpctl", "timeout-s", optarg, "a number > 0");
+          return Parse::kUsageError;
+        }
+        break;
+      case kOptTimeScale:
+        if (!parse_number_option("dpctl", "time-scale", optarg, o.scale)) {
+          return Parse::kUsageError;
+        }
+        break;
+      case 'h':
+        return Parse::kHelp;
+      default:  // '?' or ':'
+        dp::programs::report_getopt_error("dpctl", kLongOptions.data(), c, argv[optind - 1]);
+        return Parse::kUsageError;
+    }
+  }
+  if (optind >= argc) {
+    std::fprintf(stderr, "dpctl: missing command (engage, standby, setpoint or status)\n");
+    return Parse::kUsageError;
+  }
+  o.cmd = argv[optind];
+  const int operands = argc - optind - 1;
+  if (std::strcmp(o.cmd, "setpoint") == 0) {
+    if (operands != 3) {
+      std::fprintf(stderr, "dpctl: setpoint: expected N_M E_M HEADING_DEG, got %d operand%s\n",
+                   operands, operands == 1 ? "" : "s");
+      return Parse::kUsageError;
+    }
+    const std::array<const char*, 3> names{"N_M", "E_M", "HEADING_DEG"};
+    const std::array<double*, 3> values{&o.north, &o.east, &o.heading_deg};
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const char* text = argv[optind + 1 + static_cast<int>(k)];
+      if (!parse_double(text, *values[k])) {
+        std::fprintf(stderr, "dpctl: setpoint %s: \"%s\" is not a number\n", names[k], text);
+        return Parse::kUsageError;
+      }
+    }
+    if (std::fabs(o.north) > 3276.0 || std::fabs(o.east) > 3276.0) {
+      std::fprintf(stderr,
+                   "dpctl: setpoint north/east must be within +-3276 m (the frame's range)\n");
+      return Parse::kUsageError;
+    }
+  } else if (std::strcmp(o.cmd, "status") == 0) {
+    // The arguments after the command, with the command in the place of argv[0]; optind = 0
+    // re-initialises getopt_long(3).
+    char** rest = argv + optind;
+    const int rest_argc = argc - optind;
+    optind = 0;
+    while ((c = getopt_long(rest_argc, rest, "+:", kStatusOptions.data(), nullptr)) != -1) {
+      if (c == kOptFollow) {
+        o.follow = true;
+      } else {
+        dp::programs::report_getopt_error("dpctl status", kStatusOptions.data(), c,
+                                          rest[optind - 1]);
+        return Parse::kUsageError;
+      }
+    }
+    if (optind < rest_argc) {
+      std::fprintf(stderr, "dpctl status: unexpected argument '%s'\n", rest[optind]);
+      return Parse::kUsageError;
+    }
+  } else if (std::strcmp(o.cmd, "engage") == 0 || std::strcmp(o.cmd, "standby") == 0) {
+    if (operands != 0) {
+      std::fprintf(stderr, "dpctl: %s: unexpected argument '%s'\n", o.cmd, argv[optind + 1]);
+      return Parse::kUsageError;
+    }
+  } else {
+    std::fprintf(stderr, "dpctl: unknown command '%s' (engage, standby, setpoint or status)\n",
+                 o.cmd);
+    return Parse::kUsageError;
+  }
+  return Parse::kRun;
+}
 
 void print_status(const dp::op::DpStatusView& v, TimeNs now) {
   if (!v.status_valid) {
@@ -107,52 +236,24 @@ dp::op::OperatorPanel g_panel;
 }  // namespace
 
 int main(int argc, char** argv) {
-  const char* iface = "vcan1";
-  double timeout_s = 5.0;
-  double scale = 1.0;
-  int i = 1;
-  for (; i < argc && std::strncmp(argv[i], "--", 2) == 0; i += 2) {
-    const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
-    bool ok = false;
-    if (std::strcmp(argv[i], "--if") == 0 && v != nullptr) {
-      iface = v;
-      ok = true;
-    } else if (std::strcmp(argv[i], "--timeout-s") == 0) {
-      ok = parse_double(v, timeout_s) && timeout_s > 0.0;
-    } else if (std::strcmp(argv[i], "--time-scale") == 0) {
-      ok = parse_double(v, scale);
-    }
-    if (!ok) {
-      usage();
-      return 2;
-    }
+  Options opt;
+  const Parse parsed = parse_options(argc, argv, opt);
+  if (parsed == Parse::kHelp) {
+    usage(stdout);
+    return 0;
   }
-  if (i >= argc) {
-    usage();
+  if (parsed == Parse::kUsageError) {
+    usage(stderr);
     return 2;
   }
-  const char* cmd = argv[i];
-  double north = 0.0;
-  double east = 0.0;
-  double heading_deg = 0.0;
-  bool follow = false;
-  if (std::strcmp(cmd, "setpoint") == 0) {
-    if (i + 3 >= argc + 0 || !parse_double(argv[i + 1], north) ||
-        !parse_double(argv[i + 2], east) || !parse_double(argv[i + 3], heading_deg)) {
-      usage();
-      return 2;
-    }
-    if (std::fabs(north) > 3276.0 || std::fabs(east) > 3276.0) {
-      std::fprintf(stderr,
-                   "dpctl: setpoint north/east must be within +-3276 m (the frame's range)\n");
-      return 2;
-    }
-  } else if (std::strcmp(cmd, "status") == 0) {
-    follow = i + 1 < argc && std::strcmp(argv[i + 1], "--follow") == 0;
-  } else if (std::strcmp(cmd, "engage") != 0 && std::strcmp(cmd, "standby") != 0) {
-    usage();
-    return 2;
-  }
+  const char* iface = opt.iface;
+  const double timeout_s = opt.timeout_s;
+  const double scale = opt.scale;
+  const char* cmd = opt.cmd;
+  const double north = opt.north;
+  const double east = opt.east;
+  const double heading_deg = opt.heading_deg;
+  const bool follow = opt.follow;
 
   static dp::hal::ScaledClock scaled{scale};
   dp::hal::Clock* clock = &g_mono;

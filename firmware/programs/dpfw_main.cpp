@@ -9,6 +9,11 @@
 // DpNode. Run: LoopTimer on absolute deadlines, one DpNode cycle per period, until --duration-s
 // (0 = until SIGINT/SIGTERM). Exit: cycle-time, lateness and interval percentiles, overruns,
 // slips and every counter, one "name value" per line (parsed by the HIL tests).
+// Exit status: 0 after the run, 1 if a bus cannot be opened, 2 on a bad argument (the message
+// names the option and the reason, e.g. 'dpfw: --duration-s: "12abc" is not a number') or an
+// invalid configuration; --help prints the usage on stdout and exits 0.
+#include <getopt.h>
+
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -20,7 +25,7 @@
 #include "firmware/app/alarms.hpp"
 #include "firmware/app/dp_node.hpp"
 #include "firmware/app/loop_timer.hpp"
-#include "firmware/programs/cli_number.hpp"
+#include "firmware/programs/cli_options.hpp"
 #include "firmware/programs/dpfw_config.hpp"
 #include "hal/can/socketcan_bus.hpp"
 #include "hal/rt/realtime_setup.hpp"
@@ -49,76 +54,104 @@ struct Options {
   bool realtime{true};
 };
 
-void usage() {
-  std::fprintf(stderr,
+void usage(std::FILE* to) {
+  std::fprintf(to,
                "usage: dpfw [--config FILE] [--sensor-if IF] [--control-if IF] [--period-ms MS]\n"
                "            [--time-scale K] [--duration-s S] [--log-csv FILE] [--no-realtime]\n");
 }
 
-using dp::programs::parse_double;
+enum OptionId : int {
+  kOptConfig = dp::programs::kLongOnly,
+  kOptSensorIf,
+  kOptControlIf,
+  kOptPeriodMs,
+  kOptTimeScale,
+  kOptDurationS,
+  kOptLogCsv,
+  kOptNoRealtime,
+};
 
-bool parse_options(int argc, char** argv, Options& o) {
-  for (int i = 1; i < argc; ++i) {
-    const char* a = argv[i];
-    const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
-    auto need = [&](const char* name) {
-      if (v == nullptr) {
-        std::fprintf(stderr, "dpfw: %s needs a value\n", name);
-        return false;
-      }
-      ++i;
-      return true;
-    };
-    if (std::strcmp(a, "--config") == 0) {
-      if (!need(a)) {
-        return false;
-      }
-      o.config = v;
-    } else if (std::strcmp(a, "--sensor-if") == 0) {
-      if (!need(a)) {
-        return false;
-      }
-      o.sensor_if = v;
-    } else if (std::strcmp(a, "--control-if") == 0) {
-      if (!need(a)) {
-        return false;
-      }
-      o.control_if = v;
-    } else if (std::strcmp(a, "--period-ms") == 0) {
-      if (!need(a) || !parse_double(v, o.period_ms) || !(o.period_ms >= 1.0)) {
-        std::fprintf(stderr, "dpfw: --period-ms: expected a number >= 1\n");
-        return false;
-      }
-    } else if (std::strcmp(a, "--time-scale") == 0) {
-      if (!need(a) || !parse_double(v, o.time_scale) ||
-          !(o.time_scale >= dp::hal::ScaledClock::kMinFactor &&
-            o.time_scale <= dp::hal::ScaledClock::kMaxFactor)) {
-        std::fprintf(stderr, "dpfw: --time-scale: expected %g..%g\n",
-                     dp::hal::ScaledClock::kMinFactor, dp::hal::ScaledClock::kMaxFactor);
-        return false;
-      }
-    } else if (std::strcmp(a, "--duration-s") == 0) {
-      if (!need(a) || !parse_double(v, o.duration_s) || !(o.duration_s >= 0.0)) {
-        std::fprintf(stderr, "dpfw: --duration-s: expected a number >= 0\n");
-        return false;
-      }
-    } else if (std::strcmp(a, "--log-csv") == 0) {
-      if (!need(a)) {
-        return false;
-      }
-      o.log_csv = v;
-    } else if (std::strcmp(a, "--no-realtime") == 0) {
-      o.realtime = false;
-    } else if (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0) {
-      usage();
-      std::exit(0);
-    } else {
-      std::fprintf(stderr, "dpfw: unknown option '%s'\n", a);
-      usage();
-      return false;
+constexpr std::array<option, 10> kLongOptions{{
+    {"config", required_argument, nullptr, kOptConfig},
+    {"sensor-if", required_argument, nullptr, kOptSensorIf},
+    {"control-if", required_argument, nullptr, kOptControlIf},
+    {"period-ms", required_argument, nullptr, kOptPeriodMs},
+    {"time-scale", required_argument, nullptr, kOptTimeScale},
+    {"duration-s", required_argument, nullptr, kOptDurationS},
+    {"log-csv", required_argument, nullptr, kOptLogCsv},
+    {"no-realtime", no_argument, nullptr, kOptNoRealtime},
+    {"help", no_argument, nullptr, 'h'},
+    {nullptr, 0, nullptr, 0},
+}};
+
+enum class Parse { kRun, kHelp, kUsageError };
+
+// Every bad argument is reported with its option and the reason (cli_options.hpp).
+Parse parse_options(int argc, char** argv, Options& o) {
+  using dp::hal::ScaledClock;
+  using dp::programs::parse_number_option;
+  using dp::programs::report_out_of_range;
+  opterr = 0;
+  int c = 0;
+  while ((c = getopt_long(argc, argv, ":h", kLongOptions.data(), nullptr)) != -1) {
+    switch (c) {
+      case kOptConfig:
+        o.config = optarg;
+        break;
+      case kOptSensorIf:
+        o.sensor_if = optarg;
+        break;
+      case kOptControlIf:
+        o.control_if = optarg;
+        break;
+      case kOptPeriodMs:
+        if (!parse_number_option("dpfw", "period-ms", optarg, o.period_ms)) {
+          return Parse::kUsageError;
+        }
+        if (!(o.period_ms >= 1.0)) {
+          report_out_of_range("dpfw", "period-ms", optarg, "a number >= 1");
+          return Parse::kUsageError;
+        }
+        break;
+      case kOptTimeScale:
+        if (!parse_number_option("dpfw", "time-scale", optarg, o.time_scale)) {
+          return Parse::kUsageError;
+        }
+        if (!(o.time_scale >= ScaledClock::kMinFactor && o.time_scale <= ScaledClock::kMaxFactor)) {
+          std::array<char, 48> range{};
+          (void)std::snprintf(range.data(), range.size(), "%g..%g", ScaledClock::kMinFactor,
+                              ScaledClock::kMaxFactor);
+          report_out_of_range("dpfw", "time-scale", optarg, range.data());
+          return Parse::kUsageError;
+        }
+        break;
+      case kOptDurationS:
+        if (!parse_number_option("dpfw", "duration-s", optarg, o.duration_s)) {
+          return Parse::kUsageError;
+        }
+        if (!(o.duration_s >= 0.0)) {
+          report_out_of_range("dpfw", "duration-s", optarg, "a number >= 0");
+          return Parse::kUsageError;
+        }
+        break;
+      case kOptLogCsv:
+        o.log_csv = optarg;
+        break;
+      case kOptNoRealtime:
+        o.realtime = false;
+        break;
+      case 'h':
+        return Parse::kHelp;
+      default:  // '?' or ':'
+        dp::programs::report_getopt_error("dpfw", kLongOptions.data(), c, argv[optind - 1]);
+        return Parse::kUsageError;
     }
   }
-  return true;
+  if (optind < argc) {
+    std::fprintf(stderr, "dpfw: unexpected argument '%s'\n", argv[optind]);
+    return Parse::kUsageError;
+  }
+  return Parse::kRun;
 }
 
 Status add(dp::hal::SocketCanConfig& c, std::uint32_t id, std::uint32_t mask, bool ext) {
@@ -266,7 +299,13 @@ dp::programs::DpfwConfig g_cfg;
 
 int main(int argc, char** argv) {
   Options opt;
-  if (!parse_options(argc, argv, opt)) {
+  const Parse parsed = parse_options(argc, argv, opt);
+  if (parsed == Parse::kHelp) {
+    usage(stdout);
+    return 0;
+  }
+  if (parsed == Parse::kUsageError) {
+    usage(stderr);
     return 2;
   }
   dp::programs::ErrorText err{};
