@@ -8,7 +8,7 @@ packages=(
   # build
   cmake ninja-build g++ git pkg-config ccache
   libeigen3-dev libgtest-dev libgmock-dev googletest libbenchmark-dev
-  nlohmann-json3-dev libtomlplusplus-dev coinor-libipopt-dev
+  nlohmann-json3-dev libtomlplusplus-dev coinor-libipopt-dev libcli11-dev
   # static checks
   clang-tidy clang-format cppcheck
   # fuzz preset: clang 14 with libFuzzer and the sanitizer runtimes

@@ -1,5 +1,6 @@
 # Host tools for the control core: nmpc-eval (probe the law on CSV rows) and nmpc-tune (scan T
-# and the lambdas). Both link the firmware control library and read the vessel/controller JSON.
+# and the lambdas). Both link the firmware control library and read the vessel/controller JSON;
+# their options are parsed with CLI11 (dp_host_cli, host_cli.hpp).
 add_library(dp_tools_config STATIC control_config.cpp)
 target_link_libraries(dp_tools_config PUBLIC dp_control nlohmann_json::nlohmann_json PRIVATE dp_warnings)
 target_include_directories(dp_tools_config PUBLIC "${PROJECT_SOURCE_DIR}")
@@ -9,7 +10,7 @@ target_compile_definitions(dp_tools_config PUBLIC
   DP_DEFAULT_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper_move.json")
 
 add_executable(nmpc-eval nmpc_eval.cpp)
-target_link_libraries(nmpc-eval PRIVATE dp_tools_config dp_control dp_warnings)
+target_link_libraries(nmpc-eval PRIVATE dp_tools_config dp_control dp_host_cli dp_warnings)
 
 add_executable(nmpc-tune nmpc_tune.cpp)
-target_link_libraries(nmpc-tune PRIVATE dp_tools_config dp_control_analysis dp_control dp_warnings)
+target_link_libraries(nmpc-tune PRIVATE dp_tools_config dp_control_analysis dp_control dp_host_cli dp_warnings)

@@ -7,7 +7,10 @@
 //         A bad row gets "error: row <line>: <reason>" in its place and the rest still run;
 //         the exit status is then 2.
 // Options: --vessel FILE --config FILE --T s --lambda1 --lambda2 --lambda3 --order 2|3|4
-//          --mode paper|constrained --w_x --w_y --w_psi (per-output weights)
+//          --mode paper|constrained --w_x --w_y --w_psi (per-output weights); numbers default
+//          to the controller file's. A bad option (unknown, missing value, not a number, out of
+//          range) is named on stderr with the reason and the exit status is 1 (sim_host/tools/
+//          host_cli.hpp), as for refused parameters; --help prints the help, exit 0.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -15,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "sim_host/tools/cli_args.hpp"
 #include "sim_host/tools/control_config.hpp"
+#include "sim_host/tools/host_cli.hpp"
 
 namespace {
 
@@ -103,26 +106,44 @@ int run(const dp::control::ControlModel& model, const dp::control::NmpcParams& p
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app{"nmpc-eval: the analytic NMPC law on CSV rows x,y,psi,u,v,r,x_d,y_d,psi_d from stdin",
+               "nmpc-eval"};
+  std::string vessel_path = DP_DEFAULT_VESSEL;
+  std::string config_path = DP_DEFAULT_NMPC_CONFIG;
+  std::string mode = "paper";
+  double horizon = 0.0, lambda1 = 0.0, lambda2 = 0.0, lambda3 = 0.0, w_x = 0.0, w_y = 0.0,
+         w_psi = 0.0, order = 0.0;
+  app.add_option("--vessel", vessel_path, "vessel JSON (default: the paper's Table 2 vessel)");
+  app.add_option("--config", config_path, "controller JSON (default: nmpc_paper.json)");
+  // Numbers default to the controller file's values (only a given option replaces one).
+  CLI::Option* o_t = app.add_option("--T", horizon, "prediction horizon [s]")->check(dp::cli::number());
+  CLI::Option* o_l1 = app.add_option("--lambda1", lambda1)->check(dp::cli::number());
+  CLI::Option* o_l2 = app.add_option("--lambda2", lambda2)->check(dp::cli::number());
+  CLI::Option* o_l3 = app.add_option("--lambda3", lambda3)->check(dp::cli::number());
+  CLI::Option* o_order = app.add_option("--order", order, "Taylor order 2, 3 or 4")
+                             ->check(dp::cli::number([](double v) { return v == 2.0 || v == 3.0 || v == 4.0; },
+                                                     "2, 3 or 4"));
+  app.add_option("--mode", mode, "paper (default) or constrained")
+      ->check(dp::cli::one_of({"paper", "constrained"}));
+  CLI::Option* o_wx = app.add_option("--w_x", w_x, "output weight, north")->check(dp::cli::number());
+  CLI::Option* o_wy = app.add_option("--w_y", w_y, "output weight, east")->check(dp::cli::number());
+  CLI::Option* o_wpsi = app.add_option("--w_psi", w_psi, "output weight, heading")->check(dp::cli::number());
+  app.footer("Exit status: 0 ok, 1 bad option or refused parameters, 2 some rows were bad.");
+  // Usage errors exit 1, as a refused parameter does (2 means bad rows).
+  if (const int rc = dp::cli::parse(app, argc, argv, 1, kUsage); rc >= 0) return rc;
   try {
-    const dp::tools::CliArgs args(argc, argv,
-                                  {"vessel", "config", "T", "lambda1", "lambda2", "lambda3",
-                                   "order", "mode", "w_x", "w_y", "w_psi"});
-    if (args.help()) {
-      std::cout << kUsage;
-      return 0;
-    }
-    const auto vessel = dp::tools::load_vessel(args.str("vessel", DP_DEFAULT_VESSEL));
-    const auto cfg = dp::tools::load_nmpc_config(args.str("config", DP_DEFAULT_NMPC_CONFIG));
+    const auto vessel = dp::tools::load_vessel(vessel_path);
+    const auto cfg = dp::tools::load_nmpc_config(config_path);
     dp::control::NmpcParams p = cfg.params;
-    p.horizon_s = args.num("T", p.horizon_s);
-    p.lambda1 = args.num("lambda1", p.lambda1);
-    p.lambda2 = args.num("lambda2", p.lambda2);
-    p.lambda3 = args.num("lambda3", p.lambda3);
-    p.output_weight =
-        Vector3{args.num("w_x", p.output_weight.x()), args.num("w_y", p.output_weight.y()),
-                args.num("w_psi", p.output_weight.z())};
-    p.mode = dp::tools::parse_mode(args.str("mode", "paper"));
-    const double order = args.num("order", cfg.order);
+    auto given = [](const CLI::Option* o, double v, double def) { return o->count() > 0 ? v : def; };
+    p.horizon_s = given(o_t, horizon, p.horizon_s);
+    p.lambda1 = given(o_l1, lambda1, p.lambda1);
+    p.lambda2 = given(o_l2, lambda2, p.lambda2);
+    p.lambda3 = given(o_l3, lambda3, p.lambda3);
+    p.output_weight = Vector3{given(o_wx, w_x, p.output_weight.x()), given(o_wy, w_y, p.output_weight.y()),
+                              given(o_wpsi, w_psi, p.output_weight.z())};
+    p.mode = dp::tools::parse_mode(mode);
+    const double n = given(o_order, order, cfg.order);
     dp::control::ThrustLimits limits = cfg.has_limits ? cfg.limits : vessel.limits;
     if (!cfg.has_limits && !vessel.has_limits) {
       throw std::runtime_error("no generalised force limits in the config or vessel file");
@@ -131,18 +152,18 @@ int main(int argc, char** argv) {
     if (model.init(vessel.mass, vessel.damping) != dp::Status::kOk) {
       throw std::runtime_error("vessel M must be positive definite and M, D finite");
     }
-    if (order == 2.0) {
+    if (n == 2.0) {
       return run<2>(model, p, limits);
     }
-    if (order == 3.0) {
+    if (n == 3.0) {
       return run<3>(model, p, limits);
     }
-    if (order == 4.0) {
+    if (n == 4.0) {
       return run<4>(model, p, limits);
     }
-    throw std::runtime_error("--order must be 2, 3 or 4");
+    throw std::runtime_error("taylor_order_N must be 2, 3 or 4");
   } catch (const std::exception& e) {
-    std::cerr << "nmpc-eval: " << e.what() << "\n" << kUsage;
+    std::cerr << "nmpc-eval: " << e.what() << "\n";
     return 1;
   }
 }

@@ -7,13 +7,17 @@
 //              on the 3-DOF control-model simulation (model3dof_sim.hpp, RK4, no environment).
 // Options: --vessel FILE --config FILE --scenario FILE --T list|a:step:b --lambda1 list
 //          --lambda2 list --lambda3 v --order 2|3|4 --mode paper|constrained --w_x --w_y --w_psi
+// A bad option (unknown, missing value, not a number, out of range) is named on stderr with the
+// reason, exit status 1 (sim_host/tools/host_cli.hpp); --help prints the help, exit 0.
 #include <cstdio>
 #include <iostream>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "firmware/control/stability.hpp"
-#include "sim_host/tools/cli_args.hpp"
 #include "sim_host/tools/control_config.hpp"
+#include "sim_host/tools/host_cli.hpp"
 #include "sim_host/tools/model3dof_sim.hpp"
 
 namespace {
@@ -25,6 +29,56 @@ const char* const kUsage =
     "usage: nmpc-tune [--vessel FILE] [--config FILE] [--scenario FILE] [--T 7.5:0.5:20]\n"
     "                 [--lambda1 1,2] [--lambda2 5e-4] [--lambda3 0] [--order 2|3|4]\n"
     "                 [--mode paper|constrained] [--w_x v] [--w_y v] [--w_psi v]\n";
+
+/// Comma-separated numbers "a,b,c" or an inclusive range "start:step:stop" (step > 0,
+/// stop >= start), every number strict; empty why when text is one.
+std::vector<double> parse_number_list(const std::string& text, std::string& why) {
+  std::vector<double> out;
+  std::vector<std::string> parts;
+  const char sep = text.find(':') != std::string::npos ? ':' : ',';
+  std::size_t pos = 0;
+  for (;;) {
+    const auto next = text.find(sep, pos);
+    parts.push_back(text.substr(pos, next == std::string::npos ? std::string::npos : next - pos));
+    if (next == std::string::npos) break;
+    pos = next + 1;
+  }
+  std::vector<double> v(parts.size());
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (!dp::cli::parse_number(parts[i], v[i])) {
+      why = dp::cli::in_quotes(text) + ": " + dp::cli::in_quotes(parts[i]) + " is not a number";
+      return {};
+    }
+  }
+  if (sep == ',') return v;
+  if (v.size() != 3) {
+    why = dp::cli::in_quotes(text) + ": a range is start:step:stop";
+    return {};
+  }
+  if (!(v[1] > 0.0) || v[2] < v[0]) {
+    why = dp::cli::in_quotes(text) + ": a range needs step > 0 and stop >= start";
+    return {};
+  }
+  for (int i = 0; v[0] + i * v[1] <= v[2] + 1e-9 * v[1]; ++i) out.push_back(v[0] + i * v[1]);
+  return out;
+}
+
+CLI::Validator number_list() {
+  return CLI::Validator(
+      [](std::string& s) {
+        std::string why;
+        (void)parse_number_list(s, why);
+        return why;
+      },
+      "");
+}
+
+std::vector<double> expand_number_list(const std::string& text) {
+  std::string why;
+  std::vector<double> v = parse_number_list(text, why);
+  if (!why.empty()) throw std::invalid_argument(why);
+  return v;
+}
 
 template <int N>
 void scan_point(const dp::control::ControlModel& model, const dp::control::NmpcParams& p,
@@ -66,26 +120,47 @@ void scan_point(const dp::control::ControlModel& model, const dp::control::NmpcP
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app{"nmpc-tune: scan T (and lambda1, lambda2) on the move scenario; CSV on stdout",
+               "nmpc-tune"};
+  std::string vessel_path = DP_DEFAULT_VESSEL;
+  std::string config_path = DP_DEFAULT_NMPC_CONFIG;
+  std::string scenario_path = DP_DEFAULT_SCENARIO;
+  std::string mode, t_list, l1_list, l2_list;
+  double lambda3 = 0.0, w_x = 0.0, w_y = 0.0, w_psi = 0.0, order = 0.0;
+  app.add_option("--vessel", vessel_path, "vessel JSON (default: the paper's Table 2 vessel)");
+  app.add_option("--config", config_path, "controller JSON (default: nmpc_paper.json)");
+  app.add_option("--scenario", scenario_path, "move scenario JSON (default: paper_move.json)");
+  // Lists and numbers default to the controller file's values (only a given option replaces one).
+  CLI::Option* o_t = app.add_option("--T", t_list, "horizons [s]: a,b,c or start:step:stop")->check(number_list());
+  CLI::Option* o_l1 = app.add_option("--lambda1", l1_list, "a,b,c or start:step:stop")->check(number_list());
+  CLI::Option* o_l2 = app.add_option("--lambda2", l2_list, "a,b,c or start:step:stop")->check(number_list());
+  CLI::Option* o_l3 = app.add_option("--lambda3", lambda3)->check(dp::cli::number());
+  CLI::Option* o_order = app.add_option("--order", order, "Taylor order 2, 3 or 4")
+                             ->check(dp::cli::number([](double v) { return v == 2.0 || v == 3.0 || v == 4.0; },
+                                                     "2, 3 or 4"));
+  CLI::Option* o_mode = app.add_option("--mode", mode, "paper or constrained (default: the controller file's)")
+                            ->check(dp::cli::one_of({"paper", "constrained"}));
+  CLI::Option* o_wx = app.add_option("--w_x", w_x, "output weight, north")->check(dp::cli::number());
+  CLI::Option* o_wy = app.add_option("--w_y", w_y, "output weight, east")->check(dp::cli::number());
+  CLI::Option* o_wpsi = app.add_option("--w_psi", w_psi, "output weight, heading")->check(dp::cli::number());
+  app.footer("Exit status: 0 ok, 1 a bad option or input file.");
+  if (const int rc = dp::cli::parse(app, argc, argv, 1, kUsage); rc >= 0) return rc;
   try {
-    const dp::tools::CliArgs args(argc, argv,
-                                  {"vessel", "config", "scenario", "T", "lambda1", "lambda2",
-                                   "lambda3", "order", "mode", "w_x", "w_y", "w_psi"});
-    if (args.help()) {
-      std::cout << kUsage;
-      return 0;
-    }
-    const auto vessel = dp::tools::load_vessel(args.str("vessel", DP_DEFAULT_VESSEL));
-    const auto cfg = dp::tools::load_nmpc_config(args.str("config", DP_DEFAULT_NMPC_CONFIG));
-    const auto sd = dp::tools::load_scenario(args.str("scenario", DP_DEFAULT_SCENARIO));
+    const auto vessel = dp::tools::load_vessel(vessel_path);
+    const auto cfg = dp::tools::load_nmpc_config(config_path);
+    const auto sd = dp::tools::load_scenario(scenario_path);
+    auto given = [](const CLI::Option* o, double v, double def) { return o->count() > 0 ? v : def; };
+    auto list = [](const CLI::Option* o, const std::string& text, double def) {
+      return o->count() > 0 ? expand_number_list(text) : std::vector<double>{def};
+    };
     dp::control::NmpcParams base = cfg.params;
-    base.lambda3 = args.num("lambda3", base.lambda3);
-    base.output_weight =
-        Vector3{args.num("w_x", base.output_weight.x()), args.num("w_y", base.output_weight.y()),
-                args.num("w_psi", base.output_weight.z())};
-    if (args.has("mode")) {
-      base.mode = dp::tools::parse_mode(args.str("mode", "paper"));
+    base.lambda3 = given(o_l3, lambda3, base.lambda3);
+    base.output_weight = Vector3{given(o_wx, w_x, base.output_weight.x()), given(o_wy, w_y, base.output_weight.y()),
+                                 given(o_wpsi, w_psi, base.output_weight.z())};
+    if (o_mode->count() > 0) {
+      base.mode = dp::tools::parse_mode(mode);
     }
-    const double order = args.num("order", cfg.order);
+    const double n = given(o_order, order, cfg.order);
     if (!cfg.has_limits && !vessel.has_limits) {
       throw std::runtime_error("no generalised force limits in the config or vessel file");
     }
@@ -94,24 +169,24 @@ int main(int argc, char** argv) {
     if (model.init(vessel.mass, vessel.damping) != dp::Status::kOk) {
       throw std::runtime_error("vessel M must be positive definite and M, D finite");
     }
-    if (order != 2.0 && order != 3.0 && order != 4.0) {
-      throw std::runtime_error("--order must be 2, 3 or 4");
+    if (n != 2.0 && n != 3.0 && n != 4.0) {
+      throw std::runtime_error("taylor_order_N must be 2, 3 or 4");
     }
     std::printf(
         "T_s,lambda1,lambda2,closed_loop_max_re,A1_max_re,A2_max_re,cond55,cond67,cond53_T_ratio,"
         "cond65_T_ratio,rise_x_s,rise_y_s,rise_psi_s,settle_x_s,settle_y_s,settle_psi_s,"
         "overshoot_x_m,overshoot_y_m,overshoot_psi_deg,peak_X_N,peak_Y_N,peak_N_Nm,"
         "max_tau_rate_per_s,failed_steps\n");
-    for (const double t : args.list("T", base.horizon_s)) {
-      for (const double l1 : args.list("lambda1", base.lambda1)) {
-        for (const double l2 : args.list("lambda2", base.lambda2)) {
+    for (const double t : list(o_t, t_list, base.horizon_s)) {
+      for (const double l1 : list(o_l1, l1_list, base.lambda1)) {
+        for (const double l2 : list(o_l2, l2_list, base.lambda2)) {
           dp::control::NmpcParams p = base;
           p.horizon_s = t;
           p.lambda1 = l1;
           p.lambda2 = l2;
-          if (order == 2.0) {
+          if (n == 2.0) {
             scan_point<2>(model, p, limits, sd, vessel);
-          } else if (order == 3.0) {
+          } else if (n == 3.0) {
             scan_point<3>(model, p, limits, sd, vessel);
           } else {
             scan_point<4>(model, p, limits, sd, vessel);
@@ -121,7 +196,7 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const std::exception& e) {
-    std::cerr << "nmpc-tune: " << e.what() << "\n" << kUsage;
+    std::cerr << "nmpc-tune: " << e.what() << "\n";
     return 1;
   }
 }

@@ -4,6 +4,17 @@ include_guard(GLOBAL)
 # Eigen 3 (libeigen3-dev): header-only, so the host's copy serves cross builds too.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+# CLI11 (libcli11-dev, header-only, CMake config CLI11::CLI11): the command-line parser of the
+# host programs (sim_host, host-side test tools; the firmware programs use getopt_long). Host
+# builds only: nothing that needs it is built for the target. dp_host_cli adds the shared
+# helpers (sim_host/tools/host_cli.hpp: strict numbers, one error format).
+if(NOT CMAKE_CROSSCOMPILING)
+  find_package(CLI11 2.1 REQUIRED NO_MODULE)
+  add_library(dp_host_cli INTERFACE)
+  target_link_libraries(dp_host_cli INTERFACE CLI11::CLI11)
+  target_include_directories(dp_host_cli INTERFACE "${PROJECT_SOURCE_DIR}")
+endif()
+
 if(DP_BUILD_TESTS)
   if(CMAKE_CROSSCOMPILING)
     # Debian ships GoogleTest sources in /usr/src/googletest (package googletest); build them for
