@@ -34,10 +34,10 @@ if(EXISTS "${PROJECT_SOURCE_DIR}/sim_host/peer/CMakeLists.txt")
 endif()
 
 add_executable(dp-sim main.cpp)
-target_link_libraries(dp-sim PRIVATE dp_sil dp_warnings)
+target_link_libraries(dp-sim PRIVATE dp_sil dp_host_cli dp_warnings)
 
 # dp-tune: closed-loop tuning sweeps over a scenario set (needs the dpnode backend).
 if(TARGET dp-sim AND EXISTS "${PROJECT_SOURCE_DIR}/firmware/app/dp_node.hpp")
   add_executable(dp-tune tune_main.cpp)
-  target_link_libraries(dp-tune PRIVATE dp_sil dp_warnings)
+  target_link_libraries(dp-tune PRIVATE dp_sil dp_host_cli dp_warnings)
 endif()

@@ -3,7 +3,9 @@
 // and DIR/summary.json. Backends: "dpnode" (default when built: the firmware's DpNode, the code
 // dpfw runs, with the plant as CAN nodes on memory buses and the operator panel) and "core"
 // (the firmware controller and allocator called directly on the plant's truth).
-// Exit codes: 0 ok, 1 run failed, 2 bad arguments or a refused scenario.
+// Exit codes: 0 ok, 1 run failed, 2 bad arguments or a refused scenario. A bad argument is named
+// with the reason (e.g. 'dp-sim: --duration: "12abc" is not a number', CLI11 through
+// tools/host_cli.hpp); --help prints the help and exits 0.
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -20,72 +22,63 @@
 #endif
 #include "sil/report.hpp"
 #include "sil/sil_scenario.hpp"
+#include "sim_host/tools/host_cli.hpp"
 #ifdef DP_SIL_HAVE_PEER
 #include "sil/peer_adapter.hpp"
 #endif
 
 namespace {
 
-int usage(const char* msg) {
-  std::fprintf(stderr,
-               "%s\nusage: dp-sim SCENARIO.toml --out DIR [--controller KIND] [--backend B] "
-               "[--duration S] [--set table.key=VALUE]... [--quiet]\n  B: dpnode (default if built), core\n"
-               "  KIND: default (the firmware's), nmpc_paper, nmpc_constrained, pid, "
-               "ipopt_paper_cost, ipopt_long_horizon (default: the scenario's controller.kind)\n"
-               "  --set: replaces a scenario field before validation, VALUE in TOML "
-               "(e.g. --set controller.axis_horizon_s=[20,20,12])\n",
-               msg);
+const char* const kUsage =
+    "usage: dp-sim SCENARIO.toml --out DIR [--controller KIND] [--backend B] [--duration S] "
+    "[--set table.key=VALUE]... [--quiet]\n";
+
+int usage(const std::string& msg) {
+  std::fprintf(stderr, "dp-sim: %s\n%s", msg.c_str(), kUsage);
   return 2;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string scenario_path, out_dir, kind_name, duration, backend;
-  std::vector<dp::sil::FieldOverride> overrides;
+  std::string scenario_path, out_dir, kind_name, backend, duration_text;
+  std::vector<std::string> sets;
   bool quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](std::string& dst) {
-      if (i + 1 >= argc) return false;
-      dst = argv[++i];
-      return true;
-    };
-    if (a == "--out") {
-      if (!value(out_dir)) return usage("--out needs a directory");
-    } else if (a == "--controller") {
-      if (!value(kind_name)) return usage("--controller needs a kind");
-    } else if (a == "--backend") {
-      if (!value(backend)) return usage("--backend needs dpnode or core");
-    } else if (a == "--duration") {
-      if (!value(duration)) return usage("--duration needs seconds");
-    } else if (a == "--set") {
-      std::string kv;
-      if (!value(kv)) return usage("--set needs table.key=VALUE");
-      const std::size_t eq = kv.find('=');
-      if (eq == std::string::npos) return usage(("--set " + kv + ": expected table.key=VALUE").c_str());
-      overrides.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
-    } else if (a == "--quiet") {
-      quiet = true;
-    } else if (a == "-h" || a == "--help") {
-      return usage("dp-sim: lock-step SIL run of one scenario");
-    } else if (!a.empty() && a[0] == '-') {
-      return usage(("unknown option " + a).c_str());
-    } else if (scenario_path.empty()) {
-      scenario_path = a;
-    } else {
-      return usage("more than one scenario given");
-    }
+  CLI::App app{"dp-sim: lock-step SIL run of one scenario", "dp-sim"};
+  app.add_option("SCENARIO", scenario_path, "scenario TOML (sim_host/scenarios/README.md)")->required();
+  app.add_option("--out", out_dir, "output directory (timeseries.csv, summary.json)")->required();
+  app.add_option("--controller", kind_name,
+                 "default (the firmware's), nmpc_paper, nmpc_constrained, pid, ipopt_paper_cost, "
+                 "ipopt_long_horizon (default: the scenario's controller.kind)");
+  app.add_option("--backend", backend, "dpnode (default if built) or core")
+      ->check(dp::cli::one_of({"dpnode", "core"}));
+  // Kept as text: the scenario's setpoint.time_s bounds it once the scenario is loaded.
+  CLI::Option* o_duration = app.add_option("--duration", duration_text, "run length [s] (default: the scenario's)")
+                                ->check(dp::cli::number_above(0.0));
+  app.add_option("--set", sets,
+                 "table.key=VALUE: replaces a scenario field before validation, VALUE in TOML "
+                 "(e.g. --set controller.axis_horizon_s=[20,20,12]); repeatable")
+      ->allow_extra_args(false)
+      ->check(CLI::Validator(
+          [](std::string& kv) -> std::string {
+            return kv.find('=') == std::string::npos ? dp::cli::in_quotes(kv) + ": expected table.key=VALUE"
+                                                     : std::string{};
+          },
+          ""));
+  app.add_flag("--quiet", quiet, "no progress and no result line");
+  app.footer("Exit status: 0 ok, 1 run failed, 2 bad arguments or a refused scenario.");
+  if (const int rc = dp::cli::parse(app, argc, argv, 2, kUsage); rc >= 0) return rc;
+  std::vector<dp::sil::FieldOverride> overrides;
+  for (const std::string& kv : sets) {
+    const std::size_t eq = kv.find('=');
+    overrides.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
   }
-  if (scenario_path.empty()) return usage("no scenario given");
 #ifdef DP_SIL_HAVE_DPNODE
   if (backend.empty()) backend = "dpnode";
 #else
   if (backend.empty()) backend = "core";
-  if (backend == "dpnode") return usage("this build has no DpNode backend");
+  if (backend == "dpnode") return usage("--backend: this build has no DpNode backend");
 #endif
-  if (backend != "dpnode" && backend != "core") return usage("--backend: dpnode or core");
-  if (out_dir.empty()) return usage("--out DIR is required");
 
   auto loaded = dp::sil::load_sil_scenario(scenario_path, overrides);
   if (!loaded.ok()) {
@@ -96,7 +89,7 @@ int main(int argc, char** argv) {
   // --controller replaces the kind and keeps the scenario's parameters (a scenario without them
   // gets the paper's, SilScenario's defaults; "default" brings the firmware's own).
   if (!kind_name.empty() && !dp::sil::parse_controller_kind(kind_name, sc.controller)) {
-    return usage(("unknown controller " + kind_name).c_str());
+    return usage("--controller: \"" + kind_name + "\" is not a controller kind");
   }
   if (!kind_name.empty() && sc.controller == dp::sil::ControllerKind::kFirmwareDefault) {
     sc.given = {};  // --controller default: the firmware's tuning, not the file's parameters
@@ -109,14 +102,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   const dp::sil::ControllerKind kind = sc.controller;
-  if (!duration.empty()) {
-    try {
-      const double d = std::stod(duration);
-      if (!(d > sc.engage_time_s)) return usage("--duration must exceed setpoint.time_s");
-      sc.duration_s = d;
-    } catch (const std::exception&) {
-      return usage("--duration needs a number of seconds");
+  if (o_duration->count() > 0) {
+    double d = 0.0;
+    (void)dp::cli::parse_number(duration_text, d);  // checked by the option's validator
+    if (!(d > sc.engage_time_s)) {
+      return usage("--duration: \"" + duration_text + "\" is out of range (expected more than setpoint.time_s = " +
+                   dp::cli::format_number(sc.engage_time_s) + " s)");
     }
+    sc.duration_s = d;
   }
 
   try {

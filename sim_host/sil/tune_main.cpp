@@ -11,7 +11,9 @@
 //
 // --per-scenario also prints every (combination, scenario) row.
 // VALUE and Vi are TOML values (arrays with commas, e.g. [20,20,12]); the grid is the cartesian
-// product of its fields. Exit codes: 0 ok, 1 a run failed, 2 bad arguments or a refused scenario.
+// product of its fields. Exit codes: 0 ok, 1 a run failed, 2 bad arguments or a refused scenario;
+// a bad argument is named with the reason (CLI11 through sim_host/tools/host_cli.hpp), --help
+// prints the help and exits 0.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -30,19 +32,15 @@
 #include "sil/metrics.hpp"
 #include "sil/sil_scenario.hpp"
 #include "sil/station_keeping.hpp"
+#include "sim_host/tools/host_cli.hpp"
 
 namespace {
 
 using dp::sil::FieldOverride;
 
-int usage(const std::string& msg) {
-  std::fprintf(stderr,
-               "dp-tune: %s\nusage: dp-tune --scenario FILE [--scenario FILE]... "
-               "[--set table.key=VALUE]... [--grid table.key=V1|V2|...]... [--jobs N] "
-               "[--csv FILE] [--per-scenario]\n",
-               msg.c_str());
-  return 2;
-}
+const char* const kUsage =
+    "usage: dp-tune --scenario FILE [--scenario FILE]... [--set table.key=VALUE]... "
+    "[--grid table.key=V1|V2|...]... [--jobs N] [--csv FILE] [--per-scenario]\n";
 
 bool split_field(const std::string& arg, FieldOverride& out) {
   const std::size_t eq = arg.find('=');
@@ -120,61 +118,55 @@ Outcome run_one(const std::string& file, const std::vector<FieldOverride>& overr
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> scenarios;
-  std::vector<FieldOverride> sets;
-  std::vector<Axis> grid;
+  std::vector<std::string> scenarios, set_args, grid_args;
   std::string csv_path;
   bool per_scenario = false;
   unsigned jobs = std::max(1U, std::thread::hardware_concurrency());
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* what) -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs " + what);
-      return argv[++i];
-    };
-    try {
-      if (a == "--scenario") {
-        scenarios.push_back(value("a file"));
-      } else if (a == "--set") {
-        FieldOverride f;
-        const std::string v = value("table.key=VALUE");
-        if (!split_field(v, f)) return usage("--set " + v + ": expected table.key=VALUE");
-        sets.push_back(f);
-      } else if (a == "--grid") {
-        FieldOverride f;
-        const std::string v = value("table.key=V1|V2|...");
-        if (!split_field(v, f)) return usage("--grid " + v + ": expected table.key=V1|V2|...");
-        Axis ax{f.field, {}};
-        std::size_t start = 0;
-        while (start <= f.value.size()) {
-          const std::size_t bar = f.value.find('|', start);
-          const std::string item = f.value.substr(start, bar == std::string::npos ? std::string::npos : bar - start);
-          if (item.empty()) return usage("--grid " + v + ": empty value");
-          ax.values.push_back(item);
-          if (bar == std::string::npos) break;
-          start = bar + 1;
-        }
-        grid.push_back(ax);
-      } else if (a == "--jobs") {
-        const std::string v = value("a count");
-        std::size_t used = 0;
-        const long j = std::stol(v, &used);
-        if (used != v.size() || j < 1 || j > 64) return usage("--jobs " + v + ": expected 1..64");
-        jobs = static_cast<unsigned>(j);
-      } else if (a == "--per-scenario") {
-        per_scenario = true;
-      } else if (a == "--csv") {
-        csv_path = value("a file");
-      } else if (a == "-h" || a == "--help") {
-        return usage("closed-loop tuning sweep");
-      } else {
-        return usage("unknown argument " + a);
-      }
-    } catch (const std::exception& e) {
-      return usage(e.what());
-    }
+  CLI::App app{"dp-tune: closed-loop tuning sweep on dp-sim's dpnode backend", "dp-tune"};
+  auto field_value = [](const char* form, bool is_grid) {
+    return CLI::Validator(
+        [form, is_grid](std::string& arg) -> std::string {
+          FieldOverride f;
+          if (!split_field(arg, f)) return dp::cli::in_quotes(arg) + ": expected " + form;
+          if (is_grid && ("|" + f.value + "|").find("||") != std::string::npos) {
+            return dp::cli::in_quotes(arg) + ": empty value";
+          }
+          return {};
+        },
+        "");
+  };
+  app.add_option("--scenario", scenarios, "scenario TOML; repeatable (the set)")->required()->allow_extra_args(false);
+  app.add_option("--set", set_args, "table.key=VALUE (TOML) for every run; repeatable")
+      ->allow_extra_args(false)
+      ->check(field_value("table.key=VALUE", false));
+  app.add_option("--grid", grid_args, "table.key=V1|V2|... (TOML values), one grid axis; repeatable")
+      ->allow_extra_args(false)
+      ->check(field_value("table.key=V1|V2|...", true));
+  app.add_option("--jobs", jobs, "parallel runs, 1..64 (default: the number of cores)")->check(dp::cli::integer_in(1, 64));
+  app.add_option("--csv", csv_path, "also write the rows to this file (;-separated)");
+  app.add_flag("--per-scenario", per_scenario, "also print every (combination, scenario) row");
+  app.footer("Exit status: 0 ok, 1 a run failed, 2 bad arguments or a refused scenario.");
+  if (const int rc = dp::cli::parse(app, argc, argv, 2, kUsage); rc >= 0) return rc;
+  std::vector<FieldOverride> sets;
+  for (const std::string& v : set_args) {
+    FieldOverride f;
+    (void)split_field(v, f);  // checked by the option's validator
+    sets.push_back(f);
   }
-  if (scenarios.empty()) return usage("no --scenario given");
+  std::vector<Axis> grid;
+  for (const std::string& v : grid_args) {
+    FieldOverride f;
+    (void)split_field(v, f);
+    Axis ax{f.field, {}};
+    std::size_t start = 0;
+    for (;;) {
+      const std::size_t bar = f.value.find('|', start);
+      ax.values.push_back(f.value.substr(start, bar == std::string::npos ? std::string::npos : bar - start));
+      if (bar == std::string::npos) break;
+      start = bar + 1;
+    }
+    grid.push_back(ax);
+  }
 
   // Combinations (cartesian product), each a list of overrides after --set.
   std::vector<std::vector<std::string>> combos{{}};
