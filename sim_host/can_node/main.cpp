@@ -10,7 +10,9 @@
 // (firmware/app/loop_timer.hpp) and the plant catches up in one longer step. The scenario's
 // thrust schedule is not used (thrust comes from the bus); its generalised force entries are
 // applied as external loads. Exits on SIGINT/SIGTERM or after the duration, printing counters
-// and loop timing.
+// and loop timing. Exit status: 0 ok, 1 a run-time failure, 2 a bad argument (named with the
+// reason, e.g. 'dp-plant-node: --time-scale: "abc" is not a number') or a refused scenario;
+// --help prints the help and exits 0.
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
@@ -30,6 +32,7 @@
 #include "hal/time/monotonic_clock.hpp"
 #include "hal/time/scaled_clock.hpp"
 #include "plant/scenario/scenario.hpp"
+#include "sim_host/tools/host_cli.hpp"
 
 namespace {
 
@@ -70,17 +73,19 @@ const char* kUsage =
     "  --duration-s 0 runs until SIGINT/SIGTERM; the default is the scenario's duration_s.\n";
 
 double parse_number(const std::string& option, const std::string& text) {
-  std::size_t used = 0;
   double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || !std::isfinite(v)) {
-    throw std::invalid_argument(option + ": not a number: '" + text + "'");
+  if (!dp::cli::parse_number(text, v)) {
+    throw std::invalid_argument(option + ": " + dp::cli::in_quotes(text) + " is not a number");
   }
   return v;
+}
+
+std::size_t parse_index(const std::string& option, const std::string& text) {
+  long v = 0;
+  if (!dp::cli::parse_integer(text, v) || v < 0) {
+    throw std::invalid_argument(option + ": " + dp::cli::in_quotes(text) + " is not an index (0, 1, ...)");
+  }
+  return static_cast<std::size_t>(v);
 }
 
 dp::sim::SensorKind parse_kind(const std::string& s) {
@@ -107,7 +112,7 @@ std::vector<Dropout> parse_dropouts(const std::string& text) {
                                   "'");
     }
     Dropout d{parse_kind(parts[0]),
-              static_cast<std::size_t>(parse_number("--dropout index", parts[1])),
+              parse_index("--dropout index", parts[1]),
               parse_number("--dropout start", parts[2]), parse_number("--dropout end", parts[3])};
     if (!(d.end_s > d.start_s) || d.start_s < 0.0) {
       throw std::invalid_argument("--dropout: need 0 <= START_S < END_S in '" + item + "'");
@@ -117,51 +122,36 @@ std::vector<Dropout> parse_dropouts(const std::string& text) {
   return out;
 }
 
-Options parse(int argc, char** argv) {
+// CLI11 (sim_host/tools/host_cli.hpp): exit status 2 after a bad argument, 0 after --help (the
+// caller exits with *exit_status when it is set).
+Options parse(int argc, char** argv, int& exit_status) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + ": missing value");
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
-      std::cout << kUsage;
-      std::exit(0);
-    } else if (a == "--sensor-if") {
-      o.sensor_if = value();
-    } else if (a == "--control-if") {
-      o.control_if = value();
-    } else if (a == "--time-scale") {
-      o.time_scale = parse_number(a, value());
-      if (o.time_scale < dp::hal::ScaledClock::kMinFactor ||
-          o.time_scale > dp::hal::ScaledClock::kMaxFactor) {
-        throw std::invalid_argument("--time-scale: must be in [0.01, 1000]");
-      }
-    } else if (a == "--duration-s") {
-      o.duration_s = parse_number(a, value());
-      if (*o.duration_s < 0.0) throw std::invalid_argument("--duration-s: must be >= 0");
-    } else if (a == "--log-dir") {
-      o.log_dir = value();
-    } else if (a == "--record-bus") {
-      o.record_bus = true;
-    } else if (a == "--command-timeout-s") {
-      o.command_timeout_s = parse_number(a, value());
-    } else if (a == "--gnss-rate-hz") {
-      o.gnss_rate_hz = parse_number(a, value());
-      if (!(*o.gnss_rate_hz > 0.0) || *o.gnss_rate_hz > 100.0) {
-        throw std::invalid_argument("--gnss-rate-hz: must be in (0, 100]");
-      }
-    } else if (a == "--dropout") {
-      o.dropouts = parse_dropouts(value());
-    } else if (!a.empty() && a[0] == '-') {
-      throw std::invalid_argument("unknown option: " + a);
-    } else if (o.scenario.empty()) {
-      o.scenario = a;
-    } else {
-      throw std::invalid_argument("unexpected argument: " + a);
-    }
-  }
+  double duration_s = 0.0, command_timeout_s = 0.0, gnss_rate_hz = 0.0;
+  std::string dropouts;
+  using dp::hal::ScaledClock;
+  CLI::App app{"dp-plant-node: the simulated vessel as the HIL plant process on SocketCAN", "dp-plant-node"};
+  app.add_option("SCENARIO", o.scenario, "scenario TOML")->required();
+  app.add_option("--sensor-if", o.sensor_if, "sensor bus interface")->required();
+  app.add_option("--control-if", o.control_if, "control bus interface")->required();
+  app.add_option("--time-scale", o.time_scale, "clock factor K (default 1)")
+      ->check(dp::cli::number([](double v) { return v >= ScaledClock::kMinFactor && v <= ScaledClock::kMaxFactor; },
+                              "[0.01, 1000]"));
+  CLI::Option* o_duration = app.add_option("--duration-s", duration_s, "run length, 0 = until SIGINT/SIGTERM")
+                                ->check(dp::cli::number_at_least(0.0));
+  app.add_option("--log-dir", o.log_dir, "directory for the node's logs");
+  app.add_flag("--record-bus", o.record_bus, "record both buses (needs --log-dir)");
+  CLI::Option* o_timeout = app.add_option("--command-timeout-s", command_timeout_s, "thruster command timeout [s]")
+                               ->check(dp::cli::number());
+  app.add_option("--dropout", dropouts, "SENSOR:INDEX:START_S:END_S[,...]");
+  CLI::Option* o_gnss = app.add_option("--gnss-rate-hz", gnss_rate_hz, "rate of every GNSS receiver, (0, 100]")
+                            ->check(dp::cli::number([](double v) { return v > 0.0 && v <= 100.0; }, "(0, 100]"));
+  app.footer(kUsage);
+  exit_status = dp::cli::parse(app, argc, argv, 2, kUsage);
+  if (exit_status >= 0) return o;
+  if (o_duration->count() > 0) o.duration_s = duration_s;
+  if (o_timeout->count() > 0) o.command_timeout_s = command_timeout_s;
+  if (o_gnss->count() > 0) o.gnss_rate_hz = gnss_rate_hz;
+  if (!dropouts.empty()) o.dropouts = parse_dropouts(dropouts);
   if (o.scenario.empty()) throw std::invalid_argument("missing SCENARIO.toml");
   if (o.sensor_if.empty()) throw std::invalid_argument("--sensor-if: required");
   if (o.control_if.empty()) throw std::invalid_argument("--control-if: required");
@@ -347,7 +337,9 @@ int run(const Options& o) {
 int main(int argc, char** argv) {
   Options o;
   try {
-    o = parse(argc, argv);
+    int exit_status = -1;
+    o = parse(argc, argv, exit_status);
+    if (exit_status >= 0) return exit_status;
   } catch (const std::exception& e) {
     std::cerr << "dp-plant-node: " << e.what() << "\n" << kUsage;
     return 2;

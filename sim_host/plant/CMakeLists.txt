@@ -30,4 +30,4 @@ target_compile_features(dp_plant PUBLIC cxx_std_20)
 set(DP_PLANT_DATA_DIR "${PROJECT_SOURCE_DIR}/sim_host/data" CACHE INTERNAL "")
 
 add_executable(dp-plant cli/main.cpp cli/csv_writer.cpp)
-target_link_libraries(dp-plant PRIVATE dp_plant dp_warnings)
+target_link_libraries(dp-plant PRIVATE dp_plant dp_host_cli dp_warnings)

@@ -1,7 +1,8 @@
 // dp-plant: runs a plant-only scenario (fixed thrust or a thrust schedule) and writes a CSV.
 //   dp-plant <scenario.toml> [-o out.csv] [--duration <s>]
+// Exit status: 0 ok, 1 scenario refused or run failed, 2 a bad argument (named with the reason,
+// e.g. 'dp-plant: --duration: "12abc" is not a number'); --help prints the help and exits 0.
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -9,15 +10,11 @@
 #include "plant/cli/csv_writer.hpp"
 #include "plant/plant.hpp"
 #include "plant/scenario/scenario.hpp"
+#include "sim_host/tools/host_cli.hpp"
 
 namespace {
 
-int usage() {
-  std::cerr << "usage: dp-plant <scenario.toml> [-o out.csv] [--duration <s>]\n"
-               "  Wind and waves: direction they come FROM; current: direction it flows TO;\n"
-               "  degrees clockwise from north. See sim_host/plant/README.md.\n";
-  return 2;
-}
+const char* const kUsage = "usage: dp-plant <scenario.toml> [-o out.csv] [--duration <s>]\n";
 
 // Keeps the most recent sample of each sensor since the last CSV row.
 void keep_latest(const dp::plant::SensorSamples& in, dp::plant::SensorSamples& latest) {
@@ -30,21 +27,16 @@ void keep_latest(const dp::plant::SensorSamples& in, dp::plant::SensorSamples& l
 int main(int argc, char** argv) {
   std::string scenario_path, out_path;
   double duration_override = -1.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-o" && i + 1 < argc) {
-      out_path = argv[++i];
-    } else if (a == "--duration" && i + 1 < argc) {
-      duration_override = std::atof(argv[++i]);
-    } else if (a == "-h" || a == "--help") {
-      return usage();
-    } else if (scenario_path.empty()) {
-      scenario_path = a;
-    } else {
-      return usage();
-    }
-  }
-  if (scenario_path.empty()) return usage();
+  CLI::App app{"dp-plant: plant-only scenario run (fixed thrust or a thrust schedule), CSV out", "dp-plant"};
+  app.add_option("SCENARIO", scenario_path, "scenario TOML")->required();
+  app.add_option("-o", out_path, "CSV file (default: stdout)");
+  app.add_option("--duration", duration_override, "run length [s] (default: the scenario's duration_s)")
+      ->check(dp::cli::number_above(0.0));
+  app.footer(
+      "Wind and waves: direction they come FROM; current: direction it flows TO;\n"
+      "degrees clockwise from north. See sim_host/plant/README.md.\n"
+      "Exit status: 0 ok, 1 scenario refused or run failed, 2 bad arguments.");
+  if (const int rc = dp::cli::parse(app, argc, argv, 2, kUsage); rc >= 0) return rc;
 
   auto loaded = dp::plant::load_scenario(scenario_path);
   if (!loaded) {
