@@ -2,7 +2,7 @@
 # interface going down and up while running, and dpctl engaging and disengaging DP. The frame
 # logs are written at build time by dpfw_hil_player and replayed with canplayer in the guest.
 add_executable(dpfw_hil_player dpfw_hil_player.cpp)
-target_link_libraries(dpfw_hil_player PRIVATE dp_app_node dp_warnings)
+target_link_libraries(dpfw_hil_player PRIVATE dp_app_node dp_host_cli dp_warnings)
 target_include_directories(dpfw_hil_player PRIVATE "${PROJECT_SOURCE_DIR}")
 
 set(_dp_logs "${CMAKE_CURRENT_BINARY_DIR}/logs")

@@ -9,15 +9,21 @@
 //     second
 // Usage: dpfw_hil_player OUT --from-s A --to-s B [--sensors] [--control] [--heartbeat] [--bad]
 //        [--sensor-if IF] [--control-if IF]
+// Options on CLI11 (sim_host/tools/host_cli.hpp): a bad argument is named with the reason, exit
+// status 2; --help prints the help, exit 0.
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
 
+#include "sim_host/tools/host_cli.hpp"
 #include "tests/unit/app/frame_player.hpp"
 
 namespace {
+
+const char* const kUsage =
+    "usage: dpfw_hil_player OUT --from-s A --to-s B [--sensors] [--control] [--heartbeat] [--bad]\n"
+    "                       [--sensor-if IF] [--control-if IF]\n";
 
 struct Recorder final : dp::hal::CanBus {
   std::vector<dp::hal::CanFrame> frames;
@@ -48,12 +54,7 @@ void write(std::FILE* out, double t, const char* iface, const dp::hal::CanFrame&
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr,
-                 "usage: dpfw_hil_player OUT --from-s A --to-s B [--sensors] [--control] "
-                 "[--heartbeat] [--bad]\n");
-    return 2;
-  }
+  std::string out_path;
   double from = 0.0;
   double to = 10.0;
   bool sensors = false;
@@ -62,32 +63,25 @@ int main(int argc, char** argv) {
   bool bad = false;
   std::string sif = "vcan0";
   std::string cif = "vcan1";
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--from-s" && i + 1 < argc) {
-      from = std::atof(argv[++i]);
-    } else if (a == "--to-s" && i + 1 < argc) {
-      to = std::atof(argv[++i]);
-    } else if (a == "--sensors") {
-      sensors = true;
-    } else if (a == "--control") {
-      control = true;
-    } else if (a == "--heartbeat") {
-      heartbeat = true;
-    } else if (a == "--bad") {
-      bad = true;
-    } else if (a == "--sensor-if" && i + 1 < argc) {
-      sif = argv[++i];
-    } else if (a == "--control-if" && i + 1 < argc) {
-      cif = argv[++i];
-    } else {
-      std::fprintf(stderr, "dpfw_hil_player: unknown argument %s\n", a.c_str());
-      return 2;
-    }
+  CLI::App app{"dpfw_hil_player: canplayer(1) log of a vessel at rest for the dpfw HIL tests",
+               "dpfw_hil_player"};
+  app.add_option("OUT", out_path, "log file to write")->required();
+  app.add_option("--from-s", from, "first second written (default 0)")
+      ->check(dp::cli::number_at_least(0.0));
+  app.add_option("--to-s", to, "end of the log [s] (default 10)")
+      ->check(dp::cli::number_at_least(0.0));
+  app.add_flag("--sensors", sensors, "sensor-bus frames");
+  app.add_flag("--control", control, "thruster feedback on the control bus");
+  app.add_flag("--heartbeat", heartbeat, "heartbeats on the control bus");
+  app.add_flag("--bad", bad, "frames to be filtered or rejected (needs --control)");
+  app.add_option("--sensor-if", sif, "sensor bus interface name in the log (default vcan0)");
+  app.add_option("--control-if", cif, "control bus interface name in the log (default vcan1)");
+  if (const int rc = dp::cli::parse(app, argc, argv, 2, kUsage); rc >= 0) {
+    return rc;
   }
-  std::FILE* out = std::fopen(argv[1], "w");
+  std::FILE* out = std::fopen(out_path.c_str(), "w");
   if (out == nullptr) {
-    std::perror(argv[1]);
+    std::perror(out_path.c_str());
     return 1;
   }
   static dp::app::DpNodeConfig cfg;  // paper defaults: origin, lever arms, addresses
