@@ -14,7 +14,7 @@ dp_add_gtest(hal_test
 # Folders that need sim_host (the plant, host tools) are skipped when it is not built.
 set(_dp_sim_host_test_dirs plant estimation_plant plant_node sil peer app_plant)
 foreach(dir protocol app operator control plant estimation allocation estimation_plant
-            plant_node sil peer app_plant)
+            plant_node sil peer app_plant cli)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
     if(dir IN_LIST _dp_sim_host_test_dirs AND NOT DP_BUILD_SIM_HOST)
       continue()
