@@ -13,6 +13,36 @@ namespace {
 
 using nlohmann::json;
 
+// Where and why a text is not valid JSON, from nlohmann's SAX interface (no exceptions): the
+// parser's message, e.g. "parse error at line 3, column 7: syntax error while parsing ...".
+class JsonErrorLocator final : public nlohmann::json_sax<json> {
+ public:
+  bool null() override { return true; }
+  bool boolean(bool /*val*/) override { return true; }
+  bool number_integer(number_integer_t /*val*/) override { return true; }
+  bool number_unsigned(number_unsigned_t /*val*/) override { return true; }
+  bool number_float(number_float_t /*val*/, const string_t& /*s*/) override { return true; }
+  bool string(string_t& /*val*/) override { return true; }
+  bool binary(binary_t& /*val*/) override { return true; }
+  bool start_object(std::size_t /*elements*/) override { return true; }
+  bool key(string_t& /*val*/) override { return true; }
+  bool end_object() override { return true; }
+  bool start_array(std::size_t /*elements*/) override { return true; }
+  bool end_array() override { return true; }
+  bool parse_error(std::size_t /*position*/, const std::string& /*last_token*/,
+                   const nlohmann::detail::exception& ex) override {
+    // what() = "[json.exception.parse_error.101] parse error at line L, column C: reason"
+    const char* w = ex.what();
+    const char* tail = std::strstr(w, "] ");
+    message_ = tail != nullptr ? tail + 2 : w;
+    return false;
+  }
+  [[nodiscard]] const std::string& message() const { return message_; }
+
+ private:
+  std::string message_;
+};
+
 struct Reader {
   const json* root{nullptr};
   ErrorText* error{nullptr};
@@ -258,7 +288,10 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   error.fill('\0');
   const json root = json::parse(text, text + length, nullptr, false);
   if (root.is_discarded()) {
-    (void)std::snprintf(error.data(), error.size(), "config: not valid JSON");
+    JsonErrorLocator where;
+    (void)json::sax_parse(text, text + length, &where);
+    (void)std::snprintf(error.data(), error.size(), "config: not valid JSON: %s",
+                        where.message().empty() ? "?" : where.message().c_str());
     return Status::kInvalidArgument;
   }
   if (!root.is_object()) {

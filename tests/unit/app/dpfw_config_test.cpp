@@ -96,6 +96,10 @@ TEST(DpfwConfigTest, InvalidFilesNameTheField) {
   ErrorText e{};
   EXPECT_EQ(parse("{ not json", c, e), Status::kInvalidArgument);
   EXPECT_NE(std::strstr(e.data(), "JSON"), nullptr);
+  // A syntax error names its line and column.
+  EXPECT_EQ(parse("{\n  \"period_ms\": {\"value\": 100},\n  \"nmpc_T_s\" {}\n}", c, e),
+            Status::kInvalidArgument);
+  EXPECT_NE(std::strstr(e.data(), "at line 3, column 14"), nullptr) << e.data();
   EXPECT_EQ(parse("[1, 2]", c, e), Status::kInvalidArgument);
   EXPECT_EQ(load_dpfw_config_file("/nonexistent/dpfw.json", c, e), Status::kIoError);
 }
