@@ -381,8 +381,11 @@ plant::LoadResult<SilScenario> load_sil_scenario(const std::string& path,
     try {
       parsed = toml::parse("v = " + o.value);
     } catch (const toml::parse_error& e) {
+      // The value was parsed as "v = VALUE": its column 1 is column 5 there.
+      const toml::source_position p = e.source().begin;
+      const std::string at = p.column > 4 ? " at column " + std::to_string(p.column - 4) : std::string{};
       return plant::LoadError{path, o.field,
-                              "override value '" + o.value + "': " + std::string(e.description())};
+                              "override value '" + o.value + "'" + at + ": " + std::string(e.description())};
     }
     const std::string table = o.field.substr(0, dot);
     const std::string key = o.field.substr(dot + 1);

@@ -230,7 +230,9 @@ LoadResult<Scenario> load_scenario(const std::string& path) {
   try {
     root = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    std::string reason = std::string("TOML parse error: ") + std::string(e.description());
+    const toml::source_position p = e.source().begin;
+    std::string reason = "TOML parse error at line " + std::to_string(p.line) + ", column " +
+                         std::to_string(p.column) + ": " + std::string(e.description());
     return LoadError{path, "", reason};
   }
   try {

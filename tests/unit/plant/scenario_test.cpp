@@ -84,6 +84,13 @@ TEST_F(BadScenario, MissingWrongTypeAndNonPhysicalAreRefused) {
   }
 }
 
+TEST_F(BadScenario, TomlSyntaxErrorIsReportedWithLineAndColumn) {
+  const auto r = load_scenario(write("format = \"dp-plant scenario 1\"\n[files]\nvessel = \n"));
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message().find("TOML parse error at line 3, column"), std::string::npos)
+      << r.error().message();
+}
+
 TEST_F(BadScenario, BadReferencedVesselFileIsNamed) {
   const std::string p = write(
       "format = \"dp-plant scenario 1\"\n[files]\nvessel = \"/nonexistent/v.json\"\n"

@@ -167,6 +167,14 @@ TEST_F(BadScenarioTest, TomlSyntaxErrorIsReportedWithLineAndColumn) {
       << r.error().message();
 }
 
+TEST_F(BadScenarioTest, OverrideSyntaxErrorIsReportedWithItsColumn) {
+  auto r = load_sil_scenario(variant("", ""), {{"controller.axis_horizon_s", "[20, 20,, 10]"}});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().field, "controller.axis_horizon_s");
+  EXPECT_NE(r.error().reason.find("override value '[20, 20,, 10]' at column"), std::string::npos)
+      << r.error().message();
+}
+
 // Issue 12: no [controller] (or kind = "default") is the firmware's default; its fields replace
 // single values of the default's tuning; [limits] may then be left out.
 TEST_F(BadScenarioTest, WithoutControllerTheFirmwareDefaultRuns) {
