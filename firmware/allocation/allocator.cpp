@@ -7,8 +7,6 @@
 namespace dp::allocation {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 /// Largest angle step one local-frame solve may take (the tangential box uses tan()).
 constexpr double kMaxWindowRad = kPi / 3.0;
 /// Steady-state refinement schedule of the azimuth angles (consequence analysis): coarse steps
@@ -17,27 +15,13 @@ constexpr std::array<double, ThrustAllocator::kConsequenceSolves> kSteadySteps{
     kPi / 3.0, kPi / 3.0, kPi / 3.0, kPi / 18.0, kPi / 60.0, kPi / 180.0};
 constexpr double kTinyThrust = 1.0e-9;  ///< normalised; below it an azimuth keeps its angle
 
-/// Wraps to [-pi, pi). O(1).
-double wrap_pi(double a) noexcept {
-  a = std::fmod(a + kPi, kTwoPi);
-  if (a < 0.0) {
-    a += kTwoPi;
-  }
-  return a - kPi;
-}
-/// Wraps to [0, 2 pi). O(1).
-double wrap_2pi(double a) noexcept {
-  a = std::fmod(a, kTwoPi);
-  return a < 0.0 ? a + kTwoPi : a;
-}
-
 bool finite(double v) noexcept {
   return std::isfinite(v);
 }
 
 bool in_sector(const ForbiddenSector& s, double angle_rad) noexcept {
-  const double width = wrap_2pi(s.end_rad - s.start_rad);
-  return wrap_2pi(angle_rad - s.start_rad) <= width;
+  const double width = wrap_to_two_pi(s.end_rad - s.start_rad);
+  return wrap_to_two_pi(angle_rad - s.start_rad) <= width;
 }
 
 bool valid_thruster(const ThrusterConfig& t) noexcept {
@@ -56,7 +40,7 @@ bool valid_thruster(const ThrusterConfig& t) noexcept {
     for (std::size_t k = 0; k < t.sector_count; ++k) {
       const ForbiddenSector& s = t.sectors[k];
       if (!finite(s.start_rad) || !finite(s.end_rad) || std::fabs(s.start_rad) > kTwoPi ||
-          std::fabs(s.end_rad) > kTwoPi || wrap_2pi(s.end_rad - s.start_rad) >= kPi ||
+          std::fabs(s.end_rad) > kTwoPi || wrap_to_two_pi(s.end_rad - s.start_rad) >= kPi ||
           in_sector(s, t.direction_rad)) {
         return false;
       }
@@ -96,7 +80,7 @@ Status ThrustAllocator::init(const AllocatorConfig& config) noexcept {
     layout_.var_count[i] = (t.type == ThrusterType::kAzimuth) ? 2U : 1U;
     var += layout_.var_count[i];
     thrust_N_[i] = 0.0;
-    angle_rad_[i] = wrap_pi(t.direction_rad);
+    angle_rad_[i] = wrap_to_pi(t.direction_rad);
     available_[i] = true;
     case_ok_[i] = true;
     weight_[i] = t.rated_power_W / p_ref;
@@ -141,8 +125,8 @@ void ThrustAllocator::angle_window(std::size_t i, double angle_rad, double max_s
   constexpr double kMargin = 1.0e-9;
   for (std::size_t k = 0; k < t.sector_count; ++k) {
     const ForbiddenSector& s = t.sectors[k];
-    const double ahead = wrap_2pi(s.start_rad - angle_rad);  // turning positive
-    const double behind = wrap_2pi(angle_rad - s.end_rad);   // turning negative
+    const double ahead = wrap_to_two_pi(s.start_rad - angle_rad);  // turning positive
+    const double behind = wrap_to_two_pi(angle_rad - s.end_rad);   // turning negative
     if (ahead <= step) {
       dhi = std::min(dhi, std::max(0.0, ahead - kMargin));
     }
@@ -263,7 +247,7 @@ Status ThrustAllocator::step(const Vector3& tau, AllocationOutput& out) noexcept
       }
       const double along = (ur * std::cos(delta) + ut * std::sin(delta)) * t.max_thrust_N;
       thrust_N_[i] = std::clamp(along, std::max(0.0, lo_N), hi_N);
-      angle_rad_[i] = wrap_pi(angle_rad_[i] + delta);
+      angle_rad_[i] = wrap_to_pi(angle_rad_[i] + delta);
     }
     out.commands[i] = ThrusterCommand{thrust_N_[i], angle_rad_[i]};
     achieved += force_of(i, thrust_N_[i], angle_rad_[i]);
@@ -319,7 +303,7 @@ double ThrustAllocator::steady_state_residual(const Vector3& tau,
         }
         thrust[i] = std::clamp((ur * std::cos(delta) + ut * std::sin(delta)) * t.max_thrust_N, 0.0,
                                t.max_thrust_N);
-        angle[i] = wrap_pi(angle[i] + delta);
+        angle[i] = wrap_to_pi(angle[i] + delta);
       }
       achieved += force_of(i, thrust[i], angle[i]);
     }

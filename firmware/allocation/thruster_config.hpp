@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "firmware/common/capacity.hpp"
+#include "firmware/math/angles.hpp"
 #include "firmware/math/planar_frames.hpp"
 
 namespace dp::allocation {

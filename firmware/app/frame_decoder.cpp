@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "firmware/math/angles.hpp"
 #include "firmware/protocol/signal_codec.hpp"
 
 namespace dp::app {
@@ -14,8 +15,6 @@ using protocol::DecodedSignal;
 using protocol::MessageSpec;
 using protocol::Payload;
 using protocol::SignalState;
-
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 // Reads a named signal. Not-available and error codes are counted and make the read fail.
 bool read(const MessageSpec& m, const char* name, const Payload& p, DecoderCounters& c,
@@ -177,7 +176,7 @@ Status FrameDecoder::decode_sensor(const MessageSpec& m, const hal::CanRxFrame& 
     HeadingSample h{};
     double ref = 0.0;
     if (!read(m, "Heading", p, counters_, h.heading_rad) ||
-        !read(m, "Reference", p, counters_, ref) || h.heading_rad >= kTwoPi) {
+        !read(m, "Reference", p, counters_, ref) || h.heading_rad >= dp::kTwoPi) {
       return reject();
     }
     h.magnetic = ref > 0.5;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "firmware/math/angles.hpp"
 #include "firmware/protocol/signal_codec.hpp"
 
 namespace dp::app {
@@ -22,15 +23,6 @@ constexpr std::array<protocol::E2eSender, dp::kMaxThrusters> make_thruster_sende
           protocol::E2eSender{protocol::kIdThrusterCommandBase + 5U},
           protocol::E2eSender{protocol::kIdThrusterCommandBase + 6U},
           protocol::E2eSender{protocol::kIdThrusterCommandBase + 7U}};
-}
-
-double wrap_two_pi(double a) noexcept {
-  const double two_pi = 2.0 * std::numbers::pi;
-  double w = std::fmod(a, two_pi);
-  if (w < 0.0) {
-    w += two_pi;
-  }
-  return w;
 }
 
 }  // namespace
@@ -92,7 +84,7 @@ Status FrameEncoder::thruster_command(std::size_t k, const ThrusterCommand& cmd,
   Payload p{};
   put(*m, "Enable", c.enable ? 1.0 : 0.0, p);
   put(*m, "DemandRatio", c.demand_ratio, p);
-  put(*m, "Azimuth", wrap_two_pi(c.azimuth_rad), p);
+  put(*m, "Azimuth", wrap_to_two_pi(c.azimuth_rad), p);
   return finish(*m, thruster_tx_[k], p, out);
 }
 
@@ -119,7 +111,7 @@ Status FrameEncoder::estimate_position(const EstimateReport& e, hal::CanFrame& o
 Status FrameEncoder::estimate_motion(const EstimateReport& e, hal::CanFrame& out) noexcept {
   const MessageSpec* m = protocol::match_frame(protocol::kIdDpEstimateMotion, false);
   Payload p{};
-  put(*m, "EstHeading", wrap_two_pi(e.heading_rad), p);
+  put(*m, "EstHeading", wrap_to_two_pi(e.heading_rad), p);
   put(*m, "EstSurgeSpeed", e.surge_m_s, p);
   put(*m, "EstSwaySpeed", e.sway_m_s, p);
   return finish(*m, motion_tx_, p, out);

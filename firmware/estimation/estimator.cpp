@@ -70,7 +70,7 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
     const HeadingMeasurement& m = in.heading[k];
     hs[k].fresh = m.fresh;
     hs[k].stamp_ns = m.stamp_ns;
-    hs[k].value = Vector2{wrap_pi(m.heading_rad), 0.0};
+    hs[k].value = Vector2{wrap_to_pi(m.heading_rad), 0.0};
     hs[k].raw = Vector2{m.heading_rad, 0.0};
     if (m.fresh && first_fresh_h == kMaxReferences && std::isfinite(m.heading_rad)) {
       first_fresh_h = k;
@@ -101,7 +101,7 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
     }
     heading_dr_ = all_lost;
     if (rot_ok) {
-      dr_heading_rad_ = wrap_pi(dr_heading_rad_ + in.rate_of_turn_rad_s * h);
+      dr_heading_rad_ = wrap_to_pi(dr_heading_rad_ + in.rate_of_turn_rad_s * h);
       psi_meas = dr_heading_rad_;
       heading_measured = true;  // rate-of-turn dead reckoning feeds the observer's heading
     }

@@ -10,7 +10,7 @@ constexpr double kWgs84E2 = 6.69437999014e-3;
 }  // namespace
 
 Status LocalFrame::init(double lat0_rad, double lon0_rad) noexcept {
-  constexpr double kMaxLat = 89.0 * kPi / 180.0;
+  constexpr double kMaxLat = 89.0 * dp::kRadPerDeg;
   if (!std::isfinite(lat0_rad) || !std::isfinite(lon0_rad) || std::fabs(lat0_rad) > kMaxLat ||
       std::fabs(lon0_rad) > kPi) {
     return Status::kInvalidArgument;
@@ -27,7 +27,8 @@ Status LocalFrame::init(double lat0_rad, double lon0_rad) noexcept {
 }
 
 Vector2 LocalFrame::to_ned(double lat_rad, double lon_rad) const noexcept {
-  return Vector2{(lat_rad - lat0_rad_) * r_meridian_m_, wrap_pi(lon_rad - lon0_rad_) * r_east_m_};
+  return Vector2{(lat_rad - lat0_rad_) * r_meridian_m_,
+                 wrap_to_pi(lon_rad - lon0_rad_) * r_east_m_};
 }
 
 Vector2 lever_arm_correct(const Vector2& antenna_ne, const Vector3& lever_body_m, double roll_rad,

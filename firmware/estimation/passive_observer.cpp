@@ -47,7 +47,7 @@ ObserverState PassiveObserver::derivative(const ObserverState& x, const Vector3&
                                           const Vector3& tau_total,
                                           const Vector3& scale) const noexcept {
   Vector3 y_tilde = y - x.eta - x.xi2;
-  y_tilde.z() = wrap_pi(y_tilde.z());
+  y_tilde.z() = wrap_to_pi(y_tilde.z());
   y_tilde = y_tilde.cwiseProduct(scale);
   Vector3 bias_decay = x.bias.cwiseQuotient(cfg_.bias_time_constant_s);
   for (Eigen::Index i = 0; i < 3; ++i) {
@@ -98,7 +98,7 @@ void PassiveObserver::step(const Vector3& y, const std::array<bool, 3>& measured
   n.eta = s_.eta + (h / 6.0) * (d1.eta + 2.0 * d2.eta + 2.0 * d3.eta + d4.eta);
   n.bias = s_.bias + (h / 6.0) * (d1.bias + 2.0 * d2.bias + 2.0 * d3.bias + d4.bias);
   n.nu = s_.nu + (h / 6.0) * (d1.nu + 2.0 * d2.nu + 2.0 * d3.nu + d4.nu);
-  n.eta.z() = wrap_pi(n.eta.z());
+  n.eta.z() = wrap_to_pi(n.eta.z());
   s_ = n;
 }
 

@@ -25,7 +25,7 @@ double median3(double a, double b, double c) noexcept {
 template <bool Angular>
 Vector2 ReferenceSet<Angular>::diff(const Vector2& a, const Vector2& b) noexcept {
   if constexpr (Angular) {
-    return Vector2{wrap_pi(a.x() - b.x()), 0.0};
+    return Vector2{wrap_to_pi(a.x() - b.x()), 0.0};
   } else {
     return a - b;
   }
@@ -152,7 +152,7 @@ bool ReferenceSet<Angular>::update(TimeNs now_ns,
     Vector2 med_offset{median3(0.0, d1.x(), d2.x()), median3(0.0, d1.y(), d2.y())};
     reference = in[0].value + med_offset;
     if constexpr (Angular) {
-      reference.x() = wrap_pi(reference.x());
+      reference.x() = wrap_to_pi(reference.x());
     }
     for (std::size_t k = 0; k < count_; ++k) {
       if (dist(in[k].value, reference) > cfg_[k].vote_gate) {
@@ -187,7 +187,7 @@ bool ReferenceSet<Angular>::update(TimeNs now_ns,
   }
   fused = in[first].value + acc / w_sum;
   if constexpr (Angular) {
-    fused.x() = wrap_pi(fused.x());
+    fused.x() = wrap_to_pi(fused.x());
   }
   fused_variance = 1.0 / w_sum;
   return true;

@@ -1,8 +1,8 @@
 // Shared types of firmware/estimation. Frames (Fossen 2021, Ch. 2):
-//   NED local frame: x north, y east (m), psi heading clockwise from north (rad, [-pi, pi)).
-//   body frame: x forward, y starboard, z down; velocities nu = [u v r] (m/s, m/s, rad/s) and
-//   forces tau = [X Y N] (N, N, N m) are in the body frame; the bias b is in NED (Fossen and
-//   Strand 1999).
+//   NED local frame: x north, y east (m), psi heading clockwise from north (rad, (-pi, pi],
+//   dp::wrap_to_pi). body frame: x forward, y starboard, z down; velocities nu = [u v r] (m/s, m/s,
+//   rad/s) and forces tau = [X Y N] (N, N, N m) are in the body frame; the bias b is in NED (Fossen
+//   and Strand 1999).
 #pragma once
 
 #include <cmath>
@@ -13,15 +13,4 @@
 #include "firmware/math/angles.hpp"
 #include "firmware/math/planar_frames.hpp"
 
-namespace dp::estimation {
-
-/// Wraps an angle to [-pi, pi). O(1).
-[[nodiscard]] inline double wrap_pi(double a) noexcept {
-  a = std::fmod(a + kPi, 2.0 * kPi);
-  if (a < 0.0) {
-    a += 2.0 * kPi;
-  }
-  return a - kPi;
-}
-
-}  // namespace dp::estimation
+namespace dp::estimation {}  // namespace dp::estimation

@@ -24,7 +24,7 @@ Vector3 WindModel::force(double speed_m_s, double angle_from_rad) const noexcept
   if (!initialised_ || !std::isfinite(speed_m_s) || !std::isfinite(angle_from_rad)) {
     return Vector3::Zero();
   }
-  const double g = wrap_pi(angle_from_rad);
+  const double g = wrap_to_pi(angle_from_rad);
   const double q = 0.5 * cfg_.air_density_kg_m3 * speed_m_s * speed_m_s;
   const double cd_laf = (std::fabs(g) < 0.5 * kPi) ? cfg_.cd_l_af_bow : cfg_.cd_l_af_stern;
   const double cd_l = cd_laf * cfg_.frontal_area_m2 / cfg_.lateral_area_m2;

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "firmware/app/frame_encoder.hpp"
+#include "firmware/math/angles.hpp"
 #include "firmware/protocol/message_spec.hpp"
 #include "firmware/protocol/signal_codec.hpp"
 
@@ -32,15 +33,6 @@ double get(const MessageSpec& m, const char* name, const Payload& p) noexcept {
   return protocol::decode(*s, p).value;
 }
 
-double wrap_two_pi(double a) noexcept {
-  const double two_pi = 2.0 * std::numbers::pi;
-  double w = std::fmod(a, two_pi);
-  if (w < 0.0) {
-    w += two_pi;
-  }
-  return w;
-}
-
 }  // namespace
 
 Status encode_operator_command(protocol::E2eSender& sender, ModeRequest mode, double north_m,
@@ -54,7 +46,7 @@ Status encode_operator_command(protocol::E2eSender& sender, ModeRequest mode, do
   put(*m, "ModeRequest", static_cast<double>(mode), p);
   put(*m, "SetpointNorth", north_m, p);
   put(*m, "SetpointEast", east_m, p);
-  put(*m, "SetpointHeading", wrap_two_pi(heading_rad), p);
+  put(*m, "SetpointHeading", wrap_to_two_pi(heading_rad), p);
   const Status st = sender.protect(p, m->dlc);
   if (st != Status::kOk) {
     return st;

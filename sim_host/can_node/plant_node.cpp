@@ -429,7 +429,7 @@ void PlantNode::publish_sensors(TimeNs now_ns) {
     if (i >= kMaxSensorsPerKind || cfg_.gyro_sources[i] == app::kNoSource) continue;
     const bool avail = !dropped(SensorKind::kGyro, i);
     Payload p = nmea_payload(*heading_, sid_[kind_index(SensorKind::kGyro)][i]);
-    const bool ok = put_field(*heading_, "Heading", plant::wrap_to_two_pi(g.heading_rad), avail, p);
+    const bool ok = put_field(*heading_, "Heading", dp::wrap_to_two_pi(g.heading_rad), avail, p);
     (void)protocol::encode_not_available(require_signal(*heading_, "Deviation"), p);
     (void)protocol::encode_not_available(require_signal(*heading_, "Variation"), p);
     (void)protocol::encode(require_signal(*heading_, "Reference"), 0.0, p);  // true heading
@@ -467,7 +467,7 @@ void PlantNode::publish_sensors(TimeNs now_ns) {
       const bool avail = !dropped(SensorKind::kWind, 0U);
       Payload p = nmea_payload(*wind_, sid_[kind_index(SensorKind::kWind)][0]);
       bool ok = put_field(*wind_, "WindSpeed", a.apparent_speed_m_s, avail, p);
-      ok = put_field(*wind_, "WindAngle", plant::wrap_to_two_pi(a.apparent_angle_rad), avail, p) &&
+      ok = put_field(*wind_, "WindAngle", dp::wrap_to_two_pi(a.apparent_angle_rad), avail, p) &&
            ok;
       (void)protocol::encode(require_signal(*wind_, "Reference"), 2.0, p);  // apparent
       note(ok, avail);
@@ -499,7 +499,7 @@ void PlantNode::publish_drives(TimeNs now_ns) {
         const plant::ThrusterFeedback fb = t.feedback();
         const double ratio = std::clamp(fb.thrust_N / d.rated_N, -1.0, 1.0);
         const protocol::SignalSpec& az = require_signal(*m, "Azimuth");
-        const double azimuth = std::min(plant::wrap_to_two_pi(fb.azimuth_rad), az.maximum);
+        const double azimuth = std::min(dp::wrap_to_two_pi(fb.azimuth_rad), az.maximum);
         (void)protocol::encode(require_signal(*m, "Ready"), faulted ? 0.0 : 1.0, p);
         (void)protocol::encode(require_signal(*m, "Fault"), faulted ? 1.0 : 0.0, p);
         if (protocol::encode(require_signal(*m, "ThrustRatio"), ratio, p) != Status::kOk ||

@@ -1,4 +1,5 @@
 // IPOPT multiple-shooting NMPC peer. See ipopt_nmpc.hpp.
+#include "firmware/math/angles.hpp"
 #include "sim_host/peer/ipopt_nmpc.hpp"
 
 #include <IpIpoptApplication.hpp>
@@ -593,7 +594,7 @@ IpoptNmpcParams paper_cost_params(const control::NmpcParams& paper, int interval
 
 IpoptNmpcParams long_horizon_params(const control::ThrustLimits& limits) {
   require(limits.max_abs.allFinite() && (limits.max_abs.array() > 0.0).all(), "limits must be > 0");
-  constexpr double kMPerRad = 180.0 / std::numbers::pi;  // 1 deg weighs like 1 m
+  constexpr double kMPerRad = dp::kDegPerRad;  // 1 deg weighs like 1 m
   IpoptNmpcParams p;
   p.horizon_s = 60.0;
   p.intervals = 30;

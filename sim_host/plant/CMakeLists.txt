@@ -3,7 +3,6 @@
 find_path(DP_TOMLPLUSPLUS_INCLUDE toml++/toml.h REQUIRED)  # Debian: libtomlplusplus-dev
 
 add_library(dp_plant STATIC
-  core/types.cpp
   io/json_fields.cpp
   io/toml_fields.cpp
   kinematics/euler_kinematics.cpp

@@ -7,7 +7,7 @@ find_path(DP_TOMLPLUSPLUS_INCLUDE toml++/toml.h REQUIRED)  # Debian: libtomlplus
 
 add_library(dp_sil_metrics STATIC metrics.cpp)
 target_include_directories(dp_sil_metrics PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
-target_link_libraries(dp_sil_metrics PRIVATE dp_warnings)
+target_link_libraries(dp_sil_metrics PUBLIC dp_math PRIVATE dp_warnings)
 target_compile_features(dp_sil_metrics PUBLIC cxx_std_20)
 
 add_library(dp_sil STATIC sil_scenario.cpp controller_factory.cpp core_loop.cpp report.cpp

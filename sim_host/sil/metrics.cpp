@@ -129,11 +129,4 @@ double quantile(std::span<const double> values, double q) {
   return v[lo] + a * (v[hi] - v[lo]);
 }
 
-double wrap_pi(double a) {
-  constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  double w = std::fmod(a + std::numbers::pi, kTwoPi);
-  if (w <= 0.0) w += kTwoPi;
-  return w - std::numbers::pi;
-}
-
 }  // namespace dp::sil

@@ -12,6 +12,8 @@
 // - final error: y(end) - y_target.
 #pragma once
 
+#include "firmware/math/angles.hpp"
+
 #include <cstddef>
 #include <optional>
 #include <span>
@@ -57,8 +59,5 @@ struct StepMetrics {
 /// q-quantile (0..1) with linear interpolation between order statistics (NumPy's default).
 /// Empty input gives 0. O(n log n) (copies).
 [[nodiscard]] double quantile(std::span<const double> values, double q);
-
-/// Wraps an angle to (-pi, pi]. O(1).
-[[nodiscard]] double wrap_pi(double a);
 
 }  // namespace dp::sil

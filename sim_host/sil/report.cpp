@@ -120,7 +120,7 @@ nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunI
   for (std::size_t k = k0; k < rec.time_s.size(); ++k) {
     y[0].push_back(rec.eta_true[k][0]);
     y[1].push_back(rec.eta_true[k][1]);
-    y[2].push_back(sc.target[2] + wrap_pi(rec.eta_true[k][2] - sc.target[2]));
+    y[2].push_back(sc.target[2] + wrap_to_pi(rec.eta_true[k][2] - sc.target[2]));
   }
   json axes;
   for (Eigen::Index i = 0; i < 3; ++i) {
@@ -216,7 +216,7 @@ nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunI
       const double pos = std::hypot(d[0], d[1]);
       max_pos = std::max(max_pos, pos);
       sum_sq += pos * pos;
-      max_psi = std::max(max_psi, std::abs(wrap_pi(d[2])));
+      max_psi = std::max(max_psi, std::abs(wrap_to_pi(d[2])));
       in_dp += rec.mode[k] != 0 ? 1U : 0U;
       rejected += (rec.alarms[k] & 1U) != 0U ? 1U : 0U;        // kPositionRefRejected
       dead_reckoning += (rec.alarms[k] & 4U) != 0U ? 1U : 0U;  // kDeadReckoning

@@ -98,8 +98,8 @@ struct SilScenario {
   ModelError model_error;                        ///< [model_error]
   double station_keeping_from_s{60.0};  ///< station-keeping window starts this long after engage
   double settle_band_fraction{0.02};
-  Eigen::Vector3d min_band{0.1, 0.1, 0.1 * 3.14159265358979 / 180.0};  ///< [m, m, rad]
-  double cost_m_per_rad{180.0 / 3.14159265358979};  ///< heading weight: 1 deg weighs as 1 m
+  Eigen::Vector3d min_band{0.1, 0.1, 0.1 * dp::kRadPerDeg};  ///< [m, m, rad]
+  double cost_m_per_rad{dp::kDegPerRad};  ///< heading weight: 1 deg weighs as 1 m
   double cost_thrust_weight_m2{100.0};              ///< weight of sum (tau_i / limit_i)^2
   std::string figure;                               ///< free label for the study (e.g. "T-sweep")
   int condition{0};  ///< environment condition of the paper (1, 2; 0: other)

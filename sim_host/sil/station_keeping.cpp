@@ -78,7 +78,7 @@ StationKeepingMetrics station_keeping_metrics(const SilScenario& sc, const RunRe
   for (std::size_t k = k_engage; k < n; ++k) {
     en.push_back(rec.eta_true[k][0] - rec.setpoint[k][0]);
     ee.push_back(rec.eta_true[k][1] - rec.setpoint[k][1]);
-    ep.push_back(wrap_pi(rec.eta_true[k][2] - rec.setpoint[k][2]) * 180.0 / std::numbers::pi);
+    ep.push_back(wrap_to_pi(rec.eta_true[k][2] - rec.setpoint[k][2]) * dp::kDegPerRad);
   }
   const std::vector<double> ln = butter2_lowpass_zero_phase(en, fs, lf_cutoff_hz);
   const std::vector<double> le = butter2_lowpass_zero_phase(ee, fs, lf_cutoff_hz);
@@ -130,11 +130,11 @@ StationKeepingMetrics station_keeping_metrics(const SilScenario& sc, const RunRe
       energy_J += power * std::pow(f, 1.5) * sc.control_period_s;
       if (k > k0) {
         travel += std::abs(rec.thruster_thrust_N[k][t] - rec.thruster_thrust_N[k - 1][t]);
-        az += std::abs(wrap_pi(rec.thruster_direction_rad[k][t] - rec.thruster_direction_rad[k - 1][t]));
+        az += std::abs(wrap_to_pi(rec.thruster_direction_rad[k][t] - rec.thruster_direction_rad[k - 1][t]));
       }
     }
     u.thrust_travel_per_100s = travel / tmax * per_100s;
-    u.azimuth_travel_deg_per_100s = az * 180.0 / std::numbers::pi * per_100s;
+    u.azimuth_travel_deg_per_100s = az * dp::kDegPerRad * per_100s;
     u.mean_utilisation = util / c;
     u.energy_kWh = energy_J / 3.6e6;
     m.energy_kWh += u.energy_kWh;

@@ -101,13 +101,13 @@ Outcome run_one(const std::string& file, const std::vector<FieldOverride>& overr
         const double along = (e[0] * step[0] + e[1] * step[1]) / dist;
         o.overshoot_m = std::max(o.overshoot_m, along);
       }
-      const double ep = dp::sil::wrap_pi(e[2]) * 180.0 / 3.14159265358979;
-      const double turn = dp::sil::wrap_pi(step[2]);  // the short way round, as the reference
+      const double ep = dp::wrap_to_pi(e[2]) * dp::kDegPerRad;
+      const double turn = dp::wrap_to_pi(step[2]);  // the short way round, as the reference
       if (std::abs(turn) > 1e-6) o.overshoot_deg = std::max(o.overshoot_deg, turn > 0 ? ep : -ep);
     }
     const Eigen::Vector3d ef = rec.eta_true.back() - sc.target;
     o.final_error_m = std::hypot(ef[0], ef[1]);
-    o.final_error_deg = std::abs(dp::sil::wrap_pi(ef[2])) * 180.0 / 3.14159265358979;
+    o.final_error_deg = std::abs(dp::wrap_to_pi(ef[2])) * dp::kDegPerRad;
     o.ok = true;
   } catch (const std::exception& e) {
     o.error = e.what();

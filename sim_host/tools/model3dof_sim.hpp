@@ -87,7 +87,7 @@ MoveMetrics run_move(Ctl& ctl, const Model3DofSim& plant, const MoveScenario& sc
   for (int i = 0; i < 3; ++i) {
     if (!(band(i) > 0.0)) {
       band(i) = std::abs(step(i)) > 1e-9 ? 0.02 * std::abs(step(i))
-                                         : (i < 2 ? 1.0 : std::numbers::pi / 180.0);
+                                         : (i < 2 ? 1.0 : dp::kRadPerDeg);
     }
   }
   const int n = static_cast<int>(std::lround(sc.duration_s / sc.control_period_s));

@@ -15,9 +15,4 @@ using Matrix6 = Eigen::Matrix<double, 6, 6>;
 // DOF order of eta = [x y z phi theta psi] and nu = [u v w p q r] (Fossen 2021, Table 2.1).
 enum Dof : int { kSurge = 0, kSway = 1, kHeave = 2, kRoll = 3, kPitch = 4, kYaw = 5 };
 
-// Wraps an angle to [-pi, pi).
-double wrap_to_pi(double angle_rad);
-// Wraps an angle to [0, 2 pi).
-double wrap_to_two_pi(double angle_rad);
-
 }  // namespace dp::plant

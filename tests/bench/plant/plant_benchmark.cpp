@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "firmware/math/angles.hpp"
 #include "plant/plant.hpp"
 #include "plant/sensors/sensor_config.hpp"
 #include "plant/thrusters/thruster_loader.hpp"

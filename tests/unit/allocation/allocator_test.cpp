@@ -40,10 +40,6 @@ AllocationOutput run(ThrustAllocator& a, const Vector3& tau, int steps) {
   return out;
 }
 
-double wrap_pi(double a) {
-  return std::remainder(a, 2.0 * kPi);
-}
-
 TEST(Allocator, DataFileGivesValidConfig) {
   const AllocatorConfig c = paper_config();
   ASSERT_EQ(c.thruster_count, 7U);
@@ -193,8 +189,8 @@ TEST(Allocator, LimitsAndRatesNeverExceededOverRandomDemands) {
       ASSERT_LE(rate, 1.0 + 1e-9) << i;
       max_rate_use = std::max(max_rate_use, rate);
       if (t.type == ThrusterType::kAzimuth) {
-        const double da =
-            std::fabs(wrap_pi(out.commands[i].direction_rad - prev.commands[i].direction_rad));
+        const double da = std::fabs(
+            dp::wrap_to_pi(out.commands[i].direction_rad - prev.commands[i].direction_rad));
         const double slew = da / (t.slew_rad_per_s * c.period_s);
         ASSERT_LE(slew, 1.0 + 1e-9);
         max_slew_use = std::max(max_slew_use, slew);
@@ -231,7 +227,7 @@ TEST(Allocator, AzimuthStaysOutOfForbiddenSector) {
   const auto& sec = c.thrusters[kBowAzimuth].sectors[0];
   AllocationOutput out;
   for (int k = 0; k < 400; ++k) {
-    const double dir = 185.0 * kPi / 180.0;
+    const double dir = 185.0 * dp::kRadPerDeg;
     const double x_m = c.thrusters[kBowAzimuth].x_m;
     const Vector3 tau{2.0e5 * std::cos(dir), 2.0e5 * std::sin(dir), 2.0e5 * x_m * std::sin(dir)};
     ASSERT_EQ(a.step(tau, out), Status::kOk);

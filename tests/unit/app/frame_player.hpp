@@ -11,6 +11,7 @@
 #include "firmware/app/dp_node.hpp"
 #include "firmware/app/frame_encoder.hpp"
 #include "firmware/estimation/geodesy.hpp"
+#include "firmware/math/angles.hpp"
 #include "firmware/protocol/e2e.hpp"
 #include "firmware/protocol/message_spec.hpp"
 #include "firmware/protocol/signal_codec.hpp"
@@ -25,7 +26,7 @@ class FramePlayer {
   double heading_rad{0.5};
   double north_m{0.0};  ///< CO position relative to (lat_deg, lon_deg)
   double east_m{0.0};
-  static constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  static constexpr double kDeg = dp::kRadPerDeg;
   std::array<std::uint8_t, 3> gnss{10, 11, 12};
   std::array<std::uint8_t, 3> gyro{20, 21, 22};
   std::uint8_t mru{30};

@@ -6,6 +6,7 @@
 #include "firmware/app/alarms.hpp"
 #include "firmware/app/mode_logic.hpp"
 #include "firmware/app/setpoint_reference.hpp"
+#include "firmware/math/angles.hpp"
 
 namespace dp::app {
 namespace {

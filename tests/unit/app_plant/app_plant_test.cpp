@@ -37,10 +37,6 @@ using dp::TimeNs;
 using Segment = dp::hal::MemoryBusSegment<4, 512>;
 using Node = Segment::Node;
 
-double wrap_pi(double a) {
-  return std::remainder(a, 2.0 * std::numbers::pi);
-}
-
 struct ClosedLoop {
   dp::plant::Scenario scenario;
   std::unique_ptr<dp::plant::Plant> plant;
@@ -146,7 +142,7 @@ struct ClosedLoop {
     return std::hypot(eta[0] - north, eta[1] - east);
   }
   [[nodiscard]] double heading_error(double psi) const {
-    return std::abs(wrap_pi(plant->truth().eta[5] - psi));
+    return std::abs(dp::wrap_to_pi(plant->truth().eta[5] - psi));
   }
 };
 

@@ -47,8 +47,8 @@ void print(const char* label, const sim::MoveMetrics& m) {
       "final |e| %.2e m/%.2e m/%.2e deg\n",
       label, m.rise_time_s.x(), m.rise_time_s.y(), m.rise_time_s.z(), m.settling_time_s.x(),
       m.settling_time_s.y(), m.settling_time_s.z(), m.overshoot.x(), m.overshoot.y(),
-      m.overshoot.z() * 180.0 / kPi, std::abs(m.final_error.x()), std::abs(m.final_error.y()),
-      std::abs(m.final_error.z()) * 180.0 / kPi);
+      m.overshoot.z() * dp::kDegPerRad, std::abs(m.final_error.x()), std::abs(m.final_error.y()),
+      std::abs(m.final_error.z()) * dp::kDegPerRad);
 }
 
 TEST(ClosedLoop, PaperLawT9ReachesAndHoldsTarget) {

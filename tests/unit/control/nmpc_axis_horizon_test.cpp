@@ -58,8 +58,7 @@ TEST(NmpcAxisHorizon, LawIsTheMinimiserOfItsCost) {
     ASSERT_EQ(c.cost_terms(in, terms), Status::kOk);
     for (int k = 0; k < 5; ++k) {
       const Vector3 v{scale.x() * uni(rng), scale.y() * uni(rng), scale.z() * uni(rng)};
-      const double form =
-          0.5 * v.dot(terms.hessian * v) + terms.gradient.dot(v) + terms.constant;
+      const double form = 0.5 * v.dot(terms.hessian * v) + terms.gradient.dot(v) + terms.constant;
       EXPECT_NEAR(form, c.approximated_cost(in, v), 1e-9 * std::abs(form) + 1e-6);
     }
     for (int k = 0; k < 200; ++k) {
@@ -74,7 +73,7 @@ TEST(NmpcAxisHorizon, LongerHorizonLowersOnlyThatAxisGain) {
   ControllerInput north;  // 1 m north of the setpoint, at rest, heading 0
   north.eta = Vector3{1.0, 0.0, 0.0};
   ControllerInput yaw;  // 1 deg off
-  yaw.eta = Vector3{0.0, 0.0, 1.0 * kPi / 180.0};
+  yaw.eta = Vector3{0.0, 0.0, 1.0 * dp::kRadPerDeg};
   NmpcParams slow_x = test::paper_params(9.0);
   slow_x.axis_horizon_s = Vector3{18.0, 0.0, 0.0};  // 0: horizon_s
   const Vector3 ux_paper = law(test::paper_params(9.0), north);
@@ -91,11 +90,9 @@ TEST(NmpcAxisHorizon, NegativeOrNonFiniteAxisHorizonIsRefused) {
   NmpcController<3> c;
   NmpcParams p = test::paper_params(9.0);
   p.axis_horizon_s = Vector3{10.0, -1.0, 0.0};
-  EXPECT_EQ(c.configure(test::table2_model(), p, test::table3_limits()),
-            Status::kInvalidArgument);
+  EXPECT_EQ(c.configure(test::table2_model(), p, test::table3_limits()), Status::kInvalidArgument);
   p.axis_horizon_s = Vector3{10.0, std::nan(""), 0.0};
-  EXPECT_EQ(c.configure(test::table2_model(), p, test::table3_limits()),
-            Status::kInvalidArgument);
+  EXPECT_EQ(c.configure(test::table2_model(), p, test::table3_limits()), Status::kInvalidArgument);
   EXPECT_FALSE(c.enabled());
 }
 

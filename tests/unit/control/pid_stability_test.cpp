@@ -40,7 +40,7 @@ TEST(Pid, ReachesAndHoldsTargetThroughTheControllerInterface) {
       "PID: rise %.1f/%.1f/%.1f s settle %.1f/%.1f/%.1f s overshoot %.2f m/%.2f m/%.2f deg\n",
       m.rise_time_s.x(), m.rise_time_s.y(), m.rise_time_s.z(), m.settling_time_s.x(),
       m.settling_time_s.y(), m.settling_time_s.z(), m.overshoot.x(), m.overshoot.y(),
-      m.overshoot.z() * 180.0 / kPi);
+      m.overshoot.z() * dp::kDegPerRad);
   EXPECT_EQ(m.failed_steps, 0);
   EXPECT_LT(m.max_error_after_hold.head<2>().maxCoeff(), 0.5);
   EXPECT_LT(m.max_error_after_hold.z(), deg(0.2));

@@ -50,7 +50,7 @@ inline NmpcParams paper_params(double horizon_s, NmpcMode mode = NmpcMode::kPape
 }
 
 inline double deg(double d) {
-  return d * std::numbers::pi / 180.0;
+  return d * dp::kRadPerDeg;
 }
 
 }  // namespace dp::control::test

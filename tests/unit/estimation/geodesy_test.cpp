@@ -12,14 +12,14 @@ using dp::estimation::LocalFrame;
 
 TEST(Geodesy, FlatEarthDistancesMatchWgs84Radii) {
   LocalFrame f;
-  ASSERT_EQ(f.init(60.0 * kPi / 180.0, 5.0 * kPi / 180.0), Status::kOk);
+  ASSERT_EQ(f.init(60.0 * dp::kRadPerDeg, 5.0 * dp::kRadPerDeg), Status::kOk);
   // 1 arc-minute of latitude at 60 deg N: R_M = a (1 - e^2) / (1 - e^2 sin^2 60)^1.5 = 6383454 m
   // (WGS-84 a = 6378137 m, e^2 = 6.69438e-3) -> 1856.87 m.
-  const Vector2 p = f.to_ned((60.0 + 1.0 / 60.0) * kPi / 180.0, 5.0 * kPi / 180.0);
+  const Vector2 p = f.to_ned((60.0 + 1.0 / 60.0) * dp::kRadPerDeg, 5.0 * dp::kRadPerDeg);
   EXPECT_NEAR(p.x(), 1856.87, 0.01);
   EXPECT_NEAR(p.y(), 0.0, 1e-9);
   // 1 arc-minute of longitude at 60 deg N: R_N cos 60 = 6394209 m * 0.5 -> 930.00 m.
-  const Vector2 q = f.to_ned(60.0 * kPi / 180.0, (5.0 + 1.0 / 60.0) * kPi / 180.0);
+  const Vector2 q = f.to_ned(60.0 * dp::kRadPerDeg, (5.0 + 1.0 / 60.0) * dp::kRadPerDeg);
   EXPECT_NEAR(q.y(), 930.00, 0.01);
   EXPECT_EQ(f.init(std::nan(""), 0.0), Status::kInvalidArgument);
   EXPECT_EQ(f.init(1.56, 0.0), Status::kInvalidArgument);  // > 89 deg
@@ -32,12 +32,12 @@ TEST(Geodesy, LeverArmUsesHeadingRollAndPitch) {
   EXPECT_NEAR(co.norm(), 0.0, 1e-12);
   // Mast top 20 m above the CO (z = -20), rolled 5 deg to starboard, heading north: the antenna
   // moves 20 sin(5 deg) = 1.743 m to starboard (east).
-  const double roll = 5.0 * kPi / 180.0;
+  const double roll = 5.0 * dp::kRadPerDeg;
   const Vector2 c2 = dp::estimation::lever_arm_correct(Vector2{0.0, 20.0 * std::sin(roll)},
                                                        Vector3{0.0, 0.0, -20.0}, roll, 0.0, 0.0);
   EXPECT_NEAR(c2.norm(), 0.0, 1e-12);
   // Pitched bow-up 3 deg: a mast-top antenna moves aft by 20 sin(3 deg).
-  const double pitch = 3.0 * kPi / 180.0;
+  const double pitch = 3.0 * dp::kRadPerDeg;
   const Vector2 c3 = dp::estimation::lever_arm_correct(Vector2{-20.0 * std::sin(pitch), 0.0},
                                                        Vector3{0.0, 0.0, -20.0}, 0.0, pitch, 0.0);
   EXPECT_NEAR(c3.norm(), 0.0, 1e-12);

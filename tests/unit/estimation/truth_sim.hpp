@@ -119,7 +119,7 @@ class TruthSim {
                                    cfg_.origin_lon_rad + ant.y() / r_e_};
     }
     for (std::size_t k = 0; k < cfg_.heading_count; ++k) {
-      in.heading[k] = HeadingMeasurement{true, in.now_ns, wrap_pi(y.z() + nh(rng_))};
+      in.heading[k] = HeadingMeasurement{true, in.now_ns, wrap_to_pi(y.z() + nh(rng_))};
     }
     in.rate_of_turn_valid = true;
     in.rate_of_turn_rad_s = nu.z();
@@ -157,7 +157,7 @@ inline Vector3 pd_control(const Matrix3& m, const Vector3& eta, const Vector3& n
   const Matrix3 kd = md * 2.0 * zeta * wn;
   const Matrix3 r = rotation_ned_from_body(eta.z());
   Vector3 e = eta;
-  e.z() = wrap_pi(e.z());
+  e.z() = wrap_to_pi(e.z());
   return -r.transpose() * (kp * e) - kd * nu - r.transpose() * bias_ned;
 }
 

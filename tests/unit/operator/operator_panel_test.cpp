@@ -1,5 +1,6 @@
 // OperatorPanel over MemoryBus: command policy, heartbeat, E2E-checked status decoding.
 #include "firmware/operator/operator_panel.hpp"
+#include "firmware/math/angles.hpp"
 
 #include <gtest/gtest.h>
 
@@ -95,7 +96,7 @@ TEST(OperatorPanelTest, ModeRequestRepeatedThenNoChange) {
   // Negative heading goes on the wire in [0, 2 pi).
   rig.panel.request(ModeRequest::kNoChange, 0.0, 0.0, -0.5);
   rig.cycle();
-  EXPECT_NEAR(rig.inputs.operator_command.value.heading_rad, 2.0 * 3.14159265358979 - 0.5, 1e-4);
+  EXPECT_NEAR(rig.inputs.operator_command.value.heading_rad, dp::kTwoPi - 0.5, 1e-4);
 }
 
 TEST(OperatorPanelTest, DecodesStatusEstimateAndHeartbeat) {

@@ -276,10 +276,10 @@ TEST(IpoptPeerLongHorizon, DrivesTable2ModelToTarget) {
   std::printf(
       "long horizon: final error %.3g m %.3g m %.3g deg; settle %.1f/%.1f/%.1f s; overshoot "
       "%.2f m %.2f m %.2f deg; steps %zu median %.2f ms p99 %.2f ms mean it %.1f; wall %.1f s\n",
-      m.final_error(0), m.final_error(1), m.final_error(2) * 180.0 / std::numbers::pi,
-      m.settling_time_s(0), m.settling_time_s(1), m.settling_time_s(2), m.overshoot(0),
-      m.overshoot(1), m.overshoot(2) * 180.0 / std::numbers::pi, s.steps, 1e3 * s.median_solve_s,
-      1e3 * s.p99_solve_s, s.mean_iterations, wall);
+      m.final_error(0), m.final_error(1), m.final_error(2) * dp::kDegPerRad, m.settling_time_s(0),
+      m.settling_time_s(1), m.settling_time_s(2), m.overshoot(0), m.overshoot(1),
+      m.overshoot(2) * dp::kDegPerRad, s.steps, 1e3 * s.median_solve_s, 1e3 * s.p99_solve_s,
+      s.mean_iterations, wall);
   peak = m.peak_abs_tau;
   EXPECT_EQ(m.failed_steps, 0);
   EXPECT_LT(std::abs(m.final_error(0)), 0.5);
@@ -299,7 +299,7 @@ TEST(IpoptPeerLongHorizon, DrivesTable2ModelToTarget) {
 // (feed-forward low-pass, disturbance observer, common-cost weights) must settle and beat the
 // paper law on the common cost J = int [e_N^2 + e_E^2 + (57.3 e_psi)^2 + 100 sum (tau/lim)^2] dt.
 double rad2deg(double r) {
-  return r * 180.0 / std::numbers::pi;
+  return r * dp::kDegPerRad;
 }
 
 struct DisturbedMove {
@@ -319,7 +319,7 @@ DisturbedMove run_disturbed_move(Ctl& ctl) {
   constexpr double kPeriodS = 0.5;
   constexpr double kDurationS = 200.0;
   constexpr double kWavePeriodS = 8.5;  // condition 1 peak period
-  constexpr double kMPerRad = 180.0 / std::numbers::pi;
+  constexpr double kMPerRad = dp::kDegPerRad;
   dp::sim::State6 s = dp::sim::State6::Zero();
   DisturbedMove m;
   const int n = static_cast<int>(std::lround(kDurationS / kPeriodS));
@@ -520,10 +520,10 @@ TEST(IpoptPeerStudy, DISABLED_LongHorizonSolverSettings) {
         "substeps %d warm_mult %d: err %.2g m %.2g m %.2g deg settle %.0f/%.0f/%.0f s overshoot "
         "%.2f m %.2f m %.2f deg; median %.2f ms p99 %.2f ms it %.2f fail %zu cpu/step %.2f ms\n",
         p.rk4_substeps, p.warm_start_multipliers ? 1 : 0, m.final_error(0), m.final_error(1),
-        m.final_error(2) * 180.0 / std::numbers::pi, m.settling_time_s(0), m.settling_time_s(1),
-        m.settling_time_s(2), m.overshoot(0), m.overshoot(1),
-        m.overshoot(2) * 180.0 / std::numbers::pi, 1e3 * s.median_solve_s, 1e3 * s.p99_solve_s,
-        s.mean_iterations, s.failures, 1e3 * cpu / static_cast<double>(s.steps));
+        m.final_error(2) * dp::kDegPerRad, m.settling_time_s(0), m.settling_time_s(1),
+        m.settling_time_s(2), m.overshoot(0), m.overshoot(1), m.overshoot(2) * dp::kDegPerRad,
+        1e3 * s.median_solve_s, 1e3 * s.p99_solve_s, s.mean_iterations, s.failures,
+        1e3 * cpu / static_cast<double>(s.steps));
   }
 }
 
@@ -545,8 +545,8 @@ TEST(IpoptPeerStudy, DISABLED_PaperCostClosedLoop) {
         "%-22s settle %.1f/%.1f/%.1f s overshoot %.2f m %.2f m %.2f deg final %.2g m "
         "%.2g m %.2g deg max rate %.3g /s\n",
         name, m.settling_time_s(0), m.settling_time_s(1), m.settling_time_s(2), m.overshoot(0),
-        m.overshoot(1), m.overshoot(2) * 180.0 / std::numbers::pi, m.final_error(0),
-        m.final_error(1), m.final_error(2) * 180.0 / std::numbers::pi, m.max_tau_rate);
+        m.overshoot(1), m.overshoot(2) * dp::kDegPerRad, m.final_error(0), m.final_error(1),
+        m.final_error(2) * dp::kDegPerRad, m.max_tau_rate);
   };
   for (const auto mode : {dp::control::NmpcMode::kPaper, dp::control::NmpcMode::kConstrained}) {
     dp::control::NmpcController<3> fw;

@@ -19,6 +19,7 @@
 #include "can_node/plant_node.hpp"
 #include "firmware/app/frame_decoder.hpp"
 #include "firmware/app/frame_encoder.hpp"
+#include "firmware/math/angles.hpp"
 #include "firmware/protocol/message_spec.hpp"
 #include "firmware/protocol/signal_codec.hpp"
 #include "hal/can/memory_bus.hpp"
@@ -462,7 +463,7 @@ TEST_F(PlantNodeTest, FeedbackAndHeartbeatsAreDecodableByTheFirmware) {
   for (std::size_t k = 0; k < n; ++k) {
     if (plant->thruster(k).spec().type == dp::plant::ThrusterType::kAzimuth) {
       EXPECT_NEAR(fw->inputs.thruster[k].value.azimuth_rad,
-                  dp::plant::wrap_to_two_pi(plant->thruster(k).azimuth_rad()), 0.05);
+                  dp::wrap_to_two_pi(plant->thruster(k).azimuth_rad()), 0.05);
     }
   }
 

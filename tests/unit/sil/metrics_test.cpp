@@ -123,8 +123,8 @@ TEST(SignalStatsTest, IntegralsVariationPeaksQuantiles) {
   EXPECT_DOUBLE_EQ(quantile(q, 1.0), 5.0);
   EXPECT_DOUBLE_EQ(quantile(q, 0.99), 4.96);  // NumPy linear: 4 + 0.96 * (5 - 4)
   EXPECT_DOUBLE_EQ(quantile(std::vector<double>{}, 0.5), 0.0);
-  EXPECT_NEAR(wrap_pi(3.0 * std::numbers::pi), std::numbers::pi, 1e-12);
-  EXPECT_NEAR(wrap_pi(-0.5), -0.5, 1e-15);
+  EXPECT_NEAR(wrap_to_pi(3.0 * std::numbers::pi), std::numbers::pi, 1e-12);
+  EXPECT_NEAR(wrap_to_pi(-0.5), -0.5, 1e-15);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // SIL scenario files: the paper set loads with the paper's numbers; bad files are refused with
 // the field and the reason.
 #include "sil/sil_scenario.hpp"
+#include "firmware/math/angles.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,7 +19,7 @@ namespace {
 using dp::test::read_text;
 
 namespace fs = std::filesystem;
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kDeg = dp::kRadPerDeg;
 const std::string kDir = DP_SIL_SCENARIO_DIR;
 
 TEST(SilScenarioTest, PaperSetHasThePaperNumbers) {

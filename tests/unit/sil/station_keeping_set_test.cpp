@@ -152,23 +152,23 @@ TEST_P(StationKeepingSet, MeetsIssue12Goals) {
   // The move (reference model): overshoot beyond the target per axis, final error (mean over
   // the last 60 s, so the wave-frequency motion does not count as error).
   const Eigen::Vector3d step = sc.target - sc.start;
-  const bool move = std::hypot(step[0], step[1]) > 1.0 || std::abs(wrap_pi(step[2])) > 1e-3;
+  const bool move = std::hypot(step[0], step[1]) > 1.0 || std::abs(wrap_to_pi(step[2])) > 1e-3;
   if (!move) return;
   double over_n = 0.0, over_e = 0.0, over_h = 0.0;
   for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
     const Eigen::Vector3d e = rec.eta_true[k] - sc.target;
     if (std::abs(step[0]) > 1.0) over_n = std::max(over_n, step[0] > 0 ? e[0] : -e[0]);
     if (std::abs(step[1]) > 1.0) over_e = std::max(over_e, step[1] > 0 ? e[1] : -e[1]);
-    const double eh = wrap_pi(e[2]) * 180.0 / 3.14159265358979;
-    if (std::abs(wrap_pi(step[2])) > 1e-3)
-      over_h = std::max(over_h, wrap_pi(step[2]) > 0 ? eh : -eh);
+    const double eh = wrap_to_pi(e[2]) * dp::kDegPerRad;
+    if (std::abs(wrap_to_pi(step[2])) > 1e-3)
+      over_h = std::max(over_h, wrap_to_pi(step[2]) > 0 ? eh : -eh);
   }
   Eigen::Vector3d ef = Eigen::Vector3d::Zero();
   int last = 0;
   for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
     if (rec.time_s[k] < rec.time_s.back() - 60.0) continue;
     Eigen::Vector3d e = rec.eta_true[k] - sc.target;
-    e[2] = wrap_pi(e[2]);
+    e[2] = wrap_to_pi(e[2]);
     ef += e;
     ++last;
   }
@@ -177,7 +177,7 @@ TEST_P(StationKeepingSet, MeetsIssue12Goals) {
   check(n, "overshoot_east_m", over_e, 2.0);
   check(n, "overshoot_heading_deg", over_h, 2.0);
   check(n, "final_position_error_m", std::hypot(ef[0], ef[1]), 1.0);
-  check(n, "final_heading_error_deg", std::abs(wrap_pi(ef[2])) * 180.0 / 3.14159265358979, 1.0);
+  check(n, "final_heading_error_deg", std::abs(wrap_to_pi(ef[2])) * dp::kDegPerRad, 1.0);
 }
 
 std::vector<std::string> scenario_files() {
