@@ -33,7 +33,10 @@ inline constexpr double kDegPerRad = 180.0 / std::numbers::pi;
     wrapped += kTwoPi;
   }
   // A tiny negative remainder plus 2 pi rounds to 2 pi, which is the same direction as 0.
-  return wrapped < kTwoPi ? wrapped : 0.0;
+  if (wrapped >= kTwoPi) {
+    wrapped = 0.0;
+  }
+  return wrapped;
 }
 
 /// Degrees from radians and back. O(1).

@@ -4,6 +4,11 @@ dp_add_gtest(common_test
   LIBS dp_common
   LABELS unit)
 
+dp_add_gtest(math_test
+  SOURCES math/angles_test.cpp
+  LIBS dp_math
+  LABELS unit)
+
 dp_add_gtest(hal_test
   SOURCES hal/tx_queue_test.cpp hal/clock_test.cpp hal/socketcan_config_test.cpp
           hal/run_phase_allocation_test.cpp hal/memory_bus_test.cpp
