@@ -30,6 +30,8 @@ else()
   set(_dp_sim_default ON)
 endif()
 option(DP_BUILD_SIM_HOST "Build sim_host (plant, SIL tools)" ${_dp_sim_default})
+option(DP_BUILD_IPOPT_PEER
+  "Build the IPOPT peer controllers in sim_host/peer (Debian coinor-libipopt-dev)" ${_dp_sim_default})
 option(DP_BUILD_TESTS "Build the test suites" ON)
 option(DP_FUZZ "Build the fuzz targets with libFuzzer (clang; preset fuzz)" OFF)
 option(DP_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ${_dp_sim_default})

@@ -1,8 +1,10 @@
 # Host-side plant and SIL tools. Nothing here is built for the target.
 find_package(nlohmann_json 3.10 REQUIRED)  # Debian: nlohmann-json3-dev (vessel and thruster data)
 
-foreach(dir plant tools can_node sil peer)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+add_subdirectory(plant)
+add_subdirectory(tools)
+add_subdirectory(can_node)
+if(DP_BUILD_IPOPT_PEER)
+  add_subdirectory(peer)
+endif()
+add_subdirectory(sil)

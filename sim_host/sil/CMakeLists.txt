@@ -1,8 +1,7 @@
 # dp-sim: lock-step SIL runner (host). dp_sil_metrics: the run metrics (unit-tested on analytic
 # responses); dp_sil: scenario loader, loops, report.
-# Backends: "dpnode" needs firmware/app's DpNode (dp_app_node), firmware/operator (dp_operator)
-# and sim_host/can_node (dp_plant_node); the IPOPT controller choices need sim_host/peer
-# (dp_ipopt_peer). Each is used when its folder is in the tree ("core" always is).
+# Backends: "dpnode" (firmware/app's DpNode with firmware/operator and sim_host/can_node) and
+# "core"; the IPOPT controller choices need sim_host/peer (option DP_BUILD_IPOPT_PEER).
 find_path(DP_TOMLPLUSPLUS_INCLUDE toml++/toml.h REQUIRED)  # Debian: libtomlplusplus-dev
 
 add_library(dp_sil_metrics STATIC metrics.cpp)
@@ -19,15 +18,9 @@ target_link_libraries(dp_sil PUBLIC dp_sil_metrics dp_plant dp_control dp_alloca
 target_compile_definitions(dp_sil PRIVATE
   DP_SIL_FIRMWARE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/firmware/config")
 
-# Targets of later folders (can_node, peer) are resolved at generate time; test the folders.
-if(EXISTS "${PROJECT_SOURCE_DIR}/firmware/app/dp_node.hpp"
-   AND EXISTS "${PROJECT_SOURCE_DIR}/firmware/operator/CMakeLists.txt"
-   AND EXISTS "${PROJECT_SOURCE_DIR}/sim_host/can_node/CMakeLists.txt")
-  target_sources(dp_sil PRIVATE dpnode_loop.cpp firmware_default.cpp)
-  target_link_libraries(dp_sil PUBLIC dp_app_node dp_operator dp_plant_node dp_hal_time)
-  target_compile_definitions(dp_sil PUBLIC DP_SIL_HAVE_DPNODE=1)
-endif()
-if(EXISTS "${PROJECT_SOURCE_DIR}/sim_host/peer/CMakeLists.txt")
+target_sources(dp_sil PRIVATE dpnode_loop.cpp firmware_default.cpp)
+target_link_libraries(dp_sil PUBLIC dp_app_node dp_operator dp_plant_node dp_hal_time)
+if(DP_BUILD_IPOPT_PEER)
   target_sources(dp_sil PRIVATE peer_adapter.cpp)
   target_link_libraries(dp_sil PUBLIC dp_ipopt_peer)
   target_compile_definitions(dp_sil PUBLIC DP_SIL_HAVE_PEER=1)
@@ -36,8 +29,6 @@ endif()
 add_executable(dp-sim main.cpp)
 target_link_libraries(dp-sim PRIVATE dp_sil dp_host_cli dp_warnings)
 
-# dp-tune: closed-loop tuning sweeps over a scenario set (needs the dpnode backend).
-if(TARGET dp-sim AND EXISTS "${PROJECT_SOURCE_DIR}/firmware/app/dp_node.hpp")
-  add_executable(dp-tune tune_main.cpp)
-  target_link_libraries(dp-tune PRIVATE dp_sil dp_host_cli dp_warnings)
-endif()
+# dp-tune: closed-loop tuning sweeps over a scenario set (dpnode backend).
+add_executable(dp-tune tune_main.cpp)
+target_link_libraries(dp-tune PRIVATE dp_sil dp_host_cli dp_warnings)

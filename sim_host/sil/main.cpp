@@ -17,9 +17,7 @@
 
 #include "sil/core_loop.hpp"
 #include "sil/firmware_default.hpp"
-#ifdef DP_SIL_HAVE_DPNODE
 #include "sil/dpnode_loop.hpp"
-#endif
 #include "sil/report.hpp"
 #include "sil/sil_scenario.hpp"
 #include "sim_host/tools/host_cli.hpp"
@@ -73,12 +71,7 @@ int main(int argc, char** argv) {
     const std::size_t eq = kv.find('=');
     overrides.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
   }
-#ifdef DP_SIL_HAVE_DPNODE
   if (backend.empty()) backend = "dpnode";
-#else
-  if (backend.empty()) backend = "core";
-  if (backend == "dpnode") return usage("--backend: this build has no DpNode backend");
-#endif
 
   auto loaded = dp::sil::load_sil_scenario(scenario_path, overrides);
   if (!loaded.ok()) {
@@ -139,9 +132,7 @@ int main(int argc, char** argv) {
       return true;
     };
     const dp::sil::RunRecord rec =
-#ifdef DP_SIL_HAVE_DPNODE
         backend == "dpnode" ? dp::sil::run_dpnode(sc, kind, external.get(), info, progress) :
-#endif
                             dp::sil::run_core(sc, kind, external.get(), info, progress);
 #ifdef DP_SIL_HAVE_PEER
     if (external) dp::sil::describe_peer(*external, info);

@@ -16,14 +16,16 @@ dp_add_gtest(hal_test
   LABELS unit)
 
 # Per-area unit tests (firmware/control, sim_host/plant, ...), each in its own folder.
-# Folders that need sim_host (the plant, host tools) are skipped when it is not built.
-set(_dp_sim_host_test_dirs plant estimation_plant plant_node sil peer app_plant)
-foreach(dir protocol app operator control plant estimation allocation estimation_plant
-            plant_node sil peer app_plant cli)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
-    if(dir IN_LIST _dp_sim_host_test_dirs AND NOT DP_BUILD_SIM_HOST)
-      continue()
-    endif()
-    add_subdirectory(${dir})
-  endif()
+# Folders that need sim_host (the plant, host tools) are built with it (DP_BUILD_SIM_HOST).
+set(_dp_sim_host_test_dirs plant estimation_plant plant_node sil app_plant)
+foreach(dir protocol app operator control estimation allocation cli)
+  add_subdirectory(${dir})
 endforeach()
+if(DP_BUILD_SIM_HOST)
+  foreach(dir ${_dp_sim_host_test_dirs})
+    add_subdirectory(${dir})
+  endforeach()
+endif()
+if(DP_BUILD_IPOPT_PEER)
+  add_subdirectory(peer)
+endif()

@@ -86,11 +86,9 @@ TEST(DpSimEndToEnd, CoreBackend) {
   run_and_check("core");
 }
 
-#ifdef DP_SIL_HAVE_DPNODE
 TEST(DpSimEndToEnd, DpNodeBackend) {
   run_and_check("dpnode");
 }
-#endif
 
 TEST(DpSimEndToEnd, BadScenarioIsRefusedWithExitCode2) {
   const fs::path dir = fs::temp_directory_path() / ("dp_sim_bad_" + std::to_string(::getpid()));
