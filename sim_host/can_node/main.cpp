@@ -25,13 +25,13 @@
 #include <string>
 #include <vector>
 
-#include "can_node/node_log.hpp"
-#include "can_node/plant_node.hpp"
+#include "sim_host/can_node/node_log.hpp"
+#include "sim_host/can_node/plant_node.hpp"
 #include "firmware/app/loop_timer.hpp"
 #include "hal/can/socketcan_bus.hpp"
 #include "hal/time/monotonic_clock.hpp"
 #include "hal/time/scaled_clock.hpp"
-#include "plant/scenario/scenario.hpp"
+#include "sim_host/plant/scenario/scenario.hpp"
 #include "sim_host/tools/host_cli.hpp"
 
 namespace {

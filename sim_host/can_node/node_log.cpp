@@ -1,4 +1,4 @@
-#include "can_node/node_log.hpp"
+#include "sim_host/can_node/node_log.hpp"
 
 #include <cerrno>
 #include <charconv>

@@ -19,7 +19,7 @@
 #include <string_view>
 #include <thread>
 
-#include "can_node/plant_node.hpp"
+#include "sim_host/can_node/plant_node.hpp"
 #include "hal/can/can_frame.hpp"
 
 namespace dp::sim {

@@ -1,4 +1,4 @@
-#include "can_node/plant_node.hpp"
+#include "sim_host/can_node/plant_node.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "firmware/app/dp_node.hpp"
 #include "firmware/protocol/signal_codec.hpp"
-#include "plant/core/types.hpp"
+#include "sim_host/plant/core/types.hpp"
 
 namespace dp::sim {
 

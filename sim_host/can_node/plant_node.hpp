@@ -29,7 +29,7 @@
 #include "firmware/protocol/e2e.hpp"
 #include "firmware/protocol/message_spec.hpp"
 #include "hal/can/can_bus.hpp"
-#include "plant/plant.hpp"
+#include "sim_host/plant/plant.hpp"
 
 namespace dp::sim {
 

@@ -20,7 +20,7 @@ add_library(dp_plant STATIC
   sensors/sensor_suite.cpp
   scenario/scenario.cpp
   plant.cpp)
-target_include_directories(dp_plant PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
+target_include_directories(dp_plant PUBLIC "${PROJECT_SOURCE_DIR}")
 target_include_directories(dp_plant SYSTEM PRIVATE "${DP_TOMLPLUSPLUS_INCLUDE}")
 target_link_libraries(dp_plant PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json dp_math
                       PRIVATE dp_warnings)

@@ -1,9 +1,9 @@
-#include "plant/plant.hpp"
+#include "sim_host/plant/plant.hpp"
 
 #include <cmath>
 #include <utility>
 
-#include "plant/kinematics/euler_kinematics.hpp"
+#include "sim_host/plant/kinematics/euler_kinematics.hpp"
 
 namespace dp::plant {
 namespace {

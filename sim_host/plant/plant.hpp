@@ -13,16 +13,16 @@
 #include <string>
 #include <vector>
 
-#include "plant/core/types.hpp"
-#include "plant/dynamics/vessel_dynamics.hpp"
-#include "plant/environment/current_field.hpp"
-#include "plant/environment/wave_field.hpp"
-#include "plant/environment/wind_field.hpp"
-#include "plant/sensors/sensor_config.hpp"
-#include "plant/sensors/sensor_samples.hpp"
-#include "plant/sensors/sensor_suite.hpp"
-#include "plant/thrusters/thruster.hpp"
-#include "plant/vessel/vessel_model.hpp"
+#include "sim_host/plant/core/types.hpp"
+#include "sim_host/plant/dynamics/vessel_dynamics.hpp"
+#include "sim_host/plant/environment/current_field.hpp"
+#include "sim_host/plant/environment/wave_field.hpp"
+#include "sim_host/plant/environment/wind_field.hpp"
+#include "sim_host/plant/sensors/sensor_config.hpp"
+#include "sim_host/plant/sensors/sensor_samples.hpp"
+#include "sim_host/plant/sensors/sensor_suite.hpp"
+#include "sim_host/plant/thrusters/thruster.hpp"
+#include "sim_host/plant/vessel/vessel_model.hpp"
 
 namespace dp::plant {
 

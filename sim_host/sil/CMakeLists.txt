@@ -5,13 +5,13 @@
 find_path(DP_TOMLPLUSPLUS_INCLUDE toml++/toml.h REQUIRED)  # Debian: libtomlplusplus-dev
 
 add_library(dp_sil_metrics STATIC metrics.cpp)
-target_include_directories(dp_sil_metrics PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
+target_include_directories(dp_sil_metrics PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(dp_sil_metrics PUBLIC dp_math PRIVATE dp_warnings)
 target_compile_features(dp_sil_metrics PUBLIC cxx_std_20)
 
 add_library(dp_sil STATIC sil_scenario.cpp controller_factory.cpp core_loop.cpp report.cpp
                            station_keeping.cpp)
-target_include_directories(dp_sil PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
+target_include_directories(dp_sil PUBLIC "${PROJECT_SOURCE_DIR}")
 target_include_directories(dp_sil SYSTEM PRIVATE "${DP_TOMLPLUSPLUS_INCLUDE}")
 target_link_libraries(dp_sil PUBLIC dp_sil_metrics dp_plant dp_control dp_allocation
                       dp_tools_config nlohmann_json::nlohmann_json PRIVATE dp_warnings)

@@ -1,4 +1,4 @@
-#include "sil/controller_factory.hpp"
+#include "sim_host/sil/controller_factory.hpp"
 
 #include <cstdlib>
 #include <stdexcept>

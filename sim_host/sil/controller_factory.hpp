@@ -8,7 +8,7 @@
 
 #include "firmware/control/control_model.hpp"
 #include "firmware/control/controller.hpp"
-#include "sil/sil_scenario.hpp"
+#include "sim_host/sil/sil_scenario.hpp"
 
 namespace dp::sil {
 

@@ -1,4 +1,4 @@
-#include "sil/core_loop.hpp"
+#include "sim_host/sil/core_loop.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -6,8 +6,8 @@
 
 #include "firmware/allocation/allocator.hpp"
 #include "firmware/allocation/paper_vessel_config.hpp"
-#include "plant/plant.hpp"
-#include "sil/controller_factory.hpp"
+#include "sim_host/plant/plant.hpp"
+#include "sim_host/sil/controller_factory.hpp"
 
 namespace dp::sil {
 namespace {

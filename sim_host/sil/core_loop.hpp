@@ -10,8 +10,8 @@
 #include <functional>
 
 #include "firmware/control/controller.hpp"
-#include "sil/run_record.hpp"
-#include "sil/sil_scenario.hpp"
+#include "sim_host/sil/run_record.hpp"
+#include "sim_host/sil/sil_scenario.hpp"
 
 namespace dp::sil {
 

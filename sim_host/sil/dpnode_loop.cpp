@@ -1,4 +1,4 @@
-#include "sil/dpnode_loop.hpp"
+#include "sim_host/sil/dpnode_loop.hpp"
 
 #include <array>
 #include <chrono>
@@ -6,14 +6,14 @@
 #include <memory>
 #include <stdexcept>
 
-#include "can_node/plant_node.hpp"
+#include "sim_host/can_node/plant_node.hpp"
 #include "firmware/app/dp_node.hpp"
 #include "firmware/operator/operator_panel.hpp"
 #include "hal/can/memory_bus.hpp"
 #include "hal/time/manual_clock.hpp"
 #include "hal/time/monotonic_clock.hpp"
-#include "plant/plant.hpp"
-#include "sil/controller_factory.hpp"
+#include "sim_host/plant/plant.hpp"
+#include "sim_host/sil/controller_factory.hpp"
 
 namespace dp::sil {
 namespace {

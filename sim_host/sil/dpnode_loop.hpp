@@ -7,9 +7,9 @@
 #pragma once
 
 #include "firmware/control/controller.hpp"
-#include "sil/core_loop.hpp"
-#include "sil/run_record.hpp"
-#include "sil/sil_scenario.hpp"
+#include "sim_host/sil/core_loop.hpp"
+#include "sim_host/sil/run_record.hpp"
+#include "sim_host/sil/sil_scenario.hpp"
 
 namespace dp::sil {
 

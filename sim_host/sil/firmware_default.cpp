@@ -1,4 +1,4 @@
-#include "sil/firmware_default.hpp"
+#include "sim_host/sil/firmware_default.hpp"
 
 #include <stdexcept>
 

@@ -3,7 +3,7 @@
 // limits of dp::app::paper_vessel_node_config() (firmware/config/controllers/, README "Controllers").
 #pragma once
 
-#include "sil/sil_scenario.hpp"
+#include "sim_host/sil/sil_scenario.hpp"
 
 namespace dp::sil {
 

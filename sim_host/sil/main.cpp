@@ -15,14 +15,14 @@
 #include <string>
 #include <vector>
 
-#include "sil/core_loop.hpp"
-#include "sil/firmware_default.hpp"
-#include "sil/dpnode_loop.hpp"
-#include "sil/report.hpp"
-#include "sil/sil_scenario.hpp"
+#include "sim_host/sil/core_loop.hpp"
+#include "sim_host/sil/firmware_default.hpp"
+#include "sim_host/sil/dpnode_loop.hpp"
+#include "sim_host/sil/report.hpp"
+#include "sim_host/sil/sil_scenario.hpp"
 #include "sim_host/tools/host_cli.hpp"
 #ifdef DP_SIL_HAVE_PEER
-#include "sil/peer_adapter.hpp"
+#include "sim_host/sil/peer_adapter.hpp"
 #endif
 
 namespace {

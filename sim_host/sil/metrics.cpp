@@ -1,4 +1,4 @@
-#include "sil/metrics.hpp"
+#include "sim_host/sil/metrics.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,9 +1,9 @@
-#include "sil/peer_adapter.hpp"
+#include "sim_host/sil/peer_adapter.hpp"
 
 #include <cstdio>
 #include <stdexcept>
 
-#include "sil/controller_factory.hpp"
+#include "sim_host/sil/controller_factory.hpp"
 #include "sim_host/peer/ipopt_nmpc.hpp"
 
 namespace dp::sil {

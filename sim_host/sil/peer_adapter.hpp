@@ -5,8 +5,8 @@
 #include <memory>
 
 #include "firmware/control/controller.hpp"
-#include "sil/run_record.hpp"
-#include "sil/sil_scenario.hpp"
+#include "sim_host/sil/run_record.hpp"
+#include "sim_host/sil/sil_scenario.hpp"
 
 namespace dp::sil {
 

@@ -1,4 +1,4 @@
-#include "sil/report.hpp"
+#include "sim_host/sil/report.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,8 +10,8 @@
 
 #include "firmware/allocation/paper_vessel_config.hpp"
 #include "firmware/app/alarms.hpp"
-#include "sil/metrics.hpp"
-#include "sil/station_keeping.hpp"
+#include "sim_host/sil/metrics.hpp"
+#include "sim_host/sil/station_keeping.hpp"
 
 namespace dp::sil {
 namespace {

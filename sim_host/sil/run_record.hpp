@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "sil/sil_scenario.hpp"
+#include "sim_host/sil/sil_scenario.hpp"
 
 namespace dp::sil {
 

@@ -1,4 +1,4 @@
-#include "sil/sil_scenario.hpp"
+#include "sim_host/sil/sil_scenario.hpp"
 
 #include <toml++/toml.h>
 
@@ -9,7 +9,7 @@
 #include <optional>
 #include <set>
 
-#include "plant/io/toml_fields.hpp"
+#include "sim_host/plant/io/toml_fields.hpp"
 
 namespace dp::sil {
 namespace {

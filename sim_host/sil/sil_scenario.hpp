@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "plant/core/load_result.hpp"
-#include "plant/scenario/scenario.hpp"
+#include "sim_host/plant/core/load_result.hpp"
+#include "sim_host/plant/scenario/scenario.hpp"
 
 namespace dp::sil {
 

@@ -1,10 +1,10 @@
-#include "sil/station_keeping.hpp"
+#include "sim_host/sil/station_keeping.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "sil/metrics.hpp"
+#include "sim_host/sil/metrics.hpp"
 
 namespace dp::sil {
 

@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "firmware/allocation/thruster_config.hpp"
-#include "sil/run_record.hpp"
-#include "sil/sil_scenario.hpp"
+#include "sim_host/sil/run_record.hpp"
+#include "sim_host/sil/sil_scenario.hpp"
 
 namespace dp::sil {
 

@@ -1,4 +1,4 @@
-#include "plant/cli/csv_writer.hpp"
+#include "sim_host/plant/cli/csv_writer.hpp"
 
 #include <cmath>
 #include <limits>

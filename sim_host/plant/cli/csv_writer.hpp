@@ -5,7 +5,7 @@
 #include <ostream>
 #include <vector>
 
-#include "plant/plant.hpp"
+#include "sim_host/plant/plant.hpp"
 
 namespace dp::plant {
 

@@ -7,9 +7,9 @@
 #include <iostream>
 #include <string>
 
-#include "plant/cli/csv_writer.hpp"
-#include "plant/plant.hpp"
-#include "plant/scenario/scenario.hpp"
+#include "sim_host/plant/cli/csv_writer.hpp"
+#include "sim_host/plant/plant.hpp"
+#include "sim_host/plant/scenario/scenario.hpp"
 #include "sim_host/tools/host_cli.hpp"
 
 namespace {

@@ -1,9 +1,9 @@
-#include "plant/dynamics/vessel_dynamics.hpp"
+#include "sim_host/plant/dynamics/vessel_dynamics.hpp"
 
 #include <cmath>
 
-#include "plant/environment/wind_field.hpp"
-#include "plant/kinematics/euler_kinematics.hpp"
+#include "sim_host/plant/environment/wind_field.hpp"
+#include "sim_host/plant/kinematics/euler_kinematics.hpp"
 
 namespace dp::plant {
 

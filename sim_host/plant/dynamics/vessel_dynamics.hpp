@@ -9,9 +9,9 @@
 
 #include <Eigen/Dense>
 
-#include "plant/core/types.hpp"
-#include "plant/vessel/fluid_memory.hpp"
-#include "plant/vessel/vessel_model.hpp"
+#include "sim_host/plant/core/types.hpp"
+#include "sim_host/plant/vessel/fluid_memory.hpp"
+#include "sim_host/plant/vessel/vessel_model.hpp"
 
 namespace dp::plant {
 

@@ -1,4 +1,4 @@
-#include "plant/environment/current_field.hpp"
+#include "sim_host/plant/environment/current_field.hpp"
 
 #include <algorithm>
 #include <cmath>

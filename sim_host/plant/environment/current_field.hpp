@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <random>
 
-#include "plant/core/types.hpp"
+#include "sim_host/plant/core/types.hpp"
 
 namespace dp::plant {
 

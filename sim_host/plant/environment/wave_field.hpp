@@ -10,9 +10,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "plant/core/types.hpp"
-#include "plant/environment/wave_spectrum.hpp"
-#include "plant/vessel/vessel_model.hpp"
+#include "sim_host/plant/core/types.hpp"
+#include "sim_host/plant/environment/wave_spectrum.hpp"
+#include "sim_host/plant/vessel/vessel_model.hpp"
 
 namespace dp::plant {
 

@@ -1,8 +1,8 @@
-#include "plant/environment/wave_spectrum.hpp"
+#include "sim_host/plant/environment/wave_spectrum.hpp"
 
 #include <cmath>
 
-#include "plant/core/types.hpp"
+#include "sim_host/plant/core/types.hpp"
 
 namespace dp::plant {
 

@@ -1,4 +1,4 @@
-#include "plant/environment/wind_field.hpp"
+#include "sim_host/plant/environment/wind_field.hpp"
 
 #include <cmath>
 #include <random>

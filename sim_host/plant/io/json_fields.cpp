@@ -1,10 +1,10 @@
-#include "plant/io/json_fields.hpp"
+#include "sim_host/plant/io/json_fields.hpp"
 
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
-#include "plant/core/load_result.hpp"
+#include "sim_host/plant/core/load_result.hpp"
 
 namespace dp::plant::io {
 

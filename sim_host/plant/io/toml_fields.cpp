@@ -1,4 +1,4 @@
-#include "plant/io/toml_fields.hpp"
+#include "sim_host/plant/io/toml_fields.hpp"
 
 #include <cmath>
 

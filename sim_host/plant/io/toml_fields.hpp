@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "plant/core/load_result.hpp"
+#include "sim_host/plant/core/load_result.hpp"
 
 namespace dp::plant::io {
 

@@ -1,4 +1,4 @@
-#include "plant/kinematics/euler_kinematics.hpp"
+#include "sim_host/plant/kinematics/euler_kinematics.hpp"
 
 #include <cmath>
 #include <string>

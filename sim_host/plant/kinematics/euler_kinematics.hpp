@@ -4,7 +4,7 @@
 
 #include <stdexcept>
 
-#include "plant/core/types.hpp"
+#include "sim_host/plant/core/types.hpp"
 
 namespace dp::plant {
 

@@ -1,12 +1,12 @@
-#include "plant/scenario/scenario.hpp"
+#include "sim_host/plant/scenario/scenario.hpp"
 
 #include <toml++/toml.h>
 #include <filesystem>
 
-#include "plant/io/toml_fields.hpp"
-#include "plant/sensors/sensor_config.hpp"
-#include "plant/thrusters/thruster_loader.hpp"
-#include "plant/vessel/vessel_loader.hpp"
+#include "sim_host/plant/io/toml_fields.hpp"
+#include "sim_host/plant/sensors/sensor_config.hpp"
+#include "sim_host/plant/thrusters/thruster_loader.hpp"
+#include "sim_host/plant/vessel/vessel_loader.hpp"
 
 namespace dp::plant {
 namespace {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "plant/core/load_result.hpp"
-#include "plant/plant.hpp"
+#include "sim_host/plant/core/load_result.hpp"
+#include "sim_host/plant/plant.hpp"
 
 namespace dp::plant {
 

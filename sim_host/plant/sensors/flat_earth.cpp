@@ -1,8 +1,8 @@
-#include "plant/sensors/flat_earth.hpp"
+#include "sim_host/plant/sensors/flat_earth.hpp"
 
 #include <cmath>
 
-#include "plant/core/types.hpp"
+#include "sim_host/plant/core/types.hpp"
 
 namespace dp::plant {
 

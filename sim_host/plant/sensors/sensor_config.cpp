@@ -1,4 +1,4 @@
-#include "plant/sensors/sensor_config.hpp"
+#include "sim_host/plant/sensors/sensor_config.hpp"
 
 namespace dp::plant {
 namespace {

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "plant/core/load_result.hpp"
-#include "plant/core/types.hpp"
-#include "plant/io/json_fields.hpp"
-#include "plant/sensors/flat_earth.hpp"
+#include "sim_host/plant/core/load_result.hpp"
+#include "sim_host/plant/core/types.hpp"
+#include "sim_host/plant/io/json_fields.hpp"
+#include "sim_host/plant/sensors/flat_earth.hpp"
 
 namespace dp::plant {
 

@@ -1,8 +1,8 @@
-#include "plant/sensors/sensor_suite.hpp"
+#include "sim_host/plant/sensors/sensor_suite.hpp"
 
 #include <cmath>
 
-#include "plant/kinematics/euler_kinematics.hpp"
+#include "sim_host/plant/kinematics/euler_kinematics.hpp"
 
 namespace dp::plant {
 

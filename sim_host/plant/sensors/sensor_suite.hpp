@@ -9,10 +9,10 @@
 #include <random>
 #include <vector>
 
-#include "plant/core/types.hpp"
-#include "plant/environment/wind_field.hpp"
-#include "plant/sensors/sensor_config.hpp"
-#include "plant/sensors/sensor_samples.hpp"
+#include "sim_host/plant/core/types.hpp"
+#include "sim_host/plant/environment/wind_field.hpp"
+#include "sim_host/plant/sensors/sensor_config.hpp"
+#include "sim_host/plant/sensors/sensor_samples.hpp"
 
 namespace dp::plant {
 

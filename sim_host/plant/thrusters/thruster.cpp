@@ -1,4 +1,4 @@
-#include "plant/thrusters/thruster.hpp"
+#include "sim_host/plant/thrusters/thruster.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "plant/core/types.hpp"
+#include "sim_host/plant/core/types.hpp"
 
 namespace dp::plant {
 

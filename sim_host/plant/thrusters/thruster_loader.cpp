@@ -1,4 +1,4 @@
-#include "plant/thrusters/thruster_loader.hpp"
+#include "sim_host/plant/thrusters/thruster_loader.hpp"
 
 #include <cmath>
 #include <set>

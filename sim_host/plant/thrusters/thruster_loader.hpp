@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "plant/core/load_result.hpp"
-#include "plant/io/json_fields.hpp"
-#include "plant/thrusters/thruster.hpp"
+#include "sim_host/plant/core/load_result.hpp"
+#include "sim_host/plant/io/json_fields.hpp"
+#include "sim_host/plant/thrusters/thruster.hpp"
 
 namespace dp::plant {
 

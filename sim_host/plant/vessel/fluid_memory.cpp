@@ -1,4 +1,4 @@
-#include "plant/vessel/fluid_memory.hpp"
+#include "sim_host/plant/vessel/fluid_memory.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

@@ -6,8 +6,8 @@
 #include <complex>
 #include <vector>
 
-#include "plant/core/types.hpp"
-#include "plant/vessel/vessel_model.hpp"
+#include "sim_host/plant/core/types.hpp"
+#include "sim_host/plant/vessel/vessel_model.hpp"
 
 namespace dp::plant {
 

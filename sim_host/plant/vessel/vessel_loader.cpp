@@ -1,11 +1,11 @@
-#include "plant/vessel/vessel_loader.hpp"
+#include "sim_host/plant/vessel/vessel_loader.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <sstream>
 
-#include "plant/vessel/fluid_memory.hpp"
+#include "sim_host/plant/vessel/fluid_memory.hpp"
 
 namespace dp::plant {
 namespace {

@@ -5,9 +5,9 @@
 
 #include <string>
 
-#include "plant/core/load_result.hpp"
-#include "plant/io/json_fields.hpp"
-#include "plant/vessel/vessel_model.hpp"
+#include "sim_host/plant/core/load_result.hpp"
+#include "sim_host/plant/io/json_fields.hpp"
+#include "sim_host/plant/vessel/vessel_model.hpp"
 
 namespace dp::plant {
 

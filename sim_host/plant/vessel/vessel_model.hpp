@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "plant/core/types.hpp"
+#include "sim_host/plant/core/types.hpp"
 
 namespace dp::plant {
 

@@ -8,10 +8,10 @@
 #include <string>
 
 #include "firmware/math/angles.hpp"
-#include "plant/plant.hpp"
-#include "plant/sensors/sensor_config.hpp"
-#include "plant/thrusters/thruster_loader.hpp"
-#include "plant/vessel/vessel_loader.hpp"
+#include "sim_host/plant/plant.hpp"
+#include "sim_host/plant/sensors/sensor_config.hpp"
+#include "sim_host/plant/thrusters/thruster_loader.hpp"
+#include "sim_host/plant/vessel/vessel_loader.hpp"
 
 namespace {
 

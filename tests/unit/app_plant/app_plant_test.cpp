@@ -18,14 +18,14 @@
 #include <numbers>
 #include <string>
 
-#include "can_node/plant_node.hpp"
 #include "firmware/app/dp_node.hpp"
 #include "firmware/operator/operator_panel.hpp"
 #include "firmware/protocol/message_spec.hpp"
 #include "firmware/protocol/signal_codec.hpp"
 #include "hal/can/memory_bus.hpp"
 #include "hal/time/manual_clock.hpp"
-#include "plant/scenario/scenario.hpp"
+#include "sim_host/can_node/plant_node.hpp"
+#include "sim_host/plant/scenario/scenario.hpp"
 #include "tests/support/alloc_counter.hpp"
 
 namespace {

@@ -9,9 +9,9 @@
 
 #include "firmware/allocation/paper_vessel_config.hpp"
 #include "firmware/estimation/paper_vessel_config.hpp"
-#include "plant/sensors/sensor_config.hpp"
-#include "plant/thrusters/thruster_loader.hpp"
-#include "plant/vessel/vessel_loader.hpp"
+#include "sim_host/plant/sensors/sensor_config.hpp"
+#include "sim_host/plant/thrusters/thruster_loader.hpp"
+#include "sim_host/plant/vessel/vessel_loader.hpp"
 
 namespace dp::estimation {
 namespace {

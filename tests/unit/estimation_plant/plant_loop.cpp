@@ -6,7 +6,7 @@
 
 #include "firmware/allocation/paper_vessel_config.hpp"
 #include "firmware/estimation/paper_vessel_config.hpp"
-#include "plant/scenario/scenario.hpp"
+#include "sim_host/plant/scenario/scenario.hpp"
 #include "sim_host/tools/control_config.hpp"
 
 namespace dp::estimation::plant_test {

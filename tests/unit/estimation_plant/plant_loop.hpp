@@ -26,7 +26,7 @@
 #include "firmware/allocation/allocator.hpp"
 #include "firmware/control/pid_controller.hpp"
 #include "firmware/estimation/estimator.hpp"
-#include "plant/plant.hpp"
+#include "sim_host/plant/plant.hpp"
 
 namespace dp::estimation::plant_test {
 

@@ -7,9 +7,9 @@
 
 #include <cmath>
 
-#include "plant/io/json_fields.hpp"
-#include "plant/vessel/fluid_memory.hpp"
 #include "plant_test_support.hpp"
+#include "sim_host/plant/io/json_fields.hpp"
+#include "sim_host/plant/vessel/fluid_memory.hpp"
 
 namespace dp::plant {
 namespace {

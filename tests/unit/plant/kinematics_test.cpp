@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "plant/kinematics/euler_kinematics.hpp"
+#include "sim_host/plant/kinematics/euler_kinematics.hpp"
 
 namespace dp::plant {
 namespace {

@@ -7,8 +7,8 @@
 
 #include <string>
 
-#include "plant/plant.hpp"
-#include "plant/vessel/vessel_loader.hpp"
+#include "sim_host/plant/plant.hpp"
+#include "sim_host/plant/vessel/vessel_loader.hpp"
 
 namespace dp::plant::test {
 

@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "plant/scenario/scenario.hpp"
 #include "plant_test_support.hpp"
+#include "sim_host/plant/scenario/scenario.hpp"
 
 namespace dp::plant {
 namespace {

@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "plant/kinematics/euler_kinematics.hpp"
-#include "plant/sensors/sensor_suite.hpp"
 #include "plant_test_support.hpp"
+#include "sim_host/plant/kinematics/euler_kinematics.hpp"
+#include "sim_host/plant/sensors/sensor_suite.hpp"
 
 namespace dp::plant {
 namespace {

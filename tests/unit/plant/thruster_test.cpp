@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "plant/thrusters/thruster.hpp"
-#include "plant/thrusters/thruster_loader.hpp"
 #include "plant_test_support.hpp"
+#include "sim_host/plant/thrusters/thruster.hpp"
+#include "sim_host/plant/thrusters/thruster_loader.hpp"
 
 namespace dp::plant {
 namespace {

@@ -5,10 +5,10 @@
 #include <iomanip>
 #include <sstream>
 
-#include "plant/environment/wind_field.hpp"
-#include "plant/io/json_fields.hpp"
-#include "plant/kinematics/euler_kinematics.hpp"
 #include "plant_test_support.hpp"
+#include "sim_host/plant/environment/wind_field.hpp"
+#include "sim_host/plant/io/json_fields.hpp"
+#include "sim_host/plant/kinematics/euler_kinematics.hpp"
 
 namespace dp::plant {
 namespace {

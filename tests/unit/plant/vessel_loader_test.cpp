@@ -6,12 +6,12 @@
 #include <string>
 #include <vector>
 
-#include "plant/io/json_fields.hpp"
-#include "plant/sensors/sensor_config.hpp"
-#include "plant/thrusters/thruster_loader.hpp"
-#include "plant/vessel/fluid_memory.hpp"
-#include "plant/vessel/vessel_loader.hpp"
 #include "plant_test_support.hpp"
+#include "sim_host/plant/io/json_fields.hpp"
+#include "sim_host/plant/sensors/sensor_config.hpp"
+#include "sim_host/plant/thrusters/thruster_loader.hpp"
+#include "sim_host/plant/vessel/fluid_memory.hpp"
+#include "sim_host/plant/vessel/vessel_loader.hpp"
 
 namespace dp::plant {
 namespace {

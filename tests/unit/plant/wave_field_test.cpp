@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numeric>
 
-#include "plant/environment/wave_field.hpp"
 #include "plant_test_support.hpp"
+#include "sim_host/plant/environment/wave_field.hpp"
 
 namespace dp::plant {
 namespace {

@@ -15,8 +15,6 @@
 
 #include <unistd.h>
 
-#include "can_node/node_log.hpp"
-#include "can_node/plant_node.hpp"
 #include "firmware/app/frame_decoder.hpp"
 #include "firmware/app/frame_encoder.hpp"
 #include "firmware/math/angles.hpp"
@@ -24,7 +22,9 @@
 #include "firmware/protocol/signal_codec.hpp"
 #include "hal/can/memory_bus.hpp"
 #include "hal/time/manual_clock.hpp"
-#include "plant/scenario/scenario.hpp"
+#include "sim_host/can_node/node_log.hpp"
+#include "sim_host/can_node/plant_node.hpp"
+#include "sim_host/plant/scenario/scenario.hpp"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // Step-response metrics on analytic signals with known rise, settling and overshoot.
-#include "sil/metrics.hpp"
+#include "sim_host/sil/metrics.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // SIL scenario files: the paper set loads with the paper's numbers; bad files are refused with
 // the field and the reason.
-#include "sil/sil_scenario.hpp"
+#include "sim_host/sil/sil_scenario.hpp"
 #include "firmware/math/angles.hpp"
 
 #include <gtest/gtest.h>

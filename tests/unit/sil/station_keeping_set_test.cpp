@@ -18,11 +18,11 @@
 
 #include "firmware/allocation/paper_vessel_config.hpp"
 #include "firmware/app/alarms.hpp"
-#include "sil/dpnode_loop.hpp"
-#include "sil/firmware_default.hpp"
-#include "sil/metrics.hpp"
-#include "sil/sil_scenario.hpp"
-#include "sil/station_keeping.hpp"
+#include "sim_host/sil/dpnode_loop.hpp"
+#include "sim_host/sil/firmware_default.hpp"
+#include "sim_host/sil/metrics.hpp"
+#include "sim_host/sil/sil_scenario.hpp"
+#include "sim_host/sil/station_keeping.hpp"
 
 namespace dp::sil {
 namespace {
