@@ -9,6 +9,6 @@ dp_json_to_header("${PROJECT_SOURCE_DIR}/firmware/config/allocation_paper_vessel
   "${_dp_alloc_gen}/firmware/config/allocation_paper_vessel.hpp" dp::config::allocation_paper_vessel)
 
 dp_firmware_library(dp_allocation STATIC
-  SOURCES box_qp.cpp allocator.cpp paper_vessel_config.cpp)
+  SOURCES power_qp.cpp allocator.cpp paper_vessel_config.cpp)
 target_include_directories(dp_allocation PUBLIC "${_dp_alloc_gen}")
 target_link_libraries(dp_allocation PUBLIC Eigen3::Eigen dp_common dp_math)

@@ -147,7 +147,7 @@ void ThrustAllocator::build(const Vector3& tau_scaled,
                             const std::array<double, kMaxThrusters>& angle_rad,
                             const std::array<double, kMaxThrusters>& thrust_prev_N,
                             const std::array<bool, kMaxThrusters>& use, bool per_period,
-                            double steady_step_rad, BoxQpProblem& p,
+                            double steady_step_rad, PowerQpProblem& p,
                             std::array<double, kMaxThrusters>& dlo,
                             std::array<double, kMaxThrusters>& dhi) const noexcept {
   const Vector3 inv_norm = config_.normalisation.cwiseInverse();
@@ -213,11 +213,11 @@ Status ThrustAllocator::step(const Vector3& tau, AllocationOutput& out) noexcept
     }
   }
   const Vector3 tau_scaled = tau.cwiseQuotient(config_.normalisation);
-  BoxQpProblem p;
+  PowerQpProblem p;
   std::array<double, kMaxThrusters> dlo{};
   std::array<double, kMaxThrusters> dhi{};
   build(tau_scaled, angle_rad_, thrust_N_, available_, true, 0.0, p, dlo, dhi);
-  const BoxQpResult r = solve_box_qp(p, config_.max_iterations);
+  const PowerQpResult r = solve_power_qp(p, config_.max_iterations);
   if (!r.converged) {
     counters_.iteration_limit.increment();
   }
@@ -228,7 +228,7 @@ Status ThrustAllocator::step(const Vector3& tau, AllocationOutput& out) noexcept
   for (std::size_t i = 0; i < count_; ++i) {
     const ThrusterConfig& t = config_.thrusters[i];
     if (!available_[i]) {
-      out.commands[i] = ThrusterCommand{0.0, angle_rad_[i]};
+      out.commands[i] = ThrusterForceCommand{0.0, angle_rad_[i]};
       continue;
     }
     const double dT = t.rate_N_per_s * config_.period_s;
@@ -249,11 +249,11 @@ Status ThrustAllocator::step(const Vector3& tau, AllocationOutput& out) noexcept
       thrust_N_[i] = std::clamp(along, std::max(0.0, lo_N), hi_N);
       angle_rad_[i] = wrap_to_pi(angle_rad_[i] + delta);
     }
-    out.commands[i] = ThrusterCommand{thrust_N_[i], angle_rad_[i]};
+    out.commands[i] = ThrusterForceCommand{thrust_N_[i], angle_rad_[i]};
     achieved += force_of(i, thrust_N_[i], angle_rad_[i]);
   }
   for (std::size_t i = count_; i < kMaxThrusters; ++i) {
-    out.commands[i] = ThrusterCommand{};
+    out.commands[i] = ThrusterForceCommand{};
   }
   const Vector3 res = (tau - achieved).cwiseQuotient(config_.normalisation);
   out.achieved = achieved;
@@ -277,12 +277,12 @@ double ThrustAllocator::steady_state_residual(const Vector3& tau,
   std::array<double, kMaxThrusters> thrust{};
   const Vector3 tau_scaled = tau.cwiseQuotient(config_.normalisation);
   Vector3 achieved = Vector3::Zero();
-  BoxQpProblem p;
+  PowerQpProblem p;
   std::array<double, kMaxThrusters> dlo{};
   std::array<double, kMaxThrusters> dhi{};
   for (const double step_rad : kSteadySteps) {
     build(tau_scaled, angle, thrust, use, false, step_rad, p, dlo, dhi);
-    const BoxQpResult r = solve_box_qp(p, config_.max_iterations);
+    const PowerQpResult r = solve_power_qp(p, config_.max_iterations);
     achieved.setZero();
     std::size_t v = 0;
     for (std::size_t i = 0; i < count_; ++i) {

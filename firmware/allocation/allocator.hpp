@@ -3,7 +3,7 @@
 //
 // - Minimum-power (quadratic proxy w_i T_i^2, w_i = P_i / Tmax_i^2) weighted solution with box
 //   limits, exact (relative residual < attainable_relative_residual) whenever the demand is
-//   attainable within this period's limits (box_qp.hpp).
+//   attainable within this period's limits (power_qp.hpp).
 // - Azimuths: extended-thrust formulation in a local frame rotated to the present angle
 //   (radial/tangential components, Sordalen 1997; Fossen 2021 Sec. 11.2), boxed so that one
 //   period's slew, thrust rate and forbidden sectors hold; the command is then projected back
@@ -20,20 +20,22 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "firmware/allocation/box_qp.hpp"
+#include "firmware/allocation/power_qp.hpp"
 #include "firmware/allocation/thruster_config.hpp"
 #include "firmware/common/event_counter.hpp"
 #include "firmware/common/status.hpp"
 
 namespace dp::allocation {
 
-struct ThrusterCommand {
+/// One thruster's command in physical units. DpNode turns it into app::ThrusterCommand, the
+/// bus frame's ratio of rated thrust.
+struct ThrusterForceCommand {
   double thrust_N{0.0};
-  double direction_rad{0.0};  ///< azimuths: commanded angle in [-pi, pi); fixed: config angle
+  double direction_rad{0.0};  ///< azimuths: commanded angle in (-pi, pi]; fixed: config angle
 };
 
 struct AllocationOutput {
-  std::array<ThrusterCommand, kMaxThrusters> commands{};
+  std::array<ThrusterForceCommand, kMaxThrusters> commands{};
   Vector3 achieved{Vector3::Zero()};  ///< tau produced by the commands, body frame
   double relative_residual{0.0};      ///< |S (tau - achieved)| / |S tau|, S = normalisation^-1
   bool attainable{false};             ///< relative_residual < attainable_relative_residual
@@ -102,7 +104,7 @@ class ThrustAllocator {
   void build(const Vector3& tau_scaled, const std::array<double, kMaxThrusters>& angle_rad,
              const std::array<double, kMaxThrusters>& thrust_prev_N,
              const std::array<bool, kMaxThrusters>& use, bool per_period, double steady_step_rad,
-             BoxQpProblem& p, std::array<double, kMaxThrusters>& dlo,
+             PowerQpProblem& p, std::array<double, kMaxThrusters>& dlo,
              std::array<double, kMaxThrusters>& dhi) const noexcept;
   /// Angle increment window [dlo, dhi] within +-max_step that avoids the forbidden sectors.
   void angle_window(std::size_t i, double angle_rad, double max_step_rad, double& dlo,

@@ -200,7 +200,7 @@ void DpNode::build_estimator_input(TimeNs now_ns) noexcept {
   estimation::EstimatorInput& e = est_in_;
   e.now_ns = now_ns;
   for (std::size_t k = 0U; k < estimation::kMaxReferences; ++k) {
-    Slot<PositionFix>& p = inputs_.position[k];
+    Slot<PositionSample>& p = inputs_.position[k];
     e.position[k].fresh = p.fresh;
     e.position[k].stamp_ns = p.received_ns;
     e.position[k].lat_rad = p.value.latitude_deg * kRadPerDeg;
@@ -423,7 +423,7 @@ void DpNode::make_outputs() noexcept {
       continue;  // STANDBY / unavailable: zero and disabled
     }
     const allocation::ThrusterConfig& tc = cfg_.allocator.thrusters[k];
-    const allocation::ThrusterCommand& a = alloc_out_.commands[k];
+    const allocation::ThrusterForceCommand& a = alloc_out_.commands[k];
     c.enable = true;
     c.demand_ratio = a.thrust_N / tc.max_thrust_N;  // ratio of the rated (max forward) thrust
     c.azimuth_rad = a.direction_rad;                // the encoder wraps to [0, 2 pi)

@@ -160,7 +160,7 @@ Status FrameDecoder::decode_sensor(const MessageSpec& m, const hal::CanRxFrame& 
     if (slot < 0) {
       return unknown();
     }
-    PositionFix fix{};
+    PositionSample fix{};
     if (!read(m, "Latitude", p, counters_, fix.latitude_deg) ||
         !read(m, "Longitude", p, counters_, fix.longitude_deg)) {
       return reject();

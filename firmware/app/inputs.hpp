@@ -25,7 +25,9 @@ struct Slot {
   [[nodiscard]] bool ever() const noexcept { return received_ns >= 0; }
 };
 
-struct PositionFix {
+/// A position report (NMEA 2000 PGN 129025) as decoded: WGS-84 degrees. The estimator's input
+/// estimation::PositionFix carries the same in radians with its time stamp.
+struct PositionSample {
   double latitude_deg{0.0};
   double longitude_deg{0.0};
 };
@@ -78,7 +80,7 @@ struct OperatorCommand {
 
 /// Everything the decoder fills in; owned by the application, reused every cycle.
 struct Inputs {
-  std::array<Slot<PositionFix>, kMaxPositionRefs> position{};
+  std::array<Slot<PositionSample>, kMaxPositionRefs> position{};
   std::array<Slot<HeadingSample>, kMaxHeadingSensors> heading{};
   std::array<Slot<RateOfTurnSample>, kMaxHeadingSensors> rate_of_turn{};
   Slot<AttitudeSample> attitude{};

@@ -178,7 +178,7 @@ Status NmpcController<N>::step(const ControllerInput& in, double /*dt_s*/,
   bool constrained_active = false;
   if (params_.mode == NmpcMode::kConstrained) {
     // The box applies to tau = u + feed_forward.
-    BoxQpResult qp;
+    BoxQp3Result qp;
     if (solve_box_qp3(terms.hessian, terms.gradient, -limits_.max_abs - feed_forward,
                       limits_.max_abs - feed_forward, qp) != Status::kOk) {
       counters_.numerical_failure.increment();

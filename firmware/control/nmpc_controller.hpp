@@ -16,7 +16,7 @@
 //   Paper mode:       u = -H^-1 g (eqs. 46-48), tau = u + mu_hat - tau_env_hat (eq. 49),
 //                     then each axis clipped to the Table 3 limits.
 //   Constrained mode: u = argmin J(u) s.t. |u + mu_hat - tau_env_hat| <= limits (box QP, exact
-//                     27-face enumeration, box_qp.hpp); then eq. (49).
+//                     27-face enumeration, box_qp3.hpp); then eq. (49).
 // Frames and units: frames.hpp. u and tau are body-frame generalised forces [N, N, N m].
 #pragma once
 
@@ -25,7 +25,7 @@
 #include <cstdint>
 
 #include "firmware/common/event_counter.hpp"
-#include "firmware/control/box_qp.hpp"
+#include "firmware/control/box_qp3.hpp"
 #include "firmware/control/control_model.hpp"
 #include "firmware/control/controller.hpp"
 #include "firmware/control/output_jet.hpp"

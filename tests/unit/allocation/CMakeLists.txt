@@ -1,4 +1,4 @@
 dp_add_gtest(allocation_test
-  SOURCES box_qp_test.cpp allocator_test.cpp
+  SOURCES power_qp_test.cpp allocator_test.cpp
   LIBS dp_allocation dp_common
   LABELS unit)

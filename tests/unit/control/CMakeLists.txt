@@ -1,6 +1,6 @@
 # Unit tests of firmware/control (label unit; cross in cross builds).
 dp_add_gtest(control_test
-  SOURCES output_jet_test.cpp nmpc_law_test.cpp box_qp_test.cpp closed_loop_test.cpp
+  SOURCES output_jet_test.cpp nmpc_law_test.cpp box_qp3_test.cpp closed_loop_test.cpp
           pid_stability_test.cpp nmpc_axis_horizon_test.cpp
   LIBS dp_control dp_control_analysis
   LABELS unit)

@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "firmware/control/box_qp.hpp"
+#include "firmware/control/box_qp3.hpp"
 
 namespace dp::control {
 namespace {
@@ -27,7 +27,7 @@ TEST(BoxQp, SatisfiesKktConditionsOnRandomProblems) {
     const Vector3 g{3.0 * uni(rng), 3.0 * uni(rng), 3.0 * uni(rng)};
     const Vector3 lo{-0.5 - uni(rng) * 0.4, -1.0, -0.2};
     const Vector3 hi{0.6, 0.3 + 0.2 * uni(rng), 1.0};
-    BoxQpResult r;
+    BoxQp3Result r;
     ASSERT_EQ(solve_box_qp3(h, g, lo, hi, r), Status::kOk);
     const Vector3 grad = h * r.u + g;
     for (int i = 0; i < 3; ++i) {
@@ -57,7 +57,7 @@ TEST(BoxQp, NoGridPointIsBetter) {
     const Vector3 g{3.0 * uni(rng), 3.0 * uni(rng), 3.0 * uni(rng)};
     const Vector3 lo = -Vector3::Ones();
     const Vector3 hi = Vector3::Ones();
-    BoxQpResult r;
+    BoxQp3Result r;
     ASSERT_EQ(solve_box_qp3(h, g, lo, hi, r), Status::kOk);
     const int n = 20;
     for (int i = 0; i <= n; ++i) {
@@ -77,14 +77,14 @@ TEST(BoxQp, NoGridPointIsBetter) {
 TEST(BoxQp, InteriorOptimumIsTheUnconstrainedOne) {
   const Matrix3 h = Vector3{2.0, 3.0, 4.0}.asDiagonal();
   const Vector3 g{-1.0, 1.5, 0.0};
-  BoxQpResult r;
+  BoxQp3Result r;
   ASSERT_EQ(solve_box_qp3(h, g, -Vector3::Ones(), Vector3::Ones(), r), Status::kOk);
   EXPECT_TRUE(r.u.isApprox(Vector3{0.5, -0.5, 0.0}));
   EXPECT_EQ(r.active_mask, 0U);
 }
 
 TEST(BoxQp, RejectsBadProblems) {
-  BoxQpResult r;
+  BoxQp3Result r;
   r.u = Vector3{9.0, 9.0, 9.0};
   Matrix3 indefinite = Matrix3::Identity();
   indefinite(1, 1) = -1.0;

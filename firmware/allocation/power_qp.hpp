@@ -24,7 +24,7 @@
 
 namespace dp::allocation {
 
-struct BoxQpProblem {
+struct PowerQpProblem {
   Eigen::Matrix<double, 3, static_cast<int>(kMaxVariables)> b{
       Eigen::Matrix<double, 3, static_cast<int>(kMaxVariables)>::Zero()};
   std::array<double, kMaxVariables> w{};  ///< > 0
@@ -36,7 +36,7 @@ struct BoxQpProblem {
   Vector3 eps{Vector3::Constant(1.0e-9)};  ///< > 0
 };
 
-struct BoxQpResult {
+struct PowerQpResult {
   std::array<double, kMaxVariables> f{};
   Vector3 nu{Vector3::Zero()};
   int iterations{0};
@@ -46,6 +46,6 @@ struct BoxQpResult {
 /// Solves the problem above. O(max_iterations * n): each iteration is one pass over the
 /// variables plus a 3x3 Cholesky solve. Requires the stated preconditions (the allocator
 /// guarantees them); no allocation, no exceptions.
-[[nodiscard]] BoxQpResult solve_box_qp(const BoxQpProblem& p, int max_iterations) noexcept;
+[[nodiscard]] PowerQpResult solve_power_qp(const PowerQpProblem& p, int max_iterations) noexcept;
 
 }  // namespace dp::allocation

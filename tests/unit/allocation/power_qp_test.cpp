@@ -1,4 +1,4 @@
-#include "firmware/allocation/box_qp.hpp"
+#include "firmware/allocation/power_qp.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,13 +10,13 @@
 namespace {
 
 using dp::Vector3;
-using dp::allocation::BoxQpProblem;
-using dp::allocation::solve_box_qp;
+using dp::allocation::PowerQpProblem;
+using dp::allocation::solve_power_qp;
 
-BoxQpProblem random_problem(std::mt19937& rng, std::size_t n) {
+PowerQpProblem random_problem(std::mt19937& rng, std::size_t n) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::uniform_real_distribution<double> wd(0.5, 2.0);
-  BoxQpProblem p;
+  PowerQpProblem p;
   p.n = n;
   for (std::size_t i = 0; i < n; ++i) {
     p.b.col(static_cast<Eigen::Index>(i)) = Vector3{u(rng), u(rng), u(rng)};
@@ -33,7 +33,7 @@ BoxQpProblem random_problem(std::mt19937& rng, std::size_t n) {
 TEST(BoxQp, UnconstrainedMatchesWeightedPseudoInverse) {
   std::mt19937 rng(1);
   for (int trial = 0; trial < 50; ++trial) {
-    BoxQpProblem p = random_problem(rng, 6);
+    PowerQpProblem p = random_problem(rng, 6);
     for (std::size_t i = 0; i < p.n; ++i) {
       p.lo[i] = -1.0e6;
       p.hi[i] = 1.0e6;
@@ -47,7 +47,7 @@ TEST(BoxQp, UnconstrainedMatchesWeightedPseudoInverse) {
     }
     const Eigen::Matrix<double, 6, 1> f_ref =
         winv * b.transpose() * (b * winv * b.transpose()).inverse() * p.t;
-    const auto r = solve_box_qp(p, 30);
+    const auto r = solve_power_qp(p, 30);
     ASSERT_TRUE(r.converged);
     EXPECT_LE(r.iterations, 2);
     for (std::size_t i = 0; i < 6; ++i) {
@@ -62,10 +62,10 @@ TEST(BoxQp, SatisfiesKktWithActiveBounds) {
   std::mt19937 rng(2);
   int with_active = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    BoxQpProblem p = random_problem(rng, 8);
+    PowerQpProblem p = random_problem(rng, 8);
     std::uniform_real_distribution<double> u(-2.5, 2.5);
     p.t = Vector3{u(rng), u(rng), u(rng)};
-    const auto r = solve_box_qp(p, 30);
+    const auto r = solve_power_qp(p, 30);
     ASSERT_TRUE(r.converged) << trial;
     EXPECT_LE(r.iterations, 15);
     Vector3 bf = Vector3::Zero();
@@ -95,9 +95,9 @@ TEST(BoxQp, SatisfiesKktWithActiveBounds) {
 
 TEST(BoxQp, IterateIsAdmissibleEvenWhenStoppedEarly) {
   std::mt19937 rng(3);
-  BoxQpProblem p = random_problem(rng, 8);
+  PowerQpProblem p = random_problem(rng, 8);
   p.t = Vector3{5.0, 5.0, 5.0};  // far outside the attainable set
-  const auto r = solve_box_qp(p, 1);
+  const auto r = solve_power_qp(p, 1);
   for (std::size_t i = 0; i < p.n; ++i) {
     EXPECT_GE(r.f[i], p.lo[i]);
     EXPECT_LE(r.f[i], p.hi[i]);

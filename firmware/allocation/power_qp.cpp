@@ -1,4 +1,4 @@
-#include "firmware/allocation/box_qp.hpp"
+#include "firmware/allocation/power_qp.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,8 +13,8 @@ enum class Bound : std::int8_t { kLower = -1, kFree = 0, kUpper = 1 };
 
 }  // namespace
 
-BoxQpResult solve_box_qp(const BoxQpProblem& p, int max_iterations) noexcept {
-  BoxQpResult r;
+PowerQpResult solve_power_qp(const PowerQpProblem& p, int max_iterations) noexcept {
+  PowerQpResult r;
   std::array<Bound, kMaxVariables> state{};
   for (std::size_t i = 0; i < p.n; ++i) {
     const double f = std::clamp(p.f0[i], p.lo[i], p.hi[i]);

@@ -1,4 +1,4 @@
-#include "firmware/control/box_qp.hpp"
+#include "firmware/control/box_qp3.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
@@ -49,7 +49,7 @@ bool solve_free_block(const Matrix3& h, const Vector3& rhs, const std::array<int
 }  // namespace
 
 Status solve_box_qp3(const Matrix3& hessian, const Vector3& gradient, const Vector3& lower,
-                     const Vector3& upper, BoxQpResult& result) noexcept {
+                     const Vector3& upper, BoxQp3Result& result) noexcept {
   if (!all_finite(hessian) || !all_finite(gradient) || !all_finite(lower) || !all_finite(upper) ||
       (lower.array() > upper.array()).any()) {
     return Status::kInvalidArgument;
@@ -149,7 +149,7 @@ Status solve_box_qp3(const Matrix3& hessian, const Vector3& gradient, const Vect
   }
   // 3. Every face, stopping at a KKT point; otherwise the feasible candidate of least cost.
   double best_cost = std::numeric_limits<double>::infinity();
-  BoxQpResult best{};
+  BoxQp3Result best{};
   bool found = false;
   for (int code = 1; code < 27; ++code) {
     std::array<Face, 3> face{};

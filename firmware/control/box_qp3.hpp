@@ -16,7 +16,7 @@
 
 namespace dp::control {
 
-struct BoxQpResult {
+struct BoxQp3Result {
   Vector3 u{Vector3::Zero()};
   double cost{0.0};             ///< 0.5 u^T H u + g^T u at the optimum
   std::uint8_t active_mask{0};  ///< bit i set: variable i is at a bound
@@ -27,6 +27,6 @@ struct BoxQpResult {
 /// when the unconstrained minimiser is inside the box or its violated bounds are the active set.
 [[nodiscard]] Status solve_box_qp3(const Matrix3& hessian, const Vector3& gradient,
                                    const Vector3& lower, const Vector3& upper,
-                                   BoxQpResult& result) noexcept;
+                                   BoxQp3Result& result) noexcept;
 
 }  // namespace dp::control
