@@ -22,8 +22,8 @@
 
 #include "firmware/allocation/power_qp.hpp"
 #include "firmware/allocation/thruster_config.hpp"
-#include "firmware/common/event_counter.hpp"
-#include "firmware/common/status.hpp"
+#include "hal/base/event_counter.hpp"
+#include "hal/base/status.hpp"
 
 namespace dp::allocation {
 

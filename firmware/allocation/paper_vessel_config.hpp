@@ -5,7 +5,7 @@
 #pragma once
 
 #include "firmware/allocation/thruster_config.hpp"
-#include "firmware/common/status.hpp"
+#include "hal/base/status.hpp"
 
 namespace dp::allocation {
 

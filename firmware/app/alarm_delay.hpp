@@ -4,7 +4,7 @@
 // O(1) everywhere, no heap.
 #pragma once
 
-#include "firmware/common/time.hpp"
+#include "hal/base/time.hpp"
 
 namespace dp::app {
 

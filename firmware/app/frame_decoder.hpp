@@ -12,9 +12,9 @@
 #include <cstdint>
 
 #include "firmware/app/inputs.hpp"
-#include "firmware/common/event_counter.hpp"
-#include "firmware/common/status.hpp"
 #include "firmware/protocol/e2e.hpp"
+#include "hal/base/event_counter.hpp"
+#include "hal/base/status.hpp"
 #include "hal/can/can_frame.hpp"
 
 namespace dp::app {

@@ -7,9 +7,9 @@
 #include <array>
 
 #include "firmware/app/outputs.hpp"
-#include "firmware/common/event_counter.hpp"
-#include "firmware/common/status.hpp"
 #include "firmware/protocol/e2e.hpp"
+#include "hal/base/event_counter.hpp"
+#include "hal/base/status.hpp"
 #include "hal/can/can_frame.hpp"
 
 namespace dp::app {

@@ -6,9 +6,9 @@
 #include <array>
 #include <cstdint>
 
-#include "firmware/common/event_counter.hpp"
-#include "firmware/common/time.hpp"
 #include "firmware/protocol/message_spec.hpp"
+#include "hal/base/event_counter.hpp"
+#include "hal/base/time.hpp"
 
 namespace dp::app {
 

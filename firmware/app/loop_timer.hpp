@@ -10,9 +10,9 @@
 #include <cstdint>
 
 #include "firmware/app/latency_histogram.hpp"
-#include "firmware/common/event_counter.hpp"
-#include "firmware/common/status.hpp"
-#include "firmware/common/time.hpp"
+#include "hal/base/event_counter.hpp"
+#include "hal/base/status.hpp"
+#include "hal/base/time.hpp"
 
 namespace dp::app {
 

@@ -7,8 +7,8 @@
 
 #include "firmware/app/inputs.hpp"
 #include "firmware/app/outputs.hpp"
-#include "firmware/common/event_counter.hpp"
-#include "firmware/common/time.hpp"
+#include "hal/base/event_counter.hpp"
+#include "hal/base/time.hpp"
 
 namespace dp::app {
 

@@ -8,8 +8,8 @@
 // what the paper's figures show (Wang et al. 2016, Sec. 5: step setpoint).
 #pragma once
 
-#include "firmware/common/status.hpp"
 #include "firmware/control/frames.hpp"
+#include "hal/base/status.hpp"
 
 namespace dp::app {
 

@@ -11,8 +11,8 @@
 
 #include <cstdint>
 
-#include "firmware/common/status.hpp"
 #include "firmware/control/frames.hpp"
+#include "hal/base/status.hpp"
 
 namespace dp::control {
 

@@ -4,8 +4,8 @@
 // eq. (15) is the special case of diagonal M. Frames and units: see frames.hpp.
 #pragma once
 
-#include "firmware/common/status.hpp"
 #include "firmware/control/frames.hpp"
+#include "hal/base/status.hpp"
 
 namespace dp::control {
 

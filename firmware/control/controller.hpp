@@ -2,8 +2,8 @@
 // the DP loop can switch between them. Frames and units: see frames.hpp.
 #pragma once
 
-#include "firmware/common/status.hpp"
 #include "firmware/control/frames.hpp"
+#include "hal/base/status.hpp"
 
 namespace dp::control {
 

@@ -24,12 +24,12 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "firmware/common/event_counter.hpp"
 #include "firmware/control/box_qp3.hpp"
 #include "firmware/control/control_model.hpp"
 #include "firmware/control/controller.hpp"
 #include "firmware/control/output_jet.hpp"
 #include "firmware/control/taylor_weights.hpp"
+#include "hal/base/event_counter.hpp"
 
 namespace dp::control {
 

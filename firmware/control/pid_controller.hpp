@@ -12,9 +12,9 @@
 // Frames and units: frames.hpp.
 #pragma once
 
-#include "firmware/common/event_counter.hpp"
 #include "firmware/control/control_model.hpp"
 #include "firmware/control/controller.hpp"
+#include "hal/base/event_counter.hpp"
 
 namespace dp::control {
 

@@ -21,8 +21,8 @@
 #include <Eigen/Core>
 #include <complex>
 
-#include "firmware/common/status.hpp"
 #include "firmware/control/nmpc_controller.hpp"
+#include "hal/base/status.hpp"
 
 namespace dp::control {
 

@@ -18,14 +18,14 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "firmware/common/event_counter.hpp"
-#include "firmware/common/status.hpp"
-#include "firmware/common/time.hpp"
 #include "firmware/estimation/fluid_memory.hpp"
 #include "firmware/estimation/geodesy.hpp"
 #include "firmware/estimation/passive_observer.hpp"
 #include "firmware/estimation/reference_set.hpp"
 #include "firmware/estimation/wind_model.hpp"
+#include "hal/base/event_counter.hpp"
+#include "hal/base/status.hpp"
+#include "hal/base/time.hpp"
 
 namespace dp::estimation {
 

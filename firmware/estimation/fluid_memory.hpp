@@ -12,8 +12,8 @@
 #include <array>
 #include <cstddef>
 
-#include "firmware/common/status.hpp"
 #include "firmware/estimation/types.hpp"
+#include "hal/base/status.hpp"
 
 namespace dp::estimation {
 

@@ -11,8 +11,8 @@
 // (Fossen 2021 eq. 2.18), so p_CO = p_ant - [R_zyx r_b]_(north, east).
 #pragma once
 
-#include "firmware/common/status.hpp"
 #include "firmware/estimation/types.hpp"
+#include "hal/base/status.hpp"
 
 namespace dp::estimation {
 

@@ -3,8 +3,8 @@
 // firmware/allocation/DpJsonHeader.cmake; every value's source is in the data file).
 #pragma once
 
-#include "firmware/common/status.hpp"
 #include "firmware/estimation/estimator.hpp"
+#include "hal/base/status.hpp"
 
 namespace dp::estimation {
 

@@ -19,8 +19,8 @@
 
 #include <array>
 
-#include "firmware/common/status.hpp"
 #include "firmware/estimation/types.hpp"
+#include "hal/base/status.hpp"
 
 namespace dp::estimation {
 

@@ -24,10 +24,10 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "firmware/common/event_counter.hpp"
-#include "firmware/common/status.hpp"
-#include "firmware/common/time.hpp"
 #include "firmware/estimation/types.hpp"
+#include "hal/base/event_counter.hpp"
+#include "hal/base/status.hpp"
+#include "hal/base/time.hpp"
 
 namespace dp::estimation {
 

@@ -9,8 +9,8 @@
 // relative velocity); the magnitudes are Blendermann's.
 #pragma once
 
-#include "firmware/common/status.hpp"
 #include "firmware/estimation/types.hpp"
+#include "hal/base/status.hpp"
 
 namespace dp::estimation {
 

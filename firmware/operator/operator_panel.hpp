@@ -13,10 +13,10 @@
 
 #include "firmware/app/inputs.hpp"
 #include "firmware/app/outputs.hpp"
-#include "firmware/common/event_counter.hpp"
-#include "firmware/common/status.hpp"
-#include "firmware/common/time.hpp"
 #include "firmware/protocol/e2e.hpp"
+#include "hal/base/event_counter.hpp"
+#include "hal/base/status.hpp"
+#include "hal/base/time.hpp"
 #include "hal/can/can_bus.hpp"
 
 namespace dp::op {

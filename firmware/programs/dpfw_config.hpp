@@ -11,7 +11,7 @@
 #include <cstddef>
 
 #include "firmware/app/dp_node.hpp"
-#include "firmware/common/status.hpp"
+#include "hal/base/status.hpp"
 
 namespace dp::programs {
 

@@ -5,8 +5,8 @@
 #include <array>
 #include <cstdint>
 
-#include "firmware/common/status.hpp"
 #include "firmware/protocol/signal_spec.hpp"
+#include "hal/base/status.hpp"
 
 namespace dp::protocol {
 

@@ -7,9 +7,9 @@
 
 #include <cstdint>
 
-#include "firmware/common/event_counter.hpp"
-#include "firmware/common/status.hpp"
-#include "firmware/common/time.hpp"
+#include "hal/base/event_counter.hpp"
+#include "hal/base/status.hpp"
+#include "hal/base/time.hpp"
 #include "hal/can/can_frame.hpp"
 
 namespace dp::hal {

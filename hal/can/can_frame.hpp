@@ -4,7 +4,7 @@
 #include <array>
 #include <cstdint>
 
-#include "firmware/common/time.hpp"
+#include "hal/base/time.hpp"
 
 namespace dp::hal {
 

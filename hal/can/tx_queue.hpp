@@ -5,8 +5,8 @@
 #include <array>
 #include <cstddef>
 
-#include "firmware/common/status.hpp"
-#include "firmware/common/time.hpp"
+#include "hal/base/status.hpp"
+#include "hal/base/time.hpp"
 #include "hal/can/can_frame.hpp"
 
 namespace dp::hal {

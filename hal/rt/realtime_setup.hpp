@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-#include "firmware/common/status.hpp"
+#include "hal/base/status.hpp"
 
 namespace dp::hal {
 

@@ -2,8 +2,8 @@
 // itself, so sim_host can drive it with a simulated or accelerated clock for lock-step runs.
 #pragma once
 
-#include "firmware/common/status.hpp"
-#include "firmware/common/time.hpp"
+#include "hal/base/status.hpp"
+#include "hal/base/time.hpp"
 
 namespace dp::hal {
 

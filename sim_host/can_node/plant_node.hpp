@@ -24,8 +24,8 @@
 #include <vector>
 
 #include "firmware/app/frame_decoder.hpp"
-#include "firmware/common/event_counter.hpp"
-#include "firmware/common/time.hpp"
+#include "hal/base/event_counter.hpp"
+#include "hal/base/time.hpp"
 #include "firmware/protocol/e2e.hpp"
 #include "firmware/protocol/message_spec.hpp"
 #include "hal/can/can_bus.hpp"

@@ -6,7 +6,7 @@
 set -uo pipefail
 src=$1
 cxx=${CXX:-g++}
-guard="$src/firmware/common/build_guard.hpp"
+guard="$src/hal/base/build_guard.hpp"
 fail=0
 try() { # try EXPECT(pass|fail) FLAGS...
   local expect=$1; shift

@@ -16,7 +16,7 @@ add_library(dp_firmware_flags INTERFACE)
 set(DP_FIRMWARE_REQUIRED_FLAGS -fno-exceptions -fno-rtti)
 target_compile_options(dp_firmware_flags INTERFACE
   ${DP_FIRMWARE_REQUIRED_FLAGS}
-  -include "${PROJECT_SOURCE_DIR}/firmware/common/build_guard.hpp")
+  -include "${PROJECT_SOURCE_DIR}/hal/base/build_guard.hpp")
 target_link_libraries(dp_firmware_flags INTERFACE dp_warnings)
 
 # dp_firmware_library(<name> [STATIC|INTERFACE] SOURCES ...): a library under firmware/ or hal/

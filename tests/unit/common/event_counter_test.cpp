@@ -1,4 +1,4 @@
-#include "firmware/common/event_counter.hpp"
+#include "hal/base/event_counter.hpp"
 
 #include <gtest/gtest.h>
 

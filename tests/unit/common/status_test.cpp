@@ -1,4 +1,4 @@
-#include "firmware/common/status.hpp"
+#include "hal/base/status.hpp"
 
 #include <gtest/gtest.h>
 
