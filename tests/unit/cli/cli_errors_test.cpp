@@ -63,11 +63,12 @@ Result run(const Case& c) {
   return r;
 }
 
-std::string src(const std::string& rel) {
+// Used only by the cases of the sim_host programs (not built when DP_BUILD_SIM_HOST is off).
+[[maybe_unused]] std::string src(const std::string& rel) {
   return std::string("'") + DP_CLI_SOURCE_DIR + "/" + rel + "'";
 }
 
-std::string tmp(const std::string& name) {
+[[maybe_unused]] std::string tmp(const std::string& name) {
   return "'" + testing::TempDir() + "cli_errors_" + name + "_" +
          std::to_string(static_cast<long>(::getpid())) + "'";
 }
