@@ -499,9 +499,8 @@ Status DpNode::run_cycle(TimeNs now_ns) noexcept {
   set(alarms, Alarm::kDeadReckoning, est_out_.dead_reckoning);
   set(alarms, Alarm::kHeadingLost, est_out_.heading_dead_reckoning);
   set(alarms, Alarm::kEstimatorInvalid, !estimate_valid);
-  set(alarms, Alarm::kAttitudeLost,
-      cfg_.decoder.mru_source != kNoSource && !est_in_.attitude_valid);
-  set(alarms, Alarm::kWindLost, cfg_.decoder.wind_source != kNoSource && !est_in_.wind_valid);
+  set(alarms, Alarm::kAttitudeLost, cfg_.decoder.fitted(kMruDevice) && !est_in_.attitude_valid);
+  set(alarms, Alarm::kWindLost, cfg_.decoder.fitted(kWindDevice) && !est_in_.wind_valid);
 
   // Health: thrusters, operator, buses.
   update_thrusters(now_ns, alarms);

@@ -1,9 +1,5 @@
 #include "firmware/app/frame_decoder.hpp"
 
-#include <cmath>
-#include <numbers>
-
-#include "firmware/math/angles.hpp"
 #include "firmware/protocol/signal_codec.hpp"
 
 namespace dp::app {
@@ -11,52 +7,11 @@ namespace dp::app {
 namespace {
 
 using protocol::Bus;
-using protocol::DecodedSignal;
 using protocol::MessageSpec;
 using protocol::Payload;
-using protocol::SignalState;
 
-// Reads a named signal. Not-available and error codes are counted and make the read fail.
-bool read(const MessageSpec& m, const char* name, const Payload& p, DecoderCounters& c,
-          double& out) noexcept {
-  const protocol::SignalSpec* s = m.signal(name);
-  if (s == nullptr) {
-    return false;  // table and code disagree: caught by the unit tests, never expected here
-  }
-  const DecodedSignal d = protocol::decode(*s, p);
-  if (d.state == SignalState::kNotAvailable) {
-    c.not_available.increment();
-    return false;
-  }
-  if (d.state == SignalState::kError) {
-    c.field_error.increment();
-    return false;
-  }
-  // Half a raw step of tolerance: the extreme raw values decode to the DBC limits only up to
-  // rounding (32767 * 0.1 = 3276.7000000000003 > 3276.7).
-  const double tol = 0.5 * std::fabs(s->factor);
-  if (!std::isfinite(d.value) || d.value < s->minimum - tol || d.value > s->maximum + tol) {
-    c.out_of_range.increment();
-    return false;
-  }
-  out = d.value;
-  return true;
-}
-
-// Optional field: absent (not available) is fine, error is counted.
-double read_optional(const MessageSpec& m, const char* name, const Payload& p,
-                     double fallback) noexcept {
-  const protocol::SignalSpec* s = m.signal(name);
-  if (s == nullptr) {
-    return fallback;
-  }
-  const DecodedSignal d = protocol::decode(*s, p);
-  return d.state == SignalState::kValid ? d.value : fallback;
-}
-
-template <std::size_t N>
-int slot_of(const std::array<std::uint8_t, N>& sources, std::uint8_t src) noexcept {
-  for (std::size_t i = 0U; i < N; ++i) {
+int slot_of(const SourceAddresses& sources, std::size_t units, std::uint8_t src) noexcept {
+  for (std::size_t i = 0U; i < units; ++i) {
     if (sources[i] != kNoSource && sources[i] == src) {
       return static_cast<int>(i);
     }
@@ -64,17 +19,9 @@ int slot_of(const std::array<std::uint8_t, N>& sources, std::uint8_t src) noexce
   return -1;
 }
 
-template <typename T>
-void store(Slot<T>& slot, const T& value, TimeNs t) noexcept {
-  slot.value = value;
-  slot.received_ns = t;
-  slot.fresh = true;
-}
-
-template <std::size_t N>
-bool has_duplicates(const std::array<std::uint8_t, N>& ids) noexcept {
-  for (std::size_t i = 0U; i < N; ++i) {
-    for (std::size_t j = i + 1U; j < N; ++j) {
+bool has_duplicates(const SourceAddresses& ids) noexcept {
+  for (std::size_t i = 0U; i < ids.size(); ++i) {
+    for (std::size_t j = i + 1U; j < ids.size(); ++j) {
       if (ids[i] != kNoSource && ids[i] == ids[j]) {
         return true;
       }
@@ -85,15 +32,44 @@ bool has_duplicates(const std::array<std::uint8_t, N>& ids) noexcept {
 
 }  // namespace
 
+bool DecoderConfig::fitted(std::size_t device) const noexcept {
+  if (device >= sources.size()) {
+    return false;
+  }
+  for (const std::uint8_t a : sources[device]) {
+    if (a != kNoSource) {
+      return true;
+    }
+  }
+  return false;
+}
+
 Status FrameDecoder::init(const DecoderConfig& config) noexcept {
   initialised_ = false;
   if (config.thruster_count > dp::kMaxThrusters) {
     return Status::kInvalidArgument;
   }
-  // A source address may serve one role only (a GNSS that also sends heading is configured
-  // once as GNSS and once as gyro: those are different PGNs, so that is allowed).
-  if (has_duplicates(config.gnss_sources) || has_duplicates(config.gyro_sources)) {
+  if (config.sensors == nullptr || validate_sensor_registry(*config.sensors) != Status::kOk) {
     return Status::kInvalidArgument;
+  }
+  // An address serves one unit of a device (a GNSS that also sends heading is configured once
+  // as GNSS and once as gyro: those are different PGNs, so that is allowed). Rows beyond the
+  // registry's devices and units beyond a device's count must stay empty.
+  for (std::size_t d = 0U; d < config.sources.size(); ++d) {
+    const std::size_t units =
+        d < config.sensors->devices.size() ? config.sensors->devices[d].units : 0U;
+    for (std::size_t u = units; u < kMaxSensorUnits; ++u) {
+      if (config.sources[d][u] != kNoSource) {
+        return Status::kInvalidArgument;
+      }
+    }
+    if (has_duplicates(config.sources[d])) {
+      return Status::kInvalidArgument;
+    }
+  }
+  sensor_layouts_.fill(nullptr);
+  for (std::size_t i = 0U; i < config.sensors->messages.size(); ++i) {
+    sensor_layouts_[i] = sensor_layout(config.sensors->messages[i]);
   }
   protocol::E2eReceiverConfig rc{};
   rc.expected_dlc = 8U;
@@ -127,7 +103,22 @@ Status FrameDecoder::decode(const hal::CanRxFrame& rx, Bus bus, Inputs& inputs) 
     return Status::kNotInitialised;
   }
   counters_.frames.increment();
-  const MessageSpec* m = protocol::match_frame(rx.frame.id, rx.frame.extended);
+  // Sensor frames: the registry's PGNs first (a registry may bring layouts the table lacks).
+  std::size_t entry = kMaxSensorMessages;
+  const MessageSpec* m = nullptr;
+  if (rx.frame.extended) {
+    const std::uint32_t pgn = protocol::parse_nmea2000_id(rx.frame.id).pgn;
+    for (std::size_t i = 0U; i < config_.sensors->messages.size(); ++i) {
+      if (config_.sensors->messages[i].pgn == pgn) {
+        entry = i;
+        m = sensor_layouts_[i];
+        break;
+      }
+    }
+  }
+  if (m == nullptr) {
+    m = protocol::match_frame(rx.frame.id, rx.frame.extended);
+  }
   if (m == nullptr) {
     counters_.unknown_id.increment();
     return Status::kInvalidArgument;
@@ -140,91 +131,31 @@ Status FrameDecoder::decode(const hal::CanRxFrame& rx, Bus bus, Inputs& inputs) 
     counters_.wrong_length.increment();
     return Status::kInvalidArgument;
   }
-  return bus == Bus::kSensor ? decode_sensor(*m, rx, inputs) : decode_control(*m, rx, inputs);
+  if (bus == Bus::kControl) {
+    return decode_control(*m, rx, inputs);
+  }
+  if (entry == kMaxSensorMessages) {
+    counters_.not_for_us.increment();  // in the DBC, but no sensor of this registry
+    return Status::kInvalidArgument;
+  }
+  return decode_sensor(entry, rx, inputs);
 }
 
-Status FrameDecoder::decode_sensor(const MessageSpec& m, const hal::CanRxFrame& rx,
+Status FrameDecoder::decode_sensor(std::size_t entry, const hal::CanRxFrame& rx,
                                    Inputs& in) noexcept {
-  const Payload& p = rx.frame.data;
-  const std::uint32_t pgn = protocol::parse_nmea2000_id(rx.frame.id).pgn;
+  const SensorMessage& message = config_.sensors->messages[entry];
+  const SensorDevice& device = config_.sensors->devices[message.device];
   const auto src = static_cast<std::uint8_t>(rx.frame.id & 0xFFU);
-  const TimeNs t = rx.timestamp_ns;
-  auto unknown = [this]() noexcept {
+  const int unit = slot_of(config_.sources[message.device], device.units, src);
+  if (unit < 0) {
     counters_.unknown_source.increment();
     return Status::kInvalidArgument;
-  };
-  auto reject = []() noexcept { return Status::kInvalidArgument; };
-
-  if (pgn == protocol::kPgnPositionRapid) {
-    const int slot = slot_of(config_.gnss_sources, src);
-    if (slot < 0) {
-      return unknown();
-    }
-    PositionSample fix{};
-    if (!read(m, "Latitude", p, counters_, fix.latitude_deg) ||
-        !read(m, "Longitude", p, counters_, fix.longitude_deg)) {
-      return reject();
-    }
-    store(in.position[static_cast<std::size_t>(slot)], fix, t);
-    return Status::kOk;
   }
-  if (pgn == protocol::kPgnVesselHeading) {
-    const int slot = slot_of(config_.gyro_sources, src);
-    if (slot < 0) {
-      return unknown();
-    }
-    HeadingSample h{};
-    double ref = 0.0;
-    if (!read(m, "Heading", p, counters_, h.heading_rad) ||
-        !read(m, "Reference", p, counters_, ref) || h.heading_rad >= dp::kTwoPi) {
-      return reject();
-    }
-    h.magnetic = ref > 0.5;
-    store(in.heading[static_cast<std::size_t>(slot)], h, t);
-    return Status::kOk;
+  FieldReader fields{*sensor_layouts_[entry], rx.frame.data, counters_};
+  if (!message.decode(fields, static_cast<std::size_t>(unit), rx.timestamp_ns, in)) {
+    return Status::kInvalidArgument;
   }
-  if (pgn == protocol::kPgnRateOfTurn) {
-    const int slot = slot_of(config_.gyro_sources, src);
-    if (slot < 0) {
-      return unknown();
-    }
-    RateOfTurnSample r{};
-    if (!read(m, "Rate", p, counters_, r.rate_rad_s)) {
-      return reject();
-    }
-    store(in.rate_of_turn[static_cast<std::size_t>(slot)], r, t);
-    return Status::kOk;
-  }
-  if (pgn == protocol::kPgnAttitude) {
-    if (src != config_.mru_source || src == kNoSource) {
-      return unknown();
-    }
-    AttitudeSample a{};
-    if (!read(m, "Roll", p, counters_, a.roll_rad) ||
-        !read(m, "Pitch", p, counters_, a.pitch_rad)) {
-      return reject();
-    }
-    a.yaw_rad = read_optional(m, "Yaw", p, 0.0);  // the firmware takes heading from the gyros
-    store(in.attitude, a, t);
-    return Status::kOk;
-  }
-  if (pgn == protocol::kPgnWindData) {
-    if (src != config_.wind_source || src == kNoSource) {
-      return unknown();
-    }
-    WindSample w{};
-    double ref = 0.0;
-    if (!read(m, "WindSpeed", p, counters_, w.speed_m_s) ||
-        !read(m, "WindAngle", p, counters_, w.angle_rad) ||
-        !read(m, "Reference", p, counters_, ref)) {
-      return reject();
-    }
-    w.reference = static_cast<WindReference>(static_cast<std::uint8_t>(ref));
-    store(in.wind, w, t);
-    return Status::kOk;
-  }
-  counters_.not_for_us.increment();
-  return Status::kInvalidArgument;
+  return Status::kOk;
 }
 
 Status FrameDecoder::accept_e2e(protocol::E2eReceiver& receiver,
@@ -246,6 +177,7 @@ Status FrameDecoder::decode_control(const MessageSpec& m, const hal::CanRxFrame&
   const std::uint32_t id = rx.frame.id;
   const Payload& p = rx.frame.data;
   const TimeNs t = rx.timestamp_ns;
+  FieldReader f{m, p, counters_};
   if (id >= protocol::kIdThrusterFeedbackBase &&
       id < protocol::kIdThrusterFeedbackBase + dp::kMaxThrusters) {
     const std::size_t k = id - protocol::kIdThrusterFeedbackBase;
@@ -259,15 +191,14 @@ Status FrameDecoder::decode_control(const MessageSpec& m, const hal::CanRxFrame&
     ThrusterFeedback fb{};
     double ready = 0.0;
     double fault = 0.0;
-    if (!read(m, "Ready", p, counters_, ready) || !read(m, "Fault", p, counters_, fault) ||
-        !read(m, "ThrustRatio", p, counters_, fb.thrust_ratio) ||
-        !read(m, "Azimuth", p, counters_, fb.azimuth_rad) ||
-        !read(m, "Speed", p, counters_, fb.speed_rpm)) {
+    if (!f.read("Ready", ready) || !f.read("Fault", fault) ||
+        !f.read("ThrustRatio", fb.thrust_ratio) || !f.read("Azimuth", fb.azimuth_rad) ||
+        !f.read("Speed", fb.speed_rpm)) {
       return Status::kInvalidArgument;
     }
     fb.ready = ready > 0.5;
     fb.fault = fault > 0.5;
-    store(in.thruster[k], fb, t);
+    in.thruster[k].set(fb, t);
     return Status::kOk;
   }
   if (id == protocol::kIdOperatorCommand) {
@@ -276,10 +207,8 @@ Status FrameDecoder::decode_control(const MessageSpec& m, const hal::CanRxFrame&
     }
     OperatorCommand cmd{};
     double mode = 0.0;
-    if (!read(m, "ModeRequest", p, counters_, mode) ||
-        !read(m, "SetpointNorth", p, counters_, cmd.north_m) ||
-        !read(m, "SetpointEast", p, counters_, cmd.east_m) ||
-        !read(m, "SetpointHeading", p, counters_, cmd.heading_rad)) {
+    if (!f.read("ModeRequest", mode) || !f.read("SetpointNorth", cmd.north_m) ||
+        !f.read("SetpointEast", cmd.east_m) || !f.read("SetpointHeading", cmd.heading_rad)) {
       return Status::kInvalidArgument;
     }
     if (mode > 2.5) {
@@ -287,11 +216,11 @@ Status FrameDecoder::decode_control(const MessageSpec& m, const hal::CanRxFrame&
       return Status::kInvalidArgument;
     }
     cmd.mode = static_cast<ModeRequest>(static_cast<std::uint8_t>(mode));
-    store(in.operator_command, cmd, t);
+    in.operator_command.set(cmd, t);
     return Status::kOk;
   }
   if (id >= protocol::kIdHeartbeatBase && id < protocol::kIdHeartbeatBase + 128U) {
-    store(in.heartbeat[id - protocol::kIdHeartbeatBase], p[0], t);
+    in.heartbeat[id - protocol::kIdHeartbeatBase].set(p[0], t);
     return Status::kOk;
   }
   // Thruster commands and DP status are what this node sends; on a shared bus they come back.

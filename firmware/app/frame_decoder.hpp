@@ -1,9 +1,10 @@
 // FrameDecoder: the "decode, validate" stage of the cycle. Turns received frames of both buses
 // into typed samples in Inputs, and accounts for every frame it does not use.
 //
-// Sensor bus: NMEA 2000 PGNs matched by PGN; the source address selects the sensor slot from
-// the configuration (redundant GNSS and gyros). Fields coded "not available" or "error" make
-// the sample unusable (counted), never a zero.
+// Sensor bus: NMEA 2000 PGNs matched by PGN through the sensor registry (sensor_registry.hpp);
+// the source address selects the unit (redundant GNSS and gyros) from the device's configured
+// addresses. Fields coded "not available" or "error" make the sample unusable (counted), never
+// a zero.
 // Control bus: thruster feedback and operator command pass their E2E check first; data is used
 // only while its source is valid. Heartbeats are recorded per node.
 #pragma once
@@ -11,7 +12,9 @@
 #include <array>
 #include <cstdint>
 
+#include "firmware/app/field_reader.hpp"
 #include "firmware/app/inputs.hpp"
+#include "firmware/app/sensor_registry.hpp"
 #include "firmware/protocol/e2e.hpp"
 #include "hal/base/event_counter.hpp"
 #include "hal/base/status.hpp"
@@ -19,28 +22,38 @@
 
 namespace dp::app {
 
-inline constexpr std::uint8_t kNoSource = 0xFFU;  ///< NMEA 2000 null/global address: slot unused
+/// Every unit of every device kind not fitted. O(1).
+[[nodiscard]] constexpr std::array<SourceAddresses, kMaxSensorDevices> no_sources() noexcept {
+  std::array<SourceAddresses, kMaxSensorDevices> out{};
+  for (SourceAddresses& a : out) {
+    a.fill(kNoSource);
+  }
+  return out;
+}
 
 struct DecoderConfig {
-  std::array<std::uint8_t, kMaxPositionRefs> gnss_sources{kNoSource, kNoSource, kNoSource};
-  std::array<std::uint8_t, kMaxHeadingSensors> gyro_sources{kNoSource, kNoSource, kNoSource};
-  std::uint8_t mru_source{kNoSource};
-  std::uint8_t wind_source{kNoSource};
+  /// Which sensors exist and how they decode; must outlive the decoder.
+  const SensorRegistry* sensors{&builtin_sensor_registry()};
+  /// Source address per unit, per device row of `sensors` (kGnssDevice, ...); units beyond the
+  /// row's count stay kNoSource.
+  std::array<SourceAddresses, kMaxSensorDevices> sources{no_sources()};
   std::size_t thruster_count{0U};         ///< feedback frames 0..count-1 are expected
   TimeNs e2e_timeout_ns{500 * kNsPerMs};  ///< per-source E2E timeout
   std::uint8_t e2e_max_delta{2U};
   std::uint8_t e2e_sync_frames{2U};
+
+  /// True if some unit of `device` has an address. O(units).
+  [[nodiscard]] bool fitted(std::size_t device) const noexcept;
 };
 
-struct DecoderCounters {
+/// Counts every frame not used; the field counters (not_available, field_error, out_of_range)
+/// come from FieldCounters.
+struct DecoderCounters : FieldCounters {
   EventCounter frames;               ///< every frame offered
   EventCounter unknown_id;           ///< not in the DBC table
   EventCounter wrong_bus;            ///< a known frame on the other bus
   EventCounter wrong_length;         ///< DLC differs from the DBC
   EventCounter unknown_source;       ///< sensor frame from an unconfigured source address
-  EventCounter not_available;        ///< a needed field coded "not available"
-  EventCounter field_error;          ///< a needed field coded "error"
-  EventCounter out_of_range;         ///< decoded value outside its physical range
   EventCounter e2e_rejected;         ///< control frame not accepted by its E2E receiver
   EventCounter e2e_not_yet_valid;    ///< E2E ok but the source is still synchronising
   EventCounter unexpected_thruster;  ///< feedback for a thruster index beyond thruster_count
@@ -49,12 +62,14 @@ struct DecoderCounters {
 
 class FrameDecoder {
  public:
-  /// Validates the configuration (no duplicate source addresses, thruster_count <= 8) and
-  /// sets up one E2E receiver per control source. O(thrusters).
+  /// Validates the configuration (a valid sensor registry, no source address twice within a
+  /// device, no address beyond a device's unit count, thruster_count <= 8) and sets up one
+  /// E2E receiver per control source. O(thrusters + registry size^2).
   Status init(const DecoderConfig& config) noexcept;
 
   /// Decodes one frame received on `bus` into `inputs`. kOk if used; kInvalidArgument if
-  /// rejected (and counted). O(messages in the table) for the lookup, O(signals) to decode.
+  /// rejected (and counted). O(registry messages + messages in the table) for the lookup,
+  /// O(signals) to decode.
   Status decode(const hal::CanRxFrame& rx, protocol::Bus bus, Inputs& inputs) noexcept;
 
   /// Once per cycle: E2E timeouts of silent control sources. O(thrusters).
@@ -67,14 +82,14 @@ class FrameDecoder {
   [[nodiscard]] const protocol::E2eReceiver& operator_e2e() const noexcept { return operator_rx_; }
 
  private:
-  Status decode_sensor(const protocol::MessageSpec& m, const hal::CanRxFrame& rx,
-                       Inputs& in) noexcept;
+  Status decode_sensor(std::size_t entry, const hal::CanRxFrame& rx, Inputs& in) noexcept;
   Status decode_control(const protocol::MessageSpec& m, const hal::CanRxFrame& rx,
                         Inputs& in) noexcept;
   Status accept_e2e(protocol::E2eReceiver& receiver, const hal::CanRxFrame& rx) noexcept;
 
   DecoderConfig config_{};
   bool initialised_{false};
+  std::array<const protocol::MessageSpec*, kMaxSensorMessages> sensor_layouts_{};
   std::array<protocol::E2eReceiver, dp::kMaxThrusters> thruster_rx_{};
   protocol::E2eReceiver operator_rx_{};
   DecoderCounters counters_{};

@@ -23,6 +23,12 @@ struct Slot {
   TimeNs received_ns{-1};
   bool fresh{false};
   [[nodiscard]] bool ever() const noexcept { return received_ns >= 0; }
+  /// A new sample arrived at t. O(1).
+  void set(const T& sample, TimeNs t) noexcept {
+    value = sample;
+    received_ns = t;
+    fresh = true;
+  }
 };
 
 /// A position report (NMEA 2000 PGN 129025) as decoded: WGS-84 degrees. The estimator's input

@@ -61,11 +61,11 @@ Status paper_vessel_node_config(DpNodeConfig& out) noexcept {
   }
   // Sensor source addresses and E2E settings.
   for (std::size_t k = 0U; k < kMaxPositionRefs; ++k) {
-    c.decoder.gnss_sources[k] = address(fw::gnss_sources_value[k]);
-    c.decoder.gyro_sources[k] = address(fw::gyro_sources_value[k]);
+    c.decoder.sources[kGnssDevice][k] = address(fw::gnss_sources_value[k]);
+    c.decoder.sources[kGyroDevice][k] = address(fw::gyro_sources_value[k]);
   }
-  c.decoder.mru_source = address(fw::mru_source_value);
-  c.decoder.wind_source = address(fw::wind_source_value);
+  c.decoder.sources[kMruDevice][0] = address(fw::mru_source_value);
+  c.decoder.sources[kWindDevice][0] = address(fw::wind_source_value);
   c.decoder.thruster_count = c.allocator.thruster_count;
   c.decoder.e2e_timeout_ns = static_cast<TimeNs>(fw::e2e_timeout_ms_value) * kNsPerMs;
   c.decoder.e2e_max_delta = static_cast<std::uint8_t>(fw::e2e_max_delta_value);

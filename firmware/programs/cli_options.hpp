@@ -8,8 +8,10 @@
 
 #include <getopt.h>
 
+#include <array>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 
 #include "firmware/programs/cli_number.hpp"
 
@@ -84,6 +86,34 @@ inline void report_out_of_range(const char* prog, const char* name, const char* 
                                 const char* expected) noexcept {
   std::fprintf(stderr, "%s: --%s: \"%s\" is out of range (expected %s)\n", prog, name, text,
                expected);
+}
+
+/// Which end of a range is open: kAtLeast is [lo, hi], kAbove is (lo, hi].
+enum class LowerBound { kAtLeast, kAbove };
+
+/// parse_number_option, then the range check: lo..hi (hi = +inf: no upper bound). Reports
+/// "expected a number >= LO" / "> LO" / "LO..HI" and returns false outside. O(length of text).
+[[nodiscard]] inline bool parse_number_in_range(const char* prog, const char* name,
+                                                const char* text, double lo, double hi,
+                                                LowerBound bound, double& out) noexcept {
+  double v = 0.0;
+  if (!parse_number_option(prog, name, text, v)) {
+    return false;
+  }
+  const bool above_lo = bound == LowerBound::kAbove ? v > lo : v >= lo;
+  if (above_lo && v <= hi) {
+    out = v;
+    return true;
+  }
+  std::array<char, 48> expected{};
+  if (hi == std::numeric_limits<double>::infinity()) {
+    (void)std::snprintf(expected.data(), expected.size(), "a number %s %g",
+                        bound == LowerBound::kAbove ? ">" : ">=", lo);
+  } else {
+    (void)std::snprintf(expected.data(), expected.size(), "%g..%g", lo, hi);
+  }
+  report_out_of_range(prog, name, text, expected.data());
+  return false;
 }
 
 }  // namespace dp::programs

@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <numbers>
 
 #include "firmware/app/alarms.hpp"
@@ -122,11 +123,9 @@ Parse parse_options(int argc, char** argv, Options& o) {
         o.iface = optarg;
         break;
       case kOptTimeoutS:
-        if (!parse_number_option("dpctl", "timeout-s", optarg, o.timeout_s)) {
-          return Parse::kUsageError;
-        }
-        if (!(o.timeout_s > 0.0)) {
-          dp::programs::report_out_of_range("dpctl", "timeout-s", optarg, "a number > 0");
+        if (!dp::programs::parse_number_in_range("dpctl", "timeout-s", optarg, 0.0,
+                                                 std::numeric_limits<double>::infinity(),
+                                                 dp::programs::LowerBound::kAbove, o.timeout_s)) {
           return Parse::kUsageError;
         }
         break;

@@ -135,20 +135,40 @@ struct Reader {
     }
   }
 
-  template <std::size_t N>
-  void addresses(const char* field, std::array<std::uint8_t, N>& out) noexcept {
+  /// A device's source addresses: one address when the device has one unit, else a list of
+  /// at most `units` addresses (the rest not fitted).
+  void sources(const app::SensorDevice& device, app::SourceAddresses& out) noexcept {
+    const char* field = device.config_key;
     const json* v = get(field);
     if (v == nullptr) {
       return;
     }
-    if (!v->is_array() || v->size() > N) {
-      fail(field, "expected an array of at most 3 source addresses");
+    if (device.units == 1U) {
+      address(*v, field, out[0]);
       return;
     }
-    for (std::size_t i = 0; i < N; ++i) {
+    if (!v->is_array() || v->size() > device.units) {
+      std::array<char, 64> what{};
+      (void)std::snprintf(what.data(), what.size(),
+                          "expected an array of at most %zu source addresses", device.units);
+      fail(field, what.data());
+      return;
+    }
+    for (std::size_t i = 0; i < out.size(); ++i) {
       out[i] = app::kNoSource;
       if (i < v->size()) {
         address((*v)[i], field, out[i]);
+      }
+    }
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      for (std::size_t j = i + 1U; j < out.size(); ++j) {
+        if (out[i] != app::kNoSource && out[i] == out[j]) {
+          std::array<char, 64> what{};
+          (void)std::snprintf(what.data(), what.size(), "source address %u used twice",
+                              static_cast<unsigned>(out[i]));
+          fail(field, what.data());
+          return;
+        }
       }
     }
   }
@@ -188,7 +208,8 @@ struct Reader {
   }
 };
 
-constexpr std::array<const char*, 42> kKnownFields{"name",
+// Sensor source fields come from the sensor registry (app::SensorDevice::config_key).
+constexpr std::array<const char*, 38> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -206,10 +227,6 @@ constexpr std::array<const char*, 42> kKnownFields{"name",
                                                    "limit_surge_N",
                                                    "limit_sway_N",
                                                    "limit_yaw_Nm",
-                                                   "gnss_sources",
-                                                   "gyro_sources",
-                                                   "mru_source",
-                                                   "wind_source",
                                                    "e2e_timeout_ms",
                                                    "e2e_max_delta",
                                                    "e2e_sync_frames",
@@ -231,9 +248,14 @@ constexpr std::array<const char*, 42> kKnownFields{"name",
                                                    "saturation_shortfall_ratio",
                                                    "alarm_delay_consequence_s"};
 
-bool known(const std::string& key) noexcept {
+bool known(const std::string& key, const app::SensorRegistry& sensors) noexcept {
   for (const char* k : kKnownFields) {
     if (key == k) {
+      return true;
+    }
+  }
+  for (const app::SensorDevice& d : sensors.devices) {
+    if (key == d.config_key) {
       return true;
     }
   }
@@ -299,8 +321,13 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
     return Status::kInvalidArgument;
   }
   Reader r{&root, &error};
+  const app::SensorRegistry* sensors = out.node.decoder.sensors;
+  if (sensors == nullptr || app::validate_sensor_registry(*sensors) != Status::kOk) {
+    (void)std::snprintf(error.data(), error.size(), "config: invalid sensor registry");
+    return Status::kInvalidArgument;
+  }
   for (const auto& item : root.items()) {
-    if (!known(item.key())) {
+    if (!known(item.key(), *sensors)) {
       r.fail(item.key().c_str(), "unknown field");
       return Status::kInvalidArgument;
     }
@@ -335,10 +362,9 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   r.positive("limit_surge_N", n.limits.max_abs.x());
   r.positive("limit_sway_N", n.limits.max_abs.y());
   r.positive("limit_yaw_Nm", n.limits.max_abs.z());
-  r.addresses("gnss_sources", n.decoder.gnss_sources);
-  r.addresses("gyro_sources", n.decoder.gyro_sources);
-  r.address("mru_source", n.decoder.mru_source);
-  r.address("wind_source", n.decoder.wind_source);
+  for (std::size_t d = 0U; d < sensors->devices.size(); ++d) {
+    r.sources(sensors->devices[d], n.decoder.sources[d]);
+  }
   double e2e_ms = static_cast<double>(n.decoder.e2e_timeout_ns) / 1e6;
   r.number("e2e_timeout_ms", e2e_ms, 1.0, 60000.0, "expected 1..60000 ms");
   double max_delta = n.decoder.e2e_max_delta;
@@ -372,11 +398,11 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   if (set_period(c, static_cast<TimeNs>(std::llround(period_ms * 1e6)), error) != Status::kOk) {
     return Status::kInvalidArgument;
   }
-  // Duplicate sensor addresses are a configuration error (the decoder would refuse them).
+  // Whatever else the decoder refuses (the reader has named the common cases).
   app::FrameDecoder probe;
   if (probe.init(n.decoder) != Status::kOk) {
     (void)std::snprintf(error.data(), error.size(),
-                        "config field 'gnss_sources'/'gyro_sources': duplicate source address");
+                        "config: the frame decoder refuses the sensor sources");
     return Status::kInvalidArgument;
   }
   out = c;

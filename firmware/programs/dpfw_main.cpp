@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 
 #include "firmware/app/alarms.hpp"
 #include "firmware/app/dp_node.hpp"
@@ -89,8 +90,9 @@ enum class Parse { kRun, kHelp, kUsageError };
 // Every bad argument is reported with its option and the reason (cli_options.hpp).
 Parse parse_options(int argc, char** argv, Options& o) {
   using dp::hal::ScaledClock;
-  using dp::programs::parse_number_option;
-  using dp::programs::report_out_of_range;
+  using dp::programs::LowerBound;
+  using dp::programs::parse_number_in_range;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
   opterr = 0;
   int c = 0;
   while ((c = getopt_long(argc, argv, ":h", kLongOptions.data(), nullptr)) != -1) {
@@ -105,32 +107,20 @@ Parse parse_options(int argc, char** argv, Options& o) {
         o.control_if = optarg;
         break;
       case kOptPeriodMs:
-        if (!parse_number_option("dpfw", "period-ms", optarg, o.period_ms)) {
-          return Parse::kUsageError;
-        }
-        if (!(o.period_ms >= 1.0)) {
-          report_out_of_range("dpfw", "period-ms", optarg, "a number >= 1");
+        if (!parse_number_in_range("dpfw", "period-ms", optarg, 1.0, kInf, LowerBound::kAtLeast,
+                                   o.period_ms)) {
           return Parse::kUsageError;
         }
         break;
       case kOptTimeScale:
-        if (!parse_number_option("dpfw", "time-scale", optarg, o.time_scale)) {
-          return Parse::kUsageError;
-        }
-        if (!(o.time_scale >= ScaledClock::kMinFactor && o.time_scale <= ScaledClock::kMaxFactor)) {
-          std::array<char, 48> range{};
-          (void)std::snprintf(range.data(), range.size(), "%g..%g", ScaledClock::kMinFactor,
-                              ScaledClock::kMaxFactor);
-          report_out_of_range("dpfw", "time-scale", optarg, range.data());
+        if (!parse_number_in_range("dpfw", "time-scale", optarg, ScaledClock::kMinFactor,
+                                   ScaledClock::kMaxFactor, LowerBound::kAtLeast, o.time_scale)) {
           return Parse::kUsageError;
         }
         break;
       case kOptDurationS:
-        if (!parse_number_option("dpfw", "duration-s", optarg, o.duration_s)) {
-          return Parse::kUsageError;
-        }
-        if (!(o.duration_s >= 0.0)) {
-          report_out_of_range("dpfw", "duration-s", optarg, "a number >= 0");
+        if (!parse_number_in_range("dpfw", "duration-s", optarg, 0.0, kInf, LowerBound::kAtLeast,
+                                   o.duration_s)) {
           return Parse::kUsageError;
         }
         break;
@@ -158,14 +148,14 @@ Status add(dp::hal::SocketCanConfig& c, std::uint32_t id, std::uint32_t mask, bo
   return c.add_filter(dp::hal::SocketCanFilter{id, mask, ext});
 }
 
-// Kernel filters: the sensor bus takes the five PGNs (identifier bits 8-25, any priority and
-// source); the control bus takes operator command, thruster feedback 0x120-0x127 and heartbeats.
-Status sensor_filters(dp::hal::SocketCanConfig& c) {
-  const std::array<std::uint32_t, 5> pgns{
-      dp::protocol::kPgnPositionRapid, dp::protocol::kPgnVesselHeading,
-      dp::protocol::kPgnRateOfTurn, dp::protocol::kPgnAttitude, dp::protocol::kPgnWindData};
-  for (const std::uint32_t pgn : pgns) {
-    if (add(c, pgn << 8U, 0x03FFFF00U, true) != Status::kOk) {
+// Kernel filters: the sensor bus takes the sensor registry's PGNs (any priority and source);
+// the control bus takes operator command, thruster feedback 0x120-0x127 and heartbeats.
+static_assert(dp::app::kMaxSensorMessages + 3U <= dp::hal::SocketCanConfig::kMaxFilters,
+              "kernel filters: every registry PGN plus the three control-bus filters");
+Status sensor_filters(const dp::app::SensorRegistry& sensors, dp::hal::SocketCanConfig& c) {
+  for (const dp::app::SensorMessage& m : sensors.messages) {
+    const dp::app::SensorFilter f = dp::app::sensor_filter(m.pgn);
+    if (add(c, f.id, f.mask, true) != Status::kOk) {
       return Status::kCapacityExceeded;
     }
   }
@@ -364,7 +354,8 @@ int main(int argc, char** argv) {
   dp::hal::SocketCanConfig cc{};
   if (sc.set_interface(g_cfg.sensor_interface.data()) != Status::kOk ||
       cc.set_interface(g_cfg.control_interface.data()) != Status::kOk ||
-      sensor_filters(sc) != Status::kOk || control_filters(cc) != Status::kOk) {
+      sensor_filters(*g_cfg.node.decoder.sensors, sc) != Status::kOk ||
+      control_filters(cc) != Status::kOk) {
     std::fprintf(stderr, "dpfw: bad interface configuration\n");
     return 2;
   }

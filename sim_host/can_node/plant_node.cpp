@@ -77,12 +77,12 @@ PlantNodeConfig plant_node_config_for(const app::DecoderConfig& decoder) {
   PlantNodeConfig cfg{};
   static_assert(app::kMaxPositionRefs == kMaxSensorsPerKind);
   static_assert(app::kMaxHeadingSensors == kMaxSensorsPerKind);
-  cfg.gnss_sources = decoder.gnss_sources;
-  cfg.gyro_sources = decoder.gyro_sources;
-  cfg.mru_sources = {decoder.mru_source, app::kNoSource, app::kNoSource};
-  cfg.wind_source = decoder.wind_source;
+  cfg.gnss_sources = decoder.sources[app::kGnssDevice];
+  cfg.gyro_sources = decoder.sources[app::kGyroDevice];
+  cfg.mru_sources = decoder.sources[app::kMruDevice];
+  cfg.wind_source = decoder.sources[app::kWindDevice][0];
   cfg.rate_of_turn_source = app::kNoSource;
-  for (const std::uint8_t g : decoder.gyro_sources) {
+  for (const std::uint8_t g : decoder.sources[app::kGyroDevice]) {
     if (g != app::kNoSource) {
       cfg.rate_of_turn_source = g;
       break;
@@ -103,22 +103,22 @@ const app::DecoderConfig& paper_decoder_config() {
 }
 
 std::array<std::uint8_t, kMaxSensorsPerKind> default_gnss_sources() {
-  return paper_decoder_config().gnss_sources;
+  return paper_decoder_config().sources[app::kGnssDevice];
 }
 std::array<std::uint8_t, kMaxSensorsPerKind> default_gyro_sources() {
-  return paper_decoder_config().gyro_sources;
+  return paper_decoder_config().sources[app::kGyroDevice];
 }
 std::array<std::uint8_t, kMaxSensorsPerKind> default_mru_sources() {
-  return {paper_decoder_config().mru_source, app::kNoSource, app::kNoSource};
+  return paper_decoder_config().sources[app::kMruDevice];
 }
 std::uint8_t default_rate_of_turn_source() {
-  for (const std::uint8_t g : paper_decoder_config().gyro_sources) {
+  for (const std::uint8_t g : paper_decoder_config().sources[app::kGyroDevice]) {
     if (g != app::kNoSource) return g;
   }
   return app::kNoSource;
 }
 std::uint8_t default_wind_source() {
-  return paper_decoder_config().wind_source;
+  return paper_decoder_config().sources[app::kWindDevice][0];
 }
 
 std::string validate(const PlantNodeConfig& cfg) {
@@ -403,15 +403,43 @@ bool put_field(const MessageSpec& m, const char* name, double value, bool availa
 
 }  // namespace
 
+TimeNs PlantNode::sample_time_ns(double t_s) const {
+  return origin_ns_ + static_cast<TimeNs>(std::llround(t_s * 1e9));
+}
+
+void PlantNode::note_encode(bool ok_all, bool available) {
+  if (!ok_all) counters_.encode_failures.increment();
+  if (!available) counters_.na_frames.increment();
+}
+
+// One publisher per PGN of the firmware's sensor registry, in publication order; the plant
+// node test fails if a registered PGN has none.
+const std::array<PlantNode::Publisher, 5>& PlantNode::publishers() {
+  static const std::array<Publisher, 5> table{{
+      {protocol::kPgnPositionRapid, &PlantNode::publish_position},
+      {protocol::kPgnVesselHeading, &PlantNode::publish_heading},
+      {protocol::kPgnRateOfTurn, &PlantNode::publish_rate_of_turn},
+      {protocol::kPgnAttitude, &PlantNode::publish_attitude},
+      {protocol::kPgnWindData, &PlantNode::publish_wind},
+  }};
+  return table;
+}
+
+bool PlantNode::has_publisher(std::uint32_t pgn) {
+  for (const Publisher& p : publishers()) {
+    if (p.pgn == pgn) return true;
+  }
+  return false;
+}
+
 void PlantNode::publish_sensors(TimeNs now_ns) {
+  for (const Publisher& p : publishers()) {
+    (this->*p.publish)(now_ns);
+  }
+}
+
+void PlantNode::publish_position(TimeNs now_ns) {
   const plant::SensorSamples& ss = plant_.sensor_samples();
-  auto sample_ns = [this](double t) {
-    return origin_ns_ + static_cast<TimeNs>(std::llround(t * 1e9));
-  };
-  auto note = [this](bool ok_all, bool available) {
-    if (!ok_all) counters_.encode_failures.increment();
-    if (!available) counters_.na_frames.increment();
-  };
   for (const plant::GnssSample& g : ss.gnss) {
     const auto i = static_cast<std::size_t>(g.receiver);
     if (i >= kMaxSensorsPerKind || cfg_.gnss_sources[i] == app::kNoSource) continue;
@@ -419,11 +447,15 @@ void PlantNode::publish_sensors(TimeNs now_ns) {
     Payload p = nmea_payload(*position_, sid_[kind_index(SensorKind::kGnss)][i]);
     bool ok = put_field(*position_, "Latitude", g.latitude_deg, avail, p);
     ok = put_field(*position_, "Longitude", g.longitude_deg, avail, p) && ok;
-    note(ok, avail);
+    note_encode(ok, avail);
     if (!send_nmea(*position_, cfg_.gnss_sources[i], p, now_ns)) continue;
-    published_.push_back({sample_ns(g.time_s), SensorKind::kGnss, i, cfg_.gnss_sources[i],
+    published_.push_back({sample_time_ns(g.time_s), SensorKind::kGnss, i, cfg_.gnss_sources[i],
                           avail && ok, g.latitude_deg, g.longitude_deg});
   }
+}
+
+void PlantNode::publish_heading(TimeNs now_ns) {
+  const plant::SensorSamples& ss = plant_.sensor_samples();
   for (const plant::GyroSample& g : ss.gyro) {
     const auto i = static_cast<std::size_t>(g.gyro);
     if (i >= kMaxSensorsPerKind || cfg_.gyro_sources[i] == app::kNoSource) continue;
@@ -433,22 +465,30 @@ void PlantNode::publish_sensors(TimeNs now_ns) {
     (void)protocol::encode_not_available(require_signal(*heading_, "Deviation"), p);
     (void)protocol::encode_not_available(require_signal(*heading_, "Variation"), p);
     (void)protocol::encode(require_signal(*heading_, "Reference"), 0.0, p);  // true heading
-    note(ok, avail);
+    note_encode(ok, avail);
     if (!send_nmea(*heading_, cfg_.gyro_sources[i], p, now_ns)) continue;
-    published_.push_back({sample_ns(g.time_s), SensorKind::kGyro, i, cfg_.gyro_sources[i],
+    published_.push_back({sample_time_ns(g.time_s), SensorKind::kGyro, i, cfg_.gyro_sources[i],
                           avail && ok, g.heading_rad, 0.0});
   }
+}
+
+void PlantNode::publish_rate_of_turn(TimeNs now_ns) {
+  const plant::SensorSamples& ss = plant_.sensor_samples();
   if (cfg_.rate_of_turn_source != app::kNoSource) {
     for (const plant::RateOfTurnSample& r : ss.rate_of_turn) {
       const bool avail = !dropped(SensorKind::kRateOfTurn, 0U);
       Payload p = nmea_payload(*rate_, sid_[kind_index(SensorKind::kRateOfTurn)][0]);
       const bool ok = put_field(*rate_, "Rate", r.rate_rad_s, avail, p);
-      note(ok, avail);
+      note_encode(ok, avail);
       if (!send_nmea(*rate_, cfg_.rate_of_turn_source, p, now_ns)) continue;
-      published_.push_back({sample_ns(r.time_s), SensorKind::kRateOfTurn, 0U,
+      published_.push_back({sample_time_ns(r.time_s), SensorKind::kRateOfTurn, 0U,
                             cfg_.rate_of_turn_source, avail && ok, r.rate_rad_s, 0.0});
     }
   }
+}
+
+void PlantNode::publish_attitude(TimeNs now_ns) {
+  const plant::SensorSamples& ss = plant_.sensor_samples();
   for (const plant::MruSample& s : ss.mru) {
     const auto i = static_cast<std::size_t>(s.mru);
     if (i >= kMaxSensorsPerKind || cfg_.mru_sources[i] == app::kNoSource) continue;
@@ -457,11 +497,15 @@ void PlantNode::publish_sensors(TimeNs now_ns) {
     bool ok = put_field(*attitude_, "Roll", s.roll_rad, avail, p);
     ok = put_field(*attitude_, "Pitch", s.pitch_rad, avail, p) && ok;
     (void)protocol::encode_not_available(require_signal(*attitude_, "Yaw"), p);  // MRU: no yaw
-    note(ok, avail);
+    note_encode(ok, avail);
     if (!send_nmea(*attitude_, cfg_.mru_sources[i], p, now_ns)) continue;
-    published_.push_back({sample_ns(s.time_s), SensorKind::kMru, i, cfg_.mru_sources[i],
+    published_.push_back({sample_time_ns(s.time_s), SensorKind::kMru, i, cfg_.mru_sources[i],
                           avail && ok, s.roll_rad, s.pitch_rad});
   }
+}
+
+void PlantNode::publish_wind(TimeNs now_ns) {
+  const plant::SensorSamples& ss = plant_.sensor_samples();
   if (cfg_.wind_source != app::kNoSource) {
     for (const plant::AnemometerSample& a : ss.anemometer) {
       const bool avail = !dropped(SensorKind::kWind, 0U);
@@ -470,9 +514,9 @@ void PlantNode::publish_sensors(TimeNs now_ns) {
       ok = put_field(*wind_, "WindAngle", dp::wrap_to_two_pi(a.apparent_angle_rad), avail, p) &&
            ok;
       (void)protocol::encode(require_signal(*wind_, "Reference"), 2.0, p);  // apparent
-      note(ok, avail);
+      note_encode(ok, avail);
       if (!send_nmea(*wind_, cfg_.wind_source, p, now_ns)) continue;
-      published_.push_back({sample_ns(a.time_s), SensorKind::kWind, 0U, cfg_.wind_source,
+      published_.push_back({sample_time_ns(a.time_s), SensorKind::kWind, 0U, cfg_.wind_source,
                             avail && ok, a.apparent_speed_m_s, a.apparent_angle_rad});
     }
   }

@@ -185,6 +185,8 @@ class PlantNode {
   [[nodiscard]] TimeNs origin_ns() const noexcept { return origin_ns_; }
   [[nodiscard]] const std::string& plant_error() const noexcept { return plant_error_; }
   [[nodiscard]] plant::Plant& plant() noexcept { return plant_; }
+  /// True if the node publishes `pgn` (its publisher table). O(PGNs).
+  [[nodiscard]] static bool has_publisher(std::uint32_t pgn);
   [[nodiscard]] const plant::Plant& plant() const noexcept { return plant_; }
 
  private:
@@ -199,7 +201,20 @@ class PlantNode {
   void handle_control_frame(const hal::CanRxFrame& rx);
   void update_drives(TimeNs now_ns);
   void step_plant(TimeNs now_ns);
+  /// A sensor publisher: the frames of one PGN due in this step.
+  struct Publisher {
+    std::uint32_t pgn;
+    void (PlantNode::*publish)(TimeNs now_ns);
+  };
+  static const std::array<Publisher, 5>& publishers();
   void publish_sensors(TimeNs now_ns);
+  void publish_position(TimeNs now_ns);
+  void publish_heading(TimeNs now_ns);
+  void publish_rate_of_turn(TimeNs now_ns);
+  void publish_attitude(TimeNs now_ns);
+  void publish_wind(TimeNs now_ns);
+  [[nodiscard]] TimeNs sample_time_ns(double t_s) const;
+  void note_encode(bool ok_all, bool available);
   void publish_drives(TimeNs now_ns);
   bool send(protocol::Bus bus, const hal::CanFrame& frame, TimeNs now_ns);
   bool send_nmea(const protocol::MessageSpec& m, std::uint8_t source, const protocol::Payload& p,

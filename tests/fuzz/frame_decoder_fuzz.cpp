@@ -42,10 +42,10 @@ bool finite_inputs(const Inputs& in) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   dp::app::DecoderConfig cfg;
-  cfg.gnss_sources = {1U, 2U, 3U};
-  cfg.gyro_sources = {4U, 5U, 6U};
-  cfg.mru_source = 7U;
-  cfg.wind_source = 8U;
+  cfg.sources[dp::app::kGnssDevice] = {1U, 2U, 3U};
+  cfg.sources[dp::app::kGyroDevice] = {4U, 5U, 6U};
+  cfg.sources[dp::app::kMruDevice][0] = 7U;
+  cfg.sources[dp::app::kWindDevice][0] = 8U;
   cfg.thruster_count = 6U;
   dp::app::FrameDecoder decoder;
   DP_FUZZ_REQUIRE(decoder.init(cfg) == dp::Status::kOk);

@@ -8,6 +8,7 @@ function(dp_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main GTest::gmock dp_warnings)
+  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}")  # tests/support/...
   set(labels ${ARG_LABELS})
   if(CMAKE_CROSSCOMPILING)
     list(TRANSFORM labels REPLACE "^unit$" "cross")

@@ -36,10 +36,10 @@ TEST(DpfwConfigTest, CommittedFileEqualsCompiledDefault) {
   EXPECT_EQ(a.nmpc.lambda3, b.nmpc.lambda3);
   EXPECT_EQ(a.nmpc.output_weight, b.nmpc.output_weight);
   EXPECT_EQ(a.limits.max_abs, b.limits.max_abs);
-  EXPECT_EQ(a.decoder.gnss_sources, b.decoder.gnss_sources);
-  EXPECT_EQ(a.decoder.gyro_sources, b.decoder.gyro_sources);
-  EXPECT_EQ(a.decoder.mru_source, b.decoder.mru_source);
-  EXPECT_EQ(a.decoder.wind_source, b.decoder.wind_source);
+  EXPECT_EQ(a.decoder.sources[app::kGnssDevice], b.decoder.sources[app::kGnssDevice]);
+  EXPECT_EQ(a.decoder.sources[app::kGyroDevice], b.decoder.sources[app::kGyroDevice]);
+  EXPECT_EQ(a.decoder.sources[app::kMruDevice][0], b.decoder.sources[app::kMruDevice][0]);
+  EXPECT_EQ(a.decoder.sources[app::kWindDevice][0], b.decoder.sources[app::kWindDevice][0]);
   EXPECT_EQ(a.decoder.e2e_timeout_ns, b.decoder.e2e_timeout_ns);
   EXPECT_EQ(a.setpoint.max_distance_m, b.setpoint.max_distance_m);
   EXPECT_EQ(a.setpoint.raw_step, b.setpoint.raw_step);
@@ -63,8 +63,8 @@ TEST(DpfwConfigTest, OverridesAndPeriod) {
   EXPECT_EQ(c.node.period_ns, 50 * kNsPerMs);
   EXPECT_DOUBLE_EQ(c.node.allocator.period_s, 0.05);
   EXPECT_DOUBLE_EQ(c.node.estimator.observer.period_s, 0.05);
-  EXPECT_EQ(c.node.decoder.gnss_sources[1], 2U);
-  EXPECT_EQ(c.node.decoder.gnss_sources[2], app::kNoSource);
+  EXPECT_EQ(c.node.decoder.sources[app::kGnssDevice][1], 2U);
+  EXPECT_EQ(c.node.decoder.sources[app::kGnssDevice][2], app::kNoSource);
 }
 
 struct Bad {

@@ -20,10 +20,10 @@ constexpr std::uint8_t kGnssA = 0x11, kGnssB = 0x12, kGyroA = 0x21, kMru = 0x31,
 
 DecoderConfig config() {
   DecoderConfig c;
-  c.gnss_sources = {kGnssA, kGnssB, kNoSource};
-  c.gyro_sources = {kGyroA, kNoSource, kNoSource};
-  c.mru_source = kMru;
-  c.wind_source = kWind;
+  c.sources[kGnssDevice] = {kGnssA, kGnssB, kNoSource};
+  c.sources[kGyroDevice] = {kGyroA, kNoSource, kNoSource};
+  c.sources[kMruDevice][0] = kMru;
+  c.sources[kWindDevice][0] = kWind;
   c.thruster_count = 3;
   c.e2e_timeout_ns = 300 * kNsPerMs;
   return c;
@@ -200,7 +200,7 @@ TEST_F(DecoderTest, DecodingAllocatesNothing) {
 TEST(DecoderConfig, DuplicateSourcesAndTooManyThrustersAreRefused) {
   FrameDecoder dec;
   DecoderConfig c = config();
-  c.gnss_sources = {kGnssA, kGnssA, kNoSource};
+  c.sources[kGnssDevice] = {kGnssA, kGnssA, kNoSource};
   EXPECT_EQ(dec.init(c), Status::kInvalidArgument);
   c = config();
   c.thruster_count = 9;

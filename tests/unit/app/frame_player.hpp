@@ -47,11 +47,11 @@ class FramePlayer {
     lon_deg = cfg.estimator.origin_lon_rad / kDeg;
     for (std::size_t k = 0; k < 3; ++k) {
       lever[k] = {cfg.estimator.lever_arm_m[k].x(), cfg.estimator.lever_arm_m[k].y()};
-      gnss[k] = cfg.decoder.gnss_sources[k];
-      gyro[k] = cfg.decoder.gyro_sources[k];
+      gnss[k] = cfg.decoder.sources[app::kGnssDevice][k];
+      gyro[k] = cfg.decoder.sources[app::kGyroDevice][k];
     }
-    mru = cfg.decoder.mru_source;
-    wind = cfg.decoder.wind_source;
+    mru = cfg.decoder.sources[app::kMruDevice][0];
+    wind = cfg.decoder.sources[app::kWindDevice][0];
     estimation::LocalFrame f;
     (void)f.init(lat_deg * kDeg, lon_deg * kDeg);
     const double d = 1e-6;

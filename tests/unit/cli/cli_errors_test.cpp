@@ -3,16 +3,15 @@
 // option and the reason; --help exits 0 and valid arguments get past the parser (issue 19).
 // One table row per case, each its own ctest test.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <cstdio>
-#include <fstream>
 #include <ostream>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include "tests/support/read_text.hpp"
+#include "tests/support/run_program.hpp"
 
 namespace {
 
@@ -36,29 +35,12 @@ struct Result {
   std::string err;
 };
 
-std::string read_file(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 Result run(const Case& c) {
   const std::string err_path = testing::TempDir() + "cli_errors_" + c.name + "_" +
                                std::to_string(static_cast<long>(::getpid())) + ".err";
   const std::string cmd = "'" + c.program + "' " + c.args + " </dev/null 2>'" + err_path + "'";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) {
-    return r;
-  }
-  std::array<char, 1024> buf{};
-  while (std::fgets(buf.data(), static_cast<int>(buf.size()), p) != nullptr) {
-    r.out += buf.data();
-  }
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  r.err = read_file(err_path);
+  const dp::test::ProgramResult p = dp::test::run_program(cmd);
+  Result r{p.status, p.out, dp::test::read_text(err_path)};
   std::remove(err_path.c_str());
   return r;
 }

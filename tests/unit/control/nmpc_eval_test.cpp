@@ -1,14 +1,15 @@
 // Runs the nmpc-eval host command on CSV rows and compares with the in-process law.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 #include <unistd.h>
+
 #include <array>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include "tests/support/run_program.hpp"
 #include "tests/unit/control/table2_vessel.hpp"
 
 namespace dp::control {
@@ -28,19 +29,9 @@ RunResult run_eval(const std::string& input, const std::string& args) {
     f << input;
   }
   const std::string cmd = std::string(NMPC_EVAL_PATH) + " " + args + " < " + in_path;
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) {
-    return r;
-  }
-  std::array<char, 512> buf{};
-  while (std::fgets(buf.data(), static_cast<int>(buf.size()), p) != nullptr) {
-    r.out += buf.data();
-  }
-  const int st = pclose(p);
+  const dp::test::ProgramResult p = dp::test::run_program(cmd);
   std::remove(in_path.c_str());
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  return RunResult{p.out, p.status};
 }
 
 std::vector<std::string> lines(const std::string& s) {

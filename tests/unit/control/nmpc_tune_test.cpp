@@ -3,14 +3,12 @@
 // thrust within the limits, and a clear refusal of bad options.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <map>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "tests/support/run_program.hpp"
 
 namespace {
 
@@ -21,18 +19,8 @@ struct RunResult {
 
 RunResult run_tune(const std::string& args) {
   const std::string cmd = std::string(NMPC_TUNE_PATH) + " " + args + " 2>&1";
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) {
-    return r;
-  }
-  std::array<char, 1024> buf{};
-  while (std::fgets(buf.data(), static_cast<int>(buf.size()), p) != nullptr) {
-    r.out += buf.data();
-  }
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  const dp::test::ProgramResult p = dp::test::run_program(cmd);
+  return RunResult{p.out, p.status};
 }
 
 std::vector<std::string> split(const std::string& s, char sep) {

@@ -53,10 +53,10 @@ dp::plant::Scenario load(const char* name) {
 
 dp::app::DecoderConfig decoder_config_for(const PlantNodeConfig& c, std::size_t thrusters) {
   dp::app::DecoderConfig d{};
-  d.gnss_sources = c.gnss_sources;
-  d.gyro_sources = c.gyro_sources;
-  d.mru_source = c.mru_sources[0];
-  d.wind_source = c.wind_source;
+  d.sources[dp::app::kGnssDevice] = c.gnss_sources;
+  d.sources[dp::app::kGyroDevice] = c.gyro_sources;
+  d.sources[dp::app::kMruDevice][0] = c.mru_sources[0];
+  d.sources[dp::app::kWindDevice][0] = c.wind_source;
   d.thruster_count = thrusters;
   return d;
 }
@@ -136,15 +136,23 @@ class PlantNodeTest : public ::testing::Test {
 TEST(PlantNodeConfigTest, DefaultAddressesAreTheFirmwareDecoders) {
   const dp::app::DecoderConfig& d = dp::sim::paper_decoder_config();
   const PlantNodeConfig c{};
-  EXPECT_EQ(c.gnss_sources, d.gnss_sources);
-  EXPECT_EQ(c.gyro_sources, d.gyro_sources);
-  EXPECT_EQ(c.mru_sources[0], d.mru_source);
-  EXPECT_EQ(c.wind_source, d.wind_source);
-  EXPECT_EQ(c.rate_of_turn_source, d.gyro_sources[0]);
-  EXPECT_NE(d.gnss_sources[0], dp::app::kNoSource);
+  EXPECT_EQ(c.gnss_sources, d.sources[dp::app::kGnssDevice]);
+  EXPECT_EQ(c.gyro_sources, d.sources[dp::app::kGyroDevice]);
+  EXPECT_EQ(c.mru_sources[0], d.sources[dp::app::kMruDevice][0]);
+  EXPECT_EQ(c.wind_source, d.sources[dp::app::kWindDevice][0]);
+  EXPECT_EQ(c.rate_of_turn_source, d.sources[dp::app::kGyroDevice][0]);
+  EXPECT_NE(d.sources[dp::app::kGnssDevice][0], dp::app::kNoSource);
   const PlantNodeConfig from = dp::sim::plant_node_config_for(d);
   EXPECT_EQ(from.gnss_sources, c.gnss_sources);
   EXPECT_TRUE(dp::sim::validate(c).empty());
+}
+
+// The plant publishes what the firmware's sensor registry decodes: one publisher per PGN.
+TEST(PlantNodeConfigTest, EveryRegisteredSensorPgnHasAPublisher) {
+  for (const dp::app::SensorMessage& m : dp::app::builtin_sensor_registry().messages) {
+    EXPECT_TRUE(dp::sim::PlantNode::has_publisher(m.pgn)) << "PGN " << m.pgn;
+  }
+  EXPECT_FALSE(dp::sim::PlantNode::has_publisher(65359U));
 }
 
 TEST(PlantNodeConfigTest, ValidateNamesTheField) {
