@@ -38,32 +38,30 @@ Status Estimator::init(const EstimatorConfig& cfg) noexcept {
   return Status::kOk;
 }
 
-Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept {
-  if (!initialised_) {
-    return Status::kNotInitialised;
-  }
-  const double h = cfg_.observer.period_s;
-  Vector3 thrust = in.thrust;
-  if (!thrust.allFinite()) {
+Estimator::CheckedInputs Estimator::check_inputs(const EstimatorInput& in) noexcept {
+  CheckedInputs c{};
+  c.thrust = in.thrust;
+  if (!c.thrust.allFinite()) {
     counters_.rejected_inputs.increment();
-    thrust.setZero();
+    c.thrust.setZero();
   }
-  double roll = 0.0;
-  double pitch = 0.0;
   if (in.attitude_valid) {
     if (std::isfinite(in.roll_rad) && std::isfinite(in.pitch_rad)) {
-      roll = in.roll_rad;
-      pitch = in.pitch_rad;
+      c.roll_rad = in.roll_rad;
+      c.pitch_rad = in.pitch_rad;
     } else {
       counters_.rejected_inputs.increment();
     }
   }
-  const bool rot_ok = in.rate_of_turn_valid && std::isfinite(in.rate_of_turn_rad_s);
-  if (in.rate_of_turn_valid && !rot_ok) {
+  c.rate_of_turn_ok = in.rate_of_turn_valid && std::isfinite(in.rate_of_turn_rad_s);
+  if (in.rate_of_turn_valid && !c.rate_of_turn_ok) {
     counters_.rejected_inputs.increment();
   }
+  return c;
+}
 
-  // Headings.
+Estimator::HeadingFix Estimator::fuse_headings(const EstimatorInput& in, const CheckedInputs& c,
+                                               double h) noexcept {
   std::array<ReferenceSample, kMaxReferences> hs{};
   std::size_t first_fresh_h = kMaxReferences;
   for (std::size_t k = 0; k < cfg_.heading_count; ++k) {
@@ -82,13 +80,13 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
   }
   Vector2 h_fused = Vector2::Zero();
   double h_var = 0.0;
-  const bool heading_ok = headings_.update(in.now_ns, hs, h_pred, h_fused, h_var);
-  double psi_meas = observer_.state().eta.z();
-  bool heading_measured = false;
-  if (heading_ok) {
-    psi_meas = h_fused.x();
-    dr_heading_rad_ = psi_meas;
-    heading_measured = true;
+  HeadingFix out{};
+  out.fused = headings_.update(in.now_ns, hs, h_pred, h_fused, h_var);
+  out.heading_rad = observer_.state().eta.z();
+  if (out.fused) {
+    out.heading_rad = h_fused.x();
+    dr_heading_rad_ = out.heading_rad;
+    out.measured = true;
     have_heading_ = true;
     heading_dr_ = false;
   } else if (have_heading_) {
@@ -100,26 +98,30 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
       counters_.heading_lost_entries.increment();
     }
     heading_dr_ = all_lost;
-    if (rot_ok) {
+    if (c.rate_of_turn_ok) {
       dr_heading_rad_ = wrap_to_pi(dr_heading_rad_ + in.rate_of_turn_rad_s * h);
-      psi_meas = dr_heading_rad_;
-      heading_measured = true;  // rate-of-turn dead reckoning feeds the observer's heading
+      out.heading_rad = dr_heading_rad_;
+      out.measured = true;  // rate-of-turn dead reckoning feeds the observer's heading
     }
   }
+  return out;
+}
 
-  // Positions (CO, NED).
+Estimator::PositionFixes Estimator::fuse_positions(const EstimatorInput& in, const CheckedInputs& c,
+                                                   const HeadingFix& heading) noexcept {
   std::array<ReferenceSample, kMaxReferences> ps{};
   std::size_t first_fresh_p = kMaxReferences;
-  bool any_fresh_p = false;
+  PositionFixes out{};
   for (std::size_t k = 0; k < cfg_.position_count; ++k) {
     const PositionFix& f = in.position[k];
-    any_fresh_p = any_fresh_p || f.fresh;
+    out.any_fresh = out.any_fresh || f.fresh;
     ps[k].fresh = f.fresh;
     ps[k].stamp_ns = f.stamp_ns;
     ps[k].raw = Vector2{f.lat_rad, f.lon_rad};
     if (f.fresh && std::isfinite(f.lat_rad) && std::isfinite(f.lon_rad)) {
       const Vector2 ant = frame_.to_ned(f.lat_rad, f.lon_rad);
-      ps[k].value = lever_arm_correct(ant, cfg_.lever_arm_m[k], roll, pitch, psi_meas);
+      ps[k].value =
+          lever_arm_correct(ant, cfg_.lever_arm_m[k], c.roll_rad, c.pitch_rad, heading.heading_rad);
       if (first_fresh_p == kMaxReferences) {
         first_fresh_p = k;
       }
@@ -132,17 +134,16 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
   if (!started_ && first_fresh_p < kMaxReferences) {
     p_pred = ps[first_fresh_p].value;
   }
-  Vector2 p_fused = Vector2::Zero();
   double p_var = 0.0;
-  const bool position_ok = positions_.update(in.now_ns, ps, p_pred, p_fused, p_var);
-  if (position_ok) {
+  out.fused_ok = positions_.update(in.now_ns, ps, p_pred, out.fused, p_var);
+  if (out.fused_ok) {
     have_position_ = true;
   }
   bool all_pos_lost = true;
   for (std::size_t k = 0; k < cfg_.position_count; ++k) {
     all_pos_lost = all_pos_lost && positions_.alarm(k);
   }
-  const bool dr = started_ && !position_ok && all_pos_lost;
+  const bool dr = started_ && !out.fused_ok && all_pos_lost;
   if (dr && !dead_reckoning_) {
     counters_.dead_reckoning_entries.increment();
   }
@@ -152,73 +153,100 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
     reacquired_seen_ = reacquired;
   }
   dead_reckoning_ = dr;
+  return out;
+}
 
+bool Estimator::start(const PositionFixes& p, const HeadingFix& heading) noexcept {
   // Start on the first position and heading.
-  if (!started_) {
-    if (position_ok && heading_ok) {
-      observer_.reset(Vector3{p_fused.x(), p_fused.y(), psi_meas}, Vector3::Zero());
-      memory_.reset();
-      started_ = true;
-    } else {
-      out = EstimatorOutput{};
-      for (std::size_t k = 0; k < kMaxReferences; ++k) {
-        out.position_alarm[k] = k < cfg_.position_count && positions_.alarm(k);
-        out.heading_alarm[k] = k < cfg_.heading_count && headings_.alarm(k);
-      }
-      return Status::kOk;
-    }
+  if (!started_ && p.fused_ok && heading.fused) {
+    observer_.reset(Vector3{p.fused.x(), p.fused.y(), heading.heading_rad}, Vector3::Zero());
+    memory_.reset();
+    started_ = true;
   }
+  return started_;
+}
 
-  // Feed-forward and observer.
-  Vector3 tau_wind = Vector3::Zero();
-  if (in.wind_valid) {
-    if (std::isfinite(in.wind_speed_m_s) && std::isfinite(in.wind_angle_rad)) {
-      tau_wind = wind_.force(in.wind_speed_m_s, in.wind_angle_rad);
-    } else {
-      counters_.rejected_inputs.increment();
-    }
+Vector3 Estimator::wind_force(const EstimatorInput& in) noexcept {
+  if (!in.wind_valid) {
+    return Vector3::Zero();
   }
-  Vector3 tau_ff = tau_wind;
-  if (cfg_.use_memory_in_observer) {
-    tau_ff -= mu_hat_;
+  if (std::isfinite(in.wind_speed_m_s) && std::isfinite(in.wind_angle_rad)) {
+    return wind_.force(in.wind_speed_m_s, in.wind_angle_rad);
   }
+  counters_.rejected_inputs.increment();
+  return Vector3::Zero();
+}
+
+Estimator::Injection Estimator::injection(const PositionFixes& p, const HeadingFix& heading,
+                                          TimeNs now_ns, double h) noexcept {
   // Position injection: the fix, or between fixes the last fix held (zero-order hold) until the
   // next one is due.
-  Vector2 p_meas = p_fused;
-  bool p_injected = position_ok;
-  bool p_held = false;
-  if (position_ok) {
+  Vector2 p_meas = p.fused;
+  bool p_injected = p.fused_ok;
+  Injection out{};
+  if (p.fused_ok) {
     // Fix interval: from the previous fix, clamped to [h, hold limit].
     const double interval_s =
-        have_fix_ ? static_cast<double>(in.now_ns - last_fix_ns_) / static_cast<double>(kNsPerS)
-                  : h;
+        have_fix_ ? static_cast<double>(now_ns - last_fix_ns_) / static_cast<double>(kNsPerS) : h;
     fix_interval_s_ = std::clamp(interval_s, h, std::max(h, cfg_.position_hold_s));
-    last_fix_ = p_fused;
-    last_fix_ns_ = in.now_ns;
+    last_fix_ = p.fused;
+    last_fix_ns_ = now_ns;
     have_fix_ = true;
     hold_valid_ = true;
-  } else if (any_fresh_p) {
+  } else if (p.any_fresh) {
     hold_valid_ = false;  // fresh fixes were all rejected: the last accepted one is stale
   } else if (hold_valid_) {
     // Held for one fix interval only, so a missing fix is not replaced by an old one.
-    const double age_s =
-        static_cast<double>(in.now_ns - last_fix_ns_) / static_cast<double>(kNsPerS);
+    const double age_s = static_cast<double>(now_ns - last_fix_ns_) / static_cast<double>(kNsPerS);
     if (age_s < fix_interval_s_ - 0.5 * h) {
       p_meas = last_fix_;
       p_injected = true;
-      p_held = true;
+      out.position_held = true;
     } else {
       hold_valid_ = false;
     }
   }
-  const Vector3 y{p_meas.x(), p_meas.y(), psi_meas};
-  const std::array<bool, 3> measured{p_injected, p_injected, heading_measured};
+  out.y = Vector3{p_meas.x(), p_meas.y(), heading.heading_rad};
+  out.measured = {p_injected, p_injected, heading.measured};
   // A slow reference (fix interval > period) injects with less gain (slow_fix_gain_exponent).
-  const double slow =
-      cfg_.slow_fix_gain_exponent > 0.0 && fix_interval_s_ > h && in.now_ns >= full_gain_until_ns_
+  out.position_gain_scale =
+      cfg_.slow_fix_gain_exponent > 0.0 && fix_interval_s_ > h && now_ns >= full_gain_until_ns_
           ? std::pow(h / fix_interval_s_, cfg_.slow_fix_gain_exponent)
           : 1.0;
-  observer_.step(y, measured, psi_meas, thrust, tau_ff, Vector3{slow, slow, 1.0});
+  return out;
+}
+
+void Estimator::write_alarms(EstimatorOutput& out) const noexcept {
+  for (std::size_t k = 0; k < kMaxReferences; ++k) {
+    out.position_alarm[k] = k < cfg_.position_count && positions_.alarm(k);
+    out.heading_alarm[k] = k < cfg_.heading_count && headings_.alarm(k);
+  }
+}
+
+Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept {
+  if (!initialised_) {
+    return Status::kNotInitialised;
+  }
+  const double h = cfg_.observer.period_s;
+  const CheckedInputs checked = check_inputs(in);
+  const HeadingFix heading = fuse_headings(in, checked, h);
+  const PositionFixes position = fuse_positions(in, checked, heading);
+  if (!start(position, heading)) {
+    out = EstimatorOutput{};
+    write_alarms(out);
+    return Status::kOk;
+  }
+
+  // Feed-forward and observer.
+  const Vector3 tau_wind = wind_force(in);
+  Vector3 tau_ff = tau_wind;
+  if (cfg_.use_memory_in_observer) {
+    tau_ff -= mu_hat_;
+  }
+  const Injection inj = injection(position, heading, in.now_ns, h);
+  const double slow = inj.position_gain_scale;
+  observer_.step(inj.y, inj.measured, heading.heading_rad, checked.thrust, tau_ff,
+                 Vector3{slow, slow, 1.0});
   const ObserverState& s = observer_.state();
   mu_hat_ = memory_.step(s.nu);
 
@@ -239,14 +267,11 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
   out.tau_wind = wind_ff_;
   out.tau_env = wind_ff_ + out.bias_body;
   out.valid = true;
-  out.position_measured = position_ok;
-  out.position_held = p_held;
+  out.position_measured = position.fused_ok;
+  out.position_held = inj.position_held;
   out.dead_reckoning = dead_reckoning_;
   out.heading_dead_reckoning = heading_dr_;
-  for (std::size_t k = 0; k < kMaxReferences; ++k) {
-    out.position_alarm[k] = k < cfg_.position_count && positions_.alarm(k);
-    out.heading_alarm[k] = k < cfg_.heading_count && headings_.alarm(k);
-  }
+  write_alarms(out);
   return Status::kOk;
 }
 

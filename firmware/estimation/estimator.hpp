@@ -122,6 +122,44 @@ class Estimator {
   [[nodiscard]] const LocalFrame& frame() const noexcept { return frame_; }
 
  private:
+  // step() as stages, each a function of the previous one's output (issue 19).
+  /// Inputs with non-finite thrust, attitude and rate removed (counted).
+  struct CheckedInputs {
+    Vector3 thrust{Vector3::Zero()};
+    double roll_rad{0.0};
+    double pitch_rad{0.0};
+    bool rate_of_turn_ok{false};
+  };
+  /// The heading that enters the observer: fused, or dead-reckoned on the rate of turn.
+  struct HeadingFix {
+    double heading_rad{0.0};
+    bool fused{false};     ///< the heading references agreed this period
+    bool measured{false};  ///< fused or dead-reckoned: the observer gets a heading
+  };
+  /// The fused position of the antennas' lever-arm-corrected fixes (CO, NED).
+  struct PositionFixes {
+    Vector2 fused{Vector2::Zero()};
+    bool fused_ok{false};   ///< a fused fix this period
+    bool any_fresh{false};  ///< some reference sent a fix (accepted or not)
+  };
+  /// What the observer is corrected with this period.
+  struct Injection {
+    Vector3 y{Vector3::Zero()};
+    std::array<bool, 3> measured{};
+    double position_gain_scale{1.0};
+    bool position_held{false};
+  };
+  [[nodiscard]] CheckedInputs check_inputs(const EstimatorInput& in) noexcept;
+  [[nodiscard]] HeadingFix fuse_headings(const EstimatorInput& in, const CheckedInputs& c,
+                                         double h) noexcept;
+  [[nodiscard]] PositionFixes fuse_positions(const EstimatorInput& in, const CheckedInputs& c,
+                                             const HeadingFix& heading) noexcept;
+  [[nodiscard]] bool start(const PositionFixes& p, const HeadingFix& heading) noexcept;
+  [[nodiscard]] Vector3 wind_force(const EstimatorInput& in) noexcept;
+  [[nodiscard]] Injection injection(const PositionFixes& p, const HeadingFix& heading,
+                                    TimeNs now_ns, double h) noexcept;
+  void write_alarms(EstimatorOutput& out) const noexcept;
+
   EstimatorConfig cfg_{};
   LocalFrame frame_{};
   PassiveObserver observer_{};
