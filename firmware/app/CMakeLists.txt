@@ -19,7 +19,8 @@ foreach(_dp_json IN ITEMS vessels/northern_clipper_3dof controllers/nmpc_ship
 endforeach()
 
 dp_firmware_library(dp_app_node STATIC
-  SOURCES dp_node.cpp mode_logic.cpp setpoint_reference.cpp paper_node_config.cpp)
+  SOURCES dp_node.cpp controller_registry.cpp mode_logic.cpp setpoint_reference.cpp
+          paper_node_config.cpp)
 target_include_directories(dp_app_node PRIVATE "${_dp_app_gen}")
 target_link_libraries(dp_app_node PUBLIC dp_app_io dp_estimation dp_control dp_allocation
                                          dp_hal_can dp_hal_time dp_common Eigen3::Eigen)

@@ -87,6 +87,9 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
       (cfg.demand_filter_time_constant_s.array() < 0.0).any()) {
     return fail("demand_filter_time_constant_s");
   }
+  if (!is_builtin(cfg.controller_kind)) {
+    return fail("controller_kind");
+  }
   if (cfg.max_frames_per_bus_per_cycle == 0U) {
     return fail("max_frames_per_bus_per_cycle");
   }
@@ -117,19 +120,11 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
       reference_.init(cfg.setpoint, dt) != Status::kOk) {
     return Status::kInvalidArgument;
   }
-  if (cfg.controller_kind == ControllerKind::kPid) {
-    if (pid_.configure(model_, cfg.pid, cfg.limits) != Status::kOk) {
-      return Status::kInvalidArgument;
-    }
-  } else {
-    control::NmpcParams p = cfg.nmpc;
-    p.mode = cfg.controller_kind == ControllerKind::kNmpcConstrained
-                 ? control::NmpcMode::kConstrained
-                 : control::NmpcMode::kPaper;
-    if (nmpc_.configure(model_, p, cfg.limits) != Status::kOk) {
-      return Status::kInvalidArgument;
-    }
+  control::Controller* chosen = nullptr;
+  if (init_controller(cfg.controller_kind, cfg, model_, controllers_, chosen) != Status::kOk) {
+    return Status::kInvalidArgument;
   }
+  builtin_ = chosen;
   cfg_ = cfg;
   sensor_bus_ = &sensor_bus;
   control_bus_ = &control_bus;
@@ -175,13 +170,7 @@ void DpNode::set_external_controller(control::Controller* controller) noexcept {
 }
 
 control::Controller& DpNode::active_controller() noexcept {
-  if (external_ != nullptr) {
-    return *external_;
-  }
-  if (cfg_.controller_kind == ControllerKind::kPid) {
-    return pid_;
-  }
-  return nmpc_;
+  return external_ != nullptr ? *external_ : *builtin_;  // builtin_ is set once initialised
 }
 
 void DpNode::drain(hal::CanBus& bus, protocol::Bus which, EventCounter& counter) noexcept {
@@ -526,7 +515,7 @@ Status DpNode::run_cycle(TimeNs now_ns) noexcept {
     // Start from rest at the present estimate, then move to the accepted setpoint.
     reference_.reset(est_out_.eta);
     reference_.set_target(setpoint_raw_);
-    pid_.reset();
+    builtin_->reset();                      // an external controller is its owner's to reset
     (void)allocator_.init(cfg_.allocator);  // validated in init(): restart from zero thrust
     for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
       (void)allocator_.set_available(k, available_[k]);

@@ -1,9 +1,10 @@
 // DpNode: the whole firmware cycle over two abstract buses, no I/O of its own, no heap.
 //
 // run_cycle(now): drain both buses (FrameDecoder), map Inputs to the estimator, estimate,
-// operator commands / modes / setpoint reference, control (built-in NMPC or PID, or an external
-// controller), thrust allocation, encode (FrameEncoder) and send with deadline now + period,
-// flush. Modes and the reaction to each loss: firmware/app/README.md. Alarm bits: alarms.hpp.
+// operator commands / modes / setpoint reference, control (the built-in controller chosen at init
+// from controller_registry.hpp's table, or an external controller), thrust allocation, encode
+// (FrameEncoder) and send with deadline now + period, flush. Modes and the reaction to each loss:
+// firmware/app/README.md. Alarm bits: alarms.hpp.
 #pragma once
 
 #include <array>
@@ -13,6 +14,7 @@
 #include "firmware/allocation/allocator.hpp"
 #include "firmware/app/alarm_delay.hpp"
 #include "firmware/app/alarms.hpp"
+#include "firmware/app/controller_registry.hpp"
 #include "firmware/app/frame_decoder.hpp"
 #include "firmware/app/frame_encoder.hpp"
 #include "firmware/app/inputs.hpp"
@@ -30,20 +32,6 @@
 #include "hal/time/clock.hpp"
 
 namespace dp::app {
-
-enum class ControllerKind : std::uint8_t { kNmpcPaper, kNmpcConstrained, kPid };
-
-[[nodiscard]] constexpr const char* to_string(ControllerKind k) noexcept {
-  switch (k) {
-    case ControllerKind::kNmpcPaper:
-      return "nmpc_paper";
-    case ControllerKind::kNmpcConstrained:
-      return "nmpc_constrained";
-    case ControllerKind::kPid:
-      return "pid";
-  }
-  return "unknown";
-}
 
 /// Loss timeouts (HAL clock, ns). Sources of the defaults: firmware/config/dpfw_paper_vessel.json.
 struct LossTimeouts {
@@ -78,9 +66,11 @@ struct AlarmSettings {
 struct DpNodeConfig {
   TimeNs period_ns{100 * kNsPerMs};
   DecoderConfig decoder{};
-  ControllerKind controller_kind{ControllerKind::kNmpcPaper};
-  control::NmpcParams nmpc{};  ///< mode is set from controller_kind
-  control::PidParams pid{};
+  /// The built-in controller (a row of kControllerTable, controller_registry.hpp); its row
+  /// reads the model, the limits and its own params below.
+  ControllerKind controller_kind{builtin_controller("nmpc_paper")};
+  control::NmpcParams nmpc{};  ///< the nmpc_* rows' tuning; mode is set by the row
+  control::PidParams pid{};    ///< the pid row's tuning
   dp::Matrix3 model_mass{dp::Matrix3::Identity()};  ///< control model M (Table 2)
   dp::Matrix3 model_damping{dp::Matrix3::Zero()};   ///< control model D (Table 2)
   control::ThrustLimits limits{};                   ///< Table 3
@@ -210,6 +200,7 @@ class DpNode {
   void run_control(TimeNs now_ns, std::uint32_t& alarms) noexcept;
   void make_outputs() noexcept;
   void send_outputs(TimeNs now_ns) noexcept;
+  /// The external controller if one is set, else the built-in one. O(1).
   [[nodiscard]] control::Controller& active_controller() noexcept;
 
   DpNodeConfig cfg_{};
@@ -226,8 +217,8 @@ class DpNode {
   estimation::EstimatorInput est_in_{};
   estimation::EstimatorOutput est_out_{};
   control::ControlModel model_{};
-  control::NmpcController<3> nmpc_{};
-  control::PidController pid_{};
+  ControllerSet controllers_{};            ///< storage of the built-in controllers
+  control::Controller* builtin_{nullptr};  ///< the one of cfg.controller_kind, set by init
   control::ControllerOutput ctrl_out_{};
   dp::Vector3 demand_filtered_{dp::Vector3::Zero()};
   dp::Vector3 tau_law_{dp::Vector3::Zero()};  ///< controller output before the filter

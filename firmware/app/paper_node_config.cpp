@@ -74,8 +74,8 @@ Status paper_vessel_node_config(DpNodeConfig& out) noexcept {
   // Control model (Table 2) and controllers.
   c.model_mass = matrix3(vessel::M);
   c.model_damping = matrix3(vessel::D);
-  c.controller_kind =
-      nmpc::mode == "paper" ? ControllerKind::kNmpcPaper : ControllerKind::kNmpcConstrained;
+  c.controller_kind = nmpc::mode == "paper" ? builtin_controller("nmpc_paper")
+                                            : builtin_controller("nmpc_constrained");
   c.nmpc.horizon_s = nmpc::T_s;
   c.nmpc.axis_horizon_s = vector3(nmpc::axis_horizon_s);
   c.demand_filter_time_constant_s = vector3(nmpc::demand_filter_time_constant_s);
@@ -83,7 +83,6 @@ Status paper_vessel_node_config(DpNodeConfig& out) noexcept {
   c.nmpc.lambda2 = nmpc::lambda2;
   c.nmpc.lambda3 = nmpc::lambda3;
   c.nmpc.output_weight = vector3(nmpc::output_weight);
-  c.nmpc.mode = nmpc::mode == "paper" ? control::NmpcMode::kPaper : control::NmpcMode::kConstrained;
   c.limits.max_abs =
       dp::Vector3{nmpc::generalized_force_limits_surge_N, nmpc::generalized_force_limits_sway_N,
                   nmpc::generalized_force_limits_yaw_Nm};

@@ -37,6 +37,10 @@ class Controller {
   /// zero demand and the status says why. Constant time, no allocation (see implementations).
   [[nodiscard]] virtual Status step(const ControllerInput& in, double dt_s,
                                     ControllerOutput& out) noexcept = 0;
+
+  /// Called when DP engages: a law with state (the PID's reference filter and integrator)
+  /// restarts from the next measurement. Default: nothing (a law static in the state). O(1).
+  virtual void reset() noexcept {}
 };
 
 }  // namespace dp::control

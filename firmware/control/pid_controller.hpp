@@ -43,7 +43,7 @@ class PidController final : public Controller {
 
   /// Restarts the reference filter from the next measured position and clears the integrator.
   /// O(1).
-  void reset() noexcept;
+  void reset() noexcept override;
 
   /// One step over dt_s. O(1).
   [[nodiscard]] Status step(const ControllerInput& in, double dt_s,

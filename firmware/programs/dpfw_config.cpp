@@ -313,16 +313,19 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   r.number("period_ms", period_ms, 1.0, 10000.0, "expected 1..10000 ms");
   if (const json* k = r.get("controller_kind"); k != nullptr) {
     const std::string kind = k->is_string() ? k->get<std::string>() : std::string{};
-    if (kind == "nmpc_paper") {
-      n.controller_kind = app::ControllerKind::kNmpcPaper;
-    } else if (kind == "nmpc_constrained") {
-      n.controller_kind = app::ControllerKind::kNmpcConstrained;
-    } else if (kind == "pid") {
-      n.controller_kind = app::ControllerKind::kPid;
-    } else {
-      r.fail("controller_kind",
-             "expected \"nmpc_paper\", \"nmpc_constrained\" or \"pid\" (the law; its tuning: the "
-             "nmpc_* fields)");
+    if (!app::parse_controller_kind(kind, n.controller_kind)) {
+      // The names come from the controller table: "a", "b" or "c".
+      std::string what = "expected ";
+      for (std::size_t i = 0U; i < app::kControllerCount; ++i) {
+        if (i > 0U) {
+          what += i + 1U == app::kControllerCount ? " or " : ", ";
+        }
+        what += '"';
+        what += app::kControllerTable[i].name;
+        what += '"';
+      }
+      what += " (the law; its tuning: the nmpc_* fields)";
+      r.fail("controller_kind", what.c_str());
     }
   }
   r.positive("nmpc_T_s", n.nmpc.horizon_s);

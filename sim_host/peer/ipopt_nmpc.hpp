@@ -146,8 +146,8 @@ class IpoptNmpc final : public control::Controller {
   [[nodiscard]] Status step(const control::ControllerInput& in, double dt_s,
                             control::ControllerOutput& out) noexcept override;
 
-  /// Drops the warm start (the next step starts from zero input).
-  void reset() noexcept;
+  /// Drops the warm start (the next step starts from zero input). O(1).
+  void reset() noexcept override;
 
   [[nodiscard]] const IpoptNmpcParams& params() const noexcept { return params_; }
   /// The disturbance observer's estimate of the force the model misses [N, N, N m], body.

@@ -3,6 +3,8 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "firmware/app/controller_registry.hpp"
+#include "firmware/app/dp_node.hpp"
 #include "firmware/control/nmpc_controller.hpp"
 #include "firmware/control/pid_controller.hpp"
 #include "sim_host/tools/control_config.hpp"
@@ -24,6 +26,23 @@ control::ControlModel control_model() {
 }
 
 namespace {
+
+// A firmware table row with its storage, owned by the host loop (the heap is fine here).
+class TableController final : public control::Controller {
+ public:
+  Status init(const app::DpNodeConfig& cfg, const control::ControlModel& model) {
+    return app::init_controller(cfg.controller_kind, cfg, model, set_, law_);
+  }
+  Status step(const control::ControllerInput& in, double dt_s,
+              control::ControllerOutput& out) noexcept override {
+    return law_->step(in, dt_s, out);
+  }
+  void reset() noexcept override { law_->reset(); }
+
+ private:
+  app::ControllerSet set_{};
+  control::Controller* law_{nullptr};
+};
 
 template <int N>
 std::unique_ptr<control::Controller> make_nmpc(const control::ControlModel& model,
@@ -68,45 +87,54 @@ control::ControlModel control_model_for(const SilScenario& sc) {
 
 std::unique_ptr<control::Controller> make_builtin_controller(const SilScenario& sc,
                                                              ControllerKind kind) {
+  if (!kind.is_firmware()) {
+    throw std::runtime_error(std::string("controller: ") + to_string(kind) +
+                             " is not a built-in controller");
+  }
   const control::ControlModel model = control_model_for(sc);
   control::ThrustLimits lim;
   lim.max_abs = sc.limits;
-  if (kind == ControllerKind::kPid) {
-    const auto p = tools::load_pid_config(config_dir() + "/controllers/pid_baseline.json");
-    auto c = std::make_unique<control::PidController>();
-    if (c->configure(model, p, lim) != Status::kOk) {
-      throw std::runtime_error("controller: PID refused pid_baseline.json");
-    }
-    return c;
-  }
   control::NmpcParams p;
   p.horizon_s = sc.horizon_s;
   p.lambda1 = sc.lambda1;
   p.lambda2 = sc.lambda2;
   p.lambda3 = sc.lambda3;
   p.axis_horizon_s = sc.axis_horizon_s;
-  if (kind == ControllerKind::kNmpcPaper) {
-    p.mode = control::NmpcMode::kPaper;
-    p.output_weight = sc.output_weight;
-  } else if (kind == ControllerKind::kNmpcConstrained) {
-    p.mode = control::NmpcMode::kConstrained;
-    p.output_weight =
-        sc.has_output_weight
-            ? sc.output_weight
-            : tools::load_nmpc_config(config_dir() + "/controllers/nmpc_constrained.json")
-                  .params.output_weight;
-  } else {
+  // nmpc_constrained without a scenario weight: the weight of nmpc_constrained.json.
+  p.output_weight =
+      kind != builtin("nmpc_constrained") || sc.has_output_weight
+          ? sc.output_weight
+          : tools::load_nmpc_config(config_dir() + "/controllers/nmpc_constrained.json")
+                .params.output_weight;
+  if (uses_taylor_order(kind) && sc.taylor_order != 3) {
+    // Orders 2 and 4 are the host's own (DpNode runs N = 3), for the paper's two modes.
+    if (kind == builtin("nmpc_paper")) {
+      p.mode = control::NmpcMode::kPaper;
+    } else if (kind == builtin("nmpc_constrained")) {
+      p.mode = control::NmpcMode::kConstrained;
+    } else {
+      throw std::runtime_error(std::string("controller.taylor_order: ") + to_string(kind) +
+                               " runs N = 3 only");
+    }
+    return sc.taylor_order == 2 ? make_nmpc<2>(model, p, lim) : make_nmpc<4>(model, p, lim);
+  }
+  // Every other case through the firmware's table, as DpNode sets its controller up; a row's
+  // params the scenario does not give are the firmware default's.
+  app::DpNodeConfig cfg;
+  if (app::paper_vessel_node_config(cfg) != Status::kOk) {
+    throw std::runtime_error("firmware: paper_vessel_node_config failed");
+  }
+  cfg.controller_kind = kind.firmware;
+  cfg.nmpc = p;
+  cfg.pid = tools::load_pid_config(config_dir() + "/controllers/pid_baseline.json");
+  cfg.limits = lim;
+  auto c = std::make_unique<TableController>();
+  if (c->init(cfg, model) != Status::kOk) {
     throw std::runtime_error(std::string("controller: ") + to_string(kind) +
-                             " is not a built-in controller");
+                             " refused the parameters (nmpc_*: T, lambdas, weights, limits; pid: "
+                             "pid_baseline.json)");
   }
-  switch (sc.taylor_order) {
-    case 2:
-      return make_nmpc<2>(model, p, lim);
-    case 4:
-      return make_nmpc<4>(model, p, lim);
-    default:
-      return make_nmpc<3>(model, p, lim);
-  }
+  return c;
 }
 
 }  // namespace dp::sil

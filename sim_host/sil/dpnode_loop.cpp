@@ -65,18 +65,10 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   if (kind == ControllerKind::kFirmwareDefault) {
     throw std::runtime_error("controller kind \"default\" not resolved (resolve_firmware_default)");
   }
-  switch (kind) {
-    case ControllerKind::kNmpcConstrained:
-      cfg.controller_kind = app::ControllerKind::kNmpcConstrained;
-      break;
-    case ControllerKind::kPid:
-      cfg.controller_kind = app::ControllerKind::kPid;
-      break;
-    default:
-      cfg.controller_kind = app::ControllerKind::kNmpcPaper;
-      break;
-  }
-  if (sc.taylor_order != 3 && external == nullptr && kind != ControllerKind::kPid) {
+  // A host peer replaces the built-in controller, which is then the (configured, unused) paper law.
+  cfg.controller_kind =
+      kind.is_firmware() ? kind.firmware : app::builtin_controller("nmpc_paper");
+  if (sc.taylor_order != 3 && external == nullptr && uses_taylor_order(kind)) {
     throw std::runtime_error(
         "controller.taylor_order: the firmware DpNode runs N = 3 only "
         "(use --backend core for N = 2 or 4)");
@@ -89,7 +81,7 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   cfg.nmpc.lambda3 = sc.lambda3;
   // nmpc_paper: W = scenario's (default I); nmpc_constrained: the firmware's default weight
   // (nmpc_constrained.json, in the node config) unless the scenario gives one.
-  if (kind != ControllerKind::kNmpcConstrained || sc.has_output_weight) {
+  if (kind != builtin("nmpc_constrained") || sc.has_output_weight) {
     cfg.nmpc.output_weight = sc.output_weight;
   }
   cfg.limits.max_abs = sc.limits;

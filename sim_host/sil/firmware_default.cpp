@@ -13,17 +13,7 @@ void resolve_firmware_default(SilScenario& sc) {
   }
   if (sc.controller == ControllerKind::kFirmwareDefault) {
     sc.firmware_default = true;
-    switch (cfg.controller_kind) {
-      case app::ControllerKind::kNmpcPaper:
-        sc.controller = ControllerKind::kNmpcPaper;
-        break;
-      case app::ControllerKind::kNmpcConstrained:
-        sc.controller = ControllerKind::kNmpcConstrained;
-        break;
-      case app::ControllerKind::kPid:
-        sc.controller = ControllerKind::kPid;
-        break;
-    }
+    sc.controller = firmware_kind(cfg.controller_kind);
     sc.taylor_order = 3;  // DpNode runs N = 3
     // Fields the scenario gave replace the default's (dp-tune); the rest is the default.
     if (!sc.given.horizon_s) sc.horizon_s = cfg.nmpc.horizon_s;

@@ -32,7 +32,7 @@ struct RunRecord {
 struct RunInfo {
   std::string backend;   ///< "dpnode" (firmware DpNode over memory buses) or "core"
   std::string estimate;  ///< where the controller's state came from
-  ControllerKind controller{ControllerKind::kNmpcPaper};
+  ControllerKind controller{builtin("nmpc_paper")};
   double wall_s{0.0};
   double engaged_at_s{-1.0};  ///< first step in DP (metrics start here); -1: never
   long failed_controller_steps{0};

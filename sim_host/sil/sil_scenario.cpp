@@ -165,9 +165,7 @@ SilScenario parse(const toml::table& root, const std::string& path) {
       ctl_table != nullptr ? text(ctl, "controller", "kind", "default") : "default";
   if (!parse_controller_kind(kind, sc.controller)) {
     throw FieldError("controller.kind",
-                     "unknown controller \"" + kind +
-                         "\" (default, nmpc_paper, nmpc_constrained, pid, ipopt_paper_cost, "
-                         "ipopt_long_horizon)");
+                     "unknown controller \"" + kind + "\" (" + controller_kind_names() + ")");
   }
   if (sc.controller == ControllerKind::kFirmwareDefault) {
     // The default's law and tuning live in firmware/config; fields given here replace single
@@ -329,34 +327,55 @@ SilScenario parse(const toml::table& root, const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+// Every kind in the order of to_string()'s doc: the firmware's rows between the host entries.
+std::vector<ControllerKind> all_controller_kinds() {
+  std::vector<ControllerKind> kinds{ControllerKind::kFirmwareDefault};
+  for (std::size_t i = 0; i < app::kControllerCount; ++i) {
+    kinds.push_back(firmware_kind(static_cast<app::ControllerKind>(i)));
+  }
+  kinds.push_back(ControllerKind::kIpoptPaperCost);
+  kinds.push_back(ControllerKind::kIpoptLongHorizon);
+  return kinds;
+}
+
+}  // namespace
+
 const char* to_string(ControllerKind kind) {
-  switch (kind) {
-    case ControllerKind::kFirmwareDefault:
+  switch (kind.host) {
+    case ControllerKind::Host::kFirmware:
+      return app::is_builtin(kind.firmware) ? app::to_string(kind.firmware) : "?";
+    case ControllerKind::Host::kFirmwareDefault:
       return "default";
-    case ControllerKind::kNmpcPaper:
-      return "nmpc_paper";
-    case ControllerKind::kNmpcConstrained:
-      return "nmpc_constrained";
-    case ControllerKind::kPid:
-      return "pid";
-    case ControllerKind::kIpoptPaperCost:
+    case ControllerKind::Host::kIpoptPaperCost:
       return "ipopt_paper_cost";
-    case ControllerKind::kIpoptLongHorizon:
+    case ControllerKind::Host::kIpoptLongHorizon:
       return "ipopt_long_horizon";
   }
   return "?";
 }
 
 bool parse_controller_kind(const std::string& name, ControllerKind& out) {
-  for (ControllerKind k :
-       {ControllerKind::kFirmwareDefault, ControllerKind::kNmpcPaper, ControllerKind::kNmpcConstrained, ControllerKind::kPid,
-        ControllerKind::kIpoptPaperCost, ControllerKind::kIpoptLongHorizon}) {
+  for (ControllerKind k : all_controller_kinds()) {
     if (name == to_string(k)) {
       out = k;
       return true;
     }
   }
   return false;
+}
+
+bool uses_taylor_order(ControllerKind kind) {
+  return kind.is_firmware() && std::string_view(to_string(kind)).starts_with("nmpc_");
+}
+
+std::string controller_kind_names() {
+  std::string names;
+  for (ControllerKind k : all_controller_kinds()) {
+    names += (names.empty() ? "" : ", ") + std::string(to_string(k));
+  }
+  return names;
 }
 
 plant::LoadResult<SilScenario> load_sil_scenario(const std::string& path,

@@ -6,29 +6,61 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "firmware/app/controller_registry.hpp"
 #include "sim_host/plant/core/load_result.hpp"
 #include "sim_host/plant/scenario/scenario.hpp"
 
 namespace dp::sil {
 
-enum class ControllerKind {
-  kFirmwareDefault,  ///< "default": what dpfw runs by default (resolve_firmware_default())
-  kNmpcPaper,
-  kNmpcConstrained,
-  kPid,
-  kIpoptPaperCost,
-  kIpoptLongHorizon,
+/// A scenario's controller: one of the firmware's built-ins (a row of app::kControllerTable,
+/// under its name there) or one of the host-only entries ("default" and the IPOPT peers).
+struct ControllerKind {
+  enum class Host : std::uint8_t {
+    kFirmware,          ///< the firmware row `firmware`
+    kFirmwareDefault,   ///< "default": what dpfw runs by default (resolve_firmware_default())
+    kIpoptPaperCost,    ///< "ipopt_paper_cost" (sim_host/peer)
+    kIpoptLongHorizon,  ///< "ipopt_long_horizon" (sim_host/peer)
+  };
+  Host host{Host::kFirmware};
+  app::ControllerKind firmware{};  ///< the row, when host == kFirmware
+
+  static const ControllerKind kFirmwareDefault;
+  static const ControllerKind kIpoptPaperCost;
+  static const ControllerKind kIpoptLongHorizon;
+
+  [[nodiscard]] constexpr bool is_firmware() const { return host == Host::kFirmware; }
+  friend constexpr bool operator==(const ControllerKind&, const ControllerKind&) = default;
 };
 
-/// "default", "nmpc_paper", "nmpc_constrained", "pid", "ipopt_paper_cost",
-/// "ipopt_long_horizon".
+inline constexpr ControllerKind ControllerKind::kFirmwareDefault{Host::kFirmwareDefault, {}};
+inline constexpr ControllerKind ControllerKind::kIpoptPaperCost{Host::kIpoptPaperCost, {}};
+inline constexpr ControllerKind ControllerKind::kIpoptLongHorizon{Host::kIpoptLongHorizon, {}};
+
+/// The firmware row `kind`.
+[[nodiscard]] constexpr ControllerKind firmware_kind(app::ControllerKind kind) {
+  return {ControllerKind::Host::kFirmware, kind};
+}
+
+/// The firmware row called `name`, at compile time (an unknown name does not compile).
+[[nodiscard]] consteval ControllerKind builtin(std::string_view name) {
+  return firmware_kind(app::builtin_controller(name));
+}
+
+/// "default", then the firmware table's names (nmpc_paper, nmpc_constrained, pid, ...), then
+/// "ipopt_paper_cost", "ipopt_long_horizon"; "?" for a firmware row outside the table.
 [[nodiscard]] const char* to_string(ControllerKind kind);
 /// False if the name is unknown.
 [[nodiscard]] bool parse_controller_kind(const std::string& name, ControllerKind& out);
+/// Every kind's name in that order, ", "-separated (for error messages).
+[[nodiscard]] std::string controller_kind_names();
+/// controller.taylor_order applies to the firmware's NMPC rows (named nmpc_*) only.
+[[nodiscard]] bool uses_taylor_order(ControllerKind kind);
 
 enum class SetpointMode { kRawStep, kReferenceModel };
 
@@ -71,7 +103,7 @@ struct SilScenario {
   SetpointMode setpoint_mode{SetpointMode::kRawStep};
   Eigen::Vector3d start{Eigen::Vector3d::Zero()};   ///< [north_m, east_m, heading_rad]
   Eigen::Vector3d target{Eigen::Vector3d::Zero()};  ///< [north_m, east_m, heading_rad]
-  ControllerKind controller{ControllerKind::kNmpcPaper};
+  ControllerKind controller{builtin("nmpc_paper")};
   bool firmware_default{false};  ///< the controller is the firmware default (resolved)
   /// Controller fields the file gave; with kind "default" they replace the default's values.
   struct Given {

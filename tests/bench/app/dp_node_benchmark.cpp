@@ -108,13 +108,13 @@ void run(benchmark::State& state, dp::app::ControllerKind kind) {
 }
 
 void BM_DpNodeCycleNmpcPaper(benchmark::State& state) {
-  run(state, dp::app::ControllerKind::kNmpcPaper);
+  run(state, dp::app::builtin_controller("nmpc_paper"));
 }
 void BM_DpNodeCycleNmpcConstrained(benchmark::State& state) {
-  run(state, dp::app::ControllerKind::kNmpcConstrained);
+  run(state, dp::app::builtin_controller("nmpc_constrained"));
 }
 void BM_DpNodeCyclePid(benchmark::State& state) {
-  run(state, dp::app::ControllerKind::kPid);
+  run(state, dp::app::builtin_controller("pid"));
 }
 
 BENCHMARK(BM_DpNodeCycleNmpcPaper)->UseManualTime()->Repetitions(5)->ReportAggregatesOnly(true);

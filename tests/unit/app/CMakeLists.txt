@@ -4,9 +4,10 @@ dp_add_gtest(app_io_test
   LABELS unit)
 
 # DpNode: modes, loss reactions, reference model, setpoint refusal, 10 000 cycles over MemoryBus
-# with a frame player (zero heap allocations, no NaN in any output frame).
+# with a frame player (zero heap allocations, no NaN in any output frame); the built-in controller
+# table (every row sets up, steps and runs in DpNode).
 dp_add_gtest(app_node_test
-  SOURCES dp_node_test.cpp mode_setpoint_test.cpp
+  SOURCES dp_node_test.cpp mode_setpoint_test.cpp controller_registry_test.cpp
   LIBS dp_app_node dp_operator dp_alloc_counter
   LABELS unit)
 

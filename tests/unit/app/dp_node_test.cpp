@@ -118,7 +118,7 @@ TEST(DpNodeTest, DefaultConfigIsThePaperLawWithTheShipTuning) {
   EXPECT_DOUBLE_EQ(c.model_damping(1, 2), -4.3933e6);
   EXPECT_EQ(c.period_ns, 100 * kNsPerMs);
   EXPECT_EQ(c.decoder.thruster_count, c.allocator.thruster_count);
-  EXPECT_EQ(c.controller_kind, ControllerKind::kNmpcConstrained);
+  EXPECT_EQ(c.controller_kind, builtin_controller("nmpc_constrained"));
   EXPECT_EQ(c.nmpc.output_weight, (dp::Vector3{1.0, 1.0, 1.0e5}));
   EXPECT_EQ(c.alarm_settings.consequence_ns, 10 * kNsPerS);
   const char* field = nullptr;
@@ -197,6 +197,36 @@ TEST(DpNodeTest, EngageHoldAndStandbyThroughThePanel) {
     EXPECT_FALSE(t.thruster[k].enable);
   }
   EXPECT_EQ(rig.panel.status().status.mode, DpMode::kStandby);
+}
+
+// Each row of the controller table runs in DpNode: engaged, it steers to a setpoint 20 m north
+// without a controller fault, and the PID row's demand is its own (not the NMPC's).
+TEST(DpNodeTest, RunsEveryRegisteredController) {
+  std::array<dp::Vector3, kControllerCount> u_law{};
+  for (std::size_t i = 0U; i < kControllerCount; ++i) {
+    SCOPED_TRACE(kControllerTable[i].name);
+    Rig rig;
+    rig.cfg.controller_kind = static_cast<ControllerKind>(i);
+    ASSERT_EQ(rig.init(), Status::kOk);
+    EXPECT_EQ(rig.node.config().controller_kind, static_cast<ControllerKind>(i));
+    rig.run(30);
+    rig.engage_here();
+    rig.run(20);
+    ASSERT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+    const DpNodeTelemetry& t = rig.node.telemetry();
+    rig.panel.request(ModeRequest::kNoChange, t.eta.x() + 20.0, t.eta.y(), t.eta.z());
+    rig.run(300);
+    EXPECT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+    EXPECT_EQ(rig.node.counters().controller_failures.value(), 0U);
+    EXPECT_FALSE(rig.alarm(Alarm::kControllerFault));
+    EXPECT_TRUE(t.tau_cmd.allFinite());
+    EXPECT_GT(t.tau_cmd.x(), 0.0);  // pushes north
+    EXPECT_FALSE(t.external_controller);
+    u_law[i] = t.u_law;
+  }
+  const std::size_t pid = static_cast<std::size_t>(builtin_controller("pid"));
+  const std::size_t nmpc = static_cast<std::size_t>(builtin_controller("nmpc_paper"));
+  EXPECT_NE(u_law[pid], u_law[nmpc]);
 }
 
 TEST(DpNodeTest, FarSetpointIsRefusedAndTheOldOneKept) {

@@ -57,7 +57,7 @@ TEST(DpfwConfigTest, OverridesAndPeriod) {
                   c, e),
             Status::kOk)
       << e.data();
-  EXPECT_EQ(c.node.controller_kind, app::ControllerKind::kPid);
+  EXPECT_EQ(c.node.controller_kind, app::builtin_controller("pid"));
   EXPECT_TRUE(c.node.setpoint.raw_step);
   EXPECT_STREQ(c.sensor_interface.data(), "can7");
   EXPECT_EQ(c.node.period_ns, 50 * kNsPerMs);
@@ -71,6 +71,25 @@ struct Bad {
   const char* text;
   const char* field;
 };
+
+// controller_kind takes the controller table's names (firmware/app/controller_registry.hpp), and
+// a refusal lists them.
+TEST(DpfwConfigTest, ControllerKindNamesComeFromTheTable) {
+  for (std::size_t i = 0U; i < app::kControllerCount; ++i) {
+    DpfwConfig c;
+    ErrorText e{};
+    const std::string name = app::kControllerTable[i].name;
+    ASSERT_EQ(parse(R"({"controller_kind": ")" + name + "\"}", c, e), Status::kOk) << e.data();
+    EXPECT_EQ(c.node.controller_kind, static_cast<app::ControllerKind>(i));
+  }
+  DpfwConfig c;
+  ErrorText e{};
+  ASSERT_EQ(parse(R"({"controller_kind": "lqr"})", c, e), Status::kInvalidArgument);
+  for (const app::ControllerEntry& row : app::kControllerTable) {
+    EXPECT_NE(std::strstr(e.data(), (std::string("\"") + row.name + "\"").c_str()), nullptr)
+        << e.data();
+  }
+}
 
 TEST(DpfwConfigTest, InvalidFilesNameTheField) {
   const Bad cases[] = {

@@ -33,7 +33,7 @@ TEST(SilScenarioTest, PaperSetHasThePaperNumbers) {
     const SilScenario& s = r.value();
     EXPECT_DOUBLE_EQ(s.horizon_s, T);
     EXPECT_EQ(s.condition, cond);
-    EXPECT_EQ(s.controller, ControllerKind::kNmpcPaper);
+    EXPECT_EQ(s.controller, builtin("nmpc_paper"));
     EXPECT_EQ(s.setpoint_mode, SetpointMode::kRawStep);
     EXPECT_EQ(s.taylor_order, 3);
     EXPECT_DOUBLE_EQ(s.lambda1, 1.0);
