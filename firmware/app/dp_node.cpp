@@ -229,7 +229,7 @@ void DpNode::build_estimator_input(TimeNs now_ns) noexcept {
   e.wind_speed_m_s = w.value.speed_m_s;
   e.wind_angle_rad = w.value.angle_rad;
   w.fresh = false;
-  e.thrust = measured_thrust(now_ns);
+  e.thrust = measured_thrust();
 }
 
 // The observer's thrust input is what the drives report they produce (feedback thrust ratio x
@@ -245,14 +245,11 @@ bool DpNode::feedback_fresh(std::size_t k, TimeNs now_ns) const noexcept {
          recent(inputs_.thruster[k], now_ns, cfg_.timeouts.thruster_feedback_ns);
 }
 
-dp::Vector3 DpNode::measured_thrust(TimeNs now_ns) const noexcept {
+dp::Vector3 DpNode::measured_thrust() const noexcept {
   dp::Vector3 tau = dp::Vector3::Zero();
-  if (!bus_up(*control_bus_)) {
-    return tau;
-  }
   for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
     const Slot<ThrusterFeedback>& s = inputs_.thruster[k];
-    if (!feedback_fresh(k, now_ns) || !std::isfinite(s.value.thrust_ratio) ||
+    if (!feedback_ok_[k] || !std::isfinite(s.value.thrust_ratio) ||
         !std::isfinite(s.value.azimuth_rad)) {
       continue;
     }
@@ -264,12 +261,13 @@ dp::Vector3 DpNode::measured_thrust(TimeNs now_ns) const noexcept {
   return tau;
 }
 
-void DpNode::update_thrusters(TimeNs now_ns, std::uint32_t& alarms) noexcept {
-  const bool control_up = bus_up(*control_bus_);
+// Thruster availability from this cycle's feedback verdicts: feedback valid, ready and not
+// faulted; a change goes to the allocation. O(thrusters).
+void DpNode::update_thrusters() noexcept {
   std::size_t available = 0U;
   for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
     Slot<ThrusterFeedback>& s = inputs_.thruster[k];
-    const bool fb_ok = control_up && feedback_fresh(k, now_ns);
+    const bool fb_ok = feedback_ok_[k];
     const bool fault = fb_ok && (s.value.fault || !s.value.ready);
     const bool avail = fb_ok && !fault;
     s.fresh = false;
@@ -282,8 +280,6 @@ void DpNode::update_thrusters(TimeNs now_ns, std::uint32_t& alarms) noexcept {
     }
     feedback_lost_[k] = !fb_ok;
     thruster_fault_[k] = fault;
-    set(alarms, Alarm::kThrusterFeedbackLost, !fb_ok);
-    set(alarms, Alarm::kThrusterFault, fault);
     if (avail) {
       ++available;
     }
@@ -301,8 +297,7 @@ bool DpNode::setpoint_acceptable(const OperatorCommand& cmd) const noexcept {
   return std::isfinite(d) && d <= cfg_.setpoint.max_distance_m;
 }
 
-void DpNode::handle_operator(TimeNs now_ns, std::uint32_t& alarms) noexcept {
-  (void)alarms;
+void DpNode::handle_operator(TimeNs now_ns) noexcept {
   Slot<OperatorCommand>& slot = inputs_.operator_command;
   if (!slot.fresh) {
     return;
@@ -353,8 +348,8 @@ void DpNode::handle_operator(TimeNs now_ns, std::uint32_t& alarms) noexcept {
   counters_.setpoints_accepted.increment();
 }
 
-void DpNode::run_control(TimeNs now_ns, std::uint32_t& alarms) noexcept {
-  (void)now_ns;
+DpNode::DemandStage DpNode::demand() noexcept {
+  DemandStage d{};
   telemetry_.controller_compute_ns = 0;
   if (!modes_.engaged()) {
     ctrl_out_ = control::ControllerOutput{};
@@ -363,7 +358,7 @@ void DpNode::run_control(TimeNs now_ns, std::uint32_t& alarms) noexcept {
     tau_law_.setZero();
     controller_ok_ = true;
     allocation_ok_ = true;
-    return;
+    return d;  // nothing runs: no saturation, consequence not evaluated
   }
   const dp::Vector3& ref = reference_.step();
   control::ControllerInput in{};
@@ -399,12 +394,33 @@ void DpNode::run_control(TimeNs now_ns, std::uint32_t& alarms) noexcept {
   if (!allocation_ok_) {
     counters_.allocation_failures.increment();
   }
-  set(alarms, Alarm::kControllerFault, !controller_ok_);
-  set(alarms, Alarm::kAllocationFault, !allocation_ok_);
+  d.controller_ok = controller_ok_;
+  d.allocation_ok = allocation_ok_;
+  const dp::Vector3& lim = cfg_.limits.max_abs;
+  d.saturated_surge = std::fabs(tau_law_.x()) >= lim.x() * (1.0 - 1e-9);
+  d.saturated_sway = std::fabs(tau_law_.y()) >= lim.y() * (1.0 - 1e-9);
+  d.saturated_yaw = std::fabs(tau_law_.z()) >= lim.z() * (1.0 - 1e-9);
+  const dp::Vector3 shortfall = (ctrl_out_.tau - alloc_out_.achieved).cwiseAbs().cwiseQuotient(lim);
+  d.allocation_short = !alloc_out_.attainable &&
+                       shortfall.maxCoeff() > cfg_.alarm_settings.saturation_shortfall_ratio;
+  if (allocator_.consequence_alarm()) {
+    d.consequence = ConsequenceState::kAlarm;
+  } else {
+    d.consequence = allocator_.consequence_sweep_complete() ? ConsequenceState::kOk
+                                                            : ConsequenceState::kNotEvaluated;
+  }
+  return d;
 }
 
-void DpNode::make_outputs() noexcept {
+void DpNode::make_outputs(const DemandStage& dem, std::uint32_t alarms) noexcept {
   const bool engaged = modes_.engaged();
+  DpStatus& st = outputs_.status;
+  st.mode = modes_.mode();
+  st.saturated_surge = dem.saturated_surge;
+  st.saturated_sway = dem.saturated_sway;
+  st.saturated_yaw = dem.saturated_yaw;
+  st.consequence = dem.consequence;
+  st.active_alarms = alarms;
   for (std::size_t k = 0U; k < dp::kMaxThrusters; ++k) {
     ThrusterCommand& c = outputs_.thruster[k];
     c = ThrusterCommand{};
@@ -452,63 +468,49 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
   telemetry_.frames_sent = sent;
 }
 
-Status DpNode::run_cycle(TimeNs now_ns) noexcept {
-  if (!initialised_) {
-    return Status::kNotInitialised;
-  }
-  counters_.cycles.increment();
+// Stage 1: frames in, decoded into Inputs; E2E timeouts; each thruster's feedback verdict; the
+// estimator's input. O(frames + thrusters).
+void DpNode::take_snapshot(TimeNs now_ns) noexcept {
   drain(*sensor_bus_, protocol::Bus::kSensor, counters_.rx_sensor_frames);
   drain(*control_bus_, protocol::Bus::kControl, counters_.rx_control_frames);
   decoder_.poll(now_ns);
-
-  // Estimate.
+  const bool control_up = bus_up(*control_bus_);
+  for (std::size_t k = 0U; k < dp::kMaxThrusters; ++k) {
+    feedback_ok_[k] = k < cfg_.allocator.thruster_count && control_up && feedback_fresh(k, now_ns);
+  }
   build_estimator_input(now_ns);
+}
+
+// Stage 2. O(estimator step).
+DpNode::EstimateStage DpNode::estimate() noexcept {
   estimator_ok_ = estimator_.step(est_in_, est_out_) == Status::kOk;
   if (!estimator_ok_) {
     counters_.estimator_failures.increment();
   }
-  const bool estimate_valid = estimator_ok_ && est_out_.valid && est_out_.eta.allFinite() &&
-                              est_out_.nu.allFinite() && est_out_.mu_hat.allFinite() &&
-                              est_out_.tau_env.allFinite();
+  EstimateStage e{};
+  e.valid = estimator_ok_ && est_out_.valid && est_out_.eta.allFinite() &&
+            est_out_.nu.allFinite() && est_out_.mu_hat.allFinite() && est_out_.tau_env.allFinite();
+  return e;
+}
 
-  std::uint32_t alarms = 0U;
-  const TimeNs ref_delay = cfg_.alarm_settings.reference_rejected_ns;
-  for (std::size_t k = 0U; k < cfg_.estimator.position_count; ++k) {
-    const estimation::ReferenceState s = estimator_.positions().state(k);
-    set(alarms, Alarm::kPositionRefLost, s == estimation::ReferenceState::kTimeout);
-    const bool rejected =
-        estimator_.positions().alarm(k) && s != estimation::ReferenceState::kTimeout;
-    set(alarms, Alarm::kPositionRefRejected,
-        position_rejected_delay_[k].update(rejected, now_ns, ref_delay));
-  }
-  for (std::size_t k = 0U; k < cfg_.estimator.heading_count; ++k) {
-    set(alarms, Alarm::kHeadingRefRejected,
-        heading_rejected_delay_[k].update(estimator_.headings().alarm(k), now_ns, ref_delay));
-  }
-  set(alarms, Alarm::kDeadReckoning, est_out_.dead_reckoning);
-  set(alarms, Alarm::kHeadingLost, est_out_.heading_dead_reckoning);
-  set(alarms, Alarm::kEstimatorInvalid, !estimate_valid);
-  set(alarms, Alarm::kAttitudeLost, cfg_.decoder.fitted(kMruDevice) && !est_in_.attitude_valid);
-  set(alarms, Alarm::kWindLost, cfg_.decoder.fitted(kWindDevice) && !est_in_.wind_valid);
-
-  // Health: thrusters, operator, buses.
-  update_thrusters(now_ns, alarms);
+// Stage 3: thrusters, operator, buses -> the mode logic's Health. O(thrusters).
+DpNode::BusStage DpNode::assess_health(TimeNs now_ns, const EstimateStage& est) noexcept {
+  update_thrusters();
   const Slot<std::uint8_t>& hb = inputs_.heartbeat[protocol::kNodeOperator];
   health_.operator_alive = recent(hb, now_ns, cfg_.timeouts.operator_heartbeat_ns);
   health_.sensor_bus_up = bus_up(*sensor_bus_);
   health_.control_bus_up = bus_up(*control_bus_);
-  health_.estimate_valid = estimate_valid;
+  health_.estimate_valid = est.valid;
   health_.dead_reckoning = est_out_.dead_reckoning;
   health_.heading_dead_reckoning = est_out_.heading_dead_reckoning;
-  health_.controller_ok = controller_ok_ && allocation_ok_;
-  set(alarms, Alarm::kOperatorHeartbeatLost, !health_.operator_alive);
-  set(alarms, Alarm::kSensorBusDown, !health_.sensor_bus_up);
-  set(alarms, Alarm::kControlBusDown, !health_.control_bus_up);
-  set(alarms, Alarm::kSensorBusErrorPassive, bus_error_passive(*sensor_bus_));
-  set(alarms, Alarm::kControlBusErrorPassive, bus_error_passive(*control_bus_));
+  health_.controller_ok = controller_ok_ && allocation_ok_;  // the previous demand stage
+  return BusStage{bus_error_passive(*sensor_bus_), bus_error_passive(*control_bus_)};
+}
 
-  // Operator, modes, setpoint.
-  handle_operator(now_ns, alarms);
+// Stage 4: operator command, mode logic, and on engage a fresh start of the reference model,
+// the controller and the allocation. O(thrusters).
+void DpNode::update_modes(TimeNs now_ns) noexcept {
+  handle_operator(now_ns);
   modes_.update(health_, now_ns);
   if (modes_.just_engaged()) {
     // Start from rest at the present estimate, then move to the accepted setpoint.
@@ -524,47 +526,68 @@ Status DpNode::run_cycle(TimeNs now_ns) noexcept {
   if (!modes_.engaged()) {
     setpoint_raw_ = est_out_.eta;  // STANDBY: the display shows the estimate as the setpoint
   }
-  set(alarms, Alarm::kNoThrusterAvailable, modes_.engaged() && health_.thrusters_available == 0U);
+}
+
+// Stage 6: every alarm bit of this cycle, from the stages' outputs. The delayed ones (rejected
+// references, saturation, consequence) must hold for their configured time. O(thrusters +
+// references).
+std::uint32_t DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
+                                      const BusStage& buses, const DemandStage& dem) noexcept {
+  std::uint32_t alarms = 0U;
+  // Position and heading references, estimator.
+  const TimeNs ref_delay = cfg_.alarm_settings.reference_rejected_ns;
+  for (std::size_t k = 0U; k < cfg_.estimator.position_count; ++k) {
+    const estimation::ReferenceState s = estimator_.positions().state(k);
+    set(alarms, Alarm::kPositionRefLost, s == estimation::ReferenceState::kTimeout);
+    const bool rejected =
+        estimator_.positions().alarm(k) && s != estimation::ReferenceState::kTimeout;
+    set(alarms, Alarm::kPositionRefRejected,
+        position_rejected_delay_[k].update(rejected, now_ns, ref_delay));
+  }
+  for (std::size_t k = 0U; k < cfg_.estimator.heading_count; ++k) {
+    set(alarms, Alarm::kHeadingRefRejected,
+        heading_rejected_delay_[k].update(estimator_.headings().alarm(k), now_ns, ref_delay));
+  }
+  set(alarms, Alarm::kDeadReckoning, est_out_.dead_reckoning);
+  set(alarms, Alarm::kHeadingLost, est_out_.heading_dead_reckoning);
+  set(alarms, Alarm::kEstimatorInvalid, !est.valid);
+  set(alarms, Alarm::kAttitudeLost, cfg_.decoder.fitted(kMruDevice) && !est_in_.attitude_valid);
+  set(alarms, Alarm::kWindLost, cfg_.decoder.fitted(kWindDevice) && !est_in_.wind_valid);
+  // Thrusters, operator, buses.
+  for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
+    set(alarms, Alarm::kThrusterFeedbackLost, feedback_lost_[k]);
+    set(alarms, Alarm::kThrusterFault, thruster_fault_[k]);
+  }
+  set(alarms, Alarm::kOperatorHeartbeatLost, !health_.operator_alive);
+  set(alarms, Alarm::kSensorBusDown, !health_.sensor_bus_up);
+  set(alarms, Alarm::kControlBusDown, !health_.control_bus_up);
+  set(alarms, Alarm::kSensorBusErrorPassive, buses.sensor_error_passive);
+  set(alarms, Alarm::kControlBusErrorPassive, buses.control_error_passive);
+  // Modes and setpoint.
+  const bool engaged = modes_.engaged();
+  set(alarms, Alarm::kNoThrusterAvailable, engaged && health_.thrusters_available == 0U);
   set(alarms, Alarm::kSetpointRefused,
       setpoint_refused_ns_ >= 0 &&
           now_ns - setpoint_refused_ns_ <= cfg_.timeouts.setpoint_alarm_hold_ns);
   set(alarms, Alarm::kEngageRefused,
       engage_refused_ns_ >= 0 &&
           now_ns - engage_refused_ns_ <= cfg_.timeouts.setpoint_alarm_hold_ns);
-
-  // Control and allocation.
-  run_control(now_ns, alarms);
-  const bool engaged = modes_.engaged();
-  const dp::Vector3& lim = cfg_.limits.max_abs;
-  DpStatus& st = outputs_.status;
-  st.mode = modes_.mode();
-  st.saturated_surge = engaged && std::fabs(tau_law_.x()) >= lim.x() * (1.0 - 1e-9);
-  st.saturated_sway = engaged && std::fabs(tau_law_.y()) >= lim.y() * (1.0 - 1e-9);
-  st.saturated_yaw = engaged && std::fabs(tau_law_.z()) >= lim.z() * (1.0 - 1e-9);
-  // The status bits report each cycle's limits; the alarm only a limit held for seconds: the
+  // Demand: faults, and a limit held for seconds (the status bits report each cycle's): the
   // controller clipped, or the allocation short of the demand by more than the shortfall ratio.
-  const dp::Vector3 shortfall = (ctrl_out_.tau - alloc_out_.achieved).cwiseAbs().cwiseQuotient(lim);
-  const bool allocation_short =
-      !alloc_out_.attainable &&
-      shortfall.maxCoeff() > cfg_.alarm_settings.saturation_shortfall_ratio;
+  set(alarms, Alarm::kControllerFault, !dem.controller_ok);
+  set(alarms, Alarm::kAllocationFault, !dem.allocation_ok);
   set(alarms, Alarm::kSaturation,
       saturation_delay_.update(
-          engaged && (ctrl_out_.saturated || st.saturated_surge || st.saturated_sway ||
-                      st.saturated_yaw || allocation_short),
+          engaged && (ctrl_out_.saturated || dem.saturated_surge || dem.saturated_sway ||
+                      dem.saturated_yaw || dem.allocation_short),
           now_ns, cfg_.alarm_settings.saturation_ns));
-  if (!engaged) {
-    st.consequence = ConsequenceState::kNotEvaluated;
-  } else if (allocator_.consequence_alarm()) {
-    st.consequence = ConsequenceState::kAlarm;
-  } else {
-    st.consequence = allocator_.consequence_sweep_complete() ? ConsequenceState::kOk
-                                                             : ConsequenceState::kNotEvaluated;
-  }
   set(alarms, Alarm::kConsequence,
-      consequence_delay_.update(st.consequence == ConsequenceState::kAlarm, now_ns,
+      consequence_delay_.update(dem.consequence == ConsequenceState::kAlarm, now_ns,
                                 cfg_.alarm_settings.consequence_ns));
-  st.active_alarms = alarms;
+  return alarms;
+}
 
+void DpNode::count_alarm_edges(std::uint32_t alarms) noexcept {
   const std::uint32_t rising = alarms & ~previous_alarms_;
   for (std::size_t b = 0U; b < kAlarmCount; ++b) {
     if ((rising & (std::uint32_t{1U} << b)) != 0U) {
@@ -573,15 +596,15 @@ Status DpNode::run_cycle(TimeNs now_ns) noexcept {
     }
   }
   previous_alarms_ = alarms;
+}
 
-  make_outputs();
-
+void DpNode::write_telemetry(TimeNs now_ns, const EstimateStage& est) noexcept {
   DpNodeTelemetry& t = telemetry_;
   t.time_ns = now_ns;
-  t.mode = st.mode;
-  t.active_alarms = alarms;
+  t.mode = outputs_.status.mode;
+  t.active_alarms = outputs_.status.active_alarms;
   t.setpoint_raw = setpoint_raw_;
-  t.setpoint_ref = engaged ? reference_.position() : est_out_.eta;
+  t.setpoint_ref = modes_.engaged() ? reference_.position() : est_out_.eta;
   t.eta = est_out_.eta;
   t.nu = est_out_.nu;
   t.tau_env_hat = est_out_.tau_env;
@@ -589,16 +612,31 @@ Status DpNode::run_cycle(TimeNs now_ns) noexcept {
   t.u_law = ctrl_out_.u_law;
   t.tau_cmd = ctrl_out_.tau;
   t.tau_allocated = alloc_out_.achieved;
-  t.saturated_surge = st.saturated_surge;
-  t.saturated_sway = st.saturated_sway;
-  t.saturated_yaw = st.saturated_yaw;
-  t.consequence = st.consequence;
+  t.saturated_surge = outputs_.status.saturated_surge;
+  t.saturated_sway = outputs_.status.saturated_sway;
+  t.saturated_yaw = outputs_.status.saturated_yaw;
+  t.consequence = outputs_.status.consequence;
   t.thruster = outputs_.thruster;
   t.thruster_available = available_;
-  t.estimate_valid = estimate_valid;
+  t.estimate_valid = est.valid;
   t.external_controller = external_ != nullptr;
   t.cycle = counters_.cycles.value();
+}
 
+Status DpNode::run_cycle(TimeNs now_ns) noexcept {
+  if (!initialised_) {
+    return Status::kNotInitialised;
+  }
+  counters_.cycles.increment();
+  take_snapshot(now_ns);
+  const EstimateStage est = estimate();
+  const BusStage buses = assess_health(now_ns, est);
+  update_modes(now_ns);
+  const DemandStage dem = demand();
+  const std::uint32_t alarms = evaluate_alerts(now_ns, est, buses, dem);
+  count_alarm_edges(alarms);
+  make_outputs(dem, alarms);
+  write_telemetry(now_ns, est);
   send_outputs(now_ns);
   return Status::kOk;
 }

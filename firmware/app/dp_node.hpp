@@ -190,15 +190,46 @@ class DpNode {
   }
 
  private:
+  // run_cycle() as typed stages, each a function of the previous one's output (issue 19):
+  // snapshot (frames in, decode) -> estimate -> health -> operator and modes -> demand (control,
+  // allocation) -> alerts (every alarm bit, in one place) -> commands (outputs, frames out).
+  /// What the estimate stage produced.
+  struct EstimateStage {
+    bool valid{false};  ///< the estimator stepped and every output is finite
+  };
+  /// The bus states the health stage saw (the alerts read the same ones).
+  struct BusStage {
+    bool sensor_error_passive{false};
+    bool control_error_passive{false};
+  };
+  /// The demand stage's verdicts and saturation (the status bits and the alerts read these).
+  struct DemandStage {
+    bool controller_ok{true};
+    bool allocation_ok{true};
+    bool saturated_surge{false};
+    bool saturated_sway{false};
+    bool saturated_yaw{false};
+    bool allocation_short{false};  ///< allocation misses the demand by more than the ratio
+    ConsequenceState consequence{ConsequenceState::kNotEvaluated};
+  };
   void drain(hal::CanBus& bus, protocol::Bus which, EventCounter& counter) noexcept;
+  void take_snapshot(TimeNs now_ns) noexcept;
   void build_estimator_input(TimeNs now_ns) noexcept;
   [[nodiscard]] bool feedback_fresh(std::size_t k, TimeNs now_ns) const noexcept;
-  [[nodiscard]] dp::Vector3 measured_thrust(TimeNs now_ns) const noexcept;
-  void update_thrusters(TimeNs now_ns, std::uint32_t& alarms) noexcept;
-  void handle_operator(TimeNs now_ns, std::uint32_t& alarms) noexcept;
+  [[nodiscard]] dp::Vector3 measured_thrust() const noexcept;
+  [[nodiscard]] EstimateStage estimate() noexcept;
+  [[nodiscard]] BusStage assess_health(TimeNs now_ns, const EstimateStage& est) noexcept;
+  void update_thrusters() noexcept;
+  void handle_operator(TimeNs now_ns) noexcept;
+  void update_modes(TimeNs now_ns) noexcept;
   [[nodiscard]] bool setpoint_acceptable(const OperatorCommand& cmd) const noexcept;
-  void run_control(TimeNs now_ns, std::uint32_t& alarms) noexcept;
-  void make_outputs() noexcept;
+  [[nodiscard]] DemandStage demand() noexcept;
+  [[nodiscard]] std::uint32_t evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
+                                              const BusStage& buses,
+                                              const DemandStage& dem) noexcept;
+  void count_alarm_edges(std::uint32_t alarms) noexcept;
+  void make_outputs(const DemandStage& dem, std::uint32_t alarms) noexcept;
+  void write_telemetry(TimeNs now_ns, const EstimateStage& est) noexcept;
   void send_outputs(TimeNs now_ns) noexcept;
   /// The external controller if one is set, else the built-in one. O(1).
   [[nodiscard]] control::Controller& active_controller() noexcept;
@@ -236,6 +267,10 @@ class DpNode {
   std::array<bool, dp::kMaxThrusters> available_{};
   std::array<bool, dp::kMaxThrusters> thruster_fault_{};
   std::array<bool, dp::kMaxThrusters> feedback_lost_{};
+  /// Per thruster, this cycle: control bus up, E2E source valid, feedback within its timeout
+  /// (the snapshot stage decides it once; the estimator's thrust and the health read it).
+  std::array<bool, dp::kMaxThrusters> feedback_ok_{};
+  /// The previous cycle's demand stage: the modes are decided before this cycle's control.
   bool controller_ok_{true};
   bool allocation_ok_{true};
   bool estimator_ok_{false};
