@@ -55,7 +55,9 @@ struct ThrusterConfig {
 struct AllocatorConfig {
   std::array<ThrusterConfig, kMaxThrusters> thrusters{};
   std::size_t thruster_count{0};
-  double period_s{0.1};  ///< control period (rate and slew limits apply per period)
+  /// Control period (rate and slew limits apply per period). In a DpNodeConfig derived from
+  /// period_ns: DpNode::init overwrites it (apply_control_period).
+  double period_s{0.1};
   /// Row scaling of the demand (paper Table 3 limits): residuals are compared dimensionless.
   Vector3 normalisation{1.0e6, 3.0e5, 7.62e6};
   /// Residual penalty 1/eps per DOF relative to the power term (priority: smaller eps = higher

@@ -34,6 +34,13 @@ void set(std::uint32_t& alarms, Alarm a, bool on) noexcept {
 
 }  // namespace
 
+void apply_control_period(DpNodeConfig& cfg) noexcept {
+  const double period_s = control_period_s(cfg);
+  cfg.allocator.period_s = period_s;
+  cfg.estimator.observer.period_s = period_s;
+  cfg.estimator.memory.period_s = period_s;
+}
+
 Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcept {
   const char* dummy = nullptr;
   const char** f = field != nullptr ? field : &dummy;
@@ -45,19 +52,11 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
   if (cfg.period_ns <= 0) {
     return fail("period_ns");
   }
-  const double period_s = static_cast<double>(cfg.period_ns) * 1e-9;
   if (cfg.decoder.thruster_count == 0U || cfg.decoder.thruster_count > dp::kMaxThrusters) {
     return fail("decoder.thruster_count");
   }
   if (cfg.decoder.thruster_count != cfg.allocator.thruster_count) {
     return fail("allocator.thruster_count");
-  }
-  if (std::fabs(cfg.allocator.period_s - period_s) > 1e-9) {
-    return fail("allocator.period_s");
-  }
-  if (std::fabs(cfg.estimator.observer.period_s - period_s) > 1e-9 ||
-      std::fabs(cfg.estimator.memory.period_s - period_s) > 1e-9) {
-    return fail("estimator.period_s");
   }
   for (std::size_t k = 0U; k < cfg.allocator.thruster_count; ++k) {
     if (!positive_finite(cfg.allocator.thrusters[k].max_thrust_N)) {
@@ -98,7 +97,7 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
     return fail("estimator.position_count");
   }
   SetpointReference probe{};
-  if (probe.init(cfg.setpoint, period_s) != Status::kOk) {
+  if (probe.init(cfg.setpoint, control_period_s(cfg)) != Status::kOk) {
     return fail("setpoint");
   }
   return Status::kOk;
@@ -113,19 +112,21 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   if (validate_node_config(cfg, &field) != Status::kOk) {
     return Status::kInvalidArgument;
   }
-  const double dt = static_cast<double>(cfg.period_ns) * 1e-9;
-  if (decoder_.init(cfg.decoder) != Status::kOk || estimator_.init(cfg.estimator) != Status::kOk ||
-      model_.init(cfg.model_mass, cfg.model_damping) != Status::kOk ||
-      allocator_.init(cfg.allocator) != Status::kOk ||
-      reference_.init(cfg.setpoint, dt) != Status::kOk) {
+  // From here on the node's own copy, with the one period pushed into the modules.
+  cfg_ = cfg;
+  apply_control_period(cfg_);
+  const DpNodeConfig& c = cfg_;
+  if (decoder_.init(c.decoder) != Status::kOk || estimator_.init(c.estimator) != Status::kOk ||
+      model_.init(c.model_mass, c.model_damping) != Status::kOk ||
+      allocator_.init(c.allocator) != Status::kOk ||
+      reference_.init(c.setpoint, control_period_s(c)) != Status::kOk) {
     return Status::kInvalidArgument;
   }
   control::Controller* chosen = nullptr;
-  if (init_controller(cfg.controller_kind, cfg, model_, controllers_, chosen) != Status::kOk) {
+  if (init_controller(c.controller_kind, c, model_, controllers_, chosen) != Status::kOk) {
     return Status::kInvalidArgument;
   }
   builtin_ = chosen;
-  cfg_ = cfg;
   sensor_bus_ = &sensor_bus;
   control_bus_ = &control_bus;
   inputs_ = Inputs{};
@@ -134,7 +135,7 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   est_out_ = estimation::EstimatorOutput{};
   ctrl_out_ = control::ControllerOutput{};
   alloc_out_ = allocation::AllocationOutput{};
-  modes_.init(cfg.timeouts.no_thruster_grace_ns);
+  modes_.init(c.timeouts.no_thruster_grace_ns);
   health_ = Health{};
   setpoint_raw_.setZero();
   setpoint_refused_ns_ = -1;
@@ -143,7 +144,7 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
     available_[k] = false;
     thruster_fault_[k] = false;
     feedback_lost_[k] = true;
-    if (k < cfg.allocator.thruster_count) {
+    if (k < c.allocator.thruster_count) {
       (void)allocator_.set_available(k, false);  // until its feedback says ready
     }
   }
@@ -160,7 +161,7 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
     d.reset();
   }
   telemetry_.active_alarms = 0U;
-  telemetry_.thruster_count = cfg.allocator.thruster_count;
+  telemetry_.thruster_count = c.allocator.thruster_count;
   initialised_ = true;
   return Status::kOk;
 }
@@ -372,7 +373,7 @@ void DpNode::run_control(TimeNs now_ns, std::uint32_t& alarms) noexcept {
   in.eta_d = ref;
   in.mu_hat = est_out_.mu_hat;
   in.tau_env_hat = est_out_.tau_env;
-  const double dt = static_cast<double>(cfg_.period_ns) * 1e-9;
+  const double dt = control_period_s(cfg_);
   const hal::Clock* clk = cfg_.compute_clock;
   const TimeNs t0 = clk != nullptr ? clk->now_ns() : 0;
   const Status st = active_controller().step(in, dt, ctrl_out_);

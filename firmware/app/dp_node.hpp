@@ -64,6 +64,9 @@ struct AlarmSettings {
 };
 
 struct DpNodeConfig {
+  /// The control period, its one source. DpNode::init sets the modules' own period fields
+  /// (allocator.period_s, estimator.observer.period_s, estimator.memory.period_s) from it
+  /// (apply_control_period()): what a caller leaves in those is overwritten. > 0.
   TimeNs period_ns{100 * kNsPerMs};
   DecoderConfig decoder{};
   /// The built-in controller (a row of kControllerTable, controller_registry.hpp); its row
@@ -87,6 +90,17 @@ struct DpNodeConfig {
   const hal::Clock* compute_clock{nullptr};
   std::size_t max_frames_per_bus_per_cycle{256U};  ///< drain bound per cycle (rest next cycle)
 };
+
+/// cfg.period_ns in s, as the estimator, the allocator, the reference model and the controller
+/// step get it. O(1).
+[[nodiscard]] constexpr double control_period_s(const DpNodeConfig& cfg) noexcept {
+  return static_cast<double>(cfg.period_ns) * 1e-9;
+}
+
+/// Sets the modules' period fields in cfg (allocator.period_s, estimator.observer.period_s,
+/// estimator.memory.period_s) to control_period_s(cfg); DpNode::init does this to its copy, so
+/// the periods cannot disagree. O(1).
+void apply_control_period(DpNodeConfig& cfg) noexcept;
 
 /// Default config for the paper's vessel from the compiled-in data files:
 /// estimation/allocation paper_vessel_config, firmware/config/vessels/northern_clipper_3dof.json
@@ -153,8 +167,9 @@ class DpNode {
   ~DpNode() = default;
 
   /// Validates and applies the config (decoder, estimator, controllers, allocator, reference
-  /// model); the node starts in STANDBY. kInvalidArgument on any inconsistency (the node then
-  /// refuses to run and sets kConfigFault). O(thrusters + estimator init).
+  /// model), with cfg.period_ns pushed into every module (apply_control_period(); config()
+  /// returns the result); the node starts in STANDBY. kInvalidArgument on any inconsistency (the
+  /// node then refuses to run and sets kConfigFault). O(thrusters + estimator init).
   [[nodiscard]] Status init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
                             hal::CanBus& control_bus) noexcept;
 

@@ -111,6 +111,7 @@ Status paper_vessel_node_config(DpNodeConfig& out) noexcept {
   c.alarm_settings.reference_rejected_ns = seconds(fw::alarm_delay_reference_rejected_s_value);
   c.alarm_settings.saturation_shortfall_ratio = fw::saturation_shortfall_ratio_value;
   c.alarm_settings.consequence_ns = seconds(fw::alarm_delay_consequence_s_value);
+  apply_control_period(c);  // the data files say 0.1 s too; period_ms is the one that counts
   out = c;
   return Status::kOk;
 }

@@ -33,7 +33,7 @@ struct MemoryPair {
 struct FluidMemoryConfig {
   std::array<MemoryPair, kMemoryPairs> pairs{};
   std::size_t pair_count{0};
-  double period_s{0.1};
+  double period_s{0.1};  ///< step (s); in a DpNodeConfig DpNode::init sets it from period_ns
 };
 
 class FluidMemory {

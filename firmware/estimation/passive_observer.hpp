@@ -27,7 +27,7 @@ namespace dp::estimation {
 struct ObserverConfig {
   Matrix3 mass{Matrix3::Identity()};  ///< M (symmetric positive definite), kg, kg m^2
   Matrix3 damping{Matrix3::Zero()};   ///< D
-  double period_s{0.1};
+  double period_s{0.1};  ///< step (s); in a DpNodeConfig DpNode::init sets it from period_ns
   Vector3 wave_frequency_rad_s{Vector3::Constant(0.8976)};  ///< w_0 per DOF
   Vector3 wave_damping{Vector3::Constant(0.1)};             ///< lambda per DOF
   double notch_zeta{1.0};                                   ///< zeta_n > lambda

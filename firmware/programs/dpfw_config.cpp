@@ -271,9 +271,7 @@ Status set_period(DpfwConfig& cfg, TimeNs period_ns, ErrorText& error) noexcept 
   }
   const double s = static_cast<double>(period_ns) * 1e-9;
   cfg.node.period_ns = period_ns;
-  cfg.node.allocator.period_s = s;
-  cfg.node.estimator.observer.period_s = s;
-  cfg.node.estimator.memory.period_s = s;
+  app::apply_control_period(cfg.node);  // what DpNode::init will do: the copy shows it
   const char* field = nullptr;
   if (app::validate_node_config(cfg.node, &field) != Status::kOk) {
     (void)std::snprintf(error.data(), error.size(), "config field '%s' invalid with period %g s",

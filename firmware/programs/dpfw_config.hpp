@@ -35,7 +35,8 @@ using ErrorText = std::array<char, 256>;
 [[nodiscard]] Status load_dpfw_config_file(const char* path, DpfwConfig& out,
                                            ErrorText& error) noexcept;
 
-/// Sets the control period everywhere it appears (node, estimator, allocator) and revalidates.
+/// Sets the control period (node.period_ns, the one source; the modules' copies follow,
+/// app::apply_control_period) and revalidates. O(thrusters).
 [[nodiscard]] Status set_period(DpfwConfig& cfg, TimeNs period_ns, ErrorText& error) noexcept;
 
 /// Copies an interface name; kInvalidArgument if empty or longer than 15 characters.

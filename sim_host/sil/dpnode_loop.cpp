@@ -60,8 +60,8 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   if (app::paper_vessel_node_config(cfg) != Status::kOk) {
     throw std::runtime_error("firmware: paper_vessel_node_config failed");
   }
+  // The one period: DpNode::init pushes it into the estimator and the allocator.
   cfg.period_ns = static_cast<TimeNs>(std::llround(sc.control_period_s * 1e9));
-  cfg.allocator.period_s = sc.control_period_s;
   if (kind == ControllerKind::kFirmwareDefault) {
     throw std::runtime_error("controller kind \"default\" not resolved (resolve_firmware_default)");
   }

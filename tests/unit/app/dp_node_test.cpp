@@ -134,9 +134,35 @@ TEST(DpNodeTest, InvalidConfigIsRefusedWithTheFieldName) {
   ASSERT_NE(field, nullptr);
   EXPECT_STREQ(field, "allocator.thruster_count");
   Rig rig;
-  rig.cfg.period_ns = 50 * kNsPerMs;  // estimator/allocator still at 0.1 s
+  rig.cfg.controller_kind = static_cast<ControllerKind>(kControllerCount);  // no such row
+  EXPECT_EQ(validate_node_config(rig.cfg, &field), Status::kInvalidArgument);
+  EXPECT_STREQ(field, "controller_kind");
   EXPECT_EQ(rig.init(), Status::kInvalidArgument);
   EXPECT_EQ(rig.node.run_cycle(0), Status::kNotInitialised);
+}
+
+// period_ns is the one period: init pushes it into the estimator and the allocator, whatever
+// their own fields said, and the node runs on it.
+TEST(DpNodeTest, InitPushesTheOnePeriodIntoTheModules) {
+  for (const TimeNs period_ns : {100 * kNsPerMs, 200 * kNsPerMs}) {
+    SCOPED_TRACE(period_ns);
+    Rig rig;
+    rig.cfg.period_ns = period_ns;
+    rig.cfg.allocator.period_s = 7.0;  // overwritten, not a conflict
+    rig.cfg.estimator.observer.period_s = 0.3;
+    rig.cfg.estimator.memory.period_s = 0.0;
+    ASSERT_EQ(rig.init(), Status::kOk);
+    const DpNodeConfig& c = rig.node.config();
+    EXPECT_EQ(c.period_ns, period_ns);
+    EXPECT_DOUBLE_EQ(control_period_s(c), static_cast<double>(period_ns) * 1e-9);
+    EXPECT_EQ(c.allocator.period_s, control_period_s(c));
+    EXPECT_EQ(c.estimator.observer.period_s, control_period_s(c));
+    EXPECT_EQ(c.estimator.memory.period_s, control_period_s(c));
+    EXPECT_EQ(rig.node.allocator().config().period_s, control_period_s(c));
+    rig.run(30);  // the estimator runs at this rate: still where the player puts the ship
+    EXPECT_TRUE(rig.node.telemetry().estimate_valid);
+    EXPECT_NEAR(rig.node.telemetry().eta.x(), 0.0, 0.5);
+  }
 }
 
 TEST(DpNodeTest, StandbyCommandsZeroAndDisabled) {
