@@ -34,6 +34,7 @@ struct ControllerKind {
   static const ControllerKind kIpoptPaperCost;
   static const ControllerKind kIpoptLongHorizon;
 
+  /// A firmware row (not a host-only entry). O(1).
   [[nodiscard]] constexpr bool is_firmware() const { return host == Host::kFirmware; }
   friend constexpr bool operator==(const ControllerKind&, const ControllerKind&) = default;
 };
@@ -42,24 +43,24 @@ inline constexpr ControllerKind ControllerKind::kFirmwareDefault{Host::kFirmware
 inline constexpr ControllerKind ControllerKind::kIpoptPaperCost{Host::kIpoptPaperCost, {}};
 inline constexpr ControllerKind ControllerKind::kIpoptLongHorizon{Host::kIpoptLongHorizon, {}};
 
-/// The firmware row `kind`.
+/// The firmware row `kind`. O(1).
 [[nodiscard]] constexpr ControllerKind firmware_kind(app::ControllerKind kind) {
   return {ControllerKind::Host::kFirmware, kind};
 }
 
-/// The firmware row called `name`, at compile time (an unknown name does not compile).
+/// The firmware row called `name`, at compile time (an unknown name does not compile). O(rows).
 [[nodiscard]] consteval ControllerKind builtin(std::string_view name) {
   return firmware_kind(app::builtin_controller(name));
 }
 
 /// "default", then the firmware table's names (nmpc_paper, nmpc_constrained, pid, ...), then
-/// "ipopt_paper_cost", "ipopt_long_horizon"; "?" for a firmware row outside the table.
+/// "ipopt_paper_cost", "ipopt_long_horizon"; "?" for a firmware row outside the table. O(1).
 [[nodiscard]] const char* to_string(ControllerKind kind);
-/// False if the name is unknown.
+/// False (out unchanged) if the name is unknown. O(kinds).
 [[nodiscard]] bool parse_controller_kind(const std::string& name, ControllerKind& out);
-/// Every kind's name in that order, ", "-separated (for error messages).
+/// Every kind's name in that order, ", "-separated (for error messages). O(kinds).
 [[nodiscard]] std::string controller_kind_names();
-/// controller.taylor_order applies to the firmware's NMPC rows (named nmpc_*) only.
+/// controller.taylor_order applies to the firmware's NMPC rows (named nmpc_*) only. O(1).
 [[nodiscard]] bool uses_taylor_order(ControllerKind kind);
 
 enum class SetpointMode { kRawStep, kReferenceModel };
