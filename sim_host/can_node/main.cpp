@@ -25,12 +25,12 @@
 #include <string>
 #include <vector>
 
-#include "sim_host/can_node/node_log.hpp"
-#include "sim_host/can_node/plant_node.hpp"
 #include "firmware/app/loop_timer.hpp"
 #include "hal/can/socketcan_bus.hpp"
 #include "hal/time/monotonic_clock.hpp"
 #include "hal/time/scaled_clock.hpp"
+#include "sim_host/can_node/node_log.hpp"
+#include "sim_host/can_node/plant_node.hpp"
 #include "sim_host/plant/scenario/scenario.hpp"
 #include "sim_host/tools/host_cli.hpp"
 
@@ -83,7 +83,8 @@ double parse_number(const std::string& option, const std::string& text) {
 std::size_t parse_index(const std::string& option, const std::string& text) {
   long v = 0;
   if (!dp::cli::parse_integer(text, v) || v < 0) {
-    throw std::invalid_argument(option + ": " + dp::cli::in_quotes(text) + " is not an index (0, 1, ...)");
+    throw std::invalid_argument(option + ": " + dp::cli::in_quotes(text) +
+                                " is not an index (0, 1, ...)");
   }
   return static_cast<std::size_t>(v);
 }
@@ -111,8 +112,7 @@ std::vector<Dropout> parse_dropouts(const std::string& text) {
       throw std::invalid_argument("--dropout: expected SENSOR:INDEX:START_S:END_S, got '" + item +
                                   "'");
     }
-    Dropout d{parse_kind(parts[0]),
-              parse_index("--dropout index", parts[1]),
+    Dropout d{parse_kind(parts[0]), parse_index("--dropout index", parts[1]),
               parse_number("--dropout start", parts[2]), parse_number("--dropout end", parts[3])};
     if (!(d.end_s > d.start_s) || d.start_s < 0.0) {
       throw std::invalid_argument("--dropout: need 0 <= START_S < END_S in '" + item + "'");
@@ -129,22 +129,27 @@ Options parse(int argc, char** argv, int& exit_status) {
   double duration_s = 0.0, command_timeout_s = 0.0, gnss_rate_hz = 0.0;
   std::string dropouts;
   using dp::hal::ScaledClock;
-  CLI::App app{"dp-plant-node: the simulated vessel as the HIL plant process on SocketCAN", "dp-plant-node"};
+  CLI::App app{"dp-plant-node: the simulated vessel as the HIL plant process on SocketCAN",
+               "dp-plant-node"};
   app.add_option("SCENARIO", o.scenario, "scenario TOML")->required();
   app.add_option("--sensor-if", o.sensor_if, "sensor bus interface")->required();
   app.add_option("--control-if", o.control_if, "control bus interface")->required();
   app.add_option("--time-scale", o.time_scale, "clock factor K (default 1)")
-      ->check(dp::cli::number([](double v) { return v >= ScaledClock::kMinFactor && v <= ScaledClock::kMaxFactor; },
-                              "[0.01, 1000]"));
-  CLI::Option* o_duration = app.add_option("--duration-s", duration_s, "run length, 0 = until SIGINT/SIGTERM")
-                                ->check(dp::cli::number_at_least(0.0));
+      ->check(dp::cli::number(
+          [](double v) { return v >= ScaledClock::kMinFactor && v <= ScaledClock::kMaxFactor; },
+          "[0.01, 1000]"));
+  CLI::Option* o_duration =
+      app.add_option("--duration-s", duration_s, "run length, 0 = until SIGINT/SIGTERM")
+          ->check(dp::cli::number_at_least(0.0));
   app.add_option("--log-dir", o.log_dir, "directory for the node's logs");
   app.add_flag("--record-bus", o.record_bus, "record both buses (needs --log-dir)");
-  CLI::Option* o_timeout = app.add_option("--command-timeout-s", command_timeout_s, "thruster command timeout [s]")
-                               ->check(dp::cli::number());
+  CLI::Option* o_timeout =
+      app.add_option("--command-timeout-s", command_timeout_s, "thruster command timeout [s]")
+          ->check(dp::cli::number());
   app.add_option("--dropout", dropouts, "SENSOR:INDEX:START_S:END_S[,...]");
-  CLI::Option* o_gnss = app.add_option("--gnss-rate-hz", gnss_rate_hz, "rate of every GNSS receiver, (0, 100]")
-                            ->check(dp::cli::number([](double v) { return v > 0.0 && v <= 100.0; }, "(0, 100]"));
+  CLI::Option* o_gnss =
+      app.add_option("--gnss-rate-hz", gnss_rate_hz, "rate of every GNSS receiver, (0, 100]")
+          ->check(dp::cli::number([](double v) { return v > 0.0 && v <= 100.0; }, "(0, 100]"));
   app.footer(kUsage);
   exit_status = dp::cli::parse(app, argc, argv, 2, kUsage);
   if (exit_status >= 0) return o;

@@ -19,8 +19,8 @@
 #include <string_view>
 #include <thread>
 
-#include "sim_host/can_node/plant_node.hpp"
 #include "hal/can/can_frame.hpp"
+#include "sim_host/can_node/plant_node.hpp"
 
 namespace dp::sim {
 

@@ -511,8 +511,7 @@ void PlantNode::publish_wind(TimeNs now_ns) {
       const bool avail = !dropped(SensorKind::kWind, 0U);
       Payload p = nmea_payload(*wind_, sid_[kind_index(SensorKind::kWind)][0]);
       bool ok = put_field(*wind_, "WindSpeed", a.apparent_speed_m_s, avail, p);
-      ok = put_field(*wind_, "WindAngle", dp::wrap_to_two_pi(a.apparent_angle_rad), avail, p) &&
-           ok;
+      ok = put_field(*wind_, "WindAngle", dp::wrap_to_two_pi(a.apparent_angle_rad), avail, p) && ok;
       (void)protocol::encode(require_signal(*wind_, "Reference"), 2.0, p);  // apparent
       note_encode(ok, avail);
       if (!send_nmea(*wind_, cfg_.wind_source, p, now_ns)) continue;

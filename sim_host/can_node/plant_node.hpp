@@ -24,10 +24,10 @@
 #include <vector>
 
 #include "firmware/app/frame_decoder.hpp"
-#include "hal/base/event_counter.hpp"
-#include "hal/base/time.hpp"
 #include "firmware/protocol/e2e.hpp"
 #include "firmware/protocol/message_spec.hpp"
+#include "hal/base/event_counter.hpp"
+#include "hal/base/time.hpp"
 #include "hal/can/can_bus.hpp"
 #include "sim_host/plant/plant.hpp"
 

@@ -1,6 +1,6 @@
 // IPOPT multiple-shooting NMPC peer. See ipopt_nmpc.hpp.
-#include "firmware/math/angles.hpp"
 #include "sim_host/peer/ipopt_nmpc.hpp"
+#include "firmware/math/angles.hpp"
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>

@@ -75,8 +75,8 @@ struct IpoptNmpcParams {
   int rk4_substeps{1};    ///< RK4 steps per interval, 1..50
   /// 1: one input over the whole horizon (paper eq. 24); K: one per interval. Must be 1 or K.
   int input_blocks{1};
-  dp::Vector3 q_output{dp::Vector3::Zero()};  ///< Q [1/(m^2 s), 1/(m^2 s), 1/(rad^2 s)]
-  dp::Vector3 r_input{dp::Vector3::Zero()};   ///< R [1/(N^2 s), 1/(N^2 s), 1/(N^2 m^2 s)]
+  dp::Vector3 q_output{dp::Vector3::Zero()};    ///< Q [1/(m^2 s), 1/(m^2 s), 1/(rad^2 s)]
+  dp::Vector3 r_input{dp::Vector3::Zero()};     ///< R [1/(N^2 s), 1/(N^2 s), 1/(N^2 m^2 s)]
   dp::Vector3 p_terminal{dp::Vector3::Zero()};  ///< P on e(T) [1/m^2, 1/m^2, 1/rad^2]
   dp::Vector3 p_velocity{dp::Vector3::Zero()};  ///< P_v on nu(T) [s^2/m^2, .., s^2/rad^2]
   /// true: R weighs the thrust tau = u + mu_hat - tau_env_hat (as the common closed-loop cost

@@ -23,11 +23,11 @@ struct ShootingModel {
   dp::Matrix3 drift{dp::Matrix3::Zero()};     ///< A = -M^-1 D
   dp::Matrix3 mass_inv{dp::Matrix3::Zero()};  ///< B = M^-1
   std::array<double, 6> state_scale{1.0, 1.0, 1.0,
-                                    1.0, 1.0, 1.0};        ///< [m, m, rad, m/s, m/s, rad/s]
-  dp::Vector3 input_scale{dp::Vector3::Ones()};  ///< [N, N, N m]
-  dp::Vector3 eta_target{dp::Vector3::Zero()};   ///< [m, m, rad], heading unwrapped
-  dp::Vector3 q_output{dp::Vector3::Zero()};     ///< running output weights
-  dp::Vector3 r_input{dp::Vector3::Zero()};      ///< running input weights
+                                    1.0, 1.0, 1.0};  ///< [m, m, rad, m/s, m/s, rad/s]
+  dp::Vector3 input_scale{dp::Vector3::Ones()};      ///< [N, N, N m]
+  dp::Vector3 eta_target{dp::Vector3::Zero()};       ///< [m, m, rad], heading unwrapped
+  dp::Vector3 q_output{dp::Vector3::Zero()};         ///< running output weights
+  dp::Vector3 r_input{dp::Vector3::Zero()};          ///< running input weights
   /// Added to u in the input cost only: the feed-forward mu_hat - tau_env_hat when the cost
   /// weighs the thrust tau = u + feed-forward (the common cost does) instead of u [N, N, N m].
   dp::Vector3 input_cost_offset{dp::Vector3::Zero()};

@@ -90,7 +90,8 @@ RunRecord run_core(const SilScenario& sc, ControllerKind kind, control::Controll
     if (external == nullptr) {
       for (Eigen::Index i = 0; i < 3; ++i) {
         const double tc = sc.demand_filter_time_constant_s[i];
-        const double a = engaged ? (tc > 0.0 ? sc.control_period_s / (tc + sc.control_period_s) : 1.0) : 1.0;
+        const double a =
+            engaged ? (tc > 0.0 ? sc.control_period_s / (tc + sc.control_period_s) : 1.0) : 1.0;
         demand[i] += a * (out.tau[i] - demand[i]);
       }
       out.tau = demand;

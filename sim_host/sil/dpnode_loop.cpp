@@ -6,12 +6,12 @@
 #include <memory>
 #include <stdexcept>
 
-#include "sim_host/can_node/plant_node.hpp"
 #include "firmware/app/dp_node.hpp"
 #include "firmware/operator/operator_panel.hpp"
 #include "hal/can/memory_bus.hpp"
 #include "hal/time/manual_clock.hpp"
 #include "hal/time/monotonic_clock.hpp"
+#include "sim_host/can_node/plant_node.hpp"
 #include "sim_host/plant/plant.hpp"
 #include "sim_host/sil/controller_factory.hpp"
 
@@ -66,8 +66,7 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
     throw std::runtime_error("controller kind \"default\" not resolved (resolve_firmware_default)");
   }
   // A host peer replaces the built-in controller, which is then the (configured, unused) paper law.
-  cfg.controller_kind =
-      kind.is_firmware() ? kind.firmware : app::builtin_controller("nmpc_paper");
+  cfg.controller_kind = kind.is_firmware() ? kind.firmware : app::builtin_controller("nmpc_paper");
   if (sc.taylor_order != 3 && external == nullptr && uses_taylor_order(kind)) {
     throw std::runtime_error(
         "controller.taylor_order: the firmware DpNode runs N = 3 only "

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "sim_host/sil/core_loop.hpp"
-#include "sim_host/sil/firmware_default.hpp"
 #include "sim_host/sil/dpnode_loop.hpp"
+#include "sim_host/sil/firmware_default.hpp"
 #include "sim_host/sil/report.hpp"
 #include "sim_host/sil/sil_scenario.hpp"
 #include "sim_host/tools/host_cli.hpp"
@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   bool quiet = false;
   CLI::App app{"dp-sim: lock-step SIL run of one scenario", "dp-sim"};
-  app.add_option("SCENARIO", scenario_path, "scenario TOML (sim_host/scenarios/README.md)")->required();
+  app.add_option("SCENARIO", scenario_path, "scenario TOML (sim_host/scenarios/README.md)")
+      ->required();
   app.add_option("--out", out_dir, "output directory (timeseries.csv, summary.json)")->required();
   app.add_option("--controller", kind_name,
                  "default (the firmware's), nmpc_paper, nmpc_constrained, pid, ipopt_paper_cost, "
@@ -51,16 +52,18 @@ int main(int argc, char** argv) {
   app.add_option("--backend", backend, "dpnode (default if built) or core")
       ->check(dp::cli::one_of({"dpnode", "core"}));
   // Kept as text: the scenario's setpoint.time_s bounds it once the scenario is loaded.
-  CLI::Option* o_duration = app.add_option("--duration", duration_text, "run length [s] (default: the scenario's)")
-                                ->check(dp::cli::number_above(0.0));
+  CLI::Option* o_duration =
+      app.add_option("--duration", duration_text, "run length [s] (default: the scenario's)")
+          ->check(dp::cli::number_above(0.0));
   app.add_option("--set", sets,
                  "table.key=VALUE: replaces a scenario field before validation, VALUE in TOML "
                  "(e.g. --set controller.axis_horizon_s=[20,20,12]); repeatable")
       ->allow_extra_args(false)
       ->check(CLI::Validator(
           [](std::string& kv) -> std::string {
-            return kv.find('=') == std::string::npos ? dp::cli::in_quotes(kv) + ": expected table.key=VALUE"
-                                                     : std::string{};
+            return kv.find('=') == std::string::npos
+                       ? dp::cli::in_quotes(kv) + ": expected table.key=VALUE"
+                       : std::string{};
           },
           ""));
   app.add_flag("--quiet", quiet, "no progress and no result line");
@@ -99,7 +102,8 @@ int main(int argc, char** argv) {
     double d = 0.0;
     (void)dp::cli::parse_number(duration_text, d);  // checked by the option's validator
     if (!(d > sc.engage_time_s)) {
-      return usage("--duration: \"" + duration_text + "\" is out of range (expected more than setpoint.time_s = " +
+      return usage("--duration: \"" + duration_text +
+                   "\" is out of range (expected more than setpoint.time_s = " +
                    dp::cli::format_number(sc.engage_time_s) + " s)");
     }
     sc.duration_s = d;
@@ -132,8 +136,8 @@ int main(int argc, char** argv) {
       return true;
     };
     const dp::sil::RunRecord rec =
-        backend == "dpnode" ? dp::sil::run_dpnode(sc, kind, external.get(), info, progress) :
-                            dp::sil::run_core(sc, kind, external.get(), info, progress);
+        backend == "dpnode" ? dp::sil::run_dpnode(sc, kind, external.get(), info, progress)
+                            : dp::sil::run_core(sc, kind, external.get(), info, progress);
 #ifdef DP_SIL_HAVE_PEER
     if (external) dp::sil::describe_peer(*external, info);
 #endif

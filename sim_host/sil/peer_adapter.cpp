@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "sim_host/sil/controller_factory.hpp"
 #include "sim_host/peer/ipopt_nmpc.hpp"
+#include "sim_host/sil/controller_factory.hpp"
 
 namespace dp::sil {
 

@@ -174,10 +174,10 @@ SilScenario parse(const toml::table& root, const std::string& path) {
               {"kind", "horizon_s", "lambda1", "lambda2", "lambda3", "output_weight",
                "axis_horizon_s", "demand_filter_time_constant_s"});
   }
-  only_keys(ctl, "controller",
-            {"kind", "taylor_order", "horizon_s", "lambda1", "lambda2", "lambda3", "output_weight",
-             "axis_horizon_s", "demand_filter_time_constant_s", "long_horizon_s",
-             "shooting_intervals"});
+  only_keys(
+      ctl, "controller",
+      {"kind", "taylor_order", "horizon_s", "lambda1", "lambda2", "lambda3", "output_weight",
+       "axis_horizon_s", "demand_filter_time_constant_s", "long_horizon_s", "shooting_intervals"});
   const double order = number(ctl, "controller", "taylor_order", 3.0);
   if (order != 2.0 && order != 3.0 && order != 4.0) {
     throw FieldError("controller.taylor_order", "must be 2, 3 or 4");
@@ -247,8 +247,8 @@ SilScenario parse(const toml::table& root, const std::string& path) {
   if (const toml::table* e = optional_table(root, "estimator")) {
     only_keys(*e, "estimator",
               {"wind_feedforward_time_constant_s", "cutoff_rad_s", "k4_mass_normalised",
-               "k3_over_k4", "bias_time_constant_s", "position_vote_gate_m",
-               "position_jump_gate_m", "slow_fix_gain_exponent"});
+               "k3_over_k4", "bias_time_constant_s", "position_vote_gate_m", "position_jump_gate_m",
+               "slow_fix_gain_exponent"});
     EstimatorOverrides& o = sc.estimator;
     auto positive3 = [&](const char* key) {
       const Eigen::Vector3d v = vector3(*e, "estimator", key);
@@ -281,8 +281,8 @@ SilScenario parse(const toml::table& root, const std::string& path) {
       o.position_vote_gate_m = positive3("position_vote_gate_m");
     }
     if (e->get("position_jump_gate_m") != nullptr) {
-      o.position_jump_gate_m =
-          positive(number(*e, "estimator", "position_jump_gate_m"), "estimator.position_jump_gate_m");
+      o.position_jump_gate_m = positive(number(*e, "estimator", "position_jump_gate_m"),
+                                        "estimator.position_jump_gate_m");
     }
   }
   if (const toml::table* m = optional_table(root, "model_error")) {
@@ -302,16 +302,16 @@ SilScenario parse(const toml::table& root, const std::string& path) {
     only_keys(*m, "metrics",
               {"settle_band_fraction", "cost_m_per_deg", "cost_thrust_weight_m2",
                "station_keeping_from_s"});
-    sc.station_keeping_from_s =
-        non_negative(number(*m, "metrics", "station_keeping_from_s", 60.0),
-                     "metrics.station_keeping_from_s");
+    sc.station_keeping_from_s = non_negative(number(*m, "metrics", "station_keeping_from_s", 60.0),
+                                             "metrics.station_keeping_from_s");
     sc.settle_band_fraction = positive(number(*m, "metrics", "settle_band_fraction", 0.02),
                                        "metrics.settle_band_fraction");
     if (sc.settle_band_fraction >= 1.0) {
       throw FieldError("metrics.settle_band_fraction", "must be below 1");
     }
     sc.cost_m_per_rad =
-        positive(number(*m, "metrics", "cost_m_per_deg", 1.0), "metrics.cost_m_per_deg") / kRadPerDeg;
+        positive(number(*m, "metrics", "cost_m_per_deg", 1.0), "metrics.cost_m_per_deg") /
+        kRadPerDeg;
     sc.cost_thrust_weight_m2 = non_negative(number(*m, "metrics", "cost_thrust_weight_m2", 100.0),
                                             "metrics.cost_thrust_weight_m2");
   }
@@ -401,9 +401,11 @@ plant::LoadResult<SilScenario> load_sil_scenario(const std::string& path,
     } catch (const toml::parse_error& e) {
       // The value was parsed as "v = VALUE": its column 1 is column 5 there.
       const toml::source_position p = e.source().begin;
-      const std::string at = p.column > 4 ? " at column " + std::to_string(p.column - 4) : std::string{};
-      return plant::LoadError{path, o.field,
-                              "override value '" + o.value + "'" + at + ": " + std::string(e.description())};
+      const std::string at =
+          p.column > 4 ? " at column " + std::to_string(p.column - 4) : std::string{};
+      return plant::LoadError{
+          path, o.field,
+          "override value '" + o.value + "'" + at + ": " + std::string(e.description())};
     }
     const std::string table = o.field.substr(0, dot);
     const std::string key = o.field.substr(dot + 1);

@@ -77,8 +77,9 @@ struct EstimatorOverrides {
   std::optional<double> position_jump_gate_m;
   std::optional<double> slow_fix_gain_exponent;
   [[nodiscard]] bool any() const {
-    return wind_feedforward_time_constant_s || slow_fix_gain_exponent || cutoff_rad_s || k4_mass_normalised ||
-           k3_over_k4 || bias_time_constant_s || position_vote_gate_m || position_jump_gate_m;
+    return wind_feedforward_time_constant_s || slow_fix_gain_exponent || cutoff_rad_s ||
+           k4_mass_normalised || k3_over_k4 || bias_time_constant_s || position_vote_gate_m ||
+           position_jump_gate_m;
   }
 };
 
@@ -124,8 +125,8 @@ struct SilScenario {
   bool has_long_horizon{false};
   double long_horizon_s{0.0};  ///< ipopt_long_horizon only; absent: the peer's default
   bool has_shooting_intervals{false};
-  int shooting_intervals{0};                     ///< ipopt_* only; absent: the peer's default
-  bool has_limits{false};  ///< false: the firmware default's limits (resolve_firmware_default)
+  int shooting_intervals{0};  ///< ipopt_* only; absent: the peer's default
+  bool has_limits{false};     ///< false: the firmware default's limits (resolve_firmware_default)
   Eigen::Vector3d limits{1.0e6, 3.0e5, 7.62e6};  ///< [surge_N, sway_N, yaw_Nm] (Table 3)
   EstimatorOverrides estimator;                  ///< [estimator] (dpnode backend)
   ModelError model_error;                        ///< [model_error]
@@ -133,9 +134,9 @@ struct SilScenario {
   double settle_band_fraction{0.02};
   Eigen::Vector3d min_band{0.1, 0.1, 0.1 * dp::kRadPerDeg};  ///< [m, m, rad]
   double cost_m_per_rad{dp::kDegPerRad};  ///< heading weight: 1 deg weighs as 1 m
-  double cost_thrust_weight_m2{100.0};              ///< weight of sum (tau_i / limit_i)^2
-  std::string figure;                               ///< free label for the study (e.g. "T-sweep")
-  int condition{0};  ///< environment condition of the paper (1, 2; 0: other)
+  double cost_thrust_weight_m2{100.0};    ///< weight of sum (tau_i / limit_i)^2
+  std::string figure;                     ///< free label for the study (e.g. "T-sweep")
+  int condition{0};                       ///< environment condition of the paper (1, 2; 0: other)
 };
 
 /// One override of a scenario field, "table.key" = TOML value text (e.g. "[20, 20, 12]"),

@@ -23,7 +23,8 @@ std::vector<double> butter2_lowpass_zero_phase(const std::vector<double>& x, dou
       std::min<std::ptrdiff_t>(len - 1, static_cast<std::ptrdiff_t>(3.0 / fc_hz * fs_hz));
   std::vector<double> ext;
   ext.reserve(x.size() + 2 * static_cast<std::size_t>(n));
-  for (std::ptrdiff_t i = n; i >= 1; --i) ext.push_back(2.0 * x.front() - x[static_cast<std::size_t>(i)]);
+  for (std::ptrdiff_t i = n; i >= 1; --i)
+    ext.push_back(2.0 * x.front() - x[static_cast<std::size_t>(i)]);
   ext.insert(ext.end(), x.begin(), x.end());
   for (std::ptrdiff_t i = len - 2; i >= len - 1 - n; --i) {
     ext.push_back(2.0 * x.back() - x[static_cast<std::size_t>(i)]);
@@ -69,7 +70,8 @@ StationKeepingMetrics station_keeping_metrics(const SilScenario& sc, const RunRe
 
   for (Eigen::Index i = 0; i < 3; ++i) {
     double tv = 0.0;
-    for (std::size_t k = k0 + 1; k < n; ++k) tv += std::abs(rec.tau_cmd[k][i] - rec.tau_cmd[k - 1][i]);
+    for (std::size_t k = k0 + 1; k < n; ++k)
+      tv += std::abs(rec.tau_cmd[k][i] - rec.tau_cmd[k - 1][i]);
     m.tv_limits_per_100s[i] = tv / sc.limits[i] * per_100s;
   }
 
@@ -130,7 +132,8 @@ StationKeepingMetrics station_keeping_metrics(const SilScenario& sc, const RunRe
       energy_J += power * std::pow(f, 1.5) * sc.control_period_s;
       if (k > k0) {
         travel += std::abs(rec.thruster_thrust_N[k][t] - rec.thruster_thrust_N[k - 1][t]);
-        az += std::abs(wrap_to_pi(rec.thruster_direction_rad[k][t] - rec.thruster_direction_rad[k - 1][t]));
+        az += std::abs(
+            wrap_to_pi(rec.thruster_direction_rad[k][t] - rec.thruster_direction_rad[k - 1][t]));
       }
     }
     u.thrust_travel_per_100s = travel / tmax * per_100s;

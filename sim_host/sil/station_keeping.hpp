@@ -27,7 +27,7 @@ namespace dp::sil {
 
 struct ThrusterUse {
   std::string name;
-  double thrust_travel_per_100s{0.0};   ///< sum |dT| / T_max per 100 s
+  double thrust_travel_per_100s{0.0};  ///< sum |dT| / T_max per 100 s
   double azimuth_travel_deg_per_100s{0.0};
   double mean_utilisation{0.0};  ///< mean |T| / T_max
   double energy_kWh{0.0};

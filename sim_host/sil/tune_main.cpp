@@ -135,14 +135,18 @@ int main(int argc, char** argv) {
         },
         "");
   };
-  app.add_option("--scenario", scenarios, "scenario TOML; repeatable (the set)")->required()->allow_extra_args(false);
+  app.add_option("--scenario", scenarios, "scenario TOML; repeatable (the set)")
+      ->required()
+      ->allow_extra_args(false);
   app.add_option("--set", set_args, "table.key=VALUE (TOML) for every run; repeatable")
       ->allow_extra_args(false)
       ->check(field_value("table.key=VALUE", false));
-  app.add_option("--grid", grid_args, "table.key=V1|V2|... (TOML values), one grid axis; repeatable")
+  app.add_option("--grid", grid_args,
+                 "table.key=V1|V2|... (TOML values), one grid axis; repeatable")
       ->allow_extra_args(false)
       ->check(field_value("table.key=V1|V2|...", true));
-  app.add_option("--jobs", jobs, "parallel runs, 1..64 (default: the number of cores)")->check(dp::cli::integer_in(1, 64));
+  app.add_option("--jobs", jobs, "parallel runs, 1..64 (default: the number of cores)")
+      ->check(dp::cli::integer_in(1, 64));
   app.add_option("--csv", csv_path, "also write the rows to this file (;-separated)");
   app.add_flag("--per-scenario", per_scenario, "also print every (combination, scenario) row");
   app.footer("Exit status: 0 ok, 1 a run failed, 2 bad arguments or a refused scenario.");
@@ -161,7 +165,8 @@ int main(int argc, char** argv) {
     std::size_t start = 0;
     for (;;) {
       const std::size_t bar = f.value.find('|', start);
-      ax.values.push_back(f.value.substr(start, bar == std::string::npos ? std::string::npos : bar - start));
+      ax.values.push_back(
+          f.value.substr(start, bar == std::string::npos ? std::string::npos : bar - start));
       if (bar == std::string::npos) break;
       start = bar + 1;
     }
@@ -240,10 +245,12 @@ int main(int argc, char** argv) {
     }
   }
 
-  std::printf("dp-tune: %zu combinations x %zu scenarios; worst case over the set\n",
-              combos.size(), scenarios.size());
-  for (const FieldOverride& f : sets) std::printf("  set  %s = %s\n", f.field.c_str(), f.value.c_str());
-  for (std::size_t g = 0; g < grid.size(); ++g) std::printf("  [%zu] %s\n", g, grid[g].field.c_str());
+  std::printf("dp-tune: %zu combinations x %zu scenarios; worst case over the set\n", combos.size(),
+              scenarios.size());
+  for (const FieldOverride& f : sets)
+    std::printf("  set  %s = %s\n", f.field.c_str(), f.value.c_str());
+  for (std::size_t g = 0; g < grid.size(); ++g)
+    std::printf("  [%zu] %s\n", g, grid[g].field.c_str());
   std::printf("%-40s  %6s %6s %6s  %6s %6s  %6s %6s  %6s %6s %6s %6s  %5s %7s\n", "grid values",
               "tvX", "tvY", "tvN", "lfPos", "lfPmx", "lfPsi", "lfYmx", "ovr_m", "ovr_d", "fin_m",
               "fin_d", "alarm", "kWh");
@@ -254,10 +261,11 @@ int main(int argc, char** argv) {
       std::printf("%-40s  failed\n", label.c_str());
       continue;
     }
-    std::printf("%-40s%c %6.2f %6.2f %6.2f  %6.3f %6.3f  %6.3f %6.3f  %6.2f %6.2f %6.2f %6.2f  %5d %7.2f\n",
-                label.c_str(), r.pareto ? '*' : ' ', r.tv[0], r.tv[1], r.tv[2], r.lf_pos_rms,
-                r.lf_pos_max, r.lf_head_rms, r.lf_head_max, r.overshoot_m, r.overshoot_deg,
-                r.final_m, r.final_deg, r.alarms, r.energy_kWh);
+    std::printf(
+        "%-40s%c %6.2f %6.2f %6.2f  %6.3f %6.3f  %6.3f %6.3f  %6.2f %6.2f %6.2f %6.2f  %5d %7.2f\n",
+        label.c_str(), r.pareto ? '*' : ' ', r.tv[0], r.tv[1], r.tv[2], r.lf_pos_rms, r.lf_pos_max,
+        r.lf_head_rms, r.lf_head_max, r.overshoot_m, r.overshoot_deg, r.final_m, r.final_deg,
+        r.alarms, r.energy_kWh);
   }
   if (per_scenario) {
     std::printf("per scenario:\n");
@@ -271,19 +279,21 @@ int main(int argc, char** argv) {
           std::printf("%-30s %-24s failed\n", label.c_str(), name.c_str());
           continue;
         }
-        std::printf("%-30s %-24s %6.2f %6.2f %6.2f  %6.3f %6.3f  %6.3f %6.3f  %6.2f %6.2f %6.2f %6.2f  %5d\n",
-                    label.c_str(), name.c_str(), o.sk.tv_limits_per_100s[0],
-                    o.sk.tv_limits_per_100s[1], o.sk.tv_limits_per_100s[2], o.sk.lf_position_rms_m,
-                    o.sk.lf_position_max_m, o.sk.lf_heading_rms_deg, o.sk.lf_heading_max_deg,
-                    o.overshoot_m, o.overshoot_deg, o.final_error_m, o.final_error_deg,
-                    o.sk.alarm_edges_total);
+        std::printf(
+            "%-30s %-24s %6.2f %6.2f %6.2f  %6.3f %6.3f  %6.3f %6.3f  %6.2f %6.2f %6.2f %6.2f  "
+            "%5d\n",
+            label.c_str(), name.c_str(), o.sk.tv_limits_per_100s[0], o.sk.tv_limits_per_100s[1],
+            o.sk.tv_limits_per_100s[2], o.sk.lf_position_rms_m, o.sk.lf_position_max_m,
+            o.sk.lf_heading_rms_deg, o.sk.lf_heading_max_deg, o.overshoot_m, o.overshoot_deg,
+            o.final_error_m, o.final_error_deg, o.sk.alarm_edges_total);
       }
     }
   }
-  std::printf("tv*: total variation of the commanded force per 100 s / limit (surge, sway, yaw); "
-              "lf*: low-frequency position (m) and heading (deg) error RMS and max; ovr/fin: move "
-              "overshoot and final error (m, deg); alarm: rising edges in the windows (sum); kWh: "
-              "thruster energy (largest)\n");
+  std::printf(
+      "tv*: total variation of the commanded force per 100 s / limit (surge, sway, yaw); "
+      "lf*: low-frequency position (m) and heading (deg) error RMS and max; ovr/fin: move "
+      "overshoot and final error (m, deg); alarm: rising edges in the windows (sum); kWh: "
+      "thruster energy (largest)\n");
   if (!csv_path.empty()) {
     std::ofstream csv(csv_path);
     for (const Axis& ax : grid) csv << ax.field << ";";

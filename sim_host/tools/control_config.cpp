@@ -43,8 +43,7 @@ dp::Vector3 vector3(const json& j, const std::string& path, const char* key) {
   if (!j.contains(key) || !j[key].is_array() || j[key].size() != 3) {
     throw std::runtime_error(path + ": field '" + key + "' must be an array of 3 numbers");
   }
-  return dp::Vector3{j[key][0].get<double>(), j[key][1].get<double>(),
-                          j[key][2].get<double>()};
+  return dp::Vector3{j[key][0].get<double>(), j[key][1].get<double>(), j[key][2].get<double>()};
 }
 
 bool limits_from(const json& j, const char* key, control::ThrustLimits& out) {
@@ -53,7 +52,7 @@ bool limits_from(const json& j, const char* key, control::ThrustLimits& out) {
   }
   const json& l = j[key];
   out.max_abs = dp::Vector3{l.at("surge_N").get<double>(), l.at("sway_N").get<double>(),
-                                 l.at("yaw_Nm").get<double>()};
+                            l.at("yaw_Nm").get<double>()};
   return true;
 }
 

@@ -47,7 +47,9 @@ namespace dp::cli {
   return true;
 }
 
-inline std::string in_quotes(const std::string& text) { return "\"" + text + "\""; }
+inline std::string in_quotes(const std::string& text) {
+  return "\"" + text + "\"";
+}
 
 inline std::string format_number(double v) {
   std::ostringstream os;
@@ -59,10 +61,12 @@ inline std::string format_number(double v) {
 /// "out of range (expected <expected>)".
 inline CLI::Validator number(std::function<bool(double)> in_range = {}, std::string expected = {}) {
   return CLI::Validator(
-      [in_range = std::move(in_range), expected = std::move(expected)](std::string& s) -> std::string {
+      [in_range = std::move(in_range),
+       expected = std::move(expected)](std::string& s) -> std::string {
         double v = 0.0;
         if (!parse_number(s, v)) return in_quotes(s) + " is not a number";
-        if (in_range && !in_range(v)) return in_quotes(s) + " is out of range (expected " + expected + ")";
+        if (in_range && !in_range(v))
+          return in_quotes(s) + " is out of range (expected " + expected + ")";
         return {};
       },
       "");
@@ -139,8 +143,9 @@ inline int parse(CLI::App& app, int argc, const char* const* argv, int usage_sta
   const std::vector<std::string> extra = app.remaining();
   if (!extra.empty()) {
     const std::string& a = extra.front();
-    std::cerr << name << ": " << (a.size() > 1 && a[0] == '-' ? "unknown option " : "unexpected argument ")
-              << a << "\n"
+    std::cerr << name << ": "
+              << (a.size() > 1 && a[0] == '-' ? "unknown option " : "unexpected argument ") << a
+              << "\n"
               << usage;
     return usage_status;
   }

@@ -86,8 +86,8 @@ MoveMetrics run_move(Ctl& ctl, const Model3DofSim& plant, const MoveScenario& sc
   Vector3 band = sc.band;
   for (int i = 0; i < 3; ++i) {
     if (!(band(i) > 0.0)) {
-      band(i) = std::abs(step(i)) > 1e-9 ? 0.02 * std::abs(step(i))
-                                         : (i < 2 ? 1.0 : dp::kRadPerDeg);
+      band(i) =
+          std::abs(step(i)) > 1e-9 ? 0.02 * std::abs(step(i)) : (i < 2 ? 1.0 : dp::kRadPerDeg);
     }
   }
   const int n = static_cast<int>(std::lround(sc.duration_s / sc.control_period_s));

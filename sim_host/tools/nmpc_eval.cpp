@@ -106,8 +106,9 @@ int run(const dp::control::ControlModel& model, const dp::control::NmpcParams& p
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"nmpc-eval: the analytic NMPC law on CSV rows x,y,psi,u,v,r,x_d,y_d,psi_d from stdin",
-               "nmpc-eval"};
+  CLI::App app{
+      "nmpc-eval: the analytic NMPC law on CSV rows x,y,psi,u,v,r,x_d,y_d,psi_d from stdin",
+      "nmpc-eval"};
   std::string vessel_path = DP_DEFAULT_VESSEL;
   std::string config_path = DP_DEFAULT_NMPC_CONFIG;
   std::string mode = "paper";
@@ -116,18 +117,22 @@ int main(int argc, char** argv) {
   app.add_option("--vessel", vessel_path, "vessel JSON (default: the paper's Table 2 vessel)");
   app.add_option("--config", config_path, "controller JSON (default: nmpc_paper.json)");
   // Numbers default to the controller file's values (only a given option replaces one).
-  CLI::Option* o_t = app.add_option("--T", horizon, "prediction horizon [s]")->check(dp::cli::number());
+  CLI::Option* o_t =
+      app.add_option("--T", horizon, "prediction horizon [s]")->check(dp::cli::number());
   CLI::Option* o_l1 = app.add_option("--lambda1", lambda1)->check(dp::cli::number());
   CLI::Option* o_l2 = app.add_option("--lambda2", lambda2)->check(dp::cli::number());
   CLI::Option* o_l3 = app.add_option("--lambda3", lambda3)->check(dp::cli::number());
-  CLI::Option* o_order = app.add_option("--order", order, "Taylor order 2, 3 or 4")
-                             ->check(dp::cli::number([](double v) { return v == 2.0 || v == 3.0 || v == 4.0; },
-                                                     "2, 3 or 4"));
+  CLI::Option* o_order =
+      app.add_option("--order", order, "Taylor order 2, 3 or 4")
+          ->check(dp::cli::number([](double v) { return v == 2.0 || v == 3.0 || v == 4.0; },
+                                  "2, 3 or 4"));
   app.add_option("--mode", mode, "paper (default) or constrained")
       ->check(dp::cli::one_of({"paper", "constrained"}));
-  CLI::Option* o_wx = app.add_option("--w_x", w_x, "output weight, north")->check(dp::cli::number());
+  CLI::Option* o_wx =
+      app.add_option("--w_x", w_x, "output weight, north")->check(dp::cli::number());
   CLI::Option* o_wy = app.add_option("--w_y", w_y, "output weight, east")->check(dp::cli::number());
-  CLI::Option* o_wpsi = app.add_option("--w_psi", w_psi, "output weight, heading")->check(dp::cli::number());
+  CLI::Option* o_wpsi =
+      app.add_option("--w_psi", w_psi, "output weight, heading")->check(dp::cli::number());
   app.footer("Exit status: 0 ok, 1 bad option or refused parameters, 2 some rows were bad.");
   // Usage errors exit 1, as a refused parameter does (2 means bad rows).
   if (const int rc = dp::cli::parse(app, argc, argv, 1, kUsage); rc >= 0) return rc;
@@ -135,13 +140,16 @@ int main(int argc, char** argv) {
     const auto vessel = dp::tools::load_vessel(vessel_path);
     const auto cfg = dp::tools::load_nmpc_config(config_path);
     dp::control::NmpcParams p = cfg.params;
-    auto given = [](const CLI::Option* o, double v, double def) { return o->count() > 0 ? v : def; };
+    auto given = [](const CLI::Option* o, double v, double def) {
+      return o->count() > 0 ? v : def;
+    };
     p.horizon_s = given(o_t, horizon, p.horizon_s);
     p.lambda1 = given(o_l1, lambda1, p.lambda1);
     p.lambda2 = given(o_l2, lambda2, p.lambda2);
     p.lambda3 = given(o_l3, lambda3, p.lambda3);
-    p.output_weight = Vector3{given(o_wx, w_x, p.output_weight.x()), given(o_wy, w_y, p.output_weight.y()),
-                              given(o_wpsi, w_psi, p.output_weight.z())};
+    p.output_weight =
+        Vector3{given(o_wx, w_x, p.output_weight.x()), given(o_wy, w_y, p.output_weight.y()),
+                given(o_wpsi, w_psi, p.output_weight.z())};
     p.mode = dp::tools::parse_mode(mode);
     const double n = given(o_order, order, cfg.order);
     dp::control::ThrustLimits limits = cfg.has_limits ? cfg.limits : vessel.limits;

@@ -130,32 +130,42 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path, "controller JSON (default: nmpc_paper.json)");
   app.add_option("--scenario", scenario_path, "move scenario JSON (default: paper_move.json)");
   // Lists and numbers default to the controller file's values (only a given option replaces one).
-  CLI::Option* o_t = app.add_option("--T", t_list, "horizons [s]: a,b,c or start:step:stop")->check(number_list());
-  CLI::Option* o_l1 = app.add_option("--lambda1", l1_list, "a,b,c or start:step:stop")->check(number_list());
-  CLI::Option* o_l2 = app.add_option("--lambda2", l2_list, "a,b,c or start:step:stop")->check(number_list());
+  CLI::Option* o_t =
+      app.add_option("--T", t_list, "horizons [s]: a,b,c or start:step:stop")->check(number_list());
+  CLI::Option* o_l1 =
+      app.add_option("--lambda1", l1_list, "a,b,c or start:step:stop")->check(number_list());
+  CLI::Option* o_l2 =
+      app.add_option("--lambda2", l2_list, "a,b,c or start:step:stop")->check(number_list());
   CLI::Option* o_l3 = app.add_option("--lambda3", lambda3)->check(dp::cli::number());
-  CLI::Option* o_order = app.add_option("--order", order, "Taylor order 2, 3 or 4")
-                             ->check(dp::cli::number([](double v) { return v == 2.0 || v == 3.0 || v == 4.0; },
-                                                     "2, 3 or 4"));
-  CLI::Option* o_mode = app.add_option("--mode", mode, "paper or constrained (default: the controller file's)")
-                            ->check(dp::cli::one_of({"paper", "constrained"}));
-  CLI::Option* o_wx = app.add_option("--w_x", w_x, "output weight, north")->check(dp::cli::number());
+  CLI::Option* o_order =
+      app.add_option("--order", order, "Taylor order 2, 3 or 4")
+          ->check(dp::cli::number([](double v) { return v == 2.0 || v == 3.0 || v == 4.0; },
+                                  "2, 3 or 4"));
+  CLI::Option* o_mode =
+      app.add_option("--mode", mode, "paper or constrained (default: the controller file's)")
+          ->check(dp::cli::one_of({"paper", "constrained"}));
+  CLI::Option* o_wx =
+      app.add_option("--w_x", w_x, "output weight, north")->check(dp::cli::number());
   CLI::Option* o_wy = app.add_option("--w_y", w_y, "output weight, east")->check(dp::cli::number());
-  CLI::Option* o_wpsi = app.add_option("--w_psi", w_psi, "output weight, heading")->check(dp::cli::number());
+  CLI::Option* o_wpsi =
+      app.add_option("--w_psi", w_psi, "output weight, heading")->check(dp::cli::number());
   app.footer("Exit status: 0 ok, 1 a bad option or input file.");
   if (const int rc = dp::cli::parse(app, argc, argv, 1, kUsage); rc >= 0) return rc;
   try {
     const auto vessel = dp::tools::load_vessel(vessel_path);
     const auto cfg = dp::tools::load_nmpc_config(config_path);
     const auto sd = dp::tools::load_scenario(scenario_path);
-    auto given = [](const CLI::Option* o, double v, double def) { return o->count() > 0 ? v : def; };
+    auto given = [](const CLI::Option* o, double v, double def) {
+      return o->count() > 0 ? v : def;
+    };
     auto list = [](const CLI::Option* o, const std::string& text, double def) {
       return o->count() > 0 ? expand_number_list(text) : std::vector<double>{def};
     };
     dp::control::NmpcParams base = cfg.params;
     base.lambda3 = given(o_l3, lambda3, base.lambda3);
-    base.output_weight = Vector3{given(o_wx, w_x, base.output_weight.x()), given(o_wy, w_y, base.output_weight.y()),
-                                 given(o_wpsi, w_psi, base.output_weight.z())};
+    base.output_weight =
+        Vector3{given(o_wx, w_x, base.output_weight.x()), given(o_wy, w_y, base.output_weight.y()),
+                given(o_wpsi, w_psi, base.output_weight.z())};
     if (o_mode->count() > 0) {
       base.mode = dp::tools::parse_mode(mode);
     }

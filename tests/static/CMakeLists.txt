@@ -1,4 +1,5 @@
-# Static checks of firmware/ and hal/ as tests (label static): a new finding fails the run.
+# Static checks as tests (label static): clang-tidy and cppcheck on firmware/ and hal/,
+# clang-format on firmware/, hal/ and sim_host/; a new finding fails the run.
 find_program(DP_CLANG_TIDY clang-tidy REQUIRED)
 find_program(DP_CPPCHECK cppcheck REQUIRED)
 find_program(DP_CLANG_FORMAT clang-format REQUIRED)

@@ -28,9 +28,9 @@ void write_csv_row(std::ostream& out, const Plant& plant, const SensorSamples& l
   const auto old_precision = out.precision(std::numeric_limits<double>::max_digits10 - 8);
   out << t.time_s << "," << t.eta[kSurge] << "," << t.eta[kSway] << "," << t.eta[kHeave] << ","
       << t.eta[kRoll] * kDegPerRad << "," << t.eta[kPitch] * kDegPerRad << ","
-      << wrap_to_two_pi(t.eta[kYaw]) * kDegPerRad << "," << t.nu[kSurge] << "," << t.nu[kSway] << ","
-      << t.nu[kHeave] << "," << t.nu[kRoll] * kDegPerRad << "," << t.nu[kPitch] * kDegPerRad << ","
-      << t.nu[kYaw] * kDegPerRad << "," << t.nu_r[kSurge] << "," << t.nu_r[kSway] << ","
+      << wrap_to_two_pi(t.eta[kYaw]) * kDegPerRad << "," << t.nu[kSurge] << "," << t.nu[kSway]
+      << "," << t.nu[kHeave] << "," << t.nu[kRoll] * kDegPerRad << "," << t.nu[kPitch] * kDegPerRad
+      << "," << t.nu[kYaw] * kDegPerRad << "," << t.nu_r[kSurge] << "," << t.nu_r[kSway] << ","
       << t.tau_thrusters_N[kSurge] + t.tau_external_N[kSurge] << ","
       << t.tau_thrusters_N[kSway] + t.tau_external_N[kSway] << ","
       << t.tau_thrusters_N[kYaw] + t.tau_external_N[kYaw] << "," << t.tau_wind_N[kSurge] << ","

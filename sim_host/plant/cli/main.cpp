@@ -27,10 +27,12 @@ void keep_latest(const dp::plant::SensorSamples& in, dp::plant::SensorSamples& l
 int main(int argc, char** argv) {
   std::string scenario_path, out_path;
   double duration_override = -1.0;
-  CLI::App app{"dp-plant: plant-only scenario run (fixed thrust or a thrust schedule), CSV out", "dp-plant"};
+  CLI::App app{"dp-plant: plant-only scenario run (fixed thrust or a thrust schedule), CSV out",
+               "dp-plant"};
   app.add_option("SCENARIO", scenario_path, "scenario TOML")->required();
   app.add_option("-o", out_path, "CSV file (default: stdout)");
-  app.add_option("--duration", duration_override, "run length [s] (default: the scenario's duration_s)")
+  app.add_option("--duration", duration_override,
+                 "run length [s] (default: the scenario's duration_s)")
       ->check(dp::cli::number_above(0.0));
   app.footer(
       "Wind and waves: direction they come FROM; current: direction it flows TO;\n"
