@@ -110,22 +110,37 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   telemetry_.active_alarms = alarm_bit(Alarm::kConfigFault);
   const char* field = nullptr;
   if (validate_node_config(cfg, &field) != Status::kOk) {
+    refused_part_ = field;
     return Status::kInvalidArgument;
   }
   // From here on the node's own copy, with the one period pushed into the modules.
   cfg_ = cfg;
   apply_control_period(cfg_);
   const DpNodeConfig& c = cfg_;
-  if (decoder_.init(c.decoder) != Status::kOk || estimator_.init(c.estimator) != Status::kOk ||
-      model_.init(c.model_mass, c.model_damping) != Status::kOk ||
-      allocator_.init(c.allocator) != Status::kOk ||
-      reference_.init(c.setpoint, control_period_s(c)) != Status::kOk) {
+  auto refuse = [this](const char* part) noexcept {
+    refused_part_ = part;
     return Status::kInvalidArgument;
+  };
+  if (decoder_.init(c.decoder) != Status::kOk) {
+    return refuse("decoder (sensor registry, source addresses, thruster count)");
+  }
+  if (estimator_.init(c.estimator) != Status::kOk) {
+    return refuse("estimator (observer, fluid memory at this period, references, lever arms)");
+  }
+  if (model_.init(c.model_mass, c.model_damping) != Status::kOk) {
+    return refuse("control model (M, D)");
+  }
+  if (allocator_.init(c.allocator) != Status::kOk) {
+    return refuse("allocator");
+  }
+  if (reference_.init(c.setpoint, control_period_s(c)) != Status::kOk) {
+    return refuse("setpoint reference model");
   }
   control::Controller* chosen = nullptr;
   if (init_controller(c.controller_kind, c, model_, controllers_, chosen) != Status::kOk) {
-    return Status::kInvalidArgument;
+    return refuse("controller");
   }
+  refused_part_ = nullptr;
   builtin_ = chosen;
   sensor_bus_ = &sensor_bus;
   control_bus_ = &control_bus;

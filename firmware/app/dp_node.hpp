@@ -198,6 +198,9 @@ class DpNode {
   [[nodiscard]] const estimation::Estimator& estimator() const noexcept { return estimator_; }
   [[nodiscard]] const allocation::ThrustAllocator& allocator() const noexcept { return allocator_; }
   [[nodiscard]] const DpNodeConfig& config() const noexcept { return cfg_; }
+  /// After init() refused: the field or the part that refused (static string); nullptr after a
+  /// successful init(). O(1).
+  [[nodiscard]] const char* refused_part() const noexcept { return refused_part_; }
   [[nodiscard]] DpMode mode() const noexcept { return modes_.mode(); }
   /// Alarm raise count per bit (rising edges). O(1).
   [[nodiscard]] const EventCounter& alarm_raises(Alarm a) const noexcept {
@@ -254,6 +257,7 @@ class DpNode {
   hal::CanBus* control_bus_{nullptr};
   control::Controller* external_{nullptr};
   bool initialised_{false};
+  const char* refused_part_{nullptr};
 
   FrameDecoder decoder_{};
   FrameEncoder encoder_{};

@@ -31,6 +31,9 @@ Matrix5 expm(const Matrix5& a) noexcept {
 
 }  // namespace
 
+// Horizon of the stability check: 6.4 s, the 64 periods of the 10 Hz default.
+constexpr double kStabilityHorizon_s = 6.4;
+
 Status FluidMemory::init(const FluidMemoryConfig& cfg) noexcept {
   if (cfg.pair_count > kMemoryPairs || !std::isfinite(cfg.period_s) || cfg.period_s <= 0.0) {
     return Status::kInvalidArgument;
@@ -61,10 +64,14 @@ Status FluidMemory::init(const FluidMemoryConfig& cfg) noexcept {
       const auto ii = static_cast<Eigen::Index>(i);
       pw(ii, ii) = 0.0;  // padded states are constant zeros (identity in Ad), exclude them
     }
-    for (int s = 0; s < 6; ++s) {
-      pw = pw * pw;  // Ad^64
+    // Ad^(2^n) with 2^n periods >= kStabilityHorizon_s, many times the slowest memory time
+    // constant (< 2 s): a fixed count of periods (it was 64) refused the stable model at 50 ms,
+    // where 64 periods are only 3.2 s and the transient has not decayed.
+    double covered_s = cfg.period_s;
+    for (int s = 0; s < 20 && covered_s < kStabilityHorizon_s; ++s) {
+      pw = pw * pw;
+      covered_s *= 2.0;
     }
-    // 64 periods (6.4 s at 10 Hz) are many times the slowest memory time constant (< 2 s).
     if (!pw.allFinite() || pw.norm() >= 1.0) {
       return Status::kInvalidArgument;
     }

@@ -370,7 +370,9 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (g_node.init(g_cfg.node, g_sensor_bus, g_control_bus) != Status::kOk) {
-    std::fprintf(stderr, "dpfw: DpNode refused the configuration\n");
+    const char* part = g_node.refused_part();
+    std::fprintf(stderr, "dpfw: DpNode refused the configuration: %s\n",
+                 part != nullptr ? part : "?");
     return 2;
   }
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include <cmath>
 
 #include "firmware/operator/operator_panel.hpp"
@@ -144,7 +146,9 @@ TEST(DpNodeTest, InvalidConfigIsRefusedWithTheFieldName) {
 // period_ns is the one period: init pushes it into the estimator and the allocator, whatever
 // their own fields said, and the node runs on it.
 TEST(DpNodeTest, InitPushesTheOnePeriodIntoTheModules) {
-  for (const TimeNs period_ns : {100 * kNsPerMs, 200 * kNsPerMs}) {
+  // 50 ms was refused until the fluid memory's stability check looked 64 periods ahead
+  // instead of 6.4 s (3.2 s at 50 ms is too short for its transient).
+  for (const TimeNs period_ns : {50 * kNsPerMs, 100 * kNsPerMs, 200 * kNsPerMs}) {
     SCOPED_TRACE(period_ns);
     Rig rig;
     rig.cfg.period_ns = period_ns;
@@ -163,6 +167,22 @@ TEST(DpNodeTest, InitPushesTheOnePeriodIntoTheModules) {
     EXPECT_TRUE(rig.node.telemetry().estimate_valid);
     EXPECT_NEAR(rig.node.telemetry().eta.x(), 0.0, 0.5);
   }
+}
+
+TEST(DpNodeTest, RefusedInitNamesThePart) {
+  Rig rig;
+  rig.cfg.decoder.sources[kMruDevice] = {30, 31, kNoSource};  // the MRU row has one unit
+  EXPECT_EQ(rig.init(), Status::kInvalidArgument);
+  ASSERT_NE(rig.node.refused_part(), nullptr);
+  EXPECT_NE(std::string(rig.node.refused_part()).find("decoder"), std::string::npos);
+  Rig bad_period;
+  bad_period.cfg.period_ns = 0;
+  EXPECT_EQ(bad_period.init(), Status::kInvalidArgument);
+  ASSERT_NE(bad_period.node.refused_part(), nullptr);
+  EXPECT_STREQ(bad_period.node.refused_part(), "period_ns");
+  Rig good;
+  ASSERT_EQ(good.init(), Status::kOk);
+  EXPECT_EQ(good.node.refused_part(), nullptr);
 }
 
 TEST(DpNodeTest, StandbyCommandsZeroAndDisabled) {
