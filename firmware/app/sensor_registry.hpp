@@ -37,14 +37,14 @@ using SensorDecodeFn = bool (*)(FieldReader& fields, std::size_t unit, TimeNs re
                                 Inputs& inputs) noexcept;
 
 struct SensorDevice {
-  const char* config_key;  ///< dpfw config field with the source address(es), unique
-  std::size_t units;       ///< 1: the field is one address; 2..kMaxSensorUnits: a list
+  const char* config_key{nullptr};  ///< dpfw config field with the source address(es), unique
+  std::size_t units{0U};            ///< 1: the field is one address; 2..kMaxSensorUnits: a list
 };
 
 struct SensorMessage {
-  std::uint32_t pgn;
-  std::size_t device;  ///< index into SensorRegistry::devices: whose sources are accepted
-  SensorDecodeFn decode;
+  std::uint32_t pgn{0U};
+  std::size_t device{0U};  ///< index into SensorRegistry::devices: whose sources are accepted
+  SensorDecodeFn decode{nullptr};
   /// Signal layout; nullptr: the message table's (DBC) entry for `pgn`.
   const protocol::MessageSpec* layout{nullptr};
 };
@@ -75,8 +75,8 @@ inline constexpr std::size_t kWindDevice = 3U;  ///< anemometer, PGN 130306
 /// Kernel acceptance filter of one PGN (29-bit identifier, any priority and source): the
 /// identifier bits that must match under `mask`. PDU1 PGNs (PF < 240) ignore the destination.
 struct SensorFilter {
-  std::uint32_t id;
-  std::uint32_t mask;
+  std::uint32_t id{0U};
+  std::uint32_t mask{0U};
 };
 [[nodiscard]] SensorFilter sensor_filter(std::uint32_t pgn) noexcept;
 
