@@ -381,6 +381,7 @@ DpNode::DemandStage DpNode::demand() noexcept {
   in.eta = est_out_.eta;
   in.nu = est_out_.nu;
   in.eta_d = ref;
+  in.eta_d_dot = reference_.velocity();
   in.mu_hat = est_out_.mu_hat;
   in.tau_env_hat = est_out_.tau_env;
   const double dt = control_period_s(cfg_);

@@ -89,9 +89,6 @@ Status paper_vessel_node_config(DpNodeConfig& out) noexcept {
   c.pid.natural_frequency_radps = vector3(pid::natural_frequency_radps);
   c.pid.damping_ratio = vector3(pid::damping_ratio);
   c.pid.ki_ratio = pid::ki_ratio;
-  c.pid.ref_natural_frequency_radps = vector3(pid::ref_natural_frequency_radps);
-  c.pid.ref_damping_ratio = vector3(pid::ref_damping_ratio);
-  c.pid.ref_max_rate = vector3(pid::ref_max_rate);
 
   // Setpoint reference model and loss timeouts.
   c.setpoint.raw_step = fw::setpoint_raw_step_value;

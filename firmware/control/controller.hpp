@@ -8,10 +8,16 @@
 namespace dp::control {
 
 struct ControllerInput {
-  Vector3 eta{Vector3::Zero()};     ///< NED [x_m, y_m, psi_rad]
-  Vector3 nu{Vector3::Zero()};      ///< body [u_mps, v_mps, r_radps]
-  Vector3 eta_d{Vector3::Zero()};   ///< setpoint, NED [x_m, y_m, psi_rad]; held over the horizon
-  Vector3 mu_hat{Vector3::Zero()};  ///< fluid-memory estimate, body [N, N, N m] (eq. 49)
+  Vector3 eta{Vector3::Zero()};  ///< NED [x_m, y_m, psi_rad]
+  Vector3 nu{Vector3::Zero()};   ///< body [u_mps, v_mps, r_radps]
+  /// Reference position, NED [x_m, y_m, psi_rad]: the output of the node's one reference model
+  /// (app::SetpointReference), or the raw setpoint in raw-step mode. The NMPC holds it over its
+  /// horizon; the PID tracks it.
+  Vector3 eta_d{Vector3::Zero()};
+  /// Its time derivative, NED [m/s, m/s, rad/s] (zero in raw-step mode and at rest). The PID's
+  /// derivative term uses it; the NMPC does not (the paper's law holds eta_d constant).
+  Vector3 eta_d_dot{Vector3::Zero()};
+  Vector3 mu_hat{Vector3::Zero()};       ///< fluid-memory estimate, body [N, N, N m] (eq. 49)
   Vector3 tau_env_hat{Vector3::Zero()};  ///< environment-force estimate, body [N, N, N m]
 };
 
@@ -38,8 +44,8 @@ class Controller {
   [[nodiscard]] virtual Status step(const ControllerInput& in, double dt_s,
                                     ControllerOutput& out) noexcept = 0;
 
-  /// Called when DP engages: a law with state (the PID's reference filter and integrator)
-  /// restarts from the next measurement. Default: nothing (a law static in the state). O(1).
+  /// Called when DP engages: a law with state (the PID's integrator) restarts
+  /// from the next measurement. Default: nothing (a law static in the state). O(1).
   virtual void reset() noexcept {}
 };
 

@@ -15,8 +15,7 @@ Status PidController::configure(const ControlModel& model, const PidParams& para
                                 const ThrustLimits& limits) noexcept {
   if (!model.valid() || !positive(params.natural_frequency_radps) ||
       !positive(params.damping_ratio) || !std::isfinite(params.ki_ratio) || params.ki_ratio < 0.0 ||
-      !positive(params.ref_natural_frequency_radps) || !positive(params.ref_damping_ratio) ||
-      !positive(params.ref_max_rate) || !positive(limits.max_abs)) {
+      !positive(limits.max_abs)) {
     counters_.rejected_params.increment();
     return Status::kInvalidArgument;
   }
@@ -33,9 +32,6 @@ Status PidController::configure(const ControlModel& model, const PidParams& para
 }
 
 void PidController::reset() noexcept {
-  ref_started_ = false;
-  ref_vel_.setZero();
-  ref_acc_.setZero();
   integral_.setZero();
 }
 
@@ -48,34 +44,16 @@ Status PidController::step(const ControllerInput& in, double dt_s, ControllerOut
     return Status::kNotInitialised;
   }
   if (!all_finite(in.eta) || !all_finite(in.nu) || !all_finite(in.eta_d) ||
-      !all_finite(in.mu_hat) || !all_finite(in.tau_env_hat) || !std::isfinite(dt_s) ||
-      !(dt_s > 0.0)) {
+      !all_finite(in.eta_d_dot) || !all_finite(in.mu_hat) || !all_finite(in.tau_env_hat) ||
+      !std::isfinite(dt_s) || !(dt_s > 0.0)) {
     counters_.non_finite_input.increment();
     return Status::kNotFinite;
   }
-  if (!ref_started_) {
-    ref_pos_ = in.eta;
-    ref_started_ = true;
-  }
-  // Reference filter, semi-implicit Euler (stable for w dt << 1).
-  Vector3 target = in.eta_d;
-  target.z() = ref_pos_.z() + wrap_to_pi(in.eta_d.z() - ref_pos_.z());
-  const Vector3& w = params_.ref_natural_frequency_radps;
-  const Vector3 c = 2.0 * params_.ref_damping_ratio + Vector3::Ones();
-  const Vector3 jerk = w.cwiseProduct(w).cwiseProduct(w).cwiseProduct(target - ref_pos_) -
-                       c.cwiseProduct(w).cwiseProduct(ref_acc_) -
-                       c.cwiseProduct(w).cwiseProduct(w).cwiseProduct(ref_vel_);
-  ref_acc_ += dt_s * jerk;
-  ref_vel_ =
-      (ref_vel_ + dt_s * ref_acc_).cwiseMax(-params_.ref_max_rate).cwiseMin(params_.ref_max_rate);
-  ref_pos_ += dt_s * ref_vel_;
-  ref_pos_.z() = wrap_to_pi(ref_pos_.z());
-
   const Matrix3 rot = rotation_ned_from_body(in.eta.z());
-  Vector3 err = in.eta - ref_pos_;
+  Vector3 err = in.eta - in.eta_d;
   err.z() = wrap_to_pi(err.z());
-  const Vector3 u =
-      -rot.transpose() * (kp_ * err + ki_ * integral_) - kd_ * (in.nu - rot.transpose() * ref_vel_);
+  const Vector3 u = -rot.transpose() * (kp_ * err + ki_ * integral_) -
+                    kd_ * (in.nu - rot.transpose() * in.eta_d_dot);
   const Vector3 tau = u + in.mu_hat - in.tau_env_hat;
   const Vector3 clipped = tau.cwiseMax(-limits_.max_abs).cwiseMin(limits_.max_abs);
   out.u_law = u;

@@ -24,7 +24,7 @@ CONDITIONS = [("paper_T9_condition1", 1), ("paper_T9_condition2", 2)]
 CONTROLLERS = [("nmpc_paper", "paper law (analytic NMPC, clipped)"),
                ("default", "firmware default (paper cost, constrained mode, ship tuning: nmpc_ship.json)"),
                ("nmpc_constrained", "constrained law (box QP)"),
-               ("pid", "PID baseline"),
+               ("pid", "PID baseline (reference model)"),
                ("ipopt_paper_cost", "IPOPT, paper cost (eq. 20)"),
                ("ipopt_long_horizon", "IPOPT, long horizon")]
 AXES = [("north", "north_m", "North (m)", "m"), ("east", "east_m", "East (m)", "m"),

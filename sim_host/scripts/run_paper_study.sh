@@ -69,7 +69,11 @@ run_one() {  # backend controller scenario
   local b=$1 c=$2 s=$3 d="$OUT/runs/$1/$2/$3"
   mkdir -p "$d"
   local t=$(date +%s)
-  if "$DPSIM" "$SCEN/$s.toml" --out "$d" --controller "$c" --backend "$b" --quiet \
+  # The paper's scenarios give the raw step (the NMPC figures). Fossen's PID is designed behind a
+  # reference model and, having no filter of its own, runs behind the firmware's one.
+  local extra=()
+  if [[ "$c" == pid ]]; then extra=(--set 'setpoint.mode="reference_model"'); fi
+  if "$DPSIM" "$SCEN/$s.toml" --out "$d" --controller "$c" --backend "$b" --quiet "${extra[@]}" \
       >"$d/dp-sim.log" 2>&1; then
     echo "  done  $b / $c / $s ($(( $(date +%s) - t )) s)"
   else

@@ -6,6 +6,8 @@
 
 #include "firmware/allocation/allocator.hpp"
 #include "firmware/allocation/paper_vessel_config.hpp"
+#include "firmware/app/dp_node.hpp"
+#include "firmware/app/setpoint_reference.hpp"
 #include "sim_host/plant/plant.hpp"
 #include "sim_host/sil/controller_factory.hpp"
 
@@ -50,6 +52,19 @@ RunRecord run_core(const SilScenario& sc, ControllerKind kind, control::Controll
                              ", allocator " + std::to_string(acfg.thruster_count));
   }
 
+  // The firmware's one reference model (DpNode's SetpointReference, its configured tuning), so
+  // the controller sees the same eta_d and eta_d_dot on both backends.
+  app::DpNodeConfig node_cfg;
+  if (app::paper_vessel_node_config(node_cfg) != Status::kOk) {
+    throw std::runtime_error("firmware: paper_vessel_node_config failed");
+  }
+  node_cfg.setpoint.raw_step = sc.setpoint_mode == SetpointMode::kRawStep;
+  app::SetpointReference reference;
+  if (reference.init(node_cfg.setpoint, sc.control_period_s) != Status::kOk) {
+    throw std::runtime_error("setpoint reference: init refused (setpoint_* settings, period)");
+  }
+  reference.reset(sc.start);
+
   RunRecord rec;
   for (std::size_t k = 0; k < n_thr; ++k) rec.thruster_names.push_back(pl.thruster(k).spec().id);
   const auto steps = static_cast<long>(std::floor(sc.duration_s / sc.control_period_s + 1e-9));
@@ -60,6 +75,7 @@ RunRecord run_core(const SilScenario& sc, ControllerKind kind, control::Controll
   std::vector<plant::ThrusterDemand> demands(n_thr);
   allocation::AllocationOutput aout;
   Eigen::Vector3d demand = Eigen::Vector3d::Zero();  // demand filter state
+  bool was_engaged = false;
   const auto wall0 = std::chrono::steady_clock::now();
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * sc.control_period_s;
@@ -69,7 +85,17 @@ RunRecord run_core(const SilScenario& sc, ControllerKind kind, control::Controll
     control::ControllerInput in;
     in.eta = horizontal(tr.eta);
     in.nu = horizontal(tr.nu);
-    in.eta_d = engaged ? sc.target : sc.start;
+    if (engaged) {
+      // Engage as DpNode does: the model starts at rest at the present position, then tracks
+      // the target from the same cycle.
+      if (!was_engaged) reference.reset(in.eta);
+      reference.set_target(sc.target);
+      in.eta_d = reference.step();
+      in.eta_d_dot = reference.velocity();
+    } else {
+      in.eta_d = sc.start;
+    }
+    was_engaged = engaged;
     in.mu_hat = horizontal(tr.memory_N);
     const Eigen::Vector3d nu_r = horizontal(tr.nu_r);
     in.tau_env_hat =

@@ -108,9 +108,6 @@ control::PidParams load_pid_config(const std::string& path) {
   p.natural_frequency_radps = vector3(j, path, "natural_frequency_radps");
   p.damping_ratio = vector3(j, path, "damping_ratio");
   p.ki_ratio = j.at("ki_ratio").get<double>();
-  p.ref_natural_frequency_radps = vector3(j, path, "ref_natural_frequency_radps");
-  p.ref_damping_ratio = vector3(j, path, "ref_damping_ratio");
-  p.ref_max_rate = vector3(j, path, "ref_max_rate");
   return p;
 }
 

@@ -49,8 +49,6 @@ void bm_pid(benchmark::State& state) {
   dp::control::PidController pid;
   dp::control::PidParams p;
   p.natural_frequency_radps = Vector3{0.06, 0.06, 0.15};
-  p.ref_natural_frequency_radps = Vector3::Constant(0.04);
-  p.ref_max_rate = Vector3{1.5, 0.8, 0.0087};
   if (pid.configure(test::table2_model(), p, test::table3_limits()) != dp::Status::kOk) {
     state.SkipWithError("configure");
     return;

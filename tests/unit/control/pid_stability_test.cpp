@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "firmware/app/dp_node.hpp"
+#include "firmware/app/setpoint_reference.hpp"
 #include "firmware/control/pid_controller.hpp"
 #include "firmware/control/stability.hpp"
 #include "sim_host/tools/model3dof_sim.hpp"
@@ -20,17 +22,46 @@ PidParams pid_params() {
   p.natural_frequency_radps = Vector3{0.06, 0.06, 0.15};
   p.damping_ratio = Vector3{1.0, 1.0, 1.0};
   p.ki_ratio = 0.1;
-  p.ref_natural_frequency_radps = Vector3{0.04, 0.04, 0.04};
-  p.ref_damping_ratio = Vector3{1.0, 1.0, 1.0};
-  p.ref_max_rate = Vector3{1.5, 0.8, deg(0.5)};
   return p;
 }
+
+// The PID as DpNode runs it: behind the node's one reference model (app::SetpointReference with
+// the firmware's setpoint_* settings), which turns the step into eta_d and eta_d_dot.
+class BehindReferenceModel final : public Controller {
+ public:
+  BehindReferenceModel(Controller& inner, const app::SetpointConfig& cfg, double dt_s)
+      : inner_(inner), ok_(reference_.init(cfg, dt_s) == Status::kOk) {}
+  [[nodiscard]] bool ok() const noexcept { return ok_; }
+  void reset() noexcept override { started_ = false; }
+  [[nodiscard]] Status step(const ControllerInput& in, double dt_s,
+                            ControllerOutput& out) noexcept override {
+    if (!started_) {
+      reference_.reset(in.eta);  // engage: at rest at the present position
+      started_ = true;
+    }
+    reference_.set_target(in.eta_d);
+    ControllerInput tracked = in;
+    tracked.eta_d = reference_.step();
+    tracked.eta_d_dot = reference_.velocity();
+    return inner_.step(tracked, dt_s, out);
+  }
+
+ private:
+  Controller& inner_;
+  app::SetpointReference reference_{};
+  bool ok_{false};
+  bool started_{false};
+};
 
 TEST(Pid, ReachesAndHoldsTargetThroughTheControllerInterface) {
   PidController pid;
   ASSERT_EQ(pid.configure(test::table2_model(), pid_params(), test::table3_limits()), Status::kOk);
-  Controller& ctl = pid;  // same interface as the NMPC
+  app::DpNodeConfig node;
+  ASSERT_EQ(app::paper_vessel_node_config(node), Status::kOk);
+  ASSERT_FALSE(node.setpoint.raw_step);
   sim::MoveScenario sc;
+  BehindReferenceModel ctl(pid, node.setpoint, sc.control_period_s);  // the NMPC's interface
+  ASSERT_TRUE(ctl.ok());
   sc.eta_d = Vector3{100.0, 100.0, deg(30.0)};
   sc.duration_s = 700.0;
   sc.hold_from_s = 450.0;
