@@ -3,6 +3,7 @@ find_package(nlohmann_json 3.10 REQUIRED)  # Debian: nlohmann-json3-dev (vessel 
 
 add_subdirectory(plant)
 add_subdirectory(tools)
+add_subdirectory(faults)
 add_subdirectory(can_node)
 if(DP_BUILD_IPOPT_PEER)
   add_subdirectory(peer)

@@ -3,6 +3,7 @@
 //   dp-plant-node SCENARIO.toml --sensor-if vcan0 --control-if vcan1 [--time-scale K]
 //                 [--duration-s S] [--log-dir DIR] [--record-bus] [--command-timeout-s T]
 //                 [--dropout SENSOR:INDEX:START_S:END_S[,...]] [--gnss-rate-hz HZ]
+//                 [--faults TIMELINE.toml]
 //
 // A fixed-rate loop at the plant step (scenario step_s, 20 Hz by default) on absolute deadlines
 // of the HAL clock: MonotonicClock, or ScaledClock(K) for accelerated HIL (dpfw uses the same
@@ -61,13 +62,15 @@ struct Options {
   std::optional<double> command_timeout_s;
   std::optional<double> gnss_rate_hz;
   std::vector<Dropout> dropouts;
+  std::string faults_file;
 };
 
 const char* kUsage =
     "usage: dp-plant-node SCENARIO.toml --sensor-if IF --control-if IF [--time-scale K]\n"
     "                     [--duration-s S] [--log-dir DIR] [--record-bus]\n"
     "                     [--command-timeout-s T] [--dropout SENSOR:INDEX:START_S:END_S[,...]]\n"
-    "                     [--gnss-rate-hz HZ]\n"
+    "                     [--gnss-rate-hz HZ] [--faults TIMELINE.toml]\n"
+    "  --faults injects a fault timeline (sim_host/faults/README.md), plant time in seconds.\n"
     "  --gnss-rate-hz overrides the rate of every GNSS receiver of the sensor file.\n"
     "  SENSOR is gnss, gyro, rate_of_turn, mru or wind; INDEX counts from 0.\n"
     "  --duration-s 0 runs until SIGINT/SIGTERM; the default is the scenario's duration_s.\n";
@@ -147,6 +150,7 @@ Options parse(int argc, char** argv, int& exit_status) {
       app.add_option("--command-timeout-s", command_timeout_s, "thruster command timeout [s]")
           ->check(dp::cli::number());
   app.add_option("--dropout", dropouts, "SENSOR:INDEX:START_S:END_S[,...]");
+  app.add_option("--faults", o.faults_file, "fault timeline TOML (sim_host/faults/README.md)");
   CLI::Option* o_gnss =
       app.add_option("--gnss-rate-hz", gnss_rate_hz, "rate of every GNSS receiver, (0, 100]")
           ->check(dp::cli::number([](double v) { return v > 0.0 && v <= 100.0; }, "(0, 100]"));
@@ -233,6 +237,15 @@ int run(const Options& o) {
   // The plant first (its set-up takes a while under emulation): the buses open only when the
   // loop is about to run, so no frame waits in a socket buffer meanwhile.
   dp::plant::Plant plant(scenario.plant);
+  // The fault timeline before the buses too: a bad file or a unit the plant lacks is refused
+  // (exit 2) before anything touches the bus.
+  dp::faults::FaultTimeline timeline;
+  if (!o.faults_file.empty()) {
+    auto tl = dp::faults::load_fault_timeline(o.faults_file);
+    if (!tl) throw std::invalid_argument("--faults: " + tl.error().message());
+    timeline = std::move(tl).value();
+    (void)dp::faults::FaultInjector(timeline, plant);  // throws naming the fault and the reason
+  }
 
   std::unique_ptr<dp::hal::Clock> clock;
   if (o.time_scale == 1.0) {
@@ -255,6 +268,11 @@ int run(const Options& o) {
     throw std::invalid_argument(e);
   }
   dp::sim::PlantNode node(plant, cfg, sensor_bus, control_bus);
+  if (!timeline.empty()) {
+    node.set_faults(timeline);
+    std::cout << "dp-plant-node: " << timeline.faults.size() << " fault(s) from " << o.faults_file
+              << "\n";
+  }
   std::vector<Dropout> dropouts = o.dropouts;
   for (const Dropout& d : dropouts) {
     node.set_sensor_dropout(d.kind, d.index, false);  // throws for a sensor the plant lacks
@@ -319,6 +337,10 @@ int run(const Options& o) {
   std::cout << "dp-plant-node: stopped (" << (g_stop != 0 ? "signal" : "end") << ") at plant time "
             << plant.time_s() << " s after " << wall_s << " s wall\n";
   print_counters(node);
+  for (const dp::faults::FaultEvent& e : node.faults().events()) {
+    std::cout << "dp-plant-node: fault " << (e.started ? "start " : "clear ")
+              << node.faults().timeline().faults[e.fault].label << " at " << e.time_s << " s\n";
+  }
   std::cout << "dp-plant-node: buses\n";
   print_bus("sensor", sensor_bus.stats(), sensor_bus.state());
   print_bus("control", control_bus.stats(), control_bus.state());

@@ -208,8 +208,33 @@ void PlantNode::set_sensor_dropout(SensorKind kind, std::size_t index, bool is_d
   dropout_[kind_index(kind)][index] = is_dropped;
 }
 
-bool PlantNode::dropped(SensorKind kind, std::size_t index) const {
-  return index < kMaxSensorsPerKind && dropout_[kind_index(kind)][index];
+void PlantNode::set_faults(const faults::FaultTimeline& timeline) {
+  faults_ = faults::FaultInjector(timeline, plant_);
+}
+
+namespace {
+
+faults::UnitKind unit_kind(SensorKind kind) {
+  switch (kind) {
+    case SensorKind::kGnss:
+      return faults::UnitKind::kGnss;
+    case SensorKind::kGyro:
+      return faults::UnitKind::kGyro;
+    case SensorKind::kRateOfTurn:
+      return faults::UnitKind::kRateOfTurn;
+    case SensorKind::kMru:
+      return faults::UnitKind::kMru;
+    case SensorKind::kWind:
+      return faults::UnitKind::kWind;
+  }
+  return faults::UnitKind::kGnss;
+}
+
+}  // namespace
+
+bool PlantNode::dropped(SensorKind kind, std::size_t index, double t_s) const {
+  return (index < kMaxSensorsPerKind && dropout_[kind_index(kind)][index]) ||
+         faults_.dropped(unit_kind(kind), index, t_s);
 }
 
 void PlantNode::advance_to(TimeNs now_ns) {
@@ -226,6 +251,7 @@ void PlantNode::advance_to(TimeNs now_ns) {
     now_ns = last_ns_;  // time never goes backwards for the plant
   }
   receive_all(now_ns);
+  faults_.apply_thrusters(seconds(now_ns - origin_ns_), plant_);
   if (cfg_.command_timing == CommandTiming::kApplyThenStep) {
     update_drives(now_ns);
     step_plant(now_ns);
@@ -233,6 +259,8 @@ void PlantNode::advance_to(TimeNs now_ns) {
     step_plant(now_ns);
     update_drives(now_ns);
   }
+  samples_ = plant_.sensor_samples();  // assignment keeps the vectors' capacity
+  faults_.apply_sensors(samples_);
   publish_sensors(now_ns);
   publish_drives(now_ns);
   last_ns_ = now_ns;
@@ -439,11 +467,11 @@ void PlantNode::publish_sensors(TimeNs now_ns) {
 }
 
 void PlantNode::publish_position(TimeNs now_ns) {
-  const plant::SensorSamples& ss = plant_.sensor_samples();
+  const plant::SensorSamples& ss = samples_;
   for (const plant::GnssSample& g : ss.gnss) {
     const auto i = static_cast<std::size_t>(g.receiver);
     if (i >= kMaxSensorsPerKind || cfg_.gnss_sources[i] == app::kNoSource) continue;
-    const bool avail = !dropped(SensorKind::kGnss, i);
+    const bool avail = !dropped(SensorKind::kGnss, i, g.time_s);
     Payload p = nmea_payload(*position_, sid_[kind_index(SensorKind::kGnss)][i]);
     bool ok = put_field(*position_, "Latitude", g.latitude_deg, avail, p);
     ok = put_field(*position_, "Longitude", g.longitude_deg, avail, p) && ok;
@@ -455,11 +483,11 @@ void PlantNode::publish_position(TimeNs now_ns) {
 }
 
 void PlantNode::publish_heading(TimeNs now_ns) {
-  const plant::SensorSamples& ss = plant_.sensor_samples();
+  const plant::SensorSamples& ss = samples_;
   for (const plant::GyroSample& g : ss.gyro) {
     const auto i = static_cast<std::size_t>(g.gyro);
     if (i >= kMaxSensorsPerKind || cfg_.gyro_sources[i] == app::kNoSource) continue;
-    const bool avail = !dropped(SensorKind::kGyro, i);
+    const bool avail = !dropped(SensorKind::kGyro, i, g.time_s);
     Payload p = nmea_payload(*heading_, sid_[kind_index(SensorKind::kGyro)][i]);
     const bool ok = put_field(*heading_, "Heading", dp::wrap_to_two_pi(g.heading_rad), avail, p);
     (void)protocol::encode_not_available(require_signal(*heading_, "Deviation"), p);
@@ -473,10 +501,10 @@ void PlantNode::publish_heading(TimeNs now_ns) {
 }
 
 void PlantNode::publish_rate_of_turn(TimeNs now_ns) {
-  const plant::SensorSamples& ss = plant_.sensor_samples();
+  const plant::SensorSamples& ss = samples_;
   if (cfg_.rate_of_turn_source != app::kNoSource) {
     for (const plant::RateOfTurnSample& r : ss.rate_of_turn) {
-      const bool avail = !dropped(SensorKind::kRateOfTurn, 0U);
+      const bool avail = !dropped(SensorKind::kRateOfTurn, 0U, r.time_s);
       Payload p = nmea_payload(*rate_, sid_[kind_index(SensorKind::kRateOfTurn)][0]);
       const bool ok = put_field(*rate_, "Rate", r.rate_rad_s, avail, p);
       note_encode(ok, avail);
@@ -488,11 +516,11 @@ void PlantNode::publish_rate_of_turn(TimeNs now_ns) {
 }
 
 void PlantNode::publish_attitude(TimeNs now_ns) {
-  const plant::SensorSamples& ss = plant_.sensor_samples();
+  const plant::SensorSamples& ss = samples_;
   for (const plant::MruSample& s : ss.mru) {
     const auto i = static_cast<std::size_t>(s.mru);
     if (i >= kMaxSensorsPerKind || cfg_.mru_sources[i] == app::kNoSource) continue;
-    const bool avail = !dropped(SensorKind::kMru, i);
+    const bool avail = !dropped(SensorKind::kMru, i, s.time_s);
     Payload p = nmea_payload(*attitude_, sid_[kind_index(SensorKind::kMru)][i]);
     bool ok = put_field(*attitude_, "Roll", s.roll_rad, avail, p);
     ok = put_field(*attitude_, "Pitch", s.pitch_rad, avail, p) && ok;
@@ -505,10 +533,10 @@ void PlantNode::publish_attitude(TimeNs now_ns) {
 }
 
 void PlantNode::publish_wind(TimeNs now_ns) {
-  const plant::SensorSamples& ss = plant_.sensor_samples();
+  const plant::SensorSamples& ss = samples_;
   if (cfg_.wind_source != app::kNoSource) {
     for (const plant::AnemometerSample& a : ss.anemometer) {
-      const bool avail = !dropped(SensorKind::kWind, 0U);
+      const bool avail = !dropped(SensorKind::kWind, 0U, a.time_s);
       Payload p = nmea_payload(*wind_, sid_[kind_index(SensorKind::kWind)][0]);
       bool ok = put_field(*wind_, "WindSpeed", a.apparent_speed_m_s, avail, p);
       ok = put_field(*wind_, "WindAngle", dp::wrap_to_two_pi(a.apparent_angle_rad), avail, p) && ok;

@@ -29,6 +29,7 @@
 #include "hal/base/event_counter.hpp"
 #include "hal/base/time.hpp"
 #include "hal/can/can_bus.hpp"
+#include "sim_host/faults/fault_injector.hpp"
 #include "sim_host/plant/plant.hpp"
 
 namespace dp::sim {
@@ -166,6 +167,13 @@ class PlantNode {
   /// kWind: index 0). Throws std::out_of_range for an index the plant does not have.
   void set_sensor_dropout(SensorKind kind, std::size_t index, bool dropped);
 
+  /// Injects a fault timeline (sim_host/faults): thruster faults before each plant step, sensor
+  /// faults on the samples before they are encoded (a dropout fault sends "not available", as
+  /// set_sensor_dropout). Plant time is the timeline's clock. Throws std::invalid_argument if the
+  /// plant lacks a unit the timeline names. Call before the first advance_to().
+  void set_faults(const faults::FaultTimeline& timeline);
+  [[nodiscard]] const faults::FaultInjector& faults() const noexcept { return faults_; }
+
   void set_frame_observer(FrameObserver observer) { observer_ = std::move(observer); }
 
   [[nodiscard]] const PlantNodeCounters& counters() const noexcept { return counters_; }
@@ -219,7 +227,8 @@ class PlantNode {
   bool send(protocol::Bus bus, const hal::CanFrame& frame, TimeNs now_ns);
   bool send_nmea(const protocol::MessageSpec& m, std::uint8_t source, const protocol::Payload& p,
                  TimeNs now_ns);
-  bool dropped(SensorKind kind, std::size_t index) const;
+  /// set_sensor_dropout or a dropout fault at the sample's time t_s.
+  bool dropped(SensorKind kind, std::size_t index, double t_s) const;
 
   plant::Plant& plant_;
   PlantNodeConfig cfg_;
@@ -231,6 +240,8 @@ class PlantNode {
   const protocol::MessageSpec* attitude_{nullptr};
   const protocol::MessageSpec* wind_{nullptr};
   std::vector<Drive> drives_;
+  faults::FaultInjector faults_{};
+  plant::SensorSamples samples_{};  ///< this step's samples after the faults
   std::array<std::array<bool, kMaxSensorsPerKind>, 5> dropout_{};
   std::array<std::array<std::uint8_t, kMaxSensorsPerKind>, 5> sid_{};
   bool started_{false};

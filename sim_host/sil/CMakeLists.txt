@@ -13,7 +13,7 @@ add_library(dp_sil STATIC sil_scenario.cpp controller_factory.cpp core_loop.cpp 
                            station_keeping.cpp)
 target_include_directories(dp_sil PUBLIC "${PROJECT_SOURCE_DIR}")
 target_include_directories(dp_sil SYSTEM PRIVATE "${DP_TOMLPLUSPLUS_INCLUDE}")
-target_link_libraries(dp_sil PUBLIC dp_sil_metrics dp_plant dp_control dp_allocation
+target_link_libraries(dp_sil PUBLIC dp_sil_metrics dp_plant dp_faults dp_control dp_allocation
                       dp_tools_config nlohmann_json::nlohmann_json PRIVATE dp_warnings)
 target_compile_definitions(dp_sil PRIVATE
   DP_SIL_FIRMWARE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/firmware/config")

@@ -28,6 +28,11 @@ RunRecord run_core(const SilScenario& sc, ControllerKind kind, control::Controll
       "drift + current through the control model's damping); first-order wave "
       "motion is in the truth fed back";
   info.controller = kind;
+  if (!sc.faults.empty()) {
+    throw std::runtime_error(
+        "faults: the core backend feeds the controller the plant's truth, not its sensors and "
+        "drives; run fault timelines on --backend dpnode");
+  }
 
   std::unique_ptr<control::Controller> builtin;
   control::Controller* ctl = external;

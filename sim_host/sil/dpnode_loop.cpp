@@ -112,6 +112,7 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   plant::Plant pl(sc.plant.plant);
   sim::PlantNode plant_node(pl, sim::plant_node_config_for(cfg.decoder), rig->plant_sensor,
                             rig->plant_control);
+  if (!sc.faults.empty()) plant_node.set_faults(sc.faults);  // throws naming the fault and why
   auto node = std::make_unique<app::DpNode>();
   if (node->init(cfg, rig->fw_sensor, rig->fw_control) != Status::kOk) {
     throw std::runtime_error("firmware: DpNode::init refused the config");
@@ -195,6 +196,10 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   info.allocator_unattainable_steps =
       static_cast<long>(node->allocator().counters().unattainable_steps.value());
   info.engaged_at_s = engaged_at;
+  for (const faults::FaultEvent& e : plant_node.faults().events()) {
+    info.fault_events.push_back(
+        {plant_node.faults().timeline().faults[e.fault].label, e.time_s, e.started});
+  }
   if (engaged_at < 0.0) info.notes.push_back("DP was never engaged (DpNode stayed in STANDBY)");
   info.notes.push_back("DpNode counters: estimator_failures " +
                        std::to_string(c.estimator_failures.value()) + ", setpoints_refused " +

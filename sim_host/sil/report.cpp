@@ -95,6 +95,14 @@ nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunI
                                         sc.demand_filter_time_constant_s[2]};
   s["taylor_order"] = sc.taylor_order;
   s["lambda"] = {sc.lambda1, sc.lambda2, sc.lambda3};
+  if (!sc.faults_file.empty()) {
+    nlohmann::json ev = nlohmann::json::array();
+    for (const RunInfo::FaultEvent& e : info.fault_events) {
+      ev.push_back(
+          {{"fault", e.label}, {"time_s", e.time_s}, {"event", e.started ? "start" : "clear"}});
+    }
+    s["faults"] = {{"file", sc.faults_file}, {"events", ev}};
+  }
   s["setpoint_mode"] = sc.setpoint_mode == SetpointMode::kRawStep ? "raw_step" : "reference_model";
   s["start"] = {
       {"north_m", sc.start[0]}, {"east_m", sc.start[1]}, {"heading_deg", sc.start[2] * kDegPerRad}};

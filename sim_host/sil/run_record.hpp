@@ -38,6 +38,13 @@ struct RunInfo {
   long failed_controller_steps{0};
   long allocator_unattainable_steps{0};
   std::vector<std::string> notes;
+  /// Fault timeline events (dpnode backend): what was injected when, plant time.
+  struct FaultEvent {
+    std::string label;  ///< "fault[0] gnss1 freeze"
+    double time_s{0.0};
+    bool started{true};
+  };
+  std::vector<FaultEvent> fault_events;
 };
 
 }  // namespace dp::sil

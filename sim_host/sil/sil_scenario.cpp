@@ -9,6 +9,7 @@
 #include <optional>
 #include <set>
 
+#include "sim_host/faults/fault_timeline.hpp"
 #include "sim_host/plant/io/toml_fields.hpp"
 
 namespace dp::sil {
@@ -59,7 +60,7 @@ Eigen::Vector3d vector3(const toml::table& t, const std::string& tname, const st
 SilScenario parse(const toml::table& root, const std::string& path) {
   only_keys(root, "",
             {"format", "name", "description", "plant", "simulation", "initial", "setpoint",
-             "controller", "limits", "estimator", "model_error", "metrics", "study"});
+             "controller", "limits", "estimator", "model_error", "metrics", "study", "faults"});
   SilScenario sc;
   sc.file = path;
   const std::string format = text(root, "", "format");
@@ -75,6 +76,14 @@ SilScenario parse(const toml::table& root, const std::string& path) {
   only_keys(pl, "plant", {"scenario", "gnss_rate_hz", "environment_rotation_deg", "seed"});
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   sc.plant_file = (base / text(pl, "plant", "scenario")).lexically_normal().string();
+  // [faults]: a fault timeline (sim_host/faults/README.md), path relative to this file.
+  if (const toml::table* ft = optional_table(root, "faults"); ft != nullptr) {
+    only_keys(*ft, "faults", {"file"});
+    sc.faults_file = (base / text(*ft, "faults", "file")).lexically_normal().string();
+    auto tl = faults::load_fault_timeline(sc.faults_file);
+    if (!tl) throw FieldError("faults.file", tl.error().message());
+    sc.faults = std::move(tl).value();
+  }
   auto loaded = plant::load_scenario(sc.plant_file);
   if (!loaded.ok()) throw FieldError("plant.scenario", loaded.error().message());
   sc.plant = std::move(loaded).value();

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "firmware/app/controller_registry.hpp"
+#include "sim_host/faults/fault_timeline.hpp"
 #include "sim_host/plant/core/load_result.hpp"
 #include "sim_host/plant/scenario/scenario.hpp"
 
@@ -137,6 +138,8 @@ struct SilScenario {
   double cost_thrust_weight_m2{100.0};    ///< weight of sum (tau_i / limit_i)^2
   std::string figure;                     ///< free label for the study (e.g. "T-sweep")
   int condition{0};                       ///< environment condition of the paper (1, 2; 0: other)
+  std::string faults_file;                ///< [faults] file, resolved ("" = none)
+  faults::FaultTimeline faults;           ///< injected by the plant node (dpnode backend only)
 };
 
 /// One override of a scenario field, "table.key" = TOML value text (e.g. "[20, 20, 12]"),

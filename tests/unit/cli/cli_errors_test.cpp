@@ -394,6 +394,20 @@ std::vector<Case> cases() {
                2,
                {"dp-plant-node: --sensor-if is required"},
                {}});
+  v.push_back(
+      {"dp_plant_node_bad_faults",
+       node,
+       node_sc + " " + kNoBus + " --faults " + src("sim_host/scenarios/faults/hold_c2_fault.toml"),
+       2,
+       {"dp-plant-node: --faults: ", "field 'format': expected \"dp-fault-timeline-1\""},
+       {}});
+  v.push_back({"dp_plant_node_faults_unit",
+               node,
+               node_sc + " " + kNoBus + " --faults " +
+                   src("tests/unit/cli/data/fault_no_such_thruster.toml"),
+               2,
+               {"fault[0] thruster:no_such_unit trip: the plant has no thruster \"no_such_unit\""},
+               {}});
   v.push_back({"dp_plant_node_help", node, "--help", 0, {}, {"dp-plant-node", "--dropout"}});
   v.push_back({"dp_plant_node_valid",
                node,

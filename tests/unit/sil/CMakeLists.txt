@@ -39,3 +39,18 @@ if(TARGET dp-tune)
     DP_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
   add_dependencies(dp_tune_test dp-tune)
 endif()
+
+# Fault timelines (issue 13): the loader's refusals and the injector, then one closed-loop SIL
+# run per timeline of sim_host/scenarios/faults/timelines/ (about 1 s each).
+dp_add_gtest(fault_timeline_test
+  SOURCES fault_timeline_test.cpp
+  LIBS dp_sil
+  LABELS unit)
+target_compile_definitions(fault_timeline_test PRIVATE
+  DP_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
+dp_add_gtest(failure_mode_test
+  SOURCES failure_mode_test.cpp
+  LIBS dp_sil
+  LABELS unit)
+target_compile_definitions(failure_mode_test PRIVATE
+  DP_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")

@@ -1,0 +1,331 @@
+#include "sim_host/faults/fault_timeline.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace dp::faults {
+namespace {
+
+using plant::FieldError;
+
+constexpr const char* kFormat = "dp-fault-timeline-1";
+
+struct KindName {
+  FaultKind kind;
+  const char* name;
+};
+constexpr std::array<KindName, 9> kKinds{{
+    {FaultKind::kFreeze, "freeze"},
+    {FaultKind::kDropout, "dropout"},
+    {FaultKind::kOffset, "offset"},
+    {FaultKind::kDrift, "drift"},
+    {FaultKind::kNoise, "noise"},
+    {FaultKind::kSpike, "spike"},
+    {FaultKind::kTrip, "trip"},
+    {FaultKind::kStuck, "stuck"},
+    {FaultKind::kFeedbackLost, "feedback_lost"},
+}};
+
+struct UnitName {
+  UnitKind kind;
+  const char* prefix;
+  std::size_t max_index;  // sensors per kind the plant may have (1 for rot and wind)
+};
+constexpr std::array<UnitName, 5> kSensorUnits{{
+    {UnitKind::kGnss, "gnss", 3U},
+    {UnitKind::kGyro, "gyro", 3U},
+    {UnitKind::kRateOfTurn, "rot", 1U},
+    {UnitKind::kMru, "mru", 3U},
+    {UnitKind::kWind, "wind", 1U},
+}};
+
+std::string at_line(const toml::node& n) {
+  const toml::source_position p = n.source().begin;
+  return p.line > 0 ? " (line " + std::to_string(p.line) + ")" : std::string{};
+}
+
+double number_of(const toml::node& n, const std::string& field) {
+  double v = 0.0;
+  if (const auto* i = n.as_integer()) {
+    v = static_cast<double>(i->get());
+  } else if (const auto* f = n.as_floating_point()) {
+    v = f->get();
+  } else {
+    throw FieldError(field, "expected a number" + at_line(n));
+  }
+  if (!std::isfinite(v)) throw FieldError(field, "must be finite" + at_line(n));
+  return v;
+}
+
+Unit parse_unit(const std::string& s, const std::string& field, const std::string& where) {
+  Unit u{};
+  if (s.rfind("thruster:", 0) == 0) {
+    u.kind = UnitKind::kThruster;
+    u.thruster_id = s.substr(9);
+    if (u.thruster_id.empty()) throw FieldError(field, "thruster:<id> without an id" + where);
+    return u;
+  }
+  for (const UnitName& n : kSensorUnits) {
+    const std::string prefix = n.prefix;
+    if (s.rfind(prefix, 0) != 0) continue;
+    const std::string rest = s.substr(prefix.size());
+    u.kind = n.kind;
+    if (n.max_index == 1U && rest.empty()) {
+      u.index = 0;
+      return u;
+    }
+    if (rest == "_all" && n.max_index > 1U) {
+      u.index = Unit::kAll;
+      return u;
+    }
+    if (rest.size() == 1U && rest[0] >= '1' && rest[0] <= '0' + static_cast<int>(n.max_index)) {
+      u.index = static_cast<std::size_t>(rest[0] - '1');
+      return u;
+    }
+  }
+  throw FieldError(field, "unknown unit \"" + s +
+                              "\" (gnss1..3, gnss_all, gyro1..3, gyro_all, rot, mru1..3, "
+                              "mru_all, wind, thruster:<plant thruster id>)" +
+                              where);
+}
+
+FaultKind parse_kind(const std::string& s, const std::string& field, const std::string& where) {
+  for (const KindName& k : kKinds) {
+    if (s == k.name) return k.kind;
+  }
+  throw FieldError(field, "unknown kind \"" + s +
+                              "\" (sensors: freeze, dropout, offset, drift, noise, spike; "
+                              "thrusters: trip, stuck, feedback_lost)" +
+                              where);
+}
+
+Fault parse_fault(const toml::table& t, std::size_t i) {
+  const std::string name = "fault[" + std::to_string(i) + "]";
+  const std::string where = at_line(t);
+  auto field = [&](const std::string& key) { return name + "." + key; };
+  auto text = [&](const std::string& key) {
+    const toml::node* n = t.get(key);
+    if (n == nullptr) throw FieldError(field(key), "missing field" + where);
+    const auto* s = n->as_string();
+    if (s == nullptr) throw FieldError(field(key), "expected a string" + at_line(*n));
+    return std::string(s->get());
+  };
+  Fault f{};
+  f.unit = parse_unit(text("unit"), field("unit"), where);
+  f.kind = parse_kind(text("kind"), field("kind"), where);
+  const bool thruster = f.unit.kind == UnitKind::kThruster;
+  if (thruster != is_thruster_fault(f.kind)) {
+    throw FieldError(field("kind"), std::string("\"") + to_string(f.kind) +
+                                        "\" does not apply to " +
+                                        (thruster ? "a thruster" : "a sensor") + where);
+  }
+
+  // The keys this fault may have: common ones plus its kind's parameters.
+  std::set<std::string> allowed{"unit", "kind", "start_s", "duration_s"};
+  const std::size_t channels = thruster ? 0U : channel_count(f.unit.kind);
+  const bool per_channel =
+      f.kind == FaultKind::kOffset || f.kind == FaultKind::kSpike || f.kind == FaultKind::kDrift;
+  const std::string suffix = f.kind == FaultKind::kDrift ? "_per_s" : "";
+  if (per_channel) {
+    for (std::size_t c = 0; c < channels; ++c) {
+      allowed.insert(std::string(channel_name(f.unit.kind, c)) + suffix);
+    }
+  }
+  if (f.kind == FaultKind::kNoise) allowed.insert("factor");
+  for (const auto& [k, v] : t) {
+    const std::string key(k.str());
+    if (allowed.count(key) == 0U) {
+      std::string list;
+      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw FieldError(field(key), "unknown field for " + f.unit.name() + " " + to_string(f.kind) +
+                                       " (allowed: " + list + ")" + at_line(v));
+    }
+  }
+
+  const toml::node* start = t.get("start_s");
+  if (start == nullptr) throw FieldError(field("start_s"), "missing field" + where);
+  f.start_s = number_of(*start, field("start_s"));
+  if (f.start_s < 0.0) throw FieldError(field("start_s"), "must not be negative" + at_line(*start));
+  if (const toml::node* d = t.get("duration_s"); d != nullptr) {
+    if (f.kind == FaultKind::kSpike) {
+      throw FieldError(field("duration_s"), "a spike is one sample: no duration" + at_line(*d));
+    }
+    f.duration_s = number_of(*d, field("duration_s"));
+    if (!(f.duration_s > 0.0)) {
+      throw FieldError(field("duration_s"),
+                       "must be positive (leave it out for a fault that stays)" + at_line(*d));
+    }
+  } else if (f.kind == FaultKind::kSpike) {
+    f.duration_s = 0.0;
+  }
+
+  if (per_channel) {
+    bool any = false;
+    for (std::size_t c = 0; c < channels; ++c) {
+      const std::string key = std::string(channel_name(f.unit.kind, c)) + suffix;
+      if (const toml::node* n = t.get(key); n != nullptr) {
+        f.value[c] = number_of(*n, field(key));
+        any = any || f.value[c] != 0.0;
+      }
+    }
+    if (!any) {
+      std::string list;
+      for (std::size_t c = 0; c < channels; ++c) {
+        list += (c == 0 ? "" : ", ") + std::string(channel_name(f.unit.kind, c)) + suffix;
+      }
+      throw FieldError(name, std::string(to_string(f.kind)) + " needs a non-zero " + list + where);
+    }
+  }
+  if (f.kind == FaultKind::kNoise) {
+    const toml::node* n = t.get("factor");
+    if (n == nullptr) throw FieldError(field("factor"), "missing field" + where);
+    f.noise_factor = number_of(*n, field("factor"));
+    if (!(f.noise_factor > 1.0)) {
+      throw FieldError(field("factor"), "must be > 1 (times the configured noise)" + at_line(*n));
+    }
+  }
+  f.label = name + " " + f.unit.name() + " " + to_string(f.kind);
+  return f;
+}
+
+FaultTimeline parse_root(const toml::table& root, const std::string& name) {
+  // The format first: a file of another kind is named as such, not by its first odd key.
+  const toml::node* fmt = root.get("format");
+  if (fmt == nullptr || fmt->as_string() == nullptr || fmt->as_string()->get() != kFormat) {
+    throw FieldError("format",
+                     std::string("expected \"") + kFormat + "\" (is this a fault timeline?)");
+  }
+  for (const auto& [k, v] : root) {
+    const std::string key(k.str());
+    if (key != "format" && key != "description" && key != "fault") {
+      throw FieldError(key, "unknown field (format, description, [[fault]])" + at_line(v));
+    }
+  }
+  FaultTimeline tl{};
+  tl.file = name;
+  const toml::node* list = root.get("fault");
+  if (list == nullptr) return tl;  // no faults: a fault-free run, stated explicitly
+  const toml::array* a = list->as_array();
+  if (a == nullptr) throw FieldError("fault", "expected [[fault]] tables" + at_line(*list));
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::table* t = a->get(i)->as_table();
+    if (t == nullptr) {
+      throw FieldError("fault[" + std::to_string(i) + "]",
+                       "expected a table" + at_line(*a->get(i)));
+    }
+    tl.faults.push_back(parse_fault(*t, i));
+  }
+  return tl;
+}
+
+plant::LoadResult<FaultTimeline> parse_table(const toml::table& root, const std::string& name) {
+  try {
+    return parse_root(root, name);
+  } catch (const FieldError& e) {
+    return plant::LoadError{name, e.field(), e.reason()};
+  }
+}
+
+plant::LoadError parse_error(const toml::parse_error& e, const std::string& name) {
+  const toml::source_position p = e.source().begin;
+  return plant::LoadError{name, "",
+                          "TOML parse error at line " + std::to_string(p.line) + ", column " +
+                              std::to_string(p.column) + ": " + std::string(e.description())};
+}
+
+}  // namespace
+
+const char* to_string(UnitKind kind) {
+  switch (kind) {
+    case UnitKind::kGnss:
+      return "gnss";
+    case UnitKind::kGyro:
+      return "gyro";
+    case UnitKind::kRateOfTurn:
+      return "rot";
+    case UnitKind::kMru:
+      return "mru";
+    case UnitKind::kWind:
+      return "wind";
+    case UnitKind::kThruster:
+      return "thruster";
+  }
+  return "?";
+}
+
+std::string Unit::name() const {
+  if (kind == UnitKind::kThruster) return "thruster:" + thruster_id;
+  if (kind == UnitKind::kRateOfTurn || kind == UnitKind::kWind) return to_string(kind);
+  if (index == kAll) return std::string(to_string(kind)) + "_all";
+  return std::string(to_string(kind)) + std::to_string(index + 1U);
+}
+
+const char* to_string(FaultKind kind) {
+  for (const KindName& k : kKinds) {
+    if (k.kind == kind) return k.name;
+  }
+  return "?";
+}
+
+bool is_thruster_fault(FaultKind kind) {
+  return kind == FaultKind::kTrip || kind == FaultKind::kStuck || kind == FaultKind::kFeedbackLost;
+}
+
+std::size_t channel_count(UnitKind kind) {
+  switch (kind) {
+    case UnitKind::kGnss:
+    case UnitKind::kMru:
+    case UnitKind::kWind:
+      return 2U;
+    case UnitKind::kGyro:
+    case UnitKind::kRateOfTurn:
+      return 1U;
+    case UnitKind::kThruster:
+      return 0U;
+  }
+  return 0U;
+}
+
+const char* channel_name(UnitKind kind, std::size_t channel) {
+  switch (kind) {
+    case UnitKind::kGnss:
+      return channel == 0U ? "north_m" : "east_m";
+    case UnitKind::kGyro:
+      return "heading_deg";
+    case UnitKind::kRateOfTurn:
+      return "rate_deg_s";
+    case UnitKind::kMru:
+      return channel == 0U ? "roll_deg" : "pitch_deg";
+    case UnitKind::kWind:
+      return channel == 0U ? "speed_m_s" : "angle_deg";
+    case UnitKind::kThruster:
+      break;
+  }
+  return "?";
+}
+
+plant::LoadResult<FaultTimeline> load_fault_timeline(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    return parse_error(e, path);
+  }
+  return parse_table(root, path);
+}
+
+plant::LoadResult<FaultTimeline> parse_fault_timeline(const std::string& text,
+                                                      const std::string& name) {
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    return parse_error(e, name);
+  }
+  return parse_table(root, name);
+}
+
+}  // namespace dp::faults

@@ -1,0 +1,88 @@
+// A fault timeline: which unit fails how, when and for how long (issue 13). One file format and
+// one loader for SIL (dp-sim, scenario field `faults`) and HIL (dp-plant-node --faults); the
+// schema is in sim_host/faults/README.md. Faults act where a real failure would: on the sensor
+// samples before they are encoded (the firmware sees what a failed sensor sends) and on the
+// plant's thrusters (sim_host/faults/fault_injector.hpp).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "sim_host/plant/core/load_result.hpp"
+
+namespace dp::faults {
+
+/// What a fault acts on. Sensors in the plant's sensor-configuration order.
+enum class UnitKind : unsigned char { kGnss, kGyro, kRateOfTurn, kMru, kWind, kThruster };
+
+/// "gnss", "gyro", "rot", "mru", "wind", "thruster".
+[[nodiscard]] const char* to_string(UnitKind kind);
+
+struct Unit {
+  UnitKind kind{UnitKind::kGnss};
+  /// 0-based sensor index (the file says gnss1 for index 0); kAll: every sensor of the kind
+  /// (gnss_all: all position references at once). Unused for thrusters.
+  std::size_t index{0};
+  std::string thruster_id;  ///< the plant's thruster id (thruster:<id>)
+  static constexpr std::size_t kAll = std::numeric_limits<std::size_t>::max();
+  /// The name as written in the file (gnss1, gnss_all, thruster:bow_tunnel_1).
+  [[nodiscard]] std::string name() const;
+};
+
+enum class FaultKind : unsigned char {
+  // sensors
+  kFreeze,   ///< the last value before the fault is sent again and again
+  kDropout,  ///< frames carry "not available" data
+  kOffset,   ///< a constant offset: position jump, bias step, heading step
+  kDrift,    ///< an offset growing at a constant rate from the start
+  kNoise,    ///< the configured white noise multiplied by `factor`
+  kSpike,    ///< one sample offset (the first at or after start_s)
+  // thrusters (the plant's ThrusterFault)
+  kTrip,          ///< the unit stops producing thrust; feedback says tripped
+  kStuck,         ///< thrust and azimuth stay where they were
+  kFeedbackLost,  ///< the unit works, its feedback stops being valid
+};
+
+[[nodiscard]] const char* to_string(FaultKind kind);
+[[nodiscard]] bool is_thruster_fault(FaultKind kind);
+
+/// Up to two signal channels per sensor kind, in the units the file uses:
+/// gnss [north_m, east_m], gyro [heading_deg], rot [rate_deg_s], mru [roll_deg, pitch_deg],
+/// wind [speed_m_s, angle_deg].
+inline constexpr std::size_t kMaxChannels = 2U;
+[[nodiscard]] std::size_t channel_count(UnitKind kind);
+[[nodiscard]] const char* channel_name(UnitKind kind, std::size_t channel);
+
+struct Fault {
+  Unit unit{};
+  FaultKind kind{FaultKind::kFreeze};
+  double start_s{0.0};  ///< plant time (s since the plant started)
+  /// Infinity: until the end of the run. Spike: 0 (one sample).
+  double duration_s{std::numeric_limits<double>::infinity()};
+  /// Offset and spike: the offset per channel; drift: the rate per channel and second.
+  std::array<double, kMaxChannels> value{};
+  double noise_factor{1.0};  ///< noise: multiplies the configured standard deviation, > 1
+  std::string label;         ///< "fault[2] gnss1 freeze" (logs, summaries)
+
+  [[nodiscard]] double end_s() const { return start_s + duration_s; }
+  [[nodiscard]] bool active_at(double t_s) const { return t_s >= start_s && t_s < end_s(); }
+};
+
+struct FaultTimeline {
+  std::string file;  ///< where it was read from ("" when built in code)
+  std::vector<Fault> faults;
+  [[nodiscard]] bool empty() const { return faults.empty(); }
+};
+
+/// Reads and validates a timeline file. Refusals name the file, the field (fault[i].key) and
+/// the reason, with the line in the file. Sensor and thruster existence is checked later,
+/// against the plant (FaultInjector), which knows what the vessel has.
+[[nodiscard]] plant::LoadResult<FaultTimeline> load_fault_timeline(const std::string& path);
+/// The same from text (tests, scenario-inline use); `name` stands for the file in messages.
+[[nodiscard]] plant::LoadResult<FaultTimeline> parse_fault_timeline(const std::string& text,
+                                                                    const std::string& name);
+
+}  // namespace dp::faults

@@ -1,0 +1,152 @@
+// Single failures in the closed loop, SIL (issue 13): each fault timeline of
+// sim_host/scenarios/faults/timelines/ against hold_c2_fault.toml (20 min in condition 2, fault
+// at 300 s) with the firmware default on the dpnode backend (the DpNode cycle dpfw runs; the
+// faults act in the plant node, as dp-plant-node applies them in HIL).
+//
+// Asserted for every fault: the ship holds, i.e. the true position stays within 5 m of the
+// setpoint and the heading within 3 deg from the fault's start to the end (issue 13's
+// criteria, wave motion included). Asserted where the firmware detects the fault today: the
+// alarm that says so rises within the stated detection time (measured 2026-12-17, bound about
+// 1.3x). Where it does not (kDetection has no alarm), the test prints DETECTION MISSING: those
+// detections are issue 13's open work, not passed by this test. Not asserted yet, because the
+// firmware has no alert management: one alert per fault naming the unit, latching,
+// acknowledge (issue 13).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "firmware/app/alarms.hpp"
+#include "firmware/math/angles.hpp"
+#include "sim_host/sil/dpnode_loop.hpp"
+#include "sim_host/sil/firmware_default.hpp"
+#include "sim_host/sil/sil_scenario.hpp"
+
+namespace dp::sil {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Detection {
+  const char* timeline;
+  const char* alarm;   ///< nullptr: not detected today (issue 13)
+  double max_delay_s;  ///< from the fault's start to the alarm's rise
+  double measured_s;   ///< 2026-12-17
+};
+
+constexpr Detection kDetection[] = {
+    {"bow_azimuth_feedback_lost", "thruster_feedback_lost", 1.0, 0.5},
+    {"bow_tunnel_1_trip", "thruster_fault", 0.5, 0.0},
+    // The plant's drive reports a stuck unit (Fault bit); a unit stuck without telling is not
+    // modelled yet (no command/feedback comparison in the firmware: issue 13).
+    {"main_port_stuck", "thruster_fault", 0.5, 0.0},
+    {"gnss1_bias", "position_ref_rejected", 150.0, 115.5},  // 3 m: slow, by the vote
+    {"gnss1_drift", "position_ref_rejected", 95.0, 73.1},   // 5 cm/s: at about 3.7 m
+    {"gnss1_dropout", "position_ref_lost", 3.0, 2.0},
+    {"gnss1_freeze", "position_ref_rejected", 5.0, 3.8},
+    {"gnss1_jump", "position_ref_rejected", 4.0, 3.0},
+    {"gnss1_noise10", "position_ref_rejected", 4.0, 3.1},
+    {"gnss_all_dropout", "dead_reckoning", 3.0, 2.0},
+    {"gyro1_drift", "heading_ref_rejected", 75.0, 56.3},  // 0.02 deg/s: at about 1.1 deg
+    {"gyro1_dropout", "heading_ref_rejected", 6.5, 5.0},
+    {"gyro1_freeze", "heading_ref_rejected", 5.0, 3.8},
+    {"gyro1_step", "heading_ref_rejected", 4.0, 3.0},
+    {"mru1_dropout", "attitude_lost", 4.0, 3.0},
+    {"wind_dropout", "wind_lost", 3.0, 2.1},
+    // Not detected: the rate of turn is not checked while the gyros are healthy; the wind
+    // sensor has no plausibility check (spike, freeze); an MRU spike is not rejected, so the
+    // lever-arm correction moves every antenna in that cycle and the position checks reject
+    // them all (dead_reckoning for one cycle although the references are healthy).
+    {"rot_dropout", nullptr, 0.0, 0.0},
+    {"wind_freeze", nullptr, 0.0, 0.0},
+    {"wind_spike", nullptr, 0.0, 0.0},
+    {"mru1_spike", nullptr, 0.0, 0.0},
+};
+
+const Detection* detection(const std::string& name) {
+  for (const Detection& d : kDetection) {
+    if (name == d.timeline) return &d;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> timelines() {
+  std::vector<std::string> out;
+  for (const auto& e :
+       fs::directory_iterator(std::string(DP_SIL_SCENARIO_DIR) + "/faults/timelines")) {
+    if (e.path().extension() == ".toml") out.push_back(e.path().stem().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+class FailureMode : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(FailureMode, HoldsPositionAndRaisesTheAlarm) {
+  const std::string name = GetParam();
+  const Detection* d = detection(name);
+  ASSERT_NE(d, nullptr) << name << ": every timeline needs a row in kDetection";
+  auto loaded = load_sil_scenario(std::string(DP_SIL_SCENARIO_DIR) + "/faults/hold_c2_fault.toml",
+                                  {{"faults.file", "\"timelines/" + name + ".toml\""}});
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+  SilScenario sc = std::move(loaded).value();
+  ASSERT_FALSE(sc.faults.empty());
+  resolve_firmware_default(sc);
+  RunInfo info;
+  const RunRecord rec = run_dpnode(sc, sc.controller, nullptr, info, {});
+  ASSERT_GE(info.engaged_at_s, 0.0);
+  ASSERT_FALSE(info.fault_events.empty()) << "the fault was never injected";
+  const double t0 = info.fault_events.front().time_s;
+  EXPECT_EQ(t0, sc.faults.faults.front().start_s);
+
+  std::uint32_t pre = 0;
+  double excursion_m = 0.0, heading_deg = 0.0, delay_s = -1.0;
+  std::string risen;
+  std::uint32_t want = 0U;  // the expected alarm's bit
+  for (std::size_t b = 0; d->alarm != nullptr && b < app::kAlarmCount; ++b) {
+    if (std::string(app::alarm_bit_name(b)) == d->alarm) want = std::uint32_t{1U} << b;
+  }
+  if (d->alarm != nullptr) {
+    ASSERT_NE(want, 0U) << d->alarm << " is not an alarm name";
+  }
+  for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
+    const double t = rec.time_s[k];
+    const std::uint32_t bits = rec.alarms[k];
+    if (t < t0) {
+      pre = bits;
+      continue;
+    }
+    const std::uint32_t up = bits & ~pre;
+    for (std::size_t b = 0; b < app::kAlarmCount; ++b) {
+      if ((up & (1U << b)) != 0U && risen.find(app::alarm_bit_name(b)) == std::string::npos) {
+        risen += std::string(risen.empty() ? "" : ", ") + app::alarm_bit_name(b);
+      }
+    }
+    if (delay_s < 0.0 && (up & want) != 0U) delay_s = t - t0;
+    pre &= bits;
+    const Eigen::Vector3d e = rec.eta_true[k] - rec.setpoint[k];
+    excursion_m = std::max(excursion_m, std::hypot(e[0], e[1]));
+    heading_deg = std::max(heading_deg, std::abs(wrap_to_pi(e[2])) * dp::kDegPerRad);
+  }
+  std::printf("%-26s excursion %.2f m, heading %.2f deg, alarms risen: %s\n", name.c_str(),
+              excursion_m, heading_deg, risen.empty() ? "none" : risen.c_str());
+  EXPECT_LE(excursion_m, 5.0) << name;
+  EXPECT_LE(heading_deg, 3.0) << name;
+  if (d->alarm == nullptr) {
+    std::printf("DETECTION MISSING %s (issue 13)\n", name.c_str());
+    return;
+  }
+  ASSERT_GE(delay_s, 0.0) << name << ": " << d->alarm << " never rose";
+  std::printf("  detected by %s after %.1f s (bound %.1f s, measured %.1f s)\n", d->alarm, delay_s,
+              d->max_delay_s, d->measured_s);
+  EXPECT_LE(delay_s, d->max_delay_s) << name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Timelines, FailureMode, ::testing::ValuesIn(timelines()),
+                         [](const auto& p) { return p.param; });
+
+}  // namespace
+}  // namespace dp::sil

@@ -1,0 +1,244 @@
+// The fault timeline loader (every refusal names the field and the reason) and the injector
+// (what each fault does to the samples and the thrusters), on the failure-mode base scenario's
+// plant (sim_host/scenarios/faults/hold_c2_fault.toml).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "sim_host/faults/fault_injector.hpp"
+#include "sim_host/faults/fault_timeline.hpp"
+#include "sim_host/sil/sil_scenario.hpp"
+
+namespace dp::faults {
+namespace {
+
+const std::string kHeader = "format = \"dp-fault-timeline-1\"\n";
+
+FaultTimeline parse_ok(const std::string& body) {
+  auto r = parse_fault_timeline(kHeader + body, "t.toml");
+  EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message());
+  return r.ok() ? r.value() : FaultTimeline{};
+}
+
+// The refusal's field and a piece of its reason.
+void refused(const std::string& text, const std::string& field, const std::string& reason) {
+  auto r = parse_fault_timeline(text, "t.toml");
+  ASSERT_FALSE(r.ok()) << text;
+  EXPECT_EQ(r.error().field, field) << r.error().message();
+  EXPECT_NE(r.error().reason.find(reason), std::string::npos) << r.error().message();
+  EXPECT_EQ(r.error().file, "t.toml");
+}
+
+TEST(FaultTimeline, ReadsEveryKindWithUnitsAndDefaults) {
+  const FaultTimeline tl = parse_ok(R"(
+[[fault]]
+unit = "gnss2"
+kind = "offset"
+start_s = 10
+duration_s = 5.5
+north_m = 3.0
+[[fault]]
+unit = "gnss_all"
+kind = "dropout"
+start_s = 20.0
+[[fault]]
+unit = "gyro1"
+kind = "drift"
+start_s = 0.0
+heading_deg_per_s = 0.1
+[[fault]]
+unit = "wind"
+kind = "spike"
+start_s = 1.0
+speed_m_s = 30.0
+[[fault]]
+unit = "rot"
+kind = "noise"
+start_s = 1.0
+factor = 10
+[[fault]]
+unit = "thruster:bow_tunnel_1"
+kind = "trip"
+start_s = 300.0
+)");
+  ASSERT_EQ(tl.faults.size(), 6U);
+  EXPECT_EQ(tl.faults[0].unit.kind, UnitKind::kGnss);
+  EXPECT_EQ(tl.faults[0].unit.index, 1U);
+  EXPECT_EQ(tl.faults[0].value[0], 3.0);
+  EXPECT_EQ(tl.faults[0].end_s(), 15.5);
+  EXPECT_EQ(tl.faults[1].unit.index, Unit::kAll);
+  EXPECT_TRUE(std::isinf(tl.faults[1].duration_s));  // stays until the end
+  EXPECT_EQ(tl.faults[2].kind, FaultKind::kDrift);
+  EXPECT_EQ(tl.faults[2].value[0], 0.1);
+  EXPECT_EQ(tl.faults[3].duration_s, 0.0);  // a spike is one sample
+  EXPECT_EQ(tl.faults[4].noise_factor, 10.0);
+  EXPECT_EQ(tl.faults[5].unit.thruster_id, "bow_tunnel_1");
+  EXPECT_EQ(tl.faults[5].label, "fault[5] thruster:bow_tunnel_1 trip");
+  EXPECT_TRUE(parse_ok("").empty());  // no [[fault]]: a fault-free run, stated explicitly
+}
+
+TEST(FaultTimeline, RefusesBadFilesWithFieldAndReason) {
+  const std::string f = "[[fault]]\nunit = \"gnss1\"\nkind = \"freeze\"\nstart_s = 1.0\n";
+  refused("format = \"x\"\n", "format", "dp-fault-timeline-1");
+  refused(kHeader + "faults = 1\n", "faults", "unknown field");
+  refused(kHeader + "[[fault]]\nunit = \"gnss4\"\nkind = \"freeze\"\nstart_s = 1.0\n",
+          "fault[0].unit", "unknown unit \"gnss4\"");
+  refused(kHeader + "[[fault]]\nunit = \"gnss1\"\nkind = \"melt\"\nstart_s = 1.0\n",
+          "fault[0].kind", "unknown kind");
+  refused(kHeader + "[[fault]]\nunit = \"gnss1\"\nkind = \"trip\"\nstart_s = 1.0\n",
+          "fault[0].kind", "does not apply to a sensor");
+  refused(kHeader + "[[fault]]\nunit = \"thruster:x\"\nkind = \"freeze\"\nstart_s = 1.0\n",
+          "fault[0].kind", "does not apply to a thruster");
+  refused(kHeader + "[[fault]]\nunit = \"gnss1\"\nkind = \"freeze\"\n", "fault[0].start_s",
+          "missing field");
+  refused(kHeader + "[[fault]]\nunit = \"gnss1\"\nkind = \"freeze\"\nstart_s = -1.0\n",
+          "fault[0].start_s", "must not be negative (line 5)");
+  refused(kHeader + f + "duration_s = 0\n", "fault[0].duration_s", "must be positive");
+  refused(kHeader + f + "north_m = 1\n", "fault[0].north_m", "unknown field for gnss1 freeze");
+  refused(kHeader + "[[fault]]\nunit = \"gyro1\"\nkind = \"offset\"\nstart_s = 1.0\n", "fault[0]",
+          "offset needs a non-zero heading_deg");
+  refused(
+      kHeader + "[[fault]]\nunit = \"gyro1\"\nkind = \"drift\"\nstart_s = 1.0\nheading_deg = 1\n",
+      "fault[0].heading_deg", "unknown field");
+  refused(kHeader +
+              "[[fault]]\nunit = \"wind\"\nkind = \"spike\"\nstart_s = 1.0\n"
+              "duration_s = 2\nspeed_m_s = 3\n",
+          "fault[0].duration_s", "one sample");
+  refused(kHeader + "[[fault]]\nunit = \"gnss1\"\nkind = \"noise\"\nstart_s = 1.0\nfactor = 1\n",
+          "fault[0].factor", "must be > 1");
+  refused(kHeader + "[[fault]]\nunit = \"gnss1\"\nkind = \"freeze\"\nstart_s = \"x\"\n",
+          "fault[0].start_s", "expected a number");
+  auto bad = parse_fault_timeline(kHeader + "[[fault]\n", "t.toml");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().reason.find("TOML parse error at line 2"), std::string::npos)
+      << bad.error().message();
+  auto missing = load_fault_timeline("/nonexistent/timeline.toml");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.error().file, "/nonexistent/timeline.toml");
+}
+
+class Injector : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto sc =
+        sil::load_sil_scenario(std::string(DP_SIL_SCENARIO_DIR) + "/faults/hold_c2_fault.toml");
+    ASSERT_TRUE(sc.ok()) << sc.error().message();
+    scenario_ = sc.value().plant.plant;
+  }
+  plant::PlantConfig scenario_{};
+};
+
+TEST_F(Injector, RefusesUnitsThePlantLacks) {
+  const plant::Plant pl(scenario_);
+  EXPECT_THROW(FaultInjector(parse_ok("[[fault]]\nunit = \"thruster:nope\"\nkind = \"trip\"\n"
+                                      "start_s = 1.0\n"),
+                             pl),
+               std::invalid_argument);
+  try {
+    (void)FaultInjector(parse_ok("[[fault]]\nunit = \"thruster:nope\"\nkind = \"trip\"\n"
+                                 "start_s = 1.0\n"),
+                        pl);
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bow_tunnel_1"), std::string::npos) << e.what();
+  }
+  // A sensor index the plant does not have (it has at most 3 of each kind).
+  const auto& sensors = pl.config().sensors;
+  std::string unit;
+  if (sensors.gyro.size() < 3U) unit = "gyro" + std::to_string(sensors.gyro.size() + 1U);
+  if (sensors.mru.size() < 3U) unit = "mru" + std::to_string(sensors.mru.size() + 1U);
+  if (sensors.gnss.size() < 3U) unit = "gnss" + std::to_string(sensors.gnss.size() + 1U);
+  ASSERT_FALSE(unit.empty()) << "the test needs a sensor index the plant lacks";
+  EXPECT_THROW(
+      FaultInjector(
+          parse_ok("[[fault]]\nunit = \"" + unit + "\"\nkind = \"freeze\"\nstart_s = 1.0\n"), pl),
+      std::invalid_argument);
+}
+
+TEST_F(Injector, AltersSamplesAsEachKindSays) {
+  const plant::Plant pl(scenario_);
+  FaultInjector inj(parse_ok(R"(
+[[fault]]
+unit = "gnss1"
+kind = "offset"
+start_s = 10.0
+duration_s = 10.0
+north_m = 10.0
+[[fault]]
+unit = "gyro1"
+kind = "freeze"
+start_s = 10.0
+duration_s = 10.0
+[[fault]]
+unit = "mru1"
+kind = "spike"
+start_s = 10.0
+roll_deg = 20.0
+[[fault]]
+unit = "wind"
+kind = "drift"
+start_s = 10.0
+speed_m_s_per_s = 0.5
+[[fault]]
+unit = "rot"
+kind = "dropout"
+start_s = 10.0
+duration_s = 1.0
+)"),
+                    pl);
+  auto step = [&](double t, double heading) {
+    plant::SensorSamples s;
+    s.gnss.push_back({t, 0, 60.0, 2.5});
+    s.gyro.push_back({t, 0, heading});
+    s.mru.push_back({t, 0, 0.01, 0.0});
+    s.anemometer.push_back({t, 5.0, 1.0});
+    s.rate_of_turn.push_back({t, 0.001});
+    inj.apply_sensors(s);
+    return s;
+  };
+  plant::SensorSamples s = step(9.0, 0.5);  // before: untouched
+  EXPECT_EQ(s.gnss[0].latitude_deg, 60.0);
+  EXPECT_EQ(s.gyro[0].heading_rad, 0.5);
+  s = step(10.0, 0.7);
+  // 10 m north at 60 deg N: the WGS-84 meridian radius there is about 6.384e6 m.
+  EXPECT_NEAR((s.gnss[0].latitude_deg - 60.0) * M_PI / 180.0 * 6.384e6, 10.0, 0.02);
+  EXPECT_EQ(s.gnss[0].longitude_deg, 2.5);
+  EXPECT_EQ(s.gyro[0].heading_rad, 0.5);  // frozen at the last value before the fault
+  EXPECT_NEAR(s.mru[0].roll_rad, 0.01 + 20.0 * M_PI / 180.0, 1e-12);
+  EXPECT_EQ(s.anemometer[0].apparent_speed_m_s, 5.0);  // the drift starts from zero
+  EXPECT_TRUE(inj.dropped(UnitKind::kRateOfTurn, 0U, 10.0));
+  s = step(12.0, 0.9);
+  EXPECT_EQ(s.mru[0].roll_rad, 0.01);  // one sample only
+  EXPECT_NEAR(s.anemometer[0].apparent_speed_m_s, 6.0, 1e-12);
+  EXPECT_FALSE(inj.dropped(UnitKind::kRateOfTurn, 0U, 12.0));
+  s = step(20.0, 1.1);  // offset and freeze cleared
+  EXPECT_EQ(s.gnss[0].latitude_deg, 60.0);
+  EXPECT_EQ(s.gyro[0].heading_rad, 1.1);
+  // Events: every fault started; the cleared ones said so, the spike on its sample.
+  int starts = 0, clears = 0;
+  for (const FaultEvent& e : inj.events()) (e.started ? starts : clears)++;
+  EXPECT_EQ(starts, 5);
+  EXPECT_EQ(clears, 4);  // offset, freeze, spike, dropout (the drift stays)
+  EXPECT_GT(inj.counters().samples_altered, 0U);
+}
+
+TEST_F(Injector, SetsAndClearsThrusterFaults) {
+  plant::Plant pl(scenario_);
+  FaultInjector inj(parse_ok("[[fault]]\nunit = \"thruster:main_port\"\nkind = \"stuck\"\n"
+                             "start_s = 5.0\nduration_s = 5.0\n"),
+                    pl);
+  std::size_t k = 0;
+  while (pl.thruster(k).spec().id != "main_port") ++k;
+  inj.apply_thrusters(4.9, pl);
+  EXPECT_EQ(pl.thruster(k).fault(), plant::ThrusterFault::kNone);
+  inj.apply_thrusters(5.0, pl);
+  EXPECT_EQ(pl.thruster(k).fault(), plant::ThrusterFault::kStuck);
+  inj.apply_thrusters(10.0, pl);
+  EXPECT_EQ(pl.thruster(k).fault(), plant::ThrusterFault::kNone);
+  EXPECT_EQ(inj.events().size(), 2U);
+  EXPECT_EQ(inj.counters().thruster_fault_changes, 2U);
+}
+
+}  // namespace
+}  // namespace dp::faults
