@@ -39,3 +39,12 @@ add_test(NAME hil.closed_loop_time_scale
   WORKING_DIRECTORY "${_out}")
 set_tests_properties(hil.closed_loop_time_scale PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900
   FIXTURES_REQUIRED hil_closed_loop_paper_move)
+
+# Single failures on real vcan (issue 13): four faults in one boot (gnss1 freeze, gyro1 step,
+# wind dropout, bow tunnel 1 trip; sim_host/scenarios/faults/hil/hil_sequence.toml) injected by
+# dp-plant-node --faults while dpfw holds station in condition 2, 540 s after the engage.
+add_test(NAME hil.closed_loop_faults
+  COMMAND "${_cl}/run_closed_loop.sh" "${PROJECT_BINARY_DIR}" "${_out}/faults"
+          --case faults --time-scale 1 --duration-s 540 --clock virtual
+  WORKING_DIRECTORY "${_out}")
+set_tests_properties(hil.closed_loop_faults PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900)

@@ -4,9 +4,10 @@
 # engages DP at the present estimate 5 s after both run, then (optionally, 10 s later) sends a
 # setpoint, then the loop runs HOLD_S more simulated seconds.
 #
-#   closed_loop_guest.sh PLANT_NODE DPFW DPCTL SCENARIO OUT_DIR TIME_SCALE HOLD_S GNSS_HZ
-#                        [NORTH EAST HEADING_DEG]
+#   closed_loop_guest.sh [--faults TIMELINE] PLANT_NODE DPFW DPCTL SCENARIO OUT_DIR TIME_SCALE
+#                        HOLD_S GNSS_HZ [NORTH EAST HEADING_DEG]
 #
+# --faults: dp-plant-node --faults TIMELINE (sim_host/faults/README.md; a path the guest sees).
 # HOLD_S: simulated seconds after the setpoint was accepted (after the engage without a
 # setpoint); TIME_SCALE and HOLD_S integers. GNSS_HZ: dp-plant-node --gnss-rate-hz ("file" =
 # keep the sensor file's rates).
@@ -17,6 +18,8 @@
 # dpfw runs (their start-up costs wall time that the time scale would otherwise turn into
 # simulated seconds: at K = 20 the plant was not up at the engage).
 set -u
+faults_opt=()
+if [ "${1:-}" = --faults ]; then faults_opt=(--faults "$2"); shift 2; fi
 plant_src=$1 dpfw_src=$2 dpctl_src=$3 scenario=$4 out=$5 k=$6 hold_s=$7 gnss_hz=$8
 sp_n=${9:-} sp_e=${10:-} sp_deg=${11:-}
 mkdir -p "$out"
@@ -46,7 +49,7 @@ wait_for() {
 gnss_opt=()
 [ "$gnss_hz" != file ] && gnss_opt=(--gnss-rate-hz "$gnss_hz")
 "$plant" "$scenario" --sensor-if vcan0 --control-if vcan1 --time-scale "$k" --duration-s 0 \
-  --log-dir "$log/plant" --record-bus "${gnss_opt[@]}" >"$log/plant.out" 2>&1 &
+  --log-dir "$log/plant" --record-bus "${gnss_opt[@]}" "${faults_opt[@]}" >"$log/plant.out" 2>&1 &
 plant_pid=$!
 dpfw_pid=""
 panel_pid=""

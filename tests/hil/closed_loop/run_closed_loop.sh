@@ -4,7 +4,7 @@
 # vcan0/vcan1 through tests/hil/run_with_vcan.sh (closed_loop_guest.sh), accelerated with
 # --time-scale; then the case's host-side checks under /usr/bin/python3.
 #
-#   run_closed_loop.sh BUILD_DIR [OUT_DIR] --case paper_move|station_keeping [--time-scale K]
+#   run_closed_loop.sh BUILD_DIR [OUT_DIR] --case paper_move|station_keeping|faults [--time-scale K]
 #                      [--duration-s S] [--mode auto|host|vm] [--clock virtual|real]
 #                      [--gnss-hz HZ|file] [--no-check]
 #
@@ -31,6 +31,7 @@ shift
 OUT=""
 if [[ $# -gt 0 && $1 != --* ]]; then OUT=$1; shift; fi
 CASE=""
+FAULTS=""
 K=10
 DURATION=""
 MODE=auto
@@ -58,7 +59,14 @@ case $CASE in
     SCENARIO=$REPO/sim_host/scenarios/paper/environment/condition1.toml
     SETPOINT=()
     DURATION=${DURATION:-1200} ;;
-  *) echo "run_closed_loop.sh: --case paper_move|station_keeping required" >&2; exit 2 ;;
+  faults)
+    # Issue 13: four single failures in one boot (dp-plant-node --faults), station keeping in
+    # condition 2 (condition 1's fault-free heading already exceeds the 3 deg criterion).
+    SCENARIO=$REPO/sim_host/scenarios/paper/environment/condition2.toml
+    FAULTS=$REPO/sim_host/scenarios/faults/hil/hil_sequence.toml
+    SETPOINT=()
+    DURATION=${DURATION:-540} ;;
+  *) echo "run_closed_loop.sh: --case paper_move|station_keeping|faults required" >&2; exit 2 ;;
 esac
 [[ -z $OUT ]] && OUT=$(mktemp -d "${TMPDIR:-/tmp}/dp-hil-$CASE.XXXXXX")
 mkdir -p "$OUT"
@@ -82,7 +90,7 @@ echo "run_closed_loop.sh: case $CASE, clock $CLOCK, time scale $K, $DURATION s, 
 start=$(date +%s)
 "$REPO/tests/hil/run_with_vcan.sh" --mode "$MODE" --clock "$CLOCK" --timeout 1800 --share "$REPO" --share "$OUT" \
   --share "$BUILD" --libs-for "$DPFW" --libs-for "$DPCTL" -- \
-  bash "$HERE/closed_loop_guest.sh" "$OUT/bin/dp-plant-node" "$OUT/bin/dpfw" "$OUT/bin/dpctl" "$SCENARIO" "$OUT" "$K" "$DURATION" \
+  bash "$HERE/closed_loop_guest.sh" ${FAULTS:+--faults "$FAULTS"} "$OUT/bin/dp-plant-node" "$OUT/bin/dpfw" "$OUT/bin/dpctl" "$SCENARIO" "$OUT" "$K" "$DURATION" \
   "$GNSS_HZ" "${SETPOINT[@]}"
 rc=$?
 wall=$(( $(date +%s) - start ))
@@ -105,6 +113,8 @@ case $CASE in
     /usr/bin/python3 "$HERE/check_station_keeping.py" "$OUT" --hold-s "$DURATION" \
       --max-pos-rms-m 1.2 --max-pos-max-m 4.2 --max-head-rms-deg 1.0 --max-head-max-deg 6.0 \
       --max-tv-limits-per-100s 5.0 ;;
+  faults)
+    /usr/bin/python3 "$HERE/check_faults.py" "$OUT" "$FAULTS" --hold-s "$DURATION" ;;
 esac
 rc=$?
 echo "run_closed_loop.sh: checks exit $rc, total $(( $(date +%s) - start )) s wall"

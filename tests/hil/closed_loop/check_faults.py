@@ -1,0 +1,122 @@
+#!/usr/bin/python3
+"""Checks of the HIL failure run (issue 13; run under Debian's /usr/bin/python3).
+
+    check_faults.py OUT_DIR TIMELINE.toml [--hold-s 540]
+
+dp-plant-node injected TIMELINE (sim_host/faults/README.md) on real vcan while dpfw held station.
+Asserted (exit 1 on a failure), from the plant's truth (OUT_DIR/plant/truth.csv) and dpfw's log:
+- every fault of the timeline started (dp-plant-node's "fault start" lines), and those with a
+  duration cleared;
+- position within 5 m of the setpoint dpfw holds and heading within 3 deg, from the engage to
+  the end (issue 13's criteria; total motion, waves included);
+- per fault, the alarm that detects it (EXPECTED below: the SIL failure-mode set's alarm and
+  bound, tests/unit/sil/failure_mode_test.cpp) rises within its bound after the fault's start.
+  dpfw's log is on dpfw's clock: it is put on plant time by the engage (the first DP row of
+  dpfw.csv against the plant's recording of the engage command). That puts dpfw's rows early
+  by the engage's latency (up to a few control periods), so a rise counts from ALIGN_S before
+  the fault's start and ALIGN_S is added to each bound.
+"""
+import argparse
+import math
+import os
+import re
+import sys
+import tomllib
+
+import numpy as np
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from closed_loop_lib import check, finish, load_truth, operator_commands, read_csv, wrap_deg
+
+ALARMS = ["position_ref_rejected", "position_ref_lost", "dead_reckoning", "heading_ref_rejected",
+          "heading_lost", "thruster_fault", "thruster_feedback_lost", "operator_heartbeat_lost",
+          "sensor_bus_down", "control_bus_down", "setpoint_refused", "saturation", "consequence",
+          "config_fault", "controller_fault", "allocation_fault", "estimator_invalid",
+          "engage_refused", "attitude_lost", "wind_lost", "no_thruster_available",
+          "sensor_bus_error_passive", "control_bus_error_passive"]  # firmware/app/alarms.hpp
+# (unit prefix, kind) -> (alarm, bound s): the SIL set's (tests/unit/sil/failure_mode_test.cpp).
+EXPECTED = {("gnss", "freeze"): ("position_ref_rejected", 5.0),
+            ("gnss", "offset"): ("position_ref_rejected", 4.0),
+            ("gnss", "dropout"): ("position_ref_lost", 3.0),
+            ("gyro", "offset"): ("heading_ref_rejected", 4.0),
+            ("gyro", "freeze"): ("heading_ref_rejected", 5.0),
+            ("gyro", "dropout"): ("heading_ref_rejected", 6.5),
+            ("mru", "dropout"): ("attitude_lost", 4.0),
+            ("wind", "dropout"): ("wind_lost", 3.0),
+            ("thruster", "trip"): ("thruster_fault", 0.5),
+            ("thruster", "stuck"): ("thruster_fault", 0.5),
+            ("thruster", "feedback_lost"): ("thruster_feedback_lost", 1.0)}
+ALIGN_S = 0.3
+MAX_EXCURSION_M = 5.0
+MAX_HEADING_DEG = 3.0
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("out_dir")
+    ap.add_argument("timeline")
+    ap.add_argument("--hold-s", type=float, default=540.0)
+    a = ap.parse_args()
+    with open(a.timeline, "rb") as f:
+        faults = tomllib.load(f).get("fault", [])
+    check(len(faults) > 0, "the timeline has faults")
+
+    # Injected: dp-plant-node prints "fault start|clear LABEL at T s" at exit.
+    with open(os.path.join(a.out_dir, "plant.out")) as f:
+        plant_out = f.read()
+    events = re.findall(r"^dp-plant-node: fault (start|clear) fault\[(\d+)\] \S+ \S+ at ([-\d.e+]+) s$",
+                        plant_out, re.M)
+    started = {int(i): float(t) for e, i, t in events if e == "start"}
+    cleared = {int(i): float(t) for e, i, t in events if e == "clear"}
+    for i, fa in enumerate(faults):
+        check(i in started, "fault[%d] %s %s started" % (i, fa["unit"], fa["kind"]))
+        if "duration_s" in fa:
+            check(i in cleared, "fault[%d] cleared" % i)
+
+    truth = load_truth(a.out_dir)
+    t = truth["time_s"]
+    cmds = operator_commands(a.out_dir, truth)
+    check(len(cmds) > 0, "operator command (engage) on the control bus")
+    if not cmds:
+        return finish()
+    t_engage = cmds[0][0]
+    dpfw = [r for r in read_csv(os.path.join(a.out_dir, "dpfw.csv")) if r["mode"] != "0"]
+    check(len(dpfw) > 0, "dpfw logged DP mode")
+    if not dpfw:
+        return finish()
+    offset = float(dpfw[0]["time_s"]) - t_engage  # dpfw clock - plant time
+    sp_n, sp_e, sp_psi = (float(dpfw[0][k]) for k in ("sp_n", "sp_e", "sp_psi"))
+    print("engage_plant_time_s %.2f, dpfw clock offset %.3f s, setpoint %.2f m N %.2f m E %.2f deg"
+          % (t_engage, offset, sp_n, sp_e, math.degrees(sp_psi)))
+
+    win = (t >= t_engage) & (t <= t_engage + a.hold_s)
+    pos = np.hypot(truth["north_m"][win] - sp_n, truth["east_m"][win] - sp_e)
+    head = np.abs(wrap_deg(np.degrees(truth["yaw_rad"][win]) - math.degrees(sp_psi)))
+    print("excursion_max_m %.3f heading_max_deg %.3f (engage to +%.0f s)" % (
+        float(pos.max()), float(head.max()), a.hold_s))
+    check(float(pos.max()) <= MAX_EXCURSION_M, "position within %.0f m of the setpoint" % MAX_EXCURSION_M)
+    check(float(head.max()) <= MAX_HEADING_DEG, "heading within %.0f deg" % MAX_HEADING_DEG)
+
+    dt = np.array([float(r["time_s"]) for r in dpfw]) - offset  # on plant time
+    alarms = np.array([int(r["alarms"]) for r in dpfw])
+    for i, fa in enumerate(faults):
+        unit = re.match(r"[a-z]+", fa["unit"]).group(0)
+        exp = EXPECTED.get((unit, fa["kind"]))
+        if exp is None:
+            print("fault[%d] %s %s: no expected alarm (detection missing in SIL too)" % (i, fa["unit"], fa["kind"]))
+            continue
+        name, bound = exp
+        bit = 1 << ALARMS.index(name)
+        t0 = fa["start_s"]
+        before = alarms[dt < t0 - ALIGN_S]
+        pre = int(before[-1]) & bit if len(before) else 0
+        rose = [x for x, v in zip(dt, alarms) if x >= t0 - ALIGN_S and (v & bit) and not pre]
+        delay = max(0.0, rose[0] - t0) if rose else float("inf")
+        print("fault[%d] %s %s at %.1f s: %s after %.2f s (bound %.1f + %.1f s)" % (
+            i, fa["unit"], fa["kind"], t0, name, delay, bound, ALIGN_S))
+        check(delay <= bound + ALIGN_S, "fault[%d] detected by %s in time" % (i, name))
+    return finish()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
