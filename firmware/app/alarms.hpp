@@ -10,32 +10,33 @@
 namespace dp::app {
 
 enum class Alarm : std::uint8_t {
-  kPositionRefRejected = 0,     ///< a position reference failed range/frozen/jump/vote checks
-  kPositionRefLost = 1,         ///< a configured position reference timed out
-  kDeadReckoning = 2,           ///< every position reference lost: the observer runs on its model
-  kHeadingRefRejected = 3,      ///< a heading sensor rejected or timed out
-  kHeadingLost = 4,             ///< every heading lost: heading integrated from rate of turn
-  kThrusterFault = 5,           ///< a thruster reports fault or not ready
-  kThrusterFeedbackLost = 6,    ///< a thruster's feedback is E2E-invalid or timed out
-  kOperatorHeartbeatLost = 7,   ///< no operator heartbeat within the timeout
-  kSensorBusDown = 8,           ///< sensor bus interface down or bus-off
-  kControlBusDown = 9,          ///< control bus interface down or bus-off
-  kSetpointRefused = 10,        ///< last setpoint refused (non-finite or too far): old one kept
-  kSaturation = 11,             ///< a thrust limit active or the allocation unattainable
-  kConsequence = 12,            ///< consequence analysis: a single failure loses position
-  kConfigFault = 13,            ///< configuration rejected at init (node stays in STANDBY)
-  kControllerFault = 14,        ///< controller step failed (zero demand this cycle)
-  kAllocationFault = 15,        ///< allocation step failed (previous commands held)
-  kEstimatorInvalid = 16,       ///< no valid estimate yet (or estimator step failed)
-  kEngageRefused = 17,          ///< a DP request was refused (no valid estimate / setpoint)
-  kAttitudeLost = 18,           ///< MRU roll/pitch missing: lever-arm correction without it
-  kWindLost = 19,               ///< no apparent wind: wind feed-forward off
-  kNoThrusterAvailable = 20,    ///< every thruster unavailable in DP (node falls to STANDBY)
-  kSensorBusErrorPassive = 21,  ///< sensor bus error warning/passive
-  kControlBusErrorPassive = 22  ///< control bus error warning/passive
+  kPositionRefRejected = 0,      ///< a position reference failed range/frozen/jump/vote checks
+  kPositionRefLost = 1,          ///< a configured position reference timed out
+  kDeadReckoning = 2,            ///< every position reference lost: the observer runs on its model
+  kHeadingRefRejected = 3,       ///< a heading sensor rejected or timed out
+  kHeadingLost = 4,              ///< every heading lost: heading integrated from rate of turn
+  kThrusterFault = 5,            ///< a thruster reports fault or not ready
+  kThrusterFeedbackLost = 6,     ///< a thruster's feedback is E2E-invalid or timed out
+  kOperatorHeartbeatLost = 7,    ///< no operator heartbeat within the timeout
+  kSensorBusDown = 8,            ///< sensor bus interface down or bus-off
+  kControlBusDown = 9,           ///< control bus interface down or bus-off
+  kSetpointRefused = 10,         ///< last setpoint refused (non-finite or too far): old one kept
+  kSaturation = 11,              ///< a thrust limit active or the allocation unattainable
+  kConsequence = 12,             ///< consequence analysis: a single failure loses position
+  kConfigFault = 13,             ///< configuration rejected at init (node stays in STANDBY)
+  kControllerFault = 14,         ///< controller step failed (zero demand this cycle)
+  kAllocationFault = 15,         ///< allocation step failed (previous commands held)
+  kEstimatorInvalid = 16,        ///< no valid estimate yet (or estimator step failed)
+  kEngageRefused = 17,           ///< a DP request was refused (no valid estimate / setpoint)
+  kAttitudeLost = 18,            ///< MRU roll/pitch missing: lever-arm correction without it
+  kWindLost = 19,                ///< no apparent wind: wind feed-forward off
+  kNoThrusterAvailable = 20,     ///< every thruster unavailable in DP (node falls to STANDBY)
+  kSensorBusErrorPassive = 21,   ///< sensor bus error warning/passive
+  kControlBusErrorPassive = 22,  ///< control bus error warning/passive
+  kWindSensorFault = 23  ///< anemometer implausible (spike or freeze): feed-forward held/off
 };
 
-inline constexpr std::size_t kAlarmCount = 23U;
+inline constexpr std::size_t kAlarmCount = 24U;
 
 /// The bit of an alarm in the 32-bit field. O(1).
 [[nodiscard]] constexpr std::uint32_t alarm_bit(Alarm a) noexcept {
@@ -91,6 +92,8 @@ inline constexpr std::size_t kAlarmCount = 23U;
       return "sensor_bus_error_passive";
     case Alarm::kControlBusErrorPassive:
       return "control_bus_error_passive";
+    case Alarm::kWindSensorFault:
+      return "wind_sensor_fault";
   }
   return "unknown";
 }

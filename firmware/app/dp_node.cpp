@@ -96,6 +96,10 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
       cfg.estimator.heading_count > kMaxHeadingSensors) {
     return fail("estimator.position_count");
   }
+  WindCheck wind_probe{};
+  if (wind_probe.init(cfg.wind_check) != Status::kOk) {
+    return fail("wind_check");
+  }
   SetpointReference probe{};
   if (probe.init(cfg.setpoint, control_period_s(cfg)) != Status::kOk) {
     return fail("setpoint");
@@ -135,6 +139,9 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   }
   if (reference_.init(c.setpoint, control_period_s(c)) != Status::kOk) {
     return refuse("setpoint reference model");
+  }
+  if (wind_check_.init(c.wind_check) != Status::kOk) {
+    return refuse("wind check");
   }
   control::Controller* chosen = nullptr;
   if (init_controller(c.controller_kind, c, model_, controllers_, chosen) != Status::kOk) {
@@ -237,13 +244,17 @@ void DpNode::build_estimator_input(TimeNs now_ns) noexcept {
   e.pitch_rad = a.value.pitch_rad;
   inputs_.attitude.fresh = false;
   Slot<WindSample>& w = inputs_.wind;
-  if (w.fresh && w.value.reference != WindReference::kApparent) {
+  const bool apparent = w.value.reference == WindReference::kApparent;
+  if (w.fresh && !apparent) {
     counters_.wind_unsupported.increment();
   }
-  e.wind_valid =
-      recent(w, now_ns, cfg_.timeouts.wind_ns) && w.value.reference == WindReference::kApparent;
-  e.wind_speed_m_s = w.value.speed_m_s;
-  e.wind_angle_rad = w.value.angle_rad;
+  if (w.fresh && apparent) {
+    wind_check_.on_sample(w.value, now_ns);  // spike and freeze checks (wind_check.hpp)
+  }
+  wind_received_ = recent(w, now_ns, cfg_.timeouts.wind_ns) && apparent;
+  e.wind_valid = wind_received_ && wind_check_.usable();
+  e.wind_speed_m_s = wind_check_.accepted().speed_m_s;
+  e.wind_angle_rad = wind_check_.accepted().angle_rad;
   w.fresh = false;
   e.thrust = measured_thrust();
 }
@@ -569,7 +580,10 @@ std::uint32_t DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
   set(alarms, Alarm::kHeadingLost, est_out_.heading_dead_reckoning);
   set(alarms, Alarm::kEstimatorInvalid, !est.valid);
   set(alarms, Alarm::kAttitudeLost, cfg_.decoder.fitted(kMruDevice) && !est_in_.attitude_valid);
-  set(alarms, Alarm::kWindLost, cfg_.decoder.fitted(kWindDevice) && !est_in_.wind_valid);
+  // No wind data (wind_lost) and implausible data (wind_sensor_fault) are separate alerts.
+  set(alarms, Alarm::kWindLost, cfg_.decoder.fitted(kWindDevice) && !wind_received_);
+  set(alarms, Alarm::kWindSensorFault,
+      cfg_.decoder.fitted(kWindDevice) && wind_check_.fault(now_ns));
   // Thrusters, operator, buses.
   for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
     set(alarms, Alarm::kThrusterFeedbackLost, feedback_lost_[k]);

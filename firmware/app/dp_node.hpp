@@ -21,6 +21,7 @@
 #include "firmware/app/mode_logic.hpp"
 #include "firmware/app/outputs.hpp"
 #include "firmware/app/setpoint_reference.hpp"
+#include "firmware/app/wind_check.hpp"
 #include "firmware/control/controller.hpp"
 #include "firmware/control/nmpc_controller.hpp"
 #include "firmware/control/pid_controller.hpp"
@@ -80,6 +81,7 @@ struct DpNodeConfig {
   estimation::EstimatorConfig estimator{};
   allocation::AllocatorConfig allocator{};
   SetpointConfig setpoint{};
+  WindCheckConfig wind_check{};  ///< anemometer plausibility (spike, freeze)
   LossTimeouts timeouts{};
   AlarmSettings alarm_settings{};
   /// First-order low-pass per axis (surge, sway, yaw) between the controller and the
@@ -276,6 +278,8 @@ class DpNode {
   allocation::AllocationOutput alloc_out_{};
   ModeLogic modes_{};
   SetpointReference reference_{};
+  WindCheck wind_check_{};
+  bool wind_received_{false};  ///< apparent wind within its timeout (before the checks)
   Health health_{};
   CycleStatsReport cycle_stats_{};
 

@@ -104,6 +104,11 @@ Status paper_vessel_node_config(DpNodeConfig& out) noexcept {
   c.timeouts.wind_ns = seconds(fw::timeout_wind_s_value);
   c.timeouts.no_thruster_grace_ns = seconds(fw::no_thruster_grace_s_value);
   c.timeouts.setpoint_alarm_hold_ns = seconds(fw::setpoint_alarm_hold_s_value);
+  c.wind_check.max_step_m_s = fw::wind_check_max_step_m_s_value;
+  c.wind_check.max_rejected_in_row =
+      static_cast<std::uint32_t>(fw::wind_check_max_rejected_in_row_value);
+  c.wind_check.freeze_samples = static_cast<std::uint32_t>(fw::wind_check_freeze_samples_value);
+  c.wind_check.fault_hold_ns = seconds(fw::wind_check_fault_hold_s_value);
   c.alarm_settings.saturation_ns = seconds(fw::alarm_delay_saturation_s_value);
   c.alarm_settings.reference_rejected_ns = seconds(fw::alarm_delay_reference_rejected_s_value);
   c.alarm_settings.saturation_shortfall_ratio = fw::saturation_shortfall_ratio_value;

@@ -209,7 +209,7 @@ struct Reader {
 };
 
 // Sensor source fields come from the sensor registry (app::SensorDevice::config_key).
-constexpr std::array<const char*, 38> kKnownFields{"name",
+constexpr std::array<const char*, 42> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -246,7 +246,11 @@ constexpr std::array<const char*, 38> kKnownFields{"name",
                                                    "alarm_delay_saturation_s",
                                                    "alarm_delay_reference_rejected_s",
                                                    "saturation_shortfall_ratio",
-                                                   "alarm_delay_consequence_s"};
+                                                   "alarm_delay_consequence_s",
+                                                   "wind_check_max_step_m_s",
+                                                   "wind_check_max_rejected_in_row",
+                                                   "wind_check_freeze_samples",
+                                                   "wind_check_fault_hold_s"};
 
 bool known(const std::string& key, const app::SensorRegistry& sensors) noexcept {
   for (const char* k : kKnownFields) {
@@ -390,12 +394,20 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   r.seconds("alarm_delay_consequence_s", n.alarm_settings.consequence_ns);
   r.number("saturation_shortfall_ratio", n.alarm_settings.saturation_shortfall_ratio, 1e-6, 1.0,
            "expected a ratio in (0, 1]");
+  r.positive("wind_check_max_step_m_s", n.wind_check.max_step_m_s);
+  double rejected_in_row = n.wind_check.max_rejected_in_row;
+  r.number("wind_check_max_rejected_in_row", rejected_in_row, 1.0, 1000.0, "expected 1..1000");
+  double freeze = n.wind_check.freeze_samples;
+  r.number("wind_check_freeze_samples", freeze, 2.0, 10000.0, "expected 2..10000");
+  r.seconds("wind_check_fault_hold_s", n.wind_check.fault_hold_ns);
   if (!r.ok) {
     return Status::kInvalidArgument;
   }
   n.decoder.e2e_timeout_ns = static_cast<TimeNs>(std::llround(e2e_ms * 1e6));
   n.decoder.e2e_max_delta = static_cast<std::uint8_t>(max_delta);
   n.decoder.e2e_sync_frames = static_cast<std::uint8_t>(sync);
+  n.wind_check.max_rejected_in_row = static_cast<std::uint32_t>(rejected_in_row);
+  n.wind_check.freeze_samples = static_cast<std::uint32_t>(freeze);
   if (set_period(c, static_cast<TimeNs>(std::llround(period_ms * 1e6)), error) != Status::kOk) {
     return Status::kInvalidArgument;
   }

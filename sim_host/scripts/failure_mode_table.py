@@ -22,12 +22,12 @@ import os
 import subprocess
 import sys
 
-ALARMS = ["position_ref_rejected", "position_ref_lost", "dead_reckoning", "heading_ref_rejected",
-          "heading_lost", "thruster_fault", "thruster_feedback_lost", "operator_heartbeat_lost",
-          "sensor_bus_down", "control_bus_down", "setpoint_refused", "saturation", "consequence",
-          "config_fault", "controller_fault", "allocation_fault", "estimator_invalid",
-          "engage_refused", "attitude_lost", "wind_lost", "no_thruster_available",
-          "sensor_bus_error_passive", "control_bus_error_passive"]
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from alarm_names import alarm_names  # noqa: E402
+
+ALARMS = alarm_names()
 MAX_EXCURSION_M = 5.0
 MAX_HEADING_DEG = 3.0
 

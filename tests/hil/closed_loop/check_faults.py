@@ -26,14 +26,9 @@ import tomllib
 import numpy as np
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from closed_loop_lib import check, finish, load_truth, operator_commands, read_csv, wrap_deg
+from closed_loop_lib import alarm_names, check, finish, load_truth, operator_commands, read_csv, wrap_deg
 
-ALARMS = ["position_ref_rejected", "position_ref_lost", "dead_reckoning", "heading_ref_rejected",
-          "heading_lost", "thruster_fault", "thruster_feedback_lost", "operator_heartbeat_lost",
-          "sensor_bus_down", "control_bus_down", "setpoint_refused", "saturation", "consequence",
-          "config_fault", "controller_fault", "allocation_fault", "estimator_invalid",
-          "engage_refused", "attitude_lost", "wind_lost", "no_thruster_available",
-          "sensor_bus_error_passive", "control_bus_error_passive"]  # firmware/app/alarms.hpp
+ALARMS = alarm_names()  # firmware/app/alarms.hpp
 # (unit prefix, kind) -> (alarm, bound s): the SIL set's (tests/unit/sil/failure_mode_test.cpp).
 EXPECTED = {("gnss", "freeze"): ("position_ref_rejected", 5.0),
             ("gnss", "offset"): ("position_ref_rejected", 4.0),

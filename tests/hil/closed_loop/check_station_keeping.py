@@ -36,7 +36,7 @@ import sys
 import numpy as np
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from closed_loop_lib import (check, finish, butter2_lowpass_zero_phase, load_csv_columns, load_truth,
+from closed_loop_lib import (alarm_names, check, finish, butter2_lowpass_zero_phase, load_csv_columns, load_truth,
                              operator_commands, parse_timing, read_csv, rms, wrap_deg)
 
 
@@ -157,12 +157,7 @@ def main():
     alarms = np.array([int(r["alarms"]) for r in dpfw])
     awin = dt >= t0 + a.alarm_from_s
     al = alarms[awin]
-    names = ["position_ref_rejected", "position_ref_lost", "dead_reckoning", "heading_ref_rejected",
-             "heading_lost", "thruster_fault", "thruster_feedback_lost", "operator_heartbeat_lost",
-             "sensor_bus_down", "control_bus_down", "setpoint_refused", "saturation", "consequence",
-             "config_fault", "controller_fault", "allocation_fault", "estimator_invalid",
-             "engage_refused", "attitude_lost", "wind_lost", "no_thruster_available",
-             "sensor_bus_error_passive", "control_bus_error_passive"]  # firmware/app/alarms.hpp
+    names = alarm_names()  # firmware/app/alarms.hpp
     edges = {}
     for b in range(32):
         bit = (al >> b) & 1

@@ -9,8 +9,14 @@ import csv
 import math
 import os
 import re
+import sys
 
 import numpy as np
+
+# The alarm names from their one source (firmware/app/alarms.hpp), via sim_host's reader.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..",
+                                "sim_host", "scripts"))
+from alarm_names import alarm_names  # noqa: E402,F401
 
 OPERATOR_COMMAND_ID = 0x100  # dp_can.dbc BO_ 256 OperatorCommand
 

@@ -56,13 +56,15 @@ constexpr Detection kDetection[] = {
     {"gyro1_step", "heading_ref_rejected", 4.0, 3.0},
     {"mru1_dropout", "attitude_lost", 4.0, 3.0},
     {"wind_dropout", "wind_lost", 3.0, 2.1},
-    // Not detected: the rate of turn is not checked while the gyros are healthy; the wind
-    // sensor has no plausibility check (spike, freeze); an MRU spike is not rejected, so the
-    // lever-arm correction moves every antenna in that cycle and the position checks reject
-    // them all (dead_reckoning for one cycle although the references are healthy).
+    // firmware/app/wind_check.hpp: a frozen reading after 10 identical 1 Hz samples, a spike at
+    // once.
+    {"wind_freeze", "wind_sensor_fault", 10.5, 8.0},
+    {"wind_spike", "wind_sensor_fault", 0.5, 0.0},
+    // Not detected: the rate of turn is not checked while the gyros are healthy; an MRU spike
+    // is not rejected, so the lever-arm correction moves every antenna in that cycle and the
+    // position checks reject them all (dead_reckoning for one cycle although the references
+    // are healthy).
     {"rot_dropout", nullptr, 0.0, 0.0},
-    {"wind_freeze", nullptr, 0.0, 0.0},
-    {"wind_spike", nullptr, 0.0, 0.0},
     {"mru1_spike", nullptr, 0.0, 0.0},
 };
 
