@@ -32,6 +32,7 @@ Status paper_vessel_config(AllocatorConfig& out) noexcept {
     t.max_thrust_N = th::thrusters_col_max_thrust_N_value[i];
     t.rate_N_per_s = th::thrusters_col_rate_N_per_s_value[i];
     t.slew_rad_per_s = th::thrusters_col_slew_rad_per_s_value[i];
+    t.time_constant_s = th::thrusters_col_time_constant_s_value[i];
     t.rated_power_W = th::thrusters_col_rated_power_W_value[i];
     const double sectors = th::thrusters_col_forbidden_sector_count[i];
     if (sectors < 0.0 || sectors > 1.0) {

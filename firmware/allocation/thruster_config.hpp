@@ -47,7 +47,10 @@ struct ThrusterConfig {
   double max_thrust_N{0.0};
   double rate_N_per_s{0.0};    ///< thrust rate limit, > 0
   double slew_rad_per_s{0.0};  ///< azimuth slew rate limit, > 0 for azimuths
-  double rated_power_W{0.0};   ///< power weight w = P / Tmax^2 (quadratic power proxy)
+  /// First-order lag of the drive's thrust response (before the rate limit), >= 0; 0: none.
+  /// Not used by the allocation: the thruster monitor's expected response (app/).
+  double time_constant_s{0.0};
+  double rated_power_W{0.0};  ///< power weight w = P / Tmax^2 (quadratic power proxy)
   std::array<ForbiddenSector, kMaxSectors> sectors{};
   std::size_t sector_count{0};
 };

@@ -33,10 +33,11 @@ enum class Alarm : std::uint8_t {
   kNoThrusterAvailable = 20,     ///< every thruster unavailable in DP (node falls to STANDBY)
   kSensorBusErrorPassive = 21,   ///< sensor bus error warning/passive
   kControlBusErrorPassive = 22,  ///< control bus error warning/passive
-  kWindSensorFault = 23  ///< anemometer implausible (spike or freeze): feed-forward held/off
+  kWindSensorFault = 23,   ///< anemometer implausible (spike or freeze): feed-forward held/off
+  kThrusterMismatch = 24,  ///< a thruster does not follow its command: stopped until reset
 };
 
-inline constexpr std::size_t kAlarmCount = 24U;
+inline constexpr std::size_t kAlarmCount = 25U;
 
 /// The bit of an alarm in the 32-bit field. O(1).
 [[nodiscard]] constexpr std::uint32_t alarm_bit(Alarm a) noexcept {
@@ -94,6 +95,8 @@ inline constexpr std::size_t kAlarmCount = 24U;
       return "control_bus_error_passive";
     case Alarm::kWindSensorFault:
       return "wind_sensor_fault";
+    case Alarm::kThrusterMismatch:
+      return "thruster_mismatch";
   }
   return "unknown";
 }

@@ -100,6 +100,10 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
   if (wind_probe.init(cfg.wind_check) != Status::kOk) {
     return fail("wind_check");
   }
+  ThrusterMonitor monitor_probe{};
+  if (monitor_probe.init(cfg.thruster_monitor, cfg.allocator) != Status::kOk) {
+    return fail("thruster_monitor");
+  }
   SetpointReference probe{};
   if (probe.init(cfg.setpoint, control_period_s(cfg)) != Status::kOk) {
     return fail("setpoint");
@@ -143,6 +147,9 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   if (wind_check_.init(c.wind_check) != Status::kOk) {
     return refuse("wind check");
   }
+  if (monitor_.init(c.thruster_monitor, c.allocator) != Status::kOk) {
+    return refuse("thruster monitor");
+  }
   control::Controller* chosen = nullptr;
   if (init_controller(c.controller_kind, c, model_, controllers_, chosen) != Status::kOk) {
     return refuse("controller");
@@ -153,6 +160,7 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   control_bus_ = &control_bus;
   inputs_ = Inputs{};
   outputs_ = Outputs{};
+  sent_thruster_ = {};
   est_in_ = estimation::EstimatorInput{};
   est_out_ = estimation::EstimatorOutput{};
   ctrl_out_ = control::ControllerOutput{};
@@ -289,14 +297,16 @@ dp::Vector3 DpNode::measured_thrust() const noexcept {
 }
 
 // Thruster availability from this cycle's feedback verdicts: feedback valid, ready and not
-// faulted; a change goes to the allocation. O(thrusters).
-void DpNode::update_thrusters() noexcept {
+// faulted, and following what it was sent (thruster_monitor.hpp; a mismatch is latched until
+// the operator resets it); a change goes to the allocation. O(thrusters).
+void DpNode::update_thrusters(TimeNs now_ns) noexcept {
   std::size_t available = 0U;
   for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
     Slot<ThrusterFeedback>& s = inputs_.thruster[k];
     const bool fb_ok = feedback_ok_[k];
     const bool fault = fb_ok && (s.value.fault || !s.value.ready);
-    const bool avail = fb_ok && !fault;
+    monitor_.update(k, sent_thruster_[k], fb_ok && !fault, s.value, now_ns);
+    const bool avail = fb_ok && !fault && !monitor_.mismatch(k);
     s.fresh = false;
     if (avail != available_[k]) {
       (void)allocator_.set_available(k, avail);  // k < thruster_count: cannot fail
@@ -331,6 +341,14 @@ void DpNode::handle_operator(TimeNs now_ns) noexcept {
   }
   slot.fresh = false;
   const OperatorCommand& cmd = slot.value;
+  if (cmd.mode == ModeRequest::kResetThrusters) {
+    // The operator's reset of latched thruster mismatches: the units return to the allocation
+    // at the next cycle if their feedback allows; a unit still faulty is caught again.
+    if (monitor_.reset()) {
+      counters_.thruster_resets.increment();
+    }
+    return;
+  }
   if (cmd.mode == ModeRequest::kStandby) {
     (void)modes_.request(ModeRequest::kStandby, health_, now_ns);
     return;
@@ -475,16 +493,19 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
   hal::CanFrame f{};
   auto send = [&](Status encoded) noexcept {
     if (encoded != Status::kOk) {
-      return;
+      return false;
     }
     if (control_bus_->send(f, deadline) != Status::kOk) {
       counters_.tx_send_failures.increment();
-      return;
+      return false;
     }
     ++sent;
+    return true;
   };
   for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
-    send(encoder_.thruster_command(k, outputs_.thruster[k], f));
+    if (send(encoder_.thruster_command(k, outputs_.thruster[k], f))) {
+      sent_thruster_[k] = outputs_.thruster[k];  // a refused frame: the drive keeps the last one
+    }
   }
   send(encoder_.dp_status(outputs_.status, f));
   send(encoder_.estimate_position(outputs_.estimate, f));
@@ -523,7 +544,7 @@ DpNode::EstimateStage DpNode::estimate() noexcept {
 
 // Stage 3: thrusters, operator, buses -> the mode logic's Health. O(thrusters).
 DpNode::BusStage DpNode::assess_health(TimeNs now_ns, const EstimateStage& est) noexcept {
-  update_thrusters();
+  update_thrusters(now_ns);
   const Slot<std::uint8_t>& hb = inputs_.heartbeat[protocol::kNodeOperator];
   health_.operator_alive = recent(hb, now_ns, cfg_.timeouts.operator_heartbeat_ns);
   health_.sensor_bus_up = bus_up(*sensor_bus_);
@@ -588,6 +609,7 @@ std::uint32_t DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
   for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
     set(alarms, Alarm::kThrusterFeedbackLost, feedback_lost_[k]);
     set(alarms, Alarm::kThrusterFault, thruster_fault_[k]);
+    set(alarms, Alarm::kThrusterMismatch, monitor_.mismatch(k));
   }
   set(alarms, Alarm::kOperatorHeartbeatLost, !health_.operator_alive);
   set(alarms, Alarm::kSensorBusDown, !health_.sensor_bus_up);

@@ -21,6 +21,7 @@
 #include "firmware/app/mode_logic.hpp"
 #include "firmware/app/outputs.hpp"
 #include "firmware/app/setpoint_reference.hpp"
+#include "firmware/app/thruster_monitor.hpp"
 #include "firmware/app/wind_check.hpp"
 #include "firmware/control/controller.hpp"
 #include "firmware/control/nmpc_controller.hpp"
@@ -82,6 +83,8 @@ struct DpNodeConfig {
   allocation::AllocatorConfig allocator{};
   SetpointConfig setpoint{};
   WindCheckConfig wind_check{};  ///< anemometer plausibility (spike, freeze)
+  /// Command versus feedback per thruster (stuck, drive-off, azimuth stuck, frozen feedback).
+  ThrusterMonitorConfig thruster_monitor{};
   LossTimeouts timeouts{};
   AlarmSettings alarm_settings{};
   /// First-order low-pass per axis (surge, sway, yaw) between the controller and the
@@ -130,6 +133,7 @@ struct DpNodeCounters {
   EventCounter allocation_failures;
   EventCounter alarm_raises;          ///< rising edges of any alarm bit
   EventCounter thruster_unavailable;  ///< available -> unavailable transitions
+  EventCounter thruster_resets;       ///< operator ResetThrusters that cleared a latch
 };
 
 struct DpNodeTelemetry {
@@ -197,6 +201,7 @@ class DpNode {
     return encoder_.counters();
   }
   [[nodiscard]] const ModeCounters& mode_counters() const noexcept { return modes_.counters(); }
+  [[nodiscard]] const ThrusterMonitor& thruster_monitor() const noexcept { return monitor_; }
   [[nodiscard]] const estimation::Estimator& estimator() const noexcept { return estimator_; }
   [[nodiscard]] const allocation::ThrustAllocator& allocator() const noexcept { return allocator_; }
   [[nodiscard]] const DpNodeConfig& config() const noexcept { return cfg_; }
@@ -239,7 +244,7 @@ class DpNode {
   [[nodiscard]] dp::Vector3 measured_thrust() const noexcept;
   [[nodiscard]] EstimateStage estimate() noexcept;
   [[nodiscard]] BusStage assess_health(TimeNs now_ns, const EstimateStage& est) noexcept;
-  void update_thrusters() noexcept;
+  void update_thrusters(TimeNs now_ns) noexcept;
   void handle_operator(TimeNs now_ns) noexcept;
   void update_modes(TimeNs now_ns) noexcept;
   [[nodiscard]] bool setpoint_acceptable(const OperatorCommand& cmd) const noexcept;
@@ -279,6 +284,10 @@ class DpNode {
   ModeLogic modes_{};
   SetpointReference reference_{};
   WindCheck wind_check_{};
+  ThrusterMonitor monitor_{};
+  /// What send_outputs() sent to each thruster last cycle: the drives follow it now, and the
+  /// monitor compares their feedback with the response it expects to it.
+  std::array<ThrusterCommand, dp::kMaxThrusters> sent_thruster_{};
   bool wind_received_{false};  ///< apparent wind within its timeout (before the checks)
   Health health_{};
   CycleStatsReport cycle_stats_{};

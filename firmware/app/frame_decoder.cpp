@@ -211,7 +211,7 @@ Status FrameDecoder::decode_control(const MessageSpec& m, const hal::CanRxFrame&
         !f.read("SetpointEast", cmd.east_m) || !f.read("SetpointHeading", cmd.heading_rad)) {
       return Status::kInvalidArgument;
     }
-    if (mode > 2.5) {
+    if (mode > static_cast<double>(ModeRequest::kResetThrusters) + 0.5) {
       counters_.out_of_range.increment();  // an undefined mode request is refused whole
       return Status::kInvalidArgument;
     }

@@ -75,7 +75,13 @@ struct ThrusterFeedback {
   double speed_rpm{0.0};
 };
 
-enum class ModeRequest : std::uint8_t { kNoChange = 0, kStandby = 1, kDynamicPositioning = 2 };
+/// kResetThrusters: the operator's reset of latched thruster mismatches (thruster_monitor.hpp).
+enum class ModeRequest : std::uint8_t {
+  kNoChange = 0,
+  kStandby = 1,
+  kDynamicPositioning = 2,
+  kResetThrusters = 3
+};
 
 struct OperatorCommand {
   ModeRequest mode{ModeRequest::kNoChange};

@@ -19,6 +19,7 @@ bool ModeLogic::request(ModeRequest r, const Health& h, TimeNs now_ns) noexcept 
   (void)now_ns;
   switch (r) {
     case ModeRequest::kNoChange:
+    case ModeRequest::kResetThrusters:  // not a mode: DpNode resets the thruster monitor
       return true;
     case ModeRequest::kStandby:
       counters_.standby_requests.increment();

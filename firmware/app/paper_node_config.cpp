@@ -109,6 +109,12 @@ Status paper_vessel_node_config(DpNodeConfig& out) noexcept {
       static_cast<std::uint32_t>(fw::wind_check_max_rejected_in_row_value);
   c.wind_check.freeze_samples = static_cast<std::uint32_t>(fw::wind_check_freeze_samples_value);
   c.wind_check.fault_hold_ns = seconds(fw::wind_check_fault_hold_s_value);
+  c.thruster_monitor.thrust_tolerance_ratio = fw::thruster_monitor_thrust_tolerance_ratio_value;
+  c.thruster_monitor.time_constant_spread = fw::thruster_monitor_time_constant_spread_value;
+  c.thruster_monitor.azimuth_tolerance_rad = fw::thruster_monitor_azimuth_tolerance_rad_value;
+  c.thruster_monitor.hold_ns = seconds(fw::thruster_monitor_hold_s_value);
+  c.thruster_monitor.freeze_ns = seconds(fw::thruster_monitor_freeze_s_value);
+  c.thruster_monitor.freeze_span_ratio = fw::thruster_monitor_freeze_span_ratio_value;
   c.alarm_settings.saturation_ns = seconds(fw::alarm_delay_saturation_s_value);
   c.alarm_settings.reference_rejected_ns = seconds(fw::alarm_delay_reference_rejected_s_value);
   c.alarm_settings.saturation_shortfall_ratio = fw::saturation_shortfall_ratio_value;

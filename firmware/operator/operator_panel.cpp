@@ -85,6 +85,7 @@ Status OperatorPanel::init(hal::CanBus& control_bus, const OperatorPanelConfig& 
   bus_ = &control_bus;
   cfg_ = config;
   have_request_ = false;
+  one_shot_ = false;
   next_heartbeat_ns_ = 0;
   view_ = DpStatusView{};
   initialised_ = true;
@@ -94,6 +95,7 @@ Status OperatorPanel::init(hal::CanBus& control_bus, const OperatorPanelConfig& 
 void OperatorPanel::request(ModeRequest mode, double north_m, double east_m,
                             double heading_rad) noexcept {
   have_request_ = true;
+  one_shot_ = false;
   if (mode != ModeRequest::kNoChange) {
     mode_ = mode;
     mode_left_ = cfg_.mode_repeat;
@@ -101,6 +103,13 @@ void OperatorPanel::request(ModeRequest mode, double north_m, double east_m,
   north_m_ = north_m;
   east_m_ = east_m;
   heading_rad_ = heading_rad;
+}
+
+void OperatorPanel::request_reset_thrusters() noexcept {
+  one_shot_ = !have_request_;
+  have_request_ = true;
+  mode_ = ModeRequest::kResetThrusters;
+  mode_left_ = cfg_.mode_repeat;
 }
 
 bool OperatorPanel::accept(protocol::E2eReceiver& rx, const hal::CanRxFrame& f) noexcept {
@@ -194,6 +203,10 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
 
 void OperatorPanel::send(TimeNs now_ns) noexcept {
   hal::CanFrame f{};
+  if (have_request_ && one_shot_ && mode_left_ == 0U) {
+    have_request_ = false;  // the one-shot request is out
+    one_shot_ = false;
+  }
   if (have_request_) {
     const ModeRequest mode = mode_left_ > 0U ? mode_ : ModeRequest::kNoChange;
     if (encode_operator_command(command_tx_, mode, north_m_, east_m_, heading_rad_, f) ==

@@ -67,6 +67,10 @@ class OperatorPanel {
   /// The next command: mode request and setpoint (NED of the DP datum, heading clockwise from
   /// north in rad). O(1).
   void request(ModeRequest mode, double north_m, double east_m, double heading_rad) noexcept;
+  /// Requests ResetThrusters (mode_repeat commands) with the setpoint of the last request. A
+  /// panel that has made no request sends only those commands and then nothing: it has no
+  /// setpoint, and a made-up one would move the ship. O(1).
+  void request_reset_thrusters() noexcept;
 
   /// Sends the command (if any request was made) and the heartbeat when due, reads every
   /// pending frame, flushes. kNotInitialised before init(). O(frames).
@@ -85,6 +89,7 @@ class OperatorPanel {
   OperatorPanelConfig cfg_{};
   bool initialised_{false};
   bool have_request_{false};
+  bool one_shot_{false};  ///< commands stop when the mode request is out (no setpoint of ours)
   ModeRequest mode_{ModeRequest::kNoChange};
   std::uint8_t mode_left_{0U};
   double north_m_{0.0};

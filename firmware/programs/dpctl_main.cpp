@@ -4,12 +4,16 @@
 //   dpctl ... standby
 //   dpctl ... setpoint NORTH_M EAST_M HEADING_DEG
 //   dpctl ... status [--follow]
+//   dpctl ... reset-thrusters
 //
 // engage: waits for the DP estimate, requests DP with the setpoint at the present estimate and
 // waits until DpStatus shows DP (or DP degraded); standby: requests STANDBY and waits for it;
 // setpoint: sends the setpoint (mode unchanged) and reports whether it was refused; status:
 // prints the decoded DpStatus with alarm names, the estimate and the cycle statistics (--follow:
-// once per second until SIGINT/SIGTERM). Exit 0 on success, 1 if the controller did not confirm
+// once per second until SIGINT/SIGTERM); reset-thrusters: sends the operator's reset of latched
+// thruster mismatches (alarm thruster_mismatch; no setpoint is sent) and is confirmed when the
+// alarm is clear in five status frames in a row (a unit still faulty is caught again by dpfw a
+// few seconds later: watch `status`). Exit 0 on success, 1 if the controller did not confirm
 // within the timeout, 2 on a usage error (the message names the bad option or operand and the
 // reason, e.g. 'dpctl: --timeout-s: "5x" is not a number'); --help prints the usage, exit 0.
 #include <getopt.h>
@@ -69,9 +73,10 @@ const char* consequence_name(dp::app::ConsequenceState c) {
 }
 
 void usage(std::FILE* to) {
-  std::fprintf(to,
-               "usage: dpctl [--if IF] [--timeout-s S] [--time-scale K] "
-               "engage | standby | setpoint N_M E_M HEADING_DEG | status [--follow]\n");
+  std::fprintf(
+      to,
+      "usage: dpctl [--if IF] [--timeout-s S] [--time-scale K] "
+      "engage | standby | setpoint N_M E_M HEADING_DEG | status [--follow] | reset-thrusters\n");
 }
 
 using dp::programs::parse_double;
@@ -142,7 +147,8 @@ Parse parse_options(int argc, char** argv, Options& o) {
     }
   }
   if (optind >= argc) {
-    std::fprintf(stderr, "dpctl: missing command (engage, standby, setpoint or status)\n");
+    std::fprintf(stderr,
+                 "dpctl: missing command (engage, standby, setpoint, status or reset-thrusters)\n");
     return Parse::kUsageError;
   }
   o.cmd = argv[optind];
@@ -186,13 +192,16 @@ Parse parse_options(int argc, char** argv, Options& o) {
       std::fprintf(stderr, "dpctl status: unexpected argument '%s'\n", rest[optind]);
       return Parse::kUsageError;
     }
-  } else if (std::strcmp(o.cmd, "engage") == 0 || std::strcmp(o.cmd, "standby") == 0) {
+  } else if (std::strcmp(o.cmd, "engage") == 0 || std::strcmp(o.cmd, "standby") == 0 ||
+             std::strcmp(o.cmd, "reset-thrusters") == 0) {
     if (operands != 0) {
       std::fprintf(stderr, "dpctl: %s: unexpected argument '%s'\n", o.cmd, argv[optind + 1]);
       return Parse::kUsageError;
     }
   } else {
-    std::fprintf(stderr, "dpctl: unknown command '%s' (engage, standby, setpoint or status)\n",
+    std::fprintf(stderr,
+                 "dpctl: unknown command '%s' (engage, standby, setpoint, status or "
+                 "reset-thrusters)\n",
                  o.cmd);
     return Parse::kUsageError;
   }
@@ -320,6 +329,9 @@ int main(int argc, char** argv) {
       } else if (std::strcmp(cmd, "setpoint") == 0 && v.status_valid) {
         g_panel.request(ModeRequest::kNoChange, north, east, heading_deg * dp::kRadPerDeg);
         requested = true;
+      } else if (std::strcmp(cmd, "reset-thrusters") == 0 && v.status_valid) {
+        g_panel.request_reset_thrusters();
+        requested = true;
       }
     } else if (v.status_valid) {
       const DpMode m = v.status.mode;
@@ -328,6 +340,9 @@ int main(int argc, char** argv) {
         done = m != DpMode::kStandby;
       } else if (std::strcmp(cmd, "standby") == 0) {
         done = m == DpMode::kStandby;
+      } else if (std::strcmp(cmd, "reset-thrusters") == 0) {
+        done =
+            (v.status.active_alarms & dp::app::alarm_bit(dp::app::Alarm::kThrusterMismatch)) == 0U;
       } else {
         done = true;  // setpoint: give the controller a few status frames to refuse it
       }

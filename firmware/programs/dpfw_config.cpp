@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <numbers>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -209,7 +210,7 @@ struct Reader {
 };
 
 // Sensor source fields come from the sensor registry (app::SensorDevice::config_key).
-constexpr std::array<const char*, 42> kKnownFields{"name",
+constexpr std::array<const char*, 48> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -250,7 +251,13 @@ constexpr std::array<const char*, 42> kKnownFields{"name",
                                                    "wind_check_max_step_m_s",
                                                    "wind_check_max_rejected_in_row",
                                                    "wind_check_freeze_samples",
-                                                   "wind_check_fault_hold_s"};
+                                                   "wind_check_fault_hold_s",
+                                                   "thruster_monitor_thrust_tolerance_ratio",
+                                                   "thruster_monitor_time_constant_spread",
+                                                   "thruster_monitor_azimuth_tolerance_rad",
+                                                   "thruster_monitor_hold_s",
+                                                   "thruster_monitor_freeze_s",
+                                                   "thruster_monitor_freeze_span_ratio"};
 
 bool known(const std::string& key, const app::SensorRegistry& sensors) noexcept {
   for (const char* k : kKnownFields) {
@@ -400,6 +407,17 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   double freeze = n.wind_check.freeze_samples;
   r.number("wind_check_freeze_samples", freeze, 2.0, 10000.0, "expected 2..10000");
   r.seconds("wind_check_fault_hold_s", n.wind_check.fault_hold_ns);
+  app::ThrusterMonitorConfig& tm = n.thruster_monitor;
+  r.number("thruster_monitor_thrust_tolerance_ratio", tm.thrust_tolerance_ratio, 1e-6, 2.0,
+           "expected a ratio of the rated thrust in (0, 2]");
+  r.number("thruster_monitor_time_constant_spread", tm.time_constant_spread, 1.0, 10.0,
+           "expected 1..10 (the drive's lag is T/spread .. T x spread)");
+  r.number("thruster_monitor_azimuth_tolerance_rad", tm.azimuth_tolerance_rad, 1e-6,
+           std::numbers::pi, "expected (0, pi] rad");
+  r.seconds("thruster_monitor_hold_s", tm.hold_ns);
+  r.seconds("thruster_monitor_freeze_s", tm.freeze_ns);
+  r.number("thruster_monitor_freeze_span_ratio", tm.freeze_span_ratio, 1e-6, 2.0,
+           "expected a ratio of the rated thrust in (0, 2]");
   if (!r.ok) {
     return Status::kInvalidArgument;
   }

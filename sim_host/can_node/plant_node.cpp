@@ -357,7 +357,9 @@ void PlantNode::update_drives(TimeNs now_ns) {
                                             : std::min(0.0, s.demand_ratio + step);
     }
     s.demand_N = s.demand_ratio * d.rated_N;
-    plant_.set_thruster_demand(k, plant::ThrusterDemand{s.demand_N, s.azimuth_rad});
+    // A fresh command with Enable = 0 is the controller's stop request (see ThrusterDemand).
+    plant_.set_thruster_demand(
+        k, plant::ThrusterDemand{s.demand_N, s.azimuth_rad, fresh && !s.enable});
   }
 }
 
@@ -558,8 +560,8 @@ void PlantNode::publish_drives(TimeNs now_ns) {
     Drive& d = drives_[k];
     const plant::Thruster& t = plant_.thruster(k);
     const plant::ThrusterFault fault = t.fault();
-    const bool faulted =
-        fault == plant::ThrusterFault::kTrip || fault == plant::ThrusterFault::kStuck;
+    // Only a trip is known to the drive; the other faults are silent (Ready, no Fault).
+    const bool faulted = fault == plant::ThrusterFault::kTrip;
     if (feedback_due) {
       if (fault == plant::ThrusterFault::kFeedbackLoss) {
         counters_.feedback_suppressed.increment();

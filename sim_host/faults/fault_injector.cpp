@@ -50,6 +50,23 @@ std::array<double, 2> configured_std(const plant::SensorSuiteConfig& s, UnitKind
   return {0.0, 0.0};
 }
 
+plant::ThrusterFault plant_fault(FaultKind kind) {
+  switch (kind) {
+    case FaultKind::kStuck:
+      return plant::ThrusterFault::kStuck;
+    case FaultKind::kDriveOff:
+      return plant::ThrusterFault::kDriveOff;
+    case FaultKind::kAzimuthStuck:
+      return plant::ThrusterFault::kAzimuthStuck;
+    case FaultKind::kFeedbackLost:
+      return plant::ThrusterFault::kFeedbackLoss;
+    case FaultKind::kFeedbackFrozen:
+      return plant::ThrusterFault::kFeedbackFrozen;
+    default:
+      return plant::ThrusterFault::kTrip;
+  }
+}
+
 }  // namespace
 
 FaultInjector::FaultInjector(const FaultTimeline& timeline, const plant::Plant& plant,
@@ -74,6 +91,11 @@ FaultInjector::FaultInjector(const FaultTimeline& timeline, const plant::Plant& 
       if (!found) {
         throw std::invalid_argument(who + "the plant has no thruster \"" + f.unit.thruster_id +
                                     "\" (it has " + ids + ")");
+      }
+      if (f.kind == FaultKind::kAzimuthStuck &&
+          plant.thruster(st.thruster).spec().type != plant::ThrusterType::kAzimuth) {
+        throw std::invalid_argument(who + "\"" + f.unit.thruster_id +
+                                    "\" is not an azimuth thruster");
       }
       continue;
     }
@@ -114,10 +136,9 @@ void FaultInjector::apply_thrusters(double t_s, plant::Plant& plant) {
     if (f.unit.kind != UnitKind::kThruster) continue;
     if (!st.started && t_s >= f.start_s) {
       st.started = true;
-      plant::ThrusterFault pf = plant::ThrusterFault::kTrip;
-      if (f.kind == FaultKind::kStuck) pf = plant::ThrusterFault::kStuck;
-      if (f.kind == FaultKind::kFeedbackLost) pf = plant::ThrusterFault::kFeedbackLoss;
-      plant.set_thruster_fault(st.thruster, pf);
+      const plant::Thruster& th = plant.thruster(st.thruster);
+      plant.set_thruster_fault(st.thruster, plant_fault(f.kind),
+                               f.stuck_ratio * th.spec().max_forward_thrust_N);  // NaN: in place
       ++counters_.thruster_fault_changes;
       note(t_s, i, true);
     }
@@ -197,10 +218,8 @@ void FaultInjector::alter(UnitKind kind, std::size_t index, double t_s, double& 
       }
       case FaultKind::kDropout:
         break;  // the node sends "not available" (dropped())
-      case FaultKind::kTrip:
-      case FaultKind::kStuck:
-      case FaultKind::kFeedbackLost:
-        break;
+      default:
+        break;  // thruster kinds: apply_thrusters()
     }
   }
   if (!changed) return;

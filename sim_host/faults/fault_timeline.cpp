@@ -17,7 +17,7 @@ struct KindName {
   FaultKind kind;
   const char* name;
 };
-constexpr std::array<KindName, 9> kKinds{{
+constexpr std::array<KindName, 12> kKinds{{
     {FaultKind::kFreeze, "freeze"},
     {FaultKind::kDropout, "dropout"},
     {FaultKind::kOffset, "offset"},
@@ -26,7 +26,10 @@ constexpr std::array<KindName, 9> kKinds{{
     {FaultKind::kSpike, "spike"},
     {FaultKind::kTrip, "trip"},
     {FaultKind::kStuck, "stuck"},
+    {FaultKind::kDriveOff, "drive_off"},
+    {FaultKind::kAzimuthStuck, "azimuth_stuck"},
     {FaultKind::kFeedbackLost, "feedback_lost"},
+    {FaultKind::kFeedbackFrozen, "feedback_frozen"},
 }};
 
 struct UnitName {
@@ -98,7 +101,8 @@ FaultKind parse_kind(const std::string& s, const std::string& field, const std::
   }
   throw FieldError(field, "unknown kind \"" + s +
                               "\" (sensors: freeze, dropout, offset, drift, noise, spike; "
-                              "thrusters: trip, stuck, feedback_lost)" +
+                              "thrusters: trip, stuck, drive_off, azimuth_stuck, feedback_lost, "
+                              "feedback_frozen)" +
                               where);
 }
 
@@ -135,6 +139,7 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
     }
   }
   if (f.kind == FaultKind::kNoise) allowed.insert("factor");
+  if (f.kind == FaultKind::kStuck) allowed.insert("ratio");
   for (const auto& [k, v] : t) {
     const std::string key(k.str());
     if (allowed.count(key) == 0U) {
@@ -185,6 +190,13 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
     f.noise_factor = number_of(*n, field("factor"));
     if (!(f.noise_factor > 1.0)) {
       throw FieldError(field("factor"), "must be > 1 (times the configured noise)" + at_line(*n));
+    }
+  }
+  if (const toml::node* n = t.get("ratio"); n != nullptr) {
+    f.stuck_ratio = number_of(*n, field("ratio"));
+    if (f.stuck_ratio < -1.0 || f.stuck_ratio > 1.0) {
+      throw FieldError(field("ratio"),
+                       "must be within -1..1 (of the rated forward thrust)" + at_line(*n));
     }
   }
   f.label = name + " " + f.unit.name() + " " + to_string(f.kind);
@@ -271,7 +283,17 @@ const char* to_string(FaultKind kind) {
 }
 
 bool is_thruster_fault(FaultKind kind) {
-  return kind == FaultKind::kTrip || kind == FaultKind::kStuck || kind == FaultKind::kFeedbackLost;
+  switch (kind) {
+    case FaultKind::kTrip:
+    case FaultKind::kStuck:
+    case FaultKind::kDriveOff:
+    case FaultKind::kAzimuthStuck:
+    case FaultKind::kFeedbackLost:
+    case FaultKind::kFeedbackFrozen:
+      return true;
+    default:
+      return false;
+  }
 }
 
 std::size_t channel_count(UnitKind kind) {

@@ -41,9 +41,12 @@ enum class FaultKind : unsigned char {
   kNoise,    ///< the configured white noise multiplied by `factor`
   kSpike,    ///< one sample offset (the first at or after start_s)
   // thrusters (the plant's ThrusterFault)
-  kTrip,          ///< the unit stops producing thrust; feedback says tripped
-  kStuck,         ///< thrust and azimuth stay where they were
-  kFeedbackLost,  ///< the unit works, its feedback stops being valid
+  kTrip,            ///< the unit stops producing thrust; its drive reports Fault
+  kStuck,           ///< thrust (where it is, or run to `ratio`) and azimuth stay; drive silent
+  kDriveOff,        ///< thrust runs to full against the command at onset; drive silent
+  kAzimuthStuck,    ///< the azimuth stays, thrust follows; drive silent (azimuths only)
+  kFeedbackLost,    ///< the unit works, its feedback frames stop
+  kFeedbackFrozen,  ///< the unit works, its feedback frames repeat the values at onset
 };
 
 [[nodiscard]] const char* to_string(FaultKind kind);
@@ -65,7 +68,9 @@ struct Fault {
   /// Offset and spike: the offset per channel; drift: the rate per channel and second.
   std::array<double, kMaxChannels> value{};
   double noise_factor{1.0};  ///< noise: multiplies the configured standard deviation, > 1
-  std::string label;         ///< "fault[2] gnss1 freeze" (logs, summaries)
+  /// stuck: thrust over the rated (max forward) thrust it runs to and stays at; NaN: where it is.
+  double stuck_ratio{std::numeric_limits<double>::quiet_NaN()};
+  std::string label;  ///< "fault[2] gnss1 freeze" (logs, summaries)
 
   [[nodiscard]] double end_s() const { return start_s + duration_s; }
   [[nodiscard]] bool active_at(double t_s) const { return t_s >= start_s && t_s < end_s(); }

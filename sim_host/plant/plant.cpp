@@ -55,8 +55,8 @@ bool Plant::set_thruster_demands(std::span<const ThrusterDemand> demands) {
   return true;
 }
 
-void Plant::set_thruster_fault(std::size_t index, ThrusterFault fault) {
-  thrusters_.at(index).set_fault(fault);
+void Plant::set_thruster_fault(std::size_t index, ThrusterFault fault, double stuck_thrust_N) {
+  thrusters_.at(index).set_fault(fault, stuck_thrust_N);
 }
 
 std::vector<ThrusterFeedback> Plant::thruster_feedback() const {

@@ -84,7 +84,8 @@ class Plant {
   void set_thruster_demand(std::size_t index, const ThrusterDemand& demand);
   // One demand per thruster, in layout order; returns false on a size mismatch.
   bool set_thruster_demands(std::span<const ThrusterDemand> demands);
-  void set_thruster_fault(std::size_t index, ThrusterFault fault);
+  // stuck_thrust_N: see Thruster::set_fault.
+  void set_thruster_fault(std::size_t index, ThrusterFault fault, double stuck_thrust_N = kNaN);
   std::vector<ThrusterFeedback> thruster_feedback() const;
 
   // A generalised force added to the thrusters' (ideal actuators, tests, external loads).

@@ -179,6 +179,11 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
     }
     rec.thruster_thrust_N.push_back(std::move(thrust));
     rec.thruster_direction_rad.push_back(std::move(dir));
+    std::vector<double> actual(n_thr, 0.0);
+    for (std::size_t i = 0; i < n_thr && i < pl.thruster_count(); ++i) {
+      actual[i] = pl.thruster(i).thrust_N();
+    }
+    rec.thruster_actual_N.push_back(std::move(actual));
     rec.saturated.push_back(tm.saturated_surge || tm.saturated_sway || tm.saturated_yaw ? 1 : 0);
     rec.mode.push_back(static_cast<int>(tm.mode));
     rec.alarms.push_back(tm.active_alarms);

@@ -22,7 +22,9 @@ struct RunRecord {
   Vec3s tau_plant;  ///< actual thruster forces on the hull (plant truth), body
   std::vector<std::vector<double>> thruster_thrust_N;       ///< [step][thruster] command
   std::vector<std::vector<double>> thruster_direction_rad;  ///< [step][thruster] command
-  std::vector<int> saturated;                               ///< controller flagged a limit active
+  /// [step][thruster] the plant's actual thrust (dpnode backend; empty for core).
+  std::vector<std::vector<double>> thruster_actual_N;
+  std::vector<int> saturated;         ///< controller flagged a limit active
   std::vector<int> mode;              ///< DpNode mode (0 standby, 1 DP, 2 DP degraded)
   std::vector<std::uint32_t> alarms;  ///< DpNode active alarm bits (firmware/app/alarms.hpp)
   std::vector<double> compute_ns;     ///< controller step duration (wall clock)

@@ -1,13 +1,18 @@
 // One thruster: demanded thrust (and azimuth) in, actual thrust out through a first-order lag
 // plus a rate limit (propeller speed or pitch dynamics, Fossen 2021, Ch. 9 and 11), an azimuth
-// slew limit, and settable faults (trip, stuck, feedback loss).
+// slew limit, and settable faults: trip (the drive knows and reports it), and the failures the
+// drive does not know about: stuck, drive-off, azimuth stuck, feedback lost or frozen. Those
+// are what the firmware's command/feedback monitor must find (issue 13).
 #pragma once
 
+#include <limits>
 #include <string>
 
 #include "sim_host/plant/core/types.hpp"
 
 namespace dp::plant {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 enum class ThrusterType { kTunnel, kMainPropeller, kAzimuth };
 
@@ -23,11 +28,23 @@ struct ThrusterSpec {
   double initial_azimuth_rad = 0.0;      // azimuth only
 };
 
-enum class ThrusterFault { kNone, kTrip, kStuck, kFeedbackLoss };
+enum class ThrusterFault {
+  kNone,
+  kTrip,            // thrust to zero; the feedback says tripped
+  kStuck,           // thrust (at its value, or run to a given one) and azimuth stay; silent
+  kDriveOff,        // thrust runs to full against the demand at onset; silent
+  kAzimuthStuck,    // the azimuth stays, thrust follows the demand; silent
+  kFeedbackLoss,    // the unit works; feedback invalid (values frozen at the loss)
+  kFeedbackFrozen,  // the unit works; feedback valid but repeating the values at onset
+};
 
 struct ThrusterDemand {
   double thrust_N = 0.0;
   double azimuth_rad = 0.0;  // ignored for tunnel and main propeller
+  // The controller's stop request (a fresh command with Enable = 0): it opens the drive's run
+  // permission, a path the stuck and drive-off faults do not defeat (class rules ask for a stop
+  // independent of the thrust control loop), so the thrust decays through the lag to zero.
+  bool stop = false;
 };
 
 struct ThrusterFeedback {
@@ -44,7 +61,8 @@ class Thruster {
 
   const ThrusterSpec& spec() const { return spec_; }
   void set_demand(const ThrusterDemand& demand) { demand_ = demand; }
-  void set_fault(ThrusterFault fault);
+  // stuck_thrust_N: for kStuck, the thrust the unit runs to and stays at; NaN = where it is.
+  void set_fault(ThrusterFault fault, double stuck_thrust_N = kNaN);
   ThrusterFault fault() const { return fault_; }
 
   // Advances the actuator by dt.
@@ -60,6 +78,7 @@ class Thruster {
   ThrusterSpec spec_;
   ThrusterDemand demand_;
   ThrusterFault fault_ = ThrusterFault::kNone;
+  double fault_target_N_ = 0.0;  // kStuck, kDriveOff: where the thrust goes instead of the demand
   double thrust_N_ = 0.0;
   double azimuth_rad_ = 0.0;
   ThrusterFeedback feedback_;

@@ -41,6 +41,7 @@ struct Bench {
       return false;
     }
     cfg.controller_kind = kind;
+    player.set_layout(cfg.allocator);
     if (node.init(cfg, fw_sensor, fw_control) != dp::Status::kOk) {
       return false;
     }
@@ -68,6 +69,7 @@ struct Bench {
     control_seg.deliver(now);
     dp::hal::CanRxFrame rx{};
     while (player_control.receive(rx) == dp::Status::kOk) {
+      player.on_control_frame(rx);
     }
     now += cfg.period_ns;
   }

@@ -10,13 +10,16 @@ Asserted (exit 1 on a failure), from the plant's truth (OUT_DIR/plant/truth.csv)
 - position within 5 m of the setpoint dpfw holds and heading within 3 deg, from the engage to
   the end (issue 13's criteria; total motion, waves included);
 - per fault, the alarm that detects it (EXPECTED below: the SIL failure-mode set's alarm and
-  bound, tests/unit/sil/failure_mode_test.cpp) rises within its bound after the fault's start.
+  bound, tests/unit/sil/failure_mode_test.cpp) rises within its bound after the fault's start;
+- per thruster fault, no uncommanded thrust: the unit's real thrust is below 2 % of its rating
+  from 20 s after the detection until the next fault starts.
   dpfw's log is on dpfw's clock: it is put on plant time by the engage (the first DP row of
   dpfw.csv against the plant's recording of the engage command). That puts dpfw's rows early
   by the engage's latency (up to a few control periods), so a rise counts from ALIGN_S before
   the fault's start and ALIGN_S is added to each bound.
 """
 import argparse
+import json
 import math
 import os
 import re
@@ -39,8 +42,16 @@ EXPECTED = {("gnss", "freeze"): ("position_ref_rejected", 5.0),
             ("mru", "dropout"): ("attitude_lost", 4.0),
             ("wind", "dropout"): ("wind_lost", 3.0),
             ("thruster", "trip"): ("thruster_fault", 0.5),
-            ("thruster", "stuck"): ("thruster_fault", 0.5),
-            ("thruster", "feedback_lost"): ("thruster_feedback_lost", 1.0)}
+            ("thruster", "feedback_lost"): ("thruster_feedback_lost", 1.0),
+            # silent drive failures: firmware/app/thruster_monitor.hpp
+            ("thruster", "drive_off"): ("thruster_mismatch", 3.5),
+            ("thruster", "azimuth_stuck"): ("thruster_mismatch", 5.0),
+            ("thruster", "feedback_frozen"): ("thruster_mismatch", 4.5)}
+# A failed thruster is stopped (Enable 0): its real thrust below this share of its rating from
+# STOP_AFTER_S after the detection until the next fault of the timeline or the end.
+STOP_RATIO = 0.02
+STOP_AFTER_S = 20.0
+REPO = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", ".."))
 ALIGN_S = 0.3
 MAX_EXCURSION_M = 5.0
 MAX_HEADING_DEG = 3.0
@@ -110,7 +121,29 @@ def main():
         print("fault[%d] %s %s at %.1f s: %s after %.2f s (bound %.1f + %.1f s)" % (
             i, fa["unit"], fa["kind"], t0, name, delay, bound, ALIGN_S))
         check(delay <= bound + ALIGN_S, "fault[%d] detected by %s in time" % (i, name))
+        if unit == "thruster" and rose:
+            check_stopped(a.out_dir, fa, t0 + delay, faults, t)
     return finish()
+
+
+def check_stopped(out_dir, fa, t_detect, faults, t_plant):
+    """No uncommanded thrust: the failed unit's real thrust (plant/thrusters.csv) is below
+    STOP_RATIO of its rating (firmware/config/thrusters_paper_vessel.json) from STOP_AFTER_S
+    after the detection until the next fault starts (or the end)."""
+    tid = fa["unit"].split(":", 1)[1]
+    with open(os.path.join(REPO, "firmware", "config", "thrusters_paper_vessel.json")) as f:
+        layout = json.load(f)["thrusters"]
+    rated = {u["id"]: u["max_thrust_N"]["value"] for u in layout}[tid]
+    rows = read_csv(os.path.join(out_dir, "plant", "thrusters.csv"))
+    col = [c for c in rows[0] if c.endswith("_" + tid + "_thrust_N")][0]
+    later = [f["start_s"] for f in faults if f["start_s"] > fa["start_s"]]
+    t_end = min(later) if later else float("inf")
+    t_from = t_detect + STOP_AFTER_S
+    thrust = [abs(float(r[col])) for r in rows if t_from <= float(r["time_s"]) < t_end]
+    peak = max(thrust) if thrust else float("nan")
+    print("  %s stopped: thrust max %.0f N from %.1f s (%.1f %% of rating)" % (
+        tid, peak, t_from, 100.0 * peak / rated))
+    check(bool(thrust) and peak <= STOP_RATIO * rated, "%s stopped after its detection" % tid)
 
 
 if __name__ == "__main__":

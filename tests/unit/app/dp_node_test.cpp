@@ -49,6 +49,7 @@ struct Rig {
 
   Status init() {
     EXPECT_EQ(panel.init(panel_node), Status::kOk);
+    player.set_layout(cfg.allocator);
     return node.init(cfg, fw_sensor, fw_control);
   }
 
@@ -76,6 +77,7 @@ struct Rig {
     sensor_seg.deliver(now);
     hal::CanRxFrame rx{};
     while (player_control.receive(rx) == Status::kOk) {
+      player.on_control_frame(rx);  // the drives follow their commands
       if (check_frames) {
         check(rx);
       }
@@ -391,6 +393,59 @@ TEST(DpNodeTest, ThrusterFaultRemovesTheUnit) {
   rig.run(3);
   EXPECT_TRUE(t.thruster_available[3]);
   EXPECT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+}
+
+// A drive that silently ignores its commands (Ready, no Fault) is found by the thruster
+// monitor, stopped and kept out until the operator resets it; a unit still failing is caught
+// again, a repaired one stays in.
+TEST(DpNodeTest, ThrusterMismatchLatchesUntilTheOperatorResets) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(30);
+  rig.engage_here();
+  rig.run(10);
+  ASSERT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+  const DpNodeTelemetry& t = rig.node.telemetry();
+  // 20 m to starboard: the tunnels push; bow tunnel 1 stays at zero whatever it is sent.
+  rig.player.stuck_drive = 0;
+  rig.panel.request(ModeRequest::kNoChange, t.eta.x(), t.eta.y() + 20.0, t.eta.z());
+  int cycles = 0;
+  while (!rig.alarm(Alarm::kThrusterMismatch) && cycles < 300) {
+    rig.run(1);
+    ++cycles;
+  }
+  ASSERT_TRUE(rig.alarm(Alarm::kThrusterMismatch)) << "not found in 30 s";
+  // Measured 12.7 s: the reference model takes the command 1 % of rating away only slowly.
+  EXPECT_LE(cycles, 200) << "found after " << cycles << " cycles";
+  EXPECT_EQ(rig.node.thruster_monitor().cause(0), ThrusterMismatch::kFrozen);
+  rig.run(1);
+  EXPECT_FALSE(t.thruster_available[0]);
+  EXPECT_FALSE(t.thruster[0].enable);  // the stop request
+  EXPECT_EQ(t.thruster[0].demand_ratio, 0.0);
+  EXPECT_TRUE(t.thruster_available[1]);
+  EXPECT_EQ(rig.node.mode(), DpMode::kDpDegraded);
+  // Latched: 30 s later still out.
+  rig.run(300);
+  EXPECT_TRUE(rig.alarm(Alarm::kThrusterMismatch));
+  EXPECT_FALSE(t.thruster_available[0]);
+  // Reset while still stuck: back in, then caught again.
+  rig.panel.request_reset_thrusters();
+  rig.run(3);
+  EXPECT_FALSE(rig.alarm(Alarm::kThrusterMismatch));
+  EXPECT_TRUE(t.thruster_available[0]);
+  EXPECT_EQ(rig.node.counters().thruster_resets.value(), 1U);
+  rig.run(100);
+  EXPECT_TRUE(rig.alarm(Alarm::kThrusterMismatch));
+  EXPECT_EQ(rig.node.thruster_monitor().counters().detections.value(), 2U);
+  // Repaired, then reset: stays in.
+  rig.player.stuck_drive = -1;
+  rig.panel.request_reset_thrusters();
+  rig.run(300);
+  EXPECT_FALSE(rig.alarm(Alarm::kThrusterMismatch));
+  EXPECT_TRUE(t.thruster_available[0]);
+  EXPECT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+  EXPECT_EQ(rig.node.counters().thruster_resets.value(), 2U);
+  EXPECT_EQ(rig.node.thruster_monitor().counters().detections.value(), 2U);
 }
 
 TEST(DpNodeTest, AllFeedbackLostFallsToStandbyAfterGrace) {

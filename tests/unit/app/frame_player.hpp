@@ -2,8 +2,12 @@
 // (three GNSS, three gyros with rate of turn, an MRU and an anemometer, with small deterministic
 // noise so the frozen-value checks never trip), thruster feedback (E2E) and the operator
 // heartbeat, on MemoryBus nodes. Addresses follow firmware/config/dpfw_paper_vessel.json.
+// The drives follow the ThrusterCommand frames handed to on_control_frame() through the
+// thruster file's lag and rate limit (set_layout), so DpNode's thruster monitor sees drives that
+// work; without on_control_frame() calls the feedback stays at zero thrust.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -36,6 +40,7 @@ class FramePlayer {
   bool feedback_on{true};
   bool heartbeat_on{true};
   bool fault_thruster_3{false};
+  int stuck_drive{-1};  ///< this drive ignores its commands (stays where it is), silently
 
   /// Antenna lever arms (body, m) as in estimation_paper_vessel.json: each GNSS reports its
   /// own antenna position so that all three agree on the CO.
@@ -68,6 +73,36 @@ class FramePlayer {
       fb_tx_[k] =
           protocol::E2eSender{static_cast<std::uint16_t>(protocol::kIdThrusterFeedbackBase + k)};
     }
+  }
+
+  /// The drives' time constants, rate and slew limits (thruster k = layout k). O(thrusters).
+  void set_layout(const allocation::AllocatorConfig& a) {
+    for (std::size_t k = 0; k < a.thruster_count && k < drives_.size(); ++k) {
+      const allocation::ThrusterConfig& t = a.thrusters[k];
+      drives_[k].time_constant_s = t.time_constant_s;
+      drives_[k].rate_ratio_per_s = t.rate_N_per_s / t.max_thrust_N;
+      drives_[k].slew_rad_per_s = t.slew_rad_per_s;
+      drives_[k].min_ratio = t.min_thrust_N / t.max_thrust_N;
+    }
+  }
+
+  /// A frame DpNode sent on the control bus: a ThrusterCommand sets that drive's demand
+  /// (Enable 0: zero). Other frames are ignored. O(signals).
+  void on_control_frame(const hal::CanRxFrame& rx) {
+    const std::uint32_t id = rx.frame.id;
+    if (rx.frame.extended || id < protocol::kIdThrusterCommandBase ||
+        id >= protocol::kIdThrusterCommandBase + drives_.size()) {
+      return;
+    }
+    const protocol::MessageSpec* m = protocol::match_frame(id, false);
+    if (m == nullptr) return;
+    const std::size_t k = id - protocol::kIdThrusterCommandBase;
+    if (stuck_drive >= 0 && k == static_cast<std::size_t>(stuck_drive)) return;
+    Drive& d = drives_[k];
+    const bool enable = protocol::decode(*m->signal("Enable"), rx.frame.data).value > 0.5;
+    d.demand_ratio =
+        enable ? protocol::decode(*m->signal("DemandRatio"), rx.frame.data).value : 0.0;
+    if (enable) d.demand_azimuth_rad = protocol::decode(*m->signal("Azimuth"), rx.frame.data).value;
   }
 
   static void put(const char* msg, const char* sig, double v, protocol::Payload& p) {
@@ -146,13 +181,17 @@ class FramePlayer {
   int play_control(hal::CanBus& bus, TimeNs now_ns, std::size_t count) {
     int n = 0;
     const TimeNs deadline = now_ns + 100 * kNsPerMs;
+    const double dt_s =
+        control_calls_ == 0 ? 0.0 : static_cast<double>(now_ns - last_control_ns_) * 1e-9;
+    last_control_ns_ = now_ns;
+    for (Drive& d : drives_) d.advance(dt_s);
     for (std::size_t k = 0; k < count && feedback_on; ++k) {
       protocol::Payload p{};
       const char* name = feedback_names_[k];
       put(name, "Ready", 1.0, p);
       put(name, "Fault", (fault_thruster_3 && k == 3) ? 1.0 : 0.0, p);
-      put(name, "ThrustRatio", 0.0, p);
-      put(name, "Azimuth", 0.0, p);
+      put(name, "ThrustRatio", drives_[k].ratio, p);
+      put(name, "Azimuth", dp::wrap_to_two_pi(drives_[k].azimuth_rad), p);
       put(name, "Speed", 0.0, p);
       (void)fb_tx_[k].protect(p, 8U);
       hal::CanFrame f{};
@@ -171,6 +210,28 @@ class FramePlayer {
   }
 
  private:
+  struct Drive {
+    double time_constant_s{2.0};
+    double rate_ratio_per_s{0.2};
+    double slew_rad_per_s{0.2};
+    double min_ratio{-1.0};
+    double demand_ratio{0.0};
+    double demand_azimuth_rad{0.0};
+    double ratio{0.0};
+    double azimuth_rad{0.0};
+    void advance(double dt_s) {
+      if (dt_s <= 0.0) return;
+      const double target = std::clamp(demand_ratio, min_ratio, 1.0);
+      double delta = target - ratio;
+      if (time_constant_s > 0.0) delta *= 1.0 - std::exp(-dt_s / time_constant_s);
+      ratio += std::clamp(delta, -rate_ratio_per_s * dt_s, rate_ratio_per_s * dt_s);
+      const double err = dp::wrap_to_pi(demand_azimuth_rad - azimuth_rad);
+      azimuth_rad = dp::wrap_to_pi(azimuth_rad +
+                                   std::clamp(err, -slew_rad_per_s * dt_s, slew_rad_per_s * dt_s));
+    }
+  };
+  std::array<Drive, 8> drives_{};
+  TimeNs last_control_ns_{0};
   double m_per_rad_north_{6.4e6};
   double m_per_rad_east_{3.2e6};
   std::uint64_t state_{0x1234567ULL};

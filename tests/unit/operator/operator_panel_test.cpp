@@ -99,6 +99,32 @@ TEST(OperatorPanelTest, ModeRequestRepeatedThenNoChange) {
   EXPECT_NEAR(rig.inputs.operator_command.value.heading_rad, dp::kTwoPi - 0.5, 1e-4);
 }
 
+// A reset from a panel without a setpoint of its own (dpctl reset-thrusters) is sent in
+// mode_repeat frames and then nothing: a made-up setpoint would move the ship. From a panel
+// with a setpoint, the reset carries it and the panel goes on with it.
+TEST(OperatorPanelTest, ResetThrustersIsOneShotWithoutASetpoint) {
+  Rig rig;
+  rig.panel.request_reset_thrusters();
+  for (int i = 0; i < 10; ++i) {
+    rig.cycle();
+  }
+  ASSERT_EQ(rig.commands, 3);
+  EXPECT_EQ(rig.modes[1], ModeRequest::kResetThrusters);
+  EXPECT_EQ(rig.modes[2], ModeRequest::kResetThrusters);
+  Rig held;
+  held.panel.request(ModeRequest::kNoChange, 10.0, -20.0, 1.0);
+  held.cycle();
+  held.panel.request_reset_thrusters();
+  for (int i = 0; i < 6; ++i) {
+    held.cycle();
+  }
+  ASSERT_EQ(held.commands, 7);
+  EXPECT_EQ(held.modes[1], ModeRequest::kResetThrusters);
+  EXPECT_EQ(held.modes[3], ModeRequest::kResetThrusters);
+  EXPECT_EQ(held.modes[4], ModeRequest::kNoChange);
+  EXPECT_NEAR(held.inputs.operator_command.value.east_m, -20.0, 0.05);
+}
+
 TEST(OperatorPanelTest, DecodesStatusEstimateAndHeartbeat) {
   Rig rig;
   app::DpStatus st;

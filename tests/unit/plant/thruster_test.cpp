@@ -94,6 +94,72 @@ TEST(Thruster, FaultsTripStuckAndFeedbackLoss) {
   EXPECT_TRUE(t.feedback().valid);
 }
 
+// The faults its drive does not know about: each keeps Ready and no Fault, and each gives way
+// to the stop request (a fresh Enable = 0).
+TEST(Thruster, SilentFaultsStuckAtRatioDriveOffAzimuthStuckFeedbackFrozen) {
+  auto run = [](Thruster& t, double seconds, double& time_s) {
+    for (int k = 0; k < static_cast<int>(seconds / 0.05); ++k) t.advance(0.05, time_s += 0.05);
+  };
+  double time_s = 0.0;
+  {
+    Thruster t(tunnel());
+    t.set_demand({5e4, 0.0});
+    run(t, 20.0, time_s);
+    t.set_fault(ThrusterFault::kStuck, 1.6e5);  // runs to 160 kN and stays
+    t.set_demand({-5e4, 0.0});
+    run(t, 30.0, time_s);
+    EXPECT_NEAR(t.thrust_N(), 1.6e5, 1.0);
+    EXPECT_FALSE(t.feedback().tripped);
+    EXPECT_NEAR(t.feedback().thrust_N, 1.6e5, 1.0);  // the feedback tells the truth
+    t.set_demand({0.0, 0.0, true});                  // stop request
+    run(t, 30.0, time_s);
+    EXPECT_NEAR(t.thrust_N(), 0.0, 1.0);
+  }
+  {
+    Thruster t(tunnel());
+    t.set_demand({5e4, 0.0});
+    run(t, 20.0, time_s);
+    t.set_fault(ThrusterFault::kDriveOff);  // against +50 kN: full reverse
+    run(t, 30.0, time_s);
+    EXPECT_NEAR(t.thrust_N(), -1e5, 1.0);
+    EXPECT_FALSE(t.feedback().tripped);
+    t.set_demand({0.0, 0.0, true});
+    run(t, 30.0, time_s);
+    EXPECT_NEAR(t.thrust_N(), 0.0, 1.0);
+  }
+  {
+    ThrusterSpec s = tunnel();
+    s.type = ThrusterType::kAzimuth;
+    s.azimuth_slew_rate_rad_s = 0.2;
+    s.max_reverse_thrust_N = 0.0;
+    Thruster t(s);
+    t.set_fault(ThrusterFault::kAzimuthStuck);
+    t.set_demand({1e5, 1.0});
+    run(t, 30.0, time_s);
+    EXPECT_EQ(t.azimuth_rad(), 0.0);        // stays
+    EXPECT_NEAR(t.thrust_N(), 1e5, 10.0);   // thrust follows
+    t.set_fault(ThrusterFault::kDriveOff);  // an azimuth cannot reverse: full ahead
+    run(t, 30.0, time_s);
+    EXPECT_NEAR(t.thrust_N(), 2e5, 10.0);
+  }
+  {
+    Thruster t(tunnel());
+    t.set_demand({5e4, 0.0});
+    run(t, 20.0, time_s);
+    const double at_fault = t.feedback().thrust_N;
+    t.set_fault(ThrusterFault::kFeedbackFrozen);
+    t.set_demand({-5e4, 0.0});
+    run(t, 30.0, time_s);
+    EXPECT_NEAR(t.thrust_N(), -5e4, 10.0);  // the unit follows
+    EXPECT_TRUE(t.feedback().valid);
+    EXPECT_EQ(t.feedback().thrust_N, at_fault);      // the feedback does not
+    EXPECT_NEAR(t.feedback().time_s, time_s, 1e-9);  // but comes on time
+    t.set_fault(ThrusterFault::kNone);
+    run(t, 0.1, time_s);
+    EXPECT_NEAR(t.feedback().thrust_N, -5e4, 10.0);
+  }
+}
+
 // Every corner of the Table 3 box is attainable by the default layout: projected gradient on
 // min |B u - tau|^2 over the thrusters' box (tunnels, propellers) and disc (azimuth) limits,
 // a convex problem, so a zero residual proves feasibility.

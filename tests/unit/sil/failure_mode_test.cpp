@@ -8,11 +8,14 @@
 // criteria, wave motion included). Asserted where the firmware detects the fault today: the
 // alarm that says so rises within the stated detection time (measured 2026-12-17, bound about
 // 1.3x). Where it does not (kDetection has no alarm), the test prints DETECTION MISSING: those
-// detections are issue 13's open work, not passed by this test. Not asserted yet, because the
-// firmware has no alert management: one alert per fault naming the unit, latching,
-// acknowledge (issue 13).
+// detections are issue 13's open work, not passed by this test. For a thruster fault, also: no
+// uncommanded thrust, i.e. from the detection on the firmware commands the unit to zero
+// (Enable 0, the stop request) and the unit's real thrust is below 2 % of its rating from 20 s
+// after the detection to the end. Not asserted yet, because the firmware has no alert
+// management: one alert per fault naming the unit, latching, acknowledge (issue 13).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -32,17 +35,23 @@ namespace fs = std::filesystem;
 
 struct Detection {
   const char* timeline;
-  const char* alarm;   ///< nullptr: not detected today (issue 13)
-  double max_delay_s;  ///< from the fault's start to the alarm's rise
-  double measured_s;   ///< 2026-12-17
+  const char* alarm;              ///< nullptr: not detected today (issue 13)
+  double max_delay_s;             ///< from the fault's start to the alarm's rise
+  double measured_s;              ///< 2026-12-17
+  const char* thruster{nullptr};  ///< the failed unit (thruster faults): must be stopped
 };
 
 constexpr Detection kDetection[] = {
-    {"bow_azimuth_feedback_lost", "thruster_feedback_lost", 1.0, 0.5},
-    {"bow_tunnel_1_trip", "thruster_fault", 0.5, 0.0},
-    // The plant's drive reports a stuck unit (Fault bit); a unit stuck without telling is not
-    // modelled yet (no command/feedback comparison in the firmware: issue 13).
-    {"main_port_stuck", "thruster_fault", 0.5, 0.0},
+    {"bow_azimuth_feedback_lost", "thruster_feedback_lost", 1.0, 0.5, "bow_azimuth"},
+    {"bow_tunnel_1_trip", "thruster_fault", 0.5, 0.0, "bow_tunnel_1"},
+    // Silent drive failures (Ready, no Fault), found by firmware/app/thruster_monitor.hpp. A
+    // unit stuck where it is is seen once its command has moved 1 % of rating away for 3 s.
+    {"main_port_stuck", "thruster_mismatch", 25.0, 17.5, "main_port"},
+    {"bow_tunnel_2_stuck_80", "thruster_mismatch", 3.5, 2.5, "bow_tunnel_2"},
+    {"stern_tunnel_1_drive_off", "thruster_mismatch", 3.5, 2.5, "stern_tunnel_1"},
+    {"main_starboard_drive_off", "thruster_mismatch", 3.5, 2.4, "main_starboard"},
+    {"bow_azimuth_stuck", "thruster_mismatch", 5.0, 3.6, "bow_azimuth"},
+    {"bow_tunnel_1_feedback_frozen", "thruster_mismatch", 4.5, 3.2, "bow_tunnel_1"},
     {"gnss1_bias", "position_ref_rejected", 150.0, 115.5},  // 3 m: slow, by the vote
     {"gnss1_drift", "position_ref_rejected", 95.0, 73.1},   // 5 cm/s: at about 3.7 m
     {"gnss1_dropout", "position_ref_lost", 3.0, 2.0},
@@ -145,6 +154,28 @@ TEST_P(FailureMode, HoldsPositionAndRaisesTheAlarm) {
   std::printf("  detected by %s after %.1f s (bound %.1f s, measured %.1f s)\n", d->alarm, delay_s,
               d->max_delay_s, d->measured_s);
   EXPECT_LE(delay_s, d->max_delay_s) << name;
+  if (d->thruster == nullptr) return;
+
+  // No uncommanded thrust from the failed unit.
+  const auto& names = rec.thruster_names;
+  const auto it = std::find(names.begin(), names.end(), std::string(d->thruster));
+  ASSERT_NE(it, names.end()) << d->thruster;
+  const auto unit = static_cast<std::size_t>(it - names.begin());
+  ASSERT_EQ(rec.thruster_actual_N.size(), rec.time_s.size());
+  const double rated = sc.plant.plant.thrusters.at(unit).max_forward_thrust_N;
+  double max_cmd = 0.0, max_actual = 0.0;
+  for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
+    const double t = rec.time_s[k];
+    if (t > t0 + delay_s + 0.15)
+      max_cmd = std::max(max_cmd, std::abs(rec.thruster_thrust_N[k][unit]));
+    if (t > t0 + delay_s + 20.0) {
+      max_actual = std::max(max_actual, std::abs(rec.thruster_actual_N[k][unit]));
+    }
+  }
+  std::printf("  %s after detection: command max %.0f N, thrust max %.0f N (20 s on)\n",
+              d->thruster, max_cmd, max_actual);
+  EXPECT_EQ(max_cmd, 0.0) << name << ": the failed unit is still commanded";
+  EXPECT_LE(max_actual, 0.02 * rated) << name << ": the failed unit still pushes";
 }
 
 INSTANTIATE_TEST_SUITE_P(Timelines, FailureMode, ::testing::ValuesIn(timelines()),

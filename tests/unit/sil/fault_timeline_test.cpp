@@ -110,6 +110,14 @@ TEST(FaultTimeline, RefusesBadFilesWithFieldAndReason) {
           "fault[0].factor", "must be > 1");
   refused(kHeader + "[[fault]]\nunit = \"gnss1\"\nkind = \"freeze\"\nstart_s = \"x\"\n",
           "fault[0].start_s", "expected a number");
+  refused(
+      kHeader + "[[fault]]\nunit = \"thruster:a\"\nkind = \"stuck\"\nstart_s = 1\nratio = 1.5\n",
+      "fault[0].ratio", "-1..1");
+  refused(
+      kHeader + "[[fault]]\nunit = \"thruster:a\"\nkind = \"drive_off\"\nstart_s = 1\nratio = 1\n",
+      "fault[0].ratio", "unknown field for thruster:a drive_off");
+  refused(kHeader + "[[fault]]\nunit = \"gnss1\"\nkind = \"feedback_frozen\"\nstart_s = 1\n",
+          "fault[0].kind", "does not apply to a sensor");
   auto bad = parse_fault_timeline(kHeader + "[[fault]\n", "t.toml");
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().reason.find("TOML parse error at line 2"), std::string::npos)
@@ -142,6 +150,15 @@ TEST_F(Injector, RefusesUnitsThePlantLacks) {
                         pl);
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("bow_tunnel_1"), std::string::npos) << e.what();
+  }
+  // An azimuth fault on a unit without an azimuth.
+  try {
+    (void)FaultInjector(parse_ok("[[fault]]\nunit = \"thruster:bow_tunnel_1\"\n"
+                                 "kind = \"azimuth_stuck\"\nstart_s = 1.0\n"),
+                        pl);
+    ADD_FAILURE() << "azimuth_stuck on a tunnel accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("not an azimuth thruster"), std::string::npos) << e.what();
   }
   // A sensor index the plant does not have (it has at most 3 of each kind).
   const auto& sensors = pl.config().sensors;
@@ -238,6 +255,33 @@ TEST_F(Injector, SetsAndClearsThrusterFaults) {
   EXPECT_EQ(pl.thruster(k).fault(), plant::ThrusterFault::kNone);
   EXPECT_EQ(inj.events().size(), 2U);
   EXPECT_EQ(inj.counters().thruster_fault_changes, 2U);
+}
+
+TEST_F(Injector, MapsEverySilentThrusterKindAndTheStuckRatio) {
+  plant::Plant pl(scenario_);
+  FaultInjector inj(
+      parse_ok("[[fault]]\nunit = \"thruster:bow_tunnel_1\"\nkind = \"stuck\"\nstart_s = 1.0\n"
+               "ratio = 0.5\n"
+               "[[fault]]\nunit = \"thruster:bow_tunnel_2\"\nkind = \"drive_off\"\nstart_s = 1.0\n"
+               "[[fault]]\nunit = \"thruster:bow_azimuth\"\nkind = \"azimuth_stuck\"\n"
+               "start_s = 1.0\n"
+               "[[fault]]\nunit = \"thruster:main_port\"\nkind = \"feedback_frozen\"\n"
+               "start_s = 1.0\n"),
+      pl);
+  auto index = [&](const char* id) {
+    std::size_t k = 0;
+    while (pl.thruster(k).spec().id != id) ++k;
+    return k;
+  };
+  inj.apply_thrusters(1.0, pl);
+  EXPECT_EQ(pl.thruster(index("bow_tunnel_1")).fault(), plant::ThrusterFault::kStuck);
+  EXPECT_EQ(pl.thruster(index("bow_tunnel_2")).fault(), plant::ThrusterFault::kDriveOff);
+  EXPECT_EQ(pl.thruster(index("bow_azimuth")).fault(), plant::ThrusterFault::kAzimuthStuck);
+  EXPECT_EQ(pl.thruster(index("main_port")).fault(), plant::ThrusterFault::kFeedbackFrozen);
+  // stuck at 0.5 of the rated forward thrust: the unit runs there.
+  for (int i = 0; i < 600; ++i) ASSERT_TRUE(pl.step(0.05).ok);
+  const plant::Thruster& t = pl.thruster(index("bow_tunnel_1"));
+  EXPECT_NEAR(t.thrust_N(), 0.5 * t.spec().max_forward_thrust_N, 1.0);
 }
 
 }  // namespace
