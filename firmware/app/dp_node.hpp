@@ -202,6 +202,7 @@ class DpNode {
   }
   [[nodiscard]] const ModeCounters& mode_counters() const noexcept { return modes_.counters(); }
   [[nodiscard]] const ThrusterMonitor& thruster_monitor() const noexcept { return monitor_; }
+  [[nodiscard]] const WindCheck& wind_check() const noexcept { return wind_check_; }
   [[nodiscard]] const estimation::Estimator& estimator() const noexcept { return estimator_; }
   [[nodiscard]] const allocation::ThrustAllocator& allocator() const noexcept { return allocator_; }
   [[nodiscard]] const DpNodeConfig& config() const noexcept { return cfg_; }

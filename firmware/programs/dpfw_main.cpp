@@ -225,6 +225,12 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   line("node", "allocation_failures", c.allocation_failures);
   line("node", "alarm_raises", c.alarm_raises);
   line("node", "thruster_unavailable", c.thruster_unavailable);
+  line("node", "thruster_resets", c.thruster_resets);
+  line("thruster_monitor", "detections", n.thruster_monitor().counters().detections);
+  line("thruster_monitor", "resets", n.thruster_monitor().counters().resets);
+  line("wind_check", "spikes_rejected", n.wind_check().counters().spikes_rejected);
+  line("wind_check", "freezes", n.wind_check().counters().freezes);
+  line("wind_check", "reseeds", n.wind_check().counters().reseeds);
   const dp::app::DecoderCounters& d = n.decoder_counters();
   line("decoder", "frames", d.frames);
   line("decoder", "unknown_id", d.unknown_id);

@@ -100,6 +100,12 @@ dpctl)
     cat "$OUT/status.txt"
     if [ $rc -eq 0 ] && grep -q -E '^mode DP' "$OUT/status.txt"; then echo "ok: dpctl status shows DP"
     else echo "FAIL: dpctl status rc=$rc"; FAILS=$((FAILS + 1)); fi
+    # The operator's thruster reset: sent without a setpoint, confirmed by thruster_mismatch
+    # clear in five status frames.
+    "$DPCTL" --if vcan1 --timeout-s 10 reset-thrusters >"$OUT/reset.txt" 2>&1; rc=$?
+    cat "$OUT/reset.txt"
+    if [ $rc -eq 0 ] && grep -q 'reset-thrusters confirmed' "$OUT/reset.txt"; then echo "ok: dpctl reset-thrusters"
+    else echo "FAIL: dpctl reset-thrusters rc=$rc"; FAILS=$((FAILS + 1)); fi
     "$DPCTL" --if vcan1 --timeout-s 10 setpoint 2000 0 30 >"$OUT/far.txt" 2>&1; rc=$?
     cat "$OUT/far.txt"
     if [ $rc -eq 1 ] && grep -q 'setpoint_refused' "$OUT/far.txt"; then echo "ok: far setpoint refused"

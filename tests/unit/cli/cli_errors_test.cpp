@@ -117,7 +117,18 @@ std::vector<Case> cases() {
                {"dpctl: --timeout-s: \"0\" is out of range (expected a number > 0)"},
                {}});
   v.push_back({"dpctl_no_command", dpctl, "", 2, {"dpctl: missing command"}, {}});
-  v.push_back({"dpctl_unknown_command", dpctl, "fly", 2, {"dpctl: unknown command 'fly'"}, {}});
+  v.push_back({"dpctl_unknown_command",
+               dpctl,
+               "fly",
+               2,
+               {"dpctl: unknown command 'fly'", "reset-thrusters"},
+               {}});
+  v.push_back({"dpctl_reset_thrusters_operand",
+               dpctl,
+               "reset-thrusters 3",
+               2,
+               {"dpctl: reset-thrusters: unexpected argument '3'"},
+               {}});
   v.push_back({"dpctl_setpoint_bad_operand",
                dpctl,
                "setpoint 1 x 3",
