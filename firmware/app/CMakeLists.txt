@@ -22,7 +22,7 @@ endforeach()
 
 dp_firmware_library(dp_app_node STATIC
   SOURCES dp_node.cpp controller_registry.cpp mode_logic.cpp setpoint_reference.cpp wind_check.cpp
-          thruster_monitor.cpp
+          thruster_monitor.cpp attitude_check.cpp
           paper_node_config.cpp)
 target_include_directories(dp_app_node PRIVATE "${_dp_app_gen}")
 target_link_libraries(dp_app_node PUBLIC dp_app_io dp_estimation dp_control dp_allocation

@@ -33,11 +33,13 @@ enum class Alarm : std::uint8_t {
   kNoThrusterAvailable = 20,     ///< every thruster unavailable in DP (node falls to STANDBY)
   kSensorBusErrorPassive = 21,   ///< sensor bus error warning/passive
   kControlBusErrorPassive = 22,  ///< control bus error warning/passive
-  kWindSensorFault = 23,   ///< anemometer implausible (spike or freeze): feed-forward held/off
-  kThrusterMismatch = 24,  ///< a thruster does not follow its command: stopped until reset
+  kWindSensorFault = 23,      ///< anemometer implausible (spike or freeze): feed-forward held/off
+  kThrusterMismatch = 24,     ///< a thruster does not follow its command: stopped until reset
+  kRateOfTurnLost = 25,       ///< no rate of turn: heading dead reckoning would have no input
+  kAttitudeSensorFault = 26,  ///< MRU roll/pitch spike rejected (the last good sample kept)
 };
 
-inline constexpr std::size_t kAlarmCount = 25U;
+inline constexpr std::size_t kAlarmCount = 27U;
 
 /// The bit of an alarm in the 32-bit field. O(1).
 [[nodiscard]] constexpr std::uint32_t alarm_bit(Alarm a) noexcept {
@@ -97,6 +99,10 @@ inline constexpr std::size_t kAlarmCount = 25U;
       return "wind_sensor_fault";
     case Alarm::kThrusterMismatch:
       return "thruster_mismatch";
+    case Alarm::kRateOfTurnLost:
+      return "rate_of_turn_lost";
+    case Alarm::kAttitudeSensorFault:
+      return "attitude_sensor_fault";
   }
   return "unknown";
 }

@@ -100,6 +100,10 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
   if (wind_probe.init(cfg.wind_check) != Status::kOk) {
     return fail("wind_check");
   }
+  AttitudeCheck attitude_probe{};
+  if (attitude_probe.init(cfg.attitude_check) != Status::kOk) {
+    return fail("attitude_check");
+  }
   ThrusterMonitor monitor_probe{};
   if (monitor_probe.init(cfg.thruster_monitor, cfg.allocator) != Status::kOk) {
     return fail("thruster_monitor");
@@ -146,6 +150,9 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   }
   if (wind_check_.init(c.wind_check) != Status::kOk) {
     return refuse("wind check");
+  }
+  if (attitude_check_.init(c.attitude_check) != Status::kOk) {
+    return refuse("attitude check");
   }
   if (monitor_.init(c.thruster_monitor, c.allocator) != Status::kOk) {
     return refuse("thruster monitor");
@@ -247,9 +254,12 @@ void DpNode::build_estimator_input(TimeNs now_ns) noexcept {
     r.fresh = false;
   }
   const Slot<AttitudeSample>& a = inputs_.attitude;
+  if (a.fresh) {
+    attitude_check_.on_sample(a.value, a.received_ns);  // a roll/pitch spike is dropped
+  }
   e.attitude_valid = recent(a, now_ns, cfg_.timeouts.attitude_ns);
-  e.roll_rad = a.value.roll_rad;
-  e.pitch_rad = a.value.pitch_rad;
+  e.roll_rad = attitude_check_.accepted().roll_rad;
+  e.pitch_rad = attitude_check_.accepted().pitch_rad;
   inputs_.attitude.fresh = false;
   Slot<WindSample>& w = inputs_.wind;
   const bool apparent = w.value.reference == WindReference::kApparent;
@@ -601,6 +611,11 @@ std::uint32_t DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
   set(alarms, Alarm::kHeadingLost, est_out_.heading_dead_reckoning);
   set(alarms, Alarm::kEstimatorInvalid, !est.valid);
   set(alarms, Alarm::kAttitudeLost, cfg_.decoder.fitted(kMruDevice) && !est_in_.attitude_valid);
+  set(alarms, Alarm::kAttitudeSensorFault,
+      cfg_.decoder.fitted(kMruDevice) && attitude_check_.fault(now_ns));
+  // The gyros send the rate of turn; without it a heading loss has nothing to integrate.
+  set(alarms, Alarm::kRateOfTurnLost,
+      cfg_.decoder.fitted(kGyroDevice) && !est_in_.rate_of_turn_valid);
   // No wind data (wind_lost) and implausible data (wind_sensor_fault) are separate alerts.
   set(alarms, Alarm::kWindLost, cfg_.decoder.fitted(kWindDevice) && !wind_received_);
   set(alarms, Alarm::kWindSensorFault,

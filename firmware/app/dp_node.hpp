@@ -14,6 +14,7 @@
 #include "firmware/allocation/allocator.hpp"
 #include "firmware/app/alarm_delay.hpp"
 #include "firmware/app/alarms.hpp"
+#include "firmware/app/attitude_check.hpp"
 #include "firmware/app/controller_registry.hpp"
 #include "firmware/app/frame_decoder.hpp"
 #include "firmware/app/frame_encoder.hpp"
@@ -82,7 +83,8 @@ struct DpNodeConfig {
   estimation::EstimatorConfig estimator{};
   allocation::AllocatorConfig allocator{};
   SetpointConfig setpoint{};
-  WindCheckConfig wind_check{};  ///< anemometer plausibility (spike, freeze)
+  WindCheckConfig wind_check{};          ///< anemometer plausibility (spike, freeze)
+  AttitudeCheckConfig attitude_check{};  ///< MRU plausibility (roll/pitch spike)
   /// Command versus feedback per thruster (stuck, drive-off, azimuth stuck, frozen feedback).
   ThrusterMonitorConfig thruster_monitor{};
   LossTimeouts timeouts{};
@@ -203,6 +205,7 @@ class DpNode {
   [[nodiscard]] const ModeCounters& mode_counters() const noexcept { return modes_.counters(); }
   [[nodiscard]] const ThrusterMonitor& thruster_monitor() const noexcept { return monitor_; }
   [[nodiscard]] const WindCheck& wind_check() const noexcept { return wind_check_; }
+  [[nodiscard]] const AttitudeCheck& attitude_check() const noexcept { return attitude_check_; }
   [[nodiscard]] const estimation::Estimator& estimator() const noexcept { return estimator_; }
   [[nodiscard]] const allocation::ThrustAllocator& allocator() const noexcept { return allocator_; }
   [[nodiscard]] const DpNodeConfig& config() const noexcept { return cfg_; }
@@ -285,6 +288,7 @@ class DpNode {
   ModeLogic modes_{};
   SetpointReference reference_{};
   WindCheck wind_check_{};
+  AttitudeCheck attitude_check_{};
   ThrusterMonitor monitor_{};
   /// What send_outputs() sent to each thruster last cycle: the drives follow it now, and the
   /// monitor compares their feedback with the response it expects to it.

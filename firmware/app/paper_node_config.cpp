@@ -109,6 +109,11 @@ Status paper_vessel_node_config(DpNodeConfig& out) noexcept {
       static_cast<std::uint32_t>(fw::wind_check_max_rejected_in_row_value);
   c.wind_check.freeze_samples = static_cast<std::uint32_t>(fw::wind_check_freeze_samples_value);
   c.wind_check.fault_hold_ns = seconds(fw::wind_check_fault_hold_s_value);
+  c.attitude_check.max_rate_rad_s = fw::attitude_check_max_rate_rad_s_value;
+  c.attitude_check.margin_rad = fw::attitude_check_margin_rad_value;
+  c.attitude_check.max_rejected_in_row =
+      static_cast<std::uint32_t>(fw::attitude_check_max_rejected_in_row_value);
+  c.attitude_check.fault_hold_ns = seconds(fw::attitude_check_fault_hold_s_value);
   c.thruster_monitor.thrust_tolerance_ratio = fw::thruster_monitor_thrust_tolerance_ratio_value;
   c.thruster_monitor.time_constant_spread = fw::thruster_monitor_time_constant_spread_value;
   c.thruster_monitor.azimuth_tolerance_rad = fw::thruster_monitor_azimuth_tolerance_rad_value;

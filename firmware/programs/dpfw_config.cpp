@@ -210,7 +210,7 @@ struct Reader {
 };
 
 // Sensor source fields come from the sensor registry (app::SensorDevice::config_key).
-constexpr std::array<const char*, 48> kKnownFields{"name",
+constexpr std::array<const char*, 52> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -252,6 +252,10 @@ constexpr std::array<const char*, 48> kKnownFields{"name",
                                                    "wind_check_max_rejected_in_row",
                                                    "wind_check_freeze_samples",
                                                    "wind_check_fault_hold_s",
+                                                   "attitude_check_max_rate_rad_s",
+                                                   "attitude_check_margin_rad",
+                                                   "attitude_check_max_rejected_in_row",
+                                                   "attitude_check_fault_hold_s",
                                                    "thruster_monitor_thrust_tolerance_ratio",
                                                    "thruster_monitor_time_constant_spread",
                                                    "thruster_monitor_azimuth_tolerance_rad",
@@ -407,6 +411,11 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   double freeze = n.wind_check.freeze_samples;
   r.number("wind_check_freeze_samples", freeze, 2.0, 10000.0, "expected 2..10000");
   r.seconds("wind_check_fault_hold_s", n.wind_check.fault_hold_ns);
+  r.positive("attitude_check_max_rate_rad_s", n.attitude_check.max_rate_rad_s);
+  r.number("attitude_check_margin_rad", n.attitude_check.margin_rad, 0.0, 1.0, "expected 0..1 rad");
+  double att_rejected = n.attitude_check.max_rejected_in_row;
+  r.number("attitude_check_max_rejected_in_row", att_rejected, 1.0, 1000.0, "expected 1..1000");
+  r.seconds("attitude_check_fault_hold_s", n.attitude_check.fault_hold_ns);
   app::ThrusterMonitorConfig& tm = n.thruster_monitor;
   r.number("thruster_monitor_thrust_tolerance_ratio", tm.thrust_tolerance_ratio, 1e-6, 2.0,
            "expected a ratio of the rated thrust in (0, 2]");
@@ -426,6 +435,7 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   n.decoder.e2e_sync_frames = static_cast<std::uint8_t>(sync);
   n.wind_check.max_rejected_in_row = static_cast<std::uint32_t>(rejected_in_row);
   n.wind_check.freeze_samples = static_cast<std::uint32_t>(freeze);
+  n.attitude_check.max_rejected_in_row = static_cast<std::uint32_t>(att_rejected);
   if (set_period(c, static_cast<TimeNs>(std::llround(period_ms * 1e6)), error) != Status::kOk) {
     return Status::kInvalidArgument;
   }

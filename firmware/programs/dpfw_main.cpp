@@ -231,6 +231,8 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   line("wind_check", "spikes_rejected", n.wind_check().counters().spikes_rejected);
   line("wind_check", "freezes", n.wind_check().counters().freezes);
   line("wind_check", "reseeds", n.wind_check().counters().reseeds);
+  line("attitude_check", "spikes_rejected", n.attitude_check().counters().spikes_rejected);
+  line("attitude_check", "reseeds", n.attitude_check().counters().reseeds);
   const dp::app::DecoderCounters& d = n.decoder_counters();
   line("decoder", "frames", d.frames);
   line("decoder", "unknown_id", d.unknown_id);

@@ -69,12 +69,11 @@ constexpr Detection kDetection[] = {
     // once.
     {"wind_freeze", "wind_sensor_fault", 10.5, 8.0},
     {"wind_spike", "wind_sensor_fault", 0.5, 0.0},
-    // Not detected: the rate of turn is not checked while the gyros are healthy; an MRU spike
-    // is not rejected, so the lever-arm correction moves every antenna in that cycle and the
-    // position checks reject them all (dead_reckoning for one cycle although the references
-    // are healthy).
-    {"rot_dropout", nullptr, 0.0, 0.0},
-    {"mru1_spike", nullptr, 0.0, 0.0},
+    // The rate of turn's age (timeout_rate_of_turn_s), and the MRU step check
+    // (firmware/app/attitude_check.hpp): before it, a roll spike moved every antenna through the
+    // lever-arm correction and the position checks rejected them all (dead_reckoning).
+    {"rot_dropout", "rate_of_turn_lost", 1.5, 1.0},
+    {"mru1_spike", "attitude_sensor_fault", 0.5, 0.0},
 };
 
 const Detection* detection(const std::string& name) {
