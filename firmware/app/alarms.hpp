@@ -37,9 +37,10 @@ enum class Alarm : std::uint8_t {
   kThrusterMismatch = 24,     ///< a thruster does not follow its command: stopped until reset
   kRateOfTurnLost = 25,       ///< no rate of turn: heading dead reckoning would have no input
   kAttitudeSensorFault = 26,  ///< MRU roll/pitch spike rejected (the last good sample kept)
+  kResumedAfterRestart = 27,  ///< dpfw restarted and resumed DP at the setpoint it held
 };
 
-inline constexpr std::size_t kAlarmCount = 27U;
+inline constexpr std::size_t kAlarmCount = 28U;
 
 /// The bit of an alarm in the 32-bit field. O(1).
 [[nodiscard]] constexpr std::uint32_t alarm_bit(Alarm a) noexcept {
@@ -103,6 +104,8 @@ inline constexpr std::size_t kAlarmCount = 27U;
       return "rate_of_turn_lost";
     case Alarm::kAttitudeSensorFault:
       return "attitude_sensor_fault";
+    case Alarm::kResumedAfterRestart:
+      return "resumed_after_restart";
   }
   return "unknown";
 }

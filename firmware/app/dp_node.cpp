@@ -71,7 +71,7 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
   const LossTimeouts& t = cfg.timeouts;
   if (t.operator_heartbeat_ns <= 0 || t.thruster_feedback_ns <= 0 || t.rate_of_turn_ns <= 0 ||
       t.attitude_ns <= 0 || t.wind_ns <= 0 || t.no_thruster_grace_ns < 0 ||
-      t.setpoint_alarm_hold_ns < 0) {
+      t.resume_window_ns < 0 || t.resume_timeout_ns <= 0 || t.setpoint_alarm_hold_ns < 0) {
     return fail("timeouts");
   }
   if (cfg.alarm_settings.saturation_ns < 0 || cfg.alarm_settings.reference_rejected_ns < 0 ||
@@ -177,6 +177,8 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   setpoint_raw_.setZero();
   setpoint_refused_ns_ = -1;
   engage_refused_ns_ = -1;
+  resume_pending_ = false;
+  resumed_ns_ = -1;
   for (std::size_t k = 0U; k < dp::kMaxThrusters; ++k) {
     available_[k] = false;
     thruster_fault_[k] = false;
@@ -344,6 +346,49 @@ bool DpNode::setpoint_acceptable(const OperatorCommand& cmd) const noexcept {
   return std::isfinite(d) && d <= cfg_.setpoint.max_distance_m;
 }
 
+Status DpNode::request_resume(const dp::Vector3& setpoint, TimeNs until_ns) noexcept {
+  if (!initialised_) {
+    return Status::kNotInitialised;
+  }
+  if (!setpoint.allFinite()) {
+    return Status::kInvalidArgument;
+  }
+  resume_pending_ = true;
+  resume_setpoint_ = setpoint;
+  resume_setpoint_.z() = dp::wrap_to_pi(setpoint.z());
+  resume_until_ns_ = until_ns;
+  return Status::kOk;
+}
+
+// The resume after a restart: the same checks as an operator's engage with that setpoint.
+void DpNode::try_resume(TimeNs now_ns) noexcept {
+  if (!resume_pending_ || modes_.engaged()) {
+    resume_pending_ = false;
+    return;
+  }
+  if (now_ns > resume_until_ns_) {
+    resume_pending_ = false;
+    engage_refused_ns_ = now_ns;  // the estimate never became valid in time
+    return;
+  }
+  if (!health_.estimate_valid || !health_.control_bus_up || health_.thrusters_available == 0U) {
+    return;  // wait for the observer and the drives (their E2E streams re-synchronise)
+  }
+  resume_pending_ = false;
+  OperatorCommand cmd{};
+  cmd.north_m = resume_setpoint_.x();
+  cmd.east_m = resume_setpoint_.y();
+  cmd.heading_rad = resume_setpoint_.z();
+  if (!setpoint_acceptable(cmd) ||
+      !modes_.request(ModeRequest::kDynamicPositioning, health_, now_ns)) {
+    engage_refused_ns_ = now_ns;
+    return;
+  }
+  setpoint_raw_ = resume_setpoint_;
+  counters_.setpoints_accepted.increment();
+  resumed_ns_ = now_ns;
+}
+
 void DpNode::handle_operator(TimeNs now_ns) noexcept {
   Slot<OperatorCommand>& slot = inputs_.operator_command;
   if (!slot.fresh) {
@@ -351,6 +396,9 @@ void DpNode::handle_operator(TimeNs now_ns) noexcept {
   }
   slot.fresh = false;
   const OperatorCommand& cmd = slot.value;
+  if (cmd.mode == ModeRequest::kStandby || cmd.mode == ModeRequest::kDynamicPositioning) {
+    resume_pending_ = false;  // the operator decides
+  }
   if (cmd.mode == ModeRequest::kResetThrusters) {
     // The operator's reset of latched thruster mismatches: the units return to the allocation
     // at the next cycle if their feedback allows; a unit still faulty is caught again.
@@ -570,6 +618,7 @@ DpNode::BusStage DpNode::assess_health(TimeNs now_ns, const EstimateStage& est) 
 // the controller and the allocation. O(thrusters).
 void DpNode::update_modes(TimeNs now_ns) noexcept {
   handle_operator(now_ns);
+  try_resume(now_ns);
   modes_.update(health_, now_ns);
   if (modes_.just_engaged()) {
     // Start from rest at the present estimate, then move to the accepted setpoint.
@@ -637,6 +686,8 @@ std::uint32_t DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
   set(alarms, Alarm::kSetpointRefused,
       setpoint_refused_ns_ >= 0 &&
           now_ns - setpoint_refused_ns_ <= cfg_.timeouts.setpoint_alarm_hold_ns);
+  set(alarms, Alarm::kResumedAfterRestart,
+      resumed_ns_ >= 0 && now_ns - resumed_ns_ <= cfg_.timeouts.setpoint_alarm_hold_ns);
   set(alarms, Alarm::kEngageRefused,
       engage_refused_ns_ >= 0 &&
           now_ns - engage_refused_ns_ <= cfg_.timeouts.setpoint_alarm_hold_ns);

@@ -45,6 +45,11 @@ struct LossTimeouts {
   TimeNs wind_ns{3 * kNsPerS};                  ///< apparent wind age
   TimeNs no_thruster_grace_ns{2 * kNsPerS};     ///< DP without any thruster before STANDBY
   TimeNs setpoint_alarm_hold_ns{10 * kNsPerS};  ///< how long kSetpointRefused stays raised
+  /// dpfw after a restart (firmware/programs/resume_state.hpp): state persisted at most this
+  /// long ago resumes DP at its setpoint; older, or 0: start in STANDBY. >= 0.
+  TimeNs resume_window_ns{30 * kNsPerS};
+  /// How long a resume waits for a valid estimate before giving up (STANDBY). > 0.
+  TimeNs resume_timeout_ns{10 * kNsPerS};
 };
 
 /// Alert settings. Delays (IEC 62923-1 alert delay): how long a condition that can flicker at
@@ -213,6 +218,13 @@ class DpNode {
   /// successful init(). O(1).
   [[nodiscard]] const char* refused_part() const noexcept { return refused_part_; }
   [[nodiscard]] DpMode mode() const noexcept { return modes_.mode(); }
+  /// After a restart (dpfw's persisted state, firmware/programs/resume_state.hpp): engage DP at
+  /// `setpoint` (NED of the datum, rad) as soon as the estimate is valid and the mode logic
+  /// allows, until `until_ns`; then alarm resumed_after_restart for setpoint_alarm_hold. The
+  /// setpoint must pass the operator's checks (finite, within setpoint.max_distance_m of the
+  /// estimate). Not resumed by `until_ns`, or refused: STANDBY and engage_refused. An operator
+  /// mode request meanwhile cancels it. kNotInitialised before init(). O(1).
+  [[nodiscard]] Status request_resume(const dp::Vector3& setpoint, TimeNs until_ns) noexcept;
   /// Alarm raise count per bit (rising edges). O(1).
   [[nodiscard]] const EventCounter& alarm_raises(Alarm a) const noexcept {
     return alarm_raises_[static_cast<std::size_t>(a)];
@@ -301,6 +313,11 @@ class DpNode {
   dp::Vector3 last_refused_{dp::Vector3::Constant(1.0e300)};
   TimeNs setpoint_refused_ns_{-1};
   TimeNs engage_refused_ns_{-1};
+  bool resume_pending_{false};
+  dp::Vector3 resume_setpoint_{dp::Vector3::Zero()};
+  TimeNs resume_until_ns_{-1};
+  TimeNs resumed_ns_{-1};
+  void try_resume(TimeNs now_ns) noexcept;
   std::array<bool, dp::kMaxThrusters> available_{};
   std::array<bool, dp::kMaxThrusters> thruster_fault_{};
   std::array<bool, dp::kMaxThrusters> feedback_lost_{};

@@ -104,6 +104,8 @@ Status paper_vessel_node_config(DpNodeConfig& out) noexcept {
   c.timeouts.wind_ns = seconds(fw::timeout_wind_s_value);
   c.timeouts.no_thruster_grace_ns = seconds(fw::no_thruster_grace_s_value);
   c.timeouts.setpoint_alarm_hold_ns = seconds(fw::setpoint_alarm_hold_s_value);
+  c.timeouts.resume_window_ns = seconds(fw::resume_window_s_value);
+  c.timeouts.resume_timeout_ns = seconds(fw::resume_timeout_s_value);
   c.wind_check.max_step_m_s = fw::wind_check_max_step_m_s_value;
   c.wind_check.max_rejected_in_row =
       static_cast<std::uint32_t>(fw::wind_check_max_rejected_in_row_value);

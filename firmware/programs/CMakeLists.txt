@@ -21,9 +21,15 @@ dp_firmware_library(dp_dpfw_config STATIC SOURCES dpfw_config.cpp)
 target_include_directories(dp_dpfw_config SYSTEM PRIVATE "${_dp_json_inc}")
 target_link_libraries(dp_dpfw_config PUBLIC dp_app_node)
 
+# The supervised restart's state file (POSIX I/O, no heap).
+dp_firmware_library(dp_resume_state STATIC SOURCES resume_state.cpp)
+target_link_libraries(dp_resume_state PUBLIC dp_math dp_base)
+
 dp_firmware_executable(dpfw SOURCES dpfw_main.cpp)
-target_link_libraries(dpfw PRIVATE dp_dpfw_config dp_app_node dp_app_timing dp_hal_can dp_hal_rt
-                                   dp_hal_time)
+target_link_libraries(dpfw PRIVATE dp_dpfw_config dp_resume_state dp_app_node dp_app_timing
+                                   dp_hal_can dp_hal_rt dp_hal_time)
+find_package(Threads REQUIRED)
+target_link_libraries(dpfw PRIVATE Threads::Threads)
 
 dp_firmware_executable(dpctl SOURCES dpctl_main.cpp)
 target_link_libraries(dpctl PRIVATE dp_operator dp_math dp_hal_can dp_hal_time)

@@ -210,7 +210,7 @@ struct Reader {
 };
 
 // Sensor source fields come from the sensor registry (app::SensorDevice::config_key).
-constexpr std::array<const char*, 52> kKnownFields{"name",
+constexpr std::array<const char*, 54> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -244,6 +244,8 @@ constexpr std::array<const char*, 52> kKnownFields{"name",
                                                    "timeout_wind_s",
                                                    "no_thruster_grace_s",
                                                    "setpoint_alarm_hold_s",
+                                                   "resume_window_s",
+                                                   "resume_timeout_s",
                                                    "alarm_delay_saturation_s",
                                                    "alarm_delay_reference_rejected_s",
                                                    "saturation_shortfall_ratio",
@@ -400,6 +402,10 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   r.seconds("timeout_wind_s", n.timeouts.wind_ns);
   r.seconds("no_thruster_grace_s", n.timeouts.no_thruster_grace_ns);
   r.seconds("setpoint_alarm_hold_s", n.timeouts.setpoint_alarm_hold_ns);
+  double resume_window_s = static_cast<double>(n.timeouts.resume_window_ns) * 1e-9;
+  r.number("resume_window_s", resume_window_s, 0.0, 1e6, "expected 0..1e6 s (0: never resume)");
+  n.timeouts.resume_window_ns = static_cast<TimeNs>(std::llround(resume_window_s * 1e9));
+  r.seconds("resume_timeout_s", n.timeouts.resume_timeout_ns);
   r.seconds("alarm_delay_saturation_s", n.alarm_settings.saturation_ns);
   r.seconds("alarm_delay_reference_rejected_s", n.alarm_settings.reference_rejected_ns);
   r.seconds("alarm_delay_consequence_s", n.alarm_settings.consequence_ns);

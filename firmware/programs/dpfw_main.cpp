@@ -1,7 +1,13 @@
 // dpfw: the DP control firmware as a Linux program on two SocketCAN buses.
 //
 //   dpfw [--config FILE] [--sensor-if IF] [--control-if IF] [--period-ms MS] [--time-scale K]
-//        [--duration-s S] [--log-csv FILE] [--no-realtime]
+//        [--duration-s S] [--log-csv FILE] [--state-file FILE] [--no-realtime]
+//
+// --state-file: the supervised restart (resume_state.hpp). A state younger than resume_window_s
+// (config) that says DP resumes DP at its setpoint (alarm resumed_after_restart); any other
+// starts in STANDBY, with the reason on stderr. While running, a low-priority thread writes the
+// state every 0.5 s; a clean stop (SIGINT/SIGTERM, --duration-s) writes "not engaged", so a
+// deliberate stop does not resume.
 //
 // Start-up: read and validate the configuration (an invalid one stops the program with a
 // message naming the field), apply the real-time set-up (mlockall, SCHED_FIFO; a clear warning
@@ -13,9 +19,12 @@
 // names the option and the reason, e.g. 'dpfw: --duration-s: "12abc" is not a number') or an
 // invalid configuration; --help prints the usage on stdout and exits 0.
 #include <getopt.h>
+#include <pthread.h>
+#include <time.h>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -28,6 +37,7 @@
 #include "firmware/app/loop_timer.hpp"
 #include "firmware/programs/cli_options.hpp"
 #include "firmware/programs/dpfw_config.hpp"
+#include "firmware/programs/resume_state.hpp"
 #include "hal/can/socketcan_bus.hpp"
 #include "hal/rt/realtime_setup.hpp"
 #include "hal/time/monotonic_clock.hpp"
@@ -52,13 +62,16 @@ struct Options {
   double time_scale{1.0};
   double duration_s{0.0};
   const char* log_csv{nullptr};
+  const char* state_file{nullptr};
   bool realtime{true};
 };
 
 void usage(std::FILE* to) {
-  std::fprintf(to,
-               "usage: dpfw [--config FILE] [--sensor-if IF] [--control-if IF] [--period-ms MS]\n"
-               "            [--time-scale K] [--duration-s S] [--log-csv FILE] [--no-realtime]\n");
+  std::fprintf(
+      to,
+      "usage: dpfw [--config FILE] [--sensor-if IF] [--control-if IF] [--period-ms MS]\n"
+      "            [--time-scale K] [--duration-s S] [--log-csv FILE] [--state-file FILE]\n"
+      "            [--no-realtime]\n");
 }
 
 enum OptionId : int {
@@ -69,10 +82,11 @@ enum OptionId : int {
   kOptTimeScale,
   kOptDurationS,
   kOptLogCsv,
+  kOptStateFile,
   kOptNoRealtime,
 };
 
-constexpr std::array<option, 10> kLongOptions{{
+constexpr std::array<option, 11> kLongOptions{{
     {"config", required_argument, nullptr, kOptConfig},
     {"sensor-if", required_argument, nullptr, kOptSensorIf},
     {"control-if", required_argument, nullptr, kOptControlIf},
@@ -80,6 +94,7 @@ constexpr std::array<option, 10> kLongOptions{{
     {"time-scale", required_argument, nullptr, kOptTimeScale},
     {"duration-s", required_argument, nullptr, kOptDurationS},
     {"log-csv", required_argument, nullptr, kOptLogCsv},
+    {"state-file", required_argument, nullptr, kOptStateFile},
     {"no-realtime", no_argument, nullptr, kOptNoRealtime},
     {"help", no_argument, nullptr, 'h'},
     {nullptr, 0, nullptr, 0},
@@ -126,6 +141,9 @@ Parse parse_options(int argc, char** argv, Options& o) {
         break;
       case kOptLogCsv:
         o.log_csv = optarg;
+        break;
+      case kOptStateFile:
+        o.state_file = optarg;
         break;
       case kOptNoRealtime:
         o.realtime = false;
@@ -267,6 +285,76 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
 
 std::array<char, 1U << 16U> g_csv_buffer{};
 
+// The state the cycle publishes for the state writer: relaxed atomics, a sequence number for a
+// consistent copy (odd while the cycle writes). The cycle never blocks on it.
+struct PublishedState {
+  std::atomic<std::uint32_t> seq{0U};
+  std::atomic<bool> engaged{false};
+  std::atomic<double> north_m{0.0};
+  std::atomic<double> east_m{0.0};
+  std::atomic<double> heading_rad{0.0};
+  std::atomic<bool> stop{false};
+  std::atomic<std::uint32_t> write_failures{0U};
+  const char* path{nullptr};
+  dp::programs::BootId boot{};
+};
+PublishedState g_state;
+
+void publish_state(const dp::app::DpNodeTelemetry& t) noexcept {
+  const std::uint32_t s = g_state.seq.load(std::memory_order_relaxed);
+  g_state.seq.store(s + 1U, std::memory_order_relaxed);
+  std::atomic_thread_fence(std::memory_order_release);
+  g_state.engaged.store(t.mode != dp::app::DpMode::kStandby, std::memory_order_relaxed);
+  g_state.north_m.store(t.setpoint_raw.x(), std::memory_order_relaxed);
+  g_state.east_m.store(t.setpoint_raw.y(), std::memory_order_relaxed);
+  g_state.heading_rad.store(t.setpoint_raw.z(), std::memory_order_relaxed);
+  g_state.seq.store(s + 2U, std::memory_order_release);
+}
+
+TimeNs mono_now_ns() noexcept {
+  timespec ts{};
+  (void)clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<TimeNs>(ts.tv_sec) * dp::kNsPerS + ts.tv_nsec;
+}
+
+void write_state(bool engaged_ok) noexcept {
+  dp::programs::ResumeState st{};
+  for (int tries = 0; tries < 100; ++tries) {
+    const std::uint32_t a = g_state.seq.load(std::memory_order_acquire);
+    st.engaged = g_state.engaged.load(std::memory_order_relaxed);
+    st.setpoint = dp::Vector3{g_state.north_m.load(std::memory_order_relaxed),
+                              g_state.east_m.load(std::memory_order_relaxed),
+                              g_state.heading_rad.load(std::memory_order_relaxed)};
+    std::atomic_thread_fence(std::memory_order_acquire);
+    if ((a & 1U) == 0U && g_state.seq.load(std::memory_order_relaxed) == a) {
+      break;
+    }
+  }
+  st.engaged = st.engaged && engaged_ok;
+  st.written_mono_ns = mono_now_ns();
+  st.boot_id = g_state.boot;
+  if (dp::programs::write_resume_state(g_state.path, st) != Status::kOk) {
+    g_state.write_failures.fetch_add(1U, std::memory_order_relaxed);
+  }
+}
+
+// The state writer: SCHED_OTHER (threads created before apply_realtime keep the default
+// policy), every 0.5 s of CLOCK_MONOTONIC.
+extern "C" void* state_writer(void* /*unused*/) {
+  timespec next{};
+  (void)clock_gettime(CLOCK_MONOTONIC, &next);
+  while (!g_state.stop.load(std::memory_order_relaxed)) {
+    next.tv_nsec += 500 * 1000 * 1000;
+    if (next.tv_nsec >= 1000 * 1000 * 1000) {
+      next.tv_nsec -= 1000 * 1000 * 1000;
+      ++next.tv_sec;
+    }
+    (void)clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    write_state(true);
+  }
+  return nullptr;
+}
+
 void log_header(std::FILE* f) {
   std::fprintf(f,
                "time_s,mode,alarms,sp_n,sp_e,sp_psi,ref_n,ref_e,ref_psi,n,e,psi,u,v,r,"
@@ -384,6 +472,41 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // Supervised restart: resume from the persisted state, then keep it up to date.
+  pthread_t writer{};
+  bool writer_running = false;
+  if (opt.state_file != nullptr) {
+    g_state.path = opt.state_file;
+    if (dp::programs::read_boot_id(g_state.boot) != Status::kOk) {
+      std::fprintf(stderr, "dpfw: WARNING: no boot id: a state file will never resume\n");
+    }
+    dp::programs::ResumeState st{};
+    dp::programs::StateText why{};
+    const Status rd = dp::programs::read_resume_state(opt.state_file, st, why);
+    if (rd == Status::kOk &&
+        dp::programs::should_resume(st, g_state.boot, mono_now_ns(), opt.time_scale,
+                                    g_cfg.node.timeouts.resume_window_ns, why)) {
+      if (g_node.request_resume(st.setpoint,
+                                clock->now_ns() + g_cfg.node.timeouts.resume_timeout_ns) ==
+          Status::kOk) {
+        std::fprintf(stderr,
+                     "dpfw: resuming DP after a restart (state %s): setpoint %.2f m N, %.2f m E, "
+                     "%.2f deg\n",
+                     why.data(), st.setpoint.x(), st.setpoint.y(),
+                     st.setpoint.z() * dp::kDegPerRad);
+      }
+    } else {
+      std::fprintf(stderr, "dpfw: state file %s: not resuming (%s); starting in STANDBY\n",
+                   opt.state_file, why.data());
+    }
+    publish_state(g_node.telemetry());
+    write_state(false);  // until the first cycle: nothing to resume from a crash during start-up
+    writer_running = pthread_create(&writer, nullptr, state_writer, nullptr) == 0;
+    if (!writer_running) {
+      std::fprintf(stderr, "dpfw: WARNING: state writer thread not started: no resume state\n");
+    }
+  }
+
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   (void)sigemptyset(&sa.sa_mask);
@@ -430,6 +553,7 @@ int main(int argc, char** argv) {
       g_node.set_cycle_stats(cs);
     }
     (void)g_node.run_cycle(now);
+    publish_state(g_node.telemetry());
     if (csv != nullptr) {
       log_row(csv, g_node.telemetry());
     }
@@ -440,6 +564,12 @@ int main(int argc, char** argv) {
   }
   if (csv != nullptr) {
     (void)std::fclose(csv);
+  }
+  if (writer_running) {
+    g_state.stop.store(true, std::memory_order_relaxed);
+    (void)pthread_join(writer, nullptr);
+    write_state(false);  // a deliberate stop does not resume
+    std::printf("state.write_failures %u\n", g_state.write_failures.load());
   }
   print_report(g_timer, g_node, g_sensor_bus, g_control_bus);
   std::fflush(stdout);

@@ -48,3 +48,11 @@ add_test(NAME hil.closed_loop_faults
           --case faults --time-scale 1 --duration-s 540 --clock virtual
   WORKING_DIRECTORY "${_out}")
 set_tests_properties(hil.closed_loop_faults PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900)
+
+# The supervised restart on real vcan (issue 13): dpfw killed with SIGKILL 60 s after the engage
+# and started again 3 s later with the same --state-file; DP resumes at the held setpoint.
+add_test(NAME hil.closed_loop_restart
+  COMMAND "${_cl}/run_closed_loop.sh" "${PROJECT_BINARY_DIR}" "${_out}/restart"
+          --case restart --time-scale 1 --duration-s 180 --clock virtual
+  WORKING_DIRECTORY "${_out}")
+set_tests_properties(hil.closed_loop_restart PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900)

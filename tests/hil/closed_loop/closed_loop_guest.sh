@@ -19,7 +19,16 @@
 # simulated seconds: at K = 20 the plant was not up at the engage).
 set -u
 faults_opt=()
-if [ "${1:-}" = --faults ]; then faults_opt=(--faults "$2"); shift 2; fi
+restart_at="" restart_gap=""
+while :; do
+  case "${1:-}" in
+    --faults) faults_opt=(--faults "$2"); shift 2 ;;
+    # --restart AT GAP: AT s after the engage dpfw is killed (SIGKILL) and GAP s later started
+    # again with the same --state-file (the supervised restart, issue 13); dpfw2.csv/.out.
+    --restart) restart_at=$2 restart_gap=$3; shift 3 ;;
+    *) break ;;
+  esac
+done
 plant_src=$1 dpfw_src=$2 dpctl_src=$3 scenario=$4 out=$5 k=$6 hold_s=$7 gnss_hz=$8
 sp_n=${9:-} sp_e=${10:-} sp_deg=${11:-}
 mkdir -p "$out"
@@ -70,10 +79,13 @@ finish() {
 fail() { echo "guest: $*"; finish; exit 1; }
 
 wait_for "$log/plant.out" "^dp-plant-node: .* on vcan0" || fail "dp-plant-node did not start"
-"$dpfw" --sensor-if vcan0 --control-if vcan1 --time-scale "$k" --duration-s 0 \
-  --log-csv "$log/dpfw.csv" --no-realtime >"$log/dpfw.out" 2>&1 &
-dpfw_pid=$!
-wait_for "$log/dpfw.out" "^dpfw: running" || fail "dpfw did not start"
+start_dpfw() {  # start_dpfw NAME: logs NAME.csv, NAME.out
+  "$dpfw" --sensor-if vcan0 --control-if vcan1 --time-scale "$k" --duration-s 0 \
+    --log-csv "$log/$1.csv" --state-file "$work/dpfw.state" --no-realtime >"$log/$1.out" 2>&1 &
+  dpfw_pid=$!
+  wait_for "$log/$1.out" "^dpfw: running" || fail "$1 did not start"
+}
+start_dpfw dpfw
 
 # Let the estimator initialise (GNSS, gyros), then engage at the estimate (dpctl waits for it).
 sleep "$(wall 5)"
@@ -87,6 +99,15 @@ if [ -n "$sp_n" ]; then
   sleep "$(wall 10)"   # 10 s of station keeping at the start point
   "$dpctl" --if vcan1 --time-scale "$k" --timeout-s 30 setpoint "$sp_n" "$sp_e" "$sp_deg" \
     >"$log/setpoint.out" 2>&1 || fail "dpctl setpoint failed: $(cat "$log/setpoint.out")"
+fi
+if [ -n "$restart_at" ]; then
+  sleep "$(wall "$restart_at")"
+  kill -KILL "$dpfw_pid"; wait "$dpfw_pid" 2>/dev/null
+  echo "guest: dpfw killed (SIGKILL) $restart_at s after the engage"
+  sleep "$(wall "$restart_gap")"
+  start_dpfw dpfw2
+  echo "guest: dpfw started again after $restart_gap s"
+  hold_s=$((hold_s - restart_at - restart_gap))
 fi
 sleep "$(wall "$hold_s")"
 "$dpctl" --if vcan1 --time-scale "$k" --timeout-s 10 status >"$log/status.out" 2>&1

@@ -4,7 +4,7 @@
 # vcan0/vcan1 through tests/hil/run_with_vcan.sh (closed_loop_guest.sh), accelerated with
 # --time-scale; then the case's host-side checks under /usr/bin/python3.
 #
-#   run_closed_loop.sh BUILD_DIR [OUT_DIR] --case paper_move|station_keeping|faults [--time-scale K]
+#   run_closed_loop.sh BUILD_DIR [OUT_DIR] --case paper_move|station_keeping|faults|restart [--time-scale K]
 #                      [--duration-s S] [--mode auto|host|vm] [--clock virtual|real]
 #                      [--gnss-hz HZ|file] [--no-check]
 #
@@ -16,6 +16,11 @@
 #   station_keeping  test 2: condition 1 (sim_host/scenarios/paper/environment/condition1.toml),
 #                    engage at the estimate (0, 0, 0 deg), hold S (default 1200) simulated
 #                    seconds; check_station_keeping.py: errors, thrust utilisation, timing.
+#   faults           issue 13: the failure sequence of sim_host/scenarios/faults/hil/ in
+#                    condition 2; check_faults.py.
+#   restart          issue 13: condition 2, dpfw killed (SIGKILL) 60 s after the engage and
+#                    started again 3 s later with the same --state-file; check_restart.py: DP
+#                    resumed at the held setpoint, position and heading kept.
 # --duration-s S: simulated seconds after the setpoint (paper_move) or the engage.
 # --gnss-hz: dp-plant-node --gnss-rate-hz (default $DP_HIL_GNSS_HZ or 10, the NMEA 2000 rate the
 #   estimator is tuned for; "file" keeps the plant's sensor file, 1 Hz receivers).
@@ -32,6 +37,7 @@ OUT=""
 if [[ $# -gt 0 && $1 != --* ]]; then OUT=$1; shift; fi
 CASE=""
 FAULTS=""
+RESTART=()
 K=10
 DURATION=""
 MODE=auto
@@ -66,7 +72,12 @@ case $CASE in
     FAULTS=$REPO/sim_host/scenarios/faults/hil/hil_sequence.toml
     SETPOINT=()
     DURATION=${DURATION:-540} ;;
-  *) echo "run_closed_loop.sh: --case paper_move|station_keeping|faults required" >&2; exit 2 ;;
+  restart)
+    SCENARIO=$REPO/sim_host/scenarios/paper/environment/condition2.toml
+    RESTART=(--restart 60 3)
+    SETPOINT=()
+    DURATION=${DURATION:-180} ;;
+  *) echo "run_closed_loop.sh: --case paper_move|station_keeping|faults|restart required" >&2; exit 2 ;;
 esac
 [[ -z $OUT ]] && OUT=$(mktemp -d "${TMPDIR:-/tmp}/dp-hil-$CASE.XXXXXX")
 mkdir -p "$OUT"
@@ -90,7 +101,7 @@ echo "run_closed_loop.sh: case $CASE, clock $CLOCK, time scale $K, $DURATION s, 
 start=$(date +%s)
 "$REPO/tests/hil/run_with_vcan.sh" --mode "$MODE" --clock "$CLOCK" --timeout 1800 --share "$REPO" --share "$OUT" \
   --share "$BUILD" --libs-for "$DPFW" --libs-for "$DPCTL" -- \
-  bash "$HERE/closed_loop_guest.sh" ${FAULTS:+--faults "$FAULTS"} "$OUT/bin/dp-plant-node" "$OUT/bin/dpfw" "$OUT/bin/dpctl" "$SCENARIO" "$OUT" "$K" "$DURATION" \
+  bash "$HERE/closed_loop_guest.sh" ${FAULTS:+--faults "$FAULTS"} "${RESTART[@]}" "$OUT/bin/dp-plant-node" "$OUT/bin/dpfw" "$OUT/bin/dpctl" "$SCENARIO" "$OUT" "$K" "$DURATION" \
   "$GNSS_HZ" "${SETPOINT[@]}"
 rc=$?
 wall=$(( $(date +%s) - start ))
@@ -115,6 +126,9 @@ case $CASE in
       --max-tv-limits-per-100s 5.0 ;;
   faults)
     /usr/bin/python3 "$HERE/check_faults.py" "$OUT" "$FAULTS" --hold-s "$DURATION" ;;
+  restart)
+    /usr/bin/python3 "$HERE/check_restart.py" "$OUT" --hold-s "$DURATION" \
+      --restart-at "${RESTART[1]}" --gap "${RESTART[2]}" ;;
 esac
 rc=$?
 echo "run_closed_loop.sh: checks exit $rc, total $(( $(date +%s) - start )) s wall"

@@ -448,6 +448,52 @@ TEST(DpNodeTest, ThrusterMismatchLatchesUntilTheOperatorResets) {
   EXPECT_EQ(rig.node.thruster_monitor().counters().detections.value(), 2U);
 }
 
+// After a restart: DP resumes at the persisted setpoint once the estimate is valid, with the
+// alert; an operator's mode request cancels a pending resume; no valid estimate in time or a
+// setpoint too far away: STANDBY with engage_refused.
+TEST(DpNodeTest, ResumesAtThePersistedSetpointAfterARestart) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  const dp::Vector3 held{3.0, -2.0, 0.45};
+  ASSERT_EQ(rig.node.request_resume(held, rig.now + 10 * kNsPerS), Status::kOk);
+  rig.run(40);  // the observer's first estimate, then DP
+  const DpNodeTelemetry& t = rig.node.telemetry();
+  ASSERT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+  EXPECT_EQ(t.setpoint_raw, held);
+  EXPECT_TRUE(rig.alarm(Alarm::kResumedAfterRestart));
+  EXPECT_FALSE(rig.alarm(Alarm::kEngageRefused));
+  rig.run(110);  // held setpoint_alarm_hold (10 s), then clear
+  EXPECT_FALSE(rig.alarm(Alarm::kResumedAfterRestart));
+  EXPECT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+
+  Rig late;
+  ASSERT_EQ(late.init(), Status::kOk);
+  late.player.gnss_on = false;  // no estimate before the resume gives up
+  ASSERT_EQ(late.node.request_resume(held, late.now + 2 * kNsPerS), Status::kOk);
+  late.run(40);
+  late.player.gnss_on = true;
+  late.run(40);
+  EXPECT_EQ(late.node.mode(), DpMode::kStandby);
+  EXPECT_TRUE(late.alarm(Alarm::kEngageRefused));
+
+  Rig far;
+  ASSERT_EQ(far.init(), Status::kOk);
+  ASSERT_EQ(far.node.request_resume(dp::Vector3{5000.0, 0.0, 0.0}, far.now + 10 * kNsPerS),
+            Status::kOk);
+  far.run(40);
+  EXPECT_EQ(far.node.mode(), DpMode::kStandby);
+  EXPECT_TRUE(far.alarm(Alarm::kEngageRefused));
+
+  Rig op;
+  ASSERT_EQ(op.init(), Status::kOk);
+  ASSERT_EQ(op.node.request_resume(held, op.now + 10 * kNsPerS), Status::kOk);
+  op.panel.request(ModeRequest::kStandby, 0.0, 0.0, 0.0);  // the operator says STANDBY
+  op.run(40);
+  EXPECT_EQ(op.node.mode(), DpMode::kStandby);
+  EXPECT_FALSE(op.alarm(Alarm::kResumedAfterRestart));
+  EXPECT_EQ(op.node.request_resume(dp::Vector3{NAN, 0.0, 0.0}, op.now), Status::kInvalidArgument);
+}
+
 TEST(DpNodeTest, AllFeedbackLostFallsToStandbyAfterGrace) {
   Rig rig;
   ASSERT_EQ(rig.init(), Status::kOk);
