@@ -29,7 +29,7 @@ import tomllib
 import numpy as np
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from closed_loop_lib import alarm_names, check, finish, load_truth, operator_commands, read_csv, wrap_deg
+from closed_loop_lib import alarm_names, check, engaged_run, finish, read_csv, wrap_deg
 
 ALARMS = alarm_names()  # firmware/app/alarms.hpp
 # (unit prefix, kind) -> (alarm, bound s): the SIL set's (tests/unit/sil/failure_mode_test.cpp).
@@ -81,21 +81,11 @@ def main():
         if "duration_s" in fa:
             check(i in cleared, "fault[%d] cleared" % i)
 
-    truth = load_truth(a.out_dir)
+    run = engaged_run(a.out_dir)
+    if run is None:
+        return finish()
+    truth, t_engage, dpfw, offset, (sp_n, sp_e, sp_psi) = run
     t = truth["time_s"]
-    cmds = operator_commands(a.out_dir, truth)
-    check(len(cmds) > 0, "operator command (engage) on the control bus")
-    if not cmds:
-        return finish()
-    t_engage = cmds[0][0]
-    dpfw = [r for r in read_csv(os.path.join(a.out_dir, "dpfw.csv")) if r["mode"] != "0"]
-    check(len(dpfw) > 0, "dpfw logged DP mode")
-    if not dpfw:
-        return finish()
-    offset = float(dpfw[0]["time_s"]) - t_engage  # dpfw clock - plant time
-    sp_n, sp_e, sp_psi = (float(dpfw[0][k]) for k in ("sp_n", "sp_e", "sp_psi"))
-    print("engage_plant_time_s %.2f, dpfw clock offset %.3f s, setpoint %.2f m N %.2f m E %.2f deg"
-          % (t_engage, offset, sp_n, sp_e, math.degrees(sp_psi)))
 
     win = (t >= t_engage) & (t <= t_engage + a.hold_s)
     pos = np.hypot(truth["north_m"][win] - sp_n, truth["east_m"][win] - sp_e)

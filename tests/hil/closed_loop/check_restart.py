@@ -21,7 +21,7 @@ import sys
 import numpy as np
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from closed_loop_lib import alarm_names, check, finish, load_truth, operator_commands, read_csv, wrap_deg
+from closed_loop_lib import alarm_names, check, engaged_run, finish, read_csv, wrap_deg
 
 ALARMS = alarm_names()
 RESUME_BOUND_S = 5.0  # dpfw start-up, E2E re-sync of the drives and the first valid estimate
@@ -51,21 +51,12 @@ def main():
     ap.add_argument("--restart-at", type=float, required=True)
     ap.add_argument("--gap", type=float, required=True)
     a = ap.parse_args()
-    truth = load_truth(a.out_dir)
+    run = engaged_run(a.out_dir)
+    if run is None:
+        return finish()
+    truth, t_engage, first, offset, _ = run
     t = truth["time_s"]
-    cmds = operator_commands(a.out_dir, truth)
-    check(len(cmds) > 0, "operator command (engage) on the control bus")
-    if not cmds:
-        return finish()
-    t_engage = cmds[0][0]
-    first = [r for r in read_csv(os.path.join(a.out_dir, "dpfw.csv")) if r["mode"] != "0"]
-    check(len(first) > 0, "the first dpfw logged DP mode")
-    if not first:
-        return finish()
-    offset = float(first[0]["time_s"]) - t_engage  # dpfw clock - plant time
-    sp = [float(first[-1][k]) for k in ("sp_n", "sp_e", "sp_psi")]
-    print("engage_plant_time_s %.2f, setpoint held %.2f m N %.2f m E %.2f deg"
-          % (t_engage, sp[0], sp[1], math.degrees(sp[2])))
+    sp = [float(first[-1][k]) for k in ("sp_n", "sp_e", "sp_psi")]  # the last one logged
     with open(os.path.join(a.out_dir, "dpfw2.out")) as f:
         out2 = f.read()
     check("dpfw: resuming DP after a restart" in out2, "the second dpfw resumes from the state file")

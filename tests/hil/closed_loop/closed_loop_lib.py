@@ -146,3 +146,25 @@ def rms(v):
 
 def wrap_deg(d):
     return (np.asarray(d) + 180.0) % 360.0 - 180.0
+
+
+def engaged_run(out_dir):
+    """The plant's truth and dpfw's DP rows on plant time: (truth, t_engage, dp_rows, offset,
+    setpoint) with t_engage the plant time of the first operator command on the bus, dp_rows
+    dpfw.csv's rows in DP, offset = dpfw clock - plant time, setpoint (n, e, psi) of the first DP
+    row; None after a failed check (printed)."""
+    truth = load_truth(out_dir)
+    cmds = operator_commands(out_dir, truth)
+    check(len(cmds) > 0, "operator command (engage) on the control bus")
+    if not cmds:
+        return None
+    t_engage = cmds[0][0]
+    rows = [r for r in read_csv(os.path.join(out_dir, "dpfw.csv")) if r["mode"] != "0"]
+    check(len(rows) > 0, "dpfw logged DP mode")
+    if not rows:
+        return None
+    offset = float(rows[0]["time_s"]) - t_engage
+    sp = tuple(float(rows[0][k]) for k in ("sp_n", "sp_e", "sp_psi"))
+    print("engage_plant_time_s %.2f, dpfw clock offset %.3f s, setpoint %.2f m N %.2f m E %.2f deg"
+          % (t_engage, offset, sp[0], sp[1], math.degrees(sp[2])))
+    return truth, t_engage, rows, offset, sp
