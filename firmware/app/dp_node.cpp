@@ -346,6 +346,24 @@ bool DpNode::setpoint_acceptable(const OperatorCommand& cmd) const noexcept {
   return std::isfinite(d) && d <= cfg_.setpoint.max_distance_m;
 }
 
+void DpNode::restore_thruster_latches(std::uint32_t mask) noexcept {
+  for (std::size_t k = 0U; k < cfg_.allocator.thruster_count && k < 32U; ++k) {
+    if ((mask & (std::uint32_t{1U} << k)) != 0U) {
+      monitor_.restore_latch(k);
+    }
+  }
+}
+
+std::uint32_t DpNode::thruster_latches() const noexcept {
+  std::uint32_t mask = 0U;
+  for (std::size_t k = 0U; k < cfg_.allocator.thruster_count && k < 32U; ++k) {
+    if (monitor_.mismatch(k)) {
+      mask |= std::uint32_t{1U} << k;
+    }
+  }
+  return mask;
+}
+
 Status DpNode::request_resume(const dp::Vector3& setpoint, TimeNs until_ns) noexcept {
   if (!initialised_) {
     return Status::kNotInitialised;

@@ -225,6 +225,12 @@ class DpNode {
   /// estimate). Not resumed by `until_ns`, or refused: STANDBY and engage_refused. An operator
   /// mode request meanwhile cancels it. kNotInitialised before init(). O(1).
   [[nodiscard]] Status request_resume(const dp::Vector3& setpoint, TimeNs until_ns) noexcept;
+  /// After a restart: the thrusters whose mismatch was latched before it (bit k = thruster k)
+  /// stay out of the allocation, stopped, until the operator's reset (thruster_mismatch). O(1).
+  void restore_thruster_latches(std::uint32_t mask) noexcept;
+  /// The latched thruster mismatches as a mask (bit k = thruster k), for the persisted state.
+  /// O(thrusters).
+  [[nodiscard]] std::uint32_t thruster_latches() const noexcept;
   /// Alarm raise count per bit (rising edges). O(1).
   [[nodiscard]] const EventCounter& alarm_raises(Alarm a) const noexcept {
     return alarm_raises_[static_cast<std::size_t>(a)];

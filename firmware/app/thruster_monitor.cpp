@@ -120,6 +120,13 @@ void ThrusterMonitor::update(std::size_t k, const ThrusterCommand& sent, bool us
   }
 }
 
+void ThrusterMonitor::restore_latch(std::size_t k) noexcept {
+  if (k < thrusters_.thruster_count && units_[k].cause == ThrusterMismatch::kNone) {
+    units_[k].cause = ThrusterMismatch::kRestored;
+    units_[k].watching = false;
+  }
+}
+
 bool ThrusterMonitor::reset() noexcept {
   bool cleared = false;
   for (Unit& u : units_) {

@@ -46,7 +46,15 @@ struct ThrusterMonitorConfig {
 };
 
 /// Why a unit was latched.
-enum class ThrusterMismatch : std::uint8_t { kNone = 0, kThrust = 1, kAzimuth = 2, kFrozen = 3 };
+/// kRestored: latched before a restart of dpfw (persisted state); only the operator's reset
+/// clears it.
+enum class ThrusterMismatch : std::uint8_t {
+  kNone = 0,
+  kThrust = 1,
+  kAzimuth = 2,
+  kFrozen = 3,
+  kRestored = 4
+};
 
 struct ThrusterMonitorCounters {
   EventCounter detections;  ///< units latched (each latch once)
@@ -79,6 +87,8 @@ class ThrusterMonitor {
   [[nodiscard]] double expected_fast_ratio(std::size_t k) const noexcept {
     return k < kMaxThrusters ? units_[k].fast_ratio : 0.0;
   }
+  /// Latches unit k as found before a restart (kRestored); k out of range: ignored. O(1).
+  void restore_latch(std::size_t k) noexcept;
   /// Operator reset: every latch cleared, every unit re-seeded at its next update; true if a
   /// latch was cleared (the panel repeats the request in several frames). O(thrusters).
   bool reset() noexcept;

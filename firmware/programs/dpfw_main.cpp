@@ -293,6 +293,7 @@ struct PublishedState {
   std::atomic<double> north_m{0.0};
   std::atomic<double> east_m{0.0};
   std::atomic<double> heading_rad{0.0};
+  std::atomic<std::uint32_t> latched{0U};
   std::atomic<bool> stop{false};
   std::atomic<std::uint32_t> write_failures{0U};
   const char* path{nullptr};
@@ -300,7 +301,7 @@ struct PublishedState {
 };
 PublishedState g_state;
 
-void publish_state(const dp::app::DpNodeTelemetry& t) noexcept {
+void publish_state(const dp::app::DpNodeTelemetry& t, std::uint32_t latched) noexcept {
   const std::uint32_t s = g_state.seq.load(std::memory_order_relaxed);
   g_state.seq.store(s + 1U, std::memory_order_relaxed);
   std::atomic_thread_fence(std::memory_order_release);
@@ -308,6 +309,7 @@ void publish_state(const dp::app::DpNodeTelemetry& t) noexcept {
   g_state.north_m.store(t.setpoint_raw.x(), std::memory_order_relaxed);
   g_state.east_m.store(t.setpoint_raw.y(), std::memory_order_relaxed);
   g_state.heading_rad.store(t.setpoint_raw.z(), std::memory_order_relaxed);
+  g_state.latched.store(latched, std::memory_order_relaxed);
   g_state.seq.store(s + 2U, std::memory_order_release);
 }
 
@@ -325,6 +327,7 @@ void write_state(bool engaged_ok) noexcept {
     st.setpoint = dp::Vector3{g_state.north_m.load(std::memory_order_relaxed),
                               g_state.east_m.load(std::memory_order_relaxed),
                               g_state.heading_rad.load(std::memory_order_relaxed)};
+    st.latched_thrusters = g_state.latched.load(std::memory_order_relaxed);
     std::atomic_thread_fence(std::memory_order_acquire);
     if ((a & 1U) == 0U && g_state.seq.load(std::memory_order_relaxed) == a) {
       break;
@@ -483,6 +486,12 @@ int main(int argc, char** argv) {
     dp::programs::ResumeState st{};
     dp::programs::StateText why{};
     const Status rd = dp::programs::read_resume_state(opt.state_file, st, why);
+    if (rd == Status::kOk && st.latched_thrusters != 0U) {
+      // A unit found failing stays out until the operator resets it, restart or not.
+      g_node.restore_thruster_latches(st.latched_thrusters);
+      std::fprintf(stderr, "dpfw: thrusters latched before the restart stay out (mask 0x%x)\n",
+                   static_cast<unsigned>(st.latched_thrusters));
+    }
     if (rd == Status::kOk &&
         dp::programs::should_resume(st, g_state.boot, mono_now_ns(), opt.time_scale,
                                     g_cfg.node.timeouts.resume_window_ns, why)) {
@@ -499,7 +508,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "dpfw: state file %s: not resuming (%s); starting in STANDBY\n",
                    opt.state_file, why.data());
     }
-    publish_state(g_node.telemetry());
+    publish_state(g_node.telemetry(), g_node.thruster_latches());
     write_state(false);  // until the first cycle: nothing to resume from a crash during start-up
     writer_running = pthread_create(&writer, nullptr, state_writer, nullptr) == 0;
     if (!writer_running) {
@@ -553,7 +562,7 @@ int main(int argc, char** argv) {
       g_node.set_cycle_stats(cs);
     }
     (void)g_node.run_cycle(now);
-    publish_state(g_node.telemetry());
+    publish_state(g_node.telemetry(), g_node.thruster_latches());
     if (csv != nullptr) {
       log_row(csv, g_node.telemetry());
     }

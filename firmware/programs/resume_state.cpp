@@ -71,12 +71,12 @@ Status write_resume_state(const char* path, const ResumeState& s) noexcept {
     return Status::kInvalidArgument;
   }
   std::array<char, 512> text{};
-  const int len =
-      std::snprintf(text.data(), text.size(),
-                    "%s\nboot_id %s\nwritten_mono_ns %lld\nengaged %d\nnorth_m %.4f\neast_m %.4f\n"
-                    "heading_rad %.6f\n",
-                    kMagic, s.boot_id.data(), static_cast<long long>(s.written_mono_ns),
-                    s.engaged ? 1 : 0, s.setpoint.x(), s.setpoint.y(), s.setpoint.z());
+  const int len = std::snprintf(
+      text.data(), text.size(),
+      "%s\nboot_id %s\nwritten_mono_ns %lld\nengaged %d\nnorth_m %.4f\neast_m %.4f\n"
+      "heading_rad %.6f\nlatched_thrusters %u\n",
+      kMagic, s.boot_id.data(), static_cast<long long>(s.written_mono_ns), s.engaged ? 1 : 0,
+      s.setpoint.x(), s.setpoint.y(), s.setpoint.z(), static_cast<unsigned>(s.latched_thrusters));
   if (len <= 0 || len >= static_cast<int>(text.size())) {
     return Status::kInvalidArgument;
   }
@@ -117,6 +117,7 @@ Status read_resume_state(const char* path, ResumeState& out, StateText& why) noe
   double north = 0.0;
   double east = 0.0;
   double heading = 0.0;
+  double latched = 0.0;
   if (boot == nullptr) {
     say(why, "boot_id missing");
     return Status::kInvalidArgument;
@@ -129,14 +130,16 @@ Status read_resume_state(const char* path, ResumeState& out, StateText& why) noe
   if (!number_of(text.data(), "written_mono_ns", stamp) ||
       !number_of(text.data(), "engaged", engaged) || !number_of(text.data(), "north_m", north) ||
       !number_of(text.data(), "east_m", east) || !number_of(text.data(), "heading_rad", heading) ||
-      (engaged != 0.0 && engaged != 1.0)) {
+      !number_of(text.data(), "latched_thrusters", latched) || (engaged != 0.0 && engaged != 1.0) ||
+      latched < 0.0 || latched > 4294967295.0 || latched != std::floor(latched)) {
     say(why,
         "a line is missing or malformed (written_mono_ns, engaged, north_m, east_m, "
-        "heading_rad)");
+        "heading_rad, latched_thrusters)");
     return Status::kInvalidArgument;
   }
   out.written_mono_ns = static_cast<TimeNs>(stamp);
   out.engaged = engaged == 1.0;
+  out.latched_thrusters = static_cast<std::uint32_t>(latched);
   out.setpoint = dp::Vector3{north, east, heading};
   return Status::kOk;
 }

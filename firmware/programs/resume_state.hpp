@@ -14,10 +14,13 @@
 //   north_m 12.3456
 //   east_m -7.8
 //   heading_rad 0.5236
+//   latched_thrusters 4        (bit k: thruster k's mismatch latch, kept until the operator's
+//   reset)
 // Program code: POSIX I/O, no heap, no exceptions.
 #pragma once
 
 #include <array>
+#include <cstdint>
 
 #include "firmware/math/planar_frames.hpp"
 #include "hal/base/status.hpp"
@@ -31,6 +34,7 @@ struct ResumeState {
   bool engaged{false};
   dp::Vector3 setpoint{dp::Vector3::Zero()};  ///< north_m, east_m (datum NED), heading_rad
   TimeNs written_mono_ns{0};                  ///< CLOCK_MONOTONIC at the write
+  std::uint32_t latched_thrusters{0U};        ///< DpNode::thruster_latches()
   BootId boot_id{};
 };
 

@@ -10,10 +10,13 @@ a failure), from the plant's truth and both dpfw logs (dpfw.csv before, dpfw2.cs
 - the second dpfw said it resumes, and its log reaches DP within G + RESUME_BOUND_S s of the kill;
 - it holds the setpoint the first one held (0.05 m, 0.1 deg: the state file's resolution);
 - resumed_after_restart rose in its log;
+- with --latched ID: the thruster that was latched (thruster_mismatch) before the restart is
+  latched after it from the first row, and its drive gets no enabled command after the kill;
 - position within 5 m of the setpoint and heading within 3 deg from the engage to the end
   (issue 13's criteria; the drift while no controller runs included).
 """
 import argparse
+import json
 import math
 import os
 import sys
@@ -24,6 +27,7 @@ sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 from closed_loop_lib import alarm_names, check, engaged_run, finish, read_csv, wrap_deg
 
 ALARMS = alarm_names()
+REPO = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", ".."))
 RESUME_BOUND_S = 5.0  # dpfw start-up, E2E re-sync of the drives and the first valid estimate
 MAX_EXCURSION_M = 5.0
 MAX_HEADING_DEG = 3.0
@@ -44,12 +48,30 @@ def last_dpfw_frame_before_silence(out_dir, truth, t_from):
     return float(times[int(np.argmax(gaps))]) if len(gaps) else float("nan")
 
 
+def check_latch_kept(out_dir, tid, second, truth, t_kill):
+    """The latch of thruster `tid` survived: thruster_mismatch from dpfw2's first row on, and
+    no enabled command accepted by that drive after the kill (plant/commands.csv)."""
+    bit = 1 << ALARMS.index("thruster_mismatch")
+    check(len(second) > 0 and all(int(r["alarms"]) & bit for r in second),
+          "thruster_mismatch latched in every row of the second dpfw")
+    with open(os.path.join(REPO, "firmware", "config", "thrusters_paper_vessel.json")) as f:
+        ids = [u["id"] for u in json.load(f)["thrusters"]]
+    k = ids.index(tid)
+    rows = read_csv(os.path.join(out_dir, "plant", "commands.csv"))
+    clock_kill = float(np.interp(t_kill, truth["time_s"], truth["clock_s"]))
+    enabled = [r for r in rows if int(r["thruster"]) == k and r["accepted"] == "1" and
+               r["enable"] == "1" and float(r["clock_s"]) > clock_kill]
+    print("  %s (thruster %d): %d enabled commands accepted after the kill" % (tid, k, len(enabled)))
+    check(not enabled, "%s stays stopped after the restart" % tid)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("out_dir")
     ap.add_argument("--hold-s", type=float, required=True)
     ap.add_argument("--restart-at", type=float, required=True)
     ap.add_argument("--gap", type=float, required=True)
+    ap.add_argument("--latched", default="", help="thruster id latched before the restart")
     a = ap.parse_args()
     run = engaged_run(a.out_dir)
     if run is None:
@@ -79,6 +101,9 @@ def main():
           abs(wrap_deg(math.degrees(sp2[2] - sp[2]))) <= 0.1, "the held setpoint kept")
     bit = 1 << ALARMS.index("resumed_after_restart")
     check(any(int(r["alarms"]) & bit for r in dp2), "resumed_after_restart raised")
+
+    if a.latched:
+        check_latch_kept(a.out_dir, a.latched, second, truth, t_kill)
 
     win = (t >= t_engage) & (t <= t_engage + a.hold_s)
     pos = np.hypot(truth["north_m"][win] - sp[0], truth["east_m"][win] - sp[1])

@@ -19,8 +19,9 @@
 #   faults           issue 13: the failure sequence of sim_host/scenarios/faults/hil/ in
 #                    condition 2; check_faults.py.
 #   restart          issue 13: condition 2, dpfw killed (SIGKILL) 60 s after the engage and
-#                    started again 3 s later with the same --state-file; check_restart.py: DP
-#                    resumed at the held setpoint, position and heading kept.
+#                    started again 3 s later with the same --state-file, a thruster that drove
+#                    off before (restart_sequence.toml) latched; check_restart.py: DP resumed at
+#                    the held setpoint, the latch kept, position and heading kept.
 # --duration-s S: simulated seconds after the setpoint (paper_move) or the engage.
 # --gnss-hz: dp-plant-node --gnss-rate-hz (default $DP_HIL_GNSS_HZ or 10, the NMEA 2000 rate the
 #   estimator is tuned for; "file" keeps the plant's sensor file, 1 Hz receivers).
@@ -75,6 +76,7 @@ case $CASE in
   restart)
     SCENARIO=$REPO/sim_host/scenarios/paper/environment/condition2.toml
     RESTART=(--restart 60 3)
+    FAULTS=$REPO/sim_host/scenarios/faults/hil/restart_sequence.toml
     SETPOINT=()
     DURATION=${DURATION:-180} ;;
   *) echo "run_closed_loop.sh: --case paper_move|station_keeping|faults|restart required" >&2; exit 2 ;;
@@ -128,7 +130,7 @@ case $CASE in
     /usr/bin/python3 "$HERE/check_faults.py" "$OUT" "$FAULTS" --hold-s "$DURATION" ;;
   restart)
     /usr/bin/python3 "$HERE/check_restart.py" "$OUT" --hold-s "$DURATION" \
-      --restart-at "${RESTART[1]}" --gap "${RESTART[2]}" ;;
+      --restart-at "${RESTART[1]}" --gap "${RESTART[2]}" --latched stern_tunnel_1 ;;
 esac
 rc=$?
 echo "run_closed_loop.sh: checks exit $rc, total $(( $(date +%s) - start )) s wall"

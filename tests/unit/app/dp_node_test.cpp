@@ -492,6 +492,22 @@ TEST(DpNodeTest, ResumesAtThePersistedSetpointAfterARestart) {
   EXPECT_EQ(op.node.mode(), DpMode::kStandby);
   EXPECT_FALSE(op.alarm(Alarm::kResumedAfterRestart));
   EXPECT_EQ(op.node.request_resume(dp::Vector3{NAN, 0.0, 0.0}, op.now), Status::kInvalidArgument);
+
+  // A thruster latched before the restart stays out until the operator's reset.
+  Rig latched;
+  ASSERT_EQ(latched.init(), Status::kOk);
+  latched.node.restore_thruster_latches(0x4U);
+  EXPECT_EQ(latched.node.thruster_latches(), 0x4U);
+  ASSERT_EQ(latched.node.request_resume(held, latched.now + 10 * kNsPerS), Status::kOk);
+  latched.run(40);
+  EXPECT_EQ(latched.node.mode(), DpMode::kDpDegraded);
+  EXPECT_FALSE(latched.node.telemetry().thruster_available[2]);
+  EXPECT_TRUE(latched.alarm(Alarm::kThrusterMismatch));
+  EXPECT_EQ(latched.node.thruster_monitor().cause(2), ThrusterMismatch::kRestored);
+  latched.panel.request_reset_thrusters();
+  latched.run(5);
+  EXPECT_EQ(latched.node.thruster_latches(), 0U);
+  EXPECT_TRUE(latched.node.telemetry().thruster_available[2]);
 }
 
 TEST(DpNodeTest, AllFeedbackLostFallsToStandbyAfterGrace) {
