@@ -6,7 +6,8 @@
 #   host         host           build (-O2, assertions on), then ctest -L unit
 #   static       host           clang-tidy, cppcheck, clang-format on firmware/ and hal/
 #   hil          host           ctest -L hil: real vcan (host, or a qemu VM with Debian's kernel)
-#   asan         asan           build (ASan + UBSan, -O1), ctest -L unit
+#   asan         asan           build (ASan + UBSan, -O1) of firmware/, hal/, sim_host/ and their
+#                               tests (benchmarks off), ctest -L unit
 #   fuzz         fuzz           clang 14 libFuzzer targets (decoder, E2E, codec), ctest -L fuzz
 #   aarch64      aarch64        cross build, ctest -L cross under qemu-aarch64
 #   armhf        armhf          cross build of the firmware and HAL libraries (compile check;

@@ -1,7 +1,8 @@
 # Command-line error behaviour of every program (issue 19): a bad number, an unknown option and
 # a missing value per program exit with the documented status and name the option and the
 # reason on stderr; --help exits 0; valid arguments still get past the parser. Host builds
-# only (the programs run as subprocesses); programs not built (sim_host off) are left out.
+# only (the programs run as subprocesses); programs not built (DP_BUILD_SIM_HOST=OFF, as in
+# the fuzz preset) are left out.
 if(CMAKE_CROSSCOMPILING)
   return()
 endif()
