@@ -3,6 +3,8 @@
 #   hil   - tests on real vcan (tests/hil/run_with_vcan.sh: host vcan or a qemu VM)
 #   static - clang-tidy, cppcheck, formatting on firmware/ and hal/
 #   fuzz  - short fuzz runs                   bench - benchmarks (never part of pass/fail)
+#   unit_long - unit tests that repeat a code path other cases of their binary cover, at a high
+#           cost (dp_add_gtest LONG_EXCEPT): host-unit runs them, asan-unit leaves them out
 include(DpTesting)
 
 add_subdirectory(support)
