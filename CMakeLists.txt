@@ -38,6 +38,7 @@ option(DP_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ${_dp_sim_defaul
 
 include(DpBuildFlags)   # dp_warnings, dp_firmware_flags, dp_check_firmware_targets()
 include(DpDependencies) # Eigen3, GTest (Debian package or /usr/src/googletest when cross), benchmark
+include(DpPaths)        # dp_path_definitions(): clone paths for code, ccache hits across clones
 
 add_subdirectory(firmware)
 add_subdirectory(hal)

@@ -15,10 +15,7 @@ target_include_directories(dp_sil PUBLIC "${PROJECT_SOURCE_DIR}")
 target_include_directories(dp_sil SYSTEM PRIVATE "${DP_TOMLPLUSPLUS_INCLUDE}")
 target_link_libraries(dp_sil PUBLIC dp_sil_metrics dp_plant dp_faults dp_control dp_allocation
                       dp_tools_config nlohmann_json::nlohmann_json PRIVATE dp_warnings)
-# Only on the one source that reads it: a clone's absolute path in a compile command costs
-# ccache's direct lookup in every fresh clone (sim_host/tools/CMakeLists.txt).
-set_source_files_properties(controller_factory.cpp PROPERTIES COMPILE_DEFINITIONS
-  DP_SIL_FIRMWARE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/firmware/config")
+dp_path_definitions(dp_sil DP_SIL_FIRMWARE_CONFIG_DIR "${PROJECT_SOURCE_DIR}/firmware/config")
 
 target_sources(dp_sil PRIVATE dpnode_loop.cpp firmware_default.cpp)
 target_link_libraries(dp_sil PUBLIC dp_app_node dp_operator dp_plant_node dp_hal_time)

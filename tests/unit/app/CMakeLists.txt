@@ -19,7 +19,7 @@ if(TARGET dp_dpfw_config)
     SOURCES dpfw_config_test.cpp
     LIBS dp_dpfw_config
     LABELS unit)
-  target_compile_definitions(dpfw_config_test PRIVATE DP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  dp_path_definitions(dpfw_config_test DP_SOURCE_DIR "${PROJECT_SOURCE_DIR}")
   # The sensor registry: a PGN added through a table of the test's own reaches the config
   # reader, the kernel filters and the decoder with no other change (issue 19).
   # dpfw's resume state for a supervised restart (issue 13).

@@ -21,8 +21,8 @@ TEST(DpfwConfigTest, CommittedFileEqualsCompiledDefault) {
   DpfwConfig c;
   ASSERT_EQ(default_dpfw_config(c), Status::kOk);
   ErrorText e{};
-  ASSERT_EQ(load_dpfw_config_file(DP_SOURCE_DIR "/firmware/config/dpfw_paper_vessel.json", c, e),
-            Status::kOk)
+  const std::string path = std::string(DP_SOURCE_DIR) + "/firmware/config/dpfw_paper_vessel.json";
+  ASSERT_EQ(load_dpfw_config_file(path.c_str(), c, e), Status::kOk)
       << e.data();
   EXPECT_STREQ(c.sensor_interface.data(), "vcan0");
   EXPECT_STREQ(c.control_interface.data(), "vcan1");

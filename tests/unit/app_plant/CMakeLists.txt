@@ -5,5 +5,4 @@ dp_add_gtest(app_plant_test
   SOURCES app_plant_test.cpp
   LIBS dp_plant_node dp_app_node dp_operator dp_alloc_counter
   LABELS unit)
-target_compile_definitions(app_plant_test PRIVATE
-  DP_PLANT_DATA_DIR="${PROJECT_SOURCE_DIR}/sim_host/data")
+dp_path_definitions(app_plant_test DP_PLANT_DATA_DIR "${PROJECT_SOURCE_DIR}/sim_host/data")

@@ -11,7 +11,7 @@ if(TARGET nmpc-eval)
     SOURCES nmpc_eval_test.cpp
     LIBS dp_control
     LABELS unit)
-  target_compile_definitions(nmpc_eval_test PRIVATE NMPC_EVAL_PATH="$<TARGET_FILE:nmpc-eval>")
+  dp_path_definitions(nmpc_eval_test NMPC_EVAL_PATH "$<TARGET_FILE:nmpc-eval>")
   add_dependencies(nmpc_eval_test nmpc-eval)
 endif()
 
@@ -20,7 +20,7 @@ if(TARGET nmpc-tune)
   dp_add_gtest(nmpc_tune_test
     SOURCES nmpc_tune_test.cpp
     LABELS unit)
-  target_compile_definitions(nmpc_tune_test PRIVATE NMPC_TUNE_PATH="$<TARGET_FILE:nmpc-tune>"
-    DP_MSS_VESSEL="${PROJECT_SOURCE_DIR}/firmware/config/vessels/mss_supply_3dof.json")
+  dp_path_definitions(nmpc_tune_test NMPC_TUNE_PATH "$<TARGET_FILE:nmpc-tune>"
+    DP_MSS_VESSEL "${PROJECT_SOURCE_DIR}/firmware/config/vessels/mss_supply_3dof.json")
   add_dependencies(nmpc_tune_test nmpc-tune)
 endif()

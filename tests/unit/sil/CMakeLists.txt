@@ -8,16 +8,15 @@ dp_add_gtest(sil_scenario_test
   SOURCES sil_scenario_test.cpp
   LIBS dp_sil
   LABELS unit)
-target_compile_definitions(sil_scenario_test PRIVATE
-  DP_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
+dp_path_definitions(sil_scenario_test DP_SIL_SCENARIO_DIR "${PROJECT_SOURCE_DIR}/sim_host/scenarios")
 
 dp_add_gtest(dp_sim_e2e_test
   SOURCES dp_sim_e2e_test.cpp
   LIBS dp_sil
   LABELS unit)
-target_compile_definitions(dp_sim_e2e_test PRIVATE
-  DP_SIM_EXE="$<TARGET_FILE:dp-sim>"
-  DP_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
+dp_path_definitions(dp_sim_e2e_test
+  DP_SIM_EXE "$<TARGET_FILE:dp-sim>"
+  DP_SIL_SCENARIO_DIR "${PROJECT_SOURCE_DIR}/sim_host/scenarios")
 add_dependencies(dp_sim_e2e_test dp-sim)
 
 # The station-keeping set with the firmware default (issue 12's goals; one test per scenario).
@@ -31,17 +30,17 @@ if(TARGET dp-tune)
     LIBS dp_sil
     LABELS unit
     LONG_EXCEPT "*/hold_c1_env045:*/hold_c2_gnss1hz:*/move_c2_across_north")
-  target_compile_definitions(station_keeping_set_test PRIVATE
-    DP_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
+  dp_path_definitions(station_keeping_set_test
+    DP_SIL_SCENARIO_DIR "${PROJECT_SOURCE_DIR}/sim_host/scenarios")
 
   # dp-tune end to end (subprocess).
   dp_add_gtest(dp_tune_test
     SOURCES dp_tune_test.cpp
     LIBS dp_sil
     LABELS unit)
-  target_compile_definitions(dp_tune_test PRIVATE
-    DP_TUNE_EXE="$<TARGET_FILE:dp-tune>"
-    DP_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
+  dp_path_definitions(dp_tune_test
+    DP_TUNE_EXE "$<TARGET_FILE:dp-tune>"
+    DP_SIL_SCENARIO_DIR "${PROJECT_SOURCE_DIR}/sim_host/scenarios")
   add_dependencies(dp_tune_test dp-tune)
 endif()
 
