@@ -50,11 +50,11 @@ dp_add_gtest(fault_timeline_test
   SOURCES fault_timeline_test.cpp
   LIBS dp_sil
   LABELS unit)
-target_compile_definitions(fault_timeline_test PRIVATE
-  DP_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
+dp_path_definitions(fault_timeline_test
+  DP_SIL_SCENARIO_DIR "${PROJECT_SOURCE_DIR}/sim_host/scenarios")
 dp_add_gtest(failure_mode_test
   SOURCES failure_mode_test.cpp
   LIBS dp_sil
   LABELS unit)
-target_compile_definitions(failure_mode_test PRIVATE
-  DP_SIL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
+dp_path_definitions(failure_mode_test
+  DP_SIL_SCENARIO_DIR "${PROJECT_SOURCE_DIR}/sim_host/scenarios")
