@@ -3,6 +3,11 @@
 //   dpfw [--config FILE] [--sensor-if IF] [--control-if IF] [--period-ms MS] [--time-scale K]
 //        [--duration-s S] [--log-csv FILE] [--state-file FILE] [--no-realtime]
 //
+// Logging is out of the control cycle: the cycle formats each CSV row (--log-csv) and each alert
+// raise/clear and mode change into lock-free rings (record_ring.hpp); a SCHED_OTHER thread writes
+// them every 100 ms (the CSV flushed each time, so a crash loses at most that) and the events go
+// to stderr ("dpfw: alert raised NAME at T s", the journal when run as a service). A full ring
+// drops records and says how many at exit (log.csv_dropped, log.events_dropped).
 // --state-file: the supervised restart (resume_state.hpp). A state younger than resume_window_s
 // (config) that says DP resumes DP at its setpoint (alarm resumed_after_restart); any other
 // starts in STANDBY, with the reason on stderr. While running, a low-priority thread writes the
@@ -37,6 +42,7 @@
 #include "firmware/app/loop_timer.hpp"
 #include "firmware/programs/cli_options.hpp"
 #include "firmware/programs/dpfw_config.hpp"
+#include "firmware/programs/record_ring.hpp"
 #include "firmware/programs/resume_state.hpp"
 #include "hal/can/socketcan_bus.hpp"
 #include "hal/rt/realtime_setup.hpp"
@@ -284,6 +290,14 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
 }
 
 std::array<char, 1U << 16U> g_csv_buffer{};
+// 1024 rows = 102 s at 10 Hz between two writes; 256 event lines.
+constexpr std::size_t kCsvRowBytes = 320U;
+constexpr std::size_t kEventBytes = 128U;
+dp::programs::RecordRing<1024, kCsvRowBytes> g_csv_ring;
+dp::programs::RecordRing<256, kEventBytes> g_event_ring;
+std::atomic<std::uint32_t> g_csv_dropped{0U};
+std::atomic<std::uint32_t> g_events_dropped{0U};
+std::FILE* g_csv = nullptr;
 
 // The state the cycle publishes for the state writer: relaxed atomics, a sequence number for a
 // consistent copy (odd while the cycle writes). The cycle never blocks on it.
@@ -341,19 +355,24 @@ void write_state(bool engaged_ok) noexcept {
   }
 }
 
-// The state writer: SCHED_OTHER (threads created before apply_realtime keep the default
-// policy), every 0.5 s of CLOCK_MONOTONIC.
-extern "C" void* state_writer(void* /*unused*/) {
+void drain_logs() noexcept;
+
+// The housekeeping thread: SCHED_OTHER (threads created before apply_realtime keep the default
+// policy); every 100 ms of CLOCK_MONOTONIC the logs, every 500 ms the resume state.
+extern "C" void* housekeeping(void* /*unused*/) {
   timespec next{};
   (void)clock_gettime(CLOCK_MONOTONIC, &next);
-  while (!g_state.stop.load(std::memory_order_relaxed)) {
-    next.tv_nsec += 500 * 1000 * 1000;
+  for (unsigned tick = 1U; !g_state.stop.load(std::memory_order_relaxed); ++tick) {
+    next.tv_nsec += 100 * 1000 * 1000;
     if (next.tv_nsec >= 1000 * 1000 * 1000) {
       next.tv_nsec -= 1000 * 1000 * 1000;
       ++next.tv_sec;
     }
     (void)clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
-    write_state(true);
+    drain_logs();
+    if (g_state.path != nullptr && tick % 5U == 0U) {
+      write_state(true);
+    }
   }
   return nullptr;
 }
@@ -364,16 +383,83 @@ void log_header(std::FILE* f) {
                "tau_x,tau_y,tau_n,alloc_x,alloc_y,alloc_n,controller_ns\n");
 }
 
-void log_row(std::FILE* f, const dp::app::DpNodeTelemetry& t) {
-  std::fprintf(f,
-               "%.3f,%u,%u,%.3f,%.3f,%.5f,%.3f,%.3f,%.5f,%.3f,%.3f,%.5f,%.4f,%.4f,%.6f,"
-               "%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%lld\n",
-               static_cast<double>(t.time_ns) * 1e-9, static_cast<unsigned>(t.mode),
-               t.active_alarms, t.setpoint_raw.x(), t.setpoint_raw.y(), t.setpoint_raw.z(),
-               t.setpoint_ref.x(), t.setpoint_ref.y(), t.setpoint_ref.z(), t.eta.x(), t.eta.y(),
-               t.eta.z(), t.nu.x(), t.nu.y(), t.nu.z(), t.tau_cmd.x(), t.tau_cmd.y(), t.tau_cmd.z(),
-               t.tau_allocated.x(), t.tau_allocated.y(), t.tau_allocated.z(),
-               static_cast<long long>(t.controller_compute_ns));
+// Formats one CSV row into the ring (the cycle's side). O(1), no heap.
+void log_row(const dp::app::DpNodeTelemetry& t) noexcept {
+  char* slot = g_csv_ring.begin_write();
+  if (slot == nullptr) {
+    g_csv_dropped.fetch_add(1U, std::memory_order_relaxed);
+    return;
+  }
+  const int n = std::snprintf(
+      slot, kCsvRowBytes,
+      "%.3f,%u,%u,%.3f,%.3f,%.5f,%.3f,%.3f,%.5f,%.3f,%.3f,%.5f,%.4f,%.4f,%.6f,"
+      "%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%lld\n",
+      static_cast<double>(t.time_ns) * 1e-9, static_cast<unsigned>(t.mode), t.active_alarms,
+      t.setpoint_raw.x(), t.setpoint_raw.y(), t.setpoint_raw.z(), t.setpoint_ref.x(),
+      t.setpoint_ref.y(), t.setpoint_ref.z(), t.eta.x(), t.eta.y(), t.eta.z(), t.nu.x(), t.nu.y(),
+      t.nu.z(), t.tau_cmd.x(), t.tau_cmd.y(), t.tau_cmd.z(), t.tau_allocated.x(),
+      t.tau_allocated.y(), t.tau_allocated.z(), static_cast<long long>(t.controller_compute_ns));
+  g_csv_ring.commit(n > 0 ? static_cast<std::size_t>(n) : 0U);
+}
+
+const char* mode_name(dp::app::DpMode m) noexcept {
+  switch (m) {
+    case dp::app::DpMode::kStandby:
+      return "STANDBY";
+    case dp::app::DpMode::kDynamicPositioning:
+      return "DP";
+    case dp::app::DpMode::kDpDegraded:
+      return "DP degraded";
+  }
+  return "?";
+}
+
+void push_event(const char* what, const char* name, double t_s) noexcept {
+  char* slot = g_event_ring.begin_write();
+  if (slot == nullptr) {
+    g_events_dropped.fetch_add(1U, std::memory_order_relaxed);
+    return;
+  }
+  const int n = std::snprintf(slot, kEventBytes, "%s %s at %.1f s", what, name, t_s);
+  g_event_ring.commit(n > 0 ? static_cast<std::size_t>(n) : 0U);
+}
+
+// Alert raises/clears and mode changes of this cycle into the event ring. O(alarm bits).
+void log_events(const dp::app::DpNodeTelemetry& t) noexcept {
+  static std::uint32_t prev_alarms = 0U;
+  static dp::app::DpMode prev_mode = dp::app::DpMode::kStandby;
+  const double t_s = static_cast<double>(t.time_ns) * 1e-9;
+  const std::uint32_t changed = t.active_alarms ^ prev_alarms;
+  for (std::size_t b = 0; b < 32U && changed != 0U; ++b) {
+    const std::uint32_t bit = std::uint32_t{1U} << b;
+    if ((changed & bit) != 0U) {
+      push_event((t.active_alarms & bit) != 0U ? "alert raised" : "alert cleared",
+                 dp::app::alarm_bit_name(b), t_s);
+    }
+  }
+  if (t.mode != prev_mode) {
+    push_event("mode", mode_name(t.mode), t_s);
+  }
+  prev_alarms = t.active_alarms;
+  prev_mode = t.mode;
+}
+
+// The housekeeping thread's writes: every record in the rings. O(records).
+void drain_logs() noexcept {
+  std::size_t len = 0U;
+  for (const char* r = g_csv_ring.front(len); r != nullptr; r = g_csv_ring.front(len)) {
+    if (g_csv != nullptr) {
+      (void)std::fwrite(r, 1U, len, g_csv);
+    }
+    g_csv_ring.pop();
+  }
+  if (g_csv != nullptr) {
+    (void)std::fflush(g_csv);
+  }
+  for (const char* r = g_event_ring.front(len); r != nullptr; r = g_event_ring.front(len)) {
+    std::fprintf(stderr, "dpfw: %.*s\n", static_cast<int>(len), r);
+    g_event_ring.pop();
+  }
 }
 
 // Objects of the run phase: static storage, constructed before main, nothing on the heap.
@@ -441,6 +527,7 @@ int main(int argc, char** argv) {
   std::FILE* csv = nullptr;
   if (opt.log_csv != nullptr) {
     csv = std::fopen(opt.log_csv, "w");
+    g_csv = csv;
     if (csv == nullptr) {
       std::fprintf(stderr, "dpfw: cannot open %s: %s\n", opt.log_csv, std::strerror(errno));
       return 2;
@@ -476,8 +563,6 @@ int main(int argc, char** argv) {
   }
 
   // Supervised restart: resume from the persisted state, then keep it up to date.
-  pthread_t writer{};
-  bool writer_running = false;
   if (opt.state_file != nullptr) {
     g_state.path = opt.state_file;
     if (dp::programs::read_boot_id(g_state.boot) != Status::kOk) {
@@ -510,10 +595,13 @@ int main(int argc, char** argv) {
     }
     publish_state(g_node.telemetry(), g_node.thruster_latches());
     write_state(false);  // until the first cycle: nothing to resume from a crash during start-up
-    writer_running = pthread_create(&writer, nullptr, state_writer, nullptr) == 0;
-    if (!writer_running) {
-      std::fprintf(stderr, "dpfw: WARNING: state writer thread not started: no resume state\n");
-    }
+  }
+  pthread_t writer{};
+  const int thread_rc = pthread_create(&writer, nullptr, housekeeping, nullptr);
+  if (thread_rc != 0) {
+    std::fprintf(stderr, "dpfw: cannot start the housekeeping thread (logs, resume state): %s\n",
+                 std::strerror(thread_rc));
+    return 1;
   }
 
   struct sigaction sa {};
@@ -564,19 +652,23 @@ int main(int argc, char** argv) {
     (void)g_node.run_cycle(now);
     publish_state(g_node.telemetry(), g_node.thruster_latches());
     if (csv != nullptr) {
-      log_row(csv, g_node.telemetry());
+      log_row(g_node.telemetry());
     }
+    log_events(g_node.telemetry());
     g_timer.on_cycle_end(clock->now_ns());
     if (duration > 0 && now - start >= duration) {
       break;
     }
   }
+  g_state.stop.store(true, std::memory_order_relaxed);
+  (void)pthread_join(writer, nullptr);
+  drain_logs();
   if (csv != nullptr) {
     (void)std::fclose(csv);
   }
-  if (writer_running) {
-    g_state.stop.store(true, std::memory_order_relaxed);
-    (void)pthread_join(writer, nullptr);
+  std::printf("log.csv_dropped %u\nlog.events_dropped %u\n", g_csv_dropped.load(),
+              g_events_dropped.load());
+  if (g_state.path != nullptr) {
     write_state(false);  // a deliberate stop does not resume
     std::printf("state.write_failures %u\n", g_state.write_failures.load());
   }

@@ -22,9 +22,9 @@ if(TARGET dp_dpfw_config)
   dp_path_definitions(dpfw_config_test DP_SOURCE_DIR "${PROJECT_SOURCE_DIR}")
   # The sensor registry: a PGN added through a table of the test's own reaches the config
   # reader, the kernel filters and the decoder with no other change (issue 19).
-  # dpfw's resume state for a supervised restart (issue 13).
+  # dpfw's resume state for a supervised restart (issue 13) and the ring its logs go through.
   dp_add_gtest(resume_state_test
-    SOURCES resume_state_test.cpp
+    SOURCES resume_state_test.cpp record_ring_test.cpp
     LIBS dp_resume_state
     LABELS unit)
   dp_add_gtest(sensor_registry_test
