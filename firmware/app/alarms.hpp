@@ -110,6 +110,25 @@ inline constexpr std::size_t kAlarmCount = 28U;
   return "unknown";
 }
 
+/// What the units of an alarm are (DpNodeTelemetry::alarm_units: bit k = unit k, counted from 0;
+/// displays count from 1): "position reference", "gyro", "thruster"; nullptr for an alarm that
+/// concerns no single unit. O(1).
+[[nodiscard]] constexpr const char* alarm_unit_kind(Alarm a) noexcept {
+  switch (a) {
+    case Alarm::kPositionRefRejected:
+    case Alarm::kPositionRefLost:
+      return "position reference";
+    case Alarm::kHeadingRefRejected:
+      return "gyro";
+    case Alarm::kThrusterFault:
+    case Alarm::kThrusterFeedbackLost:
+    case Alarm::kThrusterMismatch:
+      return "thruster";
+    default:
+      return nullptr;
+  }
+}
+
 /// Name of bit `bit` (0..31); "reserved" for unused bits. O(1).
 [[nodiscard]] constexpr const char* alarm_bit_name(std::size_t bit) noexcept {
   return bit < kAlarmCount ? alarm_name(static_cast<Alarm>(bit)) : "reserved";

@@ -660,19 +660,27 @@ void DpNode::update_modes(TimeNs now_ns) noexcept {
 std::uint32_t DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
                                       const BusStage& buses, const DemandStage& dem) noexcept {
   std::uint32_t alarms = 0U;
+  alarm_units_.fill(0U);
+  // An alarm of unit k (reference k, gyro k, thruster k): the bit and the unit (alarm_units).
+  auto set_unit = [&](Alarm a, std::size_t k, bool on) noexcept {
+    set(alarms, a, on);
+    if (on && k < 32U) {
+      alarm_units_[static_cast<std::size_t>(a)] |= std::uint32_t{1U} << k;
+    }
+  };
   // Position and heading references, estimator.
   const TimeNs ref_delay = cfg_.alarm_settings.reference_rejected_ns;
   for (std::size_t k = 0U; k < cfg_.estimator.position_count; ++k) {
     const estimation::ReferenceState s = estimator_.positions().state(k);
-    set(alarms, Alarm::kPositionRefLost, s == estimation::ReferenceState::kTimeout);
+    set_unit(Alarm::kPositionRefLost, k, s == estimation::ReferenceState::kTimeout);
     const bool rejected =
         estimator_.positions().alarm(k) && s != estimation::ReferenceState::kTimeout;
-    set(alarms, Alarm::kPositionRefRejected,
-        position_rejected_delay_[k].update(rejected, now_ns, ref_delay));
+    set_unit(Alarm::kPositionRefRejected, k,
+             position_rejected_delay_[k].update(rejected, now_ns, ref_delay));
   }
   for (std::size_t k = 0U; k < cfg_.estimator.heading_count; ++k) {
-    set(alarms, Alarm::kHeadingRefRejected,
-        heading_rejected_delay_[k].update(estimator_.headings().alarm(k), now_ns, ref_delay));
+    set_unit(Alarm::kHeadingRefRejected, k,
+             heading_rejected_delay_[k].update(estimator_.headings().alarm(k), now_ns, ref_delay));
   }
   set(alarms, Alarm::kDeadReckoning, est_out_.dead_reckoning);
   set(alarms, Alarm::kHeadingLost, est_out_.heading_dead_reckoning);
@@ -689,9 +697,9 @@ std::uint32_t DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
       cfg_.decoder.fitted(kWindDevice) && wind_check_.fault(now_ns));
   // Thrusters, operator, buses.
   for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
-    set(alarms, Alarm::kThrusterFeedbackLost, feedback_lost_[k]);
-    set(alarms, Alarm::kThrusterFault, thruster_fault_[k]);
-    set(alarms, Alarm::kThrusterMismatch, monitor_.mismatch(k));
+    set_unit(Alarm::kThrusterFeedbackLost, k, feedback_lost_[k]);
+    set_unit(Alarm::kThrusterFault, k, thruster_fault_[k]);
+    set_unit(Alarm::kThrusterMismatch, k, monitor_.mismatch(k));
   }
   set(alarms, Alarm::kOperatorHeartbeatLost, !health_.operator_alive);
   set(alarms, Alarm::kSensorBusDown, !health_.sensor_bus_up);
@@ -740,6 +748,7 @@ void DpNode::write_telemetry(TimeNs now_ns, const EstimateStage& est) noexcept {
   t.time_ns = now_ns;
   t.mode = outputs_.status.mode;
   t.active_alarms = outputs_.status.active_alarms;
+  t.alarm_units = alarm_units_;
   t.setpoint_raw = setpoint_raw_;
   t.setpoint_ref = modes_.engaged() ? reference_.position() : est_out_.eta;
   t.eta = est_out_.eta;

@@ -147,6 +147,9 @@ struct DpNodeTelemetry {
   TimeNs time_ns{0};
   DpMode mode{DpMode::kStandby};
   std::uint32_t active_alarms{0U};
+  /// Per alarm, the units it concerns (bit k = unit k, alarm_unit_kind()); 0 for alarms of
+  /// no unit.
+  std::array<std::uint32_t, kAlarmCount> alarm_units{};
   dp::Vector3 setpoint_raw{dp::Vector3::Zero()};  ///< operator setpoint [m, m, rad]
   dp::Vector3 setpoint_ref{dp::Vector3::Zero()};  ///< reference-model output
   dp::Vector3 eta{dp::Vector3::Zero()};           ///< estimate NED [m, m, rad]
@@ -340,6 +343,7 @@ class DpNode {
   std::array<AlarmDelay, kMaxHeadingSensors> heading_rejected_delay_{};
   std::uint32_t previous_alarms_{0U};
   std::array<EventCounter, kAlarmCount> alarm_raises_{};
+  std::array<std::uint32_t, kAlarmCount> alarm_units_{};
 
   DpNodeTelemetry telemetry_{};
   DpNodeCounters counters_{};

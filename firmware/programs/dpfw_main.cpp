@@ -414,33 +414,53 @@ const char* mode_name(dp::app::DpMode m) noexcept {
   return "?";
 }
 
-void push_event(const char* what, const char* name, double t_s) noexcept {
+// One event line; unit_kind nullptr: no unit, else "(KIND N)" with N counted from 1.
+void push_event(const char* what, const char* name, const char* unit_kind, std::size_t unit,
+                double t_s) noexcept {
   char* slot = g_event_ring.begin_write();
   if (slot == nullptr) {
     g_events_dropped.fetch_add(1U, std::memory_order_relaxed);
     return;
   }
-  const int n = std::snprintf(slot, kEventBytes, "%s %s at %.1f s", what, name, t_s);
+  const int n = unit_kind == nullptr
+                    ? std::snprintf(slot, kEventBytes, "%s %s at %.1f s", what, name, t_s)
+                    : std::snprintf(slot, kEventBytes, "%s %s (%s %zu) at %.1f s", what, name,
+                                    unit_kind, unit + 1U, t_s);
   g_event_ring.commit(n > 0 ? static_cast<std::size_t>(n) : 0U);
 }
 
-// Alert raises/clears and mode changes of this cycle into the event ring. O(alarm bits).
+// Alert raises/clears (per unit where the alarm has units) and mode changes of this cycle into
+// the event ring. O(alarms x units).
 void log_events(const dp::app::DpNodeTelemetry& t) noexcept {
   static std::uint32_t prev_alarms = 0U;
+  static std::array<std::uint32_t, dp::app::kAlarmCount> prev_units{};
   static dp::app::DpMode prev_mode = dp::app::DpMode::kStandby;
   const double t_s = static_cast<double>(t.time_ns) * 1e-9;
-  const std::uint32_t changed = t.active_alarms ^ prev_alarms;
-  for (std::size_t b = 0; b < 32U && changed != 0U; ++b) {
+  for (std::size_t b = 0; b < dp::app::kAlarmCount; ++b) {
+    const auto a = static_cast<dp::app::Alarm>(b);
     const std::uint32_t bit = std::uint32_t{1U} << b;
-    if ((changed & bit) != 0U) {
-      push_event((t.active_alarms & bit) != 0U ? "alert raised" : "alert cleared",
-                 dp::app::alarm_bit_name(b), t_s);
+    const char* kind = dp::app::alarm_unit_kind(a);
+    if (kind == nullptr) {
+      if (((t.active_alarms ^ prev_alarms) & bit) != 0U) {
+        push_event((t.active_alarms & bit) != 0U ? "alert raised" : "alert cleared",
+                   dp::app::alarm_name(a), nullptr, 0U, t_s);
+      }
+      continue;
+    }
+    const std::uint32_t changed = t.alarm_units[b] ^ prev_units[b];
+    for (std::size_t k = 0; k < 32U && changed != 0U; ++k) {
+      const std::uint32_t u = std::uint32_t{1U} << k;
+      if ((changed & u) != 0U) {
+        push_event((t.alarm_units[b] & u) != 0U ? "alert raised" : "alert cleared",
+                   dp::app::alarm_name(a), kind, k, t_s);
+      }
     }
   }
   if (t.mode != prev_mode) {
-    push_event("mode", mode_name(t.mode), t_s);
+    push_event("mode", mode_name(t.mode), nullptr, 0U, t_s);
   }
   prev_alarms = t.active_alarms;
+  prev_units = t.alarm_units;
   prev_mode = t.mode;
 }
 

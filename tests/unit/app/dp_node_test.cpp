@@ -385,6 +385,9 @@ TEST(DpNodeTest, ThrusterFaultRemovesTheUnit) {
   rig.run(3);
   const DpNodeTelemetry& t = rig.node.telemetry();
   EXPECT_TRUE(rig.alarm(Alarm::kThrusterFault));
+  // The alert names its unit: thruster 3 only.
+  EXPECT_EQ(t.alarm_units[static_cast<std::size_t>(Alarm::kThrusterFault)], 1U << 3U);
+  EXPECT_EQ(t.alarm_units[static_cast<std::size_t>(Alarm::kSaturation)], 0U);
   EXPECT_FALSE(t.thruster_available[3]);
   EXPECT_FALSE(t.thruster[3].enable);
   EXPECT_EQ(t.thruster[3].demand_ratio, 0.0);
@@ -418,6 +421,7 @@ TEST(DpNodeTest, ThrusterMismatchLatchesUntilTheOperatorResets) {
   // Measured 12.7 s: the reference model takes the command 1 % of rating away only slowly.
   EXPECT_LE(cycles, 200) << "found after " << cycles << " cycles";
   EXPECT_EQ(rig.node.thruster_monitor().cause(0), ThrusterMismatch::kFrozen);
+  EXPECT_EQ(t.alarm_units[static_cast<std::size_t>(Alarm::kThrusterMismatch)], 1U);
   rig.run(1);
   EXPECT_FALSE(t.thruster_available[0]);
   EXPECT_FALSE(t.thruster[0].enable);  // the stop request
