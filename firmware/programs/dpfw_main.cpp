@@ -363,9 +363,9 @@ extern "C" void* housekeeping(void* /*unused*/) {
   timespec next{};
   (void)clock_gettime(CLOCK_MONOTONIC, &next);
   for (unsigned tick = 1U; !g_state.stop.load(std::memory_order_relaxed); ++tick) {
-    next.tv_nsec += 100 * 1000 * 1000;
-    if (next.tv_nsec >= 1000 * 1000 * 1000) {
-      next.tv_nsec -= 1000 * 1000 * 1000;
+    next.tv_nsec += 100L * dp::kNsPerMs;
+    if (next.tv_nsec >= dp::kNsPerS) {
+      next.tv_nsec -= dp::kNsPerS;
       ++next.tv_sec;
     }
     (void)clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);

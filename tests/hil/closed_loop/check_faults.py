@@ -115,7 +115,21 @@ def main():
         check(delay <= bound + ALIGN_S, "fault[%d] detected by %s in time" % (i, name))
         if unit == "thruster" and rose:
             check_stopped(a.out_dir, fa, t0 + delay, faults, t)
+            check_named(a.out_dir, fa, name)
     return finish()
+
+
+def check_named(out_dir, fa, alarm):
+    """dpfw's event log names the failed thruster: 'alert raised ALARM (thruster N)', N from 1
+    in the layout's order (firmware/config/thrusters_paper_vessel.json)."""
+    tid = fa["unit"].split(":", 1)[1]
+    with open(os.path.join(REPO, "firmware", "config", "thrusters_paper_vessel.json")) as f:
+        ids = [u["id"] for u in json.load(f)["thrusters"]]
+    want = "dpfw: alert raised %s (thruster %d)" % (alarm, ids.index(tid) + 1)
+    with open(os.path.join(out_dir, "dpfw.out")) as f:
+        lines = [ln.strip() for ln in f if ln.startswith(want)]
+    print("  event log: %s" % (lines[0] if lines else "none"))
+    check(bool(lines), "dpfw's event log names %s" % tid)
 
 
 def check_stopped(out_dir, fa, t_detect, faults, t_plant):
