@@ -38,9 +38,10 @@ enum class Alarm : std::uint8_t {
   kRateOfTurnLost = 25,       ///< no rate of turn: heading dead reckoning would have no input
   kAttitudeSensorFault = 26,  ///< MRU roll/pitch spike rejected (the last good sample kept)
   kResumedAfterRestart = 27,  ///< dpfw restarted and resumed DP at the setpoint it held
+  kCycleOverruns = 28,        ///< control cycles overran repeatedly (timing not kept)
 };
 
-inline constexpr std::size_t kAlarmCount = 28U;
+inline constexpr std::size_t kAlarmCount = 29U;
 
 /// The bit of an alarm in the 32-bit field. O(1).
 [[nodiscard]] constexpr std::uint32_t alarm_bit(Alarm a) noexcept {
@@ -106,6 +107,8 @@ inline constexpr std::size_t kAlarmCount = 28U;
       return "attitude_sensor_fault";
     case Alarm::kResumedAfterRestart:
       return "resumed_after_restart";
+    case Alarm::kCycleOverruns:
+      return "cycle_overruns";
   }
   return "unknown";
 }

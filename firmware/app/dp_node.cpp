@@ -78,6 +78,11 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
       cfg.alarm_settings.consequence_ns < 0) {
     return fail("alarm_settings");
   }
+  if (cfg.alarm_settings.overrun_count < 1U ||
+      cfg.alarm_settings.overrun_count > kMaxOverrunCount ||
+      cfg.alarm_settings.overrun_window_ns <= 0) {
+    return fail("alarm_settings.overrun_count");
+  }
   if (!(cfg.alarm_settings.saturation_shortfall_ratio > 0.0 &&
         cfg.alarm_settings.saturation_shortfall_ratio <= 1.0)) {
     return fail("alarm_settings.saturation_shortfall_ratio");
@@ -179,6 +184,9 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   engage_refused_ns_ = -1;
   resume_pending_ = false;
   resumed_ns_ = -1;
+  overrun_seen_ = 0U;
+  overrun_next_ = 0U;
+  overrun_stored_ = 0U;
   for (std::size_t k = 0U; k < dp::kMaxThrusters; ++k) {
     available_[k] = false;
     thruster_fault_[k] = false;
@@ -712,6 +720,7 @@ std::uint32_t DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
   set(alarms, Alarm::kSetpointRefused,
       setpoint_refused_ns_ >= 0 &&
           now_ns - setpoint_refused_ns_ <= cfg_.timeouts.setpoint_alarm_hold_ns);
+  set(alarms, Alarm::kCycleOverruns, overruns_repeated(now_ns));
   set(alarms, Alarm::kResumedAfterRestart,
       resumed_ns_ >= 0 && now_ns - resumed_ns_ <= cfg_.timeouts.setpoint_alarm_hold_ns);
   set(alarms, Alarm::kEngageRefused,
@@ -730,6 +739,29 @@ std::uint32_t DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
       consequence_delay_.update(dem.consequence == ConsequenceState::kAlarm, now_ns,
                                 cfg_.alarm_settings.consequence_ns));
   return alarms;
+}
+
+// Repeated overruns: each new one (the program's count only grows) is stamped now; the alarm
+// holds while overrun_count of them fall within overrun_window_ns of each other and for that
+// window after the last. O(overrun_count).
+bool DpNode::overruns_repeated(TimeNs now_ns) noexcept {
+  const AlarmSettings& a = cfg_.alarm_settings;
+  const std::uint32_t total = cycle_stats_.overruns;
+  const std::uint32_t fresh = total > overrun_seen_ ? total - overrun_seen_ : 0U;
+  overrun_seen_ = total;
+  for (std::uint32_t i = 0U; i < fresh && i < kMaxOverrunCount; ++i) {
+    overrun_ns_[overrun_next_] = now_ns;
+    overrun_next_ = (overrun_next_ + 1U) % kMaxOverrunCount;
+    overrun_stored_ = overrun_stored_ < kMaxOverrunCount ? overrun_stored_ + 1U : overrun_stored_;
+  }
+  if (overrun_stored_ < a.overrun_count) {
+    return false;
+  }
+  const std::size_t newest = (overrun_next_ + kMaxOverrunCount - 1U) % kMaxOverrunCount;
+  const std::size_t oldest =
+      (overrun_next_ + kMaxOverrunCount - a.overrun_count) % kMaxOverrunCount;
+  return overrun_ns_[newest] - overrun_ns_[oldest] <= a.overrun_window_ns &&
+         now_ns - overrun_ns_[newest] <= a.overrun_window_ns;
 }
 
 void DpNode::count_alarm_edges(std::uint32_t alarms) noexcept {

@@ -69,7 +69,14 @@ struct AlarmSettings {
   /// more than this fraction of that axis' limit; smaller misses (an azimuth still slewing
   /// towards a small demand) are not a limit. (0, 1].
   double saturation_shortfall_ratio{0.05};
+  /// kCycleOverruns: this many overruns (CycleStatsReport::overruns, the program's loop timer)
+  /// within overrun_window_ns; the alarm stays for overrun_window_ns after the last one. >= 1,
+  /// <= kMaxOverrunCount; window > 0.
+  std::uint32_t overrun_count{3U};
+  TimeNs overrun_window_ns{10 * kNsPerS};
 };
+
+inline constexpr std::uint32_t kMaxOverrunCount = 16U;
 
 struct DpNodeConfig {
   /// The control period, its one source. DpNode::init sets the modules' own period fields
@@ -317,6 +324,12 @@ class DpNode {
   bool wind_received_{false};  ///< apparent wind within its timeout (before the checks)
   Health health_{};
   CycleStatsReport cycle_stats_{};
+  /// Times of the last overruns seen in cycle_stats_ (ring, newest at overrun_next_ - 1).
+  std::array<TimeNs, kMaxOverrunCount> overrun_ns_{};
+  std::uint32_t overrun_seen_{0U};
+  std::size_t overrun_next_{0U};
+  std::size_t overrun_stored_{0U};
+  [[nodiscard]] bool overruns_repeated(TimeNs now_ns) noexcept;
 
   dp::Vector3 setpoint_raw_{dp::Vector3::Zero()};
   dp::Vector3 last_refused_{dp::Vector3::Constant(1.0e300)};

@@ -126,6 +126,8 @@ Status paper_vessel_node_config(DpNodeConfig& out) noexcept {
   c.alarm_settings.reference_rejected_ns = seconds(fw::alarm_delay_reference_rejected_s_value);
   c.alarm_settings.saturation_shortfall_ratio = fw::saturation_shortfall_ratio_value;
   c.alarm_settings.consequence_ns = seconds(fw::alarm_delay_consequence_s_value);
+  c.alarm_settings.overrun_count = static_cast<std::uint32_t>(fw::alarm_overrun_count_value);
+  c.alarm_settings.overrun_window_ns = seconds(fw::alarm_overrun_window_s_value);
   apply_control_period(c);  // the data files say 0.1 s too; period_ms is the one that counts
   out = c;
   return Status::kOk;

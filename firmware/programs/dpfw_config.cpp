@@ -210,7 +210,7 @@ struct Reader {
 };
 
 // Sensor source fields come from the sensor registry (app::SensorDevice::config_key).
-constexpr std::array<const char*, 54> kKnownFields{"name",
+constexpr std::array<const char*, 56> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -250,6 +250,8 @@ constexpr std::array<const char*, 54> kKnownFields{"name",
                                                    "alarm_delay_reference_rejected_s",
                                                    "saturation_shortfall_ratio",
                                                    "alarm_delay_consequence_s",
+                                                   "alarm_overrun_count",
+                                                   "alarm_overrun_window_s",
                                                    "wind_check_max_step_m_s",
                                                    "wind_check_max_rejected_in_row",
                                                    "wind_check_freeze_samples",
@@ -409,6 +411,11 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   r.seconds("alarm_delay_saturation_s", n.alarm_settings.saturation_ns);
   r.seconds("alarm_delay_reference_rejected_s", n.alarm_settings.reference_rejected_ns);
   r.seconds("alarm_delay_consequence_s", n.alarm_settings.consequence_ns);
+  double overrun_count = n.alarm_settings.overrun_count;
+  r.number("alarm_overrun_count", overrun_count, 1.0, static_cast<double>(app::kMaxOverrunCount),
+           "expected 1..16 overruns");
+  n.alarm_settings.overrun_count = static_cast<std::uint32_t>(overrun_count);
+  r.seconds("alarm_overrun_window_s", n.alarm_settings.overrun_window_ns);
   r.number("saturation_shortfall_ratio", n.alarm_settings.saturation_shortfall_ratio, 1e-6, 1.0,
            "expected a ratio in (0, 1]");
   r.positive("wind_check_max_step_m_s", n.wind_check.max_step_m_s);

@@ -514,6 +514,39 @@ TEST(DpNodeTest, ResumesAtThePersistedSetpointAfterARestart) {
   EXPECT_TRUE(latched.node.telemetry().thruster_available[2]);
 }
 
+// Repeated overruns of the control period raise cycle_overruns; scattered ones do not.
+TEST(DpNodeTest, RepeatedOverrunsRaiseTheirAlarm) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(10);
+  auto overruns = [&](std::uint32_t n) {
+    CycleStatsReport cs{};
+    cs.overruns = n;
+    rig.node.set_cycle_stats(cs);
+  };
+  // One every 7 s: never three within 10 s.
+  for (std::uint32_t n = 1; n <= 3; ++n) {
+    overruns(n);
+    rig.run(70);
+    EXPECT_FALSE(rig.alarm(Alarm::kCycleOverruns)) << n;
+  }
+  // 11 s after the third, three more within 2 s: raised, then held 10 s after the last.
+  rig.run(40);
+  overruns(4);
+  rig.run(10);
+  overruns(5);
+  rig.run(10);
+  EXPECT_FALSE(rig.alarm(Alarm::kCycleOverruns));
+  overruns(6);
+  rig.run(1);
+  EXPECT_TRUE(rig.alarm(Alarm::kCycleOverruns));
+  rig.run(95);
+  EXPECT_TRUE(rig.alarm(Alarm::kCycleOverruns));
+  rig.run(10);
+  EXPECT_FALSE(rig.alarm(Alarm::kCycleOverruns));
+  EXPECT_EQ(rig.node.alarm_raises(Alarm::kCycleOverruns).value(), 1U);
+}
+
 TEST(DpNodeTest, AllFeedbackLostFallsToStandbyAfterGrace) {
   Rig rig;
   ASSERT_EQ(rig.init(), Status::kOk);
