@@ -49,7 +49,7 @@ void ThrusterMonitor::seed(Unit& u, const ThrusterFeedback& fb, TimeNs now_ns) c
 
 void ThrusterMonitor::update(std::size_t k, const ThrusterCommand& sent, bool usable,
                              const ThrusterFeedback& fb, TimeNs now_ns) noexcept {
-  if (!cfg_.enabled || k >= thrusters_.thruster_count) {
+  if (k >= thrusters_.thruster_count) {
     return;
   }
   Unit& u = units_[k];
@@ -66,11 +66,11 @@ void ThrusterMonitor::update(std::size_t k, const ThrusterCommand& sent, bool us
     return;
   }
   const allocation::ThrusterConfig& t = thrusters_.thrusters[k];
+  const double target = std::clamp(sent.demand_ratio, t.min_thrust_N / t.max_thrust_N, 1.0);
   const double dt_s = static_cast<double>(now_ns - u.last_ns) * 1e-9;
   u.last_ns = now_ns;
   if (dt_s > 0.0) {
     // The drive's response to what it was sent: the lag's exact step, then the rate limit.
-    const double target = std::clamp(sent.demand_ratio, t.min_thrust_N / t.max_thrust_N, 1.0);
     const double max_delta = t.rate_N_per_s / t.max_thrust_N * dt_s;
     auto respond = [&](double& ratio, double time_constant_s) noexcept {
       double delta = target - ratio;
@@ -90,7 +90,6 @@ void ThrusterMonitor::update(std::size_t k, const ThrusterCommand& sent, bool us
   }
   // Frozen: the feedback has not changed while the drive was away from what it was sent. A drive
   // at its target may sit still; one away from it moves, and its feedback with it.
-  const double target = std::clamp(sent.demand_ratio, t.min_thrust_N / t.max_thrust_N, 1.0);
   if (fb.thrust_ratio != u.last_fb_ratio ||
       std::fabs(target - fb.thrust_ratio) <= cfg_.freeze_span_ratio) {
     u.last_fb_ratio = fb.thrust_ratio;

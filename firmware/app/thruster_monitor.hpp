@@ -36,7 +36,6 @@
 namespace dp::app {
 
 struct ThrusterMonitorConfig {
-  bool enabled{true};
   double thrust_tolerance_ratio{0.1};  ///< (0, 2]: of the rated (max forward) thrust
   double time_constant_spread{2.0};    ///< [1, 10]: the drive's lag is T/spread .. T x spread
   double azimuth_tolerance_rad{0.35};  ///< (0, pi]
@@ -78,14 +77,6 @@ class ThrusterMonitor {
   }
   [[nodiscard]] ThrusterMismatch cause(std::size_t k) const noexcept {
     return k < kMaxThrusters ? units_[k].cause : ThrusterMismatch::kNone;
-  }
-  /// The expected thrust ratio of unit k with the nominal time constant's slower and faster
-  /// ends (telemetry, tests). O(1).
-  [[nodiscard]] double expected_slow_ratio(std::size_t k) const noexcept {
-    return k < kMaxThrusters ? units_[k].slow_ratio : 0.0;
-  }
-  [[nodiscard]] double expected_fast_ratio(std::size_t k) const noexcept {
-    return k < kMaxThrusters ? units_[k].fast_ratio : 0.0;
   }
   /// Latches unit k as found before a restart (kRestored); k out of range: ignored. O(1).
   void restore_latch(std::size_t k) noexcept;

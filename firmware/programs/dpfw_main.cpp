@@ -25,7 +25,6 @@
 // invalid configuration; --help prints the usage on stdout and exits 0.
 #include <getopt.h>
 #include <pthread.h>
-#include <time.h>
 
 #include <algorithm>
 #include <array>
@@ -327,11 +326,9 @@ void publish_state(const dp::app::DpNodeTelemetry& t, std::uint32_t latched) noe
   g_state.seq.store(s + 2U, std::memory_order_release);
 }
 
-TimeNs mono_now_ns() noexcept {
-  timespec ts{};
-  (void)clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<TimeNs>(ts.tv_sec) * dp::kNsPerS + ts.tv_nsec;
-}
+// CLOCK_MONOTONIC through the HAL: the resume state's stamps and the housekeeping thread's
+// period (not the control loop's clock, which a time scale may accelerate).
+dp::hal::MonotonicClock g_mono;
 
 void write_state(bool engaged_ok) noexcept {
   dp::programs::ResumeState st{};
@@ -348,7 +345,7 @@ void write_state(bool engaged_ok) noexcept {
     }
   }
   st.engaged = st.engaged && engaged_ok;
-  st.written_mono_ns = mono_now_ns();
+  st.written_mono_ns = g_mono.now_ns();
   st.boot_id = g_state.boot;
   if (dp::programs::write_resume_state(g_state.path, st) != Status::kOk) {
     g_state.write_failures.fetch_add(1U, std::memory_order_relaxed);
@@ -360,15 +357,11 @@ void drain_logs() noexcept;
 // The housekeeping thread: SCHED_OTHER (threads created before apply_realtime keep the default
 // policy); every 100 ms of CLOCK_MONOTONIC the logs, every 500 ms the resume state.
 extern "C" void* housekeeping(void* /*unused*/) {
-  timespec next{};
-  (void)clock_gettime(CLOCK_MONOTONIC, &next);
+  dp::hal::MonotonicClock clock;  // its own: sleep_until is not shared between threads
+  TimeNs next = clock.now_ns();
   for (unsigned tick = 1U; !g_state.stop.load(std::memory_order_relaxed); ++tick) {
-    next.tv_nsec += 100L * dp::kNsPerMs;
-    if (next.tv_nsec >= dp::kNsPerS) {
-      next.tv_nsec -= dp::kNsPerS;
-      ++next.tv_sec;
-    }
-    (void)clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    next += 100 * dp::kNsPerMs;
+    (void)clock.sleep_until(next);
     drain_logs();
     if (g_state.path != nullptr && tick % 5U == 0U) {
       write_state(true);
@@ -483,7 +476,6 @@ void drain_logs() noexcept {
 }
 
 // Objects of the run phase: static storage, constructed before main, nothing on the heap.
-dp::hal::MonotonicClock g_mono;
 dp::hal::SocketCanBus g_sensor_bus;
 dp::hal::SocketCanBus g_control_bus;
 dp::app::DpNode g_node;
@@ -598,7 +590,7 @@ int main(int argc, char** argv) {
                    static_cast<unsigned>(st.latched_thrusters));
     }
     if (rd == Status::kOk &&
-        dp::programs::should_resume(st, g_state.boot, mono_now_ns(), opt.time_scale,
+        dp::programs::should_resume(st, g_state.boot, g_mono.now_ns(), opt.time_scale,
                                     g_cfg.node.timeouts.resume_window_ns, why)) {
       if (g_node.request_resume(st.setpoint,
                                 clock->now_ns() + g_cfg.node.timeouts.resume_timeout_ns) ==
@@ -670,7 +662,9 @@ int main(int argc, char** argv) {
       g_node.set_cycle_stats(cs);
     }
     (void)g_node.run_cycle(now);
-    publish_state(g_node.telemetry(), g_node.thruster_latches());
+    if (g_state.path != nullptr) {  // only a kept state needs publishing
+      publish_state(g_node.telemetry(), g_node.thruster_latches());
+    }
     if (csv != nullptr) {
       log_row(g_node.telemetry());
     }

@@ -19,7 +19,6 @@ Asserted (exit 1 on a failure), from the plant's truth (OUT_DIR/plant/truth.csv)
   the fault's start and ALIGN_S is added to each bound.
 """
 import argparse
-import json
 import math
 import os
 import re
@@ -29,7 +28,8 @@ import tomllib
 import numpy as np
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from closed_loop_lib import alarm_names, check, engaged_run, finish, read_csv, wrap_deg
+from closed_loop_lib import (alarm_names, check, engaged_run, finish, read_csv, thruster_layout,
+                             wrap_deg)
 
 ALARMS = alarm_names()  # firmware/app/alarms.hpp
 # (unit prefix, kind) -> (alarm, bound s): the SIL set's (tests/unit/sil/failure_mode_test.cpp).
@@ -53,7 +53,6 @@ EXPECTED = {("gnss", "freeze"): ("position_ref_rejected", 5.0),
 # STOP_AFTER_S after the detection until the next fault of the timeline or the end.
 STOP_RATIO = 0.02
 STOP_AFTER_S = 20.0
-REPO = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", ".."))
 ALIGN_S = 0.3
 MAX_EXCURSION_M = 5.0
 MAX_HEADING_DEG = 3.0
@@ -123,8 +122,7 @@ def check_named(out_dir, fa, alarm):
     """dpfw's event log names the failed thruster: 'alert raised ALARM (thruster N)', N from 1
     in the layout's order (firmware/config/thrusters_paper_vessel.json)."""
     tid = fa["unit"].split(":", 1)[1]
-    with open(os.path.join(REPO, "firmware", "config", "thrusters_paper_vessel.json")) as f:
-        ids = [u["id"] for u in json.load(f)["thrusters"]]
+    ids = [name for name, _ in thruster_layout()]
     want = "dpfw: alert raised %s (thruster %d)" % (alarm, ids.index(tid) + 1)
     with open(os.path.join(out_dir, "dpfw.out")) as f:
         lines = [ln.strip() for ln in f if ln.startswith(want)]
@@ -137,9 +135,7 @@ def check_stopped(out_dir, fa, t_detect, faults, t_plant):
     STOP_RATIO of its rating (firmware/config/thrusters_paper_vessel.json) from STOP_AFTER_S
     after the detection until the next fault starts (or the end)."""
     tid = fa["unit"].split(":", 1)[1]
-    with open(os.path.join(REPO, "firmware", "config", "thrusters_paper_vessel.json")) as f:
-        layout = json.load(f)["thrusters"]
-    rated = {u["id"]: u["max_thrust_N"]["value"] for u in layout}[tid]
+    rated = dict(thruster_layout())[tid]
     rows = read_csv(os.path.join(out_dir, "plant", "thrusters.csv"))
     col = [c for c in rows[0] if c.endswith("_" + tid + "_thrust_N")][0]
     later = [f["start_s"] for f in faults if f["start_s"] > fa["start_s"]]

@@ -16,7 +16,6 @@ a failure), from the plant's truth and both dpfw logs (dpfw.csv before, dpfw2.cs
   (issue 13's criteria; the drift while no controller runs included).
 """
 import argparse
-import json
 import math
 import os
 import sys
@@ -24,10 +23,10 @@ import sys
 import numpy as np
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from closed_loop_lib import alarm_names, check, engaged_run, finish, read_csv, wrap_deg
+from closed_loop_lib import (alarm_names, check, engaged_run, finish, read_csv, thruster_layout,
+                             wrap_deg)
 
 ALARMS = alarm_names()
-REPO = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", ".."))
 RESUME_BOUND_S = 5.0  # dpfw start-up, E2E re-sync of the drives and the first valid estimate
 MAX_EXCURSION_M = 5.0
 MAX_HEADING_DEG = 3.0
@@ -54,9 +53,7 @@ def check_latch_kept(out_dir, tid, second, truth, t_kill):
     bit = 1 << ALARMS.index("thruster_mismatch")
     check(len(second) > 0 and all(int(r["alarms"]) & bit for r in second),
           "thruster_mismatch latched in every row of the second dpfw")
-    with open(os.path.join(REPO, "firmware", "config", "thrusters_paper_vessel.json")) as f:
-        ids = [u["id"] for u in json.load(f)["thrusters"]]
-    k = ids.index(tid)
+    k = [name for name, _ in thruster_layout()].index(tid)
     rows = read_csv(os.path.join(out_dir, "plant", "commands.csv"))
     clock_kill = float(np.interp(t_kill, truth["time_s"], truth["clock_s"]))
     enabled = [r for r in rows if int(r["thruster"]) == k and r["accepted"] == "1" and

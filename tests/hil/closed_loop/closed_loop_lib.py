@@ -6,6 +6,7 @@ plant's clock (clock_s); bus.log is stamped with the plant's clock. dpfw's clock
 at 0), so the operator's commands are timed from the plant's recording of the control bus.
 """
 import csv
+import json
 import math
 import os
 import re
@@ -168,3 +169,12 @@ def engaged_run(out_dir):
     print("engage_plant_time_s %.2f, dpfw clock offset %.3f s, setpoint %.2f m N %.2f m E %.2f deg"
           % (t_engage, offset, sp[0], sp[1], math.degrees(sp[2])))
     return truth, t_engage, rows, offset, sp
+
+
+def thruster_layout():
+    """The thrusters in bus order (thruster k = ThrusterCommand<k>) as (id, rated N) pairs, from
+    their one source, firmware/config/thrusters_paper_vessel.json."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "firmware",
+                        "config", "thrusters_paper_vessel.json")
+    with open(path) as f:
+        return [(u["id"], u["max_thrust_N"]["value"]) for u in json.load(f)["thrusters"]]
