@@ -1,6 +1,6 @@
 // Thruster layout and allocator settings: plain config structs, validated by
-// ThrustAllocator::init(). Values come from firmware/config/thrusters_*.json and
-// allocation_*.json (see paper_vessel_config.hpp).
+// ThrustAllocator::init(). Values come from a vessel package's thrusters.json and
+// allocation.json of a vessel package (firmware/vessel/).
 //
 // Frames and conventions (Fossen 2021, Sec. 2.1):
 //   body frame at the CO: x forward, y starboard; yaw moment N = x Fy - y Fx (positive clockwise

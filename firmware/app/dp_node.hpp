@@ -36,7 +36,7 @@
 
 namespace dp::app {
 
-/// Loss timeouts (HAL clock, ns). Sources of the defaults: firmware/config/dpfw_paper_vessel.json.
+/// Loss timeouts (HAL clock, ns). Sources of the defaults: firmware/config/dpfw_defaults.json.
 struct LossTimeouts {
   TimeNs operator_heartbeat_ns{3 * kNsPerS};    ///< operator panel heartbeat (1 s nominal)
   TimeNs thruster_feedback_ns{1 * kNsPerS};     ///< thruster feedback slot age
@@ -54,7 +54,7 @@ struct LossTimeouts {
 
 /// Alert settings. Delays (IEC 62923-1 alert delay): how long a condition that can flicker at
 /// noise level must hold without a break before its alarm rises. Sources of the defaults:
-/// firmware/config/dpfw_paper_vessel.json.
+/// firmware/config/dpfw_defaults.json.
 struct AlarmSettings {
   /// kSaturation: a thrust limit active or the allocation short of the demand. A transient
   /// shortfall (the drives' rate limits behind a changing demand) is normal operation.
@@ -121,12 +121,11 @@ struct DpNodeConfig {
 /// the periods cannot disagree. O(1).
 void apply_control_period(DpNodeConfig& cfg) noexcept;
 
-/// Default config for the paper's vessel from the compiled-in data files:
-/// estimation/allocation paper_vessel_config, firmware/config/vessels/northern_clipper_3dof.json
-/// (Table 2 control model), firmware/config/controllers/*.json (NMPC T = 9 s, lambda1 = 1,
-/// lambda2 = 0.0005, lambda3 = 0; Table 3 limits) and firmware/config/dpfw_paper_vessel.json
-/// (sensor addresses, setpoint model, timeouts). O(1).
-[[nodiscard]] Status paper_vessel_node_config(DpNodeConfig& out) noexcept;
+/// The settings that do not depend on the vessel (firmware/config/dpfw_defaults.json, compiled
+/// in: period, E2E, reference model, timeouts, sensor checks, thruster monitor, alarm delays).
+/// The vessel-specific parts stay at their empty defaults (no thrusters: init() refuses) until a
+/// vessel package fills them (dp::vessel::load_vessel_package, firmware/vessel/). O(1).
+[[nodiscard]] Status default_node_settings(DpNodeConfig& out) noexcept;
 
 /// Checks what init() checks, without touching a node; the name of the first offending field
 /// goes to *field (static string). O(thrusters).

@@ -1,7 +1,7 @@
 // Fluid-memory force mu_hat for eq. (49) of the paper (tau = u + mu - tau_env), from the
 // estimated velocity with the firmware's copy of the horizontal memory model (paper eqs. (5),
 // (6), (13), (14); state-space identification of the MSS ShipX supply vessel, Froude-scaled to
-// 76.2 m, firmware/config/estimation_paper_vessel.json):
+// 76.2 m, firmware/config/vessels/paper_ship_76m/estimation.json):
 //   x_ij' = Ar_ij x_ij + Br_ij nu_j,   mu_i = sum_j (Cr_ij x_ij + Dr_ij nu_j)
 // for the pairs (surge,surge), (sway,sway), (sway,yaw), (yaw,sway), (yaw,yaw). delta nu = nu
 // (DP: forward speed U = 0). Exact zero-order-hold discretisation computed at init (matrix

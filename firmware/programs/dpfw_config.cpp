@@ -298,7 +298,7 @@ Status set_interface(std::array<char, 16>& dst, const char* name) noexcept {
 
 Status default_dpfw_config(DpfwConfig& out) noexcept {
   DpfwConfig c;
-  if (app::paper_vessel_node_config(c.node) != Status::kOk) {
+  if (app::default_node_settings(c.node) != Status::kOk) {
     return Status::kInvalidArgument;
   }
   out = c;

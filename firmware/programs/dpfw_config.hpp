@@ -1,5 +1,7 @@
-// dpfw start-up configuration: a JSON file (firmware/config/dpfw_paper_vessel.json is the
-// default) read and validated once at start, on top of paper_vessel_node_config(). Start-up only:
+// dpfw start-up configuration: a site JSON file (dpfw --config) read and validated once at start,
+// on top of the compiled-in settings (app::default_node_settings, firmware/config/
+// dpfw_defaults.json) and the vessel package (firmware/vessel/), which must be loaded first: the
+// result is validated as a whole. Start-up only:
 // this library uses the heap (nlohmann-json) and is never called from the cycle.
 //
 // Every field is {"value": ..., "source": "..."} (a bare value is accepted too); unknown fields
@@ -23,7 +25,8 @@ struct DpfwConfig {
 
 using ErrorText = std::array<char, 256>;
 
-/// Fills `out` with the compiled-in defaults (paper_vessel_node_config, vcan0/vcan1).
+/// Fills `out` with the compiled-in settings (app::default_node_settings, vcan0/vcan1); no
+/// vessel yet (dp::vessel::load_vessel_package fills those parts).
 [[nodiscard]] Status default_dpfw_config(DpfwConfig& out) noexcept;
 
 /// Parses JSON text on top of the defaults already in `out` and validates the result

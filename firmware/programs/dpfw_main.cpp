@@ -1,7 +1,14 @@
 // dpfw: the DP control firmware as a Linux program on two SocketCAN buses.
 //
-//   dpfw [--config FILE] [--sensor-if IF] [--control-if IF] [--period-ms MS] [--time-scale K]
-//        [--duration-s S] [--log-csv FILE] [--state-file FILE] [--no-realtime]
+//   dpfw [--vessel DIR] [--config FILE] [--sensor-if IF] [--control-if IF] [--period-ms MS]
+//        [--time-scale K] [--duration-s S] [--log-csv FILE] [--state-file FILE] [--no-realtime]
+//   dpfw --check-vessel DIR [--config FILE]
+//
+// The vessel: everything specific to the ship comes from the vessel package (--vessel DIR, else
+// the installed one, /etc/dpfw/vessel; firmware/vessel/README.md), loaded and checked at start on
+// top of the compiled-in settings that do not depend on the ship (firmware/config/
+// dpfw_defaults.json); a site file (--config) comes last. --check-vessel loads and checks a
+// package (and the site file, if given) and prints the verdict without opening a bus.
 //
 // Logging is out of the control cycle: the cycle formats each CSV row (--log-csv) and each alert
 // raise/clear and mode change into lock-free rings (record_ring.hpp); a SCHED_OTHER thread writes
@@ -14,15 +21,15 @@
 // state every 0.5 s; a clean stop (SIGINT/SIGTERM, --duration-s) writes "not engaged", so a
 // deliberate stop does not resume.
 //
-// Start-up: read and validate the configuration (an invalid one stops the program with a
-// message naming the field), apply the real-time set-up (mlockall, SCHED_FIFO; a clear warning
-// where not permitted), open both buses with kernel filters for the frames each bus needs, init
-// DpNode. Run: LoopTimer on absolute deadlines, one DpNode cycle per period, until --duration-s
-// (0 = until SIGINT/SIGTERM). Exit: cycle-time, lateness and interval percentiles, overruns,
-// slips and every counter, one "name value" per line (parsed by the HIL tests).
-// Exit status: 0 after the run, 1 if a bus cannot be opened, 2 on a bad argument (the message
-// names the option and the reason, e.g. 'dpfw: --duration-s: "12abc" is not a number') or an
-// invalid configuration; --help prints the usage on stdout and exits 0.
+// Start-up: read and validate the vessel package and the configuration (an invalid one stops the
+// program with a message naming the field), apply the real-time set-up (mlockall, SCHED_FIFO; a
+// clear warning where not permitted), open both buses with kernel filters for the frames each bus
+// needs, init DpNode. Run: LoopTimer on absolute deadlines, one DpNode cycle per period, until
+// --duration-s (0 = until SIGINT/SIGTERM). Exit: cycle-time, lateness and interval percentiles,
+// overruns, slips and every counter, one "name value" per line (parsed by the HIL tests). Exit
+// status: 0 after the run, 1 if a bus cannot be opened, 2 on a bad argument (the message names the
+// option and the reason, e.g. 'dpfw: --duration-s: "12abc" is not a number') or an invalid
+// configuration; --help prints the usage on stdout and exits 0.
 #include <getopt.h>
 #include <pthread.h>
 
@@ -37,12 +44,14 @@
 #include <limits>
 
 #include "firmware/app/alarms.hpp"
+#include "firmware/app/controller_registry.hpp"
 #include "firmware/app/dp_node.hpp"
 #include "firmware/app/loop_timer.hpp"
 #include "firmware/programs/cli_options.hpp"
 #include "firmware/programs/dpfw_config.hpp"
 #include "firmware/programs/record_ring.hpp"
 #include "firmware/programs/resume_state.hpp"
+#include "firmware/vessel/vessel_package.hpp"
 #include "hal/can/socketcan_bus.hpp"
 #include "hal/rt/realtime_setup.hpp"
 #include "hal/time/monotonic_clock.hpp"
@@ -59,7 +68,13 @@ extern "C" void on_signal(int /*sig*/) {
   g_stop = 1;
 }
 
+// Where an installed dpfw finds its vessel package when --vessel is not given (a directory or a
+// link to one; toolchain/ install notes).
+constexpr const char* kInstalledVesselDir = "/etc/dpfw/vessel";
+
 struct Options {
+  const char* vessel{nullptr};
+  const char* check_vessel{nullptr};
   const char* config{nullptr};
   const char* sensor_if{nullptr};
   const char* control_if{nullptr};
@@ -72,15 +87,19 @@ struct Options {
 };
 
 void usage(std::FILE* to) {
-  std::fprintf(
-      to,
-      "usage: dpfw [--config FILE] [--sensor-if IF] [--control-if IF] [--period-ms MS]\n"
-      "            [--time-scale K] [--duration-s S] [--log-csv FILE] [--state-file FILE]\n"
-      "            [--no-realtime]\n");
+  std::fprintf(to,
+               "usage: dpfw [--vessel DIR] [--config FILE] [--sensor-if IF] [--control-if IF]\n"
+               "            [--period-ms MS] [--time-scale K] [--duration-s S] [--log-csv FILE]\n"
+               "            [--state-file FILE] [--no-realtime]\n"
+               "       dpfw --check-vessel DIR [--config FILE]\n"
+               "  --vessel DIR  the vessel package (default %s)\n",
+               kInstalledVesselDir);
 }
 
 enum OptionId : int {
-  kOptConfig = dp::programs::kLongOnly,
+  kOptVessel = dp::programs::kLongOnly,
+  kOptCheckVessel,
+  kOptConfig,
   kOptSensorIf,
   kOptControlIf,
   kOptPeriodMs,
@@ -91,7 +110,9 @@ enum OptionId : int {
   kOptNoRealtime,
 };
 
-constexpr std::array<option, 11> kLongOptions{{
+constexpr std::array<option, 13> kLongOptions{{
+    {"vessel", required_argument, nullptr, kOptVessel},
+    {"check-vessel", required_argument, nullptr, kOptCheckVessel},
     {"config", required_argument, nullptr, kOptConfig},
     {"sensor-if", required_argument, nullptr, kOptSensorIf},
     {"control-if", required_argument, nullptr, kOptControlIf},
@@ -117,6 +138,12 @@ Parse parse_options(int argc, char** argv, Options& o) {
   int c = 0;
   while ((c = getopt_long(argc, argv, ":h", kLongOptions.data(), nullptr)) != -1) {
     switch (c) {
+      case kOptVessel:
+        o.vessel = optarg;
+        break;
+      case kOptCheckVessel:
+        o.check_vessel = optarg;
+        break;
       case kOptConfig:
         o.config = optarg;
         break;
@@ -162,6 +189,10 @@ Parse parse_options(int argc, char** argv, Options& o) {
   }
   if (optind < argc) {
     std::fprintf(stderr, "dpfw: unexpected argument '%s'\n", argv[optind]);
+    return Parse::kUsageError;
+  }
+  if (o.check_vessel != nullptr && o.vessel != nullptr) {
+    std::fprintf(stderr, "dpfw: --check-vessel and --vessel: give one package\n");
     return Parse::kUsageError;
   }
   return Parse::kRun;
@@ -500,11 +531,51 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dpfw: compiled-in default configuration invalid\n");
     return 2;
   }
+  const char* vessel_dir = opt.check_vessel != nullptr ? opt.check_vessel
+                           : opt.vessel != nullptr     ? opt.vessel
+                                                       : kInstalledVesselDir;
+  dp::vessel::VesselIdentity vessel{};
+  dp::vessel::PackageError vessel_err{};
+  const Status loaded = dp::vessel::load_vessel_package(vessel_dir, g_cfg.node, vessel, vessel_err);
+  if (loaded != Status::kOk) {
+    std::fprintf(stderr, "dpfw: %s\n", vessel_err.data());
+    if (opt.vessel == nullptr && opt.check_vessel == nullptr && loaded == Status::kIoError) {
+      std::fprintf(stderr,
+                   "dpfw: no vessel package: give --vessel DIR, or install one at %s "
+                   "(firmware/vessel/README.md)\n",
+                   kInstalledVesselDir);
+    }
+    if (opt.check_vessel != nullptr) {
+      std::printf("vessel package %s: REFUSED\n", vessel_dir);
+    }
+    return 2;
+  }
   if (opt.config != nullptr &&
       dp::programs::load_dpfw_config_file(opt.config, g_cfg, err) != Status::kOk) {
     std::fprintf(stderr, "dpfw: %s: %s\n", opt.config, err.data());
+    if (opt.check_vessel != nullptr) {
+      std::printf("vessel package %s: OK, site file %s: REFUSED\n", vessel_dir, opt.config);
+    }
     return 2;
   }
+  if (opt.check_vessel != nullptr) {
+    const dp::Vector3 bound = dp::vessel::layout_force_bound(g_cfg.node.allocator);
+    std::printf(
+        "vessel package %s: OK\n"
+        "vessel %s: length %.1f m, beam %.1f m, %zu thrusters, controller %s\n"
+        "limits %.0f N surge, %.0f N sway, %.0f N m yaw (the layout gives at most %.0f N, %.0f N, "
+        "%.0f N m)\n"
+        "datum %.6f deg N, %.6f deg E\n",
+        vessel_dir, vessel.name.data(), vessel.length_overall_m, vessel.beam_m,
+        vessel.thruster_count, dp::app::to_string(g_cfg.node.controller_kind),
+        g_cfg.node.limits.max_abs.x(), g_cfg.node.limits.max_abs.y(), g_cfg.node.limits.max_abs.z(),
+        bound.x(), bound.y(), bound.z(),
+        g_cfg.node.estimator.origin_lat_rad * 180.0 / 3.141592653589793,
+        g_cfg.node.estimator.origin_lon_rad * 180.0 / 3.141592653589793);
+    return 0;
+  }
+  std::fprintf(stderr, "dpfw: vessel %s (%s): %zu thrusters\n", vessel.name.data(), vessel_dir,
+               vessel.thruster_count);
   if ((opt.sensor_if != nullptr &&
        dp::programs::set_interface(g_cfg.sensor_interface, opt.sensor_if) != Status::kOk) ||
       (opt.control_if != nullptr &&

@@ -4,7 +4,7 @@ find_package(Threads REQUIRED)
 
 add_library(dp_plant_node STATIC plant_node.cpp node_log.cpp)
 target_link_libraries(dp_plant_node
-  PUBLIC dp_plant dp_faults dp_app_node dp_app_io dp_protocol dp_hal_can dp_common Threads::Threads
+  PUBLIC dp_plant dp_faults dp_app_node dp_vessel_default dp_app_io dp_protocol dp_hal_can dp_common Threads::Threads
   PRIVATE dp_warnings)
 target_compile_features(dp_plant_node PUBLIC cxx_std_20)
 

@@ -3,7 +3,7 @@
 //   dp-plant-node SCENARIO.toml --sensor-if vcan0 --control-if vcan1 [--time-scale K]
 //                 [--duration-s S] [--log-dir DIR] [--record-bus] [--command-timeout-s T]
 //                 [--dropout SENSOR:INDEX:START_S:END_S[,...]] [--gnss-rate-hz HZ]
-//                 [--faults TIMELINE.toml]
+//                 [--faults TIMELINE.toml] [--vessel DIR]
 //
 // A fixed-rate loop at the plant step (scenario step_s, 20 Hz by default) on absolute deadlines
 // of the HAL clock: MonotonicClock, or ScaledClock(K) for accelerated HIL (dpfw uses the same
@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "firmware/app/loop_timer.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 #include "hal/can/socketcan_bus.hpp"
 #include "hal/time/monotonic_clock.hpp"
 #include "hal/time/scaled_clock.hpp"
@@ -63,13 +64,16 @@ struct Options {
   std::optional<double> gnss_rate_hz;
   std::vector<Dropout> dropouts;
   std::string faults_file;
+  std::string vessel_dir;
 };
 
 const char* kUsage =
     "usage: dp-plant-node SCENARIO.toml --sensor-if IF --control-if IF [--time-scale K]\n"
     "                     [--duration-s S] [--log-dir DIR] [--record-bus]\n"
     "                     [--command-timeout-s T] [--dropout SENSOR:INDEX:START_S:END_S[,...]]\n"
-    "                     [--gnss-rate-hz HZ] [--faults TIMELINE.toml]\n"
+    "                     [--gnss-rate-hz HZ] [--faults TIMELINE.toml] [--vessel DIR]\n"
+    "  --vessel: the vessel package whose sensors.json gives the source addresses the plant\n"
+    "    sends from (default firmware/config/vessels/paper_ship_76m; dpfw loads the same).\n"
     "  --faults injects a fault timeline (sim_host/faults/README.md), plant time in seconds.\n"
     "  --gnss-rate-hz overrides the rate of every GNSS receiver of the sensor file.\n"
     "  SENSOR is gnss, gyro, rate_of_turn, mru or wind; INDEX counts from 0.\n"
@@ -151,6 +155,7 @@ Options parse(int argc, char** argv, int& exit_status) {
           ->check(dp::cli::number());
   app.add_option("--dropout", dropouts, "SENSOR:INDEX:START_S:END_S[,...]");
   app.add_option("--faults", o.faults_file, "fault timeline TOML (sim_host/faults/README.md)");
+  app.add_option("--vessel", o.vessel_dir, "vessel package (sensor source addresses)");
   CLI::Option* o_gnss =
       app.add_option("--gnss-rate-hz", gnss_rate_hz, "rate of every GNSS receiver, (0, 100]")
           ->check(dp::cli::number([](double v) { return v > 0.0 && v <= 100.0; }, "(0, 100]"));
@@ -261,7 +266,21 @@ int run(const Options& o) {
   open_bus(sensor_bus, o.sensor_if, "--sensor-if", *clock);
   open_bus(control_bus, o.control_if, "--control-if", *clock);
 
-  dp::sim::PlantNodeConfig cfg{};  // sensor addresses: the firmware's paper config
+  // Sensor addresses: the vessel package's, as dpfw reads them.
+  dp::app::DpNodeConfig vessel_cfg;
+  dp::vessel::PackageError vessel_err{};
+  const std::string vessel_dir =
+      o.vessel_dir.empty() ? std::string(dp::vessel::default_vessel_dir()) : o.vessel_dir;
+  if (dp::vessel::node_config_from_package(vessel_dir.c_str(), vessel_cfg, vessel_err) !=
+      dp::Status::kOk) {
+    throw std::invalid_argument(std::string("--vessel: ") + vessel_err.data());
+  }
+  if (vessel_cfg.allocator.thruster_count != plant.thruster_count()) {
+    throw std::invalid_argument(
+        "--vessel: the package has " + std::to_string(vessel_cfg.allocator.thruster_count) +
+        " thrusters, the plant scenario " + std::to_string(plant.thruster_count()));
+  }
+  dp::sim::PlantNodeConfig cfg = dp::sim::plant_node_config_for(vessel_cfg.decoder);
   cfg.command_timing = dp::sim::CommandTiming::kStepThenApply;
   if (o.command_timeout_s) cfg.command_timeout_s = *o.command_timeout_s;
   if (const std::string e = dp::sim::validate(cfg); !e.empty()) {

@@ -6,6 +6,7 @@
 
 #include "firmware/app/dp_node.hpp"
 #include "firmware/protocol/signal_codec.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 #include "sim_host/plant/core/types.hpp"
 
 namespace dp::sim {
@@ -94,8 +95,8 @@ PlantNodeConfig plant_node_config_for(const app::DecoderConfig& decoder) {
 const app::DecoderConfig& paper_decoder_config() {
   static const app::DecoderConfig decoder = [] {
     app::DpNodeConfig c{};
-    if (app::paper_vessel_node_config(c) != Status::kOk) {
-      throw std::runtime_error("app::paper_vessel_node_config failed");
+    if (vessel::default_vessel_node_config(c) != Status::kOk) {
+      throw std::runtime_error("app::default vessel package failed");
     }
     return c.decoder;
   }();

@@ -50,8 +50,8 @@ enum class CommandTiming : std::uint8_t {
   kStepThenApply,
 };
 
-/// The firmware's decoder configuration of the paper's vessel (app::paper_vessel_node_config,
-/// i.e. firmware/config/dpfw_paper_vessel.json): the one source of the sensor addresses.
+/// The firmware's decoder configuration of the paper's vessel (vessel::default_vessel_node_config,
+/// i.e. the package's sensors.json): the one source of the sensor addresses.
 /// Throws std::runtime_error if the firmware refuses its own default.
 [[nodiscard]] const app::DecoderConfig& paper_decoder_config();
 

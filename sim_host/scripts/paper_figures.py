@@ -22,7 +22,7 @@ T_SWEEP = [("paper_T7.5_condition1", 7.5), ("paper_T9_condition1", 9.0),
            ("paper_T11_condition1", 11.0)]
 CONDITIONS = [("paper_T9_condition1", 1), ("paper_T9_condition2", 2)]
 CONTROLLERS = [("nmpc_paper", "paper law (analytic NMPC, clipped)"),
-               ("default", "firmware default (paper cost, constrained mode, ship tuning: nmpc_ship.json)"),
+               ("default", "firmware default (paper cost, constrained mode, ship tuning: paper_ship_76m/controller.json)"),
                ("nmpc_constrained", "constrained law (box QP)"),
                ("pid", "PID baseline (reference model)"),
                ("ipopt_paper_cost", "IPOPT, paper cost (eq. 20)"),

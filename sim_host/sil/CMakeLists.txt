@@ -18,7 +18,7 @@ target_link_libraries(dp_sil PUBLIC dp_sil_metrics dp_plant dp_faults dp_control
 dp_path_definitions(dp_sil DP_SIL_FIRMWARE_CONFIG_DIR "${PROJECT_SOURCE_DIR}/firmware/config")
 
 target_sources(dp_sil PRIVATE dpnode_loop.cpp firmware_default.cpp)
-target_link_libraries(dp_sil PUBLIC dp_app_node dp_operator dp_plant_node dp_hal_time)
+target_link_libraries(dp_sil PUBLIC dp_app_node dp_vessel_default dp_operator dp_plant_node dp_hal_time)
 if(DP_BUILD_IPOPT_PEER)
   target_sources(dp_sil PRIVATE peer_adapter.cpp)
   target_link_libraries(dp_sil PUBLIC dp_ipopt_peer)

@@ -7,6 +7,7 @@
 #include "firmware/app/dp_node.hpp"
 #include "firmware/control/nmpc_controller.hpp"
 #include "firmware/control/pid_controller.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 #include "sim_host/tools/control_config.hpp"
 
 namespace dp::sil {
@@ -16,10 +17,19 @@ std::string config_dir() {
   return DP_SIL_FIRMWARE_CONFIG_DIR;
 }
 
-control::ControlModel control_model() {
-  const auto v = tools::load_vessel(config_dir() + "/vessels/northern_clipper_3dof.json");
+app::DpNodeConfig vessel_node_config(const SilScenario& sc) {
+  app::DpNodeConfig cfg;
+  vessel::PackageError error{};
+  if (vessel::node_config_from_package(sc.vessel_dir.c_str(), cfg, error) != Status::kOk) {
+    throw std::runtime_error(error.data());
+  }
+  return cfg;
+}
+
+control::ControlModel control_model(const SilScenario& sc) {
+  const app::DpNodeConfig cfg = vessel_node_config(sc);
   control::ControlModel m;
-  if (m.init(v.mass, v.damping) != Status::kOk) {
+  if (m.init(cfg.model_mass, cfg.model_damping) != Status::kOk) {
     throw std::runtime_error("control model: M not positive definite or not finite");
   }
   return m;
@@ -73,10 +83,10 @@ void apply_model_error(const SilScenario& sc, Eigen::Matrix3d& mass, Eigen::Matr
 }
 
 control::ControlModel control_model_for(const SilScenario& sc) {
-  if (!sc.model_error.any()) return control_model();
-  const auto v = tools::load_vessel(config_dir() + "/vessels/northern_clipper_3dof.json");
-  Eigen::Matrix3d mass = v.mass;
-  Eigen::Matrix3d damping = v.damping;
+  if (!sc.model_error.any()) return control_model(sc);
+  const app::DpNodeConfig cfg = vessel_node_config(sc);
+  Eigen::Matrix3d mass = cfg.model_mass;
+  Eigen::Matrix3d damping = cfg.model_damping;
   apply_model_error(sc, mass, damping);
   control::ControlModel m;
   if (m.init(mass, damping) != Status::kOk) {
@@ -120,19 +130,15 @@ std::unique_ptr<control::Controller> make_builtin_controller(const SilScenario& 
   }
   // Every other case through the firmware's table, as DpNode sets its controller up; a row's
   // params the scenario does not give are the firmware default's.
-  app::DpNodeConfig cfg;
-  if (app::paper_vessel_node_config(cfg) != Status::kOk) {
-    throw std::runtime_error("firmware: paper_vessel_node_config failed");
-  }
+  app::DpNodeConfig cfg = vessel_node_config(sc);  // its pid: the package's pid.json
   cfg.controller_kind = kind.firmware;
   cfg.nmpc = p;
-  cfg.pid = tools::load_pid_config(config_dir() + "/controllers/pid_baseline.json");
   cfg.limits = lim;
   auto c = std::make_unique<TableController>();
   if (c->init(cfg, model) != Status::kOk) {
     throw std::runtime_error(std::string("controller: ") + to_string(kind) +
                              " refused the parameters (nmpc_*: T, lambdas, weights, limits; pid: "
-                             "pid_baseline.json)");
+                             "the vessel package's pid.json)");
   }
   return c;
 }

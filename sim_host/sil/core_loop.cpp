@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include "firmware/allocation/allocator.hpp"
-#include "firmware/allocation/paper_vessel_config.hpp"
 #include "firmware/app/dp_node.hpp"
 #include "firmware/app/setpoint_reference.hpp"
 #include "sim_host/plant/plant.hpp"
@@ -40,12 +39,9 @@ RunRecord run_core(const SilScenario& sc, ControllerKind kind, control::Controll
     builtin = make_builtin_controller(sc, kind);
     ctl = builtin.get();
   }
-  const control::ControlModel model = control_model();
+  const control::ControlModel model = control_model(sc);
 
-  allocation::AllocatorConfig acfg;
-  if (allocation::paper_vessel_config(acfg) != Status::kOk) {
-    throw std::runtime_error("allocation: paper_vessel_config failed");
-  }
+  allocation::AllocatorConfig acfg = vessel_node_config(sc).allocator;
   acfg.period_s = sc.control_period_s;
   allocation::ThrustAllocator alloc;
   if (alloc.init(acfg) != Status::kOk) throw std::runtime_error("allocation: init refused");
@@ -59,10 +55,7 @@ RunRecord run_core(const SilScenario& sc, ControllerKind kind, control::Controll
 
   // The firmware's one reference model (DpNode's SetpointReference, its configured tuning), so
   // the controller sees the same eta_d and eta_d_dot on both backends.
-  app::DpNodeConfig node_cfg;
-  if (app::paper_vessel_node_config(node_cfg) != Status::kOk) {
-    throw std::runtime_error("firmware: paper_vessel_node_config failed");
-  }
+  app::DpNodeConfig node_cfg = vessel_node_config(sc);
   node_cfg.setpoint.raw_step = sc.setpoint_mode == SetpointMode::kRawStep;
   app::SetpointReference reference;
   if (reference.init(node_cfg.setpoint, sc.control_period_s) != Status::kOk) {

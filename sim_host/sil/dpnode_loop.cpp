@@ -56,10 +56,7 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   info.estimate = "firmware estimator (DpNode) from the plant's sensor PGNs on the sensor bus";
   info.controller = kind;
 
-  app::DpNodeConfig cfg;
-  if (app::paper_vessel_node_config(cfg) != Status::kOk) {
-    throw std::runtime_error("firmware: paper_vessel_node_config failed");
-  }
+  app::DpNodeConfig cfg = vessel_node_config(sc);
   // The one period: DpNode::init pushes it into the estimator and the allocator.
   cfg.period_ns = static_cast<TimeNs>(std::llround(sc.control_period_s * 1e9));
   if (kind == ControllerKind::kFirmwareDefault) {

@@ -3,14 +3,12 @@
 #include <stdexcept>
 
 #include "firmware/app/dp_node.hpp"
+#include "sim_host/sil/controller_factory.hpp"
 
 namespace dp::sil {
 
 void resolve_firmware_default(SilScenario& sc) {
-  app::DpNodeConfig cfg;
-  if (app::paper_vessel_node_config(cfg) != Status::kOk) {
-    throw std::runtime_error("firmware: paper_vessel_node_config failed");
-  }
+  const app::DpNodeConfig cfg = vessel_node_config(sc);
   if (sc.controller == ControllerKind::kFirmwareDefault) {
     sc.firmware_default = true;
     sc.controller = firmware_kind(cfg.controller_kind);

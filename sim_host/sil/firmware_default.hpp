@@ -1,9 +1,10 @@
 // The firmware's default controller for a SIL scenario: a scenario without [controller] (or with
 // kind = "default") runs exactly what dpfw runs by default, i.e. the controller kind, tuning and
-// limits of dp::app::paper_vessel_node_config() (firmware/config/controllers/, README
+// limits of dp::vessel::default_vessel_node_config() (firmware/config/controllers/, README
 // "Controllers").
 #pragma once
 
+#include "firmware/vessel/default_vessel.hpp"
 #include "sim_host/sil/sil_scenario.hpp"
 
 namespace dp::sil {

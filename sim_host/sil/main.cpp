@@ -1,4 +1,5 @@
-// dp-sim SCENARIO --out DIR [--controller KIND] [--backend dpnode|core] [--duration S] [--quiet]
+// dp-sim SCENARIO --out DIR [--controller KIND] [--backend dpnode|core] [--duration S]
+//        [--vessel DIR] [--quiet]
 // Runs one SIL scenario (sim_host/scenarios/README.md) lock-step and writes DIR/timeseries.csv
 // and DIR/summary.json. Backends: "dpnode" (default when built: the firmware's DpNode, the code
 // dpfw runs, with the plant as CAN nodes on memory buses and the operator panel) and "core"
@@ -29,7 +30,7 @@ namespace {
 
 const char* const kUsage =
     "usage: dp-sim SCENARIO.toml --out DIR [--controller KIND] [--backend B] [--duration S] "
-    "[--set table.key=VALUE]... [--quiet]\n";
+    "[--vessel DIR] [--set table.key=VALUE]... [--quiet]\n";
 
 int usage(const std::string& msg) {
   std::fprintf(stderr, "dp-sim: %s\n%s", msg.c_str(), kUsage);
@@ -39,7 +40,7 @@ int usage(const std::string& msg) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string scenario_path, out_dir, kind_name, backend, duration_text;
+  std::string scenario_path, out_dir, kind_name, backend, duration_text, vessel_dir;
   std::vector<std::string> sets;
   bool quiet = false;
   CLI::App app{"dp-sim: lock-step SIL run of one scenario", "dp-sim"};
@@ -49,6 +50,9 @@ int main(int argc, char** argv) {
   app.add_option("--controller", kind_name,
                  "default (the firmware's), nmpc_paper, nmpc_constrained, pid, ipopt_paper_cost, "
                  "ipopt_long_horizon (default: the scenario's controller.kind)");
+  app.add_option("--vessel", vessel_dir,
+                 "vessel package of the firmware side (default: the scenario's vessel, else "
+                 "firmware/config/vessels/paper_ship_76m)");
   app.add_option("--backend", backend, "dpnode (default if built) or core")
       ->check(dp::cli::one_of({"dpnode", "core"}));
   // Kept as text: the scenario's setpoint.time_s bounds it once the scenario is loaded.
@@ -76,7 +80,7 @@ int main(int argc, char** argv) {
   }
   if (backend.empty()) backend = "dpnode";
 
-  auto loaded = dp::sil::load_sil_scenario(scenario_path, overrides);
+  auto loaded = dp::sil::load_sil_scenario(scenario_path, overrides, vessel_dir);
   if (!loaded.ok()) {
     std::fprintf(stderr, "dp-sim: scenario refused: %s\n", loaded.error().message().c_str());
     return 2;

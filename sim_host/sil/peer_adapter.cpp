@@ -10,7 +10,7 @@ namespace dp::sil {
 
 std::unique_ptr<control::Controller> make_peer_controller(const SilScenario& sc,
                                                           ControllerKind kind, RunInfo& info) {
-  const control::ControlModel model = control_model();
+  const control::ControlModel model = control_model(sc);
   control::ThrustLimits lim;
   lim.max_abs = sc.limits;
   control::NmpcParams paper;

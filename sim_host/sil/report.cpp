@@ -8,8 +8,8 @@
 #include <optional>
 #include <stdexcept>
 
-#include "firmware/allocation/paper_vessel_config.hpp"
 #include "firmware/app/alarms.hpp"
+#include "sim_host/sil/controller_factory.hpp"
 #include "sim_host/sil/metrics.hpp"
 #include "sim_host/sil/station_keeping.hpp"
 
@@ -36,10 +36,7 @@ std::vector<double> column(const Vec3s& v, Eigen::Index i, std::size_t from = 0)
 nlohmann::json station_keeping_json(const SilScenario& sc, const RunRecord& rec,
                                     const RunInfo& info) {
   using nlohmann::json;
-  allocation::AllocatorConfig alloc;
-  if (allocation::paper_vessel_config(alloc) != Status::kOk) {
-    throw std::runtime_error("allocation: paper_vessel_config failed");
-  }
+  const allocation::AllocatorConfig alloc = vessel_node_config(sc).allocator;
   const StationKeepingMetrics m = station_keeping_metrics(sc, rec, info, alloc);
   json j;
   j["window_s"] = {m.window_start_s, m.window_end_s};
@@ -82,6 +79,7 @@ nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunI
   s["description"] = sc.description;
   s["file"] = sc.file;
   s["plant_file"] = sc.plant_file;
+  s["vessel"] = sc.vessel_dir;  // the firmware side's package
   s["figure"] = sc.figure;
   s["condition"] = sc.condition;
   s["backend"] = info.backend;

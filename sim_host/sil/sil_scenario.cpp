@@ -9,6 +9,7 @@
 #include <optional>
 #include <set>
 
+#include "firmware/vessel/default_vessel.hpp"
 #include "sim_host/faults/fault_timeline.hpp"
 #include "sim_host/plant/io/toml_fields.hpp"
 
@@ -57,10 +58,27 @@ Eigen::Vector3d vector3(const toml::table& t, const std::string& tname, const st
   return v;
 }
 
+// The vessel package of the firmware side loads, and the plant has as many thrusters as it.
+void check_vessel(const SilScenario& sc) {
+  app::DpNodeConfig node;
+  vessel::PackageError error{};
+  if (vessel::node_config_from_package(sc.vessel_dir.c_str(), node, error) != Status::kOk) {
+    throw FieldError("vessel", error.data());
+  }
+  if (node.allocator.thruster_count != sc.plant.plant.thrusters.size()) {
+    throw FieldError("vessel",
+                     "the package has " + std::to_string(node.allocator.thruster_count) +
+                         " thrusters, the plant scenario " +
+                         std::to_string(sc.plant.plant.thrusters.size()) +
+                         " (plant.scenario's thrusters must be the package's thrusters.json)");
+  }
+}
+
 SilScenario parse(const toml::table& root, const std::string& path) {
-  only_keys(root, "",
-            {"format", "name", "description", "plant", "simulation", "initial", "setpoint",
-             "controller", "limits", "estimator", "model_error", "metrics", "study", "faults"});
+  only_keys(
+      root, "",
+      {"format", "name", "description", "vessel", "plant", "simulation", "initial", "setpoint",
+       "controller", "limits", "estimator", "model_error", "metrics", "study", "faults"});
   SilScenario sc;
   sc.file = path;
   const std::string format = text(root, "", "format");
@@ -87,6 +105,11 @@ SilScenario parse(const toml::table& root, const std::string& path) {
   auto loaded = plant::load_scenario(sc.plant_file);
   if (!loaded.ok()) throw FieldError("plant.scenario", loaded.error().message());
   sc.plant = std::move(loaded).value();
+  // The vessel package of the firmware side; the plant's thrusters must be its layout's.
+  sc.vessel_dir = root.get("vessel") != nullptr
+                      ? (base / text(root, "", "vessel")).lexically_normal().string()
+                      : std::string(vessel::default_vessel_dir());
+  check_vessel(sc);
   // Optional: every GNSS receiver of the plant's sensor file at this rate (what dp-plant-node
   // --gnss-rate-hz does in HIL), so a SIL run can mirror a HIL run without a copied sensor file.
   if (pl.get("gnss_rate_hz") != nullptr) {
@@ -388,7 +411,8 @@ std::string controller_kind_names() {
 }
 
 plant::LoadResult<SilScenario> load_sil_scenario(const std::string& path,
-                                                 const std::vector<FieldOverride>& overrides) {
+                                                 const std::vector<FieldOverride>& overrides,
+                                                 const std::string& vessel_dir) {
   toml::table root;
   try {
     root = toml::parse_file(path);
@@ -422,6 +446,9 @@ plant::LoadResult<SilScenario> load_sil_scenario(const std::string& path,
     toml::table* t = root.get(table)->as_table();
     if (t == nullptr) return plant::LoadError{path, o.field, "override: not a table"};
     t->insert_or_assign(key, *parsed.get("v"));
+  }
+  if (!vessel_dir.empty()) {
+    root.insert_or_assign("vessel", std::filesystem::absolute(vessel_dir).string());
   }
   try {
     return parse(root, path);

@@ -99,7 +99,11 @@ struct SilScenario {
   std::string name;
   std::string description;
   std::string plant_file;  ///< resolved path of the dp-plant scenario file
-  plant::Scenario plant;   ///< its contents; the initial state replaced by [initial]
+  /// The vessel package the firmware side loads (firmware/vessel/README.md): the file's
+  /// top-level `vessel` (relative to it), else the repository's default package; dp-sim
+  /// --vessel replaces it. Checked at load: it loads, and its thruster count is the plant's.
+  std::string vessel_dir;
+  plant::Scenario plant;  ///< its contents; the initial state replaced by [initial]
   double duration_s{0.0};
   double control_period_s{0.1};
   double engage_time_s{0.0};  ///< operator engages DP and sends the setpoint
@@ -152,7 +156,10 @@ struct FieldOverride {
 /// Loads and validates a SIL scenario. Any problem gives a LoadError naming the file, the field
 /// (dotted path) and the reason; unknown fields are refused (typos do not pass silently).
 /// Overrides replace or add fields first (a bad override is refused under its field name).
+/// A non-empty `vessel_dir` (dp-sim --vessel; relative to the working directory) replaces the
+/// file's `vessel`.
 [[nodiscard]] plant::LoadResult<SilScenario> load_sil_scenario(
-    const std::string& path, const std::vector<FieldOverride>& overrides = {});
+    const std::string& path, const std::vector<FieldOverride>& overrides = {},
+    const std::string& vessel_dir = {});
 
 }  // namespace dp::sil

@@ -26,7 +26,7 @@
 #include <thread>
 #include <vector>
 
-#include "firmware/allocation/paper_vessel_config.hpp"
+#include "sim_host/sil/controller_factory.hpp"
 #include "sim_host/sil/dpnode_loop.hpp"
 #include "sim_host/sil/firmware_default.hpp"
 #include "sim_host/sil/metrics.hpp"
@@ -86,10 +86,7 @@ Outcome run_one(const std::string& file, const std::vector<FieldOverride>& overr
     dp::sil::resolve_firmware_default(sc);
     dp::sil::RunInfo info;
     const dp::sil::RunRecord rec = dp::sil::run_dpnode(sc, sc.controller, nullptr, info, {});
-    dp::allocation::AllocatorConfig alloc;
-    if (dp::allocation::paper_vessel_config(alloc) != dp::Status::kOk) {
-      throw std::runtime_error("allocation config");
-    }
+    const dp::allocation::AllocatorConfig alloc = dp::sil::vessel_node_config(sc).allocator;
     o.sk = dp::sil::station_keeping_metrics(sc, rec, info, alloc);
     // Move figures: overshoot beyond the target along the move and the final error.
     const Eigen::Vector3d step = sc.target - sc.start;

@@ -9,7 +9,7 @@ target_include_directories(dp_tools_config PUBLIC "${PROJECT_SOURCE_DIR}")
 # DpPaths.cmake), only on the two programs that read them (before, PUBLIC on dp_tools_config,
 # they reached every sim_host/sil source and every test linking them).
 set(_dp_tool_defaults
-  DP_DEFAULT_VESSEL "${PROJECT_SOURCE_DIR}/firmware/config/vessels/northern_clipper_3dof.json"
+  DP_DEFAULT_VESSEL "${PROJECT_SOURCE_DIR}/firmware/config/vessels/paper_ship_76m/control_model.json"
   DP_DEFAULT_NMPC_CONFIG "${PROJECT_SOURCE_DIR}/firmware/config/controllers/nmpc_paper.json"
   DP_DEFAULT_SCENARIO "${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper_move.json")
 

@@ -19,10 +19,10 @@ set_tests_properties(static.firmware_flags_guard PROPERTIES LABELS static
   ENVIRONMENT "CXX=${CMAKE_CXX_COMPILER}")
 
 # Layering: hal/base <- hal <- firmware (issue 19), and a probe tree that must be refused (one
-# offending include per rule), so that the check cannot pass by finding nothing.
+# offending include or build line per rule), so that the check cannot pass by finding nothing.
 add_test(NAME static.layering
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_layering.sh" "${PROJECT_SOURCE_DIR}")
 add_test(NAME static.layering_probe_refused
-  COMMAND bash -c "out=$(\"$0\" \"$1\") && exit 1; echo \"$out\"; [ $(echo \"$out\" | grep -c '^layering:') -eq 4 ]"
+  COMMAND bash -c "out=$(\"$0\" \"$1\") && exit 1; echo \"$out\"; [ $(echo \"$out\" | grep -c '^layering:') -eq 5 ]"
           "${CMAKE_CURRENT_SOURCE_DIR}/check_layering.sh" "${CMAKE_CURRENT_SOURCE_DIR}/layering_probe")
 set_tests_properties(static.layering static.layering_probe_refused PROPERTIES LABELS static)

@@ -32,7 +32,7 @@ import os
 HERE = os.path.dirname(os.path.abspath(__file__))
 SHIPX = os.path.join(HERE, "..", "vessels", "mss_supply_shipx.json")
 TABLE2 = os.path.join(HERE, "..", "..", "..", "firmware", "config", "vessels",
-                      "northern_clipper_3dof.json")
+                      "paper_ship_76m", "control_model.json")
 OUT = os.path.join(HERE, "..", "vessels", "paper_ship_76m_6dof.json")
 
 L_PAPER = 76.2
@@ -57,6 +57,44 @@ def flat(v):
     return [x[0] if isinstance(x, list) else x for x in v]
 
 
+def fluid_memory(ss, lam):
+    """ShipX fluid-memory pairs Froude-scaled by lam (see the module docstring) and the matrix of
+    their zero-frequency added masses -Cr Ar^-2 Br; ShipX's empty placeholder pairs (Ar = 0,
+    Cr = 0) are dropped. Shared with derive_mss_supply.py (lam = 1: unchanged values)."""
+    sq = math.sqrt(lam)
+    memory = []
+    mem_lf = [[0.0] * 6 for _ in range(6)]
+    for fm in ss["fluid_memory"]:
+        i, j = fm["i"] - 1, fm["j"] - 1
+        cr = flat(fm["Cr"])
+        if all(c == 0.0 for c in cr):
+            continue
+        k = lam ** (2.5 + ROT[i] + ROT[j])  # damping factor
+        ar = [[x / sq for x in row] for row in fm["Ar"]]
+        br = flat(fm["Br"])
+        cr = [k * c / sq for c in cr]
+        dr = [k * x for x in flat(fm["Dr"])]
+        y = solve(ar, br)
+        z = solve(ar, y)
+        mem_lf[i][j] = -sum(c * zz for c, zz in zip(cr, z))
+        memory.append({"i": i + 1, "j": j + 1, "Ar": ar, "Br": br, "Cr": cr, "Dr": dr[0]})
+    return memory, mem_lf
+
+
+def wave_tables(sx, lam):
+    """Zero-speed ShipX force RAO amplitude and phase and drift coefficients, [dof][freq][heading],
+    Froude-scaled by lam. Shared with derive_mss_supply.py (lam = 1: unchanged values)."""
+    nf = len(sx["forceRAO"]["w"])
+    nh = len(sx["headings"])
+    rao_amp = [[[sx["forceRAO"]["amp"][i][k][h][0] * lam ** (2 + ROT[i]) for h in range(nh)]
+                for k in range(nf)] for i in range(6)]
+    rao_phase = [[[sx["forceRAO"]["phase"][i][k][h][0] for h in range(nh)] for k in range(nf)]
+                 for i in range(6)]
+    drift = [[[sx["driftfrc"]["amp"][i][k][h][0] * lam ** (1 + ROT[i]) for h in range(nh)]
+              for k in range(nf)] for i in range(6)]
+    return rao_amp, rao_phase, drift
+
+
 def main():
     with open(SHIPX) as f:
         sx = json.load(f)
@@ -75,23 +113,7 @@ def main():
     def restoring_k(i, j):
         return lam ** (2 + ROT[i] + ROT[j])
 
-    # Fluid memory, scaled; ShipX's empty placeholder pairs (Ar = 0, Cr = 0) are dropped.
-    memory = []
-    mem_lf = [[0.0] * 6 for _ in range(6)]
-    for fm in ss["fluid_memory"]:
-        i, j = fm["i"] - 1, fm["j"] - 1
-        cr = flat(fm["Cr"])
-        if all(c == 0.0 for c in cr):
-            continue
-        k = damping_k(i, j)
-        ar = [[x / sq for x in row] for row in fm["Ar"]]
-        br = flat(fm["Br"])
-        cr = [k * c / sq for c in cr]
-        dr = [k * x for x in flat(fm["Dr"])]
-        y = solve(ar, br)
-        z = solve(ar, y)
-        mem_lf[i][j] = -sum(c * zz for c, zz in zip(cr, z))
-        memory.append({"i": i + 1, "j": j + 1, "Ar": ar, "Br": br, "Cr": cr, "Dr": dr[0]})
+    memory, mem_lf = fluid_memory(ss, lam)
 
     m = t2["mass_kg"]
     zg = ss["r_g"][2] * lam
@@ -137,14 +159,7 @@ def main():
     cf = 0.075 / (math.log10(re) - 2.0) ** 2
     x_uu = 0.5 * rho * wetted * 1.1 * cf
 
-    nf = len(sx["forceRAO"]["w"])
-    nh = len(sx["headings"])
-    rao_amp = [[[sx["forceRAO"]["amp"][i][k][h][0] * lam ** (2 + ROT[i]) for h in range(nh)]
-                for k in range(nf)] for i in range(6)]
-    rao_phase = [[[sx["forceRAO"]["phase"][i][k][h][0] for h in range(nh)] for k in range(nf)]
-                 for i in range(6)]
-    drift = [[[sx["driftfrc"]["amp"][i][k][h][0] * lam ** (1 + ROT[i]) for h in range(nh)]
-              for k in range(nf)] for i in range(6)]
+    rao_amp, rao_phase, drift = wave_tables(sx, lam)
 
     froude = ("Froude-scaled (lambda = 76.2 / 82.8 = %.5f) from MSS ShipX supply vessel "
               "(mss_supply_shipx.json); see sim_host/data/tools/derive_paper_ship.py" % lam)

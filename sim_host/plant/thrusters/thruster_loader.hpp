@@ -1,8 +1,8 @@
 // Loads the thruster layout file shared with the firmware allocator
-// (firmware/config/thrusters_paper_vessel.json, "format": "dp thruster layout 1"): the one source
-// of the layout, so plant thruster k == allocator thruster k == bus thruster k. Every numeric
-// field is {"value": ..., "source": "..."}; refuses missing fields, wrong types, missing sources,
-// non-positive limits, rates or time constants, a thrust range that does not contain 0, a
+// (firmware/config/vessels/paper_ship_76m/thrusters.json, "format": "dp thruster layout 1"): the
+// one source of the layout, so plant thruster k == allocator thruster k == bus thruster k. Every
+// numeric field is {"value": ..., "source": "..."}; refuses missing fields, wrong types, missing
+// sources, non-positive limits, rates or time constants, a thrust range that does not contain 0, a
 // reversing azimuth, directions the plant cannot model (tunnel != +y, main propeller != +x) and
 // duplicate ids. Mapping to ThrusterSpec: position_m = (x_m, y_m, z_m),
 // max_forward_thrust_N = max_thrust_N, max_reverse_thrust_N = -min_thrust_N,

@@ -1,1 +1,1 @@
-dp_add_benchmark(allocation_bench SOURCES allocation_bench.cpp LIBS dp_allocation dp_common)
+dp_add_benchmark(allocation_bench SOURCES allocation_bench.cpp LIBS dp_allocation dp_vessel_default dp_common)

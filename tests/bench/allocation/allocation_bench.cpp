@@ -6,13 +6,13 @@
 #include <random>
 
 #include "firmware/allocation/allocator.hpp"
-#include "firmware/allocation/paper_vessel_config.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 
 namespace {
 
 void BM_AllocationStep(benchmark::State& state) {
   dp::allocation::AllocatorConfig c;
-  (void)dp::allocation::paper_vessel_config(c);
+  (void)dp::vessel::default_vessel_allocator_config(c);
   dp::allocation::ThrustAllocator a;
   (void)a.init(c);
   std::mt19937 rng(1);
@@ -33,7 +33,7 @@ BENCHMARK(BM_AllocationStep)->Repetitions(5)->ReportAggregatesOnly(true);
 // Steady demand (the common case on station): warm-started active set.
 void BM_AllocationStepSteady(benchmark::State& state) {
   dp::allocation::AllocatorConfig c;
-  (void)dp::allocation::paper_vessel_config(c);
+  (void)dp::vessel::default_vessel_allocator_config(c);
   dp::allocation::ThrustAllocator a;
   (void)a.init(c);
   dp::allocation::AllocationOutput out;

@@ -2,4 +2,4 @@
 # median (issue 6).
 dp_add_benchmark(dp_node_benchmark
   SOURCES dp_node_benchmark.cpp
-  LIBS dp_app_node dp_operator)
+  LIBS dp_app_node dp_vessel_default dp_operator)

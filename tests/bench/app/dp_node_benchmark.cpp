@@ -13,6 +13,7 @@
 
 #include "firmware/app/dp_node.hpp"
 #include "firmware/operator/operator_panel.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 #include "hal/can/memory_bus.hpp"
 #include "tests/unit/app/frame_player.hpp"
 
@@ -37,7 +38,7 @@ struct Bench {
         sensor_seg.attach(player_sensor) != dp::Status::kOk ||
         control_seg.attach(fw_control) != dp::Status::kOk ||
         control_seg.attach(player_control) != dp::Status::kOk ||
-        dp::app::paper_vessel_node_config(cfg) != dp::Status::kOk) {
+        dp::vessel::default_vessel_node_config(cfg) != dp::Status::kOk) {
       return false;
     }
     cfg.controller_kind = kind;

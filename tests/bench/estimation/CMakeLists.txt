@@ -1,1 +1,1 @@
-dp_add_benchmark(estimation_bench SOURCES estimation_bench.cpp LIBS dp_estimation dp_common)
+dp_add_benchmark(estimation_bench SOURCES estimation_bench.cpp LIBS dp_estimation dp_vessel_default dp_common)

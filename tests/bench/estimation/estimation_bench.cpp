@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "firmware/estimation/estimator.hpp"
-#include "firmware/estimation/paper_vessel_config.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 
 namespace {
 
@@ -14,7 +14,7 @@ using dp::Vector3;
 
 void BM_EstimatorStep(benchmark::State& state) {
   dp::estimation::EstimatorConfig c;
-  (void)dp::estimation::paper_vessel_config(c);
+  (void)dp::vessel::default_vessel_estimator_config(c);
   dp::estimation::Estimator est;
   (void)est.init(c);
   dp::estimation::EstimatorInput in;
@@ -44,7 +44,7 @@ BENCHMARK(BM_EstimatorStep)->Repetitions(5)->ReportAggregatesOnly(true);
 
 void BM_ObserverStep(benchmark::State& state) {
   dp::estimation::EstimatorConfig c;
-  (void)dp::estimation::paper_vessel_config(c);
+  (void)dp::vessel::default_vessel_estimator_config(c);
   dp::estimation::PassiveObserver obs;
   (void)obs.init(c.observer);
   const std::array<bool, 3> measured{true, true, true};

@@ -1,6 +1,6 @@
 // Full-plant speed: 6 DOF, all 14 fluid-memory pairs, 100 wave components with first-order and
 // mean-drift loads, NORSOK gusts, current, the 7-thruster layout
-// (firmware/config/thrusters_paper_vessel.json) and the full sensor suite, at the default RK4 step.
+// (firmware/config/vessels/paper_ship_76m/thrusters.json) and the full sensor suite, at the default RK4 step.
 // Reports simulated seconds per wall-clock second (goal >= 1000).
 #include <benchmark/benchmark.h>
 

@@ -120,7 +120,7 @@ def main():
 
 def check_named(out_dir, fa, alarm):
     """dpfw's event log names the failed thruster: 'alert raised ALARM (thruster N)', N from 1
-    in the layout's order (firmware/config/thrusters_paper_vessel.json)."""
+    in the layout's order (firmware/config/vessels/paper_ship_76m/thrusters.json)."""
     tid = fa["unit"].split(":", 1)[1]
     ids = [name for name, _ in thruster_layout()]
     want = "dpfw: alert raised %s (thruster %d)" % (alarm, ids.index(tid) + 1)
@@ -132,7 +132,7 @@ def check_named(out_dir, fa, alarm):
 
 def check_stopped(out_dir, fa, t_detect, faults, t_plant):
     """No uncommanded thrust: the failed unit's real thrust (plant/thrusters.csv) is below
-    STOP_RATIO of its rating (firmware/config/thrusters_paper_vessel.json) from STOP_AFTER_S
+    STOP_RATIO of its rating (firmware/config/vessels/paper_ship_76m/thrusters.json) from STOP_AFTER_S
     after the detection until the next fault starts (or the end)."""
     tid = fa["unit"].split(":", 1)[1]
     rated = dict(thruster_layout())[tid]

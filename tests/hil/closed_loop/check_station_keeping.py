@@ -50,7 +50,7 @@ def main():
     ap.add_argument("out_dir")
     ap.add_argument("--hold-s", type=float, default=1200.0)
     ap.add_argument("--thrusters", default=os.path.join(
-        here, "..", "..", "..", "firmware", "config", "thrusters_paper_vessel.json"))
+        here, "..", "..", "..", "firmware", "config", "vessels", "paper_ship_76m", "thrusters.json"))
     ap.add_argument("--max-pos-rms-m", type=float, default=float("inf"))
     ap.add_argument("--max-pos-max-m", type=float, default=float("inf"))
     ap.add_argument("--max-head-rms-deg", type=float, default=float("inf"))

@@ -4,9 +4,11 @@
 # engages DP at the present estimate 5 s after both run, then (optionally, 10 s later) sends a
 # setpoint, then the loop runs HOLD_S more simulated seconds.
 #
-#   closed_loop_guest.sh [--faults TIMELINE] PLANT_NODE DPFW DPCTL SCENARIO OUT_DIR TIME_SCALE
-#                        HOLD_S GNSS_HZ [NORTH EAST HEADING_DEG]
+#   closed_loop_guest.sh [--faults TIMELINE] [--restart AT GAP] [--vessel DIR] PLANT_NODE DPFW
+#                        DPCTL SCENARIO OUT_DIR TIME_SCALE HOLD_S GNSS_HZ [NORTH EAST HEADING_DEG]
 #
+# --vessel: the vessel package dpfw loads (default: the repository's paper_ship_76m, which the
+# host shares; copied into the guest's RAM with the programs).
 # --faults: dp-plant-node --faults TIMELINE (sim_host/faults/README.md; a path the guest sees).
 # HOLD_S: simulated seconds after the setpoint was accepted (after the engage without a
 # setpoint); TIME_SCALE and HOLD_S integers. GNSS_HZ: dp-plant-node --gnss-rate-hz ("file" =
@@ -20,12 +22,14 @@
 set -u
 faults_opt=()
 restart_at="" restart_gap=""
+vessel_src=$(cd "$(dirname "$0")/../../.." && pwd)/firmware/config/vessels/paper_ship_76m
 while :; do
   case "${1:-}" in
     --faults) faults_opt=(--faults "$2"); shift 2 ;;
     # --restart AT GAP: AT s after the engage dpfw is killed (SIGKILL) and GAP s later started
     # again with the same --state-file (the supervised restart, issue 13); dpfw2.csv/.out.
     --restart) restart_at=$2 restart_gap=$3; shift 3 ;;
+    --vessel) vessel_src=$2; shift 2 ;;
     *) break ;;
   esac
 done
@@ -40,8 +44,9 @@ rm -rf "$work"
 bin=$work/bin
 log=$work/log
 mkdir -p "$bin" "$log"
-cp "$plant_src" "$bin/dp-plant-node" && cp "$dpfw_src" "$bin/dpfw" && cp "$dpctl_src" "$bin/dpctl" || {
-  echo "guest: cannot copy the programs into RAM"; exit 1; }
+cp "$plant_src" "$bin/dp-plant-node" && cp "$dpfw_src" "$bin/dpfw" && cp "$dpctl_src" "$bin/dpctl" &&
+  cp -r "$vessel_src" "$work/vessel" || {
+  echo "guest: cannot copy the programs and the vessel package into RAM"; exit 1; }
 plant=$bin/dp-plant-node dpfw=$bin/dpfw dpctl=$bin/dpctl
 
 # Simulated seconds -> wall seconds (integers; the guest has no awk/bc for sure).
@@ -80,7 +85,7 @@ fail() { echo "guest: $*"; finish; exit 1; }
 
 wait_for "$log/plant.out" "^dp-plant-node: .* on vcan0" || fail "dp-plant-node did not start"
 start_dpfw() {  # start_dpfw NAME: logs NAME.csv, NAME.out
-  "$dpfw" --sensor-if vcan0 --control-if vcan1 --time-scale "$k" --duration-s 0 \
+  "$dpfw" --vessel "$work/vessel" --sensor-if vcan0 --control-if vcan1 --time-scale "$k" --duration-s 0 \
     --log-csv "$log/$1.csv" --state-file "$work/dpfw.state" --no-realtime >"$log/$1.out" 2>&1 &
   dpfw_pid=$!
   wait_for "$log/$1.out" "^dpfw: running" || fail "$1 did not start"

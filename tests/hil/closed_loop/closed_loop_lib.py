@@ -173,8 +173,8 @@ def engaged_run(out_dir):
 
 def thruster_layout():
     """The thrusters in bus order (thruster k = ThrusterCommand<k>) as (id, rated N) pairs, from
-    their one source, firmware/config/thrusters_paper_vessel.json."""
+    their one source, firmware/config/vessels/paper_ship_76m/thrusters.json."""
     path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "firmware",
-                        "config", "thrusters_paper_vessel.json")
+                        "config", "vessels", "paper_ship_76m", "thrusters.json")
     with open(path) as f:
         return [(u["id"], u["max_thrust_N"]["value"]) for u in json.load(f)["thrusters"]]

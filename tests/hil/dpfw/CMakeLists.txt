@@ -2,10 +2,13 @@
 # interface going down and up while running, and dpctl engaging and disengaging DP. The frame
 # logs are written at build time by dpfw_hil_player and replayed with canplayer in the guest.
 add_executable(dpfw_hil_player dpfw_hil_player.cpp)
-target_link_libraries(dpfw_hil_player PRIVATE dp_app_node dp_host_cli dp_warnings)
+target_link_libraries(dpfw_hil_player PRIVATE dp_app_node dp_vessel_default dp_host_cli dp_warnings)
 target_include_directories(dpfw_hil_player PRIVATE "${PROJECT_SOURCE_DIR}")
 
 set(_dp_logs "${CMAKE_CURRENT_BINARY_DIR}/logs")
+# The player sends as the vessel package's devices do (sensors.json, thrusters.json).
+file(GLOB _dp_vessel_files CONFIGURE_DEPENDS
+  "${PROJECT_SOURCE_DIR}/firmware/config/vessels/paper_ship_76m/*.json")
 set(_dp_player $<TARGET_FILE:dpfw_hil_player>)
 add_custom_command(
   OUTPUT "${_dp_logs}/frames.log" "${_dp_logs}/rest_control.log" "${_dp_logs}/rest_sensors_a.log"
@@ -18,7 +21,7 @@ add_custom_command(
   COMMAND ${_dp_player} "${_dp_logs}/rest_sensors_b.log" --from-s 8 --to-s 14 --sensors
   COMMAND ${_dp_player} "${_dp_logs}/dpctl_control.log" --from-s 0 --to-s 60 --control
   COMMAND ${_dp_player} "${_dp_logs}/dpctl_sensors.log" --from-s 0 --to-s 60 --sensors
-  DEPENDS dpfw_hil_player
+  DEPENDS dpfw_hil_player ${_dp_vessel_files}
   COMMENT "dpfw HIL frame logs")
 add_custom_target(dpfw_hil_logs ALL DEPENDS "${_dp_logs}/frames.log")
 
@@ -27,5 +30,6 @@ add_custom_target(dpfw_hil_logs ALL DEPENDS "${_dp_logs}/frames.log")
 foreach(_dp_case frames ifdown dpctl)
   dp_add_hil_test(dpfw_${_dp_case} TIMEOUT 240
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/dpfw_hil.sh" ${_dp_case} $<TARGET_FILE:dpfw>
-            $<TARGET_FILE:dpctl> "${_dp_logs}")
+            $<TARGET_FILE:dpctl> "${_dp_logs}"
+            "${PROJECT_SOURCE_DIR}/firmware/config/vessels/paper_ship_76m")
 endforeach()

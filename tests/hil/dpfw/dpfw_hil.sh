@@ -1,6 +1,6 @@
 #!/bin/bash
 # dpfw HIL cases, run inside run_with_vcan.sh (vcan0 = sensor bus, vcan1 = control bus).
-#   dpfw_hil.sh frames|ifdown|dpctl DPFW DPCTL LOGDIR
+#   dpfw_hil.sh frames|ifdown|dpctl DPFW DPCTL LOGDIR VESSEL_DIR
 # Frame logs come from dpfw_hil_player (built with the tests, see CMakeLists.txt) and are
 # replayed with canplayer; dpfw prints its counters on exit ("name value" per line).
 set -u
@@ -8,6 +8,7 @@ CASE=$1
 DPFW=$2
 DPCTL=$3
 LOGS=$4
+VESSEL=$5  # the vessel package (firmware/config/vessels/paper_ship_76m)
 OUT=$(mktemp -d /tmp/dpfw-hil.XXXXXX)
 FAILS=0
 check() {  # check NAME OP VALUE  (against dpfw's report)
@@ -28,7 +29,7 @@ wait_sockets() {  # until dpfw's filters are registered on both interfaces
     sleep 0.3
 }
 start_dpfw() {
-    "$DPFW" --sensor-if vcan0 --control-if vcan1 --no-realtime "$@" >"$OUT/report.txt" 2>"$OUT/dpfw.err" &
+    "$DPFW" --vessel "$VESSEL" --sensor-if vcan0 --control-if vcan1 --no-realtime "$@" >"$OUT/report.txt" 2>"$OUT/dpfw.err" &
     DPFW_PID=$!
     wait_sockets
 }

@@ -18,6 +18,7 @@
 
 #include "sim_host/tools/host_cli.hpp"
 #include "tests/unit/app/frame_player.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 
 namespace {
 
@@ -85,7 +86,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   static dp::app::DpNodeConfig cfg;  // paper defaults: origin, lever arms, addresses
-  if (dp::app::paper_vessel_node_config(cfg) != dp::Status::kOk) {
+  if (dp::vessel::default_vessel_node_config(cfg) != dp::Status::kOk) {
     return 1;
   }
   const std::size_t count = cfg.allocator.thruster_count;

@@ -8,7 +8,7 @@
 
 #include <Eigen/LU>
 
-#include "firmware/allocation/paper_vessel_config.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 
 namespace {
 
@@ -21,14 +21,14 @@ using dp::allocation::ThrusterConfig;
 using dp::allocation::ThrusterType;
 
 constexpr double kPi = std::numbers::pi;
-// Indices in firmware/config/thrusters_paper_vessel.json.
+// Indices in firmware/config/vessels/paper_ship_76m/thrusters.json.
 constexpr std::size_t kBowTunnel1 = 0;
 constexpr std::size_t kBowAzimuth = 4;
 constexpr std::size_t kMainPort = 5;
 
 AllocatorConfig paper_config() {
   AllocatorConfig c;
-  EXPECT_EQ(dp::allocation::paper_vessel_config(c), Status::kOk);
+  EXPECT_EQ(dp::vessel::default_vessel_allocator_config(c), Status::kOk);
   return c;
 }
 

@@ -9,7 +9,7 @@ dp_add_gtest(app_io_test
 dp_add_gtest(app_node_test
   SOURCES dp_node_test.cpp mode_setpoint_test.cpp controller_registry_test.cpp
           wind_check_test.cpp thruster_monitor_test.cpp attitude_check_test.cpp
-  LIBS dp_app_node dp_operator dp_alloc_counter
+  LIBS dp_app_node dp_vessel_default dp_operator dp_alloc_counter
   LABELS unit)
 
 # dpfw's start-up configuration (firmware/programs/dpfw_config.*), only where the programs are
@@ -17,7 +17,7 @@ dp_add_gtest(app_node_test
 if(TARGET dp_dpfw_config)
   dp_add_gtest(dpfw_config_test
     SOURCES dpfw_config_test.cpp
-    LIBS dp_dpfw_config
+    LIBS dp_dpfw_config dp_vessel_default
     LABELS unit)
   dp_path_definitions(dpfw_config_test DP_SOURCE_DIR "${PROJECT_SOURCE_DIR}")
   # The sensor registry: a PGN added through a table of the test's own reaches the config
@@ -29,6 +29,6 @@ if(TARGET dp_dpfw_config)
     LABELS unit)
   dp_add_gtest(sensor_registry_test
     SOURCES sensor_registry_test.cpp
-    LIBS dp_dpfw_config dp_app_io
+    LIBS dp_dpfw_config dp_vessel_default dp_app_io
     LABELS unit)
 endif()

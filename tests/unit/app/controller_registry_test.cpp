@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "firmware/app/dp_node.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 
 namespace dp::app {
 namespace {
@@ -27,7 +28,7 @@ struct PaperConfig {
   DpNodeConfig cfg;
   control::ControlModel model;
   PaperConfig() {
-    EXPECT_EQ(paper_vessel_node_config(cfg), Status::kOk);
+    EXPECT_EQ(vessel::default_vessel_node_config(cfg), Status::kOk);
     EXPECT_EQ(model.init(cfg.model_mass, cfg.model_damping), Status::kOk);
   }
 };

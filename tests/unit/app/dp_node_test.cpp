@@ -10,6 +10,7 @@
 
 #include "firmware/operator/operator_panel.hpp"
 #include "firmware/protocol/signal_codec.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 #include "hal/can/memory_bus.hpp"
 #include "hal/time/manual_clock.hpp"
 #include "tests/support/alloc_counter.hpp"
@@ -44,7 +45,7 @@ struct Rig {
     EXPECT_EQ(control_seg.attach(fw_control), Status::kOk);
     EXPECT_EQ(control_seg.attach(player_control), Status::kOk);
     EXPECT_EQ(control_seg.attach(panel_node), Status::kOk);
-    EXPECT_EQ(paper_vessel_node_config(cfg), Status::kOk);
+    EXPECT_EQ(vessel::default_vessel_node_config(cfg), Status::kOk);
   }
 
   Status init() {
@@ -102,10 +103,10 @@ struct Rig {
 };
 
 // The default is the paper's law (lambdas, N = 3, Table 2 model, Table 3 limits) with the
-// station-keeping tuning of firmware/config/controllers/nmpc_ship.json (issue 12).
+// station-keeping tuning of firmware/config/vessels/paper_ship_76m/controller.json (issue 12).
 TEST(DpNodeTest, DefaultConfigIsThePaperLawWithTheShipTuning) {
   DpNodeConfig c;
-  ASSERT_EQ(paper_vessel_node_config(c), Status::kOk);
+  ASSERT_EQ(vessel::default_vessel_node_config(c), Status::kOk);
   EXPECT_DOUBLE_EQ(c.nmpc.horizon_s, 12.0);
   EXPECT_EQ(c.nmpc.axis_horizon_s, (dp::Vector3{0.0, 0.0, 9.0}));  // 0: horizon_s
   EXPECT_EQ(c.demand_filter_time_constant_s, (dp::Vector3{1.5, 1.5, 1.0}));
@@ -131,7 +132,7 @@ TEST(DpNodeTest, DefaultConfigIsThePaperLawWithTheShipTuning) {
 
 TEST(DpNodeTest, InvalidConfigIsRefusedWithTheFieldName) {
   DpNodeConfig c;
-  ASSERT_EQ(paper_vessel_node_config(c), Status::kOk);
+  ASSERT_EQ(vessel::default_vessel_node_config(c), Status::kOk);
   c.allocator.thruster_count = 2;
   const char* field = nullptr;
   EXPECT_EQ(validate_node_config(c, &field), Status::kInvalidArgument);

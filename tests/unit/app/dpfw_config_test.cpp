@@ -1,5 +1,6 @@
-// dpfw start-up configuration: the committed file equals the compiled-in default; invalid files
-// are refused with a message naming the field.
+// dpfw start-up configuration: the committed defaults file equals the compiled-in settings, which
+// hold nothing of a vessel; a site file on top of a vessel package; invalid files are refused with
+// a message naming the field.
 #include "firmware/programs/dpfw_config.hpp"
 
 #include <gtest/gtest.h>
@@ -7,23 +8,42 @@
 #include <cstring>
 #include <string>
 
+#include "firmware/vessel/default_vessel.hpp"
+
 namespace dp::programs {
 namespace {
 
+// What dpfw has before it reads a site file: the compiled-in settings and the vessel package.
+void with_vessel(DpfwConfig& c) {
+  ASSERT_EQ(default_dpfw_config(c), Status::kOk);
+  ASSERT_EQ(vessel::default_vessel_node_config(c.node), Status::kOk);
+}
+
 Status parse(const std::string& text, DpfwConfig& c, ErrorText& e) {
-  EXPECT_EQ(default_dpfw_config(c), Status::kOk);
+  with_vessel(c);
   return parse_dpfw_config(text.data(), text.size(), c, e);
+}
+
+// Nothing of a vessel is compiled in: without a package the node has no thrusters, no control
+// model and no sensor addresses, and DpNode would refuse it.
+TEST(DpfwConfigTest, CompiledDefaultsHoldNoVessel) {
+  DpfwConfig c;
+  ASSERT_EQ(default_dpfw_config(c), Status::kOk);
+  EXPECT_EQ(c.node.allocator.thruster_count, 0U);
+  EXPECT_EQ(c.node.decoder.sources[app::kGnssDevice][0], app::kNoSource);
+  EXPECT_EQ(c.node.model_mass, dp::Matrix3::Identity());
+  const char* field = nullptr;
+  EXPECT_EQ(app::validate_node_config(c.node, &field), Status::kInvalidArgument);
 }
 
 TEST(DpfwConfigTest, CommittedFileEqualsCompiledDefault) {
   DpfwConfig def;
-  ASSERT_EQ(default_dpfw_config(def), Status::kOk);
+  with_vessel(def);
   DpfwConfig c;
-  ASSERT_EQ(default_dpfw_config(c), Status::kOk);
+  with_vessel(c);
   ErrorText e{};
-  const std::string path = std::string(DP_SOURCE_DIR) + "/firmware/config/dpfw_paper_vessel.json";
-  ASSERT_EQ(load_dpfw_config_file(path.c_str(), c, e), Status::kOk)
-      << e.data();
+  const std::string path = std::string(DP_SOURCE_DIR) + "/firmware/config/dpfw_defaults.json";
+  ASSERT_EQ(load_dpfw_config_file(path.c_str(), c, e), Status::kOk) << e.data();
   EXPECT_STREQ(c.sensor_interface.data(), "vcan0");
   EXPECT_STREQ(c.control_interface.data(), "vcan1");
   const app::DpNodeConfig& a = c.node;

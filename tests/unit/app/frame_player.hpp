@@ -1,7 +1,7 @@
 // Test support: a frame player for DpNode tests. Plays the sensor PGNs of a vessel at rest
 // (three GNSS, three gyros with rate of turn, an MRU and an anemometer, with small deterministic
 // noise so the frozen-value checks never trip), thruster feedback (E2E) and the operator
-// heartbeat, on MemoryBus nodes. Addresses follow firmware/config/dpfw_paper_vessel.json.
+// heartbeat, on MemoryBus nodes. Addresses follow firmware/config/dpfw_defaults.json.
 // The drives follow the ThrusterCommand frames handed to on_control_frame() through the
 // thruster file's lag and rate limit (set_layout), so DpNode's thruster monitor sees drives that
 // work; without on_control_frame() calls the feedback stays at zero thrust.
@@ -19,6 +19,7 @@
 #include "firmware/protocol/e2e.hpp"
 #include "firmware/protocol/message_spec.hpp"
 #include "firmware/protocol/signal_codec.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 #include "hal/can/can_bus.hpp"
 
 namespace dp::test {
@@ -42,7 +43,7 @@ class FramePlayer {
   bool fault_thruster_3{false};
   int stuck_drive{-1};  ///< this drive ignores its commands (stays where it is), silently
 
-  /// Antenna lever arms (body, m) as in estimation_paper_vessel.json: each GNSS reports its
+  /// Antenna lever arms (body, m) as in paper_ship_76m/estimation.json: each GNSS reports its
   /// own antenna position so that all three agree on the CO.
   std::array<std::array<double, 2>, 3> lever{{{-10.0, -4.0}, {-10.0, 4.0}, {20.0, 0.0}}};
 
@@ -66,7 +67,7 @@ class FramePlayer {
 
   FramePlayer() noexcept {
     app::DpNodeConfig cfg;
-    if (app::paper_vessel_node_config(cfg) == Status::kOk) {
+    if (vessel::default_vessel_node_config(cfg) == Status::kOk) {
       configure(cfg);
     }
     for (std::size_t k = 0; k < fb_tx_.size(); ++k) {

@@ -13,6 +13,7 @@
 #include "firmware/app/sensor_registry.hpp"
 #include "firmware/programs/dpfw_config.hpp"
 #include "firmware/protocol/signal_codec.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 
 namespace {
 
@@ -92,7 +93,8 @@ CanRxFrame frame(const MessageSpec& m, std::uint8_t priority, std::uint8_t sourc
 
 dp::Status parse(const std::string& text, const SensorRegistry& sensors,
                  dp::programs::DpfwConfig& c, dp::programs::ErrorText& e) {
-  if (dp::programs::default_dpfw_config(c) != Status::kOk) {
+  if (dp::programs::default_dpfw_config(c) != Status::kOk ||
+      dp::vessel::default_vessel_node_config(c.node) != Status::kOk) {
     return Status::kInvalidArgument;
   }
   c.node.decoder.sensors = &sensors;

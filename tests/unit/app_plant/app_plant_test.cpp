@@ -22,6 +22,7 @@
 #include "firmware/operator/operator_panel.hpp"
 #include "firmware/protocol/message_spec.hpp"
 #include "firmware/protocol/signal_codec.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 #include "hal/can/memory_bus.hpp"
 #include "hal/time/manual_clock.hpp"
 #include "sim_host/can_node/plant_node.hpp"
@@ -82,7 +83,7 @@ struct ClosedLoop {
       pcfg.command_timing = dp::sim::CommandTiming::kStepThenApply;
     }
     plant_node = std::make_unique<dp::sim::PlantNode>(*plant, pcfg, plant_sensor, plant_control);
-    EXPECT_EQ(dp::app::paper_vessel_node_config(cfg), Status::kOk);
+    EXPECT_EQ(dp::vessel::default_vessel_node_config(cfg), Status::kOk);
     cfg.setpoint.raw_step = raw_step;
     // Bus thruster k == allocator k == plant k (contract): the counts must agree.
     EXPECT_EQ(cfg.allocator.thruster_count, plant->thruster_count());
@@ -147,7 +148,7 @@ struct ClosedLoop {
 };
 
 // The firmware's estimator is tuned for position fixes at 10 Hz (firmware/config/
-// estimation_paper_vessel.json: frozen-value and variance windows "at 10 Hz"), the NMEA 2000
+// paper_ship_76m/estimation.json: frozen-value and variance windows "at 10 Hz"), the NMEA 2000
 // rate of PGN 129025 that sim_host/data/sensors/paper_ship_sensors.json cites; that file's
 // receivers run at 1 Hz (tested too, below).
 constexpr double kGnssRateHz = 10.0;

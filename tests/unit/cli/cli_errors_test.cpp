@@ -45,8 +45,7 @@ Result run(const Case& c) {
   return r;
 }
 
-// Used only by the cases of the sim_host programs (not built when DP_BUILD_SIM_HOST is off).
-[[maybe_unused]] std::string src(const std::string& rel) {
+std::string src(const std::string& rel) {
   return std::string("'") + DP_CLI_SOURCE_DIR + "/" + rel + "'";
 }
 
@@ -93,11 +92,45 @@ std::vector<Case> cases() {
   v.push_back({"dpfw_ambiguous", dpfw, "--c x", 2, {"dpfw: ambiguous option --c"}, {}});
   v.push_back({"dpfw_operand", dpfw, "stray", 2, {"dpfw: unexpected argument 'stray'"}, {}});
   v.push_back({"dpfw_help", dpfw, "--help", 0, {}, {"usage: dpfw", "--duration-s"}});
-  v.push_back({"dpfw_valid",
+  const std::string vessel = src("firmware/config/vessels/paper_ship_76m");
+  v.push_back(
+      {"dpfw_valid",
+       dpfw,
+       "--vessel " + vessel + " " + kNoBus + " --period-ms 100 --duration-s 0.1 --no-realtime",
+       1,
+       {"dpfw: cannot open sensor bus dpclinone0"},
+       {}});
+  // The vessel package (issue 14): none given and none installed, one that is not there, the
+  // verdict of --check-vessel.
+  v.push_back({"dpfw_no_vessel",
                dpfw,
-               kNoBus + " --period-ms 100 --duration-s 0.1 --no-realtime",
-               1,
-               {"dpfw: cannot open sensor bus dpclinone0"},
+               kNoBus + " --duration-s 0.1 --no-realtime",
+               2,
+               {"package.json: cannot open the file", "dpfw: no vessel package: give --vessel DIR"},
+               {}});
+  v.push_back({"dpfw_vessel_missing",
+               dpfw,
+               "--vessel /nonexistent/vessel " + kNoBus,
+               2,
+               {"vessel package '/nonexistent/vessel': package.json: cannot open the file"},
+               {}});
+  v.push_back({"dpfw_check_vessel",
+               dpfw,
+               "--check-vessel " + vessel,
+               0,
+               {},
+               {"vessel package ", ": OK", "7 thrusters", "controller nmpc_constrained"}});
+  v.push_back({"dpfw_check_vessel_bad",
+               dpfw,
+               "--check-vessel /nonexistent/vessel",
+               2,
+               {"package.json: cannot open the file"},
+               {"REFUSED"}});
+  v.push_back({"dpfw_check_and_vessel",
+               dpfw,
+               "--check-vessel " + vessel + " --vessel " + vessel,
+               2,
+               {"--check-vessel and --vessel: give one package"},
                {}});
 
   const std::string dpctl = DP_CLI_DPCTL;

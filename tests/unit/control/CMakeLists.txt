@@ -2,7 +2,7 @@
 dp_add_gtest(control_test
   SOURCES output_jet_test.cpp nmpc_law_test.cpp box_qp3_test.cpp closed_loop_test.cpp
           pid_stability_test.cpp nmpc_axis_horizon_test.cpp
-  LIBS dp_control dp_control_analysis dp_app_node
+  LIBS dp_control dp_control_analysis dp_app_node dp_vessel_default
   LABELS unit)
 
 # The nmpc-eval host command (sim_host/tools), run as a subprocess; host builds only.

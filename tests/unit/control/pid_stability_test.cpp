@@ -8,6 +8,7 @@
 #include "firmware/app/setpoint_reference.hpp"
 #include "firmware/control/pid_controller.hpp"
 #include "firmware/control/stability.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 #include "sim_host/tools/model3dof_sim.hpp"
 #include "tests/unit/control/table2_vessel.hpp"
 
@@ -57,7 +58,7 @@ TEST(Pid, ReachesAndHoldsTargetThroughTheControllerInterface) {
   PidController pid;
   ASSERT_EQ(pid.configure(test::table2_model(), pid_params(), test::table3_limits()), Status::kOk);
   app::DpNodeConfig node;
-  ASSERT_EQ(app::paper_vessel_node_config(node), Status::kOk);
+  ASSERT_EQ(vessel::default_vessel_node_config(node), Status::kOk);
   ASSERT_FALSE(node.setpoint.raw_step);
   sim::MoveScenario sc;
   BehindReferenceModel ctl(pid, node.setpoint, sc.control_period_s);  // the NMPC's interface

@@ -1,5 +1,5 @@
 // The paper's Table 2 / eq. (15) vessel and Table 3 limits, as in
-// firmware/config/vessels/northern_clipper_3dof.json (tests construct parameters directly so
+// firmware/config/vessels/paper_ship_76m/control_model.json (tests construct parameters directly so
 // they also run in cross builds without a JSON parser; the nmpc-eval test reads the file).
 #pragma once
 

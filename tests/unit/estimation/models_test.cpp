@@ -3,7 +3,7 @@
 #include <Eigen/LU>
 
 #include "firmware/estimation/fluid_memory.hpp"
-#include "firmware/estimation/paper_vessel_config.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 #include "firmware/estimation/wind_model.hpp"
 
 namespace {
@@ -16,7 +16,7 @@ using dp::estimation::WindModel;
 
 dp::estimation::EstimatorConfig cfg() {
   dp::estimation::EstimatorConfig c;
-  EXPECT_EQ(dp::estimation::paper_vessel_config(c), Status::kOk);
+  EXPECT_EQ(dp::vessel::default_vessel_estimator_config(c), Status::kOk);
   return c;
 }
 

@@ -1,5 +1,5 @@
 // Test-only truth generator: the 3-DOF low-frequency vessel of
-// firmware/config/vessels/northern_clipper_3dof.json (through the estimator's config, which is
+// firmware/config/vessels/paper_ship_76m/control_model.json (through the estimator's config, which is
 // built from the same Table-2 numbers), M nu_dot + D nu = tau + R^T b_env, eta_dot = R nu (paper
 // eq. 9), plus a synthetic wave-frequency motion (sum of sinusoids at 0.6-1.0 rad/s, around the
 // observer's w0 = 0.8976 rad/s) and white measurement noise. A PD station-keeping law with bias
@@ -14,7 +14,7 @@
 #include <Eigen/LU>
 
 #include "firmware/estimation/estimator.hpp"
-#include "firmware/estimation/paper_vessel_config.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 
 namespace dp::estimation::test {
 
@@ -163,7 +163,7 @@ inline Vector3 pd_control(const Matrix3& m, const Vector3& eta, const Vector3& n
 
 inline EstimatorConfig paper_config() {
   EstimatorConfig c;
-  (void)paper_vessel_config(c);
+  (void)vessel::default_vessel_estimator_config(c);
   return c;
 }
 

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "firmware/estimation/estimator.hpp"
-#include "firmware/estimation/paper_vessel_config.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 #include "firmware/estimation/wind_model.hpp"
 
 namespace dp::estimation {
@@ -42,7 +42,7 @@ EstimatorOutput run(const EstimatorConfig& cfg, int periods, int step_at = 1 << 
 
 TEST(WindFeedForward, FollowsAWindStepAsAFirstOrderLag) {
   EstimatorConfig cfg;
-  ASSERT_EQ(paper_vessel_config(cfg), Status::kOk);
+  ASSERT_EQ(vessel::default_vessel_estimator_config(cfg), Status::kOk);
   WindModel w;
   ASSERT_EQ(w.init(cfg.wind), Status::kOk);
   const Vector3 force = w.force(10.0, kPi / 2.0);
@@ -68,7 +68,7 @@ TEST(WindFeedForward, FollowsAWindStepAsAFirstOrderLag) {
 
 TEST(WindFeedForward, NegativeTimeConstantIsRefused) {
   EstimatorConfig cfg;
-  ASSERT_EQ(paper_vessel_config(cfg), Status::kOk);
+  ASSERT_EQ(vessel::default_vessel_estimator_config(cfg), Status::kOk);
   cfg.wind_feedforward_time_constant_s = -1.0;
   Estimator e;
   EXPECT_EQ(e.init(cfg), Status::kInvalidArgument);

@@ -1,14 +1,15 @@
-// One source per datum: the plant and the firmware read the same thruster layout and the same
-// feed-forward vessel data; the estimator's copy of the sensor installation (lever arms, local
-// origin, accuracies) agrees with the plant's sensor file.
+// One source per datum: the plant and the firmware read the same thruster layout (the vessel
+// package's thrusters.json); the package's feed-forward data (feedforward.json, written by
+// sim_host/data/tools/derive_feedforward.py) equal the plant's hydrodynamic file number for
+// number; the package's sensor installation (lever arms, local origin, accuracies) agrees with
+// the plant's sensor file.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "firmware/allocation/paper_vessel_config.hpp"
-#include "firmware/estimation/paper_vessel_config.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 #include "sim_host/plant/sensors/sensor_config.hpp"
 #include "sim_host/plant/thrusters/thruster_loader.hpp"
 #include "sim_host/plant/vessel/vessel_loader.hpp"
@@ -19,7 +20,7 @@ namespace {
 // Bus index k == allocator index k == plant thruster k, with the same geometry and limits.
 TEST(DataAgreement, PlantAndAllocatorShareTheThrusterLayout) {
   allocation::AllocatorConfig a;
-  ASSERT_EQ(allocation::paper_vessel_config(a), Status::kOk);
+  ASSERT_EQ(vessel::default_vessel_allocator_config(a), Status::kOk);
   const auto p = plant::load_thrusters(DP_THRUSTER_LAYOUT_FILE);
   ASSERT_TRUE(p.ok()) << p.error().message();
   ASSERT_EQ(p.value().size(), a.thruster_count);
@@ -44,11 +45,11 @@ TEST(DataAgreement, PlantAndAllocatorShareTheThrusterLayout) {
   }
 }
 
-// The estimator's wind and memory models come from the plant's vessel file (configure-time
-// header): every number equal to what the plant loads.
+// The estimator's wind and memory models, as dpfw loads them from the package, equal what the
+// plant loads from its vessel file: every number (a stale feedforward.json fails here).
 TEST(DataAgreement, FeedForwardDataEqualsThePlantVesselFile) {
   EstimatorConfig c;
-  ASSERT_EQ(paper_vessel_config(c), Status::kOk);
+  ASSERT_EQ(vessel::default_vessel_estimator_config(c), Status::kOk);
   const auto v = plant::load_vessel(DP_VESSEL_FILE);
   ASSERT_TRUE(v.ok()) << v.error().message();
   const auto& w = v.value().wind;
@@ -89,11 +90,11 @@ TEST(DataAgreement, FeedForwardDataEqualsThePlantVesselFile) {
   EXPECT_EQ(found, c.memory.pair_count);
 }
 
-// The estimator's copy of the sensor installation (firmware/config/estimation_paper_vessel.json)
+// The package's sensor installation (firmware/config/vessels/paper_ship_76m/estimation.json)
 // equals the plant's sensor file: lever arms, local origin = datum, accuracies.
 TEST(DataAgreement, EstimatorSensorInstallationEqualsThePlantSensorFile) {
   EstimatorConfig c;
-  ASSERT_EQ(paper_vessel_config(c), Status::kOk);
+  ASSERT_EQ(vessel::default_vessel_estimator_config(c), Status::kOk);
   const auto s = plant::load_sensor_config(DP_SENSOR_FILE);
   ASSERT_TRUE(s.ok()) << s.error().message();
   ASSERT_EQ(c.position_count, s.value().gnss.size());

@@ -4,8 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "firmware/allocation/paper_vessel_config.hpp"
-#include "firmware/estimation/paper_vessel_config.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 #include "sim_host/plant/scenario/scenario.hpp"
 #include "sim_host/tools/control_config.hpp"
 
@@ -39,7 +38,7 @@ TimeNs to_ns(double t_s) {
 
 PlantLoop::PlantLoop(const LoopOptions& options)
     : opt_(options), plant_(condition1_config(options)) {
-  if (!ok(paper_vessel_config(est_cfg_))) {
+  if (!ok(vessel::default_vessel_estimator_config(est_cfg_))) {
     throw std::runtime_error("estimator config");
   }
   if (opt_.configure) {
@@ -48,7 +47,7 @@ PlantLoop::PlantLoop(const LoopOptions& options)
   if (!ok(estimator_.init(est_cfg_))) {
     throw std::runtime_error("estimator config");
   }
-  if (!ok(allocation::paper_vessel_config(alloc_cfg_)) || !ok(allocator_.init(alloc_cfg_))) {
+  if (!ok(vessel::default_vessel_allocator_config(alloc_cfg_)) || !ok(allocator_.init(alloc_cfg_))) {
     throw std::runtime_error("allocator config");
   }
   if (alloc_cfg_.thruster_count != plant_.thruster_count()) {

@@ -1,7 +1,7 @@
 // Plant-in-the-loop harness for the firmware estimator: the sim_host 6-DOF plant in-process
 // (paper environment condition 1 from sim_host/data/scenarios/paper_condition1_fixed_thrust.toml,
 // the shared thruster layout, the default sensor suite) closed by the firmware Estimator, the
-// firmware PID (firmware/config/controllers/pid_baseline.json) and the firmware ThrustAllocator.
+// firmware PID (firmware/config/vessels/paper_ship_76m/pid.json) and the firmware ThrustAllocator.
 //
 // One control period (0.1 s):
 //   plant.step(0.1) with the previous thruster demands

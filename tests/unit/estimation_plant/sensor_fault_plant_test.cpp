@@ -16,7 +16,7 @@ namespace dp::estimation::plant_test {
 namespace {
 
 constexpr double kFault_s = 600.0;
-constexpr double kAlertDelay_s = 3.0;  // firmware/config/dpfw_paper_vessel.json alarm_delay_reference_rejected_s
+constexpr double kAlertDelay_s = 3.0;  // firmware/config/dpfw_defaults.json alarm_delay_reference_rejected_s
 constexpr double kMetrePerRadLat = 6.3818e6;  // meridian radius of curvature at 60 deg N, m/rad
 // Bounds on the LF position error (measured in the comments of each test). Before any fault the
 // error is up to 1.0 m: wave-frequency motion left in eta_hat plus the receivers' 0.2-0.4 m biases.

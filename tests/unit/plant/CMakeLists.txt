@@ -7,6 +7,6 @@ dp_add_gtest(plant_test
   LABELS unit)
 dp_path_definitions(plant_test
   DP_PLANT_DATA_DIR "${PROJECT_SOURCE_DIR}/sim_host/data"
-  DP_PLANT_TABLE2_FILE "${PROJECT_SOURCE_DIR}/firmware/config/vessels/northern_clipper_3dof.json"
+  DP_PLANT_TABLE2_FILE "${PROJECT_SOURCE_DIR}/firmware/config/vessels/paper_ship_76m/control_model.json"
   # The one thruster layout, shared with the firmware allocator (plant k == allocator k).
-  DP_THRUSTER_LAYOUT_FILE "${PROJECT_SOURCE_DIR}/firmware/config/thrusters_paper_vessel.json")
+  DP_THRUSTER_LAYOUT_FILE "${PROJECT_SOURCE_DIR}/firmware/config/vessels/paper_ship_76m/thrusters.json")

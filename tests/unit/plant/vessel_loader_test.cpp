@@ -128,7 +128,7 @@ TEST(VesselLoader, WrongFormatIsRefused) {
   expect_refused(d, "format", "expected \"dp-plant vessel 1\"");
 }
 
-// The one layout file (firmware/config/thrusters_paper_vessel.json, shared with the allocator):
+// The one layout file (firmware/config/vessels/paper_ship_76m/thrusters.json, shared with the allocator):
 // 7 thrusters in allocator order, mapped field by field; bad entries are refused with the field.
 TEST(ThrusterLoader, DefaultLayoutLoadsAndBadEntriesAreRefused) {
   const auto ok = load_thrusters(test::kThrusterFile);

@@ -5,12 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <string>
 
+#include "firmware/vessel/default_vessel.hpp"
 #include "tests/support/read_text.hpp"
 
 namespace dp::sil {
@@ -145,6 +148,32 @@ TEST_F(BadScenarioTest, PlantFileProblemsAreReportedUnderPlantScenario) {
   std::ofstream(env) << text;
   expect_refused(variant("\"" + base + "condition1.toml\"", "\"" + env.string() + "\""),
                  "plant.scenario", "[thrust] schedule");
+}
+
+// The firmware side's vessel package (issue 14): the repository's by default, a scenario's own
+// `vessel`, or dp-sim --vessel; a package that does not load, or whose thruster count is not the
+// plant's, is refused under "vessel" with the package's own message.
+TEST_F(BadScenarioTest, VesselPackageIsTheDefaultOrTheFilesAndIsChecked) {
+  auto r = load_sil_scenario(variant("", ""));
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  EXPECT_EQ(r.value().vessel_dir, std::string(dp::vessel::default_vessel_dir()));
+  expect_refused(variant("[plant]", "vessel = \"/nonexistent/pkg\"\n[plant]"), "vessel",
+                 "vessel package '/nonexistent/pkg': package.json: cannot open the file");
+  // A package with one thruster fewer than the plant.
+  const fs::path pkg = dir_ / "pkg";
+  fs::copy(dp::vessel::default_vessel_dir(), pkg, fs::copy_options::recursive);
+  {
+    std::ifstream in(pkg / "thrusters.json");
+    nlohmann::json d = nlohmann::json::parse(in);
+    d["thrusters"].erase(0);  // a bow tunnel: the limits stay attainable
+    std::ofstream(pkg / "thrusters.json") << d.dump(1);
+  }
+  expect_refused(variant("[plant]", "vessel = \"" + pkg.string() + "\"\n[plant]"), "vessel",
+                 "the package has 6 thrusters, the plant scenario 7");
+  // dp-sim --vessel replaces the file's.
+  auto given = load_sil_scenario(variant("", ""), {}, pkg.string());
+  ASSERT_FALSE(given.ok());
+  EXPECT_EQ(given.error().field, "vessel");
 }
 
 TEST_F(BadScenarioTest, GnssRateOverrideAppliesToEveryReceiverAndIsChecked) {

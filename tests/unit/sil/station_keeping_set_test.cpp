@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "firmware/allocation/paper_vessel_config.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 #include "firmware/app/alarms.hpp"
 #include "sim_host/sil/dpnode_loop.hpp"
 #include "sim_host/sil/firmware_default.hpp"
@@ -35,7 +35,7 @@ struct NotMet {
   double regression_bound;  ///< asserted instead of the goal: the measured value + about 20 %
 };
 
-// Measured on 2026-12-17 with the default of firmware/config/controllers/nmpc_ship.json
+// Measured on 2026-12-17 with the default of firmware/config/vessels/paper_ship_76m/controller.json
 // (comment: the value and the goal). Why (sim_host/scenarios/station_keeping/README.md):
 // condition 1: the 6-DOF plant's low-frequency wave loads (about 1.1 MN m of yaw moment at
 // 0.005-0.05 Hz, none without waves) lie above the bandwidth that the drives' 2-3 s lags leave
@@ -120,7 +120,7 @@ TEST_P(StationKeepingSet, MeetsIssue12Goals) {
   const RunRecord rec = run_dpnode(sc, sc.controller, nullptr, info, {});
   ASSERT_GE(info.engaged_at_s, 0.0) << "DP was never engaged";
   allocation::AllocatorConfig alloc;
-  ASSERT_EQ(allocation::paper_vessel_config(alloc), Status::kOk);
+  ASSERT_EQ(vessel::default_vessel_allocator_config(alloc), Status::kOk);
   const StationKeepingMetrics m = station_keeping_metrics(sc, rec, info, alloc);
   ASSERT_TRUE(m.valid);
   ASSERT_GE(m.window_end_s - m.window_start_s, 199.0);
@@ -138,7 +138,7 @@ TEST_P(StationKeepingSet, MeetsIssue12Goals) {
   check(n, "lf_heading_rms_deg", m.lf_heading_rms_deg, c1 ? 0.3 : 0.15);
   check(n, "lf_heading_max_deg", m.lf_heading_max_deg, c1 ? 1.5 : 0.5);
   // No alarm after start-up in a fault-free run; in condition 1 `saturation` only for a limit
-  // held for seconds (the alarm's delay, firmware/config/dpfw_paper_vessel.json), counted here.
+  // held for seconds (the alarm's delay, firmware/config/dpfw_defaults.json), counted here.
   int edges = m.alarm_edges_total;
   if (c1) edges -= m.alarm_edges[static_cast<std::size_t>(app::Alarm::kSaturation)];
   for (std::size_t b = 0; b < m.alarm_edges.size(); ++b) {
