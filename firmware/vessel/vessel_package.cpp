@@ -4,12 +4,14 @@
 #include <cstdio>
 #include <cstring>
 #include <initializer_list>
+#include <memory>
 #include <numbers>
 #include <string>
 
 #include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
+#include "firmware/allocation/allocator.hpp"
 #include "firmware/app/controller_registry.hpp"
 #include "firmware/app/sensor_registry.hpp"
 
@@ -400,7 +402,7 @@ Status read_controller(File& f, app::DpNodeConfig& n) {
          {"name", "source", "controller", "mode", "taylor_order_N", "T_s", "axis_horizon_s",
           "axis_horizon_units", "lambda1", "lambda2", "lambda3", "output_weight",
           "output_weight_units", "demand_filter_time_constant_s", "demand_filter_units",
-          "generalized_force_limits", "limits_source"});
+          "generalized_force_limits", "limits_source", "tuning_record"});
   std::string law;
   std::string mode;
   if (f.text(r, "", "controller", law) && law != "nmpc") {
@@ -993,17 +995,33 @@ Status load_vessel_package(const char* dir, app::DpNodeConfig& node, VesselIdent
   }
   n.decoder.thruster_count = n.allocator.thruster_count;
   id.thruster_count = n.allocator.thruster_count;
-  // A limit the layout can never produce is a package error, not a runtime saturation.
-  const dp::Vector3 bound = layout_force_bound(n.allocator);
+  // A limit the layout can never produce is a package error, not a runtime saturation: each
+  // axis' limit alone, in both signs, must be attainable in steady state by the allocator itself
+  // (azimuths at their best angles, forbidden sectors kept) with every thruster available, to
+  // the consequence analysis' tolerance (allocation.json consequence_relative_residual).
+  const auto alloc = std::make_unique<allocation::ThrustAllocator>();
+  if (alloc->init(n.allocator) != Status::kOk) {
+    return fail_with(error, dir,
+                     "thrusters.json / allocation.json: the allocator refuses the layout or its "
+                     "settings (firmware/allocation/allocator.hpp, init)");
+  }
   constexpr std::array<const char*, 3> kAxis{"surge_N", "sway_N", "yaw_Nm"};
   for (Eigen::Index i = 0; i < 3; ++i) {
-    if (n.limits.max_abs(i) > bound(i) * (1.0 + 1e-9)) {
-      std::array<char, 256> what{};
-      (void)std::snprintf(what.data(), what.size(),
-                          "controller.json: field 'generalized_force_limits.%s': %g is above "
-                          "the %g the thruster layout can produce on that axis (thrusters.json)",
-                          kAxis[static_cast<std::size_t>(i)], n.limits.max_abs(i), bound(i));
-      return fail_with(error, dir, what.data());
+    for (const double sign : {1.0, -1.0}) {
+      dp::Vector3 tau = dp::Vector3::Zero();
+      tau(i) = sign * n.limits.max_abs(i);
+      const double residual = alloc->steady_state_residual(tau, dp::kMaxThrusters);
+      if (!(residual <= n.allocator.consequence_relative_residual)) {
+        std::array<char, 320> what{};
+        (void)std::snprintf(
+            what.data(), what.size(),
+            "controller.json: field 'generalized_force_limits.%s': %g is more than the thruster "
+            "layout can produce on that axis (thrusters.json: %s%g leaves a relative residual of "
+            "%.3g; every unit at its best gives at most %g)",
+            kAxis[static_cast<std::size_t>(i)], n.limits.max_abs(i), sign > 0.0 ? "+" : "-",
+            n.limits.max_abs(i), residual, layout_force_bound(n.allocator)(i));
+        return fail_with(error, dir, what.data());
+      }
     }
   }
   app::apply_control_period(n);

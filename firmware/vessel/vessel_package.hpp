@@ -47,7 +47,9 @@ struct VesselIdentity {
 
 /// Upper bound of the generalized force the layout can produce on each axis alone (surge N,
 /// sway N, yaw N m), every thruster at its largest thrust in its best direction (azimuths
-/// any direction, fixed units along their axis). A limit above it can never be met. O(thrusters).
+/// any direction, fixed units along their axis), ignoring what the other axes need: a limit above
+/// it can never be met. The loader's check is stricter (the allocator's steady-state solve of
+/// each limit alone); this bound is what --check-vessel prints beside it. O(thrusters).
 [[nodiscard]] dp::Vector3 layout_force_bound(const allocation::AllocatorConfig& a) noexcept;
 
 }  // namespace dp::vessel

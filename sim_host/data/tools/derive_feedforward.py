@@ -11,7 +11,7 @@ sim_host/data/vessels/*.json, every value with its source) is their one source; 
 copy because dpfw must not read sim_host/ (issue 14), and this tool makes the copy, so the two
 cannot drift: tests/unit/estimation_plant/data_agreement_test.cpp checks number for number that
 what dpfw loads from the package equals what the plant loads, and the ctest
-vessel.feedforward_current (tests/unit/vessel) runs --check.
+vessel.feedforward_current.<package> (tests/unit/vessel) runs --check.
 
 Numbers are written with Python's repr (shortest round-trip), so the C++ side parses the same
 doubles. Standard library only (any python3).

@@ -51,6 +51,14 @@ set_tests_properties(hil.closed_loop_faults PROPERTIES LABELS hil RUN_SERIAL TRU
 
 # The supervised restart on real vcan (issue 13): dpfw killed with SIGKILL 60 s after the engage
 # and started again 3 s later with the same --state-file; DP resumes at the held setpoint.
+# Issue 14: the same dpfw binary on the second vessel (MSS supply vessel, its own package).
+add_test(NAME hil.closed_loop_second_vessel
+  COMMAND "${_cl}/run_closed_loop.sh" "${PROJECT_BINARY_DIR}" "${_out}/second_vessel"
+          --case second_vessel --time-scale 1 --duration-s 500 --clock virtual
+  WORKING_DIRECTORY "${_out}")
+set_tests_properties(hil.closed_loop_second_vessel PROPERTIES LABELS hil RUN_SERIAL TRUE
+  TIMEOUT 900)
+
 add_test(NAME hil.closed_loop_restart
   COMMAND "${_cl}/run_closed_loop.sh" "${PROJECT_BINARY_DIR}" "${_out}/restart"
           --case restart --time-scale 1 --duration-s 180 --clock virtual

@@ -62,7 +62,7 @@ wait_for() {
 
 gnss_opt=()
 [ "$gnss_hz" != file ] && gnss_opt=(--gnss-rate-hz "$gnss_hz")
-"$plant" "$scenario" --sensor-if vcan0 --control-if vcan1 --time-scale "$k" --duration-s 0 \
+"$plant" "$scenario" --vessel "$work/vessel" --sensor-if vcan0 --control-if vcan1 --time-scale "$k" --duration-s 0 \
   --log-dir "$log/plant" --record-bus "${gnss_opt[@]}" "${faults_opt[@]}" >"$log/plant.out" 2>&1 &
 plant_pid=$!
 dpfw_pid=""

@@ -4,7 +4,8 @@
 # vcan0/vcan1 through tests/hil/run_with_vcan.sh (closed_loop_guest.sh), accelerated with
 # --time-scale; then the case's host-side checks under /usr/bin/python3.
 #
-#   run_closed_loop.sh BUILD_DIR [OUT_DIR] --case paper_move|station_keeping|faults|restart [--time-scale K]
+#   run_closed_loop.sh BUILD_DIR [OUT_DIR] --case paper_move|station_keeping|faults|restart|second_vessel
+#                      [--time-scale K]
 #                      [--duration-s S] [--mode auto|host|vm] [--clock virtual|real]
 #                      [--gnss-hz HZ|file] [--no-check]
 #
@@ -22,7 +23,11 @@
 #                    started again 3 s later with the same --state-file, a thruster that drove
 #                    off before (restart_sequence.toml) latched; check_restart.py: DP resumed at
 #                    the held setpoint, the latch kept, position and heading kept.
-# --duration-s S: simulated seconds after the setpoint (paper_move) or the engage.
+#   second_vessel    issue 14: the MSS supply vessel (82.8 m) with its own package
+#                    (firmware/config/vessels/mss_supply_82m, given to dpfw and dp-plant-node with
+#                    --vessel) and plant, condition 2: engage, then setpoint (100 m, 100 m,
+#                    30 deg) as paper_move; check_closed_loop.py: held within 1 m and 1 deg.
+# --duration-s S: simulated seconds after the setpoint (paper_move, second_vessel) or the engage.
 # --gnss-hz: dp-plant-node --gnss-rate-hz (default $DP_HIL_GNSS_HZ or 10, the NMEA 2000 rate the
 #   estimator is tuned for; "file" keeps the plant's sensor file, 1 Hz receivers).
 # --no-check: run only (the time-scale test compares two runs itself).
@@ -39,6 +44,7 @@ if [[ $# -gt 0 && $1 != --* ]]; then OUT=$1; shift; fi
 CASE=""
 FAULTS=""
 RESTART=()
+VESSEL=()
 K=10
 DURATION=""
 MODE=auto
@@ -79,7 +85,12 @@ case $CASE in
     FAULTS=$REPO/sim_host/scenarios/faults/hil/restart_sequence.toml
     SETPOINT=()
     DURATION=${DURATION:-180} ;;
-  *) echo "run_closed_loop.sh: --case paper_move|station_keeping|faults|restart required" >&2; exit 2 ;;
+  second_vessel)
+    SCENARIO=$REPO/sim_host/scenarios/mss_supply/environment/condition2.toml
+    VESSEL=(--vessel "$REPO/firmware/config/vessels/mss_supply_82m")
+    SETPOINT=(100 100 30)
+    DURATION=${DURATION:-600} ;;
+  *) echo "run_closed_loop.sh: --case paper_move|station_keeping|faults|restart|second_vessel required" >&2; exit 2 ;;
 esac
 [[ -z $OUT ]] && OUT=$(mktemp -d "${TMPDIR:-/tmp}/dp-hil-$CASE.XXXXXX")
 mkdir -p "$OUT"
@@ -103,7 +114,7 @@ echo "run_closed_loop.sh: case $CASE, clock $CLOCK, time scale $K, $DURATION s, 
 start=$(date +%s)
 "$REPO/tests/hil/run_with_vcan.sh" --mode "$MODE" --clock "$CLOCK" --timeout 1800 --share "$REPO" --share "$OUT" \
   --share "$BUILD" --libs-for "$DPFW" --libs-for "$DPCTL" -- \
-  bash "$HERE/closed_loop_guest.sh" ${FAULTS:+--faults "$FAULTS"} "${RESTART[@]}" "$OUT/bin/dp-plant-node" "$OUT/bin/dpfw" "$OUT/bin/dpctl" "$SCENARIO" "$OUT" "$K" "$DURATION" \
+  bash "$HERE/closed_loop_guest.sh" ${FAULTS:+--faults "$FAULTS"} "${RESTART[@]}" "${VESSEL[@]}" "$OUT/bin/dp-plant-node" "$OUT/bin/dpfw" "$OUT/bin/dpctl" "$SCENARIO" "$OUT" "$K" "$DURATION" \
   "$GNSS_HZ" "${SETPOINT[@]}"
 rc=$?
 wall=$(( $(date +%s) - start ))
@@ -112,7 +123,7 @@ echo "$wall" >"$OUT/wall_s"
 [[ $rc -eq 0 ]] || exit 1
 [[ $CHECK -eq 1 ]] || exit 0
 case $CASE in
-  paper_move)
+  paper_move|second_vessel)
     /usr/bin/python3 "$HERE/check_closed_loop.py" "$OUT" "$REPO/firmware/protocol/dp_can.dbc" \
       --north 100 --east 100 --heading-deg 30 --tol-m 1.0 --tol-deg 1.0 --hold-s 100 ;;
   station_keeping)

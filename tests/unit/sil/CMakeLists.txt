@@ -19,17 +19,19 @@ dp_path_definitions(dp_sim_e2e_test
   DP_SIL_SCENARIO_DIR "${PROJECT_SOURCE_DIR}/sim_host/scenarios")
 add_dependencies(dp_sim_e2e_test dp-sim)
 
-# The station-keeping set with the firmware default (issue 12's goals; one test per scenario).
-# Every scenario is one DpNode run of 900-1260 s through the same code; three of them (condition
-# 1 in waves, condition 2 with 1 Hz GNSS, a move) stand for the set where a run is costly: the
-# other 22 are labelled "unit_long", which the asan test preset leaves out (under ASan the set took
+# The station-keeping sets with each vessel's firmware default (issue 12's goals; one test per
+# scenario): the paper's vessel (station_keeping/) and the MSS supply vessel (mss_supply/, issue
+# 14). Every scenario is one DpNode run of 900-1260 s through the same code; five of them
+# (condition 1 in waves, condition 2 with 1 Hz GNSS, a move; the second vessel's hold and move)
+# stand for the sets where a run is costly: the others are labelled "unit_long", which the asan
+# test preset leaves out (under ASan the set took
 # 388 of the 970 s of summed test time, 11-18 s a scenario, measured 2026-12-17 at load 5-6).
 if(TARGET dp-tune)
   dp_add_gtest(station_keeping_set_test
     SOURCES station_keeping_set_test.cpp
     LIBS dp_sil
     LABELS unit
-    LONG_EXCEPT "*/hold_c1_env045:*/hold_c2_gnss1hz:*/move_c2_across_north")
+    LONG_EXCEPT "*/station_keeping_hold_c1_env045:*/station_keeping_hold_c2_gnss1hz:*/station_keeping_move_c2_across_north:*/mss_supply_hold_c2_env090:*/mss_supply_move_c2_100m_30deg")
   dp_path_definitions(station_keeping_set_test
     DP_SIL_SCENARIO_DIR "${PROJECT_SOURCE_DIR}/sim_host/scenarios")
 

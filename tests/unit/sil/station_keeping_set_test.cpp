@@ -1,6 +1,8 @@
-// The station-keeping set (sim_host/scenarios/station_keeping/, README.md there) with the
-// firmware's default controller and tuning on dp-sim's dpnode backend (the DpNode cycle dpfw
-// runs): issue 12's goal table per scenario.
+// The station-keeping sets with the firmware's default controller and tuning of each vessel
+// package on dp-sim's dpnode backend (the DpNode cycle dpfw runs): issue 12's goal table per
+// scenario, for the paper's vessel (sim_host/scenarios/station_keeping/, README.md there) and for
+// the second vessel, the MSS supply vessel with its own package and plant
+// (sim_host/scenarios/mss_supply/, issue 14).
 //
 // Each scenario is checked against the goal of its condition. Goals that the default does not
 // meet on a scenario (measured 2026-12-17, listed in kNotMet with the figure and the reason)
@@ -16,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "firmware/vessel/default_vessel.hpp"
 #include "firmware/app/alarms.hpp"
+#include "sim_host/sil/controller_factory.hpp"
 #include "sim_host/sil/dpnode_loop.hpp"
 #include "sim_host/sil/firmware_default.hpp"
 #include "sim_host/sil/metrics.hpp"
@@ -86,6 +88,25 @@ constexpr NotMet kNotMet[] = {
     {"move_c1_100m_30deg", "lf_position_rms_m", 0.83},     // 0.689 (goal 0.5)
     {"move_c1_100m_30deg", "lf_heading_rms_deg", 0.55},    // 0.451 (goal 0.3)
     {"move_c1_100m_30deg", "overshoot_heading_deg", 3.8},  // 3.086 (goal 2)
+    // The second vessel (MSS supply vessel, 82.8 m, firmware/config/vessels/mss_supply_82m/,
+    // sim_host/scenarios/mss_supply/README.md), measured 2026-12-18 with its package's tuning.
+    // Beam environment (env000, env180): the engage transient (DP engaged at t = 0 with the
+    // bias estimate at zero) is still in the window's first minutes, and ShipX's low sway
+    // damping (M22 / D22 = 125 s) lets the vessel move further before the bias converges;
+    // heading120: one position reference rejected for 3 s (a 1 Hz GNSS jump test).
+    {"mss_hold_c1_env000", "lf_position_rms_m", 1.6},    // 1.284 (goal 0.5)
+    {"mss_hold_c1_env000", "lf_position_max_m", 7.0},    // 5.823 (goal 2)
+    {"mss_hold_c1_env000", "lf_heading_rms_deg", 0.65},  // 0.541 (goal 0.3)
+    {"mss_hold_c1_env000", "lf_heading_max_deg", 2.4},   // 1.938 (goal 1.5)
+    {"mss_hold_c1_env135", "lf_position_rms_m", 1.2},    // 0.954 (goal 0.5)
+    {"mss_hold_c1_env135", "lf_position_max_m", 5.0},    // 4.131 (goal 2)
+    {"mss_hold_c1_env135", "lf_heading_rms_deg", 0.87},  // 0.723 (goal 0.3)
+    {"mss_hold_c1_env135", "lf_heading_max_deg", 3.2},   // 2.604 (goal 1.5)
+    {"mss_hold_c2_env000", "lf_position_rms_m", 0.68},   // 0.560 (goal 0.3)
+    {"mss_hold_c2_env000", "lf_position_max_m", 3.4},    // 2.782 (goal 1)
+    {"mss_hold_c2_env000", "lf_heading_max_deg", 0.66},  // 0.544 (goal 0.5)
+    {"mss_hold_c2_env180", "lf_position_max_m", 1.8},    // 1.417 (goal 1)
+    {"mss_hold_c2_heading120", "alarm_edges", 1.0},      // 1 (goal 0)
 };
 
 const NotMet* not_met(const std::string& name, const std::string& metric) {
@@ -110,7 +131,7 @@ void check(const std::string& name, const std::string& metric, double value, dou
 class StationKeepingSet : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(StationKeepingSet, MeetsIssue12Goals) {
-  const std::string file = std::string(DP_SIL_SCENARIO_DIR) + "/station_keeping/" + GetParam();
+  const std::string file = std::string(DP_SIL_SCENARIO_DIR) + "/" + GetParam();
   auto loaded = load_sil_scenario(file);
   ASSERT_TRUE(loaded.ok()) << loaded.error().message();
   SilScenario sc = std::move(loaded).value();
@@ -119,8 +140,7 @@ TEST_P(StationKeepingSet, MeetsIssue12Goals) {
   RunInfo info;
   const RunRecord rec = run_dpnode(sc, sc.controller, nullptr, info, {});
   ASSERT_GE(info.engaged_at_s, 0.0) << "DP was never engaged";
-  allocation::AllocatorConfig alloc;
-  ASSERT_EQ(vessel::default_vessel_allocator_config(alloc), Status::kOk);
+  const allocation::AllocatorConfig alloc = vessel_node_config(sc).allocator;
   const StationKeepingMetrics m = station_keeping_metrics(sc, rec, info, alloc);
   ASSERT_TRUE(m.valid);
   ASSERT_GE(m.window_end_s - m.window_start_s, 199.0);
@@ -180,13 +200,19 @@ TEST_P(StationKeepingSet, MeetsIssue12Goals) {
   check(n, "final_heading_error_deg", std::abs(wrap_to_pi(ef[2])) * dp::kDegPerRad, 1.0);
 }
 
+// "SET/FILE.toml" for both sets.
 std::vector<std::string> scenario_files() {
   std::vector<std::string> out;
-  for (const auto& e :
-       fs::directory_iterator(std::string(DP_SIL_SCENARIO_DIR) + "/station_keeping")) {
-    if (e.path().extension() == ".toml") out.push_back(e.path().filename().string());
+  for (const char* set : {"station_keeping", "mss_supply"}) {
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(std::string(DP_SIL_SCENARIO_DIR) + "/" + set)) {
+      if (e.path().extension() == ".toml") {
+        files.push_back(std::string(set) + "/" + e.path().filename().string());
+      }
+    }
+    std::sort(files.begin(), files.end());
+    out.insert(out.end(), files.begin(), files.end());
   }
-  std::sort(out.begin(), out.end());
   return out;
 }
 
@@ -194,7 +220,7 @@ INSTANTIATE_TEST_SUITE_P(Set, StationKeepingSet, ::testing::ValuesIn(scenario_fi
                          [](const ::testing::TestParamInfo<std::string>& i) {
                            std::string s = i.param.substr(0, i.param.size() - 5);
                            for (char& c : s) {
-                             if (c == '-' || c == '.') c = '_';
+                             if (c == '-' || c == '.' || c == '/') c = '_';
                            }
                            return s;
                          });

@@ -6,12 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "firmware/vessel/default_vessel.hpp"
 
@@ -93,6 +95,26 @@ TEST(VesselPackageTest, TheRepositoryPackageLoadsAndTheNodeAcceptsIt) {
   EXPECT_NEAR(r.node.estimator.origin_lat_rad, 60.0 * M_PI / 180.0, 1e-15);
   const char* field = nullptr;
   EXPECT_EQ(app::validate_node_config(r.node, &field), Status::kOk) << field;
+}
+
+// Every package in the repository (firmware/config/vessels/*/) loads, and a DpNode accepts it:
+// the same firmware for the paper's vessel and the MSS supply vessel (issue 14).
+TEST(VesselPackageTest, EveryRepositoryPackageLoads) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(fs::path(default_vessel_dir()).parent_path())) {
+    if (!fs::exists(e.path() / "package.json")) {
+      continue;
+    }
+    const Loaded r = load(e.path().string());
+    ASSERT_EQ(r.status, Status::kOk) << r.error;
+    EXPECT_EQ(std::string(r.identity.name.data()), e.path().filename().string())
+        << "package.json name is the folder's name";
+    const char* field = nullptr;
+    EXPECT_EQ(app::validate_node_config(r.node, &field), Status::kOk) << field;
+    names.push_back(r.identity.name.data());
+  }
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"mss_supply_82m", "paper_ship_76m"}));
 }
 
 // Each spoiled package: the status, and what the message must name (file, field, reason).
@@ -182,7 +204,16 @@ std::vector<BadCase> bad_cases() {
                },
                Status::kInvalidArgument,
                {"controller.json: field 'generalized_force_limits.sway_N'",
-                "above the 1.1e+06 the thruster layout can produce"}});
+                "is more than the thruster layout can produce on that axis"}});
+  // Below the sum of every unit's best (35.7 MN m) but above what the allocator reaches with
+  // zero surge and sway (about 28.4 MN m: 3e7 leaves a 5 % residual).
+  v.push_back({"limit_the_allocator_cannot_reach",
+               [](const PackageCopy& p) {
+                 p.edit("controller.json",
+                        [](json& d) { d["generalized_force_limits"]["yaw_Nm"] = 3.0e7; });
+               },
+               Status::kInvalidArgument,
+               {"controller.json: field 'generalized_force_limits.yaw_Nm'", "relative residual"}});
   v.push_back({"mismatched_sizes_sigma",
                [](const PackageCopy& p) {
                  p.edit("estimation.json", [](json& d) {
