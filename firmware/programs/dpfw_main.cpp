@@ -1,14 +1,18 @@
 // dpfw: the DP control firmware as a Linux program on two SocketCAN buses.
 //
-//   dpfw [--vessel DIR] [--config FILE] [--sensor-if IF] [--control-if IF] [--period-ms MS]
-//        [--time-scale K] [--duration-s S] [--log-csv FILE] [--state-file FILE] [--no-realtime]
+//   dpfw [--vessel DIR] [--config FILE] [--datum LAT,LON] [--sensor-if IF] [--control-if IF]
+//        [--period-ms MS] [--time-scale K] [--duration-s S] [--log-csv FILE] [--state-file FILE]
+//        [--no-realtime]
 //   dpfw --check-vessel DIR [--config FILE]
 //
 // The vessel: everything specific to the ship comes from the vessel package (--vessel DIR, else
 // the installed one, /etc/dpfw/vessel; firmware/vessel/README.md), loaded and checked at start on
 // top of the compiled-in settings that do not depend on the ship (firmware/config/
 // dpfw_defaults.json); a site file (--config) comes last. --check-vessel loads and checks a
-// package (and the site file, if given) and prints the verdict without opening a bus.
+// package (and the site file, if given) and prints the verdict without opening a bus. --datum:
+// the local NED origin (latitude, longitude in degrees, as the operator gives it for the site)
+// instead of the package's (estimation.json origin_lat_deg, origin_lon_deg); setpoints are
+// metres from it (the operator frames' range, +-3276.8 m).
 //
 // Logging is out of the control cycle: the cycle formats each CSV row (--log-csv) and each alert
 // raise/clear and mode change into lock-free rings (record_ring.hpp); a SCHED_OTHER thread writes
@@ -75,6 +79,9 @@ constexpr const char* kInstalledVesselDir = "/etc/dpfw/vessel";
 struct Options {
   const char* vessel{nullptr};
   const char* check_vessel{nullptr};
+  bool has_datum{false};
+  double datum_lat_deg{0.0};
+  double datum_lon_deg{0.0};
   const char* config{nullptr};
   const char* sensor_if{nullptr};
   const char* control_if{nullptr};
@@ -88,17 +95,19 @@ struct Options {
 
 void usage(std::FILE* to) {
   std::fprintf(to,
-               "usage: dpfw [--vessel DIR] [--config FILE] [--sensor-if IF] [--control-if IF]\n"
-               "            [--period-ms MS] [--time-scale K] [--duration-s S] [--log-csv FILE]\n"
-               "            [--state-file FILE] [--no-realtime]\n"
-               "       dpfw --check-vessel DIR [--config FILE]\n"
-               "  --vessel DIR  the vessel package (default %s)\n",
+               "usage: dpfw [--vessel DIR] [--config FILE] [--datum LAT,LON] [--sensor-if IF]\n"
+               "            [--control-if IF] [--period-ms MS] [--time-scale K] [--duration-s S]\n"
+               "            [--log-csv FILE] [--state-file FILE] [--no-realtime]\n"
+               "       dpfw --check-vessel DIR [--config FILE] [--datum LAT,LON]\n"
+               "  --vessel DIR      the vessel package (default %s)\n"
+               "  --datum LAT,LON   local NED origin, degrees (default: the package's)\n",
                kInstalledVesselDir);
 }
 
 enum OptionId : int {
   kOptVessel = dp::programs::kLongOnly,
   kOptCheckVessel,
+  kOptDatum,
   kOptConfig,
   kOptSensorIf,
   kOptControlIf,
@@ -110,9 +119,10 @@ enum OptionId : int {
   kOptNoRealtime,
 };
 
-constexpr std::array<option, 13> kLongOptions{{
+constexpr std::array<option, 14> kLongOptions{{
     {"vessel", required_argument, nullptr, kOptVessel},
     {"check-vessel", required_argument, nullptr, kOptCheckVessel},
+    {"datum", required_argument, nullptr, kOptDatum},
     {"config", required_argument, nullptr, kOptConfig},
     {"sensor-if", required_argument, nullptr, kOptSensorIf},
     {"control-if", required_argument, nullptr, kOptControlIf},
@@ -147,6 +157,25 @@ Parse parse_options(int argc, char** argv, Options& o) {
       case kOptConfig:
         o.config = optarg;
         break;
+      case kOptDatum: {
+        // "LAT,LON": split at the comma, each part a number in its range.
+        std::array<char, 64> text{};
+        const char* comma = std::strchr(optarg, ',');
+        const std::size_t n = comma != nullptr ? static_cast<std::size_t>(comma - optarg) : 0U;
+        if (comma == nullptr || n == 0U || n >= text.size()) {
+          std::fprintf(stderr, "dpfw: --datum: \"%s\": expected LAT,LON in degrees\n", optarg);
+          return Parse::kUsageError;
+        }
+        std::memcpy(text.data(), optarg, n);
+        if (!parse_number_in_range("dpfw", "datum latitude", text.data(), -89.0, 89.0,
+                                   LowerBound::kAtLeast, o.datum_lat_deg) ||
+            !parse_number_in_range("dpfw", "datum longitude", comma + 1, -180.0, 180.0,
+                                   LowerBound::kAtLeast, o.datum_lon_deg)) {
+          return Parse::kUsageError;
+        }
+        o.has_datum = true;
+        break;
+      }
       case kOptSensorIf:
         o.sensor_if = optarg;
         break;
@@ -558,6 +587,10 @@ int main(int argc, char** argv) {
     }
     return 2;
   }
+  if (opt.has_datum) {  // the operator's site datum replaces the package's
+    g_cfg.node.estimator.origin_lat_rad = opt.datum_lat_deg * dp::kRadPerDeg;
+    g_cfg.node.estimator.origin_lon_rad = opt.datum_lon_deg * dp::kRadPerDeg;
+  }
   if (opt.check_vessel != nullptr) {
     const dp::Vector3 bound = dp::vessel::layout_force_bound(g_cfg.node.allocator);
     std::printf(
@@ -569,13 +602,15 @@ int main(int argc, char** argv) {
         vessel_dir, vessel.name.data(), vessel.length_overall_m, vessel.beam_m,
         vessel.thruster_count, dp::app::to_string(g_cfg.node.controller_kind),
         g_cfg.node.limits.max_abs.x(), g_cfg.node.limits.max_abs.y(), g_cfg.node.limits.max_abs.z(),
-        bound.x(), bound.y(), bound.z(),
-        g_cfg.node.estimator.origin_lat_rad * 180.0 / 3.141592653589793,
-        g_cfg.node.estimator.origin_lon_rad * 180.0 / 3.141592653589793);
+        bound.x(), bound.y(), bound.z(), g_cfg.node.estimator.origin_lat_rad * dp::kDegPerRad,
+        g_cfg.node.estimator.origin_lon_rad * dp::kDegPerRad);
     return 0;
   }
-  std::fprintf(stderr, "dpfw: vessel %s (%s): %zu thrusters\n", vessel.name.data(), vessel_dir,
-               vessel.thruster_count);
+  std::fprintf(stderr, "dpfw: vessel %s (%s): %zu thrusters; datum %.7f deg, %.7f deg (%s)\n",
+               vessel.name.data(), vessel_dir, vessel.thruster_count,
+               g_cfg.node.estimator.origin_lat_rad * dp::kDegPerRad,
+               g_cfg.node.estimator.origin_lon_rad * dp::kDegPerRad,
+               opt.has_datum ? "--datum" : "the package's");
   if ((opt.sensor_if != nullptr &&
        dp::programs::set_interface(g_cfg.sensor_interface, opt.sensor_if) != Status::kOk) ||
       (opt.control_if != nullptr &&

@@ -23,6 +23,10 @@ app::DpNodeConfig vessel_node_config(const SilScenario& sc) {
   if (vessel::node_config_from_package(sc.vessel_dir.c_str(), cfg, error) != Status::kOk) {
     throw std::runtime_error(error.data());
   }
+  if (sc.has_datum) {  // the operator-given datum (dpfw --datum), the plant's
+    cfg.estimator.origin_lat_rad = sc.plant.plant.sensors.datum.latitude_deg * kRadPerDeg;
+    cfg.estimator.origin_lon_rad = sc.plant.plant.sensors.datum.longitude_deg * kRadPerDeg;
+  }
   return cfg;
 }
 

@@ -91,7 +91,8 @@ SilScenario parse(const toml::table& root, const std::string& path) {
 
   // [plant]: a dp-plant scenario file, loaded by the plant's loader.
   const toml::table& pl = required_table(root, "plant");
-  only_keys(pl, "plant", {"scenario", "gnss_rate_hz", "environment_rotation_deg", "seed"});
+  only_keys(pl, "plant",
+            {"scenario", "gnss_rate_hz", "environment_rotation_deg", "seed", "datum_deg"});
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   sc.plant_file = (base / text(pl, "plant", "scenario")).lexically_normal().string();
   // [faults]: a fault timeline (sim_host/faults/README.md), path relative to this file.
@@ -116,6 +117,23 @@ SilScenario parse(const toml::table& root, const std::string& path) {
     const double hz = positive(number(pl, "plant", "gnss_rate_hz"), "plant.gnss_rate_hz");
     if (hz > 100.0) throw FieldError("plant.gnss_rate_hz", "must be at most 100 Hz");
     for (auto& g : sc.plant.plant.sensors.gnss) g.rate_hz = hz;
+  }
+  // Optional: the site (issue 14): the plant's geodetic datum (where its NED origin is on Earth,
+  // what its GNSS receivers report around) and the firmware's local origin, as an operator
+  // gives it (dpfw --datum): the same point, so the two NED frames coincide.
+  if (pl.get("datum_deg") != nullptr) {
+    const toml::array* a = pl.get("datum_deg")->as_array();
+    if (a == nullptr || a->size() != 2U || !(*a)[0].is_number() || !(*a)[1].is_number()) {
+      throw FieldError("plant.datum_deg", "expected [latitude_deg, longitude_deg]");
+    }
+    const double lat = (*a)[0].value<double>().value_or(0.0);
+    const double lon = (*a)[1].value<double>().value_or(0.0);
+    if (!(std::abs(lat) <= 89.0)) throw FieldError("plant.datum_deg", "latitude within +-89 deg");
+    if (!(lon >= -180.0 && lon <= 180.0)) {
+      throw FieldError("plant.datum_deg", "longitude within -180..180 deg");
+    }
+    sc.plant.plant.sensors.datum = {lat, lon};
+    sc.has_datum = true;
   }
   // Optional: wind, waves and current turned together by this angle (clockwise), so one
   // environment file serves every direction of a varied scenario set.

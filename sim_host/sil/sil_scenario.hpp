@@ -103,6 +103,9 @@ struct SilScenario {
   /// top-level `vessel` (relative to it), else the repository's default package; dp-sim
   /// --vessel replaces it. Checked at load: it loads, and its thruster count is the plant's.
   std::string vessel_dir;
+  /// [plant] datum_deg given: the plant's datum (plant.sensors.datum) is also the firmware's
+  /// local origin (vessel_node_config), as dpfw --datum sets it; else the package's.
+  bool has_datum{false};
   plant::Scenario plant;  ///< its contents; the initial state replaced by [initial]
   double duration_s{0.0};
   double control_period_s{0.1};

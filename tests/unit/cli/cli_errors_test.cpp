@@ -126,6 +126,24 @@ std::vector<Case> cases() {
                2,
                {"package.json: cannot open the file"},
                {"REFUSED"}});
+  v.push_back({"dpfw_check_vessel_datum",
+               dpfw,
+               "--check-vessel " + vessel + " --datum -33.86,151.21",
+               0,
+               {},
+               {"datum -33.860000 deg N, 151.210000 deg E"}});
+  v.push_back({"dpfw_datum_out_of_range",
+               dpfw,
+               "--datum 95,2.5",
+               2,
+               {"dpfw: --datum latitude: \"95\" is out of range"},
+               {}});
+  v.push_back({"dpfw_datum_no_comma",
+               dpfw,
+               "--datum 60",
+               2,
+               {"dpfw: --datum: \"60\": expected LAT,LON in degrees"},
+               {}});
   v.push_back({"dpfw_check_and_vessel",
                dpfw,
                "--check-vessel " + vessel + " --vessel " + vessel,

@@ -25,6 +25,22 @@ TEST(Geodesy, FlatEarthDistancesMatchWgs84Radii) {
   EXPECT_EQ(f.init(1.56, 0.0), Status::kInvalidArgument);  // > 89 deg
 }
 
+// Anywhere on Earth (issue 14): a southern-hemisphere origin, and an origin next to the 180 deg
+// meridian, where a fix east of it arrives as a longitude near -180 deg.
+TEST(Geodesy, SouthernHemisphereAndAcrossTheAntimeridian) {
+  LocalFrame f;
+  ASSERT_EQ(f.init(-33.86 * dp::kRadPerDeg, 151.21 * dp::kRadPerDeg), Status::kOk);
+  const Vector2 s = f.to_ned(-33.87 * dp::kRadPerDeg, 151.22 * dp::kRadPerDeg);
+  EXPECT_NEAR(s.x(), -0.01 * 110919.86, 0.5);  // 1 deg of latitude at 33.86 S, m
+  EXPECT_NEAR(s.y(), 0.01 * 92536.07, 0.5);    // 1 deg of longitude at 33.86 S, m
+  ASSERT_EQ(f.init(65.0 * dp::kRadPerDeg, 179.9999 * dp::kRadPerDeg), Status::kOk);
+  const Vector2 e = f.to_ned(65.0 * dp::kRadPerDeg, -179.9997 * dp::kRadPerDeg);
+  EXPECT_NEAR(e.y(), 4e-4 * 47175.53, 0.01);  // 18.87 m east, across the meridian
+  const Vector2 w = f.to_ned(65.0 * dp::kRadPerDeg, 179.9998 * dp::kRadPerDeg);
+  EXPECT_NEAR(w.y(), -1e-4 * 47175.53, 0.01);
+  EXPECT_EQ(f.init(0.0, 181.0 * dp::kRadPerDeg), Status::kInvalidArgument);
+}
+
 TEST(Geodesy, LeverArmUsesHeadingRollAndPitch) {
   // Antenna 10 m forward of the CO, heading east: the antenna is 10 m east of the CO.
   const Vector2 co = dp::estimation::lever_arm_correct(Vector2{0.0, 10.0}, Vector3{10.0, 0.0, 0.0},

@@ -36,6 +36,23 @@ TEST(FlatEarth, OneKilometreNorthAndEast) {
   EXPECT_NEAR((ll.longitude_deg - 2.5) * 55800.0, 1000.0, 2.0);
 }
 
+// Anywhere on Earth (issue 14): the southern hemisphere, and across the 180 deg meridian the
+// longitude wraps into [-180, 180) (the range of PGN 129025's field) instead of passing 180.
+TEST(FlatEarth, SouthernHemisphereAndAcrossTheAntimeridian) {
+  const auto s = flat_earth_to_geodetic({-33.86, 151.21}, -1000.0, 1000.0);
+  EXPECT_LT(s.latitude_deg, -33.86);
+  EXPECT_NEAR((s.latitude_deg + 33.86) * 110920.0, -1000.0, 1.0);  // 1 deg lat at 33.9 S
+  EXPECT_NEAR((s.longitude_deg - 151.21) * 92536.0, 1000.0, 1.0);  // 1 deg lon at 33.9 S
+  // 65 N, 4.72 m west of the meridian (1e-4 deg): 20 m east is 15.28 m past it.
+  const auto e = flat_earth_to_geodetic({65.0, 179.9999}, 0.0, 20.0);
+  EXPECT_LT(e.longitude_deg, -179.999);
+  EXPECT_GE(e.longitude_deg, -180.0);
+  EXPECT_NEAR((e.longitude_deg + 180.0) * 47175.5, 20.0 - 4.71755, 0.01);  // 1 deg lon at 65 N
+  const auto w = flat_earth_to_geodetic({65.0, -179.9999}, 0.0, -20.0);
+  EXPECT_GT(w.longitude_deg, 179.999);
+  EXPECT_LT(w.longitude_deg, 180.0);
+}
+
 TEST(SensorSuite, GnssAntennaMovesWithRollAndPitch) {
   SensorSuite suite(noise_free(), 1);
   Vector6 eta = Vector6::Zero();

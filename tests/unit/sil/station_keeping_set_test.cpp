@@ -2,7 +2,8 @@
 // package on dp-sim's dpnode backend (the DpNode cycle dpfw runs): issue 12's goal table per
 // scenario, for the paper's vessel (sim_host/scenarios/station_keeping/, README.md there) and for
 // the second vessel, the MSS supply vessel with its own package and plant
-// (sim_host/scenarios/mss_supply/, issue 14).
+// (sim_host/scenarios/mss_supply/, issue 14), and the paper's vessel at other sites on Earth
+// (sim_host/scenarios/sites/: southern hemisphere, across the 180 deg meridian).
 //
 // Each scenario is checked against the goal of its condition. Goals that the default does not
 // meet on a scenario (measured 2026-12-17, listed in kNotMet with the figure and the reason)
@@ -107,6 +108,11 @@ constexpr NotMet kNotMet[] = {
     {"mss_hold_c2_env000", "lf_heading_max_deg", 0.66},  // 0.544 (goal 0.5)
     {"mss_hold_c2_env180", "lf_position_max_m", 1.8},    // 1.417 (goal 1)
     {"mss_hold_c2_heading120", "alarm_edges", 1.0},      // 1 (goal 0)
+    // Sites (sim_host/scenarios/sites/): the same figures as the same file at the package's datum
+    // (60 N, 2.5 E; the site changes nothing), the maximum in the engage transient (t = 67 s).
+    {"site_hold_c2_sydney", "lf_position_max_m", 1.5},                      // 1.230 (goal 1)
+    {"site_hold_c2_sydney", "lf_heading_max_deg", 0.68},                    // 0.560 (goal 0.5)
+    {"site_move_c2_across_antimeridian_east", "lf_heading_rms_deg", 0.19},  // 0.156 (goal 0.15)
 };
 
 const NotMet* not_met(const std::string& name, const std::string& metric) {
@@ -203,7 +209,7 @@ TEST_P(StationKeepingSet, MeetsIssue12Goals) {
 // "SET/FILE.toml" for both sets.
 std::vector<std::string> scenario_files() {
   std::vector<std::string> out;
-  for (const char* set : {"station_keeping", "mss_supply"}) {
+  for (const char* set : {"station_keeping", "mss_supply", "sites"}) {
     std::vector<std::string> files;
     for (const auto& e : fs::directory_iterator(std::string(DP_SIL_SCENARIO_DIR) + "/" + set)) {
       if (e.path().extension() == ".toml") {
