@@ -3,12 +3,15 @@
 //   dpctl [--if IF] [--timeout-s S] [--time-scale K] engage
 //   dpctl ... standby
 //   dpctl ... setpoint NORTH_M EAST_M HEADING_DEG
+//   dpctl ... move [--north M] [--east M] [--heading DEG]
 //   dpctl ... status [--follow]
 //   dpctl ... reset-thrusters
 //
 // engage: waits for the DP estimate, requests DP with the setpoint at the present estimate and
 // waits until DpStatus shows DP (or DP degraded); standby: requests STANDBY and waits for it;
-// setpoint: sends the setpoint (mode unchanged) and reports whether it was refused; status:
+// setpoint: sends the setpoint (mode unchanged) and reports whether it was refused; move: the
+// same with the setpoint at the present estimate plus the offsets (north and east in m, NED;
+// heading in degrees, clockwise positive; at least one given), printed before it is sent; status:
 // prints the decoded DpStatus with alarm names, the estimate and the cycle statistics (--follow:
 // once per second until SIGINT/SIGTERM); reset-thrusters: sends the operator's reset of latched
 // thruster mismatches (alarm thruster_mismatch; no setpoint is sent) and is confirmed when the
@@ -76,7 +79,8 @@ void usage(std::FILE* to) {
   std::fprintf(
       to,
       "usage: dpctl [--if IF] [--timeout-s S] [--time-scale K] "
-      "engage | standby | setpoint N_M E_M HEADING_DEG | status [--follow] | reset-thrusters\n");
+      "engage | standby | setpoint N_M E_M HEADING_DEG |\n"
+      "       move [--north M] [--east M] [--heading DEG] | status [--follow] | reset-thrusters\n");
 }
 
 using dp::programs::parse_double;
@@ -86,6 +90,9 @@ enum OptionId : int {
   kOptTimeoutS,
   kOptTimeScale,
   kOptFollow,
+  kOptNorth,
+  kOptEast,
+  kOptHeading,
 };
 
 // Options before the command. A leading '+' stops at the first non-option (the command), so
@@ -104,6 +111,17 @@ constexpr std::array<option, 2> kStatusOptions{{
     {nullptr, 0, nullptr, 0},
 }};
 
+// Options after "move": offsets from the present estimate.
+constexpr std::array<option, 4> kMoveOptions{{
+    {"north", required_argument, nullptr, kOptNorth},
+    {"east", required_argument, nullptr, kOptEast},
+    {"heading", required_argument, nullptr, kOptHeading},
+    {nullptr, 0, nullptr, 0},
+}};
+
+// The frame's range for north and east (DBC OperatorCommand, 0.1 m over 16 bits).
+constexpr double kSetpointRangeM = 3276.0;
+
 struct Options {
   const char* iface{"vcan1"};
   double timeout_s{5.0};
@@ -113,6 +131,7 @@ struct Options {
   double east{0.0};
   double heading_deg{0.0};
   bool follow{false};
+  bool relative{false};  ///< move: north/east/heading_deg are offsets from the estimate
 };
 
 enum class Parse { kRun, kHelp, kUsageError };
@@ -148,7 +167,8 @@ Parse parse_options(int argc, char** argv, Options& o) {
   }
   if (optind >= argc) {
     std::fprintf(stderr,
-                 "dpctl: missing command (engage, standby, setpoint, status or reset-thrusters)\n");
+                 "dpctl: missing command (engage, standby, setpoint, move, status or "
+                 "reset-thrusters)\n");
     return Parse::kUsageError;
   }
   o.cmd = argv[optind];
@@ -168,11 +188,45 @@ Parse parse_options(int argc, char** argv, Options& o) {
         return Parse::kUsageError;
       }
     }
-    if (std::fabs(o.north) > 3276.0 || std::fabs(o.east) > 3276.0) {
+    if (std::fabs(o.north) > kSetpointRangeM || std::fabs(o.east) > kSetpointRangeM) {
       std::fprintf(stderr,
                    "dpctl: setpoint north/east must be within +-3276 m (the frame's range)\n");
       return Parse::kUsageError;
     }
+  } else if (std::strcmp(o.cmd, "move") == 0) {
+    char** rest = argv + optind;
+    const int rest_argc = argc - optind;
+    optind = 0;
+    int given = 0;
+    while ((c = getopt_long(rest_argc, rest, "+:", kMoveOptions.data(), nullptr)) != -1) {
+      double* target = c == kOptNorth     ? &o.north
+                       : c == kOptEast    ? &o.east
+                       : c == kOptHeading ? &o.heading_deg
+                                          : nullptr;
+      if (target == nullptr) {
+        dp::programs::report_getopt_error("dpctl move", kMoveOptions.data(), c, rest[optind - 1]);
+        return Parse::kUsageError;
+      }
+      const char* name = c == kOptNorth ? "north" : c == kOptEast ? "east" : "heading";
+      if (!parse_number_option("dpctl move", name, optarg, *target)) {
+        return Parse::kUsageError;
+      }
+      ++given;
+    }
+    if (optind < rest_argc) {
+      std::fprintf(stderr, "dpctl move: unexpected argument '%s'\n", rest[optind]);
+      return Parse::kUsageError;
+    }
+    if (given == 0) {
+      std::fprintf(stderr, "dpctl move: give at least one of --north, --east, --heading\n");
+      return Parse::kUsageError;
+    }
+    if (std::fabs(o.north) > 2.0 * kSetpointRangeM || std::fabs(o.east) > 2.0 * kSetpointRangeM) {
+      std::fprintf(stderr, "dpctl move: an offset beyond the frame's range (+-%.0f m)\n",
+                   kSetpointRangeM);
+      return Parse::kUsageError;
+    }
+    o.relative = true;
   } else if (std::strcmp(o.cmd, "status") == 0) {
     // The arguments after the command, with the command in the place of argv[0]; optind = 0
     // re-initialises getopt_long(3).
@@ -200,7 +254,7 @@ Parse parse_options(int argc, char** argv, Options& o) {
     }
   } else {
     std::fprintf(stderr,
-                 "dpctl: unknown command '%s' (engage, standby, setpoint, status or "
+                 "dpctl: unknown command '%s' (engage, standby, setpoint, move, status or "
                  "reset-thrusters)\n",
                  o.cmd);
     return Parse::kUsageError;
@@ -261,6 +315,9 @@ int main(int argc, char** argv) {
   const double east = opt.east;
   const double heading_deg = opt.heading_deg;
   const bool follow = opt.follow;
+  const bool relative = opt.relative;
+  // A move is a setpoint computed from the estimate; the rest of the loop treats it as one.
+  const bool is_setpoint = std::strcmp(cmd, "setpoint") == 0 || relative;
 
   static dp::hal::ScaledClock scaled{scale};
   dp::hal::Clock* clock = &g_mono;
@@ -329,6 +386,24 @@ int main(int argc, char** argv) {
       } else if (std::strcmp(cmd, "setpoint") == 0 && v.status_valid) {
         g_panel.request(ModeRequest::kNoChange, north, east, heading_deg * dp::kRadPerDeg);
         requested = true;
+      } else if (relative && v.status_valid && v.estimate_valid) {
+        const double n = v.estimate.north_m + north;
+        const double e = v.estimate.east_m + east;
+        const double psi = dp::wrap_to_pi(v.estimate.heading_rad + heading_deg * dp::kRadPerDeg);
+        std::printf(
+            "dpctl: move: from the estimate %.2f m N, %.2f m E, %.2f deg by %+.2f m, %+.2f m, "
+            "%+.2f deg: setpoint %.2f m N, %.2f m E, %.2f deg\n",
+            v.estimate.north_m, v.estimate.east_m, v.estimate.heading_rad * dp::kDegPerRad, north,
+            east, heading_deg, n, e, dp::wrap_to_two_pi(psi) * dp::kDegPerRad);
+        if (std::fabs(n) > kSetpointRangeM || std::fabs(e) > kSetpointRangeM) {
+          std::fprintf(stderr,
+                       "dpctl: move: the setpoint would be %.0f m N, %.0f m E of the datum, "
+                       "outside the frame's +-%.0f m: not sent\n",
+                       n, e, kSetpointRangeM);
+          return 1;
+        }
+        g_panel.request(ModeRequest::kNoChange, n, e, psi);
+        requested = true;
       } else if (std::strcmp(cmd, "reset-thrusters") == 0 && v.status_valid) {
         g_panel.request_reset_thrusters();
         requested = true;
@@ -349,7 +424,7 @@ int main(int argc, char** argv) {
       confirmations = done ? confirmations + 1 : 0;
       if (confirmations >= 5) {
         print_status(v, now);
-        if (std::strcmp(cmd, "setpoint") == 0 &&
+        if (is_setpoint &&
             (v.status.active_alarms & dp::app::alarm_bit(dp::app::Alarm::kSetpointRefused)) != 0U) {
           std::printf("dpctl: setpoint REFUSED\n");
           return 1;

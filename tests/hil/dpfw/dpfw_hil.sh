@@ -107,6 +107,12 @@ dpctl)
     cat "$OUT/reset.txt"
     if [ $rc -eq 0 ] && grep -q 'reset-thrusters confirmed' "$OUT/reset.txt"; then echo "ok: dpctl reset-thrusters"
     else echo "FAIL: dpctl reset-thrusters rc=$rc"; FAILS=$((FAILS + 1)); fi
+    # A move relative to the present estimate (issue 14): the setpoint dpctl computes is printed.
+    "$DPCTL" --if vcan1 --timeout-s 10 move --north 5 --east -3 --heading 10 >"$OUT/move.txt" 2>&1; rc=$?
+    cat "$OUT/move.txt"
+    if [ $rc -eq 0 ] && grep -q 'dpctl: move: from the estimate' "$OUT/move.txt" &&
+       grep -q 'move confirmed' "$OUT/move.txt"; then echo "ok: dpctl move"
+    else echo "FAIL: dpctl move rc=$rc"; FAILS=$((FAILS + 1)); fi
     "$DPCTL" --if vcan1 --timeout-s 10 setpoint 2000 0 30 >"$OUT/far.txt" 2>&1; rc=$?
     cat "$OUT/far.txt"
     if [ $rc -eq 1 ] && grep -q 'setpoint_refused' "$OUT/far.txt"; then echo "ok: far setpoint refused"
@@ -120,6 +126,7 @@ dpctl)
     check mode.engage_accepted == 1
     check mode.standby_requests '>=' 1
     check node.setpoints_refused '>=' 1
+    check node.setpoints_accepted '>=' 2
     check final.mode == 0
     ;;
 *)

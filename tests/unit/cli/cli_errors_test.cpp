@@ -199,6 +199,37 @@ std::vector<Case> cases() {
                2,
                {"dpctl status: unknown option --follw"},
                {}});
+  // move (issue 14): offsets from the present estimate.
+  v.push_back({"dpctl_move_nothing",
+               dpctl,
+               "move",
+               2,
+               {"dpctl move: give at least one of --north, --east, --heading"},
+               {}});
+  v.push_back({"dpctl_move_bad_number",
+               dpctl,
+               "move --east 5x",
+               2,
+               {"dpctl move: --east: \"5x\" is not a number"},
+               {}});
+  v.push_back({"dpctl_move_unknown_option",
+               dpctl,
+               "move --up 3",
+               2,
+               {"dpctl move: unknown option --up"},
+               {}});
+  v.push_back({"dpctl_move_operand",
+               dpctl,
+               "move --north 3 7",
+               2,
+               {"dpctl move: unexpected argument '7'"},
+               {}});
+  v.push_back({"dpctl_valid_move",
+               dpctl,
+               "--if dpclinone1 --timeout-s 0.2 move --north 10 --east -5 --heading +5",
+               1,
+               {"dpctl: cannot open dpclinone1"},
+               {}});
   v.push_back({"dpctl_help", dpctl, "--help", 0, {}, {"usage: dpctl"}});
   // Negative operands are numbers, not options: parsed, then the bus cannot be opened.
   v.push_back({"dpctl_valid_negative_setpoint",
