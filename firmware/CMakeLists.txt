@@ -16,6 +16,7 @@ set(DP_NLOHMANN_JSON_LINK_DIR "${CMAKE_CURRENT_BINARY_DIR}/nlohmann_include")
 file(MAKE_DIRECTORY "${DP_NLOHMANN_JSON_LINK_DIR}")
 file(CREATE_LINK "${DP_NLOHMANN_JSON_INCLUDE_DIR}/nlohmann" "${DP_NLOHMANN_JSON_LINK_DIR}/nlohmann" SYMBOLIC)
 
+add_subdirectory(version)   # dp::build_version(), generated at every build
 add_subdirectory(common)
 add_subdirectory(math)
 add_subdirectory(protocol)

@@ -11,13 +11,13 @@ dp_firmware_library(dp_resume_state STATIC SOURCES resume_state.cpp)
 target_link_libraries(dp_resume_state PUBLIC dp_math dp_base)
 
 dp_firmware_executable(dpfw SOURCES dpfw_main.cpp)
-target_link_libraries(dpfw PRIVATE dp_dpfw_config dp_vessel_package dp_resume_state dp_app_node dp_app_timing
+target_link_libraries(dpfw PRIVATE dp_dpfw_config dp_vessel_package dp_version dp_resume_state dp_app_node dp_app_timing
                                    dp_hal_can dp_hal_rt dp_hal_time)
 find_package(Threads REQUIRED)
 target_link_libraries(dpfw PRIVATE Threads::Threads)
 
 dp_firmware_executable(dpctl SOURCES dpctl_main.cpp)
-target_link_libraries(dpctl PRIVATE dp_operator dp_math dp_hal_can dp_hal_time)
+target_link_libraries(dpctl PRIVATE dp_operator dp_math dp_version dp_hal_can dp_hal_time)
 
 # dpfw holds whatever vessel it is given: the source tree's default package (dp_vessel_default,
 # for tests and host tools) must never be linked into it.

@@ -6,6 +6,7 @@
 //   dpctl ... move [--north M] [--east M] [--heading DEG]
 //   dpctl ... status [--follow]
 //   dpctl ... reset-thrusters
+//   dpctl --version
 //
 // engage: waits for the DP estimate, requests DP with the setpoint at the present estimate and
 // waits until DpStatus shows DP (or DP degraded); standby: requests STANDBY and waits for it;
@@ -35,6 +36,7 @@
 #include "firmware/math/angles.hpp"
 #include "firmware/operator/operator_panel.hpp"
 #include "firmware/programs/cli_options.hpp"
+#include "firmware/version/version.hpp"
 #include "hal/can/socketcan_bus.hpp"
 #include "hal/time/monotonic_clock.hpp"
 #include "hal/time/scaled_clock.hpp"
@@ -97,11 +99,12 @@ enum OptionId : int {
 
 // Options before the command. A leading '+' stops at the first non-option (the command), so
 // that a setpoint such as "setpoint -5 10 90" keeps its negative numbers.
-constexpr std::array<option, 5> kLongOptions{{
+constexpr std::array<option, 6> kLongOptions{{
     {"if", required_argument, nullptr, kOptIf},
     {"timeout-s", required_argument, nullptr, kOptTimeoutS},
     {"time-scale", required_argument, nullptr, kOptTimeScale},
     {"help", no_argument, nullptr, 'h'},
+    {"version", no_argument, nullptr, 'V'},
     {nullptr, 0, nullptr, 0},
 }};
 
@@ -134,7 +137,7 @@ struct Options {
   bool relative{false};  ///< move: north/east/heading_deg are offsets from the estimate
 };
 
-enum class Parse { kRun, kHelp, kUsageError };
+enum class Parse { kRun, kHelp, kVersion, kUsageError };
 
 // Every bad argument is reported with its option (or operand) and the reason (cli_options.hpp).
 Parse parse_options(int argc, char** argv, Options& o) {
@@ -160,6 +163,8 @@ Parse parse_options(int argc, char** argv, Options& o) {
         break;
       case 'h':
         return Parse::kHelp;
+      case 'V':
+        return Parse::kVersion;
       default:  // '?' or ':'
         dp::programs::report_getopt_error("dpctl", kLongOptions.data(), c, argv[optind - 1]);
         return Parse::kUsageError;
@@ -301,6 +306,10 @@ int main(int argc, char** argv) {
   const Parse parsed = parse_options(argc, argv, opt);
   if (parsed == Parse::kHelp) {
     usage(stdout);
+    return 0;
+  }
+  if (parsed == Parse::kVersion) {
+    std::printf("dpctl %s\n", dp::build_version());
     return 0;
   }
   if (parsed == Parse::kUsageError) {

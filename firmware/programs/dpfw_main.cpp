@@ -1,9 +1,10 @@
 // dpfw: the DP control firmware as a Linux program on two SocketCAN buses.
 //
 //   dpfw [--vessel DIR] [--config FILE] [--datum LAT,LON] [--sensor-if IF] [--control-if IF]
-//        [--period-ms MS] [--time-scale K] [--duration-s S] [--log-csv FILE] [--state-file FILE]
-//        [--no-realtime]
+//        [--period-ms MS] [--time-scale K] [--duration-s S] [--log-csv FILE [--log-csv-max-mb MB]
+//        [--log-csv-keep N]] [--state-file FILE] [--no-realtime]
 //   dpfw --check-vessel DIR [--config FILE]
+//   dpfw --version   (project version + git commit, also logged at start)
 //
 // The vessel: everything specific to the ship comes from the vessel package (--vessel DIR, else
 // the installed one, /etc/dpfw/vessel; firmware/vessel/README.md), loaded and checked at start on
@@ -55,6 +56,7 @@
 #include "firmware/programs/dpfw_config.hpp"
 #include "firmware/programs/record_ring.hpp"
 #include "firmware/programs/resume_state.hpp"
+#include "firmware/version/version.hpp"
 #include "firmware/vessel/vessel_package.hpp"
 #include "hal/can/socketcan_bus.hpp"
 #include "hal/rt/realtime_setup.hpp"
@@ -89,6 +91,8 @@ struct Options {
   double time_scale{1.0};
   double duration_s{0.0};
   const char* log_csv{nullptr};
+  double log_csv_max_mb{64.0};  ///< size cap of the CSV before it rotates; 0 = none
+  double log_csv_keep{4.0};     ///< rotated files kept (FILE.1 .. FILE.<keep>)
   const char* state_file{nullptr};
   bool realtime{true};
 };
@@ -97,10 +101,15 @@ void usage(std::FILE* to) {
   std::fprintf(to,
                "usage: dpfw [--vessel DIR] [--config FILE] [--datum LAT,LON] [--sensor-if IF]\n"
                "            [--control-if IF] [--period-ms MS] [--time-scale K] [--duration-s S]\n"
-               "            [--log-csv FILE] [--state-file FILE] [--no-realtime]\n"
+               "            [--log-csv FILE [--log-csv-max-mb MB] [--log-csv-keep N]]\n"
+               "            [--state-file FILE] [--no-realtime]\n"
                "       dpfw --check-vessel DIR [--config FILE] [--datum LAT,LON]\n"
+               "       dpfw --version\n"
                "  --vessel DIR      the vessel package (default %s)\n"
-               "  --datum LAT,LON   local NED origin, degrees (default: the package's)\n",
+               "  --datum LAT,LON   local NED origin, degrees (default: the package's)\n"
+               "  --log-csv-max-mb  size of the CSV before it rotates to FILE.1 (default 64, 0 = "
+               "no cap)\n"
+               "  --log-csv-keep    rotated files kept (default 4)\n",
                kInstalledVesselDir);
 }
 
@@ -115,11 +124,13 @@ enum OptionId : int {
   kOptTimeScale,
   kOptDurationS,
   kOptLogCsv,
+  kOptLogCsvMaxMb,
+  kOptLogCsvKeep,
   kOptStateFile,
   kOptNoRealtime,
 };
 
-constexpr std::array<option, 14> kLongOptions{{
+constexpr std::array<option, 17> kLongOptions{{
     {"vessel", required_argument, nullptr, kOptVessel},
     {"check-vessel", required_argument, nullptr, kOptCheckVessel},
     {"datum", required_argument, nullptr, kOptDatum},
@@ -130,13 +141,16 @@ constexpr std::array<option, 14> kLongOptions{{
     {"time-scale", required_argument, nullptr, kOptTimeScale},
     {"duration-s", required_argument, nullptr, kOptDurationS},
     {"log-csv", required_argument, nullptr, kOptLogCsv},
+    {"log-csv-max-mb", required_argument, nullptr, kOptLogCsvMaxMb},
+    {"log-csv-keep", required_argument, nullptr, kOptLogCsvKeep},
     {"state-file", required_argument, nullptr, kOptStateFile},
     {"no-realtime", no_argument, nullptr, kOptNoRealtime},
     {"help", no_argument, nullptr, 'h'},
+    {"version", no_argument, nullptr, 'V'},
     {nullptr, 0, nullptr, 0},
 }};
 
-enum class Parse { kRun, kHelp, kUsageError };
+enum class Parse { kRun, kHelp, kVersion, kUsageError };
 
 // Every bad argument is reported with its option and the reason (cli_options.hpp).
 Parse parse_options(int argc, char** argv, Options& o) {
@@ -203,6 +217,20 @@ Parse parse_options(int argc, char** argv, Options& o) {
       case kOptLogCsv:
         o.log_csv = optarg;
         break;
+      case kOptLogCsvMaxMb:
+        if (!parse_number_in_range("dpfw", "log-csv-max-mb", optarg, 0.0, 1e6, LowerBound::kAtLeast,
+                                   o.log_csv_max_mb)) {
+          return Parse::kUsageError;
+        }
+        break;
+      case kOptLogCsvKeep:
+        if (!parse_number_in_range("dpfw", "log-csv-keep", optarg, 1.0, 100.0, LowerBound::kAtLeast,
+                                   o.log_csv_keep) ||
+            o.log_csv_keep != std::floor(o.log_csv_keep)) {
+          std::fprintf(stderr, "dpfw: --log-csv-keep: expected a whole number 1..100\n");
+          return Parse::kUsageError;
+        }
+        break;
       case kOptStateFile:
         o.state_file = optarg;
         break;
@@ -211,6 +239,8 @@ Parse parse_options(int argc, char** argv, Options& o) {
         break;
       case 'h':
         return Parse::kHelp;
+      case 'V':
+        return Parse::kVersion;
       default:  // '?' or ':'
         dp::programs::report_getopt_error("dpfw", kLongOptions.data(), c, argv[optind - 1]);
         return Parse::kUsageError;
@@ -357,6 +387,15 @@ dp::programs::RecordRing<256, kEventBytes> g_event_ring;
 std::atomic<std::uint32_t> g_csv_dropped{0U};
 std::atomic<std::uint32_t> g_events_dropped{0U};
 std::FILE* g_csv = nullptr;
+// Size cap and rotation of the CSV (housekeeping thread only): FILE grows to the cap, then
+// becomes FILE.1 (FILE.1 -> FILE.2, ... up to FILE.<keep>, the oldest removed) and a new FILE
+// starts with the header. A failed rotation stops the CSV (rows counted as dropped).
+const char* g_csv_path = nullptr;
+std::size_t g_csv_limit_bytes = 0U;  // 0: no cap
+std::size_t g_csv_keep = 4U;
+std::size_t g_csv_bytes = 0U;
+std::atomic<std::uint32_t> g_csv_rotations{0U};
+std::atomic<std::uint32_t> g_csv_rotate_failures{0U};
 
 // The state the cycle publishes for the state writer: relaxed atomics, a sequence number for a
 // consistent copy (odd while the cycle writes). The cycle never blocks on it.
@@ -431,9 +470,39 @@ extern "C" void* housekeeping(void* /*unused*/) {
 }
 
 void log_header(std::FILE* f) {
-  std::fprintf(f,
-               "time_s,mode,alarms,sp_n,sp_e,sp_psi,ref_n,ref_e,ref_psi,n,e,psi,u,v,r,"
-               "tau_x,tau_y,tau_n,alloc_x,alloc_y,alloc_n,controller_ns\n");
+  const int n = std::fprintf(f,
+                             "time_s,mode,alarms,sp_n,sp_e,sp_psi,ref_n,ref_e,ref_psi,n,e,psi,u,v,"
+                             "r,tau_x,tau_y,tau_n,alloc_x,alloc_y,alloc_n,controller_ns\n");
+  g_csv_bytes = n > 0 ? static_cast<std::size_t>(n) : 0U;
+}
+
+// FILE -> FILE.1 -> ... -> FILE.<keep> (the oldest dropped), then a new FILE with the header.
+// Housekeeping thread. O(keep) renames.
+void rotate_csv() noexcept {
+  (void)std::fclose(g_csv);
+  g_csv = nullptr;
+  std::array<char, 4096> from{};
+  std::array<char, 4096> to{};
+  bool ok = true;
+  for (std::size_t k = g_csv_keep; k >= 1U && ok; --k) {
+    if (k > 1U) {
+      (void)std::snprintf(from.data(), from.size(), "%s.%zu", g_csv_path, k - 1U);
+    } else {
+      (void)std::snprintf(from.data(), from.size(), "%s", g_csv_path);
+    }
+    (void)std::snprintf(to.data(), to.size(), "%s.%zu", g_csv_path, k);
+    ok = std::rename(from.data(), to.data()) == 0 || errno == ENOENT;
+  }
+  g_csv = ok ? std::fopen(g_csv_path, "w") : nullptr;
+  if (g_csv == nullptr) {
+    g_csv_rotate_failures.fetch_add(1U, std::memory_order_relaxed);
+    (void)std::fprintf(stderr, "dpfw: CSV log %s: rotation failed (%s): CSV stopped\n", g_csv_path,
+                       std::strerror(errno));
+    return;
+  }
+  (void)std::setvbuf(g_csv, g_csv_buffer.data(), _IOFBF, g_csv_buffer.size());
+  log_header(g_csv);
+  g_csv_rotations.fetch_add(1U, std::memory_order_relaxed);
 }
 
 // Formats one CSV row into the ring (the cycle's side). O(1), no heap.
@@ -521,8 +590,13 @@ void log_events(const dp::app::DpNodeTelemetry& t) noexcept {
 void drain_logs() noexcept {
   std::size_t len = 0U;
   for (const char* r = g_csv_ring.front(len); r != nullptr; r = g_csv_ring.front(len)) {
+    if (g_csv != nullptr && g_csv_limit_bytes > 0U && g_csv_bytes + len > g_csv_limit_bytes) {
+      rotate_csv();
+    }
     if (g_csv != nullptr) {
-      (void)std::fwrite(r, 1U, len, g_csv);
+      g_csv_bytes += std::fwrite(r, 1U, len, g_csv);
+    } else if (g_csv_path != nullptr) {
+      g_csv_dropped.fetch_add(1U, std::memory_order_relaxed);  // the CSV stopped
     }
     g_csv_ring.pop();
   }
@@ -549,6 +623,10 @@ int main(int argc, char** argv) {
   const Parse parsed = parse_options(argc, argv, opt);
   if (parsed == Parse::kHelp) {
     usage(stdout);
+    return 0;
+  }
+  if (parsed == Parse::kVersion) {
+    std::printf("dpfw %s\n", dp::build_version());
     return 0;
   }
   if (parsed == Parse::kUsageError) {
@@ -606,6 +684,7 @@ int main(int argc, char** argv) {
         g_cfg.node.estimator.origin_lon_rad * dp::kDegPerRad);
     return 0;
   }
+  std::fprintf(stderr, "dpfw: version %s\n", dp::build_version());
   std::fprintf(stderr, "dpfw: vessel %s (%s): %zu thrusters; datum %.7f deg, %.7f deg (%s)\n",
                vessel.name.data(), vessel_dir, vessel.thruster_count,
                g_cfg.node.estimator.origin_lat_rad * dp::kDegPerRad,
@@ -642,16 +721,17 @@ int main(int argc, char** argv) {
   }
   g_cfg.node.compute_clock = clock;
 
-  std::FILE* csv = nullptr;
   if (opt.log_csv != nullptr) {
-    csv = std::fopen(opt.log_csv, "w");
-    g_csv = csv;
-    if (csv == nullptr) {
+    g_csv = std::fopen(opt.log_csv, "w");
+    if (g_csv == nullptr) {
       std::fprintf(stderr, "dpfw: cannot open %s: %s\n", opt.log_csv, std::strerror(errno));
       return 2;
     }
-    (void)std::setvbuf(csv, g_csv_buffer.data(), _IOFBF, g_csv_buffer.size());
-    log_header(csv);
+    g_csv_path = opt.log_csv;
+    g_csv_limit_bytes = static_cast<std::size_t>(opt.log_csv_max_mb * 1e6);
+    g_csv_keep = static_cast<std::size_t>(opt.log_csv_keep);
+    (void)std::setvbuf(g_csv, g_csv_buffer.data(), _IOFBF, g_csv_buffer.size());
+    log_header(g_csv);
   }
 
   dp::hal::SocketCanConfig sc{};
@@ -771,7 +851,7 @@ int main(int argc, char** argv) {
     if (g_state.path != nullptr) {  // only a kept state needs publishing
       publish_state(g_node.telemetry(), g_node.thruster_latches());
     }
-    if (csv != nullptr) {
+    if (opt.log_csv != nullptr) {  // g_csv belongs to the housekeeping thread
       log_row(g_node.telemetry());
     }
     log_events(g_node.telemetry());
@@ -783,11 +863,14 @@ int main(int argc, char** argv) {
   g_state.stop.store(true, std::memory_order_relaxed);
   (void)pthread_join(writer, nullptr);
   drain_logs();
-  if (csv != nullptr) {
-    (void)std::fclose(csv);
+  if (g_csv != nullptr) {
+    (void)std::fclose(g_csv);
   }
-  std::printf("log.csv_dropped %u\nlog.events_dropped %u\n", g_csv_dropped.load(),
-              g_events_dropped.load());
+  std::printf(
+      "log.csv_dropped %u\nlog.events_dropped %u\nlog.csv_rotations %u\nlog.csv_rotate_failures "
+      "%u\n",
+      g_csv_dropped.load(), g_events_dropped.load(), g_csv_rotations.load(),
+      g_csv_rotate_failures.load());
   if (g_state.path != nullptr) {
     write_state(false);  // a deliberate stop does not resume
     std::printf("state.write_failures %u\n", g_state.write_failures.load());

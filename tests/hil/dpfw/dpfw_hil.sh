@@ -91,7 +91,8 @@ dpctl)
     CTRL=$!
     canplayer -I "$LOGS/dpctl_sensors.log" vcan0=vcan0 &
     SENS=$!
-    start_dpfw
+    # The CSV log with a 3 kB cap and two rotated files (issue 15): the run writes about 11 kB.
+    start_dpfw --log-csv "$OUT/dpfw.csv" --log-csv-max-mb 0.003 --log-csv-keep 2
     sleep 2
     "$DPCTL" --if vcan1 --timeout-s 15 engage >"$OUT/engage.txt" 2>&1; rc=$?
     cat "$OUT/engage.txt"
@@ -127,6 +128,16 @@ dpctl)
     check mode.standby_requests '>=' 1
     check node.setpoints_refused '>=' 1
     check node.setpoints_accepted '>=' 2
+    check log.csv_rotations '>=' 2
+    check log.csv_rotate_failures == 0
+    check log.csv_dropped == 0
+    for f in "$OUT/dpfw.csv" "$OUT/dpfw.csv.1" "$OUT/dpfw.csv.2"; do
+        size=$(wc -c <"$f" 2>/dev/null || echo missing)
+        if [ "$size" != missing ] && [ "$size" -le 3000 ] && head -1 "$f" | grep -q '^time_s,mode,'; then
+            echo "ok: $(basename "$f") $size bytes, starts with the header"
+        else echo "FAIL: $(basename "$f") size $size or no header"; FAILS=$((FAILS + 1)); fi
+    done
+    if [ -e "$OUT/dpfw.csv.3" ]; then echo "FAIL: dpfw.csv.3 kept"; FAILS=$((FAILS + 1)); else echo "ok: at most 2 rotated files"; fi
     check final.mode == 0
     ;;
 *)

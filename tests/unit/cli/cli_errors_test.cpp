@@ -92,6 +92,7 @@ std::vector<Case> cases() {
   v.push_back({"dpfw_ambiguous", dpfw, "--c x", 2, {"dpfw: ambiguous option --c"}, {}});
   v.push_back({"dpfw_operand", dpfw, "stray", 2, {"dpfw: unexpected argument 'stray'"}, {}});
   v.push_back({"dpfw_help", dpfw, "--help", 0, {}, {"usage: dpfw", "--duration-s"}});
+  v.push_back({"dpfw_version", dpfw, "--version", 0, {}, {"dpfw 0.1.0+"}});
   const std::string vessel = src("firmware/config/vessels/paper_ship_76m");
   v.push_back(
       {"dpfw_valid",
@@ -231,6 +232,8 @@ std::vector<Case> cases() {
                {"dpctl: cannot open dpclinone1"},
                {}});
   v.push_back({"dpctl_help", dpctl, "--help", 0, {}, {"usage: dpctl"}});
+  // --version (issue 15): the project version and the commit.
+  v.push_back({"dpctl_version", dpctl, "--version", 0, {}, {"dpctl 0.1.0+"}});
   // Negative operands are numbers, not options: parsed, then the bus cannot be opened.
   v.push_back({"dpctl_valid_negative_setpoint",
                dpctl,
