@@ -12,7 +12,7 @@ target_link_libraries(dp_resume_state PUBLIC dp_math dp_base)
 
 dp_firmware_executable(dpfw SOURCES dpfw_main.cpp)
 target_link_libraries(dpfw PRIVATE dp_dpfw_config dp_vessel_package dp_version dp_resume_state dp_app_node dp_app_timing
-                                   dp_hal_can dp_hal_rt dp_hal_time)
+                                   dp_hal_can dp_hal_rt dp_hal_supervision dp_hal_time)
 find_package(Threads REQUIRED)
 target_link_libraries(dpfw PRIVATE Threads::Threads)
 

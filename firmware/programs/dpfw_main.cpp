@@ -26,6 +26,10 @@
 // state every 0.5 s; a clean stop (SIGINT/SIGTERM, --duration-s) writes "not engaged", so a
 // deliberate stop does not resume.
 //
+// Supervision (systemd Type=notify; inactive without $NOTIFY_SOCKET): READY=1 once the loop
+// starts, WATCHDOG=1 every half of $WATCHDOG_USEC while the loop's cycles are on time (withheld
+// after an overrun: watchdog_pinger.hpp), STOPPING=1 at a clean stop; counted in the report.
+//
 // Start-up: read and validate the vessel package and the configuration (an invalid one stops the
 // program with a message naming the field), apply the real-time set-up (mlockall, SCHED_FIFO; a
 // clear warning where not permitted), open both buses with kernel filters for the frames each bus
@@ -56,10 +60,12 @@
 #include "firmware/programs/dpfw_config.hpp"
 #include "firmware/programs/record_ring.hpp"
 #include "firmware/programs/resume_state.hpp"
+#include "firmware/programs/watchdog_pinger.hpp"
 #include "firmware/version/version.hpp"
 #include "firmware/vessel/vessel_package.hpp"
 #include "hal/can/socketcan_bus.hpp"
 #include "hal/rt/realtime_setup.hpp"
+#include "hal/supervision/service_notifier.hpp"
 #include "hal/time/monotonic_clock.hpp"
 #include "hal/time/scaled_clock.hpp"
 
@@ -428,6 +434,11 @@ void publish_state(const dp::app::DpNodeTelemetry& t, std::uint32_t latched) noe
 // CLOCK_MONOTONIC through the HAL: the resume state's stamps and the housekeeping thread's
 // period (not the control loop's clock, which a time scale may accelerate).
 dp::hal::MonotonicClock g_mono;
+// systemd's notify protocol (Type=notify): READY=1 once running, WATCHDOG=1 from the loop while
+// its cycles are on time, STOPPING=1 at a clean stop. Inactive without $NOTIFY_SOCKET.
+dp::hal::ServiceNotifier g_notifier;
+
+dp::programs::WatchdogPinger g_watchdog;
 
 void write_state(bool engaged_ok) noexcept {
   dp::programs::ResumeState st{};
@@ -634,6 +645,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   dp::programs::ErrorText err{};
+  if (g_notifier.init_from_environment() != Status::kOk) {
+    std::fprintf(stderr,
+                 "dpfw: NOTIFY_SOCKET / WATCHDOG_USEC: not a socket name or not a number of "
+                 "microseconds (sd_notify(3))\n");
+    return 2;
+  }
   if (dp::programs::default_dpfw_config(g_cfg) != Status::kOk) {
     std::fprintf(stderr, "dpfw: compiled-in default configuration invalid\n");
     return 2;
@@ -836,6 +853,14 @@ int main(int argc, char** argv) {
                dp::app::to_string(g_cfg.node.controller_kind));
   const std::uint64_t stats_every =
       static_cast<std::uint64_t>(std::max<TimeNs>(1, dp::kNsPerS / period));
+  if (g_notifier.active()) {
+    (void)g_notifier.ready();  // a refused datagram is counted (supervision.send_failures)
+    g_watchdog.start(g_notifier.watchdog_interval_ns(), g_mono.now_ns(),
+                     g_timer.overruns().value());
+    std::fprintf(stderr, "dpfw: systemd notified READY=1, watchdog %s (%lld ms)\n",
+                 g_notifier.watchdog_interval_ns() > 0 ? "on" : "off",
+                 static_cast<long long>(g_notifier.watchdog_interval_ns() / dp::kNsPerMs));
+  }
   while (g_stop == 0) {
     (void)clock->sleep_until(g_timer.next_wakeup_ns());
     const TimeNs now = clock->now_ns();
@@ -856,10 +881,12 @@ int main(int argc, char** argv) {
     }
     log_events(g_node.telemetry());
     g_timer.on_cycle_end(clock->now_ns());
+    g_watchdog.on_cycle(g_notifier, g_mono.now_ns(), g_timer.overruns().value());
     if (duration > 0 && now - start >= duration) {
       break;
     }
   }
+  (void)g_notifier.stopping();
   g_state.stop.store(true, std::memory_order_relaxed);
   (void)pthread_join(writer, nullptr);
   drain_logs();
@@ -876,6 +903,11 @@ int main(int argc, char** argv) {
     std::printf("state.write_failures %u\n", g_state.write_failures.load());
   }
   print_report(g_timer, g_node, g_sensor_bus, g_control_bus);
+  std::printf(
+      "supervision.sent %u\nsupervision.send_failures %u\nsupervision.watchdog_pings %u\n"
+      "supervision.watchdog_withheld %u\n",
+      g_notifier.counters().sent.value(), g_notifier.counters().send_failures.value(),
+      g_watchdog.pings.value(), g_watchdog.withheld.value());
   std::fflush(stdout);
   return 0;
 }

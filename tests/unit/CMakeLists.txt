@@ -11,8 +11,8 @@ dp_add_gtest(math_test
 
 dp_add_gtest(hal_test
   SOURCES hal/tx_queue_test.cpp hal/clock_test.cpp hal/socketcan_config_test.cpp
-          hal/run_phase_allocation_test.cpp hal/memory_bus_test.cpp
-  LIBS dp_hal_can dp_hal_rt dp_common dp_alloc_counter
+          hal/run_phase_allocation_test.cpp hal/memory_bus_test.cpp hal/service_notifier_test.cpp
+  LIBS dp_hal_can dp_hal_rt dp_hal_supervision dp_common dp_alloc_counter
   LABELS unit)
 
 # Per-area unit tests (firmware/control, sim_host/plant, ...), each in its own folder.

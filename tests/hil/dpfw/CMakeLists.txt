@@ -27,9 +27,14 @@ add_custom_target(dpfw_hil_logs ALL DEPENDS "${_dp_logs}/frames.log")
 
 # Every absolute path on the command line is shared into the VM and every ELF file on it gets its
 # shared libraries copied in (tests/hil/README.md).
+# The supervisor's end of systemd's notify protocol, for dpfw's READY/WATCHDOG (issue 15).
+add_executable(notify_listener notify_listener.cpp)
+target_link_libraries(notify_listener PRIVATE dp_warnings)
+
 foreach(_dp_case frames ifdown dpctl)
   dp_add_hil_test(dpfw_${_dp_case} TIMEOUT 240
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/dpfw_hil.sh" ${_dp_case} $<TARGET_FILE:dpfw>
             $<TARGET_FILE:dpctl> "${_dp_logs}"
-            "${PROJECT_SOURCE_DIR}/firmware/config/vessels/paper_ship_76m")
+            "${PROJECT_SOURCE_DIR}/firmware/config/vessels/paper_ship_76m"
+            $<TARGET_FILE:notify_listener>)
 endforeach()

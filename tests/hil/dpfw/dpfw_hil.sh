@@ -1,6 +1,6 @@
 #!/bin/bash
 # dpfw HIL cases, run inside run_with_vcan.sh (vcan0 = sensor bus, vcan1 = control bus).
-#   dpfw_hil.sh frames|ifdown|dpctl DPFW DPCTL LOGDIR VESSEL_DIR
+#   dpfw_hil.sh frames|ifdown|dpctl DPFW DPCTL LOGDIR VESSEL_DIR NOTIFY_LISTENER
 # Frame logs come from dpfw_hil_player (built with the tests, see CMakeLists.txt) and are
 # replayed with canplayer; dpfw prints its counters on exit ("name value" per line).
 set -u
@@ -9,6 +9,7 @@ DPFW=$2
 DPCTL=$3
 LOGS=$4
 VESSEL=$5  # the vessel package (firmware/config/vessels/paper_ship_76m)
+LISTENER=$6  # systemd's end of the notify protocol (notify_listener.cpp)
 OUT=$(mktemp -d /tmp/dpfw-hil.XXXXXX)
 FAILS=0
 check() {  # check NAME OP VALUE  (against dpfw's report)
@@ -92,7 +93,14 @@ dpctl)
     canplayer -I "$LOGS/dpctl_sensors.log" vcan0=vcan0 &
     SENS=$!
     # The CSV log with a 3 kB cap and two rotated files (issue 15): the run writes about 11 kB.
+    # Supervised as systemd would (Type=notify, WatchdogSec=1): the listener records the
+    # datagrams; at the end dpfw is stopped (SIGSTOP) for 3 s, a hang to the watchdog.
+    "$LISTENER" "$OUT/notify.sock" "$OUT/notify.log" &
+    LIST=$!
+    sleep 0.3
+    export NOTIFY_SOCKET="$OUT/notify.sock" WATCHDOG_USEC=1000000
     start_dpfw --log-csv "$OUT/dpfw.csv" --log-csv-max-mb 0.003 --log-csv-keep 2
+    unset NOTIFY_SOCKET WATCHDOG_USEC
     sleep 2
     "$DPCTL" --if vcan1 --timeout-s 15 engage >"$OUT/engage.txt" 2>&1; rc=$?
     cat "$OUT/engage.txt"
@@ -122,7 +130,19 @@ dpctl)
     cat "$OUT/standby.txt"
     if [ $rc -eq 0 ] && grep -q '^mode STANDBY' "$OUT/standby.txt"; then echo "ok: dpctl standby"
     else echo "FAIL: dpctl standby rc=$rc"; FAILS=$((FAILS + 1)); fi
+    kill -STOP "$DPFW_PID"; sleep 3; kill -CONT "$DPFW_PID"; sleep 2
     stop_dpfw
+    sleep 0.3; kill -TERM "$LIST" 2>/dev/null; wait "$LIST" 2>/dev/null
+    # READY=1 first, STOPPING=1 last, pings at about 0.5 s, none in the 3 s hang, pings after it.
+    awk 'NR == 1 { first = $2 } { last = $2 }
+         $2 == "WATCHDOG=1" { n++; if (prev) { gap = $1 - prev; if (gap > maxgap) { maxgap = gap; after = 0 } }
+                              prev = $1; after++ }
+         END { printf "notify: first %s last %s pings %d longest gap %d ms pings after it %d\n",
+                      first, last, n, maxgap, after - 1
+               ok = first == "READY=1" && last == "STOPPING=1" && n >= 10 && maxgap >= 2800 && after - 1 >= 2
+               exit ok ? 0 : 1 }' "$OUT/notify.log"
+    if [ $? -eq 0 ]; then echo "ok: systemd notify: READY, pings, none while hung, STOPPING"
+    else echo "FAIL: systemd notify sequence"; head -5 "$OUT/notify.log"; FAILS=$((FAILS + 1)); fi
     kill "$CTRL" "$SENS" 2>/dev/null
     check mode.engage_accepted == 1
     check mode.standby_requests '>=' 1
@@ -131,6 +151,8 @@ dpctl)
     check log.csv_rotations '>=' 2
     check log.csv_rotate_failures == 0
     check log.csv_dropped == 0
+    check supervision.send_failures == 0
+    check supervision.watchdog_pings '>=' 10
     for f in "$OUT/dpfw.csv" "$OUT/dpfw.csv.1" "$OUT/dpfw.csv.2"; do
         size=$(wc -c <"$f" 2>/dev/null || echo missing)
         if [ "$size" != missing ] && [ "$size" -le 3000 ] && head -1 "$f" | grep -q '^time_s,mode,'; then

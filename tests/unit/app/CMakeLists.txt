@@ -22,10 +22,11 @@ if(TARGET dp_dpfw_config)
   dp_path_definitions(dpfw_config_test DP_SOURCE_DIR "${PROJECT_SOURCE_DIR}")
   # The sensor registry: a PGN added through a table of the test's own reaches the config
   # reader, the kernel filters and the decoder with no other change (issue 19).
-  # dpfw's resume state for a supervised restart (issue 13) and the ring its logs go through.
+  # dpfw's resume state for a supervised restart (issue 13), the ring its logs go through, and
+  # its watchdog pings (issue 15).
   dp_add_gtest(resume_state_test
-    SOURCES resume_state_test.cpp record_ring_test.cpp
-    LIBS dp_resume_state
+    SOURCES resume_state_test.cpp record_ring_test.cpp watchdog_pinger_test.cpp
+    LIBS dp_resume_state dp_hal_supervision
     LABELS unit)
   dp_add_gtest(sensor_registry_test
     SOURCES sensor_registry_test.cpp
