@@ -17,6 +17,8 @@ packages=(
   g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user
   # HIL harness: qemu VM with Debian's stock kernel, busybox initramfs, can-utils, tc (netem)
   qemu-system-x86 busybox-static can-utils cpio iproute2 kmod xz-utils zstd
+  # the install tree test: systemd-analyze verify / security of the dpfw unit
+  systemd
   # plots, bus decoding (scripts run under /usr/bin/python3)
   python3 python3-numpy python3-matplotlib python3-can python3-canmatrix
 )

@@ -11,4 +11,4 @@ target_compile_features(dp_plant_node PUBLIC cxx_std_20)
 add_executable(dp-plant-node main.cpp)
 target_link_libraries(dp-plant-node PRIVATE dp_plant_node dp_hal_can dp_hal_time dp_app_timing dp_host_cli
                       dp_warnings)
-install(TARGETS dp-plant-node RUNTIME DESTINATION bin)
+install(TARGETS dp-plant-node RUNTIME DESTINATION bin COMPONENT sim)
