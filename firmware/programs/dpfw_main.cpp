@@ -2,7 +2,7 @@
 //
 //   dpfw [--vessel DIR] [--config FILE] [--datum LAT,LON] [--sensor-if IF] [--control-if IF]
 //        [--period-ms MS] [--time-scale K] [--duration-s S] [--log-csv FILE [--log-csv-max-mb MB]
-//        [--log-csv-keep N]] [--state-file FILE] [--no-realtime]
+//        [--log-csv-keep N]] [--state-file FILE] [--health-period-s S] [--no-realtime]
 //   dpfw --check-vessel DIR [--config FILE]
 //   dpfw --version   (project version + git commit, also logged at start)
 //
@@ -26,6 +26,9 @@
 // state every 0.5 s; a clean stop (SIGINT/SIGTERM, --duration-s) writes "not engaged", so a
 // deliberate stop does not resume.
 //
+// Logs on stderr: start-up, alerts, mode changes and a health line every --health-period-s
+// (cycle p99, overruns, frames, mode, alarms), each with its syslog priority ("<3>" error ...
+// "<6>" info) when systemd connected stderr to the journal ($JOURNAL_STREAM).
 // Supervision (systemd Type=notify; inactive without $NOTIFY_SOCKET): READY=1 once the loop
 // starts, WATCHDOG=1 every half of $WATCHDOG_USEC while the loop's cycles are on time (withheld
 // after an overrun: watchdog_pinger.hpp), STOPPING=1 at a clean stop; counted in the report.
@@ -76,6 +79,32 @@ using dp::TimeNs;
 
 volatile std::sig_atomic_t g_stop = 0;
 
+// journald reads a "<N>" syslog priority at the start of each stderr line (SyslogLevelPrefix=,
+// on by default) when systemd connected stderr to the journal, which it says in $JOURNAL_STREAM;
+// on a terminal the lines carry no prefix. Set once at start.
+bool g_journal = false;
+constexpr int kLogError = 3;
+constexpr int kLogWarning = 4;
+constexpr int kLogNotice = 5;
+constexpr int kLogInfo = 6;
+
+/// One "dpfw: ..." line on stderr with its priority (printf format). Start-up, shutdown and the
+/// housekeeping thread only: never from the control cycle.
+template <typename... Args>
+void log_line(int level, const char* format, Args... args) noexcept {
+  std::array<char, 512> text{};
+  if constexpr (sizeof...(Args) == 0U) {
+    (void)std::snprintf(text.data(), text.size(), "%s", format);
+  } else {
+    (void)std::snprintf(text.data(), text.size(), format, args...);
+  }
+  if (g_journal) {
+    (void)std::fprintf(stderr, "<%d>dpfw: %s", level, text.data());
+  } else {
+    (void)std::fprintf(stderr, "dpfw: %s", text.data());
+  }
+}
+
 extern "C" void on_signal(int /*sig*/) {
   g_stop = 1;
 }
@@ -97,8 +126,9 @@ struct Options {
   double time_scale{1.0};
   double duration_s{0.0};
   const char* log_csv{nullptr};
-  double log_csv_max_mb{64.0};  ///< size cap of the CSV before it rotates; 0 = none
-  double log_csv_keep{4.0};     ///< rotated files kept (FILE.1 .. FILE.<keep>)
+  double log_csv_max_mb{64.0};   ///< size cap of the CSV before it rotates; 0 = none
+  double log_csv_keep{4.0};      ///< rotated files kept (FILE.1 .. FILE.<keep>)
+  double health_period_s{60.0};  ///< the health line's period; 0 = none
   const char* state_file{nullptr};
   bool realtime{true};
 };
@@ -115,7 +145,8 @@ void usage(std::FILE* to) {
                "  --datum LAT,LON   local NED origin, degrees (default: the package's)\n"
                "  --log-csv-max-mb  size of the CSV before it rotates to FILE.1 (default 64, 0 = "
                "no cap)\n"
-               "  --log-csv-keep    rotated files kept (default 4)\n",
+               "  --log-csv-keep    rotated files kept (default 4)\n"
+               "  --health-period-s the health line's period on stderr (default 60, 0 = none)\n",
                kInstalledVesselDir);
 }
 
@@ -132,11 +163,12 @@ enum OptionId : int {
   kOptLogCsv,
   kOptLogCsvMaxMb,
   kOptLogCsvKeep,
+  kOptHealthPeriodS,
   kOptStateFile,
   kOptNoRealtime,
 };
 
-constexpr std::array<option, 17> kLongOptions{{
+constexpr std::array<option, 18> kLongOptions{{
     {"vessel", required_argument, nullptr, kOptVessel},
     {"check-vessel", required_argument, nullptr, kOptCheckVessel},
     {"datum", required_argument, nullptr, kOptDatum},
@@ -149,6 +181,7 @@ constexpr std::array<option, 17> kLongOptions{{
     {"log-csv", required_argument, nullptr, kOptLogCsv},
     {"log-csv-max-mb", required_argument, nullptr, kOptLogCsvMaxMb},
     {"log-csv-keep", required_argument, nullptr, kOptLogCsvKeep},
+    {"health-period-s", required_argument, nullptr, kOptHealthPeriodS},
     {"state-file", required_argument, nullptr, kOptStateFile},
     {"no-realtime", no_argument, nullptr, kOptNoRealtime},
     {"help", no_argument, nullptr, 'h'},
@@ -183,7 +216,7 @@ Parse parse_options(int argc, char** argv, Options& o) {
         const char* comma = std::strchr(optarg, ',');
         const std::size_t n = comma != nullptr ? static_cast<std::size_t>(comma - optarg) : 0U;
         if (comma == nullptr || n == 0U || n >= text.size()) {
-          std::fprintf(stderr, "dpfw: --datum: \"%s\": expected LAT,LON in degrees\n", optarg);
+          log_line(kLogError, "--datum: \"%s\": expected LAT,LON in degrees\n", optarg);
           return Parse::kUsageError;
         }
         std::memcpy(text.data(), optarg, n);
@@ -229,11 +262,17 @@ Parse parse_options(int argc, char** argv, Options& o) {
           return Parse::kUsageError;
         }
         break;
+      case kOptHealthPeriodS:
+        if (!parse_number_in_range("dpfw", "health-period-s", optarg, 0.0, 86400.0,
+                                   LowerBound::kAtLeast, o.health_period_s)) {
+          return Parse::kUsageError;
+        }
+        break;
       case kOptLogCsvKeep:
         if (!parse_number_in_range("dpfw", "log-csv-keep", optarg, 1.0, 100.0, LowerBound::kAtLeast,
                                    o.log_csv_keep) ||
             o.log_csv_keep != std::floor(o.log_csv_keep)) {
-          std::fprintf(stderr, "dpfw: --log-csv-keep: expected a whole number 1..100\n");
+          log_line(kLogError, "--log-csv-keep: expected a whole number 1..100\n");
           return Parse::kUsageError;
         }
         break;
@@ -253,11 +292,11 @@ Parse parse_options(int argc, char** argv, Options& o) {
     }
   }
   if (optind < argc) {
-    std::fprintf(stderr, "dpfw: unexpected argument '%s'\n", argv[optind]);
+    log_line(kLogError, "unexpected argument '%s'\n", argv[optind]);
     return Parse::kUsageError;
   }
   if (o.check_vessel != nullptr && o.vessel != nullptr) {
-    std::fprintf(stderr, "dpfw: --check-vessel and --vessel: give one package\n");
+    log_line(kLogError, "--check-vessel and --vessel: give one package\n");
     return Parse::kUsageError;
   }
   return Parse::kRun;
@@ -507,8 +546,8 @@ void rotate_csv() noexcept {
   g_csv = ok ? std::fopen(g_csv_path, "w") : nullptr;
   if (g_csv == nullptr) {
     g_csv_rotate_failures.fetch_add(1U, std::memory_order_relaxed);
-    (void)std::fprintf(stderr, "dpfw: CSV log %s: rotation failed (%s): CSV stopped\n", g_csv_path,
-                       std::strerror(errno));
+    log_line(kLogWarning, "CSV log %s: rotation failed (%s): CSV stopped\n", g_csv_path,
+             std::strerror(errno));
     return;
   }
   (void)std::setvbuf(g_csv, g_csv_buffer.data(), _IOFBF, g_csv_buffer.size());
@@ -560,6 +599,26 @@ void push_event(const char* what, const char* name, const char* unit_kind, std::
                     : std::snprintf(slot, kEventBytes, "%s %s (%s %zu) at %.1f s", what, name,
                                     unit_kind, unit + 1U, t_s);
   g_event_ring.commit(n > 0 ? static_cast<std::size_t>(n) : 0U);
+}
+
+// The periodic health line (every --health-period-s, default 60 s; issue 15), formatted in the
+// cycle into the event ring like an alert: what a log reader wants without stopping dpfw. O(1).
+void push_health(const dp::app::DpNodeTelemetry& t, const dp::app::LoopTimer& timer,
+                 const dp::app::DpNode& node) noexcept {
+  char* slot = g_event_ring.begin_write();
+  if (slot == nullptr) {
+    g_events_dropped.fetch_add(1U, std::memory_order_relaxed);
+    return;
+  }
+  const dp::app::DpNodeCounters& c = node.counters();
+  const int n = std::snprintf(
+      slot, kEventBytes,
+      "health at %.0f s: %s, alarms 0x%08x, cycle p99 %.0f us, overruns %u, rx %u/%u, tx fail %u",
+      static_cast<double>(t.time_ns) * 1e-9, mode_name(t.mode), t.active_alarms,
+      timer.cycle_time().percentile_us(0.99), timer.overruns().value(), c.rx_sensor_frames.value(),
+      c.rx_control_frames.value(), c.tx_send_failures.value());
+  g_event_ring.commit(
+      n > 0 ? static_cast<std::size_t>(std::min(n, static_cast<int>(kEventBytes) - 1)) : 0U);
 }
 
 // Alert raises/clears (per unit where the alarm has units) and mode changes of this cycle into
@@ -615,7 +674,12 @@ void drain_logs() noexcept {
     (void)std::fflush(g_csv);
   }
   for (const char* r = g_event_ring.front(len); r != nullptr; r = g_event_ring.front(len)) {
-    std::fprintf(stderr, "dpfw: %.*s\n", static_cast<int>(len), r);
+    const bool raised = len >= 12U && std::strncmp(r, "alert raised", 12U) == 0;
+    const bool health = len >= 6U && std::strncmp(r, "health", 6U) == 0;
+    log_line(raised   ? kLogWarning
+             : health ? kLogInfo
+                      : kLogNotice,
+             "%.*s\n", static_cast<int>(len), r);
     g_event_ring.pop();
   }
 }
@@ -630,6 +694,7 @@ dp::programs::DpfwConfig g_cfg;
 }  // namespace
 
 int main(int argc, char** argv) {
+  g_journal = std::getenv("JOURNAL_STREAM") != nullptr;
   Options opt;
   const Parse parsed = parse_options(argc, argv, opt);
   if (parsed == Parse::kHelp) {
@@ -646,13 +711,13 @@ int main(int argc, char** argv) {
   }
   dp::programs::ErrorText err{};
   if (g_notifier.init_from_environment() != Status::kOk) {
-    std::fprintf(stderr,
-                 "dpfw: NOTIFY_SOCKET / WATCHDOG_USEC: not a socket name or not a number of "
-                 "microseconds (sd_notify(3))\n");
+    log_line(kLogError,
+             "NOTIFY_SOCKET / WATCHDOG_USEC: not a socket name or not a number of "
+             "microseconds (sd_notify(3))\n");
     return 2;
   }
   if (dp::programs::default_dpfw_config(g_cfg) != Status::kOk) {
-    std::fprintf(stderr, "dpfw: compiled-in default configuration invalid\n");
+    log_line(kLogError, "compiled-in default configuration invalid\n");
     return 2;
   }
   const char* vessel_dir = opt.check_vessel != nullptr ? opt.check_vessel
@@ -662,12 +727,12 @@ int main(int argc, char** argv) {
   dp::vessel::PackageError vessel_err{};
   const Status loaded = dp::vessel::load_vessel_package(vessel_dir, g_cfg.node, vessel, vessel_err);
   if (loaded != Status::kOk) {
-    std::fprintf(stderr, "dpfw: %s\n", vessel_err.data());
+    log_line(kLogError, "%s\n", vessel_err.data());
     if (opt.vessel == nullptr && opt.check_vessel == nullptr && loaded == Status::kIoError) {
-      std::fprintf(stderr,
-                   "dpfw: no vessel package: give --vessel DIR, or install one at %s "
-                   "(firmware/vessel/README.md)\n",
-                   kInstalledVesselDir);
+      log_line(kLogError,
+               "no vessel package: give --vessel DIR, or install one at %s "
+               "(firmware/vessel/README.md)\n",
+               kInstalledVesselDir);
     }
     if (opt.check_vessel != nullptr) {
       std::printf("vessel package %s: REFUSED\n", vessel_dir);
@@ -676,7 +741,7 @@ int main(int argc, char** argv) {
   }
   if (opt.config != nullptr &&
       dp::programs::load_dpfw_config_file(opt.config, g_cfg, err) != Status::kOk) {
-    std::fprintf(stderr, "dpfw: %s: %s\n", opt.config, err.data());
+    log_line(kLogError, "%s: %s\n", opt.config, err.data());
     if (opt.check_vessel != nullptr) {
       std::printf("vessel package %s: OK, site file %s: REFUSED\n", vessel_dir, opt.config);
     }
@@ -701,28 +766,28 @@ int main(int argc, char** argv) {
         g_cfg.node.estimator.origin_lon_rad * dp::kDegPerRad);
     return 0;
   }
-  std::fprintf(stderr, "dpfw: version %s\n", dp::build_version());
-  std::fprintf(stderr, "dpfw: vessel %s (%s): %zu thrusters; datum %.7f deg, %.7f deg (%s)\n",
-               vessel.name.data(), vessel_dir, vessel.thruster_count,
-               g_cfg.node.estimator.origin_lat_rad * dp::kDegPerRad,
-               g_cfg.node.estimator.origin_lon_rad * dp::kDegPerRad,
-               opt.has_datum ? "--datum" : "the package's");
+  log_line(kLogInfo, "version %s\n", dp::build_version());
+  log_line(kLogInfo, "vessel %s (%s): %zu thrusters; datum %.7f deg, %.7f deg (%s)\n",
+           vessel.name.data(), vessel_dir, vessel.thruster_count,
+           g_cfg.node.estimator.origin_lat_rad * dp::kDegPerRad,
+           g_cfg.node.estimator.origin_lon_rad * dp::kDegPerRad,
+           opt.has_datum ? "--datum" : "the package's");
   if ((opt.sensor_if != nullptr &&
        dp::programs::set_interface(g_cfg.sensor_interface, opt.sensor_if) != Status::kOk) ||
       (opt.control_if != nullptr &&
        dp::programs::set_interface(g_cfg.control_interface, opt.control_if) != Status::kOk)) {
-    std::fprintf(stderr, "dpfw: interface name must have 1..15 characters\n");
+    log_line(kLogError, "interface name must have 1..15 characters\n");
     return 2;
   }
   if (opt.period_ms > 0.0 &&
       dp::programs::set_period(g_cfg, static_cast<TimeNs>(opt.period_ms * 1e6), err) !=
           Status::kOk) {
-    std::fprintf(stderr, "dpfw: --period-ms: %s\n", err.data());
+    log_line(kLogError, "--period-ms: %s\n", err.data());
     return 2;
   }
   const char* field = nullptr;
   if (dp::app::validate_node_config(g_cfg.node, &field) != Status::kOk) {
-    std::fprintf(stderr, "dpfw: configuration field '%s' invalid\n", field ? field : "?");
+    log_line(kLogError, "configuration field '%s' invalid\n", field ? field : "?");
     return 2;
   }
 
@@ -731,7 +796,7 @@ int main(int argc, char** argv) {
   dp::hal::Clock* clock = &g_mono;
   if (opt.time_scale != 1.0) {
     if (!scaled.valid()) {
-      std::fprintf(stderr, "dpfw: invalid --time-scale\n");
+      log_line(kLogError, "invalid --time-scale\n");
       return 2;
     }
     clock = &scaled;
@@ -741,7 +806,7 @@ int main(int argc, char** argv) {
   if (opt.log_csv != nullptr) {
     g_csv = std::fopen(opt.log_csv, "w");
     if (g_csv == nullptr) {
-      std::fprintf(stderr, "dpfw: cannot open %s: %s\n", opt.log_csv, std::strerror(errno));
+      log_line(kLogError, "cannot open %s: %s\n", opt.log_csv, std::strerror(errno));
       return 2;
     }
     g_csv_path = opt.log_csv;
@@ -757,23 +822,22 @@ int main(int argc, char** argv) {
       cc.set_interface(g_cfg.control_interface.data()) != Status::kOk ||
       sensor_filters(*g_cfg.node.decoder.sensors, sc) != Status::kOk ||
       control_filters(cc) != Status::kOk) {
-    std::fprintf(stderr, "dpfw: bad interface configuration\n");
+    log_line(kLogError, "bad interface configuration\n");
     return 2;
   }
   if (g_sensor_bus.open(sc, *clock) != Status::kOk) {
-    std::fprintf(stderr, "dpfw: cannot open sensor bus %s: %s\n", g_cfg.sensor_interface.data(),
-                 std::strerror(g_sensor_bus.last_errno()));
+    log_line(kLogError, "cannot open sensor bus %s: %s\n", g_cfg.sensor_interface.data(),
+             std::strerror(g_sensor_bus.last_errno()));
     return 1;
   }
   if (g_control_bus.open(cc, *clock) != Status::kOk) {
-    std::fprintf(stderr, "dpfw: cannot open control bus %s: %s\n", g_cfg.control_interface.data(),
-                 std::strerror(g_control_bus.last_errno()));
+    log_line(kLogError, "cannot open control bus %s: %s\n", g_cfg.control_interface.data(),
+             std::strerror(g_control_bus.last_errno()));
     return 1;
   }
   if (g_node.init(g_cfg.node, g_sensor_bus, g_control_bus) != Status::kOk) {
     const char* part = g_node.refused_part();
-    std::fprintf(stderr, "dpfw: DpNode refused the configuration: %s\n",
-                 part != nullptr ? part : "?");
+    log_line(kLogError, "DpNode refused the configuration: %s\n", part != nullptr ? part : "?");
     return 2;
   }
 
@@ -781,7 +845,7 @@ int main(int argc, char** argv) {
   if (opt.state_file != nullptr) {
     g_state.path = opt.state_file;
     if (dp::programs::read_boot_id(g_state.boot) != Status::kOk) {
-      std::fprintf(stderr, "dpfw: WARNING: no boot id: a state file will never resume\n");
+      log_line(kLogWarning, "WARNING: no boot id: a state file will never resume\n");
     }
     dp::programs::ResumeState st{};
     dp::programs::StateText why{};
@@ -789,8 +853,8 @@ int main(int argc, char** argv) {
     if (rd == Status::kOk && st.latched_thrusters != 0U) {
       // A unit found failing stays out until the operator resets it, restart or not.
       g_node.restore_thruster_latches(st.latched_thrusters);
-      std::fprintf(stderr, "dpfw: thrusters latched before the restart stay out (mask 0x%x)\n",
-                   static_cast<unsigned>(st.latched_thrusters));
+      log_line(kLogWarning, "thrusters latched before the restart stay out (mask 0x%x)\n",
+               static_cast<unsigned>(st.latched_thrusters));
     }
     if (rd == Status::kOk &&
         dp::programs::should_resume(st, g_state.boot, g_mono.now_ns(), opt.time_scale,
@@ -798,15 +862,14 @@ int main(int argc, char** argv) {
       if (g_node.request_resume(st.setpoint,
                                 clock->now_ns() + g_cfg.node.timeouts.resume_timeout_ns) ==
           Status::kOk) {
-        std::fprintf(stderr,
-                     "dpfw: resuming DP after a restart (state %s): setpoint %.2f m N, %.2f m E, "
-                     "%.2f deg\n",
-                     why.data(), st.setpoint.x(), st.setpoint.y(),
-                     st.setpoint.z() * dp::kDegPerRad);
+        log_line(kLogNotice,
+                 "resuming DP after a restart (state %s): setpoint %.2f m N, %.2f m E, "
+                 "%.2f deg\n",
+                 why.data(), st.setpoint.x(), st.setpoint.y(), st.setpoint.z() * dp::kDegPerRad);
       }
     } else {
-      std::fprintf(stderr, "dpfw: state file %s: not resuming (%s); starting in STANDBY\n",
-                   opt.state_file, why.data());
+      log_line(kLogWarning, "state file %s: not resuming (%s); starting in STANDBY\n",
+               opt.state_file, why.data());
     }
     publish_state(g_node.telemetry(), g_node.thruster_latches());
     write_state(false);  // until the first cycle: nothing to resume from a crash during start-up
@@ -814,8 +877,8 @@ int main(int argc, char** argv) {
   pthread_t writer{};
   const int thread_rc = pthread_create(&writer, nullptr, housekeeping, nullptr);
   if (thread_rc != 0) {
-    std::fprintf(stderr, "dpfw: cannot start the housekeeping thread (logs, resume state): %s\n",
-                 std::strerror(thread_rc));
+    log_line(kLogError, "cannot start the housekeeping thread (logs, resume state): %s\n",
+             std::strerror(thread_rc));
     return 1;
   }
 
@@ -829,13 +892,13 @@ int main(int argc, char** argv) {
     dp::hal::RealtimeReport rep{};
     const Status rt = dp::hal::apply_realtime(dp::hal::RealtimeRequest{}, rep);
     if (rt != Status::kOk) {
-      std::fprintf(stderr,
-                   "dpfw: WARNING: real-time set-up degraded: memory %s (%s), SCHED_FIFO %s (%s); "
-                   "running with normal scheduling, cycle timing may suffer\n",
-                   rep.memory_locked ? "locked" : "NOT locked",
-                   rep.memory_errno != 0 ? std::strerror(rep.memory_errno) : "ok",
-                   rep.fifo_active ? "active" : "NOT active",
-                   rep.sched_errno != 0 ? std::strerror(rep.sched_errno) : "ok");
+      log_line(kLogWarning,
+               "WARNING: real-time set-up degraded: memory %s (%s), SCHED_FIFO %s (%s); "
+               "running with normal scheduling, cycle timing may suffer\n",
+               rep.memory_locked ? "locked" : "NOT locked",
+               rep.memory_errno != 0 ? std::strerror(rep.memory_errno) : "ok",
+               rep.fifo_active ? "active" : "NOT active",
+               rep.sched_errno != 0 ? std::strerror(rep.sched_errno) : "ok");
     }
   }
 
@@ -845,21 +908,25 @@ int main(int argc, char** argv) {
   if (g_timer.init(period, start) != Status::kOk) {
     return 2;
   }
-  std::fprintf(stderr,
-               "dpfw: running: sensor %s, control %s, period %lld ms, time scale %g, "
-               "controller %s\n",
-               g_cfg.sensor_interface.data(), g_cfg.control_interface.data(),
-               static_cast<long long>(period / dp::kNsPerMs), opt.time_scale,
-               dp::app::to_string(g_cfg.node.controller_kind));
+  log_line(kLogInfo,
+           "running: sensor %s, control %s, period %lld ms, time scale %g, "
+           "controller %s\n",
+           g_cfg.sensor_interface.data(), g_cfg.control_interface.data(),
+           static_cast<long long>(period / dp::kNsPerMs), opt.time_scale,
+           dp::app::to_string(g_cfg.node.controller_kind));
   const std::uint64_t stats_every =
       static_cast<std::uint64_t>(std::max<TimeNs>(1, dp::kNsPerS / period));
+  const std::uint64_t health_every =
+      opt.health_period_s > 0.0 ? static_cast<std::uint64_t>(std::max<TimeNs>(
+                                      1, static_cast<TimeNs>(opt.health_period_s * 1e9) / period))
+                                : 0U;
   if (g_notifier.active()) {
     (void)g_notifier.ready();  // a refused datagram is counted (supervision.send_failures)
     g_watchdog.start(g_notifier.watchdog_interval_ns(), g_mono.now_ns(),
                      g_timer.overruns().value());
-    std::fprintf(stderr, "dpfw: systemd notified READY=1, watchdog %s (%lld ms)\n",
-                 g_notifier.watchdog_interval_ns() > 0 ? "on" : "off",
-                 static_cast<long long>(g_notifier.watchdog_interval_ns() / dp::kNsPerMs));
+    log_line(kLogInfo, "systemd notified READY=1, watchdog %s (%lld ms)\n",
+             g_notifier.watchdog_interval_ns() > 0 ? "on" : "off",
+             static_cast<long long>(g_notifier.watchdog_interval_ns() / dp::kNsPerMs));
   }
   while (g_stop == 0) {
     (void)clock->sleep_until(g_timer.next_wakeup_ns());
@@ -880,6 +947,9 @@ int main(int argc, char** argv) {
       log_row(g_node.telemetry());
     }
     log_events(g_node.telemetry());
+    if (health_every > 0U && g_timer.cycles() % health_every == 0U) {
+      push_health(g_node.telemetry(), g_timer, g_node);
+    }
     g_timer.on_cycle_end(clock->now_ns());
     g_watchdog.on_cycle(g_notifier, g_mono.now_ns(), g_timer.overruns().value());
     if (duration > 0 && now - start >= duration) {

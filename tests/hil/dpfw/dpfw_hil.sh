@@ -98,9 +98,10 @@ dpctl)
     "$LISTENER" "$OUT/notify.sock" "$OUT/notify.log" &
     LIST=$!
     sleep 0.3
-    export NOTIFY_SOCKET="$OUT/notify.sock" WATCHDOG_USEC=1000000
-    start_dpfw --log-csv "$OUT/dpfw.csv" --log-csv-max-mb 0.003 --log-csv-keep 2
-    unset NOTIFY_SOCKET WATCHDOG_USEC
+    # stderr as if to the journal ($JOURNAL_STREAM): each line with its syslog priority.
+    export NOTIFY_SOCKET="$OUT/notify.sock" WATCHDOG_USEC=1000000 JOURNAL_STREAM=8:12345
+    start_dpfw --log-csv "$OUT/dpfw.csv" --log-csv-max-mb 0.003 --log-csv-keep 2 --health-period-s 2
+    unset NOTIFY_SOCKET WATCHDOG_USEC JOURNAL_STREAM
     sleep 2
     "$DPCTL" --if vcan1 --timeout-s 15 engage >"$OUT/engage.txt" 2>&1; rc=$?
     cat "$OUT/engage.txt"
@@ -159,6 +160,15 @@ dpctl)
             echo "ok: $(basename "$f") $size bytes, starts with the header"
         else echo "FAIL: $(basename "$f") size $size or no header"; FAILS=$((FAILS + 1)); fi
     done
+    for pat in '^<6>dpfw: version ' '^<6>dpfw: running: ' '^<5>dpfw: mode DP ' \
+               '^<4>dpfw: alert raised setpoint_refused ' '^<6>dpfw: health at [0-9]* s: '; do
+        if grep -q "$pat" "$OUT/dpfw.err"; then echo "ok: journal line $pat"
+        else echo "FAIL: no journal line $pat"; FAILS=$((FAILS + 1)); fi
+    done
+    if grep -v -q '^<[3-6]>dpfw: ' "$OUT/dpfw.err"; then
+        echo "FAIL: a stderr line without its priority:"; grep -v '^<[3-6]>dpfw: ' "$OUT/dpfw.err" | head -3
+        FAILS=$((FAILS + 1))
+    else echo "ok: every stderr line has its priority"; fi
     if [ -e "$OUT/dpfw.csv.3" ]; then echo "FAIL: dpfw.csv.3 kept"; FAILS=$((FAILS + 1)); else echo "ok: at most 2 rotated files"; fi
     check final.mode == 0
     ;;
