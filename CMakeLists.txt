@@ -45,6 +45,8 @@ add_subdirectory(hal)
 if(DP_BUILD_SIM_HOST)
   add_subdirectory(sim_host)
 endif()
+# The Debian package of dpfw: `cpack` in the build directory (toolchain/cmake/DpPackage.cmake).
+include(DpPackage)
 if(DP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

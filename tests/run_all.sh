@@ -9,7 +9,7 @@
 #   asan         asan           build (ASan + UBSan, -O1) of firmware/, hal/, sim_host/ and their
 #                               tests (benchmarks off), ctest -L unit
 #   fuzz         fuzz           clang 14 libFuzzer targets (decoder, E2E, codec), ctest -L fuzz
-#   aarch64      aarch64        cross build, ctest -L cross under qemu-aarch64
+#   aarch64      aarch64        cross build, ctest -L cross under qemu-aarch64 (the arm64 .deb too)
 #   armhf        armhf          cross build of the firmware and HAL libraries (compile check;
 #                               DP_ARMHF_TESTS=1 also builds and runs its unit tests under
 #                               qemu-arm, which the 30-minute CI budget leaves out by default)
@@ -94,6 +94,7 @@ phase_armhf() {
     cmake --build --preset armhf -j "$jobs" --target dp_firmware_all >"$logdir/build-armhf.log" 2>&1 \
       || { tail -n 80 "$logdir/build-armhf.log"; return 1; }
     echo "armhf: firmware and HAL libraries build (unit tests under qemu-arm: DP_ARMHF_TESTS=1)"
+    tests armhf-package  # the armhf .deb of dpfw (tests/unit/install/check_deb.sh)
   fi
 }
 

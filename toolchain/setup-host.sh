@@ -19,6 +19,8 @@ packages=(
   qemu-system-x86 busybox-static can-utils cpio iproute2 kmod xz-utils zstd
   # the install tree test: systemd-analyze verify / security of the dpfw unit
   systemd
+  # the Debian package test: lintian on the dpfw .deb (tests/unit/install/check_deb.sh)
+  lintian
   # plots, bus decoding (scripts run under /usr/bin/python3)
   python3 python3-numpy python3-matplotlib python3-can python3-canmatrix
 )

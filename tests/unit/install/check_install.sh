@@ -19,6 +19,7 @@ expected=$(mktemp)
     "644 usr/lib/systemd/system/dpfw.service" "644 usr/lib/sysusers.d/dpfw.conf" \
     "644 usr/share/dpfw/dp_can.dbc" "644 usr/share/doc/dpfw/README.md" \
     "644 usr/share/doc/dpfw/vessel-package.md" "644 usr/share/doc/dpfw/examples/80-dp-can0.network" \
+    "644 usr/share/doc/dpfw/changelog.gz" "644 usr/share/doc/dpfw/copyright" \
     "644 usr/share/doc/dpfw/examples/80-dp-can1.network"
   for f in "$src"/firmware/config/vessels/paper_ship_76m/*; do echo "644 etc/dpfw/vessel/$(basename "$f")"; done
   for pkg in "$src"/firmware/config/vessels/*/package.json; do
