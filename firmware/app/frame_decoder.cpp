@@ -20,14 +20,9 @@ int slot_of(const SourceAddresses& sources, std::size_t units, std::uint8_t src)
 }
 
 bool has_duplicates(const SourceAddresses& ids) noexcept {
-  for (std::size_t i = 0U; i < ids.size(); ++i) {
-    for (std::size_t j = i + 1U; j < ids.size(); ++j) {
-      if (ids[i] != kNoSource && ids[i] == ids[j]) {
-        return true;
-      }
-    }
-  }
-  return false;
+  std::size_t first = 0U;
+  std::size_t second = 0U;
+  return first_duplicate_source(ids, first, second) != kNoSource;
 }
 
 }  // namespace

@@ -31,6 +31,25 @@ static_assert(kMaxSensorUnits >= kMaxPositionRefs && kMaxSensorUnits >= kMaxHead
 /// Source address per unit of one device kind; kNoSource: unit not fitted.
 using SourceAddresses = std::array<std::uint8_t, kMaxSensorUnits>;
 
+/// The first fitted address that two units of one device share (one address is one unit of a
+/// device; the same address in two devices is allowed: a GNSS compass sends position and
+/// heading, different PGNs). kNoSource if none; `first`, `second` the units. The one check of
+/// the decoder, dpfw's config reader and the vessel package loader. O(units^2).
+[[nodiscard]] constexpr std::uint8_t first_duplicate_source(const SourceAddresses& ids,
+                                                            std::size_t& first,
+                                                            std::size_t& second) noexcept {
+  for (std::size_t i = 0U; i < ids.size(); ++i) {
+    for (std::size_t j = i + 1U; j < ids.size(); ++j) {
+      if (ids[i] != kNoSource && ids[i] == ids[j]) {
+        first = i;
+        second = j;
+        return ids[i];
+      }
+    }
+  }
+  return kNoSource;
+}
+
 /// Fills the Inputs slot of `unit` from one frame; false: the sample is unusable (the reader
 /// has counted why). Runs in the cycle: no allocation, bounded time.
 using SensorDecodeFn = bool (*)(FieldReader& fields, std::size_t unit, TimeNs received_ns,

@@ -161,16 +161,14 @@ struct Reader {
         address((*v)[i], field, out[i]);
       }
     }
-    for (std::size_t i = 0; i < out.size(); ++i) {
-      for (std::size_t j = i + 1U; j < out.size(); ++j) {
-        if (out[i] != app::kNoSource && out[i] == out[j]) {
-          std::array<char, 64> what{};
-          (void)std::snprintf(what.data(), what.size(), "source address %u used twice",
-                              static_cast<unsigned>(out[i]));
-          fail(field, what.data());
-          return;
-        }
-      }
+    std::size_t first = 0U;
+    std::size_t second = 0U;
+    const std::uint8_t twice = app::first_duplicate_source(out, first, second);
+    if (twice != app::kNoSource) {
+      std::array<char, 64> what{};
+      (void)std::snprintf(what.data(), what.size(), "source address %u used twice",
+                          static_cast<unsigned>(twice));
+      fail(field, what.data());
     }
   }
 

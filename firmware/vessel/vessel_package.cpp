@@ -803,19 +803,17 @@ Status read_sensors(File& f, app::DecoderConfig& d, std::size_t positions, std::
       sources[k][u] = static_cast<std::uint8_t>(a.get<long long>());
     }
   }
-  // One address is one device: no address twice on the bus.
+  // One address is one unit of a device (the decoder's rule: app::first_duplicate_source); a
+  // GNSS compass may send position and heading from one address (different PGNs).
   for (std::size_t k = 0U; k < reg->devices.size(); ++k) {
-    for (std::size_t u = 0U; u < sources[k].size(); ++u) {
-      for (std::size_t k2 = k; k2 < reg->devices.size(); ++k2) {
-        for (std::size_t u2 = (k2 == k ? u + 1U : 0U); u2 < sources[k2].size(); ++u2) {
-          if (sources[k][u] != app::kNoSource && sources[k][u] == sources[k2][u2]) {
-            f.fail(reg->devices[k2].config_key, "source address " + std::to_string(sources[k][u]) +
-                                                    " is also " + reg->devices[k].config_key +
-                                                    " unit " + std::to_string(u));
-            return Status::kInvalidArgument;
-          }
-        }
-      }
+    std::size_t first = 0U;
+    std::size_t second = 0U;
+    const std::uint8_t twice = app::first_duplicate_source(sources[k], first, second);
+    if (twice != app::kNoSource) {
+      f.fail(reg->devices[k].config_key, "source address " + std::to_string(twice) + " is units " +
+                                             std::to_string(first) + " and " +
+                                             std::to_string(second));
+      return Status::kInvalidArgument;
     }
   }
   d.sources = sources;

@@ -245,10 +245,12 @@ std::vector<BadCase> bad_cases() {
                {"thrusters.json: field 'thrusters[0].x_m'", "unknown unit 'ft' (expected 'm')"}});
   v.push_back({"duplicate_source_address",
                [](const PackageCopy& p) {
-                 p.edit("sensors.json", [](json& d) { d["mru_source"]["value"] = 11; });
+                 p.edit("sensors.json", [](json& d) {
+                   d["gyro_sources"]["value"] = json::array({20, 21, 20});
+                 });
                },
                Status::kInvalidArgument,
-               {"sensors.json: field 'mru_source'", "source address 11 is also gnss_sources"}});
+               {"sensors.json: field 'gyro_sources'", "source address 20 is units 0 and 2"}});
   v.push_back({"duplicate_thruster_id",
                [](const PackageCopy& p) {
                  p.edit("thrusters.json",
@@ -317,6 +319,17 @@ TEST_P(BadPackage, IsRefusedNamingFileFieldAndReasonAndTheNodeIsUnchanged) {
 
 INSTANTIATE_TEST_SUITE_P(Cases, BadPackage, testing::ValuesIn(bad_cases()),
                          [](const testing::TestParamInfo<BadCase>& i) { return i.param.name; });
+
+// A GNSS compass: one address as a position reference and as a heading sensor (different PGNs,
+// as the decoder allows) is not a duplicate.
+TEST(VesselPackageTest, OneAddressInTwoDevicesIsAllowed) {
+  PackageCopy p;
+  p.edit("sensors.json", [](json& d) { d["gyro_sources"]["value"] = json::array({10, 21, 22}); });
+  const Loaded r = load(p.dir());
+  ASSERT_EQ(r.status, Status::kOk) << r.error;
+  EXPECT_EQ(r.node.decoder.sources[app::kGyroDevice][0], 10U);
+  EXPECT_EQ(r.node.decoder.sources[app::kGnssDevice][0], 10U);
+}
 
 TEST(VesselPackageTest, NoDirectoryIsRefused) {
   app::DpNodeConfig node;
