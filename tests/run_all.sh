@@ -10,9 +10,8 @@
 #                               tests (benchmarks off), ctest -L unit
 #   fuzz         fuzz           clang 14 libFuzzer targets (decoder, E2E, codec), ctest -L fuzz
 #   aarch64      aarch64        cross build, ctest -L cross under qemu-aarch64 (the arm64 .deb too)
-#   armhf        armhf          cross build of the firmware and HAL libraries (compile check;
-#                               DP_ARMHF_TESTS=1 also builds and runs its unit tests under
-#                               qemu-arm, which the 30-minute CI budget leaves out by default)
+#   armhf        armhf          cross build, ctest -L cross under qemu-arm (the armhf .deb too;
+#                               DP_ARMHF_TESTS=0: the firmware and HAL libraries and the .deb only)
 #
 # Every phase runs even if an earlier one failed, so one run shows everything; the exit status
 # is non-zero if any phase failed. The last line is the total "N passed, N failed".
@@ -87,13 +86,13 @@ phase_asan()    { build asan && tests asan-unit; }
 phase_fuzz()    { build fuzz && tests fuzz; }
 phase_aarch64() { build aarch64 && tests aarch64-cross; }
 phase_armhf() {
-  if [[ ${DP_ARMHF_TESTS:-0} == 1 ]]; then
+  if [[ ${DP_ARMHF_TESTS:-1} == 1 ]]; then
     build armhf && tests armhf-cross
   else
     cmake --preset armhf >"$logdir/configure-armhf.log" 2>&1 || { cat "$logdir/configure-armhf.log"; return 1; }
     cmake --build --preset armhf -j "$jobs" --target dp_firmware_all >"$logdir/build-armhf.log" 2>&1 \
       || { tail -n 80 "$logdir/build-armhf.log"; return 1; }
-    echo "armhf: firmware and HAL libraries build (unit tests under qemu-arm: DP_ARMHF_TESTS=1)"
+    echo "armhf: firmware and HAL libraries build (DP_ARMHF_TESTS=0: unit tests left out)"
     tests armhf-package  # the armhf .deb of dpfw (tests/unit/install/check_deb.sh)
   fi
 }
