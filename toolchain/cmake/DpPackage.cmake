@@ -6,16 +6,8 @@
 include_guard(GLOBAL)
 include(GNUInstallDirs)
 
-find_package(Git QUIET)
-set(_dp_commit "unknown")
-if(GIT_FOUND AND EXISTS "${PROJECT_SOURCE_DIR}/.git")
-  execute_process(COMMAND "${GIT_EXECUTABLE}" -C "${PROJECT_SOURCE_DIR}" rev-parse --short=12 HEAD
-                  OUTPUT_VARIABLE _dp_sha OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _dp_rc
-                  ERROR_QUIET)
-  if(_dp_rc EQUAL 0 AND _dp_sha)
-    set(_dp_commit "g${_dp_sha}")
-  endif()
-endif()
+include("${CMAKE_CURRENT_LIST_DIR}/DpGitCommit.cmake")
+dp_git_commit(_dp_commit "${PROJECT_SOURCE_DIR}")
 
 # Debian architecture of the target.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
@@ -44,6 +36,7 @@ set(_dp_scripts "${PROJECT_SOURCE_DIR}/firmware/programs/deploy/debian")
 # /usr/share/doc/dpfw/changelog.gz (Debian policy 12.7, native package): one entry for this
 # build, dated with the commit's date so that a rebuild gives the same bytes.
 set(_dp_date "Thu, 01 Jan 2026 00:00:00 +0000")
+find_package(Git QUIET)
 if(GIT_FOUND AND EXISTS "${PROJECT_SOURCE_DIR}/.git")
   execute_process(COMMAND "${GIT_EXECUTABLE}" -C "${PROJECT_SOURCE_DIR}" log -1 --format=%aD
                   OUTPUT_VARIABLE _dp_git_date OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)

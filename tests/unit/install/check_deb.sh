@@ -8,6 +8,7 @@
 #   check_deb.sh BUILD_DIR SOURCE_DIR ARCH
 set -u
 build=$1 src=$2 arch=$3
+. "$(dirname "$0")/expected_files.sh"
 out=$(mktemp -d "${TMPDIR:-/tmp}/dpfw-deb.XXXXXX")
 trap 'rm -rf "$out"' EXIT
 fails=0
@@ -35,19 +36,8 @@ for s in postinst prerm postrm; do
   [ -x "$ctl/$s" ] && sh -n "$ctl/$s" && echo "ok: $s" || fail "maintainer script $s"
 done
 
-# Files: what cmake --install --component dpfw gives (check_install.sh's list), modes included.
-expected=$( {
-  printf '%s\n' "755 usr/bin/dpfw" "755 usr/bin/dpctl" "644 etc/dpfw/dpfw.json" \
-    "644 usr/lib/systemd/system/dpfw.service" "644 usr/lib/sysusers.d/dpfw.conf" \
-    "644 usr/share/dpfw/dp_can.dbc" "644 usr/share/doc/dpfw/README.md" \
-    "644 usr/share/doc/dpfw/vessel-package.md" "644 usr/share/doc/dpfw/examples/80-dp-can0.network" \
-    "644 usr/share/doc/dpfw/changelog.gz" "644 usr/share/doc/dpfw/copyright" \
-    "644 usr/share/doc/dpfw/examples/80-dp-can1.network"
-  for f in "$src"/firmware/config/vessels/paper_ship_76m/*; do echo "644 etc/dpfw/vessel/$(basename "$f")"; done
-  for pkg in "$src"/firmware/config/vessels/*/package.json; do
-    d=$(dirname "$pkg")
-    for f in "$d"/*; do echo "644 usr/share/dpfw/vessels/$(basename "$d")/$(basename "$f")"; done
-  done } | sort -k2)
+# Files: what cmake --install --component dpfw gives (expected_files.sh), modes included.
+expected=$(expected_files "$src")
 root="$out/root"
 mkdir -p "$root" && dpkg-deb -x "$deb" "$root"
 got=$(cd "$root" && find . -type f -printf '%m %P\n' | sort -k2)

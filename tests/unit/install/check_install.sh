@@ -6,6 +6,7 @@
 #   check_install.sh BUILD_DIR SOURCE_DIR
 set -u
 build=$1 src=$2
+. "$(dirname "$0")/expected_files.sh"
 dest=$(mktemp -d "${TMPDIR:-/tmp}/dpfw-install.XXXXXX")
 trap 'rm -rf "$dest"' EXIT
 fails=0
@@ -14,19 +15,7 @@ fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 DESTDIR=$dest cmake --install "$build" --component dpfw --prefix /usr >/dev/null || { echo "FAIL: cmake --install"; exit 1; }
 
 expected=$(mktemp)
-{
-  printf '%s\n' "755 usr/bin/dpfw" "755 usr/bin/dpctl" "644 etc/dpfw/dpfw.json" \
-    "644 usr/lib/systemd/system/dpfw.service" "644 usr/lib/sysusers.d/dpfw.conf" \
-    "644 usr/share/dpfw/dp_can.dbc" "644 usr/share/doc/dpfw/README.md" \
-    "644 usr/share/doc/dpfw/vessel-package.md" "644 usr/share/doc/dpfw/examples/80-dp-can0.network" \
-    "644 usr/share/doc/dpfw/changelog.gz" "644 usr/share/doc/dpfw/copyright" \
-    "644 usr/share/doc/dpfw/examples/80-dp-can1.network"
-  for f in "$src"/firmware/config/vessels/paper_ship_76m/*; do echo "644 etc/dpfw/vessel/$(basename "$f")"; done
-  for pkg in "$src"/firmware/config/vessels/*/package.json; do
-    d=$(dirname "$pkg")
-    for f in "$d"/*; do echo "644 usr/share/dpfw/vessels/$(basename "$d")/$(basename "$f")"; done
-  done
-} | sort -k2 >"$expected"
+expected_files "$src" >"$expected"
 got=$(cd "$dest" && find . \( -type f -o -type l \) -printf '%m %P\n' | sort -k2)
 if diff <(echo "$got") "$expected" >/dev/null; then
   echo "ok: $(wc -l <"$expected") files, each with its mode"
