@@ -132,6 +132,52 @@ inline constexpr std::size_t kAlarmCount = 29U;
   }
 }
 
+/// IEC 62923-1 alert priority. An alarm needs immediate attention and acknowledgement (the
+/// position or the heading is at risk, or a unit has failed); a warning needs attention and
+/// acknowledgement (redundancy or a function is reduced, the ship still holds); a caution is
+/// for awareness and needs no acknowledgement (an operator request was refused). The reasons
+/// per alert: firmware/app/README.md, "Alert management". Values are the DBC's
+/// DpAlertEvent.Priority.
+enum class AlertPriority : std::uint8_t { kAlarm = 1, kWarning = 2, kCaution = 3 };
+
+/// The priority of each alert (one table; firmware/protocol/README.md lists it). O(1).
+[[nodiscard]] constexpr AlertPriority alarm_priority(Alarm a) noexcept {
+  switch (a) {
+    case Alarm::kDeadReckoning:
+    case Alarm::kHeadingLost:
+    case Alarm::kThrusterFault:
+    case Alarm::kThrusterFeedbackLost:
+    case Alarm::kThrusterMismatch:
+    case Alarm::kControlBusDown:
+    case Alarm::kSensorBusDown:
+    case Alarm::kConsequence:
+    case Alarm::kConfigFault:
+    case Alarm::kControllerFault:
+    case Alarm::kAllocationFault:
+    case Alarm::kEstimatorInvalid:
+    case Alarm::kNoThrusterAvailable:
+      return AlertPriority::kAlarm;
+    case Alarm::kSetpointRefused:
+    case Alarm::kEngageRefused:
+      return AlertPriority::kCaution;
+    default:
+      return AlertPriority::kWarning;
+  }
+}
+
+/// "alarm", "warning", "caution". O(1).
+[[nodiscard]] constexpr const char* priority_name(AlertPriority p) noexcept {
+  switch (p) {
+    case AlertPriority::kAlarm:
+      return "alarm";
+    case AlertPriority::kWarning:
+      return "warning";
+    case AlertPriority::kCaution:
+      return "caution";
+  }
+  return "unknown";
+}
+
 /// Name of bit `bit` (0..31); "reserved" for unused bits. O(1).
 [[nodiscard]] constexpr const char* alarm_bit_name(std::size_t bit) noexcept {
   return bit < kAlarmCount ? alarm_name(static_cast<Alarm>(bit)) : "reserved";

@@ -1,5 +1,7 @@
 #include "firmware/app/dp_node.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <numbers>
 
@@ -199,6 +201,12 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   allocation_ok_ = true;
   estimator_ok_ = false;
   previous_alarms_ = 0U;
+  // Start-up: no alert until every input has had its loss timeout to arrive.
+  const LossTimeouts& lt = c.timeouts;
+  alerts_.reset(std::max({lt.operator_heartbeat_ns, lt.thruster_feedback_ns, lt.rate_of_turn_ns,
+                          lt.attitude_ns, lt.wind_ns}));
+  alert_tx_cursor_ = 0U;
+  alert_repeat_cursor_ = 0U;
   saturation_delay_.reset();
   consequence_delay_.reset();
   for (AlarmDelay& d : position_rejected_delay_) {
@@ -551,6 +559,8 @@ void DpNode::make_outputs(const DemandStage& dem, std::uint32_t alarms) noexcept
   st.saturated_yaw = dem.saturated_yaw;
   st.consequence = dem.consequence;
   st.active_alarms = alarms;
+  st.alarm_unacknowledged = alerts_.unacknowledged(AlertPriority::kAlarm);
+  st.warning_unacknowledged = alerts_.unacknowledged(AlertPriority::kWarning);
   for (std::size_t k = 0U; k < dp::kMaxThrusters; ++k) {
     ThrusterCommand& c = outputs_.thruster[k];
     c = ThrusterCommand{};
@@ -575,23 +585,14 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
   const TimeNs deadline = now_ns + cfg_.period_ns;
   std::uint32_t sent = 0U;
   hal::CanFrame f{};
-  auto send = [&](Status encoded) noexcept {
-    if (encoded != Status::kOk) {
-      return false;
-    }
-    if (control_bus_->send(f, deadline) != Status::kOk) {
-      counters_.tx_send_failures.increment();
-      return false;
-    }
-    ++sent;
-    return true;
-  };
+  auto send = [&](Status encoded) noexcept { return send_control(encoded, f, deadline, sent); };
   for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
     if (send(encoder_.thruster_command(k, outputs_.thruster[k], f))) {
       sent_thruster_[k] = outputs_.thruster[k];  // a refused frame: the drive keeps the last one
     }
   }
   send(encoder_.dp_status(outputs_.status, f));
+  send_alert_events(f, deadline, sent);
   send(encoder_.estimate_position(outputs_.estimate, f));
   send(encoder_.estimate_motion(outputs_.estimate, f));
   send(encoder_.cycle_stats(outputs_.cycle, f));
@@ -775,6 +776,58 @@ void DpNode::count_alarm_edges(std::uint32_t alarms) noexcept {
   previous_alarms_ = alarms;
 }
 
+void DpNode::manage_alerts(std::uint32_t alarms, TimeNs now_ns) noexcept {
+  alerts_.update(alarms, alarm_units_, now_ns);
+  Inputs& in = inputs_;
+  for (std::size_t i = 0U; i < in.alert_ack_count && i < in.alert_acks.size(); ++i) {
+    const AlertAcknowledgement& a = in.alert_acks[i];
+    (void)(a.all ? alerts_.acknowledge_all(now_ns)
+                 : alerts_.acknowledge(a.alarm_bit, a.unit, now_ns));  // 0: counted there
+  }
+  in.alert_ack_count = 0U;
+}
+
+// Sends frame f (just encoded with status `encoded`) on the control bus; counts a refused send
+// and each frame sent. O(1).
+bool DpNode::send_control(Status encoded, const hal::CanFrame& f, TimeNs deadline,
+                          std::uint32_t& sent) noexcept {
+  if (encoded != Status::kOk) {
+    return false;
+  }
+  if (control_bus_->send(f, deadline) != Status::kOk) {
+    counters_.tx_send_failures.increment();
+    return false;
+  }
+  ++sent;
+  return true;
+}
+
+// Alert changes in order, at most kAlertEventsPerCycle per cycle; in a cycle without one, the
+// next standing alert is repeated so that a panel that joined late learns the whole list.
+// O(kAlertEventsPerCycle + alert instances).
+void DpNode::send_alert_events(hal::CanFrame& f, TimeNs deadline, std::uint32_t& sent) noexcept {
+  std::array<AlertChange, kAlertEventsPerCycle> changes{};
+  std::uint32_t lost = 0U;
+  const std::size_t n = alerts_.read_changes(alert_tx_cursor_, changes, lost);
+  for (std::uint32_t i = 0U; i < lost; ++i) {
+    counters_.alert_events_lost.increment();
+  }
+  auto send_one = [&](const AlertChange& c, bool repeat) noexcept {
+    return send_control(encoder_.alert_event(c, repeat, f), f, deadline, sent);
+  };
+  for (std::size_t i = 0U; i < n; ++i) {
+    if (send_one(changes[i], false)) {
+      counters_.alert_events_sent.increment();
+    }
+  }
+  if (n == 0U) {
+    AlertChange standing{};
+    if (alerts_.next_standing(alert_repeat_cursor_, standing) && send_one(standing, true)) {
+      counters_.alert_repeats_sent.increment();
+    }
+  }
+}
+
 void DpNode::write_telemetry(TimeNs now_ns, const EstimateStage& est) noexcept {
   DpNodeTelemetry& t = telemetry_;
   t.time_ns = now_ns;
@@ -813,6 +866,7 @@ Status DpNode::run_cycle(TimeNs now_ns) noexcept {
   const DemandStage dem = demand();
   const std::uint32_t alarms = evaluate_alerts(now_ns, est, buses, dem);
   count_alarm_edges(alarms);
+  manage_alerts(alarms, now_ns);
   make_outputs(dem, alarms);
   write_telemetry(now_ns, est);
   send_outputs(now_ns);

@@ -14,6 +14,7 @@
 #include "firmware/allocation/allocator.hpp"
 #include "firmware/app/alarm_delay.hpp"
 #include "firmware/app/alarms.hpp"
+#include "firmware/app/alert_manager.hpp"
 #include "firmware/app/attitude_check.hpp"
 #include "firmware/app/controller_registry.hpp"
 #include "firmware/app/frame_decoder.hpp"
@@ -147,7 +148,15 @@ struct DpNodeCounters {
   EventCounter alarm_raises;          ///< rising edges of any alarm bit
   EventCounter thruster_unavailable;  ///< available -> unavailable transitions
   EventCounter thruster_resets;       ///< operator ResetThrusters that cleared a latch
+  EventCounter alert_events_sent;     ///< DpAlertEvent frames of changes (Repeat 0)
+  EventCounter alert_repeats_sent;    ///< DpAlertEvent frames repeating a standing alert
+  /// Alert changes overwritten in the manager's ring before a DpAlertEvent carried them (the
+  /// repetition still shows their present state).
+  EventCounter alert_events_lost;
 };
+
+/// DpAlertEvent frames of changes per cycle (the rest go in the next cycles, in order).
+inline constexpr std::size_t kAlertEventsPerCycle = 4U;
 
 struct DpNodeTelemetry {
   TimeNs time_ns{0};
@@ -218,6 +227,8 @@ class DpNode {
   }
   [[nodiscard]] const ModeCounters& mode_counters() const noexcept { return modes_.counters(); }
   [[nodiscard]] const ThrusterMonitor& thruster_monitor() const noexcept { return monitor_; }
+  /// The alerts: states, priorities, the change ring (dpfw's log follows it). O(1).
+  [[nodiscard]] const AlertManager& alerts() const noexcept { return alerts_; }
   [[nodiscard]] const WindCheck& wind_check() const noexcept { return wind_check_; }
   [[nodiscard]] const AttitudeCheck& attitude_check() const noexcept { return attitude_check_; }
   [[nodiscard]] const estimation::Estimator& estimator() const noexcept { return estimator_; }
@@ -284,6 +295,12 @@ class DpNode {
                                               const BusStage& buses,
                                               const DemandStage& dem) noexcept;
   void count_alarm_edges(std::uint32_t alarms) noexcept;
+  /// The alert stage: this cycle's alarm levels into the alert manager, then the operator's
+  /// acknowledgements received this cycle. O(alert instances).
+  void manage_alerts(std::uint32_t alarms, TimeNs now_ns) noexcept;
+  [[nodiscard]] bool send_control(Status encoded, const hal::CanFrame& f, TimeNs deadline,
+                                  std::uint32_t& sent) noexcept;
+  void send_alert_events(hal::CanFrame& f, TimeNs deadline, std::uint32_t& sent) noexcept;
   void make_outputs(const DemandStage& dem, std::uint32_t alarms) noexcept;
   void write_telemetry(TimeNs now_ns, const EstimateStage& est) noexcept;
   void send_outputs(TimeNs now_ns) noexcept;
@@ -356,6 +373,9 @@ class DpNode {
   std::uint32_t previous_alarms_{0U};
   std::array<EventCounter, kAlarmCount> alarm_raises_{};
   std::array<std::uint32_t, kAlarmCount> alarm_units_{};
+  AlertManager alerts_{};
+  std::uint32_t alert_tx_cursor_{0U};    ///< last change sent as a DpAlertEvent
+  std::size_t alert_repeat_cursor_{0U};  ///< round robin of the standing alerts
 
   DpNodeTelemetry telemetry_{};
   DpNodeCounters counters_{};

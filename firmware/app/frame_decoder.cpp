@@ -81,6 +81,13 @@ Status FrameDecoder::init(const DecoderConfig& config) noexcept {
   if (operator_rx_.init(rc) != Status::kOk) {
     return Status::kInvalidArgument;
   }
+  // Acknowledgements are sporadic (one frame each): the first after a silence is taken. The CRC
+  // guards it; an acknowledgement changes what the panel shows, never what the ship does.
+  rc.data_id = static_cast<std::uint16_t>(protocol::kIdAlertAcknowledge);
+  rc.sync_frames = 1U;
+  if (ack_rx_.init(rc) != Status::kOk) {
+    return Status::kInvalidArgument;
+  }
   config_ = config;
   initialised_ = true;
   return Status::kOk;
@@ -91,6 +98,7 @@ void FrameDecoder::poll(TimeNs now_ns) noexcept {
     thruster_rx_[k].poll(now_ns);
   }
   operator_rx_.poll(now_ns);
+  ack_rx_.poll(now_ns);
 }
 
 Status FrameDecoder::decode(const hal::CanRxFrame& rx, Bus bus, Inputs& inputs) noexcept {
@@ -212,6 +220,26 @@ Status FrameDecoder::decode_control(const MessageSpec& m, const hal::CanRxFrame&
     }
     cmd.mode = static_cast<ModeRequest>(static_cast<std::uint8_t>(mode));
     in.operator_command.set(cmd, t);
+    return Status::kOk;
+  }
+  if (id == protocol::kIdAlertAcknowledge) {
+    if (accept_e2e(ack_rx_, rx) != Status::kOk) {
+      return Status::kInvalidArgument;
+    }
+    double scope = 0.0;
+    double alert = 0.0;
+    double unit = 0.0;
+    if (!f.read("Scope", scope) || !f.read("AlertId", alert) || !f.read("Unit", unit)) {
+      return Status::kInvalidArgument;
+    }
+    if (in.alert_ack_count >= in.alert_acks.size()) {
+      counters_.alert_acks_dropped.increment();
+      return Status::kInvalidArgument;
+    }
+    AlertAcknowledgement& a = in.alert_acks[in.alert_ack_count++];
+    a.all = scope > 0.5;
+    a.alarm_bit = static_cast<std::uint8_t>(alert);  // 0..255 by the signal's range
+    a.unit = static_cast<std::uint8_t>(unit);
     return Status::kOk;
   }
   if (id >= protocol::kIdHeartbeatBase && id < protocol::kIdHeartbeatBase + 128U) {

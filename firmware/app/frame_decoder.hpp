@@ -58,6 +58,7 @@ struct DecoderCounters : FieldCounters {
   EventCounter e2e_not_yet_valid;    ///< E2E ok but the source is still synchronising
   EventCounter unexpected_thruster;  ///< feedback for a thruster index beyond thruster_count
   EventCounter not_for_us;           ///< valid frames this node sends itself (echo) or ignores
+  EventCounter alert_acks_dropped;   ///< acknowledgements beyond kMaxAlertAcksPerCycle per cycle
 };
 
 class FrameDecoder {
@@ -80,6 +81,7 @@ class FrameDecoder {
     return thruster_rx_[index];
   }
   [[nodiscard]] const protocol::E2eReceiver& operator_e2e() const noexcept { return operator_rx_; }
+  [[nodiscard]] const protocol::E2eReceiver& alert_ack_e2e() const noexcept { return ack_rx_; }
 
  private:
   Status decode_sensor(std::size_t entry, const hal::CanRxFrame& rx, Inputs& in) noexcept;
@@ -92,6 +94,7 @@ class FrameDecoder {
   std::array<const protocol::MessageSpec*, kMaxSensorMessages> sensor_layouts_{};
   std::array<protocol::E2eReceiver, dp::kMaxThrusters> thruster_rx_{};
   protocol::E2eReceiver operator_rx_{};
+  protocol::E2eReceiver ack_rx_{};
   DecoderCounters counters_{};
 };
 

@@ -32,7 +32,8 @@ FrameEncoder::FrameEncoder() noexcept
       status_tx_{protocol::kIdDpStatus},
       position_tx_{protocol::kIdDpEstimatePosition},
       motion_tx_{protocol::kIdDpEstimateMotion},
-      cycle_tx_{protocol::kIdDpCycleStats} {}
+      cycle_tx_{protocol::kIdDpCycleStats},
+      alert_tx_{protocol::kIdDpAlertEvent} {}
 
 void FrameEncoder::put(const MessageSpec& m, const char* signal, double value,
                        Payload& p) noexcept {
@@ -97,6 +98,8 @@ Status FrameEncoder::dp_status(const DpStatus& s, hal::CanFrame& out) noexcept {
   put(*m, "SaturatedSway", s.saturated_sway ? 1.0 : 0.0, p);
   put(*m, "SaturatedYaw", s.saturated_yaw ? 1.0 : 0.0, p);
   put(*m, "ConsequenceState", static_cast<double>(s.consequence), p);
+  put(*m, "AlarmUnacknowledged", s.alarm_unacknowledged ? 1.0 : 0.0, p);
+  put(*m, "WarningUnacknowledged", s.warning_unacknowledged ? 1.0 : 0.0, p);
   return finish(*m, status_tx_, p, out);
 }
 
@@ -124,6 +127,21 @@ Status FrameEncoder::cycle_stats(const CycleStatsReport& c, hal::CanFrame& out) 
   put(*m, "LatenessP99", c.lateness_p99_us, p);
   put(*m, "Overruns", static_cast<double>(c.overruns), p);
   return finish(*m, cycle_tx_, p, out);
+}
+
+Status FrameEncoder::alert_event(const AlertChange& c, bool repeat, hal::CanFrame& out) noexcept {
+  const MessageSpec* m = protocol::match_frame(protocol::kIdDpAlertEvent, false);
+  Payload p{};
+  // The field counts 0.1 s in 24 bits; the time wraps there (a receiver unwraps).
+  constexpr std::int64_t kWrapTicks = std::int64_t{1} << 24U;
+  const std::int64_t ticks = (c.time_ns < 0 ? 0 : c.time_ns / (100 * kNsPerMs)) % kWrapTicks;
+  put(*m, "State", static_cast<double>(c.state), p);
+  put(*m, "Repeat", repeat ? 1.0 : 0.0, p);
+  put(*m, "AlertId", static_cast<double>(c.alarm), p);
+  put(*m, "Unit", static_cast<double>(c.unit), p);
+  put(*m, "Priority", static_cast<double>(c.priority), p);
+  put(*m, "Time", static_cast<double>(ticks) * 0.1, p);
+  return finish(*m, alert_tx_, p, out);
 }
 
 Status FrameEncoder::heartbeat(std::uint8_t node, std::uint8_t state, hal::CanFrame& out) noexcept {

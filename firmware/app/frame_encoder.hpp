@@ -6,6 +6,7 @@
 
 #include <array>
 
+#include "firmware/app/alert_manager.hpp"
 #include "firmware/app/outputs.hpp"
 #include "firmware/protocol/e2e.hpp"
 #include "hal/base/event_counter.hpp"
@@ -30,6 +31,9 @@ class FrameEncoder {
   Status estimate_position(const EstimateReport& e, hal::CanFrame& out) noexcept;
   Status estimate_motion(const EstimateReport& e, hal::CanFrame& out) noexcept;
   Status cycle_stats(const CycleStatsReport& c, hal::CanFrame& out) noexcept;
+  /// DpAlertEvent of one alert: a change (repeat false) or a standing alert repeated. The
+  /// time goes out modulo the field's range (19.4 days). O(signals).
+  Status alert_event(const AlertChange& c, bool repeat, hal::CanFrame& out) noexcept;
   /// CiA 301 heartbeat of `node` with `state` (5 = operational, 127 = pre-operational).
   static Status heartbeat(std::uint8_t node, std::uint8_t state, hal::CanFrame& out) noexcept;
 
@@ -46,6 +50,7 @@ class FrameEncoder {
   protocol::E2eSender position_tx_;
   protocol::E2eSender motion_tx_;
   protocol::E2eSender cycle_tx_;
+  protocol::E2eSender alert_tx_;
   EncoderCounters counters_{};
 };
 

@@ -90,6 +90,17 @@ struct OperatorCommand {
   double heading_rad{0.0};
 };
 
+/// The operator acknowledges one alert (alarm bit, unit; unit 0xFF: every unit of it) or, with
+/// `all`, every unacknowledged alert (AlertAcknowledge, firmware/app/alert_manager.hpp).
+struct AlertAcknowledgement {
+  bool all{false};
+  std::uint8_t alarm_bit{0U};
+  std::uint8_t unit{0xFFU};
+};
+
+/// Acknowledgements kept between two cycles (a panel sends one per 100 ms; more is counted).
+inline constexpr std::size_t kMaxAlertAcksPerCycle = 4U;
+
 /// Everything the decoder fills in; owned by the application, reused every cycle.
 struct Inputs {
   std::array<Slot<PositionSample>, kMaxPositionRefs> position{};
@@ -99,6 +110,9 @@ struct Inputs {
   Slot<WindSample> wind{};
   std::array<Slot<ThrusterFeedback>, dp::kMaxThrusters> thruster{};
   Slot<OperatorCommand> operator_command{};
+  /// Acknowledgements received since the last cycle took them (the consumer sets the count to 0).
+  std::array<AlertAcknowledgement, kMaxAlertAcksPerCycle> alert_acks{};
+  std::size_t alert_ack_count{0U};
   /// Latest CiA 301 heartbeat per node id (0..127): state byte and time.
   std::array<Slot<std::uint8_t>, 128> heartbeat{};
 };

@@ -25,6 +25,8 @@ struct DpStatus {
   bool saturated_sway{false};
   bool saturated_yaw{false};
   ConsequenceState consequence{ConsequenceState::kNotEvaluated};
+  bool alarm_unacknowledged{false};    ///< an alert of priority alarm awaits acknowledgement
+  bool warning_unacknowledged{false};  ///< an alert of priority warning awaits acknowledgement
 };
 
 struct EstimateReport {

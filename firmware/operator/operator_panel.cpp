@@ -33,6 +33,20 @@ double get(const MessageSpec& m, const char* name, const Payload& p) noexcept {
   return protocol::decode(*s, p).value;
 }
 
+// E2E-protects payload p of message m into frame out (an 11-bit control-bus frame). O(dlc).
+Status protect_into(protocol::E2eSender& sender, const MessageSpec& m, Payload& p,
+                    hal::CanFrame& out) noexcept {
+  const Status st = sender.protect(p, m.dlc);
+  if (st != Status::kOk) {
+    return st;
+  }
+  out.id = m.id;
+  out.extended = false;
+  out.dlc = m.dlc;
+  out.data = p;
+  return Status::kOk;
+}
+
 }  // namespace
 
 Status encode_operator_command(protocol::E2eSender& sender, ModeRequest mode, double north_m,
@@ -47,15 +61,20 @@ Status encode_operator_command(protocol::E2eSender& sender, ModeRequest mode, do
   put(*m, "SetpointNorth", north_m, p);
   put(*m, "SetpointEast", east_m, p);
   put(*m, "SetpointHeading", wrap_to_two_pi(heading_rad), p);
-  const Status st = sender.protect(p, m->dlc);
-  if (st != Status::kOk) {
-    return st;
+  return protect_into(sender, *m, p, out);
+}
+
+Status encode_alert_acknowledge(protocol::E2eSender& sender, const app::AlertAcknowledgement& ack,
+                                hal::CanFrame& out) noexcept {
+  const MessageSpec* m = protocol::match_frame(protocol::kIdAlertAcknowledge, false);
+  if (m == nullptr) {
+    return Status::kInvalidArgument;
   }
-  out.id = m->id;
-  out.extended = false;
-  out.dlc = m->dlc;
-  out.data = p;
-  return Status::kOk;
+  Payload p{};
+  put(*m, "Scope", ack.all ? 1.0 : 0.0, p);
+  put(*m, "AlertId", static_cast<double>(ack.alarm_bit), p);
+  put(*m, "Unit", static_cast<double>(ack.unit), p);
+  return protect_into(sender, *m, p, out);
 }
 
 Status OperatorPanel::init(hal::CanBus& control_bus) noexcept {
@@ -79,6 +98,11 @@ Status OperatorPanel::init(hal::CanBus& control_bus, const OperatorPanelConfig& 
   st = st == Status::kOk ? motion_rx_.init(rc) : st;
   rc.data_id = static_cast<std::uint16_t>(protocol::kIdDpCycleStats);
   st = st == Status::kOk ? cycle_rx_.init(rc) : st;
+  // Alert events are sporadic (nothing while every alert is normal): the first frame after a
+  // silence is taken (the CRC still guards it, a counter gap still drops it).
+  rc.data_id = static_cast<std::uint16_t>(protocol::kIdDpAlertEvent);
+  rc.sync_frames = 1U;
+  st = st == Status::kOk ? alert_rx_.init(rc) : st;
   if (st != Status::kOk) {
     return Status::kInvalidArgument;
   }
@@ -88,6 +112,8 @@ Status OperatorPanel::init(hal::CanBus& control_bus, const OperatorPanelConfig& 
   one_shot_ = false;
   next_heartbeat_ns_ = 0;
   view_ = DpStatusView{};
+  alerts_.fill(AlertView{});
+  ack_pending_ = false;
   initialised_ = true;
   return Status::kOk;
 }
@@ -110,6 +136,36 @@ void OperatorPanel::request_reset_thrusters() noexcept {
   have_request_ = true;
   mode_ = ModeRequest::kResetThrusters;
   mode_left_ = cfg_.mode_repeat;
+}
+
+void OperatorPanel::request_acknowledge(std::uint8_t alarm_bit, std::uint8_t unit,
+                                        bool all) noexcept {
+  ack_.all = all;
+  ack_.alarm_bit = alarm_bit;
+  ack_.unit = unit;
+  ack_pending_ = true;
+}
+
+void OperatorPanel::take_alert_event(const MessageSpec& m, const hal::CanRxFrame& f) noexcept {
+  const Payload& p = f.frame.data;
+  const auto bit = static_cast<std::size_t>(get(m, "AlertId", p));
+  const auto unit = static_cast<std::uint8_t>(get(m, "Unit", p));
+  const std::size_t index = app::alert_index(bit, unit);
+  if (index >= alerts_.size()) {
+    counters_.alert_unknown.increment();
+    return;
+  }
+  AlertView& v = alerts_[index];
+  v.known = true;
+  v.received_ns = f.timestamp_ns;
+  v.last.sequence = get(m, "Repeat", p) > 0.5 ? 0U : 1U;
+  v.last.alarm = static_cast<app::Alarm>(bit);
+  v.last.unit = unit;
+  v.last.state = static_cast<app::AlertState>(static_cast<std::uint8_t>(get(m, "State", p)));
+  v.last.priority =
+      static_cast<app::AlertPriority>(static_cast<std::uint8_t>(get(m, "Priority", p)));
+  v.last.time_ns = static_cast<TimeNs>(std::llround(get(m, "Time", p) * 1e9));
+  counters_.alert_events.increment();
 }
 
 bool OperatorPanel::accept(protocol::E2eReceiver& rx, const hal::CanRxFrame& f) noexcept {
@@ -144,7 +200,8 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
     }
     const MessageSpec* m = protocol::match_frame(id, false);
     if (m == nullptr || (id != protocol::kIdDpStatus && id != protocol::kIdDpEstimatePosition &&
-                         id != protocol::kIdDpEstimateMotion && id != protocol::kIdDpCycleStats)) {
+                         id != protocol::kIdDpEstimateMotion && id != protocol::kIdDpCycleStats &&
+                         id != protocol::kIdDpAlertEvent)) {
       counters_.ignored.increment();
       continue;
     }
@@ -153,6 +210,12 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
       continue;
     }
     const Payload& p = f.frame.data;
+    if (id == protocol::kIdDpAlertEvent) {
+      if (accept(alert_rx_, f)) {
+        take_alert_event(*m, f);
+      }
+      continue;
+    }
     if (id == protocol::kIdDpStatus) {
       if (!accept(status_rx_, f)) {
         continue;
@@ -165,6 +228,8 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
       s.saturated_yaw = get(*m, "SaturatedYaw", p) > 0.5;
       s.consequence = static_cast<app::ConsequenceState>(
           static_cast<std::uint8_t>(get(*m, "ConsequenceState", p)));
+      s.alarm_unacknowledged = get(*m, "AlarmUnacknowledged", p) > 0.5;
+      s.warning_unacknowledged = get(*m, "WarningUnacknowledged", p) > 0.5;
       view_.status_received_ns = f.timestamp_ns;
     } else if (id == protocol::kIdDpEstimatePosition) {
       if (!accept(position_rx_, f)) {
@@ -194,6 +259,7 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
   position_rx_.poll(now_ns);
   motion_rx_.poll(now_ns);
   cycle_rx_.poll(now_ns);
+  alert_rx_.poll(now_ns);
   view_.status_valid = status_rx_.valid();
   view_.estimate_valid = position_rx_.valid() && motion_rx_.valid();
   view_.cycle_valid = view_.cycle_valid && cycle_rx_.valid();
@@ -219,6 +285,15 @@ void OperatorPanel::send(TimeNs now_ns) noexcept {
       } else {
         counters_.send_failures.increment();
       }
+    }
+  }
+  if (ack_pending_) {
+    ack_pending_ = false;
+    if (encode_alert_acknowledge(ack_tx_, ack_, f) == Status::kOk &&
+        bus_->send(f, now_ns + cfg_.command_deadline_ns) == Status::kOk) {
+      counters_.acks_sent.increment();
+    } else {
+      counters_.send_failures.increment();
     }
   }
   if (now_ns >= next_heartbeat_ns_) {

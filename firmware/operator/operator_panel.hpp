@@ -11,6 +11,7 @@
 
 #include <cstdint>
 
+#include "firmware/app/alert_manager.hpp"
 #include "firmware/app/inputs.hpp"
 #include "firmware/app/outputs.hpp"
 #include "firmware/protocol/e2e.hpp"
@@ -47,6 +48,13 @@ struct DpStatusView {
   TimeNs dpfw_heartbeat_ns{-1};
 };
 
+/// The panel's copy of one alert, from DpAlertEvent frames (changes and repetitions).
+struct AlertView {
+  bool known{false};        ///< a frame about this alert arrived
+  app::AlertChange last{};  ///< its latest state (sequence 0: from a repetition)
+  TimeNs received_ns{-1};
+};
+
 struct OperatorPanelCounters {
   EventCounter frames;  ///< every frame received
   EventCounter commands_sent;
@@ -54,7 +62,10 @@ struct OperatorPanelCounters {
   EventCounter send_failures;
   EventCounter e2e_rejected;  ///< status/estimate/cycle frames refused by their E2E receiver
   EventCounter wrong_length;
-  EventCounter ignored;  ///< frames the panel does not display
+  EventCounter ignored;        ///< frames the panel does not display
+  EventCounter alert_events;   ///< DpAlertEvent frames taken (changes and repetitions)
+  EventCounter alert_unknown;  ///< DpAlertEvent naming no alert of the table (newer dpfw?)
+  EventCounter acks_sent;      ///< AlertAcknowledge frames sent
 };
 
 class OperatorPanel {
@@ -72,11 +83,20 @@ class OperatorPanel {
   /// setpoint, and a made-up one would move the ship. O(1).
   void request_reset_thrusters() noexcept;
 
+  /// Sends one AlertAcknowledge at the next run_cycle: the alert (alarm bit, unit; unit 0xFF
+  /// every unit of it), or with `all` every unacknowledged alert. A later call before that
+  /// cycle replaces it. Sends no OperatorCommand and no setpoint. O(1).
+  void request_acknowledge(std::uint8_t alarm_bit, std::uint8_t unit, bool all) noexcept;
+
   /// Sends the command (if any request was made) and the heartbeat when due, reads every
   /// pending frame, flushes. kNotInitialised before init(). O(frames).
   [[nodiscard]] Status run_cycle(TimeNs now_ns) noexcept;
 
   [[nodiscard]] const DpStatusView& status() const noexcept { return view_; }
+  /// The alerts seen on the bus, by alert_index(). O(1).
+  [[nodiscard]] const std::array<AlertView, app::kAlertInstances>& alerts() const noexcept {
+    return alerts_;
+  }
   [[nodiscard]] const OperatorPanelCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const protocol::E2eReceiver& status_e2e() const noexcept { return status_rx_; }
 
@@ -101,6 +121,12 @@ class OperatorPanel {
   protocol::E2eReceiver position_rx_{};
   protocol::E2eReceiver motion_rx_{};
   protocol::E2eReceiver cycle_rx_{};
+  protocol::E2eReceiver alert_rx_{};
+  protocol::E2eSender ack_tx_{static_cast<std::uint16_t>(protocol::kIdAlertAcknowledge)};
+  bool ack_pending_{false};
+  app::AlertAcknowledgement ack_{};
+  std::array<AlertView, app::kAlertInstances> alerts_{};
+  void take_alert_event(const protocol::MessageSpec& m, const hal::CanRxFrame& f) noexcept;
   DpStatusView view_{};
   OperatorPanelCounters counters_{};
 };
@@ -109,5 +135,10 @@ class OperatorPanel {
 [[nodiscard]] Status encode_operator_command(protocol::E2eSender& sender, ModeRequest mode,
                                              double north_m, double east_m, double heading_rad,
                                              hal::CanFrame& out) noexcept;
+
+/// Encodes an AlertAcknowledge frame with E2E (shared by the panel and tests). O(signals).
+[[nodiscard]] Status encode_alert_acknowledge(protocol::E2eSender& sender,
+                                              const app::AlertAcknowledgement& ack,
+                                              hal::CanFrame& out) noexcept;
 
 }  // namespace dp::op

@@ -6,6 +6,8 @@
 //   dpctl ... move [--north M] [--east M] [--heading DEG]
 //   dpctl ... status [--follow]
 //   dpctl ... reset-thrusters
+//   dpctl ... alerts
+//   dpctl ... ack NAME[:UNIT] | ack --all
 //   dpctl --version
 //
 // engage: waits for the DP estimate, requests DP with the setpoint at the present estimate and
@@ -17,9 +19,14 @@
 // once per second until SIGINT/SIGTERM); reset-thrusters: sends the operator's reset of latched
 // thruster mismatches (alarm thruster_mismatch; no setpoint is sent) and is confirmed when the
 // alarm is clear in five status frames in a row (a unit still faulty is caught again by dpfw a
-// few seconds later: watch `status`). Exit 0 on success, 1 if the controller did not confirm
-// within the timeout, 2 on a usage error (the message names the bad option or operand and the
-// reason, e.g. 'dpctl: --timeout-s: "5x" is not a number'); --help prints the usage, exit 0.
+// few seconds later: watch `status`); alerts: lists the standing alerts (priority, name, unit,
+// state, time raised) from dpfw's DpAlertEvent repetitions, once round the list; ack: sends the
+// operator's acknowledgement of one alert (NAME as `status` prints it, UNIT 1-based as dpfw's
+// log prints it; no UNIT: every unit of that alert) or of all (--all), and is confirmed by dpfw's
+// DpAlertEvent echo (or, for --all, by DpStatus showing nothing unacknowledged); the frame is
+// sent again once a second, at most three times. Exit 0 on success, 1 if the controller did not
+// confirm within the timeout, 2 on a usage error (the message names the bad option or operand and
+// the reason, e.g. 'dpctl: --timeout-s: "5x" is not a number'); --help prints the usage, exit 0.
 #include <getopt.h>
 
 #include <array>
@@ -82,7 +89,8 @@ void usage(std::FILE* to) {
       to,
       "usage: dpctl [--if IF] [--timeout-s S] [--time-scale K] "
       "engage | standby | setpoint N_M E_M HEADING_DEG |\n"
-      "       move [--north M] [--east M] [--heading DEG] | status [--follow] | reset-thrusters\n");
+      "       move [--north M] [--east M] [--heading DEG] | status [--follow] | reset-thrusters |\n"
+      "       alerts | ack NAME[:UNIT] | ack --all\n");
 }
 
 using dp::programs::parse_double;
@@ -95,6 +103,7 @@ enum OptionId : int {
   kOptNorth,
   kOptEast,
   kOptHeading,
+  kOptAll,
 };
 
 // Options before the command. A leading '+' stops at the first non-option (the command), so
@@ -122,6 +131,12 @@ constexpr std::array<option, 4> kMoveOptions{{
     {nullptr, 0, nullptr, 0},
 }};
 
+// Options after "ack".
+constexpr std::array<option, 2> kAckOptions{{
+    {"all", no_argument, nullptr, kOptAll},
+    {nullptr, 0, nullptr, 0},
+}};
+
 // The frame's range for north and east (DBC OperatorCommand, 0.1 m over 16 bits).
 constexpr double kSetpointRangeM = 3276.0;
 
@@ -135,7 +150,50 @@ struct Options {
   double heading_deg{0.0};
   bool follow{false};
   bool relative{false};  ///< move: north/east/heading_deg are offsets from the estimate
+  bool ack_all{false};
+  std::uint8_t ack_bit{0U};
+  std::uint8_t ack_unit{dp::app::kNoAlertUnit};  ///< 0-based on the wire
 };
+
+// "NAME" or "NAME:UNIT" (UNIT 1-based, as dpfw's log and `alerts` print it) into the alarm bit
+// and the wire unit; false with the reason on stderr.
+bool parse_alert_name(const char* text, Options& o) {
+  const char* colon = std::strchr(text, ':');
+  const std::size_t len =
+      colon == nullptr ? std::strlen(text) : static_cast<std::size_t>(colon - text);
+  std::size_t bit = dp::app::kAlarmCount;
+  for (std::size_t b = 0U; b < dp::app::kAlarmCount; ++b) {
+    const char* name = dp::app::alarm_bit_name(b);
+    if (std::strlen(name) == len && std::strncmp(name, text, len) == 0) {
+      bit = b;
+    }
+  }
+  if (bit == dp::app::kAlarmCount) {
+    std::fprintf(stderr, "dpctl: ack: unknown alert '%.*s' (names as `dpctl status` prints them)\n",
+                 static_cast<int>(len), text);
+    return false;
+  }
+  const auto alarm = static_cast<dp::app::Alarm>(bit);
+  o.ack_bit = static_cast<std::uint8_t>(bit);
+  if (colon == nullptr) {
+    return true;
+  }
+  const char* kind = dp::app::alarm_unit_kind(alarm);
+  if (kind == nullptr) {
+    std::fprintf(stderr, "dpctl: ack: alert '%s' names no unit\n", dp::app::alarm_bit_name(bit));
+    return false;
+  }
+  double unit = 0.0;
+  const std::size_t capacity = dp::app::alert_unit_capacity(alarm);
+  if (!parse_double(colon + 1, unit) || unit != std::floor(unit) || unit < 1.0 ||
+      unit > static_cast<double>(capacity)) {
+    std::fprintf(stderr, "dpctl: ack: unit \"%s\" of %s is not a %s number 1..%zu\n", colon + 1,
+                 dp::app::alarm_bit_name(bit), kind, capacity);
+    return false;
+  }
+  o.ack_unit = static_cast<std::uint8_t>(unit - 1.0);
+  return true;
+}
 
 enum class Parse { kRun, kHelp, kVersion, kUsageError };
 
@@ -172,8 +230,8 @@ Parse parse_options(int argc, char** argv, Options& o) {
   }
   if (optind >= argc) {
     std::fprintf(stderr,
-                 "dpctl: missing command (engage, standby, setpoint, move, status or "
-                 "reset-thrusters)\n");
+                 "dpctl: missing command (engage, standby, setpoint, move, status, "
+                 "reset-thrusters, alerts or ack)\n");
     return Parse::kUsageError;
   }
   o.cmd = argv[optind];
@@ -251,16 +309,37 @@ Parse parse_options(int argc, char** argv, Options& o) {
       std::fprintf(stderr, "dpctl status: unexpected argument '%s'\n", rest[optind]);
       return Parse::kUsageError;
     }
+  } else if (std::strcmp(o.cmd, "ack") == 0) {
+    char** rest = argv + optind;
+    const int rest_argc = argc - optind;
+    optind = 0;
+    while ((c = getopt_long(rest_argc, rest, "+:", kAckOptions.data(), nullptr)) != -1) {
+      if (c == kOptAll) {
+        o.ack_all = true;
+      } else {
+        dp::programs::report_getopt_error("dpctl ack", kAckOptions.data(), c, rest[optind - 1]);
+        return Parse::kUsageError;
+      }
+    }
+    const int names = rest_argc - optind;
+    if (o.ack_all ? names != 0 : names != 1) {
+      std::fprintf(stderr, o.ack_all ? "dpctl ack: --all takes no alert name\n"
+                                     : "dpctl ack: expected one alert NAME[:UNIT] or --all\n");
+      return Parse::kUsageError;
+    }
+    if (!o.ack_all && !parse_alert_name(rest[optind], o)) {
+      return Parse::kUsageError;
+    }
   } else if (std::strcmp(o.cmd, "engage") == 0 || std::strcmp(o.cmd, "standby") == 0 ||
-             std::strcmp(o.cmd, "reset-thrusters") == 0) {
+             std::strcmp(o.cmd, "reset-thrusters") == 0 || std::strcmp(o.cmd, "alerts") == 0) {
     if (operands != 0) {
       std::fprintf(stderr, "dpctl: %s: unexpected argument '%s'\n", o.cmd, argv[optind + 1]);
       return Parse::kUsageError;
     }
   } else {
     std::fprintf(stderr,
-                 "dpctl: unknown command '%s' (engage, standby, setpoint, move, status or "
-                 "reset-thrusters)\n",
+                 "dpctl: unknown command '%s' (engage, standby, setpoint, move, status, "
+                 "reset-thrusters, alerts or ack)\n",
                  o.cmd);
     return Parse::kUsageError;
   }
@@ -291,8 +370,34 @@ void print_status(const dp::op::DpStatusView& v, TimeNs now) {
     std::printf("cycle p99 %.0f us lateness p99 %.0f us overruns %u\n", v.cycle.cycle_time_p99_us,
                 v.cycle.lateness_p99_us, v.cycle.overruns);
   }
+  std::printf("unacknowledged alarm=%d warning=%d\n", s.alarm_unacknowledged ? 1 : 0,
+              s.warning_unacknowledged ? 1 : 0);
   std::printf("dpfw heartbeat %s (state %u)\n", v.dpfw_alive ? "alive" : "lost", v.dpfw_node_state);
   std::fflush(stdout);
+}
+
+// One line per standing alert: priority, name, unit (1-based), state, time of the change.
+std::size_t print_alerts(const std::array<dp::op::AlertView, dp::app::kAlertInstances>& alerts) {
+  std::size_t n = 0U;
+  for (const dp::op::AlertView& a : alerts) {
+    if (!a.known || a.last.state == dp::app::AlertState::kNormal) {
+      continue;
+    }
+    const char* kind = dp::app::alarm_unit_kind(a.last.alarm);
+    std::array<char, 32> unit{"-"};
+    if (kind != nullptr && a.last.unit != dp::app::kNoAlertUnit) {
+      (void)std::snprintf(unit.data(), unit.size(), "%s %u", kind,
+                          static_cast<unsigned>(a.last.unit) + 1U);
+    }
+    std::printf("%-8s %-24s %-20s %-24s %.1f s\n", dp::app::priority_name(a.last.priority),
+                dp::app::alarm_name(a.last.alarm), unit.data(),
+                dp::app::alert_state_name(a.last.state),
+                static_cast<double>(a.last.time_ns) * 1e-9);
+    ++n;
+  }
+  std::printf("%zu alert%s standing\n", n, n == 1U ? "" : "s");
+  std::fflush(stdout);
+  return n;
 }
 
 dp::hal::MonotonicClock g_mono;
@@ -341,7 +446,8 @@ int main(int argc, char** argv) {
   if (cfg.set_interface(iface) != Status::kOk ||
       cfg.add_filter({dp::protocol::kIdDpStatus, 0x7FCU, false}) != Status::kOk ||
       cfg.add_filter({dp::protocol::kIdHeartbeatBase + dp::protocol::kNodeDpfw, 0x7FFU, false}) !=
-          Status::kOk) {
+          Status::kOk ||
+      cfg.add_filter({dp::protocol::kIdDpAlertEvent, 0x7FFU, false}) != Status::kOk) {
     std::fprintf(stderr, "dpctl: bad interface name '%s'\n", iface);
     return 2;
   }
@@ -365,6 +471,16 @@ int main(int argc, char** argv) {
   bool requested = false;
   int confirmations = 0;
   TimeNs next_print = start;
+  // alerts: when each alert was last refreshed, and how often by a repetition since start (a
+  // second refresh of one alert means dpfw's round robin went once round the list).
+  std::array<TimeNs, dp::app::kAlertInstances> seen_ns{};
+  seen_ns.fill(-1);
+  std::array<int, dp::app::kAlertInstances> repeats{};
+  TimeNs status_since = -1;
+  // ack: when the frame was last sent and how often.
+  TimeNs ack_sent_ns = -1;
+  int ack_sends = 0;
+  constexpr int kAckSends = 3;
   while (g_stop == 0) {
     (void)clock->sleep_until(next);
     next += period;
@@ -383,6 +499,84 @@ int main(int argc, char** argv) {
       if (v.status_valid && v.estimate_valid) {
         print_status(v, now);
         return 0;
+      }
+    } else if (std::strcmp(cmd, "alerts") == 0) {
+      const auto& alerts = g_panel.alerts();
+      bool round = false;
+      for (std::size_t k = 0; k < alerts.size(); ++k) {
+        if (alerts[k].received_ns != seen_ns[k]) {
+          seen_ns[k] = alerts[k].received_ns;
+          if (alerts[k].last.sequence == 0U && ++repeats[k] >= 2) {
+            round = true;
+          }
+        }
+      }
+      if (v.status_valid && status_since < 0) {
+        status_since = now;
+      }
+      bool any = false;
+      for (const int r : repeats) {
+        any = any || r > 0;
+      }
+      // Nothing repeated in 2 s of valid status: nothing is standing (dpfw repeats one standing
+      // alert per cycle).
+      const bool quiet = status_since >= 0 && !any && now - status_since >= 2 * dp::kNsPerS;
+      if (round || quiet) {
+        (void)print_alerts(alerts);
+        return 0;
+      }
+    } else if (std::strcmp(cmd, "ack") == 0) {
+      if (!v.status_valid) {
+        // wait for dpfw
+      } else if (opt.ack_all) {
+        const bool clear = !v.status.alarm_unacknowledged && !v.status.warning_unacknowledged;
+        if (ack_sends == 0 && clear) {
+          std::printf("dpctl: ack: nothing unacknowledged\n");
+          return 0;
+        }
+        confirmations =
+            ack_sends > 0 && clear && v.status_received_ns > ack_sent_ns ? confirmations + 1 : 0;
+        if (confirmations >= 3) {
+          print_status(v, now);
+          std::printf("dpctl: ack confirmed\n");
+          return 0;
+        }
+      } else if (ack_sends > 0) {
+        bool echoed = false;
+        bool pending = false;
+        const auto& alerts = g_panel.alerts();
+        for (std::size_t u = 0;
+             u < dp::app::alert_unit_capacity(static_cast<dp::app::Alarm>(opt.ack_bit)); ++u) {
+          if (opt.ack_unit != dp::app::kNoAlertUnit && u != opt.ack_unit) {
+            continue;
+          }
+          const dp::op::AlertView& a = alerts[dp::app::alert_index(opt.ack_bit, u)];
+          if (a.received_ns <= ack_sent_ns) {
+            continue;
+          }
+          const bool done = a.last.state == dp::app::AlertState::kActiveAcknowledged ||
+                            a.last.state == dp::app::AlertState::kNormal;
+          echoed = echoed || done;
+          pending = pending || !done;
+        }
+        if (echoed && !pending) {
+          (void)print_alerts(alerts);
+          std::printf("dpctl: ack confirmed\n");
+          return 0;
+        }
+      }
+      if (v.status_valid && ack_sends < kAckSends &&
+          (ack_sends == 0 || now - ack_sent_ns >= dp::kNsPerS)) {
+        g_panel.request_acknowledge(opt.ack_bit, opt.ack_unit, opt.ack_all);
+        ack_sent_ns = now;
+        ++ack_sends;
+      }
+      if (ack_sends >= kAckSends && now - ack_sent_ns >= dp::kNsPerS && now < deadline) {
+        std::fprintf(stderr,
+                     "dpctl: ack not confirmed after %d frames: is the alert standing and "
+                     "unacknowledged? (dpctl alerts)\n",
+                     kAckSends);
+        return 1;
       }
     } else if (!requested) {
       if (std::strcmp(cmd, "engage") == 0 && v.estimate_valid) {
@@ -444,6 +638,9 @@ int main(int argc, char** argv) {
     }
     if (!follow && now >= deadline) {
       print_status(v, now);
+      if (std::strcmp(cmd, "alerts") == 0) {
+        (void)print_alerts(g_panel.alerts());
+      }
       std::fprintf(stderr, "dpctl: %s not confirmed within %.1f s\n", cmd, timeout_s);
       return 1;
     }

@@ -54,6 +54,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <string_view>
 
 #include "firmware/app/alarms.hpp"
 #include "firmware/app/controller_registry.hpp"
@@ -307,7 +308,8 @@ Status add(dp::hal::SocketCanConfig& c, std::uint32_t id, std::uint32_t mask, bo
 }
 
 // Kernel filters: the sensor bus takes the sensor registry's PGNs (any priority and source);
-// the control bus takes operator command, thruster feedback 0x120-0x127 and heartbeats.
+// the control bus takes operator command and alert acknowledgement (0x100-0x101), thruster
+// feedback 0x120-0x127 and heartbeats.
 static_assert(dp::app::kMaxSensorMessages + 3U <= dp::hal::SocketCanConfig::kMaxFilters,
               "kernel filters: every registry PGN plus the three control-bus filters");
 Status sensor_filters(const dp::app::SensorRegistry& sensors, dp::hal::SocketCanConfig& c) {
@@ -321,7 +323,8 @@ Status sensor_filters(const dp::app::SensorRegistry& sensors, dp::hal::SocketCan
 }
 
 Status control_filters(dp::hal::SocketCanConfig& c) {
-  if (add(c, dp::protocol::kIdOperatorCommand, 0x7FFU, false) != Status::kOk ||
+  static_assert(dp::protocol::kIdAlertAcknowledge == (dp::protocol::kIdOperatorCommand | 1U));
+  if (add(c, dp::protocol::kIdOperatorCommand, 0x7FEU, false) != Status::kOk ||
       add(c, dp::protocol::kIdThrusterFeedbackBase, 0x7F8U, false) != Status::kOk ||
       add(c, dp::protocol::kIdHeartbeatBase, 0x780U, false) != Status::kOk) {
     return Status::kCapacityExceeded;
@@ -384,6 +387,15 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   line("node", "alarm_raises", c.alarm_raises);
   line("node", "thruster_unavailable", c.thruster_unavailable);
   line("node", "thruster_resets", c.thruster_resets);
+  line("node", "alert_events_sent", c.alert_events_sent);
+  line("node", "alert_repeats_sent", c.alert_repeats_sent);
+  line("node", "alert_events_lost", c.alert_events_lost);
+  const dp::app::AlertCounters& al = n.alerts().counters();
+  line("alerts", "raises", al.raises);
+  line("alerts", "acknowledged", al.acknowledged);
+  line("alerts", "ack_ignored", al.ack_ignored);
+  line("alerts", "ack_unknown", al.ack_unknown);
+  std::printf("alerts.standing %zu\n", n.alerts().standing());
   line("thruster_monitor", "detections", n.thruster_monitor().counters().detections);
   line("thruster_monitor", "resets", n.thruster_monitor().counters().resets);
   line("wind_check", "spikes_rejected", n.wind_check().counters().spikes_rejected);
@@ -404,6 +416,7 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   line("decoder", "e2e_not_yet_valid", d.e2e_not_yet_valid);
   line("decoder", "unexpected_thruster", d.unexpected_thruster);
   line("decoder", "not_for_us", d.not_for_us);
+  line("decoder", "alert_acks_dropped", d.alert_acks_dropped);
   const dp::app::EncoderCounters& e = n.encoder_counters();
   std::printf("encoder.frames %u\nencoder.clamped %u\nencoder.non_finite %u\n", e.frames.value(),
               e.clamped.value(), e.non_finite.value());
@@ -431,6 +444,10 @@ dp::programs::RecordRing<1024, kCsvRowBytes> g_csv_ring;
 dp::programs::RecordRing<256, kEventBytes> g_event_ring;
 std::atomic<std::uint32_t> g_csv_dropped{0U};
 std::atomic<std::uint32_t> g_events_dropped{0U};
+// The cycle's cursor in the node's alert change ring, and the changes it found overwritten
+// (the ring holds 128; only a burst of more than that between two cycles loses any).
+std::uint32_t g_alert_log_cursor = 0U;
+std::uint32_t g_alert_log_lost = 0U;
 std::FILE* g_csv = nullptr;
 // Size cap and rotation of the CSV (housekeeping thread only): FILE grows to the cap, then
 // becomes FILE.1 (FILE.1 -> FILE.2, ... up to FILE.<keep>, the oldest removed) and a new FILE
@@ -586,19 +603,35 @@ const char* mode_name(dp::app::DpMode m) noexcept {
   return "?";
 }
 
-// One event line; unit_kind nullptr: no unit, else "(KIND N)" with N counted from 1.
-void push_event(const char* what, const char* name, const char* unit_kind, std::size_t unit,
-                double t_s) noexcept {
+// One event line: "WHAT NAME at T s". O(1).
+void push_event(const char* what, const char* name, double t_s) noexcept {
   char* slot = g_event_ring.begin_write();
   if (slot == nullptr) {
     g_events_dropped.fetch_add(1U, std::memory_order_relaxed);
     return;
   }
-  const int n = unit_kind == nullptr
-                    ? std::snprintf(slot, kEventBytes, "%s %s at %.1f s", what, name, t_s)
-                    : std::snprintf(slot, kEventBytes, "%s %s (%s %zu) at %.1f s", what, name,
-                                    unit_kind, unit + 1U, t_s);
-  g_event_ring.commit(n > 0 ? static_cast<std::size_t>(n) : 0U);
+  const int n = std::snprintf(slot, kEventBytes, "%s %s at %.1f s", what, name, t_s);
+  g_event_ring.commit(
+      n > 0 ? static_cast<std::size_t>(std::min(n, static_cast<int>(kEventBytes) - 1)) : 0U);
+}
+
+// One alert change: "VERB NAME (KIND N) at T s [PRIORITY]", N counted from 1. O(1).
+void push_alert(const char* verb, const dp::app::AlertChange& c, double t_s) noexcept {
+  char* slot = g_event_ring.begin_write();
+  if (slot == nullptr) {
+    g_events_dropped.fetch_add(1U, std::memory_order_relaxed);
+    return;
+  }
+  const char* kind = dp::app::alarm_unit_kind(c.alarm);
+  const char* name = dp::app::alarm_name(c.alarm);
+  const char* prio = dp::app::priority_name(c.priority);
+  const int n =
+      kind == nullptr || c.unit == dp::app::kNoAlertUnit
+          ? std::snprintf(slot, kEventBytes, "%s %s at %.1f s [%s]", verb, name, t_s, prio)
+          : std::snprintf(slot, kEventBytes, "%s %s (%s %u) at %.1f s [%s]", verb, name, kind,
+                          static_cast<unsigned>(c.unit) + 1U, t_s, prio);
+  g_event_ring.commit(
+      n > 0 ? static_cast<std::size_t>(std::min(n, static_cast<int>(kEventBytes) - 1)) : 0U);
 }
 
 // The periodic health line (every --health-period-s, default 60 s; issue 15), formatted in the
@@ -621,38 +654,41 @@ void push_health(const dp::app::DpNodeTelemetry& t, const dp::app::LoopTimer& ti
       n > 0 ? static_cast<std::size_t>(std::min(n, static_cast<int>(kEventBytes) - 1)) : 0U);
 }
 
-// Alert raises/clears (per unit where the alarm has units) and mode changes of this cycle into
-// the event ring. O(alarms x units).
-void log_events(const dp::app::DpNodeTelemetry& t) noexcept {
-  static std::uint32_t prev_alarms = 0U;
-  static std::array<std::uint32_t, dp::app::kAlarmCount> prev_units{};
+// What an alert change means to a reader of the log: "raised", "acknowledged", "rectified"
+// (gone, not yet acknowledged) or "cleared". O(1).
+const char* alert_change_verb(const dp::app::AlertChange& c) noexcept {
+  using dp::app::AlertState;
+  switch (c.state) {
+    case AlertState::kActiveUnacknowledged:
+      return "alert raised";
+    case AlertState::kActiveAcknowledged:
+      // A caution is raised straight into active-acknowledged (nothing to acknowledge).
+      return c.priority == dp::app::AlertPriority::kCaution ? "alert raised" : "alert acknowledged";
+    case AlertState::kRectifiedUnacknowledged:
+      return "alert rectified";
+    case AlertState::kNormal:
+      return c.previous == AlertState::kRectifiedUnacknowledged ? "alert acknowledged"
+                                                                : "alert cleared";
+  }
+  return "alert";
+}
+
+// Alert changes since the last cycle (the node's change ring, in order, per unit) and mode
+// changes into the event ring: "alert raised NAME (KIND N) at T s [PRIORITY]". O(changes).
+void log_events(const dp::app::DpNode& node) noexcept {
   static dp::app::DpMode prev_mode = dp::app::DpMode::kStandby;
-  const double t_s = static_cast<double>(t.time_ns) * 1e-9;
-  for (std::size_t b = 0; b < dp::app::kAlarmCount; ++b) {
-    const auto a = static_cast<dp::app::Alarm>(b);
-    const std::uint32_t bit = std::uint32_t{1U} << b;
-    const char* kind = dp::app::alarm_unit_kind(a);
-    if (kind == nullptr) {
-      if (((t.active_alarms ^ prev_alarms) & bit) != 0U) {
-        push_event((t.active_alarms & bit) != 0U ? "alert raised" : "alert cleared",
-                   dp::app::alarm_name(a), nullptr, 0U, t_s);
-      }
-      continue;
-    }
-    const std::uint32_t changed = t.alarm_units[b] ^ prev_units[b];
-    for (std::size_t k = 0; k < 32U && changed != 0U; ++k) {
-      const std::uint32_t u = std::uint32_t{1U} << k;
-      if ((changed & u) != 0U) {
-        push_event((t.alarm_units[b] & u) != 0U ? "alert raised" : "alert cleared",
-                   dp::app::alarm_name(a), kind, k, t_s);
-      }
+  const dp::app::DpNodeTelemetry& t = node.telemetry();
+  std::array<dp::app::AlertChange, 16> changes{};
+  for (std::size_t n = node.alerts().read_changes(g_alert_log_cursor, changes, g_alert_log_lost);
+       n > 0U; n = node.alerts().read_changes(g_alert_log_cursor, changes, g_alert_log_lost)) {
+    for (std::size_t i = 0U; i < n; ++i) {
+      const dp::app::AlertChange& c = changes[i];
+      push_alert(alert_change_verb(c), c, static_cast<double>(c.time_ns) * 1e-9);
     }
   }
   if (t.mode != prev_mode) {
-    push_event("mode", mode_name(t.mode), nullptr, 0U, t_s);
+    push_event("mode", mode_name(t.mode), static_cast<double>(t.time_ns) * 1e-9);
   }
-  prev_alarms = t.active_alarms;
-  prev_units = t.alarm_units;
   prev_mode = t.mode;
 }
 
@@ -674,12 +710,16 @@ void drain_logs() noexcept {
     (void)std::fflush(g_csv);
   }
   for (const char* r = g_event_ring.front(len); r != nullptr; r = g_event_ring.front(len)) {
-    const bool raised = len >= 12U && std::strncmp(r, "alert raised", 12U) == 0;
-    const bool health = len >= 6U && std::strncmp(r, "health", 6U) == 0;
-    log_line(raised   ? kLogWarning
-             : health ? kLogInfo
-                      : kLogNotice,
-             "%.*s\n", static_cast<int>(len), r);
+    // Journal priority of a raise by its alert priority: alarm err, warning warning, caution
+    // notice; everything else notice, the health line info.
+    const std::string_view rec{r, len};
+    const bool raised = rec.starts_with("alert raised");
+    const bool health = rec.starts_with("health");
+    const int level = raised && rec.ends_with("[alarm]")     ? kLogError
+                      : raised && rec.ends_with("[warning]") ? kLogWarning
+                      : health                               ? kLogInfo
+                                                             : kLogNotice;
+    log_line(level, "%.*s\n", static_cast<int>(len), r);
     g_event_ring.pop();
   }
 }
@@ -946,7 +986,7 @@ int main(int argc, char** argv) {
     if (opt.log_csv != nullptr) {  // g_csv belongs to the housekeeping thread
       log_row(g_node.telemetry());
     }
-    log_events(g_node.telemetry());
+    log_events(g_node);
     if (health_every > 0U && g_timer.cycles() % health_every == 0U) {
       push_health(g_node.telemetry(), g_timer, g_node);
     }
@@ -964,9 +1004,9 @@ int main(int argc, char** argv) {
     (void)std::fclose(g_csv);
   }
   std::printf(
-      "log.csv_dropped %u\nlog.events_dropped %u\nlog.csv_rotations %u\nlog.csv_rotate_failures "
-      "%u\n",
-      g_csv_dropped.load(), g_events_dropped.load(), g_csv_rotations.load(),
+      "log.csv_dropped %u\nlog.events_dropped %u\nlog.alert_changes_lost %u\nlog.csv_rotations "
+      "%u\nlog.csv_rotate_failures %u\n",
+      g_csv_dropped.load(), g_events_dropped.load(), g_alert_log_lost, g_csv_rotations.load(),
       g_csv_rotate_failures.load());
   if (g_state.path != nullptr) {
     write_state(false);  // a deliberate stop does not resume

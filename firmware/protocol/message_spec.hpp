@@ -60,12 +60,14 @@ inline constexpr std::uint32_t kPgnWindData = 130306U;
 
 // Control-bus identifiers (11 bit).
 inline constexpr std::uint32_t kIdOperatorCommand = 0x100U;
+inline constexpr std::uint32_t kIdAlertAcknowledge = 0x101U;      ///< operator acknowledges alerts
 inline constexpr std::uint32_t kIdThrusterCommandBase = 0x110U;   ///< + thruster index 0..7
 inline constexpr std::uint32_t kIdThrusterFeedbackBase = 0x120U;  ///< + thruster index 0..7
 inline constexpr std::uint32_t kIdDpStatus = 0x180U;
 inline constexpr std::uint32_t kIdDpEstimatePosition = 0x181U;
 inline constexpr std::uint32_t kIdDpEstimateMotion = 0x182U;
 inline constexpr std::uint32_t kIdDpCycleStats = 0x183U;
+inline constexpr std::uint32_t kIdDpAlertEvent = 0x184U;   ///< alert state changes + repetition
 inline constexpr std::uint32_t kIdHeartbeatBase = 0x700U;  ///< + CiA 301 node id
 inline constexpr std::uint8_t kNodeDpfw = 0x10U;
 inline constexpr std::uint8_t kNodeOperator = 0x20U;

@@ -80,6 +80,21 @@ constexpr auto kDpStatus = with_e2e(std::array{
     SignalSpec{"SaturatedSway", 49, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
     SignalSpec{"SaturatedYaw", 50, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
     SignalSpec{"ConsequenceState", 51, 2, kLe, false, 1.0, 0.0, 0.0, 3.0, "", kNo},
+    SignalSpec{"AlarmUnacknowledged", 53, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+    SignalSpec{"WarningUnacknowledged", 54, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+});
+constexpr auto kAlertAcknowledge = with_e2e(std::array{
+    SignalSpec{"Scope", 12, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+    SignalSpec{"AlertId", 16, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
+    SignalSpec{"Unit", 24, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
+});
+constexpr auto kDpAlertEvent = with_e2e(std::array{
+    SignalSpec{"State", 12, 2, kLe, false, 1.0, 0.0, 0.0, 3.0, "", kNo},
+    SignalSpec{"Repeat", 14, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+    SignalSpec{"AlertId", 16, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
+    SignalSpec{"Unit", 24, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
+    SignalSpec{"Priority", 32, 2, kLe, false, 1.0, 0.0, 0.0, 3.0, "", kNo},
+    SignalSpec{"Time", 40, 24, kLe, false, 0.1, 0.0, 0.0, 1677721.5, "s", kNo},
 });
 constexpr auto kDpEstimatePosition = with_e2e(std::array{
     SignalSpec{"EstNorth", 16, 24, kLe, true, 1e-3, 0.0, -8388.608, 8388.607, "m", kNo},
@@ -125,6 +140,7 @@ constexpr std::array kMessages{
     sensor("Attitude", 3, kPgnAttitude, 1000, kAttitude),
     sensor("WindData", 2, kPgnWindData, 100, kWindData),
     control("OperatorCommand", kIdOperatorCommand, kOperatorCommand),
+    control("AlertAcknowledge", kIdAlertAcknowledge, kAlertAcknowledge, 0),
     control("ThrusterCommand0", kIdThrusterCommandBase + 0U, kThrusterCommand),
     control("ThrusterCommand1", kIdThrusterCommandBase + 1U, kThrusterCommand),
     control("ThrusterCommand2", kIdThrusterCommandBase + 2U, kThrusterCommand),
@@ -145,6 +161,7 @@ constexpr std::array kMessages{
     control("DpEstimatePosition", kIdDpEstimatePosition, kDpEstimatePosition),
     control("DpEstimateMotion", kIdDpEstimateMotion, kDpEstimateMotion),
     control("DpCycleStats", kIdDpCycleStats, kDpCycleStats, 1000),
+    control("DpAlertEvent", kIdDpAlertEvent, kDpAlertEvent),
     heartbeat("HeartbeatDpfw", kNodeDpfw),
     heartbeat("HeartbeatOperator", kNodeOperator),
     heartbeat("HeartbeatThruster0", kNodeThrusterBase + 0U),

@@ -127,10 +127,37 @@ dpctl)
     cat "$OUT/far.txt"
     if [ $rc -eq 1 ] && grep -q 'setpoint_refused' "$OUT/far.txt"; then echo "ok: far setpoint refused"
     else echo "FAIL: far setpoint rc=$rc"; FAILS=$((FAILS + 1)); fi
+    # Alert management (issue 13): the refusal is a caution, standing without acknowledgement.
+    "$DPCTL" --if vcan1 --timeout-s 10 alerts >"$OUT/alerts1.txt" 2>&1; rc=$?
+    cat "$OUT/alerts1.txt"
+    if [ $rc -eq 0 ] && grep -q -E '^caution +setpoint_refused +- +active-acknowledged' "$OUT/alerts1.txt"
+    then echo "ok: dpctl alerts lists the refusal as a caution"
+    else echo "FAIL: dpctl alerts rc=$rc"; FAILS=$((FAILS + 1)); fi
     "$DPCTL" --if vcan1 --timeout-s 15 standby >"$OUT/standby.txt" 2>&1; rc=$?
     cat "$OUT/standby.txt"
     if [ $rc -eq 0 ] && grep -q '^mode STANDBY' "$OUT/standby.txt"; then echo "ok: dpctl standby"
     else echo "FAIL: dpctl standby rc=$rc"; FAILS=$((FAILS + 1)); fi
+    # No panel for 4 s: operator_heartbeat_lost (a warning) rises and stays latched when the
+    # next dpctl's heartbeat rectifies it, until that dpctl acknowledges it by name.
+    sleep 4
+    "$DPCTL" --if vcan1 --timeout-s 10 alerts >"$OUT/alerts2.txt" 2>&1; rc=$?
+    cat "$OUT/alerts2.txt"
+    if [ $rc -eq 0 ] && grep -q -E '^warning +operator_heartbeat_lost +- +(active|rectified)-unacknowledged' "$OUT/alerts2.txt"
+    then echo "ok: dpctl alerts lists the heartbeat loss, unacknowledged"
+    else echo "FAIL: dpctl alerts after the heartbeat loss rc=$rc"; FAILS=$((FAILS + 1)); fi
+    "$DPCTL" --if vcan1 --timeout-s 10 ack operator_heartbeat_lost >"$OUT/ack1.txt" 2>&1; rc=$?
+    cat "$OUT/ack1.txt"
+    if [ $rc -eq 0 ] && grep -q 'ack confirmed' "$OUT/ack1.txt" &&
+       ! grep -q -E '^warning +operator_heartbeat_lost' "$OUT/ack1.txt"; then echo "ok: dpctl ack by name, echoed"
+    else echo "FAIL: dpctl ack operator_heartbeat_lost rc=$rc"; FAILS=$((FAILS + 1)); fi
+    "$DPCTL" --if vcan1 --timeout-s 10 ack --all >"$OUT/ack2.txt" 2>&1; rc=$?
+    cat "$OUT/ack2.txt"
+    if [ $rc -eq 0 ]; then echo "ok: dpctl ack --all"
+    else echo "FAIL: dpctl ack --all rc=$rc"; FAILS=$((FAILS + 1)); fi
+    "$DPCTL" --if vcan1 --timeout-s 10 status >"$OUT/status2.txt" 2>&1; rc=$?
+    if [ $rc -eq 0 ] && grep -q '^unacknowledged alarm=0 warning=0' "$OUT/status2.txt"; then
+        echo "ok: nothing unacknowledged in DpStatus"
+    else echo "FAIL: DpStatus after ack --all rc=$rc"; cat "$OUT/status2.txt"; FAILS=$((FAILS + 1)); fi
     kill -STOP "$DPFW_PID"; sleep 3; kill -CONT "$DPFW_PID"; sleep 2
     stop_dpfw
     sleep 0.3; kill -TERM "$LIST" 2>/dev/null; wait "$LIST" 2>/dev/null
@@ -152,6 +179,10 @@ dpctl)
     check log.csv_rotations '>=' 2
     check log.csv_rotate_failures == 0
     check log.csv_dropped == 0
+    check alerts.acknowledged '>=' 1
+    check alerts.ack_unknown == 0
+    check node.alert_events_lost == 0
+    check log.alert_changes_lost == 0
     check supervision.send_failures == 0
     check supervision.watchdog_pings '>=' 10
     for f in "$OUT/dpfw.csv" "$OUT/dpfw.csv.1" "$OUT/dpfw.csv.2"; do
@@ -161,7 +192,10 @@ dpctl)
         else echo "FAIL: $(basename "$f") size $size or no header"; FAILS=$((FAILS + 1)); fi
     done
     for pat in '^<6>dpfw: version ' '^<6>dpfw: running: ' '^<5>dpfw: mode DP ' \
-               '^<4>dpfw: alert raised setpoint_refused ' '^<6>dpfw: health at [0-9]* s: '; do
+               '^<5>dpfw: alert raised setpoint_refused .*\[caution\]$' \
+               '^<4>dpfw: alert raised operator_heartbeat_lost .*\[warning\]$' \
+               '^<5>dpfw: alert acknowledged operator_heartbeat_lost ' \
+               '^<6>dpfw: health at [0-9]* s: '; do
         if grep -q "$pat" "$OUT/dpfw.err"; then echo "ok: journal line $pat"
         else echo "FAIL: no journal line $pat"; FAILS=$((FAILS + 1)); fi
     done

@@ -206,7 +206,12 @@ TEST(DpNodeTest, StandbyCommandsZeroAndDisabled) {
   EXPECT_FALSE(rig.alarm(Alarm::kOperatorHeartbeatLost));
   EXPECT_FALSE(rig.alarm(Alarm::kDeadReckoning));
   EXPECT_FALSE(rig.alarm(Alarm::kEstimatorInvalid));
-  // 7 thruster commands + status + 2 estimates + cycle stats + heartbeat.
+  // 7 thruster commands + status + 2 estimates + cycle stats + heartbeat. The start-up's
+  // conditions (thruster feedback not yet seen, the estimator not yet valid) are inside the
+  // start-up window (the longest loss timeout, 3 s): counted, not alerts.
+  EXPECT_EQ(rig.node.alerts().standing(), 0U);
+  EXPECT_GT(rig.node.alerts().counters().startup_inhibited.value(), 0U);
+  EXPECT_EQ(rig.node.alerts().counters().raises.value(), 0U);
   EXPECT_EQ(t.frames_sent, t.thruster_count + 5U);
   EXPECT_EQ(rig.panel.status().status.mode, DpMode::kStandby);
   EXPECT_TRUE(rig.panel.status().status_valid);
@@ -397,6 +402,67 @@ TEST(DpNodeTest, ThrusterFaultRemovesTheUnit) {
   rig.run(3);
   EXPECT_TRUE(t.thruster_available[3]);
   EXPECT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+}
+
+// Alert management end to end over the bus: a thruster fault is one alarm naming thruster 4
+// (index 3) on DpAlertEvent, DpStatus says an alarm is unacknowledged, the panel's
+// acknowledgement latches it as acknowledged, the repair returns it to normal; a fault that
+// clears before the acknowledgement stays latched (rectified-unacknowledged) until it.
+TEST(DpNodeTest, AlertsLatchOnTheBusUntilThePanelAcknowledges) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(30);
+  rig.engage_here();
+  rig.run(50);  // start-up alerts settle; acknowledge what is there
+  rig.panel.request_acknowledge(0U, 0U, true);
+  rig.run(3);
+  const std::size_t fault = alert_index(static_cast<std::size_t>(Alarm::kThrusterFault), 3U);
+  const auto& view = rig.panel.alerts();
+  ASSERT_FALSE(rig.panel.status().status.alarm_unacknowledged);
+  const std::uint32_t sent_before = rig.node.counters().alert_events_sent.value();
+  rig.player.fault_thruster_3 = true;
+  rig.run(3);
+  ASSERT_TRUE(view[fault].known);
+  EXPECT_EQ(view[fault].last.state, AlertState::kActiveUnacknowledged);
+  EXPECT_EQ(view[fault].last.priority, AlertPriority::kAlarm);
+  EXPECT_EQ(view[fault].last.unit, 3U);
+  EXPECT_TRUE(rig.panel.status().status.alarm_unacknowledged);
+  // One fault, one alert: one raise of one alert (the mode change is no alert).
+  EXPECT_EQ(rig.node.alerts().record(Alarm::kThrusterFault, 3U)->raises, 1U);
+  for (std::size_t k = 0U; k < rig.cfg.allocator.thruster_count; ++k) {
+    if (k != 3U) {
+      EXPECT_EQ(rig.node.alerts().record(Alarm::kThrusterFault, k)->state, AlertState::kNormal);
+    }
+  }
+  rig.panel.request_acknowledge(static_cast<std::uint8_t>(Alarm::kThrusterFault), 3U, false);
+  rig.run(3);
+  EXPECT_EQ(view[fault].last.state, AlertState::kActiveAcknowledged);
+  EXPECT_FALSE(rig.panel.status().status.alarm_unacknowledged);
+  // Standing alerts are repeated while no change is due.
+  rig.run(20);
+  EXPECT_GT(rig.node.counters().alert_repeats_sent.value(), 0U);
+  rig.player.fault_thruster_3 = false;
+  rig.run(3);
+  EXPECT_EQ(view[fault].last.state, AlertState::kNormal);
+  // Again, now repaired before anyone acknowledges: latched until the acknowledgement.
+  rig.player.fault_thruster_3 = true;
+  rig.run(3);
+  rig.player.fault_thruster_3 = false;
+  rig.run(30);
+  EXPECT_EQ(view[fault].last.state, AlertState::kRectifiedUnacknowledged);
+  EXPECT_TRUE(rig.panel.status().status.alarm_unacknowledged);
+  EXPECT_FALSE(rig.alarm(Alarm::kThrusterFault));  // the level bit is the condition
+  rig.panel.request_acknowledge(static_cast<std::uint8_t>(Alarm::kThrusterFault), 0xFFU, false);
+  rig.run(3);
+  EXPECT_EQ(view[fault].last.state, AlertState::kNormal);
+  EXPECT_FALSE(rig.panel.status().status.alarm_unacknowledged);
+  // raise, acknowledged, normal, raise, rectified, normal: six changes of this alert at least.
+  EXPECT_GE(rig.node.counters().alert_events_sent.value() - sent_before, 6U);
+  EXPECT_EQ(rig.node.alerts().record(Alarm::kThrusterFault, 3U)->raises, 2U);
+  EXPECT_EQ(rig.node.counters().alert_events_lost.value(), 0U);
+  EXPECT_EQ(rig.panel.counters().alert_unknown.value(), 0U);
+  EXPECT_EQ(rig.panel.counters().acks_sent.value(), 3U);
+  EXPECT_EQ(rig.node.alerts().counters().ack_unknown.value(), 0U);
 }
 
 // A drive that silently ignores its commands (Ready, no Fault) is found by the thruster

@@ -76,4 +76,43 @@ TEST(FrameEncoder, StatusEstimateAndCycleFrames) {
   EXPECT_EQ(FrameEncoder::heartbeat(200, 5, f), Status::kInvalidArgument);
 }
 
+TEST(FrameEncoder, AlertEventCarriesTheChangeAndTheUnacknowledgedBits) {
+  FrameEncoder enc;
+  dp::hal::CanFrame f;
+  DpStatus s;
+  s.alarm_unacknowledged = true;
+  ASSERT_EQ(enc.dp_status(s, f), Status::kOk);
+  EXPECT_EQ(field(f, "AlarmUnacknowledged"), 1.0);
+  EXPECT_EQ(field(f, "WarningUnacknowledged"), 0.0);
+  AlertChange c;
+  c.alarm = Alarm::kThrusterMismatch;
+  c.unit = 2U;
+  c.state = AlertState::kRectifiedUnacknowledged;
+  c.priority = AlertPriority::kAlarm;
+  c.time_ns = 1234 * dp::kNsPerS + 560 * dp::kNsPerMs;
+  ASSERT_EQ(enc.alert_event(c, false, f), Status::kOk);
+  EXPECT_EQ(f.id, protocol::kIdDpAlertEvent);
+  EXPECT_EQ(field(f, "AlertId"), static_cast<double>(Alarm::kThrusterMismatch));
+  EXPECT_EQ(field(f, "Unit"), 2.0);
+  EXPECT_EQ(field(f, "State"), 3.0);
+  EXPECT_EQ(field(f, "Priority"), 1.0);
+  EXPECT_EQ(field(f, "Repeat"), 0.0);
+  EXPECT_NEAR(field(f, "Time"), 1234.5, 1e-6);  // 0.1 s ticks, truncated
+  // A receiver with the data ID of 0x184 accepts it.
+  protocol::E2eReceiver rx;
+  protocol::E2eReceiverConfig rc;
+  rc.data_id = static_cast<std::uint16_t>(protocol::kIdDpAlertEvent);
+  rc.sync_frames = 1U;
+  ASSERT_EQ(rx.init(rc), Status::kOk);
+  EXPECT_EQ(rx.on_frame(f.data, f.dlc, 0), protocol::E2eState::kOk);
+  // The 24-bit time wraps after 2^24 ticks (19.4 days) instead of being refused.
+  c.time_ns = ((std::int64_t{1} << 24U) + 7) * 100 * dp::kNsPerMs;
+  c.unit = kNoAlertUnit;
+  ASSERT_EQ(enc.alert_event(c, true, f), Status::kOk);
+  EXPECT_NEAR(field(f, "Time"), 0.7, 1e-6);
+  EXPECT_EQ(field(f, "Unit"), 255.0);
+  EXPECT_EQ(field(f, "Repeat"), 1.0);
+  EXPECT_EQ(enc.counters().non_finite.value(), 0U);
+}
+
 }  // namespace

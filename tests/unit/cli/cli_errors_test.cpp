@@ -201,6 +201,38 @@ std::vector<Case> cases() {
                {"dpctl status: unknown option --follw"},
                {}});
   // move (issue 14): offsets from the present estimate.
+  v.push_back({"dpctl_ack_nothing",
+               dpctl,
+               "ack",
+               2,
+               {"dpctl ack: expected one alert NAME[:UNIT] or --all"},
+               {}});
+  v.push_back(
+      {"dpctl_ack_unknown", dpctl, "ack flood", 2, {"dpctl: ack: unknown alert 'flood'"}, {}});
+  v.push_back({"dpctl_ack_unit_range",
+               dpctl,
+               "ack thruster_fault:9",
+               2,
+               {"dpctl: ack: unit \"9\" of thruster_fault is not a thruster number 1..8"},
+               {}});
+  v.push_back({"dpctl_ack_no_unit",
+               dpctl,
+               "ack saturation:1",
+               2,
+               {"dpctl: ack: alert 'saturation' names no unit"},
+               {}});
+  v.push_back({"dpctl_ack_all_and_name",
+               dpctl,
+               "ack --all saturation",
+               2,
+               {"dpctl ack: --all takes no alert name"},
+               {}});
+  v.push_back({"dpctl_alerts_operand",
+               dpctl,
+               "alerts x",
+               2,
+               {"dpctl: alerts: unexpected argument 'x'"},
+               {}});
   v.push_back({"dpctl_move_nothing",
                dpctl,
                "move",

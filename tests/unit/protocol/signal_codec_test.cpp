@@ -1,6 +1,7 @@
 // Codec round trip for every signal of every message: limits, steps, "not available", "error".
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "firmware/protocol/message_spec.hpp"
@@ -34,7 +35,8 @@ TEST(SignalCodec, EverySignalRoundTripsOverItsRange) {
         ASSERT_EQ(encode(s, v, p), Status::kOk) << v;
         const DecodedSignal d = decode(s, p);
         ASSERT_EQ(d.state, SignalState::kValid) << v;
-        EXPECT_NEAR(d.value, v, 0.5 * s.factor + 1e-12) << v;
+        // Half a step, plus the double's rounding at this magnitude.
+        EXPECT_NEAR(d.value, v, 0.5 * s.factor + 1e-12 * std::max(1.0, std::fabs(v))) << v;
         // Bits outside the signal are untouched.
         Payload cleared = p;
         insert_raw(s, extract_raw(s, before), cleared);
