@@ -207,6 +207,7 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
                           lt.attitude_ns, lt.wind_ns}));
   alert_tx_cursor_ = 0U;
   alert_repeat_cursor_ = 0U;
+  version_countdown_ = 0U;
   saturation_delay_.reset();
   consequence_delay_.reset();
   for (AlarmDelay& d : position_rejected_delay_) {
@@ -596,6 +597,13 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
   send(encoder_.estimate_position(outputs_.estimate, f));
   send(encoder_.estimate_motion(outputs_.estimate, f));
   send(encoder_.cycle_stats(outputs_.cycle, f));
+  if (version_countdown_ == 0U) {
+    send(encoder_.version(version_, f));
+    const TimeNs per_s = kNsPerS / cfg_.period_ns;  // cfg validated: period > 0
+    version_countdown_ = per_s > 1 ? static_cast<std::uint32_t>(per_s - 1) : 0U;
+  } else {
+    --version_countdown_;
+  }
   send(FrameEncoder::heartbeat(protocol::kNodeDpfw, 5U, f));
   (void)control_bus_->flush(now_ns);  // kWouldBlock: the rest goes next flush, by deadline
   (void)sensor_bus_->flush(now_ns);

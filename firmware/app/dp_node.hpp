@@ -29,6 +29,7 @@
 #include "firmware/control/nmpc_controller.hpp"
 #include "firmware/control/pid_controller.hpp"
 #include "firmware/estimation/estimator.hpp"
+#include "firmware/version/version_fields.hpp"
 #include "hal/base/event_counter.hpp"
 #include "hal/base/status.hpp"
 #include "hal/base/time.hpp"
@@ -213,6 +214,10 @@ class DpNode {
   /// controller and allocator steps).
   [[nodiscard]] Status run_cycle(TimeNs now_ns) noexcept;
 
+  /// The software version DpVersion carries (once per second; dpfw sets its build's, a
+  /// simulation leaves it invalid: "0.0.0+unknown"). O(1).
+  void set_version(const VersionFields& v) noexcept { version_ = v; }
+
   /// Loop statistics that the program (LoopTimer) reports in DpCycleStats. O(1).
   void set_cycle_stats(const CycleStatsReport& stats) noexcept { cycle_stats_ = stats; }
 
@@ -376,6 +381,8 @@ class DpNode {
   AlertManager alerts_{};
   std::uint32_t alert_tx_cursor_{0U};    ///< last change sent as a DpAlertEvent
   std::size_t alert_repeat_cursor_{0U};  ///< round robin of the standing alerts
+  VersionFields version_{};              ///< sent in DpVersion once per second
+  std::uint32_t version_countdown_{0U};  ///< cycles to the next DpVersion (0: this one)
 
   DpNodeTelemetry telemetry_{};
   DpNodeCounters counters_{};

@@ -33,7 +33,8 @@ FrameEncoder::FrameEncoder() noexcept
       position_tx_{protocol::kIdDpEstimatePosition},
       motion_tx_{protocol::kIdDpEstimateMotion},
       cycle_tx_{protocol::kIdDpCycleStats},
-      alert_tx_{protocol::kIdDpAlertEvent} {}
+      alert_tx_{protocol::kIdDpAlertEvent},
+      version_tx_{protocol::kIdDpVersion} {}
 
 void FrameEncoder::put(const MessageSpec& m, const char* signal, double value,
                        Payload& p) noexcept {
@@ -142,6 +143,18 @@ Status FrameEncoder::alert_event(const AlertChange& c, bool repeat, hal::CanFram
   put(*m, "Priority", static_cast<double>(c.priority), p);
   put(*m, "Time", static_cast<double>(ticks) * 0.1, p);
   return finish(*m, alert_tx_, p, out);
+}
+
+Status FrameEncoder::version(const VersionFields& v, hal::CanFrame& out) noexcept {
+  const MessageSpec* m = protocol::match_frame(protocol::kIdDpVersion, false);
+  Payload p{};
+  put(*m, "Dirty", v.dirty ? 1.0 : 0.0, p);
+  put(*m, "CommitKnown", v.commit_known ? 1.0 : 0.0, p);
+  put(*m, "Major", static_cast<double>(v.major), p);
+  put(*m, "Minor", static_cast<double>(v.minor), p);
+  put(*m, "Patch", static_cast<double>(v.patch), p);
+  put(*m, "Commit", static_cast<double>(v.commit & 0x0FFF'FFFFU), p);
+  return finish(*m, version_tx_, p, out);
 }
 
 Status FrameEncoder::heartbeat(std::uint8_t node, std::uint8_t state, hal::CanFrame& out) noexcept {

@@ -9,6 +9,7 @@
 #include "firmware/app/alert_manager.hpp"
 #include "firmware/app/outputs.hpp"
 #include "firmware/protocol/e2e.hpp"
+#include "firmware/version/version_fields.hpp"
 #include "hal/base/event_counter.hpp"
 #include "hal/base/status.hpp"
 #include "hal/can/can_frame.hpp"
@@ -34,6 +35,8 @@ class FrameEncoder {
   /// DpAlertEvent of one alert: a change (repeat false) or a standing alert repeated. The
   /// time goes out modulo the field's range (19.4 days). O(signals).
   Status alert_event(const AlertChange& c, bool repeat, hal::CanFrame& out) noexcept;
+  /// DpVersion: the software version and commit (issue 15). O(signals).
+  [[nodiscard]] Status version(const VersionFields& v, hal::CanFrame& out) noexcept;
   /// CiA 301 heartbeat of `node` with `state` (5 = operational, 127 = pre-operational).
   static Status heartbeat(std::uint8_t node, std::uint8_t state, hal::CanFrame& out) noexcept;
 
@@ -51,6 +54,7 @@ class FrameEncoder {
   protocol::E2eSender motion_tx_;
   protocol::E2eSender cycle_tx_;
   protocol::E2eSender alert_tx_;
+  protocol::E2eSender version_tx_;
   EncoderCounters counters_{};
 };
 

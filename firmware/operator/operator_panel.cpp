@@ -103,6 +103,10 @@ Status OperatorPanel::init(hal::CanBus& control_bus, const OperatorPanelConfig& 
   rc.data_id = static_cast<std::uint16_t>(protocol::kIdDpAlertEvent);
   rc.sync_frames = 1U;
   st = st == Status::kOk ? alert_rx_.init(rc) : st;
+  // DpVersion comes once per second: the first one is shown, three missed make it stale.
+  rc.data_id = static_cast<std::uint16_t>(protocol::kIdDpVersion);
+  rc.timeout_ns = std::max(config.e2e_timeout_ns, 3 * kNsPerS);
+  st = st == Status::kOk ? version_rx_.init(rc) : st;
   if (st != Status::kOk) {
     return Status::kInvalidArgument;
   }
@@ -201,7 +205,7 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
     const MessageSpec* m = protocol::match_frame(id, false);
     if (m == nullptr || (id != protocol::kIdDpStatus && id != protocol::kIdDpEstimatePosition &&
                          id != protocol::kIdDpEstimateMotion && id != protocol::kIdDpCycleStats &&
-                         id != protocol::kIdDpAlertEvent)) {
+                         id != protocol::kIdDpAlertEvent && id != protocol::kIdDpVersion)) {
       counters_.ignored.increment();
       continue;
     }
@@ -213,6 +217,19 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
     if (id == protocol::kIdDpAlertEvent) {
       if (accept(alert_rx_, f)) {
         take_alert_event(*m, f);
+      }
+      continue;
+    }
+    if (id == protocol::kIdDpVersion) {
+      if (accept(version_rx_, f)) {
+        VersionFields& v = view_.version;
+        v.dirty = get(*m, "Dirty", p) > 0.5;
+        v.commit_known = get(*m, "CommitKnown", p) > 0.5;
+        v.major = static_cast<std::uint8_t>(get(*m, "Major", p));
+        v.minor = static_cast<std::uint8_t>(get(*m, "Minor", p));
+        v.patch = static_cast<std::uint8_t>(get(*m, "Patch", p));
+        v.commit = static_cast<std::uint32_t>(get(*m, "Commit", p));
+        v.valid = true;
       }
       continue;
     }
@@ -260,6 +277,8 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
   motion_rx_.poll(now_ns);
   cycle_rx_.poll(now_ns);
   alert_rx_.poll(now_ns);
+  version_rx_.poll(now_ns);
+  view_.version_valid = version_rx_.valid() && view_.version.valid;
   view_.status_valid = status_rx_.valid();
   view_.estimate_valid = position_rx_.valid() && motion_rx_.valid();
   view_.cycle_valid = view_.cycle_valid && cycle_rx_.valid();

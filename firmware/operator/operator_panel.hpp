@@ -15,6 +15,7 @@
 #include "firmware/app/inputs.hpp"
 #include "firmware/app/outputs.hpp"
 #include "firmware/protocol/e2e.hpp"
+#include "firmware/version/version_fields.hpp"
 #include "hal/base/event_counter.hpp"
 #include "hal/base/status.hpp"
 #include "hal/base/time.hpp"
@@ -43,6 +44,9 @@ struct DpStatusView {
   app::EstimateReport estimate{};
   bool cycle_valid{false};
   app::CycleStatsReport cycle{};
+  /// dpfw's version from DpVersion (once per second): valid while its source is (3 s timeout).
+  bool version_valid{false};
+  VersionFields version{};
   bool dpfw_alive{false};
   std::uint8_t dpfw_node_state{0U};
   TimeNs dpfw_heartbeat_ns{-1};
@@ -122,6 +126,7 @@ class OperatorPanel {
   protocol::E2eReceiver motion_rx_{};
   protocol::E2eReceiver cycle_rx_{};
   protocol::E2eReceiver alert_rx_{};
+  protocol::E2eReceiver version_rx_{};
   protocol::E2eSender ack_tx_{static_cast<std::uint16_t>(protocol::kIdAlertAcknowledge)};
   bool ack_pending_{false};
   app::AlertAcknowledgement ack_{};

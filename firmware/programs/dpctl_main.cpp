@@ -373,6 +373,13 @@ void print_status(const dp::op::DpStatusView& v, TimeNs now) {
   std::printf("unacknowledged alarm=%d warning=%d\n", s.alarm_unacknowledged ? 1 : 0,
               s.warning_unacknowledged ? 1 : 0);
   std::printf("dpfw heartbeat %s (state %u)\n", v.dpfw_alive ? "alive" : "lost", v.dpfw_node_state);
+  if (v.version_valid) {
+    std::array<char, 48> text{};
+    dp::format_version(v.version, text);
+    std::printf("dpfw version %s\n", text.data());
+  } else {
+    std::printf("dpfw version not received\n");
+  }
   std::fflush(stdout);
 }
 
@@ -447,7 +454,8 @@ int main(int argc, char** argv) {
       cfg.add_filter({dp::protocol::kIdDpStatus, 0x7FCU, false}) != Status::kOk ||
       cfg.add_filter({dp::protocol::kIdHeartbeatBase + dp::protocol::kNodeDpfw, 0x7FFU, false}) !=
           Status::kOk ||
-      cfg.add_filter({dp::protocol::kIdDpAlertEvent, 0x7FFU, false}) != Status::kOk) {
+      cfg.add_filter({dp::protocol::kIdDpAlertEvent, 0x7FFU, false}) != Status::kOk ||
+      cfg.add_filter({dp::protocol::kIdDpVersion, 0x7FFU, false}) != Status::kOk) {
     std::fprintf(stderr, "dpctl: bad interface name '%s'\n", iface);
     return 2;
   }
@@ -496,7 +504,12 @@ int main(int argc, char** argv) {
         }
         continue;
       }
-      if (v.status_valid && v.estimate_valid) {
+      if (v.status_valid && status_since < 0) {
+        status_since = now;
+      }
+      // DpVersion comes once per second: wait for it up to 1.5 s after the first status.
+      if (v.status_valid && v.estimate_valid &&
+          (v.version_valid || now - status_since >= 3 * dp::kNsPerS / 2)) {
         print_status(v, now);
         return 0;
       }

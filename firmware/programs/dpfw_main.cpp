@@ -880,6 +880,13 @@ int main(int argc, char** argv) {
     log_line(kLogError, "DpNode refused the configuration: %s\n", part != nullptr ? part : "?");
     return 2;
   }
+  // The version on the bus (DpVersion, once per second), from the same text as --version.
+  const dp::VersionFields version = dp::parse_version(dp::build_version());
+  if (!version.valid) {
+    log_line(kLogWarning, "WARNING: version '%s' does not fit DpVersion: sent as 0.0.0+unknown\n",
+             dp::build_version());
+  }
+  g_node.set_version(version);
 
   // Supervised restart: resume from the persisted state, then keep it up to date.
   if (opt.state_file != nullptr) {

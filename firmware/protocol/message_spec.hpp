@@ -67,6 +67,7 @@ inline constexpr std::uint32_t kIdDpStatus = 0x180U;
 inline constexpr std::uint32_t kIdDpEstimatePosition = 0x181U;
 inline constexpr std::uint32_t kIdDpEstimateMotion = 0x182U;
 inline constexpr std::uint32_t kIdDpCycleStats = 0x183U;
+inline constexpr std::uint32_t kIdDpVersion = 0x185U;      ///< dpfw's version and commit, 1 Hz
 inline constexpr std::uint32_t kIdDpAlertEvent = 0x184U;   ///< alert state changes + repetition
 inline constexpr std::uint32_t kIdHeartbeatBase = 0x700U;  ///< + CiA 301 node id
 inline constexpr std::uint8_t kNodeDpfw = 0x10U;

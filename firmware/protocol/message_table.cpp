@@ -111,6 +111,15 @@ constexpr auto kDpCycleStats = with_e2e(std::array{
     SignalSpec{"Overruns", 48, 16, kLe, false, 1.0, 0.0, 0.0, 65535.0, "", kNo},
 });
 
+constexpr auto kDpVersion = with_e2e(std::array{
+    SignalSpec{"Dirty", 12, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+    SignalSpec{"CommitKnown", 13, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+    SignalSpec{"Major", 16, 6, kLe, false, 1.0, 0.0, 0.0, 63.0, "", kNo},
+    SignalSpec{"Minor", 22, 6, kLe, false, 1.0, 0.0, 0.0, 63.0, "", kNo},
+    SignalSpec{"Patch", 28, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
+    SignalSpec{"Commit", 36, 28, kLe, false, 1.0, 0.0, 0.0, 268435455.0, "", kNo},
+});
+
 // CiA 301 heartbeat: one byte, the node state.
 constexpr std::array kHeartbeat{
     SignalSpec{"NodeState", 0, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
@@ -160,8 +169,9 @@ constexpr std::array kMessages{
     control("DpStatus", kIdDpStatus, kDpStatus),
     control("DpEstimatePosition", kIdDpEstimatePosition, kDpEstimatePosition),
     control("DpEstimateMotion", kIdDpEstimateMotion, kDpEstimateMotion),
-    control("DpCycleStats", kIdDpCycleStats, kDpCycleStats, 1000),
+    control("DpCycleStats", kIdDpCycleStats, kDpCycleStats),
     control("DpAlertEvent", kIdDpAlertEvent, kDpAlertEvent),
+    control("DpVersion", kIdDpVersion, kDpVersion, 1000),
     heartbeat("HeartbeatDpfw", kNodeDpfw),
     heartbeat("HeartbeatOperator", kNodeOperator),
     heartbeat("HeartbeatThruster0", kNodeThrusterBase + 0U),

@@ -17,6 +17,8 @@ bool parse_dbc_file(const std::string& path, std::vector<DbcMessage>& out, std::
   // SG_ <name> : <start>|<len>@<order><sign> (<factor>,<offset>) [<min>|<max>] "<unit>" <rx>
   const std::regex sg(
       R"(^\s*SG_\s+(\w+)\s*:\s*(\d+)\|(\d+)@([01])([+-])\s*\(([^,]+),([^)]+)\)\s*\[([^|]+)\|([^\]]+)\]\s*"([^"]*)\"\s*(.*)$)");
+  // BA_ "GenMsgCycleTime" BO_ <id> <ms>;
+  const std::regex cycle(R"(^BA_\s+"GenMsgCycleTime"\s+BO_\s+(\d+)\s+(\d+)\s*;\s*$)");
   std::string line;
   int line_no = 0;
   while (std::getline(in, line)) {
@@ -52,6 +54,23 @@ bool parse_dbc_file(const std::string& path, std::vector<DbcMessage>& out, std::
       s.maximum = std::stod(m[9].str());
       s.unit = m[10].str();
       out.back().signals.push_back(std::move(s));
+    } else if (line.rfind("BA_ \"GenMsgCycleTime\" BO_", 0) == 0) {
+      if (!std::regex_match(line, m, cycle)) {
+        error = path + ":" + std::to_string(line_no) + ": malformed GenMsgCycleTime line";
+        return false;
+      }
+      const std::uint64_t raw_id = std::stoull(m[1].str());
+      bool found = false;
+      for (DbcMessage& msg : out) {
+        if ((msg.id | (msg.extended ? 0x8000'0000U : 0U)) == raw_id) {
+          msg.cycle_time_ms = static_cast<unsigned>(std::stoul(m[2].str()));
+          found = true;
+        }
+      }
+      if (!found) {
+        error = path + ":" + std::to_string(line_no) + ": GenMsgCycleTime of no message";
+        return false;
+      }
     }
   }
   return true;

@@ -28,6 +28,7 @@ struct DbcMessage {
   unsigned dlc{0};
   std::string transmitter;
   std::vector<DbcSignal> signals;
+  unsigned cycle_time_ms{0};  // BA_ "GenMsgCycleTime"; 0 when the DBC gives none (sporadic)
 };
 
 /// Parses the file; on any malformed BO_/SG_ line, returns false and says why in `error`.

@@ -4,6 +4,11 @@ dp_add_gtest(common_test
   LIBS dp_common
   LABELS unit)
 
+dp_add_gtest(version_test
+  SOURCES version/version_fields_test.cpp
+  LIBS dp_version
+  LABELS unit)
+
 dp_add_gtest(math_test
   SOURCES math/angles_test.cpp
   LIBS dp_math

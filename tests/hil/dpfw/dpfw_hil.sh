@@ -111,6 +111,13 @@ dpctl)
     cat "$OUT/status.txt"
     if [ $rc -eq 0 ] && grep -q -E '^mode DP' "$OUT/status.txt"; then echo "ok: dpctl status shows DP"
     else echo "FAIL: dpctl status rc=$rc"; FAILS=$((FAILS + 1)); fi
+    # The version on the bus (DpVersion, issue 15) is the one dpfw --version prints, to the
+    # commit's first 7 hex digits.
+    want=$("$DPFW" --version | awk '{print $2}')
+    shown=$(awk '$1 == "dpfw" && $2 == "version" {print $3}' "$OUT/status.txt")
+    short=$(echo "$want" | sed -E 's/^([0-9.]+\+g[0-9a-f]{7})[0-9a-f]*/\1/')
+    if [ -n "$shown" ] && [ "$shown" = "$short" ]; then echo "ok: dpctl status shows dpfw version $shown ($want)"
+    else echo "FAIL: dpctl status version '$shown', dpfw --version '$want'"; FAILS=$((FAILS + 1)); fi
     # The operator's thruster reset: sent without a setpoint, confirmed by thruster_mismatch
     # clear in five status frames.
     "$DPCTL" --if vcan1 --timeout-s 10 reset-thrusters >"$OUT/reset.txt" 2>&1; rc=$?

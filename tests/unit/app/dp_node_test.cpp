@@ -218,6 +218,26 @@ TEST(DpNodeTest, StandbyCommandsZeroAndDisabled) {
   EXPECT_TRUE(rig.panel.status().dpfw_alive);
 }
 
+TEST(DpNodeTest, VersionReachesThePanelOncePerSecond) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.node.set_version(dp::parse_version("0.7.2+g89abcdef0123"));
+  rig.run(2);  // cycle 0 sends DpVersion; the panel reads it in cycle 1
+  const auto& v = rig.panel.status();
+  ASSERT_TRUE(v.version_valid);
+  EXPECT_EQ(v.version.minor, 7U);
+  EXPECT_EQ(v.version.patch, 2U);
+  EXPECT_EQ(v.version.commit, 0x89abcdeU);
+  EXPECT_TRUE(v.version.commit_known);
+  EXPECT_FALSE(v.version.dirty);
+  const std::uint32_t without = rig.node.telemetry().frames_sent;  // cycle 1: none
+  rig.run(8);  // cycles 2..9 (100 ms): none either
+  EXPECT_EQ(rig.node.telemetry().frames_sent, without);
+  rig.run(1);  // cycle 10, 1 s after the first
+  EXPECT_EQ(rig.node.telemetry().frames_sent, without + 1U);
+  EXPECT_TRUE(rig.panel.status().version_valid);
+}
+
 TEST(DpNodeTest, EngageHoldAndStandbyThroughThePanel) {
   Rig rig;
   ASSERT_EQ(rig.init(), Status::kOk);

@@ -115,4 +115,20 @@ TEST(FrameEncoder, AlertEventCarriesTheChangeAndTheUnacknowledgedBits) {
   EXPECT_EQ(enc.counters().non_finite.value(), 0U);
 }
 
+TEST(FrameEncoder, VersionFrameCarriesTheFields) {
+  FrameEncoder enc;
+  dp::hal::CanFrame f;
+  const dp::VersionFields v = dp::parse_version("3.14.159+gabcdef0123.dirty");
+  ASSERT_TRUE(v.valid);
+  ASSERT_EQ(enc.version(v, f), Status::kOk);
+  EXPECT_EQ(f.id, protocol::kIdDpVersion);
+  EXPECT_EQ(field(f, "Major"), 3.0);
+  EXPECT_EQ(field(f, "Minor"), 14.0);
+  EXPECT_EQ(field(f, "Patch"), 159.0);
+  EXPECT_EQ(field(f, "Commit"), static_cast<double>(0xabcdef0U));
+  EXPECT_EQ(field(f, "Dirty"), 1.0);
+  EXPECT_EQ(field(f, "CommitKnown"), 1.0);
+  EXPECT_EQ(enc.counters().clamped.value(), 0U);
+}
+
 }  // namespace

@@ -41,6 +41,7 @@ TEST(DbcMatch, EveryTableMessageIsInTheDbcWithTheSameLayout) {
     EXPECT_EQ(d.id, m.id);
     EXPECT_EQ(d.extended, m.extended);
     EXPECT_EQ(d.dlc, m.dlc);
+    EXPECT_EQ(d.cycle_time_ms, m.cycle_time_ms) << "GenMsgCycleTime";
     ASSERT_EQ(d.signals.size(), m.signals.size());
     for (std::size_t i = 0; i < m.signals.size(); ++i) {
       const auto& s = m.signals[i];
