@@ -165,6 +165,32 @@ enum class AlertPriority : std::uint8_t { kAlarm = 1, kWarning = 2, kCaution = 3
   }
 }
 
+/// The alarms that cause alarm `a` when they hold (bit field; 0: none): one fault, one alert.
+/// A bus down times out everything behind it; every position reference lost is dead reckoning;
+/// every gyro lost is heading lost. The alert manager does not raise a consequence while one of
+/// its causes holds (it is in the cause's alert), and raises it when the cause has gone and the
+/// consequence stays. O(1).
+[[nodiscard]] constexpr std::uint32_t alarm_causes(Alarm a) noexcept {
+  const std::uint32_t sensor_bus = alarm_bit(Alarm::kSensorBusDown);
+  switch (a) {
+    case Alarm::kPositionRefRejected:
+    case Alarm::kPositionRefLost:
+      return alarm_bit(Alarm::kDeadReckoning) | sensor_bus;
+    case Alarm::kHeadingRefRejected:
+      return alarm_bit(Alarm::kHeadingLost) | sensor_bus;
+    case Alarm::kDeadReckoning:
+    case Alarm::kHeadingLost:
+    case Alarm::kAttitudeLost:
+    case Alarm::kWindLost:
+    case Alarm::kRateOfTurnLost:
+      return sensor_bus;
+    case Alarm::kThrusterFeedbackLost:
+      return alarm_bit(Alarm::kControlBusDown);
+    default:
+      return 0U;
+  }
+}
+
 /// "alarm", "warning", "caution". O(1).
 [[nodiscard]] constexpr const char* priority_name(AlertPriority p) noexcept {
   switch (p) {

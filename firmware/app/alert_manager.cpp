@@ -95,6 +95,17 @@ void AlertManager::update(std::uint32_t alarms, const std::array<std::uint32_t, 
         r.inhibited = true;
         on = false;  // rises when the window ends, if still present
       }
+      const bool active = r.state == AlertState::kActiveUnacknowledged ||
+                          r.state == AlertState::kActiveAcknowledged;
+      if (on && !active && (alarms & alarm_causes(a)) != 0U) {
+        if (!r.aggregated) {
+          counters_.aggregated.increment();
+        }
+        r.aggregated = true;
+        on = false;  // part of its cause's alert; rises if it outlasts the cause
+      } else if (!on) {
+        r.aggregated = false;
+      }
       const bool rose = on && !r.condition;
       r.condition = on;
       if (rose) {

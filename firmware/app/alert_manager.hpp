@@ -120,7 +120,8 @@ struct AlertRecord {
   TimeNs raised_ns{-1};   ///< last rise of the condition, -1 never
   TimeNs changed_ns{-1};  ///< last state change
   std::uint32_t raises{0U};
-  bool inhibited{false};  ///< its condition was present inside the start-up window
+  bool inhibited{false};   ///< its condition was present inside the start-up window
+  bool aggregated{false};  ///< its condition rose while a cause held: in the cause's alert
 };
 
 struct AlertCounters {
@@ -129,6 +130,7 @@ struct AlertCounters {
   EventCounter ack_ignored;   ///< acknowledgements that found nothing to acknowledge
   EventCounter ack_unknown;   ///< acknowledgements naming no alert (bad id or unit)
   EventCounter startup_inhibited;  ///< conditions that rose inside the start-up window (not alerts)
+  EventCounter aggregated;  ///< consequences that rose while their cause held (alarm_causes())
 };
 
 class AlertManager {
@@ -143,7 +145,9 @@ class AlertManager {
   void reset(TimeNs startup_inhibit_ns = 0) noexcept;
 
   /// This cycle's conditions: `alarms` (bit field, alarms.hpp) and, for the alarms of a unit
-  /// kind, `units[alarm]` (bit k = unit k). Raises, rectifies and clears alerts. O(instances).
+  /// kind, `units[alarm]` (bit k = unit k). Raises, rectifies and clears alerts. A condition
+  /// that rises while one of its causes holds (alarm_causes(), this cycle's `alarms`) is not
+  /// raised but counted in `aggregated`; if it outlasts its causes it raises then. O(instances).
   void update(std::uint32_t alarms, const std::array<std::uint32_t, kAlarmCount>& units,
               TimeNs now_ns) noexcept;
 

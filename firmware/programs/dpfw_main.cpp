@@ -395,6 +395,8 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   line("alerts", "acknowledged", al.acknowledged);
   line("alerts", "ack_ignored", al.ack_ignored);
   line("alerts", "ack_unknown", al.ack_unknown);
+  line("alerts", "startup_inhibited", al.startup_inhibited);
+  line("alerts", "aggregated", al.aggregated);
   std::printf("alerts.standing %zu\n", n.alerts().standing());
   line("thruster_monitor", "detections", n.thruster_monitor().counters().detections);
   line("thruster_monitor", "resets", n.thruster_monitor().counters().resets);

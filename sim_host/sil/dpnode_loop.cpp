@@ -134,6 +134,8 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   const TimeNs engage_ns = static_cast<TimeNs>(std::llround(sc.engage_time_s * 1e9));
   bool requested = false;
   TimeNs last_request_ns = 0;
+  std::uint32_t alert_cursor = 0U;
+  std::uint32_t alerts_lost = 0U;
   double engaged_at = -1.0;
   const auto wall0 = std::chrono::steady_clock::now();
   for (long k = 0; k <= steps; ++k) {
@@ -184,6 +186,12 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
     rec.saturated.push_back(tm.saturated_surge || tm.saturated_sway || tm.saturated_yaw ? 1 : 0);
     rec.mode.push_back(static_cast<int>(tm.mode));
     rec.alarms.push_back(tm.active_alarms);
+    std::array<app::AlertChange, 16> changes{};
+    for (std::size_t n = node->alerts().read_changes(alert_cursor, changes, alerts_lost); n > 0U;
+         n = node->alerts().read_changes(alert_cursor, changes, alerts_lost)) {
+      rec.alert_changes.insert(rec.alert_changes.end(), changes.begin(),
+                               changes.begin() + static_cast<std::ptrdiff_t>(n));
+    }
     rec.compute_ns.push_back(in_dp ? static_cast<double>(tm.controller_compute_ns) : 0.0);
 
     if (k == steps) break;
@@ -203,6 +211,9 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
         {plant_node.faults().timeline().faults[e.fault].label, e.time_s, e.started});
   }
   if (engaged_at < 0.0) info.notes.push_back("DP was never engaged (DpNode stayed in STANDBY)");
+  if (alerts_lost > 0U) {
+    throw std::runtime_error("alert changes lost from the ring: " + std::to_string(alerts_lost));
+  }
   info.notes.push_back("DpNode counters: estimator_failures " +
                        std::to_string(c.estimator_failures.value()) + ", setpoints_refused " +
                        std::to_string(c.setpoints_refused.value()) + ", alarm_raises " +

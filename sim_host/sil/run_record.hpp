@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/app/alert_manager.hpp"
 #include "sim_host/sil/sil_scenario.hpp"
 
 namespace dp::sil {
@@ -29,6 +30,8 @@ struct RunRecord {
   std::vector<std::uint32_t> alarms;  ///< DpNode active alarm bits (firmware/app/alarms.hpp)
   std::vector<double> compute_ns;     ///< controller step duration (wall clock)
   std::vector<std::string> thruster_names;
+  /// Every alert state change of the run, in order (dpnode backend; empty for core).
+  std::vector<app::AlertChange> alert_changes;
 };
 
 struct RunInfo {

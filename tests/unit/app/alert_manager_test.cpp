@@ -77,6 +77,47 @@ TEST(AlertManager, StartUpConditionsAreNotAlertsUnlessTheyOutlastTheWindow) {
   EXPECT_EQ(f.m.counters().raises.value(), 1U);
 }
 
+TEST(AlertManager, OneFaultOneAlert) {
+  Feed f;
+  // Every position reference lost in one cycle: one alert, dead reckoning; the references'
+  // losses are part of it.
+  f.set_unit(Alarm::kPositionRefLost, 0U, true);
+  f.set_unit(Alarm::kPositionRefLost, 1U, true);
+  f.set(Alarm::kDeadReckoning, true);
+  f.step();
+  EXPECT_EQ(f.state(Alarm::kDeadReckoning), AlertState::kActiveUnacknowledged);
+  EXPECT_EQ(f.state(Alarm::kPositionRefLost, 0U), AlertState::kNormal);
+  EXPECT_EQ(f.state(Alarm::kPositionRefLost, 1U), AlertState::kNormal);
+  EXPECT_EQ(f.m.counters().raises.value(), 1U);
+  EXPECT_EQ(f.m.counters().aggregated.value(), 2U);
+  f.step();
+  EXPECT_EQ(f.m.counters().aggregated.value(), 2U);  // counted once per rise
+  // Reference 0 comes back, reference 1 stays lost: the cause has gone, its consequence that
+  // remains is an alert of its own now.
+  f.set_unit(Alarm::kPositionRefLost, 0U, false);
+  f.set(Alarm::kDeadReckoning, false);
+  f.set_unit(Alarm::kPositionRefLost, 1U, true);
+  f.step();
+  EXPECT_EQ(f.state(Alarm::kDeadReckoning), AlertState::kRectifiedUnacknowledged);
+  EXPECT_EQ(f.state(Alarm::kPositionRefLost, 0U), AlertState::kNormal);
+  EXPECT_EQ(f.state(Alarm::kPositionRefLost, 1U), AlertState::kActiveUnacknowledged);
+  // An alert raised before its cause stays (two faults, two alerts): thruster 2's feedback lost,
+  // then the control bus goes down and every feedback times out.
+  Feed g;
+  g.set_unit(Alarm::kThrusterFeedbackLost, 2U, true);
+  g.step();
+  for (std::size_t k = 0U; k < 7U; ++k) {
+    g.set_unit(Alarm::kThrusterFeedbackLost, k, true);
+  }
+  g.set(Alarm::kControlBusDown, true);
+  g.step();
+  EXPECT_EQ(g.state(Alarm::kThrusterFeedbackLost, 2U), AlertState::kActiveUnacknowledged);
+  EXPECT_EQ(g.state(Alarm::kThrusterFeedbackLost, 0U), AlertState::kNormal);
+  EXPECT_EQ(g.state(Alarm::kControlBusDown), AlertState::kActiveUnacknowledged);
+  EXPECT_EQ(g.m.counters().raises.value(), 2U);
+  EXPECT_EQ(g.m.counters().aggregated.value(), 6U);
+}
+
 TEST(AlertManager, AlarmLatchesUntilAcknowledgedAndClears) {
   Feed f;
   std::uint32_t cursor = 0U;

@@ -11,8 +11,10 @@
 // detections are issue 13's open work, not passed by this test. For a thruster fault, also: no
 // uncommanded thrust, i.e. from the detection on the firmware commands the unit to zero
 // (Enable 0, the stop request) and the unit's real thrust is below 2 % of its rating from 20 s
-// after the detection to the end. Not asserted yet, because the firmware has no alert
-// management: one alert per fault naming the unit, latching, acknowledge (issue 13).
+// after the detection to the end. And one fault, one alert: exactly one alert is raised from
+// the fault's start on (firmware/app/alert_manager.hpp: the detecting alarm, naming the failed
+// unit where its alarm has units), and it is still latched at the end (nobody acknowledges in
+// this run); a sensor fault that ends is rectified by then (re-accepted, with the event).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -153,6 +155,57 @@ TEST_P(FailureMode, HoldsPositionAndRaisesTheAlarm) {
   std::printf("  detected by %s after %.1f s (bound %.1f s, measured %.1f s)\n", d->alarm, delay_s,
               d->max_delay_s, d->measured_s);
   EXPECT_LE(delay_s, d->max_delay_s) << name;
+
+  // One fault, one alert, latched.
+  std::size_t expected_unit = app::kNoAlertUnit;
+  if (d->thruster != nullptr) {
+    const auto& ids = rec.thruster_names;
+    expected_unit = static_cast<std::size_t>(
+        std::find(ids.begin(), ids.end(), std::string(d->thruster)) - ids.begin());
+  } else if (name.starts_with("gnss1") || name.starts_with("gyro1")) {
+    expected_unit = 0U;  // the first position reference / gyro of the vessel package
+  }
+  std::vector<app::AlertChange> raised;
+  int reactivations = 0;
+  const app::AlertChange* last = nullptr;  // the raised alert's latest change
+  for (const app::AlertChange& c : rec.alert_changes) {
+    const bool rise = c.state == app::AlertState::kActiveUnacknowledged ||
+                      (c.state == app::AlertState::kActiveAcknowledged &&
+                       c.priority == app::AlertPriority::kCaution);
+    // A rise of an alert already on the list (rectified, not yet acknowledged, active again)
+    // is the same alert: counted as a re-activation, not as another alert.
+    const bool listed = std::any_of(raised.begin(), raised.end(), [&](const app::AlertChange& r) {
+      return r.alarm == c.alarm && r.unit == c.unit;
+    });
+    if (static_cast<double>(c.time_ns) * 1e-9 >= t0 && rise) {
+      if (listed) {
+        ++reactivations;
+      } else {
+        raised.push_back(c);
+      }
+    }
+    if (!raised.empty() && c.alarm == raised.front().alarm && c.unit == raised.front().unit) {
+      last = &c;
+    }
+  }
+  std::string alert_list;
+  for (const app::AlertChange& c : raised) {
+    alert_list += std::string(alert_list.empty() ? "" : ", ") + app::alarm_name(c.alarm) +
+                  (c.unit == app::kNoAlertUnit ? "" : " unit " + std::to_string(c.unit));
+  }
+  std::printf("  alerts raised: %s (re-activated while unacknowledged: %d)\n",
+              alert_list.empty() ? "none" : alert_list.c_str(), reactivations);
+  ASSERT_EQ(raised.size(), 1U) << name << ": one fault, one alert; got " << alert_list;
+  EXPECT_STREQ(app::alarm_name(raised.front().alarm), d->alarm) << name;
+  EXPECT_EQ(raised.front().unit, expected_unit) << name;
+  ASSERT_NE(last, nullptr);
+  EXPECT_NE(last->state, app::AlertState::kNormal) << name << ": the alert is still latched";
+  const double fault_end_s = t0 + sc.faults.faults.front().duration_s;
+  if (d->thruster == nullptr && sc.faults.faults.front().duration_s > 0.0 &&
+      fault_end_s + 30.0 < rec.time_s.back()) {
+    EXPECT_EQ(last->state, app::AlertState::kRectifiedUnacknowledged)
+        << name << ": the sensor is re-accepted after its fault";
+  }
   if (d->thruster == nullptr) return;
 
   // No uncommanded thrust from the failed unit.
