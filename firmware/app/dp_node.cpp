@@ -77,6 +77,7 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
     return fail("timeouts");
   }
   if (cfg.alarm_settings.saturation_ns < 0 || cfg.alarm_settings.reference_rejected_ns < 0 ||
+      cfg.alarm_settings.reference_rejected_hold_ns < 0 ||
       cfg.alarm_settings.consequence_ns < 0) {
     return fail("alarm_settings");
   }
@@ -687,17 +688,19 @@ std::uint32_t DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
   };
   // Position and heading references, estimator.
   const TimeNs ref_delay = cfg_.alarm_settings.reference_rejected_ns;
+  const TimeNs ref_hold = cfg_.alarm_settings.reference_rejected_hold_ns;
   for (std::size_t k = 0U; k < cfg_.estimator.position_count; ++k) {
     const estimation::ReferenceState s = estimator_.positions().state(k);
     set_unit(Alarm::kPositionRefLost, k, s == estimation::ReferenceState::kTimeout);
     const bool rejected =
         estimator_.positions().alarm(k) && s != estimation::ReferenceState::kTimeout;
     set_unit(Alarm::kPositionRefRejected, k,
-             position_rejected_delay_[k].update(rejected, now_ns, ref_delay));
+             position_rejected_delay_[k].update(rejected, now_ns, ref_delay, ref_hold));
   }
   for (std::size_t k = 0U; k < cfg_.estimator.heading_count; ++k) {
     set_unit(Alarm::kHeadingRefRejected, k,
-             heading_rejected_delay_[k].update(estimator_.headings().alarm(k), now_ns, ref_delay));
+             heading_rejected_delay_[k].update(estimator_.headings().alarm(k), now_ns, ref_delay,
+                                               ref_hold));
   }
   set(alarms, Alarm::kDeadReckoning, est_out_.dead_reckoning);
   set(alarms, Alarm::kHeadingLost, est_out_.heading_dead_reckoning);

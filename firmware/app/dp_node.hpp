@@ -64,6 +64,8 @@ struct AlarmSettings {
   /// kPositionRefRejected / kHeadingRefRejected: one reference failing its checks (a single
   /// noisy fix outside a gate is counted by the estimator, not alarmed).
   TimeNs reference_rejected_ns{3 * kNsPerS};
+  /// Their off-delay: raised, they stay until the reference has passed for this long.
+  TimeNs reference_rejected_hold_ns{10 * kNsPerS};
   /// kConsequence: the single-failure analysis finds a case unattainable. Near the capability
   /// limit the verdict of the round-robin sweep toggles with the gusts.
   TimeNs consequence_ns{10 * kNsPerS};

@@ -63,6 +63,7 @@ Status default_node_settings(DpNodeConfig& out) noexcept {
   c.thruster_monitor.freeze_span_ratio = fw::thruster_monitor_freeze_span_ratio_value;
   c.alarm_settings.saturation_ns = seconds(fw::alarm_delay_saturation_s_value);
   c.alarm_settings.reference_rejected_ns = seconds(fw::alarm_delay_reference_rejected_s_value);
+  c.alarm_settings.reference_rejected_hold_ns = seconds(fw::alarm_hold_reference_rejected_s_value);
   c.alarm_settings.saturation_shortfall_ratio = fw::saturation_shortfall_ratio_value;
   c.alarm_settings.consequence_ns = seconds(fw::alarm_delay_consequence_s_value);
   c.alarm_settings.overrun_count = static_cast<std::uint32_t>(fw::alarm_overrun_count_value);

@@ -208,7 +208,7 @@ struct Reader {
 };
 
 // Sensor source fields come from the sensor registry (app::SensorDevice::config_key).
-constexpr std::array<const char*, 56> kKnownFields{"name",
+constexpr std::array<const char*, 57> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -246,6 +246,7 @@ constexpr std::array<const char*, 56> kKnownFields{"name",
                                                    "resume_timeout_s",
                                                    "alarm_delay_saturation_s",
                                                    "alarm_delay_reference_rejected_s",
+                                                   "alarm_hold_reference_rejected_s",
                                                    "saturation_shortfall_ratio",
                                                    "alarm_delay_consequence_s",
                                                    "alarm_overrun_count",
@@ -408,6 +409,7 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   r.seconds("resume_timeout_s", n.timeouts.resume_timeout_ns);
   r.seconds("alarm_delay_saturation_s", n.alarm_settings.saturation_ns);
   r.seconds("alarm_delay_reference_rejected_s", n.alarm_settings.reference_rejected_ns);
+  r.seconds("alarm_hold_reference_rejected_s", n.alarm_settings.reference_rejected_hold_ns);
   r.seconds("alarm_delay_consequence_s", n.alarm_settings.consequence_ns);
   double overrun_count = n.alarm_settings.overrun_count;
   r.number("alarm_overrun_count", overrun_count, 1.0, static_cast<double>(app::kMaxOverrunCount),

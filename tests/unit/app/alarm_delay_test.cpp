@@ -37,5 +37,21 @@ TEST(AlarmDelayTest, ZeroDelayPassesTheConditionThrough) {
   EXPECT_EQ(d.since_ns(), -1);
 }
 
+TEST(AlarmDelayTest, TheHoldKeepsARaisedAlarmThroughShortBreaks) {
+  AlarmDelay d;
+  const TimeNs delay = 3 * kS;
+  const TimeNs hold = 10 * kS;
+  EXPECT_FALSE(d.update(true, 0, delay, hold));
+  EXPECT_FALSE(d.update(false, 1 * kS, delay, hold));  // not raised yet: nothing to hold
+  EXPECT_FALSE(d.update(true, 2 * kS, delay, hold));
+  EXPECT_TRUE(d.update(true, 5 * kS, delay, hold));
+  EXPECT_TRUE(d.update(false, 6 * kS, delay, hold));    // a pass inside the hold
+  EXPECT_TRUE(d.update(true, 7 * kS, delay, hold));     // still raised: the hold restarts
+  EXPECT_TRUE(d.update(false, 16 * kS, delay, hold));   // 9 s clear
+  EXPECT_FALSE(d.update(false, 17 * kS, delay, hold));  // 10 s clear: gone
+  EXPECT_FALSE(d.update(true, 18 * kS, delay, hold));   // a new spell needs the delay again
+  EXPECT_TRUE(d.update(true, 21 * kS, delay, hold));
+}
+
 }  // namespace
 }  // namespace dp::app

@@ -198,6 +198,8 @@ TEST_P(FailureMode, HoldsPositionAndRaisesTheAlarm) {
   ASSERT_EQ(raised.size(), 1U) << name << ": one fault, one alert; got " << alert_list;
   EXPECT_STREQ(app::alarm_name(raised.front().alarm), d->alarm) << name;
   EXPECT_EQ(raised.front().unit, expected_unit) << name;
+  // Nor a flicker of it (the reference alarms' off-delay, alarm_hold_reference_rejected_s).
+  EXPECT_EQ(reactivations, 0) << name << ": the alert went active again while unacknowledged";
   ASSERT_NE(last, nullptr);
   EXPECT_NE(last->state, app::AlertState::kNormal) << name << ": the alert is still latched";
   const double fault_end_s = t0 + sc.faults.faults.front().duration_s;
