@@ -77,8 +77,7 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
     return fail("timeouts");
   }
   if (cfg.alarm_settings.saturation_ns < 0 || cfg.alarm_settings.reference_rejected_ns < 0 ||
-      cfg.alarm_settings.reference_rejected_hold_ns < 0 ||
-      cfg.alarm_settings.consequence_ns < 0) {
+      cfg.alarm_settings.reference_rejected_hold_ns < 0 || cfg.alarm_settings.consequence_ns < 0) {
     return fail("alarm_settings");
   }
   if (cfg.alarm_settings.overrun_count < 1U ||
