@@ -12,7 +12,11 @@ Asserted (exit 1 on a failure), from the plant's truth (OUT_DIR/plant/truth.csv)
 - per fault, the alarm that detects it (EXPECTED below: the SIL failure-mode set's alarm and
   bound, tests/unit/sil/failure_mode_test.cpp) rises within its bound after the fault's start;
 - per thruster fault, no uncommanded thrust: the unit's real thrust is below 2 % of its rating
-  from 20 s after the detection until the next fault starts.
+  from 20 s after the detection until the next fault starts;
+- one fault, one alert: from each fault's start until the next one's, dpfw's log raises exactly
+  one alert (firmware/app/alert_manager.hpp), the expected alarm, naming the failed unit where
+  its alarm has units (thruster N, position reference N, gyro N: N from 1 in the package's
+  order), and no alert is raised again while unacknowledged.
   dpfw's log is on dpfw's clock: it is put on plant time by the engage (the first DP row of
   dpfw.csv against the plant's recording of the engage command). That puts dpfw's rows early
   by the engage's latency (up to a few control periods), so a rise counts from ALIGN_S before
@@ -115,7 +119,43 @@ def main():
         if unit == "thruster" and rose:
             check_stopped(a.out_dir, fa, t0 + delay, faults, t)
             check_named(a.out_dir, fa, name)
+        later = [f["start_s"] for f in faults if f["start_s"] > t0]
+        check_one_alert(a.out_dir, i, fa, name, t0, min(later) if later else float("inf"), offset)
     return finish()
+
+
+ALERT_LINE = re.compile(r"dpfw: alert raised (\w+)(?: \(([a-z ]+) (\d+)\))? at ([-\d.]+) s \[(\w+)\]$")
+
+
+def check_one_alert(out_dir, i, fa, alarm, t0, t_next, offset):
+    """Exactly one alert raised from t0 - ALIGN_S to t_next - ALIGN_S (plant time): `alarm`,
+    naming the unit for the alarms of units."""
+    with open(os.path.join(out_dir, "dpfw.out")) as f:
+        raised = []
+        for ln in f:
+            m = ALERT_LINE.search(ln.strip())
+            if m and t0 - ALIGN_S <= float(m.group(4)) - offset < t_next - ALIGN_S:
+                raised.append((m.group(1), m.group(2), int(m.group(3)) if m.group(3) else None))
+    shown = ", ".join("%s%s" % (n, " (%s %d)" % (k, u) if k else "") for n, k, u in raised)
+    print("  fault[%d] alerts raised: %s" % (i, shown or "none"))
+    distinct = sorted(set(raised))
+    check(len(distinct) == 1 and distinct[0][0] == alarm,
+          "fault[%d] gives one alert, %s" % (i, alarm))
+    check(len(raised) == len(distinct), "fault[%d]: its alert raised once (no flicker)" % i)
+    if distinct and distinct[0][1] is not None:
+        want = unit_number(fa["unit"])
+        if want is not None:
+            check(distinct[0][2] == want, "fault[%d]'s alert names unit %d" % (i, want))
+
+
+def unit_number(unit):
+    """1-based number of a timeline unit as dpfw's log names it: thruster:ID by the layout's
+    order; gnssN / gyroN by their N (the package's sensors in order)."""
+    if unit.startswith("thruster:"):
+        ids = [name for name, _ in thruster_layout()]
+        return ids.index(unit.split(":", 1)[1]) + 1
+    m = re.match(r"(gnss|gyro)(\d+)$", unit)
+    return int(m.group(2)) if m else None
 
 
 def check_named(out_dir, fa, alarm):
