@@ -315,7 +315,7 @@ void OperatorPanel::send(TimeNs now_ns) noexcept {
       counters_.send_failures.increment();
     }
   }
-  if (now_ns >= next_heartbeat_ns_) {
+  if (cfg_.send_heartbeat && now_ns >= next_heartbeat_ns_) {
     if (app::FrameEncoder::heartbeat(protocol::kNodeOperator, 5U, f) == Status::kOk &&
         bus_->send(f, now_ns + cfg_.heartbeat_period_ns) == Status::kOk) {
       counters_.heartbeats_sent.increment();

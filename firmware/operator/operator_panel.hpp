@@ -33,6 +33,10 @@ struct OperatorPanelConfig {
   TimeNs e2e_timeout_ns{1 * kNsPerS};  ///< DpStatus & co. considered lost after this
   TimeNs dpfw_heartbeat_timeout_ns{3 * kNsPerS};
   std::size_t max_frames_per_cycle{256U};
+  /// false: a monitor (dpctl status, alerts): it reads the bus and sends no heartbeat, so that
+  /// watching the bus never hides a dead panel from dpfw (operator_heartbeat_lost). A request
+  /// made on a monitor is still sent (one command is not a panel's presence).
+  bool send_heartbeat{true};
 };
 
 struct DpStatusView {

@@ -5,6 +5,7 @@
 //   dpctl ... setpoint NORTH_M EAST_M HEADING_DEG
 //   dpctl ... move [--north M] [--east M] [--heading DEG]
 //   dpctl ... status [--follow]
+//   dpctl ... panel
 //   dpctl ... reset-thrusters
 //   dpctl ... alerts
 //   dpctl ... ack NAME[:UNIT] | ack --all
@@ -16,17 +17,20 @@
 // same with the setpoint at the present estimate plus the offsets (north and east in m, NED;
 // heading in degrees, clockwise positive; at least one given), printed before it is sent; status:
 // prints the decoded DpStatus with alarm names, the estimate and the cycle statistics (--follow:
-// once per second until SIGINT/SIGTERM); reset-thrusters: sends the operator's reset of latched
-// thruster mismatches (alarm thruster_mismatch; no setpoint is sent) and is confirmed when the
-// alarm is clear in five status frames in a row (a unit still faulty is caught again by dpfw a
-// few seconds later: watch `status`); alerts: lists the standing alerts (priority, name, unit,
-// state, time raised) from dpfw's DpAlertEvent repetitions, once round the list; ack: sends the
-// operator's acknowledgement of one alert (NAME as `status` prints it, UNIT 1-based as dpfw's
-// log prints it; no UNIT: every unit of that alert) or of all (--all), and is confirmed by dpfw's
-// DpAlertEvent echo (or, for --all, by DpStatus showing nothing unacknowledged); the frame is
-// sent again once a second, at most three times. Exit 0 on success, 1 if the controller did not
-// confirm within the timeout, 2 on a usage error (the message names the bad option or operand and
-// the reason, e.g. 'dpctl: --timeout-s: "5x" is not a number'); --help prints the usage, exit 0.
+// once per second until SIGINT/SIGTERM; status and alerts send no operator heartbeat: watching
+// is not being the panel); panel: stays on the bus as the operator panel (its heartbeat, which
+// dpfw supervises) and prints the status once per second until SIGINT/SIGTERM; reset-thrusters:
+// sends the operator's reset of latched thruster mismatches (alarm thruster_mismatch; no setpoint
+// is sent) and is confirmed when the alarm is clear in five status frames in a row (a unit still
+// faulty is caught again by dpfw a few seconds later: watch `status`); alerts: lists the standing
+// alerts (priority, name, unit, state, time raised) from dpfw's DpAlertEvent repetitions, once
+// round the list; ack: sends the operator's acknowledgement of one alert (NAME as `status` prints
+// it, UNIT 1-based as dpfw's log prints it; no UNIT: every unit of that alert) or of all (--all),
+// and is confirmed by dpfw's DpAlertEvent echo (or, for --all, by DpStatus showing nothing
+// unacknowledged); the frame is sent again once a second, at most three times. Exit 0 on success, 1
+// if the controller did not confirm within the timeout, 2 on a usage error (the message names the
+// bad option or operand and the reason, e.g. 'dpctl: --timeout-s: "5x" is not a number'); --help
+// prints the usage, exit 0.
 #include <getopt.h>
 
 #include <array>
@@ -85,12 +89,11 @@ const char* consequence_name(dp::app::ConsequenceState c) {
 }
 
 void usage(std::FILE* to) {
-  std::fprintf(
-      to,
-      "usage: dpctl [--if IF] [--timeout-s S] [--time-scale K] "
-      "engage | standby | setpoint N_M E_M HEADING_DEG |\n"
-      "       move [--north M] [--east M] [--heading DEG] | status [--follow] | reset-thrusters |\n"
-      "       alerts | ack NAME[:UNIT] | ack --all\n");
+  std::fprintf(to,
+               "usage: dpctl [--if IF] [--timeout-s S] [--time-scale K] "
+               "engage | standby | setpoint N_M E_M HEADING_DEG |\n"
+               "       move [--north M] [--east M] [--heading DEG] | status [--follow] | panel |\n"
+               "       reset-thrusters | alerts | ack NAME[:UNIT] | ack --all\n");
 }
 
 using dp::programs::parse_double;
@@ -151,6 +154,7 @@ struct Options {
   bool follow{false};
   bool relative{false};  ///< move: north/east/heading_deg are offsets from the estimate
   bool ack_all{false};
+  bool panel{false};  ///< panel: status --follow with the operator heartbeat
   std::uint8_t ack_bit{0U};
   std::uint8_t ack_unit{dp::app::kNoAlertUnit};  ///< 0-based on the wire
 };
@@ -231,7 +235,7 @@ Parse parse_options(int argc, char** argv, Options& o) {
   if (optind >= argc) {
     std::fprintf(stderr,
                  "dpctl: missing command (engage, standby, setpoint, move, status, "
-                 "reset-thrusters, alerts or ack)\n");
+                 "panel, reset-thrusters, alerts or ack)\n");
     return Parse::kUsageError;
   }
   o.cmd = argv[optind];
@@ -331,7 +335,8 @@ Parse parse_options(int argc, char** argv, Options& o) {
       return Parse::kUsageError;
     }
   } else if (std::strcmp(o.cmd, "engage") == 0 || std::strcmp(o.cmd, "standby") == 0 ||
-             std::strcmp(o.cmd, "reset-thrusters") == 0 || std::strcmp(o.cmd, "alerts") == 0) {
+             std::strcmp(o.cmd, "reset-thrusters") == 0 || std::strcmp(o.cmd, "alerts") == 0 ||
+             std::strcmp(o.cmd, "panel") == 0) {
     if (operands != 0) {
       std::fprintf(stderr, "dpctl: %s: unexpected argument '%s'\n", o.cmd, argv[optind + 1]);
       return Parse::kUsageError;
@@ -339,7 +344,7 @@ Parse parse_options(int argc, char** argv, Options& o) {
   } else {
     std::fprintf(stderr,
                  "dpctl: unknown command '%s' (engage, standby, setpoint, move, status, "
-                 "reset-thrusters, alerts or ack)\n",
+                 "panel, reset-thrusters, alerts or ack)\n",
                  o.cmd);
     return Parse::kUsageError;
   }
@@ -428,6 +433,11 @@ int main(int argc, char** argv) {
     usage(stderr);
     return 2;
   }
+  if (std::strcmp(opt.cmd, "panel") == 0) {
+    opt.cmd = "status";  // status --follow, as the panel (with its heartbeat)
+    opt.follow = true;
+    opt.panel = true;
+  }
   const char* iface = opt.iface;
   const double timeout_s = opt.timeout_s;
   const double scale = opt.scale;
@@ -463,7 +473,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dpctl: cannot open %s: %s\n", iface, std::strerror(g_bus.last_errno()));
     return 1;
   }
-  if (g_panel.init(g_bus) != Status::kOk) {
+  // status and alerts only watch: no operator heartbeat, so a monitor never stands in for a
+  // dead panel (dpfw's operator_heartbeat_lost stays true to the panel's state).
+  dp::op::OperatorPanelConfig panel_cfg{};
+  panel_cfg.send_heartbeat =
+      opt.panel || (std::strcmp(cmd, "status") != 0 && std::strcmp(cmd, "alerts") != 0);
+  if (g_panel.init(g_bus, panel_cfg) != Status::kOk) {
     return 2;
   }
   struct sigaction sa {};

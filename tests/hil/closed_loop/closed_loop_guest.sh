@@ -98,7 +98,7 @@ sleep "$(wall 5)"
   fail "dpctl engage failed: $(cat "$log/engage.out")"
 # The operator station stays on the bus for the whole run (its heartbeat; a panel that falls
 # silent is a fault that dpfw alarms, issue 12's fault-free runs have none).
-"$dpctl" --if vcan1 --time-scale "$k" status --follow >/dev/null 2>&1 &
+"$dpctl" --if vcan1 --time-scale "$k" panel >/dev/null 2>&1 &
 panel_pid=$!
 if [ -n "$sp_n" ]; then
   sleep "$(wall 10)"   # 10 s of station keeping at the start point

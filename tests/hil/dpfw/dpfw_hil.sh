@@ -144,18 +144,19 @@ dpctl)
     cat "$OUT/standby.txt"
     if [ $rc -eq 0 ] && grep -q '^mode STANDBY' "$OUT/standby.txt"; then echo "ok: dpctl standby"
     else echo "FAIL: dpctl standby rc=$rc"; FAILS=$((FAILS + 1)); fi
-    # No panel for 4 s: operator_heartbeat_lost (a warning) rises and stays latched when the
-    # next dpctl's heartbeat rectifies it, until that dpctl acknowledges it by name.
+    # No panel for 4 s: operator_heartbeat_lost (a warning) rises; dpctl alerts only watches
+    # (no heartbeat: issue 16), so it is still active there; the ack's dpctl is a panel again
+    # (heartbeat: rectified) and acknowledges it by name.
     sleep 4
     "$DPCTL" --if vcan1 --timeout-s 10 alerts >"$OUT/alerts2.txt" 2>&1; rc=$?
     cat "$OUT/alerts2.txt"
-    if [ $rc -eq 0 ] && grep -q -E '^warning +operator_heartbeat_lost +- +(active|rectified)-unacknowledged' "$OUT/alerts2.txt"
+    if [ $rc -eq 0 ] && grep -q -E '^warning +operator_heartbeat_lost +- +active-unacknowledged' "$OUT/alerts2.txt"
     then echo "ok: dpctl alerts lists the heartbeat loss, unacknowledged"
     else echo "FAIL: dpctl alerts after the heartbeat loss rc=$rc"; FAILS=$((FAILS + 1)); fi
     "$DPCTL" --if vcan1 --timeout-s 10 ack operator_heartbeat_lost >"$OUT/ack1.txt" 2>&1; rc=$?
     cat "$OUT/ack1.txt"
     if [ $rc -eq 0 ] && grep -q 'ack confirmed' "$OUT/ack1.txt" &&
-       ! grep -q -E '^warning +operator_heartbeat_lost' "$OUT/ack1.txt"; then echo "ok: dpctl ack by name, echoed"
+       ! grep -q -E '^warning +operator_heartbeat_lost .*unacknowledged' "$OUT/ack1.txt"; then echo "ok: dpctl ack by name, echoed"
     else echo "FAIL: dpctl ack operator_heartbeat_lost rc=$rc"; FAILS=$((FAILS + 1)); fi
     "$DPCTL" --if vcan1 --timeout-s 10 ack --all >"$OUT/ack2.txt" 2>&1; rc=$?
     cat "$OUT/ack2.txt"

@@ -273,6 +273,14 @@ std::vector<Case> cases() {
                1,
                {"dpctl: cannot open dpclinone1"},
                {}});
+  v.push_back({"dpctl_valid_panel",
+               dpctl,
+               "--if dpclinone1 panel",
+               1,
+               {"dpctl: cannot open dpclinone1"},
+               {}});
+  v.push_back(
+      {"dpctl_panel_operand", dpctl, "panel 3", 2, {"dpctl: panel: unexpected argument '3'"}, {}});
   v.push_back({"dpctl_valid_status_follow",
                dpctl,
                "--if dpclinone1 status --follow",

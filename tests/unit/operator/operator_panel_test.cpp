@@ -27,10 +27,10 @@ struct Rig {
   int heartbeats{0};
   std::array<ModeRequest, 64> modes{};
 
-  Rig() {
+  explicit Rig(OperatorPanelConfig pc = {}) {
     EXPECT_EQ(seg.attach(panel_node), Status::kOk);
     EXPECT_EQ(seg.attach(dpfw_node), Status::kOk);
-    EXPECT_EQ(panel.init(panel_node), Status::kOk);
+    EXPECT_EQ(panel.init(panel_node, pc), Status::kOk);
     app::DecoderConfig dc;
     dc.thruster_count = 1;
     EXPECT_EQ(decoder.init(dc), Status::kOk);
@@ -76,6 +76,18 @@ TEST(OperatorPanelTest, NothingButHeartbeatBeforeTheFirstRequest) {
   }
   EXPECT_EQ(rig.commands, 0);
   EXPECT_EQ(rig.heartbeats, 2);  // 1 s period
+}
+
+TEST(OperatorPanelTest, AMonitorSendsNoHeartbeat) {
+  OperatorPanelConfig pc;
+  pc.send_heartbeat = false;
+  Rig rig(pc);
+  for (int i = 0; i < 20; ++i) {
+    rig.cycle(true);
+  }
+  EXPECT_EQ(rig.heartbeats, 0);
+  EXPECT_EQ(rig.panel.counters().heartbeats_sent.value(), 0U);
+  EXPECT_TRUE(rig.panel.status().status_valid);  // it still reads
 }
 
 TEST(OperatorPanelTest, ModeRequestRepeatedThenNoChange) {
