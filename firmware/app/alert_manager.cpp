@@ -4,21 +4,10 @@ namespace dp::app {
 
 namespace {
 
-// Index of an alarm's first alert in the table: the units of each alarm are contiguous.
-constexpr std::array<std::size_t, kAlarmCount + 1U> make_bases() noexcept {
-  std::array<std::size_t, kAlarmCount + 1U> out{};
-  for (std::size_t b = 0U; b < kAlarmCount; ++b) {
-    out[b + 1U] = out[b] + alert_unit_capacity(static_cast<Alarm>(b));
-  }
-  return out;
-}
-constexpr std::array<std::size_t, kAlarmCount + 1U> kBase = make_bases();
-static_assert(kBase[kAlarmCount] == kAlertInstances);
-
 // The alarm of table index i. O(alarms).
 constexpr Alarm alarm_of(std::size_t i) noexcept {
   std::size_t b = 0U;
-  while (b + 1U < kAlarmCount && kBase[b + 1U] <= i) {
+  while (b + 1U < kAlarmCount && kAlertBase[b + 1U] <= i) {
     ++b;
   }
   return static_cast<Alarm>(b);
@@ -61,12 +50,11 @@ void AlertManager::change(std::size_t index, AlertState to, TimeNs now_ns) noexc
     --standing_;
   }
   r.state = to;
-  r.changed_ns = now_ns;
   ++sequence_;
   AlertChange& c = ring_[sequence_ % kChangeRing];
   c.sequence = sequence_;
   c.alarm = a;
-  const std::size_t unit = index - kBase[static_cast<std::size_t>(a)];
+  const std::size_t unit = index - kAlertBase[static_cast<std::size_t>(a)];
   c.unit = has_units(a) ? static_cast<std::uint8_t>(unit) : kNoAlertUnit;
   c.state = to;
   c.previous = from;
@@ -86,7 +74,7 @@ void AlertManager::update(std::uint32_t alarms, const std::array<std::uint32_t, 
     for (std::size_t k = 0U; k < alert_unit_capacity(a); ++k) {
       bool on = has_units(a) ? (units[b] & (std::uint32_t{1U} << k)) != 0U
                              : (alarms & alarm_bit(a)) != 0U;
-      const std::size_t i = kBase[b] + k;
+      const std::size_t i = kAlertBase[b] + k;
       AlertRecord& r = records_[i];
       if (on && inhibited) {
         if (!r.inhibited) {
@@ -158,7 +146,7 @@ std::size_t AlertManager::acknowledge(std::uint8_t alarm_bit, std::uint8_t unit,
   }
   std::size_t done = 0U;
   for (std::size_t k = first; k < last; ++k) {
-    ack_index(kBase[alarm_bit] + k, now_ns, done);
+    ack_index(kAlertBase[alarm_bit] + k, now_ns, done);
   }
   if (done == 0U) {
     counters_.ack_ignored.increment();
@@ -178,17 +166,8 @@ std::size_t AlertManager::acknowledge_all(TimeNs now_ns) noexcept {
 }
 
 const AlertRecord* AlertManager::record(Alarm a, std::size_t unit) const noexcept {
-  const auto b = static_cast<std::size_t>(a);
-  if (b >= kAlarmCount) {
-    return nullptr;
-  }
-  if (!has_units(a)) {
-    unit = 0U;
-  }
-  if (unit >= alert_unit_capacity(a)) {
-    return nullptr;
-  }
-  return &records_[kBase[b] + unit];
+  const std::size_t i = alert_index(static_cast<std::size_t>(a), unit);
+  return i < kAlertInstances ? &records_[i] : nullptr;
 }
 
 bool AlertManager::unacknowledged(AlertPriority p) const noexcept {
@@ -225,8 +204,9 @@ bool AlertManager::next_standing(std::size_t& cursor, AlertChange& out) const no
     const Alarm a = alarm_of(cursor);
     out.sequence = 0U;
     out.alarm = a;
-    out.unit = has_units(a) ? static_cast<std::uint8_t>(cursor - kBase[static_cast<std::size_t>(a)])
-                            : kNoAlertUnit;
+    out.unit = has_units(a)
+                   ? static_cast<std::uint8_t>(cursor - kAlertBase[static_cast<std::size_t>(a)])
+                   : kNoAlertUnit;
     out.state = r.state;
     out.previous = r.state;
     out.priority = alarm_priority(a);

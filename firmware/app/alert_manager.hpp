@@ -71,19 +71,21 @@ inline constexpr std::uint8_t kNoAlertUnit = 0xFFU;
   }
 }
 
-/// Every (alarm, unit) pair: the size of the alert table.
-[[nodiscard]] constexpr std::size_t alert_instance_count() noexcept {
-  std::size_t n = 0U;
+/// Index of each alarm's first alert in the table (the units of each alarm are contiguous, in
+/// alarm order); entry kAlarmCount is the table's size.
+inline constexpr std::array<std::size_t, kAlarmCount + 1U> kAlertBase = [] {
+  std::array<std::size_t, kAlarmCount + 1U> out{};
   for (std::size_t b = 0U; b < kAlarmCount; ++b) {
-    n += alert_unit_capacity(static_cast<Alarm>(b));
+    out[b + 1U] = out[b] + alert_unit_capacity(static_cast<Alarm>(b));
   }
-  return n;
-}
-inline constexpr std::size_t kAlertInstances = alert_instance_count();
+  return out;
+}();
 
-/// The table index of alert (alarm, unit): the units of each alarm are contiguous, in alarm
-/// order; unit is ignored for an alarm of no unit. kAlertInstances for a unit beyond the
-/// alarm's capacity or an alarm beyond kAlarmCount. O(alarms).
+/// Every (alarm, unit) pair: the size of the alert table.
+inline constexpr std::size_t kAlertInstances = kAlertBase[kAlarmCount];
+
+/// The table index of alert (alarm, unit); unit is ignored for an alarm of no unit.
+/// kAlertInstances for a unit beyond the alarm's capacity or an alarm beyond kAlarmCount. O(1).
 [[nodiscard]] constexpr std::size_t alert_index(std::size_t alarm_bit, std::size_t unit) noexcept {
   if (alarm_bit >= kAlarmCount) {
     return kAlertInstances;
@@ -92,14 +94,7 @@ inline constexpr std::size_t kAlertInstances = alert_instance_count();
   if (alarm_unit_kind(a) == nullptr) {
     unit = 0U;
   }
-  if (unit >= alert_unit_capacity(a)) {
-    return kAlertInstances;
-  }
-  std::size_t base = 0U;
-  for (std::size_t b = 0U; b < alarm_bit; ++b) {
-    base += alert_unit_capacity(static_cast<Alarm>(b));
-  }
-  return base + unit;
+  return unit < alert_unit_capacity(a) ? kAlertBase[alarm_bit] + unit : kAlertInstances;
 }
 
 /// One state change of one alert.
@@ -116,12 +111,11 @@ struct AlertChange {
 /// An alert's present state.
 struct AlertRecord {
   AlertState state{AlertState::kNormal};
-  bool condition{false};  ///< the alarm's condition this cycle
-  TimeNs raised_ns{-1};   ///< last rise of the condition, -1 never
-  TimeNs changed_ns{-1};  ///< last state change
-  std::uint32_t raises{0U};
-  bool inhibited{false};   ///< its condition was present inside the start-up window
-  bool aggregated{false};  ///< its condition rose while a cause held: in the cause's alert
+  bool condition{false};     ///< the alarm's condition this cycle
+  TimeNs raised_ns{-1};      ///< last rise of the condition, -1 never
+  std::uint32_t raises{0U};  ///< rises of the condition (a re-rise while latched included)
+  bool inhibited{false};     ///< its condition was present inside the start-up window
+  bool aggregated{false};    ///< its condition rose while a cause held: in the cause's alert
 };
 
 struct AlertCounters {

@@ -162,7 +162,7 @@ void OperatorPanel::take_alert_event(const MessageSpec& m, const hal::CanRxFrame
   AlertView& v = alerts_[index];
   v.known = true;
   v.received_ns = f.timestamp_ns;
-  v.last.sequence = get(m, "Repeat", p) > 0.5 ? 0U : 1U;
+  v.repeated = get(m, "Repeat", p) > 0.5;
   v.last.alarm = static_cast<app::Alarm>(bit);
   v.last.unit = unit;
   v.last.state = static_cast<app::AlertState>(static_cast<std::uint8_t>(get(m, "State", p)));

@@ -59,7 +59,8 @@ struct DpStatusView {
 /// The panel's copy of one alert, from DpAlertEvent frames (changes and repetitions).
 struct AlertView {
   bool known{false};        ///< a frame about this alert arrived
-  app::AlertChange last{};  ///< its latest state (sequence 0: from a repetition)
+  app::AlertChange last{};  ///< its latest state (sequence not on the bus: 0)
+  bool repeated{false};     ///< the latest frame was a repetition (Repeat 1), not a change
   TimeNs received_ns{-1};
 };
 

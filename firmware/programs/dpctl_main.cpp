@@ -534,7 +534,7 @@ int main(int argc, char** argv) {
       for (std::size_t k = 0; k < alerts.size(); ++k) {
         if (alerts[k].received_ns != seen_ns[k]) {
           seen_ns[k] = alerts[k].received_ns;
-          if (alerts[k].last.sequence == 0U && ++repeats[k] >= 2) {
+          if (alerts[k].repeated && ++repeats[k] >= 2) {
             round = true;
           }
         }

@@ -54,7 +54,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
-#include <string_view>
 
 #include "firmware/app/alarms.hpp"
 #include "firmware/app/controller_registry.hpp"
@@ -605,74 +604,102 @@ const char* mode_name(dp::app::DpMode m) noexcept {
   return "?";
 }
 
-// One event line: "WHAT NAME at T s". O(1).
+// The event ring's records: the journal priority (one digit), then the line. begin_event gives
+// the slot for the line (kEventBytes - 1 bytes), or nullptr when the ring is full (counted);
+// commit_event takes snprintf's result. O(1).
+constexpr std::size_t kEventTextBytes = kEventBytes - 1U;
+char* begin_event(int level) noexcept {
+  char* slot = g_event_ring.begin_write();
+  if (slot == nullptr) {
+    g_events_dropped.fetch_add(1U, std::memory_order_relaxed);
+    return nullptr;
+  }
+  slot[0] = static_cast<char>('0' + level);
+  return slot + 1;
+}
+void commit_event(int n) noexcept {
+  const int text = std::clamp(n, 0, static_cast<int>(kEventTextBytes) - 1);
+  g_event_ring.commit(1U + static_cast<std::size_t>(text));
+}
+
+// One event line: "WHAT NAME at T s" (notice). O(1).
 void push_event(const char* what, const char* name, double t_s) noexcept {
-  char* slot = g_event_ring.begin_write();
-  if (slot == nullptr) {
-    g_events_dropped.fetch_add(1U, std::memory_order_relaxed);
-    return;
+  char* text = begin_event(kLogNotice);
+  if (text != nullptr) {
+    commit_event(std::snprintf(text, kEventTextBytes, "%s %s at %.1f s", what, name, t_s));
   }
-  const int n = std::snprintf(slot, kEventBytes, "%s %s at %.1f s", what, name, t_s);
-  g_event_ring.commit(
-      n > 0 ? static_cast<std::size_t>(std::min(n, static_cast<int>(kEventBytes) - 1)) : 0U);
 }
 
-// One alert change: "VERB NAME (KIND N) at T s [PRIORITY]", N counted from 1. O(1).
-void push_alert(const char* verb, const dp::app::AlertChange& c, double t_s) noexcept {
-  char* slot = g_event_ring.begin_write();
-  if (slot == nullptr) {
-    g_events_dropped.fetch_add(1U, std::memory_order_relaxed);
-    return;
-  }
-  const char* kind = dp::app::alarm_unit_kind(c.alarm);
-  const char* name = dp::app::alarm_name(c.alarm);
-  const char* prio = dp::app::priority_name(c.priority);
-  const int n =
-      kind == nullptr || c.unit == dp::app::kNoAlertUnit
-          ? std::snprintf(slot, kEventBytes, "%s %s at %.1f s [%s]", verb, name, t_s, prio)
-          : std::snprintf(slot, kEventBytes, "%s %s (%s %u) at %.1f s [%s]", verb, name, kind,
-                          static_cast<unsigned>(c.unit) + 1U, t_s, prio);
-  g_event_ring.commit(
-      n > 0 ? static_cast<std::size_t>(std::min(n, static_cast<int>(kEventBytes) - 1)) : 0U);
-}
-
-// The periodic health line (every --health-period-s, default 60 s; issue 15), formatted in the
-// cycle into the event ring like an alert: what a log reader wants without stopping dpfw. O(1).
-void push_health(const dp::app::DpNodeTelemetry& t, const dp::app::LoopTimer& timer,
-                 const dp::app::DpNode& node) noexcept {
-  char* slot = g_event_ring.begin_write();
-  if (slot == nullptr) {
-    g_events_dropped.fetch_add(1U, std::memory_order_relaxed);
-    return;
-  }
-  const dp::app::DpNodeCounters& c = node.counters();
-  const int n = std::snprintf(
-      slot, kEventBytes,
-      "health at %.0f s: %s, alarms 0x%08x, cycle p99 %.0f us, overruns %u, rx %u/%u, tx fail %u",
-      static_cast<double>(t.time_ns) * 1e-9, mode_name(t.mode), t.active_alarms,
-      timer.cycle_time().percentile_us(0.99), timer.overruns().value(), c.rx_sensor_frames.value(),
-      c.rx_control_frames.value(), c.tx_send_failures.value());
-  g_event_ring.commit(
-      n > 0 ? static_cast<std::size_t>(std::min(n, static_cast<int>(kEventBytes) - 1)) : 0U);
+// A change that raises an alert: into active-unacknowledged, or a caution into active (it has
+// nothing to acknowledge). O(1).
+bool is_raise(const dp::app::AlertChange& c) noexcept {
+  using dp::app::AlertState;
+  return c.state == AlertState::kActiveUnacknowledged ||
+         (c.state == AlertState::kActiveAcknowledged &&
+          c.priority == dp::app::AlertPriority::kCaution);
 }
 
 // What an alert change means to a reader of the log: "raised", "acknowledged", "rectified"
 // (gone, not yet acknowledged) or "cleared". O(1).
 const char* alert_change_verb(const dp::app::AlertChange& c) noexcept {
   using dp::app::AlertState;
+  if (is_raise(c)) {
+    return "alert raised";
+  }
   switch (c.state) {
-    case AlertState::kActiveUnacknowledged:
-      return "alert raised";
     case AlertState::kActiveAcknowledged:
-      // A caution is raised straight into active-acknowledged (nothing to acknowledge).
-      return c.priority == dp::app::AlertPriority::kCaution ? "alert raised" : "alert acknowledged";
+      return "alert acknowledged";
     case AlertState::kRectifiedUnacknowledged:
       return "alert rectified";
     case AlertState::kNormal:
       return c.previous == AlertState::kRectifiedUnacknowledged ? "alert acknowledged"
                                                                 : "alert cleared";
+    case AlertState::kActiveUnacknowledged:
+      break;  // a raise
   }
   return "alert";
+}
+
+// One alert change: "VERB NAME (KIND N) at T s [PRIORITY]", N counted from 1. Journal priority
+// of a raise by its alert priority (alarm err, warning warning, caution notice); every other
+// change notice. O(1).
+void push_alert(const dp::app::AlertChange& c) noexcept {
+  const bool raise = is_raise(c);
+  const int level = raise && c.priority == dp::app::AlertPriority::kAlarm     ? kLogError
+                    : raise && c.priority == dp::app::AlertPriority::kWarning ? kLogWarning
+                                                                              : kLogNotice;
+  char* text = begin_event(level);
+  if (text == nullptr) {
+    return;
+  }
+  const char* verb = alert_change_verb(c);
+  const char* kind = dp::app::alarm_unit_kind(c.alarm);
+  const char* name = dp::app::alarm_name(c.alarm);
+  const char* prio = dp::app::priority_name(c.priority);
+  const double t_s = static_cast<double>(c.time_ns) * 1e-9;
+  commit_event(
+      kind == nullptr || c.unit == dp::app::kNoAlertUnit
+          ? std::snprintf(text, kEventTextBytes, "%s %s at %.1f s [%s]", verb, name, t_s, prio)
+          : std::snprintf(text, kEventTextBytes, "%s %s (%s %u) at %.1f s [%s]", verb, name, kind,
+                          static_cast<unsigned>(c.unit) + 1U, t_s, prio));
+}
+
+// The periodic health line (every --health-period-s, default 60 s; issue 15; info), formatted
+// in the cycle into the event ring like an alert: what a log reader wants without stopping
+// dpfw. O(1).
+void push_health(const dp::app::DpNodeTelemetry& t, const dp::app::LoopTimer& timer,
+                 const dp::app::DpNode& node) noexcept {
+  char* text = begin_event(kLogInfo);
+  if (text == nullptr) {
+    return;
+  }
+  const dp::app::DpNodeCounters& c = node.counters();
+  commit_event(std::snprintf(
+      text, kEventTextBytes,
+      "health at %.0f s: %s, alarms 0x%08x, cycle p99 %.0f us, overruns %u, rx %u/%u, tx fail %u",
+      static_cast<double>(t.time_ns) * 1e-9, mode_name(t.mode), t.active_alarms,
+      timer.cycle_time().percentile_us(0.99), timer.overruns().value(), c.rx_sensor_frames.value(),
+      c.rx_control_frames.value(), c.tx_send_failures.value()));
 }
 
 // Alert changes since the last cycle (the node's change ring, in order, per unit) and mode
@@ -684,8 +711,7 @@ void log_events(const dp::app::DpNode& node) noexcept {
   for (std::size_t n = node.alerts().read_changes(g_alert_log_cursor, changes, g_alert_log_lost);
        n > 0U; n = node.alerts().read_changes(g_alert_log_cursor, changes, g_alert_log_lost)) {
     for (std::size_t i = 0U; i < n; ++i) {
-      const dp::app::AlertChange& c = changes[i];
-      push_alert(alert_change_verb(c), c, static_cast<double>(c.time_ns) * 1e-9);
+      push_alert(changes[i]);
     }
   }
   if (t.mode != prev_mode) {
@@ -712,16 +738,10 @@ void drain_logs() noexcept {
     (void)std::fflush(g_csv);
   }
   for (const char* r = g_event_ring.front(len); r != nullptr; r = g_event_ring.front(len)) {
-    // Journal priority of a raise by its alert priority: alarm err, warning warning, caution
-    // notice; everything else notice, the health line info.
-    const std::string_view rec{r, len};
-    const bool raised = rec.starts_with("alert raised");
-    const bool health = rec.starts_with("health");
-    const int level = raised && rec.ends_with("[alarm]")     ? kLogError
-                      : raised && rec.ends_with("[warning]") ? kLogWarning
-                      : health                               ? kLogInfo
-                                                             : kLogNotice;
-    log_line(level, "%.*s\n", static_cast<int>(len), r);
+    // The record's first byte is its journal priority (begin_event).
+    if (len > 0U) {
+      log_line(r[0] - '0', "%.*s\n", static_cast<int>(len - 1U), r + 1);
+    }
     g_event_ring.pop();
   }
 }
