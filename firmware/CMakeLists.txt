@@ -20,6 +20,7 @@ add_subdirectory(version)   # dp::build_version(), generated at every build
 add_subdirectory(common)
 add_subdirectory(math)
 add_subdirectory(protocol)
+add_subdirectory(security)  # authenticated control-bus frames (issue 16)
 add_subdirectory(app)
 add_subdirectory(control)
 add_subdirectory(estimation)

@@ -1,0 +1,166 @@
+// Authenticated control-bus frames (issue 16), the AUTOSAR SecOC pattern on classic CAN with a
+// separate authenticator frame (SecOC's "cryptographic PDU"):
+//
+//   data frame      identifier D (< 0x400), unchanged, still E2E-protected (the safety layer);
+//   authenticator   identifier D + 0x400, 8 bytes, sent right after the data frame:
+//                     bytes 0-3  Freshness: low 32 bits of the sender's freshness value F,
+//                     bytes 4-7  Mac: low 32 bits of SipHash-2-4 under the sender's key of
+//                                D (4 bytes, little endian) | DLC | data bytes | F (8 bytes, LE).
+//
+// F is milliseconds on the freshness clock, a clock all nodes share (CLOCK_REALTIME on a ship
+// kept by NTP or the GNSS time; the simulation's clock in lock-step SIL), made strictly
+// increasing per sender: F = max(previous F + 1, now). A receiver rebuilds the full F from the
+// 32 bits nearest its own clock and accepts an authenticator only if F lies within the window of
+// its clock (a recording replayed later is stale, also across a receiver restart) and is newer
+// than the last F it accepted on that identifier (a replay inside the window). A forger without
+// the key passes the 32-bit MAC with probability 2^-32 per try; every try is counted.
+//
+// The authenticator's identifier is higher than the data's, so it never wins arbitration
+// against its own data frame: on any controller the data frame is on the bus first.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "firmware/security/siphash.hpp"
+#include "hal/base/event_counter.hpp"
+#include "hal/base/status.hpp"
+#include "hal/base/time.hpp"
+#include "hal/can/can_frame.hpp"
+
+namespace dp::security {
+
+using AuthKey = SipKey;
+
+inline constexpr std::uint32_t kAuthIdOffset = 0x400U;  ///< authenticator = data id + this
+inline constexpr std::size_t kMaxAuthStreams = 10U;     ///< identifiers one verifier checks
+inline constexpr std::size_t kPendingPerStream = 2U;    ///< data frames awaiting authenticator
+inline constexpr std::uint8_t kAuthFrameDlc = 8U;
+
+/// False for the all-zero key (never provisioned). O(1).
+[[nodiscard]] bool key_provisioned(const AuthKey& key) noexcept;
+
+/// The full 64-bit SipHash-2-4 tag over identifier, length, data and freshness; the frame
+/// carries its low 32 bits. O(dlc).
+[[nodiscard]] std::uint64_t auth_tag(const AuthKey& key, const hal::CanFrame& data,
+                                     std::uint64_t freshness_ms) noexcept;
+
+/// Freshness in ms from a freshness-clock reading (ns); at least 1. O(1).
+[[nodiscard]] constexpr std::uint64_t freshness_ms_of(TimeNs clock_ns) noexcept {
+  return clock_ns < kNsPerMs ? 1U : static_cast<std::uint64_t>(clock_ns / kNsPerMs);
+}
+
+/// Rebuilds a full freshness value from its low 32 bits: the value nearest `now_ms`. O(1).
+[[nodiscard]] std::uint64_t expand_freshness(std::uint32_t low, std::uint64_t now_ms) noexcept;
+
+/// One sender's signing side (one key, one freshness sequence over all its identifiers).
+class AuthSigner {
+ public:
+  /// kInvalidArgument for an unprovisioned key. O(1).
+  [[nodiscard]] Status init(const AuthKey& key) noexcept;
+
+  /// Writes into `auth` the authenticator of `data` (standard identifier below 0x400) at
+  /// freshness-clock time `clock_ns`. kInvalidArgument for a data frame that cannot be secured
+  /// or before init; `auth` is then untouched. O(dlc).
+  [[nodiscard]] Status sign(const hal::CanFrame& data, TimeNs clock_ns,
+                            hal::CanFrame& auth) noexcept;
+
+  [[nodiscard]] std::uint64_t last_freshness_ms() const noexcept { return last_ms_; }
+  /// Frames signed with F more than 1 s ahead of the clock (sending faster than 1 per ms).
+  [[nodiscard]] const EventCounter& ahead_of_clock() const noexcept { return ahead_; }
+
+ private:
+  AuthKey key_{};
+  bool initialised_{false};
+  std::uint64_t last_ms_{0U};
+  EventCounter ahead_{};
+};
+
+struct AuthVerifierConfig {
+  /// |F - receiver's clock| accepted: the clock skew between nodes plus the delivery delay.
+  std::int64_t window_ms{2000};
+  /// A data frame without its authenticator after this is dropped as unauthenticated.
+  TimeNs pair_timeout_ns{200 * kNsPerMs};
+};
+
+/// Every frame offered is counted once: data frames as authentic, unauthenticated or (for now)
+/// pending; authenticators as authentic or one of the rejections. Never decrease.
+struct AuthStreamCounters {
+  EventCounter data_frames;      ///< data frames offered
+  EventCounter auth_frames;      ///< authenticators offered
+  EventCounter authentic;        ///< pairs verified: the data frame was passed on
+  EventCounter unauthenticated;  ///< data frames dropped: no valid authenticator in time
+  EventCounter mac_mismatch;     ///< authenticator matching no held data frame
+  EventCounter replayed;         ///< good MAC, freshness not newer than the last accepted
+  EventCounter stale;            ///< freshness outside the window of the receiver's clock
+  EventCounter orphan;           ///< authenticator while no data frame was held
+  EventCounter wrong_length;     ///< authenticator not 8 bytes, or extended identifier
+};
+
+enum class AuthVerdict : std::uint8_t {
+  kNotSecured,  ///< not an identifier of this verifier: pass the frame on unchanged
+  kHeld,        ///< a secured data frame, held until its authenticator arrives
+  kAuthentic,   ///< an authenticator verified a held frame: decode the frame returned
+  kRejected,    ///< counted (and flagged for the alarm); nothing to pass on
+};
+
+/// One sender's frames at one receiver: one stream per data identifier.
+class AuthVerifier {
+ public:
+  /// kInvalidArgument for an unprovisioned key, no or more than kMaxAuthStreams identifiers, an
+  /// identifier twice or at/above kAuthIdOffset, a window <= 0 or a timeout <= 0.
+  /// O(identifiers^2).
+  [[nodiscard]] Status init(const AuthKey& key, std::span<const std::uint32_t> data_ids,
+                            const AuthVerifierConfig& config) noexcept;
+
+  /// Offers one control-bus frame; `clock_ns` is the freshness clock now. On kAuthentic `out`
+  /// holds the verified data frame (with its own receive time). O(streams + pending x dlc).
+  [[nodiscard]] AuthVerdict on_frame(const hal::CanRxFrame& rx, TimeNs clock_ns,
+                                     hal::CanRxFrame& out) noexcept;
+
+  /// Once per cycle: drops held data frames older than the pair timeout. O(streams).
+  void poll(TimeNs now_ns) noexcept;
+
+  /// Bit k: stream k rejected something since the previous call. O(1).
+  [[nodiscard]] std::uint32_t take_rejections() noexcept;
+
+  [[nodiscard]] std::size_t stream_count() const noexcept { return count_; }
+  [[nodiscard]] std::uint32_t data_id(std::size_t stream) const noexcept {
+    return stream < count_ ? streams_[stream].data_id : 0U;
+  }
+  /// Stream of a data identifier, or stream_count() if none. O(streams).
+  [[nodiscard]] std::size_t stream_of(std::uint32_t data_id) const noexcept;
+  [[nodiscard]] const AuthStreamCounters& counters(std::size_t stream) const noexcept {
+    return streams_[stream < count_ ? stream : 0U].counters;
+  }
+  /// Data frames held now, over all streams. O(streams).
+  [[nodiscard]] std::size_t pending() const noexcept;
+
+ private:
+  struct Held {
+    bool used{false};
+    hal::CanRxFrame rx{};
+  };
+  struct Stream {
+    std::uint32_t data_id{0U};
+    std::uint64_t last_ms{0U};  ///< newest accepted freshness
+    std::array<Held, kPendingPerStream> held{};
+    AuthStreamCounters counters{};
+  };
+
+  AuthVerdict on_data(Stream& s, const hal::CanRxFrame& rx) noexcept;
+  AuthVerdict on_auth(std::size_t index, const hal::CanRxFrame& rx, TimeNs clock_ns,
+                      hal::CanRxFrame& out) noexcept;
+  AuthVerdict reject(std::size_t index, EventCounter& counter) noexcept;
+
+  AuthKey key_{};
+  AuthVerifierConfig config_{};
+  bool initialised_{false};
+  std::array<Stream, kMaxAuthStreams> streams_{};
+  std::size_t count_{0U};
+  std::uint32_t rejections_{0U};
+};
+
+}  // namespace dp::security
