@@ -22,5 +22,5 @@ dp_firmware_library(dp_app_node STATIC
           thruster_monitor.cpp attitude_check.cpp alert_manager.cpp
           node_defaults.cpp)
 target_include_directories(dp_app_node PRIVATE "${_dp_app_gen}")
-target_link_libraries(dp_app_node PUBLIC dp_app_io dp_estimation dp_control dp_allocation
+target_link_libraries(dp_app_node PUBLIC dp_app_io dp_security dp_estimation dp_control dp_allocation
                                          dp_hal_can dp_hal_time dp_common Eigen3::Eigen)

@@ -39,9 +39,10 @@ enum class Alarm : std::uint8_t {
   kAttitudeSensorFault = 26,  ///< MRU roll/pitch spike rejected (the last good sample kept)
   kResumedAfterRestart = 27,  ///< dpfw restarted and resumed DP at the setpoint it held
   kCycleOverruns = 28,        ///< control cycles overran repeatedly (timing not kept)
+  kFrameAuthRejected = 29,    ///< a secured identifier failed authentication, or was forged
 };
 
-inline constexpr std::size_t kAlarmCount = 29U;
+inline constexpr std::size_t kAlarmCount = 30U;
 
 /// The bit of an alarm in the 32-bit field. O(1).
 [[nodiscard]] constexpr std::uint32_t alarm_bit(Alarm a) noexcept {
@@ -109,13 +110,16 @@ inline constexpr std::size_t kAlarmCount = 29U;
       return "resumed_after_restart";
     case Alarm::kCycleOverruns:
       return "cycle_overruns";
+    case Alarm::kFrameAuthRejected:
+      return "frame_auth_rejected";
   }
   return "unknown";
 }
 
 /// What the units of an alarm are (DpNodeTelemetry::alarm_units: bit k = unit k, counted from 0;
-/// displays count from 1): "position reference", "gyro", "thruster"; nullptr for an alarm that
-/// concerns no single unit. O(1).
+/// displays count from 1): "position reference", "gyro", "thruster", "frame" (a secured
+/// identifier, protocol::secured_identifier(); displays name the frame, alert_unit_text.hpp);
+/// nullptr for an alarm that concerns no single unit. O(1).
 [[nodiscard]] constexpr const char* alarm_unit_kind(Alarm a) noexcept {
   switch (a) {
     case Alarm::kPositionRefRejected:
@@ -127,6 +131,8 @@ inline constexpr std::size_t kAlarmCount = 29U;
     case Alarm::kThrusterFeedbackLost:
     case Alarm::kThrusterMismatch:
       return "thruster";
+    case Alarm::kFrameAuthRejected:
+      return "frame";
     default:
       return nullptr;
   }

@@ -22,6 +22,7 @@
 
 #include "firmware/app/alarms.hpp"
 #include "firmware/app/inputs.hpp"
+#include "firmware/protocol/message_spec.hpp"
 #include "hal/base/event_counter.hpp"
 #include "hal/base/time.hpp"
 
@@ -66,6 +67,8 @@ inline constexpr std::uint8_t kNoAlertUnit = 0xFFU;
     case Alarm::kThrusterFeedbackLost:
     case Alarm::kThrusterMismatch:
       return dp::kMaxThrusters;
+    case Alarm::kFrameAuthRejected:
+      return protocol::kSecuredIdentifiers;
     default:
       return 1U;
   }

@@ -99,6 +99,15 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
   if (cfg.max_frames_per_bus_per_cycle == 0U) {
     return fail("max_frames_per_bus_per_cycle");
   }
+  if (cfg.alarm_settings.frame_auth_rejected_hold_ns < 0) {
+    return fail("alarm_settings.frame_auth_rejected_hold_ns");
+  }
+  // The keys are not checked here: they are the ship's, not the configuration's (a vessel
+  // package is validated without them); init() refuses a node without them.
+  if (cfg.security.verifier.window_ms <= 0 ||
+      cfg.security.verifier.pair_timeout_ns <= 0) {
+    return fail("security.verifier");
+  }
   if (cfg.estimator.position_count > kMaxPositionRefs ||
       cfg.estimator.heading_count > kMaxHeadingSensors) {
     return fail("estimator.position_count");
@@ -142,6 +151,13 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   };
   if (decoder_.init(c.decoder) != Status::kOk) {
     return refuse("decoder (sensor registry, source addresses, thruster count)");
+  }
+  static constexpr std::array<std::uint32_t, 2> kOperatorIds{protocol::secured_identifier(0U),
+                                                              protocol::secured_identifier(1U)};
+  if (operator_auth_.init(c.security.operator_key, kOperatorIds, c.security.verifier) !=
+          Status::kOk ||
+      dpfw_signer_.init(c.security.dpfw_key) != Status::kOk) {
+    return refuse("security (keys, freshness window)");
   }
   if (estimator_.init(c.estimator) != Status::kOk) {
     return refuse("estimator (observer, fluid memory at this period, references, lever arms)");
@@ -216,6 +232,10 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   for (AlarmDelay& d : heading_rejected_delay_) {
     d.reset();
   }
+  for (AlarmDelay& d : auth_rejected_delay_) {
+    d.reset();
+  }
+  auth_rejected_units_ = 0U;
   telemetry_.active_alarms = 0U;
   telemetry_.thruster_count = c.allocator.thruster_count;
   initialised_ = true;
@@ -237,9 +257,39 @@ void DpNode::drain(hal::CanBus& bus, protocol::Bus which, EventCounter& counter)
       return;
     }
     counter.increment();
+    if (which == protocol::Bus::kControl && !authenticate(rx)) {
+      continue;  // held for its authenticator, or rejected (counted by the verifier)
+    }
     (void)decoder_.decode(rx, which, inputs_);  // every rejection is counted by the decoder
   }
   counters_.rx_drain_limit.increment();
+}
+
+// The authentication stage of a control-bus frame (issue 16): the panel's secured frames pass
+// only with a verified authenticator (rx is then the verified data frame); a frame on an
+// identifier only this node sends is an impostor. true: decode rx. O(pending x dlc).
+bool DpNode::authenticate(hal::CanRxFrame& rx) noexcept {
+  if (!rx.frame.extended) {
+    const std::uint32_t id = rx.frame.id & ~protocol::kIdAuthOffset;
+    if (id >= protocol::kIdThrusterCommandBase &&
+        id < protocol::kIdThrusterCommandBase + dp::kMaxThrusters) {
+      counters_.impostor_frames.increment();
+      auth_rejected_units_ |= std::uint32_t{1U} << (2U + (id - protocol::kIdThrusterCommandBase));
+      return false;
+    }
+  }
+  hal::CanRxFrame verified{};
+  switch (operator_auth_.on_frame(rx, freshness_now_ns_, verified)) {
+    case security::AuthVerdict::kNotSecured:
+      return true;
+    case security::AuthVerdict::kAuthentic:
+      rx = verified;
+      return true;
+    case security::AuthVerdict::kHeld:
+    case security::AuthVerdict::kRejected:
+      return false;
+  }
+  return false;
 }
 
 void DpNode::build_estimator_input(TimeNs now_ns) noexcept {
@@ -587,8 +637,18 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
   std::uint32_t sent = 0U;
   hal::CanFrame f{};
   auto send = [&](Status encoded) noexcept { return send_control(encoded, f, deadline, sent); };
+  const TimeNs fresh_ns = freshness_now(now_ns);
   for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
-    if (send(encoder_.thruster_command(k, outputs_.thruster[k], f))) {
+    // Each command is followed by its authenticator; the drive acts on the pair only.
+    const Status encoded = encoder_.thruster_command(k, outputs_.thruster[k], f);
+    hal::CanFrame auth{};
+    const Status signed_ok =
+        encoded == Status::kOk ? dpfw_signer_.sign(f, fresh_ns, auth) : Status::kInvalidArgument;
+    if (encoded == Status::kOk && signed_ok != Status::kOk) {
+      counters_.auth_sign_failures.increment();
+      continue;
+    }
+    if (send(encoded) && send_control(Status::kOk, auth, deadline, sent)) {
       sent_thruster_[k] = outputs_.thruster[k];  // a refused frame: the drive keeps the last one
     }
   }
@@ -614,7 +674,10 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
 // estimator's input. O(frames + thrusters).
 void DpNode::take_snapshot(TimeNs now_ns) noexcept {
   drain(*sensor_bus_, protocol::Bus::kSensor, counters_.rx_sensor_frames);
+  freshness_now_ns_ = freshness_now(now_ns);
   drain(*control_bus_, protocol::Bus::kControl, counters_.rx_control_frames);
+  operator_auth_.poll(now_ns);
+  auth_rejected_units_ |= operator_auth_.take_rejections();
   decoder_.poll(now_ns);
   const bool control_up = bus_up(*control_bus_);
   for (std::size_t k = 0U; k < dp::kMaxThrusters; ++k) {
@@ -720,6 +783,15 @@ std::uint32_t DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
     set_unit(Alarm::kThrusterFault, k, thruster_fault_[k]);
     set_unit(Alarm::kThrusterMismatch, k, monitor_.mismatch(k));
   }
+  // Authentication: raised at the first rejected frame of an identifier, held while rejections
+  // go on and for the hold time after the last (one alert per attack).
+  for (std::size_t u = 0U; u < protocol::kSecuredIdentifiers; ++u) {
+    const bool hit = ((auth_rejected_units_ >> u) & 1U) != 0U;
+    set_unit(Alarm::kFrameAuthRejected, u,
+             auth_rejected_delay_[u].update(hit, now_ns, 0,
+                                            cfg_.alarm_settings.frame_auth_rejected_hold_ns));
+  }
+  auth_rejected_units_ = 0U;
   set(alarms, Alarm::kOperatorHeartbeatLost, !health_.operator_alive);
   set(alarms, Alarm::kSensorBusDown, !health_.sensor_bus_up);
   set(alarms, Alarm::kControlBusDown, !health_.control_bus_up);

@@ -29,6 +29,7 @@
 #include "firmware/control/nmpc_controller.hpp"
 #include "firmware/control/pid_controller.hpp"
 #include "firmware/estimation/estimator.hpp"
+#include "firmware/security/frame_auth.hpp"
 #include "firmware/version/version_fields.hpp"
 #include "hal/base/event_counter.hpp"
 #include "hal/base/status.hpp"
@@ -78,6 +79,21 @@ struct AlarmSettings {
   /// <= kMaxOverrunCount; window > 0.
   std::uint32_t overrun_count{3U};
   TimeNs overrun_window_ns{10 * kNsPerS};
+  /// kFrameAuthRejected's off-delay: raised at the first rejected frame, it stays until the
+  /// identifier has been quiet for this long (one alert per attack, not one per frame). >= 0.
+  TimeNs frame_auth_rejected_hold_ns{10 * kNsPerS};
+};
+
+/// The authenticated control bus (issue 16; firmware/security/frame_auth.hpp): what this node
+/// verifies and signs. Both keys and the clock are required (init refuses without them).
+struct BusSecurityConfig {
+  security::AuthKey operator_key{};  ///< the panel's key: OperatorCommand, AlertAcknowledge
+  security::AuthKey dpfw_key{};      ///< this node's key: ThrusterCommand0..7 (drives verify)
+  security::AuthVerifierConfig verifier{};
+  /// The clock freshness values are read on, one every node of the bus shares: CLOCK_REALTIME
+  /// (kept by NTP or the GNSS time) in dpfw. nullptr: the cycle's own time (run_cycle's now),
+  /// which is the shared clock only in lock-step simulation, where every node runs on it.
+  const hal::Clock* freshness_clock{nullptr};
 };
 
 inline constexpr std::uint32_t kMaxOverrunCount = 16U;
@@ -112,6 +128,7 @@ struct DpNodeConfig {
   /// not timed (0).
   const hal::Clock* compute_clock{nullptr};
   std::size_t max_frames_per_bus_per_cycle{256U};  ///< drain bound per cycle (rest next cycle)
+  BusSecurityConfig security{};
 };
 
 /// cfg.period_ns in s, as the estimator, the allocator, the reference model and the controller
@@ -131,8 +148,9 @@ void apply_control_period(DpNodeConfig& cfg) noexcept;
 /// vessel package fills them (dp::vessel::load_vessel_package, firmware/vessel/). O(1).
 [[nodiscard]] Status default_node_settings(DpNodeConfig& out) noexcept;
 
-/// Checks what init() checks, without touching a node; the name of the first offending field
-/// goes to *field (static string). O(thrusters).
+/// Checks what init() checks, without touching a node, except the keys (security: a vessel
+/// package is checked without them); the name of the first offending field goes to *field
+/// (static string). O(thrusters).
 [[nodiscard]] Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcept;
 
 struct DpNodeCounters {
@@ -156,6 +174,10 @@ struct DpNodeCounters {
   /// Alert changes overwritten in the manager's ring before a DpAlertEvent carried them (the
   /// repetition still shows their present state).
   EventCounter alert_events_lost;
+  /// Frames on an identifier only this node sends (ThrusterCommand k or its authenticator):
+  /// another node is using dpfw's identity (frame_auth_rejected, unit 2 + k).
+  EventCounter impostor_frames;
+  EventCounter auth_sign_failures;  ///< thruster commands not signed (then not sent)
 };
 
 /// DpAlertEvent frames of changes per cycle (the rest go in the next cycles, in order).
@@ -229,6 +251,13 @@ class DpNode {
     return decoder_.counters();
   }
   [[nodiscard]] const FrameDecoder& decoder() const noexcept { return decoder_; }
+  /// The panel's authenticated frames (OperatorCommand stream 0, AlertAcknowledge stream 1).
+  [[nodiscard]] const security::AuthVerifier& operator_auth() const noexcept {
+    return operator_auth_;
+  }
+  [[nodiscard]] const security::AuthSigner& thruster_signer() const noexcept {
+    return dpfw_signer_;
+  }
   [[nodiscard]] const EncoderCounters& encoder_counters() const noexcept {
     return encoder_.counters();
   }
@@ -287,6 +316,11 @@ class DpNode {
     ConsequenceState consequence{ConsequenceState::kNotEvaluated};
   };
   void drain(hal::CanBus& bus, protocol::Bus which, EventCounter& counter) noexcept;
+  [[nodiscard]] bool authenticate(hal::CanRxFrame& rx) noexcept;
+  [[nodiscard]] TimeNs freshness_now(TimeNs cycle_ns) const noexcept {
+    return cfg_.security.freshness_clock != nullptr ? cfg_.security.freshness_clock->now_ns()
+                                                    : cycle_ns;
+  }
   void take_snapshot(TimeNs now_ns) noexcept;
   void build_estimator_input(TimeNs now_ns) noexcept;
   [[nodiscard]] bool feedback_fresh(std::size_t k, TimeNs now_ns) const noexcept;
@@ -323,6 +357,12 @@ class DpNode {
 
   FrameDecoder decoder_{};
   FrameEncoder encoder_{};
+  security::AuthVerifier operator_auth_{};
+  security::AuthSigner dpfw_signer_{};
+  TimeNs freshness_now_ns_{0};  ///< the freshness clock at this cycle's start
+  /// Secured identifiers (protocol::secured_identifier numbering) rejected this cycle.
+  std::uint32_t auth_rejected_units_{0U};
+  std::array<AlarmDelay, protocol::kSecuredIdentifiers> auth_rejected_delay_{};
   Inputs inputs_{};
   Outputs outputs_{};
   estimation::Estimator estimator_{};

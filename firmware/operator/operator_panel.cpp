@@ -118,6 +118,8 @@ Status OperatorPanel::init(hal::CanBus& control_bus, const OperatorPanelConfig& 
   view_ = DpStatusView{};
   alerts_.fill(AlertView{});
   ack_pending_ = false;
+  signing_ = security::key_provisioned(config.operator_key) &&
+             signer_.init(config.operator_key) == Status::kOk;
   initialised_ = true;
   return Status::kOk;
 }
@@ -286,6 +288,22 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
                      now_ns - view_.dpfw_heartbeat_ns <= cfg_.dpfw_heartbeat_timeout_ns;
 }
 
+bool OperatorPanel::send_signed(const hal::CanFrame& f, TimeNs now_ns) noexcept {
+  if (!signing_) {
+    counters_.commands_unsigned.increment();
+    return false;
+  }
+  const TimeNs fresh_ns = cfg_.freshness_clock != nullptr ? cfg_.freshness_clock->now_ns() : now_ns;
+  hal::CanFrame auth{};
+  if (signer_.sign(f, fresh_ns, auth) != Status::kOk ||
+      bus_->send(f, now_ns + cfg_.command_deadline_ns) != Status::kOk ||
+      bus_->send(auth, now_ns + cfg_.command_deadline_ns) != Status::kOk) {
+    counters_.send_failures.increment();
+    return false;
+  }
+  return true;
+}
+
 void OperatorPanel::send(TimeNs now_ns) noexcept {
   hal::CanFrame f{};
   if (have_request_ && one_shot_ && mode_left_ == 0U) {
@@ -296,23 +314,18 @@ void OperatorPanel::send(TimeNs now_ns) noexcept {
     const ModeRequest mode = mode_left_ > 0U ? mode_ : ModeRequest::kNoChange;
     if (encode_operator_command(command_tx_, mode, north_m_, east_m_, heading_rad_, f) ==
         Status::kOk) {
-      if (bus_->send(f, now_ns + cfg_.command_deadline_ns) == Status::kOk) {
+      if (send_signed(f, now_ns)) {
         counters_.commands_sent.increment();
-        if (mode_left_ > 0U) {
-          --mode_left_;
-        }
-      } else {
-        counters_.send_failures.increment();
+      }
+      if (mode_left_ > 0U) {
+        --mode_left_;  // also when not sent: a viewer's request does not repeat for ever
       }
     }
   }
   if (ack_pending_) {
     ack_pending_ = false;
-    if (encode_alert_acknowledge(ack_tx_, ack_, f) == Status::kOk &&
-        bus_->send(f, now_ns + cfg_.command_deadline_ns) == Status::kOk) {
+    if (encode_alert_acknowledge(ack_tx_, ack_, f) == Status::kOk && send_signed(f, now_ns)) {
       counters_.acks_sent.increment();
-    } else {
-      counters_.send_failures.increment();
     }
   }
   if (cfg_.send_heartbeat && now_ns >= next_heartbeat_ns_) {

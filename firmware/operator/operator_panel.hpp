@@ -15,11 +15,13 @@
 #include "firmware/app/inputs.hpp"
 #include "firmware/app/outputs.hpp"
 #include "firmware/protocol/e2e.hpp"
+#include "firmware/security/frame_auth.hpp"
 #include "firmware/version/version_fields.hpp"
 #include "hal/base/event_counter.hpp"
 #include "hal/base/status.hpp"
 #include "hal/base/time.hpp"
 #include "hal/can/can_bus.hpp"
+#include "hal/time/clock.hpp"
 
 namespace dp::op {
 
@@ -37,6 +39,13 @@ struct OperatorPanelConfig {
   /// watching the bus never hides a dead panel from dpfw (operator_heartbeat_lost). A request
   /// made on a monitor is still sent (one command is not a panel's presence).
   bool send_heartbeat{true};
+  /// The panel's key (issue 16): every OperatorCommand and AlertAcknowledge is followed by its
+  /// authenticator. All zero: a viewer, which reads the bus and sends no command (a request is
+  /// counted in commands_unsigned and not sent).
+  security::AuthKey operator_key{};
+  /// The freshness clock, shared with dpfw (CLOCK_REALTIME in dpctl); nullptr: run_cycle's now
+  /// (lock-step simulation).
+  const hal::Clock* freshness_clock{nullptr};
 };
 
 struct DpStatusView {
@@ -75,6 +84,7 @@ struct OperatorPanelCounters {
   EventCounter alert_events;   ///< DpAlertEvent frames taken (changes and repetitions)
   EventCounter alert_unknown;  ///< DpAlertEvent naming no alert of the table (newer dpfw?)
   EventCounter acks_sent;      ///< AlertAcknowledge frames sent
+  EventCounter commands_unsigned;  ///< commands and acks not sent: no key (a viewer)
 };
 
 class OperatorPanel {
@@ -108,10 +118,14 @@ class OperatorPanel {
   }
   [[nodiscard]] const OperatorPanelCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const protocol::E2eReceiver& status_e2e() const noexcept { return status_rx_; }
+  /// True if the panel holds a key and may command. O(1).
+  [[nodiscard]] bool can_command() const noexcept { return signing_; }
 
  private:
   void receive(TimeNs now_ns) noexcept;
   void send(TimeNs now_ns) noexcept;
+  /// Sends a secured frame and its authenticator; false (counted) if either is refused.
+  [[nodiscard]] bool send_signed(const hal::CanFrame& f, TimeNs now_ns) noexcept;
   [[nodiscard]] bool accept(protocol::E2eReceiver& rx, const hal::CanRxFrame& f) noexcept;
 
   hal::CanBus* bus_{nullptr};
@@ -133,6 +147,8 @@ class OperatorPanel {
   protocol::E2eReceiver alert_rx_{};
   protocol::E2eReceiver version_rx_{};
   protocol::E2eSender ack_tx_{static_cast<std::uint16_t>(protocol::kIdAlertAcknowledge)};
+  security::AuthSigner signer_{};
+  bool signing_{false};
   bool ack_pending_{false};
   app::AlertAcknowledgement ack_{};
   std::array<AlertView, app::kAlertInstances> alerts_{};

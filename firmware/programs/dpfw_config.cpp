@@ -208,7 +208,7 @@ struct Reader {
 };
 
 // Sensor source fields come from the sensor registry (app::SensorDevice::config_key).
-constexpr std::array<const char*, 57> kKnownFields{"name",
+constexpr std::array<const char*, 60> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -247,6 +247,9 @@ constexpr std::array<const char*, 57> kKnownFields{"name",
                                                    "alarm_delay_saturation_s",
                                                    "alarm_delay_reference_rejected_s",
                                                    "alarm_hold_reference_rejected_s",
+                                                   "alarm_hold_frame_auth_rejected_s",
+                                                   "auth_freshness_window_s",
+                                                   "auth_pair_timeout_s",
                                                    "saturation_shortfall_ratio",
                                                    "alarm_delay_consequence_s",
                                                    "alarm_overrun_count",
@@ -410,6 +413,11 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   r.seconds("alarm_delay_saturation_s", n.alarm_settings.saturation_ns);
   r.seconds("alarm_delay_reference_rejected_s", n.alarm_settings.reference_rejected_ns);
   r.seconds("alarm_hold_reference_rejected_s", n.alarm_settings.reference_rejected_hold_ns);
+  r.seconds("alarm_hold_frame_auth_rejected_s", n.alarm_settings.frame_auth_rejected_hold_ns);
+  double window_s = static_cast<double>(n.security.verifier.window_ms) * 1e-3;
+  r.number("auth_freshness_window_s", window_s, 0.001, 3600.0, "expected 0.001..3600 s");
+  n.security.verifier.window_ms = static_cast<std::int64_t>(std::llround(window_s * 1e3));
+  r.seconds("auth_pair_timeout_s", n.security.verifier.pair_timeout_ns);
   r.seconds("alarm_delay_consequence_s", n.alarm_settings.consequence_ns);
   double overrun_count = n.alarm_settings.overrun_count;
   r.number("alarm_overrun_count", overrun_count, 1.0, static_cast<double>(app::kMaxOverrunCount),

@@ -120,6 +120,12 @@ constexpr auto kDpVersion = with_e2e(std::array{
     SignalSpec{"Commit", 36, 28, kLe, false, 1.0, 0.0, 0.0, 268435455.0, "", kNo},
 });
 
+// Authenticator of a secured frame (issue 16, firmware/security/frame_auth.hpp).
+constexpr std::array kAuthenticator{
+    SignalSpec{"Freshness", 0, 32, kLe, false, 1.0, 0.0, 0.0, 4294967295.0, "ms", kNo},
+    SignalSpec{"Mac", 32, 32, kLe, false, 1.0, 0.0, 0.0, 4294967295.0, "", kNo},
+};
+
 // CiA 301 heartbeat: one byte, the node state.
 constexpr std::array kHeartbeat{
     SignalSpec{"NodeState", 0, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
@@ -136,6 +142,11 @@ constexpr MessageSpec sensor(const char* name, std::uint8_t prio, std::uint32_t 
 constexpr MessageSpec control(const char* name, std::uint32_t id, std::span<const SignalSpec> s,
                               std::uint16_t cycle_ms = 100) noexcept {
   return MessageSpec{name, id, false, 8, Bus::kControl, true, cycle_ms, s};
+}
+constexpr MessageSpec authenticator(const char* name, std::uint32_t data_id,
+                                    std::uint16_t cycle_ms = 100) noexcept {
+  return MessageSpec{name,  data_id + kIdAuthOffset, false, 8, Bus::kControl, false, cycle_ms,
+                     kAuthenticator};
 }
 constexpr MessageSpec heartbeat(const char* name, std::uint8_t node) noexcept {
   return MessageSpec{name,      kIdHeartbeatBase + node, false, 1, Bus::kControl, false, 1000,
@@ -172,6 +183,16 @@ constexpr std::array kMessages{
     control("DpCycleStats", kIdDpCycleStats, kDpCycleStats),
     control("DpAlertEvent", kIdDpAlertEvent, kDpAlertEvent),
     control("DpVersion", kIdDpVersion, kDpVersion, 1000),
+    authenticator("OperatorCommandAuth", kIdOperatorCommand),
+    authenticator("AlertAcknowledgeAuth", kIdAlertAcknowledge, 0),
+    authenticator("ThrusterCommandAuth0", kIdThrusterCommandBase + 0U),
+    authenticator("ThrusterCommandAuth1", kIdThrusterCommandBase + 1U),
+    authenticator("ThrusterCommandAuth2", kIdThrusterCommandBase + 2U),
+    authenticator("ThrusterCommandAuth3", kIdThrusterCommandBase + 3U),
+    authenticator("ThrusterCommandAuth4", kIdThrusterCommandBase + 4U),
+    authenticator("ThrusterCommandAuth5", kIdThrusterCommandBase + 5U),
+    authenticator("ThrusterCommandAuth6", kIdThrusterCommandBase + 6U),
+    authenticator("ThrusterCommandAuth7", kIdThrusterCommandBase + 7U),
     heartbeat("HeartbeatDpfw", kNodeDpfw),
     heartbeat("HeartbeatOperator", kNodeOperator),
     heartbeat("HeartbeatThruster0", kNodeThrusterBase + 0U),

@@ -205,7 +205,9 @@ AuthVerdict AuthVerifier::on_auth(std::size_t index, const hal::CanRxFrame& rx, 
     any_held = true;
     // Every held frame is checked (no early exit), so the time taken says nothing about which.
     const bool ok = static_cast<std::uint32_t>(auth_tag(key_, h.rx.frame, f)) == mac;
-    if (ok && (match == nullptr || h.rx.timestamp_ns > match->rx.timestamp_ns)) {
+    // The oldest match: a sender's frames of one identifier pair in order, also when its data
+    // frames win arbitration over its authenticators (D1 D2 A1 A2 on the bus).
+    if (ok && (match == nullptr || h.rx.timestamp_ns < match->rx.timestamp_ns)) {
       match = &h;
     }
   }
@@ -220,7 +222,7 @@ AuthVerdict AuthVerifier::on_auth(std::size_t index, const hal::CanRxFrame& rx, 
   match->used = false;
   // Frames held from before the authentic one will never be authenticated: drop them now.
   for (Held& h : s.held) {
-    if (h.used && h.rx.timestamp_ns <= out.timestamp_ns) {
+    if (h.used && h.rx.timestamp_ns < out.timestamp_ns) {
       h.used = false;
       (void)reject(index, s.counters.unauthenticated);
     }

@@ -137,6 +137,12 @@ std::string validate(const PlantNodeConfig& cfg) {
   }
   if (cfg.e2e_max_delta < 1U || cfg.e2e_max_delta > 14U) return "e2e_max_delta: must be 1..14";
   if (cfg.e2e_sync_frames < 1U) return "e2e_sync_frames: must be >= 1";
+  if (cfg.verifier.window_ms <= 0 || cfg.verifier.pair_timeout_ns <= 0) {
+    return "verifier: window and pair timeout must be > 0";
+  }
+  if (!security::key_provisioned(cfg.dpfw_key)) {
+    return "dpfw_key: no key (the drives verify dpfw's thruster commands; issue 16)";
+  }
   return {};
 }
 
@@ -156,6 +162,13 @@ PlantNode::PlantNode(plant::Plant& plant, const PlantNodeConfig& cfg, hal::CanBu
   attitude_ = &require_message(protocol::kPgnAttitude);
   wind_ = &require_message(protocol::kPgnWindData);
 
+  std::array<std::uint32_t, dp::kMaxThrusters> ids{};
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    ids[k] = protocol::kIdThrusterCommandBase + static_cast<std::uint32_t>(k);
+  }
+  if (auth_.init(cfg.dpfw_key, ids, cfg.verifier) != Status::kOk) {
+    throw std::invalid_argument("PlantNodeConfig: the command verifier refused the key or window");
+  }
   drives_.resize(plant.thruster_count());
   for (std::size_t k = 0; k < drives_.size(); ++k) {
     Drive& d = drives_[k];
@@ -270,7 +283,6 @@ void PlantNode::advance_to(TimeNs now_ns) {
 }
 
 void PlantNode::receive_all(TimeNs now_ns) {
-  (void)now_ns;
   hal::CanRxFrame rx{};
   while (sensor_bus_.receive(rx) == Status::kOk) {
     counters_.sensor_rx_ignored.increment();
@@ -279,8 +291,22 @@ void PlantNode::receive_all(TimeNs now_ns) {
   while (control_bus_.receive(rx) == Status::kOk) {
     counters_.control_rx_frames.increment();
     if (observer_) observer_(Bus::kControl, rx.frame, rx.timestamp_ns, false);
-    handle_control_frame(rx);
+    // Thruster commands act only with their verified authenticator (issue 16).
+    const TimeNs fresh_ns = cfg_.freshness_clock != nullptr ? cfg_.freshness_clock->now_ns() : now_ns;
+    hal::CanRxFrame verified{};
+    switch (auth_.on_frame(rx, fresh_ns, verified)) {
+      case security::AuthVerdict::kNotSecured:
+        handle_control_frame(rx);
+        break;
+      case security::AuthVerdict::kAuthentic:
+        handle_control_frame(verified);
+        break;
+      case security::AuthVerdict::kHeld:
+      case security::AuthVerdict::kRejected:
+        break;  // counted by the verifier
+    }
   }
+  auth_.poll(now_ns);
 }
 
 void PlantNode::handle_control_frame(const hal::CanRxFrame& rx) {

@@ -26,9 +26,11 @@
 #include "firmware/app/frame_decoder.hpp"
 #include "firmware/protocol/e2e.hpp"
 #include "firmware/protocol/message_spec.hpp"
+#include "firmware/security/frame_auth.hpp"
 #include "hal/base/event_counter.hpp"
 #include "hal/base/time.hpp"
 #include "hal/can/can_bus.hpp"
+#include "hal/time/clock.hpp"
 #include "sim_host/faults/fault_injector.hpp"
 #include "sim_host/plant/plant.hpp"
 
@@ -79,6 +81,13 @@ struct PlantNodeConfig {
   std::uint8_t e2e_max_delta{2U};
   std::uint8_t e2e_sync_frames{2U};
   CommandTiming command_timing{CommandTiming::kApplyThenStep};
+  /// dpfw's key (issue 16): a drive acts on a ThrusterCommand only with its verified
+  /// authenticator, as a real drive would. Required (validate() refuses the all-zero key).
+  security::AuthKey dpfw_key{};
+  security::AuthVerifierConfig verifier{};
+  /// The freshness clock shared with dpfw (CLOCK_REALTIME in dp-plant-node); nullptr: the
+  /// node's own time (lock-step SIL, where dpfw's DpNode runs on the same clock).
+  const hal::Clock* freshness_clock{nullptr};
 };
 
 /// The sensor source addresses the firmware decoder expects (one source of truth: the
@@ -183,6 +192,8 @@ class PlantNode {
   [[nodiscard]] const protocol::E2eReceiver& command_e2e(std::size_t k) const {
     return drives_.at(k).rx;
   }
+  /// The authentication of thruster commands: stream k = ThrusterCommand k.
+  [[nodiscard]] const security::AuthVerifier& command_auth() const noexcept { return auth_; }
   /// Commands received and sensor frames sent (queued on the bus) during the last advance_to().
   [[nodiscard]] const std::vector<ReceivedCommand>& received_commands() const noexcept {
     return received_;
@@ -205,6 +216,7 @@ class PlantNode {
     DriveState state{};
   };
 
+  security::AuthVerifier auth_{};
   void receive_all(TimeNs now_ns);
   void handle_control_frame(const hal::CanRxFrame& rx);
   void update_drives(TimeNs now_ns);

@@ -12,6 +12,7 @@
 #include "hal/time/manual_clock.hpp"
 #include "hal/time/monotonic_clock.hpp"
 #include "sim_host/can_node/plant_node.hpp"
+#include "sim_host/can_node/session_keys.hpp"
 #include "sim_host/plant/plant.hpp"
 #include "sim_host/sil/controller_factory.hpp"
 
@@ -91,6 +92,11 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   cfg.setpoint.raw_step = sc.setpoint_mode == SetpointMode::kRawStep;
   const hal::MonotonicClock wall;
   cfg.compute_clock = &wall;
+  // The simulated control bus is authenticated like the ship's (issue 16), on the lock-step
+  // clock (freshness_clock nullptr: every node runs on it).
+  const sim::BusKeys keys = sim::session_keys();
+  cfg.security.operator_key = keys.operator_key;
+  cfg.security.dpfw_key = keys.dpfw_key;
   const char* field = nullptr;
   if (app::validate_node_config(cfg, &field) != Status::kOk) {
     throw std::runtime_error(std::string("firmware refused the node config: field ") +
@@ -107,8 +113,10 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   }
 
   plant::Plant pl(sc.plant.plant);
-  sim::PlantNode plant_node(pl, sim::plant_node_config_for(cfg.decoder), rig->plant_sensor,
-                            rig->plant_control);
+  sim::PlantNodeConfig plant_cfg = sim::plant_node_config_for(cfg.decoder);
+  plant_cfg.dpfw_key = keys.dpfw_key;
+  plant_cfg.verifier = cfg.security.verifier;
+  sim::PlantNode plant_node(pl, plant_cfg, rig->plant_sensor, rig->plant_control);
   if (!sc.faults.empty()) plant_node.set_faults(sc.faults);  // throws naming the fault and why
   auto node = std::make_unique<app::DpNode>();
   if (node->init(cfg, rig->fw_sensor, rig->fw_control) != Status::kOk) {
@@ -116,7 +124,9 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   }
   if (external != nullptr) node->set_external_controller(external);
   op::OperatorPanel panel;
-  if (panel.init(rig->panel_control) != Status::kOk) {
+  op::OperatorPanelConfig panel_cfg{};
+  panel_cfg.operator_key = keys.operator_key;
+  if (panel.init(rig->panel_control, panel_cfg) != Status::kOk) {
     throw std::runtime_error("operator panel: init failed");
   }
 

@@ -16,6 +16,7 @@
 #include "firmware/vessel/default_vessel.hpp"
 #include "hal/can/memory_bus.hpp"
 #include "tests/unit/app/frame_player.hpp"
+#include "tests/unit/app/test_keys.hpp"
 
 namespace {
 
@@ -42,17 +43,25 @@ struct Bench {
       return false;
     }
     cfg.controller_kind = kind;
+    dp::test::use_test_keys(cfg);
     player.set_layout(cfg.allocator);
     if (node.init(cfg, fw_sensor, fw_control) != dp::Status::kOk) {
       return false;
     }
     dp::protocol::E2eSender op{static_cast<std::uint16_t>(dp::protocol::kIdOperatorCommand)};
+    dp::security::AuthSigner signer;
+    if (signer.init(dp::test::test_operator_key()) != dp::Status::kOk) {
+      return false;
+    }
     for (int i = 0; i < 40; ++i) {
       if (i >= 30) {  // engage with a setpoint 20 m north
         dp::hal::CanFrame f{};
         (void)dp::op::encode_operator_command(op, dp::app::ModeRequest::kDynamicPositioning, 20.0,
                                               0.0, 0.5, f);
+        dp::hal::CanFrame auth{};
+        (void)signer.sign(f, now, auth);  // the node's freshness clock is the cycle time
         (void)player_control.send(f, now + dp::kNsPerS);
+        (void)player_control.send(auth, now + dp::kNsPerS);
       }
       feed();
       (void)node.run_cycle(now);

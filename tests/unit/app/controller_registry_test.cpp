@@ -2,6 +2,7 @@
 // the paper vessel's node config and steps, names and kinds round-trip, names are unique.
 // That DpNode runs each row: dp_node_test.cpp (DpNodeTest.RunsEveryRegisteredController).
 #include "firmware/app/controller_registry.hpp"
+#include "tests/unit/app/test_keys.hpp"
 
 #include <gtest/gtest.h>
 
@@ -29,6 +30,7 @@ struct PaperConfig {
   control::ControlModel model;
   PaperConfig() {
     EXPECT_EQ(vessel::default_vessel_node_config(cfg), Status::kOk);
+    test::use_test_keys(cfg);
     EXPECT_EQ(model.init(cfg.model_mass, cfg.model_damping), Status::kOk);
   }
 };

@@ -1,6 +1,7 @@
 // DpNode over MemoryBus with a frame player: modes, loss reactions, setpoint refusal, zero heap
 // allocations over 10 000 cycles and no NaN in any output frame.
 #include "firmware/app/dp_node.hpp"
+#include "tests/unit/app/test_keys.hpp"
 
 #include <gtest/gtest.h>
 
@@ -46,10 +47,13 @@ struct Rig {
     EXPECT_EQ(control_seg.attach(player_control), Status::kOk);
     EXPECT_EQ(control_seg.attach(panel_node), Status::kOk);
     EXPECT_EQ(vessel::default_vessel_node_config(cfg), Status::kOk);
+    test::use_test_keys(cfg);
   }
 
   Status init() {
-    EXPECT_EQ(panel.init(panel_node), Status::kOk);
+    op::OperatorPanelConfig pc{};
+    pc.operator_key = test::test_operator_key();
+    EXPECT_EQ(panel.init(panel_node, pc), Status::kOk);
     player.set_layout(cfg.allocator);
     return node.init(cfg, fw_sensor, fw_control);
   }
@@ -212,7 +216,7 @@ TEST(DpNodeTest, StandbyCommandsZeroAndDisabled) {
   EXPECT_EQ(rig.node.alerts().standing(), 0U);
   EXPECT_GT(rig.node.alerts().counters().startup_inhibited.value(), 0U);
   EXPECT_EQ(rig.node.alerts().counters().raises.value(), 0U);
-  EXPECT_EQ(t.frames_sent, t.thruster_count + 5U);
+  EXPECT_EQ(t.frames_sent, 2U * t.thruster_count + 5U);
   EXPECT_EQ(rig.panel.status().status.mode, DpMode::kStandby);
   EXPECT_TRUE(rig.panel.status().status_valid);
   EXPECT_TRUE(rig.panel.status().dpfw_alive);

@@ -19,6 +19,7 @@
 #include <string>
 
 #include "firmware/app/dp_node.hpp"
+#include "tests/unit/app/test_keys.hpp"
 #include "firmware/operator/operator_panel.hpp"
 #include "firmware/protocol/message_spec.hpp"
 #include "firmware/protocol/signal_codec.hpp"
@@ -79,16 +80,20 @@ struct ClosedLoop {
     EXPECT_EQ(control_seg.attach(panel_node), Status::kOk);
     EXPECT_EQ(control_seg.attach(control_monitor), Status::kOk);
     dp::sim::PlantNodeConfig pcfg{};
+    pcfg.dpfw_key = dp::test::test_dpfw_key();
     if (std::getenv("DP_APP_PLANT_DELAY") != nullptr || hil_timing) {
       pcfg.command_timing = dp::sim::CommandTiming::kStepThenApply;
     }
     plant_node = std::make_unique<dp::sim::PlantNode>(*plant, pcfg, plant_sensor, plant_control);
     EXPECT_EQ(dp::vessel::default_vessel_node_config(cfg), Status::kOk);
+    dp::test::use_test_keys(cfg);
     cfg.setpoint.raw_step = raw_step;
     // Bus thruster k == allocator k == plant k (contract): the counts must agree.
     EXPECT_EQ(cfg.allocator.thruster_count, plant->thruster_count());
     EXPECT_EQ(dp_node.init(cfg, fw_sensor, fw_control), Status::kOk);
-    EXPECT_EQ(panel.init(panel_node), Status::kOk);
+    dp::op::OperatorPanelConfig pc{};
+    pc.operator_key = dp::test::test_operator_key();
+    EXPECT_EQ(panel.init(panel_node, pc), Status::kOk);
   }
 
   void check_frames(Node& monitor) {

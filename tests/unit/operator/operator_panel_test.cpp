@@ -1,5 +1,6 @@
 // OperatorPanel over MemoryBus: command policy, heartbeat, E2E-checked status decoding.
 #include "firmware/operator/operator_panel.hpp"
+#include "tests/unit/app/test_keys.hpp"
 #include "firmware/math/angles.hpp"
 
 #include <gtest/gtest.h>
@@ -25,9 +26,14 @@ struct Rig {
   TimeNs now{0};
   int commands{0};
   int heartbeats{0};
+  int authenticators{0};
   std::array<ModeRequest, 64> modes{};
 
-  explicit Rig(OperatorPanelConfig pc = {}) {
+  static OperatorPanelConfig with_key(OperatorPanelConfig pc = {}) {
+    pc.operator_key = test::test_operator_key();
+    return pc;
+  }
+  explicit Rig(OperatorPanelConfig pc = with_key()) {
     EXPECT_EQ(seg.attach(panel_node), Status::kOk);
     EXPECT_EQ(seg.attach(dpfw_node), Status::kOk);
     EXPECT_EQ(panel.init(panel_node, pc), Status::kOk);
@@ -55,7 +61,9 @@ struct Rig {
     seg.deliver(now);
     hal::CanRxFrame rx{};
     while (dpfw_node.receive(rx) == Status::kOk) {
-      if (rx.frame.id == protocol::kIdOperatorCommand) {
+      if (rx.frame.id == protocol::kIdOperatorCommand + protocol::kIdAuthOffset) {
+        ++authenticators;
+      } else if (rx.frame.id == protocol::kIdOperatorCommand) {
         if (decoder.decode(rx, protocol::Bus::kControl, inputs) == Status::kOk &&
             static_cast<std::size_t>(commands) < modes.size()) {
           modes[static_cast<std::size_t>(commands)] = inputs.operator_command.value.mode;
@@ -79,7 +87,7 @@ TEST(OperatorPanelTest, NothingButHeartbeatBeforeTheFirstRequest) {
 }
 
 TEST(OperatorPanelTest, AMonitorSendsNoHeartbeat) {
-  OperatorPanelConfig pc;
+  OperatorPanelConfig pc = Rig::with_key();
   pc.send_heartbeat = false;
   Rig rig(pc);
   for (int i = 0; i < 20; ++i) {
@@ -88,6 +96,26 @@ TEST(OperatorPanelTest, AMonitorSendsNoHeartbeat) {
   EXPECT_EQ(rig.heartbeats, 0);
   EXPECT_EQ(rig.panel.counters().heartbeats_sent.value(), 0U);
   EXPECT_TRUE(rig.panel.status().status_valid);  // it still reads
+}
+
+// Issue 16: every command is followed by its authenticator; a panel without a key is a viewer.
+TEST(OperatorPanelTest, CommandsCarryAuthenticatorsAndAViewerSendsNone) {
+  Rig rig;
+  ASSERT_TRUE(rig.panel.can_command());
+  rig.panel.request(ModeRequest::kDynamicPositioning, 10.0, -20.0, 1.0);
+  for (int i = 0; i < 5; ++i) rig.cycle();
+  EXPECT_EQ(rig.commands, 5);
+  EXPECT_EQ(rig.authenticators, 5);
+
+  Rig viewer(OperatorPanelConfig{});
+  EXPECT_FALSE(viewer.panel.can_command());
+  viewer.panel.request(ModeRequest::kDynamicPositioning, 10.0, -20.0, 1.0);
+  viewer.panel.request_acknowledge(0U, 0xFFU, true);
+  for (int i = 0; i < 5; ++i) viewer.cycle();
+  EXPECT_EQ(viewer.commands, 0);
+  EXPECT_EQ(viewer.authenticators, 0);
+  EXPECT_EQ(viewer.panel.counters().commands_unsigned.value(), 6U);
+  EXPECT_EQ(viewer.panel.counters().commands_sent.value(), 0U);
 }
 
 TEST(OperatorPanelTest, ModeRequestRepeatedThenNoChange) {

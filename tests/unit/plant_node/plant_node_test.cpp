@@ -24,6 +24,7 @@
 #include "hal/time/manual_clock.hpp"
 #include "sim_host/can_node/node_log.hpp"
 #include "sim_host/can_node/plant_node.hpp"
+#include "tests/unit/app/test_keys.hpp"
 #include "sim_host/plant/scenario/scenario.hpp"
 
 namespace {
@@ -84,10 +85,22 @@ struct Firmware {
     }
     decoder.poll(now);
   }
+  dp::security::AuthSigner signer = [] {
+    dp::security::AuthSigner s;
+    EXPECT_EQ(s.init(dp::test::test_dpfw_key()), Status::kOk);
+    return s;
+  }();
+  /// Sends a frame and its authenticator, as dpfw does (issue 16).
+  Status send_signed(const dp::hal::CanFrame& f, TimeNs deadline) {
+    dp::hal::CanFrame auth{};
+    if (signer.sign(f, deadline, auth) != Status::kOk) return Status::kInvalidArgument;
+    const Status st = control.send(f, deadline);
+    return st == Status::kOk ? control.send(auth, deadline) : st;
+  }
   void command(std::size_t k, bool enable, double ratio, double azimuth, TimeNs now) {
     dp::hal::CanFrame f;
     ASSERT_EQ(encoder.thruster_command(k, {enable, ratio, azimuth}, f), Status::kOk);
-    ASSERT_EQ(control.send(f, now + 100 * kNsPerMs), Status::kOk);
+    ASSERT_EQ(send_signed(f, now + 100 * kNsPerMs), Status::kOk);
   }
 };
 
@@ -95,7 +108,8 @@ class PlantNodeTest : public ::testing::Test {
  protected:
   void SetUp() override { make("paper_condition2_calm.toml", PlantNodeConfig{}); }
 
-  void make(const char* scenario, const PlantNodeConfig& cfg) {
+  void make(const char* scenario, PlantNodeConfig cfg) {
+    cfg.dpfw_key = dp::test::test_dpfw_key();
     sc = load(scenario);
     plant = std::make_unique<dp::plant::Plant>(sc.plant);
     sensor_seg = std::make_unique<Segment>();
@@ -144,7 +158,10 @@ TEST(PlantNodeConfigTest, DefaultAddressesAreTheFirmwareDecoders) {
   EXPECT_NE(d.sources[dp::app::kGnssDevice][0], dp::app::kNoSource);
   const PlantNodeConfig from = dp::sim::plant_node_config_for(d);
   EXPECT_EQ(from.gnss_sources, c.gnss_sources);
-  EXPECT_TRUE(dp::sim::validate(c).empty());
+  EXPECT_NE(dp::sim::validate(c).find("dpfw_key"), std::string::npos);  // no key: refused
+  PlantNodeConfig keyed = c;
+  keyed.dpfw_key = dp::test::test_dpfw_key();
+  EXPECT_TRUE(dp::sim::validate(keyed).empty());
 }
 
 // The plant publishes what the firmware's sensor registry decodes: one publisher per PGN.
@@ -337,7 +354,7 @@ TEST_F(PlantNodeTest, E2eInvalidCommandsAreRejectedAndCounted) {
   dp::hal::CanFrame f;
   ASSERT_EQ(fw->encoder.thruster_command(0, {true, 0.9, 0.0}, f), Status::kOk);
   f.data[0] ^= 0x5A;
-  ASSERT_EQ(fw->control.send(f, clock.now_ns() + kNsPerS), Status::kOk);
+  ASSERT_EQ(fw->send_signed(f, clock.now_ns() + kNsPerS), Status::kOk);
   tick();
   EXPECT_EQ(node->counters().e2e_rejected.value(), before + 1);
   EXPECT_NEAR(node->drive(0).demand_ratio, 0.4, 1e-4);
@@ -346,15 +363,15 @@ TEST_F(PlantNodeTest, E2eInvalidCommandsAreRejectedAndCounted) {
   dp::app::FrameEncoder other;
   ASSERT_EQ(other.thruster_command(0, {true, 0.9, 0.0}, f), Status::kOk);
   f.id = dp::protocol::kIdThrusterCommandBase + 1U;
-  ASSERT_EQ(fw->control.send(f, clock.now_ns() + kNsPerS), Status::kOk);
+  ASSERT_EQ(fw->send_signed(f, clock.now_ns() + kNsPerS), Status::kOk);
   tick();
   EXPECT_EQ(node->counters().e2e_rejected.value(), before + 2);
   EXPECT_FALSE(node->drive(1).command_ever);
 
   // A repeated frame (same alive counter) is not fresh.
   ASSERT_EQ(fw->encoder.thruster_command(0, {true, 0.7, 0.0}, f), Status::kOk);
-  ASSERT_EQ(fw->control.send(f, clock.now_ns() + kNsPerS), Status::kOk);
-  ASSERT_EQ(fw->control.send(f, clock.now_ns() + kNsPerS), Status::kOk);
+  ASSERT_EQ(fw->send_signed(f, clock.now_ns() + kNsPerS), Status::kOk);
+  ASSERT_EQ(fw->send_signed(f, clock.now_ns() + kNsPerS), Status::kOk);
   tick();
   EXPECT_EQ(node->counters().e2e_rejected.value(), before + 3);
   EXPECT_EQ(node->command_e2e(0).counters().repeated.value(), 1U);
@@ -363,10 +380,10 @@ TEST_F(PlantNodeTest, E2eInvalidCommandsAreRejectedAndCounted) {
   // Wrong length and an unknown thruster index.
   dp::hal::CanFrame short_frame = f;
   short_frame.dlc = 4;
-  ASSERT_EQ(fw->control.send(short_frame, clock.now_ns() + kNsPerS), Status::kOk);
+  ASSERT_EQ(fw->send_signed(short_frame, clock.now_ns() + kNsPerS), Status::kOk);
   if (plant->thruster_count() < dp::kMaxThrusters) {
     ASSERT_EQ(fw->encoder.thruster_command(7, {true, 0.1, 0.0}, f), Status::kOk);
-    ASSERT_EQ(fw->control.send(f, clock.now_ns() + kNsPerS), Status::kOk);
+    ASSERT_EQ(fw->send_signed(f, clock.now_ns() + kNsPerS), Status::kOk);
   }
   // A frame nobody defined.
   dp::hal::CanFrame unknown{};
@@ -434,12 +451,45 @@ TEST_F(PlantNodeTest, CommandTimeoutRampsTheDriveToZero) {
     ASSERT_EQ(fw->encoder.thruster_command(3, {true, 0.3, 0.0}, f), Status::kOk);  // lost
   }
   ASSERT_EQ(fw->encoder.thruster_command(3, {true, 0.9, 0.0}, f), Status::kOk);
-  ASSERT_EQ(fw->control.send(f, clock.now_ns() + kNsPerS), Status::kOk);
+  ASSERT_EQ(fw->send_signed(f, clock.now_ns() + kNsPerS), Status::kOk);
   tick();
   EXPECT_FALSE(node->command_e2e(3).valid());
   EXPECT_EQ(node->command_e2e(3).counters().wrong_sequence.value(), 1U);
   EXPECT_FALSE(node->drive(3).command_fresh);
   EXPECT_LT(node->drive(3).demand_ratio, 0.3);
+}
+
+// The drives verify dpfw's commands as a real drive would (issue 16): a command without its
+// authenticator, or signed with another key, is counted and not acted on.
+TEST_F(PlantNodeTest, UnauthenticatedCommandsAreNotActedOn) {
+  for (int i = 0; i < 5; ++i) {
+    fw->command(0, true, 0.4, 0.0, clock.now_ns());
+    tick();
+  }
+  ASSERT_NEAR(node->drive(0).commanded_ratio, 0.4, 1e-4);
+  const auto accepted = node->counters().commands_accepted.value();
+  dp::security::AuthSigner rogue;
+  dp::security::AuthKey other = dp::test::test_dpfw_key();
+  other[0] ^= 1U;
+  ASSERT_EQ(rogue.init(other), Status::kOk);
+  for (int i = 0; i < 10; ++i) {
+    dp::hal::CanFrame f;
+    ASSERT_EQ(fw->encoder.thruster_command(0, {true, 1.0, 1.0}, f), Status::kOk);
+    ASSERT_EQ(fw->control.send(f, clock.now_ns() + kNsPerS), Status::kOk);  // no authenticator
+    ASSERT_EQ(fw->encoder.thruster_command(0, {true, 1.0, 1.0}, f), Status::kOk);
+    dp::hal::CanFrame a{};
+    ASSERT_EQ(rogue.sign(f, clock.now_ns(), a), Status::kOk);
+    ASSERT_EQ(fw->control.send(f, clock.now_ns() + kNsPerS), Status::kOk);
+    ASSERT_EQ(fw->control.send(a, clock.now_ns() + kNsPerS), Status::kOk);
+    tick();
+  }
+  for (int i = 0; i < 50; ++i) tick();  // the last held frames time out
+  EXPECT_EQ(node->counters().commands_accepted.value(), accepted);
+  EXPECT_NEAR(node->drive(0).commanded_ratio, 0.4, 1e-4);
+  const dp::security::AuthStreamCounters& c = node->command_auth().counters(0);
+  EXPECT_EQ(c.mac_mismatch.value(), 10U);
+  EXPECT_EQ(c.unauthenticated.value(), 20U);
+  EXPECT_EQ(c.data_frames.value(), c.authentic.value() + c.unauthenticated.value());
 }
 
 TEST_F(PlantNodeTest, FeedbackAndHeartbeatsAreDecodableByTheFirmware) {
