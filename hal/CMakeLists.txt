@@ -5,7 +5,8 @@
 # folders depend one way (tests/static/check_layering.sh).
 dp_firmware_library(dp_base INTERFACE)
 
-dp_firmware_library(dp_hal_time STATIC SOURCES time/monotonic_clock.cpp time/scaled_clock.cpp)
+dp_firmware_library(dp_hal_time STATIC SOURCES time/monotonic_clock.cpp time/scaled_clock.cpp
+                                        time/realtime_clock.cpp)
 target_link_libraries(dp_hal_time PUBLIC dp_base)
 
 dp_firmware_library(dp_hal_can STATIC SOURCES can/socketcan_bus.cpp)

@@ -104,8 +104,7 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
   }
   // The keys are not checked here: they are the ship's, not the configuration's (a vessel
   // package is validated without them); init() refuses a node without them.
-  if (cfg.security.verifier.window_ms <= 0 ||
-      cfg.security.verifier.pair_timeout_ns <= 0) {
+  if (cfg.security.verifier.window_ms <= 0 || cfg.security.verifier.pair_timeout_ns <= 0) {
     return fail("security.verifier");
   }
   if (cfg.estimator.position_count > kMaxPositionRefs ||
@@ -153,7 +152,7 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
     return refuse("decoder (sensor registry, source addresses, thruster count)");
   }
   static constexpr std::array<std::uint32_t, 2> kOperatorIds{protocol::secured_identifier(0U),
-                                                              protocol::secured_identifier(1U)};
+                                                             protocol::secured_identifier(1U)};
   if (operator_auth_.init(c.security.operator_key, kOperatorIds, c.security.verifier) !=
           Status::kOk ||
       dpfw_signer_.init(c.security.dpfw_key) != Status::kOk) {

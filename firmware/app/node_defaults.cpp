@@ -68,7 +68,8 @@ Status default_node_settings(DpNodeConfig& out) noexcept {
   c.alarm_settings.consequence_ns = seconds(fw::alarm_delay_consequence_s_value);
   c.alarm_settings.overrun_count = static_cast<std::uint32_t>(fw::alarm_overrun_count_value);
   c.alarm_settings.overrun_window_ns = seconds(fw::alarm_overrun_window_s_value);
-  c.alarm_settings.frame_auth_rejected_hold_ns = seconds(fw::alarm_hold_frame_auth_rejected_s_value);
+  c.alarm_settings.frame_auth_rejected_hold_ns =
+      seconds(fw::alarm_hold_frame_auth_rejected_s_value);
   c.security.verifier.window_ms =
       static_cast<std::int64_t>(std::llround(fw::auth_freshness_window_s_value * 1e3));
   c.security.verifier.pair_timeout_ns = seconds(fw::auth_pair_timeout_s_value);

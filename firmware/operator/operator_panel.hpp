@@ -80,10 +80,10 @@ struct OperatorPanelCounters {
   EventCounter send_failures;
   EventCounter e2e_rejected;  ///< status/estimate/cycle frames refused by their E2E receiver
   EventCounter wrong_length;
-  EventCounter ignored;        ///< frames the panel does not display
-  EventCounter alert_events;   ///< DpAlertEvent frames taken (changes and repetitions)
-  EventCounter alert_unknown;  ///< DpAlertEvent naming no alert of the table (newer dpfw?)
-  EventCounter acks_sent;      ///< AlertAcknowledge frames sent
+  EventCounter ignored;            ///< frames the panel does not display
+  EventCounter alert_events;       ///< DpAlertEvent frames taken (changes and repetitions)
+  EventCounter alert_unknown;      ///< DpAlertEvent naming no alert of the table (newer dpfw?)
+  EventCounter acks_sent;          ///< AlertAcknowledge frames sent
   EventCounter commands_unsigned;  ///< commands and acks not sent: no key (a viewer)
 };
 

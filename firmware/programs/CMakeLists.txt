@@ -11,13 +11,16 @@ dp_firmware_library(dp_resume_state STATIC SOURCES resume_state.cpp)
 target_link_libraries(dp_resume_state PUBLIC dp_math dp_base)
 
 dp_firmware_executable(dpfw SOURCES dpfw_main.cpp)
-target_link_libraries(dpfw PRIVATE dp_dpfw_config dp_vessel_package dp_version dp_resume_state dp_app_node dp_app_timing
+target_link_libraries(dpfw PRIVATE dp_security dp_dpfw_config dp_vessel_package dp_version dp_resume_state dp_app_node dp_app_timing
                                    dp_hal_can dp_hal_rt dp_hal_supervision dp_hal_time)
 find_package(Threads REQUIRED)
 target_link_libraries(dpfw PRIVATE Threads::Threads)
 
+dp_firmware_executable(dpfw-keygen SOURCES dpfw_keygen_main.cpp)
+target_link_libraries(dpfw-keygen PRIVATE dp_security)
+
 dp_firmware_executable(dpctl SOURCES dpctl_main.cpp)
-target_link_libraries(dpctl PRIVATE dp_operator dp_math dp_version dp_hal_can dp_hal_time)
+target_link_libraries(dpctl PRIVATE dp_security dp_operator dp_math dp_version dp_hal_can dp_hal_time)
 
 # dpfw holds whatever vessel it is given: the source tree's default package (dp_vessel_default,
 # for tests and host tools) must never be linked into it.
@@ -44,7 +47,7 @@ set(DP_INSTALL_VESSEL "paper_ship_76m" CACHE STRING "vessel package installed as
 set(DP_INSTALL_ETC_DIR "/etc/dpfw" CACHE PATH "dpfw's configuration directory")
 set(_dp_deploy "${CMAKE_CURRENT_SOURCE_DIR}/deploy")
 set(_dp_doc "${CMAKE_INSTALL_DATADIR}/doc/dpfw")
-install(TARGETS dpfw dpctl RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}" COMPONENT dpfw)
+install(TARGETS dpfw dpctl dpfw-keygen RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}" COMPONENT dpfw)
 # World-readable (the service user reads them; no secret in either), root-owned.
 install(FILES "${_dp_deploy}/dpfw.json" DESTINATION "${DP_INSTALL_ETC_DIR}" COMPONENT dpfw)
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/firmware/config/vessels/${DP_INSTALL_VESSEL}/"

@@ -47,9 +47,11 @@
 #include "firmware/math/angles.hpp"
 #include "firmware/operator/operator_panel.hpp"
 #include "firmware/programs/cli_options.hpp"
+#include "firmware/security/key_file.hpp"
 #include "firmware/version/version.hpp"
 #include "hal/can/socketcan_bus.hpp"
 #include "hal/time/monotonic_clock.hpp"
+#include "hal/time/realtime_clock.hpp"
 #include "hal/time/scaled_clock.hpp"
 
 namespace {
@@ -90,10 +92,12 @@ const char* consequence_name(dp::app::ConsequenceState c) {
 
 void usage(std::FILE* to) {
   std::fprintf(to,
-               "usage: dpctl [--if IF] [--timeout-s S] [--time-scale K] "
+               "usage: dpctl [--if IF] [--timeout-s S] [--time-scale K] [--key-dir DIR] "
                "engage | standby | setpoint N_M E_M HEADING_DEG |\n"
                "       move [--north M] [--east M] [--heading DEG] | status [--follow] | panel |\n"
-               "       reset-thrusters | alerts | ack NAME[:UNIT] | ack --all\n");
+               "       reset-thrusters | alerts | ack NAME[:UNIT] | ack --all\n"
+               "  commands (all but status, alerts, panel) are signed with the operator key\n"
+               "  DIR/operator.key (default /etc/dpfw/keys; issue 16)\n");
 }
 
 using dp::programs::parse_double;
@@ -107,12 +111,14 @@ enum OptionId : int {
   kOptEast,
   kOptHeading,
   kOptAll,
+  kOptKeyDir,
 };
 
 // Options before the command. A leading '+' stops at the first non-option (the command), so
 // that a setpoint such as "setpoint -5 10 90" keeps its negative numbers.
-constexpr std::array<option, 6> kLongOptions{{
+constexpr std::array<option, 7> kLongOptions{{
     {"if", required_argument, nullptr, kOptIf},
+    {"key-dir", required_argument, nullptr, kOptKeyDir},
     {"timeout-s", required_argument, nullptr, kOptTimeoutS},
     {"time-scale", required_argument, nullptr, kOptTimeScale},
     {"help", no_argument, nullptr, 'h'},
@@ -145,6 +151,7 @@ constexpr double kSetpointRangeM = 3276.0;
 
 struct Options {
   const char* iface{"vcan1"};
+  const char* key_dir{dp::security::kDefaultKeyDir};
   double timeout_s{5.0};
   double scale{1.0};
   const char* cmd{nullptr};
@@ -217,6 +224,9 @@ Parse parse_options(int argc, char** argv, Options& o) {
                                                  dp::programs::LowerBound::kAbove, o.timeout_s)) {
           return Parse::kUsageError;
         }
+        break;
+      case kOptKeyDir:
+        o.key_dir = optarg;
         break;
       case kOptTimeScale:
         if (!parse_number_option("dpctl", "time-scale", optarg, o.scale)) {
@@ -478,6 +488,22 @@ int main(int argc, char** argv) {
   dp::op::OperatorPanelConfig panel_cfg{};
   panel_cfg.send_heartbeat =
       opt.panel || (std::strcmp(cmd, "status") != 0 && std::strcmp(cmd, "alerts") != 0);
+  // Every command is signed with the operator key (issue 16); watching needs none.
+  static const dp::hal::RealtimeClock wall{};
+  panel_cfg.freshness_clock = &wall;
+  const bool watch_only =
+      opt.panel || std::strcmp(cmd, "status") == 0 || std::strcmp(cmd, "alerts") == 0;
+  if (!watch_only) {
+    std::array<char, 512> path{};
+    dp::security::KeyFileError why{};
+    if (!dp::security::key_path(opt.key_dir, dp::security::kOperatorKeyName, path.data(),
+                                path.size()) ||
+        dp::security::load_key_file(path.data(), panel_cfg.operator_key, why) != Status::kOk) {
+      std::fprintf(stderr, "dpctl: operator key %s %s; %s needs it (issue 16)\n", path.data(),
+                   dp::security::to_string(why), cmd);
+      return 2;
+    }
+  }
   if (g_panel.init(g_bus, panel_cfg) != Status::kOk) {
     return 2;
   }

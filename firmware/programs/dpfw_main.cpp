@@ -64,12 +64,14 @@
 #include "firmware/programs/record_ring.hpp"
 #include "firmware/programs/resume_state.hpp"
 #include "firmware/programs/watchdog_pinger.hpp"
+#include "firmware/security/key_file.hpp"
 #include "firmware/version/version.hpp"
 #include "firmware/vessel/vessel_package.hpp"
 #include "hal/can/socketcan_bus.hpp"
 #include "hal/rt/realtime_setup.hpp"
 #include "hal/supervision/service_notifier.hpp"
 #include "hal/time/monotonic_clock.hpp"
+#include "hal/time/realtime_clock.hpp"
 #include "hal/time/scaled_clock.hpp"
 
 namespace {
@@ -131,17 +133,47 @@ struct Options {
   double health_period_s{60.0};  ///< the health line's period; 0 = none
   const char* state_file{nullptr};
   bool realtime{true};
+  const char* key_dir{dp::security::kDefaultKeyDir};
 };
+
+// The bus keys (issue 16): a missing, unreadable, too open or malformed key refuses the start,
+// naming the file and the reason. The freshness clock is the wall clock the nodes share.
+bool load_bus_keys(const char* dir, dp::app::BusSecurityConfig& sec) {
+  static const dp::hal::RealtimeClock wall{};
+  struct Want {
+    const char* name;
+    dp::security::AuthKey* key;
+  };
+  const std::array<Want, 2> wants{{{dp::security::kOperatorKeyName, &sec.operator_key},
+                                   {dp::security::kDpfwKeyName, &sec.dpfw_key}}};
+  for (const Want& w : wants) {
+    std::array<char, 512> path{};
+    dp::security::KeyFileError why{};
+    if (!dp::security::key_path(dir, w.name, path.data(), path.size())) {
+      log_line(kLogError, "key directory path too long: %s\n", dir);
+      return false;
+    }
+    if (dp::security::load_key_file(path.data(), *w.key, why) != Status::kOk) {
+      log_line(kLogError, "bus key %s %s; dpfw does not start without its keys (issue 16)\n",
+               path.data(), dp::security::to_string(why));
+      return false;
+    }
+  }
+  sec.freshness_clock = &wall;
+  return true;
+}
 
 void usage(std::FILE* to) {
   std::fprintf(to,
                "usage: dpfw [--vessel DIR] [--config FILE] [--datum LAT,LON] [--sensor-if IF]\n"
                "            [--control-if IF] [--period-ms MS] [--time-scale K] [--duration-s S]\n"
                "            [--log-csv FILE [--log-csv-max-mb MB] [--log-csv-keep N]]\n"
-               "            [--state-file FILE] [--no-realtime]\n"
+               "            [--state-file FILE] [--no-realtime] [--key-dir DIR]\n"
                "       dpfw --check-vessel DIR [--config FILE] [--datum LAT,LON]\n"
                "       dpfw --version\n"
                "  --vessel DIR      the vessel package (default %s)\n"
+               "  --key-dir DIR     the bus keys operator.key and dpfw.key (default "
+               "/etc/dpfw/keys; make them with dpfw-keygen)\n"
                "  --datum LAT,LON   local NED origin, degrees (default: the package's)\n"
                "  --log-csv-max-mb  size of the CSV before it rotates to FILE.1 (default 64, 0 = "
                "no cap)\n"
@@ -166,9 +198,10 @@ enum OptionId : int {
   kOptHealthPeriodS,
   kOptStateFile,
   kOptNoRealtime,
+  kOptKeyDir,
 };
 
-constexpr std::array<option, 18> kLongOptions{{
+constexpr std::array<option, 19> kLongOptions{{
     {"vessel", required_argument, nullptr, kOptVessel},
     {"check-vessel", required_argument, nullptr, kOptCheckVessel},
     {"datum", required_argument, nullptr, kOptDatum},
@@ -184,6 +217,7 @@ constexpr std::array<option, 18> kLongOptions{{
     {"health-period-s", required_argument, nullptr, kOptHealthPeriodS},
     {"state-file", required_argument, nullptr, kOptStateFile},
     {"no-realtime", no_argument, nullptr, kOptNoRealtime},
+    {"key-dir", required_argument, nullptr, kOptKeyDir},
     {"help", no_argument, nullptr, 'h'},
     {"version", no_argument, nullptr, 'V'},
     {nullptr, 0, nullptr, 0},
@@ -203,6 +237,9 @@ Parse parse_options(int argc, char** argv, Options& o) {
     switch (c) {
       case kOptVessel:
         o.vessel = optarg;
+        break;
+      case kOptKeyDir:
+        o.key_dir = optarg;
         break;
       case kOptCheckVessel:
         o.check_vessel = optarg;
@@ -309,8 +346,8 @@ Status add(dp::hal::SocketCanConfig& c, std::uint32_t id, std::uint32_t mask, bo
 // Kernel filters: the sensor bus takes the sensor registry's PGNs (any priority and source);
 // the control bus takes operator command and alert acknowledgement (0x100-0x101), thruster
 // feedback 0x120-0x127 and heartbeats.
-static_assert(dp::app::kMaxSensorMessages + 3U <= dp::hal::SocketCanConfig::kMaxFilters,
-              "kernel filters: every registry PGN plus the three control-bus filters");
+static_assert(dp::app::kMaxSensorMessages + 4U <= dp::hal::SocketCanConfig::kMaxFilters,
+              "kernel filters: every registry PGN plus the four control-bus filters");
 Status sensor_filters(const dp::app::SensorRegistry& sensors, dp::hal::SocketCanConfig& c) {
   for (const dp::app::SensorMessage& m : sensors.messages) {
     const dp::app::SensorFilter f = dp::app::sensor_filter(m.pgn);
@@ -323,7 +360,11 @@ Status sensor_filters(const dp::app::SensorRegistry& sensors, dp::hal::SocketCan
 
 Status control_filters(dp::hal::SocketCanConfig& c) {
   static_assert(dp::protocol::kIdAlertAcknowledge == (dp::protocol::kIdOperatorCommand | 1U));
-  if (add(c, dp::protocol::kIdOperatorCommand, 0x7FEU, false) != Status::kOk ||
+  // Mask 0x3FE: 0x100-0x101 and their authenticators 0x500-0x501; 0x3F8 on 0x110: thruster
+  // commands 0x110-0x117 and 0x510-0x517, which only dpfw sends (an impostor's are alarmed).
+  static_assert(dp::protocol::kIdAuthOffset == 0x400U);
+  if (add(c, dp::protocol::kIdOperatorCommand, 0x3FEU, false) != Status::kOk ||
+      add(c, dp::protocol::kIdThrusterCommandBase, 0x3F8U, false) != Status::kOk ||
       add(c, dp::protocol::kIdThrusterFeedbackBase, 0x7F8U, false) != Status::kOk ||
       add(c, dp::protocol::kIdHeartbeatBase, 0x780U, false) != Status::kOk) {
     return Status::kCapacityExceeded;
@@ -812,6 +853,9 @@ int main(int argc, char** argv) {
   if (opt.has_datum) {  // the operator's site datum replaces the package's
     g_cfg.node.estimator.origin_lat_rad = opt.datum_lat_deg * dp::kRadPerDeg;
     g_cfg.node.estimator.origin_lon_rad = opt.datum_lon_deg * dp::kRadPerDeg;
+  }
+  if (opt.check_vessel == nullptr && !load_bus_keys(opt.key_dir, g_cfg.node.security)) {
+    return 2;
   }
   if (opt.check_vessel != nullptr) {
     const dp::Vector3 bound = dp::vessel::layout_force_bound(g_cfg.node.allocator);

@@ -145,8 +145,8 @@ constexpr MessageSpec control(const char* name, std::uint32_t id, std::span<cons
 }
 constexpr MessageSpec authenticator(const char* name, std::uint32_t data_id,
                                     std::uint16_t cycle_ms = 100) noexcept {
-  return MessageSpec{name,  data_id + kIdAuthOffset, false, 8, Bus::kControl, false, cycle_ms,
-                     kAuthenticator};
+  return MessageSpec{name,     data_id + kIdAuthOffset, false, 8, Bus::kControl, false,
+                     cycle_ms, kAuthenticator};
 }
 constexpr MessageSpec heartbeat(const char* name, std::uint8_t node) noexcept {
   return MessageSpec{name,      kIdHeartbeatBase + node, false, 1, Bus::kControl, false, 1000,

@@ -106,6 +106,8 @@ bool parse_key_text(const char* text, std::size_t len, AuthKey& key) noexcept {
 }
 
 Status load_key_file(const char* path, AuthKey& key, KeyFileError& why) noexcept {
+  // open(2) is declared variadic (the optional mode); nothing else here is.
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-vararg)
   const int fd = ::open(path, O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
   if (fd < 0) {
     return fail(why, errno == ENOENT ? KeyFileError::kMissing : KeyFileError::kUnreadable);
@@ -178,6 +180,7 @@ Status generate_key_file(const char* path, bool overwrite, KeyFileError& why) no
   if (overwrite) {
     (void)::unlink(path);  // a new inode: the old file's mode cannot leak into the new key
   }
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-vararg): open(2) takes the mode as a vararg
   const int fd = ::open(path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0600);
   if (fd < 0) {
     return fail(why, errno == EEXIST ? KeyFileError::kExists : KeyFileError::kWriteFailed);

@@ -43,7 +43,8 @@ enum class KeyFileError : std::uint8_t {
 
 /// Writes a new random key (getrandom) to `path` with mode 0600, replacing an existing file only
 /// if `overwrite`. O(1).
-[[nodiscard]] Status generate_key_file(const char* path, bool overwrite, KeyFileError& why) noexcept;
+[[nodiscard]] Status generate_key_file(const char* path, bool overwrite,
+                                       KeyFileError& why) noexcept;
 
 /// Parses 32 hex digits (an optional final newline) into a key. O(len).
 [[nodiscard]] bool parse_key_text(const char* text, std::size_t len, AuthKey& key) noexcept;

@@ -3,7 +3,9 @@
 namespace dp::security {
 namespace {
 
-constexpr std::uint64_t rotl(std::uint64_t x, int b) noexcept { return (x << b) | (x >> (64 - b)); }
+constexpr std::uint64_t rotl(std::uint64_t x, int b) noexcept {
+  return (x << b) | (x >> (64 - b));
+}
 
 constexpr std::uint64_t load_le64(const std::uint8_t* p) noexcept {
   std::uint64_t v = 0U;
@@ -50,8 +52,8 @@ std::uint64_t siphash24(const SipKey& key, const std::uint8_t* data, std::size_t
   const std::uint64_t k0 = load_le64(key.data());
   const std::uint64_t k1 = load_le64(key.data() + 8);
   // The initialisation constants spell "somepseudorandomlygeneratedbytes".
-  SipState s{k0 ^ 0x736f6d6570736575ULL, k1 ^ 0x646f72616e646f6dULL,
-             k0 ^ 0x6c7967656e657261ULL, k1 ^ 0x7465646279746573ULL};
+  SipState s{k0 ^ 0x736f6d6570736575ULL, k1 ^ 0x646f72616e646f6dULL, k0 ^ 0x6c7967656e657261ULL,
+             k1 ^ 0x7465646279746573ULL};
   const std::size_t full = len - (len % 8U);
   for (std::size_t i = 0; i < full; i += 8U) {
     s.compress(load_le64(data + i));

@@ -27,9 +27,11 @@
 #include <vector>
 
 #include "firmware/app/loop_timer.hpp"
+#include "firmware/security/key_file.hpp"
 #include "firmware/vessel/default_vessel.hpp"
 #include "hal/can/socketcan_bus.hpp"
 #include "hal/time/monotonic_clock.hpp"
+#include "hal/time/realtime_clock.hpp"
 #include "hal/time/scaled_clock.hpp"
 #include "sim_host/can_node/node_log.hpp"
 #include "sim_host/can_node/plant_node.hpp"
@@ -65,6 +67,7 @@ struct Options {
   std::vector<Dropout> dropouts;
   std::string faults_file;
   std::string vessel_dir;
+  std::string key_dir{dp::security::kDefaultKeyDir};
 };
 
 const char* kUsage =
@@ -72,6 +75,8 @@ const char* kUsage =
     "                     [--duration-s S] [--log-dir DIR] [--record-bus]\n"
     "                     [--command-timeout-s T] [--dropout SENSOR:INDEX:START_S:END_S[,...]]\n"
     "                     [--gnss-rate-hz HZ] [--faults TIMELINE.toml] [--vessel DIR]\n"
+    "                     [--key-dir DIR]\n"
+    "  --key-dir: where dpfw.key is (default /etc/dpfw/keys): the drives verify dpfw's commands.\n"
     "  --vessel: the vessel package whose sensors.json gives the source addresses the plant\n"
     "    sends from (default firmware/config/vessels/paper_ship_76m; dpfw loads the same).\n"
     "  --faults injects a fault timeline (sim_host/faults/README.md), plant time in seconds.\n"
@@ -156,6 +161,7 @@ Options parse(int argc, char** argv, int& exit_status) {
   app.add_option("--dropout", dropouts, "SENSOR:INDEX:START_S:END_S[,...]");
   app.add_option("--faults", o.faults_file, "fault timeline TOML (sim_host/faults/README.md)");
   app.add_option("--vessel", o.vessel_dir, "vessel package (sensor source addresses)");
+  app.add_option("--key-dir", o.key_dir, "directory of dpfw.key (default /etc/dpfw/keys)");
   CLI::Option* o_gnss =
       app.add_option("--gnss-rate-hz", gnss_rate_hz, "rate of every GNSS receiver, (0, 100]")
           ->check(dp::cli::number([](double v) { return v > 0.0 && v <= 100.0; }, "(0, 100]"));
@@ -283,6 +289,21 @@ int run(const Options& o) {
   dp::sim::PlantNodeConfig cfg = dp::sim::plant_node_config_for(vessel_cfg.decoder);
   cfg.command_timing = dp::sim::CommandTiming::kStepThenApply;
   if (o.command_timeout_s) cfg.command_timeout_s = *o.command_timeout_s;
+  // The drives verify dpfw's thruster commands with dpfw's key (issue 16), on the wall clock
+  // the nodes share (not the scaled one).
+  static const dp::hal::RealtimeClock shared_wall{};
+  {
+    std::array<char, 512> path{};
+    dp::security::KeyFileError why{};
+    if (!dp::security::key_path(o.key_dir.c_str(), dp::security::kDpfwKeyName, path.data(),
+                                path.size()) ||
+        dp::security::load_key_file(path.data(), cfg.dpfw_key, why) != dp::Status::kOk) {
+      throw std::invalid_argument(std::string("--key-dir: dpfw key ") + path.data() + " " +
+                                  dp::security::to_string(why));
+    }
+  }
+  cfg.verifier = vessel_cfg.security.verifier;
+  cfg.freshness_clock = &shared_wall;
   if (const std::string e = dp::sim::validate(cfg); !e.empty()) {
     throw std::invalid_argument(e);
   }

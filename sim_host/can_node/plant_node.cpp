@@ -292,7 +292,8 @@ void PlantNode::receive_all(TimeNs now_ns) {
     counters_.control_rx_frames.increment();
     if (observer_) observer_(Bus::kControl, rx.frame, rx.timestamp_ns, false);
     // Thruster commands act only with their verified authenticator (issue 16).
-    const TimeNs fresh_ns = cfg_.freshness_clock != nullptr ? cfg_.freshness_clock->now_ns() : now_ns;
+    const TimeNs fresh_ns =
+        cfg_.freshness_clock != nullptr ? cfg_.freshness_clock->now_ns() : now_ns;
     hal::CanRxFrame verified{};
     switch (auth_.on_frame(rx, fresh_ns, verified)) {
       case security::AuthVerdict::kNotSecured:

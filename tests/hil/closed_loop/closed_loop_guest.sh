@@ -44,10 +44,13 @@ rm -rf "$work"
 bin=$work/bin
 log=$work/log
 mkdir -p "$bin" "$log"
-cp "$plant_src" "$bin/dp-plant-node" && cp "$dpfw_src" "$bin/dpfw" && cp "$dpctl_src" "$bin/dpctl" &&
+cp "$plant_src" "$bin/dp-plant-node" && cp "$dpfw_src" "$bin/dpfw" && cp "$(dirname "$dpfw_src")/dpfw-keygen" "$bin/dpfw-keygen" && cp "$dpctl_src" "$bin/dpctl" &&
   cp -r "$vessel_src" "$work/vessel" || {
   echo "guest: cannot copy the programs and the vessel package into RAM"; exit 1; }
 plant=$bin/dp-plant-node dpfw=$bin/dpfw dpctl=$bin/dpctl
+# The bus keys of this run (issue 16), made by dpfw-keygen as on a ship; every node gets --key-dir.
+keys=$work/keys
+"$bin/dpfw-keygen" --dir "$keys" >/dev/null || { echo "guest: dpfw-keygen failed"; exit 1; }
 
 # Simulated seconds -> wall seconds (integers; the guest has no awk/bc for sure).
 wall() { local ms=$(( $1 * 1000 / k )); printf '%d.%03d' $((ms / 1000)) $((ms % 1000)); }
@@ -62,7 +65,7 @@ wait_for() {
 
 gnss_opt=()
 [ "$gnss_hz" != file ] && gnss_opt=(--gnss-rate-hz "$gnss_hz")
-"$plant" "$scenario" --vessel "$work/vessel" --sensor-if vcan0 --control-if vcan1 --time-scale "$k" --duration-s 0 \
+"$plant" "$scenario" --key-dir "$keys" --vessel "$work/vessel" --sensor-if vcan0 --control-if vcan1 --time-scale "$k" --duration-s 0 \
   --log-dir "$log/plant" --record-bus "${gnss_opt[@]}" "${faults_opt[@]}" >"$log/plant.out" 2>&1 &
 plant_pid=$!
 dpfw_pid=""
@@ -85,7 +88,7 @@ fail() { echo "guest: $*"; finish; exit 1; }
 
 wait_for "$log/plant.out" "^dp-plant-node: .* on vcan0" || fail "dp-plant-node did not start"
 start_dpfw() {  # start_dpfw NAME: logs NAME.csv, NAME.out
-  "$dpfw" --vessel "$work/vessel" --sensor-if vcan0 --control-if vcan1 --time-scale "$k" --duration-s 0 \
+  "$dpfw" --key-dir "$keys" --vessel "$work/vessel" --sensor-if vcan0 --control-if vcan1 --time-scale "$k" --duration-s 0 \
     --log-csv "$log/$1.csv" --state-file "$work/dpfw.state" --no-realtime >"$log/$1.out" 2>&1 &
   dpfw_pid=$!
   wait_for "$log/$1.out" "^dpfw: running" || fail "$1 did not start"
@@ -94,15 +97,15 @@ start_dpfw dpfw
 
 # Let the estimator initialise (GNSS, gyros), then engage at the estimate (dpctl waits for it).
 sleep "$(wall 5)"
-"$dpctl" --if vcan1 --time-scale "$k" --timeout-s 60 engage >"$log/engage.out" 2>&1 ||
+"$dpctl" --key-dir "$keys" --if vcan1 --time-scale "$k" --timeout-s 60 engage >"$log/engage.out" 2>&1 ||
   fail "dpctl engage failed: $(cat "$log/engage.out")"
 # The operator station stays on the bus for the whole run (its heartbeat; a panel that falls
 # silent is a fault that dpfw alarms, issue 12's fault-free runs have none).
-"$dpctl" --if vcan1 --time-scale "$k" panel >/dev/null 2>&1 &
+"$dpctl" --key-dir "$keys" --if vcan1 --time-scale "$k" panel >/dev/null 2>&1 &
 panel_pid=$!
 if [ -n "$sp_n" ]; then
   sleep "$(wall 10)"   # 10 s of station keeping at the start point
-  "$dpctl" --if vcan1 --time-scale "$k" --timeout-s 30 setpoint "$sp_n" "$sp_e" "$sp_deg" \
+  "$dpctl" --key-dir "$keys" --if vcan1 --time-scale "$k" --timeout-s 30 setpoint "$sp_n" "$sp_e" "$sp_deg" \
     >"$log/setpoint.out" 2>&1 || fail "dpctl setpoint failed: $(cat "$log/setpoint.out")"
 fi
 if [ -n "$restart_at" ]; then
@@ -115,6 +118,6 @@ if [ -n "$restart_at" ]; then
   hold_s=$((hold_s - restart_at - restart_gap))
 fi
 sleep "$(wall "$hold_s")"
-"$dpctl" --if vcan1 --time-scale "$k" --timeout-s 10 status >"$log/status.out" 2>&1
+"$dpctl" --key-dir "$keys" --if vcan1 --time-scale "$k" --timeout-s 10 status >"$log/status.out" 2>&1
 finish
 [ "$dpfw_rc" -eq 0 ] && [ "$plant_rc" -eq 0 ]

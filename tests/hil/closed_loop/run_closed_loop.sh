@@ -99,14 +99,15 @@ OUT=$(cd "$OUT" && pwd -P)
 PLANT=$BUILD/sim_host/can_node/dp-plant-node
 DPFW=$BUILD/firmware/programs/dpfw
 DPCTL=$BUILD/firmware/programs/dpctl
-for b in "$PLANT" "$DPFW" "$DPCTL"; do
+KEYGEN=$BUILD/firmware/programs/dpfw-keygen  # the run's bus keys (issue 16)
+for b in "$PLANT" "$DPFW" "$DPCTL" "$KEYGEN"; do
   [[ -x $b ]] || { echo "run_closed_loop.sh: missing $b (build it first)" >&2; exit 2; }
 done
 
 # The guest copies the programs into its RAM (closed_loop_guest.sh): give it copies without
 # the debug sections (dpfw 52 MB -> 0.4 MB, dp-plant-node 57 MB -> 1 MB).
 mkdir -p "$OUT/bin"
-for b in "$PLANT" "$DPFW" "$DPCTL"; do
+for b in "$PLANT" "$DPFW" "$DPCTL" "$KEYGEN"; do
   strip --strip-debug -o "$OUT/bin/$(basename "$b")" "$b" || cp "$b" "$OUT/bin/"
 done
 

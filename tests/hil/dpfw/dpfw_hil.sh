@@ -11,6 +11,9 @@ LOGS=$4
 VESSEL=$5  # the vessel package (firmware/config/vessels/paper_ship_76m)
 LISTENER=$6  # systemd's end of the notify protocol (notify_listener.cpp)
 OUT=$(mktemp -d /tmp/dpfw-hil.XXXXXX)
+# The bus keys of this run (issue 16), made by dpfw-keygen as on a ship, in the run's directory.
+KEYS=$OUT/keys
+"$(dirname "$DPFW")/dpfw-keygen" --dir "$KEYS" >/dev/null || { echo "FAIL: dpfw-keygen"; exit 1; }
 FAILS=0
 check() {  # check NAME OP VALUE  (against dpfw's report)
     local got
@@ -30,7 +33,7 @@ wait_sockets() {  # until dpfw's filters are registered on both interfaces
     sleep 0.3
 }
 start_dpfw() {
-    "$DPFW" --vessel "$VESSEL" --sensor-if vcan0 --control-if vcan1 --no-realtime "$@" >"$OUT/report.txt" 2>"$OUT/dpfw.err" &
+    "$DPFW" --key-dir "$KEYS" --vessel "$VESSEL" --sensor-if vcan0 --control-if vcan1 --no-realtime "$@" >"$OUT/report.txt" 2>"$OUT/dpfw.err" &
     DPFW_PID=$!
     wait_sockets
 }
@@ -103,11 +106,11 @@ dpctl)
     start_dpfw --log-csv "$OUT/dpfw.csv" --log-csv-max-mb 0.003 --log-csv-keep 2 --health-period-s 2
     unset NOTIFY_SOCKET WATCHDOG_USEC JOURNAL_STREAM
     sleep 2
-    "$DPCTL" --if vcan1 --timeout-s 15 engage >"$OUT/engage.txt" 2>&1; rc=$?
+    "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 15 engage >"$OUT/engage.txt" 2>&1; rc=$?
     cat "$OUT/engage.txt"
     if [ $rc -eq 0 ] && grep -q -E '^mode DP' "$OUT/engage.txt"; then echo "ok: dpctl engage"
     else echo "FAIL: dpctl engage rc=$rc"; FAILS=$((FAILS + 1)); fi
-    "$DPCTL" --if vcan1 --timeout-s 10 status >"$OUT/status.txt" 2>&1; rc=$?
+    "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 10 status >"$OUT/status.txt" 2>&1; rc=$?
     cat "$OUT/status.txt"
     if [ $rc -eq 0 ] && grep -q -E '^mode DP' "$OUT/status.txt"; then echo "ok: dpctl status shows DP"
     else echo "FAIL: dpctl status rc=$rc"; FAILS=$((FAILS + 1)); fi
@@ -120,27 +123,27 @@ dpctl)
     else echo "FAIL: dpctl status version '$shown', dpfw --version '$want'"; FAILS=$((FAILS + 1)); fi
     # The operator's thruster reset: sent without a setpoint, confirmed by thruster_mismatch
     # clear in five status frames.
-    "$DPCTL" --if vcan1 --timeout-s 10 reset-thrusters >"$OUT/reset.txt" 2>&1; rc=$?
+    "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 10 reset-thrusters >"$OUT/reset.txt" 2>&1; rc=$?
     cat "$OUT/reset.txt"
     if [ $rc -eq 0 ] && grep -q 'reset-thrusters confirmed' "$OUT/reset.txt"; then echo "ok: dpctl reset-thrusters"
     else echo "FAIL: dpctl reset-thrusters rc=$rc"; FAILS=$((FAILS + 1)); fi
     # A move relative to the present estimate (issue 14): the setpoint dpctl computes is printed.
-    "$DPCTL" --if vcan1 --timeout-s 10 move --north 5 --east -3 --heading 10 >"$OUT/move.txt" 2>&1; rc=$?
+    "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 10 move --north 5 --east -3 --heading 10 >"$OUT/move.txt" 2>&1; rc=$?
     cat "$OUT/move.txt"
     if [ $rc -eq 0 ] && grep -q 'dpctl: move: from the estimate' "$OUT/move.txt" &&
        grep -q 'move confirmed' "$OUT/move.txt"; then echo "ok: dpctl move"
     else echo "FAIL: dpctl move rc=$rc"; FAILS=$((FAILS + 1)); fi
-    "$DPCTL" --if vcan1 --timeout-s 10 setpoint 2000 0 30 >"$OUT/far.txt" 2>&1; rc=$?
+    "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 10 setpoint 2000 0 30 >"$OUT/far.txt" 2>&1; rc=$?
     cat "$OUT/far.txt"
     if [ $rc -eq 1 ] && grep -q 'setpoint_refused' "$OUT/far.txt"; then echo "ok: far setpoint refused"
     else echo "FAIL: far setpoint rc=$rc"; FAILS=$((FAILS + 1)); fi
     # Alert management (issue 13): the refusal is a caution, standing without acknowledgement.
-    "$DPCTL" --if vcan1 --timeout-s 10 alerts >"$OUT/alerts1.txt" 2>&1; rc=$?
+    "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 10 alerts >"$OUT/alerts1.txt" 2>&1; rc=$?
     cat "$OUT/alerts1.txt"
     if [ $rc -eq 0 ] && grep -q -E '^caution +setpoint_refused +- +active-acknowledged' "$OUT/alerts1.txt"
     then echo "ok: dpctl alerts lists the refusal as a caution"
     else echo "FAIL: dpctl alerts rc=$rc"; FAILS=$((FAILS + 1)); fi
-    "$DPCTL" --if vcan1 --timeout-s 15 standby >"$OUT/standby.txt" 2>&1; rc=$?
+    "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 15 standby >"$OUT/standby.txt" 2>&1; rc=$?
     cat "$OUT/standby.txt"
     if [ $rc -eq 0 ] && grep -q '^mode STANDBY' "$OUT/standby.txt"; then echo "ok: dpctl standby"
     else echo "FAIL: dpctl standby rc=$rc"; FAILS=$((FAILS + 1)); fi
@@ -148,21 +151,21 @@ dpctl)
     # (no heartbeat: issue 16), so it is still active there; the ack's dpctl is a panel again
     # (heartbeat: rectified) and acknowledges it by name.
     sleep 4
-    "$DPCTL" --if vcan1 --timeout-s 10 alerts >"$OUT/alerts2.txt" 2>&1; rc=$?
+    "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 10 alerts >"$OUT/alerts2.txt" 2>&1; rc=$?
     cat "$OUT/alerts2.txt"
     if [ $rc -eq 0 ] && grep -q -E '^warning +operator_heartbeat_lost +- +active-unacknowledged' "$OUT/alerts2.txt"
     then echo "ok: dpctl alerts lists the heartbeat loss, unacknowledged"
     else echo "FAIL: dpctl alerts after the heartbeat loss rc=$rc"; FAILS=$((FAILS + 1)); fi
-    "$DPCTL" --if vcan1 --timeout-s 10 ack operator_heartbeat_lost >"$OUT/ack1.txt" 2>&1; rc=$?
+    "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 10 ack operator_heartbeat_lost >"$OUT/ack1.txt" 2>&1; rc=$?
     cat "$OUT/ack1.txt"
     if [ $rc -eq 0 ] && grep -q 'ack confirmed' "$OUT/ack1.txt" &&
        ! grep -q -E '^warning +operator_heartbeat_lost .*unacknowledged' "$OUT/ack1.txt"; then echo "ok: dpctl ack by name, echoed"
     else echo "FAIL: dpctl ack operator_heartbeat_lost rc=$rc"; FAILS=$((FAILS + 1)); fi
-    "$DPCTL" --if vcan1 --timeout-s 10 ack --all >"$OUT/ack2.txt" 2>&1; rc=$?
+    "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 10 ack --all >"$OUT/ack2.txt" 2>&1; rc=$?
     cat "$OUT/ack2.txt"
     if [ $rc -eq 0 ]; then echo "ok: dpctl ack --all"
     else echo "FAIL: dpctl ack --all rc=$rc"; FAILS=$((FAILS + 1)); fi
-    "$DPCTL" --if vcan1 --timeout-s 10 status >"$OUT/status2.txt" 2>&1; rc=$?
+    "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 10 status >"$OUT/status2.txt" 2>&1; rc=$?
     if [ $rc -eq 0 ] && grep -q '^unacknowledged alarm=0 warning=0' "$OUT/status2.txt"; then
         echo "ok: nothing unacknowledged in DpStatus"
     else echo "FAIL: DpStatus after ack --all rc=$rc"; cat "$OUT/status2.txt"; FAILS=$((FAILS + 1)); fi

@@ -19,7 +19,6 @@
 #include <string>
 
 #include "firmware/app/dp_node.hpp"
-#include "tests/unit/app/test_keys.hpp"
 #include "firmware/operator/operator_panel.hpp"
 #include "firmware/protocol/message_spec.hpp"
 #include "firmware/protocol/signal_codec.hpp"
@@ -29,6 +28,7 @@
 #include "sim_host/can_node/plant_node.hpp"
 #include "sim_host/plant/scenario/scenario.hpp"
 #include "tests/support/alloc_counter.hpp"
+#include "tests/unit/app/test_keys.hpp"
 
 namespace {
 

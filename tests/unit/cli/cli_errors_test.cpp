@@ -94,12 +94,15 @@ std::vector<Case> cases() {
   v.push_back({"dpfw_help", dpfw, "--help", 0, {}, {"usage: dpfw", "--duration-s"}});
   v.push_back({"dpfw_version", dpfw, "--version", 0, {}, {"dpfw 0.1.0+"}});
   const std::string vessel = src("firmware/config/vessels/paper_ship_76m");
+  // Valid arguments but no bus keys (issue 16): the start is refused naming the key file.
   v.push_back(
-      {"dpfw_valid",
+      {"dpfw_no_keys",
        dpfw,
-       "--vessel " + vessel + " " + kNoBus + " --period-ms 100 --duration-s 0.1 --no-realtime",
-       1,
-       {"dpfw: cannot open sensor bus dpclinone0"},
+       "--vessel " + vessel + " " + kNoBus +
+           " --key-dir /nonexistent-dpfw-keys --period-ms 100 --duration-s 0.1 --no-realtime",
+       2,
+       {"dpfw: bus key /nonexistent-dpfw-keys/operator.key no such file (generate the keys "
+        "with dpfw-keygen); dpfw does not start without its keys"},
        {}});
   // The vessel package (issue 14): none given and none installed, one that is not there, the
   // verdict of --check-vessel.

@@ -4,7 +4,7 @@
 expected_files() {
   local src=$1 pkg d f
   {
-    printf '%s\n' "755 usr/bin/dpfw" "755 usr/bin/dpctl" "644 etc/dpfw/dpfw.json" \
+    printf '%s\n' "755 usr/bin/dpfw" "755 usr/bin/dpctl" "755 usr/bin/dpfw-keygen" "644 etc/dpfw/dpfw.json" \
       "644 usr/lib/systemd/system/dpfw.service" "644 usr/lib/sysusers.d/dpfw.conf" \
       "644 usr/share/dpfw/dp_can.dbc" "644 usr/share/doc/dpfw/README.md" \
       "644 usr/share/doc/dpfw/vessel-package.md" "644 usr/share/doc/dpfw/examples/80-dp-can0.network" \

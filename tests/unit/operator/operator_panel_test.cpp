@@ -1,7 +1,7 @@
 // OperatorPanel over MemoryBus: command policy, heartbeat, E2E-checked status decoding.
 #include "firmware/operator/operator_panel.hpp"
-#include "tests/unit/app/test_keys.hpp"
 #include "firmware/math/angles.hpp"
+#include "tests/unit/app/test_keys.hpp"
 
 #include <gtest/gtest.h>
 

@@ -24,8 +24,8 @@
 #include "hal/time/manual_clock.hpp"
 #include "sim_host/can_node/node_log.hpp"
 #include "sim_host/can_node/plant_node.hpp"
-#include "tests/unit/app/test_keys.hpp"
 #include "sim_host/plant/scenario/scenario.hpp"
+#include "tests/unit/app/test_keys.hpp"
 
 namespace {
 

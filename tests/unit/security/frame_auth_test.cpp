@@ -18,7 +18,9 @@ AuthKey key_of(std::uint8_t seed) {
   return k;
 }
 
-hal::CanRxFrame rx_of(const hal::CanFrame& f, TimeNs t) { return hal::CanRxFrame{f, t}; }
+hal::CanRxFrame rx_of(const hal::CanFrame& f, TimeNs t) {
+  return hal::CanRxFrame{f, t};
+}
 
 hal::CanFrame data_frame(std::uint32_t id, std::uint8_t fill) {
   hal::CanFrame f{};
@@ -153,8 +155,8 @@ TEST(FrameAuth, EveryFlippedBitOfAnAuthenticPairIsRejected) {
     hal::CanFrame dd = d;
     hal::CanFrame aa = a;
     hal::CanFrame& target = bit < 64 ? dd : aa;
-    target.data[(bit % 64) / 8] = static_cast<std::uint8_t>(target.data[(bit % 64) / 8] ^
-                                                            (1U << (bit % 8)));
+    target.data[(bit % 64) / 8] =
+        static_cast<std::uint8_t>(target.data[(bit % 64) / 8] ^ (1U << (bit % 8)));
     hal::CanRxFrame out{};
     ASSERT_EQ(r.verifier.on_frame(rx_of(dd, kT0), kT0, out), AuthVerdict::kHeld);
     EXPECT_EQ(r.verifier.on_frame(rx_of(aa, kT0), kT0, out), AuthVerdict::kRejected)
