@@ -118,7 +118,7 @@ inline constexpr std::size_t kAlarmCount = 30U;
 
 /// What the units of an alarm are (DpNodeTelemetry::alarm_units: bit k = unit k, counted from 0;
 /// displays count from 1): "position reference", "gyro", "thruster", "frame" (a secured
-/// identifier, protocol::secured_identifier(); displays name the frame, alert_unit_text.hpp);
+/// stream, protocol::secured_identifier(); displays name the frame, alert_unit_text.hpp);
 /// nullptr for an alarm that concerns no single unit. O(1).
 [[nodiscard]] constexpr const char* alarm_unit_kind(Alarm a) noexcept {
   switch (a) {

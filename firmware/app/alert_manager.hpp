@@ -68,7 +68,7 @@ inline constexpr std::uint8_t kNoAlertUnit = 0xFFU;
     case Alarm::kThrusterMismatch:
       return dp::kMaxThrusters;
     case Alarm::kFrameAuthRejected:
-      return protocol::kSecuredIdentifiers;
+      return protocol::kSecuredStreams;
     default:
       return 1U;
   }

@@ -273,7 +273,7 @@ bool DpNode::authenticate(hal::CanRxFrame& rx) noexcept {
     if (id >= protocol::kIdThrusterCommandBase &&
         id < protocol::kIdThrusterCommandBase + dp::kMaxThrusters) {
       counters_.impostor_frames.increment();
-      auth_rejected_units_ |= std::uint32_t{1U} << (2U + (id - protocol::kIdThrusterCommandBase));
+      auth_rejected_units_ |= std::uint32_t{1U} << 2U;  // the thruster-command stream
       return false;
     }
   }
@@ -784,7 +784,7 @@ std::uint32_t DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
   }
   // Authentication: raised at the first rejected frame of an identifier, held while rejections
   // go on and for the hold time after the last (one alert per attack).
-  for (std::size_t u = 0U; u < protocol::kSecuredIdentifiers; ++u) {
+  for (std::size_t u = 0U; u < protocol::kSecuredStreams; ++u) {
     const bool hit = ((auth_rejected_units_ >> u) & 1U) != 0U;
     set_unit(Alarm::kFrameAuthRejected, u,
              auth_rejected_delay_[u].update(hit, now_ns, 0,

@@ -175,7 +175,7 @@ struct DpNodeCounters {
   /// repetition still shows their present state).
   EventCounter alert_events_lost;
   /// Frames on an identifier only this node sends (ThrusterCommand k or its authenticator):
-  /// another node is using dpfw's identity (frame_auth_rejected, unit 2 + k).
+  /// another node is using dpfw's identity (frame_auth_rejected, unit 2).
   EventCounter impostor_frames;
   EventCounter auth_sign_failures;  ///< thruster commands not signed (then not sent)
 };
@@ -360,9 +360,9 @@ class DpNode {
   security::AuthVerifier operator_auth_{};
   security::AuthSigner dpfw_signer_{};
   TimeNs freshness_now_ns_{0};  ///< the freshness clock at this cycle's start
-  /// Secured identifiers (protocol::secured_identifier numbering) rejected this cycle.
+  /// Secured streams (protocol::secured_identifier numbering) rejected this cycle.
   std::uint32_t auth_rejected_units_{0U};
-  std::array<AlarmDelay, protocol::kSecuredIdentifiers> auth_rejected_delay_{};
+  std::array<AlarmDelay, protocol::kSecuredStreams> auth_rejected_delay_{};
   Inputs inputs_{};
   Outputs outputs_{};
   estimation::Estimator estimator_{};

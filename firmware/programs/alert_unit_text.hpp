@@ -27,8 +27,13 @@ inline bool format_alert_unit(Alarm a, std::uint8_t unit, char* out, std::size_t
     (void)std::snprintf(out, cap, "-");
     return false;
   }
-  if (a == Alarm::kFrameAuthRejected && unit < protocol::kSecuredIdentifiers) {
+  if (a == Alarm::kFrameAuthRejected && unit < protocol::kSecuredStreams) {
     const std::uint32_t id = protocol::secured_identifier(unit);
+    if (id == protocol::kIdThrusterCommandBase) {
+      (void)std::snprintf(out, cap, "ThrusterCommand 0x%03X-0x%03X", static_cast<unsigned>(id),
+                          static_cast<unsigned>(id + dp::kMaxThrusters - 1U));
+      return true;
+    }
     const protocol::MessageSpec* m = protocol::match_frame(id, false);
     (void)std::snprintf(out, cap, "%s 0x%03X", m != nullptr ? m->name : "frame",
                         static_cast<unsigned>(id));

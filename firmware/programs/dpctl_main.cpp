@@ -46,6 +46,7 @@
 #include "firmware/app/alarms.hpp"
 #include "firmware/math/angles.hpp"
 #include "firmware/operator/operator_panel.hpp"
+#include "firmware/programs/alert_unit_text.hpp"
 #include "firmware/programs/cli_options.hpp"
 #include "firmware/security/key_file.hpp"
 #include "firmware/version/version.hpp"
@@ -405,12 +406,8 @@ std::size_t print_alerts(const std::array<dp::op::AlertView, dp::app::kAlertInst
     if (!a.known || a.last.state == dp::app::AlertState::kNormal) {
       continue;
     }
-    const char* kind = dp::app::alarm_unit_kind(a.last.alarm);
-    std::array<char, 32> unit{"-"};
-    if (kind != nullptr && a.last.unit != dp::app::kNoAlertUnit) {
-      (void)std::snprintf(unit.data(), unit.size(), "%s %u", kind,
-                          static_cast<unsigned>(a.last.unit) + 1U);
-    }
+    std::array<char, 48> unit{};
+    (void)dp::programs::format_alert_unit(a.last.alarm, a.last.unit, unit.data(), unit.size());
     std::printf("%-8s %-24s %-20s %-24s %.1f s\n", dp::app::priority_name(a.last.priority),
                 dp::app::alarm_name(a.last.alarm), unit.data(),
                 dp::app::alert_state_name(a.last.state),

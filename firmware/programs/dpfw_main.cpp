@@ -59,6 +59,7 @@
 #include "firmware/app/controller_registry.hpp"
 #include "firmware/app/dp_node.hpp"
 #include "firmware/app/loop_timer.hpp"
+#include "firmware/programs/alert_unit_text.hpp"
 #include "firmware/programs/cli_options.hpp"
 #include "firmware/programs/dpfw_config.hpp"
 #include "firmware/programs/record_ring.hpp"
@@ -430,6 +431,25 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   line("node", "alert_events_sent", c.alert_events_sent);
   line("node", "alert_repeats_sent", c.alert_repeats_sent);
   line("node", "alert_events_lost", c.alert_events_lost);
+  line("node", "impostor_frames", c.impostor_frames);
+  line("node", "auth_sign_failures", c.auth_sign_failures);
+  line("auth", "signer_ahead_of_clock", n.thruster_signer().ahead_of_clock());
+  // Every secured frame of the panel, once (issue 16): data frames are authentic,
+  // unauthenticated or still held; authenticators authentic or one of the rejections.
+  const dp::security::AuthVerifier& av = n.operator_auth();
+  for (std::size_t k = 0U; k < av.stream_count(); ++k) {
+    const dp::protocol::MessageSpec* m = dp::protocol::match_frame(av.data_id(k), false);
+    const char* name = m != nullptr ? m->name : "unknown";
+    const dp::security::AuthStreamCounters& a = av.counters(k);
+    std::printf(
+        "auth.%s.data_frames %u\nauth.%s.auth_frames %u\nauth.%s.authentic %u\n"
+        "auth.%s.unauthenticated %u\nauth.%s.mac_mismatch %u\nauth.%s.replayed %u\n"
+        "auth.%s.stale %u\nauth.%s.orphan %u\nauth.%s.wrong_length %u\n",
+        name, a.data_frames.value(), name, a.auth_frames.value(), name, a.authentic.value(), name,
+        a.unauthenticated.value(), name, a.mac_mismatch.value(), name, a.replayed.value(), name,
+        a.stale.value(), name, a.orphan.value(), name, a.wrong_length.value());
+  }
+  std::printf("auth.pending %zu\n", av.pending());
   const dp::app::AlertCounters& al = n.alerts().counters();
   line("alerts", "raises", al.raises);
   line("alerts", "acknowledged", al.acknowledged);
@@ -714,15 +734,15 @@ void push_alert(const dp::app::AlertChange& c) noexcept {
     return;
   }
   const char* verb = alert_change_verb(c);
-  const char* kind = dp::app::alarm_unit_kind(c.alarm);
   const char* name = dp::app::alarm_name(c.alarm);
   const char* prio = dp::app::priority_name(c.priority);
   const double t_s = static_cast<double>(c.time_ns) * 1e-9;
+  std::array<char, 48> unit{};
   commit_event(
-      kind == nullptr || c.unit == dp::app::kNoAlertUnit
+      !dp::programs::format_alert_unit(c.alarm, c.unit, unit.data(), unit.size())
           ? std::snprintf(text, kEventTextBytes, "%s %s at %.1f s [%s]", verb, name, t_s, prio)
-          : std::snprintf(text, kEventTextBytes, "%s %s (%s %u) at %.1f s [%s]", verb, name, kind,
-                          static_cast<unsigned>(c.unit) + 1U, t_s, prio));
+          : std::snprintf(text, kEventTextBytes, "%s %s (%s) at %.1f s [%s]", verb, name,
+                          unit.data(), t_s, prio));
 }
 
 // The periodic health line (every --health-period-s, default 60 s; issue 15; info), formatted

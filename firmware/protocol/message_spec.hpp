@@ -77,13 +77,15 @@ inline constexpr std::uint8_t kNodeThrusterBase = 0x30U;  ///< + thruster index
 /// Authenticated frames (issue 16, firmware/security/frame_auth.hpp): each secured data frame is
 /// followed by its authenticator at identifier + kIdAuthOffset (OperatorCommandAuth 0x500, ...).
 inline constexpr std::uint32_t kIdAuthOffset = 0x400U;
-/// The secured identifiers, numbered as the units of the frame_auth_rejected alert:
-/// 0 OperatorCommand, 1 AlertAcknowledge (the panel's key), 2 + k ThrusterCommand k (dpfw's key).
-inline constexpr std::size_t kSecuredIdentifiers = 2U + kMaxThrusters;
+/// The secured streams, numbered as the units of the frame_auth_rejected alert: 0 OperatorCommand,
+/// 1 AlertAcknowledge (the panel's key), 2 the thruster commands ThrusterCommand0..7 (dpfw's key;
+/// one unit for the block, so that an attack on every drive is one alert). The first identifier
+/// of unit u. O(1).
+inline constexpr std::size_t kSecuredStreams = 3U;
 [[nodiscard]] constexpr std::uint32_t secured_identifier(std::size_t unit) noexcept {
   return unit == 0U   ? kIdOperatorCommand
          : unit == 1U ? kIdAlertAcknowledge
-                      : kIdThrusterCommandBase + static_cast<std::uint32_t>(unit - 2U);
+                      : kIdThrusterCommandBase;
 }
 static_assert(kIdThrusterCommandBase + kMaxThrusters <= kIdThrusterFeedbackBase,
               "the command identifiers of kMaxThrusters units overlap the feedback block");

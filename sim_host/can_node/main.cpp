@@ -224,6 +224,18 @@ void print_counters(const dp::sim::PlantNode& node) {
               << e.crc_errors.value() << " length " << e.length_errors.value() << " timeouts "
               << e.timeouts.value() << " lost " << e.lost_frames.value() << "\n";
   }
+  // The drives' authentication of dpfw's commands (issue 16): every frame counted once.
+  const dp::security::AuthVerifier& av = node.command_auth();
+  for (std::size_t k = 0; k < node.thruster_count(); ++k) {
+    const dp::security::AuthStreamCounters& a = av.counters(k);
+    std::cout << "  thruster" << k << "_auth data " << a.data_frames.value() << " auth "
+              << a.auth_frames.value() << " authentic " << a.authentic.value()
+              << " unauthenticated " << a.unauthenticated.value() << " mac_mismatch "
+              << a.mac_mismatch.value() << " replayed " << a.replayed.value() << " stale "
+              << a.stale.value() << " orphan " << a.orphan.value() << " wrong_length "
+              << a.wrong_length.value() << "\n";
+  }
+  std::cout << "  auth_pending " << av.pending() << "\n";
 }
 
 void print_bus(const char* name, const dp::hal::CanBusStats& s, dp::hal::CanBusState st) {

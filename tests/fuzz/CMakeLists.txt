@@ -1,5 +1,6 @@
 # Fuzz targets (libFuzzer entry point LLVMFuzzerTestOneInput) for the code that parses what
-# arrives from the buses: the frame decoder, the E2E receiver and the signal codec.
+# arrives from the buses: the frame decoder, the E2E receiver, the signal codec and the
+# authenticated-frame verifier (issue 16).
 #   DP_FUZZ=ON (preset fuzz, clang): coverage-guided libFuzzer runs with ASan+UBSan, label fuzz.
 #   otherwise (GCC: host, asan presets): the same targets under a fixed-seed random driver,
 #   label unit, so every test run (and the sanitizer run) exercises them.
@@ -32,3 +33,4 @@ endfunction()
 dp_add_fuzz_target(frame_decoder_fuzz SOURCES frame_decoder_fuzz.cpp LIBS dp_app_io)
 dp_add_fuzz_target(e2e_receiver_fuzz SOURCES e2e_receiver_fuzz.cpp LIBS dp_protocol)
 dp_add_fuzz_target(signal_codec_fuzz SOURCES signal_codec_fuzz.cpp LIBS dp_protocol)
+dp_add_fuzz_target(frame_auth_fuzz SOURCES frame_auth_fuzz.cpp LIBS dp_security)

@@ -26,4 +26,5 @@ add_test(NAME hil.harness_selftest COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/selftest
   WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
 set_tests_properties(hil.harness_selftest PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 600)
 add_subdirectory(dpfw)
+add_subdirectory(security)  # before closed_loop: its attack run uses dp-rogue
 add_subdirectory(closed_loop)

@@ -49,6 +49,16 @@ add_test(NAME hil.closed_loop_faults
   WORKING_DIRECTORY "${_out}")
 set_tests_properties(hil.closed_loop_faults PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900)
 
+# The authenticated bus under attack on real vcan (issue 16): dp-rogue forges operator and
+# thruster commands with valid CRC and counters, takes over with c+1, replays recorded pairs
+# (inside and outside the freshness window) and spoofs a GNSS, while dpfw holds station in
+# condition 2; check_attacks.py: nothing acted on, one alert per attack, every frame counted.
+add_test(NAME hil.closed_loop_attacks
+  COMMAND "${_cl}/run_closed_loop.sh" "${PROJECT_BINARY_DIR}" "${_out}/attacks"
+          --case attacks --time-scale 1 --clock virtual
+  WORKING_DIRECTORY "${_out}")
+set_tests_properties(hil.closed_loop_attacks PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900)
+
 # The supervised restart on real vcan (issue 13): dpfw killed with SIGKILL 60 s after the engage
 # and started again 3 s later with the same --state-file; DP resumes at the held setpoint.
 # Issue 14: the same dpfw binary on the second vessel (MSS supply vessel, its own package).

@@ -163,7 +163,7 @@ def main():
     commands = read_csv(os.path.join(plant_dir, "commands.csv"))
     bus_cmd = defaultdict(list)
     for d in decoded:
-        if d[3].startswith("ThrusterCommand"):
+        if d[3].startswith("ThrusterCommand") and not d[3].startswith("ThrusterCommandAuth"):
             bus_cmd[int(d[3][len("ThrusterCommand"):])].append(d)
     log_cmd = defaultdict(list)
     for r in commands:

@@ -22,6 +22,7 @@
 set -u
 faults_opt=()
 restart_at="" restart_gap=""
+rogue_src=""
 vessel_src=$(cd "$(dirname "$0")/../../.." && pwd)/firmware/config/vessels/paper_ship_76m
 while :; do
   case "${1:-}" in
@@ -30,6 +31,10 @@ while :; do
     # again with the same --state-file (the supervised restart, issue 13); dpfw2.csv/.out.
     --restart) restart_at=$2 restart_gap=$3; shift 3 ;;
     --vessel) vessel_src=$2; shift 2 ;;
+    # --attacks ROGUE: 10 s after the engage, dp-rogue (tests/hil/security) runs its attacks one
+    # after the other, 15 s apart, while dpctl now and then moves the setpoint by nothing (real
+    # operator commands to take over and record); its summary lines in rogue.out (issue 16).
+    --attacks) rogue_src=$2; shift 2 ;;
     *) break ;;
   esac
 done
@@ -48,6 +53,7 @@ cp "$plant_src" "$bin/dp-plant-node" && cp "$dpfw_src" "$bin/dpfw" && cp "$(dirn
   cp -r "$vessel_src" "$work/vessel" || {
   echo "guest: cannot copy the programs and the vessel package into RAM"; exit 1; }
 plant=$bin/dp-plant-node dpfw=$bin/dpfw dpctl=$bin/dpctl
+if [ -n "$rogue_src" ]; then cp "$rogue_src" "$bin/dp-rogue" || { echo "guest: cannot copy dp-rogue"; exit 1; }; fi
 # The bus keys of this run (issue 16), made by dpfw-keygen as on a ship; every node gets --key-dir.
 keys=$work/keys
 "$bin/dpfw-keygen" --dir "$keys" >/dev/null || { echo "guest: dpfw-keygen failed"; exit 1; }
@@ -107,6 +113,27 @@ if [ -n "$sp_n" ]; then
   sleep "$(wall 10)"   # 10 s of station keeping at the start point
   "$dpctl" --key-dir "$keys" --if vcan1 --time-scale "$k" --timeout-s 30 setpoint "$sp_n" "$sp_e" "$sp_deg" \
     >"$log/setpoint.out" 2>&1 || fail "dpctl setpoint failed: $(cat "$log/setpoint.out")"
+fi
+if [ -n "$rogue_src" ]; then
+  sleep "$(wall 10)"
+  # A real operator command every 2 s for S seconds (a setpoint move by nothing).
+  operate() {
+    local n=$(( $1 / 2 )) i=0
+    while [ "$i" -lt "$n" ]; do
+      "$dpctl" --key-dir "$keys" --if vcan1 --time-scale "$k" --timeout-s 5 move --north 0 \
+        >>"$log/operate.out" 2>&1
+      sleep 1; i=$((i + 1))
+    done
+  }
+  for a in forge-operator:4 takeover:8 thrusters:4 replay:8 replay-late:8 spoof-gnss:10; do
+    name=${a%%:*} secs=${a##*:}
+    case $name in takeover|replay|replay-late) operate "$secs" & op_pid=$! ;; *) op_pid="" ;; esac
+    "$bin/dp-rogue" --control-if vcan1 --sensor-if vcan0 "$name" "$secs" >>"$log/rogue.out" 2>&1 ||
+      fail "dp-rogue $name failed: $(tail -3 "$log/rogue.out")"
+    [ -n "$op_pid" ] && wait "$op_pid"
+    sleep "$(wall 15)"   # quiet: each attack is its own alert (frame_auth_rejected holds 10 s)
+  done
+  echo "guest: attacks done"
 fi
 if [ -n "$restart_at" ]; then
   sleep "$(wall "$restart_at")"

@@ -44,6 +44,7 @@ if [[ $# -gt 0 && $1 != --* ]]; then OUT=$1; shift; fi
 CASE=""
 FAULTS=""
 RESTART=()
+ATTACKS=()
 VESSEL=()
 K=10
 DURATION=""
@@ -90,7 +91,14 @@ case $CASE in
     VESSEL=(--vessel "$REPO/firmware/config/vessels/mss_supply_82m")
     SETPOINT=(100 100 30)
     DURATION=${DURATION:-600} ;;
-  *) echo "run_closed_loop.sh: --case paper_move|station_keeping|faults|restart|second_vessel required" >&2; exit 2 ;;
+  attacks)
+    # Issue 16: dp-rogue's attacks on the authenticated bus while dpfw holds station in
+    # condition 2 (closed_loop_guest.sh --attacks); checked by check_attacks.py.
+    SCENARIO=$REPO/sim_host/scenarios/paper/environment/condition2.toml
+    ATTACKS=(--attacks "$OUT/bin/dp-rogue")
+    SETPOINT=()
+    DURATION=${DURATION:-20} ;;  # after the attacks (about 140 s of them)
+  *) echo "run_closed_loop.sh: --case paper_move|station_keeping|faults|restart|second_vessel|attacks required" >&2; exit 2 ;;
 esac
 [[ -z $OUT ]] && OUT=$(mktemp -d "${TMPDIR:-/tmp}/dp-hil-$CASE.XXXXXX")
 mkdir -p "$OUT"
@@ -107,7 +115,9 @@ done
 # The guest copies the programs into its RAM (closed_loop_guest.sh): give it copies without
 # the debug sections (dpfw 52 MB -> 0.4 MB, dp-plant-node 57 MB -> 1 MB).
 mkdir -p "$OUT/bin"
-for b in "$PLANT" "$DPFW" "$DPCTL" "$KEYGEN"; do
+ROGUE=$BUILD/tests/hil/security/dp-rogue
+[[ ${#ATTACKS[@]} -gt 0 ]] && { [[ -x $ROGUE ]] || { echo "run_closed_loop.sh: $ROGUE not built" >&2; exit 1; }; }
+for b in "$PLANT" "$DPFW" "$DPCTL" "$KEYGEN" $([[ ${#ATTACKS[@]} -gt 0 ]] && echo "$ROGUE"); do
   strip --strip-debug -o "$OUT/bin/$(basename "$b")" "$b" || cp "$b" "$OUT/bin/"
 done
 
@@ -115,7 +125,7 @@ echo "run_closed_loop.sh: case $CASE, clock $CLOCK, time scale $K, $DURATION s, 
 start=$(date +%s)
 "$REPO/tests/hil/run_with_vcan.sh" --mode "$MODE" --clock "$CLOCK" --timeout 1800 --share "$REPO" --share "$OUT" \
   --share "$BUILD" --libs-for "$DPFW" --libs-for "$DPCTL" -- \
-  bash "$HERE/closed_loop_guest.sh" ${FAULTS:+--faults "$FAULTS"} "${RESTART[@]}" "${VESSEL[@]}" "$OUT/bin/dp-plant-node" "$OUT/bin/dpfw" "$OUT/bin/dpctl" "$SCENARIO" "$OUT" "$K" "$DURATION" \
+  bash "$HERE/closed_loop_guest.sh" ${FAULTS:+--faults "$FAULTS"} "${RESTART[@]}" "${ATTACKS[@]}" "${VESSEL[@]}" "$OUT/bin/dp-plant-node" "$OUT/bin/dpfw" "$OUT/bin/dpctl" "$SCENARIO" "$OUT" "$K" "$DURATION" \
   "$GNSS_HZ" "${SETPOINT[@]}"
 rc=$?
 wall=$(( $(date +%s) - start ))
@@ -140,6 +150,8 @@ case $CASE in
       --max-tv-limits-per-100s 5.0 ;;
   faults)
     /usr/bin/python3 "$HERE/check_faults.py" "$OUT" "$FAULTS" --hold-s "$DURATION" ;;
+  attacks)
+    /usr/bin/python3 "$HERE/check_attacks.py" "$OUT" ;;
   restart)
     /usr/bin/python3 "$HERE/check_restart.py" "$OUT" --hold-s "$DURATION" \
       --restart-at "${RESTART[1]}" --gap "${RESTART[2]}" --latched stern_tunnel_1 ;;
