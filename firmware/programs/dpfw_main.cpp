@@ -155,7 +155,7 @@ bool load_bus_keys(const char* dir, dp::app::BusSecurityConfig& sec) {
       return false;
     }
     if (dp::security::load_key_file(path.data(), *w.key, why) != Status::kOk) {
-      log_line(kLogError, "bus key %s %s; dpfw does not start without its keys (issue 16)\n",
+      log_line(kLogError, "bus key %.200s %s; dpfw does not start without its keys (issue 16)\n",
                path.data(), dp::security::to_string(why));
       return false;
     }

@@ -48,28 +48,31 @@ struct Bench {
     if (node.init(cfg, fw_sensor, fw_control) != dp::Status::kOk) {
       return false;
     }
-    dp::protocol::E2eSender op{static_cast<std::uint16_t>(dp::protocol::kIdOperatorCommand)};
-    dp::security::AuthSigner signer;
     if (signer.init(dp::test::test_operator_key()) != dp::Status::kOk) {
       return false;
     }
     for (int i = 0; i < 40; ++i) {
-      if (i >= 30) {  // engage with a setpoint 20 m north
-        dp::hal::CanFrame f{};
-        (void)dp::op::encode_operator_command(op, dp::app::ModeRequest::kDynamicPositioning, 20.0,
-                                              0.0, 0.5, f);
-        dp::hal::CanFrame auth{};
-        (void)signer.sign(f, now, auth);  // the node's freshness clock is the cycle time
-        (void)player_control.send(f, now + dp::kNsPerS);
-        (void)player_control.send(auth, now + dp::kNsPerS);
-      }
-      feed();
+      // engage with a setpoint 20 m north (one command per cycle, as a panel sends)
+      feed(i >= 30 ? dp::app::ModeRequest::kDynamicPositioning : dp::app::ModeRequest::kNoChange);
       (void)node.run_cycle(now);
       drain();
     }
     return node.mode() != dp::app::DpMode::kStandby;
   }
-  void feed() {
+  // One OperatorCommand and its authenticator, as the panel sends each cycle (issue 16: the
+  // node verifies it in the measured cycle).
+  void send_operator(dp::app::ModeRequest mode) {
+    dp::hal::CanFrame f{};
+    (void)dp::op::encode_operator_command(op, mode, 20.0, 0.0, 0.5, f);
+    dp::hal::CanFrame auth{};
+    (void)signer.sign(f, now, auth);  // the node's freshness clock is the cycle time
+    (void)player_control.send(f, now + dp::kNsPerS);
+    (void)player_control.send(auth, now + dp::kNsPerS);
+  }
+  dp::protocol::E2eSender op{static_cast<std::uint16_t>(dp::protocol::kIdOperatorCommand)};
+  dp::security::AuthSigner signer;
+  void feed(dp::app::ModeRequest mode = dp::app::ModeRequest::kNoChange) {
+    send_operator(mode);
     (void)player.play_sensors(player_sensor, now);
     (void)player.play_control(player_control, now, cfg.allocator.thruster_count);
     sensor_seg.deliver(now);
@@ -115,7 +118,9 @@ void run(benchmark::State& state, dp::app::ControllerKind kind) {
     b.drain();
   }
   state.counters["wall_us"] = n > 0 ? 1e6 * wall_s / static_cast<double>(n) : 0.0;
-  state.counters["frames_in"] = 17.2;
+  state.counters["frames_in"] = 19.2;  // 17.2 + the operator command and its authenticator
+  state.counters["auth_verified"] =
+      static_cast<double>(b.node.operator_auth().counters(0).authentic.value());
   state.counters["frames_out"] = static_cast<double>(b.node.telemetry().frames_sent);
 }
 
@@ -135,5 +140,50 @@ BENCHMARK(BM_DpNodeCycleNmpcConstrained)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 BENCHMARK(BM_DpNodeCyclePid)->UseManualTime()->Repetitions(5)->ReportAggregatesOnly(true);
+
+// The MAC's share of the cycle (issue 16): signing one thruster command (dpfw does 7 per cycle)
+// and verifying one pair (the operator command).
+void BM_AuthSign(benchmark::State& state) {
+  dp::security::AuthSigner s;
+  if (s.init(dp::test::test_dpfw_key()) != dp::Status::kOk) {
+    state.SkipWithError("key");
+    return;
+  }
+  dp::hal::CanFrame d{};
+  d.id = dp::protocol::kIdThrusterCommandBase;
+  d.dlc = 8U;
+  dp::hal::CanFrame a{};
+  dp::TimeNs t = 1'800'000'000'000 * dp::kNsPerMs;
+  for (auto _ : state) {
+    t += dp::kNsPerMs;
+    benchmark::DoNotOptimize(s.sign(d, t, a));
+    benchmark::DoNotOptimize(a);
+  }
+}
+void BM_AuthSignAndVerifyPair(benchmark::State& state) {
+  dp::security::AuthSigner s;
+  dp::security::AuthVerifier v;
+  const std::array<std::uint32_t, 2> ids{dp::protocol::kIdOperatorCommand,
+                                         dp::protocol::kIdAlertAcknowledge};
+  if (s.init(dp::test::test_operator_key()) != dp::Status::kOk ||
+      v.init(dp::test::test_operator_key(), ids, {}) != dp::Status::kOk) {
+    state.SkipWithError("key");
+    return;
+  }
+  dp::hal::CanFrame d{};
+  d.id = dp::protocol::kIdOperatorCommand;
+  d.dlc = 8U;
+  dp::hal::CanFrame a{};
+  dp::hal::CanRxFrame out{};
+  dp::TimeNs t = 1'800'000'000'000 * dp::kNsPerMs;
+  for (auto _ : state) {  // sign (BM_AuthSign) + verify
+    t += dp::kNsPerMs;
+    (void)s.sign(d, t, a);
+    benchmark::DoNotOptimize(v.on_frame(dp::hal::CanRxFrame{d, t}, t, out));
+    benchmark::DoNotOptimize(v.on_frame(dp::hal::CanRxFrame{a, t}, t, out));
+  }
+}
+BENCHMARK(BM_AuthSign);
+BENCHMARK(BM_AuthSignAndVerifyPair);
 
 }  // namespace
