@@ -216,6 +216,8 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   allocation_ok_ = true;
   estimator_ok_ = false;
   previous_alarms_ = 0U;
+  command_taken_ = false;
+  command_echo_ = CommandEchoReport{};
   // Start-up: no alert until every input has had its loss timeout to arrive.
   const LossTimeouts& lt = c.timeouts;
   alerts_.reset(std::max({lt.operator_heartbeat_ns, lt.thruster_feedback_ns, lt.rate_of_turn_ns,
@@ -480,6 +482,12 @@ void DpNode::handle_operator(TimeNs now_ns) noexcept {
   }
   slot.fresh = false;
   const OperatorCommand& cmd = slot.value;
+  // The command is the latest authenticated OperatorCommand: its freshness names it in the echo.
+  command_taken_ = true;
+  command_echo_.freshness =
+      static_cast<std::uint32_t>(operator_auth_.last_accepted_ms(0U) & 0xFFFF'FFFFU);
+  command_echo_.mode = cmd.mode;
+  command_echo_.outcome = CommandOutcome::kAccepted;  // each branch below says otherwise
   if (cmd.mode == ModeRequest::kStandby || cmd.mode == ModeRequest::kDynamicPositioning) {
     resume_pending_ = false;  // the operator decides
   }
@@ -506,11 +514,13 @@ void DpNode::handle_operator(TimeNs now_ns) noexcept {
   };
   if (!modes_.engaged()) {
     if (cmd.mode != ModeRequest::kDynamicPositioning) {
+      command_echo_.outcome = CommandOutcome::kIgnoredInStandby;
       return;  // setpoints are taken with the engage request
     }
     if (!acceptable) {
       refuse();
       engage_refused_ns_ = now_ns;
+      command_echo_.outcome = CommandOutcome::kRefusedTooFar;
       return;
     }
     if (modes_.request(ModeRequest::kDynamicPositioning, health_, now_ns)) {
@@ -518,6 +528,7 @@ void DpNode::handle_operator(TimeNs now_ns) noexcept {
       counters_.setpoints_accepted.increment();
     } else {
       engage_refused_ns_ = now_ns;
+      command_echo_.outcome = CommandOutcome::kRefusedEngage;
     }
     return;
   }
@@ -528,6 +539,7 @@ void DpNode::handle_operator(TimeNs now_ns) noexcept {
   }
   if (!acceptable) {
     refuse();
+    command_echo_.outcome = CommandOutcome::kRefusedTooFar;
     return;
   }
   setpoint_raw_ = target;
@@ -611,6 +623,10 @@ void DpNode::make_outputs(const DemandStage& dem, std::uint32_t alarms) noexcept
   st.active_alarms = alarms;
   st.alarm_unacknowledged = alerts_.unacknowledged(AlertPriority::kAlarm);
   st.warning_unacknowledged = alerts_.unacknowledged(AlertPriority::kWarning);
+  outputs_.command_taken = command_taken_;
+  outputs_.command_echo = command_echo_;
+  command_taken_ = false;
+  outputs_.setpoint = SetpointReport{setpoint_raw_.x(), setpoint_raw_.y(), setpoint_raw_.z()};
   for (std::size_t k = 0U; k < dp::kMaxThrusters; ++k) {
     ThrusterCommand& c = outputs_.thruster[k];
     c = ThrusterCommand{};
@@ -652,6 +668,10 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
     }
   }
   send(encoder_.dp_status(outputs_.status, f));
+  send(encoder_.setpoint(outputs_.setpoint, f));
+  if (outputs_.command_taken) {
+    send(encoder_.command_echo(outputs_.command_echo, f));
+  }
   send_alert_events(f, deadline, sent);
   send(encoder_.estimate_position(outputs_.estimate, f));
   send(encoder_.estimate_motion(outputs_.estimate, f));

@@ -396,6 +396,9 @@ class DpNode {
 
   dp::Vector3 setpoint_raw_{dp::Vector3::Zero()};
   dp::Vector3 last_refused_{dp::Vector3::Constant(1.0e300)};
+  /// The echo of the operator command taken this cycle (DpCommandEcho).
+  bool command_taken_{false};
+  CommandEchoReport command_echo_{};
   TimeNs setpoint_refused_ns_{-1};
   TimeNs engage_refused_ns_{-1};
   bool resume_pending_{false};

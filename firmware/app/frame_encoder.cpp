@@ -34,7 +34,9 @@ FrameEncoder::FrameEncoder() noexcept
       motion_tx_{protocol::kIdDpEstimateMotion},
       cycle_tx_{protocol::kIdDpCycleStats},
       alert_tx_{protocol::kIdDpAlertEvent},
-      version_tx_{protocol::kIdDpVersion} {}
+      version_tx_{protocol::kIdDpVersion},
+      setpoint_tx_{protocol::kIdDpSetpoint},
+      echo_tx_{protocol::kIdDpCommandEcho} {}
 
 void FrameEncoder::put(const MessageSpec& m, const char* signal, double value,
                        Payload& p) noexcept {
@@ -102,6 +104,24 @@ Status FrameEncoder::dp_status(const DpStatus& s, hal::CanFrame& out) noexcept {
   put(*m, "AlarmUnacknowledged", s.alarm_unacknowledged ? 1.0 : 0.0, p);
   put(*m, "WarningUnacknowledged", s.warning_unacknowledged ? 1.0 : 0.0, p);
   return finish(*m, status_tx_, p, out);
+}
+
+Status FrameEncoder::command_echo(const CommandEchoReport& c, hal::CanFrame& out) noexcept {
+  const MessageSpec* m = protocol::match_frame(protocol::kIdDpCommandEcho, false);
+  Payload p{};
+  put(*m, "Outcome", static_cast<double>(c.outcome), p);
+  put(*m, "ModeRequest", static_cast<double>(c.mode), p);
+  put(*m, "Freshness", static_cast<double>(c.freshness), p);
+  return finish(*m, echo_tx_, p, out);
+}
+
+Status FrameEncoder::setpoint(const SetpointReport& s, hal::CanFrame& out) noexcept {
+  const MessageSpec* m = protocol::match_frame(protocol::kIdDpSetpoint, false);
+  Payload p{};
+  put(*m, "SetpointNorth", s.north_m, p);
+  put(*m, "SetpointEast", s.east_m, p);
+  put(*m, "SetpointHeading", wrap_to_two_pi(s.heading_rad), p);
+  return finish(*m, setpoint_tx_, p, out);
 }
 
 Status FrameEncoder::estimate_position(const EstimateReport& e, hal::CanFrame& out) noexcept {

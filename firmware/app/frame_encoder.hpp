@@ -32,6 +32,10 @@ class FrameEncoder {
   Status estimate_position(const EstimateReport& e, hal::CanFrame& out) noexcept;
   Status estimate_motion(const EstimateReport& e, hal::CanFrame& out) noexcept;
   Status cycle_stats(const CycleStatsReport& c, hal::CanFrame& out) noexcept;
+  /// DpSetpoint: the setpoint held (heading wrapped to [0, 2 pi)). O(signals).
+  Status setpoint(const SetpointReport& s, hal::CanFrame& out) noexcept;
+  /// DpCommandEcho: the outcome of the operator command taken this cycle. O(signals).
+  Status command_echo(const CommandEchoReport& c, hal::CanFrame& out) noexcept;
   /// DpAlertEvent of one alert: a change (repeat false) or a standing alert repeated. The
   /// time goes out modulo the field's range (19.4 days). O(signals).
   Status alert_event(const AlertChange& c, bool repeat, hal::CanFrame& out) noexcept;
@@ -55,6 +59,8 @@ class FrameEncoder {
   protocol::E2eSender cycle_tx_;
   protocol::E2eSender alert_tx_;
   protocol::E2eSender version_tx_;
+  protocol::E2eSender setpoint_tx_;
+  protocol::E2eSender echo_tx_;
   EncoderCounters counters_{};
 };
 

@@ -18,6 +18,31 @@ enum class DpMode : std::uint8_t { kStandby = 0, kDynamicPositioning = 1, kDpDeg
 
 enum class ConsequenceState : std::uint8_t { kNotEvaluated = 0, kOk = 1, kAlarm = 2 };
 
+/// What dpfw did with the last OperatorCommand it took (DpStatus.CommandOutcome, issue 16).
+enum class CommandOutcome : std::uint8_t {
+  kNone = 0,              ///< no command since start
+  kAccepted = 1,          ///< taken (or the setpoint it repeats is held)
+  kRefusedTooFar = 2,     ///< setpoint farther than setpoint_max_distance_m from the estimate
+  kRefusedEngage = 3,     ///< DP request refused (no valid estimate or no thruster)
+  kIgnoredInStandby = 4,  ///< a setpoint without a DP request while in STANDBY
+};
+
+[[nodiscard]] constexpr const char* to_string(CommandOutcome o) noexcept {
+  switch (o) {
+    case CommandOutcome::kNone:
+      return "none";
+    case CommandOutcome::kAccepted:
+      return "accepted";
+    case CommandOutcome::kRefusedTooFar:
+      return "refused: setpoint too far from the estimate";
+    case CommandOutcome::kRefusedEngage:
+      return "refused: DP cannot engage (no valid estimate or no thruster)";
+    case CommandOutcome::kIgnoredInStandby:
+      return "ignored: a setpoint in STANDBY needs the DP request";
+  }
+  return "unknown";
+}
+
 struct DpStatus {
   DpMode mode{DpMode::kStandby};
   std::uint32_t active_alarms{0U};  ///< bit field, see firmware/app/alarms.hpp
@@ -27,6 +52,21 @@ struct DpStatus {
   ConsequenceState consequence{ConsequenceState::kNotEvaluated};
   bool alarm_unacknowledged{false};    ///< an alert of priority alarm awaits acknowledgement
   bool warning_unacknowledged{false};  ///< an alert of priority warning awaits acknowledgement
+};
+
+/// DpCommandEcho: what dpfw did with the operator command it took this cycle; `freshness` (the
+/// low 32 bits of the command's authenticated freshness value) names the command.
+struct CommandEchoReport {
+  CommandOutcome outcome{CommandOutcome::kNone};
+  ModeRequest mode{ModeRequest::kNoChange};
+  std::uint32_t freshness{0U};
+};
+
+/// The setpoint dpfw holds (DpSetpoint): NED of the datum [m], heading clockwise from north.
+struct SetpointReport {
+  double north_m{0.0};
+  double east_m{0.0};
+  double heading_rad{0.0};
 };
 
 struct EstimateReport {
@@ -48,6 +88,9 @@ struct Outputs {
   DpStatus status{};
   EstimateReport estimate{};
   CycleStatsReport cycle{};
+  SetpointReport setpoint{};
+  bool command_taken{false};  ///< this cycle took an operator command: send the echo
+  CommandEchoReport command_echo{};
 };
 
 }  // namespace dp::app

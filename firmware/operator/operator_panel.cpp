@@ -98,6 +98,21 @@ Status OperatorPanel::init(hal::CanBus& control_bus, const OperatorPanelConfig& 
   st = st == Status::kOk ? motion_rx_.init(rc) : st;
   rc.data_id = static_cast<std::uint16_t>(protocol::kIdDpCycleStats);
   st = st == Status::kOk ? cycle_rx_.init(rc) : st;
+  rc.data_id = static_cast<std::uint16_t>(protocol::kIdDpSetpoint);
+  st = st == Status::kOk ? setpoint_rx_.init(rc) : st;
+  {
+    protocol::E2eReceiverConfig ec = rc;
+    ec.data_id = static_cast<std::uint16_t>(protocol::kIdDpCommandEcho);
+    ec.sync_frames = 1U;
+    ec.max_delta = 14U;  // sporadic: gaps between our commands are not losses
+    st = st == Status::kOk ? echo_rx_.init(ec) : st;
+  }
+  for (std::size_t k = 0U; k < dp::kMaxThrusters; ++k) {
+    rc.data_id = static_cast<std::uint16_t>(protocol::kIdThrusterCommandBase + k);
+    st = st == Status::kOk ? thr_cmd_rx_[k].init(rc) : st;
+    rc.data_id = static_cast<std::uint16_t>(protocol::kIdThrusterFeedbackBase + k);
+    st = st == Status::kOk ? thr_fb_rx_[k].init(rc) : st;
+  }
   // Alert events are sporadic (nothing while every alert is normal): the first frame after a
   // silence is taken (the CRC still guards it, a counter gap still drops it).
   rc.data_id = static_cast<std::uint16_t>(protocol::kIdDpAlertEvent);
@@ -118,6 +133,8 @@ Status OperatorPanel::init(hal::CanBus& control_bus, const OperatorPanelConfig& 
   view_ = DpStatusView{};
   alerts_.fill(AlertView{});
   ack_pending_ = false;
+  sent_count_ = 0U;
+  last_command_ns_ = -1;
   signing_ = security::key_provisioned(config.operator_key) &&
              signer_.init(config.operator_key) == Status::kOk;
   initialised_ = true;
@@ -205,9 +222,18 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
       continue;
     }
     const MessageSpec* m = protocol::match_frame(id, false);
+    const bool thruster_frame = (id >= protocol::kIdThrusterCommandBase &&
+                                 id < protocol::kIdThrusterCommandBase + dp::kMaxThrusters) ||
+                                (id >= protocol::kIdThrusterFeedbackBase &&
+                                 id < protocol::kIdThrusterFeedbackBase + dp::kMaxThrusters);
+    if (m != nullptr && thruster_frame && f.frame.dlc == m->dlc) {
+      take_thruster(*m, f);
+      continue;
+    }
     if (m == nullptr || (id != protocol::kIdDpStatus && id != protocol::kIdDpEstimatePosition &&
                          id != protocol::kIdDpEstimateMotion && id != protocol::kIdDpCycleStats &&
-                         id != protocol::kIdDpAlertEvent && id != protocol::kIdDpVersion)) {
+                         id != protocol::kIdDpAlertEvent && id != protocol::kIdDpVersion &&
+                         id != protocol::kIdDpSetpoint && id != protocol::kIdDpCommandEcho)) {
       counters_.ignored.increment();
       continue;
     }
@@ -219,6 +245,28 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
     if (id == protocol::kIdDpAlertEvent) {
       if (accept(alert_rx_, f)) {
         take_alert_event(*m, f);
+      }
+      continue;
+    }
+    if (id == protocol::kIdDpCommandEcho) {
+      // Sporadic (only in cycles that took a command): the first frame after a silence counts.
+      if (accept(echo_rx_, f)) {
+        view_.echo.outcome =
+            static_cast<app::CommandOutcome>(static_cast<std::uint8_t>(get(*m, "Outcome", p)));
+        view_.echo.mode =
+            static_cast<ModeRequest>(static_cast<std::uint8_t>(get(*m, "ModeRequest", p)));
+        view_.echo.freshness = static_cast<std::uint32_t>(get(*m, "Freshness", p));
+        view_.echo_known = true;
+        view_.echo_received_ns = f.timestamp_ns;
+      }
+      continue;
+    }
+    if (id == protocol::kIdDpSetpoint) {
+      if (accept(setpoint_rx_, f)) {
+        view_.setpoint.north_m = get(*m, "SetpointNorth", p);
+        view_.setpoint.east_m = get(*m, "SetpointEast", p);
+        view_.setpoint.heading_rad = get(*m, "SetpointHeading", p);
+        view_.setpoint_received_ns = f.timestamp_ns;
       }
       continue;
     }
@@ -282,10 +330,48 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
   version_rx_.poll(now_ns);
   view_.version_valid = version_rx_.valid() && view_.version.valid;
   view_.status_valid = status_rx_.valid();
+  setpoint_rx_.poll(now_ns);
+  view_.setpoint_valid = setpoint_rx_.valid();
   view_.estimate_valid = position_rx_.valid() && motion_rx_.valid();
   view_.cycle_valid = view_.cycle_valid && cycle_rx_.valid();
   view_.dpfw_alive = view_.dpfw_heartbeat_ns >= 0 &&
                      now_ns - view_.dpfw_heartbeat_ns <= cfg_.dpfw_heartbeat_timeout_ns;
+}
+
+void OperatorPanel::take_thruster(const MessageSpec& m, const hal::CanRxFrame& f) noexcept {
+  const std::uint32_t id = f.frame.id;
+  const Payload& p = f.frame.data;
+  if (id < protocol::kIdThrusterFeedbackBase) {
+    const std::size_t k = id - protocol::kIdThrusterCommandBase;
+    if (accept(thr_cmd_rx_[k], f)) {
+      app::ThrusterCommand& c = view_.thruster_command[k];
+      c.enable = get(m, "Enable", p) > 0.5;
+      c.demand_ratio = get(m, "DemandRatio", p);
+      c.azimuth_rad = get(m, "Azimuth", p);
+      view_.thruster_command_seen[k] = true;
+    }
+    return;
+  }
+  const std::size_t k = id - protocol::kIdThrusterFeedbackBase;
+  if (accept(thr_fb_rx_[k], f)) {
+    app::ThrusterFeedback& b = view_.thruster_feedback[k];
+    b.ready = get(m, "Ready", p) > 0.5;
+    b.fault = get(m, "Fault", p) > 0.5;
+    b.thrust_ratio = get(m, "ThrustRatio", p);
+    b.azimuth_rad = get(m, "Azimuth", p);
+    b.speed_rpm = get(m, "Speed", p);
+    view_.thruster_feedback_seen[k] = true;
+  }
+}
+
+bool OperatorPanel::sent_command(std::uint32_t freshness) const noexcept {
+  const std::size_t n = sent_count_ < sent_freshness_.size() ? sent_count_ : sent_freshness_.size();
+  for (std::size_t i = 0U; i < n; ++i) {
+    if (sent_freshness_[i] == freshness) {
+      return true;
+    }
+  }
+  return false;
 }
 
 bool OperatorPanel::send_signed(const hal::CanFrame& f, TimeNs now_ns) noexcept {
@@ -316,6 +402,10 @@ void OperatorPanel::send(TimeNs now_ns) noexcept {
         Status::kOk) {
       if (send_signed(f, now_ns)) {
         counters_.commands_sent.increment();
+        sent_freshness_[sent_count_ % sent_freshness_.size()] =
+            static_cast<std::uint32_t>(signer_.last_freshness_ms() & 0xFFFF'FFFFU);
+        ++sent_count_;
+        last_command_ns_ = now_ns;
       }
       if (mode_left_ > 0U) {
         --mode_left_;  // also when not sent: a viewer's request does not repeat for ever

@@ -57,6 +57,20 @@ struct DpStatusView {
   app::EstimateReport estimate{};
   bool cycle_valid{false};
   app::CycleStatsReport cycle{};
+  /// The setpoint dpfw holds (DpSetpoint, every cycle; issue 16's echo).
+  bool setpoint_valid{false};
+  TimeNs setpoint_received_ns{-1};
+  app::SetpointReport setpoint{};
+  /// Per thruster: dpfw's last command and the drive's last feedback as seen on the bus (each
+  /// E2E-checked; a command is shown as sent, the panel cannot verify its authenticator).
+  std::array<bool, dp::kMaxThrusters> thruster_command_seen{};
+  std::array<app::ThrusterCommand, dp::kMaxThrusters> thruster_command{};
+  std::array<bool, dp::kMaxThrusters> thruster_feedback_seen{};
+  std::array<app::ThrusterFeedback, dp::kMaxThrusters> thruster_feedback{};
+  /// The last DpCommandEcho (sent in each cycle in which dpfw took an operator command).
+  bool echo_known{false};
+  TimeNs echo_received_ns{-1};
+  app::CommandEchoReport echo{};
   /// dpfw's version from DpVersion (once per second): valid while its source is (3 s timeout).
   bool version_valid{false};
   VersionFields version{};
@@ -120,6 +134,11 @@ class OperatorPanel {
   [[nodiscard]] const protocol::E2eReceiver& status_e2e() const noexcept { return status_rx_; }
   /// True if the panel holds a key and may command. O(1).
   [[nodiscard]] bool can_command() const noexcept { return signing_; }
+  /// True if `freshness` (DpCommandEcho.Freshness) is that of one of the last 16 commands this
+  /// panel sent: the echo is about our command. O(16).
+  [[nodiscard]] bool sent_command(std::uint32_t freshness) const noexcept;
+  /// When the last OperatorCommand went out (-1: none yet). O(1).
+  [[nodiscard]] TimeNs last_command_ns() const noexcept { return last_command_ns_; }
 
  private:
   void receive(TimeNs now_ns) noexcept;
@@ -146,6 +165,14 @@ class OperatorPanel {
   protocol::E2eReceiver cycle_rx_{};
   protocol::E2eReceiver alert_rx_{};
   protocol::E2eReceiver version_rx_{};
+  protocol::E2eReceiver setpoint_rx_{};
+  protocol::E2eReceiver echo_rx_{};
+  std::array<protocol::E2eReceiver, dp::kMaxThrusters> thr_cmd_rx_{};
+  std::array<protocol::E2eReceiver, dp::kMaxThrusters> thr_fb_rx_{};
+  void take_thruster(const protocol::MessageSpec& m, const hal::CanRxFrame& f) noexcept;
+  std::array<std::uint32_t, 16> sent_freshness_{};
+  std::size_t sent_count_{0U};
+  TimeNs last_command_ns_{-1};
   protocol::E2eSender ack_tx_{static_cast<std::uint16_t>(protocol::kIdAlertAcknowledge)};
   security::AuthSigner signer_{};
   bool signing_{false};

@@ -13,10 +13,13 @@
 //
 // engage: waits for the DP estimate, requests DP with the setpoint at the present estimate and
 // waits until DpStatus shows DP (or DP degraded); standby: requests STANDBY and waits for it;
-// setpoint: sends the setpoint (mode unchanged) and reports whether it was refused; move: the
+// setpoint: sends the setpoint (mode unchanged) and waits for dpfw's echo of one of its own
+// commands (DpCommandEcho, named by the command's authenticated freshness) and for DpSetpoint to
+// hold it: "confirmed", or "REFUSED (reason)" as dpfw echoed it (issue 16); move: the
 // same with the setpoint at the present estimate plus the offsets (north and east in m, NED;
 // heading in degrees, clockwise positive; at least one given), printed before it is sent; status:
-// prints the decoded DpStatus with alarm names, the estimate and the cycle statistics (--follow:
+// prints the decoded DpStatus with alarm names, the estimate, the setpoint dpfw holds and the
+// error to it, the outcome of the last command, the cycle statistics and dpfw's version (--follow:
 // once per second until SIGINT/SIGTERM; status and alerts send no operator heartbeat: watching
 // is not being the panel); panel: stays on the bus as the operator panel (its heartbeat, which
 // dpfw supervises) and prints the status once per second until SIGINT/SIGTERM; reset-thrusters:
@@ -382,6 +385,34 @@ void print_status(const dp::op::DpStatusView& v, TimeNs now) {
                 v.estimate.north_m, v.estimate.east_m, v.estimate.heading_rad / dp::kRadPerDeg,
                 v.estimate.surge_m_s, v.estimate.sway_m_s);
   }
+  if (v.setpoint_valid) {  // the setpoint dpfw holds (its echo, issue 16) and the error to it
+    std::printf("setpoint north %.1f m east %.1f m heading %.2f deg\n", v.setpoint.north_m,
+                v.setpoint.east_m, dp::wrap_to_two_pi(v.setpoint.heading_rad) * dp::kDegPerRad);
+    if (v.estimate_valid) {
+      std::printf("error north %.2f m east %.2f m distance %.2f m heading %.2f deg\n",
+                  v.estimate.north_m - v.setpoint.north_m, v.estimate.east_m - v.setpoint.east_m,
+                  std::hypot(v.estimate.north_m - v.setpoint.north_m,
+                             v.estimate.east_m - v.setpoint.east_m),
+                  dp::wrap_to_pi(v.estimate.heading_rad - v.setpoint.heading_rad) * dp::kDegPerRad);
+    }
+  }
+  if (v.echo_known) {
+    std::printf("last command (freshness %u): %s\n", v.echo.freshness,
+                dp::app::to_string(v.echo.outcome));
+  }
+  // Each thruster: dpfw's command and the drive's feedback (ratio of rated thrust, azimuth).
+  for (std::size_t k = 0U; k < dp::kMaxThrusters; ++k) {
+    if (!v.thruster_command_seen[k] && !v.thruster_feedback_seen[k]) {
+      continue;
+    }
+    const dp::app::ThrusterCommand& c = v.thruster_command[k];
+    const dp::app::ThrusterFeedback& b = v.thruster_feedback[k];
+    std::printf("thruster %zu command %s %+.3f %.1f deg feedback %s%s %+.3f %.1f deg\n", k + 1U,
+                v.thruster_command_seen[k] ? (c.enable ? "on" : "off") : "-", c.demand_ratio,
+                c.azimuth_rad * dp::kDegPerRad,
+                v.thruster_feedback_seen[k] ? (b.ready ? "ready" : "not-ready") : "-",
+                b.fault ? " FAULT" : "", b.thrust_ratio, b.azimuth_rad * dp::kDegPerRad);
+  }
   if (v.cycle_valid) {
     std::printf("cycle p99 %.0f us lateness p99 %.0f us overruns %u\n", v.cycle.cycle_time_p99_us,
                 v.cycle.lateness_p99_us, v.cycle.overruns);
@@ -472,7 +503,12 @@ int main(int argc, char** argv) {
       cfg.add_filter({dp::protocol::kIdHeartbeatBase + dp::protocol::kNodeDpfw, 0x7FFU, false}) !=
           Status::kOk ||
       cfg.add_filter({dp::protocol::kIdDpAlertEvent, 0x7FFU, false}) != Status::kOk ||
-      cfg.add_filter({dp::protocol::kIdDpVersion, 0x7FFU, false}) != Status::kOk) {
+      cfg.add_filter({dp::protocol::kIdDpVersion, 0x7FFU, false}) != Status::kOk ||
+      // 0x186-0x187: DpSetpoint and DpCommandEcho (issue 16).
+      cfg.add_filter({dp::protocol::kIdDpSetpoint, 0x7FEU, false}) != Status::kOk ||
+      // thruster commands 0x110-0x117 and feedback 0x120-0x127, for status.
+      cfg.add_filter({dp::protocol::kIdThrusterCommandBase, 0x7F8U, false}) != Status::kOk ||
+      cfg.add_filter({dp::protocol::kIdThrusterFeedbackBase, 0x7F8U, false}) != Status::kOk) {
     std::fprintf(stderr, "dpctl: bad interface name '%s'\n", iface);
     return 2;
   }
@@ -516,6 +552,8 @@ int main(int argc, char** argv) {
   TimeNs next = start;
   bool requested = false;
   int confirmations = 0;
+  dp::app::SetpointReport want{};  // setpoint and move: what dpfw must echo
+  TimeNs request_ns = -1;          // when the request was made
   TimeNs next_print = start;
   // alerts: when each alert was last refreshed, and how often by a repetition since start (a
   // second refresh of one alert means dpfw's round robin went once round the list).
@@ -639,6 +677,8 @@ int main(int argc, char** argv) {
         requested = true;
       } else if (std::strcmp(cmd, "setpoint") == 0 && v.status_valid) {
         g_panel.request(ModeRequest::kNoChange, north, east, heading_deg * dp::kRadPerDeg);
+        want = {north, east, heading_deg * dp::kRadPerDeg};
+        request_ns = now;
         requested = true;
       } else if (relative && v.status_valid && v.estimate_valid) {
         const double n = v.estimate.north_m + north;
@@ -657,6 +697,8 @@ int main(int argc, char** argv) {
           return 1;
         }
         g_panel.request(ModeRequest::kNoChange, n, e, psi);
+        want = {n, e, psi};
+        request_ns = now;
         requested = true;
       } else if (std::strcmp(cmd, "reset-thrusters") == 0 && v.status_valid) {
         g_panel.request_reset_thrusters();
@@ -673,15 +715,29 @@ int main(int argc, char** argv) {
         done =
             (v.status.active_alarms & dp::app::alarm_bit(dp::app::Alarm::kThrusterMismatch)) == 0U;
       } else {
-        done = true;  // setpoint: give the controller a few status frames to refuse it
+        // setpoint (issue 16): dpfw's echo of one of our commands says what it did with it (its
+        // Freshness is that of a command we sent); then the setpoint it holds must be ours.
+        const bool ours = v.echo_known && v.echo_received_ns > request_ns &&
+                          g_panel.sent_command(v.echo.freshness);
+        if (ours && v.echo.outcome != dp::app::CommandOutcome::kAccepted) {
+          print_status(v, now);
+          std::printf("dpctl: setpoint REFUSED (%s)\n", dp::app::to_string(v.echo.outcome));
+          return 1;
+        }
+        const bool held =
+            v.setpoint_valid && std::fabs(v.setpoint.north_m - want.north_m) <= 0.06 &&
+            std::fabs(v.setpoint.east_m - want.east_m) <= 0.06 &&
+            std::fabs(dp::wrap_to_pi(v.setpoint.heading_rad - want.heading_rad)) <= 2e-4;
+        done = ours && held;
       }
       confirmations = done ? confirmations + 1 : 0;
-      if (confirmations >= 5) {
+      if (confirmations >= (is_setpoint ? 1 : 5)) {
         print_status(v, now);
-        if (is_setpoint &&
-            (v.status.active_alarms & dp::app::alarm_bit(dp::app::Alarm::kSetpointRefused)) != 0U) {
-          std::printf("dpctl: setpoint REFUSED\n");
-          return 1;
+        if (is_setpoint) {
+          std::printf("dpctl: %s confirmed: dpfw holds %.1f m N, %.1f m E, %.2f deg\n", cmd,
+                      v.setpoint.north_m, v.setpoint.east_m,
+                      dp::wrap_to_two_pi(v.setpoint.heading_rad) * dp::kDegPerRad);
+          return 0;
         }
         std::printf("dpctl: %s confirmed\n", cmd);
         return 0;

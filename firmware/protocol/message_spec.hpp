@@ -69,6 +69,9 @@ inline constexpr std::uint32_t kIdDpEstimateMotion = 0x182U;
 inline constexpr std::uint32_t kIdDpCycleStats = 0x183U;
 inline constexpr std::uint32_t kIdDpVersion = 0x185U;      ///< dpfw's version and commit, 1 Hz
 inline constexpr std::uint32_t kIdDpAlertEvent = 0x184U;   ///< alert state changes + repetition
+inline constexpr std::uint32_t kIdDpSetpoint = 0x186U;     ///< the setpoint dpfw holds (echo)
+inline constexpr std::uint32_t kIdDpCommandEcho = 0x187U;  ///< outcome of an operator command
+static_assert(kIdDpCommandEcho == (kIdDpSetpoint | 1U), "dpctl filters both with one mask");
 inline constexpr std::uint32_t kIdHeartbeatBase = 0x700U;  ///< + CiA 301 node id
 inline constexpr std::uint8_t kNodeDpfw = 0x10U;
 inline constexpr std::uint8_t kNodeOperator = 0x20U;

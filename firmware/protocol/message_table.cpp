@@ -126,6 +126,18 @@ constexpr std::array kAuthenticator{
     SignalSpec{"Mac", 32, 32, kLe, false, 1.0, 0.0, 0.0, 4294967295.0, "", kNo},
 };
 
+constexpr auto kDpSetpoint = with_e2e(std::array{
+    SignalSpec{"SetpointNorth", 16, 16, kLe, true, 0.1, 0.0, -3276.8, 3276.7, "m", kNo},
+    SignalSpec{"SetpointEast", 32, 16, kLe, true, 0.1, 0.0, -3276.8, 3276.7, "m", kNo},
+    SignalSpec{"SetpointHeading", 48, 16, kLe, false, 1e-4, 0.0, 0.0, 6.2832, "rad", kNo},
+});
+
+constexpr auto kDpCommandEcho = with_e2e(std::array{
+    SignalSpec{"Outcome", 12, 4, kLe, false, 1.0, 0.0, 0.0, 15.0, "", kNo},
+    SignalSpec{"ModeRequest", 16, 4, kLe, false, 1.0, 0.0, 0.0, 15.0, "", kNo},
+    SignalSpec{"Freshness", 32, 32, kLe, false, 1.0, 0.0, 0.0, 4294967295.0, "ms", kNo},
+});
+
 // CiA 301 heartbeat: one byte, the node state.
 constexpr std::array kHeartbeat{
     SignalSpec{"NodeState", 0, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
@@ -183,6 +195,8 @@ constexpr std::array kMessages{
     control("DpCycleStats", kIdDpCycleStats, kDpCycleStats),
     control("DpAlertEvent", kIdDpAlertEvent, kDpAlertEvent),
     control("DpVersion", kIdDpVersion, kDpVersion, 1000),
+    control("DpSetpoint", kIdDpSetpoint, kDpSetpoint),
+    control("DpCommandEcho", kIdDpCommandEcho, kDpCommandEcho, 0),
     authenticator("OperatorCommandAuth", kIdOperatorCommand),
     authenticator("AlertAcknowledgeAuth", kIdAlertAcknowledge, 0),
     authenticator("ThrusterCommandAuth0", kIdThrusterCommandBase + 0U),

@@ -135,6 +135,10 @@ class AuthVerifier {
   [[nodiscard]] const AuthStreamCounters& counters(std::size_t stream) const noexcept {
     return streams_[stream < count_ ? stream : 0U].counters;
   }
+  /// The freshness value of the last authenticator accepted on `stream` (0: none yet). O(1).
+  [[nodiscard]] std::uint64_t last_accepted_ms(std::size_t stream) const noexcept {
+    return stream < count_ ? streams_[stream].last_ms : 0U;
+  }
   /// Data frames held now, over all streams. O(streams).
   [[nodiscard]] std::size_t pending() const noexcept;
 

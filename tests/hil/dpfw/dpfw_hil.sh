@@ -114,6 +114,13 @@ dpctl)
     cat "$OUT/status.txt"
     if [ $rc -eq 0 ] && grep -q -E '^mode DP' "$OUT/status.txt"; then echo "ok: dpctl status shows DP"
     else echo "FAIL: dpctl status rc=$rc"; FAILS=$((FAILS + 1)); fi
+    # Issue 16: status shows the setpoint dpfw holds, the error to it, and each thruster's
+    # command and feedback.
+    if grep -q -E '^setpoint north .* m east .* m heading' "$OUT/status.txt" &&
+       grep -q -E '^error north .* distance' "$OUT/status.txt" &&
+       grep -q -E '^thruster 1 command on .* feedback ready' "$OUT/status.txt"
+    then echo "ok: dpctl status shows setpoint, error and thruster command/feedback"
+    else echo "FAIL: dpctl status lacks setpoint, error or thrusters"; FAILS=$((FAILS + 1)); fi
     # The version on the bus (DpVersion, issue 15) is the one dpfw --version prints, to the
     # commit's first 7 hex digits.
     want=$("$DPFW" --version | awk '{print $2}')
@@ -135,8 +142,20 @@ dpctl)
     else echo "FAIL: dpctl move rc=$rc"; FAILS=$((FAILS + 1)); fi
     "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 10 setpoint 2000 0 30 >"$OUT/far.txt" 2>&1; rc=$?
     cat "$OUT/far.txt"
-    if [ $rc -eq 1 ] && grep -q 'setpoint_refused' "$OUT/far.txt"; then echo "ok: far setpoint refused"
+    if [ $rc -eq 1 ] && grep -q 'setpoint_refused' "$OUT/far.txt" &&
+       grep -q 'setpoint REFUSED (refused: setpoint too far from the estimate)' "$OUT/far.txt"
+    then echo "ok: far setpoint refused, with the reason dpfw echoed"
     else echo "FAIL: far setpoint rc=$rc"; FAILS=$((FAILS + 1)); fi
+    # Issue 16: the next setpoint is confirmed by dpfw's echo although the refusal's caution is
+    # still held (dpctl used to report REFUSED then), and status shows the setpoint held.
+    "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 10 move --north 2 >"$OUT/near.txt" 2>&1; rc=$?
+    cat "$OUT/near.txt"
+    if [ $rc -eq 0 ] && grep -q 'setpoint_refused' "$OUT/near.txt" &&
+       grep -q -E 'move confirmed: dpfw holds' "$OUT/near.txt" &&
+       grep -q -E '^setpoint north .* m east .* m heading' "$OUT/near.txt" &&
+       grep -q -E '^last command \(freshness [0-9]+\): accepted' "$OUT/near.txt"
+    then echo "ok: setpoint confirmed by the echo while the old refusal is held"
+    else echo "FAIL: near setpoint after the refusal rc=$rc"; FAILS=$((FAILS + 1)); fi
     # Alert management (issue 13): the refusal is a caution, standing without acknowledgement.
     "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 10 alerts >"$OUT/alerts1.txt" 2>&1; rc=$?
     cat "$OUT/alerts1.txt"

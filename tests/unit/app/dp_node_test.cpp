@@ -216,7 +216,7 @@ TEST(DpNodeTest, StandbyCommandsZeroAndDisabled) {
   EXPECT_EQ(rig.node.alerts().standing(), 0U);
   EXPECT_GT(rig.node.alerts().counters().startup_inhibited.value(), 0U);
   EXPECT_EQ(rig.node.alerts().counters().raises.value(), 0U);
-  EXPECT_EQ(t.frames_sent, 2U * t.thruster_count + 5U);
+  EXPECT_EQ(t.frames_sent, 2U * t.thruster_count + 6U);  // + DpSetpoint
   EXPECT_EQ(rig.panel.status().status.mode, DpMode::kStandby);
   EXPECT_TRUE(rig.panel.status().status_valid);
   EXPECT_TRUE(rig.panel.status().dpfw_alive);
@@ -330,6 +330,47 @@ TEST(DpNodeTest, FarSetpointIsRefusedAndTheOldOneKept) {
   EXPECT_EQ(rig.node.mode(), DpMode::kStandby);
   EXPECT_TRUE(rig.alarm(Alarm::kEngageRefused));
   EXPECT_EQ(rig.node.counters().setpoints_refused.value(), 2U);
+}
+
+// Issue 16: dpfw echoes the setpoint it holds (DpSetpoint) and what it did with the last command
+// (DpStatus.CommandEcho = that command's alive counter, CommandOutcome), so the panel knows its
+// command was taken, and a refusal held from before is not mistaken for this one's.
+TEST(DpNodeTest, SetpointAndCommandOutcomeAreEchoed) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(30);
+  rig.engage_here();
+  rig.run(5);
+  ASSERT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+  const DpNodeTelemetry& t = rig.node.telemetry();
+  const op::DpStatusView& v = rig.panel.status();
+  ASSERT_TRUE(v.echo_known);
+  EXPECT_EQ(v.echo.outcome, CommandOutcome::kAccepted);         // the engage
+  rig.panel.request(ModeRequest::kNoChange, 2000.0, 0.0, 0.5);  // refused: too far
+  rig.run(5);
+  EXPECT_EQ(v.echo.outcome, CommandOutcome::kRefusedTooFar);
+  EXPECT_TRUE(rig.panel.sent_command(v.echo.freshness));  // the echo names our command
+  EXPECT_FALSE(rig.panel.sent_command(v.echo.freshness + 100000U));
+  EXPECT_TRUE(rig.alarm(Alarm::kSetpointRefused));
+  // A setpoint 10 m north is accepted while the caution of the refusal is still held.
+  const double n = t.eta.x() + 10.0;
+  const double e = t.eta.y();
+  rig.panel.request(ModeRequest::kNoChange, n, e, 0.5);
+  rig.run(3);
+  EXPECT_TRUE(rig.alarm(Alarm::kSetpointRefused));  // held 10 s: the old criterion said REFUSED
+  EXPECT_EQ(v.echo.outcome, CommandOutcome::kAccepted);
+  EXPECT_EQ(v.echo.mode, ModeRequest::kNoChange);
+  EXPECT_TRUE(rig.panel.sent_command(v.echo.freshness));
+  ASSERT_TRUE(v.setpoint_valid);
+  EXPECT_NEAR(v.setpoint.north_m, n, 0.05);
+  EXPECT_NEAR(v.setpoint.east_m, e, 0.05);
+  EXPECT_NEAR(v.setpoint.heading_rad, 0.5, 1e-4);
+  // In STANDBY a setpoint without the DP request is ignored, and said so.
+  rig.panel.request(ModeRequest::kStandby, 0.0, 0.0, 0.0);
+  rig.run(5);
+  rig.panel.request(ModeRequest::kNoChange, n, e, 0.5);
+  rig.run(5);
+  EXPECT_EQ(v.echo.outcome, CommandOutcome::kIgnoredInStandby);
 }
 
 TEST(DpNodeTest, SetpointAtTheFrameLimitIsDecodedAndRefused) {

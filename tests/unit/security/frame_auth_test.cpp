@@ -72,11 +72,14 @@ TEST(FrameAuth, AuthenticatorLayoutIsIdPlus0x400FreshnessThenMac) {
   EXPECT_FALSE(a.extended);
   EXPECT_EQ(a.dlc, 8U);
   const std::uint64_t f = freshness_ms_of(kT0);
-  const std::uint32_t low = a.data[0] | (a.data[1] << 8U) | (a.data[2] << 16U) |
-                            (static_cast<std::uint32_t>(a.data[3]) << 24U);
+  auto le32 = [&](std::size_t i) {
+    std::uint32_t v = 0U;
+    for (std::size_t b = 0; b < 4U; ++b) v |= static_cast<std::uint32_t>(a.data[i + b]) << (8U * b);
+    return v;
+  };
+  const std::uint32_t low = le32(0U);
   EXPECT_EQ(low, static_cast<std::uint32_t>(f));
-  const std::uint32_t mac = a.data[4] | (a.data[5] << 8U) | (a.data[6] << 16U) |
-                            (static_cast<std::uint32_t>(a.data[7]) << 24U);
+  const std::uint32_t mac = le32(4U);
   EXPECT_EQ(mac, static_cast<std::uint32_t>(auth_tag(key_of(3), d, f)));
 }
 
