@@ -279,18 +279,7 @@ bool DpNode::authenticate(hal::CanRxFrame& rx) noexcept {
       return false;
     }
   }
-  hal::CanRxFrame verified{};
-  switch (operator_auth_.on_frame(rx, freshness_now_ns_, verified)) {
-    case security::AuthVerdict::kNotSecured:
-      return true;
-    case security::AuthVerdict::kAuthentic:
-      rx = verified;
-      return true;
-    case security::AuthVerdict::kHeld:
-    case security::AuthVerdict::kRejected:
-      return false;
-  }
-  return false;
+  return operator_auth_.admit(rx, freshness_now_ns_);
 }
 
 void DpNode::build_estimator_input(TimeNs now_ns) noexcept {
@@ -652,14 +641,12 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
   std::uint32_t sent = 0U;
   hal::CanFrame f{};
   auto send = [&](Status encoded) noexcept { return send_control(encoded, f, deadline, sent); };
-  const TimeNs fresh_ns = freshness_now(now_ns);
   for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
-    // Each command is followed by its authenticator; the drive acts on the pair only.
+    // Each command is followed by its authenticator; the drive acts on the pair only. Signed at
+    // the cycle's freshness time (read once, in take_snapshot).
     const Status encoded = encoder_.thruster_command(k, outputs_.thruster[k], f);
     hal::CanFrame auth{};
-    const Status signed_ok =
-        encoded == Status::kOk ? dpfw_signer_.sign(f, fresh_ns, auth) : Status::kInvalidArgument;
-    if (encoded == Status::kOk && signed_ok != Status::kOk) {
+    if (encoded == Status::kOk && dpfw_signer_.sign(f, freshness_now_ns_, auth) != Status::kOk) {
       counters_.auth_sign_failures.increment();
       continue;
     }
@@ -693,7 +680,7 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
 // estimator's input. O(frames + thrusters).
 void DpNode::take_snapshot(TimeNs now_ns) noexcept {
   drain(*sensor_bus_, protocol::Bus::kSensor, counters_.rx_sensor_frames);
-  freshness_now_ns_ = freshness_now(now_ns);
+  freshness_now_ns_ = security::freshness_time(cfg_.security.freshness_clock, now_ns);
   drain(*control_bus_, protocol::Bus::kControl, counters_.rx_control_frames);
   operator_auth_.poll(now_ns);
   auth_rejected_units_ |= operator_auth_.take_rejections();

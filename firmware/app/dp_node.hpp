@@ -317,10 +317,6 @@ class DpNode {
   };
   void drain(hal::CanBus& bus, protocol::Bus which, EventCounter& counter) noexcept;
   [[nodiscard]] bool authenticate(hal::CanRxFrame& rx) noexcept;
-  [[nodiscard]] TimeNs freshness_now(TimeNs cycle_ns) const noexcept {
-    return cfg_.security.freshness_clock != nullptr ? cfg_.security.freshness_clock->now_ns()
-                                                    : cycle_ns;
-  }
   void take_snapshot(TimeNs now_ns) noexcept;
   void build_estimator_input(TimeNs now_ns) noexcept;
   [[nodiscard]] bool feedback_fresh(std::size_t k, TimeNs now_ns) const noexcept;
@@ -359,7 +355,7 @@ class DpNode {
   FrameEncoder encoder_{};
   security::AuthVerifier operator_auth_{};
   security::AuthSigner dpfw_signer_{};
-  TimeNs freshness_now_ns_{0};  ///< the freshness clock at this cycle's start
+  TimeNs freshness_now_ns_{0};  ///< the freshness clock, read once per cycle (take_snapshot)
   /// Secured streams (protocol::secured_identifier numbering) rejected this cycle.
   std::uint32_t auth_rejected_units_{0U};
   std::array<AlarmDelay, protocol::kSecuredStreams> auth_rejected_delay_{};

@@ -379,7 +379,7 @@ bool OperatorPanel::send_signed(const hal::CanFrame& f, TimeNs now_ns) noexcept 
     counters_.commands_unsigned.increment();
     return false;
   }
-  const TimeNs fresh_ns = cfg_.freshness_clock != nullptr ? cfg_.freshness_clock->now_ns() : now_ns;
+  const TimeNs fresh_ns = security::freshness_time(cfg_.freshness_clock, now_ns);
   hal::CanFrame auth{};
   if (signer_.sign(f, fresh_ns, auth) != Status::kOk ||
       bus_->send(f, now_ns + cfg_.command_deadline_ns) != Status::kOk ||

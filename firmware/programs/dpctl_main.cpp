@@ -529,9 +529,9 @@ int main(int argc, char** argv) {
   if (!watch_only) {
     std::array<char, 512> path{};
     dp::security::KeyFileError why{};
-    if (!dp::security::key_path(opt.key_dir, dp::security::kOperatorKeyName, path.data(),
-                                path.size()) ||
-        dp::security::load_key_file(path.data(), panel_cfg.operator_key, why) != Status::kOk) {
+    if (dp::security::load_key_in(opt.key_dir, dp::security::kOperatorKeyName,
+                                  panel_cfg.operator_key, why, path.data(),
+                                  path.size()) != Status::kOk) {
       std::fprintf(stderr, "dpctl: operator key %s %s; %s needs it (issue 16)\n", path.data(),
                    dp::security::to_string(why), cmd);
       return 2;

@@ -150,11 +150,8 @@ bool load_bus_keys(const char* dir, dp::app::BusSecurityConfig& sec) {
   for (const Want& w : wants) {
     std::array<char, 512> path{};
     dp::security::KeyFileError why{};
-    if (!dp::security::key_path(dir, w.name, path.data(), path.size())) {
-      log_line(kLogError, "key directory path too long: %s\n", dir);
-      return false;
-    }
-    if (dp::security::load_key_file(path.data(), *w.key, why) != Status::kOk) {
+    if (dp::security::load_key_in(dir, w.name, *w.key, why, path.data(), path.size()) !=
+        Status::kOk) {
       log_line(kLogError, "bus key %.200s %s; dpfw does not start without its keys (issue 16)\n",
                path.data(), dp::security::to_string(why));
       return false;

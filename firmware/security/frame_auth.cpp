@@ -144,13 +144,29 @@ AuthVerdict AuthVerifier::on_frame(const hal::CanRxFrame& rx, TimeNs clock_ns,
   const std::uint32_t id = rx.frame.id;
   if (id < kAuthIdOffset) {
     const std::size_t k = stream_of(id);
-    return k < count_ ? on_data(streams_[k], rx) : AuthVerdict::kNotSecured;
+    return k < count_ ? on_data(k, rx) : AuthVerdict::kNotSecured;
   }
   const std::size_t k = stream_of(id - kAuthIdOffset);
   return k < count_ ? on_auth(k, rx, clock_ns, out) : AuthVerdict::kNotSecured;
 }
 
-AuthVerdict AuthVerifier::on_data(Stream& s, const hal::CanRxFrame& rx) noexcept {
+bool AuthVerifier::admit(hal::CanRxFrame& rx, TimeNs clock_ns) noexcept {
+  hal::CanRxFrame verified{};
+  switch (on_frame(rx, clock_ns, verified)) {
+    case AuthVerdict::kNotSecured:
+      return true;
+    case AuthVerdict::kAuthentic:
+      rx = verified;
+      return true;
+    case AuthVerdict::kHeld:
+    case AuthVerdict::kRejected:
+      return false;
+  }
+  return false;
+}
+
+AuthVerdict AuthVerifier::on_data(std::size_t index, const hal::CanRxFrame& rx) noexcept {
+  Stream& s = streams_[index];
   s.counters.data_frames.increment();
   // Keep the newest kPendingPerStream frames; the oldest one makes room (and was never
   // authenticated: a burst of forged data frames cannot grow the queue).
@@ -168,8 +184,7 @@ AuthVerdict AuthVerifier::on_data(Stream& s, const hal::CanRxFrame& rx) noexcept
         slot = &h;
       }
     }
-    s.counters.unauthenticated.increment();
-    rejections_ |= std::uint32_t{1U} << static_cast<std::uint32_t>(&s - streams_.data());
+    (void)reject(index, s.counters.unauthenticated);
   }
   slot->used = true;
   slot->rx = rx;

@@ -29,6 +29,7 @@
 #include "hal/base/status.hpp"
 #include "hal/base/time.hpp"
 #include "hal/can/can_frame.hpp"
+#include "hal/time/clock.hpp"
 
 namespace dp::security {
 
@@ -50,6 +51,12 @@ inline constexpr std::uint8_t kAuthFrameDlc = 8U;
 /// Freshness in ms from a freshness-clock reading (ns); at least 1. O(1).
 [[nodiscard]] constexpr std::uint64_t freshness_ms_of(TimeNs clock_ns) noexcept {
   return clock_ns < kNsPerMs ? 1U : static_cast<std::uint64_t>(clock_ns / kNsPerMs);
+}
+
+/// The freshness clock's time: `clock`'s, or the caller's own time when none is given (lock-step
+/// simulation, where every node runs on the same clock). O(1).
+[[nodiscard]] inline TimeNs freshness_time(const hal::Clock* clock, TimeNs own_ns) noexcept {
+  return clock != nullptr ? clock->now_ns() : own_ns;
 }
 
 /// Rebuilds a full freshness value from its low 32 bits: the value nearest `now_ms`. O(1).
@@ -120,6 +127,11 @@ class AuthVerifier {
   [[nodiscard]] AuthVerdict on_frame(const hal::CanRxFrame& rx, TimeNs clock_ns,
                                      hal::CanRxFrame& out) noexcept;
 
+  /// The receive stage in one call: true if `rx` is to be used (not secured, or the data frame
+  /// an authenticator just verified, which then replaces `rx`); false if held or rejected
+  /// (counted). O(streams + pending x dlc).
+  [[nodiscard]] bool admit(hal::CanRxFrame& rx, TimeNs clock_ns) noexcept;
+
   /// Once per cycle: drops held data frames older than the pair timeout. O(streams).
   void poll(TimeNs now_ns) noexcept;
 
@@ -154,7 +166,7 @@ class AuthVerifier {
     AuthStreamCounters counters{};
   };
 
-  AuthVerdict on_data(Stream& s, const hal::CanRxFrame& rx) noexcept;
+  AuthVerdict on_data(std::size_t index, const hal::CanRxFrame& rx) noexcept;
   AuthVerdict on_auth(std::size_t index, const hal::CanRxFrame& rx, TimeNs clock_ns,
                       hal::CanRxFrame& out) noexcept;
   AuthVerdict reject(std::size_t index, EventCounter& counter) noexcept;

@@ -154,6 +154,17 @@ Status load_key_file(const char* path, AuthKey& key, KeyFileError& why) noexcept
   return Status::kOk;
 }
 
+Status load_key_in(const char* dir, const char* name, AuthKey& key, KeyFileError& why, char* path,
+                   std::size_t cap) noexcept {
+  if (!key_path(dir, name, path, cap)) {
+    if (cap > 0U) {
+      path[0] = '\0';
+    }
+    return fail(why, KeyFileError::kPathTooLong);
+  }
+  return load_key_file(path, key, why);
+}
+
 Status generate_key_file(const char* path, bool overwrite, KeyFileError& why) noexcept {
   AuthKey k{};
   do {

@@ -41,6 +41,11 @@ enum class KeyFileError : std::uint8_t {
 /// files above 256 bytes are malformed.
 [[nodiscard]] Status load_key_file(const char* path, AuthKey& key, KeyFileError& why) noexcept;
 
+/// The key `name` in directory `dir`: key_path() into `path` (capacity `cap`, kept for the
+/// caller's message) and load_key_file(). kPathTooLong if the path does not fit. O(file size).
+[[nodiscard]] Status load_key_in(const char* dir, const char* name, AuthKey& key, KeyFileError& why,
+                                 char* path, std::size_t cap) noexcept;
+
 /// Writes a new random key (getrandom) to `path` with mode 0600, replacing an existing file only
 /// if `overwrite`. O(1).
 [[nodiscard]] Status generate_key_file(const char* path, bool overwrite,

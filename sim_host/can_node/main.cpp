@@ -307,9 +307,8 @@ int run(const Options& o) {
   {
     std::array<char, 512> path{};
     dp::security::KeyFileError why{};
-    if (!dp::security::key_path(o.key_dir.c_str(), dp::security::kDpfwKeyName, path.data(),
-                                path.size()) ||
-        dp::security::load_key_file(path.data(), cfg.dpfw_key, why) != dp::Status::kOk) {
+    if (dp::security::load_key_in(o.key_dir.c_str(), dp::security::kDpfwKeyName, cfg.dpfw_key, why,
+                                  path.data(), path.size()) != dp::Status::kOk) {
       throw std::invalid_argument(std::string("--key-dir: dpfw key ") + path.data() + " " +
                                   dp::security::to_string(why));
     }

@@ -288,23 +288,13 @@ void PlantNode::receive_all(TimeNs now_ns) {
     counters_.sensor_rx_ignored.increment();
     if (observer_) observer_(Bus::kSensor, rx.frame, rx.timestamp_ns, false);
   }
+  // Thruster commands act only with their verified authenticator (issue 16).
+  const TimeNs fresh_ns = security::freshness_time(cfg_.freshness_clock, now_ns);
   while (control_bus_.receive(rx) == Status::kOk) {
     counters_.control_rx_frames.increment();
     if (observer_) observer_(Bus::kControl, rx.frame, rx.timestamp_ns, false);
-    // Thruster commands act only with their verified authenticator (issue 16).
-    const TimeNs fresh_ns =
-        cfg_.freshness_clock != nullptr ? cfg_.freshness_clock->now_ns() : now_ns;
-    hal::CanRxFrame verified{};
-    switch (auth_.on_frame(rx, fresh_ns, verified)) {
-      case security::AuthVerdict::kNotSecured:
-        handle_control_frame(rx);
-        break;
-      case security::AuthVerdict::kAuthentic:
-        handle_control_frame(verified);
-        break;
-      case security::AuthVerdict::kHeld:
-      case security::AuthVerdict::kRejected:
-        break;  // counted by the verifier
+    if (auth_.admit(rx, fresh_ns)) {
+      handle_control_frame(rx);  // held or rejected ones are counted by the verifier
     }
   }
   auth_.poll(now_ns);
