@@ -19,7 +19,8 @@
 // same with the setpoint at the present estimate plus the offsets (north and east in m, NED;
 // heading in degrees, clockwise positive; at least one given), printed before it is sent; status:
 // prints the decoded DpStatus with alarm names, the estimate, the setpoint dpfw holds and the
-// error to it, the outcome of the last command, the cycle statistics and dpfw's version (--follow:
+// error to it, the outcome of the last command, each thruster's command and feedback, the cycle
+// statistics, dpfw's version and the standing alerts as `alerts` lists them (--follow:
 // once per second until SIGINT/SIGTERM; status and alerts send no operator heartbeat: watching
 // is not being the panel); panel: stays on the bus as the operator panel (its heartbeat, which
 // dpfw supervises) and prints the status once per second until SIGINT/SIGTERM; reset-thrusters:
@@ -450,6 +451,39 @@ std::size_t print_alerts(const std::array<dp::op::AlertView, dp::app::kAlertInst
   return n;
 }
 
+// Knows when the panel has seen every standing alert: dpfw repeats one standing alert per cycle
+// in a round robin, so a second repetition of one alert means the round went once round the
+// list; no repetition in 2 s of valid status means nothing is standing.
+// Time: O(kAlertInstances) per update.
+class AlertRound {
+ public:
+  AlertRound() { seen_ns_.fill(-1); }
+  bool update(const std::array<dp::op::AlertView, dp::app::kAlertInstances>& alerts,
+              bool status_valid, TimeNs now) {
+    for (std::size_t k = 0; k < alerts.size(); ++k) {
+      if (alerts[k].received_ns != seen_ns_[k]) {
+        seen_ns_[k] = alerts[k].received_ns;
+        if (alerts[k].repeated && ++repeats_[k] >= 2) {
+          round_ = true;
+        }
+        any_ = any_ || (alerts[k].repeated && repeats_[k] > 0);
+      }
+    }
+    if (status_valid && status_since_ < 0) {
+      status_since_ = now;
+    }
+    const bool quiet = status_since_ >= 0 && !any_ && now - status_since_ >= 2 * dp::kNsPerS;
+    return round_ || quiet;
+  }
+
+ private:
+  std::array<TimeNs, dp::app::kAlertInstances> seen_ns_{};
+  std::array<int, dp::app::kAlertInstances> repeats_{};
+  TimeNs status_since_ = -1;
+  bool any_ = false;
+  bool round_ = false;
+};
+
 dp::hal::MonotonicClock g_mono;
 dp::hal::SocketCanBus g_bus;
 dp::op::OperatorPanel g_panel;
@@ -555,11 +589,7 @@ int main(int argc, char** argv) {
   dp::app::SetpointReport want{};  // setpoint and move: what dpfw must echo
   TimeNs request_ns = -1;          // when the request was made
   TimeNs next_print = start;
-  // alerts: when each alert was last refreshed, and how often by a repetition since start (a
-  // second refresh of one alert means dpfw's round robin went once round the list).
-  std::array<TimeNs, dp::app::kAlertInstances> seen_ns{};
-  seen_ns.fill(-1);
-  std::array<int, dp::app::kAlertInstances> repeats{};
+  AlertRound alert_round;  // status and alerts: every standing alert seen once
   TimeNs status_since = -1;
   // ack: when the frame was last sent and how often.
   TimeNs ack_sent_ns = -1;
@@ -572,9 +602,11 @@ int main(int argc, char** argv) {
     (void)g_panel.run_cycle(now);
     const dp::op::DpStatusView& v = g_panel.status();
     if (std::strcmp(cmd, "status") == 0) {
+      const bool alerts_seen = alert_round.update(g_panel.alerts(), v.status_valid, now);
       if (follow) {
         if (now >= next_print) {
           print_status(v, now);
+          (void)print_alerts(g_panel.alerts());
           std::printf("--\n");
           next_print = now + dp::kNsPerS;
         }
@@ -583,35 +615,18 @@ int main(int argc, char** argv) {
       if (v.status_valid && status_since < 0) {
         status_since = now;
       }
-      // DpVersion comes once per second: wait for it up to 1.5 s after the first status.
-      if (v.status_valid && v.estimate_valid &&
+      // DpVersion comes once per second: wait for it up to 1.5 s after the first status; and
+      // for one round of the standing alerts (issue 16: status lists them with unit, time and
+      // acknowledge state).
+      if (v.status_valid && v.estimate_valid && alerts_seen &&
           (v.version_valid || now - status_since >= 3 * dp::kNsPerS / 2)) {
         print_status(v, now);
+        (void)print_alerts(g_panel.alerts());
         return 0;
       }
     } else if (std::strcmp(cmd, "alerts") == 0) {
-      const auto& alerts = g_panel.alerts();
-      bool round = false;
-      for (std::size_t k = 0; k < alerts.size(); ++k) {
-        if (alerts[k].received_ns != seen_ns[k]) {
-          seen_ns[k] = alerts[k].received_ns;
-          if (alerts[k].repeated && ++repeats[k] >= 2) {
-            round = true;
-          }
-        }
-      }
-      if (v.status_valid && status_since < 0) {
-        status_since = now;
-      }
-      bool any = false;
-      for (const int r : repeats) {
-        any = any || r > 0;
-      }
-      // Nothing repeated in 2 s of valid status: nothing is standing (dpfw repeats one standing
-      // alert per cycle).
-      const bool quiet = status_since >= 0 && !any && now - status_since >= 2 * dp::kNsPerS;
-      if (round || quiet) {
-        (void)print_alerts(alerts);
+      if (alert_round.update(g_panel.alerts(), v.status_valid, now)) {
+        (void)print_alerts(g_panel.alerts());
         return 0;
       }
     } else if (std::strcmp(cmd, "ack") == 0) {
@@ -745,7 +760,7 @@ int main(int argc, char** argv) {
     }
     if (!follow && now >= deadline) {
       print_status(v, now);
-      if (std::strcmp(cmd, "alerts") == 0) {
+      if (std::strcmp(cmd, "alerts") == 0 || std::strcmp(cmd, "status") == 0) {
         (void)print_alerts(g_panel.alerts());
       }
       std::fprintf(stderr, "dpctl: %s not confirmed within %.1f s\n", cmd, timeout_s);

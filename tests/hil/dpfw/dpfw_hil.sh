@@ -156,6 +156,13 @@ dpctl)
        grep -q -E '^last command \(freshness [0-9]+\): accepted' "$OUT/near.txt"
     then echo "ok: setpoint confirmed by the echo while the old refusal is held"
     else echo "FAIL: near setpoint after the refusal rc=$rc"; FAILS=$((FAILS + 1)); fi
+    # Issue 16: status lists the standing alerts as `alerts` does (priority, unit, state, time).
+    "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 10 status >"$OUT/status_alerts.txt" 2>&1; rc=$?
+    cat "$OUT/status_alerts.txt"
+    if [ $rc -eq 0 ] && grep -q -E '^caution +setpoint_refused +- +active-acknowledged +[0-9.]+ s$' "$OUT/status_alerts.txt" &&
+       grep -q -E '^[1-9][0-9]* alerts? standing$' "$OUT/status_alerts.txt" && grep -q -E '^mode DP' "$OUT/status_alerts.txt"
+    then echo "ok: dpctl status lists the standing refusal with its state and time"
+    else echo "FAIL: dpctl status lacks the standing alerts rc=$rc"; FAILS=$((FAILS + 1)); fi
     # Alert management (issue 13): the refusal is a caution, standing without acknowledgement.
     "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 10 alerts >"$OUT/alerts1.txt" 2>&1; rc=$?
     cat "$OUT/alerts1.txt"
@@ -185,8 +192,9 @@ dpctl)
     if [ $rc -eq 0 ]; then echo "ok: dpctl ack --all"
     else echo "FAIL: dpctl ack --all rc=$rc"; FAILS=$((FAILS + 1)); fi
     "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 10 status >"$OUT/status2.txt" 2>&1; rc=$?
-    if [ $rc -eq 0 ] && grep -q '^unacknowledged alarm=0 warning=0' "$OUT/status2.txt"; then
-        echo "ok: nothing unacknowledged in DpStatus"
+    if [ $rc -eq 0 ] && grep -q '^unacknowledged alarm=0 warning=0' "$OUT/status2.txt" &&
+       grep -q -E '^[0-9]+ alerts? standing$' "$OUT/status2.txt" && ! grep -q -E 'unacknowledged +[0-9.]+ s$' "$OUT/status2.txt"; then
+        echo "ok: nothing unacknowledged in DpStatus nor in the alerts status lists"
     else echo "FAIL: DpStatus after ack --all rc=$rc"; cat "$OUT/status2.txt"; FAILS=$((FAILS + 1)); fi
     kill -STOP "$DPFW_PID"; sleep 3; kill -CONT "$DPFW_PID"; sleep 2
     stop_dpfw
