@@ -269,11 +269,29 @@ Status ThrustAllocator::step(const Vector3& tau, AllocationOutput& out) noexcept
 
 double ThrustAllocator::steady_state_residual(const Vector3& tau,
                                               std::size_t excluded) const noexcept {
-  std::array<bool, kMaxThrusters> use = available_;
+  std::array<bool, kMaxThrusters> out{};
   if (excluded < count_) {
-    use[excluded] = false;
+    out[excluded] = true;
   }
+  return steady_state(tau, out).relative_residual;
+}
+
+SteadyStateAllocation ThrustAllocator::steady_state(
+    const Vector3& tau, const std::array<bool, kMaxThrusters>& excluded) const noexcept {
+  return steady_state_from(tau, excluded, angle_rad_);
+}
+
+SteadyStateAllocation ThrustAllocator::steady_state_from(
+    const Vector3& tau, const std::array<bool, kMaxThrusters>& excluded,
+    const std::array<double, kMaxThrusters>& start_angle_rad) const noexcept {
+  std::array<bool, kMaxThrusters> use = available_;
   std::array<double, kMaxThrusters> angle = angle_rad_;
+  for (std::size_t i = 0; i < count_; ++i) {
+    use[i] = use[i] && !excluded[i];
+    if (config_.thrusters[i].type == ThrusterType::kAzimuth) {
+      angle[i] = wrap_to_pi(start_angle_rad[i]);
+    }
+  }
   std::array<double, kMaxThrusters> thrust{};
   const Vector3 tau_scaled = tau.cwiseQuotient(config_.normalisation);
   Vector3 achieved = Vector3::Zero();
@@ -308,8 +326,17 @@ double ThrustAllocator::steady_state_residual(const Vector3& tau,
       achieved += force_of(i, thrust[i], angle[i]);
     }
   }
+  SteadyStateAllocation s;
+  for (std::size_t i = 0; i < count_; ++i) {
+    s.commands[i].thrust_N = use[i] ? thrust[i] : 0.0;
+    s.commands[i].direction_rad = config_.thrusters[i].type == ThrusterType::kAzimuth
+                                      ? angle[i]
+                                      : config_.thrusters[i].direction_rad;
+  }
+  s.achieved = achieved;
   const Vector3 res = (tau - achieved).cwiseQuotient(config_.normalisation);
-  return res.norm() / std::max(tau_scaled.norm(), 1.0e-9);
+  s.relative_residual = res.norm() / std::max(tau_scaled.norm(), 1.0e-9);
+  return s;
 }
 
 void ThrustAllocator::run_consequence(const Vector3& tau) noexcept {

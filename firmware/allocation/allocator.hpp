@@ -42,6 +42,14 @@ struct AllocationOutput {
   int iterations{0};                  ///< Newton iterations of this step's solve
 };
 
+/// A steady-state allocation (no rate or slew limits, azimuths turned to their best angles): what
+/// the layout can hold for a constant demand (consequence analysis, capability analysis).
+struct SteadyStateAllocation {
+  std::array<ThrusterForceCommand, kMaxThrusters> commands{};  ///< 0 N for units not used
+  Vector3 achieved{Vector3::Zero()};  ///< tau produced by the commands, body frame
+  double relative_residual{0.0};      ///< |S (tau - achieved)| / max(|S tau|, 1e-9)
+};
+
 struct AllocatorCounters {
   EventCounter rejected_demands;      ///< non-finite tau: previous commands held
   EventCounter unattainable_steps;    ///< priority policy applied
@@ -73,6 +81,20 @@ class ThrustAllocator {
   /// O(kConsequenceSolves * max_iterations * n).
   [[nodiscard]] double steady_state_residual(const Vector3& tau,
                                              std::size_t excluded) const noexcept;
+
+  /// The same solve with every thruster marked in `excluded` removed (a failure group), giving
+  /// the commands too. The azimuths start from their present angles.
+  /// O(kConsequenceSolves * max_iterations * n).
+  [[nodiscard]] SteadyStateAllocation steady_state(
+      const Vector3& tau, const std::array<bool, kMaxThrusters>& excluded) const noexcept;
+
+  /// The same from given azimuth start angles (index i used for azimuths only; a start inside a
+  /// forbidden sector is moved out by the first solve's window). The refinement is local (up
+  /// to 180 deg from the start), so a capability analysis tries several starts.
+  /// O(kConsequenceSolves * max_iterations * n).
+  [[nodiscard]] SteadyStateAllocation steady_state_from(
+      const Vector3& tau, const std::array<bool, kMaxThrusters>& excluded,
+      const std::array<double, kMaxThrusters>& start_angle_rad) const noexcept;
 
   [[nodiscard]] bool consequence_alarm() const noexcept { return consequence_alarm_; }
   /// True once every single-failure case has been analysed for the present demand's sweep.

@@ -11,6 +11,7 @@ add_library(dp_plant STATIC
   dynamics/vessel_dynamics.cpp
   environment/wave_spectrum.cpp
   environment/wave_field.cpp
+  environment/mean_loads.cpp
   environment/wind_field.cpp
   environment/current_field.cpp
   thrusters/thruster.cpp

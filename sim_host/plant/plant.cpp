@@ -42,7 +42,43 @@ void Plant::reset_state(const InitialState& initial) {
   state_.setZero();
   state_.segment<6>(kEtaOffset) = initial.eta;
   state_.segment<6>(kNuOffset) = initial.nu;
+  unwrapped_heading_ = initial.eta[kYaw];
+  lf_pose_ = Vector3(initial.eta[kSurge], initial.eta[kSway], initial.eta[kYaw]);
+  // rotation_zyx, not eta_rate: the latter throws at theta = +-90 deg, which step() reports.
+  const Vector3 v_ned = rotation_zyx(initial.eta.tail<3>()) * initial.nu.head<3>();
+  lf_pose_rate_ = Vector3(v_ned[0], v_ned[1], initial.nu[kYaw]);
+  lf_nu_ = Vector3(initial.nu[kSurge], initial.nu[kSway], initial.nu[kYaw]);
+  lf_nu_rate_.setZero();
   truth_dirty_ = true;
+}
+
+void Plant::advance_low_frequency_filter(double h) {
+  // Critically damped 2nd-order low-pass x'' = w^2 (u - x) - 2 w x' (semi-implicit Euler; w h is
+  // about 0.005), on the pose and on the body velocity.
+  const double w = config_.low_frequency_filter_rad_s;
+  const double psi = state_[kEtaOffset + kYaw];
+  unwrapped_heading_ += std::remainder(psi - unwrapped_heading_, 2.0 * kPi);
+  const Vector3 pose(state_[kEtaOffset + kSurge], state_[kEtaOffset + kSway], unwrapped_heading_);
+  const Vector3 nu(state_[kNuOffset + kSurge], state_[kNuOffset + kSway], state_[kNuOffset + kYaw]);
+  lf_pose_rate_ += h * (w * w * (pose - lf_pose_) - 2.0 * w * lf_pose_rate_);
+  lf_pose_ += h * lf_pose_rate_;
+  lf_nu_rate_ += h * (w * w * (nu - lf_nu_) - 2.0 * w * lf_nu_rate_);
+  lf_nu_ += h * lf_nu_rate_;
+}
+
+void Plant::fill_low_frequency_inputs(const Vector3& current, const Vector3& wind,
+                                      StageInputs& in) const {
+  in.low_frequency_viscous = config_.low_frequency_viscous_loads;
+  if (!in.low_frequency_viscous) return;
+  const double c = std::cos(lf_pose_[2]), s = std::sin(lf_pose_[2]);
+  const auto to_body = [&](const Vector3& v) {
+    return Vector3(c * v[0] + s * v[1], -s * v[0] + c * v[1], 0.0);
+  };
+  const Vector3 v_lf = to_body(Vector3(lf_pose_rate_[0], lf_pose_rate_[1], 0.0));
+  in.lf_velocity_body = Vector3(v_lf[0], v_lf[1], lf_pose_rate_[2]);
+  in.lf_current_body = to_body(current);
+  in.lf_wind_body = to_body(wind);
+  in.lowpass_nu = lf_nu_;
 }
 
 void Plant::set_thruster_demand(std::size_t index, const ThrusterDemand& demand) {
@@ -98,9 +134,16 @@ void Plant::substep(double h) {
   current_.advance(h);
   const Vector3 current = current_.velocity_ned();
   const Vector3 wind = wind_.velocity_ned(time_s_, 10.0);
-  waves_.step_loads(time_s_, h, state_[kEtaOffset + kSurge], state_[kEtaOffset + kSway],
-                    state_[kEtaOffset + kYaw], wave_loads_);
+  const bool lf = config_.wave_loads_at_low_frequency_pose || config_.low_frequency_viscous_loads;
+  if (lf) advance_low_frequency_filter(h);
+  if (config_.wave_loads_at_low_frequency_pose) {
+    waves_.step_loads(time_s_, h, lf_pose_[0], lf_pose_[1], lf_pose_[2], wave_loads_);
+  } else {
+    waves_.step_loads(time_s_, h, state_[kEtaOffset + kSurge], state_[kEtaOffset + kSway],
+                      state_[kEtaOffset + kYaw], wave_loads_);
+  }
   for (int s = 0; s < 3; ++s) {
+    fill_low_frequency_inputs(current, wind, stage_[s]);
     stage_[s].tau_N =
         thrusters_N_ + external_N_ + wave_loads_.first_order_N[s] + wave_loads_.drift_N[s];
     stage_[s].current_ned_m_s = current;
@@ -140,6 +183,7 @@ void Plant::update_truth() const {
   in.current_ned_m_s = t.current_ned_m_s;
   in.wind_ned_m_s = t.wind_ned_m_s;
   in.wind_loads = config_.environment.wind.mean_speed_m_s > 0.0;
+  fill_low_frequency_inputs(t.current_ned_m_s, t.wind_ned_m_s, in);
   DynamicsTerms terms;
   Eigen::VectorXd ds(state_.size());
   try {
@@ -149,6 +193,7 @@ void Plant::update_truth() const {
   }
   t.nu_r = terms.nu_r;
   t.memory_N = terms.memory_N;
+  t.damping_N = terms.damping_N;
   t.tau_wind_N = terms.wind_N;
   truth_dirty_ = false;
 }

@@ -47,6 +47,19 @@ struct PlantConfig {
   InitialState initial;
   double step_s = kDefaultStepS;
   std::uint64_t seed = 1;
+  // Two-time-scale options (default off): the wave-frequency (WF) motion is a linear response
+  // superposed on the low-frequency (LF) motion, so second-order effects of the WF motion are
+  // left to the drift table instead of arising again from the time-domain products.
+  // LF pose / velocity = the state through a critically damped 2nd-order low-pass at
+  // low_frequency_filter_rad_s (|H| = 1 / (1 + (w / wf)^2): 1/26 at 0.5 rad/s for 0.1 rad/s).
+  // - wave_loads_at_low_frequency_pose: first-order and drift wave loads evaluated at the LF
+  //   (north, east, heading) rather than at the instantaneous pose.
+  // - low_frequency_viscous_loads: surge/sway/yaw quadratic damping and cross-flow drag and
+  //   the wind load on the LF relative velocity (horizontal, LF heading); the linear damping of
+  //   surge/sway/yaw on the LF velocity plus the high-passed body velocity.
+  bool wave_loads_at_low_frequency_pose = false;
+  bool low_frequency_viscous_loads = false;
+  double low_frequency_filter_rad_s = 0.1;
 };
 
 // Ground truth after a step, with the generalised forces that act on the hull.
@@ -61,6 +74,7 @@ struct VesselTruth {
   Vector6 tau_wave_first_order_N = Vector6::Zero();
   Vector6 tau_wave_drift_N = Vector6::Zero();
   Vector6 memory_N = Vector6::Zero();
+  Vector6 damping_N = Vector6::Zero();  // the damping force the step applies (D(nu_r) nu_r)
   Vector3 current_ned_m_s = Vector3::Zero();
   Vector3 wind_ned_m_s = Vector3::Zero();  // at 10 m
   double wave_elevation_m = 0.0;           // at the CO
@@ -106,6 +120,8 @@ class Plant {
  private:
   void substep(double h);
   void update_truth() const;
+  void advance_low_frequency_filter(double h);
+  void fill_low_frequency_inputs(const Vector3& current, const Vector3& wind, StageInputs& in) const;
 
   PlantConfig config_;
   VesselDynamics dynamics_;
@@ -116,6 +132,11 @@ class Plant {
   std::vector<Thruster> thrusters_;
   Vector6 external_N_ = Vector6::Zero();
   Vector6 thrusters_N_ = Vector6::Zero();
+  // LF filter (two-time-scale options): [north east heading(unwrapped)] and its rate, and the
+  // low-passed body velocity [u v r] and its rate.
+  Vector3 lf_pose_ = Vector3::Zero(), lf_pose_rate_ = Vector3::Zero();
+  Vector3 lf_nu_ = Vector3::Zero(), lf_nu_rate_ = Vector3::Zero();
+  double unwrapped_heading_ = 0.0;
 
   Eigen::VectorXd state_, k1_, k2_, k3_, k4_, tmp_;
   double time_s_ = 0.0;

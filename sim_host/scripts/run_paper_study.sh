@@ -9,7 +9,9 @@
 # only, run every scenario of sim_host/scenarios/paper/ with each controller on both SIL
 # backends (dpnode: the firmware DpNode over memory buses; core: controller + allocator called
 # directly on the plant's truth), then sim_host/scripts/paper_figures.py (Debian's
-# /usr/bin/python3) writes OUT_DIR/figures/*.png and OUT_DIR/summary.md and prints the claims.
+# /usr/bin/python3) writes OUT_DIR/figures/*.png and OUT_DIR/summary.md and prints the claims;
+# then dp-capability writes the Level 1 capability of both vessels to OUT_DIR/capability/<vessel>/
+# (summary.md, CSVs, capability_level1.png by sim_host/scripts/capability_plot.py; about 2 s).
 # Environment: JOBS (parallel dp-sim runs, default 2), BACKENDS (default "dpnode core"),
 # IPOPT_BACKENDS (backends the IPOPT peer runs on, default "core": the comparison isolates the
 # control law on the plant's truth; "dpnode core" adds the four IPOPT runs behind the observer,
@@ -43,8 +45,9 @@ if [[ "$build" == build/host ]]; then
 else
   cmake --preset host -B "$build" >/dev/null
 fi
-cmake --build "$build" --target dp-sim -j "$(nproc)"
+cmake --build "$build" --target dp-sim dp-capability -j "$(nproc)"
 dpsim="$root/$build/sim_host/sil/dp-sim"
+dpcap="$root/$build/sim_host/capability/dp-capability"
 
 mkdir -p "$out"
 rm -rf "$out/runs" "$out/figures"
@@ -86,6 +89,13 @@ xargs -P "$jobs" -L 1 bash -c 'run_one "$@"' _ <"$list"
 
 echo "== figures and summary (/usr/bin/python3)"
 /usr/bin/python3 sim_host/scripts/paper_figures.py "$out"
+echo "== capability (DNV-ST-0111 Level 1, both vessels: sim_host/capability/README.md)"
+for v in paper_ship_76m mss_supply_82m; do
+  "$dpcap" level1 "sim_host/capability/studies/$v.toml" --out "$out/capability/$v" --quiet
+  /usr/bin/python3 sim_host/scripts/capability_plot.py "$out/capability/$v" \
+      --title "$v, DNV-ST-0111 Level 1" >/dev/null
+  echo "  $v: $out/capability/$v/summary.md, capability_level1.png"
+done
 missing=0
 while read -r b c s; do
   [[ -f "$out/runs/$b/$c/$s/summary.json" ]] || missing=$((missing + 1))

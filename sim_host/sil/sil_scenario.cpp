@@ -7,7 +7,6 @@
 #include <initializer_list>
 #include <numbers>
 #include <optional>
-#include <set>
 
 #include "firmware/vessel/default_vessel.hpp"
 #include "sim_host/faults/fault_timeline.hpp"
@@ -19,6 +18,7 @@ namespace {
 using plant::FieldError;
 
 using plant::io::non_negative;
+using plant::io::only_keys;
 using plant::io::optional_table;
 using plant::io::positive;
 using plant::io::required_table;
@@ -26,16 +26,6 @@ using plant::io::required_table;
 using plant::io::join;
 using plant::io::number;
 using plant::io::text;
-
-// Refuses any key of t not in `allowed`.
-void only_keys(const toml::table& t, const std::string& tname,
-               std::initializer_list<const char*> allowed) {
-  std::set<std::string> ok(allowed.begin(), allowed.end());
-  for (const auto& [k, v] : t) {
-    const std::string key(k.str());
-    if (ok.count(key) == 0U) throw FieldError(join(tname, key), "unknown field");
-  }
-}
 
 Eigen::Vector3d vector3(const toml::table& t, const std::string& tname, const std::string& key) {
   const std::string f = join(tname, key);

@@ -22,7 +22,7 @@ dp_add_gtest(hal_test
 
 # Per-area unit tests (firmware/control, sim_host/plant, ...), each in its own folder.
 # Folders that need sim_host (the plant, host tools) are built with it (DP_BUILD_SIM_HOST).
-set(_dp_sim_host_test_dirs plant estimation_plant plant_node sil app_plant)
+set(_dp_sim_host_test_dirs plant estimation_plant plant_node sil app_plant capability)
 foreach(dir protocol security app operator control estimation allocation vessel cli install)
   add_subdirectory(${dir})
 endforeach()

@@ -24,7 +24,11 @@ VesselDynamics::VesselDynamics(const VesselModel& m)
 }
 
 Vector6 VesselDynamics::damping_force(const Vector6& nu_r) const {
-  Vector6 d = linear_damping_ * nu_r;
+  return linear_damping_ * nu_r + quadratic_damping_force(nu_r);
+}
+
+Vector6 VesselDynamics::quadratic_damping_force(const Vector6& nu_r) const {
+  Vector6 d = Vector6::Zero();
   d[kSurge] += surge_quadratic_ * std::abs(nu_r[kSurge]) * nu_r[kSurge];
   // Cross-flow drag by strip theory (Fossen 2021, Sec. 6.4.3; MSS crossFlowDrag.m).
   double y = 0.0, n = 0.0;
@@ -63,10 +67,34 @@ void VesselDynamics::derivative(const Eigen::VectorXd& s, const StageInputs& in,
   memory_.evaluate(s.data() + kMemoryOffset, nu_r, mu, ds.data() + kMemoryOffset);
 
   // Wind acts on the hull above water: air velocity relative to the hull (not to the water).
-  const Vector3 air_body = r.transpose() * in.wind_ned_m_s - nu.head<3>();
+  Vector3 air_body = r.transpose() * in.wind_ned_m_s - nu.head<3>();
+  Vector6 damping;
+  if (in.low_frequency_viscous) {
+    // Two-time-scale superposition (Fossen 2021, Ch. 10, LF + WF motion; Sorensen 2011,
+    // process-plant model): the viscous loads (quadratic damping, cross-flow drag, wind) act on
+    // the low-frequency motion; the wave-frequency motion is linear and sees only the linear
+    // damping and the fluid memory.
+    // Horizontal DOFs: nu_LF from the low-frequency pose (zero mean in station keeping) plus the
+    // high-passed body velocity nu - LP(nu) (zero mean), so that products of roll/pitch with
+    // heave velocity (the body-axis mean of nu) do not produce a mean damping force.
+    Vector6 nu_r_lf = Vector6::Zero();
+    nu_r_lf[kSurge] = in.lf_velocity_body[0] - in.lf_current_body[0];
+    nu_r_lf[kSway] = in.lf_velocity_body[1] - in.lf_current_body[1];
+    nu_r_lf[kYaw] = in.lf_velocity_body[2];
+    Vector6 nu_lin = nu_r;
+    nu_lin[kSurge] = nu[kSurge] - in.lowpass_nu[0] + nu_r_lf[kSurge];
+    nu_lin[kSway] = nu[kSway] - in.lowpass_nu[1] + nu_r_lf[kSway];
+    nu_lin[kYaw] = nu[kYaw] - in.lowpass_nu[2] + nu_r_lf[kYaw];
+    damping = linear_damping_ * nu_lin + quadratic_damping_force(nu_r_lf);
+    air_body = in.lf_wind_body;
+    air_body[0] -= in.lf_velocity_body[0];
+    air_body[1] -= in.lf_velocity_body[1];
+    air_body[2] = 0.0;
+  } else {
+    damping = damping_force(nu_r);
+  }
   const Vector6 wind =
       in.wind_loads ? blendermann_wind_loads(wind_, air_body) : Vector6::Zero().eval();
-  const Vector6 damping = damping_force(nu_r);
   const Vector6 restoring = restoring_force(eta);
 
   const Vector6 nu_r_dot = mass_inverse_ * (in.tau_N + wind - damping - mu - restoring);

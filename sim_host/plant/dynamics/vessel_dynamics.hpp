@@ -28,6 +28,14 @@ struct StageInputs {
   // Off when no wind is configured: the air drag of a hull drifting through still air (below
   // 0.1 kN at 0.5 m/s) is then neglected, so "current only" really is current only.
   bool wind_loads = true;
+  // Two-time-scale viscous loads (PlantConfig::low_frequency_viscous_loads): the quadratic
+  // damping and the wind see the low-frequency velocity only, the linear damping the
+  // low-frequency velocity plus the high-passed wave-frequency velocity (surge, sway, yaw).
+  bool low_frequency_viscous = false;
+  Vector3 lf_velocity_body = Vector3::Zero();   // [u v r] of the low-frequency pose, LF body axes
+  Vector3 lf_current_body = Vector3::Zero();    // R(psi_LF)^T v_c, [u v 0]
+  Vector3 lf_wind_body = Vector3::Zero();       // R(psi_LF)^T v_wind at 10 m, [u v 0]
+  Vector3 lowpass_nu = Vector3::Zero();         // low-passed [u v r] of the body velocity
 };
 
 // Forces that make up the right-hand side, for output and tests.
@@ -53,6 +61,8 @@ class VesselDynamics {
 
   // D(nu_r) nu_r: linear damping plus surge X_|u|u and sway/yaw cross-flow drag.
   Vector6 damping_force(const Vector6& nu_r) const;
+  // The nonlinear part alone (surge X_|u|u, sway/yaw cross-flow drag).
+  Vector6 quadratic_damping_force(const Vector6& nu_r) const;
   // G eta using heave, roll and pitch only (the linearised restoring of eq. 1).
   Vector6 restoring_force(const Vector6& eta) const;
 

@@ -62,4 +62,14 @@ double non_negative(double v, const std::string& field) {
   return v;
 }
 
+void only_keys(const toml::table& t, const std::string& tname,
+               std::initializer_list<const char*> allowed) {
+  for (const auto& [k, v] : t) {
+    const std::string key(k.str());
+    bool ok = false;
+    for (const char* a : allowed) ok = ok || key == a;
+    if (!ok) throw FieldError(join(tname, key), "unknown field");
+  }
+}
+
 }  // namespace dp::plant::io

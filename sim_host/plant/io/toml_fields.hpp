@@ -5,6 +5,7 @@
 
 #include <toml++/toml.h>
 
+#include <initializer_list>
 #include <optional>
 #include <string>
 
@@ -32,5 +33,10 @@ std::string text(const toml::table& t, const std::string& tname, const std::stri
 double positive(double v, const std::string& field);
 /// v if v >= 0, else FieldError(field, "must not be negative").
 double non_negative(double v, const std::string& field);
+
+/// FieldError(tname.key, "unknown field") for the first key of t not in `allowed` (a typo in a
+/// file is refused, never ignored). O(keys * allowed).
+void only_keys(const toml::table& t, const std::string& tname,
+               std::initializer_list<const char*> allowed);
 
 }  // namespace dp::plant::io

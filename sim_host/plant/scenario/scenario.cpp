@@ -207,6 +207,17 @@ Scenario parse(const toml::table& root, const std::string& path) {
   sc.plant.seed = static_cast<std::uint64_t>(seed);
   sc.output_interval_s =
       positive(number(sim, "simulation", "output_interval_s", 1.0), "simulation.output_interval_s");
+  // Two-time-scale wave and viscous loads (plant.hpp, PlantConfig): both options together, as
+  // the load bookkeeping needs them (tests/unit/capability/load_balance_test.cpp).
+  if (const toml::node* tts = sim.get("two_time_scale")) {
+    const auto* b = tts->as_boolean();
+    if (b == nullptr) throw FieldError("simulation.two_time_scale", "expected true or false");
+    sc.plant.wave_loads_at_low_frequency_pose = b->get();
+    sc.plant.low_frequency_viscous_loads = b->get();
+  }
+  sc.plant.low_frequency_filter_rad_s =
+      positive(number(sim, "simulation", "low_frequency_filter_rad_s", 0.1),
+               "simulation.low_frequency_filter_rad_s");
 
   if (const toml::table* init = optional_table(root, "initial")) {
     auto& e = sc.plant.initial.eta;

@@ -1,0 +1,54 @@
+// The capability study file (TOML, format "dp-capability study 1"): which vessel, which
+// directions, how the DP-number table's sea is modelled, the Level 1 criterion and the failure
+// cases. Schema, conventions and an example: sim_host/capability/README.md.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "firmware/common/capacity.hpp"
+#include "sim_host/plant/core/load_result.hpp"
+#include "sim_host/plant/environment/wave_spectrum.hpp"
+
+namespace dp::capability {
+
+/// One failure case: the thrusters it removes (none: intact).
+struct FailureCase {
+  std::string name;                            ///< "intact", "lost <id>", or the group's name
+  std::array<bool, kMaxThrusters> excluded{};  ///< by allocator index
+  std::vector<std::string> thruster_ids;       ///< the removed ones, for reports
+  bool group = false;                          ///< a redundancy group (worst-case failure)
+};
+
+struct CapabilityStudy {
+  std::string file;
+  std::string name;
+  std::string vessel_dir;                  ///< the vessel package (absolute or relative to the CWD)
+  std::string hydrodynamics_file;          ///< the plant's vessel file (sim_host/data/vessels/...)
+  std::vector<double> directions_deg;      ///< environment FROM, relative to the bow, clockwise
+  plant::WaveSpectrumParameters spectrum;  ///< type and gamma; Hs and Tp come from the table
+  double min_frequency_factor = 0.4;
+  double max_frequency_factor = 3.5;
+  double max_relative_residual = -1.0;  ///< < 0: the package's consequence_relative_residual
+  double resolution = 0.01;             ///< of the continuous DP number
+  bool single_thrusters = true;
+  struct Group {
+    std::string name;
+    std::vector<std::string> thrusters;
+  };
+  std::vector<Group> groups;
+};
+
+/// Reads and checks a study file; paths in it are relative to the file. A wrong file is a
+/// LoadError naming the field and the reason (unknown fields are refused).
+plant::LoadResult<CapabilityStudy> load_capability_study(const std::string& path);
+
+/// The failure cases of a study for a layout with these thruster ids (allocator order): intact,
+/// then each single thruster (if asked), then each group. A group naming an unknown thruster is
+/// a LoadError (field failures.group[i].thrusters).
+plant::LoadResult<std::vector<FailureCase>> failure_cases(const CapabilityStudy& study,
+                                                          const std::vector<std::string>& ids);
+
+}  // namespace dp::capability
