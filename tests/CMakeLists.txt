@@ -4,7 +4,9 @@
 #   static - clang-tidy, cppcheck, formatting on firmware/ and hal/
 #   fuzz  - short fuzz runs                   bench - benchmarks (never part of pass/fail)
 #   unit_long - unit tests that repeat a code path other cases of their binary cover, at a high
-#           cost (dp_add_gtest LONG_EXCEPT): host-unit runs them, asan-unit leaves them out
+#           cost (dp_add_gtest LONG_EXCEPT), and the capability campaign test (closed-loop runs:
+#           about 10 s here, minutes under the sanitizers): host-unit runs them, asan-unit not
+#   slurm - a small capability campaign through a single-node Slurm on this machine (tests/slurm)
 include(DpTesting)
 
 add_subdirectory(support)
@@ -14,4 +16,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(hil)
   add_subdirectory(static)
   add_subdirectory(bench)
+  if(DP_BUILD_SIM_HOST)
+    add_subdirectory(slurm)  # runs dp-capability
+  endif()
 endif()

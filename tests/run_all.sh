@@ -6,6 +6,7 @@
 #   host         host           build (-O2, assertions on), then ctest -L unit
 #   static       host           clang-tidy, cppcheck, clang-format on firmware/ and hal/
 #   hil          host           ctest -L hil: real vcan (host, or a qemu VM with Debian's kernel)
+#   slurm        host           ctest -L slurm: a capability campaign through single-node Slurm
 #   asan         asan           build (ASan + UBSan, -O1) of firmware/, hal/, sim_host/ and their
 #                               tests (benchmarks off), ctest -L unit
 #   fuzz         fuzz           clang 14 libFuzzer targets (decoder, E2E, codec), ctest -L fuzz
@@ -82,6 +83,7 @@ phase_setup()   { toolchain/setup-host.sh; }
 phase_host()    { build host && tests host-unit; }
 phase_static()  { [[ -f build/host/build.ninja ]] || build host || return 1; tests host-static; }
 phase_hil()     { [[ -f build/host/build.ninja ]] || build host || return 1; tests host-hil; }
+phase_slurm()   { [[ -f build/host/build.ninja ]] || build host || return 1; tests host-slurm; }
 phase_asan()    { build asan && tests asan-unit; }
 phase_fuzz()    { build fuzz && tests fuzz; }
 phase_aarch64() { build aarch64 && tests aarch64-cross; }
@@ -106,6 +108,7 @@ fi
 run_phase host phase_host
 run_phase static phase_static
 run_phase hil phase_hil
+run_phase slurm phase_slurm
 run_phase asan phase_asan
 run_phase fuzz phase_fuzz
 run_phase aarch64 phase_aarch64

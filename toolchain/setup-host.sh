@@ -21,6 +21,8 @@ packages=(
   systemd
   # the Debian package test: lintian on the dpfw .deb (tests/unit/install/check_deb.sh)
   lintian
+  # capability campaigns through a single-node Slurm (tests/slurm): controller, node, munge
+  slurm-wlm munge
   # plots, bus decoding (scripts run under /usr/bin/python3)
   python3 python3-numpy python3-matplotlib python3-can python3-canmatrix
 )

@@ -69,7 +69,7 @@ std::vector<double> directions(const toml::table& env) {
 CapabilityStudy parse(const toml::table& root, const std::string& path) {
   only_keys(root, "",
             {"format", "name", "description", "vessel", "hydrodynamics", "environment", "level1",
-             "failures"});
+             "level3", "failures"});
   if (text(root, "", "format") != "dp-capability study 1") {
     throw FieldError("format", "expected \"dp-capability study 1\"");
   }
@@ -116,6 +116,45 @@ CapabilityStudy parse(const toml::table& root, const std::string& path) {
     if (!(s.resolution >= 1e-4 && s.resolution <= 0.5)) {
       throw FieldError("level1.resolution", "must be in [1e-4, 0.5]");
     }
+  }
+
+  if (const toml::table* l3 = optional_table(root, "level3")) {
+    only_keys(*l3, "level3",
+              {"scenario", "duration_s", "settle_s", "failure_time_s", "seeds",
+               "footprint_radius_m", "heading_band_deg", "transient_excursion_m"});
+    CapabilityStudy::Level3& L = s.level3;
+    L.given = true;
+    L.scenario_file = relative_to(base, text(*l3, "level3", "scenario"));
+    L.duration_s = positive(number(*l3, "level3", "duration_s", L.duration_s), "level3.duration_s");
+    L.settle_s = positive(number(*l3, "level3", "settle_s", L.settle_s), "level3.settle_s");
+    L.failure_time_s = positive(number(*l3, "level3", "failure_time_s", L.failure_time_s),
+                                "level3.failure_time_s");
+    if (!(L.settle_s < L.failure_time_s && L.failure_time_s < L.duration_s)) {
+      throw FieldError("level3.failure_time_s", "must lie between settle_s and duration_s");
+    }
+    if (const toml::node* sd = l3->get("seeds")) {
+      const toml::array* a = sd->as_array();
+      if (a == nullptr || a->empty()) {
+        throw FieldError("level3.seeds", "expected a non-empty array of integers");
+      }
+      L.seeds.clear();
+      for (std::size_t i = 0; i < a->size(); ++i) {
+        const auto v = (*a)[i].value<std::int64_t>();
+        if (!v || *v < 0) {
+          throw FieldError("level3.seeds[" + std::to_string(i) + "]",
+                           "expected a non-negative integer");
+        }
+        L.seeds.push_back(static_cast<std::uint64_t>(*v));
+      }
+    }
+    L.footprint_radius_m =
+        positive(number(*l3, "level3", "footprint_radius_m", L.footprint_radius_m),
+                 "level3.footprint_radius_m");
+    L.heading_band_deg = positive(number(*l3, "level3", "heading_band_deg", L.heading_band_deg),
+                                  "level3.heading_band_deg");
+    L.transient_excursion_m =
+        positive(number(*l3, "level3", "transient_excursion_m", L.transient_excursion_m),
+                 "level3.transient_excursion_m");
   }
 
   if (const toml::table* f = optional_table(root, "failures")) {

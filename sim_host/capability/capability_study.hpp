@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,18 @@ struct CapabilityStudy {
     std::vector<std::string> thrusters;
   };
   std::vector<Group> groups;
+  /// [level3] (absent: no Level 3): time-domain runs of the firmware cycle (level3.hpp).
+  struct Level3 {
+    bool given = false;
+    std::string scenario_file;      ///< dp-sim scenario template, resolved
+    double duration_s = 900.0;      ///< run length
+    double settle_s = 300.0;        ///< the criteria apply from here on
+    double failure_time_s = 600.0;  ///< failure cases: the thrusters trip here
+    std::vector<std::uint64_t> seeds{1};
+    double footprint_radius_m = 5.0;     ///< low-frequency position error, before any failure
+    double heading_band_deg = 3.0;       ///< low-frequency heading error, whole window
+    double transient_excursion_m = 8.0;  ///< low-frequency position error after the failure
+  } level3;
 };
 
 /// Reads and checks a study file; paths in it are relative to the file. A wrong file is a

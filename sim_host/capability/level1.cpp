@@ -7,8 +7,9 @@
 namespace dp::capability {
 
 Level1Analysis::Level1Analysis(plant::VesselModel hydrodynamics,
-                               const allocation::AllocatorConfig& allocator, CapabilityStudy study)
-    : hydro_(std::move(hydrodynamics)), study_(std::move(study)) {
+                               const allocation::AllocatorConfig& allocator, CapabilityStudy study,
+                               const Vector3& controller_limits)
+    : hydro_(std::move(hydrodynamics)), study_(std::move(study)), limits_(controller_limits) {
   ok_ = allocator_.init(allocator) == Status::kOk;
   criterion_ = study_.max_relative_residual > 0.0 ? study_.max_relative_residual
                                                   : allocator.consequence_relative_residual;
@@ -56,29 +57,51 @@ bool Level1Analysis::balanced(const Vector3& demand, const FailureCase& failure)
   return best_allocation(demand, failure).relative_residual < criterion_;
 }
 
-Level1Point Level1Analysis::evaluate(const FailureCase& failure, double direction_deg) const {
-  Level1Point p;
-  p.direction_deg = direction_deg;
+template <class Held>
+void Level1Analysis::search(double direction_deg, Held held, int& number, double& continuous,
+                            bool& monotone) const {
+  number = 0;
+  monotone = true;
   bool broken = false;
   for (int n = 1; n <= kMaxDpNumber; ++n) {
-    const bool ok = balanced(demand(n, direction_deg), failure);
+    const bool ok = held(demand(n, direction_deg));
     if (ok && !broken) {
-      p.dp_number = n;
+      number = n;
     } else if (ok && broken) {
-      p.monotone = false;
+      monotone = false;
     } else {
       broken = true;
     }
   }
-  double lo = p.dp_number;
-  double hi = std::min<double>(p.dp_number + 1, kMaxDpNumber);
-  if (p.dp_number < kMaxDpNumber) {
+  double lo = number;
+  double hi = std::min<double>(number + 1, kMaxDpNumber);
+  if (number < kMaxDpNumber) {
     while (hi - lo > study_.resolution) {
       const double mid = 0.5 * (lo + hi);
-      (balanced(demand(mid, direction_deg), failure) ? lo : hi) = mid;
+      (held(demand(mid, direction_deg)) ? lo : hi) = mid;
     }
   }
-  p.dp_number_continuous = lo;
+  continuous = lo;
+}
+
+Level1Point Level1Analysis::evaluate(const FailureCase& failure, double direction_deg) const {
+  Level1Point p;
+  p.direction_deg = direction_deg;
+  search(
+      direction_deg, [&](const Vector3& d) { return balanced(d, failure); }, p.dp_number,
+      p.dp_number_continuous, p.monotone);
+  if (limits_.isZero()) {
+    p.dp_number_within_limits = p.dp_number;
+    p.dp_number_within_limits_continuous = p.dp_number_continuous;
+  } else {
+    bool mono = true;
+    search(
+        direction_deg,
+        [&](const Vector3& d) {
+          return (d.cwiseAbs().array() <= limits_.array()).all() && balanced(d, failure);
+        },
+        p.dp_number_within_limits, p.dp_number_within_limits_continuous, mono);
+  }
   p.environment = dp_environment(p.dp_number);
   p.demand_N = demand(p.dp_number, direction_deg);
   const allocation::SteadyStateAllocation s = best_allocation(p.demand_N, failure);

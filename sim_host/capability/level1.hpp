@@ -26,6 +26,10 @@ struct Level1Point {
   std::array<double, kMaxThrusters> utilisation{};  ///< |T| / limit in T's sign, at dp_number
   double max_utilisation = 0.0;
   double relative_residual = 0.0;  ///< of the steady-state allocation at dp_number
+  /// The same search with the demand also inside the controller's generalized force limits
+  /// (the box the firmware's law never leaves; 0 limits given: equal to dp_number).
+  int dp_number_within_limits = 0;
+  double dp_number_within_limits_continuous = 0.0;
 };
 
 struct Level1Result {
@@ -37,7 +41,7 @@ class Level1Analysis {
  public:
   /// The allocator config must pass ThrustAllocator::init (false from ok() otherwise).
   Level1Analysis(plant::VesselModel hydrodynamics, const allocation::AllocatorConfig& allocator,
-                 CapabilityStudy study);
+                 CapabilityStudy study, const Vector3& controller_limits = Vector3::Zero());
   bool ok() const { return ok_; }
 
   /// The mean loads of DP number `dp_number` (real: interpolated) from `direction_deg`, body
@@ -55,6 +59,11 @@ class Level1Analysis {
   /// O(13 steady states).
   allocation::SteadyStateAllocation best_allocation(const Vector3& demand,
                                                     const FailureCase& failure) const;
+  /// The search of one direction with a predicate on the demand: the highest integer number
+  /// (every lower one true) and the continuous number. O(kMaxDpNumber + log2(1 / resolution)).
+  template <class Held>
+  void search(double direction_deg, Held held, int& number, double& continuous,
+              bool& monotone) const;
   /// One direction: O(kMaxDpNumber + log2(1 / resolution)) loads and solves.
   Level1Point evaluate(const FailureCase& failure, double direction_deg) const;
   /// Every direction of the study for one case.
@@ -67,6 +76,7 @@ class Level1Analysis {
   plant::VesselModel hydro_;
   allocation::ThrustAllocator allocator_;
   CapabilityStudy study_;
+  Vector3 limits_ = Vector3::Zero();
   double criterion_ = 1e-3;
   bool ok_ = false;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -44,7 +45,8 @@ bool write_level1_report(const std::string& dir, const StudyInputs& in, double c
           << "\n";
     std::ofstream csv(dir + "/" + file);
     csv << "direction_deg,dp_number,dp_number_continuous,monotone,wind_m_s,hs_m,tp_s,current_m_s,"
-           "demand_surge_N,demand_sway_N,demand_yaw_Nm,max_utilisation,relative_residual";
+           "demand_surge_N,demand_sway_N,demand_yaw_Nm,max_utilisation,relative_residual,"
+           "dp_number_within_limits,dp_number_within_limits_continuous";
     for (const auto& id : in.thruster_ids) csv << ",utilisation_" << id;
     csv << "\n";
     for (const Level1Point& p : r.points) {
@@ -53,7 +55,8 @@ bool write_level1_report(const std::string& dir, const StudyInputs& in, double c
           << p.environment.hs_m << "," << p.environment.period_s << "," << p.environment.current_m_s
           << "," << fmt("%.1f", p.demand_N[0]) << "," << fmt("%.1f", p.demand_N[1]) << ","
           << fmt("%.1f", p.demand_N[2]) << "," << fmt("%.4f", p.max_utilisation) << ","
-          << fmt("%.2e", p.relative_residual);
+          << fmt("%.2e", p.relative_residual) << "," << p.dp_number_within_limits << ","
+          << fmt("%.3f", p.dp_number_within_limits_continuous);
       for (std::size_t i = 0; i < in.thruster_ids.size(); ++i) {
         csv << "," << fmt("%.4f", p.utilisation[i]);
       }
@@ -107,6 +110,28 @@ bool write_level1_report(const std::string& dir, const StudyInputs& in, double c
     md << "| " << r.failure.name << " | " << (removed.empty() ? "-" : removed) << " | " << lo
        << " (" << lo_dir << " deg) | " << hi << " | " << at(0) << " | " << at(90) << " | "
        << at(180) << " | " << at(270) << " |\n";
+  }
+  md << "\nWithin the controller's generalized force limits (controller.json: |X| <= "
+     << in.controller_limits[0] * 1e-3 << " kN, |Y| <= " << in.controller_limits[1] * 1e-3
+     << " kN, |N| <= " << in.controller_limits[2] * 1e-3
+     << " kN m; the firmware's law never asks for more): the number the firmware can hold "
+        "whatever the thrusters could give.\n\n| case | lowest number (direction) | beam 90 deg |"
+        "\n|---|---|---|\n";
+  for (const Level1Result& r : results) {
+    int lo = 99;
+    double lo_dir = 0.0;
+    std::string beam = "-";
+    for (const Level1Point& p : r.points) {
+      if (p.dp_number_within_limits < lo) {
+        lo = p.dp_number_within_limits;
+        lo_dir = p.direction_deg;
+      }
+      if (std::abs(p.direction_deg - 90.0) < 1e-9) {
+        beam = std::to_string(p.dp_number_within_limits) + " (" +
+               fmt("%.2f", p.dp_number_within_limits_continuous) + ")";
+      }
+    }
+    md << "| " << r.failure.name << " | " << lo << " (" << lo_dir << " deg) | " << beam << " |\n";
   }
   md << "\nPer direction (integer DP number per case; files `level1_<case>.csv` give the "
         "continuous number, the demand and each thruster's utilisation):\n\n| direction deg |";

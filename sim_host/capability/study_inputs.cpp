@@ -26,6 +26,7 @@ plant::LoadResult<StudyInputs> load_study_inputs(const std::string& study_path) 
   }
   app::apply_control_period(*node);
   in.allocator = node->allocator;
+  in.controller_limits = node->limits.max_abs;
   in.vessel_name = id.name.data();
 
   auto hydro = plant::load_vessel(in.study.hydrodynamics_file);

@@ -17,6 +17,9 @@ struct StudyInputs {
   CapabilityStudy study;
   std::string vessel_name;  ///< package.json name
   allocation::AllocatorConfig allocator;
+  /// The controller's generalized force limits (controller.json, |X|, |Y|, |N|): what the
+  /// firmware's law ever asks of the allocation.
+  Vector3 controller_limits = Vector3::Zero();
   plant::VesselModel hydrodynamics;
   std::vector<std::string> thruster_ids;  ///< allocator order
   std::vector<FailureCase> cases;         ///< intact, singles, groups

@@ -10,8 +10,11 @@
 # backends (dpnode: the firmware DpNode over memory buses; core: controller + allocator called
 # directly on the plant's truth), then sim_host/scripts/paper_figures.py (Debian's
 # /usr/bin/python3) writes OUT_DIR/figures/*.png and OUT_DIR/summary.md and prints the claims;
-# then dp-capability writes the Level 1 capability of both vessels to OUT_DIR/capability/<vessel>/
-# (summary.md, CSVs, capability_level1.png by sim_host/scripts/capability_plot.py; about 2 s).
+# then dp-capability writes the Level 1 capability and the intact Level 3 polar (the firmware
+# cycle in the loop, 36 directions) of both vessels to OUT_DIR/capability/<vessel>/ (summary.md,
+# level3_summary.md, CSVs, capability_level1.png and capability_level3.png by
+# sim_host/scripts/capability_plot.py; about 1 min per vessel on 2 cores). CAPABILITY_CASES
+# (default "intact"; "all": every failure case, about 10 min per vessel) sets the Level 3 cases.
 # Environment: JOBS (parallel dp-sim runs, default 2), BACKENDS (default "dpnode core"),
 # IPOPT_BACKENDS (backends the IPOPT peer runs on, default "core": the comparison isolates the
 # control law on the plant's truth; "dpnode core" adds the four IPOPT runs behind the observer,
@@ -89,12 +92,18 @@ xargs -P "$jobs" -L 1 bash -c 'run_one "$@"' _ <"$list"
 
 echo "== figures and summary (/usr/bin/python3)"
 /usr/bin/python3 sim_host/scripts/paper_figures.py "$out"
-echo "== capability (DNV-ST-0111 Level 1, both vessels: sim_host/capability/README.md)"
+echo "== capability (DNV-ST-0111 Level 1 and Level 3, both vessels: sim_host/capability/README.md)"
+cap_cases=()
+[[ ${CAPABILITY_CASES:-intact} == all ]] || cap_cases=(--case "${CAPABILITY_CASES:-intact}")
+cap_failed=0
 for v in paper_ship_76m mss_supply_82m; do
-  "$dpcap" level1 "sim_host/capability/studies/$v.toml" --out "$out/capability/$v" --quiet
+  "$dpcap" level1 "sim_host/capability/studies/$v.toml" --out "$out/capability/$v" --quiet \
+      || cap_failed=1
+  "$dpcap" local "sim_host/capability/studies/$v.toml" --out "$out/capability/$v" \
+      --jobs "$jobs" --quiet "${cap_cases[@]}" | sed 's/^/  /' || cap_failed=1
   /usr/bin/python3 sim_host/scripts/capability_plot.py "$out/capability/$v" \
-      --title "$v, DNV-ST-0111 Level 1" >/dev/null
-  echo "  $v: $out/capability/$v/summary.md, capability_level1.png"
+      --title "$v" >/dev/null || cap_failed=1
+  echo "  $v: $out/capability/$v/summary.md, level3_summary.md, capability_level1.png, capability_level3.png"
 done
 missing=0
 while read -r b c s; do
@@ -106,3 +115,4 @@ echo "paper study: $((total - missing)) of $total runs written in ${elapsed} s"
 echo "  summary: $out/summary.md"
 echo "  figures: $out/figures/"
 [[ $missing -eq 0 ]] || { echo "paper study: $missing runs FAILED (see their dp-sim.log)"; exit 1; }
+[[ $cap_failed -eq 0 ]] || { echo "paper study: the capability analysis FAILED (see above)"; exit 1; }

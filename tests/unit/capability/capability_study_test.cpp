@@ -81,6 +81,14 @@ TEST(CapabilityStudy, WrongFilesAreRefusedWithFieldAndReason) {
                  "vessel = \"no_such_package\"", "vessel", "no_such_package");
   expect_refused("hydrodynamics = \"../../data/vessels/paper_ship_76m_6dof.json\"",
                  "hydrodynamics = \"nothing.json\"", "hydrodynamics", "nothing.json");
+  expect_refused("failure_time_s = 600.0", "failure_time_s = 1200.0", "level3.failure_time_s",
+                 "between settle_s and duration_s");
+  expect_refused("seeds = [1]", "seeds = []", "level3.seeds", "non-empty");
+  expect_refused("seeds = [1]", "seeds = [1, -2]", "level3.seeds[1]", "");
+  expect_refused("footprint_radius_m = 5.0", "footprint_radius_m = -5.0",
+                 "level3.footprint_radius_m", "");
+  expect_refused("heading_band_deg = 3.0", "heading_band = 3.0", "level3.heading_band",
+                 "unknown field");
 }
 
 }  // namespace

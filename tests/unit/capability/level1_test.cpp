@@ -3,13 +3,17 @@
 // form, and the sanity properties on both vessels' studies: every failure case at most the
 // intact capability in every direction, port/starboard symmetry of the symmetric cases.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "sim_host/capability/dp_number_table.hpp"
 #include "sim_host/capability/level1.hpp"
+#include "sim_host/capability/level1_report.hpp"
 #include "sim_host/capability/study_inputs.hpp"
 #include "sim_host/plant/environment/mean_loads.hpp"
 
@@ -140,6 +144,58 @@ TEST(Level1, MirroredFailuresMirror) {
 }
 
 // The allocator's steady state with a single exclusion is what the consequence analysis uses.
+// Every CSV row has the header's columns, and the columns hold what their names say (a row
+// once lacked the within-limits pair, so the plot read utilisations as DP numbers).
+TEST(Level1Report, RowsMatchTheirHeader) {
+  auto r = load_study_inputs(std::string(DP_CAPABILITY_TEST_DATA_DIR) + "/campaign_small.toml");
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  const StudyInputs& in = r.value();
+  const Level1Analysis l1(in.hydrodynamics, in.allocator, in.study, in.controller_limits);
+  std::vector<Level1Result> results;
+  for (const FailureCase& c : in.cases) results.push_back(l1.run(c));
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
+                                    ("dp_level1_report_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::string error;
+  ASSERT_TRUE(write_level1_report(dir.string(), in, l1.criterion(), results, error)) << error;
+  auto fields = [](const std::string& line) {
+    std::vector<std::string> v(1);
+    for (const char ch : line) {
+      if (ch == ',') {
+        v.emplace_back();
+      } else {
+        v.back() += ch;
+      }
+    }
+    return v;
+  };
+  for (const Level1Result& res : results) {
+    std::ifstream f(dir / ("level1_" + case_slug(res.failure.name) + ".csv"));
+    std::string line;
+    ASSERT_TRUE(std::getline(f, line));
+    const auto head = fields(line);
+    std::size_t rows = 0;
+    while (std::getline(f, line)) {
+      const auto v = fields(line);
+      ASSERT_EQ(v.size(), head.size()) << line;
+      const Level1Point& p = res.points[rows++];
+      for (std::size_t i = 0; i < head.size(); ++i) {
+        if (head[i] == "dp_number") {
+          EXPECT_EQ(std::stoi(v[i]), p.dp_number);
+        }
+        if (head[i] == "dp_number_within_limits") {
+          EXPECT_EQ(std::stoi(v[i]), p.dp_number_within_limits);
+        }
+        if (head[i] == "direction_deg") {
+          EXPECT_DOUBLE_EQ(std::stod(v[i]), p.direction_deg);
+        }
+      }
+    }
+    EXPECT_EQ(rows, res.points.size());
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Level1, SteadyStateAgreesWithTheConsequenceResidual) {
   const StudyInputs in = inputs("paper_ship_76m");
   allocation::ThrustAllocator alloc;
