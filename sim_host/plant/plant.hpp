@@ -121,7 +121,8 @@ class Plant {
   void substep(double h);
   void update_truth() const;
   void advance_low_frequency_filter(double h);
-  void fill_low_frequency_inputs(const Vector3& current, const Vector3& wind, StageInputs& in) const;
+  void fill_low_frequency_inputs(const Vector3& current, const Vector3& wind,
+                                 StageInputs& in) const;
 
   PlantConfig config_;
   VesselDynamics dynamics_;

@@ -32,10 +32,10 @@ struct StageInputs {
   // damping and the wind see the low-frequency velocity only, the linear damping the
   // low-frequency velocity plus the high-passed wave-frequency velocity (surge, sway, yaw).
   bool low_frequency_viscous = false;
-  Vector3 lf_velocity_body = Vector3::Zero();   // [u v r] of the low-frequency pose, LF body axes
-  Vector3 lf_current_body = Vector3::Zero();    // R(psi_LF)^T v_c, [u v 0]
-  Vector3 lf_wind_body = Vector3::Zero();       // R(psi_LF)^T v_wind at 10 m, [u v 0]
-  Vector3 lowpass_nu = Vector3::Zero();         // low-passed [u v r] of the body velocity
+  Vector3 lf_velocity_body = Vector3::Zero();  // [u v r] of the low-frequency pose, LF body axes
+  Vector3 lf_current_body = Vector3::Zero();   // R(psi_LF)^T v_c, [u v 0]
+  Vector3 lf_wind_body = Vector3::Zero();      // R(psi_LF)^T v_wind at 10 m, [u v 0]
+  Vector3 lowpass_nu = Vector3::Zero();        // low-passed [u v r] of the body velocity
 };
 
 // Forces that make up the right-hand side, for output and tests.
