@@ -51,8 +51,8 @@ std::vector<std::string> split(const std::string& line, char sep) {
   return out;
 }
 
-// One result line; the same fields the merge compares (wall time excluded).
-std::string result_line(const Level3Result& r, bool with_wall) {
+// One result line of a shard file; the merge compares all but its last field (the wall time).
+std::string result_line(const Level3Result& r) {
   std::ostringstream o;
   char b[256];
   std::snprintf(b, sizeof b, "%zu,%zu,%g,%llu,%d,%d,%d,%.3f,%.3f,%.3f,%.4f,%zu,%.0f", r.job.id,
@@ -68,10 +68,8 @@ std::string result_line(const Level3Result& r, bool with_wall) {
                   t.heading_deg, t.transient_m);
     o << b;
   }
-  if (with_wall) {
-    std::snprintf(b, sizeof b, ",%.2f", r.wall_s);
-    o << b;
-  }
+  std::snprintf(b, sizeof b, ",%.2f", r.wall_s);
+  o << b;
   return o.str();
 }
 
@@ -232,7 +230,7 @@ bool run_shard(const StudyInputs& in, const Plan& plan, std::size_t k, std::size
       error = "job " + std::to_string(plan.jobs[j].id) + ": " + e.what();
       return false;
     }
-    out << result_line(r, true) << "\n";
+    out << result_line(r) << "\n";
     out.flush();
     if (!quiet) {
       const double el =
