@@ -34,12 +34,14 @@ TEST(MonotonicClock, SleepsUntilAbsoluteDeadline) {
 TEST(ScaledClock, RunsFasterAndNeverWakesBeforeTheScaledDeadline) {
   dp::hal::ScaledClock clock{50.0};
   ASSERT_TRUE(clock.valid());
+  // The wall start is read before the scaled one: wall time passing between the two reads
+  // (43 us once under qemu-arm) must not count against the sleep.
+  dp::hal::MonotonicClock wall;
+  const dp::TimeNs w0 = wall.now_ns();
   const dp::TimeNs t0 = clock.now_ns();
   EXPECT_GE(t0, 0);
   // 100 ms of scaled time is 2 ms of wall time at factor 50.
   const dp::TimeNs deadline = t0 + 100 * dp::kNsPerMs;
-  dp::hal::MonotonicClock wall;
-  const dp::TimeNs w0 = wall.now_ns();
   ASSERT_EQ(clock.sleep_until(deadline), Status::kOk);
   EXPECT_GE(clock.now_ns(), deadline);
   // Behaviour, not speed: the wall time slept is at least deadline/factor.
