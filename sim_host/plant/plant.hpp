@@ -47,9 +47,10 @@ struct PlantConfig {
   InitialState initial;
   double step_s = kDefaultStepS;
   std::uint64_t seed = 1;
-  // Two-time-scale options (default off): the wave-frequency (WF) motion is a linear response
-  // superposed on the low-frequency (LF) motion, so second-order effects of the WF motion are
-  // left to the drift table instead of arising again from the time-domain products.
+  // Two-time-scale options (default on since issue 12's re-measurement; a scenario's
+  // [simulation] two_time_scale = false turns both off): the wave-frequency (WF) motion is a
+  // linear response superposed on the low-frequency (LF) motion, so second-order effects of the
+  // WF motion are left to the drift table instead of arising again from the time-domain products.
   // LF pose / velocity = the state through a critically damped 2nd-order low-pass at
   // low_frequency_filter_rad_s (|H| = 1 / (1 + (w / wf)^2): 1/26 at 0.5 rad/s for 0.1 rad/s).
   // - wave_loads_at_low_frequency_pose: first-order and drift wave loads evaluated at the LF
@@ -57,8 +58,8 @@ struct PlantConfig {
   // - low_frequency_viscous_loads: surge/sway/yaw quadratic damping and cross-flow drag and
   //   the wind load on the LF relative velocity (horizontal, LF heading); the linear damping of
   //   surge/sway/yaw on the LF velocity plus the high-passed body velocity.
-  bool wave_loads_at_low_frequency_pose = false;
-  bool low_frequency_viscous_loads = false;
+  bool wave_loads_at_low_frequency_pose = true;
+  bool low_frequency_viscous_loads = true;
   double low_frequency_filter_rad_s = 0.1;
 };
 

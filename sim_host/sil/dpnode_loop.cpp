@@ -37,6 +37,7 @@ void apply_estimator_overrides(const EstimatorOverrides& o, estimation::Estimato
     e.wind_feedforward_time_constant_s = *o.wind_feedforward_time_constant_s;
   }
   if (o.cutoff_rad_s) e.observer.cutoff_rad_s = *o.cutoff_rad_s;
+  if (o.wave_frequency_rad_s) e.observer.wave_frequency_rad_s = *o.wave_frequency_rad_s;
   if (o.slow_fix_gain_exponent) e.slow_fix_gain_exponent = *o.slow_fix_gain_exponent;
   if (o.k4_mass_normalised) e.observer.k4_mass_normalised = *o.k4_mass_normalised;
   if (o.k3_over_k4) e.observer.k3_over_k4 = *o.k3_over_k4;

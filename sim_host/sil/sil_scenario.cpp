@@ -286,9 +286,9 @@ SilScenario parse(const toml::table& root, const std::string& path) {
 
   if (const toml::table* e = optional_table(root, "estimator")) {
     only_keys(*e, "estimator",
-              {"wind_feedforward_time_constant_s", "cutoff_rad_s", "k4_mass_normalised",
-               "k3_over_k4", "bias_time_constant_s", "position_vote_gate_m", "position_jump_gate_m",
-               "slow_fix_gain_exponent"});
+              {"wind_feedforward_time_constant_s", "cutoff_rad_s", "wave_frequency_rad_s",
+               "k4_mass_normalised", "k3_over_k4", "bias_time_constant_s", "position_vote_gate_m",
+               "position_jump_gate_m", "slow_fix_gain_exponent"});
     EstimatorOverrides& o = sc.estimator;
     auto positive3 = [&](const char* key) {
       const Eigen::Vector3d v = vector3(*e, "estimator", key);
@@ -301,6 +301,9 @@ SilScenario parse(const toml::table& root, const std::string& path) {
                        "estimator.wind_feedforward_time_constant_s");
     }
     if (e->get("cutoff_rad_s") != nullptr) o.cutoff_rad_s = positive3("cutoff_rad_s");
+    if (e->get("wave_frequency_rad_s") != nullptr) {
+      o.wave_frequency_rad_s = positive3("wave_frequency_rad_s");
+    }
     if (e->get("slow_fix_gain_exponent") != nullptr) {
       const double x = number(*e, "estimator", "slow_fix_gain_exponent");
       if (!(x >= 0.0 && x <= 1.0)) {

@@ -2,8 +2,8 @@
 // duration, initial state, environment and a piecewise-constant thrust schedule.
 // Direction conventions (also in sim_host/plant/README.md): wind and waves give the direction
 // they come FROM, the current the direction it flows TO; degrees clockwise from north (NED).
-// File paths are relative to the scenario file. [simulation] two_time_scale = true turns on
-// both two-time-scale load options of PlantConfig (default off), low_frequency_filter_rad_s
+// File paths are relative to the scenario file. [simulation] two_time_scale (default true) sets
+// both two-time-scale load options of PlantConfig (default on), low_frequency_filter_rad_s
 // (default 0.1) sets their low-pass.
 #pragma once
 

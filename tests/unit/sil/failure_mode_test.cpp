@@ -39,7 +39,7 @@ struct Detection {
   const char* timeline;
   const char* alarm;              ///< nullptr: not detected today (issue 13)
   double max_delay_s;             ///< from the fault's start to the alarm's rise
-  double measured_s;              ///< 2026-12-17
+  double measured_s;              ///< 2026-12-21 (two-time-scale plant)
   const char* thruster{nullptr};  ///< the failed unit (thruster faults): must be stopped
 };
 
@@ -47,13 +47,19 @@ constexpr Detection kDetection[] = {
     {"bow_azimuth_feedback_lost", "thruster_feedback_lost", 1.0, 0.5, "bow_azimuth"},
     {"bow_tunnel_1_trip", "thruster_fault", 0.5, 0.0, "bow_tunnel_1"},
     // Silent drive failures (Ready, no Fault), found by firmware/app/thruster_monitor.hpp. A
-    // unit stuck where it is is seen once its command has moved 1 % of rating away for 3 s.
-    {"main_port_stuck", "thruster_mismatch", 25.0, 17.5, "main_port"},
+    // unit stuck where it is (or a frozen feedback of a unit that still follows) is seen once
+    // its command has moved away: 1 % of rating for 3 s (thrust), 0.35 rad for 2 s (azimuth).
+    // How soon that happens depends on how much the demand moves: with the plant's
+    // two-time-scale loads (default since 2026-12-21) the condition-2 demand is calmer and the
+    // bow tunnel's command stays within 1 % of its frozen value for 77 s (3.2 s before), the
+    // bow azimuth's within 0.35 rad for 11 s (3.6 s before). Until then the unit does what it
+    // is told, so position is not at stake (the excursion bounds below hold).
+    {"main_port_stuck", "thruster_mismatch", 25.0, 19.0, "main_port"},
     {"bow_tunnel_2_stuck_80", "thruster_mismatch", 3.5, 2.5, "bow_tunnel_2"},
-    {"stern_tunnel_1_drive_off", "thruster_mismatch", 3.5, 2.5, "stern_tunnel_1"},
+    {"stern_tunnel_1_drive_off", "thruster_mismatch", 3.5, 2.4, "stern_tunnel_1"},
     {"main_starboard_drive_off", "thruster_mismatch", 3.5, 2.4, "main_starboard"},
-    {"bow_azimuth_stuck", "thruster_mismatch", 5.0, 3.6, "bow_azimuth"},
-    {"bow_tunnel_1_feedback_frozen", "thruster_mismatch", 4.5, 3.2, "bow_tunnel_1"},
+    {"bow_azimuth_stuck", "thruster_mismatch", 15.0, 11.2, "bow_azimuth"},
+    {"bow_tunnel_1_feedback_frozen", "thruster_mismatch", 100.0, 77.4, "bow_tunnel_1"},
     {"gnss1_bias", "position_ref_rejected", 150.0, 115.5},  // 3 m: slow, by the vote
     {"gnss1_drift", "position_ref_rejected", 95.0, 73.1},   // 5 cm/s: at about 3.7 m
     {"gnss1_dropout", "position_ref_lost", 3.0, 2.0},
@@ -61,7 +67,7 @@ constexpr Detection kDetection[] = {
     {"gnss1_jump", "position_ref_rejected", 4.0, 3.0},
     {"gnss1_noise10", "position_ref_rejected", 4.0, 3.1},
     {"gnss_all_dropout", "dead_reckoning", 3.0, 2.0},
-    {"gyro1_drift", "heading_ref_rejected", 75.0, 56.3},  // 0.02 deg/s: at about 1.1 deg
+    {"gyro1_drift", "heading_ref_rejected", 75.0, 56.1},  // 0.02 deg/s: at about 1.1 deg
     {"gyro1_dropout", "heading_ref_rejected", 6.5, 5.0},
     {"gyro1_freeze", "heading_ref_rejected", 5.0, 3.8},
     {"gyro1_step", "heading_ref_rejected", 4.0, 3.0},

@@ -268,6 +268,13 @@ TEST_F(BadScenarioTest, OverridesReplaceFieldsAndBadOnesAreNamed) {
   auto exponent = load_sil_scenario(path, {{"estimator.slow_fix_gain_exponent", "1.5"}});
   ASSERT_FALSE(exponent.ok());
   EXPECT_EQ(exponent.error().field, "estimator.slow_fix_gain_exponent");
+  auto w0 = load_sil_scenario(path, {{"estimator.wave_frequency_rad_s", "[0.74, 0.74, 0.6]"}});
+  ASSERT_TRUE(w0.ok()) << w0.error().message();
+  ASSERT_TRUE(w0.value().estimator.wave_frequency_rad_s.has_value());
+  EXPECT_DOUBLE_EQ((*w0.value().estimator.wave_frequency_rad_s)[2], 0.6);
+  auto bad_w0 = load_sil_scenario(path, {{"estimator.wave_frequency_rad_s", "[0.7, 0.0, 0.7]"}});
+  ASSERT_FALSE(bad_w0.ok());
+  EXPECT_EQ(bad_w0.error().field, "estimator.wave_frequency_rad_s");
 }
 
 }  // namespace

@@ -6,7 +6,7 @@
 // (sim_host/scenarios/sites/: southern hemisphere, across the 180 deg meridian).
 //
 // Each scenario is checked against the goal of its condition. Goals that the default does not
-// meet on a scenario (measured 2026-12-17, listed in kNotMet with the figure and the reason)
+// meet on a scenario (measured 2026-12-21, listed in kNotMet with the figure and the reason)
 // are NOT asserted as goals: the test prints "NOT MET" with the value and asserts only a
 // regression bound (measured value plus about 20 %), so a regression is still caught and the
 // gap stays visible. README.md of the set has the table.
@@ -38,81 +38,41 @@ struct NotMet {
   double regression_bound;  ///< asserted instead of the goal: the measured value + about 20 %
 };
 
-// Measured on 2026-12-17 with the default of firmware/config/vessels/paper_ship_76m/controller.json
-// (comment: the value and the goal). Why (sim_host/scenarios/station_keeping/README.md):
-// condition 1: the 6-DOF plant's low-frequency wave loads (about 1.1 MN m of yaw moment at
-// 0.005-0.05 Hz, none without waves) lie above the bandwidth that the drives' 2-3 s lags leave
-// the feedback; condition 2: 1 Hz GNSS and the model error cost position accuracy, which the
-// thrust-variation goal does not leave room to buy back.
+// Measured on 2026-12-21 with the default of firmware/config/vessels/paper_ship_76m/controller.json
+// and the plant's two-time-scale loads (its default since that day; sim_host/plant/README.md),
+// each hold judged over 20 min from 180 s after the engage (comment: the value and the goal).
+// Why (sim_host/scenarios/station_keeping/README.md): condition 1's heading and 1 Hz position
+// errors are low-frequency motion at 0.01-0.04 Hz under Hs 3 m waves (none without waves, the
+// same without gusts) that the heading loop does not reject: the commanded yaw moment follows
+// the error (correlation -0.92), and neither the horizons, the demand filter nor the wave
+// filter's w_0 moved it by more than 0.07 deg; the move's overshoots are of the truth with its
+// wave-frequency motion.
 constexpr NotMet kNotMet[] = {
-    {"hold_c1_am075_d075", "lf_position_rms_m", 0.71},     // 0.584 (goal 0.5)
-    {"hold_c1_am075_d075", "lf_position_max_m", 3.2},      // 2.659 (goal 2)
-    {"hold_c1_am075_d075", "lf_heading_rms_deg", 0.51},    // 0.420 (goal 0.3)
-    {"hold_c1_am075_d075", "lf_heading_max_deg", 2.1},     // 1.673 (goal 1.5)
-    {"hold_c1_am075_d125", "lf_position_rms_m", 0.78},     // 0.647 (goal 0.5)
-    {"hold_c1_am075_d125", "lf_position_max_m", 3.8},      // 3.117 (goal 2)
-    {"hold_c1_am075_d125", "lf_heading_rms_deg", 0.53},    // 0.441 (goal 0.3)
-    {"hold_c1_am075_d125", "lf_heading_max_deg", 2.2},     // 1.796 (goal 1.5)
-    {"hold_c1_am125_d075", "lf_position_rms_m", 0.84},     // 0.699 (goal 0.5)
-    {"hold_c1_am125_d075", "lf_position_max_m", 4.2},      // 3.438 (goal 2)
-    {"hold_c1_am125_d075", "lf_heading_rms_deg", 0.59},    // 0.488 (goal 0.3)
-    {"hold_c1_am125_d075", "lf_heading_max_deg", 2.3},     // 1.881 (goal 1.5)
-    {"hold_c1_am125_d125", "lf_position_rms_m", 0.96},     // 0.797 (goal 0.5)
-    {"hold_c1_am125_d125", "lf_position_max_m", 4.7},      // 3.838 (goal 2)
-    {"hold_c1_am125_d125", "lf_heading_rms_deg", 0.65},    // 0.541 (goal 0.3)
-    {"hold_c1_am125_d125", "lf_heading_max_deg", 2.7},     // 2.243 (goal 1.5)
-    {"hold_c1_env045", "lf_position_rms_m", 1.1},          // 0.855 (goal 0.5)
-    {"hold_c1_env045", "lf_position_max_m", 3.1},          // 2.523 (goal 2)
-    {"hold_c1_env045", "lf_heading_rms_deg", 0.96},        // 0.792 (goal 0.3)
-    {"hold_c1_env045", "lf_heading_max_deg", 3.3},         // 2.680 (goal 1.5)
-    {"hold_c1_env135", "lf_position_rms_m", 0.87},         // 0.723 (goal 0.5)
-    {"hold_c1_env135", "lf_position_max_m", 2.9},          // 2.335 (goal 2)
-    {"hold_c1_env135", "lf_heading_rms_deg", 1.1},         // 0.878 (goal 0.3)
-    {"hold_c1_env135", "lf_heading_max_deg", 4.4},         // 3.594 (goal 1.5)
-    {"hold_c1_env180", "lf_position_rms_m", 1.1},          // 0.835 (goal 0.5)
-    {"hold_c1_env180", "lf_position_max_m", 2.9},          // 2.344 (goal 2)
-    {"hold_c1_env180", "lf_heading_rms_deg", 0.45},        // 0.374 (goal 0.3)
-    {"hold_c1_env270", "lf_position_rms_m", 0.62},         // 0.514 (goal 0.5)
-    {"hold_c1_gnss10hz", "lf_position_rms_m", 0.86},       // 0.714 (goal 0.5)
-    {"hold_c1_gnss10hz", "lf_position_max_m", 2.8},        // 2.267 (goal 2)
-    {"hold_c1_gnss10hz", "lf_heading_rms_deg", 0.68},      // 0.566 (goal 0.3)
-    {"hold_c1_gnss10hz", "lf_heading_max_deg", 3.8},       // 3.129 (goal 1.5)
-    {"hold_c1_gnss1hz", "lf_position_rms_m", 1.2},         // 0.986 (goal 0.5)
-    {"hold_c1_gnss1hz", "lf_position_max_m", 3.4},         // 2.799 (goal 2)
-    {"hold_c1_gnss1hz", "lf_heading_rms_deg", 0.68},       // 0.564 (goal 0.3)
-    {"hold_c1_gnss1hz", "lf_heading_max_deg", 3.8},        // 3.107 (goal 1.5)
-    {"hold_c2_am125_d075", "lf_position_max_m", 1.3},      // 1.015 (goal 1)
-    {"hold_c2_am125_d125", "lf_position_rms_m", 0.39},     // 0.317 (goal 0.3)
-    {"hold_c2_am125_d125", "lf_position_max_m", 1.3},      // 1.016 (goal 1)
-    {"hold_c2_heading350", "lf_position_rms_m", 0.43},     // 0.358 (goal 0.3)
-    {"hold_c2_heading350", "lf_position_max_m", 1.9},      // 1.573 (goal 1)
-    {"move_c1_100m_30deg", "lf_position_rms_m", 0.83},     // 0.689 (goal 0.5)
-    {"move_c1_100m_30deg", "lf_heading_rms_deg", 0.55},    // 0.451 (goal 0.3)
-    {"move_c1_100m_30deg", "overshoot_heading_deg", 3.8},  // 3.086 (goal 2)
+    {"hold_c1_env045", "lf_heading_rms_deg", 0.48},        // 0.392 (goal 0.3)
+    {"hold_c1_env135", "lf_heading_rms_deg", 0.65},        // 0.540 (goal 0.3)
+    {"hold_c1_env135", "lf_heading_max_deg", 2.1},         // 1.748 (goal 1.5)
+    {"hold_c1_env180", "lf_position_rms_m", 0.62},         // 0.515 (goal 0.5)
+    {"hold_c1_env180", "lf_heading_rms_deg", 0.41},        // 0.339 (goal 0.3)
+    {"hold_c1_gnss10hz", "lf_heading_rms_deg", 0.44},      // 0.362 (goal 0.3)
+    {"hold_c1_gnss1hz", "lf_position_rms_m", 0.71},        // 0.587 (goal 0.5)
+    {"hold_c1_gnss1hz", "lf_position_max_m", 2.7},         // 2.234 (goal 2)
+    {"hold_c1_gnss1hz", "lf_heading_rms_deg", 0.44},       // 0.365 (goal 0.3)
+    {"move_c1_100m_30deg", "lf_position_rms_m", 0.64},     // 0.531 (goal 0.5)
+    {"move_c1_100m_30deg", "lf_heading_rms_deg", 0.5},     // 0.410 (goal 0.3)
+    {"move_c1_100m_30deg", "overshoot_east_m", 2.7},       // 2.224 (goal 2; met before 2026-12-21)
+    {"move_c1_100m_30deg", "overshoot_heading_deg", 3.2},  // 2.618 (goal 2)
     // The second vessel (MSS supply vessel, 82.8 m, firmware/config/vessels/mss_supply_82m/,
-    // sim_host/scenarios/mss_supply/README.md), measured 2026-12-18 with its package's tuning.
-    // Beam environment (env000, env180): the engage transient (DP engaged at t = 0 with the
-    // bias estimate at zero) is still in the window's first minutes, and ShipX's low sway
-    // damping (M22 / D22 = 125 s) lets the vessel move further before the bias converges;
+    // sim_host/scenarios/mss_supply/README.md), measured 2026-12-21 with its package's tuning.
+    // env090: both stern azimuths (which do not reverse) slew through 180 deg for 12 s when the
+    // small surge demand changes sign (1306-1318 s), a bow tunnel meanwhile holds its limit and
+    // `saturation` rises once for 3.6 s (thrust biasing would avoid the slew; not built);
     // heading120: one position reference rejected for 3 s (a 1 Hz GNSS jump test).
-    {"mss_hold_c1_env000", "lf_position_rms_m", 1.6},    // 1.284 (goal 0.5)
-    {"mss_hold_c1_env000", "lf_position_max_m", 7.0},    // 5.823 (goal 2)
-    {"mss_hold_c1_env000", "lf_heading_rms_deg", 0.65},  // 0.541 (goal 0.3)
-    {"mss_hold_c1_env000", "lf_heading_max_deg", 2.4},   // 1.938 (goal 1.5)
-    {"mss_hold_c1_env135", "lf_position_rms_m", 1.2},    // 0.954 (goal 0.5)
-    {"mss_hold_c1_env135", "lf_position_max_m", 5.0},    // 4.131 (goal 2)
-    {"mss_hold_c1_env135", "lf_heading_rms_deg", 0.87},  // 0.723 (goal 0.3)
-    {"mss_hold_c1_env135", "lf_heading_max_deg", 3.2},   // 2.604 (goal 1.5)
-    {"mss_hold_c2_env000", "lf_position_rms_m", 0.68},   // 0.560 (goal 0.3)
-    {"mss_hold_c2_env000", "lf_position_max_m", 3.4},    // 2.782 (goal 1)
-    {"mss_hold_c2_env000", "lf_heading_max_deg", 0.66},  // 0.544 (goal 0.5)
-    {"mss_hold_c2_env180", "lf_position_max_m", 1.8},    // 1.417 (goal 1)
+    {"mss_hold_c1_env000", "lf_position_rms_m", 0.63},   // 0.517 (goal 0.5)
+    {"mss_hold_c1_env135", "lf_heading_rms_deg", 0.46},  // 0.378 (goal 0.3)
+    {"mss_hold_c1_env135", "lf_heading_max_deg", 2.4},   // 1.944 (goal 1.5)
+    {"mss_hold_c2_env000", "lf_position_max_m", 1.3},    // 1.069 (goal 1)
+    {"mss_hold_c2_env090", "alarm_edges", 1.0},          // 1 (goal 0)
     {"mss_hold_c2_heading120", "alarm_edges", 1.0},      // 1 (goal 0)
-    // Sites (sim_host/scenarios/sites/): the same figures as the same file at the package's datum
-    // (60 N, 2.5 E; the site changes nothing), the maximum in the engage transient (t = 67 s).
-    {"site_hold_c2_sydney", "lf_position_max_m", 1.5},                      // 1.230 (goal 1)
-    {"site_hold_c2_sydney", "lf_heading_max_deg", 0.68},                    // 0.560 (goal 0.5)
-    {"site_move_c2_across_antimeridian_east", "lf_heading_rms_deg", 0.19},  // 0.156 (goal 0.15)
 };
 
 const NotMet* not_met(const std::string& name, const std::string& metric) {
