@@ -16,10 +16,11 @@ add_test(NAME hil.closed_loop_paper_move
 set_tests_properties(hil.closed_loop_paper_move PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900
   FIXTURES_SETUP hil_closed_loop_paper_move)
 
-# Test 2: station keeping in condition 1, 1200 s after the engage.
+# Test 2: station keeping in condition 1, 1380 s after the engage (judged over the last 1200 s,
+# after the 180 s start-up, as the SIL sets).
 add_test(NAME hil.closed_loop_station_keeping
   COMMAND "${_cl}/run_closed_loop.sh" "${PROJECT_BINARY_DIR}" "${_out}/station_keeping"
-          --case station_keeping --time-scale 1 --duration-s 1200 --clock virtual
+          --case station_keeping --time-scale 1 --duration-s 1380 --clock virtual
   WORKING_DIRECTORY "${_out}")
 set_tests_properties(hil.closed_loop_station_keeping PROPERTIES LABELS hil RUN_SERIAL TRUE
   TIMEOUT 1200)

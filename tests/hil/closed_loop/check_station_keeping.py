@@ -1,12 +1,14 @@
 #!/usr/bin/python3
 """Checks of the station-keeping HIL run (test 2; run under Debian's /usr/bin/python3).
 
-    check_station_keeping.py OUT_DIR [--hold-s 1200] [--thrusters JSON]
+    check_station_keeping.py OUT_DIR [--hold-s 1200] [--start-up-s 0] [--thrusters JSON]
+                             [--assert-goal pos_rms|pos_max|head_rms|head_max ...]
                              [--max-pos-rms-m X --max-pos-max-m X --max-head-rms-deg X
                               --max-head-max-deg X] [--lf-cutoff-hz 0.04]
 
-From the plant's truth (OUT_DIR/plant/truth.csv, every plant tick) over HOLD_S simulated seconds
-from the engage (the first OperatorCommand on the control bus): position error (horizontal
+From the plant's truth (OUT_DIR/plant/truth.csv, every plant tick) from START_UP_S to HOLD_S
+simulated seconds after the engage (the first OperatorCommand on the control bus; the SIL sets
+judge from 180 s, sim_host/scenarios/station_keeping/README.md "Start-up"): position error (horizontal
 distance to the setpoint dpfw holds, its logged sp_n/sp_e/sp_psi) and heading error, RMS and
 maximum, for the total motion and for the low-frequency motion (north, east and heading through
 a zero-phase 2nd-order Butterworth low-pass, forward and backward, cut-off LF_CUTOFF_HZ: removes
@@ -24,8 +26,8 @@ variation <= 5 limits per 100 s per axis; no alarm rising edge after start-up bu
 which rises only for a limit held for its 5 s delay), the bounds given with --max-* (regression
 bounds: what the firmware measures, with a margin, tests/hil/closed_loop/run_closed_loop.sh) and
 the timing. Issue 12's footprint and heading goals for condition 1 (low-frequency 0.5 m RMS,
-2 m max, 0.3 deg RMS, 1.5 deg max), which the default does not meet (SIL evidence:
-sim_host/scenarios/station_keeping/README.md), are printed as GOAL lines, PASS or NOT MET.
+2 m max, 0.3 deg RMS, 1.5 deg max) are printed as GOAL lines, PASS or NOT MET; those named with
+--assert-goal (the ones the default meets in SIL and here) are asserted too.
 """
 import argparse
 import json
@@ -60,6 +62,11 @@ def main():
                     help="generalised force limits surge N, sway N, yaw N m (Table 3)")
     ap.add_argument("--max-tv-limits-per-100s", type=float, default=5.0)
     ap.add_argument("--alarm-from-s", type=float, default=60.0)
+    ap.add_argument("--start-up-s", type=float, default=0.0,
+                    help="the figures are taken from this long after the engage on")
+    ap.add_argument("--assert-goal", action="append", default=[],
+                    choices=["pos_rms", "pos_max", "head_rms", "head_max"],
+                    help="assert this low-frequency goal of issue 12 (repeatable)")
     a = ap.parse_args()
 
     truth = load_truth(a.out_dir)
@@ -69,8 +76,9 @@ def main():
     if not cmds:
         return 1
     t_engage = cmds[0][0]
-    t0, t1 = t_engage, t_engage + a.hold_s
-    print("engage_plant_time_s %.2f" % t_engage)
+    t0, t1 = t_engage + a.start_up_s, t_engage + a.hold_s
+    check(a.start_up_s < a.hold_s, "start-up shorter than the hold")
+    print("engage_plant_time_s %.2f (figures from %.0f s after it)" % (t_engage, a.start_up_s))
     print("plant_time_end_s %.2f" % t[-1])
     check(t[-1] >= t1 - 0.5, "run covers %.0f s after the engage" % a.hold_s)
 
@@ -148,14 +156,14 @@ def main():
     dwin = (dt >= t0) & (dt <= t1)
     span = float(dt[dwin][-1] - dt[dwin][0]) if dwin.sum() > 1 else 0.0
     # dpfw's log ends when the guest stops it, a few tens of plant seconds before the plant's.
-    check(span >= 0.95 * a.hold_s, "dpfw log covers 95 %% of the hold (%.0f s)" % span)
+    check(span >= 0.95 * (t1 - t0), "dpfw log covers 95 %% of the window (%.0f s)" % span)
     tv = []
     for k, (col, lim) in enumerate(zip(("tau_x", "tau_y", "tau_n"), a.limits)):
         tau = np.array([float(r[col]) for r in dpfw])[dwin]
         tv.append(float(np.abs(np.diff(tau)).sum()) / lim / max(span, 1e-9) * 100.0)
     print("commanded force total variation per 100 s (limits): surge %.3f sway %.3f yaw %.3f" % tuple(tv))
     alarms = np.array([int(r["alarms"]) for r in dpfw])
-    awin = dt >= t0 + a.alarm_from_s
+    awin = dt >= t_engage + a.alarm_from_s
     al = alarms[awin]
     names = alarm_names()  # firmware/app/alarms.hpp
     edges = {}
@@ -175,10 +183,13 @@ def main():
     other = sum(n for k, n in edges.items() if k != "saturation")
     goal(float(other), 0.0, "alarm edges after start-up (not saturation)")
     check(other == 0, "no alarm rising edge after start-up but saturation")
-    goal(lf["pos_rms"], 0.5, "low-frequency position error RMS (m)")
-    goal(lf["pos_max"], 2.0, "low-frequency position error max (m)")
-    goal(lf["head_rms"], 0.3, "low-frequency heading error RMS (deg)")
-    goal(lf["head_max"], 1.5, "low-frequency heading error max (deg)")
+    for key, bound, what in (("pos_rms", 0.5, "low-frequency position error RMS (m)"),
+                             ("pos_max", 2.0, "low-frequency position error max (m)"),
+                             ("head_rms", 0.3, "low-frequency heading error RMS (deg)"),
+                             ("head_max", 1.5, "low-frequency heading error max (deg)")):
+        goal(lf[key], bound, what)
+        if key in a.assert_goal:
+            check(lf[key] <= bound, "issue 12 goal: %s <= %.1f" % (what, bound))
     check(tot["pos_rms"] <= a.max_pos_rms_m, "total position error RMS <= %.2f m" % a.max_pos_rms_m)
     check(tot["pos_max"] <= a.max_pos_max_m, "total position error max <= %.2f m" % a.max_pos_max_m)
     check(tot["head_rms"] <= a.max_head_rms_deg,

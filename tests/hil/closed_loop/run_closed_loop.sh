@@ -15,8 +15,9 @@
 #                    (default 600) simulated seconds; check_closed_loop.py: target held within
 #                    1 m and 1 deg over the last 100 s, canmatrix decoding, bus load.
 #   station_keeping  test 2: condition 1 (sim_host/scenarios/paper/environment/condition1.toml),
-#                    engage at the estimate (0, 0, 0 deg), hold S (default 1200) simulated
-#                    seconds; check_station_keeping.py: errors, thrust utilisation, timing.
+#                    engage at the estimate (0, 0, 0 deg), hold S (default 1380) simulated
+#                    seconds, judged from 180 s on; check_station_keeping.py: errors, thrust
+#                    utilisation, timing.
 #   faults           issue 13: the failure sequence of sim_host/scenarios/faults/hil/ in
 #                    condition 2; check_faults.py.
 #   restart          issue 13: condition 2, dpfw killed (SIGKILL) 60 s after the engage and
@@ -72,7 +73,7 @@ case $CASE in
   station_keeping)
     SCENARIO=$REPO/sim_host/scenarios/paper/environment/condition1.toml
     SETPOINT=()
-    DURATION=${DURATION:-1200} ;;
+    DURATION=${DURATION:-1380} ;;
   faults)
     # Issue 13: four single failures in one boot (dp-plant-node --faults), station keeping in
     # condition 2 (condition 1's fault-free heading already exceeds the 3 deg criterion).
@@ -139,14 +140,16 @@ case $CASE in
       --north 100 --east 100 --heading-deg 30 --tol-m 1.0 --tol-deg 1.0 --hold-s 100 ;;
   station_keeping)
     # Asserted: issue 12's condition-1 goals that the default meets (force variation <= 5 limits
-    # per 100 s per axis, no alarm edge after start-up but a held saturation) and regression
-    # bounds on the total motion: the figures measured on 2026-12-17 with the ship tuning
-    # (K = 1, virtual clock: 0.926 m RMS, 3.293 m max, low-frequency 0.764 m / 2.281 m, heading
-    # low-frequency 0.640 deg / 3.152 deg RMS / max) plus about 25 %; before issue 12 (paper
-    # tuning) 0.716 m RMS. Issue 12's footprint and heading goals for condition 1 are printed
-    # as GOAL lines (NOT MET, see sim_host/scenarios/station_keeping/README.md).
+    # per 100 s per axis, no alarm edge after start-up but a held saturation, low-frequency
+    # position 0.5 m RMS and 2 m max), judged from 180 s after the engage as the SIL sets are,
+    # and regression bounds on the total motion: the figures measured on 2026-12-21 with the
+    # plant's two-time-scale loads (K = 1, virtual clock, 180-1380 s after the engage: 0.686 m
+    # RMS, 2.491 m max, heading 0.606 / 2.835 deg RMS / max; low-frequency 0.433 m / 1.536 m,
+    # 0.365 / 1.468 deg) plus about 25 %. The heading goals are printed as GOAL lines (RMS
+    # NOT MET; the max met by 2 % and not asserted: sim_host/scenarios/station_keeping/README.md).
     /usr/bin/python3 "$HERE/check_station_keeping.py" "$OUT" --hold-s "$DURATION" \
-      --max-pos-rms-m 1.2 --max-pos-max-m 4.2 --max-head-rms-deg 1.0 --max-head-max-deg 6.0 \
+      --start-up-s 180 --alarm-from-s 180 --assert-goal pos_rms --assert-goal pos_max \
+      --max-pos-rms-m 0.85 --max-pos-max-m 3.1 --max-head-rms-deg 0.75 --max-head-max-deg 3.6 \
       --max-tv-limits-per-100s 5.0 ;;
   faults)
     /usr/bin/python3 "$HERE/check_faults.py" "$OUT" "$FAULTS" --hold-s "$DURATION" ;;
