@@ -12,6 +12,7 @@ namespace dp::plant {
 namespace {
 
 using io::non_negative;
+using io::only_keys;
 using io::optional_table;
 using io::positive;
 using io::required_table;
@@ -36,6 +37,7 @@ T take(LoadResult<T> r) {
 
 void read_environment(const toml::table& root, EnvironmentConditions& env) {
   if (const toml::table* w = optional_table(root, "wind")) {
+    only_keys(*w, "wind", {"speed_m_s", "from_deg", "gust", "gust_components"});
     env.wind.mean_speed_m_s = non_negative(number(*w, "wind", "speed_m_s"), "wind.speed_m_s");
     env.wind.from_direction_rad = number(*w, "wind", "from_deg") * kRadPerDeg;
     const std::string gust = text(*w, "wind", "gust", "none");
@@ -53,6 +55,9 @@ void read_environment(const toml::table& root, EnvironmentConditions& env) {
         positive(number(*w, "wind", "gust_components", 60.0), "wind.gust_components"));
   }
   if (const toml::table* s = optional_table(root, "waves")) {
+    only_keys(
+        *s, "waves",
+        {"spectrum", "hs_m", "tp_s", "gamma", "from_deg", "spreading_s", "components", "drift"});
     const std::string spec = text(*s, "waves", "spectrum");
     auto& sea = env.sea;
     if (spec == "none") {
@@ -90,6 +95,9 @@ void read_environment(const toml::table& root, EnvironmentConditions& env) {
     }
   }
   if (const toml::table* c = optional_table(root, "current")) {
+    only_keys(*c, "current",
+              {"speed_m_s", "to_deg", "variation", "time_constant_s", "speed_std_m_s",
+               "direction_std_deg"});
     auto& cur = env.current;
     cur.speed_m_s = non_negative(number(*c, "current", "speed_m_s"), "current.speed_m_s");
     cur.to_direction_rad = number(*c, "current", "to_deg") * kRadPerDeg;
@@ -120,6 +128,7 @@ std::vector<ThrustScheduleEntry> read_schedule(const toml::table& root,
     out.push_back({0.0, std::vector<ThrusterDemand>(thrusters.size()), Vector6::Zero()});
     return out;
   }
+  only_keys(*thrust, "thrust", {"schedule"});
   const toml::node* sched = thrust->get("schedule");
   if (sched == nullptr) throw FieldError("thrust.schedule", "missing field");
   const toml::array* arr = sched->as_array();
@@ -130,6 +139,7 @@ std::vector<ThrustScheduleEntry> read_schedule(const toml::table& root,
     const std::string p = "thrust.schedule[" + std::to_string(k) + "]";
     const toml::table* e = table_at(*arr, k);
     if (e == nullptr) throw FieldError(p, "expected a table");
+    only_keys(*e, p, {"time_s", "generalised_force_N", "thrusters"});
     ThrustScheduleEntry entry;
     entry.time_s = non_negative(number(*e, p, "time_s"), p + ".time_s");
     if (k == 0 && entry.time_s != 0.0) throw FieldError(p + ".time_s", "first entry must be at 0");
@@ -164,6 +174,7 @@ std::vector<ThrustScheduleEntry> read_schedule(const toml::table& root,
         const std::string pd = p + ".thrusters[" + std::to_string(i) + "]";
         const toml::table* dt = table_at(*da, i);
         if (dt == nullptr) throw FieldError(pd, "expected a table");
+        only_keys(*dt, pd, {"id", "thrust_N", "azimuth_deg"});
         const std::string id = text(*dt, pd, "id");
         std::size_t idx = thrusters.size();
         for (std::size_t t = 0; t < thrusters.size(); ++t) {
@@ -188,8 +199,12 @@ Scenario parse(const toml::table& root, const std::string& path) {
   if (format != "dp-plant scenario 1") {
     throw FieldError("format", "expected \"dp-plant scenario 1\", got \"" + format + "\"");
   }
+  // A typo is refused, never ignored (issue 19): every table lists the keys it reads.
+  only_keys(root, "",
+            {"format", "files", "simulation", "initial", "wind", "waves", "current", "thrust"});
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   const toml::table& files = required_table(root, "files");
+  only_keys(files, "files", {"vessel", "thrusters", "sensors"});
   auto resolve = [&](const std::string& key) {
     return (base / text(files, "files", key)).string();
   };
@@ -198,6 +213,9 @@ Scenario parse(const toml::table& root, const std::string& path) {
   sc.plant.sensors = take(load_sensor_config(resolve("sensors")));
 
   const toml::table& sim = required_table(root, "simulation");
+  only_keys(sim, "simulation",
+            {"duration_s", "step_s", "seed", "output_interval_s", "two_time_scale",
+             "low_frequency_filter_rad_s"});
   sc.duration_s = positive(number(sim, "simulation", "duration_s"), "simulation.duration_s");
   sc.plant.step_s =
       positive(number(sim, "simulation", "step_s", kDefaultStepS), "simulation.step_s");
@@ -220,6 +238,8 @@ Scenario parse(const toml::table& root, const std::string& path) {
                "simulation.low_frequency_filter_rad_s");
 
   if (const toml::table* init = optional_table(root, "initial")) {
+    only_keys(*init, "initial",
+              {"north_m", "east_m", "heading_deg", "surge_m_s", "sway_m_s", "yaw_rate_deg_s"});
     auto& e = sc.plant.initial.eta;
     e[kSurge] = number(*init, "initial", "north_m", 0.0);
     e[kSway] = number(*init, "initial", "east_m", 0.0);

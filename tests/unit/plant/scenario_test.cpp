@@ -73,6 +73,17 @@ TEST_F(BadScenario, MissingWrongTypeAndNonPhysicalAreRefused) {
       {"[simulation]\nduration_s = 10\nseed = 1\n[thrust]\n[[thrust.schedule]]\ntime_s = 0\n"
        "thrusters = [{ id = \"nope\", thrust_N = 1 }]\n",
        "thrust.schedule[0].thrusters[0].id", "no thruster"},
+      // A typo is refused, in every table (issue 19), never ignored.
+      {"[simulation]\nduration_s = 10\nseed = 1\n[waves]\nspectrum = \"jonswap\"\nhs_m = 1\n"
+       "tp_s = 8\nfrom_deg = 0\ngama = 3.3\n",
+       "waves.gama", "unknown field"},
+      {"[simulation]\nduration_s = 10\nseed = 1\ntwo_timescale = true\n",
+       "simulation.two_timescale", "unknown field"},
+      {"[simulation]\nduration_s = 10\nseed = 1\n[currnet]\nspeed_m_s = 1\n", "currnet",
+       "unknown field"},
+      {"[simulation]\nduration_s = 10\nseed = 1\n[thrust]\n[[thrust.schedule]]\ntime_s = 0\n"
+       "thrusters = [{ id = \"bow_tunnel_1\", thrust = 1 }]\n",
+       "thrust.schedule[0].thrusters[0].thrust", "unknown field"},
   };
   for (const auto& c : cases) {
     const std::string p = write(header() + c.body);
