@@ -59,6 +59,9 @@ struct DecoderCounters : FieldCounters {
   EventCounter unexpected_thruster;  ///< feedback for a thruster index beyond thruster_count
   EventCounter not_for_us;           ///< valid frames this node sends itself (echo) or ignores
   EventCounter alert_acks_dropped;   ///< acknowledgements beyond kMaxAlertAcksPerCycle per cycle
+  /// OperatorCommands that replaced one the cycle had not taken yet (the later one wins: two
+  /// panels, or a panel's repetition inside one cycle).
+  EventCounter operator_commands_superseded;
 };
 
 class FrameDecoder {

@@ -476,6 +476,7 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   line("decoder", "unexpected_thruster", d.unexpected_thruster);
   line("decoder", "not_for_us", d.not_for_us);
   line("decoder", "alert_acks_dropped", d.alert_acks_dropped);
+  line("decoder", "operator_commands_superseded", d.operator_commands_superseded);
   const dp::app::EncoderCounters& e = n.encoder_counters();
   std::printf("encoder.frames %u\nencoder.clamped %u\nencoder.non_finite %u\n", e.frames.value(),
               e.clamped.value(), e.non_finite.value());

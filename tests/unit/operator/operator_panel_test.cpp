@@ -139,6 +139,23 @@ TEST(OperatorPanelTest, ModeRequestRepeatedThenNoChange) {
   EXPECT_NEAR(rig.inputs.operator_command.value.heading_rad, dp::kTwoPi - 0.5, 1e-4);
 }
 
+// Two OperatorCommands before the cycle took the first: the later one wins and the replaced one
+// is counted (issue 19: nothing dropped silently).
+TEST(OperatorPanelTest, ACommandReplacedBeforeTheCycleTookItIsCounted) {
+  Rig rig;
+  rig.panel.request(ModeRequest::kDynamicPositioning, 10.0, -20.0, 1.0);
+  rig.cycle();  // the E2E receiver synchronises on the first frame
+  rig.cycle();
+  ASSERT_TRUE(rig.inputs.operator_command.fresh);
+  EXPECT_EQ(rig.decoder.counters().operator_commands_superseded.value(), 0U);
+  rig.cycle();  // nobody took the previous one
+  EXPECT_EQ(rig.decoder.counters().operator_commands_superseded.value(), 1U);
+  rig.inputs.operator_command.fresh = false;  // as DpNode does when it takes a command
+  rig.cycle();
+  EXPECT_EQ(rig.decoder.counters().operator_commands_superseded.value(), 1U);
+  EXPECT_EQ(rig.inputs.operator_command.value.mode, ModeRequest::kNoChange);
+}
+
 // A reset from a panel without a setpoint of its own (dpctl reset-thrusters) is sent in
 // mode_repeat frames and then nothing: a made-up setpoint would move the ship. From a panel
 // with a setpoint, the reset carries it and the panel goes on with it.
