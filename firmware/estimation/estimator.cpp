@@ -24,7 +24,11 @@ Status Estimator::init(const EstimatorConfig& cfg) noexcept {
       !(cfg.position_hold_s >= 0.0 && cfg.position_hold_s <= 60.0) ||
       !(cfg.wind_feedforward_time_constant_s >= 0.0 &&
         cfg.wind_feedforward_time_constant_s <= 600.0) ||
-      !(cfg.slow_fix_gain_exponent >= 0.0 && cfg.slow_fix_gain_exponent <= 1.0)) {
+      !(cfg.slow_fix_gain_exponent >= 0.0 && cfg.slow_fix_gain_exponent <= 1.0) ||
+      !(cfg.heading_kinematics_time_constant_s == 0.0 ||
+        (cfg.heading_kinematics_time_constant_s >= 2.0 * cfg.observer.period_s &&
+         cfg.heading_kinematics_time_constant_s <= 600.0)) ||
+      !(cfg.heading_kinematics_damping >= 0.3 && cfg.heading_kinematics_damping <= 2.0)) {
     return Status::kInvalidArgument;
   }
   for (std::size_t k = 0; k < cfg.position_count; ++k) {
@@ -223,6 +227,33 @@ void Estimator::write_alarms(EstimatorOutput& out) const noexcept {
   }
 }
 
+Vector3 Estimator::heading_kinematics_load(const EstimatorInput& in, const CheckedInputs& c,
+                                           double h) noexcept {
+  const double tc = cfg_.heading_kinematics_time_constant_s;
+  if (tc <= 0.0) {
+    return Vector3::Zero();
+  }
+  // psi_dot - r, rad/s; zero without an attitude (decays through the filter). The pitch rate is
+  // differenced per period: an MRU slower than the control rate gives steps, which the filter
+  // smooths.
+  double delta = 0.0;
+  if (in.attitude_valid && std::isfinite(in.roll_rad) && std::isfinite(in.pitch_rad)) {
+    if (have_pitch_) {
+      const double pitch_rate = (c.pitch_rad - last_pitch_rad_) / h;
+      delta = pitch_rate * std::tan(c.roll_rad) / std::cos(c.pitch_rad);
+    }
+    last_pitch_rad_ = c.pitch_rad;
+    have_pitch_ = true;
+  } else {
+    have_pitch_ = false;
+  }
+  // x'' = wn^2 (delta - x) - 2 zeta wn x', semi-implicit Euler (wn h <= 0.5 by init()).
+  const double wn = 1.0 / tc;
+  kin_v_ += h * (wn * wn * (delta - kin_x_) - 2.0 * cfg_.heading_kinematics_damping * wn * kin_v_);
+  kin_x_ += h * kin_v_;
+  return cfg_.observer.mass.col(2) * kin_v_ + cfg_.observer.damping.col(2) * kin_x_;
+}
+
 Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept {
   if (!initialised_) {
     return Status::kNotInitialised;
@@ -239,7 +270,8 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
 
   // Feed-forward and observer.
   const Vector3 tau_wind = wind_force(in);
-  Vector3 tau_ff = tau_wind;
+  const Vector3 tau_kin = heading_kinematics_load(in, checked, h);
+  Vector3 tau_ff = tau_wind + tau_kin;
   if (cfg_.use_memory_in_observer) {
     tau_ff -= mu_hat_;
   }
@@ -265,7 +297,8 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
   }
   wind_ff_ += (tc > 0.0 ? h / (tc + h) : 1.0) * (tau_wind - wind_ff_);
   out.tau_wind = wind_ff_;
-  out.tau_env = wind_ff_ + out.bias_body;
+  out.tau_kinematics = tau_kin;
+  out.tau_env = wind_ff_ + out.bias_body + tau_kin;
   out.valid = true;
   out.position_measured = position.fused_ok;
   out.position_held = inj.position_held;

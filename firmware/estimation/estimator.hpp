@@ -65,7 +65,9 @@ struct EstimatorOutput {
   Vector3 bias_body{Vector3::Zero()};  ///< R(psi)^T b
   Vector3 mu_hat{Vector3::Zero()};     ///< fluid memory (body)
   Vector3 tau_wind{Vector3::Zero()};   ///< wind feed-forward (body), low-passed (config)
-  Vector3 tau_env{Vector3::Zero()};    ///< tau_wind + bias_body (eq. 49's tau_env)
+  Vector3 tau_env{Vector3::Zero()};    ///< tau_wind + bias_body + tau_kinematics (eq. 49)
+  /// The heading kinematics' equivalent load (body; zero when off, EstimatorConfig).
+  Vector3 tau_kinematics{Vector3::Zero()};
   bool valid{false};                   ///< initialised from a first position and heading
   bool position_measured{false};       ///< a fused position entered the observer this period
   bool position_held{false};           ///< no fix this period: the last fix was injected (hold)
@@ -99,6 +101,17 @@ struct EstimatorConfig {
   /// not pull the estimate as hard as ten 10 Hz fixes of the same noise would. 0 = off (the
   /// published observer); 0.5 = the scale of the noise's standard deviation. [0, 1].
   double slow_fix_gain_exponent{0.0};
+  /// Heading kinematics feed-forward (issue 12), s; 0 = off. The gyro gives the Euler heading,
+  /// whose rate is psi_dot = (q sin(phi) + r cos(phi)) / cos(theta), not the body yaw rate r of
+  /// the 3-DOF model: under wave-frequency roll and pitch the product q sin(phi) has a
+  /// low-frequency part (coning) that turns the heading without any yaw moment. With
+  /// delta = theta_dot tan(phi) / cos(theta) (the r terms are second order), low-passed by a
+  /// 2nd-order filter (natural frequency 1 / this time constant, damping below), the heading
+  /// obeys the 3-DOF model with the known load M [0 0 delta_dot]' + D [0 0 delta]' (the model's
+  /// M and D), which the observer takes as a known load and the controller cancels (tau_env).
+  /// >= 0, finite.
+  double heading_kinematics_time_constant_s{0.0};
+  double heading_kinematics_damping{1.0};  ///< the filter's damping ratio, [0.3, 2]
 };
 
 struct EstimatorCounters {
@@ -156,6 +169,8 @@ class Estimator {
                                              const HeadingFix& heading) noexcept;
   [[nodiscard]] bool start(const PositionFixes& p, const HeadingFix& heading) noexcept;
   [[nodiscard]] Vector3 wind_force(const EstimatorInput& in) noexcept;
+  [[nodiscard]] Vector3 heading_kinematics_load(const EstimatorInput& in, const CheckedInputs& c,
+                                                double h) noexcept;
   [[nodiscard]] Injection injection(const PositionFixes& p, const HeadingFix& heading,
                                     TimeNs now_ns, double h) noexcept;
   void write_alarms(EstimatorOutput& out) const noexcept;
@@ -168,8 +183,12 @@ class Estimator {
   PositionReferences positions_{};
   HeadingReferences headings_{};
   Vector3 mu_hat_{Vector3::Zero()};
-  Vector3 wind_ff_{Vector3::Zero()};   ///< low-passed wind feed-forward (body)
-  bool wind_ff_started_{false};        ///< seeded with the first valid wind sample
+  Vector3 wind_ff_{Vector3::Zero()};  ///< low-passed wind feed-forward (body)
+  bool wind_ff_started_{false};       ///< seeded with the first valid wind sample
+  double last_pitch_rad_{0.0};        ///< heading kinematics: the previous period's pitch
+  bool have_pitch_{false};
+  double kin_x_{0.0};  ///< heading kinematics low-pass: delta (rad/s) and its rate (rad/s^2)
+  double kin_v_{0.0};
   Vector2 last_fix_{Vector2::Zero()};  ///< last accepted fused fix (CO, NED m)
   TimeNs last_fix_ns_{0};
   double fix_interval_s_{0.1};  ///< interval between the last two fixes (clamped), s

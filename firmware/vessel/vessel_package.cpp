@@ -622,6 +622,8 @@ Status read_estimation(File& f, estimation::EstimatorConfig& e, const VesselIden
           "heading_vote_gate_rad",
           "wind_feedforward_time_constant_s",
           "slow_fix_gain_exponent",
+          "heading_kinematics_time_constant_s",
+          "heading_kinematics_damping",
           "origin_lat_deg",
           "origin_lon_deg"});
   estimation::EstimatorConfig c = e;
@@ -711,6 +713,10 @@ Status read_estimation(File& f, estimation::EstimatorConfig& e, const VesselIden
   (void)f.number(r, "", "wind_feedforward_time_constant_s", "s", 0.0, 3600.0,
                  c.wind_feedforward_time_constant_s);
   (void)f.number(r, "", "slow_fix_gain_exponent", nullptr, 0.0, 1.0, c.slow_fix_gain_exponent);
+  (void)f.number(r, "", "heading_kinematics_time_constant_s", "s", 0.0, 600.0,
+                 c.heading_kinematics_time_constant_s);
+  (void)f.number(r, "", "heading_kinematics_damping", nullptr, 0.3, 2.0,
+                 c.heading_kinematics_damping);
   double lat = 0.0;
   double lon = 0.0;
   (void)f.number(r, "", "origin_lat_deg", "deg", -90.0, 90.0, lat);

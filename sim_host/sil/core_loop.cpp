@@ -130,6 +130,9 @@ RunRecord run_core(const SilScenario& sc, ControllerKind kind, control::Controll
     rec.tau_cmd.push_back(out.tau);
     rec.tau_alloc.push_back(aout.achieved);
     rec.tau_plant.push_back(horizontal(tr.tau_thrusters_N));
+    rec.tau_wind.push_back(horizontal(tr.tau_wind_N));
+    rec.tau_wave1.push_back(horizontal(tr.tau_wave_first_order_N));
+    rec.tau_drift.push_back(horizontal(tr.tau_wave_drift_N));
     std::vector<double> thrust(n_thr), dir(n_thr);
     for (std::size_t i = 0; i < n_thr; ++i) {
       thrust[i] = aout.commands[i].thrust_N;

@@ -38,6 +38,10 @@ void apply_estimator_overrides(const EstimatorOverrides& o, estimation::Estimato
   }
   if (o.cutoff_rad_s) e.observer.cutoff_rad_s = *o.cutoff_rad_s;
   if (o.wave_frequency_rad_s) e.observer.wave_frequency_rad_s = *o.wave_frequency_rad_s;
+  if (o.heading_kinematics_time_constant_s) {
+    e.heading_kinematics_time_constant_s = *o.heading_kinematics_time_constant_s;
+  }
+  if (o.heading_kinematics_damping) e.heading_kinematics_damping = *o.heading_kinematics_damping;
   if (o.slow_fix_gain_exponent) e.slow_fix_gain_exponent = *o.slow_fix_gain_exponent;
   if (o.k4_mass_normalised) e.observer.k4_mass_normalised = *o.k4_mass_normalised;
   if (o.k3_over_k4) e.observer.k3_over_k4 = *o.k3_over_k4;
@@ -182,6 +186,9 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
     rec.tau_cmd.push_back(tm.tau_cmd);
     rec.tau_alloc.push_back(tm.tau_allocated);
     rec.tau_plant.push_back(horizontal(tr.tau_thrusters_N));
+    rec.tau_wind.push_back(horizontal(tr.tau_wind_N));
+    rec.tau_wave1.push_back(horizontal(tr.tau_wave_first_order_N));
+    rec.tau_drift.push_back(horizontal(tr.tau_wave_drift_N));
     std::vector<double> thrust(n_thr, 0.0), dir(n_thr, 0.0);
     for (std::size_t i = 0; i < n_thr && i < tm.thruster_count; ++i) {
       thrust[i] = tm.thruster[i].enable ? tm.thruster[i].demand_ratio * rated[i] : 0.0;

@@ -260,7 +260,8 @@ void write_timeseries(const std::string& path, const RunRecord& rec) {
       "time_s,north_m,east_m,heading_deg,est_north_m,est_east_m,est_heading_deg,"
       "sp_north_m,sp_east_m,sp_heading_deg,tau_cmd_surge_N,tau_cmd_sway_N,tau_cmd_yaw_Nm,"
       "tau_alloc_surge_N,tau_alloc_sway_N,tau_alloc_yaw_Nm,tau_plant_surge_N,tau_plant_sway_N,"
-      "tau_plant_yaw_Nm",
+      "tau_plant_yaw_Nm,tau_wind_surge_N,tau_wind_sway_N,tau_wind_yaw_Nm,tau_wave1_surge_N,"
+      "tau_wave1_sway_N,tau_wave1_yaw_Nm,tau_drift_surge_N,tau_drift_sway_N,tau_drift_yaw_Nm",
       f);
   for (const auto& n : rec.thruster_names) {
     std::fprintf(f, ",%s_thrust_N,%s_direction_deg", n.c_str(), n.c_str());
@@ -272,7 +273,8 @@ void write_timeseries(const std::string& path, const RunRecord& rec) {
       const Eigen::Vector3d& e = (*v)[k];
       std::fprintf(f, ",%.4f,%.4f,%.4f", e[0], e[1], e[2] * kDegPerRad);
     }
-    for (const Vec3s* v : {&rec.tau_cmd, &rec.tau_alloc, &rec.tau_plant}) {
+    for (const Vec3s* v : {&rec.tau_cmd, &rec.tau_alloc, &rec.tau_plant, &rec.tau_wind,
+                           &rec.tau_wave1, &rec.tau_drift}) {
       const Eigen::Vector3d& e = (*v)[k];
       std::fprintf(f, ",%.1f,%.1f,%.1f", e[0], e[1], e[2]);
     }

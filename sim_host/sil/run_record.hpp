@@ -21,6 +21,9 @@ struct RunRecord {
   Vec3s tau_cmd;    ///< controller output, body [X_N, Y_N, N_Nm]
   Vec3s tau_alloc;  ///< achieved by the allocation commands, body
   Vec3s tau_plant;  ///< actual thruster forces on the hull (plant truth), body
+  /// Environment loads on the hull (plant truth, body [X_N, Y_N, N_Nm]): wind, first-order
+  /// waves, wave drift; the current acts through the relative velocity and is not a load here.
+  Vec3s tau_wind, tau_wave1, tau_drift;
   std::vector<std::vector<double>> thruster_thrust_N;       ///< [step][thruster] command
   std::vector<std::vector<double>> thruster_direction_rad;  ///< [step][thruster] command
   /// [step][thruster] the plant's actual thrust (dpnode backend; empty for core).

@@ -288,7 +288,8 @@ SilScenario parse(const toml::table& root, const std::string& path) {
     only_keys(*e, "estimator",
               {"wind_feedforward_time_constant_s", "cutoff_rad_s", "wave_frequency_rad_s",
                "k4_mass_normalised", "k3_over_k4", "bias_time_constant_s", "position_vote_gate_m",
-               "position_jump_gate_m", "slow_fix_gain_exponent"});
+               "position_jump_gate_m", "slow_fix_gain_exponent",
+               "heading_kinematics_time_constant_s", "heading_kinematics_damping"});
     EstimatorOverrides& o = sc.estimator;
     auto positive3 = [&](const char* key) {
       const Eigen::Vector3d v = vector3(*e, "estimator", key);
@@ -301,6 +302,15 @@ SilScenario parse(const toml::table& root, const std::string& path) {
                        "estimator.wind_feedforward_time_constant_s");
     }
     if (e->get("cutoff_rad_s") != nullptr) o.cutoff_rad_s = positive3("cutoff_rad_s");
+    if (e->get("heading_kinematics_time_constant_s") != nullptr) {
+      o.heading_kinematics_time_constant_s =
+          non_negative(number(*e, "estimator", "heading_kinematics_time_constant_s"),
+                       "estimator.heading_kinematics_time_constant_s");
+    }
+    if (e->get("heading_kinematics_damping") != nullptr) {
+      o.heading_kinematics_damping = positive(number(*e, "estimator", "heading_kinematics_damping"),
+                                              "estimator.heading_kinematics_damping");
+    }
     if (e->get("wave_frequency_rad_s") != nullptr) {
       o.wave_frequency_rad_s = positive3("wave_frequency_rad_s");
     }

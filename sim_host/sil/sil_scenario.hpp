@@ -72,6 +72,8 @@ struct EstimatorOverrides {
   std::optional<double> wind_feedforward_time_constant_s;
   std::optional<Eigen::Vector3d> cutoff_rad_s;
   std::optional<Eigen::Vector3d> wave_frequency_rad_s;  ///< observer w_0 per DOF
+  std::optional<double> heading_kinematics_time_constant_s;
+  std::optional<double> heading_kinematics_damping;
   std::optional<Eigen::Vector3d> k4_mass_normalised;
   std::optional<double> k3_over_k4;
   std::optional<Eigen::Vector3d> bias_time_constant_s;
@@ -80,7 +82,8 @@ struct EstimatorOverrides {
   std::optional<double> slow_fix_gain_exponent;
   [[nodiscard]] bool any() const {
     return wind_feedforward_time_constant_s || slow_fix_gain_exponent || cutoff_rad_s ||
-           wave_frequency_rad_s || k4_mass_normalised || k3_over_k4 || bias_time_constant_s ||
+           wave_frequency_rad_s || heading_kinematics_time_constant_s ||
+           heading_kinematics_damping || k4_mass_normalised || k3_over_k4 || bias_time_constant_s ||
            position_vote_gate_m || position_jump_gate_m;
   }
 };

@@ -147,6 +147,13 @@ std::vector<BadCase> bad_cases() {
                },
                Status::kInvalidArgument,
                {"estimation.json: field 'position_sigma': unknown field"}});
+  v.push_back({"heading_kinematics_damping_out_of_range",
+               [](const PackageCopy& p) {
+                 p.edit("estimation.json",
+                        [](json& d) { d["heading_kinematics_damping"]["value"] = 0.1; });
+               },
+               Status::kInvalidArgument,
+               {"estimation.json: field 'heading_kinematics_damping'"}});
   v.push_back({"unknown_thruster_field",
                [](const PackageCopy& p) {
                  p.edit("thrusters.json", [](json& d) { d["thrusters"][1]["x_ft"] = 90; });
