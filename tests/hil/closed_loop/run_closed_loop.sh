@@ -145,10 +145,13 @@ case $CASE in
     # and regression bounds on the total motion: the figures measured on 2026-12-21 with the
     # plant's two-time-scale loads (K = 1, virtual clock, 180-1380 s after the engage: 0.686 m
     # RMS, 2.491 m max, heading 0.606 / 2.835 deg RMS / max; low-frequency 0.433 m / 1.536 m,
-    # 0.365 / 1.468 deg) plus about 25 %. The heading goals are printed as GOAL lines (RMS
-    # NOT MET; the max met by 2 % and not asserted: sim_host/scenarios/station_keeping/README.md).
+    # 0.365 / 1.468 deg) plus about 25 %. The LF heading max is asserted too (1.468 against 1.5
+    # deg: met by 2 %, and two runs, 4b7ed54 here and in CI's fresh clone, agreed to 0.001 deg);
+    # the LF heading RMS goal is printed as a GOAL line (NOT MET,
+    # sim_host/scenarios/station_keeping/README.md).
     /usr/bin/python3 "$HERE/check_station_keeping.py" "$OUT" --hold-s "$DURATION" \
       --start-up-s 180 --alarm-from-s 180 --assert-goal pos_rms --assert-goal pos_max \
+      --assert-goal head_max \
       --max-pos-rms-m 0.85 --max-pos-max-m 3.1 --max-head-rms-deg 0.75 --max-head-max-deg 3.6 \
       --max-tv-limits-per-100s 5.0 ;;
   faults)
