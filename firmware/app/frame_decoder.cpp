@@ -219,7 +219,9 @@ Status FrameDecoder::decode_control(const MessageSpec& m, const hal::CanRxFrame&
       return Status::kInvalidArgument;
     }
     cmd.mode = static_cast<ModeRequest>(static_cast<std::uint8_t>(mode));
-    if (in.operator_command.fresh) counters_.operator_commands_superseded.increment();
+    if (in.operator_command.fresh) {
+      counters_.operator_commands_superseded.increment();
+    }
     in.operator_command.set(cmd, t);
     return Status::kOk;
   }

@@ -254,6 +254,29 @@ Vector3 Estimator::heading_kinematics_load(const EstimatorInput& in, const Check
   return cfg_.observer.mass.col(2) * kin_v_ + cfg_.observer.damping.col(2) * kin_x_;
 }
 
+void Estimator::catch_up(TimeNs now_ns, double h, const Vector3& thrust,
+                         const Vector3& tau_ff) noexcept {
+  const TimeNs period_ns = static_cast<TimeNs>(std::llround(h * 1e9));
+  if (have_last_step_ && period_ns > 0 && now_ns - last_step_ns_ > period_ns + period_ns / 2) {
+    // Whole periods between the previous step and this one (this step covers the last one).
+    const TimeNs gap = (now_ns - last_step_ns_ + period_ns / 2) / period_ns - 1;
+    TimeNs n = gap;
+    if (n > kMaxCatchUpPeriods) {
+      counters_.catch_up_capped.increment();
+      n = kMaxCatchUpPeriods;
+    }
+    constexpr std::array<bool, 3> kNone{false, false, false};
+    for (TimeNs k = 0; k < n; ++k) {
+      const ObserverState& s = observer_.state();
+      observer_.step(s.eta + s.xi2, kNone, s.eta.z(), thrust, tau_ff);
+      mu_hat_ = memory_.step(observer_.state().nu);
+      counters_.catch_up_periods.increment();
+    }
+  }
+  last_step_ns_ = now_ns;
+  have_last_step_ = true;
+}
+
 Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept {
   if (!initialised_) {
     return Status::kNotInitialised;
@@ -275,6 +298,7 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
   if (cfg_.use_memory_in_observer) {
     tau_ff -= mu_hat_;
   }
+  catch_up(in.now_ns, h, checked.thrust, tau_ff);
   const Injection inj = injection(position, heading, in.now_ns, h);
   const double slow = inj.position_gain_scale;
   observer_.step(inj.y, inj.measured, heading.heading_rad, checked.thrust, tau_ff,

@@ -118,14 +118,26 @@ struct EstimatorCounters {
   EventCounter dead_reckoning_entries;
   EventCounter heading_lost_entries;
   EventCounter rejected_inputs;  ///< non-finite thrust, attitude, rate or wind (input ignored)
+  /// Periods predicted without measurements because steps were skipped (an overrun): the
+  /// observer catches up with the time that passed (issue 13), at most kMaxCatchUpPeriods per
+  /// step.
+  EventCounter catch_up_periods;
+  EventCounter catch_up_capped;  ///< steps after a gap longer than kMaxCatchUpPeriods + 1 periods
 };
+
+/// Longest gap (in periods, beyond the one a step covers) that a step predicts across; a longer
+/// one is counted (catch_up_capped) and only this many are predicted. 1 s at 10 Hz.
+inline constexpr int kMaxCatchUpPeriods = 10;
 
 class Estimator {
  public:
   /// Validates every part (observer, memory, wind, origin, references, lever arms) and resets.
   /// kInvalidArgument on failure. O(memory pairs * order^3) once.
   [[nodiscard]] Status init(const EstimatorConfig& cfg) noexcept;
-  /// One control period. kNotInitialised before init(). O(1).
+  /// One control period. kNotInitialised before init(). When in.now_ns is more than 1.5 periods
+  /// after the previous step's (skipped steps), the observer first predicts, without
+  /// measurements, for the whole periods in between (at most kMaxCatchUpPeriods), so it
+  /// integrates the time that really passed, not one nominal period. O(1) (bounded catch-up).
   [[nodiscard]] Status step(const EstimatorInput& in, EstimatorOutput& out) noexcept;
 
   [[nodiscard]] const PositionReferences& positions() const noexcept { return positions_; }
@@ -169,6 +181,8 @@ class Estimator {
                                              const HeadingFix& heading) noexcept;
   [[nodiscard]] bool start(const PositionFixes& p, const HeadingFix& heading) noexcept;
   [[nodiscard]] Vector3 wind_force(const EstimatorInput& in) noexcept;
+  /// Predicts across skipped steps (see step()). O(kMaxCatchUpPeriods).
+  void catch_up(TimeNs now_ns, double h, const Vector3& thrust, const Vector3& tau_ff) noexcept;
   [[nodiscard]] Vector3 heading_kinematics_load(const EstimatorInput& in, const CheckedInputs& c,
                                                 double h) noexcept;
   [[nodiscard]] Injection injection(const PositionFixes& p, const HeadingFix& heading,
@@ -189,6 +203,8 @@ class Estimator {
   bool have_pitch_{false};
   double kin_x_{0.0};  ///< heading kinematics low-pass: delta (rad/s) and its rate (rad/s^2)
   double kin_v_{0.0};
+  TimeNs last_step_ns_{0};  ///< in.now_ns of the previous started step (catch-up)
+  bool have_last_step_{false};
   Vector2 last_fix_{Vector2::Zero()};  ///< last accepted fused fix (CO, NED m)
   TimeNs last_fix_ns_{0};
   double fix_interval_s_{0.1};  ///< interval between the last two fixes (clamped), s

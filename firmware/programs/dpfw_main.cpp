@@ -462,6 +462,12 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   line("wind_check", "reseeds", n.wind_check().counters().reseeds);
   line("attitude_check", "spikes_rejected", n.attitude_check().counters().spikes_rejected);
   line("attitude_check", "reseeds", n.attitude_check().counters().reseeds);
+  const dp::estimation::EstimatorCounters& ec = n.estimator().counters();
+  line("estimator", "dead_reckoning_entries", ec.dead_reckoning_entries);
+  line("estimator", "heading_lost_entries", ec.heading_lost_entries);
+  line("estimator", "rejected_inputs", ec.rejected_inputs);
+  line("estimator", "catch_up_periods", ec.catch_up_periods);
+  line("estimator", "catch_up_capped", ec.catch_up_capped);
   const dp::app::DecoderCounters& d = n.decoder_counters();
   line("decoder", "frames", d.frames);
   line("decoder", "unknown_id", d.unknown_id);
