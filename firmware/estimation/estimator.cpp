@@ -53,6 +53,7 @@ Estimator::CheckedInputs Estimator::check_inputs(const EstimatorInput& in) noexc
     if (std::isfinite(in.roll_rad) && std::isfinite(in.pitch_rad)) {
       c.roll_rad = in.roll_rad;
       c.pitch_rad = in.pitch_rad;
+      c.attitude_ok = true;
     } else {
       counters_.rejected_inputs.increment();
     }
@@ -227,8 +228,7 @@ void Estimator::write_alarms(EstimatorOutput& out) const noexcept {
   }
 }
 
-Vector3 Estimator::heading_kinematics_load(const EstimatorInput& in, const CheckedInputs& c,
-                                           double h) noexcept {
+Vector3 Estimator::heading_kinematics_load(const CheckedInputs& c, double h) noexcept {
   const double tc = cfg_.heading_kinematics_time_constant_s;
   if (tc <= 0.0) {
     return Vector3::Zero();
@@ -237,7 +237,7 @@ Vector3 Estimator::heading_kinematics_load(const EstimatorInput& in, const Check
   // differenced per period: an MRU slower than the control rate gives steps, which the filter
   // smooths.
   double delta = 0.0;
-  if (in.attitude_valid && std::isfinite(in.roll_rad) && std::isfinite(in.pitch_rad)) {
+  if (c.attitude_ok) {
     if (have_pitch_) {
       const double pitch_rate = (c.pitch_rad - last_pitch_rad_) / h;
       delta = pitch_rate * std::tan(c.roll_rad) / std::cos(c.pitch_rad);
@@ -259,8 +259,7 @@ void Estimator::catch_up(TimeNs now_ns, double h, const Vector3& thrust,
   const TimeNs period_ns = static_cast<TimeNs>(std::llround(h * 1e9));
   if (have_last_step_ && period_ns > 0 && now_ns - last_step_ns_ > period_ns + period_ns / 2) {
     // Whole periods between the previous step and this one (this step covers the last one).
-    const TimeNs gap = (now_ns - last_step_ns_ + period_ns / 2) / period_ns - 1;
-    TimeNs n = gap;
+    TimeNs n = (now_ns - last_step_ns_ + period_ns / 2) / period_ns - 1;
     if (n > kMaxCatchUpPeriods) {
       counters_.catch_up_capped.increment();
       n = kMaxCatchUpPeriods;
@@ -293,7 +292,7 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
 
   // Feed-forward and observer.
   const Vector3 tau_wind = wind_force(in);
-  const Vector3 tau_kin = heading_kinematics_load(in, checked, h);
+  const Vector3 tau_kin = heading_kinematics_load(checked, h);
   Vector3 tau_ff = tau_wind + tau_kin;
   if (cfg_.use_memory_in_observer) {
     tau_ff -= mu_hat_;

@@ -153,6 +153,7 @@ class Estimator {
     Vector3 thrust{Vector3::Zero()};
     double roll_rad{0.0};
     double pitch_rad{0.0};
+    bool attitude_ok{false};  ///< roll and pitch given and finite
     bool rate_of_turn_ok{false};
   };
   /// The heading that enters the observer: fused, or dead-reckoned on the rate of turn.
@@ -183,8 +184,7 @@ class Estimator {
   [[nodiscard]] Vector3 wind_force(const EstimatorInput& in) noexcept;
   /// Predicts across skipped steps (see step()). O(kMaxCatchUpPeriods).
   void catch_up(TimeNs now_ns, double h, const Vector3& thrust, const Vector3& tau_ff) noexcept;
-  [[nodiscard]] Vector3 heading_kinematics_load(const EstimatorInput& in, const CheckedInputs& c,
-                                                double h) noexcept;
+  [[nodiscard]] Vector3 heading_kinematics_load(const CheckedInputs& c, double h) noexcept;
   [[nodiscard]] Injection injection(const PositionFixes& p, const HeadingFix& heading,
                                     TimeNs now_ns, double h) noexcept;
   void write_alarms(EstimatorOutput& out) const noexcept;
