@@ -1,6 +1,7 @@
 // Fuzz target: the authenticated-frame verifier (issue 16). Each step takes 12 bytes: op, id
 // choice, dlc, payload (8), time step. op picks a raw frame on a secured identifier or its
-// authenticator (what a forger without the key can send), an authentic pair from the real
+// authenticator (what a forger without the key can send: its MAC a keyed hash of fuzz bytes, so
+// comparison tracing cannot copy the right one in), an authentic pair from the real
 // signer, a replay of the last authentic pair, or a poll. Properties: a frame passed on as
 // authentic is exactly a data frame the signer signed; every frame is counted once (data
 // frames = authentic + unauthenticated + held; authenticators = authentic + rejections); no
@@ -9,6 +10,7 @@
 #include <cstdint>
 
 #include "firmware/security/frame_auth.hpp"
+#include "firmware/security/siphash.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
 
 namespace {
@@ -18,6 +20,12 @@ constexpr std::array<std::uint32_t, 2> kIds{0x100U, 0x101U};
 dp::security::AuthKey key() {
   dp::security::AuthKey k{};
   for (std::size_t i = 0; i < k.size(); ++i) k[i] = static_cast<std::uint8_t>(0xA5U ^ i);
+  return k;
+}
+
+dp::security::SipKey forger_key() {
+  dp::security::SipKey k{};
+  for (std::size_t i = 0; i < k.size(); ++i) k[i] = static_cast<std::uint8_t>(0x3CU + i);
   return k;
 }
 
@@ -61,8 +69,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       case 0U:  // a forger's data frame
         offer(f);
         break;
-      case 1U: {  // a forger's authenticator: raw bytes on id + 0x400
+      case 1U: {  // a forger's authenticator on id + 0x400: raw freshness, a guessed MAC
         f.id += dp::security::kAuthIdOffset;
+        // The guess goes through a hash under the forger's own key: a forger on the bus cannot
+        // see the verifier's comparison, but libFuzzer's comparison tracing can, and copied the
+        // expected 32-bit MAC into the input (a crash found in CI, 2026-12-21).
+        const std::uint64_t guess = dp::security::siphash24(forger_key(), f.data.data(), 8U);
+        for (std::size_t i = 0; i < 4U; ++i) {
+          f.data[4U + i] = static_cast<std::uint8_t>(guess >> (8U * i));
+        }
         offer(f);
         break;
       }
