@@ -46,14 +46,6 @@ extern "C" void on_signal(int /*sig*/) {
   g_stop = 1;
 }
 
-struct Dropout {
-  dp::sim::SensorKind kind;
-  std::size_t index;
-  double start_s;
-  double end_s;
-  bool active{false};
-};
-
 struct Options {
   std::string scenario;
   std::string sensor_if;
@@ -64,7 +56,7 @@ struct Options {
   bool record_bus{false};
   std::optional<double> command_timeout_s;
   std::optional<double> gnss_rate_hz;
-  std::vector<Dropout> dropouts;
+  std::vector<dp::faults::Fault> dropouts;  ///< --dropout, as dropout faults of the timeline
   std::string faults_file;
   std::string vessel_dir;
   std::string key_dir{dp::security::kDefaultKeyDir};
@@ -101,18 +93,19 @@ std::size_t parse_index(const std::string& option, const std::string& text) {
   return static_cast<std::size_t>(v);
 }
 
-dp::sim::SensorKind parse_kind(const std::string& s) {
-  using dp::sim::SensorKind;
-  for (const SensorKind k : {SensorKind::kGnss, SensorKind::kGyro, SensorKind::kRateOfTurn,
-                             SensorKind::kMru, SensorKind::kWind}) {
-    if (s == dp::sim::to_string(k)) return k;
+// The fault timeline's sensor names (sim_host/faults/README.md), one vocabulary for both options.
+dp::faults::UnitKind parse_kind(const std::string& s) {
+  using dp::faults::UnitKind;
+  for (const UnitKind k :
+       {UnitKind::kGnss, UnitKind::kGyro, UnitKind::kRateOfTurn, UnitKind::kMru, UnitKind::kWind}) {
+    if (s == dp::faults::to_string(k)) return k;
   }
-  throw std::invalid_argument("--dropout: unknown sensor '" + s +
-                              "' (gnss, gyro, rate_of_turn, mru, wind)");
+  throw std::invalid_argument("--dropout: unknown sensor '" + s + "' (gnss, gyro, rot, mru, wind)");
 }
 
-std::vector<Dropout> parse_dropouts(const std::string& text) {
-  std::vector<Dropout> out;
+// SENSOR:INDEX:START_S:END_S items become dropout faults (the same injection as a timeline's).
+std::vector<dp::faults::Fault> parse_dropouts(const std::string& text) {
+  std::vector<dp::faults::Fault> out;
   std::stringstream items(text);
   std::string item;
   while (std::getline(items, item, ',')) {
@@ -124,11 +117,17 @@ std::vector<Dropout> parse_dropouts(const std::string& text) {
       throw std::invalid_argument("--dropout: expected SENSOR:INDEX:START_S:END_S, got '" + item +
                                   "'");
     }
-    Dropout d{parse_kind(parts[0]), parse_index("--dropout index", parts[1]),
-              parse_number("--dropout start", parts[2]), parse_number("--dropout end", parts[3])};
-    if (!(d.end_s > d.start_s) || d.start_s < 0.0) {
+    dp::faults::Fault d{};
+    d.unit.kind = parse_kind(parts[0]);
+    d.unit.index = parse_index("--dropout index", parts[1]);
+    d.kind = dp::faults::FaultKind::kDropout;
+    d.start_s = parse_number("--dropout start", parts[2]);
+    const double end_s = parse_number("--dropout end", parts[3]);
+    if (!(end_s > d.start_s) || d.start_s < 0.0) {
       throw std::invalid_argument("--dropout: need 0 <= START_S < END_S in '" + item + "'");
     }
+    d.duration_s = end_s - d.start_s;
+    d.label = "dropout[" + std::to_string(out.size()) + "] " + d.unit.name() + " dropout";
     out.push_back(d);
   }
   return out;
@@ -267,6 +266,9 @@ int run(const Options& o) {
     auto tl = dp::faults::load_fault_timeline(o.faults_file);
     if (!tl) throw std::invalid_argument("--faults: " + tl.error().message());
     timeline = std::move(tl).value();
+  }
+  timeline.faults.insert(timeline.faults.end(), o.dropouts.begin(), o.dropouts.end());
+  if (!timeline.empty()) {
     (void)dp::faults::FaultInjector(timeline, plant);  // throws naming the fault and the reason
   }
 
@@ -321,12 +323,9 @@ int run(const Options& o) {
   dp::sim::PlantNode node(plant, cfg, sensor_bus, control_bus);
   if (!timeline.empty()) {
     node.set_faults(timeline);
-    std::cout << "dp-plant-node: " << timeline.faults.size() << " fault(s) from " << o.faults_file
-              << "\n";
-  }
-  std::vector<Dropout> dropouts = o.dropouts;
-  for (const Dropout& d : dropouts) {
-    node.set_sensor_dropout(d.kind, d.index, false);  // throws for a sensor the plant lacks
+    std::cout << "dp-plant-node: " << timeline.faults.size() << " fault(s) from "
+              << (o.faults_file.empty() ? std::string("--dropout") : o.faults_file)
+              << (o.faults_file.empty() || o.dropouts.empty() ? "" : " and --dropout") << "\n";
   }
 
   std::unique_ptr<dp::sim::PlantNodeLogger> logger;
@@ -366,13 +365,6 @@ int run(const Options& o) {
     if (g_stop != 0) break;
     timer.on_wake(clock->now_ns());
     const double t_s = static_cast<double>(deadline - start) * 1e-9;
-    for (Dropout& d : dropouts) {
-      const bool on = t_s >= d.start_s && t_s < d.end_s;
-      if (on != d.active) {
-        node.set_sensor_dropout(d.kind, d.index, on);
-        d.active = on;
-      }
-    }
     plant.set_external_force(dp::plant::schedule_entry_at(scenario, t_s).generalised_force_N);
     node.advance_to(deadline);
     if (logger) logger->log_step(deadline);

@@ -259,23 +259,25 @@ void PlantNodeLogger::log_step(TimeNs now_ns) {
       cells[i] = c;
     };
     switch (s.kind) {
-      case SensorKind::kGnss:
+      case faults::UnitKind::kGnss:
         put(0, s.a);
         put(1, s.b);
         break;
-      case SensorKind::kGyro:
+      case faults::UnitKind::kGyro:
         put(2, s.a);
         break;
-      case SensorKind::kRateOfTurn:
+      case faults::UnitKind::kRateOfTurn:
         put(3, s.a);
         break;
-      case SensorKind::kMru:
+      case faults::UnitKind::kMru:
         put(4, s.a);
         put(5, s.b);
         break;
-      case SensorKind::kWind:
+      case faults::UnitKind::kWind:
         put(6, s.a);
         put(7, s.b);
+        break;
+      case faults::UnitKind::kThruster:  // not a sensor sample
         break;
     }
     for (const auto& c : cells) {

@@ -20,9 +20,11 @@ using protocol::Payload;
 constexpr std::uint8_t kNodeOperational = 5U;
 constexpr std::uint8_t kNodeStopped = 4U;
 
-std::size_t kind_index(SensorKind k) {
+// Row of a per-sensor-kind table (sid_): the sensor kinds come first in faults::UnitKind.
+constexpr std::size_t kind_index(faults::UnitKind k) {
   return static_cast<std::size_t>(k);
 }
+static_assert(kind_index(faults::UnitKind::kWind) == 4U, "sid_ has one row per sensor kind");
 
 const MessageSpec& require_message(std::uint32_t pgn) {
   const MessageSpec* m = protocol::match_frame(protocol::make_nmea2000_id(2U, pgn, 0U), true);
@@ -57,22 +59,6 @@ double seconds(TimeNs ns) {
 }
 
 }  // namespace
-
-const char* to_string(SensorKind kind) {
-  switch (kind) {
-    case SensorKind::kGnss:
-      return "gnss";
-    case SensorKind::kGyro:
-      return "gyro";
-    case SensorKind::kRateOfTurn:
-      return "rate_of_turn";
-    case SensorKind::kMru:
-      return "mru";
-    case SensorKind::kWind:
-      return "wind";
-  }
-  return "unknown";
-}
 
 PlantNodeConfig plant_node_config_for(const app::DecoderConfig& decoder) {
   PlantNodeConfig cfg{};
@@ -195,60 +181,12 @@ PlantNode::PlantNode(plant::Plant& plant, const PlantNodeConfig& cfg, hal::CanBu
   published_.reserve(64);
 }
 
-void PlantNode::set_sensor_dropout(SensorKind kind, std::size_t index, bool is_dropped) {
-  const auto& sc = plant_.config().sensors;
-  std::size_t count = 0;
-  switch (kind) {
-    case SensorKind::kGnss:
-      count = sc.gnss.size();
-      break;
-    case SensorKind::kGyro:
-      count = sc.gyro.size();
-      break;
-    case SensorKind::kRateOfTurn:
-      count = sc.rate_of_turn.present ? 1U : 0U;
-      break;
-    case SensorKind::kMru:
-      count = sc.mru.size();
-      break;
-    case SensorKind::kWind:
-      count = sc.anemometer.present ? 1U : 0U;
-      break;
-  }
-  if (index >= count || index >= kMaxSensorsPerKind) {
-    throw std::out_of_range(std::string("set_sensor_dropout: the plant has no ") + to_string(kind) +
-                            " " + std::to_string(index));
-  }
-  dropout_[kind_index(kind)][index] = is_dropped;
-}
-
 void PlantNode::set_faults(const faults::FaultTimeline& timeline) {
   faults_ = faults::FaultInjector(timeline, plant_);
 }
 
-namespace {
-
-faults::UnitKind unit_kind(SensorKind kind) {
-  switch (kind) {
-    case SensorKind::kGnss:
-      return faults::UnitKind::kGnss;
-    case SensorKind::kGyro:
-      return faults::UnitKind::kGyro;
-    case SensorKind::kRateOfTurn:
-      return faults::UnitKind::kRateOfTurn;
-    case SensorKind::kMru:
-      return faults::UnitKind::kMru;
-    case SensorKind::kWind:
-      return faults::UnitKind::kWind;
-  }
-  return faults::UnitKind::kGnss;
-}
-
-}  // namespace
-
-bool PlantNode::dropped(SensorKind kind, std::size_t index, double t_s) const {
-  return (index < kMaxSensorsPerKind && dropout_[kind_index(kind)][index]) ||
-         faults_.dropped(unit_kind(kind), index, t_s);
+bool PlantNode::dropped(faults::UnitKind kind, std::size_t index, double t_s) const {
+  return faults_.dropped(kind, index, t_s);
 }
 
 void PlantNode::advance_to(TimeNs now_ns) {
@@ -491,14 +429,14 @@ void PlantNode::publish_position(TimeNs now_ns) {
   for (const plant::GnssSample& g : ss.gnss) {
     const auto i = static_cast<std::size_t>(g.receiver);
     if (i >= kMaxSensorsPerKind || cfg_.gnss_sources[i] == app::kNoSource) continue;
-    const bool avail = !dropped(SensorKind::kGnss, i, g.time_s);
-    Payload p = nmea_payload(*position_, sid_[kind_index(SensorKind::kGnss)][i]);
+    const bool avail = !dropped(faults::UnitKind::kGnss, i, g.time_s);
+    Payload p = nmea_payload(*position_, sid_[kind_index(faults::UnitKind::kGnss)][i]);
     bool ok = put_field(*position_, "Latitude", g.latitude_deg, avail, p);
     ok = put_field(*position_, "Longitude", g.longitude_deg, avail, p) && ok;
     note_encode(ok, avail);
     if (!send_nmea(*position_, cfg_.gnss_sources[i], p, now_ns)) continue;
-    published_.push_back({sample_time_ns(g.time_s), SensorKind::kGnss, i, cfg_.gnss_sources[i],
-                          avail && ok, g.latitude_deg, g.longitude_deg});
+    published_.push_back({sample_time_ns(g.time_s), faults::UnitKind::kGnss, i,
+                          cfg_.gnss_sources[i], avail && ok, g.latitude_deg, g.longitude_deg});
   }
 }
 
@@ -507,16 +445,16 @@ void PlantNode::publish_heading(TimeNs now_ns) {
   for (const plant::GyroSample& g : ss.gyro) {
     const auto i = static_cast<std::size_t>(g.gyro);
     if (i >= kMaxSensorsPerKind || cfg_.gyro_sources[i] == app::kNoSource) continue;
-    const bool avail = !dropped(SensorKind::kGyro, i, g.time_s);
-    Payload p = nmea_payload(*heading_, sid_[kind_index(SensorKind::kGyro)][i]);
+    const bool avail = !dropped(faults::UnitKind::kGyro, i, g.time_s);
+    Payload p = nmea_payload(*heading_, sid_[kind_index(faults::UnitKind::kGyro)][i]);
     const bool ok = put_field(*heading_, "Heading", dp::wrap_to_two_pi(g.heading_rad), avail, p);
     (void)protocol::encode_not_available(require_signal(*heading_, "Deviation"), p);
     (void)protocol::encode_not_available(require_signal(*heading_, "Variation"), p);
     (void)protocol::encode(require_signal(*heading_, "Reference"), 0.0, p);  // true heading
     note_encode(ok, avail);
     if (!send_nmea(*heading_, cfg_.gyro_sources[i], p, now_ns)) continue;
-    published_.push_back({sample_time_ns(g.time_s), SensorKind::kGyro, i, cfg_.gyro_sources[i],
-                          avail && ok, g.heading_rad, 0.0});
+    published_.push_back({sample_time_ns(g.time_s), faults::UnitKind::kGyro, i,
+                          cfg_.gyro_sources[i], avail && ok, g.heading_rad, 0.0});
   }
 }
 
@@ -524,12 +462,12 @@ void PlantNode::publish_rate_of_turn(TimeNs now_ns) {
   const plant::SensorSamples& ss = samples_;
   if (cfg_.rate_of_turn_source != app::kNoSource) {
     for (const plant::RateOfTurnSample& r : ss.rate_of_turn) {
-      const bool avail = !dropped(SensorKind::kRateOfTurn, 0U, r.time_s);
-      Payload p = nmea_payload(*rate_, sid_[kind_index(SensorKind::kRateOfTurn)][0]);
+      const bool avail = !dropped(faults::UnitKind::kRateOfTurn, 0U, r.time_s);
+      Payload p = nmea_payload(*rate_, sid_[kind_index(faults::UnitKind::kRateOfTurn)][0]);
       const bool ok = put_field(*rate_, "Rate", r.rate_rad_s, avail, p);
       note_encode(ok, avail);
       if (!send_nmea(*rate_, cfg_.rate_of_turn_source, p, now_ns)) continue;
-      published_.push_back({sample_time_ns(r.time_s), SensorKind::kRateOfTurn, 0U,
+      published_.push_back({sample_time_ns(r.time_s), faults::UnitKind::kRateOfTurn, 0U,
                             cfg_.rate_of_turn_source, avail && ok, r.rate_rad_s, 0.0});
     }
   }
@@ -540,14 +478,14 @@ void PlantNode::publish_attitude(TimeNs now_ns) {
   for (const plant::MruSample& s : ss.mru) {
     const auto i = static_cast<std::size_t>(s.mru);
     if (i >= kMaxSensorsPerKind || cfg_.mru_sources[i] == app::kNoSource) continue;
-    const bool avail = !dropped(SensorKind::kMru, i, s.time_s);
-    Payload p = nmea_payload(*attitude_, sid_[kind_index(SensorKind::kMru)][i]);
+    const bool avail = !dropped(faults::UnitKind::kMru, i, s.time_s);
+    Payload p = nmea_payload(*attitude_, sid_[kind_index(faults::UnitKind::kMru)][i]);
     bool ok = put_field(*attitude_, "Roll", s.roll_rad, avail, p);
     ok = put_field(*attitude_, "Pitch", s.pitch_rad, avail, p) && ok;
     (void)protocol::encode_not_available(require_signal(*attitude_, "Yaw"), p);  // MRU: no yaw
     note_encode(ok, avail);
     if (!send_nmea(*attitude_, cfg_.mru_sources[i], p, now_ns)) continue;
-    published_.push_back({sample_time_ns(s.time_s), SensorKind::kMru, i, cfg_.mru_sources[i],
+    published_.push_back({sample_time_ns(s.time_s), faults::UnitKind::kMru, i, cfg_.mru_sources[i],
                           avail && ok, s.roll_rad, s.pitch_rad});
   }
 }
@@ -556,14 +494,14 @@ void PlantNode::publish_wind(TimeNs now_ns) {
   const plant::SensorSamples& ss = samples_;
   if (cfg_.wind_source != app::kNoSource) {
     for (const plant::AnemometerSample& a : ss.anemometer) {
-      const bool avail = !dropped(SensorKind::kWind, 0U, a.time_s);
-      Payload p = nmea_payload(*wind_, sid_[kind_index(SensorKind::kWind)][0]);
+      const bool avail = !dropped(faults::UnitKind::kWind, 0U, a.time_s);
+      Payload p = nmea_payload(*wind_, sid_[kind_index(faults::UnitKind::kWind)][0]);
       bool ok = put_field(*wind_, "WindSpeed", a.apparent_speed_m_s, avail, p);
       ok = put_field(*wind_, "WindAngle", dp::wrap_to_two_pi(a.apparent_angle_rad), avail, p) && ok;
       (void)protocol::encode(require_signal(*wind_, "Reference"), 2.0, p);  // apparent
       note_encode(ok, avail);
       if (!send_nmea(*wind_, cfg_.wind_source, p, now_ns)) continue;
-      published_.push_back({sample_time_ns(a.time_s), SensorKind::kWind, 0U, cfg_.wind_source,
+      published_.push_back({sample_time_ns(a.time_s), faults::UnitKind::kWind, 0U, cfg_.wind_source,
                             avail && ok, a.apparent_speed_m_s, a.apparent_angle_rad});
     }
   }

@@ -5,8 +5,8 @@
 // turn indicator), 127257 per MRU, 130306 (the masthead anemometer, apparent wind). Each sensor
 // sends from its own source address; a sensor whose address is dp::app::kNoSource is not
 // published. Fields are encoded with firmware/protocol's signal codec from the message table
-// (the DBC's mirror); a sensor in dropout (set_sensor_dropout) or a sample that cannot be coded
-// sends its data fields as NMEA 2000 "not available".
+// (the DBC's mirror); a sensor in dropout (a dropout fault of the fault timeline) or a sample
+// that cannot be coded sends its data fields as NMEA 2000 "not available".
 //
 // Control bus: one drive per plant thruster k. ThrusterCommand<k> frames pass an E2E receiver
 // (firmware/protocol/e2e.hpp); the demand is ratio x the unit's rated (max forward) thrust from
@@ -37,10 +37,6 @@
 namespace dp::sim {
 
 inline constexpr std::size_t kMaxSensorsPerKind = 3U;
-
-enum class SensorKind : std::uint8_t { kGnss, kGyro, kRateOfTurn, kMru, kWind };
-
-[[nodiscard]] const char* to_string(SensorKind kind);
 
 /// When received commands take effect relative to the plant step of advance_to().
 enum class CommandTiming : std::uint8_t {
@@ -148,7 +144,8 @@ struct ReceivedCommand {
 /// A sensor frame sent in the last advance_to(), with the value it carries (for logs).
 struct PublishedSample {
   TimeNs time_ns{0};
-  SensorKind kind{SensorKind::kGnss};
+  /// A sensor kind of the fault timeline's vocabulary (never kThruster here).
+  faults::UnitKind kind{faults::UnitKind::kGnss};
   std::size_t index{0};
   std::uint8_t source{0};
   bool available{true};
@@ -172,13 +169,9 @@ class PlantNode {
   /// now_ns), publishes the sensor PGNs and thruster feedback that are due, flushes both buses.
   void advance_to(TimeNs now_ns);
 
-  /// Sends the data fields of one sensor as "not available" while `dropped` (kRateOfTurn and
-  /// kWind: index 0). Throws std::out_of_range for an index the plant does not have.
-  void set_sensor_dropout(SensorKind kind, std::size_t index, bool dropped);
-
   /// Injects a fault timeline (sim_host/faults): thruster faults before each plant step, sensor
-  /// faults on the samples before they are encoded (a dropout fault sends "not available", as
-  /// set_sensor_dropout). Plant time is the timeline's clock. Throws std::invalid_argument if the
+  /// faults on the samples before they are encoded (a dropout fault sends its data fields as "not
+  /// available"). Plant time is the timeline's clock. Throws std::invalid_argument if the
   /// plant lacks a unit the timeline names. Call before the first advance_to().
   void set_faults(const faults::FaultTimeline& timeline);
   [[nodiscard]] const faults::FaultInjector& faults() const noexcept { return faults_; }
@@ -239,8 +232,8 @@ class PlantNode {
   bool send(protocol::Bus bus, const hal::CanFrame& frame, TimeNs now_ns);
   bool send_nmea(const protocol::MessageSpec& m, std::uint8_t source, const protocol::Payload& p,
                  TimeNs now_ns);
-  /// set_sensor_dropout or a dropout fault at the sample's time t_s.
-  bool dropped(SensorKind kind, std::size_t index, double t_s) const;
+  /// A dropout fault of the timeline at the sample's time t_s.
+  bool dropped(faults::UnitKind kind, std::size_t index, double t_s) const;
 
   plant::Plant& plant_;
   PlantNodeConfig cfg_;
@@ -254,7 +247,6 @@ class PlantNode {
   std::vector<Drive> drives_;
   faults::FaultInjector faults_{};
   plant::SensorSamples samples_{};  ///< this step's samples after the faults
-  std::array<std::array<bool, kMaxSensorsPerKind>, 5> dropout_{};
   std::array<std::array<std::uint8_t, kMaxSensorsPerKind>, 5> sid_{};
   bool started_{false};
   TimeNs origin_ns_{0};

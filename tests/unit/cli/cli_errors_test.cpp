@@ -527,6 +527,13 @@ std::vector<Case> cases() {
                2,
                {"dp-plant-node: --dropout index: \"-1\" is not an index"},
                {}});
+  // --dropout adds faults to the timeline: a sensor the plant lacks is refused like a file's.
+  v.push_back({"dp_plant_node_dropout_missing_sensor",
+               node,
+               node_sc + " " + kNoBus + " --dropout gnss:7:1:2",
+               2,
+               {"dp-plant-node: dropout[0] gnss8 dropout: the plant has"},
+               {}});
   v.push_back({"dp_plant_node_required",
                node,
                node_sc + " --control-if dpclinone1",

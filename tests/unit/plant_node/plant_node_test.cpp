@@ -36,7 +36,6 @@ using dp::TimeNs;
 using dp::protocol::Bus;
 using dp::sim::PlantNode;
 using dp::sim::PlantNodeConfig;
-using dp::sim::SensorKind;
 
 using Segment = dp::hal::MemoryBusSegment<4, 512>;
 using Node = Segment::Node;
@@ -218,34 +217,37 @@ TEST_F(PlantNodeTest, EveryPgnAtItsSensorRateAndDecodableToThePlantValues) {
       const auto& in = fw->inputs;
       const std::size_t k = pub[j].index;
       switch (pub[j].kind) {
-        case SensorKind::kGnss:
+        case dp::faults::UnitKind::kGnss:
           EXPECT_EQ(id.pgn, dp::protocol::kPgnPositionRapid);
           EXPECT_EQ(id.priority, 2);
           EXPECT_EQ(in.position[k].received_ns, rx.timestamp_ns);
           EXPECT_NEAR(in.position[k].value.latitude_deg, pub[j].a, 0.5e-7 + 1e-12);
           EXPECT_NEAR(in.position[k].value.longitude_deg, pub[j].b, 0.5e-7 + 1e-12);
           break;
-        case SensorKind::kGyro:
+        case dp::faults::UnitKind::kGyro:
           EXPECT_EQ(id.pgn, dp::protocol::kPgnVesselHeading);
           EXPECT_EQ(in.heading[k].received_ns, rx.timestamp_ns);
           EXPECT_FALSE(in.heading[k].value.magnetic);
           EXPECT_NEAR(in.heading[k].value.heading_rad, pub[j].a, 0.5e-4 + 1e-12);
           break;
-        case SensorKind::kRateOfTurn:
+        case dp::faults::UnitKind::kRateOfTurn:
           EXPECT_EQ(id.pgn, dp::protocol::kPgnRateOfTurn);
           EXPECT_NEAR(in.rate_of_turn[0].value.rate_rad_s, pub[j].a, 0.5 * 3.125e-8 + 1e-15);
           break;
-        case SensorKind::kMru:
+        case dp::faults::UnitKind::kMru:
           EXPECT_EQ(id.pgn, dp::protocol::kPgnAttitude);
           EXPECT_EQ(id.priority, 3);
           EXPECT_NEAR(in.attitude.value.roll_rad, pub[j].a, 0.5e-4 + 1e-12);
           EXPECT_NEAR(in.attitude.value.pitch_rad, pub[j].b, 0.5e-4 + 1e-12);
           break;
-        case SensorKind::kWind:
+        case dp::faults::UnitKind::kWind:
           EXPECT_EQ(id.pgn, dp::protocol::kPgnWindData);
           EXPECT_EQ(in.wind.value.reference, dp::app::WindReference::kApparent);
           EXPECT_NEAR(in.wind.value.speed_m_s, pub[j].a, 0.5e-2 + 1e-12);
           EXPECT_NEAR(in.wind.value.angle_rad, pub[j].b, 0.5e-4 + 1e-12);
+          break;
+        case dp::faults::UnitKind::kThruster:
+          ADD_FAILURE() << "a published sample of a thruster";
           break;
       }
       ++checked;
@@ -287,8 +289,14 @@ TEST_F(PlantNodeTest, EveryPgnAtItsSensorRateAndDecodableToThePlantValues) {
 }
 
 TEST_F(PlantNodeTest, SensorDropoutIsSentAsNotAvailable) {
-  node->set_sensor_dropout(SensorKind::kGnss, 0, true);
-  node->set_sensor_dropout(SensorKind::kGyro, 1, true);
+  // A dropout fault (what dp-plant-node --dropout adds): gnss1 and gyro2 for the first 2.5 s.
+  auto tl = dp::faults::parse_fault_timeline(
+      "format = \"dp-fault-timeline-1\"\n"
+      "[[fault]]\nunit = \"gnss1\"\nkind = \"dropout\"\nstart_s = 0.0\nduration_s = 2.5\n"
+      "[[fault]]\nunit = \"gyro2\"\nkind = \"dropout\"\nstart_s = 0.0\nduration_s = 2.5\n",
+      "dropouts");
+  ASSERT_TRUE(tl.ok()) << tl.error().message();
+  node->set_faults(tl.value());
   for (int i = 0; i < 41; ++i) tick();  // 2 s
   EXPECT_FALSE(fw->inputs.position[0].ever());
   EXPECT_TRUE(fw->inputs.position[1].ever());
@@ -296,10 +304,19 @@ TEST_F(PlantNodeTest, SensorDropoutIsSentAsNotAvailable) {
   EXPECT_TRUE(fw->inputs.heading[0].ever());
   EXPECT_GT(fw->decoder.counters().not_available.value(), 0U);
   EXPECT_EQ(node->counters().na_frames.value(), fw->decoder.counters().not_available.value());
-  EXPECT_THROW(node->set_sensor_dropout(SensorKind::kGnss, 7, true), std::out_of_range);
-  node->set_sensor_dropout(SensorKind::kGnss, 0, false);
   for (int i = 0; i < 41; ++i) tick();
   EXPECT_TRUE(fw->inputs.position[0].ever());
+  EXPECT_TRUE(fw->inputs.heading[1].ever());
+}
+
+TEST_F(PlantNodeTest, DropoutOfASensorThePlantLacksIsRefused) {
+  dp::faults::FaultTimeline tl{};
+  dp::faults::Fault f{};
+  f.unit.kind = dp::faults::UnitKind::kGnss;
+  f.unit.index = 7;
+  f.kind = dp::faults::FaultKind::kDropout;
+  tl.faults.push_back(f);
+  EXPECT_THROW(node->set_faults(tl), std::invalid_argument);
 }
 
 TEST_F(PlantNodeTest, ThrusterCommandsAreAppliedAsRatioOfRatedThrust) {
