@@ -198,12 +198,12 @@ plant::LoadResult<CapabilityStudy> load_capability_study(const std::string& path
   try {
     root = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    return plant::LoadError{path, "", std::string("TOML: ") + std::string(e.description())};
+    return plant::io::parse_error(path, e);
   }
   try {
     return parse(root, path);
   } catch (const FieldError& e) {
-    return plant::LoadError{path, e.field(), e.reason()};
+    return plant::io::load_error(path, root, e);
   }
 }
 
@@ -225,10 +225,11 @@ plant::LoadResult<std::vector<FailureCase>> failure_cases(const CapabilityStudy&
       std::size_t i = 0;
       while (i < ids.size() && ids[i] != id) ++i;
       if (i == ids.size()) {
-        return plant::LoadError{
-            study.file,
-            "failures.group[" + std::to_string(g) + "].thrusters[" + std::to_string(k) + "]",
-            "unknown thruster \"" + id + "\" (not in the vessel's layout)"};
+        const std::string field =
+            "failures.group[" + std::to_string(g) + "].thrusters[" + std::to_string(k) + "]";
+        return plant::LoadError{study.file, field,
+                                "unknown thruster \"" + id + "\" (not in the vessel's layout)",
+                                plant::io::line_in_file(study.file, field)};
       }
       c.excluded[i] = true;
     }

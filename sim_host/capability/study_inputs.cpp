@@ -1,13 +1,24 @@
 #include "sim_host/capability/study_inputs.hpp"
 
 #include <memory>
+#include <utility>
 
 #include "firmware/app/dp_node.hpp"
 #include "firmware/vessel/vessel_package.hpp"
+#include "sim_host/plant/io/toml_fields.hpp"
 #include "sim_host/plant/thrusters/thruster_loader.hpp"
 #include "sim_host/plant/vessel/vessel_loader.hpp"
 
 namespace dp::capability {
+
+namespace {
+
+// A check made against the files the study names: the line of the study field that named them.
+plant::LoadError refusal(const std::string& file, const std::string& field, std::string reason) {
+  return plant::LoadError{file, field, std::move(reason), plant::io::line_in_file(file, field)};
+}
+
+}  // namespace
 
 plant::LoadResult<StudyInputs> load_study_inputs(const std::string& study_path) {
   auto study = load_capability_study(study_path);
@@ -17,12 +28,12 @@ plant::LoadResult<StudyInputs> load_study_inputs(const std::string& study_path) 
 
   auto node = std::make_unique<app::DpNodeConfig>();
   if (app::default_node_settings(*node) != Status::kOk) {
-    return plant::LoadError{in.study.file, "vessel", "the firmware's default settings are invalid"};
+    return refusal(in.study.file, "vessel", "the firmware's default settings are invalid");
   }
   vessel::VesselIdentity id;
   vessel::PackageError err{};
   if (vessel::load_vessel_package(in.study.vessel_dir.c_str(), *node, id, err) != Status::kOk) {
-    return plant::LoadError{in.study.file, "vessel", std::string(err.data())};
+    return refusal(in.study.file, "vessel", std::string(err.data()));
   }
   app::apply_control_period(*node);
   in.allocator = node->allocator;
@@ -31,7 +42,7 @@ plant::LoadResult<StudyInputs> load_study_inputs(const std::string& study_path) 
 
   auto hydro = plant::load_vessel(in.study.hydrodynamics_file);
   if (!hydro.ok()) {
-    return plant::LoadError{in.study.file, "hydrodynamics", hydro.error().message()};
+    return refusal(in.study.file, "hydrodynamics", hydro.error().message());
   }
   in.hydrodynamics = std::move(hydro).value();
 
@@ -39,10 +50,10 @@ plant::LoadResult<StudyInputs> load_study_inputs(const std::string& study_path) 
   if (!thrusters.ok()) return thrusters.error();
   for (const auto& t : thrusters.value()) in.thruster_ids.push_back(t.id);
   if (in.thruster_ids.size() != in.allocator.thruster_count) {
-    return plant::LoadError{in.study.file, "vessel",
-                            "thrusters.json lists " + std::to_string(in.thruster_ids.size()) +
-                                " thrusters, the allocator has " +
-                                std::to_string(in.allocator.thruster_count)};
+    return refusal(in.study.file, "vessel",
+                   "thrusters.json lists " + std::to_string(in.thruster_ids.size()) +
+                       " thrusters, the allocator has " +
+                       std::to_string(in.allocator.thruster_count));
   }
   auto cases = failure_cases(in.study, in.thruster_ids);
   if (!cases.ok()) return cases.error();

@@ -6,6 +6,8 @@
 #include <set>
 #include <sstream>
 
+#include "sim_host/plant/io/toml_fields.hpp"
+
 namespace dp::faults {
 namespace {
 
@@ -45,30 +47,14 @@ constexpr std::array<UnitName, 5> kSensorUnits{{
     {UnitKind::kWind, "wind", 1U},
 }};
 
-std::string at_line(const toml::node& n) {
-  const toml::source_position p = n.source().begin;
-  return p.line > 0 ? " (line " + std::to_string(p.line) + ")" : std::string{};
-}
+using plant::io::number_at;
 
-double number_of(const toml::node& n, const std::string& field) {
-  double v = 0.0;
-  if (const auto* i = n.as_integer()) {
-    v = static_cast<double>(i->get());
-  } else if (const auto* f = n.as_floating_point()) {
-    v = f->get();
-  } else {
-    throw FieldError(field, "expected a number" + at_line(n));
-  }
-  if (!std::isfinite(v)) throw FieldError(field, "must be finite" + at_line(n));
-  return v;
-}
-
-Unit parse_unit(const std::string& s, const std::string& field, const std::string& where) {
+Unit parse_unit(const std::string& s, const std::string& field) {
   Unit u{};
   if (s.rfind("thruster:", 0) == 0) {
     u.kind = UnitKind::kThruster;
     u.thruster_id = s.substr(9);
-    if (u.thruster_id.empty()) throw FieldError(field, "thruster:<id> without an id" + where);
+    if (u.thruster_id.empty()) throw FieldError(field, "thruster:<id> without an id");
     return u;
   }
   for (const UnitName& n : kSensorUnits) {
@@ -91,40 +77,35 @@ Unit parse_unit(const std::string& s, const std::string& field, const std::strin
   }
   throw FieldError(field, "unknown unit \"" + s +
                               "\" (gnss1..3, gnss_all, gyro1..3, gyro_all, rot, mru1..3, "
-                              "mru_all, wind, thruster:<plant thruster id>)" +
-                              where);
+                              "mru_all, wind, thruster:<plant thruster id>)");
 }
 
-FaultKind parse_kind(const std::string& s, const std::string& field, const std::string& where) {
+FaultKind parse_kind(const std::string& s, const std::string& field) {
   for (const KindName& k : kKinds) {
     if (s == k.name) return k.kind;
   }
   throw FieldError(field, "unknown kind \"" + s +
                               "\" (sensors: freeze, dropout, offset, drift, noise, spike; "
                               "thrusters: trip, stuck, drive_off, azimuth_stuck, feedback_lost, "
-                              "feedback_frozen)" +
-                              where);
+                              "feedback_frozen)");
 }
 
 Fault parse_fault(const toml::table& t, std::size_t i) {
   const std::string name = "fault[" + std::to_string(i) + "]";
-  const std::string where = at_line(t);
   auto field = [&](const std::string& key) { return name + "." + key; };
   auto text = [&](const std::string& key) {
     const toml::node* n = t.get(key);
-    if (n == nullptr) throw FieldError(field(key), "missing field" + where);
-    const auto* s = n->as_string();
-    if (s == nullptr) throw FieldError(field(key), "expected a string" + at_line(*n));
-    return std::string(s->get());
+    if (n == nullptr) throw FieldError(field(key), "missing field");
+    return plant::io::text_at(*n, field(key));
   };
   Fault f{};
-  f.unit = parse_unit(text("unit"), field("unit"), where);
-  f.kind = parse_kind(text("kind"), field("kind"), where);
+  f.unit = parse_unit(text("unit"), field("unit"));
+  f.kind = parse_kind(text("kind"), field("kind"));
   const bool thruster = f.unit.kind == UnitKind::kThruster;
   if (thruster != is_thruster_fault(f.kind)) {
     throw FieldError(field("kind"), std::string("\"") + to_string(f.kind) +
                                         "\" does not apply to " +
-                                        (thruster ? "a thruster" : "a sensor") + where);
+                                        (thruster ? "a thruster" : "a sensor"));
   }
 
   // The keys this fault may have: common ones plus its kind's parameters.
@@ -146,22 +127,22 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
       std::string list;
       for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
       throw FieldError(field(key), "unknown field for " + f.unit.name() + " " + to_string(f.kind) +
-                                       " (allowed: " + list + ")" + at_line(v));
+                                       " (allowed: " + list + ")");
     }
   }
 
   const toml::node* start = t.get("start_s");
-  if (start == nullptr) throw FieldError(field("start_s"), "missing field" + where);
-  f.start_s = number_of(*start, field("start_s"));
-  if (f.start_s < 0.0) throw FieldError(field("start_s"), "must not be negative" + at_line(*start));
+  if (start == nullptr) throw FieldError(field("start_s"), "missing field");
+  f.start_s = number_at(*start, field("start_s"));
+  if (f.start_s < 0.0) throw FieldError(field("start_s"), "must not be negative");
   if (const toml::node* d = t.get("duration_s"); d != nullptr) {
     if (f.kind == FaultKind::kSpike) {
-      throw FieldError(field("duration_s"), "a spike is one sample: no duration" + at_line(*d));
+      throw FieldError(field("duration_s"), "a spike is one sample: no duration");
     }
-    f.duration_s = number_of(*d, field("duration_s"));
+    f.duration_s = number_at(*d, field("duration_s"));
     if (!(f.duration_s > 0.0)) {
       throw FieldError(field("duration_s"),
-                       "must be positive (leave it out for a fault that stays)" + at_line(*d));
+                       "must be positive (leave it out for a fault that stays)");
     }
   } else if (f.kind == FaultKind::kSpike) {
     f.duration_s = 0.0;
@@ -172,7 +153,7 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
     for (std::size_t c = 0; c < channels; ++c) {
       const std::string key = std::string(channel_name(f.unit.kind, c)) + suffix;
       if (const toml::node* n = t.get(key); n != nullptr) {
-        f.value[c] = number_of(*n, field(key));
+        f.value[c] = number_at(*n, field(key));
         any = any || f.value[c] != 0.0;
       }
     }
@@ -181,22 +162,21 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
       for (std::size_t c = 0; c < channels; ++c) {
         list += (c == 0 ? "" : ", ") + std::string(channel_name(f.unit.kind, c)) + suffix;
       }
-      throw FieldError(name, std::string(to_string(f.kind)) + " needs a non-zero " + list + where);
+      throw FieldError(name, std::string(to_string(f.kind)) + " needs a non-zero " + list);
     }
   }
   if (f.kind == FaultKind::kNoise) {
     const toml::node* n = t.get("factor");
-    if (n == nullptr) throw FieldError(field("factor"), "missing field" + where);
-    f.noise_factor = number_of(*n, field("factor"));
+    if (n == nullptr) throw FieldError(field("factor"), "missing field");
+    f.noise_factor = number_at(*n, field("factor"));
     if (!(f.noise_factor > 1.0)) {
-      throw FieldError(field("factor"), "must be > 1 (times the configured noise)" + at_line(*n));
+      throw FieldError(field("factor"), "must be > 1 (times the configured noise)");
     }
   }
   if (const toml::node* n = t.get("ratio"); n != nullptr) {
-    f.stuck_ratio = number_of(*n, field("ratio"));
+    f.stuck_ratio = number_at(*n, field("ratio"));
     if (f.stuck_ratio < -1.0 || f.stuck_ratio > 1.0) {
-      throw FieldError(field("ratio"),
-                       "must be within -1..1 (of the rated forward thrust)" + at_line(*n));
+      throw FieldError(field("ratio"), "must be within -1..1 (of the rated forward thrust)");
     }
   }
   f.label = name + " " + f.unit.name() + " " + to_string(f.kind);
@@ -213,7 +193,7 @@ FaultTimeline parse_root(const toml::table& root, const std::string& name) {
   for (const auto& [k, v] : root) {
     const std::string key(k.str());
     if (key != "format" && key != "description" && key != "fault") {
-      throw FieldError(key, "unknown field (format, description, [[fault]])" + at_line(v));
+      throw FieldError(key, "unknown field (format, description, [[fault]])");
     }
   }
   FaultTimeline tl{};
@@ -221,12 +201,11 @@ FaultTimeline parse_root(const toml::table& root, const std::string& name) {
   const toml::node* list = root.get("fault");
   if (list == nullptr) return tl;  // no faults: a fault-free run, stated explicitly
   const toml::array* a = list->as_array();
-  if (a == nullptr) throw FieldError("fault", "expected [[fault]] tables" + at_line(*list));
+  if (a == nullptr) throw FieldError("fault", "expected [[fault]] tables");
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::table* t = a->get(i)->as_table();
     if (t == nullptr) {
-      throw FieldError("fault[" + std::to_string(i) + "]",
-                       "expected a table" + at_line(*a->get(i)));
+      throw FieldError("fault[" + std::to_string(i) + "]", "expected a table");
     }
     tl.faults.push_back(parse_fault(*t, i));
   }
@@ -237,15 +216,8 @@ plant::LoadResult<FaultTimeline> parse_table(const toml::table& root, const std:
   try {
     return parse_root(root, name);
   } catch (const FieldError& e) {
-    return plant::LoadError{name, e.field(), e.reason()};
+    return plant::io::load_error(name, root, e);
   }
-}
-
-plant::LoadError parse_error(const toml::parse_error& e, const std::string& name) {
-  const toml::source_position p = e.source().begin;
-  return plant::LoadError{name, "",
-                          "TOML parse error at line " + std::to_string(p.line) + ", column " +
-                              std::to_string(p.column) + ": " + std::string(e.description())};
 }
 
 }  // namespace
@@ -334,7 +306,7 @@ plant::LoadResult<FaultTimeline> load_fault_timeline(const std::string& path) {
   try {
     root = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    return parse_error(e, path);
+    return plant::io::parse_error(path, e);
   }
   return parse_table(root, path);
 }
@@ -345,7 +317,7 @@ plant::LoadResult<FaultTimeline> parse_fault_timeline(const std::string& text,
   try {
     root = toml::parse(text, name);
   } catch (const toml::parse_error& e) {
-    return parse_error(e, name);
+    return plant::io::parse_error(name, e);
   }
   return parse_table(root, name);
 }

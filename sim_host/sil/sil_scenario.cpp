@@ -438,10 +438,7 @@ plant::LoadResult<SilScenario> load_sil_scenario(const std::string& path,
   try {
     root = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    const toml::source_position p = e.source().begin;
-    return plant::LoadError{path, "",
-                            "TOML parse error at line " + std::to_string(p.line) + ", column " +
-                                std::to_string(p.column) + ": " + std::string(e.description())};
+    return plant::io::parse_error(path, e);
   }
   for (const FieldOverride& o : overrides) {
     const std::size_t dot = o.field.find('.');
@@ -474,7 +471,7 @@ plant::LoadResult<SilScenario> load_sil_scenario(const std::string& path,
   try {
     return parse(root, path);
   } catch (const FieldError& e) {
-    return plant::LoadError{path, e.field(), e.reason()};
+    return plant::io::load_error(path, root, e);
   }
 }
 

@@ -2,6 +2,7 @@
 // LoadError naming the file, the field and the reason (nothing is simulated on partial data).
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -13,9 +14,14 @@ struct LoadError {
   std::string file;
   std::string field;
   std::string reason;
+  /// The line of the field's value in the file (1-based); 0 where none is known (JSON files,
+  /// values set in code or by an override, parse errors, which say their line in the reason).
+  std::size_t line{0};
 
+  /// "file:12: field 'waves.gamma': must be within 1..7" (without ":12" when line is 0).
   std::string message() const {
-    return file + ": field '" + (field.empty() ? std::string("<root>") : field) + "': " + reason;
+    return file + (line > 0 ? ":" + std::to_string(line) : std::string{}) + ": field '" +
+           (field.empty() ? std::string("<root>") : field) + "': " + reason;
   }
 };
 

@@ -261,15 +261,12 @@ LoadResult<Scenario> load_scenario(const std::string& path) {
   try {
     root = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    const toml::source_position p = e.source().begin;
-    std::string reason = "TOML parse error at line " + std::to_string(p.line) + ", column " +
-                         std::to_string(p.column) + ": " + std::string(e.description());
-    return LoadError{path, "", reason};
+    return io::parse_error(path, e);
   }
   try {
     return parse(root, path);
   } catch (const FieldError& e) {
-    return LoadError{path, e.field(), e.reason()};
+    return io::load_error(path, root, e);
   }
 }
 

@@ -58,6 +58,11 @@ void expect_refused(const std::string& from, const std::string& to, const std::s
   ASSERT_FALSE(r.ok()) << "accepted: " << to;
   EXPECT_EQ(r.error().field, field) << r.error().message();
   EXPECT_NE(r.error().reason.find(reason_part), std::string::npos) << r.error().message();
+  // Every refusal names the study's line (issue 19), also those checked against the package.
+  EXPECT_GT(r.error().line, 0U) << r.error().message();
+  EXPECT_NE(r.error().message().find(".toml:" + std::to_string(r.error().line) + ": field '"),
+            std::string::npos)
+      << r.error().message();
 }
 
 TEST(CapabilityStudy, WrongFilesAreRefusedWithFieldAndReason) {

@@ -1,6 +1,8 @@
 // Scenario files: the shipped ones load and run; bad ones are refused with file/field/reason.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 
@@ -57,41 +59,56 @@ class BadScenario : public ::testing::Test {
   int counter_ = 0;
 };
 
+// The 1-based line of the first occurrence of `needle` in text.
+std::size_t line_in(const std::string& text, const std::string& needle) {
+  const std::size_t at = text.find(needle);
+  EXPECT_NE(at, std::string::npos) << needle;
+  return 1U + static_cast<std::size_t>(
+                  std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+}
+
 TEST_F(BadScenario, MissingWrongTypeAndNonPhysicalAreRefused) {
+  // `at`: the text whose line the refusal names (the value, or the table a missing key is in).
   struct Case {
-    std::string body, field, reason;
+    std::string body, field, reason, at;
   };
   const std::vector<Case> cases = {
-      {"[simulation]\nseed = 1\n", "simulation.duration_s", "missing field"},
+      {"[simulation]\nseed = 1\n", "simulation.duration_s", "missing field", "[simulation]"},
       {"[simulation]\nduration_s = \"long\"\nseed = 1\n", "simulation.duration_s",
-       "expected a number"},
+       "expected a number", "duration_s = \"long\""},
       {"[simulation]\nduration_s = 10\nseed = 1\n[waves]\nspectrum = \"jonswap\"\nhs_m = -1\n"
        "tp_s = 8\nfrom_deg = 0\n",
-       "waves.hs_m", "must not be negative"},
+       "waves.hs_m", "must not be negative", "hs_m = -1"},
       {"[simulation]\nduration_s = 10\nseed = 1\n[wind]\nspeed_m_s = 5\n", "wind.from_deg",
-       "missing field"},
+       "missing field", "[wind]"},
       {"[simulation]\nduration_s = 10\nseed = 1\n[thrust]\n[[thrust.schedule]]\ntime_s = 0\n"
        "thrusters = [{ id = \"nope\", thrust_N = 1 }]\n",
-       "thrust.schedule[0].thrusters[0].id", "no thruster"},
+       "thrust.schedule[0].thrusters[0].id", "no thruster", "{ id = \"nope\""},
       // A typo is refused, in every table (issue 19), never ignored.
       {"[simulation]\nduration_s = 10\nseed = 1\n[waves]\nspectrum = \"jonswap\"\nhs_m = 1\n"
        "tp_s = 8\nfrom_deg = 0\ngama = 3.3\n",
-       "waves.gama", "unknown field"},
+       "waves.gama", "unknown field", "gama"},
       {"[simulation]\nduration_s = 10\nseed = 1\ntwo_timescale = true\n",
-       "simulation.two_timescale", "unknown field"},
+       "simulation.two_timescale", "unknown field", "two_timescale"},
       {"[simulation]\nduration_s = 10\nseed = 1\n[currnet]\nspeed_m_s = 1\n", "currnet",
-       "unknown field"},
+       "unknown field", "[currnet]"},
       {"[simulation]\nduration_s = 10\nseed = 1\n[thrust]\n[[thrust.schedule]]\ntime_s = 0\n"
        "thrusters = [{ id = \"bow_tunnel_1\", thrust = 1 }]\n",
-       "thrust.schedule[0].thrusters[0].thrust", "unknown field"},
+       "thrust.schedule[0].thrusters[0].thrust", "unknown field", "thrust = 1 }"},
   };
   for (const auto& c : cases) {
-    const std::string p = write(header() + c.body);
+    const std::string text = header() + c.body;
+    const std::string p = write(text);
     const auto r = load_scenario(p);
     ASSERT_FALSE(r.ok()) << c.field;
     EXPECT_EQ(r.error().file, p);
     EXPECT_EQ(r.error().field, c.field) << r.error().message();
     EXPECT_NE(r.error().reason.find(c.reason), std::string::npos) << r.error().message();
+    // Every refusal carries its line (issue 19), in the message as file:line.
+    const std::size_t line = line_in(text, c.at);
+    EXPECT_EQ(r.error().line, line) << r.error().message();
+    EXPECT_EQ(r.error().message().rfind(p + ":" + std::to_string(line) + ": field '", 0), 0U)
+        << r.error().message();
   }
 }
 

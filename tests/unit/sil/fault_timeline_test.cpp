@@ -22,13 +22,19 @@ FaultTimeline parse_ok(const std::string& body) {
   return r.ok() ? r.value() : FaultTimeline{};
 }
 
-// The refusal's field and a piece of its reason.
-void refused(const std::string& text, const std::string& field, const std::string& reason) {
+// The refusal's field, a piece of its reason and, where given, its line.
+void refused(const std::string& text, const std::string& field, const std::string& reason,
+             std::size_t line = 0) {
   auto r = parse_fault_timeline(text, "t.toml");
   ASSERT_FALSE(r.ok()) << text;
   EXPECT_EQ(r.error().field, field) << r.error().message();
   EXPECT_NE(r.error().reason.find(reason), std::string::npos) << r.error().message();
   EXPECT_EQ(r.error().file, "t.toml");
+  if (line > 0) {
+    EXPECT_EQ(r.error().line, line) << r.error().message();
+    EXPECT_EQ(r.error().message().rfind("t.toml:" + std::to_string(line) + ": ", 0), 0U)
+        << r.error().message();
+  }
 }
 
 TEST(FaultTimeline, ReadsEveryKindWithUnitsAndDefaults) {
@@ -82,19 +88,20 @@ start_s = 300.0
 TEST(FaultTimeline, RefusesBadFilesWithFieldAndReason) {
   const std::string f = "[[fault]]\nunit = \"gnss1\"\nkind = \"freeze\"\nstart_s = 1.0\n";
   refused("format = \"x\"\n", "format", "dp-fault-timeline-1");
-  refused(kHeader + "faults = 1\n", "faults", "unknown field");
+  refused(kHeader + "faults = 1\n", "faults", "unknown field", 2);
   refused(kHeader + "[[fault]]\nunit = \"gnss4\"\nkind = \"freeze\"\nstart_s = 1.0\n",
-          "fault[0].unit", "unknown unit \"gnss4\"");
+          "fault[0].unit", "unknown unit \"gnss4\"", 3);
   refused(kHeader + "[[fault]]\nunit = \"gnss1\"\nkind = \"melt\"\nstart_s = 1.0\n",
           "fault[0].kind", "unknown kind");
   refused(kHeader + "[[fault]]\nunit = \"gnss1\"\nkind = \"trip\"\nstart_s = 1.0\n",
           "fault[0].kind", "does not apply to a sensor");
   refused(kHeader + "[[fault]]\nunit = \"thruster:x\"\nkind = \"freeze\"\nstart_s = 1.0\n",
           "fault[0].kind", "does not apply to a thruster");
+  // A missing key: the line of the table it belongs in.
   refused(kHeader + "[[fault]]\nunit = \"gnss1\"\nkind = \"freeze\"\n", "fault[0].start_s",
-          "missing field");
+          "missing field", 2);
   refused(kHeader + "[[fault]]\nunit = \"gnss1\"\nkind = \"freeze\"\nstart_s = -1.0\n",
-          "fault[0].start_s", "must not be negative (line 5)");
+          "fault[0].start_s", "must not be negative", 5);
   refused(kHeader + f + "duration_s = 0\n", "fault[0].duration_s", "must be positive");
   refused(kHeader + f + "north_m = 1\n", "fault[0].north_m", "unknown field for gnss1 freeze");
   refused(kHeader + "[[fault]]\nunit = \"gyro1\"\nkind = \"offset\"\nstart_s = 1.0\n", "fault[0]",

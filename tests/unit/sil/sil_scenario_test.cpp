@@ -94,6 +94,11 @@ class BadScenarioTest : public ::testing::Test {
     EXPECT_EQ(r.error().field, field) << r.error().message();
     EXPECT_NE(r.error().reason.find(reason_part), std::string::npos) << r.error().message();
     EXPECT_NE(r.error().message().find(path), std::string::npos);
+    // Every refusal names its line (issue 19): the value's, or the table a missing key is in.
+    EXPECT_GT(r.error().line, 0U) << r.error().message();
+    EXPECT_NE(r.error().message().find(path + ":" + std::to_string(r.error().line) + ": field '"),
+              std::string::npos)
+        << r.error().message();
   }
 
   fs::path dir_;
@@ -203,6 +208,13 @@ TEST_F(BadScenarioTest, OverrideSyntaxErrorIsReportedWithItsColumn) {
   EXPECT_EQ(r.error().field, "controller.axis_horizon_s");
   EXPECT_NE(r.error().reason.find("override value '[20, 20,, 10]' at column"), std::string::npos)
       << r.error().message();
+}
+
+TEST_F(BadScenarioTest, ARefusedOverrideHasNoLineOfTheFile) {
+  auto r = load_sil_scenario(variant("", ""), {{"controller.horizon_s", "-1.0"}});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().field, "controller.horizon_s");
+  EXPECT_EQ(r.error().line, 0U) << r.error().message();  // the value is the option's, not a line's
 }
 
 // Issue 12: no [controller] (or kind = "default") is the firmware's default; its fields replace
