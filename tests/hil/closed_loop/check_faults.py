@@ -9,8 +9,10 @@ Asserted (exit 1 on a failure), from the plant's truth (OUT_DIR/plant/truth.csv)
   duration cleared;
 - position within 5 m of the setpoint dpfw holds and heading within 3 deg, from the engage to
   the end (issue 13's criteria; total motion, waves included);
-- per fault, the alarm that detects it (EXPECTED below: the SIL failure-mode set's alarm and
-  bound, tests/unit/sil/failure_mode_test.cpp) rises within its bound after the fault's start;
+- per fault, the alarm that detects it rises within its bound after the fault's start: the alarm
+  and bound of its SIL twin, the timeline of the SIL failure-mode set whose fault is the same
+  (unit, kind, values; start and duration aside), from sim_host/scenarios/faults/detections.toml,
+  which tests/unit/sil/failure_mode_test.cpp reads too; a fault without a twin fails;
 - per thruster fault, no uncommanded thrust: the unit's real thrust is below 2 % of its rating
   from 20 s after the detection until the next fault starts;
 - one fault, one alert: from each fault's start until the next one's, dpfw's log raises exactly
@@ -36,23 +38,42 @@ from closed_loop_lib import (alarm_names, check, engaged_run, finish, read_csv, 
                              wrap_deg)
 
 ALARMS = alarm_names()  # firmware/app/alarms.hpp
-# (unit prefix, kind) -> (alarm, bound s): the SIL set's (tests/unit/sil/failure_mode_test.cpp).
-EXPECTED = {("gnss", "freeze"): ("position_ref_rejected", 5.0),
-            ("gnss", "offset"): ("position_ref_rejected", 4.0),
-            ("gnss", "dropout"): ("position_ref_lost", 3.0),
-            ("gyro", "offset"): ("heading_ref_rejected", 4.0),
-            ("gyro", "freeze"): ("heading_ref_rejected", 5.0),
-            ("gyro", "dropout"): ("heading_ref_rejected", 6.5),
-            ("mru", "dropout"): ("attitude_lost", 4.0),
-            ("mru", "spike"): ("attitude_sensor_fault", 0.5),
-            ("rot", "dropout"): ("rate_of_turn_lost", 1.5),
-            ("wind", "dropout"): ("wind_lost", 3.0),
-            ("thruster", "trip"): ("thruster_fault", 0.5),
-            ("thruster", "feedback_lost"): ("thruster_feedback_lost", 1.0),
-            # silent drive failures: firmware/app/thruster_monitor.hpp
-            ("thruster", "drive_off"): ("thruster_mismatch", 3.5),
-            ("thruster", "azimuth_stuck"): ("thruster_mismatch", 5.0),
-            ("thruster", "feedback_frozen"): ("thruster_mismatch", 4.5)}
+FAULTS_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "sim_host",
+                          "scenarios", "faults")
+# Keys of a fault that say when, not what: a HIL fault and its SIL twin may differ in them.
+WHEN_KEYS = ("start_s", "duration_s")
+
+
+def expected_detections():
+    """[(fault without WHEN_KEYS, alarm, bound s)] from the one table both failure-mode tests read
+    (sim_host/scenarios/faults/detections.toml): each row's timeline's fault, its alarm and
+    bound. A row without an alarm (a detection still missing) is left out."""
+    with open(os.path.join(FAULTS_DIR, "detections.toml"), "rb") as f:
+        table = tomllib.load(f)
+    check(table.get("format") == "dp-fault-detections-1", "detections.toml has its format")
+    out = []
+    for row in table.get("detection", []):
+        if not row.get("alarm"):
+            continue
+        with open(os.path.join(FAULTS_DIR, "timelines", row["timeline"] + ".toml"), "rb") as f:
+            faults = tomllib.load(f).get("fault", [])
+        if len(faults) != 1:
+            check(False, "timelines/%s.toml has one fault" % row["timeline"])
+            continue
+        what = {k: v for k, v in faults[0].items() if k not in WHEN_KEYS}
+        out.append((what, row["alarm"], float(row["max_delay_s"]), row["timeline"]))
+    return out
+
+
+def twin(fault, table):
+    """The SIL row whose fault is this one (unit, kind, values), or None."""
+    what = {k: v for k, v in fault.items() if k not in WHEN_KEYS}
+    for row in table:
+        if row[0] == what:
+            return row
+    return None
+
+
 # A failed thruster is stopped (Enable 0): its real thrust below this share of its rating from
 # STOP_AFTER_S after the detection until the next fault of the timeline or the end.
 STOP_RATIO = 0.02
@@ -100,13 +121,16 @@ def main():
 
     dt = np.array([float(r["time_s"]) for r in dpfw]) - offset  # on plant time
     alarms = np.array([int(r["alarms"]) for r in dpfw])
+    table = expected_detections()
     for i, fa in enumerate(faults):
         unit = re.match(r"[a-z]+", fa["unit"]).group(0)
-        exp = EXPECTED.get((unit, fa["kind"]))
+        exp = twin(fa, table)
+        check(exp is not None, "fault[%d] %s %s has a SIL twin with a detection (detections.toml)"
+              % (i, fa["unit"], fa["kind"]))
         if exp is None:
-            print("fault[%d] %s %s: no expected alarm (detection missing in SIL too)" % (i, fa["unit"], fa["kind"]))
             continue
-        name, bound = exp
+        _, name, bound, sil = exp
+        print("fault[%d] %s %s: SIL twin %s" % (i, fa["unit"], fa["kind"], sil))
         bit = 1 << ALARMS.index(name)
         t0 = fa["start_s"]
         before = alarms[dt < t0 - ALIGN_S]
