@@ -1,7 +1,7 @@
 # Test suites and their ctest labels:
 #   unit  - host unit tests (fast)            cross - the unit tests of a cross build, under qemu-user
 #   hil   - tests on real vcan (tests/hil/run_with_vcan.sh: host vcan or a qemu VM)
-#   static - clang-tidy, cppcheck, formatting on firmware/ and hal/
+#   static - clang-tidy and formatting on firmware/, hal/ and sim_host/, cppcheck on firmware/ and hal/
 #   fuzz  - short fuzz runs                   bench - benchmarks (never part of pass/fail)
 #   unit_long - unit tests that repeat a code path other cases of their binary cover, at a high
 #           cost (dp_add_gtest LONG_EXCEPT), and the capability campaign test (closed-loop runs:

@@ -4,7 +4,7 @@
 #   phase        preset         what
 #   setup        -              toolchain/setup-host.sh (Debian packages; quick when present)
 #   host         host           build (-O2, assertions on), then ctest -L unit
-#   static       host           clang-tidy, cppcheck, clang-format on firmware/ and hal/
+#   static       host           clang-tidy and clang-format on firmware/, hal/, sim_host/; cppcheck on firmware/, hal/
 #   hil          host           ctest -L hil: real vcan (host, or a qemu VM with Debian's kernel)
 #   slurm        host           ctest -L slurm: a capability campaign through single-node Slurm
 #   asan         asan           build (ASan + UBSan, -O1) of firmware/, hal/, sim_host/ and their

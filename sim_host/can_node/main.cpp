@@ -98,7 +98,9 @@ dp::faults::UnitKind parse_kind(const std::string& s) {
   using dp::faults::UnitKind;
   for (const UnitKind k :
        {UnitKind::kGnss, UnitKind::kGyro, UnitKind::kRateOfTurn, UnitKind::kMru, UnitKind::kWind}) {
-    if (s == dp::faults::to_string(k)) return k;
+    if (s == dp::faults::to_string(k)) {
+      return k;
+    }
   }
   throw std::invalid_argument("--dropout: unknown sensor '" + s + "' (gnss, gyro, rot, mru, wind)");
 }
@@ -112,7 +114,9 @@ std::vector<dp::faults::Fault> parse_dropouts(const std::string& text) {
     std::vector<std::string> parts;
     std::stringstream fields(item);
     std::string f;
-    while (std::getline(fields, f, ':')) parts.push_back(f);
+    while (std::getline(fields, f, ':')) {
+      parts.push_back(f);
+    }
     if (parts.size() != 4) {
       throw std::invalid_argument("--dropout: expected SENSOR:INDEX:START_S:END_S, got '" + item +
                                   "'");
@@ -166,14 +170,30 @@ Options parse(int argc, char** argv, int& exit_status) {
           ->check(dp::cli::number([](double v) { return v > 0.0 && v <= 100.0; }, "(0, 100]"));
   app.footer(kUsage);
   exit_status = dp::cli::parse(app, argc, argv, 2, kUsage);
-  if (exit_status >= 0) return o;
-  if (o_duration->count() > 0) o.duration_s = duration_s;
-  if (o_timeout->count() > 0) o.command_timeout_s = command_timeout_s;
-  if (o_gnss->count() > 0) o.gnss_rate_hz = gnss_rate_hz;
-  if (!dropouts.empty()) o.dropouts = parse_dropouts(dropouts);
-  if (o.scenario.empty()) throw std::invalid_argument("missing SCENARIO.toml");
-  if (o.sensor_if.empty()) throw std::invalid_argument("--sensor-if: required");
-  if (o.control_if.empty()) throw std::invalid_argument("--control-if: required");
+  if (exit_status >= 0) {
+    return o;
+  }
+  if (o_duration->count() > 0) {
+    o.duration_s = duration_s;
+  }
+  if (o_timeout->count() > 0) {
+    o.command_timeout_s = command_timeout_s;
+  }
+  if (o_gnss->count() > 0) {
+    o.gnss_rate_hz = gnss_rate_hz;
+  }
+  if (!dropouts.empty()) {
+    o.dropouts = parse_dropouts(dropouts);
+  }
+  if (o.scenario.empty()) {
+    throw std::invalid_argument("missing SCENARIO.toml");
+  }
+  if (o.sensor_if.empty()) {
+    throw std::invalid_argument("--sensor-if: required");
+  }
+  if (o.control_if.empty()) {
+    throw std::invalid_argument("--control-if: required");
+  }
   if (o.sensor_if == o.control_if) {
     throw std::invalid_argument("--sensor-if and --control-if must differ");
   }
@@ -252,7 +272,9 @@ int run(const Options& o) {
   }
   dp::plant::Scenario scenario = std::move(loaded).value();
   if (o.gnss_rate_hz) {
-    for (auto& g : scenario.plant.sensors.gnss) g.rate_hz = *o.gnss_rate_hz;
+    for (auto& g : scenario.plant.sensors.gnss) {
+      g.rate_hz = *o.gnss_rate_hz;
+    }
   }
   const double duration = o.duration_s.value_or(scenario.duration_s);
 
@@ -264,7 +286,9 @@ int run(const Options& o) {
   dp::faults::FaultTimeline timeline;
   if (!o.faults_file.empty()) {
     auto tl = dp::faults::load_fault_timeline(o.faults_file);
-    if (!tl) throw std::invalid_argument("--faults: " + tl.error().message());
+    if (!tl) {
+      throw std::invalid_argument("--faults: " + tl.error().message());
+    }
     timeline = std::move(tl).value();
   }
   timeline.faults.insert(timeline.faults.end(), o.dropouts.begin(), o.dropouts.end());
@@ -277,7 +301,9 @@ int run(const Options& o) {
     clock = std::make_unique<dp::hal::MonotonicClock>();
   } else {
     auto sc = std::make_unique<dp::hal::ScaledClock>(o.time_scale);
-    if (!sc->valid()) throw std::invalid_argument("--time-scale: refused by ScaledClock");
+    if (!sc->valid()) {
+      throw std::invalid_argument("--time-scale: refused by ScaledClock");
+    }
     clock = std::move(sc);
   }
 
@@ -302,7 +328,9 @@ int run(const Options& o) {
   }
   dp::sim::PlantNodeConfig cfg = dp::sim::plant_node_config_for(vessel_cfg.decoder);
   cfg.command_timing = dp::sim::CommandTiming::kStepThenApply;
-  if (o.command_timeout_s) cfg.command_timeout_s = *o.command_timeout_s;
+  if (o.command_timeout_s) {
+    cfg.command_timeout_s = *o.command_timeout_s;
+  }
   // The drives verify dpfw's thruster commands with dpfw's key (issue 16), on the wall clock
   // the nodes share (not the scaled one).
   static const dp::hal::RealtimeClock shared_wall{};
@@ -360,14 +388,20 @@ int run(const Options& o) {
   int rc = 0;
   while (g_stop == 0) {
     const dp::TimeNs deadline = timer.next_wakeup_ns();
-    if (duration > 0.0 && deadline > end) break;
+    if (duration > 0.0 && deadline > end) {
+      break;
+    }
     (void)clock->sleep_until(deadline);
-    if (g_stop != 0) break;
+    if (g_stop != 0) {
+      break;
+    }
     timer.on_wake(clock->now_ns());
     const double t_s = static_cast<double>(deadline - start) * 1e-9;
     plant.set_external_force(dp::plant::schedule_entry_at(scenario, t_s).generalised_force_N);
     node.advance_to(deadline);
-    if (logger) logger->log_step(deadline);
+    if (logger) {
+      logger->log_step(deadline);
+    }
     timer.on_cycle_end(clock->now_ns());
     if (!node.plant_error().empty()) {
       std::cerr << "dp-plant-node: plant stopped: " << node.plant_error() << "\n";
@@ -376,7 +410,9 @@ int run(const Options& o) {
     }
   }
   const double wall_s = static_cast<double>(wall.now_ns() - wall_start) * 1e-9;
-  if (logger) logger->flush();
+  if (logger) {
+    logger->flush();
+  }
   std::cout << "dp-plant-node: stopped (" << (g_stop != 0 ? "signal" : "end") << ") at plant time "
             << plant.time_s() << " s after " << wall_s << " s wall\n";
   print_counters(node);
@@ -409,7 +445,9 @@ int main(int argc, char** argv) {
   try {
     int exit_status = -1;
     o = parse(argc, argv, exit_status);
-    if (exit_status >= 0) return exit_status;
+    if (exit_status >= 0) {
+      return exit_status;
+    }
   } catch (const std::exception& e) {
     std::cerr << "dp-plant-node: " << e.what() << "\n" << kUsage;
     return 2;

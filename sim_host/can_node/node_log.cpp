@@ -1,28 +1,31 @@
 #include "sim_host/can_node/node_log.hpp"
 
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <string_view>
 
 namespace dp::sim {
 
 namespace {
 
-constexpr char kHex[] = "0123456789ABCDEF";
+constexpr std::string_view kHex = "0123456789ABCDEF";
 
 void append_double(std::string& s, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::general, 10);
-  s.append(buf, r.ptr);
+  std::array<char, 32> buf{};
+  const auto r =
+      std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::general, 10);
+  s.append(buf.data(), r.ptr);
 }
 
 template <typename T>
 void append_int(std::string& s, T v) {
-  char buf[24];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  s.append(buf, r.ptr);
+  std::array<char, 24> buf{};
+  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  s.append(buf.data(), r.ptr);
 }
 
 void append_vec(std::string& s, const plant::Vector6& v) {
@@ -43,10 +46,11 @@ void append_times(std::string& s, const PlantNode& node, TimeNs t) {
 }
 
 std::string vec_header(const char* prefix, const char* lin_unit, const char* ang_unit) {
-  static constexpr const char* kAxes[6] = {"x", "y", "z", "k", "m", "n"};
+  static constexpr std::array<const char*, 6> kAxes = {"x", "y", "z", "k", "m", "n"};
   std::string h;
-  for (int i = 0; i < 6; ++i) {
-    h += std::string(",") + prefix + "_" + kAxes[i] + "_" + (i < 3 ? lin_unit : ang_unit);
+  for (std::size_t i = 0; i < kAxes.size(); ++i) {
+    h.append(",").append(prefix).append("_").append(kAxes[i]).append("_");
+    h.append(i < 3 ? lin_unit : ang_unit);
   }
   return h;
 }
@@ -58,10 +62,10 @@ std::string candump_line(TimeNs time_ns, std::string_view interface_name,
   std::string s;
   s.reserve(64);
   const TimeNs t = time_ns < 0 ? 0 : time_ns;
-  char ts[40];
-  std::snprintf(ts, sizeof(ts), "(%010lld.%06lld) ", static_cast<long long>(t / kNsPerS),
+  std::array<char, 40> ts{};
+  std::snprintf(ts.data(), ts.size(), "(%010lld.%06lld) ", static_cast<long long>(t / kNsPerS),
                 static_cast<long long>((t % kNsPerS) / kNsPerUs));
-  s += ts;
+  s += ts.data();
   s += interface_name;
   s.push_back(' ');
   const int digits = frame.extended ? 8 : 3;
@@ -78,8 +82,7 @@ std::string candump_line(TimeNs time_ns, std::string_view interface_name,
 }
 
 BufferedFile::BufferedFile(const std::string& path, std::size_t block_bytes)
-    : path_{path}, block_bytes_{block_bytes} {
-  file_ = std::fopen(path.c_str(), "w");
+    : path_{path}, file_{std::fopen(path.c_str(), "w")}, block_bytes_{block_bytes} {
   if (file_ == nullptr) {
     throw std::runtime_error("cannot create " + path + ": " + std::strerror(errno));
   }
@@ -171,8 +174,10 @@ PlantNodeLogger::PlantNodeLogger(PlantNode& node, const LogOptions& options)
     std::string h = "time_s,clock_s";
     for (std::size_t k = 0; k < plant.thruster_count(); ++k) {
       const std::string p = "t" + std::to_string(k) + "_" + plant.thruster(k).spec().id;
-      h += "," + p + "_command_fresh," + p + "_demand_ratio," + p + "_demand_N," + p +
-           "_demand_azimuth_rad," + p + "_thrust_N," + p + "_azimuth_rad," + p + "_fault";
+      for (const char* column : {"_command_fresh", "_demand_ratio", "_demand_N",
+                                 "_demand_azimuth_rad", "_thrust_N", "_azimuth_rad", "_fault"}) {
+        h.append(",").append(p).append(column);
+      }
     }
     h += "\n";
     thrusters_->write(h);
@@ -196,7 +201,9 @@ PlantNodeLogger::~PlantNodeLogger() {
 
 void PlantNodeLogger::flush() {
   for (auto* f : {truth_.get(), sensors_.get(), commands_.get(), thrusters_.get(), bus_.get()}) {
-    if (f != nullptr) f->flush();
+    if (f != nullptr) {
+      f->flush();
+    }
   }
 }
 
@@ -252,8 +259,8 @@ void PlantNodeLogger::log_step(TimeNs now_ns) {
     append_int(r, static_cast<int>(s.source));
     r += s.available ? ",1" : ",0";
     // latitude, longitude, heading, rate, roll, pitch, wind speed, wind angle
-    std::string cells[8];
-    auto put = [&cells](int i, double v) {
+    std::array<std::string, 8> cells;
+    auto put = [&cells](std::size_t i, double v) {
       std::string c;
       append_double(c, v);
       cells[i] = c;

@@ -32,10 +32,13 @@ namespace dp::sim {
 /// cannot be created.
 class BufferedFile {
  public:
-  explicit BufferedFile(const std::string& path, std::size_t block_bytes = 256U * 1024U);
+  explicit BufferedFile(const std::string& path,
+                        std::size_t block_bytes = std::size_t{256U} * 1024U);
   ~BufferedFile();
   BufferedFile(const BufferedFile&) = delete;
   BufferedFile& operator=(const BufferedFile&) = delete;
+  BufferedFile(BufferedFile&&) = delete;  // its writer thread holds `this`
+  BufferedFile& operator=(BufferedFile&&) = delete;
 
   void write(std::string_view text);
   /// Hands everything buffered to the writer and waits until it is on disk.
@@ -77,6 +80,8 @@ class PlantNodeLogger {
   ~PlantNodeLogger();
   PlantNodeLogger(const PlantNodeLogger&) = delete;
   PlantNodeLogger& operator=(const PlantNodeLogger&) = delete;
+  PlantNodeLogger(PlantNodeLogger&&) = delete;  // the node's frame observer holds `this`
+  PlantNodeLogger& operator=(PlantNodeLogger&&) = delete;
 
   /// Call after each node.advance_to(now_ns): one truth and one thruster row, a row per
   /// sensor frame and per received command of that step.

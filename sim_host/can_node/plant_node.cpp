@@ -100,7 +100,9 @@ std::array<std::uint8_t, kMaxSensorsPerKind> default_mru_sources() {
 }
 std::uint8_t default_rate_of_turn_source() {
   for (const std::uint8_t g : paper_decoder_config().sources[app::kGyroDevice]) {
-    if (g != app::kNoSource) return g;
+    if (g != app::kNoSource) {
+      return g;
+    }
   }
   return app::kNoSource;
 }
@@ -109,20 +111,36 @@ std::uint8_t default_wind_source() {
 }
 
 std::string validate(const PlantNodeConfig& cfg) {
-  if (auto e = duplicate_in(cfg.gnss_sources, "gnss_sources"); !e.empty()) return e;
-  if (auto e = duplicate_in(cfg.gyro_sources, "gyro_sources"); !e.empty()) return e;
-  if (auto e = duplicate_in(cfg.mru_sources, "mru_sources"); !e.empty()) return e;
-  if (cfg.feedback_period_ns <= 0) return "feedback_period_ns: must be > 0";
-  if (cfg.heartbeat_period_ns <= 0) return "heartbeat_period_ns: must be > 0";
-  if (cfg.tx_deadline_ns <= 0) return "tx_deadline_ns: must be > 0";
+  if (auto e = duplicate_in(cfg.gnss_sources, "gnss_sources"); !e.empty()) {
+    return e;
+  }
+  if (auto e = duplicate_in(cfg.gyro_sources, "gyro_sources"); !e.empty()) {
+    return e;
+  }
+  if (auto e = duplicate_in(cfg.mru_sources, "mru_sources"); !e.empty()) {
+    return e;
+  }
+  if (cfg.feedback_period_ns <= 0) {
+    return "feedback_period_ns: must be > 0";
+  }
+  if (cfg.heartbeat_period_ns <= 0) {
+    return "heartbeat_period_ns: must be > 0";
+  }
+  if (cfg.tx_deadline_ns <= 0) {
+    return "tx_deadline_ns: must be > 0";
+  }
   if (!(cfg.command_timeout_s > 0.0) || !std::isfinite(cfg.command_timeout_s)) {
     return "command_timeout_s: must be a finite number > 0";
   }
   if (!(cfg.ramp_down_ratio_per_s > 0.0) || !std::isfinite(cfg.ramp_down_ratio_per_s)) {
     return "ramp_down_ratio_per_s: must be a finite number > 0";
   }
-  if (cfg.e2e_max_delta < 1U || cfg.e2e_max_delta > 14U) return "e2e_max_delta: must be 1..14";
-  if (cfg.e2e_sync_frames < 1U) return "e2e_sync_frames: must be >= 1";
+  if (cfg.e2e_max_delta < 1U || cfg.e2e_max_delta > 14U) {
+    return "e2e_max_delta: must be 1..14";
+  }
+  if (cfg.e2e_sync_frames < 1U) {
+    return "e2e_sync_frames: must be >= 1";
+  }
   if (cfg.verifier.window_ms <= 0 || cfg.verifier.pair_timeout_ns <= 0) {
     return "verifier: window and pair timeout must be > 0";
   }
@@ -224,13 +242,17 @@ void PlantNode::receive_all(TimeNs now_ns) {
   hal::CanRxFrame rx{};
   while (sensor_bus_.receive(rx) == Status::kOk) {
     counters_.sensor_rx_ignored.increment();
-    if (observer_) observer_(Bus::kSensor, rx.frame, rx.timestamp_ns, false);
+    if (observer_) {
+      observer_(Bus::kSensor, rx.frame, rx.timestamp_ns, false);
+    }
   }
   // Thruster commands act only with their verified authenticator (issue 16).
   const TimeNs fresh_ns = security::freshness_time(cfg_.freshness_clock, now_ns);
   while (control_bus_.receive(rx) == Status::kOk) {
     counters_.control_rx_frames.increment();
-    if (observer_) observer_(Bus::kControl, rx.frame, rx.timestamp_ns, false);
+    if (observer_) {
+      observer_(Bus::kControl, rx.frame, rx.timestamp_ns, false);
+    }
     if (auth_.admit(rx, fresh_ns)) {
       handle_control_frame(rx);  // held or rejected ones are counted by the verifier
     }
@@ -348,7 +370,9 @@ bool PlantNode::send(Bus bus, const hal::CanFrame& frame, TimeNs now_ns) {
     return false;
   }
   (bus == Bus::kSensor ? counters_.sensor_frames_sent : counters_.control_frames_sent).increment();
-  if (observer_) observer_(bus, frame, now_ns, true);
+  if (observer_) {
+    observer_(bus, frame, now_ns, true);
+  }
   return true;
 }
 
@@ -394,8 +418,12 @@ TimeNs PlantNode::sample_time_ns(double t_s) const {
 }
 
 void PlantNode::note_encode(bool ok_all, bool available) {
-  if (!ok_all) counters_.encode_failures.increment();
-  if (!available) counters_.na_frames.increment();
+  if (!ok_all) {
+    counters_.encode_failures.increment();
+  }
+  if (!available) {
+    counters_.na_frames.increment();
+  }
 }
 
 // One publisher per PGN of the firmware's sensor registry, in publication order; the plant
@@ -413,7 +441,9 @@ const std::array<PlantNode::Publisher, 5>& PlantNode::publishers() {
 
 bool PlantNode::has_publisher(std::uint32_t pgn) {
   for (const Publisher& p : publishers()) {
-    if (p.pgn == pgn) return true;
+    if (p.pgn == pgn) {
+      return true;
+    }
   }
   return false;
 }
@@ -428,13 +458,17 @@ void PlantNode::publish_position(TimeNs now_ns) {
   const plant::SensorSamples& ss = samples_;
   for (const plant::GnssSample& g : ss.gnss) {
     const auto i = static_cast<std::size_t>(g.receiver);
-    if (i >= kMaxSensorsPerKind || cfg_.gnss_sources[i] == app::kNoSource) continue;
+    if (i >= kMaxSensorsPerKind || cfg_.gnss_sources[i] == app::kNoSource) {
+      continue;
+    }
     const bool avail = !dropped(faults::UnitKind::kGnss, i, g.time_s);
     Payload p = nmea_payload(*position_, sid_[kind_index(faults::UnitKind::kGnss)][i]);
     bool ok = put_field(*position_, "Latitude", g.latitude_deg, avail, p);
     ok = put_field(*position_, "Longitude", g.longitude_deg, avail, p) && ok;
     note_encode(ok, avail);
-    if (!send_nmea(*position_, cfg_.gnss_sources[i], p, now_ns)) continue;
+    if (!send_nmea(*position_, cfg_.gnss_sources[i], p, now_ns)) {
+      continue;
+    }
     published_.push_back({sample_time_ns(g.time_s), faults::UnitKind::kGnss, i,
                           cfg_.gnss_sources[i], avail && ok, g.latitude_deg, g.longitude_deg});
   }
@@ -444,7 +478,9 @@ void PlantNode::publish_heading(TimeNs now_ns) {
   const plant::SensorSamples& ss = samples_;
   for (const plant::GyroSample& g : ss.gyro) {
     const auto i = static_cast<std::size_t>(g.gyro);
-    if (i >= kMaxSensorsPerKind || cfg_.gyro_sources[i] == app::kNoSource) continue;
+    if (i >= kMaxSensorsPerKind || cfg_.gyro_sources[i] == app::kNoSource) {
+      continue;
+    }
     const bool avail = !dropped(faults::UnitKind::kGyro, i, g.time_s);
     Payload p = nmea_payload(*heading_, sid_[kind_index(faults::UnitKind::kGyro)][i]);
     const bool ok = put_field(*heading_, "Heading", dp::wrap_to_two_pi(g.heading_rad), avail, p);
@@ -452,7 +488,9 @@ void PlantNode::publish_heading(TimeNs now_ns) {
     (void)protocol::encode_not_available(require_signal(*heading_, "Variation"), p);
     (void)protocol::encode(require_signal(*heading_, "Reference"), 0.0, p);  // true heading
     note_encode(ok, avail);
-    if (!send_nmea(*heading_, cfg_.gyro_sources[i], p, now_ns)) continue;
+    if (!send_nmea(*heading_, cfg_.gyro_sources[i], p, now_ns)) {
+      continue;
+    }
     published_.push_back({sample_time_ns(g.time_s), faults::UnitKind::kGyro, i,
                           cfg_.gyro_sources[i], avail && ok, g.heading_rad, 0.0});
   }
@@ -466,7 +504,9 @@ void PlantNode::publish_rate_of_turn(TimeNs now_ns) {
       Payload p = nmea_payload(*rate_, sid_[kind_index(faults::UnitKind::kRateOfTurn)][0]);
       const bool ok = put_field(*rate_, "Rate", r.rate_rad_s, avail, p);
       note_encode(ok, avail);
-      if (!send_nmea(*rate_, cfg_.rate_of_turn_source, p, now_ns)) continue;
+      if (!send_nmea(*rate_, cfg_.rate_of_turn_source, p, now_ns)) {
+        continue;
+      }
       published_.push_back({sample_time_ns(r.time_s), faults::UnitKind::kRateOfTurn, 0U,
                             cfg_.rate_of_turn_source, avail && ok, r.rate_rad_s, 0.0});
     }
@@ -477,14 +517,18 @@ void PlantNode::publish_attitude(TimeNs now_ns) {
   const plant::SensorSamples& ss = samples_;
   for (const plant::MruSample& s : ss.mru) {
     const auto i = static_cast<std::size_t>(s.mru);
-    if (i >= kMaxSensorsPerKind || cfg_.mru_sources[i] == app::kNoSource) continue;
+    if (i >= kMaxSensorsPerKind || cfg_.mru_sources[i] == app::kNoSource) {
+      continue;
+    }
     const bool avail = !dropped(faults::UnitKind::kMru, i, s.time_s);
     Payload p = nmea_payload(*attitude_, sid_[kind_index(faults::UnitKind::kMru)][i]);
     bool ok = put_field(*attitude_, "Roll", s.roll_rad, avail, p);
     ok = put_field(*attitude_, "Pitch", s.pitch_rad, avail, p) && ok;
     (void)protocol::encode_not_available(require_signal(*attitude_, "Yaw"), p);  // MRU: no yaw
     note_encode(ok, avail);
-    if (!send_nmea(*attitude_, cfg_.mru_sources[i], p, now_ns)) continue;
+    if (!send_nmea(*attitude_, cfg_.mru_sources[i], p, now_ns)) {
+      continue;
+    }
     published_.push_back({sample_time_ns(s.time_s), faults::UnitKind::kMru, i, cfg_.mru_sources[i],
                           avail && ok, s.roll_rad, s.pitch_rad});
   }
@@ -500,7 +544,9 @@ void PlantNode::publish_wind(TimeNs now_ns) {
       ok = put_field(*wind_, "WindAngle", dp::wrap_to_two_pi(a.apparent_angle_rad), avail, p) && ok;
       (void)protocol::encode(require_signal(*wind_, "Reference"), 2.0, p);  // apparent
       note_encode(ok, avail);
-      if (!send_nmea(*wind_, cfg_.wind_source, p, now_ns)) continue;
+      if (!send_nmea(*wind_, cfg_.wind_source, p, now_ns)) {
+        continue;
+      }
       published_.push_back({sample_time_ns(a.time_s), faults::UnitKind::kWind, 0U, cfg_.wind_source,
                             avail && ok, a.apparent_speed_m_s, a.apparent_angle_rad});
     }
@@ -510,8 +556,12 @@ void PlantNode::publish_wind(TimeNs now_ns) {
 void PlantNode::publish_drives(TimeNs now_ns) {
   const bool feedback_due = now_ns >= next_feedback_ns_;
   const bool heartbeat_due = now_ns >= next_heartbeat_ns_;
-  while (next_feedback_ns_ <= now_ns) next_feedback_ns_ += cfg_.feedback_period_ns;
-  while (next_heartbeat_ns_ <= now_ns) next_heartbeat_ns_ += cfg_.heartbeat_period_ns;
+  while (next_feedback_ns_ <= now_ns) {
+    next_feedback_ns_ += cfg_.feedback_period_ns;
+  }
+  while (next_heartbeat_ns_ <= now_ns) {
+    next_heartbeat_ns_ += cfg_.heartbeat_period_ns;
+  }
   for (std::size_t k = 0; k < drives_.size(); ++k) {
     Drive& d = drives_[k];
     const plant::Thruster& t = plant_.thruster(k);

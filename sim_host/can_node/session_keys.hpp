@@ -18,8 +18,12 @@ inline BusKeys session_keys() {
   std::random_device rd;
   BusKeys k;
   do {
-    for (auto& b : k.operator_key) b = static_cast<std::uint8_t>(rd());
-    for (auto& b : k.dpfw_key) b = static_cast<std::uint8_t>(rd());
+    for (auto& b : k.operator_key) {
+      b = static_cast<std::uint8_t>(rd());
+    }
+    for (auto& b : k.dpfw_key) {
+      b = static_cast<std::uint8_t>(rd());
+    }
   } while (!security::key_provisioned(k.operator_key) || !security::key_provisioned(k.dpfw_key));
   return k;
 }

@@ -1,6 +1,7 @@
 #include "sim_host/capability/campaign.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -31,9 +32,9 @@ std::string file_text(const std::string& path) {
 }
 
 std::string hex(std::uint64_t v) {
-  char b[20];
-  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
-  return b;
+  std::array<char, 20> b{};
+  std::snprintf(b.data(), b.size(), "%016llx", static_cast<unsigned long long>(v));
+  return b.data();
 }
 
 std::vector<std::string> split(const std::string& line, char sep) {
@@ -54,22 +55,27 @@ std::vector<std::string> split(const std::string& line, char sep) {
 // One result line of a shard file; the merge compares all but its last field (the wall time).
 std::string result_line(const Level3Result& r) {
   std::ostringstream o;
-  char b[256];
-  std::snprintf(b, sizeof b, "%zu,%zu,%g,%llu,%d,%d,%d,%.3f,%.3f,%.3f,%.4f,%zu,%.0f", r.job.id,
-                r.job.case_index, r.job.direction_deg, static_cast<unsigned long long>(r.job.seed),
-                r.level1_number, r.dp_number, r.above_level1 ? 1 : 0, r.at.footprint_m,
-                r.at.heading_deg, r.at.transient_m, r.at.peak_utilisation, r.trials.size(),
-                r.simulated_s);
-  o << b << ",";
+  std::array<char, 256> b{};
+  std::snprintf(b.data(), b.size(), "%zu,%zu,%g,%llu,%d,%d,%d,%.3f,%.3f,%.3f,%.4f,%zu,%.0f",
+                r.job.id, r.job.case_index, r.job.direction_deg,
+                static_cast<unsigned long long>(r.job.seed), r.level1_number, r.dp_number,
+                r.above_level1 ? 1 : 0, r.at.footprint_m, r.at.heading_deg, r.at.transient_m,
+                r.at.peak_utilisation, r.trials.size(), r.simulated_s);
+  o << b.data() << ",";
   for (std::size_t i = 0; i < r.trials.size(); ++i) {
     const Level3Trial& t = r.trials[i];
-    std::snprintf(b, sizeof b, "%s%d:%s:%.2f:%.2f:%.2f", i ? ";" : "", t.dp_number,
-                  t.pass ? "pass" : (t.stayed_in_dp ? "fail" : "lost"), t.footprint_m,
-                  t.heading_deg, t.transient_m);
-    o << b;
+    const char* verdict = "lost";
+    if (t.pass) {
+      verdict = "pass";
+    } else if (t.stayed_in_dp) {
+      verdict = "fail";
+    }
+    std::snprintf(b.data(), b.size(), "%s%d:%s:%.2f:%.2f:%.2f", i > 0 ? ";" : "", t.dp_number,
+                  verdict, t.footprint_m, t.heading_deg, t.transient_m);
+    o << b.data();
   }
-  std::snprintf(b, sizeof b, ",%.2f", r.wall_s);
-  o << b;
+  std::snprintf(b.data(), b.size(), ",%.2f", r.wall_s);
+  o << b.data();
   return o.str();
 }
 
@@ -87,7 +93,9 @@ bool make_plan(const StudyInputs& in, const std::vector<std::string>& case_names
   std::vector<bool> planned(in.cases.size(), case_names.empty());
   for (const std::string& name : case_names) {
     std::size_t c = 0;
-    while (c < in.cases.size() && in.cases[c].name != name) ++c;
+    while (c < in.cases.size() && in.cases[c].name != name) {
+      ++c;
+    }
     if (c == in.cases.size()) {
       error = "no failure case \"" + name + "\" in " + in.study.file;
       return false;
@@ -98,10 +106,14 @@ bool make_plan(const StudyInputs& in, const std::vector<std::string>& case_names
   std::uint64_t h = 1469598103934665603ULL;
   h = fnv1a(h, file_text(in.study.file));
   h = fnv1a(h, file_text(in.study.level3.scenario_file));
-  for (const std::string& name : case_names) h = fnv1a(h, name + ";");
+  for (const std::string& name : case_names) {
+    h = fnv1a(h, name + ";");
+  }
   std::size_t id = 0;
   for (std::size_t c = 0; c < in.cases.size(); ++c) {
-    if (!planned[c]) continue;
+    if (!planned[c]) {
+      continue;
+    }
     const Level1Result r1 = l1.run(in.cases[c]);
     for (std::size_t d = 0; d < in.study.directions_deg.size(); ++d) {
       for (const std::uint64_t seed : in.study.level3.seeds) {
@@ -111,11 +123,11 @@ bool make_plan(const StudyInputs& in, const std::vector<std::string>& case_names
     }
   }
   for (std::size_t j = 0; j < p.jobs.size(); ++j) {
-    char b[96];
-    std::snprintf(b, sizeof b, "%zu,%zu,%g,%llu,%d;", p.jobs[j].id, p.jobs[j].case_index,
+    std::array<char, 96> b{};
+    std::snprintf(b.data(), b.size(), "%zu,%zu,%g,%llu,%d;", p.jobs[j].id, p.jobs[j].case_index,
                   p.jobs[j].direction_deg, static_cast<unsigned long long>(p.jobs[j].seed),
                   p.level1_numbers[j]);
-    h = fnv1a(h, b);
+    h = fnv1a(h, b.data());
   }
   p.hash = h;
   return true;
@@ -140,7 +152,9 @@ bool write_plan(const std::string& dir, const Plan& plan, std::size_t shards,
   f << "# dp-capability plan 1\n# study " << plan.study_file << "\n";
   if (!plan.case_names.empty()) {
     f << "# cases";
-    for (const std::string& c : plan.case_names) f << " " << c << ";";
+    for (const std::string& c : plan.case_names) {
+      f << " " << c << ";";
+    }
     f << "\n";
   }
   f << "# hash " << hex(plan.hash) << "\nid,case_index,direction_deg,seed,level1_number\n";
@@ -171,7 +185,9 @@ bool write_plan(const std::string& dir, const Plan& plan, std::size_t shards,
 
 plant::LoadResult<Plan> read_plan(const std::string& path) {
   std::ifstream f(path);
-  if (!f) return plant::LoadError{path, "", "cannot open"};
+  if (!f) {
+    return plant::LoadError{path, "", "cannot open"};
+  }
   Plan p;
   std::string line;
   int n = 0;
@@ -180,15 +196,25 @@ plant::LoadResult<Plan> read_plan(const std::string& path) {
     if (n == 1 && line != "# dp-capability plan 1") {
       return plant::LoadError{path, "line 1", "not a dp-capability plan"};
     }
-    if (line.rfind("# study ", 0) == 0) p.study_file = line.substr(8);
-    if (line.rfind("# hash ", 0) == 0) p.hash = std::stoull(line.substr(7), nullptr, 16);
+    if (line.rfind("# study ", 0) == 0) {
+      p.study_file = line.substr(8);
+    }
+    if (line.rfind("# hash ", 0) == 0) {
+      p.hash = std::stoull(line.substr(7), nullptr, 16);
+    }
     if (line.rfind("# cases ", 0) == 0) {
       for (std::string c : split(line.substr(8), ';')) {
-        while (!c.empty() && c.front() == ' ') c.erase(c.begin());
-        if (!c.empty()) p.case_names.push_back(c);
+        while (!c.empty() && c.front() == ' ') {
+          c.erase(c.begin());
+        }
+        if (!c.empty()) {
+          p.case_names.push_back(c);
+        }
       }
     }
-    if (line.empty() || line[0] == '#' || line[0] == 'i') continue;
+    if (line.empty() || line[0] == '#' || line[0] == 'i') {
+      continue;
+    }
     const auto v = split(line, ',');
     if (v.size() != 5) {
       return plant::LoadError{path, "line " + std::to_string(n), "expected 5 fields"};
@@ -213,7 +239,9 @@ bool run_shard(const StudyInputs& in, const Plan& plan, std::size_t k, std::size
   }
   std::vector<std::size_t> mine;
   for (std::size_t j = 0; j < plan.jobs.size(); ++j) {
-    if (plan.jobs[j].id % n == k - 1) mine.push_back(j);
+    if (plan.jobs[j].id % n == k - 1) {
+      mine.push_back(j);
+    }
   }
   const std::string path =
       dir + "/level3_shard_" + std::to_string(k) + "_of_" + std::to_string(n) + ".csv";
@@ -272,12 +300,16 @@ bool merge_shards(const StudyInputs& in, const Plan& plan, const std::string& di
     std::string line;
     std::getline(s, line);
     if (line != "# plan " + hex(plan.hash)) {
-      error = f + ": of another plan (" + line + ", this plan " + hex(plan.hash) + ")";
+      error = f;
+      error.append(": of another plan (").append(line).append(", this plan ");
+      error.append(hex(plan.hash)).append(")");
       return false;
     }
     std::getline(s, line);  // header
     while (std::getline(s, line)) {
-      if (line.empty()) continue;
+      if (line.empty()) {
+        continue;
+      }
       auto v = split(line, ',');
       if (v.size() != 15) {
         error = f + ": a line with " + std::to_string(v.size()) + " fields (expected 15)";
@@ -300,7 +332,9 @@ bool merge_shards(const StudyInputs& in, const Plan& plan, const std::string& di
   }
   std::string missing;
   for (const Level3Job& j : plan.jobs) {
-    if (by_id.count(j.id) == 0U) missing += (missing.empty() ? "" : " ") + std::to_string(j.id);
+    if (by_id.count(j.id) == 0U) {
+      missing += (missing.empty() ? "" : " ") + std::to_string(j.id);
+    }
   }
   if (!missing.empty()) {
     error = "jobs without a result: " + missing;
@@ -348,10 +382,12 @@ bool merge_shards(const StudyInputs& in, const Plan& plan, const std::string& di
     }
     const std::string file = "level3_" + case_slug(in.cases[c].name) + ".csv";
     std::string removed;
-    for (const auto& id : in.cases[c].thruster_ids) removed += (removed.empty() ? "" : " ") + id;
+    for (const auto& id : in.cases[c].thruster_ids) {
+      removed.append(removed.empty() ? "" : " ").append(id);
+    }
     index << in.cases[c].name << "," << file << "," << (in.cases[c].group ? 1 : 0) << "," << removed
           << "\n";
-    std::ofstream csv(dir + "/" + file);
+    std::ofstream csv(std::filesystem::path(dir) / file);
     csv << "direction_deg,dp_number,own_dp_number,capped_by_intact,level1_number,above_level1,"
            "footprint_m,heading_deg,transient_m,peak_utilisation,seeds\n";
     const bool failure = !in.cases[c].thruster_ids.empty();
@@ -363,7 +399,9 @@ bool merge_shards(const StudyInputs& in, const Plan& plan, const std::string& di
       const std::vector<std::string>* w = nullptr;
       int seeds = 0;
       for (const Level3Job& j : plan.jobs) {
-        if (j.case_index != c || j.direction_deg != d) continue;
+        if (j.case_index != c || j.direction_deg != d) {
+          continue;
+        }
         const auto& v = fields[j.id];
         ++seeds;
         runs += std::stol(v[11]);
@@ -371,14 +409,18 @@ bool merge_shards(const StudyInputs& in, const Plan& plan, const std::string& di
         const int own = std::stoi(v[5]);
         int number = own;
         const auto it = intact_number.find({d, j.seed});
-        if (failure && it != intact_number.end()) number = std::min(own, it->second);
+        if (failure && it != intact_number.end()) {
+          number = std::min(own, it->second);
+        }
         if (number < worst || (number == worst && own < worst_own)) {
           worst = number;
           worst_own = own;
           w = &v;
         }
       }
-      if (w == nullptr) continue;
+      if (w == nullptr) {
+        continue;
+      }
       const auto& v = *w;
       const bool capped = worst < worst_own;
       capped_dirs += capped ? 1 : 0;

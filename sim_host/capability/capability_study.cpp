@@ -26,8 +26,12 @@ std::string relative_to(const std::filesystem::path& base, const std::string& p)
 
 bool flag(const toml::table& t, const std::string& tname, const std::string& key, bool fallback) {
   const toml::node* n = t.get(key);
-  if (n == nullptr) return fallback;
-  if (const auto* b = n->as_boolean()) return b->get();
+  if (n == nullptr) {
+    return fallback;
+  }
+  if (const auto* b = n->as_boolean()) {
+    return b->get();
+  }
   throw FieldError(join(tname, key), "expected true or false");
 }
 
@@ -47,7 +51,9 @@ std::vector<double> directions(const toml::table& env) {
       throw FieldError("environment.directions_step_deg",
                        "must divide 360 deg into at most 360 directions");
     }
-    for (int k = 0; k < static_cast<int>(std::round(n)); ++k) out.push_back(k * s);
+    for (int k = 0; k < static_cast<int>(std::round(n)); ++k) {
+      out.push_back(k * s);
+    }
     return out;
   }
   const toml::array* a = list->as_array();
@@ -60,7 +66,9 @@ std::vector<double> directions(const toml::table& env) {
     if (!v || !std::isfinite(*v) || *v < 0.0 || *v >= 360.0) {
       throw FieldError(f, "expected a number in [0, 360)");
     }
-    if (!out.empty() && *v <= out.back()) throw FieldError(f, "directions must be ascending");
+    if (!out.empty() && *v <= out.back()) {
+      throw FieldError(f, "directions must be ascending");
+    }
     out.push_back(*v);
   }
   return out;
@@ -162,11 +170,15 @@ CapabilityStudy parse(const toml::table& root, const std::string& path) {
     s.single_thrusters = flag(*f, "failures", "single_thrusters", true);
     if (const toml::node* g = f->get("group")) {
       const toml::array* a = g->as_array();
-      if (a == nullptr) throw FieldError("failures.group", "expected an array of tables");
+      if (a == nullptr) {
+        throw FieldError("failures.group", "expected an array of tables");
+      }
       for (std::size_t i = 0; i < a->size(); ++i) {
         const std::string gname = "failures.group[" + std::to_string(i) + "]";
         const toml::table* gt = (*a)[i].as_table();
-        if (gt == nullptr) throw FieldError(gname, "expected a table");
+        if (gt == nullptr) {
+          throw FieldError(gname, "expected a table");
+        }
         only_keys(*gt, gname, {"name", "thrusters", "source"});
         CapabilityStudy::Group grp;
         grp.name = text(*gt, gname, "name");
@@ -223,7 +235,9 @@ plant::LoadResult<std::vector<FailureCase>> failure_cases(const CapabilityStudy&
     for (std::size_t k = 0; k < study.groups[g].thrusters.size(); ++k) {
       const std::string& id = study.groups[g].thrusters[k];
       std::size_t i = 0;
-      while (i < ids.size() && ids[i] != id) ++i;
+      while (i < ids.size() && ids[i] != id) {
+        ++i;
+      }
       if (i == ids.size()) {
         const std::string field =
             "failures.group[" + std::to_string(g) + "].thrusters[" + std::to_string(k) + "]";

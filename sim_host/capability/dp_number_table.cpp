@@ -10,7 +10,7 @@ DpEnvironment dp_environment(double dp_number) noexcept {
   const int lo = std::min(static_cast<int>(std::floor(n)), kMaxDpNumber - 1);
   const double w = n - lo;
   const DpEnvironment& a = kDnvLevel1Table[static_cast<std::size_t>(lo)];
-  const DpEnvironment& b = kDnvLevel1Table[static_cast<std::size_t>(lo + 1)];
+  const DpEnvironment& b = kDnvLevel1Table[static_cast<std::size_t>(lo) + 1U];
   DpEnvironment e;
   e.wind_m_s = a.wind_m_s + w * (b.wind_m_s - a.wind_m_s);
   e.hs_m = a.hs_m + w * (b.hs_m - a.hs_m);

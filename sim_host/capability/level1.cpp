@@ -9,11 +9,12 @@ namespace dp::capability {
 Level1Analysis::Level1Analysis(plant::VesselModel hydrodynamics,
                                const allocation::AllocatorConfig& allocator, CapabilityStudy study,
                                const Vector3& controller_limits)
-    : hydro_(std::move(hydrodynamics)), study_(std::move(study)), limits_(controller_limits) {
-  ok_ = allocator_.init(allocator) == Status::kOk;
-  criterion_ = study_.max_relative_residual > 0.0 ? study_.max_relative_residual
-                                                  : allocator.consequence_relative_residual;
-}
+    : hydro_(std::move(hydrodynamics)),
+      study_(std::move(study)),
+      limits_(controller_limits),
+      criterion_(study_.max_relative_residual > 0.0 ? study_.max_relative_residual
+                                                    : allocator.consequence_relative_residual),
+      ok_(allocator_.init(allocator) == Status::kOk) {}
 
 plant::MeanLoads Level1Analysis::loads(double dp_number, double direction_deg) const {
   const DpEnvironment e = dp_environment(dp_number);
@@ -48,7 +49,9 @@ allocation::SteadyStateAllocation Level1Analysis::best_allocation(
     start.fill(k * kPi / 6.0);
     const allocation::SteadyStateAllocation s =
         allocator_.steady_state_from(demand, failure.excluded, start);
-    if (s.relative_residual < best.relative_residual) best = s;
+    if (s.relative_residual < best.relative_residual) {
+      best = s;
+    }
   }
   return best;
 }
@@ -119,7 +122,9 @@ Level1Point Level1Analysis::evaluate(const FailureCase& failure, double directio
 Level1Result Level1Analysis::run(const FailureCase& failure) const {
   Level1Result r;
   r.failure = failure;
-  for (const double d : study_.directions_deg) r.points.push_back(evaluate(failure, d));
+  for (const double d : study_.directions_deg) {
+    r.points.push_back(evaluate(failure, d));
+  }
   return r;
 }
 

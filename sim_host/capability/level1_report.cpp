@@ -1,6 +1,7 @@
 #include "sim_host/capability/level1_report.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -12,9 +13,9 @@ namespace dp::capability {
 namespace {
 
 std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
+  std::array<char, 64> b{};
+  std::snprintf(b.data(), b.size(), f, v);
+  return b.data();
 }
 
 }  // namespace
@@ -40,14 +41,18 @@ bool write_level1_report(const std::string& dir, const StudyInputs& in, double c
   for (const Level1Result& r : results) {
     const std::string file = "level1_" + case_slug(r.failure.name) + ".csv";
     std::string removed;
-    for (const auto& id : r.failure.thruster_ids) removed += (removed.empty() ? "" : " ") + id;
+    for (const auto& id : r.failure.thruster_ids) {
+      removed += (removed.empty() ? "" : " ") + id;
+    }
     index << r.failure.name << "," << file << "," << (r.failure.group ? 1 : 0) << "," << removed
           << "\n";
-    std::ofstream csv(dir + "/" + file);
+    std::ofstream csv(std::filesystem::path(dir) / file);
     csv << "direction_deg,dp_number,dp_number_continuous,monotone,wind_m_s,hs_m,tp_s,current_m_s,"
            "demand_surge_N,demand_sway_N,demand_yaw_Nm,max_utilisation,relative_residual,"
            "dp_number_within_limits,dp_number_within_limits_continuous";
-    for (const auto& id : in.thruster_ids) csv << ",utilisation_" << id;
+    for (const auto& id : in.thruster_ids) {
+      csv << ",utilisation_" << id;
+    }
     csv << "\n";
     for (const Level1Point& p : r.points) {
       csv << p.direction_deg << "," << p.dp_number << "," << fmt("%.3f", p.dp_number_continuous)
@@ -63,7 +68,8 @@ bool write_level1_report(const std::string& dir, const StudyInputs& in, double c
       csv << "\n";
     }
     if (!csv) {
-      error = dir + "/" + file + ": write failed";
+      error = dir;
+      error.append("/").append(file).append(": write failed");
       return false;
     }
   }
@@ -106,7 +112,9 @@ bool write_level1_report(const std::string& dir, const StudyInputs& in, double c
       return "-";
     };
     std::string removed;
-    for (const auto& id : r.failure.thruster_ids) removed += (removed.empty() ? "" : ", ") + id;
+    for (const auto& id : r.failure.thruster_ids) {
+      removed += (removed.empty() ? "" : ", ") + id;
+    }
     md << "| " << r.failure.name << " | " << (removed.empty() ? "-" : removed) << " | " << lo
        << " (" << lo_dir << " deg) | " << hi << " | " << at(0) << " | " << at(90) << " | "
        << at(180) << " | " << at(270) << " |\n";
@@ -135,9 +143,13 @@ bool write_level1_report(const std::string& dir, const StudyInputs& in, double c
   }
   md << "\nPer direction (integer DP number per case; files `level1_<case>.csv` give the "
         "continuous number, the demand and each thruster's utilisation):\n\n| direction deg |";
-  for (const Level1Result& r : results) md << " " << r.failure.name << " |";
+  for (const Level1Result& r : results) {
+    md << " " << r.failure.name << " |";
+  }
   md << "\n|---|";
-  for (std::size_t k = 0; k < results.size(); ++k) md << "---|";
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    md << "---|";
+  }
   md << "\n";
   for (std::size_t d = 0; d < in.study.directions_deg.size(); ++d) {
     md << "| " << in.study.directions_deg[d] << " |";

@@ -15,7 +15,9 @@ namespace dp::capability {
 
 plant::LoadResult<Level3Analysis> Level3Analysis::create(const StudyInputs& in) {
   const CapabilityStudy::Level3& L = in.study.level3;
-  if (!L.given) return plant::LoadError{in.study.file, "level3", "missing table"};
+  if (!L.given) {
+    return plant::LoadError{in.study.file, "level3", "missing table"};
+  }
   auto sc = sil::load_sil_scenario(L.scenario_file);
   if (!sc.ok()) {
     return plant::LoadError{in.study.file, "level3.scenario", sc.error().message()};
@@ -29,7 +31,9 @@ plant::LoadResult<Level3Analysis> Level3Analysis::create(const StudyInputs& in) 
                             "the template's vessel " + a.base_.vessel_dir + " is not the study's " +
                                 in.study.vessel_dir};
   }
-  if (a.base_.duration_s < L.duration_s) a.base_.duration_s = L.duration_s;
+  if (a.base_.duration_s < L.duration_s) {
+    a.base_.duration_s = L.duration_s;
+  }
   try {
     sil::resolve_firmware_default(a.base_);
   } catch (const std::exception& e) {
@@ -78,7 +82,9 @@ Level3Trial Level3Analysis::trial(const Level3Job& job, int dp_number) const {
   t.dp_number = dp_number;
   t.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::size_t n = rec.time_s.size();
-  if (n < 10) throw std::runtime_error("Level 3 run produced no record");
+  if (n < 10) {
+    throw std::runtime_error("Level 3 run produced no record");
+  }
   const double fs = 1.0 / sc.control_period_s;
   std::vector<double> north(n), east(n), psi(n);
   double unwrapped = rec.eta_true[0][2];
@@ -96,8 +102,12 @@ Level3Trial Level3Analysis::trial(const Level3Job& job, int dp_number) const {
   const allocation::AllocatorConfig& a = in_->allocator;
   for (std::size_t k = 0; k < n; ++k) {
     const double time = rec.time_s[k];
-    if (time < L.settle_s) continue;
-    if (rec.mode[k] == 0) t.stayed_in_dp = false;
+    if (time < L.settle_s) {
+      continue;
+    }
+    if (rec.mode[k] == 0) {
+      t.stayed_in_dp = false;
+    }
     const double d = std::hypot(lf_n[k] - rec.setpoint[k][0], lf_e[k] - rec.setpoint[k][1]);
     const double h = std::abs(std::remainder(lf_p[k] - rec.setpoint[k][2], 2.0 * kPi)) * kDegPerRad;
     if (failure && time >= L.failure_time_s) {
@@ -110,7 +120,9 @@ Level3Trial Level3Analysis::trial(const Level3Job& job, int dp_number) const {
       for (std::size_t i = 0; i < rec.thruster_actual_N[k].size() && i < a.thruster_count; ++i) {
         const double f = rec.thruster_actual_N[k][i];
         const double lim = f >= 0.0 ? a.thrusters[i].max_thrust_N : -a.thrusters[i].min_thrust_N;
-        if (lim > 0.0) t.peak_utilisation = std::max(t.peak_utilisation, std::abs(f) / lim);
+        if (lim > 0.0) {
+          t.peak_utilisation = std::max(t.peak_utilisation, std::abs(f) / lim);
+        }
       }
     }
   }

@@ -26,8 +26,6 @@
 #include "sim_host/capability/study_inputs.hpp"
 #include "sim_host/tools/host_cli.hpp"
 
-extern char** environ;
-
 namespace {
 
 const char* const kUsage =
@@ -49,7 +47,9 @@ int fail(const std::string& msg) {
 int run_level1(const dp::capability::StudyInputs& in, const std::string& out, bool quiet) {
   const dp::capability::Level1Analysis analysis(in.hydrodynamics, in.allocator, in.study,
                                                 in.controller_limits);
-  if (!analysis.ok()) return fail("the package's allocator config is refused");
+  if (!analysis.ok()) {
+    return fail("the package's allocator config is refused");
+  }
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<dp::capability::Level1Result> results;
   for (std::size_t k = 0; k < in.cases.size(); ++k) {
@@ -70,7 +70,9 @@ int run_level1(const dp::capability::StudyInputs& in, const std::string& out, bo
   if (!quiet) {
     for (const auto& r : results) {
       int lo = 99;
-      for (const auto& p : r.points) lo = std::min(lo, p.dp_number);
+      for (const auto& p : r.points) {
+        lo = std::min(lo, p.dp_number);
+      }
       std::printf("%-28s lowest DP number %d\n", r.failure.name.c_str(), lo);
     }
     std::printf("dp-capability: wrote %s/summary.md\n", out.c_str());
@@ -123,22 +125,30 @@ int main(int argc, char** argv) {
   app.footer(
       "Exit status: 0 ok, 1 run, merge or write failed, 2 bad arguments or a refused "
       "study or plan.");
-  if (const int rc = dp::cli::parse(app, argc, argv, 2, kUsage); rc >= 0) return rc;
+  if (const int rc = dp::cli::parse(app, argc, argv, 2, kUsage); rc >= 0) {
+    return rc;
+  }
 
   // run and merge read the study the plan names; the others name it themselves.
   dp::capability::Plan the_plan;
   if (!plan_path.empty()) {
     auto p = dp::capability::read_plan(plan_path);
-    if (!p.ok()) return refuse("plan", p.error());
+    if (!p.ok()) {
+      return refuse("plan", p.error());
+    }
     the_plan = std::move(p).value();
     study_path = the_plan.study_file;
   }
   auto inputs = dp::capability::load_study_inputs(study_path);
-  if (!inputs.ok()) return refuse("study", inputs.error());
+  if (!inputs.ok()) {
+    return refuse("study", inputs.error());
+  }
   const dp::capability::StudyInputs& in = inputs.value();
   std::string error;
 
-  if (level1->parsed()) return run_level1(in, out_dir, quiet);
+  if (level1->parsed()) {
+    return run_level1(in, out_dir, quiet);
+  }
 
   dp::capability::Plan again;
   if (!plan_path.empty() && (!dp::capability::make_plan(in, the_plan.case_names, again, error) ||
@@ -163,13 +173,17 @@ int main(int argc, char** argv) {
                                                 : std::max(1U, std::thread::hardware_concurrency()))
             : static_cast<std::size_t>(shards > 0 ? shards
                                                   : static_cast<long>(the_plan.jobs.size()));
-    if (!dp::capability::write_plan(out_dir, the_plan, n, self_path(), error)) return fail(error);
+    if (!dp::capability::write_plan(out_dir, the_plan, n, self_path(), error)) {
+      return fail(error);
+    }
     if (!quiet) {
       std::fprintf(stderr,
                    "dp-capability: plan of %zu jobs in %s/plan.csv (Slurm: %s/slurm_array.sh)\n",
                    the_plan.jobs.size(), out_dir.c_str(), out_dir.c_str());
     }
-    if (plan->parsed()) return 0;
+    if (plan->parsed()) {
+      return 0;
+    }
     // local: one child process per shard, then merge.
     std::error_code ec;
     for (const auto& e : std::filesystem::directory_iterator(out_dir, ec)) {
@@ -185,9 +199,14 @@ int main(int argc, char** argv) {
       const std::string shard = std::to_string(k) + "/" + std::to_string(n);
       std::vector<std::string> args{self,      "run", "--plan", plan_file,
                                     "--shard", shard, "--out",  out_dir};
-      if (quiet) args.emplace_back("--quiet");
+      if (quiet) {
+        args.emplace_back("--quiet");
+      }
       std::vector<char*> cargs;
-      for (auto& a : args) cargs.push_back(a.data());
+      cargs.reserve(args.size() + 1U);
+      for (auto& a : args) {
+        cargs.push_back(a.data());
+      }
       cargs.push_back(nullptr);
       pid_t pid = 0;
       if (posix_spawn(&pid, self.c_str(), nullptr, nullptr, cargs.data(), environ) != 0) {
@@ -198,11 +217,17 @@ int main(int argc, char** argv) {
     int failed = 0;
     for (const pid_t pid : pids) {
       int status = 0;
-      if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) ++failed;
+      if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        ++failed;
+      }
     }
-    if (failed > 0) return fail(std::to_string(failed) + " shard process(es) failed");
+    if (failed > 0) {
+      return fail(std::to_string(failed) + " shard process(es) failed");
+    }
     dp::capability::CampaignTotals tot;
-    if (!dp::capability::merge_shards(in, the_plan, out_dir, error, &tot)) return fail(error);
+    if (!dp::capability::merge_shards(in, the_plan, out_dir, error, &tot)) {
+      return fail(error);
+    }
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // The cost line (README, speed): always printed, --quiet or not.
@@ -211,7 +236,9 @@ int main(int argc, char** argv) {
         "%.3f jobs/s, %.1f s per job on one core, %.0f simulated s per wall s\n",
         tot.jobs, tot.runs, tot.simulated_s / 3600.0, wall, n, static_cast<double>(tot.jobs) / wall,
         tot.job_wall_s / static_cast<double>(tot.jobs), tot.simulated_s / wall);
-    if (!quiet) std::printf("dp-capability: wrote %s/level3_summary.md\n", out_dir.c_str());
+    if (!quiet) {
+      std::printf("dp-capability: wrote %s/level3_summary.md\n", out_dir.c_str());
+    }
     return 0;
   }
   if (run->parsed()) {
@@ -229,7 +256,11 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
-  if (!dp::capability::merge_shards(in, the_plan, out_dir, error)) return fail(error);
-  if (!quiet) std::printf("dp-capability: wrote %s/level3_summary.md\n", out_dir.c_str());
+  if (!dp::capability::merge_shards(in, the_plan, out_dir, error)) {
+    return fail(error);
+  }
+  if (!quiet) {
+    std::printf("dp-capability: wrote %s/level3_summary.md\n", out_dir.c_str());
+  }
   return 0;
 }

@@ -22,7 +22,9 @@ plant::LoadError refusal(const std::string& file, const std::string& field, std:
 
 plant::LoadResult<StudyInputs> load_study_inputs(const std::string& study_path) {
   auto study = load_capability_study(study_path);
-  if (!study.ok()) return study.error();
+  if (!study.ok()) {
+    return study.error();
+  }
   StudyInputs in;
   in.study = std::move(study).value();
 
@@ -47,8 +49,12 @@ plant::LoadResult<StudyInputs> load_study_inputs(const std::string& study_path) 
   in.hydrodynamics = std::move(hydro).value();
 
   auto thrusters = plant::load_thrusters(in.study.vessel_dir + "/thrusters.json");
-  if (!thrusters.ok()) return thrusters.error();
-  for (const auto& t : thrusters.value()) in.thruster_ids.push_back(t.id);
+  if (!thrusters.ok()) {
+    return thrusters.error();
+  }
+  for (const auto& t : thrusters.value()) {
+    in.thruster_ids.push_back(t.id);
+  }
   if (in.thruster_ids.size() != in.allocator.thruster_count) {
     return refusal(in.study.file, "vessel",
                    "thrusters.json lists " + std::to_string(in.thruster_ids.size()) +
@@ -56,7 +62,9 @@ plant::LoadResult<StudyInputs> load_study_inputs(const std::string& study_path) 
                        std::to_string(in.allocator.thruster_count));
   }
   auto cases = failure_cases(in.study, in.thruster_ids);
-  if (!cases.ok()) return cases.error();
+  if (!cases.ok()) {
+    return cases.error();
+  }
   in.cases = std::move(cases).value();
   return in;
 }

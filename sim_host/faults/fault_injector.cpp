@@ -89,8 +89,10 @@ FaultInjector::FaultInjector(const FaultTimeline& timeline, const plant::Plant& 
         }
       }
       if (!found) {
-        throw std::invalid_argument(who + "the plant has no thruster \"" + f.unit.thruster_id +
-                                    "\" (it has " + ids + ")");
+        std::string why = who;
+        why.append("the plant has no thruster \"").append(f.unit.thruster_id);
+        why.append("\" (it has ").append(ids).append(")");
+        throw std::invalid_argument(why);
       }
       if (f.kind == FaultKind::kAzimuthStuck &&
           plant.thruster(st.thruster).spec().type != plant::ThrusterType::kAzimuth) {
@@ -133,7 +135,9 @@ void FaultInjector::apply_thrusters(double t_s, plant::Plant& plant) {
   for (std::size_t i = 0; i < timeline_.faults.size(); ++i) {
     const Fault& f = timeline_.faults[i];
     State& st = state_[i];
-    if (f.unit.kind != UnitKind::kThruster) continue;
+    if (f.unit.kind != UnitKind::kThruster) {
+      continue;
+    }
     if (!st.started && t_s >= f.start_s) {
       st.started = true;
       const plant::Thruster& th = plant.thruster(st.thruster);
@@ -157,7 +161,9 @@ bool FaultInjector::matches(const Fault& f, UnitKind kind, std::size_t index) co
 
 bool FaultInjector::dropped(UnitKind kind, std::size_t index, double t_s) const {
   for (const Fault& f : timeline_.faults) {
-    if (f.kind == FaultKind::kDropout && matches(f, kind, index) && f.active_at(t_s)) return true;
+    if (f.kind == FaultKind::kDropout && matches(f, kind, index) && f.active_at(t_s)) {
+      return true;
+    }
   }
   return false;
 }
@@ -168,12 +174,16 @@ void FaultInjector::alter(UnitKind kind, std::size_t index, double t_s, double& 
   for (std::size_t i = 0; i < timeline_.faults.size(); ++i) {
     const Fault& f = timeline_.faults[i];
     State& st = state_[i];
-    if (!matches(f, kind, index)) continue;
+    if (!matches(f, kind, index)) {
+      continue;
+    }
     const std::size_t slot = index < st.held.size() ? index : 0U;
     const bool active =
         f.kind == FaultKind::kSpike ? (!st.spike_done && t_s >= f.start_s) : f.active_at(t_s);
     if (!active) {
-      if (t_s < f.start_s && f.kind == FaultKind::kFreeze) st.held[slot] = std::array{a, b};
+      if (t_s < f.start_s && f.kind == FaultKind::kFreeze) {
+        st.held[slot] = std::array{a, b};
+      }
       if (st.started && !st.cleared && t_s >= f.end_s()) {
         st.cleared = true;
         note(t_s, i, false);
@@ -186,7 +196,9 @@ void FaultInjector::alter(UnitKind kind, std::size_t index, double t_s, double& 
     }
     switch (f.kind) {
       case FaultKind::kFreeze:
-        if (!st.held[slot]) st.held[slot] = std::array{a, b};  // no sample before: hold this
+        if (!st.held[slot]) {
+          st.held[slot] = std::array{a, b};  // no sample before: hold this
+        }
         a = (*st.held[slot])[0];
         b = (*st.held[slot])[1];
         changed = true;
@@ -216,13 +228,14 @@ void FaultInjector::alter(UnitKind kind, std::size_t index, double t_s, double& 
         changed = true;
         break;
       }
-      case FaultKind::kDropout:
-        break;  // the node sends "not available" (dropped())
-      default:
-        break;  // thruster kinds: apply_thrusters()
+      case FaultKind::kDropout:  // the node sends "not available" (dropped())
+      default:                   // thruster kinds: apply_thrusters()
+        break;
     }
   }
-  if (!changed) return;
+  if (!changed) {
+    return;
+  }
   ++counters_.samples_altered;
   switch (kind) {
     case UnitKind::kGnss: {
@@ -252,31 +265,43 @@ void FaultInjector::alter(UnitKind kind, std::size_t index, double t_s, double& 
 }
 
 void FaultInjector::apply_sensors(plant::SensorSamples& s) {
-  if (timeline_.faults.empty()) return;
+  if (timeline_.faults.empty()) {
+    return;
+  }
   for (plant::GnssSample& g : s.gnss) {
     const auto i = static_cast<std::size_t>(g.receiver);
     alter(UnitKind::kGnss, i, g.time_s, g.latitude_deg, g.longitude_deg);
-    if (dropped(UnitKind::kGnss, i, g.time_s)) ++counters_.samples_dropped;
+    if (dropped(UnitKind::kGnss, i, g.time_s)) {
+      ++counters_.samples_dropped;
+    }
   }
   for (plant::GyroSample& g : s.gyro) {
     double unused = 0.0;
     const auto i = static_cast<std::size_t>(g.gyro);
     alter(UnitKind::kGyro, i, g.time_s, g.heading_rad, unused);
-    if (dropped(UnitKind::kGyro, i, g.time_s)) ++counters_.samples_dropped;
+    if (dropped(UnitKind::kGyro, i, g.time_s)) {
+      ++counters_.samples_dropped;
+    }
   }
   for (plant::RateOfTurnSample& r : s.rate_of_turn) {
     double unused = 0.0;
     alter(UnitKind::kRateOfTurn, 0U, r.time_s, r.rate_rad_s, unused);
-    if (dropped(UnitKind::kRateOfTurn, 0U, r.time_s)) ++counters_.samples_dropped;
+    if (dropped(UnitKind::kRateOfTurn, 0U, r.time_s)) {
+      ++counters_.samples_dropped;
+    }
   }
   for (plant::MruSample& m : s.mru) {
     const auto i = static_cast<std::size_t>(m.mru);
     alter(UnitKind::kMru, i, m.time_s, m.roll_rad, m.pitch_rad);
-    if (dropped(UnitKind::kMru, i, m.time_s)) ++counters_.samples_dropped;
+    if (dropped(UnitKind::kMru, i, m.time_s)) {
+      ++counters_.samples_dropped;
+    }
   }
   for (plant::AnemometerSample& w : s.anemometer) {
     alter(UnitKind::kWind, 0U, w.time_s, w.apparent_speed_m_s, w.apparent_angle_rad);
-    if (dropped(UnitKind::kWind, 0U, w.time_s)) ++counters_.samples_dropped;
+    if (dropped(UnitKind::kWind, 0U, w.time_s)) {
+      ++counters_.samples_dropped;
+    }
   }
 }
 

@@ -54,12 +54,16 @@ Unit parse_unit(const std::string& s, const std::string& field) {
   if (s.rfind("thruster:", 0) == 0) {
     u.kind = UnitKind::kThruster;
     u.thruster_id = s.substr(9);
-    if (u.thruster_id.empty()) throw FieldError(field, "thruster:<id> without an id");
+    if (u.thruster_id.empty()) {
+      throw FieldError(field, "thruster:<id> without an id");
+    }
     return u;
   }
   for (const UnitName& n : kSensorUnits) {
     const std::string prefix = n.prefix;
-    if (s.rfind(prefix, 0) != 0) continue;
+    if (s.rfind(prefix, 0) != 0) {
+      continue;
+    }
     const std::string rest = s.substr(prefix.size());
     u.kind = n.kind;
     if (n.max_index == 1U && rest.empty()) {
@@ -82,7 +86,9 @@ Unit parse_unit(const std::string& s, const std::string& field) {
 
 FaultKind parse_kind(const std::string& s, const std::string& field) {
   for (const KindName& k : kKinds) {
-    if (s == k.name) return k.kind;
+    if (s == k.name) {
+      return k.kind;
+    }
   }
   throw FieldError(field, "unknown kind \"" + s +
                               "\" (sensors: freeze, dropout, offset, drift, noise, spike; "
@@ -95,7 +101,9 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
   auto field = [&](const std::string& key) { return name + "." + key; };
   auto text = [&](const std::string& key) {
     const toml::node* n = t.get(key);
-    if (n == nullptr) throw FieldError(field(key), "missing field");
+    if (n == nullptr) {
+      throw FieldError(field(key), "missing field");
+    }
     return plant::io::text_at(*n, field(key));
   };
   Fault f{};
@@ -119,22 +127,32 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
       allowed.insert(std::string(channel_name(f.unit.kind, c)) + suffix);
     }
   }
-  if (f.kind == FaultKind::kNoise) allowed.insert("factor");
-  if (f.kind == FaultKind::kStuck) allowed.insert("ratio");
+  if (f.kind == FaultKind::kNoise) {
+    allowed.insert("factor");
+  }
+  if (f.kind == FaultKind::kStuck) {
+    allowed.insert("ratio");
+  }
   for (const auto& [k, v] : t) {
     const std::string key(k.str());
     if (allowed.count(key) == 0U) {
       std::string list;
-      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      for (const std::string& a : allowed) {
+        list += (list.empty() ? "" : ", ") + a;
+      }
       throw FieldError(field(key), "unknown field for " + f.unit.name() + " " + to_string(f.kind) +
                                        " (allowed: " + list + ")");
     }
   }
 
   const toml::node* start = t.get("start_s");
-  if (start == nullptr) throw FieldError(field("start_s"), "missing field");
+  if (start == nullptr) {
+    throw FieldError(field("start_s"), "missing field");
+  }
   f.start_s = number_at(*start, field("start_s"));
-  if (f.start_s < 0.0) throw FieldError(field("start_s"), "must not be negative");
+  if (f.start_s < 0.0) {
+    throw FieldError(field("start_s"), "must not be negative");
+  }
   if (const toml::node* d = t.get("duration_s"); d != nullptr) {
     if (f.kind == FaultKind::kSpike) {
       throw FieldError(field("duration_s"), "a spike is one sample: no duration");
@@ -167,7 +185,9 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
   }
   if (f.kind == FaultKind::kNoise) {
     const toml::node* n = t.get("factor");
-    if (n == nullptr) throw FieldError(field("factor"), "missing field");
+    if (n == nullptr) {
+      throw FieldError(field("factor"), "missing field");
+    }
     f.noise_factor = number_at(*n, field("factor"));
     if (!(f.noise_factor > 1.0)) {
       throw FieldError(field("factor"), "must be > 1 (times the configured noise)");
@@ -199,9 +219,13 @@ FaultTimeline parse_root(const toml::table& root, const std::string& name) {
   FaultTimeline tl{};
   tl.file = name;
   const toml::node* list = root.get("fault");
-  if (list == nullptr) return tl;  // no faults: a fault-free run, stated explicitly
+  if (list == nullptr) {
+    return tl;  // no faults: a fault-free run, stated explicitly
+  }
   const toml::array* a = list->as_array();
-  if (a == nullptr) throw FieldError("fault", "expected [[fault]] tables");
+  if (a == nullptr) {
+    throw FieldError("fault", "expected [[fault]] tables");
+  }
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::table* t = a->get(i)->as_table();
     if (t == nullptr) {
@@ -241,15 +265,23 @@ const char* to_string(UnitKind kind) {
 }
 
 std::string Unit::name() const {
-  if (kind == UnitKind::kThruster) return "thruster:" + thruster_id;
-  if (kind == UnitKind::kRateOfTurn || kind == UnitKind::kWind) return to_string(kind);
-  if (index == kAll) return std::string(to_string(kind)) + "_all";
+  if (kind == UnitKind::kThruster) {
+    return "thruster:" + thruster_id;
+  }
+  if (kind == UnitKind::kRateOfTurn || kind == UnitKind::kWind) {
+    return to_string(kind);
+  }
+  if (index == kAll) {
+    return std::string(to_string(kind)) + "_all";
+  }
   return std::string(to_string(kind)) + std::to_string(index + 1U);
 }
 
 const char* to_string(FaultKind kind) {
   for (const KindName& k : kKinds) {
-    if (k.kind == kind) return k.name;
+    if (k.kind == kind) {
+      return k.name;
+    }
   }
   return "?";
 }

@@ -111,6 +111,7 @@ class ShootingNlp final : public Ipopt::TNLP {
         n_(nv_ + kNx * k_),
         rate_rows_((p.thrust_rate_limit.array() > 0.0).any() && b_ > 1 ? kNu * (b_ - 1) : 0),
         m_(kNx * k_ + rate_rows_),
+        limits_(limits.max_abs),
         evals_(k_) {
     model_.drift = model.drift();
     model_.mass_inv = model.mass_inv();
@@ -120,7 +121,6 @@ class ShootingNlp final : public Ipopt::TNLP {
     model_.r_input = p.r_input;
     model_.interval_s = p.horizon_s / static_cast<double>(p.intervals);
     model_.substeps = p.rk4_substeps;
-    limits_ = limits.max_abs;
     // Largest change of a scaled input between consecutive blocks (h apart); no limit: 1e19.
     for (std::size_t i = 0; i < kNu; ++i) {
       const auto ii = static_cast<Eigen::Index>(i);

@@ -49,13 +49,13 @@ struct ShootingModel {
       T acc = T(0.0);
       for (int j = 0; j < 3; ++j) {
         if (drift(i, j) != 0.0) {
-          add_scaled(acc, drift(i, j), x[static_cast<std::size_t>(3 + j)]);
+          add_scaled(acc, drift(i, j), x[3U + static_cast<std::size_t>(j)]);
         }
         if (mass_inv(i, j) != 0.0) {
           add_scaled(acc, mass_inv(i, j), u[static_cast<std::size_t>(j)]);
         }
       }
-      dx[static_cast<std::size_t>(3 + i)] = acc;
+      dx[3U + static_cast<std::size_t>(i)] = acc;
     }
     dl = T(0.0);
     for (std::size_t i = 0; i < 3; ++i) {
@@ -71,21 +71,21 @@ struct ShootingModel {
   template <typename T>
   void step(const std::array<T, 6>& z, const std::array<T, 3>& v, std::array<T, 6>& z_next,
             T& cost) const {
-    std::array<T, 6> x;
+    std::array<T, 6> x{};
     for (std::size_t i = 0; i < 6; ++i) {
       x[i] = state_scale[i] * z[i];
     }
-    std::array<T, 3> u;
+    std::array<T, 3> u{};
     for (std::size_t i = 0; i < 3; ++i) {
       u[i] = input_scale(static_cast<Eigen::Index>(i)) * v[i];
     }
     const double h = interval_s / static_cast<double>(substeps);
     cost = T(0.0);
-    std::array<T, 6> k1;
-    std::array<T, 6> k2;
-    std::array<T, 6> k3;
-    std::array<T, 6> k4;
-    std::array<T, 6> tmp;
+    std::array<T, 6> k1{};
+    std::array<T, 6> k2{};
+    std::array<T, 6> k3{};
+    std::array<T, 6> k4{};
+    std::array<T, 6> tmp{};
     T l1;
     T l2;
     T l3;

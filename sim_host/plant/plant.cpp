@@ -1,5 +1,6 @@
 #include "sim_host/plant/plant.hpp"
 
+#include <array>
 #include <cmath>
 #include <utility>
 
@@ -12,8 +13,8 @@ namespace {
 std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t salt) {
   std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
                     static_cast<std::uint32_t>(salt)};
-  std::uint32_t out[2];
-  seq.generate(out, out + 2);
+  std::array<std::uint32_t, 2> out{};
+  seq.generate(out.begin(), out.end());
   return (static_cast<std::uint64_t>(out[0]) << 32) | out[1];
 }
 
@@ -26,7 +27,9 @@ Plant::Plant(PlantConfig config)
       waves_(config_.environment.sea, &config_.vessel, derive_seed(config_.seed, 2)),
       current_(config_.environment.current, derive_seed(config_.seed, 3)),
       sensors_(config_.sensors, derive_seed(config_.seed, 4)) {
-  for (const auto& spec : config_.thrusters) thrusters_.emplace_back(spec);
+  for (const auto& spec : config_.thrusters) {
+    thrusters_.emplace_back(spec);
+  }
   const auto n = dynamics_.state_size();
   state_ = Eigen::VectorXd::Zero(n);
   k1_ = k2_ = k3_ = k4_ = tmp_ = Eigen::VectorXd::Zero(n);
@@ -69,7 +72,9 @@ void Plant::advance_low_frequency_filter(double h) {
 void Plant::fill_low_frequency_inputs(const Vector3& current, const Vector3& wind,
                                       StageInputs& in) const {
   in.low_frequency_viscous = config_.low_frequency_viscous_loads;
-  if (!in.low_frequency_viscous) return;
+  if (!in.low_frequency_viscous) {
+    return;
+  }
   const double c = std::cos(lf_pose_[2]), s = std::sin(lf_pose_[2]);
   const auto to_body = [&](const Vector3& v) {
     return Vector3(c * v[0] + s * v[1], -s * v[0] + c * v[1], 0.0);
@@ -86,8 +91,12 @@ void Plant::set_thruster_demand(std::size_t index, const ThrusterDemand& demand)
 }
 
 bool Plant::set_thruster_demands(std::span<const ThrusterDemand> demands) {
-  if (demands.size() != thrusters_.size()) return false;
-  for (std::size_t k = 0; k < demands.size(); ++k) thrusters_[k].set_demand(demands[k]);
+  if (demands.size() != thrusters_.size()) {
+    return false;
+  }
+  for (std::size_t k = 0; k < demands.size(); ++k) {
+    thrusters_[k].set_demand(demands[k]);
+  }
   return true;
 }
 
@@ -98,14 +107,20 @@ void Plant::set_thruster_fault(std::size_t index, ThrusterFault fault, double st
 std::vector<ThrusterFeedback> Plant::thruster_feedback() const {
   std::vector<ThrusterFeedback> out;
   out.reserve(thrusters_.size());
-  for (const auto& t : thrusters_) out.push_back(t.feedback());
+  for (const auto& t : thrusters_) {
+    out.push_back(t.feedback());
+  }
   return out;
 }
 
 StepResult Plant::step(double dt) {
   samples_.clear();
-  if (!fault_.empty()) return {false, fault_};
-  if (!(dt > 0.0)) return {false, "step: dt must be positive"};
+  if (!fault_.empty()) {
+    return {false, fault_};
+  }
+  if (!(dt > 0.0)) {
+    return {false, "step: dt must be positive"};
+  }
   const double h_max = config_.step_s;
   const int n = static_cast<int>(std::ceil(dt / h_max - 1e-9));
   const double h = dt / n;
@@ -135,14 +150,16 @@ void Plant::substep(double h) {
   const Vector3 current = current_.velocity_ned();
   const Vector3 wind = wind_.velocity_ned(time_s_, 10.0);
   const bool lf = config_.wave_loads_at_low_frequency_pose || config_.low_frequency_viscous_loads;
-  if (lf) advance_low_frequency_filter(h);
+  if (lf) {
+    advance_low_frequency_filter(h);
+  }
   if (config_.wave_loads_at_low_frequency_pose) {
     waves_.step_loads(time_s_, h, lf_pose_[0], lf_pose_[1], lf_pose_[2], wave_loads_);
   } else {
     waves_.step_loads(time_s_, h, state_[kEtaOffset + kSurge], state_[kEtaOffset + kSway],
                       state_[kEtaOffset + kYaw], wave_loads_);
   }
-  for (int s = 0; s < 3; ++s) {
+  for (std::size_t s = 0; s < 3; ++s) {
     fill_low_frequency_inputs(current, wind, stage_[s]);
     stage_[s].tau_N =
         thrusters_N_ + external_N_ + wave_loads_.first_order_N[s] + wave_loads_.drift_N[s];
@@ -162,7 +179,9 @@ void Plant::substep(double h) {
 }
 
 const VesselTruth& Plant::truth() const {
-  if (truth_dirty_) update_truth();
+  if (truth_dirty_) {
+    update_truth();
+  }
   return truth_;
 }
 

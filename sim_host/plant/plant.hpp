@@ -8,6 +8,7 @@
 // stability-limited. Runs are deterministic for a given seed.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -143,7 +144,7 @@ class Plant {
   Eigen::VectorXd state_, k1_, k2_, k3_, k4_, tmp_;
   double time_s_ = 0.0;
   WaveStepLoads wave_loads_;
-  StageInputs stage_[3];
+  std::array<StageInputs, 3> stage_{};
   SensorSamples samples_;
   std::string fault_;
 

@@ -13,7 +13,9 @@
 namespace dp::sil {
 
 std::string config_dir() {
-  if (const char* d = std::getenv("DP_SIL_CONFIG_DIR"); d != nullptr && *d != '\0') return d;
+  if (const char* d = std::getenv("DP_SIL_CONFIG_DIR"); d != nullptr && *d != '\0') {
+    return d;
+  }
   return DP_SIL_FIRMWARE_CONFIG_DIR;
 }
 
@@ -74,12 +76,16 @@ std::unique_ptr<control::Controller> make_nmpc(const control::ControlModel& mode
 }  // namespace
 
 void apply_model_error(const SilScenario& sc, Eigen::Matrix3d& mass, Eigen::Matrix3d& damping) {
-  if (!sc.model_error.any()) return;
+  if (!sc.model_error.any()) {
+    return;
+  }
   const plant::Matrix6& mrb6 = sc.plant.plant.vessel.rigid_body_mass;
-  const Eigen::Index dof[3] = {0, 1, 5};
+  const Eigen::Vector3i dof{0, 1, 5};
   Eigen::Matrix3d mrb;
   for (Eigen::Index i = 0; i < 3; ++i) {
-    for (Eigen::Index j = 0; j < 3; ++j) mrb(i, j) = mrb6(dof[i], dof[j]);
+    for (Eigen::Index j = 0; j < 3; ++j) {
+      mrb(i, j) = mrb6(dof[i], dof[j]);
+    }
   }
   mass = mrb + (mass - mrb) / sc.model_error.added_mass_factor;
   mass = 0.5 * (mass + mass.transpose()).eval();  // exactly symmetric (the observer checks)
@@ -87,7 +93,9 @@ void apply_model_error(const SilScenario& sc, Eigen::Matrix3d& mass, Eigen::Matr
 }
 
 control::ControlModel control_model_for(const SilScenario& sc) {
-  if (!sc.model_error.any()) return control_model(sc);
+  if (!sc.model_error.any()) {
+    return control_model(sc);
+  }
   const app::DpNodeConfig cfg = vessel_node_config(sc);
   Eigen::Matrix3d mass = cfg.model_mass;
   Eigen::Matrix3d damping = cfg.model_damping;

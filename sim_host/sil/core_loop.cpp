@@ -44,7 +44,9 @@ RunRecord run_core(const SilScenario& sc, ControllerKind kind, control::Controll
   allocation::AllocatorConfig acfg = vessel_node_config(sc).allocator;
   acfg.period_s = sc.control_period_s;
   allocation::ThrustAllocator alloc;
-  if (alloc.init(acfg) != Status::kOk) throw std::runtime_error("allocation: init refused");
+  if (alloc.init(acfg) != Status::kOk) {
+    throw std::runtime_error("allocation: init refused");
+  }
 
   plant::Plant pl(sc.plant.plant);
   const std::size_t n_thr = pl.thruster_count();
@@ -64,12 +66,14 @@ RunRecord run_core(const SilScenario& sc, ControllerKind kind, control::Controll
   reference.reset(sc.start);
 
   RunRecord rec;
-  for (std::size_t k = 0; k < n_thr; ++k) rec.thruster_names.push_back(pl.thruster(k).spec().id);
+  for (std::size_t k = 0; k < n_thr; ++k) {
+    rec.thruster_names.push_back(pl.thruster(k).spec().id);
+  }
   const auto steps = static_cast<long>(std::floor(sc.duration_s / sc.control_period_s + 1e-9));
   const auto reserve = static_cast<std::size_t>(steps + 1);
   rec.time_s.reserve(reserve);
 
-  const Eigen::Matrix3d damping = model.damping();
+  const Eigen::Matrix3d& damping = model.damping();
   std::vector<plant::ThrusterDemand> demands(n_thr);
   allocation::AllocationOutput aout;
   Eigen::Vector3d demand = Eigen::Vector3d::Zero();  // demand filter state
@@ -86,7 +90,9 @@ RunRecord run_core(const SilScenario& sc, ControllerKind kind, control::Controll
     if (engaged) {
       // Engage as DpNode does: the model starts at rest at the present position, then tracks
       // the target from the same cycle.
-      if (!was_engaged) reference.reset(in.eta);
+      if (!was_engaged) {
+        reference.reset(in.eta);
+      }
       reference.set_target(sc.target);
       in.eta_d = reference.step();
       in.eta_d_dot = reference.velocity();
@@ -107,7 +113,9 @@ RunRecord run_core(const SilScenario& sc, ControllerKind kind, control::Controll
       const auto c1 = std::chrono::steady_clock::now();
       compute_ns = static_cast<double>(
           std::chrono::duration_cast<std::chrono::nanoseconds>(c1 - c0).count());
-      if (st != Status::kOk) ++info.failed_controller_steps;
+      if (st != Status::kOk) {
+        ++info.failed_controller_steps;
+      }
     }
     // The firmware's demand filter (DpNode) when the scenario's controller has one (the
     // firmware default): the same first-order low-pass per axis, built-in controllers only.
@@ -120,8 +128,12 @@ RunRecord run_core(const SilScenario& sc, ControllerKind kind, control::Controll
       }
       out.tau = demand;
     }
-    if (alloc.step(out.tau, aout) != Status::kOk) ++info.failed_controller_steps;
-    if (!aout.attainable) ++info.allocator_unattainable_steps;
+    if (alloc.step(out.tau, aout) != Status::kOk) {
+      ++info.failed_controller_steps;
+    }
+    if (!aout.attainable) {
+      ++info.allocator_unattainable_steps;
+    }
 
     rec.time_s.push_back(t);
     rec.eta_true.push_back(in.eta);
@@ -146,11 +158,19 @@ RunRecord run_core(const SilScenario& sc, ControllerKind kind, control::Controll
     rec.alarms.push_back(0U);
     rec.compute_ns.push_back(compute_ns);
 
-    if (k == steps) break;
-    if (!pl.set_thruster_demands(demands)) throw std::runtime_error("plant: demand size");
+    if (k == steps) {
+      break;
+    }
+    if (!pl.set_thruster_demands(demands)) {
+      throw std::runtime_error("plant: demand size");
+    }
     const plant::StepResult r = pl.step(sc.control_period_s);
-    if (!r.ok) throw std::runtime_error("plant: " + r.error);
-    if (progress && !progress(t + sc.control_period_s)) throw std::runtime_error("aborted");
+    if (!r.ok) {
+      throw std::runtime_error("plant: " + r.error);
+    }
+    if (progress && !progress(t + sc.control_period_s)) {
+      throw std::runtime_error("aborted");
+    }
   }
   info.engaged_at_s = sc.engage_time_s;
   info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

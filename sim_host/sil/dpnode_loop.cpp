@@ -36,21 +36,37 @@ void apply_estimator_overrides(const EstimatorOverrides& o, estimation::Estimato
   if (o.wind_feedforward_time_constant_s) {
     e.wind_feedforward_time_constant_s = *o.wind_feedforward_time_constant_s;
   }
-  if (o.cutoff_rad_s) e.observer.cutoff_rad_s = *o.cutoff_rad_s;
-  if (o.wave_frequency_rad_s) e.observer.wave_frequency_rad_s = *o.wave_frequency_rad_s;
+  if (o.cutoff_rad_s) {
+    e.observer.cutoff_rad_s = *o.cutoff_rad_s;
+  }
+  if (o.wave_frequency_rad_s) {
+    e.observer.wave_frequency_rad_s = *o.wave_frequency_rad_s;
+  }
   if (o.heading_kinematics_time_constant_s) {
     e.heading_kinematics_time_constant_s = *o.heading_kinematics_time_constant_s;
   }
-  if (o.heading_kinematics_damping) e.heading_kinematics_damping = *o.heading_kinematics_damping;
-  if (o.slow_fix_gain_exponent) e.slow_fix_gain_exponent = *o.slow_fix_gain_exponent;
-  if (o.k4_mass_normalised) e.observer.k4_mass_normalised = *o.k4_mass_normalised;
-  if (o.k3_over_k4) e.observer.k3_over_k4 = *o.k3_over_k4;
-  if (o.bias_time_constant_s) e.observer.bias_time_constant_s = *o.bias_time_constant_s;
+  if (o.heading_kinematics_damping) {
+    e.heading_kinematics_damping = *o.heading_kinematics_damping;
+  }
+  if (o.slow_fix_gain_exponent) {
+    e.slow_fix_gain_exponent = *o.slow_fix_gain_exponent;
+  }
+  if (o.k4_mass_normalised) {
+    e.observer.k4_mass_normalised = *o.k4_mass_normalised;
+  }
+  if (o.k3_over_k4) {
+    e.observer.k3_over_k4 = *o.k3_over_k4;
+  }
+  if (o.bias_time_constant_s) {
+    e.observer.bias_time_constant_s = *o.bias_time_constant_s;
+  }
   for (std::size_t k = 0; k < estimation::kMaxReferences; ++k) {
     if (o.position_vote_gate_m) {
       e.position[k].vote_gate = (*o.position_vote_gate_m)[static_cast<Eigen::Index>(k)];
     }
-    if (o.position_jump_gate_m) e.position[k].jump_gate = *o.position_jump_gate_m;
+    if (o.position_jump_gate_m) {
+      e.position[k].jump_gate = *o.position_jump_gate_m;
+    }
   }
 }
 
@@ -122,12 +138,16 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   plant_cfg.dpfw_key = keys.dpfw_key;
   plant_cfg.verifier = cfg.security.verifier;
   sim::PlantNode plant_node(pl, plant_cfg, rig->plant_sensor, rig->plant_control);
-  if (!sc.faults.empty()) plant_node.set_faults(sc.faults);  // throws naming the fault and why
+  if (!sc.faults.empty()) {
+    plant_node.set_faults(sc.faults);  // throws naming the fault and why
+  }
   auto node = std::make_unique<app::DpNode>();
   if (node->init(cfg, rig->fw_sensor, rig->fw_control) != Status::kOk) {
     throw std::runtime_error("firmware: DpNode::init refused the config");
   }
-  if (external != nullptr) node->set_external_controller(external);
+  if (external != nullptr) {
+    node->set_external_controller(external);
+  }
   op::OperatorPanel panel;
   op::OperatorPanelConfig panel_cfg{};
   panel_cfg.operator_key = keys.operator_key;
@@ -168,16 +188,22 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
       requested = true;
       last_request_ns = now;
     }
-    if (panel.run_cycle(now) != Status::kOk) throw std::runtime_error("operator panel failed");
+    if (panel.run_cycle(now) != Status::kOk) {
+      throw std::runtime_error("operator panel failed");
+    }
     rig->sensor_seg.deliver(now);
     rig->control_seg.deliver(now);
-    if (node->run_cycle(now) != Status::kOk) throw std::runtime_error("DpNode::run_cycle failed");
+    if (node->run_cycle(now) != Status::kOk) {
+      throw std::runtime_error("DpNode::run_cycle failed");
+    }
     rig->control_seg.deliver(now);
     rig->sensor_seg.deliver(now);
 
     const app::DpNodeTelemetry& tm = node->telemetry();
     const bool in_dp = tm.mode != app::DpMode::kStandby;
-    if (in_dp && engaged_at < 0.0) engaged_at = t;
+    if (in_dp && engaged_at < 0.0) {
+      engaged_at = t;
+    }
     const plant::VesselTruth& tr = pl.truth();
     rec.time_s.push_back(t);
     rec.eta_true.push_back(horizontal(tr.eta));
@@ -212,8 +238,12 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
     }
     rec.compute_ns.push_back(in_dp ? static_cast<double>(tm.controller_compute_ns) : 0.0);
 
-    if (k == steps) break;
-    if (clock.advance(cfg.period_ns) != Status::kOk) throw std::runtime_error("clock");
+    if (k == steps) {
+      break;
+    }
+    if (clock.advance(cfg.period_ns) != Status::kOk) {
+      throw std::runtime_error("clock");
+    }
     if (progress && !progress(static_cast<double>(clock.now_ns()) * 1e-9)) {
       throw std::runtime_error("aborted");
     }
@@ -228,7 +258,9 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
     info.fault_events.push_back(
         {plant_node.faults().timeline().faults[e.fault].label, e.time_s, e.started});
   }
-  if (engaged_at < 0.0) info.notes.push_back("DP was never engaged (DpNode stayed in STANDBY)");
+  if (engaged_at < 0.0) {
+    info.notes.push_back("DP was never engaged (DpNode stayed in STANDBY)");
+  }
   if (alerts_lost > 0U) {
     throw std::runtime_error("alert changes lost from the ring: " + std::to_string(alerts_lost));
   }

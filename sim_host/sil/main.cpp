@@ -72,13 +72,17 @@ int main(int argc, char** argv) {
           ""));
   app.add_flag("--quiet", quiet, "no progress and no result line");
   app.footer("Exit status: 0 ok, 1 run failed, 2 bad arguments or a refused scenario.");
-  if (const int rc = dp::cli::parse(app, argc, argv, 2, kUsage); rc >= 0) return rc;
+  if (const int rc = dp::cli::parse(app, argc, argv, 2, kUsage); rc >= 0) {
+    return rc;
+  }
   std::vector<dp::sil::FieldOverride> overrides;
   for (const std::string& kv : sets) {
     const std::size_t eq = kv.find('=');
     overrides.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
   }
-  if (backend.empty()) backend = "dpnode";
+  if (backend.empty()) {
+    backend = "dpnode";
+  }
 
   auto loaded = dp::sil::load_sil_scenario(scenario_path, overrides, vessel_dir);
   if (!loaded.ok()) {
@@ -143,14 +147,20 @@ int main(int argc, char** argv) {
         backend == "dpnode" ? dp::sil::run_dpnode(sc, kind, external.get(), info, progress)
                             : dp::sil::run_core(sc, kind, external.get(), info, progress);
 #ifdef DP_SIL_HAVE_PEER
-    if (external) dp::sil::describe_peer(*external, info);
+    if (external) {
+      dp::sil::describe_peer(*external, info);
+    }
 #endif
-    if (!quiet) std::fprintf(stderr, "\n");
+    if (!quiet) {
+      std::fprintf(stderr, "\n");
+    }
     dp::sil::write_timeseries(out_dir + "/timeseries.csv", rec);
     const nlohmann::json summary = dp::sil::summarise(sc, rec, info);
     std::ofstream js(out_dir + "/summary.json");
     js << summary.dump(2) << "\n";
-    if (!js) throw std::runtime_error("cannot write " + out_dir + "/summary.json");
+    if (!js) {
+      throw std::runtime_error("cannot write " + out_dir + "/summary.json");
+    }
     if (!quiet) {
       std::printf("%s [%s, %s]: wall %.1f s, final error %.2f m / %.2f m / %.2f deg -> %s\n",
                   sc.name.c_str(), dp::sil::to_string(kind), info.backend.c_str(), info.wall_s,

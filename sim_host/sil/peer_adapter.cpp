@@ -1,5 +1,6 @@
 #include "sim_host/sil/peer_adapter.hpp"
 
+#include <array>
 #include <cstdio>
 #include <stdexcept>
 
@@ -25,7 +26,9 @@ std::unique_ptr<control::Controller> make_peer_controller(const SilScenario& sc,
                                   : peer::paper_cost_params(paper);
   } else if (kind == ControllerKind::kIpoptLongHorizon) {
     p = peer::long_horizon_params(lim);
-    if (sc.has_long_horizon) p.horizon_s = sc.long_horizon_s;
+    if (sc.has_long_horizon) {
+      p.horizon_s = sc.long_horizon_s;
+    }
     if (sc.has_shooting_intervals) {
       p.intervals = sc.shooting_intervals;
       p.input_blocks = sc.shooting_intervals;
@@ -33,12 +36,12 @@ std::unique_ptr<control::Controller> make_peer_controller(const SilScenario& sc,
   } else {
     throw std::runtime_error("not an IPOPT controller kind");
   }
-  char buf[200];
-  std::snprintf(buf, sizeof buf,
+  std::array<char, 200> buf{};
+  std::snprintf(buf.data(), buf.size(),
                 "IPOPT peer: horizon %.1f s, %d shooting intervals, %d input "
                 "block(s)",
                 p.horizon_s, p.intervals, p.input_blocks);
-  info.notes.emplace_back(buf);
+  info.notes.emplace_back(buf.data());
   try {
     return peer::make_ipopt_controller(model, p, lim);
   } catch (const std::invalid_argument& e) {
@@ -46,17 +49,19 @@ std::unique_ptr<control::Controller> make_peer_controller(const SilScenario& sc,
   }
 }
 
-void describe_peer(const control::Controller& c, RunInfo& info) {
-  const auto* ip = dynamic_cast<const peer::IpoptNmpc*>(&c);
-  if (ip == nullptr) return;
+void describe_peer(const control::Controller& controller, RunInfo& info) {
+  const auto* ip = dynamic_cast<const peer::IpoptNmpc*>(&controller);
+  if (ip == nullptr) {
+    return;
+  }
   const peer::IpoptSummary s = ip->summary();
-  char buf[240];
-  std::snprintf(buf, sizeof buf,
+  std::array<char, 240> buf{};
+  std::snprintf(buf.data(), buf.size(),
                 "IPOPT peer: %zu solves, %zu failures, mean %.1f iterations, solve time median "
                 "%.2f ms, p99 %.2f ms, max %.2f ms",
                 s.steps, s.failures, s.mean_iterations, s.median_solve_s * 1e3, s.p99_solve_s * 1e3,
                 s.max_solve_s * 1e3);
-  info.notes.emplace_back(buf);
+  info.notes.emplace_back(buf.data());
 }
 
 }  // namespace dp::sil

@@ -17,6 +17,6 @@ namespace dp::sil {
                                                                         RunInfo& info);
 
 /// Adds the peer's solve statistics (iterations, failures, solve time median/p99) to notes.
-void describe_peer(const control::Controller& peer, RunInfo& info);
+void describe_peer(const control::Controller& controller, RunInfo& info);
 
 }  // namespace dp::sil

@@ -1,6 +1,7 @@
 #include "sim_host/sil/report.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -16,18 +17,22 @@
 namespace dp::sil {
 namespace {
 
-const char* const kAxis[3] = {"north", "east", "heading"};
-const char* const kTau[3] = {"surge", "sway", "yaw"};
+constexpr std::array<const char*, 3> kAxis = {"north", "east", "heading"};
+constexpr std::array<const char*, 3> kTau = {"surge", "sway", "yaw"};
 
 nlohmann::json opt(const std::optional<double>& v, double scale = 1.0) {
-  if (!v) return nullptr;
+  if (!v) {
+    return nullptr;
+  }
   return *v * scale;
 }
 
 std::vector<double> column(const Vec3s& v, Eigen::Index i, std::size_t from = 0) {
   std::vector<double> c;
   c.reserve(v.size());
-  for (std::size_t k = from; k < v.size(); ++k) c.push_back(v[k][i]);
+  for (std::size_t k = from; k < v.size(); ++k) {
+    c.push_back(v[k][i]);
+  }
   return c;
 }
 
@@ -55,7 +60,9 @@ nlohmann::json station_keeping_json(const SilScenario& sc, const RunRecord& rec,
   j["heading_error_deg"] = {{"rms", m.heading_rms_deg}, {"max", m.heading_max_deg}};
   json edges = json::object();
   for (std::size_t b = 0; b < m.alarm_edges.size(); ++b) {
-    if (m.alarm_edges[b] > 0) edges[app::alarm_bit_name(b)] = m.alarm_edges[b];
+    if (m.alarm_edges[b] > 0) {
+      edges[app::alarm_bit_name(b)] = m.alarm_edges[b];
+    }
   }
   j["alarm_rising_edges"] = edges;
   j["alarm_rising_edges_total"] = m.alarm_edges_total;
@@ -117,7 +124,9 @@ nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunI
   const double t_step = info.engaged_at_s >= 0.0 ? info.engaged_at_s : sc.engage_time_s;
   s["engaged_at_s"] = info.engaged_at_s >= 0.0 ? json(info.engaged_at_s) : json(nullptr);
   std::size_t k0 = 0;
-  while (k0 < rec.time_s.size() && rec.time_s[k0] + 1e-9 < t_step) ++k0;
+  while (k0 < rec.time_s.size() && rec.time_s[k0] + 1e-9 < t_step) {
+    ++k0;
+  }
   const std::vector<double> t(rec.time_s.begin() + static_cast<std::ptrdiff_t>(k0),
                               rec.time_s.end());
 
@@ -147,7 +156,7 @@ nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunI
     a["final_error"] = m.final_error * scale;
     a["iae"] = iae(t, y[iu], sc.target[i]) * scale;
     a["iae_unit"] = i == 2 ? "deg s" : "m s";
-    axes[kAxis[i]] = a;
+    axes[kAxis[static_cast<std::size_t>(i)]] = a;
   }
   s["axes"] = axes;
 
@@ -171,15 +180,20 @@ nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunI
     j["total_variation_ratio"] = total_variation(c) / lim;
     j["max_step_change"] = max_step_change(c);
     j["max_step_change_ratio"] = max_step_change(c) / lim;
-    thrust[kTau[i]] = j;
+    thrust[kTau[static_cast<std::size_t>(i)]] = j;
     std::vector<double> sq(c.size());
-    for (std::size_t k = 0; k < c.size(); ++k) sq[k] = (c[k] / lim) * (c[k] / lim);
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      sq[k] = (c[k] / lim) * (c[k] / lim);
+    }
     energy += integrate(t, sq);
-    for (std::size_t k = 0; k < c.size(); ++k)
+    for (std::size_t k = 0; k < c.size(); ++k) {
       cost_integrand[k] += sc.cost_thrust_weight_m2 * sq[k];
+    }
   }
   std::size_t sat = 0;
-  for (std::size_t k = k0; k < rec.saturated.size(); ++k) sat += rec.saturated[k] != 0 ? 1U : 0U;
+  for (std::size_t k = k0; k < rec.saturated.size(); ++k) {
+    sat += rec.saturated[k] != 0 ? 1U : 0U;
+  }
   thrust["saturated_fraction_any"] =
       t.empty() ? 0.0 : static_cast<double>(sat) / static_cast<double>(t.size());
   thrust["energy_normalised_s"] = energy;
@@ -239,7 +253,9 @@ nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunI
   s["station_keeping"] = station_keeping_json(sc, rec, info);
 
   std::vector<double> ct;
-  for (std::size_t k = k0; k < rec.compute_ns.size(); ++k) ct.push_back(rec.compute_ns[k] * 1e-3);
+  for (std::size_t k = k0; k < rec.compute_ns.size(); ++k) {
+    ct.push_back(rec.compute_ns[k] * 1e-3);
+  }
   s["compute_time_us"] = {{"median", quantile(ct, 0.5)},
                           {"p99", quantile(ct, 0.99)},
                           {"max", quantile(ct, 1.0)},
@@ -255,7 +271,9 @@ nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunI
 
 void write_timeseries(const std::string& path, const RunRecord& rec) {
   std::FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr) throw std::runtime_error("cannot write " + path);
+  if (f == nullptr) {
+    throw std::runtime_error("cannot write " + path);
+  }
   std::fputs(
       "time_s,north_m,east_m,heading_deg,est_north_m,est_east_m,est_heading_deg,"
       "sp_north_m,sp_east_m,sp_heading_deg,tau_cmd_surge_N,tau_cmd_sway_N,tau_cmd_yaw_Nm,"
@@ -285,7 +303,9 @@ void write_timeseries(const std::string& path, const RunRecord& rec) {
     std::fprintf(f, ",%d,%d,%x,%.3f\n", rec.saturated[k], rec.mode[k], rec.alarms[k],
                  rec.compute_ns[k] * 1e-3);
   }
-  if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);
+  if (std::fclose(f) != 0) {
+    throw std::runtime_error("cannot write " + path);
+  }
 }
 
 }  // namespace dp::sil

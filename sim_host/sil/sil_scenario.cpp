@@ -31,11 +31,15 @@ Eigen::Vector3d vector3(const toml::table& t, const std::string& tname, const st
   const std::string f = join(tname, key);
   const toml::node* node = t.get(key);
   const toml::array* a = node == nullptr ? nullptr : node->as_array();
-  if (a == nullptr || a->size() != 3) throw FieldError(f, "expected an array of 3 numbers");
+  if (a == nullptr || a->size() != 3) {
+    throw FieldError(f, "expected an array of 3 numbers");
+  }
   Eigen::Vector3d v;
   for (std::size_t i = 0; i < 3; ++i) {
     const toml::node* n = a->get(i);
-    if (n == nullptr) throw FieldError(f, "expected an array of 3 numbers");
+    if (n == nullptr) {
+      throw FieldError(f, "expected an array of 3 numbers");
+    }
     if (const auto* iv = n->as_integer()) {
       v[static_cast<Eigen::Index>(i)] = static_cast<double>(iv->get());
     } else if (const auto* fv = n->as_floating_point()) {
@@ -43,7 +47,9 @@ Eigen::Vector3d vector3(const toml::table& t, const std::string& tname, const st
     } else {
       throw FieldError(f, "expected an array of 3 numbers");
     }
-    if (!std::isfinite(v[static_cast<Eigen::Index>(i)])) throw FieldError(f, "must be finite");
+    if (!std::isfinite(v[static_cast<Eigen::Index>(i)])) {
+      throw FieldError(f, "must be finite");
+    }
   }
   return v;
 }
@@ -76,7 +82,9 @@ SilScenario parse(const toml::table& root, const std::string& path) {
     throw FieldError("format", "expected \"dp-sim scenario 1\", got \"" + format + "\"");
   }
   sc.name = text(root, "", "name");
-  if (sc.name.empty()) throw FieldError("name", "must not be empty");
+  if (sc.name.empty()) {
+    throw FieldError("name", "must not be empty");
+  }
   sc.description = text(root, "", "description", "");
 
   // [plant]: a dp-plant scenario file, loaded by the plant's loader.
@@ -90,11 +98,15 @@ SilScenario parse(const toml::table& root, const std::string& path) {
     only_keys(*ft, "faults", {"file"});
     sc.faults_file = (base / text(*ft, "faults", "file")).lexically_normal().string();
     auto tl = faults::load_fault_timeline(sc.faults_file);
-    if (!tl) throw FieldError("faults.file", tl.error().message());
+    if (!tl) {
+      throw FieldError("faults.file", tl.error().message());
+    }
     sc.faults = std::move(tl).value();
   }
   auto loaded = plant::load_scenario(sc.plant_file);
-  if (!loaded.ok()) throw FieldError("plant.scenario", loaded.error().message());
+  if (!loaded.ok()) {
+    throw FieldError("plant.scenario", loaded.error().message());
+  }
   sc.plant = std::move(loaded).value();
   // The vessel package of the firmware side; the plant's thrusters must be its layout's.
   sc.vessel_dir = root.get("vessel") != nullptr
@@ -105,8 +117,12 @@ SilScenario parse(const toml::table& root, const std::string& path) {
   // --gnss-rate-hz does in HIL), so a SIL run can mirror a HIL run without a copied sensor file.
   if (pl.get("gnss_rate_hz") != nullptr) {
     const double hz = positive(number(pl, "plant", "gnss_rate_hz"), "plant.gnss_rate_hz");
-    if (hz > 100.0) throw FieldError("plant.gnss_rate_hz", "must be at most 100 Hz");
-    for (auto& g : sc.plant.plant.sensors.gnss) g.rate_hz = hz;
+    if (hz > 100.0) {
+      throw FieldError("plant.gnss_rate_hz", "must be at most 100 Hz");
+    }
+    for (auto& g : sc.plant.plant.sensors.gnss) {
+      g.rate_hz = hz;
+    }
   }
   // Optional: the site (issue 14): the plant's geodetic datum (where its NED origin is on Earth,
   // what its GNSS receivers report around) and the firmware's local origin, as an operator
@@ -118,7 +134,9 @@ SilScenario parse(const toml::table& root, const std::string& path) {
     }
     const double lat = (*a)[0].value<double>().value_or(0.0);
     const double lon = (*a)[1].value<double>().value_or(0.0);
-    if (!(std::abs(lat) <= 89.0)) throw FieldError("plant.datum_deg", "latitude within +-89 deg");
+    if (!(std::abs(lat) <= 89.0)) {
+      throw FieldError("plant.datum_deg", "latitude within +-89 deg");
+    }
     if (!(lon >= -180.0 && lon <= 180.0)) {
       throw FieldError("plant.datum_deg", "longitude within -180..180 deg");
     }
@@ -129,7 +147,9 @@ SilScenario parse(const toml::table& root, const std::string& path) {
   // environment file serves every direction of a varied scenario set.
   if (pl.get("environment_rotation_deg") != nullptr) {
     const double r = number(pl, "plant", "environment_rotation_deg");
-    if (std::abs(r) > 360.0) throw FieldError("plant.environment_rotation_deg", "within +-360 deg");
+    if (std::abs(r) > 360.0) {
+      throw FieldError("plant.environment_rotation_deg", "within +-360 deg");
+    }
     auto& env = sc.plant.plant.environment;
     env.wind.from_direction_rad += r * kRadPerDeg;
     env.sea.from_direction_rad += r * kRadPerDeg;
@@ -145,7 +165,9 @@ SilScenario parse(const toml::table& root, const std::string& path) {
   }
   for (const auto& e : sc.plant.schedule) {
     bool any = !e.generalised_force_N.isZero();
-    for (const auto& d : e.demands) any = any || d.thrust_N != 0.0;
+    for (const auto& d : e.demands) {
+      any = any || d.thrust_N != 0.0;
+    }
     if (any || sc.plant.schedule.size() > 1) {
       throw FieldError("plant.scenario",
                        "the plant file has a [thrust] schedule; in SIL the controller drives the "
@@ -233,10 +255,18 @@ SilScenario parse(const toml::table& root, const std::string& path) {
   };
   const auto pos = [](double v, const std::string& f) { return positive(v, f); };
   const auto nonneg = [](double v, const std::string& f) { return non_negative(v, f); };
-  if (auto v = param("horizon_s", sc.given.horizon_s, pos)) sc.horizon_s = *v;
-  if (auto v = param("lambda1", sc.given.lambda1, nonneg)) sc.lambda1 = *v;
-  if (auto v = param("lambda2", sc.given.lambda2, pos)) sc.lambda2 = *v;
-  if (auto v = param("lambda3", sc.given.lambda3, nonneg)) sc.lambda3 = *v;
+  if (auto v = param("horizon_s", sc.given.horizon_s, pos)) {
+    sc.horizon_s = *v;
+  }
+  if (auto v = param("lambda1", sc.given.lambda1, nonneg)) {
+    sc.lambda1 = *v;
+  }
+  if (auto v = param("lambda2", sc.given.lambda2, pos)) {
+    sc.lambda2 = *v;
+  }
+  if (auto v = param("lambda3", sc.given.lambda3, nonneg)) {
+    sc.lambda3 = *v;
+  }
   if (ctl.get("demand_filter_time_constant_s") != nullptr) {
     sc.demand_filter_time_constant_s = vector3(ctl, "controller", "demand_filter_time_constant_s");
     sc.given.demand_filter = true;
@@ -292,8 +322,10 @@ SilScenario parse(const toml::table& root, const std::string& path) {
                "heading_kinematics_time_constant_s", "heading_kinematics_damping"});
     EstimatorOverrides& o = sc.estimator;
     auto positive3 = [&](const char* key) {
-      const Eigen::Vector3d v = vector3(*e, "estimator", key);
-      if ((v.array() <= 0.0).any()) throw FieldError(join("estimator", key), "must be positive");
+      Eigen::Vector3d v = vector3(*e, "estimator", key);
+      if ((v.array() <= 0.0).any()) {
+        throw FieldError(join("estimator", key), "must be positive");
+      }
       return v;
     };
     if (e->get("wind_feedforward_time_constant_s") != nullptr) {
@@ -301,7 +333,9 @@ SilScenario parse(const toml::table& root, const std::string& path) {
           non_negative(number(*e, "estimator", "wind_feedforward_time_constant_s"),
                        "estimator.wind_feedforward_time_constant_s");
     }
-    if (e->get("cutoff_rad_s") != nullptr) o.cutoff_rad_s = positive3("cutoff_rad_s");
+    if (e->get("cutoff_rad_s") != nullptr) {
+      o.cutoff_rad_s = positive3("cutoff_rad_s");
+    }
     if (e->get("heading_kinematics_time_constant_s") != nullptr) {
       o.heading_kinematics_time_constant_s =
           non_negative(number(*e, "estimator", "heading_kinematics_time_constant_s"),
@@ -372,7 +406,9 @@ SilScenario parse(const toml::table& root, const std::string& path) {
     only_keys(*s, "study", {"figure", "condition"});
     sc.figure = text(*s, "study", "figure", "");
     const double c = number(*s, "study", "condition", 0.0);
-    if (c != 0.0 && c != 1.0 && c != 2.0) throw FieldError("study.condition", "must be 0, 1 or 2");
+    if (c != 0.0 && c != 1.0 && c != 2.0) {
+      throw FieldError("study.condition", "must be 0, 1 or 2");
+    }
     sc.condition = static_cast<int>(c);
   }
   return sc;
@@ -460,9 +496,13 @@ plant::LoadResult<SilScenario> load_sil_scenario(const std::string& path,
     }
     const std::string table = o.field.substr(0, dot);
     const std::string key = o.field.substr(dot + 1);
-    if (root.get(table) == nullptr) root.insert(table, toml::table{});
+    if (root.get(table) == nullptr) {
+      root.insert(table, toml::table{});
+    }
     toml::table* t = root.get(table)->as_table();
-    if (t == nullptr) return plant::LoadError{path, o.field, "override: not a table"};
+    if (t == nullptr) {
+      return plant::LoadError{path, o.field, "override: not a table"};
+    }
     t->insert_or_assign(key, *parsed.get("v"));
   }
   if (!vessel_dir.empty()) {

@@ -10,7 +10,9 @@ namespace dp::sil {
 
 std::vector<double> butter2_lowpass_zero_phase(const std::vector<double>& x, double fs_hz,
                                                double fc_hz) {
-  if (x.size() < 3) return x;
+  if (x.size() < 3) {
+    return x;
+  }
   const double w = std::tan(std::numbers::pi * fc_hz / fs_hz);
   const double k1 = std::sqrt(2.0) * w;
   const double k2 = w * w;
@@ -23,8 +25,9 @@ std::vector<double> butter2_lowpass_zero_phase(const std::vector<double>& x, dou
       std::min<std::ptrdiff_t>(len - 1, static_cast<std::ptrdiff_t>(3.0 / fc_hz * fs_hz));
   std::vector<double> ext;
   ext.reserve(x.size() + 2 * static_cast<std::size_t>(n));
-  for (std::ptrdiff_t i = n; i >= 1; --i)
+  for (std::ptrdiff_t i = n; i >= 1; --i) {
     ext.push_back(2.0 * x.front() - x[static_cast<std::size_t>(i)]);
+  }
   ext.insert(ext.end(), x.begin(), x.end());
   for (std::ptrdiff_t i = len - 2; i >= len - 1 - n; --i) {
     ext.push_back(2.0 * x.back() - x[static_cast<std::size_t>(i)]);
@@ -58,11 +61,17 @@ StationKeepingMetrics station_keeping_metrics(const SilScenario& sc, const RunRe
   m.window_end_s = rec.time_s.empty() ? 0.0 : rec.time_s.back();
   // Filter from the engage on (the drift before it would leak into the window's start).
   std::size_t k_engage = 0;
-  while (k_engage < rec.time_s.size() && rec.time_s[k_engage] + 1e-9 < engaged) ++k_engage;
+  while (k_engage < rec.time_s.size() && rec.time_s[k_engage] + 1e-9 < engaged) {
+    ++k_engage;
+  }
   std::size_t k0 = k_engage;
-  while (k0 < rec.time_s.size() && rec.time_s[k0] + 1e-9 < m.window_start_s) ++k0;
+  while (k0 < rec.time_s.size() && rec.time_s[k0] + 1e-9 < m.window_start_s) {
+    ++k0;
+  }
   const std::size_t n = rec.time_s.size();
-  if (n < k0 + 3) return m;
+  if (n < k0 + 3) {
+    return m;
+  }
   m.valid = true;
   const double duration_s = rec.time_s.back() - rec.time_s[k0];
   const double per_100s = duration_s > 0.0 ? 100.0 / duration_s : 0.0;
@@ -70,8 +79,9 @@ StationKeepingMetrics station_keeping_metrics(const SilScenario& sc, const RunRe
 
   for (Eigen::Index i = 0; i < 3; ++i) {
     double tv = 0.0;
-    for (std::size_t k = k0 + 1; k < n; ++k)
+    for (std::size_t k = k0 + 1; k < n; ++k) {
       tv += std::abs(rec.tau_cmd[k][i] - rec.tau_cmd[k - 1][i]);
+    }
     m.tv_limits_per_100s[i] = tv / sc.limits[i] * per_100s;
   }
 
@@ -111,7 +121,7 @@ StationKeepingMetrics station_keeping_metrics(const SilScenario& sc, const RunRe
   for (std::size_t k = k0; k < n; ++k) {
     const std::uint32_t rising = k == k0 ? rec.alarms[k] : rec.alarms[k] & ~rec.alarms[k - 1];
     for (std::size_t b = 0; b < 32; ++b) {
-      if ((rising >> b) & 1U) {
+      if (((rising >> b) & 1U) != 0U) {
         ++m.alarm_edges[b];
         ++m.alarm_edges_total;
       }

@@ -44,7 +44,9 @@ const char* const kUsage =
 
 bool split_field(const std::string& arg, FieldOverride& out) {
   const std::size_t eq = arg.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size()) return false;
+  if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size()) {
+    return false;
+  }
   out.field = arg.substr(0, eq);
   out.value = arg.substr(eq + 1);
   return true;
@@ -92,7 +94,9 @@ Outcome run_one(const std::string& file, const std::vector<FieldOverride>& overr
     const Eigen::Vector3d step = sc.target - sc.start;
     const double dist = std::hypot(step[0], step[1]);
     for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
-      if (rec.time_s[k] + 1e-9 < info.engaged_at_s) continue;
+      if (rec.time_s[k] + 1e-9 < info.engaged_at_s) {
+        continue;
+      }
       const Eigen::Vector3d e = rec.eta_true[k] - sc.target;
       if (dist > 1.0) {
         const double along = (e[0] * step[0] + e[1] * step[1]) / dist;
@@ -100,7 +104,9 @@ Outcome run_one(const std::string& file, const std::vector<FieldOverride>& overr
       }
       const double ep = dp::wrap_to_pi(e[2]) * dp::kDegPerRad;
       const double turn = dp::wrap_to_pi(step[2]);  // the short way round, as the reference
-      if (std::abs(turn) > 1e-6) o.overshoot_deg = std::max(o.overshoot_deg, turn > 0 ? ep : -ep);
+      if (std::abs(turn) > 1e-6) {
+        o.overshoot_deg = std::max(o.overshoot_deg, turn > 0 ? ep : -ep);
+      }
     }
     const Eigen::Vector3d ef = rec.eta_true.back() - sc.target;
     o.final_error_m = std::hypot(ef[0], ef[1]);
@@ -124,7 +130,9 @@ int main(int argc, char** argv) {
     return CLI::Validator(
         [form, is_grid](std::string& arg) -> std::string {
           FieldOverride f;
-          if (!split_field(arg, f)) return dp::cli::in_quotes(arg) + ": expected " + form;
+          if (!split_field(arg, f)) {
+            return dp::cli::in_quotes(arg) + ": expected " + form;
+          }
           if (is_grid && ("|" + f.value + "|").find("||") != std::string::npos) {
             return dp::cli::in_quotes(arg) + ": empty value";
           }
@@ -147,7 +155,9 @@ int main(int argc, char** argv) {
   app.add_option("--csv", csv_path, "also write the rows to this file (;-separated)");
   app.add_flag("--per-scenario", per_scenario, "also print every (combination, scenario) row");
   app.footer("Exit status: 0 ok, 1 a run failed, 2 bad arguments or a refused scenario.");
-  if (const int rc = dp::cli::parse(app, argc, argv, 2, kUsage); rc >= 0) return rc;
+  if (const int rc = dp::cli::parse(app, argc, argv, 2, kUsage); rc >= 0) {
+    return rc;
+  }
   std::vector<FieldOverride> sets;
   for (const std::string& v : set_args) {
     FieldOverride f;
@@ -164,7 +174,9 @@ int main(int argc, char** argv) {
       const std::size_t bar = f.value.find('|', start);
       ax.values.push_back(
           f.value.substr(start, bar == std::string::npos ? std::string::npos : bar - start));
-      if (bar == std::string::npos) break;
+      if (bar == std::string::npos) {
+        break;
+      }
       start = bar + 1;
     }
     grid.push_back(ax);
@@ -190,10 +202,14 @@ int main(int argc, char** argv) {
   auto worker = [&]() {
     for (;;) {
       const std::size_t job = next.fetch_add(1);
-      if (job >= total) return;
+      if (job >= total) {
+        return;
+      }
       const std::size_t c = job / scenarios.size();
       std::vector<FieldOverride> ov = sets;
-      for (std::size_t g = 0; g < grid.size(); ++g) ov.push_back({grid[g].field, combos[c][g]});
+      for (std::size_t g = 0; g < grid.size(); ++g) {
+        ov.push_back({grid[g].field, combos[c][g]});
+      }
       outcomes[job] = run_one(scenarios[job % scenarios.size()], ov);
       const std::size_t d = done.fetch_add(1) + 1;
       std::lock_guard<std::mutex> lock(io);
@@ -201,8 +217,12 @@ int main(int argc, char** argv) {
     }
   };
   std::vector<std::thread> pool;
-  for (unsigned j = 0; j < std::min<std::size_t>(jobs, total); ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  for (unsigned j = 0; j < std::min<std::size_t>(jobs, total); ++j) {
+    pool.emplace_back(worker);
+  }
+  for (auto& t : pool) {
+    t.join();
+  }
   std::fprintf(stderr, "\n");
 
   int rc = 0;
@@ -235,25 +255,33 @@ int main(int argc, char** argv) {
   for (Row& r : rows) {
     r.pareto = !r.failed;
     for (const Row& q : rows) {
-      if (&q == &r || q.failed) continue;
+      if (&q == &r || q.failed) {
+        continue;
+      }
       const bool no_worse = q.lf_pos_rms <= r.lf_pos_rms && q.tv_sum() <= r.tv_sum();
       const bool better = q.lf_pos_rms < r.lf_pos_rms || q.tv_sum() < r.tv_sum();
-      if (no_worse && better) r.pareto = false;
+      if (no_worse && better) {
+        r.pareto = false;
+      }
     }
   }
 
   std::printf("dp-tune: %zu combinations x %zu scenarios; worst case over the set\n", combos.size(),
               scenarios.size());
-  for (const FieldOverride& f : sets)
+  for (const FieldOverride& f : sets) {
     std::printf("  set  %s = %s\n", f.field.c_str(), f.value.c_str());
-  for (std::size_t g = 0; g < grid.size(); ++g)
+  }
+  for (std::size_t g = 0; g < grid.size(); ++g) {
     std::printf("  [%zu] %s\n", g, grid[g].field.c_str());
+  }
   std::printf("%-40s  %6s %6s %6s  %6s %6s  %6s %6s  %6s %6s %6s %6s  %5s %7s\n", "grid values",
               "tvX", "tvY", "tvN", "lfPos", "lfPmx", "lfPsi", "lfYmx", "ovr_m", "ovr_d", "fin_m",
               "fin_d", "alarm", "kWh");
   for (const Row& r : rows) {
     std::string label;
-    for (std::size_t g = 0; g < r.values.size(); ++g) label += (g ? " " : "") + r.values[g];
+    for (std::size_t g = 0; g < r.values.size(); ++g) {
+      label.append(g > 0 ? " " : "").append(r.values[g]);
+    }
     if (r.failed) {
       std::printf("%-40s  failed\n", label.c_str());
       continue;
@@ -268,7 +296,9 @@ int main(int argc, char** argv) {
     std::printf("per scenario:\n");
     for (std::size_t c = 0; c < combos.size(); ++c) {
       std::string label;
-      for (std::size_t g = 0; g < combos[c].size(); ++g) label += (g ? " " : "") + combos[c][g];
+      for (std::size_t g = 0; g < combos[c].size(); ++g) {
+        label.append(g > 0 ? " " : "").append(combos[c][g]);
+      }
       for (std::size_t sidx = 0; sidx < scenarios.size(); ++sidx) {
         const Outcome& o = outcomes[c * scenarios.size() + sidx];
         const std::string name = std::filesystem::path(scenarios[sidx]).stem().string();
@@ -293,12 +323,16 @@ int main(int argc, char** argv) {
       "thruster energy (largest)\n");
   if (!csv_path.empty()) {
     std::ofstream csv(csv_path);
-    for (const Axis& ax : grid) csv << ax.field << ";";
+    for (const Axis& ax : grid) {
+      csv << ax.field << ";";
+    }
     csv << "tv_surge;tv_sway;tv_yaw;lf_pos_rms_m;lf_pos_max_m;lf_heading_rms_deg;"
            "lf_heading_max_deg;overshoot_m;overshoot_deg;final_m;final_deg;alarm_edges;"
            "energy_kWh;pareto;failed\n";
     for (const Row& r : rows) {
-      for (const std::string& v : r.values) csv << v << ";";
+      for (const std::string& v : r.values) {
+        csv << v << ";";
+      }
       csv << r.tv[0] << ";" << r.tv[1] << ";" << r.tv[2] << ";" << r.lf_pos_rms << ";"
           << r.lf_pos_max << ";" << r.lf_head_rms << ";" << r.lf_head_max << ";" << r.overshoot_m
           << ";" << r.overshoot_deg << ";" << r.final_m << ";" << r.final_deg << ";" << r.alarms

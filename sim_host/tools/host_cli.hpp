@@ -27,22 +27,30 @@ namespace dp::cli {
 
 /// The whole of text as a finite double (strtod: no "12abc", "", inf, nan, overflow).
 [[nodiscard]] inline bool parse_number(const std::string& text, double& out) {
-  if (text.empty()) return false;
+  if (text.empty()) {
+    return false;
+  }
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(text.c_str(), &end);
-  if (errno != 0 || end != text.c_str() + text.size() || !std::isfinite(v)) return false;
+  if (errno != 0 || end != text.c_str() + text.size() || !std::isfinite(v)) {
+    return false;
+  }
   out = v;
   return true;
 }
 
 /// The whole of text as a decimal integer (strtol, base 10).
 [[nodiscard]] inline bool parse_integer(const std::string& text, long& out) {
-  if (text.empty()) return false;
+  if (text.empty()) {
+    return false;
+  }
   char* end = nullptr;
   errno = 0;
   const long v = std::strtol(text.c_str(), &end, 10);
-  if (errno != 0 || end != text.c_str() + text.size()) return false;
+  if (errno != 0 || end != text.c_str() + text.size()) {
+    return false;
+  }
   out = v;
   return true;
 }
@@ -64,9 +72,12 @@ inline CLI::Validator number(std::function<bool(double)> in_range = {}, std::str
       [in_range = std::move(in_range),
        expected = std::move(expected)](std::string& s) -> std::string {
         double v = 0.0;
-        if (!parse_number(s, v)) return in_quotes(s) + " is not a number";
-        if (in_range && !in_range(v))
+        if (!parse_number(s, v)) {
+          return in_quotes(s) + " is not a number";
+        }
+        if (in_range && !in_range(v)) {
           return in_quotes(s) + " is out of range (expected " + expected + ")";
+        }
         return {};
       },
       "");
@@ -83,7 +94,9 @@ inline CLI::Validator integer_in(long lo, long hi) {
   return CLI::Validator(
       [lo, hi](std::string& s) -> std::string {
         long v = 0;
-        if (!parse_integer(s, v)) return in_quotes(s) + " is not an integer";
+        if (!parse_integer(s, v)) {
+          return in_quotes(s) + " is not an integer";
+        }
         if (v < lo || v > hi) {
           return in_quotes(s) + " is out of range (expected " + std::to_string(lo) + ".." +
                  std::to_string(hi) + ")";
@@ -96,11 +109,15 @@ inline CLI::Validator integer_in(long lo, long hi) {
 /// Validator: one of the words in choices.
 inline CLI::Validator one_of(std::vector<std::string> choices) {
   std::string list;
-  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+  for (const auto& c : choices) {
+    list += (list.empty() ? "" : ", ") + c;
+  }
   return CLI::Validator(
       [choices = std::move(choices), list](std::string& s) -> std::string {
         for (const auto& c : choices) {
-          if (s == c) return {};
+          if (s == c) {
+            return {};
+          }
         }
         return in_quotes(s) + " is not one of " + list;
       },
@@ -110,7 +127,7 @@ inline CLI::Validator one_of(std::vector<std::string> choices) {
 /// A CLI11 message in the programs' vocabulary: "missing value for --T" for CLI11's
 /// "--T: 1 required FLOAT missing"; the others (validators, "--out is required") unchanged.
 inline std::string reword(const CLI::Error& e) {
-  const std::string m = e.what();
+  std::string m = e.what();
   const auto colon = m.find(": ");
   if (dynamic_cast<const CLI::ArgumentMismatch*>(&e) != nullptr && colon != std::string::npos &&
       m.size() > 8 && m.compare(m.size() - 8, 8, " missing") == 0) {
@@ -128,7 +145,9 @@ inline int parse(CLI::App& app, int argc, const char* const* argv, int usage_sta
                  const std::string& usage) {
   app.allow_extras();
   for (CLI::Option* o : app.get_options()) {
-    if (o->get_items_expected_max() <= 1) o->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    if (o->get_items_expected_max() <= 1) {
+      o->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    }
   }
   const std::string name = app.get_name();
   try {

@@ -135,7 +135,9 @@ int main(int argc, char** argv) {
       app.add_option("--w_psi", w_psi, "output weight, heading")->check(dp::cli::number());
   app.footer("Exit status: 0 ok, 1 bad option or refused parameters, 2 some rows were bad.");
   // Usage errors exit 1, as a refused parameter does (2 means bad rows).
-  if (const int rc = dp::cli::parse(app, argc, argv, 1, kUsage); rc >= 0) return rc;
+  if (const int rc = dp::cli::parse(app, argc, argv, 1, kUsage); rc >= 0) {
+    return rc;
+  }
   try {
     const auto vessel = dp::tools::load_vessel(vessel_path);
     const auto cfg = dp::tools::load_nmpc_config(config_path);

@@ -40,7 +40,9 @@ std::vector<double> parse_number_list(const std::string& text, std::string& why)
   for (;;) {
     const auto next = text.find(sep, pos);
     parts.push_back(text.substr(pos, next == std::string::npos ? std::string::npos : next - pos));
-    if (next == std::string::npos) break;
+    if (next == std::string::npos) {
+      break;
+    }
     pos = next + 1;
   }
   std::vector<double> v(parts.size());
@@ -50,7 +52,9 @@ std::vector<double> parse_number_list(const std::string& text, std::string& why)
       return {};
     }
   }
-  if (sep == ',') return v;
+  if (sep == ',') {
+    return v;
+  }
   if (v.size() != 3) {
     why = dp::cli::in_quotes(text) + ": a range is start:step:stop";
     return {};
@@ -59,7 +63,9 @@ std::vector<double> parse_number_list(const std::string& text, std::string& why)
     why = dp::cli::in_quotes(text) + ": a range needs step > 0 and stop >= start";
     return {};
   }
-  for (int i = 0; v[0] + i * v[1] <= v[2] + 1e-9 * v[1]; ++i) out.push_back(v[0] + i * v[1]);
+  for (int i = 0; v[0] + i * v[1] <= v[2] + 1e-9 * v[1]; ++i) {
+    out.push_back(v[0] + i * v[1]);
+  }
   return out;
 }
 
@@ -76,7 +82,9 @@ CLI::Validator number_list() {
 std::vector<double> expand_number_list(const std::string& text) {
   std::string why;
   std::vector<double> v = parse_number_list(text, why);
-  if (!why.empty()) throw std::invalid_argument(why);
+  if (!why.empty()) {
+    throw std::invalid_argument(why);
+  }
   return v;
 }
 
@@ -150,7 +158,9 @@ int main(int argc, char** argv) {
   CLI::Option* o_wpsi =
       app.add_option("--w_psi", w_psi, "output weight, heading")->check(dp::cli::number());
   app.footer("Exit status: 0 ok, 1 a bad option or input file.");
-  if (const int rc = dp::cli::parse(app, argc, argv, 1, kUsage); rc >= 0) return rc;
+  if (const int rc = dp::cli::parse(app, argc, argv, 1, kUsage); rc >= 0) {
+    return rc;
+  }
   try {
     const auto vessel = dp::tools::load_vessel(vessel_path);
     const auto cfg = dp::tools::load_nmpc_config(config_path);

@@ -1,4 +1,4 @@
-# Static checks as tests (label static): clang-tidy and cppcheck on firmware/ and hal/,
+# Static checks as tests (label static): clang-tidy on firmware/, hal/ and sim_host/, cppcheck on firmware/ and hal/,
 # clang-format on firmware/, hal/ and sim_host/; a new finding fails the run.
 find_program(DP_CLANG_TIDY clang-tidy REQUIRED)
 find_program(DP_CPPCHECK cppcheck REQUIRED)

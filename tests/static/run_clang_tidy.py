@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
-"""clang-tidy over every C++ source of firmware/ and hal/ (the project's .clang-tidy, warnings
-are errors), in parallel, with a result cache.
+"""clang-tidy over every C++ source of firmware/, hal/ and sim_host/ (the project's .clang-tidy;
+sim_host/.clang-tidy inherits it with the exclusions host code needs; warnings are errors), in
+parallel, with a result cache.
 
 A clean result is cached under ~/.cache/dp-clang-tidy (outside the tree, like the HIL kernel),
-keyed by the clang-tidy version, .clang-tidy, the file's compile command and the contents of
-every file it includes (from the compiler's .d dependency file). A change to any of them re-runs
+keyed by the clang-tidy version, the .clang-tidy files that apply to it, the file's compile
+command and the contents of every file it includes (from the compiler's .d dependency file). A change to any of them re-runs
 the file; findings are never cached. Eigen-heavy files cost 10-15 s each, which is why.
 
 Usage: run_clang_tidy.py SOURCE_DIR BUILD_DIR   (standard library only)
@@ -72,20 +73,32 @@ def cache_key(entry, src, build, tidy_version, config, all_deps):
 def main():
     src, build = (os.path.abspath(a) for a in sys.argv[1:3])
     db = json.load(open(os.path.join(build, "compile_commands.json")))
-    pattern = re.compile("^" + re.escape(src) + "/(firmware|hal)/.*\\.cpp$")
+    pattern = re.compile("^" + re.escape(src) + "/(firmware|hal|sim_host)/.*\\.cpp$")
     entries = {e["file"]: e for e in db if pattern.match(e["file"])}
     if not entries:
-        print("clang-tidy: no firmware/ or hal/ sources in", build, file=sys.stderr)
+        print("clang-tidy: no firmware/, hal/ or sim_host/ sources in", build, file=sys.stderr)
         return 2
     tidy_version = subprocess.run(["clang-tidy", "--version"], capture_output=True, text=True).stdout
-    config = open(os.path.join(src, ".clang-tidy"), "rb").read()
+    root_config = open(os.path.join(src, ".clang-tidy"), "rb").read()
+
+    def config_of(path):
+        """The bytes of every .clang-tidy from the file's folder up to the source root."""
+        out, d = b"", os.path.dirname(path)
+        while d.startswith(src):
+            c = os.path.join(d, ".clang-tidy")
+            if os.path.exists(c) and d != src:
+                out += open(c, "rb").read()
+            if d == src:
+                break
+            d = os.path.dirname(d)
+        return root_config + out
     cache = os.path.join(os.environ.get("XDG_CACHE_HOME", os.path.expanduser("~/.cache")), "dp-clang-tidy")
     os.makedirs(cache, exist_ok=True)
 
     all_deps = ninja_deps(build)
 
     def run(entry):
-        key = cache_key(entry, src, build, tidy_version, config, all_deps)
+        key = cache_key(entry, src, build, tidy_version, config_of(entry["file"]), all_deps)
         if key and os.path.exists(os.path.join(cache, key)):
             return entry["file"], True, "", True
         proc = subprocess.run(["clang-tidy", "--quiet", "-p", build, entry["file"]],

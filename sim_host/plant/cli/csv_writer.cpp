@@ -19,7 +19,9 @@ void write_csv_header(std::ostream& out, const Plant& plant) {
   for (const auto& g : plant.config().sensors.gnss) {
     out << "," << g.id << "_latitude_deg," << g.id << "_longitude_deg";
   }
-  for (const auto& g : plant.config().sensors.gyro) out << "," << g.id << "_heading_deg";
+  for (const auto& g : plant.config().sensors.gyro) {
+    out << "," << g.id << "_heading_deg";
+  }
   out << "\n";
 }
 
@@ -59,7 +61,9 @@ void write_csv_row(std::ostream& out, const Plant& plant, const SensorSamples& l
   for (std::size_t k = 0; k < plant.config().sensors.gyro.size(); ++k) {
     double h = nan;
     for (const auto& s : latest.gyro) {
-      if (static_cast<std::size_t>(s.gyro) == k) h = s.heading_rad * kDegPerRad;
+      if (static_cast<std::size_t>(s.gyro) == k) {
+        h = s.heading_rad * kDegPerRad;
+      }
     }
     out << "," << h;
   }

@@ -18,8 +18,12 @@ const char* const kUsage = "usage: dp-plant <scenario.toml> [-o out.csv] [--dura
 
 // Keeps the most recent sample of each sensor since the last CSV row.
 void keep_latest(const dp::plant::SensorSamples& in, dp::plant::SensorSamples& latest) {
-  for (const auto& s : in.gnss) latest.gnss.push_back(s);
-  for (const auto& s : in.gyro) latest.gyro.push_back(s);
+  for (const auto& s : in.gnss) {
+    latest.gnss.push_back(s);
+  }
+  for (const auto& s : in.gyro) {
+    latest.gyro.push_back(s);
+  }
 }
 
 }  // namespace
@@ -38,7 +42,9 @@ int main(int argc, char** argv) {
       "Wind and waves: direction they come FROM; current: direction it flows TO;\n"
       "degrees clockwise from north. See sim_host/plant/README.md.\n"
       "Exit status: 0 ok, 1 scenario refused or run failed, 2 bad arguments.");
-  if (const int rc = dp::cli::parse(app, argc, argv, 2, kUsage); rc >= 0) return rc;
+  if (const int rc = dp::cli::parse(app, argc, argv, 2, kUsage); rc >= 0) {
+    return rc;
+  }
 
   auto loaded = dp::plant::load_scenario(scenario_path);
   if (!loaded) {

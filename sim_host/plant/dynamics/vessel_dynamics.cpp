@@ -18,7 +18,9 @@ VesselDynamics::VesselDynamics(const VesselModel& m)
       memory_(m.fluid_memory) {
   const int n = m.cross_flow.strips;
   const double dx = m.length_m / n;
-  for (int k = 0; k < n; ++k) strip_x_m_.push_back(-0.5 * m.length_m + (k + 0.5) * dx);
+  for (int k = 0; k < n; ++k) {
+    strip_x_m_.push_back(-0.5 * m.length_m + (k + 0.5) * dx);
+  }
   strip_coefficient_ =
       0.5 * m.water_density_kg_m3 * m.draught_m * m.cross_flow.drag_coefficient * dx;
 }

@@ -9,7 +9,9 @@ CurrentField::CurrentField(const CurrentConditions& c, std::uint64_t seed)
     : conditions_(c), rng_(seed) {}
 
 void CurrentField::advance(double dt) {
-  if (conditions_.variation != CurrentVariation::kGaussMarkov) return;
+  if (conditions_.variation != CurrentVariation::kGaussMarkov) {
+    return;
+  }
   const double phi = std::exp(-dt / conditions_.time_constant_s);
   const double gain = std::sqrt(1.0 - phi * phi);
   std::normal_distribution<double> n(0.0, 1.0);

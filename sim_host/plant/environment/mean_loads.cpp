@@ -11,7 +11,9 @@ namespace dp::plant {
 
 Vector6 mean_wind_load(const VesselModel& vessel, double speed_m_s, double from_rad,
                        double heading_rad) {
-  if (speed_m_s <= 0.0) return Vector6::Zero();
+  if (speed_m_s <= 0.0) {
+    return Vector6::Zero();
+  }
   // Air velocity (where it blows TO) in NED, then in body axes; the hull is at rest.
   const Vector3 air_ned(-speed_m_s * std::cos(from_rad), -speed_m_s * std::sin(from_rad), 0.0);
   const Vector3 air_body = rotation_ned_from_body(heading_rad).transpose() * air_ned;
@@ -55,7 +57,9 @@ Vector6 mean_drift_load(const VesselModel& vessel, const SeaState& sea, double h
 
 Vector6 mean_current_load(const VesselModel& vessel, double speed_m_s, double to_rad,
                           double heading_rad) {
-  if (speed_m_s <= 0.0) return Vector6::Zero();
+  if (speed_m_s <= 0.0) {
+    return Vector6::Zero();
+  }
   const Vector3 current_ned(speed_m_s * std::cos(to_rad), speed_m_s * std::sin(to_rad), 0.0);
   Vector6 nu_r = Vector6::Zero();
   nu_r.head<3>() = -(rotation_ned_from_body(heading_rad).transpose() * current_ned);

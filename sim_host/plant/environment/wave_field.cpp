@@ -15,7 +15,9 @@ double sample_spreading(double s, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> v(0.0, 1.0);
   for (;;) {
     const double mu = u(rng);
-    if (v(rng) <= std::pow(std::cos(mu), 2.0 * s)) return mu;
+    if (v(rng) <= std::pow(std::cos(mu), 2.0 * s)) {
+      return mu;
+    }
   }
 }
 
@@ -49,7 +51,9 @@ WaveField::WaveField(const SeaState& sea, const VesselModel* vessel, std::uint64
         (sea.spreading_exponent_s > 0.0 ? sample_spreading(sea.spreading_exponent_s, rng) : 0.0);
     components_.push_back(c);
   }
-  if (vessel == nullptr) return;
+  if (vessel == nullptr) {
+    return;
+  }
   has_loads_ = true;
 
   const auto& rao = vessel->wave_force;
@@ -93,18 +97,22 @@ double WaveField::elevation_m(double t, double north_m, double east_m) const {
   return z;
 }
 
-void WaveField::step_loads(double t, double h, double north_m, double east_m, double heading_rad,
-                           WaveStepLoads& out) const {
-  for (int s = 0; s < 3; ++s) {
+void WaveField::step_loads(double time_s, double step_s, double north_m, double east_m,
+                           double heading_rad, WaveStepLoads& out) const {
+  const double t = time_s;
+  const double h = step_s;
+  for (std::size_t s = 0; s < 3; ++s) {
     out.first_order_N[s].setZero();
     out.drift_N[s].setZero();
   }
   out.elevation_m = 0.0;
-  if (components_.empty()) return;
+  if (components_.empty()) {
+    return;
+  }
   const std::size_t nh = headings_rad_.size();
-  double newman[6] = {0, 0, 0, 0, 0, 0};
-  double newman_half[6] = {0, 0, 0, 0, 0, 0};
-  double newman_end[6] = {0, 0, 0, 0, 0, 0};
+  Vector6 newman = Vector6::Zero();
+  Vector6 newman_half = Vector6::Zero();
+  Vector6 newman_end = Vector6::Zero();
   Vector6 mean_drift = Vector6::Zero();
   for (std::size_t i = 0; i < components_.size(); ++i) {
     const auto& c = components_[i];
@@ -117,7 +125,9 @@ void WaveField::step_loads(double t, double h, double north_m, double east_m, do
     const double c1 = c0 * ch - s0 * sh, s1 = s0 * ch + c0 * sh;
     const double c2 = c1 * ch - s1 * sh, s2 = s1 * ch + c1 * sh;
     out.elevation_m += c.amplitude_m * c0;
-    if (!has_loads_) continue;
+    if (!has_loads_) {
+      continue;
+    }
     // Relative heading of propagation w.r.t. the bow: 0 following sea, pi head sea (MSS).
     std::size_t h0 = 0, h1 = 0;
     double hw = 0.0;
@@ -146,9 +156,13 @@ void WaveField::step_loads(double t, double h, double north_m, double east_m, do
       }
     }
   }
-  if (!has_loads_ || sea_.drift == WaveDriftMode::kNone) return;
+  if (!has_loads_ || sea_.drift == WaveDriftMode::kNone) {
+    return;
+  }
   if (sea_.drift == WaveDriftMode::kMean) {
-    for (int s = 0; s < 3; ++s) out.drift_N[s] = mean_drift;
+    for (std::size_t s = 0; s < 3; ++s) {
+      out.drift_N[s] = mean_drift;
+    }
     return;
   }
   // Newman (1974): F(t) = 2 sign(mean) (sum a_i sqrt|D_i| cos theta_i)^2, whose mean is the

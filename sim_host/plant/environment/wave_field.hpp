@@ -7,6 +7,7 @@
 // slowly varying by Newman's approximation.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -38,8 +39,8 @@ struct WaveComponent {
 
 // Wave loads at the start, middle and end of one integration step (for RK4's stages).
 struct WaveStepLoads {
-  Vector6 first_order_N[3] = {Vector6::Zero(), Vector6::Zero(), Vector6::Zero()};
-  Vector6 drift_N[3] = {Vector6::Zero(), Vector6::Zero(), Vector6::Zero()};
+  std::array<Vector6, 3> first_order_N{{Vector6::Zero(), Vector6::Zero(), Vector6::Zero()}};
+  std::array<Vector6, 3> drift_N{{Vector6::Zero(), Vector6::Zero(), Vector6::Zero()}};
   double elevation_m = 0.0;  // at the CO at the start of the step
 };
 

@@ -5,22 +5,32 @@
 
 namespace dp::plant {
 
-double norsok_gust_spectrum(double u10, double f) {
-  if (u10 <= 0.0 || f <= 0.0) return 0.0;
+double norsok_gust_spectrum(double mean_speed_m_s, double frequency_hz) {
+  const double u10 = mean_speed_m_s;  // the formula's symbols
+  const double f = frequency_hz;
+  if (u10 <= 0.0 || f <= 0.0) {
+    return 0.0;
+  }
   constexpr double n = 0.468;
   const double x = 172.0 * f * std::pow(u10 / 10.0, -0.75);
   return 320.0 * (u10 / 10.0) * (u10 / 10.0) / std::pow(1.0 + std::pow(x, n), 5.0 / (3.0 * n));
 }
 
-double harris_gust_spectrum(double u10, double f) {
-  if (u10 <= 0.0 || f <= 0.0) return 0.0;
+double harris_gust_spectrum(double mean_speed_m_s, double frequency_hz) {
+  const double u10 = mean_speed_m_s;  // the formula's symbols
+  const double f = frequency_hz;
+  if (u10 <= 0.0 || f <= 0.0) {
+    return 0.0;
+  }
   constexpr double kappa = 0.0026, length = 1800.0;
   const double x = length * f / u10;
   return 4.0 * kappa * length * u10 / std::pow(2.0 + x * x, 5.0 / 6.0);
 }
 
 WindField::WindField(const WindConditions& c, std::uint64_t seed) : conditions_(c) {
-  if (c.gust == GustSpectrum::kNone || c.mean_speed_m_s <= 0.0 || c.gust_components <= 0) return;
+  if (c.gust == GustSpectrum::kNone || c.mean_speed_m_s <= 0.0 || c.gust_components <= 0) {
+    return;
+  }
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   // Band 0.0005-0.5 Hz: the slow gusts that matter for DP (periods 2 s to 30 min).
@@ -37,21 +47,29 @@ WindField::WindField(const WindConditions& c, std::uint64_t seed) : conditions_(
 
 double WindField::speed_m_s(double t) const {
   double u = conditions_.mean_speed_m_s;
-  for (const auto& g : gust_) u += g.amplitude_m_s * std::cos(g.omega_rad_s * t + g.phase_rad);
+  for (const auto& g : gust_) {
+    u += g.amplitude_m_s * std::cos(g.omega_rad_s * t + g.phase_rad);
+  }
   return u > 0.0 ? u : 0.0;
 }
 
-Vector3 WindField::velocity_ned(double t, double z) const {
+Vector3 WindField::velocity_ned(double time_s, double height_above_sea_m) const {
+  const double t = time_s;
+  const double z = height_above_sea_m;
   const double u10 = speed_m_s(t);
   const double u = z > 0.0 ? u10 * std::pow(z / 10.0, conditions_.profile_exponent) : u10;
   const double to = conditions_.from_direction_rad + kPi;
   return Vector3(u * std::cos(to), u * std::sin(to), 0.0);
 }
 
-Vector6 blendermann_wind_loads(const WindLoadModel& m, const Vector3& air_body) {
+Vector6 blendermann_wind_loads(const WindLoadModel& model, const Vector3& air_velocity_body_m_s) {
+  const WindLoadModel& m = model;
+  const Vector3& air_body = air_velocity_body_m_s;
   Vector6 tau = Vector6::Zero();
   const double vr2 = air_body[0] * air_body[0] + air_body[1] * air_body[1];
-  if (vr2 <= 0.0) return tau;
+  if (vr2 <= 0.0) {
+    return tau;
+  }
   // gamma: direction the relative wind comes from, relative to the bow, positive to starboard.
   const double gamma = std::atan2(-air_body[1], -air_body[0]);
   const double g = std::abs(gamma);

@@ -10,7 +10,9 @@ namespace dp::plant::io {
 
 Json parse_json_file(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw FieldError("", "cannot open file");
+  if (!in) {
+    throw FieldError("", "cannot open file");
+  }
   try {
     return Json::parse(in);
   } catch (const nlohmann::json::parse_error& e) {
@@ -31,9 +33,13 @@ bool has(const Json& object, const std::string& key) {
 }
 
 const Json& require(const Json& object, const std::string& key, const std::string& path) {
-  if (!object.is_object()) throw FieldError(path, "expected an object");
+  if (!object.is_object()) {
+    throw FieldError(path, "expected an object");
+  }
   auto it = object.find(key);
-  if (it == object.end()) throw FieldError(child_path(path, key), "missing field");
+  if (it == object.end()) {
+    throw FieldError(child_path(path, key), "missing field");
+  }
   return *it;
 }
 
@@ -42,7 +48,9 @@ double as_number(const Json& j, const std::string& path) {
     throw FieldError(path, std::string("expected a number, got ") + j.type_name());
   }
   const double v = j.get<double>();
-  if (!std::isfinite(v)) throw FieldError(path, "not a finite number");
+  if (!std::isfinite(v)) {
+    throw FieldError(path, "not a finite number");
+  }
   return v;
 }
 
@@ -68,21 +76,29 @@ bool as_bool(const Json& j, const std::string& path) {
 }
 
 std::vector<double> as_vector(const Json& j, const std::string& path) {
-  if (!j.is_array()) throw FieldError(path, std::string("expected an array, got ") + j.type_name());
+  if (!j.is_array()) {
+    throw FieldError(path, std::string("expected an array, got ") + j.type_name());
+  }
   std::vector<double> out;
   out.reserve(j.size());
-  for (std::size_t i = 0; i < j.size(); ++i) out.push_back(as_number(j[i], index_path(path, i)));
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    out.push_back(as_number(j[i], index_path(path, i)));
+  }
   return out;
 }
 
 Vector3 as_vector3(const Json& j, const std::string& path) {
   const auto v = as_vector(j, path);
-  if (v.size() != 3) throw FieldError(path, "expected 3 numbers, got " + std::to_string(v.size()));
+  if (v.size() != 3) {
+    throw FieldError(path, "expected 3 numbers, got " + std::to_string(v.size()));
+  }
   return Vector3(v[0], v[1], v[2]);
 }
 
 Eigen::MatrixXd as_matrix(const Json& j, const std::string& path) {
-  if (!j.is_array() || j.empty()) throw FieldError(path, "expected a non-empty array of rows");
+  if (!j.is_array() || j.empty()) {
+    throw FieldError(path, "expected a non-empty array of rows");
+  }
   const std::size_t rows = j.size();
   std::size_t cols = 0;
   Eigen::MatrixXd m;
@@ -90,7 +106,9 @@ Eigen::MatrixXd as_matrix(const Json& j, const std::string& path) {
     const auto row = as_vector(j[r], index_path(path, r));
     if (r == 0) {
       cols = row.size();
-      if (cols == 0) throw FieldError(path, "empty row");
+      if (cols == 0) {
+        throw FieldError(path, "empty row");
+      }
       m.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
     } else if (row.size() != cols) {
       throw FieldError(index_path(path, r), "row length " + std::to_string(row.size()) +
@@ -130,12 +148,16 @@ const Json& sourced(const Json& object, const std::string& key, const std::strin
         here, "expected {\"value\": ..., \"source\": \"...\"}, got " + std::string(p.type_name()));
   }
   const std::string source = string(p, "source", here);
-  if (source.empty()) throw FieldError(child_path(here, "source"), "empty source");
+  if (source.empty()) {
+    throw FieldError(child_path(here, "source"), "empty source");
+  }
   return require(p, "value", here);
 }
 
 double require_positive(double value, const std::string& path) {
-  if (!(value > 0.0)) throw FieldError(path, "must be positive, got " + std::to_string(value));
+  if (!(value > 0.0)) {
+    throw FieldError(path, "must be positive, got " + std::to_string(value));
+  }
   return value;
 }
 

@@ -16,7 +16,9 @@ std::size_t line_of(const toml::table& root, const std::string& field) {
       // A value from elsewhere (a --set override, parsed on its own) has no line in this file.
       const toml::source_region& where = v.node()->source();
       const auto& file = root.source().path;
-      if (!where.path || !file || *where.path != *file) return 0;
+      if (!where.path || !file || *where.path != *file) {
+        return 0;
+      }
       return where.begin.line;
     }
     // The key is not there: look at what should hold it.
@@ -57,26 +59,36 @@ double number_at(const toml::node& n, const std::string& field) {
   } else {
     throw FieldError(field, "expected a number");
   }
-  if (!std::isfinite(v)) throw FieldError(field, "must be finite");
+  if (!std::isfinite(v)) {
+    throw FieldError(field, "must be finite");
+  }
   return v;
 }
 
 std::string text_at(const toml::node& n, const std::string& field) {
-  if (const auto* s = n.as_string()) return s->get();
+  if (const auto* s = n.as_string()) {
+    return s->get();
+  }
   throw FieldError(field, "expected a string");
 }
 
 const toml::table* optional_table(const toml::table& root, const std::string& key) {
   const toml::node* n = root.get(key);
-  if (n == nullptr) return nullptr;
+  if (n == nullptr) {
+    return nullptr;
+  }
   const toml::table* t = n->as_table();
-  if (t == nullptr) throw FieldError(key, "expected a table");
+  if (t == nullptr) {
+    throw FieldError(key, "expected a table");
+  }
   return t;
 }
 
 const toml::table& required_table(const toml::table& root, const std::string& key) {
   const toml::table* t = optional_table(root, key);
-  if (t == nullptr) throw FieldError(key, "missing table");
+  if (t == nullptr) {
+    throw FieldError(key, "missing table");
+  }
   return *t;
 }
 
@@ -84,7 +96,9 @@ double number(const toml::table& t, const std::string& tname, const std::string&
               std::optional<double> fallback) {
   const toml::node* n = t.get(key);
   if (n == nullptr) {
-    if (fallback) return *fallback;
+    if (fallback) {
+      return *fallback;
+    }
     throw FieldError(join(tname, key), "missing field");
   }
   return number_at(*n, join(tname, key));
@@ -94,19 +108,25 @@ std::string text(const toml::table& t, const std::string& tname, const std::stri
                  std::optional<std::string> fallback) {
   const toml::node* n = t.get(key);
   if (n == nullptr) {
-    if (fallback) return *fallback;
+    if (fallback) {
+      return *fallback;
+    }
     throw FieldError(join(tname, key), "missing field");
   }
   return text_at(*n, join(tname, key));
 }
 
 double positive(double v, const std::string& field) {
-  if (!(v > 0.0)) throw FieldError(field, "must be positive");
+  if (!(v > 0.0)) {
+    throw FieldError(field, "must be positive");
+  }
   return v;
 }
 
 double non_negative(double v, const std::string& field) {
-  if (!(v >= 0.0)) throw FieldError(field, "must not be negative");
+  if (!(v >= 0.0)) {
+    throw FieldError(field, "must not be negative");
+  }
   return v;
 }
 
@@ -115,8 +135,12 @@ void only_keys(const toml::table& t, const std::string& tname,
   for (const auto& [k, v] : t) {
     const std::string key(k.str());
     bool ok = false;
-    for (const char* a : allowed) ok = ok || key == a;
-    if (!ok) throw FieldError(join(tname, key), "unknown field");
+    for (const char* a : allowed) {
+      ok = ok || key == a;
+    }
+    if (!ok) {
+      throw FieldError(join(tname, key), "unknown field");
+    }
   }
 }
 

@@ -12,7 +12,8 @@ SingularAttitudeError::SingularAttitudeError(double pitch_rad)
                         "attitudes"),
       pitch_rad_(pitch_rad) {}
 
-Matrix3 rotation_zyx(const Vector3& rpy) {
+Matrix3 rotation_zyx(const Vector3& roll_pitch_yaw_rad) {
+  const Vector3& rpy = roll_pitch_yaw_rad;
   const double cphi = std::cos(rpy[0]), sphi = std::sin(rpy[0]);
   const double cth = std::cos(rpy[1]), sth = std::sin(rpy[1]);
   const double cpsi = std::cos(rpy[2]), spsi = std::sin(rpy[2]);
@@ -23,9 +24,12 @@ Matrix3 rotation_zyx(const Vector3& rpy) {
   return r;
 }
 
-Matrix3 attitude_transform_zyx(const Vector3& rpy) {
+Matrix3 attitude_transform_zyx(const Vector3& roll_pitch_yaw_rad) {
+  const Vector3& rpy = roll_pitch_yaw_rad;
   const double cth = std::cos(rpy[1]);
-  if (std::abs(cth) < kSingularPitchMarginRad) throw SingularAttitudeError(rpy[1]);
+  if (std::abs(cth) < kSingularPitchMarginRad) {
+    throw SingularAttitudeError(rpy[1]);
+  }
   const double cphi = std::cos(rpy[0]), sphi = std::sin(rpy[0]);
   const double tth = std::tan(rpy[1]);
   Matrix3 t;

@@ -130,7 +130,9 @@ std::vector<ThrustScheduleEntry> read_schedule(const toml::table& root,
   }
   only_keys(*thrust, "thrust", {"schedule"});
   const toml::node* sched = thrust->get("schedule");
-  if (sched == nullptr) throw FieldError("thrust.schedule", "missing field");
+  if (sched == nullptr) {
+    throw FieldError("thrust.schedule", "missing field");
+  }
   const toml::array* arr = sched->as_array();
   if (arr == nullptr || arr->empty()) {
     throw FieldError("thrust.schedule", "expected a non-empty array of tables");
@@ -138,11 +140,15 @@ std::vector<ThrustScheduleEntry> read_schedule(const toml::table& root,
   for (std::size_t k = 0; k < arr->size(); ++k) {
     const std::string p = "thrust.schedule[" + std::to_string(k) + "]";
     const toml::table* e = table_at(*arr, k);
-    if (e == nullptr) throw FieldError(p, "expected a table");
+    if (e == nullptr) {
+      throw FieldError(p, "expected a table");
+    }
     only_keys(*e, p, {"time_s", "generalised_force_N", "thrusters"});
     ThrustScheduleEntry entry;
     entry.time_s = non_negative(number(*e, p, "time_s"), p + ".time_s");
-    if (k == 0 && entry.time_s != 0.0) throw FieldError(p + ".time_s", "first entry must be at 0");
+    if (k == 0 && entry.time_s != 0.0) {
+      throw FieldError(p + ".time_s", "first entry must be at 0");
+    }
     if (k > 0 && !(entry.time_s > out.back().time_s)) {
       throw FieldError(p + ".time_s", "times must be ascending");
     }
@@ -157,7 +163,9 @@ std::vector<ThrustScheduleEntry> read_schedule(const toml::table& root,
       }
       for (std::size_t i = 0; i < 6; ++i) {
         const toml::node* v = ga->get(i);
-        if (v == nullptr) throw FieldError(p + ".generalised_force_N", "expected numbers");
+        if (v == nullptr) {
+          throw FieldError(p + ".generalised_force_N", "expected numbers");
+        }
         if (const auto* iv = v->as_integer()) {
           entry.generalised_force_N[static_cast<Eigen::Index>(i)] = static_cast<double>(iv->get());
         } else if (const auto* fv = v->as_floating_point()) {
@@ -169,18 +177,26 @@ std::vector<ThrustScheduleEntry> read_schedule(const toml::table& root,
     }
     if (const toml::node* d = e->get("thrusters")) {
       const toml::array* da = d->as_array();
-      if (da == nullptr) throw FieldError(p + ".thrusters", "expected an array of tables");
+      if (da == nullptr) {
+        throw FieldError(p + ".thrusters", "expected an array of tables");
+      }
       for (std::size_t i = 0; i < da->size(); ++i) {
         const std::string pd = p + ".thrusters[" + std::to_string(i) + "]";
         const toml::table* dt = table_at(*da, i);
-        if (dt == nullptr) throw FieldError(pd, "expected a table");
+        if (dt == nullptr) {
+          throw FieldError(pd, "expected a table");
+        }
         only_keys(*dt, pd, {"id", "thrust_N", "azimuth_deg"});
         const std::string id = text(*dt, pd, "id");
         std::size_t idx = thrusters.size();
         for (std::size_t t = 0; t < thrusters.size(); ++t) {
-          if (thrusters[t].id == id) idx = t;
+          if (thrusters[t].id == id) {
+            idx = t;
+          }
         }
-        if (idx == thrusters.size()) throw FieldError(pd + ".id", "no thruster \"" + id + "\"");
+        if (idx == thrusters.size()) {
+          throw FieldError(pd + ".id", "no thruster \"" + id + "\"");
+        }
         entry.demands[idx].thrust_N = number(*dt, pd, "thrust_N");
         entry.demands[idx].azimuth_rad =
             number(*dt, pd, "azimuth_deg", thrusters[idx].initial_azimuth_rad * kDegPerRad) *
@@ -219,8 +235,9 @@ Scenario parse(const toml::table& root, const std::string& path) {
   sc.duration_s = positive(number(sim, "simulation", "duration_s"), "simulation.duration_s");
   sc.plant.step_s =
       positive(number(sim, "simulation", "step_s", kDefaultStepS), "simulation.step_s");
-  if (sc.plant.step_s > 0.2)
+  if (sc.plant.step_s > 0.2) {
     throw FieldError("simulation.step_s", "at most 0.2 s for RK4 accuracy");
+  }
   const double seed = non_negative(number(sim, "simulation", "seed"), "simulation.seed");
   sc.plant.seed = static_cast<std::uint64_t>(seed);
   sc.output_interval_s =
@@ -229,7 +246,9 @@ Scenario parse(const toml::table& root, const std::string& path) {
   // the load bookkeeping needs them (tests/unit/capability/load_balance_test.cpp).
   if (const toml::node* tts = sim.get("two_time_scale")) {
     const auto* b = tts->as_boolean();
-    if (b == nullptr) throw FieldError("simulation.two_time_scale", "expected true or false");
+    if (b == nullptr) {
+      throw FieldError("simulation.two_time_scale", "expected true or false");
+    }
     sc.plant.wave_loads_at_low_frequency_pose = b->get();
     sc.plant.low_frequency_viscous_loads = b->get();
   }
@@ -272,7 +291,9 @@ LoadResult<Scenario> load_scenario(const std::string& path) {
 
 const ThrustScheduleEntry& schedule_entry_at(const Scenario& sc, double t) {
   std::size_t k = 0;
-  while (k + 1 < sc.schedule.size() && sc.schedule[k + 1].time_s <= t + 1e-9) ++k;
+  while (k + 1 < sc.schedule.size() && sc.schedule[k + 1].time_s <= t + 1e-9) {
+    ++k;
+  }
   return sc.schedule[k];
 }
 

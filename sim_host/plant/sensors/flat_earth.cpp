@@ -20,7 +20,9 @@ LatLon flat_earth_to_geodetic(const GeodeticDatum& datum, double north_m, double
   // Longitude in [-180, 180): east of a datum next to the 180 deg meridian is -179.9... deg (the
   // PGN 129025 field's range), not 180.0...
   double lon = std::fmod(datum.longitude_deg + dl * kDegPerRad + 180.0, 360.0);
-  if (lon < 0.0) lon += 360.0;
+  if (lon < 0.0) {
+    lon += 360.0;
+  }
   return {datum.latitude_deg + dmu * kDegPerRad, lon - 180.0};
 }
 

@@ -16,8 +16,12 @@ double noise(const io::Json& j, const std::string& key, const std::string& p) {
 
 const io::Json& array(const io::Json& doc, const std::string& key, std::size_t max) {
   const io::Json& a = io::require(doc, key, "");
-  if (!a.is_array()) throw FieldError(key, "expected an array");
-  if (a.size() > max) throw FieldError(key, "at most " + std::to_string(max) + " entries");
+  if (!a.is_array()) {
+    throw FieldError(key, "expected an array");
+  }
+  if (a.size() > max) {
+    throw FieldError(key, "at most " + std::to_string(max) + " entries");
+  }
   return a;
 }
 

@@ -20,11 +20,15 @@ SensorSuite::SensorSuite(const SensorSuiteConfig& c, std::uint64_t seed) : confi
   for (std::size_t k = 0; k < c.gyro.size(); ++k) {
     gyro_.push_back(make_channel(c.gyro[k].rate_hz, seed, 200 + k));
   }
-  if (c.rate_of_turn.present) rot_ = make_channel(c.rate_of_turn.rate_hz, seed, 300);
+  if (c.rate_of_turn.present) {
+    rot_ = make_channel(c.rate_of_turn.rate_hz, seed, 300);
+  }
   for (std::size_t k = 0; k < c.mru.size(); ++k) {
     mru_.push_back(make_channel(c.mru[k].rate_hz, seed, 400 + k));
   }
-  if (c.anemometer.present) anemometer_ = make_channel(c.anemometer.rate_hz, seed, 500);
+  if (c.anemometer.present) {
+    anemometer_ = make_channel(c.anemometer.rate_hz, seed, 500);
+  }
 }
 
 void SensorSuite::sample(double t, const Vector6& eta, const Vector6& nu, const WindField& wind,
@@ -42,7 +46,9 @@ void SensorSuite::sample(double t, const Vector6& eta, const Vector6& nu, const 
   };
   for (std::size_t k = 0; k < gnss_.size(); ++k) {
     auto& ch = gnss_[k];
-    if (!ch.due(t)) continue;
+    if (!ch.due(t)) {
+      continue;
+    }
     ch.advance(t);
     const auto& g = config_.gnss[k];
     const Vector3 p = eta.head<3>() + rot() * g.lever_arm_m;
@@ -53,7 +59,9 @@ void SensorSuite::sample(double t, const Vector6& eta, const Vector6& nu, const 
   }
   for (std::size_t k = 0; k < gyro_.size(); ++k) {
     auto& ch = gyro_[k];
-    if (!ch.due(t)) continue;
+    if (!ch.due(t)) {
+      continue;
+    }
     ch.advance(t);
     const auto& g = config_.gyro[k];
     out.gyro.push_back({t, static_cast<int>(k),
@@ -69,7 +77,9 @@ void SensorSuite::sample(double t, const Vector6& eta, const Vector6& nu, const 
   }
   for (std::size_t k = 0; k < mru_.size(); ++k) {
     auto& ch = mru_[k];
-    if (!ch.due(t)) continue;
+    if (!ch.due(t)) {
+      continue;
+    }
     ch.advance(t);
     const auto& m = config_.mru[k];
     const double roll = eta[kRoll] + m.roll_bias_rad + m.noise_std_rad * n01(ch.rng);

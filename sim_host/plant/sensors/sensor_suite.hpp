@@ -34,7 +34,9 @@ class SensorSuite {
     std::mt19937_64 rng;
     bool due(double t) const { return t + 1e-9 >= next_time_s; }
     void advance(double t) {
-      while (next_time_s <= t + 1e-9) next_time_s += period_s;
+      while (next_time_s <= t + 1e-9) {
+        next_time_s += period_s;
+      }
     }
   };
   static Channel make_channel(double rate_hz, std::uint64_t seed, std::uint64_t salt);

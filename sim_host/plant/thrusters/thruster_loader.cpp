@@ -22,7 +22,9 @@ std::vector<ThrusterSpec> parse(const io::Json& doc) {
     throw FieldError("format", std::string("expected \"") + kFormat + "\", got \"" + format + "\"");
   }
   const io::Json& list = io::require(doc, "thrusters", "");
-  if (!list.is_array() || list.empty()) throw FieldError("thrusters", "expected a non-empty array");
+  if (!list.is_array() || list.empty()) {
+    throw FieldError("thrusters", "expected a non-empty array");
+  }
   std::vector<ThrusterSpec> out;
   std::set<std::string> ids;
   for (std::size_t k = 0; k < list.size(); ++k) {
@@ -30,7 +32,9 @@ std::vector<ThrusterSpec> parse(const io::Json& doc) {
     const io::Json& t = list[k];
     ThrusterSpec s;
     s.id = io::string(t, "id", p);
-    if (!ids.insert(s.id).second) throw FieldError(child_path(p, "id"), "duplicate id " + s.id);
+    if (!ids.insert(s.id).second) {
+      throw FieldError(child_path(p, "id"), "duplicate id " + s.id);
+    }
     const std::string type = io::string(t, "type", p);
     if (type == "tunnel") {
       s.type = ThrusterType::kTunnel;

@@ -11,7 +11,9 @@ FluidMemory::FluidMemory(const std::vector<FluidMemoryPair>& pairs) {
     const int n = static_cast<int>(p.a.rows());
     blocks_.push_back(Block{p.output_dof, p.input_dof, state_size_, n, coeff, p.d});
     for (int r = 0; r < n; ++r) {
-      for (int c = 0; c < n; ++c) a_.push_back(p.a(r, c));
+      for (int c = 0; c < n; ++c) {
+        a_.push_back(p.a(r, c));
+      }
     }
     for (int r = 0; r < n; ++r) {
       b_.push_back(p.b(r));
@@ -34,11 +36,13 @@ void FluidMemory::evaluate(const double* x, const Vector6& nu_r, Vector6& mu, do
     double y = blk.d * u;
     for (int r = 0; r < blk.size; ++r) {
       double acc = bb[r] * u;
-      for (int c = 0; c < blk.size; ++c) acc += a[r * blk.size + c] * xb[c];
+      for (int c = 0; c < blk.size; ++c) {
+        acc += a[r * blk.size + c] * xb[c];
+      }
       xd[r] = acc;
       y += cb[r] * xb[r];
     }
-    a += blk.size * blk.size;
+    a += static_cast<std::ptrdiff_t>(blk.size) * blk.size;
     mu[blk.output_dof] += y;
   }
 }

@@ -25,9 +25,13 @@ Matrix6 sourced_matrix6(const Json& obj, const std::string& key, const std::stri
 }
 
 std::vector<double> ascending(std::vector<double> v, const std::string& path) {
-  if (v.size() < 2) throw FieldError(path, "need at least two values");
+  if (v.size() < 2) {
+    throw FieldError(path, "need at least two values");
+  }
   for (std::size_t i = 1; i < v.size(); ++i) {
-    if (!(v[i] > v[i - 1])) throw FieldError(index_path(path, i), "values must be ascending");
+    if (!(v[i] > v[i - 1])) {
+      throw FieldError(index_path(path, i), "values must be ascending");
+    }
   }
   return v;
 }
@@ -35,7 +39,9 @@ std::vector<double> ascending(std::vector<double> v, const std::string& path) {
 // Reads a [6][nf][nh] array into `out` (row-major, same layout as WaveForceTable::index).
 void read_table(const Json& j, std::size_t nf, std::size_t nh, const std::string& path,
                 std::vector<double>& out) {
-  if (!j.is_array() || j.size() != 6) throw FieldError(path, "expected 6 DOF tables");
+  if (!j.is_array() || j.size() != 6) {
+    throw FieldError(path, "expected 6 DOF tables");
+  }
   out.clear();
   out.reserve(6 * nf * nh);
   for (std::size_t d = 0; d < 6; ++d) {
@@ -81,18 +87,28 @@ FluidMemoryPair read_memory_pair(const Json& j, const std::string& path) {
   FluidMemoryPair p;
   const int i = io::as_int(io::require(j, "i", path), child_path(path, "i"));
   const int jj = io::as_int(io::require(j, "j", path), child_path(path, "j"));
-  if (i < 1 || i > 6) throw FieldError(child_path(path, "i"), "DOF index must be 1..6");
-  if (jj < 1 || jj > 6) throw FieldError(child_path(path, "j"), "DOF index must be 1..6");
+  if (i < 1 || i > 6) {
+    throw FieldError(child_path(path, "i"), "DOF index must be 1..6");
+  }
+  if (jj < 1 || jj > 6) {
+    throw FieldError(child_path(path, "j"), "DOF index must be 1..6");
+  }
   p.output_dof = i - 1;
   p.input_dof = jj - 1;
   const std::string pa = child_path(path, "Ar");
   p.a = io::as_matrix(io::require(j, "Ar", path), pa);
-  if (p.a.rows() != p.a.cols()) throw FieldError(pa, "Ar must be square");
+  if (p.a.rows() != p.a.cols()) {
+    throw FieldError(pa, "Ar must be square");
+  }
   const auto n = static_cast<std::size_t>(p.a.rows());
   const auto b = io::as_vector(io::require(j, "Br", path), child_path(path, "Br"));
   const auto c = io::as_vector(io::require(j, "Cr", path), child_path(path, "Cr"));
-  if (b.size() != n) throw FieldError(child_path(path, "Br"), "length must equal Ar's size");
-  if (c.size() != n) throw FieldError(child_path(path, "Cr"), "length must equal Ar's size");
+  if (b.size() != n) {
+    throw FieldError(child_path(path, "Br"), "length must equal Ar's size");
+  }
+  if (c.size() != n) {
+    throw FieldError(child_path(path, "Cr"), "length must equal Ar's size");
+  }
   p.b = Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(n));
   p.c = Eigen::Map<const Eigen::VectorXd>(c.data(), static_cast<Eigen::Index>(n));
   p.d = io::number(j, "Dr", path);
@@ -152,7 +168,9 @@ VesselModel parse(const Json& doc) {
   }
 
   const Json& mem = io::sourced(doc, "fluid_memory", "");
-  if (!mem.is_array()) throw FieldError("fluid_memory.value", "expected an array of pairs");
+  if (!mem.is_array()) {
+    throw FieldError("fluid_memory.value", "expected an array of pairs");
+  }
   for (std::size_t k = 0; k < mem.size(); ++k) {
     v.fluid_memory.push_back(read_memory_pair(mem[k], index_path("fluid_memory.value", k)));
   }
@@ -173,7 +191,9 @@ VesselModel parse(const Json& doc) {
     v.wave_force.re.resize(amp.size());
     v.wave_force.im.resize(amp.size());
     for (std::size_t k = 0; k < amp.size(); ++k) {
-      if (amp[k] < 0.0) throw FieldError(p + ".amplitude.value", "negative RAO amplitude");
+      if (amp[k] < 0.0) {
+        throw FieldError(p + ".amplitude.value", "negative RAO amplitude");
+      }
       v.wave_force.re[k] = amp[k] * std::cos(phase[k]);
       v.wave_force.im[k] = amp[k] * std::sin(phase[k]);
     }
