@@ -124,7 +124,7 @@ def main():
     fields = {
         "gnss": ("PositionRapidUpdate", [("Latitude", "latitude_deg", 1e-7)],),
         "gyro": ("VesselHeading", [("Heading", "heading_rad", 1e-4)],),
-        "rate_of_turn": ("RateOfTurn", [("Rate", "rate_rad_s", 3.125e-8)],),
+        "rot": ("RateOfTurn", [("Rate", "rate_rad_s", 3.125e-8)],),
         "mru": ("Attitude", [("Roll", "roll_rad", 1e-4), ("Pitch", "pitch_rad", 1e-4)],),
         "wind": ("WindData", [("WindSpeed", "wind_speed_m_s", 1e-2), ("WindAngle", "wind_angle_rad", 1e-4)],),
     }
