@@ -33,16 +33,19 @@ enum class Alarm : std::uint8_t {
   kNoThrusterAvailable = 20,     ///< every thruster unavailable in DP (node falls to STANDBY)
   kSensorBusErrorPassive = 21,   ///< sensor bus error warning/passive
   kControlBusErrorPassive = 22,  ///< control bus error warning/passive
-  kWindSensorFault = 23,      ///< anemometer implausible (spike or freeze): feed-forward held/off
-  kThrusterMismatch = 24,     ///< a thruster does not follow its command: stopped until reset
-  kRateOfTurnLost = 25,       ///< no rate of turn: heading dead reckoning would have no input
-  kAttitudeSensorFault = 26,  ///< MRU roll/pitch spike rejected (the last good sample kept)
-  kResumedAfterRestart = 27,  ///< dpfw restarted and resumed DP at the setpoint it held
-  kCycleOverruns = 28,        ///< control cycles overran repeatedly (timing not kept)
-  kFrameAuthRejected = 29,    ///< a secured identifier failed authentication, or was forged
+  kWindSensorFault = 23,       ///< anemometer implausible (spike or freeze): feed-forward held/off
+  kThrusterMismatch = 24,      ///< a thruster does not follow its command: stopped until reset
+  kRateOfTurnLost = 25,        ///< no rate of turn: heading dead reckoning would have no input
+  kAttitudeSensorFault = 26,   ///< MRU roll/pitch spike rejected (the last good sample kept)
+  kResumedAfterRestart = 27,   ///< dpfw restarted and resumed DP at the setpoint it held
+  kCycleOverruns = 28,         ///< control cycles overran repeatedly (timing not kept)
+  kFrameAuthRejected = 29,     ///< a secured identifier failed authentication, or was forged
+  kPositionRefsDisagree = 30,  ///< two usable position references disagree: none can be voted out
+  kHeadingRefsDisagree = 31,   ///< two usable heading sensors disagree: none can be voted out
 };
 
-inline constexpr std::size_t kAlarmCount = 30U;
+/// Every bit of DpStatus.ActiveAlarms is taken: a further alarm needs a second field.
+inline constexpr std::size_t kAlarmCount = 32U;
 
 /// The bit of an alarm in the 32-bit field. O(1).
 [[nodiscard]] constexpr std::uint32_t alarm_bit(Alarm a) noexcept {
@@ -112,6 +115,10 @@ inline constexpr std::size_t kAlarmCount = 30U;
       return "cycle_overruns";
     case Alarm::kFrameAuthRejected:
       return "frame_auth_rejected";
+    case Alarm::kPositionRefsDisagree:
+      return "position_refs_disagree";
+    case Alarm::kHeadingRefsDisagree:
+      return "heading_refs_disagree";
   }
   return "unknown";
 }
@@ -181,8 +188,10 @@ enum class AlertPriority : std::uint8_t { kAlarm = 1, kWarning = 2, kCaution = 3
   switch (a) {
     case Alarm::kPositionRefRejected:
     case Alarm::kPositionRefLost:
+    case Alarm::kPositionRefsDisagree:
       return alarm_bit(Alarm::kDeadReckoning) | sensor_bus;
     case Alarm::kHeadingRefRejected:
+    case Alarm::kHeadingRefsDisagree:
       return alarm_bit(Alarm::kHeadingLost) | sensor_bus;
     case Alarm::kDeadReckoning:
     case Alarm::kHeadingLost:

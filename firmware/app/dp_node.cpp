@@ -770,6 +770,9 @@ std::uint32_t DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
              heading_rejected_delay_[k].update(estimator_.headings().alarm(k), now_ns, ref_delay,
                                                ref_hold));
   }
+  // Two usable references that disagree (the vote needs three): the operator must choose.
+  set(alarms, Alarm::kPositionRefsDisagree, estimator_.positions().disagree());
+  set(alarms, Alarm::kHeadingRefsDisagree, estimator_.headings().disagree());
   set(alarms, Alarm::kDeadReckoning, est_out_.dead_reckoning);
   set(alarms, Alarm::kHeadingLost, est_out_.heading_dead_reckoning);
   set(alarms, Alarm::kEstimatorInvalid, !est.valid);

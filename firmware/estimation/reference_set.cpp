@@ -10,10 +10,10 @@ bool valid_config(const ReferenceConfig& c) noexcept {
   const bool finite = std::isfinite(c.sigma) && std::isfinite(c.timeout_s) &&
                       std::isfinite(c.range) && std::isfinite(c.jump_gate) &&
                       std::isfinite(c.vote_gate) && std::isfinite(c.variance_gain) &&
-                      std::isfinite(c.reacquire_s);
+                      std::isfinite(c.reacquire_s) && std::isfinite(c.disagree_time_constant_s);
   return finite && c.sigma > 0.0 && c.timeout_s > 0.0 && c.range > 0.0 && c.frozen_samples >= 2 &&
          c.jump_gate > 0.0 && c.vote_gate > 0.0 && c.variance_gain > 0.0 &&
-         c.variance_gain <= 1.0 && c.reacquire_s > 0.0;
+         c.variance_gain <= 1.0 && c.reacquire_s > 0.0 && c.disagree_time_constant_s > 0.0;
 }
 
 double median3(double a, double b, double c) noexcept {
@@ -52,10 +52,58 @@ Status ReferenceSet<Angular>::init(
     same_count_[k] = 0;
     variance_[k] = 0.0;
     weight_[k] = 0.0;
+    last_accepted_[k].setZero();
+    has_accepted_[k] = false;
   }
   jump_only_ = false;
   jump_only_since_ns_ = 0;
+  pair_a_ = kMaxReferences;
+  pair_b_ = kMaxReferences;
+  pair_ns_ = 0;
+  pair_diff_.setZero();
+  disagree_ = false;
   return Status::kOk;
+}
+
+template <bool Angular>
+void ReferenceSet<Angular>::update_pair(TimeNs now_ns) noexcept {
+  // The usable references (not lost, not rejected) that have an accepted value.
+  std::array<std::size_t, kMaxReferences> usable{};
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < count_; ++k) {
+    if (!alarm(k) && has_accepted_[k]) {
+      usable[n++] = k;
+    }
+  }
+  if (n != 2) {
+    pair_a_ = kMaxReferences;
+    pair_b_ = kMaxReferences;
+    pair_diff_.setZero();
+    disagree_ = false;
+    return;
+  }
+  const Vector2 d = diff(last_accepted_[usable[0]], last_accepted_[usable[1]]);
+  if (usable[0] != pair_a_ || usable[1] != pair_b_) {
+    pair_a_ = usable[0];  // a new pair starts from zero: one noisy sample proves nothing
+    pair_b_ = usable[1];
+    pair_diff_.setZero();
+    pair_ns_ = now_ns;
+  }
+  const ReferenceConfig& a = cfg_[pair_a_];
+  const ReferenceConfig& b = cfg_[pair_b_];
+  const double tc = std::max(a.disagree_time_constant_s, b.disagree_time_constant_s);
+  const double h =
+      std::max(0.0, static_cast<double>(now_ns - pair_ns_) / static_cast<double>(kNsPerS));
+  pair_ns_ = now_ns;
+  pair_diff_ += (h / (tc + h)) * (d - pair_diff_);
+  const double gate = std::max(a.vote_gate, b.vote_gate);
+  const double m = pair_diff_.norm();
+  if (!disagree_ && m > gate) {
+    disagree_ = true;
+    counters_.disagreements.increment();
+  } else if (disagree_ && m < 0.5 * gate) {
+    disagree_ = false;
+  }
 }
 
 template <bool Angular>
@@ -163,6 +211,13 @@ bool ReferenceSet<Angular>::update(TimeNs now_ns,
       }
     }
   }
+  for (std::size_t k = 0; k < count_; ++k) {
+    if (candidate[k]) {
+      last_accepted_[k] = in[k].value;
+      has_accepted_[k] = true;
+    }
+  }
+  update_pair(now_ns);
   if (n_candidates == 0) {
     return false;
   }

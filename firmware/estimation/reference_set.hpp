@@ -11,6 +11,12 @@
 //                  weighted estimate of the reference's squared deviation from the median (three
 //                  candidates) or from the prediction (fewer), so a drifting or noisy reference
 //                  loses weight before it is voted out.
+//   7. pair      : with exactly two usable references (none of three voting, or one of three
+//                  out) the vote cannot tell which one is wrong; their difference (the latest
+//                  accepted values) is low-passed with disagree_time_constant_s, and above the
+//                  larger of their vote gates the pair disagrees (disagree(); counted once per
+//                  episode; clear again below half the gate). Both stay in the fusion: the
+//                  operator deselects one (issue 13, two-reference disagreement).
 // Every rejection increments a counter and sets the reference's alarm flag. Re-acquisition:
 // when no reference has been accepted for reacquire_s while at least one keeps failing only the
 // jump test (e.g. after dead reckoning, when the prediction has drifted), the next fresh samples
@@ -42,6 +48,9 @@ struct ReferenceConfig {
   double vote_gate{1.5};             ///< > 0
   double variance_gain{0.02};        ///< in (0, 1]
   double reacquire_s{2.0};           ///< > 0
+  /// Time constant of the low-passed difference of a pair (step 7), > 0. The larger of the
+  /// pair's two values applies.
+  double disagree_time_constant_s{10.0};
 };
 
 struct ReferenceSample {
@@ -69,6 +78,7 @@ struct ReferenceCounters {
   EventCounter jump_rejects;
   EventCounter vote_rejects;
   EventCounter reacquired;
+  EventCounter disagreements;  ///< episodes of two usable references disagreeing (step 7)
 };
 
 template <bool Angular>
@@ -92,6 +102,10 @@ class ReferenceSet {
     return state_[k] != ReferenceState::kAccepted && state_[k] != ReferenceState::kNoData;
   }
   [[nodiscard]] double weight(std::size_t k) const noexcept { return weight_[k]; }
+  /// Two usable references, and their low-passed difference above the gate (step 7).
+  [[nodiscard]] bool disagree() const noexcept { return disagree_; }
+  /// The low-passed difference of the pair (m or rad); 0 while there is no pair.
+  [[nodiscard]] double pair_difference() const noexcept { return pair_diff_.norm(); }
   [[nodiscard]] const ReferenceCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] std::size_t count() const noexcept { return count_; }
 
@@ -100,6 +114,7 @@ class ReferenceSet {
   [[nodiscard]] static double dist(const Vector2& a, const Vector2& b) noexcept {
     return diff(a, b).norm();
   }
+  void update_pair(TimeNs now_ns) noexcept;
 
   std::array<ReferenceConfig, kMaxReferences> cfg_{};
   std::array<ReferenceState, kMaxReferences> state_{};
@@ -111,6 +126,13 @@ class ReferenceSet {
   std::array<double, kMaxReferences> weight_{};
   TimeNs jump_only_since_ns_{0};  ///< start of the period with no acceptance, jump rejects only
   bool jump_only_{false};
+  std::array<Vector2, kMaxReferences> last_accepted_{};  ///< latest accepted value
+  std::array<bool, kMaxReferences> has_accepted_{};
+  std::size_t pair_a_{kMaxReferences};  ///< the pair being compared (step 7)
+  std::size_t pair_b_{kMaxReferences};
+  TimeNs pair_ns_{0};  ///< last update of pair_diff_
+  Vector2 pair_diff_{Vector2::Zero()};
+  bool disagree_{false};
   ReferenceCounters counters_{};
   std::size_t count_{0};
 };

@@ -611,6 +611,7 @@ Status read_estimation(File& f, estimation::EstimatorConfig& e, const VesselIden
           "position_frozen_samples",
           "position_jump_gate_m",
           "position_vote_gate_m",
+          "position_disagree_time_constant_s",
           "position_variance_gain",
           "reacquire_s",
           "position_hold_s",
@@ -620,6 +621,7 @@ Status read_estimation(File& f, estimation::EstimatorConfig& e, const VesselIden
           "heading_frozen_samples",
           "heading_jump_gate_rad",
           "heading_vote_gate_rad",
+          "heading_disagree_time_constant_s",
           "wind_feedforward_time_constant_s",
           "slow_fix_gain_exponent",
           "heading_kinematics_time_constant_s",
@@ -710,6 +712,10 @@ Status read_estimation(File& f, estimation::EstimatorConfig& e, const VesselIden
   (void)f.integer(r, "", "heading_frozen_samples", 2, 100000, hfrozen);
   (void)f.number(r, "", "heading_jump_gate_rad", "rad", 1e-6, std::numbers::pi, hjump);
   (void)f.number(r, "", "heading_vote_gate_rad", "rad", 1e-6, std::numbers::pi, hvote);
+  double pdisagree = 0.0;
+  double hdisagree = 0.0;
+  (void)f.number(r, "", "position_disagree_time_constant_s", "s", 0.1, 600.0, pdisagree);
+  (void)f.number(r, "", "heading_disagree_time_constant_s", "s", 0.1, 600.0, hdisagree);
   (void)f.number(r, "", "wind_feedforward_time_constant_s", "s", 0.0, 3600.0,
                  c.wind_feedforward_time_constant_s);
   (void)f.number(r, "", "slow_fix_gain_exponent", nullptr, 0.0, 1.0, c.slow_fix_gain_exponent);
@@ -741,6 +747,7 @@ Status read_estimation(File& f, estimation::EstimatorConfig& e, const VesselIden
     p.jump_gate = pjump;
     p.variance_gain = gain;
     p.reacquire_s = reacquire;
+    p.disagree_time_constant_s = pdisagree;
     estimation::ReferenceConfig& h = c.heading[k];
     h.sigma = k < nh ? hsigma[k] : hsigma[0];
     h.timeout_s = htimeout;
@@ -750,6 +757,7 @@ Status read_estimation(File& f, estimation::EstimatorConfig& e, const VesselIden
     h.vote_gate = hvote;
     h.variance_gain = gain;
     h.reacquire_s = reacquire;
+    h.disagree_time_constant_s = hdisagree;
   }
   c.origin_lat_rad = lat * std::numbers::pi / 180.0;
   c.origin_lon_rad = lon * std::numbers::pi / 180.0;

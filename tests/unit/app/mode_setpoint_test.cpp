@@ -117,7 +117,8 @@ TEST(AlarmsTest, BitsAndNamesAreUnique) {
       EXPECT_STRNE(alarm_bit_name(b), alarm_bit_name(c));
     }
   }
-  EXPECT_STREQ(alarm_bit_name(31), "reserved");
+  EXPECT_EQ(all, 0xFFFFFFFFU);  // every bit of DpStatus.ActiveAlarms is taken
+  EXPECT_STREQ(alarm_bit_name(kAlarmCount), "reserved");
   EXPECT_STREQ(alarm_name(Alarm::kSetpointRefused), "setpoint_refused");
 }
 

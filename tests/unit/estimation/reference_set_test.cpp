@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 namespace {
 
 using dp::Status;
@@ -102,6 +104,96 @@ TEST(ReferenceSet, ReacquiresSlowReferenceAfterReacquireTime) {
   }
   EXPECT_EQ(first_accepted, 20);  // the fix at 2 s: jump-only since the fix at 0 s
   EXPECT_EQ(refs.counters().reacquired.value(), 1U);
+}
+
+// Step 7: two usable references cannot be voted. Two GNSS with 0.5 m white noise (the packages'
+// sigma) at 10 Hz for 10 min agree; then one drifts at 5 cm/s and the pair disagrees once its
+// low-passed difference passes the 1.5 m gate; both stay in the fusion; back in agreement the
+// alarm clears, and the episode was counted once.
+TEST(ReferenceSet, TwoReferencesThatDisagreeAreFlaggedOnce) {
+  PositionReferences refs;
+  std::array<ReferenceConfig, kMaxReferences> cfg{};
+  for (auto& c : cfg) {
+    c.jump_gate = 1e3;  // the observer follows the fused mean: a slow drift passes it
+    c.frozen_samples = 1000;
+  }
+  ASSERT_EQ(refs.init(2, cfg), Status::kOk);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  Vector2 fused;
+  double var = 0.0;
+  const TimeNs period = 100'000'000;
+  auto step = [&](int k, double offset_m) {
+    const TimeNs t = k * period;
+    std::array<ReferenceSample, kMaxReferences> s{};
+    const Vector2 a{noise(rng), noise(rng)};
+    const Vector2 b{offset_m + noise(rng), noise(rng)};
+    s[0] = ReferenceSample{true, t, a, a};
+    s[1] = ReferenceSample{true, t, b, b};
+    EXPECT_TRUE(refs.update(t, s, Vector2::Zero(), fused, var));
+  };
+  double max_quiet = 0.0;
+  int k = 0;
+  for (; k < 6000; ++k) {
+    step(k, 0.0);
+    ASSERT_FALSE(refs.disagree()) << "noise alone at " << k;
+    max_quiet = std::max(max_quiet, refs.pair_difference());
+  }
+  EXPECT_LT(max_quiet, 0.5);
+  int raised_at = -1;
+  for (int d = 0; d < 1200; ++d, ++k) {  // 5 cm/s for 120 s
+    step(k, 0.005 * d);
+    if (raised_at < 0 && refs.disagree()) {
+      raised_at = d;
+    }
+    EXPECT_EQ(refs.state(0), ReferenceState::kAccepted);
+    EXPECT_EQ(refs.state(1), ReferenceState::kAccepted);
+  }
+  // The low-passed difference lags the ramp by about its time constant (0.5 m): 1.5 m of
+  // difference at about 40 s of drift.
+  ASSERT_GE(raised_at, 0);
+  EXPECT_NEAR(raised_at * 0.1, 40.0, 5.0);
+  for (int d = 0; d < 1200; ++d, ++k) {
+    step(k, 0.0);
+  }
+  EXPECT_FALSE(refs.disagree());
+  EXPECT_EQ(refs.counters().disagreements.value(), 1U);
+}
+
+// With three the vote decides (no disagreement); the two left after one is lost are compared.
+TEST(ReferenceSet, ThreeAreVotedTwoLeftAreCompared) {
+  PositionReferences refs;
+  std::array<ReferenceConfig, kMaxReferences> cfg{};
+  for (auto& c : cfg) {
+    c.jump_gate = 1e3;
+    c.frozen_samples = 1000;
+    c.disagree_time_constant_s = 1.0;
+  }
+  ASSERT_EQ(refs.init(3, cfg), Status::kOk);
+  Vector2 fused;
+  double var = 0.0;
+  const TimeNs period = 100'000'000;
+  for (int k = 0; k < 100; ++k) {
+    const TimeNs t = k * period;
+    const double j = 1e-6 * k;  // changing raw values: not frozen
+    auto s = samples(t, {j, 0.0}, {j, 0.0}, {5.0 + j, 0.0});
+    ASSERT_TRUE(refs.update(t, s, Vector2::Zero(), fused, var));
+    EXPECT_EQ(refs.state(2), ReferenceState::kVotedOut);
+    EXPECT_FALSE(refs.disagree());  // the two usable ones agree
+  }
+  // Reference 1 lost (timeout 2 s): 0 and 2 are the usable pair, 5 m apart.
+  for (int k = 100; k < 200; ++k) {
+    const TimeNs t = k * period;
+    const double j = 1e-6 * k;
+    auto s = samples(t, {j, 0.0}, {j, 0.0}, {5.0 + j, 0.0});
+    s[1].fresh = false;
+    ASSERT_TRUE(refs.update(t, s, Vector2::Zero(), fused, var));
+  }
+  EXPECT_EQ(refs.state(1), ReferenceState::kTimeout);
+  EXPECT_TRUE(refs.disagree());
+  EXPECT_EQ(refs.counters().disagreements.value(), 1U);
+  cfg[0].disagree_time_constant_s = 0.0;
+  EXPECT_EQ(refs.init(3, cfg), Status::kInvalidArgument);
 }
 
 }  // namespace

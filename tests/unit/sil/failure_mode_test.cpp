@@ -252,6 +252,45 @@ TEST_P(FailureMode, HoldsPositionAndRaisesTheAlarm) {
   EXPECT_LE(max_actual, 0.02 * rated) << name << ": the failed unit still pushes";
 }
 
+// Two references left (issue 13, two-reference disagreement): GNSS 3 lost from 100 s, then GNSS 1
+// drifts 5 cm/s from 300 s for 60 s. The vote needs three, so neither GNSS 1 nor 2 is rejected:
+// the ship follows their mean (half the drift) and position_refs_disagree must warn, not later
+// than 60 s into the drift (the low-passed difference reaches the 1.5 m gate at about 2 m of
+// drift, 40 s plus the noise; measured 47.3 s on 2026-12-23); never before the drift (two healthy
+// references agree for 200 s); the position holds (1.5 m: half the 3 m drift).
+TEST(FailureModePair, TwoReferencesThatDisagreeAreFlagged) {
+  auto loaded = load_sil_scenario(std::string(DP_SIL_SCENARIO_DIR) + "/faults/hold_c2_fault.toml",
+                                  {{"faults.file", "\"pairs/gnss1_drift_gnss3_lost.toml\""},
+                                   {"simulation.duration_s", "600.0"}});
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+  SilScenario sc = std::move(loaded).value();
+  resolve_firmware_default(sc);
+  RunInfo info;
+  const RunRecord rec = run_dpnode(sc, sc.controller, nullptr, info, {});
+  ASSERT_GE(info.engaged_at_s, 0.0);
+  const std::uint32_t bit = app::alarm_bit(app::Alarm::kPositionRefsDisagree);
+  const double drift_start_s = 300.0;
+  double raised_s = -1.0, excursion_m = 0.0;
+  for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
+    const double t = rec.time_s[k];
+    if ((rec.alarms[k] & bit) != 0U && raised_s < 0.0) {
+      raised_s = t;
+    }
+    if (t >= info.engaged_at_s + 60.0) {
+      const Eigen::Vector3d e = rec.eta_true[k] - rec.setpoint[k];
+      excursion_m = std::max(excursion_m, std::hypot(e[0], e[1]));
+    }
+  }
+  std::printf(
+      "two references: position_refs_disagree at %.1f s (drift from %.0f s), "
+      "excursion %.2f m\n",
+      raised_s, drift_start_s, excursion_m);
+  ASSERT_GE(raised_s, 0.0) << "position_refs_disagree never rose";
+  EXPECT_GE(raised_s, drift_start_s) << "raised before the drift: noise alone";
+  EXPECT_LE(raised_s - drift_start_s, 60.0);
+  EXPECT_LE(excursion_m, 5.0);
+}
+
 // The table has no row for a timeline that does not exist (a renamed file would leave it dead).
 TEST(FailureModeTable, EveryRowNamesATimeline) {
   const std::vector<std::string> names = timelines();
