@@ -203,10 +203,6 @@ void PlantNode::set_faults(const faults::FaultTimeline& timeline) {
   faults_ = faults::FaultInjector(timeline, plant_);
 }
 
-bool PlantNode::dropped(faults::UnitKind kind, std::size_t index, double t_s) const {
-  return faults_.dropped(kind, index, t_s);
-}
-
 void PlantNode::advance_to(TimeNs now_ns) {
   received_.clear();
   published_.clear();
@@ -461,7 +457,7 @@ void PlantNode::publish_position(TimeNs now_ns) {
     if (i >= kMaxSensorsPerKind || cfg_.gnss_sources[i] == app::kNoSource) {
       continue;
     }
-    const bool avail = !dropped(faults::UnitKind::kGnss, i, g.time_s);
+    const bool avail = !faults_.dropped(faults::UnitKind::kGnss, i, g.time_s);
     Payload p = nmea_payload(*position_, sid_[kind_index(faults::UnitKind::kGnss)][i]);
     bool ok = put_field(*position_, "Latitude", g.latitude_deg, avail, p);
     ok = put_field(*position_, "Longitude", g.longitude_deg, avail, p) && ok;
@@ -481,7 +477,7 @@ void PlantNode::publish_heading(TimeNs now_ns) {
     if (i >= kMaxSensorsPerKind || cfg_.gyro_sources[i] == app::kNoSource) {
       continue;
     }
-    const bool avail = !dropped(faults::UnitKind::kGyro, i, g.time_s);
+    const bool avail = !faults_.dropped(faults::UnitKind::kGyro, i, g.time_s);
     Payload p = nmea_payload(*heading_, sid_[kind_index(faults::UnitKind::kGyro)][i]);
     const bool ok = put_field(*heading_, "Heading", dp::wrap_to_two_pi(g.heading_rad), avail, p);
     (void)protocol::encode_not_available(require_signal(*heading_, "Deviation"), p);
@@ -500,7 +496,7 @@ void PlantNode::publish_rate_of_turn(TimeNs now_ns) {
   const plant::SensorSamples& ss = samples_;
   if (cfg_.rate_of_turn_source != app::kNoSource) {
     for (const plant::RateOfTurnSample& r : ss.rate_of_turn) {
-      const bool avail = !dropped(faults::UnitKind::kRateOfTurn, 0U, r.time_s);
+      const bool avail = !faults_.dropped(faults::UnitKind::kRateOfTurn, 0U, r.time_s);
       Payload p = nmea_payload(*rate_, sid_[kind_index(faults::UnitKind::kRateOfTurn)][0]);
       const bool ok = put_field(*rate_, "Rate", r.rate_rad_s, avail, p);
       note_encode(ok, avail);
@@ -520,7 +516,7 @@ void PlantNode::publish_attitude(TimeNs now_ns) {
     if (i >= kMaxSensorsPerKind || cfg_.mru_sources[i] == app::kNoSource) {
       continue;
     }
-    const bool avail = !dropped(faults::UnitKind::kMru, i, s.time_s);
+    const bool avail = !faults_.dropped(faults::UnitKind::kMru, i, s.time_s);
     Payload p = nmea_payload(*attitude_, sid_[kind_index(faults::UnitKind::kMru)][i]);
     bool ok = put_field(*attitude_, "Roll", s.roll_rad, avail, p);
     ok = put_field(*attitude_, "Pitch", s.pitch_rad, avail, p) && ok;
@@ -538,7 +534,7 @@ void PlantNode::publish_wind(TimeNs now_ns) {
   const plant::SensorSamples& ss = samples_;
   if (cfg_.wind_source != app::kNoSource) {
     for (const plant::AnemometerSample& a : ss.anemometer) {
-      const bool avail = !dropped(faults::UnitKind::kWind, 0U, a.time_s);
+      const bool avail = !faults_.dropped(faults::UnitKind::kWind, 0U, a.time_s);
       Payload p = nmea_payload(*wind_, sid_[kind_index(faults::UnitKind::kWind)][0]);
       bool ok = put_field(*wind_, "WindSpeed", a.apparent_speed_m_s, avail, p);
       ok = put_field(*wind_, "WindAngle", dp::wrap_to_two_pi(a.apparent_angle_rad), avail, p) && ok;

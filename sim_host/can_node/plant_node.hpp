@@ -232,8 +232,6 @@ class PlantNode {
   bool send(protocol::Bus bus, const hal::CanFrame& frame, TimeNs now_ns);
   bool send_nmea(const protocol::MessageSpec& m, std::uint8_t source, const protocol::Payload& p,
                  TimeNs now_ns);
-  /// A dropout fault of the timeline at the sample's time t_s.
-  bool dropped(faults::UnitKind kind, std::size_t index, double t_s) const;
 
   plant::Plant& plant_;
   PlantNodeConfig cfg_;

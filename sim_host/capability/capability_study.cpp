@@ -241,9 +241,8 @@ plant::LoadResult<std::vector<FailureCase>> failure_cases(const CapabilityStudy&
       if (i == ids.size()) {
         const std::string field =
             "failures.group[" + std::to_string(g) + "].thrusters[" + std::to_string(k) + "]";
-        return plant::LoadError{study.file, field,
-                                "unknown thruster \"" + id + "\" (not in the vessel's layout)",
-                                plant::io::line_in_file(study.file, field)};
+        return plant::io::refusal_in_file(
+            study.file, field, "unknown thruster \"" + id + "\" (not in the vessel's layout)");
       }
       c.excluded[i] = true;
     }

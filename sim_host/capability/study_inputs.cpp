@@ -11,15 +11,6 @@
 
 namespace dp::capability {
 
-namespace {
-
-// A check made against the files the study names: the line of the study field that named them.
-plant::LoadError refusal(const std::string& file, const std::string& field, std::string reason) {
-  return plant::LoadError{file, field, std::move(reason), plant::io::line_in_file(file, field)};
-}
-
-}  // namespace
-
 plant::LoadResult<StudyInputs> load_study_inputs(const std::string& study_path) {
   auto study = load_capability_study(study_path);
   if (!study.ok()) {
@@ -30,12 +21,13 @@ plant::LoadResult<StudyInputs> load_study_inputs(const std::string& study_path) 
 
   auto node = std::make_unique<app::DpNodeConfig>();
   if (app::default_node_settings(*node) != Status::kOk) {
-    return refusal(in.study.file, "vessel", "the firmware's default settings are invalid");
+    return plant::io::refusal_in_file(in.study.file, "vessel",
+                                      "the firmware's default settings are invalid");
   }
   vessel::VesselIdentity id;
   vessel::PackageError err{};
   if (vessel::load_vessel_package(in.study.vessel_dir.c_str(), *node, id, err) != Status::kOk) {
-    return refusal(in.study.file, "vessel", std::string(err.data()));
+    return plant::io::refusal_in_file(in.study.file, "vessel", std::string(err.data()));
   }
   app::apply_control_period(*node);
   in.allocator = node->allocator;
@@ -44,7 +36,7 @@ plant::LoadResult<StudyInputs> load_study_inputs(const std::string& study_path) 
 
   auto hydro = plant::load_vessel(in.study.hydrodynamics_file);
   if (!hydro.ok()) {
-    return refusal(in.study.file, "hydrodynamics", hydro.error().message());
+    return plant::io::refusal_in_file(in.study.file, "hydrodynamics", hydro.error().message());
   }
   in.hydrodynamics = std::move(hydro).value();
 
@@ -56,10 +48,10 @@ plant::LoadResult<StudyInputs> load_study_inputs(const std::string& study_path) 
     in.thruster_ids.push_back(t.id);
   }
   if (in.thruster_ids.size() != in.allocator.thruster_count) {
-    return refusal(in.study.file, "vessel",
-                   "thrusters.json lists " + std::to_string(in.thruster_ids.size()) +
-                       " thrusters, the allocator has " +
-                       std::to_string(in.allocator.thruster_count));
+    return plant::io::refusal_in_file(
+        in.study.file, "vessel",
+        "thrusters.json lists " + std::to_string(in.thruster_ids.size()) +
+            " thrusters, the allocator has " + std::to_string(in.allocator.thruster_count));
   }
   auto cases = failure_cases(in.study, in.thruster_ids);
   if (!cases.ok()) {

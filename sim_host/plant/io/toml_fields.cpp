@@ -1,6 +1,7 @@
 #include "sim_host/plant/io/toml_fields.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace dp::plant::io {
 
@@ -34,6 +35,10 @@ std::size_t line_in_file(const std::string& path, const std::string& field) {
   } catch (const toml::parse_error&) {
     return 0;
   }
+}
+
+LoadError refusal_in_file(const std::string& file, const std::string& field, std::string reason) {
+  return LoadError{file, field, std::move(reason), line_in_file(file, field)};
 }
 
 LoadError load_error(const std::string& file, const toml::table& root, const FieldError& e) {

@@ -27,6 +27,8 @@ std::size_t line_of(const toml::table& root, const std::string& field);
 /// line_of in the file at `path`, parsed again: for a check made after the loader returned (a
 /// study's thruster names against the vessel package). 0 if the file cannot be parsed.
 std::size_t line_in_file(const std::string& path, const std::string& field);
+/// The refusal of `file` for a check made after loading: field, reason and line_in_file.
+LoadError refusal_in_file(const std::string& file, const std::string& field, std::string reason);
 /// The refusal of `file` for a FieldError thrown while reading root: field, reason and line_of.
 LoadError load_error(const std::string& file, const toml::table& root, const FieldError& e);
 /// The refusal of `file` for a TOML syntax error: "TOML parse error at line L, column C: ...".
