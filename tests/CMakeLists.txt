@@ -18,5 +18,6 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(bench)
   if(DP_BUILD_SIM_HOST)
     add_subdirectory(slurm)  # runs dp-capability
+    add_subdirectory(station)  # dp-station: unit tests and the page in a browser
   endif()
 endif()

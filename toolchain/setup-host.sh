@@ -9,6 +9,8 @@ packages=(
   cmake ninja-build g++ git pkg-config ccache
   libeigen3-dev libgtest-dev libgmock-dev googletest libbenchmark-dev
   nlohmann-json3-dev libtomlplusplus-dev coinor-libipopt-dev libcli11-dev
+  # dp-station (the operator station): HTTP server (built with OpenSSL, zlib, brotli)
+  libcpp-httplib-dev
   # static checks
   clang-tidy clang-format cppcheck
   # fuzz preset: clang 14 with libFuzzer and the sanitizer runtimes
@@ -23,6 +25,8 @@ packages=(
   lintian
   # capability campaigns through a single-node Slurm (tests/slurm): controller, node, munge
   slurm-wlm munge
+  # dp-station's page in a real browser: headless Chromium driven through chromedriver
+  chromium chromium-driver python3-selenium
   # plots, bus decoding (scripts run under /usr/bin/python3)
   python3 python3-numpy python3-matplotlib python3-can python3-canmatrix
 )

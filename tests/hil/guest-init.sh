@@ -42,6 +42,11 @@ while IFS="$TAB" read -r kind mod; do
 done </hil/modules.load
 
 ip link set lo up
+# A forwarded port (run_with_vcan.sh --forward): qemu's user network, guest address 10.0.2.15.
+if [ -e /sys/class/net/eth0 ]; then
+    ip link set eth0 up || fail "ip link set eth0 up"
+    ip addr add 10.0.2.15/24 dev eth0 || fail "ip addr add 10.0.2.15/24 dev eth0"
+fi
 for i in 0 1; do
     ip link add dev "vcan$i" type vcan || fail "ip link add dev vcan$i type vcan"
     ip link set "vcan$i" up || fail "ip link set vcan$i up"

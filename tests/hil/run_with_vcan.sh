@@ -3,7 +3,7 @@
 #
 # Usage: tests/hil/run_with_vcan.sh [--share DIR]... [--timeout SECONDS]
 #            [--mode auto|host|vm] [--clock real|virtual] [--env NAME[=VALUE]]...
-#            [--libs-for FILE]... -- COMMAND [ARGS...]
+#            [--libs-for FILE]... [--forward HOST_PORT:GUEST_PORT]... -- COMMAND [ARGS...]
 #
 # Modes:
 #   host  The host kernel supports vcan (root, vcan module loadable).  vcan0/1
@@ -21,6 +21,12 @@
 #         resolved in the guest: busybox applets, bash, can-utils, iproute2 ip;
 #         other host ELF programs found on PATH are copied in with their libs.
 #   auto  host if it works, else vm (default).
+#
+# --forward (issue 18: the operator station's page, served in the guest, read by a browser on
+# the host): vm mode gives the guest a user-mode network (qemu -netdev user, restrict=on: the
+# guest reaches nothing outside) with eth0 at 10.0.2.15 and forwards 127.0.0.1:HOST_PORT on the
+# host to GUEST_PORT in the guest. Host mode runs in the global network namespace instead of a
+# private one, so the port is the host's own.
 #
 # Clock (vm mode only; host mode always runs in real time):
 #   real     the guest's clocks follow the host's (qemu TCG, 2 vCPUs by default): emulation
@@ -70,6 +76,7 @@ CLOCK=real
 SHARES=()
 EXTRA_ENV=()
 LIBS_FOR=()
+FORWARDS=()
 while [[ $# -gt 0 ]]; do
     case $1 in
         --share) [[ $# -ge 2 ]] || usage; SHARES+=("$2"); shift 2 ;;
@@ -84,6 +91,8 @@ while [[ $# -gt 0 ]]; do
         --env=*) EXTRA_ENV+=("${1#*=}"); shift ;;
         --libs-for) [[ $# -ge 2 ]] || usage; LIBS_FOR+=("$2"); shift 2 ;;
         --libs-for=*) LIBS_FOR+=("${1#*=}"); shift ;;
+        --forward) [[ $# -ge 2 ]] || usage; FORWARDS+=("$2"); shift 2 ;;
+        --forward=*) FORWARDS+=("${1#*=}"); shift ;;
         -h|--help) usage ;;
         --) shift; break ;;
         *) echo "$PROG: unknown option: $1" >&2; usage ;;
@@ -93,6 +102,11 @@ done
 [[ $MODE =~ ^(auto|host|vm)$ ]] || die "--mode must be auto, host or vm (got '$MODE')"
 [[ $CLOCK =~ ^(real|virtual)$ ]] || die "--clock must be real or virtual (got '$CLOCK')"
 [[ $TIMEOUT =~ ^[0-9]+$ && $TIMEOUT -gt 0 ]] || die "--timeout must be a positive integer (got '$TIMEOUT')"
+for f in "${FORWARDS[@]}"; do
+    [[ $f =~ ^[0-9]+:[0-9]+$ ]] || die "--forward must be HOST_PORT:GUEST_PORT (got '$f')"
+done
+# A forwarded port must be reachable from the host: no private namespace in host mode.
+[[ ${#FORWARDS[@]} -eq 0 ]] || export DP_HIL_NO_NETNS=1
 
 # ---------------------------------------------------------------- host mode
 HOST_REASON=""
@@ -191,7 +205,7 @@ mkdir -p "$CACHE"/{debs,kernel,initramfs,runs} || die "cannot create cache dir $
 
 # Modules to load in the guest; dependencies are resolved from modules.dep.
 # sch_netem: the SocketCAN back-pressure test delays frames with a netem qdisc.
-REQ_MODULES=(can_raw vcan 9pnet_virtio 9p virtio_pci sch_netem)
+REQ_MODULES=(can_raw vcan 9pnet_virtio 9p virtio_pci sch_netem virtio_net)
 OPT_MODULES=(can_bcm can_gw can_isotp can_j1939)
 
 # Builds of the shared cache are serialised across concurrent runs.
@@ -560,6 +574,12 @@ done
 
 # Run description for the guest init.
 QEMU_SHARE_ARGS=()
+QEMU_NET_ARGS=()
+if [[ ${#FORWARDS[@]} -gt 0 ]]; then
+    fwd=""
+    for f in "${FORWARDS[@]}"; do fwd+=",hostfwd=tcp:127.0.0.1:${f%%:*}-:${f##*:}"; done
+    QEMU_NET_ARGS=(-netdev "user,id=n0,restrict=on$fwd" -device virtio-net-pci,netdev=n0)
+fi
 : >"$STAGE/hil/shares"
 i=0
 for s in "${FINAL_SHARES[@]}"; do
@@ -626,7 +646,7 @@ timeout -k 10 "$TIMEOUT" "$QEMU" \
     -kernel "$KDIR/vmlinuz" -initrd "$RUN/initrd" \
     -append "$KERNEL_ARGS ${DP_HIL_KERNEL_ARGS:-}" \
     -serial "file:$CONSOLE_LOG" -serial stdio \
-    "${QEMU_SHARE_ARGS[@]}" \
+    "${QEMU_SHARE_ARGS[@]}" "${QEMU_NET_ARGS[@]}" \
     </dev/null >"$RUN/out.fifo" 2>"$RUN/qemu.stderr" &
 QPID=$!
 trap 'kill -TERM $QPID 2>/dev/null; INTERRUPTED=1' INT TERM

@@ -75,3 +75,11 @@ add_test(NAME hil.closed_loop_restart
           --case restart --time-scale 1 --duration-s 180 --clock virtual
   WORKING_DIRECTORY "${_out}")
 set_tests_properties(hil.closed_loop_restart PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900)
+
+# Issue 18: the operator station on the live bus, driven in headless Chromium on the host (the
+# VM's port forwarded): log in, engage, move, see the ship move, acknowledge a thruster trip's
+# alarm, refused after logout. Real time (the browser works in wall time): about 3 min.
+add_test(NAME hil.station_live
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/run_station_live.sh" "${PROJECT_BINARY_DIR}"
+          "${CMAKE_CURRENT_BINARY_DIR}/station_live")
+set_tests_properties(hil.station_live PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900)
