@@ -34,13 +34,13 @@ def last_command(d):
     return cmds[0] if cmds else None
 
 
-def wait_command(d, what, timeout_s=40):
-    """Waits until the newest command is no longer pending; its record."""
+def wait_command(d, what, after_id, timeout_s=40):
+    """Waits until a command newer than after_id is no longer pending; its record."""
     deadline = time.time() + timeout_s
     c = None
     while time.time() < deadline:
         c = last_command(d)
-        if c and c["state"] != "pending":
+        if c and c["id"] > after_id and c["state"] != "pending":
             return c
         time.sleep(0.2)
     return c or {"state": "none", "detail": "no command recorded", "text": what}
@@ -66,8 +66,8 @@ def main():
         d.find_element("id", "login-user").send_keys("operator")
         d.find_element("id", "login-password").send_keys("not the password")
         d.find_element("id", "login-button").click()
-        wait_for(d, "return document.getElementById('message').textContent.includes('refused');",
-                 what="the refusal")
+        wait_for(d, "return document.getElementById('message').textContent.startsWith('login "
+                    "refused');", timeout_s=30, what="the refusal")
         check("401" in d.find_element("id", "message").text, "a wrong password is refused: " +
               d.find_element("id", "message").text)
         d.find_element("id", "login-user").clear()
@@ -78,7 +78,7 @@ def main():
         check(d.find_element("id", "engage").is_enabled(), "logged in: Engage is on")
 
         d.find_element("id", "engage").click()
-        c = wait_command(d, "engage")
+        c = wait_command(d, "engage", 0)
         check(c["state"] == "confirmed" and c["user"] == "operator",
               "engage from the page confirmed: %s (%s)" % (c["text"], c["detail"]))
         wait_for(d, "return window.dpStation.live.status.mode.startsWith('DP');", what="DP mode")
@@ -93,9 +93,10 @@ def main():
             e = d.find_element("id", field)
             e.clear()
             e.send_keys(value)
+        last = last_command(d)["id"]
         d.find_element("id", "send-setpoint").click()
-        c = wait_command(d, "setpoint")
-        check(c["state"] == "confirmed", "the 10 m move from the page confirmed: %s (%s)"
+        c = wait_command(d, "setpoint", last)
+        check(c["state"] == "confirmed" and c["action"] == "offset", "the 10 m move from the page confirmed: %s (%s)"
               % (c["text"], c["detail"]))
         time.sleep(1.5)
         r0 = d.execute_script("return window.dpStation.render;")
@@ -128,15 +129,15 @@ def main():
         check(alert["priority"] == "alarm", "thruster_fault raised as an alarm on %s"
               % alert["unit_text"])
         d.save_screenshot(os.path.join(out, "live_alert.png"))
-        rows = d.find_elements("css selector", "#alerts tbody tr")
         button = None
-        for row in rows:
+        for row in d.find_elements("css selector", "#alerts tbody tr"):
             if "thruster_fault" in row.text:
                 button = row.find_element("css selector", "button")
         check(button is not None and button.is_enabled(), "its Ack button is on")
-        button.click()
-        c = wait_command(d, "ack")
-        check(c["state"] == "confirmed", "the acknowledgement confirmed: %s (%s)"
+        last = last_command(d)["id"]
+        button.click()  # the row stays the same element while the alert's state is unchanged
+        c = wait_command(d, "ack", last)
+        check(c["state"] == "confirmed" and c["action"] == "ack", "the acknowledgement confirmed: %s (%s)"
               % (c["text"], c["detail"]))
         wait_for(d, "return window.dpStation.live.alerts.some(a => a.name === 'thruster_fault' "
                     "&& a.acknowledged);", timeout_s=20, what="the acknowledged state")

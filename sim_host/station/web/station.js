@@ -162,7 +162,12 @@ function drawTrends() {
 }
 
 // ---- tables and controls ---------------------------------------------------------------------
-function setRows(tbody, rows) {
+// A table is rebuilt only when what it shows changed: a button in it must not be replaced ten
+// times a second under the operator's pointer (a click whose press and release land on two
+// different elements is lost).
+function setRows(tbody, rows, key) {
+  if (tbody.dataset.key === key) return;
+  tbody.dataset.key = key;
   tbody.replaceChildren(...rows.map(({ cells, cls }) => {
     const tr = document.createElement('tr'); if (cls) tr.className = cls;
     for (const c of cells) { const td = document.createElement('td'); if (c instanceof Node) td.appendChild(c); else td.textContent = c; tr.appendChild(td); }
@@ -186,21 +191,24 @@ function renderPanel() {
   $('n-bus').textContent = L.bus.name + ' ' + L.bus.state + ', ' + L.bus.rx_frames + ' frames, E2E rejected ' + L.counters.e2e_rejected;
   $('n-dpfw').textContent = (L.dpfw.alive ? 'alive' : 'SILENT') + ', version ' + (L.dpfw.version || 'unknown');
   const v = dpStation.vessel;
-  setRows($('thrusters').tBodies[0], L.thrusters.map((t, k) => ({
+  const thrusterRows = L.thrusters.map((t, k) => ({
     cells: [String(t.index), v ? v.thrusters[k].type : '-', t.command.seen ? fmt(100 * t.command.ratio, 0) : '-',
       t.feedback.seen ? fmt(100 * t.feedback.ratio, 0) : '-',
       t.feedback.seen && v && v.thrusters[k].type === 'azimuth' ? fmt(t.feedback.azimuth_deg, 0) + ' deg' : '-',
       !t.feedback.seen ? 'no feedback' : t.feedback.fault ? 'FAULT' : t.feedback.ready ? 'ready' : 'not ready'],
-  })));
+  }));
+  setRows($('thrusters').tBodies[0], thrusterRows, JSON.stringify(thrusterRows));
   const logged = !!L.user && L.can_command;
+  const alertKey = JSON.stringify([logged, L.alerts.map((a) => [a.name, a.unit, a.state, a.raised_dpfw_s])]);
   setRows($('alerts').tBodies[0], L.alerts.map((a) => {
     const b = document.createElement('button'); b.textContent = 'Ack'; b.className = 'needs-login ack';
     b.disabled = !logged || a.acknowledged || a.priority === 'caution';
     b.addEventListener('click', () => command({ action: 'ack', alert: a.name, unit: a.unit === null ? null : a.unit + 1 }));
     return { cells: [a.priority, a.name, a.unit_text || '-', a.state, fmt(a.raised_dpfw_s, 1) + ' s', b],
       cls: a.priority + (a.acknowledged ? '' : ' unack') };
-  }));
-  setRows($('command-log').tBodies[0], L.commands.map((c) => ({ cells: [String(c.id), c.text, c.user, c.state, c.detail] })));
+  }), alertKey);
+  const commandRows = L.commands.map((c) => ({ cells: [String(c.id), c.text, c.user, c.state, c.detail] }));
+  setRows($('command-log').tBodies[0], commandRows, JSON.stringify(commandRows));
   for (const el of document.querySelectorAll('.needs-login:not(.ack)')) el.disabled = !logged;
   $('login-form').hidden = !!L.user; $('user-box').hidden = !L.user; $('user-name').textContent = L.user || '';
   if (L.replay) {
