@@ -103,7 +103,7 @@ bool parse_bus_log_line(const std::string& line, LoggedFrame& out, std::string& 
     id = (id << 4U) | static_cast<std::uint32_t>(v);
   }
   const std::string data = body.substr(hash + 1U);
-  if (data.size() % 2U != 0U || data.size() > 2U * hal::kCanMaxDlc) {
+  if (data.size() % 2U != 0U || data.size() > std::size_t{2U} * hal::kCanMaxDlc) {
     why = "data '" + data + "' is not 0 to 8 bytes of hex";
     return false;
   }
@@ -148,7 +148,10 @@ std::vector<LoggedFrame> read_bus_log(const std::string& path, BusLogCounts& cou
         ++counts.remote_or_fd;
         continue;
       }
-      throw std::runtime_error(path + ":" + std::to_string(counts.lines) + ": " + why);
+      std::string where = path;
+      where += ":" + std::to_string(counts.lines) + ": ";
+      where += why;
+      throw std::runtime_error(where);
     }
     if (!frames.empty() && f.time_ns < frames.back().time_ns) {
       ++counts.out_of_order;

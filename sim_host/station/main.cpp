@@ -1,17 +1,19 @@
 // dp-station: the DP operator station. Listens on the control bus (SocketCAN) or replays a
 // recorded bus log, and serves the live DP display to a browser (sim_host/station/README.md).
 //
-//   dp-station --vessel DIR --if IFACE [--key-dir DIR] [--users FILE] [--listen ADDR]
-//              [--port N] [--trail-min M]
-//   dp-station --vessel DIR --replay LOG [--replay-if NAME] [--speed K] [--listen ADDR] ...
+//   dp-station --vessel DIR --if IFACE [--sensor-if IFACE] [--key-dir DIR] [--users FILE]
+//              [--listen ADDR] [--port N] [--trail-min M]
+//   dp-station --vessel DIR --replay LOG [--replay-if NAME] [--replay-sensor-if NAME] [--speed K]
+//              [--listen ADDR] ...
 //   dp-station passwd --users FILE NAME        (the password on stdin; adds or replaces NAME)
 //
 // Live: the station is the operator panel (its heartbeat, node 0x20) when it holds the operator
 // key (--key-dir, issue 16); without one it is a viewer and sends nothing. Operators log in
-// with the users file (nobody can without one). Replay: the log's control bus (the interface
-// carrying DpStatus, or --replay-if) at 1x to 50x; a replay never commands. Exit status: 0 after
-// SIGINT/SIGTERM, 1 a run-time failure (bus, address in use), 2 a bad argument or file (named
-// with the reason); --help prints the help and exits 0.
+// with the users file (nobody can without one). --sensor-if: the sensor bus, read (never written)
+// for the anemometer's wind, which the control bus does not carry. Replay: the log's control bus
+// (the interface carrying DpStatus, or --replay-if) at 1x to 50x; a replay never commands. Exit
+// status: 0 after SIGINT/SIGTERM, 1 a run-time failure (bus, address in use), 2 a bad argument or
+// file (named with the reason); --help prints the help and exits 0.
 #include <termios.h>
 #include <unistd.h>
 
@@ -44,8 +46,10 @@ extern "C" void on_signal(int /*sig*/) {
 }
 
 const char* const kUsage =
-    "usage: dp-station --vessel DIR (--if IFACE | --replay LOG) [--key-dir DIR] [--users FILE]\n"
-    "                  [--listen ADDR] [--port N] [--replay-if NAME] [--speed K] [--trail-min M]\n"
+    "usage: dp-station --vessel DIR (--if IFACE [--sensor-if IFACE] | --replay LOG) [--key-dir "
+    "DIR]\n"
+    "                  [--users FILE] [--listen ADDR] [--port N] [--replay-if NAME]\n"
+    "                  [--replay-sensor-if NAME] [--speed K] [--trail-min M]\n"
     "       dp-station passwd --users FILE NAME   (password on stdin)\n";
 
 struct Options {
@@ -53,6 +57,8 @@ struct Options {
   std::string iface;
   std::string replay;
   std::string replay_if;
+  std::string sensor_if;
+  std::string replay_sensor_if;
   double speed{1.0};
   std::string key_dir;
   std::string users;
@@ -113,6 +119,10 @@ int run(const Options& o) {
   pcfg.freshness_clock = &wall;
   const bool replay = !o.replay.empty();
   std::unique_ptr<hal::CanBus> bus;
+  station::ReplayBus* replay_bus = nullptr;  // bus, when it is a replay
+  std::unique_ptr<hal::CanBus> sensor;
+  station::ReplayBus* replay_sensor = nullptr;
+  std::string sensor_name;
   station::ReplayControl rc;
   std::string bus_name;
   if (replay) {
@@ -131,7 +141,20 @@ int run(const Options& o) {
                 << bus_name << " (" << counts.lines << " lines, " << counts.remote_or_fd
                 << " remote/FD skipped, " << counts.out_of_order << " out of order), "
                 << static_cast<double>(rc.end_ns - rc.start_ns) / 1e9 << " s\n";
+      replay_bus = rb.get();
       bus = std::move(rb);
+      auto sframes = station::sensor_bus_frames(log, o.replay_sensor_if, bus_name, sensor_name);
+      if (!sframes.empty()) {
+        auto sb = std::make_unique<station::ReplayBus>(std::move(sframes));
+        replay_sensor = sb.get();
+        std::cerr << "dp-station: sensor bus " << sensor_name << ": " << sb->size()
+                  << " frames (wind)\n";
+        sensor = std::move(sb);
+      } else if (!o.replay_sensor_if.empty()) {
+        std::cerr << "dp-station: --replay-sensor-if: no frame on '" << o.replay_sensor_if
+                  << "' in the log\n";
+        return 2;
+      }
     } catch (const std::exception& e) {
       std::cerr << "dp-station: --replay: " << e.what() << "\n";
       return 2;
@@ -162,8 +185,23 @@ int run(const Options& o) {
     }
     bus_name = o.iface;
     bus = std::move(sb);
+    if (!o.sensor_if.empty()) {
+      hal::SocketCanConfig sc{};
+      if (sc.set_interface(o.sensor_if.c_str()) != Status::kOk) {
+        std::cerr << "dp-station: --sensor-if: bad interface name '" << o.sensor_if << "'\n";
+        return 2;
+      }
+      auto s2 = std::make_unique<hal::SocketCanBus>();
+      if (s2->open(sc, mono) != Status::kOk) {
+        std::cerr << "dp-station: cannot open " << o.sensor_if << ": "
+                  << std::strerror(s2->last_errno()) << "\n";
+        return 1;
+      }
+      sensor_name = o.sensor_if;
+      sensor = std::move(s2);
+    }
   }
-  station::Station st(*bus, pcfg, vessel, scfg, bus_name, replay);
+  station::Station st(*bus, pcfg, vessel, scfg, bus_name, replay, sensor.get());
   if (st.init() != Status::kOk) {
     std::cerr << "dp-station: the operator panel refused its configuration\n";
     return 2;
@@ -182,8 +220,9 @@ int run(const Options& o) {
   }
   std::cout << "dp-station: " << vessel.name << " on " << (replay ? "replay of " : "") << bus_name
             << ", " << (st.can_command() ? "operator panel" : "viewer") << ", "
-            << (users ? std::to_string(users->size()) + " operator(s)" : "no users file")
-            << "; http://" << o.listen << ":" << server.port() << "/" << std::endl;
+            << (users ? std::to_string(users->size()) + " operator(s)" : "no users file") << ", "
+            << (sensor ? "wind from " + sensor_name : std::string("no sensor bus")) << "; http://"
+            << o.listen << ":" << server.port() << "/" << std::endl;
   std::thread http_thread([&server] { server.serve(); });
 
   struct sigaction sa {};
@@ -195,7 +234,8 @@ int run(const Options& o) {
   // The panel's cycle: 100 ms, as dpctl's. A replay steps the log in 100 ms of its own time, as
   // many steps per cycle as the speed asks, so the panel sees the frames as they came.
   constexpr TimeNs kPeriod = 100 * kNsPerMs;
-  auto* rb = replay ? static_cast<station::ReplayBus*>(bus.get()) : nullptr;
+  // The replay bus, kept typed from its creation (no downcast).
+  station::ReplayBus* rb = replay_bus;
   TimeNs next = mono.now_ns();
   double owed_ns = 0.0;
   int rc_exit = 0;
@@ -214,12 +254,18 @@ int run(const Options& o) {
         // trail and the alerts are what they were at that time.
         if (rc.seek_ns < rc.now_ns) {
           rb->rewind();
+          if (replay_sensor != nullptr) {
+            replay_sensor->rewind();
+          }
           (void)st.reset();
           rc.now_ns = rc.start_ns;
         }
         while (rc.now_ns < rc.seek_ns) {
           rc.now_ns = std::min(rc.now_ns + kPeriod, rc.seek_ns);
           rb->advance_to(rc.now_ns);
+          if (replay_sensor != nullptr) {
+            replay_sensor->advance_to(rc.now_ns);
+          }
           (void)st.run_cycle(rc.now_ns);
         }
         rc.seek_ns = -1;
@@ -230,6 +276,9 @@ int run(const Options& o) {
           owed_ns -= static_cast<double>(kPeriod);
           rc.now_ns += kPeriod;
           rb->advance_to(rc.now_ns);
+          if (replay_sensor != nullptr) {
+            replay_sensor->advance_to(rc.now_ns);
+          }
           (void)st.run_cycle(rc.now_ns);
         }
       }
@@ -260,6 +309,9 @@ int main(int argc, char** argv) {
   app.add_option("--replay-if", o.replay_if,
                  "the log's control bus interface (default: "
                  "the one carrying DpStatus)");
+  app.add_option("--sensor-if", o.sensor_if, "sensor bus interface (live; read for the wind)");
+  app.add_option("--replay-sensor-if", o.replay_sensor_if,
+                 "the log's sensor bus interface (default: the one with NMEA 2000 frames)");
   app.add_option("--speed", o.speed, "replay speed, 1 to 50 (default 1)")
       ->check(dp::cli::number([](double v) { return v >= 1.0 && v <= 50.0; }, "[1, 50]"));
   app.add_option("--key-dir", o.key_dir, "directory of operator.key (live; without: a viewer)");

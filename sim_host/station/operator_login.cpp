@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 namespace dp::station {
 namespace {
@@ -21,7 +22,7 @@ constexpr std::size_t kHashBytes = 32U;
 constexpr std::uint32_t kMinIterations = 1000U;
 
 std::string to_hex(const std::vector<std::uint8_t>& b) {
-  static constexpr char kHex[] = "0123456789abcdef";
+  static constexpr std::string_view kHex = "0123456789abcdef";
   std::string s;
   s.reserve(2U * b.size());
   for (const std::uint8_t x : b) {
@@ -31,19 +32,31 @@ std::string to_hex(const std::vector<std::uint8_t>& b) {
   return s;
 }
 
+int hex_digit(char c) {
+  if (c >= '0' && c <= '9') {
+    return c - '0';
+  }
+  if (c >= 'a' && c <= 'f') {
+    return c - 'a' + 10;
+  }
+  if (c >= 'A' && c <= 'F') {
+    return c - 'A' + 10;
+  }
+  return -1;
+}
+
 bool from_hex(const std::string& s, std::vector<std::uint8_t>& out) {
   if (s.size() % 2U != 0U) {
     return false;
   }
   out.clear();
   for (std::size_t i = 0; i < s.size(); i += 2U) {
-    unsigned v = 0U;
-    if (std::sscanf(s.substr(i, 2U).c_str(), "%2x", &v) != 1 ||
-        std::isxdigit(static_cast<unsigned char>(s[i])) == 0 ||
-        std::isxdigit(static_cast<unsigned char>(s[i + 1U])) == 0) {
+    const int hi = hex_digit(s[i]);
+    const int lo = hex_digit(s[i + 1U]);
+    if (hi < 0 || lo < 0) {
       return false;
     }
-    out.push_back(static_cast<std::uint8_t>(v));
+    out.push_back(static_cast<std::uint8_t>(hi * 16 + lo));
   }
   return true;
 }
@@ -91,9 +104,10 @@ UserFile UserFile::load(const std::string& path) {
                              path + " NAME)");
   }
   if ((st.st_mode & (S_IRWXG | S_IRWXO)) != 0U) {
-    char mode[8];
-    (void)std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777U));
-    throw std::runtime_error(path + ": mode " + mode +
+    std::array<char, 8> mode{};
+    (void)std::snprintf(mode.data(), mode.size(), "%04o",
+                        static_cast<unsigned>(st.st_mode & 07777U));
+    throw std::runtime_error(path + ": mode " + mode.data() +
                              ": the users file must not be readable by group or others "
                              "(chmod 600)");
   }
@@ -258,12 +272,14 @@ void LoginLimiter::succeeded(const std::string& address) {
   by_address_.erase(address);
 }
 
-std::string SessionTable::open(const std::string& user, Clock::time_point now) {
+std::string SessionTable::open(const std::string& user,
+                               Clock::time_point now) {  // NOLINT(performance-no-automatic-move):
+                                                         // the token is returned and kept
   std::array<std::uint8_t, 32> raw{};
   if (RAND_bytes(raw.data(), static_cast<int>(raw.size())) != 1) {
     throw std::runtime_error("no random bytes for a session (OpenSSL RAND_bytes)");
   }
-  const std::string token = to_hex(std::vector<std::uint8_t>(raw.begin(), raw.end()));
+  std::string token = to_hex(std::vector<std::uint8_t>(raw.begin(), raw.end()));
   if (sessions_.size() >= kMaxSessions) {
     auto oldest = sessions_.begin();
     for (auto it = sessions_.begin(); it != sessions_.end(); ++it) {

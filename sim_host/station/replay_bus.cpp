@@ -33,4 +33,25 @@ std::vector<hal::CanRxFrame> control_bus_frames(const std::vector<LoggedFrame>& 
   return out;
 }
 
+std::vector<hal::CanRxFrame> sensor_bus_frames(const std::vector<LoggedFrame>& log,
+                                               const std::string& interface_name,
+                                               const std::string& control, std::string& chosen) {
+  chosen = interface_name;
+  if (chosen.empty()) {
+    for (const LoggedFrame& f : log) {
+      if (f.frame.extended && f.interface_name != control) {
+        chosen = f.interface_name;
+        break;
+      }
+    }
+  }
+  std::vector<hal::CanRxFrame> out;
+  for (const LoggedFrame& f : log) {
+    if (!chosen.empty() && f.interface_name == chosen) {
+      out.push_back(hal::CanRxFrame{f.frame, f.time_ns});
+    }
+  }
+  return out;
+}
+
 }  // namespace dp::station

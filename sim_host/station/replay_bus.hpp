@@ -66,4 +66,12 @@ class ReplayBus final : public hal::CanBus {
                                                               const std::string& interface_name,
                                                               std::string& chosen);
 
+/// The sensor bus of a log: the frames of `interface_name`, or (empty name) of the interface
+/// that carries 29-bit (NMEA 2000) frames and is not `control`; empty if the log has none (the
+/// page then shows no wind). O(frames).
+[[nodiscard]] std::vector<hal::CanRxFrame> sensor_bus_frames(const std::vector<LoggedFrame>& log,
+                                                             const std::string& interface_name,
+                                                             const std::string& control,
+                                                             std::string& chosen);
+
 }  // namespace dp::station

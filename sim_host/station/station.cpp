@@ -107,16 +107,21 @@ const char* to_string(CommandState s) noexcept {
 }
 
 Station::Station(hal::CanBus& bus, const op::OperatorPanelConfig& panel, VesselView vessel,
-                 StationConfig cfg, std::string bus_name, bool replay)
+                 StationConfig cfg, std::string bus_name, bool replay, hal::CanBus* sensor_bus)
     : bus_(bus),
       panel_cfg_(panel),
       panel_(std::make_unique<op::OperatorPanel>()),
       vessel_(std::move(vessel)),
       cfg_(cfg),
       bus_name_(std::move(bus_name)),
-      replay_(replay) {}
+      replay_(replay),
+      sensor_bus_(sensor_bus),
+      sensor_inputs_(std::make_unique<app::Inputs>()) {}
 
 Status Station::init() {
+  if (sensor_bus_ != nullptr && sensor_decoder_.init(vessel_.decoder) != Status::kOk) {
+    return Status::kInvalidArgument;
+  }
   return panel_->init(bus_, panel_cfg_);
 }
 
@@ -124,6 +129,7 @@ Status Station::reset() {
   panel_ = std::make_unique<op::OperatorPanel>();
   trail_.clear();
   trends_.clear();
+  *sensor_inputs_ = app::Inputs{};
   next_trail_ns_ = -1;
   next_trend_ns_ = -1;
   last_now_ns_ = -1;
@@ -139,11 +145,28 @@ Status Station::run_cycle(TimeNs now_ns) {
     epoch_ns_ = replay_ ? 0 : now_ns;
   }
   const Status st = panel_->run_cycle(now_ns);
+  read_sensor_bus(now_ns);
   ++counters_.cycles;
   last_now_ns_ = now_ns;
   record_history(now_ns);
   follow_commands(now_ns);
   return st;
+}
+
+// The sensor bus, read with dpfw's own decoder and the vessel's source addresses: only the
+// wind is shown (the position references and gyros are dpfw's business, shown through its
+// estimate and alerts). O(frames).
+void Station::read_sensor_bus(TimeNs /*now_ns*/) {
+  if (sensor_bus_ == nullptr) {
+    return;
+  }
+  hal::CanRxFrame rx{};
+  for (int i = 0; i < 4096 && sensor_bus_->receive(rx) == Status::kOk; ++i) {
+    ++sensor_frames_;
+    if (sensor_decoder_.decode(rx, protocol::Bus::kSensor, *sensor_inputs_) != Status::kOk) {
+      ++sensor_rejected_;
+    }
+  }
 }
 
 void Station::record_history(TimeNs now_ns) {
@@ -242,11 +265,11 @@ void Station::follow_commands(TimeNs now_ns) {
             std::fabs(v.setpoint.east_m - r.want.east_m) <= kHeldToleranceM &&
             std::fabs(wrap_to_pi(v.setpoint.heading_rad - r.want.heading_rad)) <= kHeldToleranceRad;
         if (echo_ours && held) {
-          char text[128];
-          (void)std::snprintf(text, sizeof text, "dpfw holds %.1f m N, %.1f m E, %.1f deg",
+          std::array<char, 128> text{};
+          (void)std::snprintf(text.data(), text.size(), "dpfw holds %.1f m N, %.1f m E, %.1f deg",
                               v.setpoint.north_m, v.setpoint.east_m,
                               deg(wrap_to_two_pi(v.setpoint.heading_rad)));
-          settle(r, CommandState::kConfirmed, text, now_ns);
+          settle(r, CommandState::kConfirmed, text.data(), now_ns);
         }
         break;
       }
@@ -312,7 +335,7 @@ SubmitResult Station::submit(const CommandRequest& c, const std::string& user, T
   r.action = c.action;
   r.user = user;
   r.requested_ns = now_ns;
-  char text[160];
+  std::array<char, 160> text{};
   switch (c.action) {
     case CommandAction::kEngage:
       if (!v.estimate_valid) {
@@ -320,13 +343,13 @@ SubmitResult Station::submit(const CommandRequest& c, const std::string& user, T
       }
       panel_->request(app::ModeRequest::kDynamicPositioning, v.estimate.north_m, v.estimate.east_m,
                       v.estimate.heading_rad);
-      (void)std::snprintf(text, sizeof text, "engage DP at %.1f m N, %.1f m E, %.1f deg",
+      (void)std::snprintf(text.data(), text.size(), "engage DP at %.1f m N, %.1f m E, %.1f deg",
                           v.estimate.north_m, v.estimate.east_m,
                           deg(wrap_to_two_pi(v.estimate.heading_rad)));
       break;
     case CommandAction::kStandby:
       panel_->request(app::ModeRequest::kStandby, 0.0, 0.0, 0.0);
-      (void)std::snprintf(text, sizeof text, "standby");
+      (void)std::snprintf(text.data(), text.size(), "standby");
       break;
     case CommandAction::kSetpoint:
     case CommandAction::kOffset: {
@@ -349,14 +372,14 @@ SubmitResult Station::submit(const CommandRequest& c, const std::string& user, T
       }
       psi = wrap_to_pi(psi);
       if (std::fabs(n) > kSetpointRangeM || std::fabs(e) > kSetpointRangeM) {
-        (void)std::snprintf(text, sizeof text,
+        (void)std::snprintf(text.data(), text.size(),
                             "the setpoint %.0f m N, %.0f m E is outside the frame's +-%.0f m", n, e,
                             kSetpointRangeM);
-        return refuse(400, text);
+        return refuse(400, text.data());
       }
       panel_->request(app::ModeRequest::kNoChange, n, e, psi);
       r.want = {n, e, psi};
-      (void)std::snprintf(text, sizeof text, "%s %.1f m N, %.1f m E, %.1f deg",
+      (void)std::snprintf(text.data(), text.size(), "%s %.1f m N, %.1f m E, %.1f deg",
                           c.action == CommandAction::kOffset ? "move to" : "setpoint", n, e,
                           deg(wrap_to_two_pi(psi)));
       break;
@@ -378,12 +401,12 @@ SubmitResult Station::submit(const CommandRequest& c, const std::string& user, T
         }
         std::array<char, 64> unit_text{};
         (void)programs::format_alert_unit(a, c.unit, unit_text.data(), unit_text.size());
-        (void)std::snprintf(text, sizeof text, "acknowledge %s (%s)", app::alarm_name(a),
+        (void)std::snprintf(text.data(), text.size(), "acknowledge %s (%s)", app::alarm_name(a),
                             c.unit == app::kNoAlertUnit ? "every unit" : unit_text.data());
         // the alert the echo must name (kept in want: north = bit, east = unit)
         r.want = {static_cast<double>(c.alarm_bit), static_cast<double>(c.unit), 0.0};
       } else {
-        (void)std::snprintf(text, sizeof text, "acknowledge all");
+        (void)std::snprintf(text.data(), text.size(), "acknowledge all");
       }
       panel_->request_acknowledge(c.alarm_bit, c.unit, all);
       break;
@@ -399,7 +422,7 @@ SubmitResult Station::submit(const CommandRequest& c, const std::string& user, T
     }
   }
   r.id = next_id_++;
-  r.text = text;
+  r.text = text.data();
   commands_.push_back(r);
   while (commands_.size() > cfg_.command_history) {
     commands_.pop_front();
@@ -473,6 +496,31 @@ json Station::live_json(TimeNs now_ns) const {
   } else {
     j["error"] = nullptr;
   }
+  // Wind: the anemometer's, where it comes from. Apparent wind (relative to the bow) is turned
+  // to north with the estimated heading; at DP speeds (< 1 m/s) apparent and true differ little.
+  const app::Slot<app::WindSample>& w = sensor_inputs_->wind;
+  const bool wind_valid =
+      sensor_bus_ != nullptr && w.ever() && last_now_ns_ - w.received_ns <= cfg_.wind_timeout_ns;
+  double from_north = std::numeric_limits<double>::quiet_NaN();
+  if (wind_valid) {
+    if (w.value.reference == app::WindReference::kApparent ||
+        w.value.reference == app::WindReference::kTrueBoat) {
+      if (v.estimate_valid) {
+        from_north = wrap_to_two_pi(v.estimate.heading_rad + w.value.angle_rad);
+      }
+    } else {
+      from_north = wrap_to_two_pi(w.value.angle_rad);  // true or magnetic north
+    }
+  }
+  j["wind"] = {{"source", sensor_bus_ != nullptr ? "sensor bus" : "no sensor bus"},
+               {"valid", wind_valid},
+               {"speed_m_s", wind_valid ? json(w.value.speed_m_s) : json(nullptr)},
+               {"angle_deg", wind_valid ? json(deg(w.value.angle_rad)) : json(nullptr)},
+               {"reference", static_cast<int>(w.value.reference)},
+               {"from_north_deg", num(deg(from_north))},
+               {"time_s", w.ever() ? json(seconds(w.received_ns)) : json(nullptr)},
+               {"sensor_frames", sensor_frames_},
+               {"sensor_rejected", sensor_rejected_}};
   json thr = json::array();
   for (std::size_t k = 0; k < vessel_.thruster_count; ++k) {
     const app::ThrusterCommand& c = v.thruster_command[k];

@@ -18,18 +18,20 @@
 
 #include <nlohmann/json.hpp>
 
+#include "firmware/app/frame_decoder.hpp"
 #include "firmware/operator/operator_panel.hpp"
 #include "sim_host/station/vessel_view.hpp"
 
 namespace dp::station {
 
 struct StationConfig {
-  TimeNs trail_ns{10 * 60 * kNsPerS};  ///< footprint trail kept (the last N minutes)
-  TimeNs trail_step_ns{1 * kNsPerS};   ///< one trail point per this much time
-  TimeNs trend_ns{10 * 60 * kNsPerS};  ///< trends kept (issue 18: 10 min)
+  TimeNs trail_ns{TimeNs{600} * kNsPerS};  ///< footprint trail kept (the last N minutes)
+  TimeNs trail_step_ns{1 * kNsPerS};       ///< one trail point per this much time
+  TimeNs trend_ns{TimeNs{600} * kNsPerS};  ///< trends kept (issue 18: 10 min)
   TimeNs trend_step_ns{1 * kNsPerS};
   TimeNs command_timeout_ns{15 * kNsPerS};  ///< a command not confirmed by then: "no echo"
   std::size_t command_history{12U};
+  TimeNs wind_timeout_ns{3 * kNsPerS};  ///< the wind shown is older than this: none
 };
 
 enum class CommandAction : std::uint8_t { kEngage, kStandby, kSetpoint, kOffset, kAck, kAckAll };
@@ -78,8 +80,10 @@ struct StationCounters {
 class Station {
  public:
   /// `bus` outlives the station. The panel is initialised here; init() reports its status.
+  /// `sensor_bus` (may be null) is the sensor bus, read for the anemometer's wind (the control
+  /// bus carries no wind or current); the station never sends on it.
   Station(hal::CanBus& bus, const op::OperatorPanelConfig& panel, VesselView vessel,
-          StationConfig cfg, std::string bus_name, bool replay);
+          StationConfig cfg, std::string bus_name, bool replay, hal::CanBus* sensor_bus = nullptr);
 
   /// kOk, or the panel's refusal of its config. O(1).
   [[nodiscard]] Status init();
@@ -123,6 +127,7 @@ class Station {
 
  private:
   void record_history(TimeNs now_ns);
+  void read_sensor_bus(TimeNs now_ns);
   void follow_commands(TimeNs now_ns);
   void settle(CommandRecord& r, CommandState s, std::string detail, TimeNs now_ns);
   [[nodiscard]] double seconds(TimeNs t) const noexcept;
@@ -142,6 +147,11 @@ class Station {
   std::deque<TrendPoint> trends_;
   std::deque<CommandRecord> commands_;
   std::uint32_t next_id_{1U};
+  hal::CanBus* sensor_bus_{nullptr};
+  app::FrameDecoder sensor_decoder_{};
+  std::unique_ptr<app::Inputs> sensor_inputs_;
+  std::uint64_t sensor_frames_{0U};
+  std::uint64_t sensor_rejected_{0U};  ///< sensor frames the decoder refused (unknown source, ...)
   StationCounters counters_{};
 };
 

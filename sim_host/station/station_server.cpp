@@ -201,7 +201,7 @@ void StationServer::routes() {
     }
   });
   s.set_exception_handler(
-      [this](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+      [this](const httplib::Request&, httplib::Response& res, const std::exception_ptr& ep) {
         ++counters_.handler_exceptions;
         std::string what = "internal error";
         try {
@@ -219,7 +219,7 @@ void StationServer::routes() {
       res.status = 404;
       return;
     }
-    res.set_content(a->body.data(), a->body.size(), std::string(a->mime).c_str());
+    res.set_content(a->body.data(), a->body.size(), std::string(a->mime));
   };
   s.Get("/", asset);
   s.Get("/station.js", asset);

@@ -73,6 +73,8 @@ class StationServer {
   ~StationServer();
   StationServer(const StationServer&) = delete;
   StationServer& operator=(const StationServer&) = delete;
+  StationServer(StationServer&&) = delete;  // the routes capture `this`
+  StationServer& operator=(StationServer&&) = delete;
 
   /// Binds the address; false with `why` set. The port actually bound is port() (0: any).
   [[nodiscard]] bool bind(std::string& why);

@@ -26,6 +26,7 @@ VesselView load_vessel_view(const std::string& dir) {
   v.beam_m = id.beam_m;
   v.thruster_count = node->allocator.thruster_count;
   v.thrusters = node->allocator.thrusters;
+  v.decoder = node->decoder;
   return v;
 }
 

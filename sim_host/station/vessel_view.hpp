@@ -8,6 +8,7 @@
 #include <string>
 
 #include "firmware/allocation/thruster_config.hpp"
+#include "firmware/app/frame_decoder.hpp"
 #include "firmware/app/inputs.hpp"
 
 namespace dp::station {
@@ -19,6 +20,8 @@ struct VesselView {
   double beam_m{0.0};
   std::size_t thruster_count{0U};
   std::array<allocation::ThrusterConfig, kMaxThrusters> thrusters{};
+  /// Which NMEA 2000 source is which sensor (sensors.json), for the sensor bus's wind.
+  app::DecoderConfig decoder{};
 };
 
 /// Loads the package in `dir` with the firmware's loader (dp::vessel::load_vessel_package).

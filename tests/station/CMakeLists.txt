@@ -5,7 +5,7 @@ dp_add_gtest(station_test
   SOURCES bus_log_test.cpp operator_login_test.cpp station_test.cpp
   LIBS dp_station dp_plant_node dp_app_node dp_vessel_default dp_app_io
   LABELS unit)
-target_compile_definitions(station_test PRIVATE DP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+dp_path_definitions(station_test DP_SOURCE_DIR "${PROJECT_SOURCE_DIR}")
 
 add_test(NAME station.replay_browser
   COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/check_station_replay.py"

@@ -76,6 +76,10 @@ def main():
         d.find_element("id", "login-button").click()
         wait_for(d, "return window.dpStation.live.user === 'operator';", what="the login")
         check(d.find_element("id", "engage").is_enabled(), "logged in: Engage is on")
+        wind = live(d)["wind"]
+        check(wind["valid"] and wind["speed_m_s"] > 0.5 and wind["from_north_deg"] is not None,
+              "wind from the sensor bus: %s m/s from %s deg" % (wind["speed_m_s"],
+                                                               wind["from_north_deg"]))
 
         d.find_element("id", "engage").click()
         c = wait_command(d, "engage", 0)

@@ -20,6 +20,7 @@ move (hil.closed_loop_paper_move, plant clock 5-95 s: DP engaged, the move to 10
 Screenshots go to OUT_DIR. Exit 0 only if every check passed.
 """
 import lzma
+import math
 import os
 import socket
 import sys
@@ -33,10 +34,14 @@ from station_browser_lib import (browser, check, finish, http, near_colour, star
                                  stop_station, wait_for)
 
 
-def decoded_positions(log_text, dbc):
+def decoded(log_text, dbc):
+    """{time: (north, east)} of DpEstimatePosition and [(time, speed, angle)] of WindData."""
     db = canmatrix.formats.loadp_flat(dbc)
     fr = next(f for f in db.frames if f.name == "DpEstimatePosition")
+    wind = next(f for f in db.frames if f.name == "WindData")
+    wind_pgn = (wind.arbitration_id.id >> 8) & 0x3FFFF
     out = {}
+    winds = []
     for line in log_text.splitlines():
         if not line.strip():
             continue
@@ -46,7 +51,11 @@ def decoded_positions(log_text, dbc):
             sig = fr.decode(bytearray(bytes.fromhex(data)))
             out[round(float(ts.strip("()")), 6)] = (float(sig["EstNorth"].phys_value),
                                                    float(sig["EstEast"].phys_value))
-    return out
+        elif len(can_id) == 8 and (int(can_id, 16) >> 8) & 0x3FFFF == wind_pgn:
+            sig = wind.decode(bytearray(bytes.fromhex(data)))
+            winds.append((float(ts.strip("()")), float(sig["WindSpeed"].phys_value),
+                          float(sig["WindAngle"].phys_value)))
+    return out, sorted(winds)
 
 
 def main():
@@ -56,7 +65,7 @@ def main():
     text = lzma.open(log_xz, "rt").read()
     with open(log_path, "w") as f:
         f.write(text)
-    positions = decoded_positions(text, dbc)
+    positions, winds = decoded(text, dbc)
     check(len(positions) > 800, "the log holds %d DpEstimatePosition frames" % len(positions))
     users = os.path.join(out, "users")
     if os.path.exists(users):
@@ -126,6 +135,19 @@ def main():
         sp = rend["setpoint_px"]
         check(sp is not None and near_colour(d, "plan-view", sp[0], sp[1], (255, 209, 102), tol=60),
               "the setpoint is drawn")
+        # wind from the log's sensor bus: the last WindData, drawn as an arrow
+        wt, ws, wa = winds[-1]
+        wl = st["live"]["wind"]
+        check(wl["valid"] and abs(wl["speed_m_s"] - ws) < 0.006 and
+              abs(math.radians(wl["angle_deg"]) - wa) < 2e-4,
+              "the wind shown is the log's last WindData: %.2f m/s at %.1f deg (log %.2f, %.1f)"
+              % (wl["speed_m_s"], wl["angle_deg"], ws, math.degrees(wa)))
+        check(abs(wl["from_north_deg"] - (math.degrees(wa) + est["heading_deg"]) % 360.0) < 0.05,
+              "apparent wind turned to north with the heading: from %.1f deg" % wl["from_north_deg"])
+        wc = rend.get("wind", {}).get("center_px")
+        check(wc is not None and near_colour(d, "plan-view", wc[0], wc[1], (216, 224, 232), tol=30,
+                                             radius=3),
+              "the wind arrow is drawn")
         d.save_screenshot(os.path.join(out, "replay_end.png"))
         check(d.execute_script("return window.dpStation.history.trends.time_s.length") >= 80,
               "trends hold the replayed minute and a half")

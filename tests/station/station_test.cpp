@@ -21,7 +21,7 @@ using Segment = hal::MemoryBusSegment<4, 512>;
 using Node = Segment::Node;
 
 VesselView paper_ship() {
-  return load_vessel_view(DP_SOURCE_DIR "/firmware/config/vessels/paper_ship_76m");
+  return load_vessel_view(std::string(DP_SOURCE_DIR) + "/firmware/config/vessels/paper_ship_76m");
 }
 
 struct Rig {

@@ -124,7 +124,20 @@ function drawPlan() {
   g.beginPath(); g.moveTo(bx, by); g.lineTo(bx + bar * T.s, by); g.moveTo(bx, by - 5); g.lineTo(bx, by + 5);
   g.moveTo(bx + bar * T.s, by - 5); g.lineTo(bx + bar * T.s, by + 5); g.stroke();
   g.fillText(bar + ' m (rings every ' + bar + ' m)', bx, by - 8);
-  g.fillText('wind and current: not on the control bus', w - 250, h - 8);
+  // wind: where it blows to, from the anemometer on the sensor bus (apparent wind turned to north
+  // with the heading); the current is not on either bus
+  const wd = live.wind;
+  if (wd && wd.valid && wd.from_north_deg !== null) {
+    const to = (wd.from_north_deg + 180) * RAD, cx = w - 50, cy = 50, len = 18 + Math.min(wd.speed_m_s, 30);
+    g.strokeStyle = '#5c7a94'; g.beginPath(); g.arc(cx, cy, 32, 0, 2 * Math.PI); g.stroke();
+    drawArrow(g, cx - Math.sin(to) * len / 2, cy + Math.cos(to) * len / 2, cx + Math.sin(to) * len / 2, cy - Math.cos(to) * len / 2, '#d8e0e8', true);
+    g.fillStyle = '#d8e0e8';
+    g.fillText('wind ' + fmt(wd.speed_m_s, 1) + ' m/s from ' + fmt(wd.from_north_deg, 0) + '\u00b0', w - 150, 98);
+    r.wind = { from_north_deg: wd.from_north_deg, speed_m_s: wd.speed_m_s, center_px: [cx, cy] };
+  } else {
+    g.fillText(wd && wd.source === 'sensor bus' ? 'wind: no anemometer data' : 'wind: no sensor bus', w - 150, 98);
+  }
+  g.fillText('current: not on the bus', w - 150, h - 8);
   dpStation.render = r;
   dpStation.render.frames_drawn = (dpStation.render.frames_drawn || 0) + 1;
 }

@@ -56,7 +56,7 @@ wait_for "$log/plant.out" "^dp-plant-node: .* on vcan0" || fail "dp-plant-node d
 pids+=($!)
 wait_for "$log/dpfw.out" "^dpfw: running" || fail "dpfw did not start"
 "$bin/dp-station" --vessel "$work/vessel" --if vcan1 --key-dir "$keys" --users "$work/users" \
-  --listen 0.0.0.0 --port "$port" >"$log/station.out" 2>&1 &
+  --sensor-if vcan0 --listen 0.0.0.0 --port "$port" >"$log/station.out" 2>&1 &
 pids+=($!)
 wait_for "$log/station.out" "^dp-station: .* http://" || fail "dp-station did not start"
 echo "guest: plant, dpfw and dp-station running; the station on port $port"
