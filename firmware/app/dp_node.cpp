@@ -633,6 +633,10 @@ void DpNode::make_outputs(const DemandStage& dem, std::uint32_t alarms) noexcept
   outputs_.estimate.heading_rad = est_out_.eta.z();
   outputs_.estimate.surge_m_s = est_out_.nu.x();
   outputs_.estimate.sway_m_s = est_out_.nu.y();
+  outputs_.environment.valid = est_out_.valid;
+  outputs_.environment.bias_north_N = est_out_.bias_ned.x();
+  outputs_.environment.bias_east_N = est_out_.bias_ned.y();
+  outputs_.environment.bias_yaw_Nm = est_out_.bias_ned.z();
   outputs_.cycle = cycle_stats_;
 }
 
@@ -665,7 +669,8 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
   send(encoder_.cycle_stats(outputs_.cycle, f));
   if (version_countdown_ == 0U) {
     send(encoder_.version(version_, f));
-    const TimeNs per_s = kNsPerS / cfg_.period_ns;  // cfg validated: period > 0
+    send(encoder_.environment(outputs_.environment, f));  // 1 Hz as well: a slow quantity
+    const TimeNs per_s = kNsPerS / cfg_.period_ns;        // cfg validated: period > 0
     version_countdown_ = per_s > 1 ? static_cast<std::uint32_t>(per_s - 1) : 0U;
   } else {
     --version_countdown_;

@@ -245,6 +245,8 @@ class DpNode {
   /// Loop statistics that the program (LoopTimer) reports in DpCycleStats. O(1).
   void set_cycle_stats(const CycleStatsReport& stats) noexcept { cycle_stats_ = stats; }
 
+  /// What the last cycle put on the bus (status, estimate, setpoint, environment, ...). O(1).
+  [[nodiscard]] const Outputs& outputs() const noexcept { return outputs_; }
   [[nodiscard]] const DpNodeTelemetry& telemetry() const noexcept { return telemetry_; }
   [[nodiscard]] const DpNodeCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const DecoderCounters& decoder_counters() const noexcept {

@@ -36,7 +36,8 @@ FrameEncoder::FrameEncoder() noexcept
       alert_tx_{protocol::kIdDpAlertEvent},
       version_tx_{protocol::kIdDpVersion},
       setpoint_tx_{protocol::kIdDpSetpoint},
-      echo_tx_{protocol::kIdDpCommandEcho} {}
+      echo_tx_{protocol::kIdDpCommandEcho},
+      environment_tx_{protocol::kIdDpEnvironment} {}
 
 void FrameEncoder::put(const MessageSpec& m, const char* signal, double value,
                        Payload& p) noexcept {
@@ -148,6 +149,16 @@ Status FrameEncoder::cycle_stats(const CycleStatsReport& c, hal::CanFrame& out) 
   put(*m, "LatenessP99", c.lateness_p99_us, p);
   put(*m, "Overruns", static_cast<double>(c.overruns), p);
   return finish(*m, cycle_tx_, p, out);
+}
+
+Status FrameEncoder::environment(const EnvironmentReport& e, hal::CanFrame& out) noexcept {
+  const MessageSpec* m = protocol::match_frame(protocol::kIdDpEnvironment, false);
+  Payload p{};
+  put(*m, "Valid", e.valid ? 1.0 : 0.0, p);
+  put(*m, "BiasNorth", e.bias_north_N, p);
+  put(*m, "BiasEast", e.bias_east_N, p);
+  put(*m, "BiasYaw", e.bias_yaw_Nm, p);
+  return finish(*m, environment_tx_, p, out);
 }
 
 Status FrameEncoder::alert_event(const AlertChange& c, bool repeat, hal::CanFrame& out) noexcept {

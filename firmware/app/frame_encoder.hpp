@@ -39,6 +39,8 @@ class FrameEncoder {
   /// DpAlertEvent of one alert: a change (repeat false) or a standing alert repeated. The
   /// time goes out modulo the field's range (19.4 days). O(signals).
   Status alert_event(const AlertChange& c, bool repeat, hal::CanFrame& out) noexcept;
+  /// DpEnvironment: the observer's bias (issue 18). O(signals).
+  Status environment(const EnvironmentReport& e, hal::CanFrame& out) noexcept;
   /// DpVersion: the software version and commit (issue 15). O(signals).
   [[nodiscard]] Status version(const VersionFields& v, hal::CanFrame& out) noexcept;
   /// CiA 301 heartbeat of `node` with `state` (5 = operational, 127 = pre-operational).
@@ -61,6 +63,7 @@ class FrameEncoder {
   protocol::E2eSender version_tx_;
   protocol::E2eSender setpoint_tx_;
   protocol::E2eSender echo_tx_;
+  protocol::E2eSender environment_tx_;
   EncoderCounters counters_{};
 };
 

@@ -77,6 +77,15 @@ struct EstimateReport {
   double sway_m_s{0.0};
 };
 
+/// DpEnvironment: the observer's bias, the environmental force the wind feed-forward does not
+/// explain (current, wave drift, model error), NED [N N N m]; valid once the observer runs.
+struct EnvironmentReport {
+  bool valid{false};
+  double bias_north_N{0.0};
+  double bias_east_N{0.0};
+  double bias_yaw_Nm{0.0};
+};
+
 struct CycleStatsReport {
   double cycle_time_p99_us{0.0};
   double lateness_p99_us{0.0};
@@ -89,6 +98,7 @@ struct Outputs {
   EstimateReport estimate{};
   CycleStatsReport cycle{};
   SetpointReport setpoint{};
+  EnvironmentReport environment{};
   bool command_taken{false};  ///< this cycle took an operator command: send the echo
   CommandEchoReport command_echo{};
 };

@@ -122,6 +122,8 @@ Status OperatorPanel::init(hal::CanBus& control_bus, const OperatorPanelConfig& 
   rc.data_id = static_cast<std::uint16_t>(protocol::kIdDpVersion);
   rc.timeout_ns = std::max(config.e2e_timeout_ns, 3 * kNsPerS);
   st = st == Status::kOk ? version_rx_.init(rc) : st;
+  rc.data_id = static_cast<std::uint16_t>(protocol::kIdDpEnvironment);
+  st = st == Status::kOk ? environment_rx_.init(rc) : st;
   if (st != Status::kOk) {
     return Status::kInvalidArgument;
   }
@@ -233,7 +235,8 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
     if (m == nullptr || (id != protocol::kIdDpStatus && id != protocol::kIdDpEstimatePosition &&
                          id != protocol::kIdDpEstimateMotion && id != protocol::kIdDpCycleStats &&
                          id != protocol::kIdDpAlertEvent && id != protocol::kIdDpVersion &&
-                         id != protocol::kIdDpSetpoint && id != protocol::kIdDpCommandEcho)) {
+                         id != protocol::kIdDpSetpoint && id != protocol::kIdDpCommandEcho &&
+                         id != protocol::kIdDpEnvironment)) {
       counters_.ignored.increment();
       continue;
     }
@@ -267,6 +270,16 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
         view_.setpoint.east_m = get(*m, "SetpointEast", p);
         view_.setpoint.heading_rad = get(*m, "SetpointHeading", p);
         view_.setpoint_received_ns = f.timestamp_ns;
+      }
+      continue;
+    }
+    if (id == protocol::kIdDpEnvironment) {
+      if (accept(environment_rx_, f)) {
+        view_.environment.valid = get(*m, "Valid", p) > 0.5;
+        view_.environment.bias_north_N = get(*m, "BiasNorth", p);
+        view_.environment.bias_east_N = get(*m, "BiasEast", p);
+        view_.environment.bias_yaw_Nm = get(*m, "BiasYaw", p);
+        view_.environment_received_ns = f.timestamp_ns;
       }
       continue;
     }
@@ -329,6 +342,8 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
   alert_rx_.poll(now_ns);
   version_rx_.poll(now_ns);
   view_.version_valid = version_rx_.valid() && view_.version.valid;
+  environment_rx_.poll(now_ns);
+  view_.environment_valid = environment_rx_.valid() && view_.environment.valid;
   view_.status_valid = status_rx_.valid();
   setpoint_rx_.poll(now_ns);
   view_.setpoint_valid = setpoint_rx_.valid();

@@ -74,6 +74,10 @@ struct DpStatusView {
   /// dpfw's version from DpVersion (once per second): valid while its source is (3 s timeout).
   bool version_valid{false};
   VersionFields version{};
+  /// The observer's bias from DpEnvironment (once per second; 3 s timeout, as DpVersion).
+  bool environment_valid{false};
+  TimeNs environment_received_ns{-1};
+  app::EnvironmentReport environment{};
   bool dpfw_alive{false};
   std::uint8_t dpfw_node_state{0U};
   TimeNs dpfw_heartbeat_ns{-1};
@@ -165,6 +169,7 @@ class OperatorPanel {
   protocol::E2eReceiver cycle_rx_{};
   protocol::E2eReceiver alert_rx_{};
   protocol::E2eReceiver version_rx_{};
+  protocol::E2eReceiver environment_rx_{};
   protocol::E2eReceiver setpoint_rx_{};
   protocol::E2eReceiver echo_rx_{};
   std::array<protocol::E2eReceiver, dp::kMaxThrusters> thr_cmd_rx_{};

@@ -71,6 +71,8 @@ inline constexpr std::uint32_t kIdDpVersion = 0x185U;      ///< dpfw's version a
 inline constexpr std::uint32_t kIdDpAlertEvent = 0x184U;   ///< alert state changes + repetition
 inline constexpr std::uint32_t kIdDpSetpoint = 0x186U;     ///< the setpoint dpfw holds (echo)
 inline constexpr std::uint32_t kIdDpCommandEcho = 0x187U;  ///< outcome of an operator command
+/// The observer's environmental force (bias), 1 Hz: the operator station's current arrow.
+inline constexpr std::uint32_t kIdDpEnvironment = 0x188U;
 static_assert(kIdDpCommandEcho == (kIdDpSetpoint | 1U), "dpctl filters both with one mask");
 inline constexpr std::uint32_t kIdHeartbeatBase = 0x700U;  ///< + CiA 301 node id
 inline constexpr std::uint8_t kNodeDpfw = 0x10U;

@@ -111,6 +111,16 @@ constexpr auto kDpCycleStats = with_e2e(std::array{
     SignalSpec{"Overruns", 48, 16, kLe, false, 1.0, 0.0, 0.0, 65535.0, "", kNo},
 });
 
+// The observer's bias (issue 18): the slowly varying environmental force the wind feed-forward
+// does not explain (current, wave drift, model error), NED. 100 N and 1 kN m resolution: the
+// paper ship's limits are 1 MN / 0.3 MN / 7.6 MN m (Table 3).
+constexpr auto kDpEnvironment = with_e2e(std::array{
+    SignalSpec{"Valid", 12, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+    SignalSpec{"BiasNorth", 16, 16, kLe, true, 100.0, 0.0, -3276800.0, 3276700.0, "N", kNo},
+    SignalSpec{"BiasEast", 32, 16, kLe, true, 100.0, 0.0, -3276800.0, 3276700.0, "N", kNo},
+    SignalSpec{"BiasYaw", 48, 16, kLe, true, 1000.0, 0.0, -32768000.0, 32767000.0, "N.m", kNo},
+});
+
 constexpr auto kDpVersion = with_e2e(std::array{
     SignalSpec{"Dirty", 12, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
     SignalSpec{"CommitKnown", 13, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
@@ -197,6 +207,7 @@ constexpr std::array kMessages{
     control("DpVersion", kIdDpVersion, kDpVersion, 1000),
     control("DpSetpoint", kIdDpSetpoint, kDpSetpoint),
     control("DpCommandEcho", kIdDpCommandEcho, kDpCommandEcho, 0),
+    control("DpEnvironment", kIdDpEnvironment, kDpEnvironment, 1000),
     authenticator("OperatorCommandAuth", kIdOperatorCommand),
     authenticator("AlertAcknowledgeAuth", kIdAlertAcknowledge, 0),
     authenticator("ThrusterCommandAuth0", kIdThrusterCommandBase + 0U),

@@ -521,6 +521,19 @@ json Station::live_json(TimeNs now_ns) const {
                {"time_s", w.ever() ? json(seconds(w.received_ns)) : json(nullptr)},
                {"sensor_frames", sensor_frames_},
                {"sensor_rejected", sensor_rejected_}};
+  // The observer's bias (DpEnvironment): the force of the current, the wave drift and what the
+  // model misses, the direction it pushes the ship towards.
+  const app::EnvironmentReport& env = v.environment;
+  const double env_kN = std::hypot(env.bias_north_N, env.bias_east_N) / 1e3;
+  j["environment"] = {
+      {"valid", v.environment_valid},
+      {"bias_north_kN", env.bias_north_N / 1e3},
+      {"bias_east_kN", env.bias_east_N / 1e3},
+      {"bias_yaw_kNm", env.bias_yaw_Nm / 1e3},
+      {"force_kN", env_kN},
+      {"towards_deg", v.environment_valid && env_kN > 0.0
+                          ? json(deg(wrap_to_two_pi(std::atan2(env.bias_east_N, env.bias_north_N))))
+                          : json(nullptr)}};
   json thr = json::array();
   for (std::size_t k = 0; k < vessel_.thruster_count; ++k) {
     const app::ThrusterCommand& c = v.thruster_command[k];

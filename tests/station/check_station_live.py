@@ -76,6 +76,11 @@ def main():
         d.find_element("id", "login-button").click()
         wait_for(d, "return window.dpStation.live.user === 'operator';", what="the login")
         check(d.find_element("id", "engage").is_enabled(), "logged in: Engage is on")
+        env = live(d)["environment"]
+        rend = d.execute_script("return window.dpStation.render;")
+        check(env["valid"] and env["towards_deg"] is not None and "environment" in rend,
+              "the observer's bias (DpEnvironment) drawn: %.1f kN towards %s deg"
+              % (env["force_kN"], env["towards_deg"]))
         wind = live(d)["wind"]
         check(wind["valid"] and wind["speed_m_s"] > 0.5 and wind["from_north_deg"] is not None,
               "wind from the sensor bus: %s m/s from %s deg" % (wind["speed_m_s"],

@@ -125,7 +125,7 @@ function drawPlan() {
   g.moveTo(bx + bar * T.s, by - 5); g.lineTo(bx + bar * T.s, by + 5); g.stroke();
   g.fillText(bar + ' m (rings every ' + bar + ' m)', bx, by - 8);
   // wind: where it blows to, from the anemometer on the sensor bus (apparent wind turned to north
-  // with the heading); the current is not on either bus
+  // with the heading)
   const wd = live.wind;
   if (wd && wd.valid && wd.from_north_deg !== null) {
     const to = (wd.from_north_deg + 180) * RAD, cx = w - 50, cy = 50, len = 18 + Math.min(wd.speed_m_s, 30);
@@ -137,7 +137,19 @@ function drawPlan() {
   } else {
     g.fillText(wd && wd.source === 'sensor bus' ? 'wind: no anemometer data' : 'wind: no sensor bus', w - 150, 98);
   }
-  g.fillText('current: not on the bus', w - 150, h - 8);
+  // the observer's bias (DpEnvironment): current, wave drift and model error, as a force
+  const env = live.environment;
+  if (env && env.valid && env.towards_deg !== null) {
+    const to = env.towards_deg * RAD, cx = w - 50, cy = h - 70, len = 18 + Math.min(env.force_kN / 5, 30);
+    g.strokeStyle = '#5c7a94'; g.beginPath(); g.arc(cx, cy, 32, 0, 2 * Math.PI); g.stroke();
+    drawArrow(g, cx - Math.sin(to) * len / 2, cy + Math.cos(to) * len / 2, cx + Math.sin(to) * len / 2, cy - Math.cos(to) * len / 2, '#4fc3f7', true);
+    g.fillStyle = '#d8e0e8';
+    g.fillText('current + waves ' + fmt(env.force_kN, 0) + ' kN to ' + fmt(env.towards_deg, 0) + '\u00b0', w - 200, h - 22);
+    g.fillText('(observer bias)', w - 200, h - 8);
+    r.environment = { towards_deg: env.towards_deg, force_kN: env.force_kN, center_px: [cx, cy] };
+  } else {
+    g.fillText('current: no estimate', w - 150, h - 8);
+  }
   dpStation.render = r;
   dpStation.render.frames_drawn = (dpStation.render.frames_drawn || 0) + 1;
 }

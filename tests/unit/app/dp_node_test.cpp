@@ -237,9 +237,33 @@ TEST(DpNodeTest, VersionReachesThePanelOncePerSecond) {
   const std::uint32_t without = rig.node.telemetry().frames_sent;  // cycle 1: none
   rig.run(8);  // cycles 2..9 (100 ms): none either
   EXPECT_EQ(rig.node.telemetry().frames_sent, without);
-  rig.run(1);  // cycle 10, 1 s after the first
-  EXPECT_EQ(rig.node.telemetry().frames_sent, without + 1U);
+  rig.run(1);  // cycle 10, 1 s after the first: DpVersion and DpEnvironment
+  EXPECT_EQ(rig.node.telemetry().frames_sent, without + 2U);
   EXPECT_TRUE(rig.panel.status().version_valid);
+}
+
+// Issue 18: the observer's bias reaches the panel once per second (the station's current arrow).
+TEST(DpNodeTest, EnvironmentForceReachesThePanel) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(1);
+  EXPECT_FALSE(rig.panel.status().environment_valid);  // the observer is not yet initialised
+  rig.run(50);  // cycles 1..50: cycle 50 sends DpEnvironment (every 10th)
+  const app::EnvironmentReport sent = rig.node.outputs().environment;
+  EXPECT_TRUE(sent.valid);
+  rig.run(1);  // the panel reads it
+  const op::DpStatusView& v = rig.panel.status();
+  ASSERT_TRUE(v.environment_valid);
+  EXPECT_NEAR(v.environment.bias_north_N, sent.bias_north_N, 50.0);  // half the resolution
+  EXPECT_NEAR(v.environment.bias_east_N, sent.bias_east_N, 50.0);
+  EXPECT_NEAR(v.environment.bias_yaw_Nm, sent.bias_yaw_Nm, 500.0);
+  // Three seconds without it and it is stale.
+  rig.check_frames = false;
+  for (int i = 0; i < 40; ++i) {
+    (void)rig.panel.run_cycle(rig.now);
+    rig.now += rig.cfg.period_ns;
+  }
+  EXPECT_FALSE(rig.panel.status().environment_valid);
 }
 
 TEST(DpNodeTest, EngageHoldAndStandbyThroughThePanel) {

@@ -131,4 +131,21 @@ TEST(FrameEncoder, VersionFrameCarriesTheFields) {
   EXPECT_EQ(enc.counters().clamped.value(), 0U);
 }
 
+// Issue 18: the observer's bias for the operator station's current arrow, at 100 N / 1 kN m.
+TEST(FrameEncoder, EnvironmentFrameCarriesTheBias) {
+  FrameEncoder enc;
+  dp::hal::CanFrame f;
+  ASSERT_EQ(enc.environment({true, 123456.0, -98765.0, -2.5e6}, f), Status::kOk);
+  EXPECT_EQ(f.id, protocol::kIdDpEnvironment);
+  EXPECT_EQ(field(f, "Valid"), 1.0);
+  EXPECT_NEAR(field(f, "BiasNorth"), 123456.0, 50.0);
+  EXPECT_NEAR(field(f, "BiasEast"), -98765.0, 50.0);
+  EXPECT_NEAR(field(f, "BiasYaw"), -2.5e6, 500.0);
+  EXPECT_EQ(enc.counters().clamped.value(), 0U);
+  ASSERT_EQ(enc.environment({false, 1e9, 0.0, 0.0}, f), Status::kOk);  // beyond the field
+  EXPECT_EQ(field(f, "Valid"), 0.0);
+  EXPECT_NEAR(field(f, "BiasNorth"), 3276700.0, 1e-6);
+  EXPECT_EQ(enc.counters().clamped.value(), 1U);
+}
+
 }  // namespace
