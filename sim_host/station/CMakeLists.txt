@@ -1,6 +1,7 @@
 # dp-station: the operator station (issue 18): control bus or bus log in, the live DP display
 # out over HTTP. Host program; not in dpfw. cpp-httplib (Debian libcpp-httplib-dev, built with
 # OpenSSL, zlib and brotli: its pkg-config flags must be used as given), OpenSSL for PBKDF2.
+include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(OpenSSL REQUIRED)
@@ -26,4 +27,16 @@ target_compile_features(dp_station PUBLIC cxx_std_20)
 
 add_executable(dp-station main.cpp)
 target_link_libraries(dp-station PRIVATE dp_station dp_hal_can dp_hal_time dp_host_cli dp_warnings)
-install(TARGETS dp-station RUNTIME DESTINATION bin COMPONENT sim)
+# The dp-station package (toolchain/cmake/DpPackage.cmake, component station): the program, its
+# unit and service user, the vessel package as /etc/dp-station/vessel (the one dpfw installs),
+# the README. The users file and the key directory are made by the postinst, once.
+set(_dp_st_deploy "${CMAKE_CURRENT_SOURCE_DIR}/deploy")
+install(TARGETS dp-station RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}" COMPONENT station)
+install(FILES "${_dp_st_deploy}/dp-station.service" DESTINATION "lib/systemd/system"
+        COMPONENT station)
+install(FILES "${_dp_st_deploy}/dp-station.sysusers.conf" DESTINATION "lib/sysusers.d"
+        RENAME dp-station.conf COMPONENT station)
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/firmware/config/vessels/${DP_INSTALL_VESSEL}/"
+        DESTINATION "/etc/dp-station/vessel" COMPONENT station)
+install(FILES "${CMAKE_CURRENT_SOURCE_DIR}/README.md" "${_dp_st_deploy}/debian/copyright"
+        DESTINATION "${CMAKE_INSTALL_DATADIR}/doc/dp-station" COMPONENT station)

@@ -228,6 +228,13 @@ void UserFile::set_password(const std::string& path, const std::string& name,
     }
   }
   (void)::umask(old_mask);
+  // The replaced file keeps its owner: the package makes it the service user's, and root
+  // running dp-station passwd must not take it from the service.
+  struct stat old {};
+  if (::stat(path.c_str(), &old) == 0 && ::chown(tmp.c_str(), old.st_uid, old.st_gid) != 0) {
+    (void)std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot give the new users file its owner");
+  }
   if (::chmod(tmp.c_str(), 0600) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0) {
     throw std::runtime_error(path + ": cannot replace the users file");
   }

@@ -42,7 +42,8 @@ class UserFile {
   [[nodiscard]] static std::string make_line(const std::string& name, const std::string& password,
                                              std::uint32_t iterations = kDefaultPbkdf2Iterations);
   /// Adds or replaces `name` in the file at `path` (created with mode 0600 if absent), writing a
-  /// new file and renaming it over the old one. Throws std::runtime_error on an I/O error.
+  /// new file and renaming it over the old one, with the old one's owner. Throws
+  /// std::runtime_error on an I/O error.
   static void set_password(const std::string& path, const std::string& name,
                            const std::string& password,
                            std::uint32_t iterations = kDefaultPbkdf2Iterations);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -68,6 +69,24 @@ TEST(OperatorLoginTest, PasswordsAreCheckedAgainstTheirHash) {
   EXPECT_EQ(text.find("new one"), std::string::npos);
   EXPECT_THROW((void)UserFile::make_line("bad name", "x", kFast), std::invalid_argument);
   EXPECT_THROW((void)UserFile::make_line("dave", "", kFast), std::invalid_argument);
+  std::remove(path.c_str());
+}
+
+// The package makes the users file the service user's; root adding an operator keeps that.
+TEST(OperatorLoginTest, ANewPasswordKeepsTheFilesOwner) {
+  const std::string path = temp_path();
+  UserFile::set_password(path, "alice", "pw", kFast);
+  // As root (CI) the file is given to another user first; otherwise it stays ours.
+  const uid_t owner = ::geteuid() == 0 ? 65534U : ::geteuid();
+  const gid_t group = ::geteuid() == 0 ? 65534U : ::getegid();
+  ASSERT_EQ(::chown(path.c_str(), owner, group), 0);
+  UserFile::set_password(path, "bob", "pw2", kFast);
+  struct stat st {};
+  ASSERT_EQ(::stat(path.c_str(), &st), 0);
+  EXPECT_EQ(st.st_uid, owner);
+  EXPECT_EQ(st.st_gid, group);
+  EXPECT_EQ(st.st_mode & 0777U, 0600U);
+  EXPECT_EQ(UserFile::load(path).size(), 2U);
   std::remove(path.c_str());
 }
 

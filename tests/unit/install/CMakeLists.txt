@@ -14,3 +14,9 @@ add_test(NAME install.deb_${DP_DEB_ARCHITECTURE}
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_deb.sh" "${PROJECT_BINARY_DIR}" "${PROJECT_SOURCE_DIR}"
           "${DP_DEB_ARCHITECTURE}")
 set_tests_properties(install.deb_${DP_DEB_ARCHITECTURE} PROPERTIES LABELS ${_dp_label})
+# Issue 18: the operator station's package (host builds: sim_host is not cross-built).
+if(TARGET dp-station)
+  add_test(NAME install.station_deb
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_station_deb.sh" "${PROJECT_BINARY_DIR}" "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(install.station_deb PROPERTIES LABELS unit)
+endif()
