@@ -232,6 +232,7 @@ function renderPanel() {
     return { cells: [a.priority, a.name, a.unit_text || '-', a.state, fmt(a.raised_dpfw_s, 1) + ' s', b],
       cls: a.priority + (a.acknowledged ? '' : ' unack') };
   }), alertKey);
+  announce(L.commands);
   const commandRows = L.commands.map((c) => ({ cells: [String(c.id), c.text, c.user, c.state, c.detail] }));
   setRows($('command-log').tBodies[0], commandRows, JSON.stringify(commandRows));
   for (const el of document.querySelectorAll('.needs-login:not(.ack)')) el.disabled = !logged;
@@ -245,10 +246,22 @@ function renderPanel() {
   }
 }
 
+// The message line follows the last command sent until dpfw's echo settles it.
+let awaiting = null;
 async function command(body) {
   const r = await post('/api/command', body);
   message(r.status === 202 ? 'sent: ' + r.data.text + ' (waiting for dpfw\'s echo)' : 'refused (' + r.status + '): ' + (r.data.error || ''));
+  awaiting = r.status === 202 ? r.data.id : null;
   return r;
+}
+
+function announce(commands) {
+  if (awaiting === null) return;
+  const c = commands.find((x) => x.id === awaiting);
+  if (c && c.state !== 'pending') {
+    message(c.text + ': ' + c.state + (c.detail ? ' (' + c.detail + ')' : ''));
+    awaiting = null;
+  }
 }
 window.dpCommand = command;
 
