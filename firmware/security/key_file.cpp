@@ -8,23 +8,12 @@
 #include <array>
 #include <cerrno>
 
+#include "firmware/common/hex.hpp"
+
 namespace dp::security {
 namespace {
 
 constexpr std::size_t kMaxKeyFile = 256U;
-
-int hex_value(char c) noexcept {
-  if (c >= '0' && c <= '9') {
-    return c - '0';
-  }
-  if (c >= 'a' && c <= 'f') {
-    return c - 'a' + 10;
-  }
-  if (c >= 'A' && c <= 'F') {
-    return c - 'A' + 10;
-  }
-  return -1;
-}
 
 Status fail(KeyFileError& why, KeyFileError e) noexcept {
   why = e;
@@ -94,8 +83,8 @@ bool parse_key_text(const char* text, std::size_t len, AuthKey& key) noexcept {
   }
   AuthKey k{};
   for (std::size_t i = 0; i < 16U; ++i) {
-    const int hi = hex_value(text[2U * i]);
-    const int lo = hex_value(text[2U * i + 1U]);
+    const int hi = dp::hex_digit(text[2U * i]);
+    const int lo = dp::hex_digit(text[2U * i + 1U]);
     if (hi < 0 || lo < 0) {
       return false;
     }

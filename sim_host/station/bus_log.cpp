@@ -5,23 +5,9 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "firmware/common/hex.hpp"
+
 namespace dp::station {
-namespace {
-
-int hex_value(char c) {
-  if (c >= '0' && c <= '9') {
-    return c - '0';
-  }
-  if (c >= 'a' && c <= 'f') {
-    return c - 'a' + 10;
-  }
-  if (c >= 'A' && c <= 'F') {
-    return c - 'A' + 10;
-  }
-  return -1;
-}
-
-}  // namespace
 
 bool parse_bus_log_line(const std::string& line, LoggedFrame& out, std::string& why) {
   // "(SECONDS.FRACTION) IFACE ID#DATA"
@@ -95,7 +81,7 @@ bool parse_bus_log_line(const std::string& line, LoggedFrame& out, std::string& 
   }
   std::uint32_t id = 0U;
   for (const char c : id_text) {
-    const int v = hex_value(c);
+    const int v = hex_digit(c);
     if (v < 0) {
       why = "identifier '" + id_text + "' is not hex";
       return false;
@@ -112,8 +98,8 @@ bool parse_bus_log_line(const std::string& line, LoggedFrame& out, std::string& 
   out.frame.extended = id_text.size() == 8U;
   out.frame.dlc = static_cast<std::uint8_t>(data.size() / 2U);
   for (std::size_t i = 0; i < out.frame.dlc; ++i) {
-    const int hi = hex_value(data[2U * i]);
-    const int lo = hex_value(data[2U * i + 1U]);
+    const int hi = hex_digit(data[2U * i]);
+    const int lo = hex_digit(data[2U * i + 1U]);
     if (hi < 0 || lo < 0) {
       why = "data '" + data + "' is not hex";
       return false;

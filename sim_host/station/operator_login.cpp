@@ -14,6 +14,8 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "firmware/common/hex.hpp"
+
 namespace dp::station {
 namespace {
 
@@ -30,19 +32,6 @@ std::string to_hex(const std::vector<std::uint8_t>& b) {
     s.push_back(kHex[x & 0xFU]);
   }
   return s;
-}
-
-int hex_digit(char c) {
-  if (c >= '0' && c <= '9') {
-    return c - '0';
-  }
-  if (c >= 'a' && c <= 'f') {
-    return c - 'a' + 10;
-  }
-  if (c >= 'A' && c <= 'F') {
-    return c - 'A' + 10;
-  }
-  return -1;
 }
 
 bool from_hex(const std::string& s, std::vector<std::uint8_t>& out) {

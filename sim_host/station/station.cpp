@@ -145,7 +145,7 @@ Status Station::run_cycle(TimeNs now_ns) {
     epoch_ns_ = replay_ ? 0 : now_ns;
   }
   const Status st = panel_->run_cycle(now_ns);
-  read_sensor_bus(now_ns);
+  read_sensor_bus();
   ++counters_.cycles;
   last_now_ns_ = now_ns;
   record_history(now_ns);
@@ -156,7 +156,7 @@ Status Station::run_cycle(TimeNs now_ns) {
 // The sensor bus, read with dpfw's own decoder and the vessel's source addresses: only the
 // wind is shown (the position references and gyros are dpfw's business, shown through its
 // estimate and alerts). O(frames).
-void Station::read_sensor_bus(TimeNs /*now_ns*/) {
+void Station::read_sensor_bus() {
   if (sensor_bus_ == nullptr) {
     return;
   }
@@ -281,8 +281,8 @@ void Station::follow_commands(TimeNs now_ns) {
           }
         } else {
           // dpfw echoes an acknowledgement with DpAlertEvent: the alert's new state.
-          const auto bit = static_cast<std::size_t>(r.want.north_m);
-          const auto unit = static_cast<std::size_t>(r.want.east_m);
+          const std::size_t bit = r.alarm_bit;
+          const std::size_t unit = r.unit;
           const auto a = static_cast<app::Alarm>(bit);
           bool echoed = false;
           bool pending = false;
@@ -403,8 +403,8 @@ SubmitResult Station::submit(const CommandRequest& c, const std::string& user, T
         (void)programs::format_alert_unit(a, c.unit, unit_text.data(), unit_text.size());
         (void)std::snprintf(text.data(), text.size(), "acknowledge %s (%s)", app::alarm_name(a),
                             c.unit == app::kNoAlertUnit ? "every unit" : unit_text.data());
-        // the alert the echo must name (kept in want: north = bit, east = unit)
-        r.want = {static_cast<double>(c.alarm_bit), static_cast<double>(c.unit), 0.0};
+        r.alarm_bit = c.alarm_bit;
+        r.unit = c.unit;
       } else {
         (void)std::snprintf(text.data(), text.size(), "acknowledge all");
       }

@@ -65,6 +65,8 @@ struct CommandRecord {
   TimeNs requested_ns{0};
   TimeNs settled_ns{-1};
   app::SetpointReport want{};  ///< setpoint and offset: what dpfw must hold
+  std::uint8_t alarm_bit{0U};  ///< ack: the alert dpfw's DpAlertEvent must echo
+  std::uint8_t unit{0xFFU};    ///< ack: its 0-based unit, 0xFF every unit
 };
 
 struct StationCounters {
@@ -127,7 +129,7 @@ class Station {
 
  private:
   void record_history(TimeNs now_ns);
-  void read_sensor_bus(TimeNs now_ns);
+  void read_sensor_bus();
   void follow_commands(TimeNs now_ns);
   void settle(CommandRecord& r, CommandState s, std::string detail, TimeNs now_ns);
   [[nodiscard]] double seconds(TimeNs t) const noexcept;

@@ -166,6 +166,8 @@ void StationServer::routes() {
     res.set_header("Cache-Control", "no-store");
     return httplib::Server::HandlerResponse::Unhandled;
   });
+  // Every 4xx / 5xx response passes here (cpp-httplib calls the error handler for each, whoever
+  // set the status): the one place the refusals are counted.
   s.set_error_handler([this](const httplib::Request&, httplib::Response& res) {
     switch (res.status) {
       case 400:
@@ -296,18 +298,15 @@ void StationServer::routes() {
   s.Post("/api/login", [this](const httplib::Request& req, httplib::Response& res) {
     json body;
     if (!json_body(req, res, body)) {
-      ++counters_.bad_request;
       return;
     }
     const auto name = body.find("user");
     const auto pass = body.find("password");
     if (name == body.end() || !name->is_string() || pass == body.end() || !pass->is_string()) {
-      ++counters_.bad_request;
       answer_error(res, 400, "fields 'user' and 'password' must be strings");
       return;
     }
     if (users_ == nullptr || users_->size() == 0U) {
-      ++counters_.forbidden;
       answer_error(res, 403, "this station has no users file (--users): nobody can log in");
       return;
     }
@@ -317,7 +316,6 @@ void StationServer::routes() {
       wait = limiter_.wait_s(req.remote_addr, SteadyClock::now());
     }
     if (wait > 0) {
-      ++counters_.rate_limited;
       res.set_header("Retry-After", std::to_string(wait));
       answer_error(res, 429, "too many login attempts: wait " + std::to_string(wait) + " s");
       return;
@@ -327,7 +325,6 @@ void StationServer::routes() {
     if (!ok) {
       limiter_.failed(req.remote_addr, SteadyClock::now());
       ++counters_.login_failures;
-      ++counters_.unauthorised;
       answer_error(res, 401, "wrong user name or password");
       return;
     }
@@ -352,7 +349,6 @@ void StationServer::routes() {
   s.Post("/api/command", [this](const httplib::Request& req, httplib::Response& res) {
     json body;
     if (!json_body(req, res, body)) {
-      ++counters_.bad_request;
       return;
     }
     const std::string token = session_token(req);
@@ -373,7 +369,6 @@ void StationServer::routes() {
         }
         b.last = now;
         if (b.tokens < 1.0) {
-          ++counters_.rate_limited;
           res.set_header("Retry-After", "1");
           answer_error(res, 429,
                        "too many commands: at most " + std::to_string(cfg_.commands_per_second) +
@@ -387,13 +382,11 @@ void StationServer::routes() {
       }
     }
     if (user.empty()) {
-      ++counters_.unauthorised;
       answer_error(res, 401, "log in to command: a viewer sees but cannot command");
       return;
     }
     const auto action = body.find("action");
     if (action == body.end() || !action->is_string()) {
-      ++counters_.bad_request;
       answer_error(res, 400, "field 'action' must be a string");
       return;
     }
@@ -409,7 +402,6 @@ void StationServer::routes() {
       if (!number_field(body, "north_m", c.north_m, why) ||
           !number_field(body, "east_m", c.east_m, why) ||
           !number_field(body, "heading_deg", c.heading_deg, why)) {
-        ++counters_.bad_request;
         answer_error(res, 400, why);
         return;
       }
@@ -421,7 +413,6 @@ void StationServer::routes() {
         c.action = CommandAction::kAck;
         const auto alert = body.find("alert");
         if (alert == body.end() || !alert->is_string()) {
-          ++counters_.bad_request;
           answer_error(res, 400, "field 'alert' must be an alert name (or 'all': true)");
           return;
         }
@@ -433,14 +424,12 @@ void StationServer::routes() {
           }
         }
         if (!found) {
-          ++counters_.bad_request;
           answer_error(res, 400, "no alert named '" + alert->get<std::string>() + "'");
           return;
         }
         const auto unit = body.find("unit");
         if (unit != body.end() && !unit->is_null()) {
           if (!unit->is_number_integer() || unit->get<long>() < 1 || unit->get<long>() > 32) {
-            ++counters_.bad_request;
             answer_error(res, 400, "field 'unit' must be a unit number from 1 (or null)");
             return;
           }
@@ -448,7 +437,6 @@ void StationServer::routes() {
         }
       }
     } else {
-      ++counters_.bad_request;
       answer_error(res, 400, "action '" + a + "' is not engage, standby, setpoint, offset or ack");
       return;
     }
@@ -458,13 +446,6 @@ void StationServer::routes() {
       r = station_.submit(c, user, now_());
     }
     if (!r.sent) {
-      if (r.http_status == 409) {
-        ++counters_.conflict;
-      } else if (r.http_status == 403) {
-        ++counters_.forbidden;
-      } else {
-        ++counters_.bad_request;
-      }
       answer_error(res, r.http_status, r.message);
       return;
     }
@@ -476,12 +457,10 @@ void StationServer::routes() {
   s.Post("/api/replay", [this](const httplib::Request& req, httplib::Response& res) {
     json body;
     if (!json_body(req, res, body)) {
-      ++counters_.bad_request;
       return;
     }
     const std::lock_guard<std::mutex> g(lock_);
     if (replay_ == nullptr || !replay_->enabled) {
-      ++counters_.conflict;
       answer_error(res, 409, "not a replay: the station is on a live bus");
       return;
     }
@@ -489,7 +468,6 @@ void StationServer::routes() {
     if (body.contains("speed")) {
       double v = 0.0;
       if (!number_field(body, "speed", v, why) || v < 1.0 || v > 50.0) {
-        ++counters_.bad_request;
         answer_error(res, 400, why.empty() ? "speed must be 1 to 50" : why);
         return;
       }
@@ -497,7 +475,6 @@ void StationServer::routes() {
     }
     if (body.contains("paused")) {
       if (!body["paused"].is_boolean()) {
-        ++counters_.bad_request;
         answer_error(res, 400, "field 'paused' must be true or false");
         return;
       }
@@ -506,7 +483,6 @@ void StationServer::routes() {
     if (body.contains("time_s")) {
       double t = 0.0;
       if (!number_field(body, "time_s", t, why)) {
-        ++counters_.bad_request;
         answer_error(res, 400, why);
         return;
       }
