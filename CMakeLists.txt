@@ -23,7 +23,8 @@ if(DP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
 endif()
 
 # sim_host needs host-only libraries (plots, config parsers, optimisers): a cross build
-# (the DP control computer) builds only firmware/, hal/ and their unit tests.
+# (the DP control computer) builds only firmware/, hal/ and their unit tests, and with
+# DP_BUILD_PLANT_NODE the plant process.
 if(CMAKE_CROSSCOMPILING)
   set(_dp_sim_default OFF)
 else()
@@ -32,6 +33,10 @@ endif()
 option(DP_BUILD_SIM_HOST "Build sim_host (plant, SIL tools)" ${_dp_sim_default})
 option(DP_BUILD_IPOPT_PEER
   "Build the IPOPT peer controllers in sim_host/peer (Debian coinor-libipopt-dev)" ${_dp_sim_default})
+# A cross build for a 64-bit ARM computer (preset aarch64) also builds the plant process, so
+# that the arm64 package runs closed loop against it in an arm64 VM (issue 15;
+# tests/hil/closed_loop/README.md).
+option(DP_BUILD_PLANT_NODE "Build dp-plant-node even without the rest of sim_host (cross builds)" OFF)
 option(DP_BUILD_TESTS "Build the test suites" ON)
 option(DP_FUZZ "Build the fuzz targets with libFuzzer (clang; preset fuzz)" OFF)
 option(DP_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ${_dp_sim_default})
@@ -42,7 +47,7 @@ include(DpPaths)        # dp_path_definitions(): clone paths for code, ccache hi
 
 add_subdirectory(firmware)
 add_subdirectory(hal)
-if(DP_BUILD_SIM_HOST)
+if(DP_BUILD_SIM_HOST OR DP_BUILD_PLANT_NODE)
   add_subdirectory(sim_host)
 endif()
 # The Debian package of dpfw: `cpack` in the build directory (toolchain/cmake/DpPackage.cmake).

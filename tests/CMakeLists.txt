@@ -1,5 +1,6 @@
 # Test suites and their ctest labels:
-#   unit  - host unit tests (fast)            cross - the unit tests of a cross build, under qemu-user
+#   unit  - host unit tests (fast)            cross - the unit tests of a cross build, under qemu-user,
+#           and (aarch64) the arm64 package in closed loop in an arm64 VM
 #   hil   - tests on real vcan (tests/hil/run_with_vcan.sh: host vcan or a qemu VM)
 #   static - clang-tidy and formatting on firmware/, hal/ and sim_host/, cppcheck on firmware/ and hal/
 #   fuzz  - short fuzz runs                   bench - benchmarks (never part of pass/fail)
@@ -20,4 +21,6 @@ if(NOT CMAKE_CROSSCOMPILING)
     add_subdirectory(slurm)  # runs dp-capability
     add_subdirectory(station)  # dp-station: unit tests and the page in a browser
   endif()
+elseif(DP_BUILD_PLANT_NODE)
+  add_subdirectory(hil/closed_loop)  # the arm64 package closed loop in an arm64 VM (label cross)
 endif()

@@ -19,6 +19,9 @@ packages=(
   g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user
   # HIL harness: qemu VM with Debian's stock kernel, busybox initramfs, can-utils, tc (netem)
   qemu-system-x86 busybox-static can-utils cpio iproute2 kmod xz-utils zstd
+  # the arm64 VM of the arm64 package's closed-loop test (qemu-system-aarch64; its kernel and
+  # busybox come from Debian's arm64 archive through the harness's private apt lists)
+  qemu-system-arm
   # the install tree test: systemd-analyze verify / security of the dpfw unit
   systemd
   # the Debian package test: lintian on the dpfw .deb (tests/unit/install/check_deb.sh)

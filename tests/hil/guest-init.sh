@@ -7,10 +7,11 @@
 #   /hil/aliases       "/logical/path<TAB>/real/path" symlinks to recreate
 #   /hil/cwd           directory to run the command in
 #   /hil/cmd.sh        generated script: exports the environment, execs command
-# Runs under dash (/bin/sh); busybox provides the other tools via symlinks.
-# Console (ttyS0) carries boot noise + our markers; the command's own
-# stdout/stderr (merged) go to ttyS1, which the host streams to its stdout, so kernel
-# messages can never interleave with test output.
+#   /hil/out_tty       the command's output device (/dev/ttyS1; arm64: /dev/hvc0)
+# Runs under dash (/bin/sh; arm64: busybox ash); busybox provides the other tools via symlinks.
+# Console (ttyS0; arm64 ttyAMA0) carries boot noise + our markers; the command's own
+# stdout/stderr (merged) go to the output device, which the host streams to its stdout, so
+# kernel messages can never interleave with test output.
 export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
 
 # No /dev/console node in the initramfs (building it would need mknod/root),
@@ -68,15 +69,16 @@ while IFS="$TAB" read -r alias real; do
     [ -e "$alias" ] || { mkdir -p "${alias%/*}" && ln -s "$real" "$alias"; } || fail "alias $alias"
 done </hil/aliases
 
+OUT_TTY=$(cat /hil/out_tty)
 # Raw mode: no CR/LF translation of the command's output on the way out.
-stty -F /dev/ttyS1 raw -echo || fail "stty ttyS1"
+stty -F "$OUT_TTY" raw -echo || fail "stty $OUT_TTY"
 cd "$(cat /hil/cwd)" || fail "cd $(cat /hil/cwd)"
 
 echo "@@DP_HIL_START@@"
 # The command writes into a pipe, not the tty (as under ctest on the host:
-# isatty() is false, no colour codes); cat forwards it to ttyS1.
+# isatty() is false, no colour codes); cat forwards it to the output device.
 mkfifo /run/out.fifo
-cat /run/out.fifo >/dev/ttyS1 &
+cat /run/out.fifo >"$OUT_TTY" &
 catpid=$!
 env -i /bin/sh /hil/cmd.sh </dev/null >/run/out.fifo 2>&1
 rc=$?
@@ -86,7 +88,7 @@ rc=$?
 wait $catpid
 # tcsetattr(TCSADRAIN) waits until the UART has sent everything, so the tail
 # of the output is not lost when we power off.
-stty -F /dev/ttyS1 raw
+stty -F "$OUT_TTY" raw
 echo "@@DP_HIL_EXIT=$rc@@"
 sync
 poweroff -f

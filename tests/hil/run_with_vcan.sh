@@ -3,7 +3,8 @@
 #
 # Usage: tests/hil/run_with_vcan.sh [--share DIR]... [--timeout SECONDS]
 #            [--mode auto|host|vm] [--clock real|virtual] [--env NAME[=VALUE]]...
-#            [--libs-for FILE]... [--forward HOST_PORT:GUEST_PORT]... -- COMMAND [ARGS...]
+#            [--libs-for FILE]... [--forward HOST_PORT:GUEST_PORT]... [--arch amd64|arm64]
+#            -- COMMAND [ARGS...]
 #
 # Modes:
 #   host  The host kernel supports vcan (root, vcan module loadable).  vcan0/1
@@ -28,6 +29,14 @@
 # host to GUEST_PORT in the guest. Host mode runs in the global network namespace instead of a
 # private one, so the port is the host's own.
 #
+# --arch arm64 (issue 15: the arm64 package on an arm64 machine; vm mode only): the guest is a
+# qemu-system-aarch64 "virt" machine with Debian's stock arm64 kernel (the package that
+# linux-image-arm64 depends on) and Debian's arm64 busybox-static, both fetched with apt through
+# a private apt state for arm64 in the cache (the host's dpkg and apt configuration stay as they
+# are), and the arm64 C and C++ run-time of the cross toolchain (/usr/aarch64-linux-gnu/lib).
+# Nothing of the host's userland goes in (no bash, can-utils or tc: the command is an arm64
+# program or a busybox sh script); /bin/sh is busybox ash.
+#
 # Clock (vm mode only; host mode always runs in real time):
 #   real     the guest's clocks follow the host's (qemu TCG, 2 vCPUs by default): emulation
 #            speed and host load show up as wake-up lateness in the guest.
@@ -48,7 +57,8 @@
 # ${XDG_CACHE_HOME:-$HOME/.cache}/dp-hil), DP_HIL_MEM (MiB, 1024), DP_HIL_SMP
 # (vCPUs, 2), DP_HIL_KERNEL_DEB (use this linux-image .deb instead of
 # apt-get download), DP_HIL_KEEP=1 (keep the per-run dir), DP_HIL_QEMU,
-# DP_HIL_NO_NETNS=1 (host mode: use the global namespace), DP_HIL_KERNEL_ARGS.
+# DP_HIL_NO_NETNS=1 (host mode: use the global namespace), DP_HIL_KERNEL_ARGS, DP_HIL_ARCH
+# (default of --arch).
 # Passed into the guest: DP_*, GTEST_*, CTEST_*, and --env names.
 set -euo pipefail
 
@@ -77,6 +87,7 @@ SHARES=()
 EXTRA_ENV=()
 LIBS_FOR=()
 FORWARDS=()
+ARCH=${DP_HIL_ARCH:-amd64}
 while [[ $# -gt 0 ]]; do
     case $1 in
         --share) [[ $# -ge 2 ]] || usage; SHARES+=("$2"); shift 2 ;;
@@ -93,6 +104,8 @@ while [[ $# -gt 0 ]]; do
         --libs-for=*) LIBS_FOR+=("${1#*=}"); shift ;;
         --forward) [[ $# -ge 2 ]] || usage; FORWARDS+=("$2"); shift 2 ;;
         --forward=*) FORWARDS+=("${1#*=}"); shift ;;
+        --arch) [[ $# -ge 2 ]] || usage; ARCH=$2; shift 2 ;;
+        --arch=*) ARCH=${1#*=}; shift ;;
         -h|--help) usage ;;
         --) shift; break ;;
         *) echo "$PROG: unknown option: $1" >&2; usage ;;
@@ -101,6 +114,12 @@ done
 [[ $# -ge 1 ]] || { echo "$PROG: no command given" >&2; usage; }
 [[ $MODE =~ ^(auto|host|vm)$ ]] || die "--mode must be auto, host or vm (got '$MODE')"
 [[ $CLOCK =~ ^(real|virtual)$ ]] || die "--clock must be real or virtual (got '$CLOCK')"
+[[ $ARCH =~ ^(amd64|arm64)$ ]] || die "--arch must be amd64 or arm64 (got '$ARCH')"
+if [[ $ARCH == arm64 ]]; then
+    # The host runs x86_64 programs only: an arm64 guest is always a VM.
+    [[ $MODE == host ]] && die "--arch arm64 runs in a VM; --mode host cannot run it"
+    MODE=vm
+fi
 [[ $TIMEOUT =~ ^[0-9]+$ && $TIMEOUT -gt 0 ]] || die "--timeout must be a positive integer (got '$TIMEOUT')"
 for f in "${FORWARDS[@]}"; do
     [[ $f =~ ^[0-9]+:[0-9]+$ ]] || die "--forward must be HOST_PORT:GUEST_PORT (got '$f')"
@@ -188,9 +207,13 @@ fi
 [[ -n $HOST_REASON ]] || HOST_REASON="forced by --mode vm"
 
 # ---------------------------------------------------------------- vm mode
-QEMU=${DP_HIL_QEMU:-qemu-system-x86_64}
+if [[ $ARCH == arm64 ]]; then
+    QEMU=${DP_HIL_QEMU:-qemu-system-aarch64} QEMU_PKG=qemu-system-arm
+else
+    QEMU=${DP_HIL_QEMU:-qemu-system-x86_64} QEMU_PKG=qemu-system-x86
+fi
 command -v "$QEMU" >/dev/null ||
-    die "host has no vcan ($HOST_REASON) and $QEMU is not installed (Debian package qemu-system-x86)"
+    die "host has no vcan ($HOST_REASON) and $QEMU is not installed (Debian package $QEMU_PKG)"
 for tool in cpio gzip depmod modprobe dpkg-deb ldd flock timeout realpath sha256sum; do
     command -v "$tool" >/dev/null || die "VM mode needs '$tool' (see tests/hil/README.md for packages)"
 done
@@ -207,12 +230,44 @@ mkdir -p "$CACHE"/{debs,kernel,initramfs,runs} || die "cannot create cache dir $
 # sch_netem: the SocketCAN back-pressure test delays frames with a netem qdisc.
 REQ_MODULES=(can_raw vcan 9pnet_virtio 9p virtio_pci sch_netem virtio_net)
 OPT_MODULES=(can_bcm can_gw can_isotp can_j1939)
+# arm64: the command's output leaves through a virtio console (the virt machine has one UART).
+[[ $ARCH == arm64 ]] && REQ_MODULES+=(virtio_console)
 
 # Builds of the shared cache are serialised across concurrent runs.
 with_cache_lock() { exec 9>"$CACHE/.lock"; flock 9; }
 cache_unlock() { flock -u 9; exec 9>&-; }
 
-# --- kernel: package linux-image-amd64 depends on, extracted into the cache
+# --- apt for the guest's architecture: the host's own for amd64; for arm64 a private state in
+# the cache (lists and archives only), refreshed when older than a week or absent.
+APT_OPTS=()
+if [[ $ARCH == arm64 ]]; then
+    APT_STATE=$CACHE/apt-arm64
+    APT_OPTS=(-o "Dir::State::Lists=$APT_STATE/lists" -o "Dir::Cache=$APT_STATE/cache"
+              -o APT::Architecture=arm64 -o APT::Architectures=arm64)
+fi
+apt_arch_update() {
+    [[ $ARCH == arm64 ]] || return 0
+    local fresh
+    fresh=$(find "$APT_STATE/lists" -maxdepth 1 -name '*_Packages*' -mtime -7 2>/dev/null | head -n 1 || true)
+    [[ -n $fresh ]] && return 0
+    mkdir -p "$APT_STATE/lists/partial" "$APT_STATE/cache/archives/partial"
+    note "apt-get update for arm64 (private lists in $APT_STATE, ~10 MB)"
+    apt-get -q "${APT_OPTS[@]}" update >"$APT_STATE/update.log" 2>&1 ||
+        note "warning: apt-get update for arm64 failed (log $APT_STATE/update.log); using the lists there are"
+}
+# apt_download PKG=VERSION DEST: the .deb of PKG (guest architecture) at DEST.
+apt_download() {
+    local dl
+    dl=$(mktemp -d "$CACHE/debs/dl.XXXXXX")
+    chmod 755 "$dl"
+    (cd "$dl" && apt-get download -q "${APT_OPTS[@]}" "$1" 2>&1 | grep -v 'unsandboxed' >&2) || true
+    local got=("$dl"/*.deb)
+    [[ -s ${got[0]} ]] || { rm -rf "$dl"; return 1; }
+    mv "${got[0]}" "$2"
+    rm -rf "$dl"
+}
+
+# --- kernel: package linux-image-$ARCH depends on, extracted into the cache
 resolve_kernel_pkg() {
     KPKG="" KVERSION=""
     if [[ -n ${DP_HIL_KERNEL_DEB:-} ]]; then
@@ -223,15 +278,19 @@ resolve_kernel_pkg() {
     fi
     command -v apt-cache >/dev/null || return 1
     # apt-cache takes 1-2 s; memoise its answer against the state of the apt lists.
-    local sig s memo="$CACHE/kernel/resolve.memo"
-    sig=$(stat_sig /var/lib/apt/lists /var/lib/apt/lists/*Packages* /etc/apt/preferences* /etc/apt/preferences.d 2>&1 | sha256sum | cut -c1-16)
+    local sig s memo
+    apt_arch_update
+    local lists=/var/lib/apt/lists
+    [[ $ARCH == arm64 ]] && lists=$APT_STATE/lists
+    memo="$CACHE/kernel/resolve-$ARCH.memo"
+    sig=$(stat_sig "$lists" "$lists"/*Packages* /etc/apt/preferences* /etc/apt/preferences.d 2>&1 | sha256sum | cut -c1-16)
     if [[ -f $memo ]] && { read -r s KPKG KVERSION <"$memo"; [[ $s == "$sig" && -n $KVERSION ]]; }; then
         return 0
     fi
-    KPKG=$(apt-cache depends linux-image-amd64 2>/dev/null |
+    KPKG=$(apt-cache "${APT_OPTS[@]}" depends "linux-image-$ARCH" 2>/dev/null |
         awk '$1 == "Depends:" && $2 ~ /^linux-image-[0-9]/ && !n++ { print $2 }')
     [[ -n $KPKG ]] || return 1
-    KVERSION=$(apt-cache show --no-all-versions "$KPKG" 2>/dev/null | awk '/^Version:/ && !n++ { print $2 }')
+    KVERSION=$(apt-cache "${APT_OPTS[@]}" show --no-all-versions "$KPKG" 2>/dev/null | awk '/^Version:/ && !n++ { print $2 }')
     [[ -n $KVERSION ]] || return 1
     echo "$sig $KPKG $KVERSION" >"$memo.$$" && mv "$memo.$$" "$memo"
 }
@@ -241,18 +300,12 @@ build_kernel_dir() { # $1 = destination dir (created atomically)
     if [[ -n ${DP_HIL_KERNEL_DEB:-} ]]; then
         deb=$DP_HIL_KERNEL_DEB
     else
-        deb="$CACHE/debs/${KPKG}_${KVERSION//:/%3a}_amd64.deb"
+        deb="$CACHE/debs/${KPKG}_${KVERSION//:/%3a}_$ARCH.deb"
         if [[ ! -s $deb ]]; then
             note "downloading $KPKG $KVERSION (one-time, ~70 MB)"
-            local dl
-            dl=$(mktemp -d "$CACHE/debs/dl.XXXXXX")
-            chmod 755 "$dl"
-            (cd "$dl" && apt-get download -q "$KPKG=$KVERSION" 2>&1 | grep -v 'unsandboxed' >&2) || true
-            local got=("$dl"/*.deb)
-            [[ -s ${got[0]} ]] || { rm -rf "$dl"; die "apt-get download $KPKG=$KVERSION failed (network/apt lists?); set DP_HIL_KERNEL_DEB to a local linux-image .deb"; }
             rm -f "$CACHE/debs/${KPKG}"_*.deb   # keep only the current kernel package
-            mv "${got[0]}" "$deb"
-            rm -rf "$dl"
+            apt_download "$KPKG=$KVERSION" "$deb" ||
+                die "apt-get download $KPKG=$KVERSION failed (network/apt lists?); set DP_HIL_KERNEL_DEB to a local linux-image .deb"
         fi
     fi
     local tmp
@@ -315,10 +368,10 @@ ensure_kernel() {
         fi
     else
         # apt unavailable (no lists/offline): fall back to the newest cached kernel.
-        KDIR=$(ls -dt "$CACHE"/kernel/linux-image-*_"$modkey" 2>/dev/null | head -1 || true)
+        KDIR=$(ls -dt "$CACHE"/kernel/linux-image-*-"$ARCH"_*_"$modkey" 2>/dev/null | head -1 || true)
         [[ -n $KDIR && -f $KDIR/kver ]] ||
-            die "host has no vcan ($HOST_REASON) and no kernel package obtainable: 'apt-cache depends linux-image-amd64' failed and nothing cached in $CACHE/kernel (run apt-get update, or set DP_HIL_KERNEL_DEB)"
-        note "apt cannot resolve linux-image-amd64; using cached $(basename "$KDIR")"
+            die "host has no vcan ($HOST_REASON) and no kernel package obtainable: 'apt-cache depends linux-image-$ARCH' failed and nothing cached in $CACHE/kernel (run apt-get update, or set DP_HIL_KERNEL_DEB)"
+        note "apt cannot resolve linux-image-$ARCH; using cached $(basename "$KDIR")"
     fi
     KVER=$(cat "$KDIR/kver")
 }
@@ -342,9 +395,45 @@ stage_file() { # $1 = stage root, $2 = host absolute path (copied dereferenced)
     cp -L --preserve=mode "$2" "$1$2"
 }
 
+# --- arm64: Debian's busybox-static for arm64, extracted into the cache (its version from the
+# arm64 lists; the host's busybox-static is the same source package, so its applet list serves).
+ensure_arm64_busybox() {
+    local ver dir
+    ver=$(apt-cache "${APT_OPTS[@]}" show --no-all-versions busybox-static 2>/dev/null | awk '/^Version:/ && !n++ { print $2 }')
+    if [[ -z $ver ]]; then
+        dir=$(ls -dt "$CACHE"/busybox-arm64-* 2>/dev/null | head -1 || true)
+        [[ -n $dir && -x $dir/bin/busybox ]] || die "no arm64 busybox-static: apt cannot resolve it and nothing is cached"
+    else
+        dir="$CACHE/busybox-arm64-${ver//:/%3a}"
+        if [[ ! -x $dir/bin/busybox ]]; then
+            local deb="$CACHE/debs/busybox-static_${ver//:/%3a}_arm64.deb"
+            [[ -s $deb ]] || apt_download "busybox-static=$ver" "$deb" ||
+                die "apt-get download busybox-static:arm64=$ver failed (network/apt lists?)"
+            rm -rf "$dir.tmp" && dpkg-deb -x "$deb" "$dir.tmp" && mv "$dir.tmp" "$dir" ||
+                die "cannot extract $deb"
+        fi
+    fi
+    ARM64_BUSYBOX=$dir/bin/busybox
+}
+ARM64_SYSROOT=/usr/aarch64-linux-gnu
+
 # --- the cached base initramfs: busybox, bash, can-utils, ip, libs, modules, init
 base_inputs() { # print "guest-path<TAB>host-path" for every file of the base image
     local f l
+    if [[ $ARCH == arm64 ]]; then
+        # busybox (also /bin/sh: ash) and the cross toolchain's arm64 run-time, in the
+        # directories an arm64 Debian system has them in (the loader in /lib, as the programs'
+        # PT_INTERP names it; the libraries in /lib/aarch64-linux-gnu and /lib, which the
+        # loader searches without an ld.so.cache).
+        printf '/bin/busybox\t%s\n' "$ARM64_BUSYBOX"
+        printf '/lib/ld-linux-aarch64.so.1\t%s\n' "$ARM64_SYSROOT/lib/ld-linux-aarch64.so.1"
+        for l in libc.so.6 libm.so.6 libstdc++.so.6 libgcc_s.so.1 libpthread.so.0 libdl.so.2 librt.so.1; do
+            [[ -e $ARM64_SYSROOT/lib/$l ]] || die "arm64 run-time: no $ARM64_SYSROOT/lib/$l (Debian package g++-aarch64-linux-gnu)"
+            printf '/lib/aarch64-linux-gnu/%s\t%s\n/lib/%s\t%s\n' "$l" "$ARM64_SYSROOT/lib/$l" "$l" "$ARM64_SYSROOT/lib/$l"
+        done
+        base_modules_and_init
+        return 0
+    fi
     local progs=(/usr/bin/bash /usr/bin/dash /usr/sbin/ip /usr/sbin/tc)
     # Real versions of tools that exec other programs: busybox's own applets
     # would run busybox 'sh'/'ip' instead of the PATH ones (prefer-applets).
@@ -372,6 +461,9 @@ base_inputs() { # print "guest-path<TAB>host-path" for every file of the base im
     for f in "${progs[@]}" "${cxx[@]}"; do
         for l in $(ldd_deps "$f"); do printf '%s\t%s\n' "$l" "$l"; done
     done
+    base_modules_and_init
+}
+base_modules_and_init() {
     while IFS=$'\t' read -r _ m; do
         printf '/lib/modules/dp-hil/%s\t%s\n' "$m" "$KDIR/modules/$m"
     done <"$KDIR/modules.load"
@@ -463,7 +555,8 @@ in_base() { grep -qxF -- "$1" "$BASE.paths"; }
 
 # Guest-critical paths a share must not hide (share == or is an ancestor of).
 PROTECTED=(/bin /sbin /lib /lib64 /usr/bin /usr/sbin /usr/lib /usr/local/bin /etc /hil /init
-           /lib/modules/dp-hil /lib/x86_64-linux-gnu /usr/lib/x86_64-linux-gnu /proc /sys /dev /run)
+           /lib/modules/dp-hil /lib/x86_64-linux-gnu /usr/lib/x86_64-linux-gnu /lib/aarch64-linux-gnu
+           /proc /sys /dev /run)
 check_share() { # $1 = real path
     local p=$1 q
     [[ $p != / ]] || die "cannot share / into the VM (run from a project directory or use --share)"
@@ -477,8 +570,9 @@ check_share() { # $1 = real path
 is_system_path() { case $1 in /usr/*|/bin/*|/sbin/*|/lib/*|/lib64/*|/etc/*) return 0 ;; esac; return 1; }
 
 ensure_kernel
+[[ $ARCH == arm64 ]] && ensure_arm64_busybox
 ensure_base
-note "mode=vm (host has no vcan: $HOST_REASON) kernel=$KVER clock=$CLOCK"
+note "mode=vm (host has no vcan: $HOST_REASON) arch=$ARCH kernel=$KVER clock=$CLOCK"
 
 RUN=$(mktemp -d "$CACHE/runs/run.XXXXXX")
 find "$CACHE/runs" -mindepth 1 -maxdepth 1 -mtime +2 -exec rm -rf {} + 2>/dev/null || true
@@ -521,6 +615,10 @@ if [[ ${CMD[0]} == */* ]]; then
         add_share "$(dirname "$cmdpath")"
         ELF_SCAN+=("$cmdpath")
     fi
+elif [[ $ARCH == arm64 ]]; then
+    # The host's programs are x86_64: a bare name must be one the guest has (busybox).
+    in_base "/bin/${CMD[0]}" || in_base "/usr/bin/${CMD[0]}" || in_base "/sbin/${CMD[0]}" ||
+        in_base "/usr/sbin/${CMD[0]}" || die "'${CMD[0]}' is not a busybox applet of the arm64 guest"
 elif ! in_base "/bin/${CMD[0]}" && ! in_base "/usr/bin/${CMD[0]}" &&
      ! in_base "/sbin/${CMD[0]}" && ! in_base "/usr/sbin/${CMD[0]}"; then
     # Not provided by the guest: bring the host's program (ELF only).
@@ -590,6 +688,8 @@ for s in "${FINAL_SHARES[@]}"; do
 done
 printf '%s\n' "${SHARE_ALIAS[@]}" | grep -v '^$' >"$STAGE/hil/aliases" || true
 printf '%s\n' "$CWD_LOGICAL" >"$STAGE/hil/cwd"
+# The command's output channel (guest-init.sh): the second UART, or on arm64 a virtio console.
+if [[ $ARCH == arm64 ]]; then echo /dev/hvc0; else echo /dev/ttyS1; fi >"$STAGE/hil/out_tty"
 [[ $CWD_LOGICAL != *$'\n'* ]] || die "cwd contains a newline"
 
 # Command + environment as a generated script: no quoting through the kernel
@@ -633,19 +733,29 @@ CONSOLE_LOG=$RUN/console.log
 mkfifo "$RUN/out.fifo"
 # quiet/loglevel: keep the console log short; panic=-1 + -no-reboot: a panic
 # ends qemu at once; the rest trims boot time under TCG (~0.5-1 s).
-KERNEL_ARGS="console=ttyS0 quiet loglevel=3 panic=-1 oops=panic rdinit=/init mitigations=off
- 8250.nr_uarts=2 i8042.noaux i8042.nokbd i8042.nopnp no_timer_check tsc=reliable"
-KERNEL_ARGS=${KERNEL_ARGS//$'\n'/}
-# Command output (guest ttyS1) -> fifo -> tee -> our stdout (+ output.log).
+KERNEL_ARGS="quiet loglevel=3 panic=-1 oops=panic rdinit=/init mitigations=off"
+# The second serial port / the virtio console carries the command's output (guest-init.sh).
+if [[ $ARCH == arm64 ]]; then
+    KERNEL_ARGS="console=ttyAMA0 $KERNEL_ARGS"
+    MACHINE=(-M virt -cpu max)
+    OUT_ARGS=(-serial "file:$CONSOLE_LOG" -device virtio-serial-pci -chardev stdio,id=hilout
+              -device virtconsole,chardev=hilout)
+else
+    KERNEL_ARGS="console=ttyS0 $KERNEL_ARGS 8250.nr_uarts=2 i8042.noaux i8042.nokbd i8042.nopnp"
+    KERNEL_ARGS+=" no_timer_check tsc=reliable"
+    MACHINE=(-cpu max)
+    OUT_ARGS=(-serial "file:$CONSOLE_LOG" -serial stdio)
+fi
+# Command output (guest ttyS1 or hvc0) -> fifo -> tee -> our stdout (+ output.log).
 tee -a "$RUN/output.log" <"$RUN/out.fifo" &
 TEEPID=$!
 # stdin is /dev/null and no TTY is needed: -serial file/stdio, -monitor none.
 timeout -k 10 "$TIMEOUT" "$QEMU" \
-    "${ACCEL[@]}" -cpu max -m "$MEM" -smp "$SMP" \
+    "${ACCEL[@]}" "${MACHINE[@]}" -m "$MEM" -smp "$SMP" \
     -nographic -nodefaults -no-reboot -monitor none \
     -kernel "$KDIR/vmlinuz" -initrd "$RUN/initrd" \
     -append "$KERNEL_ARGS ${DP_HIL_KERNEL_ARGS:-}" \
-    -serial "file:$CONSOLE_LOG" -serial stdio \
+    "${OUT_ARGS[@]}" \
     "${QEMU_SHARE_ARGS[@]}" "${QEMU_NET_ARGS[@]}" \
     </dev/null >"$RUN/out.fifo" 2>"$RUN/qemu.stderr" &
 QPID=$!

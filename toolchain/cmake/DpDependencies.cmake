@@ -5,13 +5,33 @@ include_guard(GLOBAL)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # CLI11 (libcli11-dev, header-only, CMake config CLI11::CLI11): the command-line parser of the
-# host programs (sim_host, host-side test tools; the firmware programs use getopt_long). Host
-# builds only: nothing that needs it is built for the target. dp_host_cli adds the shared
-# helpers (sim_host/tools/host_cli.hpp: strict numbers, one error format).
+# host programs (sim_host, host-side test tools; the firmware programs use getopt_long): host
+# builds, and the plant process of a cross build (below); nothing of dpfw needs it. dp_host_cli
+# adds the shared helpers (sim_host/tools/host_cli.hpp: strict numbers, one error format).
 if(NOT CMAKE_CROSSCOMPILING)
   find_package(CLI11 2.1 REQUIRED NO_MODULE)
   add_library(dp_host_cli INTERFACE)
   target_link_libraries(dp_host_cli INTERFACE CLI11::CLI11)
+  target_include_directories(dp_host_cli INTERFACE "${PROJECT_SOURCE_DIR}")
+elseif(DP_BUILD_PLANT_NODE)
+  # The cross-built plant process needs three header-only host libraries (Debian's
+  # nlohmann-json3-dev, libtomlplusplus-dev and libcli11-dev install architecture-independent
+  # headers in /usr/include). Their folders are linked into one include root in the build tree:
+  # -isystem /usr/include would put the host's C library headers ahead of the target's.
+  set(_dp_host_headers "${CMAKE_BINARY_DIR}/_host_headers")
+  file(MAKE_DIRECTORY "${_dp_host_headers}")
+  foreach(_dp_dir nlohmann toml++ CLI)
+    if(NOT EXISTS "/usr/include/${_dp_dir}")
+      message(FATAL_ERROR "/usr/include/${_dp_dir} not found: run toolchain/setup-host.sh")
+    endif()
+    file(CREATE_LINK "/usr/include/${_dp_dir}" "${_dp_host_headers}/${_dp_dir}" SYMBOLIC)
+  endforeach()
+  add_library(nlohmann_json::nlohmann_json INTERFACE IMPORTED GLOBAL)
+  set_target_properties(nlohmann_json::nlohmann_json PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${_dp_host_headers}")
+  set(DP_TOMLPLUSPLUS_INCLUDE "${_dp_host_headers}" CACHE PATH "toml++ headers (host, linked)" FORCE)
+  add_library(dp_host_cli INTERFACE)
+  target_include_directories(dp_host_cli SYSTEM INTERFACE "${_dp_host_headers}")
   target_include_directories(dp_host_cli INTERFACE "${PROJECT_SOURCE_DIR}")
 endif()
 

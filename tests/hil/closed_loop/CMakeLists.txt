@@ -2,6 +2,26 @@
 # vcan0/vcan1 (the scripts call run_with_vcan.sh themselves, in VM mode with the guest's
 # instruction-counted virtual clock, README.md), then host-side checks under /usr/bin/python3
 # (python3-canmatrix, python3-numpy). They need the plant (sim_host) and dp-sim.
+# A cross build for arm64 (preset aarch64, DP_BUILD_PLANT_NODE) has one: issue 15's target machine
+# test, the arm64 package installed into an arm64 VM (qemu-system-aarch64, Debian's arm64 kernel)
+# and started as its systemd unit starts it, in closed loop with the arm64 dp-plant-node: the
+# paper's move as hil.closed_loop_paper_move flies it. Label cross (the aarch64 phase of the test
+# command, where the package is made) and hil.
+if(CMAKE_CROSSCOMPILING)
+  if(DP_BUILD_PLANT_NODE AND CMAKE_SYSTEM_PROCESSOR STREQUAL "aarch64")
+    # systemd's end of the notify protocol (READY=1, WATCHDOG=1), built for arm64 too.
+    add_executable(notify_listener "${PROJECT_SOURCE_DIR}/tests/hil/dpfw/notify_listener.cpp")
+    target_link_libraries(notify_listener PRIVATE dp_warnings)
+    add_test(NAME hil.arm64_package_paper_move
+      COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/run_arm64_package.sh" "${PROJECT_BINARY_DIR}"
+              "${CMAKE_CURRENT_BINARY_DIR}/arm64_package" --duration-s 500 --clock virtual
+              --notify-listener $<TARGET_FILE:notify_listener>
+      WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+    set_tests_properties(hil.arm64_package_paper_move PROPERTIES LABELS "cross;hil" RUN_SERIAL TRUE
+      TIMEOUT 1200)
+  endif()
+  return()
+endif()
 if(NOT DP_BUILD_SIM_HOST)
   return()
 endif()
