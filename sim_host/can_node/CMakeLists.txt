@@ -8,7 +8,7 @@ target_link_libraries(dp_plant_node
   PRIVATE dp_warnings)
 target_compile_features(dp_plant_node PUBLIC cxx_std_20)
 
-add_executable(dp-plant-node main.cpp)
+add_executable(dp-plant-node main.cpp bus_fault_injector.cpp)
 target_link_libraries(dp-plant-node PRIVATE dp_plant_node dp_hal_can dp_hal_time dp_app_timing dp_host_cli
                       dp_warnings)
 install(TARGETS dp-plant-node RUNTIME DESTINATION bin COMPONENT sim)

@@ -33,6 +33,7 @@
 #include "hal/time/monotonic_clock.hpp"
 #include "hal/time/realtime_clock.hpp"
 #include "hal/time/scaled_clock.hpp"
+#include "sim_host/can_node/bus_fault_injector.hpp"
 #include "sim_host/can_node/node_log.hpp"
 #include "sim_host/can_node/plant_node.hpp"
 #include "sim_host/plant/scenario/scenario.hpp"
@@ -356,6 +357,10 @@ int run(const Options& o) {
               << (o.faults_file.empty() || o.dropouts.empty() ? "" : " and --dropout") << "\n";
   }
 
+  // The timeline's bus faults act on the interfaces themselves (tc netem, ip link, cangen).
+  dp::sim::BusFaultInjector bus_faults(timeline, o.sensor_if, o.control_if);
+  std::size_t bus_events_printed = 0U;
+
   std::unique_ptr<dp::sim::PlantNodeLogger> logger;
   if (!o.log_dir.empty()) {
     dp::sim::LogOptions lo;
@@ -401,6 +406,20 @@ int run(const Options& o) {
     node.advance_to(deadline);
     if (logger) {
       logger->log_step(deadline);
+    }
+    if (!bus_faults.empty()) {
+      const std::string why = bus_faults.poll(t_s);
+      for (; bus_events_printed < bus_faults.events().size(); ++bus_events_printed) {
+        const dp::sim::BusFaultEvent& e = bus_faults.events()[bus_events_printed];
+        std::cout << "dp-plant-node: bus fault " << (e.started ? "start " : "clear ")
+                  << bus_faults.fault(e.fault).label << " at " << e.t_s << " s: " << e.command
+                  << std::endl;
+      }
+      if (!why.empty()) {
+        std::cerr << "dp-plant-node: bus fault not applied, run stopped: " << why << "\n";
+        rc = 3;
+        break;
+      }
     }
     timer.on_cycle_end(clock->now_ns());
     if (!node.plant_error().empty()) {

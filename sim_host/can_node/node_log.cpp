@@ -285,6 +285,8 @@ void PlantNodeLogger::log_step(TimeNs now_ns) {
         put(7, s.b);
         break;
       case faults::UnitKind::kThruster:  // not a sensor sample
+      case faults::UnitKind::kSensorBus:
+      case faults::UnitKind::kControlBus:
         break;
     }
     for (const auto& c : cells) {

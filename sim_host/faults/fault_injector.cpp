@@ -25,6 +25,8 @@ std::size_t sensor_count(const plant::SensorSuiteConfig& s, UnitKind kind) {
     case UnitKind::kWind:
       return s.anemometer.present ? 1U : 0U;
     case UnitKind::kThruster:
+    case UnitKind::kSensorBus:
+    case UnitKind::kControlBus:
       break;
   }
   return 0U;
@@ -45,6 +47,8 @@ std::array<double, 2> configured_std(const plant::SensorSuiteConfig& s, UnitKind
     case UnitKind::kWind:
       return {s.anemometer.speed_noise_std_m_s, s.anemometer.angle_noise_std_rad / kDegToRad};
     case UnitKind::kThruster:
+    case UnitKind::kSensorBus:
+    case UnitKind::kControlBus:
       break;
   }
   return {0.0, 0.0};
@@ -77,6 +81,9 @@ FaultInjector::FaultInjector(const FaultTimeline& timeline, const plant::Plant& 
     const Fault& f = timeline_.faults[i];
     State& st = state_[i];
     const std::string who = (timeline_.file.empty() ? "" : timeline_.file + ": ") + f.label + ": ";
+    if (is_bus(f.unit.kind)) {
+      continue;  // on the real buses, not the plant (dp-plant-node's BusFaultInjector)
+    }
     if (f.unit.kind == UnitKind::kThruster) {
       bool found = false;
       std::string ids;
@@ -260,6 +267,8 @@ void FaultInjector::alter(UnitKind kind, std::size_t index, double t_s, double& 
       b = dp::wrap_to_two_pi(b + delta[1] * kDegToRad);
       break;
     case UnitKind::kThruster:
+    case UnitKind::kSensorBus:
+    case UnitKind::kControlBus:
       break;
   }
 }

@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <functional>
 #include <set>
 #include <sstream>
 
@@ -19,7 +20,7 @@ struct KindName {
   FaultKind kind;
   const char* name;
 };
-constexpr std::array<KindName, 12> kKinds{{
+constexpr std::array<KindName, 17> kKinds{{
     {FaultKind::kFreeze, "freeze"},
     {FaultKind::kDropout, "dropout"},
     {FaultKind::kOffset, "offset"},
@@ -32,6 +33,11 @@ constexpr std::array<KindName, 12> kKinds{{
     {FaultKind::kAzimuthStuck, "azimuth_stuck"},
     {FaultKind::kFeedbackLost, "feedback_lost"},
     {FaultKind::kFeedbackFrozen, "feedback_frozen"},
+    {FaultKind::kFrameLoss, "frame_loss"},
+    {FaultKind::kFrameDelay, "frame_delay"},
+    {FaultKind::kFrameCorrupt, "frame_corrupt"},
+    {FaultKind::kInterfaceDown, "interface_down"},
+    {FaultKind::kBabbler, "babbler"},
 }};
 
 struct UnitName {
@@ -51,6 +57,10 @@ using plant::io::number_at;
 
 Unit parse_unit(const std::string& s, const std::string& field) {
   Unit u{};
+  if (s == "sensor_bus" || s == "control_bus") {
+    u.kind = s == "sensor_bus" ? UnitKind::kSensorBus : UnitKind::kControlBus;
+    return u;
+  }
   if (s.rfind("thruster:", 0) == 0) {
     u.kind = UnitKind::kThruster;
     u.thruster_id = s.substr(9);
@@ -81,7 +91,8 @@ Unit parse_unit(const std::string& s, const std::string& field) {
   }
   throw FieldError(field, "unknown unit \"" + s +
                               "\" (gnss1..3, gnss_all, gyro1..3, gyro_all, rot, mru1..3, "
-                              "mru_all, wind, thruster:<plant thruster id>)");
+                              "mru_all, wind, thruster:<plant thruster id>, sensor_bus, "
+                              "control_bus)");
 }
 
 FaultKind parse_kind(const std::string& s, const std::string& field) {
@@ -93,7 +104,71 @@ FaultKind parse_kind(const std::string& s, const std::string& field) {
   throw FieldError(field, "unknown kind \"" + s +
                               "\" (sensors: freeze, dropout, offset, drift, noise, spike; "
                               "thrusters: trip, stuck, drive_off, azimuth_stuck, feedback_lost, "
-                              "feedback_frozen)");
+                              "feedback_frozen; buses: frame_loss, frame_delay, frame_corrupt, "
+                              "interface_down, babbler)");
+}
+
+// A bus fault's parameters (the keys parse_fault allowed). Throws naming the field.
+void parse_bus_params(const toml::table& t, Fault& f,
+                      const std::function<std::string(const std::string&)>& field) {
+  auto required = [&](const std::string& key) {
+    const toml::node* n = t.get(key);
+    if (n == nullptr) {
+      throw FieldError(field(key), "missing field");
+    }
+    return number_at(*n, field(key));
+  };
+  BusFaultParams& b = f.bus;
+  switch (f.kind) {
+    case FaultKind::kFrameLoss:
+    case FaultKind::kFrameCorrupt:
+      b.percent = required("percent");
+      if (!(b.percent > 0.0 && b.percent <= 100.0)) {
+        throw FieldError(field("percent"), "must be within (0, 100] per cent of the frames");
+      }
+      break;
+    case FaultKind::kFrameDelay:
+      b.delay_ms = required("delay_ms");
+      if (!(b.delay_ms > 0.0 && b.delay_ms <= 10000.0)) {
+        throw FieldError(field("delay_ms"), "must be within (0, 10000] ms");
+      }
+      if (t.get("jitter_ms") != nullptr) {
+        b.jitter_ms = required("jitter_ms");
+        if (!(b.jitter_ms >= 0.0 && b.jitter_ms <= b.delay_ms)) {
+          throw FieldError(field("jitter_ms"), "must be within [0, delay_ms]");
+        }
+      }
+      break;
+    case FaultKind::kBabbler: {
+      const toml::node* n = t.get("id");
+      if (n == nullptr) {
+        throw FieldError(field("id"), "missing field");
+      }
+      // "0x000" (11 bits) or "0x18EEFF00" (29 bits, 8 digits): the digits say which, as in
+      // can-utils' notation.
+      const std::string text = plant::io::text_at(*n, field("id"));
+      const bool hex = text.size() > 2U && text[0] == '0' && (text[1] == 'x' || text[1] == 'X');
+      const std::string digits = hex ? text.substr(2) : "";
+      if (!hex || (digits.size() != 3U && digits.size() != 8U) ||
+          digits.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos) {
+        throw FieldError(field("id"),
+                         "\"" + text + "\": expected 0x and 3 hex digits (11-bit) or 8 (29-bit)");
+      }
+      b.id = static_cast<std::uint32_t>(std::stoul(digits, nullptr, 16));
+      b.extended = digits.size() == 8U;
+      if ((!b.extended && b.id > 0x7FFU) || (b.extended && b.id > 0x1FFFFFFFU)) {
+        throw FieldError(field("id"), "beyond the identifier's " +
+                                          std::string(b.extended ? "29" : "11") + " bits");
+      }
+      b.rate_hz = required("rate_hz");
+      if (!(b.rate_hz >= 1.0 && b.rate_hz <= 10000.0)) {
+        throw FieldError(field("rate_hz"), "must be within [1, 10000] frames per second");
+      }
+      break;
+    }
+    default:
+      break;
+  }
 }
 
 Fault parse_fault(const toml::table& t, std::size_t i) {
@@ -110,15 +185,18 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
   f.unit = parse_unit(text("unit"), field("unit"));
   f.kind = parse_kind(text("kind"), field("kind"));
   const bool thruster = f.unit.kind == UnitKind::kThruster;
-  if (thruster != is_thruster_fault(f.kind)) {
+  const bool bus = is_bus(f.unit.kind);
+  if (thruster != is_thruster_fault(f.kind) || bus != is_bus_fault(f.kind)) {
     throw FieldError(field("kind"), std::string("\"") + to_string(f.kind) +
                                         "\" does not apply to " +
-                                        (thruster ? "a thruster" : "a sensor"));
+                                        (thruster ? "a thruster"
+                                         : bus    ? "a bus"
+                                                  : "a sensor"));
   }
 
   // The keys this fault may have: common ones plus its kind's parameters.
   std::set<std::string> allowed{"unit", "kind", "start_s", "duration_s"};
-  const std::size_t channels = thruster ? 0U : channel_count(f.unit.kind);
+  const std::size_t channels = channel_count(f.unit.kind);
   const bool per_channel =
       f.kind == FaultKind::kOffset || f.kind == FaultKind::kSpike || f.kind == FaultKind::kDrift;
   const std::string suffix = f.kind == FaultKind::kDrift ? "_per_s" : "";
@@ -132,6 +210,15 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
   }
   if (f.kind == FaultKind::kStuck) {
     allowed.insert("ratio");
+  }
+  if (f.kind == FaultKind::kFrameLoss || f.kind == FaultKind::kFrameCorrupt) {
+    allowed.insert("percent");
+  }
+  if (f.kind == FaultKind::kFrameDelay) {
+    allowed.insert({"delay_ms", "jitter_ms"});
+  }
+  if (f.kind == FaultKind::kBabbler) {
+    allowed.insert({"id", "rate_hz"});
   }
   for (const auto& [k, v] : t) {
     const std::string key(k.str());
@@ -193,6 +280,7 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
       throw FieldError(field("factor"), "must be > 1 (times the configured noise)");
     }
   }
+  parse_bus_params(t, f, field);
   if (const toml::node* n = t.get("ratio"); n != nullptr) {
     f.stuck_ratio = number_at(*n, field("ratio"));
     if (f.stuck_ratio < -1.0 || f.stuck_ratio > 1.0) {
@@ -260,6 +348,10 @@ const char* to_string(UnitKind kind) {
       return "wind";
     case UnitKind::kThruster:
       return "thruster";
+    case UnitKind::kSensorBus:
+      return "sensor_bus";
+    case UnitKind::kControlBus:
+      return "control_bus";
   }
   return "?";
 }
@@ -268,7 +360,7 @@ std::string Unit::name() const {
   if (kind == UnitKind::kThruster) {
     return "thruster:" + thruster_id;
   }
-  if (kind == UnitKind::kRateOfTurn || kind == UnitKind::kWind) {
+  if (kind == UnitKind::kRateOfTurn || kind == UnitKind::kWind || is_bus(kind)) {
     return to_string(kind);
   }
   if (index == kAll) {
@@ -300,6 +392,23 @@ bool is_thruster_fault(FaultKind kind) {
   }
 }
 
+bool is_bus_fault(FaultKind kind) {
+  switch (kind) {
+    case FaultKind::kFrameLoss:
+    case FaultKind::kFrameDelay:
+    case FaultKind::kFrameCorrupt:
+    case FaultKind::kInterfaceDown:
+    case FaultKind::kBabbler:
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool is_bus(UnitKind kind) {
+  return kind == UnitKind::kSensorBus || kind == UnitKind::kControlBus;
+}
+
 std::size_t channel_count(UnitKind kind) {
   switch (kind) {
     case UnitKind::kGnss:
@@ -310,6 +419,8 @@ std::size_t channel_count(UnitKind kind) {
     case UnitKind::kRateOfTurn:
       return 1U;
     case UnitKind::kThruster:
+    case UnitKind::kSensorBus:
+    case UnitKind::kControlBus:
       return 0U;
   }
   return 0U;
@@ -328,6 +439,8 @@ const char* channel_name(UnitKind kind, std::size_t channel) {
     case UnitKind::kWind:
       return channel == 0U ? "speed_m_s" : "angle_deg";
     case UnitKind::kThruster:
+    case UnitKind::kSensorBus:
+    case UnitKind::kControlBus:
       break;
   }
   return "?";

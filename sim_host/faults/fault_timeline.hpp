@@ -2,11 +2,13 @@
 // one loader for SIL (dp-sim, scenario field `faults`) and HIL (dp-plant-node --faults); the
 // schema is in sim_host/faults/README.md. Faults act where a real failure would: on the sensor
 // samples before they are encoded (the firmware sees what a failed sensor sends) and on the
-// plant's thrusters (sim_host/faults/fault_injector.hpp).
+// plant's thrusters (sim_host/faults/fault_injector.hpp). Bus faults act on the real (v)can
+// buses of a HIL run (sim_host/can_node/bus_fault_injector.hpp); SIL has no bus and refuses them.
 #pragma once
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -15,10 +17,20 @@
 
 namespace dp::faults {
 
-/// What a fault acts on. Sensors in the plant's sensor-configuration order.
-enum class UnitKind : unsigned char { kGnss, kGyro, kRateOfTurn, kMru, kWind, kThruster };
+/// What a fault acts on. Sensors in the plant's sensor-configuration order; the two buses of a
+/// HIL run (the NMEA 2000 sensor bus, the control bus).
+enum class UnitKind : unsigned char {
+  kGnss,
+  kGyro,
+  kRateOfTurn,
+  kMru,
+  kWind,
+  kThruster,
+  kSensorBus,
+  kControlBus
+};
 
-/// "gnss", "gyro", "rot", "mru", "wind", "thruster".
+/// "gnss", "gyro", "rot", "mru", "wind", "thruster", "sensor_bus", "control_bus".
 [[nodiscard]] const char* to_string(UnitKind kind);
 
 struct Unit {
@@ -47,10 +59,28 @@ enum class FaultKind : unsigned char {
   kAzimuthStuck,    ///< the azimuth stays, thrust follows; drive silent (azimuths only)
   kFeedbackLost,    ///< the unit works, its feedback frames stop
   kFeedbackFrozen,  ///< the unit works, its feedback frames repeat the values at onset
+  // buses (HIL: tc netem, ip link, a babbling node)
+  kFrameLoss,      ///< `percent` of the frames on the bus are lost
+  kFrameDelay,     ///< frames arrive `delay_ms` late, +-`jitter_ms` (a jitter reorders them)
+  kFrameCorrupt,   ///< `percent` of the frames get one bit flipped (past the CAN CRC: vcan)
+  kInterfaceDown,  ///< the interface is down (no frame in or out)
+  kBabbler,        ///< another node floods identifier `id` at `rate_hz` (random data)
 };
 
 [[nodiscard]] const char* to_string(FaultKind kind);
 [[nodiscard]] bool is_thruster_fault(FaultKind kind);
+[[nodiscard]] bool is_bus_fault(FaultKind kind);
+[[nodiscard]] bool is_bus(UnitKind kind);
+
+/// The parameters of a bus fault, in the file's units.
+struct BusFaultParams {
+  double percent{0.0};    ///< frame_loss, frame_corrupt: 0 < p <= 100
+  double delay_ms{0.0};   ///< frame_delay: > 0
+  double jitter_ms{0.0};  ///< frame_delay: 0 <= jitter <= delay
+  std::uint32_t id{0U};   ///< babbler: the identifier (11-bit, or 29-bit when extended)
+  bool extended{false};   ///< babbler: a 29-bit identifier
+  double rate_hz{0.0};    ///< babbler: frames per second (wall clock), 1..10000
+};
 
 /// Up to two signal channels per sensor kind, in the units the file uses:
 /// gnss [north_m, east_m], gyro [heading_deg], rot [rate_deg_s], mru [roll_deg, pitch_deg],
@@ -70,7 +100,8 @@ struct Fault {
   double noise_factor{1.0};  ///< noise: multiplies the configured standard deviation, > 1
   /// stuck: thrust over the rated (max forward) thrust it runs to and stays at; NaN: where it is.
   double stuck_ratio{std::numeric_limits<double>::quiet_NaN()};
-  std::string label;  ///< "fault[2] gnss1 freeze" (logs, summaries)
+  BusFaultParams bus{};  ///< bus faults only
+  std::string label;     ///< "fault[2] gnss1 freeze" (logs, summaries)
 
   [[nodiscard]] double end_s() const { return start_s + duration_s; }
   [[nodiscard]] bool active_at(double t_s) const { return t_s >= start_s && t_s < end_s(); }

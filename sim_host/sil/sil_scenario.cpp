@@ -102,6 +102,13 @@ SilScenario parse(const toml::table& root, const std::string& path) {
       throw FieldError("faults.file", tl.error().message());
     }
     sc.faults = std::move(tl).value();
+    for (const faults::Fault& f : sc.faults.faults) {
+      if (faults::is_bus_fault(f.kind)) {
+        throw FieldError("faults.file", sc.faults_file + ": " + f.label +
+                                            ": a bus fault needs the HIL's real buses "
+                                            "(dp-plant-node --faults); dp-sim has none");
+      }
+    }
   }
   auto loaded = plant::load_scenario(sc.plant_file);
   if (!loaded.ok()) {

@@ -8,6 +8,7 @@
 #   /hil/cwd           directory to run the command in
 #   /hil/cmd.sh        generated script: exports the environment, execs command
 #   /hil/out_tty       the command's output device (/dev/ttyS1; arm64: /dev/hvc0)
+#   /hil/vcan_params   module parameters of vcan.ko ("echo=1" with run_with_vcan.sh --vcan-echo)
 # Runs under dash (/bin/sh; arm64: busybox ash); busybox provides the other tools via symlinks.
 # Console (ttyS0; arm64 ttyAMA0) carries boot noise + our markers; the command's own
 # stdout/stderr (merged) go to the output device, which the host streams to its stdout, so
@@ -39,7 +40,10 @@ TAB=$(printf '\t')
 # Kernel modules (CAN + virtio/9p), resolved from modules.dep at build time.
 while IFS="$TAB" read -r kind mod; do
     [ -n "$mod" ] || continue
-    insmod "/lib/modules/dp-hil/$mod" || [ "$kind" = opt ] || fail "insmod $mod"
+    params=""
+    case $mod in */vcan.ko) params=$(cat /hil/vcan_params 2>/dev/null) ;; esac
+    # shellcheck disable=SC2086 # module parameters, one word each
+    insmod "/lib/modules/dp-hil/$mod" $params || [ "$kind" = opt ] || fail "insmod $mod $params"
 done </hil/modules.load
 
 ip link set lo up

@@ -4,7 +4,7 @@
 # Usage: tests/hil/run_with_vcan.sh [--share DIR]... [--timeout SECONDS]
 #            [--mode auto|host|vm] [--clock real|virtual] [--env NAME[=VALUE]]...
 #            [--libs-for FILE]... [--forward HOST_PORT:GUEST_PORT]... [--arch amd64|arm64]
-#            -- COMMAND [ARGS...]
+#            [--vcan-echo] -- COMMAND [ARGS...]
 #
 # Modes:
 #   host  The host kernel supports vcan (root, vcan module loadable).  vcan0/1
@@ -36,6 +36,12 @@
 # are), and the arm64 C and C++ run-time of the cross toolchain (/usr/aarch64-linux-gnu/lib).
 # Nothing of the host's userland goes in (no bash, can-utils or tc: the command is an arm64
 # program or a busybox sh script); /bin/sh is busybox ash.
+#
+# --vcan-echo (issue 13's bus faults): vcan loaded with echo=1, so a sent frame reaches the other
+# sockets through the interface's qdisc and the driver's echo, as a real bus delivers it,
+# instead of the CAN core's local loopback before the qdisc. Only then does a netem qdisc on
+# the interface (loss, delay, corruption) act on what the receivers get. Host mode: the loaded
+# vcan module must already have echo=1 (/sys/module/vcan/parameters/echo), else it refuses.
 #
 # Clock (vm mode only; host mode always runs in real time):
 #   real     the guest's clocks follow the host's (qemu TCG, 2 vCPUs by default): emulation
@@ -88,6 +94,7 @@ EXTRA_ENV=()
 LIBS_FOR=()
 FORWARDS=()
 ARCH=${DP_HIL_ARCH:-amd64}
+VCAN_ECHO=0
 while [[ $# -gt 0 ]]; do
     case $1 in
         --share) [[ $# -ge 2 ]] || usage; SHARES+=("$2"); shift 2 ;;
@@ -106,6 +113,7 @@ while [[ $# -gt 0 ]]; do
         --forward=*) FORWARDS+=("${1#*=}"); shift ;;
         --arch) [[ $# -ge 2 ]] || usage; ARCH=$2; shift 2 ;;
         --arch=*) ARCH=${1#*=}; shift ;;
+        --vcan-echo) VCAN_ECHO=1; shift ;;
         -h|--help) usage ;;
         --) shift; break ;;
         *) echo "$PROG: unknown option: $1" >&2; usage ;;
@@ -133,8 +141,16 @@ HOST_NETNS=0
 host_probe() {
     if [[ $EUID -ne 0 ]]; then HOST_REASON="not root"; return 1; fi
     if ! command -v ip >/dev/null; then HOST_REASON="no 'ip' (iproute2)"; return 1; fi
-    modprobe -q vcan 2>/dev/null || true
+    if [[ $VCAN_ECHO -eq 1 ]]; then
+        modprobe -q vcan echo=1 2>/dev/null || true
+    else
+        modprobe -q vcan 2>/dev/null || true
+    fi
     modprobe -q can_raw 2>/dev/null || true
+    if [[ $VCAN_ECHO -eq 1 && $(cat /sys/module/vcan/parameters/echo 2>/dev/null) != Y ]]; then
+        HOST_REASON="--vcan-echo: the host's vcan module is loaded without echo=1"
+        return 1
+    fi
     local err
     if [[ ${DP_HIL_NO_NETNS:-0} != 1 ]] && unshare --net true 2>/dev/null; then
         # Probe inside a throw-away namespace: touches no global state.
@@ -688,6 +704,7 @@ for s in "${FINAL_SHARES[@]}"; do
 done
 printf '%s\n' "${SHARE_ALIAS[@]}" | grep -v '^$' >"$STAGE/hil/aliases" || true
 printf '%s\n' "$CWD_LOGICAL" >"$STAGE/hil/cwd"
+[[ $VCAN_ECHO -eq 1 ]] && echo echo=1 >"$STAGE/hil/vcan_params"
 # The command's output channel (guest-init.sh): the second UART, or on arm64 a virtio console.
 if [[ $ARCH == arm64 ]]; then echo /dev/hvc0; else echo /dev/ttyS1; fi >"$STAGE/hil/out_tty"
 [[ $CWD_LOGICAL != *$'\n'* ]] || die "cwd contains a newline"

@@ -70,6 +70,16 @@ add_test(NAME hil.closed_loop_faults
   WORKING_DIRECTORY "${_out}")
 set_tests_properties(hil.closed_loop_faults PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900)
 
+# Bus faults on the VM's real vcan (issue 13): loss, delay with jitter, corruption on each bus, a
+# babbler, each interface down (sim_host/scenarios/faults/hil/bus_sequence.toml, applied by
+# dp-plant-node with tc netem, ip link and cangen) while dpfw holds station in condition 2;
+# check_bus_faults.py.
+add_test(NAME hil.closed_loop_bus_faults
+  COMMAND "${_cl}/run_closed_loop.sh" "${PROJECT_BINARY_DIR}" "${_out}/bus_faults"
+          --case bus_faults --time-scale 1 --duration-s 600 --clock virtual
+  WORKING_DIRECTORY "${_out}")
+set_tests_properties(hil.closed_loop_bus_faults PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900)
+
 # The authenticated bus under attack on real vcan (issue 16): dp-rogue forges operator and
 # thruster commands with valid CRC and counters, takes over with c+1, replays recorded pairs
 # (inside and outside the freshness window) and spoofs a GNSS, while dpfw holds station in

@@ -25,7 +25,6 @@ Asserted (exit 1 on a failure), from the plant's truth (OUT_DIR/plant/truth.csv)
   the fault's start and ALIGN_S is added to each bound.
 """
 import argparse
-import math
 import os
 import re
 import sys
@@ -34,8 +33,9 @@ import tomllib
 import numpy as np
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from closed_loop_lib import (alarm_names, check, engaged_run, finish, read_csv, thruster_layout,
-                             wrap_deg)
+from closed_loop_lib import (ALERT_LINE, alarm_names, check, engaged_run, finish,  # noqa: E402
+                             plant_output, read_csv, setpoint_errors, thruster_layout,
+                             timeline_faults)
 
 ALARMS = alarm_names()  # firmware/app/alarms.hpp
 FAULTS_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "sim_host",
@@ -89,13 +89,10 @@ def main():
     ap.add_argument("timeline")
     ap.add_argument("--hold-s", type=float, default=540.0)
     a = ap.parse_args()
-    with open(a.timeline, "rb") as f:
-        faults = tomllib.load(f).get("fault", [])
-    check(len(faults) > 0, "the timeline has faults")
+    faults = timeline_faults(a.timeline)
 
     # Injected: dp-plant-node prints "fault start|clear LABEL at T s" at exit.
-    with open(os.path.join(a.out_dir, "plant.out")) as f:
-        plant_out = f.read()
+    plant_out = plant_output(a.out_dir)
     events = re.findall(r"^dp-plant-node: fault (start|clear) fault\[(\d+)\] \S+ \S+ at ([-\d.e+]+) s$",
                         plant_out, re.M)
     started = {int(i): float(t) for e, i, t in events if e == "start"}
@@ -108,12 +105,11 @@ def main():
     run = engaged_run(a.out_dir)
     if run is None:
         return finish()
-    truth, t_engage, dpfw, offset, (sp_n, sp_e, sp_psi) = run
+    truth, t_engage, dpfw, offset, setpoint = run
     t = truth["time_s"]
 
     win = (t >= t_engage) & (t <= t_engage + a.hold_s)
-    pos = np.hypot(truth["north_m"][win] - sp_n, truth["east_m"][win] - sp_e)
-    head = np.abs(wrap_deg(np.degrees(truth["yaw_rad"][win]) - math.degrees(sp_psi)))
+    pos, head = (e[win] for e in setpoint_errors(truth, setpoint))
     print("excursion_max_m %.3f heading_max_deg %.3f (engage to +%.0f s)" % (
         float(pos.max()), float(head.max()), a.hold_s))
     check(float(pos.max()) <= MAX_EXCURSION_M, "position within %.0f m of the setpoint" % MAX_EXCURSION_M)
@@ -148,7 +144,6 @@ def main():
     return finish()
 
 
-ALERT_LINE = re.compile(r"dpfw: alert raised (\w+)(?: \(([a-z ]+) (\d+)\))? at ([-\d.]+) s \[(\w+)\]$")
 
 
 def check_one_alert(out_dir, i, fa, alarm, t0, t_next, offset):

@@ -11,6 +11,7 @@ import math
 import os
 import re
 import sys
+import tomllib
 
 import numpy as np
 
@@ -38,6 +39,25 @@ def finish():
         return 1
     print("all checks passed")
     return 0
+
+
+# dpfw's event log of the alert manager (firmware/app/alert_manager.hpp): "dpfw: alert raised
+# NAME [(KIND N)] at T s [PRIORITY]", T on dpfw's clock.
+ALERT_LINE = re.compile(r"dpfw: alert raised (\w+)(?: \(([a-z ]+) (\d+)\))? at ([-\d.]+) s \[(\w+)\]$")
+
+
+def timeline_faults(path):
+    """The [[fault]] tables of a fault timeline (sim_host/faults/README.md), checked non-empty."""
+    with open(path, "rb") as f:
+        faults = tomllib.load(f).get("fault", [])
+    check(len(faults) > 0, "the timeline has faults")
+    return faults
+
+
+def plant_output(out_dir):
+    """dp-plant-node's stdout of the run (OUT_DIR/plant.out)."""
+    with open(os.path.join(out_dir, "plant.out")) as f:
+        return f.read()
 
 
 def read_csv(path):
@@ -169,6 +189,14 @@ def engaged_run(out_dir):
     print("engage_plant_time_s %.2f, dpfw clock offset %.3f s, setpoint %.2f m N %.2f m E %.2f deg"
           % (t_engage, offset, sp[0], sp[1], math.degrees(sp[2])))
     return truth, t_engage, rows, offset, sp
+
+
+def setpoint_errors(truth, setpoint):
+    """Per truth row: the distance to the setpoint (m) and the heading error (deg, absolute)."""
+    sp_n, sp_e, sp_psi = setpoint
+    pos = np.hypot(truth["north_m"] - sp_n, truth["east_m"] - sp_e)
+    head = np.abs(wrap_deg(np.degrees(truth["yaw_rad"]) - math.degrees(sp_psi)))
+    return pos, head
 
 
 def thruster_layout():

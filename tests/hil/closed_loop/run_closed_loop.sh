@@ -4,7 +4,7 @@
 # vcan0/vcan1 through tests/hil/run_with_vcan.sh (closed_loop_guest.sh), accelerated with
 # --time-scale; then the case's host-side checks under /usr/bin/python3.
 #
-#   run_closed_loop.sh BUILD_DIR [OUT_DIR] --case paper_move|station_keeping|faults|restart|second_vessel
+#   run_closed_loop.sh BUILD_DIR [OUT_DIR] --case paper_move|station_keeping|faults|bus_faults|restart|second_vessel
 #                      [--time-scale K]
 #                      [--duration-s S] [--mode auto|host|vm] [--clock virtual|real]
 #                      [--gnss-hz HZ|file] [--no-check]
@@ -20,6 +20,9 @@
 #                    utilisation, timing.
 #   faults           issue 13: the failure sequence of sim_host/scenarios/faults/hil/ in
 #                    condition 2; check_faults.py.
+#   bus_faults       issue 13: the bus faults of sim_host/scenarios/faults/hil/bus_sequence.toml
+#                    (loss, delay and reordering, corruption, a babbler, interfaces down) on the
+#                    VM's vcan, station keeping in condition 2; check_bus_faults.py.
 #   restart          issue 13: condition 2, dpfw killed (SIGKILL) 60 s after the engage and
 #                    started again 3 s later with the same --state-file, a thruster that drove
 #                    off before (restart_sequence.toml) latched; check_restart.py: DP resumed at
@@ -46,6 +49,7 @@ CASE=""
 FAULTS=""
 RESTART=()
 ATTACKS=()
+HARNESS=()
 VESSEL=()
 K=10
 DURATION=""
@@ -81,6 +85,13 @@ case $CASE in
     FAULTS=$REPO/sim_host/scenarios/faults/hil/hil_sequence.toml
     SETPOINT=()
     DURATION=${DURATION:-540} ;;
+  bus_faults)
+    SCENARIO=$REPO/sim_host/scenarios/paper/environment/condition2.toml
+    FAULTS=$REPO/sim_host/scenarios/faults/hil/bus_sequence.toml
+    # Frames reach the receivers through the interface's qdisc, where netem acts (run_with_vcan.sh).
+    HARNESS=(--vcan-echo)
+    SETPOINT=()
+    DURATION=${DURATION:-600} ;;
   restart)
     SCENARIO=$REPO/sim_host/scenarios/paper/environment/condition2.toml
     RESTART=(--restart 60 3)
@@ -99,7 +110,7 @@ case $CASE in
     ATTACKS=(--attacks "$OUT/bin/dp-rogue")
     SETPOINT=()
     DURATION=${DURATION:-20} ;;  # after the attacks (about 140 s of them)
-  *) echo "run_closed_loop.sh: --case paper_move|station_keeping|faults|restart|second_vessel|attacks required" >&2; exit 2 ;;
+  *) echo "run_closed_loop.sh: --case paper_move|station_keeping|faults|bus_faults|restart|second_vessel|attacks required" >&2; exit 2 ;;
 esac
 [[ -z $OUT ]] && OUT=$(mktemp -d "${TMPDIR:-/tmp}/dp-hil-$CASE.XXXXXX")
 mkdir -p "$OUT"
@@ -124,7 +135,7 @@ done
 
 echo "run_closed_loop.sh: case $CASE, clock $CLOCK, time scale $K, $DURATION s, GNSS $GNSS_HZ Hz, logs in $OUT"
 start=$(date +%s)
-"$REPO/tests/hil/run_with_vcan.sh" --mode "$MODE" --clock "$CLOCK" --timeout 1800 --share "$REPO" --share "$OUT" \
+"$REPO/tests/hil/run_with_vcan.sh" --mode "$MODE" --clock "$CLOCK" "${HARNESS[@]}" --timeout 1800 --share "$REPO" --share "$OUT" \
   --share "$BUILD" --libs-for "$DPFW" --libs-for "$DPCTL" -- \
   bash "$HERE/closed_loop_guest.sh" ${FAULTS:+--faults "$FAULTS"} "${RESTART[@]}" "${ATTACKS[@]}" "${VESSEL[@]}" "$OUT/bin/dp-plant-node" "$OUT/bin/dpfw" "$OUT/bin/dpctl" "$SCENARIO" "$OUT" "$K" "$DURATION" \
   "$GNSS_HZ" "${SETPOINT[@]}"
@@ -156,6 +167,8 @@ case $CASE in
       --max-tv-limits-per-100s 5.0 ;;
   faults)
     /usr/bin/python3 "$HERE/check_faults.py" "$OUT" "$FAULTS" --hold-s "$DURATION" ;;
+  bus_faults)
+    /usr/bin/python3 "$HERE/check_bus_faults.py" "$OUT" "$FAULTS" --hold-s "$DURATION" ;;
   attacks)
     /usr/bin/python3 "$HERE/check_attacks.py" "$OUT" ;;
   restart)

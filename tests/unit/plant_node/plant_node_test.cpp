@@ -247,7 +247,9 @@ TEST_F(PlantNodeTest, EveryPgnAtItsSensorRateAndDecodableToThePlantValues) {
           EXPECT_NEAR(in.wind.value.angle_rad, pub[j].b, 0.5e-4 + 1e-12);
           break;
         case dp::faults::UnitKind::kThruster:
-          ADD_FAILURE() << "a published sample of a thruster";
+        case dp::faults::UnitKind::kSensorBus:
+        case dp::faults::UnitKind::kControlBus:
+          ADD_FAILURE() << "a published sample of a thruster or a bus";
           break;
       }
       ++checked;

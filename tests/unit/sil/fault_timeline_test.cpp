@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -132,6 +136,97 @@ TEST(FaultTimeline, RefusesBadFilesWithFieldAndReason) {
   auto missing = load_fault_timeline("/nonexistent/timeline.toml");
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.error().file, "/nonexistent/timeline.toml");
+}
+
+// Bus faults (HIL only): their parameters, and the refusals of bad ones.
+TEST(FaultTimeline, ReadsBusFaults) {
+  const FaultTimeline tl = parse_ok(
+      "[[fault]]\nunit = \"sensor_bus\"\nkind = \"frame_loss\"\nstart_s = 10\nduration_s = 5\n"
+      "percent = 30\n"
+      "[[fault]]\nunit = \"control_bus\"\nkind = \"frame_delay\"\nstart_s = 20\n"
+      "duration_s = 5\ndelay_ms = 50\njitter_ms = 20\n"
+      "[[fault]]\nunit = \"sensor_bus\"\nkind = \"frame_corrupt\"\nstart_s = 30\n"
+      "duration_s = 5\npercent = 1.5\n"
+      "[[fault]]\nunit = \"control_bus\"\nkind = \"interface_down\"\nstart_s = 40\n"
+      "duration_s = 5\n"
+      "[[fault]]\nunit = \"control_bus\"\nkind = \"babbler\"\nstart_s = 50\nduration_s = 5\n"
+      "id = \"0x001\"\nrate_hz = 2000\n"
+      "[[fault]]\nunit = \"sensor_bus\"\nkind = \"babbler\"\nstart_s = 60\nduration_s = 5\n"
+      "id = \"0x09F80210\"\nrate_hz = 100\n");
+  ASSERT_EQ(tl.faults.size(), 6U);
+  EXPECT_EQ(tl.faults[0].unit.kind, UnitKind::kSensorBus);
+  EXPECT_EQ(tl.faults[0].label, "fault[0] sensor_bus frame_loss");
+  EXPECT_DOUBLE_EQ(tl.faults[0].bus.percent, 30.0);
+  EXPECT_DOUBLE_EQ(tl.faults[1].bus.delay_ms, 50.0);
+  EXPECT_DOUBLE_EQ(tl.faults[1].bus.jitter_ms, 20.0);
+  EXPECT_DOUBLE_EQ(tl.faults[2].bus.percent, 1.5);
+  EXPECT_EQ(tl.faults[3].kind, FaultKind::kInterfaceDown);
+  EXPECT_EQ(tl.faults[4].bus.id, 0x001U);
+  EXPECT_FALSE(tl.faults[4].bus.extended);
+  EXPECT_DOUBLE_EQ(tl.faults[4].bus.rate_hz, 2000.0);
+  EXPECT_EQ(tl.faults[5].bus.id, 0x09F80210U);
+  EXPECT_TRUE(tl.faults[5].bus.extended);
+  for (const Fault& f : tl.faults) {
+    EXPECT_TRUE(is_bus_fault(f.kind));
+    EXPECT_TRUE(is_bus(f.unit.kind));
+    EXPECT_FALSE(is_thruster_fault(f.kind));
+  }
+}
+
+TEST(FaultTimeline, RefusesBadBusFaults) {
+  auto bus = [](const std::string& unit, const std::string& kind, const std::string& rest) {
+    return kHeader + "[[fault]]\nunit = \"" + unit + "\"\nkind = \"" + kind + "\"\nstart_s = 1\n" +
+           rest;
+  };
+  refused(bus("sensor_bus", "freeze", ""), "fault[0].kind", "does not apply to a bus");
+  refused(bus("gnss1", "frame_loss", "percent = 5\n"), "fault[0].kind",
+          "does not apply to a sensor");
+  refused(bus("sensor_bus", "frame_loss", ""), "fault[0].percent", "missing field");
+  refused(bus("sensor_bus", "frame_loss", "percent = 0\n"), "fault[0].percent", "(0, 100]");
+  refused(bus("sensor_bus", "frame_corrupt", "percent = 101\n"), "fault[0].percent", "(0, 100]");
+  refused(bus("sensor_bus", "frame_loss", "percent = 5\ndelay_ms = 3\n"), "fault[0].delay_ms",
+          "unknown field for sensor_bus frame_loss");
+  refused(bus("control_bus", "frame_delay", "delay_ms = 10\njitter_ms = 20\n"),
+          "fault[0].jitter_ms", "[0, delay_ms]");
+  refused(bus("control_bus", "babbler", "id = \"0x800\"\nrate_hz = 10\n"), "fault[0].id",
+          "11 bits");
+  refused(bus("control_bus", "babbler", "id = \"12\"\nrate_hz = 10\n"), "fault[0].id",
+          "expected 0x and 3 hex digits");
+  refused(bus("control_bus", "babbler", "id = \"0x2000000A\"\nrate_hz = 10\n"), "fault[0].id",
+          "29 bits");
+  refused(bus("control_bus", "babbler", "id = \"0x001\"\nrate_hz = 0.5\n"), "fault[0].rate_hz",
+          "[1, 10000]");
+  refused(bus("control_bus", "babbler", "rate_hz = 10\n"), "fault[0].id", "missing field");
+}
+
+// dp-sim has no buses: a scenario whose timeline has a bus fault is refused, naming it.
+TEST(FaultTimeline, SilRefusesBusFaults) {
+  const std::string dir = ::testing::TempDir() + "/bus_fault_sil";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream t(dir + "/t.toml");
+    t << kHeader << "[[fault]]\nunit = \"control_bus\"\nkind = \"interface_down\"\n"
+      << "start_s = 10\nduration_s = 5\n";
+    std::ifstream base(std::string(DP_SIL_SCENARIO_DIR) + "/faults/hold_c2_fault.toml");
+    std::stringstream text;
+    text << base.rdbuf();
+    std::ofstream sc(dir + "/s.toml");
+    std::string body = text.str();
+    // The base scenario's paths are relative to its folder: made absolute here.
+    const std::string folder = std::string(DP_SIL_SCENARIO_DIR) + "/faults/";
+    for (const char* key : {"scenario = \"", "vessel = \""}) {
+      for (std::size_t at = body.find(key); at != std::string::npos; at = body.find(key, at + 1U)) {
+        body.insert(at + std::strlen(key), folder);
+      }
+    }
+    sc << body << "\n[faults]\nfile = \"" << dir << "/t.toml\"\n";
+  }
+  auto r = sil::load_sil_scenario(dir + "/s.toml");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message().find("fault[0] control_bus interface_down: a bus fault needs the "
+                                     "HIL's real buses"),
+            std::string::npos)
+      << r.error().message();
 }
 
 class Injector : public ::testing::Test {

@@ -1,0 +1,197 @@
+#include "sim_host/can_node/bus_fault_injector.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <csignal>
+#include <cstdio>
+#include <stdexcept>
+#include <utility>
+
+extern char** environ;  // NOLINT(readability-redundant-declaration): POSIX, for posix_spawnp
+
+namespace dp::sim {
+namespace {
+
+using faults::Fault;
+using faults::FaultKind;
+
+bool uses_qdisc(FaultKind k) {
+  return k == FaultKind::kFrameLoss || k == FaultKind::kFrameDelay || k == FaultKind::kFrameCorrupt;
+}
+
+std::string joined(const std::vector<std::string>& argv) {
+  std::string s;
+  for (const std::string& a : argv) {
+    s += (s.empty() ? "" : " ") + a;
+  }
+  return s;
+}
+
+// Starts argv[0] (looked up on PATH); -1 if it cannot be started.
+pid_t spawn(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  args.reserve(argv.size() + 1U);
+  for (const std::string& a : argv) {
+    args.push_back(const_cast<char*>(a.c_str()));  // NOLINT(cppcoreguidelines-pro-type-const-cast)
+  }
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0) {
+    return -1;
+  }
+  return pid;
+}
+
+// Runs argv to its end: "" or why it failed.
+std::string run(const std::vector<std::string>& argv) {
+  const pid_t pid = spawn(argv);
+  if (pid < 0) {
+    return "cannot start \"" + joined(argv) + "\" (" + argv[0] + " not on PATH?)";
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    return "\"" + joined(argv) + "\" failed (exit " +
+           std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + "; root needed)";
+  }
+  return "";
+}
+
+std::string number(double v) {
+  std::array<char, 32> b{};
+  std::snprintf(b.data(), b.size(), "%g", v);
+  return b.data();
+}
+
+std::string hex_id(const faults::BusFaultParams& p) {
+  std::array<char, 16> b{};
+  std::snprintf(b.data(), b.size(), p.extended ? "%08X" : "%03X", p.id);
+  return b.data();
+}
+
+std::vector<std::string> netem_args(const Fault& f, const std::string& dev) {
+  std::vector<std::string> a{"tc", "qdisc", "replace", "dev", dev, "root", "netem"};
+  switch (f.kind) {
+    case FaultKind::kFrameLoss:
+      a.insert(a.end(), {"loss", number(f.bus.percent) + "%"});
+      break;
+    case FaultKind::kFrameDelay:
+      a.insert(a.end(), {"delay", number(f.bus.delay_ms) + "ms"});
+      if (f.bus.jitter_ms > 0.0) {
+        a.push_back(number(f.bus.jitter_ms) + "ms");
+      }
+      break;
+    case FaultKind::kFrameCorrupt:
+      a.insert(a.end(), {"corrupt", number(f.bus.percent) + "%"});
+      break;
+    default:
+      break;
+  }
+  return a;
+}
+
+}  // namespace
+
+BusFaultInjector::BusFaultInjector(const faults::FaultTimeline& timeline,
+                                   std::string sensor_interface, std::string control_interface)
+    : timeline_(timeline),
+      sensor_if_(std::move(sensor_interface)),
+      control_if_(std::move(control_interface)) {
+  for (std::size_t i = 0; i < timeline_.faults.size(); ++i) {
+    if (faults::is_bus_fault(timeline_.faults[i].kind)) {
+      faults_.push_back(Active{i});
+    }
+  }
+  for (std::size_t x = 0; x < faults_.size(); ++x) {
+    for (std::size_t y = x + 1U; y < faults_.size(); ++y) {
+      const Fault& a = timeline_.faults[faults_[x].index];
+      const Fault& b = timeline_.faults[faults_[y].index];
+      const bool overlap = a.start_s < b.end_s() && b.start_s < a.end_s();
+      const bool clash = (uses_qdisc(a.kind) && uses_qdisc(b.kind)) ||
+                         a.kind == FaultKind::kInterfaceDown || b.kind == FaultKind::kInterfaceDown;
+      if (a.unit.kind == b.unit.kind && overlap && clash) {
+        throw std::invalid_argument(
+            (timeline_.file.empty() ? "" : timeline_.file + ": ") + b.label + ": overlaps " +
+            a.label +
+            " on the same bus (one netem qdisc per interface; nothing beside a link down)");
+      }
+    }
+  }
+}
+
+BusFaultInjector::~BusFaultInjector() {
+  for (Active& a : faults_) {
+    if (a.started && !a.cleared) {
+      (void)clear(a, -1.0);
+    }
+  }
+}
+
+const std::string& BusFaultInjector::interface_of(const Fault& f) const {
+  return f.unit.kind == faults::UnitKind::kSensorBus ? sensor_if_ : control_if_;
+}
+
+std::string BusFaultInjector::start(Active& a, double t_s) {
+  const Fault& f = timeline_.faults[a.index];
+  const std::string& dev = interface_of(f);
+  std::vector<std::string> argv;
+  if (uses_qdisc(f.kind)) {
+    argv = netem_args(f, dev);
+  } else if (f.kind == FaultKind::kInterfaceDown) {
+    argv = {"ip", "link", "set", dev, "down"};
+  } else {  // babbler: random data, as fast as the gap allows, ENOBUFS ignored (a babbler)
+    argv = {"cangen", dev, "-I", hex_id(f.bus), "-L", "8", "-g", number(1000.0 / f.bus.rate_hz),
+            "-i"};
+    if (f.bus.extended) {
+      argv.emplace_back("-e");
+    }
+    a.babbler = spawn(argv);
+    a.started = true;
+    events_.push_back({t_s, a.index, true, joined(argv)});
+    return a.babbler < 0 ? "cannot start \"" + joined(argv) + "\" (can-utils)" : "";
+  }
+  a.started = true;
+  events_.push_back({t_s, a.index, true, joined(argv)});
+  return run(argv);
+}
+
+std::string BusFaultInjector::clear(Active& a, double t_s) {
+  const Fault& f = timeline_.faults[a.index];
+  const std::string& dev = interface_of(f);
+  a.cleared = true;
+  if (f.kind == FaultKind::kBabbler) {
+    if (a.babbler > 0) {
+      kill(a.babbler, SIGTERM);
+      int status = 0;
+      (void)waitpid(a.babbler, &status, 0);
+      a.babbler = -1;
+    }
+    events_.push_back({t_s, a.index, false, "kill cangen"});
+    return "";
+  }
+  const std::vector<std::string> argv =
+      uses_qdisc(f.kind) ? std::vector<std::string>{"tc", "qdisc", "del", "dev", dev, "root"}
+                         : std::vector<std::string>{"ip", "link", "set", dev, "up"};
+  events_.push_back({t_s, a.index, false, joined(argv)});
+  return run(argv);
+}
+
+std::string BusFaultInjector::poll(double t_s) {
+  for (Active& a : faults_) {
+    const Fault& f = timeline_.faults[a.index];
+    if (!a.started && t_s >= f.start_s) {
+      if (std::string e = start(a, t_s); !e.empty()) {
+        return f.label + ": " + e;
+      }
+    }
+    if (a.started && !a.cleared && t_s >= f.end_s()) {
+      if (std::string e = clear(a, t_s); !e.empty()) {
+        return f.label + ": " + e;
+      }
+    }
+  }
+  return "";
+}
+
+}  // namespace dp::sim

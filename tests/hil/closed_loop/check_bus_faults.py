@@ -1,0 +1,171 @@
+#!/usr/bin/python3
+"""Checks of the HIL bus-fault run (issue 13; run under Debian's /usr/bin/python3).
+
+    check_bus_faults.py OUT_DIR TIMELINE.toml [--hold-s 600]
+
+dp-plant-node applied TIMELINE's bus faults to the VM's vcan interfaces (tc netem, ip link,
+cangen: sim_host/can_node/bus_fault_injector.hpp) while dpfw held station. Asserted (exit 1 on a
+failure), from the plant's truth (OUT_DIR/plant/truth.csv), its bus recording and dpfw's log:
+- every fault of the timeline started and cleared, each with the command that applied it
+  (dp-plant-node's "bus fault start|clear" lines);
+- position within 5 m of the setpoint dpfw holds and heading within 3 deg, from the engage to
+  the end (issue 13's criteria; total motion, waves included);
+- DP kept: every dpfw row from the engage to the end is in DP or DP degraded (never STANDBY),
+  and the last one is in DP;
+- an interface that goes down raises its bus alarm (sensor_bus_down, control_bus_down) within
+  1 s, and the alarm clears within 5 s of the interface coming up;
+- dpfw's loop kept its timing through all of it (loop.overruns 0), the babbler's flood included.
+Printed per fault: the alarms that rose while it lasted (and up to 5 s after) with their rising
+edges, the changes to DP degraded, the largest excursion meanwhile; for the babbler, how many of
+its frames the bus carried and how many reached dpfw's decoder (its kernel acceptance filters
+pass only the identifiers it reads). Printed, not asserted: issue 13's "one fault, one alert" per
+fault, from dpfw's alert log (GOAL line, met or NOT MET: a frame loss on the control bus raises
+thruster_feedback_lost again and again today).
+"""
+import argparse
+import os
+import re
+import sys
+
+import numpy as np
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from closed_loop_lib import (ALERT_LINE, alarm_names, check, engaged_run, finish,  # noqa: E402
+                             plant_output, read_csv, setpoint_errors, timeline_faults)
+
+ALARMS = alarm_names()  # firmware/app/alarms.hpp
+ALIGN_S = 0.3  # dpfw's rows are on plant time within the engage's latency (check_faults.py)
+MAX_EXCURSION_M = 5.0
+MAX_HEADING_DEG = 3.0
+DOWN_RAISE_S = 1.0
+DOWN_CLEAR_S = 5.0
+BUS_ALARM = {"sensor_bus": "sensor_bus_down", "control_bus": "control_bus_down"}
+
+
+def counters(path):
+    out = {}
+    with open(path) as f:
+        for line in f:
+            m = re.match(r"^([a-z_0-9.]+) (-?\d+)$", line.strip())
+            if m:
+                out[m.group(1)] = int(m.group(2))
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("out_dir")
+    ap.add_argument("timeline")
+    ap.add_argument("--hold-s", type=float, default=600.0)
+    ap.add_argument("--control-if", default="vcan1")
+    a = ap.parse_args()
+    faults = timeline_faults(a.timeline)
+
+    plant_out = plant_output(a.out_dir)
+    events = re.findall(r"^dp-plant-node: bus fault (start|clear) fault\[(\d+)\] (\S+) (\S+) at "
+                        r"([-\d.e+]+) s: (.*)$", plant_out, re.M)
+    started = {int(i): (float(t), cmd) for e, i, _, _, t, cmd in events if e == "start"}
+    cleared = {int(i): (float(t), cmd) for e, i, _, _, t, cmd in events if e == "clear"}
+    for i, fa in enumerate(faults):
+        ok = i in started and i in cleared
+        check(ok, "fault[%d] %s %s started and cleared" % (i, fa["unit"], fa["kind"]))
+        if ok:
+            print("fault[%d] %s %s: %.2f s \"%s\", %.2f s \"%s\"" % (
+                i, fa["unit"], fa["kind"], started[i][0], started[i][1], cleared[i][0],
+                cleared[i][1]))
+
+    run = engaged_run(a.out_dir)
+    if run is None:
+        return finish()
+    truth, t_engage, _, offset, setpoint = run
+    t = truth["time_s"]
+    win = (t >= t_engage) & (t <= t_engage + a.hold_s)
+    pos, head = setpoint_errors(truth, setpoint)
+    print("excursion_max_m %.3f heading_max_deg %.3f (engage to +%.0f s)" % (
+        float(pos[win].max()), float(head[win].max()), a.hold_s))
+    check(float(pos[win].max()) <= MAX_EXCURSION_M,
+          "position within %.0f m of the setpoint" % MAX_EXCURSION_M)
+    check(float(head[win].max()) <= MAX_HEADING_DEG, "heading within %.0f deg" % MAX_HEADING_DEG)
+
+    # dpfw.csv has every row (STANDBY too); engaged_run's rows are the DP ones.
+    with open(os.path.join(a.out_dir, "dpfw.out")) as f:
+        alert_log = [(float(m.group(4)) - offset, m.group(1) + (" (%s %s)" % (m.group(2), m.group(3))
+                                                                 if m.group(2) else ""))
+                     for m in (ALERT_LINE.search(ln.strip()) for ln in f) if m]
+    rows = read_csv(os.path.join(a.out_dir, "dpfw.csv"))
+    dt = np.array([float(r["time_s"]) for r in rows]) - offset  # on plant time
+    mode = np.array([int(r["mode"]) for r in rows])
+    alarms = np.array([int(r["alarms"]) for r in rows])
+    after = dt >= t_engage + 1.0
+    left = dt[after & (mode != 1) & (mode != 2)]
+    check(len(left) == 0, "DP or DP degraded from the engage to the end, never STANDBY" +
+          ("" if len(left) == 0 else " (STANDBY at %.1f s plant time)" % left[0]))
+    check(len(mode) > 0 and mode[-1] == 1, "in DP at the end")
+
+    for i, fa in enumerate(faults):
+        if i not in started or i not in cleared:
+            continue
+        t0, t1 = started[i][0], cleared[i][0]
+        inside = (dt >= t0 - ALIGN_S) & (dt <= t1 + 5.0)
+        before = alarms[dt < t0 - ALIGN_S]
+        pre = int(before[-1]) if len(before) else 0
+        edges = {}
+        prev = pre
+        for v in alarms[inside]:
+            for k, n in enumerate(ALARMS):
+                if (int(v) >> k) & 1 and not (prev >> k) & 1:
+                    edges[n] = edges.get(n, 0) + 1
+            prev = int(v)
+        m = mode[inside]
+        degraded = int(np.sum((m[1:] == 2) & (m[:-1] != 2))) + int(len(m) > 0 and m[0] == 2)
+        w = (t >= t0) & (t <= t1 + 5.0)
+        print("fault[%d] %s %s %.0f-%.0f s: alarms raised %s; to DP degraded %d times; excursion "
+              "max %.2f m, heading %.2f deg" % (
+                  i, fa["unit"], fa["kind"], t0, t1,
+                  ",".join("%s x%d" % kv for kv in edges.items()) or "none", degraded,
+                  float(pos[w].max()), float(head[w].max())))
+        alerts = [n for x, n in alert_log if t0 - ALIGN_S <= x <= t1 + 5.0]
+        print("GOAL fault[%d] %s %s: at most one alert: %s (%d raised: %s)" % (
+            i, fa["unit"], fa["kind"], "met" if len(alerts) <= 1 else "NOT MET", len(alerts),
+            ", ".join(alerts) or "none"))
+        if fa["kind"] == "interface_down":
+            bit = 1 << ALARMS.index(BUS_ALARM[fa["unit"]])
+            up = [x for x, v in zip(dt, alarms) if x >= t0 - ALIGN_S and (v & bit)]
+            delay = up[0] - t0 if up else float("inf")
+            down = [x for x, v in zip(dt, alarms) if x >= t1 and not (v & bit)]
+            gone = down[0] - t1 if down else float("inf")
+            print("fault[%d]: %s raised after %.2f s, cleared %.2f s after the link came up"
+                  % (i, BUS_ALARM[fa["unit"]], delay, gone))
+            check(delay <= DOWN_RAISE_S + ALIGN_S,
+                  "fault[%d] %s down: %s within %.0f s" % (i, fa["unit"], BUS_ALARM[fa["unit"]],
+                                                          DOWN_RAISE_S))
+            check(gone <= DOWN_CLEAR_S + ALIGN_S,
+                  "fault[%d] %s up again: %s cleared within %.0f s" % (
+                      i, fa["unit"], BUS_ALARM[fa["unit"]], DOWN_CLEAR_S))
+
+    babblers = [fa for fa in faults if fa["kind"] == "babbler" and fa["unit"] == "control_bus"]
+    if babblers:
+        ids = {int(fa["id"], 16) for fa in babblers}
+        n = 0
+        with open(os.path.join(a.out_dir, "plant", "bus.log")) as f:
+            for line in f:
+                parts = line.split(" ")
+                if len(parts) == 3 and parts[1] == a.control_if:
+                    if int(parts[2].split("#")[0], 16) in ids:
+                        n += 1
+        print("babbler_frames_on_the_bus %d (the plant's recording)" % n)
+        check(n > 0, "the babbler flooded the control bus")
+    c = counters(os.path.join(a.out_dir, "dpfw.out"))
+    print("dpfw: decoder.unknown_id %d, decoder.e2e_rejected %d, decoder.wrong_length %d, "
+          "control_bus.rx_kernel_drops %d, control_bus.tx_expired %d, loop.cycles %d, "
+          "loop.overruns %d" % tuple(c.get(k, -1) for k in (
+              "decoder.unknown_id", "decoder.e2e_rejected", "decoder.wrong_length",
+              "control_bus.rx_kernel_drops", "control_bus.tx_expired", "loop.cycles",
+              "loop.overruns")))
+    check(c.get("loop.cycles", 0) > 1000 and c.get("loop.overruns", -1) == 0,
+          "dpfw's loop kept its timing (no overrun)")
+    return finish()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
