@@ -179,10 +179,12 @@ enum class AlertPriority : std::uint8_t { kAlarm = 1, kWarning = 2, kCaution = 3
 }
 
 /// The alarms that cause alarm `a` when they hold (bit field; 0: none): one fault, one alert.
-/// A bus down times out everything behind it; every position reference lost is dead reckoning;
-/// every gyro lost is heading lost. The alert manager does not raise a consequence while one of
-/// its causes holds (it is in the cause's alert), and raises it when the cause has gone and the
-/// consequence stays. O(1).
+/// A bus down times out everything behind it (the control bus: the thrusters' feedback, so no
+/// thruster is available and the demand cannot be met, and the operator panel's heartbeat);
+/// every position reference lost
+/// is dead reckoning; every gyro lost is heading lost. The alert manager does not raise a
+/// consequence while one of its causes holds (it is in the cause's alert), and raises it when the
+/// cause has gone and the consequence stays. O(1).
 [[nodiscard]] constexpr std::uint32_t alarm_causes(Alarm a) noexcept {
   const std::uint32_t sensor_bus = alarm_bit(Alarm::kSensorBusDown);
   switch (a) {
@@ -200,6 +202,9 @@ enum class AlertPriority : std::uint8_t { kAlarm = 1, kWarning = 2, kCaution = 3
     case Alarm::kRateOfTurnLost:
       return sensor_bus;
     case Alarm::kThrusterFeedbackLost:
+    case Alarm::kNoThrusterAvailable:
+    case Alarm::kOperatorHeartbeatLost:
+    case Alarm::kSaturation:  // no thruster to allocate to while the bus is down
       return alarm_bit(Alarm::kControlBusDown);
     default:
       return 0U;

@@ -23,9 +23,11 @@ constexpr bool needs_ack(AlertState s) noexcept {
 
 }  // namespace
 
-void AlertManager::reset(TimeNs startup_inhibit_ns) noexcept {
+void AlertManager::reset(TimeNs startup_inhibit_ns, TimeNs cause_hold_ns) noexcept {
   startup_inhibit_ns_ = startup_inhibit_ns > 0 ? startup_inhibit_ns : 0;
+  cause_hold_ns_ = cause_hold_ns > 0 ? cause_hold_ns : 0;
   started_ns_ = -1;
+  last_on_ns_.fill(-1);
   records_.fill(AlertRecord{});
   ring_.fill(AlertChange{});
   sequence_ = 0U;
@@ -68,6 +70,16 @@ void AlertManager::update(std::uint32_t alarms, const std::array<std::uint32_t, 
     started_ns_ = now_ns;
   }
   const bool inhibited = now_ns - started_ns_ < startup_inhibit_ns_;
+  // The causes that hold, or held less than cause_hold_ns_ ago.
+  std::uint32_t causes = alarms;
+  for (std::size_t b = 0U; b < kAlarmCount; ++b) {
+    const std::uint32_t bit = std::uint32_t{1U} << b;
+    if ((alarms & bit) != 0U) {
+      last_on_ns_[b] = now_ns;
+    } else if (last_on_ns_[b] >= 0 && now_ns - last_on_ns_[b] < cause_hold_ns_) {
+      causes |= bit;
+    }
+  }
   for (std::size_t b = 0U; b < kAlarmCount; ++b) {
     const auto a = static_cast<Alarm>(b);
     const bool caution = alarm_priority(a) == AlertPriority::kCaution;
@@ -85,7 +97,7 @@ void AlertManager::update(std::uint32_t alarms, const std::array<std::uint32_t, 
       }
       const bool active = r.state == AlertState::kActiveUnacknowledged ||
                           r.state == AlertState::kActiveAcknowledged;
-      if (on && !active && (alarms & alarm_causes(a)) != 0U) {
+      if (on && !active && (causes & alarm_causes(a)) != 0U) {
         if (!r.aggregated) {
           counters_.aggregated.increment();
         }

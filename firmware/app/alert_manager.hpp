@@ -138,13 +138,16 @@ class AlertManager {
   /// Back to every alert normal, no changes. Conditions present in the first
   /// `startup_inhibit_ns` after the first update() are not alerts (an input that has not had its
   /// timeout to arrive yet is not a fault: a start-up flood is noise to the operator); one still
-  /// present after the window raises then. Counted in startup_inhibited. O(instances).
-  void reset(TimeNs startup_inhibit_ns = 0) noexcept;
+  /// present after the window raises then. Counted in startup_inhibited. A cause counts as
+  /// holding for `cause_hold_ns` after it cleared (below). O(instances).
+  void reset(TimeNs startup_inhibit_ns = 0, TimeNs cause_hold_ns = 0) noexcept;
 
   /// This cycle's conditions: `alarms` (bit field, alarms.hpp) and, for the alarms of a unit
   /// kind, `units[alarm]` (bit k = unit k). Raises, rectifies and clears alerts. A condition
-  /// that rises while one of its causes holds (alarm_causes(), this cycle's `alarms`) is not
-  /// raised but counted in `aggregated`; if it outlasts its causes it raises then. O(instances).
+  /// that rises while one of its causes holds (alarm_causes(), this cycle's `alarms`, or a cause
+  /// that cleared less than cause_hold_ns ago: the inputs behind a bus that came back need their
+  /// first frames and checks) is not raised but counted in `aggregated`; if it outlasts its
+  /// causes and that hold it raises then. O(instances).
   void update(std::uint32_t alarms, const std::array<std::uint32_t, kAlarmCount>& units,
               TimeNs now_ns) noexcept;
 
@@ -186,7 +189,10 @@ class AlertManager {
   std::uint32_t sequence_{0U};
   std::size_t standing_{0U};
   TimeNs startup_inhibit_ns_{0};
+  TimeNs cause_hold_ns_{0};
   TimeNs started_ns_{-1};  ///< time of the first update(), -1 before
+  /// Per alarm bit, the last update() in which it was on (-1: never): the cause hold.
+  std::array<TimeNs, kAlarmCount> last_on_ns_{};
   /// Unacknowledged alerts per priority (index AlertPriority value).
   std::array<std::size_t, 4> unacked_{};
   AlertCounters counters_{};

@@ -221,11 +221,14 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   // Start-up: no alert until every input has had its loss timeout to arrive.
   const LossTimeouts& lt = c.timeouts;
   alerts_.reset(std::max({lt.operator_heartbeat_ns, lt.thruster_feedback_ns, lt.rate_of_turn_ns,
-                          lt.attitude_ns, lt.wind_ns}));
+                          lt.attitude_ns, lt.wind_ns}),
+                c.alarm_settings.cause_hold_ns);
   alert_tx_cursor_ = 0U;
   alert_repeat_cursor_ = 0U;
   version_countdown_ = 0U;
   saturation_delay_.reset();
+  sensor_bus_down_delay_.reset();
+  control_bus_down_delay_.reset();
   consequence_delay_.reset();
   for (AlarmDelay& d : position_rejected_delay_) {
     d.reset();
@@ -807,8 +810,12 @@ std::uint32_t DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
   }
   auth_rejected_units_ = 0U;
   set(alarms, Alarm::kOperatorHeartbeatLost, !health_.operator_alive);
-  set(alarms, Alarm::kSensorBusDown, !health_.sensor_bus_up);
-  set(alarms, Alarm::kControlBusDown, !health_.control_bus_up);
+  // A bus that comes and goes while an interface restarts is one alert (the off-delay).
+  const TimeNs bus_hold = cfg_.alarm_settings.bus_down_hold_ns;
+  set(alarms, Alarm::kSensorBusDown,
+      sensor_bus_down_delay_.update(!health_.sensor_bus_up, now_ns, 0, bus_hold));
+  set(alarms, Alarm::kControlBusDown,
+      control_bus_down_delay_.update(!health_.control_bus_up, now_ns, 0, bus_hold));
   set(alarms, Alarm::kSensorBusErrorPassive, buses.sensor_error_passive);
   set(alarms, Alarm::kControlBusErrorPassive, buses.control_error_passive);
   // Modes and setpoint.

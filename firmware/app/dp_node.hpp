@@ -82,6 +82,13 @@ struct AlarmSettings {
   /// kFrameAuthRejected's off-delay: raised at the first rejected frame, it stays until the
   /// identifier has been quiet for this long (one alert per attack, not one per frame). >= 0.
   TimeNs frame_auth_rejected_hold_ns{10 * kNsPerS};
+  /// One fault, one alert (AlertManager::reset): a cause counts as holding this long after it
+  /// cleared, so the consequences that clear on the first frames after a bus came back are not
+  /// raised. >= 0.
+  TimeNs cause_hold_ns{5 * kNsPerS};
+  /// Off-delay of sensor_bus_down and control_bus_down: raised, they stay until the bus has
+  /// been up for this long (an interface coming and going is one alert). >= 0.
+  TimeNs bus_down_hold_ns{2 * kNsPerS};
 };
 
 /// The authenticated control bus (issue 16; firmware/security/frame_auth.hpp): what this node
@@ -415,6 +422,8 @@ class DpNode {
   bool allocation_ok_{true};
   bool estimator_ok_{false};
   AlarmDelay saturation_delay_{};
+  AlarmDelay sensor_bus_down_delay_{};
+  AlarmDelay control_bus_down_delay_{};
   AlarmDelay consequence_delay_{};
   std::array<AlarmDelay, kMaxPositionRefs> position_rejected_delay_{};
   std::array<AlarmDelay, kMaxHeadingSensors> heading_rejected_delay_{};

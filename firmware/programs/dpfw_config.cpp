@@ -208,7 +208,7 @@ struct Reader {
 };
 
 // Sensor source fields come from the sensor registry (app::SensorDevice::config_key).
-constexpr std::array<const char*, 60> kKnownFields{"name",
+constexpr std::array<const char*, 62> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -248,6 +248,8 @@ constexpr std::array<const char*, 60> kKnownFields{"name",
                                                    "alarm_delay_reference_rejected_s",
                                                    "alarm_hold_reference_rejected_s",
                                                    "alarm_hold_frame_auth_rejected_s",
+                                                   "alarm_cause_hold_s",
+                                                   "alarm_hold_bus_down_s",
                                                    "auth_freshness_window_s",
                                                    "auth_pair_timeout_s",
                                                    "saturation_shortfall_ratio",
@@ -414,6 +416,8 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   r.seconds("alarm_delay_reference_rejected_s", n.alarm_settings.reference_rejected_ns);
   r.seconds("alarm_hold_reference_rejected_s", n.alarm_settings.reference_rejected_hold_ns);
   r.seconds("alarm_hold_frame_auth_rejected_s", n.alarm_settings.frame_auth_rejected_hold_ns);
+  r.seconds("alarm_cause_hold_s", n.alarm_settings.cause_hold_ns);
+  r.seconds("alarm_hold_bus_down_s", n.alarm_settings.bus_down_hold_ns);
   double window_s = static_cast<double>(n.security.verifier.window_ms) * 1e-3;
   r.number("auth_freshness_window_s", window_s, 0.001, 3600.0, "expected 0.001..3600 s");
   n.security.verifier.window_ms = static_cast<std::int64_t>(std::llround(window_s * 1e3));

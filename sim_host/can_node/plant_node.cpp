@@ -68,6 +68,10 @@ PlantNodeConfig plant_node_config_for(const app::DecoderConfig& decoder) {
   cfg.gyro_sources = decoder.sources[app::kGyroDevice];
   cfg.mru_sources = decoder.sources[app::kMruDevice];
   cfg.wind_source = decoder.sources[app::kWindDevice][0];
+  // The drives check dpfw's command stream as dpfw checks their feedback (one E2E setting for
+  // the bus, firmware/config/dpfw_defaults.json).
+  cfg.e2e_max_delta = decoder.e2e_max_delta;
+  cfg.e2e_sync_frames = decoder.e2e_sync_frames;
   cfg.rate_of_turn_source = app::kNoSource;
   for (const std::uint8_t g : decoder.sources[app::kGyroDevice]) {
     if (g != app::kNoSource) {

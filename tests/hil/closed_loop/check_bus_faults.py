@@ -19,8 +19,8 @@ Printed per fault: the alarms that rose while it lasted (and up to 5 s after) wi
 edges, the changes to DP degraded, the largest excursion meanwhile; for the babbler, how many of
 its frames the bus carried and how many reached dpfw's decoder (its kernel acceptance filters
 pass only the identifiers it reads). Printed, not asserted: issue 13's "one fault, one alert" per
-fault, from dpfw's alert log (GOAL line, met or NOT MET: a frame loss on the control bus raises
-thruster_feedback_lost again and again today).
+fault, from dpfw's alert log (GOAL line, met or NOT MET: netem draws its losses at random, so a
+heavy loss of a slow sensor's frames may or may not time it out in a given run).
 """
 import argparse
 import os

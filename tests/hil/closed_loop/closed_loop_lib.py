@@ -42,8 +42,10 @@ def finish():
 
 
 # dpfw's event log of the alert manager (firmware/app/alert_manager.hpp): "dpfw: alert raised
-# NAME [(KIND N)] at T s [PRIORITY]", T on dpfw's clock.
-ALERT_LINE = re.compile(r"dpfw: alert raised (\w+)(?: \(([a-z ]+) (\d+)\))? at ([-\d.]+) s \[(\w+)\]$")
+# NAME [(KIND N)] at T s [PRIORITY]", T on dpfw's clock; KIND and N are None for a unit that is a
+# frame ("(OperatorCommand 0x100)", frame_auth_rejected).
+ALERT_LINE = re.compile(
+    r"dpfw: alert raised (\w+)(?: \(([a-z ]+) (\d+)\)| \([^)]*\))? at ([-\d.]+) s \[(\w+)\]$")
 
 
 def timeline_faults(path):

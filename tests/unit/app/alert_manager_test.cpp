@@ -118,6 +118,53 @@ TEST(AlertManager, OneFaultOneAlert) {
   EXPECT_EQ(g.m.counters().aggregated.value(), 6U);
 }
 
+// The cause hold: consequences that clear within it after their cause cleared are no alerts;
+// one that outlasts it raises then.
+TEST(AlertManager, ACauseHoldsForItsHoldTimeAfterItCleared) {
+  Feed f;
+  f.m.reset(0, 2 * kNsPerS);
+  f.set(Alarm::kSensorBusDown, true);
+  f.set(Alarm::kWindLost, true);
+  f.set(Alarm::kAttitudeLost, true);
+  f.step();
+  EXPECT_EQ(f.m.counters().raises.value(), 1U);  // the bus only
+  // The bus is back; the wind comes at once, the attitude 1.5 s later (inside the hold), the
+  // rate of turn is lost 0.5 s after the bus came back (a consequence inside the hold too) and
+  // comes back only after 3 s.
+  f.set(Alarm::kSensorBusDown, false);
+  f.set(Alarm::kWindLost, false);
+  f.step();  // 0.2 s
+  f.set(Alarm::kRateOfTurnLost, true);
+  for (int i = 0; i < 14; ++i) {
+    f.step();  // to 1.6 s
+  }
+  f.set(Alarm::kAttitudeLost, false);
+  f.step();  // 1.7 s
+  EXPECT_EQ(f.state(Alarm::kAttitudeLost), AlertState::kNormal);
+  EXPECT_EQ(f.state(Alarm::kWindLost), AlertState::kNormal);
+  EXPECT_EQ(f.state(Alarm::kRateOfTurnLost), AlertState::kNormal);
+  EXPECT_EQ(f.m.counters().raises.value(), 1U);
+  f.step();  // 1.8 s: the bus was last on at 0.1 s, so the hold lasts to 2.1 s
+  f.step();
+  f.step();  // 2.0 s
+  EXPECT_EQ(f.state(Alarm::kRateOfTurnLost), AlertState::kNormal);
+  f.step();  // 2.1 s: the hold is over, the rate of turn is still lost: its own alert now
+  EXPECT_EQ(f.state(Alarm::kRateOfTurnLost), AlertState::kActiveUnacknowledged);
+  EXPECT_EQ(f.m.counters().raises.value(), 2U);
+  EXPECT_EQ(f.m.counters().aggregated.value(), 3U);  // wind, attitude, rate of turn
+  // Without a hold (the default) a consequence left when the cause clears raises at once.
+  Feed g;
+  g.set(Alarm::kControlBusDown, true);
+  g.set(Alarm::kNoThrusterAvailable, true);
+  g.set(Alarm::kOperatorHeartbeatLost, true);
+  g.step();
+  EXPECT_EQ(g.m.counters().raises.value(), 1U);  // both are the control bus's consequences
+  g.set(Alarm::kControlBusDown, false);
+  g.step();
+  EXPECT_EQ(g.state(Alarm::kNoThrusterAvailable), AlertState::kActiveUnacknowledged);
+  EXPECT_EQ(g.state(Alarm::kOperatorHeartbeatLost), AlertState::kActiveUnacknowledged);
+}
+
 TEST(AlertManager, AlarmLatchesUntilAcknowledgedAndClears) {
   Feed f;
   std::uint32_t cursor = 0U;

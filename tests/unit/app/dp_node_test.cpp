@@ -730,8 +730,11 @@ TEST(DpNodeTest, ControlBusDownIsDegradedAndRecovers) {
   EXPECT_EQ(rig.node.mode(), DpMode::kDpDegraded);
   rig.fw_control.set_state(hal::CanBusState::kActive);
   rig.run(10);
-  EXPECT_FALSE(rig.alarm(Alarm::kControlBusDown));
   EXPECT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+  // The alarm's off-delay (alarm_hold_bus_down_s, 2 s): a bus that comes and goes is one alert.
+  EXPECT_TRUE(rig.alarm(Alarm::kControlBusDown));
+  rig.run(11);
+  EXPECT_FALSE(rig.alarm(Alarm::kControlBusDown));
 }
 
 TEST(DpNodeTest, SensorBusDownRaisesItsAlarm) {
