@@ -845,12 +845,13 @@ std::uint32_t DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
   return alarms;
 }
 
-// Repeated overruns: each new one (the program's count only grows) is stamped now; the alarm
-// holds while overrun_count of them fall within overrun_window_ns of each other and for that
-// window after the last. O(overrun_count).
+// Repeated overruns: each missed period (an overrun, and each period it skipped: a stall of
+// N periods counts about N; the program's counts only grow) is stamped now; the alarm holds
+// while overrun_count of them fall within overrun_window_ns of each other and for that window
+// after the last. O(overrun_count).
 bool DpNode::overruns_repeated(TimeNs now_ns) noexcept {
   const AlarmSettings& a = cfg_.alarm_settings;
-  const std::uint32_t total = cycle_stats_.overruns;
+  const std::uint32_t total = cycle_stats_.overruns + cycle_stats_.slips;
   const std::uint32_t fresh = total > overrun_seen_ ? total - overrun_seen_ : 0U;
   overrun_seen_ = total;
   for (std::uint32_t i = 0U; i < fresh && i < kMaxOverrunCount; ++i) {

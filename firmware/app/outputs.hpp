@@ -90,6 +90,9 @@ struct CycleStatsReport {
   double cycle_time_p99_us{0.0};
   double lateness_p99_us{0.0};
   std::uint32_t overruns{0U};
+  /// Control periods the loop skipped after its overruns (LoopTimer re-phases instead of
+  /// bursting): a stall of N periods is one overrun and about N slips.
+  std::uint32_t slips{0U};
 };
 
 struct Outputs {

@@ -1074,6 +1074,7 @@ int main(int argc, char** argv) {
       cs.cycle_time_p99_us = g_timer.cycle_time().percentile_us(0.99);
       cs.lateness_p99_us = g_timer.lateness().percentile_us(0.99);
       cs.overruns = g_timer.overruns().value();
+      cs.slips = g_timer.slips().value();
       g_node.set_cycle_stats(cs);
     }
     (void)g_node.run_cycle(now);

@@ -80,6 +80,14 @@ add_test(NAME hil.closed_loop_bus_faults
   WORKING_DIRECTORY "${_out}")
 set_tests_properties(hil.closed_loop_bus_faults PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900)
 
+# A hung dpfw (issue 13): SIGSTOP 60 s after the engage, SIGCONT 10 s later, nothing supervising
+# it; check_hang.py: the drives ramp to zero on their command timeout, DP resumes, position kept.
+add_test(NAME hil.closed_loop_hang
+  COMMAND "${_cl}/run_closed_loop.sh" "${PROJECT_BINARY_DIR}" "${_out}/hang"
+          --case hang --time-scale 1 --duration-s 180 --clock virtual
+  WORKING_DIRECTORY "${_out}")
+set_tests_properties(hil.closed_loop_hang PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 600)
+
 # The authenticated bus under attack on real vcan (issue 16): dp-rogue forges operator and
 # thruster commands with valid CRC and counters, takes over with c+1, replays recorded pairs
 # (inside and outside the freshness window) and spoofs a GNSS, while dpfw holds station in

@@ -22,6 +22,7 @@
 set -u
 faults_opt=()
 restart_at="" restart_gap=""
+hang_at="" hang_gap=""
 rogue_src=""
 vessel_src=$(cd "$(dirname "$0")/../../.." && pwd)/firmware/config/vessels/paper_ship_76m
 while :; do
@@ -31,6 +32,9 @@ while :; do
     # again with the same --state-file (the supervised restart, issue 13); dpfw2.csv/.out.
     --restart) restart_at=$2 restart_gap=$3; shift 3 ;;
     --vessel) vessel_src=$2; shift 2 ;;
+    # --hang AT GAP: AT s after the engage dpfw is stopped (SIGSTOP: a hung process, no watchdog
+    # here) and GAP s later continued (SIGCONT), issue 13.
+    --hang) hang_at=$2 hang_gap=$3; shift 3 ;;
     # --attacks ROGUE: 10 s after the engage, dp-rogue (tests/hil/security) runs its attacks one
     # after the other, 15 s apart, while dpctl now and then moves the setpoint by nothing (real
     # operator commands to take over and record); its summary lines in rogue.out (issue 16).
@@ -134,6 +138,15 @@ if [ -n "$rogue_src" ]; then
     sleep "$(wall 15)"   # quiet: each attack is its own alert (frame_auth_rejected holds 10 s)
   done
   echo "guest: attacks done"
+fi
+if [ -n "$hang_at" ]; then
+  sleep "$(wall "$hang_at")"
+  kill -STOP "$dpfw_pid"
+  echo "guest: dpfw hung (SIGSTOP) $hang_at s after the engage"
+  sleep "$(wall "$hang_gap")"
+  kill -CONT "$dpfw_pid"
+  echo "guest: dpfw continued (SIGCONT) after $hang_gap s"
+  hold_s=$((hold_s - hang_at - hang_gap))
 fi
 if [ -n "$restart_at" ]; then
   sleep "$(wall "$restart_at")"

@@ -4,7 +4,7 @@
 # vcan0/vcan1 through tests/hil/run_with_vcan.sh (closed_loop_guest.sh), accelerated with
 # --time-scale; then the case's host-side checks under /usr/bin/python3.
 #
-#   run_closed_loop.sh BUILD_DIR [OUT_DIR] --case paper_move|station_keeping|faults|bus_faults|restart|second_vessel
+#   run_closed_loop.sh BUILD_DIR [OUT_DIR] --case paper_move|station_keeping|faults|bus_faults|hang|restart|second_vessel
 #                      [--time-scale K]
 #                      [--duration-s S] [--mode auto|host|vm] [--clock virtual|real]
 #                      [--gnss-hz HZ|file] [--no-check]
@@ -23,6 +23,9 @@
 #   bus_faults       issue 13: the bus faults of sim_host/scenarios/faults/hil/bus_sequence.toml
 #                    (loss, delay and reordering, corruption, a babbler, interfaces down) on the
 #                    VM's vcan, station keeping in condition 2; check_bus_faults.py.
+#   hang             issue 13: condition 2, dpfw stopped (SIGSTOP) 60 s after the engage and
+#                    continued 10 s later; check_hang.py: the drives ramped to zero on their
+#                    command timeout, DP resumed, position and heading kept.
 #   restart          issue 13: condition 2, dpfw killed (SIGKILL) 60 s after the engage and
 #                    started again 3 s later with the same --state-file, a thruster that drove
 #                    off before (restart_sequence.toml) latched; check_restart.py: DP resumed at
@@ -48,6 +51,7 @@ if [[ $# -gt 0 && $1 != --* ]]; then OUT=$1; shift; fi
 CASE=""
 FAULTS=""
 RESTART=()
+HANG=()
 ATTACKS=()
 HARNESS=()
 VESSEL=()
@@ -92,6 +96,11 @@ case $CASE in
     HARNESS=(--vcan-echo)
     SETPOINT=()
     DURATION=${DURATION:-600} ;;
+  hang)
+    SCENARIO=$REPO/sim_host/scenarios/paper/environment/condition2.toml
+    HANG=(--hang 60 10)
+    SETPOINT=()
+    DURATION=${DURATION:-180} ;;
   restart)
     SCENARIO=$REPO/sim_host/scenarios/paper/environment/condition2.toml
     RESTART=(--restart 60 3)
@@ -110,7 +119,7 @@ case $CASE in
     ATTACKS=(--attacks "$OUT/bin/dp-rogue")
     SETPOINT=()
     DURATION=${DURATION:-20} ;;  # after the attacks (about 140 s of them)
-  *) echo "run_closed_loop.sh: --case paper_move|station_keeping|faults|bus_faults|restart|second_vessel|attacks required" >&2; exit 2 ;;
+  *) echo "run_closed_loop.sh: --case paper_move|station_keeping|faults|bus_faults|hang|restart|second_vessel|attacks required" >&2; exit 2 ;;
 esac
 [[ -z $OUT ]] && OUT=$(mktemp -d "${TMPDIR:-/tmp}/dp-hil-$CASE.XXXXXX")
 mkdir -p "$OUT"
@@ -137,7 +146,7 @@ echo "run_closed_loop.sh: case $CASE, clock $CLOCK, time scale $K, $DURATION s, 
 start=$(date +%s)
 "$REPO/tests/hil/run_with_vcan.sh" --mode "$MODE" --clock "$CLOCK" "${HARNESS[@]}" --timeout 1800 --share "$REPO" --share "$OUT" \
   --share "$BUILD" --libs-for "$DPFW" --libs-for "$DPCTL" -- \
-  bash "$HERE/closed_loop_guest.sh" ${FAULTS:+--faults "$FAULTS"} "${RESTART[@]}" "${ATTACKS[@]}" "${VESSEL[@]}" "$OUT/bin/dp-plant-node" "$OUT/bin/dpfw" "$OUT/bin/dpctl" "$SCENARIO" "$OUT" "$K" "$DURATION" \
+  bash "$HERE/closed_loop_guest.sh" ${FAULTS:+--faults "$FAULTS"} "${RESTART[@]}" "${HANG[@]}" "${ATTACKS[@]}" "${VESSEL[@]}" "$OUT/bin/dp-plant-node" "$OUT/bin/dpfw" "$OUT/bin/dpctl" "$SCENARIO" "$OUT" "$K" "$DURATION" \
   "$GNSS_HZ" "${SETPOINT[@]}"
 rc=$?
 wall=$(( $(date +%s) - start ))
@@ -171,6 +180,9 @@ case $CASE in
     /usr/bin/python3 "$HERE/check_bus_faults.py" "$OUT" "$FAULTS" --hold-s "$DURATION" ;;
   attacks)
     /usr/bin/python3 "$HERE/check_attacks.py" "$OUT" ;;
+  hang)
+    /usr/bin/python3 "$HERE/check_hang.py" "$OUT" --hold-s "$DURATION" --hang-at "${HANG[1]}" \
+      --gap "${HANG[2]}" ;;
   restart)
     /usr/bin/python3 "$HERE/check_restart.py" "$OUT" --hold-s "$DURATION" \
       --restart-at "${RESTART[1]}" --gap "${RESTART[2]}" --latched stern_tunnel_1 ;;

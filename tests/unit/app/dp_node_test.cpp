@@ -703,6 +703,27 @@ TEST(DpNodeTest, RepeatedOverrunsRaiseTheirAlarm) {
   EXPECT_EQ(rig.node.alarm_raises(Alarm::kCycleOverruns).value(), 1U);
 }
 
+// A stall (dpfw stopped for 10 s, hil.closed_loop_hang) is one overrun and 99 skipped periods:
+// that is the loop's timing lost, raised as cycle_overruns; one overrun that skipped one period
+// is not.
+TEST(DpNodeTest, AStallOfManyPeriodsRaisesTheOverrunAlarm) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(10);
+  CycleStatsReport cs{};
+  cs.overruns = 1U;
+  cs.slips = 1U;
+  rig.node.set_cycle_stats(cs);
+  rig.run(1);
+  EXPECT_FALSE(rig.alarm(Alarm::kCycleOverruns));
+  rig.run(120);
+  cs.overruns = 2U;
+  cs.slips = 100U;
+  rig.node.set_cycle_stats(cs);
+  rig.run(1);
+  EXPECT_TRUE(rig.alarm(Alarm::kCycleOverruns));
+}
+
 TEST(DpNodeTest, AllFeedbackLostFallsToStandbyAfterGrace) {
   Rig rig;
   ASSERT_EQ(rig.init(), Status::kOk);
