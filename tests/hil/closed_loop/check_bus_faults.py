@@ -30,8 +30,8 @@ import sys
 import numpy as np
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from closed_loop_lib import (ALERT_LINE, alarm_names, check, engaged_run, finish,  # noqa: E402
-                             plant_output, read_csv, setpoint_errors, timeline_faults)
+from closed_loop_lib import (ALERT_LINE, alarm_names, check, dpfw_counters,  # noqa: E402
+                             engaged_run, finish, plant_output, read_csv, setpoint_errors, timeline_faults)
 
 ALARMS = alarm_names()  # firmware/app/alarms.hpp
 ALIGN_S = 0.3  # dpfw's rows are on plant time within the engage's latency (check_faults.py)
@@ -40,16 +40,6 @@ MAX_HEADING_DEG = 3.0
 DOWN_RAISE_S = 1.0
 DOWN_CLEAR_S = 5.0
 BUS_ALARM = {"sensor_bus": "sensor_bus_down", "control_bus": "control_bus_down"}
-
-
-def counters(path):
-    out = {}
-    with open(path) as f:
-        for line in f:
-            m = re.match(r"^([a-z_0-9.]+) (-?\d+)$", line.strip())
-            if m:
-                out[m.group(1)] = int(m.group(2))
-    return out
 
 
 def main():
@@ -155,7 +145,7 @@ def main():
                         n += 1
         print("babbler_frames_on_the_bus %d (the plant's recording)" % n)
         check(n > 0, "the babbler flooded the control bus")
-    c = counters(os.path.join(a.out_dir, "dpfw.out"))
+    c = dpfw_counters(a.out_dir)
     print("dpfw: decoder.unknown_id %d, decoder.e2e_rejected %d, decoder.wrong_length %d, "
           "control_bus.rx_kernel_drops %d, control_bus.tx_expired %d, loop.cycles %d, "
           "loop.overruns %d" % tuple(c.get(k, -1) for k in (

@@ -19,13 +19,13 @@ Printed: the drift during the hang, the estimator's catch-up after it, the alert
 """
 import argparse
 import os
-import re
 import sys
 
 import numpy as np
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from closed_loop_lib import (ALERT_LINE, check, engaged_run, finish, read_csv,  # noqa: E402
+from closed_loop_lib import (ALERT_LINE, check, dpfw_counters, engaged_run, finish,  # noqa: E402
+                             read_csv,
                              setpoint_errors, thruster_layout)
 
 STOP_RATIO = 0.02
@@ -83,12 +83,12 @@ def main():
     mode = np.array([int(r["mode"]) for r in dpfw])
     last = mode[dt >= dt[-1] - 60.0]
     check(len(last) > 0 and bool(np.all(last == 1)), "dpfw in DP for the last 60 s")
-    with open(os.path.join(a.out_dir, "dpfw.out")) as f:
-        text = f.read()
+    c = dpfw_counters(a.out_dir)
     for name in ("estimator.catch_up_periods", "estimator.catch_up_capped", "loop.overruns",
                  "loop.slips"):
-        m = re.search(r"^%s (\d+)$" % re.escape(name), text, re.M)
-        print("%s %s" % (name, m.group(1) if m else "(not reported)"))
+        print("%s %s" % (name, c.get(name, "(not reported)")))
+    with open(os.path.join(a.out_dir, "dpfw.out")) as f:
+        text = f.read()
     alerts = [(float(m.group(4)) - offset, m.group(1)) for m in
               (ALERT_LINE.search(ln.strip()) for ln in text.splitlines()) if m]
     print("alerts raised from the hang on: %s" % (

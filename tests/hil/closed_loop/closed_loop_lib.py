@@ -62,6 +62,17 @@ def plant_output(out_dir):
         return f.read()
 
 
+def dpfw_counters(out_dir):
+    """dpfw's report at exit (OUT_DIR/dpfw.out): {"loop.overruns": 0, ...}, one "name N" line each."""
+    out = {}
+    with open(os.path.join(out_dir, "dpfw.out")) as f:
+        for line in f:
+            m = re.match(r"^([a-z_0-9.]+) (-?\d+)$", line.strip())
+            if m:
+                out[m.group(1)] = int(m.group(2))
+    return out
+
+
 def read_csv(path):
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
