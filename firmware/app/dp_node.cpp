@@ -111,6 +111,12 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
       cfg.estimator.heading_count > kMaxHeadingSensors) {
     return fail("estimator.position_count");
   }
+  // A datum that follows the ship moves farther than the setpoints may reach: an engage
+  // command computed before a move is then refused as too far, never taken in the new datum.
+  if (cfg.estimator.datum_follow_m != 0.0 &&
+      !(cfg.estimator.datum_follow_m > cfg.setpoint.max_distance_m)) {
+    return fail("estimator.datum_follow_m (must exceed setpoint.max_distance_m)");
+  }
   WindCheck wind_probe{};
   if (wind_probe.init(cfg.wind_check) != Status::kOk) {
     return fail("wind_check");
@@ -226,6 +232,7 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   alert_tx_cursor_ = 0U;
   alert_repeat_cursor_ = 0U;
   version_countdown_ = 0U;
+  datum_moves_seen_ = 0U;
   saturation_delay_.reset();
   sensor_bus_down_delay_.reset();
   control_bus_down_delay_.reset();
@@ -288,6 +295,11 @@ bool DpNode::authenticate(hal::CanRxFrame& rx) noexcept {
 void DpNode::build_estimator_input(TimeNs now_ns) noexcept {
   estimation::EstimatorInput& e = est_in_;
   e.now_ns = now_ns;
+  // Setpoints are held in the datum while DP is engaged or about to be (a resume, or an engage
+  // request taken later in this cycle): the datum may follow the ship only otherwise.
+  const Slot<OperatorCommand>& op = inputs_.operator_command;
+  e.datum_locked = modes_.engaged() || resume_pending_ ||
+                   (op.fresh && op.value.mode == ModeRequest::kDynamicPositioning);
   for (std::size_t k = 0U; k < estimation::kMaxReferences; ++k) {
     Slot<PositionSample>& p = inputs_.position[k];
     e.position[k].fresh = p.fresh;
@@ -436,6 +448,16 @@ Status DpNode::request_resume(const dp::Vector3& setpoint, TimeNs until_ns) noex
   resume_setpoint_.z() = dp::wrap_to_pi(setpoint.z());
   resume_until_ns_ = until_ns;
   return Status::kOk;
+}
+
+Status DpNode::set_datum(double lat_rad, double lon_rad) noexcept {
+  if (!initialised_) {
+    return Status::kNotInitialised;
+  }
+  if (modes_.engaged()) {
+    return Status::kInvalidArgument;  // setpoints are held in the datum in force
+  }
+  return estimator_.set_datum(lat_rad, lon_rad);
 }
 
 // The resume after a restart: the same checks as an operator's engage with that setpoint.
@@ -636,6 +658,13 @@ void DpNode::make_outputs(const DemandStage& dem, std::uint32_t alarms) noexcept
   outputs_.estimate.heading_rad = est_out_.eta.z();
   outputs_.estimate.surge_m_s = est_out_.nu.x();
   outputs_.estimate.sway_m_s = est_out_.nu.y();
+  const estimation::LocalFrame& datum = estimator_.frame();
+  outputs_.datum.latitude_deg = datum.lat0_rad() * kDegPerRad;
+  outputs_.datum.longitude_deg = datum.lon0_rad() * kDegPerRad;
+  outputs_.datum.follows = cfg_.estimator.datum_follow_m > 0.0;
+  const std::uint64_t moves = estimator_.counters().datum_moves.value();
+  outputs_.datum_moved = moves != datum_moves_seen_;
+  datum_moves_seen_ = moves;
   outputs_.environment.valid = est_out_.valid;
   outputs_.environment.bias_north_N = est_out_.bias_ned.x();
   outputs_.environment.bias_east_N = est_out_.bias_ned.y();
@@ -670,6 +699,9 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
   send(encoder_.estimate_position(outputs_.estimate, f));
   send(encoder_.estimate_motion(outputs_.estimate, f));
   send(encoder_.cycle_stats(outputs_.cycle, f));
+  if (version_countdown_ == 0U || outputs_.datum_moved) {
+    send(encoder_.datum(outputs_.datum, f));  // 1 Hz, and in the cycle the datum moved
+  }
   if (version_countdown_ == 0U) {
     send(encoder_.version(version_, f));
     send(encoder_.environment(outputs_.environment, f));  // 1 Hz as well: a slow quantity
@@ -939,6 +971,8 @@ void DpNode::write_telemetry(TimeNs now_ns, const EstimateStage& est) noexcept {
   t.active_alarms = outputs_.status.active_alarms;
   t.alarm_units = alarm_units_;
   t.setpoint_raw = setpoint_raw_;
+  t.datum_lat_deg = estimator_.frame().lat0_rad() * kDegPerRad;
+  t.datum_lon_deg = estimator_.frame().lon0_rad() * kDegPerRad;
   t.setpoint_ref = modes_.engaged() ? reference_.position() : est_out_.eta;
   t.eta = est_out_.eta;
   t.nu = est_out_.nu;

@@ -198,6 +198,8 @@ struct DpNodeTelemetry {
   /// no unit.
   std::array<std::uint32_t, kAlarmCount> alarm_units{};
   dp::Vector3 setpoint_raw{dp::Vector3::Zero()};  ///< operator setpoint [m, m, rad]
+  double datum_lat_deg{0.0};  ///< the datum of every position here (Estimator::frame())
+  double datum_lon_deg{0.0};
   dp::Vector3 setpoint_ref{dp::Vector3::Zero()};  ///< reference-model output
   dp::Vector3 eta{dp::Vector3::Zero()};           ///< estimate NED [m, m, rad]
   dp::Vector3 nu{dp::Vector3::Zero()};            ///< estimate body [m/s, m/s, rad/s]
@@ -290,6 +292,11 @@ class DpNode {
   /// estimate). Not resumed by `until_ns`, or refused: STANDBY and engage_refused. An operator
   /// mode request meanwhile cancels it. kNotInitialised before init(). O(1).
   [[nodiscard]] Status request_resume(const dp::Vector3& setpoint, TimeNs until_ns) noexcept;
+  /// The datum a resumed setpoint is measured from (the persisted state's), set before
+  /// request_resume(): the estimator's origin moves there (the held positions with it).
+  /// kInvalidArgument beyond +-89 deg of latitude or when DP is engaged; kNotInitialised
+  /// before init(). O(1).
+  [[nodiscard]] Status set_datum(double lat_rad, double lon_rad) noexcept;
   /// After a restart: the thrusters whose mismatch was latched before it (bit k = thruster k)
   /// stay out of the allocation, stopped, until the operator's reset (thruster_mismatch). O(1).
   void restore_thruster_latches(std::uint32_t mask) noexcept;
@@ -435,6 +442,7 @@ class DpNode {
   std::size_t alert_repeat_cursor_{0U};  ///< round robin of the standing alerts
   VersionFields version_{};              ///< sent in DpVersion once per second
   std::uint32_t version_countdown_{0U};  ///< cycles to the next DpVersion (0: this one)
+  std::uint64_t datum_moves_seen_{0U};   ///< the estimator's datum_moves at the last cycle
 
   DpNodeTelemetry telemetry_{};
   DpNodeCounters counters_{};

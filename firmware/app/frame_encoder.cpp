@@ -37,7 +37,8 @@ FrameEncoder::FrameEncoder() noexcept
       version_tx_{protocol::kIdDpVersion},
       setpoint_tx_{protocol::kIdDpSetpoint},
       echo_tx_{protocol::kIdDpCommandEcho},
-      environment_tx_{protocol::kIdDpEnvironment} {}
+      environment_tx_{protocol::kIdDpEnvironment},
+      datum_tx_{protocol::kIdDpDatum} {}
 
 void FrameEncoder::put(const MessageSpec& m, const char* signal, double value,
                        Payload& p) noexcept {
@@ -159,6 +160,15 @@ Status FrameEncoder::environment(const EnvironmentReport& e, hal::CanFrame& out)
   put(*m, "BiasEast", e.bias_east_N, p);
   put(*m, "BiasYaw", e.bias_yaw_Nm, p);
   return finish(*m, environment_tx_, p, out);
+}
+
+Status FrameEncoder::datum(const DatumReport& d, hal::CanFrame& out) noexcept {
+  const MessageSpec* m = protocol::match_frame(protocol::kIdDpDatum, false);
+  Payload p{};
+  put(*m, "Latitude", d.latitude_deg, p);
+  put(*m, "Longitude", d.longitude_deg, p);
+  put(*m, "Follows", d.follows ? 1.0 : 0.0, p);
+  return finish(*m, datum_tx_, p, out);
 }
 
 Status FrameEncoder::alert_event(const AlertChange& c, bool repeat, hal::CanFrame& out) noexcept {

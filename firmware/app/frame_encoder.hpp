@@ -41,6 +41,8 @@ class FrameEncoder {
   Status alert_event(const AlertChange& c, bool repeat, hal::CanFrame& out) noexcept;
   /// DpEnvironment: the observer's bias (issue 18). O(signals).
   Status environment(const EnvironmentReport& e, hal::CanFrame& out) noexcept;
+  /// DpDatum: the local NED origin (issue 14). O(signals).
+  Status datum(const DatumReport& d, hal::CanFrame& out) noexcept;
   /// DpVersion: the software version and commit (issue 15). O(signals).
   [[nodiscard]] Status version(const VersionFields& v, hal::CanFrame& out) noexcept;
   /// CiA 301 heartbeat of `node` with `state` (5 = operational, 127 = pre-operational).
@@ -64,6 +66,7 @@ class FrameEncoder {
   protocol::E2eSender setpoint_tx_;
   protocol::E2eSender echo_tx_;
   protocol::E2eSender environment_tx_;
+  protocol::E2eSender datum_tx_;
   EncoderCounters counters_{};
 };
 

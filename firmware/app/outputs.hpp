@@ -86,6 +86,14 @@ struct EnvironmentReport {
   double bias_yaw_Nm{0.0};
 };
 
+/// DpDatum: the local NED origin in force (issue 14), on the 1e-5 deg grid the frame carries
+/// exactly (estimation::kDatumGridDeg), and whether it follows the ship in STANDBY.
+struct DatumReport {
+  double latitude_deg{0.0};
+  double longitude_deg{0.0};
+  bool follows{false};
+};
+
 struct CycleStatsReport {
   double cycle_time_p99_us{0.0};
   double lateness_p99_us{0.0};
@@ -102,6 +110,8 @@ struct Outputs {
   CycleStatsReport cycle{};
   SetpointReport setpoint{};
   EnvironmentReport environment{};
+  DatumReport datum{};
+  bool datum_moved{false};    ///< the datum moved this cycle: DpDatum goes out now
   bool command_taken{false};  ///< this cycle took an operator command: send the echo
   CommandEchoReport command_echo{};
 };

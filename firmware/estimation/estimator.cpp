@@ -15,7 +15,14 @@ constexpr TimeNs kFullGainAfterRecovery_ns = 30 * kNsPerS;
 
 Status Estimator::init(const EstimatorConfig& cfg) noexcept {
   Estimator fresh;
-  if (!ok(fresh.frame_.init(cfg.origin_lat_rad, cfg.origin_lon_rad)) ||
+  bool follow_ok =
+      cfg.datum_follow_m == 0.0 || (cfg.datum_follow_m >= 100.0 && cfg.datum_follow_m <= 2000.0);
+  for (std::size_t k = 0; k < cfg.position_count && k < kMaxReferences; ++k) {
+    follow_ok = follow_ok && 2.0 * cfg.datum_follow_m < cfg.position[k].range;
+  }
+  if (!follow_ok ||
+      !ok(fresh.frame_.init(to_datum_grid(cfg.origin_lat_rad),
+                            to_datum_grid(cfg.origin_lon_rad))) ||
       !ok(fresh.observer_.init(cfg.observer)) || !ok(fresh.memory_.init(cfg.memory)) ||
       !ok(fresh.wind_.init(cfg.wind)) ||
       !ok(fresh.positions_.init(cfg.position_count, cfg.position)) ||
@@ -63,6 +70,65 @@ Estimator::CheckedInputs Estimator::check_inputs(const EstimatorInput& in) noexc
     counters_.rejected_inputs.increment();
   }
   return c;
+}
+
+Status Estimator::set_datum(double lat_rad, double lon_rad) noexcept {
+  if (!initialised_) {
+    return Status::kNotInitialised;
+  }
+  return move_datum(lat_rad, lon_rad) ? Status::kOk : Status::kInvalidArgument;
+}
+
+bool Estimator::move_datum(double lat_rad, double lon_rad) noexcept {
+  LocalFrame moved{};
+  if (!std::isfinite(lat_rad) || !std::isfinite(lon_rad) ||
+      !ok(moved.init(to_datum_grid(lat_rad), to_datum_grid(wrap_to_pi(lon_rad))))) {
+    return false;  // beyond +-89 deg: the datum stays (the frame is not defined there)
+  }
+  if (moved.lat0_rad() == frame_.lat0_rad() && moved.lon0_rad() == frame_.lon0_rad()) {
+    return true;  // already there (a restart's persisted datum equal to the package's)
+  }
+  // The new origin in the old frame: every held position moves by it. Both frames are linear
+  // in latitude/longitude; their scales differ by (cos lat1 / cos lat0 - 1) <= 3e-4 for a
+  // 2 km move at 60 deg, so positions near the ship (the only ones held) move exactly enough.
+  const Vector2 origin = frame_.to_ned(moved.lat0_rad(), moved.lon0_rad());
+  observer_.move_origin(origin);
+  positions_.move_origin(origin);
+  last_fix_ -= origin;
+  frame_ = moved;
+  counters_.datum_moves.increment();
+  return true;
+}
+
+void Estimator::follow_datum(const EstimatorInput& in) noexcept {
+  if (cfg_.datum_follow_m <= 0.0 || in.datum_locked) {
+    return;
+  }
+  double lat = 0.0;
+  double lon = 0.0;
+  if (started_) {
+    const Vector2 p = observer_.state().eta.head<2>();
+    if (p.norm() <= cfg_.datum_follow_m) {
+      return;
+    }
+    frame_.to_geodetic(p, lat, lon);
+  } else {
+    // Before the start: the first fix far from the datum (it would fail the range test).
+    const PositionFix* first = nullptr;
+    for (std::size_t k = 0; k < cfg_.position_count && first == nullptr; ++k) {
+      const PositionFix& f = in.position[k];
+      if (f.fresh && std::isfinite(f.lat_rad) && std::isfinite(f.lon_rad)) {
+        first = &f;
+      }
+    }
+    if (first == nullptr ||
+        frame_.to_ned(first->lat_rad, first->lon_rad).norm() <= cfg_.datum_follow_m) {
+      return;
+    }
+    lat = first->lat_rad;
+    lon = first->lon_rad;
+  }
+  (void)move_datum(lat, lon);  // near a pole: the datum stays, and the range test refuses
 }
 
 Estimator::HeadingFix Estimator::fuse_headings(const EstimatorInput& in, const CheckedInputs& c,
@@ -282,6 +348,7 @@ Status Estimator::step(const EstimatorInput& in, EstimatorOutput& out) noexcept 
   }
   const double h = cfg_.observer.period_s;
   const CheckedInputs checked = check_inputs(in);
+  follow_datum(in);
   const HeadingFix heading = fuse_headings(in, checked, h);
   const PositionFixes position = fuse_positions(in, checked, heading);
   if (!start(position, heading)) {

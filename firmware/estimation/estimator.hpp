@@ -55,6 +55,9 @@ struct EstimatorInput {
   double wind_speed_m_s{0.0};       ///< apparent wind speed
   double wind_angle_rad{0.0};       ///< apparent wind, from, relative to the bow, clockwise
   Vector3 thrust{Vector3::Zero()};  ///< body [X Y N] produced by the thrusters (allocation)
+  /// The datum may not move this period (EstimatorConfig::datum_follow_m): DpNode sets it
+  /// while DP is engaged or a resume is pending, when setpoints are held in the datum.
+  bool datum_locked{false};
 };
 
 struct EstimatorOutput {
@@ -82,8 +85,17 @@ struct EstimatorConfig {
   FluidMemoryConfig memory{};
   WindModelConfig wind{};
   bool use_memory_in_observer{false};
+  /// The local NED origin (datum), rounded to kDatumGridDeg at init.
   double origin_lat_rad{0.0};
   double origin_lon_rad{0.0};
+  /// Datum that follows the ship (issue 14), m; 0 = the datum stays where init() put it. While
+  /// the datum is not locked (EstimatorInput::datum_locked: STANDBY), it moves to the ship's
+  /// position whenever the estimate is farther than this from it, and before the estimate
+  /// starts, to the first fix farther than this: dpfw works anywhere on Earth with no site
+  /// given, and the flat-earth frame (geodesy.hpp) stays accurate around the ship. A datum in
+  /// force when DP is engaged is kept until DP is left. 0 or [100, 2000], and below half of
+  /// every position reference's range (the first fixes pass the range test).
+  double datum_follow_m{0.0};
   std::size_t position_count{0};
   std::array<ReferenceConfig, kMaxReferences> position{};
   std::array<Vector3, kMaxReferences> lever_arm_m{};
@@ -123,6 +135,7 @@ struct EstimatorCounters {
   /// step.
   EventCounter catch_up_periods;
   EventCounter catch_up_capped;  ///< steps after a gap longer than kMaxCatchUpPeriods + 1 periods
+  EventCounter datum_moves;      ///< the datum moved to the ship (EstimatorConfig::datum_follow_m)
 };
 
 /// Longest gap (in periods, beyond the one a step covers) that a step predicts across; a longer
@@ -144,6 +157,11 @@ class Estimator {
   [[nodiscard]] const HeadingReferences& headings() const noexcept { return headings_; }
   [[nodiscard]] const PassiveObserver& observer() const noexcept { return observer_; }
   [[nodiscard]] const EstimatorCounters& counters() const noexcept { return counters_; }
+  /// Moves the datum to (lat, lon), rounded to kDatumGridDeg, and every held position with it
+  /// (as the follow does; a resume's persisted datum). kInvalidArgument beyond +-89 deg or
+  /// non-finite; kNotInitialised before init(). O(1).
+  [[nodiscard]] Status set_datum(double lat_rad, double lon_rad) noexcept;
+  /// The local frame (its origin is the datum in force). O(1).
   [[nodiscard]] const LocalFrame& frame() const noexcept { return frame_; }
 
  private:
@@ -176,6 +194,10 @@ class Estimator {
     bool position_held{false};
   };
   [[nodiscard]] CheckedInputs check_inputs(const EstimatorInput& in) noexcept;
+  /// The datum that follows the ship (EstimatorConfig::datum_follow_m). O(references).
+  void follow_datum(const EstimatorInput& in) noexcept;
+  /// Moves the datum to (lat, lon), rounded to the grid, and every held position with it. O(1).
+  [[nodiscard]] bool move_datum(double lat_rad, double lon_rad) noexcept;
   [[nodiscard]] HeadingFix fuse_headings(const EstimatorInput& in, const CheckedInputs& c,
                                          double h) noexcept;
   [[nodiscard]] PositionFixes fuse_positions(const EstimatorInput& in, const CheckedInputs& c,

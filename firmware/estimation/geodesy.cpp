@@ -31,6 +31,18 @@ Vector2 LocalFrame::to_ned(double lat_rad, double lon_rad) const noexcept {
                  wrap_to_pi(lon_rad - lon0_rad_) * r_east_m_};
 }
 
+void LocalFrame::to_geodetic(const Vector2& ne_m, double& lat_rad, double& lon_rad) const noexcept {
+  lat_rad = lat0_rad_ + ne_m.x() / r_meridian_m_;
+  lon_rad = wrap_to_pi(lon0_rad_ + ne_m.y() / r_east_m_);
+}
+
+double to_datum_grid(double angle_rad) noexcept {
+  const double deg = angle_rad / dp::kRadPerDeg;
+  const double on_grid_deg = std::round(deg / kDatumGridDeg) * kDatumGridDeg;
+  // A value already on the grid is kept as given (not moved by a rounding of its last bits).
+  return std::fabs(on_grid_deg - deg) < 1e-9 ? angle_rad : on_grid_deg * dp::kRadPerDeg;
+}
+
 Vector2 lever_arm_correct(const Vector2& antenna_ne, const Vector3& lever_body_m, double roll_rad,
                           double pitch_rad, double heading_rad) noexcept {
   // First two rows of R_zyx = Rz(psi) Ry(theta) Rx(phi) (Fossen 2021 eq. 2.18).

@@ -22,7 +22,12 @@ class LocalFrame {
   [[nodiscard]] Status init(double lat0_rad, double lon0_rad) noexcept;
   /// North/east of (lat, lon) relative to the origin, m. Caller checks finiteness. O(1).
   [[nodiscard]] Vector2 to_ned(double lat_rad, double lon_rad) const noexcept;
+  /// The inverse of to_ned: latitude and longitude (longitude wrapped to (-pi, pi]) of a point
+  /// given in north/east metres from the origin. O(1).
+  void to_geodetic(const Vector2& ne_m, double& lat_rad, double& lon_rad) const noexcept;
   [[nodiscard]] bool valid() const noexcept { return valid_; }
+  [[nodiscard]] double lat0_rad() const noexcept { return lat0_rad_; }
+  [[nodiscard]] double lon0_rad() const noexcept { return lon0_rad_; }
 
  private:
   double lat0_rad_{0.0};
@@ -31,6 +36,13 @@ class LocalFrame {
   double r_east_m_{0.0};  ///< R_N cos(lat0)
   bool valid_{false};
 };
+
+/// The datum grid: a datum is kept on whole multiples of this (1e-5 deg, at most 0.56 m from
+/// the point given), so that DpDatum (firmware/protocol/dp_can.dbc, factor 1e-5 deg) carries it
+/// exactly and a panel converts latitude/longitude with the very origin dpfw uses.
+inline constexpr double kDatumGridDeg = 1e-5;
+/// `angle_rad` rounded to the datum grid. O(1).
+[[nodiscard]] double to_datum_grid(double angle_rad) noexcept;
 
 /// Horizontal position of the CO from the antenna position, body lever arm r_b = [x y z] (m)
 /// and attitude (roll phi, pitch theta, heading psi; rad). O(1).

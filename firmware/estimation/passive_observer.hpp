@@ -54,6 +54,10 @@ class PassiveObserver {
 
   /// Sets the state (e.g. the first fix), zero wave motion and velocity. O(1).
   void reset(const Vector3& eta, const Vector3& bias_ned) noexcept;
+  /// Re-expresses the state in a local frame whose origin is at `origin_ne_m` of this one (a
+  /// datum move, Estimator): the position moves, nothing else (wave motion, bias and velocity
+  /// are differences or body quantities). O(1).
+  void move_origin(const Vector2& origin_ne_m) noexcept { s_.eta.head<2>() -= origin_ne_m; }
 
   /// One period. y: measured [x_N y_E psi]; measured[i] false -> DOF i dead reckons;
   /// psi_meas: heading used in R(psi); tau: thrust (body); tau_ff: known feed-forward (body).

@@ -95,6 +95,14 @@ class ReferenceSet {
                             const Vector2& predicted, Vector2& fused,
                             double& fused_variance) noexcept;
 
+  /// Re-expresses the held positions in a frame whose origin is at `origin` of this one (a
+  /// datum move); the raw values (latitude/longitude) stay. Position references only. O(1).
+  void move_origin(const Vector2& origin) noexcept requires(!Angular) {
+    for (Vector2& v : last_accepted_) {
+      v -= origin;
+    }
+  }
+
   [[nodiscard]] ReferenceState state(std::size_t k) const noexcept { return state_[k]; }
   /// Alarm: the reference is not usable (lost, rejected or voted out). Cleared when it is
   /// accepted again (the counters keep the history).

@@ -124,6 +124,8 @@ Status OperatorPanel::init(hal::CanBus& control_bus, const OperatorPanelConfig& 
   st = st == Status::kOk ? version_rx_.init(rc) : st;
   rc.data_id = static_cast<std::uint16_t>(protocol::kIdDpEnvironment);
   st = st == Status::kOk ? environment_rx_.init(rc) : st;
+  rc.data_id = static_cast<std::uint16_t>(protocol::kIdDpDatum);
+  st = st == Status::kOk ? datum_rx_.init(rc) : st;
   if (st != Status::kOk) {
     return Status::kInvalidArgument;
   }
@@ -236,7 +238,7 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
                          id != protocol::kIdDpEstimateMotion && id != protocol::kIdDpCycleStats &&
                          id != protocol::kIdDpAlertEvent && id != protocol::kIdDpVersion &&
                          id != protocol::kIdDpSetpoint && id != protocol::kIdDpCommandEcho &&
-                         id != protocol::kIdDpEnvironment)) {
+                         id != protocol::kIdDpEnvironment && id != protocol::kIdDpDatum)) {
       counters_.ignored.increment();
       continue;
     }
@@ -280,6 +282,15 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
         view_.environment.bias_east_N = get(*m, "BiasEast", p);
         view_.environment.bias_yaw_Nm = get(*m, "BiasYaw", p);
         view_.environment_received_ns = f.timestamp_ns;
+      }
+      continue;
+    }
+    if (id == protocol::kIdDpDatum) {
+      if (accept(datum_rx_, f)) {
+        view_.datum.latitude_deg = get(*m, "Latitude", p);
+        view_.datum.longitude_deg = get(*m, "Longitude", p);
+        view_.datum.follows = get(*m, "Follows", p) > 0.5;
+        view_.datum_received_ns = f.timestamp_ns;
       }
       continue;
     }
@@ -344,6 +355,8 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
   view_.version_valid = version_rx_.valid() && view_.version.valid;
   environment_rx_.poll(now_ns);
   view_.environment_valid = environment_rx_.valid() && view_.environment.valid;
+  datum_rx_.poll(now_ns);
+  view_.datum_valid = datum_rx_.valid();
   view_.status_valid = status_rx_.valid();
   setpoint_rx_.poll(now_ns);
   view_.setpoint_valid = setpoint_rx_.valid();

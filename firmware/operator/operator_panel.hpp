@@ -78,6 +78,10 @@ struct DpStatusView {
   bool environment_valid{false};
   TimeNs environment_received_ns{-1};
   app::EnvironmentReport environment{};
+  /// The datum every north/east above is measured from (DpDatum, 1 Hz; 3 s timeout).
+  bool datum_valid{false};
+  TimeNs datum_received_ns{-1};
+  app::DatumReport datum{};
   bool dpfw_alive{false};
   std::uint8_t dpfw_node_state{0U};
   TimeNs dpfw_heartbeat_ns{-1};
@@ -170,6 +174,7 @@ class OperatorPanel {
   protocol::E2eReceiver alert_rx_{};
   protocol::E2eReceiver version_rx_{};
   protocol::E2eReceiver environment_rx_{};
+  protocol::E2eReceiver datum_rx_{};
   protocol::E2eReceiver setpoint_rx_{};
   protocol::E2eReceiver echo_rx_{};
   std::array<protocol::E2eReceiver, dp::kMaxThrusters> thr_cmd_rx_{};

@@ -20,7 +20,7 @@ dp_firmware_executable(dpfw-keygen SOURCES dpfw_keygen_main.cpp)
 target_link_libraries(dpfw-keygen PRIVATE dp_security)
 
 dp_firmware_executable(dpctl SOURCES dpctl_main.cpp)
-target_link_libraries(dpctl PRIVATE dp_security dp_operator dp_math dp_version dp_hal_can dp_hal_time)
+target_link_libraries(dpctl PRIVATE dp_security dp_operator dp_estimation dp_math dp_version dp_hal_can dp_hal_time)
 
 # dpfw holds whatever vessel it is given: the source tree's default package (dp_vessel_default,
 # for tests and host tools) must never be linked into it.

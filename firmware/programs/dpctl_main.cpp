@@ -4,6 +4,7 @@
 //   dpctl ... standby
 //   dpctl ... setpoint NORTH_M EAST_M HEADING_DEG
 //   dpctl ... move [--north M] [--east M] [--heading DEG]
+//   dpctl ... goto LAT_DEG LON_DEG HEADING_DEG
 //   dpctl ... status [--follow]
 //   dpctl ... panel
 //   dpctl ... reset-thrusters
@@ -17,7 +18,10 @@
 // commands (DpCommandEcho, named by the command's authenticated freshness) and for DpSetpoint to
 // hold it: "confirmed", or "REFUSED (reason)" as dpfw echoed it (issue 16); move: the
 // same with the setpoint at the present estimate plus the offsets (north and east in m, NED;
-// heading in degrees, clockwise positive; at least one given), printed before it is sent; status:
+// heading in degrees, clockwise positive; at least one given), printed before it is sent; goto:
+// the same with an absolute setpoint, latitude and longitude in degrees (WGS-84, north and east
+// positive) converted to metres from the datum dpfw publishes (DpDatum; issue 14) with the
+// estimator's own flat-earth frame, printed before it is sent; status:
 // prints the decoded DpStatus with alarm names, the estimate, the setpoint dpfw holds and the
 // error to it, the outcome of the last command, each thruster's command and feedback, the cycle
 // statistics, dpfw's version and the standing alerts as `alerts` lists them (--follow:
@@ -48,6 +52,7 @@
 #include <numbers>
 
 #include "firmware/app/alarms.hpp"
+#include "firmware/estimation/geodesy.hpp"
 #include "firmware/math/angles.hpp"
 #include "firmware/operator/operator_panel.hpp"
 #include "firmware/programs/alert_unit_text.hpp"
@@ -99,7 +104,8 @@ void usage(std::FILE* to) {
   std::fprintf(to,
                "usage: dpctl [--if IF] [--timeout-s S] [--time-scale K] [--key-dir DIR] "
                "engage | standby | setpoint N_M E_M HEADING_DEG |\n"
-               "       move [--north M] [--east M] [--heading DEG] | status [--follow] | panel |\n"
+               "       move [--north M] [--east M] [--heading DEG] |\n"
+               "       goto LAT_DEG LON_DEG HEADING_DEG | status [--follow] | panel |\n"
                "       reset-thrusters | alerts | ack NAME[:UNIT] | ack --all\n"
                "  commands (all but status, alerts, panel) are signed with the operator key\n"
                "  DIR/operator.key (default /etc/dpfw/keys; issue 16)\n");
@@ -165,11 +171,32 @@ struct Options {
   double heading_deg{0.0};
   bool follow{false};
   bool relative{false};  ///< move: north/east/heading_deg are offsets from the estimate
+  bool geodetic{false};  ///< goto: lat_deg/lon_deg, converted with dpfw's datum
+  double lat_deg{0.0};
+  double lon_deg{0.0};
   bool ack_all{false};
   bool panel{false};  ///< panel: status --follow with the operator heartbeat
   std::uint8_t ack_bit{0U};
   std::uint8_t ack_unit{dp::app::kNoAlertUnit};  ///< 0-based on the wire
 };
+
+// A command's three numeric operands (setpoint, goto) into `values`; false with the reason (the
+// count, or the operand that is not a number) on stderr.
+bool three_numbers(const char* cmd, const std::array<const char*, 3>& names,
+                   const std::array<double*, 3>& values, int operands, char* const* text) {
+  if (operands != 3) {
+    std::fprintf(stderr, "dpctl: %s: expected %s %s %s, got %d operand%s\n", cmd, names[0],
+                 names[1], names[2], operands, operands == 1 ? "" : "s");
+    return false;
+  }
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (!parse_double(text[k], *values[k])) {
+      std::fprintf(stderr, "dpctl: %s %s: \"%s\" is not a number\n", cmd, names[k], text[k]);
+      return false;
+    }
+  }
+  return true;
+}
 
 // "NAME" or "NAME:UNIT" (UNIT 1-based, as dpfw's log and `alerts` print it) into the alarm bit
 // and the wire unit; false with the reason on stderr.
@@ -249,32 +276,33 @@ Parse parse_options(int argc, char** argv, Options& o) {
   }
   if (optind >= argc) {
     std::fprintf(stderr,
-                 "dpctl: missing command (engage, standby, setpoint, move, status, "
+                 "dpctl: missing command (engage, standby, setpoint, move, goto, status, "
                  "panel, reset-thrusters, alerts or ack)\n");
     return Parse::kUsageError;
   }
   o.cmd = argv[optind];
   const int operands = argc - optind - 1;
   if (std::strcmp(o.cmd, "setpoint") == 0) {
-    if (operands != 3) {
-      std::fprintf(stderr, "dpctl: setpoint: expected N_M E_M HEADING_DEG, got %d operand%s\n",
-                   operands, operands == 1 ? "" : "s");
+    if (!three_numbers("setpoint", {"N_M", "E_M", "HEADING_DEG"},
+                       {&o.north, &o.east, &o.heading_deg}, operands, argv + optind + 1)) {
       return Parse::kUsageError;
-    }
-    const std::array<const char*, 3> names{"N_M", "E_M", "HEADING_DEG"};
-    const std::array<double*, 3> values{&o.north, &o.east, &o.heading_deg};
-    for (std::size_t k = 0; k < names.size(); ++k) {
-      const char* text = argv[optind + 1 + static_cast<int>(k)];
-      if (!parse_double(text, *values[k])) {
-        std::fprintf(stderr, "dpctl: setpoint %s: \"%s\" is not a number\n", names[k], text);
-        return Parse::kUsageError;
-      }
     }
     if (std::fabs(o.north) > kSetpointRangeM || std::fabs(o.east) > kSetpointRangeM) {
       std::fprintf(stderr,
                    "dpctl: setpoint north/east must be within +-3276 m (the frame's range)\n");
       return Parse::kUsageError;
     }
+  } else if (std::strcmp(o.cmd, "goto") == 0) {
+    if (!three_numbers("goto", {"LAT_DEG", "LON_DEG", "HEADING_DEG"},
+                       {&o.lat_deg, &o.lon_deg, &o.heading_deg}, operands, argv + optind + 1)) {
+      return Parse::kUsageError;
+    }
+    if (!(std::fabs(o.lat_deg) <= 89.0) || !(std::fabs(o.lon_deg) <= 180.0)) {
+      std::fprintf(stderr,
+                   "dpctl: goto: latitude within +-89 deg and longitude within +-180 deg\n");
+      return Parse::kUsageError;
+    }
+    o.geodetic = true;
   } else if (std::strcmp(o.cmd, "move") == 0) {
     char** rest = argv + optind;
     const int rest_argc = argc - optind;
@@ -358,7 +386,7 @@ Parse parse_options(int argc, char** argv, Options& o) {
     }
   } else {
     std::fprintf(stderr,
-                 "dpctl: unknown command '%s' (engage, standby, setpoint, move, status, "
+                 "dpctl: unknown command '%s' (engage, standby, setpoint, move, goto, status, "
                  "panel, reset-thrusters, alerts or ack)\n",
                  o.cmd);
     return Parse::kUsageError;
@@ -385,6 +413,10 @@ void print_status(const dp::op::DpStatusView& v, TimeNs now) {
     std::printf("estimate north %.2f m east %.2f m heading %.2f deg surge %.3f m/s sway %.3f m/s\n",
                 v.estimate.north_m, v.estimate.east_m, v.estimate.heading_rad / dp::kRadPerDeg,
                 v.estimate.surge_m_s, v.estimate.sway_m_s);
+  }
+  if (v.datum_valid) {  // every north/east here is measured from it
+    std::printf("datum %.5f deg N %.5f deg E (%s)\n", v.datum.latitude_deg, v.datum.longitude_deg,
+                v.datum.follows ? "follows the ship in STANDBY" : "fixed");
   }
   if (v.setpoint_valid) {  // the setpoint dpfw holds (its echo, issue 16) and the error to it
     std::printf("setpoint north %.1f m east %.1f m heading %.2f deg\n", v.setpoint.north_m,
@@ -519,8 +551,10 @@ int main(int argc, char** argv) {
   const double heading_deg = opt.heading_deg;
   const bool follow = opt.follow;
   const bool relative = opt.relative;
-  // A move is a setpoint computed from the estimate; the rest of the loop treats it as one.
-  const bool is_setpoint = std::strcmp(cmd, "setpoint") == 0 || relative;
+  const bool geodetic = opt.geodetic;
+  // A move (a goto) is a setpoint computed from the estimate (the datum); the rest of the loop
+  // treats it as one.
+  const bool is_setpoint = std::strcmp(cmd, "setpoint") == 0 || relative || geodetic;
 
   static dp::hal::ScaledClock scaled{scale};
   dp::hal::Clock* clock = &g_mono;
@@ -540,6 +574,8 @@ int main(int argc, char** argv) {
       cfg.add_filter({dp::protocol::kIdDpVersion, 0x7FFU, false}) != Status::kOk ||
       // 0x186-0x187: DpSetpoint and DpCommandEcho (issue 16).
       cfg.add_filter({dp::protocol::kIdDpSetpoint, 0x7FEU, false}) != Status::kOk ||
+      // 0x188-0x189: DpEnvironment and DpDatum (issue 14: goto converts with the datum).
+      cfg.add_filter({dp::protocol::kIdDpEnvironment, 0x7FEU, false}) != Status::kOk ||
       // thruster commands 0x110-0x117 and feedback 0x120-0x127, for status.
       cfg.add_filter({dp::protocol::kIdThrusterCommandBase, 0x7F8U, false}) != Status::kOk ||
       cfg.add_filter({dp::protocol::kIdThrusterFeedbackBase, 0x7F8U, false}) != Status::kOk) {
@@ -713,6 +749,33 @@ int main(int argc, char** argv) {
         }
         g_panel.request(ModeRequest::kNoChange, n, e, psi);
         want = {n, e, psi};
+        request_ns = now;
+        requested = true;
+      } else if (geodetic && v.status_valid && v.datum_valid) {
+        dp::estimation::LocalFrame datum{};
+        if (datum.init(v.datum.latitude_deg * dp::kRadPerDeg,
+                       v.datum.longitude_deg * dp::kRadPerDeg) != Status::kOk) {
+          std::fprintf(stderr, "dpctl: goto: dpfw's datum %.5f, %.5f is not usable\n",
+                       v.datum.latitude_deg, v.datum.longitude_deg);
+          return 1;
+        }
+        const dp::Vector2 ne =
+            datum.to_ned(opt.lat_deg * dp::kRadPerDeg, opt.lon_deg * dp::kRadPerDeg);
+        const double psi = dp::wrap_to_pi(heading_deg * dp::kRadPerDeg);
+        std::printf(
+            "dpctl: goto: %.7f deg N, %.7f deg E is %.2f m N, %.2f m E of dpfw's datum (%.5f deg "
+            "N, %.5f deg E): setpoint %.2f m N, %.2f m E, %.2f deg\n",
+            opt.lat_deg, opt.lon_deg, ne.x(), ne.y(), v.datum.latitude_deg, v.datum.longitude_deg,
+            ne.x(), ne.y(), dp::wrap_to_two_pi(psi) * dp::kDegPerRad);
+        if (std::fabs(ne.x()) > kSetpointRangeM || std::fabs(ne.y()) > kSetpointRangeM) {
+          std::fprintf(stderr,
+                       "dpctl: goto: the setpoint would be %.0f m N, %.0f m E of the datum, "
+                       "outside the frame's +-%.0f m: not sent\n",
+                       ne.x(), ne.y(), kSetpointRangeM);
+          return 1;
+        }
+        g_panel.request(ModeRequest::kNoChange, ne.x(), ne.y(), psi);
+        want = {ne.x(), ne.y(), psi};
         request_ns = now;
         requested = true;
       } else if (std::strcmp(cmd, "reset-thrusters") == 0 && v.status_valid) {

@@ -12,8 +12,10 @@
 // dpfw_defaults.json); a site file (--config) comes last. --check-vessel loads and checks a
 // package (and the site file, if given) and prints the verdict without opening a bus. --datum:
 // the local NED origin (latitude, longitude in degrees, as the operator gives it for the site)
-// instead of the package's (estimation.json origin_lat_deg, origin_lon_deg); setpoints are
-// metres from it (the operator frames' range, +-3276.8 m).
+// instead of the package's (estimation.json origin_lat_deg, origin_lon_deg), kept fixed;
+// setpoints are metres from it (the operator frames' range, +-3276.8 m). Without --datum the
+// package's datum_follow_m decides: the datum follows the ship in STANDBY (estimator.hpp). The
+// datum in force goes out in DpDatum (1e-5 deg grid, which the datum is rounded to).
 //
 // Logging is out of the control cycle: the cycle formats each CSV row (--log-csv) and each alert
 // raise/clear and mode change into lock-free rings (record_ring.hpp); a SCHED_OTHER thread writes
@@ -59,6 +61,7 @@
 #include "firmware/app/controller_registry.hpp"
 #include "firmware/app/dp_node.hpp"
 #include "firmware/app/loop_timer.hpp"
+#include "firmware/estimation/geodesy.hpp"
 #include "firmware/programs/alert_unit_text.hpp"
 #include "firmware/programs/cli_options.hpp"
 #include "firmware/programs/dpfw_config.hpp"
@@ -533,6 +536,8 @@ struct PublishedState {
   std::atomic<double> north_m{0.0};
   std::atomic<double> east_m{0.0};
   std::atomic<double> heading_rad{0.0};
+  std::atomic<double> datum_lat_deg{0.0};
+  std::atomic<double> datum_lon_deg{0.0};
   std::atomic<std::uint32_t> latched{0U};
   std::atomic<bool> stop{false};
   std::atomic<std::uint32_t> write_failures{0U};
@@ -549,6 +554,8 @@ void publish_state(const dp::app::DpNodeTelemetry& t, std::uint32_t latched) noe
   g_state.north_m.store(t.setpoint_raw.x(), std::memory_order_relaxed);
   g_state.east_m.store(t.setpoint_raw.y(), std::memory_order_relaxed);
   g_state.heading_rad.store(t.setpoint_raw.z(), std::memory_order_relaxed);
+  g_state.datum_lat_deg.store(t.datum_lat_deg, std::memory_order_relaxed);
+  g_state.datum_lon_deg.store(t.datum_lon_deg, std::memory_order_relaxed);
   g_state.latched.store(latched, std::memory_order_relaxed);
   g_state.seq.store(s + 2U, std::memory_order_release);
 }
@@ -571,6 +578,8 @@ void write_state(bool engaged_ok) noexcept {
                               g_state.east_m.load(std::memory_order_relaxed),
                               g_state.heading_rad.load(std::memory_order_relaxed)};
     st.latched_thrusters = g_state.latched.load(std::memory_order_relaxed);
+    st.datum_lat_deg = g_state.datum_lat_deg.load(std::memory_order_relaxed);
+    st.datum_lon_deg = g_state.datum_lon_deg.load(std::memory_order_relaxed);
     std::atomic_thread_fence(std::memory_order_acquire);
     if ((a & 1U) == 0U && g_state.seq.load(std::memory_order_relaxed) == a) {
       break;
@@ -874,12 +883,26 @@ int main(int argc, char** argv) {
     }
     return 2;
   }
-  if (opt.has_datum) {  // the operator's site datum replaces the package's
+  if (opt.has_datum) {  // the operator's site datum replaces the package's, and stays there
     g_cfg.node.estimator.origin_lat_rad = opt.datum_lat_deg * dp::kRadPerDeg;
     g_cfg.node.estimator.origin_lon_rad = opt.datum_lon_deg * dp::kRadPerDeg;
+    g_cfg.node.estimator.datum_follow_m = 0.0;
   }
+  // On the grid DpDatum carries (the estimator rounds the same way), so the log says what runs.
+  g_cfg.node.estimator.origin_lat_rad =
+      dp::estimation::to_datum_grid(g_cfg.node.estimator.origin_lat_rad);
+  g_cfg.node.estimator.origin_lon_rad =
+      dp::estimation::to_datum_grid(g_cfg.node.estimator.origin_lon_rad);
   if (opt.check_vessel == nullptr && !load_bus_keys(opt.key_dir, g_cfg.node.security)) {
     return 2;
+  }
+  std::array<char, 96> datum_mode{};
+  if (g_cfg.node.estimator.datum_follow_m > 0.0) {
+    (void)std::snprintf(datum_mode.data(), datum_mode.size(),
+                        "follows the ship in STANDBY beyond %.0f m",
+                        g_cfg.node.estimator.datum_follow_m);
+  } else {
+    (void)std::snprintf(datum_mode.data(), datum_mode.size(), "fixed");
   }
   if (opt.check_vessel != nullptr) {
     const dp::Vector3 bound = dp::vessel::layout_force_bound(g_cfg.node.allocator);
@@ -888,20 +911,20 @@ int main(int argc, char** argv) {
         "vessel %s: length %.1f m, beam %.1f m, %zu thrusters, controller %s\n"
         "limits %.0f N surge, %.0f N sway, %.0f N m yaw (the layout gives at most %.0f N, %.0f N, "
         "%.0f N m)\n"
-        "datum %.6f deg N, %.6f deg E\n",
+        "datum %.5f deg N, %.5f deg E, %s\n",
         vessel_dir, vessel.name.data(), vessel.length_overall_m, vessel.beam_m,
         vessel.thruster_count, dp::app::to_string(g_cfg.node.controller_kind),
         g_cfg.node.limits.max_abs.x(), g_cfg.node.limits.max_abs.y(), g_cfg.node.limits.max_abs.z(),
         bound.x(), bound.y(), bound.z(), g_cfg.node.estimator.origin_lat_rad * dp::kDegPerRad,
-        g_cfg.node.estimator.origin_lon_rad * dp::kDegPerRad);
+        g_cfg.node.estimator.origin_lon_rad * dp::kDegPerRad, datum_mode.data());
     return 0;
   }
   log_line(kLogInfo, "version %s\n", dp::build_version());
-  log_line(kLogInfo, "vessel %s (%s): %zu thrusters; datum %.7f deg, %.7f deg (%s)\n",
+  log_line(kLogInfo, "vessel %s (%s): %zu thrusters; datum %.5f deg, %.5f deg (%s), %s\n",
            vessel.name.data(), vessel_dir, vessel.thruster_count,
            g_cfg.node.estimator.origin_lat_rad * dp::kDegPerRad,
            g_cfg.node.estimator.origin_lon_rad * dp::kDegPerRad,
-           opt.has_datum ? "--datum" : "the package's");
+           opt.has_datum ? "--datum" : "the package's", datum_mode.data());
   if ((opt.sensor_if != nullptr &&
        dp::programs::set_interface(g_cfg.sensor_interface, opt.sensor_if) != Status::kOk) ||
       (opt.control_if != nullptr &&
@@ -996,13 +1019,19 @@ int main(int argc, char** argv) {
     if (rd == Status::kOk &&
         dp::programs::should_resume(st, g_state.boot, g_mono.now_ns(), opt.time_scale,
                                     g_cfg.node.timeouts.resume_window_ns, why)) {
-      if (g_node.request_resume(st.setpoint,
-                                clock->now_ns() + g_cfg.node.timeouts.resume_timeout_ns) ==
+      // The setpoint is measured from the datum it was held in (it may have followed the ship).
+      if (g_node.set_datum(st.datum_lat_deg * dp::kRadPerDeg, st.datum_lon_deg * dp::kRadPerDeg) !=
           Status::kOk) {
+        log_line(kLogWarning, "state file %s: datum %.5f, %.5f refused: not resuming\n",
+                 opt.state_file, st.datum_lat_deg, st.datum_lon_deg);
+      } else if (g_node.request_resume(st.setpoint,
+                                       clock->now_ns() + g_cfg.node.timeouts.resume_timeout_ns) ==
+                 Status::kOk) {
         log_line(kLogNotice,
                  "resuming DP after a restart (state %s): setpoint %.2f m N, %.2f m E, "
-                 "%.2f deg\n",
-                 why.data(), st.setpoint.x(), st.setpoint.y(), st.setpoint.z() * dp::kDegPerRad);
+                 "%.2f deg (datum %.5f, %.5f)\n",
+                 why.data(), st.setpoint.x(), st.setpoint.y(), st.setpoint.z() * dp::kDegPerRad,
+                 st.datum_lat_deg, st.datum_lon_deg);
       }
     } else {
       log_line(kLogWarning, "state file %s: not resuming (%s); starting in STANDBY\n",

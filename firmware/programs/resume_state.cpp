@@ -12,7 +12,7 @@
 namespace dp::programs {
 namespace {
 
-constexpr const char* kMagic = "dpfw-resume-state 1";
+constexpr const char* kMagic = "dpfw-resume-state 2";  // 2: the datum (issue 14)
 
 template <std::size_t N>
 void say(std::array<char, N>& out, const char* text) noexcept {
@@ -74,9 +74,10 @@ Status write_resume_state(const char* path, const ResumeState& s) noexcept {
   const int len = std::snprintf(
       text.data(), text.size(),
       "%s\nboot_id %s\nwritten_mono_ns %lld\nengaged %d\nnorth_m %.4f\neast_m %.4f\n"
-      "heading_rad %.6f\nlatched_thrusters %u\n",
+      "heading_rad %.6f\nlatched_thrusters %u\ndatum_lat_deg %.9f\ndatum_lon_deg %.9f\n",
       kMagic, s.boot_id.data(), static_cast<long long>(s.written_mono_ns), s.engaged ? 1 : 0,
-      s.setpoint.x(), s.setpoint.y(), s.setpoint.z(), static_cast<unsigned>(s.latched_thrusters));
+      s.setpoint.x(), s.setpoint.y(), s.setpoint.z(), static_cast<unsigned>(s.latched_thrusters),
+      s.datum_lat_deg, s.datum_lon_deg);
   if (len <= 0 || len >= static_cast<int>(text.size())) {
     return Status::kInvalidArgument;
   }
@@ -118,6 +119,8 @@ Status read_resume_state(const char* path, ResumeState& out, StateText& why) noe
   double east = 0.0;
   double heading = 0.0;
   double latched = 0.0;
+  double datum_lat = 0.0;
+  double datum_lon = 0.0;
   if (boot == nullptr) {
     say(why, "boot_id missing");
     return Status::kInvalidArgument;
@@ -130,17 +133,22 @@ Status read_resume_state(const char* path, ResumeState& out, StateText& why) noe
   if (!number_of(text.data(), "written_mono_ns", stamp) ||
       !number_of(text.data(), "engaged", engaged) || !number_of(text.data(), "north_m", north) ||
       !number_of(text.data(), "east_m", east) || !number_of(text.data(), "heading_rad", heading) ||
-      !number_of(text.data(), "latched_thrusters", latched) || (engaged != 0.0 && engaged != 1.0) ||
-      latched < 0.0 || latched > 4294967295.0 || latched != std::floor(latched)) {
+      !number_of(text.data(), "latched_thrusters", latched) ||
+      !number_of(text.data(), "datum_lat_deg", datum_lat) ||
+      !number_of(text.data(), "datum_lon_deg", datum_lon) || (engaged != 0.0 && engaged != 1.0) ||
+      latched < 0.0 || latched > 4294967295.0 || latched != std::floor(latched) ||
+      !(std::fabs(datum_lat) <= 90.0) || !(std::fabs(datum_lon) <= 180.0)) {
     say(why,
         "a line is missing or malformed (written_mono_ns, engaged, north_m, east_m, "
-        "heading_rad, latched_thrusters)");
+        "heading_rad, latched_thrusters, datum_lat_deg, datum_lon_deg)");
     return Status::kInvalidArgument;
   }
   out.written_mono_ns = static_cast<TimeNs>(stamp);
   out.engaged = engaged == 1.0;
   out.latched_thrusters = static_cast<std::uint32_t>(latched);
   out.setpoint = dp::Vector3{north, east, heading};
+  out.datum_lat_deg = datum_lat;
+  out.datum_lon_deg = datum_lon;
   return Status::kOk;
 }
 

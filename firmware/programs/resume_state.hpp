@@ -7,7 +7,7 @@
 //
 // File format (text, one "key value" per line, written to PATH.tmp then renamed over PATH, so
 // a crash mid-write leaves the previous state):
-//   dpfw-resume-state 1
+//   dpfw-resume-state 2
 //   boot_id 6f1c...-...
 //   written_mono_ns 123456789
 //   engaged 1
@@ -16,6 +16,8 @@
 //   heading_rad 0.5236
 //   latched_thrusters 4        (bit k: thruster k's mismatch latch, kept until the operator's
 //   reset)
+//   datum_lat_deg 60.000000000 (the datum the setpoint is measured from: it may have followed
+//   datum_lon_deg 2.500000000   the ship away from the package's, issue 14)
 // Program code: POSIX I/O, no heap, no exceptions.
 #pragma once
 
@@ -35,6 +37,8 @@ struct ResumeState {
   dp::Vector3 setpoint{dp::Vector3::Zero()};  ///< north_m, east_m (datum NED), heading_rad
   TimeNs written_mono_ns{0};                  ///< CLOCK_MONOTONIC at the write
   std::uint32_t latched_thrusters{0U};        ///< DpNode::thruster_latches()
+  double datum_lat_deg{0.0};                  ///< the setpoint's datum (DpNode::telemetry())
+  double datum_lon_deg{0.0};
   BootId boot_id{};
 };
 

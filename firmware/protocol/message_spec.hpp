@@ -73,7 +73,11 @@ inline constexpr std::uint32_t kIdDpSetpoint = 0x186U;     ///< the setpoint dpf
 inline constexpr std::uint32_t kIdDpCommandEcho = 0x187U;  ///< outcome of an operator command
 /// The observer's environmental force (bias), 1 Hz: the operator station's current arrow.
 inline constexpr std::uint32_t kIdDpEnvironment = 0x188U;
+/// The local NED origin in force (issue 14), 1 Hz and when it moves: a panel converts
+/// latitude/longitude setpoints with it.
+inline constexpr std::uint32_t kIdDpDatum = 0x189U;
 static_assert(kIdDpCommandEcho == (kIdDpSetpoint | 1U), "dpctl filters both with one mask");
+static_assert(kIdDpDatum == (kIdDpEnvironment | 1U), "dpctl filters both with one mask");
 inline constexpr std::uint32_t kIdHeartbeatBase = 0x700U;  ///< + CiA 301 node id
 inline constexpr std::uint8_t kNodeDpfw = 0x10U;
 inline constexpr std::uint8_t kNodeOperator = 0x20U;

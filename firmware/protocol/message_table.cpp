@@ -121,6 +121,14 @@ constexpr auto kDpEnvironment = with_e2e(std::array{
     SignalSpec{"BiasYaw", 48, 16, kLe, true, 1000.0, 0.0, -32768000.0, 32767000.0, "N.m", kNo},
 });
 
+// The local NED origin (issue 14): 1e-5 deg (1.1 m) resolution, the grid dpfw keeps its datum
+// on (firmware/estimation/geodesy.hpp), so the value on the bus is the datum, not a rounding.
+constexpr auto kDpDatum = with_e2e(std::array{
+    SignalSpec{"Latitude", 12, 25, kLe, true, 1e-5, 0.0, -90.0, 90.0, "deg", kNo},
+    SignalSpec{"Longitude", 37, 26, kLe, true, 1e-5, 0.0, -180.0, 180.0, "deg", kNo},
+    SignalSpec{"Follows", 63, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+});
+
 constexpr auto kDpVersion = with_e2e(std::array{
     SignalSpec{"Dirty", 12, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
     SignalSpec{"CommitKnown", 13, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
@@ -208,6 +216,7 @@ constexpr std::array kMessages{
     control("DpSetpoint", kIdDpSetpoint, kDpSetpoint),
     control("DpCommandEcho", kIdDpCommandEcho, kDpCommandEcho, 0),
     control("DpEnvironment", kIdDpEnvironment, kDpEnvironment, 1000),
+    control("DpDatum", kIdDpDatum, kDpDatum, 1000),
     authenticator("OperatorCommandAuth", kIdOperatorCommand),
     authenticator("AlertAcknowledgeAuth", kIdAlertAcknowledge, 0),
     authenticator("ThrusterCommandAuth0", kIdThrusterCommandBase + 0U),

@@ -627,7 +627,8 @@ Status read_estimation(File& f, estimation::EstimatorConfig& e, const VesselIden
           "heading_kinematics_time_constant_s",
           "heading_kinematics_damping",
           "origin_lat_deg",
-          "origin_lon_deg"});
+          "origin_lon_deg",
+          "datum_follow_m"});
   estimation::EstimatorConfig c = e;
   estimation::ObserverConfig& o = c.observer;
   double period = 0.0;
@@ -727,6 +728,14 @@ Status read_estimation(File& f, estimation::EstimatorConfig& e, const VesselIden
   double lon = 0.0;
   (void)f.number(r, "", "origin_lat_deg", "deg", -90.0, 90.0, lat);
   (void)f.number(r, "", "origin_lon_deg", "deg", -180.0, 180.0, lon);
+  (void)f.number(r, "", "datum_follow_m", "m", 0.0, 2000.0, c.datum_follow_m);
+  if (f.ok() && c.datum_follow_m > 0.0 && c.datum_follow_m < 100.0) {
+    f.fail("datum_follow_m", "0 (a fixed datum) or at least 100 m");
+  } else if (f.ok() && 2.0 * c.datum_follow_m >= range) {
+    f.fail("datum_follow_m",
+           "must be below half of position_range_m (the first fix after a move "
+           "must pass the range test)");
+  }
   if (!f.ok()) {
     return Status::kInvalidArgument;
   }

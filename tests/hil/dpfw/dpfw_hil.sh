@@ -140,6 +140,18 @@ dpctl)
     if [ $rc -eq 0 ] && grep -q 'dpctl: move: from the estimate' "$OUT/move.txt" &&
        grep -q 'move confirmed' "$OUT/move.txt"; then echo "ok: dpctl move"
     else echo "FAIL: dpctl move rc=$rc"; FAILS=$((FAILS + 1)); fi
+    # An absolute setpoint (issue 14): latitude/longitude converted with the datum dpfw sends
+    # (DpDatum; the package's 60 N 2.5 E, following the ship), which status shows.
+    if grep -q -E '^datum 60\.00000 deg N 2\.50000 deg E \(follows the ship in STANDBY\)$' "$OUT/status.txt"
+    then echo "ok: dpctl status shows dpfw's datum"
+    else echo "FAIL: no datum line in dpctl status"; FAILS=$((FAILS + 1)); fi
+    "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 10 goto 60.00005 2.5001 20 >"$OUT/goto.txt" 2>&1; rc=$?
+    cat "$OUT/goto.txt"
+    if [ $rc -eq 0 ] &&
+       grep -q -E "^dpctl: goto: 60\.0000500 deg N, 2\.5001000 deg E is 5\.57 m N, 5\.58 m E of dpfw's datum \(60\.00000 deg N, 2\.50000 deg E\)" "$OUT/goto.txt" &&
+       grep -q -E 'goto confirmed: dpfw holds 5\.6 m N, 5\.6 m E, 20\.00 deg' "$OUT/goto.txt"
+    then echo "ok: dpctl goto (latitude/longitude setpoint)"
+    else echo "FAIL: dpctl goto rc=$rc"; FAILS=$((FAILS + 1)); fi
     "$DPCTL" --key-dir "$KEYS" --if vcan1 --timeout-s 10 setpoint 2000 0 30 >"$OUT/far.txt" 2>&1; rc=$?
     cat "$OUT/far.txt"
     if [ $rc -eq 1 ] && grep -q 'setpoint_refused' "$OUT/far.txt" &&

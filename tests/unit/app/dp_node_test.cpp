@@ -237,9 +237,63 @@ TEST(DpNodeTest, VersionReachesThePanelOncePerSecond) {
   const std::uint32_t without = rig.node.telemetry().frames_sent;  // cycle 1: none
   rig.run(8);  // cycles 2..9 (100 ms): none either
   EXPECT_EQ(rig.node.telemetry().frames_sent, without);
-  rig.run(1);  // cycle 10, 1 s after the first: DpVersion and DpEnvironment
-  EXPECT_EQ(rig.node.telemetry().frames_sent, without + 2U);
+  rig.run(1);  // cycle 10, 1 s after the first: DpVersion, DpEnvironment and DpDatum
+  EXPECT_EQ(rig.node.telemetry().frames_sent, without + 3U);
   EXPECT_TRUE(rig.panel.status().version_valid);
+}
+
+// Issue 14: no site given, the ship 14 000 km from the package's datum (off Sydney). The datum
+// moves to the first fix and goes out in DpDatum; while DP is engaged it stays, however far the
+// ship goes; back in STANDBY it moves to the ship again, and DpDatum says so in that cycle.
+TEST(DpNodeTest, DatumFollowsTheShipInStandbyAndStaysInDp) {
+  Rig rig;
+  ASSERT_GT(rig.cfg.estimator.datum_follow_m, 0.0);  // the package's default
+  rig.player.set_site(-33.86, 151.21);
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(50);
+  const op::DpStatusView& v = rig.panel.status();
+  ASSERT_TRUE(v.estimate_valid);
+  ASSERT_TRUE(v.datum_valid);
+  EXPECT_TRUE(v.datum.follows);
+  // At the first fix, an antenna's (lever arms up to 21 m from the CO), on the 1e-5 deg grid.
+  estimation::LocalFrame site;
+  ASSERT_EQ(site.init(-33.86 * kRadPerDeg, 151.21 * kRadPerDeg), Status::kOk);
+  EXPECT_LE(
+      site.to_ned(v.datum.latitude_deg * kRadPerDeg, v.datum.longitude_deg * kRadPerDeg).norm(),
+      22.0);
+  const double first_lat_deg = v.datum.latitude_deg;
+  EXPECT_NEAR(std::round(first_lat_deg / 1e-5) * 1e-5, first_lat_deg, 1e-9);
+  EXPECT_NEAR(rig.node.telemetry().datum_lat_deg, v.datum.latitude_deg, 1e-9);
+  EXPECT_LE(std::hypot(v.estimate.north_m, v.estimate.east_m), 22.0);
+  rig.engage_here();
+  rig.run(20);
+  ASSERT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+  // The ship is carried 1400 m north at 2 m/s (the player's truth, whatever the thrusters do).
+  rig.check_frames = false;
+  for (int i = 0; i < 7000; ++i) {
+    rig.player.north_m += 0.2;
+    rig.cycle();
+  }
+  ASSERT_NE(rig.node.mode(), DpMode::kStandby);  // DP (degraded: the thrusters cannot hold it)
+  EXPECT_DOUBLE_EQ(v.datum.latitude_deg, first_lat_deg);  // kept while engaged
+  EXPECT_GT(rig.node.telemetry().eta.x(), 1300.0);
+  // Where the estimate is (the ship is dragged against its thrust: the estimate lags the fixes).
+  estimation::LocalFrame engaged_datum;
+  ASSERT_EQ(
+      engaged_datum.init(v.datum.latitude_deg * kRadPerDeg, v.datum.longitude_deg * kRadPerDeg),
+      Status::kOk);
+  double lat = 0.0;
+  double lon = 0.0;
+  engaged_datum.to_geodetic(rig.node.telemetry().eta.head<2>(), lat, lon);
+  rig.panel.request(ModeRequest::kStandby, 0.0, 0.0, 0.0);
+  rig.run(5);
+  ASSERT_EQ(rig.node.mode(), DpMode::kStandby);
+  // Moved to the ship: > 1300 m north of the first datum (0.0117 deg).
+  EXPECT_GT(v.datum.latitude_deg, first_lat_deg + 0.0117);
+  EXPECT_NEAR(v.datum.latitude_deg, lat * kDegPerRad, 2e-5);  // the grid, and 5 cycles
+  EXPECT_NEAR(v.datum.longitude_deg, lon * kDegPerRad, 2e-5);
+  EXPECT_LE(std::hypot(rig.node.telemetry().eta.x(), rig.node.telemetry().eta.y()), 5.0);
+  EXPECT_NEAR(v.datum.latitude_deg, rig.node.telemetry().datum_lat_deg, 1e-9);
 }
 
 // Issue 18: the observer's bias reaches the panel once per second (the station's current arrow).

@@ -58,6 +58,13 @@ class FramePlayer {
     }
     mru = cfg.decoder.sources[app::kMruDevice][0];
     wind = cfg.decoder.sources[app::kWindDevice][0];
+    set_site(lat_deg, lon_deg);
+  }
+
+  /// Where north_m/east_m are measured from (the vessel's site on Earth), degrees. O(1).
+  void set_site(double lat, double lon) noexcept {
+    lat_deg = lat;
+    lon_deg = lon;
     estimation::LocalFrame f;
     (void)f.init(lat_deg * kDeg, lon_deg * kDeg);
     const double d = 1e-6;

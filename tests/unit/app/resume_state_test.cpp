@@ -25,6 +25,8 @@ TEST(ResumeState, WritesAndReadsBack) {
   s.setpoint = dp::Vector3{12.3456, -7.8, 0.523599};
   s.written_mono_ns = 123456789012LL;
   s.latched_thrusters = 0x24U;
+  s.datum_lat_deg = -45.12345;
+  s.datum_lon_deg = -179.99999;
   s.boot_id = boot;
   const std::string path = temp_path("dp_resume_state_test.state");
   ASSERT_EQ(write_resume_state(path.c_str(), s), Status::kOk);
@@ -37,6 +39,8 @@ TEST(ResumeState, WritesAndReadsBack) {
   EXPECT_NEAR(r.setpoint.z(), 0.523599, 1e-9);
   EXPECT_EQ(r.written_mono_ns, 123456789012LL);
   EXPECT_EQ(r.latched_thrusters, 0x24U);
+  EXPECT_NEAR(r.datum_lat_deg, -45.12345, 1e-9);
+  EXPECT_NEAR(r.datum_lon_deg, -179.99999, 1e-9);
   EXPECT_STREQ(r.boot_id.data(), boot.data());
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));  // renamed over the file
   std::filesystem::remove(path);
@@ -58,26 +62,41 @@ TEST(ResumeState, RefusesMissingAndMalformedFiles) {
   EXPECT_EQ(read_resume_state(path.c_str(), r, why), Status::kInvalidArgument);
   EXPECT_NE(std::string(why.data()).find("first line"), std::string::npos);
   write(
-      "dpfw-resume-state 1\nboot_id x\nwritten_mono_ns 5\nengaged 1\nnorth_m 1x\neast_m 0\n"
+      "dpfw-resume-state 2\nboot_id x\nwritten_mono_ns 5\nengaged 1\nnorth_m 1x\neast_m 0\n"
       "heading_rad 0\nlatched_thrusters 0\n");
   EXPECT_EQ(read_resume_state(path.c_str(), r, why), Status::kInvalidArgument);
   write(
-      "dpfw-resume-state 1\nboot_id x\nwritten_mono_ns 5\nengaged 2\nnorth_m 1\neast_m 0\n"
+      "dpfw-resume-state 2\nboot_id x\nwritten_mono_ns 5\nengaged 2\nnorth_m 1\neast_m 0\n"
       "heading_rad 0\nlatched_thrusters 0\n");
   EXPECT_EQ(read_resume_state(path.c_str(), r, why), Status::kInvalidArgument);
   write(
-      "dpfw-resume-state 1\nboot_id x\nwritten_mono_ns 5\nengaged 1\nnorth_m 1\neast_m 0\n"
+      "dpfw-resume-state 2\nboot_id x\nwritten_mono_ns 5\nengaged 1\nnorth_m 1\neast_m 0\n"
       "heading_rad 0\n");  // no latched_thrusters line
   EXPECT_EQ(read_resume_state(path.c_str(), r, why), Status::kInvalidArgument);
   write(
-      "dpfw-resume-state 1\nboot_id x\nwritten_mono_ns 5\nengaged 1\nnorth_m 1\neast_m 0\n"
+      "dpfw-resume-state 2\nboot_id x\nwritten_mono_ns 5\nengaged 1\nnorth_m 1\neast_m 0\n"
       "heading_rad 0\nlatched_thrusters 1.5\n");
   EXPECT_EQ(read_resume_state(path.c_str(), r, why), Status::kInvalidArgument);
   write(
+      "dpfw-resume-state 2\nboot_id x\nwritten_mono_ns 5\nengaged 1\nnorth_m 1\neast_m 0\n"
+      "heading_rad 0\nlatched_thrusters 4\n");  // no datum lines (issue 14): which datum?
+  EXPECT_EQ(read_resume_state(path.c_str(), r, why), Status::kInvalidArgument);
+  EXPECT_NE(std::string(why.data()).find("datum_lat_deg"), std::string::npos);
+  write(
+      "dpfw-resume-state 2\nboot_id x\nwritten_mono_ns 5\nengaged 1\nnorth_m 1\neast_m 0\n"
+      "heading_rad 0\nlatched_thrusters 4\ndatum_lat_deg 95\ndatum_lon_deg 0\n");
+  EXPECT_EQ(read_resume_state(path.c_str(), r, why), Status::kInvalidArgument);
+  write(
       "dpfw-resume-state 1\nboot_id x\nwritten_mono_ns 5\nengaged 1\nnorth_m 1\neast_m 0\n"
-      "heading_rad 0\nlatched_thrusters 4\n");
+      "heading_rad 0\nlatched_thrusters 4\ndatum_lat_deg -33.86\ndatum_lon_deg 151.21\n");
+  EXPECT_EQ(read_resume_state(path.c_str(), r, why), Status::kInvalidArgument);  // format 1
+  write(
+      "dpfw-resume-state 2\nboot_id x\nwritten_mono_ns 5\nengaged 1\nnorth_m 1\neast_m 0\n"
+      "heading_rad 0\nlatched_thrusters 4\ndatum_lat_deg -33.86\ndatum_lon_deg 179.99999\n");
   EXPECT_EQ(read_resume_state(path.c_str(), r, why), Status::kOk) << why.data();
   EXPECT_EQ(r.latched_thrusters, 4U);
+  EXPECT_DOUBLE_EQ(r.datum_lat_deg, -33.86);
+  EXPECT_DOUBLE_EQ(r.datum_lon_deg, 179.99999);
   std::filesystem::remove(path);
 }
 

@@ -123,7 +123,8 @@ std::vector<Case> cases() {
                "--check-vessel " + vessel,
                0,
                {},
-               {"vessel package ", ": OK", "7 thrusters", "controller nmpc_constrained"}});
+               {"vessel package ", ": OK", "7 thrusters", "controller nmpc_constrained",
+                "datum 60.00000 deg N, 2.50000 deg E, follows the ship in STANDBY beyond 1000 m"}});
   v.push_back({"dpfw_check_vessel_bad",
                dpfw,
                "--check-vessel /nonexistent/vessel",
@@ -135,7 +136,7 @@ std::vector<Case> cases() {
                "--check-vessel " + vessel + " --datum -33.86,151.21",
                0,
                {},
-               {"datum -33.860000 deg N, 151.210000 deg E"}});
+               {"datum -33.86000 deg N, 151.21000 deg E, fixed"}});
   v.push_back({"dpfw_datum_out_of_range",
                dpfw,
                "--datum 95,2.5",
@@ -197,6 +198,24 @@ std::vector<Case> cases() {
                {"dpctl: setpoint: expected N_M E_M HEADING_DEG, got 2 operands"},
                {}});
   v.push_back({"dpctl_setpoint_range", dpctl, "setpoint 5000 0 0", 2, {"+-3276 m"}, {}});
+  v.push_back({"dpctl_goto_operand_count",
+               dpctl,
+               "goto 60.1 2.5",
+               2,
+               {"dpctl: goto: expected LAT_DEG LON_DEG HEADING_DEG, got 2 operands"},
+               {}});
+  v.push_back({"dpctl_goto_bad_operand",
+               dpctl,
+               "goto 60.1 2.5e 0",
+               2,
+               {"dpctl: goto LON_DEG: \"2.5e\" is not a number"},
+               {}});
+  v.push_back({"dpctl_goto_range",
+               dpctl,
+               "goto 89.5 2.5 0",
+               2,
+               {"dpctl: goto: latitude within +-89 deg and longitude within +-180 deg"},
+               {}});
   v.push_back({"dpctl_status_unknown_option",
                dpctl,
                "status --follw",

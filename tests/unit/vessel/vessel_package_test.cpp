@@ -292,6 +292,27 @@ std::vector<BadCase> bad_cases() {
                },
                Status::kInvalidArgument,
                {"estimation.json: field 'origin_lat_deg'", "-90..90"}});
+  v.push_back({"datum_follow_too_short",
+               [](const PackageCopy& p) {
+                 p.edit("estimation.json", [](json& d) { d["datum_follow_m"]["value"] = 50.0; });
+               },
+               Status::kInvalidArgument,
+               {"estimation.json: field 'datum_follow_m'", "0 (a fixed datum) or at least 100 m"}});
+  v.push_back({"datum_follow_beyond_range",
+               [](const PackageCopy& p) {
+                 p.edit("estimation.json", [](json& d) {
+                   d["datum_follow_m"]["value"] = 1500.0;
+                   d["position_range_m"]["value"] = 2500.0;
+                 });
+               },
+               Status::kInvalidArgument,
+               {"estimation.json: field 'datum_follow_m'", "below half of position_range_m"}});
+  v.push_back({"datum_follow_too_long",
+               [](const PackageCopy& p) {
+                 p.edit("estimation.json", [](json& d) { d["datum_follow_m"]["value"] = 2500.0; });
+               },
+               Status::kInvalidArgument,
+               {"estimation.json: field 'datum_follow_m'", "0..2000"}});
   v.push_back({"not_a_number",
                [](const PackageCopy& p) {
                  p.edit("allocation.json",
