@@ -777,7 +777,8 @@ void push_health(const dp::app::DpNodeTelemetry& t, const dp::app::LoopTimer& ti
 }
 
 // Alert changes since the last cycle (the node's change ring, in order, per unit) and mode
-// changes into the event ring: "alert raised NAME (KIND N) at T s [PRIORITY]". O(changes).
+// changes into the event ring: "alert raised NAME (KIND N) at T s [PRIORITY]", and a move of the
+// datum. O(changes).
 void log_events(const dp::app::DpNode& node) noexcept {
   static dp::app::DpMode prev_mode = dp::app::DpMode::kStandby;
   const dp::app::DpNodeTelemetry& t = node.telemetry();
@@ -792,6 +793,19 @@ void log_events(const dp::app::DpNode& node) noexcept {
     push_event("mode", mode_name(t.mode), static_cast<double>(t.time_ns) * 1e-9);
   }
   prev_mode = t.mode;
+  // The datum every position is measured from moved (issue 14: it follows the ship in STANDBY).
+  static double prev_lat_deg = t.datum_lat_deg;
+  static double prev_lon_deg = t.datum_lon_deg;
+  if (t.datum_lat_deg != prev_lat_deg || t.datum_lon_deg != prev_lon_deg) {
+    char* text = begin_event(kLogNotice);
+    if (text != nullptr) {
+      commit_event(std::snprintf(text, kEventTextBytes,
+                                 "datum moved to %.5f deg, %.5f deg at %.1f s", t.datum_lat_deg,
+                                 t.datum_lon_deg, static_cast<double>(t.time_ns) * 1e-9));
+    }
+  }
+  prev_lat_deg = t.datum_lat_deg;
+  prev_lon_deg = t.datum_lon_deg;
 }
 
 // The housekeeping thread's writes: every record in the rings. O(records).
