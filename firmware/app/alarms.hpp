@@ -1,7 +1,7 @@
-// The DP alarm bit field (DpStatus.ActiveAlarms, 32 bits). One bit per condition; a bit is set
-// while the condition holds (level, not edge) and every rising edge is counted by DpNode.
-// The table is documented in firmware/protocol/README.md ("Alarm bits") and the reaction to each
-// condition in firmware/app/README.md.
+// The DP alarm bit field (DpStatus.ActiveAlarms, bits 0-31, and ActiveAlarmsHigh, bits 32-39). One
+// bit per condition; a bit is set while the condition holds (level, not edge) and every rising edge
+// is counted by DpNode. The table is documented in firmware/protocol/README.md ("Alarm bits") and
+// the reaction to each condition in firmware/app/README.md.
 #pragma once
 
 #include <cstddef>
@@ -44,12 +44,19 @@ enum class Alarm : std::uint8_t {
   kHeadingRefsDisagree = 31,   ///< two usable heading sensors disagree: none can be voted out
 };
 
-/// Every bit of DpStatus.ActiveAlarms is taken: a further alarm needs a second field.
+/// The alarm bits: DpStatus carries 40 (ActiveAlarms 0-31, ActiveAlarmsHigh 32-39); bits 32-39
+/// are free for new alarms (a further one beyond 39 needs another field). Every alarm below
+/// kAlarmCount has a name, a priority and a reaction.
+inline constexpr std::size_t kAlarmBits = 40U;
 inline constexpr std::size_t kAlarmCount = 32U;
+static_assert(kAlarmCount <= kAlarmBits, "DpStatus carries kAlarmBits alarms");
 
-/// The bit of an alarm in the 32-bit field. O(1).
-[[nodiscard]] constexpr std::uint32_t alarm_bit(Alarm a) noexcept {
-  return std::uint32_t{1U} << static_cast<std::uint8_t>(a);
+/// A set of alarms, bit k = Alarm k (the DpStatus fields side by side).
+using AlarmMask = std::uint64_t;
+
+/// The bit of an alarm in the mask. O(1).
+[[nodiscard]] constexpr AlarmMask alarm_bit(Alarm a) noexcept {
+  return AlarmMask{1U} << static_cast<std::uint8_t>(a);
 }
 
 /// Stable short name (operator displays, logs). O(1).
@@ -185,8 +192,8 @@ enum class AlertPriority : std::uint8_t { kAlarm = 1, kWarning = 2, kCaution = 3
 /// is dead reckoning; every gyro lost is heading lost. The alert manager does not raise a
 /// consequence while one of its causes holds (it is in the cause's alert), and raises it when the
 /// cause has gone and the consequence stays. O(1).
-[[nodiscard]] constexpr std::uint32_t alarm_causes(Alarm a) noexcept {
-  const std::uint32_t sensor_bus = alarm_bit(Alarm::kSensorBusDown);
+[[nodiscard]] constexpr AlarmMask alarm_causes(Alarm a) noexcept {
+  const AlarmMask sensor_bus = alarm_bit(Alarm::kSensorBusDown);
   switch (a) {
     case Alarm::kPositionRefRejected:
     case Alarm::kPositionRefLost:
@@ -224,7 +231,7 @@ enum class AlertPriority : std::uint8_t { kAlarm = 1, kWarning = 2, kCaution = 3
   return "unknown";
 }
 
-/// Name of bit `bit` (0..31); "reserved" for unused bits. O(1).
+/// Name of bit `bit` (0..kAlarmBits - 1); "reserved" for unused bits. O(1).
 [[nodiscard]] constexpr const char* alarm_bit_name(std::size_t bit) noexcept {
   return bit < kAlarmCount ? alarm_name(static_cast<Alarm>(bit)) : "reserved";
 }

@@ -64,16 +64,16 @@ void AlertManager::change(std::size_t index, AlertState to, TimeNs now_ns) noexc
   c.time_ns = now_ns;
 }
 
-void AlertManager::update(std::uint32_t alarms, const std::array<std::uint32_t, kAlarmCount>& units,
+void AlertManager::update(AlarmMask alarms, const std::array<std::uint32_t, kAlarmCount>& units,
                           TimeNs now_ns) noexcept {
   if (started_ns_ < 0) {
     started_ns_ = now_ns;
   }
   const bool inhibited = now_ns - started_ns_ < startup_inhibit_ns_;
   // The causes that hold, or held less than cause_hold_ns_ ago.
-  std::uint32_t causes = alarms;
+  AlarmMask causes = alarms;
   for (std::size_t b = 0U; b < kAlarmCount; ++b) {
-    const std::uint32_t bit = std::uint32_t{1U} << b;
+    const AlarmMask bit = AlarmMask{1U} << b;
     if ((alarms & bit) != 0U) {
       last_on_ns_[b] = now_ns;
     } else if (last_on_ns_[b] >= 0 && now_ns - last_on_ns_[b] < cause_hold_ns_) {

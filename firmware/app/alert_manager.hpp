@@ -148,7 +148,7 @@ class AlertManager {
   /// that cleared less than cause_hold_ns ago: the inputs behind a bus that came back need their
   /// first frames and checks) is not raised but counted in `aggregated`; if it outlasts its
   /// causes and that hold it raises then. O(instances).
-  void update(std::uint32_t alarms, const std::array<std::uint32_t, kAlarmCount>& units,
+  void update(AlarmMask alarms, const std::array<std::uint32_t, kAlarmCount>& units,
               TimeNs now_ns) noexcept;
 
   /// The operator acknowledges one alert (unit kNoAlertUnit for an alarm of no unit, or for

@@ -28,7 +28,7 @@ bool recent(const Slot<T>& s, TimeNs now_ns, TimeNs timeout_ns) noexcept {
   return s.ever() && now_ns - s.received_ns <= timeout_ns;
 }
 
-void set(std::uint32_t& alarms, Alarm a, bool on) noexcept {
+void set(AlarmMask& alarms, Alarm a, bool on) noexcept {
   if (on) {
     alarms |= alarm_bit(a);
   }
@@ -626,7 +626,7 @@ DpNode::DemandStage DpNode::demand() noexcept {
   return d;
 }
 
-void DpNode::make_outputs(const DemandStage& dem, std::uint32_t alarms) noexcept {
+void DpNode::make_outputs(const DemandStage& dem, AlarmMask alarms) noexcept {
   const bool engaged = modes_.engaged();
   DpStatus& st = outputs_.status;
   st.mode = modes_.mode();
@@ -783,9 +783,9 @@ void DpNode::update_modes(TimeNs now_ns) noexcept {
 // Stage 6: every alarm bit of this cycle, from the stages' outputs. The delayed ones (rejected
 // references, saturation, consequence) must hold for their configured time. O(thrusters +
 // references).
-std::uint32_t DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
-                                      const BusStage& buses, const DemandStage& dem) noexcept {
-  std::uint32_t alarms = 0U;
+AlarmMask DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est, const BusStage& buses,
+                                  const DemandStage& dem) noexcept {
+  AlarmMask alarms = 0U;
   alarm_units_.fill(0U);
   // An alarm of unit k (reference k, gyro k, thruster k): the bit and the unit (alarm_units).
   auto set_unit = [&](Alarm a, std::size_t k, bool on) noexcept {
@@ -901,10 +901,10 @@ bool DpNode::overruns_repeated(TimeNs now_ns) noexcept {
          now_ns - overrun_ns_[newest] <= a.overrun_window_ns;
 }
 
-void DpNode::count_alarm_edges(std::uint32_t alarms) noexcept {
-  const std::uint32_t rising = alarms & ~previous_alarms_;
+void DpNode::count_alarm_edges(AlarmMask alarms) noexcept {
+  const AlarmMask rising = alarms & ~previous_alarms_;
   for (std::size_t b = 0U; b < kAlarmCount; ++b) {
-    if ((rising & (std::uint32_t{1U} << b)) != 0U) {
+    if ((rising & (AlarmMask{1U} << b)) != 0U) {
       alarm_raises_[b].increment();
       counters_.alarm_raises.increment();
     }
@@ -912,7 +912,7 @@ void DpNode::count_alarm_edges(std::uint32_t alarms) noexcept {
   previous_alarms_ = alarms;
 }
 
-void DpNode::manage_alerts(std::uint32_t alarms, TimeNs now_ns) noexcept {
+void DpNode::manage_alerts(AlarmMask alarms, TimeNs now_ns) noexcept {
   alerts_.update(alarms, alarm_units_, now_ns);
   Inputs& in = inputs_;
   for (std::size_t i = 0U; i < in.alert_ack_count && i < in.alert_acks.size(); ++i) {
@@ -1002,7 +1002,7 @@ Status DpNode::run_cycle(TimeNs now_ns) noexcept {
   const BusStage buses = assess_health(now_ns, est);
   update_modes(now_ns);
   const DemandStage dem = demand();
-  const std::uint32_t alarms = evaluate_alerts(now_ns, est, buses, dem);
+  const AlarmMask alarms = evaluate_alerts(now_ns, est, buses, dem);
   count_alarm_edges(alarms);
   manage_alerts(alarms, now_ns);
   make_outputs(dem, alarms);

@@ -193,7 +193,7 @@ inline constexpr std::size_t kAlertEventsPerCycle = 4U;
 struct DpNodeTelemetry {
   TimeNs time_ns{0};
   DpMode mode{DpMode::kStandby};
-  std::uint32_t active_alarms{0U};
+  AlarmMask active_alarms{0U};
   /// Per alarm, the units it concerns (bit k = unit k, alarm_unit_kind()); 0 for alarms of
   /// no unit.
   std::array<std::uint32_t, kAlarmCount> alarm_units{};
@@ -344,17 +344,16 @@ class DpNode {
   void update_modes(TimeNs now_ns) noexcept;
   [[nodiscard]] bool setpoint_acceptable(const OperatorCommand& cmd) const noexcept;
   [[nodiscard]] DemandStage demand() noexcept;
-  [[nodiscard]] std::uint32_t evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
-                                              const BusStage& buses,
-                                              const DemandStage& dem) noexcept;
-  void count_alarm_edges(std::uint32_t alarms) noexcept;
+  [[nodiscard]] AlarmMask evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
+                                          const BusStage& buses, const DemandStage& dem) noexcept;
+  void count_alarm_edges(AlarmMask alarms) noexcept;
   /// The alert stage: this cycle's alarm levels into the alert manager, then the operator's
   /// acknowledgements received this cycle. O(alert instances).
-  void manage_alerts(std::uint32_t alarms, TimeNs now_ns) noexcept;
+  void manage_alerts(AlarmMask alarms, TimeNs now_ns) noexcept;
   [[nodiscard]] bool send_control(Status encoded, const hal::CanFrame& f, TimeNs deadline,
                                   std::uint32_t& sent) noexcept;
   void send_alert_events(hal::CanFrame& f, TimeNs deadline, std::uint32_t& sent) noexcept;
-  void make_outputs(const DemandStage& dem, std::uint32_t alarms) noexcept;
+  void make_outputs(const DemandStage& dem, AlarmMask alarms) noexcept;
   void write_telemetry(TimeNs now_ns, const EstimateStage& est) noexcept;
   void send_outputs(TimeNs now_ns) noexcept;
   /// The external controller if one is set, else the built-in one. O(1).
@@ -434,7 +433,7 @@ class DpNode {
   AlarmDelay consequence_delay_{};
   std::array<AlarmDelay, kMaxPositionRefs> position_rejected_delay_{};
   std::array<AlarmDelay, kMaxHeadingSensors> heading_rejected_delay_{};
-  std::uint32_t previous_alarms_{0U};
+  AlarmMask previous_alarms_{0U};
   std::array<EventCounter, kAlarmCount> alarm_raises_{};
   std::array<std::uint32_t, kAlarmCount> alarm_units_{};
   AlertManager alerts_{};

@@ -98,7 +98,9 @@ Status FrameEncoder::dp_status(const DpStatus& s, hal::CanFrame& out) noexcept {
   const MessageSpec* m = protocol::match_frame(protocol::kIdDpStatus, false);
   Payload p{};
   put(*m, "Mode", static_cast<double>(s.mode), p);
-  put(*m, "ActiveAlarms", static_cast<double>(s.active_alarms), p);
+  // Alarms 0-31 and 32-39 (alarms.hpp kAlarmBits): two fields of one frame.
+  put(*m, "ActiveAlarms", static_cast<double>(s.active_alarms & 0xFFFF'FFFFU), p);
+  put(*m, "ActiveAlarmsHigh", static_cast<double>((s.active_alarms >> 32U) & 0xFFU), p);
   put(*m, "SaturatedSurge", s.saturated_surge ? 1.0 : 0.0, p);
   put(*m, "SaturatedSway", s.saturated_sway ? 1.0 : 0.0, p);
   put(*m, "SaturatedYaw", s.saturated_yaw ? 1.0 : 0.0, p);

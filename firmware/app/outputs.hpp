@@ -45,7 +45,7 @@ enum class CommandOutcome : std::uint8_t {
 
 struct DpStatus {
   DpMode mode{DpMode::kStandby};
-  std::uint32_t active_alarms{0U};  ///< bit field, see firmware/app/alarms.hpp
+  std::uint64_t active_alarms{0U};  ///< AlarmMask: bit field, see firmware/app/alarms.hpp
   bool saturated_surge{false};
   bool saturated_sway{false};
   bool saturated_yaw{false};

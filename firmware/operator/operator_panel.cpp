@@ -313,7 +313,8 @@ void OperatorPanel::receive(TimeNs now_ns) noexcept {
       }
       app::DpStatus& s = view_.status;
       s.mode = static_cast<DpMode>(static_cast<std::uint8_t>(get(*m, "Mode", p)));
-      s.active_alarms = static_cast<std::uint32_t>(get(*m, "ActiveAlarms", p));
+      s.active_alarms = static_cast<app::AlarmMask>(get(*m, "ActiveAlarms", p)) |
+                        (static_cast<app::AlarmMask>(get(*m, "ActiveAlarmsHigh", p)) << 32U);
       s.saturated_surge = get(*m, "SaturatedSurge", p) > 0.5;
       s.saturated_sway = get(*m, "SaturatedSway", p) > 0.5;
       s.saturated_yaw = get(*m, "SaturatedYaw", p) > 0.5;

@@ -400,10 +400,10 @@ void print_status(const dp::op::DpStatusView& v, TimeNs now) {
     return;
   }
   const dp::app::DpStatus& s = v.status;
-  std::printf("time %.1f s\nmode %s\nalarms 0x%08x", static_cast<double>(now) * 1e-9,
-              mode_name(s.mode), s.active_alarms);
-  for (std::size_t b = 0; b < 32U; ++b) {
-    if ((s.active_alarms & (1U << b)) != 0U) {
+  std::printf("time %.1f s\nmode %s\nalarms 0x%08llx", static_cast<double>(now) * 1e-9,
+              mode_name(s.mode), static_cast<unsigned long long>(s.active_alarms));
+  for (std::size_t b = 0; b < dp::app::kAlarmBits; ++b) {
+    if ((s.active_alarms & (dp::app::AlarmMask{1U} << b)) != 0U) {
       std::printf(" %s", dp::app::alarm_bit_name(b));
     }
   }

@@ -501,8 +501,8 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   }
   print_bus("sensor_bus", sensor);
   print_bus("control_bus", control);
-  std::printf("final.mode %u\nfinal.alarms 0x%08x\n", static_cast<unsigned>(n.mode()),
-              n.telemetry().active_alarms);
+  std::printf("final.mode %u\nfinal.alarms 0x%08llx\n", static_cast<unsigned>(n.mode()),
+              static_cast<unsigned long long>(n.telemetry().active_alarms));
 }
 
 std::array<char, 1U << 16U> g_csv_buffer{};
@@ -656,13 +656,14 @@ void log_row(const dp::app::DpNodeTelemetry& t) noexcept {
   }
   const int n = std::snprintf(
       slot, kCsvRowBytes,
-      "%.3f,%u,%u,%.3f,%.3f,%.5f,%.3f,%.3f,%.5f,%.3f,%.3f,%.5f,%.4f,%.4f,%.6f,"
+      "%.3f,%u,%llu,%.3f,%.3f,%.5f,%.3f,%.3f,%.5f,%.3f,%.3f,%.5f,%.4f,%.4f,%.6f,"
       "%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%lld\n",
-      static_cast<double>(t.time_ns) * 1e-9, static_cast<unsigned>(t.mode), t.active_alarms,
-      t.setpoint_raw.x(), t.setpoint_raw.y(), t.setpoint_raw.z(), t.setpoint_ref.x(),
-      t.setpoint_ref.y(), t.setpoint_ref.z(), t.eta.x(), t.eta.y(), t.eta.z(), t.nu.x(), t.nu.y(),
-      t.nu.z(), t.tau_cmd.x(), t.tau_cmd.y(), t.tau_cmd.z(), t.tau_allocated.x(),
-      t.tau_allocated.y(), t.tau_allocated.z(), static_cast<long long>(t.controller_compute_ns));
+      static_cast<double>(t.time_ns) * 1e-9, static_cast<unsigned>(t.mode),
+      static_cast<unsigned long long>(t.active_alarms), t.setpoint_raw.x(), t.setpoint_raw.y(),
+      t.setpoint_raw.z(), t.setpoint_ref.x(), t.setpoint_ref.y(), t.setpoint_ref.z(), t.eta.x(),
+      t.eta.y(), t.eta.z(), t.nu.x(), t.nu.y(), t.nu.z(), t.tau_cmd.x(), t.tau_cmd.y(),
+      t.tau_cmd.z(), t.tau_allocated.x(), t.tau_allocated.y(), t.tau_allocated.z(),
+      static_cast<long long>(t.controller_compute_ns));
   g_csv_ring.commit(n > 0 ? static_cast<std::size_t>(n) : 0U);
 }
 
@@ -770,10 +771,12 @@ void push_health(const dp::app::DpNodeTelemetry& t, const dp::app::LoopTimer& ti
   const dp::app::DpNodeCounters& c = node.counters();
   commit_event(std::snprintf(
       text, kEventTextBytes,
-      "health at %.0f s: %s, alarms 0x%08x, cycle p99 %.0f us, overruns %u, rx %u/%u, tx fail %u",
-      static_cast<double>(t.time_ns) * 1e-9, mode_name(t.mode), t.active_alarms,
-      timer.cycle_time().percentile_us(0.99), timer.overruns().value(), c.rx_sensor_frames.value(),
-      c.rx_control_frames.value(), c.tx_send_failures.value()));
+      "health at %.0f s: %s, alarms 0x%08llx, cycle p99 %.0f us, overruns %u, rx %u/%u, tx fail "
+      "%u",
+      static_cast<double>(t.time_ns) * 1e-9, mode_name(t.mode),
+      static_cast<unsigned long long>(t.active_alarms), timer.cycle_time().percentile_us(0.99),
+      timer.overruns().value(), c.rx_sensor_frames.value(), c.rx_control_frames.value(),
+      c.tx_send_failures.value()));
 }
 
 // Alert changes since the last cycle (the node's change ring, in order, per unit) and mode

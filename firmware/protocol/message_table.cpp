@@ -82,6 +82,7 @@ constexpr auto kDpStatus = with_e2e(std::array{
     SignalSpec{"ConsequenceState", 51, 2, kLe, false, 1.0, 0.0, 0.0, 3.0, "", kNo},
     SignalSpec{"AlarmUnacknowledged", 53, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
     SignalSpec{"WarningUnacknowledged", 54, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+    SignalSpec{"ActiveAlarmsHigh", 55, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
 });
 constexpr auto kAlertAcknowledge = with_e2e(std::array{
     SignalSpec{"Scope", 12, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},

@@ -300,8 +300,8 @@ void write_timeseries(const std::string& path, const RunRecord& rec) {
       std::fprintf(f, ",%.1f,%.3f", rec.thruster_thrust_N[k][n],
                    rec.thruster_direction_rad[k][n] * kDegPerRad);
     }
-    std::fprintf(f, ",%d,%d,%x,%.3f\n", rec.saturated[k], rec.mode[k], rec.alarms[k],
-                 rec.compute_ns[k] * 1e-3);
+    std::fprintf(f, ",%d,%d,%llx,%.3f\n", rec.saturated[k], rec.mode[k],
+                 static_cast<unsigned long long>(rec.alarms[k]), rec.compute_ns[k] * 1e-3);
   }
   if (std::fclose(f) != 0) {
     throw std::runtime_error("cannot write " + path);

@@ -30,7 +30,7 @@ struct RunRecord {
   std::vector<std::vector<double>> thruster_actual_N;
   std::vector<int> saturated;         ///< controller flagged a limit active
   std::vector<int> mode;              ///< DpNode mode (0 standby, 1 DP, 2 DP degraded)
-  std::vector<std::uint32_t> alarms;  ///< DpNode active alarm bits (firmware/app/alarms.hpp)
+  std::vector<std::uint64_t> alarms;  ///< DpNode active alarm bits (firmware/app/alarms.hpp)
   std::vector<double> compute_ns;     ///< controller step duration (wall clock)
   std::vector<std::string> thruster_names;
   /// Every alert state change of the run, in order (dpnode backend; empty for core).

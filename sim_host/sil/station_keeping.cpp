@@ -119,8 +119,8 @@ StationKeepingMetrics station_keeping_metrics(const SilScenario& sc, const RunRe
 
   // An alarm already standing when the window opens counts as one edge (as the HIL check).
   for (std::size_t k = k0; k < n; ++k) {
-    const std::uint32_t rising = k == k0 ? rec.alarms[k] : rec.alarms[k] & ~rec.alarms[k - 1];
-    for (std::size_t b = 0; b < 32; ++b) {
+    const std::uint64_t rising = k == k0 ? rec.alarms[k] : rec.alarms[k] & ~rec.alarms[k - 1];
+    for (std::size_t b = 0; b < m.alarm_edges.size(); ++b) {
       if (((rising >> b) & 1U) != 0U) {
         ++m.alarm_edges[b];
         ++m.alarm_edges_total;

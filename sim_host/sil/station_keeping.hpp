@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "firmware/allocation/thruster_config.hpp"
+#include "firmware/app/alarms.hpp"
 #include "sim_host/sil/run_record.hpp"
 #include "sim_host/sil/sil_scenario.hpp"
 
@@ -41,7 +42,7 @@ struct StationKeepingMetrics {
   double lf_heading_rms_deg{0.0}, lf_heading_max_deg{0.0};
   double position_rms_m{0.0}, position_max_m{0.0};
   double heading_rms_deg{0.0}, heading_max_deg{0.0};
-  std::array<int, 32> alarm_edges{};  ///< rising edges per alarm bit in the window
+  std::array<int, app::kAlarmBits> alarm_edges{};  ///< rising edges per alarm bit in the window
   int alarm_edges_total{0};
   std::vector<ThrusterUse> thrusters;
   double energy_kWh{0.0};

@@ -456,7 +456,7 @@ json Station::live_json(TimeNs now_ns) const {
                {"version", v.version_valid ? json(version.data()) : json(nullptr)}};
   json alarms = json::array();
   for (std::size_t b = 0; b < app::kAlarmCount; ++b) {
-    if ((v.status.active_alarms & (1U << b)) != 0U) {
+    if ((v.status.active_alarms & (app::AlarmMask{1U} << b)) != 0U) {
       alarms.push_back(app::alarm_bit_name(b));
     }
   }

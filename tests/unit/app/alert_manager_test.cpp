@@ -16,7 +16,7 @@ constexpr auto bit_of(Alarm a) {
 
 struct Feed {
   AlertManager m;
-  std::uint32_t alarms{0U};
+  AlarmMask alarms{0U};
   std::array<std::uint32_t, kAlarmCount> units{};
   TimeNs now{0};
   void set(Alarm a, bool on) { alarms = on ? (alarms | alarm_bit(a)) : (alarms & ~alarm_bit(a)); }

@@ -54,12 +54,13 @@ TEST(FrameEncoder, StatusEstimateAndCycleFrames) {
   dp::hal::CanFrame f;
   DpStatus s;
   s.mode = DpMode::kDynamicPositioning;
-  s.active_alarms = 0x8000'0001U;
+  s.active_alarms = 0xA5'8000'0001U;
   s.saturated_sway = true;
   s.consequence = ConsequenceState::kAlarm;
   ASSERT_EQ(enc.dp_status(s, f), Status::kOk);
   EXPECT_EQ(field(f, "Mode"), 1.0);
   EXPECT_EQ(field(f, "ActiveAlarms"), static_cast<double>(0x8000'0001U));
+  EXPECT_EQ(field(f, "ActiveAlarmsHigh"), static_cast<double>(0xA5U));  // alarms 32-39
   EXPECT_EQ(field(f, "SaturatedSway"), 1.0);
   EXPECT_EQ(field(f, "SaturatedSurge"), 0.0);
   EXPECT_EQ(field(f, "ConsequenceState"), 2.0);

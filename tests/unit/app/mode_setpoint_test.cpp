@@ -108,16 +108,17 @@ TEST(ModeLogicTest, InvalidEstimateOrNoThrusterFallsToStandby) {
 }
 
 TEST(AlarmsTest, BitsAndNamesAreUnique) {
-  std::uint32_t all = 0;
+  AlarmMask all = 0;
   for (std::size_t b = 0; b < kAlarmCount; ++b) {
-    const std::uint32_t bit = alarm_bit(static_cast<Alarm>(b));
+    const AlarmMask bit = alarm_bit(static_cast<Alarm>(b));
     EXPECT_EQ(all & bit, 0U);
     all |= bit;
     for (std::size_t c = b + 1; c < kAlarmCount; ++c) {
       EXPECT_STRNE(alarm_bit_name(b), alarm_bit_name(c));
     }
   }
-  EXPECT_EQ(all, 0xFFFFFFFFU);  // every bit of DpStatus.ActiveAlarms is taken
+  EXPECT_EQ(all, (AlarmMask{1U} << kAlarmCount) - 1U);  // the bits 0..kAlarmCount-1, no gap
+  EXPECT_LE(kAlarmCount, kAlarmBits);                   // what DpStatus carries
   EXPECT_STREQ(alarm_bit_name(kAlarmCount), "reserved");
   EXPECT_STREQ(alarm_name(Alarm::kSetpointRefused), "setpoint_refused");
 }

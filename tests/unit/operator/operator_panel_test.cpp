@@ -186,7 +186,7 @@ TEST(OperatorPanelTest, DecodesStatusEstimateAndHeartbeat) {
   Rig rig;
   app::DpStatus st;
   st.mode = app::DpMode::kDpDegraded;
-  st.active_alarms = 0x00000405U;
+  st.active_alarms = 0x81'0000'0405U;  // alarms 0, 2, 10, 32 and 39 (ActiveAlarmsHigh)
   st.saturated_yaw = true;
   st.consequence = app::ConsequenceState::kAlarm;
   for (int i = 0; i < 3; ++i) {
@@ -195,7 +195,7 @@ TEST(OperatorPanelTest, DecodesStatusEstimateAndHeartbeat) {
   const DpStatusView& v = rig.panel.status();
   EXPECT_TRUE(v.status_valid);
   EXPECT_EQ(v.status.mode, app::DpMode::kDpDegraded);
-  EXPECT_EQ(v.status.active_alarms, 0x00000405U);
+  EXPECT_EQ(v.status.active_alarms, 0x81'0000'0405U);
   EXPECT_TRUE(v.status.saturated_yaw);
   EXPECT_FALSE(v.status.saturated_surge);
   EXPECT_EQ(v.status.consequence, app::ConsequenceState::kAlarm);

@@ -134,26 +134,27 @@ TEST_P(FailureMode, HoldsPositionAndRaisesTheAlarm) {
   const double t0 = info.fault_events.front().time_s;
   EXPECT_EQ(t0, sc.faults.faults.front().start_s);
 
-  std::uint32_t pre = 0;
+  app::AlarmMask pre = 0;
   double excursion_m = 0.0, heading_deg = 0.0, delay_s = -1.0;
   std::string risen;
-  std::uint32_t want = 0U;  // the expected alarm's bit
+  app::AlarmMask want = 0U;  // the expected alarm's bit
   for (std::size_t b = 0; !d->alarm.empty() && b < app::kAlarmCount; ++b) {
-    if (std::string(app::alarm_bit_name(b)) == d->alarm) want = std::uint32_t{1U} << b;
+    if (std::string(app::alarm_bit_name(b)) == d->alarm) want = app::AlarmMask{1U} << b;
   }
   if (!d->alarm.empty()) {
     ASSERT_NE(want, 0U) << d->alarm << " is not an alarm name";
   }
   for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
     const double t = rec.time_s[k];
-    const std::uint32_t bits = rec.alarms[k];
+    const app::AlarmMask bits = rec.alarms[k];
     if (t < t0) {
       pre = bits;
       continue;
     }
-    const std::uint32_t up = bits & ~pre;
+    const app::AlarmMask up = bits & ~pre;
     for (std::size_t b = 0; b < app::kAlarmCount; ++b) {
-      if ((up & (1U << b)) != 0U && risen.find(app::alarm_bit_name(b)) == std::string::npos) {
+      if ((up & (app::AlarmMask{1U} << b)) != 0U &&
+          risen.find(app::alarm_bit_name(b)) == std::string::npos) {
         risen += std::string(risen.empty() ? "" : ", ") + app::alarm_bit_name(b);
       }
     }
@@ -268,7 +269,7 @@ TEST(FailureModePair, TwoReferencesThatDisagreeAreFlagged) {
   RunInfo info;
   const RunRecord rec = run_dpnode(sc, sc.controller, nullptr, info, {});
   ASSERT_GE(info.engaged_at_s, 0.0);
-  const std::uint32_t bit = app::alarm_bit(app::Alarm::kPositionRefsDisagree);
+  const app::AlarmMask bit = app::alarm_bit(app::Alarm::kPositionRefsDisagree);
   const double drift_start_s = 300.0;
   double raised_s = -1.0, excursion_m = 0.0;
   for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
