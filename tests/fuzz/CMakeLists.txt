@@ -1,6 +1,7 @@
 # Fuzz targets (libFuzzer entry point LLVMFuzzerTestOneInput) for the code that parses what
-# arrives from the buses: the frame decoder, the E2E receiver, the signal codec and the
-# authenticated-frame verifier (issue 16).
+# arrives from the buses: the frame decoder, the E2E receiver, the signal codec, the
+# authenticated-frame verifier (issue 16) and the NMEA 2000 fast-packet reassembler with the
+# PGN 129029 decoder (issue 14).
 #   DP_FUZZ=ON (preset fuzz, clang): coverage-guided libFuzzer runs with ASan+UBSan, label fuzz.
 #   otherwise (GCC: host, asan presets): the same targets under a fixed-seed random driver,
 #   label unit, so every test run (and the sanitizer run) exercises them.
@@ -34,3 +35,4 @@ dp_add_fuzz_target(frame_decoder_fuzz SOURCES frame_decoder_fuzz.cpp LIBS dp_app
 dp_add_fuzz_target(e2e_receiver_fuzz SOURCES e2e_receiver_fuzz.cpp LIBS dp_protocol)
 dp_add_fuzz_target(signal_codec_fuzz SOURCES signal_codec_fuzz.cpp LIBS dp_protocol)
 dp_add_fuzz_target(frame_auth_fuzz SOURCES frame_auth_fuzz.cpp LIBS dp_security)
+dp_add_fuzz_target(fast_packet_fuzz SOURCES fast_packet_fuzz.cpp LIBS dp_protocol)

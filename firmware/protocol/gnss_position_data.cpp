@@ -1,0 +1,95 @@
+#include "firmware/protocol/gnss_position_data.hpp"
+
+#include <limits>
+
+namespace dp::protocol {
+
+namespace {
+
+std::uint64_t le(const FastPacket& p, std::size_t at, std::size_t bytes) noexcept {
+  std::uint64_t v = 0U;
+  for (std::size_t i = 0U; i < bytes; ++i) {
+    v |= std::uint64_t{p.data[at + i]} << (8U * i);
+  }
+  return v;
+}
+
+// The two's-complement value of an n-byte field. O(1).
+std::int64_t signed_le(const FastPacket& p, std::size_t at, std::size_t bytes) noexcept {
+  const std::uint64_t u = le(p, at, bytes);
+  if (bytes == 8U) {
+    return static_cast<std::int64_t>(u);
+  }
+  const std::uint64_t sign = std::uint64_t{1U} << (8U * bytes - 1U);
+  return static_cast<std::int64_t>(u ^ sign) - static_cast<std::int64_t>(sign);
+}
+
+}  // namespace
+
+const char* to_string(GnssMethod m) noexcept {
+  switch (m) {
+    case GnssMethod::kNoFix:
+      return "no_fix";
+    case GnssMethod::kGnssFix:
+      return "gnss_fix";
+    case GnssMethod::kDgnss:
+      return "dgnss";
+    case GnssMethod::kPreciseGnss:
+      return "precise_gnss";
+    case GnssMethod::kRtkFixed:
+      return "rtk_fixed";
+    case GnssMethod::kRtkFloat:
+      return "rtk_float";
+    case GnssMethod::kDeadReckoning:
+      return "dead_reckoning";
+    case GnssMethod::kManualInput:
+      return "manual";
+    case GnssMethod::kSimulator:
+      return "simulator";
+    case GnssMethod::kError:
+      return "error";
+    case GnssMethod::kNotAvailable:
+      return "not_available";
+  }
+  return "reserved";
+}
+
+Status decode_gnss_position_data(const FastPacket& packet, GnssPositionData& out) noexcept {
+  if (packet.pgn != kPgnGnssPositionData || packet.length < kGnssPositionDataFixedBytes ||
+      packet.length > packet.data.size()) {
+    return Status::kInvalidArgument;
+  }
+  const std::uint8_t stations = packet.data[42];
+  if (stations != 0xFFU &&
+      packet.length < kGnssPositionDataFixedBytes + 4U * static_cast<std::size_t>(stations)) {
+    return Status::kInvalidArgument;
+  }
+  GnssPositionData d{};
+  d.sid = packet.data[0];
+  constexpr std::int64_t kNa64 = std::numeric_limits<std::int64_t>::max();
+  const std::int64_t lat = signed_le(packet, 7U, 8U);
+  const std::int64_t lon = signed_le(packet, 15U, 8U);
+  d.position_valid = lat != kNa64 && lon != kNa64;
+  if (d.position_valid) {
+    d.latitude_deg = static_cast<double>(lat) * 1e-16;
+    d.longitude_deg = static_cast<double>(lon) * 1e-16;
+    d.position_valid = d.latitude_deg >= -90.0 && d.latitude_deg <= 90.0 &&
+                       d.longitude_deg >= -180.0 && d.longitude_deg <= 180.0;
+  }
+  d.gnss_type = static_cast<std::uint8_t>(packet.data[31] & 0x0FU);
+  d.method = static_cast<GnssMethod>(packet.data[31] >> 4U);
+  d.integrity = static_cast<std::uint8_t>(packet.data[32] & 0x03U);
+  d.satellites = packet.data[33];
+  d.satellites_valid = d.satellites != 0xFFU;
+  const std::int64_t hdop = signed_le(packet, 34U, 2U);
+  const std::int64_t pdop = signed_le(packet, 36U, 2U);
+  d.hdop_valid = hdop != 0x7FFF;
+  d.hdop = d.hdop_valid ? static_cast<double>(hdop) * 0.01 : 0.0;
+  d.pdop_valid = pdop != 0x7FFF;
+  d.pdop = d.pdop_valid ? static_cast<double>(pdop) * 0.01 : 0.0;
+  d.reference_stations = stations == 0xFFU ? 0U : stations;
+  out = d;
+  return Status::kOk;
+}
+
+}  // namespace dp::protocol
