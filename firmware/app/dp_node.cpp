@@ -9,6 +9,10 @@ namespace dp::app {
 
 namespace {
 
+// PGN 129029 comes once per second per receiver: three missed and its statement is unknown
+// (the fix is then judged by the checks alone, as a receiver that never sends it).
+constexpr TimeNs kGnssQualityTimeout_ns = 3 * kNsPerS;
+
 bool positive_finite(double v) noexcept {
   return std::isfinite(v) && v > 0.0;
 }
@@ -307,6 +311,12 @@ void DpNode::build_estimator_input(TimeNs now_ns) noexcept {
     e.position[k].lat_rad = p.value.latitude_deg * kRadPerDeg;
     e.position[k].lon_rad = p.value.longitude_deg * kRadPerDeg;
     p.fresh = false;
+    // The receiver's statement of its fix (PGN 129029, 1 Hz): known while recent.
+    const Slot<GnssQuality>& q = inputs_.gnss_quality[k];
+    e.position[k].quality_known = recent(q, now_ns, kGnssQualityTimeout_ns);
+    e.position[k].method = q.value.method;
+    e.position[k].hdop_valid = q.value.hdop_valid;
+    e.position[k].hdop = q.value.hdop;
     Slot<HeadingSample>& h = inputs_.heading[k];
     if (h.fresh && h.value.magnetic) {
       counters_.magnetic_headings.increment();  // the firmware uses true headings only

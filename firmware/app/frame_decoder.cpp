@@ -1,5 +1,6 @@
 #include "firmware/app/frame_decoder.hpp"
 
+#include "firmware/protocol/gnss_position_data.hpp"
 #include "firmware/protocol/signal_codec.hpp"
 
 namespace dp::app {
@@ -88,6 +89,10 @@ Status FrameDecoder::init(const DecoderConfig& config) noexcept {
   if (ack_rx_.init(rc) != Status::kOk) {
     return Status::kInvalidArgument;
   }
+  // NMEA 2000: the frames of one fast packet come within 750 ms (Appendix B).
+  if (fast_packets_.init(750 * kNsPerMs) != Status::kOk) {
+    return Status::kInvalidArgument;
+  }
   config_ = config;
   initialised_ = true;
   return Status::kOk;
@@ -99,6 +104,41 @@ void FrameDecoder::poll(TimeNs now_ns) noexcept {
   }
   operator_rx_.poll(now_ns);
   ack_rx_.poll(now_ns);
+  fast_packets_.poll(now_ns);
+}
+
+Status FrameDecoder::decode_gnss_quality(const hal::CanRxFrame& rx, Inputs& in) noexcept {
+  if (config_.sensors->devices.size() <= kGnssDevice) {
+    counters_.not_for_us.increment();  // a registry without GNSS
+    return Status::kInvalidArgument;
+  }
+  const auto src = static_cast<std::uint8_t>(rx.frame.id & 0xFFU);
+  const int unit =
+      slot_of(config_.sources[kGnssDevice], config_.sensors->devices[kGnssDevice].units, src);
+  if (unit < 0) {
+    counters_.unknown_source.increment();
+    return Status::kInvalidArgument;
+  }
+  protocol::FastPacket packet{};
+  const Status st = fast_packets_.on_frame(protocol::kPgnGnssPositionData, src, rx, packet);
+  if (st != Status::kOk) {
+    return st == Status::kWouldBlock ? Status::kOk : st;  // a frame taken, or dropped (counted)
+  }
+  protocol::GnssPositionData d{};
+  if (protocol::decode_gnss_position_data(packet, d) != Status::kOk) {
+    counters_.gnss_quality_refused.increment();
+    return Status::kInvalidArgument;
+  }
+  GnssQuality q{};
+  q.method = static_cast<std::uint8_t>(d.method);
+  q.hdop_valid = d.hdop_valid;
+  q.hdop = d.hdop;
+  q.satellites_valid = d.satellites_valid;
+  q.satellites = d.satellites;
+  q.integrity = d.integrity;
+  in.gnss_quality[static_cast<std::size_t>(unit)].set(q, rx.timestamp_ns);
+  counters_.gnss_quality.increment();
+  return Status::kOk;
 }
 
 Status FrameDecoder::decode(const hal::CanRxFrame& rx, Bus bus, Inputs& inputs) noexcept {
@@ -111,6 +151,13 @@ Status FrameDecoder::decode(const hal::CanRxFrame& rx, Bus bus, Inputs& inputs) 
   const MessageSpec* m = nullptr;
   if (rx.frame.extended) {
     const std::uint32_t pgn = protocol::parse_nmea2000_id(rx.frame.id).pgn;
+    if (pgn == protocol::kPgnGnssPositionData) {
+      if (bus != Bus::kSensor) {
+        counters_.wrong_bus.increment();
+        return Status::kInvalidArgument;
+      }
+      return decode_gnss_quality(rx, inputs);
+    }
     for (std::size_t i = 0U; i < config_.sensors->messages.size(); ++i) {
       if (config_.sensors->messages[i].pgn == pgn) {
         entry = i;

@@ -16,6 +16,7 @@
 #include "firmware/app/inputs.hpp"
 #include "firmware/app/sensor_registry.hpp"
 #include "firmware/protocol/e2e.hpp"
+#include "firmware/protocol/fast_packet.hpp"
 #include "hal/base/event_counter.hpp"
 #include "hal/base/status.hpp"
 #include "hal/can/can_frame.hpp"
@@ -62,6 +63,8 @@ struct DecoderCounters : FieldCounters {
   /// OperatorCommands that replaced one the cycle had not taken yet (the later one wins: two
   /// panels, or a panel's repetition inside one cycle).
   EventCounter operator_commands_superseded;
+  EventCounter gnss_quality;          ///< PGN 129029 packets taken (a GNSS unit's fix quality)
+  EventCounter gnss_quality_refused;  ///< PGN 129029 whole but not decodable (length, fields)
 };
 
 class FrameDecoder {
@@ -85,12 +88,18 @@ class FrameDecoder {
   }
   [[nodiscard]] const protocol::E2eReceiver& operator_e2e() const noexcept { return operator_rx_; }
   [[nodiscard]] const protocol::E2eReceiver& alert_ack_e2e() const noexcept { return ack_rx_; }
+  /// PGN 129029's fast-packet reassembly (its drops are counted there). O(1).
+  [[nodiscard]] const protocol::FastPacketAssembler& fast_packets() const noexcept {
+    return fast_packets_;
+  }
 
  private:
   Status decode_sensor(std::size_t entry, const hal::CanRxFrame& rx, Inputs& in) noexcept;
   Status decode_control(const protocol::MessageSpec& m, const hal::CanRxFrame& rx,
                         Inputs& in) noexcept;
   Status accept_e2e(protocol::E2eReceiver& receiver, const hal::CanRxFrame& rx) noexcept;
+  /// A frame of PGN 129029 from a GNSS unit: reassembled, decoded into Inputs::gnss_quality.
+  Status decode_gnss_quality(const hal::CanRxFrame& rx, Inputs& in) noexcept;
 
   DecoderConfig config_{};
   bool initialised_{false};
@@ -98,6 +107,7 @@ class FrameDecoder {
   std::array<protocol::E2eReceiver, dp::kMaxThrusters> thruster_rx_{};
   protocol::E2eReceiver operator_rx_{};
   protocol::E2eReceiver ack_rx_{};
+  protocol::FastPacketAssembler fast_packets_{};
   DecoderCounters counters_{};
 };
 

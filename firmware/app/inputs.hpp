@@ -38,6 +38,16 @@ struct PositionSample {
   double longitude_deg{0.0};
 };
 
+/// A GNSS receiver's statement of its fix (NMEA 2000 PGN 129029, issue 14).
+struct GnssQuality {
+  std::uint8_t method{15U};  ///< protocol::GnssMethod code (15: not available)
+  bool hdop_valid{false};
+  double hdop{0.0};
+  bool satellites_valid{false};
+  std::uint8_t satellites{0U};
+  std::uint8_t integrity{0U};
+};
+
 struct HeadingSample {
   double heading_rad{0.0};  ///< clockwise from north, [0, 2 pi)
   bool magnetic{false};     ///< PGN 127250 reference 1; the firmware uses true headings only
@@ -104,6 +114,7 @@ inline constexpr std::size_t kMaxAlertAcksPerCycle = 4U;
 /// Everything the decoder fills in; owned by the application, reused every cycle.
 struct Inputs {
   std::array<Slot<PositionSample>, kMaxPositionRefs> position{};
+  std::array<Slot<GnssQuality>, kMaxPositionRefs> gnss_quality{};  ///< per GNSS unit
   std::array<Slot<HeadingSample>, kMaxHeadingSensors> heading{};
   std::array<Slot<RateOfTurnSample>, kMaxHeadingSensors> rate_of_turn{};
   Slot<AttitudeSample> attitude{};

@@ -35,7 +35,9 @@ Status Estimator::init(const EstimatorConfig& cfg) noexcept {
       !(cfg.heading_kinematics_time_constant_s == 0.0 ||
         (cfg.heading_kinematics_time_constant_s >= 2.0 * cfg.observer.period_s &&
          cfg.heading_kinematics_time_constant_s <= 600.0)) ||
-      !(cfg.heading_kinematics_damping >= 0.3 && cfg.heading_kinematics_damping <= 2.0)) {
+      !(cfg.heading_kinematics_damping >= 0.3 && cfg.heading_kinematics_damping <= 2.0) ||
+      !(cfg.fix_quality.max_hdop >= 0.0 && cfg.fix_quality.max_hdop <= 100.0) ||
+      cfg.fix_quality.accepted_methods == 0U) {
     return Status::kInvalidArgument;
   }
   for (std::size_t k = 0; k < cfg.position_count; ++k) {
@@ -178,6 +180,16 @@ Estimator::HeadingFix Estimator::fuse_headings(const EstimatorInput& in, const C
   return out;
 }
 
+bool Estimator::fix_quality_ok(const PositionFix& f) const noexcept {
+  if (!f.quality_known) {
+    return true;
+  }
+  const FixQualityConfig& q = cfg_.fix_quality;
+  const bool method_ok = f.method < 16U && (q.accepted_methods & (1U << f.method)) != 0U;
+  const bool hdop_ok = q.max_hdop <= 0.0 || !f.hdop_valid || f.hdop <= q.max_hdop;
+  return method_ok && hdop_ok;
+}
+
 Estimator::PositionFixes Estimator::fuse_positions(const EstimatorInput& in, const CheckedInputs& c,
                                                    const HeadingFix& heading) noexcept {
   std::array<ReferenceSample, kMaxReferences> ps{};
@@ -189,6 +201,7 @@ Estimator::PositionFixes Estimator::fuse_positions(const EstimatorInput& in, con
     ps[k].fresh = f.fresh;
     ps[k].stamp_ns = f.stamp_ns;
     ps[k].raw = Vector2{f.lat_rad, f.lon_rad};
+    ps[k].quality_ok = fix_quality_ok(f);
     if (f.fresh && std::isfinite(f.lat_rad) && std::isfinite(f.lon_rad)) {
       const Vector2 ant = frame_.to_ned(f.lat_rad, f.lon_rad);
       ps[k].value =

@@ -34,6 +34,21 @@ struct PositionFix {
   TimeNs stamp_ns{0};
   double lat_rad{0.0};  ///< WGS-84 latitude of the antenna
   double lon_rad{0.0};
+  /// The receiver's own statement of the fix (NMEA 2000 PGN 129029, recent): its method (the
+  /// PGN's code, 0..15: 1 autonomous, 2 DGNSS, 4 RTK fixed, 6 dead reckoning, ...) and HDOP.
+  /// Unknown (no PGN 129029 from this receiver): the fix is judged by the checks alone.
+  bool quality_known{false};
+  std::uint8_t method{15U};
+  bool hdop_valid{false};
+  double hdop{0.0};
+};
+
+/// Which fixes a position reference may use by the receiver's own statement (issue 14): a fix
+/// that degrades to autonomous or dead reckoning is not an RTK- or DGNSS-grade reference.
+struct FixQualityConfig {
+  /// Bit m: method m accepted (PositionFix::method). All bits: every method.
+  std::uint16_t accepted_methods{0xFFFFU};
+  double max_hdop{0.0};  ///< a fix with a larger HDOP is not used; 0 = no HDOP check. >= 0
 };
 
 struct HeadingMeasurement {
@@ -96,6 +111,9 @@ struct EstimatorConfig {
   /// force when DP is engaged is kept until DP is left. 0 or [100, 2000], and below half of
   /// every position reference's range (the first fixes pass the range test).
   double datum_follow_m{0.0};
+  /// The receivers' own quality statement (PositionFix::quality_known): a fix it rules out is
+  /// rejected (ReferenceState::kQuality, the position_ref_rejected alarm of that reference).
+  FixQualityConfig fix_quality{};
   std::size_t position_count{0};
   std::array<ReferenceConfig, kMaxReferences> position{};
   std::array<Vector3, kMaxReferences> lever_arm_m{};
@@ -194,6 +212,8 @@ class Estimator {
     bool position_held{false};
   };
   [[nodiscard]] CheckedInputs check_inputs(const EstimatorInput& in) noexcept;
+  /// The receiver's quality statement of a fix against cfg_.fix_quality. O(1).
+  [[nodiscard]] bool fix_quality_ok(const PositionFix& f) const noexcept;
   /// The datum that follows the ship (EstimatorConfig::datum_follow_m). O(references).
   void follow_datum(const EstimatorInput& in) noexcept;
   /// Moves the datum to (lat, lon), rounded to the grid, and every held position with it. O(1).

@@ -134,6 +134,14 @@ bool ReferenceSet<Angular>::update(TimeNs now_ns,
     }
     seen_[k] = true;
     last_fresh_ns_[k] = s.stamp_ns;
+    // The sender's quality statement.
+    if (!s.quality_ok) {
+      if (before != ReferenceState::kQuality) {
+        counters_.quality_rejects.increment();
+      }
+      state_[k] = ReferenceState::kQuality;
+      continue;
+    }
     // Range (and finiteness).
     const double magnitude = Angular ? std::fabs(s.raw.x()) : s.value.norm();
     if (!s.value.allFinite() || !s.raw.allFinite() || magnitude > c.range) {

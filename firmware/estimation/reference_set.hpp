@@ -1,7 +1,10 @@
 // Up to three redundant references of one quantity (horizontal position, or heading), checked and
 // fused every control period. Per reference, in this order:
 //   1. timeout   : no fresh sample for timeout_s -> lost (alarm, counted once per loss)
-//   2. range     : |value| > range (position: distance from the local origin; heading: |angle|)
+//   2. quality   : the sender says the sample is not good enough (ReferenceSample::quality_ok:
+//                  a GNSS fix whose method or HDOP the package does not accept, Estimator)
+//                  -> rejected, counted once per episode
+//   2a. range    : |value| > range (position: distance from the local origin; heading: |angle|)
 //                  or non-finite -> rejected
 //   3. frozen    : frozen_samples identical consecutive raw samples -> frozen until it changes
 //   4. jump      : |value - predicted| > jump_gate (prediction test against the observer)
@@ -59,6 +62,7 @@ struct ReferenceSample {
   Vector2 value{
       Vector2::Zero()};          ///< converted value (position: CO north/east m; heading: [psi, 0])
   Vector2 raw{Vector2::Zero()};  ///< as received (lat/lon or heading), for the frozen test
+  bool quality_ok{true};         ///< false: the sender's own quality rules it out (step 2)
 };
 
 enum class ReferenceState : std::uint8_t {
@@ -69,11 +73,13 @@ enum class ReferenceState : std::uint8_t {
   kFrozen,
   kJump,
   kVotedOut,
+  kQuality,  ///< the sender's quality statement rules the sample out (step 2)
 };
 
 struct ReferenceCounters {
   EventCounter timeouts;
   EventCounter range_rejects;
+  EventCounter quality_rejects;  ///< episodes of a reference ruled out by its quality (step 2)
   EventCounter frozen;
   EventCounter jump_rejects;
   EventCounter vote_rejects;

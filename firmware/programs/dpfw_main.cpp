@@ -68,6 +68,7 @@
 #include "firmware/programs/record_ring.hpp"
 #include "firmware/programs/resume_state.hpp"
 #include "firmware/programs/watchdog_pinger.hpp"
+#include "firmware/protocol/gnss_position_data.hpp"
 #include "firmware/security/key_file.hpp"
 #include "firmware/version/version.hpp"
 #include "firmware/vessel/vessel_package.hpp"
@@ -347,8 +348,8 @@ Status add(dp::hal::SocketCanConfig& c, std::uint32_t id, std::uint32_t mask, bo
 // Kernel filters: the sensor bus takes the sensor registry's PGNs (any priority and source);
 // the control bus takes operator command and alert acknowledgement (0x100-0x101), thruster
 // feedback 0x120-0x127 and heartbeats.
-static_assert(dp::app::kMaxSensorMessages + 4U <= dp::hal::SocketCanConfig::kMaxFilters,
-              "kernel filters: every registry PGN plus the four control-bus filters");
+static_assert(dp::app::kMaxSensorMessages + 1U <= dp::hal::SocketCanConfig::kMaxFilters,
+              "kernel filters: every registry PGN and PGN 129029");
 Status sensor_filters(const dp::app::SensorRegistry& sensors, dp::hal::SocketCanConfig& c) {
   for (const dp::app::SensorMessage& m : sensors.messages) {
     const dp::app::SensorFilter f = dp::app::sensor_filter(m.pgn);
@@ -356,7 +357,9 @@ Status sensor_filters(const dp::app::SensorRegistry& sensors, dp::hal::SocketCan
       return Status::kCapacityExceeded;
     }
   }
-  return Status::kOk;
+  // PGN 129029 (a fast packet, the GNSS units' fix quality; FrameDecoder takes it directly).
+  const dp::app::SensorFilter q = dp::app::sensor_filter(dp::protocol::kPgnGnssPositionData);
+  return add(c, q.id, q.mask, true) == Status::kOk ? Status::kOk : Status::kCapacityExceeded;
 }
 
 Status control_filters(dp::hal::SocketCanConfig& c) {
@@ -471,6 +474,9 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   line("estimator", "rejected_inputs", ec.rejected_inputs);
   line("estimator", "catch_up_periods", ec.catch_up_periods);
   line("estimator", "catch_up_capped", ec.catch_up_capped);
+  line("estimator", "datum_moves", ec.datum_moves);
+  line("estimator", "position_quality_rejects",
+       n.estimator().positions().counters().quality_rejects);
   const dp::app::DecoderCounters& d = n.decoder_counters();
   line("decoder", "frames", d.frames);
   line("decoder", "unknown_id", d.unknown_id);
@@ -486,6 +492,19 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   line("decoder", "not_for_us", d.not_for_us);
   line("decoder", "alert_acks_dropped", d.alert_acks_dropped);
   line("decoder", "operator_commands_superseded", d.operator_commands_superseded);
+  line("decoder", "gnss_quality", d.gnss_quality);
+  line("decoder", "gnss_quality_refused", d.gnss_quality_refused);
+  const dp::protocol::FastPacketCounters& fp = n.decoder().fast_packets().counters();
+  line("fast_packet", "frames", fp.frames);
+  line("fast_packet", "completed", fp.completed);
+  line("fast_packet", "not_started", fp.not_started);
+  line("fast_packet", "out_of_order", fp.out_of_order);
+  line("fast_packet", "wrong_sequence", fp.wrong_sequence);
+  line("fast_packet", "restarted", fp.restarted);
+  line("fast_packet", "timed_out", fp.timed_out);
+  line("fast_packet", "bad_length", fp.bad_length);
+  line("fast_packet", "short_frame", fp.short_frame);
+  line("fast_packet", "no_slot", fp.no_slot);
   const dp::app::EncoderCounters& e = n.encoder_counters();
   std::printf("encoder.frames %u\nencoder.clamped %u\nencoder.non_finite %u\n", e.frames.value(),
               e.clamped.value(), e.non_finite.value());

@@ -14,11 +14,11 @@
 #include <cstdint>
 
 #include "firmware/protocol/fast_packet.hpp"
+#include "firmware/protocol/message_spec.hpp"
 #include "hal/base/status.hpp"
 
 namespace dp::protocol {
 
-inline constexpr std::uint32_t kPgnGnssPositionData = 129029U;
 /// Bytes before the reference-station list.
 inline constexpr std::size_t kGnssPositionDataFixedBytes = 43U;
 

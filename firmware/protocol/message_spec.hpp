@@ -57,6 +57,8 @@ inline constexpr std::uint32_t kPgnVesselHeading = 127250U;
 inline constexpr std::uint32_t kPgnRateOfTurn = 127251U;
 inline constexpr std::uint32_t kPgnAttitude = 127257U;
 inline constexpr std::uint32_t kPgnWindData = 130306U;
+/// GNSS Position Data, a fast packet (fast_packet.hpp, gnss_position_data.hpp; issue 14).
+inline constexpr std::uint32_t kPgnGnssPositionData = 129029U;
 
 // Control-bus identifiers (11 bit).
 inline constexpr std::uint32_t kIdOperatorCommand = 0x100U;

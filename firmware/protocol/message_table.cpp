@@ -17,6 +17,20 @@ constexpr std::array kPositionRapid{
     SignalSpec{"Latitude", 0, 32, kLe, true, 1e-7, 0.0, -90.0, 90.0, "deg", kNa},
     SignalSpec{"Longitude", 32, 32, kLe, true, 1e-7, 0.0, -180.0, 180.0, "deg", kNa},
 };
+// PGN 129029 GNSS Position Data, a fast packet (fast_packet.hpp): each frame is a header byte
+// (frame counter, sequence id) and 7 bytes of the packet (frame 0: the length and 6). The
+// packet's fields are decoded by gnss_position_data.hpp after reassembly, not from a frame.
+constexpr std::array kGnssPositionDataFrame{
+    SignalSpec{"FrameCounter", 0, 5, kLe, false, 1.0, 0.0, 0.0, 31.0, "", kNo},
+    SignalSpec{"SequenceId", 5, 3, kLe, false, 1.0, 0.0, 0.0, 7.0, "", kNo},
+    SignalSpec{"Byte1", 8, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
+    SignalSpec{"Byte2", 16, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
+    SignalSpec{"Byte3", 24, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
+    SignalSpec{"Byte4", 32, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
+    SignalSpec{"Byte5", 40, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
+    SignalSpec{"Byte6", 48, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
+    SignalSpec{"Byte7", 56, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
+};
 constexpr std::array kVesselHeading{
     SignalSpec{"Sid", 0, 8, kLe, false, 1.0, 0.0, 0.0, 253.0, "", kNa},
     SignalSpec{"Heading", 8, 16, kLe, false, 1e-4, 0.0, 0.0, 6.5532, "rad", kNa},
@@ -186,6 +200,7 @@ constexpr MessageSpec heartbeat(const char* name, std::uint8_t node) noexcept {
 
 constexpr std::array kMessages{
     sensor("PositionRapidUpdate", 2, kPgnPositionRapid, 100, kPositionRapid),
+    sensor("GnssPositionData", 3, kPgnGnssPositionData, 1000, kGnssPositionDataFrame),
     sensor("VesselHeading", 2, kPgnVesselHeading, 100, kVesselHeading),
     sensor("RateOfTurn", 2, kPgnRateOfTurn, 100, kRateOfTurn),
     sensor("Attitude", 3, kPgnAttitude, 1000, kAttitude),

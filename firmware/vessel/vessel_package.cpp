@@ -14,6 +14,7 @@
 #include "firmware/allocation/allocator.hpp"
 #include "firmware/app/controller_registry.hpp"
 #include "firmware/app/sensor_registry.hpp"
+#include "firmware/protocol/gnss_position_data.hpp"
 
 namespace dp::vessel {
 
@@ -628,7 +629,9 @@ Status read_estimation(File& f, estimation::EstimatorConfig& e, const VesselIden
           "heading_kinematics_damping",
           "origin_lat_deg",
           "origin_lon_deg",
-          "datum_follow_m"});
+          "datum_follow_m",
+          "fix_accepted_methods",
+          "fix_max_hdop"});
   estimation::EstimatorConfig c = e;
   estimation::ObserverConfig& o = c.observer;
   double period = 0.0;
@@ -729,6 +732,32 @@ Status read_estimation(File& f, estimation::EstimatorConfig& e, const VesselIden
   (void)f.number(r, "", "origin_lat_deg", "deg", -90.0, 90.0, lat);
   (void)f.number(r, "", "origin_lon_deg", "deg", -180.0, 180.0, lon);
   (void)f.number(r, "", "datum_follow_m", "m", 0.0, 2000.0, c.datum_follow_m);
+  (void)f.number(r, "", "fix_max_hdop", nullptr, 0.0, 100.0, c.fix_quality.max_hdop);
+  // The GNSS fix methods (PGN 129029) a reference may use, by the protocol's names.
+  if (const json* methods = f.get(r, "", "fix_accepted_methods", nullptr); methods != nullptr) {
+    if (!methods->is_array() || methods->empty()) {
+      f.fail("fix_accepted_methods", "expected a non-empty array of method names");
+    } else {
+      c.fix_quality.accepted_methods = 0U;
+      for (std::size_t i = 0U; i < methods->size() && f.ok(); ++i) {
+        const json& m = (*methods)[i];
+        const std::string field = "fix_accepted_methods[" + std::to_string(i) + "]";
+        std::uint16_t bit = 0U;
+        for (std::uint8_t code = 0U; code < 16U && m.is_string(); ++code) {
+          const char* name = protocol::to_string(static_cast<protocol::GnssMethod>(code));
+          if (m.get_ref<const std::string&>() == name && std::string(name) != "reserved") {
+            bit = static_cast<std::uint16_t>(1U << code);
+          }
+        }
+        if (bit == 0U) {
+          f.fail(field, "unknown method " + m.dump() +
+                            " (no_fix, gnss_fix, dgnss, precise_gnss, rtk_fixed, rtk_float, "
+                            "dead_reckoning, manual, simulator, error, not_available)");
+        }
+        c.fix_quality.accepted_methods |= bit;
+      }
+    }
+  }
   if (f.ok() && c.datum_follow_m > 0.0 && c.datum_follow_m < 100.0) {
     f.fail("datum_follow_m", "0 (a fixed datum) or at least 100 m");
   } else if (f.ok() && 2.0 * c.datum_follow_m >= range) {

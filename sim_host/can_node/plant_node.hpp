@@ -68,6 +68,14 @@ struct PlantNodeConfig {
   std::array<std::uint8_t, kMaxSensorsPerKind> mru_sources{default_mru_sources()};
   std::uint8_t rate_of_turn_source{default_rate_of_turn_source()};  ///< PGN 127251
   std::uint8_t wind_source{default_wind_source()};
+  /// PGN 129029 GNSS Position Data (issue 14), a fast packet per GNSS receiver: its period
+  /// (0: not sent), and the fix it states. The plant's receivers are DGNSS-grade (0.5 m, the
+  /// sensor file): method 2, HDOP 0.9, 14 satellites (a typical open-sky DGNSS fix; design
+  /// values). A fix_degraded fault of the timeline changes the method it states.
+  TimeNs gnss_quality_period_ns{1 * kNsPerS};
+  std::uint8_t gnss_method{2U};
+  double gnss_hdop{0.9};
+  std::uint8_t gnss_satellites{14U};
 
   TimeNs feedback_period_ns{100 * kNsPerMs};   ///< ThrusterFeedback<k> (DBC cycle time)
   TimeNs heartbeat_period_ns{100 * kNsPerMs};  ///< heartbeat per drive
@@ -222,6 +230,8 @@ class PlantNode {
   static const std::array<Publisher, 5>& publishers();
   void publish_sensors(TimeNs now_ns);
   void publish_position(TimeNs now_ns);
+  /// PGN 129029 of GNSS receiver i (7 frames) when its period is due. O(frames).
+  void publish_gnss_quality(std::size_t i, const plant::GnssSample& g, TimeNs now_ns);
   void publish_heading(TimeNs now_ns);
   void publish_rate_of_turn(TimeNs now_ns);
   void publish_attitude(TimeNs now_ns);
@@ -246,6 +256,9 @@ class PlantNode {
   faults::FaultInjector faults_{};
   plant::SensorSamples samples_{};  ///< this step's samples after the faults
   std::array<std::array<std::uint8_t, kMaxSensorsPerKind>, 5> sid_{};
+  std::array<TimeNs, kMaxSensorsPerKind> next_quality_ns_{};         ///< PGN 129029 per receiver
+  std::array<std::uint8_t, kMaxSensorsPerKind> quality_sequence_{};  ///< its fast-packet id
+  std::array<std::uint8_t, kMaxSensorsPerKind> quality_sid_{};
   bool started_{false};
   TimeNs origin_ns_{0};
   TimeNs last_ns_{0};

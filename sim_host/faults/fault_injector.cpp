@@ -175,6 +175,16 @@ bool FaultInjector::dropped(UnitKind kind, std::size_t index, double t_s) const 
   return false;
 }
 
+std::uint8_t FaultInjector::gnss_method(std::size_t index, double t_s, std::uint8_t normal) const {
+  for (const Fault& f : timeline_.faults) {
+    if (f.kind == FaultKind::kFixDegraded && matches(f, UnitKind::kGnss, index) &&
+        f.active_at(t_s)) {
+      return f.fix_method;
+    }
+  }
+  return normal;
+}
+
 void FaultInjector::alter(UnitKind kind, std::size_t index, double t_s, double& a, double& b) {
   std::array<double, 2> delta{};  // in the file's units (m, deg, m/s)
   bool changed = false;

@@ -42,6 +42,9 @@ class FaultInjector {
   void apply_sensors(plant::SensorSamples& samples);
   /// True if a dropout covers sensor (kind, index) at t_s. O(faults).
   [[nodiscard]] bool dropped(UnitKind kind, std::size_t index, double t_s) const;
+  /// The fix method GNSS receiver `index` states in PGN 129029 at t_s: a fix_degraded fault's,
+  /// else `normal`. O(faults).
+  [[nodiscard]] std::uint8_t gnss_method(std::size_t index, double t_s, std::uint8_t normal) const;
 
   [[nodiscard]] const FaultTimeline& timeline() const noexcept { return timeline_; }
   [[nodiscard]] const std::vector<FaultEvent>& events() const noexcept { return events_; }

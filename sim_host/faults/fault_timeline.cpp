@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "firmware/protocol/gnss_position_data.hpp"
 #include "sim_host/plant/io/toml_fields.hpp"
 
 namespace dp::faults {
@@ -20,13 +21,14 @@ struct KindName {
   FaultKind kind;
   const char* name;
 };
-constexpr std::array<KindName, 17> kKinds{{
+constexpr std::array<KindName, 18> kKinds{{
     {FaultKind::kFreeze, "freeze"},
     {FaultKind::kDropout, "dropout"},
     {FaultKind::kOffset, "offset"},
     {FaultKind::kDrift, "drift"},
     {FaultKind::kNoise, "noise"},
     {FaultKind::kSpike, "spike"},
+    {FaultKind::kFixDegraded, "fix_degraded"},
     {FaultKind::kTrip, "trip"},
     {FaultKind::kStuck, "stuck"},
     {FaultKind::kDriveOff, "drive_off"},
@@ -211,6 +213,12 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
   if (f.kind == FaultKind::kStuck) {
     allowed.insert("ratio");
   }
+  if (f.kind == FaultKind::kFixDegraded) {
+    if (f.unit.kind != UnitKind::kGnss) {
+      throw FieldError(field("kind"), "\"fix_degraded\" applies to a GNSS receiver (gnss1..3)");
+    }
+    allowed.insert("method");
+  }
   if (f.kind == FaultKind::kFrameLoss || f.kind == FaultKind::kFrameCorrupt) {
     allowed.insert("percent");
   }
@@ -278,6 +286,27 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
     f.noise_factor = number_at(*n, field("factor"));
     if (!(f.noise_factor > 1.0)) {
       throw FieldError(field("factor"), "must be > 1 (times the configured noise)");
+    }
+  }
+  if (f.kind == FaultKind::kFixDegraded) {
+    const toml::node* n = t.get("method");
+    if (n == nullptr) {
+      throw FieldError(field("method"), "missing field");
+    }
+    const std::string m = plant::io::text_at(*n, field("method"));
+    bool known = false;
+    for (std::uint8_t code = 0U; code < 16U && !known; ++code) {
+      const std::string method_name = protocol::to_string(static_cast<protocol::GnssMethod>(code));
+      if (method_name != "reserved" && method_name == m) {
+        f.fix_method = code;
+        known = true;
+      }
+    }
+    if (!known) {
+      throw FieldError(field("method"),
+                       "unknown method \"" + m +
+                           "\" (no_fix, gnss_fix, dgnss, precise_gnss, rtk_fixed, rtk_float, "
+                           "dead_reckoning, manual, simulator, error, not_available)");
     }
   }
   parse_bus_params(t, f, field);

@@ -52,6 +52,9 @@ enum class FaultKind : unsigned char {
   kDrift,    ///< an offset growing at a constant rate from the start
   kNoise,    ///< the configured white noise multiplied by `factor`
   kSpike,    ///< one sample offset (the first at or after start_s)
+  /// GNSS only: the receiver states another fix method in PGN 129029 (`method`, the protocol's
+  /// name: gnss_fix = autonomous, dead_reckoning, ...) while its positions go on (issue 14).
+  kFixDegraded,
   // thrusters (the plant's ThrusterFault)
   kTrip,            ///< the unit stops producing thrust; its drive reports Fault
   kStuck,           ///< thrust (where it is, or run to `ratio`) and azimuth stay; drive silent
@@ -100,8 +103,9 @@ struct Fault {
   double noise_factor{1.0};  ///< noise: multiplies the configured standard deviation, > 1
   /// stuck: thrust over the rated (max forward) thrust it runs to and stays at; NaN: where it is.
   double stuck_ratio{std::numeric_limits<double>::quiet_NaN()};
-  BusFaultParams bus{};  ///< bus faults only
-  std::string label;     ///< "fault[2] gnss1 freeze" (logs, summaries)
+  std::uint8_t fix_method{1U};  ///< fix_degraded: the PGN 129029 method code it states
+  BusFaultParams bus{};         ///< bus faults only
+  std::string label;            ///< "fault[2] gnss1 freeze" (logs, summaries)
 
   [[nodiscard]] double end_s() const { return start_s + duration_s; }
   [[nodiscard]] bool active_at(double t_s) const { return t_s >= start_s && t_s < end_s(); }

@@ -27,7 +27,7 @@ from collections import defaultdict
 import canmatrix.formats
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from closed_loop_lib import check, finish  # noqa: E402
+from closed_loop_lib import check, dpfw_counters, finish  # noqa: E402
 
 BITRATE = 250000.0
 
@@ -203,6 +203,25 @@ def main():
         check(ok, "decoded setpoint matches dpfw's log")
         check(abs(last["SetpointNorth"] - a.north) < 0.06 and abs(last["SetpointEast"] - a.east) < 0.06,
               "decoded setpoint is the commanded target")
+
+    # PGN 129029 (issue 14): the GNSS receivers' fix quality reached dpfw as whole fast packets
+    # over the real bus, and a DGNSS fix was never ruled out.
+    if os.path.exists(os.path.join(a.out_dir, "dpfw.out")):
+        c = dpfw_counters(a.out_dir)
+        print("dpfw: decoder.gnss_quality %d, fast_packet.completed %d, dropped %d, "
+              "position_quality_rejects %d" % (
+                  c.get("decoder.gnss_quality", -1), c.get("fast_packet.completed", -1),
+                  sum(c.get("fast_packet." + k, 0) for k in (
+                      "not_started", "out_of_order", "wrong_sequence", "restarted", "timed_out",
+                      "bad_length", "short_frame", "no_slot")),
+                  c.get("estimator.position_quality_rejects", -1)))
+        check(c.get("decoder.gnss_quality", 0) > 0 and
+              c.get("decoder.gnss_quality") == c.get("fast_packet.completed"),
+              "PGN 129029 fast packets reassembled and taken by dpfw")
+        check(c.get("estimator.position_quality_rejects", -1) == 0,
+              "no DGNSS fix ruled out by its quality")
+    else:
+        print("no dpfw report (dpfw.out) in this run: PGN 129029 counters not checked")
 
     # 3. Bus load per bus over simulated time.
     for name, ifname in (("sensor", a.sensor_if), ("control", a.control_if)):

@@ -1,10 +1,14 @@
 // Frames accepted, filtered and rejected as specified: every rejected frame has its counter.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <numbers>
 
 #include "firmware/app/frame_decoder.hpp"
 #include "firmware/app/frame_encoder.hpp"
+#include "firmware/protocol/fast_packet.hpp"
+#include "firmware/protocol/gnss_position_data.hpp"
 #include "firmware/protocol/signal_codec.hpp"
 #include "tests/support/alloc_counter.hpp"
 
@@ -210,3 +214,61 @@ TEST(DecoderConfig, DuplicateSourcesAndTooManyThrustersAreRefused) {
 }
 
 }  // namespace
+
+// Issue 14: PGN 129029 (a fast packet) from a GNSS unit becomes that unit's fix quality; from an
+// unknown source it is counted; a lost frame loses the packet, not a part of it.
+namespace {
+
+std::array<std::uint8_t, 43> gnss_position_data(std::uint8_t method, double hdop) {
+  std::array<std::uint8_t, 43> d{};
+  d.fill(0xFFU);
+  d[0] = 1U;
+  d[31] = static_cast<std::uint8_t>(method << 4U);
+  d[32] = 0xFCU;
+  d[33] = 12U;
+  const auto h = static_cast<std::uint16_t>(std::lround(hdop * 100.0));
+  d[34] = static_cast<std::uint8_t>(h & 0xFFU);
+  d[35] = static_cast<std::uint8_t>(h >> 8U);
+  d[42] = 0U;
+  return d;
+}
+
+Status send_packet(FrameDecoder& dec, Inputs& in, std::uint8_t source,
+                   const std::array<std::uint8_t, 43>& d, dp::TimeNs t, int skip = -1) {
+  dp::protocol::FastPacketFrames fr{};
+  const std::size_t n = dp::protocol::split_fast_packet(2U, d.data(), d.size(), fr);
+  Status last = Status::kOk;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (static_cast<int>(k) == skip) continue;
+    CanRxFrame rx;
+    rx.frame = fr[k];
+    rx.frame.id = dp::protocol::make_nmea2000_id(3, dp::protocol::kPgnGnssPositionData, source);
+    rx.frame.extended = true;
+    rx.timestamp_ns = t;
+    last = dec.decode(rx, Bus::kSensor, in);
+  }
+  return last;
+}
+
+}  // namespace
+
+TEST_F(DecoderTest, GnssPositionDataGivesTheUnitsFixQuality) {
+  ASSERT_EQ(send_packet(dec, in, kGnssB, gnss_position_data(4U, 0.8), 1000), Status::kOk);
+  EXPECT_FALSE(in.gnss_quality[0].ever());
+  ASSERT_TRUE(in.gnss_quality[1].fresh);
+  EXPECT_EQ(in.gnss_quality[1].value.method, 4U);  // RTK fixed
+  EXPECT_TRUE(in.gnss_quality[1].value.hdop_valid);
+  EXPECT_NEAR(in.gnss_quality[1].value.hdop, 0.8, 1e-12);
+  EXPECT_EQ(in.gnss_quality[1].value.satellites, 12U);
+  EXPECT_EQ(dec.counters().gnss_quality.value(), 1U);
+  // Unknown source: every frame counted, nothing taken.
+  EXPECT_EQ(send_packet(dec, in, 0x55, gnss_position_data(1U, 1.0), 2000),
+            Status::kInvalidArgument);
+  EXPECT_EQ(dec.counters().unknown_source.value(), 7U);
+  // Frame 3 lost: no packet, the drop counted by the reassembler.
+  EXPECT_EQ(send_packet(dec, in, kGnssA, gnss_position_data(1U, 1.0), 3000, 3),
+            Status::kInvalidArgument);
+  EXPECT_FALSE(in.gnss_quality[0].ever());
+  EXPECT_EQ(dec.fast_packets().counters().out_of_order.value(), 1U);
+  EXPECT_EQ(dec.counters().gnss_quality.value(), 1U);
+}

@@ -228,3 +228,53 @@ TEST(DatumFollow, RefusesAFollowDistanceOutsideItsRange) {
 
 }  // namespace
 }  // namespace dp::estimation
+
+// Issue 14: the receivers' own statement of their fix (PGN 129029) rules a fix out when the
+// package does not accept its method or its HDOP; a receiver that states nothing is judged by
+// the checks alone.
+namespace dp::estimation {
+namespace {
+
+TEST(FixQuality, AFixTheReceiverDegradesIsRejected) {
+  EstimatorConfig cfg = follow_config(0.0);
+  cfg.fix_quality.accepted_methods = (1U << 2U) | (1U << 4U);  // DGNSS, RTK fixed
+  cfg.fix_quality.max_hdop = 5.0;
+  Truth truth;
+  ASSERT_EQ(truth.start.init(cfg.origin_lat_rad, cfg.origin_lon_rad), Status::kOk);
+  Estimator e;
+  ASSERT_EQ(e.init(cfg), Status::kOk);
+  EstimatorOutput out;
+  const auto h_ns = static_cast<TimeNs>(std::llround(cfg.observer.period_s * 1e9));
+  auto run = [&](int from, int to, std::uint8_t method, double hdop, bool known) {
+    for (int k = from; k < to; ++k) {
+      EstimatorInput in = input(cfg, truth, k * h_ns, k, false);
+      in.position[0].quality_known = known;
+      in.position[0].method = method;
+      in.position[0].hdop_valid = true;
+      in.position[0].hdop = hdop;
+      ASSERT_EQ(e.step(in, out), Status::kOk);
+    }
+  };
+  run(0, 50, 2U, 0.9, true);  // DGNSS: accepted
+  EXPECT_EQ(e.positions().state(0), ReferenceState::kAccepted);
+  run(50, 60, 1U, 0.9, true);  // autonomous: ruled out, the others carry on
+  EXPECT_EQ(e.positions().state(0), ReferenceState::kQuality);
+  EXPECT_TRUE(out.position_alarm[0]);
+  EXPECT_FALSE(out.position_alarm[1]);
+  EXPECT_EQ(e.positions().counters().quality_rejects.value(), 1U);  // one episode
+  run(60, 70, 6U, 0.9, true);  // dead reckoning: still out (the same episode)
+  EXPECT_EQ(e.positions().counters().quality_rejects.value(), 1U);
+  run(70, 80, 4U, 0.9, true);  // RTK fixed: back
+  EXPECT_EQ(e.positions().state(0), ReferenceState::kAccepted);
+  run(80, 90, 4U, 7.5, true);  // HDOP 7.5 > 5: out
+  EXPECT_EQ(e.positions().state(0), ReferenceState::kQuality);
+  EXPECT_EQ(e.positions().counters().quality_rejects.value(), 2U);
+  run(90, 100, 1U, 7.5, false);  // no statement (PGN 129029 timed out): the checks alone
+  EXPECT_EQ(e.positions().state(0), ReferenceState::kAccepted);
+  EXPECT_TRUE(out.valid);
+  cfg.fix_quality.accepted_methods = 0U;
+  EXPECT_EQ(e.init(cfg), Status::kInvalidArgument);  // nothing accepted: refused
+}
+
+}  // namespace
+}  // namespace dp::estimation

@@ -194,7 +194,16 @@ TEST_F(PlantNodeTest, EveryPgnAtItsSensorRateAndDecodableToThePlantValues) {
     // Each published sample is one frame of this tick (the bus delivers in arbitration order):
     // find it by PGN and source address.
     const auto& pub = node->published_samples();
-    ASSERT_EQ(fw->sensor_frames.size() - before, pub.size());
+    // PGN 129029 (issue 14) goes out beside the samples: 7 frames per receiver once a second.
+    std::size_t quality_frames = 0;
+    for (std::size_t q = before; q < fw->sensor_frames.size(); ++q) {
+      const auto qid = dp::protocol::parse_nmea2000_id(fw->sensor_frames[q].frame.id);
+      if (qid.pgn == dp::protocol::kPgnGnssPositionData) {
+        ++quality_frames;
+        ++frames[{qid.pgn, qid.source}];
+      }
+    }
+    ASSERT_EQ(fw->sensor_frames.size() - before - quality_frames, pub.size());
     for (std::size_t j = 0; j < pub.size(); ++j) {
       static constexpr std::uint32_t kPgnOf[] = {
           dp::protocol::kPgnPositionRapid, dp::protocol::kPgnVesselHeading,
@@ -274,7 +283,16 @@ TEST_F(PlantNodeTest, EveryPgnAtItsSensorRateAndDecodableToThePlantValues) {
   };
   for (std::size_t k = 0; k < sens.gnss.size(); ++k) {
     expect_rate(dp::protocol::kPgnPositionRapid, cfg.gnss_sources[k], sens.gnss[k].rate_hz, "gnss");
+    // PGN 129029: 7 frames once a second, reassembled and decoded by the firmware's decoder:
+    // the receiver's DGNSS fix as configured.
+    expect_rate(dp::protocol::kPgnGnssPositionData, cfg.gnss_sources[k], 7.0, "gnss quality");
+    ASSERT_TRUE(fw->inputs.gnss_quality[k].ever()) << "gnss " << k;
+    EXPECT_EQ(fw->inputs.gnss_quality[k].value.method, cfg.gnss_method);
+    EXPECT_NEAR(fw->inputs.gnss_quality[k].value.hdop, cfg.gnss_hdop, 1e-9);
+    EXPECT_EQ(fw->inputs.gnss_quality[k].value.satellites, cfg.gnss_satellites);
   }
+  EXPECT_EQ(fw->decoder.counters().gnss_quality.value(), sens.gnss.size() * 10U);
+  EXPECT_EQ(fw->decoder.fast_packets().counters().completed.value(), sens.gnss.size() * 10U);
   for (std::size_t k = 0; k < sens.gyro.size(); ++k) {
     expect_rate(dp::protocol::kPgnVesselHeading, cfg.gyro_sources[k], sens.gyro[k].rate_hz, "gyro");
   }

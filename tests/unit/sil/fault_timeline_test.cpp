@@ -199,6 +199,23 @@ TEST(FaultTimeline, RefusesBadBusFaults) {
   refused(bus("control_bus", "babbler", "rate_hz = 10\n"), "fault[0].id", "missing field");
 }
 
+// Issue 14: a GNSS receiver that states a worse fix method (PGN 129029).
+TEST(FaultTimeline, FixDegradedIsForGnssWithAKnownMethod) {
+  auto fault = [](const std::string& unit, const std::string& rest) {
+    return kHeader + "[[fault]]\nunit = \"" + unit + "\"\nkind = \"fix_degraded\"\nstart_s = 1\n" +
+           rest;
+  };
+  refused(fault("gyro1", "method = \"gnss_fix\"\n"), "fault[0].kind", "applies to a GNSS receiver");
+  refused(fault("gnss1", ""), "fault[0].method", "missing field");
+  refused(fault("gnss1", "method = \"autonomous\"\n"), "fault[0].method", "unknown method");
+  refused(fault("gnss1", "method = \"gnss_fix\"\nfactor = 2\n"), "fault[0].factor",
+          "unknown field for gnss1 fix_degraded");
+  auto ok = parse_fault_timeline(fault("gnss2", "method = \"dead_reckoning\"\nduration_s = 5\n"),
+                                 "t.toml");
+  ASSERT_TRUE(ok.ok()) << ok.error().message();
+  EXPECT_EQ(ok.value().faults[0].fix_method, 6U);
+}
+
 // dp-sim has no buses: a scenario whose timeline has a bus fault is refused, naming it.
 TEST(FaultTimeline, SilRefusesBusFaults) {
   const std::string dir = ::testing::TempDir() + "/bus_fault_sil";

@@ -307,6 +307,22 @@ std::vector<BadCase> bad_cases() {
                },
                Status::kInvalidArgument,
                {"estimation.json: field 'datum_follow_m'", "below half of position_range_m"}});
+  v.push_back(
+      {"fix_method_unknown",
+       [](const PackageCopy& p) {
+         p.edit("estimation.json", [](json& d) {
+           d["fix_accepted_methods"]["value"] = json::array({"dgnss", "autonomous"});
+         });
+       },
+       Status::kInvalidArgument,
+       {"estimation.json: field 'fix_accepted_methods[1]'", "unknown method \"autonomous\""}});
+  v.push_back({"fix_methods_empty",
+               [](const PackageCopy& p) {
+                 p.edit("estimation.json",
+                        [](json& d) { d["fix_accepted_methods"]["value"] = json::array(); });
+               },
+               Status::kInvalidArgument,
+               {"estimation.json: field 'fix_accepted_methods'", "non-empty array"}});
   v.push_back({"datum_follow_too_long",
                [](const PackageCopy& p) {
                  p.edit("estimation.json", [](json& d) { d["datum_follow_m"]["value"] = 2500.0; });
