@@ -816,9 +816,7 @@ void log_events(const dp::app::DpNode& node) noexcept {
   }
   prev_mode = t.mode;
   // The datum every position is measured from moved (issue 14: it follows the ship in STANDBY).
-  static double prev_lat_deg = t.datum_lat_deg;
-  static double prev_lon_deg = t.datum_lon_deg;
-  if (t.datum_lat_deg != prev_lat_deg || t.datum_lon_deg != prev_lon_deg) {
+  if (node.outputs().datum_moved) {
     char* text = begin_event(kLogNotice);
     if (text != nullptr) {
       commit_event(std::snprintf(text, kEventTextBytes,
@@ -826,8 +824,6 @@ void log_events(const dp::app::DpNode& node) noexcept {
                                  t.datum_lon_deg, static_cast<double>(t.time_ns) * 1e-9));
     }
   }
-  prev_lat_deg = t.datum_lat_deg;
-  prev_lon_deg = t.datum_lon_deg;
 }
 
 // The housekeeping thread's writes: every record in the rings. O(records).

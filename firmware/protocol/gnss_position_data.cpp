@@ -1,5 +1,6 @@
 #include "firmware/protocol/gnss_position_data.hpp"
 
+#include <cstring>
 #include <limits>
 
 namespace dp::protocol {
@@ -52,6 +53,18 @@ const char* to_string(GnssMethod m) noexcept {
       return "not_available";
   }
   return "reserved";
+}
+
+bool gnss_method_from_string(const char* name, GnssMethod& out) noexcept {
+  for (std::uint8_t code = 0U; code < 16U && name != nullptr; ++code) {
+    const auto m = static_cast<GnssMethod>(code);
+    const char* known = to_string(m);
+    if (std::strcmp(known, "reserved") != 0 && std::strcmp(known, name) == 0) {
+      out = m;
+      return true;
+    }
+  }
+  return false;
 }
 
 Status decode_gnss_position_data(const FastPacket& packet, GnssPositionData& out) noexcept {

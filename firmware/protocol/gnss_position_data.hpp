@@ -40,6 +40,13 @@ enum class GnssMethod : std::uint8_t {
 /// "no_fix", "gnss_fix", "dgnss", "precise_gnss", "rtk_fixed", "rtk_float", "dead_reckoning",
 /// "manual", "simulator", "error", "not_available", "reserved". O(1).
 [[nodiscard]] const char* to_string(GnssMethod m) noexcept;
+/// The method named `name` (as to_string gives it; "reserved" names none). false if unknown.
+/// O(16).
+[[nodiscard]] bool gnss_method_from_string(const char* name, GnssMethod& out) noexcept;
+/// The names gnss_method_from_string takes, for refusal messages.
+inline constexpr const char* kGnssMethodNames =
+    "no_fix, gnss_fix, dgnss, precise_gnss, rtk_fixed, rtk_float, dead_reckoning, manual, "
+    "simulator, error, not_available";
 
 struct GnssPositionData {
   std::uint8_t sid{0U};

@@ -742,19 +742,14 @@ Status read_estimation(File& f, estimation::EstimatorConfig& e, const VesselIden
       for (std::size_t i = 0U; i < methods->size() && f.ok(); ++i) {
         const json& m = (*methods)[i];
         const std::string field = "fix_accepted_methods[" + std::to_string(i) + "]";
-        std::uint16_t bit = 0U;
-        for (std::uint8_t code = 0U; code < 16U && m.is_string(); ++code) {
-          const char* name = protocol::to_string(static_cast<protocol::GnssMethod>(code));
-          if (m.get_ref<const std::string&>() == name && std::string(name) != "reserved") {
-            bit = static_cast<std::uint16_t>(1U << code);
-          }
+        protocol::GnssMethod method{};
+        if (!m.is_string() ||
+            !protocol::gnss_method_from_string(m.get_ref<const std::string&>().c_str(), method)) {
+          f.fail(field, "unknown method " + m.dump() + " (" + protocol::kGnssMethodNames + ")");
+        } else {
+          c.fix_quality.accepted_methods |=
+              static_cast<std::uint16_t>(1U << static_cast<unsigned>(method));
         }
-        if (bit == 0U) {
-          f.fail(field, "unknown method " + m.dump() +
-                            " (no_fix, gnss_fix, dgnss, precise_gnss, rtk_fixed, rtk_float, "
-                            "dead_reckoning, manual, simulator, error, not_available)");
-        }
-        c.fix_quality.accepted_methods |= bit;
       }
     }
   }

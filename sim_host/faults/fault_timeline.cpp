@@ -294,20 +294,12 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
       throw FieldError(field("method"), "missing field");
     }
     const std::string m = plant::io::text_at(*n, field("method"));
-    bool known = false;
-    for (std::uint8_t code = 0U; code < 16U && !known; ++code) {
-      const std::string method_name = protocol::to_string(static_cast<protocol::GnssMethod>(code));
-      if (method_name != "reserved" && method_name == m) {
-        f.fix_method = code;
-        known = true;
-      }
-    }
-    if (!known) {
+    protocol::GnssMethod method{};
+    if (!protocol::gnss_method_from_string(m.c_str(), method)) {
       throw FieldError(field("method"),
-                       "unknown method \"" + m +
-                           "\" (no_fix, gnss_fix, dgnss, precise_gnss, rtk_fixed, rtk_float, "
-                           "dead_reckoning, manual, simulator, error, not_available)");
+                       "unknown method \"" + m + "\" (" + protocol::kGnssMethodNames + ")");
     }
+    f.fix_method = static_cast<std::uint8_t>(method);
   }
   parse_bus_params(t, f, field);
   if (const toml::node* n = t.get("ratio"); n != nullptr) {
