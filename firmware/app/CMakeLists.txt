@@ -1,7 +1,7 @@
 # The DP application's cycle stages that talk to the buses: decode + validate (through the
 # sensor registry), encode.
 dp_firmware_library(dp_app_io STATIC
-  SOURCES field_reader.cpp sensor_registry.cpp frame_decoder.cpp frame_encoder.cpp)
+  SOURCES field_reader.cpp sensor_registry.cpp address_book.cpp frame_decoder.cpp frame_encoder.cpp)
 target_link_libraries(dp_app_io PUBLIC dp_protocol dp_hal_can dp_common dp_math)
 
 # The fixed-rate schedule: absolute deadlines, overrun and slip counting, latency percentiles.

@@ -33,22 +33,23 @@ enum class Alarm : std::uint8_t {
   kNoThrusterAvailable = 20,     ///< every thruster unavailable in DP (node falls to STANDBY)
   kSensorBusErrorPassive = 21,   ///< sensor bus error warning/passive
   kControlBusErrorPassive = 22,  ///< control bus error warning/passive
-  kWindSensorFault = 23,       ///< anemometer implausible (spike or freeze): feed-forward held/off
-  kThrusterMismatch = 24,      ///< a thruster does not follow its command: stopped until reset
-  kRateOfTurnLost = 25,        ///< no rate of turn: heading dead reckoning would have no input
-  kAttitudeSensorFault = 26,   ///< MRU roll/pitch spike rejected (the last good sample kept)
-  kResumedAfterRestart = 27,   ///< dpfw restarted and resumed DP at the setpoint it held
-  kCycleOverruns = 28,         ///< control cycles overran repeatedly (timing not kept)
-  kFrameAuthRejected = 29,     ///< a secured identifier failed authentication, or was forged
-  kPositionRefsDisagree = 30,  ///< two usable position references disagree: none can be voted out
-  kHeadingRefsDisagree = 31,   ///< two usable heading sensors disagree: none can be voted out
+  kWindSensorFault = 23,        ///< anemometer implausible (spike or freeze): feed-forward held/off
+  kThrusterMismatch = 24,       ///< a thruster does not follow its command: stopped until reset
+  kRateOfTurnLost = 25,         ///< no rate of turn: heading dead reckoning would have no input
+  kAttitudeSensorFault = 26,    ///< MRU roll/pitch spike rejected (the last good sample kept)
+  kResumedAfterRestart = 27,    ///< dpfw restarted and resumed DP at the setpoint it held
+  kCycleOverruns = 28,          ///< control cycles overran repeatedly (timing not kept)
+  kFrameAuthRejected = 29,      ///< a secured identifier failed authentication, or was forged
+  kPositionRefsDisagree = 30,   ///< two usable position references disagree: none can be voted out
+  kHeadingRefsDisagree = 31,    ///< two usable heading sensors disagree: none can be voted out
+  kSensorAddressConflict = 32,  ///< a sensor's address taken by an unknown NAME, or it cannot claim
 };
 
-/// The alarm bits: DpStatus carries 40 (ActiveAlarms 0-31, ActiveAlarmsHigh 32-39); bits 32-39
+/// The alarm bits: DpStatus carries 40 (ActiveAlarms 0-31, ActiveAlarmsHigh 32-39); bits 33-39
 /// are free for new alarms (a further one beyond 39 needs another field). Every alarm below
 /// kAlarmCount has a name, a priority and a reaction.
 inline constexpr std::size_t kAlarmBits = 40U;
-inline constexpr std::size_t kAlarmCount = 32U;
+inline constexpr std::size_t kAlarmCount = 33U;
 static_assert(kAlarmCount <= kAlarmBits, "DpStatus carries kAlarmBits alarms");
 
 /// A set of alarms, bit k = Alarm k (the DpStatus fields side by side).
@@ -126,13 +127,17 @@ using AlarmMask = std::uint64_t;
       return "position_refs_disagree";
     case Alarm::kHeadingRefsDisagree:
       return "heading_refs_disagree";
+    case Alarm::kSensorAddressConflict:
+      return "sensor_address_conflict";
   }
   return "unknown";
 }
 
 /// What the units of an alarm are (DpNodeTelemetry::alarm_units: bit k = unit k, counted from 0;
 /// displays count from 1): "position reference", "gyro", "thruster", "frame" (a secured
-/// stream, protocol::secured_identifier(); displays name the frame, alert_unit_text.hpp);
+/// stream, protocol::secured_identifier(); displays name the frame, alert_unit_text.hpp),
+/// "sensor" (unit device x kMaxSensorUnits + unit of the sensor registry: 0-2 gnss 1-3, 3-5
+/// gyro 1-3, 6 mru, 9 wind; app::sensor_unit_bit);
 /// nullptr for an alarm that concerns no single unit. O(1).
 [[nodiscard]] constexpr const char* alarm_unit_kind(Alarm a) noexcept {
   switch (a) {
@@ -147,6 +152,8 @@ using AlarmMask = std::uint64_t;
       return "thruster";
     case Alarm::kFrameAuthRejected:
       return "frame";
+    case Alarm::kSensorAddressConflict:
+      return "sensor";
     default:
       return nullptr;
   }

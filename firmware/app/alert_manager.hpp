@@ -22,6 +22,7 @@
 
 #include "firmware/app/alarms.hpp"
 #include "firmware/app/inputs.hpp"
+#include "firmware/app/sensor_registry.hpp"
 #include "firmware/protocol/message_spec.hpp"
 #include "hal/base/event_counter.hpp"
 #include "hal/base/time.hpp"
@@ -69,6 +70,8 @@ inline constexpr std::uint8_t kNoAlertUnit = 0xFFU;
       return dp::kMaxThrusters;
     case Alarm::kFrameAuthRejected:
       return protocol::kSecuredStreams;
+    case Alarm::kSensorAddressConflict:
+      return kMaxSensorUnitBits;
     default:
       return 1U;
   }

@@ -106,6 +106,9 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
   if (cfg.alarm_settings.frame_auth_rejected_hold_ns < 0) {
     return fail("alarm_settings.frame_auth_rejected_hold_ns");
   }
+  if (cfg.alarm_settings.address_conflict_hold_ns < 0) {
+    return fail("alarm_settings.address_conflict_hold_ns");
+  }
   // The keys are not checked here: they are the ship's, not the configuration's (a vessel
   // package is validated without them); init() refuses a node without them.
   if (cfg.security.verifier.window_ms <= 0 || cfg.security.verifier.pair_timeout_ns <= 0) {
@@ -237,6 +240,13 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   alert_repeat_cursor_ = 0U;
   version_countdown_ = 0U;
   datum_moves_seen_ = 0U;
+  // A unit bound by NAME: ask every device to claim, so the book learns where each one is.
+  claim_request_pending_ = false;
+  for (std::size_t d = 0U; d < kMaxSensorDevices; ++d) {
+    for (std::size_t u = 0U; u < kMaxSensorUnits; ++u) {
+      claim_request_pending_ = claim_request_pending_ || c.decoder.names[d][u] != 0U;
+    }
+  }
   saturation_delay_.reset();
   sensor_bus_down_delay_.reset();
   control_bus_down_delay_.reset();
@@ -248,6 +258,9 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
     d.reset();
   }
   for (AlarmDelay& d : auth_rejected_delay_) {
+    d.reset();
+  }
+  for (AlarmDelay& d : address_conflict_delay_) {
     d.reset();
   }
   auth_rejected_units_ = 0U;
@@ -721,6 +734,19 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
     --version_countdown_;
   }
   send(FrameEncoder::heartbeat(protocol::kNodeDpfw, 5U, f));
+  if (claim_request_pending_) {
+    // ISO request for the address claim, from the null address (dpfw claims none: it only
+    // listens on the sensor bus), to every device; once, in the first cycle.
+    claim_request_pending_ = false;
+    hal::CanFrame q{};
+    if (protocol::encode_iso_request(protocol::kPgnIsoAddressClaim, protocol::kNullAddress,
+                                     protocol::kGlobalAddress, q) != Status::kOk ||
+        sensor_bus_->send(q, deadline) != Status::kOk) {
+      counters_.tx_send_failures.increment();
+    } else {
+      counters_.claim_requests_sent.increment();
+    }
+  }
   (void)control_bus_->flush(now_ns);  // kWouldBlock: the rest goes next flush, by deadline
   (void)sensor_bus_->flush(now_ns);
   telemetry_.frames_sent = sent;
@@ -851,6 +877,15 @@ AlarmMask DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est, const
                                             cfg_.alarm_settings.frame_auth_rejected_hold_ns));
   }
   auth_rejected_units_ = 0U;
+  // A sensor unit whose address a device of another NAME took, or whose device cannot claim
+  // one: its frames are refused until its NAME claims an address again.
+  const std::uint32_t conflicts =
+      decoder_.address_book().conflicts() | decoder_.take_address_conflicts();
+  for (std::size_t u = 0U; u < kMaxSensorUnitBits; ++u) {
+    set_unit(Alarm::kSensorAddressConflict, u,
+             address_conflict_delay_[u].update(((conflicts >> u) & 1U) != 0U, now_ns, 0,
+                                               cfg_.alarm_settings.address_conflict_hold_ns));
+  }
   set(alarms, Alarm::kOperatorHeartbeatLost, !health_.operator_alive);
   // A bus that comes and goes while an interface restarts is one alert (the off-delay).
   const TimeNs bus_hold = cfg_.alarm_settings.bus_down_hold_ns;

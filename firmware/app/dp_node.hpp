@@ -82,6 +82,10 @@ struct AlarmSettings {
   /// kFrameAuthRejected's off-delay: raised at the first rejected frame, it stays until the
   /// identifier has been quiet for this long (one alert per attack, not one per frame). >= 0.
   TimeNs frame_auth_rejected_hold_ns{10 * kNsPerS};
+  /// kSensorAddressConflict's off-delay: raised when a sensor loses its address to a device of
+  /// another NAME (or cannot claim one), it stays until the unit has had its address back for
+  /// this long. >= 0.
+  TimeNs address_conflict_hold_ns{10 * kNsPerS};
   /// One fault, one alert (AlertManager::reset): a cause counts as holding this long after it
   /// cleared, so the consequences that clear on the first frames after a bus came back are not
   /// raised. >= 0.
@@ -185,6 +189,8 @@ struct DpNodeCounters {
   /// another node is using dpfw's identity (frame_auth_rejected, unit 2).
   EventCounter impostor_frames;
   EventCounter auth_sign_failures;  ///< thruster commands not signed (then not sent)
+  /// ISO requests for the address claim sent (one at start when a sensor is bound by NAME).
+  EventCounter claim_requests_sent;
 };
 
 /// DpAlertEvent frames of changes per cycle (the rest go in the next cycles, in order).
@@ -442,6 +448,9 @@ class DpNode {
   VersionFields version_{};              ///< sent in DpVersion once per second
   std::uint32_t version_countdown_{0U};  ///< cycles to the next DpVersion (0: this one)
   std::uint64_t datum_moves_seen_{0U};   ///< the estimator's datum_moves at the last cycle
+  bool claim_request_pending_{false};
+  std::array<AlarmDelay, kMaxSensorUnitBits>
+      address_conflict_delay_{};  ///< the ISO request for address claims not sent yet
 
   DpNodeTelemetry telemetry_{};
   DpNodeCounters counters_{};

@@ -11,15 +11,6 @@ using protocol::Bus;
 using protocol::MessageSpec;
 using protocol::Payload;
 
-int slot_of(const SourceAddresses& sources, std::size_t units, std::uint8_t src) noexcept {
-  for (std::size_t i = 0U; i < units; ++i) {
-    if (sources[i] != kNoSource && sources[i] == src) {
-      return static_cast<int>(i);
-    }
-  }
-  return -1;
-}
-
 bool has_duplicates(const SourceAddresses& ids) noexcept {
   std::size_t first = 0U;
   std::size_t second = 0U;
@@ -89,6 +80,9 @@ Status FrameDecoder::init(const DecoderConfig& config) noexcept {
   if (ack_rx_.init(rc) != Status::kOk) {
     return Status::kInvalidArgument;
   }
+  if (address_book_.init(config.sources, config.names) != Status::kOk) {
+    return Status::kInvalidArgument;
+  }
   // NMEA 2000: the frames of one fast packet come within 750 ms (Appendix B).
   if (fast_packets_.init(750 * kNsPerMs) != Status::kOk) {
     return Status::kInvalidArgument;
@@ -114,7 +108,7 @@ Status FrameDecoder::decode_gnss_quality(const hal::CanRxFrame& rx, Inputs& in) 
   }
   const auto src = static_cast<std::uint8_t>(rx.frame.id & 0xFFU);
   const int unit =
-      slot_of(config_.sources[kGnssDevice], config_.sensors->devices[kGnssDevice].units, src);
+      address_book_.unit_of(kGnssDevice, config_.sensors->devices[kGnssDevice].units, src);
   if (unit < 0) {
     counters_.unknown_source.increment();
     return Status::kInvalidArgument;
@@ -158,6 +152,15 @@ Status FrameDecoder::decode(const hal::CanRxFrame& rx, Bus bus, Inputs& inputs) 
       }
       return decode_gnss_quality(rx, inputs);
     }
+    if (pgn == protocol::kPgnIsoAddressClaim && bus == Bus::kSensor) {
+      protocol::AddressClaim claim{};
+      if (protocol::decode_address_claim(rx.frame, claim) != Status::kOk) {
+        counters_.wrong_length.increment();
+        return Status::kInvalidArgument;
+      }
+      address_book_.on_claim(claim);
+      return Status::kOk;
+    }
     for (std::size_t i = 0U; i < config_.sensors->messages.size(); ++i) {
       if (config_.sensors->messages[i].pgn == pgn) {
         entry = i;
@@ -196,7 +199,7 @@ Status FrameDecoder::decode_sensor(std::size_t entry, const hal::CanRxFrame& rx,
   const SensorMessage& message = config_.sensors->messages[entry];
   const SensorDevice& device = config_.sensors->devices[message.device];
   const auto src = static_cast<std::uint8_t>(rx.frame.id & 0xFFU);
-  const int unit = slot_of(config_.sources[message.device], device.units, src);
+  const int unit = address_book_.unit_of(message.device, device.units, src);
   if (unit < 0) {
     counters_.unknown_source.increment();
     return Status::kInvalidArgument;

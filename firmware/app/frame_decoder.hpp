@@ -3,8 +3,8 @@
 //
 // Sensor bus: NMEA 2000 PGNs matched by PGN through the sensor registry (sensor_registry.hpp);
 // the source address selects the unit (redundant GNSS and gyros) from the device's configured
-// addresses. Fields coded "not available" or "error" make the sample unusable (counted), never
-// a zero.
+// addresses, or from its NAME's address claim (PGN 60928, address_book.hpp). Fields coded "not
+// available" or "error" make the sample unusable (counted), never a zero.
 // Control bus: thruster feedback and operator command pass their E2E check first; data is used
 // only while its source is valid. Heartbeats are recorded per node.
 #pragma once
@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 
+#include "firmware/app/address_book.hpp"
 #include "firmware/app/field_reader.hpp"
 #include "firmware/app/inputs.hpp"
 #include "firmware/app/sensor_registry.hpp"
@@ -38,6 +39,9 @@ struct DecoderConfig {
   /// Source address per unit, per device row of `sensors` (kGnssDevice, ...); units beyond the
   /// row's count stay kNoSource.
   std::array<SourceAddresses, kMaxSensorDevices> sources{no_sources()};
+  /// NAME per unit (0: bound by its address only): a unit bound by NAME follows its device's
+  /// address claims (address_book.hpp); `sources` is then the address it is expected at.
+  SensorNames names{};
   std::size_t thruster_count{0U};         ///< feedback frames 0..count-1 are expected
   TimeNs e2e_timeout_ns{500 * kNsPerMs};  ///< per-source E2E timeout
   std::uint8_t e2e_max_delta{2U};
@@ -88,6 +92,12 @@ class FrameDecoder {
   }
   [[nodiscard]] const protocol::E2eReceiver& operator_e2e() const noexcept { return operator_rx_; }
   [[nodiscard]] const protocol::E2eReceiver& alert_ack_e2e() const noexcept { return ack_rx_; }
+  /// Which address each sensor unit sends from now, from the address claims. O(1).
+  [[nodiscard]] const AddressBook& address_book() const noexcept { return address_book_; }
+  /// AddressBook::take_conflict_events. O(1).
+  [[nodiscard]] std::uint32_t take_address_conflicts() noexcept {
+    return address_book_.take_conflict_events();
+  }
   /// PGN 129029's fast-packet reassembly (its drops are counted there). O(1).
   [[nodiscard]] const protocol::FastPacketAssembler& fast_packets() const noexcept {
     return fast_packets_;
@@ -108,6 +118,7 @@ class FrameDecoder {
   protocol::E2eReceiver operator_rx_{};
   protocol::E2eReceiver ack_rx_{};
   protocol::FastPacketAssembler fast_packets_{};
+  AddressBook address_book_{};
   DecoderCounters counters_{};
 };
 

@@ -70,6 +70,8 @@ Status default_node_settings(DpNodeConfig& out) noexcept {
   c.alarm_settings.overrun_window_ns = seconds(fw::alarm_overrun_window_s_value);
   c.alarm_settings.frame_auth_rejected_hold_ns =
       seconds(fw::alarm_hold_frame_auth_rejected_s_value);
+  c.alarm_settings.address_conflict_hold_ns =
+      seconds(fw::alarm_hold_sensor_address_conflict_s_value);
   c.alarm_settings.cause_hold_ns = seconds(fw::alarm_cause_hold_s_value);
   c.alarm_settings.bus_down_hold_ns = seconds(fw::alarm_hold_bus_down_s_value);
   c.security.verifier.window_ms =

@@ -66,10 +66,10 @@ bool decode_wind(FieldReader& f, std::size_t /*unit*/, TimeNs t, Inputs& in) noe
 // ---- the built-in table ----
 
 constexpr std::array kDevices{
-    SensorDevice{"gnss_sources", kMaxPositionRefs},
-    SensorDevice{"gyro_sources", kMaxHeadingSensors},
-    SensorDevice{"mru_source", 1U},   // Inputs holds one attitude
-    SensorDevice{"wind_source", 1U},  // Inputs holds one wind sample
+    SensorDevice{"gnss_sources", kMaxPositionRefs, "gnss_names", "gnss"},
+    SensorDevice{"gyro_sources", kMaxHeadingSensors, "gyro_names", "gyro"},
+    SensorDevice{"mru_source", 1U, "mru_name", "mru"},     // Inputs holds one attitude
+    SensorDevice{"wind_source", 1U, "wind_name", "wind"},  // Inputs holds one wind sample
 };
 
 constexpr std::array kMessages{
@@ -109,9 +109,17 @@ Status validate_sensor_registry(const SensorRegistry& r) noexcept {
         d.units > kMaxSensorUnits) {
       return Status::kInvalidArgument;
     }
+    // Every config key and NAMEs key names one field of one device.
+    auto same = [](const char* a, const char* b) noexcept {
+      return a != nullptr && b != nullptr && std::strcmp(a, b) == 0;
+    };
+    if (same(d.config_key, d.names_key)) {
+      return Status::kInvalidArgument;
+    }
     for (std::size_t j = i + 1U; j < r.devices.size(); ++j) {
-      if (r.devices[j].config_key != nullptr &&
-          std::strcmp(d.config_key, r.devices[j].config_key) == 0) {
+      const SensorDevice& o = r.devices[j];
+      if (same(d.config_key, o.config_key) || same(d.names_key, o.names_key) ||
+          same(d.config_key, o.names_key) || same(d.names_key, o.config_key)) {
         return Status::kInvalidArgument;
       }
     }

@@ -28,6 +28,13 @@ inline constexpr std::size_t kMaxSensorDevices = 8U;   ///< device kinds in one 
 inline constexpr std::size_t kMaxSensorMessages = 8U;  ///< PGNs in one registry
 static_assert(kMaxSensorUnits >= kMaxPositionRefs && kMaxSensorUnits >= kMaxHeadingSensors);
 
+/// Units in one mask: bit device * kMaxSensorUnits + unit (the alert's unit number).
+inline constexpr std::size_t kMaxSensorUnitBits = kMaxSensorDevices * kMaxSensorUnits;
+static_assert(kMaxSensorUnitBits <= 32U);
+[[nodiscard]] constexpr std::size_t sensor_unit_bit(std::size_t device, std::size_t unit) noexcept {
+  return device * kMaxSensorUnits + unit;
+}
+
 /// Source address per unit of one device kind; kNoSource: unit not fitted.
 using SourceAddresses = std::array<std::uint8_t, kMaxSensorUnits>;
 
@@ -58,6 +65,10 @@ using SensorDecodeFn = bool (*)(FieldReader& fields, std::size_t unit, TimeNs re
 struct SensorDevice {
   const char* config_key{nullptr};  ///< dpfw config field with the source address(es), unique
   std::size_t units{0U};            ///< 1: the field is one address; 2..kMaxSensorUnits: a list
+  /// Vessel package field with the units' NAMEs (address_book.hpp); nullptr: none.
+  const char* names_key{nullptr};
+  /// What an operator calls one unit ("gnss" -> "gnss 2"); nullptr: "sensor".
+  const char* unit_name{nullptr};
 };
 
 struct SensorMessage {
@@ -83,8 +94,8 @@ inline constexpr std::size_t kWindDevice = 3U;  ///< anemometer, PGN 130306
 [[nodiscard]] const SensorRegistry& builtin_sensor_registry() noexcept;
 
 /// A registry the decoder can work from: sizes within the capacities above, device indices and
-/// decode functions valid, unique PGNs and config keys, every layout found (extended, sensor
-/// bus). kInvalidArgument otherwise. O(messages^2 + devices^2).
+/// decode functions valid, unique PGNs and config and NAMEs keys, every layout found (extended,
+/// sensor bus). kInvalidArgument otherwise. O(messages^2 + devices^2).
 [[nodiscard]] Status validate_sensor_registry(const SensorRegistry& registry) noexcept;
 
 /// The message's layout: its own, or the message table's entry for its PGN; nullptr if none.

@@ -208,7 +208,7 @@ struct Reader {
 };
 
 // Sensor source fields come from the sensor registry (app::SensorDevice::config_key).
-constexpr std::array<const char*, 62> kKnownFields{"name",
+constexpr std::array<const char*, 63> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -248,6 +248,7 @@ constexpr std::array<const char*, 62> kKnownFields{"name",
                                                    "alarm_delay_reference_rejected_s",
                                                    "alarm_hold_reference_rejected_s",
                                                    "alarm_hold_frame_auth_rejected_s",
+                                                   "alarm_hold_sensor_address_conflict_s",
                                                    "alarm_cause_hold_s",
                                                    "alarm_hold_bus_down_s",
                                                    "auth_freshness_window_s",
@@ -387,7 +388,15 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   r.positive("limit_sway_N", n.limits.max_abs.y());
   r.positive("limit_yaw_Nm", n.limits.max_abs.z());
   for (std::size_t d = 0U; d < sensors->devices.size(); ++d) {
+    if (r.get(sensors->devices[d].config_key) != nullptr) {
+      // The site file binds this device's units by address: the package's NAMEs for it go.
+      n.decoder.names[d].fill(0U);
+    }
     r.sources(sensors->devices[d], n.decoder.sources[d]);
+  }
+  if (app::check_sensor_names(n.decoder.sources, n.decoder.names).kind !=
+      app::NameProblem::Kind::kNone) {
+    r.fail("sensor sources", "an address of the site file is a NAME-bound unit's of the package");
   }
   double e2e_ms = static_cast<double>(n.decoder.e2e_timeout_ns) / 1e6;
   r.number("e2e_timeout_ms", e2e_ms, 1.0, 60000.0, "expected 1..60000 ms");
@@ -416,6 +425,7 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   r.seconds("alarm_delay_reference_rejected_s", n.alarm_settings.reference_rejected_ns);
   r.seconds("alarm_hold_reference_rejected_s", n.alarm_settings.reference_rejected_hold_ns);
   r.seconds("alarm_hold_frame_auth_rejected_s", n.alarm_settings.frame_auth_rejected_hold_ns);
+  r.seconds("alarm_hold_sensor_address_conflict_s", n.alarm_settings.address_conflict_hold_ns);
   r.seconds("alarm_cause_hold_s", n.alarm_settings.cause_hold_ns);
   r.seconds("alarm_hold_bus_down_s", n.alarm_settings.bus_down_hold_ns);
   double window_s = static_cast<double>(n.security.verifier.window_ms) * 1e-3;

@@ -348,8 +348,8 @@ Status add(dp::hal::SocketCanConfig& c, std::uint32_t id, std::uint32_t mask, bo
 // Kernel filters: the sensor bus takes the sensor registry's PGNs (any priority and source);
 // the control bus takes operator command and alert acknowledgement (0x100-0x101), thruster
 // feedback 0x120-0x127 and heartbeats.
-static_assert(dp::app::kMaxSensorMessages + 1U <= dp::hal::SocketCanConfig::kMaxFilters,
-              "kernel filters: every registry PGN and PGN 129029");
+static_assert(dp::app::kMaxSensorMessages + 2U <= dp::hal::SocketCanConfig::kMaxFilters,
+              "kernel filters: every registry PGN, PGN 129029 and 60928");
 Status sensor_filters(const dp::app::SensorRegistry& sensors, dp::hal::SocketCanConfig& c) {
   for (const dp::app::SensorMessage& m : sensors.messages) {
     const dp::app::SensorFilter f = dp::app::sensor_filter(m.pgn);
@@ -357,9 +357,13 @@ Status sensor_filters(const dp::app::SensorRegistry& sensors, dp::hal::SocketCan
       return Status::kCapacityExceeded;
     }
   }
-  // PGN 129029 (a fast packet, the GNSS units' fix quality; FrameDecoder takes it directly).
+  // PGN 129029 (a fast packet, the GNSS units' fix quality) and 60928 (the devices' address
+  // claims, which bind the sensors by NAME): FrameDecoder takes them directly.
   const dp::app::SensorFilter q = dp::app::sensor_filter(dp::protocol::kPgnGnssPositionData);
-  return add(c, q.id, q.mask, true) == Status::kOk ? Status::kOk : Status::kCapacityExceeded;
+  const dp::app::SensorFilter a = dp::app::sensor_filter(dp::protocol::kPgnIsoAddressClaim);
+  return add(c, q.id, q.mask, true) == Status::kOk && add(c, a.id, a.mask, true) == Status::kOk
+             ? Status::kOk
+             : Status::kCapacityExceeded;
 }
 
 Status control_filters(dp::hal::SocketCanConfig& c) {
@@ -436,6 +440,7 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   line("node", "alert_events_lost", c.alert_events_lost);
   line("node", "impostor_frames", c.impostor_frames);
   line("node", "auth_sign_failures", c.auth_sign_failures);
+  line("node", "claim_requests_sent", c.claim_requests_sent);
   line("auth", "signer_ahead_of_clock", n.thruster_signer().ahead_of_clock());
   // Every secured frame of the panel, once (issue 16): data frames are authentic,
   // unauthenticated or still held; authenticators authentic or one of the rejections.
@@ -505,6 +510,13 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   line("fast_packet", "bad_length", fp.bad_length);
   line("fast_packet", "short_frame", fp.short_frame);
   line("fast_packet", "no_slot", fp.no_slot);
+  const dp::app::AddressBookCounters& ab = n.decoder().address_book().counters();
+  line("address_book", "claims", ab.claims);
+  line("address_book", "moves", ab.moves);
+  line("address_book", "taken_over", ab.taken_over);
+  line("address_book", "cannot_claim", ab.cannot_claim);
+  line("address_book", "displaced", ab.displaced);
+  line("address_book", "other_devices", ab.other_devices);
   const dp::app::EncoderCounters& e = n.encoder_counters();
   std::printf("encoder.frames %u\nencoder.clamped %u\nencoder.non_finite %u\n", e.frames.value(),
               e.clamped.value(), e.non_finite.value());
@@ -815,6 +827,40 @@ void log_events(const dp::app::DpNode& node) noexcept {
     push_event("mode", mode_name(t.mode), static_cast<double>(t.time_ns) * 1e-9);
   }
   prev_mode = t.mode;
+  // A NAME-bound sensor's device claimed another address (issue 14): it keeps its role.
+  static std::uint32_t moves_seen = 0U;
+  const dp::app::AddressMove& mv = node.decoder().address_book().last_move();
+  if (mv.sequence != moves_seen) {
+    moves_seen = mv.sequence;
+    std::array<char, 64> units{};
+    std::size_t used = 0U;
+    const dp::app::AddressBook& book = node.decoder().address_book();
+    for (std::size_t d = 0U; d < dp::app::kMaxSensorDevices; ++d) {
+      for (std::size_t u = 0U; u < dp::app::kMaxSensorUnits; ++u) {
+        if (book.name(d, u) == mv.name && used + 2U < units.size()) {
+          std::array<char, 24> one{};
+          (void)dp::programs::format_sensor_unit(d, u, one.data(), one.size());
+          const int w = std::snprintf(&units.at(used), units.size() - used, "%s%s",
+                                      used > 0U ? ", " : "", one.data());
+          used = std::min(used + (w > 0 ? static_cast<std::size_t>(w) : 0U), units.size() - 1U);
+        }
+      }
+    }
+    std::array<char, dp::protocol::kIsoNameTextSize> name{};
+    dp::protocol::format_iso_name(mv.name, name);
+    std::array<char, 8> from{};
+    (void)std::snprintf(from.data(), from.size(), "none");
+    if (mv.from != dp::app::kNoSource) {
+      (void)std::snprintf(from.data(), from.size(), "%u", static_cast<unsigned>(mv.from));
+    }
+    char* text = begin_event(kLogNotice);
+    if (text != nullptr) {
+      commit_event(std::snprintf(text, kEventTextBytes,
+                                 "sensor %s (NAME %s) claimed address %u (was %s) at %.1f s",
+                                 units.data(), name.data(), static_cast<unsigned>(mv.to),
+                                 from.data(), static_cast<double>(t.time_ns) * 1e-9));
+    }
+  }
   // The datum every position is measured from moved (issue 14: it follows the ship in STANDBY).
   if (node.outputs().datum_moved) {
     char* text = begin_event(kLogNotice);

@@ -2,6 +2,7 @@
 #include <array>
 #include <cstring>
 
+#include "firmware/protocol/iso_address_claim.hpp"
 #include "firmware/protocol/message_spec.hpp"
 
 namespace dp::protocol {
@@ -30,6 +31,23 @@ constexpr std::array kGnssPositionDataFrame{
     SignalSpec{"Byte5", 40, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
     SignalSpec{"Byte6", 48, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
     SignalSpec{"Byte7", 56, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
+};
+// ISO 11783-5 network management (iso_address_claim.hpp): decoded by that file, the layout here
+// documents the fields.
+constexpr std::array kIsoRequest{
+    SignalSpec{"RequestedPgn", 0, 24, kLe, false, 1.0, 0.0, 0.0, 262143.0, "", kNo},
+};
+constexpr std::array kIsoAddressClaim{
+    SignalSpec{"UniqueNumber", 0, 21, kLe, false, 1.0, 0.0, 0.0, 2097151.0, "", kNo},
+    SignalSpec{"ManufacturerCode", 21, 11, kLe, false, 1.0, 0.0, 0.0, 2047.0, "", kNo},
+    SignalSpec{"DeviceInstanceLower", 32, 3, kLe, false, 1.0, 0.0, 0.0, 7.0, "", kNo},
+    SignalSpec{"DeviceInstanceUpper", 35, 5, kLe, false, 1.0, 0.0, 0.0, 31.0, "", kNo},
+    SignalSpec{"DeviceFunction", 40, 8, kLe, false, 1.0, 0.0, 0.0, 255.0, "", kNo},
+    SignalSpec{"Spare", 48, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+    SignalSpec{"DeviceClass", 49, 7, kLe, false, 1.0, 0.0, 0.0, 127.0, "", kNo},
+    SignalSpec{"SystemInstance", 56, 4, kLe, false, 1.0, 0.0, 0.0, 15.0, "", kNo},
+    SignalSpec{"IndustryGroup", 60, 3, kLe, false, 1.0, 0.0, 0.0, 7.0, "", kNo},
+    SignalSpec{"ArbitraryAddressCapable", 63, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
 };
 constexpr std::array kVesselHeading{
     SignalSpec{"Sid", 0, 8, kLe, false, 1.0, 0.0, 0.0, 253.0, "", kNa},
@@ -184,6 +202,11 @@ constexpr MessageSpec sensor(const char* name, std::uint8_t prio, std::uint32_t 
                              std::uint16_t cycle_ms, std::span<const SignalSpec> s) noexcept {
   return MessageSpec{name, nmea_id(prio, pgn), true, 8, Bus::kSensor, false, cycle_ms, s};
 }
+// A PDU1 PGN (PF < 240) sent to every device: destination 255 in the identifier's PS byte.
+constexpr MessageSpec sensor_global(const char* name, std::uint8_t prio, std::uint32_t pgn,
+                                    std::uint8_t dlc, std::span<const SignalSpec> s) noexcept {
+  return MessageSpec{name, nmea_id(prio, pgn | 0xFFU), true, dlc, Bus::kSensor, false, 0, s};
+}
 constexpr MessageSpec control(const char* name, std::uint32_t id, std::span<const SignalSpec> s,
                               std::uint16_t cycle_ms = 100) noexcept {
   return MessageSpec{name, id, false, 8, Bus::kControl, true, cycle_ms, s};
@@ -201,6 +224,8 @@ constexpr MessageSpec heartbeat(const char* name, std::uint8_t node) noexcept {
 constexpr std::array kMessages{
     sensor("PositionRapidUpdate", 2, kPgnPositionRapid, 100, kPositionRapid),
     sensor("GnssPositionData", 3, kPgnGnssPositionData, 1000, kGnssPositionDataFrame),
+    sensor_global("IsoRequest", 6, kPgnIsoRequest, 3, kIsoRequest),
+    sensor_global("IsoAddressClaim", 6, kPgnIsoAddressClaim, 8, kIsoAddressClaim),
     sensor("VesselHeading", 2, kPgnVesselHeading, 100, kVesselHeading),
     sensor("RateOfTurn", 2, kPgnRateOfTurn, 100, kRateOfTurn),
     sensor("Attitude", 3, kPgnAttitude, 1000, kAttitude),

@@ -12,9 +12,11 @@
 #include <nlohmann/json.hpp>
 
 #include "firmware/allocation/allocator.hpp"
+#include "firmware/app/address_book.hpp"
 #include "firmware/app/controller_registry.hpp"
 #include "firmware/app/sensor_registry.hpp"
 #include "firmware/protocol/gnss_position_data.hpp"
+#include "firmware/protocol/iso_address_claim.hpp"
 
 namespace dp::vessel {
 
@@ -809,10 +811,12 @@ Status read_sensors(File& f, app::DecoderConfig& d, std::size_t positions, std::
   for (const auto& item : r.items()) {
     bool known = item.key() == "name" || item.key() == "conventions";
     for (const app::SensorDevice& dev : reg->devices) {
-      known = known || item.key() == dev.config_key;
+      known = known || item.key() == dev.config_key ||
+              (dev.names_key != nullptr && item.key() == dev.names_key);
     }
     if (!known) {
-      f.fail(item.key(), "unknown field (a device of the sensor registry, name, conventions)");
+      f.fail(item.key(),
+             "unknown field (a device of the sensor registry, its NAMEs, name, conventions)");
       return Status::kInvalidArgument;
     }
   }
@@ -863,7 +867,64 @@ Status read_sensors(File& f, app::DecoderConfig& d, std::size_t positions, std::
       return Status::kInvalidArgument;
     }
   }
+  // NAMEs (optional per device): one per address, "0x" + 16 hex digits, as device lists print
+  // the ISO NAME of PGN 60928. A unit bound by NAME follows its device's address claims.
+  app::SensorNames names{};
+  auto unit_field = [&](std::size_t k, std::size_t u) {
+    const app::SensorDevice& dev = reg->devices[k];
+    const char* key = dev.names_key != nullptr ? dev.names_key : dev.config_key;
+    return dev.units > 1U ? std::string(key) + "[" + std::to_string(u) + "]" : std::string(key);
+  };
+  for (std::size_t k = 0U; k < reg->devices.size(); ++k) {
+    const app::SensorDevice& dev = reg->devices[k];
+    if (dev.names_key == nullptr || !r.contains(dev.names_key)) {
+      continue;
+    }
+    const json* v = f.get(r, "", dev.names_key, nullptr);
+    if (v == nullptr) {
+      return Status::kInvalidArgument;
+    }
+    const bool list = dev.units > 1U;
+    std::size_t n = 0U;
+    for (std::size_t u = 0U; u < app::kMaxSensorUnits; ++u) {
+      n += sources[k][u] != app::kNoSource ? 1U : 0U;
+    }
+    if (list && (!v->is_array() || v->size() != n)) {
+      f.fail(dev.names_key, "expected an array of " + std::to_string(n) +
+                                " NAMEs, one per address of " + dev.config_key);
+      return Status::kInvalidArgument;
+    }
+    for (std::size_t u = 0U; u < n; ++u) {
+      const json& a = list ? (*v)[u] : *v;
+      protocol::IsoName name = 0U;
+      if (!a.is_string() || !protocol::parse_iso_name(a.get<std::string>().c_str(), name)) {
+        f.fail(unit_field(k, u), "expected an ISO NAME: \"0x\" and 16 hex digits (PGN 60928)");
+        return Status::kInvalidArgument;
+      }
+      if (name == 0U) {
+        f.fail(unit_field(k, u), "NAME 0x0000000000000000 is no device's");
+        return Status::kInvalidArgument;
+      }
+      names[k][u] = name;
+    }
+  }
+  const app::NameProblem np = app::check_sensor_names(sources, names);
+  using Kind = app::NameProblem::Kind;
+  if (np.kind != Kind::kNone) {
+    const std::string a = unit_field(np.device_a, np.unit_a);
+    const std::string b = unit_field(np.device_b, np.unit_b);
+    const std::string why =
+        np.kind == Kind::kNameTwiceInDevice ? "duplicate NAME: also " + b
+        : np.kind == Kind::kOneNameTwoAddresses
+            ? "the same NAME as " + b + " (one device) at another address"
+        : np.kind == Kind::kTwoNamesOneAddress
+            ? "another NAME than " + b + " at the same address (two devices, one address)"
+            : "a NAME for a unit without an address";
+    f.fail(a, why);
+    return Status::kInvalidArgument;
+  }
   d.sources = sources;
+  d.names = names;
   return Status::kOk;
 }
 

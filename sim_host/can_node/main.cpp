@@ -225,6 +225,8 @@ void print_counters(const dp::sim::PlantNode& node) {
             << "  na_frames " << c.na_frames.value() << "\n"
             << "  encode_failures " << c.encode_failures.value() << "\n"
             << "  sensor_rx_ignored " << c.sensor_rx_ignored.value() << "\n"
+            << "  claim_requests " << c.claim_requests.value() << "\n"
+            << "  claims_sent " << c.claims_sent.value() << "\n"
             << "  control_rx_frames " << c.control_rx_frames.value() << "\n"
             << "  unknown_id " << c.unknown_id.value() << "\n"
             << "  wrong_length " << c.wrong_length.value() << "\n"

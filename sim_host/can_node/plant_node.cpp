@@ -10,6 +10,7 @@
 #include "firmware/protocol/signal_codec.hpp"
 #include "firmware/vessel/default_vessel.hpp"
 #include "sim_host/plant/core/types.hpp"
+#include "sim_host/plant/sensors/flat_earth.hpp"
 
 namespace dp::sim {
 
@@ -70,6 +71,9 @@ PlantNodeConfig plant_node_config_for(const app::DecoderConfig& decoder) {
   cfg.gyro_sources = decoder.sources[app::kGyroDevice];
   cfg.mru_sources = decoder.sources[app::kMruDevice];
   cfg.wind_source = decoder.sources[app::kWindDevice][0];
+  for (std::size_t d = 0U; d < cfg.names.size(); ++d) {
+    cfg.names[d] = decoder.names[d];
+  }
   // The drives check dpfw's command stream as dpfw checks their feedback (one E2E setting for
   // the bus, firmware/config/dpfw_defaults.json).
   cfg.e2e_max_delta = decoder.e2e_max_delta;
@@ -114,6 +118,9 @@ std::uint8_t default_rate_of_turn_source() {
 }
 std::uint8_t default_wind_source() {
   return paper_decoder_config().sources[app::kWindDevice][0];
+}
+std::array<protocol::IsoName, kMaxSensorsPerKind> default_sensor_names(std::size_t device) {
+  return paper_decoder_config().names.at(device);
 }
 
 std::string validate(const PlantNodeConfig& cfg) {
@@ -165,6 +172,13 @@ PlantNode::PlantNode(plant::Plant& plant, const PlantNodeConfig& cfg, hal::CanBu
   if (plant.thruster_count() > dp::kMaxThrusters) {
     throw std::invalid_argument("plant has " + std::to_string(plant.thruster_count()) +
                                 " thrusters; the control bus addresses at most 8");
+  }
+  address_[app::kGnssDevice] = cfg.gnss_sources;
+  address_[app::kGyroDevice] = cfg.gyro_sources;
+  address_[app::kMruDevice] = cfg.mru_sources;
+  address_[app::kWindDevice] = {cfg.wind_source, app::kNoSource, app::kNoSource};
+  for (auto& t : taken_) {
+    t.fill(app::kNoSource);
   }
   position_ = &require_message(protocol::kPgnPositionRapid);
   heading_ = &require_message(protocol::kPgnVesselHeading);
@@ -233,6 +247,7 @@ void PlantNode::advance_to(TimeNs now_ns) {
   }
   samples_ = plant_.sensor_samples();  // assignment keeps the vectors' capacity
   faults_.apply_sensors(samples_);
+  claim_addresses(now_ns);
   publish_sensors(now_ns);
   publish_drives(now_ns);
   last_ns_ = now_ns;
@@ -243,10 +258,19 @@ void PlantNode::advance_to(TimeNs now_ns) {
 void PlantNode::receive_all(TimeNs now_ns) {
   hal::CanRxFrame rx{};
   while (sensor_bus_.receive(rx) == Status::kOk) {
-    counters_.sensor_rx_ignored.increment();
     if (observer_) {
       observer_(Bus::kSensor, rx.frame, rx.timestamp_ns, false);
     }
+    // An ISO request for the address claim (to all, or to one of the sensors): every named
+    // device answers (the sensors are one node here; a device asked alone answers the same).
+    protocol::IsoRequest q{};
+    if (protocol::decode_iso_request(rx.frame, q) == Status::kOk &&
+        q.pgn == protocol::kPgnIsoAddressClaim) {
+      counters_.claim_requests.increment();
+      claims_due_ = true;
+      continue;
+    }
+    counters_.sensor_rx_ignored.increment();
   }
   // Thruster commands act only with their verified authenticator (issue 16).
   const TimeNs fresh_ns = security::freshness_time(cfg_.freshness_clock, now_ns);
@@ -428,6 +452,83 @@ void PlantNode::note_encode(bool ok_all, bool available) {
   }
 }
 
+namespace {
+
+constexpr std::array<faults::UnitKind, 4> kDeviceKinds{
+    faults::UnitKind::kGnss, faults::UnitKind::kGyro, faults::UnitKind::kMru,
+    faults::UnitKind::kWind};
+static_assert(app::kGnssDevice == 0U && app::kGyroDevice == 1U && app::kMruDevice == 2U &&
+              app::kWindDevice == 3U);
+
+// The interloper of an address_taken fault: a device no package binds, whose NAME is lower
+// than every arbitrary-address-capable one (bit 63 clear), so it wins the arbitration. A GNSS
+// receiver of another system (class 60, function 145; manufacturer 2046, experimental).
+const protocol::IsoName kInterloperName =
+    protocol::pack_iso_name(protocol::IsoNameFields{1U, 2046U, 0U, 0U, 145U, 60U, 0U, 4U, false});
+
+}  // namespace
+
+void PlantNode::send_claim(protocol::IsoName name, std::uint8_t address, TimeNs now_ns) {
+  hal::CanFrame f{};
+  if (protocol::encode_address_claim(name, address, f) == Status::kOk &&
+      send(Bus::kSensor, f, now_ns)) {
+    counters_.claims_sent.increment();
+  }
+}
+
+void PlantNode::send_all_claims(TimeNs now_ns) {
+  for (std::size_t d = 0U; d < address_.size(); ++d) {
+    for (std::size_t u = 0U; u < kMaxSensorsPerKind; ++u) {
+      if (taken_[d][u] != app::kNoSource) {
+        send_claim(kInterloperName, taken_[d][u], now_ns);
+      }
+      if (cfg_.names[d][u] != 0U && address_[d][u] != app::kNoSource) {
+        send_claim(cfg_.names[d][u], address_[d][u], now_ns);
+      }
+    }
+  }
+}
+
+void PlantNode::claim_addresses(TimeNs now_ns) {
+  const double t_s = seconds(now_ns - origin_ns_);
+  const std::array<std::array<std::uint8_t, kMaxSensorsPerKind>, 4> home{
+      cfg_.gnss_sources,
+      cfg_.gyro_sources,
+      cfg_.mru_sources,
+      {cfg_.wind_source, app::kNoSource, app::kNoSource}};
+  for (std::size_t d = 0U; d < address_.size(); ++d) {
+    for (std::size_t u = 0U; u < kMaxSensorsPerKind; ++u) {
+      if (home[d][u] == app::kNoSource) {
+        continue;
+      }
+      const faults::Fault* f = faults_.address_fault(kDeviceKinds[d], u, t_s);
+      const faults::Fault* was = address_fault_[d][u];
+      if (f == was) {
+        continue;
+      }
+      address_fault_[d][u] = f;
+      if (was != nullptr && was->kind == faults::FaultKind::kAddressChange) {
+        address_[d][u] = home[d][u];  // the device goes back to its own address
+        send_claim(cfg_.names[d][u], address_[d][u], now_ns);
+      }
+      taken_[d][u] = app::kNoSource;  // an interloper leaves the bus with its fault
+      if (f == nullptr) {
+        continue;
+      }
+      if (f->kind == faults::FaultKind::kAddressTaken) {
+        taken_[d][u] = address_[d][u];
+        send_claim(kInterloperName, taken_[d][u], now_ns);
+      }
+      address_[d][u] = f->address;
+      send_claim(cfg_.names[d][u], address_[d][u], now_ns);
+    }
+  }
+  if (claims_due_) {
+    claims_due_ = false;
+    send_all_claims(now_ns);
+  }
+}
+
 // One publisher per PGN of the firmware's sensor registry, in publication order; the plant
 // node test fails if a registered PGN has none.
 const std::array<PlantNode::Publisher, 5>& PlantNode::publishers() {
@@ -460,7 +561,7 @@ void PlantNode::publish_position(TimeNs now_ns) {
   const plant::SensorSamples& ss = samples_;
   for (const plant::GnssSample& g : ss.gnss) {
     const auto i = static_cast<std::size_t>(g.receiver);
-    if (i >= kMaxSensorsPerKind || cfg_.gnss_sources[i] == app::kNoSource) {
+    if (i >= kMaxSensorsPerKind || address_[app::kGnssDevice][i] == app::kNoSource) {
       continue;
     }
     const bool avail = !faults_.dropped(faults::UnitKind::kGnss, i, g.time_s);
@@ -468,11 +569,21 @@ void PlantNode::publish_position(TimeNs now_ns) {
     bool ok = put_field(*position_, "Latitude", g.latitude_deg, avail, p);
     ok = put_field(*position_, "Longitude", g.longitude_deg, avail, p) && ok;
     note_encode(ok, avail);
-    if (!send_nmea(*position_, cfg_.gnss_sources[i], p, now_ns)) {
+    const std::uint8_t src = address_[app::kGnssDevice][i];
+    if (taken_[app::kGnssDevice][i] != app::kNoSource) {
+      // The interloper at the receiver's old address: its own fix, 100 m north of the ship.
+      Payload q = nmea_payload(*position_, interloper_sid_);
+      const plant::LatLon x =
+          plant::flat_earth_to_geodetic({g.latitude_deg, g.longitude_deg}, 100.0, 0.0);
+      (void)put_field(*position_, "Latitude", x.latitude_deg, true, q);
+      (void)put_field(*position_, "Longitude", x.longitude_deg, true, q);
+      (void)send_nmea(*position_, taken_[app::kGnssDevice][i], q, now_ns);
+    }
+    if (!send_nmea(*position_, src, p, now_ns)) {
       continue;
     }
-    published_.push_back({sample_time_ns(g.time_s), faults::UnitKind::kGnss, i,
-                          cfg_.gnss_sources[i], avail && ok, g.latitude_deg, g.longitude_deg});
+    published_.push_back({sample_time_ns(g.time_s), faults::UnitKind::kGnss, i, src, avail && ok,
+                          g.latitude_deg, g.longitude_deg});
     if (avail) {
       publish_gnss_quality(i, g, now_ns);  // a receiver in dropout says nothing
     }
@@ -515,7 +626,8 @@ void PlantNode::publish_gnss_quality(std::size_t i, const plant::GnssSample& g, 
   quality_sequence_[i] = static_cast<std::uint8_t>((quality_sequence_[i] + 1U) & 7U);
   for (std::size_t k = 0U; k < n; ++k) {
     hal::CanFrame& f = frames[k];
-    f.id = protocol::make_nmea2000_id(3U, protocol::kPgnGnssPositionData, cfg_.gnss_sources[i]);
+    f.id = protocol::make_nmea2000_id(3U, protocol::kPgnGnssPositionData,
+                                      address_[app::kGnssDevice][i]);
     f.extended = true;
     if (!send(Bus::kSensor, f, now_ns)) {
       return;  // the rest of this packet would be dropped by any receiver
@@ -527,7 +639,7 @@ void PlantNode::publish_heading(TimeNs now_ns) {
   const plant::SensorSamples& ss = samples_;
   for (const plant::GyroSample& g : ss.gyro) {
     const auto i = static_cast<std::size_t>(g.gyro);
-    if (i >= kMaxSensorsPerKind || cfg_.gyro_sources[i] == app::kNoSource) {
+    if (i >= kMaxSensorsPerKind || address_[app::kGyroDevice][i] == app::kNoSource) {
       continue;
     }
     const bool avail = !faults_.dropped(faults::UnitKind::kGyro, i, g.time_s);
@@ -537,27 +649,31 @@ void PlantNode::publish_heading(TimeNs now_ns) {
     (void)protocol::encode_not_available(require_signal(*heading_, "Variation"), p);
     (void)protocol::encode(require_signal(*heading_, "Reference"), 0.0, p);  // true heading
     note_encode(ok, avail);
-    if (!send_nmea(*heading_, cfg_.gyro_sources[i], p, now_ns)) {
+    if (!send_nmea(*heading_, address_[app::kGyroDevice][i], p, now_ns)) {
       continue;
     }
     published_.push_back({sample_time_ns(g.time_s), faults::UnitKind::kGyro, i,
-                          cfg_.gyro_sources[i], avail && ok, g.heading_rad, 0.0});
+                          address_[app::kGyroDevice][i], avail && ok, g.heading_rad, 0.0});
   }
 }
 
 void PlantNode::publish_rate_of_turn(TimeNs now_ns) {
   const plant::SensorSamples& ss = samples_;
-  if (cfg_.rate_of_turn_source != app::kNoSource) {
+  // The rate of turn comes from the first gyro's device: it moves with that gyro's address.
+  const std::uint8_t rot_src = cfg_.rate_of_turn_source == cfg_.gyro_sources[0]
+                                   ? address_[app::kGyroDevice][0]
+                                   : cfg_.rate_of_turn_source;
+  if (rot_src != app::kNoSource) {
     for (const plant::RateOfTurnSample& r : ss.rate_of_turn) {
       const bool avail = !faults_.dropped(faults::UnitKind::kRateOfTurn, 0U, r.time_s);
       Payload p = nmea_payload(*rate_, sid_[kind_index(faults::UnitKind::kRateOfTurn)][0]);
       const bool ok = put_field(*rate_, "Rate", r.rate_rad_s, avail, p);
       note_encode(ok, avail);
-      if (!send_nmea(*rate_, cfg_.rate_of_turn_source, p, now_ns)) {
+      if (!send_nmea(*rate_, rot_src, p, now_ns)) {
         continue;
       }
-      published_.push_back({sample_time_ns(r.time_s), faults::UnitKind::kRateOfTurn, 0U,
-                            cfg_.rate_of_turn_source, avail && ok, r.rate_rad_s, 0.0});
+      published_.push_back({sample_time_ns(r.time_s), faults::UnitKind::kRateOfTurn, 0U, rot_src,
+                            avail && ok, r.rate_rad_s, 0.0});
     }
   }
 }
@@ -566,7 +682,7 @@ void PlantNode::publish_attitude(TimeNs now_ns) {
   const plant::SensorSamples& ss = samples_;
   for (const plant::MruSample& s : ss.mru) {
     const auto i = static_cast<std::size_t>(s.mru);
-    if (i >= kMaxSensorsPerKind || cfg_.mru_sources[i] == app::kNoSource) {
+    if (i >= kMaxSensorsPerKind || address_[app::kMruDevice][i] == app::kNoSource) {
       continue;
     }
     const bool avail = !faults_.dropped(faults::UnitKind::kMru, i, s.time_s);
@@ -575,17 +691,18 @@ void PlantNode::publish_attitude(TimeNs now_ns) {
     ok = put_field(*attitude_, "Pitch", s.pitch_rad, avail, p) && ok;
     (void)protocol::encode_not_available(require_signal(*attitude_, "Yaw"), p);  // MRU: no yaw
     note_encode(ok, avail);
-    if (!send_nmea(*attitude_, cfg_.mru_sources[i], p, now_ns)) {
+    if (!send_nmea(*attitude_, address_[app::kMruDevice][i], p, now_ns)) {
       continue;
     }
-    published_.push_back({sample_time_ns(s.time_s), faults::UnitKind::kMru, i, cfg_.mru_sources[i],
-                          avail && ok, s.roll_rad, s.pitch_rad});
+    published_.push_back({sample_time_ns(s.time_s), faults::UnitKind::kMru, i,
+                          address_[app::kMruDevice][i], avail && ok, s.roll_rad, s.pitch_rad});
   }
 }
 
 void PlantNode::publish_wind(TimeNs now_ns) {
   const plant::SensorSamples& ss = samples_;
-  if (cfg_.wind_source != app::kNoSource) {
+  const std::uint8_t wind_src = address_[app::kWindDevice][0];
+  if (wind_src != app::kNoSource) {
     for (const plant::AnemometerSample& a : ss.anemometer) {
       const bool avail = !faults_.dropped(faults::UnitKind::kWind, 0U, a.time_s);
       Payload p = nmea_payload(*wind_, sid_[kind_index(faults::UnitKind::kWind)][0]);
@@ -593,10 +710,10 @@ void PlantNode::publish_wind(TimeNs now_ns) {
       ok = put_field(*wind_, "WindAngle", dp::wrap_to_two_pi(a.apparent_angle_rad), avail, p) && ok;
       (void)protocol::encode(require_signal(*wind_, "Reference"), 2.0, p);  // apparent
       note_encode(ok, avail);
-      if (!send_nmea(*wind_, cfg_.wind_source, p, now_ns)) {
+      if (!send_nmea(*wind_, wind_src, p, now_ns)) {
         continue;
       }
-      published_.push_back({sample_time_ns(a.time_s), faults::UnitKind::kWind, 0U, cfg_.wind_source,
+      published_.push_back({sample_time_ns(a.time_s), faults::UnitKind::kWind, 0U, wind_src,
                             avail && ok, a.apparent_speed_m_s, a.apparent_angle_rad});
     }
   }

@@ -25,6 +25,7 @@
 
 #include "firmware/app/frame_decoder.hpp"
 #include "firmware/protocol/e2e.hpp"
+#include "firmware/protocol/iso_address_claim.hpp"
 #include "firmware/protocol/message_spec.hpp"
 #include "firmware/security/frame_auth.hpp"
 #include "hal/base/event_counter.hpp"
@@ -60,6 +61,10 @@ enum class CommandTiming : std::uint8_t {
 [[nodiscard]] std::array<std::uint8_t, kMaxSensorsPerKind> default_mru_sources();
 [[nodiscard]] std::uint8_t default_rate_of_turn_source();
 [[nodiscard]] std::uint8_t default_wind_source();
+/// Default ISO NAMEs (PGN 60928): what paper_decoder_config() binds, per device row
+/// (app::kGnssDevice, ...).
+[[nodiscard]] std::array<protocol::IsoName, kMaxSensorsPerKind> default_sensor_names(
+    std::size_t device);
 
 struct PlantNodeConfig {
   /// Source address per plant GNSS / gyro / MRU index (app::kNoSource: not published).
@@ -68,6 +73,13 @@ struct PlantNodeConfig {
   std::array<std::uint8_t, kMaxSensorsPerKind> mru_sources{default_mru_sources()};
   std::uint8_t rate_of_turn_source{default_rate_of_turn_source()};  ///< PGN 127251
   std::uint8_t wind_source{default_wind_source()};
+  /// ISO NAME per sensor (0: the device claims no address), per device row of the firmware's
+  /// sensor registry (app::kGnssDevice, kGyroDevice, kMruDevice, kWindDevice; wind: unit 0).
+  /// A named device claims its address (PGN 60928) at the first advance_to() and whenever an
+  /// ISO request (PGN 59904) asks for the claim; an address fault of the timeline moves it.
+  std::array<std::array<protocol::IsoName, kMaxSensorsPerKind>, 4> names{
+      default_sensor_names(0U), default_sensor_names(1U), default_sensor_names(2U),
+      default_sensor_names(3U)};
   /// PGN 129029 GNSS Position Data (issue 14), a fast packet per GNSS receiver: its period
   /// (0: not sent), and the fix it states. The plant's receivers are DGNSS-grade (0.5 m, the
   /// sensor file): method 2, HDOP 0.9, 14 satellites (a typical open-sky DGNSS fix; design
@@ -110,7 +122,9 @@ struct PlantNodeCounters {
   EventCounter send_failures;        ///< send() refused (queue full, invalid)
   EventCounter na_frames;            ///< sensor frames sent with "not available" data (dropout)
   EventCounter encode_failures;      ///< a sample value the codec refused: sent as not available
-  EventCounter sensor_rx_ignored;    ///< frames received on the sensor bus (nobody talks to us)
+  EventCounter sensor_rx_ignored;    ///< sensor-bus frames not for the sensors (all but requests)
+  EventCounter claim_requests;       ///< ISO requests for the address claim answered
+  EventCounter claims_sent;          ///< address claims sent (the sensors' and an interloper's)
   EventCounter control_rx_frames;    ///< every frame received on the control bus
   EventCounter unknown_id;           ///< control bus: not in the DBC
   EventCounter wrong_length;         ///< known frame with the wrong DLC
@@ -236,6 +250,11 @@ class PlantNode {
   void publish_rate_of_turn(TimeNs now_ns);
   void publish_attitude(TimeNs now_ns);
   void publish_wind(TimeNs now_ns);
+  /// Address claims: every named device's at the start and on request; an address fault's
+  /// moves (and its interloper's claim) as the fault starts and clears. O(sensors x faults).
+  void claim_addresses(TimeNs now_ns);
+  void send_claim(protocol::IsoName name, std::uint8_t address, TimeNs now_ns);
+  void send_all_claims(TimeNs now_ns);
   [[nodiscard]] TimeNs sample_time_ns(double t_s) const;
   void note_encode(bool ok_all, bool available);
   void publish_drives(TimeNs now_ns);
@@ -256,6 +275,15 @@ class PlantNode {
   faults::FaultInjector faults_{};
   plant::SensorSamples samples_{};  ///< this step's samples after the faults
   std::array<std::array<std::uint8_t, kMaxSensorsPerKind>, 5> sid_{};
+  /// The address each device sends from now (device row, unit): the configured one until an
+  /// address fault moves it.
+  std::array<std::array<std::uint8_t, kMaxSensorsPerKind>, 4> address_{};
+  /// An address_taken fault in force per device unit: the address the interloper took
+  /// (app::kNoSource: none); and the fault in force (nullptr: none) as last applied.
+  std::array<std::array<std::uint8_t, kMaxSensorsPerKind>, 4> taken_{};
+  std::array<std::array<const faults::Fault*, kMaxSensorsPerKind>, 4> address_fault_{};
+  bool claims_due_{true};  ///< the start's claims (and a request's) not sent yet
+  std::uint8_t interloper_sid_{0U};
   std::array<TimeNs, kMaxSensorsPerKind> next_quality_ns_{};         ///< PGN 129029 per receiver
   std::array<std::uint8_t, kMaxSensorsPerKind> quality_sequence_{};  ///< its fast-packet id
   std::array<std::uint8_t, kMaxSensorsPerKind> quality_sid_{};

@@ -185,6 +185,16 @@ std::uint8_t FaultInjector::gnss_method(std::size_t index, double t_s, std::uint
   return normal;
 }
 
+const Fault* FaultInjector::address_fault(UnitKind kind, std::size_t index, double t_s) const {
+  for (const Fault& f : timeline_.faults) {
+    if ((f.kind == FaultKind::kAddressChange || f.kind == FaultKind::kAddressTaken) &&
+        matches(f, kind, index) && f.active_at(t_s)) {
+      return &f;
+    }
+  }
+  return nullptr;
+}
+
 void FaultInjector::alter(UnitKind kind, std::size_t index, double t_s, double& a, double& b) {
   std::array<double, 2> delta{};  // in the file's units (m, deg, m/s)
   bool changed = false;

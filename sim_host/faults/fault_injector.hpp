@@ -46,6 +46,10 @@ class FaultInjector {
   /// else `normal`. O(faults).
   [[nodiscard]] std::uint8_t gnss_method(std::size_t index, double t_s, std::uint8_t normal) const;
 
+  /// The address fault (address_change, address_taken) on sensor (kind, index) at t_s: the
+  /// first active one in file order, or nullptr. O(faults).
+  [[nodiscard]] const Fault* address_fault(UnitKind kind, std::size_t index, double t_s) const;
+
   [[nodiscard]] const FaultTimeline& timeline() const noexcept { return timeline_; }
   [[nodiscard]] const std::vector<FaultEvent>& events() const noexcept { return events_; }
   [[nodiscard]] const InjectorCounters& counters() const noexcept { return counters_; }

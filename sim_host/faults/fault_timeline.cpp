@@ -21,7 +21,7 @@ struct KindName {
   FaultKind kind;
   const char* name;
 };
-constexpr std::array<KindName, 18> kKinds{{
+constexpr std::array<KindName, 20> kKinds{{
     {FaultKind::kFreeze, "freeze"},
     {FaultKind::kDropout, "dropout"},
     {FaultKind::kOffset, "offset"},
@@ -29,6 +29,8 @@ constexpr std::array<KindName, 18> kKinds{{
     {FaultKind::kNoise, "noise"},
     {FaultKind::kSpike, "spike"},
     {FaultKind::kFixDegraded, "fix_degraded"},
+    {FaultKind::kAddressChange, "address_change"},
+    {FaultKind::kAddressTaken, "address_taken"},
     {FaultKind::kTrip, "trip"},
     {FaultKind::kStuck, "stuck"},
     {FaultKind::kDriveOff, "drive_off"},
@@ -219,6 +221,17 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
     }
     allowed.insert("method");
   }
+  const bool address_fault =
+      f.kind == FaultKind::kAddressChange || f.kind == FaultKind::kAddressTaken;
+  if (address_fault) {
+    if (f.unit.kind == UnitKind::kRateOfTurn || is_bus(f.unit.kind) ||
+        f.unit.kind == UnitKind::kThruster || f.unit.index == Unit::kAll) {
+      throw FieldError(field("kind"), std::string("\"") + to_string(f.kind) +
+                                          "\" applies to one sensor device (gnss1..3, gyro1..3, "
+                                          "mru1..3, wind; rot moves with gyro1)");
+    }
+    allowed.insert("address");
+  }
   if (f.kind == FaultKind::kFrameLoss || f.kind == FaultKind::kFrameCorrupt) {
     allowed.insert("percent");
   }
@@ -300,6 +313,17 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
                        "unknown method \"" + m + "\" (" + protocol::kGnssMethodNames + ")");
     }
     f.fix_method = static_cast<std::uint8_t>(method);
+  }
+  if (address_fault) {
+    const toml::node* n = t.get("address");
+    if (n == nullptr) {
+      throw FieldError(field("address"), "missing field");
+    }
+    const double a = number_at(*n, field("address"));
+    if (!(a >= 0.0 && a <= 253.0) || a != std::floor(a)) {
+      throw FieldError(field("address"), "expected an NMEA 2000 source address 0..253");
+    }
+    f.address = static_cast<std::uint8_t>(a);
   }
   parse_bus_params(t, f, field);
   if (const toml::node* n = t.get("ratio"); n != nullptr) {

@@ -55,6 +55,14 @@ enum class FaultKind : unsigned char {
   /// GNSS only: the receiver states another fix method in PGN 129029 (`method`, the protocol's
   /// name: gnss_fix = autonomous, dead_reckoning, ...) while its positions go on (issue 14).
   kFixDegraded,
+  /// A sensor's device claims another source address (`address`, ISO address claim PGN 60928)
+  /// and sends from it; back to its own when the fault clears (issue 14).
+  kAddressChange,
+  /// A device of another NAME claims the sensor's address and wins it (its NAME is lower); the
+  /// sensor's device claims `address` instead and sends from there. A GNSS's address then
+  /// carries the other device's positions, 100 m north of the ship. The other device leaves
+  /// the bus when the fault clears; the sensor stays where it went (issue 14).
+  kAddressTaken,
   // thrusters (the plant's ThrusterFault)
   kTrip,            ///< the unit stops producing thrust; its drive reports Fault
   kStuck,           ///< thrust (where it is, or run to `ratio`) and azimuth stay; drive silent
@@ -104,6 +112,7 @@ struct Fault {
   /// stuck: thrust over the rated (max forward) thrust it runs to and stays at; NaN: where it is.
   double stuck_ratio{std::numeric_limits<double>::quiet_NaN()};
   std::uint8_t fix_method{1U};  ///< fix_degraded: the PGN 129029 method code it states
+  std::uint8_t address{0U};     ///< address_change, address_taken: the address it moves to
   BusFaultParams bus{};         ///< bus faults only
   std::string label;            ///< "fault[2] gnss1 freeze" (logs, summaries)
 

@@ -254,6 +254,9 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   info.allocator_unattainable_steps =
       static_cast<long>(node->allocator().counters().unattainable_steps.value());
   info.engaged_at_s = engaged_at;
+  const auto& book = node->decoder().address_book().counters();
+  info.address_claims = book.claims.value();
+  info.address_moves = book.moves.value();
   for (const faults::FaultEvent& e : plant_node.faults().events()) {
     info.fault_events.push_back(
         {plant_node.faults().timeline().faults[e.fault].label, e.time_s, e.started});

@@ -53,6 +53,10 @@ struct RunInfo {
     bool started{true};
   };
   std::vector<FaultEvent> fault_events;
+  /// The firmware's sensor address book at the end (dpnode backend; issue 14): address claims
+  /// taken and moves of a NAME-bound sensor to another address.
+  std::uint64_t address_claims{0U};
+  std::uint64_t address_moves{0U};
 };
 
 }  // namespace dp::sil

@@ -61,8 +61,9 @@ add_test(NAME hil.closed_loop_time_scale
 set_tests_properties(hil.closed_loop_time_scale PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900
   FIXTURES_REQUIRED hil_closed_loop_paper_move)
 
-# Single failures on real vcan (issue 13): four faults in one boot (gnss1 freeze, gyro1 step,
-# wind dropout, bow tunnel 1 trip; sim_host/scenarios/faults/hil/hil_sequence.toml) injected by
+# Single failures on real vcan (issue 13): six faults in one boot (gnss1 freeze, gyro1 step,
+# wind dropout, gnss1's address taken by another device (issue 14), stern tunnel 1 drive-off,
+# bow tunnel 1 trip; sim_host/scenarios/faults/hil/hil_sequence.toml) injected by
 # dp-plant-node --faults while dpfw holds station in condition 2, 540 s after the engage.
 add_test(NAME hil.closed_loop_faults
   COMMAND "${_cl}/run_closed_loop.sh" "${PROJECT_BINARY_DIR}" "${_out}/faults"

@@ -220,6 +220,18 @@ def main():
               "PGN 129029 fast packets reassembled and taken by dpfw")
         check(c.get("estimator.position_quality_rejects", -1) == 0,
               "no DGNSS fix ruled out by its quality")
+        # ISO address claims (issue 14): dpfw asked once at start, and the sensors' devices
+        # claimed where the package expects them (no move, no takeover); 8 named devices claim
+        # at power-up and again when asked, so at least 8 claims reach dpfw whichever came up
+        # first.
+        print("dpfw: node.claim_requests_sent %d, address_book.claims %d, moves %d, "
+              "taken_over %d" % (
+                  c.get("node.claim_requests_sent", -1), c.get("address_book.claims", -1),
+                  c.get("address_book.moves", -1), c.get("address_book.taken_over", -1)))
+        check(c.get("node.claim_requests_sent", 0) == 1, "dpfw sent one request for the claims")
+        check(c.get("address_book.claims", 0) >= 8, "every named sensor's claim reached dpfw")
+        check(c.get("address_book.moves", -1) == 0 and c.get("address_book.taken_over", -1) == 0,
+              "every sensor at its package address")
     else:
         print("no dpfw report (dpfw.out) in this run: PGN 129029 counters not checked")
 

@@ -1,6 +1,7 @@
 // DpNode over MemoryBus with a frame player: modes, loss reactions, setpoint refusal, zero heap
 // allocations over 10 000 cycles and no NaN in any output frame.
 #include "firmware/app/dp_node.hpp"
+#include "firmware/protocol/iso_address_claim.hpp"
 #include "tests/unit/app/test_keys.hpp"
 
 #include <gtest/gtest.h>
@@ -39,6 +40,7 @@ struct Rig {
   std::size_t non_finite_signals{0};
   std::size_t frames_checked{0};
   bool check_frames{true};
+  int iso_requests{0};  ///< ISO requests for the address claim seen on the sensor bus
 
   Rig() {
     EXPECT_EQ(sensor_seg.attach(fw_sensor), Status::kOk);
@@ -88,6 +90,14 @@ struct Rig {
       }
     }
     while (player_sensor.receive(rx) == Status::kOk) {
+      protocol::IsoRequest q{};
+      if (protocol::decode_iso_request(rx.frame, q) == Status::kOk) {
+        iso_requests += q.pgn == protocol::kPgnIsoAddressClaim &&
+                                q.source == protocol::kNullAddress &&
+                                q.destination == protocol::kGlobalAddress
+                            ? 1
+                            : 1000;  // anything else: a wrong request
+      }
     }
     now += cfg.period_ns;
   }
@@ -294,6 +304,47 @@ TEST(DpNodeTest, DatumFollowsTheShipInStandbyAndStaysInDp) {
   EXPECT_NEAR(v.datum.longitude_deg, lon * kDegPerRad, 2e-5);
   EXPECT_LE(std::hypot(rig.node.telemetry().eta.x(), rig.node.telemetry().eta.y()), 5.0);
   EXPECT_NEAR(v.datum.latitude_deg, rig.node.telemetry().datum_lat_deg, 1e-9);
+}
+
+// Issue 14: the sensors are bound by NAME. dpfw asks every device to claim (once, at start,
+// from the null address); a device of another NAME at GNSS 1's address raises
+// sensor_address_conflict naming gnss 1, held until GNSS 1 has had its address back for the
+// hold time.
+TEST(DpNodeTest, AStrangerAtASensorsAddressRaisesTheConflictNamingTheSensor) {
+  Rig rig;
+  const std::uint8_t gnss1 = rig.cfg.decoder.sources[kGnssDevice][0];
+  const protocol::IsoName gnss1_name = rig.cfg.decoder.names[kGnssDevice][0];
+  ASSERT_NE(gnss1_name, 0U) << "the package binds GNSS 1 by NAME";
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(30);
+  EXPECT_EQ(rig.iso_requests, 1) << "one request, in the first cycle";
+  EXPECT_EQ(rig.node.counters().claim_requests_sent.value(), 1U);
+  EXPECT_FALSE(rig.alarm(Alarm::kSensorAddressConflict));
+  auto claim = [&](protocol::IsoName name, std::uint8_t src) {
+    hal::CanFrame f{};
+    ASSERT_EQ(protocol::encode_address_claim(name, src, f), Status::kOk);
+    ASSERT_EQ(rig.player_sensor.send(f, rig.now + rig.cfg.period_ns), Status::kOk);
+  };
+  claim(gnss1_name, gnss1);  // where expected: nothing happens
+  rig.run(1);
+  EXPECT_FALSE(rig.alarm(Alarm::kSensorAddressConflict));
+  claim(0x4078910000C00001ULL, gnss1);  // a stranger takes it
+  rig.run(1);
+  ASSERT_TRUE(rig.alarm(Alarm::kSensorAddressConflict));
+  const std::size_t bit = static_cast<std::size_t>(Alarm::kSensorAddressConflict);
+  EXPECT_EQ(rig.node.telemetry().alarm_units[bit], 1U << sensor_unit_bit(kGnssDevice, 0));
+  EXPECT_EQ(rig.node.decoder().address_book().address(kGnssDevice, 0), kNoSource);
+  rig.run(12);  // the player's 1 Hz fixes from that address: refused
+  EXPECT_GT(rig.node.decoder().counters().unknown_source.value(), 0U)
+      << "the fixes from its address are refused";
+  claim(gnss1_name, gnss1);  // GNSS 1 wins it back
+  const int hold_cycles =
+      static_cast<int>(rig.cfg.alarm_settings.address_conflict_hold_ns / rig.cfg.period_ns);
+  rig.run(hold_cycles - 1);
+  EXPECT_TRUE(rig.alarm(Alarm::kSensorAddressConflict)) << "held";
+  rig.run(3);
+  EXPECT_FALSE(rig.alarm(Alarm::kSensorAddressConflict));
+  EXPECT_EQ(rig.node.decoder().address_book().address(kGnssDevice, 0), gnss1);
 }
 
 // Issue 18: the observer's bias reaches the panel once per second (the station's current arrow).

@@ -57,6 +57,9 @@ dp::app::DecoderConfig decoder_config_for(const PlantNodeConfig& c, std::size_t 
   d.sources[dp::app::kGyroDevice] = c.gyro_sources;
   d.sources[dp::app::kMruDevice][0] = c.mru_sources[0];
   d.sources[dp::app::kWindDevice][0] = c.wind_source;
+  for (std::size_t k = 0U; k < c.names.size(); ++k) {
+    d.names[k] = c.names[k];
+  }
   d.thruster_count = thrusters;
   return d;
 }
@@ -195,10 +198,12 @@ TEST_F(PlantNodeTest, EveryPgnAtItsSensorRateAndDecodableToThePlantValues) {
     // find it by PGN and source address.
     const auto& pub = node->published_samples();
     // PGN 129029 (issue 14) goes out beside the samples: 7 frames per receiver once a second.
+    // Address claims (PGN 60928, issue 14): every named device once, at the first tick.
     std::size_t quality_frames = 0;
     for (std::size_t q = before; q < fw->sensor_frames.size(); ++q) {
       const auto qid = dp::protocol::parse_nmea2000_id(fw->sensor_frames[q].frame.id);
-      if (qid.pgn == dp::protocol::kPgnGnssPositionData) {
+      if (qid.pgn == dp::protocol::kPgnGnssPositionData ||
+          qid.pgn == dp::protocol::kPgnIsoAddressClaim) {
         ++quality_frames;
         ++frames[{qid.pgn, qid.source}];
       }
@@ -292,6 +297,21 @@ TEST_F(PlantNodeTest, EveryPgnAtItsSensorRateAndDecodableToThePlantValues) {
     EXPECT_EQ(fw->inputs.gnss_quality[k].value.satellites, cfg.gnss_satellites);
   }
   EXPECT_EQ(fw->decoder.counters().gnss_quality.value(), sens.gnss.size() * 10U);
+  // Each named device claimed its address once (no one asked again), and the firmware's
+  // address book took every claim as its own unit's: no move, no conflict.
+  std::size_t named = 0U;
+  for (const auto& row : cfg.names) {
+    for (const dp::protocol::IsoName n : row) {
+      named += n != 0U ? 1U : 0U;
+    }
+  }
+  EXPECT_EQ(named, 8U);  // 3 GNSS, 3 gyros, MRU, anemometer
+  EXPECT_EQ(node->counters().claims_sent.value(), named);
+  const auto& book = fw->decoder.address_book();
+  EXPECT_EQ(book.counters().claims.value(), named);
+  EXPECT_EQ(book.counters().moves.value(), 0U);
+  EXPECT_EQ(book.counters().other_devices.value(), 0U);
+  EXPECT_EQ(book.conflicts(), 0U);
   EXPECT_EQ(fw->decoder.fast_packets().counters().completed.value(), sens.gnss.size() * 10U);
   for (std::size_t k = 0; k < sens.gyro.size(); ++k) {
     expect_rate(dp::protocol::kPgnVesselHeading, cfg.gyro_sources[k], sens.gyro[k].rate_hz, "gyro");

@@ -105,14 +105,19 @@ const Detection* detection(const std::string& name) {
   return nullptr;
 }
 
-std::vector<std::string> timelines() {
+// The stems of the .toml files of faults/<dir>/, sorted.
+std::vector<std::string> toml_stems(const char* dir) {
   std::vector<std::string> out;
   for (const auto& e :
-       fs::directory_iterator(std::string(DP_SIL_SCENARIO_DIR) + "/faults/timelines")) {
+       fs::directory_iterator(std::string(DP_SIL_SCENARIO_DIR) + "/faults/" + dir)) {
     if (e.path().extension() == ".toml") out.push_back(e.path().stem().string());
   }
   std::sort(out.begin(), out.end());
   return out;
+}
+
+std::vector<std::string> timelines() {
+  return toml_stems("timelines");
 }
 
 class FailureMode : public ::testing::TestWithParam<std::string> {};
@@ -303,6 +308,61 @@ TEST(FailureModeTable, EveryRowNamesATimeline) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Timelines, FailureMode, ::testing::ValuesIn(timelines()),
+                         [](const auto& p) { return p.param; });
+
+// Events that are no failure (faults/benign/): a NAME-bound sensor whose device claims another
+// address keeps its role (issue 14). From the event on: no alert at all, the ship holds (the
+// same 5 m / 3 deg), and the firmware's address book followed each move.
+std::vector<std::string> benign_timelines() {
+  return toml_stems("benign");
+}
+
+class BenignEvent : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BenignEvent, RaisesNoAlertAndHolds) {
+  const std::string name = GetParam();
+  auto loaded = load_sil_scenario(std::string(DP_SIL_SCENARIO_DIR) + "/faults/hold_c2_fault.toml",
+                                  {{"faults.file", "\"benign/" + name + ".toml\""}});
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+  SilScenario sc = std::move(loaded).value();
+  resolve_firmware_default(sc);
+  RunInfo info;
+  const RunRecord rec = run_dpnode(sc, sc.controller, nullptr, info, {});
+  ASSERT_GE(info.engaged_at_s, 0.0);
+  ASSERT_FALSE(info.fault_events.empty()) << "the event was never injected";
+  const double t0 = info.fault_events.front().time_s;
+  double excursion_m = 0.0, heading_deg = 0.0;
+  for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
+    if (rec.time_s[k] < t0) continue;
+    const Eigen::Vector3d e = rec.eta_true[k] - rec.setpoint[k];
+    excursion_m = std::max(excursion_m, std::hypot(e[0], e[1]));
+    heading_deg = std::max(heading_deg, std::abs(wrap_to_pi(e[2])) * dp::kDegPerRad);
+  }
+  std::string raised;
+  for (const app::AlertChange& c : rec.alert_changes) {
+    if (static_cast<double>(c.time_ns) * 1e-9 >= t0 && c.state != app::AlertState::kNormal &&
+        c.previous == app::AlertState::kNormal) {
+      raised += std::string(raised.empty() ? "" : ", ") + app::alarm_name(c.alarm);
+    }
+  }
+  // Moves: one per claim of another address (address_change: there, and back if it clears).
+  std::size_t want_moves = 0U;
+  for (const faults::Fault& f : sc.faults.faults) {
+    want_moves += std::isfinite(f.duration_s) && f.end_s() < rec.time_s.back() ? 2U : 1U;
+  }
+  std::printf(
+      "%-26s excursion %.2f m, heading %.2f deg, address claims %llu, moves %llu, "
+      "alerts: %s\n",
+      name.c_str(), excursion_m, heading_deg, static_cast<unsigned long long>(info.address_claims),
+      static_cast<unsigned long long>(info.address_moves),
+      raised.empty() ? "none" : raised.c_str());
+  EXPECT_TRUE(raised.empty()) << name << ": " << raised;
+  EXPECT_LE(excursion_m, 5.0) << name;
+  EXPECT_LE(heading_deg, 3.0) << name;
+  EXPECT_EQ(info.address_moves, want_moves) << name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Benign, BenignEvent, ::testing::ValuesIn(benign_timelines()),
                          [](const auto& p) { return p.param; });
 
 }  // namespace

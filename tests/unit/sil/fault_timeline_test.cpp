@@ -216,6 +216,29 @@ TEST(FaultTimeline, FixDegradedIsForGnssWithAKnownMethod) {
   EXPECT_EQ(ok.value().faults[0].fix_method, 6U);
 }
 
+// Issue 14: a sensor's device that claims another address, or loses its own to another device.
+TEST(FaultTimeline, AddressFaultsAreForOneSensorDeviceWithAnAddress) {
+  auto fault = [](const std::string& unit, const std::string& kind, const std::string& rest) {
+    return kHeader + "[[fault]]\nunit = \"" + unit + "\"\nkind = \"" + kind + "\"\nstart_s = 1\n" +
+           rest;
+  };
+  refused(fault("gnss1", "address_change", ""), "fault[0].address", "missing field");
+  refused(fault("gnss1", "address_taken", "address = 254\n"), "fault[0].address", "0..253");
+  refused(fault("gnss1", "address_taken", "address = 1.5\n"), "fault[0].address", "0..253");
+  refused(fault("rot", "address_change", "address = 50\n"), "fault[0].kind",
+          "rot moves with gyro1");
+  refused(fault("gnss_all", "address_change", "address = 50\n"), "fault[0].kind",
+          "one sensor device");
+  refused(fault("thruster:bow_tunnel_1", "address_change", "address = 50\n"), "fault[0].kind",
+          "does not apply to a thruster");
+  refused(fault("gyro2", "address_change", "address = 50\nfactor = 2\n"), "fault[0].factor",
+          "unknown field for gyro2 address_change");
+  auto ok = parse_fault_timeline(fault("wind", "address_taken", "address = 140\n"), "t.toml");
+  ASSERT_TRUE(ok.ok()) << ok.error().message();
+  EXPECT_EQ(ok.value().faults[0].kind, FaultKind::kAddressTaken);
+  EXPECT_EQ(ok.value().faults[0].address, 140U);
+}
+
 // dp-sim has no buses: a scenario whose timeline has a bus fault is refused, naming it.
 TEST(FaultTimeline, SilRefusesBusFaults) {
   const std::string dir = ::testing::TempDir() + "/bus_fault_sil";

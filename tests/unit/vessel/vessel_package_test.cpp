@@ -258,6 +258,52 @@ std::vector<BadCase> bad_cases() {
                },
                Status::kInvalidArgument,
                {"sensors.json: field 'gyro_sources'", "source address 20 is units 0 and 2"}});
+  // NAMEs (issue 14): one device has one NAME and one address.
+  v.push_back({"duplicate_name",
+               [](const PackageCopy& p) {
+                 p.edit("sensors.json",
+                        [](json& d) { d["gnss_names"]["value"][2] = d["gnss_names"]["value"][0]; });
+               },
+               Status::kInvalidArgument,
+               {"sensors.json: field 'gnss_names[0]'", "duplicate NAME: also gnss_names[2]"}});
+  v.push_back({"name_not_hex",
+               [](const PackageCopy& p) {
+                 p.edit("sensors.json",
+                        [](json& d) { d["gyro_names"]["value"][1] = "0xC050A001FFC1870"; });
+               },
+               Status::kInvalidArgument,
+               {"sensors.json: field 'gyro_names[1]'", "expected an ISO NAME"}});
+  v.push_back({"name_zero",
+               [](const PackageCopy& p) {
+                 p.edit("sensors.json",
+                        [](json& d) { d["mru_name"]["value"] = "0x0000000000000000"; });
+               },
+               Status::kInvalidArgument,
+               {"sensors.json: field 'mru_name'", "is no device's"}});
+  v.push_back({"names_count",
+               [](const PackageCopy& p) {
+                 p.edit("sensors.json", [](json& d) { d["gnss_names"]["value"].erase(2); });
+               },
+               Status::kInvalidArgument,
+               {"sensors.json: field 'gnss_names'", "expected an array of 3 NAMEs"}});
+  v.push_back({"one_name_two_addresses",
+               [](const PackageCopy& p) {
+                 p.edit("sensors.json",
+                        [](json& d) { d["wind_name"]["value"] = d["mru_name"]["value"]; });
+               },
+               Status::kInvalidArgument,
+               {"sensors.json: field 'mru_name'",
+                "the same NAME as wind_name (one device) at "
+                "another address"}});
+  v.push_back({"two_names_one_address",
+               [](const PackageCopy& p) {
+                 p.edit("sensors.json", [](json& d) {
+                   d["gyro_sources"]["value"] = json::array({10, 21, 22});
+                 });
+               },
+               Status::kInvalidArgument,
+               {"sensors.json: field 'gnss_names[0]'",
+                "another NAME than gyro_names[0] at the same address (two devices, one address)"}});
   v.push_back({"duplicate_thruster_id",
                [](const PackageCopy& p) {
                  p.edit("thrusters.json",
@@ -365,14 +411,34 @@ INSTANTIATE_TEST_SUITE_P(Cases, BadPackage, testing::ValuesIn(bad_cases()),
                          [](const testing::TestParamInfo<BadCase>& i) { return i.param.name; });
 
 // A GNSS compass: one address as a position reference and as a heading sensor (different PGNs,
-// as the decoder allows) is not a duplicate.
+// as the decoder allows) is not a duplicate; one device, so one NAME for both units.
 TEST(VesselPackageTest, OneAddressInTwoDevicesIsAllowed) {
   PackageCopy p;
-  p.edit("sensors.json", [](json& d) { d["gyro_sources"]["value"] = json::array({10, 21, 22}); });
+  p.edit("sensors.json", [](json& d) {
+    d["gyro_sources"]["value"] = json::array({10, 21, 22});
+    d["gyro_names"]["value"][0] = d["gnss_names"]["value"][0];
+  });
   const Loaded r = load(p.dir());
   ASSERT_EQ(r.status, Status::kOk) << r.error;
   EXPECT_EQ(r.node.decoder.sources[app::kGyroDevice][0], 10U);
   EXPECT_EQ(r.node.decoder.sources[app::kGnssDevice][0], 10U);
+  EXPECT_EQ(r.node.decoder.names[app::kGyroDevice][0], r.node.decoder.names[app::kGnssDevice][0]);
+  EXPECT_NE(r.node.decoder.names[app::kGyroDevice][0], 0U);
+}
+
+// Each sensor of both packages is bound by its NAME (issue 14), read as written.
+TEST(VesselPackageTest, SensorsAreBoundByName) {
+  PackageCopy p;
+  const Loaded r = load(p.dir());
+  ASSERT_EQ(r.status, Status::kOk) << r.error;
+  EXPECT_EQ(r.node.decoder.names[app::kGnssDevice][0], 0xC0789100FFC186A1ULL);
+  EXPECT_EQ(r.node.decoder.names[app::kWindDevice][0], 0xC0AA8200FFC187CDULL);
+  for (std::size_t d = 0U; d < 4U; ++d) {
+    for (std::size_t u = 0U; u < app::kMaxSensorUnits; ++u) {
+      EXPECT_EQ(r.node.decoder.names[d][u] != 0U, r.node.decoder.sources[d][u] != app::kNoSource)
+          << d << "/" << u;
+    }
+  }
 }
 
 TEST(VesselPackageTest, NoDirectoryIsRefused) {
