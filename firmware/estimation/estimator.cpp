@@ -37,6 +37,10 @@ Status Estimator::init(const EstimatorConfig& cfg) noexcept {
          cfg.heading_kinematics_time_constant_s <= 600.0)) ||
       !(cfg.heading_kinematics_damping >= 0.3 && cfg.heading_kinematics_damping <= 2.0) ||
       !(cfg.fix_quality.max_hdop >= 0.0 && cfg.fix_quality.max_hdop <= 100.0) ||
+      !(cfg.fix_quality.nominal_hdop == 0.0 ||
+        (cfg.fix_quality.nominal_hdop >= 0.5 &&
+         (cfg.fix_quality.max_hdop == 0.0 ||
+          cfg.fix_quality.nominal_hdop <= cfg.fix_quality.max_hdop))) ||
       cfg.fix_quality.accepted_methods == 0U) {
     return Status::kInvalidArgument;
   }
@@ -190,6 +194,14 @@ bool Estimator::fix_quality_ok(const PositionFix& f) const noexcept {
   return method_ok && hdop_ok;
 }
 
+double Estimator::fix_sigma_scale(const PositionFix& f) const noexcept {
+  const double nominal = cfg_.fix_quality.nominal_hdop;
+  if (!f.quality_known || !f.hdop_valid || nominal <= 0.0 || !(f.hdop > nominal)) {
+    return 1.0;
+  }
+  return f.hdop / nominal;
+}
+
 Estimator::PositionFixes Estimator::fuse_positions(const EstimatorInput& in, const CheckedInputs& c,
                                                    const HeadingFix& heading) noexcept {
   std::array<ReferenceSample, kMaxReferences> ps{};
@@ -202,6 +214,7 @@ Estimator::PositionFixes Estimator::fuse_positions(const EstimatorInput& in, con
     ps[k].stamp_ns = f.stamp_ns;
     ps[k].raw = Vector2{f.lat_rad, f.lon_rad};
     ps[k].quality_ok = fix_quality_ok(f);
+    ps[k].sigma_scale = fix_sigma_scale(f);
     if (f.fresh && std::isfinite(f.lat_rad) && std::isfinite(f.lon_rad)) {
       const Vector2 ant = frame_.to_ned(f.lat_rad, f.lon_rad);
       ps[k].value =
@@ -222,6 +235,7 @@ Estimator::PositionFixes Estimator::fuse_positions(const EstimatorInput& in, con
   out.fused_ok = positions_.update(in.now_ns, ps, p_pred, out.fused, p_var);
   if (out.fused_ok) {
     have_position_ = true;
+    out.information_ratio = positions_.information_ratio();
   }
   bool all_pos_lost = true;
   for (std::size_t k = 0; k < cfg_.position_count; ++k) {
@@ -275,6 +289,7 @@ Estimator::Injection Estimator::injection(const PositionFixes& p, const HeadingF
     fix_interval_s_ = std::clamp(interval_s, h, std::max(h, cfg_.position_hold_s));
     last_fix_ = p.fused;
     last_fix_ns_ = now_ns;
+    last_fix_information_ = p.information_ratio;
     have_fix_ = true;
     hold_valid_ = true;
   } else if (p.any_fresh) {
@@ -292,11 +307,15 @@ Estimator::Injection Estimator::injection(const PositionFixes& p, const HeadingF
   }
   out.y = Vector3{p_meas.x(), p_meas.y(), heading.heading_rad};
   out.measured = {p_injected, p_injected, heading.measured};
-  // A slow reference (fix interval > period) injects with less gain (slow_fix_gain_exponent).
+  // A slow reference (fix interval > period) injects with less gain (slow_fix_gain_exponent);
+  // a fix whose receivers state less accuracy than nominal (HDOP) with its information ratio.
   out.position_gain_scale =
       cfg_.slow_fix_gain_exponent > 0.0 && fix_interval_s_ > h && now_ns >= full_gain_until_ns_
           ? std::pow(h / fix_interval_s_, cfg_.slow_fix_gain_exponent)
           : 1.0;
+  if (last_fix_information_ < 1.0) {
+    out.position_gain_scale *= last_fix_information_;
+  }
   return out;
 }
 

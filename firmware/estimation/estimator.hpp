@@ -49,6 +49,10 @@ struct FixQualityConfig {
   /// Bit m: method m accepted (PositionFix::method). All bits: every method.
   std::uint16_t accepted_methods{0xFFFFU};
   double max_hdop{0.0};  ///< a fix with a larger HDOP is not used; 0 = no HDOP check. >= 0
+  /// The HDOP the references' position sigma holds for: a fix stating a larger HDOP is
+  /// weighted with sigma x HDOP / nominal_hdop (the horizontal error grows with HDOP at a given
+  /// range error); 0 = no weighting. 0, or 0.5..max_hdop (when max_hdop > 0).
+  double nominal_hdop{0.0};
 };
 
 struct HeadingMeasurement {
@@ -203,6 +207,9 @@ class Estimator {
     Vector2 fused{Vector2::Zero()};
     bool fused_ok{false};   ///< a fused fix this period
     bool any_fresh{false};  ///< some reference sent a fix (accepted or not)
+    /// ReferenceSet::information_ratio of the fused fix: its stated accuracy (HDOP) against
+    /// the nominal, the share of the position gain it gets.
+    double information_ratio{1.0};
   };
   /// What the observer is corrected with this period.
   struct Injection {
@@ -214,6 +221,8 @@ class Estimator {
   [[nodiscard]] CheckedInputs check_inputs(const EstimatorInput& in) noexcept;
   /// The receiver's quality statement of a fix against cfg_.fix_quality. O(1).
   [[nodiscard]] bool fix_quality_ok(const PositionFix& f) const noexcept;
+  /// Its stated HDOP over the nominal one (>= 1; 1 when unknown or weighting off). O(1).
+  [[nodiscard]] double fix_sigma_scale(const PositionFix& f) const noexcept;
   /// The datum that follows the ship (EstimatorConfig::datum_follow_m). O(references).
   void follow_datum(const EstimatorInput& in) noexcept;
   /// Moves the datum to (lat, lon), rounded to the grid, and every held position with it. O(1).
@@ -249,6 +258,7 @@ class Estimator {
   bool have_last_step_{false};
   Vector2 last_fix_{Vector2::Zero()};  ///< last accepted fused fix (CO, NED m)
   TimeNs last_fix_ns_{0};
+  double last_fix_information_{1.0};  ///< PositionFixes::information_ratio of last_fix_
   double fix_interval_s_{0.1};  ///< interval between the last two fixes (clamped), s
   bool have_fix_{false};
   bool hold_valid_{false};  ///< last_fix_ may still be injected

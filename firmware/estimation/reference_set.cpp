@@ -237,6 +237,8 @@ bool ReferenceSet<Angular>::update(TimeNs now_ns,
     ++first;
   }
   double w_sum = 0.0;
+  double info_nominal = 0.0;  // sum of 1 / sigma^2: what the candidates give at nominal
+  double info_stated = 0.0;   // sum of 1 / (sigma s)^2: what their senders say they give
   Vector2 acc = Vector2::Zero();
   for (std::size_t k = 0; k < count_; ++k) {
     if (!candidate[k]) {
@@ -244,10 +246,16 @@ bool ReferenceSet<Angular>::update(TimeNs now_ns,
     }
     const double dev = dist(in[k].value, reference);
     variance_[k] += cfg_[k].variance_gain * (dev * dev - variance_[k]);
-    weight_[k] = 1.0 / (cfg_[k].sigma * cfg_[k].sigma + variance_[k]);
+    const double scale =
+        in[k].sigma_scale > 1.0 && std::isfinite(in[k].sigma_scale) ? in[k].sigma_scale : 1.0;
+    const double sigma = cfg_[k].sigma * scale;
+    weight_[k] = 1.0 / (sigma * sigma + variance_[k]);
     w_sum += weight_[k];
+    info_nominal += 1.0 / (cfg_[k].sigma * cfg_[k].sigma);
+    info_stated += 1.0 / (sigma * sigma);
     acc += weight_[k] * diff(in[k].value, in[first].value);
   }
+  information_ratio_ = info_stated < info_nominal ? info_stated / info_nominal : 1.0;
   fused = in[first].value + acc / w_sum;
   if constexpr (Angular) {
     fused.x() = wrap_to_pi(fused.x());

@@ -10,10 +10,11 @@
 //   4. jump      : |value - predicted| > jump_gate (prediction test against the observer)
 //   5. voting    : with three candidates, one farther than vote_gate from the component-wise
 //                  median is rejected (the median of three tolerates one liar)
-//   6. weighting : accepted values fused with weights 1 / (sigma^2 + v_k), v_k an exponentially
-//                  weighted estimate of the reference's squared deviation from the median (three
-//                  candidates) or from the prediction (fewer), so a drifting or noisy reference
-//                  loses weight before it is voted out.
+//   6. weighting : accepted values fused with weights 1 / ((sigma s_k)^2 + v_k), s_k >= 1 the
+//                  sender's stated accuracy against the nominal (ReferenceSample::sigma_scale: a
+//                  GNSS's HDOP), v_k an exponentially weighted estimate of the reference's
+//                  squared deviation from the median (three candidates) or from the prediction
+//                  (fewer), so a drifting or noisy reference loses weight before it is voted out.
 //   7. pair      : with exactly two usable references (none of three voting, or one of three
 //                  out) the vote cannot tell which one is wrong; their difference (the latest
 //                  accepted values) is low-passed with disagree_time_constant_s, and above the
@@ -63,6 +64,10 @@ struct ReferenceSample {
       Vector2::Zero()};          ///< converted value (position: CO north/east m; heading: [psi, 0])
   Vector2 raw{Vector2::Zero()};  ///< as received (lat/lon or heading), for the frozen test
   bool quality_ok{true};         ///< false: the sender's own quality rules it out (step 2)
+  /// The sender's own accuracy against the nominal one (step 6): the weight takes sigma x this
+  /// (a GNSS's stated HDOP over the package's nominal HDOP). Values below 1 or not finite
+  /// count as 1: a sender may lower its weight, never raise it above the nominal.
+  double sigma_scale{1.0};
 };
 
 enum class ReferenceState : std::uint8_t {
@@ -116,6 +121,12 @@ class ReferenceSet {
     return state_[k] != ReferenceState::kAccepted && state_[k] != ReferenceState::kNoData;
   }
   [[nodiscard]] double weight(std::size_t k) const noexcept { return weight_[k]; }
+  /// Of the last fusion: the information its candidates' senders state (sum of 1 / (sigma
+  /// s_k)^2) over what they give at their nominal sigma (s_k = 1), in (0, 1]; 1 when every
+  /// sender states its nominal accuracy. Fixes come one receiver at a time when their rates
+  /// are not in phase, so the weights alone cannot lower a poor receiver's say: the estimator
+  /// scales the observer's position gain with this. O(1).
+  [[nodiscard]] double information_ratio() const noexcept { return information_ratio_; }
   /// Two usable references, and their low-passed difference above the gate (step 7).
   [[nodiscard]] bool disagree() const noexcept { return disagree_; }
   /// The low-passed difference of the pair (m or rad); 0 while there is no pair.
@@ -138,6 +149,7 @@ class ReferenceSet {
   std::array<std::uint32_t, kMaxReferences> same_count_{};
   std::array<double, kMaxReferences> variance_{};
   std::array<double, kMaxReferences> weight_{};
+  double information_ratio_{1.0};
   TimeNs jump_only_since_ns_{0};  ///< start of the period with no acceptance, jump rejects only
   bool jump_only_{false};
   std::array<Vector2, kMaxReferences> last_accepted_{};  ///< latest accepted value

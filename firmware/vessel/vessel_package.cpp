@@ -633,7 +633,8 @@ Status read_estimation(File& f, estimation::EstimatorConfig& e, const VesselIden
           "origin_lon_deg",
           "datum_follow_m",
           "fix_accepted_methods",
-          "fix_max_hdop"});
+          "fix_max_hdop",
+          "fix_nominal_hdop"});
   estimation::EstimatorConfig c = e;
   estimation::ObserverConfig& o = c.observer;
   double period = 0.0;
@@ -735,6 +736,12 @@ Status read_estimation(File& f, estimation::EstimatorConfig& e, const VesselIden
   (void)f.number(r, "", "origin_lon_deg", "deg", -180.0, 180.0, lon);
   (void)f.number(r, "", "datum_follow_m", "m", 0.0, 2000.0, c.datum_follow_m);
   (void)f.number(r, "", "fix_max_hdop", nullptr, 0.0, 100.0, c.fix_quality.max_hdop);
+  if (f.number(r, "", "fix_nominal_hdop", nullptr, 0.0, 100.0, c.fix_quality.nominal_hdop) &&
+      c.fix_quality.nominal_hdop != 0.0 &&
+      (c.fix_quality.nominal_hdop < 0.5 ||
+       (c.fix_quality.max_hdop > 0.0 && c.fix_quality.nominal_hdop > c.fix_quality.max_hdop))) {
+    f.fail("fix_nominal_hdop", "expected 0 (no weighting) or 0.5..fix_max_hdop");
+  }
   // The GNSS fix methods (PGN 129029) a reference may use, by the protocol's names.
   if (const json* methods = f.get(r, "", "fix_accepted_methods", nullptr); methods != nullptr) {
     if (!methods->is_array() || methods->empty()) {

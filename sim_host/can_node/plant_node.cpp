@@ -616,7 +616,9 @@ void PlantNode::publish_gnss_quality(std::size_t i, const plant::GnssSample& g, 
   d[31] = static_cast<std::uint8_t>(static_cast<unsigned>(method) << 4U);  // type 0: GPS
   d[32] = 0xFCU;  // integrity 0: no checking
   d[33] = cfg_.gnss_satellites;
-  put(34U, 2U, static_cast<std::uint64_t>(std::llround(cfg_.gnss_hdop * 100.0)));
+  put(34U, 2U,
+      static_cast<std::uint64_t>(
+          std::llround(faults_.gnss_hdop(i, g.time_s, cfg_.gnss_hdop) * 100.0)));
   put(36U, 2U, 0x7FFFU);
   put(38U, 4U, 0x7FFF'FFFFU);
   d[42] = 0U;

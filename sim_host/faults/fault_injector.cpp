@@ -178,8 +178,18 @@ bool FaultInjector::dropped(UnitKind kind, std::size_t index, double t_s) const 
 std::uint8_t FaultInjector::gnss_method(std::size_t index, double t_s, std::uint8_t normal) const {
   for (const Fault& f : timeline_.faults) {
     if (f.kind == FaultKind::kFixDegraded && matches(f, UnitKind::kGnss, index) &&
-        f.active_at(t_s)) {
+        f.active_at(t_s) && f.fix_method != Fault::kNoFixMethod) {
       return f.fix_method;
+    }
+  }
+  return normal;
+}
+
+double FaultInjector::gnss_hdop(std::size_t index, double t_s, double normal) const {
+  for (const Fault& f : timeline_.faults) {
+    if (f.kind == FaultKind::kFixDegraded && matches(f, UnitKind::kGnss, index) &&
+        f.active_at(t_s) && !std::isnan(f.fix_hdop)) {
+      return f.fix_hdop;
     }
   }
   return normal;

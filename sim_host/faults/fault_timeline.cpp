@@ -219,7 +219,7 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
     if (f.unit.kind != UnitKind::kGnss) {
       throw FieldError(field("kind"), "\"fix_degraded\" applies to a GNSS receiver (gnss1..3)");
     }
-    allowed.insert("method");
+    allowed.insert({"method", "hdop"});
   }
   const bool address_fault =
       f.kind == FaultKind::kAddressChange || f.kind == FaultKind::kAddressTaken;
@@ -303,16 +303,26 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
   }
   if (f.kind == FaultKind::kFixDegraded) {
     const toml::node* n = t.get("method");
-    if (n == nullptr) {
-      throw FieldError(field("method"), "missing field");
-    }
-    const std::string m = plant::io::text_at(*n, field("method"));
-    protocol::GnssMethod method{};
-    if (!protocol::gnss_method_from_string(m.c_str(), method)) {
+    const toml::node* h = t.get("hdop");
+    if (n == nullptr && h == nullptr) {
       throw FieldError(field("method"),
-                       "unknown method \"" + m + "\" (" + protocol::kGnssMethodNames + ")");
+                       "missing field (fix_degraded states a method, an hdop, or both)");
     }
-    f.fix_method = static_cast<std::uint8_t>(method);
+    if (n != nullptr) {
+      const std::string m = plant::io::text_at(*n, field("method"));
+      protocol::GnssMethod method{};
+      if (!protocol::gnss_method_from_string(m.c_str(), method)) {
+        throw FieldError(field("method"),
+                         "unknown method \"" + m + "\" (" + protocol::kGnssMethodNames + ")");
+      }
+      f.fix_method = static_cast<std::uint8_t>(method);
+    }
+    if (h != nullptr) {
+      f.fix_hdop = number_at(*h, field("hdop"));
+      if (!(f.fix_hdop >= 0.0 && f.fix_hdop <= 327.0)) {
+        throw FieldError(field("hdop"), "must be within 0..327 (PGN 129029's HDOP field)");
+      }
+    }
   }
   if (address_fault) {
     const toml::node* n = t.get("address");

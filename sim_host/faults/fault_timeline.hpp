@@ -53,7 +53,8 @@ enum class FaultKind : unsigned char {
   kNoise,    ///< the configured white noise multiplied by `factor`
   kSpike,    ///< one sample offset (the first at or after start_s)
   /// GNSS only: the receiver states another fix method in PGN 129029 (`method`, the protocol's
-  /// name: gnss_fix = autonomous, dead_reckoning, ...) while its positions go on (issue 14).
+  /// name: gnss_fix = autonomous, dead_reckoning, ...) and/or another HDOP (`hdop`) while its
+  /// positions go on (issue 14).
   kFixDegraded,
   /// A sensor's device claims another source address (`address`, ISO address claim PGN 60928)
   /// and sends from it; back to its own when the fault clears (issue 14).
@@ -111,10 +112,14 @@ struct Fault {
   double noise_factor{1.0};  ///< noise: multiplies the configured standard deviation, > 1
   /// stuck: thrust over the rated (max forward) thrust it runs to and stays at; NaN: where it is.
   double stuck_ratio{std::numeric_limits<double>::quiet_NaN()};
-  std::uint8_t fix_method{1U};  ///< fix_degraded: the PGN 129029 method code it states
-  std::uint8_t address{0U};     ///< address_change, address_taken: the address it moves to
-  BusFaultParams bus{};         ///< bus faults only
-  std::string label;            ///< "fault[2] gnss1 freeze" (logs, summaries)
+  /// fix_degraded: the PGN 129029 method code it states (kNoFixMethod: the receiver's own) and
+  /// the HDOP (NaN: the receiver's own).
+  static constexpr std::uint8_t kNoFixMethod = 0xFFU;
+  std::uint8_t fix_method{kNoFixMethod};
+  double fix_hdop{std::numeric_limits<double>::quiet_NaN()};
+  std::uint8_t address{0U};  ///< address_change, address_taken: the address it moves to
+  BusFaultParams bus{};      ///< bus faults only
+  std::string label;         ///< "fault[2] gnss1 freeze" (logs, summaries)
 
   [[nodiscard]] double end_s() const { return start_s + duration_s; }
   [[nodiscard]] bool active_at(double t_s) const { return t_s >= start_s && t_s < end_s(); }

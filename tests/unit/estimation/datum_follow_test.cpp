@@ -276,5 +276,44 @@ TEST(FixQuality, AFixTheReceiverDegradesIsRejected) {
   EXPECT_EQ(e.init(cfg), Status::kInvalidArgument);  // nothing accepted: refused
 }
 
+// The stated HDOP above the nominal scales the fix's sigma (issue 14): HDOP 3 over nominal 1
+// weighs 1/9; a nominal beyond max_hdop, or below 0.5, is refused.
+TEST(FixQuality, AFixWithALargerHdopWeighsLess) {
+  EstimatorConfig cfg = follow_config(0.0);
+  cfg.fix_quality.max_hdop = 5.0;
+  cfg.fix_quality.nominal_hdop = 1.0;
+  Truth truth;
+  ASSERT_EQ(truth.start.init(cfg.origin_lat_rad, cfg.origin_lon_rad), Status::kOk);
+  Estimator e;
+  ASSERT_EQ(e.init(cfg), Status::kOk);
+  EstimatorOutput out;
+  const auto h_ns = static_cast<TimeNs>(std::llround(cfg.observer.period_s * 1e9));
+  auto run = [&](int from, int to, double hdop) {
+    for (int k = from; k < to; ++k) {
+      EstimatorInput in = input(cfg, truth, k * h_ns, k, false);
+      for (std::size_t r = 0; r < cfg.position_count; ++r) {
+        in.position[r].quality_known = true;
+        in.position[r].method = 2U;
+        in.position[r].hdop_valid = true;
+        in.position[r].hdop = r == 0U ? hdop : 0.8;
+      }
+      ASSERT_EQ(e.step(in, out), Status::kOk);
+    }
+  };
+  run(0, 50, 0.9);  // below the nominal: the nominal weight
+  const double w0 = e.positions().weight(0) / e.positions().weight(1);
+  run(50, 100, 3.0);
+  const double w3 = e.positions().weight(0) / e.positions().weight(1);
+  EXPECT_EQ(e.positions().state(0), ReferenceState::kAccepted);
+  EXPECT_NEAR(w3 / w0, 1.0 / 9.0, 0.02);
+  EXPECT_LT(e.positions().information_ratio(), 1.0);
+  cfg.fix_quality.nominal_hdop = 6.0;
+  EXPECT_EQ(e.init(cfg), Status::kInvalidArgument);
+  cfg.fix_quality.nominal_hdop = 0.3;
+  EXPECT_EQ(e.init(cfg), Status::kInvalidArgument);
+  cfg.fix_quality.nominal_hdop = 0.0;  // off
+  EXPECT_EQ(e.init(cfg), Status::kOk);
+}
+
 }  // namespace
 }  // namespace dp::estimation

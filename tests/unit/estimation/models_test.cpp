@@ -3,8 +3,8 @@
 #include <Eigen/LU>
 
 #include "firmware/estimation/fluid_memory.hpp"
-#include "firmware/vessel/default_vessel.hpp"
 #include "firmware/estimation/wind_model.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 
 namespace {
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace {
@@ -39,6 +40,41 @@ TEST(ReferenceSet, MedianVotingRejectsTheOneThatLies) {
   EXPECT_EQ(refs.state(0), ReferenceState::kAccepted);
   EXPECT_NEAR(fused.x(), 0.0, 1e-3);  // weighted mean of the two that agree
   EXPECT_EQ(refs.counters().vote_rejects.value(), 1U);
+}
+
+// Issue 14: a sender that states less accuracy (a GNSS's HDOP over the nominal) weighs
+// 1 / (sigma s)^2; the information ratio says how much of the nominal the fix carries; a scale
+// below 1 or not finite counts as 1 (no sender raises its own weight).
+TEST(ReferenceSet, AStatedAccuracyScalesTheWeightAndTheInformation) {
+  PositionReferences refs;
+  std::array<ReferenceConfig, kMaxReferences> cfg{};
+  for (ReferenceConfig& c : cfg) {
+    c.jump_gate = 100.0;
+    c.vote_gate = 100.0;
+    c.variance_gain = 1e-9;  // the deviation term out of the way: the stated sigma alone
+  }
+  ASSERT_EQ(refs.init(3, cfg), Status::kOk);
+  Vector2 fused;
+  double var = 0.0;
+  auto s = samples(1, {0.0, 0.0}, {0.0, 0.0}, {1.0, 0.0});
+  s[2].sigma_scale = 4.0;
+  ASSERT_TRUE(refs.update(1, s, {0, 0}, fused, var));
+  EXPECT_NEAR(refs.weight(2) / refs.weight(0), 1.0 / 16.0, 1e-6);
+  EXPECT_NEAR(fused.x(), (1.0 / 16.0) / (2.0 + 1.0 / 16.0), 1e-6);
+  EXPECT_NEAR(refs.information_ratio(), (2.0 + 1.0 / 16.0) / 3.0, 1e-9);
+  // Only the poor one fresh: the fix carries a sixteenth.
+  s = samples(2, {0.0, 0.0}, {0.0, 0.0}, {1.0, 0.0});
+  s[0].fresh = s[1].fresh = false;
+  s[2].sigma_scale = 4.0;
+  ASSERT_TRUE(refs.update(2, s, {0, 0}, fused, var));
+  EXPECT_NEAR(refs.information_ratio(), 1.0 / 16.0, 1e-12);
+  for (const double no_raise : {0.5, std::nan(""), -2.0}) {
+    s = samples(3, {0.0, 0.0}, {0.0, 0.0}, {1.0, 0.0});
+    s[2].sigma_scale = no_raise;
+    ASSERT_TRUE(refs.update(3, s, {0, 0}, fused, var));
+    EXPECT_NEAR(refs.weight(2) / refs.weight(0), 1.0, 1e-6) << no_raise;
+    EXPECT_EQ(refs.information_ratio(), 1.0) << no_raise;
+  }
 }
 
 TEST(ReferenceSet, HeadingVotingWrapsAroundNorth) {

@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "firmware/estimation/estimator.hpp"
-#include "firmware/vessel/default_vessel.hpp"
 #include "firmware/estimation/wind_model.hpp"
+#include "firmware/vessel/default_vessel.hpp"
 
 namespace dp::estimation {
 namespace {
@@ -26,8 +26,8 @@ EstimatorOutput run(const EstimatorConfig& cfg, int periods, int step_at = 1 << 
     in.now_ns = k * h_ns;
     const double wiggle = (k % 2 == 0 ? 1.0 : -1.0) * 1e-9;
     for (std::size_t r = 0; r < cfg.position_count; ++r) {
-      in.position[r] = PositionFix{true, in.now_ns, cfg.origin_lat_rad + wiggle,
-                                   cfg.origin_lon_rad - wiggle};
+      in.position[r] =
+          PositionFix{true, in.now_ns, cfg.origin_lat_rad + wiggle, cfg.origin_lon_rad - wiggle};
     }
     for (std::size_t r = 0; r < cfg.heading_count; ++r) {
       in.heading[r] = HeadingMeasurement{true, in.now_ns, wiggle};

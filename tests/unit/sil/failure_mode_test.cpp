@@ -297,6 +297,52 @@ TEST(FailureModePair, TwoReferencesThatDisagreeAreFlagged) {
   EXPECT_LE(excursion_m, 5.0);
 }
 
+// GNSS quality feeds the weighting (issue 14): GNSS 1 1.2 m off (under the vote gate, so it is
+// fused), once at its nominal HDOP and once stating HDOP 4 (below fix_max_hdop 5; with
+// fix_nominal_hdop 1 its sigma counts x 4: 1/16 of the weight and of the position gain). The bias's
+// effect is the mean east offset of the true position from the setpoint (from 60 s after the
+// fault to the end) against the same run without the bias: at the nominal HDOP against the
+// fault-free run, at HDOP 4 against HDOP 4 alone (de-weighting GNSS 1 leaves the ship on GNSS 2
+// and 3, with their own errors). Measured 2026-12-24: 0.463 m at nominal, 0.119 m at HDOP 4.
+TEST(FailureModePair, AReceiverStatingALargerHdopWeighsLess) {
+  auto mean_east_m = [](const char* file) {
+    auto loaded = load_sil_scenario(std::string(DP_SIL_SCENARIO_DIR) + "/faults/hold_c2_fault.toml",
+                                    {{"faults.file", std::string("\"pairs/") + file + "\""},
+                                     {"simulation.duration_s", "600.0"}});
+    EXPECT_TRUE(loaded.ok()) << loaded.error().message();
+    if (!loaded.ok()) return std::nan("");
+    SilScenario sc = std::move(loaded).value();
+    resolve_firmware_default(sc);
+    RunInfo info;
+    const RunRecord rec = run_dpnode(sc, sc.controller, nullptr, info, {});
+    EXPECT_GE(info.engaged_at_s, 0.0);
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
+      if (rec.time_s[k] >= 360.0) {
+        sum += rec.eta_true[k][1] - rec.setpoint[k][1];
+        ++n;
+      }
+      const bool rejected =
+          (rec.alarms[k] & app::alarm_bit(app::Alarm::kPositionRefRejected)) != 0U;
+      EXPECT_FALSE(rejected) << file << ": GNSS 1 stays in the fusion (" << rec.time_s[k] << " s)";
+      if (rejected) break;
+    }
+    return n > 0 ? sum / n : std::nan("");
+  };
+  const double at_nominal = mean_east_m("gnss1_bias1.toml") - mean_east_m("gnss1_hdop09.toml");
+  const double at_hdop4 = mean_east_m("gnss1_bias1_hdop4.toml") - mean_east_m("gnss1_hdop4.toml");
+  std::printf(
+      "GNSS 1 1.2 m east: the ship follows it by %.3f m at its nominal HDOP, %.3f m "
+      "stating HDOP 4\n",
+      at_nominal, at_hdop4);
+  // Three equal references: about a third of the bias (the ship moves west to put the fused fix
+  // on the setpoint). Stating HDOP 4: well under half of that.
+  EXPECT_LT(at_nominal, -0.3);
+  EXPECT_GT(at_hdop4, 0.4 * at_nominal);
+  EXPECT_LT(at_hdop4, 0.0) << "still fused, with its small say";
+}
+
 // The table has no row for a timeline that does not exist (a renamed file would leave it dead).
 TEST(FailureModeTable, EveryRowNamesATimeline) {
   const std::vector<std::string> names = timelines();

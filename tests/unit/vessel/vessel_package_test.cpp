@@ -362,6 +362,12 @@ std::vector<BadCase> bad_cases() {
        },
        Status::kInvalidArgument,
        {"estimation.json: field 'fix_accepted_methods[1]'", "unknown method \"autonomous\""}});
+  v.push_back({"fix_nominal_hdop_above_max",
+               [](const PackageCopy& p) {
+                 p.edit("estimation.json", [](json& d) { d["fix_nominal_hdop"]["value"] = 6.0; });
+               },
+               Status::kInvalidArgument,
+               {"estimation.json: field 'fix_nominal_hdop'", "0.5..fix_max_hdop"}});
   v.push_back({"fix_methods_empty",
                [](const PackageCopy& p) {
                  p.edit("estimation.json",
