@@ -1,5 +1,6 @@
 #include "firmware/protocol/gnss_position_data.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -65,6 +66,47 @@ bool gnss_method_from_string(const char* name, GnssMethod& out) noexcept {
     }
   }
   return false;
+}
+
+Status encode_gnss_position_data(
+    const GnssPositionData& in, const GnssFixTime& time,
+    std::array<std::uint8_t, kGnssPositionDataFixedBytes>& out) noexcept {
+  if (!(time.seconds_of_day >= 0.0 && time.seconds_of_day < 86400.0) ||
+      (in.position_valid &&
+       !(std::fabs(in.latitude_deg) <= 90.0 && std::fabs(in.longitude_deg) <= 180.0))) {
+    return Status::kInvalidArgument;
+  }
+  std::array<std::uint8_t, kGnssPositionDataFixedBytes> d{};
+  d.fill(0xFFU);  // not available, reserved bits 1
+  auto put = [&d](std::size_t at, std::size_t bytes, std::uint64_t v) noexcept {
+    for (std::size_t b = 0U; b < bytes; ++b) {
+      d[at + b] = static_cast<std::uint8_t>(v >> (8U * b));
+    }
+  };
+  constexpr std::uint64_t kNa64 = 0x7FFF'FFFF'FFFF'FFFFULL;
+  d[0] = in.sid;
+  put(1U, 2U, time.days_since_1970);
+  put(3U, 4U, static_cast<std::uint64_t>(std::llround(time.seconds_of_day * 1e4)));
+  put(7U, 8U,
+      in.position_valid ? static_cast<std::uint64_t>(std::llround(in.latitude_deg * 1e16)) : kNa64);
+  put(15U, 8U,
+      in.position_valid ? static_cast<std::uint64_t>(std::llround(in.longitude_deg * 1e16))
+                        : kNa64);
+  put(23U, 8U, kNa64);  // altitude
+  d[31] =
+      static_cast<std::uint8_t>((in.gnss_type & 0x0FU) | (static_cast<unsigned>(in.method) << 4U));
+  d[32] = static_cast<std::uint8_t>(0xFCU | (in.integrity & 0x03U));
+  d[33] = in.satellites_valid ? in.satellites : 0xFFU;
+  put(34U, 2U,
+      in.hdop_valid ? static_cast<std::uint64_t>(std::llround(in.hdop * 100.0)) & 0xFFFFU
+                    : 0x7FFFU);
+  put(36U, 2U,
+      in.pdop_valid ? static_cast<std::uint64_t>(std::llround(in.pdop * 100.0)) & 0xFFFFU
+                    : 0x7FFFU);
+  put(38U, 4U, 0x7FFF'FFFFU);  // geoidal separation
+  d[42] = 0U;                  // no reference stations
+  out = d;
+  return Status::kOk;
 }
 
 Status decode_gnss_position_data(const FastPacket& packet, GnssPositionData& out) noexcept {

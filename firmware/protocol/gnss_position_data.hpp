@@ -10,6 +10,7 @@
 // "Not available" is the field's largest positive value (0x7F.. signed, 0xFF.. unsigned).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -64,6 +65,21 @@ struct GnssPositionData {
   double pdop{0.0};
   std::uint8_t reference_stations{0U};
 };
+
+/// When the fix was taken, for the encoder (the decoder does not need it).
+struct GnssFixTime {
+  std::uint16_t days_since_1970{0U};
+  double seconds_of_day{0.0};  ///< 0 <= s < 86400, at 1e-4 s
+};
+
+/// Encodes PGN 129029's 43 bytes (no reference stations): the fields of `in` that are valid,
+/// "not available" for the rest and for altitude and geoidal separation (not carried by
+/// GnssPositionData), reserved bits 1. The layout the decoder reads, so a sender (the plant)
+/// and the firmware share it. kInvalidArgument for a time of day outside 0..86400 s or a
+/// position outside +-90 / +-180 deg. O(1).
+[[nodiscard]] Status encode_gnss_position_data(
+    const GnssPositionData& in, const GnssFixTime& time,
+    std::array<std::uint8_t, kGnssPositionDataFixedBytes>& out) noexcept;
 
 /// Decodes a reassembled PGN 129029. kInvalidArgument if the packet is another PGN, shorter
 /// than 43 bytes, or shorter than its reference-station list says; kOk otherwise (fields the

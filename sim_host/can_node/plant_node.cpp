@@ -595,33 +595,28 @@ void PlantNode::publish_gnss_quality(std::size_t i, const plant::GnssSample& g, 
     return;
   }
   next_quality_ns_[i] = now_ns + cfg_.gnss_quality_period_ns;
-  // PGN 129029 (firmware/protocol/gnss_position_data.hpp has the layout): 43 bytes, no
-  // reference stations; altitude, PDOP and geoidal separation "not available".
-  std::array<std::uint8_t, protocol::kGnssPositionDataFixedBytes> d{};
-  d.fill(0xFFU);
-  auto put = [&d](std::size_t at, std::size_t bytes, std::uint64_t v) {
-    for (std::size_t b = 0U; b < bytes; ++b) {
-      d[at + b] = static_cast<std::uint8_t>(v >> (8U * b));
-    }
-  };
-  d[0] = quality_sid_[i];
+  // PGN 129029 through the firmware's encoder (the layout the decoder reads): no reference
+  // stations; altitude, PDOP and geoidal separation "not available".
+  protocol::GnssPositionData q{};
+  q.sid = quality_sid_[i];
   quality_sid_[i] = static_cast<std::uint8_t>((quality_sid_[i] + 1U) % 253U);
-  const double day_s = std::fmod(std::max(g.time_s, 0.0), 86400.0);
-  put(1U, 2U, 20'000U);  // days since 1970 (2024-10-04): the plant has no calendar
-  put(3U, 4U, static_cast<std::uint64_t>(std::llround(day_s * 1e4)));
-  put(7U, 8U, static_cast<std::uint64_t>(std::llround(g.latitude_deg * 1e16)));
-  put(15U, 8U, static_cast<std::uint64_t>(std::llround(g.longitude_deg * 1e16)));
-  put(23U, 8U, 0x7FFF'FFFF'FFFF'FFFFULL);
-  const std::uint8_t method = faults_.gnss_method(i, g.time_s, cfg_.gnss_method);
-  d[31] = static_cast<std::uint8_t>(static_cast<unsigned>(method) << 4U);  // type 0: GPS
-  d[32] = 0xFCU;  // integrity 0: no checking
-  d[33] = cfg_.gnss_satellites;
-  put(34U, 2U,
-      static_cast<std::uint64_t>(
-          std::llround(faults_.gnss_hdop(i, g.time_s, cfg_.gnss_hdop) * 100.0)));
-  put(36U, 2U, 0x7FFFU);
-  put(38U, 4U, 0x7FFF'FFFFU);
-  d[42] = 0U;
+  q.position_valid = true;
+  q.latitude_deg = g.latitude_deg;
+  q.longitude_deg = g.longitude_deg;
+  q.gnss_type = 0U;  // GPS
+  q.method = static_cast<protocol::GnssMethod>(faults_.gnss_method(i, g.time_s, cfg_.gnss_method));
+  q.integrity = 0U;  // no checking
+  q.satellites_valid = true;
+  q.satellites = cfg_.gnss_satellites;
+  q.hdop_valid = true;
+  q.hdop = faults_.gnss_hdop(i, g.time_s, cfg_.gnss_hdop);
+  // 2024-10-04 (day 20 000 since 1970): the plant has no calendar.
+  const protocol::GnssFixTime when{20'000U, std::fmod(std::max(g.time_s, 0.0), 86400.0)};
+  std::array<std::uint8_t, protocol::kGnssPositionDataFixedBytes> d{};
+  if (protocol::encode_gnss_position_data(q, when, d) != Status::kOk) {
+    counters_.encode_failures.increment();
+    return;
+  }
   protocol::FastPacketFrames frames{};
   const std::size_t n =
       protocol::split_fast_packet(quality_sequence_[i], d.data(), d.size(), frames);

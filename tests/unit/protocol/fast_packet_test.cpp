@@ -3,6 +3,7 @@
 // 39.0700875 N 76.4640319 W, GPS+SBAS, DGNSS fix, 18 satellites, HDOP 0.65).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 
@@ -68,6 +69,44 @@ TEST(FastPacket, SplitsAndReassemblesTheReceiversPacket) {
   EXPECT_NEAR(d.hdop, 0.65, 1e-12);
   EXPECT_FALSE(d.pdop_valid);  // 0x7fff: not available
   EXPECT_EQ(d.reference_stations, 0U);
+}
+
+// The encoder writes what the decoder reads: the receiver's packet from its decoded fields and
+// its date and time (2017-04-15 = day 17271, 14:57:56.895) is the same 43 bytes, latitude and
+// longitude aside (1e-16 deg is finer than a double carries: equal to 1e-9 deg).
+TEST(GnssPositionData, EncoderWritesTheLayoutTheDecoderReads) {
+  FastPacket p{};
+  p.pgn = kPgnGnssPositionData;
+  p.length = kCanboat129029.size();
+  std::copy(kCanboat129029.begin(), kCanboat129029.end(), p.data.begin());
+  GnssPositionData d{};
+  ASSERT_EQ(decode_gnss_position_data(p, d), Status::kOk);
+  std::array<std::uint8_t, kGnssPositionDataFixedBytes> out{};
+  ASSERT_EQ(encode_gnss_position_data(d, GnssFixTime{17271U, 53876.895}, out), Status::kOk);
+  for (std::size_t b = 0; b < out.size(); ++b) {
+    if (b >= 7U && b < 23U) continue;  // latitude, longitude
+    EXPECT_EQ(out[b], kCanboat129029[b]) << "byte " << b;
+  }
+  FastPacket back = p;
+  std::copy(out.begin(), out.end(), back.data.begin());
+  GnssPositionData e{};
+  ASSERT_EQ(decode_gnss_position_data(back, e), Status::kOk);
+  EXPECT_NEAR(e.latitude_deg, d.latitude_deg, 1e-9);
+  EXPECT_NEAR(e.longitude_deg, d.longitude_deg, 1e-9);
+  // Not available stays not available; nonsense is refused.
+  d.hdop_valid = false;
+  d.satellites_valid = false;
+  d.position_valid = false;
+  ASSERT_EQ(encode_gnss_position_data(d, GnssFixTime{}, out), Status::kOk);
+  std::copy(out.begin(), out.end(), back.data.begin());
+  ASSERT_EQ(decode_gnss_position_data(back, e), Status::kOk);
+  EXPECT_FALSE(e.hdop_valid);
+  EXPECT_FALSE(e.satellites_valid);
+  EXPECT_FALSE(e.position_valid);
+  EXPECT_EQ(encode_gnss_position_data(d, GnssFixTime{0U, 86400.0}, out), Status::kInvalidArgument);
+  d.position_valid = true;
+  d.latitude_deg = 91.0;
+  EXPECT_EQ(encode_gnss_position_data(d, GnssFixTime{}, out), Status::kInvalidArgument);
 }
 
 TEST(FastPacket, TwoSourcesInterleavedAreKeptApart) {
