@@ -66,7 +66,7 @@ Status ThrustAllocator::init(const AllocatorConfig& config) noexcept {
   }
   double p_ref = 0.0;
   for (std::size_t i = 0; i < config.thruster_count; ++i) {
-    if (!valid_thruster(config.thrusters[i])) {
+    if (!valid_thruster(config.thrusters[i]) || config.thrusters[i].failure_group > kMaxThrusters) {
       return Status::kInvalidArgument;
     }
     p_ref = std::max(p_ref, config.thrusters[i].rated_power_W);
@@ -346,7 +346,14 @@ void ThrustAllocator::run_consequence(const Vector3& tau) noexcept {
     if (!available_[i]) {
       case_ok_[i] = true;  // already lost: its failure adds nothing
     } else {
-      case_ok_[i] = steady_state_residual(tau, i) < config_.consequence_relative_residual;
+      // The worst case of unit i: it fails with every unit of its failure group.
+      std::array<bool, kMaxThrusters> out{};
+      const std::uint8_t g = config_.thrusters[i].failure_group;
+      for (std::size_t j = 0; j < count_; ++j) {
+        out[j] = j == i || (g != 0U && config_.thrusters[j].failure_group == g);
+      }
+      case_ok_[i] =
+          steady_state(tau, out).relative_residual < config_.consequence_relative_residual;
       if (!case_ok_[i]) {
         counters_.consequence_failures.increment();
       }

@@ -14,6 +14,8 @@
 //   problem (rate limit not applied to a stop of a failed unit).
 // - Consequence analysis: each step analyses ceil(n * period / consequence_period) single-
 //   failure cases round-robin, so every case is refreshed at least once per consequence_period.
+//   The case of a unit in a failure group (ThrusterConfig::failure_group: one switchboard or
+//   bus segment) loses the whole group: the worst-case failure, not the unit alone.
 #pragma once
 
 #include <array>

@@ -53,6 +53,10 @@ struct ThrusterConfig {
   double rated_power_W{0.0};  ///< power weight w = P / Tmax^2 (quadratic power proxy)
   std::array<ForbiddenSector, kMaxSectors> sectors{};
   std::size_t sector_count{0};
+  /// The units that fail together with this one (issue 13): 0, it fails alone; k in
+  /// 1..kMaxThrusters, it fails with every unit of group k (one switchboard, one bus segment).
+  /// The consequence analysis' case of this unit loses its whole group.
+  std::uint8_t failure_group{0};
 };
 
 struct AllocatorConfig {

@@ -259,7 +259,7 @@ class Estimator {
   Vector2 last_fix_{Vector2::Zero()};  ///< last accepted fused fix (CO, NED m)
   TimeNs last_fix_ns_{0};
   double last_fix_information_{1.0};  ///< PositionFixes::information_ratio of last_fix_
-  double fix_interval_s_{0.1};  ///< interval between the last two fixes (clamped), s
+  double fix_interval_s_{0.1};        ///< interval between the last two fixes (clamped), s
   bool have_fix_{false};
   bool hold_valid_{false};  ///< last_fix_ may still be injected
   double dr_heading_rad_{0.0};

@@ -476,6 +476,8 @@ Status read_thrusters(File& f, const VesselIdentity& hull, allocation::Allocator
   allocation::AllocatorConfig c = a;
   c.thruster_count = list->size();
   std::array<std::string, dp::kMaxThrusters> ids;
+  std::array<std::string, dp::kMaxThrusters> groups;  // group k + 1's name
+  std::size_t group_count = 0U;
   for (std::size_t k = 0U; k < list->size(); ++k) {
     const json& t = (*list)[k];
     const std::string p = "thrusters[" + std::to_string(k) + "]";
@@ -483,10 +485,10 @@ Status read_thrusters(File& f, const VesselIdentity& hull, allocation::Allocator
       f.fail(p, "expected an object");
       return Status::kInvalidArgument;
     }
-    f.only(
-        t, p,
-        {"id", "type", "x_m", "y_m", "z_m", "direction_rad", "min_thrust_N", "max_thrust_N",
-         "rate_N_per_s", "time_constant_s", "slew_rad_per_s", "rated_power_W", "forbidden_sector"});
+    f.only(t, p,
+           {"id", "type", "x_m", "y_m", "z_m", "direction_rad", "min_thrust_N", "max_thrust_N",
+            "rate_N_per_s", "time_constant_s", "slew_rad_per_s", "rated_power_W",
+            "forbidden_sector", "failure_group"});
     allocation::ThrusterConfig& th = c.thrusters[k];
     std::string type;
     if (f.text(t, p, "id", ids[k])) {
@@ -527,6 +529,24 @@ Status read_thrusters(File& f, const VesselIdentity& hull, allocation::Allocator
     (void)f.number(t, p, "time_constant_s", "s", 1e-3, 600.0, th.time_constant_s);
     (void)f.number(t, p, "slew_rad_per_s", "rad/s", 0.0, 10.0, th.slew_rad_per_s);
     (void)f.number(t, p, "rated_power_W", "W", 1.0, kBig, th.rated_power_W);
+    // Optional: the units that fail together (a switchboard, a bus segment), by name.
+    th.failure_group = 0U;
+    if (t.contains("failure_group")) {
+      std::string g;
+      if (f.text(t, p, "failure_group", g)) {
+        if (g.empty()) {
+          f.fail(p + ".failure_group", "expected a name (a switchboard or bus segment)");
+        }
+        std::size_t at = 0U;
+        while (at < group_count && groups[at] != g) {
+          ++at;
+        }
+        if (at == group_count) {
+          groups[group_count++] = g;
+        }
+        th.failure_group = static_cast<std::uint8_t>(at + 1U);
+      }
+    }
     if (f.ok() && th.type == allocation::ThrusterType::kAzimuth && !(th.slew_rad_per_s > 0.0)) {
       f.fail(p + ".slew_rad_per_s", "an azimuth thruster needs a slew rate > 0");
     }

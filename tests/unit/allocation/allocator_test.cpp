@@ -25,6 +25,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr std::size_t kBowTunnel1 = 0;
 constexpr std::size_t kBowAzimuth = 4;
 constexpr std::size_t kMainPort = 5;
+constexpr std::size_t kMainStarboard = 6;
 
 AllocatorConfig paper_config() {
   AllocatorConfig c;
@@ -321,6 +322,33 @@ TEST(Allocator, ConsequenceAlarmWhenSingleFailureLosesPosition) {
   // Demand reduced below the single-failure capability: the alarm clears within a second.
   (void)run(a, Vector3{7.0e5, 0.0, 0.0}, 10);
   EXPECT_FALSE(a.consequence_alarm());
+}
+
+// Failure groups (issue 13): 1000 kN ahead with 700 kN is fine after any single failure (one
+// main and the bow azimuth give 850 kN), but not when both mains hang on one switchboard: the
+// worst-case failure of that group loses the demand, and the case of each main says so; a
+// tunnel's case is unchanged.
+TEST(Allocator, AFailureGroupFailsTogetherInTheConsequenceAnalysis) {
+  const Vector3 tau{7.0e5, 0.0, 0.0};
+  {
+    ThrustAllocator a;
+    ASSERT_EQ(a.init(paper_config()), Status::kOk);
+    (void)run(a, tau, 80);
+    EXPECT_FALSE(a.consequence_alarm()) << "no groups: every single failure holds";
+  }
+  AllocatorConfig c = paper_config();
+  c.thrusters[kMainPort].failure_group = 1U;
+  c.thrusters[kMainStarboard].failure_group = 1U;
+  ThrustAllocator a;
+  ASSERT_EQ(a.init(c), Status::kOk);
+  const AllocationOutput out = run(a, tau, 80);
+  EXPECT_TRUE(out.attainable) << "with every unit, the demand is met";
+  EXPECT_TRUE(a.consequence_alarm());
+  EXPECT_FALSE(a.case_attainable(kMainPort));
+  EXPECT_FALSE(a.case_attainable(kMainStarboard));
+  EXPECT_TRUE(a.case_attainable(kBowTunnel1));
+  c.thrusters[kBowTunnel1].failure_group = dp::kMaxThrusters + 1U;
+  EXPECT_EQ(a.init(c), Status::kInvalidArgument);
 }
 
 }  // namespace

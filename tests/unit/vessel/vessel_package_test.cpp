@@ -432,6 +432,29 @@ TEST(VesselPackageTest, OneAddressInTwoDevicesIsAllowed) {
   EXPECT_NE(r.node.decoder.names[app::kGyroDevice][0], 0U);
 }
 
+// Failure groups (issue 13): thrusters that name one switchboard share a group; the rest fail
+// alone; an empty name is refused.
+TEST(VesselPackageTest, ThrustersOnOneSwitchboardShareAFailureGroup) {
+  PackageCopy p;
+  p.edit("thrusters.json", [](json& d) {
+    d["thrusters"][0]["failure_group"] = "switchboard A";
+    d["thrusters"][2]["failure_group"] = "switchboard B";
+    d["thrusters"][3]["failure_group"] = "switchboard A";
+  });
+  const Loaded r = load(p.dir());
+  ASSERT_EQ(r.status, Status::kOk) << r.error;
+  const auto& t = r.node.allocator.thrusters;
+  EXPECT_EQ(t[0].failure_group, 1U);
+  EXPECT_EQ(t[3].failure_group, 1U);
+  EXPECT_EQ(t[2].failure_group, 2U);
+  EXPECT_EQ(t[1].failure_group, 0U);
+  PackageCopy q;
+  q.edit("thrusters.json", [](json& d) { d["thrusters"][1]["failure_group"] = ""; });
+  const Loaded bad = load(q.dir());
+  EXPECT_EQ(bad.status, Status::kInvalidArgument);
+  EXPECT_NE(bad.error.find("thrusters[1].failure_group"), std::string::npos) << bad.error;
+}
+
 // Each sensor of both packages is bound by its NAME (issue 14), read as written.
 TEST(VesselPackageTest, SensorsAreBoundByName) {
   PackageCopy p;
