@@ -366,6 +366,38 @@ Status sensor_filters(const dp::app::SensorRegistry& sensors, dp::hal::SocketCan
              : Status::kCapacityExceeded;
 }
 
+// --check-vessel: each sensor unit, its expected address and the NAME it is bound to (issue
+// 14), decoded as an integrator reads a device list. Start-up code (printf).
+void print_sensor_bindings(const dp::app::DecoderConfig& d) {
+  const dp::app::SensorRegistry& r = *d.sensors;
+  for (std::size_t k = 0U; k < r.devices.size(); ++k) {
+    for (std::size_t u = 0U; u < r.devices[k].units; ++u) {
+      const std::uint8_t a = d.sources[k][u];
+      if (a == dp::app::kNoSource) {
+        continue;
+      }
+      std::array<char, 24> unit{};
+      (void)dp::programs::format_sensor_unit(k, u, unit.data(), unit.size());
+      const dp::protocol::IsoName n = d.names[k][u];
+      if (n == 0U) {
+        std::printf("sensor %s: address %u, bound by its address only\n", unit.data(),
+                    static_cast<unsigned>(a));
+        continue;
+      }
+      std::array<char, dp::protocol::kIsoNameTextSize> text{};
+      dp::protocol::format_iso_name(n, text);
+      const dp::protocol::IsoNameFields f = dp::protocol::unpack_iso_name(n);
+      std::printf(
+          "sensor %s: address %u until it claims, NAME %s (class %u function %u, manufacturer "
+          "%u, unique number %u, instance %u)\n",
+          unit.data(), static_cast<unsigned>(a), text.data(), static_cast<unsigned>(f.device_class),
+          static_cast<unsigned>(f.device_function), static_cast<unsigned>(f.manufacturer_code),
+          static_cast<unsigned>(f.unique_number),
+          static_cast<unsigned>(f.device_instance_lower | (f.device_instance_upper << 3U)));
+    }
+  }
+}
+
 Status control_filters(dp::hal::SocketCanConfig& c) {
   static_assert(dp::protocol::kIdAlertAcknowledge == (dp::protocol::kIdOperatorCommand | 1U));
   // Mask 0x3FE: 0x100-0x101 and their authenticators 0x500-0x501; 0x3F8 on 0x110: thruster
@@ -995,6 +1027,7 @@ int main(int argc, char** argv) {
         g_cfg.node.limits.max_abs.x(), g_cfg.node.limits.max_abs.y(), g_cfg.node.limits.max_abs.z(),
         bound.x(), bound.y(), bound.z(), g_cfg.node.estimator.origin_lat_rad * dp::kDegPerRad,
         g_cfg.node.estimator.origin_lon_rad * dp::kDegPerRad, datum_mode.data());
+    print_sensor_bindings(g_cfg.node.decoder);
     return 0;
   }
   log_line(kLogInfo, "version %s\n", dp::build_version());

@@ -124,7 +124,10 @@ std::vector<Case> cases() {
                0,
                {},
                {"vessel package ", ": OK", "7 thrusters", "controller nmpc_constrained",
-                "datum 60.00000 deg N, 2.50000 deg E, follows the ship in STANDBY beyond 1000 m"}});
+                "datum 60.00000 deg N, 2.50000 deg E, follows the ship in STANDBY beyond 1000 m",
+                "sensor gnss 1: address 10 until it claims, NAME 0xC0789100FFC186A1 (class 60 "
+                "function 145, manufacturer 2046, unique number 100001, instance 0)",
+                "sensor wind: address 40 until it claims"}});
   v.push_back({"dpfw_check_vessel_bad",
                dpfw,
                "--check-vessel /nonexistent/vessel",
