@@ -63,7 +63,12 @@ void AddressBook::on_claim(const protocol::AddressClaim& c) noexcept {
         continue;
       }
       bound = true;
-      if (no_address) {
+      // No address, or the address of a unit of this device bound by its address only (its
+      // frames and this device's could not be told apart): the unit has none, in conflict.
+      if (no_address || held_by_address(d, c.source)) {
+        if (!no_address) {
+          counters_.ambiguous.increment();
+        }
         sources_[d][u] = kNoSource;
         conflicts_ |= bit(d, u);
         conflict_events_ |= bit(d, u);
@@ -107,6 +112,15 @@ void AddressBook::on_claim(const protocol::AddressClaim& c) noexcept {
     counters_.moves.increment();
     last_move_ = AddressMove{last_move_.sequence + 1U, c.name, from, c.source};
   }
+}
+
+bool AddressBook::held_by_address(std::size_t device, std::uint8_t source) const noexcept {
+  for (std::size_t u = 0U; u < kMaxSensorUnits; ++u) {
+    if (names_[device][u] == 0U && sources_[device][u] == source) {
+      return true;
+    }
+  }
+  return false;
 }
 
 int AddressBook::unit_of(std::size_t device, std::size_t units,

@@ -13,7 +13,9 @@
 //   - a bound NAME that claims the address of another bound unit takes it (the other device
 //     lost the arbitration and will claim elsewhere): the other unit has no address meanwhile,
 //     which is no conflict (its device re-claims within 250 ms, ISO 11783-5).
-// A unit bound by address only (no NAME) keeps its package address: claims cannot move it.
+// A unit bound by address only (no NAME) keeps its package address: claims cannot move it; a
+// bound NAME that claims such a unit's address within the same device gets no address and a
+// conflict (the two units' frames could not be told apart).
 // Fixed storage, no heap; counters never decrease.
 #pragma once
 
@@ -54,11 +56,14 @@ struct NameProblem {
                                              const SensorNames& names) noexcept;
 
 struct AddressBookCounters {
-  EventCounter claims;         ///< every address claim taken
-  EventCounter moves;          ///< a bound NAME claimed a new address (its units moved)
-  EventCounter taken_over;     ///< a bound unit's address claimed by a NAME the package lacks
-  EventCounter cannot_claim;   ///< a bound NAME claimed the null address
-  EventCounter displaced;      ///< a bound unit's address claimed by another bound NAME
+  EventCounter claims;        ///< every address claim taken
+  EventCounter moves;         ///< a bound NAME claimed a new address (its units moved)
+  EventCounter taken_over;    ///< a bound unit's address claimed by a NAME the package lacks
+  EventCounter cannot_claim;  ///< a bound NAME claimed the null address
+  EventCounter displaced;     ///< a bound unit's address claimed by another bound NAME
+  /// A bound NAME claimed the address of a unit of the same device bound by its address only:
+  /// the bound unit gets no address (conflict), the other keeps its package address.
+  EventCounter ambiguous;
   EventCounter other_devices;  ///< claims of unbound NAMES at no bound address (other devices)
 };
 
@@ -107,6 +112,9 @@ class AddressBook {
   }
 
  private:
+  /// A unit of `device` bound by its address only holds `source`. O(units).
+  [[nodiscard]] bool held_by_address(std::size_t device, std::uint8_t source) const noexcept;
+
   SensorSources sources_{};
   SensorNames names_{};
   std::uint32_t conflicts_{0U};

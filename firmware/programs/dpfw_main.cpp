@@ -548,6 +548,7 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   line("address_book", "taken_over", ab.taken_over);
   line("address_book", "cannot_claim", ab.cannot_claim);
   line("address_book", "displaced", ab.displaced);
+  line("address_book", "ambiguous", ab.ambiguous);
   line("address_book", "other_devices", ab.other_devices);
   const dp::app::EncoderCounters& e = n.encoder_counters();
   std::printf("encoder.frames %u\nencoder.clamped %u\nencoder.non_finite %u\n", e.frames.value(),

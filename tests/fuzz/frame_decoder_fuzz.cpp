@@ -3,12 +3,18 @@
 // a raw identifier or one of the DBC's messages (so that the fuzzer reaches the signal decoding
 // and, with a fixed-up CRC and counter, the E2E-accepted paths). Properties checked on every
 // input: every frame offered is counted, and every sample the decoder marks fresh is finite.
+// Address claims (issue 14): the sensors are bound by NAME, and a claim frame may carry one of
+// those NAMEs (mode bit 3), so the address book's moves, takeovers and displacements are
+// reached; after every frame no address is held by two units of one device, and none is the
+// null or global address.
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 
 #include "firmware/app/frame_decoder.hpp"
 #include "firmware/protocol/e2e.hpp"
+#include "firmware/protocol/iso_address_claim.hpp"
 #include "firmware/protocol/message_spec.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
 
@@ -38,6 +44,24 @@ bool finite_inputs(const Inputs& in) {
                         std::isfinite(op.value.heading_rad));
 }
 
+// Within a device, one address is one unit; no unit holds 254 or 255.
+bool addresses_consistent(const dp::app::AddressBook& book) {
+  for (std::size_t d = 0U; d < dp::app::kMaxSensorDevices; ++d) {
+    for (std::size_t u = 0U; u < dp::app::kMaxSensorUnits; ++u) {
+      const std::uint8_t a = book.address(d, u);
+      if (a == dp::protocol::kNullAddress) {
+        return false;
+      }
+      for (std::size_t v = u + 1U; v < dp::app::kMaxSensorUnits; ++v) {
+        if (a != dp::app::kNoSource && a == book.address(d, v)) {
+          return false;
+        }
+      }
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -47,6 +71,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   cfg.sources[dp::app::kMruDevice][0] = 7U;
   cfg.sources[dp::app::kWindDevice][0] = 8U;
   cfg.thruster_count = 6U;
+  constexpr std::array<dp::protocol::IsoName, 4> kNames{
+      0xC0789100FFC186A1ULL, 0xC0789101FFC186A2ULL, 0xC050A000FFC18705ULL, 0xC0788C00FFC18769ULL};
+  cfg.names[dp::app::kGnssDevice] = {kNames[0], kNames[1], 0U};
+  cfg.names[dp::app::kGyroDevice] = {kNames[2], 0U, 0U};
+  cfg.names[dp::app::kMruDevice][0] = kNames[3];
   dp::app::FrameDecoder decoder;
   DP_FUZZ_REQUIRE(decoder.init(cfg) == dp::Status::kOk);
   static Inputs inputs;  // large (heartbeat slots): keep it off the fuzzer's stack
@@ -79,6 +108,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if ((mode & 4U) != 0U) {
         rx.frame.dlc = m.dlc;
       }
+      if (!m.e2e && (mode & 8U) != 0U &&
+          dp::protocol::parse_nmea2000_id(m.id).pgn == dp::protocol::kPgnIsoAddressClaim) {
+        const dp::protocol::IsoName n = kNames[rx.frame.data[0] % kNames.size()];
+        for (std::size_t b = 0U; b < 8U; ++b) {
+          rx.frame.data[b] = static_cast<std::uint8_t>(n >> (8U * b));
+        }
+      }
       if (m.e2e && (mode & 8U) != 0U && rx.frame.dlc >= 2U) {
         counter = static_cast<std::uint8_t>((counter + 1U) & 0x0FU);
         rx.frame.data[1] = static_cast<std::uint8_t>((rx.frame.data[1] & 0xF0U) | counter);
@@ -93,6 +129,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ++offered;
     decoder.poll(now);
     DP_FUZZ_REQUIRE(finite_inputs(inputs));
+    DP_FUZZ_REQUIRE(addresses_consistent(decoder.address_book()));
   }
   DP_FUZZ_REQUIRE(decoder.counters().frames.value() == offered);
   return 0;

@@ -101,6 +101,25 @@ TEST(AddressBook, AStrangerAtASensorsAddressIsAConflictUntilTheSensorClaimsAgain
   EXPECT_EQ(b.conflicts(), 0U);
 }
 
+// Found by the decoder's fuzz target: a bound NAME claiming the address of a unit of the same
+// device bound by its address only would leave one address on two units. It gets none instead,
+// in conflict; the address-bound unit keeps its package address.
+TEST(AddressBook, ABoundDeviceAtAnAddressBoundUnitsAddressIsAConflict) {
+  Bus s;
+  s.sources[kGnssDevice][2] = 12;  // gnss 3: bound by its address only
+  AddressBook b;
+  ASSERT_EQ(b.init(s.sources, s.names), Status::kOk);
+  b.on_claim({12, kGnss1});
+  EXPECT_EQ(b.address(kGnssDevice, 0), kNoSource);
+  EXPECT_EQ(b.unit_of(kGnssDevice, 3, 12), 2);
+  EXPECT_EQ(b.conflicts(), 1U << sensor_unit_bit(kGnssDevice, 0));
+  EXPECT_EQ(b.counters().ambiguous.value(), 1U);
+  EXPECT_EQ(b.counters().moves.value(), 0U);
+  b.on_claim({13, kGnss1});  // elsewhere: its role back
+  EXPECT_EQ(b.unit_of(kGnssDevice, 3, 13), 0);
+  EXPECT_EQ(b.conflicts(), 0U);
+}
+
 TEST(AddressBook, ADeviceThatCannotClaimIsAConflict) {
   Bus s;
   AddressBook b;
