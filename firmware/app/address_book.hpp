@@ -103,9 +103,6 @@ class AddressBook {
   }
   [[nodiscard]] const AddressMove& last_move() const noexcept { return last_move_; }
   [[nodiscard]] const AddressBookCounters& counters() const noexcept { return counters_; }
-  [[nodiscard]] bool bound_by_name(std::size_t device, std::size_t unit) const noexcept {
-    return name(device, unit) != 0U;
-  }
   /// The NAME a unit is bound to; 0 if by address only. O(1).
   [[nodiscard]] protocol::IsoName name(std::size_t device, std::size_t unit) const noexcept {
     return device < kMaxSensorDevices && unit < kMaxSensorUnits ? names_[device][unit] : 0U;
