@@ -43,13 +43,15 @@ enum class Alarm : std::uint8_t {
   kPositionRefsDisagree = 30,   ///< two usable position references disagree: none can be voted out
   kHeadingRefsDisagree = 31,    ///< two usable heading sensors disagree: none can be voted out
   kSensorAddressConflict = 32,  ///< a sensor's address taken by an unknown NAME, or it cannot claim
+  kControllerTakeover = 33,     ///< this standby took over: the other controller fell silent or faulty
+  kStandbyControllerLost = 34,  ///< redundant pair: the standby controller is silent or faulty
 };
 
-/// The alarm bits: DpStatus carries 40 (ActiveAlarms 0-31, ActiveAlarmsHigh 32-39); bits 33-39
+/// The alarm bits: DpStatus carries 40 (ActiveAlarms 0-31, ActiveAlarmsHigh 32-39); bits 35-39
 /// are free for new alarms (a further one beyond 39 needs another field). Every alarm below
 /// kAlarmCount has a name, a priority and a reaction.
 inline constexpr std::size_t kAlarmBits = 40U;
-inline constexpr std::size_t kAlarmCount = 33U;
+inline constexpr std::size_t kAlarmCount = 35U;
 static_assert(kAlarmCount <= kAlarmBits, "DpStatus carries kAlarmBits alarms");
 
 /// A set of alarms, bit k = Alarm k (the DpStatus fields side by side).
@@ -129,6 +131,10 @@ using AlarmMask = std::uint64_t;
       return "heading_refs_disagree";
     case Alarm::kSensorAddressConflict:
       return "sensor_address_conflict";
+    case Alarm::kControllerTakeover:
+      return "controller_takeover";
+    case Alarm::kStandbyControllerLost:
+      return "standby_controller_lost";
   }
   return "unknown";
 }
@@ -220,6 +226,8 @@ enum class AlertPriority : std::uint8_t { kAlarm = 1, kWarning = 2, kCaution = 3
     case Alarm::kOperatorHeartbeatLost:
     case Alarm::kSaturation:  // no thruster to allocate to while the bus is down
       return alarm_bit(Alarm::kControlBusDown);
+    case Alarm::kStandbyControllerLost:  // the controller that failed was the other one
+      return alarm_bit(Alarm::kControllerTakeover);
     default:
       return 0U;
   }

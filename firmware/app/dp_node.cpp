@@ -124,6 +124,10 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
       !(cfg.estimator.datum_follow_m > cfg.setpoint.max_distance_m)) {
     return fail("estimator.datum_follow_m (must exceed setpoint.max_distance_m)");
   }
+  RedundancyArbiter arbiter_probe{};
+  if (arbiter_probe.init(cfg.redundancy, cfg.period_ns) != Status::kOk) {
+    return fail("redundancy (instance, peer_timeout, listen)");
+  }
   WindCheck wind_probe{};
   if (wind_probe.init(cfg.wind_check) != Status::kOk) {
     return fail("wind_check");
@@ -156,6 +160,11 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   // From here on the node's own copy, with the one period pushed into the modules.
   cfg_ = cfg;
   apply_control_period(cfg_);
+  // A pair: the decoder takes the peer's state (and the datum the active one sends).
+  cfg_.decoder.peer_state_id =
+      cfg_.redundancy.enabled
+          ? protocol::kIdDpRedundancyBase + (1U - std::uint32_t{cfg_.redundancy.instance})
+          : 0U;
   const DpNodeConfig& c = cfg_;
   auto refuse = [this](const char* part) noexcept {
     refused_part_ = part;
@@ -171,6 +180,16 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
       dpfw_signer_.init(c.security.dpfw_key) != Status::kOk) {
     return refuse("security (keys, freshness window)");
   }
+  const std::array<std::uint32_t, 1> peer_ids{c.decoder.peer_state_id};
+  if (c.redundancy.enabled &&
+      peer_auth_.init(c.security.dpfw_key, peer_ids, c.security.verifier) != Status::kOk) {
+    return refuse("security (the peer's state)");
+  }
+  if (arbiter_.init(c.redundancy, c.period_ns) != Status::kOk) {
+    return refuse("redundancy");
+  }
+  commanding_ = !c.redundancy.enabled;
+  peer_mismatch_cycles_ = 0U;
   if (estimator_.init(c.estimator) != Status::kOk) {
     return refuse("estimator (observer, fluid memory at this period, references, lever arms)");
   }
@@ -297,16 +316,43 @@ void DpNode::drain(hal::CanBus& bus, protocol::Bus which, EventCounter& counter)
 // only with a verified authenticator (rx is then the verified data frame); a frame on an
 // identifier only this node sends is an impostor. true: decode rx. O(pending x dlc).
 bool DpNode::authenticate(hal::CanRxFrame& rx) noexcept {
-  if (!rx.frame.extended) {
-    const std::uint32_t id = rx.frame.id & ~protocol::kIdAuthOffset;
-    if (id >= protocol::kIdThrusterCommandBase &&
-        id < protocol::kIdThrusterCommandBase + dp::kMaxThrusters) {
-      counters_.impostor_frames.increment();
-      auth_rejected_units_ |= std::uint32_t{1U} << 2U;  // the thruster-command stream
+  if (!rx.frame.extended && take_peer_output(rx)) {
+    // Only the DpDatum of the active peer goes on, to the decoder (a standby takes its datum).
+    if (rx.frame.id != protocol::kIdDpDatum) {
       return false;
     }
   }
-  return operator_auth_.admit(rx, freshness_now_ns_);
+  if (!operator_auth_.admit(rx, freshness_now_ns_)) {
+    return false;
+  }
+  return !cfg_.redundancy.enabled || peer_auth_.admit(rx, freshness_now_ns_);
+}
+
+bool DpNode::take_peer_output(const hal::CanRxFrame& rx) noexcept {
+  const bool authenticator = (rx.frame.id & protocol::kIdAuthOffset) != 0U;
+  const std::uint32_t id = rx.frame.id & ~protocol::kIdAuthOffset;
+  const bool command = id >= protocol::kIdThrusterCommandBase &&
+                       id < protocol::kIdThrusterCommandBase + dp::kMaxThrusters;
+  const bool report = !authenticator && id >= protocol::kIdDpStatus && id <= protocol::kIdDpDatum;
+  if (!command && !report) {
+    return false;
+  }
+  if (cfg_.redundancy.enabled && !commanding_) {
+    // The active peer's: its stream continues here in sequence if this node takes over.
+    if (!authenticator) {
+      (void)encoder_.follow(id, static_cast<std::uint8_t>(rx.frame.data[1] & 0x0FU));
+    }
+    counters_.peer_frames_followed.increment();
+    return true;
+  }
+  if (command) {
+    // A frame on an identifier only this node sends while it commands: another node is using
+    // dpfw's identity (or both of a pair command: the arbiter resolves that on their states).
+    counters_.impostor_frames.increment();
+    auth_rejected_units_ |= std::uint32_t{1U} << 2U;  // the thruster-command stream
+    return true;
+  }
+  return false;  // a report: the decoder counts it (not_for_us)
 }
 
 void DpNode::build_estimator_input(TimeNs now_ns) noexcept {
@@ -412,7 +458,8 @@ void DpNode::update_thrusters(TimeNs now_ns) noexcept {
     Slot<ThrusterFeedback>& s = inputs_.thruster[k];
     const bool fb_ok = feedback_ok_[k];
     const bool fault = fb_ok && (s.value.fault || !s.value.ready);
-    monitor_.update(k, sent_thruster_[k], fb_ok && !fault, s.value, now_ns);
+    // A standby sent nothing: nothing to compare (re-seeded when it commands).
+    monitor_.update(k, sent_thruster_[k], fb_ok && !fault && commanding_, s.value, now_ns);
     const bool avail = fb_ok && !fault && !monitor_.mismatch(k);
     s.fresh = false;
     if (avail != available_[k]) {
@@ -664,6 +711,12 @@ void DpNode::make_outputs(const DemandStage& dem, AlarmMask alarms) noexcept {
   outputs_.command_echo = command_echo_;
   command_taken_ = false;
   outputs_.setpoint = SetpointReport{setpoint_raw_.x(), setpoint_raw_.y(), setpoint_raw_.z()};
+  RedundancyReport& red = outputs_.redundancy;  // .healthy: the arbitration stage's
+  red.role = arbiter_.role();
+  red.engaged = engaged;
+  red.setpoint_north_m = setpoint_raw_.x();
+  red.setpoint_east_m = setpoint_raw_.y();
+  red.setpoint_heading_rad = setpoint_raw_.z();
   for (std::size_t k = 0U; k < dp::kMaxThrusters; ++k) {
     ThrusterCommand& c = outputs_.thruster[k];
     c = ThrusterCommand{};
@@ -700,6 +753,28 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
   std::uint32_t sent = 0U;
   hal::CanFrame f{};
   auto send = [&](Status encoded) noexcept { return send_control(encoded, f, deadline, sent); };
+  if (cfg_.redundancy.enabled) {
+    // Every cycle, whatever the role, signed: the peer acts on it (a forged state could make
+    // the active one yield).
+    const Status encoded = encoder_.redundancy(cfg_.redundancy.instance, outputs_.redundancy, f);
+    hal::CanFrame auth{};
+    if (encoded == Status::kOk && dpfw_signer_.sign(f, freshness_now_ns_, auth) != Status::kOk) {
+      counters_.auth_sign_failures.increment();
+    } else if (send(encoded)) {
+      (void)send_control(Status::kOk, auth, deadline, sent);
+    }
+    commanding_ = arbiter_.role() == RedundancyRole::kActive;
+    if (!commanding_) {
+      // Listening or standby: nothing else goes out on the control bus (the active one's
+      // frames are the panel's and the drives'); the sensor bus's claim request still does.
+      counters_.standby_cycles.increment();
+      send_claim_request(deadline);
+      (void)control_bus_->flush(now_ns);
+      (void)sensor_bus_->flush(now_ns);
+      telemetry_.frames_sent = sent;
+      return;
+    }
+  }
   for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
     // Each command is followed by its authenticator; the drive acts on the pair only. Signed at
     // the cycle's freshness time (read once, in take_snapshot).
@@ -734,22 +809,27 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
     --version_countdown_;
   }
   send(FrameEncoder::heartbeat(protocol::kNodeDpfw, 5U, f));
-  if (claim_request_pending_) {
-    // ISO request for the address claim, from the null address (dpfw claims none: it only
-    // listens on the sensor bus), to every device; once, in the first cycle.
-    claim_request_pending_ = false;
-    hal::CanFrame q{};
-    if (protocol::encode_iso_request(protocol::kPgnIsoAddressClaim, protocol::kNullAddress,
-                                     protocol::kGlobalAddress, q) != Status::kOk ||
-        sensor_bus_->send(q, deadline) != Status::kOk) {
-      counters_.tx_send_failures.increment();
-    } else {
-      counters_.claim_requests_sent.increment();
-    }
-  }
+  send_claim_request(deadline);
   (void)control_bus_->flush(now_ns);  // kWouldBlock: the rest goes next flush, by deadline
   (void)sensor_bus_->flush(now_ns);
   telemetry_.frames_sent = sent;
+}
+
+void DpNode::send_claim_request(TimeNs deadline) noexcept {
+  if (!claim_request_pending_) {
+    return;
+  }
+  // ISO request for the address claim, from the null address (dpfw claims none: it only
+  // listens on the sensor bus), to every device; once, in the first cycle.
+  claim_request_pending_ = false;
+  hal::CanFrame q{};
+  if (protocol::encode_iso_request(protocol::kPgnIsoAddressClaim, protocol::kNullAddress,
+                                   protocol::kGlobalAddress, q) != Status::kOk ||
+      sensor_bus_->send(q, deadline) != Status::kOk) {
+    counters_.tx_send_failures.increment();
+  } else {
+    counters_.claim_requests_sent.increment();
+  }
 }
 
 // Stage 1: frames in, decoded into Inputs; E2E timeouts; each thruster's feedback verdict; the
@@ -760,6 +840,12 @@ void DpNode::take_snapshot(TimeNs now_ns) noexcept {
   drain(*control_bus_, protocol::Bus::kControl, counters_.rx_control_frames);
   operator_auth_.poll(now_ns);
   auth_rejected_units_ |= operator_auth_.take_rejections();
+  if (cfg_.redundancy.enabled) {
+    peer_auth_.poll(now_ns);
+    if (peer_auth_.take_rejections() != 0U) {
+      auth_rejected_units_ |= std::uint32_t{1U} << 3U;  // the pair's states
+    }
+  }
   decoder_.poll(now_ns);
   const bool control_up = bus_up(*control_bus_);
   for (std::size_t k = 0U; k < dp::kMaxThrusters; ++k) {
@@ -814,6 +900,81 @@ void DpNode::update_modes(TimeNs now_ns) noexcept {
   if (!modes_.engaged()) {
     setpoint_raw_ = est_out_.eta;  // STANDBY: the display shows the estimate as the setpoint
   }
+}
+
+// Stage 3b, a redundant pair: the role of this cycle, and a standby holds what the active one
+// holds. O(1).
+void DpNode::arbitrate(TimeNs now_ns, const EstimateStage& est) noexcept {
+  if (!cfg_.redundancy.enabled) {
+    return;
+  }
+  // Healthy: this instance could hold the ship now (what the peer's takeover decision reads).
+  const bool healthy = est.valid && controller_ok_ && allocation_ok_ && health_.control_bus_up &&
+                       health_.thrusters_available > 0U;
+  (void)arbiter_.step(now_ns, inputs_.peer, healthy);
+  outputs_.redundancy.healthy = healthy;
+  follow_peer(now_ns);
+}
+
+void DpNode::follow_peer(TimeNs now_ns) noexcept {
+  const PeerState& p = inputs_.peer.value;
+  if (arbiter_.role() != RedundancyRole::kStandby || !arbiter_.peer_alive() ||
+      p.role != RedundancyRole::kActive) {
+    peer_mismatch_cycles_ = 0U;
+    return;
+  }
+  // The active one's datum (DpDatum, once a second; on the 1e-5 deg grid both keep).
+  const Slot<DatumSample>& d = inputs_.peer_datum;
+  const estimation::LocalFrame& own = estimator_.frame();
+  const bool datum_differs =
+      d.ever() && now_ns - d.received_ns <= 3 * kNsPerS &&
+      (std::abs(d.value.latitude_deg - own.lat0_rad() * kDegPerRad) > 0.5 * estimation::kDatumGridDeg ||
+       std::abs(d.value.longitude_deg - own.lon0_rad() * kDegPerRad) > 0.5 * estimation::kDatumGridDeg);
+  const dp::Vector3 target{p.setpoint_north_m, p.setpoint_east_m,
+                           dp::wrap_to_pi(p.setpoint_heading_rad)};
+  dp::Vector3 diff = target - setpoint_raw_;
+  diff.z() = dp::wrap_to_pi(diff.z());
+  // The frame carries the setpoint at the operator command's resolution (0.1 m, 1e-4 rad).
+  const bool setpoint_differs = p.engaged && modes_.engaged() &&
+                                (std::abs(diff.x()) > 0.06 || std::abs(diff.y()) > 0.06 ||
+                                 std::abs(diff.z()) > 6e-5);
+  const bool engage_differs = p.engaged != modes_.engaged();
+  if (!datum_differs && !setpoint_differs && !engage_differs) {
+    peer_mismatch_cycles_ = 0U;
+    return;
+  }
+  if (++peer_mismatch_cycles_ < kPeerMismatchCycles) {
+    return;
+  }
+  peer_mismatch_cycles_ = 0U;
+  counters_.peer_resyncs.increment();
+  resume_pending_ = false;  // the active one decides what is held
+  if (datum_differs) {
+    if (modes_.engaged()) {
+      (void)modes_.request(ModeRequest::kStandby, health_, now_ns);  // re-engaged once on it
+    } else {
+      (void)set_datum(d.value.latitude_deg * kRadPerDeg, d.value.longitude_deg * kRadPerDeg);
+    }
+    return;
+  }
+  if (!p.engaged) {
+    (void)modes_.request(ModeRequest::kStandby, health_, now_ns);
+    return;
+  }
+  if (!modes_.engaged()) {
+    OperatorCommand cmd{};
+    cmd.mode = ModeRequest::kDynamicPositioning;
+    cmd.north_m = target.x();
+    cmd.east_m = target.y();
+    cmd.heading_rad = target.z();
+    if (setpoint_acceptable(cmd) &&
+        modes_.request(ModeRequest::kDynamicPositioning, health_, now_ns)) {
+      setpoint_raw_ = target;  // update_modes starts the reference model on it
+    }
+    return;
+  }
+  setpoint_raw_ = target;
+  reference_.set_target(target);
 }
 
 // Stage 6: every alarm bit of this cycle, from the stages' outputs. The delayed ones (rejected
@@ -904,6 +1065,17 @@ AlarmMask DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est, const
   set(alarms, Alarm::kCycleOverruns, overruns_repeated(now_ns));
   set(alarms, Alarm::kResumedAfterRestart,
       resumed_ns_ >= 0 && now_ns - resumed_ns_ <= cfg_.timeouts.setpoint_alarm_hold_ns);
+  // A redundant pair: this one took over (held setpoint_alarm_hold, and while the other one is
+  // still missing: the one fault), or, active, it has no healthy standby behind it.
+  if (cfg_.redundancy.enabled) {
+    const bool active = arbiter_.role() == RedundancyRole::kActive;
+    const TimeNs took = arbiter_.takeover_ns();
+    const bool takeover = active && took >= 0 &&
+                          (now_ns - took <= cfg_.timeouts.setpoint_alarm_hold_ns ||
+                           arbiter_.peer_missing());
+    set(alarms, Alarm::kControllerTakeover, takeover);
+    set(alarms, Alarm::kStandbyControllerLost, active && arbiter_.peer_missing());
+  }
   set(alarms, Alarm::kEngageRefused,
       engage_refused_ns_ >= 0 &&
           now_ns - engage_refused_ns_ <= cfg_.timeouts.setpoint_alarm_hold_ns);
@@ -1013,6 +1185,8 @@ void DpNode::write_telemetry(TimeNs now_ns, const EstimateStage& est) noexcept {
   DpNodeTelemetry& t = telemetry_;
   t.time_ns = now_ns;
   t.mode = outputs_.status.mode;
+  t.role = arbiter_.role();
+  t.peer_alive = arbiter_.peer_alive();
   t.active_alarms = outputs_.status.active_alarms;
   t.alarm_units = alarm_units_;
   t.setpoint_raw = setpoint_raw_;
@@ -1045,6 +1219,7 @@ Status DpNode::run_cycle(TimeNs now_ns) noexcept {
   take_snapshot(now_ns);
   const EstimateStage est = estimate();
   const BusStage buses = assess_health(now_ns, est);
+  arbitrate(now_ns, est);
   update_modes(now_ns);
   const DemandStage dem = demand();
   const AlarmMask alarms = evaluate_alerts(now_ns, est, buses, dem);

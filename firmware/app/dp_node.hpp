@@ -22,6 +22,7 @@
 #include "firmware/app/inputs.hpp"
 #include "firmware/app/mode_logic.hpp"
 #include "firmware/app/outputs.hpp"
+#include "firmware/app/redundancy.hpp"
 #include "firmware/app/setpoint_reference.hpp"
 #include "firmware/app/thruster_monitor.hpp"
 #include "firmware/app/wind_check.hpp"
@@ -140,6 +141,8 @@ struct DpNodeConfig {
   const hal::Clock* compute_clock{nullptr};
   std::size_t max_frames_per_bus_per_cycle{256U};  ///< drain bound per cycle (rest next cycle)
   BusSecurityConfig security{};
+  /// A redundant pair of controllers (redundancy.hpp); disabled: a single instance.
+  RedundancyConfig redundancy{};
 };
 
 /// cfg.period_ns in s, as the estimator, the allocator, the reference model and the controller
@@ -191,6 +194,14 @@ struct DpNodeCounters {
   EventCounter auth_sign_failures;  ///< thruster commands not signed (then not sent)
   /// ISO requests for the address claim sent (one at start when a sensor is bound by NAME).
   EventCounter claim_requests_sent;
+  /// A redundant pair's standby: frames of the active peer on the identifiers only the active
+  /// one sends (their alive counters followed, so a takeover continues each stream in sequence).
+  EventCounter peer_frames_followed;
+  /// A standby took the active peer's datum, engage state or setpoint, which differed from its
+  /// own (it had not seen the operator's command, or started later).
+  EventCounter peer_resyncs;
+  /// Cycles in which this node, not commanding, sent only its DpRedundancy state.
+  EventCounter standby_cycles;
 };
 
 /// DpAlertEvent frames of changes per cycle (the rest go in the next cycles, in order).
@@ -226,6 +237,10 @@ struct DpNodeTelemetry {
   TimeNs controller_compute_ns{0};
   std::uint64_t cycle{0U};
   std::uint32_t frames_sent{0U};  ///< this cycle
+  /// A redundant pair: this node's role this cycle (kActive for a single instance): only the
+  /// active one commanded the drives this cycle.
+  RedundancyRole role{RedundancyRole::kActive};
+  bool peer_alive{false};
 };
 
 class DpNode {
@@ -280,6 +295,10 @@ class DpNode {
   }
   [[nodiscard]] const ModeCounters& mode_counters() const noexcept { return modes_.counters(); }
   [[nodiscard]] const ThrusterMonitor& thruster_monitor() const noexcept { return monitor_; }
+  /// The redundant pair's arbitration (its role, counters). O(1).
+  [[nodiscard]] const RedundancyArbiter& redundancy() const noexcept { return arbiter_; }
+  /// The peer's authenticated DpRedundancy frames (a pair only). O(1).
+  [[nodiscard]] const security::AuthVerifier& peer_auth() const noexcept { return peer_auth_; }
   /// The alerts: states, priorities, the change ring (dpfw's log follows it). O(1).
   [[nodiscard]] const AlertManager& alerts() const noexcept { return alerts_; }
   [[nodiscard]] const WindCheck& wind_check() const noexcept { return wind_check_; }
@@ -348,6 +367,13 @@ class DpNode {
   void update_thrusters(TimeNs now_ns) noexcept;
   void handle_operator(TimeNs now_ns) noexcept;
   void update_modes(TimeNs now_ns) noexcept;
+  /// A redundant pair: this cycle's role from the arbiter; a standby takes the active peer's
+  /// datum, engage state and setpoint. O(1).
+  void arbitrate(TimeNs now_ns, const EstimateStage& est) noexcept;
+  void follow_peer(TimeNs now_ns) noexcept;
+  /// A pair: a frame on an identifier only the active one sends. true: handled (the counter
+  /// followed while this node is not commanding, or an impostor); false: not such a frame.
+  [[nodiscard]] bool take_peer_output(const hal::CanRxFrame& rx) noexcept;
   [[nodiscard]] bool setpoint_acceptable(const OperatorCommand& cmd) const noexcept;
   [[nodiscard]] DemandStage demand() noexcept;
   [[nodiscard]] AlarmMask evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
@@ -362,6 +388,8 @@ class DpNode {
   void make_outputs(const DemandStage& dem, AlarmMask alarms) noexcept;
   void write_telemetry(TimeNs now_ns, const EstimateStage& est) noexcept;
   void send_outputs(TimeNs now_ns) noexcept;
+  /// The ISO request for the address claims, in the first cycle only. O(1).
+  void send_claim_request(TimeNs deadline) noexcept;
   /// The external controller if one is set, else the built-in one. O(1).
   [[nodiscard]] control::Controller& active_controller() noexcept;
 
@@ -451,6 +479,16 @@ class DpNode {
   bool claim_request_pending_{false};
   std::array<AlarmDelay, kMaxSensorUnitBits>
       address_conflict_delay_{};  ///< the ISO request for address claims not sent yet
+
+  RedundancyArbiter arbiter_{};
+  security::AuthVerifier peer_auth_{};  ///< the peer's DpRedundancy (a pair only)
+  /// This node sent the drives' commands in the previous cycle (always, for a single instance).
+  bool commanding_{true};
+  /// Consecutive cycles a standby found its own datum, engage state or setpoint other than the
+  /// active peer's (it takes the peer's after kPeerMismatchCycles: a command both receive is
+  /// taken by each in its own cycle, one peer frame apart).
+  std::uint32_t peer_mismatch_cycles_{0U};
+  static constexpr std::uint32_t kPeerMismatchCycles = 3U;
 
   DpNodeTelemetry telemetry_{};
   DpNodeCounters counters_{};

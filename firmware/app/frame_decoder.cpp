@@ -80,6 +80,24 @@ Status FrameDecoder::init(const DecoderConfig& config) noexcept {
   if (ack_rx_.init(rc) != Status::kOk) {
     return Status::kInvalidArgument;
   }
+  if (config.peer_state_id != 0U) {
+    if (config.peer_state_id < protocol::kIdDpRedundancyBase ||
+        config.peer_state_id >= protocol::kIdDpRedundancyBase + protocol::kRedundancyInstances) {
+      return Status::kInvalidArgument;
+    }
+    rc.sync_frames = config.e2e_sync_frames;
+    rc.data_id = static_cast<std::uint16_t>(config.peer_state_id);
+    if (peer_rx_.init(rc) != Status::kOk) {
+      return Status::kInvalidArgument;
+    }
+    // The datum comes once a second (and when it moves): the first after a silence is taken.
+    rc.sync_frames = 1U;
+    rc.timeout_ns = 3 * kNsPerS;
+    rc.data_id = static_cast<std::uint16_t>(protocol::kIdDpDatum);
+    if (peer_datum_rx_.init(rc) != Status::kOk) {
+      return Status::kInvalidArgument;
+    }
+  }
   if (address_book_.init(config.sources, config.names) != Status::kOk) {
     return Status::kInvalidArgument;
   }
@@ -98,6 +116,10 @@ void FrameDecoder::poll(TimeNs now_ns) noexcept {
   }
   operator_rx_.poll(now_ns);
   ack_rx_.poll(now_ns);
+  if (config_.peer_state_id != 0U) {
+    peer_rx_.poll(now_ns);
+    peer_datum_rx_.poll(now_ns);
+  }
   fast_packets_.poll(now_ns);
 }
 
@@ -297,6 +319,38 @@ Status FrameDecoder::decode_control(const MessageSpec& m, const hal::CanRxFrame&
   }
   if (id >= protocol::kIdHeartbeatBase && id < protocol::kIdHeartbeatBase + 128U) {
     in.heartbeat[id - protocol::kIdHeartbeatBase].set(p[0], t);
+    return Status::kOk;
+  }
+  if (config_.peer_state_id != 0U && id == config_.peer_state_id) {
+    if (accept_e2e(peer_rx_, rx) != Status::kOk) {
+      return Status::kInvalidArgument;
+    }
+    PeerState ps{};
+    double role = 0.0;
+    double healthy = 0.0;
+    double engaged = 0.0;
+    if (!f.read("Role", role) || !f.read("Healthy", healthy) || !f.read("Engaged", engaged) ||
+        !f.read("SetpointNorth", ps.setpoint_north_m) ||
+        !f.read("SetpointEast", ps.setpoint_east_m) ||
+        !f.read("SetpointHeading", ps.setpoint_heading_rad)) {
+      return Status::kInvalidArgument;
+    }
+    ps.role = static_cast<RedundancyRole>(static_cast<std::uint8_t>(role));  // 0..2 by its range
+    ps.healthy = healthy > 0.5;
+    ps.engaged = engaged > 0.5;
+    in.peer.set(ps, t);
+    counters_.peer_states.increment();
+    return Status::kOk;
+  }
+  if (config_.peer_state_id != 0U && id == protocol::kIdDpDatum) {
+    if (accept_e2e(peer_datum_rx_, rx) != Status::kOk) {
+      return Status::kInvalidArgument;
+    }
+    DatumSample d{};
+    if (!f.read("Latitude", d.latitude_deg) || !f.read("Longitude", d.longitude_deg)) {
+      return Status::kInvalidArgument;
+    }
+    in.peer_datum.set(d, t);
     return Status::kOk;
   }
   // Thruster commands and DP status are what this node sends; on a shared bus they come back.

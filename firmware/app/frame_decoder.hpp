@@ -46,6 +46,9 @@ struct DecoderConfig {
   TimeNs e2e_timeout_ns{500 * kNsPerMs};  ///< per-source E2E timeout
   std::uint8_t e2e_max_delta{2U};
   std::uint8_t e2e_sync_frames{2U};
+  /// A redundant pair: the peer's DpRedundancy identifier (protocol::kIdDpRedundancyBase + its
+  /// instance), whose state and whose DpDatum are then decoded; 0: a single instance.
+  std::uint32_t peer_state_id{0U};
 
   /// True if some unit of `device` has an address. O(units).
   [[nodiscard]] bool fitted(std::size_t device) const noexcept;
@@ -69,6 +72,7 @@ struct DecoderCounters : FieldCounters {
   EventCounter operator_commands_superseded;
   EventCounter gnss_quality;          ///< PGN 129029 packets taken (a GNSS unit's fix quality)
   EventCounter gnss_quality_refused;  ///< PGN 129029 whole but not decodable (length, fields)
+  EventCounter peer_states;           ///< a pair: the peer's DpRedundancy states taken
 };
 
 class FrameDecoder {
@@ -117,6 +121,8 @@ class FrameDecoder {
   std::array<protocol::E2eReceiver, dp::kMaxThrusters> thruster_rx_{};
   protocol::E2eReceiver operator_rx_{};
   protocol::E2eReceiver ack_rx_{};
+  protocol::E2eReceiver peer_rx_{};
+  protocol::E2eReceiver peer_datum_rx_{};
   protocol::FastPacketAssembler fast_packets_{};
   AddressBook address_book_{};
   DecoderCounters counters_{};

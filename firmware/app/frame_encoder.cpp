@@ -38,7 +38,43 @@ FrameEncoder::FrameEncoder() noexcept
       setpoint_tx_{protocol::kIdDpSetpoint},
       echo_tx_{protocol::kIdDpCommandEcho},
       environment_tx_{protocol::kIdDpEnvironment},
-      datum_tx_{protocol::kIdDpDatum} {}
+      datum_tx_{protocol::kIdDpDatum},
+      redundancy_tx_{protocol::E2eSender{protocol::kIdDpRedundancyBase + 0U},
+                     protocol::E2eSender{protocol::kIdDpRedundancyBase + 1U}} {}
+
+Status FrameEncoder::redundancy(std::uint8_t instance, const RedundancyReport& r,
+                                hal::CanFrame& out) noexcept {
+  if (instance >= redundancy_tx_.size()) {
+    return Status::kInvalidArgument;
+  }
+  const MessageSpec* m = protocol::match_frame(protocol::kIdDpRedundancyBase + instance, false);
+  Payload p{};
+  put(*m, "Role", static_cast<double>(r.role), p);
+  put(*m, "Healthy", r.healthy ? 1.0 : 0.0, p);
+  put(*m, "Engaged", r.engaged ? 1.0 : 0.0, p);
+  put(*m, "SetpointNorth", r.setpoint_north_m, p);
+  put(*m, "SetpointEast", r.setpoint_east_m, p);
+  put(*m, "SetpointHeading", wrap_to_two_pi(r.setpoint_heading_rad), p);
+  return finish(*m, redundancy_tx_[instance], p, out);
+}
+
+bool FrameEncoder::follow(std::uint32_t id, std::uint8_t counter) noexcept {
+  for (protocol::E2eSender& s : thruster_tx_) {
+    if (s.data_id() == id) {
+      s.continue_after(counter);
+      return true;
+    }
+  }
+  for (protocol::E2eSender* s : {&status_tx_, &position_tx_, &motion_tx_, &cycle_tx_, &alert_tx_,
+                                 &version_tx_, &setpoint_tx_, &echo_tx_, &environment_tx_,
+                                 &datum_tx_}) {
+    if (s->data_id() == id) {
+      s->continue_after(counter);
+      return true;
+    }
+  }
+  return false;
+}
 
 void FrameEncoder::put(const MessageSpec& m, const char* signal, double value,
                        Payload& p) noexcept {

@@ -45,6 +45,13 @@ class FrameEncoder {
   Status datum(const DatumReport& d, hal::CanFrame& out) noexcept;
   /// DpVersion: the software version and commit (issue 15). O(signals).
   [[nodiscard]] Status version(const VersionFields& v, hal::CanFrame& out) noexcept;
+  /// DpRedundancyA/B (instance 0/1) of a redundant pair (redundancy.hpp). kInvalidArgument for
+  /// an instance beyond B. O(signals).
+  Status redundancy(std::uint8_t instance, const RedundancyReport& r, hal::CanFrame& out) noexcept;
+  /// A redundant pair's standby saw its peer send frame `id` with alive counter `counter`: the
+  /// stream of that identifier continues after it when this node sends it. false for an
+  /// identifier this encoder does not send. O(streams).
+  bool follow(std::uint32_t id, std::uint8_t counter) noexcept;
   /// CiA 301 heartbeat of `node` with `state` (5 = operational, 127 = pre-operational).
   static Status heartbeat(std::uint8_t node, std::uint8_t state, hal::CanFrame& out) noexcept;
 
@@ -67,6 +74,7 @@ class FrameEncoder {
   protocol::E2eSender echo_tx_;
   protocol::E2eSender environment_tx_;
   protocol::E2eSender datum_tx_;
+  std::array<protocol::E2eSender, 2> redundancy_tx_;
   EncoderCounters counters_{};
 };
 

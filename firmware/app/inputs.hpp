@@ -111,6 +111,37 @@ struct AlertAcknowledgement {
 /// Acknowledgements kept between two cycles (a panel sends one per 100 ms; more is counted).
 inline constexpr std::size_t kMaxAlertAcksPerCycle = 4U;
 
+/// Values are the DBC's DpRedundancyA/B.Role.
+enum class RedundancyRole : std::uint8_t { kListening = 0, kStandby = 1, kActive = 2 };
+
+[[nodiscard]] constexpr const char* role_name(RedundancyRole r) noexcept {
+  switch (r) {
+    case RedundancyRole::kListening:
+      return "listening";
+    case RedundancyRole::kStandby:
+      return "standby";
+    case RedundancyRole::kActive:
+      return "active";
+  }
+  return "unknown";
+}
+
+/// The peer's state as its DpRedundancy frame carries it (verified by its authenticator).
+struct PeerState {
+  RedundancyRole role{RedundancyRole::kListening};
+  bool healthy{false};
+  bool engaged{false};
+  double setpoint_north_m{0.0};
+  double setpoint_east_m{0.0};
+  double setpoint_heading_rad{0.0};
+};
+
+/// The local NED origin the active controller of a pair holds (DpDatum), degrees.
+struct DatumSample {
+  double latitude_deg{0.0};
+  double longitude_deg{0.0};
+};
+
 /// Everything the decoder fills in; owned by the application, reused every cycle.
 struct Inputs {
   std::array<Slot<PositionSample>, kMaxPositionRefs> position{};
@@ -126,6 +157,10 @@ struct Inputs {
   std::size_t alert_ack_count{0U};
   /// Latest CiA 301 heartbeat per node id (0..127): state byte and time.
   std::array<Slot<std::uint8_t>, 128> heartbeat{};
+  /// A redundant pair (redundancy.hpp): the peer's verified state, and the datum the active one
+  /// sends (DpDatum; taken only in a pair).
+  Slot<PeerState> peer{};
+  Slot<DatumSample> peer_datum{};
 };
 
 }  // namespace dp::app

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 
+#include "firmware/app/inputs.hpp"
 #include "firmware/protocol/message_spec.hpp"
 
 namespace dp::app {
@@ -63,6 +64,16 @@ struct CommandEchoReport {
 };
 
 /// The setpoint dpfw holds (DpSetpoint): NED of the datum [m], heading clockwise from north.
+/// A redundant pair's state (DpRedundancyA/B, redundancy.hpp).
+struct RedundancyReport {
+  RedundancyRole role{RedundancyRole::kListening};
+  bool healthy{false};
+  bool engaged{false};
+  double setpoint_north_m{0.0};
+  double setpoint_east_m{0.0};
+  double setpoint_heading_rad{0.0};
+};
+
 struct SetpointReport {
   double north_m{0.0};
   double east_m{0.0};
@@ -114,6 +125,7 @@ struct Outputs {
   bool datum_moved{false};    ///< the datum moved this cycle: DpDatum goes out now
   bool command_taken{false};  ///< this cycle took an operator command: send the echo
   CommandEchoReport command_echo{};
+  RedundancyReport redundancy{};  ///< a redundant pair: sent every cycle, whatever the role
 };
 
 }  // namespace dp::app

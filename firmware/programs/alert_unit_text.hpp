@@ -54,6 +54,11 @@ inline bool format_alert_unit(Alarm a, std::uint8_t unit, char* out, std::size_t
                           static_cast<unsigned>(id + dp::kMaxThrusters - 1U));
       return true;
     }
+    if (id == protocol::kIdDpRedundancyBase) {
+      (void)std::snprintf(out, cap, "DpRedundancyA/B 0x%03X-0x%03X", static_cast<unsigned>(id),
+                          static_cast<unsigned>(id + 1U));
+      return true;
+    }
     const protocol::MessageSpec* m = protocol::match_frame(id, false);
     (void)std::snprintf(out, cap, "%s 0x%03X", m != nullptr ? m->name : "frame",
                         static_cast<unsigned>(id));

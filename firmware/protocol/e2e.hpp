@@ -30,6 +30,12 @@ class E2eSender {
   /// Writes the next alive counter and the CRC into a payload whose other bytes are final.
   /// kInvalidArgument for dlc < 2. O(dlc).
   Status protect(Payload& payload, std::uint8_t dlc) noexcept;
+  /// The next frame carries `counter` + 1: a redundant controller taking over a stream its peer
+  /// sent continues the peer's sequence, so the receivers stay in sequence. O(1).
+  void continue_after(std::uint8_t counter) noexcept {
+    counter_ = static_cast<std::uint8_t>((counter + 1U) & 0x0FU);
+  }
+  [[nodiscard]] std::uint16_t data_id() const noexcept { return data_id_; }
 
  private:
   std::uint16_t data_id_;

@@ -78,6 +78,10 @@ inline constexpr std::uint32_t kIdDpEnvironment = 0x188U;
 /// The local NED origin in force (issue 14), 1 Hz and when it moves: a panel converts
 /// latitude/longitude setpoints with it.
 inline constexpr std::uint32_t kIdDpDatum = 0x189U;
+/// A redundant pair's controller state (issue 13, firmware/app/redundancy.hpp), one identifier
+/// per instance (A, B), 10 Hz, authenticated with dpfw's key: which one commands the drives.
+inline constexpr std::uint32_t kIdDpRedundancyBase = 0x18AU;  ///< + instance 0 (A), 1 (B)
+inline constexpr std::size_t kRedundancyInstances = 2U;
 static_assert(kIdDpCommandEcho == (kIdDpSetpoint | 1U), "dpctl filters both with one mask");
 static_assert(kIdDpDatum == (kIdDpEnvironment | 1U), "dpctl filters both with one mask");
 inline constexpr std::uint32_t kIdHeartbeatBase = 0x700U;  ///< + CiA 301 node id
@@ -90,13 +94,14 @@ inline constexpr std::uint8_t kNodeThrusterBase = 0x30U;  ///< + thruster index
 inline constexpr std::uint32_t kIdAuthOffset = 0x400U;
 /// The secured streams, numbered as the units of the frame_auth_rejected alert: 0 OperatorCommand,
 /// 1 AlertAcknowledge (the panel's key), 2 the thruster commands ThrusterCommand0..7 (dpfw's key;
-/// one unit for the block, so that an attack on every drive is one alert). The first identifier
-/// of unit u. O(1).
-inline constexpr std::size_t kSecuredStreams = 3U;
+/// one unit for the block, so that an attack on every drive is one alert), 3 a redundant pair's
+/// states DpRedundancyA/B (dpfw's key). The first identifier of unit u. O(1).
+inline constexpr std::size_t kSecuredStreams = 4U;
 [[nodiscard]] constexpr std::uint32_t secured_identifier(std::size_t unit) noexcept {
   return unit == 0U   ? kIdOperatorCommand
          : unit == 1U ? kIdAlertAcknowledge
-                      : kIdThrusterCommandBase;
+         : unit == 2U ? kIdThrusterCommandBase
+                      : kIdDpRedundancyBase;
 }
 static_assert(kIdThrusterCommandBase + kMaxThrusters <= kIdThrusterFeedbackBase,
               "the command identifiers of kMaxThrusters units overlap the feedback block");

@@ -183,6 +183,18 @@ constexpr auto kDpSetpoint = with_e2e(std::array{
     SignalSpec{"SetpointHeading", 48, 16, kLe, false, 1e-4, 0.0, 0.0, 6.2832, "rad", kNo},
 });
 
+// A redundant pair's controller state (issue 13): the role (0 listening, 1 standby, 2 active),
+// whether the instance reports itself healthy, and what the active one holds (engaged, the
+// operator's setpoint at the OperatorCommand's resolution) so the standby holds the same.
+constexpr auto kDpRedundancy = with_e2e(std::array{
+    SignalSpec{"Role", 12, 2, kLe, false, 1.0, 0.0, 0.0, 2.0, "", kNo},
+    SignalSpec{"Healthy", 14, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+    SignalSpec{"Engaged", 15, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+    SignalSpec{"SetpointNorth", 16, 16, kLe, true, 0.1, 0.0, -3276.8, 3276.7, "m", kNo},
+    SignalSpec{"SetpointEast", 32, 16, kLe, true, 0.1, 0.0, -3276.8, 3276.7, "m", kNo},
+    SignalSpec{"SetpointHeading", 48, 16, kLe, false, 1e-4, 0.0, 0.0, 6.2832, "rad", kNo},
+});
+
 constexpr auto kDpCommandEcho = with_e2e(std::array{
     SignalSpec{"Outcome", 12, 4, kLe, false, 1.0, 0.0, 0.0, 15.0, "", kNo},
     SignalSpec{"ModeRequest", 16, 4, kLe, false, 1.0, 0.0, 0.0, 15.0, "", kNo},
@@ -258,6 +270,8 @@ constexpr std::array kMessages{
     control("DpCommandEcho", kIdDpCommandEcho, kDpCommandEcho, 0),
     control("DpEnvironment", kIdDpEnvironment, kDpEnvironment, 1000),
     control("DpDatum", kIdDpDatum, kDpDatum, 1000),
+    control("DpRedundancyA", kIdDpRedundancyBase + 0U, kDpRedundancy),
+    control("DpRedundancyB", kIdDpRedundancyBase + 1U, kDpRedundancy),
     authenticator("OperatorCommandAuth", kIdOperatorCommand),
     authenticator("AlertAcknowledgeAuth", kIdAlertAcknowledge, 0),
     authenticator("ThrusterCommandAuth0", kIdThrusterCommandBase + 0U),
@@ -268,6 +282,8 @@ constexpr std::array kMessages{
     authenticator("ThrusterCommandAuth5", kIdThrusterCommandBase + 5U),
     authenticator("ThrusterCommandAuth6", kIdThrusterCommandBase + 6U),
     authenticator("ThrusterCommandAuth7", kIdThrusterCommandBase + 7U),
+    authenticator("DpRedundancyAuthA", kIdDpRedundancyBase + 0U),
+    authenticator("DpRedundancyAuthB", kIdDpRedundancyBase + 1U),
     heartbeat("HeartbeatDpfw", kNodeDpfw),
     heartbeat("HeartbeatOperator", kNodeOperator),
     heartbeat("HeartbeatThruster0", kNodeThrusterBase + 0U),

@@ -1,0 +1,128 @@
+#include "firmware/app/redundancy.hpp"
+
+namespace dp::app {
+
+Status RedundancyArbiter::init(const RedundancyConfig& cfg, TimeNs period_ns) noexcept {
+  initialised_ = false;
+  // The peer timeout leaves at least one period of the 1 s takeover goal for the claim itself.
+  if (cfg.instance > 1U || period_ns <= 0 || cfg.peer_timeout_ns <= 0 ||
+      cfg.peer_timeout_ns > kNsPerS - period_ns || cfg.peer_timeout_ns < 2 * period_ns ||
+      cfg.listen_ns <= 0) {
+    return Status::kInvalidArgument;
+  }
+  cfg_ = cfg;
+  period_ns_ = period_ns;
+  published_healthy_ = false;
+  peer_seen_active_ = false;
+  unhealthy_since_ns_ = -1;
+  role_ = cfg.enabled ? RedundancyRole::kListening : RedundancyRole::kActive;
+  listen_since_ns_ = -1;
+  listen_window_ns_ = cfg.listen_ns + (cfg.instance == 0U ? 0 : cfg.peer_timeout_ns);
+  last_step_ns_ = -1;
+  takeover_ns_ = -1;
+  peer_alive_ = false;
+  peer_missing_ = cfg.enabled;
+  peer_was_alive_ = false;
+  initialised_ = true;
+  return Status::kOk;
+}
+
+void RedundancyArbiter::become(RedundancyRole r, TimeNs now_ns) noexcept {
+  if (r == RedundancyRole::kActive && peer_seen_active_) {
+    counters_.takeovers.increment();  // from a peer that was commanding
+    takeover_ns_ = now_ns;
+  } else if (r == RedundancyRole::kActive) {
+    counters_.claims.increment();
+  } else if (r == RedundancyRole::kStandby && role_ == RedundancyRole::kActive) {
+    counters_.yields.increment();
+  }
+  if (r == RedundancyRole::kActive || r == RedundancyRole::kListening) {
+    peer_seen_active_ = false;
+  }
+  role_ = r;
+}
+
+void RedundancyArbiter::listen(TimeNs now_ns, TimeNs window_ns) noexcept {
+  role_ = RedundancyRole::kListening;
+  peer_seen_active_ = false;
+  listen_since_ns_ = now_ns;
+  listen_window_ns_ = window_ns;
+}
+
+RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& peer,
+                                       bool self_healthy) noexcept {
+  if (!initialised_ || !cfg_.enabled) {
+    role_ = RedundancyRole::kActive;
+    peer_missing_ = false;
+    return role_;
+  }
+  if (listen_since_ns_ < 0) {
+    listen_since_ns_ = now_ns;  // the first cycle starts the start-up window
+  }
+  if (last_step_ns_ >= 0 && now_ns - last_step_ns_ > cfg_.peer_timeout_ns) {
+    // Stalled for longer than the peer waits: it may command now. Frames queued during the
+    // stall can be stale or lost (a full socket queue drops the newest), so only a state heard
+    // from now on counts. A peer that stays silent for its timeout is not there: claim then.
+    counters_.stalls.increment();
+    listen(now_ns, cfg_.peer_timeout_ns);
+  }
+  last_step_ns_ = now_ns;
+  if (self_healthy) {
+    unhealthy_since_ns_ = -1;
+  } else if (unhealthy_since_ns_ < 0) {
+    unhealthy_since_ns_ = now_ns;
+  }
+  const bool heard = peer.ever() && now_ns - peer.received_ns <= cfg_.peer_timeout_ns &&
+                     (role_ != RedundancyRole::kListening || peer.received_ns >= listen_since_ns_);
+  if (peer_was_alive_ && !heard) {
+    counters_.peer_lost.increment();
+  }
+  peer_was_alive_ = heard;
+  peer_alive_ = heard;
+  const PeerState& p = peer.value;
+  const bool peer_active = heard && p.role == RedundancyRole::kActive;
+  const bool peer_healthy = heard && p.healthy;
+  peer_missing_ = !peer_healthy;
+  // Which of two instances that see each other commands: the healthy one; A when both are
+  // equally healthy. Decided on what both published in the previous cycle (this instance's own
+  // state as sent, the peer's as received), so both come to the same answer in the same cycle:
+  // exactly one claims. Only with the peer's state of the previous cycle (a frame lost: wait).
+  const bool peer_current = heard && now_ns - peer.received_ns <= period_ns_ + period_ns_ / 2;
+  const bool lead =
+      published_healthy_ != p.healthy ? published_healthy_ : cfg_.instance == 0U;
+  switch (role_) {
+    case RedundancyRole::kListening:
+      if (peer_active) {
+        peer_seen_active_ = true;
+        become(RedundancyRole::kStandby, now_ns);
+      } else if (now_ns - listen_since_ns_ >= listen_window_ns_) {
+        // A peer that is there but not active: standby, and the rule below decides.
+        become(heard ? RedundancyRole::kStandby : RedundancyRole::kActive, now_ns);
+      }
+      break;
+    case RedundancyRole::kStandby:
+      peer_seen_active_ = peer_seen_active_ || peer_active;
+      // Silent for its timeout (killed, hung, cut off): take over. Heard but not active (it
+      // yielded, or it restarted and listens): claim if this one is the one to command.
+      if (!heard || (!peer_active && peer_current && lead)) {
+        become(RedundancyRole::kActive, now_ns);
+      }
+      break;
+    case RedundancyRole::kActive:
+      if (peer_active) {
+        counters_.both_active.increment();
+        if (!lead) {
+          become(RedundancyRole::kStandby, now_ns);
+        }
+      } else if (heard && peer_healthy && unhealthy_since_ns_ >= 0 &&
+                 now_ns - unhealthy_since_ns_ >= kFaultHoldPeriods * period_ns_) {
+        // Faulty for a few cycles (not one bad step): hand over to the healthy standby.
+        become(RedundancyRole::kStandby, now_ns);
+      }
+      break;
+  }
+  published_healthy_ = self_healthy;
+  return role_;
+}
+
+}  // namespace dp::app

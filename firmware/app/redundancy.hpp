@@ -1,0 +1,97 @@
+// A redundant pair of controllers (issue 13; IMO MSC.1/Circ.1580 DP class 2: the controller is
+// no single point of failure). Two dpfw instances, A and B, on the same buses: both decode every
+// frame, run the observer, the modes, the controller and the allocation every cycle; only the
+// active one sends commands and the panel's frames. Each sends its state (DpRedundancyA/B,
+// authenticated) every cycle; the arbiter below decides this instance's role from its own health
+// and the peer's last verified state. The rules (firmware/app/README.md, "Redundant pair"):
+//
+//   listening  at start and after this instance stalled (a cycle gap longer than the peer
+//              timeout: the peer may have taken over meanwhile). Commands nothing. Follows an
+//              active peer heard since it began listening (-> standby); otherwise, once its
+//              window is over, claims (A at listen_ns, B one peer timeout later, so two that
+//              start together do not both claim), unless the peer is healthy and it is not.
+//   standby    takes over (-> active) when the peer has been silent for the peer timeout, or
+//              is not active (it yielded) and this instance is the one to command: healthy
+//              while the peer is not, or A when both are equally healthy.
+//   active     yields (-> standby) to an active peer when both are active (a partition healed)
+//              and the peer is healthier, or equally healthy and A; yields to a healthy standby
+//              peer when this instance reports itself faulty. Break before make: the peer
+//              claims only after it has seen this one yield, so both never command at once.
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/app/inputs.hpp"
+#include "hal/base/event_counter.hpp"
+#include "hal/base/status.hpp"
+#include "hal/base/time.hpp"
+
+namespace dp::app {
+
+/// Sources of the defaults: firmware/config/dpfw_defaults.json.
+struct RedundancyConfig {
+  /// false: a single instance, always active, no DpRedundancy frame.
+  bool enabled{false};
+  std::uint8_t instance{0U};  ///< 0 = A, 1 = B (protocol::kIdDpRedundancyBase + instance)
+  /// The peer counts as silent this long after its last verified state. The takeover time after
+  /// the active one fell silent is at most this plus one period. (0, 1 s - period].
+  TimeNs peer_timeout_ns{500 * kNsPerMs};
+  /// How long a starting instance listens before it claims with no active peer heard. > 0.
+  TimeNs listen_ns{1 * kNsPerS};
+};
+
+struct RedundancyCounters {
+  EventCounter peer_frames;  ///< verified peer states taken in
+  EventCounter claims;     ///< -> active with no commanding peer (start, after a stall)
+  EventCounter takeovers;  ///< standby -> active from a peer that was commanding
+  EventCounter yields;       ///< active -> standby
+  EventCounter stalls;       ///< own cycle gaps longer than the peer timeout (-> listening)
+  EventCounter both_active;  ///< cycles that found the peer active while this one was
+  EventCounter peer_lost;    ///< heard -> silent transitions of the peer
+};
+
+class RedundancyArbiter {
+ public:
+  /// kInvalidArgument for an instance beyond B or a timeout out of range. O(1).
+  [[nodiscard]] Status init(const RedundancyConfig& cfg, TimeNs period_ns) noexcept;
+
+  /// Once per cycle, after the frames of the cycle were decoded into `peer`: this instance's
+  /// role for the cycle. `self_healthy`: this instance could control (valid estimate, controller
+  /// and allocation OK, control bus up, a thruster available). O(1).
+  RedundancyRole step(TimeNs now_ns, const Slot<PeerState>& peer, bool self_healthy) noexcept;
+
+  [[nodiscard]] RedundancyRole role() const noexcept { return role_; }
+  /// The peer's state was heard within the peer timeout (and, while listening, since this
+  /// instance began to listen). O(1).
+  [[nodiscard]] bool peer_alive() const noexcept { return peer_alive_; }
+  /// When this instance last took over from a commanding peer (-1: never).
+  [[nodiscard]] TimeNs takeover_ns() const noexcept { return takeover_ns_; }
+  /// The peer is silent, or reports itself unhealthy (nothing would take over from this one).
+  [[nodiscard]] bool peer_missing() const noexcept { return peer_missing_; }
+  [[nodiscard]] const RedundancyConfig& config() const noexcept { return cfg_; }
+  [[nodiscard]] const RedundancyCounters& counters() const noexcept { return counters_; }
+
+ private:
+  void become(RedundancyRole r, TimeNs now_ns) noexcept;
+  void listen(TimeNs now_ns, TimeNs window_ns) noexcept;
+
+  RedundancyConfig cfg_{};
+  bool initialised_{false};
+  RedundancyRole role_{RedundancyRole::kListening};
+  TimeNs listen_since_ns_{-1};
+  TimeNs listen_window_ns_{0};
+  TimeNs last_step_ns_{-1};
+  TimeNs takeover_ns_{-1};
+  bool peer_alive_{false};
+  bool peer_missing_{true};
+  bool peer_was_alive_{false};
+  bool published_healthy_{false};  ///< self_healthy of the previous step: what the peer saw
+  TimeNs period_ns_{0};
+  bool peer_seen_active_{false};  ///< the peer commanded while this one was standby
+  TimeNs unhealthy_since_ns_{-1};
+  /// An active instance hands over after reporting itself faulty for this many periods.
+  static constexpr TimeNs kFaultHoldPeriods = 3;
+  RedundancyCounters counters_{};
+};
+
+}  // namespace dp::app

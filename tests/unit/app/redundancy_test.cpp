@@ -1,0 +1,213 @@
+// The redundant pair's arbitration (firmware/app/redundancy.hpp): two arbiters exchange their
+// states as the bus would (each sees the other's state of the previous cycle), and the tests try
+// to make both active: a simultaneous start, a start in either order, a kill, a hang longer than
+// the peer timeout, a healed partition, a faulty active one, flapping health.
+#include "firmware/app/redundancy.hpp"
+
+#include <gtest/gtest.h>
+
+#include <array>
+
+namespace dp::app {
+namespace {
+
+constexpr TimeNs kPeriod = 100 * kNsPerMs;
+
+struct Pair {
+  std::array<RedundancyArbiter, 2> arb{};
+  std::array<Slot<PeerState>, 2> seen{};  ///< seen[i]: what instance i last received
+  std::array<bool, 2> healthy{true, true};
+  std::array<bool, 2> running{true, true};  ///< false: stopped (killed or hung)
+  std::array<bool, 2> link{true, true};     ///< false: i's frames do not reach the other
+  TimeNs now{0};
+  int both_commanding_cycles{0};
+
+  Pair() {
+    for (std::uint8_t i = 0U; i < 2U; ++i) {
+      RedundancyConfig c{};
+      c.enabled = true;
+      c.instance = i;
+      EXPECT_EQ(arb[i].init(c, kPeriod), Status::kOk);
+    }
+  }
+  /// One period: each running instance steps on what it has received, then "sends".
+  void cycle() {
+    std::array<PeerState, 2> sent{};
+    std::array<bool, 2> did_send{};
+    for (std::size_t i = 0U; i < 2U; ++i) {
+      if (!running[i]) {
+        continue;
+      }
+      sent[i].role = arb[i].step(now, seen[i], healthy[i]);
+      sent[i].healthy = healthy[i];
+      did_send[i] = true;
+    }
+    if (did_send[0] && did_send[1] && sent[0].role == RedundancyRole::kActive &&
+        sent[1].role == RedundancyRole::kActive) {
+      ++both_commanding_cycles;
+    }
+    for (std::size_t i = 0U; i < 2U; ++i) {
+      if (did_send[i] && link[i]) {
+        seen[1U - i].set(sent[i], now);
+      }
+    }
+    now += kPeriod;
+  }
+  void run_s(double s) {
+    for (int k = 0; k < static_cast<int>(s * 10.0 + 0.5); ++k) {
+      cycle();
+    }
+  }
+  [[nodiscard]] RedundancyRole role(std::size_t i) const { return arb[i].role(); }
+  [[nodiscard]] int actives() const {
+    return static_cast<int>(running[0] && role(0) == RedundancyRole::kActive) +
+           static_cast<int>(running[1] && role(1) == RedundancyRole::kActive);
+  }
+};
+
+TEST(Redundancy, ASingleInstanceIsAlwaysActive) {
+  RedundancyArbiter a;
+  ASSERT_EQ(a.init(RedundancyConfig{}, kPeriod), Status::kOk);
+  EXPECT_EQ(a.step(0, Slot<PeerState>{}, false), RedundancyRole::kActive);
+  EXPECT_FALSE(a.peer_missing());
+}
+
+TEST(Redundancy, ConfigOutOfRangeIsRefused) {
+  RedundancyArbiter a;
+  RedundancyConfig c{};
+  c.enabled = true;
+  c.instance = 2U;
+  EXPECT_EQ(a.init(c, kPeriod), Status::kInvalidArgument);
+  c.instance = 1U;
+  c.peer_timeout_ns = 950 * kNsPerMs;  // leaves no period of the 1 s takeover
+  EXPECT_EQ(a.init(c, kPeriod), Status::kInvalidArgument);
+  c.peer_timeout_ns = 150 * kNsPerMs;  // under two periods: one late frame would be a takeover
+  EXPECT_EQ(a.init(c, kPeriod), Status::kInvalidArgument);
+  c.peer_timeout_ns = 500 * kNsPerMs;
+  c.listen_ns = 0;
+  EXPECT_EQ(a.init(c, kPeriod), Status::kInvalidArgument);
+}
+
+TEST(Redundancy, StartedTogetherExactlyAIsActive) {
+  Pair p;
+  p.run_s(0.5);
+  EXPECT_EQ(p.actives(), 0) << "nobody commands while listening";
+  p.run_s(5.0);
+  EXPECT_EQ(p.role(0), RedundancyRole::kActive);
+  EXPECT_EQ(p.role(1), RedundancyRole::kStandby);
+  EXPECT_EQ(p.both_commanding_cycles, 0);
+}
+
+TEST(Redundancy, ALaterStarterFollowsTheActiveOne) {
+  for (std::size_t first : {0U, 1U}) {
+    Pair p;
+    p.running[1U - first] = false;
+    p.run_s(5.0);
+    EXPECT_EQ(p.role(first), RedundancyRole::kActive);
+    p.running[1U - first] = true;
+    p.run_s(5.0);
+    EXPECT_EQ(p.role(first), RedundancyRole::kActive) << "first " << first;
+    EXPECT_EQ(p.role(1U - first), RedundancyRole::kStandby);
+    EXPECT_EQ(p.both_commanding_cycles, 0);
+    EXPECT_EQ(p.arb[1U - first].counters().claims.value(), 0U);
+  }
+}
+
+TEST(Redundancy, TheStandbyTakesOverWithinOneSecondOfAKill) {
+  Pair p;
+  p.run_s(5.0);
+  ASSERT_EQ(p.role(0), RedundancyRole::kActive);
+  p.running[0] = false;  // SIGKILL
+  const TimeNs killed = p.now;
+  while (p.role(1) != RedundancyRole::kActive && p.now - killed < 3 * kNsPerS) {
+    p.cycle();
+  }
+  EXPECT_EQ(p.role(1), RedundancyRole::kActive);
+  EXPECT_LE(p.arb[1].takeover_ns() - killed, 1 * kNsPerS);
+  EXPECT_EQ(p.arb[1].counters().takeovers.value(), 1U);
+  EXPECT_TRUE(p.arb[1].peer_missing());
+  // A restarted A listens, follows B and does not take the drives back.
+  p.arb[0] = RedundancyArbiter{};
+  RedundancyConfig c{};
+  c.enabled = true;
+  ASSERT_EQ(p.arb[0].init(c, kPeriod), Status::kOk);
+  p.seen[0] = Slot<PeerState>{};
+  p.running[0] = true;
+  p.run_s(10.0);
+  EXPECT_EQ(p.role(0), RedundancyRole::kStandby);
+  EXPECT_EQ(p.role(1), RedundancyRole::kActive);
+  EXPECT_FALSE(p.arb[1].peer_missing());
+  EXPECT_EQ(p.both_commanding_cycles, 0);
+}
+
+TEST(Redundancy, AHungActiveOneComesBackAsStandbyWithoutCommanding) {
+  for (double hang_s : {0.3, 0.7, 3.0, 30.0}) {
+    Pair p;
+    p.run_s(5.0);
+    p.running[0] = false;  // SIGSTOP: its state (and its frames) freeze
+    p.run_s(hang_s);
+    p.running[0] = true;  // SIGCONT: its first cycle sees the gap
+    p.run_s(5.0);
+    EXPECT_EQ(p.both_commanding_cycles, 0) << hang_s;
+    EXPECT_EQ(p.actives(), 1) << hang_s;
+    if (hang_s < 0.5) {
+      EXPECT_EQ(p.role(0), RedundancyRole::kActive) << "a short hang is no takeover";
+      EXPECT_EQ(p.arb[1].counters().takeovers.value(), 0U);
+    } else {
+      EXPECT_EQ(p.role(1), RedundancyRole::kActive) << hang_s;
+      EXPECT_EQ(p.role(0), RedundancyRole::kStandby) << hang_s;
+      EXPECT_EQ(p.arb[0].counters().stalls.value(), 1U);
+    }
+  }
+}
+
+TEST(Redundancy, AHealedPartitionLeavesOneActive) {
+  Pair p;
+  p.run_s(5.0);
+  p.link = {false, false};  // neither hears the other: both take the drives (the drives are
+  p.run_s(3.0);             // on one side of a real partition; here both sides)
+  EXPECT_EQ(p.actives(), 2);
+  p.link = {true, true};
+  p.run_s(0.3);
+  EXPECT_EQ(p.actives(), 1);
+  EXPECT_EQ(p.role(0), RedundancyRole::kActive);
+  EXPECT_EQ(p.arb[1].counters().yields.value(), 1U);
+}
+
+TEST(Redundancy, AFaultyActiveOneHandsOverBreakBeforeMake) {
+  Pair p;
+  p.run_s(5.0);
+  p.healthy[0] = false;
+  const TimeNs t0 = p.now;
+  p.run_s(1.0);
+  EXPECT_EQ(p.role(1), RedundancyRole::kActive);
+  EXPECT_EQ(p.role(0), RedundancyRole::kStandby);
+  EXPECT_LE(p.arb[1].takeover_ns() - t0, 1 * kNsPerS);
+  EXPECT_EQ(p.both_commanding_cycles, 0);
+  // A recovers: B keeps the drives (no flapping back).
+  p.healthy[0] = true;
+  p.run_s(5.0);
+  EXPECT_EQ(p.role(1), RedundancyRole::kActive);
+  EXPECT_EQ(p.arb[0].counters().takeovers.value(), 0U);
+  // Both faulty: the active one keeps commanding (nobody better to hand over to).
+  p.healthy = {false, false};
+  p.run_s(5.0);
+  EXPECT_EQ(p.actives(), 1);
+  EXPECT_EQ(p.role(1), RedundancyRole::kActive);
+}
+
+TEST(Redundancy, FlappingHealthNeverMakesBothActive) {
+  Pair p;
+  p.run_s(3.0);
+  for (int k = 0; k < 400; ++k) {
+    p.healthy[0] = (k % 3) != 0;
+    p.healthy[1] = (k % 5) < 3;
+    p.link[0] = (k % 17) != 0;  // a frame lost now and then
+    p.cycle();
+  }
+  EXPECT_EQ(p.both_commanding_cycles, 0);
+  EXPECT_EQ(p.actives(), 1);
+}
+
+}  // namespace
+}  // namespace dp::app
