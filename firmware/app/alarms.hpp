@@ -43,7 +43,7 @@ enum class Alarm : std::uint8_t {
   kPositionRefsDisagree = 30,   ///< two usable position references disagree: none can be voted out
   kHeadingRefsDisagree = 31,    ///< two usable heading sensors disagree: none can be voted out
   kSensorAddressConflict = 32,  ///< a sensor's address taken by an unknown NAME, or it cannot claim
-  kControllerTakeover = 33,     ///< this standby took over: the other controller fell silent or faulty
+  kControllerTakeover = 33,  ///< this standby took over: the other controller fell silent or faulty
   kStandbyControllerLost = 34,  ///< redundant pair: the standby controller is silent or faulty
 };
 

@@ -23,7 +23,13 @@ constexpr bool needs_ack(AlertState s) noexcept {
 
 }  // namespace
 
+void AlertManager::restart_inhibit(TimeNs now_ns, AlarmMask exempt) noexcept {
+  started_ns_ = now_ns;
+  inhibit_exempt_ = exempt;
+}
+
 void AlertManager::reset(TimeNs startup_inhibit_ns, TimeNs cause_hold_ns) noexcept {
+  inhibit_exempt_ = 0U;
   startup_inhibit_ns_ = startup_inhibit_ns > 0 ? startup_inhibit_ns : 0;
   cause_hold_ns_ = cause_hold_ns > 0 ? cause_hold_ns : 0;
   started_ns_ = -1;
@@ -88,15 +94,17 @@ void AlertManager::update(AlarmMask alarms, const std::array<std::uint32_t, kAla
                              : (alarms & alarm_bit(a)) != 0U;
       const std::size_t i = kAlertBase[b] + k;
       AlertRecord& r = records_[i];
-      if (on && inhibited) {
+      const bool active = r.state == AlertState::kActiveUnacknowledged ||
+                          r.state == AlertState::kActiveAcknowledged;
+      // Only a new rise waits for the window (a window restarted after a stall leaves the
+      // standing alerts as they are).
+      if (on && inhibited && !active && (inhibit_exempt_ & alarm_bit(a)) == 0U) {
         if (!r.inhibited) {
           counters_.startup_inhibited.increment();
         }
         r.inhibited = true;
         on = false;  // rises when the window ends, if still present
       }
-      const bool active = r.state == AlertState::kActiveUnacknowledged ||
-                          r.state == AlertState::kActiveAcknowledged;
       if (on && !active && (causes & alarm_causes(a)) != 0U) {
         if (!r.aggregated) {
           counters_.aggregated.increment();

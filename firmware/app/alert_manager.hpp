@@ -144,6 +144,10 @@ class AlertManager {
   /// present after the window raises then. Counted in startup_inhibited. A cause counts as
   /// holding for `cause_hold_ns` after it cleared (below). O(instances).
   void reset(TimeNs startup_inhibit_ns = 0, TimeNs cause_hold_ns = 0) noexcept;
+  /// The start-up window again from now, after the node stalled (its inputs' ages were measured
+  /// across its own gap: they need their timeouts to arrive again). Alerts standing stay; the
+  /// alarms in `exempt` (the stall's own) rise at once. O(1).
+  void restart_inhibit(TimeNs now_ns, AlarmMask exempt) noexcept;
 
   /// This cycle's conditions: `alarms` (bit field, alarms.hpp) and, for the alarms of a unit
   /// kind, `units[alarm]` (bit k = unit k). Raises, rectifies and clears alerts. A condition
@@ -192,6 +196,7 @@ class AlertManager {
   std::uint32_t sequence_{0U};
   std::size_t standing_{0U};
   TimeNs startup_inhibit_ns_{0};
+  AlarmMask inhibit_exempt_{0U};
   TimeNs cause_hold_ns_{0};
   TimeNs started_ns_{-1};  ///< time of the first update(), -1 before
   /// Per alarm bit, the last update() in which it was on (-1: never): the cause hold.

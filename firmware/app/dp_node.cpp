@@ -189,6 +189,8 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
     return refuse("redundancy");
   }
   commanding_ = !c.redundancy.enabled;
+  last_cycle_ns_ = -1;
+  stall_ns_ = -1;
   peer_mismatch_cycles_ = 0U;
   if (estimator_.init(c.estimator) != Status::kOk) {
     return refuse("estimator (observer, fluid memory at this period, references, lever arms)");
@@ -252,9 +254,9 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   command_echo_ = CommandEchoReport{};
   // Start-up: no alert until every input has had its loss timeout to arrive.
   const LossTimeouts& lt = c.timeouts;
-  alerts_.reset(std::max({lt.operator_heartbeat_ns, lt.thruster_feedback_ns, lt.rate_of_turn_ns,
-                          lt.attitude_ns, lt.wind_ns}),
-                c.alarm_settings.cause_hold_ns);
+  startup_window_ns_ = std::max({lt.operator_heartbeat_ns, lt.thruster_feedback_ns,
+                                 lt.rate_of_turn_ns, lt.attitude_ns, lt.wind_ns});
+  alerts_.reset(startup_window_ns_, c.alarm_settings.cause_hold_ns);
   alert_tx_cursor_ = 0U;
   alert_repeat_cursor_ = 0U;
   version_countdown_ = 0U;
@@ -839,12 +841,17 @@ void DpNode::take_snapshot(TimeNs now_ns) noexcept {
   freshness_now_ns_ = security::freshness_time(cfg_.security.freshness_clock, now_ns);
   drain(*control_bus_, protocol::Bus::kControl, counters_.rx_control_frames);
   operator_auth_.poll(now_ns);
-  auth_rejected_units_ |= operator_auth_.take_rejections();
+  std::uint32_t rejected = operator_auth_.take_rejections();
   if (cfg_.redundancy.enabled) {
     peer_auth_.poll(now_ns);
     if (peer_auth_.take_rejections() != 0U) {
-      auth_rejected_units_ |= std::uint32_t{1U} << 3U;  // the pair's states
+      rejected |= std::uint32_t{1U} << 3U;  // the pair's states
     }
+  }
+  // After a stall the queues hold frames older than the freshness window: stale by this node's
+  // gap, not an attack (counted by the verifiers, not alarmed while the backlog drains).
+  if (stall_ns_ < 0 || now_ns - stall_ns_ >= startup_window_ns_) {
+    auth_rejected_units_ |= rejected;
   }
   decoder_.poll(now_ns);
   const bool control_up = bus_up(*control_bus_);
@@ -926,18 +933,19 @@ void DpNode::follow_peer(TimeNs now_ns) noexcept {
   // The active one's datum (DpDatum, once a second; on the 1e-5 deg grid both keep).
   const Slot<DatumSample>& d = inputs_.peer_datum;
   const estimation::LocalFrame& own = estimator_.frame();
-  const bool datum_differs =
-      d.ever() && now_ns - d.received_ns <= 3 * kNsPerS &&
-      (std::abs(d.value.latitude_deg - own.lat0_rad() * kDegPerRad) > 0.5 * estimation::kDatumGridDeg ||
-       std::abs(d.value.longitude_deg - own.lon0_rad() * kDegPerRad) > 0.5 * estimation::kDatumGridDeg);
+  const bool datum_differs = d.ever() && now_ns - d.received_ns <= 3 * kNsPerS &&
+                             (std::abs(d.value.latitude_deg - own.lat0_rad() * kDegPerRad) >
+                                  0.5 * estimation::kDatumGridDeg ||
+                              std::abs(d.value.longitude_deg - own.lon0_rad() * kDegPerRad) >
+                                  0.5 * estimation::kDatumGridDeg);
   const dp::Vector3 target{p.setpoint_north_m, p.setpoint_east_m,
                            dp::wrap_to_pi(p.setpoint_heading_rad)};
   dp::Vector3 diff = target - setpoint_raw_;
   diff.z() = dp::wrap_to_pi(diff.z());
   // The frame carries the setpoint at the operator command's resolution (0.1 m, 1e-4 rad).
-  const bool setpoint_differs = p.engaged && modes_.engaged() &&
-                                (std::abs(diff.x()) > 0.06 || std::abs(diff.y()) > 0.06 ||
-                                 std::abs(diff.z()) > 6e-5);
+  const bool setpoint_differs =
+      p.engaged && modes_.engaged() &&
+      (std::abs(diff.x()) > 0.06 || std::abs(diff.y()) > 0.06 || std::abs(diff.z()) > 6e-5);
   const bool engage_differs = p.engaged != modes_.engaged();
   if (!datum_differs && !setpoint_differs && !engage_differs) {
     peer_mismatch_cycles_ = 0U;
@@ -1070,9 +1078,9 @@ AlarmMask DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est, const
   if (cfg_.redundancy.enabled) {
     const bool active = arbiter_.role() == RedundancyRole::kActive;
     const TimeNs took = arbiter_.takeover_ns();
-    const bool takeover = active && took >= 0 &&
-                          (now_ns - took <= cfg_.timeouts.setpoint_alarm_hold_ns ||
-                           arbiter_.peer_missing());
+    const bool takeover =
+        active && took >= 0 &&
+        (now_ns - took <= cfg_.timeouts.setpoint_alarm_hold_ns || arbiter_.peer_missing());
     set(alarms, Alarm::kControllerTakeover, takeover);
     set(alarms, Alarm::kStandbyControllerLost, active && arbiter_.peer_missing());
   }
@@ -1216,6 +1224,18 @@ Status DpNode::run_cycle(TimeNs now_ns) noexcept {
     return Status::kNotInitialised;
   }
   counters_.cycles.increment();
+  // A stall (this node was not run for longer than the shortest loss timeout the inputs have):
+  // every input's age was measured across the node's own gap, so the losses it now sees are
+  // its own stall's, not the inputs'. The start-up window starts again (overruns excepted: that
+  // is the stall's alert).
+  if (last_cycle_ns_ >= 0 && now_ns - last_cycle_ns_ > kStallGapPeriods * cfg_.period_ns) {
+    counters_.stalls.increment();
+    alerts_.restart_inhibit(now_ns, alarm_bit(Alarm::kCycleOverruns));
+    stall_ns_ = now_ns;
+    // A pair: the peer may command now; its frames in the queue are its, not an impostor's.
+    commanding_ = !cfg_.redundancy.enabled;
+  }
+  last_cycle_ns_ = now_ns;
   take_snapshot(now_ns);
   const EstimateStage est = estimate();
   const BusStage buses = assess_health(now_ns, est);

@@ -202,6 +202,9 @@ struct DpNodeCounters {
   EventCounter peer_resyncs;
   /// Cycles in which this node, not commanding, sent only its DpRedundancy state.
   EventCounter standby_cycles;
+  /// Cycles that came more than kStallGapPeriods periods after the previous one (SIGSTOP, a
+  /// CPU stall): the start-up alert window was restarted.
+  EventCounter stalls;
 };
 
 /// DpAlertEvent frames of changes per cycle (the rest go in the next cycles, in order).
@@ -489,6 +492,11 @@ class DpNode {
   /// taken by each in its own cycle, one peer frame apart).
   std::uint32_t peer_mismatch_cycles_{0U};
   static constexpr std::uint32_t kPeerMismatchCycles = 3U;
+  TimeNs last_cycle_ns_{-1};
+  TimeNs stall_ns_{-1};          ///< the cycle after the last stall (-1: none)
+  TimeNs startup_window_ns_{0};  ///< the longest loss timeout: the start-up alert window
+  /// A gap of this many periods is a stall: more than the 0.5 s E2E timeout of the feedback.
+  static constexpr TimeNs kStallGapPeriods = 5;
 
   DpNodeTelemetry telemetry_{};
   DpNodeCounters counters_{};

@@ -65,9 +65,9 @@ bool FrameEncoder::follow(std::uint32_t id, std::uint8_t counter) noexcept {
       return true;
     }
   }
-  for (protocol::E2eSender* s : {&status_tx_, &position_tx_, &motion_tx_, &cycle_tx_, &alert_tx_,
-                                 &version_tx_, &setpoint_tx_, &echo_tx_, &environment_tx_,
-                                 &datum_tx_}) {
+  for (protocol::E2eSender* s :
+       {&status_tx_, &position_tx_, &motion_tx_, &cycle_tx_, &alert_tx_, &version_tx_,
+        &setpoint_tx_, &echo_tx_, &environment_tx_, &datum_tx_}) {
     if (s->data_id() == id) {
       s->continue_after(counter);
       return true;

@@ -88,8 +88,7 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
   // state as sent, the peer's as received), so both come to the same answer in the same cycle:
   // exactly one claims. Only with the peer's state of the previous cycle (a frame lost: wait).
   const bool peer_current = heard && now_ns - peer.received_ns <= period_ns_ + period_ns_ / 2;
-  const bool lead =
-      published_healthy_ != p.healthy ? published_healthy_ : cfg_.instance == 0U;
+  const bool lead = published_healthy_ != p.healthy ? published_healthy_ : cfg_.instance == 0U;
   switch (role_) {
     case RedundancyRole::kListening:
       if (peer_active) {

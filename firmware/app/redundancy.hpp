@@ -35,15 +35,15 @@ struct RedundancyConfig {
   std::uint8_t instance{0U};  ///< 0 = A, 1 = B (protocol::kIdDpRedundancyBase + instance)
   /// The peer counts as silent this long after its last verified state. The takeover time after
   /// the active one fell silent is at most this plus one period. (0, 1 s - period].
-  TimeNs peer_timeout_ns{500 * kNsPerMs};
+  TimeNs peer_timeout_ns{400 * kNsPerMs};
   /// How long a starting instance listens before it claims with no active peer heard. > 0.
   TimeNs listen_ns{1 * kNsPerS};
 };
 
 struct RedundancyCounters {
   EventCounter peer_frames;  ///< verified peer states taken in
-  EventCounter claims;     ///< -> active with no commanding peer (start, after a stall)
-  EventCounter takeovers;  ///< standby -> active from a peer that was commanding
+  EventCounter claims;       ///< -> active with no commanding peer (start, after a stall)
+  EventCounter takeovers;    ///< standby -> active from a peer that was commanding
   EventCounter yields;       ///< active -> standby
   EventCounter stalls;       ///< own cycle gaps longer than the peer timeout (-> listening)
   EventCounter both_active;  ///< cycles that found the peer active while this one was

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "firmware/app/dp_node.hpp"
+#include "firmware/math/angles.hpp"
 #include "firmware/operator/operator_panel.hpp"
 #include "hal/can/memory_bus.hpp"
 #include "hal/time/manual_clock.hpp"
@@ -30,7 +31,27 @@ struct Rig {
   Segment sensor_seg;
   Segment control_seg;
   BusNode fw_sensor, fw_control, plant_sensor, plant_control, panel_control;
+  BusNode fw_sensor_b, fw_control_b;  ///< instance B of a redundant pair
 };
+
+/// What a scenario's [redundancy] events make of instance i at t: running, hung or dead.
+enum class Life : std::uint8_t { kRunning, kHung, kDead };
+Life life_at(const SilScenario& sc, std::size_t i, double t) {
+  Life l = Life::kRunning;
+  for (const SilScenario::ControllerEvent& e : sc.controller_events) {
+    const bool on = e.instance == i && t >= e.start_s - 1e-9 &&
+                    (e.duration_s < 0.0 || t < e.start_s + e.duration_s - 1e-9);
+    if (on) {
+      l = e.kill ? Life::kDead : Life::kHung;
+    }
+  }
+  return l;
+}
+
+/// Drive k's command as the drive takes it: a ratio of its rating, 0 when disabled.
+double command_ratio(const app::DpNodeTelemetry& tm, std::size_t k) {
+  return tm.thruster[k].enable ? tm.thruster[k].demand_ratio : 0.0;
+}
 
 void apply_estimator_overrides(const EstimatorOverrides& o, estimation::EstimatorConfig& e) {
   if (o.wind_feedforward_time_constant_s) {
@@ -124,14 +145,29 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
                              (field != nullptr ? field : "?"));
   }
 
+  const bool pair = sc.redundant_pair;
+  if (pair && external != nullptr) {
+    throw std::runtime_error("redundancy.pair: a host peer controller runs in one node only");
+  }
+  const std::size_t instances = pair ? 2U : 1U;
+  std::array<app::DpNodeConfig, 2> cfgs{cfg, cfg};
+  for (std::size_t i = 0; i < instances && pair; ++i) {
+    cfgs[i].redundancy.enabled = true;
+    cfgs[i].redundancy.instance = static_cast<std::uint8_t>(i);
+  }
+
   auto rig = std::make_unique<Rig>();
   if (rig->sensor_seg.attach(rig->fw_sensor) != Status::kOk ||
       rig->sensor_seg.attach(rig->plant_sensor) != Status::kOk ||
       rig->control_seg.attach(rig->fw_control) != Status::kOk ||
       rig->control_seg.attach(rig->plant_control) != Status::kOk ||
-      rig->control_seg.attach(rig->panel_control) != Status::kOk) {
+      rig->control_seg.attach(rig->panel_control) != Status::kOk ||
+      (pair && (rig->sensor_seg.attach(rig->fw_sensor_b) != Status::kOk ||
+                rig->control_seg.attach(rig->fw_control_b) != Status::kOk))) {
     throw std::runtime_error("memory bus: attach failed");
   }
+  const std::array<BusNode*, 2> fw_sensor{&rig->fw_sensor, &rig->fw_sensor_b};
+  const std::array<BusNode*, 2> fw_control{&rig->fw_control, &rig->fw_control_b};
 
   plant::Plant pl(sc.plant.plant);
   sim::PlantNodeConfig plant_cfg = sim::plant_node_config_for(cfg.decoder);
@@ -141,12 +177,18 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   if (!sc.faults.empty()) {
     plant_node.set_faults(sc.faults);  // throws naming the fault and why
   }
-  auto node = std::make_unique<app::DpNode>();
-  if (node->init(cfg, rig->fw_sensor, rig->fw_control) != Status::kOk) {
-    throw std::runtime_error("firmware: DpNode::init refused the config");
+  std::array<std::unique_ptr<app::DpNode>, 2> nodes{};
+  auto start_node = [&](std::size_t i) {
+    nodes[i] = std::make_unique<app::DpNode>();  // a fresh process: nothing kept
+    if (nodes[i]->init(cfgs[i], *fw_sensor[i], *fw_control[i]) != Status::kOk) {
+      throw std::runtime_error("firmware: DpNode::init refused the config");
+    }
+  };
+  for (std::size_t i = 0; i < instances; ++i) {
+    start_node(i);
   }
   if (external != nullptr) {
-    node->set_external_controller(external);
+    nodes[0]->set_external_controller(external);
   }
   op::OperatorPanel panel;
   op::OperatorPanelConfig panel_cfg{};
@@ -169,9 +211,15 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   const TimeNs engage_ns = static_cast<TimeNs>(std::llround(sc.engage_time_s * 1e9));
   bool requested = false;
   TimeNs last_request_ns = 0;
-  std::uint32_t alert_cursor = 0U;
+  std::array<std::uint32_t, 2> alert_cursor{};
   std::uint32_t alerts_lost = 0U;
   double engaged_at = -1.0;
+  std::array<Life, 2> life{Life::kRunning, Life::kRunning};
+  // The last instance that commanded, what it last sent and held, and when.
+  int last_commanding = -1;
+  double last_commanded_t = 0.0;
+  std::vector<double> last_cmd(n_thr, 0.0);
+  Eigen::Vector3d last_setpoint = Eigen::Vector3d::Zero();
   const auto wall0 = std::chrono::steady_clock::now();
   for (long k = 0; k <= steps; ++k) {
     const TimeNs now = clock.now_ns();
@@ -180,8 +228,33 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
     if (!plant_node.plant_error().empty()) {
       throw std::runtime_error("plant: " + plant_node.plant_error());
     }
+    for (std::size_t i = 0; i < instances && pair; ++i) {
+      const Life l = life_at(sc, i, t);
+      if (l == Life::kDead && life[i] != Life::kDead) {
+        fw_sensor[i]->set_state(hal::CanBusState::kDown);  // its sockets are gone
+        fw_control[i]->set_state(hal::CanBusState::kDown);
+      } else if (l != Life::kDead && life[i] == Life::kDead) {
+        for (BusNode* b : {fw_sensor[i], fw_control[i]}) {
+          hal::CanRxFrame stale{};
+          while (b->receive(stale) == Status::kOk) {
+          }
+          b->set_state(hal::CanBusState::kActive);
+        }
+        start_node(i);  // restarted: a new process with new sockets
+        alert_cursor[i] = 0U;
+      }
+      life[i] = l;
+    }
+    // The instance that commanded the drives in the previous step (A alone: always A).
+    int commanding = -1;
+    for (std::size_t i = 0; i < instances; ++i) {
+      if (life[i] == Life::kRunning && nodes[i]->telemetry().role == app::RedundancyRole::kActive) {
+        commanding = commanding < 0 ? static_cast<int>(i) : commanding;
+      }
+    }
+    app::DpNode& lead = *nodes[static_cast<std::size_t>(commanding >= 0 ? commanding : 0)];
     // Operator: engage DP with the target at engage time; repeat once a second until engaged.
-    if (now >= engage_ns && node->mode() == app::DpMode::kStandby &&
+    if (now >= engage_ns && lead.mode() == app::DpMode::kStandby &&
         (!requested || now - last_request_ns >= kNsPerS)) {
       panel.request(app::ModeRequest::kDynamicPositioning, sc.target[0], sc.target[1],
                     sc.target[2]);
@@ -193,13 +266,54 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
     }
     rig->sensor_seg.deliver(now);
     rig->control_seg.deliver(now);
-    if (node->run_cycle(now) != Status::kOk) {
-      throw std::runtime_error("DpNode::run_cycle failed");
+    for (std::size_t i = 0; i < instances; ++i) {
+      if (life[i] == Life::kRunning && nodes[i]->run_cycle(now) != Status::kOk) {
+        throw std::runtime_error("DpNode::run_cycle failed");
+      }
     }
     rig->control_seg.deliver(now);
     rig->sensor_seg.deliver(now);
 
-    const app::DpNodeTelemetry& tm = node->telemetry();
+    // Who commanded this step: the running instances whose role is active.
+    commanding = -1;
+    int actives = 0;
+    for (std::size_t i = 0; i < instances; ++i) {
+      if (life[i] == Life::kRunning && nodes[i]->telemetry().role == app::RedundancyRole::kActive) {
+        ++actives;
+        commanding = commanding < 0 ? static_cast<int>(i) : commanding;
+      }
+    }
+    if (actives > 1) {
+      ++info.both_active_steps;
+    } else if (actives == 0 && last_commanding >= 0) {
+      ++info.no_active_steps;
+    }
+    const app::DpNode& node = *nodes[static_cast<std::size_t>(commanding >= 0 ? commanding : 0)];
+    const app::DpNodeTelemetry& tm = node.telemetry();
+    if (commanding >= 0) {
+      if (last_commanding >= 0 && commanding != last_commanding) {
+        RunInfo::PairSwitch sw;
+        sw.time_s = t;
+        sw.from = last_commanding;
+        sw.to = commanding;
+        sw.gap_s = t - last_commanded_t;
+        for (std::size_t i = 0; i < n_thr && i < tm.thruster_count; ++i) {
+          sw.max_command_step_ratio =
+              std::max(sw.max_command_step_ratio, std::abs(command_ratio(tm, i) - last_cmd[i]));
+        }
+        const Eigen::Vector3d d = tm.setpoint_raw - last_setpoint;
+        sw.setpoint_step_m = std::hypot(d.x(), d.y());
+        sw.setpoint_step_rad = std::abs(dp::wrap_to_pi(d.z()));
+        info.pair_switches.push_back(sw);
+      }
+      last_commanding = commanding;
+      last_commanded_t = t;
+      for (std::size_t i = 0; i < n_thr && i < tm.thruster_count; ++i) {
+        last_cmd[i] = command_ratio(tm, i);
+      }
+      last_setpoint = tm.setpoint_raw;
+    }
+    rec.commanding.push_back(commanding);
     const bool in_dp = tm.mode != app::DpMode::kStandby;
     if (in_dp && engaged_at < 0.0) {
       engaged_at = t;
@@ -230,11 +344,14 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
     rec.saturated.push_back(tm.saturated_surge || tm.saturated_sway || tm.saturated_yaw ? 1 : 0);
     rec.mode.push_back(static_cast<int>(tm.mode));
     rec.alarms.push_back(tm.active_alarms);
-    std::array<app::AlertChange, 16> changes{};
-    for (std::size_t n = node->alerts().read_changes(alert_cursor, changes, alerts_lost); n > 0U;
-         n = node->alerts().read_changes(alert_cursor, changes, alerts_lost)) {
-      rec.alert_changes.insert(rec.alert_changes.end(), changes.begin(),
-                               changes.begin() + static_cast<std::ptrdiff_t>(n));
+    for (std::size_t i = 0; i < instances; ++i) {
+      std::vector<app::AlertChange>& out = i == 0 ? rec.alert_changes : rec.alert_changes_b;
+      std::array<app::AlertChange, 16> changes{};
+      const app::AlertManager& am = nodes[i]->alerts();
+      for (std::size_t n = am.read_changes(alert_cursor[i], changes, alerts_lost); n > 0U;
+           n = am.read_changes(alert_cursor[i], changes, alerts_lost)) {
+        out.insert(out.end(), changes.begin(), changes.begin() + static_cast<std::ptrdiff_t>(n));
+      }
     }
     rec.compute_ns.push_back(in_dp ? static_cast<double>(tm.controller_compute_ns) : 0.0);
 
@@ -248,6 +365,13 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
       throw std::runtime_error("aborted");
     }
   }
+  for (std::size_t i = 0; i < instances && pair; ++i) {
+    const app::RedundancyCounters& rc = nodes[i]->redundancy().counters();
+    info.takeovers[i] = rc.takeovers.value();
+    info.stalls[i] = rc.stalls.value();
+    info.peer_resyncs[i] = nodes[i]->counters().peer_resyncs.value();
+  }
+  const app::DpNode* node = nodes[0].get();
   info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const auto& c = node->counters();
   info.failed_controller_steps = static_cast<long>(c.controller_failures.value());

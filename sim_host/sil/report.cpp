@@ -108,6 +108,32 @@ nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunI
     }
     s["faults"] = {{"file", sc.faults_file}, {"events", ev}};
   }
+  if (sc.redundant_pair) {
+    nlohmann::json sw = nlohmann::json::array();
+    for (const RunInfo::PairSwitch& p : info.pair_switches) {
+      sw.push_back({{"time_s", p.time_s},
+                    {"from", p.from == 0 ? "A" : "B"},
+                    {"to", p.to == 0 ? "A" : "B"},
+                    {"gap_s", p.gap_s},
+                    {"max_command_step_ratio", p.max_command_step_ratio},
+                    {"setpoint_step_m", p.setpoint_step_m},
+                    {"setpoint_step_deg", p.setpoint_step_rad * kDegPerRad}});
+    }
+    nlohmann::json ev = nlohmann::json::array();
+    for (const SilScenario::ControllerEvent& e : sc.controller_events) {
+      ev.push_back({{"instance", e.instance == 0U ? "A" : "B"},
+                    {"kind", e.kill ? "kill" : "hang"},
+                    {"start_s", e.start_s},
+                    {"duration_s", e.duration_s < 0.0 ? json(nullptr) : json(e.duration_s)}});
+    }
+    s["redundancy"] = {{"events", ev},
+                       {"switches", sw},
+                       {"both_active_steps", info.both_active_steps},
+                       {"no_active_steps", info.no_active_steps},
+                       {"takeovers", {info.takeovers[0], info.takeovers[1]}},
+                       {"stalls", {info.stalls[0], info.stalls[1]}},
+                       {"peer_resyncs", {info.peer_resyncs[0], info.peer_resyncs[1]}}};
+  }
   s["setpoint_mode"] = sc.setpoint_mode == SetpointMode::kRawStep ? "raw_step" : "reference_model";
   s["start"] = {
       {"north_m", sc.start[0]}, {"east_m", sc.start[1]}, {"heading_deg", sc.start[2] * kDegPerRad}};

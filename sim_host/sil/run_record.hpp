@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -35,6 +36,10 @@ struct RunRecord {
   std::vector<std::string> thruster_names;
   /// Every alert state change of the run, in order (dpnode backend; empty for core).
   std::vector<app::AlertChange> alert_changes;
+  /// A redundant pair ([redundancy]): which instance commanded each step (0 A, 1 B; -1 none),
+  /// and instance B's alert changes (alert_changes are A's).
+  std::vector<int> commanding;
+  std::vector<app::AlertChange> alert_changes_b;
 };
 
 struct RunInfo {
@@ -57,6 +62,22 @@ struct RunInfo {
   /// taken and moves of a NAME-bound sensor to another address.
   std::uint64_t address_claims{0U};
   std::uint64_t address_moves{0U};
+  /// A redundant pair: each change of the commanding instance, and how bumpless it was.
+  struct PairSwitch {
+    double time_s{0.0};
+    int from{-1};
+    int to{-1};
+    double gap_s{0.0};                   ///< since the previous one last commanded
+    double max_command_step_ratio{0.0};  ///< largest change of a drive's demand (of its rating)
+    double setpoint_step_m{0.0};         ///< between what the two held
+    double setpoint_step_rad{0.0};
+  };
+  std::vector<PairSwitch> pair_switches;
+  long both_active_steps{0};  ///< steps in which both running instances commanded
+  long no_active_steps{0};    ///< steps, after the first command, in which none did
+  std::array<std::uint64_t, 2> takeovers{};
+  std::array<std::uint64_t, 2> stalls{};
+  std::array<std::uint64_t, 2> peer_resyncs{};
 };
 
 }  // namespace dp::sil

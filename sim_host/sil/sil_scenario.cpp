@@ -71,10 +71,10 @@ void check_vessel(const SilScenario& sc) {
 }
 
 SilScenario parse(const toml::table& root, const std::string& path) {
-  only_keys(
-      root, "",
-      {"format", "name", "description", "vessel", "plant", "simulation", "initial", "setpoint",
-       "controller", "limits", "estimator", "model_error", "metrics", "study", "faults"});
+  only_keys(root, "",
+            {"format", "name", "description", "vessel", "plant", "simulation", "initial",
+             "setpoint", "controller", "limits", "estimator", "model_error", "metrics", "study",
+             "faults", "redundancy"});
   SilScenario sc;
   sc.file = path;
   const std::string format = text(root, "", "format");
@@ -107,6 +107,56 @@ SilScenario parse(const toml::table& root, const std::string& path) {
         throw FieldError("faults.file", sc.faults_file + ": " + f.label +
                                             ": a bus fault needs the HIL's real buses "
                                             "(dp-plant-node --faults); dp-sim has none");
+      }
+    }
+  }
+  // [redundancy]: a redundant pair of controllers and what happens to them (issue 13).
+  if (const toml::table* rt = optional_table(root, "redundancy"); rt != nullptr) {
+    only_keys(*rt, "redundancy", {"pair", "event"});
+    const toml::node* pair = rt->get("pair");
+    if (pair == nullptr || !pair->is_boolean()) {
+      throw FieldError("redundancy.pair", "required, true or false");
+    }
+    sc.redundant_pair = pair->value_or(false);
+    if (const toml::node* ev = rt->get("event"); ev != nullptr) {
+      const toml::array* rows = ev->as_array();
+      if (rows == nullptr) {
+        throw FieldError("redundancy.event", "expected an array of tables ([[redundancy.event]])");
+      }
+      if (!sc.redundant_pair) {
+        throw FieldError("redundancy.event", "events need pair = true");
+      }
+      for (std::size_t i = 0; i < rows->size(); ++i) {
+        const std::string at = "redundancy.event[" + std::to_string(i) + "]";
+        const toml::node* row = rows->get(i);
+        const toml::table* t = row != nullptr ? row->as_table() : nullptr;
+        if (t == nullptr) {
+          throw FieldError(at, "expected a table");
+        }
+        only_keys(*t, at, {"instance", "kind", "start_s", "duration_s"});
+        SilScenario::ControllerEvent e;
+        const std::string inst = text(*t, at, "instance");
+        if (inst != "A" && inst != "B") {
+          throw FieldError(join(at, "instance"), "\"A\" or \"B\", got \"" + inst + "\"");
+        }
+        e.instance = inst == "A" ? 0U : 1U;
+        const std::string kind = text(*t, at, "kind");
+        if (kind != "kill" && kind != "hang") {
+          throw FieldError(join(at, "kind"), "\"kill\" or \"hang\", got \"" + kind + "\"");
+        }
+        e.kill = kind == "kill";
+        e.start_s = number(*t, at, "start_s", -1.0);
+        if (!(e.start_s >= 0.0)) {
+          throw FieldError(join(at, "start_s"), "required, >= 0");
+        }
+        e.duration_s = number(*t, at, "duration_s", -1.0);
+        if (t->get("duration_s") != nullptr && !(e.duration_s > 0.0)) {
+          throw FieldError(join(at, "duration_s"), "must be > 0 (leave it out: to the end)");
+        }
+        if (!e.kill && e.duration_s <= 0.0) {
+          throw FieldError(join(at, "duration_s"), "a hang needs its duration");
+        }
+        sc.controller_events.push_back(e);
       }
     }
   }

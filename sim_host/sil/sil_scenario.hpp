@@ -151,6 +151,17 @@ struct SilScenario {
   int condition{0};                       ///< environment condition of the paper (1, 2; 0: other)
   std::string faults_file;                ///< [faults] file, resolved ("" = none)
   faults::FaultTimeline faults;           ///< injected by the plant node (dpnode backend only)
+  /// [redundancy]: two DpNodes, A and B, on the same buses (dpnode backend; issue 13), and what
+  /// happens to them: killed (restarted after duration_s, as a fresh process), or hung (not
+  /// stepped for duration_s; its receive queue fills and overflows as a socket's would).
+  struct ControllerEvent {
+    std::uint8_t instance{0U};  ///< 0 = A, 1 = B
+    bool kill{true};            ///< false: hang
+    double start_s{0.0};
+    double duration_s{-1.0};  ///< < 0: to the end (a kill without restart)
+  };
+  bool redundant_pair{false};
+  std::vector<ControllerEvent> controller_events;
 };
 
 /// One override of a scenario field, "table.key" = TOML value text (e.g. "[20, 20, 12]"),

@@ -60,3 +60,11 @@ dp_add_gtest(failure_mode_test
   LABELS unit)
 dp_path_definitions(failure_mode_test
   DP_SIL_SCENARIO_DIR "${PROJECT_SOURCE_DIR}/sim_host/scenarios")
+
+# A redundant pair of controllers in the closed loop (issue 13).
+dp_add_gtest(redundant_pair_test
+  SOURCES redundant_pair_test.cpp
+  LIBS dp_sil
+  LABELS unit)
+dp_path_definitions(redundant_pair_test
+  DP_SIL_SCENARIO_DIR "${PROJECT_SOURCE_DIR}/sim_host/scenarios")

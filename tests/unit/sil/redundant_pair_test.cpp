@@ -1,0 +1,172 @@
+// A redundant pair of controllers in the closed loop, SIL (issue 13): two DpNodes, A and B, on
+// the same memory buses against the plant node, the firmware defaults, holding 10 min in
+// condition 2 (sim_host/scenarios/redundancy/pair_base.toml); each case adds what happens to the
+// controllers. Asserted from the plant's truth and the nodes' records:
+// - never both command in one step, and after the first command there is always one that does
+//   except across a takeover (at most the peer timeout plus a period);
+// - the takeover comes within 1 s of the active one falling silent (killed, hung) and is
+//   bumpless: no drive's command changes by more than 2 % of its rating between the last
+//   command of one and the first of the other, and the setpoint is the same (0.06 m, 0.01 deg);
+// - the ship holds: within 5 m and 3 deg of the setpoint from 60 s to the end;
+// - one fault, one alert: from the first event on, one alert per fault over both instances
+//   (controller_takeover by the one that took over, or standby_controller_lost by the active one
+//   when its standby is missing), nothing else from either;
+// - a hung or restarted instance comes back as the standby and does not take the drives back.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "firmware/app/alarms.hpp"
+#include "firmware/math/angles.hpp"
+#include "sim_host/sil/dpnode_loop.hpp"
+#include "sim_host/sil/firmware_default.hpp"
+#include "sim_host/sil/sil_scenario.hpp"
+
+namespace dp::sil {
+namespace {
+
+using Event = SilScenario::ControllerEvent;
+
+struct Case {
+  std::string name;
+  std::vector<Event> events;
+  int switches{0};          ///< expected changes of the commanding instance
+  int final_commanding{0};  ///< who commands at the end
+  /// The alerts expected from the first event on, in time order: one per fault.
+  std::vector<std::string> alerts;
+};
+
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.name;
+}
+
+Event kill(std::uint8_t i, double start, double duration = -1.0) {
+  return Event{i, true, start, duration};
+}
+Event hang(std::uint8_t i, double start, double duration) {
+  return Event{i, false, start, duration};
+}
+
+struct Outcome {
+  RunRecord rec;
+  RunInfo info;
+};
+
+Outcome run_case(const Case& c) {
+  auto loaded = load_sil_scenario(std::string(DP_SIL_SCENARIO_DIR) + "/redundancy/pair_base.toml");
+  EXPECT_TRUE(loaded.ok()) << loaded.error().message();
+  SilScenario sc = std::move(loaded).value();
+  EXPECT_TRUE(sc.redundant_pair);
+  sc.controller_events = c.events;
+  resolve_firmware_default(sc);
+  Outcome o;
+  o.rec = run_dpnode(sc, sc.controller, nullptr, o.info, {});
+  return o;
+}
+
+class RedundantPair : public ::testing::TestWithParam<Case> {};
+
+TEST_P(RedundantPair, OneCommandsTakeoverIsBumplessAndTheShipHolds) {
+  const Case& c = GetParam();
+  const Outcome o = run_case(c);
+  const RunRecord& rec = o.rec;
+  const RunInfo& info = o.info;
+  ASSERT_GE(info.engaged_at_s, 0.0);
+  const double t_event = c.events.empty() ? 1e9 : c.events.front().start_s;
+
+  EXPECT_EQ(info.both_active_steps, 0) << c.name << ": both commanded";
+  // Without a command only across a takeover: the peer timeout (0.4 s) plus a period, per switch.
+  EXPECT_LE(info.no_active_steps, 5L * std::max(1, c.switches)) << c.name;
+  ASSERT_EQ(static_cast<int>(info.pair_switches.size()), c.switches) << c.name;
+  for (const RunInfo::PairSwitch& s : info.pair_switches) {
+    std::printf(
+        "%-22s switch %s -> %s at %.1f s after %.1f s without: drive step %.2f %%, "
+        "setpoint step %.3f m / %.4f deg\n",
+        c.name.c_str(), s.from == 0 ? "A" : "B", s.to == 0 ? "A" : "B", s.time_s, s.gap_s,
+        100.0 * s.max_command_step_ratio, s.setpoint_step_m, s.setpoint_step_rad * kDegPerRad);
+    EXPECT_LE(s.gap_s, 1.0) << c.name << ": takeover later than 1 s";
+    EXPECT_LE(s.max_command_step_ratio, 0.02) << c.name << ": thrust step";
+    EXPECT_LE(s.setpoint_step_m, 0.06) << c.name;
+    EXPECT_LE(s.setpoint_step_rad * kDegPerRad, 0.01) << c.name;
+  }
+  ASSERT_FALSE(rec.commanding.empty());
+  EXPECT_EQ(rec.commanding.back(), c.final_commanding) << c.name;
+
+  double excursion_m = 0.0, heading_deg = 0.0;
+  for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
+    if (rec.time_s[k] < 60.0) continue;
+    const Eigen::Vector3d e = rec.eta_true[k] - rec.setpoint[k];
+    excursion_m = std::max(excursion_m, std::hypot(e[0], e[1]));
+    heading_deg = std::max(heading_deg, std::abs(wrap_to_pi(e[2])) * kDegPerRad);
+  }
+  // One fault, one alert, over both instances' alert streams.
+  std::vector<std::pair<TimeNs, std::string>> rises;
+  for (const auto* changes : {&rec.alert_changes, &rec.alert_changes_b}) {
+    for (const app::AlertChange& a : *changes) {
+      const double t = static_cast<double>(a.time_ns) * 1e-9;
+      if (t >= t_event && a.state == app::AlertState::kActiveUnacknowledged &&
+          a.previous == app::AlertState::kNormal) {
+        rises.emplace_back(a.time_ns, std::string(changes == &rec.alert_changes ? "A " : "B ") +
+                                          app::alarm_name(a.alarm));
+      }
+    }
+  }
+  std::sort(rises.begin(), rises.end());
+  std::vector<std::string> raised;
+  for (const auto& r : rises) raised.push_back(r.second);
+  std::string list;
+  for (const std::string& r : raised) list += (list.empty() ? "" : ", ") + r;
+  std::printf(
+      "%-22s excursion %.2f m, heading %.2f deg, takeovers A %llu B %llu, stalls A %llu, "
+      "resyncs B %llu, alerts: %s\n",
+      c.name.c_str(), excursion_m, heading_deg, static_cast<unsigned long long>(info.takeovers[0]),
+      static_cast<unsigned long long>(info.takeovers[1]),
+      static_cast<unsigned long long>(info.stalls[0]),
+      static_cast<unsigned long long>(info.peer_resyncs[1]), list.empty() ? "none" : list.c_str());
+  EXPECT_LE(excursion_m, 5.0) << c.name;
+  EXPECT_LE(heading_deg, 3.0) << c.name;
+  EXPECT_EQ(raised, c.alerts) << c.name << ": " << list;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Sil, RedundantPair,
+    ::testing::Values(
+        Case{"fault_free", {}, 0, 0, {}},
+        // SIGKILL of the active one; restarted a minute later as a fresh process: it listens,
+        // finds B active and stays the standby.
+        Case{"kill_active", {kill(0U, 300.0, 60.0)}, 1, 1, {"B controller_takeover"}},
+        Case{"kill_active_for_good", {kill(0U, 300.0)}, 1, 1, {"B controller_takeover"}},
+        // SIGSTOP of the active one for 3 s and 60 s: B takes over; A's first cycle after it
+        // sees its own gap, listens, and follows B (the both-active attempt).
+        Case{"hang_active_3s", {hang(0U, 300.0, 3.0)}, 1, 1, {"B controller_takeover"}},
+        Case{"hang_active_60s", {hang(0U, 300.0, 60.0)}, 1, 1, {"B controller_takeover"}},
+        // Shorter than the peer timeout: no takeover, no alert.
+        Case{"hang_active_0.3s", {hang(0U, 300.0, 0.3)}, 0, 0, {}},
+        // The standby dies: the active one says so, once, and goes on.
+        Case{"kill_standby", {kill(1U, 300.0)}, 0, 0, {"A standby_controller_lost"}},
+        Case{"hang_standby_3s", {hang(1U, 300.0, 3.0)}, 0, 0, {"A standby_controller_lost"}},
+        // B starts two minutes late (A engaged meanwhile): it takes A's datum and setpoint and
+        // engages from A's state; then A dies and B holds the same setpoint.
+        Case{"late_standby_then_kill_active",
+             {kill(1U, 0.0, 120.0), kill(0U, 300.0)},
+             1,
+             1,
+             {"A standby_controller_lost", "B controller_takeover"}},
+        // Back and forth: A hangs (B takes over), later B hangs (A, now standby, takes back).
+        Case{"hang_a_then_hang_b",
+             {hang(0U, 300.0, 3.0), hang(1U, 450.0, 3.0)},
+             2,
+             0,
+             {"B controller_takeover", "A controller_takeover"}}),
+    [](const ::testing::TestParamInfo<Case>& i) {
+      std::string n = i.param.name;
+      std::replace(n.begin(), n.end(), '.', '_');
+      return n;
+    });
+
+}  // namespace
+}  // namespace dp::sil
