@@ -770,6 +770,11 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
       // Listening or standby: nothing else goes out on the control bus (the active one's
       // frames are the panel's and the drives'); the sensor bus's claim request still does.
       counters_.standby_cycles.increment();
+      // Its alert changes stay in its log: the panel's alert frames are the active one's. After
+      // a takeover the standing alerts go out as repetitions, with their present state.
+      const std::uint32_t latest = alerts_.latest_sequence();
+      counters_.alert_events_standby.add(latest - alert_tx_cursor_);
+      alert_tx_cursor_ = latest;
       send_claim_request(deadline);
       (void)control_bus_->flush(now_ns);
       (void)sensor_bus_->flush(now_ns);

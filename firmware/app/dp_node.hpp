@@ -202,6 +202,9 @@ struct DpNodeCounters {
   EventCounter peer_resyncs;
   /// Cycles in which this node, not commanding, sent only its DpRedundancy state.
   EventCounter standby_cycles;
+  /// Alert changes of a standby not sent as DpAlertEvent (they are in its log; the active one's
+  /// are the panel's).
+  EventCounter alert_events_standby;
   /// Cycles that came more than kStallGapPeriods periods after the previous one (SIGSTOP, a
   /// CPU stall): the start-up alert window was restarted.
   EventCounter stalls;

@@ -45,6 +45,8 @@ Status default_node_settings(DpNodeConfig& out) noexcept {
   c.timeouts.setpoint_alarm_hold_ns = seconds(fw::setpoint_alarm_hold_s_value);
   c.timeouts.resume_window_ns = seconds(fw::resume_window_s_value);
   c.timeouts.resume_timeout_ns = seconds(fw::resume_timeout_s_value);
+  c.redundancy.peer_timeout_ns = seconds(fw::redundancy_peer_timeout_s_value);
+  c.redundancy.listen_ns = seconds(fw::redundancy_listen_s_value);
   c.wind_check.max_step_m_s = fw::wind_check_max_step_m_s_value;
   c.wind_check.max_rejected_in_row =
       static_cast<std::uint32_t>(fw::wind_check_max_rejected_in_row_value);

@@ -208,7 +208,7 @@ struct Reader {
 };
 
 // Sensor source fields come from the sensor registry (app::SensorDevice::config_key).
-constexpr std::array<const char*, 63> kKnownFields{"name",
+constexpr std::array<const char*, 66> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -244,6 +244,9 @@ constexpr std::array<const char*, 63> kKnownFields{"name",
                                                    "setpoint_alarm_hold_s",
                                                    "resume_window_s",
                                                    "resume_timeout_s",
+                                                   "redundancy_instance",
+                                                   "redundancy_peer_timeout_s",
+                                                   "redundancy_listen_s",
                                                    "alarm_delay_saturation_s",
                                                    "alarm_delay_reference_rejected_s",
                                                    "alarm_hold_reference_rejected_s",
@@ -421,6 +424,19 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   r.number("resume_window_s", resume_window_s, 0.0, 1e6, "expected 0..1e6 s (0: never resume)");
   n.timeouts.resume_window_ns = static_cast<TimeNs>(std::llround(resume_window_s * 1e9));
   r.seconds("resume_timeout_s", n.timeouts.resume_timeout_ns);
+  if (const json* v = r.get("redundancy_instance"); v != nullptr) {
+    const std::string inst = v->is_string() ? v->get<std::string>() : std::string{};
+    if (inst == "A" || inst == "B") {
+      n.redundancy.enabled = true;
+      n.redundancy.instance = inst == "A" ? 0U : 1U;
+    } else if (inst == "none") {
+      n.redundancy.enabled = false;
+    } else {
+      r.fail("redundancy_instance", "expected \"A\", \"B\" (a redundant pair) or \"none\"");
+    }
+  }
+  r.seconds("redundancy_peer_timeout_s", n.redundancy.peer_timeout_ns);
+  r.seconds("redundancy_listen_s", n.redundancy.listen_ns);
   r.seconds("alarm_delay_saturation_s", n.alarm_settings.saturation_ns);
   r.seconds("alarm_delay_reference_rejected_s", n.alarm_settings.reference_rejected_ns);
   r.seconds("alarm_hold_reference_rejected_s", n.alarm_settings.reference_rejected_hold_ns);

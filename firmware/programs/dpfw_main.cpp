@@ -398,7 +398,7 @@ void print_sensor_bindings(const dp::app::DecoderConfig& d) {
   }
 }
 
-Status control_filters(dp::hal::SocketCanConfig& c) {
+Status control_filters(dp::hal::SocketCanConfig& c, bool pair) {
   static_assert(dp::protocol::kIdAlertAcknowledge == (dp::protocol::kIdOperatorCommand | 1U));
   // Mask 0x3FE: 0x100-0x101 and their authenticators 0x500-0x501; 0x3F8 on 0x110: thruster
   // commands 0x110-0x117 and 0x510-0x517, which only dpfw sends (an impostor's are alarmed).
@@ -407,6 +407,15 @@ Status control_filters(dp::hal::SocketCanConfig& c) {
       add(c, dp::protocol::kIdThrusterCommandBase, 0x3F8U, false) != Status::kOk ||
       add(c, dp::protocol::kIdThrusterFeedbackBase, 0x7F8U, false) != Status::kOk ||
       add(c, dp::protocol::kIdHeartbeatBase, 0x780U, false) != Status::kOk) {
+    return Status::kCapacityExceeded;
+  }
+  // A redundant pair: the peer's frames 0x180-0x18F (its state 0x18A/0x18B, and what only the
+  // active one sends: a standby follows their counters and takes DpDatum) and the states'
+  // authenticators 0x58A-0x58B.
+  static_assert(dp::protocol::kIdDpRedundancyBase + 1U <= dp::protocol::kIdDpStatus + 0xFU);
+  if (pair && (add(c, dp::protocol::kIdDpStatus, 0x7F0U, false) != Status::kOk ||
+               add(c, dp::protocol::kIdDpRedundancyBase + dp::protocol::kIdAuthOffset, 0x7FEU,
+                   false) != Status::kOk)) {
     return Status::kCapacityExceeded;
   }
   return Status::kOk;
@@ -473,6 +482,27 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   line("node", "impostor_frames", c.impostor_frames);
   line("node", "auth_sign_failures", c.auth_sign_failures);
   line("node", "claim_requests_sent", c.claim_requests_sent);
+  line("node", "stalls", c.stalls);
+  if (n.config().redundancy.enabled) {
+    const dp::app::RedundancyCounters& rc = n.redundancy().counters();
+    std::printf("redundancy.instance %c\nredundancy.role %s\n",
+                n.config().redundancy.instance == 0U ? 'A' : 'B',
+                dp::app::role_name(n.redundancy().role()));
+    line("redundancy", "peer_frames", n.decoder_counters().peer_states);
+    line("redundancy", "claims", rc.claims);
+    line("redundancy", "takeovers", rc.takeovers);
+    line("redundancy", "yields", rc.yields);
+    line("redundancy", "stalls", rc.stalls);
+    line("redundancy", "both_active", rc.both_active);
+    line("redundancy", "peer_lost", rc.peer_lost);
+    line("redundancy", "peer_frames_followed", c.peer_frames_followed);
+    line("redundancy", "peer_resyncs", c.peer_resyncs);
+    line("redundancy", "standby_cycles", c.standby_cycles);
+    line("redundancy", "alert_events_standby", c.alert_events_standby);
+    const dp::security::AuthStreamCounters& pa = n.peer_auth().counters(0U);
+    line("redundancy", "peer_authentic", pa.authentic);
+    line("redundancy", "peer_unauthenticated", pa.unauthenticated);
+  }
   line("auth", "signer_ahead_of_clock", n.thruster_signer().ahead_of_clock());
   // Every secured frame of the panel, once (issue 16): data frames are authentic,
   // unauthenticated or still held; authenticators authentic or one of the rejections.
@@ -860,6 +890,12 @@ void log_events(const dp::app::DpNode& node) noexcept {
     push_event("mode", mode_name(t.mode), static_cast<double>(t.time_ns) * 1e-9);
   }
   prev_mode = t.mode;
+  // A redundant pair: "role standby at 1.0 s", "role active at 300.4 s" (issue 13).
+  static dp::app::RedundancyRole prev_role = dp::app::RedundancyRole::kListening;
+  if (node.config().redundancy.enabled && t.role != prev_role) {
+    push_event("role", dp::app::role_name(t.role), static_cast<double>(t.time_ns) * 1e-9);
+    prev_role = t.role;
+  }
   // A NAME-bound sensor's device claimed another address (issue 14): it keeps its role.
   static std::uint32_t moves_seen = 0U;
   const dp::app::AddressMove& mv = node.decoder().address_book().last_move();
@@ -1086,7 +1122,7 @@ int main(int argc, char** argv) {
   if (sc.set_interface(g_cfg.sensor_interface.data()) != Status::kOk ||
       cc.set_interface(g_cfg.control_interface.data()) != Status::kOk ||
       sensor_filters(*g_cfg.node.decoder.sensors, sc) != Status::kOk ||
-      control_filters(cc) != Status::kOk) {
+      control_filters(cc, g_cfg.node.redundancy.enabled) != Status::kOk) {
     log_line(kLogError, "bad interface configuration\n");
     return 2;
   }

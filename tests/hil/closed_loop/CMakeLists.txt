@@ -115,6 +115,15 @@ add_test(NAME hil.closed_loop_restart
   WORKING_DIRECTORY "${_out}")
 set_tests_properties(hil.closed_loop_restart PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900)
 
+# A redundant pair of dpfw on real vcan (issue 13): the active one killed, restarted, then the
+# other one hung; check_pair.py: never both active, two takeovers within 1 s, bumpless, one alert
+# per fault, the ship held.
+add_test(NAME hil.closed_loop_pair
+  COMMAND "${_cl}/run_closed_loop.sh" "${PROJECT_BINARY_DIR}" "${_out}/pair"
+          --case pair --time-scale 1 --duration-s 180 --clock virtual
+  WORKING_DIRECTORY "${_out}")
+set_tests_properties(hil.closed_loop_pair PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900)
+
 # Issue 18: the operator station on the live bus, driven in headless Chromium on the host (the
 # VM's port forwarded): log in, engage, move, see the ship move, acknowledge a thruster trip's
 # alarm, refused after logout. Real time (the browser works in wall time): about 3 min.

@@ -24,6 +24,7 @@ faults_opt=()
 restart_at="" restart_gap=""
 hang_at="" hang_gap=""
 rogue_src=""
+pair=0
 vessel_src=$(cd "$(dirname "$0")/../../.." && pwd)/firmware/config/vessels/paper_ship_76m
 while :; do
   case "${1:-}" in
@@ -39,6 +40,11 @@ while :; do
     # after the other, 15 s apart, while dpctl now and then moves the setpoint by nothing (real
     # operator commands to take over and record); its summary lines in rogue.out (issue 16).
     --attacks) rogue_src=$2; shift 2 ;;
+    # --pair: a redundant pair (issue 13): dpfw A (dpfw.csv/.out) and B (dpfw_b.*), each with its
+    # site file (redundancy_instance) and state file. 60 s after the engage the active A is
+    # killed (SIGKILL), 30 s later started again (dpfw_a2.*); 30 s later B, active by then, is
+    # stopped (SIGSTOP) for 3 s and continued: it must come back as the standby.
+    --pair) pair=1; shift ;;
     *) break ;;
   esac
 done
@@ -79,14 +85,21 @@ gnss_opt=()
   --log-dir "$log/plant" --record-bus "${gnss_opt[@]}" "${faults_opt[@]}" >"$log/plant.out" 2>&1 &
 plant_pid=$!
 dpfw_pid=""
+pid_b=""
 panel_pid=""
 
 finish() {
   [ -n "$panel_pid" ] && kill -TERM "$panel_pid" 2>/dev/null
   [ -n "$dpfw_pid" ] && kill -TERM "$dpfw_pid" 2>/dev/null
   kill -TERM "$plant_pid" 2>/dev/null
+  [ -n "$pid_b" ] && kill -TERM "$pid_b" 2>/dev/null
   dpfw_rc=1
   [ -n "$dpfw_pid" ] && { wait "$dpfw_pid"; dpfw_rc=$?; }
+  if [ -n "$pid_b" ]; then
+    wait "$pid_b"; rc_b=$?
+    echo "guest: dpfw B exit $rc_b"
+    [ "$rc_b" -eq 0 ] || dpfw_rc=$rc_b
+  fi
   wait "$plant_pid"; plant_rc=$?
   echo "guest: dpfw exit $dpfw_rc, dp-plant-node exit $plant_rc"
   cp -r "$log/." "$out/" || echo "guest: copying the logs to $out failed"
@@ -97,13 +110,27 @@ finish() {
 fail() { echo "guest: $*"; finish; exit 1; }
 
 wait_for "$log/plant.out" "^dp-plant-node: .* on vcan0" || fail "dp-plant-node did not start"
-start_dpfw() {  # start_dpfw NAME: logs NAME.csv, NAME.out
+start_dpfw() {  # start_dpfw NAME [STATE SITE]: logs NAME.csv, NAME.out; state file STATE.state
+  local site=()
+  [ -n "${3:-}" ] && site=(--config "$3")
   "$dpfw" --key-dir "$keys" --vessel "$work/vessel" --sensor-if vcan0 --control-if vcan1 --time-scale "$k" --duration-s 0 \
-    --log-csv "$log/$1.csv" --state-file "$work/dpfw.state" --no-realtime >"$log/$1.out" 2>&1 &
+    --log-csv "$log/$1.csv" --state-file "$work/${2:-dpfw}.state" "${site[@]}" --no-realtime >"$log/$1.out" 2>&1 &
   dpfw_pid=$!
   wait_for "$log/$1.out" "^dpfw: running" || fail "$1 did not start"
 }
-start_dpfw dpfw
+if [ "$pair" = 1 ]; then
+  for i in A B; do
+    printf '{"name": "HIL pair, instance %s", "redundancy_instance": {"value": "%s", "source": "closed_loop_guest.sh --pair"}}\n' "$i" "$i" \
+      >"$work/site_$i.json"
+  done
+  start_dpfw dpfw dpfw_a "$work/site_A.json"
+  pid_a=$dpfw_pid
+  start_dpfw dpfw_b dpfw_b "$work/site_B.json"
+  pid_b=$dpfw_pid
+  dpfw_pid=$pid_a
+else
+  start_dpfw dpfw
+fi
 
 # Let the estimator initialise (GNSS, gyros), then engage at the estimate (dpctl waits for it).
 sleep "$(wall 5)"
@@ -156,6 +183,21 @@ if [ -n "$restart_at" ]; then
   start_dpfw dpfw2
   echo "guest: dpfw started again after $restart_gap s"
   hold_s=$((hold_s - restart_at - restart_gap))
+fi
+if [ "$pair" = 1 ]; then
+  sleep "$(wall 60)"
+  kill -KILL "$dpfw_pid"; wait "$dpfw_pid" 2>/dev/null
+  echo "guest: dpfw A killed (SIGKILL) 60 s after the engage"
+  sleep "$(wall 30)"
+  start_dpfw dpfw_a2 dpfw_a "$work/site_A.json"
+  echo "guest: dpfw A started again 30 s later"
+  sleep "$(wall 30)"
+  kill -STOP "$pid_b"
+  echo "guest: dpfw B hung (SIGSTOP) 120 s after the engage"
+  sleep "$(wall 3)"
+  kill -CONT "$pid_b"
+  echo "guest: dpfw B continued (SIGCONT) after 3 s"
+  hold_s=$((hold_s - 123))
 fi
 sleep "$(wall "$hold_s")"
 "$dpctl" --key-dir "$keys" --if vcan1 --time-scale "$k" --timeout-s 10 status >"$log/status.out" 2>&1

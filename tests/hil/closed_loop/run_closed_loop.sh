@@ -4,7 +4,7 @@
 # vcan0/vcan1 through tests/hil/run_with_vcan.sh (closed_loop_guest.sh), accelerated with
 # --time-scale; then the case's host-side checks under /usr/bin/python3.
 #
-#   run_closed_loop.sh BUILD_DIR [OUT_DIR] --case paper_move|station_keeping|faults|bus_faults|hang|restart|second_vessel
+#   run_closed_loop.sh BUILD_DIR [OUT_DIR] --case paper_move|station_keeping|faults|bus_faults|hang|restart|pair|second_vessel
 #                      [--time-scale K]
 #                      [--duration-s S] [--mode auto|host|vm] [--clock virtual|real]
 #                      [--gnss-hz HZ|file] [--no-check]
@@ -52,6 +52,7 @@ CASE=""
 FAULTS=""
 RESTART=()
 HANG=()
+PAIR=()
 ATTACKS=()
 HARNESS=()
 VESSEL=()
@@ -107,6 +108,13 @@ case $CASE in
     FAULTS=$REPO/sim_host/scenarios/faults/hil/restart_sequence.toml
     SETPOINT=()
     DURATION=${DURATION:-180} ;;
+  pair)
+    # Issue 13: a redundant pair of dpfw on the same buses (closed_loop_guest.sh --pair): the
+    # active one killed, restarted, then the other one hung; check_pair.py.
+    SCENARIO=$REPO/sim_host/scenarios/paper/environment/condition2.toml
+    PAIR=(--pair)
+    SETPOINT=()
+    DURATION=${DURATION:-180} ;;
   second_vessel)
     SCENARIO=$REPO/sim_host/scenarios/mss_supply/environment/condition2.toml
     VESSEL=(--vessel "$REPO/firmware/config/vessels/mss_supply_82m")
@@ -119,7 +127,7 @@ case $CASE in
     ATTACKS=(--attacks "$OUT/bin/dp-rogue")
     SETPOINT=()
     DURATION=${DURATION:-20} ;;  # after the attacks (about 140 s of them)
-  *) echo "run_closed_loop.sh: --case paper_move|station_keeping|faults|bus_faults|hang|restart|second_vessel|attacks required" >&2; exit 2 ;;
+  *) echo "run_closed_loop.sh: --case paper_move|station_keeping|faults|bus_faults|hang|restart|pair|second_vessel|attacks required" >&2; exit 2 ;;
 esac
 [[ -z $OUT ]] && OUT=$(mktemp -d "${TMPDIR:-/tmp}/dp-hil-$CASE.XXXXXX")
 mkdir -p "$OUT"
@@ -146,7 +154,7 @@ echo "run_closed_loop.sh: case $CASE, clock $CLOCK, time scale $K, $DURATION s, 
 start=$(date +%s)
 "$REPO/tests/hil/run_with_vcan.sh" --mode "$MODE" --clock "$CLOCK" "${HARNESS[@]}" --timeout 1800 --share "$REPO" --share "$OUT" \
   --share "$BUILD" --libs-for "$DPFW" --libs-for "$DPCTL" -- \
-  bash "$HERE/closed_loop_guest.sh" ${FAULTS:+--faults "$FAULTS"} "${RESTART[@]}" "${HANG[@]}" "${ATTACKS[@]}" "${VESSEL[@]}" "$OUT/bin/dp-plant-node" "$OUT/bin/dpfw" "$OUT/bin/dpctl" "$SCENARIO" "$OUT" "$K" "$DURATION" \
+  bash "$HERE/closed_loop_guest.sh" ${FAULTS:+--faults "$FAULTS"} "${RESTART[@]}" "${HANG[@]}" "${PAIR[@]}" "${ATTACKS[@]}" "${VESSEL[@]}" "$OUT/bin/dp-plant-node" "$OUT/bin/dpfw" "$OUT/bin/dpctl" "$SCENARIO" "$OUT" "$K" "$DURATION" \
   "$GNSS_HZ" "${SETPOINT[@]}"
 rc=$?
 wall=$(( $(date +%s) - start ))
@@ -183,6 +191,8 @@ case $CASE in
   hang)
     /usr/bin/python3 "$HERE/check_hang.py" "$OUT" --hold-s "$DURATION" --hang-at "${HANG[1]}" \
       --gap "${HANG[2]}" ;;
+  pair)
+    /usr/bin/python3 "$HERE/check_pair.py" "$OUT" --hold-s "$DURATION" ;;
   restart)
     /usr/bin/python3 "$HERE/check_restart.py" "$OUT" --hold-s "$DURATION" \
       --restart-at "${RESTART[1]}" --gap "${RESTART[2]}" --latched stern_tunnel_1 ;;

@@ -145,3 +145,37 @@ TEST(DpfwConfigTest, InvalidFilesNameTheField) {
 
 }  // namespace
 }  // namespace dp::programs
+
+namespace dp::programs {
+namespace {
+
+// A redundant pair is the site's: redundancy_instance names this dpfw A or B; the defaults are
+// a single dpfw and the compiled timeouts; a wrong name or an out-of-range timeout is refused.
+TEST(DpfwConfigTest, RedundancyInstanceIsASiteChoice) {
+  DpfwConfig c;
+  ErrorText e{};
+  ASSERT_EQ(parse("{}", c, e), Status::kOk);
+  EXPECT_FALSE(c.node.redundancy.enabled);
+  EXPECT_EQ(c.node.redundancy.peer_timeout_ns, 400 * kNsPerMs);
+  EXPECT_EQ(c.node.redundancy.listen_ns, 1 * kNsPerS);
+  ASSERT_EQ(parse(R"({"redundancy_instance": {"value": "B", "source": "bridge B"}})", c, e),
+            Status::kOk)
+      << e.data();
+  EXPECT_TRUE(c.node.redundancy.enabled);
+  EXPECT_EQ(c.node.redundancy.instance, 1U);
+  const char* field = nullptr;
+  EXPECT_EQ(app::validate_node_config(c.node, &field), Status::kOk) << field;
+  ASSERT_EQ(parse(R"({"redundancy_instance": "A", "redundancy_peer_timeout_s": 0.3})", c, e),
+            Status::kOk);
+  EXPECT_EQ(c.node.redundancy.instance, 0U);
+  EXPECT_EQ(c.node.redundancy.peer_timeout_ns, 300 * kNsPerMs);
+  EXPECT_EQ(parse(R"({"redundancy_instance": "C"})", c, e), Status::kInvalidArgument);
+  EXPECT_NE(std::strstr(e.data(), "redundancy_instance"), nullptr) << e.data();
+  // 0.95 s leaves no period of the 1 s takeover: refused, naming the part.
+  EXPECT_EQ(parse(R"({"redundancy_instance": "A", "redundancy_peer_timeout_s": 0.95})", c, e),
+            Status::kInvalidArgument);
+  EXPECT_NE(std::strstr(e.data(), "redundancy"), nullptr) << e.data();
+}
+
+}  // namespace
+}  // namespace dp::programs

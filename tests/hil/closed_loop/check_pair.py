@@ -1,0 +1,182 @@
+#!/usr/bin/python3
+"""Checks of the HIL redundant-pair run (issue 13; run under Debian's /usr/bin/python3).
+
+    check_pair.py OUT_DIR --hold-s S
+
+Two dpfw on the VM's real vcan (closed_loop_guest.sh --pair): A (dpfw.*) and B (dpfw_b.*), each
+with its site file (redundancy_instance). 60 s after the engage the active A was killed
+(SIGKILL) and 30 s later started again (dpfw_a2.*); 30 s later B, active by then, was stopped
+(SIGSTOP) for 3 s and continued. Asserted (exit 1 on a failure) from the plant's recording of
+the control bus (plant/bus.log), the drives' command log (plant/commands.csv), the plant's truth
+and the dpfw logs:
+- never both active: no DpRedundancyA state with Role 2 within a period of a DpRedundancyB state
+  with Role 2, and no ThrusterCommand0 from two senders (its alive counter never repeats or
+  steps back between two frames of one period);
+- two takeovers, each within 1 s: the longest silences of ThrusterCommand0 after the kill of A
+  and after the stop of B are at most 1 s;
+- bumpless: every drive's accepted demand changes by at most 2 % of its rating across each
+  silence (the last accepted command before it against the first after it), and the drives'
+  E2E stays in sequence (the first command after the silence is accepted);
+- one fault, one alert: the DpAlertEvent frames on the bus raise controller_takeover twice (one
+  per fault) and nothing else after the engage;
+- roles in the logs: B "role active" after A's kill, A (restarted) "role standby" and later
+  "role active", B "role standby" after its stop;
+- the ship held: within 5 m and 3 deg of the setpoint from the engage to the end.
+"""
+import argparse
+import math
+import os
+import re
+import sys
+
+import numpy as np
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from closed_loop_lib import alarm_names, check, engaged_run, finish, read_csv, setpoint_errors
+
+ALARMS = alarm_names()
+PERIOD_S = 0.1
+MAX_TAKEOVER_S = 1.0
+MAX_STEP_RATIO = 0.02
+MAX_EXCURSION_M = 5.0
+MAX_HEADING_DEG = 3.0
+ID_THRUSTER_COMMAND0 = 0x110
+ID_ALERT_EVENT = 0x184
+ID_REDUNDANCY = {0x18A: "A", 0x18B: "B"}
+
+
+def control_frames(out_dir, truth):
+    """(plant time, id, payload bytes) of every control-bus frame the plant recorded."""
+    clocks, ids, datas = [], [], []
+    with open(os.path.join(out_dir, "plant", "bus.log")) as f:
+        for line in f:
+            parts = line.split()
+            if len(parts) != 3 or parts[1] != "vcan1":
+                continue
+            can_id, data = parts[2].split("#")
+            if len(can_id) != 3:
+                continue
+            clocks.append(float(parts[0].strip("()")))
+            ids.append(int(can_id, 16))
+            datas.append(bytes.fromhex(data))
+    times = np.interp(clocks, truth["clock_s"], truth["time_s"]) if clocks else []
+    return list(zip([float(t) for t in times], ids, datas))
+
+
+def silences(times, t_from, n):
+    """The n longest gaps between consecutive times after t_from: [(start, length)], by start."""
+    times = np.array([t for t in times if t >= t_from])
+    if len(times) < 2:
+        return []
+    gaps = np.diff(times)
+    idx = sorted(np.argsort(gaps)[-n:])
+    return [(float(times[i]), float(gaps[i])) for i in idx]
+
+
+def log_text(out_dir, name):
+    path = os.path.join(out_dir, name + ".out")
+    if not os.path.exists(path):
+        check(False, "%s.out exists" % name)
+        return ""
+    with open(path) as f:
+        return f.read()
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("out_dir")
+    ap.add_argument("--hold-s", type=float, required=True)
+    a = ap.parse_args()
+    run = engaged_run(a.out_dir)
+    if run is None:
+        return finish()
+    truth, t_engage, _, _, sp = run
+    frames = control_frames(a.out_dir, truth)
+    after = [f for f in frames if f[0] >= t_engage]
+
+    # Never both active: the two instances' states, Role = bits 12-13.
+    roles = {"A": [], "B": []}
+    for t, i, d in after:
+        if i in ID_REDUNDANCY:
+            roles[ID_REDUNDANCY[i]].append((t, (d[1] >> 4) & 3))
+    check(len(roles["A"]) > 0 and len(roles["B"]) > 0, "both instances' states on the bus")
+    b_active = np.array([t for t, r in roles["B"] if r == 2])
+    both = 0
+    for t, r in roles["A"]:
+        if r == 2 and len(b_active) and float(np.min(np.abs(b_active - t))) < PERIOD_S:
+            both += 1
+    print("states on the bus: A %d (%d active), B %d (%d active); A active within a period of "
+          "B active: %d" % (len(roles["A"]), sum(1 for _, r in roles["A"] if r == 2),
+                            len(roles["B"]), len(b_active), both))
+    check(both == 0, "never both active")
+    cmd = [(t, d[1] & 0xF) for t, i, d in after if i == ID_THRUSTER_COMMAND0]
+    doubled = sum(1 for (t0, c0), (t1, c1) in zip(cmd, cmd[1:])
+                  if t1 - t0 < 0.5 * PERIOD_S and ((c1 - c0) & 0xF) in (0, 15))
+    print("ThrusterCommand0 frames %d, pairs closer than half a period with a repeated or "
+          "reversed counter (two senders) %d" % (len(cmd), doubled))
+    check(len(cmd) > 0 and doubled == 0, "one sender of the drives' commands at a time")
+
+    # Two takeovers within 1 s: the two longest silences of ThrusterCommand0.
+    gaps = silences([t for t, _ in cmd], t_engage + 30.0, 2)
+    for start, length in gaps:
+        print("commands silent %.2f s from %.1f s (plant time)" % (length, start))
+        check(length <= MAX_TAKEOVER_S, "takeover within %.0f s (%.2f s)" % (MAX_TAKEOVER_S, length))
+    check(len(gaps) == 2, "two silences of the commands (two takeovers)")
+
+    # Bumpless: the drives' accepted demands across each silence.
+    rows = read_csv(os.path.join(a.out_dir, "plant", "commands.csv"))
+    clock_to_t = lambda c: float(np.interp(c, truth["clock_s"], truth["time_s"]))
+    by_unit = {}
+    for r in rows:
+        if r["accepted"] == "1":
+            by_unit.setdefault(int(r["thruster"]), []).append(
+                (clock_to_t(float(r["clock_s"])),
+                 float(r["demand_ratio"]) if r["enable"] == "1" else 0.0))
+    for start, length in gaps:
+        worst, first_after = 0.0, []
+        for k, seq in sorted(by_unit.items()):
+            before = [v for t, v in seq if t <= start + 1e-6]
+            later = [(t, v) for t, v in seq if t > start + 1e-6]
+            if before and later:
+                worst = max(worst, abs(later[0][1] - before[-1]))
+                first_after.append(later[0][0] - start)
+        wait = max(first_after) if first_after else float("nan")
+        print("across the silence at %.1f s: largest drive demand step %.2f %% of rating, the "
+              "last drive's first accepted command %.2f s after the last one before" %
+              (start, 100.0 * worst, wait))
+        check(worst <= MAX_STEP_RATIO, "bumpless: drive step <= %.0f %%" % (100 * MAX_STEP_RATIO))
+        check(wait <= MAX_TAKEOVER_S + 0.3, "the drives accept the new active one's commands")
+
+    # One fault, one alert: DpAlertEvent changes (Repeat 0) into ActiveUnacknowledged (State 1).
+    raised = []
+    for t, i, d in after:
+        if i == ID_ALERT_EVENT and (d[1] >> 4) & 3 == 1 and (d[1] >> 6) & 1 == 0:
+            raised.append((t, ALARMS[d[2]] if d[2] < len(ALARMS) else "bit %d" % d[2]))
+    print("alerts raised on the bus after the engage: %s" %
+          (", ".join("%s at %.1f s" % (n, t) for t, n in raised) or "none"))
+    check([n for _, n in raised] == ["controller_takeover", "controller_takeover"],
+          "one alert per fault: controller_takeover twice, nothing else")
+
+    # The roles as the instances logged them.
+    out_a, out_b, out_a2 = (log_text(a.out_dir, n) for n in ("dpfw", "dpfw_b", "dpfw_a2"))
+    role = re.compile(r"role (\w+) at")
+    print("roles: A %s; B %s; A restarted %s" % (role.findall(out_a), role.findall(out_b),
+                                                 role.findall(out_a2)))
+    check("active" in role.findall(out_a), "A active before its kill")
+    check(role.findall(out_b)[:2] == ["standby", "active"], "B standby, then active (A killed)")
+    check(role.findall(out_b)[-1:] == ["standby"], "B standby after its stop")
+    check(role.findall(out_a2)[:2] == ["standby", "active"],
+          "A restarted standby, then active (B stopped)")
+
+    t = truth["time_s"]
+    win = (t >= t_engage) & (t <= t_engage + a.hold_s)
+    pos, head = setpoint_errors({k: v[win] for k, v in truth.items()}, sp)
+    print("excursion_max_m %.3f heading_max_deg %.3f (engage to +%.0f s)" %
+          (float(pos.max()), float(head.max()), a.hold_s))
+    check(float(pos.max()) <= MAX_EXCURSION_M, "position within %.0f m" % MAX_EXCURSION_M)
+    check(float(head.max()) <= MAX_HEADING_DEG, "heading within %.0f deg" % MAX_HEADING_DEG)
+    return finish()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
