@@ -45,13 +45,14 @@ enum class Alarm : std::uint8_t {
   kSensorAddressConflict = 32,  ///< a sensor's address taken by an unknown NAME, or it cannot claim
   kControllerTakeover = 33,  ///< this standby took over: the other controller fell silent or faulty
   kStandbyControllerLost = 34,  ///< redundant pair: the standby controller is silent or faulty
+  kBusBabbler = 35,             ///< a node floods one identifier of a bus (a babbler)
 };
 
-/// The alarm bits: DpStatus carries 40 (ActiveAlarms 0-31, ActiveAlarmsHigh 32-39); bits 35-39
+/// The alarm bits: DpStatus carries 40 (ActiveAlarms 0-31, ActiveAlarmsHigh 32-39); bits 36-39
 /// are free for new alarms (a further one beyond 39 needs another field). Every alarm below
 /// kAlarmCount has a name, a priority and a reaction.
 inline constexpr std::size_t kAlarmBits = 40U;
-inline constexpr std::size_t kAlarmCount = 35U;
+inline constexpr std::size_t kAlarmCount = 36U;
 static_assert(kAlarmCount <= kAlarmBits, "DpStatus carries kAlarmBits alarms");
 
 /// A set of alarms, bit k = Alarm k (the DpStatus fields side by side).
@@ -135,6 +136,8 @@ using AlarmMask = std::uint64_t;
       return "controller_takeover";
     case Alarm::kStandbyControllerLost:
       return "standby_controller_lost";
+    case Alarm::kBusBabbler:
+      return "bus_babbler";
   }
   return "unknown";
 }
@@ -143,7 +146,8 @@ using AlarmMask = std::uint64_t;
 /// displays count from 1): "position reference", "gyro", "thruster", "frame" (a secured
 /// stream, protocol::secured_identifier(); displays name the frame, alert_unit_text.hpp),
 /// "sensor" (unit device x kMaxSensorUnits + unit of the sensor registry: 0-2 gnss 1-3, 3-5
-/// gyro 1-3, 6 mru, 9 wind; app::sensor_unit_bit);
+/// gyro 1-3, 6 mru, 9 wind; app::sensor_unit_bit), "bus" (0 the sensor bus, 1 the control bus,
+/// protocol::Bus);
 /// nullptr for an alarm that concerns no single unit. O(1).
 [[nodiscard]] constexpr const char* alarm_unit_kind(Alarm a) noexcept {
   switch (a) {
@@ -160,6 +164,8 @@ using AlarmMask = std::uint64_t;
       return "frame";
     case Alarm::kSensorAddressConflict:
       return "sensor";
+    case Alarm::kBusBabbler:
+      return "bus";
     default:
       return nullptr;
   }

@@ -72,6 +72,8 @@ inline constexpr std::uint8_t kNoAlertUnit = 0xFFU;
       return protocol::kSecuredStreams;
     case Alarm::kSensorAddressConflict:
       return kMaxSensorUnitBits;
+    case Alarm::kBusBabbler:
+      return 2U;  // the sensor bus, the control bus
     default:
       return 1U;
   }

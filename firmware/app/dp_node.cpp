@@ -124,6 +124,10 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
       !(cfg.estimator.datum_follow_m > cfg.setpoint.max_distance_m)) {
     return fail("estimator.datum_follow_m (must exceed setpoint.max_distance_m)");
   }
+  BabblerCheck babbler_probe{};
+  if (babbler_probe.init(cfg.babbler) != Status::kOk) {
+    return fail("babbler (max_frames_per_s, hold, stale)");
+  }
   RedundancyArbiter arbiter_probe{};
   if (arbiter_probe.init(cfg.redundancy, cfg.period_ns) != Status::kOk) {
     return fail("redundancy (instance, peer_timeout, listen)");
@@ -187,6 +191,13 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   }
   if (arbiter_.init(c.redundancy, c.period_ns) != Status::kOk) {
     return refuse("redundancy");
+  }
+  for (std::size_t b = 0U; b < babbler_.size(); ++b) {
+    if (babbler_[b].init(c.babbler) != Status::kOk) {
+      return refuse("babbler");
+    }
+    bus_load_[b] = BusLoadReport{};
+    bus_load_ns_[b] = 0;
   }
   commanding_ = !c.redundancy.enabled;
   last_cycle_ns_ = -1;
@@ -1078,6 +1089,10 @@ AlarmMask DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est, const
   set(alarms, Alarm::kCycleOverruns, overruns_repeated(now_ns));
   set(alarms, Alarm::kResumedAfterRestart,
       resumed_ns_ >= 0 && now_ns - resumed_ns_ <= cfg_.timeouts.setpoint_alarm_hold_ns);
+  // A node flooding an identifier, per bus (its monitor's reports; none: nothing judged).
+  for (std::size_t b = 0U; b < babbler_.size(); ++b) {
+    set_unit(Alarm::kBusBabbler, b, babbler_[b].update(bus_load_[b], bus_load_ns_[b], now_ns));
+  }
   // A redundant pair: this one took over (held setpoint_alarm_hold, and while the other one is
   // still missing: the one fault), or, active, it has no healthy standby behind it.
   if (cfg_.redundancy.enabled) {

@@ -16,6 +16,7 @@
 #include "firmware/app/alarms.hpp"
 #include "firmware/app/alert_manager.hpp"
 #include "firmware/app/attitude_check.hpp"
+#include "firmware/app/bus_load.hpp"
 #include "firmware/app/controller_registry.hpp"
 #include "firmware/app/frame_decoder.hpp"
 #include "firmware/app/frame_encoder.hpp"
@@ -143,6 +144,8 @@ struct DpNodeConfig {
   BusSecurityConfig security{};
   /// A redundant pair of controllers (redundancy.hpp); disabled: a single instance.
   RedundancyConfig redundancy{};
+  /// A node flooding an identifier (bus_load.hpp; judged on set_bus_load()'s reports).
+  BabblerCheckConfig babbler{};
 };
 
 /// cfg.period_ns in s, as the estimator, the allocator, the reference model and the controller
@@ -280,6 +283,18 @@ class DpNode {
 
   /// Loop statistics that the program (LoopTimer) reports in DpCycleStats. O(1).
   void set_cycle_stats(const CycleStatsReport& stats) noexcept { cycle_stats_ = stats; }
+  /// The latest window of a bus's monitor (every frame of the bus, bus_load.hpp), made at
+  /// `report_time_ns` (this node's clock); judged by the babbler check each cycle. O(1).
+  void set_bus_load(protocol::Bus bus, const BusLoadReport& report,
+                    TimeNs report_time_ns) noexcept {
+    const auto b = static_cast<std::size_t>(bus);
+    bus_load_[b] = report;
+    bus_load_ns_[b] = report_time_ns;
+  }
+  /// The babbler check of a bus (its counters, the last identifier above the limit). O(1).
+  [[nodiscard]] const BabblerCheck& babbler(protocol::Bus bus) const noexcept {
+    return babbler_[static_cast<std::size_t>(bus)];
+  }
 
   /// What the last cycle put on the bus (status, estimate, setpoint, environment, ...). O(1).
   [[nodiscard]] const Outputs& outputs() const noexcept { return outputs_; }
@@ -486,6 +501,9 @@ class DpNode {
   std::array<AlarmDelay, kMaxSensorUnitBits>
       address_conflict_delay_{};  ///< the ISO request for address claims not sent yet
 
+  std::array<BusLoadReport, 2> bus_load_{};
+  std::array<TimeNs, 2> bus_load_ns_{};
+  std::array<BabblerCheck, 2> babbler_{};
   RedundancyArbiter arbiter_{};
   security::AuthVerifier peer_auth_{};  ///< the peer's DpRedundancy (a pair only)
   /// This node sent the drives' commands in the previous cycle (always, for a single instance).

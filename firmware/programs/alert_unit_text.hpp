@@ -64,6 +64,10 @@ inline bool format_alert_unit(Alarm a, std::uint8_t unit, char* out, std::size_t
                         static_cast<unsigned>(id));
     return true;
   }
+  if (a == Alarm::kBusBabbler) {
+    (void)std::snprintf(out, cap, "%s", unit == 0U ? "sensor bus" : "control bus");
+    return true;
+  }
   if (a == Alarm::kSensorAddressConflict) {
     return format_sensor_unit(unit / app::kMaxSensorUnits, unit % app::kMaxSensorUnits, out, cap);
   }

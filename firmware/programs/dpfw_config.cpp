@@ -208,7 +208,7 @@ struct Reader {
 };
 
 // Sensor source fields come from the sensor registry (app::SensorDevice::config_key).
-constexpr std::array<const char*, 66> kKnownFields{"name",
+constexpr std::array<const char*, 68> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -252,6 +252,8 @@ constexpr std::array<const char*, 66> kKnownFields{"name",
                                                    "alarm_hold_reference_rejected_s",
                                                    "alarm_hold_frame_auth_rejected_s",
                                                    "alarm_hold_sensor_address_conflict_s",
+                                                   "babbler_max_frames_per_s",
+                                                   "alarm_hold_bus_babbler_s",
                                                    "alarm_cause_hold_s",
                                                    "alarm_hold_bus_down_s",
                                                    "auth_freshness_window_s",
@@ -442,6 +444,9 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   r.seconds("alarm_hold_reference_rejected_s", n.alarm_settings.reference_rejected_hold_ns);
   r.seconds("alarm_hold_frame_auth_rejected_s", n.alarm_settings.frame_auth_rejected_hold_ns);
   r.seconds("alarm_hold_sensor_address_conflict_s", n.alarm_settings.address_conflict_hold_ns);
+  r.number("babbler_max_frames_per_s", n.babbler.max_frames_per_s, 1.0, 100000.0,
+           "expected 1..100000 frames/s");
+  r.seconds("alarm_hold_bus_babbler_s", n.babbler.hold_ns);
   r.seconds("alarm_cause_hold_s", n.alarm_settings.cause_hold_ns);
   r.seconds("alarm_hold_bus_down_s", n.alarm_settings.bus_down_hold_ns);
   double window_s = static_cast<double>(n.security.verifier.window_ms) * 1e-3;

@@ -63,6 +63,7 @@
 #include "firmware/app/loop_timer.hpp"
 #include "firmware/estimation/geodesy.hpp"
 #include "firmware/programs/alert_unit_text.hpp"
+#include "firmware/programs/bus_monitor.hpp"
 #include "firmware/programs/cli_options.hpp"
 #include "firmware/programs/dpfw_config.hpp"
 #include "firmware/programs/record_ring.hpp"
@@ -421,6 +422,10 @@ Status control_filters(dp::hal::SocketCanConfig& c, bool pair) {
   return Status::kOk;
 }
 
+// Every frame of each bus on a socket of its own, in a thread of its own (bus_monitor.hpp).
+dp::programs::BusMonitor g_sensor_monitor;
+dp::programs::BusMonitor g_control_monitor;
+
 void line(const char* prefix, const char* name, const dp::EventCounter& c) {
   std::printf("%s.%s %u\n", prefix, name, c.value());
 }
@@ -483,6 +488,18 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   line("node", "auth_sign_failures", c.auth_sign_failures);
   line("node", "claim_requests_sent", c.claim_requests_sent);
   line("node", "stalls", c.stalls);
+  // The bus monitors and the babbler checks (issue 13).
+  for (const auto& [bus, name, mon] :
+       {std::tuple{dp::protocol::Bus::kSensor, "sensor", &g_sensor_monitor},
+        std::tuple{dp::protocol::Bus::kControl, "control", &g_control_monitor}}) {
+    const dp::app::BabblerCheck& bc = n.babbler(bus);
+    std::printf("bus_monitor.%s.open %d\n", name, mon->is_open() ? 1 : 0);
+    std::printf("bus_monitor.%s.frames %u\nbus_monitor.%s.kernel_drops %u\n", name,
+                mon->stats().rx_frames.value(), name, mon->stats().rx_kernel_drops.value());
+    std::printf("babbler.%s.windows %u\nbabbler.%s.flooded %u\nbabbler.%s.stale %u\n", name,
+                bc.counters().windows.value(), name, bc.counters().flooded.value(), name,
+                bc.counters().stale.value());
+  }
   if (n.config().redundancy.enabled) {
     const dp::app::RedundancyCounters& rc = n.redundancy().counters();
     std::printf("redundancy.instance %c\nredundancy.role %s\n",
@@ -691,6 +708,11 @@ void drain_logs() noexcept;
 
 // The housekeeping thread: SCHED_OTHER (threads created before apply_realtime keep the default
 // policy); every 100 ms of CLOCK_MONOTONIC the logs, every 500 ms the resume state.
+extern "C" void* bus_monitor_thread(void* monitor) {
+  static_cast<dp::programs::BusMonitor*>(monitor)->run(g_state.stop);
+  return nullptr;
+}
+
 extern "C" void* housekeeping(void* /*unused*/) {
   dp::hal::MonotonicClock clock;  // its own: sleep_until is not shared between threads
   TimeNs next = clock.now_ns();
@@ -890,6 +912,24 @@ void log_events(const dp::app::DpNode& node) noexcept {
     push_event("mode", mode_name(t.mode), static_cast<double>(t.time_ns) * 1e-9);
   }
   prev_mode = t.mode;
+  // A babbler: which identifier, how fast (the alert names the bus only).
+  static std::array<bool, 2> babbling{};
+  for (std::size_t b = 0U; b < babbling.size(); ++b) {
+    const dp::app::BabblerCheck& bc =
+        node.babbler(b == 0U ? dp::protocol::Bus::kSensor : dp::protocol::Bus::kControl);
+    if (bc.babbling() && !babbling[b]) {
+      char* text = begin_event(kLogWarning);
+      if (text != nullptr) {
+        commit_event(std::snprintf(text, kEventTextBytes,
+                                   "%s bus: identifier 0x%0*X sends %.0f frames/s (babbler) at "
+                                   "%.1f s",
+                                   b == 0U ? "sensor" : "control", bc.last_extended() ? 8 : 3,
+                                   static_cast<unsigned>(bc.last_id()), bc.last_rate_hz(),
+                                   static_cast<double>(t.time_ns) * 1e-9));
+      }
+    }
+    babbling[b] = bc.babbling();
+  }
   // A redundant pair: "role standby at 1.0 s", "role active at 300.4 s" (issue 13).
   static dp::app::RedundancyRole prev_role = dp::app::RedundancyRole::kListening;
   if (node.config().redundancy.enabled && t.role != prev_role) {
@@ -1136,6 +1176,16 @@ int main(int argc, char** argv) {
              std::strerror(g_control_bus.last_errno()));
     return 1;
   }
+  // The bus monitors (a babbler on an identifier dpfw's filters drop is seen too). One that
+  // cannot open leaves its bus without babbler detection: a warning, not a refusal.
+  if (g_sensor_monitor.open(g_cfg.sensor_interface.data(), *clock) != Status::kOk) {
+    log_line(kLogWarning, "cannot open the sensor bus monitor on %s: %s (no babbler detection)\n",
+             g_cfg.sensor_interface.data(), std::strerror(g_sensor_monitor.last_errno()));
+  }
+  if (g_control_monitor.open(g_cfg.control_interface.data(), *clock) != Status::kOk) {
+    log_line(kLogWarning, "cannot open the control bus monitor on %s: %s (no babbler detection)\n",
+             g_cfg.control_interface.data(), std::strerror(g_control_monitor.last_errno()));
+  }
   if (g_node.init(g_cfg.node, g_sensor_bus, g_control_bus) != Status::kOk) {
     const char* part = g_node.refused_part();
     log_line(kLogError, "DpNode refused the configuration: %s\n", part != nullptr ? part : "?");
@@ -1196,6 +1246,20 @@ int main(int argc, char** argv) {
     return 1;
   }
 
+  // SCHED_OTHER as the housekeeping thread (created before apply_realtime).
+  std::array<pthread_t, 2> monitor_threads{};
+  std::array<bool, 2> monitor_running{};
+  std::array<dp::programs::BusMonitor*, 2> monitors{&g_sensor_monitor, &g_control_monitor};
+  for (std::size_t b = 0U; b < monitors.size(); ++b) {
+    monitor_running[b] =
+        monitors[b]->is_open() &&
+        pthread_create(&monitor_threads[b], nullptr, bus_monitor_thread, monitors[b]) == 0;
+    if (monitors[b]->is_open() && !monitor_running[b]) {
+      log_line(kLogWarning, "cannot start the %s bus monitor thread (no babbler detection)\n",
+               b == 0U ? "sensor" : "control");
+    }
+  }
+
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   (void)sigemptyset(&sa.sa_mask);
@@ -1254,6 +1318,14 @@ int main(int argc, char** argv) {
       cs.slips = g_timer.slips().value();
       g_node.set_cycle_stats(cs);
     }
+    for (std::size_t b = 0U; b < monitors.size(); ++b) {
+      dp::app::BusLoadReport load{};
+      TimeNs made_ns = 0;
+      if (monitor_running[b] && monitors[b]->latest(load, made_ns)) {
+        g_node.set_bus_load(b == 0U ? dp::protocol::Bus::kSensor : dp::protocol::Bus::kControl,
+                            load, made_ns);
+      }
+    }
     (void)g_node.run_cycle(now);
     if (g_state.path != nullptr) {  // only a kept state needs publishing
       publish_state(g_node.telemetry(), g_node.thruster_latches());
@@ -1274,6 +1346,11 @@ int main(int argc, char** argv) {
   (void)g_notifier.stopping();
   g_state.stop.store(true, std::memory_order_relaxed);
   (void)pthread_join(writer, nullptr);
+  for (std::size_t b = 0U; b < monitors.size(); ++b) {
+    if (monitor_running[b]) {
+      (void)pthread_join(monitor_threads[b], nullptr);
+    }
+  }
   drain_logs();
   if (g_csv != nullptr) {
     (void)std::fclose(g_csv);

@@ -14,7 +14,9 @@ failure), from the plant's truth (OUT_DIR/plant/truth.csv), its bus recording an
   and the last one is in DP;
 - an interface that goes down raises its bus alarm (sensor_bus_down, control_bus_down) within
   1 s, and the alarm clears within 5 s of the interface coming up;
-- dpfw's loop kept its timing through all of it (loop.overruns 0), the babbler's flood included.
+- dpfw's loop kept its timing through all of it (loop.overruns 0), the babbler's flood included;
+- the babbler raises bus_babbler (control bus) once, within 2.5 s, and dpfw logs its identifier
+  (its bus monitor reads every frame on a socket of its own).
 Printed per fault: the alarms that rose while it lasted (and up to 5 s after) with their rising
 edges, the changes to DP degraded, the largest excursion meanwhile; for the babbler, how many of
 its frames the bus carried and how many reached dpfw's decoder (its kernel acceptance filters
@@ -39,6 +41,7 @@ MAX_EXCURSION_M = 5.0
 MAX_HEADING_DEG = 3.0
 DOWN_RAISE_S = 1.0
 DOWN_CLEAR_S = 5.0
+BABBLER_RAISE_S = 2.5  # the monitor's 1 s window, the next one complete, and the cycle
 BUS_ALARM = {"sensor_bus": "sensor_bus_down", "control_bus": "control_bus_down"}
 
 
@@ -145,6 +148,26 @@ def main():
                         n += 1
         print("babbler_frames_on_the_bus %d (the plant's recording)" % n)
         check(n > 0, "the babbler flooded the control bus")
+        # dpfw's bus monitor sees every frame (its own socket, no filters): bus_babbler naming
+        # the control bus within BABBLER_RAISE_S of the flood's start, and the identifier logged.
+        with open(os.path.join(a.out_dir, "dpfw.out")) as f:
+            text = f.read()
+        raised = [float(x) - offset for x in re.findall(
+            r"dpfw: alert raised bus_babbler \(control bus\) at ([-\d.]+) s", text)]
+        for fa in babblers:
+            i = faults.index(fa)
+            if i not in started:
+                continue
+            t0 = started[i][0]
+            late = [x - t0 for x in raised if t0 - ALIGN_S <= x <= t0 + 10.0]
+            print("fault[%d] babbler: bus_babbler (control bus) raised %s" % (
+                i, ", ".join("%.2f s after the start" % d for d in late) or "never"))
+            check(len(late) == 1 and late[0] <= BABBLER_RAISE_S + ALIGN_S,
+                  "fault[%d] babbler: bus_babbler (control bus) once, within %.0f s" % (
+                      i, BABBLER_RAISE_S))
+        ident = re.findall(r"control bus: identifier (0x[0-9A-F]+) sends (\d+) frames/s", text)
+        print("dpfw logged: %s" % (", ".join("%s at %s frames/s" % m for m in ident) or "nothing"))
+        check(any(int(m[0], 16) in ids for m in ident), "dpfw logged the babbling identifier")
     c = dpfw_counters(a.out_dir)
     print("dpfw: decoder.unknown_id %d, decoder.e2e_rejected %d, decoder.wrong_length %d, "
           "control_bus.rx_kernel_drops %d, control_bus.tx_expired %d, loop.cycles %d, "

@@ -347,6 +347,36 @@ TEST(DpNodeTest, AStrangerAtASensorsAddressRaisesTheConflictNamingTheSensor) {
   EXPECT_EQ(rig.node.decoder().address_book().address(kGnssDevice, 0), gnss1);
 }
 
+// Issue 13: a node flooding an identifier of the control bus, as its monitor reports it: the
+// alert names the bus, and clears after the hold once the flood stopped.
+TEST(DpNodeTest, ABabblerOnTheControlBusRaisesItsAlarmNamingTheBus) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(30);
+  EXPECT_FALSE(rig.alarm(Alarm::kBusBabbler));
+  BusLoadReport r{};
+  r.valid = true;
+  r.window_ns = kNsPerS;
+  r.frames = 2300U;
+  r.top_id = 0x001U;
+  r.top_frames = 2000U;
+  r.sequence = 1U;
+  rig.node.set_bus_load(protocol::Bus::kControl, r, rig.now);
+  rig.run(1);
+  ASSERT_TRUE(rig.alarm(Alarm::kBusBabbler));
+  const std::size_t bit = static_cast<std::size_t>(Alarm::kBusBabbler);
+  EXPECT_EQ(rig.node.telemetry().alarm_units[bit], 1U << 1U) << "unit 1: the control bus";
+  EXPECT_EQ(rig.node.babbler(protocol::Bus::kControl).last_id(), 0x001U);
+  r.top_frames = 10U;  // the flood stopped
+  r.sequence = 2U;
+  rig.node.set_bus_load(protocol::Bus::kControl, r, rig.now);
+  rig.run(static_cast<int>(rig.cfg.babbler.hold_ns / rig.cfg.period_ns) - 2);
+  EXPECT_TRUE(rig.alarm(Alarm::kBusBabbler)) << "held";
+  rig.node.set_bus_load(protocol::Bus::kControl, r, rig.now);  // the monitor keeps reporting
+  rig.run(4);
+  EXPECT_FALSE(rig.alarm(Alarm::kBusBabbler));
+}
+
 // Issue 18: the observer's bias reaches the panel once per second (the station's current arrow).
 TEST(DpNodeTest, EnvironmentForceReachesThePanel) {
   Rig rig;
