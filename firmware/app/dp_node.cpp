@@ -124,6 +124,9 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
       !(cfg.estimator.datum_follow_m > cfg.setpoint.max_distance_m)) {
     return fail("estimator.datum_follow_m (must exceed setpoint.max_distance_m)");
   }
+  if (cfg.gnss_fix_max_lag_ns < 0) {
+    return fail("gnss_fix_max_lag");
+  }
   BabblerCheck babbler_probe{};
   if (babbler_probe.init(cfg.babbler) != Status::kOk) {
     return fail("babbler (max_frames_per_s, hold, stale)");
@@ -368,6 +371,45 @@ bool DpNode::take_peer_output(const hal::CanRxFrame& rx) noexcept {
   return false;  // a report: the decoder counts it (not_for_us)
 }
 
+// Frame age (issue 13): a receiver whose fixes arrive later than the others'. Each PGN 129029
+// states when its fix was taken (GNSS time); its age when received is the freshness clock's
+// time of day then minus that. The receivers share GNSS time, so a lag of one receiver behind
+// the freshest other one is that receiver's (a delayed device or path), whatever the offset of
+// this node's own clock, which cancels. One receiver alone: nothing to compare. O(references^2).
+void DpNode::mark_late_fixes(TimeNs now_ns) noexcept {
+  std::array<double, kMaxPositionRefs> age_s{};
+  std::array<bool, kMaxPositionRefs> aged{};
+  for (std::size_t k = 0U; k < cfg_.estimator.position_count && k < kMaxPositionRefs; ++k) {
+    const Slot<GnssQuality>& q = inputs_.gnss_quality[k];
+    if (!est_in_.position[k].quality_known || !q.value.time_valid) {
+      continue;
+    }
+    const TimeNs at_receipt_ns = freshness_now_ns_ - (now_ns - q.received_ns);
+    const double day_s = 86400.0;
+    double tod_s = std::fmod(static_cast<double>(at_receipt_ns) * 1e-9, day_s);
+    tod_s = tod_s < 0.0 ? tod_s + day_s : tod_s;
+    double a = tod_s - q.value.seconds_of_day;  // across midnight: within half a day
+    a = a > 0.5 * day_s ? a - day_s : (a < -0.5 * day_s ? a + day_s : a);
+    age_s[k] = a;
+    aged[k] = true;
+  }
+  const double max_lag_s = static_cast<double>(cfg_.gnss_fix_max_lag_ns) * 1e-9;
+  for (std::size_t k = 0U; k < kMaxPositionRefs; ++k) {
+    double freshest_other = 1e300;
+    for (std::size_t j = 0U; j < kMaxPositionRefs; ++j) {
+      if (j != k && aged[j]) {
+        freshest_other = std::min(freshest_other, age_s[j]);
+      }
+    }
+    const bool late = aged[k] && freshest_other < 1e300 && cfg_.gnss_fix_max_lag_ns > 0 &&
+                      age_s[k] - freshest_other > max_lag_s;
+    est_in_.position[k].late = late;
+    if (late) {
+      counters_.gnss_late_cycles.increment();
+    }
+  }
+}
+
 void DpNode::build_estimator_input(TimeNs now_ns) noexcept {
   estimation::EstimatorInput& e = est_in_;
   e.now_ns = now_ns;
@@ -389,6 +431,7 @@ void DpNode::build_estimator_input(TimeNs now_ns) noexcept {
     e.position[k].method = q.value.method;
     e.position[k].hdop_valid = q.value.hdop_valid;
     e.position[k].hdop = q.value.hdop;
+    e.position[k].late = false;  // mark_late_fixes() below, over all receivers
     Slot<HeadingSample>& h = inputs_.heading[k];
     if (h.fresh && h.value.magnetic) {
       counters_.magnetic_headings.increment();  // the firmware uses true headings only
@@ -875,6 +918,7 @@ void DpNode::take_snapshot(TimeNs now_ns) noexcept {
     feedback_ok_[k] = k < cfg_.allocator.thruster_count && control_up && feedback_fresh(k, now_ns);
   }
   build_estimator_input(now_ns);
+  mark_late_fixes(now_ns);
 }
 
 // Stage 2. O(estimator step).

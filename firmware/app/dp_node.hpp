@@ -146,6 +146,10 @@ struct DpNodeConfig {
   RedundancyConfig redundancy{};
   /// A node flooding an identifier (bus_load.hpp; judged on set_bus_load()'s reports).
   BabblerCheckConfig babbler{};
+  /// Frame age: a GNSS receiver whose stated fix time (PGN 129029) lags the freshest other
+  /// receiver's by more than this when received is late and ruled out as a reference
+  /// (mark_late_fixes). 0: no check. >= 0.
+  TimeNs gnss_fix_max_lag_ns{500 * kNsPerMs};
 };
 
 /// cfg.period_ns in s, as the estimator, the allocator, the reference model and the controller
@@ -208,6 +212,9 @@ struct DpNodeCounters {
   /// Alert changes of a standby not sent as DpAlertEvent (they are in its log; the active one's
   /// are the panel's).
   EventCounter alert_events_standby;
+  /// Cycles in which a GNSS receiver's fixes lagged the others' (gnss_fix_max_lag): its fix
+  /// ruled out (position_ref_rejected after the reference delay).
+  EventCounter gnss_late_cycles;
   /// Cycles that came more than kStallGapPeriods periods after the previous one (SIGSTOP, a
   /// CPU stall): the start-up alert window was restarted.
   EventCounter stalls;
@@ -381,6 +388,7 @@ class DpNode {
   [[nodiscard]] bool authenticate(hal::CanRxFrame& rx) noexcept;
   void take_snapshot(TimeNs now_ns) noexcept;
   void build_estimator_input(TimeNs now_ns) noexcept;
+  void mark_late_fixes(TimeNs now_ns) noexcept;
   [[nodiscard]] bool feedback_fresh(std::size_t k, TimeNs now_ns) const noexcept;
   [[nodiscard]] dp::Vector3 measured_thrust() const noexcept;
   [[nodiscard]] EstimateStage estimate() noexcept;

@@ -152,6 +152,8 @@ Status FrameDecoder::decode_gnss_quality(const hal::CanRxFrame& rx, Inputs& in) 
   q.satellites_valid = d.satellites_valid;
   q.satellites = d.satellites;
   q.integrity = d.integrity;
+  q.time_valid = d.time_valid;
+  q.seconds_of_day = d.seconds_of_day;
   in.gnss_quality[static_cast<std::size_t>(unit)].set(q, rx.timestamp_ns);
   counters_.gnss_quality.increment();
   return Status::kOk;

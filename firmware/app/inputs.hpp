@@ -46,6 +46,8 @@ struct GnssQuality {
   bool satellites_valid{false};
   std::uint8_t satellites{0U};
   std::uint8_t integrity{0U};
+  bool time_valid{false};      ///< the fix's time is stated
+  double seconds_of_day{0.0};  ///< when the fix was taken, UTC time of day (GNSS time)
 };
 
 struct HeadingSample {

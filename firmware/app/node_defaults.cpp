@@ -47,6 +47,7 @@ Status default_node_settings(DpNodeConfig& out) noexcept {
   c.timeouts.resume_timeout_ns = seconds(fw::resume_timeout_s_value);
   c.redundancy.peer_timeout_ns = seconds(fw::redundancy_peer_timeout_s_value);
   c.babbler.max_frames_per_s = fw::babbler_max_frames_per_s_value;
+  c.gnss_fix_max_lag_ns = seconds(fw::gnss_fix_max_lag_s_value);
   c.babbler.hold_ns = seconds(fw::alarm_hold_bus_babbler_s_value);
   c.redundancy.listen_ns = seconds(fw::redundancy_listen_s_value);
   c.wind_check.max_step_m_s = fw::wind_check_max_step_m_s_value;

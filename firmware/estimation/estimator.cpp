@@ -191,7 +191,7 @@ bool Estimator::fix_quality_ok(const PositionFix& f) const noexcept {
   const FixQualityConfig& q = cfg_.fix_quality;
   const bool method_ok = f.method < 16U && (q.accepted_methods & (1U << f.method)) != 0U;
   const bool hdop_ok = q.max_hdop <= 0.0 || !f.hdop_valid || f.hdop <= q.max_hdop;
-  return method_ok && hdop_ok;
+  return method_ok && hdop_ok && !f.late;
 }
 
 double Estimator::fix_sigma_scale(const PositionFix& f) const noexcept {

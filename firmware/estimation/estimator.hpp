@@ -41,6 +41,10 @@ struct PositionFix {
   std::uint8_t method{15U};
   bool hdop_valid{false};
   double hdop{0.0};
+  /// The receiver's fixes arrive later than the other receivers' by more than the node's
+  /// gnss_fix_max_lag (its stated fix time against theirs, when received): its data are old,
+  /// and a fix it rules out. Set by DpNode; false without a comparison.
+  bool late{false};
 };
 
 /// Which fixes a position reference may use by the receiver's own statement (issue 14): a fix

@@ -208,7 +208,7 @@ struct Reader {
 };
 
 // Sensor source fields come from the sensor registry (app::SensorDevice::config_key).
-constexpr std::array<const char*, 68> kKnownFields{"name",
+constexpr std::array<const char*, 69> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -253,6 +253,7 @@ constexpr std::array<const char*, 68> kKnownFields{"name",
                                                    "alarm_hold_frame_auth_rejected_s",
                                                    "alarm_hold_sensor_address_conflict_s",
                                                    "babbler_max_frames_per_s",
+                                                   "gnss_fix_max_lag_s",
                                                    "alarm_hold_bus_babbler_s",
                                                    "alarm_cause_hold_s",
                                                    "alarm_hold_bus_down_s",
@@ -447,6 +448,9 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   r.number("babbler_max_frames_per_s", n.babbler.max_frames_per_s, 1.0, 100000.0,
            "expected 1..100000 frames/s");
   r.seconds("alarm_hold_bus_babbler_s", n.babbler.hold_ns);
+  double lag_s = static_cast<double>(n.gnss_fix_max_lag_ns) * 1e-9;
+  r.number("gnss_fix_max_lag_s", lag_s, 0.0, 60.0, "expected 0..60 s (0: no check)");
+  n.gnss_fix_max_lag_ns = static_cast<TimeNs>(std::llround(lag_s * 1e9));
   r.seconds("alarm_cause_hold_s", n.alarm_settings.cause_hold_ns);
   r.seconds("alarm_hold_bus_down_s", n.alarm_settings.bus_down_hold_ns);
   double window_s = static_cast<double>(n.security.verifier.window_ms) * 1e-3;

@@ -143,6 +143,16 @@ Status decode_gnss_position_data(const FastPacket& packet, GnssPositionData& out
   d.pdop_valid = pdop != 0x7FFF;
   d.pdop = d.pdop_valid ? static_cast<double>(pdop) * 0.01 : 0.0;
   d.reference_stations = stations == 0xFFU ? 0U : stations;
+  const std::int64_t days =
+      static_cast<std::int64_t>(packet.data[1]) | (static_cast<std::int64_t>(packet.data[2]) << 8);
+  std::int64_t tod = 0;
+  for (std::size_t b = 0U; b < 4U; ++b) {
+    tod |= static_cast<std::int64_t>(packet.data[3U + b]) << (8U * b);
+  }
+  // 0xFFFF / 0xFFFFFFFF: not available; beyond 86400 s (0xFFFFFFFE and below): out of range.
+  d.time_valid = days != 0xFFFF && tod < 864'000'000;
+  d.days_since_1970 = d.time_valid ? static_cast<std::uint16_t>(days) : 0U;
+  d.seconds_of_day = d.time_valid ? static_cast<double>(tod) * 1e-4 : 0.0;
   out = d;
   return Status::kOk;
 }

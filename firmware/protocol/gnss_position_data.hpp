@@ -64,9 +64,13 @@ struct GnssPositionData {
   bool pdop_valid{false};
   double pdop{0.0};
   std::uint8_t reference_stations{0U};
+  /// When the fix was taken (the receiver's GNSS time, UTC), if stated.
+  bool time_valid{false};
+  std::uint16_t days_since_1970{0U};
+  double seconds_of_day{0.0};  ///< 0 <= s < 86400, 1e-4 s resolution
 };
 
-/// When the fix was taken, for the encoder (the decoder does not need it).
+/// When the fix was taken, for the encoder (the decoder returns it in GnssPositionData).
 struct GnssFixTime {
   std::uint16_t days_since_1970{0U};
   double seconds_of_day{0.0};  ///< 0 <= s < 86400, at 1e-4 s

@@ -248,6 +248,7 @@ void PlantNode::advance_to(TimeNs now_ns) {
   samples_ = plant_.sensor_samples();  // assignment keeps the vectors' capacity
   faults_.apply_sensors(samples_);
   claim_addresses(now_ns);
+  release_delayed(now_ns);
   publish_sensors(now_ns);
   publish_drives(now_ns);
   last_ns_ = now_ns;
@@ -400,6 +401,28 @@ bool PlantNode::send(Bus bus, const hal::CanFrame& frame, TimeNs now_ns) {
     observer_(bus, frame, now_ns, true);
   }
   return true;
+}
+
+bool PlantNode::send_gnss(std::size_t i, const hal::CanFrame& f, TimeNs now_ns, double t_s) {
+  const double delay_s = faults_.gnss_latency_s(i, t_s);
+  if (delay_s <= 0.0 && gnss_delayed_[i].empty()) {
+    return send(Bus::kSensor, f, now_ns);
+  }
+  // Order kept: once delayed, frames leave in the order they were made.
+  const TimeNs due = now_ns + static_cast<TimeNs>(std::llround(delay_s * 1e9));
+  const TimeNs after_last = gnss_delayed_[i].empty() ? due : gnss_delayed_[i].back().first;
+  gnss_delayed_[i].emplace_back(std::max(due, after_last), f);
+  counters_.gnss_frames_delayed.increment();
+  return true;
+}
+
+void PlantNode::release_delayed(TimeNs now_ns) {
+  for (auto& q : gnss_delayed_) {
+    while (!q.empty() && q.front().first <= now_ns) {
+      (void)send(Bus::kSensor, q.front().second, now_ns);  // a refused frame is counted there
+      q.pop_front();
+    }
+  }
 }
 
 bool PlantNode::send_nmea(const MessageSpec& m, std::uint8_t source, const Payload& p,
@@ -579,7 +602,13 @@ void PlantNode::publish_position(TimeNs now_ns) {
       (void)put_field(*position_, "Longitude", x.longitude_deg, true, q);
       (void)send_nmea(*position_, taken_[app::kGnssDevice][i], q, now_ns);
     }
-    if (!send_nmea(*position_, src, p, now_ns)) {
+    hal::CanFrame pf{};
+    const protocol::Nmea2000Id table_id = protocol::parse_nmea2000_id(position_->id);
+    pf.id = protocol::make_nmea2000_id(table_id.priority, table_id.pgn, src);
+    pf.extended = true;
+    pf.dlc = position_->dlc;
+    pf.data = p;
+    if (!send_gnss(i, pf, now_ns, g.time_s)) {
       continue;
     }
     published_.push_back({sample_time_ns(g.time_s), faults::UnitKind::kGnss, i, src, avail && ok,
@@ -610,8 +639,14 @@ void PlantNode::publish_gnss_quality(std::size_t i, const plant::GnssSample& g, 
   q.satellites = cfg_.gnss_satellites;
   q.hdop_valid = true;
   q.hdop = faults_.gnss_hdop(i, g.time_s, cfg_.gnss_hdop);
-  // 2024-10-04 (day 20 000 since 1970): the plant has no calendar.
-  const protocol::GnssFixTime when{20'000U, std::fmod(std::max(g.time_s, 0.0), 86400.0)};
+  // When the fix was taken, in the receiver's GNSS time: the freshness clock every node shares
+  // (CLOCK_REALTIME in dp-plant-node, UTC; the lock-step time in SIL), at the sample's time.
+  const TimeNs taken_ns = security::freshness_time(cfg_.freshness_clock, now_ns) -
+                          std::max<TimeNs>(0, now_ns - sample_time_ns(g.time_s));
+  const TimeNs day_ns = 86'400 * kNsPerS;
+  const TimeNs clamped_ns = std::max<TimeNs>(0, taken_ns);
+  const protocol::GnssFixTime when{static_cast<std::uint16_t>(clamped_ns / day_ns),
+                                   static_cast<double>(clamped_ns % day_ns) * 1e-9};
   std::array<std::uint8_t, protocol::kGnssPositionDataFixedBytes> d{};
   if (protocol::encode_gnss_position_data(q, when, d) != Status::kOk) {
     counters_.encode_failures.increment();
@@ -626,7 +661,7 @@ void PlantNode::publish_gnss_quality(std::size_t i, const plant::GnssSample& g, 
     f.id = protocol::make_nmea2000_id(3U, protocol::kPgnGnssPositionData,
                                       address_[app::kGnssDevice][i]);
     f.extended = true;
-    if (!send(Bus::kSensor, f, now_ns)) {
+    if (!send_gnss(i, f, now_ns, g.time_s)) {
       return;  // the rest of this packet would be dropped by any receiver
     }
   }

@@ -19,6 +19,7 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <string>
 #include <vector>
@@ -122,6 +123,7 @@ struct PlantNodeCounters {
   EventCounter send_failures;        ///< send() refused (queue full, invalid)
   EventCounter na_frames;            ///< sensor frames sent with "not available" data (dropout)
   EventCounter encode_failures;      ///< a sample value the codec refused: sent as not available
+  EventCounter gnss_frames_delayed;  ///< GNSS frames held back by a latency fault (sent later)
   EventCounter sensor_rx_ignored;    ///< sensor-bus frames not for the sensors (all but requests)
   EventCounter claim_requests;       ///< ISO requests for the address claim answered
   EventCounter claims_sent;          ///< address claims sent (the sensors' and an interloper's)
@@ -259,6 +261,11 @@ class PlantNode {
   void note_encode(bool ok_all, bool available);
   void publish_drives(TimeNs now_ns);
   bool send(protocol::Bus bus, const hal::CanFrame& frame, TimeNs now_ns);
+  /// GNSS receiver i's own frame: on the bus now, or, while a latency fault delays the
+  /// receiver (or frames it delayed are still waiting), queued for later, in order.
+  bool send_gnss(std::size_t i, const hal::CanFrame& f, TimeNs now_ns, double t_s);
+  /// The delayed GNSS frames that are due. O(due frames).
+  void release_delayed(TimeNs now_ns);
   bool send_nmea(const protocol::MessageSpec& m, std::uint8_t source, const protocol::Payload& p,
                  TimeNs now_ns);
 
@@ -287,6 +294,7 @@ class PlantNode {
   std::array<TimeNs, kMaxSensorsPerKind> next_quality_ns_{};         ///< PGN 129029 per receiver
   std::array<std::uint8_t, kMaxSensorsPerKind> quality_sequence_{};  ///< its fast-packet id
   std::array<std::uint8_t, kMaxSensorsPerKind> quality_sid_{};
+  std::array<std::deque<std::pair<TimeNs, hal::CanFrame>>, kMaxSensorsPerKind> gnss_delayed_{};
   bool started_{false};
   TimeNs origin_ns_{0};
   TimeNs last_ns_{0};

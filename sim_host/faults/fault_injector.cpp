@@ -195,6 +195,15 @@ double FaultInjector::gnss_hdop(std::size_t index, double t_s, double normal) co
   return normal;
 }
 
+double FaultInjector::gnss_latency_s(std::size_t index, double t_s) const {
+  for (const Fault& f : timeline_.faults) {
+    if (f.kind == FaultKind::kLatency && matches(f, UnitKind::kGnss, index) && f.active_at(t_s)) {
+      return f.delay_s;
+    }
+  }
+  return 0.0;
+}
+
 const Fault* FaultInjector::address_fault(UnitKind kind, std::size_t index, double t_s) const {
   for (const Fault& f : timeline_.faults) {
     if ((f.kind == FaultKind::kAddressChange || f.kind == FaultKind::kAddressTaken) &&

@@ -47,6 +47,8 @@ class FaultInjector {
   [[nodiscard]] std::uint8_t gnss_method(std::size_t index, double t_s, std::uint8_t normal) const;
   /// The HDOP it states at t_s: a fix_degraded fault's `hdop`, else `normal`. O(faults).
   [[nodiscard]] double gnss_hdop(std::size_t index, double t_s, double normal) const;
+  /// GNSS receiver `index`'s frames reach the bus this late at plant time t (latency), s; 0.
+  [[nodiscard]] double gnss_latency_s(std::size_t index, double t_s) const;
 
   /// The address fault (address_change, address_taken) on sensor (kind, index) at t_s: the
   /// first active one in file order, or nullptr. O(faults).

@@ -21,7 +21,7 @@ struct KindName {
   FaultKind kind;
   const char* name;
 };
-constexpr std::array<KindName, 20> kKinds{{
+constexpr std::array<KindName, 21> kKinds{{
     {FaultKind::kFreeze, "freeze"},
     {FaultKind::kDropout, "dropout"},
     {FaultKind::kOffset, "offset"},
@@ -29,6 +29,7 @@ constexpr std::array<KindName, 20> kKinds{{
     {FaultKind::kNoise, "noise"},
     {FaultKind::kSpike, "spike"},
     {FaultKind::kFixDegraded, "fix_degraded"},
+    {FaultKind::kLatency, "latency"},
     {FaultKind::kAddressChange, "address_change"},
     {FaultKind::kAddressTaken, "address_taken"},
     {FaultKind::kTrip, "trip"},
@@ -221,6 +222,12 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
     }
     allowed.insert({"method", "hdop"});
   }
+  if (f.kind == FaultKind::kLatency) {
+    if (f.unit.kind != UnitKind::kGnss || f.unit.index == Unit::kAll) {
+      throw FieldError(field("kind"), "\"latency\" applies to one GNSS receiver (gnss1..3)");
+    }
+    allowed.insert("delay_s");
+  }
   const bool address_fault =
       f.kind == FaultKind::kAddressChange || f.kind == FaultKind::kAddressTaken;
   if (address_fault) {
@@ -322,6 +329,16 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
       if (!(f.fix_hdop >= 0.0 && f.fix_hdop <= 327.0)) {
         throw FieldError(field("hdop"), "must be within 0..327 (PGN 129029's HDOP field)");
       }
+    }
+  }
+  if (f.kind == FaultKind::kLatency) {
+    const toml::node* n = t.get("delay_s");
+    if (n == nullptr) {
+      throw FieldError(field("delay_s"), "missing field");
+    }
+    f.delay_s = number_at(*n, field("delay_s"));
+    if (!(f.delay_s > 0.0 && f.delay_s <= 10.0)) {
+      throw FieldError(field("delay_s"), "must be within (0, 10] s");
     }
   }
   if (address_fault) {

@@ -64,6 +64,9 @@ enum class FaultKind : unsigned char {
   /// carries the other device's positions, 100 m north of the ship. The other device leaves
   /// the bus when the fault clears; the sensor stays where it went (issue 14).
   kAddressTaken,
+  /// The receiver's frames (its positions and its PGN 129029) reach the bus `delay_s` late, in
+  /// order: a slow device or gateway (issue 13, frame age). GNSS receivers only.
+  kLatency,
   // thrusters (the plant's ThrusterFault)
   kTrip,            ///< the unit stops producing thrust; its drive reports Fault
   kStuck,           ///< thrust (where it is, or run to `ratio`) and azimuth stay; drive silent
@@ -118,6 +121,7 @@ struct Fault {
   std::uint8_t fix_method{kNoFixMethod};
   double fix_hdop{std::numeric_limits<double>::quiet_NaN()};
   std::uint8_t address{0U};  ///< address_change, address_taken: the address it moves to
+  double delay_s{0.0};       ///< latency: how late the receiver's frames reach the bus, s
   BusFaultParams bus{};      ///< bus faults only
   std::string label;         ///< "fault[2] gnss1 freeze" (logs, summaries)
 

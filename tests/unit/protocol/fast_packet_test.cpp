@@ -81,6 +81,10 @@ TEST(GnssPositionData, EncoderWritesTheLayoutTheDecoderReads) {
   std::copy(kCanboat129029.begin(), kCanboat129029.end(), p.data.begin());
   GnssPositionData d{};
   ASSERT_EQ(decode_gnss_position_data(p, d), Status::kOk);
+  // The fix's date and time, decoded (frame age, issue 13).
+  EXPECT_TRUE(d.time_valid);
+  EXPECT_EQ(d.days_since_1970, 17271U);
+  EXPECT_NEAR(d.seconds_of_day, 53876.895, 1e-4);
   std::array<std::uint8_t, kGnssPositionDataFixedBytes> out{};
   ASSERT_EQ(encode_gnss_position_data(d, GnssFixTime{17271U, 53876.895}, out), Status::kOk);
   for (std::size_t b = 0; b < out.size(); ++b) {
@@ -103,6 +107,10 @@ TEST(GnssPositionData, EncoderWritesTheLayoutTheDecoderReads) {
   EXPECT_FALSE(e.hdop_valid);
   EXPECT_FALSE(e.satellites_valid);
   EXPECT_FALSE(e.position_valid);
+  // A time "not available" (0xFFFFFFFF) is no time.
+  std::fill(back.data.begin() + 3, back.data.begin() + 7, std::uint8_t{0xFFU});
+  ASSERT_EQ(decode_gnss_position_data(back, e), Status::kOk);
+  EXPECT_FALSE(e.time_valid);
   EXPECT_EQ(encode_gnss_position_data(d, GnssFixTime{0U, 86400.0}, out), Status::kInvalidArgument);
   d.position_valid = true;
   d.latitude_deg = 91.0;

@@ -216,6 +216,22 @@ TEST(FaultTimeline, FixDegradedIsForGnssWithAKnownMethod) {
   EXPECT_EQ(ok.value().faults[0].fix_method, 6U);
 }
 
+// Issue 13 (frame age): one GNSS receiver's frames reach the bus late.
+TEST(FaultTimeline, LatencyIsForOneGnssReceiverWithADelay) {
+  auto fault = [](const std::string& unit, const std::string& rest) {
+    return kHeader + "[[fault]]\nunit = \"" + unit + "\"\nkind = \"latency\"\nstart_s = 1\n" + rest;
+  };
+  refused(fault("gyro1", "delay_s = 2\n"), "fault[0].kind", "one GNSS receiver");
+  refused(fault("gnss_all", "delay_s = 2\n"), "fault[0].kind", "one GNSS receiver");
+  refused(fault("gnss1", ""), "fault[0].delay_s", "missing field");
+  refused(fault("gnss1", "delay_s = 0\n"), "fault[0].delay_s", "(0, 10]");
+  refused(fault("gnss1", "delay_s = 11\n"), "fault[0].delay_s", "(0, 10]");
+  refused(fault("gnss1", "delay_s = 2\nfactor = 2\n"), "fault[0].factor", "unknown field");
+  auto ok = parse_fault_timeline(fault("gnss3", "delay_s = 1.5\nduration_s = 5\n"), "t.toml");
+  ASSERT_TRUE(ok.ok()) << ok.error().message();
+  EXPECT_DOUBLE_EQ(ok.value().faults[0].delay_s, 1.5);
+}
+
 // Issue 14: a sensor's device that claims another address, or loses its own to another device.
 TEST(FaultTimeline, AddressFaultsAreForOneSensorDeviceWithAnAddress) {
   auto fault = [](const std::string& unit, const std::string& kind, const std::string& rest) {
