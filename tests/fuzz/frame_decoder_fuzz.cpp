@@ -39,6 +39,24 @@ bool finite_inputs(const Inputs& in) {
       return false;
     }
   }
+  // A redundant pair's peer state: a role the arbiter knows, a finite setpoint (issue 13).
+  const auto& peer = in.peer;
+  if (peer.ever() &&
+      (static_cast<unsigned>(peer.value.role) > 2U ||
+       !(std::isfinite(peer.value.setpoint_north_m) && std::isfinite(peer.value.setpoint_east_m) &&
+         std::isfinite(peer.value.setpoint_heading_rad)))) {
+    return false;
+  }
+  if (in.peer_datum.ever() && !(std::isfinite(in.peer_datum.value.latitude_deg) &&
+                                std::isfinite(in.peer_datum.value.longitude_deg))) {
+    return false;
+  }
+  for (const auto& q : in.gnss_quality) {
+    if (q.ever() && q.value.time_valid &&
+        !(q.value.seconds_of_day >= 0.0 && q.value.seconds_of_day < 86400.0)) {
+      return false;
+    }
+  }
   const auto& op = in.operator_command;
   return !op.ever() || (std::isfinite(op.value.north_m) && std::isfinite(op.value.east_m) &&
                         std::isfinite(op.value.heading_rad));
@@ -76,6 +94,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   cfg.names[dp::app::kGnssDevice] = {kNames[0], kNames[1], 0U};
   cfg.names[dp::app::kGyroDevice] = {kNames[2], 0U, 0U};
   cfg.names[dp::app::kMruDevice][0] = kNames[3];
+  cfg.peer_state_id = dp::protocol::kIdDpRedundancyBase + 1U;  // instance A: its peer is B
   dp::app::FrameDecoder decoder;
   DP_FUZZ_REQUIRE(decoder.init(cfg) == dp::Status::kOk);
   static Inputs inputs;  // large (heartbeat slots): keep it off the fuzzer's stack
