@@ -64,15 +64,9 @@ struct CommandEchoReport {
 };
 
 /// The setpoint dpfw holds (DpSetpoint): NED of the datum [m], heading clockwise from north.
-/// A redundant pair's state (DpRedundancyA/B, redundancy.hpp).
-struct RedundancyReport {
-  RedundancyRole role{RedundancyRole::kListening};
-  bool healthy{false};
-  bool engaged{false};
-  double setpoint_north_m{0.0};
-  double setpoint_east_m{0.0};
-  double setpoint_heading_rad{0.0};
-};
+/// A redundant pair's state (DpRedundancyA/B, redundancy.hpp): what this node sends is what its
+/// peer decodes.
+using RedundancyReport = PeerState;
 
 struct SetpointReport {
   double north_m{0.0};

@@ -22,7 +22,6 @@ Status RedundancyArbiter::init(const RedundancyConfig& cfg, TimeNs period_ns) no
   takeover_ns_ = -1;
   peer_alive_ = false;
   peer_missing_ = cfg.enabled;
-  peer_was_alive_ = false;
   initialised_ = true;
   return Status::kOk;
 }
@@ -74,10 +73,9 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
   }
   const bool heard = peer.ever() && now_ns - peer.received_ns <= cfg_.peer_timeout_ns &&
                      (role_ != RedundancyRole::kListening || peer.received_ns >= listen_since_ns_);
-  if (peer_was_alive_ && !heard) {
+  if (peer_alive_ && !heard) {
     counters_.peer_lost.increment();
   }
-  peer_was_alive_ = heard;
   peer_alive_ = heard;
   const PeerState& p = peer.value;
   const bool peer_active = heard && p.role == RedundancyRole::kActive;

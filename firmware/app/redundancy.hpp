@@ -84,7 +84,6 @@ class RedundancyArbiter {
   TimeNs takeover_ns_{-1};
   bool peer_alive_{false};
   bool peer_missing_{true};
-  bool peer_was_alive_{false};
   bool published_healthy_{false};  ///< self_healthy of the previous step: what the peer saw
   TimeNs period_ns_{0};
   bool peer_seen_active_{false};  ///< the peer commanded while this one was standby

@@ -427,13 +427,17 @@ void PlantNode::release_delayed(TimeNs now_ns) {
 
 bool PlantNode::send_nmea(const MessageSpec& m, std::uint8_t source, const Payload& p,
                           TimeNs now_ns) {
+  return send(Bus::kSensor, nmea_frame(m, source, p), now_ns);
+}
+
+hal::CanFrame PlantNode::nmea_frame(const MessageSpec& m, std::uint8_t source, const Payload& p) {
   hal::CanFrame f{};
   const protocol::Nmea2000Id table_id = protocol::parse_nmea2000_id(m.id);
   f.id = protocol::make_nmea2000_id(table_id.priority, table_id.pgn, source);
   f.extended = true;
   f.dlc = m.dlc;
   f.data = p;
-  return send(Bus::kSensor, f, now_ns);
+  return f;
 }
 
 namespace {
@@ -602,13 +606,7 @@ void PlantNode::publish_position(TimeNs now_ns) {
       (void)put_field(*position_, "Longitude", x.longitude_deg, true, q);
       (void)send_nmea(*position_, taken_[app::kGnssDevice][i], q, now_ns);
     }
-    hal::CanFrame pf{};
-    const protocol::Nmea2000Id table_id = protocol::parse_nmea2000_id(position_->id);
-    pf.id = protocol::make_nmea2000_id(table_id.priority, table_id.pgn, src);
-    pf.extended = true;
-    pf.dlc = position_->dlc;
-    pf.data = p;
-    if (!send_gnss(i, pf, now_ns, g.time_s)) {
+    if (!send_gnss(i, nmea_frame(*position_, src, p), now_ns, g.time_s)) {
       continue;
     }
     published_.push_back({sample_time_ns(g.time_s), faults::UnitKind::kGnss, i, src, avail && ok,

@@ -266,6 +266,9 @@ class PlantNode {
   bool send_gnss(std::size_t i, const hal::CanFrame& f, TimeNs now_ns, double t_s);
   /// The delayed GNSS frames that are due. O(due frames).
   void release_delayed(TimeNs now_ns);
+  /// The frame of message m from `source` with payload p (its priority and PGN from the table).
+  static hal::CanFrame nmea_frame(const protocol::MessageSpec& m, std::uint8_t source,
+                                  const protocol::Payload& p);
   bool send_nmea(const protocol::MessageSpec& m, std::uint8_t source, const protocol::Payload& p,
                  TimeNs now_ns);
 

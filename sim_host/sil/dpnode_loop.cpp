@@ -220,6 +220,18 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   double last_commanded_t = 0.0;
   std::vector<double> last_cmd(n_thr, 0.0);
   Eigen::Vector3d last_setpoint = Eigen::Vector3d::Zero();
+  // The running instances whose role is active: how many, and the first (-1: none).
+  auto active_instances = [&](int& first) {
+    int n = 0;
+    first = -1;
+    for (std::size_t i = 0; i < instances; ++i) {
+      if (life[i] == Life::kRunning && nodes[i]->telemetry().role == app::RedundancyRole::kActive) {
+        ++n;
+        first = first < 0 ? static_cast<int>(i) : first;
+      }
+    }
+    return n;
+  };
   const auto wall0 = std::chrono::steady_clock::now();
   for (long k = 0; k <= steps; ++k) {
     const TimeNs now = clock.now_ns();
@@ -247,11 +259,7 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
     }
     // The instance that commanded the drives in the previous step (A alone: always A).
     int commanding = -1;
-    for (std::size_t i = 0; i < instances; ++i) {
-      if (life[i] == Life::kRunning && nodes[i]->telemetry().role == app::RedundancyRole::kActive) {
-        commanding = commanding < 0 ? static_cast<int>(i) : commanding;
-      }
-    }
+    (void)active_instances(commanding);
     app::DpNode& lead = *nodes[static_cast<std::size_t>(commanding >= 0 ? commanding : 0)];
     // Operator: engage DP with the target at engage time; repeat once a second until engaged.
     if (now >= engage_ns && lead.mode() == app::DpMode::kStandby &&
@@ -275,14 +283,7 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
     rig->sensor_seg.deliver(now);
 
     // Who commanded this step: the running instances whose role is active.
-    commanding = -1;
-    int actives = 0;
-    for (std::size_t i = 0; i < instances; ++i) {
-      if (life[i] == Life::kRunning && nodes[i]->telemetry().role == app::RedundancyRole::kActive) {
-        ++actives;
-        commanding = commanding < 0 ? static_cast<int>(i) : commanding;
-      }
-    }
+    const int actives = active_instances(commanding);
     if (actives > 1) {
       ++info.both_active_steps;
     } else if (actives == 0 && last_commanding >= 0) {
