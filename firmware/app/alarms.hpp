@@ -44,15 +44,16 @@ enum class Alarm : std::uint8_t {
   kHeadingRefsDisagree = 31,    ///< two usable heading sensors disagree: none can be voted out
   kSensorAddressConflict = 32,  ///< a sensor's address taken by an unknown NAME, or it cannot claim
   kControllerTakeover = 33,  ///< this standby took over: the other controller fell silent or faulty
-  kStandbyControllerLost = 34,  ///< redundant pair: the standby controller is silent or faulty
-  kBusBabbler = 35,             ///< a node floods one identifier of a bus (a babbler)
+  kStandbyControllerLost = 34,      ///< redundant pair: the standby controller is silent or faulty
+  kBusBabbler = 35,                 ///< a node floods one identifier of a bus (a babbler)
+  kStandbyControllerDegraded = 36,  ///< redundant pair: the standby is less healthy than this one
 };
 
-/// The alarm bits: DpStatus carries 40 (ActiveAlarms 0-31, ActiveAlarmsHigh 32-39); bits 36-39
+/// The alarm bits: DpStatus carries 40 (ActiveAlarms 0-31, ActiveAlarmsHigh 32-39); bits 37-39
 /// are free for new alarms (a further one beyond 39 needs another field). Every alarm below
 /// kAlarmCount has a name, a priority and a reaction.
 inline constexpr std::size_t kAlarmBits = 40U;
-inline constexpr std::size_t kAlarmCount = 36U;
+inline constexpr std::size_t kAlarmCount = 37U;
 static_assert(kAlarmCount <= kAlarmBits, "DpStatus carries kAlarmBits alarms");
 
 /// A set of alarms, bit k = Alarm k (the DpStatus fields side by side).
@@ -138,6 +139,8 @@ using AlarmMask = std::uint64_t;
       return "standby_controller_lost";
     case Alarm::kBusBabbler:
       return "bus_babbler";
+    case Alarm::kStandbyControllerDegraded:
+      return "standby_controller_degraded";
   }
   return "unknown";
 }
@@ -147,7 +150,8 @@ using AlarmMask = std::uint64_t;
 /// stream, protocol::secured_identifier(); displays name the frame, alert_unit_text.hpp),
 /// "sensor" (unit device x kMaxSensorUnits + unit of the sensor registry: 0-2 gnss 1-3, 3-5
 /// gyro 1-3, 6 mru, 9 wind; app::sensor_unit_bit), "bus" (0 the sensor bus, 1 the control bus,
-/// protocol::Bus);
+/// protocol::Bus), "controller" (a redundant pair's instance that failed or is missing or
+/// degraded: 0 A, 1 B);
 /// nullptr for an alarm that concerns no single unit. O(1).
 [[nodiscard]] constexpr const char* alarm_unit_kind(Alarm a) noexcept {
   switch (a) {
@@ -166,6 +170,10 @@ using AlarmMask = std::uint64_t;
       return "sensor";
     case Alarm::kBusBabbler:
       return "bus";
+    case Alarm::kControllerTakeover:
+    case Alarm::kStandbyControllerLost:
+    case Alarm::kStandbyControllerDegraded:
+      return "controller";
     default:
       return nullptr;
   }
@@ -233,6 +241,7 @@ enum class AlertPriority : std::uint8_t { kAlarm = 1, kWarning = 2, kCaution = 3
     case Alarm::kSaturation:  // no thruster to allocate to while the bus is down
       return alarm_bit(Alarm::kControlBusDown);
     case Alarm::kStandbyControllerLost:  // the controller that failed was the other one
+    case Alarm::kStandbyControllerDegraded:
       return alarm_bit(Alarm::kControllerTakeover);
     default:
       return 0U;

@@ -74,6 +74,10 @@ inline constexpr std::uint8_t kNoAlertUnit = 0xFFU;
       return kMaxSensorUnitBits;
     case Alarm::kBusBabbler:
       return 2U;  // the sensor bus, the control bus
+    case Alarm::kControllerTakeover:
+    case Alarm::kStandbyControllerLost:
+    case Alarm::kStandbyControllerDegraded:
+      return 2U;  // a redundant pair's A, B
     default:
       return 1U;
   }

@@ -81,7 +81,8 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
     return fail("timeouts");
   }
   if (cfg.alarm_settings.saturation_ns < 0 || cfg.alarm_settings.reference_rejected_ns < 0 ||
-      cfg.alarm_settings.reference_rejected_hold_ns < 0 || cfg.alarm_settings.consequence_ns < 0) {
+      cfg.alarm_settings.reference_rejected_hold_ns < 0 || cfg.alarm_settings.consequence_ns < 0 ||
+      cfg.alarm_settings.standby_degraded_ns < 0) {
     return fail("alarm_settings");
   }
   if (cfg.alarm_settings.overrun_count < 1U ||
@@ -283,6 +284,7 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
     }
   }
   saturation_delay_.reset();
+  standby_degraded_delay_.reset();
   sensor_bus_down_delay_.reset();
   control_bus_down_delay_.reset();
   consequence_delay_.reset();
@@ -290,6 +292,9 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
     d.reset();
   }
   for (AlarmDelay& d : heading_rejected_delay_) {
+    d.reset();
+  }
+  for (AlarmDelay& d : heading_timeout_delay_) {
     d.reset();
   }
   for (AlarmDelay& d : auth_rejected_delay_) {
@@ -767,7 +772,7 @@ void DpNode::make_outputs(const DemandStage& dem, AlarmMask alarms) noexcept {
   outputs_.command_echo = command_echo_;
   command_taken_ = false;
   outputs_.setpoint = SetpointReport{setpoint_raw_.x(), setpoint_raw_.y(), setpoint_raw_.z()};
-  RedundancyReport& red = outputs_.redundancy;  // .healthy: the arbitration stage's
+  RedundancyReport& red = outputs_.redundancy;  // .health: the arbitration stage's
   red.role = arbiter_.role();
   red.engaged = engaged;
   red.setpoint_north_m = setpoint_raw_.x();
@@ -975,11 +980,14 @@ void DpNode::arbitrate(TimeNs now_ns, const EstimateStage& est) noexcept {
   if (!cfg_.redundancy.enabled) {
     return;
   }
-  // Healthy: this instance could hold the ship now (what the peer's takeover decision reads).
-  const bool healthy = est.valid && controller_ok_ && allocation_ok_ && health_.control_bus_up &&
-                       health_.thrusters_available > 0U;
-  (void)arbiter_.step(now_ns, inputs_.peer, healthy);
-  outputs_.redundancy.healthy = healthy;
+  // How well this instance could hold the ship now (what the peer's takeover decision reads).
+  const bool able = est.valid && controller_ok_ && allocation_ok_ && health_.control_bus_up &&
+                    health_.thrusters_available > 0U;
+  const RedundancyHealth health = !able                          ? RedundancyHealth::kUnable
+                                  : ModeLogic::degraded(health_) ? RedundancyHealth::kDegraded
+                                                                 : RedundancyHealth::kFull;
+  (void)arbiter_.step(now_ns, inputs_.peer, health);
+  outputs_.redundancy.health = health;
   follow_peer(now_ns);
 }
 
@@ -1070,10 +1078,16 @@ AlarmMask DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est, const
     set_unit(Alarm::kPositionRefRejected, k,
              position_rejected_delay_[k].update(rejected, now_ns, ref_delay, ref_hold));
   }
+  // A gyro has no "lost" alert of its own: heading_ref_rejected covers its timeout too, with
+  // the delay but without the off-delay (a timeout ends when frames come; the hold is for a
+  // reference that passes its checks now and then). Otherwise the hold outlasts a sensor bus
+  // outage's cause hold and the gyros raise their own alerts after the bus is back.
   for (std::size_t k = 0U; k < cfg_.estimator.heading_count; ++k) {
-    set_unit(Alarm::kHeadingRefRejected, k,
-             heading_rejected_delay_[k].update(estimator_.headings().alarm(k), now_ns, ref_delay,
-                                               ref_hold));
+    const bool timed_out = estimator_.headings().state(k) == estimation::ReferenceState::kTimeout;
+    const bool rejected = estimator_.headings().alarm(k) && !timed_out;
+    const bool held = heading_rejected_delay_[k].update(rejected, now_ns, ref_delay, ref_hold);
+    const bool lost = heading_timeout_delay_[k].update(timed_out, now_ns, ref_delay, 0);
+    set_unit(Alarm::kHeadingRefRejected, k, held || lost);
   }
   // Two usable references that disagree (the vote needs three): the operator must choose.
   set(alarms, Alarm::kPositionRefsDisagree, estimator_.positions().disagree());
@@ -1138,15 +1152,22 @@ AlarmMask DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est, const
     set_unit(Alarm::kBusBabbler, b, babbler_[b].update(bus_load_[b], bus_load_ns_[b], now_ns));
   }
   // A redundant pair: this one took over (held setpoint_alarm_hold, and while the other one is
-  // still missing: the one fault), or, active, it has no healthy standby behind it.
+  // still missing or worse: the one fault), or, active, it has no standby able to take over
+  // (lost), or only one less healthy than itself (degraded: its own sensor bus, say). Each
+  // names the other instance: the one that failed, is missing or is degraded.
   if (cfg_.redundancy.enabled) {
+    const std::size_t other = cfg_.redundancy.instance == 0U ? 1U : 0U;
     const bool active = arbiter_.role() == RedundancyRole::kActive;
     const TimeNs took = arbiter_.takeover_ns();
     const bool takeover =
         active && took >= 0 &&
-        (now_ns - took <= cfg_.timeouts.setpoint_alarm_hold_ns || arbiter_.peer_missing());
-    set(alarms, Alarm::kControllerTakeover, takeover);
-    set(alarms, Alarm::kStandbyControllerLost, active && arbiter_.peer_missing());
+        (now_ns - took <= cfg_.timeouts.setpoint_alarm_hold_ns || arbiter_.peer_worse());
+    set_unit(Alarm::kControllerTakeover, other, takeover);
+    set_unit(Alarm::kStandbyControllerLost, other, active && arbiter_.peer_missing());
+    set_unit(
+        Alarm::kStandbyControllerDegraded, other,
+        standby_degraded_delay_.update(active && arbiter_.peer_worse() && !arbiter_.peer_missing(),
+                                       now_ns, cfg_.alarm_settings.standby_degraded_ns));
   }
   set(alarms, Alarm::kEngageRefused,
       engage_refused_ns_ >= 0 &&
@@ -1258,6 +1279,7 @@ void DpNode::write_telemetry(TimeNs now_ns, const EstimateStage& est) noexcept {
   t.time_ns = now_ns;
   t.mode = outputs_.status.mode;
   t.role = arbiter_.role();
+  t.health = outputs_.redundancy.health;
   t.peer_alive = arbiter_.peer_alive();
   t.active_alarms = outputs_.status.active_alarms;
   t.alarm_units = alarm_units_;

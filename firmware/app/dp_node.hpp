@@ -72,6 +72,9 @@ struct AlarmSettings {
   /// kConsequence: the single-failure analysis finds a case unattainable. Near the capability
   /// limit the verdict of the round-robin sweep toggles with the gusts.
   TimeNs consequence_ns{10 * kNsPerS};
+  /// kStandbyControllerDegraded: a redundant pair's standby reports a lower health than the
+  /// active one (its own references lost while the active one has them).
+  TimeNs standby_degraded_ns{5 * kNsPerS};
   /// The allocation counts as short of the demand (kSaturation) when it misses some axis by
   /// more than this fraction of that axis' limit; smaller misses (an azimuth still slewing
   /// towards a small demand) are not a limit. (0, 1].
@@ -256,6 +259,8 @@ struct DpNodeTelemetry {
   /// A redundant pair: this node's role this cycle (kActive for a single instance): only the
   /// active one commanded the drives this cycle.
   RedundancyRole role{RedundancyRole::kActive};
+  /// ... and the health it published (DpRedundancy Health; kUnable for a single instance).
+  RedundancyHealth health{RedundancyHealth::kUnable};
   bool peer_alive{false};
 };
 
@@ -491,11 +496,13 @@ class DpNode {
   bool allocation_ok_{true};
   bool estimator_ok_{false};
   AlarmDelay saturation_delay_{};
+  AlarmDelay standby_degraded_delay_{};
   AlarmDelay sensor_bus_down_delay_{};
   AlarmDelay control_bus_down_delay_{};
   AlarmDelay consequence_delay_{};
   std::array<AlarmDelay, kMaxPositionRefs> position_rejected_delay_{};
   std::array<AlarmDelay, kMaxHeadingSensors> heading_rejected_delay_{};
+  std::array<AlarmDelay, kMaxHeadingSensors> heading_timeout_delay_{};
   AlarmMask previous_alarms_{0U};
   std::array<EventCounter, kAlarmCount> alarm_raises_{};
   std::array<std::uint32_t, kAlarmCount> alarm_units_{};

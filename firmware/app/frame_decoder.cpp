@@ -329,16 +329,16 @@ Status FrameDecoder::decode_control(const MessageSpec& m, const hal::CanRxFrame&
     }
     PeerState ps{};
     double role = 0.0;
-    double healthy = 0.0;
+    double health = 0.0;
     double engaged = 0.0;
-    if (!f.read("Role", role) || !f.read("Healthy", healthy) || !f.read("Engaged", engaged) ||
+    if (!f.read("Role", role) || !f.read("Health", health) || !f.read("Engaged", engaged) ||
         !f.read("SetpointNorth", ps.setpoint_north_m) ||
         !f.read("SetpointEast", ps.setpoint_east_m) ||
         !f.read("SetpointHeading", ps.setpoint_heading_rad)) {
       return Status::kInvalidArgument;
     }
     ps.role = static_cast<RedundancyRole>(static_cast<std::uint8_t>(role));  // 0..2 by its range
-    ps.healthy = healthy > 0.5;
+    ps.health = static_cast<RedundancyHealth>(static_cast<std::uint8_t>(health));  // 0..2
     ps.engaged = engaged > 0.5;
     in.peer.set(ps, t);
     counters_.peer_states.increment();

@@ -50,7 +50,7 @@ Status FrameEncoder::redundancy(std::uint8_t instance, const RedundancyReport& r
   const MessageSpec* m = protocol::match_frame(protocol::kIdDpRedundancyBase + instance, false);
   Payload p{};
   put(*m, "Role", static_cast<double>(r.role), p);
-  put(*m, "Healthy", r.healthy ? 1.0 : 0.0, p);
+  put(*m, "Health", static_cast<double>(r.health), p);
   put(*m, "Engaged", r.engaged ? 1.0 : 0.0, p);
   put(*m, "SetpointNorth", r.setpoint_north_m, p);
   put(*m, "SetpointEast", r.setpoint_east_m, p);

@@ -128,10 +128,32 @@ enum class RedundancyRole : std::uint8_t { kListening = 0, kStandby = 1, kActive
   return "unknown";
 }
 
+/// How well a controller of a redundant pair could hold the ship now (DpRedundancy Health). The
+/// healthier one of two commands, so a standby with every reference takes over from an active
+/// one that lost its own (its sensor bus interface down: dead reckoning).
+enum class RedundancyHealth : std::uint8_t {
+  kUnable = 0,    ///< no valid estimate, controller or allocation failed, control bus down, or
+                  ///< no thruster available
+  kDegraded = 1,  ///< able, in the conditions of DP degraded (mode_logic.hpp)
+  kFull = 2,
+};
+
+[[nodiscard]] constexpr const char* health_name(RedundancyHealth h) noexcept {
+  switch (h) {
+    case RedundancyHealth::kUnable:
+      return "unable";
+    case RedundancyHealth::kDegraded:
+      return "degraded";
+    case RedundancyHealth::kFull:
+      return "full";
+  }
+  return "unknown";
+}
+
 /// The peer's state as its DpRedundancy frame carries it (verified by its authenticator).
 struct PeerState {
   RedundancyRole role{RedundancyRole::kListening};
-  bool healthy{false};
+  RedundancyHealth health{RedundancyHealth::kUnable};
   bool engaged{false};
   double setpoint_north_m{0.0};
   double setpoint_east_m{0.0};

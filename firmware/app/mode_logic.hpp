@@ -54,10 +54,11 @@ class ModeLogic {
   [[nodiscard]] bool just_engaged() const noexcept { return just_engaged_; }
   void clear_edge() noexcept { just_engaged_ = false; }
   [[nodiscard]] const ModeCounters& counters() const noexcept { return counters_; }
-
- private:
+  /// The conditions of DP degraded: a reference in dead reckoning, a bus down, a thruster
+  /// unavailable, a controller or allocation step failed. O(1).
   [[nodiscard]] static bool degraded(const Health& h) noexcept;
 
+ private:
   DpMode mode_{DpMode::kStandby};
   TimeNs no_thruster_grace_ns_{2 * kNsPerS};
   TimeNs no_thruster_since_ns_{-1};

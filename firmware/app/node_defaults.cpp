@@ -71,6 +71,7 @@ Status default_node_settings(DpNodeConfig& out) noexcept {
   c.alarm_settings.reference_rejected_hold_ns = seconds(fw::alarm_hold_reference_rejected_s_value);
   c.alarm_settings.saturation_shortfall_ratio = fw::saturation_shortfall_ratio_value;
   c.alarm_settings.consequence_ns = seconds(fw::alarm_delay_consequence_s_value);
+  c.alarm_settings.standby_degraded_ns = seconds(fw::alarm_delay_standby_degraded_s_value);
   c.alarm_settings.overrun_count = static_cast<std::uint32_t>(fw::alarm_overrun_count_value);
   c.alarm_settings.overrun_window_ns = seconds(fw::alarm_overrun_window_s_value);
   c.alarm_settings.frame_auth_rejected_hold_ns =

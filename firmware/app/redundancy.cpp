@@ -12,9 +12,9 @@ Status RedundancyArbiter::init(const RedundancyConfig& cfg, TimeNs period_ns) no
   }
   cfg_ = cfg;
   period_ns_ = period_ns;
-  published_healthy_ = false;
+  published_health_ = RedundancyHealth::kUnable;
   peer_seen_active_ = false;
-  unhealthy_since_ns_ = -1;
+  outranked_since_ns_ = -1;
   role_ = cfg.enabled ? RedundancyRole::kListening : RedundancyRole::kActive;
   listen_since_ns_ = -1;
   listen_window_ns_ = cfg.listen_ns + (cfg.instance == 0U ? 0 : cfg.peer_timeout_ns);
@@ -22,6 +22,7 @@ Status RedundancyArbiter::init(const RedundancyConfig& cfg, TimeNs period_ns) no
   takeover_ns_ = -1;
   peer_alive_ = false;
   peer_missing_ = cfg.enabled;
+  peer_worse_ = false;
   initialised_ = true;
   return Status::kOk;
 }
@@ -49,10 +50,11 @@ void RedundancyArbiter::listen(TimeNs now_ns, TimeNs window_ns) noexcept {
 }
 
 RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& peer,
-                                       bool self_healthy) noexcept {
+                                       RedundancyHealth self) noexcept {
   if (!initialised_ || !cfg_.enabled) {
     role_ = RedundancyRole::kActive;
     peer_missing_ = false;
+    peer_worse_ = false;
     return role_;
   }
   if (listen_since_ns_ < 0) {
@@ -66,11 +68,6 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
     listen(now_ns, cfg_.peer_timeout_ns);
   }
   last_step_ns_ = now_ns;
-  if (self_healthy) {
-    unhealthy_since_ns_ = -1;
-  } else if (unhealthy_since_ns_ < 0) {
-    unhealthy_since_ns_ = now_ns;
-  }
   const bool heard = peer.ever() && now_ns - peer.received_ns <= cfg_.peer_timeout_ns &&
                      (role_ != RedundancyRole::kListening || peer.received_ns >= listen_since_ns_);
   if (peer_alive_ && !heard) {
@@ -79,14 +76,24 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
   peer_alive_ = heard;
   const PeerState& p = peer.value;
   const bool peer_active = heard && p.role == RedundancyRole::kActive;
-  const bool peer_healthy = heard && p.healthy;
-  peer_missing_ = !peer_healthy;
-  // Which of two instances that see each other commands: the healthy one; A when both are
+  peer_missing_ = !heard || p.health == RedundancyHealth::kUnable;
+  peer_worse_ = peer_missing_ || p.health < self;
+  // A standby peer could hold the ship better than this one does now (the handover below; not
+  // a listening one: it would not claim before its window is over).
+  if (heard && p.role == RedundancyRole::kStandby && p.health > self) {
+    if (outranked_since_ns_ < 0) {
+      outranked_since_ns_ = now_ns;
+    }
+  } else {
+    outranked_since_ns_ = -1;
+  }
+  // Which of two instances that see each other commands: the healthier one; A when both are
   // equally healthy. Decided on what both published in the previous cycle (this instance's own
   // state as sent, the peer's as received), so both come to the same answer in the same cycle:
   // exactly one claims. Only with the peer's state of the previous cycle (a frame lost: wait).
   const bool peer_current = heard && now_ns - peer.received_ns <= period_ns_ + period_ns_ / 2;
-  const bool lead = published_healthy_ != p.healthy ? published_healthy_ : cfg_.instance == 0U;
+  const bool lead =
+      published_health_ != p.health ? published_health_ > p.health : cfg_.instance == 0U;
   switch (role_) {
     case RedundancyRole::kListening:
       if (peer_active) {
@@ -111,14 +118,15 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
         if (!lead) {
           become(RedundancyRole::kStandby, now_ns);
         }
-      } else if (heard && peer_healthy && unhealthy_since_ns_ >= 0 &&
-                 now_ns - unhealthy_since_ns_ >= kFaultHoldPeriods * period_ns_) {
-        // Faulty for a few cycles (not one bad step): hand over to the healthy standby.
+      } else if (outranked_since_ns_ >= 0 &&
+                 now_ns - outranked_since_ns_ >= kFaultHoldPeriods * period_ns_) {
+        // Less healthy than the standby for a few cycles (not one bad step): hand over. Equal
+        // health keeps the active one (no handing back and forth).
         become(RedundancyRole::kStandby, now_ns);
       }
       break;
   }
-  published_healthy_ = self_healthy;
+  published_health_ = self;
   return role_;
 }
 

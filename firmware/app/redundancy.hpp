@@ -11,12 +11,17 @@
 //              window is over, claims (A at listen_ns, B one peer timeout later, so two that
 //              start together do not both claim), unless the peer is healthy and it is not.
 //   standby    takes over (-> active) when the peer has been silent for the peer timeout, or
-//              is not active (it yielded) and this instance is the one to command: healthy
-//              while the peer is not, or A when both are equally healthy.
+//              is not active (it yielded) and this instance is the one to command: healthier
+//              than the peer, or A when both are equally healthy.
 //   active     yields (-> standby) to an active peer when both are active (a partition healed)
-//              and the peer is healthier, or equally healthy and A; yields to a healthy standby
-//              peer when this instance reports itself faulty. Break before make: the peer
-//              claims only after it has seen this one yield, so both never command at once.
+//              and the peer is healthier, or equally healthy and A; yields to a standby that
+//              has been healthier than this instance for 3 cycles (this one lost its own
+//              references, or cannot control). Break before make: the peer claims only after
+//              it has seen this one yield, so both never command at once.
+//
+// Health is a level (RedundancyHealth: unable, degraded, full), so a standby with every
+// reference takes over from an active one in dead reckoning on its own sensor bus fault, while
+// a fault both see alike (every GNSS lost) moves nothing.
 #pragma once
 
 #include <cstdint>
@@ -56,9 +61,10 @@ class RedundancyArbiter {
   [[nodiscard]] Status init(const RedundancyConfig& cfg, TimeNs period_ns) noexcept;
 
   /// Once per cycle, after the frames of the cycle were decoded into `peer`: this instance's
-  /// role for the cycle. `self_healthy`: this instance could control (valid estimate, controller
-  /// and allocation OK, control bus up, a thruster available). O(1).
-  RedundancyRole step(TimeNs now_ns, const Slot<PeerState>& peer, bool self_healthy) noexcept;
+  /// role for the cycle. `self`: how well this instance could hold the ship now (DpNode:
+  /// unable without a valid estimate, controller and allocation, control bus or thruster;
+  /// degraded in DP degraded's conditions). O(1).
+  RedundancyRole step(TimeNs now_ns, const Slot<PeerState>& peer, RedundancyHealth self) noexcept;
 
   [[nodiscard]] RedundancyRole role() const noexcept { return role_; }
   /// The peer's state was heard within the peer timeout (and, while listening, since this
@@ -66,8 +72,11 @@ class RedundancyArbiter {
   [[nodiscard]] bool peer_alive() const noexcept { return peer_alive_; }
   /// When this instance last took over from a commanding peer (-1: never).
   [[nodiscard]] TimeNs takeover_ns() const noexcept { return takeover_ns_; }
-  /// The peer is silent, or reports itself unhealthy (nothing would take over from this one).
+  /// The peer is silent, or reports itself unable (nothing would take over from this one).
   [[nodiscard]] bool peer_missing() const noexcept { return peer_missing_; }
+  /// The peer is missing, or reports a lower health than this instance's (a takeover from it
+  /// would lose capability). O(1).
+  [[nodiscard]] bool peer_worse() const noexcept { return peer_worse_; }
   [[nodiscard]] const RedundancyConfig& config() const noexcept { return cfg_; }
   [[nodiscard]] const RedundancyCounters& counters() const noexcept { return counters_; }
 
@@ -84,11 +93,12 @@ class RedundancyArbiter {
   TimeNs takeover_ns_{-1};
   bool peer_alive_{false};
   bool peer_missing_{true};
-  bool published_healthy_{false};  ///< self_healthy of the previous step: what the peer saw
+  bool peer_worse_{false};
+  RedundancyHealth published_health_{RedundancyHealth::kUnable};  ///< the previous step's self
   TimeNs period_ns_{0};
-  bool peer_seen_active_{false};  ///< the peer commanded while this one was standby
-  TimeNs unhealthy_since_ns_{-1};
-  /// An active instance hands over after reporting itself faulty for this many periods.
+  bool peer_seen_active_{false};   ///< the peer commanded while this one was standby
+  TimeNs outranked_since_ns_{-1};  ///< since when the peer reports a higher health (-1: not)
+  /// An active instance hands over after a healthier standby was heard this many periods.
   static constexpr TimeNs kFaultHoldPeriods = 3;
   RedundancyCounters counters_{};
 };

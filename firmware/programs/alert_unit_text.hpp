@@ -64,6 +64,11 @@ inline bool format_alert_unit(Alarm a, std::uint8_t unit, char* out, std::size_t
                         static_cast<unsigned>(id));
     return true;
   }
+  if (a == Alarm::kControllerTakeover || a == Alarm::kStandbyControllerLost ||
+      a == Alarm::kStandbyControllerDegraded) {
+    (void)std::snprintf(out, cap, "controller %c", unit == 0U ? 'A' : 'B');
+    return true;
+  }
   if (a == Alarm::kBusBabbler) {
     (void)std::snprintf(out, cap, "%s", unit == 0U ? "sensor bus" : "control bus");
     return true;

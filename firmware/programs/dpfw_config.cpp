@@ -208,7 +208,7 @@ struct Reader {
 };
 
 // Sensor source fields come from the sensor registry (app::SensorDevice::config_key).
-constexpr std::array<const char*, 69> kKnownFields{"name",
+constexpr std::array<const char*, 70> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -261,6 +261,7 @@ constexpr std::array<const char*, 69> kKnownFields{"name",
                                                    "auth_pair_timeout_s",
                                                    "saturation_shortfall_ratio",
                                                    "alarm_delay_consequence_s",
+                                                   "alarm_delay_standby_degraded_s",
                                                    "alarm_overrun_count",
                                                    "alarm_overrun_window_s",
                                                    "wind_check_max_step_m_s",
@@ -458,6 +459,7 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   n.security.verifier.window_ms = static_cast<std::int64_t>(std::llround(window_s * 1e3));
   r.seconds("auth_pair_timeout_s", n.security.verifier.pair_timeout_ns);
   r.seconds("alarm_delay_consequence_s", n.alarm_settings.consequence_ns);
+  r.seconds("alarm_delay_standby_degraded_s", n.alarm_settings.standby_degraded_ns);
   double overrun_count = n.alarm_settings.overrun_count;
   r.number("alarm_overrun_count", overrun_count, 1.0, static_cast<double>(app::kMaxOverrunCount),
            "expected 1..16 overruns");

@@ -936,6 +936,12 @@ void log_events(const dp::app::DpNode& node) noexcept {
     push_event("role", dp::app::role_name(t.role), static_cast<double>(t.time_ns) * 1e-9);
     prev_role = t.role;
   }
+  // ... and its health: "health degraded at 300.0 s" (what the peer's takeover decision reads).
+  static dp::app::RedundancyHealth prev_health = dp::app::RedundancyHealth::kUnable;
+  if (node.config().redundancy.enabled && t.health != prev_health) {
+    push_event("health", dp::app::health_name(t.health), static_cast<double>(t.time_ns) * 1e-9);
+    prev_health = t.health;
+  }
   // A NAME-bound sensor's device claimed another address (issue 14): it keeps its role.
   static std::uint32_t moves_seen = 0U;
   const dp::app::AddressMove& mv = node.decoder().address_book().last_move();

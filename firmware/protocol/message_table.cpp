@@ -184,15 +184,16 @@ constexpr auto kDpSetpoint = with_e2e(std::array{
 });
 
 // A redundant pair's controller state (issue 13): the role (0 listening, 1 standby, 2 active),
-// whether the instance reports itself healthy, and what the active one holds (engaged, the
-// operator's setpoint at the OperatorCommand's resolution) so the standby holds the same.
+// the instance's health (0 unable, 1 degraded, 2 full), and what the active one holds (engaged,
+// the operator's setpoint: positions at the OperatorCommand's resolution, the heading on a
+// 2e-4 rad grid so that the health has two bits) so the standby holds the same.
 constexpr auto kDpRedundancy = with_e2e(std::array{
     SignalSpec{"Role", 12, 2, kLe, false, 1.0, 0.0, 0.0, 2.0, "", kNo},
-    SignalSpec{"Healthy", 14, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
-    SignalSpec{"Engaged", 15, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
-    SignalSpec{"SetpointNorth", 16, 16, kLe, true, 0.1, 0.0, -3276.8, 3276.7, "m", kNo},
-    SignalSpec{"SetpointEast", 32, 16, kLe, true, 0.1, 0.0, -3276.8, 3276.7, "m", kNo},
-    SignalSpec{"SetpointHeading", 48, 16, kLe, false, 1e-4, 0.0, 0.0, 6.2832, "rad", kNo},
+    SignalSpec{"Health", 14, 2, kLe, false, 1.0, 0.0, 0.0, 2.0, "", kNo},
+    SignalSpec{"Engaged", 16, 1, kLe, false, 1.0, 0.0, 0.0, 1.0, "", kNo},
+    SignalSpec{"SetpointNorth", 17, 16, kLe, true, 0.1, 0.0, -3276.8, 3276.7, "m", kNo},
+    SignalSpec{"SetpointEast", 33, 16, kLe, true, 0.1, 0.0, -3276.8, 3276.7, "m", kNo},
+    SignalSpec{"SetpointHeading", 49, 15, kLe, false, 2e-4, 0.0, 0.0, 6.2832, "rad", kNo},
 });
 
 constexpr auto kDpCommandEcho = with_e2e(std::array{

@@ -34,18 +34,33 @@ struct Rig {
   BusNode fw_sensor_b, fw_control_b;  ///< instance B of a redundant pair
 };
 
+/// Whether event e holds at t.
+bool event_on(const SilScenario::ControllerEvent& e, double t) {
+  return t >= e.start_s - 1e-9 && (e.duration_s < 0.0 || t < e.start_s + e.duration_s - 1e-9);
+}
+
 /// What a scenario's [redundancy] events make of instance i at t: running, hung or dead.
 enum class Life : std::uint8_t { kRunning, kHung, kDead };
 Life life_at(const SilScenario& sc, std::size_t i, double t) {
+  using Kind = SilScenario::ControllerEvent::Kind;
   Life l = Life::kRunning;
   for (const SilScenario::ControllerEvent& e : sc.controller_events) {
-    const bool on = e.instance == i && t >= e.start_s - 1e-9 &&
-                    (e.duration_s < 0.0 || t < e.start_s + e.duration_s - 1e-9);
-    if (on) {
-      l = e.kill ? Life::kDead : Life::kHung;
+    if (e.instance == i && e.kind != Kind::kSensorBusDown && event_on(e, t)) {
+      l = e.kind == Kind::kKill ? Life::kDead : Life::kHung;
     }
   }
   return l;
+}
+
+/// Instance i's own sensor bus interface is down at t (a sensor_bus_down event).
+bool sensor_bus_down_at(const SilScenario& sc, std::size_t i, double t) {
+  for (const SilScenario::ControllerEvent& e : sc.controller_events) {
+    if (e.instance == i && e.kind == SilScenario::ControllerEvent::Kind::kSensorBusDown &&
+        event_on(e, t)) {
+      return true;
+    }
+  }
+  return false;
 }
 
 /// Drive k's command as the drive takes it: a ratio of its rating, 0 when disabled.
@@ -215,6 +230,8 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   std::uint32_t alerts_lost = 0U;
   double engaged_at = -1.0;
   std::array<Life, 2> life{Life::kRunning, Life::kRunning};
+  std::vector<TimeNs> panel_seen_ns(app::kAlertInstances, -1);
+  std::vector<app::AlertState> panel_state(app::kAlertInstances, app::AlertState::kNormal);
   // The last instance that commanded, what it last sent and held, and when.
   int last_commanding = -1;
   double last_commanded_t = 0.0;
@@ -256,6 +273,14 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
         alert_cursor[i] = 0U;
       }
       life[i] = l;
+      // Its own sensor bus interface (a transceiver, a cable): down, or back and empty.
+      const bool down = sensor_bus_down_at(sc, i, t);
+      if (l != Life::kDead && down != (fw_sensor[i]->state() == hal::CanBusState::kDown)) {
+        hal::CanRxFrame stale{};
+        while (!down && fw_sensor[i]->receive(stale) == Status::kOk) {
+        }
+        fw_sensor[i]->set_state(down ? hal::CanBusState::kDown : hal::CanBusState::kActive);
+      }
     }
     // The instance that commanded the drives in the previous step (A alone: always A).
     int commanding = -1;
@@ -271,6 +296,20 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
     }
     if (panel.run_cycle(now) != Status::kOk) {
       throw std::runtime_error("operator panel failed");
+    }
+    for (std::size_t a = 0; a < app::kAlertInstances; ++a) {
+      const op::AlertView& v = panel.alerts()[a];
+      if (v.known && v.received_ns > panel_seen_ns[a]) {
+        // A rise: a change to active from normal (or the first frame of the alert).
+        if (!v.repeated && v.last.state == app::AlertState::kActiveUnacknowledged &&
+            (panel_seen_ns[a] < 0 || panel_state[a] == app::AlertState::kNormal)) {
+          app::AlertChange c = v.last;
+          c.time_ns = v.received_ns;
+          rec.panel_alert_rises.push_back(c);
+        }
+        panel_seen_ns[a] = v.received_ns;
+        panel_state[a] = v.last.state;
+      }
     }
     rig->sensor_seg.deliver(now);
     rig->control_seg.deliver(now);

@@ -122,7 +122,7 @@ nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunI
     nlohmann::json ev = nlohmann::json::array();
     for (const SilScenario::ControllerEvent& e : sc.controller_events) {
       ev.push_back({{"instance", e.instance == 0U ? "A" : "B"},
-                    {"kind", e.kill ? "kill" : "hang"},
+                    {"kind", controller_event_name(e.kind)},
                     {"start_s", e.start_s},
                     {"duration_s", e.duration_s < 0.0 ? json(nullptr) : json(e.duration_s)}});
     }

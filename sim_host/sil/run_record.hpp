@@ -40,6 +40,9 @@ struct RunRecord {
   /// and instance B's alert changes (alert_changes are A's).
   std::vector<int> commanding;
   std::vector<app::AlertChange> alert_changes_b;
+  /// The alerts the operator panel saw rise (DpAlertEvent frames on the control bus: what the
+  /// bridge is told), in order; time_ns is when the panel took the frame.
+  std::vector<app::AlertChange> panel_alert_rises;
 };
 
 struct RunInfo {

@@ -141,10 +141,17 @@ SilScenario parse(const toml::table& root, const std::string& path) {
         }
         e.instance = inst == "A" ? 0U : 1U;
         const std::string kind = text(*t, at, "kind");
-        if (kind != "kill" && kind != "hang") {
-          throw FieldError(join(at, "kind"), "\"kill\" or \"hang\", got \"" + kind + "\"");
+        using Kind = SilScenario::ControllerEvent::Kind;
+        if (kind == "kill") {
+          e.kind = Kind::kKill;
+        } else if (kind == "hang") {
+          e.kind = Kind::kHang;
+        } else if (kind == "sensor_bus_down") {
+          e.kind = Kind::kSensorBusDown;
+        } else {
+          throw FieldError(join(at, "kind"),
+                           "\"kill\", \"hang\" or \"sensor_bus_down\", got \"" + kind + "\"");
         }
-        e.kill = kind == "kill";
         e.start_s = number(*t, at, "start_s", -1.0);
         if (!(e.start_s >= 0.0)) {
           throw FieldError(join(at, "start_s"), "required, >= 0");
@@ -153,7 +160,7 @@ SilScenario parse(const toml::table& root, const std::string& path) {
         if (t->get("duration_s") != nullptr && !(e.duration_s > 0.0)) {
           throw FieldError(join(at, "duration_s"), "must be > 0 (leave it out: to the end)");
         }
-        if (!e.kill && e.duration_s <= 0.0) {
+        if (e.kind == Kind::kHang && e.duration_s <= 0.0) {
           throw FieldError(join(at, "duration_s"), "a hang needs its duration");
         }
         sc.controller_events.push_back(e);

@@ -152,17 +152,34 @@ struct SilScenario {
   std::string faults_file;                ///< [faults] file, resolved ("" = none)
   faults::FaultTimeline faults;           ///< injected by the plant node (dpnode backend only)
   /// [redundancy]: two DpNodes, A and B, on the same buses (dpnode backend; issue 13), and what
-  /// happens to them: killed (restarted after duration_s, as a fresh process), or hung (not
-  /// stepped for duration_s; its receive queue fills and overflows as a socket's would).
+  /// happens to them: killed (restarted after duration_s, as a fresh process), hung (not
+  /// stepped for duration_s; its receive queue fills and overflows as a socket's would), or its
+  /// own sensor bus interface down (the node runs; its sensor bus reports down and delivers
+  /// nothing, while the other instance's still works).
   struct ControllerEvent {
+    enum class Kind : std::uint8_t { kKill, kHang, kSensorBusDown };
     std::uint8_t instance{0U};  ///< 0 = A, 1 = B
-    bool kill{true};            ///< false: hang
+    Kind kind{Kind::kKill};
     double start_s{0.0};
     double duration_s{-1.0};  ///< < 0: to the end (a kill without restart)
   };
   bool redundant_pair{false};
   std::vector<ControllerEvent> controller_events;
 };
+
+/// The scenario's word for a controller event kind ("kill", "hang", "sensor_bus_down").
+[[nodiscard]] constexpr const char* controller_event_name(
+    SilScenario::ControllerEvent::Kind k) noexcept {
+  switch (k) {
+    case SilScenario::ControllerEvent::Kind::kKill:
+      return "kill";
+    case SilScenario::ControllerEvent::Kind::kHang:
+      return "hang";
+    case SilScenario::ControllerEvent::Kind::kSensorBusDown:
+      return "sensor_bus_down";
+  }
+  return "unknown";
+}
 
 /// One override of a scenario field, "table.key" = TOML value text (e.g. "[20, 20, 12]"),
 /// applied to the file's TOML before it is validated (dp-tune's grid, tests).

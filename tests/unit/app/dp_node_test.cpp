@@ -140,6 +140,7 @@ TEST(DpNodeTest, DefaultConfigIsThePaperLawWithTheShipTuning) {
   EXPECT_EQ(c.controller_kind, builtin_controller("nmpc_constrained"));
   EXPECT_EQ(c.nmpc.output_weight, (dp::Vector3{1.0, 1.0, 1.0e5}));
   EXPECT_EQ(c.alarm_settings.consequence_ns, 10 * kNsPerS);
+  EXPECT_EQ(c.alarm_settings.standby_degraded_ns, 5 * kNsPerS);
   const char* field = nullptr;
   EXPECT_EQ(validate_node_config(c, &field), Status::kOk);
 }

@@ -16,7 +16,7 @@ constexpr TimeNs kPeriod = 100 * kNsPerMs;
 struct Pair {
   std::array<RedundancyArbiter, 2> arb{};
   std::array<Slot<PeerState>, 2> seen{};  ///< seen[i]: what instance i last received
-  std::array<bool, 2> healthy{true, true};
+  std::array<RedundancyHealth, 2> health{RedundancyHealth::kFull, RedundancyHealth::kFull};
   std::array<bool, 2> running{true, true};  ///< false: stopped (killed or hung)
   std::array<bool, 2> link{true, true};     ///< false: i's frames do not reach the other
   TimeNs now{0};
@@ -38,8 +38,8 @@ struct Pair {
       if (!running[i]) {
         continue;
       }
-      sent[i].role = arb[i].step(now, seen[i], healthy[i]);
-      sent[i].healthy = healthy[i];
+      sent[i].role = arb[i].step(now, seen[i], health[i]);
+      sent[i].health = health[i];
       did_send[i] = true;
     }
     if (did_send[0] && did_send[1] && sent[0].role == RedundancyRole::kActive &&
@@ -68,7 +68,7 @@ struct Pair {
 TEST(Redundancy, ASingleInstanceIsAlwaysActive) {
   RedundancyArbiter a;
   ASSERT_EQ(a.init(RedundancyConfig{}, kPeriod), Status::kOk);
-  EXPECT_EQ(a.step(0, Slot<PeerState>{}, false), RedundancyRole::kActive);
+  EXPECT_EQ(a.step(0, Slot<PeerState>{}, RedundancyHealth::kUnable), RedundancyRole::kActive);
   EXPECT_FALSE(a.peer_missing());
 }
 
@@ -177,7 +177,7 @@ TEST(Redundancy, AHealedPartitionLeavesOneActive) {
 TEST(Redundancy, AFaultyActiveOneHandsOverBreakBeforeMake) {
   Pair p;
   p.run_s(5.0);
-  p.healthy[0] = false;
+  p.health[0] = RedundancyHealth::kUnable;
   const TimeNs t0 = p.now;
   p.run_s(1.0);
   EXPECT_EQ(p.role(1), RedundancyRole::kActive);
@@ -185,12 +185,12 @@ TEST(Redundancy, AFaultyActiveOneHandsOverBreakBeforeMake) {
   EXPECT_LE(p.arb[1].takeover_ns() - t0, 1 * kNsPerS);
   EXPECT_EQ(p.both_commanding_cycles, 0);
   // A recovers: B keeps the drives (no flapping back).
-  p.healthy[0] = true;
+  p.health[0] = RedundancyHealth::kFull;
   p.run_s(5.0);
   EXPECT_EQ(p.role(1), RedundancyRole::kActive);
   EXPECT_EQ(p.arb[0].counters().takeovers.value(), 0U);
   // Both faulty: the active one keeps commanding (nobody better to hand over to).
-  p.healthy = {false, false};
+  p.health = {RedundancyHealth::kUnable, RedundancyHealth::kUnable};
   p.run_s(5.0);
   EXPECT_EQ(p.actives(), 1);
   EXPECT_EQ(p.role(1), RedundancyRole::kActive);
@@ -200,13 +200,80 @@ TEST(Redundancy, FlappingHealthNeverMakesBothActive) {
   Pair p;
   p.run_s(3.0);
   for (int k = 0; k < 400; ++k) {
-    p.healthy[0] = (k % 3) != 0;
-    p.healthy[1] = (k % 5) < 3;
+    p.health[0] = static_cast<RedundancyHealth>(k % 3);
+    p.health[1] = static_cast<RedundancyHealth>((k % 5) < 3 ? 2 : k % 2);
     p.link[0] = (k % 17) != 0;  // a frame lost now and then
     p.cycle();
   }
   EXPECT_EQ(p.both_commanding_cycles, 0);
   EXPECT_EQ(p.actives(), 1);
+}
+
+// Issue 13: the active one loses its own references (its sensor bus interface: dead reckoning)
+// while the standby has them: the healthier standby takes over; a fault both see alike moves
+// nothing; a degraded standby is "worse" (the active one's alert), not missing.
+TEST(Redundancy, ADegradedActiveOneHandsOverToAFullStandby) {
+  Pair p;
+  p.run_s(5.0);
+  ASSERT_EQ(p.role(0), RedundancyRole::kActive);
+  EXPECT_FALSE(p.arb[0].peer_worse());
+  p.health = {RedundancyHealth::kDegraded,
+              RedundancyHealth::kDegraded};  // every GNSS lost, for both
+  p.run_s(5.0);
+  EXPECT_EQ(p.role(0), RedundancyRole::kActive);
+  EXPECT_FALSE(p.arb[0].peer_worse());
+  p.health = {RedundancyHealth::kFull, RedundancyHealth::kFull};
+  p.run_s(1.0);
+  p.health[1] = RedundancyHealth::kDegraded;  // the standby's own fault: a hidden failure, reported
+                                              // by the active one
+  p.run_s(1.0);
+  EXPECT_EQ(p.role(0), RedundancyRole::kActive);
+  EXPECT_TRUE(p.arb[0].peer_worse());
+  EXPECT_FALSE(p.arb[0].peer_missing());
+  p.health[1] = RedundancyHealth::kFull;
+  p.run_s(1.0);
+  EXPECT_FALSE(p.arb[0].peer_worse());
+  p.health[0] = RedundancyHealth::kDegraded;  // the active one's own fault
+  const TimeNs t0 = p.now;
+  p.run_s(1.0);
+  EXPECT_EQ(p.role(1), RedundancyRole::kActive);
+  EXPECT_EQ(p.role(0), RedundancyRole::kStandby);
+  EXPECT_LE(p.arb[1].takeover_ns() - t0, 6 * kPeriod);  // 3 cycles held, yield, claim
+  EXPECT_TRUE(p.arb[1].peer_worse());
+  EXPECT_EQ(p.both_commanding_cycles, 0);
+  p.health[0] = RedundancyHealth::kFull;  // healed: equal health keeps B
+  p.run_s(5.0);
+  EXPECT_EQ(p.role(1), RedundancyRole::kActive);
+  EXPECT_FALSE(p.arb[1].peer_worse());
+  // An unable active one hands over to a degraded standby (better than nothing).
+  p.health = {RedundancyHealth::kDegraded, RedundancyHealth::kUnable};
+  p.run_s(1.0);
+  EXPECT_EQ(p.role(0), RedundancyRole::kActive);
+  EXPECT_EQ(p.both_commanding_cycles, 0);
+}
+
+TEST(Redundancy, AHealthierListeningPeerIsNoReasonToYield) {
+  Pair p;
+  p.run_s(5.0);
+  ASSERT_EQ(p.role(0), RedundancyRole::kActive);
+  p.health[0] = RedundancyHealth::kDegraded;
+  // B restarts (a fresh arbiter listens): A must not yield to it before it can claim.
+  RedundancyConfig c{};
+  c.enabled = true;
+  c.instance = 1U;
+  ASSERT_EQ(p.arb[1].init(c, kPeriod), Status::kOk);
+  int uncommanded = 0;
+  for (int k = 0; k < 30; ++k) {
+    const bool listening = p.role(1) == RedundancyRole::kListening;
+    p.cycle();
+    if (listening) {
+      EXPECT_EQ(p.role(0), RedundancyRole::kActive) << "cycle " << k;
+    }
+    uncommanded += static_cast<int>(p.actives() == 0);
+  }
+  EXPECT_EQ(uncommanded, 1);  // the handover's one cycle (break before make)
+  EXPECT_EQ(p.both_commanding_cycles, 0);
+  EXPECT_EQ(p.role(1), RedundancyRole::kActive);  // listened, stood by, then took the drives
 }
 
 }  // namespace

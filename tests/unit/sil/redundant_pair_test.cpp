@@ -4,13 +4,15 @@
 // controllers. Asserted from the plant's truth and the nodes' records:
 // - never both command in one step, and after the first command there is always one that does
 //   except across a takeover (at most the peer timeout plus a period);
-// - the takeover comes within 1 s of the active one falling silent (killed, hung) and is
+// - the takeover comes within 1 s of the active one falling silent (killed, hung) or reporting
+//   itself less healthy than the standby (its own sensor bus interface down), and is
 //   bumpless: no drive's command changes by more than 2 % of its rating between the last
 //   command of one and the first of the other, and the setpoint is the same (0.06 m, 0.01 deg);
 // - the ship holds: within 5 m and 3 deg of the setpoint from 60 s to the end;
-// - one fault, one alert: from the first event on, one alert per fault over both instances
-//   (controller_takeover by the one that took over, or standby_controller_lost by the active one
-//   when its standby is missing), nothing else from either;
+// - one fault, one alert: from the first event on, the expected alerts in both instances' logs,
+//   and on the operator panel one per fault (controller_takeover naming the failed instance,
+//   standby_controller_lost/degraded naming the standby; a sensor bus fault of the active one
+//   adds its own diagnosis, sent before it yielded), nothing else;
 // - a hung or restarted instance comes back as the standby and does not take the drives back.
 #include <gtest/gtest.h>
 
@@ -22,6 +24,7 @@
 
 #include "firmware/app/alarms.hpp"
 #include "firmware/math/angles.hpp"
+#include "firmware/programs/alert_unit_text.hpp"
 #include "sim_host/sil/dpnode_loop.hpp"
 #include "sim_host/sil/firmware_default.hpp"
 #include "sim_host/sil/sil_scenario.hpp"
@@ -36,8 +39,12 @@ struct Case {
   std::vector<Event> events;
   int switches{0};          ///< expected changes of the commanding instance
   int final_commanding{0};  ///< who commands at the end
-  /// The alerts expected from the first event on, in time order: one per fault.
+  /// The alerts expected from the first event on, in time order, in both instances' logs
+  /// ("A name": raised by A, sent or, as standby, logged only).
   std::vector<std::string> alerts;
+  /// What the operator panel saw rise from the first event on (DpAlertEvent frames, in order,
+  /// "name (unit)"): one per fault.
+  std::vector<std::string> panel;
 };
 
 void PrintTo(const Case& c, std::ostream* os) {
@@ -45,10 +52,13 @@ void PrintTo(const Case& c, std::ostream* os) {
 }
 
 Event kill(std::uint8_t i, double start, double duration = -1.0) {
-  return Event{i, true, start, duration};
+  return Event{i, Event::Kind::kKill, start, duration};
 }
 Event hang(std::uint8_t i, double start, double duration) {
-  return Event{i, false, start, duration};
+  return Event{i, Event::Kind::kHang, start, duration};
+}
+Event sensor_bus_down(std::uint8_t i, double start, double duration) {
+  return Event{i, Event::Kind::kSensorBusDown, start, duration};
 }
 
 struct Outcome {
@@ -89,6 +99,11 @@ TEST_P(RedundantPair, OneCommandsTakeoverIsBumplessAndTheShipHolds) {
         c.name.c_str(), s.from == 0 ? "A" : "B", s.to == 0 ? "A" : "B", s.time_s, s.gap_s,
         100.0 * s.max_command_step_ratio, s.setpoint_step_m, s.setpoint_step_rad * kDegPerRad);
     EXPECT_LE(s.gap_s, 1.0) << c.name << ": takeover later than 1 s";
+    // ... and within 1 s of the fault that caused it (silence, or a health report).
+    const bool after_a_fault = std::any_of(c.events.begin(), c.events.end(), [&](const Event& e) {
+      return s.time_s >= e.start_s && s.time_s - e.start_s <= 1.0;
+    });
+    EXPECT_TRUE(after_a_fault) << c.name << ": a switch at " << s.time_s << " s";
     EXPECT_LE(s.max_command_step_ratio, 0.02) << c.name << ": thrust step";
     EXPECT_LE(s.setpoint_step_m, 0.06) << c.name;
     EXPECT_LE(s.setpoint_step_rad * kDegPerRad, 0.01) << c.name;
@@ -117,9 +132,13 @@ TEST_P(RedundantPair, OneCommandsTakeoverIsBumplessAndTheShipHolds) {
   }
   std::sort(rises.begin(), rises.end());
   std::vector<std::string> raised;
-  for (const auto& r : rises) raised.push_back(r.second);
-  std::string list;
-  for (const std::string& r : raised) list += (list.empty() ? "" : ", ") + r;
+  std::string list;  // with the times, for the log
+  for (const auto& r : rises) {
+    raised.push_back(r.second);
+    char at[32];
+    std::snprintf(at, sizeof at, " %.1f s", static_cast<double>(r.first) * 1e-9);
+    list += (list.empty() ? "" : ", ") + r.second + at;
+  }
   std::printf(
       "%-22s excursion %.2f m, heading %.2f deg, takeovers A %llu B %llu, stalls A %llu, "
       "resyncs B %llu, alerts: %s\n",
@@ -130,38 +149,104 @@ TEST_P(RedundantPair, OneCommandsTakeoverIsBumplessAndTheShipHolds) {
   EXPECT_LE(excursion_m, 5.0) << c.name;
   EXPECT_LE(heading_deg, 3.0) << c.name;
   EXPECT_EQ(raised, c.alerts) << c.name << ": " << list;
+  // What the bridge was told: the panel's alert rises from the first event on.
+  std::vector<std::string> panel;
+  for (const app::AlertChange& a : rec.panel_alert_rises) {
+    if (static_cast<double>(a.time_ns) * 1e-9 < t_event) continue;
+    std::string n = app::alarm_name(a.alarm);
+    if (a.unit != app::kNoAlertUnit) {
+      char u[48];
+      (void)programs::format_alert_unit(a.alarm, a.unit, u, sizeof u);
+      n += std::string(" (") + u + ")";
+    }
+    panel.push_back(n);
+  }
+  std::string panel_list;
+  for (const std::string& n : panel) panel_list += (panel_list.empty() ? "" : ", ") + n;
+  std::printf("%-22s panel: %s\n", c.name.c_str(), panel.empty() ? "none" : panel_list.c_str());
+  EXPECT_EQ(panel, c.panel) << c.name << ": " << panel_list;
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Sil, RedundantPair,
     ::testing::Values(
-        Case{"fault_free", {}, 0, 0, {}},
+        Case{"fault_free", {}, 0, 0, {}, {}},
         // SIGKILL of the active one; restarted a minute later as a fresh process: it listens,
         // finds B active and stays the standby.
-        Case{"kill_active", {kill(0U, 300.0, 60.0)}, 1, 1, {"B controller_takeover"}},
-        Case{"kill_active_for_good", {kill(0U, 300.0)}, 1, 1, {"B controller_takeover"}},
+        Case{"kill_active",
+             {kill(0U, 300.0, 60.0)},
+             1,
+             1,
+             {"B controller_takeover"},
+             {"controller_takeover (controller A)"}},
+        Case{"kill_active_for_good",
+             {kill(0U, 300.0)},
+             1,
+             1,
+             {"B controller_takeover"},
+             {"controller_takeover (controller A)"}},
         // SIGSTOP of the active one for 3 s and 60 s: B takes over; A's first cycle after it
         // sees its own gap, listens, and follows B (the both-active attempt).
-        Case{"hang_active_3s", {hang(0U, 300.0, 3.0)}, 1, 1, {"B controller_takeover"}},
-        Case{"hang_active_60s", {hang(0U, 300.0, 60.0)}, 1, 1, {"B controller_takeover"}},
+        Case{"hang_active_3s",
+             {hang(0U, 300.0, 3.0)},
+             1,
+             1,
+             {"B controller_takeover"},
+             {"controller_takeover (controller A)"}},
+        Case{"hang_active_60s",
+             {hang(0U, 300.0, 60.0)},
+             1,
+             1,
+             {"B controller_takeover"},
+             {"controller_takeover (controller A)"}},
         // Shorter than the peer timeout: no takeover, no alert.
-        Case{"hang_active_0.3s", {hang(0U, 300.0, 0.3)}, 0, 0, {}},
+        Case{"hang_active_0.3s", {hang(0U, 300.0, 0.3)}, 0, 0, {}, {}},
         // The standby dies: the active one says so, once, and goes on.
-        Case{"kill_standby", {kill(1U, 300.0)}, 0, 0, {"A standby_controller_lost"}},
-        Case{"hang_standby_3s", {hang(1U, 300.0, 3.0)}, 0, 0, {"A standby_controller_lost"}},
+        Case{"kill_standby",
+             {kill(1U, 300.0)},
+             0,
+             0,
+             {"A standby_controller_lost"},
+             {"standby_controller_lost (controller B)"}},
+        Case{"hang_standby_3s",
+             {hang(1U, 300.0, 3.0)},
+             0,
+             0,
+             {"A standby_controller_lost"},
+             {"standby_controller_lost (controller B)"}},
         // B starts two minutes late (A engaged meanwhile): it takes A's datum and setpoint and
         // engages from A's state; then A dies and B holds the same setpoint.
         Case{"late_standby_then_kill_active",
              {kill(1U, 0.0, 120.0), kill(0U, 300.0)},
              1,
              1,
-             {"A standby_controller_lost", "B controller_takeover"}},
+             {"A standby_controller_lost", "B controller_takeover"},
+             {"standby_controller_lost (controller B)", "controller_takeover (controller A)"}},
         // Back and forth: A hangs (B takes over), later B hangs (A, now standby, takes back).
         Case{"hang_a_then_hang_b",
              {hang(0U, 300.0, 3.0), hang(1U, 450.0, 3.0)},
              2,
              0,
-             {"B controller_takeover", "A controller_takeover"}}),
+             {"B controller_takeover", "A controller_takeover"},
+             {"controller_takeover (controller A)", "controller_takeover (controller B)"}},
+        // The active one faulty while it still talks: its own sensor bus interface fails for a
+        // minute (dead reckoning in A, every reference in B). B, healthier, takes over within
+        // 0.4 s; A comes back as a full standby and B keeps the drives. The panel hears A's
+        // diagnosis (sent in the cycles before it yielded) and B's takeover naming A.
+        Case{"sensor_bus_down_active",
+             {sensor_bus_down(0U, 300.0, 60.0)},
+             1,
+             1,
+             {"A sensor_bus_down", "B controller_takeover"},
+             {"sensor_bus_down", "controller_takeover (controller A)"}},
+        // The standby's own sensor bus fails: a hidden failure, which the active one reports
+        // (the standby's own alert stays in its log).
+        Case{"sensor_bus_down_standby",
+             {sensor_bus_down(1U, 300.0, 60.0)},
+             0,
+             0,
+             {"B sensor_bus_down", "A standby_controller_degraded"},
+             {"standby_controller_degraded (controller B)"}}),
     [](const ::testing::TestParamInfo<Case>& i) {
       std::string n = i.param.name;
       std::replace(n.begin(), n.end(), '.', '_');
