@@ -6,21 +6,28 @@
 Two dpfw on the VM's real vcan (closed_loop_guest.sh --pair): A (dpfw.*) and B (dpfw_b.*), each
 with its site file (redundancy_instance). 60 s after the engage the active A was killed
 (SIGKILL) and 30 s later started again (dpfw_a2.*); 30 s later B, active by then, was stopped
-(SIGSTOP) for 3 s and continued. Asserted (exit 1 on a failure) from the plant's recording of
+(SIGSTOP) for 3 s and continued; 30 s later A, active again, lost its own sensor interface
+(vcan2, bridged to the sensor bus by can-gw) for 20 s, while it still talked on the control bus.
+Asserted (exit 1 on a failure) from the plant's recording of
 the control bus (plant/bus.log), the drives' command log (plant/commands.csv), the plant's truth
 and the dpfw logs:
 - never both active: no DpRedundancyA state with Role 2 within a period of a DpRedundancyB state
   with Role 2, and no ThrusterCommand0 from two senders (its alive counter never repeats or
   steps back between two frames of one period);
 - two takeovers, each within 1 s: the longest silences of ThrusterCommand0 after the kill of A
-  and after the stop of B are at most 1 s;
+  and after the stop of B are at most 1 s; a third, a handover: after A's sensor interface went
+  down, B is active (its first Role 2 state) within 1 s of A's first state reporting a health
+  below full (Health, bits 14-15), with a silence of the commands of at most 1 s;
 - bumpless: every drive's accepted demand changes by at most 2 % of its rating across each
-  silence (the last accepted command before it against the first after it), and the drives'
+  of the three silences (the last accepted command before it against the first after it), and the drives'
   E2E stays in sequence (the first command after the silence is accepted);
 - one fault, one alert: the DpAlertEvent frames on the bus raise controller_takeover twice (one
-  per fault) and nothing else after the engage;
+  per fault), then A's diagnosis sensor_bus_down (sent in the cycles before it yielded) and
+  controller_takeover, and nothing else after the engage; each controller_takeover names the
+  instance that failed (Unit 0 A, 1 B);
 - roles in the logs: B "role active" after A's kill, A (restarted) "role standby" and later
-  "role active", B "role standby" after its stop;
+  "role active", B "role standby" after its stop, then B active and A standby to the end; A
+  (restarted) logs "health degraded" and later "health full";
 - the ship held: within 5 m and 3 deg of the setpoint from the engage to the end.
 """
 import argparse
@@ -116,12 +123,38 @@ def main():
           "reversed counter (two senders) %d" % (len(cmd), doubled))
     check(len(cmd) > 0 and doubled == 0, "one sender of the drives' commands at a time")
 
-    # Two takeovers within 1 s: the two longest silences of ThrusterCommand0.
-    gaps = silences([t for t, _ in cmd], t_engage + 30.0, 2)
+    # Two takeovers within 1 s: the two longest silences of ThrusterCommand0 (before the
+    # handover, whose silence is shorter: break before make). The handover's fault: A's first
+    # state reporting a health below full while active, after B's stop (the guest's sleeps
+    # place it at 153 s after the engage, give or take the wall-clock drift of the emulation).
+    health = {"A": [], "B": []}
+    for t, i, d in after:
+        if i in ID_REDUNDANCY:
+            health[ID_REDUNDANCY[i]].append((t, (d[1] >> 4) & 3, (d[1] >> 6) & 3))
+    a_degraded = [t for t, r, h in health["A"] if r == 2 and h < 2 and t >= t_engage + 130.0]
+    check(len(a_degraded) > 0, "A, active, reports its health below full (sensor interface down)")
+    t_handover_fault = a_degraded[0] if a_degraded else t_engage + 153.0
+    print("A reports its health below full at %.1f s (plant time; %.1f s after the engage)" %
+          (t_handover_fault, t_handover_fault - t_engage))
+    gaps = silences([t for t, _ in cmd if t < t_handover_fault], t_engage + 30.0, 2)
     for start, length in gaps:
         print("commands silent %.2f s from %.1f s (plant time)" % (length, start))
         check(length <= MAX_TAKEOVER_S, "takeover within %.0f s (%.2f s)" % (MAX_TAKEOVER_S, length))
     check(len(gaps) == 2, "two silences of the commands (two takeovers)")
+    # The handover: B's first active state after A's sensor interface went down, and the
+    # longest silence of the commands around it.
+    b_after = [t for t, r in roles["B"] if r == 2 and t >= t_handover_fault]
+    check(len(b_after) > 0, "B active after A's sensor interface went down")
+    if b_after:
+        took = b_after[0] - t_handover_fault
+        near = silences([t for t, _ in cmd if t_handover_fault <= t <= b_after[0] + 1.0],
+                        t_handover_fault, 1)
+        print("handover: B active %.2f s after A reported its health below full; commands silent "
+              "%.2f s from %.1f s" % (took, near[0][1] if near else float("nan"),
+                                      near[0][0] if near else float("nan")))
+        check(took <= MAX_TAKEOVER_S, "handover within %.0f s (%.2f s)" % (MAX_TAKEOVER_S, took))
+        check(bool(near) and near[0][1] <= MAX_TAKEOVER_S, "handover silence within 1 s")
+        gaps += near
 
     # Bumpless: the drives' accepted demands across each silence.
     rows = read_csv(os.path.join(a.out_dir, "plant", "commands.csv"))
@@ -151,11 +184,17 @@ def main():
     raised = []
     for t, i, d in after:
         if i == ID_ALERT_EVENT and (d[1] >> 4) & 3 == 1 and (d[1] >> 6) & 1 == 0:
-            raised.append((t, ALARMS[d[2]] if d[2] < len(ALARMS) else "bit %d" % d[2]))
+            name = ALARMS[d[2]] if d[2] < len(ALARMS) else "bit %d" % d[2]
+            unit = {0: " (controller A)", 1: " (controller B)"}.get(d[3], "") \
+                if name == "controller_takeover" else ""
+            raised.append((t, name + unit))
     print("alerts raised on the bus after the engage: %s" %
           (", ".join("%s at %.1f s" % (n, t) for t, n in raised) or "none"))
-    check([n for _, n in raised] == ["controller_takeover", "controller_takeover"],
-          "one alert per fault: controller_takeover twice, nothing else")
+    check([n for _, n in raised] == ["controller_takeover (controller A)",
+                                     "controller_takeover (controller B)", "sensor_bus_down",
+                                     "controller_takeover (controller A)"],
+          "one alert per fault: a takeover naming the failed instance for each, A's own "
+          "sensor_bus_down before its handover, nothing else")
 
     # The roles as the instances logged them.
     out_a, out_b, out_a2 = (log_text(a.out_dir, n) for n in ("dpfw", "dpfw_b", "dpfw_a2"))
@@ -164,9 +203,16 @@ def main():
                                                  role.findall(out_a2)))
     check("active" in role.findall(out_a), "A active before its kill")
     check(role.findall(out_b)[:2] == ["standby", "active"], "B standby, then active (A killed)")
-    check(role.findall(out_b)[-1:] == ["standby"], "B standby after its stop")
+    check("standby" in role.findall(out_b)[2:], "B standby after its stop")
+    check(role.findall(out_b)[-1:] == ["active"], "B active at the end (the handover)")
     check(role.findall(out_a2)[:2] == ["standby", "active"],
           "A restarted standby, then active (B stopped)")
+    check(role.findall(out_a2)[-1:] == ["standby"], "A standby at the end (it handed over)")
+    health = re.compile(r"health (\w+) at")
+    print("health: A restarted %s" % health.findall(out_a2))
+    h = health.findall(out_a2)
+    check("degraded" in h and h[-1:] == ["full"],
+          "A restarted: health degraded (its sensor interface down), full again at the end")
 
     t = truth["time_s"]
     win = (t >= t_engage) & (t <= t_engage + a.hold_s)

@@ -43,7 +43,10 @@ while :; do
     # --pair: a redundant pair (issue 13): dpfw A (dpfw.csv/.out) and B (dpfw_b.*), each with its
     # site file (redundancy_instance) and state file. 60 s after the engage the active A is
     # killed (SIGKILL), 30 s later started again (dpfw_a2.*); 30 s later B, active by then, is
-    # stopped (SIGSTOP) for 3 s and continued: it must come back as the standby.
+    # stopped (SIGSTOP) for 3 s and continued: it must come back as the standby. A's sensor
+    # interface is its own, vcan2, joined to vcan0 by can-gw both ways; 30 s after B's stop,
+    # A (active again) loses it for 20 s (ip link set vcan2 down): it reports its health
+    # degraded and B, with every reference, takes over.
     --pair) pair=1; shift ;;
     *) break ;;
   esac
@@ -110,10 +113,10 @@ finish() {
 fail() { echo "guest: $*"; finish; exit 1; }
 
 wait_for "$log/plant.out" "^dp-plant-node: .* on vcan0" || fail "dp-plant-node did not start"
-start_dpfw() {  # start_dpfw NAME [STATE SITE]: logs NAME.csv, NAME.out; state file STATE.state
+start_dpfw() {  # start_dpfw NAME [STATE SITE [SENSOR_IF]]: logs NAME.csv, NAME.out; state STATE.state
   local site=()
   [ -n "${3:-}" ] && site=(--config "$3")
-  "$dpfw" --key-dir "$keys" --vessel "$work/vessel" --sensor-if vcan0 --control-if vcan1 --time-scale "$k" --duration-s 0 \
+  "$dpfw" --key-dir "$keys" --vessel "$work/vessel" --sensor-if "${4:-vcan0}" --control-if vcan1 --time-scale "$k" --duration-s 0 \
     --log-csv "$log/$1.csv" --state-file "$work/${2:-dpfw}.state" "${site[@]}" --no-realtime >"$log/$1.out" 2>&1 &
   dpfw_pid=$!
   wait_for "$log/$1.out" "^dpfw: running" || fail "$1 did not start"
@@ -123,7 +126,11 @@ if [ "$pair" = 1 ]; then
     printf '{"name": "HIL pair, instance %s", "redundancy_instance": {"value": "%s", "source": "closed_loop_guest.sh --pair"}}\n' "$i" "$i" \
       >"$work/site_$i.json"
   done
-  start_dpfw dpfw dpfw_a "$work/site_A.json"
+  # A's own sensor interface (its CAN card): vcan2, bridged to the sensor bus vcan0 (-e: the
+  # routed frames reach the sockets on the destination, as on a wire; one hop, no loop).
+  ip link add dev vcan2 type vcan && ip link set vcan2 up || fail "ip link add vcan2"
+  cangw -A -s vcan0 -d vcan2 -e && cangw -A -s vcan2 -d vcan0 -e || fail "cangw (can-gw.ko loaded?)"
+  start_dpfw dpfw dpfw_a "$work/site_A.json" vcan2
   pid_a=$dpfw_pid
   start_dpfw dpfw_b dpfw_b "$work/site_B.json"
   pid_b=$dpfw_pid
@@ -189,7 +196,7 @@ if [ "$pair" = 1 ]; then
   kill -KILL "$dpfw_pid"; wait "$dpfw_pid" 2>/dev/null
   echo "guest: dpfw A killed (SIGKILL) 60 s after the engage"
   sleep "$(wall 30)"
-  start_dpfw dpfw_a2 dpfw_a "$work/site_A.json"
+  start_dpfw dpfw_a2 dpfw_a "$work/site_A.json" vcan2
   echo "guest: dpfw A started again 30 s later"
   sleep "$(wall 30)"
   kill -STOP "$pid_b"
@@ -197,7 +204,13 @@ if [ "$pair" = 1 ]; then
   sleep "$(wall 3)"
   kill -CONT "$pid_b"
   echo "guest: dpfw B continued (SIGCONT) after 3 s"
-  hold_s=$((hold_s - 123))
+  sleep "$(wall 30)"
+  ip link set vcan2 down
+  echo "guest: dpfw A's sensor interface down 153 s after the engage"
+  sleep "$(wall 20)"
+  ip link set vcan2 up
+  echo "guest: dpfw A's sensor interface up after 20 s"
+  hold_s=$((hold_s - 173))
 fi
 sleep "$(wall "$hold_s")"
 "$dpctl" --key-dir "$keys" --if vcan1 --time-scale "$k" --timeout-s 10 status >"$log/status.out" 2>&1

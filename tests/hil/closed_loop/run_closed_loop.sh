@@ -110,11 +110,12 @@ case $CASE in
     DURATION=${DURATION:-180} ;;
   pair)
     # Issue 13: a redundant pair of dpfw on the same buses (closed_loop_guest.sh --pair): the
-    # active one killed, restarted, then the other one hung; check_pair.py.
+    # active one killed, restarted, then the other one hung, then the active one's own sensor
+    # interface down; check_pair.py.
     SCENARIO=$REPO/sim_host/scenarios/paper/environment/condition2.toml
     PAIR=(--pair)
     SETPOINT=()
-    DURATION=${DURATION:-180} ;;
+    DURATION=${DURATION:-210} ;;
   second_vessel)
     SCENARIO=$REPO/sim_host/scenarios/mss_supply/environment/condition2.toml
     VESSEL=(--vessel "$REPO/firmware/config/vessels/mss_supply_82m")
