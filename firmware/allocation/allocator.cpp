@@ -352,8 +352,19 @@ void ThrustAllocator::run_consequence(const Vector3& tau) noexcept {
       for (std::size_t j = 0; j < count_; ++j) {
         out[j] = j == i || (g != 0U && config_.thrusters[j].failure_group == g);
       }
-      case_ok_[i] =
-          steady_state(tau, out).relative_residual < config_.consequence_relative_residual;
+      // From the present angles first; an azimuth idling far from where the case needs it can
+      // leave the linearised solve short of a demand it could meet (an idle bow azimuth
+      // pointing aft, next to its forbidden sector, when the case needs it ahead), so a case
+      // found short is tried again from spread start angles before it counts as unattainable
+      // (the capability analysis' multi-start, fewer starts).
+      const double limit = config_.consequence_relative_residual;
+      double residual = steady_state(tau, out).relative_residual;
+      for (std::size_t s = 0; s < kConsequenceRetries && residual >= limit; ++s) {
+        std::array<double, kMaxThrusters> start{};
+        start.fill(static_cast<double>(s) * 2.0 * kPi / static_cast<double>(kConsequenceRetries));
+        residual = std::min(residual, steady_state_from(tau, out, start).relative_residual);
+      }
+      case_ok_[i] = residual < limit;
       if (!case_ok_[i]) {
         counters_.consequence_failures.increment();
       }
@@ -363,8 +374,11 @@ void ThrustAllocator::run_consequence(const Vector3& tau) noexcept {
     }
   }
   sweep_complete_ = cases_done_ >= count_;
-  bool alarm = false;
+  // Until a sweep of the present layout is complete the previous verdict stands (a layout
+  // change restarts the sweep: a standing alarm does not drop for the 0.7 s of a new sweep).
+  bool alarm = consequence_alarm_;
   if (sweep_complete_) {
+    alarm = false;
     for (std::size_t i = 0; i < count_; ++i) {
       alarm = alarm || !case_ok_[i];
     }

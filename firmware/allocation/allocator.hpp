@@ -75,7 +75,8 @@ class ThrustAllocator {
 
   /// One control period: allocates tau_N (body frame). Non-finite input: commands held, counted,
   /// kNotFinite. O(max_iterations * n) for the allocation plus O(cases_per_step *
-  /// kConsequenceSolves * max_iterations * n) for the consequence analysis.
+  /// (1 + kConsequenceRetries) * kConsequenceSolves * max_iterations * n) for the consequence
+  /// analysis (the retries only for a case found short).
   [[nodiscard]] Status step(const Vector3& tau, AllocationOutput& out) noexcept;
 
   /// Steady-state capability for a demand (no rate/slew limits, azimuths at their best angles)
@@ -117,6 +118,9 @@ class ThrustAllocator {
 
   /// Number of refinement solves per steady-state (consequence) case.
   static constexpr int kConsequenceSolves = 6;
+  /// Start-angle retries of a consequence case found short from the present angles (the
+  /// azimuths all started at s * 2 pi / kConsequenceRetries, s = 0, 1, 2).
+  static constexpr std::size_t kConsequenceRetries = 3;
 
  private:
   struct Layout {

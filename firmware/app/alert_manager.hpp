@@ -72,12 +72,11 @@ inline constexpr std::uint8_t kNoAlertUnit = 0xFFU;
       return protocol::kSecuredStreams;
     case Alarm::kSensorAddressConflict:
       return kMaxSensorUnitBits;
-    case Alarm::kBusBabbler:
-      return 2U;  // the sensor bus, the control bus
-    case Alarm::kControllerTakeover:
+    case Alarm::kBusBabbler:          // the sensor bus, the control bus
+    case Alarm::kControllerTakeover:  // a redundant pair's A, B
     case Alarm::kStandbyControllerLost:
     case Alarm::kStandbyControllerDegraded:
-      return 2U;  // a redundant pair's A, B
+      return 2U;
     default:
       return 1U;
   }

@@ -1,5 +1,6 @@
 #include "firmware/vessel/vessel_package.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -457,7 +458,7 @@ Status read_pid(File& f, app::DpNodeConfig& n) {
 }
 
 // --- thrusters.json ---------------------------------------------------------------------------
-Status read_thrusters(File& f, const VesselIdentity& hull, allocation::AllocatorConfig& a) {
+Status read_thrusters(File& f, VesselIdentity& hull, allocation::AllocatorConfig& a) {
   const json& r = f.root();
   f.only(r, "", {"format", "name", "status", "design_basis", "conventions", "units", "thrusters"});
   std::string format;
@@ -534,8 +535,10 @@ Status read_thrusters(File& f, const VesselIdentity& hull, allocation::Allocator
     if (t.contains("failure_group")) {
       std::string g;
       if (f.text(t, p, "failure_group", g)) {
-        if (g.empty()) {
-          f.fail(p + ".failure_group", "expected a name (a switchboard or bus segment)");
+        if (g.empty() || g.size() >= hull.failure_group_names[0].size()) {
+          f.fail(p + ".failure_group", "expected a name (a switchboard or bus segment) of 1.." +
+                                           std::to_string(hull.failure_group_names[0].size() - 1U) +
+                                           " characters");
         }
         std::size_t at = 0U;
         while (at < group_count && groups[at] != g) {
@@ -576,6 +579,11 @@ Status read_thrusters(File& f, const VesselIdentity& hull, allocation::Allocator
   if (!f.ok()) {
     return Status::kInvalidArgument;
   }
+  hull.failure_group_names = {};
+  for (std::size_t g = 0U; g < group_count; ++g) {  // each name fits (checked above)
+    std::copy(groups[g].begin(), groups[g].end(), hull.failure_group_names[g].begin());
+  }
+  hull.failure_group_count = group_count;
   a = c;
   return Status::kOk;
 }

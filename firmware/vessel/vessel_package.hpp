@@ -33,6 +33,10 @@ struct VesselIdentity {
   double length_overall_m{0.0};
   double beam_m{0.0};
   std::size_t thruster_count{0U};
+  /// thrusters.json failure_group names (NUL-terminated): entry g - 1 names the group that
+  /// ThrusterConfig::failure_group g refers to; group_count of them.
+  std::array<std::array<char, 48>, dp::kMaxThrusters> failure_group_names{};
+  std::size_t failure_group_count{0U};
 };
 
 /// Reads and checks every file of the package in `dir` and writes the vessel-specific parts of

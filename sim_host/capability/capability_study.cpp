@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -166,8 +167,9 @@ CapabilityStudy parse(const toml::table& root, const std::string& path) {
   }
 
   if (const toml::table* f = optional_table(root, "failures")) {
-    only_keys(*f, "failures", {"single_thrusters", "group"});
+    only_keys(*f, "failures", {"single_thrusters", "package_groups", "group"});
     s.single_thrusters = flag(*f, "failures", "single_thrusters", true);
+    s.package_groups = flag(*f, "failures", "package_groups", true);
     if (const toml::node* g = f->get("group")) {
       const toml::array* a = g->as_array();
       if (a == nullptr) {
@@ -219,8 +221,9 @@ plant::LoadResult<CapabilityStudy> load_capability_study(const std::string& path
   }
 }
 
-plant::LoadResult<std::vector<FailureCase>> failure_cases(const CapabilityStudy& study,
-                                                          const std::vector<std::string>& ids) {
+plant::LoadResult<std::vector<FailureCase>> failure_cases(
+    const CapabilityStudy& study, const std::vector<std::string>& ids,
+    const std::vector<PackageGroup>& package_groups) {
   std::vector<FailureCase> out;
   out.push_back(FailureCase{"intact", {}, {}, false});
   if (study.single_thrusters) {
@@ -229,6 +232,17 @@ plant::LoadResult<std::vector<FailureCase>> failure_cases(const CapabilityStudy&
       c.excluded[i] = true;
       out.push_back(c);
     }
+  }
+  for (const PackageGroup& pg :
+       study.package_groups ? package_groups : std::vector<PackageGroup>{}) {
+    FailureCase c{pg.name + " lost", {}, pg.thrusters, true};
+    for (const std::string& id : pg.thrusters) {
+      const auto at = std::find(ids.begin(), ids.end(), id);
+      if (at != ids.end()) {
+        c.excluded[static_cast<std::size_t>(at - ids.begin())] = true;
+      }
+    }
+    out.push_back(c);
   }
   for (std::size_t g = 0; g < study.groups.size(); ++g) {
     FailureCase c{study.groups[g].name, {}, study.groups[g].thrusters, true};

@@ -35,6 +35,8 @@ struct CapabilityStudy {
   double max_relative_residual = -1.0;  ///< < 0: the package's consequence_relative_residual
   double resolution = 0.01;             ///< of the continuous DP number
   bool single_thrusters = true;
+  /// The vessel package's failure groups (thrusters.json failure_group) are cases too.
+  bool package_groups = true;
   struct Group {
     std::string name;
     std::vector<std::string> thrusters;
@@ -58,10 +60,19 @@ struct CapabilityStudy {
 /// LoadError naming the field and the reason (unknown fields are refused).
 plant::LoadResult<CapabilityStudy> load_capability_study(const std::string& path);
 
+/// The vessel package's failure groups (thrusters.json failure_group: the units one switchboard
+/// or bus segment feeds), the ones the firmware's consequence analysis loses together.
+struct PackageGroup {
+  std::string name;
+  std::vector<std::string> thrusters;
+};
+
 /// The failure cases of a study for a layout with these thruster ids (allocator order): intact,
-/// then each single thruster (if asked), then each group. A group naming an unknown thruster is
-/// a LoadError (field failures.group[i].thrusters).
-plant::LoadResult<std::vector<FailureCase>> failure_cases(const CapabilityStudy& study,
-                                                          const std::vector<std::string>& ids);
+/// then each single thruster (if asked), then each package group ("<name> lost"), then each
+/// group of the study. A study group naming an unknown thruster is a LoadError (field
+/// failures.group[i].thrusters).
+plant::LoadResult<std::vector<FailureCase>> failure_cases(
+    const CapabilityStudy& study, const std::vector<std::string>& ids,
+    const std::vector<PackageGroup>& package_groups = {});
 
 }  // namespace dp::capability

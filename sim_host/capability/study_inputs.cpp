@@ -53,7 +53,18 @@ plant::LoadResult<StudyInputs> load_study_inputs(const std::string& study_path) 
         "thrusters.json lists " + std::to_string(in.thruster_ids.size()) +
             " thrusters, the allocator has " + std::to_string(in.allocator.thruster_count));
   }
-  auto cases = failure_cases(in.study, in.thruster_ids);
+  // The package's failure groups (one source with the firmware's consequence analysis).
+  std::vector<PackageGroup> groups(id.failure_group_count);
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    groups[g].name = id.failure_group_names[g].data();
+  }
+  for (std::size_t k = 0; k < in.thruster_ids.size(); ++k) {
+    const std::uint8_t g = in.allocator.thrusters[k].failure_group;
+    if (g > 0U && g <= groups.size()) {
+      groups[g - 1U].thrusters.push_back(in.thruster_ids[k]);
+    }
+  }
+  auto cases = failure_cases(in.study, in.thruster_ids, groups);
   if (!cases.ok()) {
     return cases.error();
   }

@@ -45,9 +45,11 @@ WHEN_KEYS = ("start_s", "duration_s")
 
 
 def expected_detections():
-    """[(fault without WHEN_KEYS, alarm, bound s)] from the one table both failure-mode tests read
-    (sim_host/scenarios/faults/detections.toml): each row's timeline's fault, its alarm and
-    bound. A row without an alarm (a detection still missing) is left out."""
+    """[(fault without WHEN_KEYS, alarm, bound s, timeline, consequence)] from the one table both
+    failure-mode tests read (sim_host/scenarios/faults/detections.toml): each row's timeline's
+    fault, its alarm and bound, and whether the consequence analysis' alert may follow (the
+    layout without the unit no longer survives a switchboard's loss). A row without an alarm (a
+    detection still missing) is left out."""
     with open(os.path.join(FAULTS_DIR, "detections.toml"), "rb") as f:
         table = tomllib.load(f)
     check(table.get("format") == "dp-fault-detections-1", "detections.toml has its format")
@@ -61,7 +63,8 @@ def expected_detections():
             check(False, "timelines/%s.toml has one fault" % row["timeline"])
             continue
         what = {k: v for k, v in faults[0].items() if k not in WHEN_KEYS}
-        out.append((what, row["alarm"], float(row["max_delay_s"]), row["timeline"]))
+        out.append((what, row["alarm"], float(row["max_delay_s"]), row["timeline"],
+                    bool(row.get("consequence", False))))
     return out
 
 
@@ -125,7 +128,7 @@ def main():
               % (i, fa["unit"], fa["kind"]))
         if exp is None:
             continue
-        _, name, bound, sil = exp
+        _, name, bound, sil, consequence = exp
         print("fault[%d] %s %s: SIL twin %s" % (i, fa["unit"], fa["kind"], sil))
         bit = 1 << ALARMS.index(name)
         t0 = fa["start_s"]
@@ -140,15 +143,18 @@ def main():
             check_stopped(a.out_dir, fa, t0 + delay, faults, t)
             check_named(a.out_dir, fa, name)
         later = [f["start_s"] for f in faults if f["start_s"] > t0]
-        check_one_alert(a.out_dir, i, fa, name, t0, min(later) if later else float("inf"), offset)
+        check_one_alert(a.out_dir, i, fa, name, t0, min(later) if later else float("inf"), offset,
+                        consequence)
     return finish()
 
 
 
 
-def check_one_alert(out_dir, i, fa, alarm, t0, t_next, offset):
+def check_one_alert(out_dir, i, fa, alarm, t0, t_next, offset, consequence=False):
     """Exactly one alert raised from t0 - ALIGN_S to t_next - ALIGN_S (plant time): `alarm`,
-    naming the unit for the alarms of units."""
+    naming the unit for the alarms of units. With `consequence` the consequence analysis' alert
+    may rise too, once (not when an earlier fault's consequence alert still stands: the HIL
+    sequence keeps its failed thrusters failed)."""
     with open(os.path.join(out_dir, "dpfw.out")) as f:
         raised = []
         for ln in f:
@@ -157,6 +163,10 @@ def check_one_alert(out_dir, i, fa, alarm, t0, t_next, offset):
                 raised.append((m.group(1), m.group(2), int(m.group(3)) if m.group(3) else None))
     shown = ", ".join("%s%s" % (n, " (%s %d)" % (k, u) if k else "") for n, k, u in raised)
     print("  fault[%d] alerts raised: %s" % (i, shown or "none"))
+    if consequence:
+        cons = [r for r in raised if r[0] == "consequence"]
+        check(len(cons) <= 1, "fault[%d]: the consequence alert raised at most once" % i)
+        raised = [r for r in raised if r[0] != "consequence"]
     distinct = sorted(set(raised))
     check(len(distinct) == 1 and distinct[0][0] == alarm,
           "fault[%d] gives one alert, %s" % (i, alarm))

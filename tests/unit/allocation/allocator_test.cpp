@@ -33,6 +33,15 @@ AllocatorConfig paper_config() {
   return c;
 }
 
+/// The paper layout with every unit failing alone (no switchboards): the single-failure cases.
+AllocatorConfig singles_config() {
+  AllocatorConfig c = paper_config();
+  for (ThrusterConfig& t : c.thrusters) {
+    t.failure_group = 0U;
+  }
+  return c;
+}
+
 AllocationOutput run(ThrustAllocator& a, const Vector3& tau, int steps) {
   AllocationOutput out;
   for (int k = 0; k < steps; ++k) {
@@ -308,7 +317,7 @@ TEST(Allocator, ConsequenceAnalysisPassesForModerateDemand) {
 // does not. The demand itself is attainable, so only the consequence alarm fires.
 TEST(Allocator, ConsequenceAlarmWhenSingleFailureLosesPosition) {
   ThrustAllocator a;
-  ASSERT_EQ(a.init(paper_config()), Status::kOk);
+  ASSERT_EQ(a.init(singles_config()), Status::kOk);
   const Vector3 tau{1.0e6, 0.0, 0.0};
   AllocationOutput out = run(a, tau, 10);
   EXPECT_TRUE(a.consequence_sweep_complete());  // within 1 s
@@ -332,11 +341,11 @@ TEST(Allocator, AFailureGroupFailsTogetherInTheConsequenceAnalysis) {
   const Vector3 tau{7.0e5, 0.0, 0.0};
   {
     ThrustAllocator a;
-    ASSERT_EQ(a.init(paper_config()), Status::kOk);
+    ASSERT_EQ(a.init(singles_config()), Status::kOk);
     (void)run(a, tau, 80);
     EXPECT_FALSE(a.consequence_alarm()) << "no groups: every single failure holds";
   }
-  AllocatorConfig c = paper_config();
+  AllocatorConfig c = singles_config();
   c.thrusters[kMainPort].failure_group = 1U;
   c.thrusters[kMainStarboard].failure_group = 1U;
   ThrustAllocator a;
@@ -351,4 +360,53 @@ TEST(Allocator, AFailureGroupFailsTogetherInTheConsequenceAnalysis) {
   EXPECT_EQ(a.init(c), Status::kInvalidArgument);
 }
 
+// The package's own groups (thrusters.json failure_group: port and starboard switchboards, an
+// assumed DP class 2 split): a moderate demand survives the loss of either switchboard; after
+// one bow tunnel has failed, the loss of the other switchboard would leave no unit at the bow,
+// and the consequence analysis says so (a single failure now loses position).
+TEST(Allocator, ThePackagesSwitchboardsAreTheWorstCaseFailures) {
+  const AllocatorConfig c = paper_config();
+  ASSERT_NE(c.thrusters[kBowTunnel1].failure_group, 0U) << "the package names its switchboards";
+  ASSERT_NE(c.thrusters[kBowTunnel1].failure_group, c.thrusters[kBowAzimuth].failure_group);
+  ThrustAllocator a;
+  ASSERT_EQ(a.init(c), Status::kOk);
+  const Vector3 tau{1.0e5, 5.0e4, 1.0e6};
+  (void)run(a, tau, 80);
+  EXPECT_FALSE(a.consequence_alarm()) << "intact: either switchboard's loss holds";
+  ASSERT_EQ(a.set_available(kBowTunnel1, false), Status::kOk);
+  (void)run(a, tau, 80);
+  EXPECT_TRUE(a.consequence_alarm());
+  EXPECT_FALSE(a.case_attainable(kBowAzimuth)) << "the starboard switchboard: no bow unit left";
+}
+
 }  // namespace
+
+namespace dp::allocation {
+namespace {
+
+// An idle azimuth far from where a case needs it (issue 13, found with the package's
+// switchboards): the bow azimuth idles pointing aft at its forbidden sector's edge; with the
+// starboard main out, the loss of the port switchboard leaves it the only unit for surge. The
+// linearised solve from the present angles falls short of a small demand; the consequence
+// analysis tries spread start angles before it calls the case unattainable.
+TEST(Allocator, AnIdleAzimuthPointingAwayIsNoFalseConsequence) {
+  const AllocatorConfig c = paper_config();
+  ThrustAllocator a;
+  ASSERT_EQ(a.init(c), Status::kOk);
+  ASSERT_EQ(a.set_available(kMainStarboard, false), Status::kOk);
+  (void)run(a, Vector3{-2.0e5, 0.0, 0.0}, 300);  // astern: the azimuth turns aft
+  const Vector3 small{5.0e3, -1.2e4, 1.2e5};
+  (void)run(a, small, 20);
+  std::array<bool, kMaxThrusters> port{};
+  for (std::size_t j = 0; j < c.thruster_count; ++j) {
+    port[j] = c.thrusters[j].failure_group == c.thrusters[kBowTunnel1].failure_group;
+  }
+  const double from_present = a.steady_state(small, port).relative_residual;
+  std::printf("port switchboard lost, from the present angles: residual %.3g\n", from_present);
+  EXPECT_GE(from_present, c.consequence_relative_residual) << "the case this test is about";
+  EXPECT_TRUE(a.case_attainable(kBowTunnel1));
+  EXPECT_FALSE(a.consequence_alarm());
+}
+
+}  // namespace
+}  // namespace dp::allocation

@@ -22,7 +22,13 @@ TEST(CapabilityStudy, ShippedStudiesLoadWithTheirCases) {
   EXPECT_EQ(p.value().study.directions_deg.size(), 36U);
   EXPECT_EQ(p.value().cases.size(), 1U + 7U + 2U);  // intact, 7 singles, 2 switchboards
   EXPECT_EQ(p.value().cases[0].name, "intact");
-  EXPECT_TRUE(p.value().cases[9].group);
+  // The switchboards are the package's (thrusters.json failure_group), as the firmware's
+  // consequence analysis has them.
+  EXPECT_TRUE(p.value().cases[8].group);
+  EXPECT_EQ(p.value().cases[8].name, "port switchboard lost");
+  EXPECT_EQ(p.value().cases[8].thruster_ids,
+            (std::vector<std::string>{"bow_tunnel_1", "stern_tunnel_1", "main_port"}));
+  EXPECT_EQ(p.value().cases[9].name, "starboard switchboard lost");
   auto m = load_study_inputs(kDir + "/mss_supply_82m.toml");
   ASSERT_TRUE(m.ok()) << m.error().message();
   EXPECT_EQ(m.value().cases.size(), 1U + 4U + 2U);
@@ -79,9 +85,15 @@ TEST(CapabilityStudy, WrongFilesAreRefusedWithFieldAndReason) {
                  "unknown spectrum");
   expect_refused("period = \"peak\"", "period = \"zero_crossing\"", "environment.period", "peak");
   expect_refused("resolution = 0.01", "resolution = 2", "level1.resolution", "must be in");
-  expect_refused("\"main_port\"]", "\"main_portside\"]", "failures.group[0].thrusters[2]",
-                 "unknown thruster");
-  expect_refused("source = \"as the port group\"", "", "failures.group[1].source", "missing field");
+  // The study's own groups (the package's come from thrusters.json failure_group).
+  expect_refused("",
+                 "\n[[failures.group]]\nname = \"x\"\nthrusters = [\"main_port\", "
+                 "\"main_portside\"]\nsource = \"test\"\n",
+                 "failures.group[0].thrusters[1]", "unknown thruster");
+  expect_refused("", "\n[[failures.group]]\nname = \"x\"\nthrusters = [\"main_port\"]\n",
+                 "failures.group[0].source", "missing field");
+  expect_refused("single_thrusters = true", "single_thrusters = true\npackage_groups = 1",
+                 "failures.package_groups", "");
   expect_refused("vessel = \"../../../firmware/config/vessels/paper_ship_76m\"",
                  "vessel = \"no_such_package\"", "vessel", "no_such_package");
   expect_refused("hydrodynamics = \"../../data/vessels/paper_ship_76m_6dof.json\"",

@@ -44,6 +44,10 @@ struct Detection {
   double max_delay_s{0.0};  ///< from the fault's start to the alarm's rise
   double measured_s{0.0};
   std::string thruster;  ///< the failed unit (thruster faults): must be stopped
+  /// Without the failed unit the layout no longer survives its worst-case failure (a
+  /// switchboard of the package's failure groups): the consequence analysis' alert follows the
+  /// fault's, once. It names no unit: it says the ship has lost its redundancy.
+  bool consequence{false};
 };
 
 // Refused (test failure naming the row and key) when a row has an unknown or a missing key.
@@ -73,7 +77,7 @@ std::vector<Detection> load_detections() {
     for (const auto& [k, v] : *t) {
       const std::string key(k.str());
       EXPECT_TRUE(key == "timeline" || key == "alarm" || key == "max_delay_s" ||
-                  key == "measured_s" || key == "thruster")
+                  key == "measured_s" || key == "thruster" || key == "consequence")
           << row << "." << key << ": unknown field";
     }
     Detection d;
@@ -82,6 +86,7 @@ std::vector<Detection> load_detections() {
     d.max_delay_s = (*t)["max_delay_s"].value_or(-1.0);
     d.measured_s = (*t)["measured_s"].value_or(-1.0);
     d.thruster = (*t)["thruster"].value_or(std::string{});
+    d.consequence = (*t)["consequence"].value_or(false);
     EXPECT_FALSE(d.timeline.empty()) << row << ".timeline: missing";
     if (!d.alarm.empty()) {
       EXPECT_GE(d.max_delay_s, 0.0) << row << ".max_delay_s: missing or negative";
@@ -221,7 +226,15 @@ TEST_P(FailureMode, HoldsPositionAndRaisesTheAlarm) {
   }
   std::printf("  alerts raised: %s (re-activated while unacknowledged: %d)\n",
               alert_list.empty() ? "none" : alert_list.c_str(), reactivations);
-  ASSERT_EQ(raised.size(), 1U) << name << ": one fault, one alert; got " << alert_list;
+  // The fault's alert, and the consequence analysis' when the row says the remaining layout no
+  // longer survives a switchboard's loss (after the fault's alert).
+  ASSERT_EQ(raised.size(), d->consequence ? 2U : 1U)
+      << name << ": one fault, one alert" << (d->consequence ? " and the consequence" : "")
+      << "; got " << alert_list;
+  if (d->consequence) {
+    EXPECT_EQ(raised[1].alarm, app::Alarm::kConsequence) << name;
+    EXPECT_GE(raised[1].time_ns, raised[0].time_ns) << name;
+  }
   EXPECT_EQ(app::alarm_name(raised.front().alarm), d->alarm) << name;
   EXPECT_EQ(raised.front().unit, expected_unit) << name;
   // Nor a flicker of it (the reference alarms' off-delay, alarm_hold_reference_rejected_s).

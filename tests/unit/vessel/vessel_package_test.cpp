@@ -437,6 +437,9 @@ TEST(VesselPackageTest, OneAddressInTwoDevicesIsAllowed) {
 TEST(VesselPackageTest, ThrustersOnOneSwitchboardShareAFailureGroup) {
   PackageCopy p;
   p.edit("thrusters.json", [](json& d) {
+    for (json& t : d["thrusters"]) {
+      t.erase("failure_group");  // the package's own switchboards
+    }
     d["thrusters"][0]["failure_group"] = "switchboard A";
     d["thrusters"][2]["failure_group"] = "switchboard B";
     d["thrusters"][3]["failure_group"] = "switchboard A";
