@@ -14,6 +14,8 @@ constexpr double kMaxWindowRad = kPi / 3.0;
 constexpr std::array<double, ThrustAllocator::kConsequenceSolves> kSteadySteps{
     kPi / 3.0, kPi / 3.0, kPi / 3.0, kPi / 18.0, kPi / 60.0, kPi / 180.0};
 constexpr double kTinyThrust = 1.0e-9;  ///< normalised; below it an azimuth keeps its angle
+/// Below this share of its rating an azimuth idles: its angle is no start for a consequence case.
+constexpr double kIdleThrustRatio = 0.01;
 
 bool finite(double v) noexcept {
   return std::isfinite(v);
@@ -359,7 +361,16 @@ void ThrustAllocator::run_consequence(const Vector3& tau) noexcept {
       // (the capability analysis' multi-start, fewer starts).
       const double limit = config_.consequence_relative_residual;
       double residual = steady_state(tau, out).relative_residual;
-      for (std::size_t s = 0; s < kConsequenceRetries && residual >= limit; ++s) {
+      // Only an idle azimuth's angle says nothing about where the case needs it; a working one
+      // starts where the demand has it (and a case short with those is short: no retry cost).
+      bool idle_azimuth = false;
+      for (std::size_t j = 0; j < count_; ++j) {
+        idle_azimuth =
+            idle_azimuth ||
+            (available_[j] && !out[j] && config_.thrusters[j].type == ThrusterType::kAzimuth &&
+             thrust_N_[j] < kIdleThrustRatio * config_.thrusters[j].max_thrust_N);
+      }
+      for (std::size_t s = 0; idle_azimuth && s < kConsequenceRetries && residual >= limit; ++s) {
         std::array<double, kMaxThrusters> start{};
         start.fill(static_cast<double>(s) * 2.0 * kPi / static_cast<double>(kConsequenceRetries));
         residual = std::min(residual, steady_state_from(tau, out, start).relative_residual);

@@ -118,8 +118,8 @@ class ThrustAllocator {
 
   /// Number of refinement solves per steady-state (consequence) case.
   static constexpr int kConsequenceSolves = 6;
-  /// Start-angle retries of a consequence case found short from the present angles (the
-  /// azimuths all started at s * 2 pi / kConsequenceRetries, s = 0, 1, 2).
+  /// Start-angle retries of a consequence case found short from the present angles while an
+  /// azimuth it keeps idles (the azimuths all started at s * 2 pi / kConsequenceRetries).
   static constexpr std::size_t kConsequenceRetries = 3;
 
  private:
