@@ -354,17 +354,15 @@ void ThrustAllocator::run_consequence(const Vector3& tau) noexcept {
       for (std::size_t j = 0; j < count_; ++j) {
         out[j] = j == i || (g != 0U && config_.thrusters[j].failure_group == g);
       }
-      // From the present angles first; an azimuth idling far from where the case needs it can
-      // leave the linearised solve short of a demand it could meet (an idle bow azimuth
-      // pointing aft, next to its forbidden sector, when the case needs it ahead), so a case
-      // found short is tried again from spread start angles before it counts as unattainable
-      // (the capability analysis' multi-start, fewer starts).
+      // From the present angles first. A case found short while an azimuth it keeps idles is
+      // tried again from spread start angles before it counts as unattainable: an idle
+      // azimuth's angle says nothing about where the case needs it (the bow azimuth idling aft
+      // at its forbidden sector when the case needs it ahead), a working one's is where the
+      // demand has it (the capability analysis' multi-start, fewer starts).
       const double limit = config_.consequence_relative_residual;
       double residual = steady_state(tau, out).relative_residual;
-      // Only an idle azimuth's angle says nothing about where the case needs it; a working one
-      // starts where the demand has it (and a case short with those is short: no retry cost).
       bool idle_azimuth = false;
-      for (std::size_t j = 0; j < count_; ++j) {
+      for (std::size_t j = 0; j < count_ && residual >= limit; ++j) {
         idle_azimuth =
             idle_azimuth ||
             (available_[j] && !out[j] && config_.thrusters[j].type == ThrusterType::kAzimuth &&

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdio>
+#include <cstring>
 
 #include "firmware/app/alarms.hpp"
 #include "firmware/app/alert_manager.hpp"
@@ -64,8 +65,7 @@ inline bool format_alert_unit(Alarm a, std::uint8_t unit, char* out, std::size_t
                         static_cast<unsigned>(id));
     return true;
   }
-  if (a == Alarm::kControllerTakeover || a == Alarm::kStandbyControllerLost ||
-      a == Alarm::kStandbyControllerDegraded) {
+  if (std::strcmp(kind, "controller") == 0) {
     (void)std::snprintf(out, cap, "controller %c", unit == 0U ? 'A' : 'B');
     return true;
   }
