@@ -1010,10 +1010,11 @@ void DpNode::follow_peer(TimeNs now_ns) noexcept {
                            dp::wrap_to_pi(p.setpoint_heading_rad)};
   dp::Vector3 diff = target - setpoint_raw_;
   diff.z() = dp::wrap_to_pi(diff.z());
-  // The frame carries the setpoint at the operator command's resolution (0.1 m, 1e-4 rad).
+  // The frame carries the positions at the operator command's resolution (0.1 m) and the
+  // heading on a 2e-4 rad grid: differences within 0.6 of a step are the frame's rounding.
   const bool setpoint_differs =
       p.engaged && modes_.engaged() &&
-      (std::abs(diff.x()) > 0.06 || std::abs(diff.y()) > 0.06 || std::abs(diff.z()) > 6e-5);
+      (std::abs(diff.x()) > 0.06 || std::abs(diff.y()) > 0.06 || std::abs(diff.z()) > 1.2e-4);
   const bool engage_differs = p.engaged != modes_.engaged();
   if (!datum_differs && !setpoint_differs && !engage_differs) {
     peer_mismatch_cycles_ = 0U;
