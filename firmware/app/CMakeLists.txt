@@ -20,6 +20,7 @@ dp_json_to_header("${PROJECT_SOURCE_DIR}/firmware/config/dpfw_defaults.json"
 dp_firmware_library(dp_app_node STATIC
   SOURCES dp_node.cpp controller_registry.cpp mode_logic.cpp setpoint_reference.cpp wind_check.cpp
           thruster_monitor.cpp attitude_check.cpp alert_manager.cpp redundancy.cpp bus_load.cpp
+          frame_loss_check.cpp
           node_defaults.cpp)
 target_include_directories(dp_app_node PRIVATE "${_dp_app_gen}")
 target_link_libraries(dp_app_node PUBLIC dp_app_io dp_security dp_estimation dp_control dp_allocation

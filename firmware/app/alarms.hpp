@@ -47,13 +47,15 @@ enum class Alarm : std::uint8_t {
   kStandbyControllerLost = 34,      ///< redundant pair: the standby controller is silent or faulty
   kBusBabbler = 35,                 ///< a node floods one identifier of a bus (a babbler)
   kStandbyControllerDegraded = 36,  ///< redundant pair: the standby is less healthy than this one
+  kSensorBusFrameLoss = 37,         ///< the sensor bus loses frames (its sensors' SID sequences)
+  kControlBusFrameLoss = 38,        ///< the control bus loses frames (its E2E counters)
 };
 
-/// The alarm bits: DpStatus carries 40 (ActiveAlarms 0-31, ActiveAlarmsHigh 32-39); bits 37-39
-/// are free for new alarms (a further one beyond 39 needs another field). Every alarm below
+/// The alarm bits: DpStatus carries 40 (ActiveAlarms 0-31, ActiveAlarmsHigh 32-39); bit 39
+/// is free for a new alarm (a further one beyond 39 needs another field). Every alarm below
 /// kAlarmCount has a name, a priority and a reaction.
 inline constexpr std::size_t kAlarmBits = 40U;
-inline constexpr std::size_t kAlarmCount = 37U;
+inline constexpr std::size_t kAlarmCount = 39U;
 static_assert(kAlarmCount <= kAlarmBits, "DpStatus carries kAlarmBits alarms");
 
 /// A set of alarms, bit k = Alarm k (the DpStatus fields side by side).
@@ -141,6 +143,10 @@ using AlarmMask = std::uint64_t;
       return "bus_babbler";
     case Alarm::kStandbyControllerDegraded:
       return "standby_controller_degraded";
+    case Alarm::kSensorBusFrameLoss:
+      return "sensor_bus_frame_loss";
+    case Alarm::kControlBusFrameLoss:
+      return "control_bus_frame_loss";
   }
   return "unknown";
 }
@@ -197,6 +203,8 @@ enum class AlertPriority : std::uint8_t { kAlarm = 1, kWarning = 2, kCaution = 3
     case Alarm::kThrusterMismatch:
     case Alarm::kControlBusDown:
     case Alarm::kSensorBusDown:
+    case Alarm::kSensorBusFrameLoss:  // every function on the bus is at risk, as when it is down
+    case Alarm::kControlBusFrameLoss:
     case Alarm::kConsequence:
     case Alarm::kConfigFault:
     case Alarm::kControllerFault:
@@ -214,13 +222,18 @@ enum class AlertPriority : std::uint8_t { kAlarm = 1, kWarning = 2, kCaution = 3
 
 /// The alarms that cause alarm `a` when they hold (bit field; 0: none): one fault, one alert.
 /// A bus down times out everything behind it (the control bus: the thrusters' feedback, so no
-/// thruster is available and the demand cannot be met, and the operator panel's heartbeat);
+/// thruster is available and the demand cannot be met, and the operator panel's heartbeat), and
+/// a bus that loses frames times out some of it;
 /// every position reference lost
 /// is dead reckoning; every gyro lost is heading lost. The alert manager does not raise a
 /// consequence while one of its causes holds (it is in the cause's alert), and raises it when the
 /// cause has gone and the consequence stays. O(1).
 [[nodiscard]] constexpr AlarmMask alarm_causes(Alarm a) noexcept {
-  const AlarmMask sensor_bus = alarm_bit(Alarm::kSensorBusDown);
+  // A bus that loses frames times out the same units as one that is down, a few at a time.
+  const AlarmMask sensor_bus =
+      alarm_bit(Alarm::kSensorBusDown) | alarm_bit(Alarm::kSensorBusFrameLoss);
+  const AlarmMask control_bus =
+      alarm_bit(Alarm::kControlBusDown) | alarm_bit(Alarm::kControlBusFrameLoss);
   switch (a) {
     case Alarm::kPositionRefRejected:
     case Alarm::kPositionRefLost:
@@ -239,6 +252,11 @@ enum class AlertPriority : std::uint8_t { kAlarm = 1, kWarning = 2, kCaution = 3
     case Alarm::kNoThrusterAvailable:
     case Alarm::kOperatorHeartbeatLost:
     case Alarm::kSaturation:  // no thruster to allocate to while the bus is down
+      return control_bus;
+    // A bus down loses every frame (and its sequences resynchronise when it is back).
+    case Alarm::kSensorBusFrameLoss:
+      return alarm_bit(Alarm::kSensorBusDown);
+    case Alarm::kControlBusFrameLoss:
       return alarm_bit(Alarm::kControlBusDown);
     case Alarm::kStandbyControllerLost:  // the controller that failed was the other one
     case Alarm::kStandbyControllerDegraded:

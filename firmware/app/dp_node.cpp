@@ -132,6 +132,10 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
   if (babbler_probe.init(cfg.babbler) != Status::kOk) {
     return fail("babbler (max_frames_per_s, hold, stale)");
   }
+  FrameLossCheck frame_loss_probe{};
+  if (frame_loss_probe.init(cfg.frame_loss) != Status::kOk) {
+    return fail("frame_loss (max_loss_ratio in (0, 1), window, min_frames, hold)");
+  }
   RedundancyArbiter arbiter_probe{};
   if (arbiter_probe.init(cfg.redundancy, cfg.period_ns) != Status::kOk) {
     return fail("redundancy (instance, peer_timeout, listen)");
@@ -188,7 +192,9 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
       dpfw_signer_.init(c.security.dpfw_key) != Status::kOk) {
     return refuse("security (keys, freshness window)");
   }
-  const std::array<std::uint32_t, 1> peer_ids{c.decoder.peer_state_id};
+  // The peer's state, and the datum the active one sends (a standby takes it: a forged one would
+  // move every setpoint it would hold after a takeover).
+  const std::array<std::uint32_t, 2> peer_ids{c.decoder.peer_state_id, protocol::kIdDpDatum};
   if (c.redundancy.enabled &&
       peer_auth_.init(c.security.dpfw_key, peer_ids, c.security.verifier) != Status::kOk) {
     return refuse("security (the peer's state)");
@@ -202,6 +208,9 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
     }
     bus_load_[b] = BusLoadReport{};
     bus_load_ns_[b] = 0;
+    if (frame_loss_[b].init(c.frame_loss) != Status::kOk) {
+      return refuse("frame_loss");
+    }
   }
   commanding_ = !c.redundancy.enabled;
   last_cycle_ns_ = -1;
@@ -864,7 +873,17 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
   send(encoder_.estimate_motion(outputs_.estimate, f));
   send(encoder_.cycle_stats(outputs_.cycle, f));
   if (version_countdown_ == 0U || outputs_.datum_moved) {
-    send(encoder_.datum(outputs_.datum, f));  // 1 Hz, and in the cycle the datum moved
+    // 1 Hz, and in the cycle the datum moved; a pair's active one signs it for its standby.
+    const Status encoded = encoder_.datum(outputs_.datum, f);
+    hal::CanFrame auth{};
+    if (!cfg_.redundancy.enabled) {
+      send(encoded);
+    } else if (encoded == Status::kOk &&
+               dpfw_signer_.sign(f, freshness_now_ns_, auth) != Status::kOk) {
+      counters_.auth_sign_failures.increment();
+    } else if (send(encoded)) {
+      (void)send_control(Status::kOk, auth, deadline, sent);
+    }
   }
   if (version_countdown_ == 0U) {
     send(encoder_.version(version_, f));
@@ -1137,6 +1156,23 @@ AlarmMask DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est, const
       sensor_bus_down_delay_.update(!health_.sensor_bus_up, now_ns, 0, bus_hold));
   set(alarms, Alarm::kControlBusDown,
       control_bus_down_delay_.update(!health_.control_bus_up, now_ns, 0, bus_hold));
+  // A bus losing frames of its sequenced streams (the sensors' SIDs, the control frames' E2E
+  // counters): one alert for the bus, the sensors' and thrusters' timeouts under it.
+  std::uint64_t control_received = 0U;
+  std::uint64_t control_lost = 0U;
+  decoder_.control_sequence_totals(control_received, control_lost);
+  const DecoderCounters& dc = decoder_.counters();
+  if (stall_ns_ >= 0 && now_ns - stall_ns_ < startup_window_ns_) {
+    for (FrameLossCheck& c : frame_loss_) {
+      c.restart();  // the frames lost to this node's own stall, and its backlog: not the bus's
+    }
+  }
+  set(alarms, Alarm::kSensorBusFrameLoss,
+      frame_loss_[static_cast<std::size_t>(protocol::Bus::kSensor)].update(
+          dc.sid_received.value(), dc.sid_lost.value(), now_ns));
+  set(alarms, Alarm::kControlBusFrameLoss,
+      frame_loss_[static_cast<std::size_t>(protocol::Bus::kControl)].update(control_received,
+                                                                            control_lost, now_ns));
   set(alarms, Alarm::kSensorBusErrorPassive, buses.sensor_error_passive);
   set(alarms, Alarm::kControlBusErrorPassive, buses.control_error_passive);
   // Modes and setpoint.

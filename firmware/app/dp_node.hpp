@@ -20,6 +20,7 @@
 #include "firmware/app/controller_registry.hpp"
 #include "firmware/app/frame_decoder.hpp"
 #include "firmware/app/frame_encoder.hpp"
+#include "firmware/app/frame_loss_check.hpp"
 #include "firmware/app/inputs.hpp"
 #include "firmware/app/mode_logic.hpp"
 #include "firmware/app/outputs.hpp"
@@ -149,6 +150,8 @@ struct DpNodeConfig {
   RedundancyConfig redundancy{};
   /// A node flooding an identifier (bus_load.hpp; judged on set_bus_load()'s reports).
   BabblerCheckConfig babbler{};
+  /// A bus that loses frames (frame_loss_check.hpp; both buses, on the decoder's sequences).
+  FrameLossCheckConfig frame_loss{};
   /// Frame age: a GNSS receiver whose stated fix time (PGN 129029) lags the freshest other
   /// receiver's by more than this when received is late and ruled out as a reference
   /// (mark_late_fixes). 0: no check. >= 0.
@@ -306,6 +309,11 @@ class DpNode {
   /// The babbler check of a bus (its counters, the last identifier above the limit). O(1).
   [[nodiscard]] const BabblerCheck& babbler(protocol::Bus bus) const noexcept {
     return babbler_[static_cast<std::size_t>(bus)];
+  }
+
+  /// The frame-loss check of a bus (its last and peak loss ratio, its counters). O(1).
+  [[nodiscard]] const FrameLossCheck& frame_loss(protocol::Bus bus) const noexcept {
+    return frame_loss_[static_cast<std::size_t>(bus)];
   }
 
   /// What the last cycle put on the bus (status, estimate, setpoint, environment, ...). O(1).
@@ -519,6 +527,7 @@ class DpNode {
   std::array<BusLoadReport, 2> bus_load_{};
   std::array<TimeNs, 2> bus_load_ns_{};
   std::array<BabblerCheck, 2> babbler_{};
+  std::array<FrameLossCheck, 2> frame_loss_{};
   RedundancyArbiter arbiter_{};
   security::AuthVerifier peer_auth_{};  ///< the peer's DpRedundancy (a pair only)
   /// This node sent the drives' commands in the previous cycle (always, for a single instance).

@@ -57,6 +57,10 @@ Status FrameDecoder::init(const DecoderConfig& config) noexcept {
   sensor_layouts_.fill(nullptr);
   for (std::size_t i = 0U; i < config.sensors->messages.size(); ++i) {
     sensor_layouts_[i] = sensor_layout(config.sensors->messages[i]);
+    sid_signals_[i] = sensor_layouts_[i] != nullptr ? sensor_layouts_[i]->signal("Sid") : nullptr;
+    for (protocol::SidSequence& q : sid_[i]) {
+      q.reset();
+    }
   }
   protocol::E2eReceiverConfig rc{};
   rc.expected_dlc = 8U;
@@ -108,6 +112,23 @@ Status FrameDecoder::init(const DecoderConfig& config) noexcept {
   config_ = config;
   initialised_ = true;
   return Status::kOk;
+}
+
+void FrameDecoder::control_sequence_totals(std::uint64_t& received,
+                                           std::uint64_t& lost) const noexcept {
+  received = 0U;
+  lost = 0U;
+  const auto add = [&](const protocol::E2eReceiver& r) {
+    received += r.counters().ok.value();
+    lost += r.counters().lost_frames.value();
+  };
+  for (std::size_t k = 0U; k < config_.thruster_count; ++k) {
+    add(thruster_rx_[k]);
+  }
+  add(operator_rx_);
+  if (config_.peer_state_id != 0U) {
+    add(peer_rx_);
+  }
 }
 
 void FrameDecoder::poll(TimeNs now_ns) noexcept {
@@ -227,6 +248,21 @@ Status FrameDecoder::decode_sensor(std::size_t entry, const hal::CanRxFrame& rx,
   if (unit < 0) {
     counters_.unknown_source.increment();
     return Status::kInvalidArgument;
+  }
+  if (const protocol::SignalSpec* sid = sid_signals_[entry]; sid != nullptr) {
+    // Counted whether or not the fields decode: the frame came.
+    const protocol::SidSequence::Step st = sid_[entry][static_cast<std::size_t>(unit)].on_frame(
+        static_cast<std::uint32_t>(protocol::extract_raw(*sid, rx.frame.data)));
+    if (st.counted) {
+      counters_.sid_received.increment();
+    }
+    counters_.sid_lost.add(st.lost);
+    if (st.reordered) {
+      counters_.sid_reordered.increment();
+    }
+    if (st.resync) {
+      counters_.sid_resyncs.increment();
+    }
   }
   FieldReader fields{*sensor_layouts_[entry], rx.frame.data, counters_};
   if (!message.decode(fields, static_cast<std::size_t>(unit), rx.timestamp_ns, in)) {

@@ -18,6 +18,7 @@
 #include "firmware/app/sensor_registry.hpp"
 #include "firmware/protocol/e2e.hpp"
 #include "firmware/protocol/fast_packet.hpp"
+#include "firmware/protocol/sid_sequence.hpp"
 #include "hal/base/event_counter.hpp"
 #include "hal/base/status.hpp"
 #include "hal/can/can_frame.hpp"
@@ -73,6 +74,12 @@ struct DecoderCounters : FieldCounters {
   EventCounter gnss_quality;          ///< PGN 129029 packets taken (a GNSS unit's fix quality)
   EventCounter gnss_quality_refused;  ///< PGN 129029 whole but not decodable (length, fields)
   EventCounter peer_states;           ///< a pair: the peer's DpRedundancy states taken
+  // Sensor frames with a SID (protocol/sid_sequence.hpp), per known source: what the bus's
+  // frame-loss check judges (frame_loss_check.hpp). Not frames dropped by the decoder.
+  EventCounter sid_received;   ///< frames in a trusted SID sequence
+  EventCounter sid_lost;       ///< frames missing from one (past the reorder window)
+  EventCounter sid_reordered;  ///< late frames that filled a gap
+  EventCounter sid_resyncs;    ///< steps too large to count (an outage, a device restart)
 };
 
 class FrameDecoder {
@@ -96,6 +103,10 @@ class FrameDecoder {
   }
   [[nodiscard]] const protocol::E2eReceiver& operator_e2e() const noexcept { return operator_rx_; }
   [[nodiscard]] const protocol::E2eReceiver& alert_ack_e2e() const noexcept { return ack_rx_; }
+  /// The control bus's sequenced frames (the E2E streams: thruster feedback, operator command,
+  /// a pair's peer state): frames accepted in sequence, and frames their counters say were
+  /// lost. Totals, never decreasing. O(thrusters).
+  void control_sequence_totals(std::uint64_t& received, std::uint64_t& lost) const noexcept;
   /// Which address each sensor unit sends from now, from the address claims. O(1).
   [[nodiscard]] const AddressBook& address_book() const noexcept { return address_book_; }
   /// AddressBook::take_conflict_events. O(1).
@@ -118,6 +129,8 @@ class FrameDecoder {
   DecoderConfig config_{};
   bool initialised_{false};
   std::array<const protocol::MessageSpec*, kMaxSensorMessages> sensor_layouts_{};
+  std::array<const protocol::SignalSpec*, kMaxSensorMessages> sid_signals_{};  ///< or nullptr
+  std::array<std::array<protocol::SidSequence, kMaxSensorUnits>, kMaxSensorMessages> sid_{};
   std::array<protocol::E2eReceiver, dp::kMaxThrusters> thruster_rx_{};
   protocol::E2eReceiver operator_rx_{};
   protocol::E2eReceiver ack_rx_{};

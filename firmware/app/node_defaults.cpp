@@ -49,6 +49,10 @@ Status default_node_settings(DpNodeConfig& out) noexcept {
   c.babbler.max_frames_per_s = fw::babbler_max_frames_per_s_value;
   c.gnss_fix_max_lag_ns = seconds(fw::gnss_fix_max_lag_s_value);
   c.babbler.hold_ns = seconds(fw::alarm_hold_bus_babbler_s_value);
+  c.frame_loss.max_loss_ratio = fw::frame_loss_max_ratio_value;
+  c.frame_loss.window_ns = seconds(fw::frame_loss_window_s_value);
+  c.frame_loss.min_frames = static_cast<std::uint32_t>(fw::frame_loss_min_frames_value);
+  c.frame_loss.hold_ns = seconds(fw::alarm_hold_frame_loss_s_value);
   c.redundancy.listen_ns = seconds(fw::redundancy_listen_s_value);
   c.wind_check.max_step_m_s = fw::wind_check_max_step_m_s_value;
   c.wind_check.max_rejected_in_row =

@@ -56,8 +56,9 @@ inline bool format_alert_unit(Alarm a, std::uint8_t unit, char* out, std::size_t
       return true;
     }
     if (id == protocol::kIdDpRedundancyBase) {
-      (void)std::snprintf(out, cap, "DpRedundancyA/B 0x%03X-0x%03X", static_cast<unsigned>(id),
-                          static_cast<unsigned>(id + 1U));
+      (void)std::snprintf(out, cap, "DpRedundancyA/B 0x%03X-0x%03X, DpDatum 0x%03X",
+                          static_cast<unsigned>(id), static_cast<unsigned>(id + 1U),
+                          static_cast<unsigned>(protocol::kIdDpDatum));
       return true;
     }
     const protocol::MessageSpec* m = protocol::match_frame(id, false);

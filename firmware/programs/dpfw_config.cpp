@@ -208,7 +208,7 @@ struct Reader {
 };
 
 // Sensor source fields come from the sensor registry (app::SensorDevice::config_key).
-constexpr std::array<const char*, 70> kKnownFields{"name",
+constexpr std::array<const char*, 74> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -255,6 +255,10 @@ constexpr std::array<const char*, 70> kKnownFields{"name",
                                                    "babbler_max_frames_per_s",
                                                    "gnss_fix_max_lag_s",
                                                    "alarm_hold_bus_babbler_s",
+                                                   "frame_loss_max_ratio",
+                                                   "frame_loss_window_s",
+                                                   "frame_loss_min_frames",
+                                                   "alarm_hold_frame_loss_s",
                                                    "alarm_cause_hold_s",
                                                    "alarm_hold_bus_down_s",
                                                    "auth_freshness_window_s",
@@ -449,6 +453,13 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   r.number("babbler_max_frames_per_s", n.babbler.max_frames_per_s, 1.0, 100000.0,
            "expected 1..100000 frames/s");
   r.seconds("alarm_hold_bus_babbler_s", n.babbler.hold_ns);
+  r.number("frame_loss_max_ratio", n.frame_loss.max_loss_ratio, 1e-4, 0.5,
+           "expected 0.0001..0.5 (a share of the frames)");
+  r.seconds("frame_loss_window_s", n.frame_loss.window_ns);
+  double min_frames = n.frame_loss.min_frames;
+  r.number("frame_loss_min_frames", min_frames, 1.0, 100000.0, "expected 1..100000 frames");
+  n.frame_loss.min_frames = static_cast<std::uint32_t>(min_frames);
+  r.seconds("alarm_hold_frame_loss_s", n.frame_loss.hold_ns);
   double lag_s = static_cast<double>(n.gnss_fix_max_lag_ns) * 1e-9;
   r.number("gnss_fix_max_lag_s", lag_s, 0.0, 60.0, "expected 0..60 s (0: no check)");
   n.gnss_fix_max_lag_ns = static_cast<TimeNs>(std::llround(lag_s * 1e9));

@@ -411,11 +411,13 @@ Status control_filters(dp::hal::SocketCanConfig& c, bool pair) {
     return Status::kCapacityExceeded;
   }
   // A redundant pair: the peer's frames 0x180-0x18F (its state 0x18A/0x18B, and what only the
-  // active one sends: a standby follows their counters and takes DpDatum) and the states'
-  // authenticators 0x58A-0x58B.
+  // active one sends: a standby follows their counters and takes DpDatum) and the
+  // authenticators 0x588-0x58B (DpDatumAuth 0x589, the states' 0x58A-0x58B; 0x588 is unused).
   static_assert(dp::protocol::kIdDpRedundancyBase + 1U <= dp::protocol::kIdDpStatus + 0xFU);
+  static_assert((dp::protocol::kIdDpDatum & ~0x3U) == (dp::protocol::kIdDpRedundancyBase & ~0x3U),
+                "one mask covers DpDatumAuth and the states' authenticators");
   if (pair && (add(c, dp::protocol::kIdDpStatus, 0x7F0U, false) != Status::kOk ||
-               add(c, dp::protocol::kIdDpRedundancyBase + dp::protocol::kIdAuthOffset, 0x7FEU,
+               add(c, (dp::protocol::kIdDpDatum & ~0x3U) + dp::protocol::kIdAuthOffset, 0x7FCU,
                    false) != Status::kOk)) {
     return Status::kCapacityExceeded;
   }
@@ -499,6 +501,9 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
     std::printf("babbler.%s.windows %u\nbabbler.%s.flooded %u\nbabbler.%s.stale %u\n", name,
                 bc.counters().windows.value(), name, bc.counters().flooded.value(), name,
                 bc.counters().stale.value());
+    const dp::app::FrameLossCheck& fl = n.frame_loss(bus);
+    std::printf("frame_loss.%s.judged %u\nframe_loss.%s.lossy %u\n", name,
+                fl.counters().judged.value(), name, fl.counters().lossy.value());
   }
   if (n.config().redundancy.enabled) {
     const dp::app::RedundancyCounters& rc = n.redundancy().counters();
@@ -521,20 +526,26 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
     line("redundancy", "peer_unauthenticated", pa.unauthenticated);
   }
   line("auth", "signer_ahead_of_clock", n.thruster_signer().ahead_of_clock());
-  // Every secured frame of the panel, once (issue 16): data frames are authentic,
-  // unauthenticated or still held; authenticators authentic or one of the rejections.
+  // Every secured frame of the panel (and of a pair's peer), once (issue 16): data frames are
+  // authentic, unauthenticated or still held; authenticators authentic or one of the rejections.
+  const auto streams = [](const dp::security::AuthVerifier& av) noexcept {
+    for (std::size_t k = 0U; k < av.stream_count(); ++k) {
+      const dp::protocol::MessageSpec* m = dp::protocol::match_frame(av.data_id(k), false);
+      const char* name = m != nullptr ? m->name : "unknown";
+      const dp::security::AuthStreamCounters& a = av.counters(k);
+      std::printf(
+          "auth.%s.data_frames %u\nauth.%s.auth_frames %u\nauth.%s.authentic %u\n"
+          "auth.%s.unauthenticated %u\nauth.%s.mac_mismatch %u\nauth.%s.replayed %u\n"
+          "auth.%s.stale %u\nauth.%s.orphan %u\nauth.%s.wrong_length %u\n",
+          name, a.data_frames.value(), name, a.auth_frames.value(), name, a.authentic.value(), name,
+          a.unauthenticated.value(), name, a.mac_mismatch.value(), name, a.replayed.value(), name,
+          a.stale.value(), name, a.orphan.value(), name, a.wrong_length.value());
+    }
+  };
   const dp::security::AuthVerifier& av = n.operator_auth();
-  for (std::size_t k = 0U; k < av.stream_count(); ++k) {
-    const dp::protocol::MessageSpec* m = dp::protocol::match_frame(av.data_id(k), false);
-    const char* name = m != nullptr ? m->name : "unknown";
-    const dp::security::AuthStreamCounters& a = av.counters(k);
-    std::printf(
-        "auth.%s.data_frames %u\nauth.%s.auth_frames %u\nauth.%s.authentic %u\n"
-        "auth.%s.unauthenticated %u\nauth.%s.mac_mismatch %u\nauth.%s.replayed %u\n"
-        "auth.%s.stale %u\nauth.%s.orphan %u\nauth.%s.wrong_length %u\n",
-        name, a.data_frames.value(), name, a.auth_frames.value(), name, a.authentic.value(), name,
-        a.unauthenticated.value(), name, a.mac_mismatch.value(), name, a.replayed.value(), name,
-        a.stale.value(), name, a.orphan.value(), name, a.wrong_length.value());
+  streams(av);
+  if (n.config().redundancy.enabled) {
+    streams(n.peer_auth());  // the peer's state and its DpDatum
   }
   std::printf("auth.pending %zu\n", av.pending());
   const dp::app::AlertCounters& al = n.alerts().counters();
@@ -578,6 +589,10 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   line("decoder", "operator_commands_superseded", d.operator_commands_superseded);
   line("decoder", "gnss_quality", d.gnss_quality);
   line("decoder", "gnss_quality_refused", d.gnss_quality_refused);
+  line("decoder", "sid_received", d.sid_received);
+  line("decoder", "sid_lost", d.sid_lost);
+  line("decoder", "sid_reordered", d.sid_reordered);
+  line("decoder", "sid_resyncs", d.sid_resyncs);
   const dp::protocol::FastPacketCounters& fp = n.decoder().fast_packets().counters();
   line("fast_packet", "frames", fp.frames);
   line("fast_packet", "completed", fp.completed);
@@ -929,6 +944,30 @@ void log_events(const dp::app::DpNode& node) noexcept {
       }
     }
     babbling[b] = bc.babbling();
+  }
+  // A bus losing frames: how much of it (the alert names the bus only), and its peak when over.
+  static std::array<bool, 2> losing{};
+  for (std::size_t b = 0U; b < losing.size(); ++b) {
+    const dp::app::FrameLossCheck& fl =
+        node.frame_loss(b == 0U ? dp::protocol::Bus::kSensor : dp::protocol::Bus::kControl);
+    if (fl.lossy() != losing[b]) {
+      char* text = begin_event(kLogWarning);
+      if (text != nullptr) {
+        const double window_s = static_cast<double>(node.config().frame_loss.window_ns) * 1e-9;
+        commit_event(
+            fl.lossy()
+                ? std::snprintf(
+                      text, kEventTextBytes,
+                      "%s bus: %.1f %% of the sequenced frames lost over %.0f s at %.1f s",
+                      b == 0U ? "sensor" : "control", 100.0 * fl.last_ratio(), window_s,
+                      static_cast<double>(t.time_ns) * 1e-9)
+                : std::snprintf(text, kEventTextBytes,
+                                "%s bus: frame loss over (peak %.1f %% over %.0f s) at %.1f s",
+                                b == 0U ? "sensor" : "control", 100.0 * fl.peak_ratio(), window_s,
+                                static_cast<double>(t.time_ns) * 1e-9));
+      }
+    }
+    losing[b] = fl.lossy();
   }
   // A redundant pair: "role standby at 1.0 s", "role active at 300.4 s" (issue 13).
   static dp::app::RedundancyRole prev_role = dp::app::RedundancyRole::kListening;

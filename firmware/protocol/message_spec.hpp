@@ -95,7 +95,8 @@ inline constexpr std::uint32_t kIdAuthOffset = 0x400U;
 /// The secured streams, numbered as the units of the frame_auth_rejected alert: 0 OperatorCommand,
 /// 1 AlertAcknowledge (the panel's key), 2 the thruster commands ThrusterCommand0..7 (dpfw's key;
 /// one unit for the block, so that an attack on every drive is one alert), 3 a redundant pair's
-/// states DpRedundancyA/B (dpfw's key). The first identifier of unit u. O(1).
+/// frames: its states DpRedundancyA/B and the active one's DpDatum (dpfw's key). The first
+/// identifier of unit u. O(1).
 inline constexpr std::size_t kSecuredStreams = 4U;
 [[nodiscard]] constexpr std::uint32_t secured_identifier(std::size_t unit) noexcept {
   return unit == 0U   ? kIdOperatorCommand

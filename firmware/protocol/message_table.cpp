@@ -283,6 +283,7 @@ constexpr std::array kMessages{
     authenticator("ThrusterCommandAuth5", kIdThrusterCommandBase + 5U),
     authenticator("ThrusterCommandAuth6", kIdThrusterCommandBase + 6U),
     authenticator("ThrusterCommandAuth7", kIdThrusterCommandBase + 7U),
+    authenticator("DpDatumAuth", kIdDpDatum, 1000),
     authenticator("DpRedundancyAuthA", kIdDpRedundancyBase + 0U),
     authenticator("DpRedundancyAuthB", kIdDpRedundancyBase + 1U),
     heartbeat("HeartbeatDpfw", kNodeDpfw),

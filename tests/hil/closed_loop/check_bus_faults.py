@@ -17,12 +17,17 @@ failure), from the plant's truth (OUT_DIR/plant/truth.csv), its bus recording an
 - dpfw's loop kept its timing through all of it (loop.overruns 0), the babbler's flood included;
 - the babbler raises bus_babbler (control bus) once, within 2.5 s, and dpfw logs its identifier
   (its bus monitor reads every frame on a socket of its own).
+- one fault, one alert (issue 13), from dpfw's alert log, from the fault's start to 5 s after
+  it cleared: at most one alert, and only the fault's own (EXPECTED_ALERTS): a loss raises its
+  bus's frame-loss alarm (sensor_bus_frame_loss, control_bus_frame_loss: firmware/app/
+  frame_loss_check.hpp) within LOSS_RAISE_S, and the timeouts of the sensors and thrusters that
+  lost a few frames in a row are part of it; a delay with jitter (reordering) raises nothing (a
+  late frame fills its gap); a 1 % corruption may raise its bus's frame-loss alarm (a corrupted
+  frame fails its check and is a lost one) or nothing.
 Printed per fault: the alarms that rose while it lasted (and up to 5 s after) with their rising
 edges, the changes to DP degraded, the largest excursion meanwhile; for the babbler, how many of
 its frames the bus carried and how many reached dpfw's decoder (its kernel acceptance filters
-pass only the identifiers it reads). Printed, not asserted: issue 13's "one fault, one alert" per
-fault, from dpfw's alert log (GOAL line, met or NOT MET: netem draws its losses at random, so a
-heavy loss of a slow sensor's frames may or may not time it out in a given run).
+pass only the identifiers it reads).
 """
 import argparse
 import os
@@ -43,6 +48,30 @@ DOWN_RAISE_S = 1.0
 DOWN_CLEAR_S = 5.0
 BABBLER_RAISE_S = 2.5  # the monitor's 1 s window, the next one complete, and the cycle
 BUS_ALARM = {"sensor_bus": "sensor_bus_down", "control_bus": "control_bus_down"}
+LOSS_ALARM = {"sensor_bus": "sensor_bus_frame_loss", "control_bus": "control_bus_frame_loss"}
+# A loss of 10 % or more: the frame-loss check's 3 % of its 5 s window (firmware/config/
+# dpfw_defaults.json frame_loss_*) passes within about 1.6 s; its lost SIDs count 8 frames late.
+LOSS_RAISE_S = 3.0
+
+
+def expected_alerts(fault):
+    """(alerts allowed, alert required or None) for one bus fault: one fault, one alert."""
+    unit, kind = fault["unit"], fault["kind"]
+    if kind == "frame_loss":
+        return {LOSS_ALARM[unit]}, LOSS_ALARM[unit]
+    if kind == "frame_corrupt":
+        # vcan has no CAN CRC: a corrupted frame arrives. One that fails its E2E check is a lost
+        # frame (the frame-loss alarm if enough of them); a corrupted authenticated frame
+        # (OperatorCommand or its authenticator) fails its MAC, which dpfw cannot tell from a
+        # forgery and must not hide: frame_auth_rejected. On a real bus the CRC drops both.
+        if unit == "control_bus":
+            return {LOSS_ALARM[unit], "frame_auth_rejected"}, None
+        return {LOSS_ALARM[unit]}, None
+    if kind == "interface_down":
+        return {BUS_ALARM[unit]}, BUS_ALARM[unit]
+    if kind == "babbler":
+        return {"bus_babbler"}, "bus_babbler"
+    return set(), None  # frame_delay
 
 
 def main():
@@ -117,10 +146,21 @@ def main():
                   i, fa["unit"], fa["kind"], t0, t1,
                   ",".join("%s x%d" % kv for kv in edges.items()) or "none", degraded,
                   float(pos[w].max()), float(head[w].max())))
-        alerts = [n for x, n in alert_log if t0 - ALIGN_S <= x <= t1 + 5.0]
-        print("GOAL fault[%d] %s %s: at most one alert: %s (%d raised: %s)" % (
-            i, fa["unit"], fa["kind"], "met" if len(alerts) <= 1 else "NOT MET", len(alerts),
-            ", ".join(alerts) or "none"))
+        raised = [(x, n) for x, n in alert_log if t0 - ALIGN_S <= x <= t1 + 5.0]
+        alerts = [n for _, n in raised]
+        allowed, required = expected_alerts(fa)
+        names = [n.split(" (")[0] for n in alerts]
+        print("fault[%d] %s %s: %d alert(s): %s" % (
+            i, fa["unit"], fa["kind"], len(alerts),
+            ", ".join("%s at +%.2f s" % (n, x - t0) for x, n in raised) or "none"))
+        check(len(alerts) <= 1 and set(names) <= allowed,
+              "fault[%d] %s %s: one fault, at most one alert, its own (%s)" % (
+                  i, fa["unit"], fa["kind"], ", ".join(sorted(allowed)) or "none"))
+        if required is not None and fa["kind"] == "frame_loss":
+            late = [x - t0 for x, n in raised if n.split(" (")[0] == required]
+            check(len(late) == 1 and late[0] <= LOSS_RAISE_S,
+                  "fault[%d] %s %s: %s raised within %.0f s" % (
+                      i, fa["unit"], fa["kind"], required, LOSS_RAISE_S))
         if fa["kind"] == "interface_down":
             bit = 1 << ALARMS.index(BUS_ALARM[fa["unit"]])
             up = [x for x, v in zip(dt, alarms) if x >= t0 - ALIGN_S and (v & bit)]
@@ -168,7 +208,15 @@ def main():
         ident = re.findall(r"control bus: identifier (0x[0-9A-F]+) sends (\d+) frames/s", text)
         print("dpfw logged: %s" % (", ".join("%s at %s frames/s" % m for m in ident) or "nothing"))
         check(any(int(m[0], 16) in ids for m in ident), "dpfw logged the babbling identifier")
+    with open(os.path.join(a.out_dir, "dpfw.out")) as f:
+        for line in f:
+            if "frames lost over" in line or "frame loss over" in line:
+                print(line.rstrip())
     c = dpfw_counters(a.out_dir)
+    print("dpfw: decoder.sid_received %d, decoder.sid_lost %d, decoder.sid_reordered %d, "
+          "decoder.sid_resyncs %d" % tuple(c.get(k, -1) for k in (
+              "decoder.sid_received", "decoder.sid_lost", "decoder.sid_reordered",
+              "decoder.sid_resyncs")))
     print("dpfw: decoder.unknown_id %d, decoder.e2e_rejected %d, decoder.wrong_length %d, "
           "control_bus.rx_kernel_drops %d, control_bus.tx_expired %d, loop.cycles %d, "
           "loop.overruns %d" % tuple(c.get(k, -1) for k in (

@@ -28,6 +28,11 @@ and the dpfw logs:
 - roles in the logs: B "role active" after A's kill, A (restarted) "role standby" and later
   "role active", B "role standby" after its stop, then B active and A standby to the end; A
   (restarted) logs "health degraded" and later "health full";
+- the pair's frames authenticated: every instance verified the DpDatum its active peer sent
+  (DpDatumAuth; at least one each), none failed its MAC, was replayed or came without its
+  authenticator but after a stop (stale ones then are the backlog), and no instance raised
+  frame_auth_rejected (the run has no attacker) or a bus frame-loss alarm (no bus loses frames:
+  what B's stop lost is its own);
 - the ship held: within 5 m and 3 deg of the setpoint from the engage to the end.
 """
 import argparse
@@ -213,6 +218,21 @@ def main():
     h = health.findall(out_a2)
     check("degraded" in h and h[-1:] == ["full"],
           "A restarted: health degraded (its sensor interface down), full again at the end")
+
+    # The pair's own frames, verified (issue 13: the datum a standby takes is authenticated).
+    for name, out in (("A", out_a), ("B", out_b), ("A restarted", out_a2)):
+        n = {k: int(v) for k, v in re.findall(r"^auth\.DpDatum\.(\w+) (\d+)$", out, re.M)}
+        print("%s: DpDatum %s" % (name, ", ".join("%s %d" % kv for kv in n.items()) or "none"))
+        if name != "A":  # A commanded until its kill: it never was a standby
+            check(n.get("authentic", 0) > 0, "%s verified its active peer's DpDatum" % name)
+        check(n.get("mac_mismatch", 0) + n.get("replayed", 0) + n.get("orphan", 0) == 0,
+              "%s: no DpDatum failed its MAC, was replayed or lacked its data frame" % name)
+        check("alert raised frame_auth_rejected" not in out,
+              "%s raised no frame_auth_rejected" % name)
+        # B's 3 s stop overflowed its own socket, and its 4-bit E2E counters alias the gap:
+        # those losses are its own stall's (cycle_overruns), not a bus's.
+        check("_bus_frame_loss" not in "".join(re.findall(r"alert raised \w+", out)),
+              "%s raised no bus frame-loss alarm (the run loses no frame on a bus)" % name)
 
     t = truth["time_s"]
     win = (t >= t_engage) & (t <= t_engage + a.hold_s)

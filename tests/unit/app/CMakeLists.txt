@@ -10,7 +10,7 @@ dp_add_gtest(app_io_test
 dp_add_gtest(app_node_test
   SOURCES dp_node_test.cpp mode_setpoint_test.cpp controller_registry_test.cpp
           wind_check_test.cpp thruster_monitor_test.cpp attitude_check_test.cpp
-          alert_manager_test.cpp redundancy_test.cpp bus_load_test.cpp
+          alert_manager_test.cpp redundancy_test.cpp bus_load_test.cpp frame_loss_check_test.cpp
   LIBS dp_app_node dp_vessel_default dp_operator dp_alloc_counter
   LABELS unit)
 

@@ -118,6 +118,37 @@ TEST(AlertManager, OneFaultOneAlert) {
   EXPECT_EQ(g.m.counters().aggregated.value(), 6U);
 }
 
+// A bus that loses frames (issue 13): the sensors and thrusters that lose a few frames in a row
+// while it does are part of its alert, the other bus's units are not; the loss itself is part
+// of its bus's down alert.
+TEST(AlertManager, ABusLosingFramesIsTheCauseOfTheTimeoutsBehindIt) {
+  Feed f;
+  f.set(Alarm::kSensorBusFrameLoss, true);
+  f.step();
+  f.set(Alarm::kWindLost, true);
+  f.set_unit(Alarm::kHeadingRefRejected, 1U, true);
+  f.set_unit(Alarm::kThrusterFeedbackLost, 3U, true);  // the control bus: not its consequence
+  f.step();
+  EXPECT_EQ(f.state(Alarm::kSensorBusFrameLoss), AlertState::kActiveUnacknowledged);
+  EXPECT_EQ(f.state(Alarm::kWindLost), AlertState::kNormal);
+  EXPECT_EQ(f.state(Alarm::kHeadingRefRejected, 1U), AlertState::kNormal);
+  EXPECT_EQ(f.state(Alarm::kThrusterFeedbackLost, 3U), AlertState::kActiveUnacknowledged);
+  EXPECT_EQ(f.m.counters().raises.value(), 2U);
+  Feed g;
+  g.set(Alarm::kControlBusFrameLoss, true);
+  g.set(Alarm::kOperatorHeartbeatLost, true);
+  g.set_unit(Alarm::kThrusterFeedbackLost, 0U, true);
+  g.step();
+  EXPECT_EQ(g.m.counters().raises.value(), 1U);
+  EXPECT_EQ(g.state(Alarm::kControlBusFrameLoss), AlertState::kActiveUnacknowledged);
+  Feed h;
+  h.set(Alarm::kSensorBusDown, true);
+  h.set(Alarm::kSensorBusFrameLoss, true);  // the frames lost across the outage
+  h.step();
+  EXPECT_EQ(h.m.counters().raises.value(), 1U);
+  EXPECT_EQ(h.state(Alarm::kSensorBusFrameLoss), AlertState::kNormal);
+}
+
 // The cause hold: consequences that clear within it after their cause cleared are no alerts;
 // one that outlasts it raises then.
 TEST(AlertManager, ACauseHoldsForItsHoldTimeAfterItCleared) {

@@ -1,6 +1,7 @@
 // DpNode over MemoryBus with a frame player: modes, loss reactions, setpoint refusal, zero heap
 // allocations over 10 000 cycles and no NaN in any output frame.
 #include "firmware/app/dp_node.hpp"
+#include "firmware/app/frame_encoder.hpp"
 #include "firmware/protocol/iso_address_claim.hpp"
 #include "tests/unit/app/test_keys.hpp"
 
@@ -376,6 +377,128 @@ TEST(DpNodeTest, ABabblerOnTheControlBusRaisesItsAlarmNamingTheBus) {
   rig.node.set_bus_load(protocol::Bus::kControl, r, rig.now);  // the monitor keeps reporting
   rig.run(4);
   EXPECT_FALSE(rig.alarm(Alarm::kBusBabbler));
+}
+
+// Issue 13: a sensor bus that loses a quarter of its frames (every 4th frame with a SID) is
+// one alert naming the sensor bus, raised within 2 s; a sensor that does not count its SID and
+// a sensor that falls silent are no bus fault.
+TEST(DpNodeTest, ASensorBusLosingFramesIsOneAlertNamingTheBus) {
+  Rig rig;
+  rig.player.counting_sids = true;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(100);
+  EXPECT_FALSE(rig.alarm(Alarm::kSensorBusFrameLoss));
+  EXPECT_GT(rig.node.decoder().counters().sid_received.value(), 400U);
+  EXPECT_EQ(rig.node.decoder().counters().sid_lost.value(), 0U);
+  rig.player.gyro_on = false;  // every gyro silent: their own timeouts, not the bus's
+  rig.run(50);
+  EXPECT_FALSE(rig.alarm(Alarm::kSensorBusFrameLoss));
+  rig.player.gyro_on = true;
+  rig.run(100);
+  rig.player.sensor_drop_every = 4U;
+  int raised_after = -1;
+  for (int i = 0; i < 40 && raised_after < 0; ++i) {
+    rig.run(1);
+    if (rig.alarm(Alarm::kSensorBusFrameLoss)) raised_after = i + 1;
+  }
+  ASSERT_GT(raised_after, 0) << "raised";
+  EXPECT_LE(raised_after, 20) << "within 2 s";
+  EXPECT_FALSE(rig.alarm(Alarm::kControlBusFrameLoss));
+  rig.run(100);
+  EXPECT_NEAR(rig.node.frame_loss(protocol::Bus::kSensor).last_ratio(), 0.25, 0.03);
+  rig.player.sensor_drop_every = 0U;
+  const int clear_cycles = static_cast<int>(
+      (rig.cfg.frame_loss.window_ns + rig.cfg.frame_loss.hold_ns) / rig.cfg.period_ns);
+  rig.run(clear_cycles + 20);
+  EXPECT_FALSE(rig.alarm(Alarm::kSensorBusFrameLoss)) << "cleared after the window and the hold";
+  EXPECT_EQ(rig.node.frame_loss(protocol::Bus::kSensor).counters().lossy.value() > 0U, true);
+}
+
+TEST(DpNodeTest, ASensorThatDoesNotCountItsSidIsNoBusFault) {
+  Rig rig;  // the player's SIDs stay 0, as some devices send them
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.player.sensor_drop_every = 4U;
+  rig.run(200);
+  EXPECT_FALSE(rig.alarm(Alarm::kSensorBusFrameLoss));
+  EXPECT_EQ(rig.node.decoder().counters().sid_received.value(), 0U);
+}
+
+// Issue 13: a control bus that loses every 10th thruster feedback frame (E2E counters) is one
+// alert naming the control bus; the feedback stays valid (gaps inside the E2E max_delta).
+TEST(DpNodeTest, AControlBusLosingFramesIsOneAlertNamingTheBus) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(100);
+  rig.engage_here();
+  rig.run(20);
+  EXPECT_FALSE(rig.alarm(Alarm::kControlBusFrameLoss));
+  rig.player.feedback_drop_every = 10U;
+  rig.run(30);
+  EXPECT_TRUE(rig.alarm(Alarm::kControlBusFrameLoss));
+  EXPECT_FALSE(rig.alarm(Alarm::kSensorBusFrameLoss));
+  EXPECT_FALSE(rig.alarm(Alarm::kThrusterFeedbackLost));
+  EXPECT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+  rig.run(100);
+  EXPECT_NEAR(rig.node.frame_loss(protocol::Bus::kControl).last_ratio(), 0.10, 0.02);
+}
+
+// Issue 13: a redundant pair's standby takes the active one's datum (DpDatum) only when its
+// authenticator (DpDatumAuth, dpfw's key) verifies it; a forged datum moves nothing and raises
+// frame_auth_rejected naming the pair's frames. The test plays the active instance A.
+TEST(DpNodeTest, AStandbyTakesOnlyASignedDatum) {
+  Rig rig;
+  rig.cfg.redundancy.enabled = true;
+  rig.cfg.redundancy.instance = 1U;  // B
+  ASSERT_EQ(rig.init(), Status::kOk);
+  FrameEncoder peer;
+  security::AuthSigner signer;
+  ASSERT_EQ(signer.init(test::test_dpfw_key()), Status::kOk);
+  PeerState a{};
+  a.role = RedundancyRole::kActive;
+  a.health = RedundancyHealth::kFull;
+  auto send_signed = [&](const hal::CanFrame& f) {
+    hal::CanFrame auth{};
+    ASSERT_EQ(signer.sign(f, rig.now, auth), Status::kOk);
+    ASSERT_EQ(rig.player_control.send(f, rig.now + rig.cfg.period_ns), Status::kOk);
+    ASSERT_EQ(rig.player_control.send(auth, rig.now + rig.cfg.period_ns), Status::kOk);
+  };
+  auto a_cycles = [&](int n, const DatumReport* datum, bool sign_datum) {
+    for (int i = 0; i < n; ++i) {
+      hal::CanFrame f{};
+      ASSERT_EQ(peer.redundancy(0U, a, f), Status::kOk);
+      send_signed(f);
+      if (datum != nullptr) {
+        ASSERT_EQ(peer.datum(*datum, f), Status::kOk);
+        if (sign_datum) {
+          send_signed(f);
+        } else {
+          ASSERT_EQ(rig.player_control.send(f, rig.now + rig.cfg.period_ns), Status::kOk);
+        }
+      }
+      rig.cycle();
+    }
+  };
+  a_cycles(40, nullptr, false);
+  ASSERT_EQ(rig.node.redundancy().role(), RedundancyRole::kStandby);
+  const double lat0 = rig.node.telemetry().datum_lat_deg;
+  const double lon0 = rig.node.telemetry().datum_lon_deg;
+  DatumReport signed_datum{};
+  signed_datum.latitude_deg = std::round((lat0 + 0.002) * 1e5) / 1e5;
+  signed_datum.longitude_deg = std::round((lon0 - 0.003) * 1e5) / 1e5;
+  a_cycles(10, &signed_datum, true);
+  EXPECT_NEAR(rig.node.telemetry().datum_lat_deg, signed_datum.latitude_deg, 1e-7);
+  EXPECT_NEAR(rig.node.telemetry().datum_lon_deg, signed_datum.longitude_deg, 1e-7);
+  EXPECT_FALSE(rig.alarm(Alarm::kFrameAuthRejected));
+  DatumReport forged = signed_datum;
+  forged.latitude_deg += 0.01;  // about 1.1 km north
+  a_cycles(20, &forged, false);
+  EXPECT_NEAR(rig.node.telemetry().datum_lat_deg, signed_datum.latitude_deg, 1e-7)
+      << "the forged datum is not taken";
+  ASSERT_TRUE(rig.alarm(Alarm::kFrameAuthRejected));
+  EXPECT_EQ(rig.node.telemetry().alarm_units[static_cast<std::size_t>(Alarm::kFrameAuthRejected)],
+            1U << 3U)
+      << "unit 3: the pair's frames";
+  EXPECT_EQ(rig.node.redundancy().role(), RedundancyRole::kStandby);
 }
 
 // Issue 18: the observer's bias reaches the panel once per second (the station's current arrow).

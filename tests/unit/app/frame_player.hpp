@@ -42,6 +42,13 @@ class FramePlayer {
   bool heartbeat_on{true};
   bool fault_thruster_3{false};
   int stuck_drive{-1};  ///< this drive ignores its commands (stays where it is), silently
+  /// SIDs that count up per stream (heading, rate of turn, attitude, wind), as the plant's
+  /// sensors send them; false: SID 0 always (a device that does not count).
+  bool counting_sids{false};
+  /// A bus that loses frames: every n-th frame with a SID (or every n-th thruster feedback, after
+  /// its E2E counter) is not sent; 0: none lost.
+  std::uint32_t sensor_drop_every{0};
+  std::uint32_t feedback_drop_every{0};
 
   /// Antenna lever arms (body, m) as in paper_ship_76m/estimation.json: each GNSS reports its
   /// own antenna position so that all three agree on the CO.
@@ -153,32 +160,40 @@ class FramePlayer {
     for (std::size_t k = 0; k < 3 && gyro_on; ++k) {
       protocol::Payload p{};
       p.fill(0xFFU);
-      put("VesselHeading", "Sid", 0.0, p);
+      put("VesselHeading", "Sid", sid(k), p);
       put("VesselHeading", "Heading", heading_rad + 3e-4 * noise(), p);
       put("VesselHeading", "Reference", 0.0, p);
-      n += bus.send(nmea(protocol::kPgnVesselHeading, gyro[k], p), deadline) == Status::kOk;
+      if (!drop_sensor()) {
+        n += bus.send(nmea(protocol::kPgnVesselHeading, gyro[k], p), deadline) == Status::kOk;
+      }
       protocol::Payload r{};
       r.fill(0xFFU);
-      put("RateOfTurn", "Sid", 0.0, r);
+      put("RateOfTurn", "Sid", sid(3 + k), r);
       put("RateOfTurn", "Rate", 1e-5 * noise(), r);
-      n += bus.send(nmea(protocol::kPgnRateOfTurn, gyro[k], r), deadline) == Status::kOk;
+      if (!drop_sensor()) {
+        n += bus.send(nmea(protocol::kPgnRateOfTurn, gyro[k], r), deadline) == Status::kOk;
+      }
     }
     if (calls_ % 10 == 0) {
       protocol::Payload p{};
       p.fill(0xFFU);
-      put("Attitude", "Sid", 0.0, p);
+      put("Attitude", "Sid", sid(6), p);
       put("Attitude", "Roll", 0.0005 * noise(), p);
       put("Attitude", "Pitch", 0.0005 * noise(), p);
-      n += bus.send(nmea(protocol::kPgnAttitude, mru, p), deadline) == Status::kOk;
+      if (!drop_sensor()) {
+        n += bus.send(nmea(protocol::kPgnAttitude, mru, p), deadline) == Status::kOk;
+      }
     }
     {
       protocol::Payload p{};
       p.fill(0xFFU);
-      put("WindData", "Sid", 0.0, p);
+      put("WindData", "Sid", sid(7), p);
       put("WindData", "WindSpeed", 8.0 + 0.5 * noise(), p);
       put("WindData", "WindAngle", 0.3, p);
       put("WindData", "Reference", 2.0, p);  // apparent
-      n += bus.send(nmea(protocol::kPgnWindData, wind, p), deadline) == Status::kOk;
+      if (!drop_sensor()) {
+        n += bus.send(nmea(protocol::kPgnWindData, wind, p), deadline) == Status::kOk;
+      }
     }
     ++calls_;
     return n;
@@ -206,6 +221,9 @@ class FramePlayer {
       f.id = static_cast<std::uint32_t>(protocol::kIdThrusterFeedbackBase + k);
       f.dlc = 8U;
       f.data = p;
+      if (feedback_drop_every > 0U && ++feedback_seen_ % feedback_drop_every == 0U) {
+        continue;  // lost on the bus, after its counter
+      }
       n += bus.send(f, deadline) == Status::kOk;
     }
     if (heartbeat_on && control_calls_ % 10 == 0) {
@@ -218,6 +236,17 @@ class FramePlayer {
   }
 
  private:
+  /// The next SID of stream k (0 with counting_sids off).
+  double sid(std::size_t k) {
+    if (!counting_sids) return 0.0;
+    const std::uint32_t v = sids_[k];
+    sids_[k] = (v + 1U) % 253U;
+    return static_cast<double>(v);
+  }
+  bool drop_sensor() { return sensor_drop_every > 0U && ++sensor_seen_ % sensor_drop_every == 0U; }
+  std::array<std::uint32_t, 8> sids_{};
+  std::uint32_t sensor_seen_{0};
+  std::uint32_t feedback_seen_{0};
   struct Drive {
     double time_constant_s{2.0};
     double rate_ratio_per_s{0.2};
