@@ -45,6 +45,10 @@ struct Case {
   /// What the operator panel saw rise from the first event on (DpAlertEvent frames, in order,
   /// "name (unit)"): one per fault.
   std::vector<std::string> panel;
+  /// The heading held (start and setpoint, rad); 0: the scenario's (north).
+  double heading_rad{0.0};
+  /// The standby never resynchronises to the active one (its setpoint, datum and mode agree).
+  bool no_resync{false};
 };
 
 void PrintTo(const Case& c, std::ostream* os) {
@@ -72,6 +76,11 @@ Outcome run_case(const Case& c) {
   SilScenario sc = std::move(loaded).value();
   EXPECT_TRUE(sc.redundant_pair);
   sc.controller_events = c.events;
+  if (c.heading_rad != 0.0) {
+    sc.start[2] = c.heading_rad;
+    sc.target[2] = c.heading_rad;
+    sc.plant.plant.initial.eta[5] = c.heading_rad;
+  }
   resolve_firmware_default(sc);
   Outcome o;
   o.rec = run_dpnode(sc, sc.controller, nullptr, o.info, {});
@@ -148,6 +157,9 @@ TEST_P(RedundantPair, OneCommandsTakeoverIsBumplessAndTheShipHolds) {
       static_cast<unsigned long long>(info.peer_resyncs[1]), list.empty() ? "none" : list.c_str());
   EXPECT_LE(excursion_m, 5.0) << c.name;
   EXPECT_LE(heading_deg, 3.0) << c.name;
+  if (c.no_resync) {
+    EXPECT_EQ(info.peer_resyncs[1], 0U) << c.name << ": B resynchronised to A";
+  }
   EXPECT_EQ(raised, c.alerts) << c.name << ": " << list;
   // What the bridge was told: the panel's alert rises from the first event on.
   std::vector<std::string> panel;
@@ -229,6 +241,18 @@ INSTANTIATE_TEST_SUITE_P(
              0,
              {"B controller_takeover", "A controller_takeover"},
              {"controller_takeover (controller A)", "controller_takeover (controller B)"}},
+        // A heading off the DpRedundancy frame's 2e-4 rad grid (0.45 of a step: 0.9e-4 rad off
+        // the value B decodes): B follows A without resynchronising (the tolerance is 0.6 of a
+        // step, c7cf8d9; at 6e-5 rad B took the rounded value), and after A's kill holds A's
+        // setpoint (the step assertions above).
+        Case{"off_grid_heading_kill_active",
+             {kill(0U, 300.0)},
+             1,
+             1,
+             {"B controller_takeover"},
+             {"controller_takeover (controller A)"},
+             2618.45 * 2e-4,
+             true},
         // The active one faulty while it still talks: its own sensor bus interface fails for a
         // minute (dead reckoning in A, every reference in B). B, healthier, takes over within
         // 0.4 s; A comes back as a full standby and B keeps the drives. The panel hears A's
