@@ -823,16 +823,20 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
   std::uint32_t sent = 0U;
   hal::CanFrame f{};
   auto send = [&](Status encoded) noexcept { return send_control(encoded, f, deadline, sent); };
-  if (cfg_.redundancy.enabled) {
-    // Every cycle, whatever the role, signed: the peer acts on it (a forged state could make
-    // the active one yield).
-    const Status encoded = encoder_.redundancy(cfg_.redundancy.instance, outputs_.redundancy, f);
+  // f, then its authenticator, signed at the cycle's freshness time (read once, in
+  // take_snapshot); true when both went out. The receiver acts on the pair only.
+  auto send_signed = [&](Status encoded) noexcept {
     hal::CanFrame auth{};
     if (encoded == Status::kOk && dpfw_signer_.sign(f, freshness_now_ns_, auth) != Status::kOk) {
       counters_.auth_sign_failures.increment();
-    } else if (send(encoded)) {
-      (void)send_control(Status::kOk, auth, deadline, sent);
+      return false;
     }
+    return send(encoded) && send_control(Status::kOk, auth, deadline, sent);
+  };
+  if (cfg_.redundancy.enabled) {
+    // Every cycle, whatever the role, signed: the peer acts on it (a forged state could make
+    // the active one yield).
+    (void)send_signed(encoder_.redundancy(cfg_.redundancy.instance, outputs_.redundancy, f));
     commanding_ = arbiter_.role() == RedundancyRole::kActive;
     if (!commanding_) {
       // Listening or standby: nothing else goes out on the control bus (the active one's
@@ -851,15 +855,7 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
     }
   }
   for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
-    // Each command is followed by its authenticator; the drive acts on the pair only. Signed at
-    // the cycle's freshness time (read once, in take_snapshot).
-    const Status encoded = encoder_.thruster_command(k, outputs_.thruster[k], f);
-    hal::CanFrame auth{};
-    if (encoded == Status::kOk && dpfw_signer_.sign(f, freshness_now_ns_, auth) != Status::kOk) {
-      counters_.auth_sign_failures.increment();
-      continue;
-    }
-    if (send(encoded) && send_control(Status::kOk, auth, deadline, sent)) {
+    if (send_signed(encoder_.thruster_command(k, outputs_.thruster[k], f))) {
       sent_thruster_[k] = outputs_.thruster[k];  // a refused frame: the drive keeps the last one
     }
   }
@@ -875,15 +871,7 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
   if (version_countdown_ == 0U || outputs_.datum_moved) {
     // 1 Hz, and in the cycle the datum moved; a pair's active one signs it for its standby.
     const Status encoded = encoder_.datum(outputs_.datum, f);
-    hal::CanFrame auth{};
-    if (!cfg_.redundancy.enabled) {
-      send(encoded);
-    } else if (encoded == Status::kOk &&
-               dpfw_signer_.sign(f, freshness_now_ns_, auth) != Status::kOk) {
-      counters_.auth_sign_failures.increment();
-    } else if (send(encoded)) {
-      (void)send_control(Status::kOk, auth, deadline, sent);
-    }
+    (void)(cfg_.redundancy.enabled ? send_signed(encoded) : send(encoded));
   }
   if (version_countdown_ == 0U) {
     send(encoder_.version(version_, f));
