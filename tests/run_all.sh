@@ -44,9 +44,9 @@ run_phase() {
   rc=$?
   local dt=$(( $(now) - t0 ))
   if [[ $rc -eq 0 ]]; then
-    summary+=("$(printf '%-8s %5ss  ok' "$name" "$dt")")
+    summary+=("$(printf '%-8s %5ss  ok  (%s GB free)' "$name" "$dt" "$(free_gb)")")
   else
-    summary+=("$(printf '%-8s %5ss  FAILED (exit %s)' "$name" "$dt" "$rc")")
+    summary+=("$(printf '%-8s %5ss  FAILED (exit %s)  (%s GB free)' "$name" "$dt" "$rc" "$(free_gb)")")
     failed_phases=$((failed_phases + 1))
   fi
   return 0
@@ -99,6 +99,15 @@ phase_armhf() {
   fi
 }
 
+# Free disk where the builds go: a full disk fails a phase with "No space left on device" in
+# the middle of a compile (seen in CI on 2026-12-24, asan and both cross phases). The builds
+# take about 9 GB with ccache's own (measured 2026-12-24), so below 12 GB this says so at once.
+free_gb() { df -Pk "$src" | awk 'NR==2 {printf "%d", $4 / 1048576}'; }
+echo "disk: $(free_gb) GB free on $(df -P "$src" | awk 'NR==2 {print $6}') for $src"
+if [[ $(free_gb) -lt 12 ]]; then
+  echo "disk: WARNING under 12 GB free; the builds need about 9 GB and may fail for space" >&2
+fi
+
 t_start=$(now)
 run_phase setup phase_setup
 if [[ $failed_phases -ne 0 ]]; then
@@ -118,5 +127,6 @@ echo
 echo "=================== summary ==================="
 printf '%s\n' "${summary[@]}"
 echo "total wall time: $(( $(now) - t_start )) s"
+echo "disk: build/ $(du -sh build 2>/dev/null | cut -f1), $(free_gb) GB free at the end"
 echo "$total_pass passed, $total_fail failed"
 [[ $failed_phases -eq 0 && $total_fail -eq 0 ]]

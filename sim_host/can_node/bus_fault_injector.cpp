@@ -93,6 +93,12 @@ std::vector<std::string> netem_args(const Fault& f, const std::string& dev) {
 
 }  // namespace
 
+double BusFaultInjector::held_until_s(const Fault& f) {
+  return f.kind == FaultKind::kFrameDelay
+             ? f.end_s() + (f.bus.delay_ms + f.bus.jitter_ms) / 1000.0 + kDrainMargin_s
+             : f.end_s();
+}
+
 BusFaultInjector::BusFaultInjector(const faults::FaultTimeline& timeline,
                                    std::string sensor_interface, std::string control_interface)
     : timeline_(timeline),
@@ -107,7 +113,7 @@ BusFaultInjector::BusFaultInjector(const faults::FaultTimeline& timeline,
     for (std::size_t y = x + 1U; y < faults_.size(); ++y) {
       const Fault& a = timeline_.faults[faults_[x].index];
       const Fault& b = timeline_.faults[faults_[y].index];
-      const bool overlap = a.start_s < b.end_s() && b.start_s < a.end_s();
+      const bool overlap = a.start_s < held_until_s(b) && b.start_s < held_until_s(a);
       const bool clash = (uses_qdisc(a.kind) && uses_qdisc(b.kind)) ||
                          a.kind == FaultKind::kInterfaceDown || b.kind == FaultKind::kInterfaceDown;
       if (a.unit.kind == b.unit.kind && overlap && clash) {
@@ -123,7 +129,10 @@ BusFaultInjector::BusFaultInjector(const faults::FaultTimeline& timeline,
 BusFaultInjector::~BusFaultInjector() {
   for (Active& a : faults_) {
     if (a.started && !a.cleared) {
-      (void)clear(a, -1.0);
+      (void)clear(a, -1.0);  // t < 0: at once, no drain
+    }
+    if (a.remove_at_s >= 0.0) {
+      (void)run(remove_argv(a));
     }
   }
 }
@@ -170,11 +179,28 @@ std::string BusFaultInjector::clear(Active& a, double t_s) {
     events_.push_back({t_s, a.index, false, "kill cangen"});
     return "";
   }
-  const std::vector<std::string> argv =
-      uses_qdisc(f.kind) ? std::vector<std::string>{"tc", "qdisc", "del", "dev", dev, "root"}
-                         : std::vector<std::string>{"ip", "link", "set", dev, "up"};
-  events_.push_back({t_s, a.index, false, joined(argv)});
-  return run(argv);
+  if (f.kind == FaultKind::kFrameDelay && t_s >= 0.0) {
+    // Deleting a netem qdisc frees the frames it still holds: the end of a delay would be a
+    // loss of up to (delay + jitter) of traffic, which dpfw rightly counts (a CI run raised
+    // sensor_bus_frame_loss 0.8 s after a 100 +- 50 ms delay was deleted). So the delay goes
+    // to zero first, the queue drains on its own schedule, and the qdisc goes when it is empty.
+    const std::vector<std::string> argv{"tc",   "qdisc", "change", "dev", dev,
+                                        "root", "netem", "delay",  "0ms"};
+    a.remove_at_s = t_s + (held_until_s(f) - f.end_s());
+    events_.push_back({t_s, a.index, false,
+                       joined(argv) + "; tc qdisc del dev " + dev + " root at +" +
+                           number(a.remove_at_s - t_s) + " s"});
+    return run(argv);
+  }
+  events_.push_back({t_s, a.index, false, joined(remove_argv(a))});
+  return run(remove_argv(a));
+}
+
+std::vector<std::string> BusFaultInjector::remove_argv(const Active& a) const {
+  const Fault& f = timeline_.faults[a.index];
+  const std::string& dev = interface_of(f);
+  return uses_qdisc(f.kind) ? std::vector<std::string>{"tc", "qdisc", "del", "dev", dev, "root"}
+                            : std::vector<std::string>{"ip", "link", "set", dev, "up"};
 }
 
 std::string BusFaultInjector::poll(double t_s) {
@@ -187,6 +213,12 @@ std::string BusFaultInjector::poll(double t_s) {
     }
     if (a.started && !a.cleared && t_s >= f.end_s()) {
       if (std::string e = clear(a, t_s); !e.empty()) {
+        return f.label + ": " + e;
+      }
+    }
+    if (a.remove_at_s >= 0.0 && t_s >= a.remove_at_s) {
+      a.remove_at_s = -1.0;
+      if (std::string e = run(remove_argv(a)); !e.empty()) {
         return f.label + ": " + e;
       }
     }

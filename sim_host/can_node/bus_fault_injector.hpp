@@ -6,6 +6,8 @@
 //
 // A fault that cannot be applied or removed (tool missing, not permitted) is an error the run
 // stops on: an injection that silently did not happen would let a test pass for nothing.
+// A delay ends with its delay set to zero, and its qdisc is deleted once the frames it held have
+// gone out (deleting it at once would drop them: a loss the fault did not ask for).
 // Bus faults on one bus must not overlap in time when both use the interface's qdisc (one
 // netem per interface), and no other fault may overlap an interface_down; refused at
 // construction. O(faults) per poll.
@@ -53,7 +55,12 @@ class BusFaultInjector {
     bool started{false};
     bool cleared{false};
     pid_t babbler{-1};
+    double remove_at_s{-1.0};  ///< a cleared delay's qdisc, deleted once drained; < 0: none
   };
+  static constexpr double kDrainMargin_s = 1.0;  ///< beyond the longest delay a frame got
+  [[nodiscard]] std::vector<std::string> remove_argv(const Active& a) const;
+  /// Plant time until which `f` holds its interface (a delay: until its queue drained).
+  [[nodiscard]] static double held_until_s(const faults::Fault& f);
   [[nodiscard]] const std::string& interface_of(const faults::Fault& f) const;
   [[nodiscard]] std::string start(Active& a, double t_s);
   [[nodiscard]] std::string clear(Active& a, double t_s);
