@@ -112,7 +112,9 @@ Status validate_node_config(const DpNodeConfig& cfg, const char** field) noexcep
   }
   // The keys are not checked here: they are the ship's, not the configuration's (a vessel
   // package is validated without them); init() refuses a node without them.
-  if (cfg.security.verifier.window_ms <= 0 || cfg.security.verifier.pair_timeout_ns <= 0) {
+  if (cfg.security.verifier.window_ms <= 0 || cfg.security.verifier.pair_timeout_ns <= 0 ||
+      cfg.security.verifier.fresh_pair_ns <= 0 ||
+      cfg.security.verifier.fresh_pair_ns > cfg.security.verifier.pair_timeout_ns) {
     return fail("security.verifier");
   }
   if (cfg.estimator.position_count > kMaxPositionRefs ||

@@ -87,6 +87,7 @@ Status default_node_settings(DpNodeConfig& out) noexcept {
   c.security.verifier.window_ms =
       static_cast<std::int64_t>(std::llround(fw::auth_freshness_window_s_value * 1e3));
   c.security.verifier.pair_timeout_ns = seconds(fw::auth_pair_timeout_s_value);
+  c.security.verifier.fresh_pair_ns = seconds(fw::auth_fresh_pair_s_value);
   apply_control_period(c);
   out = c;
   return Status::kOk;

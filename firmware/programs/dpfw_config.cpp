@@ -208,7 +208,7 @@ struct Reader {
 };
 
 // Sensor source fields come from the sensor registry (app::SensorDevice::config_key).
-constexpr std::array<const char*, 74> kKnownFields{"name",
+constexpr std::array<const char*, 75> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -263,6 +263,7 @@ constexpr std::array<const char*, 74> kKnownFields{"name",
                                                    "alarm_hold_bus_down_s",
                                                    "auth_freshness_window_s",
                                                    "auth_pair_timeout_s",
+                                                   "auth_fresh_pair_s",
                                                    "saturation_shortfall_ratio",
                                                    "alarm_delay_consequence_s",
                                                    "alarm_delay_standby_degraded_s",
@@ -469,6 +470,7 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   r.number("auth_freshness_window_s", window_s, 0.001, 3600.0, "expected 0.001..3600 s");
   n.security.verifier.window_ms = static_cast<std::int64_t>(std::llround(window_s * 1e3));
   r.seconds("auth_pair_timeout_s", n.security.verifier.pair_timeout_ns);
+  r.seconds("auth_fresh_pair_s", n.security.verifier.fresh_pair_ns);
   r.seconds("alarm_delay_consequence_s", n.alarm_settings.consequence_ns);
   r.seconds("alarm_delay_standby_degraded_s", n.alarm_settings.standby_degraded_ns);
   double overrun_count = n.alarm_settings.overrun_count;

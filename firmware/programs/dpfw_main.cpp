@@ -536,10 +536,12 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
       std::printf(
           "auth.%s.data_frames %u\nauth.%s.auth_frames %u\nauth.%s.authentic %u\n"
           "auth.%s.unauthenticated %u\nauth.%s.mac_mismatch %u\nauth.%s.replayed %u\n"
-          "auth.%s.stale %u\nauth.%s.orphan %u\nauth.%s.wrong_length %u\n",
+          "auth.%s.stale %u\nauth.%s.orphan %u\nauth.%s.wrong_length %u\nauth.%s.reordered %u\n"
+          "auth.%s.unpaired_flags %u\n",
           name, a.data_frames.value(), name, a.auth_frames.value(), name, a.authentic.value(), name,
           a.unauthenticated.value(), name, a.mac_mismatch.value(), name, a.replayed.value(), name,
-          a.stale.value(), name, a.orphan.value(), name, a.wrong_length.value());
+          a.stale.value(), name, a.orphan.value(), name, a.wrong_length.value(), name,
+          a.reordered.value(), name, a.unpaired_flags.value());
     }
   };
   const dp::security::AuthVerifier& av = n.operator_auth();
@@ -547,7 +549,8 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   if (n.config().redundancy.enabled) {
     streams(n.peer_auth());  // the peer's state and its DpDatum
   }
-  std::printf("auth.pending %zu\n", av.pending());
+  std::printf("auth.pending %zu\nauth.pending_authenticators %zu\n", av.pending(),
+              av.pending_authenticators());
   const dp::app::AlertCounters& al = n.alerts().counters();
   line("alerts", "raises", al.raises);
   line("alerts", "acknowledged", al.acknowledged);

@@ -102,7 +102,8 @@ Status AuthSigner::sign(const hal::CanFrame& data, TimeNs clock_ns, hal::CanFram
 Status AuthVerifier::init(const AuthKey& key, std::span<const std::uint32_t> data_ids,
                           const AuthVerifierConfig& config) noexcept {
   if (!key_provisioned(key) || data_ids.empty() || data_ids.size() > kMaxAuthStreams ||
-      config.window_ms <= 0 || config.pair_timeout_ns <= 0) {
+      config.window_ms <= 0 || config.pair_timeout_ns <= 0 || config.fresh_pair_ns <= 0 ||
+      config.fresh_pair_ns > config.pair_timeout_ns) {
     return Status::kInvalidArgument;
   }
   for (std::size_t i = 0; i < data_ids.size(); ++i) {
@@ -144,7 +145,7 @@ AuthVerdict AuthVerifier::on_frame(const hal::CanRxFrame& rx, TimeNs clock_ns,
   const std::uint32_t id = rx.frame.id;
   if (id < kAuthIdOffset) {
     const std::size_t k = stream_of(id);
-    return k < count_ ? on_data(k, rx) : AuthVerdict::kNotSecured;
+    return k < count_ ? on_data(k, rx, out) : AuthVerdict::kNotSecured;
   }
   const std::size_t k = stream_of(id - kAuthIdOffset);
   return k < count_ ? on_auth(k, rx, clock_ns, out) : AuthVerdict::kNotSecured;
@@ -165,9 +166,22 @@ bool AuthVerifier::admit(hal::CanRxFrame& rx, TimeNs clock_ns) noexcept {
   return false;
 }
 
-AuthVerdict AuthVerifier::on_data(std::size_t index, const hal::CanRxFrame& rx) noexcept {
+AuthVerdict AuthVerifier::on_data(std::size_t index, const hal::CanRxFrame& rx,
+                                  hal::CanRxFrame& out) noexcept {
   Stream& s = streams_[index];
   s.counters.data_frames.increment();
+  // Its authenticator came first (a reordering path): verified now, and not held.
+  if (s.held_auth.used && static_cast<std::uint32_t>(auth_tag(
+                              key_, rx.frame, s.held_auth.freshness_ms)) == s.held_auth.mac) {
+    s.held_auth.used = false;
+    if (s.held_auth.freshness_ms <= s.last_ms) {
+      (void)reject(index, s.counters.replayed);
+      unpaired(index, s.counters.unauthenticated);  // its only authenticator was a replay
+      return AuthVerdict::kRejected;
+    }
+    s.counters.reordered.increment();
+    return accept(index, rx, s.held_auth.freshness_ms, out);
+  }
   // Keep the newest kPendingPerStream frames; the oldest one makes room (and was never
   // authenticated: a burst of forged data frames cannot grow the queue).
   Held* slot = nullptr;
@@ -184,7 +198,7 @@ AuthVerdict AuthVerifier::on_data(std::size_t index, const hal::CanRxFrame& rx) 
         slot = &h;
       }
     }
-    (void)reject(index, s.counters.unauthenticated);
+    unpaired(index, s.counters.unauthenticated);
   }
   slot->used = true;
   slot->rx = rx;
@@ -195,6 +209,34 @@ AuthVerdict AuthVerifier::reject(std::size_t index, EventCounter& counter) noexc
   counter.increment();
   rejections_ |= std::uint32_t{1U} << index;
   return AuthVerdict::kRejected;
+}
+
+void AuthVerifier::unpaired(std::size_t index, EventCounter& counter) noexcept {
+  counter.increment();
+  Stream& s = streams_[index];
+  if (++s.unpaired_run >= kUnpairedRunToFlag) {
+    if (s.unpaired_run == kUnpairedRunToFlag) {
+      s.counters.unpaired_flags.increment();
+    }
+    rejections_ |= std::uint32_t{1U} << index;
+  }
+}
+
+AuthVerdict AuthVerifier::accept(std::size_t index, const hal::CanRxFrame& rx, std::uint64_t f,
+                                 hal::CanRxFrame& out) noexcept {
+  Stream& s = streams_[index];
+  s.last_ms = f;
+  out = rx;
+  // Frames held from before the authentic one will never be authenticated: drop them now.
+  for (Held& h : s.held) {
+    if (h.used && h.rx.timestamp_ns < out.timestamp_ns) {
+      h.used = false;
+      unpaired(index, s.counters.unauthenticated);
+    }
+  }
+  s.unpaired_run = 0U;
+  s.counters.authentic.increment();
+  return AuthVerdict::kAuthentic;
 }
 
 AuthVerdict AuthVerifier::on_auth(std::size_t index, const hal::CanRxFrame& rx, TimeNs clock_ns,
@@ -211,13 +253,13 @@ AuthVerdict AuthVerifier::on_auth(std::size_t index, const hal::CanRxFrame& rx, 
     return reject(index, s.counters.stale);
   }
   const std::uint32_t mac = get_le32(rx.frame.data.data() + 4U);
-  bool any_held = false;
+  bool fresh_held = false;  // a data frame this authenticator should have matched
   Held* match = nullptr;
   for (Held& h : s.held) {
     if (!h.used) {
       continue;
     }
-    any_held = true;
+    fresh_held = fresh_held || rx.timestamp_ns - h.rx.timestamp_ns <= config_.fresh_pair_ns;
     // Every held frame is checked (no early exit), so the time taken says nothing about which.
     const bool ok = static_cast<std::uint32_t>(auth_tag(key_, h.rx.frame, f)) == mac;
     // The oldest match: a sender's frames of one identifier pair in order, also when its data
@@ -227,32 +269,36 @@ AuthVerdict AuthVerifier::on_auth(std::size_t index, const hal::CanRxFrame& rx, 
     }
   }
   if (match == nullptr) {
-    return reject(index, any_held ? s.counters.mac_mismatch : s.counters.orphan);
+    if (fresh_held) {
+      return reject(index, s.counters.mac_mismatch);
+    }
+    // Nothing held that it should have matched: its data frame was lost, or is still to come
+    // (a reordered pair). One is kept; an older one kept is an orphan now.
+    if (s.held_auth.used) {
+      unpaired(index, s.counters.orphan);
+    }
+    s.held_auth = HeldAuth{true, rx.timestamp_ns, f, mac};
+    return AuthVerdict::kHeld;
   }
   if (f <= s.last_ms) {
     return reject(index, s.counters.replayed);  // the held frame stays, and times out
   }
-  s.last_ms = f;
-  out = match->rx;
   match->used = false;
-  // Frames held from before the authentic one will never be authenticated: drop them now.
-  for (Held& h : s.held) {
-    if (h.used && h.rx.timestamp_ns < out.timestamp_ns) {
-      h.used = false;
-      (void)reject(index, s.counters.unauthenticated);
-    }
-  }
-  s.counters.authentic.increment();
-  return AuthVerdict::kAuthentic;
+  return accept(index, match->rx, f, out);
 }
 
 void AuthVerifier::poll(TimeNs now_ns) noexcept {
   for (std::size_t k = 0; k < count_; ++k) {
-    for (Held& h : streams_[k].held) {
+    Stream& s = streams_[k];
+    for (Held& h : s.held) {
       if (h.used && now_ns - h.rx.timestamp_ns > config_.pair_timeout_ns) {
         h.used = false;
-        (void)reject(k, streams_[k].counters.unauthenticated);
+        unpaired(k, s.counters.unauthenticated);
       }
+    }
+    if (s.held_auth.used && now_ns - s.held_auth.rx_ns > config_.pair_timeout_ns) {
+      s.held_auth.used = false;
+      unpaired(k, s.counters.orphan);
     }
   }
 }
@@ -269,6 +315,14 @@ std::size_t AuthVerifier::pending() const noexcept {
     for (const Held& h : streams_[k].held) {
       n += h.used ? 1U : 0U;
     }
+  }
+  return n;
+}
+
+std::size_t AuthVerifier::pending_authenticators() const noexcept {
+  std::size_t n = 0U;
+  for (std::size_t k = 0; k < count_; ++k) {
+    n += streams_[k].held_auth.used ? 1U : 0U;
   }
   return n;
 }

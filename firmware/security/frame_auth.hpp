@@ -16,7 +16,18 @@
 // the key passes the 32-bit MAC with probability 2^-32 per try; every try is counted.
 //
 // The authenticator's identifier is higher than the data's, so it never wins arbitration
-// against its own data frame: on any controller the data frame is on the bus first.
+// against its own data frame: on any controller the data frame is on the bus first. A path that
+// delays frames with a jitter (a gateway; netem on vcan in HIL) can still deliver the pair the
+// other way round: an authenticator that matches no held data frame, while none held is fresh
+// (fresh_pair_ns), is kept for the pair timeout and verifies the data frame when it comes.
+//
+// Rejections come in two kinds. Evidence against the frames (a MAC that matches none of the
+// held frames while one is fresh, a replay, a stale or malformed authenticator) is flagged at
+// once (take_rejections). A frame
+// whose partner never came (an orphan authenticator, a data frame that timed out or was pushed
+// out) is what a lossy bus makes too: counted, and flagged only when a stream has
+// kUnpairedRunToFlag of them in a row with no authentic pair between (a sender without the key,
+// or one that never signs); a lossy bus is its frame-loss alarm's, not a forgery.
 #pragma once
 
 #include <array>
@@ -39,6 +50,10 @@ inline constexpr std::uint32_t kAuthIdOffset = 0x400U;  ///< authenticator = dat
 inline constexpr std::size_t kMaxAuthStreams = 10U;     ///< identifiers one verifier checks
 inline constexpr std::size_t kPendingPerStream = 2U;    ///< data frames awaiting authenticator
 inline constexpr std::uint8_t kAuthFrameDlc = 8U;
+/// Unpaired frames in a row on one stream that are flagged: at 10 % frame loss a pair breaks
+/// with p = 0.19, ten in a row with 6e-8 (a 10 Hz stream losing 10 % without end: once in
+/// about 19 days); a stream nobody signs is flagged at its tenth frame.
+inline constexpr std::uint32_t kUnpairedRunToFlag = 10U;
 
 /// False for the all-zero key (never provisioned). O(1).
 [[nodiscard]] bool key_provisioned(const AuthKey& key) noexcept;
@@ -90,20 +105,28 @@ struct AuthVerifierConfig {
   std::int64_t window_ms{2000};
   /// A data frame without its authenticator after this is dropped as unauthenticated.
   TimeNs pair_timeout_ns{200 * kNsPerMs};
+  /// An authenticator that matches none of the held data frames is evidence against them when
+  /// one came within this (a sender's pair is on the bus within a millisecond); when they are
+  /// all older, their own authenticators are overdue (lost) and it is kept as one whose data
+  /// frame was lost or is late. (0, pair_timeout_ns].
+  TimeNs fresh_pair_ns{50 * kNsPerMs};
 };
 
 /// Every frame offered is counted once: data frames as authentic, unauthenticated or (for now)
-/// pending; authenticators as authentic or one of the rejections. Never decrease.
+/// pending; authenticators as authentic, one of the rejections or (for now) held. Never
+/// decrease.
 struct AuthStreamCounters {
   EventCounter data_frames;      ///< data frames offered
   EventCounter auth_frames;      ///< authenticators offered
   EventCounter authentic;        ///< pairs verified: the data frame was passed on
+  EventCounter reordered;        ///< of those, the authenticator came first (kept, then matched)
   EventCounter unauthenticated;  ///< data frames dropped: no valid authenticator in time
   EventCounter mac_mismatch;     ///< authenticator matching no held data frame
   EventCounter replayed;         ///< good MAC, freshness not newer than the last accepted
   EventCounter stale;            ///< freshness outside the window of the receiver's clock
-  EventCounter orphan;           ///< authenticator while no data frame was held
+  EventCounter orphan;           ///< authenticator whose data frame never came in time
   EventCounter wrong_length;     ///< authenticator not 8 bytes, or extended identifier
+  EventCounter unpaired_flags;   ///< times a stream reached kUnpairedRunToFlag in a row
 };
 
 enum class AuthVerdict : std::uint8_t {
@@ -117,13 +140,16 @@ enum class AuthVerdict : std::uint8_t {
 class AuthVerifier {
  public:
   /// kInvalidArgument for an unprovisioned key, no or more than kMaxAuthStreams identifiers, an
-  /// identifier twice or at/above kAuthIdOffset, a window <= 0 or a timeout <= 0.
+  /// identifier twice or at/above kAuthIdOffset, a window <= 0, a timeout <= 0 or a fresh-pair
+  /// time outside (0, timeout].
   /// O(identifiers^2).
   [[nodiscard]] Status init(const AuthKey& key, std::span<const std::uint32_t> data_ids,
                             const AuthVerifierConfig& config) noexcept;
 
   /// Offers one control-bus frame; `clock_ns` is the freshness clock now. On kAuthentic `out`
-  /// holds the verified data frame (with its own receive time). O(streams + pending x dlc).
+  /// holds the verified data frame (with its own receive time): after its authenticator, or
+  /// for a data frame whose authenticator came first. kHeld: a data frame awaiting its
+  /// authenticator, or an authenticator awaiting its data frame. O(streams + pending x dlc).
   [[nodiscard]] AuthVerdict on_frame(const hal::CanRxFrame& rx, TimeNs clock_ns,
                                      hal::CanRxFrame& out) noexcept;
 
@@ -132,10 +158,12 @@ class AuthVerifier {
   /// (counted). O(streams + pending x dlc).
   [[nodiscard]] bool admit(hal::CanRxFrame& rx, TimeNs clock_ns) noexcept;
 
-  /// Once per cycle: drops held data frames older than the pair timeout. O(streams).
+  /// Once per cycle: drops held data frames and authenticators older than the pair timeout.
+  /// O(streams).
   void poll(TimeNs now_ns) noexcept;
 
-  /// Bit k: stream k rejected something since the previous call. O(1).
+  /// Bit k: stream k rejected a frame on evidence, or reached kUnpairedRunToFlag unpaired
+  /// frames in a row, since the previous call (see the file comment). O(1).
   [[nodiscard]] std::uint32_t take_rejections() noexcept;
 
   [[nodiscard]] std::size_t stream_count() const noexcept { return count_; }
@@ -153,23 +181,40 @@ class AuthVerifier {
   }
   /// Data frames held now, over all streams. O(streams).
   [[nodiscard]] std::size_t pending() const noexcept;
+  /// Authenticators held now (came before their data frame), over all streams: at most one
+  /// per stream. O(streams).
+  [[nodiscard]] std::size_t pending_authenticators() const noexcept;
 
  private:
   struct Held {
     bool used{false};
     hal::CanRxFrame rx{};
   };
+  /// An authenticator that came before its data frame: its freshness and MAC.
+  struct HeldAuth {
+    bool used{false};
+    TimeNs rx_ns{0};
+    std::uint64_t freshness_ms{0U};
+    std::uint32_t mac{0U};
+  };
   struct Stream {
     std::uint32_t data_id{0U};
     std::uint64_t last_ms{0U};  ///< newest accepted freshness
     std::array<Held, kPendingPerStream> held{};
+    HeldAuth held_auth{};
+    std::uint32_t unpaired_run{0U};  ///< unpaired frames since the last authentic pair
     AuthStreamCounters counters{};
   };
 
-  AuthVerdict on_data(std::size_t index, const hal::CanRxFrame& rx) noexcept;
+  AuthVerdict on_data(std::size_t index, const hal::CanRxFrame& rx, hal::CanRxFrame& out) noexcept;
   AuthVerdict on_auth(std::size_t index, const hal::CanRxFrame& rx, TimeNs clock_ns,
                       hal::CanRxFrame& out) noexcept;
+  /// A pair verified: `rx` (held data, or just arrived) passes with freshness f. O(pending).
+  AuthVerdict accept(std::size_t index, const hal::CanRxFrame& rx, std::uint64_t f,
+                     hal::CanRxFrame& out) noexcept;
   AuthVerdict reject(std::size_t index, EventCounter& counter) noexcept;
+  /// A frame whose partner never came: counted, flagged only in a run (kUnpairedRunToFlag).
+  void unpaired(std::size_t index, EventCounter& counter) noexcept;
 
   AuthKey key_{};
   AuthVerifierConfig config_{};

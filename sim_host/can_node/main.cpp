@@ -255,9 +255,10 @@ void print_counters(const dp::sim::PlantNode& node) {
               << " unauthenticated " << a.unauthenticated.value() << " mac_mismatch "
               << a.mac_mismatch.value() << " replayed " << a.replayed.value() << " stale "
               << a.stale.value() << " orphan " << a.orphan.value() << " wrong_length "
-              << a.wrong_length.value() << "\n";
+              << a.wrong_length.value() << " reordered " << a.reordered.value() << "\n";
   }
-  std::cout << "  auth_pending " << av.pending() << "\n";
+  std::cout << "  auth_pending " << av.pending() << " authenticators "
+            << av.pending_authenticators() << "\n";
 }
 
 void print_bus(const char* name, const dp::hal::CanBusStats& s, dp::hal::CanBusState st) {

@@ -106,15 +106,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::uint64_t total = 0U;
     std::size_t held = v.pending();
     std::uint64_t data_accounted = 0U;
+    std::uint64_t auth_held = 0U;
     for (std::size_t k = 0; k < v.stream_count(); ++k) {
       const auto& c = v.counters(k);
       const std::uint64_t rejected = c.mac_mismatch.value() + c.replayed.value() + c.stale.value() +
                                      c.orphan.value() + c.wrong_length.value();
-      DP_FUZZ_REQUIRE(c.auth_frames.value() == c.authentic.value() + rejected);
+      // An authenticator still held (it came before its data frame) is the one left over.
+      const std::uint64_t auth_left = c.auth_frames.value() - c.authentic.value() - rejected;
+      DP_FUZZ_REQUIRE(c.auth_frames.value() >= c.authentic.value() + rejected && auth_left <= 1U);
+      auth_held += auth_left;
       data_accounted += c.data_frames.value() - c.authentic.value() - c.unauthenticated.value();
       total += c.data_frames.value() + c.auth_frames.value() + c.unauthenticated.value();
     }
     DP_FUZZ_REQUIRE(data_accounted == held);
+    DP_FUZZ_REQUIRE(auth_held == v.pending_authenticators());
     DP_FUZZ_REQUIRE(total >= last_total);
     last_total = total;
   }

@@ -124,7 +124,8 @@ def main():
     print("dpfw OperatorCommand: data %d auth %d authentic %d unauthenticated %d mac %d replayed %d stale %d orphan %d" % (
         g("data_frames"), g("auth_frames"), g("authentic"), g("unauthenticated"), g("mac_mismatch"),
         g("replayed"), g("stale"), g("orphan")))
-    check(g("auth_frames") == g("authentic") + rejected, "dpfw: every authenticator counted once")
+    check(0 <= g("auth_frames") - g("authentic") - rejected <= 1,
+          "dpfw: every authenticator counted once (authentic, rejected or the one held)")
     check(0 <= g("data_frames") - g("authentic") - g("unauthenticated") <= 2,
           "dpfw: every OperatorCommand data frame counted once (authentic, dropped or held)")
     forged_auth = attacks["forge-operator"]["op_auth"] + attacks["takeover"]["op_auth"]
@@ -144,7 +145,8 @@ def main():
     # Counters: the drives.
     plant_out = open(os.path.join(out_dir, "plant.out")).read()
     drives = re.findall(r"^  thruster(\d+)_auth data (\d+) auth (\d+) authentic (\d+) unauthenticated (\d+) "
-                        r"mac_mismatch (\d+) replayed (\d+) stale (\d+) orphan (\d+) wrong_length (\d+)$",
+                        r"mac_mismatch (\d+) replayed (\d+) stale (\d+) orphan (\d+) wrong_length (\d+) "
+                        r"reordered \d+$",
                         plant_out, re.M)
     check(len(drives) > 0, "the drives' authentication counters printed")
     rogue_thr_data = sum(v["thr_data"] for v in attacks.values())
@@ -152,8 +154,8 @@ def main():
     for d in drives:
         k, data, auth, ok, unauth, mac, repl, stale, orphan, wl = (int(x) for x in d)
         dropped_total += unauth
-        check(auth == ok + mac + repl + stale + orphan + wl,
-              "drive %d: every authenticator counted once" % k)
+        check(0 <= auth - (ok + mac + repl + stale + orphan + wl) <= 1,
+              "drive %d: every authenticator counted once (or the one held)" % k)
         check(0 <= data - ok - unauth <= 2, "drive %d: every command frame counted once" % k)
     check(dropped_total >= rogue_thr_data,
           "drives: the rogue's %d thruster command frames dropped (%d)" % (rogue_thr_data, dropped_total))

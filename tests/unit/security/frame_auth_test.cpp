@@ -239,11 +239,83 @@ TEST(FrameAuth, OrphanAndShortAuthenticatorsAreCounted) {
   hal::CanFrame a{};
   ASSERT_EQ(r.signer.sign(data_frame(0x100U, 1), kT0, a), Status::kOk);
   hal::CanRxFrame out{};
-  EXPECT_EQ(r.verifier.on_frame(rx_of(a, kT0), kT0, out), AuthVerdict::kRejected);
+  // Kept for the pair timeout (its data frame may come late), then an orphan.
+  EXPECT_EQ(r.verifier.on_frame(rx_of(a, kT0), kT0, out), AuthVerdict::kHeld);
+  EXPECT_EQ(r.verifier.pending_authenticators(), 1U);
+  r.verifier.poll(kT0 + 150 * kNsPerMs);
+  EXPECT_EQ(r.verifier.counters(0).orphan.value(), 0U);
+  r.verifier.poll(kT0 + 250 * kNsPerMs);
   EXPECT_EQ(r.verifier.counters(0).orphan.value(), 1U);
+  EXPECT_EQ(r.verifier.pending_authenticators(), 0U);
+  EXPECT_EQ(r.verifier.take_rejections(), 0U) << "one orphan is a lost frame, not a forgery";
   a.dlc = 7U;
   EXPECT_EQ(r.verifier.on_frame(rx_of(a, kT0), kT0, out), AuthVerdict::kRejected);
   EXPECT_EQ(r.verifier.counters(0).wrong_length.value(), 1U);
+  EXPECT_EQ(r.verifier.take_rejections(), 1U);
+}
+
+// A path with a jitter (netem on vcan, a gateway) can deliver the authenticator first: it is
+// kept, and verifies its data frame when that comes, also after the data frame of the next pair
+// of another stream. A replayed authenticator that comes first verifies nothing.
+TEST(FrameAuth, AnAuthenticatorThatComesFirstVerifiesItsDataFrame) {
+  Rig r;
+  hal::CanRxFrame out{};
+  for (int i = 0; i < 10; ++i) {
+    const TimeNs t = kT0 + i * 100 * kNsPerMs;
+    const hal::CanFrame d = data_frame(0x100U, static_cast<std::uint8_t>(i));
+    hal::CanFrame a{};
+    ASSERT_EQ(r.signer.sign(d, t, a), Status::kOk);
+    ASSERT_EQ(r.verifier.on_frame(rx_of(a, t), t, out), AuthVerdict::kHeld);
+    ASSERT_EQ(r.verifier.on_frame(rx_of(d, t + 5 * kNsPerMs), t, out), AuthVerdict::kAuthentic);
+    EXPECT_EQ(out.frame.data[0], i);
+    r.verifier.poll(t + 50 * kNsPerMs);
+  }
+  const AuthStreamCounters& c = r.verifier.counters(0);
+  EXPECT_EQ(c.authentic.value(), 10U);
+  EXPECT_EQ(c.reordered.value(), 10U);
+  EXPECT_EQ(c.orphan.value() + c.unauthenticated.value(), 0U);
+  EXPECT_EQ(r.verifier.take_rejections(), 0U);
+  // The last pair again, authenticator first: a replay.
+  const hal::CanFrame d = data_frame(0x100U, 9);
+  const TimeNs t9 = kT0 + 900 * kNsPerMs;
+  AuthSigner old_signer;
+  ASSERT_EQ(old_signer.init(key_of(1)), Status::kOk);
+  hal::CanFrame replay{};
+  ASSERT_EQ(old_signer.sign(d, t9 - 500 * kNsPerMs, replay), Status::kOk);  // older than the last
+  const TimeNs now = kT0 + 1000 * kNsPerMs;
+  ASSERT_EQ(r.verifier.on_frame(rx_of(replay, now), now, out), AuthVerdict::kHeld);
+  EXPECT_EQ(r.verifier.on_frame(rx_of(d, now), now, out), AuthVerdict::kRejected);
+  EXPECT_EQ(c.replayed.value(), 1U);
+  EXPECT_EQ(r.verifier.take_rejections(), 1U);
+}
+
+// Frames whose partner never came are what a lossy bus makes: a stream losing one frame in five
+// is never flagged; a stream whose frames nobody signs is, at its kUnpairedRunToFlag-th frame.
+TEST(FrameAuth, UnpairedFramesAreFlaggedOnlyInARun) {
+  Rig r;
+  hal::CanRxFrame out{};
+  for (int i = 0; i < 100; ++i) {
+    const TimeNs t = kT0 + i * 100 * kNsPerMs;
+    const hal::CanFrame d = data_frame(0x100U, static_cast<std::uint8_t>(i));
+    hal::CanFrame a{};
+    ASSERT_EQ(r.signer.sign(d, t, a), Status::kOk);
+    if (i % 5 != 1) (void)r.verifier.on_frame(rx_of(d, t), t, out);  // data lost: orphan
+    if (i % 5 != 3) (void)r.verifier.on_frame(rx_of(a, t), t, out);  // auth lost: timeout
+    r.verifier.poll(t + 99 * kNsPerMs);
+  }
+  r.verifier.poll(kT0 + 20 * kNsPerS);
+  EXPECT_EQ(r.verifier.counters(0).orphan.value(), 20U);
+  EXPECT_EQ(r.verifier.counters(0).unauthenticated.value(), 20U);
+  EXPECT_EQ(r.verifier.counters(0).authentic.value(), 60U);
+  EXPECT_EQ(r.verifier.take_rejections(), 0U);
+  EXPECT_EQ(r.verifier.counters(0).unpaired_flags.value(), 0U);
+  for (std::uint32_t i = 1; i <= kUnpairedRunToFlag; ++i) {
+    const TimeNs t = kT0 + (30 + i) * kNsPerS;
+    (void)r.verifier.on_frame(rx_of(data_frame(0x101U, 1), t), t, out);
+    r.verifier.poll(t + 300 * kNsPerMs);
+    EXPECT_EQ(r.verifier.take_rejections(), i < kUnpairedRunToFlag ? 0U : 2U) << i;
+  }
+  EXPECT_EQ(r.verifier.counters(1).unpaired_flags.value(), 1U);
 }
 
 TEST(FrameAuth, AnotherIdentifiersAuthenticatorDoesNotVerify) {
