@@ -15,6 +15,32 @@ namespace dp::hal {
 template <std::size_t MaxNodes, std::size_t RxCapacity>
 class MemoryBusSegment;
 
+/// What the medium does to a segment's frames: SIL bus faults (loss, delay, corruption, a
+/// babbling node; sim_host/sil/bus_fault_channel.hpp). Without one a segment is a perfect bus.
+class MemoryBusChannel {
+ public:
+  static constexpr std::size_t kNoSender = static_cast<std::size_t>(-1);  ///< a node not attached
+  /// A frame on the medium and the index of the node that sent it: every other node gets it.
+  struct Carried {
+    CanFrame frame{};
+    std::size_t sender{kNoSender};
+  };
+  /// Frame `c`, sent at `now_ns`: true to deliver it now (the channel may have altered it),
+  /// false when the channel took it (lost, or held to be released later by next_due).
+  virtual bool carry(Carried& c, TimeNs now_ns) noexcept = 0;
+  /// A frame due by `now_ns`, held earlier or sent by a node the channel plays: true with `out`
+  /// set, false when none is due.
+  virtual bool next_due(TimeNs now_ns, Carried& out) noexcept = 0;
+
+ protected:
+  MemoryBusChannel() = default;
+  ~MemoryBusChannel() = default;
+  MemoryBusChannel(const MemoryBusChannel&) = default;
+  MemoryBusChannel& operator=(const MemoryBusChannel&) = default;
+  MemoryBusChannel(MemoryBusChannel&&) = default;
+  MemoryBusChannel& operator=(MemoryBusChannel&&) = default;
+};
+
 template <std::size_t RxCapacity>
 class MemoryBusNode final : public CanBus {
  public:
@@ -86,32 +112,48 @@ class MemoryBusSegment {
     return Status::kOk;
   }
 
+  /// The medium between the nodes (nullptr: a perfect bus). Not owned; outlives the segment's
+  /// use. O(1).
+  void set_channel(MemoryBusChannel* channel) noexcept { channel_ = channel; }
+
   /// Moves every queued, unexpired frame of every node to all other nodes, in arbitration
-  /// order per sender. O(nodes^2 * frames).
+  /// order per sender; with a channel, first the frames it releases by now, then the new ones
+  /// through it. O(nodes^2 * frames).
   void deliver(TimeNs now_ns) noexcept {
+    MemoryBusChannel::Carried c{};
+    while (channel_ != nullptr && channel_->next_due(now_ns, c)) {
+      broadcast(c, now_ns);
+    }
     for (std::size_t i = 0U; i < count_; ++i) {
       Node& src = *nodes_[i];
       src.stats_.tx_expired.add(static_cast<std::uint32_t>(src.tx_.drop_expired(now_ns)));
       while (!src.tx_.empty()) {
-        const CanFrame f = src.tx_.front().frame;
+        c = MemoryBusChannel::Carried{src.tx_.front().frame, i};
         src.tx_.pop();
         if (src.state_ == CanBusState::kDown || src.state_ == CanBusState::kBusOff) {
           src.stats_.tx_io_errors.increment();
           continue;
         }
         src.stats_.tx_frames.increment();
-        for (std::size_t j = 0U; j < count_; ++j) {
-          if (j != i && nodes_[j]->state_ != CanBusState::kDown) {
-            nodes_[j]->accept(CanRxFrame{f, now_ns});
-          }
+        if (channel_ == nullptr || channel_->carry(c, now_ns)) {
+          broadcast(c, now_ns);
         }
       }
     }
   }
 
  private:
+  void broadcast(const MemoryBusChannel::Carried& c, TimeNs now_ns) noexcept {
+    for (std::size_t j = 0U; j < count_; ++j) {
+      if (j != c.sender && nodes_[j]->state_ != CanBusState::kDown) {
+        nodes_[j]->accept(CanRxFrame{c.frame, now_ns});
+      }
+    }
+  }
+
   std::array<Node*, MaxNodes> nodes_{};
   std::size_t count_{0U};
+  MemoryBusChannel* channel_{nullptr};
 };
 
 }  // namespace dp::hal

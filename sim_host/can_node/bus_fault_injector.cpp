@@ -93,12 +93,6 @@ std::vector<std::string> netem_args(const Fault& f, const std::string& dev) {
 
 }  // namespace
 
-double BusFaultInjector::held_until_s(const Fault& f) {
-  return f.kind == FaultKind::kFrameDelay
-             ? f.end_s() + (f.bus.delay_ms + f.bus.jitter_ms) / 1000.0 + kDrainMargin_s
-             : f.end_s();
-}
-
 BusFaultInjector::BusFaultInjector(const faults::FaultTimeline& timeline,
                                    std::string sensor_interface, std::string control_interface)
     : timeline_(timeline),
@@ -109,20 +103,9 @@ BusFaultInjector::BusFaultInjector(const faults::FaultTimeline& timeline,
       faults_.push_back(Active{i});
     }
   }
-  for (std::size_t x = 0; x < faults_.size(); ++x) {
-    for (std::size_t y = x + 1U; y < faults_.size(); ++y) {
-      const Fault& a = timeline_.faults[faults_[x].index];
-      const Fault& b = timeline_.faults[faults_[y].index];
-      const bool overlap = a.start_s < held_until_s(b) && b.start_s < held_until_s(a);
-      const bool clash = (uses_qdisc(a.kind) && uses_qdisc(b.kind)) ||
-                         a.kind == FaultKind::kInterfaceDown || b.kind == FaultKind::kInterfaceDown;
-      if (a.unit.kind == b.unit.kind && overlap && clash) {
-        throw std::invalid_argument(
-            (timeline_.file.empty() ? "" : timeline_.file + ": ") + b.label + ": overlaps " +
-            a.label +
-            " on the same bus (one netem qdisc per interface; nothing beside a link down)");
-      }
-    }
+  if (const std::string clash = faults::bus_faults_clash(timeline_, kDrainMargin_s);
+      !clash.empty()) {
+    throw std::invalid_argument(clash);
   }
 }
 
@@ -186,7 +169,7 @@ std::string BusFaultInjector::clear(Active& a, double t_s) {
     // to zero first, the queue drains on its own schedule, and the qdisc goes when it is empty.
     const std::vector<std::string> argv{"tc",   "qdisc", "change", "dev", dev,
                                         "root", "netem", "delay",  "0ms"};
-    a.remove_at_s = t_s + (held_until_s(f) - f.end_s());
+    a.remove_at_s = t_s + (faults::bus_fault_held_until_s(f, kDrainMargin_s) - f.end_s());
     events_.push_back({t_s, a.index, false,
                        joined(argv) + "; tc qdisc del dev " + dev + " root at +" +
                            number(a.remove_at_s - t_s) + " s"});

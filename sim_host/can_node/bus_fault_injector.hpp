@@ -59,8 +59,6 @@ class BusFaultInjector {
   };
   static constexpr double kDrainMargin_s = 1.0;  ///< beyond the longest delay a frame got
   [[nodiscard]] std::vector<std::string> remove_argv(const Active& a) const;
-  /// Plant time until which `f` holds its interface (a delay: until its queue drained).
-  [[nodiscard]] static double held_until_s(const faults::Fault& f);
   [[nodiscard]] const std::string& interface_of(const faults::Fault& f) const;
   [[nodiscard]] std::string start(Active& a, double t_s);
   [[nodiscard]] std::string clear(Active& a, double t_s);

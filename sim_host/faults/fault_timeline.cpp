@@ -477,6 +477,39 @@ bool is_bus_fault(FaultKind kind) {
   }
 }
 
+double bus_fault_held_until_s(const Fault& f, double drain_margin_s) {
+  return f.kind == FaultKind::kFrameDelay
+             ? f.end_s() + (f.bus.delay_ms + f.bus.jitter_ms) / 1000.0 + drain_margin_s
+             : f.end_s();
+}
+
+std::string bus_faults_clash(const FaultTimeline& timeline, double drain_margin_s) {
+  auto qdisc = [](FaultKind k) {
+    return k == FaultKind::kFrameLoss || k == FaultKind::kFrameDelay ||
+           k == FaultKind::kFrameCorrupt;
+  };
+  const std::vector<Fault>& all = timeline.faults;
+  for (std::size_t x = 0; x < all.size(); ++x) {
+    for (std::size_t y = x + 1U; y < all.size(); ++y) {
+      const Fault& a = all[x];
+      const Fault& b = all[y];
+      if (!is_bus_fault(a.kind) || !is_bus_fault(b.kind) || a.unit.kind != b.unit.kind) {
+        continue;
+      }
+      const bool overlap = a.start_s < bus_fault_held_until_s(b, drain_margin_s) &&
+                           b.start_s < bus_fault_held_until_s(a, drain_margin_s);
+      const bool clash = (qdisc(a.kind) && qdisc(b.kind)) || a.kind == FaultKind::kInterfaceDown ||
+                         b.kind == FaultKind::kInterfaceDown;
+      if (overlap && clash) {
+        return (timeline.file.empty() ? "" : timeline.file + ": ") + b.label + ": overlaps " +
+               a.label +
+               " on the same bus (one netem qdisc per interface; nothing beside a link down)";
+      }
+    }
+  }
+  return "";
+}
+
 bool is_bus(UnitKind kind) {
   return kind == UnitKind::kSensorBus || kind == UnitKind::kControlBus;
 }

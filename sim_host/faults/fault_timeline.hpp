@@ -3,7 +3,8 @@
 // schema is in sim_host/faults/README.md. Faults act where a real failure would: on the sensor
 // samples before they are encoded (the firmware sees what a failed sensor sends) and on the
 // plant's thrusters (sim_host/faults/fault_injector.hpp). Bus faults act on the real (v)can
-// buses of a HIL run (sim_host/can_node/bus_fault_injector.hpp); SIL has no bus and refuses them.
+// buses of a HIL run (sim_host/can_node/bus_fault_injector.hpp) and on dp-sim's memory buses
+// (dpnode backend; sim_host/sil/bus_fault_channel.hpp), with the same meaning.
 #pragma once
 
 #include <array>
@@ -134,6 +135,15 @@ struct FaultTimeline {
   std::vector<Fault> faults;
   [[nodiscard]] bool empty() const { return faults.empty(); }
 };
+
+/// Until when bus fault `f` holds its interface (plant time): its end, and for a delay also the
+/// frames it still holds then, delay + jitter later, plus `drain_margin_s`.
+[[nodiscard]] double bus_fault_held_until_s(const Fault& f, double drain_margin_s);
+/// "" or why the timeline's bus faults clash: on one bus, two faults that both need the
+/// interface's qdisc (loss, delay, corrupt), or anything beside an interface_down, overlap in
+/// time (held_until: bus_fault_held_until_s). The HIL's injector and dp-sim refuse the same
+/// timelines, so a file means the same in both. O(faults^2).
+[[nodiscard]] std::string bus_faults_clash(const FaultTimeline& timeline, double drain_margin_s);
 
 /// Reads and validates a timeline file. Refusals name the file, the field (fault[i].key) and
 /// the reason, with the line in the file. Sensor and thruster existence is checked later,

@@ -10,7 +10,7 @@ target_link_libraries(dp_sil_metrics PUBLIC dp_math PRIVATE dp_warnings)
 target_compile_features(dp_sil_metrics PUBLIC cxx_std_20)
 
 add_library(dp_sil STATIC sil_scenario.cpp controller_factory.cpp core_loop.cpp report.cpp
-                           station_keeping.cpp)
+                           station_keeping.cpp bus_fault_channel.cpp)
 target_include_directories(dp_sil PUBLIC "${PROJECT_SOURCE_DIR}")
 target_include_directories(dp_sil SYSTEM PRIVATE "${DP_TOMLPLUSPLUS_INCLUDE}")
 target_link_libraries(dp_sil PUBLIC dp_sil_metrics dp_plant dp_faults dp_control dp_allocation

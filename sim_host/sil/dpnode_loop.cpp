@@ -1,5 +1,6 @@
 #include "sim_host/sil/dpnode_loop.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -15,12 +16,13 @@
 #include "sim_host/can_node/plant_node.hpp"
 #include "sim_host/can_node/session_keys.hpp"
 #include "sim_host/plant/plant.hpp"
+#include "sim_host/sil/bus_fault_channel.hpp"
 #include "sim_host/sil/controller_factory.hpp"
 
 namespace dp::sil {
 namespace {
 
-using Segment = hal::MemoryBusSegment<4, 1024>;
+using Segment = hal::MemoryBusSegment<5, 1024>;
 using BusNode = Segment::Node;
 
 Eigen::Vector3d horizontal(const plant::Vector6& v) {
@@ -32,6 +34,11 @@ struct Rig {
   Segment control_seg;
   BusNode fw_sensor, fw_control, plant_sensor, plant_control, panel_control;
   BusNode fw_sensor_b, fw_control_b;  ///< instance B of a redundant pair
+  /// dpfw's bus monitors (firmware/programs/bus_monitor.hpp): every frame of each bus, counted
+  /// per identifier each second for the babbler check. Sensor, control.
+  std::array<BusNode, 2> monitor;
+  std::array<app::BusTalkerCount, 2> talkers;
+  std::array<TimeNs, 2> window_start_ns{0, 0};
 };
 
 /// Whether event e holds at t.
@@ -177,12 +184,27 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
       rig->control_seg.attach(rig->fw_control) != Status::kOk ||
       rig->control_seg.attach(rig->plant_control) != Status::kOk ||
       rig->control_seg.attach(rig->panel_control) != Status::kOk ||
+      rig->sensor_seg.attach(rig->monitor[0]) != Status::kOk ||
+      rig->control_seg.attach(rig->monitor[1]) != Status::kOk ||
       (pair && (rig->sensor_seg.attach(rig->fw_sensor_b) != Status::kOk ||
                 rig->control_seg.attach(rig->fw_control_b) != Status::kOk))) {
     throw std::runtime_error("memory bus: attach failed");
   }
   const std::array<BusNode*, 2> fw_sensor{&rig->fw_sensor, &rig->fw_sensor_b};
   const std::array<BusNode*, 2> fw_control{&rig->fw_control, &rig->fw_control_b};
+  // The timeline's bus faults act on the medium (loss, delay, corruption, a babbler) and on
+  // every node of the bus (interface_down), as in HIL. Seeded from the plant's seed.
+  BusFaultChannel sensor_channel(sc.faults, faults::UnitKind::kSensorBus,
+                                 sc.plant.plant.seed * 1000003U + 1U);
+  BusFaultChannel control_channel(sc.faults, faults::UnitKind::kControlBus,
+                                  sc.plant.plant.seed * 1000003U + 2U);
+  if (!sensor_channel.empty()) {
+    rig->sensor_seg.set_channel(&sensor_channel);
+  }
+  if (!control_channel.empty()) {
+    rig->control_seg.set_channel(&control_channel);
+  }
+  std::array<bool, 2> bus_was_down{false, false};  ///< sensor, control: an interface_down
 
   plant::Plant pl(sc.plant.plant);
   sim::PlantNodeConfig plant_cfg = sim::plant_node_config_for(cfg.decoder);
@@ -267,19 +289,42 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
           hal::CanRxFrame stale{};
           while (b->receive(stale) == Status::kOk) {
           }
-          b->set_state(hal::CanBusState::kActive);
+          const bool bus_down = (b == fw_sensor[i] ? sensor_channel : control_channel).down_at(t);
+          b->set_state(bus_down ? hal::CanBusState::kDown : hal::CanBusState::kActive);
         }
         start_node(i);  // restarted: a new process with new sockets
         alert_cursor[i] = 0U;
       }
       life[i] = l;
-      // Its own sensor bus interface (a transceiver, a cable): down, or back and empty.
-      const bool down = sensor_bus_down_at(sc, i, t);
+      // Its own sensor bus interface (a transceiver, a cable), or the whole bus: down, or back
+      // and empty.
+      const bool down = sensor_bus_down_at(sc, i, t) || sensor_channel.down_at(t);
       if (l != Life::kDead && down != (fw_sensor[i]->state() == hal::CanBusState::kDown)) {
         hal::CanRxFrame stale{};
         while (!down && fw_sensor[i]->receive(stale) == Status::kOk) {
         }
         fw_sensor[i]->set_state(down ? hal::CanBusState::kDown : hal::CanBusState::kActive);
+      }
+    }
+    // A bus whose interface is down (the timeline's interface_down): every node on it, the
+    // plant's, the panel's and each running instance's, until it comes back.
+    for (std::size_t b = 0; b < 2U; ++b) {
+      const bool down = (b == 0U ? sensor_channel : control_channel).down_at(t);
+      if (down == bus_was_down[b]) {
+        continue;
+      }
+      bus_was_down[b] = down;
+      const hal::CanBusState st = down ? hal::CanBusState::kDown : hal::CanBusState::kActive;
+      (b == 0U ? rig->plant_sensor : rig->plant_control).set_state(st);
+      rig->monitor[b].set_state(st);
+      if (b == 1U) {
+        rig->panel_control.set_state(st);
+      }
+      for (std::size_t i = 0; i < instances; ++i) {
+        const bool own_down = b == 0U && sensor_bus_down_at(sc, i, t);
+        if (life[i] != Life::kDead && !own_down) {
+          (b == 0U ? fw_sensor : fw_control)[i]->set_state(st);
+        }
       }
     }
     // The instance that commanded the drives in the previous step (A alone: always A).
@@ -320,6 +365,24 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
     }
     rig->control_seg.deliver(now);
     rig->sensor_seg.deliver(now);
+    // dpfw's bus monitors: a window each second, to every running instance (each has its own
+    // monitor in a pair; they see the same bus).
+    for (std::size_t b = 0; b < 2U; ++b) {
+      hal::CanRxFrame rx{};
+      while (rig->monitor[b].receive(rx) == Status::kOk) {
+        rig->talkers[b].count(rx.frame.id, rx.frame.extended);
+      }
+      if (now - rig->window_start_ns[b] >= kNsPerS) {
+        const app::BusLoadReport load = rig->talkers[b].take(now - rig->window_start_ns[b]);
+        rig->window_start_ns[b] = now;
+        for (std::size_t i = 0; i < instances; ++i) {
+          if (life[i] == Life::kRunning) {
+            nodes[i]->set_bus_load(b == 0U ? protocol::Bus::kSensor : protocol::Bus::kControl, load,
+                                   now);
+          }
+        }
+      }
+    }
 
     // Who commanded this step: the running instances whose role is active.
     const int actives = active_instances(commanding);
@@ -424,6 +487,28 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   for (const faults::FaultEvent& e : plant_node.faults().events()) {
     info.fault_events.push_back(
         {plant_node.faults().timeline().faults[e.fault].label, e.time_s, e.started});
+  }
+  // The bus faults' events (the plant node's injector leaves them to the buses), from the
+  // timeline: the lock-step loop applies them at their times exactly.
+  for (const faults::Fault& f : sc.faults.faults) {
+    if (faults::is_bus_fault(f.kind) && f.start_s <= rec.time_s.back()) {
+      info.fault_events.push_back({f.label, f.start_s, true});
+      if (f.end_s() <= rec.time_s.back()) {
+        info.fault_events.push_back({f.label, f.end_s(), false});
+      }
+    }
+  }
+  std::sort(info.fault_events.begin(), info.fault_events.end(),
+            [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
+  for (const auto* ch : {&sensor_channel, &control_channel}) {
+    const BusFaultChannel::Counters& bc = ch->counters();
+    if (!ch->empty()) {
+      info.notes.push_back(std::string(ch == &sensor_channel ? "sensor" : "control") +
+                           " bus faults: carried " + std::to_string(bc.carried) + ", lost " +
+                           std::to_string(bc.lost) + ", corrupted " + std::to_string(bc.corrupted) +
+                           ", delayed " + std::to_string(bc.delayed) + ", babbled " +
+                           std::to_string(bc.babbled));
+    }
   }
   if (engaged_at < 0.0) {
     info.notes.push_back("DP was never engaged (DpNode stayed in STANDBY)");

@@ -101,13 +101,9 @@ SilScenario parse(const toml::table& root, const std::string& path) {
     if (!tl) {
       throw FieldError("faults.file", tl.error().message());
     }
-    sc.faults = std::move(tl).value();
-    for (const faults::Fault& f : sc.faults.faults) {
-      if (faults::is_bus_fault(f.kind)) {
-        throw FieldError("faults.file", sc.faults_file + ": " + f.label +
-                                            ": a bus fault needs the HIL's real buses "
-                                            "(dp-plant-node --faults); dp-sim has none");
-      }
+    sc.faults = std::move(tl).value();  // bus faults act on the dpnode backend's memory buses
+    if (const std::string clash = faults::bus_faults_clash(sc.faults, 0.0); !clash.empty()) {
+      throw FieldError("faults.file", clash);
     }
   }
   // [redundancy]: a redundant pair of controllers and what happens to them (issue 13).

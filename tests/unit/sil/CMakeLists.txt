@@ -68,3 +68,9 @@ dp_add_gtest(redundant_pair_test
   LABELS unit)
 dp_path_definitions(redundant_pair_test
   DP_SIL_SCENARIO_DIR "${PROJECT_SOURCE_DIR}/sim_host/scenarios")
+
+# The SIL's bus faults on a memory bus (issue 13).
+dp_add_gtest(bus_fault_channel_test
+  SOURCES bus_fault_channel_test.cpp
+  LIBS dp_sil
+  LABELS unit)

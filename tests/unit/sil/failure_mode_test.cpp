@@ -44,6 +44,7 @@ struct Detection {
   double max_delay_s{0.0};  ///< from the fault's start to the alarm's rise
   double measured_s{0.0};
   std::string thruster;  ///< the failed unit (thruster faults): must be stopped
+  int unit{-1};          ///< the alert's unit where the row gives it (a bus: 0 sensor, 1 control)
   /// Without the failed unit the layout no longer survives its worst-case failure (a
   /// switchboard of the package's failure groups): the consequence analysis' alert follows the
   /// fault's, once. It names no unit: it says the ship has lost its redundancy.
@@ -77,7 +78,7 @@ std::vector<Detection> load_detections() {
     for (const auto& [k, v] : *t) {
       const std::string key(k.str());
       EXPECT_TRUE(key == "timeline" || key == "alarm" || key == "max_delay_s" ||
-                  key == "measured_s" || key == "thruster" || key == "consequence")
+                  key == "measured_s" || key == "thruster" || key == "consequence" || key == "unit")
           << row << "." << key << ": unknown field";
     }
     Detection d;
@@ -87,6 +88,7 @@ std::vector<Detection> load_detections() {
     d.measured_s = (*t)["measured_s"].value_or(-1.0);
     d.thruster = (*t)["thruster"].value_or(std::string{});
     d.consequence = (*t)["consequence"].value_or(false);
+    d.unit = (*t)["unit"].value_or(-1);
     EXPECT_FALSE(d.timeline.empty()) << row << ".timeline: missing";
     if (!d.alarm.empty()) {
       EXPECT_GE(d.max_delay_s, 0.0) << row << ".max_delay_s: missing or negative";
@@ -195,6 +197,8 @@ TEST_P(FailureMode, HoldsPositionAndRaisesTheAlarm) {
         static_cast<std::size_t>(std::find(ids.begin(), ids.end(), d->thruster) - ids.begin());
   } else if (name.starts_with("gnss1") || name.starts_with("gyro1")) {
     expected_unit = 0U;  // the first position reference / gyro of the vessel package
+  } else if (d->unit >= 0) {
+    expected_unit = static_cast<std::size_t>(d->unit);
   }
   std::vector<app::AlertChange> raised;
   int reactivations = 0;
@@ -370,7 +374,9 @@ INSTANTIATE_TEST_SUITE_P(Timelines, FailureMode, ::testing::ValuesIn(timelines()
                          [](const auto& p) { return p.param; });
 
 // Events that are no failure (faults/benign/): a NAME-bound sensor whose device claims another
-// address keeps its role (issue 14). From the event on: no alert at all, the ship holds (the
+// address keeps its role (issue 14); a bus whose frames come late by its delay and jitter (the
+// HIL's sensor bus 100 +- 50 ms, control bus 20 +- 10 ms: within every timeout, and a reorder
+// inside the SID window is no loss). From the event on: no alert at all, the ship holds (the
 // same 5 m / 3 deg), and the firmware's address book followed each move.
 std::vector<std::string> benign_timelines() {
   return toml_stems("benign");
@@ -407,7 +413,9 @@ TEST_P(BenignEvent, RaisesNoAlertAndHolds) {
   // Moves: one per claim of another address (address_change: there, and back if it clears).
   std::size_t want_moves = 0U;
   for (const faults::Fault& f : sc.faults.faults) {
-    want_moves += std::isfinite(f.duration_s) && f.end_s() < rec.time_s.back() ? 2U : 1U;
+    if (f.kind == faults::FaultKind::kAddressChange) {
+      want_moves += std::isfinite(f.duration_s) && f.end_s() < rec.time_s.back() ? 2U : 1U;
+    }
   }
   std::printf(
       "%-26s excursion %.2f m, heading %.2f deg, address claims %llu, moves %llu, "

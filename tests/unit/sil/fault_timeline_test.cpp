@@ -255,14 +255,16 @@ TEST(FaultTimeline, AddressFaultsAreForOneSensorDeviceWithAnAddress) {
   EXPECT_EQ(ok.value().faults[0].address, 140U);
 }
 
-// dp-sim has no buses: a scenario whose timeline has a bus fault is refused, naming it.
-TEST(FaultTimeline, SilRefusesBusFaults) {
-  const std::string dir = ::testing::TempDir() + "/bus_fault_sil";
+// dp-sim acts out bus faults on its memory buses (sim_host/sil/bus_fault_channel.hpp): a
+// scenario takes a timeline with one, and refuses the timelines the HIL's injector refuses (two
+// faults on one bus that overlap where one interface cannot hold both), naming them.
+plant::LoadResult<sil::SilScenario> scenario_with_timeline(const std::string& name,
+                                                           const std::string& faults) {
+  const std::string dir = ::testing::TempDir() + "/bus_fault_sil_" + name;
   std::filesystem::create_directories(dir);
   {
     std::ofstream t(dir + "/t.toml");
-    t << kHeader << "[[fault]]\nunit = \"control_bus\"\nkind = \"interface_down\"\n"
-      << "start_s = 10\nduration_s = 5\n";
+    t << kHeader << faults;
     std::ifstream base(std::string(DP_SIL_SCENARIO_DIR) + "/faults/hold_c2_fault.toml");
     std::stringstream text;
     text << base.rdbuf();
@@ -277,12 +279,31 @@ TEST(FaultTimeline, SilRefusesBusFaults) {
     }
     sc << body << "\n[faults]\nfile = \"" << dir << "/t.toml\"\n";
   }
-  auto r = sil::load_sil_scenario(dir + "/s.toml");
-  ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().message().find("fault[0] control_bus interface_down: a bus fault needs the "
-                                     "HIL's real buses"),
+  return sil::load_sil_scenario(dir + "/s.toml");
+}
+
+TEST(FaultTimeline, SilTakesBusFaultsAndRefusesTheOnesThatClash) {
+  const std::string down =
+      "[[fault]]\nunit = \"control_bus\"\nkind = \"interface_down\"\nstart_s = 10\n"
+      "duration_s = 5\n";
+  auto one = scenario_with_timeline("one", down);
+  ASSERT_TRUE(one.ok()) << one.error().message();
+  EXPECT_EQ(one.value().faults.faults.size(), 1U);
+  auto two = scenario_with_timeline(
+      "two", down +
+                 "[[fault]]\nunit = \"control_bus\"\nkind = \"frame_loss\"\nstart_s = 12\n"
+                 "duration_s = 5\npercent = 10\n");
+  ASSERT_FALSE(two.ok());
+  EXPECT_NE(two.error().message().find("fault[1] control_bus frame_loss: overlaps fault[0] "
+                                       "control_bus interface_down on the same bus"),
             std::string::npos)
-      << r.error().message();
+      << two.error().message();
+  // The same two on different buses do not clash.
+  auto apart = scenario_with_timeline(
+      "apart", down +
+                   "[[fault]]\nunit = \"sensor_bus\"\nkind = \"frame_loss\"\nstart_s = 12\n"
+                   "duration_s = 5\npercent = 10\n");
+  EXPECT_TRUE(apart.ok()) << apart.error().message();
 }
 
 class Injector : public ::testing::Test {

@@ -1,0 +1,104 @@
+#include "sim_host/sil/bus_fault_channel.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dp::sil {
+namespace {
+
+using faults::Fault;
+using faults::FaultKind;
+
+TimeNs to_ns(double s) {
+  return static_cast<TimeNs>(std::llround(s * 1e9));
+}
+
+}  // namespace
+
+BusFaultChannel::BusFaultChannel(const faults::FaultTimeline& timeline, faults::UnitKind bus,
+                                 std::uint64_t seed)
+    : rng_(seed) {
+  for (const Fault& f : timeline.faults) {
+    if (faults::is_bus_fault(f.kind) && f.unit.kind == bus) {
+      faults_.push_back(f);
+      next_babble_ns_.push_back(to_ns(f.start_s));
+    }
+  }
+}
+
+const Fault* BusFaultChannel::active(FaultKind kind, double t_s) const noexcept {
+  for (const Fault& f : faults_) {
+    if (f.kind == kind && f.active_at(t_s)) {
+      return &f;
+    }
+  }
+  return nullptr;
+}
+
+bool BusFaultChannel::down_at(double t_s) const noexcept {
+  return active(FaultKind::kInterfaceDown, t_s) != nullptr;
+}
+
+bool BusFaultChannel::carry(Carried& c, TimeNs now_ns) noexcept {
+  ++counters_.carried;
+  const double t_s = static_cast<double>(now_ns) * 1e-9;
+  if (const Fault* f = active(FaultKind::kFrameLoss, t_s); f != nullptr) {
+    if (uniform() * 100.0 < f->bus.percent) {
+      ++counters_.lost;
+      return false;
+    }
+  }
+  if (const Fault* f = active(FaultKind::kFrameCorrupt, t_s); f != nullptr) {
+    if (uniform() * 100.0 < f->bus.percent) {
+      const std::uint32_t id_bits = c.frame.extended ? 29U : 11U;
+      const auto bits = id_bits + 8U * c.frame.dlc;
+      const auto bit =
+          std::min(bits - 1U, static_cast<std::uint32_t>(uniform() * static_cast<double>(bits)));
+      if (bit < id_bits) {
+        c.frame.id ^= std::uint32_t{1U} << bit;
+      } else {
+        const std::uint32_t b = bit - id_bits;
+        c.frame.data[b / 8U] = static_cast<std::uint8_t>(c.frame.data[b / 8U] ^ (1U << (b % 8U)));
+      }
+      ++counters_.corrupted;
+    }
+  }
+  if (const Fault* f = active(FaultKind::kFrameDelay, t_s); f != nullptr) {
+    const double delay_ms = f->bus.delay_ms + f->bus.jitter_ms * (2.0 * uniform() - 1.0);
+    held_.push_back(Held{now_ns + to_ns(std::max(0.0, delay_ms) * 1e-3), order_++, c});
+    std::push_heap(held_.begin(), held_.end(), Later{});
+    ++counters_.delayed;
+    return false;
+  }
+  return true;
+}
+
+bool BusFaultChannel::next_due(TimeNs now_ns, Carried& out) noexcept {
+  if (!held_.empty() && held_.front().due_ns <= now_ns) {
+    std::pop_heap(held_.begin(), held_.end(), Later{});
+    out = held_.back().carried;
+    held_.pop_back();
+    return true;
+  }
+  for (std::size_t i = 0; i < faults_.size(); ++i) {
+    const Fault& f = faults_[i];
+    if (f.kind != FaultKind::kBabbler || next_babble_ns_[i] > now_ns ||
+        !f.active_at(static_cast<double>(next_babble_ns_[i]) * 1e-9)) {
+      continue;
+    }
+    out = Carried{};
+    out.frame.id = f.bus.id;
+    out.frame.extended = f.bus.extended;
+    out.frame.dlc = 8U;
+    for (std::uint8_t& b : out.frame.data) {
+      b = static_cast<std::uint8_t>(rng_() & 0xFFU);
+    }
+    out.sender = kNoSender;
+    next_babble_ns_[i] += to_ns(1.0 / f.bus.rate_hz);
+    ++counters_.babbled;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace dp::sil
