@@ -23,7 +23,10 @@ failure), from the plant's truth (OUT_DIR/plant/truth.csv), its bus recording an
   frame_loss_check.hpp) within LOSS_RAISE_S, and the timeouts of the sensors and thrusters that
   lost a few frames in a row are part of it; a delay with jitter (reordering) raises nothing (a
   late frame fills its gap); a 1 % corruption may raise its bus's frame-loss alarm (a corrupted
-  frame fails its check and is a lost one) or nothing.
+  frame fails its check and is a lost one) or nothing; on the sensor bus a corrupted value is a
+  spike of its sensor, which that sensor's check may report (SENSOR_SPIKE_ALERTS, each at most
+  once); on the control bus a corrupted authenticated frame fails its MAC (frame_auth_rejected).
+  A delay ends without dropping what netem holds (sim_host/can_node/bus_fault_injector.hpp).
 Printed per fault: the alarms that rose while it lasted (and up to 5 s after) with their rising
 edges, the changes to DP degraded, the largest excursion meanwhile; for the babbler, how many of
 its frames the bus carried and how many reached dpfw's decoder (its kernel acceptance filters
@@ -54,6 +57,12 @@ LOSS_ALARM = {"sensor_bus": "sensor_bus_frame_loss", "control_bus": "control_bus
 LOSS_RAISE_S = 3.0
 
 
+# The plausibility checks of the sensors on the sensor bus, which a spike trips (the SIL
+# timelines mru1_spike, wind_spike, gyro1_step, gnss1_jump).
+SENSOR_SPIKE_ALERTS = {"attitude_sensor_fault", "wind_sensor_fault", "heading_ref_rejected",
+                       "position_ref_rejected"}
+
+
 def expected_alerts(fault):
     """(alerts allowed, alert required or None) for one bus fault: one fault, one alert."""
     unit, kind = fault["unit"], fault["kind"]
@@ -66,7 +75,10 @@ def expected_alerts(fault):
         # forgery and must not hide: frame_auth_rejected. On a real bus the CRC drops both.
         if unit == "control_bus":
             return {LOSS_ALARM[unit], "frame_auth_rejected"}, None
-        return {LOSS_ALARM[unit]}, None
+        # A corrupted sensor value that a CRC would have dropped arrives as a spike of its
+        # sensor, which the sensor's own check reports (seen in CI on 2026-12-24: an MRU frame,
+        # attitude_sensor_fault at +6.3 s): one alert per sensor hit (SENSOR_SPIKE_ALERTS).
+        return {LOSS_ALARM[unit]} | SENSOR_SPIKE_ALERTS, None
     if kind == "interface_down":
         return {BUS_ALARM[unit]}, BUS_ALARM[unit]
     if kind == "babbler":
@@ -153,9 +165,14 @@ def main():
         print("fault[%d] %s %s: %d alert(s): %s" % (
             i, fa["unit"], fa["kind"], len(alerts),
             ", ".join("%s at +%.2f s" % (n, x - t0) for x, n in raised) or "none"))
-        check(len(alerts) <= 1 and set(names) <= allowed,
-              "fault[%d] %s %s: one fault, at most one alert, its own (%s)" % (
-                  i, fa["unit"], fa["kind"], ", ".join(sorted(allowed)) or "none"))
+        if fa["unit"] == "sensor_bus" and fa["kind"] == "frame_corrupt":
+            check(len(set(names)) == len(names) and set(names) <= allowed,
+                  "fault[%d] %s %s: at most one alert per sensor check, of these (%s)" % (
+                      i, fa["unit"], fa["kind"], ", ".join(sorted(allowed))))
+        else:
+            check(len(alerts) <= 1 and set(names) <= allowed,
+                  "fault[%d] %s %s: one fault, at most one alert, its own (%s)" % (
+                      i, fa["unit"], fa["kind"], ", ".join(sorted(allowed)) or "none"))
         if required is not None and fa["kind"] == "frame_loss":
             late = [x - t0 for x, n in raised if n.split(" (")[0] == required]
             check(len(late) == 1 and late[0] <= LOSS_RAISE_S,

@@ -360,6 +360,61 @@ TEST(FailureModePair, AReceiverStatingALargerHdopWeighsLess) {
   EXPECT_LT(at_hdop4, 0.0) << "still fused, with its small say";
 }
 
+// 1 % of the sensor bus's frames with a bit flipped (faults/bus/sensor_bus_corrupt1.toml; no CRC,
+// as on vcan): a flipped low bit changes a value by little, a high one makes a spike of its
+// sensor, which the sensor's own check reports (HIL, 2026-12-24: an MRU frame raised
+// attitude_sensor_fault). Over six seeds: the ship holds, and every alert raised is the
+// bus's frame-loss alarm or a sensor check's, each at most once per unit. Measured 2026-12-24:
+// seeds 66 and 67 raised attitude_sensor_fault, the other four nothing; 0.24-0.33 m, at most
+// 0.39 deg.
+TEST(FailureModeBus, SensorBusCorruptionIsAtMostTheSpikesItsSensorsReport) {
+  const std::vector<std::string> allowed{"sensor_bus_frame_loss", "attitude_sensor_fault",
+                                         "wind_sensor_fault", "heading_ref_rejected",
+                                         "position_ref_rejected"};
+  int alerts_seen = 0;
+  for (int seed = 65; seed <= 70; ++seed) {
+    auto loaded = load_sil_scenario(std::string(DP_SIL_SCENARIO_DIR) + "/faults/hold_c2_fault.toml",
+                                    {{"faults.file", "\"bus/sensor_bus_corrupt1.toml\""},
+                                     {"plant.seed", std::to_string(seed)},
+                                     {"simulation.duration_s", "600.0"}});
+    ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+    SilScenario sc = std::move(loaded).value();
+    resolve_firmware_default(sc);
+    RunInfo info;
+    const RunRecord rec = run_dpnode(sc, sc.controller, nullptr, info, {});
+    ASSERT_GE(info.engaged_at_s, 0.0);
+    double excursion_m = 0.0, heading_deg = 0.0;
+    for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
+      if (rec.time_s[k] < 300.0) continue;
+      const Eigen::Vector3d e = rec.eta_true[k] - rec.setpoint[k];
+      excursion_m = std::max(excursion_m, std::hypot(e[0], e[1]));
+      heading_deg = std::max(heading_deg, std::abs(wrap_to_pi(e[2])) * dp::kDegPerRad);
+    }
+    std::vector<std::pair<std::string, std::size_t>> raised;
+    for (const app::AlertChange& c : rec.alert_changes) {
+      if (static_cast<double>(c.time_ns) * 1e-9 >= 300.0 &&
+          c.previous == app::AlertState::kNormal && c.state != app::AlertState::kNormal) {
+        raised.emplace_back(app::alarm_name(c.alarm), c.unit);
+      }
+    }
+    std::string list;
+    for (const auto& [name, unit] : raised) {
+      list += (list.empty() ? "" : ", ") + name + " unit " + std::to_string(unit);
+      EXPECT_NE(std::find(allowed.begin(), allowed.end(), name), allowed.end())
+          << "seed " << seed << ": " << name;
+      EXPECT_EQ(std::count(raised.begin(), raised.end(), std::make_pair(name, unit)), 1)
+          << "seed " << seed << ": " << name << " twice";
+    }
+    alerts_seen += static_cast<int>(raised.size());
+    std::printf(
+        "sensor bus 1 %% corrupt, seed %d: excursion %.2f m, heading %.2f deg, alerts: %s\n", seed,
+        excursion_m, heading_deg, list.empty() ? "none" : list.c_str());
+    EXPECT_LE(excursion_m, 5.0) << seed;
+    EXPECT_LE(heading_deg, 3.0) << seed;
+  }
+  std::printf("alerts over the six seeds: %d\n", alerts_seen);
+}
+
 // The table has no row for a timeline that does not exist (a renamed file would leave it dead).
 TEST(FailureModeTable, EveryRowNamesATimeline) {
   const std::vector<std::string> names = timelines();
