@@ -336,6 +336,9 @@ void DpNode::drain(hal::CanBus& bus, protocol::Bus which, EventCounter& counter)
       return;
     }
     counter.increment();
+    if (rx.after_overflow) {
+      decoder_.on_receive_gap(which);  // before this frame: a gap the counters cannot measure
+    }
     if (which == protocol::Bus::kControl && !authenticate(rx)) {
       continue;  // held for its authenticator, or rejected (counted by the verifier)
     }

@@ -144,6 +144,25 @@ void FrameDecoder::poll(TimeNs now_ns) noexcept {
   fast_packets_.poll(now_ns);
 }
 
+void FrameDecoder::on_receive_gap(protocol::Bus bus) noexcept {
+  counters_.receive_gaps.increment();
+  if (bus == protocol::Bus::kSensor) {
+    for (auto& message : sid_) {
+      for (protocol::SidSequence& s : message) {
+        s.reset();
+      }
+    }
+    return;
+  }
+  for (protocol::E2eReceiver& r : thruster_rx_) {
+    r.resync();
+  }
+  operator_rx_.resync();
+  ack_rx_.resync();
+  peer_rx_.resync();
+  peer_datum_rx_.resync();
+}
+
 Status FrameDecoder::decode_gnss_quality(const hal::CanRxFrame& rx, Inputs& in) noexcept {
   if (config_.sensors->devices.size() <= kGnssDevice) {
     counters_.not_for_us.increment();  // a registry without GNSS

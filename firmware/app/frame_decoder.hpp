@@ -80,6 +80,7 @@ struct DecoderCounters : FieldCounters {
   EventCounter sid_lost;       ///< frames missing from one (past the reorder window)
   EventCounter sid_reordered;  ///< late frames that filled a gap
   EventCounter sid_resyncs;    ///< steps too large to count (an outage, a device restart)
+  EventCounter receive_gaps;   ///< this node's receive queue overflowed (on_receive_gap)
 };
 
 class FrameDecoder {
@@ -96,6 +97,11 @@ class FrameDecoder {
 
   /// Once per cycle: E2E timeouts of silent control sources. O(thrusters).
   void poll(TimeNs now_ns) noexcept;
+
+  /// The receive queue of `bus` dropped frames before the next one (CanRxFrame::after_overflow):
+  /// every sequence on it starts again (E2E receivers, SID sequences), so a gap of unknown
+  /// length is neither accepted in sequence nor counted as bus loss. O(thrusters + sensors).
+  void on_receive_gap(protocol::Bus bus) noexcept;
 
   [[nodiscard]] const DecoderCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const protocol::E2eReceiver& thruster_e2e(std::size_t index) const noexcept {

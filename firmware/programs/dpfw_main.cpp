@@ -596,6 +596,7 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   line("decoder", "sid_lost", d.sid_lost);
   line("decoder", "sid_reordered", d.sid_reordered);
   line("decoder", "sid_resyncs", d.sid_resyncs);
+  line("decoder", "receive_gaps", d.receive_gaps);
   const dp::protocol::FastPacketCounters& fp = n.decoder().fast_packets().counters();
   line("fast_packet", "frames", fp.frames);
   line("fast_packet", "completed", fp.completed);

@@ -111,6 +111,14 @@ E2eState E2eReceiver::on_frame(const Payload& payload, std::uint8_t dlc, TimeNs 
   return state_;
 }
 
+void E2eReceiver::resync() noexcept {
+  if (initialised_ && have_counter_) {
+    counters_.resyncs.increment();
+    have_counter_ = false;
+    in_sequence_ = 0U;
+  }
+}
+
 void E2eReceiver::poll(TimeNs now_ns) noexcept {
   if (!initialised_ || state_ == E2eState::kTimedOut) {
     return;

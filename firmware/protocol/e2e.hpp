@@ -85,6 +85,7 @@ struct E2eCounters {
   EventCounter length_errors;
   EventCounter timeouts;     ///< transitions into kTimedOut
   EventCounter lost_frames;  ///< counter gaps inside max_delta (accepted, but counted)
+  EventCounter resyncs;      ///< gaps of unknown length (resync()): a new sequence began
 };
 
 /// Receiver side: one per (message, source). O(dlc) per frame, O(1) per poll.
@@ -100,6 +101,11 @@ class E2eReceiver {
 
   /// Call once per cycle: times the source out when it has been silent for too long.
   void poll(TimeNs now_ns) noexcept;
+
+  /// Frames of this source may have been lost unseen (the receive queue overflowed): the 4-bit
+  /// counter cannot tell 16 + k lost frames from k, so the next frame starts a new sequence, as
+  /// after a timeout (valid again after sync_frames). O(1).
+  void resync() noexcept;
 
   [[nodiscard]] bool valid() const noexcept { return valid_; }
   [[nodiscard]] E2eState state() const noexcept { return state_; }

@@ -28,6 +28,10 @@ struct CanFrame {
 struct CanRxFrame {
   CanFrame frame{};
   TimeNs timestamp_ns{0};
+  /// The receive queue dropped frames just before this one (the kernel's SO_RXQ_OVFL count grew
+  /// with it; MemoryBus: its queue was full): a stream's counter may have a gap of unknown
+  /// length here (16 + k lost frames look like k to a 4-bit counter).
+  bool after_overflow{false};
 };
 
 }  // namespace dp::hal

@@ -67,6 +67,9 @@ class MemoryBusNode final : public CanBus {
       return Status::kWouldBlock;
     }
     out = rx_[rx_head_];
+    if (stamp_at_receive_) {
+      out.timestamp_ns = segment_now_ns_;
+    }
     rx_head_ = (rx_head_ + 1U) % RxCapacity;
     --rx_count_;
     stats_.rx_frames.increment();
@@ -76,6 +79,10 @@ class MemoryBusNode final : public CanBus {
   [[nodiscard]] const CanBusStats& stats() const noexcept override { return stats_; }
   /// Test hook: a node can be taken "down" (frames to and from it are lost and counted).
   void set_state(CanBusState s) noexcept { state_ = s; }
+  /// Test hook: received frames carry the time of the segment's latest deliver() instead of
+  /// their own delivery's, as SocketCanBus stamps a frame when it reads it: a backlog read
+  /// after a stall then looks fresh, as it does to dpfw. O(1).
+  void stamp_at_receive(bool on) noexcept { stamp_at_receive_ = on; }
 
  private:
   template <std::size_t, std::size_t>
@@ -84,9 +91,13 @@ class MemoryBusNode final : public CanBus {
   void accept(const CanRxFrame& f) noexcept {
     if (rx_count_ == RxCapacity) {
       stats_.rx_kernel_drops.increment();
+      dropped_ = true;
       return;
     }
-    rx_[(rx_head_ + rx_count_) % RxCapacity] = f;
+    CanRxFrame& slot = rx_[(rx_head_ + rx_count_) % RxCapacity];
+    slot = f;
+    slot.after_overflow = dropped_;  // as the kernel tells SO_RXQ_OVFL with the next frame
+    dropped_ = false;
     ++rx_count_;
   }
 
@@ -94,6 +105,9 @@ class MemoryBusNode final : public CanBus {
   std::array<CanRxFrame, RxCapacity> rx_{};
   std::size_t rx_head_{0U};
   std::size_t rx_count_{0U};
+  bool dropped_{false};  ///< frames dropped since the last one queued
+  bool stamp_at_receive_{false};
+  TimeNs segment_now_ns_{0};  ///< the segment's latest deliver()
   CanBusState state_{CanBusState::kActive};
   CanBusStats stats_{};
 };
@@ -120,6 +134,9 @@ class MemoryBusSegment {
   /// order per sender; with a channel, first the frames it releases by now, then the new ones
   /// through it. O(nodes^2 * frames).
   void deliver(TimeNs now_ns) noexcept {
+    for (std::size_t j = 0U; j < count_; ++j) {
+      nodes_[j]->segment_now_ns_ = now_ns;
+    }
     MemoryBusChannel::Carried c{};
     while (channel_ != nullptr && channel_->next_due(now_ns, c)) {
       broadcast(c, now_ns);

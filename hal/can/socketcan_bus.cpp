@@ -129,6 +129,7 @@ Status SocketCanBus::open(const SocketCanConfig& config, const Clock& clock) noe
   clock_ = &clock;
   state_ = CanBusState::kActive;
   kernel_drops_seen_ = 0U;
+  overflow_pending_ = false;
   last_errno_ = 0;
   return Status::kOk;
 }
@@ -219,6 +220,7 @@ Status SocketCanBus::receive(CanRxFrame& out) noexcept {
         std::memcpy(&drops, CMSG_DATA(c), sizeof(drops));
         if (drops > kernel_drops_seen_) {
           stats_.rx_kernel_drops.add(drops - kernel_drops_seen_);
+          overflow_pending_ = true;  // told with the next data frame returned
         }
         kernel_drops_seen_ = drops;
       }
@@ -243,6 +245,8 @@ Status SocketCanBus::receive(CanRxFrame& out) noexcept {
     out.frame.dlc = lf.len;
     out.frame.data = data;
     out.timestamp_ns = clock_->now_ns();
+    out.after_overflow = overflow_pending_;
+    overflow_pending_ = false;
     stats_.rx_frames.increment();
     return Status::kOk;
   }

@@ -88,6 +88,7 @@ class SocketCanBus final : public CanBus {
   const Clock* clock_{nullptr};
   CanBusState state_{CanBusState::kActive};
   std::uint32_t kernel_drops_seen_{0U};
+  bool overflow_pending_{false};  ///< drops seen, not yet told with a returned frame
   int last_errno_{0};
   CanBusStats stats_{};
   TxQueue<kTxCapacity> tx_queue_{};

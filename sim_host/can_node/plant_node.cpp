@@ -280,6 +280,11 @@ void PlantNode::receive_all(TimeNs now_ns) {
     if (observer_) {
       observer_(Bus::kControl, rx.frame, rx.timestamp_ns, false);
     }
+    if (rx.after_overflow) {  // the drives' receive queue overflowed: a gap of unknown length
+      for (Drive& d : drives_) {
+        d.rx.resync();
+      }
+    }
     if (auth_.admit(rx, fresh_ns)) {
       handle_control_frame(rx);  // held or rejected ones are counted by the verifier
     }

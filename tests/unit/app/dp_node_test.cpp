@@ -23,6 +23,11 @@ namespace dp::app {
 namespace {
 
 using Segment = hal::MemoryBusSegment<4, 256>;
+// A stall of the node long enough to overflow its 256-frame control queue, and chosen so that
+// the feedback streams' gaps alias (16 + k frames, 1 < k <= max_delta): without the resync on
+// the overflow this stall counted 12 lost feedback frames (2026-12-24; 60 cycles: 0, a gap
+// beyond max_delta, wrong sequence).
+constexpr int kStallCycles = 55;
 using Node = Segment::Node;
 
 struct Rig {
@@ -440,6 +445,49 @@ TEST(DpNodeTest, AControlBusLosingFramesIsOneAlertNamingTheBus) {
   EXPECT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
   rig.run(100);
   EXPECT_NEAR(rig.node.frame_loss(protocol::Bus::kControl).last_ratio(), 0.10, 0.02);
+}
+
+// Issue 13: a stall long enough for the node's receive queue to overflow drops a run of frames
+// of every stream the 4-bit E2E counters cannot measure (16 + k lost look like k). The first
+// frame after the overflow says so (CanRxFrame::after_overflow, the kernel's SO_RXQ_OVFL): every
+// sequence of the bus starts again, so nothing is accepted in sequence across the gap and no
+// loss is counted for it (kStallCycles: without the resync, 12 frames counted lost).
+TEST(DpNodeTest, AReceiveQueueOverflowRestartsTheSequencesInsteadOfAliasing) {
+  Rig rig;
+  rig.fw_control.stamp_at_receive(true);  // as SocketCanBus: the backlog looks fresh
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(50);
+  auto feedback_lost = [&] {
+    std::uint64_t lost = 0U;
+    for (std::size_t k = 0; k < rig.cfg.allocator.thruster_count; ++k) {
+      lost += rig.node.decoder().thruster_e2e(k).counters().lost_frames.value();
+    }
+    return lost;
+  };
+  ASSERT_EQ(feedback_lost(), 0U);
+  const std::uint64_t drops0 = rig.fw_control.stats().rx_kernel_drops.value();
+  // The node stalls: the drives and the panel go on, its queue (256 frames) fills and drops.
+  for (int i = 0; i < kStallCycles; ++i) {
+    (void)rig.player.play_control(rig.player_control, rig.now, rig.cfg.allocator.thruster_count);
+    (void)rig.panel.run_cycle(rig.now);
+    rig.control_seg.deliver(rig.now);
+    rig.now += rig.cfg.period_ns;
+  }
+  ASSERT_GT(rig.fw_control.stats().rx_kernel_drops.value(), drops0);
+  rig.run(30);  // the backlog drains (max_frames_per_bus_per_cycle), then live frames
+  EXPECT_EQ(rig.node.decoder().counters().receive_gaps.value(), 1U);
+  for (std::size_t k = 0; k < rig.cfg.allocator.thruster_count; ++k) {
+    EXPECT_EQ(rig.node.decoder().thruster_e2e(k).counters().resyncs.value(), 1U) << k;
+    EXPECT_TRUE(rig.node.decoder().thruster_e2e(k).valid()) << k;
+  }
+  std::printf("stall %d cycles: kernel drops %u, E2E resyncs %u, timeouts %u, lost %llu\n",
+              kStallCycles,
+              static_cast<unsigned>(rig.fw_control.stats().rx_kernel_drops.value() - drops0),
+              static_cast<unsigned>(rig.node.decoder().thruster_e2e(0).counters().resyncs.value()),
+              static_cast<unsigned>(rig.node.decoder().thruster_e2e(0).counters().timeouts.value()),
+              static_cast<unsigned long long>(feedback_lost()));
+  EXPECT_EQ(feedback_lost(), 0U) << "a gap of unknown length is no counted loss";
+  EXPECT_FALSE(rig.alarm(Alarm::kControlBusFrameLoss));
 }
 
 // Issue 13: a redundant pair's standby takes the active one's datum (DpDatum) only when its

@@ -62,10 +62,19 @@ TEST(MemoryBus, ExpiredFramesAndFullQueuesAreCounted) {
   CanRxFrame rx;
   int n = 0;
   while (b.receive(rx) == Status::kOk) {
+    EXPECT_FALSE(rx.after_overflow) << "the drops came after these four";
     ++n;
   }
   EXPECT_EQ(n, 4);
   EXPECT_EQ(window.allocations(), 0U);
+  // The next frame queued after the drops says so (as the kernel's SO_RXQ_OVFL), once.
+  ASSERT_EQ(a.send(frame(7), 100), Status::kOk);
+  ASSERT_EQ(a.send(frame(8), 100), Status::kOk);
+  seg.deliver(40);
+  ASSERT_EQ(b.receive(rx), Status::kOk);
+  EXPECT_TRUE(rx.after_overflow);
+  ASSERT_EQ(b.receive(rx), Status::kOk);
+  EXPECT_FALSE(rx.after_overflow);
 }
 
 TEST(MemoryBus, DownNodeLosesFramesAndCountsThem) {

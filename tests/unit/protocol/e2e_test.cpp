@@ -119,6 +119,26 @@ TEST_F(E2eTest, SilentSourceTimesOutAndResynchronises) {
   EXPECT_TRUE(rx.valid());
 }
 
+// A gap of unknown length (the receive queue overflowed): 17 frames lost look like one to the
+// 4-bit counter; after resync() the next frame starts a new sequence instead of being accepted in
+// sequence, and nothing is counted lost.
+TEST_F(E2eTest, AfterAResyncTheNextFrameStartsANewSequence) {
+  (void)rx.on_frame(next(1), 8, t += 100 * kNsPerMs);
+  (void)rx.on_frame(next(1), 8, t += 100 * kNsPerMs);
+  ASSERT_TRUE(rx.valid());
+  for (int i = 0; i < 17; ++i) (void)next(1);  // dropped by the full queue
+  rx.resync();
+  EXPECT_EQ(rx.on_frame(next(1), 8, t += 100 * kNsPerMs), E2eState::kOk);
+  EXPECT_FALSE(rx.valid()) << "a new sequence: valid after sync_frames";
+  EXPECT_EQ(rx.counters().lost_frames.value(), 0U);
+  EXPECT_EQ(rx.counters().resyncs.value(), 1U);
+  EXPECT_EQ(rx.on_frame(next(1), 8, t += 100 * kNsPerMs), E2eState::kOk);
+  EXPECT_TRUE(rx.valid());
+  rx.resync();
+  rx.resync();  // twice before a frame: one gap
+  EXPECT_EQ(rx.counters().resyncs.value(), 2U);
+}
+
 TEST(E2eReceiverConfig, InvalidConfigurationsAreRefused) {
   E2eReceiver rx;
   E2eReceiverConfig cfg;
