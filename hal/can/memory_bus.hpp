@@ -31,10 +31,10 @@ class MemoryBusChannel {
   /// A frame due by `now_ns`, held earlier or sent by a node the channel plays: true with `out`
   /// set, false when none is due.
   virtual bool next_due(TimeNs now_ns, Carried& out) noexcept = 0;
+  virtual ~MemoryBusChannel() = default;
 
  protected:
   MemoryBusChannel() = default;
-  ~MemoryBusChannel() = default;
   MemoryBusChannel(const MemoryBusChannel&) = default;
   MemoryBusChannel& operator=(const MemoryBusChannel&) = default;
   MemoryBusChannel(MemoryBusChannel&&) = default;
