@@ -52,9 +52,14 @@ DOWN_CLEAR_S = 5.0
 BABBLER_RAISE_S = 2.5  # the monitor's 1 s window, the next one complete, and the cycle
 BUS_ALARM = {"sensor_bus": "sensor_bus_down", "control_bus": "control_bus_down"}
 LOSS_ALARM = {"sensor_bus": "sensor_bus_frame_loss", "control_bus": "control_bus_frame_loss"}
-# A loss of 10 % or more: the frame-loss check's 3 % of its 5 s window (firmware/config/
-# dpfw_defaults.json frame_loss_*) passes within about 1.6 s; its lost SIDs count 8 frames late.
-LOSS_RAISE_S = 3.0
+# A loss of 10 % or more: the frame-loss check's 3 % of its 5-6 s window (firmware/config/
+# dpfw_defaults.json frame_loss_*) passes within about 1.6 s on average; its lost SIDs count 8
+# frames late. The losses are netem's random draws: about 12 lost E2E frames are needed (3 % of
+# the window's control frames), which at 10 % take 1.7 s on average, longer than 3.3 s with
+# p = 0.4 % (Poisson: 23 expected, fewer than 12; seen once, the CI run of 073e782 on
+# 2026-12-24, +3.33 s at 4.0 %; before, +2.00 s and +2.10 s; SIL 1.4 s) and longer than 6 s
+# with p < 1e-7.
+LOSS_RAISE_S = 6.0
 
 
 # The plausibility checks of the sensors on the sensor bus, which a spike trips (the SIL
