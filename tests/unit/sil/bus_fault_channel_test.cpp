@@ -57,7 +57,8 @@ struct Rig {
 };
 
 std::uint32_t number(const hal::CanFrame& f) {
-  return f.data[0] | (f.data[1] << 8U) | (f.data[2] << 16U) | (std::uint32_t{f.data[3]} << 24U);
+  return std::uint32_t{f.data[0]} | (std::uint32_t{f.data[1]} << 8U) |
+         (std::uint32_t{f.data[2]} << 16U) | (std::uint32_t{f.data[3]} << 24U);
 }
 
 TEST(BusFaultChannel, LosesItsShareOnlyWhileTheFaultHolds) {
