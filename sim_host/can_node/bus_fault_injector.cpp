@@ -16,10 +16,7 @@ namespace {
 
 using faults::Fault;
 using faults::FaultKind;
-
-bool uses_qdisc(FaultKind k) {
-  return k == FaultKind::kFrameLoss || k == FaultKind::kFrameDelay || k == FaultKind::kFrameCorrupt;
-}
+using faults::uses_qdisc;
 
 std::string joined(const std::vector<std::string>& argv) {
   std::string s;

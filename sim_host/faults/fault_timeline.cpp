@@ -483,11 +483,12 @@ double bus_fault_held_until_s(const Fault& f, double drain_margin_s) {
              : f.end_s();
 }
 
+bool uses_qdisc(FaultKind kind) {
+  return kind == FaultKind::kFrameLoss || kind == FaultKind::kFrameDelay ||
+         kind == FaultKind::kFrameCorrupt;
+}
+
 std::string bus_faults_clash(const FaultTimeline& timeline, double drain_margin_s) {
-  auto qdisc = [](FaultKind k) {
-    return k == FaultKind::kFrameLoss || k == FaultKind::kFrameDelay ||
-           k == FaultKind::kFrameCorrupt;
-  };
   const std::vector<Fault>& all = timeline.faults;
   for (std::size_t x = 0; x < all.size(); ++x) {
     for (std::size_t y = x + 1U; y < all.size(); ++y) {
@@ -498,8 +499,8 @@ std::string bus_faults_clash(const FaultTimeline& timeline, double drain_margin_
       }
       const bool overlap = a.start_s < bus_fault_held_until_s(b, drain_margin_s) &&
                            b.start_s < bus_fault_held_until_s(a, drain_margin_s);
-      const bool clash = (qdisc(a.kind) && qdisc(b.kind)) || a.kind == FaultKind::kInterfaceDown ||
-                         b.kind == FaultKind::kInterfaceDown;
+      const bool clash = (uses_qdisc(a.kind) && uses_qdisc(b.kind)) ||
+                         a.kind == FaultKind::kInterfaceDown || b.kind == FaultKind::kInterfaceDown;
       if (overlap && clash) {
         return (timeline.file.empty() ? "" : timeline.file + ": ") + b.label + ": overlaps " +
                a.label +

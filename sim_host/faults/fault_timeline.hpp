@@ -136,6 +136,9 @@ struct FaultTimeline {
   [[nodiscard]] bool empty() const { return faults.empty(); }
 };
 
+/// A bus fault that is the interface's netem qdisc in HIL: loss, delay, corruption (one per
+/// interface at a time).
+[[nodiscard]] bool uses_qdisc(FaultKind kind);
 /// Until when bus fault `f` holds its interface (plant time): its end, and for a delay also the
 /// frames it still holds then, delay + jitter later, plus `drain_margin_s`.
 [[nodiscard]] double bus_fault_held_until_s(const Fault& f, double drain_margin_s);

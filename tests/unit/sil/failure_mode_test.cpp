@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "firmware/app/alarms.hpp"
@@ -125,6 +126,18 @@ std::vector<std::string> toml_stems(const char* dir) {
 
 std::vector<std::string> timelines() {
   return toml_stems("timelines");
+}
+
+// The largest true position (m) and heading (deg) error from the setpoint from t0_s to the end.
+std::pair<double, double> largest_error_from(const RunRecord& rec, double t0_s) {
+  double excursion_m = 0.0, heading_deg = 0.0;
+  for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
+    if (rec.time_s[k] < t0_s) continue;
+    const Eigen::Vector3d e = rec.eta_true[k] - rec.setpoint[k];
+    excursion_m = std::max(excursion_m, std::hypot(e[0], e[1]));
+    heading_deg = std::max(heading_deg, std::abs(wrap_to_pi(e[2])) * dp::kDegPerRad);
+  }
+  return {excursion_m, heading_deg};
 }
 
 class FailureMode : public ::testing::TestWithParam<std::string> {};
@@ -383,13 +396,7 @@ TEST(FailureModeBus, SensorBusCorruptionIsAtMostTheSpikesItsSensorsReport) {
     RunInfo info;
     const RunRecord rec = run_dpnode(sc, sc.controller, nullptr, info, {});
     ASSERT_GE(info.engaged_at_s, 0.0);
-    double excursion_m = 0.0, heading_deg = 0.0;
-    for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
-      if (rec.time_s[k] < 300.0) continue;
-      const Eigen::Vector3d e = rec.eta_true[k] - rec.setpoint[k];
-      excursion_m = std::max(excursion_m, std::hypot(e[0], e[1]));
-      heading_deg = std::max(heading_deg, std::abs(wrap_to_pi(e[2])) * dp::kDegPerRad);
-    }
+    const auto [excursion_m, heading_deg] = largest_error_from(rec, 300.0);
     std::vector<std::pair<std::string, std::size_t>> raised;
     for (const app::AlertChange& c : rec.alert_changes) {
       if (static_cast<double>(c.time_ns) * 1e-9 >= 300.0 &&
@@ -451,13 +458,7 @@ TEST_P(BenignEvent, RaisesNoAlertAndHolds) {
   ASSERT_GE(info.engaged_at_s, 0.0);
   ASSERT_FALSE(info.fault_events.empty()) << "the event was never injected";
   const double t0 = info.fault_events.front().time_s;
-  double excursion_m = 0.0, heading_deg = 0.0;
-  for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
-    if (rec.time_s[k] < t0) continue;
-    const Eigen::Vector3d e = rec.eta_true[k] - rec.setpoint[k];
-    excursion_m = std::max(excursion_m, std::hypot(e[0], e[1]));
-    heading_deg = std::max(heading_deg, std::abs(wrap_to_pi(e[2])) * dp::kDegPerRad);
-  }
+  const auto [excursion_m, heading_deg] = largest_error_from(rec, t0);
   std::string raised;
   for (const app::AlertChange& c : rec.alert_changes) {
     if (static_cast<double>(c.time_ns) * 1e-9 >= t0 && c.state != app::AlertState::kNormal &&
