@@ -71,12 +71,30 @@ tests() { # tests TEST_PRESET: runs ctest, prints its summary, adds its counts t
     f=$(sed -E 's/.* ([0-9]+) tests? failed.*/\1/' <<<"$line")
     total_pass=$((total_pass + n - f))
     total_fail=$((total_fail + f))
+    [[ $f -eq 0 ]] || digest_failures "$1" "$log"
   else
     echo "ctest preset $1 ran no test" >&2
     total_fail=$((total_fail + 1))
     rc=1
   fi
   return "$rc"
+}
+
+# CI keeps only the tail of this script's output, so the summary repeats, for every failed test,
+# its name and the lines of its output that say why (a failed assertion, FAIL, NOT MET, an
+# error): the cause of a failure in an early phase then survives the later phases' output.
+declare -a failures=()
+digest_failures() { # digest_failures TEST_PRESET LOG
+  local name why
+  while read -r name; do
+    why=$(awk -v t="$name" '
+        index($0, "Test #") && index($0, ": " t " ") { on = 1; next }
+        on && /^ *(Start|[0-9]+\/[0-9]+ Test) / { on = 0 }
+        on && /(FAIL|Failure|NOT MET|error|Error|[Ee]xpected|Which is|overrun)/ { print; if (++k == 6) exit }
+      ' "$2" | cut -c1-240)
+    failures+=("$1: $name")
+    [[ -z $why ]] || while IFS= read -r l; do failures+=("    $l"); done <<<"$why"
+  done < <(sed -n '/The following tests FAILED:/,$p' "$2" | sed -nE 's/^[[:space:]]+[0-9]+ - ([^ ]+) .*/\1/p')
 }
 
 phase_setup()   { toolchain/setup-host.sh; }
@@ -126,6 +144,10 @@ run_phase armhf phase_armhf
 echo
 echo "=================== summary ==================="
 printf '%s\n' "${summary[@]}"
+if [[ ${#failures[@]} -gt 0 ]]; then
+  echo "failed tests (name, then the lines of its output that say why):"
+  printf '  %s\n' "${failures[@]}"
+fi
 echo "total wall time: $(( $(now) - t_start )) s"
 echo "disk: build/ $(du -sh build 2>/dev/null | cut -f1), $(free_gb) GB free at the end"
 echo "$total_pass passed, $total_fail failed"

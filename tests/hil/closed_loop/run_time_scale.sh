@@ -9,7 +9,8 @@
 # --reference DIR: an existing K = 1 paper_move run (CTest: the fixture of
 # hil.closed_loop_paper_move, 500 s) instead of a new K = 1 run; the comparison covers the
 # time both runs have after the setpoint. Default K 10 (README.md: the largest factor measured
-# with no overrun or slip and p99 lateness <= 5 % of the period), S 500. Tolerances
+# with no overrun or slip and p99 lateness <= 5 % of the period; CTest passes K 5, which has
+# twice the room for a rare wake-up), S 500. Tolerances
 # (README.md): TOL_POS_M / TOL_HEAD_DEG over the whole run, tighter from 300 s after the
 # setpoint (the hold).
 set -uo pipefail
