@@ -19,7 +19,7 @@ enum class Alarm : std::uint8_t {
   kThrusterFeedbackLost = 6,     ///< a thruster's feedback is E2E-invalid or timed out
   kOperatorHeartbeatLost = 7,    ///< no operator heartbeat within the timeout
   kSensorBusDown = 8,            ///< sensor bus interface down or bus-off
-  kControlBusDown = 9,           ///< control bus interface down or bus-off
+  kControlBusDown = 9,           ///< control bus interface down, bus-off, or nothing received
   kSetpointRefused = 10,         ///< last setpoint refused (non-finite or too far): old one kept
   kSaturation = 11,              ///< a thrust limit active or the allocation unattainable
   kConsequence = 12,             ///< consequence analysis: a single failure loses position
@@ -222,8 +222,9 @@ enum class AlertPriority : std::uint8_t { kAlarm = 1, kWarning = 2, kCaution = 3
 
 /// The alarms that cause alarm `a` when they hold (bit field; 0: none): one fault, one alert.
 /// A bus down times out everything behind it (the control bus: the thrusters' feedback, so no
-/// thruster is available and the demand cannot be met, and the operator panel's heartbeat), and
-/// a bus that loses frames times out some of it;
+/// thruster is available and the demand cannot be met, the operator panel's heartbeat, and a
+/// pair's standby, silent to a node whose receive path failed), and a bus that loses frames
+/// times out some of it;
 /// every position reference lost
 /// is dead reckoning; every gyro lost is heading lost. The alert manager does not raise a
 /// consequence while one of its causes holds (it is in the cause's alert), and raises it when the
@@ -259,6 +260,8 @@ enum class AlertPriority : std::uint8_t { kAlarm = 1, kWarning = 2, kCaution = 3
     case Alarm::kControlBusFrameLoss:
       return alarm_bit(Alarm::kControlBusDown);
     case Alarm::kStandbyControllerLost:  // the controller that failed was the other one
+      // or this one's control bus: a node that hears nothing hears its standby silent
+      return alarm_bit(Alarm::kControllerTakeover) | control_bus;
     case Alarm::kStandbyControllerDegraded:
       return alarm_bit(Alarm::kControllerTakeover);
     default:

@@ -1,6 +1,7 @@
 #include "firmware/app/dp_node.hpp"
 
 #include <algorithm>
+#include <span>
 
 #include <cmath>
 #include <numbers>
@@ -196,9 +197,17 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   }
   // The peer's state, and the datum the active one sends (a standby takes it: a forged one would
   // move every setpoint it would hold after a takeover).
-  const std::array<std::uint32_t, 2> peer_ids{c.decoder.peer_state_id, protocol::kIdDpDatum};
+  static_assert(2U + dp::kMaxThrusters <= security::kMaxAuthStreams, "the peer's streams");
+  // And its thruster commands: a standby that hears them verified knows the peer commands.
+  std::array<std::uint32_t, 2U + dp::kMaxThrusters> peer_ids{c.decoder.peer_state_id,
+                                                             protocol::kIdDpDatum};
+  for (std::size_t k = 0U; k < c.allocator.thruster_count && k < dp::kMaxThrusters; ++k) {
+    peer_ids[2U + k] = protocol::kIdThrusterCommandBase + static_cast<std::uint32_t>(k);
+  }
+  const std::size_t peer_id_count = 2U + std::min(c.allocator.thruster_count, dp::kMaxThrusters);
   if (c.redundancy.enabled &&
-      peer_auth_.init(c.security.dpfw_key, peer_ids, c.security.verifier) != Status::kOk) {
+      peer_auth_.init(c.security.dpfw_key, std::span(peer_ids.data(), peer_id_count),
+                      c.security.verifier) != Status::kOk) {
     return refuse("security (the peer's state)");
   }
   if (arbiter_.init(c.redundancy, c.period_ns) != Status::kOk) {
@@ -315,6 +324,13 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
     d.reset();
   }
   auth_rejected_units_ = 0U;
+  peer_command_ns_ = -1;
+  control_rx_ns_ = -1;
+  control_silent_ = false;
+  // Silent for two periods less than the drives' E2E timeout (0.3 s; 24 frames of 7 drives'
+  // feedback): down before their feedback times out and before a pair's peer timeout (0.4 s),
+  // so the drives and the peer it no longer hears are in this one alert.
+  control_silent_ns_ = std::max(c.decoder.e2e_timeout_ns - 2 * c.period_ns, 2 * c.period_ns);
   telemetry_.active_alarms = 0U;
   telemetry_.thruster_count = c.allocator.thruster_count;
   initialised_ = true;
@@ -371,6 +387,16 @@ bool DpNode::take_peer_output(const hal::CanRxFrame& rx) noexcept {
   const bool report = !authenticator && id >= protocol::kIdDpStatus && id <= protocol::kIdDpDatum;
   if (!command && !report) {
     return false;
+  }
+  if (command && cfg_.redundancy.enabled) {
+    // The peer's commands, verified with dpfw's key: it is there and commands even when its
+    // state does not reach this node (the arbiter then claims nothing). A forgery verifies
+    // nothing (and is counted by the verifier).
+    hal::CanRxFrame verified = rx;
+    if (peer_auth_.admit(verified, freshness_now_ns_)) {
+      peer_command_ns_ = std::max(peer_command_ns_, verified.timestamp_ns);
+      counters_.peer_commands_verified.increment();
+    }
   }
   if (cfg_.redundancy.enabled && !commanding_) {
     // The active peer's: its stream continues here in sequence if this node takes over.
@@ -915,7 +941,11 @@ void DpNode::send_claim_request(TimeNs deadline) noexcept {
 void DpNode::take_snapshot(TimeNs now_ns) noexcept {
   drain(*sensor_bus_, protocol::Bus::kSensor, counters_.rx_sensor_frames);
   freshness_now_ns_ = security::freshness_time(cfg_.security.freshness_clock, now_ns);
+  const std::uint32_t control_before = counters_.rx_control_frames.value();
   drain(*control_bus_, protocol::Bus::kControl, counters_.rx_control_frames);
+  if (counters_.rx_control_frames.value() != control_before || control_rx_ns_ < 0) {
+    control_rx_ns_ = now_ns;  // the bus talks to this node (from the first cycle on)
+  }
   operator_auth_.poll(now_ns);
   std::uint32_t rejected = operator_auth_.take_rejections();
   if (cfg_.redundancy.enabled) {
@@ -956,7 +986,15 @@ DpNode::BusStage DpNode::assess_health(TimeNs now_ns, const EstimateStage& est) 
   const Slot<std::uint8_t>& hb = inputs_.heartbeat[protocol::kNodeOperator];
   health_.operator_alive = recent(hb, now_ns, cfg_.timeouts.operator_heartbeat_ns);
   health_.sensor_bus_up = bus_up(*sensor_bus_);
-  health_.control_bus_up = bus_up(*control_bus_);
+  // A control bus that delivers nothing (every drive sends its feedback each period) while the
+  // interface is up: this node's receive path failed. It is down to this node, one alert
+  // (control_bus_down) for the drives and the panel it no longer hears, and the node is unable.
+  const bool control_silent = now_ns - control_rx_ns_ > control_silent_ns_;
+  if (control_silent && !control_silent_) {
+    counters_.control_bus_silences.increment();
+  }
+  control_silent_ = control_silent;
+  health_.control_bus_up = bus_up(*control_bus_) && !control_silent;
   health_.estimate_valid = est.valid;
   health_.dead_reckoning = est_out_.dead_reckoning;
   health_.heading_dead_reckoning = est_out_.heading_dead_reckoning;
@@ -995,10 +1033,13 @@ void DpNode::arbitrate(TimeNs now_ns, const EstimateStage& est) noexcept {
   // How well this instance could hold the ship now (what the peer's takeover decision reads).
   const bool able = est.valid && controller_ok_ && allocation_ok_ && health_.control_bus_up &&
                     health_.thrusters_available > 0U;
-  const RedundancyHealth health = !able                          ? RedundancyHealth::kUnable
-                                  : ModeLogic::degraded(health_) ? RedundancyHealth::kDegraded
-                                                                 : RedundancyHealth::kFull;
-  (void)arbiter_.step(now_ns, inputs_.peer, health);
+  // Degraded too while the peer's commands are heard but not its state: this one could not
+  // take over at the peer's setpoint (the active one says so: standby_controller_degraded).
+  const RedundancyHealth health = !able ? RedundancyHealth::kUnable
+                                  : (ModeLogic::degraded(health_) || arbiter_.peer_state_unheard())
+                                      ? RedundancyHealth::kDegraded
+                                      : RedundancyHealth::kFull;
+  (void)arbiter_.step(now_ns, inputs_.peer, health, peer_command_ns_, control_rx_ns_);
   outputs_.redundancy.health = health;
   follow_peer(now_ns);
 }

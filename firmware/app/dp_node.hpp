@@ -210,6 +210,10 @@ struct DpNodeCounters {
   /// A redundant pair's standby: frames of the active peer on the identifiers only the active
   /// one sends (their alive counters followed, so a takeover continues each stream in sequence).
   EventCounter peer_frames_followed;
+  /// the peer's thruster commands whose authenticator verified (a pair; redundancy.hpp)
+  EventCounter peer_commands_verified;
+  /// times the control bus fell silent while its interface was up (a failed receive path)
+  EventCounter control_bus_silences;
   /// A standby took the active peer's datum, engage state or setpoint, which differed from its
   /// own (it had not seen the operator's command, or started later).
   EventCounter peer_resyncs;
@@ -536,6 +540,10 @@ class DpNode {
   /// active peer's (it takes the peer's after kPeerMismatchCycles: a command both receive is
   /// taken by each in its own cycle, one peer frame apart).
   std::uint32_t peer_mismatch_cycles_{0U};
+  TimeNs peer_command_ns_{-1};   ///< the peer's last verified thruster command (-1: none)
+  TimeNs control_rx_ns_{-1};     ///< the last cycle that received a control-bus frame
+  TimeNs control_silent_ns_{0};  ///< nothing received this long: the control bus is down
+  bool control_silent_{false};
   static constexpr std::uint32_t kPeerMismatchCycles = 3U;
   TimeNs last_cycle_ns_{-1};
   TimeNs stall_ns_{-1};          ///< the cycle after the last stall (-1: none)

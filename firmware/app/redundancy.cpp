@@ -23,6 +23,9 @@ Status RedundancyArbiter::init(const RedundancyConfig& cfg, TimeNs period_ns) no
   peer_alive_ = false;
   peer_missing_ = cfg.enabled;
   peer_worse_ = false;
+  peer_state_unheard_ = false;
+  unable_since_ns_ = -1;
+  able_since_ns_ = -1;
   initialised_ = true;
   return Status::kOk;
 }
@@ -50,7 +53,8 @@ void RedundancyArbiter::listen(TimeNs now_ns, TimeNs window_ns) noexcept {
 }
 
 RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& peer,
-                                       RedundancyHealth self) noexcept {
+                                       RedundancyHealth self, TimeNs peer_command_ns,
+                                       TimeNs bus_heard_ns) noexcept {
   if (!initialised_ || !cfg_.enabled) {
     role_ = RedundancyRole::kActive;
     peer_missing_ = false;
@@ -74,6 +78,16 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
     counters_.peer_lost.increment();
   }
   peer_alive_ = heard;
+  // The peer's verified commands: it is there and commands, even when its state does not
+  // reach this instance (heard since listening began, as its state must be).
+  const bool commands_heard =
+      peer_command_ns >= 0 && now_ns - peer_command_ns <= cfg_.peer_timeout_ns &&
+      (role_ != RedundancyRole::kListening || peer_command_ns >= listen_since_ns_);
+  peer_state_unheard_ = commands_heard && !heard;
+  if (peer_state_unheard_) {
+    counters_.commands_without_state.increment();
+  }
+  const bool able = self != RedundancyHealth::kUnable;
   const PeerState& p = peer.value;
   const bool peer_active = heard && p.role == RedundancyRole::kActive;
   peer_missing_ = !heard || p.health == RedundancyHealth::kUnable;
@@ -94,26 +108,74 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
   const bool peer_current = heard && now_ns - peer.received_ns <= period_ns_ + period_ns_ / 2;
   const bool lead =
       published_health_ != p.health ? published_health_ > p.health : cfg_.instance == 0U;
+  // Unable to hold the ship (no estimate, no drive heard: a deaf control bus): claim nothing.
+  // A claim on silence waits until this instance has been able for a peer timeout (A) or two
+  // (B): a peer that is there is heard by then (a deaf one that hears again finds the peer that
+  // took over), and two that become able in one cycle, deaf to each other's state, do not both
+  // claim: B hears A's commands first.
+  if (!able) {
+    able_since_ns_ = -1;
+  } else if (able_since_ns_ < 0) {
+    able_since_ns_ = now_ns;
+  }
+  auto may_claim = [&](bool on_silence) {
+    if (!able) {
+      counters_.unable_waits.increment();
+      return false;
+    }
+    if (!on_silence) {
+      return true;
+    }
+    if (bus_heard_ns < 0 || now_ns - bus_heard_ns > 2 * period_ns_) {
+      counters_.deaf_waits.increment();  // everyone is silent to a node that hears nothing
+      return false;
+    }
+    return now_ns - able_since_ns_ >= cfg_.peer_timeout_ns * (1 + TimeNs{cfg_.instance});
+  };
+  if (role_ != RedundancyRole::kActive || able || heard) {
+    unable_since_ns_ = -1;
+  } else if (unable_since_ns_ < 0) {
+    unable_since_ns_ = now_ns;
+  }
   switch (role_) {
     case RedundancyRole::kListening:
-      if (peer_active) {
+      if (peer_active || commands_heard) {
         peer_seen_active_ = true;
         become(RedundancyRole::kStandby, now_ns);
       } else if (now_ns - listen_since_ns_ >= listen_window_ns_) {
         // A peer that is there but not active: standby, and the rule below decides.
-        become(heard ? RedundancyRole::kStandby : RedundancyRole::kActive, now_ns);
+        if (heard) {
+          become(RedundancyRole::kStandby, now_ns);
+        } else if (may_claim(true)) {
+          become(RedundancyRole::kActive, now_ns);
+        }
       }
       break;
     case RedundancyRole::kStandby:
-      peer_seen_active_ = peer_seen_active_ || peer_active;
-      // Silent for its timeout (killed, hung, cut off): take over. Heard but not active (it
-      // yielded, or it restarted and listens): claim if this one is the one to command.
-      if (!heard || (!peer_active && peer_current && lead)) {
+      peer_seen_active_ = peer_seen_active_ || peer_active || commands_heard;
+      // Silent for its timeout (killed, hung, cut off; neither its state nor its commands
+      // heard): take over. Heard but not active (it yielded, or it restarted and listens):
+      // claim if this one is the one to command.
+      if ((!heard && !commands_heard && may_claim(true)) ||
+          (!peer_active && peer_current && lead && may_claim(false))) {
         become(RedundancyRole::kActive, now_ns);
       }
       break;
     case RedundancyRole::kActive:
-      if (peer_active) {
+      if (unable_since_ns_ >= 0 && now_ns - unable_since_ns_ >= kFaultHoldPeriods * period_ns_) {
+        // Unable for a few cycles and no peer heard: this instance cannot tell whether a peer
+        // could command (its control bus receive failed), and its own commands hold nothing.
+        counters_.unable_yields.increment();
+        unable_since_ns_ = -1;
+        become(RedundancyRole::kStandby, now_ns);
+        break;
+      }
+      if (!heard && commands_heard && cfg_.instance == 1U) {
+        // Both command and neither hears the other's state (both claimed at one start, each
+        // deaf to the other's state): B gives way, A keeps the drives.
+        counters_.both_active.increment();
+        become(RedundancyRole::kStandby, now_ns);
+      } else if (peer_active) {
         counters_.both_active.increment();
         if (!lead) {
           become(RedundancyRole::kStandby, now_ns);

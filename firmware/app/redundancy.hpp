@@ -7,17 +7,29 @@
 //
 //   listening  at start and after this instance stalled (a cycle gap longer than the peer
 //              timeout: the peer may have taken over meanwhile). Commands nothing. Follows an
-//              active peer heard since it began listening (-> standby); otherwise, once its
-//              window is over, claims (A at listen_ns, B one peer timeout later, so two that
-//              start together do not both claim), unless the peer is healthy and it is not.
-//   standby    takes over (-> active) when the peer has been silent for the peer timeout, or
-//              is not active (it yielded) and this instance is the one to command: healthier
-//              than the peer, or A when both are equally healthy.
+//              active peer heard since it began listening, or a peer whose verified commands
+//              it hears (-> standby); otherwise, once its window is over, claims (A at
+//              listen_ns, B one peer timeout later, so two that start together do not both
+//              claim).
+//   standby    takes over (-> active) when the peer has been silent for the peer timeout (no
+//              state and no verified command of it heard), or is not active (it yielded) and
+//              this instance is the one to command: healthier than the peer, or A when both
+//              are equally healthy.
 //   active     yields (-> standby) to an active peer when both are active (a partition healed)
 //              and the peer is healthier, or equally healthy and A; yields to a standby that
 //              has been healthier than this instance for 3 cycles (this one lost its own
-//              references, or cannot control). Break before make: the peer claims only after
-//              it has seen this one yield, so both never command at once.
+//              references, or cannot control); yields when it has been unable for 3 cycles
+//              and hears no peer (its control bus receive failed: it cannot tell). Break
+//              before make: the peer claims only after it has seen this one yield, so both
+//              never command at once.
+//   An instance that is unable (it could not hold the ship: no estimate, no drive heard)
+//   never claims or takes over: it waits, listening or standby, until it is able.
+//
+// Partitions (2026-12-24): an instance that does not receive its peer's state while the
+// peer's verified thruster commands reach it knows that the peer commands; it does not claim
+// (before, both commanded) and reports itself degraded (it cannot follow the peer's setpoint).
+// An instance whose control bus receive path failed hears no drive: it is unable, so it claims
+// nothing, and an active one in that state yields.
 //
 // Health is a level (RedundancyHealth: unable, degraded, full), so a standby with every
 // reference takes over from an active one in dead reckoning on its own sensor bus fault, while
@@ -53,6 +65,11 @@ struct RedundancyCounters {
   EventCounter stalls;       ///< own cycle gaps longer than the peer timeout (-> listening)
   EventCounter both_active;  ///< cycles that found the peer active while this one was
   EventCounter peer_lost;    ///< heard -> silent transitions of the peer
+  /// cycles without the peer's state while its verified commands were heard (not claimed)
+  EventCounter commands_without_state;
+  EventCounter unable_waits;   ///< cycles that would have claimed but this instance was unable
+  EventCounter deaf_waits;     ///< cycles that would have claimed on silence, the bus unheard
+  EventCounter unable_yields;  ///< active -> standby: unable with no peer heard (deaf)
 };
 
 class RedundancyArbiter {
@@ -63,8 +80,13 @@ class RedundancyArbiter {
   /// Once per cycle, after the frames of the cycle were decoded into `peer`: this instance's
   /// role for the cycle. `self`: how well this instance could hold the ship now (DpNode:
   /// unable without a valid estimate, controller and allocation, control bus or thruster;
-  /// degraded in DP degraded's conditions). O(1).
-  RedundancyRole step(TimeNs now_ns, const Slot<PeerState>& peer, RedundancyHealth self) noexcept;
+  /// degraded in DP degraded's conditions). `peer_command_ns`: when a thruster command that
+  /// another dpfw sent (its authenticator verified) was last received, -1: never; a node that
+  /// commands is there, whether or not its state reaches this one. `bus_heard_ns`: when this
+  /// instance last received any frame on the control bus (-1: never): a claim on the peer's
+  /// silence needs the bus heard within 2 periods (a deaf node hears everyone silent). O(1).
+  RedundancyRole step(TimeNs now_ns, const Slot<PeerState>& peer, RedundancyHealth self,
+                      TimeNs peer_command_ns, TimeNs bus_heard_ns) noexcept;
 
   [[nodiscard]] RedundancyRole role() const noexcept { return role_; }
   /// The peer's state was heard within the peer timeout (and, while listening, since this
@@ -77,6 +99,9 @@ class RedundancyArbiter {
   /// The peer is missing, or reports a lower health than this instance's (a takeover from it
   /// would lose capability). O(1).
   [[nodiscard]] bool peer_worse() const noexcept { return peer_worse_; }
+  /// The peer's verified commands are heard within the peer timeout but its state is not
+  /// (a partition of the pair's own frames): this instance could not follow its setpoint. O(1).
+  [[nodiscard]] bool peer_state_unheard() const noexcept { return peer_state_unheard_; }
   [[nodiscard]] const RedundancyConfig& config() const noexcept { return cfg_; }
   [[nodiscard]] const RedundancyCounters& counters() const noexcept { return counters_; }
 
@@ -94,6 +119,9 @@ class RedundancyArbiter {
   bool peer_alive_{false};
   bool peer_missing_{true};
   bool peer_worse_{false};
+  bool peer_state_unheard_{false};
+  TimeNs unable_since_ns_{-1};  ///< since when this active one is unable with no peer heard
+  TimeNs able_since_ns_{-1};    ///< since when this instance is able (-1: unable now)
   RedundancyHealth published_health_{RedundancyHealth::kUnable};  ///< the previous step's self
   TimeNs period_ns_{0};
   bool peer_seen_active_{false};   ///< the peer commanded while this one was standby

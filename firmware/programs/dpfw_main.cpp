@@ -471,6 +471,7 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
   line("node", "cycles", c.cycles);
   line("node", "rx_sensor_frames", c.rx_sensor_frames);
   line("node", "rx_control_frames", c.rx_control_frames);
+  line("node", "control_bus_silences", c.control_bus_silences);
   line("node", "rx_drain_limit", c.rx_drain_limit);
   line("node", "tx_send_failures", c.tx_send_failures);
   line("node", "setpoints_accepted", c.setpoints_accepted);
@@ -517,6 +518,11 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
     line("redundancy", "stalls", rc.stalls);
     line("redundancy", "both_active", rc.both_active);
     line("redundancy", "peer_lost", rc.peer_lost);
+    line("redundancy", "commands_without_state", rc.commands_without_state);
+    line("redundancy", "unable_waits", rc.unable_waits);
+    line("redundancy", "deaf_waits", rc.deaf_waits);
+    line("redundancy", "unable_yields", rc.unable_yields);
+    line("redundancy", "peer_commands_verified", c.peer_commands_verified);
     line("redundancy", "peer_frames_followed", c.peer_frames_followed);
     line("redundancy", "peer_resyncs", c.peer_resyncs);
     line("redundancy", "standby_cycles", c.standby_cycles);

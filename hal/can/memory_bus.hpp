@@ -83,12 +83,22 @@ class MemoryBusNode final : public CanBus {
   /// their own delivery's, as SocketCanBus stamps a frame when it reads it: a backlog read
   /// after a stall then looks fresh, as it does to dpfw. O(1).
   void stamp_at_receive(bool on) noexcept { stamp_at_receive_ = on; }
+  /// Test hook, a receive fault of this node only (a transceiver whose receive path failed, a
+  /// filter or key fault): frames for which `lost` is true never reach it, while what it sends
+  /// still goes out. nullptr: none. The node cannot see them; rx_blocked() counts them. O(1).
+  using ReceiveFault = bool (*)(const CanFrame&) noexcept;
+  void set_receive_fault(ReceiveFault lost) noexcept { receive_fault_ = lost; }
+  [[nodiscard]] std::uint32_t rx_blocked() const noexcept { return rx_blocked_.value(); }
 
  private:
   template <std::size_t, std::size_t>
   friend class MemoryBusSegment;
 
   void accept(const CanRxFrame& f) noexcept {
+    if (receive_fault_ != nullptr && receive_fault_(f.frame)) {
+      rx_blocked_.increment();
+      return;
+    }
     if (rx_count_ == RxCapacity) {
       stats_.rx_kernel_drops.increment();
       dropped_ = true;
@@ -107,7 +117,9 @@ class MemoryBusNode final : public CanBus {
   std::size_t rx_count_{0U};
   bool dropped_{false};  ///< frames dropped since the last one queued
   bool stamp_at_receive_{false};
-  TimeNs segment_now_ns_{0};  ///< the segment's latest deliver()
+  ReceiveFault receive_fault_{nullptr};
+  EventCounter rx_blocked_{};  ///< frames the receive fault kept from this node
+  TimeNs segment_now_ns_{0};   ///< the segment's latest deliver()
   CanBusState state_{CanBusState::kActive};
   CanBusStats stats_{};
 };

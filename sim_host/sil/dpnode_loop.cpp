@@ -10,6 +10,7 @@
 #include "firmware/app/dp_node.hpp"
 #include "firmware/math/angles.hpp"
 #include "firmware/operator/operator_panel.hpp"
+#include "firmware/protocol/message_spec.hpp"
 #include "hal/can/memory_bus.hpp"
 #include "hal/time/manual_clock.hpp"
 #include "hal/time/monotonic_clock.hpp"
@@ -52,7 +53,7 @@ Life life_at(const SilScenario& sc, std::size_t i, double t) {
   using Kind = SilScenario::ControllerEvent::Kind;
   Life l = Life::kRunning;
   for (const SilScenario::ControllerEvent& e : sc.controller_events) {
-    if (e.instance == i && e.kind != Kind::kSensorBusDown && event_on(e, t)) {
+    if (e.instance == i && (e.kind == Kind::kKill || e.kind == Kind::kHang) && event_on(e, t)) {
       l = e.kind == Kind::kKill ? Life::kDead : Life::kHung;
     }
   }
@@ -68,6 +69,34 @@ bool sensor_bus_down_at(const SilScenario& sc, std::size_t i, double t) {
     }
   }
   return false;
+}
+
+/// What instance i's control bus node does not receive at t: everything (control_bus_deaf), its
+/// peer's state frames (peer_unheard: DpRedundancy of the other instance and its
+/// authenticator), or nothing (nullptr).
+BusNode::ReceiveFault control_receive_fault_at(const SilScenario& sc, std::size_t i, double t) {
+  using Kind = SilScenario::ControllerEvent::Kind;
+  bool deaf = false, unheard = false;
+  for (const SilScenario::ControllerEvent& e : sc.controller_events) {
+    if (e.instance == i && event_on(e, t)) {
+      deaf = deaf || e.kind == Kind::kControlBusDeaf;
+      unheard = unheard || e.kind == Kind::kPeerUnheard;
+    }
+  }
+  if (deaf) {
+    return [](const hal::CanFrame&) noexcept { return true; };
+  }
+  if (!unheard) {
+    return nullptr;
+  }
+  if (i == 0U) {  // A does not hear B's state
+    return [](const hal::CanFrame& f) noexcept {
+      return !f.extended && (f.id & ~protocol::kIdAuthOffset) == protocol::kIdDpRedundancyBase + 1U;
+    };
+  }
+  return [](const hal::CanFrame& f) noexcept {
+    return !f.extended && (f.id & ~protocol::kIdAuthOffset) == protocol::kIdDpRedundancyBase;
+  };
 }
 
 /// Drive k's command as the drive takes it: a ratio of its rating, 0 when disabled.
@@ -305,6 +334,8 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
         }
         fw_sensor[i]->set_state(down ? hal::CanBusState::kDown : hal::CanBusState::kActive);
       }
+      // Its control bus receive path (control_bus_deaf, peer_unheard).
+      fw_control[i]->set_receive_fault(control_receive_fault_at(sc, i, t));
     }
     // A bus whose interface is down (the timeline's interface_down): every node on it, the
     // plant's, the panel's and each running instance's, until it comes back.

@@ -144,9 +144,15 @@ SilScenario parse(const toml::table& root, const std::string& path) {
           e.kind = Kind::kHang;
         } else if (kind == "sensor_bus_down") {
           e.kind = Kind::kSensorBusDown;
+        } else if (kind == "control_bus_deaf") {
+          e.kind = Kind::kControlBusDeaf;
+        } else if (kind == "peer_unheard") {
+          e.kind = Kind::kPeerUnheard;
         } else {
           throw FieldError(join(at, "kind"),
-                           "\"kill\", \"hang\" or \"sensor_bus_down\", got \"" + kind + "\"");
+                           "\"kill\", \"hang\", \"sensor_bus_down\", \"control_bus_deaf\" or "
+                           "\"peer_unheard\", got \"" +
+                               kind + "\"");
         }
         e.start_s = number(*t, at, "start_s", -1.0);
         if (!(e.start_s >= 0.0)) {

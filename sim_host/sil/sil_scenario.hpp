@@ -157,7 +157,11 @@ struct SilScenario {
   /// own sensor bus interface down (the node runs; its sensor bus reports down and delivers
   /// nothing, while the other instance's still works).
   struct ControllerEvent {
-    enum class Kind : std::uint8_t { kKill, kHang, kSensorBusDown };
+    /// kControlBusDeaf: the instance's control bus receive path fails (it hears nothing there;
+    /// what it sends still goes out). kPeerUnheard: it does not receive its peer's state
+    /// (DpRedundancy and its authenticator; a filter or key fault) while the rest of the bus
+    /// reaches it. Both are the partitions that once made both instances command.
+    enum class Kind : std::uint8_t { kKill, kHang, kSensorBusDown, kControlBusDeaf, kPeerUnheard };
     std::uint8_t instance{0U};  ///< 0 = A, 1 = B
     Kind kind{Kind::kKill};
     double start_s{0.0};
@@ -167,7 +171,8 @@ struct SilScenario {
   std::vector<ControllerEvent> controller_events;
 };
 
-/// The scenario's word for a controller event kind ("kill", "hang", "sensor_bus_down").
+/// The scenario's word for a controller event kind ("kill", "hang", "sensor_bus_down",
+/// "control_bus_deaf", "peer_unheard").
 [[nodiscard]] constexpr const char* controller_event_name(
     SilScenario::ControllerEvent::Kind k) noexcept {
   switch (k) {
@@ -177,6 +182,10 @@ struct SilScenario {
       return "hang";
     case SilScenario::ControllerEvent::Kind::kSensorBusDown:
       return "sensor_bus_down";
+    case SilScenario::ControllerEvent::Kind::kControlBusDeaf:
+      return "control_bus_deaf";
+    case SilScenario::ControllerEvent::Kind::kPeerUnheard:
+      return "peer_unheard";
   }
   return "unknown";
 }

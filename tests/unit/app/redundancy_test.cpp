@@ -1,7 +1,9 @@
 // The redundant pair's arbitration (firmware/app/redundancy.hpp): two arbiters exchange their
 // states as the bus would (each sees the other's state of the previous cycle), and the tests try
 // to make both active: a simultaneous start, a start in either order, a kill, a hang longer than
-// the peer timeout, a healed partition, a faulty active one, flapping health.
+// the peer timeout, a healed partition, a faulty active one, flapping health, and the
+// partitions of 2026-12-24 (a state that does not reach the peer while the commands do, a deaf
+// control bus, two that become able in one cycle deaf to each other's state).
 #include "firmware/app/redundancy.hpp"
 
 #include <gtest/gtest.h>
@@ -19,6 +21,11 @@ struct Pair {
   std::array<RedundancyHealth, 2> health{RedundancyHealth::kFull, RedundancyHealth::kFull};
   std::array<bool, 2> running{true, true};  ///< false: stopped (killed or hung)
   std::array<bool, 2> link{true, true};     ///< false: i's frames do not reach the other
+  /// true: i's state does not reach the other while its commands do (a filter or key fault)
+  std::array<bool, 2> state_lost{false, false};
+  std::array<TimeNs, 2> command_seen{-1, -1};  ///< command_seen[i]: i's last verified command
+  std::array<bool, 2> deaf{false, false};      ///< true: i receives nothing on the bus
+  std::array<TimeNs, 2> bus_heard{-1, -1};     ///< when i last received a frame
   TimeNs now{0};
   int both_commanding_cycles{0};
 
@@ -38,7 +45,10 @@ struct Pair {
       if (!running[i]) {
         continue;
       }
-      sent[i].role = arb[i].step(now, seen[i], health[i]);
+      if (!deaf[i]) {
+        bus_heard[i] = now;  // the drives' feedback reaches it
+      }
+      sent[i].role = arb[i].step(now, seen[i], health[i], command_seen[i], bus_heard[i]);
       sent[i].health = health[i];
       did_send[i] = true;
     }
@@ -47,8 +57,11 @@ struct Pair {
       ++both_commanding_cycles;
     }
     for (std::size_t i = 0U; i < 2U; ++i) {
-      if (did_send[i] && link[i]) {
+      if (did_send[i] && link[i] && !state_lost[i]) {
         seen[1U - i].set(sent[i], now);
+      }
+      if (did_send[i] && link[i] && sent[i].role == RedundancyRole::kActive) {
+        command_seen[1U - i] = now;  // the active one's commands, verified by the other
       }
     }
     now += kPeriod;
@@ -68,7 +81,8 @@ struct Pair {
 TEST(Redundancy, ASingleInstanceIsAlwaysActive) {
   RedundancyArbiter a;
   ASSERT_EQ(a.init(RedundancyConfig{}, kPeriod), Status::kOk);
-  EXPECT_EQ(a.step(0, Slot<PeerState>{}, RedundancyHealth::kUnable), RedundancyRole::kActive);
+  EXPECT_EQ(a.step(0, Slot<PeerState>{}, RedundancyHealth::kUnable, -1, -1),
+            RedundancyRole::kActive);
   EXPECT_FALSE(a.peer_missing());
 }
 
@@ -172,6 +186,111 @@ TEST(Redundancy, AHealedPartitionLeavesOneActive) {
   EXPECT_EQ(p.actives(), 1);
   EXPECT_EQ(p.role(0), RedundancyRole::kActive);
   EXPECT_EQ(p.arb[1].counters().yields.value(), 1U);
+}
+
+TEST(Redundancy, AStandbyThatHearsOnlyTheActiveOnesCommandsClaimsNothing) {
+  Pair p;
+  p.run_s(5.0);
+  ASSERT_EQ(p.role(0), RedundancyRole::kActive);
+  p.state_lost[0] = true;  // A's state no longer reaches B; its commands do
+  p.run_s(30.0);
+  EXPECT_EQ(p.both_commanding_cycles, 0);
+  EXPECT_EQ(p.role(0), RedundancyRole::kActive);
+  EXPECT_EQ(p.role(1), RedundancyRole::kStandby);
+  EXPECT_TRUE(p.arb[1].peer_state_unheard());
+  EXPECT_GE(p.arb[1].counters().commands_without_state.value(), 290U);
+  // A dies: its commands stop too, and B takes over within the peer timeout and a period.
+  p.running[0] = false;
+  p.run_s(0.5);
+  EXPECT_EQ(p.role(1), RedundancyRole::kActive);
+  EXPECT_EQ(p.arb[1].counters().takeovers.value(), 1U);
+  EXPECT_FALSE(p.arb[1].peer_state_unheard());
+}
+
+TEST(Redundancy, AnUnableInstanceClaimsNothing) {
+  Pair p;
+  p.health = {RedundancyHealth::kUnable, RedundancyHealth::kUnable};  // no estimate yet
+  p.run_s(5.0);
+  EXPECT_EQ(p.actives(), 0);
+  EXPECT_GT(p.arb[0].counters().unable_waits.value(), 0U);
+  p.health = {RedundancyHealth::kFull, RedundancyHealth::kFull};
+  p.run_s(1.0);
+  EXPECT_EQ(p.actives(), 1);
+  EXPECT_EQ(p.role(0), RedundancyRole::kActive);
+  // The active one dies while the standby cannot hold the ship: the standby waits.
+  p.health[1] = RedundancyHealth::kUnable;
+  p.running[0] = false;
+  p.run_s(3.0);
+  EXPECT_EQ(p.actives(), 0);
+  // Able again: B claims on silence two peer timeouts after it became able (A: one), so two
+  // that become able together do not both claim.
+  p.health[1] = RedundancyHealth::kDegraded;
+  p.run_s(0.7);
+  EXPECT_EQ(p.role(1), RedundancyRole::kStandby);
+  p.run_s(0.2);
+  EXPECT_EQ(p.role(1), RedundancyRole::kActive);
+  EXPECT_EQ(p.both_commanding_cycles, 0);
+}
+
+TEST(Redundancy, ADeafActiveOneYieldsAndTheStandbyTakesOver) {
+  Pair p;
+  p.run_s(5.0);
+  ASSERT_EQ(p.role(0), RedundancyRole::kActive);
+  // A's control bus receive path fails: it hears neither B nor a drive; B hears A. B's state
+  // is silent to A after the peer timeout (0.4 s), the drives' feedback after their E2E timeout
+  // (0.5 s): A is then unable, with no peer heard.
+  p.link[1] = false;
+  p.deaf[0] = true;
+  p.run_s(0.5);
+  p.health[0] = RedundancyHealth::kUnable;
+  p.run_s(0.2);
+  EXPECT_EQ(p.role(0), RedundancyRole::kActive);  // three cycles: not one bad step
+  p.run_s(0.2);
+  EXPECT_EQ(p.role(0), RedundancyRole::kStandby);
+  EXPECT_EQ(p.arb[0].counters().unable_yields.value(), 1U);
+  p.run_s(0.1);
+  EXPECT_EQ(p.role(1), RedundancyRole::kActive);  // it heard A yield: break before make
+  p.run_s(30.0);
+  EXPECT_EQ(p.both_commanding_cycles, 0);
+  EXPECT_EQ(p.role(0), RedundancyRole::kStandby);  // deaf and unable: claims nothing
+  // Healed: A hears B active again and stays the standby.
+  p.link[1] = true;
+  p.deaf[0] = false;
+  p.health[0] = RedundancyHealth::kFull;
+  p.run_s(10.0);
+  EXPECT_EQ(p.role(0), RedundancyRole::kStandby);
+  EXPECT_EQ(p.role(1), RedundancyRole::kActive);
+  EXPECT_EQ(p.both_commanding_cycles, 0);
+}
+
+TEST(Redundancy, ADeafStandbyClaimsNothingEvenBeforeItKnowsItIsUnable) {
+  Pair p;
+  p.run_s(5.0);
+  ASSERT_EQ(p.role(0), RedundancyRole::kActive);
+  // B's receive path fails: A and the drives fall silent to it at once, while its health
+  // (the drives' E2E timeout, 0.5 s) is still full for longer than the peer timeout (0.4 s).
+  p.link[0] = false;
+  p.deaf[1] = true;
+  p.run_s(0.6);
+  p.health[1] = RedundancyHealth::kUnable;
+  p.run_s(30.0);
+  EXPECT_EQ(p.both_commanding_cycles, 0);
+  EXPECT_EQ(p.role(1), RedundancyRole::kStandby);
+  EXPECT_GT(p.arb[1].counters().deaf_waits.value(), 0U);
+  EXPECT_EQ(p.arb[1].counters().claims.value() + p.arb[1].counters().takeovers.value(), 0U);
+}
+
+TEST(Redundancy, TwoThatBecomeAbleTogetherDeafToEachOthersStateDoNotBothClaim) {
+  Pair p;
+  p.state_lost = {true, true};
+  p.health = {RedundancyHealth::kUnable, RedundancyHealth::kUnable};
+  p.run_s(3.0);  // both windows over, both unable
+  p.health = {RedundancyHealth::kFull, RedundancyHealth::kFull};
+  p.run_s(30.0);
+  EXPECT_EQ(p.both_commanding_cycles, 0);
+  EXPECT_EQ(p.role(0), RedundancyRole::kActive);
+  EXPECT_EQ(p.role(1), RedundancyRole::kStandby);
+  EXPECT_EQ(p.arb[1].counters().claims.value(), 0U);
 }
 
 TEST(Redundancy, AFaultyActiveOneHandsOverBreakBeforeMake) {

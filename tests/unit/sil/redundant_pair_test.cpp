@@ -13,7 +13,9 @@
 //   and on the operator panel one per fault (controller_takeover naming the failed instance,
 //   standby_controller_lost/degraded naming the standby; a sensor bus fault of the active one
 //   adds its own diagnosis, sent before it yielded), nothing else;
-// - a hung or restarted instance comes back as the standby and does not take the drives back.
+// - a hung or restarted instance comes back as the standby and does not take the drives back;
+// - a partition of the pair's own frames (a deaf control bus receive path, a peer state that
+//   does not arrive while its commands do) never makes both command.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -63,6 +65,13 @@ Event hang(std::uint8_t i, double start, double duration) {
 }
 Event sensor_bus_down(std::uint8_t i, double start, double duration) {
   return Event{i, Event::Kind::kSensorBusDown, start, duration};
+}
+
+Event deaf(std::uint8_t i, double start, double duration) {
+  return Event{i, Event::Kind::kControlBusDeaf, start, duration};
+}
+Event unheard(std::uint8_t i, double start, double duration = -1.0) {
+  return Event{i, Event::Kind::kPeerUnheard, start, duration};
 }
 
 struct Outcome {
@@ -270,7 +279,54 @@ INSTANTIATE_TEST_SUITE_P(
              0,
              0,
              {"B sensor_bus_down", "A standby_controller_degraded"},
-             {"standby_controller_degraded (controller B)"}}),
+             {"standby_controller_degraded (controller B)"}},
+        // The partitions that made both command before 2026-12-24 (each instance heard the
+        // other silent; without the fix the first four below commanded both for 598 steps,
+        // the last for 996). The standby's control bus receive path fails for a minute: it
+        // hears nothing, its control bus is down to it, and it claims nothing.
+        Case{"control_bus_deaf_standby",
+             {deaf(1U, 300.0, 60.0)},
+             0,
+             0,
+             {"B control_bus_down", "A standby_controller_lost"},
+             {"standby_controller_lost (controller B)"}},
+        // The active one's: its control bus is down to it (0.3 s silent: one alert), it is
+        // unable, yields after 3 cycles, and B takes over.
+        Case{"control_bus_deaf_active",
+             {deaf(0U, 300.0, 60.0)},
+             1,
+             1,
+             {"A control_bus_down", "B controller_takeover"},
+             {"control_bus_down", "controller_takeover (controller A)"}},
+        // The standby does not receive the active one's state (a filter or key fault) but
+        // hears its verified commands: someone commands, so it waits, and reports itself
+        // degraded (it could not follow the setpoint).
+        Case{"peer_unheard_standby",
+             {unheard(1U, 300.0, 60.0)},
+             0,
+             0,
+             {"A standby_controller_degraded"},
+             {"standby_controller_degraded (controller B)"}},
+        // The active one does not hear the standby's state: the standby is lost to it.
+        Case{"peer_unheard_active",
+             {unheard(0U, 300.0, 60.0)},
+             0,
+             0,
+             {"A standby_controller_lost"},
+             {"standby_controller_lost (controller B)"}},
+        Case{"peer_unheard_both",
+             {unheard(0U, 300.0, 60.0), unheard(1U, 300.0, 60.0)},
+             0,
+             0,
+             {"A standby_controller_lost"},
+             {"standby_controller_lost (controller B)"}},
+        // Deaf to the active one's state, the standby still takes over when its commands stop.
+        Case{"peer_unheard_standby_then_kill_active",
+             {unheard(1U, 300.0), kill(0U, 400.0)},
+             1,
+             1,
+             {"A standby_controller_degraded", "B controller_takeover"},
+             {"standby_controller_degraded (controller B)", "controller_takeover (controller A)"}}),
     [](const ::testing::TestParamInfo<Case>& i) {
       std::string n = i.param.name;
       std::replace(n.begin(), n.end(), '.', '_');
