@@ -327,6 +327,8 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   peer_command_ns_ = -1;
   control_rx_ns_ = -1;
   control_silent_ = false;
+  takeover_alarm_for_ns_ = -1;
+  takeover_alarm_on_ = false;
   // Silent for two periods less than the drives' E2E timeout (0.3 s; 24 frames of 7 drives'
   // feedback): down before their feedback times out and before a pair's peer timeout (0.4 s),
   // so the drives and the peer it no longer hears are in this one alert.
@@ -1230,10 +1232,16 @@ AlarmMask DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est, const
     const std::size_t other = cfg_.redundancy.instance == 0U ? 1U : 0U;
     const bool active = arbiter_.role() == RedundancyRole::kActive;
     const TimeNs took = arbiter_.takeover_ns();
-    const bool takeover =
-        active && took >= 0 &&
+    // Held without a break from the takeover on (a new takeover starts it again): the other one
+    // becoming worse later is its own fault, with its own alert (standby lost or degraded).
+    if (took != takeover_alarm_for_ns_) {
+      takeover_alarm_for_ns_ = took;
+      takeover_alarm_on_ = true;
+    }
+    takeover_alarm_on_ =
+        takeover_alarm_on_ && active && took >= 0 &&
         (now_ns - took <= cfg_.timeouts.setpoint_alarm_hold_ns || arbiter_.peer_worse());
-    set_unit(Alarm::kControllerTakeover, other, takeover);
+    set_unit(Alarm::kControllerTakeover, other, takeover_alarm_on_);
     set_unit(Alarm::kStandbyControllerLost, other, active && arbiter_.peer_missing());
     set_unit(
         Alarm::kStandbyControllerDegraded, other,

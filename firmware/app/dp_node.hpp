@@ -544,6 +544,8 @@ class DpNode {
   TimeNs control_rx_ns_{-1};     ///< the last cycle that received a control-bus frame
   TimeNs control_silent_ns_{0};  ///< nothing received this long: the control bus is down
   bool control_silent_{false};
+  TimeNs takeover_alarm_for_ns_{-1};  ///< the takeover the controller_takeover alarm is for
+  bool takeover_alarm_on_{false};     ///< it has held without a break since that takeover
   static constexpr std::uint32_t kPeerMismatchCycles = 3U;
   TimeNs last_cycle_ns_{-1};
   TimeNs stall_ns_{-1};          ///< the cycle after the last stall (-1: none)

@@ -24,7 +24,6 @@ Status RedundancyArbiter::init(const RedundancyConfig& cfg, TimeNs period_ns) no
   peer_missing_ = cfg.enabled;
   peer_worse_ = false;
   peer_state_unheard_ = false;
-  unable_since_ns_ = -1;
   able_since_ns_ = -1;
   initialised_ = true;
   return Status::kOk;
@@ -118,6 +117,9 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
   } else if (able_since_ns_ < 0) {
     able_since_ns_ = now_ns;
   }
+  // This instance received nothing on the control bus for 2 periods: its receive path failed
+  // (every drive sends its feedback each period), and every peer is silent to it.
+  const bool deaf = bus_heard_ns < 0 || now_ns - bus_heard_ns > 2 * period_ns_;
   auto may_claim = [&](bool on_silence) {
     if (!able) {
       counters_.unable_waits.increment();
@@ -126,17 +128,12 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
     if (!on_silence) {
       return true;
     }
-    if (bus_heard_ns < 0 || now_ns - bus_heard_ns > 2 * period_ns_) {
+    if (deaf) {
       counters_.deaf_waits.increment();  // everyone is silent to a node that hears nothing
       return false;
     }
     return now_ns - able_since_ns_ >= cfg_.peer_timeout_ns * (1 + TimeNs{cfg_.instance});
   };
-  if (role_ != RedundancyRole::kActive || able || heard) {
-    unable_since_ns_ = -1;
-  } else if (unable_since_ns_ < 0) {
-    unable_since_ns_ = now_ns;
-  }
   switch (role_) {
     case RedundancyRole::kListening:
       if (peer_active || commands_heard) {
@@ -162,11 +159,13 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
       }
       break;
     case RedundancyRole::kActive:
-      if (unable_since_ns_ >= 0 && now_ns - unable_since_ns_ >= kFaultHoldPeriods * period_ns_) {
-        // Unable for a few cycles and no peer heard: this instance cannot tell whether a peer
-        // could command (its control bus receive failed), and its own commands hold nothing.
+      if (!able && deaf) {
+        // Its control bus receive path failed (DpNode: nothing received for 0.3 s is its
+        // control bus down, so unable): it cannot hear a peer or a drive, and its commands go
+        // out blind. Yield at once, so the peer takes over from commands still close to its
+        // own. An instance unable for another reason keeps the drives and the panel until a
+        // healthier standby is heard (the rule below).
         counters_.unable_yields.increment();
-        unable_since_ns_ = -1;
         become(RedundancyRole::kStandby, now_ns);
         break;
       }

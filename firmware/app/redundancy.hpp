@@ -18,10 +18,10 @@
 //   active     yields (-> standby) to an active peer when both are active (a partition healed)
 //              and the peer is healthier, or equally healthy and A; yields to a standby that
 //              has been healthier than this instance for 3 cycles (this one lost its own
-//              references, or cannot control); yields when it has been unable for 3 cycles
-//              and hears no peer (its control bus receive failed: it cannot tell). Break
-//              before make: the peer claims only after it has seen this one yield, so both
-//              never command at once.
+//              references, or cannot control); yields when it is unable and has received
+//              nothing on the control bus for 2 periods (its receive path failed: it cannot
+//              hear a peer or a drive). Break before make: the peer claims only after it has
+//              seen this one yield, so both never command at once.
 //   An instance that is unable (it could not hold the ship: no estimate, no drive heard)
 //   never claims or takes over: it waits, listening or standby, until it is able.
 //
@@ -69,7 +69,7 @@ struct RedundancyCounters {
   EventCounter commands_without_state;
   EventCounter unable_waits;   ///< cycles that would have claimed but this instance was unable
   EventCounter deaf_waits;     ///< cycles that would have claimed on silence, the bus unheard
-  EventCounter unable_yields;  ///< active -> standby: unable with no peer heard (deaf)
+  EventCounter unable_yields;  ///< active -> standby: unable and deaf (nothing received)
 };
 
 class RedundancyArbiter {
@@ -120,8 +120,7 @@ class RedundancyArbiter {
   bool peer_missing_{true};
   bool peer_worse_{false};
   bool peer_state_unheard_{false};
-  TimeNs unable_since_ns_{-1};  ///< since when this active one is unable with no peer heard
-  TimeNs able_since_ns_{-1};    ///< since when this instance is able (-1: unable now)
+  TimeNs able_since_ns_{-1};  ///< since when this instance is able (-1: unable now)
   RedundancyHealth published_health_{RedundancyHealth::kUnable};  ///< the previous step's self
   TimeNs period_ns_{0};
   bool peer_seen_active_{false};   ///< the peer commanded while this one was standby

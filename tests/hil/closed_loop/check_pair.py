@@ -7,7 +7,11 @@ Two dpfw on the VM's real vcan (closed_loop_guest.sh --pair): A (dpfw.*) and B (
 with its site file (redundancy_instance). 60 s after the engage the active A was killed
 (SIGKILL) and 30 s later started again (dpfw_a2.*); 30 s later B, active by then, was stopped
 (SIGSTOP) for 3 s and continued; 30 s later A, active again, lost its own sensor interface
-(vcan2, bridged to the sensor bus by can-gw) for 20 s, while it still talked on the control bus.
+(vcan2, bridged to the sensor bus by can-gw) for 20 s, while it still talked on the control bus;
+10 s later B, active again, went deaf on the control bus for 20 s (its own control interface
+vcan3 lost the route from vcan1; its frames still went out), and 10 s after that, for 20 s, B
+did not receive A's state (DpRedundancyA and its authenticator filtered out) while A's
+commands still reached it: the partitions that made both command before 2026-12-24.
 Asserted (exit 1 on a failure) from the plant's recording of
 the control bus (plant/bus.log), the drives' command log (plant/commands.csv), the plant's truth
 and the dpfw logs:
@@ -18,15 +22,23 @@ and the dpfw logs:
   and after the stop of B are at most 1 s; a third, a handover: after A's sensor interface went
   down, B is active (its first Role 2 state) within 1 s of A's first state reporting a health
   below full (Health, bits 14-15), with a silence of the commands of at most 1 s;
+- B deaf: A is active (its first Role 2 state) within 1 s of B's first state reporting a
+  health below full (B yields in that cycle), with a silence of the commands of at most 1 s;
+  B is never active again;
+  B, not receiving A's state, reports itself degraded (Health 1) and claims nothing;
 - bumpless: every drive's accepted demand changes by at most 2 % of its rating across each
-  of the three silences (the last accepted command before it against the first after it), and the drives'
+  of the four silences (the last accepted command before it against the first after it), and the drives'
   E2E stays in sequence (the first command after the silence is accepted);
 - one fault, one alert: the DpAlertEvent frames on the bus raise controller_takeover twice (one
   per fault), then A's diagnosis sensor_bus_down (sent in the cycles before it yielded) and
-  controller_takeover, and nothing else after the engage; each controller_takeover names the
-  instance that failed (Unit 0 A, 1 B);
+  controller_takeover, A's controller_takeover naming B (B's control_bus_down stays in its
+  log: it yielded in the cycle it found its bus silent), then A's standby_controller_degraded
+  (B cannot follow its setpoint),
+  and nothing else after the engage; each controller_takeover names the instance that failed
+  (Unit 0 A, 1 B);
 - roles in the logs: B "role active" after A's kill, A (restarted) "role standby" and later
-  "role active", B "role standby" after its stop, then B active and A standby to the end; A
+  "role active", B "role standby" after its stop, then B active and A standby, then (B deaf)
+  A active and B standby to the end; A
   (restarted) logs "health degraded" and later "health full";
 - the pair's frames authenticated: every instance verified the DpDatum its active peer sent
   (DpDatumAuth; at least one each), none failed its MAC, was replayed or came without its
@@ -160,6 +172,32 @@ def main():
         check(took <= MAX_TAKEOVER_S, "handover within %.0f s (%.2f s)" % (MAX_TAKEOVER_S, took))
         check(bool(near) and near[0][1] <= MAX_TAKEOVER_S, "handover silence within 1 s")
         gaps += near
+    # B deaf on the control bus (183 s after the engage): its state still reaches the bus and
+    # reports it unable; A takes over from it.
+    b_unable = [t for t, r, h in health["B"] if h < 2 and t >= t_engage + 176.0]
+    check(len(b_unable) > 0, "B reports its health below full (deaf control bus)")
+    if b_unable:
+        t_deaf = b_unable[0]
+        a_after = [t for t, r in roles["A"] if r == 2 and t >= t_deaf]
+        check(len(a_after) > 0, "A active after B went deaf")
+        if a_after:
+            took = a_after[0] - t_deaf
+            near = silences([t for t, _ in cmd if t_deaf - 0.5 <= t <= a_after[0] + 1.0],
+                            t_deaf - 0.5, 1)
+            print("B deaf: A active %.2f s after B reported its health below full (%.1f s after "
+                  "the engage); commands silent %.2f s from %.1f s" %
+                  (took, t_deaf - t_engage, near[0][1] if near else float("nan"),
+                   near[0][0] if near else float("nan")))
+            check(took <= MAX_TAKEOVER_S, "takeover from deaf B within %.0f s (%.2f s)" %
+                  (MAX_TAKEOVER_S, took))
+            check(bool(near) and near[0][1] <= MAX_TAKEOVER_S, "takeover silence within 1 s")
+            gaps += near
+            b_again = [t for t, r in roles["B"] if r == 2 and t > a_after[0]]
+            check(not b_again, "B never active again (deaf, then without A's state)")
+    # B without A's state (213 s after the engage): degraded, standby.
+    b_degraded = [t for t, r, h in health["B"] if r == 1 and h == 1 and t >= t_engage + 205.0]
+    print("B standby states with health degraded after 205 s: %d" % len(b_degraded))
+    check(len(b_degraded) >= 50, "B, without A's state, reports itself degraded (>= 5 s)")
 
     # Bumpless: the drives' accepted demands across each silence.
     rows = read_csv(os.path.join(a.out_dir, "plant", "commands.csv"))
@@ -197,9 +235,12 @@ def main():
           (", ".join("%s at %.1f s" % (n, t) for t, n in raised) or "none"))
     check([n for _, n in raised] == ["controller_takeover (controller A)",
                                      "controller_takeover (controller B)", "sensor_bus_down",
-                                     "controller_takeover (controller A)"],
+                                     "controller_takeover (controller A)",
+                                     "controller_takeover (controller B)",
+                                     "standby_controller_degraded"],
           "one alert per fault: a takeover naming the failed instance for each, A's own "
-          "sensor_bus_down before its handover, nothing else")
+          "sensor_bus_down before its handover, standby_controller_degraded for B without A's "
+          "state, nothing else")
 
     # The roles as the instances logged them.
     out_a, out_b, out_a2 = (log_text(a.out_dir, n) for n in ("dpfw", "dpfw_b", "dpfw_a2"))
@@ -209,10 +250,12 @@ def main():
     check("active" in role.findall(out_a), "A active before its kill")
     check(role.findall(out_b)[:2] == ["standby", "active"], "B standby, then active (A killed)")
     check("standby" in role.findall(out_b)[2:], "B standby after its stop")
-    check(role.findall(out_b)[-1:] == ["active"], "B active at the end (the handover)")
+    check(role.findall(out_b)[-2:] == ["active", "standby"],
+          "B active after the handover, standby at the end (deaf)")
     check(role.findall(out_a2)[:2] == ["standby", "active"],
           "A restarted standby, then active (B stopped)")
-    check(role.findall(out_a2)[-1:] == ["standby"], "A standby at the end (it handed over)")
+    check(role.findall(out_a2)[-2:] == ["standby", "active"],
+          "A standby after its handover, active at the end (B deaf)")
     health = re.compile(r"health (\w+) at")
     print("health: A restarted %s" % health.findall(out_a2))
     h = health.findall(out_a2)

@@ -46,7 +46,11 @@ while :; do
     # stopped (SIGSTOP) for 3 s and continued: it must come back as the standby. A's sensor
     # interface is its own, vcan2, joined to vcan0 by can-gw both ways; 30 s after B's stop,
     # A (active again) loses it for 20 s (ip link set vcan2 down): it reports its health
-    # degraded and B, with every reference, takes over.
+    # degraded and B, with every reference, takes over. B's control interface is its own too,
+    # vcan3, joined to vcan1 by can-gw both ways; 10 s after A's sensor interface is back, B
+    # (active) loses the route vcan1 -> vcan3 for 20 s (deaf: its frames still go out) and A
+    # takes over; 10 s later, for 20 s, that route drops A's state (DpRedundancyA 0x18A and its
+    # authenticator 0x58A: a filter or key fault) while A's commands still reach B.
     --pair) pair=1; shift ;;
     *) break ;;
   esac
@@ -113,10 +117,10 @@ finish() {
 fail() { echo "guest: $*"; finish; exit 1; }
 
 wait_for "$log/plant.out" "^dp-plant-node: .* on vcan0" || fail "dp-plant-node did not start"
-start_dpfw() {  # start_dpfw NAME [STATE SITE [SENSOR_IF]]: logs NAME.csv, NAME.out; state STATE.state
+start_dpfw() {  # start_dpfw NAME [STATE SITE [SENSOR_IF [CONTROL_IF]]]: logs NAME.csv, NAME.out; state STATE.state
   local site=()
   [ -n "${3:-}" ] && site=(--config "$3")
-  "$dpfw" --key-dir "$keys" --vessel "$work/vessel" --sensor-if "${4:-vcan0}" --control-if vcan1 --time-scale "$k" --duration-s 0 \
+  "$dpfw" --key-dir "$keys" --vessel "$work/vessel" --sensor-if "${4:-vcan0}" --control-if "${5:-vcan1}" --time-scale "$k" --duration-s 0 \
     --log-csv "$log/$1.csv" --state-file "$work/${2:-dpfw}.state" "${site[@]}" --no-realtime >"$log/$1.out" 2>&1 &
   dpfw_pid=$!
   wait_for "$log/$1.out" "^dpfw: running" || fail "$1 did not start"
@@ -130,9 +134,12 @@ if [ "$pair" = 1 ]; then
   # routed frames reach the sockets on the destination, as on a wire; one hop, no loop).
   ip link add dev vcan2 type vcan && ip link set vcan2 up || fail "ip link add vcan2"
   cangw -A -s vcan0 -d vcan2 -e && cangw -A -s vcan2 -d vcan0 -e || fail "cangw (can-gw.ko loaded?)"
+  # B's own control interface: vcan3, bridged to the control bus vcan1.
+  ip link add dev vcan3 type vcan && ip link set vcan3 up || fail "ip link add vcan3"
+  cangw -A -s vcan1 -d vcan3 -e && cangw -A -s vcan3 -d vcan1 -e || fail "cangw vcan1 <-> vcan3"
   start_dpfw dpfw dpfw_a "$work/site_A.json" vcan2
   pid_a=$dpfw_pid
-  start_dpfw dpfw_b dpfw_b "$work/site_B.json"
+  start_dpfw dpfw_b dpfw_b "$work/site_B.json" vcan0 vcan3
   pid_b=$dpfw_pid
   dpfw_pid=$pid_a
 else
@@ -210,7 +217,22 @@ if [ "$pair" = 1 ]; then
   sleep "$(wall 20)"
   ip link set vcan2 up
   echo "guest: dpfw A's sensor interface up after 20 s"
-  hold_s=$((hold_s - 173))
+  sleep "$(wall 10)"
+  cangw -D -s vcan1 -d vcan3 -e || fail "cangw -D vcan1 -> vcan3"
+  echo "guest: dpfw B deaf on the control bus 183 s after the engage"
+  sleep "$(wall 20)"
+  cangw -A -s vcan1 -d vcan3 -e || fail "cangw -A vcan1 -> vcan3"
+  echo "guest: dpfw B hears the control bus again after 20 s"
+  sleep "$(wall 10)"
+  # Inverted filter: passes the frames whose identifier's low 10 bits are not 0x18A.
+  cangw -D -s vcan1 -d vcan3 -e && cangw -A -s vcan1 -d vcan3 -e -f 18A~3FF ||
+    fail "cangw vcan1 -> vcan3 without A's state"
+  echo "guest: dpfw B does not receive A's state 213 s after the engage"
+  sleep "$(wall 20)"
+  cangw -D -s vcan1 -d vcan3 -e -f 18A~3FF && cangw -A -s vcan1 -d vcan3 -e ||
+    fail "cangw vcan1 -> vcan3 restored"
+  echo "guest: dpfw B receives A's state again after 20 s"
+  hold_s=$((hold_s - 233))
 fi
 sleep "$(wall "$hold_s")"
 "$dpctl" --key-dir "$keys" --if vcan1 --time-scale "$k" --timeout-s 10 status >"$log/status.out" 2>&1

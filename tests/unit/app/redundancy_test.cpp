@@ -236,17 +236,15 @@ TEST(Redundancy, ADeafActiveOneYieldsAndTheStandbyTakesOver) {
   Pair p;
   p.run_s(5.0);
   ASSERT_EQ(p.role(0), RedundancyRole::kActive);
-  // A's control bus receive path fails: it hears neither B nor a drive; B hears A. B's state
-  // is silent to A after the peer timeout (0.4 s), the drives' feedback after their E2E timeout
-  // (0.5 s): A is then unable, with no peer heard.
+  // A's control bus receive path fails: it hears neither B nor a drive; B hears A. DpNode
+  // finds its control bus down after 0.3 s (nothing received), so it is unable from then on.
   p.link[1] = false;
   p.deaf[0] = true;
-  p.run_s(0.5);
+  p.run_s(0.3);
+  EXPECT_EQ(p.role(0), RedundancyRole::kActive);  // deaf, but still able: it keeps commanding
   p.health[0] = RedundancyHealth::kUnable;
-  p.run_s(0.2);
-  EXPECT_EQ(p.role(0), RedundancyRole::kActive);  // three cycles: not one bad step
-  p.run_s(0.2);
-  EXPECT_EQ(p.role(0), RedundancyRole::kStandby);
+  p.run_s(0.1);
+  EXPECT_EQ(p.role(0), RedundancyRole::kStandby);  // unable and deaf: at once
   EXPECT_EQ(p.arb[0].counters().unable_yields.value(), 1U);
   p.run_s(0.1);
   EXPECT_EQ(p.role(1), RedundancyRole::kActive);  // it heard A yield: break before make
@@ -261,6 +259,17 @@ TEST(Redundancy, ADeafActiveOneYieldsAndTheStandbyTakesOver) {
   EXPECT_EQ(p.role(0), RedundancyRole::kStandby);
   EXPECT_EQ(p.role(1), RedundancyRole::kActive);
   EXPECT_EQ(p.both_commanding_cycles, 0);
+}
+
+TEST(Redundancy, AnActiveOneUnableButNotDeafKeepsTheDrivesWithoutAHealthierStandby) {
+  Pair p;
+  p.run_s(5.0);
+  p.running[1] = false;  // B dies, then A loses its estimate: nobody could do better
+  p.run_s(1.0);
+  p.health[0] = RedundancyHealth::kUnable;
+  p.run_s(5.0);
+  EXPECT_EQ(p.role(0), RedundancyRole::kActive);
+  EXPECT_EQ(p.arb[0].counters().unable_yields.value(), 0U);
 }
 
 TEST(Redundancy, ADeafStandbyClaimsNothingEvenBeforeItKnowsItIsUnable) {

@@ -290,14 +290,14 @@ INSTANTIATE_TEST_SUITE_P(
              0,
              {"B control_bus_down", "A standby_controller_lost"},
              {"standby_controller_lost (controller B)"}},
-        // The active one's: its control bus is down to it (0.3 s silent: one alert), it is
-        // unable, yields after 3 cycles, and B takes over.
+        // The active one's: its control bus is down to it (0.3 s silent), so it is unable, and
+        // deaf: it yields in that cycle (its diagnosis stays in its log) and B takes over.
         Case{"control_bus_deaf_active",
              {deaf(0U, 300.0, 60.0)},
              1,
              1,
              {"A control_bus_down", "B controller_takeover"},
-             {"control_bus_down", "controller_takeover (controller A)"}},
+             {"controller_takeover (controller A)"}},
         // The standby does not receive the active one's state (a filter or key fault) but
         // hears its verified commands: someone commands, so it waits, and reports itself
         // degraded (it could not follow the setpoint).
