@@ -940,17 +940,16 @@ void log_events(const dp::app::DpNode& node) noexcept {
   // A babbler: which identifier, how fast (the alert names the bus only).
   static std::array<bool, 2> babbling{};
   for (std::size_t b = 0U; b < babbling.size(); ++b) {
-    const dp::app::BabblerCheck& bc =
-        node.babbler(b == 0U ? dp::protocol::Bus::kSensor : dp::protocol::Bus::kControl);
+    const dp::app::BabblerCheck& bc = node.babbler(dp::protocol::bus_of_index(b));
     if (bc.babbling() && !babbling[b]) {
       char* text = begin_event(kLogWarning);
       if (text != nullptr) {
         commit_event(std::snprintf(text, kEventTextBytes,
                                    "%s bus: identifier 0x%0*X sends %.0f frames/s (babbler) at "
                                    "%.1f s",
-                                   b == 0U ? "sensor" : "control", bc.last_extended() ? 8 : 3,
-                                   static_cast<unsigned>(bc.last_id()), bc.last_rate_hz(),
-                                   static_cast<double>(t.time_ns) * 1e-9));
+                                   dp::protocol::bus_name(dp::protocol::bus_of_index(b)),
+                                   bc.last_extended() ? 8 : 3, static_cast<unsigned>(bc.last_id()),
+                                   bc.last_rate_hz(), static_cast<double>(t.time_ns) * 1e-9));
       }
     }
     babbling[b] = bc.babbling();
@@ -958,8 +957,7 @@ void log_events(const dp::app::DpNode& node) noexcept {
   // A bus losing frames: how much of it (the alert names the bus only), and its peak when over.
   static std::array<bool, 2> losing{};
   for (std::size_t b = 0U; b < losing.size(); ++b) {
-    const dp::app::FrameLossCheck& fl =
-        node.frame_loss(b == 0U ? dp::protocol::Bus::kSensor : dp::protocol::Bus::kControl);
+    const dp::app::FrameLossCheck& fl = node.frame_loss(dp::protocol::bus_of_index(b));
     if (fl.lossy() != losing[b]) {
       char* text = begin_event(kLogWarning);
       if (text != nullptr) {
@@ -969,11 +967,12 @@ void log_events(const dp::app::DpNode& node) noexcept {
                 ? std::snprintf(
                       text, kEventTextBytes,
                       "%s bus: %.1f %% of the sequenced frames lost over %.0f s at %.1f s",
-                      b == 0U ? "sensor" : "control", 100.0 * fl.last_ratio(), window_s,
-                      static_cast<double>(t.time_ns) * 1e-9)
+                      dp::protocol::bus_name(dp::protocol::bus_of_index(b)),
+                      100.0 * fl.last_ratio(), window_s, static_cast<double>(t.time_ns) * 1e-9)
                 : std::snprintf(text, kEventTextBytes,
                                 "%s bus: frame loss over (peak %.1f %% over %.0f s) at %.1f s",
-                                b == 0U ? "sensor" : "control", 100.0 * fl.peak_ratio(), window_s,
+                                dp::protocol::bus_name(dp::protocol::bus_of_index(b)),
+                                100.0 * fl.peak_ratio(), window_s,
                                 static_cast<double>(t.time_ns) * 1e-9));
       }
     }
@@ -1311,7 +1310,7 @@ int main(int argc, char** argv) {
         pthread_create(&monitor_threads[b], nullptr, bus_monitor_thread, monitors[b]) == 0;
     if (monitors[b]->is_open() && !monitor_running[b]) {
       log_line(kLogWarning, "cannot start the %s bus monitor thread (no babbler detection)\n",
-               b == 0U ? "sensor" : "control");
+               dp::protocol::bus_name(dp::protocol::bus_of_index(b)));
     }
   }
 

@@ -14,6 +14,15 @@ namespace dp::protocol {
 
 enum class Bus : std::uint8_t { kSensor, kControl };
 
+/// The bus of index b (0 sensor, 1 control: the order of every per-bus array), and its name
+/// in logs ("sensor", "control"). O(1).
+[[nodiscard]] constexpr Bus bus_of_index(std::size_t b) noexcept {
+  return b == 0U ? Bus::kSensor : Bus::kControl;
+}
+[[nodiscard]] constexpr const char* bus_name(Bus b) noexcept {
+  return b == Bus::kSensor ? "sensor" : "control";
+}
+
 struct MessageSpec {
   const char* name;
   std::uint32_t id;  ///< As in the DBC, without the extended flag (bit 31).
