@@ -201,12 +201,12 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   // And its thruster commands: a standby that hears them verified knows the peer commands.
   std::array<std::uint32_t, 2U + dp::kMaxThrusters> peer_ids{c.decoder.peer_state_id,
                                                              protocol::kIdDpDatum};
-  for (std::size_t k = 0U; k < c.allocator.thruster_count && k < dp::kMaxThrusters; ++k) {
+  const std::size_t thrusters = std::min(c.allocator.thruster_count, dp::kMaxThrusters);
+  for (std::size_t k = 0U; k < thrusters; ++k) {
     peer_ids[2U + k] = protocol::kIdThrusterCommandBase + static_cast<std::uint32_t>(k);
   }
-  const std::size_t peer_id_count = 2U + std::min(c.allocator.thruster_count, dp::kMaxThrusters);
   if (c.redundancy.enabled &&
-      peer_auth_.init(c.security.dpfw_key, std::span(peer_ids.data(), peer_id_count),
+      peer_auth_.init(c.security.dpfw_key, std::span(peer_ids.data(), 2U + thrusters),
                       c.security.verifier) != Status::kOk) {
     return refuse("security (the peer's state)");
   }

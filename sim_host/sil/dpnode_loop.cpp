@@ -71,6 +71,12 @@ bool sensor_bus_down_at(const SilScenario& sc, std::size_t i, double t) {
   return false;
 }
 
+/// A receive fault that drops instance `Peer`'s state: DpRedundancy and its authenticator.
+template <std::uint32_t Peer>
+bool drops_state_of(const hal::CanFrame& f) noexcept {
+  return !f.extended && (f.id & ~protocol::kIdAuthOffset) == protocol::kIdDpRedundancyBase + Peer;
+}
+
 /// What instance i's control bus node does not receive at t: everything (control_bus_deaf), its
 /// peer's state frames (peer_unheard: DpRedundancy of the other instance and its
 /// authenticator), or nothing (nullptr).
@@ -89,14 +95,8 @@ BusNode::ReceiveFault control_receive_fault_at(const SilScenario& sc, std::size_
   if (!unheard) {
     return nullptr;
   }
-  if (i == 0U) {  // A does not hear B's state
-    return [](const hal::CanFrame& f) noexcept {
-      return !f.extended && (f.id & ~protocol::kIdAuthOffset) == protocol::kIdDpRedundancyBase + 1U;
-    };
-  }
-  return [](const hal::CanFrame& f) noexcept {
-    return !f.extended && (f.id & ~protocol::kIdAuthOffset) == protocol::kIdDpRedundancyBase;
-  };
+  // A does not hear B's state, B does not hear A's.
+  return i == 0U ? drops_state_of<1U> : drops_state_of<0U>;
 }
 
 /// Drive k's command as the drive takes it: a ratio of its rating, 0 when disabled.

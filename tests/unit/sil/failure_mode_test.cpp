@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -140,20 +141,38 @@ std::pair<double, double> largest_error_from(const RunRecord& rec, double t0_s) 
   return {excursion_m, heading_deg};
 }
 
+// faults/hold_c2_fault.toml with `overrides` (the fault timeline, a seed, a duration), the
+// firmware's default controller, on the dpnode backend. nullopt, with a test failure, when the
+// scenario does not load.
+struct FaultRun {
+  SilScenario sc;
+  RunInfo info;
+  RunRecord rec;
+};
+std::optional<FaultRun> run_hold_c2(const std::vector<FieldOverride>& overrides) {
+  auto loaded =
+      load_sil_scenario(std::string(DP_SIL_SCENARIO_DIR) + "/faults/hold_c2_fault.toml", overrides);
+  if (!loaded.ok()) {
+    ADD_FAILURE() << loaded.error().message();
+    return std::nullopt;
+  }
+  FaultRun r{std::move(loaded).value(), {}, {}};
+  resolve_firmware_default(r.sc);
+  r.rec = run_dpnode(r.sc, r.sc.controller, nullptr, r.info, {});
+  return r;
+}
+
 class FailureMode : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(FailureMode, HoldsPositionAndRaisesTheAlarm) {
   const std::string name = GetParam();
   const Detection* d = detection(name);
   ASSERT_NE(d, nullptr) << name << ": every timeline needs a row in faults/detections.toml";
-  auto loaded = load_sil_scenario(std::string(DP_SIL_SCENARIO_DIR) + "/faults/hold_c2_fault.toml",
-                                  {{"faults.file", "\"timelines/" + name + ".toml\""}});
-  ASSERT_TRUE(loaded.ok()) << loaded.error().message();
-  SilScenario sc = std::move(loaded).value();
+  const std::optional<FaultRun> run =
+      run_hold_c2({{"faults.file", "\"timelines/" + name + ".toml\""}});
+  ASSERT_TRUE(run);
+  const auto& [sc, info, rec] = *run;
   ASSERT_FALSE(sc.faults.empty());
-  resolve_firmware_default(sc);
-  RunInfo info;
-  const RunRecord rec = run_dpnode(sc, sc.controller, nullptr, info, {});
   ASSERT_GE(info.engaged_at_s, 0.0);
   ASSERT_FALSE(info.fault_events.empty()) << "the fault was never injected";
   const double t0 = info.fault_events.front().time_s;
@@ -295,14 +314,11 @@ TEST_P(FailureMode, HoldsPositionAndRaisesTheAlarm) {
 // drift, 40 s plus the noise; measured 47.3 s on 2026-12-23); never before the drift (two healthy
 // references agree for 200 s); the position holds (1.5 m: half the 3 m drift).
 TEST(FailureModePair, TwoReferencesThatDisagreeAreFlagged) {
-  auto loaded = load_sil_scenario(std::string(DP_SIL_SCENARIO_DIR) + "/faults/hold_c2_fault.toml",
-                                  {{"faults.file", "\"pairs/gnss1_drift_gnss3_lost.toml\""},
-                                   {"simulation.duration_s", "600.0"}});
-  ASSERT_TRUE(loaded.ok()) << loaded.error().message();
-  SilScenario sc = std::move(loaded).value();
-  resolve_firmware_default(sc);
-  RunInfo info;
-  const RunRecord rec = run_dpnode(sc, sc.controller, nullptr, info, {});
+  const std::optional<FaultRun> run =
+      run_hold_c2({{"faults.file", "\"pairs/gnss1_drift_gnss3_lost.toml\""},
+                   {"simulation.duration_s", "600.0"}});
+  ASSERT_TRUE(run);
+  const auto& [sc, info, rec] = *run;
   ASSERT_GE(info.engaged_at_s, 0.0);
   const app::AlarmMask bit = app::alarm_bit(app::Alarm::kPositionRefsDisagree);
   const double drift_start_s = 300.0;
@@ -336,15 +352,11 @@ TEST(FailureModePair, TwoReferencesThatDisagreeAreFlagged) {
 // and 3, with their own errors). Measured 2026-12-24: 0.463 m at nominal, 0.119 m at HDOP 4.
 TEST(FailureModePair, AReceiverStatingALargerHdopWeighsLess) {
   auto mean_east_m = [](const char* file) {
-    auto loaded = load_sil_scenario(std::string(DP_SIL_SCENARIO_DIR) + "/faults/hold_c2_fault.toml",
-                                    {{"faults.file", std::string("\"pairs/") + file + "\""},
-                                     {"simulation.duration_s", "600.0"}});
-    EXPECT_TRUE(loaded.ok()) << loaded.error().message();
-    if (!loaded.ok()) return std::nan("");
-    SilScenario sc = std::move(loaded).value();
-    resolve_firmware_default(sc);
-    RunInfo info;
-    const RunRecord rec = run_dpnode(sc, sc.controller, nullptr, info, {});
+    const std::optional<FaultRun> run =
+        run_hold_c2({{"faults.file", std::string("\"pairs/") + file + "\""},
+                     {"simulation.duration_s", "600.0"}});
+    if (!run) return std::nan("");
+    const auto& [sc, info, rec] = *run;
     EXPECT_GE(info.engaged_at_s, 0.0);
     double sum = 0.0;
     int n = 0;
@@ -386,15 +398,12 @@ TEST(FailureModeBus, SensorBusCorruptionIsAtMostTheSpikesItsSensorsReport) {
                                          "position_ref_rejected"};
   int alerts_seen = 0;
   for (int seed = 65; seed <= 70; ++seed) {
-    auto loaded = load_sil_scenario(std::string(DP_SIL_SCENARIO_DIR) + "/faults/hold_c2_fault.toml",
-                                    {{"faults.file", "\"bus/sensor_bus_corrupt1.toml\""},
-                                     {"plant.seed", std::to_string(seed)},
-                                     {"simulation.duration_s", "600.0"}});
-    ASSERT_TRUE(loaded.ok()) << loaded.error().message();
-    SilScenario sc = std::move(loaded).value();
-    resolve_firmware_default(sc);
-    RunInfo info;
-    const RunRecord rec = run_dpnode(sc, sc.controller, nullptr, info, {});
+    const std::optional<FaultRun> run =
+        run_hold_c2({{"faults.file", "\"bus/sensor_bus_corrupt1.toml\""},
+                     {"plant.seed", std::to_string(seed)},
+                     {"simulation.duration_s", "600.0"}});
+    ASSERT_TRUE(run);
+    const auto& [sc, info, rec] = *run;
     ASSERT_GE(info.engaged_at_s, 0.0);
     const auto [excursion_m, heading_deg] = largest_error_from(rec, 300.0);
     std::vector<std::pair<std::string, std::size_t>> raised;
@@ -448,13 +457,10 @@ class BenignEvent : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BenignEvent, RaisesNoAlertAndHolds) {
   const std::string name = GetParam();
-  auto loaded = load_sil_scenario(std::string(DP_SIL_SCENARIO_DIR) + "/faults/hold_c2_fault.toml",
-                                  {{"faults.file", "\"benign/" + name + ".toml\""}});
-  ASSERT_TRUE(loaded.ok()) << loaded.error().message();
-  SilScenario sc = std::move(loaded).value();
-  resolve_firmware_default(sc);
-  RunInfo info;
-  const RunRecord rec = run_dpnode(sc, sc.controller, nullptr, info, {});
+  const std::optional<FaultRun> run =
+      run_hold_c2({{"faults.file", "\"benign/" + name + ".toml\""}});
+  ASSERT_TRUE(run);
+  const auto& [sc, info, rec] = *run;
   ASSERT_GE(info.engaged_at_s, 0.0);
   ASSERT_FALSE(info.fault_events.empty()) << "the event was never injected";
   const double t0 = info.fault_events.front().time_s;
