@@ -307,6 +307,8 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   standby_degraded_delay_.reset();
   sensor_bus_down_delay_.reset();
   control_bus_down_delay_.reset();
+  sensor_error_passive_delay_.reset();
+  control_error_passive_delay_.reset();
   consequence_delay_.reset();
   for (AlarmDelay& d : position_rejected_delay_) {
     d.reset();
@@ -1209,8 +1211,11 @@ AlarmMask DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est, const
   set(alarms, Alarm::kControlBusFrameLoss,
       frame_loss_[static_cast<std::size_t>(protocol::Bus::kControl)].update(control_received,
                                                                             control_lost, now_ns));
-  set(alarms, Alarm::kSensorBusErrorPassive, buses.sensor_error_passive);
-  set(alarms, Alarm::kControlBusErrorPassive, buses.control_error_passive);
+  const TimeNs passive_delay = cfg_.alarm_settings.bus_error_passive_ns;
+  set(alarms, Alarm::kSensorBusErrorPassive,
+      sensor_error_passive_delay_.update(buses.sensor_error_passive, now_ns, passive_delay));
+  set(alarms, Alarm::kControlBusErrorPassive,
+      control_error_passive_delay_.update(buses.control_error_passive, now_ns, passive_delay));
   // Modes and setpoint.
   const bool engaged = modes_.engaged();
   set(alarms, Alarm::kNoThrusterAvailable, engaged && health_.thrusters_available == 0U);

@@ -99,6 +99,10 @@ struct AlarmSettings {
   /// Off-delay of sensor_bus_down and control_bus_down: raised, they stay until the bus has
   /// been up for this long (an interface coming and going is one alert). >= 0.
   TimeNs bus_down_hold_ns{2 * kNsPerS};
+  /// On-delay of sensor_bus_error_passive and control_bus_error_passive: an error passive on
+  /// its way to bus-off is part of the bus-off (one alert, *_bus_down); one that stays this
+  /// long is a degraded bus of its own. >= 0.
+  TimeNs bus_error_passive_ns{1 * kNsPerS};
 };
 
 /// The authenticated control bus (issue 16; firmware/security/frame_auth.hpp): what this node
@@ -511,6 +515,8 @@ class DpNode {
   AlarmDelay standby_degraded_delay_{};
   AlarmDelay sensor_bus_down_delay_{};
   AlarmDelay control_bus_down_delay_{};
+  AlarmDelay sensor_error_passive_delay_{};
+  AlarmDelay control_error_passive_delay_{};
   AlarmDelay consequence_delay_{};
   std::array<AlarmDelay, kMaxPositionRefs> position_rejected_delay_{};
   std::array<AlarmDelay, kMaxHeadingSensors> heading_rejected_delay_{};

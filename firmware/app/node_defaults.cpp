@@ -84,6 +84,7 @@ Status default_node_settings(DpNodeConfig& out) noexcept {
       seconds(fw::alarm_hold_sensor_address_conflict_s_value);
   c.alarm_settings.cause_hold_ns = seconds(fw::alarm_cause_hold_s_value);
   c.alarm_settings.bus_down_hold_ns = seconds(fw::alarm_hold_bus_down_s_value);
+  c.alarm_settings.bus_error_passive_ns = seconds(fw::alarm_delay_bus_error_passive_s_value);
   c.security.verifier.window_ms =
       static_cast<std::int64_t>(std::llround(fw::auth_freshness_window_s_value * 1e3));
   c.security.verifier.pair_timeout_ns = seconds(fw::auth_pair_timeout_s_value);

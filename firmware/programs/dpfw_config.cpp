@@ -208,7 +208,7 @@ struct Reader {
 };
 
 // Sensor source fields come from the sensor registry (app::SensorDevice::config_key).
-constexpr std::array<const char*, 75> kKnownFields{"name",
+constexpr std::array<const char*, 76> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -261,6 +261,7 @@ constexpr std::array<const char*, 75> kKnownFields{"name",
                                                    "alarm_hold_frame_loss_s",
                                                    "alarm_cause_hold_s",
                                                    "alarm_hold_bus_down_s",
+                                                   "alarm_delay_bus_error_passive_s",
                                                    "auth_freshness_window_s",
                                                    "auth_pair_timeout_s",
                                                    "auth_fresh_pair_s",
@@ -466,6 +467,7 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   n.gnss_fix_max_lag_ns = static_cast<TimeNs>(std::llround(lag_s * 1e9));
   r.seconds("alarm_cause_hold_s", n.alarm_settings.cause_hold_ns);
   r.seconds("alarm_hold_bus_down_s", n.alarm_settings.bus_down_hold_ns);
+  r.seconds("alarm_delay_bus_error_passive_s", n.alarm_settings.bus_error_passive_ns);
   double window_s = static_cast<double>(n.security.verifier.window_ms) * 1e-3;
   r.number("auth_freshness_window_s", window_s, 0.001, 3600.0, "expected 0.001..3600 s");
   n.security.verifier.window_ms = static_cast<std::int64_t>(std::llround(window_s * 1e3));

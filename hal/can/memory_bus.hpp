@@ -173,8 +173,10 @@ class MemoryBusSegment {
 
  private:
   void broadcast(const MemoryBusChannel::Carried& c, TimeNs now_ns) noexcept {
+    // A bus-off controller takes no part in the bus (ISO 11898-1): it receives nothing either.
     for (std::size_t j = 0U; j < count_; ++j) {
-      if (j != c.sender && nodes_[j]->state_ != CanBusState::kDown) {
+      if (j != c.sender && nodes_[j]->state_ != CanBusState::kDown &&
+          nodes_[j]->state_ != CanBusState::kBusOff) {
         nodes_[j]->accept(CanRxFrame{c.frame, now_ns});
       }
     }

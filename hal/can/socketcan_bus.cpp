@@ -95,7 +95,7 @@ Status SocketCanBus::open(const SocketCanConfig& config, const Clock& clock) noe
     }
   }
   // Every error class: bus-off, restarts and controller problems must reach the alarms.
-  const can_err_mask_t err_mask = CAN_ERR_MASK;
+  const can_err_mask_t err_mask = config.error_frames ? CAN_ERR_MASK : 0U;
   if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof(err_mask)) != 0) {
     return fail();
   }

@@ -40,6 +40,10 @@ struct SocketCanConfig {
   std::size_t filter_count{0U};    ///< 0 = accept every data frame.
   bool receive_own_frames{false};  ///< CAN_RAW_RECV_OWN_MSGS (for tests and bus monitors).
   int send_buffer_bytes{0};        ///< SO_SNDBUF; 0 = kernel default.
+  /// Subscribe to every error class (CAN_RAW_ERR_FILTER). false only for a node that stands
+  /// for other controllers on a shared virtual bus (the HIL plant: an error frame injected on
+  /// vcan reaches every socket there, where on a real bus it is local to its controller).
+  bool error_frames{true};
 
   /// Copies name into interface; kInvalidArgument if it does not fit. O(len).
   Status set_interface(const char* name) noexcept;

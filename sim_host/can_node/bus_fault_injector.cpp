@@ -88,6 +88,14 @@ std::vector<std::string> netem_args(const Fault& f, const std::string& dev) {
   return a;
 }
 
+// A bus_off's error frames as its driver would report them to the DP controller's sockets
+// (linux/can/error.h; cansend writes an error frame for an 8-digit identifier with
+// CAN_ERR_FLAG): CAN_ERR_CRTL with CAN_ERR_CRTL_TX_PASSIVE and the transmit error counter 128
+// in data[6]; CAN_ERR_BUSOFF; CAN_ERR_RESTARTED.
+constexpr const char* kErrorPassiveFrame = "20000004#0020000000008000";
+constexpr const char* kBusOffFrame = "20000040#0000000000000000";
+constexpr const char* kRestartedFrame = "20000100#0000000000000000";
+
 }  // namespace
 
 BusFaultInjector::BusFaultInjector(const faults::FaultTimeline& timeline,
@@ -129,6 +137,8 @@ std::string BusFaultInjector::start(Active& a, double t_s) {
     argv = netem_args(f, dev);
   } else if (f.kind == FaultKind::kInterfaceDown) {
     argv = {"ip", "link", "set", dev, "down"};
+  } else if (f.kind == FaultKind::kBusOff) {
+    argv = {"cansend", dev, kErrorPassiveFrame};
   } else {  // babbler: random data, as fast as the gap allows, ENOBUFS ignored (a babbler)
     argv = {"cangen", dev, "-I", hex_id(f.bus), "-L", "8", "-g", number(1000.0 / f.bus.rate_hz),
             "-i"};
@@ -176,9 +186,20 @@ std::string BusFaultInjector::clear(Active& a, double t_s) {
   return run(remove_argv(a));
 }
 
+std::string BusFaultInjector::send_bus_off(Active& a, double t_s) {
+  const std::vector<std::string> argv{"cansend", interface_of(timeline_.faults[a.index]),
+                                      kBusOffFrame};
+  a.bus_off_sent = true;
+  events_.push_back({t_s, a.index, true, joined(argv)});
+  return run(argv);
+}
+
 std::vector<std::string> BusFaultInjector::remove_argv(const Active& a) const {
   const Fault& f = timeline_.faults[a.index];
   const std::string& dev = interface_of(f);
+  if (f.kind == FaultKind::kBusOff) {
+    return {"cansend", dev, kRestartedFrame};
+  }
   return uses_qdisc(f.kind) ? std::vector<std::string>{"tc", "qdisc", "del", "dev", dev, "root"}
                             : std::vector<std::string>{"ip", "link", "set", dev, "up"};
 }
@@ -188,6 +209,12 @@ std::string BusFaultInjector::poll(double t_s) {
     const Fault& f = timeline_.faults[a.index];
     if (!a.started && t_s >= f.start_s) {
       if (std::string e = start(a, t_s); !e.empty()) {
+        return f.label + ": " + e;
+      }
+    }
+    if (f.kind == FaultKind::kBusOff && a.started && !a.cleared && !a.bus_off_sent &&
+        f.bus.passive_s < f.duration_s && t_s >= f.start_s + f.bus.passive_s) {
+      if (std::string e = send_bus_off(a, t_s); !e.empty()) {
         return f.label + ": " + e;
       }
     }

@@ -1,8 +1,13 @@
 // BusFaultInjector: the bus faults of a fault timeline (issue 13) applied to the real (v)can
 // interfaces of a HIL run, by the tools a test engineer would use: `tc qdisc ... netem` for
 // frame loss, delay (with jitter: reordering) and corruption, `ip link set ... down` for an
-// interface that goes down, and can-utils' `cangen` as the babbling node. dp-plant-node runs it
-// beside the plant, on plant time; it needs root (CAP_NET_ADMIN), as in the HIL VM.
+// interface that goes down, can-utils' `cangen` as the babbling node, and `cansend` writing the
+// error frames a driver reports for a bus-off of the DP controller's own CAN controller (error
+// passive, bus-off, restarted). On vcan an error frame reaches every socket of the interface
+// with an error mask; dp-plant-node's own sockets subscribe to none (on a real bus they are
+// local to the controller that has them), so the drives and sensors are not the node in error.
+// dp-plant-node runs it beside the plant, on plant time; it needs root (CAP_NET_ADMIN), as in the
+// HIL VM.
 //
 // A fault that cannot be applied or removed (tool missing, not permitted) is an error the run
 // stops on: an injection that silently did not happen would let a test pass for nothing.
@@ -56,12 +61,14 @@ class BusFaultInjector {
     bool cleared{false};
     pid_t babbler{-1};
     double remove_at_s{-1.0};  ///< a cleared delay's qdisc, deleted once drained; < 0: none
+    bool bus_off_sent{false};  ///< bus_off: past its passive_s, CAN_ERR_BUSOFF written
   };
   static constexpr double kDrainMargin_s = 1.0;  ///< beyond the longest delay a frame got
   [[nodiscard]] std::vector<std::string> remove_argv(const Active& a) const;
   [[nodiscard]] const std::string& interface_of(const faults::Fault& f) const;
   [[nodiscard]] std::string start(Active& a, double t_s);
   [[nodiscard]] std::string clear(Active& a, double t_s);
+  [[nodiscard]] std::string send_bus_off(Active& a, double t_s);
 
   faults::FaultTimeline timeline_;
   std::string sensor_if_;

@@ -207,6 +207,9 @@ Options parse(int argc, char** argv, int& exit_status) {
 void open_bus(dp::hal::SocketCanBus& bus, const std::string& name, const char* option,
               const dp::hal::Clock& clock) {
   dp::hal::SocketCanConfig cfg{};
+  // The plant stands for the drives and sensors, whose controllers are not the one in error
+  // when the HIL injects error frames for dpfw's (BusFaultInjector, bus_off).
+  cfg.error_frames = false;
   if (cfg.set_interface(name.c_str()) != dp::Status::kOk) {
     throw std::invalid_argument(std::string(option) + ": interface name too long: " + name);
   }

@@ -21,7 +21,7 @@ struct KindName {
   FaultKind kind;
   const char* name;
 };
-constexpr std::array<KindName, 21> kKinds{{
+constexpr std::array<KindName, 22> kKinds{{
     {FaultKind::kFreeze, "freeze"},
     {FaultKind::kDropout, "dropout"},
     {FaultKind::kOffset, "offset"},
@@ -43,6 +43,7 @@ constexpr std::array<KindName, 21> kKinds{{
     {FaultKind::kFrameCorrupt, "frame_corrupt"},
     {FaultKind::kInterfaceDown, "interface_down"},
     {FaultKind::kBabbler, "babbler"},
+    {FaultKind::kBusOff, "bus_off"},
 }};
 
 struct UnitName {
@@ -110,7 +111,7 @@ FaultKind parse_kind(const std::string& s, const std::string& field) {
                               "\" (sensors: freeze, dropout, offset, drift, noise, spike; "
                               "thrusters: trip, stuck, drive_off, azimuth_stuck, feedback_lost, "
                               "feedback_frozen; buses: frame_loss, frame_delay, frame_corrupt, "
-                              "interface_down, babbler)");
+                              "interface_down, babbler, bus_off)");
 }
 
 // A bus fault's parameters (the keys parse_fault allowed). Throws naming the field.
@@ -171,6 +172,16 @@ void parse_bus_params(const toml::table& t, Fault& f,
       }
       break;
     }
+    case FaultKind::kBusOff:
+      if (!std::isfinite(f.duration_s)) {
+        throw FieldError(field("duration_s"),
+                         "missing field (a bus-off ends with its driver's restart)");
+      }
+      b.passive_s = required("passive_s");
+      if (!(b.passive_s >= 0.0 && b.passive_s <= f.duration_s)) {
+        throw FieldError(field("passive_s"), "must be within [0, duration_s] s");
+      }
+      break;
     default:
       break;
   }
@@ -247,6 +258,9 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
   }
   if (f.kind == FaultKind::kBabbler) {
     allowed.insert({"id", "rate_hz"});
+  }
+  if (f.kind == FaultKind::kBusOff) {
+    allowed.insert("passive_s");
   }
   for (const auto& [k, v] : t) {
     const std::string key(k.str());
@@ -471,6 +485,7 @@ bool is_bus_fault(FaultKind kind) {
     case FaultKind::kFrameCorrupt:
     case FaultKind::kInterfaceDown:
     case FaultKind::kBabbler:
+    case FaultKind::kBusOff:
       return true;
     default:
       return false;
@@ -500,11 +515,15 @@ std::string bus_faults_clash(const FaultTimeline& timeline, double drain_margin_
       const bool overlap = a.start_s < bus_fault_held_until_s(b, drain_margin_s) &&
                            b.start_s < bus_fault_held_until_s(a, drain_margin_s);
       const bool clash = (uses_qdisc(a.kind) && uses_qdisc(b.kind)) ||
-                         a.kind == FaultKind::kInterfaceDown || b.kind == FaultKind::kInterfaceDown;
+                         a.kind == FaultKind::kInterfaceDown ||
+                         b.kind == FaultKind::kInterfaceDown ||
+                         (a.kind == FaultKind::kBusOff && b.kind == FaultKind::kBusOff);
       if (overlap && clash) {
         return (timeline.file.empty() ? "" : timeline.file + ": ") + b.label + ": overlaps " +
                a.label +
-               " on the same bus (one netem qdisc per interface; nothing beside a link down)";
+               " on the same bus (one netem qdisc per interface; nothing beside a link down; one "
+               "bus-off "
+               "at a time)";
       }
     }
   }

@@ -39,6 +39,15 @@ bool BusFaultChannel::down_at(double t_s) const noexcept {
   return active(FaultKind::kInterfaceDown, t_s) != nullptr;
 }
 
+hal::CanBusState BusFaultChannel::port_state_at(double t_s) const noexcept {
+  const Fault* f = active(FaultKind::kBusOff, t_s);
+  if (f == nullptr) {
+    return hal::CanBusState::kActive;
+  }
+  return t_s < f->start_s + f->bus.passive_s ? hal::CanBusState::kErrorPassive
+                                             : hal::CanBusState::kBusOff;
+}
+
 bool BusFaultChannel::carry(Carried& c, TimeNs now_ns) noexcept {
   ++counters_.carried;
   const double t_s = static_cast<double>(now_ns) * 1e-9;

@@ -73,12 +73,13 @@ add_test(NAME hil.closed_loop_faults
 set_tests_properties(hil.closed_loop_faults PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900)
 
 # Bus faults on the VM's real vcan (issue 13): loss, delay with jitter, corruption on each bus, a
-# babbler, each interface down (sim_host/scenarios/faults/hil/bus_sequence.toml, applied by
-# dp-plant-node with tc netem, ip link and cangen) while dpfw holds station in condition 2;
+# babbler, each interface down, dpfw's CAN controller error passive and bus-off (sim_host/
+# scenarios/faults/hil/bus_sequence.toml, applied by dp-plant-node with tc netem, ip link,
+# cangen and cansend's error frames) while dpfw holds station in condition 2;
 # check_bus_faults.py.
 add_test(NAME hil.closed_loop_bus_faults
   COMMAND "${_cl}/run_closed_loop.sh" "${PROJECT_BINARY_DIR}" "${_out}/bus_faults"
-          --case bus_faults --time-scale 1 --duration-s 600 --clock virtual
+          --case bus_faults --time-scale 1 --duration-s 690 --clock virtual
   WORKING_DIRECTORY "${_out}")
 set_tests_properties(hil.closed_loop_bus_faults PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900)
 

@@ -14,6 +14,12 @@ failure), from the plant's truth (OUT_DIR/plant/truth.csv), its bus recording an
   and the last one is in DP;
 - an interface that goes down raises its bus alarm (sensor_bus_down, control_bus_down) within
   1 s, and the alarm clears within 5 s of the interface coming up;
+- dpfw's CAN controller going error passive and bus-off (error frames written for it: bus_off)
+  raises that bus's down alarm within 1 s of the bus-off, cleared within 5 s of the restart, and
+  no error-passive alert on the way; an error passive that stays raises *_bus_error_passive
+  within 1.5 s (its on-delay, alarm_delay_bus_error_passive_s); dpfw counted every error frame,
+  each bus-off and each restart (its {sensor,control}_bus.error_frames, bus_off_events,
+  restarts);
 - dpfw's loop kept its timing through all of it (loop.overruns 0), the babbler's flood included;
 - the babbler raises bus_babbler (control bus) once, within 2.5 s, and dpfw logs its identifier
   (its bus monitor reads every frame on a socket of its own).
@@ -52,6 +58,9 @@ DOWN_CLEAR_S = 5.0
 BABBLER_RAISE_S = 2.5  # the monitor's 1 s window, the next one complete, and the cycle
 BUS_ALARM = {"sensor_bus": "sensor_bus_down", "control_bus": "control_bus_down"}
 LOSS_ALARM = {"sensor_bus": "sensor_bus_frame_loss", "control_bus": "control_bus_frame_loss"}
+PASSIVE_ALARM = {"sensor_bus": "sensor_bus_error_passive",
+                 "control_bus": "control_bus_error_passive"}
+PASSIVE_RAISE_S = 1.5  # the on-delay (1 s) and the cycle
 # A loss of 10 % or more: the frame-loss check's 3 % of its 5-6 s window (firmware/config/
 # dpfw_defaults.json frame_loss_*) passes within about 1.6 s on average; its lost SIDs count 8
 # frames late. The losses are netem's random draws: about 12 lost E2E frames are needed (3 % of
@@ -88,7 +97,15 @@ def expected_alerts(fault):
         return {BUS_ALARM[unit]}, BUS_ALARM[unit]
     if kind == "babbler":
         return {"bus_babbler"}, "bus_babbler"
+    if kind == "bus_off":
+        alarm = (PASSIVE_ALARM if stays_passive(fault) else BUS_ALARM)[unit]
+        return {alarm}, alarm
     return set(), None  # frame_delay
+
+
+def stays_passive(fault):
+    """A bus_off whose error passive lasts its whole duration: no bus-off."""
+    return fault["kind"] == "bus_off" and fault["passive_s"] >= fault["duration_s"]
 
 
 def main():
@@ -103,7 +120,10 @@ def main():
     plant_out = plant_output(a.out_dir)
     events = re.findall(r"^dp-plant-node: bus fault (start|clear) fault\[(\d+)\] (\S+) (\S+) at "
                         r"([-\d.e+]+) s: (.*)$", plant_out, re.M)
-    started = {int(i): (float(t), cmd) for e, i, _, _, t, cmd in events if e == "start"}
+    started = {}  # the first start line of each (a bus_off has a second: its bus-off frame)
+    for e, i, _, _, t, cmd in events:
+        if e == "start" and int(i) not in started:
+            started[int(i)] = (float(t), cmd)
     cleared = {int(i): (float(t), cmd) for e, i, _, _, t, cmd in events if e == "clear"}
     for i, fa in enumerate(faults):
         ok = i in started and i in cleared
@@ -183,20 +203,26 @@ def main():
             check(len(late) == 1 and late[0] <= LOSS_RAISE_S,
                   "fault[%d] %s %s: %s raised within %.0f s" % (
                       i, fa["unit"], fa["kind"], required, LOSS_RAISE_S))
-        if fa["kind"] == "interface_down":
-            bit = 1 << ALARMS.index(BUS_ALARM[fa["unit"]])
+        if fa["kind"] in ("interface_down", "bus_off"):
+            # From the link down, or from the bus-off (after its error passive), to the alarm;
+            # from the link up, or the controller's restart, to its clearing.
+            passive = stays_passive(fa)
+            name = (PASSIVE_ALARM if passive else BUS_ALARM)[fa["unit"]]
+            t_fault = t0 + (fa["passive_s"] if fa["kind"] == "bus_off" and not passive else 0.0)
+            bound = PASSIVE_RAISE_S if passive else DOWN_RAISE_S
+            bit = 1 << ALARMS.index(name)
             up = [x for x, v in zip(dt, alarms) if x >= t0 - ALIGN_S and (v & bit)]
-            delay = up[0] - t0 if up else float("inf")
+            delay = up[0] - t_fault if up else float("inf")
             down = [x for x, v in zip(dt, alarms) if x >= t1 and not (v & bit)]
             gone = down[0] - t1 if down else float("inf")
-            print("fault[%d]: %s raised after %.2f s, cleared %.2f s after the link came up"
-                  % (i, BUS_ALARM[fa["unit"]], delay, gone))
-            check(delay <= DOWN_RAISE_S + ALIGN_S,
-                  "fault[%d] %s down: %s within %.0f s" % (i, fa["unit"], BUS_ALARM[fa["unit"]],
-                                                          DOWN_RAISE_S))
+            print("fault[%d]: %s raised after %.2f s, cleared %.2f s after the %s"
+                  % (i, name, delay, gone,
+                     "link came up" if fa["kind"] == "interface_down" else "restart"))
+            check(delay <= bound + ALIGN_S,
+                  "fault[%d] %s %s: %s within %.1f s" % (i, fa["unit"], fa["kind"], name, bound))
             check(gone <= DOWN_CLEAR_S + ALIGN_S,
-                  "fault[%d] %s up again: %s cleared within %.0f s" % (
-                      i, fa["unit"], BUS_ALARM[fa["unit"]], DOWN_CLEAR_S))
+                  "fault[%d] %s %s over: %s cleared within %.0f s" % (
+                      i, fa["unit"], fa["kind"], name, DOWN_CLEAR_S))
 
     babblers = [fa for fa in faults if fa["kind"] == "babbler" and fa["unit"] == "control_bus"]
     if babblers:
@@ -245,6 +271,25 @@ def main():
               "decoder.unknown_id", "decoder.e2e_rejected", "decoder.wrong_length",
               "control_bus.rx_kernel_drops", "control_bus.tx_expired", "loop.cycles",
               "loop.overruns")))
+    # Every error frame written for dpfw's controller reached it and was read for what it says.
+    # netem's corruption flips one bit of the kernel's struct can_frame, CAN_ERR_FLAG among them
+    # (1 in 128 corrupted frames): on vcan, with no CRC, a corrupted data frame can arrive as an
+    # error frame (seen 2026-12-25: two more restarts on the control bus, a feedback frame's
+    # identifier read as error classes). On a bus with such a fault, at least what was written.
+    for bus in ("sensor_bus", "control_bus"):
+        corrupted = any(fa["kind"] == "frame_corrupt" and fa["unit"] == bus for fa in faults)
+        mine = [fa for fa in faults if fa["kind"] == "bus_off" and fa["unit"] == bus]
+        offs = sum(1 for fa in mine if not stays_passive(fa))
+        frames = len(mine) + offs + len(mine)  # passive, bus-off, restarted
+        got = tuple(c.get("%s.%s" % (bus, k), -1) for k in ("error_frames", "bus_off_events",
+                                                             "restarts"))
+        print("dpfw: %s.error_frames %d, bus_off_events %d, restarts %d (written %d, %d, %d)" % (
+            (bus,) + got + (frames, offs, len(mine))))
+        want = (frames, offs, len(mine))
+        check(all(g >= w for g, w in zip(got, want)) if corrupted else got == want,
+              "dpfw counted the %s's error frames, bus-offs and restarts%s" % (
+                  bus, " (at least those written: netem corrupted frames on it)" if corrupted
+                  else ""))
     check(c.get("loop.cycles", 0) > 1000 and c.get("loop.overruns", -1) == 0,
           "dpfw's loop kept its timing (no overrun)")
     return finish()

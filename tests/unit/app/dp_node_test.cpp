@@ -1065,6 +1065,40 @@ TEST(DpNodeTest, ControlBusDownIsDegradedAndRecovers) {
   EXPECT_FALSE(rig.alarm(Alarm::kControlBusDown));
 }
 
+// dpfw's CAN controller on its way to bus-off passes error passive for a few frames: that is
+// the bus-off's alert (control_bus_down), not a warning of its own. An error passive that stays
+// is one after alarm_delay_bus_error_passive_s (1 s; issue 13).
+TEST(DpNodeTest, ErrorPassiveOnItsWayToBusOffIsTheBusOffsAlert) {
+  Rig rig;
+  ASSERT_EQ(rig.init(), Status::kOk);
+  rig.run(30);
+  rig.engage_here();
+  rig.run(10);
+  rig.fw_control.set_state(hal::CanBusState::kErrorPassive);
+  rig.run(2);  // 0.2 s
+  EXPECT_FALSE(rig.alarm(Alarm::kControlBusErrorPassive));
+  rig.fw_control.set_state(hal::CanBusState::kBusOff);
+  rig.run(20);
+  EXPECT_TRUE(rig.alarm(Alarm::kControlBusDown));
+  EXPECT_FALSE(rig.alarm(Alarm::kControlBusErrorPassive));
+  EXPECT_EQ(rig.node.mode(), DpMode::kDpDegraded);
+  rig.fw_control.set_state(hal::CanBusState::kActive);  // the driver's restart
+  rig.run(40);
+  EXPECT_FALSE(rig.alarm(Alarm::kControlBusDown));
+  EXPECT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+  // Error passive that stays: the warning after its on-delay, gone with the condition.
+  rig.fw_sensor.set_state(hal::CanBusState::kErrorPassive);
+  rig.run(9);
+  EXPECT_FALSE(rig.alarm(Alarm::kSensorBusErrorPassive));
+  rig.run(3);
+  EXPECT_TRUE(rig.alarm(Alarm::kSensorBusErrorPassive));
+  EXPECT_FALSE(rig.alarm(Alarm::kSensorBusDown));
+  EXPECT_EQ(rig.node.mode(), DpMode::kDynamicPositioning);
+  rig.fw_sensor.set_state(hal::CanBusState::kActive);
+  rig.run(1);
+  EXPECT_FALSE(rig.alarm(Alarm::kSensorBusErrorPassive));
+}
+
 TEST(DpNodeTest, SensorBusDownRaisesItsAlarm) {
   Rig rig;
   ASSERT_EQ(rig.init(), Status::kOk);

@@ -170,5 +170,35 @@ TEST(BusFaultChannel, TakesOnlyItsOwnBusAndSaysWhenItIsDown) {
   EXPECT_FALSE(sensor_rig.channel.down_at(6.0));
 }
 
+// bus_off: dpfw's port on that bus is error passive for passive_s, then bus-off to the end;
+// a bus-off node of a memory bus neither sends nor receives (ISO 11898-1).
+TEST(BusFaultChannel, ABusOffIsErrorPassiveThenBusOffAndCutsThatNodeOff) {
+  faults::FaultTimeline tl;
+  tl.faults.push_back(bus_fault(UnitKind::kControlBus, FaultKind::kBusOff, 5.0, 5.0));
+  tl.faults[0].bus.passive_s = 0.2;
+  const BusFaultChannel control(tl, UnitKind::kControlBus, 1U);
+  EXPECT_EQ(control.port_state_at(4.9), hal::CanBusState::kActive);
+  EXPECT_EQ(control.port_state_at(5.1), hal::CanBusState::kErrorPassive);
+  EXPECT_EQ(control.port_state_at(5.2), hal::CanBusState::kBusOff);
+  EXPECT_EQ(control.port_state_at(9.9), hal::CanBusState::kBusOff);
+  EXPECT_EQ(control.port_state_at(10.0), hal::CanBusState::kActive);
+  EXPECT_FALSE(control.down_at(6.0));  // not the medium's
+  const BusFaultChannel sensor(tl, UnitKind::kSensorBus, 1U);
+  EXPECT_EQ(sensor.port_state_at(6.0), hal::CanBusState::kActive);
+
+  Rig rig(tl, UnitKind::kControlBus);
+  rig.receiver.set_state(hal::CanBusState::kErrorPassive);
+  rig.send(1U, 0);
+  EXPECT_EQ(rig.received().size(), 1U);  // error passive still takes part
+  rig.receiver.set_state(hal::CanBusState::kBusOff);
+  rig.send(2U, kMs);
+  EXPECT_TRUE(rig.received().empty());
+  rig.sender.set_state(hal::CanBusState::kBusOff);
+  rig.receiver.set_state(hal::CanBusState::kActive);
+  rig.send(3U, 2 * kMs);
+  EXPECT_TRUE(rig.received().empty());
+  EXPECT_EQ(rig.sender.stats().tx_io_errors.value(), 1U);
+}
+
 }  // namespace
 }  // namespace dp::sil

@@ -197,6 +197,31 @@ TEST(FaultTimeline, RefusesBadBusFaults) {
   refused(bus("control_bus", "babbler", "id = \"0x001\"\nrate_hz = 0.5\n"), "fault[0].rate_hz",
           "[1, 10000]");
   refused(bus("control_bus", "babbler", "rate_hz = 10\n"), "fault[0].id", "missing field");
+  refused(bus("control_bus", "bus_off", "duration_s = 5\n"), "fault[0].passive_s", "missing field");
+  refused(bus("control_bus", "bus_off", "passive_s = 0.2\n"), "fault[0].duration_s",
+          "driver's restart");
+  refused(bus("control_bus", "bus_off", "duration_s = 5\npassive_s = 6\n"), "fault[0].passive_s",
+          "[0, duration_s]");
+  refused(bus("control_bus", "bus_off", "duration_s = 5\npassive_s = 1\npercent = 3\n"),
+          "fault[0].percent", "unknown field for control_bus bus_off");
+}
+
+// dpfw's own CAN controller: error passive, then bus-off until the restart (issue 13).
+TEST(FaultTimeline, ReadsABusOffAndRefusesTwoAtOnceOnABus) {
+  const FaultTimeline tl = parse_ok(
+      "[[fault]]\nunit = \"control_bus\"\nkind = \"bus_off\"\nstart_s = 10\nduration_s = 5\n"
+      "passive_s = 0.2\n"
+      "[[fault]]\nunit = \"sensor_bus\"\nkind = \"bus_off\"\nstart_s = 12\nduration_s = 5\n"
+      "passive_s = 5\n");
+  ASSERT_EQ(tl.faults.size(), 2U);
+  EXPECT_EQ(tl.faults[0].kind, FaultKind::kBusOff);
+  EXPECT_TRUE(is_bus_fault(FaultKind::kBusOff));
+  EXPECT_DOUBLE_EQ(tl.faults[0].bus.passive_s, 0.2);
+  EXPECT_DOUBLE_EQ(tl.faults[1].bus.passive_s, 5.0);
+  EXPECT_EQ(bus_faults_clash(tl, 1.0), "");  // one per bus
+  FaultTimeline two = tl;
+  two.faults[1].unit.kind = UnitKind::kControlBus;
+  EXPECT_NE(bus_faults_clash(two, 1.0).find("one bus-off at a time"), std::string::npos);
 }
 
 // Issue 14: a GNSS receiver that states a worse fix method (PGN 129029).
