@@ -108,6 +108,14 @@ BusFaultInjector::BusFaultInjector(const faults::FaultTimeline& timeline,
       faults_.push_back(Active{i});
     }
   }
+  for (const Active& a : faults_) {
+    const Fault& f = timeline_.faults[a.index];
+    if (f.kind == FaultKind::kBusOff && f.bus.instance != 0U) {
+      throw std::invalid_argument(f.label +
+                                  ": instance B: the error frames go on the bus's interface, "
+                                  "which is dpfw A's (a pair's B has its own: not this node's)");
+    }
+  }
   if (const std::string clash = faults::bus_faults_clash(timeline_, kDrainMargin_s);
       !clash.empty()) {
     throw std::invalid_argument(clash);

@@ -181,6 +181,13 @@ void parse_bus_params(const toml::table& t, Fault& f,
       if (!(b.passive_s >= 0.0 && b.passive_s <= f.duration_s)) {
         throw FieldError(field("passive_s"), "must be within [0, duration_s] s");
       }
+      if (const toml::node* n = t.get("instance"); n != nullptr) {
+        const std::string inst = plant::io::text_at(*n, field("instance"));
+        if (inst != "A" && inst != "B") {
+          throw FieldError(field("instance"), "\"" + inst + "\": expected \"A\" or \"B\"");
+        }
+        b.instance = inst == "A" ? 0U : 1U;
+      }
       break;
     default:
       break;
@@ -260,7 +267,7 @@ Fault parse_fault(const toml::table& t, std::size_t i) {
     allowed.insert({"id", "rate_hz"});
   }
   if (f.kind == FaultKind::kBusOff) {
-    allowed.insert("passive_s");
+    allowed.insert({"passive_s", "instance"});
   }
   for (const auto& [k, v] : t) {
     const std::string key(k.str());
@@ -517,13 +524,13 @@ std::string bus_faults_clash(const FaultTimeline& timeline, double drain_margin_
       const bool clash = (uses_qdisc(a.kind) && uses_qdisc(b.kind)) ||
                          a.kind == FaultKind::kInterfaceDown ||
                          b.kind == FaultKind::kInterfaceDown ||
-                         (a.kind == FaultKind::kBusOff && b.kind == FaultKind::kBusOff);
+                         (a.kind == FaultKind::kBusOff && b.kind == FaultKind::kBusOff &&
+                          a.bus.instance == b.bus.instance);
       if (overlap && clash) {
         return (timeline.file.empty() ? "" : timeline.file + ": ") + b.label + ": overlaps " +
                a.label +
                " on the same bus (one netem qdisc per interface; nothing beside a link down; one "
-               "bus-off "
-               "at a time)";
+               "bus-off of a controller at a time)";
       }
     }
   }

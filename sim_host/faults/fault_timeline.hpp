@@ -81,9 +81,9 @@ enum class FaultKind : unsigned char {
   kFrameCorrupt,   ///< `percent` of the frames get one bit flipped (past the CAN CRC: vcan)
   kInterfaceDown,  ///< the interface is down (no frame in or out)
   kBabbler,        ///< another node floods identifier `id` at `rate_hz` (random data)
-  /// The DP controller's own CAN controller on the bus (instance A of a pair) reports error
-  /// passive for `passive_s`, then bus-off until the fault ends, when its driver restarts it
-  /// (the interface's restart-ms). `passive_s` = duration: error passive only, no bus-off.
+  /// The DP controller's own CAN controller on the bus (`instance`, A or B of a pair) reports
+  /// error passive for `passive_s`, then bus-off until the fault ends, when its driver restarts
+  /// it (the interface's restart-ms). `passive_s` = duration: error passive only, no bus-off.
   kBusOff,
 };
 
@@ -101,6 +101,7 @@ struct BusFaultParams {
   bool extended{false};   ///< babbler: a 29-bit identifier
   double rate_hz{0.0};    ///< babbler: frames per second (wall clock), 1..10000
   double passive_s{0.0};  ///< bus_off: seconds of error passive before bus-off, [0, duration]
+  std::uint8_t instance{0U};  ///< bus_off: whose controller, 0 = dpfw A (alone), 1 = B
 };
 
 /// Up to two signal channels per sensor kind, in the units the file uses:

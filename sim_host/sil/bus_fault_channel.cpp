@@ -39,13 +39,14 @@ bool BusFaultChannel::down_at(double t_s) const noexcept {
   return active(FaultKind::kInterfaceDown, t_s) != nullptr;
 }
 
-hal::CanBusState BusFaultChannel::port_state_at(double t_s) const noexcept {
-  const Fault* f = active(FaultKind::kBusOff, t_s);
-  if (f == nullptr) {
-    return hal::CanBusState::kActive;
+hal::CanBusState BusFaultChannel::port_state_at(double t_s, std::uint8_t instance) const noexcept {
+  for (const Fault& f : faults_) {
+    if (f.kind == FaultKind::kBusOff && f.bus.instance == instance && f.active_at(t_s)) {
+      return t_s < f.start_s + f.bus.passive_s ? hal::CanBusState::kErrorPassive
+                                               : hal::CanBusState::kBusOff;
+    }
   }
-  return t_s < f->start_s + f->bus.passive_s ? hal::CanBusState::kErrorPassive
-                                             : hal::CanBusState::kBusOff;
+  return hal::CanBusState::kActive;
 }
 
 bool BusFaultChannel::carry(Carried& c, TimeNs now_ns) noexcept {

@@ -10,9 +10,10 @@
 //                  identifier bit makes a frame of another identifier
 //   babbler        a node that is not attached floods `id` at `rate_hz` with random data
 //   interface_down not the medium's: the loop takes every node of the bus down (down_at)
-//   bus_off        not the medium's either: the DP controller's own CAN controller (instance A)
-//                  reports error passive, then bus-off, then its restart (port_state_at); the
-//                  loop sets that node's state, as SocketCanBus reads it from error frames
+//   bus_off        not the medium's either: a DP controller's own CAN controller (its
+//                  `instance`) reports error passive, then bus-off, then its restart
+//                  (port_state_at); the loop sets that node's state, as SocketCanBus reads it
+//                  from error frames
 // Bus time is the lock-step clock, which is plant time in dp-sim. Seeded: a run repeats.
 // Everything the channel does to a frame is counted (counters()).
 #pragma once
@@ -47,9 +48,9 @@ class BusFaultChannel final : public hal::MemoryBusChannel {
   [[nodiscard]] bool empty() const noexcept { return faults_.empty(); }
   /// An interface_down of this bus holds at `t_s`. O(faults).
   [[nodiscard]] bool down_at(double t_s) const noexcept;
-  /// The state a bus_off of this bus gives the controller's port at `t_s`: kErrorPassive for
-  /// its passive_s, then kBusOff; kActive without one. O(faults).
-  [[nodiscard]] hal::CanBusState port_state_at(double t_s) const noexcept;
+  /// The state a bus_off of this bus gives controller `instance`'s port at `t_s`:
+  /// kErrorPassive for its passive_s, then kBusOff; kActive without one. O(faults).
+  [[nodiscard]] hal::CanBusState port_state_at(double t_s, std::uint8_t instance) const noexcept;
   [[nodiscard]] const Counters& counters() const noexcept { return counters_; }
 
  private:

@@ -234,8 +234,11 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
     rig->control_seg.set_channel(&control_channel);
   }
   std::array<bool, 2> bus_was_down{false, false};  ///< sensor, control: an interface_down
-  /// sensor, control: instance A's port as a bus_off left it
-  std::array<hal::CanBusState, 2> port_was{hal::CanBusState::kActive, hal::CanBusState::kActive};
+  /// [sensor, control][instance]: the port as a bus_off left it
+  std::array<std::array<hal::CanBusState, 2>, 2> port_was{};
+  for (auto& bus : port_was) {
+    bus.fill(hal::CanBusState::kActive);
+  }
 
   plant::Plant pl(sc.plant.plant);
   sim::PlantNodeConfig plant_cfg = sim::plant_node_config_for(cfg.decoder);
@@ -360,18 +363,21 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
         }
       }
     }
-    // The controller's own CAN controller on a bus (the timeline's bus_off, instance A's):
-    // error passive, bus-off, restarted, as its SocketCanBus reads them from error frames. A
-    // port of a bus that is down stays down.
+    // A controller's own CAN controller on a bus (the timeline's bus_off): error passive,
+    // bus-off, restarted, as its SocketCanBus reads them from error frames. A port of a bus
+    // that is down stays down.
     for (std::size_t b = 0; b < 2U; ++b) {
-      const hal::CanBusState port = (b == 0U ? sensor_channel : control_channel).port_state_at(t);
-      if (port == port_was[b]) {
-        continue;
-      }
-      port_was[b] = port;
-      BusNode* n = (b == 0U ? fw_sensor : fw_control)[0];
-      if (life[0] != Life::kDead && n->state() != hal::CanBusState::kDown) {
-        n->set_state(port);
+      for (std::size_t i = 0; i < instances; ++i) {
+        const hal::CanBusState port = (b == 0U ? sensor_channel : control_channel)
+                                          .port_state_at(t, static_cast<std::uint8_t>(i));
+        if (port == port_was[b][i]) {
+          continue;
+        }
+        port_was[b][i] = port;
+        BusNode* n = (b == 0U ? fw_sensor : fw_control)[i];
+        if (life[i] != Life::kDead && n->state() != hal::CanBusState::kDown) {
+          n->set_state(port);
+        }
       }
     }
     // The instance that commanded the drives in the previous step (A alone: always A).

@@ -177,14 +177,15 @@ TEST(BusFaultChannel, ABusOffIsErrorPassiveThenBusOffAndCutsThatNodeOff) {
   tl.faults.push_back(bus_fault(UnitKind::kControlBus, FaultKind::kBusOff, 5.0, 5.0));
   tl.faults[0].bus.passive_s = 0.2;
   const BusFaultChannel control(tl, UnitKind::kControlBus, 1U);
-  EXPECT_EQ(control.port_state_at(4.9), hal::CanBusState::kActive);
-  EXPECT_EQ(control.port_state_at(5.1), hal::CanBusState::kErrorPassive);
-  EXPECT_EQ(control.port_state_at(5.2), hal::CanBusState::kBusOff);
-  EXPECT_EQ(control.port_state_at(9.9), hal::CanBusState::kBusOff);
-  EXPECT_EQ(control.port_state_at(10.0), hal::CanBusState::kActive);
-  EXPECT_FALSE(control.down_at(6.0));  // not the medium's
+  EXPECT_EQ(control.port_state_at(4.9, 0U), hal::CanBusState::kActive);
+  EXPECT_EQ(control.port_state_at(5.1, 0U), hal::CanBusState::kErrorPassive);
+  EXPECT_EQ(control.port_state_at(5.2, 0U), hal::CanBusState::kBusOff);
+  EXPECT_EQ(control.port_state_at(9.9, 0U), hal::CanBusState::kBusOff);
+  EXPECT_EQ(control.port_state_at(10.0, 0U), hal::CanBusState::kActive);
+  EXPECT_FALSE(control.down_at(6.0));                                    // not the medium's
+  EXPECT_EQ(control.port_state_at(6.0, 1U), hal::CanBusState::kActive);  // A's, not B's
   const BusFaultChannel sensor(tl, UnitKind::kSensorBus, 1U);
-  EXPECT_EQ(sensor.port_state_at(6.0), hal::CanBusState::kActive);
+  EXPECT_EQ(sensor.port_state_at(6.0, 0U), hal::CanBusState::kActive);
 
   Rig rig(tl, UnitKind::kControlBus);
   rig.receiver.set_state(hal::CanBusState::kErrorPassive);

@@ -40,7 +40,8 @@ Result run(const std::string& args) {
 const std::string kSet = std::string(DP_SIL_SCENARIO_DIR) + "/station_keeping/";
 
 TEST(DpTune, GridRowsParetoMarksAndCsv) {
-  const fs::path csv = fs::temp_directory_path() / ("dp_tune_" + std::to_string(::getpid()) + ".csv");
+  const fs::path csv =
+      fs::temp_directory_path() / ("dp_tune_" + std::to_string(::getpid()) + ".csv");
   const Result r = run("--scenario " + kSet + "hold_c2_gnss10hz.toml --scenario " + kSet +
                        "hold_c2_gnss1hz.toml --set simulation.duration_s=180 "
                        "--grid \"controller.axis_horizon_s=[9,9,9]|[15,15,9]\" --jobs 2 --csv " +
@@ -59,7 +60,8 @@ TEST(DpTune, GridRowsParetoMarksAndCsv) {
 TEST(DpTune, TheLongerPositionHorizonMovesThrustLess) {
   // The trade-off the tool is for: 15 s on position against the paper's 9 s (the rest the
   // firmware default) cuts the sway force variation.
-  const Result r = run("--scenario " + kSet + "hold_c2_gnss10hz.toml --set simulation.duration_s=240 "
+  const Result r = run("--scenario " + kSet +
+                       "hold_c2_gnss10hz.toml --set simulation.duration_s=240 "
                        "--grid \"controller.axis_horizon_s=[9,9,9]|[15,15,9]\" --per-scenario");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   auto tv_sway = [&](const std::string& label) {
@@ -81,10 +83,12 @@ TEST(DpTune, TheLongerPositionHorizonMovesThrustLess) {
 
 TEST(DpTune, BadArgumentsAndFieldsAreRefused) {
   EXPECT_EQ(run("").exit_code, 2);
-  EXPECT_EQ(run("--scenario " + kSet + "hold_c2_gnss10hz.toml --grid controller.horizon_s").exit_code, 2);
+  EXPECT_EQ(
+      run("--scenario " + kSet + "hold_c2_gnss10hz.toml --grid controller.horizon_s").exit_code, 2);
   EXPECT_EQ(run("--scenario " + kSet + "hold_c2_gnss10hz.toml --jobs 0").exit_code, 2);
   EXPECT_EQ(run("--scenario " + kSet + "hold_c2_gnss10hz.toml --bogus").exit_code, 2);
-  const Result bad = run("--scenario " + kSet + "hold_c2_gnss10hz.toml --set simulation.duration_s=60 "
+  const Result bad = run("--scenario " + kSet +
+                         "hold_c2_gnss10hz.toml --set simulation.duration_s=60 "
                          "--grid \"controller.horizon_s=-3|12\"");
   EXPECT_EQ(bad.exit_code, 2) << bad.out;
   EXPECT_NE(bad.out.find("controller.horizon_s"), std::string::npos) << bad.out;

@@ -202,6 +202,8 @@ TEST(FaultTimeline, RefusesBadBusFaults) {
           "driver's restart");
   refused(bus("control_bus", "bus_off", "duration_s = 5\npassive_s = 6\n"), "fault[0].passive_s",
           "[0, duration_s]");
+  refused(bus("control_bus", "bus_off", "duration_s = 5\npassive_s = 1\ninstance = \"C\"\n"),
+          "fault[0].instance", "expected \"A\" or \"B\"");
   refused(bus("control_bus", "bus_off", "duration_s = 5\npassive_s = 1\npercent = 3\n"),
           "fault[0].percent", "unknown field for control_bus bus_off");
 }
@@ -212,16 +214,22 @@ TEST(FaultTimeline, ReadsABusOffAndRefusesTwoAtOnceOnABus) {
       "[[fault]]\nunit = \"control_bus\"\nkind = \"bus_off\"\nstart_s = 10\nduration_s = 5\n"
       "passive_s = 0.2\n"
       "[[fault]]\nunit = \"sensor_bus\"\nkind = \"bus_off\"\nstart_s = 12\nduration_s = 5\n"
-      "passive_s = 5\n");
+      "passive_s = 5\ninstance = \"B\"\n");
   ASSERT_EQ(tl.faults.size(), 2U);
   EXPECT_EQ(tl.faults[0].kind, FaultKind::kBusOff);
   EXPECT_TRUE(is_bus_fault(FaultKind::kBusOff));
   EXPECT_DOUBLE_EQ(tl.faults[0].bus.passive_s, 0.2);
   EXPECT_DOUBLE_EQ(tl.faults[1].bus.passive_s, 5.0);
+  EXPECT_EQ(tl.faults[0].bus.instance, 0U);  // A (dpfw alone) unless it says
+  EXPECT_EQ(tl.faults[1].bus.instance, 1U);
   EXPECT_EQ(bus_faults_clash(tl, 1.0), "");  // one per bus
   FaultTimeline two = tl;
   two.faults[1].unit.kind = UnitKind::kControlBus;
-  EXPECT_NE(bus_faults_clash(two, 1.0).find("one bus-off at a time"), std::string::npos);
+  two.faults[1].bus.instance = 1U;  // B's controller: its own
+  EXPECT_EQ(bus_faults_clash(two, 1.0), "");
+  two.faults[1].bus.instance = 0U;
+  EXPECT_NE(bus_faults_clash(two, 1.0).find("one bus-off of a controller at a time"),
+            std::string::npos);
 }
 
 // Issue 14: a GNSS receiver that states a worse fix method (PGN 129029).

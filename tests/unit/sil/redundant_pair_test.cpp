@@ -15,7 +15,9 @@
 //   adds its own diagnosis, sent before it yielded), nothing else;
 // - a hung or restarted instance comes back as the standby and does not take the drives back;
 // - a partition of the pair's own frames (a deaf control bus receive path, a peer state that
-//   does not arrive while its commands do) never makes both command.
+//   does not arrive while its commands do) never makes both command;
+// - an instance's own CAN controller going bus-off (the fault timeline's bus_off) is that bus
+//   down to it: the active one yields, the standby is reported lost.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -51,6 +53,8 @@ struct Case {
   double heading_rad{0.0};
   /// The standby never resynchronises to the active one (its setpoint, datum and mode agree).
   bool no_resync{false};
+  /// Bus faults of a timeline (a controller's own CAN controller: bus_off).
+  std::vector<faults::Fault> faults{};
 };
 
 void PrintTo(const Case& c, std::ostream* os) {
@@ -73,6 +77,19 @@ Event deaf(std::uint8_t i, double start, double duration) {
 Event unheard(std::uint8_t i, double start, double duration = -1.0) {
   return Event{i, Event::Kind::kPeerUnheard, start, duration};
 }
+// Instance i's CAN controller on `bus`: error passive for 0.2 s, then bus-off until the
+// driver's restart at start + duration (the fault timeline's bus_off).
+faults::Fault bus_off(std::uint8_t i, faults::UnitKind bus, double start, double duration) {
+  faults::Fault f;
+  f.unit.kind = bus;
+  f.kind = faults::FaultKind::kBusOff;
+  f.start_s = start;
+  f.duration_s = duration;
+  f.bus.passive_s = 0.2;
+  f.bus.instance = i;
+  f.label = "bus_off";
+  return f;
+}
 
 struct Outcome {
   RunRecord rec;
@@ -85,6 +102,7 @@ Outcome run_case(const Case& c) {
   SilScenario sc = std::move(loaded).value();
   EXPECT_TRUE(sc.redundant_pair);
   sc.controller_events = c.events;
+  sc.faults.faults.insert(sc.faults.faults.end(), c.faults.begin(), c.faults.end());
   if (c.heading_rad != 0.0) {
     sc.start[2] = c.heading_rad;
     sc.target[2] = c.heading_rad;
@@ -104,7 +122,10 @@ TEST_P(RedundantPair, OneCommandsTakeoverIsBumplessAndTheShipHolds) {
   const RunRecord& rec = o.rec;
   const RunInfo& info = o.info;
   ASSERT_GE(info.engaged_at_s, 0.0);
-  const double t_event = c.events.empty() ? 1e9 : c.events.front().start_s;
+  std::vector<double> starts;  // of the events and the bus faults
+  for (const Event& e : c.events) starts.push_back(e.start_s);
+  for (const faults::Fault& f : c.faults) starts.push_back(f.start_s);
+  const double t_event = starts.empty() ? 1e9 : *std::min_element(starts.begin(), starts.end());
 
   EXPECT_EQ(info.both_active_steps, 0) << c.name << ": both commanded";
   // Without a command only across a takeover: the peer timeout (0.4 s) plus a period, per switch.
@@ -118,8 +139,8 @@ TEST_P(RedundantPair, OneCommandsTakeoverIsBumplessAndTheShipHolds) {
         100.0 * s.max_command_step_ratio, s.setpoint_step_m, s.setpoint_step_rad * kDegPerRad);
     EXPECT_LE(s.gap_s, 1.0) << c.name << ": takeover later than 1 s";
     // ... and within 1 s of the fault that caused it (silence, or a health report).
-    const bool after_a_fault = std::any_of(c.events.begin(), c.events.end(), [&](const Event& e) {
-      return s.time_s >= e.start_s && s.time_s - e.start_s <= 1.0;
+    const bool after_a_fault = std::any_of(starts.begin(), starts.end(), [&](double start_s) {
+      return s.time_s >= start_s && s.time_s - start_s <= 1.0;
     });
     EXPECT_TRUE(after_a_fault) << c.name << ": a switch at " << s.time_s << " s";
     EXPECT_LE(s.max_command_step_ratio, 0.02) << c.name << ": thrust step";
@@ -326,7 +347,38 @@ INSTANTIATE_TEST_SUITE_P(
              1,
              1,
              {"A standby_controller_degraded", "B controller_takeover"},
-             {"standby_controller_degraded (controller B)", "controller_takeover (controller A)"}}),
+             {"standby_controller_degraded (controller B)", "controller_takeover (controller A)"}},
+        // A controller's own CAN controller fails (a transceiver): error passive for 0.2 s,
+        // then bus-off for a minute until its driver restarts it. Bus-off takes no part in the
+        // bus: the active one hears and sends nothing on its control bus and yields at once;
+        // its diagnosis stays in its log. On the sensor bus it is that bus down to it.
+        Case{"control_bus_off_active",
+             {},
+             1,
+             1,
+             {"A control_bus_down", "B controller_takeover"},
+             {"controller_takeover (controller A)"},
+             0.0,
+             false,
+             {bus_off(0U, faults::UnitKind::kControlBus, 300.0, 60.0)}},
+        Case{"control_bus_off_standby",
+             {},
+             0,
+             0,
+             {"B control_bus_down", "A standby_controller_lost"},
+             {"standby_controller_lost (controller B)"},
+             0.0,
+             false,
+             {bus_off(1U, faults::UnitKind::kControlBus, 300.0, 60.0)}},
+        Case{"sensor_bus_off_active",
+             {},
+             1,
+             1,
+             {"A sensor_bus_down", "B controller_takeover"},
+             {"sensor_bus_down", "controller_takeover (controller A)"},
+             0.0,
+             false,
+             {bus_off(0U, faults::UnitKind::kSensorBus, 300.0, 60.0)}}),
     [](const ::testing::TestParamInfo<Case>& i) {
       std::string n = i.param.name;
       std::replace(n.begin(), n.end(), '.', '_');
