@@ -63,7 +63,9 @@ Status ThrustAllocator::init(const AllocatorConfig& config) noexcept {
       config.max_iterations > 1000 || !finite(config.attainable_relative_residual) ||
       config.attainable_relative_residual <= 0.0 || !finite(config.consequence_relative_residual) ||
       config.consequence_relative_residual <= 0.0 || !finite(config.consequence_period_s) ||
-      config.consequence_period_s < config.period_s) {
+      config.consequence_period_s < config.period_s || !finite(config.azimuth_hold_ratio) ||
+      config.azimuth_hold_ratio < 0.0 || config.azimuth_hold_ratio >= 1.0 ||
+      !finite(config.azimuth_hold_power_margin) || config.azimuth_hold_power_margin < 0.0) {
     return Status::kInvalidArgument;
   }
   double p_ref = 0.0;
@@ -219,10 +221,11 @@ Status ThrustAllocator::step(const Vector3& tau, AllocationOutput& out) noexcept
   std::array<double, kMaxThrusters> dlo{};
   std::array<double, kMaxThrusters> dhi{};
   build(tau_scaled, angle_rad_, thrust_N_, available_, true, 0.0, p, dlo, dhi);
-  const PowerQpResult r = solve_power_qp(p, config_.max_iterations);
+  PowerQpResult r = solve_power_qp(p, config_.max_iterations);
   if (!r.converged) {
     counters_.iteration_limit.increment();
   }
+  hold_idle_azimuths(p, r, dlo, dhi);
 
   // Back to (thrust, angle), clamped to this period's limits.
   Vector3 achieved = Vector3::Zero();
@@ -267,6 +270,74 @@ Status ThrustAllocator::step(const Vector3& tau, AllocationOutput& out) noexcept
   }
   run_consequence(tau);
   return Status::kOk;
+}
+
+// A barely used azimuth turns after every small change of the demand (at 3-5 % of its rating
+// the paper ship's bow azimuth turned 160-920 deg per 100 s in station keeping): its angle is
+// atan2 of two small numbers. Such azimuths keep their angle: the period is solved again with
+// their turn fixed, and the other units take what they gave, unless that leaves a larger
+// residual (the held angle is needed: a demand the others cannot meet). O(n) plus one solve.
+void ThrustAllocator::hold_idle_azimuths(PowerQpProblem& p, PowerQpResult& r,
+                                         std::array<double, kMaxThrusters>& dlo,
+                                         std::array<double, kMaxThrusters>& dhi) noexcept {
+  if (config_.azimuth_hold_ratio <= 0.0) {
+    return;
+  }
+  std::array<bool, kMaxThrusters> held{};
+  bool any = false;
+  std::size_t v = 0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (!available_[i]) {
+      continue;
+    }
+    if (config_.thrusters[i].type != ThrusterType::kAzimuth) {
+      ++v;
+      continue;
+    }
+    const bool turns = p.lo[v + 1U] != 0.0 || p.hi[v + 1U] != 0.0;
+    if (turns && std::hypot(r.f[v], r.f[v + 1U]) < config_.azimuth_hold_ratio) {
+      held[i] = true;
+      any = true;
+      p.lo[v + 1U] = 0.0;
+      p.hi[v + 1U] = 0.0;
+    }
+    v += 2U;
+  }
+  if (!any) {
+    return;
+  }
+  const PowerQpResult h = solve_power_qp(p, config_.max_iterations);
+  auto residual = [&p](const PowerQpResult& q) {
+    Vector3 s = -p.t;
+    for (std::size_t k = 0; k < p.n; ++k) {
+      s += p.b.col(static_cast<Eigen::Index>(k)) * q.f[k];
+    }
+    return s.norm();
+  };
+  auto power = [&p](const PowerQpResult& q) {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < p.n; ++k) {
+      sum += p.w[k] * q.f[k] * q.f[k];
+    }
+    return sum;
+  };
+  const double tolerance = config_.attainable_relative_residual * std::max(p.t.norm(), 1.0e-9);
+  if (residual(h) > residual(r) + tolerance ||
+      power(h) > power(r) * (1.0 + config_.azimuth_hold_power_margin)) {
+    counters_.azimuth_hold_refused.increment();
+    return;
+  }
+  if (!h.converged) {
+    counters_.iteration_limit.increment();
+  }
+  r = h;
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (held[i]) {
+      dlo[i] = 0.0;
+      dhi[i] = 0.0;
+    }
+  }
+  counters_.azimuth_held_steps.increment();
 }
 
 double ThrustAllocator::steady_state_residual(const Vector3& tau,

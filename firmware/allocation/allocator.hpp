@@ -59,6 +59,8 @@ struct AllocatorCounters {
   EventCounter thruster_removals;     ///< available -> unavailable transitions
   EventCounter consequence_alarms;    ///< consequence alarm raised (rising edges)
   EventCounter consequence_failures;  ///< single-failure cases found unattainable
+  EventCounter azimuth_held_steps;    ///< steps in which a barely used azimuth kept its angle
+  EventCounter azimuth_hold_refused;  ///< steps in which holding one would have cost attainability
 };
 
 class ThrustAllocator {
@@ -138,6 +140,9 @@ class ThrustAllocator {
   void angle_window(std::size_t i, double angle_rad, double max_step_rad, double& dlo,
                     double& dhi) const noexcept;
   void run_consequence(const Vector3& tau) noexcept;
+  void hold_idle_azimuths(PowerQpProblem& p, PowerQpResult& r,
+                          std::array<double, kMaxThrusters>& dlo,
+                          std::array<double, kMaxThrusters>& dhi) noexcept;
 
   AllocatorConfig config_{};
   std::size_t count_{0};

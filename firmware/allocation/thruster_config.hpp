@@ -74,6 +74,14 @@ struct AllocatorConfig {
   double attainable_relative_residual{1.0e-6};
   double consequence_relative_residual{1.0e-3};
   double consequence_period_s{1.0};
+  /// An azimuth that a period's solve uses below this fraction of its rating keeps its angle
+  /// (solved again with its turn fixed), unless holding it costs attainability: a barely used
+  /// azimuth would otherwise turn after every small change of the demand. 0: never held.
+  /// [0, 1).
+  double azimuth_hold_ratio{0.0};
+  /// ... nor when holding it costs more than this fraction of the period's power proxy (the
+  /// azimuth was doing useful work, small as it was). >= 0.
+  double azimuth_hold_power_margin{0.0};
 };
 
 }  // namespace dp::allocation

@@ -595,7 +595,8 @@ Status read_allocation(File& f, allocation::AllocatorConfig& a) {
          {"name", "control_period_s", "normalisation_surge_N", "normalisation_sway_N",
           "normalisation_yaw_Nm", "residual_eps_surge", "residual_eps_sway", "residual_eps_yaw",
           "max_iterations", "attainable_relative_residual", "consequence_relative_residual",
-          "consequence_period_s"});
+          "consequence_period_s", "azimuth_hold_ratio",
+          "azimuth_hold_power_margin"});
   allocation::AllocatorConfig c = a;
   (void)f.number(r, "", "control_period_s", "s", 1e-3, 10.0, c.period_s);
   (void)f.number(r, "", "normalisation_surge_N", "N", 1.0, kBig, c.normalisation.x());
@@ -611,6 +612,9 @@ Status read_allocation(File& f, allocation::AllocatorConfig& a) {
   (void)f.number(r, "", "consequence_relative_residual", nullptr, 1e-300, 1.0,
                  c.consequence_relative_residual);
   (void)f.number(r, "", "consequence_period_s", "s", 1e-3, 3600.0, c.consequence_period_s);
+  (void)f.number(r, "", "azimuth_hold_ratio", nullptr, 0.0, 0.99, c.azimuth_hold_ratio);
+  (void)f.number(r, "", "azimuth_hold_power_margin", nullptr, 0.0, 100.0,
+                 c.azimuth_hold_power_margin);
   if (!f.ok()) {
     return Status::kInvalidArgument;
   }

@@ -8,6 +8,7 @@
 
 #include <Eigen/LU>
 
+#include "firmware/math/angles.hpp"
 #include "firmware/vessel/default_vessel.hpp"
 
 namespace {
@@ -48,6 +49,63 @@ AllocationOutput run(ThrustAllocator& a, const Vector3& tau, int steps) {
     EXPECT_EQ(a.step(tau, out), Status::kOk);
   }
   return out;
+}
+
+// Issue 12: a barely used azimuth keeps its angle (allocation.json azimuth_hold_ratio), where
+// without the hold it turns after every small change of the demand; every step still attains
+// the demand exactly (the others take what it gave).
+TEST(Allocator, ABarelyUsedAzimuthKeepsItsAngle) {
+  AllocatorConfig held_cfg = paper_config();
+  ASSERT_GT(held_cfg.azimuth_hold_ratio, 0.0) << "the package holds";
+  AllocatorConfig free_cfg = held_cfg;
+  free_cfg.azimuth_hold_ratio = 0.0;
+  ThrustAllocator held;
+  ThrustAllocator free;
+  ASSERT_EQ(held.init(held_cfg), Status::kOk);
+  ASSERT_EQ(free.init(free_cfg), Status::kOk);
+  double travel_held = 0.0;
+  double travel_free = 0.0;
+  double prev_held = 0.0;
+  double prev_free = 0.0;
+  int unattained = 0;
+  for (int k = 0; k < 1200; ++k) {  // 120 s of a small demand that wanders (station keeping)
+    const double t = 0.1 * k;
+    const Vector3 tau{4.0e4 + 2.0e4 * std::sin(0.21 * t), 3.0e4 * std::sin(0.13 * t + 1.0),
+                      2.0e5 * std::sin(0.17 * t + 2.0)};
+    AllocationOutput oh;
+    AllocationOutput of;
+    ASSERT_EQ(held.step(tau, oh), Status::kOk);
+    ASSERT_EQ(free.step(tau, of), Status::kOk);
+    if (k >= 100) {  // after the start-up ramp
+      travel_held += std::fabs(dp::wrap_to_pi(oh.commands[kBowAzimuth].direction_rad - prev_held));
+      travel_free += std::fabs(dp::wrap_to_pi(of.commands[kBowAzimuth].direction_rad - prev_free));
+      unattained += oh.attainable ? 0 : 1;
+    }
+    prev_held = oh.commands[kBowAzimuth].direction_rad;
+    prev_free = of.commands[kBowAzimuth].direction_rad;
+  }
+  std::printf("bow azimuth travel over 110 s: %.0f deg held, %.0f deg without the hold\n",
+              travel_held * 180.0 / kPi, travel_free * 180.0 / kPi);
+  EXPECT_GT(travel_free, 1.0);  // about a turn: the case the hold is for
+  EXPECT_LT(travel_held, 0.2 * travel_free);
+  EXPECT_EQ(unattained, 0);
+  EXPECT_GT(held.counters().azimuth_held_steps.value(), 500U);
+  EXPECT_EQ(free.counters().azimuth_held_steps.value(), 0U);
+}
+
+// ... but not when holding it would leave the demand short: with the bow tunnels out, the
+// azimuth is the only bow unit, and a sway demand at the bow turns it.
+TEST(Allocator, AHeldAzimuthTurnsWhenItIsNeeded) {
+  const AllocatorConfig c = paper_config();
+  ThrustAllocator a;
+  ASSERT_EQ(a.init(c), Status::kOk);
+  ASSERT_EQ(a.set_available(kBowTunnel1, false), Status::kOk);
+  ASSERT_EQ(a.set_available(kBowTunnel1 + 1U, false), Status::kOk);
+  const double start = run(a, Vector3{5.0e4, 0.0, 0.0}, 50).commands[kBowAzimuth].direction_rad;
+  const AllocationOutput out = run(a, Vector3{0.0, 8.0e4, 3.0e6}, 300);
+  EXPECT_GT(std::fabs(dp::wrap_to_pi(out.commands[kBowAzimuth].direction_rad - start)), 0.5);
+  EXPECT_TRUE(out.attainable);
+  EXPECT_GT(a.counters().azimuth_hold_refused.value(), 0U);
 }
 
 TEST(Allocator, DataFileGivesValidConfig) {
@@ -389,8 +447,13 @@ namespace {
 // starboard main out, the loss of the port switchboard leaves it the only unit for surge. The
 // linearised solve from the present angles falls short of a small demand; the consequence
 // analysis tries spread start angles before it calls the case unattainable.
+//
+// Built with the azimuth hold off: with it (issue 12) the azimuth, barely used while it would
+// still have to turn, idles where it started instead of turning aft, which is the same case the
+// other way round.
 TEST(Allocator, AnIdleAzimuthPointingAwayIsNoFalseConsequence) {
-  const AllocatorConfig c = paper_config();
+  AllocatorConfig c = paper_config();
+  c.azimuth_hold_ratio = 0.0;
   ThrustAllocator a;
   ASSERT_EQ(a.init(c), Status::kOk);
   ASSERT_EQ(a.set_available(kMainStarboard, false), Status::kOk);
