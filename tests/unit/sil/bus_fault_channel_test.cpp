@@ -45,6 +45,10 @@ struct Rig {
     ASSERT_EQ(sender.send(f, now_ns + 1000 * kMs), Status::kOk);
     seg.deliver(now_ns);
   }
+  // Frames 0..count-1, one every 10 ms from t = 0, each delivered when sent.
+  void send_stream(std::uint32_t count) {
+    for (std::uint32_t n = 0; n < count; ++n) send(n, static_cast<TimeNs>(n) * 10 * kMs);
+  }
   std::vector<hal::CanRxFrame> received() {
     std::vector<hal::CanRxFrame> out;
     hal::CanRxFrame r{};
@@ -66,7 +70,7 @@ TEST(BusFaultChannel, LosesItsShareOnlyWhileTheFaultHolds) {
   tl.faults.push_back(bus_fault(UnitKind::kSensorBus, FaultKind::kFrameLoss, 1.0, 10.0));
   tl.faults[0].bus.percent = 30.0;
   Rig rig(tl);
-  for (std::uint32_t n = 0; n < 1200; ++n) rig.send(n, static_cast<TimeNs>(n) * 10 * kMs);
+  rig.send_stream(1200);
   const std::vector<hal::CanRxFrame> got = rig.received();
   std::size_t before = 0, during = 0, after = 0;
   for (const hal::CanRxFrame& r : got) {
@@ -89,7 +93,7 @@ TEST(BusFaultChannel, ADelayHoldsFramesAndItsJitterReordersThem) {
   Rig rig(tl);
   // A frame every 10 ms for 1.2 s, delivered every 10 ms: frames sent in the last 150 ms of the
   // fault are still held when it ends and must come out, late, not be dropped.
-  for (std::uint32_t n = 0; n < 120; ++n) rig.send(n, static_cast<TimeNs>(n) * 10 * kMs);
+  rig.send_stream(120);
   for (TimeNs t = 1200 * kMs; t <= 1400 * kMs; t += 10 * kMs) rig.seg.deliver(t);
   const std::vector<hal::CanRxFrame> got = rig.received();
   ASSERT_EQ(got.size(), 120U) << "nothing lost";
