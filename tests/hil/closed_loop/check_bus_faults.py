@@ -31,7 +31,7 @@ failure), from the plant's truth (OUT_DIR/plant/truth.csv), its bus recording an
   late frame fills its gap); a 1 % corruption may raise its bus's frame-loss alarm (a corrupted
   frame fails its check and is a lost one) or nothing; on the sensor bus a corrupted value is a
   spike of its sensor, which that sensor's check may report (SENSOR_SPIKE_ALERTS, each at most
-  once); on the control bus a corrupted authenticated frame fails its MAC (frame_auth_rejected).
+  once, a spike check's once per value it rejected); on the control bus a corrupted authenticated frame fails its MAC (frame_auth_rejected).
   A delay ends without dropping what netem holds (sim_host/can_node/bus_fault_injector.hpp).
 Printed per fault: the alarms that rose while it lasted (and up to 5 s after) with their rising
 edges, the changes to DP degraded, the largest excursion meanwhile; for the babbler, how many of
@@ -75,6 +75,9 @@ LOSS_RAISE_S = 6.0
 # timelines mru1_spike, wind_spike, gyro1_step, gnss1_jump).
 SENSOR_SPIKE_ALERTS = {"attitude_sensor_fault", "wind_sensor_fault", "heading_ref_rejected",
                        "position_ref_rejected"}
+# The spike checks' counts of the values they rejected (dpfw's report at exit).
+SPIKE_COUNTERS = {"attitude_sensor_fault": "attitude_check.spikes_rejected",
+                  "wind_sensor_fault": "wind_check.spikes_rejected"}
 
 
 def expected_alerts(fault):
@@ -191,9 +194,17 @@ def main():
             i, fa["unit"], fa["kind"], len(alerts),
             ", ".join("%s at +%.2f s" % (n, x - t0) for x, n in raised) or "none"))
         if fa["unit"] == "sensor_bus" and fa["kind"] == "frame_corrupt":
-            check(len(set(names)) == len(names) and set(names) <= allowed,
-                  "fault[%d] %s %s: at most one alert per sensor check, of these (%s)" % (
-                      i, fa["unit"], fa["kind"], ", ".join(sorted(allowed))))
+            # Each corrupted value a spike check rejected may raise its alert once more after
+            # the alert's 10 s off-delay (seen 2026-12-25: two MRU frames 12 s apart,
+            # attitude_sensor_fault twice, attitude_check.spikes_rejected 2); every other alert
+            # at most once.
+            per_spike = {n: dpfw_counters(a.out_dir).get(k, 0) for n, k in SPIKE_COUNTERS.items()}
+            check(set(names) <= allowed and
+                  all(names.count(n) <= per_spike.get(n, 1) for n in set(names)),
+                  "fault[%d] %s %s: of these (%s), each at most once, a spike check's once per "
+                  "value it rejected (%s)" % (
+                      i, fa["unit"], fa["kind"], ", ".join(sorted(allowed)),
+                      ", ".join("%s %d" % kv for kv in sorted(per_spike.items()))))
         else:
             check(len(alerts) <= 1 and set(names) <= allowed,
                   "fault[%d] %s %s: one fault, at most one alert, its own (%s)" % (
