@@ -340,6 +340,27 @@ void ThrustAllocator::hold_idle_azimuths(PowerQpProblem& p, PowerQpResult& r,
   counters_.azimuth_held_steps.increment();
 }
 
+Status ThrustAllocator::seed(std::size_t index, double thrust_N, double angle_rad) noexcept {
+  if (!initialised_ || index >= count_ || !finite(thrust_N) || !finite(angle_rad)) {
+    return Status::kInvalidArgument;
+  }
+  const ThrusterConfig& t = config_.thrusters[index];
+  if (!available_[index]) {
+    return Status::kOk;  // stopped: it restarts from zero
+  }
+  thrust_N_[index] = std::clamp(thrust_N, t.min_thrust_N, t.max_thrust_N);
+  if (t.type == ThrusterType::kAzimuth) {
+    const double a = wrap_to_pi(angle_rad);
+    for (std::size_t k = 0; k < t.sector_count; ++k) {
+      if (in_sector(t.sectors[k], a)) {
+        return Status::kOk;
+      }
+    }
+    angle_rad_[index] = a;
+  }
+  return Status::kOk;
+}
+
 double ThrustAllocator::steady_state_residual(const Vector3& tau,
                                               std::size_t excluded) const noexcept {
   std::array<bool, kMaxThrusters> out{};

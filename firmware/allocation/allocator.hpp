@@ -80,6 +80,13 @@ class ThrustAllocator {
   /// (1 + kConsequenceRetries) * kConsequenceSolves * max_iterations * n) for the consequence
   /// analysis (the retries only for a case found short).
   [[nodiscard]] Status step(const Vector3& tau, AllocationOutput& out) noexcept;
+  /// Makes thruster `index`'s present thrust and (azimuths) angle the given ones, as if this
+  /// allocator had commanded them: the next step() starts there. A redundant pair's standby
+  /// seeds its allocator with the active one's commands, so that its first command after a
+  /// takeover continues them (the azimuth hold's angles depend on the path). Thrust clamped to
+  /// the unit's limits; an angle inside a forbidden sector is not taken. kInvalidArgument for
+  /// an index beyond the thrusters or a non-finite value. O(sectors).
+  [[nodiscard]] Status seed(std::size_t index, double thrust_N, double angle_rad) noexcept;
 
   /// Steady-state capability for a demand (no rate/slew limits, azimuths at their best angles)
   /// with thruster `excluded` removed (kMaxThrusters = none). Returns the relative residual.

@@ -327,6 +327,7 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   }
   auth_rejected_units_ = 0U;
   peer_command_ns_ = -1;
+  peer_commands_.fill(PeerCommand{});
   control_rx_ns_ = -1;
   control_silent_ = false;
   takeover_alarm_for_ns_ = -1;
@@ -400,6 +401,7 @@ bool DpNode::take_peer_output(const hal::CanRxFrame& rx) noexcept {
     if (peer_auth_.admit(verified, freshness_now_ns_)) {
       peer_command_ns_ = std::max(peer_command_ns_, verified.timestamp_ns);
       counters_.peer_commands_verified.increment();
+      take_peer_command(verified.frame, verified.timestamp_ns);
     }
   }
   if (cfg_.redundancy.enabled && !commanding_) {
@@ -418,6 +420,28 @@ bool DpNode::take_peer_output(const hal::CanRxFrame& rx) noexcept {
     return true;
   }
   return false;  // a report: the decoder counts it (not_for_us)
+}
+
+// The active peer's verified thruster command, in this node's units (the encoder's inverse:
+// demand ratio of the rated thrust, azimuth), for the standby's allocator. O(signals).
+void DpNode::take_peer_command(const hal::CanFrame& frame, TimeNs received_ns) noexcept {
+  const std::uint32_t id = frame.id;
+  if (frame.extended || id < protocol::kIdThrusterCommandBase ||
+      id >= protocol::kIdThrusterCommandBase + cfg_.allocator.thruster_count) {
+    return;
+  }
+  const protocol::MessageSpec* m = protocol::match_frame(id, false);
+  if (m == nullptr) {
+    return;
+  }
+  const std::size_t k = id - protocol::kIdThrusterCommandBase;
+  const FieldReader r(*m, frame.data, peer_command_fields_);
+  const bool enabled = r.optional("Enable", 0.0) > 0.5;
+  PeerCommand& c = peer_commands_[k];
+  c.thrust_N =
+      enabled ? r.optional("DemandRatio", 0.0) * cfg_.allocator.thrusters[k].max_thrust_N : 0.0;
+  c.angle_rad = r.optional("Azimuth", 0.0);
+  c.received_ns = received_ns;
 }
 
 // Frame age (issue 13): a receiver whose fixes arrive later than the others'. Each PGN 129029
@@ -736,7 +760,7 @@ void DpNode::handle_operator(TimeNs now_ns) noexcept {
   counters_.setpoints_accepted.increment();
 }
 
-DpNode::DemandStage DpNode::demand() noexcept {
+DpNode::DemandStage DpNode::demand(TimeNs now_ns) noexcept {
   DemandStage d{};
   telemetry_.controller_compute_ns = 0;
   if (!modes_.engaged()) {
@@ -778,6 +802,19 @@ DpNode::DemandStage DpNode::demand() noexcept {
   }
   tau_law_ = ctrl_out_.tau;  // the law's demand: the saturation status bits read this
   ctrl_out_.tau = demand_filtered_;
+  // The first commanding cycle after a takeover continues from the drives' last commands, the
+  // other instance's: this node's own allocation followed its own path as the standby (the
+  // azimuth hold keeps angles where the path left them), and would step. Commands older than
+  // the E2E timeout (the drives' command timeout) are gone, the drives ramped down: not taken.
+  if (cfg_.redundancy.enabled && !commanding_ && arbiter_.role() == RedundancyRole::kActive) {
+    for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
+      const PeerCommand& c = peer_commands_[k];
+      if (c.received_ns >= 0 && now_ns - c.received_ns <= cfg_.decoder.e2e_timeout_ns &&
+          allocator_.seed(k, c.thrust_N, c.angle_rad) == Status::kOk) {
+        counters_.peer_commands_taken.increment();
+      }
+    }
+  }
   const Status ast = allocator_.step(ctrl_out_.tau, alloc_out_);
   allocation_ok_ = ast == Status::kOk;
   if (!allocation_ok_) {
@@ -1411,7 +1448,7 @@ Status DpNode::run_cycle(TimeNs now_ns) noexcept {
   const BusStage buses = assess_health(now_ns, est);
   arbitrate(now_ns, est);
   update_modes(now_ns);
-  const DemandStage dem = demand();
+  const DemandStage dem = demand(now_ns);
   const AlarmMask alarms = evaluate_alerts(now_ns, est, buses, dem);
   count_alarm_edges(alarms);
   manage_alerts(alarms, now_ns);

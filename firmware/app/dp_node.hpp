@@ -216,6 +216,9 @@ struct DpNodeCounters {
   EventCounter peer_frames_followed;
   /// the peer's thruster commands whose authenticator verified (a pair; redundancy.hpp)
   EventCounter peer_commands_verified;
+  /// thrusters whose last command from the other instance this node's allocation continued
+  /// from at its takeover
+  EventCounter peer_commands_taken;
   /// times the control bus fell silent while its interface was up (a failed receive path)
   EventCounter control_bus_silences;
   /// A standby took the active peer's datum, engage state or setpoint, which differed from its
@@ -424,8 +427,9 @@ class DpNode {
   /// A pair: a frame on an identifier only the active one sends. true: handled (the counter
   /// followed while this node is not commanding, or an impostor); false: not such a frame.
   [[nodiscard]] bool take_peer_output(const hal::CanRxFrame& rx) noexcept;
+  void take_peer_command(const hal::CanFrame& frame, TimeNs received_ns) noexcept;
   [[nodiscard]] bool setpoint_acceptable(const OperatorCommand& cmd) const noexcept;
-  [[nodiscard]] DemandStage demand() noexcept;
+  [[nodiscard]] DemandStage demand(TimeNs now_ns) noexcept;
   [[nodiscard]] AlarmMask evaluate_alerts(TimeNs now_ns, const EstimateStage& est,
                                           const BusStage& buses, const DemandStage& dem) noexcept;
   void count_alarm_edges(AlarmMask alarms) noexcept;
@@ -546,9 +550,17 @@ class DpNode {
   /// active peer's (it takes the peer's after kPeerMismatchCycles: a command both receive is
   /// taken by each in its own cycle, one peer frame apart).
   std::uint32_t peer_mismatch_cycles_{0U};
-  TimeNs peer_command_ns_{-1};   ///< the peer's last verified thruster command (-1: none)
-  TimeNs control_rx_ns_{-1};     ///< the last cycle that received a control-bus frame
-  TimeNs control_silent_ns_{0};  ///< nothing received this long: the control bus is down
+  TimeNs peer_command_ns_{-1};  ///< the peer's last verified thruster command (-1: none)
+  /// The active peer's latest verified command per thruster, for this standby's allocator.
+  struct PeerCommand {
+    TimeNs received_ns{-1};  ///< -1: none
+    double thrust_N{0.0};
+    double angle_rad{0.0};
+  };
+  std::array<PeerCommand, dp::kMaxThrusters> peer_commands_{};
+  FieldCounters peer_command_fields_{};  ///< the peer commands' unusable fields
+  TimeNs control_rx_ns_{-1};             ///< the last cycle that received a control-bus frame
+  TimeNs control_silent_ns_{0};          ///< nothing received this long: the control bus is down
   bool control_silent_{false};
   TimeNs takeover_alarm_for_ns_{-1};  ///< the takeover the controller_takeover alarm is for
   bool takeover_alarm_on_{false};     ///< it has held without a break since that takeover

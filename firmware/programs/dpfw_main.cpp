@@ -523,6 +523,7 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
     line("redundancy", "deaf_waits", rc.deaf_waits);
     line("redundancy", "unable_yields", rc.unable_yields);
     line("redundancy", "peer_commands_verified", c.peer_commands_verified);
+    line("redundancy", "peer_commands_taken", c.peer_commands_taken);
     line("redundancy", "peer_frames_followed", c.peer_frames_followed);
     line("redundancy", "peer_resyncs", c.peer_resyncs);
     line("redundancy", "standby_cycles", c.standby_cycles);

@@ -17,6 +17,7 @@ using dp::Status;
 using dp::Vector3;
 using dp::allocation::AllocationOutput;
 using dp::allocation::AllocatorConfig;
+using dp::allocation::ForbiddenSector;
 using dp::allocation::ThrustAllocator;
 using dp::allocation::ThrusterConfig;
 using dp::allocation::ThrusterType;
@@ -106,6 +107,30 @@ TEST(Allocator, AHeldAzimuthTurnsWhenItIsNeeded) {
   EXPECT_GT(std::fabs(dp::wrap_to_pi(out.commands[kBowAzimuth].direction_rad - start)), 0.5);
   EXPECT_TRUE(out.attainable);
   EXPECT_GT(a.counters().azimuth_hold_refused.value(), 0U);
+}
+
+// A redundant pair's standby takes the other's last commands at its takeover (issue 12/13):
+// the next step starts from them, rate limits and all.
+TEST(Allocator, SeededStateIsWhereTheNextStepStarts) {
+  const AllocatorConfig c = paper_config();
+  ThrustAllocator a;
+  ASSERT_EQ(a.init(c), Status::kOk);
+  ASSERT_EQ(a.seed(kMainPort, 3.0e5, 0.0), Status::kOk);
+  ASSERT_EQ(a.seed(kBowAzimuth, 1.0e5, 1.0), Status::kOk);
+  AllocationOutput out;
+  ASSERT_EQ(a.step(Vector3::Zero(), out), Status::kOk);
+  const ThrusterConfig& main = c.thrusters[kMainPort];
+  EXPECT_NEAR(out.commands[kMainPort].thrust_N, 3.0e5 - main.rate_N_per_s * c.period_s, 1.0)
+      << "one rate-limited step down from the seed";
+  EXPECT_NEAR(out.commands[kBowAzimuth].direction_rad, 1.0,
+              c.thrusters[kBowAzimuth].slew_rad_per_s * c.period_s + 1e-9);
+  // An angle inside the forbidden sector is not taken; a bad index or value is refused.
+  const ForbiddenSector& sec = c.thrusters[kBowAzimuth].sectors[0];
+  ASSERT_EQ(a.seed(kBowAzimuth, 0.0, sec.start_rad + 0.01), Status::kOk);
+  ASSERT_EQ(a.step(Vector3::Zero(), out), Status::kOk);
+  EXPECT_NEAR(out.commands[kBowAzimuth].direction_rad, 1.0, 0.1);
+  EXPECT_EQ(a.seed(c.thruster_count, 0.0, 0.0), Status::kInvalidArgument);
+  EXPECT_EQ(a.seed(kMainPort, std::nan(""), 0.0), Status::kInvalidArgument);
 }
 
 TEST(Allocator, DataFileGivesValidConfig) {
