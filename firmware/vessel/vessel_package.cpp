@@ -595,8 +595,7 @@ Status read_allocation(File& f, allocation::AllocatorConfig& a) {
          {"name", "control_period_s", "normalisation_surge_N", "normalisation_sway_N",
           "normalisation_yaw_Nm", "residual_eps_surge", "residual_eps_sway", "residual_eps_yaw",
           "max_iterations", "attainable_relative_residual", "consequence_relative_residual",
-          "consequence_period_s", "azimuth_hold_ratio",
-          "azimuth_hold_power_margin"});
+          "consequence_period_s", "azimuth_hold_ratio", "azimuth_hold_power_margin"});
   allocation::AllocatorConfig c = a;
   (void)f.number(r, "", "control_period_s", "s", 1e-3, 10.0, c.period_s);
   (void)f.number(r, "", "normalisation_surge_N", "N", 1.0, kBig, c.normalisation.x());

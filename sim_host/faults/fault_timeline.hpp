@@ -94,13 +94,13 @@ enum class FaultKind : unsigned char {
 
 /// The parameters of a bus fault, in the file's units.
 struct BusFaultParams {
-  double percent{0.0};    ///< frame_loss, frame_corrupt: 0 < p <= 100
-  double delay_ms{0.0};   ///< frame_delay: > 0
-  double jitter_ms{0.0};  ///< frame_delay: 0 <= jitter <= delay
-  std::uint32_t id{0U};   ///< babbler: the identifier (11-bit, or 29-bit when extended)
-  bool extended{false};   ///< babbler: a 29-bit identifier
-  double rate_hz{0.0};    ///< babbler: frames per second (wall clock), 1..10000
-  double passive_s{0.0};  ///< bus_off: seconds of error passive before bus-off, [0, duration]
+  double percent{0.0};        ///< frame_loss, frame_corrupt: 0 < p <= 100
+  double delay_ms{0.0};       ///< frame_delay: > 0
+  double jitter_ms{0.0};      ///< frame_delay: 0 <= jitter <= delay
+  std::uint32_t id{0U};       ///< babbler: the identifier (11-bit, or 29-bit when extended)
+  bool extended{false};       ///< babbler: a 29-bit identifier
+  double rate_hz{0.0};        ///< babbler: frames per second (wall clock), 1..10000
+  double passive_s{0.0};      ///< bus_off: seconds of error passive before bus-off, [0, duration]
   std::uint8_t instance{0U};  ///< bus_off: whose controller, 0 = dpfw A (alone), 1 = B
 };
 
