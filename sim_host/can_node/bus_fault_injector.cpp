@@ -220,8 +220,7 @@ std::string BusFaultInjector::poll(double t_s) {
         return f.label + ": " + e;
       }
     }
-    if (f.kind == FaultKind::kBusOff && a.started && !a.cleared && !a.bus_off_sent &&
-        f.bus.passive_s < f.duration_s && t_s >= f.start_s + f.bus.passive_s) {
+    if (a.started && !a.cleared && !a.bus_off_sent && faults::bus_off_reached(f, t_s)) {
       if (std::string e = send_bus_off(a, t_s); !e.empty()) {
         return f.label + ": " + e;
       }

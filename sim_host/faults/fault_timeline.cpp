@@ -505,6 +505,11 @@ double bus_fault_held_until_s(const Fault& f, double drain_margin_s) {
              : f.end_s();
 }
 
+bool bus_off_reached(const Fault& f, double t_s) {
+  return f.kind == FaultKind::kBusOff && f.bus.passive_s < f.duration_s &&
+         t_s >= f.start_s + f.bus.passive_s;
+}
+
 bool uses_qdisc(FaultKind kind) {
   return kind == FaultKind::kFrameLoss || kind == FaultKind::kFrameDelay ||
          kind == FaultKind::kFrameCorrupt;

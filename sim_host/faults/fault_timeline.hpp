@@ -148,6 +148,9 @@ struct FaultTimeline {
 /// Until when bus fault `f` holds its interface (plant time): its end, and for a delay also the
 /// frames it still holds then, delay + jitter later, plus `drain_margin_s`.
 [[nodiscard]] double bus_fault_held_until_s(const Fault& f, double drain_margin_s);
+/// A bus_off that has passed its error passive by `t_s` (its controller is bus-off from
+/// start_s + passive_s until its end; passive_s = duration_s never gets there). O(1).
+[[nodiscard]] bool bus_off_reached(const Fault& f, double t_s);
 /// "" or why the timeline's bus faults clash: on one bus, two faults that both need the
 /// interface's qdisc (loss, delay, corrupt), or anything beside an interface_down, overlap in
 /// time (held_until: bus_fault_held_until_s). The HIL's injector and dp-sim refuse the same

@@ -42,8 +42,8 @@ bool BusFaultChannel::down_at(double t_s) const noexcept {
 hal::CanBusState BusFaultChannel::port_state_at(double t_s, std::uint8_t instance) const noexcept {
   for (const Fault& f : faults_) {
     if (f.kind == FaultKind::kBusOff && f.bus.instance == instance && f.active_at(t_s)) {
-      return t_s < f.start_s + f.bus.passive_s ? hal::CanBusState::kErrorPassive
-                                               : hal::CanBusState::kBusOff;
+      return faults::bus_off_reached(f, t_s) ? hal::CanBusState::kBusOff
+                                             : hal::CanBusState::kErrorPassive;
     }
   }
   return hal::CanBusState::kActive;

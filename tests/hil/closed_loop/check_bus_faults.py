@@ -163,6 +163,7 @@ def main():
     check(len(left) == 0, "DP or DP degraded from the engage to the end, never STANDBY" +
           ("" if len(left) == 0 else " (STANDBY at %.1f s plant time)" % left[0]))
     check(len(mode) > 0 and mode[-1] == 1, "in DP at the end")
+    counters = dpfw_counters(a.out_dir)  # dpfw's report at exit
 
     for i, fa in enumerate(faults):
         if i not in started or i not in cleared:
@@ -198,7 +199,7 @@ def main():
             # the alert's 10 s off-delay (seen 2026-12-25: two MRU frames 12 s apart,
             # attitude_sensor_fault twice, attitude_check.spikes_rejected 2); every other alert
             # at most once.
-            per_spike = {n: dpfw_counters(a.out_dir).get(k, 0) for n, k in SPIKE_COUNTERS.items()}
+            per_spike = {n: counters.get(k, 0) for n, k in SPIKE_COUNTERS.items()}
             check(set(names) <= allowed and
                   all(names.count(n) <= per_spike.get(n, 1) for n in set(names)),
                   "fault[%d] %s %s: of these (%s), each at most once, a spike check's once per "
@@ -271,7 +272,7 @@ def main():
         for line in f:
             if "frames lost over" in line or "frame loss over" in line:
                 print(line.rstrip())
-    c = dpfw_counters(a.out_dir)
+    c = counters
     print("dpfw: decoder.sid_received %d, decoder.sid_lost %d, decoder.sid_reordered %d, "
           "decoder.sid_resyncs %d" % tuple(c.get(k, -1) for k in (
               "decoder.sid_received", "decoder.sid_lost", "decoder.sid_reordered",
