@@ -49,13 +49,14 @@ enum class Alarm : std::uint8_t {
   kStandbyControllerDegraded = 36,  ///< redundant pair: the standby is less healthy than this one
   kSensorBusFrameLoss = 37,         ///< the sensor bus loses frames (its sensors' SID sequences)
   kControlBusFrameLoss = 38,        ///< the control bus loses frames (its E2E counters)
+  kControlBusSplit = 39,  ///< redundant pair: the control bus cut in two (peer and drives silent)
 };
 
-/// The alarm bits: DpStatus carries 40 (ActiveAlarms 0-31, ActiveAlarmsHigh 32-39); bit 39
-/// is free for a new alarm (a further one beyond 39 needs another field). Every alarm below
+/// The alarm bits: DpStatus carries 40 (ActiveAlarms 0-31, ActiveAlarmsHigh 32-39), all taken
+/// (a further alarm needs another field). Every alarm below
 /// kAlarmCount has a name, a priority and a reaction.
 inline constexpr std::size_t kAlarmBits = 40U;
-inline constexpr std::size_t kAlarmCount = 39U;
+inline constexpr std::size_t kAlarmCount = 40U;
 static_assert(kAlarmCount <= kAlarmBits, "DpStatus carries kAlarmBits alarms");
 
 /// A set of alarms, bit k = Alarm k (the DpStatus fields side by side).
@@ -147,6 +148,8 @@ using AlarmMask = std::uint64_t;
       return "sensor_bus_frame_loss";
     case Alarm::kControlBusFrameLoss:
       return "control_bus_frame_loss";
+    case Alarm::kControlBusSplit:
+      return "control_bus_split";
   }
   return "unknown";
 }
@@ -205,6 +208,7 @@ enum class AlertPriority : std::uint8_t { kAlarm = 1, kWarning = 2, kCaution = 3
     case Alarm::kSensorBusDown:
     case Alarm::kSensorBusFrameLoss:  // every function on the bus is at risk, as when it is down
     case Alarm::kControlBusFrameLoss:
+    case Alarm::kControlBusSplit:  // the drives on the far side are lost to the one commanding
     case Alarm::kConsequence:
     case Alarm::kConfigFault:
     case Alarm::kControllerFault:
@@ -233,8 +237,10 @@ enum class AlertPriority : std::uint8_t { kAlarm = 1, kWarning = 2, kCaution = 3
   // A bus that loses frames times out the same units as one that is down, a few at a time.
   const AlarmMask sensor_bus =
       alarm_bit(Alarm::kSensorBusDown) | alarm_bit(Alarm::kSensorBusFrameLoss);
-  const AlarmMask control_bus =
-      alarm_bit(Alarm::kControlBusDown) | alarm_bit(Alarm::kControlBusFrameLoss);
+  // A split loses the far side's drives, the panel there and the peer, as a bus down loses all.
+  const AlarmMask control_bus = alarm_bit(Alarm::kControlBusDown) |
+                                alarm_bit(Alarm::kControlBusFrameLoss) |
+                                alarm_bit(Alarm::kControlBusSplit);
   switch (a) {
     case Alarm::kPositionRefRejected:
     case Alarm::kPositionRefLost:
@@ -264,6 +270,8 @@ enum class AlertPriority : std::uint8_t { kAlarm = 1, kWarning = 2, kCaution = 3
       return alarm_bit(Alarm::kControllerTakeover) | control_bus;
     case Alarm::kStandbyControllerDegraded:
       return alarm_bit(Alarm::kControllerTakeover);
+    case Alarm::kConsequence:  // the drives a split took: the next failure is the split's
+      return alarm_bit(Alarm::kControlBusSplit);
     default:
       return 0U;
   }

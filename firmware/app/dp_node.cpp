@@ -1080,9 +1080,40 @@ void DpNode::arbitrate(TimeNs now_ns, const EstimateStage& est) noexcept {
                                   : (ModeLogic::degraded(health_) || arbiter_.peer_state_unheard())
                                       ? RedundancyHealth::kDegraded
                                       : RedundancyHealth::kFull;
-  (void)arbiter_.step(now_ns, inputs_.peer, health, peer_command_ns_, control_rx_ns_);
+  TimeNs drive_heard_ns = -1;  // any drive's last feedback
+  for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
+    drive_heard_ns = std::max(drive_heard_ns, inputs_.thruster[k].received_ns);
+  }
+  (void)arbiter_.step(now_ns, inputs_.peer, health, peer_command_ns_, drive_heard_ns,
+                      drives_cut_with_peer(now_ns));
   outputs_.redundancy.health = health;
   follow_peer(now_ns);
+}
+
+bool DpNode::drives_cut_with_peer(TimeNs now_ns) const noexcept {
+  // The peer's last frame, its state or a verified command.
+  const TimeNs peer_ns = std::max(inputs_.peer.received_ns, peer_command_ns_);
+  if (peer_ns < 0) {
+    return false;
+  }
+  // A drive is silent after 2 periods (each sends its feedback every period); one that fell
+  // silent within kSplitWindowPeriods of the peer went with it. Others still heard: not deaf.
+  const TimeNs silent_ns = 2 * cfg_.period_ns;
+  const TimeNs window_ns = kSplitWindowPeriods * cfg_.period_ns;
+  bool cut = false;
+  bool heard = false;
+  for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
+    const TimeNs r = inputs_.thruster[k].received_ns;
+    if (r < 0) {
+      continue;
+    }
+    if (now_ns - r <= silent_ns) {
+      heard = true;
+    } else if (r >= peer_ns - window_ns && r <= peer_ns + window_ns) {
+      cut = true;
+    }
+  }
+  return cut && heard;
 }
 
 void DpNode::follow_peer(TimeNs now_ns) noexcept {
@@ -1248,6 +1279,8 @@ AlarmMask DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est, const
   set(alarms, Alarm::kControlBusFrameLoss,
       frame_loss_[static_cast<std::size_t>(protocol::Bus::kControl)].update(control_received,
                                                                             control_lost, now_ns));
+  // A pair's control bus cut in two: the peer and the drives on its side fell silent together.
+  set(alarms, Alarm::kControlBusSplit, cfg_.redundancy.enabled && drives_cut_with_peer(now_ns));
   const TimeNs passive_delay = cfg_.alarm_settings.bus_error_passive_ns;
   set(alarms, Alarm::kSensorBusErrorPassive,
       sensor_error_passive_delay_.update(buses.sensor_error_passive, now_ns, passive_delay));

@@ -424,6 +424,9 @@ class DpNode {
   /// datum, engage state and setpoint. O(1).
   void arbitrate(TimeNs now_ns, const EstimateStage& est) noexcept;
   void follow_peer(TimeNs now_ns) noexcept;
+  /// Drives this node heard fell silent with the peer while others are still heard: the
+  /// control bus is cut between the two (RedundancyArbiter::step). O(thrusters).
+  [[nodiscard]] bool drives_cut_with_peer(TimeNs now_ns) const noexcept;
   /// A pair: a frame on an identifier only the active one sends. true: handled (the counter
   /// followed while this node is not commanding, or an impostor); false: not such a frame.
   [[nodiscard]] bool take_peer_output(const hal::CanRxFrame& rx) noexcept;
@@ -551,6 +554,9 @@ class DpNode {
   /// taken by each in its own cycle, one peer frame apart).
   std::uint32_t peer_mismatch_cycles_{0U};
   TimeNs peer_command_ns_{-1};  ///< the peer's last verified thruster command (-1: none)
+  /// A drive whose last frame came within this many periods of the peer's last fell silent
+  /// with it (drives_cut_with_peer): the cut's frames stop in one cycle; 2 more for jitter.
+  static constexpr TimeNs kSplitWindowPeriods = 2;
   /// The active peer's latest verified command per thruster, for this standby's allocator.
   struct PeerCommand {
     TimeNs received_ns{-1};  ///< -1: none

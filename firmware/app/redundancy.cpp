@@ -1,5 +1,7 @@
 #include "firmware/app/redundancy.hpp"
 
+#include <algorithm>
+
 namespace dp::app {
 
 Status RedundancyArbiter::init(const RedundancyConfig& cfg, TimeNs period_ns) noexcept {
@@ -53,7 +55,7 @@ void RedundancyArbiter::listen(TimeNs now_ns, TimeNs window_ns) noexcept {
 
 RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& peer,
                                        RedundancyHealth self, TimeNs peer_command_ns,
-                                       TimeNs bus_heard_ns) noexcept {
+                                       TimeNs bus_heard_ns, bool drives_cut_with_peer) noexcept {
   if (!initialised_ || !cfg_.enabled) {
     role_ = RedundancyRole::kActive;
     peer_missing_ = false;
@@ -117,8 +119,9 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
   } else if (able_since_ns_ < 0) {
     able_since_ns_ = now_ns;
   }
-  // This instance received nothing on the control bus for 2 periods: its receive path failed
-  // (every drive sends its feedback each period), and every peer is silent to it.
+  // This instance heard no drive for 2 periods (every drive sends its feedback each period): its
+  // receive path failed, and every peer is silent to it; or the bus is cut and it kept no drive
+  // (the panel's frames alone are no bus to command on).
   const bool deaf = bus_heard_ns < 0 || now_ns - bus_heard_ns > 2 * period_ns_;
   auto may_claim = [&](bool on_silence) {
     if (!able) {
@@ -130,6 +133,10 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
     }
     if (deaf) {
       counters_.deaf_waits.increment();  // everyone is silent to a node that hears nothing
+      return false;
+    }
+    if (drives_cut_with_peer) {
+      counters_.split_waits.increment();  // the bus is cut: the peer commands the far side
       return false;
     }
     return now_ns - able_since_ns_ >= cfg_.peer_timeout_ns * (1 + TimeNs{cfg_.instance});
@@ -159,6 +166,20 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
       }
       break;
     case RedundancyRole::kActive:
+      // Neither a drive nor the peer heard for 2 periods (a cut that left this one with the
+      // panel alone): its commands reach no drive it can see, and the peer, on the drives'
+      // side, claims after its peer timeout. Yield before that, so both never command.
+      // Only a peer that fell silent with the drives (within 2 periods of the last one heard):
+      // a short gap in the drives' frames after the peer died long ago is no cut.
+      const TimeNs quiet_ns = 2 * period_ns_;
+      const TimeNs peer_last_ns = std::max(peer.received_ns, peer_command_ns);
+      const bool peer_fell_quiet = peer_last_ns >= 0 && now_ns - peer_last_ns > quiet_ns &&
+                                   bus_heard_ns >= 0 && peer_last_ns >= bus_heard_ns - quiet_ns;
+      if (deaf && peer_fell_quiet && able) {
+        counters_.cut_off_yields.increment();
+        become(RedundancyRole::kStandby, now_ns);
+        break;
+      }
       if (!able && deaf) {
         // Its control bus receive path failed (DpNode: nothing received for 0.3 s is its
         // control bus down, so unable): it cannot hear a peer or a drive, and its commands go

@@ -20,8 +20,9 @@
 //              has been healthier than this instance for 3 cycles (this one lost its own
 //              references, or cannot control); yields when it is unable and has received
 //              nothing on the control bus for 2 periods (its receive path failed: it cannot
-//              hear a peer or a drive). Break before make: the peer claims only after it has
-//              seen this one yield, so both never command at once.
+//              hear a peer or a drive), or when it has heard neither a drive nor the peer for 2
+//              periods (a split left it with the panel alone). Break before make: the peer claims
+//              only after it has seen this one yield, so both never command at once.
 //   An instance that is unable (it could not hold the ship: no estimate, no drive heard)
 //   never claims or takes over: it waits, listening or standby, until it is able.
 //
@@ -29,7 +30,11 @@
 // peer's verified thruster commands reach it knows that the peer commands; it does not claim
 // (before, both commanded) and reports itself degraded (it cannot follow the peer's setpoint).
 // An instance whose control bus receive path failed hears no drive: it is unable, so it claims
-// nothing, and an active one in that state yields.
+// nothing, and an active one in that state yields. A control bus cut into two segments
+// (2026-12-25): the peer falls silent in the same cycles as the drives on its side, while this
+// instance's side still talks; the peer is there and commands those drives, so this instance
+// claims nothing (before, each commanded its side). The price: a peer that dies in the same
+// 0.2 s as drives' nodes is taken for a split, and nothing takes over from it.
 //
 // Health is a level (RedundancyHealth: unable, degraded, full), so a standby with every
 // reference takes over from an active one in dead reckoning on its own sensor bus fault, while
@@ -69,7 +74,11 @@ struct RedundancyCounters {
   EventCounter commands_without_state;
   EventCounter unable_waits;   ///< cycles that would have claimed but this instance was unable
   EventCounter deaf_waits;     ///< cycles that would have claimed on silence, the bus unheard
-  EventCounter unable_yields;  ///< active -> standby: unable and deaf (nothing received)
+  EventCounter unable_yields;  ///< active -> standby: unable and deaf (no drive heard)
+  /// cycles that would have claimed on silence, but drives fell silent with the peer (a split)
+  EventCounter split_waits;
+  /// active -> standby: able, but neither a drive nor the peer heard for 2 periods (cut off)
+  EventCounter cut_off_yields;
 };
 
 class RedundancyArbiter {
@@ -83,10 +92,17 @@ class RedundancyArbiter {
   /// degraded in DP degraded's conditions). `peer_command_ns`: when a thruster command that
   /// another dpfw sent (its authenticator verified) was last received, -1: never; a node that
   /// commands is there, whether or not its state reaches this one. `bus_heard_ns`: when this
-  /// instance last received any frame on the control bus (-1: never): a claim on the peer's
-  /// silence needs the bus heard within 2 periods (a deaf node hears everyone silent). O(1).
+  /// instance last received a drive's frame on the control bus (DpNode: a thruster's feedback,
+  /// which every drive sends each period; -1: never): a claim on the peer's silence needs a
+  /// drive heard within 2 periods (a deaf node hears everyone silent), and an unable active
+  /// one that hears no drive yields (its commands reach none: a receive path failed, or a
+  /// split left it with the panel alone).
+  /// `drives_cut_with_peer`: drives this instance heard fell silent together with the peer
+  /// while others are still heard (DpNode): the control bus is cut between this instance and
+  /// the peer, which still commands its side, so no claim on the peer's silence. O(1).
   RedundancyRole step(TimeNs now_ns, const Slot<PeerState>& peer, RedundancyHealth self,
-                      TimeNs peer_command_ns, TimeNs bus_heard_ns) noexcept;
+                      TimeNs peer_command_ns, TimeNs bus_heard_ns,
+                      bool drives_cut_with_peer = false) noexcept;
 
   [[nodiscard]] RedundancyRole role() const noexcept { return role_; }
   /// The peer's state was heard within the peer timeout (and, while listening, since this

@@ -521,6 +521,8 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
     line("redundancy", "commands_without_state", rc.commands_without_state);
     line("redundancy", "unable_waits", rc.unable_waits);
     line("redundancy", "deaf_waits", rc.deaf_waits);
+    line("redundancy", "split_waits", rc.split_waits);
+    line("redundancy", "cut_off_yields", rc.cut_off_yields);
     line("redundancy", "unable_yields", rc.unable_yields);
     line("redundancy", "peer_commands_verified", c.peer_commands_verified);
     line("redundancy", "peer_commands_taken", c.peer_commands_taken);

@@ -31,6 +31,15 @@ class MemoryBusChannel {
   /// A frame due by `now_ns`, held earlier or sent by a node the channel plays: true with `out`
   /// set, false when none is due.
   virtual bool next_due(TimeNs now_ns, Carried& out) noexcept = 0;
+  /// Whether frame `c` reaches node `receiver` at `now_ns` (a bus cut into two segments: a
+  /// node hears only its own side). Every node by default.
+  [[nodiscard]] virtual bool reaches(const Carried& c, std::size_t receiver,
+                                     TimeNs now_ns) const noexcept {
+    (void)c;
+    (void)receiver;
+    (void)now_ns;
+    return true;
+  }
   virtual ~MemoryBusChannel() = default;
 
  protected:
@@ -142,7 +151,8 @@ class MemoryBusSegment {
   /// use. O(1).
   void set_channel(MemoryBusChannel* channel) noexcept { channel_ = channel; }
 
-  /// Moves every queued, unexpired frame of every node to all other nodes, in arbitration
+  /// Moves every queued, unexpired frame of every node to all other nodes (those the channel
+  /// lets it reach), in arbitration
   /// order per sender; with a channel, first the frames it releases by now, then the new ones
   /// through it. O(nodes^2 * frames).
   void deliver(TimeNs now_ns) noexcept {
@@ -176,7 +186,8 @@ class MemoryBusSegment {
     // A bus-off controller takes no part in the bus (ISO 11898-1): it receives nothing either.
     for (std::size_t j = 0U; j < count_; ++j) {
       if (j != c.sender && nodes_[j]->state_ != CanBusState::kDown &&
-          nodes_[j]->state_ != CanBusState::kBusOff) {
+          nodes_[j]->state_ != CanBusState::kBusOff &&
+          (channel_ == nullptr || channel_->reaches(c, j, now_ns))) {
         nodes_[j]->accept(CanRxFrame{c.frame, now_ns});
       }
     }

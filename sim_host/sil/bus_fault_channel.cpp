@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "firmware/common/capacity.hpp"
+#include "firmware/protocol/message_spec.hpp"
+
 namespace dp::sil {
 namespace {
 
@@ -47,6 +50,42 @@ hal::CanBusState BusFaultChannel::port_state_at(double t_s, std::uint8_t instanc
     }
   }
   return hal::CanBusState::kActive;
+}
+
+std::uint8_t BusFaultChannel::side_of(std::size_t n, const hal::CanFrame& f) const noexcept {
+  if (n == kNoSender || n >= kMaxSplitNodes) {
+    return kTap;
+  }
+  if (n != split_.drives_node) {
+    return split_.node_side[n];
+  }
+  // The drives' identifiers: command and its authenticator (to drive k), feedback and
+  // heartbeat (from drive k). Anything else to the drives node: the near side.
+  const std::uint32_t id = f.id;
+  const std::uint32_t hb = protocol::kIdHeartbeatBase + protocol::kNodeThrusterBase;
+  for (const std::uint32_t base : {protocol::kIdThrusterCommandBase,
+                                   protocol::kIdThrusterCommandBase + protocol::kIdAuthOffset,
+                                   protocol::kIdThrusterFeedbackBase, hb}) {
+    if (!f.extended && id >= base && id < base + dp::kMaxThrusters) {
+      return static_cast<std::uint8_t>((split_.far_drives >> (id - base)) & 1U);
+    }
+  }
+  return 0U;
+}
+
+bool BusFaultChannel::reaches(const Carried& c, std::size_t receiver,
+                              TimeNs now_ns) const noexcept {
+  (void)now_ns;
+  if (!split_.on) {
+    return true;
+  }
+  const std::uint8_t from = side_of(c.sender, c.frame);
+  const std::uint8_t to = side_of(receiver, c.frame);
+  if (from == kTap || to == kTap || from == to) {
+    return true;
+  }
+  ++split_blocked_;
+  return false;
 }
 
 bool BusFaultChannel::carry(Carried& c, TimeNs now_ns) noexcept {

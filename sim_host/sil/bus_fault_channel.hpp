@@ -14,10 +14,15 @@
 //                  `instance`) reports error passive, then bus-off, then its restart
 //                  (port_state_at); the loop sets that node's state, as SocketCanBus reads it
 //                  from error frames
+// And a split (the SIL controller event control_bus_split, not a timeline fault: vcan has no
+// cable to cut): the bus cut into two segments, each node hearing only its own side's frames
+// (reaches). The plant's one node for all drives is on each drive's side frame by frame.
 // Bus time is the lock-step clock, which is plant time in dp-sim. Seeded: a run repeats.
 // Everything the channel does to a frame is counted (counters()).
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -45,6 +50,27 @@ class BusFaultChannel final : public hal::MemoryBusChannel {
   /// O(faults + log held) per frame released.
   bool next_due(TimeNs now_ns, Carried& out) noexcept override;
 
+  /// A bus cut into two segments: side 0 or 1 per node (attach order), kTap for a node that
+  /// hears both (a test instrument); the node `drives_node` stands for every drive, drive k on
+  /// side 1 when bit k of `far_drives` is set.
+  static constexpr std::uint8_t kTap = 2U;
+  static constexpr std::size_t kMaxSplitNodes = 8U;
+  struct Split {
+    bool on{false};
+    std::array<std::uint8_t, kMaxSplitNodes> node_side{};
+    std::size_t drives_node{kNoSender};
+    std::uint32_t far_drives{0U};
+  };
+  /// Sets (or, with on = false, heals) the split. O(1).
+  void set_split(const Split& s) noexcept { split_ = s; }
+  /// While split, a frame reaches only nodes on its sender's side (and taps); a frame of the
+  /// drives node is on its drive's side, and reaches the drives node only from that side.
+  /// Babbler frames (no sender) reach every node. O(1).
+  [[nodiscard]] bool reaches(const Carried& c, std::size_t receiver,
+                             TimeNs now_ns) const noexcept override;
+  /// Frames a split kept from a node (per receiver not reached).
+  [[nodiscard]] std::uint64_t split_blocked() const noexcept { return split_blocked_; }
+
   [[nodiscard]] bool empty() const noexcept { return faults_.empty(); }
   /// An interface_down of this bus holds at `t_s`. O(faults).
   [[nodiscard]] bool down_at(double t_s) const noexcept;
@@ -64,6 +90,8 @@ class BusFaultChannel final : public hal::MemoryBusChannel {
       return a.due_ns != b.due_ns ? a.due_ns > b.due_ns : a.order > b.order;
     }
   };
+  /// The side of node `n` for frame `f`; kTap for either. O(1).
+  [[nodiscard]] std::uint8_t side_of(std::size_t n, const hal::CanFrame& f) const noexcept;
   [[nodiscard]] const faults::Fault* active(faults::FaultKind kind, double t_s) const noexcept;
   [[nodiscard]] double uniform() noexcept {
     return std::uniform_real_distribution<>(0.0, 1.0)(rng_);
@@ -75,6 +103,8 @@ class BusFaultChannel final : public hal::MemoryBusChannel {
   std::uint64_t order_{0};
   std::mt19937_64 rng_;
   Counters counters_{};
+  Split split_{};
+  mutable std::uint64_t split_blocked_{0};
 };
 
 }  // namespace dp::sil

@@ -99,6 +99,25 @@ BusNode::ReceiveFault control_receive_fault_at(const SilScenario& sc, std::size_
   return i == 0U ? drops_state_of<1U> : drops_state_of<0U>;
 }
 
+/// The control bus's segments at t (control_bus_split): the event's instance and its
+/// far_thrusters on side 1; the other instance, the panel and the other drives on side 0; dpfw's
+/// bus monitor taps both (it feeds the babbler check, which a split does not concern). The
+/// control segment's attach order: A, plant (the drives), panel, monitor, B.
+BusFaultChannel::Split control_split_at(const SilScenario& sc, double t) {
+  BusFaultChannel::Split s;
+  for (const SilScenario::ControllerEvent& e : sc.controller_events) {
+    if (e.kind != SilScenario::ControllerEvent::Kind::kControlBusSplit || !event_on(e, t)) {
+      continue;
+    }
+    s.on = true;
+    s.node_side = {0U, 0U, 0U, BusFaultChannel::kTap, 0U};
+    s.node_side[e.instance == 0U ? 0U : 4U] = 1U;
+    s.drives_node = 1U;
+    s.far_drives = e.far_thruster_mask;
+  }
+  return s;
+}
+
 /// Drive k's command as the drive takes it: a ratio of its rating, 0 when disabled.
 double command_ratio(const app::DpNodeTelemetry& tm, std::size_t k) {
   return tm.thruster[k].enable ? tm.thruster[k].demand_ratio : 0.0;
@@ -230,7 +249,10 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   if (!sensor_channel.empty()) {
     rig->sensor_seg.set_channel(&sensor_channel);
   }
-  if (!control_channel.empty()) {
+  const bool splits = std::any_of(
+      sc.controller_events.begin(), sc.controller_events.end(),
+      [](const auto& e) { return e.kind == SilScenario::ControllerEvent::Kind::kControlBusSplit; });
+  if (!control_channel.empty() || splits) {
     rig->control_seg.set_channel(&control_channel);
   }
   std::array<bool, 2> bus_was_down{false, false};  ///< sensor, control: an interface_down
@@ -341,6 +363,9 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
       }
       // Its control bus receive path (control_bus_deaf, peer_unheard).
       fw_control[i]->set_receive_fault(control_receive_fault_at(sc, i, t));
+    }
+    if (splits) {
+      control_channel.set_split(control_split_at(sc, t));
     }
     // A bus whose interface is down (the timeline's interface_down): every node on it, the
     // plant's, the panel's and each running instance's, until it comes back.

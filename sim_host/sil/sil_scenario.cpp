@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <initializer_list>
@@ -129,7 +130,7 @@ SilScenario parse(const toml::table& root, const std::string& path) {
         if (t == nullptr) {
           throw FieldError(at, "expected a table");
         }
-        only_keys(*t, at, {"instance", "kind", "start_s", "duration_s"});
+        only_keys(*t, at, {"instance", "kind", "start_s", "duration_s", "far_thrusters"});
         SilScenario::ControllerEvent e;
         const std::string inst = text(*t, at, "instance");
         if (inst != "A" && inst != "B") {
@@ -148,11 +149,29 @@ SilScenario parse(const toml::table& root, const std::string& path) {
           e.kind = Kind::kControlBusDeaf;
         } else if (kind == "peer_unheard") {
           e.kind = Kind::kPeerUnheard;
+        } else if (kind == "control_bus_split") {
+          e.kind = Kind::kControlBusSplit;
         } else {
           throw FieldError(join(at, "kind"),
-                           "\"kill\", \"hang\", \"sensor_bus_down\", \"control_bus_deaf\" or "
-                           "\"peer_unheard\", got \"" +
+                           "\"kill\", \"hang\", \"sensor_bus_down\", \"control_bus_deaf\", "
+                           "\"peer_unheard\" or \"control_bus_split\", got \"" +
                                kind + "\"");
+        }
+        if (const toml::node* far = t->get("far_thrusters"); far != nullptr) {
+          const toml::array* ids = far->as_array();
+          if (e.kind != Kind::kControlBusSplit) {
+            throw FieldError(join(at, "far_thrusters"), "only for kind \"control_bus_split\"");
+          }
+          for (std::size_t k = 0; ids != nullptr && k < ids->size(); ++k) {
+            const auto* id = ids->get(k)->as_string();
+            if (id == nullptr) {
+              throw FieldError(join(at, "far_thrusters"), "expected an array of thruster ids");
+            }
+            e.far_thrusters.push_back(id->get());
+          }
+          if (ids == nullptr) {
+            throw FieldError(join(at, "far_thrusters"), "expected an array of thruster ids");
+          }
         }
         e.start_s = number(*t, at, "start_s", -1.0);
         if (!(e.start_s >= 0.0)) {
@@ -174,6 +193,19 @@ SilScenario parse(const toml::table& root, const std::string& path) {
     throw FieldError("plant.scenario", loaded.error().message());
   }
   sc.plant = std::move(loaded).value();
+  // A control bus split's drives, by the plant's thruster ids.
+  for (std::size_t i = 0; i < sc.controller_events.size(); ++i) {
+    SilScenario::ControllerEvent& e = sc.controller_events[i];
+    for (const std::string& id : e.far_thrusters) {
+      const auto& th = sc.plant.plant.thrusters;
+      const auto it = std::find_if(th.begin(), th.end(), [&](const auto& x) { return x.id == id; });
+      if (it == th.end()) {
+        throw FieldError("redundancy.event[" + std::to_string(i) + "].far_thrusters",
+                         "no thruster \"" + id + "\" in the plant scenario");
+      }
+      e.far_thruster_mask |= 1U << static_cast<unsigned>(it - th.begin());
+    }
+  }
   // The vessel package of the firmware side; the plant's thrusters must be its layout's.
   sc.vessel_dir = root.get("vessel") != nullptr
                       ? (base / text(root, "", "vessel")).lexically_normal().string()

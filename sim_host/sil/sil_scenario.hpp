@@ -161,18 +161,33 @@ struct SilScenario {
     /// what it sends still goes out). kPeerUnheard: it does not receive its peer's state
     /// (DpRedundancy and its authenticator; a filter or key fault) while the rest of the bus
     /// reaches it. Both are the partitions that once made both instances command.
-    enum class Kind : std::uint8_t { kKill, kHang, kSensorBusDown, kControlBusDeaf, kPeerUnheard };
+    /// kControlBusSplit: the control bus is cut into two segments (a broken cable or
+    /// connector, each side still terminated): the instance and the drives `far_thrusters`
+    /// on one side, the other instance, the panel and the other drives on the other; no frame
+    /// crosses the cut.
+    enum class Kind : std::uint8_t {
+      kKill,
+      kHang,
+      kSensorBusDown,
+      kControlBusDeaf,
+      kPeerUnheard,
+      kControlBusSplit
+    };
     std::uint8_t instance{0U};  ///< 0 = A, 1 = B
     Kind kind{Kind::kKill};
     double start_s{0.0};
     double duration_s{-1.0};  ///< < 0: to the end (a kill without restart)
+    /// kControlBusSplit: the plant's ids of the drives on the instance's side (the scenario's
+    /// `far_thrusters`), and the same as a mask of thruster indices (resolved at load).
+    std::vector<std::string> far_thrusters{};
+    std::uint32_t far_thruster_mask{0U};
   };
   bool redundant_pair{false};
   std::vector<ControllerEvent> controller_events;
 };
 
 /// The scenario's word for a controller event kind ("kill", "hang", "sensor_bus_down",
-/// "control_bus_deaf", "peer_unheard").
+/// "control_bus_deaf", "peer_unheard", "control_bus_split").
 [[nodiscard]] constexpr const char* controller_event_name(
     SilScenario::ControllerEvent::Kind k) noexcept {
   switch (k) {
@@ -186,6 +201,8 @@ struct SilScenario {
       return "control_bus_deaf";
     case SilScenario::ControllerEvent::Kind::kPeerUnheard:
       return "peer_unheard";
+    case SilScenario::ControllerEvent::Kind::kControlBusSplit:
+      return "control_bus_split";
   }
   return "unknown";
 }

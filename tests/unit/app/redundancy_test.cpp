@@ -26,6 +26,8 @@ struct Pair {
   std::array<TimeNs, 2> command_seen{-1, -1};  ///< command_seen[i]: i's last verified command
   std::array<bool, 2> deaf{false, false};      ///< true: i receives nothing on the bus
   std::array<TimeNs, 2> bus_heard{-1, -1};     ///< when i last received a frame
+  /// true: drives i heard fell silent with the peer (DpNode's drives_cut_with_peer)
+  std::array<bool, 2> cut{false, false};
   TimeNs now{0};
   int both_commanding_cycles{0};
 
@@ -48,7 +50,7 @@ struct Pair {
       if (!deaf[i]) {
         bus_heard[i] = now;  // the drives' feedback reaches it
       }
-      sent[i].role = arb[i].step(now, seen[i], health[i], command_seen[i], bus_heard[i]);
+      sent[i].role = arb[i].step(now, seen[i], health[i], command_seen[i], bus_heard[i], cut[i]);
       sent[i].health = health[i];
       did_send[i] = true;
     }
@@ -241,11 +243,14 @@ TEST(Redundancy, ADeafActiveOneYieldsAndTheStandbyTakesOver) {
   p.link[1] = false;
   p.deaf[0] = true;
   p.run_s(0.3);
-  EXPECT_EQ(p.role(0), RedundancyRole::kActive);  // deaf, but still able: it keeps commanding
+  // Neither a drive nor B heard for 2 periods: it yields while still able (2026-12-25; before,
+  // when it became unable).
+  EXPECT_EQ(p.role(0), RedundancyRole::kStandby);
+  EXPECT_EQ(p.arb[0].counters().cut_off_yields.value(), 1U);
+  EXPECT_EQ(p.role(1), RedundancyRole::kStandby);  // A is there and leads: B waits
   p.health[0] = RedundancyHealth::kUnable;
   p.run_s(0.1);
-  EXPECT_EQ(p.role(0), RedundancyRole::kStandby);  // unable and deaf: at once
-  EXPECT_EQ(p.arb[0].counters().unable_yields.value(), 1U);
+  EXPECT_EQ(p.arb[0].counters().unable_yields.value(), 0U);
   p.run_s(0.1);
   EXPECT_EQ(p.role(1), RedundancyRole::kActive);  // it heard A yield: break before make
   p.run_s(30.0);
@@ -259,6 +264,56 @@ TEST(Redundancy, ADeafActiveOneYieldsAndTheStandbyTakesOver) {
   EXPECT_EQ(p.role(0), RedundancyRole::kStandby);
   EXPECT_EQ(p.role(1), RedundancyRole::kActive);
   EXPECT_EQ(p.both_commanding_cycles, 0);
+}
+
+TEST(Redundancy, ACutBusLeavesTheActiveOneCommandingItsSide) {
+  Pair p;
+  p.run_s(5.0);
+  ASSERT_EQ(p.role(0), RedundancyRole::kActive);
+  // The control bus cut in two: neither hears the other, each still hears its side's drives,
+  // and each finds drives it heard silent together with the peer.
+  p.link = {false, false};
+  p.cut = {true, true};
+  p.run_s(30.0);
+  EXPECT_EQ(p.both_commanding_cycles, 0);
+  EXPECT_EQ(p.role(0), RedundancyRole::kActive);
+  EXPECT_EQ(p.role(1), RedundancyRole::kStandby);
+  EXPECT_GT(p.arb[1].counters().split_waits.value(), 0U);
+  EXPECT_EQ(p.arb[1].counters().claims.value() + p.arb[1].counters().takeovers.value(), 0U);
+  // Without the cut's evidence (the same silence, no drive lost with the peer) B claims: the
+  // partition that made both command before 2026-12-25.
+  Pair q;
+  q.run_s(5.0);
+  q.link = {false, false};
+  q.run_s(30.0);
+  EXPECT_GT(q.both_commanding_cycles, 0);
+}
+
+TEST(Redundancy, AnActiveOneThatHearsNeitherADriveNorThePeerYieldsWhileAble) {
+  Pair p;
+  p.run_s(5.0);
+  ASSERT_EQ(p.role(0), RedundancyRole::kActive);
+  // A cut leaves A with the panel alone, B with the drives: A still able for the drives' E2E
+  // timeout, B claims after its peer timeout (0.4 s); A yields after 2 periods, before that.
+  p.link = {false, false};
+  p.deaf[0] = true;
+  p.run_s(0.3);
+  EXPECT_EQ(p.role(0), RedundancyRole::kStandby);
+  EXPECT_EQ(p.arb[0].counters().cut_off_yields.value(), 1U);
+  p.run_s(1.0);
+  EXPECT_EQ(p.role(1), RedundancyRole::kActive);
+  EXPECT_EQ(p.both_commanding_cycles, 0);
+}
+
+TEST(Redundancy, AGapInTheDrivesFramesLongAfterThePeerDiedIsNoCut) {
+  Pair p;
+  p.run_s(5.0);
+  p.running[1] = false;  // B killed
+  p.run_s(5.0);
+  p.deaf[0] = true;  // then the drives' frames stop reaching A for 0.3 s
+  p.run_s(0.3);
+  EXPECT_EQ(p.role(0), RedundancyRole::kActive);
+  EXPECT_EQ(p.arb[0].counters().cut_off_yields.value(), 0U);
 }
 
 TEST(Redundancy, AnActiveOneUnableButNotDeafKeepsTheDrivesWithoutAHealthierStandby) {

@@ -16,6 +16,9 @@
 // - a hung or restarted instance comes back as the standby and does not take the drives back;
 // - a partition of the pair's own frames (a deaf control bus receive path, a peer state that
 //   does not arrive while its commands do) never makes both command;
+// - the control bus cut into two segments (a broken cable) never makes both command: the
+//   standby that lost the peer together with drives claims nothing, an active one left
+//   with no drive yields; one alert, control_bus_split, where the drives are split;
 // - an instance's own CAN controller going bus-off (the fault timeline's bus_off) is that bus
 //   down to it: the active one yields, the standby is reported lost.
 #include <gtest/gtest.h>
@@ -76,6 +79,13 @@ Event deaf(std::uint8_t i, double start, double duration) {
 }
 Event unheard(std::uint8_t i, double start, double duration = -1.0) {
   return Event{i, Event::Kind::kPeerUnheard, start, duration};
+}
+// The control bus cut in two: instance i and the drives of `far_mask` (thruster indices) on
+// one side, the other instance, the panel and the other drives on the other.
+Event split(std::uint8_t i, double start, double duration, std::uint32_t far_mask) {
+  Event e{i, Event::Kind::kControlBusSplit, start, duration};
+  e.far_thruster_mask = far_mask;
+  return e;
 }
 // Instance i's CAN controller on `bus`: error passive for 0.2 s, then bus-off until the
 // driver's restart at start + duration (the fault timeline's bus_off).
@@ -378,7 +388,43 @@ INSTANTIATE_TEST_SUITE_P(
              {"sensor_bus_down", "controller_takeover (controller A)"},
              0.0,
              false,
-             {bus_off(0U, faults::UnitKind::kSensorBus, 300.0, 60.0)}}),
+             {bus_off(0U, faults::UnitKind::kSensorBus, 300.0, 60.0)}},
+        // The control bus cut in two for a minute, B with the stern tunnels and the starboard
+        // main (2, 3, 6) on the far side: B hears its drives but not A, nor A's drives.
+        Case{"control_bus_split_standby",
+             {split(1U, 300.0, 60.0, 0b1001100U)},
+             0,
+             0,
+             {"A control_bus_split", "B control_bus_split"},
+             {"control_bus_split"}},
+        // A and the same drives on the far side, B with the panel: B claims nothing, A keeps
+        // its drives; the panel, cut from A, sees no alert.
+        Case{"control_bus_split_active",
+             {split(0U, 300.0, 60.0, 0b1001100U)},
+             0,
+             0,
+             {"A control_bus_split", "B control_bus_split"},
+             {}},
+        // B alone on the far side: it hears no drive, so it is deaf (its control bus down to
+        // it) and claims nothing; to A its standby is lost.
+        Case{"control_bus_split_standby_alone",
+             {split(1U, 300.0, 60.0, 0U)},
+             0,
+             0,
+             {"A standby_controller_lost", "B control_bus_down"},
+             {"standby_controller_lost (controller B)"}},
+        // B and every drive on the far side: A hears the panel alone. It yields after 2
+        // periods without a drive or the peer, B takes over (break before make). The panel is
+        // cut from the one that commands: it sees no alert (noted on issue 13).
+        Case{"control_bus_split_drives_with_standby",
+             {split(1U, 300.0, 60.0, 0b1111111U)},
+             1,
+             1,
+             {"B controller_takeover", "A no_thruster_available", "A thruster_feedback_lost",
+              "A thruster_feedback_lost", "A thruster_feedback_lost", "A thruster_feedback_lost",
+              "A thruster_feedback_lost", "A thruster_feedback_lost", "A thruster_feedback_lost",
+              "B operator_heartbeat_lost"},
+             {}}),
     [](const ::testing::TestParamInfo<Case>& i) {
       std::string n = i.param.name;
       std::replace(n.begin(), n.end(), '.', '_');
