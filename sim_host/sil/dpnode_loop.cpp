@@ -307,6 +307,7 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   std::array<std::uint32_t, 2> alert_cursor{};
   std::uint32_t alerts_lost = 0U;
   double engaged_at = -1.0;
+  bool panel_had_status = false;  ///< the panel has had a DpStatus
   std::array<Life, 2> life{Life::kRunning, Life::kRunning};
   std::vector<TimeNs> panel_seen_ns(app::kAlertInstances, -1);
   std::vector<app::AlertState> panel_state(app::kAlertInstances, app::AlertState::kNormal);
@@ -462,6 +463,14 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
       }
     }
 
+    // The operator panel without a DpStatus: cut off from the one that commands, or none does.
+    panel_had_status = panel_had_status || panel.status().status_valid;
+    if (pair && engaged_at >= 0.0 && panel_had_status && !panel.status().status_valid) {
+      ++info.panel_status_lost_steps;
+      if (info.panel_status_lost_at_s < 0.0) {
+        info.panel_status_lost_at_s = t;
+      }
+    }
     // Who commanded this step: the running instances whose role is active.
     const int actives = active_instances(commanding);
     if (actives > 1) {

@@ -130,6 +130,7 @@ nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunI
                        {"switches", sw},
                        {"both_active_steps", info.both_active_steps},
                        {"no_active_steps", info.no_active_steps},
+                       {"panel_status_lost_steps", info.panel_status_lost_steps},
                        {"takeovers", {info.takeovers[0], info.takeovers[1]}},
                        {"stalls", {info.stalls[0], info.stalls[1]}},
                        {"peer_resyncs", {info.peer_resyncs[0], info.peer_resyncs[1]}}};

@@ -78,6 +78,11 @@ struct RunInfo {
   std::vector<PairSwitch> pair_switches;
   long both_active_steps{0};  ///< steps in which both running instances commanded
   long no_active_steps{0};    ///< steps, after the first command, in which none did
+  /// Steps, after the engage and the panel's first DpStatus, in which it had no valid DpStatus
+  /// (none within its E2E timeout, 1 s: no controller it hears is active), and the first of them
+  /// (-1: none).
+  long panel_status_lost_steps{0};
+  double panel_status_lost_at_s{-1.0};
   std::array<std::uint64_t, 2> takeovers{};
   std::array<std::uint64_t, 2> stalls{};
   std::array<std::uint64_t, 2> peer_resyncs{};

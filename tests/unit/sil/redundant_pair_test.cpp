@@ -58,6 +58,9 @@ struct Case {
   bool no_resync{false};
   /// Bus faults of a timeline (a controller's own CAN controller: bus_off).
   std::vector<faults::Fault> faults{};
+  /// The panel is cut off from the one that commands for this long (s; 0: never without a
+  /// DpStatus, takeovers included): a split that puts them on two sides.
+  double panel_cut_s{0.0};
 };
 
 void PrintTo(const Case& c, std::ostream* os) {
@@ -138,6 +141,18 @@ TEST_P(RedundantPair, OneCommandsTakeoverIsBumplessAndTheShipHolds) {
   const double t_event = starts.empty() ? 1e9 : *std::min_element(starts.begin(), starts.end());
 
   EXPECT_EQ(info.both_active_steps, 0) << c.name << ": both commanded";
+  // The panel sees a DpStatus throughout (a takeover's 0.5 s is inside its 1 s timeout), or,
+  // cut off from the one that commands, finds it missing within its timeout, for the cut.
+  std::printf("%-22s panel without DpStatus %.1f s (from %.1f s)\n", c.name.c_str(),
+              0.1 * static_cast<double>(info.panel_status_lost_steps), info.panel_status_lost_at_s);
+  if (c.panel_cut_s == 0.0) {
+    EXPECT_EQ(info.panel_status_lost_steps, 0) << c.name;
+  } else {
+    EXPECT_NEAR(0.1 * static_cast<double>(info.panel_status_lost_steps), c.panel_cut_s, 1.2)
+        << c.name;
+    // Its 1 s timeout after the last DpStatus, which may come up to 2 periods after the cut.
+    EXPECT_LE(info.panel_status_lost_at_s, t_event + 1.5) << c.name;
+  }
   // Without a command only across a takeover: the peer timeout (0.4 s) plus a period, per switch.
   EXPECT_LE(info.no_active_steps, 5L * std::max(1, c.switches)) << c.name;
   ASSERT_EQ(static_cast<int>(info.pair_switches.size()), c.switches) << c.name;
@@ -398,13 +413,17 @@ INSTANTIATE_TEST_SUITE_P(
              {"A control_bus_split", "B control_bus_split"},
              {"control_bus_split"}},
         // A and the same drives on the far side, B with the panel: B claims nothing, A keeps
-        // its drives; the panel, cut from A, sees no alert.
+        // its drives; the panel, cut from A, sees no alert, and its DpStatus missing (1 s).
         Case{"control_bus_split_active",
              {split(0U, 300.0, 60.0, 0b1001100U)},
              0,
              0,
              {"A control_bus_split", "B control_bus_split"},
-             {}},
+             {},
+             0.0,
+             false,
+             {},
+             60.0},
         // B alone on the far side: it hears no drive, so it is deaf (its control bus down to
         // it) and claims nothing; to A its standby is lost.
         Case{"control_bus_split_standby_alone",
@@ -415,7 +434,7 @@ INSTANTIATE_TEST_SUITE_P(
              {"standby_controller_lost (controller B)"}},
         // B and every drive on the far side: A hears the panel alone. It yields after 2
         // periods without a drive or the peer, B takes over (break before make). The panel is
-        // cut from the one that commands: it sees no alert (noted on issue 13).
+        // cut from the one that commands: no alert, its DpStatus missing (noted on issue 13).
         Case{"control_bus_split_drives_with_standby",
              {split(1U, 300.0, 60.0, 0b1111111U)},
              1,
@@ -424,7 +443,11 @@ INSTANTIATE_TEST_SUITE_P(
               "A thruster_feedback_lost", "A thruster_feedback_lost", "A thruster_feedback_lost",
               "A thruster_feedback_lost", "A thruster_feedback_lost", "A thruster_feedback_lost",
               "B operator_heartbeat_lost"},
-             {}}),
+             {},
+             0.0,
+             false,
+             {},
+             60.0}),
     [](const ::testing::TestParamInfo<Case>& i) {
       std::string n = i.param.name;
       std::replace(n.begin(), n.end(), '.', '_');
