@@ -125,6 +125,9 @@ nlohmann::json summarise(const SilScenario& sc, const RunRecord& rec, const RunI
                     {"kind", controller_event_name(e.kind)},
                     {"start_s", e.start_s},
                     {"duration_s", e.duration_s < 0.0 ? json(nullptr) : json(e.duration_s)}});
+      if (e.kind == SilScenario::ControllerEvent::Kind::kControlBusSplit) {
+        ev.back()["far_thrusters"] = e.far_thrusters;
+      }
     }
     s["redundancy"] = {{"events", ev},
                        {"switches", sw},

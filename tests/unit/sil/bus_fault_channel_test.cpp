@@ -8,6 +8,7 @@
 #include <cmath>
 #include <vector>
 
+#include "firmware/protocol/message_spec.hpp"
 #include "hal/can/memory_bus.hpp"
 
 namespace dp::sil {
@@ -203,6 +204,62 @@ TEST(BusFaultChannel, ABusOffIsErrorPassiveThenBusOffAndCutsThatNodeOff) {
   rig.send(3U, 2 * kMs);
   EXPECT_TRUE(rig.received().empty());
   EXPECT_EQ(rig.sender.stats().tx_io_errors.value(), 1U);
+}
+
+// A split (control_bus_split): each node hears its own side; the drives node's frames are on
+// their drive's side, and a command reaches it only from its drive's side.
+TEST(BusFaultChannel, ASplitKeepsEachSidesFramesOnItsSide) {
+  const faults::FaultTimeline none;
+  BusFaultChannel channel(none, UnitKind::kControlBus, 7U);
+  hal::MemoryBusSegment<4, 64> seg;
+  using Node = hal::MemoryBusSegment<4, 64>::Node;
+  Node a, drives, b, tap;  // attach order 0..3
+  for (Node* n : {&a, &drives, &b, &tap}) ASSERT_EQ(seg.attach(*n), Status::kOk);
+  seg.set_channel(&channel);
+  BusFaultChannel::Split split;
+  split.on = true;
+  split.node_side = {0U, 0U, 1U, BusFaultChannel::kTap};
+  split.drives_node = 1U;
+  split.far_drives = 0b100U;  // drive 2 with b
+  channel.set_split(split);
+  auto frame = [](std::uint32_t id) {
+    hal::CanFrame f{};
+    f.id = id;
+    f.dlc = 1;
+    return f;
+  };
+  auto count = [](Node& n) {
+    std::size_t c = 0;
+    hal::CanRxFrame r{};
+    while (n.receive(r) == Status::kOk) ++c;
+    return c;
+  };
+  // a commands drives 0 and 2, b commands drive 2 (and its authenticator).
+  ASSERT_EQ(a.send(frame(protocol::kIdThrusterCommandBase + 0U), kMs), Status::kOk);
+  ASSERT_EQ(a.send(frame(protocol::kIdThrusterCommandBase + 2U), kMs), Status::kOk);
+  ASSERT_EQ(b.send(frame(protocol::kIdThrusterCommandBase + 2U), kMs), Status::kOk);
+  ASSERT_EQ(b.send(frame(protocol::kIdThrusterCommandBase + 2U + protocol::kIdAuthOffset), kMs),
+            Status::kOk);
+  seg.deliver(0);
+  EXPECT_EQ(count(drives), 3U);  // a's command 0, b's command 2 and its authenticator
+  EXPECT_EQ(count(b), 0U);       // a's frames stay on a's side
+  EXPECT_EQ(count(a), 0U);       // b's too
+  EXPECT_EQ(count(tap), 4U);
+  // The drives' feedback: drive 0's to a, drive 2's to b.
+  ASSERT_EQ(drives.send(frame(protocol::kIdThrusterFeedbackBase + 0U), kMs), Status::kOk);
+  ASSERT_EQ(drives.send(frame(protocol::kIdThrusterFeedbackBase + 2U), kMs), Status::kOk);
+  seg.deliver(0);
+  EXPECT_EQ(count(a), 1U);
+  EXPECT_EQ(count(b), 1U);
+  // Kept: a's two from b, a's command 2 from the drives, b's two from a, each feedback from the
+  // other side's controller.
+  EXPECT_EQ(channel.split_blocked(), 7U);
+  // Healed: everything reaches everyone again.
+  channel.set_split(BusFaultChannel::Split{});
+  ASSERT_EQ(a.send(frame(protocol::kIdThrusterCommandBase + 2U), kMs), Status::kOk);
+  seg.deliver(0);
+  EXPECT_EQ(count(drives), 1U);
+  EXPECT_EQ(count(b), 1U);
 }
 
 }  // namespace

@@ -290,4 +290,37 @@ TEST_F(BadScenarioTest, OverridesReplaceFieldsAndBadOnesAreNamed) {
 }
 
 }  // namespace
+// Issue 13: a redundant pair's control bus split names the far side's drives by the plant's ids.
+TEST_F(BadScenarioTest, AControlBusSplitNamesItsDrivesByThePlantsIds) {
+  auto split = [&](const std::string& from, const std::string& to) {
+    std::string text = read_text(kDir + "/redundancy/pair_control_bus_split_standby.toml");
+    const std::string plant = "scenario = \"../paper/environment/condition2.toml\"";
+    text.replace(text.find(plant), plant.size(),
+                 "scenario = \"" + kDir + "/paper/environment/condition2.toml\"");
+    if (!from.empty()) {
+      const auto at = text.find(from);
+      EXPECT_NE(at, std::string::npos) << from;
+      if (at != std::string::npos) text.replace(at, from.size(), to);
+    }
+    const fs::path p = dir_ / "split.toml";
+    std::ofstream(p) << text;
+    return p.string();
+  };
+  auto r = load_sil_scenario(split("", ""));
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  ASSERT_EQ(r.value().controller_events.size(), 1U);
+  const SilScenario::ControllerEvent& e = r.value().controller_events[0];
+  EXPECT_EQ(e.kind, SilScenario::ControllerEvent::Kind::kControlBusSplit);
+  EXPECT_EQ(e.instance, 1U);
+  EXPECT_EQ(e.far_thruster_mask, 0b1001100U);  // stern tunnels 1, 2 (2, 3), main starboard (6)
+  const std::string ids =
+      "far_thrusters = [\"stern_tunnel_1\", \"stern_tunnel_2\", \"main_starboard\"]";
+  expect_refused(split(ids, "far_thrusters = [\"stern_tunnel_9\"]"),
+                 "redundancy.event[0].far_thrusters", "no thruster \"stern_tunnel_9\"");
+  expect_refused(split(ids, "far_thrusters = [3]"), "redundancy.event[0].far_thrusters",
+                 "expected an array of thruster ids");
+  expect_refused(split("kind = \"control_bus_split\"", "kind = \"control_bus_deaf\""),
+                 "redundancy.event[0].far_thrusters", "only for kind \"control_bus_split\"");
+}
+
 }  // namespace dp::sil
