@@ -18,9 +18,9 @@
 //   active     yields (-> standby) to an active peer when both are active (a partition healed)
 //              and the peer is healthier, or equally healthy and A; yields to a standby that
 //              has been healthier than this instance for 3 cycles (this one lost its own
-//              references, or cannot control); yields when it is unable and has received
-//              nothing on the control bus for 2 periods (its receive path failed: it cannot
-//              hear a peer or a drive), or when it has heard neither a drive nor the peer for 2
+//              references, or cannot control); yields when it is unable and has heard no
+//              drive for 2 periods (its receive path failed: it cannot hear a peer or a
+//              drive), or when it has heard neither a drive nor the peer for 2
 //              periods (a split left it with the panel alone). Break before make: the peer claims
 //              only after it has seen this one yield, so both never command at once.
 //   An instance that is unable (it could not hold the ship: no estimate, no drive heard)
