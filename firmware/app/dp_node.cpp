@@ -329,6 +329,7 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
   peer_command_ns_ = -1;
   peer_commands_.fill(PeerCommand{});
   control_rx_ns_ = -1;
+  drives_cut_ = false;
   control_silent_ = false;
   takeover_alarm_for_ns_ = -1;
   takeover_alarm_on_ = false;
@@ -1084,8 +1085,8 @@ void DpNode::arbitrate(TimeNs now_ns, const EstimateStage& est) noexcept {
   for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
     drive_heard_ns = std::max(drive_heard_ns, inputs_.thruster[k].received_ns);
   }
-  (void)arbiter_.step(now_ns, inputs_.peer, health, peer_command_ns_, drive_heard_ns,
-                      drives_cut_with_peer(now_ns));
+  drives_cut_ = drives_cut_with_peer(now_ns);  // also the alarm's, in evaluate_alerts()
+  (void)arbiter_.step(now_ns, inputs_.peer, health, peer_command_ns_, drive_heard_ns, drives_cut_);
   outputs_.redundancy.health = health;
   follow_peer(now_ns);
 }
@@ -1280,7 +1281,7 @@ AlarmMask DpNode::evaluate_alerts(TimeNs now_ns, const EstimateStage& est, const
       frame_loss_[static_cast<std::size_t>(protocol::Bus::kControl)].update(control_received,
                                                                             control_lost, now_ns));
   // A pair's control bus cut in two: the peer and the drives on its side fell silent together.
-  set(alarms, Alarm::kControlBusSplit, cfg_.redundancy.enabled && drives_cut_with_peer(now_ns));
+  set(alarms, Alarm::kControlBusSplit, cfg_.redundancy.enabled && drives_cut_);
   const TimeNs passive_delay = cfg_.alarm_settings.bus_error_passive_ns;
   set(alarms, Alarm::kSensorBusErrorPassive,
       sensor_error_passive_delay_.update(buses.sensor_error_passive, now_ns, passive_delay));

@@ -557,6 +557,7 @@ class DpNode {
   /// A drive whose last frame came within this many periods of the peer's last fell silent
   /// with it (drives_cut_with_peer): the cut's frames stop in one cycle; 2 more for jitter.
   static constexpr TimeNs kSplitWindowPeriods = 2;
+  bool drives_cut_{false};  ///< drives_cut_with_peer() of this cycle (arbitrate(), a pair only)
   /// The active peer's latest verified command per thruster, for this standby's allocator.
   struct PeerCommand {
     TimeNs received_ns{-1};  ///< -1: none

@@ -72,16 +72,23 @@ class BadScenarioTest : public ::testing::Test {
 
   // The T = 9 s condition-1 file with `from` replaced by `to` (must occur).
   std::string variant(const std::string& from, const std::string& to) {
-    std::string text = read_text((kDir + "/paper/paper_T9_condition1.toml"));
-    const std::string plant = "scenario = \"environment/condition1.toml\"";
-    text.replace(text.find(plant), plant.size(),
-                 "scenario = \"" + kDir + "/paper/environment/condition1.toml\"");
+    return copy_of("paper/paper_T9_condition1.toml", "environment/condition1.toml", from, to);
+  }
+
+  // Scenario `file` (under kDir) in this test's directory, its plant path `plant` (relative to
+  // the file) made absolute, and `from` replaced by `to` (must occur).
+  std::string copy_of(const std::string& file, const std::string& plant, const std::string& from,
+                      const std::string& to) {
+    std::string text = read_text(kDir + "/" + file);
+    const std::string line = "scenario = \"" + plant + "\"";
+    const fs::path abs = (fs::path(kDir + "/" + file).parent_path() / plant).lexically_normal();
+    text.replace(text.find(line), line.size(), "scenario = \"" + abs.string() + "\"");
     if (!from.empty()) {
       const auto at = text.find(from);
       EXPECT_NE(at, std::string::npos) << from;
       if (at != std::string::npos) text.replace(at, from.size(), to);
     }
-    const fs::path p = dir_ / "s.toml";
+    const fs::path p = dir_ / fs::path(file).filename();
     std::ofstream(p) << text;
     return p.string();
   }
@@ -293,18 +300,8 @@ TEST_F(BadScenarioTest, OverridesReplaceFieldsAndBadOnesAreNamed) {
 // Issue 13: a redundant pair's control bus split names the far side's drives by the plant's ids.
 TEST_F(BadScenarioTest, AControlBusSplitNamesItsDrivesByThePlantsIds) {
   auto split = [&](const std::string& from, const std::string& to) {
-    std::string text = read_text(kDir + "/redundancy/pair_control_bus_split_standby.toml");
-    const std::string plant = "scenario = \"../paper/environment/condition2.toml\"";
-    text.replace(text.find(plant), plant.size(),
-                 "scenario = \"" + kDir + "/paper/environment/condition2.toml\"");
-    if (!from.empty()) {
-      const auto at = text.find(from);
-      EXPECT_NE(at, std::string::npos) << from;
-      if (at != std::string::npos) text.replace(at, from.size(), to);
-    }
-    const fs::path p = dir_ / "split.toml";
-    std::ofstream(p) << text;
-    return p.string();
+    return copy_of("redundancy/pair_control_bus_split_standby.toml",
+                   "../paper/environment/condition2.toml", from, to);
   };
   auto r = load_sil_scenario(split("", ""));
   ASSERT_TRUE(r.ok()) << r.error().message();
