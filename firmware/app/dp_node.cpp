@@ -206,8 +206,10 @@ Status DpNode::init(const DpNodeConfig& cfg, hal::CanBus& sensor_bus,
     peer_ids[2U + k] = protocol::kIdThrusterCommandBase + static_cast<std::uint32_t>(k);
   }
   if (c.redundancy.enabled &&
-      peer_auth_.init(c.security.dpfw_key, std::span(peer_ids.data(), 2U + thrusters),
-                      c.security.verifier) != Status::kOk) {
+      (peer_auth_.init(c.security.dpfw_key, std::span(peer_ids.data(), 2U + thrusters),
+                       c.security.verifier) != Status::kOk ||
+       peer_sensor_auth_.init(c.security.dpfw_key, std::span(peer_ids.data(), 1U),
+                              c.security.verifier) != Status::kOk)) {
     return refuse("security (the peer's state)");
   }
   if (arbiter_.init(c.redundancy, c.period_ns) != Status::kOk) {
@@ -364,6 +366,9 @@ void DpNode::drain(hal::CanBus& bus, protocol::Bus which, EventCounter& counter)
     if (which == protocol::Bus::kControl && !authenticate(rx)) {
       continue;  // held for its authenticator, or rejected (counted by the verifier)
     }
+    if (which == protocol::Bus::kSensor && !rx.frame.extended && take_peer_state_via_sensor(rx)) {
+      continue;  // the pair's second path (taken, held for its authenticator, or counted)
+    }
     (void)decoder_.decode(rx, which, inputs_);  // every rejection is counted by the decoder
   }
   counters_.rx_drain_limit.increment();
@@ -383,6 +388,18 @@ bool DpNode::authenticate(hal::CanRxFrame& rx) noexcept {
     return false;
   }
   return !cfg_.redundancy.enabled || peer_auth_.admit(rx, freshness_now_ns_);
+}
+
+bool DpNode::take_peer_state_via_sensor(const hal::CanRxFrame& rx) noexcept {
+  if (!cfg_.redundancy.enabled || !cfg_.redundancy.state_on_sensor_bus ||
+      (rx.frame.id & ~protocol::kIdAuthOffset) != cfg_.decoder.peer_state_id) {
+    return false;  // to the decoder, which counts it
+  }
+  hal::CanRxFrame verified = rx;
+  if (peer_sensor_auth_.admit(verified, freshness_now_ns_)) {
+    (void)decoder_.decode_peer_state_via_sensor(verified, inputs_);  // rejections counted there
+  }
+  return true;
 }
 
 bool DpNode::take_peer_output(const hal::CanRxFrame& rx) noexcept {
@@ -908,8 +925,22 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
   };
   if (cfg_.redundancy.enabled) {
     // Every cycle, whatever the role, signed: the peer acts on it (a forged state could make
-    // the active one yield).
-    (void)send_signed(encoder_.redundancy(cfg_.redundancy.instance, outputs_.redundancy, f));
+    // the active one yield). The same two frames on the sensor bus too, the second path.
+    hal::CanFrame auth{};
+    const Status encoded = encoder_.redundancy(cfg_.redundancy.instance, outputs_.redundancy, f);
+    if (encoded == Status::kOk && dpfw_signer_.sign(f, freshness_now_ns_, auth) != Status::kOk) {
+      counters_.auth_sign_failures.increment();
+    } else if (encoded == Status::kOk) {
+      (void)(send_control(Status::kOk, f, deadline, sent) &&
+             send_control(Status::kOk, auth, deadline, sent));
+      if (cfg_.redundancy.state_on_sensor_bus) {
+        for (const hal::CanFrame* g : {&f, &auth}) {
+          if (sensor_bus_->send(*g, deadline) != Status::kOk) {
+            counters_.pair_sensor_tx_failures.increment();
+          }
+        }
+      }
+    }
     commanding_ = arbiter_.role() == RedundancyRole::kActive;
     if (!commanding_) {
       // Listening or standby: nothing else goes out on the control bus (the active one's
@@ -981,8 +1012,9 @@ void DpNode::send_claim_request(TimeNs deadline) noexcept {
 // Stage 1: frames in, decoded into Inputs; E2E timeouts; each thruster's feedback verdict; the
 // estimator's input. O(frames + thrusters).
 void DpNode::take_snapshot(TimeNs now_ns) noexcept {
-  drain(*sensor_bus_, protocol::Bus::kSensor, counters_.rx_sensor_frames);
+  // The freshness time first: the sensor bus carries a pair's signed states too.
   freshness_now_ns_ = security::freshness_time(cfg_.security.freshness_clock, now_ns);
+  drain(*sensor_bus_, protocol::Bus::kSensor, counters_.rx_sensor_frames);
   const std::uint32_t control_before = counters_.rx_control_frames.value();
   drain(*control_bus_, protocol::Bus::kControl, counters_.rx_control_frames);
   if (counters_.rx_control_frames.value() != control_before || control_rx_ns_ < 0) {
@@ -992,7 +1024,8 @@ void DpNode::take_snapshot(TimeNs now_ns) noexcept {
   std::uint32_t rejected = operator_auth_.take_rejections();
   if (cfg_.redundancy.enabled) {
     peer_auth_.poll(now_ns);
-    if (peer_auth_.take_rejections() != 0U) {
+    peer_sensor_auth_.poll(now_ns);
+    if ((peer_auth_.take_rejections() | peer_sensor_auth_.take_rejections()) != 0U) {
       rejected |= std::uint32_t{1U} << 3U;  // the pair's states
     }
   }
@@ -1086,21 +1119,53 @@ void DpNode::arbitrate(TimeNs now_ns, const EstimateStage& est) noexcept {
     drive_heard_ns = std::max(drive_heard_ns, inputs_.thruster[k].received_ns);
   }
   drives_cut_ = drives_cut_with_peer(now_ns);  // also the alarm's, in evaluate_alerts()
-  (void)arbiter_.step(now_ns, inputs_.peer, health, peer_command_ns_, drive_heard_ns, drives_cut_);
+  const bool second_path = cfg_.redundancy.state_on_sensor_bus;
+  (void)arbiter_.step(now_ns, inputs_.peer, health, peer_command_ns_, drive_heard_ns, drives_cut_,
+                      second_path ? &inputs_.peer_via_sensor : nullptr);
   outputs_.redundancy.health = health;
   follow_peer(now_ns);
 }
 
 bool DpNode::drives_cut_with_peer(TimeNs now_ns) const noexcept {
-  // The peer's last frame, its state or a verified command.
+  // The peer's last frame on the control bus, its state or a verified command.
   const TimeNs peer_ns = std::max(inputs_.peer.received_ns, peer_command_ns_);
+  // A drive is silent after 2 periods (each sends its feedback every period).
+  const TimeNs silent_ns = 2 * cfg_.period_ns;
+  const TimeNs window_ns = kSplitWindowPeriods * cfg_.period_ns;
+  const bool second_path = cfg_.redundancy.state_on_sensor_bus && inputs_.peer_via_sensor.ever();
+  const TimeNs via_sensor_ns = inputs_.peer_via_sensor.received_ns;
+  if (second_path && now_ns - via_sensor_ns <= silent_ns) {
+    // The peer talks on the sensor bus. Silent on the control bus while this node hears some
+    // drives but not all (one never heard counts: a node started during the cut): the bus is
+    // cut between the two. Every drive heard: only the peer's control frames are lost (a
+    // filter), no cut; none: this node is deaf (control_bus_down says so).
+    if (peer_ns >= 0 && now_ns - peer_ns <= silent_ns) {
+      return false;
+    }
+    bool heard = false;
+    bool missing = false;
+    for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
+      const TimeNs r = inputs_.thruster[k].received_ns;
+      const bool now_heard = r >= 0 && now_ns - r <= silent_ns;
+      heard = heard || now_heard;
+      missing = missing || !now_heard;
+    }
+    return heard && missing;
+  }
   if (peer_ns < 0) {
     return false;
   }
-  // A drive is silent after 2 periods (each sends its feedback every period); one that fell
-  // silent within kSplitWindowPeriods of the peer went with it. Others still heard: not deaf.
-  const TimeNs silent_ns = 2 * cfg_.period_ns;
-  const TimeNs window_ns = kSplitWindowPeriods * cfg_.period_ns;
+  // The peer silent on both paths: when the second path was live as it fell silent on the
+  // control bus (both carry the frames of one cycle within microseconds), it died, perhaps with
+  // drives' nodes (one supply): no cut, the standby takes over. A second path silent before
+  // that, or one that went on after it (the cut came first, then the peer went), says nothing:
+  // then the drives' pattern alone.
+  if (second_path && via_sensor_ns >= peer_ns - window_ns &&
+      via_sensor_ns <= peer_ns + cfg_.period_ns / 2) {
+    return false;
+  }
+  // One that fell silent within kSplitWindowPeriods of the peer went with it. Others still
+  // heard: not deaf.
   bool cut = false;
   bool heard = false;
   for (std::size_t k = 0U; k < cfg_.allocator.thruster_count; ++k) {
@@ -1118,7 +1183,10 @@ bool DpNode::drives_cut_with_peer(TimeNs now_ns) const noexcept {
 }
 
 void DpNode::follow_peer(TimeNs now_ns) noexcept {
-  const PeerState& p = inputs_.peer.value;
+  // The newer of the two paths' states (the arbiter acts on the same).
+  const bool second = cfg_.redundancy.state_on_sensor_bus &&
+                      inputs_.peer_via_sensor.received_ns > inputs_.peer.received_ns;
+  const PeerState& p = second ? inputs_.peer_via_sensor.value : inputs_.peer.value;
   if (arbiter_.role() != RedundancyRole::kStandby || !arbiter_.peer_alive() ||
       p.role != RedundancyRole::kActive) {
     peer_mismatch_cycles_ = 0U;

@@ -216,6 +216,9 @@ struct DpNodeCounters {
   EventCounter peer_frames_followed;
   /// the peer's thruster commands whose authenticator verified (a pair; redundancy.hpp)
   EventCounter peer_commands_verified;
+  /// A pair's second path: this instance's state (or its authenticator) not sent on the sensor
+  /// bus (refused: queue full, interface down).
+  EventCounter pair_sensor_tx_failures;
   /// thrusters whose last command from the other instance this node's allocation continued
   /// from at its takeover
   EventCounter peer_commands_taken;
@@ -351,6 +354,10 @@ class DpNode {
   [[nodiscard]] const RedundancyArbiter& redundancy() const noexcept { return arbiter_; }
   /// The peer's authenticated DpRedundancy frames (a pair only). O(1).
   [[nodiscard]] const security::AuthVerifier& peer_auth() const noexcept { return peer_auth_; }
+  /// The verifier of the peer's state on the second path (the sensor bus). O(1).
+  [[nodiscard]] const security::AuthVerifier& peer_sensor_auth() const noexcept {
+    return peer_sensor_auth_;
+  }
   /// The alerts: states, priorities, the change ring (dpfw's log follows it). O(1).
   [[nodiscard]] const AlertManager& alerts() const noexcept { return alerts_; }
   [[nodiscard]] const WindCheck& wind_check() const noexcept { return wind_check_; }
@@ -424,12 +431,18 @@ class DpNode {
   /// datum, engage state and setpoint. O(1).
   void arbitrate(TimeNs now_ns, const EstimateStage& est) noexcept;
   void follow_peer(TimeNs now_ns) noexcept;
-  /// Drives this node heard fell silent with the peer while others are still heard: the
-  /// control bus is cut between the two (RedundancyArbiter::step). O(thrusters).
+  /// The control bus is cut between this node and the peer (RedundancyArbiter::step): the peer
+  /// talks on the sensor bus (the second path) but not on the control bus, and this node hears
+  /// some drives but not all; without a live second path, drives this node heard fell silent
+  /// with the peer while others are still heard. O(thrusters).
   [[nodiscard]] bool drives_cut_with_peer(TimeNs now_ns) const noexcept;
   /// A pair: a frame on an identifier only the active one sends. true: handled (the counter
   /// followed while this node is not commanding, or an impostor); false: not such a frame.
   [[nodiscard]] bool take_peer_output(const hal::CanRxFrame& rx) noexcept;
+  /// A sensor bus frame on the peer's DpRedundancy identifier (or its authenticator): verified
+  /// and decoded into Inputs::peer_via_sensor. true: the frame was the pair's (taken or counted).
+  /// O(pending x dlc).
+  [[nodiscard]] bool take_peer_state_via_sensor(const hal::CanRxFrame& rx) noexcept;
   void take_peer_command(const hal::CanFrame& frame, TimeNs received_ns) noexcept;
   [[nodiscard]] bool setpoint_acceptable(const OperatorCommand& cmd) const noexcept;
   [[nodiscard]] DemandStage demand(TimeNs now_ns) noexcept;
@@ -547,6 +560,8 @@ class DpNode {
   std::array<FrameLossCheck, 2> frame_loss_{};
   RedundancyArbiter arbiter_{};
   security::AuthVerifier peer_auth_{};  ///< the peer's DpRedundancy (a pair only)
+  /// The peer's DpRedundancy on the sensor bus: its own freshness window (a copy is no replay).
+  security::AuthVerifier peer_sensor_auth_{};
   /// This node sent the drives' commands in the previous cycle (always, for a single instance).
   bool commanding_{true};
   /// Consecutive cycles a standby found its own datum, engage state or setpoint other than the

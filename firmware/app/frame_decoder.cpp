@@ -91,7 +91,9 @@ Status FrameDecoder::init(const DecoderConfig& config) noexcept {
     }
     rc.sync_frames = config.e2e_sync_frames;
     rc.data_id = static_cast<std::uint16_t>(config.peer_state_id);
-    if (peer_rx_.init(rc) != Status::kOk) {
+    // The second path (the sensor bus) has its own sequence: the same frame on both is no
+    // repetition.
+    if (peer_rx_.init(rc) != Status::kOk || peer_sensor_rx_.init(rc) != Status::kOk) {
       return Status::kInvalidArgument;
     }
     // The datum comes once a second (and when it moves): the first after a silence is taken.
@@ -139,6 +141,7 @@ void FrameDecoder::poll(TimeNs now_ns) noexcept {
   ack_rx_.poll(now_ns);
   if (config_.peer_state_id != 0U) {
     peer_rx_.poll(now_ns);
+    peer_sensor_rx_.poll(now_ns);
     peer_datum_rx_.poll(now_ns);
   }
   fast_packets_.poll(now_ns);
@@ -152,6 +155,7 @@ void FrameDecoder::on_receive_gap(protocol::Bus bus) noexcept {
         s.reset();
       }
     }
+    peer_sensor_rx_.resync();
     return;
   }
   for (protocol::E2eReceiver& r : thruster_rx_) {
@@ -379,25 +383,11 @@ Status FrameDecoder::decode_control(const MessageSpec& m, const hal::CanRxFrame&
     return Status::kOk;
   }
   if (config_.peer_state_id != 0U && id == config_.peer_state_id) {
-    if (accept_e2e(peer_rx_, rx) != Status::kOk) {
-      return Status::kInvalidArgument;
+    const Status st = decode_peer_state(f, rx, peer_rx_, in.peer);
+    if (st == Status::kOk) {
+      counters_.peer_states.increment();
     }
-    PeerState ps{};
-    double role = 0.0;
-    double health = 0.0;
-    double engaged = 0.0;
-    if (!f.read("Role", role) || !f.read("Health", health) || !f.read("Engaged", engaged) ||
-        !f.read("SetpointNorth", ps.setpoint_north_m) ||
-        !f.read("SetpointEast", ps.setpoint_east_m) ||
-        !f.read("SetpointHeading", ps.setpoint_heading_rad)) {
-      return Status::kInvalidArgument;
-    }
-    ps.role = static_cast<RedundancyRole>(static_cast<std::uint8_t>(role));  // 0..2 by its range
-    ps.health = static_cast<RedundancyHealth>(static_cast<std::uint8_t>(health));  // 0..2
-    ps.engaged = engaged > 0.5;
-    in.peer.set(ps, t);
-    counters_.peer_states.increment();
-    return Status::kOk;
+    return st;
   }
   if (config_.peer_state_id != 0U && id == protocol::kIdDpDatum) {
     if (accept_e2e(peer_datum_rx_, rx) != Status::kOk) {
@@ -413,6 +403,52 @@ Status FrameDecoder::decode_control(const MessageSpec& m, const hal::CanRxFrame&
   // Thruster commands and DP status are what this node sends; on a shared bus they come back.
   counters_.not_for_us.increment();
   return Status::kInvalidArgument;
+}
+
+Status FrameDecoder::decode_peer_state(FieldReader& f, const hal::CanRxFrame& rx,
+                                       protocol::E2eReceiver& receiver,
+                                       Slot<PeerState>& out) noexcept {
+  if (accept_e2e(receiver, rx) != Status::kOk) {
+    return Status::kInvalidArgument;
+  }
+  PeerState ps{};
+  double role = 0.0;
+  double health = 0.0;
+  double engaged = 0.0;
+  if (!f.read("Role", role) || !f.read("Health", health) || !f.read("Engaged", engaged) ||
+      !f.read("SetpointNorth", ps.setpoint_north_m) ||
+      !f.read("SetpointEast", ps.setpoint_east_m) ||
+      !f.read("SetpointHeading", ps.setpoint_heading_rad)) {
+    return Status::kInvalidArgument;
+  }
+  ps.role = static_cast<RedundancyRole>(static_cast<std::uint8_t>(role));  // 0..2 by its range
+  ps.health = static_cast<RedundancyHealth>(static_cast<std::uint8_t>(health));  // 0..2
+  ps.engaged = engaged > 0.5;
+  out.set(ps, rx.timestamp_ns);
+  return Status::kOk;
+}
+
+Status FrameDecoder::decode_peer_state_via_sensor(const hal::CanRxFrame& rx, Inputs& in) noexcept {
+  if (!initialised_) {
+    return Status::kNotInitialised;
+  }
+  counters_.frames.increment();
+  const MessageSpec* m = protocol::match_frame(rx.frame.id, rx.frame.extended);
+  if (config_.peer_state_id == 0U || rx.frame.extended || rx.frame.id != config_.peer_state_id ||
+      m == nullptr) {
+    counters_.not_for_us.increment();
+    return Status::kInvalidArgument;
+  }
+  if (rx.frame.dlc != m->dlc) {
+    counters_.wrong_length.increment();
+    return Status::kInvalidArgument;
+  }
+  FieldReader f{*m, rx.frame.data, counters_};
+  const Status st = decode_peer_state(f, rx, peer_sensor_rx_, in.peer_via_sensor);
+  if (st == Status::kOk) {
+    counters_.peer_states_via_sensor.increment();
+  }
+  return st;
 }
 
 }  // namespace dp::app

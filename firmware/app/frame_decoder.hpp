@@ -71,9 +71,10 @@ struct DecoderCounters : FieldCounters {
   /// OperatorCommands that replaced one the cycle had not taken yet (the later one wins: two
   /// panels, or a panel's repetition inside one cycle).
   EventCounter operator_commands_superseded;
-  EventCounter gnss_quality;          ///< PGN 129029 packets taken (a GNSS unit's fix quality)
-  EventCounter gnss_quality_refused;  ///< PGN 129029 whole but not decodable (length, fields)
-  EventCounter peer_states;           ///< a pair: the peer's DpRedundancy states taken
+  EventCounter gnss_quality;            ///< PGN 129029 packets taken (a GNSS unit's fix quality)
+  EventCounter gnss_quality_refused;    ///< PGN 129029 whole but not decodable (length, fields)
+  EventCounter peer_states;             ///< a pair: the peer's DpRedundancy states taken
+  EventCounter peer_states_via_sensor;  ///< the same, from the second path (the sensor bus)
   // Sensor frames with a SID (protocol/sid_sequence.hpp), per known source: what the bus's
   // frame-loss check judges (frame_loss_check.hpp). Not frames dropped by the decoder.
   EventCounter sid_received;   ///< frames in a trusted SID sequence
@@ -94,6 +95,11 @@ class FrameDecoder {
   /// rejected (and counted). O(registry messages + messages in the table) for the lookup,
   /// O(signals) to decode.
   Status decode(const hal::CanRxFrame& rx, protocol::Bus bus, Inputs& inputs) noexcept;
+
+  /// A pair's second path: the peer's DpRedundancy state received on the sensor bus (its
+  /// authenticator verified by the caller), decoded into Inputs::peer_via_sensor with its own E2E
+  /// receiver. Anything else is refused (not_for_us). O(signals).
+  Status decode_peer_state_via_sensor(const hal::CanRxFrame& rx, Inputs& inputs) noexcept;
 
   /// Once per cycle: E2E timeouts of silent control sources. O(thrusters).
   void poll(TimeNs now_ns) noexcept;
@@ -129,6 +135,9 @@ class FrameDecoder {
   Status decode_control(const protocol::MessageSpec& m, const hal::CanRxFrame& rx,
                         Inputs& in) noexcept;
   Status accept_e2e(protocol::E2eReceiver& receiver, const hal::CanRxFrame& rx) noexcept;
+  /// DpRedundancy's fields into `out`, after `receiver` accepted the frame. O(signals).
+  Status decode_peer_state(FieldReader& f, const hal::CanRxFrame& rx,
+                           protocol::E2eReceiver& receiver, Slot<PeerState>& out) noexcept;
   /// A frame of PGN 129029 from a GNSS unit: reassembled, decoded into Inputs::gnss_quality.
   Status decode_gnss_quality(const hal::CanRxFrame& rx, Inputs& in) noexcept;
 
@@ -141,6 +150,7 @@ class FrameDecoder {
   protocol::E2eReceiver operator_rx_{};
   protocol::E2eReceiver ack_rx_{};
   protocol::E2eReceiver peer_rx_{};
+  protocol::E2eReceiver peer_sensor_rx_{};  ///< the peer's state on the second path
   protocol::E2eReceiver peer_datum_rx_{};
   protocol::FastPacketAssembler fast_packets_{};
   AddressBook address_book_{};

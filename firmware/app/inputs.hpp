@@ -184,6 +184,8 @@ struct Inputs {
   /// A redundant pair (redundancy.hpp): the peer's verified state, and the datum the active one
   /// sends (DpDatum; taken only in a pair).
   Slot<PeerState> peer{};
+  /// The peer's state from the second path, the sensor bus (RedundancyConfig::state_on_sensor_bus).
+  Slot<PeerState> peer_via_sensor{};
   Slot<DatumSample> peer_datum{};
 };
 

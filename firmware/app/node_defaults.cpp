@@ -54,6 +54,7 @@ Status default_node_settings(DpNodeConfig& out) noexcept {
   c.frame_loss.min_frames = static_cast<std::uint32_t>(fw::frame_loss_min_frames_value);
   c.frame_loss.hold_ns = seconds(fw::alarm_hold_frame_loss_s_value);
   c.redundancy.listen_ns = seconds(fw::redundancy_listen_s_value);
+  c.redundancy.state_on_sensor_bus = fw::redundancy_state_on_sensor_bus_value;
   c.wind_check.max_step_m_s = fw::wind_check_max_step_m_s_value;
   c.wind_check.max_rejected_in_row =
       static_cast<std::uint32_t>(fw::wind_check_max_rejected_in_row_value);

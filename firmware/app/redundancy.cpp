@@ -55,7 +55,8 @@ void RedundancyArbiter::listen(TimeNs now_ns, TimeNs window_ns) noexcept {
 
 RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& peer,
                                        RedundancyHealth self, TimeNs peer_command_ns,
-                                       TimeNs bus_heard_ns, bool drives_cut_with_peer) noexcept {
+                                       TimeNs bus_heard_ns, bool drives_cut_with_peer,
+                                       const Slot<PeerState>* peer_via_sensor) noexcept {
   if (!initialised_ || !cfg_.enabled) {
     role_ = RedundancyRole::kActive;
     peer_missing_ = false;
@@ -73,8 +74,17 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
     listen(now_ns, cfg_.peer_timeout_ns);
   }
   last_step_ns_ = now_ns;
-  const bool heard = peer.ever() && now_ns - peer.received_ns <= cfg_.peer_timeout_ns &&
-                     (role_ != RedundancyRole::kListening || peer.received_ns >= listen_since_ns_);
+  const auto heard_on = [&](const Slot<PeerState>& s) {
+    return s.ever() && now_ns - s.received_ns <= cfg_.peer_timeout_ns &&
+           (role_ != RedundancyRole::kListening || s.received_ns >= listen_since_ns_);
+  };
+  // Either path: the newer state is the peer's present one (the same frames go on both).
+  const bool second = peer_via_sensor != nullptr && heard_on(*peer_via_sensor);
+  const Slot<PeerState>& newest =
+      second && (!heard_on(peer) || peer_via_sensor->received_ns > peer.received_ns)
+          ? *peer_via_sensor
+          : peer;
+  const bool heard = heard_on(peer) || second;
   if (peer_alive_ && !heard) {
     counters_.peer_lost.increment();
   }
@@ -89,7 +99,7 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
     counters_.commands_without_state.increment();
   }
   const bool able = self != RedundancyHealth::kUnable;
-  const PeerState& p = peer.value;
+  const PeerState& p = newest.value;
   const bool peer_active = heard && p.role == RedundancyRole::kActive;
   peer_missing_ = !heard || p.health == RedundancyHealth::kUnable;
   peer_worse_ = peer_missing_ || p.health < self;
@@ -106,7 +116,7 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
   // equally healthy. Decided on what both published in the previous cycle (this instance's own
   // state as sent, the peer's as received), so both come to the same answer in the same cycle:
   // exactly one claims. Only with the peer's state of the previous cycle (a frame lost: wait).
-  const bool peer_current = heard && now_ns - peer.received_ns <= period_ns_ + period_ns_ / 2;
+  const bool peer_current = heard && now_ns - newest.received_ns <= period_ns_ + period_ns_ / 2;
   const bool lead =
       published_health_ != p.health ? published_health_ > p.health : cfg_.instance == 0U;
   // Unable to hold the ship (no estimate, no drive heard: a deaf control bus): claim nothing.
@@ -128,12 +138,14 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
       counters_.unable_waits.increment();
       return false;
     }
+    if (deaf) {
+      // Everyone is silent to a node that hears nothing, and its commands would reach no drive
+      // it can see: not even a peer that yielded to it makes it claim.
+      counters_.deaf_waits.increment();
+      return false;
+    }
     if (!on_silence) {
       return true;
-    }
-    if (deaf) {
-      counters_.deaf_waits.increment();  // everyone is silent to a node that hears nothing
-      return false;
     }
     if (drives_cut_with_peer) {
       counters_.split_waits.increment();  // the bus is cut: the peer commands the far side
@@ -141,6 +153,12 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
     }
     return now_ns - able_since_ns_ >= cfg_.peer_timeout_ns * (1 + TimeNs{cfg_.instance});
   };
+  // The peer's state comes by the second path alone (its control frames silent for 2
+  // periods): whatever it is, its commands reach no drive this instance hears. Not active (it
+  // yielded, cut off from the drives), it leaves them to this one even when it would lead.
+  const TimeNs peer_control_ns = std::max(peer.received_ns, peer_command_ns);
+  const bool control_cut =
+      second && (peer_control_ns < 0 || now_ns - peer_control_ns > 2 * period_ns_);
   switch (role_) {
     case RedundancyRole::kListening:
       if (peer_active || commands_heard) {
@@ -161,7 +179,7 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
       // heard): take over. Heard but not active (it yielded, or it restarted and listens):
       // claim if this one is the one to command.
       if ((!heard && !commands_heard && may_claim(true)) ||
-          (!peer_active && peer_current && lead && may_claim(false))) {
+          (!peer_active && peer_current && (lead || control_cut) && may_claim(false))) {
         become(RedundancyRole::kActive, now_ns);
       }
       break;

@@ -60,6 +60,9 @@ struct RedundancyConfig {
   TimeNs peer_timeout_ns{400 * kNsPerMs};
   /// How long a starting instance listens before it claims with no active peer heard. > 0.
   TimeNs listen_ns{1 * kNsPerS};
+  /// Each instance also sends its state (the same authenticated frames) on the sensor bus: a
+  /// second path, so a control bus cut between the two is told from the peer's death.
+  bool state_on_sensor_bus{true};
 };
 
 struct RedundancyCounters {
@@ -73,7 +76,7 @@ struct RedundancyCounters {
   /// cycles without the peer's state while its verified commands were heard (not claimed)
   EventCounter commands_without_state;
   EventCounter unable_waits;   ///< cycles that would have claimed but this instance was unable
-  EventCounter deaf_waits;     ///< cycles that would have claimed on silence, the bus unheard
+  EventCounter deaf_waits;     ///< cycles that would have claimed, no drive heard (deaf)
   EventCounter unable_yields;  ///< active -> standby: unable and deaf (no drive heard)
   /// cycles that would have claimed on silence, but drives fell silent with the peer (a split)
   EventCounter split_waits;
@@ -99,10 +102,15 @@ class RedundancyArbiter {
   /// split left it with the panel alone).
   /// `drives_cut_with_peer`: drives this instance heard fell silent together with the peer
   /// while others are still heard (DpNode): the control bus is cut between this instance and
-  /// the peer, which still commands its side, so no claim on the peer's silence. O(1).
+  /// the peer, which still commands its side, so no claim on the peer's silence.
+  /// `peer_via_sensor`: the peer's state as the second path (the sensor bus) brings it, nullptr:
+  /// no second path. The peer is heard when either path brings its state, and the newer of the
+  /// two is the one acted on; `peer` (the control bus's) alone tells whether the peer fell
+  /// silent on the control bus together with the drives (the cut-off rule). O(1).
   RedundancyRole step(TimeNs now_ns, const Slot<PeerState>& peer, RedundancyHealth self,
                       TimeNs peer_command_ns, TimeNs bus_heard_ns,
-                      bool drives_cut_with_peer = false) noexcept;
+                      bool drives_cut_with_peer = false,
+                      const Slot<PeerState>* peer_via_sensor = nullptr) noexcept;
 
   [[nodiscard]] RedundancyRole role() const noexcept { return role_; }
   /// The peer's state was heard within the peer timeout (and, while listening, since this

@@ -208,7 +208,7 @@ struct Reader {
 };
 
 // Sensor source fields come from the sensor registry (app::SensorDevice::config_key).
-constexpr std::array<const char*, 76> kKnownFields{"name",
+constexpr std::array<const char*, 77> kKnownFields{"name",
                                                    "conventions",
                                                    "source",
                                                    "comment",
@@ -247,6 +247,7 @@ constexpr std::array<const char*, 76> kKnownFields{"name",
                                                    "redundancy_instance",
                                                    "redundancy_peer_timeout_s",
                                                    "redundancy_listen_s",
+                                                   "redundancy_state_on_sensor_bus",
                                                    "alarm_delay_saturation_s",
                                                    "alarm_delay_reference_rejected_s",
                                                    "alarm_hold_reference_rejected_s",
@@ -447,6 +448,7 @@ Status parse_dpfw_config(const char* text, std::size_t length, DpfwConfig& out,
   }
   r.seconds("redundancy_peer_timeout_s", n.redundancy.peer_timeout_ns);
   r.seconds("redundancy_listen_s", n.redundancy.listen_ns);
+  r.boolean("redundancy_state_on_sensor_bus", n.redundancy.state_on_sensor_bus);
   r.seconds("alarm_delay_saturation_s", n.alarm_settings.saturation_ns);
   r.seconds("alarm_delay_reference_rejected_s", n.alarm_settings.reference_rejected_ns);
   r.seconds("alarm_hold_reference_rejected_s", n.alarm_settings.reference_rejected_hold_ns);

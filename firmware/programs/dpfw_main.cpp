@@ -346,12 +346,20 @@ Status add(dp::hal::SocketCanConfig& c, std::uint32_t id, std::uint32_t mask, bo
   return c.add_filter(dp::hal::SocketCanFilter{id, mask, ext});
 }
 
-// Kernel filters: the sensor bus takes the sensor registry's PGNs (any priority and source);
-// the control bus takes operator command and alert acknowledgement (0x100-0x101), thruster
-// feedback 0x120-0x127 and heartbeats.
-static_assert(dp::app::kMaxSensorMessages + 2U <= dp::hal::SocketCanConfig::kMaxFilters,
-              "kernel filters: every registry PGN, PGN 129029 and 60928");
-Status sensor_filters(const dp::app::SensorRegistry& sensors, dp::hal::SocketCanConfig& c) {
+// Kernel filters: the sensor bus takes the sensor registry's PGNs (any priority and source),
+// and a pair's states (the second path); the control bus takes operator command and alert
+// acknowledgement (0x100-0x101), thruster feedback 0x120-0x127 and heartbeats.
+static_assert(dp::app::kMaxSensorMessages + 3U <= dp::hal::SocketCanConfig::kMaxFilters,
+              "kernel filters: every registry PGN, PGN 129029 and 60928, a pair's states");
+Status sensor_filters(const dp::app::SensorRegistry& sensors, dp::hal::SocketCanConfig& c,
+                      bool pair_states) {
+  // A pair's states on the sensor bus: 0x18A-0x18B and their authenticators 0x58A-0x58B (11-bit;
+  // this node's own are not looped back to its socket).
+  static_assert((dp::protocol::kIdDpRedundancyBase & 1U) == 0U &&
+                dp::protocol::kIdAuthOffset == 0x400U);
+  if (pair_states && add(c, dp::protocol::kIdDpRedundancyBase, 0x3FEU, false) != Status::kOk) {
+    return Status::kCapacityExceeded;
+  }
   for (const dp::app::SensorMessage& m : sensors.messages) {
     const dp::app::SensorFilter f = dp::app::sensor_filter(m.pgn);
     if (add(c, f.id, f.mask, true) != Status::kOk) {
@@ -533,6 +541,17 @@ void print_report(const dp::app::LoopTimer& t, const dp::app::DpNode& n,
     const dp::security::AuthStreamCounters& pa = n.peer_auth().counters(0U);
     line("redundancy", "peer_authentic", pa.authentic);
     line("redundancy", "peer_unauthenticated", pa.unauthenticated);
+    // The second path, the sensor bus: its own verifier (its rejections count here only).
+    std::printf("redundancy.state_on_sensor_bus %d\n",
+                n.config().redundancy.state_on_sensor_bus ? 1 : 0);
+    line("redundancy", "peer_frames_via_sensor", n.decoder_counters().peer_states_via_sensor);
+    const dp::security::AuthStreamCounters& ps = n.peer_sensor_auth().counters(0U);
+    line("redundancy", "peer_via_sensor_authentic", ps.authentic);
+    line("redundancy", "peer_via_sensor_unauthenticated", ps.unauthenticated);
+    line("redundancy", "peer_via_sensor_mac_mismatch", ps.mac_mismatch);
+    line("redundancy", "peer_via_sensor_replayed", ps.replayed);
+    line("redundancy", "peer_via_sensor_stale", ps.stale);
+    line("redundancy", "sensor_tx_failures", c.pair_sensor_tx_failures);
   }
   line("auth", "signer_ahead_of_clock", n.thruster_signer().ahead_of_clock());
   // Every secured frame of the panel (and of a pair's peer), once (issue 16): data frames are
@@ -1218,7 +1237,9 @@ int main(int argc, char** argv) {
   dp::hal::SocketCanConfig cc{};
   if (sc.set_interface(g_cfg.sensor_interface.data()) != Status::kOk ||
       cc.set_interface(g_cfg.control_interface.data()) != Status::kOk ||
-      sensor_filters(*g_cfg.node.decoder.sensors, sc) != Status::kOk ||
+      sensor_filters(*g_cfg.node.decoder.sensors, sc,
+                     g_cfg.node.redundancy.enabled && g_cfg.node.redundancy.state_on_sensor_bus) !=
+          Status::kOk ||
       control_filters(cc, g_cfg.node.redundancy.enabled) != Status::kOk) {
     log_line(kLogError, "bad interface configuration\n");
     return 2;

@@ -77,6 +77,15 @@ bool drops_state_of(const hal::CanFrame& f) noexcept {
   return !f.extended && (f.id & ~protocol::kIdAuthOffset) == protocol::kIdDpRedundancyBase + Peer;
 }
 
+/// Instance i hears none of its peer's state frames at t (peer_unheard, on both buses: a key
+/// fault).
+bool peer_unheard_at(const SilScenario& sc, std::size_t i, double t) {
+  return std::any_of(sc.controller_events.begin(), sc.controller_events.end(), [&](const auto& e) {
+    return e.instance == i && event_on(e, t) &&
+           e.kind == SilScenario::ControllerEvent::Kind::kPeerUnheard;
+  });
+}
+
 /// What instance i's control bus node does not receive at t: everything (control_bus_deaf), its
 /// peer's state frames (peer_unheard: DpRedundancy of the other instance and its
 /// authenticator), or nothing (nullptr).
@@ -224,6 +233,7 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
   for (std::size_t i = 0; i < instances && pair; ++i) {
     cfgs[i].redundancy.enabled = true;
     cfgs[i].redundancy.instance = static_cast<std::uint8_t>(i);
+    cfgs[i].redundancy.state_on_sensor_bus = sc.pair_state_on_sensor_bus;
   }
 
   auto rig = std::make_unique<Rig>();
@@ -362,8 +372,12 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
         }
         fw_sensor[i]->set_state(down ? hal::CanBusState::kDown : hal::CanBusState::kActive);
       }
-      // Its control bus receive path (control_bus_deaf, peer_unheard).
+      // Its control bus receive path (control_bus_deaf, peer_unheard), and on the sensor bus
+      // its peer's state (peer_unheard: the pair's second path).
       fw_control[i]->set_receive_fault(control_receive_fault_at(sc, i, t));
+      fw_sensor[i]->set_receive_fault(!peer_unheard_at(sc, i, t)
+                                          ? BusNode::ReceiveFault{nullptr}
+                                          : (i == 0U ? drops_state_of<1U> : drops_state_of<0U>));
     }
     if (splits) {
       control_channel.set_split(control_split_at(sc, t));

@@ -109,12 +109,18 @@ SilScenario parse(const toml::table& root, const std::string& path) {
   }
   // [redundancy]: a redundant pair of controllers and what happens to them (issue 13).
   if (const toml::table* rt = optional_table(root, "redundancy"); rt != nullptr) {
-    only_keys(*rt, "redundancy", {"pair", "event"});
+    only_keys(*rt, "redundancy", {"pair", "state_on_sensor_bus", "event"});
     const toml::node* pair = rt->get("pair");
     if (pair == nullptr || !pair->is_boolean()) {
       throw FieldError("redundancy.pair", "required, true or false");
     }
     sc.redundant_pair = pair->value_or(false);
+    if (const toml::node* second = rt->get("state_on_sensor_bus"); second != nullptr) {
+      if (!second->is_boolean()) {
+        throw FieldError("redundancy.state_on_sensor_bus", "true or false");
+      }
+      sc.pair_state_on_sensor_bus = second->value_or(true);
+    }
     if (const toml::node* ev = rt->get("event"); ev != nullptr) {
       const toml::array* rows = ev->as_array();
       if (rows == nullptr) {

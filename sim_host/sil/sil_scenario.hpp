@@ -159,8 +159,8 @@ struct SilScenario {
   struct ControllerEvent {
     /// kControlBusDeaf: the instance's control bus receive path fails (it hears nothing there;
     /// what it sends still goes out). kPeerUnheard: it does not receive its peer's state
-    /// (DpRedundancy and its authenticator; a filter or key fault) while the rest of the bus
-    /// reaches it. Both are the partitions that once made both instances command.
+    /// (DpRedundancy and its authenticator; a key fault), on either bus, while the rest of the
+    /// buses reaches it. Both are the partitions that once made both instances command.
     /// kControlBusSplit: the control bus is cut into two segments (a broken cable or
     /// connector, each side still terminated): the instance and the drives `far_thrusters`
     /// on one side, the other instance, the panel and the other drives on the other; no frame
@@ -183,6 +183,9 @@ struct SilScenario {
     std::uint32_t far_thruster_mask{0U};
   };
   bool redundant_pair{false};
+  /// [redundancy] state_on_sensor_bus: the pair's states also on the sensor bus, the firmware's
+  /// second path (RedundancyConfig::state_on_sensor_bus; absent: the firmware default, true).
+  bool pair_state_on_sensor_bus{true};
   std::vector<ControllerEvent> controller_events;
 };
 

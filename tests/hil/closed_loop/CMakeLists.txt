@@ -119,12 +119,13 @@ set_tests_properties(hil.closed_loop_restart PROPERTIES LABELS hil RUN_SERIAL TR
 
 # A redundant pair of dpfw on real vcan (issue 13): the active one killed, restarted, then the
 # other one hung, then the active one's own sensor interface down (vcan2, can-gw), then B (active)
-# deaf on the control bus and, later, B without A's state (vcan3, can-gw); check_pair.py: never
+# deaf on the control bus and, later, B without A's state (vcan3, can-gw; on both buses, then on
+# the control bus alone: the sensor bus, the second path, brings it); check_pair.py: never
 # both active, three takeovers and a handover within 1 s, bumpless, one alert per fault, the ship
 # held.
 add_test(NAME hil.closed_loop_pair
   COMMAND "${_cl}/run_closed_loop.sh" "${PROJECT_BINARY_DIR}" "${_out}/pair"
-          --case pair --time-scale 1 --duration-s 270 --clock virtual
+          --case pair --time-scale 1 --duration-s 300 --clock virtual
   WORKING_DIRECTORY "${_out}")
 set_tests_properties(hil.closed_loop_pair PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900)
 

@@ -10,8 +10,10 @@ with its site file (redundancy_instance). 60 s after the engage the active A was
 (vcan2, bridged to the sensor bus by can-gw) for 20 s, while it still talked on the control bus;
 10 s later B, active again, went deaf on the control bus for 20 s (its own control interface
 vcan3 lost the route from vcan1; its frames still went out), and 10 s after that, for 20 s, B
-did not receive A's state (DpRedundancyA and its authenticator filtered out) while A's
-commands still reached it: the partitions that made both command before 2026-12-24.
+did not receive A's state (DpRedundancyA and its authenticator filtered out, on the control bus
+route and on A's sensor interface's) while A's commands still reached it: the partitions that
+made both command before 2026-12-24; 10 s later, for 20 s, A's state was filtered out on the
+control bus route alone (the sensor bus, the pair's second path, still carried it).
 Asserted (exit 1 on a failure) from the plant's recording of
 the control bus (plant/bus.log), the drives' command log (plant/commands.csv), the plant's truth
 and the dpfw logs:
@@ -25,7 +27,11 @@ and the dpfw logs:
 - B deaf: A is active (its first Role 2 state) within 1 s of B's first state reporting a
   health below full (B yields in that cycle), with a silence of the commands of at most 1 s;
   B is never active again;
-  B, not receiving A's state, reports itself degraded (Health 1) and claims nothing;
+  B, not receiving A's state, reports itself degraded (Health 1) and claims nothing; receiving
+  it on the sensor bus alone, B stays in full health (Health 2), with no alert;
+- the second path: B and the restarted A took their peer's states from the sensor bus
+  (redundancy.peer_frames_via_sensor, peer_via_sensor_authentic > 0), none failed its MAC or
+  was replayed;
 - bumpless: every drive's accepted demand changes by at most 2 % of its rating across each
   of the four silences (the last accepted command before it against the first after it), and the drives'
   E2E stays in sequence (the first command after the silence is accepted);
@@ -194,10 +200,18 @@ def main():
             gaps += near
             b_again = [t for t, r in roles["B"] if r == 2 and t > a_after[0]]
             check(not b_again, "B never active again (deaf, then without A's state)")
-    # B without A's state (213 s after the engage): degraded, standby.
-    b_degraded = [t for t, r, h in health["B"] if r == 1 and h == 1 and t >= t_engage + 205.0]
-    print("B standby states with health degraded after 205 s: %d" % len(b_degraded))
+    # B without A's state on both buses (213 s after the engage): degraded, standby.
+    b_degraded = [t for t, r, h in health["B"] if r == 1 and h == 1 and
+                  t_engage + 205.0 <= t < t_engage + 238.0]
+    print("B standby states with health degraded from 205 s to 238 s: %d" % len(b_degraded))
     check(len(b_degraded) >= 50, "B, without A's state, reports itself degraded (>= 5 s)")
+    # A's state lost on the control bus route alone (243 s to 263 s): the sensor bus brings it,
+    # so B stays a standby in full health (before the second path: degraded, and an alert).
+    b_second = [h for t, r, h in health["B"] if t_engage + 244.0 <= t < t_engage + 263.0]
+    print("B states from 244 s to 263 s (A's state on the sensor bus alone): %d, health %s" %
+          (len(b_second), sorted(set(b_second))))
+    check(len(b_second) >= 150 and set(b_second) == {2},
+          "B, hearing A's state on the sensor bus alone, stays in full health")
 
     # Bumpless: the drives' accepted demands across each silence.
     rows = read_csv(os.path.join(a.out_dir, "plant", "commands.csv"))
@@ -261,6 +275,22 @@ def main():
     h = health.findall(out_a2)
     check("degraded" in h and h[-1:] == ["full"],
           "A restarted: health degraded (its sensor interface down), full again at the end")
+
+    # The pair's second path: each instance that ran to the end verified its peer's states on
+    # the sensor bus, none failed its MAC or was replayed.
+    for name, out in (("B", out_b), ("A restarted", out_a2)):
+        r = {k: int(v) for k, v in re.findall(r"^redundancy\.(peer_\w+|sensor_tx_failures) (\d+)$",
+                                              out, re.M)}
+        print("%s: second path: %s" % (name, ", ".join(
+            "%s %d" % (k, r[k]) for k in ("peer_frames", "peer_frames_via_sensor",
+                                          "peer_via_sensor_authentic",
+                                          "peer_via_sensor_mac_mismatch",
+                                          "peer_via_sensor_replayed", "sensor_tx_failures")
+            if k in r)))
+        check(r.get("peer_frames_via_sensor", 0) > 0 and r.get("peer_via_sensor_authentic", 0) > 0,
+              "%s took its peer's states from the sensor bus" % name)
+        check(r.get("peer_via_sensor_mac_mismatch", 1) + r.get("peer_via_sensor_replayed", 1) == 0,
+              "%s: no peer state on the sensor bus failed its MAC or was replayed" % name)
 
     # The pair's own frames, verified (issue 13: the datum a standby takes is authenticated).
     for name, out in (("A", out_a), ("B", out_b), ("A restarted", out_a2)):

@@ -49,8 +49,10 @@ while :; do
     # degraded and B, with every reference, takes over. B's control interface is its own too,
     # vcan3, joined to vcan1 by can-gw both ways; 10 s after A's sensor interface is back, B
     # (active) loses the route vcan1 -> vcan3 for 20 s (deaf: its frames still go out) and A
-    # takes over; 10 s later, for 20 s, that route drops A's state (DpRedundancyA 0x18A and its
-    # authenticator 0x58A: a filter or key fault) while A's commands still reach B.
+    # takes over; 10 s later, for 20 s, that route and A's sensor interface's drop A's state
+    # (DpRedundancyA 0x18A and its authenticator 0x58A: a key fault) while A's commands still
+    # reach B; 10 s later, for 20 s, the control bus route alone drops it (the sensor bus, the
+    # pair's second path, still brings it).
     --pair) pair=1; shift ;;
     *) break ;;
   esac
@@ -224,15 +226,32 @@ if [ "$pair" = 1 ]; then
   cangw -A -s vcan1 -d vcan3 -e || fail "cangw -A vcan1 -> vcan3"
   echo "guest: dpfw B hears the control bus again after 20 s"
   sleep "$(wall 10)"
-  # Inverted filter: passes the frames whose identifier's low 10 bits are not 0x18A.
-  cangw -D -s vcan1 -d vcan3 -e && cangw -A -s vcan1 -d vcan3 -e -f 18A~3FF ||
-    fail "cangw vcan1 -> vcan3 without A's state"
+  # The route SRC -> DST without A's state (DpRedundancyA 0x18A and its authenticator 0x58A;
+  # the inverted filter passes the frames whose identifier's low 10 bits are not 0x18A), and
+  # back to everything.
+  drop_a_state() {
+    cangw -D -s "$1" -d "$2" -e && cangw -A -s "$1" -d "$2" -e -f 18A~3FF ||
+      fail "cangw $1 -> $2 without A's state"
+  }
+  pass_a_state() {
+    cangw -D -s "$1" -d "$2" -e -f 18A~3FF && cangw -A -s "$1" -d "$2" -e ||
+      fail "cangw $1 -> $2 restored"
+  }
+  # On both paths of A's state (a key fault): the control bus route to B, and A's sensor
+  # interface.
+  drop_a_state vcan1 vcan3 && drop_a_state vcan2 vcan0
   echo "guest: dpfw B does not receive A's state 213 s after the engage"
   sleep "$(wall 20)"
-  cangw -D -s vcan1 -d vcan3 -e -f 18A~3FF && cangw -A -s vcan1 -d vcan3 -e ||
-    fail "cangw vcan1 -> vcan3 restored"
+  pass_a_state vcan1 vcan3 && pass_a_state vcan2 vcan0
   echo "guest: dpfw B receives A's state again after 20 s"
-  hold_s=$((hold_s - 233))
+  sleep "$(wall 10)"
+  # On the control bus route alone: the sensor bus (the pair's second path) still brings it.
+  drop_a_state vcan1 vcan3
+  echo "guest: dpfw B receives A's state on the sensor bus alone 243 s after the engage"
+  sleep "$(wall 20)"
+  pass_a_state vcan1 vcan3
+  echo "guest: dpfw B receives A's state on both buses again after 20 s"
+  hold_s=$((hold_s - 263))
 fi
 sleep "$(wall "$hold_s")"
 "$dpctl" --key-dir "$keys" --if vcan1 --time-scale "$k" --timeout-s 10 status >"$log/status.out" 2>&1

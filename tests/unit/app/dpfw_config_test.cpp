@@ -158,6 +158,11 @@ TEST(DpfwConfigTest, RedundancyInstanceIsASiteChoice) {
   EXPECT_FALSE(c.node.redundancy.enabled);
   EXPECT_EQ(c.node.redundancy.peer_timeout_ns, 400 * kNsPerMs);
   EXPECT_EQ(c.node.redundancy.listen_ns, 1 * kNsPerS);
+  EXPECT_TRUE(c.node.redundancy.state_on_sensor_bus);  // the second path, by default
+  ASSERT_EQ(parse(R"({"redundancy_state_on_sensor_bus": false})", c, e), Status::kOk) << e.data();
+  EXPECT_FALSE(c.node.redundancy.state_on_sensor_bus);
+  EXPECT_EQ(parse(R"({"redundancy_state_on_sensor_bus": 1})", c, e), Status::kInvalidArgument);
+  EXPECT_NE(std::strstr(e.data(), "redundancy_state_on_sensor_bus"), nullptr) << e.data();
   ASSERT_EQ(parse(R"({"redundancy_instance": {"value": "B", "source": "bridge B"}})", c, e),
             Status::kOk)
       << e.data();

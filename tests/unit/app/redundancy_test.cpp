@@ -28,6 +28,10 @@ struct Pair {
   std::array<TimeNs, 2> bus_heard{-1, -1};     ///< when i last received a frame
   /// true: drives i heard fell silent with the peer (DpNode's drives_cut_with_peer)
   std::array<bool, 2> cut{false, false};
+  /// The second path (the sensor bus): i's states reach the other there too.
+  std::array<bool, 2> second_path{false, false};
+  std::array<bool, 2> sensor_link{true, true};   ///< false: i's states lost on the sensor bus
+  std::array<Slot<PeerState>, 2> seen_sensor{};  ///< seen_sensor[i]: what i received there
   TimeNs now{0};
   int both_commanding_cycles{0};
 
@@ -50,7 +54,8 @@ struct Pair {
       if (!deaf[i]) {
         bus_heard[i] = now;  // the drives' feedback reaches it
       }
-      sent[i].role = arb[i].step(now, seen[i], health[i], command_seen[i], bus_heard[i], cut[i]);
+      sent[i].role = arb[i].step(now, seen[i], health[i], command_seen[i], bus_heard[i], cut[i],
+                                 second_path[i] ? &seen_sensor[i] : nullptr);
       sent[i].health = health[i];
       did_send[i] = true;
     }
@@ -61,6 +66,9 @@ struct Pair {
     for (std::size_t i = 0U; i < 2U; ++i) {
       if (did_send[i] && link[i] && !state_lost[i]) {
         seen[1U - i].set(sent[i], now);
+      }
+      if (did_send[i] && sensor_link[i] && !state_lost[i]) {
+        seen_sensor[1U - i].set(sent[i], now);
       }
       if (did_send[i] && link[i] && sent[i].role == RedundancyRole::kActive) {
         command_seen[1U - i] = now;  // the active one's commands, verified by the other
@@ -287,6 +295,48 @@ TEST(Redundancy, ACutBusLeavesTheActiveOneCommandingItsSide) {
   q.link = {false, false};
   q.run_s(30.0);
   EXPECT_GT(q.both_commanding_cycles, 0);
+}
+
+TEST(Redundancy, APeerHeardOnTheSecondPathIsThereThoughTheControlBusIsCut) {
+  Pair p;
+  p.second_path = {true, true};
+  p.run_s(5.0);
+  ASSERT_EQ(p.role(0), RedundancyRole::kActive);
+  // The control bus cut between the two, no drive's evidence needed (DpNode's cut flag off):
+  // each still hears the other's state on the sensor bus.
+  p.link = {false, false};
+  p.run_s(30.0);
+  EXPECT_EQ(p.both_commanding_cycles, 0);
+  EXPECT_EQ(p.role(0), RedundancyRole::kActive);
+  EXPECT_EQ(p.role(1), RedundancyRole::kStandby);
+  EXPECT_TRUE(p.arb[1].peer_alive());
+  EXPECT_EQ(p.arb[1].counters().claims.value() + p.arb[1].counters().takeovers.value(), 0U);
+  // Silent on both paths: gone, B takes over within 1 s.
+  p.running[0] = false;
+  p.run_s(1.0);
+  EXPECT_EQ(p.role(1), RedundancyRole::kActive);
+}
+
+TEST(Redundancy, AYieldedPeerHeardOnTheSecondPathAloneLeavesTheDrivesToThisOne) {
+  Pair p;
+  p.second_path = {true, true};
+  p.run_s(5.0);
+  ASSERT_EQ(p.role(0), RedundancyRole::kActive);
+  // The cut leaves A with the panel alone: A yields after 2 periods; B, which hears A's state
+  // only on the sensor bus, claims although A would lead (equal health): A's commands reach
+  // none of B's drives. Without the second path B waited for its peer timeout (0.4 s).
+  p.link = {false, false};
+  p.deaf[0] = true;
+  p.run_s(0.3);
+  EXPECT_EQ(p.role(0), RedundancyRole::kStandby);
+  p.run_s(0.1);
+  EXPECT_EQ(p.role(1), RedundancyRole::kActive);
+  EXPECT_EQ(p.both_commanding_cycles, 0);
+  // A, deaf, claims nothing while it would lead: no drive hears it.
+  p.run_s(5.0);
+  EXPECT_EQ(p.role(0), RedundancyRole::kStandby);
+  EXPECT_GT(p.arb[0].counters().deaf_waits.value(), 0U);
+  EXPECT_EQ(p.both_commanding_cycles, 0);
 }
 
 TEST(Redundancy, AnActiveOneThatHearsNeitherADriveNorThePeerYieldsWhileAble) {

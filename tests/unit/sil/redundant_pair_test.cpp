@@ -61,6 +61,8 @@ struct Case {
   /// The panel is cut off from the one that commands for this long (s; 0: never without a
   /// DpStatus, takeovers included): a split that puts them on two sides.
   double panel_cut_s{0.0};
+  /// The pair's states on the sensor bus too (the second path, the firmware default).
+  bool second_path{true};
 };
 
 void PrintTo(const Case& c, std::ostream* os) {
@@ -104,6 +106,17 @@ faults::Fault bus_off(std::uint8_t i, faults::UnitKind bus, double start, double
   return f;
 }
 
+// A drive's feedback stops (its CAN node died; the unit still follows the commands it gets).
+faults::Fault feedback_lost(const std::string& thruster_id, double start) {
+  faults::Fault f;
+  f.unit.kind = faults::UnitKind::kThruster;
+  f.unit.thruster_id = thruster_id;
+  f.kind = faults::FaultKind::kFeedbackLost;
+  f.start_s = start;
+  f.label = "feedback_lost " + thruster_id;
+  return f;
+}
+
 struct Outcome {
   RunRecord rec;
   RunInfo info;
@@ -115,6 +128,7 @@ Outcome run_case(const Case& c) {
   SilScenario sc = std::move(loaded).value();
   EXPECT_TRUE(sc.redundant_pair);
   sc.controller_events = c.events;
+  sc.pair_state_on_sensor_bus = c.second_path;
   sc.faults.faults.insert(sc.faults.faults.end(), c.faults.begin(), c.faults.end());
   if (c.heading_rad != 0.0) {
     sc.start[2] = c.heading_rad;
@@ -430,11 +444,13 @@ INSTANTIATE_TEST_SUITE_P(
              {split(1U, 300.0, 60.0, 0U)},
              0,
              0,
-             {"A standby_controller_lost", "B control_bus_down"},
+             {"B control_bus_down", "A standby_controller_lost"},
              {"standby_controller_lost (controller B)"}},
         // B and every drive on the far side: A hears the panel alone. It yields after 2
-        // periods without a drive or the peer, B takes over (break before make). The panel is
-        // cut from the one that commands: no alert, its DpStatus missing (noted on issue 13).
+        // periods without a drive or the peer, B takes over (break before make): it hears A's
+        // state on the sensor bus alone, so A, though it would lead, commands no drive of B's. The
+        // panel is cut from the one that commands: no alert, its DpStatus missing (noted on issue
+        // 13).
         Case{"control_bus_split_drives_with_standby",
              {split(1U, 300.0, 60.0, 0b1111111U)},
              1,
@@ -447,7 +463,34 @@ INSTANTIATE_TEST_SUITE_P(
              0.0,
              false,
              {},
-             60.0}),
+             60.0},
+        // The standby restarted during the cut (killed 10 s into it, back 5 s later): a fresh
+        // process that never heard the peer on the control bus hears it on the sensor bus,
+        // active, and follows it. With the control bus alone it claimed when its listen window
+        // ended: 437 steps of both commanding, each its own side (dp-sim,
+        // redundancy/pair_control_bus_split_standby_restarted.toml, state_on_sensor_bus false).
+        Case{"control_bus_split_standby_restarted",
+             {split(1U, 300.0, 60.0, 0b1001100U), kill(1U, 310.0, 5.0)},
+             0,
+             0,
+             {"A control_bus_split", "B control_bus_split", "B control_bus_split"},
+             {"control_bus_split"}},
+        // The active one dies in the same cycle as three drives' CAN nodes (one supply): with
+        // the control bus alone that is the pattern of a cut, and nothing took over. Silent on
+        // the sensor bus too, it is gone: B takes over and commands all seven.
+        Case{"active_dies_with_drives_nodes",
+             {kill(0U, 300.0)},
+             1,
+             1,
+             {"B controller_takeover", "B thruster_feedback_lost", "B thruster_feedback_lost",
+              "B thruster_feedback_lost", "B consequence"},
+             {"controller_takeover (controller A)", "thruster_feedback_lost (thruster 3)",
+              "thruster_feedback_lost (thruster 4)", "thruster_feedback_lost (thruster 7)",
+              "consequence"},
+             0.0,
+             false,
+             {feedback_lost("stern_tunnel_1", 300.0), feedback_lost("stern_tunnel_2", 300.0),
+              feedback_lost("main_starboard", 300.0)}}),
     [](const ::testing::TestParamInfo<Case>& i) {
       std::string n = i.param.name;
       std::replace(n.begin(), n.end(), '.', '_');

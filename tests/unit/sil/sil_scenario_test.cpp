@@ -320,4 +320,30 @@ TEST_F(BadScenarioTest, AControlBusSplitNamesItsDrivesByThePlantsIds) {
                  "redundancy.event[0].far_thrusters", "only for kind \"control_bus_split\"");
 }
 
+TEST_F(BadScenarioTest, ThePairsSecondPathIsTheFirmwareDefaultUnlessTurnedOff) {
+  auto with = [&](const std::string& from, const std::string& to) {
+    return copy_of("redundancy/pair_control_bus_split_standby.toml",
+                   "../paper/environment/condition2.toml", from, to);
+  };
+  auto r = load_sil_scenario(with("", ""));
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  EXPECT_TRUE(r.value().pair_state_on_sensor_bus);
+  auto off = load_sil_scenario(with("pair = true", "pair = true\nstate_on_sensor_bus = false"));
+  ASSERT_TRUE(off.ok()) << off.error().message();
+  EXPECT_FALSE(off.value().pair_state_on_sensor_bus);
+  expect_refused(with("pair = true", "pair = true\nstate_on_sensor_bus = 1"),
+                 "redundancy.state_on_sensor_bus", "true or false");
+  // The two files that measure what the second path settles (firmware/app/README.md).
+  auto restarted =
+      load_sil_scenario(kDir + "/redundancy/pair_control_bus_split_standby_restarted.toml");
+  ASSERT_TRUE(restarted.ok()) << restarted.error().message();
+  ASSERT_EQ(restarted.value().controller_events.size(), 2U);
+  EXPECT_EQ(restarted.value().controller_events[1].kind, SilScenario::ControllerEvent::Kind::kKill);
+  EXPECT_EQ(restarted.value().controller_events[1].duration_s, 5.0);
+  auto dies = load_sil_scenario(kDir + "/redundancy/pair_active_dies_with_drives_nodes.toml");
+  ASSERT_TRUE(dies.ok()) << dies.error().message();
+  ASSERT_EQ(dies.value().controller_events.size(), 1U);
+  EXPECT_EQ(dies.value().faults.faults.size(), 3U);
+}
+
 }  // namespace dp::sil
