@@ -12,9 +12,10 @@
 //              listen_ns, B one peer timeout later, so two that start together do not both
 //              claim).
 //   standby    takes over (-> active) when the peer has been silent for the peer timeout (no
-//              state and no verified command of it heard), or is not active (it yielded) and
-//              this instance is the one to command: healthier than the peer, or A when both
-//              are equally healthy.
+//              state on either bus and no verified command of it heard), or is not active (it
+//              yielded) and this instance is the one to command: healthier than the peer, or A
+//              when both are equally healthy, or the peer heard on the sensor bus alone (its
+//              commands reach none of this one's drives).
 //   active     yields (-> standby) to an active peer when both are active (a partition healed)
 //              and the peer is healthier, or equally healthy and A; yields to a standby that
 //              has been healthier than this instance for 3 cycles (this one lost its own
@@ -23,8 +24,9 @@
 //              drive), or when it has heard neither a drive nor the peer for 2
 //              periods (a split left it with the panel alone). Break before make: the peer claims
 //              only after it has seen this one yield, so both never command at once.
-//   An instance that is unable (it could not hold the ship: no estimate, no drive heard)
-//   never claims or takes over: it waits, listening or standby, until it is able.
+//   An instance that is unable (it could not hold the ship: no estimate, no drive heard), or
+//   deaf (no drive heard for 2 periods), never claims or takes over: it waits, listening or
+//   standby, until it is able and hears a drive.
 //
 // Partitions (2026-12-24): an instance that does not receive its peer's state while the
 // peer's verified thruster commands reach it knows that the peer commands; it does not claim
@@ -33,8 +35,10 @@
 // nothing, and an active one in that state yields. A control bus cut into two segments
 // (2026-12-25): the peer falls silent in the same cycles as the drives on its side, while this
 // instance's side still talks; the peer is there and commands those drives, so this instance
-// claims nothing (before, each commanded its side). The price: a peer that dies in the same
-// 0.2 s as drives' nodes is taken for a split, and nothing takes over from it.
+// claims nothing (before, each commanded its side). The second path (2026-12-25): each state goes
+// on the sensor bus too, so the peer is heard there through a cut (a standby restarted during
+// one follows it), and a peer silent on both buses is gone even when drives' nodes went with it
+// (with the control bus alone that was taken for a split, and nothing took over).
 //
 // Health is a level (RedundancyHealth: unable, degraded, full), so a standby with every
 // reference takes over from an active one in dead reckoning on its own sensor bus fault, while
