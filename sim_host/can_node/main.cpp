@@ -51,6 +51,10 @@ struct Options {
   std::string scenario;
   std::string sensor_if;
   std::string control_if;
+  /// --control-far-if / --far-thrusters: the control bus as two segments (a cut between drives,
+  /// HIL; issue 13): the drives named sit on the far segment's interface.
+  std::string control_far_if;
+  std::vector<std::string> far_thrusters;
   double time_scale{1.0};
   std::optional<double> duration_s;
   std::string log_dir;
@@ -68,6 +72,7 @@ const char* kUsage =
     "                     [--duration-s S] [--log-dir DIR] [--record-bus]\n"
     "                     [--command-timeout-s T] [--dropout SENSOR:INDEX:START_S:END_S[,...]]\n"
     "                     [--gnss-rate-hz HZ] [--faults TIMELINE.toml] [--vessel DIR]\n"
+    "                     [--control-far-if IF --far-thrusters ID[,ID...]]\n"
     "                     [--key-dir DIR]\n"
     "  --key-dir: where dpfw.key is (default /etc/dpfw/keys): the drives verify dpfw's commands.\n"
     "  --vessel: the vessel package whose sensors.json gives the source addresses the plant\n"
@@ -150,6 +155,10 @@ Options parse(int argc, char** argv, int& exit_status) {
   app.add_option("SCENARIO", o.scenario, "scenario TOML")->required();
   app.add_option("--sensor-if", o.sensor_if, "sensor bus interface")->required();
   app.add_option("--control-if", o.control_if, "control bus interface")->required();
+  app.add_option("--control-far-if", o.control_far_if,
+                 "the control bus's far segment (the drives of --far-thrusters)");
+  app.add_option("--far-thrusters", o.far_thrusters, "plant thruster ids on the far segment")
+      ->delimiter(',');
   app.add_option("--time-scale", o.time_scale, "clock factor K (default 1)")
       ->check(dp::cli::number(
           [](double v) { return v >= ScaledClock::kMinFactor && v <= ScaledClock::kMaxFactor; },
@@ -201,6 +210,13 @@ Options parse(int argc, char** argv, int& exit_status) {
   if (o.record_bus && o.log_dir.empty()) {
     throw std::invalid_argument("--record-bus: needs --log-dir");
   }
+  if (o.control_far_if.empty() != o.far_thrusters.empty()) {
+    throw std::invalid_argument("--control-far-if and --far-thrusters: both or neither");
+  }
+  if (!o.control_far_if.empty() &&
+      (o.control_far_if == o.control_if || o.control_far_if == o.sensor_if)) {
+    throw std::invalid_argument("--control-far-if: an interface of its own");
+  }
   return o;
 }
 
@@ -225,6 +241,8 @@ void print_counters(const dp::sim::PlantNode& node) {
             << "  sensor_frames_sent " << c.sensor_frames_sent.value() << "\n"
             << "  control_frames_sent " << c.control_frames_sent.value() << "\n"
             << "  send_failures " << c.send_failures.value() << "\n"
+            << "  far_rx_frames " << c.far_rx_frames.value() << "\n"
+            << "  other_segment_commands " << c.other_segment_commands.value() << "\n"
             << "  na_frames " << c.na_frames.value() << "\n"
             << "  encode_failures " << c.encode_failures.value() << "\n"
             << "  sensor_rx_ignored " << c.sensor_rx_ignored.value() << "\n"
@@ -356,6 +374,24 @@ int run(const Options& o) {
     throw std::invalid_argument(e);
   }
   dp::sim::PlantNode node(plant, cfg, sensor_bus, control_bus);
+  dp::hal::SocketCanBus control_far_bus;
+  if (!o.control_far_if.empty()) {
+    std::uint32_t mask = 0U;
+    for (const std::string& id : o.far_thrusters) {
+      std::size_t k = 0U;
+      while (k < plant.thruster_count() && plant.thruster(k).spec().id != id) {
+        ++k;
+      }
+      if (k == plant.thruster_count()) {
+        throw std::invalid_argument("--far-thrusters: the plant has no thruster \"" + id + "\"");
+      }
+      mask |= 1U << k;
+    }
+    open_bus(control_far_bus, o.control_far_if, "--control-far-if", *clock);
+    node.set_far_segment(&control_far_bus, mask);
+    std::cout << "dp-plant-node: " << o.far_thrusters.size() << " drive(s) on the far segment "
+              << o.control_far_if << "\n";
+  }
   if (!timeline.empty()) {
     node.set_faults(timeline);
     std::cout << "dp-plant-node: " << timeline.faults.size() << " fault(s) from "

@@ -254,6 +254,9 @@ void PlantNode::advance_to(TimeNs now_ns) {
   last_ns_ = now_ns;
   (void)sensor_bus_.flush(now_ns);
   (void)control_bus_.flush(now_ns);
+  if (far_bus_ != nullptr) {
+    (void)far_bus_->flush(now_ns);
+  }
 }
 
 void PlantNode::receive_all(TimeNs now_ns) {
@@ -275,9 +278,21 @@ void PlantNode::receive_all(TimeNs now_ns) {
   }
   // Thruster commands act only with their verified authenticator (issue 16).
   const TimeNs fresh_ns = security::freshness_time(cfg_.freshness_clock, now_ns);
-  while (control_bus_.receive(rx) == Status::kOk) {
+  receive_control(control_bus_, false, fresh_ns);
+  if (far_bus_ != nullptr) {
+    receive_control(*far_bus_, true, fresh_ns);
+  }
+  auth_.poll(now_ns);
+}
+
+void PlantNode::receive_control(hal::CanBus& bus, bool far, TimeNs fresh_ns) {
+  hal::CanRxFrame rx{};
+  while (bus.receive(rx) == Status::kOk) {
     counters_.control_rx_frames.increment();
-    if (observer_) {
+    if (far) {
+      counters_.far_rx_frames.increment();
+    }
+    if (observer_ && !far) {
       observer_(Bus::kControl, rx.frame, rx.timestamp_ns, false);
     }
     if (rx.after_overflow) {  // the drives' receive queue overflowed: a gap of unknown length
@@ -285,11 +300,42 @@ void PlantNode::receive_all(TimeNs now_ns) {
         d.rx.resync();
       }
     }
+    // A drive's command stream (the command and its authenticator) from its own segment only.
+    const std::uint32_t id = rx.frame.id & ~protocol::kIdAuthOffset;
+    if (!rx.frame.extended && id >= protocol::kIdThrusterCommandBase &&
+        id < protocol::kIdThrusterCommandBase + dp::kMaxThrusters) {
+      const std::uint32_t k = id - protocol::kIdThrusterCommandBase;
+      if (((far_mask_ >> k) & 1U) != (far ? 1U : 0U)) {
+        counters_.other_segment_commands.increment();
+        continue;
+      }
+    } else if (far) {
+      continue;  // the rest comes on the near segment too (or concerns no drive): counted above
+    }
     if (auth_.admit(rx, fresh_ns)) {
       handle_control_frame(rx);  // held or rejected ones are counted by the verifier
     }
   }
-  auth_.poll(now_ns);
+}
+
+bool PlantNode::send_control(std::size_t k, const hal::CanFrame& frame, TimeNs now_ns) {
+  if (((far_mask_ >> k) & 1U) == 0U || far_bus_ == nullptr) {
+    return send(Bus::kControl, frame, now_ns);
+  }
+  Status st = far_bus_->send(frame, now_ns + cfg_.tx_deadline_ns);
+  if (st == Status::kCapacityExceeded) {
+    (void)far_bus_->flush(now_ns);
+    st = far_bus_->send(frame, now_ns + cfg_.tx_deadline_ns);
+  }
+  if (st != Status::kOk) {
+    counters_.send_failures.increment();
+    return false;
+  }
+  counters_.control_frames_sent.increment();
+  if (observer_) {
+    observer_(Bus::kControl, frame, now_ns, true);
+  }
+  return true;
 }
 
 void PlantNode::handle_control_frame(const hal::CanRxFrame& rx) {
@@ -794,7 +840,7 @@ void PlantNode::publish_drives(TimeNs now_ns) {
         f.extended = false;
         f.dlc = m->dlc;
         f.data = p;
-        send(Bus::kControl, f, now_ns);
+        send_control(k, f, now_ns);
       }
     }
     if (heartbeat_due) {
@@ -804,7 +850,7 @@ void PlantNode::publish_drives(TimeNs now_ns) {
       hb.extended = false;
       hb.dlc = 1U;
       hb.data[0] = faulted ? kNodeStopped : kNodeOperational;
-      send(Bus::kControl, hb, now_ns);
+      send_control(k, hb, now_ns);
     }
   }
 }

@@ -138,7 +138,12 @@ struct PlantNodeCounters {
   EventCounter commands_accepted;
   EventCounter command_timeouts;     ///< drive transitions into "no usable command"
   EventCounter feedback_suppressed;  ///< feedback not sent (plant feedback-loss fault)
-  EventCounter plant_errors;         ///< plant.step() failures (the plant then stays stopped)
+  /// A control bus of two segments (set_far_segment): frames received on the far segment's
+  /// interface, and frames of a drive's command stream received on the other segment's (the
+  /// same frame comes on both while can-gw joins them: each drive takes its own segment's).
+  EventCounter far_rx_frames;
+  EventCounter other_segment_commands;
+  EventCounter plant_errors;  ///< plant.step() failures (the plant then stays stopped)
 };
 
 /// One drive as seen from outside.
@@ -202,6 +207,17 @@ class PlantNode {
 
   void set_frame_observer(FrameObserver observer) { observer_ = std::move(observer); }
 
+  /// The control bus as two segments (HIL, a cut between drives; issue 13): the drives of
+  /// `far_mask` (thruster indices) sit on `far_bus`, the others on the control bus. Each drive
+  /// sends its feedback and heartbeat on its segment and takes its commands from there only.
+  /// What this node sends on the far segment is observed as control bus frames; what it
+  /// receives there is not (joined, the near segment has it too). Call before the first
+  /// advance_to(); nullptr: one segment.
+  void set_far_segment(hal::CanBus* far_bus, std::uint32_t far_mask) noexcept {
+    far_bus_ = far_bus;
+    far_mask_ = far_bus != nullptr ? far_mask : 0U;
+  }
+
   [[nodiscard]] const PlantNodeCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const PlantNodeConfig& config() const noexcept { return cfg_; }
   [[nodiscard]] std::size_t thruster_count() const noexcept { return drives_.size(); }
@@ -261,6 +277,10 @@ class PlantNode {
   void note_encode(bool ok_all, bool available);
   void publish_drives(TimeNs now_ns);
   bool send(protocol::Bus bus, const hal::CanFrame& frame, TimeNs now_ns);
+  /// On the control bus segment of drive k (the far one for a drive of far_mask_).
+  bool send_control(std::size_t k, const hal::CanFrame& frame, TimeNs now_ns);
+  /// Drains one control bus segment (far: the far one). O(frames).
+  void receive_control(hal::CanBus& bus, bool far, TimeNs fresh_ns);
   /// GNSS receiver i's own frame: on the bus now, or, while a latency fault delays the
   /// receiver (or frames it delayed are still waiting), queued for later, in order.
   bool send_gnss(std::size_t i, const hal::CanFrame& f, TimeNs now_ns, double t_s);
@@ -276,6 +296,8 @@ class PlantNode {
   PlantNodeConfig cfg_;
   hal::CanBus& sensor_bus_;
   hal::CanBus& control_bus_;
+  hal::CanBus* far_bus_{nullptr};  ///< set_far_segment
+  std::uint32_t far_mask_{0U};
   const protocol::MessageSpec* position_{nullptr};
   const protocol::MessageSpec* heading_{nullptr};
   const protocol::MessageSpec* rate_{nullptr};

@@ -13,7 +13,9 @@ vcan3 lost the route from vcan1; its frames still went out), and 10 s after that
 did not receive A's state (DpRedundancyA and its authenticator filtered out, on the control bus
 route and on A's sensor interface's) while A's commands still reached it: the partitions that
 made both command before 2026-12-24; 10 s later, for 20 s, A's state was filtered out on the
-control bus route alone (the sensor bus, the pair's second path, still carried it).
+control bus route alone (the sensor bus, the pair's second path, still carried it); 10 s later,
+for 20 s, the control bus was cut in two (vcan1: A, the panel and four drives; vcan3 and vcan4:
+B and the stern tunnels and the starboard main, dp-plant-node --control-far-if vcan4).
 Asserted (exit 1 on a failure) from the plant's recording of
 the control bus (plant/bus.log), the drives' command log (plant/commands.csv), the plant's truth
 and the dpfw logs:
@@ -29,6 +31,8 @@ and the dpfw logs:
   B is never active again;
   B, not receiving A's state, reports itself degraded (Health 1) and claims nothing; receiving
   it on the sensor bus alone, B stays in full health (Health 2), with no alert;
+- the cut: the far side's drives accept no command during it, the near side's throughout; A
+  (restarted) and B raise control_bus_split, the panel's bus sees it once; B stays the standby;
 - the second path: B and the restarted A took their peer's states from the sensor bus
   (redundancy.peer_frames_via_sensor, peer_via_sensor_authentic > 0), none failed its MAC or
   was replayed;
@@ -60,6 +64,8 @@ import re
 import sys
 
 import numpy as np
+
+FAR_DRIVES = (2, 3, 6)  # on vcan4 (closed_loop_guest.sh --pair): the far side of the cut
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 from closed_loop_lib import alarm_names, check, engaged_run, finish, read_csv, setpoint_errors
@@ -237,6 +243,18 @@ def main():
         check(worst <= MAX_STEP_RATIO, "bumpless: drive step <= %.0f %%" % (100 * MAX_STEP_RATIO))
         check(wait <= MAX_TAKEOVER_S + 0.3, "the drives accept the new active one's commands")
 
+    # The control bus cut in two (273 s to 293 s after the engage): A keeps its four drives,
+    # the far three (stern tunnels 1, 2 = 2, 3; main starboard = 6) get no command, and B, the
+    # standby on their side, commands none (the roles below: it never becomes active again).
+    cut0, cut1 = t_engage + 274.5, t_engage + 292.5  # the guest's sleeps run ~0.8 s behind
+    in_cut = {k: sum(1 for t, _ in seq if cut0 <= t <= cut1) for k, seq in sorted(by_unit.items())}
+    print("the cut: accepted commands per drive from 274.5 s to 292.5 s after the engage: %s" %
+          ", ".join("%d: %d" % kv for kv in in_cut.items()))
+    check(all(in_cut.get(k, 0) == 0 for k in FAR_DRIVES),
+          "the cut: the far side's drives get no command (they ramp to zero)")
+    check(all(n >= 150 for k, n in in_cut.items() if k not in FAR_DRIVES),
+          "the cut: A commands its side's drives throughout")
+
     # One fault, one alert: DpAlertEvent changes (Repeat 0) into ActiveUnacknowledged (State 1).
     raised = []
     for t, i, d in after:
@@ -251,10 +269,13 @@ def main():
                                      "controller_takeover (controller B)", "sensor_bus_down",
                                      "controller_takeover (controller A)",
                                      "controller_takeover (controller B)",
-                                     "standby_controller_degraded"],
+                                     "standby_controller_degraded", "control_bus_split"],
           "one alert per fault: a takeover naming the failed instance for each, A's own "
           "sensor_bus_down before its handover, standby_controller_degraded for B without A's "
-          "state, nothing else")
+          "state, control_bus_split for the cut, nothing else")
+    for name, out in (("A restarted", log_text(a.out_dir, "dpfw_a2")),
+                      ("B", log_text(a.out_dir, "dpfw_b"))):
+        check("alert raised control_bus_split" in out, "%s raised control_bus_split" % name)
 
     # The roles as the instances logged them.
     out_a, out_b, out_a2 = (log_text(a.out_dir, n) for n in ("dpfw", "dpfw_b", "dpfw_a2"))

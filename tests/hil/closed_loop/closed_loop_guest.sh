@@ -52,7 +52,10 @@ while :; do
     # takes over; 10 s later, for 20 s, that route and A's sensor interface's drop A's state
     # (DpRedundancyA 0x18A and its authenticator 0x58A: a key fault) while A's commands still
     # reach B; 10 s later, for 20 s, the control bus route alone drops it (the sensor bus, the
-    # pair's second path, still brings it).
+    # pair's second path, still brings it). The stern tunnels and the starboard main sit on a
+    # segment of their own, vcan4, joined to vcan1 and vcan3 by can-gw; 10 s later, for 20 s,
+    # the control bus is cut between vcan1 (A, the panel, four drives) and vcan3 + vcan4 (B, the
+    # three far drives).
     --pair) pair=1; shift ;;
     *) break ;;
   esac
@@ -90,8 +93,16 @@ wait_for() {
 
 gnss_opt=()
 [ "$gnss_hz" != file ] && gnss_opt=(--gnss-rate-hz "$gnss_hz")
+far_opt=()
+if [ "$pair" = 1 ]; then
+  # The control bus as two segments joined by can-gw: the stern tunnels and the starboard main
+  # on vcan4 (dp-plant-node writes their frames there and takes their commands from there), so
+  # that a cut between drives can be made (issue 13).
+  ip link add dev vcan4 type vcan && ip link set vcan4 up || { echo "guest: ip link add vcan4 failed"; exit 1; }
+  far_opt=(--control-far-if vcan4 --far-thrusters stern_tunnel_1,stern_tunnel_2,main_starboard)
+fi
 "$plant" "$scenario" --key-dir "$keys" --vessel "$work/vessel" --sensor-if vcan0 --control-if vcan1 --time-scale "$k" --duration-s 0 \
-  --log-dir "$log/plant" --record-bus "${gnss_opt[@]}" "${faults_opt[@]}" >"$log/plant.out" 2>&1 &
+  --log-dir "$log/plant" --record-bus "${gnss_opt[@]}" "${faults_opt[@]}" "${far_opt[@]}" >"$log/plant.out" 2>&1 &
 plant_pid=$!
 dpfw_pid=""
 pid_b=""
@@ -139,6 +150,9 @@ if [ "$pair" = 1 ]; then
   # B's own control interface: vcan3, bridged to the control bus vcan1.
   ip link add dev vcan3 type vcan && ip link set vcan3 up || fail "ip link add vcan3"
   cangw -A -s vcan1 -d vcan3 -e && cangw -A -s vcan3 -d vcan1 -e || fail "cangw vcan1 <-> vcan3"
+  # The far drives' segment vcan4, joined to both (can-gw routes one hop: no frame goes round).
+  cangw -A -s vcan1 -d vcan4 -e && cangw -A -s vcan4 -d vcan1 -e &&
+    cangw -A -s vcan3 -d vcan4 -e && cangw -A -s vcan4 -d vcan3 -e || fail "cangw vcan4 <-> vcan1, vcan3"
   start_dpfw dpfw dpfw_a "$work/site_A.json" vcan2
   pid_a=$dpfw_pid
   start_dpfw dpfw_b dpfw_b "$work/site_B.json" vcan0 vcan3
@@ -220,10 +234,10 @@ if [ "$pair" = 1 ]; then
   ip link set vcan2 up
   echo "guest: dpfw A's sensor interface up after 20 s"
   sleep "$(wall 10)"
-  cangw -D -s vcan1 -d vcan3 -e || fail "cangw -D vcan1 -> vcan3"
+  cangw -D -s vcan1 -d vcan3 -e && cangw -D -s vcan4 -d vcan3 -e || fail "cangw -D vcan1, vcan4 -> vcan3"
   echo "guest: dpfw B deaf on the control bus 183 s after the engage"
   sleep "$(wall 20)"
-  cangw -A -s vcan1 -d vcan3 -e || fail "cangw -A vcan1 -> vcan3"
+  cangw -A -s vcan1 -d vcan3 -e && cangw -A -s vcan4 -d vcan3 -e || fail "cangw -A vcan1, vcan4 -> vcan3"
   echo "guest: dpfw B hears the control bus again after 20 s"
   sleep "$(wall 10)"
   # The route SRC -> DST without A's state (DpRedundancyA 0x18A and its authenticator 0x58A;
@@ -251,7 +265,17 @@ if [ "$pair" = 1 ]; then
   sleep "$(wall 20)"
   pass_a_state vcan1 vcan3
   echo "guest: dpfw B receives A's state on both buses again after 20 s"
-  hold_s=$((hold_s - 263))
+  sleep "$(wall 10)"
+  # The control bus cut in two (a broken cable): A, the panel and four drives on vcan1; B
+  # (standby) and the far drives on vcan3 and vcan4, which stay joined. No frame crosses.
+  cangw -D -s vcan1 -d vcan3 -e && cangw -D -s vcan3 -d vcan1 -e &&
+    cangw -D -s vcan1 -d vcan4 -e && cangw -D -s vcan4 -d vcan1 -e || fail "cangw: the cut"
+  echo "guest: the control bus cut in two 273 s after the engage"
+  sleep "$(wall 20)"
+  cangw -A -s vcan1 -d vcan3 -e && cangw -A -s vcan3 -d vcan1 -e &&
+    cangw -A -s vcan1 -d vcan4 -e && cangw -A -s vcan4 -d vcan1 -e || fail "cangw: the cut healed"
+  echo "guest: the control bus whole again after 20 s"
+  hold_s=$((hold_s - 293))
 fi
 sleep "$(wall "$hold_s")"
 "$dpctl" --key-dir "$keys" --if vcan1 --time-scale "$k" --timeout-s 10 status >"$log/status.out" 2>&1

@@ -4,6 +4,8 @@
 // feedback decodable, "not available" on dropout, and the log formats.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -396,6 +398,60 @@ TEST_F(PlantNodeTest, ThrusterCommandsAreAppliedAsRatioOfRatedThrust) {
   }
   EXPECT_EQ(node->counters().command_timeouts.value(), 0U);
   EXPECT_GT(plant->truth().tau_thrusters_N.head<2>().norm(), 0.0);
+}
+
+// The control bus as two segments (HIL's cut between drives, issue 13): a drive of the far
+// segment takes its commands from there only and sends its feedback and heartbeat there; a
+// command for it on the other segment is counted, not acted on.
+TEST_F(PlantNodeTest, AFarSegmentsDriveListensAndTalksOnItsOwnSegmentOnly) {
+  const std::size_t n = plant->thruster_count();
+  ASSERT_GE(n, 2U);
+  Segment far_seg;
+  Node plant_far, fw_far;
+  ASSERT_EQ(far_seg.attach(plant_far), Status::kOk);
+  ASSERT_EQ(far_seg.attach(fw_far), Status::kOk);
+  node->set_far_segment(&plant_far, 0b10U);  // drive 1
+  auto far_tick = [&] {
+    far_seg.deliver(clock.now_ns());
+    tick();
+    far_seg.deliver(clock.now_ns());
+  };
+  for (int i = 0; i < 3; ++i) {
+    for (std::size_t k = 0; k < n; ++k) {
+      fw->command(k, true, 0.3, 0.0, clock.now_ns());  // all on the near segment
+    }
+    far_tick();
+  }
+  EXPECT_TRUE(node->drive(0).command_fresh);
+  EXPECT_FALSE(node->drive(1).command_fresh);
+  EXPECT_EQ(node->counters().other_segment_commands.value(), 3U * 2U);  // command + authenticator
+  // Drive 1's feedback and heartbeat only on the far segment.
+  const auto on_near = [&](std::uint32_t id) {
+    return std::any_of(fw->control_frames.begin(), fw->control_frames.end(),
+                       [&](const dp::hal::CanRxFrame& r) { return r.frame.id == id; });
+  };
+  EXPECT_TRUE(on_near(dp::protocol::kIdThrusterFeedbackBase + 0U));
+  EXPECT_FALSE(on_near(dp::protocol::kIdThrusterFeedbackBase + 1U));
+  EXPECT_FALSE(on_near(dp::protocol::kIdHeartbeatBase + dp::protocol::kNodeThrusterBase + 1U));
+  std::size_t far_feedback = 0U;
+  dp::hal::CanRxFrame rx;
+  while (fw_far.receive(rx) == Status::kOk) {
+    far_feedback += rx.frame.id == dp::protocol::kIdThrusterFeedbackBase + 1U ? 1U : 0U;
+  }
+  EXPECT_GT(far_feedback, 0U);
+  // Its commands on its own segment act.
+  for (int i = 0; i < 3; ++i) {
+    dp::hal::CanFrame f, auth;
+    ASSERT_EQ(fw->encoder.thruster_command(1U, {true, 0.3, 0.0}, f), Status::kOk);
+    const TimeNs deadline = clock.now_ns() + 100 * kNsPerMs;
+    ASSERT_EQ(fw->signer.sign(f, deadline, auth), Status::kOk);
+    ASSERT_EQ(fw_far.send(f, deadline), Status::kOk);
+    ASSERT_EQ(fw_far.send(auth, deadline), Status::kOk);
+    far_tick();
+  }
+  EXPECT_TRUE(node->drive(1).command_fresh);
+  EXPECT_NEAR(node->drive(1).demand_ratio, 0.3, 1e-4);
+  EXPECT_GT(node->counters().far_rx_frames.value(), 0U);
 }
 
 TEST_F(PlantNodeTest, E2eInvalidCommandsAreRejectedAndCounted) {
