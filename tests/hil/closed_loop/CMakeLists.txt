@@ -125,7 +125,7 @@ set_tests_properties(hil.closed_loop_restart PROPERTIES LABELS hil RUN_SERIAL TR
 # held.
 add_test(NAME hil.closed_loop_pair
   COMMAND "${_cl}/run_closed_loop.sh" "${PROJECT_BINARY_DIR}" "${_out}/pair"
-          --case pair --time-scale 1 --duration-s 330 --clock virtual
+          --case pair --time-scale 1 --duration-s 370 --clock virtual
   WORKING_DIRECTORY "${_out}")
 set_tests_properties(hil.closed_loop_pair PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 900)
 

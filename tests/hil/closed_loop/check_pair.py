@@ -15,7 +15,10 @@ route and on A's sensor interface's) while A's commands still reached it: the pa
 made both command before 2026-12-24; 10 s later, for 20 s, A's state was filtered out on the
 control bus route alone (the sensor bus, the pair's second path, still carried it); 10 s later,
 for 20 s, the control bus was cut in two (vcan1: A, the panel and four drives; vcan3 and vcan4:
-B and the stern tunnels and the starboard main, dp-plant-node --control-far-if vcan4).
+B and the stern tunnels and the starboard main, dp-plant-node --control-far-if vcan4); 10 s
+later A was hung for 1 s (SIGSTOP: B took over, A came back as the standby), and 14 s after
+that the same cut, for 20 s, left the active B with the far drives and the standby A with the
+panel.
 Asserted (exit 1 on a failure) from the plant's recording of
 the control bus (plant/bus.log), the drives' command log (plant/commands.csv), the plant's truth
 and the dpfw logs:
@@ -31,8 +34,10 @@ and the dpfw logs:
   B is never active again;
   B, not receiving A's state, reports itself degraded (Health 1) and claims nothing; receiving
   it on the sensor bus alone, B stays in full health (Health 2), with no alert;
-- the cut: the far side's drives accept no command during it, the near side's throughout; A
-  (restarted) and B raise control_bus_split, the panel's bus sees it once; B stays the standby;
+- the cuts: the drives cut off from the active one accept no command, its own side's
+  throughout; A (restarted) and B raise control_bus_split at each; the panel's bus sees it once
+  (the second cut's is B's, on its side); the standby claims nothing; the takeover from the hung
+  A within 1 s and bumpless;
 - the second path: B and the restarted A took their peer's states from the sensor bus
   (redundancy.peer_frames_via_sensor, peer_via_sensor_authentic > 0), none failed its MAC or
   was replayed;
@@ -204,8 +209,26 @@ def main():
                   (MAX_TAKEOVER_S, took))
             check(bool(near) and near[0][1] <= MAX_TAKEOVER_S, "takeover silence within 1 s")
             gaps += near
-            b_again = [t for t, r in roles["B"] if r == 2 and t > a_after[0]]
-            check(not b_again, "B never active again (deaf, then without A's state)")
+            b_again = [t for t, r in roles["B"] if r == 2 and a_after[0] < t < t_engage + 300.0]
+            check(not b_again, "B not active again before A's hang (deaf, then "
+                  "without A's state, then the first cut)")
+    # A hung for 1 s (303 s after the engage): B takes over within 1 s of A's last state,
+    # bumpless; A comes back as the standby.
+    a_last = [t for t, r in roles["A"] if t_engage + 298.0 <= t <= t_engage + 306.0]
+    gaps_a = np.diff(a_last) if len(a_last) > 1 else np.array([0.0])
+    a_stop = a_last[int(np.argmax(gaps_a))] if len(a_last) > 1 else t_engage + 303.0
+    b_after2 = [t for t, r in roles["B"] if r == 2 and t >= a_stop]
+    check(len(b_after2) > 0, "B active after A's hang")
+    if b_after2:
+        took = b_after2[0] - a_stop
+        near = silences([t for t, _ in cmd if a_stop - 0.5 <= t <= b_after2[0] + 1.0],
+                        a_stop - 0.5, 1)
+        print("A hung: B active %.2f s after A's last state (%.1f s after the engage); commands "
+              "silent %.2f s" % (took, a_stop - t_engage, near[0][1] if near else float("nan")))
+        check(took <= MAX_TAKEOVER_S, "takeover from hung A within %.0f s (%.2f s)" %
+              (MAX_TAKEOVER_S, took))
+        check(bool(near) and near[0][1] <= MAX_TAKEOVER_S, "takeover silence within 1 s")
+        gaps += near
     # B without A's state on both buses (213 s after the engage): degraded, standby.
     b_degraded = [t for t, r, h in health["B"] if r == 1 and h == 1 and
                   t_engage + 205.0 <= t < t_engage + 238.0]
@@ -245,15 +268,23 @@ def main():
 
     # The control bus cut in two (273 s to 293 s after the engage): A keeps its four drives,
     # the far three (stern tunnels 1, 2 = 2, 3; main starboard = 6) get no command, and B, the
-    # standby on their side, commands none (the roles below: it never becomes active again).
-    cut0, cut1 = t_engage + 274.5, t_engage + 292.5  # the guest's sleeps run ~0.8 s behind
-    in_cut = {k: sum(1 for t, _ in seq if cut0 <= t <= cut1) for k, seq in sorted(by_unit.items())}
-    print("the cut: accepted commands per drive from 274.5 s to 292.5 s after the engage: %s" %
-          ", ".join("%d: %d" % kv for kv in in_cut.items()))
-    check(all(in_cut.get(k, 0) == 0 for k in FAR_DRIVES),
-          "the cut: the far side's drives get no command (they ramp to zero)")
-    check(all(n >= 150 for k, n in in_cut.items() if k not in FAR_DRIVES),
-          "the cut: A commands its side's drives throughout")
+    # standby on their side, commands none (the roles below). The second cut (318 s to 338 s,
+    # B active): B keeps the far three, A's side gets no command, and A claims nothing.
+    for name, first, commanding in (("the cut", 273.0, "A"), ("the second cut", 318.0, "B")):
+        cut0, cut1 = t_engage + first + 1.5, t_engage + first + 19.5  # the guest runs ~0.8 s late
+        in_cut = {k: sum(1 for t, _ in seq if cut0 <= t <= cut1)
+                  for k, seq in sorted(by_unit.items())}
+        print("%s: accepted commands per drive from %.1f s to %.1f s after the engage: %s" %
+              (name, first + 1.5, first + 19.5, ", ".join("%d: %d" % kv for kv in in_cut.items())))
+        ours = [k for k in in_cut if (k in FAR_DRIVES) == (commanding == "B")]
+        others = [k for k in in_cut if k not in ours]
+        check(all(in_cut[k] == 0 for k in others),
+              "%s: the drives cut off from %s get no command (they ramp to zero)" %
+              (name, commanding))
+        check(all(in_cut[k] >= 150 for k in ours),
+              "%s: %s commands its side's drives throughout" % (name, commanding))
+        a_active = [t for t, r in roles["A"] if r == 2 and cut0 <= t <= cut1]
+        check(commanding == "A" or not a_active, "%s: A, the standby, claims nothing" % name)
 
     # One fault, one alert: DpAlertEvent changes (Repeat 0) into ActiveUnacknowledged (State 1).
     raised = []
@@ -269,13 +300,17 @@ def main():
                                      "controller_takeover (controller B)", "sensor_bus_down",
                                      "controller_takeover (controller A)",
                                      "controller_takeover (controller B)",
-                                     "standby_controller_degraded", "control_bus_split"],
+                                     "standby_controller_degraded", "control_bus_split",
+                                     "controller_takeover (controller A)"],
           "one alert per fault: a takeover naming the failed instance for each, A's own "
           "sensor_bus_down before its handover, standby_controller_degraded for B without A's "
-          "state, control_bus_split for the cut, nothing else")
+          "state, control_bus_split for the cut, the takeover from hung A, nothing else (the "
+          "second cut's alert is B's, on its side: the panel's bus has none)")
     for name, out in (("A restarted", log_text(a.out_dir, "dpfw_a2")),
                       ("B", log_text(a.out_dir, "dpfw_b"))):
-        check("alert raised control_bus_split" in out, "%s raised control_bus_split" % name)
+        n = out.count("alert raised control_bus_split")
+        print("%s: control_bus_split raised %d times" % (name, n))
+        check(n == 2, "%s raised control_bus_split at each cut" % name)
 
     # The roles as the instances logged them.
     out_a, out_b, out_a2 = (log_text(a.out_dir, n) for n in ("dpfw", "dpfw_b", "dpfw_a2"))
@@ -285,12 +320,12 @@ def main():
     check("active" in role.findall(out_a), "A active before its kill")
     check(role.findall(out_b)[:2] == ["standby", "active"], "B standby, then active (A killed)")
     check("standby" in role.findall(out_b)[2:], "B standby after its stop")
-    check(role.findall(out_b)[-2:] == ["active", "standby"],
-          "B active after the handover, standby at the end (deaf)")
+    check(role.findall(out_b)[3:] == ["active", "standby", "active"],
+          "B active after the handover, standby (deaf), active again (A hung)")
     check(role.findall(out_a2)[:2] == ["standby", "active"],
           "A restarted standby, then active (B stopped)")
-    check(role.findall(out_a2)[-2:] == ["standby", "active"],
-          "A standby after its handover, active at the end (B deaf)")
+    check(role.findall(out_a2)[-3:] == ["standby", "active", "standby"],
+          "A standby after its handover, active (B deaf), standby at the end (after its hang)")
     health = re.compile(r"health (\w+) at")
     print("health: A restarted %s" % health.findall(out_a2))
     h = health.findall(out_a2)

@@ -55,7 +55,9 @@ while :; do
     # pair's second path, still brings it). The stern tunnels and the starboard main sit on a
     # segment of their own, vcan4, joined to vcan1 and vcan3 by can-gw; 10 s later, for 20 s,
     # the control bus is cut between vcan1 (A, the panel, four drives) and vcan3 + vcan4 (B, the
-    # three far drives).
+    # three far drives); 10 s later A is hung for 1 s (B takes over, A comes back as the
+    # standby), and 14 s after that the same cut, for 20 s, leaves the active B with the far
+    # drives and the standby A with the panel.
     --pair) pair=1; shift ;;
     *) break ;;
   esac
@@ -266,16 +268,37 @@ if [ "$pair" = 1 ]; then
   pass_a_state vcan1 vcan3
   echo "guest: dpfw B receives A's state on both buses again after 20 s"
   sleep "$(wall 10)"
-  # The control bus cut in two (a broken cable): A, the panel and four drives on vcan1; B
-  # (standby) and the far drives on vcan3 and vcan4, which stay joined. No frame crosses.
-  cangw -D -s vcan1 -d vcan3 -e && cangw -D -s vcan3 -d vcan1 -e &&
-    cangw -D -s vcan1 -d vcan4 -e && cangw -D -s vcan4 -d vcan1 -e || fail "cangw: the cut"
+  # The control bus cut in two (a broken cable) between vcan1 (A, the panel, four drives) and
+  # vcan3 + vcan4 (B and the far drives, which stay joined). No frame crosses.
+  cut() {
+    cangw -D -s vcan1 -d vcan3 -e && cangw -D -s vcan3 -d vcan1 -e &&
+      cangw -D -s vcan1 -d vcan4 -e && cangw -D -s vcan4 -d vcan1 -e || fail "cangw: the cut"
+  }
+  heal() {
+    cangw -A -s vcan1 -d vcan3 -e && cangw -A -s vcan3 -d vcan1 -e &&
+      cangw -A -s vcan1 -d vcan4 -e && cangw -A -s vcan4 -d vcan1 -e || fail "cangw: the heal"
+  }
+  cut  # A active: the standby's side cut off
   echo "guest: the control bus cut in two 273 s after the engage"
   sleep "$(wall 20)"
-  cangw -A -s vcan1 -d vcan3 -e && cangw -A -s vcan3 -d vcan1 -e &&
-    cangw -A -s vcan1 -d vcan4 -e && cangw -A -s vcan4 -d vcan1 -e || fail "cangw: the cut healed"
+  heal
   echo "guest: the control bus whole again after 20 s"
-  hold_s=$((hold_s - 293))
+  sleep "$(wall 10)"
+  # B active first: A hung for 1 s (SIGSTOP; B takes over, and A comes back as the standby);
+  # then the same cut leaves the active B with the far drives, the standby A with the panel and
+  # the near ones.
+  kill -STOP "$dpfw_pid"
+  echo "guest: dpfw A hung (SIGSTOP) 303 s after the engage"
+  sleep "$(wall 1)"
+  kill -CONT "$dpfw_pid"
+  echo "guest: dpfw A continued (SIGCONT) after 1 s"
+  sleep "$(wall 14)"
+  cut
+  echo "guest: the control bus cut in two again 318 s after the engage (B active)"
+  sleep "$(wall 20)"
+  heal
+  echo "guest: the control bus whole again after 20 s"
+  hold_s=$((hold_s - 338))
 fi
 sleep "$(wall "$hold_s")"
 "$dpctl" --key-dir "$keys" --if vcan1 --time-scale "$k" --timeout-s 10 status >"$log/status.out" 2>&1
