@@ -17,8 +17,11 @@
 // - a partition of the pair's own frames (a deaf control bus receive path, a peer state that
 //   does not arrive while its commands do) never makes both command;
 // - the control bus cut into two segments (a broken cable) never makes both command: the
-//   standby that lost the peer together with drives claims nothing, an active one left
-//   with no drive yields; one alert, control_bus_split, where the drives are split;
+//   standby still hears the peer on the sensor bus (the pair's second path) or, with the
+//   control bus alone, lost it together with drives, and claims nothing; an active one left
+//   with no drive yields; one alert, control_bus_split, where the drives are split; a standby
+//   restarted during the cut follows the active one; an active one that dies with drives'
+//   nodes is taken over from (silent on both buses);
 // - an instance's own CAN controller going bus-off (the fault timeline's bus_off) is that bus
 //   down to it: the active one yields, the standby is reported lost.
 #include <gtest/gtest.h>
@@ -490,7 +493,45 @@ INSTANTIATE_TEST_SUITE_P(
              0.0,
              false,
              {feedback_lost("stern_tunnel_1", 300.0), feedback_lost("stern_tunnel_2", 300.0),
-              feedback_lost("main_starboard", 300.0)}}),
+              feedback_lost("main_starboard", 300.0)}},
+        // The control bus alone (state_on_sensor_bus false, a pair whose sensor buses are not
+        // one): the drives' pattern tells the cut, as before the second path.
+        Case{"single_path_control_bus_split_standby",
+             {split(1U, 300.0, 60.0, 0b1001100U)},
+             0,
+             0,
+             {"A control_bus_split", "B control_bus_split"},
+             {"control_bus_split"},
+             0.0,
+             false,
+             {},
+             0.0,
+             false},
+        Case{"single_path_control_bus_split_active",
+             {split(0U, 300.0, 60.0, 0b1001100U)},
+             0,
+             0,
+             {"A control_bus_split", "B control_bus_split"},
+             {},
+             0.0,
+             false,
+             {},
+             60.0,
+             false},
+        Case{"single_path_control_bus_split_drives_with_standby",
+             {split(1U, 300.0, 60.0, 0b1111111U)},
+             1,
+             1,
+             {"B controller_takeover", "A no_thruster_available", "A thruster_feedback_lost",
+              "A thruster_feedback_lost", "A thruster_feedback_lost", "A thruster_feedback_lost",
+              "A thruster_feedback_lost", "A thruster_feedback_lost", "A thruster_feedback_lost",
+              "B operator_heartbeat_lost"},
+             {},
+             0.0,
+             false,
+             {},
+             60.0,
+             false}),
     [](const ::testing::TestParamInfo<Case>& i) {
       std::string n = i.param.name;
       std::replace(n.begin(), n.end(), '.', '_');
