@@ -263,7 +263,11 @@ def main():
         print("across the silence at %.1f s: largest drive demand step %.2f %% of rating, the "
               "last drive's first accepted command %.2f s after the last one before" %
               (start, 100.0 * worst, wait))
-        check(worst <= MAX_STEP_RATIO, "bumpless: drive step <= %.0f %%" % (100 * MAX_STEP_RATIO))
+        # The drives' rate limit per period is 2 % of rating too, and the new active one's first
+        # command starts from the drives' last: a step of exactly 2 % (on the frame's 1e-4 grid)
+        # is the limit, not a bump; 1e-9 absorbs the float subtraction of two grid values.
+        check(worst <= MAX_STEP_RATIO + 1e-9,
+              "bumpless: drive step <= %.0f %%" % (100 * MAX_STEP_RATIO))
         check(wait <= MAX_TAKEOVER_S + 0.3, "the drives accept the new active one's commands")
 
     # The control bus cut in two (273 s to 293 s after the engage): A keeps its four drives,
