@@ -175,41 +175,39 @@ def main():
         print("commands silent %.2f s from %.1f s (plant time)" % (length, start))
         check(length <= MAX_TAKEOVER_S, "takeover within %.0f s (%.2f s)" % (MAX_TAKEOVER_S, length))
     check(len(gaps) == 2, "two silences of the commands (two takeovers)")
-    # The handover: B's first active state after A's sensor interface went down, and the
-    # longest silence of the commands around it.
-    b_after = [t for t, r in roles["B"] if r == 2 and t >= t_handover_fault]
-    check(len(b_after) > 0, "B active after A's sensor interface went down")
-    if b_after:
-        took = b_after[0] - t_handover_fault
-        near = silences([t for t, _ in cmd if t_handover_fault <= t <= b_after[0] + 1.0],
-                        t_handover_fault, 1)
-        print("handover: B active %.2f s after A reported its health below full; commands silent "
-              "%.2f s from %.1f s" % (took, near[0][1] if near else float("nan"),
-                                      near[0][0] if near else float("nan")))
-        check(took <= MAX_TAKEOVER_S, "handover within %.0f s (%.2f s)" % (MAX_TAKEOVER_S, took))
-        check(bool(near) and near[0][1] <= MAX_TAKEOVER_S, "handover silence within 1 s")
-        gaps += near
+    def switch(label, t_fault, to, lead_s):
+        """`to`'s first active state at or after t_fault (the fault as the bus shows it) within
+        1 s, and the longest silence of the commands around it (from t_fault - lead_s) within
+        1 s. Returns that silence (for the bumpless check) and when `to` became active."""
+        after = [t for t, r in roles[to] if r == 2 and t >= t_fault]
+        check(len(after) > 0, "%s: %s active after it" % (label, to))
+        if not after:
+            return [], None
+        took = after[0] - t_fault
+        near = silences([t for t, _ in cmd if t_fault - lead_s <= t <= after[0] + 1.0],
+                        t_fault - lead_s, 1)
+        print("%s: %s active %.2f s after it (%.1f s after the engage); commands silent %.2f s "
+              "from %.1f s" % (label, to, took, t_fault - t_engage,
+                               near[0][1] if near else float("nan"),
+                               near[0][0] if near else float("nan")))
+        check(took <= MAX_TAKEOVER_S, "%s: %s active within %.0f s (%.2f s)" %
+              (label, to, MAX_TAKEOVER_S, took))
+        check(bool(near) and near[0][1] <= MAX_TAKEOVER_S, "%s: commands silent at most 1 s" % label)
+        return near, after[0]
+
+    # The handover: B's first active state after A reported its health below full.
+    near, _ = switch("handover (A's first state below full health)", t_handover_fault, "B", 0.0)
+    gaps += near
     # B deaf on the control bus (183 s after the engage): its state still reaches the bus and
     # reports it unable; A takes over from it.
     b_unable = [t for t, r, h in health["B"] if h < 2 and t >= t_engage + 176.0]
     check(len(b_unable) > 0, "B reports its health below full (deaf control bus)")
     if b_unable:
-        t_deaf = b_unable[0]
-        a_after = [t for t, r in roles["A"] if r == 2 and t >= t_deaf]
-        check(len(a_after) > 0, "A active after B went deaf")
-        if a_after:
-            took = a_after[0] - t_deaf
-            near = silences([t for t, _ in cmd if t_deaf - 0.5 <= t <= a_after[0] + 1.0],
-                            t_deaf - 0.5, 1)
-            print("B deaf: A active %.2f s after B reported its health below full (%.1f s after "
-                  "the engage); commands silent %.2f s from %.1f s" %
-                  (took, t_deaf - t_engage, near[0][1] if near else float("nan"),
-                   near[0][0] if near else float("nan")))
-            check(took <= MAX_TAKEOVER_S, "takeover from deaf B within %.0f s (%.2f s)" %
-                  (MAX_TAKEOVER_S, took))
-            check(bool(near) and near[0][1] <= MAX_TAKEOVER_S, "takeover silence within 1 s")
-            gaps += near
-            b_again = [t for t, r in roles["B"] if r == 2 and a_after[0] < t < t_engage + 300.0]
+        near, a_active = switch("B deaf (its first state below full health)", b_unable[0], "A",
+                                0.5)
+        gaps += near
+        if a_active is not None:
+            b_again = [t for t, r in roles["B"] if r == 2 and a_active < t < t_engage + 300.0]
             check(not b_again, "B not active again before A's hang (deaf, then "
                   "without A's state, then the first cut)")
     # A hung for 1 s (303 s after the engage): B takes over within 1 s of A's last state,
@@ -217,18 +215,8 @@ def main():
     a_last = [t for t, r in roles["A"] if t_engage + 298.0 <= t <= t_engage + 306.0]
     gaps_a = np.diff(a_last) if len(a_last) > 1 else np.array([0.0])
     a_stop = a_last[int(np.argmax(gaps_a))] if len(a_last) > 1 else t_engage + 303.0
-    b_after2 = [t for t, r in roles["B"] if r == 2 and t >= a_stop]
-    check(len(b_after2) > 0, "B active after A's hang")
-    if b_after2:
-        took = b_after2[0] - a_stop
-        near = silences([t for t, _ in cmd if a_stop - 0.5 <= t <= b_after2[0] + 1.0],
-                        a_stop - 0.5, 1)
-        print("A hung: B active %.2f s after A's last state (%.1f s after the engage); commands "
-              "silent %.2f s" % (took, a_stop - t_engage, near[0][1] if near else float("nan")))
-        check(took <= MAX_TAKEOVER_S, "takeover from hung A within %.0f s (%.2f s)" %
-              (MAX_TAKEOVER_S, took))
-        check(bool(near) and near[0][1] <= MAX_TAKEOVER_S, "takeover silence within 1 s")
-        gaps += near
+    near, _ = switch("A hung (its last state)", a_stop, "B", 0.5)
+    gaps += near
     # B without A's state on both buses (213 s after the engage): degraded, standby.
     b_degraded = [t for t, r, h in health["B"] if r == 1 and h == 1 and
                   t_engage + 205.0 <= t < t_engage + 238.0]

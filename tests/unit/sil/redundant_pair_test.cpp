@@ -251,292 +251,271 @@ TEST_P(RedundantPair, OneCommandsTakeoverIsBumplessAndTheShipHolds) {
   EXPECT_EQ(panel, c.panel) << c.name << ": " << panel_list;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Sil, RedundantPair,
-    ::testing::Values(
-        Case{"fault_free", {}, 0, 0, {}, {}},
-        // SIGKILL of the active one; restarted a minute later as a fresh process: it listens,
-        // finds B active and stays the standby.
-        Case{"kill_active",
-             {kill(0U, 300.0, 60.0)},
-             1,
-             1,
-             {"B controller_takeover"},
-             {"controller_takeover (controller A)"}},
-        Case{"kill_active_for_good",
-             {kill(0U, 300.0)},
-             1,
-             1,
-             {"B controller_takeover"},
-             {"controller_takeover (controller A)"}},
-        // SIGSTOP of the active one for 3 s and 60 s: B takes over; A's first cycle after it
-        // sees its own gap, listens, and follows B (the both-active attempt).
-        Case{"hang_active_3s",
-             {hang(0U, 300.0, 3.0)},
-             1,
-             1,
-             {"B controller_takeover"},
-             {"controller_takeover (controller A)"}},
-        Case{"hang_active_60s",
-             {hang(0U, 300.0, 60.0)},
-             1,
-             1,
-             {"B controller_takeover"},
-             {"controller_takeover (controller A)"}},
-        // Shorter than the peer timeout: no takeover, no alert.
-        Case{"hang_active_0.3s", {hang(0U, 300.0, 0.3)}, 0, 0, {}, {}},
-        // The standby dies: the active one says so, once, and goes on.
-        Case{"kill_standby",
-             {kill(1U, 300.0)},
-             0,
-             0,
-             {"A standby_controller_lost"},
-             {"standby_controller_lost (controller B)"}},
-        Case{"hang_standby_3s",
-             {hang(1U, 300.0, 3.0)},
-             0,
-             0,
-             {"A standby_controller_lost"},
-             {"standby_controller_lost (controller B)"}},
-        // B starts two minutes late (A engaged meanwhile): it takes A's datum and setpoint and
-        // engages from A's state; then A dies and B holds the same setpoint.
-        Case{"late_standby_then_kill_active",
-             {kill(1U, 0.0, 120.0), kill(0U, 300.0)},
-             1,
-             1,
-             {"A standby_controller_lost", "B controller_takeover"},
-             {"standby_controller_lost (controller B)", "controller_takeover (controller A)"}},
-        // Back and forth: A hangs (B takes over), later B hangs (A, now standby, takes back).
-        Case{"hang_a_then_hang_b",
-             {hang(0U, 300.0, 3.0), hang(1U, 450.0, 3.0)},
-             2,
-             0,
-             {"B controller_takeover", "A controller_takeover"},
-             {"controller_takeover (controller A)", "controller_takeover (controller B)"}},
-        // A heading off the DpRedundancy frame's 2e-4 rad grid (0.45 of a step: 0.9e-4 rad off
-        // the value B decodes): B follows A without resynchronising (the tolerance is 0.6 of a
-        // step, c7cf8d9; at 6e-5 rad B took the rounded value), and after A's kill holds A's
-        // setpoint (the step assertions above).
-        Case{"off_grid_heading_kill_active",
-             {kill(0U, 300.0)},
-             1,
-             1,
-             {"B controller_takeover"},
-             {"controller_takeover (controller A)"},
-             2618.45 * 2e-4,
-             true},
-        // The active one faulty while it still talks: its own sensor bus interface fails for a
-        // minute (dead reckoning in A, every reference in B). B, healthier, takes over within
-        // 0.4 s; A comes back as a full standby and B keeps the drives. The panel hears A's
-        // diagnosis (sent in the cycles before it yielded) and B's takeover naming A.
-        Case{"sensor_bus_down_active",
-             {sensor_bus_down(0U, 300.0, 60.0)},
-             1,
-             1,
-             {"A sensor_bus_down", "B controller_takeover"},
-             {"sensor_bus_down", "controller_takeover (controller A)"}},
-        // The standby's own sensor bus fails: a hidden failure, which the active one reports
-        // (the standby's own alert stays in its log).
-        Case{"sensor_bus_down_standby",
-             {sensor_bus_down(1U, 300.0, 60.0)},
-             0,
-             0,
-             {"B sensor_bus_down", "A standby_controller_degraded"},
-             {"standby_controller_degraded (controller B)"}},
-        // The partitions that made both command before 2026-12-24 (each instance heard the
-        // other silent; without the fix the first four below commanded both for 598 steps,
-        // the last for 996). The standby's control bus receive path fails for a minute: it
-        // hears nothing, its control bus is down to it, and it claims nothing.
-        Case{"control_bus_deaf_standby",
-             {deaf(1U, 300.0, 60.0)},
-             0,
-             0,
-             {"B control_bus_down", "A standby_controller_lost"},
-             {"standby_controller_lost (controller B)"}},
-        // The active one's: its control bus is down to it (0.3 s silent), so it is unable, and
-        // deaf: it yields in that cycle (its diagnosis stays in its log) and B takes over.
-        Case{"control_bus_deaf_active",
-             {deaf(0U, 300.0, 60.0)},
-             1,
-             1,
-             {"A control_bus_down", "B controller_takeover"},
-             {"controller_takeover (controller A)"}},
-        // The standby does not receive the active one's state (a filter or key fault) but
-        // hears its verified commands: someone commands, so it waits, and reports itself
-        // degraded (it could not follow the setpoint).
-        Case{"peer_unheard_standby",
-             {unheard(1U, 300.0, 60.0)},
-             0,
-             0,
-             {"A standby_controller_degraded"},
-             {"standby_controller_degraded (controller B)"}},
-        // The active one does not hear the standby's state: the standby is lost to it.
-        Case{"peer_unheard_active",
-             {unheard(0U, 300.0, 60.0)},
-             0,
-             0,
-             {"A standby_controller_lost"},
-             {"standby_controller_lost (controller B)"}},
-        Case{"peer_unheard_both",
-             {unheard(0U, 300.0, 60.0), unheard(1U, 300.0, 60.0)},
-             0,
-             0,
-             {"A standby_controller_lost"},
-             {"standby_controller_lost (controller B)"}},
-        // Deaf to the active one's state, the standby still takes over when its commands stop.
-        Case{"peer_unheard_standby_then_kill_active",
-             {unheard(1U, 300.0), kill(0U, 400.0)},
-             1,
-             1,
-             {"A standby_controller_degraded", "B controller_takeover"},
-             {"standby_controller_degraded (controller B)", "controller_takeover (controller A)"}},
-        // A controller's own CAN controller fails (a transceiver): error passive for 0.2 s,
-        // then bus-off for a minute until its driver restarts it. Bus-off takes no part in the
-        // bus: the active one hears and sends nothing on its control bus and yields at once;
-        // its diagnosis stays in its log. On the sensor bus it is that bus down to it.
-        Case{"control_bus_off_active",
-             {},
-             1,
-             1,
-             {"A control_bus_down", "B controller_takeover"},
-             {"controller_takeover (controller A)"},
-             0.0,
-             false,
-             {bus_off(0U, faults::UnitKind::kControlBus, 300.0, 60.0)}},
-        Case{"control_bus_off_standby",
-             {},
-             0,
-             0,
-             {"B control_bus_down", "A standby_controller_lost"},
-             {"standby_controller_lost (controller B)"},
-             0.0,
-             false,
-             {bus_off(1U, faults::UnitKind::kControlBus, 300.0, 60.0)}},
-        Case{"sensor_bus_off_active",
-             {},
-             1,
-             1,
-             {"A sensor_bus_down", "B controller_takeover"},
-             {"sensor_bus_down", "controller_takeover (controller A)"},
-             0.0,
-             false,
-             {bus_off(0U, faults::UnitKind::kSensorBus, 300.0, 60.0)}},
-        // The control bus cut in two for a minute, B with the stern tunnels and the starboard
-        // main (2, 3, 6) on the far side: B hears its drives but not A, nor A's drives.
-        Case{"control_bus_split_standby",
-             {split(1U, 300.0, 60.0, 0b1001100U)},
-             0,
-             0,
-             {"A control_bus_split", "B control_bus_split"},
-             {"control_bus_split"}},
-        // A and the same drives on the far side, B with the panel: B claims nothing, A keeps
-        // its drives; the panel, cut from A, sees no alert, and its DpStatus missing (1 s).
-        Case{"control_bus_split_active",
-             {split(0U, 300.0, 60.0, 0b1001100U)},
-             0,
-             0,
-             {"A control_bus_split", "B control_bus_split"},
-             {},
-             0.0,
-             false,
-             {},
-             60.0},
-        // B alone on the far side: it hears no drive, so it is deaf (its control bus down to
-        // it) and claims nothing; to A its standby is lost.
-        Case{"control_bus_split_standby_alone",
-             {split(1U, 300.0, 60.0, 0U)},
-             0,
-             0,
-             {"B control_bus_down", "A standby_controller_lost"},
-             {"standby_controller_lost (controller B)"}},
-        // B and every drive on the far side: A hears the panel alone. It yields after 2
-        // periods without a drive or the peer, B takes over (break before make): it hears A's
-        // state on the sensor bus alone, so A, though it would lead, commands no drive of B's. The
-        // panel is cut from the one that commands: no alert, its DpStatus missing (noted on issue
-        // 13).
-        Case{"control_bus_split_drives_with_standby",
-             {split(1U, 300.0, 60.0, 0b1111111U)},
-             1,
-             1,
-             {"B controller_takeover", "A no_thruster_available", "A thruster_feedback_lost",
-              "A thruster_feedback_lost", "A thruster_feedback_lost", "A thruster_feedback_lost",
-              "A thruster_feedback_lost", "A thruster_feedback_lost", "A thruster_feedback_lost",
-              "B operator_heartbeat_lost"},
-             {},
-             0.0,
-             false,
-             {},
-             60.0},
-        // The standby restarted during the cut (killed 10 s into it, back 5 s later): a fresh
-        // process that never heard the peer on the control bus hears it on the sensor bus,
-        // active, and follows it. With the control bus alone it claimed when its listen window
-        // ended: 437 steps of both commanding, each its own side (dp-sim,
-        // redundancy/pair_control_bus_split_standby_restarted.toml, state_on_sensor_bus false).
-        Case{"control_bus_split_standby_restarted",
-             {split(1U, 300.0, 60.0, 0b1001100U), kill(1U, 310.0, 5.0)},
-             0,
-             0,
-             {"A control_bus_split", "B control_bus_split", "B control_bus_split"},
-             {"control_bus_split"}},
-        // The active one dies in the same cycle as three drives' CAN nodes (one supply): with
-        // the control bus alone that is the pattern of a cut, and nothing took over. Silent on
-        // the sensor bus too, it is gone: B takes over and commands all seven.
-        Case{"active_dies_with_drives_nodes",
-             {kill(0U, 300.0)},
-             1,
-             1,
-             {"B controller_takeover", "B thruster_feedback_lost", "B thruster_feedback_lost",
-              "B thruster_feedback_lost", "B consequence"},
-             {"controller_takeover (controller A)", "thruster_feedback_lost (thruster 3)",
-              "thruster_feedback_lost (thruster 4)", "thruster_feedback_lost (thruster 7)",
-              "consequence"},
-             0.0,
-             false,
-             {feedback_lost("stern_tunnel_1", 300.0), feedback_lost("stern_tunnel_2", 300.0),
-              feedback_lost("main_starboard", 300.0)}},
-        // The control bus alone (state_on_sensor_bus false, a pair whose sensor buses are not
-        // one): the drives' pattern tells the cut, as before the second path.
-        Case{"single_path_control_bus_split_standby",
-             {split(1U, 300.0, 60.0, 0b1001100U)},
-             0,
-             0,
-             {"A control_bus_split", "B control_bus_split"},
-             {"control_bus_split"},
-             0.0,
-             false,
-             {},
-             0.0,
-             false},
-        Case{"single_path_control_bus_split_active",
-             {split(0U, 300.0, 60.0, 0b1001100U)},
-             0,
-             0,
-             {"A control_bus_split", "B control_bus_split"},
-             {},
-             0.0,
-             false,
-             {},
-             60.0,
-             false},
-        Case{"single_path_control_bus_split_drives_with_standby",
-             {split(1U, 300.0, 60.0, 0b1111111U)},
-             1,
-             1,
-             {"B controller_takeover", "A no_thruster_available", "A thruster_feedback_lost",
-              "A thruster_feedback_lost", "A thruster_feedback_lost", "A thruster_feedback_lost",
-              "A thruster_feedback_lost", "A thruster_feedback_lost", "A thruster_feedback_lost",
-              "B operator_heartbeat_lost"},
-             {},
-             0.0,
-             false,
-             {},
-             60.0,
-             false}),
-    [](const ::testing::TestParamInfo<Case>& i) {
-      std::string n = i.param.name;
-      std::replace(n.begin(), n.end(), '.', '_');
-      return n;
-    });
+std::vector<Case> all_cases() {
+  std::vector<Case> cases{
+      Case{"fault_free", {}, 0, 0, {}, {}},
+      // SIGKILL of the active one; restarted a minute later as a fresh process: it listens,
+      // finds B active and stays the standby.
+      Case{"kill_active",
+           {kill(0U, 300.0, 60.0)},
+           1,
+           1,
+           {"B controller_takeover"},
+           {"controller_takeover (controller A)"}},
+      Case{"kill_active_for_good",
+           {kill(0U, 300.0)},
+           1,
+           1,
+           {"B controller_takeover"},
+           {"controller_takeover (controller A)"}},
+      // SIGSTOP of the active one for 3 s and 60 s: B takes over; A's first cycle after it
+      // sees its own gap, listens, and follows B (the both-active attempt).
+      Case{"hang_active_3s",
+           {hang(0U, 300.0, 3.0)},
+           1,
+           1,
+           {"B controller_takeover"},
+           {"controller_takeover (controller A)"}},
+      Case{"hang_active_60s",
+           {hang(0U, 300.0, 60.0)},
+           1,
+           1,
+           {"B controller_takeover"},
+           {"controller_takeover (controller A)"}},
+      // Shorter than the peer timeout: no takeover, no alert.
+      Case{"hang_active_0.3s", {hang(0U, 300.0, 0.3)}, 0, 0, {}, {}},
+      // The standby dies: the active one says so, once, and goes on.
+      Case{"kill_standby",
+           {kill(1U, 300.0)},
+           0,
+           0,
+           {"A standby_controller_lost"},
+           {"standby_controller_lost (controller B)"}},
+      Case{"hang_standby_3s",
+           {hang(1U, 300.0, 3.0)},
+           0,
+           0,
+           {"A standby_controller_lost"},
+           {"standby_controller_lost (controller B)"}},
+      // B starts two minutes late (A engaged meanwhile): it takes A's datum and setpoint and
+      // engages from A's state; then A dies and B holds the same setpoint.
+      Case{"late_standby_then_kill_active",
+           {kill(1U, 0.0, 120.0), kill(0U, 300.0)},
+           1,
+           1,
+           {"A standby_controller_lost", "B controller_takeover"},
+           {"standby_controller_lost (controller B)", "controller_takeover (controller A)"}},
+      // Back and forth: A hangs (B takes over), later B hangs (A, now standby, takes back).
+      Case{"hang_a_then_hang_b",
+           {hang(0U, 300.0, 3.0), hang(1U, 450.0, 3.0)},
+           2,
+           0,
+           {"B controller_takeover", "A controller_takeover"},
+           {"controller_takeover (controller A)", "controller_takeover (controller B)"}},
+      // A heading off the DpRedundancy frame's 2e-4 rad grid (0.45 of a step: 0.9e-4 rad off
+      // the value B decodes): B follows A without resynchronising (the tolerance is 0.6 of a
+      // step, c7cf8d9; at 6e-5 rad B took the rounded value), and after A's kill holds A's
+      // setpoint (the step assertions above).
+      Case{"off_grid_heading_kill_active",
+           {kill(0U, 300.0)},
+           1,
+           1,
+           {"B controller_takeover"},
+           {"controller_takeover (controller A)"},
+           2618.45 * 2e-4,
+           true},
+      // The active one faulty while it still talks: its own sensor bus interface fails for a
+      // minute (dead reckoning in A, every reference in B). B, healthier, takes over within
+      // 0.4 s; A comes back as a full standby and B keeps the drives. The panel hears A's
+      // diagnosis (sent in the cycles before it yielded) and B's takeover naming A.
+      Case{"sensor_bus_down_active",
+           {sensor_bus_down(0U, 300.0, 60.0)},
+           1,
+           1,
+           {"A sensor_bus_down", "B controller_takeover"},
+           {"sensor_bus_down", "controller_takeover (controller A)"}},
+      // The standby's own sensor bus fails: a hidden failure, which the active one reports
+      // (the standby's own alert stays in its log).
+      Case{"sensor_bus_down_standby",
+           {sensor_bus_down(1U, 300.0, 60.0)},
+           0,
+           0,
+           {"B sensor_bus_down", "A standby_controller_degraded"},
+           {"standby_controller_degraded (controller B)"}},
+      // The partitions that made both command before 2026-12-24 (each instance heard the
+      // other silent; without the fix the first four below commanded both for 598 steps,
+      // the last for 996). The standby's control bus receive path fails for a minute: it
+      // hears nothing, its control bus is down to it, and it claims nothing.
+      Case{"control_bus_deaf_standby",
+           {deaf(1U, 300.0, 60.0)},
+           0,
+           0,
+           {"B control_bus_down", "A standby_controller_lost"},
+           {"standby_controller_lost (controller B)"}},
+      // The active one's: its control bus is down to it (0.3 s silent), so it is unable, and
+      // deaf: it yields in that cycle (its diagnosis stays in its log) and B takes over.
+      Case{"control_bus_deaf_active",
+           {deaf(0U, 300.0, 60.0)},
+           1,
+           1,
+           {"A control_bus_down", "B controller_takeover"},
+           {"controller_takeover (controller A)"}},
+      // The standby does not receive the active one's state (a filter or key fault) but
+      // hears its verified commands: someone commands, so it waits, and reports itself
+      // degraded (it could not follow the setpoint).
+      Case{"peer_unheard_standby",
+           {unheard(1U, 300.0, 60.0)},
+           0,
+           0,
+           {"A standby_controller_degraded"},
+           {"standby_controller_degraded (controller B)"}},
+      // The active one does not hear the standby's state: the standby is lost to it.
+      Case{"peer_unheard_active",
+           {unheard(0U, 300.0, 60.0)},
+           0,
+           0,
+           {"A standby_controller_lost"},
+           {"standby_controller_lost (controller B)"}},
+      Case{"peer_unheard_both",
+           {unheard(0U, 300.0, 60.0), unheard(1U, 300.0, 60.0)},
+           0,
+           0,
+           {"A standby_controller_lost"},
+           {"standby_controller_lost (controller B)"}},
+      // Deaf to the active one's state, the standby still takes over when its commands stop.
+      Case{"peer_unheard_standby_then_kill_active",
+           {unheard(1U, 300.0), kill(0U, 400.0)},
+           1,
+           1,
+           {"A standby_controller_degraded", "B controller_takeover"},
+           {"standby_controller_degraded (controller B)", "controller_takeover (controller A)"}},
+      // A controller's own CAN controller fails (a transceiver): error passive for 0.2 s,
+      // then bus-off for a minute until its driver restarts it. Bus-off takes no part in the
+      // bus: the active one hears and sends nothing on its control bus and yields at once;
+      // its diagnosis stays in its log. On the sensor bus it is that bus down to it.
+      Case{"control_bus_off_active",
+           {},
+           1,
+           1,
+           {"A control_bus_down", "B controller_takeover"},
+           {"controller_takeover (controller A)"},
+           0.0,
+           false,
+           {bus_off(0U, faults::UnitKind::kControlBus, 300.0, 60.0)}},
+      Case{"control_bus_off_standby",
+           {},
+           0,
+           0,
+           {"B control_bus_down", "A standby_controller_lost"},
+           {"standby_controller_lost (controller B)"},
+           0.0,
+           false,
+           {bus_off(1U, faults::UnitKind::kControlBus, 300.0, 60.0)}},
+      Case{"sensor_bus_off_active",
+           {},
+           1,
+           1,
+           {"A sensor_bus_down", "B controller_takeover"},
+           {"sensor_bus_down", "controller_takeover (controller A)"},
+           0.0,
+           false,
+           {bus_off(0U, faults::UnitKind::kSensorBus, 300.0, 60.0)}},
+      // The control bus cut in two for a minute, B with the stern tunnels and the starboard
+      // main (2, 3, 6) on the far side: B hears its drives but not A, nor A's drives.
+      Case{"control_bus_split_standby",
+           {split(1U, 300.0, 60.0, 0b1001100U)},
+           0,
+           0,
+           {"A control_bus_split", "B control_bus_split"},
+           {"control_bus_split"}},
+      // A and the same drives on the far side, B with the panel: B claims nothing, A keeps
+      // its drives; the panel, cut from A, sees no alert, and its DpStatus missing (1 s).
+      Case{"control_bus_split_active",
+           {split(0U, 300.0, 60.0, 0b1001100U)},
+           0,
+           0,
+           {"A control_bus_split", "B control_bus_split"},
+           {},
+           0.0,
+           false,
+           {},
+           60.0},
+      // B alone on the far side: it hears no drive, so it is deaf (its control bus down to
+      // it) and claims nothing; to A its standby is lost.
+      Case{"control_bus_split_standby_alone",
+           {split(1U, 300.0, 60.0, 0U)},
+           0,
+           0,
+           {"B control_bus_down", "A standby_controller_lost"},
+           {"standby_controller_lost (controller B)"}},
+      // B and every drive on the far side: A hears the panel alone. It yields after 2
+      // periods without a drive or the peer, B takes over (break before make): it hears A's
+      // state on the sensor bus alone, so A, though it would lead, commands no drive of B's. The
+      // panel is cut from the one that commands: no alert, its DpStatus missing (noted on issue
+      // 13).
+      Case{"control_bus_split_drives_with_standby",
+           {split(1U, 300.0, 60.0, 0b1111111U)},
+           1,
+           1,
+           {"B controller_takeover", "A no_thruster_available", "A thruster_feedback_lost",
+            "A thruster_feedback_lost", "A thruster_feedback_lost", "A thruster_feedback_lost",
+            "A thruster_feedback_lost", "A thruster_feedback_lost", "A thruster_feedback_lost",
+            "B operator_heartbeat_lost"},
+           {},
+           0.0,
+           false,
+           {},
+           60.0},
+      // The standby restarted during the cut (killed 10 s into it, back 5 s later): a fresh
+      // process that never heard the peer on the control bus hears it on the sensor bus,
+      // active, and follows it. With the control bus alone it claimed when its listen window
+      // ended: 437 steps of both commanding, each its own side (dp-sim,
+      // redundancy/pair_control_bus_split_standby_restarted.toml, state_on_sensor_bus false).
+      Case{"control_bus_split_standby_restarted",
+           {split(1U, 300.0, 60.0, 0b1001100U), kill(1U, 310.0, 5.0)},
+           0,
+           0,
+           {"A control_bus_split", "B control_bus_split", "B control_bus_split"},
+           {"control_bus_split"}},
+      // The active one dies in the same cycle as three drives' CAN nodes (one supply): with
+      // the control bus alone that is the pattern of a cut, and nothing took over. Silent on
+      // the sensor bus too, it is gone: B takes over and commands all seven.
+      Case{"active_dies_with_drives_nodes",
+           {kill(0U, 300.0)},
+           1,
+           1,
+           {"B controller_takeover", "B thruster_feedback_lost", "B thruster_feedback_lost",
+            "B thruster_feedback_lost", "B consequence"},
+           {"controller_takeover (controller A)", "thruster_feedback_lost (thruster 3)",
+            "thruster_feedback_lost (thruster 4)", "thruster_feedback_lost (thruster 7)",
+            "consequence"},
+           0.0,
+           false,
+           {feedback_lost("stern_tunnel_1", 300.0), feedback_lost("stern_tunnel_2", 300.0),
+            feedback_lost("main_starboard", 300.0)}}};
+  // The control bus alone (state_on_sensor_bus false, a pair whose sensor buses are not one):
+  // the drives' pattern tells the cut, as before the second path, with the same outcomes.
+  for (const char* name : {"control_bus_split_standby", "control_bus_split_active",
+                           "control_bus_split_drives_with_standby"}) {
+    const auto it =
+        std::find_if(cases.begin(), cases.end(), [&](const Case& c) { return c.name == name; });
+    EXPECT_NE(it, cases.end()) << name;
+    if (it != cases.end()) {
+      Case c = *it;
+      c.name = std::string("single_path_") + name;
+      c.second_path = false;
+      cases.push_back(c);
+    }
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Sil, RedundantPair, ::testing::ValuesIn(all_cases()),
+                         [](const ::testing::TestParamInfo<Case>& i) {
+                           std::string n = i.param.name;
+                           std::replace(n.begin(), n.end(), '.', '_');
+                           return n;
+                         });
 
 }  // namespace
 }  // namespace dp::sil
