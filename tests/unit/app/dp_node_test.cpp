@@ -549,6 +549,58 @@ TEST(DpNodeTest, AStandbyTakesOnlyASignedDatum) {
   EXPECT_EQ(rig.node.redundancy().role(), RedundancyRole::kStandby);
 }
 
+// Issue 13: a pair's second path. The standby (B) hears the active one's state on the sensor
+// bus too; with its control bus frames lost (a filter: every drive still heard) it stays the
+// standby in full health, allocates nothing in that run phase, and raises nothing; silent on
+// both buses, the peer is gone and B takes over.
+TEST(DpNodeTest, AStandbyHearsTheActiveOneOnTheSensorBusToo) {
+  Rig rig;
+  rig.cfg.redundancy.enabled = true;
+  rig.cfg.redundancy.instance = 1U;  // B
+  ASSERT_TRUE(rig.cfg.redundancy.state_on_sensor_bus);
+  ASSERT_EQ(rig.init(), Status::kOk);
+  FrameEncoder peer;
+  security::AuthSigner signer;
+  ASSERT_EQ(signer.init(test::test_dpfw_key()), Status::kOk);
+  PeerState a{};
+  a.role = RedundancyRole::kActive;
+  a.health = RedundancyHealth::kFull;
+  auto a_cycles = [&](int n, bool control, bool sensor) {
+    for (int i = 0; i < n; ++i) {
+      hal::CanFrame f{}, auth{};
+      ASSERT_EQ(peer.redundancy(0U, a, f), Status::kOk);
+      ASSERT_EQ(signer.sign(f, rig.now, auth), Status::kOk);
+      for (Node* bus :
+           {control ? &rig.player_control : nullptr, sensor ? &rig.player_sensor : nullptr}) {
+        if (bus != nullptr) {
+          ASSERT_EQ(bus->send(f, rig.now + rig.cfg.period_ns), Status::kOk);
+          ASSERT_EQ(bus->send(auth, rig.now + rig.cfg.period_ns), Status::kOk);
+        }
+      }
+      rig.cycle();
+    }
+  };
+  a_cycles(40, true, true);
+  ASSERT_EQ(rig.node.redundancy().role(), RedundancyRole::kStandby);
+  const std::uint32_t via_sensor0 = rig.node.decoder_counters().peer_states_via_sensor.value();
+  EXPECT_GT(via_sensor0, 30U);
+  {
+    test::AllocationWindow window;
+    a_cycles(100, false, true);  // A's control bus frames lost
+    EXPECT_EQ(window.allocations(), 0U);
+  }
+  EXPECT_EQ(rig.node.redundancy().role(), RedundancyRole::kStandby);
+  EXPECT_TRUE(rig.node.redundancy().peer_alive());
+  EXPECT_EQ(rig.node.outputs().redundancy.health, RedundancyHealth::kFull);
+  EXPECT_EQ(rig.node.decoder_counters().peer_states_via_sensor.value(), via_sensor0 + 100U);
+  EXPECT_FALSE(rig.alarm(Alarm::kControlBusSplit)) << "every drive heard: no cut";
+  EXPECT_FALSE(rig.alarm(Alarm::kFrameAuthRejected));
+  EXPECT_EQ(rig.node.peer_sensor_auth().counters(0U).mac_mismatch.value(), 0U);
+  // Silent on both buses: B takes over after the peer timeout (0.4 s) and its claim window.
+  rig.run(10);
+  EXPECT_EQ(rig.node.redundancy().role(), RedundancyRole::kActive);
+}
+
 // Issue 18: the observer's bias reaches the panel once per second (the station's current arrow).
 TEST(DpNodeTest, EnvironmentForceReachesThePanel) {
   Rig rig;
