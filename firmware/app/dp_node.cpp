@@ -913,26 +913,29 @@ void DpNode::send_outputs(TimeNs now_ns) noexcept {
   std::uint32_t sent = 0U;
   hal::CanFrame f{};
   auto send = [&](Status encoded) noexcept { return send_control(encoded, f, deadline, sent); };
-  // f, then its authenticator, signed at the cycle's freshness time (read once, in
-  // take_snapshot); true when both went out. The receiver acts on the pair only.
-  auto send_signed = [&](Status encoded) noexcept {
-    hal::CanFrame auth{};
-    if (encoded == Status::kOk && dpfw_signer_.sign(f, freshness_now_ns_, auth) != Status::kOk) {
+  // f's authenticator, signed at the cycle's freshness time (read once, in take_snapshot):
+  // true when f was encoded and signed. The receiver acts on the pair only.
+  hal::CanFrame auth{};
+  auto sign = [&](Status encoded) noexcept {
+    if (encoded != Status::kOk) {
+      return false;
+    }
+    if (dpfw_signer_.sign(f, freshness_now_ns_, auth) != Status::kOk) {
       counters_.auth_sign_failures.increment();
       return false;
     }
-    return send(encoded) && send_control(Status::kOk, auth, deadline, sent);
+    return true;
+  };
+  // f, then its authenticator; true when both went out.
+  auto send_signed = [&](Status encoded) noexcept {
+    return sign(encoded) && send(Status::kOk) && send_control(Status::kOk, auth, deadline, sent);
   };
   if (cfg_.redundancy.enabled) {
     // Every cycle, whatever the role, signed: the peer acts on it (a forged state could make
-    // the active one yield). The same two frames on the sensor bus too, the second path.
-    hal::CanFrame auth{};
-    const Status encoded = encoder_.redundancy(cfg_.redundancy.instance, outputs_.redundancy, f);
-    if (encoded == Status::kOk && dpfw_signer_.sign(f, freshness_now_ns_, auth) != Status::kOk) {
-      counters_.auth_sign_failures.increment();
-    } else if (encoded == Status::kOk) {
-      (void)(send_control(Status::kOk, f, deadline, sent) &&
-             send_control(Status::kOk, auth, deadline, sent));
+    // the active one yield). The same two frames on the sensor bus too, the second path, even
+    // when the control bus refused them.
+    if (sign(encoder_.redundancy(cfg_.redundancy.instance, outputs_.redundancy, f))) {
+      (void)(send(Status::kOk) && send_control(Status::kOk, auth, deadline, sent));
       if (cfg_.redundancy.state_on_sensor_bus) {
         for (const hal::CanFrame* g : {&f, &auth}) {
           if (sensor_bus_->send(*g, deadline) != Status::kOk) {
@@ -1183,10 +1186,7 @@ bool DpNode::drives_cut_with_peer(TimeNs now_ns) const noexcept {
 }
 
 void DpNode::follow_peer(TimeNs now_ns) noexcept {
-  // The newer of the two paths' states (the arbiter acts on the same).
-  const bool second = cfg_.redundancy.state_on_sensor_bus &&
-                      inputs_.peer_via_sensor.received_ns > inputs_.peer.received_ns;
-  const PeerState& p = second ? inputs_.peer_via_sensor.value : inputs_.peer.value;
+  const PeerState& p = arbiter_.peer();  // the newer of the two paths' states
   if (arbiter_.role() != RedundancyRole::kStandby || !arbiter_.peer_alive() ||
       p.role != RedundancyRole::kActive) {
     peer_mismatch_cycles_ = 0U;

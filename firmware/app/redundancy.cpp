@@ -23,6 +23,7 @@ Status RedundancyArbiter::init(const RedundancyConfig& cfg, TimeNs period_ns) no
   last_step_ns_ = -1;
   takeover_ns_ = -1;
   peer_alive_ = false;
+  peer_ = PeerState{};
   peer_missing_ = cfg.enabled;
   peer_worse_ = false;
   peer_state_unheard_ = false;
@@ -99,7 +100,8 @@ RedundancyRole RedundancyArbiter::step(TimeNs now_ns, const Slot<PeerState>& pee
     counters_.commands_without_state.increment();
   }
   const bool able = self != RedundancyHealth::kUnable;
-  const PeerState& p = newest.value;
+  peer_ = newest.value;
+  const PeerState& p = peer_;
   const bool peer_active = heard && p.role == RedundancyRole::kActive;
   peer_missing_ = !heard || p.health == RedundancyHealth::kUnable;
   peer_worse_ = peer_missing_ || p.health < self;

@@ -120,6 +120,9 @@ class RedundancyArbiter {
   /// The peer's state was heard within the peer timeout (and, while listening, since this
   /// instance began to listen). O(1).
   [[nodiscard]] bool peer_alive() const noexcept { return peer_alive_; }
+  /// The peer's state this step acted on: the newer of the two paths' (default while never
+  /// heard). O(1).
+  [[nodiscard]] const PeerState& peer() const noexcept { return peer_; }
   /// When this instance last took over from a commanding peer (-1: never).
   [[nodiscard]] TimeNs takeover_ns() const noexcept { return takeover_ns_; }
   /// The peer is silent, or reports itself unable (nothing would take over from this one).
@@ -145,6 +148,7 @@ class RedundancyArbiter {
   TimeNs last_step_ns_{-1};
   TimeNs takeover_ns_{-1};
   bool peer_alive_{false};
+  PeerState peer_{};
   bool peer_missing_{true};
   bool peer_worse_{false};
   bool peer_state_unheard_{false};

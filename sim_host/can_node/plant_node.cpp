@@ -319,23 +319,8 @@ void PlantNode::receive_control(hal::CanBus& bus, bool far, TimeNs fresh_ns) {
 }
 
 bool PlantNode::send_control(std::size_t k, const hal::CanFrame& frame, TimeNs now_ns) {
-  if (((far_mask_ >> k) & 1U) == 0U || far_bus_ == nullptr) {
-    return send(Bus::kControl, frame, now_ns);
-  }
-  Status st = far_bus_->send(frame, now_ns + cfg_.tx_deadline_ns);
-  if (st == Status::kCapacityExceeded) {
-    (void)far_bus_->flush(now_ns);
-    st = far_bus_->send(frame, now_ns + cfg_.tx_deadline_ns);
-  }
-  if (st != Status::kOk) {
-    counters_.send_failures.increment();
-    return false;
-  }
-  counters_.control_frames_sent.increment();
-  if (observer_) {
-    observer_(Bus::kControl, frame, now_ns, true);
-  }
-  return true;
+  const bool far = far_bus_ != nullptr && ((far_mask_ >> k) & 1U) != 0U;
+  return send_on(far ? *far_bus_ : control_bus_, Bus::kControl, frame, now_ns);
 }
 
 void PlantNode::handle_control_frame(const hal::CanRxFrame& rx) {
@@ -436,7 +421,10 @@ void PlantNode::step_plant(TimeNs now_ns) {
 }
 
 bool PlantNode::send(Bus bus, const hal::CanFrame& frame, TimeNs now_ns) {
-  hal::CanBus& b = bus == Bus::kSensor ? sensor_bus_ : control_bus_;
+  return send_on(bus == Bus::kSensor ? sensor_bus_ : control_bus_, bus, frame, now_ns);
+}
+
+bool PlantNode::send_on(hal::CanBus& b, Bus bus, const hal::CanFrame& frame, TimeNs now_ns) {
   Status st = b.send(frame, now_ns + cfg_.tx_deadline_ns);
   if (st == Status::kCapacityExceeded) {
     // A burst (the plant caught up after an overrun): hand what is queued to the bus, retry.

@@ -277,6 +277,8 @@ class PlantNode {
   void note_encode(bool ok_all, bool available);
   void publish_drives(TimeNs now_ns);
   bool send(protocol::Bus bus, const hal::CanFrame& frame, TimeNs now_ns);
+  /// On interface `b`, which carries `bus` (queued, counted, observed). O(1).
+  bool send_on(hal::CanBus& b, protocol::Bus bus, const hal::CanFrame& frame, TimeNs now_ns);
   /// On the control bus segment of drive k (the far one for a drive of far_mask_).
   bool send_control(std::size_t k, const hal::CanFrame& frame, TimeNs now_ns);
   /// Drains one control bus segment (far: the far one). O(frames).

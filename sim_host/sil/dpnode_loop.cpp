@@ -77,35 +77,33 @@ bool drops_state_of(const hal::CanFrame& f) noexcept {
   return !f.extended && (f.id & ~protocol::kIdAuthOffset) == protocol::kIdDpRedundancyBase + Peer;
 }
 
-/// Instance i hears none of its peer's state frames at t (peer_unheard, on both buses: a key
-/// fault).
-bool peer_unheard_at(const SilScenario& sc, std::size_t i, double t) {
-  return std::any_of(sc.controller_events.begin(), sc.controller_events.end(), [&](const auto& e) {
-    return e.instance == i && event_on(e, t) &&
-           e.kind == SilScenario::ControllerEvent::Kind::kPeerUnheard;
-  });
+/// What instance i's node on either bus drops at t for peer_unheard (a key fault): its peer's
+/// state frames (A does not hear B's state, B does not hear A's), or nothing (nullptr).
+BusNode::ReceiveFault peer_state_fault_at(const SilScenario& sc, std::size_t i, double t) {
+  const bool unheard =
+      std::any_of(sc.controller_events.begin(), sc.controller_events.end(), [&](const auto& e) {
+        return e.instance == i && event_on(e, t) &&
+               e.kind == SilScenario::ControllerEvent::Kind::kPeerUnheard;
+      });
+  if (!unheard) {
+    return nullptr;
+  }
+  return i == 0U ? drops_state_of<1U> : drops_state_of<0U>;
 }
 
 /// What instance i's control bus node does not receive at t: everything (control_bus_deaf), its
 /// peer's state frames (peer_unheard: DpRedundancy of the other instance and its
 /// authenticator), or nothing (nullptr).
 BusNode::ReceiveFault control_receive_fault_at(const SilScenario& sc, std::size_t i, double t) {
-  using Kind = SilScenario::ControllerEvent::Kind;
-  bool deaf = false, unheard = false;
-  for (const SilScenario::ControllerEvent& e : sc.controller_events) {
-    if (e.instance == i && event_on(e, t)) {
-      deaf = deaf || e.kind == Kind::kControlBusDeaf;
-      unheard = unheard || e.kind == Kind::kPeerUnheard;
-    }
-  }
+  const bool deaf =
+      std::any_of(sc.controller_events.begin(), sc.controller_events.end(), [&](const auto& e) {
+        return e.instance == i && event_on(e, t) &&
+               e.kind == SilScenario::ControllerEvent::Kind::kControlBusDeaf;
+      });
   if (deaf) {
     return [](const hal::CanFrame&) noexcept { return true; };
   }
-  if (!unheard) {
-    return nullptr;
-  }
-  // A does not hear B's state, B does not hear A's.
-  return i == 0U ? drops_state_of<1U> : drops_state_of<0U>;
+  return peer_state_fault_at(sc, i, t);
 }
 
 /// The control bus's segments at t (control_bus_split): the event's instance and its
@@ -375,9 +373,7 @@ RunRecord run_dpnode(const SilScenario& sc, ControllerKind kind, control::Contro
       // Its control bus receive path (control_bus_deaf, peer_unheard), and on the sensor bus
       // its peer's state (peer_unheard: the pair's second path).
       fw_control[i]->set_receive_fault(control_receive_fault_at(sc, i, t));
-      fw_sensor[i]->set_receive_fault(!peer_unheard_at(sc, i, t)
-                                          ? BusNode::ReceiveFault{nullptr}
-                                          : (i == 0U ? drops_state_of<1U> : drops_state_of<0U>));
+      fw_sensor[i]->set_receive_fault(peer_state_fault_at(sc, i, t));
     }
     if (splits) {
       control_channel.set_split(control_split_at(sc, t));

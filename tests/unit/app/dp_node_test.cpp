@@ -493,32 +493,37 @@ TEST(DpNodeTest, AReceiveQueueOverflowRestartsTheSequencesInsteadOfAliasing) {
 // Issue 13: a redundant pair's standby takes the active one's datum (DpDatum) only when its
 // authenticator (DpDatumAuth, dpfw's key) verifies it; a forged datum moves nothing and raises
 // frame_auth_rejected naming the pair's frames. The test plays the active instance A.
+// The active instance A of a pair, played for the B under test: its frames, signed with dpfw's
+// key as A signs them.
+struct PlayedPeerA {
+  FrameEncoder encoder;
+  security::AuthSigner signer;
+  PeerState state{RedundancyRole::kActive, RedundancyHealth::kFull};
+  PlayedPeerA() { EXPECT_EQ(signer.init(test::test_dpfw_key()), Status::kOk); }
+  /// f and its authenticator on `bus`, at the rig's time.
+  void send_signed(Rig& rig, Node& bus, const hal::CanFrame& f) {
+    hal::CanFrame auth{};
+    ASSERT_EQ(signer.sign(f, rig.now, auth), Status::kOk);
+    ASSERT_EQ(bus.send(f, rig.now + rig.cfg.period_ns), Status::kOk);
+    ASSERT_EQ(bus.send(auth, rig.now + rig.cfg.period_ns), Status::kOk);
+  }
+};
+
 TEST(DpNodeTest, AStandbyTakesOnlyASignedDatum) {
   Rig rig;
   rig.cfg.redundancy.enabled = true;
   rig.cfg.redundancy.instance = 1U;  // B
   ASSERT_EQ(rig.init(), Status::kOk);
-  FrameEncoder peer;
-  security::AuthSigner signer;
-  ASSERT_EQ(signer.init(test::test_dpfw_key()), Status::kOk);
-  PeerState a{};
-  a.role = RedundancyRole::kActive;
-  a.health = RedundancyHealth::kFull;
-  auto send_signed = [&](const hal::CanFrame& f) {
-    hal::CanFrame auth{};
-    ASSERT_EQ(signer.sign(f, rig.now, auth), Status::kOk);
-    ASSERT_EQ(rig.player_control.send(f, rig.now + rig.cfg.period_ns), Status::kOk);
-    ASSERT_EQ(rig.player_control.send(auth, rig.now + rig.cfg.period_ns), Status::kOk);
-  };
+  PlayedPeerA a;
   auto a_cycles = [&](int n, const DatumReport* datum, bool sign_datum) {
     for (int i = 0; i < n; ++i) {
       hal::CanFrame f{};
-      ASSERT_EQ(peer.redundancy(0U, a, f), Status::kOk);
-      send_signed(f);
+      ASSERT_EQ(a.encoder.redundancy(0U, a.state, f), Status::kOk);
+      a.send_signed(rig, rig.player_control, f);
       if (datum != nullptr) {
-        ASSERT_EQ(peer.datum(*datum, f), Status::kOk);
+        ASSERT_EQ(a.encoder.datum(*datum, f), Status::kOk);
         if (sign_datum) {
-          send_signed(f);
+          a.send_signed(rig, rig.player_control, f);
         } else {
           ASSERT_EQ(rig.player_control.send(f, rig.now + rig.cfg.period_ns), Status::kOk);
         }
@@ -559,23 +564,16 @@ TEST(DpNodeTest, AStandbyHearsTheActiveOneOnTheSensorBusToo) {
   rig.cfg.redundancy.instance = 1U;  // B
   ASSERT_TRUE(rig.cfg.redundancy.state_on_sensor_bus);
   ASSERT_EQ(rig.init(), Status::kOk);
-  FrameEncoder peer;
-  security::AuthSigner signer;
-  ASSERT_EQ(signer.init(test::test_dpfw_key()), Status::kOk);
-  PeerState a{};
-  a.role = RedundancyRole::kActive;
-  a.health = RedundancyHealth::kFull;
+  PlayedPeerA a;
   auto a_cycles = [&](int n, bool control, bool sensor) {
     for (int i = 0; i < n; ++i) {
-      hal::CanFrame f{}, auth{};
-      ASSERT_EQ(peer.redundancy(0U, a, f), Status::kOk);
-      ASSERT_EQ(signer.sign(f, rig.now, auth), Status::kOk);
-      for (Node* bus :
-           {control ? &rig.player_control : nullptr, sensor ? &rig.player_sensor : nullptr}) {
-        if (bus != nullptr) {
-          ASSERT_EQ(bus->send(f, rig.now + rig.cfg.period_ns), Status::kOk);
-          ASSERT_EQ(bus->send(auth, rig.now + rig.cfg.period_ns), Status::kOk);
-        }
+      hal::CanFrame f{};
+      ASSERT_EQ(a.encoder.redundancy(0U, a.state, f), Status::kOk);
+      if (control) {
+        a.send_signed(rig, rig.player_control, f);
+      }
+      if (sensor) {
+        a.send_signed(rig, rig.player_sensor, f);
       }
       rig.cycle();
     }
